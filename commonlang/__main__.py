@@ -1,0 +1,7 @@
+"""`python -m commonlang` is the same as the `colc` command."""
+
+import sys
+
+from commonlang.cli import main
+
+sys.exit(main())

@@ -1,0 +1,123 @@
+"""Diagnostics: the one error family every stage reports through.
+
+A `Diagnostic` carries its position as fields (file, line, col) so that the CLI,
+the language server and the tests can all use it; only the CLI turns it into text.
+Stages collect diagnostics in a `Reporter` so a run can report every error of a
+file at once; `CompileError` is raised when a stage cannot go on.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from enum import Enum
+
+
+class Severity(str, Enum):
+    ERROR = "error"
+    WARNING = "warning"
+    NOTE = "note"
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """One message about one place in one file (line/col are 1-based; 0 = unknown)."""
+
+    severity: Severity
+    message: str
+    file: str = ""
+    line: int = 0
+    col: int = 0
+    length: int = 1
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def location(self) -> str:
+        parts = [self.file or "colc"]
+        if self.line:
+            parts.append(str(self.line))
+            if self.col:
+                parts.append(str(self.col))
+        return ":".join(parts)
+
+    def sort_key(self):
+        return (self.file, self.line, self.col)
+
+
+class CompileError(Exception):
+    """Raised by a stage that cannot continue; carries every diagnostic so far."""
+
+    def __init__(self, diagnostics):
+        self.diagnostics = list(diagnostics)
+        first = self.diagnostics[0] if self.diagnostics else None
+        super().__init__(f"{first.location}: {first.message}" if first else "error")
+
+
+class Reporter:
+    """Collects diagnostics of one run, in the order they were found."""
+
+    def __init__(self):
+        self.diagnostics: list[Diagnostic] = []
+
+    def error(self, message, file="", line=0, col=0, length=1, notes=()):
+        self.diagnostics.append(
+            Diagnostic(Severity.ERROR, message, file, line, col, length, tuple(notes)))
+
+    def warning(self, message, file="", line=0, col=0, length=1, notes=()):
+        self.diagnostics.append(
+            Diagnostic(Severity.WARNING, message, file, line, col, length, tuple(notes)))
+
+    def extend(self, diagnostics):
+        self.diagnostics.extend(diagnostics)
+
+    @property
+    def errors(self):
+        return [d for d in self.diagnostics if d.severity is Severity.ERROR]
+
+    @property
+    def warnings(self):
+        return [d for d in self.diagnostics if d.severity is Severity.WARNING]
+
+    def raise_if_errors(self):
+        if self.errors:
+            raise CompileError(self.diagnostics)
+
+
+_COLOURS = {Severity.ERROR: "\033[1;31m", Severity.WARNING: "\033[1;35m",
+            Severity.NOTE: "\033[1;36m"}
+_BOLD, _GREEN, _RESET = "\033[1m", "\033[1;32m", "\033[0m"
+
+
+def render(diag: Diagnostic, source_lines=None, colour=False) -> str:
+    """Format like gcc: `file:line:col: error: msg`, the source line, a caret.
+
+    `source_lines` is the list of lines of `diag.file`, when it could be read.
+    """
+    sev = diag.severity.value
+    if colour:
+        head = f"{_BOLD}{diag.location}:{_RESET} {_COLOURS[diag.severity]}{sev}:{_RESET} " \
+               f"{_BOLD}{diag.message}{_RESET}"
+    else:
+        head = f"{diag.location}: {sev}: {diag.message}"
+    out = [head]
+    if source_lines is not None and 0 < diag.line <= len(source_lines):
+        text = source_lines[diag.line - 1].rstrip("\r\n").expandtabs(1)
+        gutter = f"{diag.line:5d} | "
+        out.append(gutter + text)
+        if diag.col:
+            col = min(diag.col, len(text) + 1)
+            length = max(1, min(diag.length, len(text) - col + 1))
+            marker = "^" + "~" * (length - 1)
+            if colour:
+                marker = f"{_GREEN}{marker}{_RESET}"
+            out.append(" " * (len(gutter) - 2) + "| " + " " * (col - 1) + marker)
+    for note in diag.notes:
+        out.append(f"      = note: {note}")
+    return "\n".join(out)
+
+
+def use_colour(stream) -> bool:
+    """Colour only on a terminal, and never when NO_COLOR is set (no-color.org)."""
+    if os.environ.get("NO_COLOR"):
+        return False
+    return hasattr(stream, "isatty") and stream.isatty()

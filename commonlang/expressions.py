@@ -1,0 +1,54 @@
+"""Operators of CommonLang expressions and their precedence (LANGUAGE.md §4).
+
+This table is the one place the precedence lives: the parser applies it to the flat
+operand/operator lists the grammar produces, and the editor grammar reads the
+operator spellings from here.
+"""
+
+# loosest (1) to tightest; every binary operator is left-associative
+BINARY_PRECEDENCE = {
+    "||": 1, "!||": 1,
+    "&&": 2, "!&&": 2,
+    "==": 3, "!=": 3,
+    "<": 4, ">": 4, "<=": 4, ">=": 4,
+    "+": 5, "-": 5,
+    "*": 6, "/": 6, "%": 6,
+}
+UNARY_PRECEDENCE = 7
+UNARY_OPERATORS = ("-", "!")
+
+LOGICAL = {"||", "&&", "!||", "!&&"}
+EQUALITY = {"==", "!="}
+RELATIONAL = {"<", ">", "<=", ">="}
+ARITHMETIC = {"+", "-", "*", "/", "%"}
+
+# The negated forms are sugar: `a !&& b` is `!(a && b)`, `a !|| b` is `!(a || b)`.
+NEGATED = {"!&&": "&&", "!||": "||"}
+
+INT32_MIN, INT32_MAX = -(2 ** 31), 2 ** 31 - 1
+
+
+def fold_precedence(operands, operators, make_binary):
+    """Turn `a op b op c ...` into a left-associative tree by precedence.
+
+    `operators` are (symbol, token) pairs; `make_binary(symbol, token, left, right)`
+    builds a node. Shunting-yard: linear in the length of the chain.
+    """
+    values = [operands[0]]
+    pending = []
+
+    def reduce():
+        symbol, token = pending.pop()
+        right = values.pop()
+        left = values.pop()
+        values.append(make_binary(symbol, token, left, right))
+
+    for (symbol, token), operand in zip(operators, operands[1:]):
+        level = BINARY_PRECEDENCE[symbol]
+        while pending and BINARY_PRECEDENCE[pending[-1][0]] >= level:
+            reduce()
+        pending.append((symbol, token))
+        values.append(operand)
+    while pending:
+        reduce()
+    return values[0]

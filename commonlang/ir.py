@@ -1,0 +1,160 @@
+"""The target-neutral program one target generates from (built by lower.py).
+
+Everything a generator needs is decided here: final identifier names (after
+collision renaming), which metamethods and helpers are reachable, which calls a
+target lacks (already dropped or replaced by a default), constant int arithmetic
+folded, `!&&`/`!||` expanded, int-to-string conversions made explicit. Generators
+only choose spelling and layout.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+# ----- expressions ------------------------------------------------------------
+
+
+@dataclass
+class Const:
+    type: str
+    value: object
+
+
+@dataclass
+class Var:
+    name: str
+    type: str
+
+
+@dataclass
+class Call:
+    name: str
+    args: list
+    type: str
+    meta: bool          # a metamethod (native body) rather than a user method
+
+
+@dataclass
+class Unary:
+    op: str             # '-' or '!'
+    operand: object
+    type: str
+
+
+@dataclass
+class Binary:
+    op: str             # '+' on strings is concatenation
+    left: object
+    right: object
+    type: str
+
+
+@dataclass
+class ToString:
+    """An int used where a string is needed (string concatenation)."""
+
+    operand: object
+    type: str = "string"
+
+
+# ----- statements --------------------------------------------------------------
+
+
+@dataclass
+class Declare:
+    name: str
+    type: str
+    init: object        # always present: a declaration without one gets the default
+    line: int = 0
+
+
+@dataclass
+class Assign:
+    name: str
+    op: str             # '=', '+=', '-=', '*=', '/='
+    value: object
+    type: str
+    line: int = 0
+
+
+@dataclass
+class Increment:
+    name: str
+    delta: int          # +1 or -1
+    line: int = 0
+
+
+@dataclass
+class Evaluate:
+    call: Call
+    line: int = 0
+
+
+@dataclass
+class If:
+    condition: object
+    then: list
+    otherwise: Optional[list]     # a list holding one If renders as else-if
+    line: int = 0
+
+
+@dataclass
+class While:
+    condition: object
+    body: list
+    line: int = 0
+
+
+@dataclass
+class For:
+    init: object
+    condition: object   # None = forever
+    step: object
+    body: list
+    line: int = 0
+
+
+@dataclass
+class Return:
+    value: object
+    line: int = 0
+
+
+@dataclass
+class Block:
+    body: list
+    line: int = 0
+
+
+# ----- program -------------------------------------------------------------------
+
+
+@dataclass
+class Function:
+    name: str
+    return_type: str
+    params: list                # [(name, type)]
+    body: list
+    line: int = 0
+    globals_written: list = field(default_factory=list)
+
+
+@dataclass
+class Program:
+    """One script for one target pair."""
+
+    script: str
+    source_file: str            # as given on the command line (for the header)
+    source_path: str            # absolute, for #line directives
+    kind: object                # robots.RobotKind
+    config: object              # robots.RobotConfiguration
+    imports: list
+    constants: list             # robots.Constant
+    helpers: list               # robots.Helper, reachable only, in file order
+    metamethods: list           # robots.MetamethodImpl, reachable only, declaration order
+    globals: list               # Declare
+    setup: Function             # robot setup code runs first, then this body
+    loop: Function
+    functions: list             # the other user methods, in source order
+    runtime: set                # names of runtime helpers used ('c_div', 'c_mod')

@@ -1,0 +1,283 @@
+"""Lowering: a checked script and one robot -> the target-neutral ir.Program.
+
+Decides, for one target pair: final names (user identifiers that collide with the
+target's keywords and builtins or with names the robot files define get a `_`
+suffix, deterministically), what to do with calls to metamethods the robot kind
+lacks (LANGUAGE.md §5: a statement is left out, an expression becomes the default
+value, one warning per call site), which metamethods and helpers are reachable,
+and folds constant int arithmetic.
+"""
+
+from __future__ import annotations
+
+import re
+
+from commonlang import ir
+from commonlang import syntax as s
+from commonlang.constants import try_evaluate
+from commonlang.syntax import BOOLEAN, INT, STRING
+
+DEFAULTS = {INT: 0, BOOLEAN: False, STRING: ""}
+DEFAULT_TEXT = {INT: "0", BOOLEAN: "false", STRING: '""'}
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def identifiers(text: str) -> set:
+    """Every identifier-like word of a piece of native code (a safe over-estimate)."""
+    return set(_IDENTIFIER.findall(text or ""))
+
+
+def fresh(name, taken):
+    """`name`, or the first of name_, name_2, name_3, ... not in `taken`."""
+    if name not in taken:
+        return name
+    candidate, n = f"{name}_", 2
+    while candidate in taken:
+        candidate, n = f"{name}_{n}", n + 1
+    return candidate
+
+
+class Lowering:
+    def __init__(self, checked_program, checked_script, robot, target, reporter, source_file):
+        self.program = checked_program.program
+        self.metamethod_decls = checked_program.metamethods
+        self.script = checked_script
+        self.robot = robot
+        self.target = target
+        self.report = reporter
+        self.source_file = source_file
+        self.implemented = robot.kind.metamethods
+        self.called_meta = set()
+        self.runtime = set()
+        self.names = {}          # Symbol or Method -> final name
+        self.method_names = {}   # method name -> final name
+        self.written_globals = None
+
+    # ----- program ---------------------------------------------------------------
+
+    def run(self) -> ir.Program:
+        kind, config = self.robot.kind, self.robot.config
+        script = self.script.script
+        functions = {}
+        # bodies first: which metamethods are called decides the reserved names
+        # (through the helpers they reach), and names are assigned afterwards
+        bodies = {m.name: m for m in script.methods if self.script.methods.get(m.name) is m}
+        metamethods = self._reachable_metamethods(bodies.values())
+        helpers = self._reachable_helpers(metamethods)
+        self.reserved = self._reserved_names(helpers)
+        taken = set(self.reserved)
+        for symbol in self.script.globals:
+            self.names[symbol] = fresh(symbol.name, taken)
+            taken.add(self.names[symbol])
+        for name, method in bodies.items():
+            final = name if name in ("loop", "setup") else fresh(name, taken)
+            self.method_names[name] = final
+            taken.add(final)
+        self.global_names = taken
+        for name, method in bodies.items():
+            functions[name] = self._function(method)
+        globals_ = [ir.Declare(self.names[g.symbol], g.type,
+                               self._expr(g.init) if g.init is not None
+                               else ir.Const(g.type, DEFAULTS[g.type]), g.line)
+                    for g in script.globals if g.symbol is not None]
+        setup = functions.pop("setup", None) or ir.Function("setup", "void", [], [], script.line)
+        loop = functions.pop("loop")
+        return ir.Program(
+            script=script.name, source_file=self.source_file,
+            source_path=self.program.file, kind=kind, config=config,
+            imports=list(kind.imports), constants=list(config.constants), helpers=helpers,
+            metamethods=metamethods, globals=globals_, setup=setup, loop=loop,
+            functions=list(functions.values()), runtime=self.runtime)
+
+    def _reachable_metamethods(self, methods):
+        for method in methods:
+            self._scan_calls(method.body)
+        order = [d.name for d in self.program.metamethods]
+        return [self.implemented[name] for name in order if name in self.called_meta]
+
+    def _scan_calls(self, node):
+        """Collect the implemented metamethods a syntax subtree calls."""
+        if isinstance(node, s.Call):
+            if isinstance(node.callee, s.MetamethodDecl) and node.name in self.implemented:
+                self.called_meta.add(node.name)
+            for arg in node.args:
+                self._scan_calls(arg)
+            return
+        for key, value in vars(node).items():
+            if key in ("callee", "symbol"):
+                continue  # references, not children
+            if isinstance(value, s.Node):
+                self._scan_calls(value)
+            elif isinstance(value, list):
+                for item in value:
+                    if isinstance(item, s.Node):
+                        self._scan_calls(item)
+
+    def _reachable_helpers(self, metamethods):
+        kind = self.robot.kind
+        mentioned = set()
+        for code in (kind.globals, kind.setup, kind.main):
+            if code is not None:
+                mentioned |= identifiers(code.text)
+        for impl in metamethods:
+            mentioned |= identifiers(impl.body.text)
+        reached = set()
+        changed = True
+        while changed:
+            changed = False
+            for helper in self.robot.helpers:
+                if helper.name not in reached and helper.name in mentioned:
+                    reached.add(helper.name)
+                    mentioned |= identifiers(helper.code.text)
+                    changed = True
+        return [h for h in self.robot.helpers if h.name in reached]
+
+    def _reserved_names(self, helpers):
+        kind, config = self.robot.kind, self.robot.config
+        reserved = set(self.target.reserved)
+        reserved |= {c.name for c in config.constants}
+        reserved |= {h.name for h in self.robot.helpers}
+        reserved |= set(kind.metamethods)
+        for helper in helpers:
+            reserved |= identifiers(helper.code.text)
+        for code in (kind.globals, kind.setup, kind.main):
+            if code is not None:
+                reserved |= identifiers(code.text)
+        for imp in kind.imports:
+            reserved |= set(imp.names) | set(imp.module.split("."))
+        return reserved
+
+    # ----- functions and statements ------------------------------------------------
+
+    def _function(self, method: s.Method) -> ir.Function:
+        self.visible = [set()]
+        self.written_globals = []
+        params = []
+        for param in method.params:
+            if param.symbol is None:
+                continue
+            params.append((self._local_name(param.symbol), param.type))
+        body = self._block_body(method.body.statements, new_scope=False)
+        return ir.Function(self.method_names[method.name], method.return_type, params, body,
+                           method.line, sorted(set(self.written_globals)))
+
+    def _local_name(self, symbol):
+        taken = self.global_names.union(*self.visible)
+        name = fresh(symbol.name, taken)
+        self.names[symbol] = name
+        self.visible[-1].add(name)
+        return name
+
+    def _block_body(self, statements, new_scope=True):
+        if new_scope:
+            self.visible.append(set())
+        out = []
+        for st in statements:
+            lowered = self._statement(st)
+            if lowered is not None:
+                out.append(lowered)
+        if new_scope:
+            self.visible.pop()
+        return out
+
+    def _target_name(self, symbol):
+        if symbol.role == "global":
+            self.written_globals.append(self.names[symbol])
+        return self.names[symbol]
+
+    def _statement(self, st):
+        if isinstance(st, s.VarDecl):
+            init = self._expr(st.init) if st.init is not None else ir.Const(st.type, DEFAULTS[st.type])
+            return ir.Declare(self._local_name(st.symbol), st.type, init, st.line)
+        if isinstance(st, s.Assign):
+            value = self._expr(st.value)
+            if st.symbol.type == STRING and st.value.type == INT:
+                value = ir.ToString(value)
+            if st.op == "/=":
+                self.runtime.add("c_div")
+            return ir.Assign(self._target_name(st.symbol), st.op, value, st.symbol.type, st.line)
+        if isinstance(st, s.Increment):
+            return ir.Increment(self._target_name(st.symbol), 1 if st.op == "++" else -1, st.line)
+        if isinstance(st, s.CallStmt):
+            call = self._call(st.call, statement=True)
+            return ir.Evaluate(call, st.line) if call is not None else None
+        if isinstance(st, s.Block):
+            return ir.Block(self._block_body(st.statements), st.line)
+        if isinstance(st, s.If):
+            otherwise = None
+            if isinstance(st.otherwise, s.If):
+                otherwise = [self._statement(st.otherwise)]
+            elif st.otherwise is not None:
+                otherwise = self._block_body(st.otherwise.statements)
+            return ir.If(self._expr(st.condition), self._block_body(st.then.statements),
+                         otherwise, st.line)
+        if isinstance(st, s.While):
+            return ir.While(self._expr(st.condition), self._block_body(st.body.statements),
+                            st.line)
+        if isinstance(st, s.For):
+            self.visible.append(set())
+            init = self._statement(st.init) if st.init is not None else None
+            condition = self._expr(st.condition) if st.condition is not None else None
+            step = self._statement(st.step) if st.step is not None else None
+            body = self._block_body(st.body.statements)
+            self.visible.pop()
+            return ir.For(init, condition, step, body, st.line)
+        if isinstance(st, s.Return):
+            return ir.Return(self._expr(st.value) if st.value is not None else None, st.line)
+        raise AssertionError(f"unknown statement {st!r}")
+
+    # ----- expressions ------------------------------------------------------------
+
+    def _expr(self, expr):
+        if expr.type == INT and not isinstance(expr, s.IntLiteral):
+            value = try_evaluate(expr)
+            if value is not None:
+                return ir.Const(INT, value)
+        if isinstance(expr, (s.IntLiteral, s.BoolLiteral, s.StringLiteral)):
+            return ir.Const(expr.type, expr.value)
+        if isinstance(expr, s.VarRef):
+            return ir.Var(self.names[expr.symbol], expr.type)
+        if isinstance(expr, s.Call):
+            return self._call(expr, statement=False)
+        if isinstance(expr, s.Unary):
+            return ir.Unary(expr.op, self._expr(expr.operand), expr.type)
+        if isinstance(expr, s.Binary):
+            left, right = self._expr(expr.left), self._expr(expr.right)
+            if expr.op == "+" and expr.type == STRING:
+                if expr.left.type == INT:
+                    left = ir.ToString(left)
+                if expr.right.type == INT:
+                    right = ir.ToString(right)
+            elif expr.op == "/":
+                self.runtime.add("c_div")
+            elif expr.op == "%":
+                self.runtime.add("c_mod")
+            return ir.Binary(expr.op, left, right, expr.type)
+        raise AssertionError(f"unknown expression {expr!r}")
+
+    def _call(self, call, statement):
+        callee = call.callee
+        if isinstance(callee, s.MetamethodDecl):
+            if call.name not in self.implemented:
+                self._warn_missing(call, statement, callee.return_type)
+                if statement:
+                    return None
+                return ir.Const(callee.return_type, DEFAULTS[callee.return_type])
+            return ir.Call(call.name, [self._expr(a) for a in call.args], callee.return_type, True)
+        return ir.Call(self.method_names[call.name], [self._expr(a) for a in call.args],
+                       callee.return_type, False)
+
+    def _warn_missing(self, call, statement, return_type):
+        pair = f"({self.robot.kind.name}, {self.robot.config.name})"
+        if statement:
+            effect = "the call is left out of that program"
+        else:
+            effect = f"the call evaluates to {DEFAULT_TEXT[return_type]} there"
+        self.report.warning(f"metamethod '{call.name}' is not implemented by robot kind "
+                            f"'{self.robot.kind.name}' (target {pair}); {effect}",
+                            self.program.file, call.line, call.col, len(call.name))
+
+
+def lower(checked_program, checked_script, robot, target, reporter, source_file) -> ir.Program:
+    """Build the ir.Program of one script for one target pair."""
+    return Lowering(checked_program, checked_script, robot, target, reporter, source_file).run()

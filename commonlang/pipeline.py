@@ -1,0 +1,114 @@
+"""The one flow from a .commonlang file to programs (STYLE.md):
+
+    read -> parse -> check -> resolve robots -> lower (per target pair) -> generate
+    -> emit
+
+`compile_file` runs everything but the emit step and returns the programs in
+memory; `build` also writes them. Library code raises CompileError; only the CLI
+prints.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from commonlang import targets
+from commonlang.checker import check
+from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
+from commonlang.emit import write_files
+from commonlang.generate import generate
+from commonlang.lower import lower
+from commonlang.parser import parse
+from commonlang.robot_files import search_path
+from commonlang.robot_lookup import check_signatures, resolve
+from commonlang.source import read_source
+
+
+@dataclass
+class Output:
+    """One generated program."""
+
+    script: str
+    kind: str
+    config: str
+    target: object          # targets.Target
+    path: str               # relative to the output folder, e.g. 'ArduinoShieldBot/X/X.ino'
+    text: str
+    program: object         # the ir.Program it was generated from
+
+
+@dataclass
+class CompileResult:
+    outputs: list
+    diagnostics: list       # warnings (errors raise)
+
+
+def _sorted(diagnostics):
+    return sorted(diagnostics, key=lambda d: (d.file, d.line, d.col))
+
+
+def compile_file(path, config_paths=(), strict=False, console=None,
+                 line_directives="native", only=None) -> CompileResult:
+    """Compile one file in memory; raises CompileError with every diagnostic.
+
+    `only`, when given, keeps the target pairs whose configuration or kind has
+    that name.
+    """
+    source = read_source(str(path), "CommonLang file")
+    program = parse(source)
+    reporter = Reporter()
+    checked = check(program, reporter)
+    folders = search_path(path, config_paths)
+    robots = resolve(program, folders, reporter, targets.available(), console)
+    check_signatures(program, robots, reporter)
+    if reporter.errors:
+        raise CompileError(_sorted(reporter.diagnostics))
+    outputs, seen = [], {}
+    display_name = os.path.basename(str(path))
+    for checked_script in checked.scripts:
+        script = checked_script.script
+        for pair in script.targets:
+            if only is not None and only not in (pair.kind, pair.config):
+                continue
+            robot = robots[(pair.kind, pair.config)]
+            target = targets.load(robot.kind.target)
+            ir_program = lower(checked, checked_script, robot, target, reporter, display_name)
+            for rel, text in generate(ir_program, target, line_directives).items():
+                rel = f"{robot.kind.name}/{rel}"
+                if rel in seen:
+                    reporter.error(f"target pair ({pair.kind}, {pair.config}) of script "
+                                   f"'{script.name}' would overwrite '{rel}', already "
+                                   f"generated for {seen[rel]}", program.file, pair.line,
+                                   pair.col)
+                    continue
+                seen[rel] = f"script '{script.name}'"
+                outputs.append(Output(script.name, pair.kind, pair.config, target, rel, text,
+                                      ir_program))
+    if only is not None and not outputs and not reporter.errors:
+        names = sorted({n for s in program.scripts for p in s.targets for n in (p.kind, p.config)})
+        reporter.error(f"no target pair names '{only}' (targets: {', '.join(names)})",
+                       program.file)
+    diagnostics = reporter.diagnostics
+    if strict:
+        diagnostics = [replace(d, severity=Severity.ERROR,
+                               message=d.message + " [--strict]")
+                       if d.severity is Severity.WARNING else d for d in diagnostics]
+    if any(d.severity is Severity.ERROR for d in diagnostics):
+        raise CompileError(_sorted(diagnostics))
+    return CompileResult(outputs, _sorted(diagnostics))
+
+
+def build(path, output_dir="build", **options) -> CompileResult:
+    """Compile and write every program under output_dir (all or nothing)."""
+    result = compile_file(path, **options)
+    out = Path(output_dir)
+    if out.exists() and not out.is_dir():
+        raise CompileError([Diagnostic(Severity.ERROR,
+                                       f"output folder '{out}' exists and is not a folder",
+                                       str(out))])
+    files = {out / o.path: o.text for o in result.outputs}
+    executable = {out / o.path for o in result.outputs if o.target.executable}
+    write_files(files, executable)
+    return result

@@ -1,0 +1,105 @@
+"""Robot kinds and robot configurations, as loaded from their XML files.
+
+A robot kind is generic for all robots of that kind (target, imports, globals, setup
+code, the metamethods it implements); a robot configuration is one concrete robot of
+a kind (helper functions and named constants for its pins and ports). Native code
+is kept as `NativeCode`: the text plus where it came from, so generated code and
+compiler messages can point back at the XML line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+from commonlang.syntax import signature_text
+
+
+@dataclass(frozen=True)
+class NativeCode:
+    """A piece of native code from an XML file; `line` is where its text starts."""
+
+    text: str
+    file: str
+    line: int
+
+
+@dataclass(frozen=True)
+class Import:
+    module: str                 # 'Arduino.h', 'time', 'ev3dev2.motor'
+    names: tuple = ()           # Python 'from module import names'
+
+
+@dataclass
+class MetamethodImpl:
+    """A robot kind's implementation of one metamethod."""
+
+    name: str
+    return_type: str
+    params: list                # [(type, name)]
+    body: NativeCode
+    doc: str
+    file: str
+    line: int
+
+    @property
+    def signature(self):
+        return signature_text(self.return_type, self.name, [t for t, _ in self.params])
+
+
+@dataclass
+class Helper:
+    """A native function (or other top-level definition) metamethods may use."""
+
+    name: str
+    code: NativeCode
+
+
+@dataclass
+class Constant:
+    """An <assign>: a named constant of the generated program."""
+
+    name: str
+    type: str                   # int, boolean, string, native
+    value: object               # int, bool, str; native: the verbatim expression
+    file: str
+    line: int
+
+
+@dataclass
+class RobotKind:
+    name: str
+    target: str
+    file: str
+    doc: str = ""
+    extension: Optional[str] = None
+    board: Optional[str] = None
+    imports: list = field(default_factory=list)
+    globals: Optional[NativeCode] = None
+    setup: Optional[NativeCode] = None
+    main: Optional[NativeCode] = None
+    metamethods: dict = field(default_factory=dict)     # name -> MetamethodImpl
+    helpers: list = field(default_factory=list)
+
+
+@dataclass
+class RobotConfiguration:
+    name: str
+    kind: str
+    file: str
+    line: int
+    doc: str = ""
+    constants: list = field(default_factory=list)
+    helpers: list = field(default_factory=list)
+
+
+@dataclass
+class Robot:
+    """One target pair resolved: a kind and one configuration of it."""
+
+    kind: RobotKind
+    config: RobotConfiguration
+
+    @property
+    def helpers(self):
+        return self.kind.helpers + self.config.helpers

@@ -1,0 +1,204 @@
+"""The CommonLang syntax tree: what a .commonlang file says, with positions.
+
+The parser (parser.py) builds these nodes from the textX model; the checker fills in
+`type` on expressions and `symbol` / `callee` on references. Every node carries a
+1-based `line` and `col` so any stage can point at it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional, Union
+
+INT, BOOLEAN, STRING, VOID = "int", "boolean", "string", "void"
+
+
+@dataclass(eq=False)
+class Node:
+    line: int
+    col: int
+
+
+# ----- expressions ------------------------------------------------------------
+
+@dataclass(eq=False)
+class Expr(Node):
+    type: Optional[str] = field(default=None, init=False)
+
+
+@dataclass(eq=False)
+class IntLiteral(Expr):
+    value: int
+    length: int = 1
+
+
+@dataclass(eq=False)
+class BoolLiteral(Expr):
+    value: bool
+
+
+@dataclass(eq=False)
+class StringLiteral(Expr):
+    value: str
+    length: int = 2
+
+
+@dataclass(eq=False)
+class VarRef(Expr):
+    name: str
+    symbol: object = field(default=None, init=False)
+
+
+@dataclass(eq=False)
+class Call(Expr):
+    name: str
+    args: list
+    # set by the checker: a Method (user) or a MetamethodDecl (meta)
+    callee: object = field(default=None, init=False)
+
+
+@dataclass(eq=False)
+class Unary(Expr):
+    op: str          # '-' or '!'
+    operand: Expr
+
+
+@dataclass(eq=False)
+class Binary(Expr):
+    op: str          # one of expressions.BINARY_PRECEDENCE
+    left: Expr
+    right: Expr
+    op_line: int = 0
+    op_col: int = 0
+
+
+# ----- statements ------------------------------------------------------------
+
+@dataclass(eq=False)
+class VarDecl(Node):
+    type: str
+    name: str
+    init: Optional[Expr]
+    name_col: int = 0
+    symbol: object = field(default=None, init=False)
+
+
+@dataclass(eq=False)
+class Assign(Node):
+    target: str
+    op: str          # '=', '+=', '-=', '*=', '/='
+    value: Expr
+    symbol: object = field(default=None, init=False)
+
+
+@dataclass(eq=False)
+class Increment(Node):
+    target: str
+    op: str          # '++' or '--'
+    symbol: object = field(default=None, init=False)
+
+
+@dataclass(eq=False)
+class CallStmt(Node):
+    call: Call
+
+
+@dataclass(eq=False)
+class Block(Node):
+    statements: list
+    end_line: int = 0
+    end_col: int = 0
+
+
+@dataclass(eq=False)
+class If(Node):
+    condition: Expr
+    then: Block
+    otherwise: Optional[Union["If", Block]]
+
+
+@dataclass(eq=False)
+class While(Node):
+    condition: Expr
+    body: Block
+
+
+@dataclass(eq=False)
+class For(Node):
+    init: Optional[Node]
+    condition: Optional[Expr]
+    step: Optional[Node]
+    body: Block
+
+
+@dataclass(eq=False)
+class Return(Node):
+    value: Optional[Expr]
+
+
+# ----- declarations -----------------------------------------------------------
+
+@dataclass(eq=False)
+class Param(Node):
+    type: str
+    name: str
+    symbol: object = field(default=None, init=False)
+
+
+@dataclass(eq=False)
+class Method(Node):
+    return_type: str
+    name: str
+    params: list
+    body: Block
+    name_col: int = 0
+
+
+@dataclass(eq=False)
+class GlobalVar(Node):
+    type: str
+    name: str
+    init: Optional[Expr]
+    name_col: int = 0
+    symbol: object = field(default=None, init=False)
+
+
+@dataclass(eq=False)
+class TargetPair(Node):
+    kind: str
+    config: str
+    kind_col: int = 0
+    config_col: int = 0
+
+
+@dataclass(eq=False)
+class Script(Node):
+    name: str
+    targets: list
+    globals: list
+    methods: list
+    name_col: int = 0
+
+
+@dataclass(eq=False)
+class MetamethodDecl(Node):
+    return_type: str
+    name: str
+    params: list
+    name_col: int = 0
+
+    @property
+    def signature(self):
+        return signature_text(self.return_type, self.name, [p.type for p in self.params])
+
+
+@dataclass(eq=False)
+class Program(Node):
+    file: str
+    scripts: list
+    metamethods: list
+
+
+def signature_text(return_type, name, param_types) -> str:
+    """A signature as a person writes it, e.g. `void MoveForward(int)`."""
+    return f"{return_type} {name}({', '.join(param_types)})"

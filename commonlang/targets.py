@@ -1,0 +1,64 @@
+"""Targets: the folders under targets/ that say how a program is written out.
+
+A target folder holds only what differs between targets: `target.toml` (language,
+file layout, type names, reserved words) and its Jinja templates. The code that
+spells expressions and statements is per language (cpp_code.py, python_code.py),
+so a new robot family on an existing language is a new folder and no Python.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from commonlang.resources import data_dir
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+
+@dataclass(frozen=True)
+class Target:
+    name: str
+    description: str
+    language: str
+    extension: str
+    layout: str             # 'sketch-folder' or 'file'
+    template: str
+    folder: Path
+    types: dict
+    reserved: frozenset
+    executable: bool = False
+
+    def output_path(self, program_name: str, extension: str | None = None) -> str:
+        """Relative path of a program's file, e.g. 'MyScriptShieldBot1/MyScriptShieldBot1.ino'."""
+        filename = f"{program_name}.{extension or self.extension}"
+        if self.layout == "sketch-folder":
+            return f"{program_name}/{filename}"
+        return filename
+
+
+_cache: dict = {}
+
+
+def available() -> list:
+    """Names of every target folder shipped with colc."""
+    root = data_dir("targets")
+    return sorted(p.name for p in root.iterdir() if (p / "target.toml").is_file())
+
+
+def load(name: str) -> Target:
+    """The target called `name` (a folder under targets/)."""
+    if name not in _cache:
+        folder = data_dir("targets") / name
+        with open(folder / "target.toml", "rb") as handle:
+            data = tomllib.load(handle)
+        reserved = frozenset(data["reserved"].get("keywords", [])) | \
+            frozenset(data["reserved"].get("builtins", []))
+        _cache[name] = Target(data["name"], data["description"], data["language"],
+                              data["extension"], data["layout"], data["template"], folder,
+                              dict(data["types"]), reserved, bool(data.get("executable")))
+    return _cache[name]

@@ -1,0 +1,20 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- A BOE Shield-Bot wired as in Parallax's "Robotics with the BOE Shield-Bot". -->
+<robot-configuration name="ShieldBot1" kind="ArduinoShieldBot">
+  <doc>Shield-Bot with servos on pins 13 (left) and 12 (right), whiskers on 7 and 5, IR pairs on 9/10 and 2/3, LED on 8</doc>
+  <assign name="LEFT_SERVO_PIN">13</assign>
+  <assign name="RIGHT_SERVO_PIN">12</assign>
+  <assign name="LEFT_WHISKER_PIN">7</assign>
+  <assign name="RIGHT_WHISKER_PIN">5</assign>
+  <assign name="LEFT_IR_LED_PIN">9</assign>
+  <assign name="LEFT_IR_RECEIVER_PIN">10</assign>
+  <assign name="RIGHT_IR_LED_PIN">2</assign>
+  <assign name="RIGHT_IR_RECEIVER_PIN">3</assign>
+  <assign name="LED_PIN">8</assign>
+  <assign name="IR_FREQUENCY_HZ">38000</assign>
+  <!-- servo calibration: 1500 us stops a wheel, +/-200 us is full speed -->
+  <assign name="SERVO_STOP_US">1500</assign>
+  <assign name="SERVO_SPEED_US">200</assign>
+  <!-- how long a full-speed pivot takes for a quarter turn -->
+  <assign name="TURN_MS_PER_90_DEGREES">600</assign>
+</robot-configuration>
