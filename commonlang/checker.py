@@ -45,6 +45,11 @@ class CheckedProgram:
     metamethods: dict                                # name -> s.MetamethodDecl
 
 
+def article(type_name):
+    """'an int', 'a string': the type with its indefinite article."""
+    return ("an " if type_name[0] in "aeiou" else "a ") + type_name
+
+
 def _suggest(name, candidates):
     close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.7)
     return f"did you mean '{close[0]}'?" if close else None
@@ -137,14 +142,14 @@ class Checker:
             if var.init is not None:
                 # a global is initialised before the robot is set up, so only
                 # constants are allowed (no calls, no other variables)
-                self._expect(var.init, var.type, _Scope(), f"initial value of '{var.name}'")
+                self._expect(var.init, var.type, global_scope, f"initial value of '{var.name}'")
                 try:
                     evaluate(var.init)
                 except NotConstant:
                     self.error(var.init, f"the initial value of global '{var.name}' must be "
                                          "a constant", notes=["assign other values in setup()"])
-                except ConstantError as exc:
-                    self.error(exc.node, str(exc))
+                except ConstantError:
+                    pass  # already reported while checking the expression
             var.symbol = symbol
             global_scope.names[var.name] = symbol
             checked.globals.append(symbol)
@@ -201,7 +206,7 @@ class Checker:
         completes = self._statements(method.body.statements, scope)
         if method.return_type != VOID and completes:
             self.report.error(
-                f"method '{method.name}' must return a {method.return_type} on every path",
+                f"method '{method.name}' must return {article(method.return_type)} on every path",
                 self.file, method.body.end_line, method.body.end_col,
                 notes=[f"the end of '{method.name}' can be reached without a return"])
 
@@ -236,11 +241,11 @@ class Checker:
             target_type = st.symbol.type
             if st.op == "=":
                 if value_type != target_type:
-                    self.error(st.value, f"cannot assign a {value_type} to '{st.target}', "
-                                         f"which is a {target_type}")
+                    self.error(st.value, f"cannot assign {article(value_type)} to '{st.target}', "
+                                         f"which is {article(target_type)}")
             elif st.op == "+=" and target_type == STRING:
                 if value_type not in (STRING, INT):
-                    self.error(st.value, f"cannot append a {value_type} to string '{st.target}'")
+                    self.error(st.value, f"cannot append {article(value_type)} to string '{st.target}'")
             elif target_type != INT or value_type != INT:
                 self.error(st, f"'{st.op}' needs an int variable and an int value, got "
                                f"{target_type} '{st.target}' and {value_type}", len(st.target))
@@ -296,7 +301,7 @@ class Checker:
         expected = self.method.return_type
         if st.value is None:
             if expected != VOID:
-                self.error(st, f"'{self.method.name}' must return a {expected}", len("return"))
+                self.error(st, f"'{self.method.name}' must return {article(expected)}", len("return"))
             return
         if expected == VOID:
             self._expr(st.value, scope)
@@ -312,7 +317,7 @@ class Checker:
     def _expect(self, expr, expected, scope, what):
         actual = self._expr(expr, scope)
         if actual is not None and actual != expected:
-            self.error(expr, f"the {what} must be a {expected}, not {actual}")
+            self.error(expr, f"the {what} must be {article(expected)}, not {actual}")
 
     def _variable(self, node, name, scope):
         symbol = scope.lookup(name)
@@ -349,8 +354,8 @@ class Checker:
                 return None
             wanted = INT if expr.op == "-" else BOOLEAN
             if operand != wanted:
-                self.error(expr, f"unary '{expr.op}' needs {'an' if wanted == INT else 'a'} "
-                                 f"{wanted} operand, not {operand}")
+                self.error(expr, f"unary '{expr.op}' needs {article(wanted)} operand, "
+                                 f"not {operand}")
                 return None
             return self._fold_check(expr, wanted)
         if isinstance(expr, s.Binary):
@@ -403,8 +408,13 @@ class Checker:
             try:
                 evaluate(expr)
             except ConstantError as exc:
-                if exc.node is expr:
-                    self.error(expr, str(exc))
+                # division by zero is reported at the divisor by _check_divisor
+                if exc.node is expr and exc.overflow:
+                    if isinstance(expr, s.Binary):
+                        self.error(expr, str(exc), len(expr.op), line=expr.op_line,
+                                   col=expr.op_col)
+                    else:
+                        self.error(expr, str(exc))
             except NotConstant:
                 pass
         return result_type
@@ -442,7 +452,7 @@ class Checker:
         else:
             for index, (arg, actual, wanted) in enumerate(zip(call.args, arg_types, params), 1):
                 if actual is not None and actual != wanted:
-                    self.error(arg, f"argument {index} of {what} must be a {wanted}, not "
+                    self.error(arg, f"argument {index} of {what} must be {article(wanted)}, not "
                                     f"{actual}",
                                notes=[f"declared as {s.signature_text(return_type, name, params)}"])
         if return_type == VOID and not statement:

@@ -19,9 +19,10 @@ class NotConstant(Exception):
 class ConstantError(Exception):
     """A constant expression whose value is an error (overflow, division by zero)."""
 
-    def __init__(self, message, node):
+    def __init__(self, message, node, overflow=True):
         super().__init__(message)
         self.node = node
+        self.overflow = overflow   # False: division or remainder by zero
 
 
 def c_div(a: int, b: int) -> int:
@@ -96,7 +97,7 @@ def _binary(op, left, right, node):
         if right == 0:
             raise ConstantError("division by zero in a constant expression"
                                 if op == "/" else "remainder by zero in a constant expression",
-                                node)
+                                node, overflow=False)
         return _int_result(c_div(left, right) if op == "/" else c_mod(left, right), node)
     if op == "<":
         return left < right

@@ -20,11 +20,19 @@ from commonlang.syntax import BOOLEAN, INT, STRING
 DEFAULTS = {INT: 0, BOOLEAN: False, STRING: ""}
 DEFAULT_TEXT = {INT: "0", BOOLEAN: "false", STRING: '""'}
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+# comments and string literals of C++ and Python: their words define no names
+_NOT_CODE = re.compile(r'//[^\n]*|/\*.*?\*/|#[^\n]*|"""(?:.|\n)*?"""|\'\'\'(?:.|\n)*?\'\'\''
+                       r'|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\'', re.S)
 
 
 def identifiers(text: str) -> set:
-    """Every identifier-like word of a piece of native code (a safe over-estimate)."""
-    return set(_IDENTIFIER.findall(text or ""))
+    """Every identifier of a piece of native code outside comments and strings.
+
+    A safe over-estimate of the names it defines or uses (`#include` and
+    `#define` lines count as comments here; their names come from the robot
+    file's <import> and <assign> elements instead).
+    """
+    return set(_IDENTIFIER.findall(_NOT_CODE.sub(" ", text or "")))
 
 
 def fresh(name, taken):
@@ -64,7 +72,7 @@ class Lowering:
         bodies = {m.name: m for m in script.methods if self.script.methods.get(m.name) is m}
         metamethods = self._reachable_metamethods(bodies.values())
         helpers = self._reachable_helpers(metamethods)
-        self.reserved = self._reserved_names(helpers)
+        self.local_reserved, self.reserved = self._reserved_names(helpers)
         taken = set(self.reserved)
         for symbol in self.script.globals:
             self.names[symbol] = fresh(symbol.name, taken)
@@ -74,6 +82,8 @@ class Lowering:
             self.method_names[name] = final
             taken.add(final)
         self.global_names = taken
+        self.local_taken = self.local_reserved | set(self.names.values()) | \
+            set(self.method_names.values())
         for name, method in bodies.items():
             functions[name] = self._function(method)
         globals_ = [ir.Declare(self.names[g.symbol], g.type,
@@ -133,19 +143,27 @@ class Lowering:
         return [h for h in self.robot.helpers if h.name in reached]
 
     def _reserved_names(self, helpers):
+        """(names a user local may not take, names a user global may not take).
+
+        A local or parameter only has to avoid what its function body could
+        mean by it: keywords and builtins, and the constants, helpers,
+        metamethods and imports of the robot. A global or method must also
+        avoid every top-level name the robot's native code may define.
+        """
         kind, config = self.robot.kind, self.robot.config
-        reserved = set(self.target.reserved)
-        reserved |= {c.name for c in config.constants}
-        reserved |= {h.name for h in self.robot.helpers}
-        reserved |= set(kind.metamethods)
+        local = set(self.target.reserved)
+        local |= {c.name for c in config.constants}
+        local |= {h.name for h in self.robot.helpers}
+        local |= set(kind.metamethods)
+        for imp in kind.imports:
+            local |= set(imp.names) | {imp.module.split(".")[0]}
+        top = set(local)
         for helper in helpers:
-            reserved |= identifiers(helper.code.text)
+            top |= identifiers(helper.code.text)
         for code in (kind.globals, kind.setup, kind.main):
             if code is not None:
-                reserved |= identifiers(code.text)
-        for imp in kind.imports:
-            reserved |= set(imp.names) | set(imp.module.split("."))
-        return reserved
+                top |= identifiers(code.text)
+        return local, top
 
     # ----- functions and statements ------------------------------------------------
 
@@ -162,7 +180,7 @@ class Lowering:
                            method.line, sorted(set(self.written_globals)))
 
     def _local_name(self, symbol):
-        taken = self.global_names.union(*self.visible)
+        taken = self.local_taken.union(*self.visible)
         name = fresh(symbol.name, taken)
         self.names[symbol] = name
         self.visible[-1].add(name)

@@ -30,8 +30,13 @@ def metamodel():
     return _metamodel
 
 
-def parse(source: SourceFile) -> s.Program:
-    """Parse one file into a syntax tree, or raise CompileError."""
+def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
+    """Parse one file into a syntax tree.
+
+    A syntax error raises CompileError. Errors in literals (bad escapes, ints out
+    of range) go to `reporter` when one is given, so checking can go on and
+    report more; without one they raise.
+    """
     from textx.exceptions import TextXSyntaxError
 
     # textX builds many small objects; the cyclic collector would walk all of
@@ -43,12 +48,13 @@ def parse(source: SourceFile) -> s.Program:
             model = metamodel().model_from_str(source.text, file_name=source.path)
         except TextXSyntaxError as exc:
             raise CompileError([_syntax_diagnostic(source, exc)]) from None
-        builder = _TreeBuilder(source)
+        builder = _TreeBuilder(source, reporter or Reporter())
         program = builder.program(model)
     finally:
         if was_enabled:
             gc.enable()
-    builder.reporter.raise_if_errors()
+    if reporter is None:
+        builder.reporter.raise_if_errors()
     return program
 
 
@@ -104,9 +110,9 @@ _ESCAPES = {'"': '"', "\\": "\\", "n": "\n", "t": "\t"}
 class _TreeBuilder:
     """Walks the textX model once and builds syntax.py nodes with positions."""
 
-    def __init__(self, source: SourceFile):
+    def __init__(self, source: SourceFile, reporter: Reporter):
         self.source = source
-        self.reporter = Reporter()
+        self.reporter = reporter
         self.text = source.text
 
     def pos(self, obj):

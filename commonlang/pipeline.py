@@ -50,15 +50,15 @@ def _sorted(diagnostics):
 
 
 def compile_file(path, config_paths=(), strict=False, console=None,
-                 line_directives="native", only=None) -> CompileResult:
+                 line_directives="native", only=None, target_name=None) -> CompileResult:
     """Compile one file in memory; raises CompileError with every diagnostic.
 
     `only`, when given, keeps the target pairs whose configuration or kind has
-    that name.
+    that name; `target_name` keeps those whose kind uses that target (e.g. 'arduino').
     """
     source = read_source(str(path), "CommonLang file")
-    program = parse(source)
     reporter = Reporter()
+    program = parse(source, reporter)
     checked = check(program, reporter)
     folders = search_path(path, config_paths)
     robots = resolve(program, folders, reporter, targets.available(), console)
@@ -73,6 +73,8 @@ def compile_file(path, config_paths=(), strict=False, console=None,
             if only is not None and only not in (pair.kind, pair.config):
                 continue
             robot = robots[(pair.kind, pair.config)]
+            if target_name is not None and robot.kind.target != target_name:
+                continue
             target = targets.load(robot.kind.target)
             ir_program = lower(checked, checked_script, robot, target, reporter, display_name)
             for rel, text in generate(ir_program, target, line_directives).items():

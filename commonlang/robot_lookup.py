@@ -41,16 +41,17 @@ def resolve(program, folders, reporter, known_targets, console=None):
                                pair.config_col, len(pair.config))
             if kind in (_MISSING, _BROKEN) or config in (_MISSING, _BROKEN):
                 continue
+            if kind.target not in known_targets:
+                reporter.error(f"robot kind '{kind.name}' asks for target '{kind.target}', "
+                               f"which colc does not have (known: {', '.join(known_targets)})",
+                               program.file, pair.line, pair.kind_col, len(pair.kind),
+                               notes=[f"see {kind.file}"])
+                continue
             if config.kind != kind.name:
                 reporter.error(f"robot configuration '{pair.config}' belongs to robot kind "
                                f"'{config.kind}', not '{kind.name}'", program.file, pair.line,
                                pair.config_col, len(pair.config),
                                notes=[f"see {config.file}:{config.line}"])
-                continue
-            if kind.target not in known_targets:
-                reporter.error(f"robot kind '{kind.name}' asks for target '{kind.target}', "
-                               f"which colc does not have (known: {', '.join(known_targets)})",
-                               program.file, pair.line, pair.kind_col, len(pair.kind))
                 continue
             robots[key] = Robot(kind, config)
     return robots

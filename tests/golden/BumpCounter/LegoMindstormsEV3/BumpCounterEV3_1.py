@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+# generated from BumpCounter.commonlang by colc 0.1.0 for (LegoMindstormsEV3, EV3_1) -- do not edit
+from time import sleep
+from ev3dev2.motor import MoveTank, SpeedPercent
+from ev3dev2.sensor.lego import ColorSensor, GyroSensor, TouchSensor, UltrasonicSensor
+
+# Robot configuration EV3_1
+LEFT_MOTOR_PORT = "outA"
+RIGHT_MOTOR_PORT = "outB"
+TOUCH_PORT = "in1"
+ULTRASONIC_PORT = "in2"
+GYRO_PORT = "in3"
+COLOR_PORT = "in4"
+DRIVE_SPEED_PERCENT = 50
+TURN_MS_PER_90_DEGREES = 600
+SEEING_DISTANCE_CM = 20
+
+# Robot kind LegoMindstormsEV3
+# Devices, opened on first use; sensor values as of the last ReadSensors().
+_tank = None
+_devices = {}
+touched = False
+distance_cm = 255
+
+
+def _c_mod(a, b):
+    # CommonLang remainder takes the sign of the dividend, as in C
+    r = abs(a) % abs(b)
+    return -r if a < 0 else r
+
+
+def tank():
+    global _tank
+    if _tank is None:
+        _tank = MoveTank(LEFT_MOTOR_PORT, RIGHT_MOTOR_PORT)
+    return _tank
+
+
+def sensor(kind, port):
+    if port not in _devices:
+        _devices[port] = kind(port)
+    return _devices[port]
+
+
+def drive(left_percent, right_percent, ms):
+    tank().on(SpeedPercent(left_percent), SpeedPercent(right_percent))
+    sleep(ms / 1000.0)
+    tank().off()
+
+
+def turn_time(degrees):
+    return degrees * TURN_MS_PER_90_DEGREES / 90.0
+
+
+def ReadSensors():
+    """Read the touch and ultrasonic sensors; Touching*() and Seeing*() report what was read here."""
+    global touched, distance_cm
+    touched = sensor(TouchSensor, TOUCH_PORT).is_pressed
+    distance_cm = sensor(UltrasonicSensor, ULTRASONIC_PORT).distance_centimeters
+
+
+def Touching():
+    """True when the touch sensor was pressed at the last ReadSensors()."""
+    return touched
+
+
+def MoveForward(time):
+    """Drive forward for time milliseconds."""
+    drive(DRIVE_SPEED_PERCENT, DRIVE_SPEED_PERCENT, time)
+
+
+def MoveBackward(time):
+    """Drive backward for time milliseconds."""
+    drive(-DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, time)
+
+
+def TurnLeft(degrees):
+    """Pivot left (counter-clockwise) on the spot by about degrees degrees."""
+    drive(-DRIVE_SPEED_PERCENT, DRIVE_SPEED_PERCENT, turn_time(degrees))
+
+
+def TurnRight(degrees):
+    """Pivot right (clockwise) on the spot by about degrees degrees."""
+    drive(DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, turn_time(degrees))
+
+
+def Idle(time):
+    """Stand still, motors braked, for time milliseconds."""
+    tank().off(brake=True)
+    sleep(time / 1000.0)
+
+
+def Delay(time):
+    """Wait time milliseconds, leaving the motors as they are."""
+    sleep(time / 1000.0)
+
+
+def Log(text):
+    """Print a line of text on the brick's console (stdout)."""
+    print(text)
+
+
+# Script BumpCounter
+bumps = 0
+turnLeftNext = True
+
+
+def setup():
+    Delay(200)
+    Log("ready")
+
+
+def loop():
+    global bumps, turnLeftNext
+    ReadSensors()
+    if Touching():
+        bumps += 1
+        MoveBackward(300)
+        if turnLeftNext:
+            TurnLeft(90)
+        else:
+            TurnRight(90)
+        turnLeftNext = not turnLeftNext
+        Log("bumps: " + str(bumps))
+        if _c_mod(bumps, 5) == 0:
+            Idle(2000)
+    else:
+        MoveForward(100)
+
+
+def main():
+    setup()
+    try:
+        while True:
+            loop()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        # never leave the motors running when the program ends
+        if _tank is not None:
+            _tank.off()
+
+
+if __name__ == "__main__":
+    main()

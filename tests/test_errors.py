@@ -1,0 +1,68 @@
+"""Every check of LANGUAGE.md §6 has a fixture in tests/errors/; the `// expect:`
+lines at its end list every diagnostic the file must produce, with exact positions
+(`line:col` in the script, or `File.xml:line` in a robot file)."""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+from commonlang.diagnostics import CompileError
+from commonlang.pipeline import compile_file
+
+ERRORS = Path(__file__).parent / "errors"
+FIXTURES = sorted(ERRORS.glob("*.commonlang"))
+_EXPECT = re.compile(r"^// expect: (\S+?): (error|warning): (.*)$")
+
+
+def expectations(path):
+    found = []
+    for line in path.read_text().splitlines():
+        match = _EXPECT.match(line)
+        if match:
+            found.append(match.groups())
+    return found
+
+
+def actual(path):
+    try:
+        result = compile_file(path, config_paths=[ERRORS / "robots"])
+        diagnostics = result.diagnostics
+    except CompileError as exc:
+        diagnostics = exc.diagnostics
+    out = []
+    for d in diagnostics:
+        if Path(d.file) == path:
+            where = f"{d.line}:{d.col}"
+        else:
+            where = f"{os.path.basename(d.file)}:{d.line}"
+        out.append((where, d.severity.value, d.message))
+    return out
+
+
+@pytest.mark.parametrize("path", FIXTURES, ids=[p.stem for p in FIXTURES])
+def test_fixture_reports_exactly_the_expected_diagnostics(path):
+    expected = expectations(path)
+    assert expected, f"{path.name} has no // expect: lines"
+    got = actual(path)
+    assert len(got) == len(expected), "\n".join(map(str, got))
+    for (where, severity, message), (g_where, g_severity, g_message) in zip(expected, got):
+        assert (g_where, g_severity) == (where, severity), g_message
+        assert g_message.startswith(message), (g_message, message)
+
+
+def test_all_errors_of_a_file_come_in_one_run():
+    got = actual(ERRORS / "types.commonlang")
+    assert len([g for g in got if g[1] == "error"]) == 10
+
+
+def test_suggestions_name_the_close_match():
+    try:
+        compile_file(ERRORS / "unknown_names.commonlang")
+    except CompileError as exc:
+        by_message = {d.message: d for d in exc.diagnostics}
+    assert "did you mean 'count'?" in by_message["unknown variable 'cnt'"].notes
+    assert "did you mean 'MoveForward'?" in by_message["unknown metamethod 'MoveFrward'"].notes

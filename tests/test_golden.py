@@ -1,0 +1,58 @@
+"""Golden files: every example x every target, compared with a unified diff.
+
+Regenerate after an intended change with:  COLC_REGENERATE=1 pytest tests/test_golden.py
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+
+import pytest
+
+from commonlang.pipeline import compile_file
+from commonlang.resources import data_dir
+from conftest import EXAMPLES, ROOT
+
+GOLDEN = ROOT / "tests" / "golden"
+
+
+def normalised(text):
+    """#line directives name robot files by absolute path; make them portable."""
+    return text.replace(str(data_dir("metamethods")), "<colc-library>")
+
+
+def outputs_of(example):
+    return {o.path: normalised(o.text) for o in compile_file(example).outputs}
+
+
+CASES = [(example, path) for example in EXAMPLES for path in outputs_of(example)]
+
+
+@pytest.mark.parametrize("example,path", CASES,
+                         ids=[f"{e.stem}-{p.split('/')[0]}" for e, p in CASES])
+def test_generated_program_matches_golden_file(example, path):
+    text = outputs_of(example)[path]
+    golden = GOLDEN / example.stem / path
+    if os.environ.get("COLC_REGENERATE"):
+        golden.parent.mkdir(parents=True, exist_ok=True)
+        golden.write_text(text)
+    assert golden.exists(), f"no golden file {golden}; run with COLC_REGENERATE=1"
+    expected = golden.read_text()
+    if text != expected:
+        diff = difflib.unified_diff(expected.splitlines(True), text.splitlines(True),
+                                    f"golden/{example.stem}/{path}", "generated")
+        pytest.fail("generated program differs from golden file:\n" + "".join(diff))
+
+
+def test_every_example_builds_for_both_shipped_targets():
+    for example in EXAMPLES:
+        targets = {o.target.name for o in compile_file(example).outputs}
+        assert targets == {"arduino", "python_ev3"}, example.name
+
+
+def test_output_is_deterministic():
+    for example in EXAMPLES:
+        first = outputs_of(example)
+        second = outputs_of(example)
+        assert first == second
