@@ -48,6 +48,8 @@ class FakeBootloader:
         self._server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         self._server.bind(("127.0.0.1", 0))
         self._server.listen(4)
+        # accept() is not woken by close() from another thread; poll instead.
+        self._server.settimeout(0.1)
         self.port = self._server.getsockname()[1]
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._accept_loop, daemon=True)
@@ -63,8 +65,8 @@ class FakeBootloader:
 
     def __exit__(self, *exc):
         self._stop.set()
-        self._server.close()
         self._thread.join(timeout=5)
+        self._server.close()
 
     # -- connection handling -------------------------------------------------
 
@@ -72,6 +74,8 @@ class FakeBootloader:
         while not self._stop.is_set():
             try:
                 conn, _ = self._server.accept()
+            except socket.timeout:
+                continue
             except OSError:
                 return
             threading.Thread(target=self._serve, args=(conn,), daemon=True).start()
