@@ -61,18 +61,19 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
 # ----- syntax errors -----------------------------------------------------------
 
 _TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+|\"[^\"\n]*\"?|!&&|!\|\||&&|\|\||[=!<>+\-*/]=|\+\+|--|\S")
-_EXPRESSION_STARTERS = {"a number", "a name", "a string", "'true'", "'false'", "'('", "'-'", "'!'"}
+_EXPRESSION_STARTERS = {"a literal", "a name", "'('", "'-'", "'!'"}
+# regex rules of the grammar, by rule name, as a person would call them
+_RULE_LABELS = {"Name": "a name", "BinarySymbol": "an operator",
+                "IncrementOperator": "'++' or '--'", "AssignmentOperator": "'='"}
 
 
 def _describe(rule) -> str:
     name = getattr(rule, "rule_name", "")
-    if name == "Name":
-        return "a name"
+    if name in _RULE_LABELS:
+        return _RULE_LABELS[name]
     text = getattr(rule, "to_match", "")
-    if text == "[0-9]+":
-        return "a number"
-    if text.startswith('"'):
-        return "a string"
+    if text.startswith("[0-9]+|"):
+        return "a literal"
     return f"'{text}'"
 
 
@@ -82,7 +83,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         label = _describe(rule)
         if label not in expected:
             expected.append(label)
-    if {"a number", "a name", "a string"} <= set(expected):
+    if {"a literal", "a name"} <= set(expected):
         expected = ["an expression"] + [e for e in expected if e not in _EXPRESSION_STARTERS]
     line, col = exc.line, exc.col
     offset = source._line_starts[line - 1] + col - 1 if line <= len(source._line_starts) else len(source.text)
@@ -178,12 +179,13 @@ class _TreeBuilder:
             return s.VarDecl(line, col, obj.type, obj.name,
                              self.expr(obj.initial) if obj.initial is not None else None,
                              self.name_col(obj, obj.name, len(obj.type)))
-        if kind == "Assignment":
-            return s.Assign(line, col, obj.target, obj.operator, self.expr(obj.value))
-        if kind == "IncrementStatement":
-            return s.Increment(line, col, obj.target, obj.operator)
-        if kind == "CallStatement":
-            return s.CallStmt(line, col, self.call(obj.call))
+        if kind == "NameStatement":
+            if obj.increment:
+                return s.Increment(line, col, obj.target, obj.increment)
+            if obj.assignment:
+                return s.Assign(line, col, obj.target, obj.assignment, self.expr(obj.value))
+            call = s.Call(line, col, obj.target, [self.expr(a) for a in obj.arguments])
+            return s.CallStmt(line, col, call)
         if kind == "IfStatement":
             otherwise = None
             if obj.otherwise is not None:
@@ -214,27 +216,28 @@ class _TreeBuilder:
             operators = [(op.symbol, op) for op in obj.operators]
             return fold_precedence(operands, operators, self._binary)
         line, col = self.pos(obj)
-        if kind == "IntegerLiteral":
-            return self._integer(obj.digits, line, col, negative=False)
-        if kind == "BooleanLiteral":
-            return s.BoolLiteral(line, col, obj.value == "true")
-        if kind == "StringLiteral":
-            return s.StringLiteral(line, col, self._string(obj.text, line, col), len(obj.text))
-        if kind == "VariableReference":
+        if kind == "Literal":
+            return self._literal(obj.value, line, col)
+        if kind == "Reference":
+            if obj.call:
+                return s.Call(line, col, obj.name, [self.expr(a) for a in obj.arguments])
             return s.VarRef(line, col, obj.name)
-        if kind == "Call":
-            return self.call(obj)
         if kind == "UnaryOperation":
             operand = obj.operand
             # `-2147483648` is a valid int although 2147483648 alone is not.
-            if obj.operator == "-" and operand.__class__.__name__ == "IntegerLiteral":
-                return self._integer(operand.digits, line, col, negative=True)
+            if obj.operator == "-" and operand.__class__.__name__ == "Literal" \
+                    and operand.value[0].isdigit():
+                return self._integer(operand.value, line, col, negative=True)
             return s.Unary(line, col, obj.operator, self.expr(operand))
         raise AssertionError(f"unknown expression {kind}")
 
-    def call(self, obj) -> s.Call:
-        line, col = self.pos(obj)
-        return s.Call(line, col, obj.name, [self.expr(a) for a in obj.arguments])
+    def _literal(self, text, line, col):
+        first = text[0]
+        if first.isdigit():
+            return self._integer(text, line, col, negative=False)
+        if first == '"':
+            return s.StringLiteral(line, col, self._string(text, line, col), len(text))
+        return s.BoolLiteral(line, col, text == "true")
 
     def _binary(self, symbol, token, left, right):
         op_line, op_col = self.pos(token)

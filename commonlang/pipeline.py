@@ -10,7 +10,9 @@ prints.
 
 from __future__ import annotations
 
+import gc
 import os
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -45,17 +47,39 @@ class CompileResult:
     diagnostics: list       # warnings (errors raise)
 
 
+@contextmanager
+def collector_paused():
+    """Pause CPython's cyclic GC while compiling.
+
+    A compile builds hundreds of thousands of small objects that all stay alive
+    until it ends; every collection would walk them all again, which makes big
+    inputs superlinear. Nothing is lost: collection resumes afterwards.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def _sorted(diagnostics):
     return sorted(diagnostics, key=lambda d: (d.file, d.line, d.col))
 
 
-def compile_file(path, config_paths=(), strict=False, console=None,
-                 line_directives="native", only=None, target_name=None) -> CompileResult:
+def compile_file(path, *args, **kwargs) -> "CompileResult":
     """Compile one file in memory; raises CompileError with every diagnostic.
 
     `only`, when given, keeps the target pairs whose configuration or kind has
     that name; `target_name` keeps those whose kind uses that target (e.g. 'arduino').
     """
+    with collector_paused():
+        return _compile_file(path, *args, **kwargs)
+
+
+def _compile_file(path, config_paths=(), strict=False, console=None,
+                  line_directives="native", only=None, target_name=None) -> CompileResult:
     source = read_source(str(path), "CommonLang file")
     reporter = Reporter()
     program = parse(source, reporter)

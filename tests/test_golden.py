@@ -12,7 +12,7 @@ import pytest
 
 from commonlang.pipeline import compile_file
 from commonlang.resources import data_dir
-from conftest import EXAMPLES, ROOT
+from colc_testing import EXAMPLES, ROOT
 
 GOLDEN = ROOT / "tests" / "golden"
 
