@@ -1,0 +1,184 @@
+"""The TextMate grammar of CommonLang (VS Code, Sublime, GitHub's highlighter...).
+
+Built as a dict from the compiler's vocabulary (vocabulary.py: the string matches of
+grammar/commonlang.tx and the operator table of expressions.py) and written with
+json.dumps, so highlighting knows exactly the words the parser knows. The regular
+expressions are Oniguruma, the engine VS Code uses; names are matched with the
+grammar's own Name pattern, so a reserved word is never highlighted as a call.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+
+from commonlang.editor.vocabulary import vocabulary
+
+SCOPE_NAME = "source.commonlang"
+FILE_EXTENSION = "commonlang"
+# LANGUAGE.md §2: the escapes a string literal may use; anything else is an error
+ESCAPES = ('"', "\\", "n", "t")
+# Words the structure patterns below are written around; the generator refuses a
+# grammar that lost one of them rather than silently highlighting wrongly.
+STRUCTURE_WORDS = ("script", "targets", "meta")
+
+_SUFFIX = ".commonlang"
+OPERATOR_SCOPES = {
+    "logical": "keyword.operator.logical" + _SUFFIX,
+    "comparison": "keyword.operator.comparison" + _SUFFIX,
+    "arithmetic": "keyword.operator.arithmetic" + _SUFFIX,
+    "assignment": "keyword.operator.assignment" + _SUFFIX,
+    "increment": "keyword.operator.increment" + _SUFFIX,
+    "other": "keyword.operator" + _SUFFIX,
+}
+
+
+def _sequence(*parts):
+    """Join regex parts; a (regex, scope) part becomes a capture with that scope.
+
+    Returns (regex, captures). Capture numbers are counted with Python's `re`, so
+    groups inside a part (the grammar's Name pattern has one) are accounted for.
+    """
+    regex, captures, group = "", {}, 1
+    for part in parts:
+        if isinstance(part, tuple):
+            text, scope = part
+            regex += f"({text})"
+            captures[str(group)] = {"name": scope}
+            group += 1 + re.compile(text).groups
+        else:
+            regex += part
+            group += re.compile(part).groups
+    return regex, captures
+
+
+def _match(name=None, *parts):
+    regex, captures = _sequence(*parts)
+    rule = {"match": regex}
+    if name:
+        rule["name"] = name
+    if captures:
+        rule["captures"] = captures
+    return rule
+
+
+def _words(words):
+    return r"\b(?:" + "|".join(re.escape(w) for w in words) + r")\b"
+
+
+def _operator_rules(operators):
+    """Longest spellings first: at one position the first rule that matches wins, so
+    '!&&' must be tried before '!', '+=' and '++' before '+'."""
+    rules = []
+    for length in sorted({len(op) for op in operators}, reverse=True):
+        by_class = {}
+        for op, cls in operators.items():
+            if len(op) == length:
+                by_class.setdefault(cls, []).append(op)
+        for cls in sorted(by_class):
+            spellings = sorted(by_class[cls])
+            rules.append({"match": "|".join(re.escape(op) for op in spellings),
+                          "name": OPERATOR_SCOPES[cls]})
+    return rules
+
+
+def grammar() -> dict:
+    """The TextMate grammar as a dict (see `grammar_json` for the file text)."""
+    v = vocabulary()
+    missing = [w for w in STRUCTURE_WORDS if w not in v.keywords]
+    if missing:
+        raise RuntimeError(f"grammar/commonlang.tx no longer has the keyword(s) "
+                           f"{', '.join(missing)} the TextMate grammar is built around")
+    name = r"\b" + v.name_pattern + r"\b"
+    types = _words(v.types)
+    ws = r"\s*"
+    escapes = "".join(re.escape(e) for e in ESCAPES)
+    repository = {
+        "comments": {"patterns": [
+            _match("comment.line.double-slash" + _SUFFIX,
+                   ("//", "punctuation.definition.comment" + _SUFFIX), ".*$"),
+            {"name": "comment.block" + _SUFFIX,
+             "begin": r"/\*", "end": r"\*/",
+             "beginCaptures": {"0": {"name": "punctuation.definition.comment.begin" + _SUFFIX}},
+             "endCaptures": {"0": {"name": "punctuation.definition.comment.end" + _SUFFIX}}},
+        ]},
+        "strings": {"patterns": [{
+            "name": "string.quoted.double" + _SUFFIX,
+            # a string cannot span lines (the grammar excludes \n): end at the line end
+            "begin": '"', "end": '"|$',
+            "beginCaptures": {"0": {"name": "punctuation.definition.string.begin" + _SUFFIX}},
+            "endCaptures": {"0": {"name": "punctuation.definition.string.end" + _SUFFIX}},
+            "patterns": [
+                {"match": rf"\\[{escapes}]", "name": "constant.character.escape" + _SUFFIX},
+                {"match": r"\\.", "name": "invalid.illegal.unknown-escape" + _SUFFIX},
+            ],
+        }]},
+        "script-header": {"patterns": [{
+            "name": "meta.script.header" + _SUFFIX,
+            "begin": r"\bscript\b",
+            "beginCaptures": {"0": {"name": "keyword.control" + _SUFFIX}},
+            # the header ends where the body starts; any brace or ';' also ends it
+            # so a half-typed header never swallows the rest of the file
+            "end": r"(?=[{};])",
+            "patterns": [
+                {"include": "#comments"},
+                {"match": r"\btargets\b", "name": "keyword.control" + _SUFFIX},
+                _match("meta.target-pair" + _SUFFIX,
+                       (r"\(", "punctuation.section.parens.begin" + _SUFFIX), ws,
+                       (name, "entity.name.type.robot-kind" + _SUFFIX), ws,
+                       (",", "punctuation.separator.comma" + _SUFFIX), ws,
+                       (name, "entity.name.type.robot-configuration" + _SUFFIX), ws,
+                       (r"\)", "punctuation.section.parens.end" + _SUFFIX)),
+                {"include": "#punctuation"},
+                # what is left in a header is the script's name
+                _match("entity.name.type.script" + _SUFFIX, name),
+            ],
+        }]},
+        "declarations": {"patterns": [
+            _match("meta.metamethod.declaration" + _SUFFIX,
+                   (r"\bmeta\b", "keyword.control" + _SUFFIX), r"\s+",
+                   (types, "storage.type" + _SUFFIX), r"\s+",
+                   (name, "entity.name.function.metamethod" + _SUFFIX)),
+            _match("meta.method.declaration" + _SUFFIX,
+                   (types, "storage.type" + _SUFFIX), r"\s+",
+                   (name, "entity.name.function" + _SUFFIX), r"(?=\s*\()"),
+        ]},
+        "keywords": {"match": _words(v.keywords), "name": "keyword.control" + _SUFFIX},
+        "types": {"match": types, "name": "storage.type" + _SUFFIX},
+        "booleans": {"match": _words(v.booleans),
+                     "name": "constant.language.boolean" + _SUFFIX},
+        "calls": {"patterns": [
+            # naming rule (LANGUAGE.md §1): metamethods are capitalised
+            _match(None, ("(?=[A-Z])" + name, "support.function.metamethod" + _SUFFIX),
+                   r"(?=\s*\()"),
+            _match(None, (name, "entity.name.function.call" + _SUFFIX), r"(?=\s*\()"),
+        ]},
+        "numbers": {"match": rf"\b{v.integer_pattern}\b", "name": "constant.numeric" + _SUFFIX},
+        "operators": {"patterns": _operator_rules(v.operators)},
+        "punctuation": {"patterns": [
+            {"match": ";", "name": "punctuation.terminator.statement" + _SUFFIX},
+            {"match": ",", "name": "punctuation.separator.comma" + _SUFFIX},
+            {"match": r"\{", "name": "punctuation.section.block.begin" + _SUFFIX},
+            {"match": r"\}", "name": "punctuation.section.block.end" + _SUFFIX},
+            {"match": r"\(", "name": "punctuation.section.parens.begin" + _SUFFIX},
+            {"match": r"\)", "name": "punctuation.section.parens.end" + _SUFFIX},
+        ]},
+        "identifiers": {"match": name, "name": "variable.other" + _SUFFIX},
+    }
+    order = ["comments", "strings", "script-header", "declarations", "keywords", "types",
+             "booleans", "calls", "numbers", "operators", "punctuation", "identifiers"]
+    return {
+        "information_for_contributors": [
+            "Generated by `colc editor textmate` from grammar/commonlang.tx and "
+            "commonlang/expressions.py; do not edit by hand."],
+        "name": "CommonLang",
+        "scopeName": SCOPE_NAME,
+        "fileTypes": [FILE_EXTENSION],
+        "patterns": [{"include": f"#{key}"} for key in order],
+        "repository": repository,
+    }
+
+
+def grammar_json() -> str:
+    """The text of commonlang.tmLanguage.json."""
+    return json.dumps(grammar(), indent=2, ensure_ascii=False) + "\n"
