@@ -15,6 +15,7 @@ import re
 from commonlang import ir
 from commonlang import syntax as s
 from commonlang.constants import try_evaluate
+from commonlang.robots import Import
 from commonlang.syntax import BOOLEAN, INT, STRING
 
 DEFAULTS = {INT: 0, BOOLEAN: False, STRING: ""}
@@ -95,7 +96,7 @@ class Lowering:
         return ir.Program(
             script=script.name, source_file=self.source_file,
             source_path=self.program.file, kind=kind, config=config,
-            imports=list(kind.imports), constants=list(config.constants), helpers=helpers,
+            imports=self._used_imports(), constants=list(config.constants), helpers=helpers,
             metamethods=metamethods, globals=globals_, setup=setup, loop=loop,
             functions=list(functions.values()), runtime=self.runtime)
 
@@ -124,6 +125,8 @@ class Lowering:
                         self._scan_calls(item)
 
     def _reachable_helpers(self, metamethods):
+        """The helpers emitted native code mentions (transitively); also records
+        in self.mentioned every name the emitted native code uses."""
         kind = self.robot.kind
         mentioned = set()
         for code in (kind.globals, kind.setup, kind.main):
@@ -131,6 +134,7 @@ class Lowering:
                 mentioned |= identifiers(code.text)
         for impl in metamethods:
             mentioned |= identifiers(impl.body.text)
+        self.mentioned = mentioned
         reached = set()
         changed = True
         while changed:
@@ -141,6 +145,23 @@ class Lowering:
                     mentioned |= identifiers(helper.code.text)
                     changed = True
         return [h for h in self.robot.helpers if h.name in reached]
+
+    def _used_imports(self):
+        """The kind's imports, keeping only the imported names emitted code uses.
+
+        `from m import a, b` loses the names no emitted native body mentions
+        (and disappears when none is left); a plain import stays when its
+        module is mentioned, or always for languages without import names (C++).
+        """
+        used = []
+        for imp in self.robot.kind.imports:
+            if imp.names:
+                names = tuple(n for n in imp.names if n in self.mentioned)
+                if names:
+                    used.append(Import(imp.module, names))
+            elif self.target.language != "python" or imp.module.split(".")[0] in self.mentioned:
+                used.append(imp)
+        return used
 
     def _reserved_names(self, helpers):
         """(names a user local may not take, names a user global may not take).

@@ -2,7 +2,7 @@
 # generated from MyScript.commonlang by colc 0.1.0 for (LegoMindstormsEV3, EV3_1) -- do not edit
 from time import sleep
 from ev3dev2.motor import MoveTank, SpeedPercent
-from ev3dev2.sensor.lego import ColorSensor, GyroSensor, TouchSensor, UltrasonicSensor
+from ev3dev2.sensor.lego import TouchSensor, UltrasonicSensor
 
 # Robot configuration EV3_1
 LEFT_MOTOR_PORT = "outA"
