@@ -20,14 +20,17 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.firmware.boards import BoardProfile, board_profile
 from commonlang.firmware.build_flags import build_flags
-from commonlang.firmware.compile_units import Unit, compile_units
+from commonlang.firmware.compile_units import Unit, compile_units, include_flags
 from commonlang.firmware.core_cache import core_build
 from commonlang.firmware.errors import firmware_error
 from commonlang.firmware.gcc_messages import failure_diagnostics
-from commonlang.firmware.libraries import (header_provider_note, library_search_dirs,
-                                           resolve_libraries)
-from commonlang.firmware.sketch import Sketch, find_sketch, joined_inos
+from commonlang.firmware.libraries import (
+    header_provider_note,
+    library_search_dirs,
+    resolve_libraries,
+)
 from commonlang.firmware.size_report import check_fits, flash_line, measure, ram_line
+from commonlang.firmware.sketch import Sketch, find_sketch, joined_inos
 from commonlang.firmware.toolchain import avr_toolchain, run_tool
 
 _OVERFLOW = re.compile(r"will not fit in region|is not within region|region .* overflowed")
@@ -72,6 +75,14 @@ def compile_sketch(sketch_dir, board="uno", arduino_dir=None, libraries=(), cach
     profile = board_profile(board, arduino_dir)
     tools = avr_toolchain()
     flags = build_flags(profile, tools.major_version, extra_flags)
+    try:
+        return _build(sketch, profile, tools, flags, libraries, cache_dir)
+    except CompileError as exc:
+        raise CompileError(_anchor(exc.diagnostics, sketch.folder)) from None
+
+
+def _build(sketch: Sketch, profile: BoardProfile, tools, flags, libraries,
+           cache_dir) -> FirmwareResult:
     core = core_build(profile, flags, tools, cache_dir)
     search_dirs = library_search_dirs(libraries, profile.platform)
     builtin = [profile.core_dir, profile.variant_dir]
@@ -80,7 +91,7 @@ def compile_sketch(sketch_dir, board="uno", arduino_dir=None, libraries=(), cach
     with tempfile.TemporaryDirectory(prefix="colc-sketch-") as scratch:
         build = Path(scratch)
         units, includes = _units(sketch, needed, build)
-        includes = builtin + includes
+        includes = include_flags(builtin) + includes
         try:
             warnings = compile_units(tools, flags, units, includes, what="compiling")
         except CompileError as exc:
@@ -103,24 +114,38 @@ def compile_sketch(sketch_dir, board="uno", arduino_dir=None, libraries=(), cach
         sketch=sketch.main, board=profile, elf=elf_out, hex=hex_out,
         flash_used=size.flash, flash_max=profile.flash_max, ram_used=size.ram,
         ram_max=profile.ram_max, eeprom_used=size.eeprom, core_built=core.built_now,
-        libraries=tuple(lib.name for lib in needed), warnings=tuple(warnings))
+        libraries=tuple(lib.name for lib in needed),
+        warnings=tuple(_anchor(warnings, sketch.folder)))
+
+
+def _anchor(diagnostics, folder: Path):
+    """Tie file names that `#line "X.ino"` gave without a folder to the sketch folder
+    (every path colc itself passes to gcc is absolute, so only those are relative)."""
+    result = []
+    for diag in diagnostics:
+        if diag.file and not os.path.isabs(diag.file) and (folder / diag.file).is_file():
+            diag = dataclasses.replace(diag, file=str(folder / diag.file))
+        result.append(diag)
+    return result
 
 
 def _units(sketch: Sketch, needed, build: Path):
-    """The sketch's and libraries' units, and the include folders they add."""
+    """The sketch's and libraries' units, and the include flags they add."""
     includes = []
     if len(sketch.inos) == 1:
         main = sketch.main
     else:
         main = build / sketch.main.name
         main.write_text(joined_inos(sketch), encoding="utf-8")
-        includes.append(sketch.folder)       # quoted includes of the joined file
+        # The joined file lives elsewhere; its #include "x.h" must still find the
+        # sketch's headers, but <math.h> must not find a sketch's math.h.
+        includes += ["-iquote", str(sketch.folder)]
     units = [Unit(main, build / f"{sketch.name}.ino.o")]
     for source in sketch.sources:
         relative = source.relative_to(sketch.folder)
         units.append(Unit(source, build / "sketch" / _flat(relative)))
     for library in needed:
-        includes.extend(library.include_dirs)
+        includes += include_flags(library.include_dirs)
         for source in library.sources:
             relative = source.relative_to(library.folder)
             units.append(Unit(source, build / "libraries" / library.name / _flat(relative)))

@@ -67,14 +67,14 @@ def flash(hex_path, board="uno", port="auto", timeout=DEFAULT_TIMEOUT,
     device = choose_port(port, arduino_dir)
     argv = avrdude_command(profile, hex_file, device, sync_attempts, avrdude)
     try:
-        run = subprocess.run(argv, capture_output=True, text=True, errors="replace",
+        run = subprocess.run(argv, check=False, capture_output=True, text=True, errors="replace",
                              timeout=timeout, env=tool_environment(),
                              stdin=subprocess.DEVNULL)
     except subprocess.TimeoutExpired:
         raise firmware_error(
             f"avrdude did not finish within {timeout:g} s and was stopped",
-            notes=[f"nothing on {device} completed the upload; check the port and that "
-                   f"the board is '{profile.name}' ({profile.title})"], file=hex_file)
+            notes=[(f"nothing on {device} completed the upload; check the port and that "
+                   f"the board is '{profile.name}' ({profile.title})")], file=hex_file)
     except OSError as exc:
         raise firmware_error(f"cannot run avrdude: {exc.strerror}")
     output = run.stdout + run.stderr
@@ -108,8 +108,8 @@ def upload_error(output, profile: BoardProfile, port, hex_file, sync_attempts=No
             f"wrong device on {port}: its chip signature is {got}{guess}; board "
             f"'{profile.name}' ({profile.title}) has an {expected.group('part')}, "
             f"signature {expected.group('sig').strip()}",
-            notes=["choose the board that is connected with --board "
-                   "(`colc boards` lists them)"] + notes, file=hex_file)
+            notes=[("choose the board that is connected with --board "
+                   "(`colc boards` lists them)")] + notes, file=hex_file)
     if re.search(r"cannot open port|cannot connect|can't open device|cannot set attributes",
                  text):
         hint = []
@@ -122,9 +122,9 @@ def upload_error(output, profile: BoardProfile, port, hex_file, sync_attempts=No
         return firmware_error(
             f"no bootloader answered on {port} ({attempts} attempt"
             f"{'s' if attempts != 1 else ''})",
-            notes=[f"check that {port} is the board, that no serial monitor has it open, "
+            notes=[(f"check that {port} is the board, that no serial monitor has it open, "
                    f"and that the board is '{profile.name}' ({profile.title}, bootloader "
-                   f"at {profile.speed} baud)"]
+                   f"at {profile.speed} baud)")]
             + notes, file=hex_file)
     if "verification error" in text or "verify error" in text:
         return firmware_error(f"flash verification failed on {port}: the board's flash "

@@ -20,9 +20,9 @@ from commonlang.firmware.properties import read_properties, subtree
 _PROFILES = {
     "uno": ("uno", None, ""),
     "nano": ("nano", "atmega328",
-             "cpu option 'atmega328': the new (optiboot) bootloader at 115200 baud, the "
+             ("cpu option 'atmega328': the new (optiboot) bootloader at 115200 baud, the "
              "Arduino IDE's default; a Nano with the old bootloader (57600 baud, "
-             "'atmega328old') is not a colc board"),
+             "'atmega328old') is not a colc board")),
     "mega2560": ("mega", "atmega2560", "cpu option 'atmega2560'"),
 }
 

@@ -42,10 +42,13 @@ def object_name(source: Path) -> str:
     return source.name + ".o"
 
 
-def unit_command(tools: AvrToolchain, flags: BuildFlags, unit: Unit, includes) -> list[str]:
-    """The avr-gcc command line that compiles `unit`."""
+def include_flags(folders) -> list[str]:
+    return [f"-I{folder}" for folder in folders]
+
+
+def unit_command(tools: AvrToolchain, flags: BuildFlags, unit: Unit, include_flags) -> list[str]:
+    """The avr-gcc command line that compiles `unit`; `include_flags` are -I/-iquote."""
     language = language_of(unit.source)
-    include_flags = [f"-I{folder}" for folder in includes]
     if language == "ino":
         # A sketch is C++ with Arduino.h in front; colc's sketches declare their own
         # prototypes, so the IDE's prototype generation is not needed.
@@ -57,7 +60,7 @@ def unit_command(tools: AvrToolchain, flags: BuildFlags, unit: Unit, includes) -
             str(unit.source), "-o", str(unit.object)]
 
 
-def compile_units(tools: AvrToolchain, flags: BuildFlags, units, includes,
+def compile_units(tools: AvrToolchain, flags: BuildFlags, units, include_flags,
                   what="compiling") -> list[Diagnostic]:
     """Compile every unit; returns the warnings, raises CompileError with all errors."""
     units = list(units)
@@ -65,7 +68,7 @@ def compile_units(tools: AvrToolchain, flags: BuildFlags, units, includes,
         return []
 
     def run(unit):
-        return run_tool(unit_command(tools, flags, unit, includes), timeout=UNIT_TIMEOUT)
+        return run_tool(unit_command(tools, flags, unit, include_flags), timeout=UNIT_TIMEOUT)
 
     workers = min(len(units), os.cpu_count() or 1)
     with ThreadPoolExecutor(max_workers=workers) as pool:

@@ -21,8 +21,14 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.firmware.boards import BoardProfile
 from commonlang.firmware.build_flags import BuildFlags
-from commonlang.firmware.compile_units import (SOURCE_SUFFIXES, Unit, compile_units,
-                                               language_of, object_name)
+from commonlang.firmware.compile_units import (
+    SOURCE_SUFFIXES,
+    Unit,
+    compile_units,
+    include_flags,
+    language_of,
+    object_name,
+)
 from commonlang.firmware.errors import firmware_error
 from commonlang.firmware.gcc_messages import failure_diagnostics
 from commonlang.firmware.toolchain import AvrToolchain, run_tool
@@ -135,7 +141,7 @@ def core_build(profile: BoardProfile, flags: BuildFlags, tools: AvrToolchain,
 
 def _build_into(folder: Path, profile: BoardProfile, flags: BuildFlags,
                 tools: AvrToolchain, key: str):
-    includes = [profile.core_dir, profile.variant_dir]
+    includes = include_flags([profile.core_dir, profile.variant_dir])
     core_units = [Unit(src, folder / object_name(src)) for src in _sources(profile.core_dir)]
     (folder / "variant").mkdir()
     variant_units = [Unit(src, folder / "variant" / object_name(src))

@@ -50,8 +50,8 @@ class DeployResult:
 def _check(value, pattern, what):
     if not value or not pattern.match(value) or value.startswith("-"):
         raise firmware_error(f"{what} '{value}' is not usable",
-                             notes=[f"a {what} may use letters, digits and . _ - "
-                                    f"{'/ ~ + ' if pattern is _PATH else ''}only"])
+                             notes=[(f"a {what} may use letters, digits and . _ - "
+                                    f"{'/ ~ + ' if pattern is _PATH else ''}only")])
 
 
 def deploy_commands(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOTE_DIR,
@@ -78,7 +78,7 @@ def deploy_commands(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_RE
 
 def _run_captured(argv, timeout, what):
     try:
-        result = subprocess.run(list(argv), capture_output=True, text=True, errors="replace",
+        result = subprocess.run(list(argv), check=False, capture_output=True, text=True, errors="replace",
                                 timeout=timeout)
     except subprocess.TimeoutExpired:
         raise firmware_error(f"{what}: no answer within {timeout:g} s")
@@ -105,7 +105,7 @@ def deploy_ev3(program_path, host, user=DEFAULT_USER, run=False,
     if plan.run is None:
         return DeployResult(plan.remote_path, False, None)
     try:
-        status = subprocess.run(list(plan.run)).returncode
+        status = subprocess.run(list(plan.run), check=False).returncode
     except OSError as exc:
         raise firmware_error(f"cannot run {plan.run[0]}: {exc.strerror}")
     if status == 255:

@@ -53,12 +53,16 @@ def _object_file(path: str) -> bool:
 def parse_gcc_output(text: str) -> list[Diagnostic]:
     """Diagnostics for every message in gcc/ld output, in order, without repeats."""
     diagnostics: list[Diagnostic] = []
-    context: list[str] = []        # "in function ..." for the messages that follow
+    # gcc prints "file: In function ..." whenever the function or the file changes, so
+    # it is the context of the following messages *in that file* only.
+    context: list[tuple[str, str]] = []
     includes: list[str] = []       # the include chain of the next message
 
     def add(severity, message, file="", line=0, col=0):
         # A note explains the message before it, so it needs no context of its own.
-        notes = tuple(includes) + (tuple(context) if severity is not Severity.NOTE else ())
+        notes = tuple(includes)
+        if severity is not Severity.NOTE:
+            notes += tuple(text for where, text in context if where == file)
         includes.clear()
         message = message.replace("`", "'").strip()
         diagnostic = Diagnostic(severity, message, file, line, col, notes=notes)
@@ -85,7 +89,7 @@ def parse_gcc_output(text: str) -> list[Diagnostic]:
             context.clear()
             what = match.group("what").replace("`", "'")
             if not _object_file(match.group("file")) and not what.startswith("At "):
-                context.append(what[0].lower() + what[1:])
+                context.append((match.group("file"), what[0].lower() + what[1:]))
             continue
         match = _TOOL.match(line)
         if match:

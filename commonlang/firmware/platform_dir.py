@@ -63,9 +63,9 @@ def find_platform(arduino_dir=None) -> Path:
         if platform is None:
             raise firmware_error(
                 f"no Arduino AVR core in '{folder}' (from {origin})",
-                notes=["expected boards.txt and cores/arduino there, or in "
+                notes=[("expected boards.txt and cores/arduino there, or in "
                        "hardware/arduino/avr or packages/arduino/hardware/avr/<version> "
-                       "below it"])
+                       "below it")])
         return platform.resolve()
     if _is_platform(DEBIAN_PLATFORM):
         return DEBIAN_PLATFORM
@@ -75,6 +75,6 @@ def find_platform(arduino_dir=None) -> Path:
             return platform.resolve()
     raise firmware_error(
         "the Arduino AVR core is not installed",
-        notes=["install the Debian package arduino-core-avr "
-               "(apt-get install arduino-core-avr)",
+        notes=[("install the Debian package arduino-core-avr "
+               "(apt-get install arduino-core-avr)"),
                f"or point --arduino-dir or {ENV_VAR} at an Arduino AVR core"])

@@ -110,8 +110,8 @@ def choose_port(port="auto", arduino_dir=None) -> str:
     if not candidates:
         others = [f"seen, but not Arduino-like: {describe(p)}" for p in ports]
         raise firmware_error("no Arduino board found on any serial port",
-                             notes=others + ["connect the board by USB, or name its "
-                                             "port with --port"])
+                             notes=others + [("connect the board by USB, or name its "
+                                             "port with --port")])
     raise firmware_error(
         f"{len(candidates)} Arduino-like boards are connected; choose one with --port",
         notes=[describe(p) for p in candidates])

@@ -75,8 +75,8 @@ def check_fits(size: FirmwareSize, profile: BoardProfile, file="") -> list[Diagn
             f"{size.ram} bytes of dynamic memory, {size.ram - profile.ram_max} more than "
             f"the {profile.ram_max} available",
             notes=[ram_line(size.ram, profile.ram_max),
-                   f"Not enough memory; see {TIPS_URL} for tips on reducing your "
-                   f"footprint."],
+                   (f"Not enough memory; see {TIPS_URL} for tips on reducing your "
+                   f"footprint.")],
             file=file)
     warnings = []
     threshold = profile.warn_data_percentage

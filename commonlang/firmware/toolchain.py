@@ -58,7 +58,7 @@ def run_tool(argv, timeout=None, cwd=None) -> subprocess.CompletedProcess:
     """Run one tool, capturing its output as text; failing to start it, or it not
     finishing within `timeout` seconds, is a CompileError."""
     try:
-        return subprocess.run(argv, capture_output=True, text=True, errors="replace",
+        return subprocess.run(argv, check=False, capture_output=True, text=True, errors="replace",
                               timeout=timeout, cwd=cwd, env=tool_environment(),
                               stdin=subprocess.DEVNULL)
     except subprocess.TimeoutExpired:

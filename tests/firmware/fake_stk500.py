@@ -74,7 +74,7 @@ class FakeBootloader:
         while not self._stop.is_set():
             try:
                 conn, _ = self._server.accept()
-            except socket.timeout:
+            except TimeoutError:
                 continue
             except OSError:
                 return
@@ -95,7 +95,7 @@ class FakeBootloader:
                     reply = self._handle(command, reader)
                     if reply is not None:
                         conn.sendall(reply)
-            except (ConnectionError, EOFError, socket.timeout, OSError):
+            except (TimeoutError, ConnectionError, EOFError, OSError):
                 return
 
     # -- the protocol --------------------------------------------------------
