@@ -185,6 +185,24 @@ class CppWriter:
         value = ("true" if c.value else "false") if c.type == "boolean" else int_literal(c.value)
         return f"const {self.type(c.type)} {c.name} = {value};"
 
+    def trace_call(self, impl) -> str:
+        """Lines that report a metamethod call over Serial (for `colc sim --trace`):
+        `@meta Name arg ...`, booleans as true/false, strings in double quotes."""
+        pad = INDENT
+        lines = [f'{pad}Serial.print(F("@meta {impl.name}"));']
+        for kind, name in impl.params:
+            lines.append(f"{pad}Serial.print(' ');")
+            if kind == "boolean":
+                lines.append(f'{pad}Serial.print({name} ? "true" : "false");')
+            elif kind == "string":
+                lines.append(f"{pad}Serial.print('\"');")
+                lines.append(f"{pad}Serial.print({name});")
+                lines.append(f"{pad}Serial.print('\"');")
+            else:
+                lines.append(f"{pad}Serial.print({name});")
+        lines.append(f"{pad}Serial.println();")
+        return "\n".join(lines)
+
     def function(self, fn: ir.Function) -> str:
         lines = [f"{self.signature(fn.name, fn.return_type, fn.params)} {{"]
         lines.extend(self.statements(fn.body, 1))

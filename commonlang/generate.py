@@ -47,21 +47,22 @@ def header(program) -> str:
             f"({program.kind.name}, {program.config.name}) -- do not edit")
 
 
-def generate(program, target, line_directives="native") -> dict:
+def generate(program, target, line_directives="native", trace=False) -> dict:
     """Render one program; returns {relative output path: file text}.
 
     line_directives (C++ only): 'native' puts `#line` directives around the native
     bodies from the robot files, 'all' also before each translated statement,
-    'none' emits none.
+    'none' emits none. trace=True makes every metamethod report its call
+    (`@meta Name args` on Serial / stdout) for the simulator's call trace.
     """
     name = program_name(program)
     path = target.output_path(name, program.kind.extension)
     template = environment(target).get_template(target.template)
     if target.language == "cpp":
-        text = _render_cpp(template, program, target, path, line_directives)
+        text = _render_cpp(template, program, target, path, line_directives, trace)
     elif target.language == "python":
         text = template.render(p=program, target=target, header=header(program),
-                               writer=PythonWriter(), literal=python_literal)
+                               writer=PythonWriter(), literal=python_literal, trace=trace)
     else:
         raise AssertionError(f"no writer for language {target.language}")
     return {path: text}
@@ -70,7 +71,7 @@ def generate(program, target, line_directives="native") -> dict:
 _RESTORE = "#line __colc_restore__"
 
 
-def _render_cpp(template, program, target, path, line_directives):
+def _render_cpp(template, program, target, path, line_directives, trace):
     use_lines = line_directives in ("native", "all")
 
     def native_block(code, depth=0):
@@ -86,7 +87,7 @@ def _render_cpp(template, program, target, path, line_directives):
             return f'#line {line} "{_c_path(program.source_path)}"'
     writer = CppWriter(target.types, script_line)
     text = template.render(p=program, target=target, header=header(program), writer=writer,
-                           literal=cpp_literal, native_block=native_block)
+                           literal=cpp_literal, native_block=native_block, trace=trace)
     if not use_lines:
         return text
     # After a native body, point the compiler back at the generated file itself.

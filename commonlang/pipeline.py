@@ -72,14 +72,16 @@ def compile_file(path, *args, **kwargs) -> "CompileResult":
     """Compile one file in memory; raises CompileError with every diagnostic.
 
     `only`, when given, keeps the target pairs whose configuration or kind has
-    that name; `target_name` keeps those whose kind uses that target (e.g. 'arduino').
+    that name; `target_name` keeps those whose kind uses that target (e.g. 'arduino');
+    `trace` instruments every metamethod to report its calls (for the simulator).
     """
     with collector_paused():
         return _compile_file(path, *args, **kwargs)
 
 
 def _compile_file(path, config_paths=(), strict=False, console=None,
-                  line_directives="native", only=None, target_name=None) -> CompileResult:
+                  line_directives="native", only=None, target_name=None,
+                  trace=False) -> CompileResult:
     source = read_source(str(path), "CommonLang file")
     reporter = Reporter()
     program = parse(source, reporter)
@@ -101,7 +103,7 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
                 continue
             target = targets.load(robot.kind.target)
             ir_program = lower(checked, checked_script, robot, target, reporter, display_name)
-            for rel, text in generate(ir_program, target, line_directives).items():
+            for rel, text in generate(ir_program, target, line_directives, trace).items():
                 rel = f"{robot.kind.name}/{rel}"
                 if rel in seen:
                     reporter.error(f"target pair ({pair.kind}, {pair.config}) of script "

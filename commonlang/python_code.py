@@ -156,6 +156,19 @@ class PythonWriter:
             return f"{c.name} = {c.value}"
         return f"{c.name} = {literal(ir.Const(c.type, c.value))}"
 
+    def trace_call(self, impl) -> str:
+        """A line that reports a metamethod call on stdout (for `colc sim --trace`):
+        `@meta Name arg ...`, booleans as true/false, strings in double quotes."""
+        parts = [f'"@meta {impl.name}"']
+        for kind, name in impl.params:
+            if kind == "boolean":
+                parts.append(f'"true" if {name} else "false"')
+            elif kind == "string":
+                parts.append(f"'\"' + {name} + '\"'")
+            else:
+                parts.append(name)
+        return f"{INDENT}print({', '.join(parts)}, flush=True)"
+
     def function(self, fn: ir.Function, prologue=None) -> str:
         """A def; `prologue` is native code (already indented) run before the body."""
         lines = [f"def {fn.name}({', '.join(n for n, _ in fn.params)}):"]
