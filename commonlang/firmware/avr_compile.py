@@ -71,6 +71,8 @@ def compile_sketch(sketch_dir, board="uno", arduino_dir=None, libraries=(), cach
     to X.ino. Raises CompileError with gcc's messages (pointing wherever the sketch's
     `#line` directives point) or when the firmware does not fit the board.
     """
+    if isinstance(libraries, (str, os.PathLike)):
+        libraries = [libraries]          # one folder, not a sequence of characters
     sketch = find_sketch(sketch_dir)
     profile = board_profile(board, arduino_dir)
     tools = avr_toolchain()

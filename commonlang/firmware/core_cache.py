@@ -15,6 +15,7 @@ import json
 import os
 import shutil
 import tempfile
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -116,6 +117,7 @@ def core_build(profile: BoardProfile, flags: BuildFlags, tools: AvrToolchain,
         return _entry(final, built_now=False)
     try:
         root.mkdir(parents=True, exist_ok=True)
+        _remove_abandoned_scratch(root)
         scratch = Path(tempfile.mkdtemp(prefix=f".{final.name}.", dir=root))
     except OSError as exc:
         raise firmware_error(f"cannot write the build cache {root}: {exc.strerror}",
@@ -137,6 +139,17 @@ def core_build(profile: BoardProfile, flags: BuildFlags, tools: AvrToolchain,
         if scratch.exists():
             shutil.rmtree(scratch, ignore_errors=True)
     return _entry(final, built_now=True)
+
+
+def _remove_abandoned_scratch(root: Path):
+    """Scratch folders of builds that were killed; an hour is far longer than any build."""
+    limit = time.time() - 3600
+    for path in root.glob(".*"):
+        try:
+            if path.is_dir() and path.stat().st_mtime < limit:
+                shutil.rmtree(path, ignore_errors=True)
+        except OSError:
+            continue
 
 
 def _build_into(folder: Path, profile: BoardProfile, flags: BuildFlags,

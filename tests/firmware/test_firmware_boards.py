@@ -83,8 +83,8 @@ def test_bad_arduino_dir_says_what_was_expected(tmp_path):
 
 
 def test_boards_command(tmp_path):
-    run = subprocess.run([sys.executable, "-m", "commonlang", "boards"], capture_output=True,
-                         text=True, cwd=tmp_path, env=_env())
+    run = subprocess.run([sys.executable, "-m", "commonlang", "boards"], check=False,
+                         capture_output=True, text=True, cwd=tmp_path, env=_env())
     assert run.returncode == 0, run.stderr
     lines = run.stdout.splitlines()
     assert lines[0].split() == ["board", "MCU", "clock", "flash", "RAM", "upload", "boards.txt"]
@@ -95,7 +95,8 @@ def test_boards_command(tmp_path):
 
 def test_cli_errors_have_no_traceback(tmp_path):
     run = subprocess.run([sys.executable, "-m", "commonlang", "boards", "--arduino-dir",
-                          str(tmp_path)], capture_output=True, text=True, env=_env())
+                          str(tmp_path)], check=False, capture_output=True, text=True,
+                         env=_env())
     assert run.returncode == 1
     assert "Traceback" not in run.stderr
     assert f"no Arduino AVR core in '{tmp_path}'" in run.stderr

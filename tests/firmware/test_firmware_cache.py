@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 import threading
 
 from conftest import BLINK
@@ -14,7 +15,7 @@ from commonlang.firmware.toolchain import avr_toolchain
 
 
 def entries(cache):
-    return sorted(p.name for p in (cache / "core").iterdir())
+    return sorted(p.name for p in (cache / "core").iterdir() if not p.name.startswith("."))
 
 
 def test_second_compile_reuses_the_core(make_sketch, tmp_path):
@@ -87,3 +88,14 @@ def test_cache_location_follows_xdg(monkeypatch, tmp_path):
     monkeypatch.setenv("HOME", str(tmp_path / "home"))
     assert cache_root() == tmp_path / "home" / ".cache" / "colc"
     assert cache_root(tmp_path / "given") == tmp_path / "given"
+
+
+def test_abandoned_scratch_folders_are_removed(make_sketch, tmp_path):
+    cache = tmp_path / "cache"
+    old = cache / "core" / ".uno-abc.killed"
+    recent = cache / "core" / ".uno-abc.running"
+    old.mkdir(parents=True)
+    recent.mkdir()
+    os.utime(old, (0, 0))
+    compile_sketch(make_sketch("Blink", BLINK), cache_dir=cache)
+    assert not old.exists() and recent.exists()

@@ -125,5 +125,5 @@ def test_missing_compiler_names_the_packages(make_sketch, tmp_path, monkeypatch)
         compile_sketch(folder)
     [error] = caught.value.diagnostics
     assert error.message.startswith("avr-gcc, avr-g++, avr-gcc-ar, avr-objcopy, avr-size not found")
-    assert error.notes == ("install the Debian packages binutils-avr, gcc-avr "
-                           "(apt-get install binutils-avr gcc-avr)",)
+    assert error.notes == (("install the Debian packages binutils-avr, gcc-avr "
+                           "(apt-get install binutils-avr gcc-avr)"),)

@@ -40,8 +40,8 @@ def test_two_arduinos_need_a_choice(stand_in_ports):
     [error] = caught.value.diagnostics
     assert error.message == "2 Arduino-like boards are connected; choose one with --port"
     assert error.notes == ("/dev/ttyACM0  2341:0043  uno (Arduino UNO)",
-                           "/dev/ttyUSB0  1a86:7523  CH340 USB-serial chip (Uno/Nano/Mega "
-                           "clones)")
+                           ("/dev/ttyUSB0  1a86:7523  CH340 USB-serial chip (Uno/Nano/Mega "
+                           "clones)"))
 
 
 def test_no_arduino_lists_what_was_seen(stand_in_ports):
