@@ -34,15 +34,18 @@ class Unit:
 
 
 def language_of(path: Path) -> str | None:
+    """'c', 'cpp', 'asm' or 'ino' for a source file; None for anything else."""
     return _LANGUAGES.get(path.suffix)
 
 
 def object_name(source: Path) -> str:
+    """The object file name for `source`."""
     # wiring_pulse.c and wiring_pulse.S both exist in the core: keep the suffix.
     return source.name + ".o"
 
 
 def include_flags(folders) -> list[str]:
+    """-I flags for `folders`, in order."""
     return [f"-I{folder}" for folder in folders]
 
 

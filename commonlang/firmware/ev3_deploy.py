@@ -42,6 +42,8 @@ class DeployPlan:
 
 @dataclass(frozen=True)
 class DeployResult:
+    """Where the program went and, if it was run, how it ended."""
+
     remote_path: str
     ran: bool
     exit_status: int | None      # the program's, when it was run

@@ -34,6 +34,7 @@ class Library:
 
 
 def sketchbook_libraries() -> Path:
+    """The Arduino IDE's user library folder."""
     return Path.home() / "Arduino" / "libraries"
 
 

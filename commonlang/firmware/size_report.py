@@ -22,6 +22,8 @@ TIPS_URL = "https://support.arduino.cc/hc/en-us/articles/360013825179"
 
 @dataclass(frozen=True)
 class FirmwareSize:
+    """Bytes of flash (program storage), RAM (globals) and EEPROM a firmware uses."""
+
     flash: int
     ram: int
     eeprom: int
@@ -47,11 +49,13 @@ def measure(tools: AvrToolchain, flags: BuildFlags, elf) -> FirmwareSize:
 
 
 def flash_line(used: int, maximum: int) -> str:
+    """arduino-cli's program storage line."""
     return (f"Sketch uses {used} bytes ({used * 100 // maximum}%) of program storage "
             f"space. Maximum is {maximum} bytes.")
 
 
 def ram_line(used: int, maximum: int) -> str:
+    """arduino-cli's dynamic memory line."""
     return (f"Global variables use {used} bytes ({used * 100 // maximum}%) of dynamic "
             f"memory, leaving {maximum - used} bytes for local variables. "
             f"Maximum is {maximum} bytes.")

@@ -14,6 +14,8 @@ _OTHER_SOURCES = (".c", ".cpp", ".cc", ".cxx", ".S")
 
 @dataclass(frozen=True)
 class Sketch:
+    """The files of one sketch folder."""
+
     folder: Path
     name: str
     inos: tuple[Path, ...]          # the main .ino first

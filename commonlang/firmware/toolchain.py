@@ -25,6 +25,7 @@ DEBIAN_PACKAGES = {
 
 
 def install_hint(packages) -> str:
+    """The note telling which Debian packages to install."""
     packages = sorted(set(packages))
     plural = "s" if len(packages) > 1 else ""
     return (f"install the Debian package{plural} {', '.join(packages)} "
@@ -48,6 +49,7 @@ def find_tools(*names) -> dict[str, str]:
 
 
 def tool_environment() -> dict[str, str]:
+    """The environment every tool runs in (C locale, no gcc colours)."""
     env = dict(os.environ)
     env["LC_ALL"] = "C"
     env.pop("GCC_COLORS", None)
