@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from commonlang.cli import UsageError
+from commonlang.parameters import parse_define
 from commonlang.pipeline import build, compile_file
 
 
@@ -16,6 +18,9 @@ def _common(parser):
                         help="treat warnings (e.g. a metamethod a target lacks) as errors")
     parser.add_argument("--target", metavar="NAME",
                         help="only the target pairs whose configuration or kind is NAME")
+    parser.add_argument("-D", "--define", action="append", default=[], metavar="NAME=VALUE",
+                        help="a build parameter of a robot kind, e.g. -D MQTT_HOST=10.0.0.2 "
+                             "(Python programs also read COLC_NAME from the environment)")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="say which robot files are used and what is written")
 
@@ -35,9 +40,21 @@ def register(sub):
     c.set_defaults(func=run_check)
 
 
+def _defines(args):
+    defines = {}
+    for text in args.define:
+        try:
+            name, value = parse_define(text)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+        defines[name] = value
+    return defines
+
+
 def run_build(args, console):
     result = build(args.script, args.output, config_paths=args.config_path,
-                   strict=args.strict, console=console, only=args.target)
+                   strict=args.strict, console=console, only=args.target,
+                   defines=_defines(args))
     console.diagnostics(result.diagnostics)
     for output in result.outputs:
         console.info(f"colc: wrote {Path(args.output) / output.path}")
@@ -46,7 +63,7 @@ def run_build(args, console):
 
 def run_check(args, console):
     result = compile_file(args.script, config_paths=args.config_path, strict=args.strict,
-                          console=console, only=args.target)
+                          console=console, only=args.target, defines=_defines(args))
     console.diagnostics(result.diagnostics)
     pairs = len(result.outputs)
     console.info(f"colc: {args.script}: ok ({pairs} target{'s' if pairs != 1 else ''})")

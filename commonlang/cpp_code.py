@@ -185,6 +185,14 @@ class CppWriter:
         value = ("true" if c.value else "false") if c.type == "boolean" else int_literal(c.value)
         return f"const {self.type(c.type)} {c.name} = {value};"
 
+    def parameter(self, parameter, value) -> str:
+        """A build parameter as a constant (value None: the type's default)."""
+        if parameter.type == "string":
+            return f"const char *const {parameter.name} = {string_literal(value or '')};"
+        if parameter.type == "boolean":
+            return f"const bool {parameter.name} = {'true' if value else 'false'};"
+        return f"const {self.type('int')} {parameter.name} = {int_literal(value or 0)};"
+
     def trace_call(self, impl) -> str:
         """Lines that report a metamethod call over Serial (for `colc sim --trace`):
         `@meta Name arg ...`, booleans as true/false, strings in double quotes."""

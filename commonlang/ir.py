@@ -151,6 +151,7 @@ class Program:
     config: object              # robots.RobotConfiguration
     imports: list
     constants: list             # robots.Constant
+    parameters: list            # (robots.Parameter, build-time value or None)
     helpers: list               # robots.Helper, reachable only, in file order
     metamethods: list           # robots.MetamethodImpl, reachable only, declaration order
     globals: list               # Declare

@@ -15,6 +15,7 @@ import re
 from commonlang import ir
 from commonlang import syntax as s
 from commonlang.constants import try_evaluate
+from commonlang.parameters import value_of
 from commonlang.robots import Import
 from commonlang.syntax import BOOLEAN, INT, STRING
 
@@ -47,7 +48,9 @@ def fresh(name, taken):
 
 
 class Lowering:
-    def __init__(self, checked_program, checked_script, robot, target, reporter, source_file):
+    def __init__(self, checked_program, checked_script, robot, target, reporter, source_file,
+                 defines=None):
+        self.defines = defines or {}
         self.program = checked_program.program
         self.metamethod_decls = checked_program.metamethods
         self.script = checked_script
@@ -96,7 +99,8 @@ class Lowering:
         return ir.Program(
             script=script.name, source_file=self.source_file,
             source_path=self.program.file, kind=kind, config=config,
-            imports=self._used_imports(), constants=list(config.constants), helpers=helpers,
+            imports=self._used_imports(), constants=list(config.constants),
+            parameters=self._parameters(), helpers=helpers,
             metamethods=metamethods, globals=globals_, setup=setup, loop=loop,
             functions=list(functions.values()), runtime=self.runtime)
 
@@ -145,6 +149,24 @@ class Lowering:
                     mentioned |= identifiers(helper.code.text)
                     changed = True
         return [h for h in self.robot.helpers if h.name in reached]
+
+    def _parameters(self):
+        """(Parameter, build-time value or None) for each parameter emitted code uses.
+
+        A required parameter without a value is an error on compiled targets; a
+        Python program can still get it from its environment when it starts.
+        """
+        out = []
+        for parameter in self.robot.kind.parameters:
+            if parameter.name not in self.mentioned:
+                continue
+            value = value_of(parameter, self.defines)
+            if value is None and parameter.required and self.target.language != "python":
+                self.report.error(f"robot kind '{self.robot.kind.name}' needs the parameter "
+                                  f"'{parameter.name}': build with -D {parameter.name}=VALUE",
+                                  parameter.file, parameter.line)
+            out.append((parameter, value))
+        return out
 
     def _used_imports(self):
         """The kind's imports, keeping only the imported names emitted code uses.
@@ -317,6 +339,8 @@ class Lowering:
                             self.program.file, call.line, call.col, len(call.name))
 
 
-def lower(checked_program, checked_script, robot, target, reporter, source_file) -> ir.Program:
+def lower(checked_program, checked_script, robot, target, reporter, source_file,
+          defines=None) -> ir.Program:
     """Build the ir.Program of one script for one target pair."""
-    return Lowering(checked_program, checked_script, robot, target, reporter, source_file).run()
+    return Lowering(checked_program, checked_script, robot, target, reporter, source_file,
+                    defines).run()

@@ -22,6 +22,7 @@ from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
 from commonlang.generate import generate
 from commonlang.lower import lower
+from commonlang.parameters import check_defines
 from commonlang.parser import parse
 from commonlang.robot_files import search_path
 from commonlang.robot_lookup import check_signatures, resolve
@@ -73,7 +74,8 @@ def compile_file(path, *args, **kwargs) -> "CompileResult":
 
     `only`, when given, keeps the target pairs whose configuration or kind has
     that name; `target_name` keeps those whose kind uses that target (e.g. 'arduino');
-    `trace` instruments every metamethod to report its calls (for the simulator).
+    `trace` instruments every metamethod to report its calls (for the simulator);
+    `defines` maps build parameter names to their -D values.
     """
     with collector_paused():
         return _compile_file(path, *args, **kwargs)
@@ -81,7 +83,7 @@ def compile_file(path, *args, **kwargs) -> "CompileResult":
 
 def _compile_file(path, config_paths=(), strict=False, console=None,
                   line_directives="native", only=None, target_name=None,
-                  trace=False) -> CompileResult:
+                  trace=False, defines=None) -> CompileResult:
     source = read_source(str(path), "CommonLang file")
     reporter = Reporter()
     program = parse(source, reporter)
@@ -89,6 +91,8 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
     folders = search_path(path, config_paths)
     robots = resolve(program, folders, reporter, targets.available(), console)
     check_signatures(program, robots, reporter)
+    defines = dict(defines or {})
+    check_defines(defines, robots, reporter, program.file)
     if reporter.errors:
         raise CompileError(_sorted(reporter.diagnostics))
     outputs, seen = [], {}
@@ -102,7 +106,8 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
             if target_name is not None and robot.kind.target != target_name:
                 continue
             target = targets.load(robot.kind.target)
-            ir_program = lower(checked, checked_script, robot, target, reporter, display_name)
+            ir_program = lower(checked, checked_script, robot, target, reporter, display_name,
+                               defines)
             for rel, text in generate(ir_program, target, line_directives, trace).items():
                 rel = f"{robot.kind.name}/{rel}"
                 if rel in seen:

@@ -156,6 +156,17 @@ class PythonWriter:
             return f"{c.name} = {c.value}"
         return f"{c.name} = {literal(ir.Const(c.type, c.value))}"
 
+    def parameter(self, parameter, value) -> str:
+        """A build parameter, read from COLC_<NAME> at run time, else the build value."""
+        env = f"COLC_{parameter.name}"
+        if parameter.type == "int":
+            return f'{parameter.name} = int(os.environ.get("{env}", "{value or 0}"))'
+        if parameter.type == "boolean":
+            default = "true" if value else "false"
+            return (f'{parameter.name} = os.environ.get("{env}", "{default}").lower() in '
+                    f'("1", "true", "yes")')
+        return f'{parameter.name} = os.environ.get("{env}", {string_literal(value or "")})'
+
     def trace_call(self, impl) -> str:
         """A line that reports a metamethod call on stdout (for `colc sim --trace`):
         `@meta Name arg ...`, booleans as true/false, strings in double quotes."""

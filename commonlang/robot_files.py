@@ -18,7 +18,7 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.resources import data_dir
 from commonlang.robots import (Constant, Helper, Import, MetamethodImpl, NativeCode,
-                               RobotConfiguration, RobotKind)
+                               Parameter, RobotConfiguration, RobotKind)
 
 
 def search_path(script_path, config_paths=(), environ=None):
@@ -145,6 +145,11 @@ def read_kind(path: Path, expected_name: str) -> RobotKind:
         if tag == "import":
             names = tuple(n.strip() for n in (element.get("names") or "").split(",") if n.strip())
             kind.imports.append(Import((element.text or "").strip(), names))
+        elif tag == "parameter":
+            kind.parameters.append(Parameter(
+                element.get("name"), element.get("type", "string"), element.get("default"),
+                element.get("required", "false") in ("true", "1"), _doc(element), str(path),
+                element.sourceline))
         elif tag in ("globals", "setup", "main"):
             setattr(kind, tag, _native(element, path))
         elif tag == "helper":

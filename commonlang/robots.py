@@ -66,6 +66,20 @@ class Constant:
     line: int
 
 
+@dataclass(frozen=True)
+class Parameter:
+    """A <parameter> of a robot kind: a value the build (or, on Python targets,
+    the environment at run time) supplies, e.g. a broker address."""
+
+    name: str
+    type: str                   # int, boolean, string
+    default: Optional[str]
+    required: bool
+    doc: str
+    file: str
+    line: int
+
+
 @dataclass
 class RobotKind:
     name: str
@@ -75,6 +89,7 @@ class RobotKind:
     extension: Optional[str] = None
     board: Optional[str] = None
     imports: list = field(default_factory=list)
+    parameters: list = field(default_factory=list)
     globals: Optional[NativeCode] = None
     setup: Optional[NativeCode] = None
     main: Optional[NativeCode] = None
