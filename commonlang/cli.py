@@ -40,7 +40,7 @@ class Console:
                 self._lines_cache[path] = None
         return self._lines_cache[path]
 
-    def diagnostics(self, diagnostics):
+    def diagnostics(self, diagnostics, failed_note="nothing was written"):
         for diag in diagnostics:
             lines = self._lines(diag.file) if diag.file and diag.line else None
             print(render(diag, lines, self.colour), file=self.err)
@@ -50,7 +50,8 @@ class Console:
             summary = f"{errors} error{'s' if errors != 1 else ''}"
             if warnings:
                 summary += f" and {warnings} warning{'s' if warnings != 1 else ''}"
-            print(f"colc: {summary}; nothing was written", file=self.err)
+            print(f"colc: {summary}" + (f"; {failed_note}" if failed_note else ""),
+                  file=self.err)
 
     def info(self, text):
         print(text, file=self.out)
@@ -105,7 +106,8 @@ def main(argv=None) -> int:
         print(f"colc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except CompileError as exc:
-        console.diagnostics(exc.diagnostics)
+        # a command that writes files says so on failure; flash, sim... do not
+        console.diagnostics(exc.diagnostics, getattr(args, "failed_note", None))
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("colc: interrupted", file=sys.stderr)

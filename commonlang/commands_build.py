@@ -32,12 +32,12 @@ def register(sub):
     _common(p)
     p.add_argument("-o", "--output", default="build", metavar="DIR",
                    help="output folder (default: ./build)")
-    p.set_defaults(func=run_build)
+    p.set_defaults(func=run_build, failed_note="nothing was written")
     c = sub.add_parser("check", help="report every diagnostic of a script; write nothing",
                        description="Parse and check a script against its robot files and "
                                    "report every error and warning; no file is written.")
     _common(c)
-    c.set_defaults(func=run_check)
+    c.set_defaults(func=run_check, failed_note=None)
 
 
 def _defines(args):

@@ -181,7 +181,7 @@ class Lowering:
                 names = tuple(n for n in imp.names if n in self.mentioned)
                 if names:
                     used.append(Import(imp.module, names))
-            elif self.target.language != "python" or imp.module.split(".")[0] in self.mentioned:
+            elif self.target.language != "python" or imp.bound_name in self.mentioned:
                 used.append(imp)
         return used
 
@@ -199,7 +199,7 @@ class Lowering:
         local |= {h.name for h in self.robot.helpers}
         local |= set(kind.metamethods)
         for imp in kind.imports:
-            local |= set(imp.names) | {imp.module.split(".")[0]}
+            local |= set(imp.names) | {imp.bound_name}
         top = set(local)
         for helper in helpers:
             top |= identifiers(helper.code.text)

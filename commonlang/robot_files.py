@@ -144,7 +144,8 @@ def read_kind(path: Path, expected_name: str) -> RobotKind:
         tag = element.tag
         if tag == "import":
             names = tuple(n.strip() for n in (element.get("names") or "").split(",") if n.strip())
-            kind.imports.append(Import((element.text or "").strip(), names))
+            kind.imports.append(Import((element.text or "").strip(), names,
+                                       element.get("as") or ""))
         elif tag == "parameter":
             kind.parameters.append(Parameter(
                 element.get("name"), element.get("type", "string"), element.get("default"),

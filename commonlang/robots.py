@@ -28,6 +28,12 @@ class NativeCode:
 class Import:
     module: str                 # 'Arduino.h', 'time', 'ev3dev2.motor'
     names: tuple = ()           # Python 'from module import names'
+    alias: str = ""             # Python 'import module as alias'
+
+    @property
+    def bound_name(self):
+        """The name a plain import binds in Python."""
+        return self.alias or self.module.split(".")[0]
 
 
 @dataclass

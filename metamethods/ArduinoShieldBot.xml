@@ -12,12 +12,6 @@
 <robot-kind name="ArduinoShieldBot" target="arduino" board="uno">
   <doc>Parallax BOE Shield-Bot: two continuous-rotation servos, two whiskers, two IR detectors, an LED</doc>
 
-  <globals><![CDATA[
-    // Whisker state as of the last ReadSensors() (true = pressed).
-    bool whiskerLeft = false;
-    bool whiskerRight = false;
-  ]]></globals>
-
   <setup><![CDATA[
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
@@ -26,25 +20,39 @@
   ]]></setup>
 
   <helper name="driveFor"><![CDATA[
-    // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds:
-    // one 20 ms frame is a pulse to each servo followed by the rest of the frame.
-    void driveFor(int32_t leftUs, int32_t rightUs, int32_t ms) {
+    // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
+    // one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
+    // frame (measured with micros(): delayMicroseconds is exact only to 16383 us).
+    void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         for (int32_t elapsed = 0; elapsed < ms; elapsed += 20) {
+            uint16_t frameStart = micros();
             digitalWrite(LEFT_SERVO_PIN, HIGH);
             delayMicroseconds(leftUs);
             digitalWrite(LEFT_SERVO_PIN, LOW);
             digitalWrite(RIGHT_SERVO_PIN, HIGH);
             delayMicroseconds(rightUs);
             digitalWrite(RIGHT_SERVO_PIN, LOW);
-            delay(20 - (leftUs + rightUs) / 1000);
+            while ((uint16_t)((uint16_t)micros() - frameStart) < 20000) {
+            }
         }
     }
   ]]></helper>
 
-  <helper name="turnTime"><![CDATA[
-    // Pivot time for an angle, from the configuration's calibration.
-    int32_t turnTime(int32_t degrees) {
-        return degrees * TURN_MS_PER_90_DEGREES / 90;
+  <helper name="serialStart"><![CDATA[
+    // Serial costs flash and RAM, so it starts only in programs that use it.
+    void serialStart() {
+        static bool started = false;
+        if (!started) {
+            Serial.begin(SERIAL_BAUD);
+            started = true;
+        }
+    }
+  ]]></helper>
+
+  <helper name="pressed"><![CDATA[
+    // A whisker closes its switch to ground when it touches something.
+    bool pressed(uint8_t pin) {
+        return digitalRead(pin) == LOW;
     }
   ]]></helper>
 
@@ -62,31 +70,28 @@
   ]]></helper>
 
   <metamethod name="ReadSensors">
-    <doc>Read both whiskers; Touching*() report what was read here.</doc>
-    <body><![CDATA[
-      whiskerLeft = digitalRead(LEFT_WHISKER_PIN) == LOW;
-      whiskerRight = digitalRead(RIGHT_WHISKER_PIN) == LOW;
-    ]]></body>
+    <doc>Nothing to do on this robot: the whiskers are read when Touching*() asks.</doc>
+    <body></body>
   </metamethod>
 
   <metamethod name="Touching" returns="boolean">
-    <doc>True when either whisker was pressed at the last ReadSensors().</doc>
-    <body>return whiskerLeft || whiskerRight;</body>
+    <doc>True when either whisker is pressed.</doc>
+    <body>return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);</body>
   </metamethod>
 
   <metamethod name="TouchingBoth" returns="boolean">
-    <doc>True when both whiskers were pressed at the last ReadSensors().</doc>
-    <body>return whiskerLeft &amp;&amp; whiskerRight;</body>
+    <doc>True when both whiskers are pressed.</doc>
+    <body>return pressed(LEFT_WHISKER_PIN) &amp;&amp; pressed(RIGHT_WHISKER_PIN);</body>
   </metamethod>
 
   <metamethod name="TouchingLeft" returns="boolean">
-    <doc>True when the left whisker was pressed at the last ReadSensors().</doc>
-    <body>return whiskerLeft;</body>
+    <doc>True when the left whisker is pressed.</doc>
+    <body>return pressed(LEFT_WHISKER_PIN);</body>
   </metamethod>
 
   <metamethod name="TouchingRight" returns="boolean">
-    <doc>True when the right whisker was pressed at the last ReadSensors().</doc>
-    <body>return whiskerRight;</body>
+    <doc>True when the right whisker is pressed.</doc>
+    <body>return pressed(RIGHT_WHISKER_PIN);</body>
   </metamethod>
 
   <metamethod name="Seeing" returns="boolean">
@@ -131,13 +136,13 @@
   <metamethod name="TurnLeft">
     <doc>Pivot left (counter-clockwise) on the spot by about degrees degrees.</doc>
     <param name="degrees" type="int"/>
-    <body>driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, turnTime(degrees));</body>
+    <body>driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);</body>
   </metamethod>
 
   <metamethod name="TurnRight">
     <doc>Pivot right (clockwise) on the spot by about degrees degrees.</doc>
     <param name="degrees" type="int"/>
-    <body>driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, turnTime(degrees));</body>
+    <body>driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);</body>
   </metamethod>
 
   <metamethod name="Idle">
@@ -169,16 +174,31 @@
   </metamethod>
 
   <metamethod name="Log">
-    <doc>Send a line of text over the USB serial port (9600 baud).</doc>
+    <doc>Send a line of text over the USB serial port (SERIAL_BAUD baud).</doc>
     <param name="text" type="string"/>
     <body><![CDATA[
-      // Serial costs flash and RAM, so it starts only in programs that log.
-      static bool serialStarted = false;
-      if (!serialStarted) {
-          Serial.begin(9600);
-          serialStarted = true;
-      }
+      serialStart();
       Serial.println(text);
     ]]></body>
   </metamethod>
+
+  <!-- colc sim (docs/simulator.md): the whiskers and IR receivers a scenario can
+       drive, and the servo pulses that turn the wheels. -->
+  <simulation>
+    <pin-input name="left_whisker" pin="LEFT_WHISKER_PIN" active="low">
+      <shared name="bumper"/>
+    </pin-input>
+    <pin-input name="right_whisker" pin="RIGHT_WHISKER_PIN" active="low">
+      <shared name="bumper"/>
+    </pin-input>
+    <pin-input name="left_ir" pin="LEFT_IR_RECEIVER_PIN" active="low">
+      <shared name="obstacle"/>
+    </pin-input>
+    <pin-input name="right_ir" pin="RIGHT_IR_RECEIVER_PIN" active="low">
+      <shared name="obstacle"/>
+    </pin-input>
+    <!-- the servos face each other, so the right one runs forward on short pulses -->
+    <servo-wheel side="left" pin="LEFT_SERVO_PIN" stop-us="SERVO_STOP_US" full-us="SERVO_SPEED_US" forward="1"/>
+    <servo-wheel side="right" pin="RIGHT_SERVO_PIN" stop-us="SERVO_STOP_US" full-us="SERVO_SPEED_US" forward="-1"/>
+  </simulation>
 </robot-kind>

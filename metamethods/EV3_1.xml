@@ -8,7 +8,16 @@
   <assign name="GYRO_PORT" type="string">in3</assign>
   <assign name="COLOR_PORT" type="string">in4</assign>
   <assign name="DRIVE_SPEED_PERCENT">50</assign>
-  <!-- how long a pivot at DRIVE_SPEED_PERCENT takes for a quarter turn -->
-  <assign name="TURN_MS_PER_90_DEGREES">600</assign>
+  <!-- how long a pivot at DRIVE_SPEED_PERCENT takes per degree (630 ms a quarter turn) -->
+  <assign name="TURN_MS_PER_DEGREE">7</assign>
   <assign name="SEEING_DISTANCE_CM">20</assign>
+  <!-- messaging: queued messages, the largest payload accepted, the longest retry wait -->
+  <assign name="MQTT_QUEUE_LIMIT">32</assign>
+  <assign name="MQTT_PAYLOAD_LIMIT">1024</assign>
+  <assign name="MQTT_MAX_BACKOFF_S">30</assign>
+  <!-- colc sim: 43.2 mm wheels on a 159 mm track: a pivot at 50 % speed turns a
+       quarter turn in about 630 ms -->
+  <simulation>
+    <geometry wheel-diameter-mm="43.2" track-width-mm="159"/>
+  </simulation>
 </robot-configuration>

@@ -12,9 +12,16 @@
   <assign name="RIGHT_IR_RECEIVER_PIN">3</assign>
   <assign name="LED_PIN">8</assign>
   <assign name="IR_FREQUENCY_HZ">38000</assign>
+  <assign name="SERIAL_BAUD">115200</assign>
   <!-- servo calibration: 1500 us stops a wheel, +/-200 us is full speed -->
   <assign name="SERVO_STOP_US">1500</assign>
   <assign name="SERVO_SPEED_US">200</assign>
-  <!-- how long a full-speed pivot takes for a quarter turn -->
-  <assign name="TURN_MS_PER_90_DEGREES">600</assign>
+  <!-- how long a full-speed pivot takes per degree of turn (630 ms a quarter turn) -->
+  <assign name="TURN_MS_PER_DEGREE">7</assign>
+  <!-- colc sim: Parallax 66 mm wheels on a 106 mm track, 38 rpm at full speed: a
+       full-speed pivot turns a quarter turn in about 630 ms -->
+  <simulation>
+    <geometry wheel-diameter-mm="66" track-width-mm="106"/>
+    <servo-response full-speed-rpm="38"/>
+  </simulation>
 </robot-configuration>

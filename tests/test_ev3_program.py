@@ -2,7 +2,7 @@
 python-ev3dev2 on a fake brick (tests/fixtures/fake_ev3_sysfs.py).
 
 MyScript: when the touch sensor is pressed, back up for 500 ms and pivot left by 90
-degrees (600 ms with EV3_1's calibration); otherwise drive forward for 100 ms. The
+degrees (630 ms with EV3_1's calibration of 7 ms a degree); otherwise drive forward for 100 ms. The
 assertions are on what the library wrote to the motors' sysfs attributes, with the
 virtual time of each write: speed_sp and the run-forever/stop commands.
 """
@@ -85,21 +85,21 @@ def test_each_forward_step_is_run_forever_then_stop(brick, program):
 def test_pressed_touch_sensor_backs_up_then_pivots_left(brick, program):
     brick.set_value("in1", "value0", 1)
     program.loop()
-    assert brick.runs(LEFT) == approx_runs(Run(-SPEED, 0.0, 0.5), Run(-SPEED, 0.5, 1.1))
-    assert brick.runs(RIGHT) == approx_runs(Run(-SPEED, 0.0, 0.5), Run(SPEED, 0.5, 1.1))
-    assert brick.clock.now == pytest.approx(1.1)
+    assert brick.runs(LEFT) == approx_runs(Run(-SPEED, 0.0, 0.5), Run(-SPEED, 0.5, 1.13))
+    assert brick.runs(RIGHT) == approx_runs(Run(-SPEED, 0.0, 0.5), Run(SPEED, 0.5, 1.13))
+    assert brick.clock.now == pytest.approx(1.13)
 
 
 def test_sensor_is_read_again_on_every_loop(brick, program):
     program.loop()                              # released: forward until 0.1
     brick.set_value("in1", "value0", 1)
-    program.loop()                              # pressed: back 0.1-0.6, pivot 0.6-1.2
+    program.loop()                              # pressed: back 0.1-0.6, pivot 0.6-1.23
     brick.set_value("in1", "value0", 0)
-    program.loop()                              # released again: forward 1.2-1.3
+    program.loop()                              # released again: forward 1.23-1.33
     assert brick.runs(LEFT) == approx_runs(Run(SPEED, 0.0, 0.1), Run(-SPEED, 0.1, 0.6),
-                                           Run(-SPEED, 0.6, 1.2), Run(SPEED, 1.2, 1.3))
+                                           Run(-SPEED, 0.6, 1.23), Run(SPEED, 1.23, 1.33))
     assert brick.runs(RIGHT) == approx_runs(Run(SPEED, 0.0, 0.1), Run(-SPEED, 0.1, 0.6),
-                                            Run(SPEED, 0.6, 1.2), Run(SPEED, 1.2, 1.3))
+                                            Run(SPEED, 0.6, 1.23), Run(SPEED, 1.23, 1.33))
 
 
 def test_running_as_a_program_stops_the_motors_on_ctrl_c(brick, program_path):

@@ -33,8 +33,8 @@ def collisions():
 def test_names_colliding_with_target_or_robot_are_renamed(collisions):
     outputs, _ = collisions
     cpp, py, indent = outputs["arduino"], outputs["python_ev3"], outputs["indent"]
-    # Arduino builtin, a kind global, a helper of the kind
-    assert "int32_t delay_ = 1;" in cpp and "bool whiskerLeft_ = false;" in cpp
+    # an Arduino builtin, helpers of the kind
+    assert "int32_t delay_ = 1;" in cpp and "bool pressed_ = false;" in cpp
     assert "int32_t driveFor_(int32_t print, int32_t bump) {" in cpp
     assert "int32_t lambda = driveFor_(delay_, sleep);" in cpp
     # Python: an imported name, a builtin, a keyword, a builtin used as a parameter

@@ -12,8 +12,11 @@ ULTRASONIC_PORT = "in2"
 GYRO_PORT = "in3"
 COLOR_PORT = "in4"
 DRIVE_SPEED_PERCENT = 50
-TURN_MS_PER_90_DEGREES = 600
+TURN_MS_PER_DEGREE = 7
 SEEING_DISTANCE_CM = 20
+MQTT_QUEUE_LIMIT = 32
+MQTT_PAYLOAD_LIMIT = 1024
+MQTT_MAX_BACKOFF_S = 30
 
 # Robot kind LegoMindstormsEV3
 # Devices, opened on first use; sensor values as of the last ReadSensors().
@@ -49,7 +52,7 @@ def drive(left_percent, right_percent, ms):
 
 
 def turn_time(degrees):
-    return degrees * TURN_MS_PER_90_DEGREES / 90.0
+    return degrees * TURN_MS_PER_DEGREE
 
 
 def ReadSensors():

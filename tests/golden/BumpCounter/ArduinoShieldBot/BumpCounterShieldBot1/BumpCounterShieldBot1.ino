@@ -12,16 +12,10 @@ const int32_t RIGHT_IR_LED_PIN = 2;
 const int32_t RIGHT_IR_RECEIVER_PIN = 3;
 const int32_t LED_PIN = 8;
 const int32_t IR_FREQUENCY_HZ = 38000;
+const int32_t SERIAL_BAUD = 115200;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
-const int32_t TURN_MS_PER_90_DEGREES = 600;
-
-// Robot kind ArduinoShieldBot
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
-// Whisker state as of the last ReadSensors() (true = pressed).
-bool whiskerLeft = false;
-bool whiskerRight = false;
-#line 25 "BumpCounterShieldBot1.ino"
+const int32_t TURN_MS_PER_DEGREE = 7;
 
 void ReadSensors();
 bool Touching();
@@ -35,113 +29,121 @@ void LightOn();
 void LightOff();
 void Log(String text);
 
-#line 29 "<colc-library>/ArduinoShieldBot.xml"
-// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds:
-// one 20 ms frame is a pulse to each servo followed by the rest of the frame.
-void driveFor(int32_t leftUs, int32_t rightUs, int32_t ms) {
+#line 23 "<colc-library>/ArduinoShieldBot.xml"
+// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
+// one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
+// frame (measured with micros(): delayMicroseconds is exact only to 16383 us).
+void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     for (int32_t elapsed = 0; elapsed < ms; elapsed += 20) {
+        uint16_t frameStart = micros();
         digitalWrite(LEFT_SERVO_PIN, HIGH);
         delayMicroseconds(leftUs);
         digitalWrite(LEFT_SERVO_PIN, LOW);
         digitalWrite(RIGHT_SERVO_PIN, HIGH);
         delayMicroseconds(rightUs);
         digitalWrite(RIGHT_SERVO_PIN, LOW);
-        delay(20 - (leftUs + rightUs) / 1000);
+        while ((uint16_t)((uint16_t)micros() - frameStart) < 20000) {
+        }
     }
 }
-#line 53 "BumpCounterShieldBot1.ino"
+#line 50 "BumpCounterShieldBot1.ino"
 
-#line 45 "<colc-library>/ArduinoShieldBot.xml"
-// Pivot time for an angle, from the configuration's calibration.
-int32_t turnTime(int32_t degrees) {
-    return degrees * TURN_MS_PER_90_DEGREES / 90;
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
+// Serial costs flash and RAM, so it starts only in programs that use it.
+void serialStart() {
+    static bool started = false;
+    if (!started) {
+        Serial.begin(SERIAL_BAUD);
+        started = true;
+    }
 }
-#line 60 "BumpCounterShieldBot1.ino"
+#line 61 "BumpCounterShieldBot1.ino"
 
-// Read both whiskers; Touching*() report what was read here.
+#line 53 "<colc-library>/ArduinoShieldBot.xml"
+// A whisker closes its switch to ground when it touches something.
+bool pressed(uint8_t pin) {
+    return digitalRead(pin) == LOW;
+}
+#line 68 "BumpCounterShieldBot1.ino"
+
+// Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 67 "<colc-library>/ArduinoShieldBot.xml"
-    whiskerLeft = digitalRead(LEFT_WHISKER_PIN) == LOW;
-    whiskerRight = digitalRead(RIGHT_WHISKER_PIN) == LOW;
-#line 67 "BumpCounterShieldBot1.ino"
+#line 74 "<colc-library>/ArduinoShieldBot.xml"
+
+#line 74 "BumpCounterShieldBot1.ino"
 }
 
-// True when either whisker was pressed at the last ReadSensors().
+// True when either whisker is pressed.
 bool Touching() {
-#line 74 "<colc-library>/ArduinoShieldBot.xml"
-    return whiskerLeft || whiskerRight;
-#line 74 "BumpCounterShieldBot1.ino"
+#line 79 "<colc-library>/ArduinoShieldBot.xml"
+    return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
+#line 81 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 122 "<colc-library>/ArduinoShieldBot.xml"
+#line 127 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 81 "BumpCounterShieldBot1.ino"
+#line 88 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 128 "<colc-library>/ArduinoShieldBot.xml"
+#line 133 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 88 "BumpCounterShieldBot1.ino"
+#line 95 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 134 "<colc-library>/ArduinoShieldBot.xml"
-    driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, turnTime(degrees));
-#line 95 "BumpCounterShieldBot1.ino"
+#line 139 "<colc-library>/ArduinoShieldBot.xml"
+    driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
+#line 102 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 140 "<colc-library>/ArduinoShieldBot.xml"
-    driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, turnTime(degrees));
-#line 102 "BumpCounterShieldBot1.ino"
+#line 145 "<colc-library>/ArduinoShieldBot.xml"
+    driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
+#line 109 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 146 "<colc-library>/ArduinoShieldBot.xml"
+#line 151 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 109 "BumpCounterShieldBot1.ino"
+#line 116 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 152 "<colc-library>/ArduinoShieldBot.xml"
+#line 157 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 116 "BumpCounterShieldBot1.ino"
+#line 123 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 158 "<colc-library>/ArduinoShieldBot.xml"
+#line 163 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 124 "BumpCounterShieldBot1.ino"
+#line 131 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 166 "<colc-library>/ArduinoShieldBot.xml"
+#line 171 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 132 "BumpCounterShieldBot1.ino"
+#line 139 "BumpCounterShieldBot1.ino"
 }
 
-// Send a line of text over the USB serial port (9600 baud).
+// Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(String text) {
-#line 175 "<colc-library>/ArduinoShieldBot.xml"
-    // Serial costs flash and RAM, so it starts only in programs that log.
-    static bool serialStarted = false;
-    if (!serialStarted) {
-        Serial.begin(9600);
-        serialStarted = true;
-    }
+#line 180 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
     Serial.println(text);
-#line 145 "BumpCounterShieldBot1.ino"
+#line 147 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -149,12 +151,12 @@ int32_t bumps = 0;
 bool turnLeftNext = true;
 
 void setup() {
-#line 22 "<colc-library>/ArduinoShieldBot.xml"
+#line 16 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 158 "BumpCounterShieldBot1.ino"
+#line 160 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

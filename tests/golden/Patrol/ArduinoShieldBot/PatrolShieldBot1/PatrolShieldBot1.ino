@@ -12,16 +12,10 @@ const int32_t RIGHT_IR_LED_PIN = 2;
 const int32_t RIGHT_IR_RECEIVER_PIN = 3;
 const int32_t LED_PIN = 8;
 const int32_t IR_FREQUENCY_HZ = 38000;
+const int32_t SERIAL_BAUD = 115200;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
-const int32_t TURN_MS_PER_90_DEGREES = 600;
-
-// Robot kind ArduinoShieldBot
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
-// Whisker state as of the last ReadSensors() (true = pressed).
-bool whiskerLeft = false;
-bool whiskerRight = false;
-#line 25 "PatrolShieldBot1.ino"
+const int32_t TURN_MS_PER_DEGREE = 7;
 
 void ReadSensors();
 bool Touching();
@@ -33,30 +27,33 @@ void TurnRight(int32_t degrees);
 bool zigzag(int32_t legs, int32_t legTime);
 int32_t turnFor(int32_t leg);
 
-#line 29 "<colc-library>/ArduinoShieldBot.xml"
-// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds:
-// one 20 ms frame is a pulse to each servo followed by the rest of the frame.
-void driveFor(int32_t leftUs, int32_t rightUs, int32_t ms) {
+#line 23 "<colc-library>/ArduinoShieldBot.xml"
+// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
+// one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
+// frame (measured with micros(): delayMicroseconds is exact only to 16383 us).
+void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     for (int32_t elapsed = 0; elapsed < ms; elapsed += 20) {
+        uint16_t frameStart = micros();
         digitalWrite(LEFT_SERVO_PIN, HIGH);
         delayMicroseconds(leftUs);
         digitalWrite(LEFT_SERVO_PIN, LOW);
         digitalWrite(RIGHT_SERVO_PIN, HIGH);
         delayMicroseconds(rightUs);
         digitalWrite(RIGHT_SERVO_PIN, LOW);
-        delay(20 - (leftUs + rightUs) / 1000);
+        while ((uint16_t)((uint16_t)micros() - frameStart) < 20000) {
+        }
     }
 }
-#line 51 "PatrolShieldBot1.ino"
+#line 48 "PatrolShieldBot1.ino"
 
-#line 45 "<colc-library>/ArduinoShieldBot.xml"
-// Pivot time for an angle, from the configuration's calibration.
-int32_t turnTime(int32_t degrees) {
-    return degrees * TURN_MS_PER_90_DEGREES / 90;
+#line 53 "<colc-library>/ArduinoShieldBot.xml"
+// A whisker closes its switch to ground when it touches something.
+bool pressed(uint8_t pin) {
+    return digitalRead(pin) == LOW;
 }
-#line 58 "PatrolShieldBot1.ino"
+#line 55 "PatrolShieldBot1.ino"
 
-#line 52 "<colc-library>/ArduinoShieldBot.xml"
+#line 60 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -67,69 +64,68 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 71 "PatrolShieldBot1.ino"
+#line 68 "PatrolShieldBot1.ino"
 
-// Read both whiskers; Touching*() report what was read here.
+// Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 67 "<colc-library>/ArduinoShieldBot.xml"
-    whiskerLeft = digitalRead(LEFT_WHISKER_PIN) == LOW;
-    whiskerRight = digitalRead(RIGHT_WHISKER_PIN) == LOW;
-#line 78 "PatrolShieldBot1.ino"
+#line 74 "<colc-library>/ArduinoShieldBot.xml"
+
+#line 74 "PatrolShieldBot1.ino"
 }
 
-// True when either whisker was pressed at the last ReadSensors().
+// True when either whisker is pressed.
 bool Touching() {
-#line 74 "<colc-library>/ArduinoShieldBot.xml"
-    return whiskerLeft || whiskerRight;
-#line 85 "PatrolShieldBot1.ino"
+#line 79 "<colc-library>/ArduinoShieldBot.xml"
+    return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
+#line 81 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 95 "<colc-library>/ArduinoShieldBot.xml"
+#line 100 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 93 "PatrolShieldBot1.ino"
+#line 89 "PatrolShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 122 "<colc-library>/ArduinoShieldBot.xml"
+#line 127 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 100 "PatrolShieldBot1.ino"
+#line 96 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 128 "<colc-library>/ArduinoShieldBot.xml"
+#line 133 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 107 "PatrolShieldBot1.ino"
+#line 103 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 134 "<colc-library>/ArduinoShieldBot.xml"
-    driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, turnTime(degrees));
-#line 114 "PatrolShieldBot1.ino"
+#line 139 "<colc-library>/ArduinoShieldBot.xml"
+    driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
+#line 110 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 140 "<colc-library>/ArduinoShieldBot.xml"
-    driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, turnTime(degrees));
-#line 121 "PatrolShieldBot1.ino"
+#line 145 "<colc-library>/ArduinoShieldBot.xml"
+    driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
+#line 117 "PatrolShieldBot1.ino"
 }
 
 // Script Patrol
 int32_t side = 0;
 
 void setup() {
-#line 22 "<colc-library>/ArduinoShieldBot.xml"
+#line 16 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 133 "PatrolShieldBot1.ino"
+#line 129 "PatrolShieldBot1.ino"
 }
 
 void loop() {
