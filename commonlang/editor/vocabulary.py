@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 from commonlang import expressions
 
@@ -111,7 +111,7 @@ def _operators():
     return operators
 
 
-@lru_cache(maxsize=None)
+@cache
 def vocabulary() -> Vocabulary:
     """The vocabulary of the grammar the compiler parses with (computed once)."""
     from commonlang.parser import metamodel

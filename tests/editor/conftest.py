@@ -39,7 +39,7 @@ def _node_modules() -> Path:
         staging = Path(tempfile.mkdtemp(prefix="textmate-", dir=cache.parent))
         (staging / "package.json").write_bytes(manifest)
         done = subprocess.run([npm, "install", "--no-audit", "--no-fund", "--no-package-lock"],
-                              cwd=staging, capture_output=True, text=True, timeout=300)
+                              cwd=staging, check=False, capture_output=True, text=True, timeout=300)
         if done.returncode != 0:
             pytest.fail(f"npm install of vscode-textmate failed:\n{done.stderr}")
         try:
@@ -71,7 +71,7 @@ def tokenize(node_modules, grammar_file):
     def run(documents):
         done = subprocess.run(["node", str(HERE / "tokenize.js"), str(node_modules),
                                str(grammar_file)], input=json.dumps(documents),
-                              capture_output=True, text=True, timeout=60)
+                              check=False, capture_output=True, text=True, timeout=60)
         assert done.returncode == 0, done.stderr
         result = json.loads(done.stdout)
         return {name: [[(t["text"], t["scopes"]) for t in line] for line in lines]
@@ -102,12 +102,19 @@ class LspSession:
         if colc is None:
             pytest.fail("the colc command is not installed (pip install .)")
         self.run(self.client.start_io(colc, "lsp", "--stdio", env=env, cwd=str(cwd)))
+        # the client never reads the server's stderr; a full pipe would block the server
+        self.stderr_lines = []
+        self.drain = self.loop.create_task(self._drain(self.client._server.stderr))
         capabilities = types.ClientCapabilities(
             general=types.GeneralClientCapabilities(
                 position_encodings=[types.PositionEncodingKind.Utf16]))
         self.run(self.client.initialize_async(types.InitializeParams(
             capabilities=capabilities, process_id=os.getpid(), root_uri=None)))
         self.client.initialized(types.InitializedParams())
+
+    async def _drain(self, stream):
+        while line := await stream.readline():
+            self.stderr_lines.append(line.decode("utf-8", "replace"))
 
     def run(self, coroutine, timeout=20):
         return self.loop.run_until_complete(asyncio.wait_for(coroutine, timeout))
@@ -124,7 +131,8 @@ class LspSession:
                 if got is not None and got.version == version:
                     return got.diagnostics
                 if not self.alive:
-                    raise AssertionError("the language server died")
+                    raise AssertionError("the language server died:\n"
+                                         + "".join(self.stderr_lines[-40:]))
                 await asyncio.sleep(0.005)
         return self.run(wait(), timeout)
 
@@ -154,8 +162,8 @@ class LspSession:
 
     def _where(self, uri, line, character):
         t = self.types
-        return dict(text_document=t.TextDocumentIdentifier(uri=uri),
-                    position=t.Position(line=line, character=character))
+        return {"text_document": t.TextDocumentIdentifier(uri=uri),
+                "position": t.Position(line=line, character=character)}
 
     def hover(self, uri, line, character):
         return self.run(self.client.text_document_hover_async(
@@ -181,6 +189,7 @@ class LspSession:
                 self.run(self.client.shutdown_async(None), timeout=10)
                 self.client.exit(None)
             self.run(self.client.stop(), timeout=10)
+            self.run(self.drain, timeout=10)
         finally:
             self.loop.close()
 

@@ -1,0 +1,89 @@
+"""Checking the text of an editor buffer, which may be unsaved, like `colc check` does.
+
+`compile_file` reads its input from disk; an editor has the text in memory, so this
+module runs the same front stages on a `SourceFile` built from that text: parse,
+check, resolve the target pairs (robot files are looked up relative to the
+document's folder, as for a build), check signatures, and — when that found no
+error — lower every target pair, which is where the "metamethod not implemented by
+robot kind ..." warnings come from. The result keeps the syntax tree and the robots
+so hovers, completion and go-to-definition can use them.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field, replace
+
+from commonlang import targets
+from commonlang.checker import check
+from commonlang.diagnostics import CompileError, Reporter
+from commonlang.lower import lower
+from commonlang.parser import parse
+from commonlang.robot_files import search_path
+from commonlang.robot_lookup import check_signatures, resolve
+from commonlang.source import SourceFile
+
+
+@dataclass
+class Analysis:
+    """What colc knows about one version of one document."""
+
+    path: str
+    source: SourceFile
+    diagnostics: list                     # every error and warning, sorted by position
+    program: object = None                # syntax.Program; None when the text does not parse
+    checked: object = None                # checker.CheckedProgram
+    robots: dict = field(default_factory=dict)   # (kind, config) -> robots.Robot
+    folders: list = field(default_factory=list)  # where robot files were looked up
+
+    @property
+    def parsed(self) -> bool:
+        return self.program is not None
+
+
+def _sorted(diagnostics):
+    return sorted(diagnostics, key=lambda d: (d.file, d.line, d.col))
+
+
+def source_for(path, text) -> SourceFile:
+    """The SourceFile of editor text, with the same newline handling as read_source."""
+    return SourceFile(str(path), text.removeprefix("\ufeff").replace("\r\n", "\n"))
+
+
+def analyse(path, text, config_paths=(), environ=None) -> Analysis:
+    """Check `text` as if it were the content of the file `path`.
+
+    Returns every diagnostic `compile_file` would report for that content (without
+    --strict and --target); raises only on a bug in the compiler itself.
+    """
+    source = source_for(path, text)
+    try:
+        program = parse(source if source.text else source_for(path, " "))
+    except CompileError as exc:
+        diagnostics = exc.diagnostics
+        if not source.text:
+            # textX reads the file from disk when handed an empty string, so an empty
+            # buffer is parsed as one blank; its error belongs at 1:1 of the empty text
+            diagnostics = [replace(d, line=1, col=1) for d in diagnostics]
+        return Analysis(str(path), source, _sorted(diagnostics))
+    reporter = Reporter()
+    checked = check(program, reporter)
+    folders = search_path(path, config_paths, environ)
+    robots = resolve(program, folders, reporter, targets.available())
+    check_signatures(program, robots, reporter)
+    if not reporter.errors:
+        _lower_all(checked, robots, reporter, str(path))
+    return Analysis(str(path), source, _sorted(reporter.diagnostics), program, checked,
+                    robots, folders)
+
+
+def _lower_all(checked, robots, reporter, path):
+    """Lower each target pair only for its warnings; the programs are not kept."""
+    display_name = os.path.basename(path)
+    for checked_script in checked.scripts:
+        for pair in checked_script.script.targets:
+            robot = robots.get((pair.kind, pair.config))
+            if robot is None:
+                continue
+            target = targets.load(robot.kind.target)
+            lower(checked, checked_script, robot, target, reporter, display_name)

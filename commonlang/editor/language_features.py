@@ -1,0 +1,200 @@
+"""What the language server answers, as plain data: hover text, completion items,
+definition locations. language_server.py only turns these into LSP messages.
+
+Hover on a metamethod shows its declared signature, the `<doc>` of each robot kind
+the script targets, and which of the script's target pairs implement it (a call is
+left out of, or evaluates to a default on, the others: LANGUAGE.md §5).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from commonlang import syntax as s
+from commonlang.editor.vocabulary import vocabulary
+from commonlang.lower import DEFAULT_TEXT
+
+
+@dataclass(frozen=True)
+class Location:
+    """A place in some file: 1-based line and column, length in characters."""
+
+    file: str
+    line: int
+    col: int
+    length: int = 0
+
+
+@dataclass(frozen=True)
+class CompletionItem:
+    label: str
+    kind: str                 # 'metamethod', 'method', 'variable', 'keyword', 'type', 'literal'
+    detail: str = ""
+    documentation: str = ""   # markdown
+    snippet: str = ""         # insert text with ${n:...} placeholders, when not the label
+
+
+def _code(text):
+    return f"```commonlang\n{text}\n```"
+
+
+def declared_signature(decl) -> str:
+    """`meta void MoveForward(int time)` / `int twice(int n)` as written."""
+    params = ", ".join(f"{p.type} {p.name}" for p in decl.params)
+    if isinstance(decl, s.MetamethodDecl):
+        return f"meta {decl.return_type} {decl.name}({params})"
+    return f"{decl.return_type} {decl.name}({params})"
+
+
+def _pairs_for(program, script):
+    """The target pairs that matter at a place: its script's, or every script's."""
+    scripts = [script] if script is not None else program.scripts
+    pairs = []
+    for sc in scripts:
+        for pair in sc.targets:
+            if (pair.kind, pair.config) not in pairs:
+                pairs.append((pair.kind, pair.config))
+    return pairs
+
+
+def metamethod_hover(meta, script, analysis) -> str:
+    """Markdown for a metamethod: signature, docs per robot kind, who implements it."""
+    parts = [_code(declared_signature(meta))]
+    pairs = _pairs_for(analysis.program, script)
+    docs, implemented, missing, unknown, seen_kinds = [], [], [], [], set()
+    for kind, config in pairs:
+        robot = analysis.robots.get((kind, config))
+        if robot is None:
+            unknown.append(f"({kind}, {config})")
+            continue
+        impl = robot.kind.metamethods.get(meta.name)
+        if impl is None:
+            missing.append(f"({kind}, {config})")
+            continue
+        implemented.append(f"({kind}, {config})")
+        if kind not in seen_kinds:
+            seen_kinds.add(kind)
+            docs.append(f"**{kind}**: {impl.doc}" if impl.doc else f"**{kind}**: (no doc)")
+    if docs:
+        parts.append("\n\n".join(docs))
+    who = []
+    if implemented:
+        who.append(f"Implemented by {', '.join(implemented)}.")
+    if missing:
+        if meta.return_type == s.VOID:
+            effect = "a call is left out there"
+        else:
+            effect = f"a call evaluates to {DEFAULT_TEXT[meta.return_type]} there"
+        who.append(f"Not implemented by {', '.join(missing)}: {effect}.")
+    if unknown:
+        who.append(f"Robot files not found or invalid for {', '.join(unknown)}.")
+    if not pairs:
+        who.append("No script of this file targets a robot yet.")
+    parts.append("  \n".join(who))
+    return "\n\n".join(parts)
+
+
+def _variable_hover(variable) -> str:
+    where = {"global": f"global variable of script {variable.script.name}",
+             "parameter": f"parameter of {variable.method.name if variable.method else '?'}",
+             "local": f"local variable of {variable.method.name if variable.method else '?'}"}
+    return _code(f"{variable.type} {variable.name}") + f"\n\n{where[variable.role]}"
+
+
+def _pair_hover(occ, analysis) -> str:
+    pair = occ.target
+    robot = analysis.robots.get((pair.kind, pair.config))
+    if robot is None:
+        return f"robot {'kind' if occ.kind == 'robot-kind' else 'configuration'} " \
+               f"**{occ.name}**: its file was not found or is invalid"
+    if occ.kind == "robot-kind":
+        kind = robot.kind
+        return f"robot kind **{kind.name}** (target `{kind.target}`)\n\n{kind.doc}\n\n" \
+               f"`{kind.file}`"
+    config = robot.config
+    return f"robot configuration **{config.name}** of {config.kind}\n\n{config.doc}\n\n" \
+           f"`{config.file}`"
+
+
+def hover(index, analysis, line, col):
+    """Markdown for the name at (line, col), or None."""
+    occ = index.occurrence_at(line, col)
+    if occ is None or occ.target is None:
+        return None
+    if occ.kind == "metamethod":
+        return metamethod_hover(occ.target, occ.script, analysis)
+    if occ.kind == "method":
+        return _code(declared_signature(occ.target)) + \
+            f"\n\nmethod of script {occ.script.name if occ.script else '?'}"
+    if occ.kind == "variable":
+        return _variable_hover(occ.target)
+    if occ.kind in ("robot-kind", "robot-configuration"):
+        return _pair_hover(occ, analysis)
+    if occ.kind == "script":
+        targets = ", ".join(f"({p.kind}, {p.config})" for p in occ.target.targets)
+        return f"script **{occ.name}**, targets {targets}"
+    return None
+
+
+def definition(index, analysis, line, col) -> list:
+    """Where the name at (line, col) is declared. A metamethod is declared in
+    metamethodscollection and implemented in robot kind files: all are returned."""
+    occ = index.occurrence_at(line, col)
+    if occ is None or occ.target is None:
+        return []
+    path = analysis.path
+    target = occ.target
+    if occ.kind == "variable":
+        return [Location(path, target.line, target.col, len(target.name))]
+    if occ.kind == "method":
+        return [Location(path, target.line, target.name_col, len(target.name))]
+    if occ.kind == "metamethod":
+        found = [Location(path, target.line, target.name_col, len(target.name))]
+        for kind, config in _pairs_for(analysis.program, occ.script):
+            robot = analysis.robots.get((kind, config))
+            impl = robot.kind.metamethods.get(target.name) if robot else None
+            if impl is not None:
+                where = Location(impl.file, impl.line, 1)
+                if where not in found:
+                    found.append(where)
+        return found
+    if occ.kind in ("robot-kind", "robot-configuration"):
+        robot = analysis.robots.get((target.kind, target.config))
+        if robot is None:
+            return []
+        item = robot.kind if occ.kind == "robot-kind" else robot.config
+        return [Location(item.file, getattr(item, "line", 1) or 1, 1)]
+    return []
+
+
+def _call_snippet(decl):
+    args = ", ".join(f"${{{i}:{p.name}}}" for i, p in enumerate(decl.params, 1))
+    return f"{decl.name}({args})"
+
+
+def completions(index, analysis, line, col) -> list:
+    """What may be typed at (line, col): in a method body the metamethods, the
+    script's methods and the variables in scope; everywhere the keywords and types."""
+    items = []
+    script = index.script_at(line, col) if index is not None else None
+    in_body = index is not None and index.method_at(line, col) is not None
+    if in_body:
+        for meta in index.metamethods.values():
+            items.append(CompletionItem(meta.name, "metamethod", declared_signature(meta),
+                                        metamethod_hover(meta, script, analysis),
+                                        _call_snippet(meta)))
+        for method in index.methods_of(script):
+            items.append(CompletionItem(method.name, "method", declared_signature(method),
+                                        snippet=_call_snippet(method)))
+        for variable in index.variables_at(line, col):
+            items.append(CompletionItem(variable.name, "variable",
+                                        f"{variable.type} {variable.name} ({variable.role})"))
+    v = vocabulary()
+    for word in v.keywords:
+        items.append(CompletionItem(word, "keyword"))
+    for word in v.types:
+        items.append(CompletionItem(word, "type"))
+    if in_body:
+        for word in v.booleans:
+            items.append(CompletionItem(word, "literal", "boolean"))
+    return items
