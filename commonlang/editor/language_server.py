@@ -87,7 +87,8 @@ class CommonLangServer(LanguageServer):
         super().__init__("colc", __version__)
         self.config_paths = list(config_paths)
         self.documents: dict = {}                 # uri -> DocumentState
-        self.foreign: dict = {}                   # foreign uri -> {document uri: [Diagnostic]}
+        # robot file uri -> {document uri: (file, [Diagnostic])}
+        self.foreign: dict = {}
 
     # ----- positions -------------------------------------------------------------
 
