@@ -10,33 +10,16 @@ and folds constant int arithmetic.
 
 from __future__ import annotations
 
-import re
-
 from commonlang import ir
 from commonlang import syntax as s
 from commonlang.constants import try_evaluate
+from commonlang.native_names import defined_names, identifiers
 from commonlang.parameters import value_of
 from commonlang.robots import Import
 from commonlang.syntax import BOOLEAN, INT, STRING
 
 DEFAULTS = {INT: 0, BOOLEAN: False, STRING: ""}
 DEFAULT_TEXT = {INT: "0", BOOLEAN: "false", STRING: '""'}
-_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-# comments and string literals of C++ and Python: their words define no names
-_NOT_CODE = re.compile(r'//[^\n]*|/\*.*?\*/|#[^\n]*|"""(?:.|\n)*?"""|\'\'\'(?:.|\n)*?\'\'\''
-                       r'|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\'', re.S)
-
-
-def identifiers(text: str) -> set:
-    """Every identifier of a piece of native code outside comments and strings.
-
-    A safe over-estimate of the names it defines or uses (`#include` and
-    `#define` lines count as comments here; their names come from the robot
-    file's <import> and <assign> elements instead).
-    """
-    return set(_IDENTIFIER.findall(_NOT_CODE.sub(" ", text or "")))
-
-
 def fresh(name, taken):
     """`name`, or the first of name_, name_2, name_3, ... not in `taken`."""
     if name not in taken:
@@ -129,7 +112,8 @@ class Lowering:
                         self._scan_calls(item)
 
     def _reachable_helpers(self, metamethods):
-        """The helpers emitted native code mentions (transitively); also records
+        """The helpers whose name, or a name they define, emitted native code
+        mentions (transitively); also records
         in self.mentioned every name the emitted native code uses."""
         kind = self.robot.kind
         mentioned = set()
@@ -144,7 +128,8 @@ class Lowering:
         while changed:
             changed = False
             for helper in self.robot.helpers:
-                if helper.name not in reached and helper.name in mentioned:
+                provides = {helper.name} | defined_names(helper.code.text, self.target.language)
+                if helper.name not in reached and provides & mentioned:
                     reached.add(helper.name)
                     mentioned |= identifiers(helper.code.text)
                     changed = True

@@ -49,6 +49,148 @@
     }
   ]]></helper>
 
+  <helper name="bridge"><![CDATA[
+    // Messaging through `colc bridge`, which relays between this serial line and an
+    // MQTT broker (docs/mqtt.md describes the line protocol). Buffers are fixed:
+    // the Uno has 2 KB of RAM. Lines that do not start with "@mqtt " are not for
+    // the board; the bridge shows the board's own such lines (Log) as its output.
+    char bridgeTopics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
+    uint8_t bridgeTopicCount = 0;
+    char bridgeQueue[MQTT_QUEUE_LIMIT][MQTT_PAYLOAD_LIMIT + 1];
+    uint8_t bridgeQueued = 0;
+    char bridgeLine[MQTT_LINE_LIMIT + 1];
+    uint8_t bridgeLineLength = 0;
+    bool bridgeOverflow = false;
+    bool bridgeUp = false;
+    bool bridgeHelloSent = false;
+    uint32_t bridgeHelloAt = 0;
+
+    // '\\', newline and CR are escaped everywhere, a space also in topics (it ends the field).
+    void bridgeWriteEscaped(const char *text, bool topic) {
+        for (; *text; text++) {
+            char c = *text;
+            if (c == '\\') {
+                Serial.print(F("\\\\"));
+            } else if (c == '\n') {
+                Serial.print(F("\\n"));
+            } else if (c == '\r') {
+                Serial.print(F("\\r"));
+            } else if (c == ' ' && topic) {
+                Serial.print(F("\\s"));
+            } else {
+                Serial.write(c);
+            }
+        }
+    }
+
+    void bridgeSend(const __FlashStringHelper *verb, const char *topic, const char *payload) {
+        Serial.print(F("@mqtt "));
+        Serial.print(verb);
+        if (topic) {
+            Serial.write(' ');
+            bridgeWriteEscaped(topic, true);
+        }
+        if (payload) {
+            Serial.write(' ');
+            bridgeWriteEscaped(payload, false);
+        }
+        Serial.write('\n');
+    }
+
+    // Undo the escapes in place; false for a malformed field.
+    bool bridgeUnescape(char *text) {
+        char *out = text;
+        for (char *in = text; *in; in++) {
+            if (*in != '\\') {
+                *out++ = *in;
+                continue;
+            }
+            in++;
+            if (*in == '\\') {
+                *out++ = '\\';
+            } else if (*in == 'n') {
+                *out++ = '\n';
+            } else if (*in == 'r') {
+                *out++ = '\r';
+            } else if (*in == 's') {
+                *out++ = ' ';
+            } else {
+                return false;
+            }
+        }
+        *out = '\0';
+        return true;
+    }
+
+    // The bridge forwards only what the broker sent for the board's subscriptions;
+    // a message for a topic the board never subscribed to is ignored.
+    bool bridgeWants(const char *topic) {
+        for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+            const char *mine = bridgeTopics[i];
+            if (strcmp(mine, topic) == 0 || strchr(mine, '#') || strchr(mine, '+')) {
+                return true;
+            }
+        }
+        return false;
+    }
+
+    void bridgeEnqueue(const char *payload) {
+        if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
+            return;
+        }
+        if (bridgeQueued == MQTT_QUEUE_LIMIT) {  // full: the oldest message goes
+            memmove(bridgeQueue[0], bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
+            bridgeQueued--;
+        }
+        strcpy(bridgeQueue[bridgeQueued++], payload);
+    }
+
+    void bridgeHandle(char *line) {
+        if (strncmp(line, "@mqtt ", 6) != 0) {
+            return;
+        }
+        char *verb = line + 6;
+        if (strcmp(verb, "up") == 0) {
+            bridgeUp = true;
+            for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+                bridgeSend(F("sub"), bridgeTopics[i], 0);
+            }
+        } else if (strcmp(verb, "down") == 0) {
+            bridgeUp = false;
+        } else if (strncmp(verb, "msg ", 4) == 0) {
+            char *topic = verb + 4;
+            char *payload = strchr(topic, ' ');
+            if (!payload) {
+                return;
+            }
+            *payload++ = '\0';
+            if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
+                bridgeEnqueue(payload);
+            }
+        }
+    }
+
+    void bridgePoll() {
+        while (Serial.available() > 0) {
+            char c = Serial.read();
+            if (c == '\n') {
+                if (!bridgeOverflow) {
+                    bridgeLine[bridgeLineLength] = '\0';
+                    bridgeHandle(bridgeLine);
+                }
+                bridgeLineLength = 0;
+                bridgeOverflow = false;
+            } else if (c != '\r') {
+                if (bridgeLineLength < MQTT_LINE_LIMIT) {
+                    bridgeLine[bridgeLineLength++] = c;
+                } else {
+                    bridgeOverflow = true;  // too long for the board: the line is dropped
+                }
+            }
+        }
+    }
+  ]]></helper>
+
   <helper name="pressed"><![CDATA[
     // A whisker closes its switch to ground when it touches something.
     bool pressed(uint8_t pin) {
@@ -170,6 +312,69 @@
     <body><![CDATA[
       pinMode(LED_PIN, OUTPUT);
       digitalWrite(LED_PIN, LOW);
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="StartConnection">
+    <doc>Say hello to colc bridge until it answers (the board then sends its subscriptions again) and handle incoming lines; call it on every loop.</doc>
+    <body><![CDATA[
+      serialStart();
+      if (!bridgeUp && (!bridgeHelloSent || millis() - bridgeHelloAt >= 1000)) {
+          bridgeSend(F("hello"), 0, 0);
+          bridgeHelloSent = true;
+          bridgeHelloAt = millis();
+      }
+      bridgePoll();
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="Subscribe">
+    <doc>Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).</doc>
+    <param name="topic" type="string"/>
+    <body><![CDATA[
+      serialStart();
+      if (topic.length() > MQTT_TOPIC_LIMIT) {
+          return;
+      }
+      for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+          if (topic == bridgeTopics[i]) {
+              return;
+          }
+      }
+      if (bridgeTopicCount == MQTT_TOPICS) {
+          return;
+      }
+      strcpy(bridgeTopics[bridgeTopicCount++], topic.c_str());
+      if (bridgeUp) {
+          bridgeSend(F("sub"), topic.c_str(), 0);
+      }
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="Publish">
+    <doc>Publish message on topic through colc bridge (dropped while the bridge has no broker).</doc>
+    <param name="topic" type="string"/>
+    <param name="message" type="string"/>
+    <body><![CDATA[
+      if (bridgeUp) {
+          bridgeSend(F("pub"), topic.c_str(), message.c_str());
+      }
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="ReceivedMessage" returns="boolean">
+    <doc>True when message has arrived on a subscribed topic; takes exactly one such message from the queue.</doc>
+    <param name="message" type="string"/>
+    <body><![CDATA[
+      bridgePoll();
+      for (uint8_t i = 0; i < bridgeQueued; i++) {
+          if (message == bridgeQueue[i]) {
+              memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+              bridgeQueued--;
+              return true;
+          }
+      }
+      return false;
     ]]></body>
   </metamethod>
 

@@ -13,6 +13,12 @@
   <assign name="LED_PIN">8</assign>
   <assign name="IR_FREQUENCY_HZ">38000</assign>
   <assign name="SERIAL_BAUD">115200</assign>
+  <!-- messaging through colc bridge: limits that fit the Uno's 2 KB of RAM -->
+  <assign name="MQTT_TOPICS">4</assign>
+  <assign name="MQTT_TOPIC_LIMIT">31</assign>
+  <assign name="MQTT_QUEUE_LIMIT">4</assign>
+  <assign name="MQTT_PAYLOAD_LIMIT">32</assign>
+  <assign name="MQTT_LINE_LIMIT">96</assign>
   <!-- servo calibration: 1500 us stops a wheel, +/-200 us is full speed -->
   <assign name="SERVO_STOP_US">1500</assign>
   <assign name="SERVO_SPEED_US">200</assign>

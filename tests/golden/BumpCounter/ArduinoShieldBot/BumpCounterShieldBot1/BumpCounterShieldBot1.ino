@@ -13,6 +13,11 @@ const int32_t RIGHT_IR_RECEIVER_PIN = 3;
 const int32_t LED_PIN = 8;
 const int32_t IR_FREQUENCY_HZ = 38000;
 const int32_t SERIAL_BAUD = 115200;
+const int32_t MQTT_TOPICS = 4;
+const int32_t MQTT_TOPIC_LIMIT = 31;
+const int32_t MQTT_QUEUE_LIMIT = 4;
+const int32_t MQTT_PAYLOAD_LIMIT = 32;
+const int32_t MQTT_LINE_LIMIT = 96;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -46,7 +51,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 50 "BumpCounterShieldBot1.ino"
+#line 55 "BumpCounterShieldBot1.ino"
 
 #line 42 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -57,93 +62,93 @@ void serialStart() {
         started = true;
     }
 }
-#line 61 "BumpCounterShieldBot1.ino"
+#line 66 "BumpCounterShieldBot1.ino"
 
-#line 53 "<colc-library>/ArduinoShieldBot.xml"
+#line 195 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 68 "BumpCounterShieldBot1.ino"
+#line 73 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 74 "<colc-library>/ArduinoShieldBot.xml"
+#line 216 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 74 "BumpCounterShieldBot1.ino"
+#line 79 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 79 "<colc-library>/ArduinoShieldBot.xml"
+#line 221 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 81 "BumpCounterShieldBot1.ino"
+#line 86 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 127 "<colc-library>/ArduinoShieldBot.xml"
+#line 269 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 88 "BumpCounterShieldBot1.ino"
+#line 93 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 133 "<colc-library>/ArduinoShieldBot.xml"
+#line 275 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 95 "BumpCounterShieldBot1.ino"
+#line 100 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 139 "<colc-library>/ArduinoShieldBot.xml"
+#line 281 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 102 "BumpCounterShieldBot1.ino"
+#line 107 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 145 "<colc-library>/ArduinoShieldBot.xml"
+#line 287 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 109 "BumpCounterShieldBot1.ino"
+#line 114 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 151 "<colc-library>/ArduinoShieldBot.xml"
+#line 293 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 116 "BumpCounterShieldBot1.ino"
+#line 121 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 157 "<colc-library>/ArduinoShieldBot.xml"
+#line 299 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 123 "BumpCounterShieldBot1.ino"
+#line 128 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 163 "<colc-library>/ArduinoShieldBot.xml"
+#line 305 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 131 "BumpCounterShieldBot1.ino"
+#line 136 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 171 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 139 "BumpCounterShieldBot1.ino"
+#line 144 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(String text) {
-#line 180 "<colc-library>/ArduinoShieldBot.xml"
+#line 385 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
-#line 147 "BumpCounterShieldBot1.ino"
+#line 152 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -156,7 +161,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 160 "BumpCounterShieldBot1.ino"
+#line 165 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

@@ -13,10 +13,19 @@ const int32_t RIGHT_IR_RECEIVER_PIN = 3;
 const int32_t LED_PIN = 8;
 const int32_t IR_FREQUENCY_HZ = 38000;
 const int32_t SERIAL_BAUD = 115200;
+const int32_t MQTT_TOPICS = 4;
+const int32_t MQTT_TOPIC_LIMIT = 31;
+const int32_t MQTT_QUEUE_LIMIT = 4;
+const int32_t MQTT_PAYLOAD_LIMIT = 32;
+const int32_t MQTT_LINE_LIMIT = 96;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
 
+void StartConnection();
+void Subscribe(String topic);
+void Publish(String topic, String message);
+bool ReceivedMessage(String message);
 void MoveForward(int32_t time);
 void TurnRight(int32_t degrees);
 void Delay(int32_t time);
@@ -40,43 +49,255 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 44 "FollowerShieldBot1.ino"
+#line 53 "FollowerShieldBot1.ino"
+
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
+// Serial costs flash and RAM, so it starts only in programs that use it.
+void serialStart() {
+    static bool started = false;
+    if (!started) {
+        Serial.begin(SERIAL_BAUD);
+        started = true;
+    }
+}
+#line 64 "FollowerShieldBot1.ino"
+
+#line 53 "<colc-library>/ArduinoShieldBot.xml"
+// Messaging through `colc bridge`, which relays between this serial line and an
+// MQTT broker (docs/mqtt.md describes the line protocol). Buffers are fixed:
+// the Uno has 2 KB of RAM. Lines that do not start with "@mqtt " are not for
+// the board; the bridge shows the board's own such lines (Log) as its output.
+char bridgeTopics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
+uint8_t bridgeTopicCount = 0;
+char bridgeQueue[MQTT_QUEUE_LIMIT][MQTT_PAYLOAD_LIMIT + 1];
+uint8_t bridgeQueued = 0;
+char bridgeLine[MQTT_LINE_LIMIT + 1];
+uint8_t bridgeLineLength = 0;
+bool bridgeOverflow = false;
+bool bridgeUp = false;
+bool bridgeHelloSent = false;
+uint32_t bridgeHelloAt = 0;
+
+// '\\', newline and CR are escaped everywhere, a space also in topics (it ends the field).
+void bridgeWriteEscaped(const char *text, bool topic) {
+    for (; *text; text++) {
+        char c = *text;
+        if (c == '\\') {
+            Serial.print(F("\\\\"));
+        } else if (c == '\n') {
+            Serial.print(F("\\n"));
+        } else if (c == '\r') {
+            Serial.print(F("\\r"));
+        } else if (c == ' ' && topic) {
+            Serial.print(F("\\s"));
+        } else {
+            Serial.write(c);
+        }
+    }
+}
+
+void bridgeSend(const __FlashStringHelper *verb, const char *topic, const char *payload) {
+    Serial.print(F("@mqtt "));
+    Serial.print(verb);
+    if (topic) {
+        Serial.write(' ');
+        bridgeWriteEscaped(topic, true);
+    }
+    if (payload) {
+        Serial.write(' ');
+        bridgeWriteEscaped(payload, false);
+    }
+    Serial.write('\n');
+}
+
+// Undo the escapes in place; false for a malformed field.
+bool bridgeUnescape(char *text) {
+    char *out = text;
+    for (char *in = text; *in; in++) {
+        if (*in != '\\') {
+            *out++ = *in;
+            continue;
+        }
+        in++;
+        if (*in == '\\') {
+            *out++ = '\\';
+        } else if (*in == 'n') {
+            *out++ = '\n';
+        } else if (*in == 'r') {
+            *out++ = '\r';
+        } else if (*in == 's') {
+            *out++ = ' ';
+        } else {
+            return false;
+        }
+    }
+    *out = '\0';
+    return true;
+}
+
+// The bridge forwards only what the broker sent for the board's subscriptions;
+// a message for a topic the board never subscribed to is ignored.
+bool bridgeWants(const char *topic) {
+    for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+        const char *mine = bridgeTopics[i];
+        if (strcmp(mine, topic) == 0 || strchr(mine, '#') || strchr(mine, '+')) {
+            return true;
+        }
+    }
+    return false;
+}
+
+void bridgeEnqueue(const char *payload) {
+    if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
+        return;
+    }
+    if (bridgeQueued == MQTT_QUEUE_LIMIT) {  // full: the oldest message goes
+        memmove(bridgeQueue[0], bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
+        bridgeQueued--;
+    }
+    strcpy(bridgeQueue[bridgeQueued++], payload);
+}
+
+void bridgeHandle(char *line) {
+    if (strncmp(line, "@mqtt ", 6) != 0) {
+        return;
+    }
+    char *verb = line + 6;
+    if (strcmp(verb, "up") == 0) {
+        bridgeUp = true;
+        for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+            bridgeSend(F("sub"), bridgeTopics[i], 0);
+        }
+    } else if (strcmp(verb, "down") == 0) {
+        bridgeUp = false;
+    } else if (strncmp(verb, "msg ", 4) == 0) {
+        char *topic = verb + 4;
+        char *payload = strchr(topic, ' ');
+        if (!payload) {
+            return;
+        }
+        *payload++ = '\0';
+        if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
+            bridgeEnqueue(payload);
+        }
+    }
+}
+
+void bridgePoll() {
+    while (Serial.available() > 0) {
+        char c = Serial.read();
+        if (c == '\n') {
+            if (!bridgeOverflow) {
+                bridgeLine[bridgeLineLength] = '\0';
+                bridgeHandle(bridgeLine);
+            }
+            bridgeLineLength = 0;
+            bridgeOverflow = false;
+        } else if (c != '\r') {
+            if (bridgeLineLength < MQTT_LINE_LIMIT) {
+                bridgeLine[bridgeLineLength++] = c;
+            } else {
+                bridgeOverflow = true;  // too long for the board: the line is dropped
+            }
+        }
+    }
+}
+#line 206 "FollowerShieldBot1.ino"
+
+// Say hello to colc bridge until it answers (the board then sends its subscriptions again) and handle incoming lines; call it on every loop.
+void StartConnection() {
+#line 321 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    if (!bridgeUp && (!bridgeHelloSent || millis() - bridgeHelloAt >= 1000)) {
+        bridgeSend(F("hello"), 0, 0);
+        bridgeHelloSent = true;
+        bridgeHelloAt = millis();
+    }
+    bridgePoll();
+#line 218 "FollowerShieldBot1.ino"
+}
+
+// Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
+void Subscribe(String topic) {
+#line 335 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    if (topic.length() > MQTT_TOPIC_LIMIT) {
+        return;
+    }
+    for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+        if (topic == bridgeTopics[i]) {
+            return;
+        }
+    }
+    if (bridgeTopicCount == MQTT_TOPICS) {
+        return;
+    }
+    strcpy(bridgeTopics[bridgeTopicCount++], topic.c_str());
+    if (bridgeUp) {
+        bridgeSend(F("sub"), topic.c_str(), 0);
+    }
+#line 240 "FollowerShieldBot1.ino"
+}
+
+// Publish message on topic through colc bridge (dropped while the bridge has no broker).
+void Publish(String topic, String message) {
+#line 359 "<colc-library>/ArduinoShieldBot.xml"
+    if (bridgeUp) {
+        bridgeSend(F("pub"), topic.c_str(), message.c_str());
+    }
+#line 249 "FollowerShieldBot1.ino"
+}
+
+// True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
+bool ReceivedMessage(String message) {
+#line 369 "<colc-library>/ArduinoShieldBot.xml"
+    bridgePoll();
+    for (uint8_t i = 0; i < bridgeQueued; i++) {
+        if (message == bridgeQueue[i]) {
+            memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+            bridgeQueued--;
+            return true;
+        }
+    }
+    return false;
+#line 264 "FollowerShieldBot1.ino"
+}
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 127 "<colc-library>/ArduinoShieldBot.xml"
+#line 269 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 50 "FollowerShieldBot1.ino"
+#line 271 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 145 "<colc-library>/ArduinoShieldBot.xml"
+#line 287 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 57 "FollowerShieldBot1.ino"
+#line 278 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 157 "<colc-library>/ArduinoShieldBot.xml"
+#line 299 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 64 "FollowerShieldBot1.ino"
+#line 285 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 163 "<colc-library>/ArduinoShieldBot.xml"
+#line 305 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 72 "FollowerShieldBot1.ino"
+#line 293 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 171 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 80 "FollowerShieldBot1.ino"
+#line 301 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -85,17 +306,22 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 89 "FollowerShieldBot1.ino"
+#line 310 "FollowerShieldBot1.ino"
+    StartConnection();
+    Subscribe("fleet/follower");
 }
 
 void loop() {
-    if (false) {
+    StartConnection();
+    if (ReceivedMessage("go")) {
         MoveForward(500);
         LightOn();
+        Publish("fleet/coordinator", "done");
     }
-    if (false) {
+    if (ReceivedMessage("TurnRight")) {
         TurnRight(90);
         LightOff();
+        Publish("fleet/coordinator", "done");
     }
     Delay(20);
 }

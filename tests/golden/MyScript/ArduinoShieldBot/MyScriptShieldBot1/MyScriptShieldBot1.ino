@@ -13,6 +13,11 @@ const int32_t RIGHT_IR_RECEIVER_PIN = 3;
 const int32_t LED_PIN = 8;
 const int32_t IR_FREQUENCY_HZ = 38000;
 const int32_t SERIAL_BAUD = 115200;
+const int32_t MQTT_TOPICS = 4;
+const int32_t MQTT_TOPIC_LIMIT = 31;
+const int32_t MQTT_QUEUE_LIMIT = 4;
+const int32_t MQTT_PAYLOAD_LIMIT = 32;
+const int32_t MQTT_LINE_LIMIT = 96;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -40,48 +45,48 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 44 "MyScriptShieldBot1.ino"
+#line 49 "MyScriptShieldBot1.ino"
 
-#line 53 "<colc-library>/ArduinoShieldBot.xml"
+#line 195 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 51 "MyScriptShieldBot1.ino"
+#line 56 "MyScriptShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 74 "<colc-library>/ArduinoShieldBot.xml"
+#line 216 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 57 "MyScriptShieldBot1.ino"
+#line 62 "MyScriptShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 79 "<colc-library>/ArduinoShieldBot.xml"
+#line 221 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 64 "MyScriptShieldBot1.ino"
+#line 69 "MyScriptShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 127 "<colc-library>/ArduinoShieldBot.xml"
+#line 269 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 71 "MyScriptShieldBot1.ino"
+#line 76 "MyScriptShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 133 "<colc-library>/ArduinoShieldBot.xml"
+#line 275 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 78 "MyScriptShieldBot1.ino"
+#line 83 "MyScriptShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 139 "<colc-library>/ArduinoShieldBot.xml"
+#line 281 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 85 "MyScriptShieldBot1.ino"
+#line 90 "MyScriptShieldBot1.ino"
 }
 
 void setup() {
@@ -90,7 +95,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 94 "MyScriptShieldBot1.ino"
+#line 99 "MyScriptShieldBot1.ino"
 }
 
 void loop() {
