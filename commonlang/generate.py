@@ -25,6 +25,7 @@ def environment(target) -> Environment:
                           undefined=StrictUndefined, autoescape=False,
                           keep_trailing_newline=True, trim_blocks=True, lstrip_blocks=True)
         env.filters["native"] = native
+        env.filters["docstring"] = docstring
         _environments[target.name] = env
     return _environments[target.name]
 
@@ -36,6 +37,15 @@ def native(code, depth=0, indent="    ") -> str:
     text = code.text if hasattr(code, "text") else str(code)
     pad = indent * depth
     return "\n".join((pad + line) if line.strip() else "" for line in text.split("\n"))
+
+
+def docstring(text, depth=1, width=88, indent="    ") -> str:
+    """A Python docstring, wrapped to `width` columns at `depth` levels."""
+    import textwrap
+
+    pad = indent * depth
+    lines = textwrap.wrap(f'"""{text}"""', width=width - len(pad)) or ['""""""']
+    return "\n".join(pad + line for line in lines)
 
 
 def program_name(program) -> str:

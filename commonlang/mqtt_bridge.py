@@ -2,20 +2,24 @@
 
 A board without network hardware (the Uno Shield-Bot) speaks the line protocol of
 docs/mqtt.md over its USB serial port; this bridge turns its `@mqtt sub/pub` lines
-into MQTT subscriptions and publications and sends it the broker's messages as
-`@mqtt msg` lines. It reconnects on either side: the broker with backoff (and then
-subscribes again to everything the board asked for), the serial port whenever it
-comes back. Lines from the board that are not protocol lines (its Log output) are
-passed to `show`.
+into MQTT subscriptions and publications, and answers each of its `@mqtt poll`
+lines with the broker's state or one waiting message (`up`, `idle`, `down`, `msg`):
+the board reads one line at a time, so its small serial buffer never overflows.
+It reconnects on either side: the broker with backoff (and then subscribes again
+to everything the board asked for), the serial port whenever it comes back. What the board publishes while the broker is away is kept (up to
+OUTBOX_LIMIT messages, the oldest dropped first) and sent on reconnection. Lines
+from the board that are not protocol lines (its Log output) are passed to `show`.
 """
 
 from __future__ import annotations
 
 import time
+from collections import deque
 from dataclasses import dataclass
 from urllib.parse import unquote, urlsplit
 
 PREFIX = "@mqtt "
+OUTBOX_LIMIT = 32
 _ESCAPES = {"\\": "\\\\", "\n": "\\n", "\r": "\\r"}
 _UNESCAPES = {"\\": "\\", "n": "\n", "r": "\r", "s": " "}
 
@@ -88,6 +92,9 @@ class Bridge:
         self.serial_retry_at = 0.0
         self.pending = b""
         self.topics = []
+        self.outbox = deque(maxlen=OUTBOX_LIMIT)      # board -> broker, while it is away
+        self.inbox = deque(maxlen=OUTBOX_LIMIT)       # broker -> board, until it polls
+        self.fresh = True      # the board must send its subscriptions again ('up')
         self.broker_up = False
         self.broker_retry_at = 0.0
         self.backoff = 1.0
@@ -132,8 +139,8 @@ class Bridge:
         self.said.discard("serial-gone")
         self.show(f"colc bridge: serial port {self.port_name} open")
         self.pending = b""
-        # the board may have been running for a while: tell it where we stand
-        self._to_board("up" if self.broker_up else "down")
+        self.fresh = True   # a board that was reset has forgotten nothing; a new one
+                            # may have: it sends its subscriptions again on 'up' 
 
     def _serial_gone(self, exc):
         self.note(f"serial port {self.port_name} is gone ({exc}); waiting for it",
@@ -175,8 +182,8 @@ class Bridge:
             return
         verb, _, rest = line[len(PREFIX):].partition(" ")
         try:
-            if verb == "hello":
-                self._to_board("up" if self.broker_up else "down")
+            if verb == "poll":
+                self._answer_poll()
             elif verb == "sub":
                 self._subscribe(unescape(rest))
             elif verb == "pub":
@@ -187,6 +194,18 @@ class Bridge:
         except ValueError as exc:
             self.note(f"ignored a malformed line from the board ({exc})")
 
+    def _answer_poll(self):
+        if not self.broker_up:
+            self._to_board("down")
+        elif self.fresh:
+            self.fresh = False
+            self._to_board("up")
+        elif self.inbox:
+            topic, payload = self.inbox.popleft()
+            self._to_board(f"msg {escape(topic, topic=True)} {escape(payload)}")
+        else:
+            self._to_board("idle")
+
     def _subscribe(self, topic):
         if topic not in self.topics:
             self.topics.append(topic)
@@ -195,7 +214,9 @@ class Bridge:
 
     def _publish(self, topic, payload):
         if not self.broker_up:
-            self.note(f"no broker: a message to {topic} was not sent")
+            if len(self.outbox) == self.outbox.maxlen:
+                self.note(f"no broker: kept the last {OUTBOX_LIMIT} messages, dropped older ones")
+            self.outbox.append((topic, payload))
             return
         self.client.publish(topic, payload)
 
@@ -211,14 +232,15 @@ class Bridge:
         self.show(f"colc bridge: connected to {self.broker.host}:{self.broker.port}")
         for topic in self.topics:
             client.subscribe(topic)
-        self._to_board("up")
+        while self.outbox:
+            client.publish(*self.outbox.popleft())
+        self.fresh = True
 
     def _on_disconnect(self, client, userdata, *rest):
         if self.broker_up:
             self.show("colc bridge: lost the broker; reconnecting")
         self.broker_up = False
         self.broker_retry_at = self.clock() + self.backoff
-        self._to_board("down")
 
     def _on_message(self, client, userdata, message):
         topic = message.topic
@@ -233,7 +255,9 @@ class Bridge:
             self.note(f"dropped a message on {topic}: longer than the board takes "
                       f"(topic {self.topic_limit}, payload {self.payload_limit} bytes)")
             return
-        self._to_board(f"msg {escape(topic, topic=True)} {escape(payload)}")
+        if len(self.inbox) == self.inbox.maxlen:
+            self.note(f"the board is not polling: kept the last {OUTBOX_LIMIT} messages")
+        self.inbox.append((topic, payload))
 
     def _ensure_broker(self):
         if self.broker_up or self.clock() < self.broker_retry_at:

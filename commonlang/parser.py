@@ -41,6 +41,11 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
 
     # textX builds many small objects; the cyclic collector would walk all of
     # them again and again (quadratic on big files), and nothing here is garbage.
+    if not source.text.strip():
+        # (textX would read the file named file_name instead of an empty string)
+        raise CompileError([Diagnostic(Severity.ERROR, "expected 'script' or "
+                                       "'metamethodscollection', found end of file",
+                                       source.path, 1, 1)])
     was_enabled = gc.isenabled()
     gc.disable()
     try:
@@ -67,8 +72,13 @@ _RULE_LABELS = {"Name": "a name", "BinarySymbol": "an operator",
                 "IncrementOperator": "'++' or '--'", "AssignmentOperator": "'='"}
 
 
-def _describe(rule) -> str:
+def _describe(rule):
+    """How a person calls what the parser wanted; None for what is never 'expected'."""
     name = getattr(rule, "rule_name", "")
+    if name == "Comment":
+        return None   # comments may stand anywhere; they are never what is missing
+    if name == "EOF":
+        return "end of file"
     if name in _RULE_LABELS:
         return _RULE_LABELS[name]
     text = getattr(rule, "to_match", "")
@@ -81,7 +91,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
     expected = []
     for rule in exc.expected_rules:
         label = _describe(rule)
-        if label not in expected:
+        if label is not None and label not in expected:
             expected.append(label)
     if {"a literal", "a name"} <= set(expected):
         expected = ["an expression"] + [e for e in expected if e not in _EXPRESSION_STARTERS]

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import gc
 import os
+import sys
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -65,6 +66,18 @@ def collector_paused():
             gc.enable()
 
 
+@contextmanager
+def deep_recursion(limit=20000):
+    """Let the recursive stages handle deeply nested expressions (e.g. a sum of a
+    few thousand terms); a RecursionError beyond this is reported as an error."""
+    previous = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(previous, limit))
+    try:
+        yield
+    finally:
+        sys.setrecursionlimit(previous)
+
+
 def _sorted(diagnostics):
     return sorted(diagnostics, key=lambda d: (d.file, d.line, d.col))
 
@@ -77,8 +90,13 @@ def compile_file(path, *args, **kwargs) -> "CompileResult":
     `trace` instruments every metamethod to report its calls (for the simulator);
     `defines` maps build parameter names to their -D values.
     """
-    with collector_paused():
-        return _compile_file(path, *args, **kwargs)
+    with collector_paused(), deep_recursion():
+        try:
+            return _compile_file(path, *args, **kwargs)
+        except RecursionError:
+            raise CompileError([Diagnostic(
+                Severity.ERROR, "expressions or blocks are nested too deeply to compile",
+                str(path), notes=["split the expression with local variables"])]) from None
 
 
 def _compile_file(path, config_paths=(), strict=False, console=None,

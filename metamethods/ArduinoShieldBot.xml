@@ -51,9 +51,12 @@
 
   <helper name="bridge"><![CDATA[
     // Messaging through `colc bridge`, which relays between this serial line and an
-    // MQTT broker (docs/mqtt.md describes the line protocol). Buffers are fixed:
-    // the Uno has 2 KB of RAM. Lines that do not start with "@mqtt " are not for
-    // the board; the bridge shows the board's own such lines (Log) as its output.
+    // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
+    // one message at a time ("@mqtt poll") and reads the answer at once, so no
+    // more than one line is ever in flight: the Uno's serial input buffer holds
+    // only 64 bytes while a metamethod like MoveForward blocks. Buffers are
+    // fixed: the Uno has 2 KB of RAM. Lines that do not start with "@mqtt " are
+    // not for the board; the bridge shows the board's own (Log) as its output.
     char bridgeTopics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
     uint8_t bridgeTopicCount = 0;
     char bridgeQueue[MQTT_QUEUE_LIMIT][MQTT_PAYLOAD_LIMIT + 1];
@@ -61,9 +64,9 @@
     char bridgeLine[MQTT_LINE_LIMIT + 1];
     uint8_t bridgeLineLength = 0;
     bool bridgeOverflow = false;
-    bool bridgeUp = false;
-    bool bridgeHelloSent = false;
-    uint32_t bridgeHelloAt = 0;
+    bool bridgeUp = false;          // the bridge answers and has a broker
+    bool bridgeAnswering = false;   // the bridge answered the last poll
+    uint32_t bridgePolledAt = 0;
 
     // '\\', newline and CR are escaped everywhere, a space also in topics (it ends the field).
     void bridgeWriteEscaped(const char *text, bool topic) {
@@ -145,19 +148,29 @@
         strcpy(bridgeQueue[bridgeQueued++], payload);
     }
 
+    void bridgeSubscribeAll() {
+        for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+            bridgeSend(F("sub"), bridgeTopics[i], 0);
+        }
+    }
+
+    // One answer of the bridge: "up" (fresh: send the subscriptions again),
+    // "idle", "down" (no broker) or "msg TOPIC PAYLOAD".
     void bridgeHandle(char *line) {
         if (strncmp(line, "@mqtt ", 6) != 0) {
             return;
         }
         char *verb = line + 6;
+        bridgeAnswering = true;
         if (strcmp(verb, "up") == 0) {
             bridgeUp = true;
-            for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-                bridgeSend(F("sub"), bridgeTopics[i], 0);
-            }
+            bridgeSubscribeAll();
+        } else if (strcmp(verb, "idle") == 0) {
+            bridgeUp = true;
         } else if (strcmp(verb, "down") == 0) {
             bridgeUp = false;
         } else if (strncmp(verb, "msg ", 4) == 0) {
+            bridgeUp = true;
             char *topic = verb + 4;
             char *payload = strchr(topic, ' ');
             if (!payload) {
@@ -170,16 +183,21 @@
         }
     }
 
-    void bridgePoll() {
+    // Read what has arrived; true once a whole line was handled.
+    bool bridgeRead() {
         while (Serial.available() > 0) {
             char c = Serial.read();
             if (c == '\n') {
-                if (!bridgeOverflow) {
+                bool complete = !bridgeOverflow;
+                if (complete) {
                     bridgeLine[bridgeLineLength] = '\0';
                     bridgeHandle(bridgeLine);
                 }
                 bridgeLineLength = 0;
                 bridgeOverflow = false;
+                if (complete) {
+                    return true;
+                }
             } else if (c != '\r') {
                 if (bridgeLineLength < MQTT_LINE_LIMIT) {
                     bridgeLine[bridgeLineLength++] = c;
@@ -188,6 +206,20 @@
                 }
             }
         }
+        return false;
+    }
+
+    // Ask the bridge for its state and one message, and wait briefly for the answer.
+    void bridgePoll() {
+        bridgePolledAt = millis();
+        Serial.print(F("@mqtt poll\n"));
+        while (millis() - bridgePolledAt < MQTT_ANSWER_MS) {
+            if (bridgeRead()) {
+                return;
+            }
+        }
+        bridgeAnswering = false;    // no bridge listening: poll again only now and then
+        bridgeUp = false;
     }
   ]]></helper>
 
@@ -316,15 +348,12 @@
   </metamethod>
 
   <metamethod name="StartConnection">
-    <doc>Say hello to colc bridge until it answers (the board then sends its subscriptions again) and handle incoming lines; call it on every loop.</doc>
+    <doc>Ask colc bridge for its state and one incoming message (about once a second while no bridge answers); call it on every loop.</doc>
     <body><![CDATA[
       serialStart();
-      if (!bridgeUp && (!bridgeHelloSent || millis() - bridgeHelloAt >= 1000)) {
-          bridgeSend(F("hello"), 0, 0);
-          bridgeHelloSent = true;
-          bridgeHelloAt = millis();
+      if (bridgeAnswering || millis() - bridgePolledAt >= 1000) {
+          bridgePoll();
       }
-      bridgePoll();
     ]]></body>
   </metamethod>
 
@@ -352,13 +381,12 @@
   </metamethod>
 
   <metamethod name="Publish">
-    <doc>Publish message on topic through colc bridge (dropped while the bridge has no broker).</doc>
+    <doc>Publish message on topic through colc bridge (which keeps it while the broker is away).</doc>
     <param name="topic" type="string"/>
     <param name="message" type="string"/>
     <body><![CDATA[
-      if (bridgeUp) {
-          bridgeSend(F("pub"), topic.c_str(), message.c_str());
-      }
+      serialStart();
+      bridgeSend(F("pub"), topic.c_str(), message.c_str());
     ]]></body>
   </metamethod>
 
@@ -366,7 +394,6 @@
     <doc>True when message has arrived on a subscribed topic; takes exactly one such message from the queue.</doc>
     <param name="message" type="string"/>
     <body><![CDATA[
-      bridgePoll();
       for (uint8_t i = 0; i < bridgeQueued; i++) {
           if (message == bridgeQueue[i]) {
               memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);

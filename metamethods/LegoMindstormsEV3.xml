@@ -82,7 +82,9 @@
         Works with paho-mqtt 1.x (what pip gives the brick's Python 3.5) and 2.x.
         Messages on subscribed topics wait in a queue of MQTT_QUEUE_LIMIT; when it
         is full the oldest is dropped. Payloads over MQTT_PAYLOAD_LIMIT bytes and
-        messages on topics the robot did not subscribe to are ignored.
+        messages on topics the robot did not subscribe to are ignored. What the
+        robot publishes while not connected waits too (up to MQTT_QUEUE_LIMIT, the
+        oldest dropped first) and is sent once the connection is up.
         """
 
         def __init__(self):
@@ -90,6 +92,7 @@
             self.connected = False
             self.topics = []
             self.queue = deque(maxlen=MQTT_QUEUE_LIMIT)
+            self.outbox = deque(maxlen=MQTT_QUEUE_LIMIT)
             self.retry_at = 0.0
             self.backoff = 1.0
             self.said = set()
@@ -122,6 +125,8 @@
             self.said = set()
             for topic in self.topics:
                 client.subscribe(topic)
+            while self.outbox:
+                client.publish(*self.outbox.popleft())
 
         def on_disconnect(self, client, userdata, *rest):
             self.connected = False
@@ -167,7 +172,7 @@
 
         def publish(self, topic, message):
             if not self.connected:
-                self.note("not connected: a message to %s was not sent" % topic)
+                self.outbox.append((topic, message))
                 return
             self.client.publish(topic, message)
             self.poll()
@@ -306,7 +311,7 @@
   </metamethod>
 
   <metamethod name="Publish">
-    <doc>Publish message on topic (dropped, with a note on stderr, while not connected).</doc>
+    <doc>Publish message on topic (kept until the connection is up when it is not).</doc>
     <param name="topic" type="string"/>
     <param name="message" type="string"/>
     <body>mqtt_link().publish(topic, message)</body>

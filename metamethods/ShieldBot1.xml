@@ -19,6 +19,8 @@
   <assign name="MQTT_QUEUE_LIMIT">4</assign>
   <assign name="MQTT_PAYLOAD_LIMIT">32</assign>
   <assign name="MQTT_LINE_LIMIT">96</assign>
+  <!-- how long the board waits for the bridge to answer a poll -->
+  <assign name="MQTT_ANSWER_MS">50</assign>
   <!-- servo calibration: 1500 us stops a wheel, +/-200 us is full speed -->
   <assign name="SERVO_STOP_US">1500</assign>
   <assign name="SERVO_SPEED_US">200</assign>

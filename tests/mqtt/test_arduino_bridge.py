@@ -158,31 +158,40 @@ def test_board_protocol_escapes_limits_and_unexpected_topics(harness, follower_e
     line = serial.serial_for_url(board.pty, baudrate=115200, timeout=0)
     received = b""
 
-    def read_for(seconds):
+    def read_for(seconds, until=None):
+        """Collect what the board sends for `seconds`, or until `until` arrives
+        (then waiting up to 20 s: simavr runs slower than the wall clock on a
+        loaded machine)."""
         nonlocal received
-        deadline = time.monotonic() + seconds
+        deadline = time.monotonic() + (20 if until else seconds)
         while time.monotonic() < deadline:
             received += line.read(1000)
+            if until and until in received:
+                return
             time.sleep(0.02)
 
-    try:
-        read_for(1.5)
-        assert received.startswith(b"@mqtt hello\n")
-        line.write(b"@mqtt up\n")
-        read_for(1.0)
-        assert b"@mqtt sub fleet/follower\n" in received   # subscriptions sent again on up
+    def answer(reply, then_expect=None):
+        """Wait for the board's next poll and answer it like a bridge would."""
+        nonlocal received
+        read_for(0, until=b"@mqtt poll\n")
+        assert b"@mqtt poll\n" in received
         received = b""
+        line.write(reply)
+        if then_expect:
+            read_for(0, until=then_expect)
+            assert then_expect in received
+
+    try:
+        answer(b"@mqtt up\n", then_expect=b"@mqtt sub fleet/follower\n")
         too_long = b"@mqtt msg fleet/follower " + b"x" * 120 + b"\n"
-        line.write(too_long)                                 # over the board's line limit
-        line.write(b"@mqtt msg other/topic go\n")            # never subscribed
-        line.write(b"@mqtt msg fleet/follower go\\q\n")       # malformed escape
-        line.write(b"garbage without a prefix\n")
-        read_for(1.5)
+        answer(too_long)                                    # over the board's line limit
+        answer(b"@mqtt msg other/topic go\n")              # never subscribed
+        answer(b"@mqtt msg fleet/follower go\\q\n")       # malformed escape
+        answer(b"garbage without a prefix\n@mqtt idle\n")
+        answer(b"@mqtt idle\n")
         assert b"done" not in received
         before = board.now_us()
-        line.write(b"@mqtt msg fleet/follower go\n")
-        read_for(1.5)
-        assert b"@mqtt pub fleet/coordinator done\n" in received
+        answer(b"@mqtt msg fleet/follower go\n", then_expect=b"@mqtt pub fleet/coordinator done\n")
         assert len(near(board.pulses(12, before), 1300)) >= 10
     finally:
         line.close()
@@ -208,7 +217,7 @@ def test_bridge_with_an_unreachable_broker_keeps_the_board_informed(tmp_path):
         """Stand-in for the board's serial line: records what the bridge sends."""
 
         def __init__(self):
-            self.inbox = b"@mqtt hello\n@mqtt sub a\\sb\n@mqtt pub x y\n"
+            self.inbox = b"@mqtt poll\n@mqtt sub a\\sb\n@mqtt pub x y\n"
 
         def read(self, n):
             data, self.inbox = self.inbox, b""
@@ -228,7 +237,7 @@ def test_bridge_with_an_unreachable_broker_keeps_the_board_informed(tmp_path):
     assert b"@mqtt down\n" in sent and b"@mqtt up\n" not in sent
     assert bridge.topics == ["a b"]
     assert any("unreachable" in n for n in notes)
-    assert any("no broker: a message to x was not sent" in n for n in notes)
+    assert list(bridge.outbox) == [("x", "y")]      # kept for when the broker is back
     assert sum("unreachable" in n for n in notes) == 1
 
 
@@ -243,11 +252,15 @@ def test_bridge_drops_what_the_board_cannot_take():
                     open_serial=lambda name, baud: None)
     bridge.serial = type("S", (), {"write": lambda self, d: sent.append(d)})()
     bridge.topics = ["fleet/#"]
+    bridge.broker_up, bridge.fresh = True, False
     bridge._on_message(None, None, Message("fleet/a", b"x" * 33))
     bridge._on_message(None, None, Message("fleet/a", b"\xff"))
     bridge._on_message(None, None, Message("other/a", b"go"))
     bridge._on_message(None, None, Message("fleet/a b", b"line\none \\ two"))
-    assert sent == [b"@mqtt msg fleet/a\\sb line\\none \\\\ two\n"]
+    assert sent == []                       # nothing until the board polls
+    bridge._board_line("@mqtt poll")
+    bridge._board_line("@mqtt poll")
+    assert sent == [b"@mqtt msg fleet/a\\sb line\\none \\\\ two\n", b"@mqtt idle\n"]
     assert any("longer than the board takes" in n for n in notes)
     assert any("not UTF-8" in n for n in notes)
 

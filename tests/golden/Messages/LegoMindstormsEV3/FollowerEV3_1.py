@@ -59,7 +59,9 @@ class MqttLink(object):
     Works with paho-mqtt 1.x (what pip gives the brick's Python 3.5) and 2.x.
     Messages on subscribed topics wait in a queue of MQTT_QUEUE_LIMIT; when it
     is full the oldest is dropped. Payloads over MQTT_PAYLOAD_LIMIT bytes and
-    messages on topics the robot did not subscribe to are ignored.
+    messages on topics the robot did not subscribe to are ignored. What the
+    robot publishes while not connected waits too (up to MQTT_QUEUE_LIMIT, the
+    oldest dropped first) and is sent once the connection is up.
     """
 
     def __init__(self):
@@ -67,6 +69,7 @@ class MqttLink(object):
         self.connected = False
         self.topics = []
         self.queue = deque(maxlen=MQTT_QUEUE_LIMIT)
+        self.outbox = deque(maxlen=MQTT_QUEUE_LIMIT)
         self.retry_at = 0.0
         self.backoff = 1.0
         self.said = set()
@@ -99,6 +102,8 @@ class MqttLink(object):
         self.said = set()
         for topic in self.topics:
             client.subscribe(topic)
+        while self.outbox:
+            client.publish(*self.outbox.popleft())
 
     def on_disconnect(self, client, userdata, *rest):
         self.connected = False
@@ -144,7 +149,7 @@ class MqttLink(object):
 
     def publish(self, topic, message):
         if not self.connected:
-            self.note("not connected: a message to %s was not sent" % topic)
+            self.outbox.append((topic, message))
             return
         self.client.publish(topic, message)
         self.poll()
@@ -169,22 +174,25 @@ def mqtt_link():
 
 
 def StartConnection():
-    """Connect to the MQTT broker when not connected (subscribing again to every topic) and handle network traffic; call it on every loop."""
+    """Connect to the MQTT broker when not connected (subscribing again to every topic)
+    and handle network traffic; call it on every loop."""
     mqtt_link().service()
 
 
 def Subscribe(topic):
-    """Receive the messages published on topic (MQTT wildcards allowed); subscribing twice is harmless."""
+    """Receive the messages published on topic (MQTT wildcards allowed); subscribing
+    twice is harmless."""
     mqtt_link().subscribe(topic)
 
 
 def Publish(topic, message):
-    """Publish message on topic (dropped, with a note on stderr, while not connected)."""
+    """Publish message on topic (kept until the connection is up when it is not)."""
     mqtt_link().publish(topic, message)
 
 
 def ReceivedMessage(message):
-    """True when message has arrived on a subscribed topic; takes exactly one such message from the queue."""
+    """True when message has arrived on a subscribed topic; takes exactly one such
+    message from the queue."""
     return mqtt_link().take(message)
 
 

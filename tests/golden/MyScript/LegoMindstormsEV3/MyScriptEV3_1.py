@@ -50,7 +50,8 @@ def turn_time(degrees):
 
 
 def ReadSensors():
-    """Read the touch and ultrasonic sensors; Touching*() and Seeing*() report what was read here."""
+    """Read the touch and ultrasonic sensors; Touching*() and Seeing*() report what was
+    read here."""
     global touched, distance_cm
     touched = sensor(TouchSensor, TOUCH_PORT).is_pressed
     distance_cm = sensor(UltrasonicSensor, ULTRASONIC_PORT).distance_centimeters

@@ -56,7 +56,8 @@ def turn_time(degrees):
 
 
 def ReadSensors():
-    """Read the touch and ultrasonic sensors; Touching*() and Seeing*() report what was read here."""
+    """Read the touch and ultrasonic sensors; Touching*() and Seeing*() report what was
+    read here."""
     global touched, distance_cm
     touched = sensor(TouchSensor, TOUCH_PORT).is_pressed
     distance_cm = sensor(UltrasonicSensor, ULTRASONIC_PORT).distance_centimeters
@@ -68,7 +69,8 @@ def Touching():
 
 
 def Seeing():
-    """True when the ultrasonic sensor saw an object closer than SEEING_DISTANCE_CM at the last ReadSensors()."""
+    """True when the ultrasonic sensor saw an object closer than SEEING_DISTANCE_CM at
+    the last ReadSensors()."""
     return distance_cm < SEEING_DISTANCE_CM
 
 

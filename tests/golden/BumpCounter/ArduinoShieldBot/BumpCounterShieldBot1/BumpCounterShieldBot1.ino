@@ -18,6 +18,7 @@ const int32_t MQTT_TOPIC_LIMIT = 31;
 const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 96;
+const int32_t MQTT_ANSWER_MS = 50;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -51,7 +52,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 55 "BumpCounterShieldBot1.ino"
+#line 56 "BumpCounterShieldBot1.ino"
 
 #line 42 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -62,93 +63,93 @@ void serialStart() {
         started = true;
     }
 }
-#line 66 "BumpCounterShieldBot1.ino"
+#line 67 "BumpCounterShieldBot1.ino"
 
-#line 195 "<colc-library>/ArduinoShieldBot.xml"
+#line 227 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 73 "BumpCounterShieldBot1.ino"
+#line 74 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 216 "<colc-library>/ArduinoShieldBot.xml"
+#line 248 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 79 "BumpCounterShieldBot1.ino"
+#line 80 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 221 "<colc-library>/ArduinoShieldBot.xml"
+#line 253 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 86 "BumpCounterShieldBot1.ino"
+#line 87 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 269 "<colc-library>/ArduinoShieldBot.xml"
+#line 301 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 93 "BumpCounterShieldBot1.ino"
+#line 94 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 275 "<colc-library>/ArduinoShieldBot.xml"
+#line 307 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 100 "BumpCounterShieldBot1.ino"
+#line 101 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 281 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 107 "BumpCounterShieldBot1.ino"
+#line 108 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 287 "<colc-library>/ArduinoShieldBot.xml"
+#line 319 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 114 "BumpCounterShieldBot1.ino"
+#line 115 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 293 "<colc-library>/ArduinoShieldBot.xml"
+#line 325 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 121 "BumpCounterShieldBot1.ino"
+#line 122 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 299 "<colc-library>/ArduinoShieldBot.xml"
+#line 331 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 128 "BumpCounterShieldBot1.ino"
+#line 129 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 305 "<colc-library>/ArduinoShieldBot.xml"
+#line 337 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 136 "BumpCounterShieldBot1.ino"
+#line 137 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 313 "<colc-library>/ArduinoShieldBot.xml"
+#line 345 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 144 "BumpCounterShieldBot1.ino"
+#line 145 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(String text) {
-#line 385 "<colc-library>/ArduinoShieldBot.xml"
+#line 412 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
-#line 152 "BumpCounterShieldBot1.ino"
+#line 153 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -161,7 +162,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 165 "BumpCounterShieldBot1.ino"
+#line 166 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

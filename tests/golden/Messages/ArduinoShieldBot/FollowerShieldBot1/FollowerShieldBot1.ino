@@ -18,6 +18,7 @@ const int32_t MQTT_TOPIC_LIMIT = 31;
 const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 96;
+const int32_t MQTT_ANSWER_MS = 50;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -49,7 +50,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 53 "FollowerShieldBot1.ino"
+#line 54 "FollowerShieldBot1.ino"
 
 #line 42 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -60,13 +61,16 @@ void serialStart() {
         started = true;
     }
 }
-#line 64 "FollowerShieldBot1.ino"
+#line 65 "FollowerShieldBot1.ino"
 
 #line 53 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
-// MQTT broker (docs/mqtt.md describes the line protocol). Buffers are fixed:
-// the Uno has 2 KB of RAM. Lines that do not start with "@mqtt " are not for
-// the board; the bridge shows the board's own such lines (Log) as its output.
+// MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
+// one message at a time ("@mqtt poll") and reads the answer at once, so no
+// more than one line is ever in flight: the Uno's serial input buffer holds
+// only 64 bytes while a metamethod like MoveForward blocks. Buffers are
+// fixed: the Uno has 2 KB of RAM. Lines that do not start with "@mqtt " are
+// not for the board; the bridge shows the board's own (Log) as its output.
 char bridgeTopics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
 uint8_t bridgeTopicCount = 0;
 char bridgeQueue[MQTT_QUEUE_LIMIT][MQTT_PAYLOAD_LIMIT + 1];
@@ -74,9 +78,9 @@ uint8_t bridgeQueued = 0;
 char bridgeLine[MQTT_LINE_LIMIT + 1];
 uint8_t bridgeLineLength = 0;
 bool bridgeOverflow = false;
-bool bridgeUp = false;
-bool bridgeHelloSent = false;
-uint32_t bridgeHelloAt = 0;
+bool bridgeUp = false;          // the bridge answers and has a broker
+bool bridgeAnswering = false;   // the bridge answered the last poll
+uint32_t bridgePolledAt = 0;
 
 // '\\', newline and CR are escaped everywhere, a space also in topics (it ends the field).
 void bridgeWriteEscaped(const char *text, bool topic) {
@@ -158,19 +162,29 @@ void bridgeEnqueue(const char *payload) {
     strcpy(bridgeQueue[bridgeQueued++], payload);
 }
 
+void bridgeSubscribeAll() {
+    for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+        bridgeSend(F("sub"), bridgeTopics[i], 0);
+    }
+}
+
+// One answer of the bridge: "up" (fresh: send the subscriptions again),
+// "idle", "down" (no broker) or "msg TOPIC PAYLOAD".
 void bridgeHandle(char *line) {
     if (strncmp(line, "@mqtt ", 6) != 0) {
         return;
     }
     char *verb = line + 6;
+    bridgeAnswering = true;
     if (strcmp(verb, "up") == 0) {
         bridgeUp = true;
-        for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-            bridgeSend(F("sub"), bridgeTopics[i], 0);
-        }
+        bridgeSubscribeAll();
+    } else if (strcmp(verb, "idle") == 0) {
+        bridgeUp = true;
     } else if (strcmp(verb, "down") == 0) {
         bridgeUp = false;
     } else if (strncmp(verb, "msg ", 4) == 0) {
+        bridgeUp = true;
         char *topic = verb + 4;
         char *payload = strchr(topic, ' ');
         if (!payload) {
@@ -183,16 +197,21 @@ void bridgeHandle(char *line) {
     }
 }
 
-void bridgePoll() {
+// Read what has arrived; true once a whole line was handled.
+bool bridgeRead() {
     while (Serial.available() > 0) {
         char c = Serial.read();
         if (c == '\n') {
-            if (!bridgeOverflow) {
+            bool complete = !bridgeOverflow;
+            if (complete) {
                 bridgeLine[bridgeLineLength] = '\0';
                 bridgeHandle(bridgeLine);
             }
             bridgeLineLength = 0;
             bridgeOverflow = false;
+            if (complete) {
+                return true;
+            }
         } else if (c != '\r') {
             if (bridgeLineLength < MQTT_LINE_LIMIT) {
                 bridgeLine[bridgeLineLength++] = c;
@@ -201,25 +220,36 @@ void bridgePoll() {
             }
         }
     }
+    return false;
 }
-#line 206 "FollowerShieldBot1.ino"
 
-// Say hello to colc bridge until it answers (the board then sends its subscriptions again) and handle incoming lines; call it on every loop.
-void StartConnection() {
-#line 321 "<colc-library>/ArduinoShieldBot.xml"
-    serialStart();
-    if (!bridgeUp && (!bridgeHelloSent || millis() - bridgeHelloAt >= 1000)) {
-        bridgeSend(F("hello"), 0, 0);
-        bridgeHelloSent = true;
-        bridgeHelloAt = millis();
+// Ask the bridge for its state and one message, and wait briefly for the answer.
+void bridgePoll() {
+    bridgePolledAt = millis();
+    Serial.print(F("@mqtt poll\n"));
+    while (millis() - bridgePolledAt < MQTT_ANSWER_MS) {
+        if (bridgeRead()) {
+            return;
+        }
     }
-    bridgePoll();
-#line 218 "FollowerShieldBot1.ino"
+    bridgeAnswering = false;    // no bridge listening: poll again only now and then
+    bridgeUp = false;
+}
+#line 239 "FollowerShieldBot1.ino"
+
+// Ask colc bridge for its state and one incoming message (about once a second while no bridge answers); call it on every loop.
+void StartConnection() {
+#line 353 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    if (bridgeAnswering || millis() - bridgePolledAt >= 1000) {
+        bridgePoll();
+    }
+#line 248 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 335 "<colc-library>/ArduinoShieldBot.xml"
+#line 364 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -236,22 +266,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic.c_str(), 0);
     }
-#line 240 "FollowerShieldBot1.ino"
+#line 270 "FollowerShieldBot1.ino"
 }
 
-// Publish message on topic through colc bridge (dropped while the bridge has no broker).
+// Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 359 "<colc-library>/ArduinoShieldBot.xml"
-    if (bridgeUp) {
-        bridgeSend(F("pub"), topic.c_str(), message.c_str());
-    }
-#line 249 "FollowerShieldBot1.ino"
+#line 388 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    bridgeSend(F("pub"), topic.c_str(), message.c_str());
+#line 278 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 369 "<colc-library>/ArduinoShieldBot.xml"
-    bridgePoll();
+#line 397 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -260,44 +288,44 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 264 "FollowerShieldBot1.ino"
+#line 292 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 269 "<colc-library>/ArduinoShieldBot.xml"
+#line 301 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 271 "FollowerShieldBot1.ino"
+#line 299 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 287 "<colc-library>/ArduinoShieldBot.xml"
+#line 319 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 278 "FollowerShieldBot1.ino"
+#line 306 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 299 "<colc-library>/ArduinoShieldBot.xml"
+#line 331 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 285 "FollowerShieldBot1.ino"
+#line 313 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 305 "<colc-library>/ArduinoShieldBot.xml"
+#line 337 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 293 "FollowerShieldBot1.ino"
+#line 321 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 313 "<colc-library>/ArduinoShieldBot.xml"
+#line 345 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 301 "FollowerShieldBot1.ino"
+#line 329 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -306,7 +334,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 310 "FollowerShieldBot1.ino"
+#line 338 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

@@ -18,6 +18,7 @@ const int32_t MQTT_TOPIC_LIMIT = 31;
 const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 96;
+const int32_t MQTT_ANSWER_MS = 50;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -45,48 +46,48 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 49 "MyScriptShieldBot1.ino"
+#line 50 "MyScriptShieldBot1.ino"
 
-#line 195 "<colc-library>/ArduinoShieldBot.xml"
+#line 227 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 56 "MyScriptShieldBot1.ino"
+#line 57 "MyScriptShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 216 "<colc-library>/ArduinoShieldBot.xml"
+#line 248 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 62 "MyScriptShieldBot1.ino"
+#line 63 "MyScriptShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 221 "<colc-library>/ArduinoShieldBot.xml"
+#line 253 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 69 "MyScriptShieldBot1.ino"
+#line 70 "MyScriptShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 269 "<colc-library>/ArduinoShieldBot.xml"
+#line 301 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 76 "MyScriptShieldBot1.ino"
+#line 77 "MyScriptShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 275 "<colc-library>/ArduinoShieldBot.xml"
+#line 307 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 83 "MyScriptShieldBot1.ino"
+#line 84 "MyScriptShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 281 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 90 "MyScriptShieldBot1.ino"
+#line 91 "MyScriptShieldBot1.ino"
 }
 
 void setup() {
@@ -95,7 +96,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 99 "MyScriptShieldBot1.ino"
+#line 100 "MyScriptShieldBot1.ino"
 }
 
 void loop() {

@@ -18,6 +18,7 @@ const int32_t MQTT_TOPIC_LIMIT = 31;
 const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 96;
+const int32_t MQTT_ANSWER_MS = 50;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -49,16 +50,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 53 "PatrolShieldBot1.ino"
+#line 54 "PatrolShieldBot1.ino"
 
-#line 195 "<colc-library>/ArduinoShieldBot.xml"
+#line 227 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 60 "PatrolShieldBot1.ino"
+#line 61 "PatrolShieldBot1.ino"
 
-#line 202 "<colc-library>/ArduinoShieldBot.xml"
+#line 234 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -69,56 +70,56 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 73 "PatrolShieldBot1.ino"
+#line 74 "PatrolShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 216 "<colc-library>/ArduinoShieldBot.xml"
+#line 248 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 79 "PatrolShieldBot1.ino"
+#line 80 "PatrolShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 221 "<colc-library>/ArduinoShieldBot.xml"
+#line 253 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 86 "PatrolShieldBot1.ino"
+#line 87 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 242 "<colc-library>/ArduinoShieldBot.xml"
+#line 274 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 94 "PatrolShieldBot1.ino"
+#line 95 "PatrolShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 269 "<colc-library>/ArduinoShieldBot.xml"
+#line 301 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 101 "PatrolShieldBot1.ino"
+#line 102 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 275 "<colc-library>/ArduinoShieldBot.xml"
+#line 307 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 108 "PatrolShieldBot1.ino"
+#line 109 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 281 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 115 "PatrolShieldBot1.ino"
+#line 116 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 287 "<colc-library>/ArduinoShieldBot.xml"
+#line 319 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 122 "PatrolShieldBot1.ino"
+#line 123 "PatrolShieldBot1.ino"
 }
 
 // Script Patrol
@@ -130,7 +131,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 134 "PatrolShieldBot1.ino"
+#line 135 "PatrolShieldBot1.ino"
 }
 
 void loop() {
