@@ -78,7 +78,8 @@ def _parser():
 def _command_modules():
     import importlib
 
-    names = ["commands_build", "commands_firmware", "commands_sim", "commands_bridge",
+    names = ["commands_build", "commands_flash", "commands_firmware", "commands_sim",
+             "commands_bridge",
              "commands_editor", "commands_lsp"]
     modules = []
     for name in names:

@@ -32,6 +32,7 @@ def register(sub):
     _common(p)
     p.add_argument("-o", "--output", default="build", metavar="DIR",
                    help="output folder (default: ./build)")
+    add_compile_options(p)
     p.set_defaults(func=run_build, failed_note="nothing was written")
     c = sub.add_parser("check", help="report every diagnostic of a script; write nothing",
                        description="Parse and check a script against its robot files and "
@@ -51,13 +52,53 @@ def _defines(args):
     return defines
 
 
-def run_build(args, console):
+def add_compile_options(parser):
+    """--compile and what it needs: the board and where the Arduino core and libraries are."""
+    from commonlang.firmware import board_names
+
+    parser.add_argument("--compile", action="store_true",
+                        help="also build firmware (.elf/.hex) for every Arduino target "
+                             "with avr-gcc and print its size")
+    parser.add_argument("--board", choices=board_names(),
+                        help="the Arduino board (default: the robot kind's board, else uno)")
+    parser.add_argument("--arduino-dir", metavar="DIR",
+                        help="an Arduino AVR core (default: COLC_ARDUINO_DIR, Debian's, or "
+                             "arduino-cli's)")
+    parser.add_argument("--libraries", metavar="DIR", action="append", default=[],
+                        help="a folder of Arduino libraries (may be repeated)")
+
+
+def build_programs(args, console, compile_firmware=False):
+    """Run `colc build` for args; returns (CompileResult, {output path: FirmwareResult})."""
     result = build(args.script, args.output, config_paths=args.config_path,
                    strict=args.strict, console=console, only=args.target,
-                   defines=_defines(args))
+                   defines=_defines(args),
+                   # sketches that get compiled map every statement back to its
+                   # .commonlang line, so gcc's messages point at the script
+                   line_directives="all" if compile_firmware else "native")
     console.diagnostics(result.diagnostics)
     for output in result.outputs:
         console.info(f"colc: wrote {Path(args.output) / output.path}")
+    firmware = {}
+    if compile_firmware:
+        from commonlang.firmware import compile_sketch
+
+        for output in result.outputs:
+            if output.target.language != "cpp":
+                continue
+            sketch = (Path(args.output) / output.path).parent
+            board = args.board or output.program.kind.board or "uno"
+            built = compile_sketch(sketch, board=board, arduino_dir=args.arduino_dir,
+                                   libraries=args.libraries)
+            console.diagnostics(built.warnings, failed_note=None)
+            console.info(f"colc: {sketch.name} for {board}:")
+            console.info(built.report())
+            firmware[output.path] = built
+    return result, firmware
+
+
+def run_build(args, console):
+    build_programs(args, console, compile_firmware=args.compile)
     return 0
 
 
