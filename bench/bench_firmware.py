@@ -3,6 +3,9 @@
     python bench/bench_firmware.py [SKETCH_DIR ...] [--build-dir DIR] [--board uno]
                                    [--repeat 3] [--pair GENERATED HANDWRITTEN ...]
 
+With no arguments it builds every example for ShieldBot1 into a temporary folder and
+compares each with its hand-written twin (DEFAULT_PAIRS).
+
 Each sketch folder is copied to a temporary folder (the tree stays clean) and compiled
 twice over: *cold* with an empty core cache (the Arduino core and the sketch), then
 *warm* with the core cached (the sketch only; the median of --repeat runs). Without
@@ -31,6 +34,22 @@ from commonlang.diagnostics import CompileError  # noqa: E402, RUF100
 from commonlang.firmware import board_names, compile_sketch  # noqa: E402, RUF100
 
 HANDWRITTEN = HERE / "handwritten"
+# generated sketch -> the hand-written sketch with the same behaviour
+DEFAULT_PAIRS = [("MyScriptShieldBot1", "WhiskerAvoid"),
+                 ("BumpCounterShieldBot1", "BumpCounterByHand"),
+                 ("PatrolShieldBot1", "PatrolByHand")]
+
+
+def build_examples(out: Path) -> Path:
+    """Generate every example's ShieldBot1 sketch into `out` (as `colc build` does)."""
+    from commonlang.pipeline import build
+
+    for example in sorted((HERE.parent / "examples").glob("*.commonlang")):
+        try:
+            build(example, out, only="ShieldBot1")
+        except CompileError:
+            pass  # an example without a ShieldBot1 target
+    return out
 FLASH_BUDGET, RAM_BUDGET = 1.05, 1.10
 
 
@@ -107,6 +126,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
 
     folders = list(args.sketches)
+    if not folders and not args.build_dir:
+        args.build_dir = build_examples(Path(tempfile.mkdtemp(prefix="colc-bench-")))
+        args.pair = args.pair or [list(p) for p in DEFAULT_PAIRS]
     if not folders:
         if args.build_dir:
             folders += sketch_folders(args.build_dir)
