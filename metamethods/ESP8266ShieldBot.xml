@@ -1,0 +1,498 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  A Shield-Bot whose brain is an ESP8266 WiFi board (e.g. a Wemos D1 mini),
+  talking MQTT over WiFi with Nick O'Leary's PubSubClient (2.8 or later) and
+  the ESP8266 Arduino core's ESP8266WiFi. docs/wifi-robots.md describes the kind.
+
+  It moves and senses like ArduinoShieldBot, with the same pulse loop and the
+  same pin and calibration constant names; it has no IR detectors (a script's
+  Seeing*() calls get colc's warning and read false). The WiFi network and the
+  broker come from the build (colc build -D WIFI_SSID=... -D MQTT_HOST=...),
+  never from this file. Every configuration of this kind assigns the pins,
+  the calibration and the MQTT limits named below (see ShieldBotWiFi1.xml).
+-->
+<robot-kind name="ESP8266ShieldBot" target="arduino" board="esp8266">
+  <doc>Shield-Bot on an ESP8266 WiFi board: two continuous-rotation servos, two whiskers, an LED, MQTT over WiFi</doc>
+  <import>ESP8266WiFi.h</import>
+  <import>PubSubClient.h</import>
+
+  <parameter name="WIFI_SSID" required="true"><doc>name of the WiFi network to join</doc></parameter>
+  <parameter name="WIFI_PASSWORD"><doc>WiFi passphrase (empty: an open network)</doc></parameter>
+  <parameter name="MQTT_HOST" required="true"><doc>MQTT broker host name or address (an address saves a DNS lookup)</doc></parameter>
+  <parameter name="MQTT_PORT" type="int" default="1883"><doc>MQTT broker port</doc></parameter>
+  <parameter name="MQTT_CLIENT_ID" default="colc-robot"><doc>MQTT client id; give every robot its own, the broker drops a client when another connects with its id</doc></parameter>
+  <parameter name="MQTT_USERNAME"><doc>MQTT user name (empty: anonymous)</doc></parameter>
+  <parameter name="MQTT_PASSWORD"><doc>MQTT password</doc></parameter>
+
+  <setup><![CDATA[
+    pinMode(LEFT_WHISKER_PIN, INPUT_PULLUP);
+    pinMode(RIGHT_WHISKER_PIN, INPUT_PULLUP);
+    pinMode(LEFT_SERVO_PIN, OUTPUT);
+    pinMode(RIGHT_SERVO_PIN, OUTPUT);
+  ]]></setup>
+
+  <helper name="driveFor"><![CDATA[
+    // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
+    // one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
+    // frame, during which the WiFi stack gets its turn (yield()): an ESP8266 that
+    // does not let it run for about 3 s resets itself.
+    void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
+        for (int32_t elapsed = 0; elapsed < ms; elapsed += 20) {
+            uint32_t frameStart = micros();
+            digitalWrite(LEFT_SERVO_PIN, HIGH);
+            delayMicroseconds(leftUs);
+            digitalWrite(LEFT_SERVO_PIN, LOW);
+            digitalWrite(RIGHT_SERVO_PIN, HIGH);
+            delayMicroseconds(rightUs);
+            digitalWrite(RIGHT_SERVO_PIN, LOW);
+            while (micros() - frameStart < 20000) {
+                yield();
+            }
+        }
+    }
+  ]]></helper>
+
+  <helper name="serialStart"><![CDATA[
+    // Serial starts on first use: by Log() or by the MQTT link's notes.
+    void serialStart() {
+        static bool started = false;
+        if (!started) {
+            Serial.begin(SERIAL_BAUD);
+            started = true;
+        }
+    }
+  ]]></helper>
+
+  <helper name="pressed"><![CDATA[
+    // A whisker closes its switch to ground when it touches something (the pin
+    // is pulled up inside the ESP8266).
+    bool pressed(uint8_t pin) {
+        return digitalRead(pin) == LOW;
+    }
+  ]]></helper>
+
+  <helper name="mqttLink"><![CDATA[
+    // The robot's MQTT link over WiFi. service() joins the WiFi network once (the
+    // WiFi stack keeps reconnecting by itself), connects to the broker when the
+    // link is down and then subscribes again to every topic: the session is clean,
+    // the broker forgets them. Between two broker attempts it waits a backoff that
+    // starts at MQTT_RETRY_MS and doubles up to MQTT_MAX_RETRY_MS, so a robot whose
+    // broker is away keeps driving. Messages on subscribed topics wait in a queue
+    // of MQTT_QUEUE_LIMIT; when it is full the oldest is dropped. Payloads longer
+    // than MQTT_PAYLOAD_LIMIT bytes and messages on topics not subscribed are
+    // ignored. What the robot publishes while not connected waits too (up to
+    // MQTT_QUEUE_LIMIT, the oldest dropped first) and is sent once the link is up,
+    // as on the EV3. Every buffer has a fixed size: nothing grows while the robot
+    // runs.
+    void mqttArrived(char *topic, uint8_t *payload, unsigned int length);
+
+    class MqttLink {
+    public:
+        MqttLink() : client(net) {}
+
+        void service() {
+            if (!started) {
+                start();
+            }
+            if (WiFi.status() != WL_CONNECTED) {
+                if (!saidNoWifi) {
+                    serialStart();
+                    Serial.printf("colc: MQTT: waiting for the WiFi network %s (status %d)\r\n",
+                                  WIFI_SSID, (int)WiFi.status());
+                    saidNoWifi = true;
+                }
+                return;
+            }
+            saidNoWifi = false;
+            uint32_t now = millis();
+            if (up && !client.connected()) {
+                up = false;
+                retryAt = now + backoff;
+                serialStart();
+                Serial.printf("colc: MQTT: lost the broker (state %d); next try in %lu ms\r\n",
+                              client.state(), (unsigned long)backoff);
+            }
+            if (!up && (int32_t)(now - retryAt) >= 0) {
+                connect();
+            }
+            if (up) {
+                client.loop();
+            }
+        }
+
+        void subscribe(const String &topic) {
+            for (uint16_t i = 0; i < topicCount; i++) {
+                if (strcmp(topics[i], topic.c_str()) == 0) {
+                    return;   // subscribing twice is harmless
+                }
+            }
+            if (topic.length() == 0 || topic.length() > (unsigned)MQTT_TOPIC_LIMIT || topicCount == MQTT_TOPICS) {
+                serialStart();
+                Serial.printf("colc: MQTT: cannot subscribe to %s (at most %d topics of %d characters)\r\n",
+                              topic.c_str(), (int)MQTT_TOPICS, (int)MQTT_TOPIC_LIMIT);
+                return;
+            }
+            memcpy(topics[topicCount], topic.c_str(), topic.length() + 1);
+            topicCount++;
+            if (up) {
+                client.subscribe(topics[topicCount - 1]);
+            }
+        }
+
+        void publish(const String &topic, const String &message) {
+            if (up && client.connected()) {
+                if (client.publish(topic.c_str(), message.c_str())) {
+                    return;
+                }
+                if (client.connected()) {   // connected, so the packet was too large
+                    serialStart();
+                    Serial.printf("colc: MQTT: could not send %u bytes on %s (a packet holds %u bytes)\r\n",
+                                  message.length(), topic.c_str(), (unsigned)client.getBufferSize());
+                    return;
+                }
+            }
+            keep(topic, message);
+        }
+
+        // Takes one queued message whose text is message, the oldest first.
+        bool take(const String &message) {
+            if (up) {
+                client.loop();
+            }
+            for (uint16_t i = 0; i < queued; i++) {
+                if (sameText(queue[i], message.c_str(), message.length())) {
+                    memmove(&queue[i], &queue[i + 1], (queued - i - 1) * sizeof queue[0]);
+                    queued--;
+                    return true;
+                }
+            }
+            return false;
+        }
+
+        void arrive(const char *topic, const uint8_t *payload, unsigned int length) {
+            if (!wanted(topic)) {
+                return;
+            }
+            if (length > (unsigned)MQTT_PAYLOAD_LIMIT) {
+                if (!saidTooLong) {
+                    serialStart();
+                    Serial.printf("colc: MQTT: ignored a message of %u bytes on %s (limit %d), and will ignore such messages silently\r\n",
+                                  length, topic, (int)MQTT_PAYLOAD_LIMIT);
+                    saidTooLong = true;
+                }
+                return;
+            }
+            if (queued == MQTT_QUEUE_LIMIT) {   // full: the oldest message goes
+                memmove(&queue[0], &queue[1], (queued - 1) * sizeof queue[0]);
+                queued--;
+            }
+            queue[queued].length = length;
+            memcpy(queue[queued].bytes, payload, length);
+            queued++;
+        }
+
+    private:
+        struct Message {
+            uint16_t length;
+            uint8_t bytes[MQTT_PAYLOAD_LIMIT];   // not terminated: a payload may hold a NUL
+        };
+
+        struct Outgoing {
+            char topic[MQTT_TOPIC_LIMIT + 1];
+            char message[MQTT_PAYLOAD_LIMIT + 1];
+        };
+
+        void keep(const String &topic, const String &message) {
+            if (topic.length() > (unsigned)MQTT_TOPIC_LIMIT || message.length() > (unsigned)MQTT_PAYLOAD_LIMIT) {
+                serialStart();
+                Serial.printf("colc: MQTT: not connected, and %u bytes on %s are too many to keep (limits %d and %d)\r\n",
+                              message.length(), topic.c_str(), (int)MQTT_PAYLOAD_LIMIT, (int)MQTT_TOPIC_LIMIT);
+                return;
+            }
+            if (outgoing == MQTT_QUEUE_LIMIT) {   // full: the oldest message goes
+                memmove(&outbox[0], &outbox[1], (outgoing - 1) * sizeof outbox[0]);
+                outgoing--;
+            }
+            memcpy(outbox[outgoing].topic, topic.c_str(), topic.length() + 1);
+            memcpy(outbox[outgoing].message, message.c_str(), message.length() + 1);
+            outgoing++;
+        }
+
+        void start() {
+            started = true;
+            WiFi.persistent(false);   // keep the credentials out of the flash
+            WiFi.mode(WIFI_STA);
+            WiFi.begin(WIFI_SSID, WIFI_PASSWORD[0] != '\0' ? WIFI_PASSWORD : NULL);
+            net.setTimeout(MQTT_CONNECT_TIMEOUT_MS);
+            client.setServer(MQTT_HOST, MQTT_PORT);
+            client.setCallback(mqttArrived);
+            client.setBufferSize(MQTT_PAYLOAD_LIMIT + MQTT_TOPIC_LIMIT + 16);
+            client.setKeepAlive(MQTT_KEEPALIVE_S);
+            client.setSocketTimeout(MQTT_SOCKET_TIMEOUT_S);
+            retryAt = millis();
+        }
+
+        void connect() {
+            bool ok = MQTT_USERNAME[0] != '\0'
+                ? client.connect(MQTT_CLIENT_ID, MQTT_USERNAME,
+                                 MQTT_PASSWORD[0] != '\0' ? MQTT_PASSWORD : NULL)
+                : client.connect(MQTT_CLIENT_ID);
+            serialStart();
+            if (!ok) {
+                retryAt = millis() + backoff;
+                Serial.printf("colc: MQTT: cannot connect to %s:%d (state %d); next try in %lu ms\r\n",
+                              MQTT_HOST, (int)MQTT_PORT, client.state(), (unsigned long)backoff);
+                backoff = backoff >= (uint32_t)MQTT_MAX_RETRY_MS / 2 ? (uint32_t)MQTT_MAX_RETRY_MS : backoff * 2;
+                return;
+            }
+            up = true;
+            backoff = MQTT_RETRY_MS;
+            for (uint16_t i = 0; i < topicCount; i++) {
+                client.subscribe(topics[i]);
+            }
+            Serial.printf("colc: MQTT: connected to %s:%d as %s, subscribed to %u topics, sending %u kept messages\r\n",
+                          MQTT_HOST, (int)MQTT_PORT, MQTT_CLIENT_ID, (unsigned)topicCount, (unsigned)outgoing);
+            uint16_t sent = 0;
+            while (sent < outgoing && client.publish(outbox[sent].topic, outbox[sent].message)) {
+                sent++;
+            }
+            memmove(&outbox[0], &outbox[sent], (outgoing - sent) * sizeof outbox[0]);
+            outgoing -= sent;
+        }
+
+        bool wanted(const char *topic) {
+            for (uint16_t i = 0; i < topicCount; i++) {
+                if (topicMatches(topics[i], topic)) {
+                    return true;
+                }
+            }
+            return false;
+        }
+
+        // MQTT 3.1.1 section 4.7: '+' matches one level, a final '#' all the
+        // levels below (and the parent: "a/#" matches "a"); topics starting with
+        // '$' match no filter that starts with a wildcard.
+        static bool topicMatches(const char *filter, const char *topic) {
+            if (topic[0] == '$' && (filter[0] == '+' || filter[0] == '#')) {
+                return false;
+            }
+            for (;;) {
+                if (filter[0] == '#') {
+                    return true;
+                }
+                if (filter[0] == '+') {
+                    filter++;
+                    while (*topic != '\0' && *topic != '/') {
+                        topic++;
+                    }
+                } else {
+                    while (*filter != '\0' && *filter != '/') {
+                        if (*filter != *topic) {
+                            return false;
+                        }
+                        filter++;
+                        topic++;
+                    }
+                    if (*topic != '\0' && *topic != '/') {
+                        return false;
+                    }
+                }
+                if (*filter == '\0') {
+                    return *topic == '\0';
+                }
+                if (*topic == '\0') {
+                    return filter[1] == '#' && filter[2] == '\0';
+                }
+                filter++;
+                topic++;
+            }
+        }
+
+        // The length of the UTF-8 sequence at p (n bytes left) and whether it is
+        // valid; an invalid one is its longest start of a valid sequence, at
+        // least one byte (Unicode's "maximal subpart", which Python follows).
+        static uint16_t utf8Step(const uint8_t *p, uint16_t n, bool *valid) {
+            uint8_t lead = p[0];
+            uint8_t low = 0x80, high = 0xBF, need;
+            *valid = false;
+            if (lead < 0x80) {
+                *valid = true;
+                return 1;
+            } else if (lead >= 0xC2 && lead <= 0xDF) {
+                need = 1;
+            } else if (lead >= 0xE0 && lead <= 0xEF) {
+                need = 2;
+                low = lead == 0xE0 ? 0xA0 : 0x80;
+                high = lead == 0xED ? 0x9F : 0xBF;
+            } else if (lead >= 0xF0 && lead <= 0xF4) {
+                need = 3;
+                low = lead == 0xF0 ? 0x90 : 0x80;
+                high = lead == 0xF4 ? 0x8F : 0xBF;
+            } else {
+                return 1;
+            }
+            uint16_t k = 1;
+            for (; k <= need; k++) {
+                if (k >= n || p[k] < low || p[k] > high) {
+                    return k;
+                }
+                low = 0x80;
+                high = 0xBF;
+            }
+            *valid = true;
+            return k;
+        }
+
+        // Whether a payload is the text: read as UTF-8 with each invalid sequence
+        // replaced by U+FFFD, as the EV3 robots read theirs, so that a script
+        // behaves the same on both.
+        static bool sameText(const Message &m, const char *text, size_t textLength) {
+            static const uint8_t replacement[3] = {0xEF, 0xBF, 0xBD};
+            size_t at = 0;
+            for (uint16_t i = 0; i < m.length;) {
+                bool valid;
+                uint16_t step = utf8Step(m.bytes + i, m.length - i, &valid);
+                const uint8_t *piece = valid ? m.bytes + i : replacement;
+                size_t pieceLength = valid ? step : sizeof replacement;
+                if (at + pieceLength > textLength || memcmp(text + at, piece, pieceLength) != 0) {
+                    return false;
+                }
+                at += pieceLength;
+                i += step;
+            }
+            return at == textLength;
+        }
+
+        WiFiClient net;
+        PubSubClient client;
+        bool started = false;
+        bool up = false;
+        bool saidNoWifi = false;
+        bool saidTooLong = false;
+        uint32_t retryAt = 0;
+        uint32_t backoff = MQTT_RETRY_MS;
+        char topics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
+        uint16_t topicCount = 0;
+        Message queue[MQTT_QUEUE_LIMIT];
+        uint16_t queued = 0;
+        Outgoing outbox[MQTT_QUEUE_LIMIT];
+        uint16_t outgoing = 0;
+    };
+
+    MqttLink mqttLink;
+
+    void mqttArrived(char *topic, uint8_t *payload, unsigned int length) {
+        mqttLink.arrive(topic, payload, length);
+    }
+  ]]></helper>
+
+  <metamethod name="ReadSensors">
+    <doc>Nothing to do on this robot: the whiskers are read when Touching*() asks.</doc>
+    <body></body>
+  </metamethod>
+
+  <metamethod name="Touching" returns="boolean">
+    <doc>True when either whisker is pressed.</doc>
+    <body>return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);</body>
+  </metamethod>
+
+  <metamethod name="TouchingBoth" returns="boolean">
+    <doc>True when both whiskers are pressed.</doc>
+    <body>return pressed(LEFT_WHISKER_PIN) &amp;&amp; pressed(RIGHT_WHISKER_PIN);</body>
+  </metamethod>
+
+  <metamethod name="TouchingLeft" returns="boolean">
+    <doc>True when the left whisker is pressed.</doc>
+    <body>return pressed(LEFT_WHISKER_PIN);</body>
+  </metamethod>
+
+  <metamethod name="TouchingRight" returns="boolean">
+    <doc>True when the right whisker is pressed.</doc>
+    <body>return pressed(RIGHT_WHISKER_PIN);</body>
+  </metamethod>
+
+  <metamethod name="MoveForward">
+    <doc>Drive forward for time milliseconds.</doc>
+    <param name="time" type="int"/>
+    <body>driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);</body>
+  </metamethod>
+
+  <metamethod name="MoveBackward">
+    <doc>Drive backward for time milliseconds.</doc>
+    <param name="time" type="int"/>
+    <body>driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);</body>
+  </metamethod>
+
+  <metamethod name="TurnLeft">
+    <doc>Pivot left (counter-clockwise) on the spot by about degrees degrees.</doc>
+    <param name="degrees" type="int"/>
+    <body>driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);</body>
+  </metamethod>
+
+  <metamethod name="TurnRight">
+    <doc>Pivot right (clockwise) on the spot by about degrees degrees.</doc>
+    <param name="degrees" type="int"/>
+    <body>driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);</body>
+  </metamethod>
+
+  <metamethod name="Idle">
+    <doc>Stand still, wheels held at stop, for time milliseconds.</doc>
+    <param name="time" type="int"/>
+    <body>driveFor(SERVO_STOP_US, SERVO_STOP_US, time);</body>
+  </metamethod>
+
+  <metamethod name="Delay">
+    <doc>Wait time milliseconds without driving the servos.</doc>
+    <param name="time" type="int"/>
+    <body>delay(time);</body>
+  </metamethod>
+
+  <metamethod name="LightOn">
+    <doc>Switch the LED on.</doc>
+    <body><![CDATA[
+      pinMode(LED_PIN, OUTPUT);
+      digitalWrite(LED_PIN, HIGH);
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="LightOff">
+    <doc>Switch the LED off.</doc>
+    <body><![CDATA[
+      pinMode(LED_PIN, OUTPUT);
+      digitalWrite(LED_PIN, LOW);
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="StartConnection">
+    <doc>Join the WiFi network and connect to the MQTT broker when not connected (with backoff, subscribing again to every topic) and handle network traffic; call it on every loop.</doc>
+    <body>mqttLink.service();</body>
+  </metamethod>
+
+  <metamethod name="Subscribe">
+    <doc>Receive the messages published on topic (MQTT wildcards allowed, at most MQTT_TOPICS topics); subscribing twice is harmless.</doc>
+    <param name="topic" type="string"/>
+    <body>mqttLink.subscribe(topic);</body>
+  </metamethod>
+
+  <metamethod name="Publish">
+    <doc>Publish message on topic (kept until the connection is up when it is not, at most MQTT_QUEUE_LIMIT messages).</doc>
+    <param name="topic" type="string"/>
+    <param name="message" type="string"/>
+    <body>mqttLink.publish(topic, message);</body>
+  </metamethod>
+
+  <metamethod name="ReceivedMessage" returns="boolean">
+    <doc>True when message has arrived on a subscribed topic; takes exactly one such message from the queue.</doc>
+    <param name="message" type="string"/>
+    <body>return mqttLink.take(message);</body>
+  </metamethod>
+
+  <metamethod name="Log">
+    <doc>Send a line of text over the USB serial port (SERIAL_BAUD baud).</doc>
+    <param name="text" type="string"/>
+    <body><![CDATA[
+      serialStart();
+      Serial.println(text);
+    ]]></body>
+  </metamethod>
+</robot-kind>

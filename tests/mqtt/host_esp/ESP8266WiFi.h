@@ -1,0 +1,81 @@
+// STAND-IN for the ESP8266 core's WiFi library on the host -- not the real one.
+//
+// It exists because no ESP toolchain is packaged here (see Arduino.h). There is
+// no radio: WiFi.begin(ssid, password) joins the network when the ssid and
+// password match COLC_HOST_WIFI_SSID and COLC_HOST_WIFI_PASSWORD (each checked
+// only when set), COLC_HOST_WIFI_JOIN_MS milliseconds later on the sketch's
+// clock (default 0; status() is WL_DISCONNECTED until then, as on the board);
+// otherwise status() stays WL_NO_SSID_AVAIL or WL_WRONG_PASSWORD, as the real
+// library reports. Every begin() is noted on stderr. WiFiClient carries no traffic: the stand-in PubSubClient talks to the
+// broker through libmosquitto and only keeps the client's timeout.
+#ifndef COLC_HOST_ESP_WIFI_STAND_IN_H
+#define COLC_HOST_ESP_WIFI_STAND_IN_H
+
+#include "Arduino.h"
+
+typedef enum {
+    WL_IDLE_STATUS = 0,
+    WL_NO_SSID_AVAIL = 1,
+    WL_SCAN_COMPLETED = 2,
+    WL_CONNECTED = 3,
+    WL_CONNECT_FAILED = 4,
+    WL_CONNECTION_LOST = 5,
+    WL_WRONG_PASSWORD = 6,
+    WL_DISCONNECTED = 7,
+} wl_status_t;
+
+typedef enum { WIFI_OFF = 0, WIFI_STA = 1, WIFI_AP = 2, WIFI_AP_STA = 3 } WiFiMode_t;
+
+class ESP8266WiFiClass {
+public:
+    wl_status_t begin(const char *ssid, const char *password = NULL) {
+        const char *want_ssid = getenv("COLC_HOST_WIFI_SSID");
+        const char *want_password = getenv("COLC_HOST_WIFI_PASSWORD");
+        const char *given = password ? password : "";
+        if (want_ssid && strcmp(want_ssid, ssid) != 0) {
+            status_ = WL_NO_SSID_AVAIL;
+        } else if (want_password && strcmp(want_password, given) != 0) {
+            status_ = WL_WRONG_PASSWORD;
+        } else {
+            status_ = WL_CONNECTED;
+        }
+        const char *join = getenv("COLC_HOST_WIFI_JOIN_MS");
+        joined_at_ = millis() + (join ? strtoul(join, NULL, 10) : 0);
+        fprintf(stderr, "stand-in: WiFi.begin(\"%s\") -> status %d at t=%lu ms\n", ssid,
+                (int)status_, (unsigned long)joined_at_);
+        return status();
+    }
+    wl_status_t status() {
+        if (status_ == WL_CONNECTED && (int32_t)(millis() - joined_at_) < 0) {
+            return WL_DISCONNECTED;
+        }
+        return status_;
+    }
+    bool mode(WiFiMode_t mode) { mode_ = mode; return true; }
+    void persistent(bool persistent) { persistent_ = persistent; }
+    bool setAutoReconnect(bool) { return true; }
+
+private:
+    wl_status_t status_ = WL_IDLE_STATUS;
+    uint32_t joined_at_ = 0;
+    WiFiMode_t mode_ = WIFI_OFF;
+    bool persistent_ = true;
+};
+
+extern ESP8266WiFiClass WiFi;
+
+class Client {
+public:
+    virtual ~Client() {}
+};
+
+class WiFiClient : public Client {
+public:
+    void setTimeout(unsigned long ms) { timeout_ms_ = ms; }
+    unsigned long getTimeout() const { return timeout_ms_; }
+
+private:
+    unsigned long timeout_ms_ = 1000;
+};
+
+#endif

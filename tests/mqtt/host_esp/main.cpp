@@ -1,0 +1,113 @@
+// STAND-IN for the ESP8266 core's runtime on the host -- not the real core. It
+// exists because no ESP toolchain is packaged here (see Arduino.h for the
+// clock and pin model). It defines the Arduino calls, Serial and WiFi, and
+// main(): setup() once, then loop() until COLC_HOST_RUN_MS milliseconds of wall
+// time have passed (default 10000) or the file COLC_HOST_STOP_FILE exists; the
+// exit status is 0 then.
+#include <sched.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "Arduino.h"
+#include "ESP8266WiFi.h"
+
+HostSerial Serial;
+ESP8266WiFiClass WiFi;
+
+// What one micros() call costs on the sketch's clock: busy-wait loops on
+// micros() (the servo frames) then take a few thousand turns, not millions.
+static const uint64_t MICROS_COST_US = 5;
+
+static uint64_t wall_start_us;
+static uint64_t wall_read_us;      // the wall clock at the last read
+static uint64_t skipped_us;        // time spent in delay() and delayMicroseconds()
+static FILE *pin_log;
+static bool low_pins[256];
+
+static uint64_t wall_us() {
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    return (uint64_t)now.tv_sec * 1000000u + (uint64_t)now.tv_nsec / 1000u - wall_start_us;
+}
+
+static uint64_t clock_us() { return wall_read_us + skipped_us; }
+
+static void read_wall_clock() { wall_read_us = wall_us(); }
+
+uint32_t micros() {
+    read_wall_clock();
+    skipped_us += MICROS_COST_US;
+    return (uint32_t)clock_us();
+}
+
+uint32_t millis() {
+    read_wall_clock();
+    return (uint32_t)(clock_us() / 1000u);
+}
+
+void delay(unsigned long ms) {
+    read_wall_clock();
+    skipped_us += (uint64_t)ms * 1000u;
+}
+
+void delayMicroseconds(unsigned int us) { skipped_us += us; }
+
+void yield() {}
+
+void pinMode(uint8_t, uint8_t) {}
+
+void digitalWrite(uint8_t pin, uint8_t level) {
+    if (pin_log != NULL) {
+        fprintf(pin_log, "%.3f %u %u\n", clock_us() / 1000.0, (unsigned)pin, level ? 1u : 0u);
+    }
+}
+
+int digitalRead(uint8_t pin) { return low_pins[pin] ? LOW : HIGH; }
+
+static unsigned long env_number(const char *name, unsigned long otherwise) {
+    const char *text = getenv(name);
+    return text && *text ? strtoul(text, NULL, 10) : otherwise;
+}
+
+int main() {
+    wall_start_us = 0;
+    wall_start_us = wall_us();
+    setvbuf(stdout, NULL, _IOLBF, 0);      // a test watches Serial while the robot runs
+    const char *log_path = getenv("COLC_HOST_PIN_LOG");
+    if (log_path != NULL && *log_path) {
+        pin_log = fopen(log_path, "w");
+        if (pin_log == NULL) {
+            perror(log_path);
+            return 2;
+        }
+    }
+    const char *low = getenv("COLC_HOST_LOW_PINS");
+    for (const char *p = low; p && *p;) {
+        char *end;
+        unsigned long pin = strtoul(p, &end, 10);
+        if (end == p || pin > 255) {
+            fprintf(stderr, "stand-in: bad COLC_HOST_LOW_PINS '%s'\n", low);
+            return 2;
+        }
+        low_pins[pin] = true;
+        p = *end == ',' ? end + 1 : end;
+    }
+    unsigned long run_ms = env_number("COLC_HOST_RUN_MS", 10000);
+    const char *stop_file = getenv("COLC_HOST_STOP_FILE");
+    struct stat info;
+
+    setup();
+    unsigned long loops = 0;
+    while (wall_us() / 1000u < run_ms && !(stop_file && stat(stop_file, &info) == 0)) {
+        loop();
+        loops++;
+        sched_yield();    // the ESP core lets its WiFi stack run after each loop()
+    }
+    fflush(stdout);
+    fprintf(stderr, "stand-in: stopped after %lu loops, %lu ms on the sketch's clock\n", loops,
+            (unsigned long)millis());
+    if (pin_log != NULL) {
+        fclose(pin_log);
+    }
+    return 0;
+}
