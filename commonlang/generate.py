@@ -91,11 +91,11 @@ def _render_cpp(template, program, target, path, line_directives, trace):
             return body
         return f'#line {code.line} "{_c_path(code.file)}"\n{body}\n{_RESTORE}'
 
-    script_line = None
-    if line_directives == "all":
-        def script_line(line):
-            return f'#line {line} "{_c_path(program.source_path)}"'
-    writer = CppWriter(target.types, script_line)
+    def script_line(line):
+        """A #line directive pointing at a statement's line in the script."""
+        return f'#line {line} "{_c_path(program.source_path)}"'
+
+    writer = CppWriter(target.types, script_line if line_directives == "all" else None)
     text = template.render(p=program, target=target, header=header(program), writer=writer,
                            literal=cpp_literal, native_block=native_block, trace=trace)
     if not use_lines:

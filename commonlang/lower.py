@@ -158,13 +158,17 @@ class Lowering:
 
         `from m import a, b` loses the names no emitted native body mentions
         (and disappears when none is left); a plain import stays when its
-        module is mentioned, or always for languages without import names (C++).
+        module is mentioned. A C++ include with `names` (what the header
+        declares that the kind uses) stays when one of them is mentioned, one
+        without names always.
         """
         used = []
         for imp in self.robot.kind.imports:
             if imp.names:
                 names = tuple(n for n in imp.names if n in self.mentioned)
-                if names:
+                if names and self.target.language == "cpp":
+                    used.append(imp)
+                elif names:
                     used.append(Import(imp.module, names))
             elif self.target.language != "python" or imp.bound_name in self.mentioned:
                 used.append(imp)

@@ -99,16 +99,39 @@ def compile_file(path, *args, **kwargs) -> "CompileResult":
                 str(path), notes=["split the expression with local variables"])]) from None
 
 
+@dataclass
+class FrontEnd:
+    """A parsed and checked file with its robots: what every later stage starts from."""
+
+    program: object         # syntax.Program (annotated by the checker)
+    checked: object         # checker.CheckedProgram
+    robots: dict            # (kind, config) -> robots.Robot, for pairs that resolved
+    folders: list           # where robot files were looked up
+    reporter: Reporter      # every diagnostic so far
+
+
+def check_source(source, config_paths=(), console=None, environ=None) -> FrontEnd:
+    """Parse, check and resolve the robots of a file's text (which may be unsaved
+    editor text: robot files are looked up next to `source.path`).
+
+    A syntax error raises CompileError; every other problem is in `.reporter`.
+    """
+    reporter = Reporter()
+    program = parse(source, reporter)
+    checked = check(program, reporter)
+    folders = search_path(source.path, config_paths, environ)
+    robots = resolve(program, folders, reporter, targets.available(), console)
+    check_signatures(program, robots, reporter)
+    return FrontEnd(program, checked, robots, folders, reporter)
+
+
 def _compile_file(path, config_paths=(), strict=False, console=None,
                   line_directives="native", only=None, target_name=None,
                   trace=False, defines=None) -> CompileResult:
     source = read_source(str(path), "CommonLang file")
-    reporter = Reporter()
-    program = parse(source, reporter)
-    checked = check(program, reporter)
-    folders = search_path(path, config_paths)
-    robots = resolve(program, folders, reporter, targets.available(), console)
-    check_signatures(program, robots, reporter)
+    front = check_source(source, config_paths, console)
+    program, checked, robots, reporter = front.program, front.checked, front.robots, \
+        front.reporter
     defines = dict(defines or {})
     check_defines(defines, robots, reporter, program.file)
     if reporter.errors:

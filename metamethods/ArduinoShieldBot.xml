@@ -125,12 +125,32 @@
         return true;
     }
 
-    // The bridge forwards only what the broker sent for the board's subscriptions;
-    // a message for a topic the board never subscribed to is ignored.
+    // MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
+    bool bridgeMatches(const char *filter, const char *topic) {
+        while (*filter) {
+            if (*filter == '#') {
+                return true;
+            }
+            if (*filter == '+') {
+                while (*topic && *topic != '/') {
+                    topic++;
+                }
+                filter++;
+                continue;
+            }
+            if (*filter != *topic) {
+                return filter[0] == '/' && filter[1] == '#' && !*topic;
+            }
+            filter++;
+            topic++;
+        }
+        return !*topic;
+    }
+
+    // A message for a topic the board did not subscribe to is ignored.
     bool bridgeWants(const char *topic) {
         for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-            const char *mine = bridgeTopics[i];
-            if (strcmp(mine, topic) == 0 || strchr(mine, '#') || strchr(mine, '+')) {
+            if (bridgeMatches(bridgeTopics[i], topic)) {
                 return true;
             }
         }

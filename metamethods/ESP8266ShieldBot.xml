@@ -13,8 +13,10 @@
 -->
 <robot-kind name="ESP8266ShieldBot" target="arduino" board="esp8266">
   <doc>Shield-Bot on an ESP8266 WiFi board: two continuous-rotation servos, two whiskers, an LED, MQTT over WiFi</doc>
-  <import>ESP8266WiFi.h</import>
-  <import>PubSubClient.h</import>
+  <!-- names: what the kind uses from each header; a sketch that uses none of them
+       (a script without messaging) does not include it -->
+  <import names="WiFi, WiFiClient, WL_CONNECTED">ESP8266WiFi.h</import>
+  <import names="PubSubClient">PubSubClient.h</import>
 
   <parameter name="WIFI_SSID" required="true"><doc>name of the WiFi network to join</doc></parameter>
   <parameter name="WIFI_PASSWORD"><doc>WiFi passphrase (empty: an open network)</doc></parameter>

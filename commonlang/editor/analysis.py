@@ -1,26 +1,22 @@
 """Checking the text of an editor buffer, which may be unsaved, like `colc check` does.
 
-`compile_file` reads its input from disk; an editor has the text in memory, so this
-module runs the same front stages on a `SourceFile` built from that text: parse,
-check, resolve the target pairs (robot files are looked up relative to the
-document's folder, as for a build), check signatures, and — when that found no
-error — lower every target pair, which is where the "metamethod not implemented by
-robot kind ..." warnings come from. The result keeps the syntax tree and the robots
+An editor has the text in memory, so this module hands a `SourceFile` built from
+that text to the pipeline's front end (`pipeline.check_source`: parse, check,
+resolve the target pairs relative to the document's folder, check signatures) and —
+when that found no error — lowers every target pair, which is where the "metamethod
+not implemented by robot kind ..." warnings come from. The result keeps the syntax tree and the robots
 so hovers, completion and go-to-definition can use them.
 """
 
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 from commonlang import targets
-from commonlang.checker import check
-from commonlang.diagnostics import CompileError, Reporter
+from commonlang.diagnostics import CompileError
 from commonlang.lower import lower
-from commonlang.parser import parse
-from commonlang.robot_files import search_path
-from commonlang.robot_lookup import check_signatures, resolve
+from commonlang.pipeline import check_source
 from commonlang.source import SourceFile
 
 
@@ -58,23 +54,14 @@ def analyse(path, text, config_paths=(), environ=None) -> Analysis:
     """
     source = source_for(path, text)
     try:
-        program = parse(source if source.text else source_for(path, " "))
+        front = check_source(source, config_paths, environ=environ)
     except CompileError as exc:
-        diagnostics = exc.diagnostics
-        if not source.text:
-            # textX reads the file from disk when handed an empty string, so an empty
-            # buffer is parsed as one blank; its error belongs at 1:1 of the empty text
-            diagnostics = [replace(d, line=1, col=1) for d in diagnostics]
-        return Analysis(str(path), source, _sorted(diagnostics))
-    reporter = Reporter()
-    checked = check(program, reporter)
-    folders = search_path(path, config_paths, environ)
-    robots = resolve(program, folders, reporter, targets.available())
-    check_signatures(program, robots, reporter)
+        return Analysis(str(path), source, _sorted(exc.diagnostics))
+    reporter = front.reporter
     if not reporter.errors:
-        _lower_all(checked, robots, reporter, str(path))
-    return Analysis(str(path), source, _sorted(reporter.diagnostics), program, checked,
-                    robots, folders)
+        _lower_all(front.checked, front.robots, reporter, str(path))
+    return Analysis(str(path), source, _sorted(reporter.diagnostics), front.program,
+                    front.checked, front.robots, front.folders)
 
 
 def _lower_all(checked, robots, reporter, path):

@@ -19,6 +19,9 @@ from fake_ev3_sysfs import FakeBrick, load_program  # noqa: E402
 from commonlang.pipeline import compile_file  # noqa: E402
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
+# The fake brick replaces time.sleep with its virtual clock while a test runs; the
+# waits for the network below must really wait.
+real_sleep = time.sleep
 PINGPONG = Path(__file__).parent / "fixtures" / "PingPong.commonlang"
 
 
@@ -30,14 +33,14 @@ def ev3_program(tmp_path, source, script, defines):
     return path
 
 
-def until(condition, step, seconds=8.0):
+def until(condition, step, seconds=15.0):
     """Call step() until condition() holds; fail after `seconds` of real time."""
     deadline = time.monotonic() + seconds
     while time.monotonic() < deadline:
         if condition():
             return
         step()
-        time.sleep(0.002)
+        real_sleep(0.002)
     pytest.fail("condition not reached in time")
 
 
@@ -52,7 +55,7 @@ class Listener:
         for topic in topics:
             self.client.subscribe(topic)
         self.client.loop_start()
-        time.sleep(0.2)
+        real_sleep(0.3)
 
     def publish(self, topic, payload):
         self.client.publish(topic, payload).wait_for_publish(2)
@@ -81,7 +84,7 @@ def test_follower_receives_go_runs_its_motors_and_answers(tmp_path, broker, bric
     try:
         program.setup()
         until(lambda: connected(program), program.loop)
-        time.sleep(0.2)   # let the broker register the subscription
+        real_sleep(0.3)   # let the broker register the subscription
         assert brick.runs("outA") == []
         listener.publish("fleet/follower", "go")
         until(lambda: brick.runs("outA"), program.loop)
@@ -130,7 +133,7 @@ def test_broker_restart_mid_run_reconnects_and_resubscribes(tmp_path, broker, br
     broker.restart()
     until(lambda: not connected(program), program.loop)
     until(lambda: connected(program), program.loop, seconds=10)
-    time.sleep(0.2)
+    real_sleep(0.3)
     listener = Listener(broker.port, "fleet/coordinator")
     try:
         listener.publish("fleet/follower", "go")
@@ -148,7 +151,7 @@ def test_malformed_oversized_and_unexpected_payloads(tmp_path, broker, brick):
     program.Subscribe("fleet/#")   # so that other fleet topics reach the robot
     for _ in range(20):
         program.loop()
-    time.sleep(0.2)
+    real_sleep(0.3)
     listener = Listener(broker.port)
     try:
         listener.publish("fleet/follower", b"\xff\xfe go")      # not UTF-8
@@ -174,7 +177,7 @@ def test_received_message_takes_exactly_one_and_the_queue_is_bounded(tmp_path, b
     program = load_program(path, "ponger_queue")
     program.setup()
     until(lambda: connected(program), program.loop)
-    time.sleep(0.2)
+    real_sleep(0.3)
     link = program.mqtt_link()
     assert link.topics == ["pingpong/ponger"]      # subscribing twice is harmless
     listener = Listener(broker.port)
@@ -199,10 +202,10 @@ def test_two_generated_robots_play_ping_pong_without_losing_a_message(
     pinger = load_program(ev3_program(tmp_path, PINGPONG, "Pinger", defines), "pp_pinger")
     ponger.setup()
     until(lambda: connected(ponger), ponger.loop)
-    time.sleep(0.2)
+    real_sleep(0.3)
     pinger.setup()
     until(lambda: connected(pinger), pinger.loop)
-    time.sleep(0.2)
+    real_sleep(0.3)
 
     def both():
         pinger.loop()
