@@ -1,0 +1,118 @@
+"""Simulating an Arduino target: the generated sketch, compiled with the real core
+(commonlang.firmware.compile_sketch), runs as firmware in simavr (avr.py) with the
+scenario's inputs on its pins; Serial lines, pin changes and servo pulses come back
+as trace events, and the servo pulses as wheel speeds.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+from commonlang.firmware import board_profile, compile_sketch
+from commonlang.sim.avr import run_firmware
+from commonlang.sim.drive_model import PULSE_HOLD_MS, servo_speeds
+from commonlang.sim.pin_map import read_pin_map
+from commonlang.sim.trace import Event, program_line_events, value_text
+
+# simavr runs a little over 2x real time here at worst; anything far slower is stuck
+_MIN_SPEED = 0.2
+
+
+def run_arduino(output, robot, inputs, duration_ms: float):
+    """Run one Arduino program (a pipeline Output, generated with trace=True).
+
+    `inputs` is {input name: ((t_ms, value), ...)} from robot_model.bind_inputs.
+    Returns (events, wheel speeds {side: [(t_ms, mm_per_s)]}).
+    """
+    profile = board_profile(output.program.kind.board or "uno")
+    pins = read_pin_map(profile.variant_dir)
+    clock = profile.clock_hz
+    cycles_per_ms = clock / 1000.0
+    schedule, events = [], []
+    for sim_input in robot.inputs:
+        port, bit = pins.port_bit(sim_input.pin, robot.kind_file, sim_input.line)
+        previous = None
+        for t_ms, value in inputs[sim_input.name]:
+            if t_ms >= duration_ms or value == previous:
+                continue
+            previous = value
+            # active low: true drives the pin LOW; an idle whisker is pulled up
+            level = int(value != sim_input.active_low)
+            schedule.append((int(round(t_ms * cycles_per_ms)), port, bit, level))
+            if not (t_ms == 0 and value == sim_input.default):
+                events.append(Event(t_ms, "input", sim_input.name,
+                                    f"{value_text(value)} ({sim_input.binding()})"))
+    with tempfile.TemporaryDirectory(prefix="colc-sim-") as folder:
+        sketch_name = Path(output.path).parent.name
+        sketch = Path(folder) / sketch_name
+        sketch.mkdir()
+        (sketch / f"{sketch_name}.ino").write_text(output.text, encoding="utf-8")
+        firmware = compile_sketch(sketch, board=profile.name)
+        end_cycle = int(round(duration_ms * cycles_per_ms))
+        run = run_firmware(firmware.elf, profile.mcu, clock, end_cycle, schedule,
+                           timeout=30 + duration_ms / 1000.0 / _MIN_SPEED)
+    events += _serial_lines(run.uart, cycles_per_ms)
+    for cycle, port, bit, level in run.pins:
+        events.append(Event(cycle / cycles_per_ms, "pin", pins.name(port, bit),
+                            "HIGH" if level else "LOW"))
+    speeds = {}
+    for side, wheel in sorted(robot.wheels.items()):
+        port, bit = pins.port_bit(wheel.pin, robot.kind_file)
+        pulses = servo_pulses(run.pins, port, bit, cycles_per_ms)
+        events += _pulse_events(pulses, side)
+        speeds[side] = servo_speeds(pulses, wheel, robot.servo_full_rpm,
+                                    robot.wheel_diameter_mm)
+    events.sort(key=lambda e: e.t_ms)
+    events.append(Event(run.end_cycle / cycles_per_ms, "end", run.end_reason,
+                        "" if run.end_reason == "time" else "the firmware stopped"))
+    return events, speeds
+
+
+
+def _serial_lines(uart, cycles_per_ms):
+    """Serial bytes as lines; a line's time is when its first byte left the UART."""
+    events, buffer, start = [], bytearray(), None
+    for cycle, byte in uart:
+        if start is None:
+            start = cycle
+        if byte == 10:
+            text = buffer.decode("utf-8", errors="replace").rstrip("\r")
+            events.append(program_line_events(start / cycles_per_ms, text))
+            buffer, start = bytearray(), None
+        else:
+            buffer.append(byte)
+    if buffer:
+        text = buffer.decode("utf-8", errors="replace").rstrip("\r")
+        events.append(program_line_events(start / cycles_per_ms, text))
+    return events
+
+
+def servo_pulses(pin_changes, port, bit, cycles_per_ms):
+    """[(start_ms, end_ms, width_us)] of the HIGH pulses on one pin."""
+    pulses, rise = [], None
+    for cycle, p, b, level in pin_changes:
+        if (p, b) != (port, bit):
+            continue
+        if level:
+            rise = cycle
+        elif rise is not None:
+            start, end = rise / cycles_per_ms, cycle / cycles_per_ms
+            pulses.append((start, end, (end - start) * 1000.0))
+            rise = None
+    return pulses
+
+
+def _pulse_events(pulses, side):
+    """A `servo` event whenever the pulse width changes (by more than the few
+    microseconds digitalWrite itself takes) and when pulses stop."""
+    events, last, last_end = [], None, None
+    for start, end, width in pulses:
+        if last_end is not None and start - last_end > PULSE_HOLD_MS:
+            events.append(Event(last_end + PULSE_HOLD_MS, "servo", side, "stopped"))
+            last = None
+        if last is None or abs(width - last) > 8.0:
+            events.append(Event(start, "servo", side, f"{width:.0f}us"))
+            last = width
+        last_end = end
+    return events

@@ -1,0 +1,189 @@
+/*
+ * colc sim: run one AVR firmware in simavr for a fixed simulated time.
+ *
+ * colc builds this file with the system C compiler on first use (see avr.py):
+ *     cc -O2 avr_harness.c -I/usr/include/simavr -lsimavr -o avr_harness
+ *
+ * usage: avr_harness FIRMWARE.elf MCU FREQUENCY_HZ END_CYCLE < inputs
+ *
+ * stdin holds the input schedule, one change a line, sorted by cycle:
+ *     CYCLE PORT BIT LEVEL        e.g. "7200000 D 7 0" (pin PD7 driven low)
+ * stdout gets one event a line, times in CPU cycles since reset:
+ *     U CYCLE BYTE                a byte the firmware sent on UART0
+ *     P CYCLE PORTBIT LEVEL       a pin the firmware changed (e.g. "P 3200 B5 1")
+ *     I CYCLE PORTBIT LEVEL       a pin this harness drove from the schedule
+ *     END CYCLE REASON            time | done | crashed
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_avr.h"
+#include "sim_elf.h"
+#include "sim_irq.h"
+#include "sim_io.h"
+#include "sim_cycle_timers.h"
+#include "avr_ioport.h"
+#include "avr_uart.h"
+#include "avr_extint.h"
+
+#define MAX_INPUTS 100000
+#define PORTS "ABCDEFGHJKL"
+
+typedef struct input_change {
+	avr_cycle_count_t cycle;
+	char port;
+	int bit;
+	int level;
+} input_change;
+
+static input_change inputs[MAX_INPUTS];
+static int input_count, next_input;
+static avr_irq_t *pin_irq[sizeof(PORTS)][8];
+static int driving;           /* set while we raise an input, so it is logged as I */
+static volatile int time_is_up;
+
+static void on_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+	avr_t *avr = param;
+	printf("U %llu %u\n", (unsigned long long)avr->cycle, value & 0xff);
+}
+
+static void on_pin(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+	avr_t *avr = *(avr_t **)param;
+	const char *name = (const char *)param + sizeof(avr_t *);
+	printf("%c %llu %s %u\n", driving ? 'I' : 'P', (unsigned long long)avr->cycle, name,
+	       value ? 1 : 0);
+}
+
+static int port_index(char port)
+{
+	const char *at = strchr(PORTS, port);
+	return at && port ? (int)(at - PORTS) : -1;
+}
+
+/* Apply every scheduled change that is due, then wake up for the next one. */
+static avr_cycle_count_t apply_inputs(avr_t *avr, avr_cycle_count_t when, void *param)
+{
+	while (next_input < input_count && inputs[next_input].cycle <= avr->cycle) {
+		input_change *c = &inputs[next_input++];
+		int p = port_index(c->port);
+		if (p >= 0 && pin_irq[p][c->bit]) {
+			driving = 1;
+			avr_raise_irq(pin_irq[p][c->bit], c->level);
+			driving = 0;
+		}
+	}
+	if (next_input < input_count)
+		return inputs[next_input].cycle;   /* absolute: simavr re-arms at that cycle */
+	return 0;
+}
+
+static avr_cycle_count_t stop_now(avr_t *avr, avr_cycle_count_t when, void *param)
+{
+	time_is_up = 1;
+	return 0;
+}
+
+/* The firmware's idle sleep must not wait for the wall clock: run flat out. */
+static void no_sleep(avr_t *avr, avr_cycle_count_t how_long)
+{
+}
+
+static int read_inputs(void)
+{
+	unsigned long long cycle;
+	char port;
+	int bit, level;
+	while (scanf("%llu %c %d %d", &cycle, &port, &bit, &level) == 4) {
+		if (input_count == MAX_INPUTS || bit < 0 || bit > 7 || port_index(port) < 0) {
+			fprintf(stderr, "avr_harness: bad input change %llu %c %d\n", cycle, port, bit);
+			return -1;
+		}
+		inputs[input_count++] = (input_change){cycle, port, bit, level};
+	}
+	return 0;
+}
+
+int main(int argc, char **argv)
+{
+	if (argc != 5) {
+		fprintf(stderr, "usage: %s FIRMWARE.elf MCU FREQUENCY_HZ END_CYCLE < inputs\n",
+		        argv[0]);
+		return 2;
+	}
+	static char out_buffer[1 << 16];
+	setvbuf(stdout, out_buffer, _IOFBF, sizeof(out_buffer));
+	avr_cycle_count_t end = strtoull(argv[4], NULL, 10);
+	if (read_inputs() != 0)
+		return 2;
+
+	elf_firmware_t firmware;
+	memset(&firmware, 0, sizeof(firmware));
+	if (elf_read_firmware(argv[1], &firmware) != 0) {
+		fprintf(stderr, "avr_harness: cannot read firmware %s\n", argv[1]);
+		return 3;
+	}
+	strncpy(firmware.mmcu, argv[2], sizeof(firmware.mmcu) - 1);
+	firmware.frequency = (uint32_t)strtoul(argv[3], NULL, 10);
+	avr_t *avr = avr_make_mcu_by_name(firmware.mmcu);
+	if (!avr) {
+		fprintf(stderr, "avr_harness: simavr does not know the MCU %s\n", firmware.mmcu);
+		return 3;
+	}
+	avr_init(avr);
+	avr_load_firmware(avr, &firmware);
+	avr->sleep = no_sleep;
+	/* simavr re-checks a low INTn pin on every cycle while its sense control is
+	 * "low level" (the reset default), even with the interrupt disabled: an output
+	 * held LOW on pin 2 or 3 made runs three times slower. Edge-style triggering
+	 * is the same for every sketch that does not enable a level interrupt. */
+	for (int i = 0; i < EXTINT_COUNT; i++)
+		avr_extint_set_strict_lvl_trig(avr, i, 0);
+
+	/* UART0: take the bytes ourselves instead of simavr printing them. */
+	uint32_t flags = 0;
+	avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+	flags &= ~(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
+	avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+	avr_irq_t *uart = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
+	if (uart)
+		avr_irq_register_notify(uart, on_uart_byte, avr);
+
+	/* Every pin of every port the MCU has; the name travels with the callback. */
+	for (int p = 0; PORTS[p]; p++) {
+		for (int bit = 0; bit < 8; bit++) {
+			avr_irq_t *irq = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(PORTS[p]), bit);
+			if (!irq)
+				continue;
+			pin_irq[p][bit] = irq;
+			char *param = malloc(sizeof(avr_t *) + 4);
+			*(avr_t **)param = avr;
+			snprintf(param + sizeof(avr_t *), 4, "%c%d", PORTS[p], bit);
+			avr_irq_register_notify(irq, on_pin, param);
+		}
+	}
+
+	/* Levels due at cycle 0 (e.g. released whiskers, pulled up) hold from reset. */
+	apply_inputs(avr, 0, NULL);
+	if (next_input < input_count)
+		avr_cycle_timer_register(avr, inputs[next_input].cycle - avr->cycle, apply_inputs, NULL);
+	avr_cycle_timer_register(avr, end, stop_now, NULL);
+
+	const char *reason = "time";
+	while (!time_is_up) {
+		int state = avr_run(avr);
+		if (state == cpu_Done) {
+			reason = "done";
+			break;
+		}
+		if (state == cpu_Crashed) {
+			reason = "crashed";
+			break;
+		}
+	}
+	printf("END %llu %s\n", (unsigned long long)avr->cycle, reason);
+	fflush(stdout);
+	return 0;
+}

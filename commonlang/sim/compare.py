@@ -1,0 +1,146 @@
+"""Comparing simulated runs: do all targets of a script call the same metamethods,
+with the same arguments, in the same order, at about the same times?
+
+Only metamethods that every compared robot kind implements are compared: a call
+to one that some target lacks is left out of that target's program (LANGUAGE.md
+§5), so its absence there is the language's promise, not a divergence.
+
+Times are compared twice, so that a call that takes a different time shows up at
+once while the small drift every target has does not add up to a failure:
+- step: the time since the previous compared call may differ by at most
+  STEP_TOLERANCE_MS plus STEP_TOLERANCE_FRACTION of the longer of the two steps (a
+  TurnLeft(90) that turns 45 degrees takes half the time: caught here);
+- drift: the times since start may differ by at most DRIFT_TOLERANCE_MS plus
+  DRIFT_TOLERANCE_FRACTION of the time (the Shield-Bot drives in 20 ms servo frames,
+  so a 70 ms turn takes 80 ms there; each EV3 attribute access costs simulated time).
+Near the end of the shorter run, a call the other run made but this one had no
+time left for is not a divergence.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+STEP_TOLERANCE_MS = 25.0
+STEP_TOLERANCE_FRACTION = 0.10
+DRIFT_TOLERANCE_MS = 100.0
+DRIFT_TOLERANCE_FRACTION = 0.05
+CONTEXT = 3
+
+
+def step_tolerance(step_ms: float) -> float:
+    """How much two steps between consecutive calls, of about step_ms, may differ."""
+    return STEP_TOLERANCE_MS + STEP_TOLERANCE_FRACTION * step_ms
+
+
+def drift_tolerance(t_ms: float) -> float:
+    """How far apart two calls at about t_ms since start may be."""
+    return DRIFT_TOLERANCE_MS + DRIFT_TOLERANCE_FRACTION * t_ms
+
+
+def describe_tolerance() -> str:
+    """The rule in words, for messages."""
+    return (f"steps between calls within {STEP_TOLERANCE_MS:g} ms + "
+            f"{STEP_TOLERANCE_FRACTION * 100:g} %, times within {DRIFT_TOLERANCE_MS:g} ms + "
+            f"{DRIFT_TOLERANCE_FRACTION * 100:g} %")
+
+
+@dataclass(frozen=True)
+class Divergence:
+    """The first place two runs differ."""
+
+    reference: str                  # labels of the two runs
+    other: str
+    index: int                      # 0-based position in the compared calls
+    reason: str                     # call | missing | time | ended
+    left: tuple                     # the compared calls of the reference run
+    right: tuple                    # ... and of the other
+    summary: str
+
+    def diff(self) -> str:
+        """The first difference as a unified-diff style block with a little context."""
+        out = [f"--- {self.reference}", f"+++ {self.other}", f"@@ {self.summary} @@"]
+        for i in range(max(0, self.index - CONTEXT), self.index):
+            a, b = self.left[i], self.right[i]
+            out.append(f"   #{i + 1:<4} {a.label():<28} {a.t_ms:10.1f} ms | {b.t_ms:.1f} ms")
+        last = min(self.index + 1, max(len(self.left), len(self.right)))
+        for i in range(self.index, last + 1):
+            a = self.left[i] if i < len(self.left) else None
+            b = self.right[i] if i < len(self.right) else None
+            if a is not None:
+                out.append(f"-  #{i + 1:<4} {a.label():<28} {a.t_ms:10.1f} ms")
+            if b is not None:
+                out.append(f"+  #{i + 1:<4} {b.label():<28} {b.t_ms:10.1f} ms")
+        return "\n".join(out)
+
+
+@dataclass(frozen=True)
+class Agreement:
+    """Two runs that agree: how many calls and how far apart their times were."""
+
+    reference: str
+    other: str
+    calls: int
+    largest_gap_ms: float
+
+
+def compared_metamethods(runs) -> set:
+    """The metamethods every run's robot kind implements."""
+    names = None
+    for sim_run in runs:
+        names = set(sim_run.implemented) if names is None else names & sim_run.implemented
+    return names or set()
+
+
+def compare_pair(reference, other, names):
+    """Divergence or Agreement of two SimRuns over the metamethods `names`."""
+    left = tuple(c for c in reference.calls if c.name in names)
+    right = tuple(c for c in other.calls if c.name in names)
+    horizon = min(reference.end.t_ms, other.end.t_ms)
+    largest = 0.0
+
+    def diverge(index, reason, summary):
+        return Divergence(reference.label, other.label, index, reason, left, right, summary)
+
+    for index in range(max(len(left), len(right))):
+        a = left[index] if index < len(left) else None
+        b = right[index] if index < len(right) else None
+        if a is None or b is None:
+            present = a or b
+            if present.t_ms >= horizon - drift_tolerance(horizon):
+                break                  # the other run's time was up before this call
+            missing = reference.label if a is None else other.label
+            return diverge(index, "missing",
+                           f"call {index + 1}: {present.label()} at {present.t_ms:.1f} ms "
+                           f"is missing from {missing}")
+        if (a.name, a.args) != (b.name, b.args):
+            return diverge(index, "call", f"call {index + 1}: {a.label()} vs {b.label()}")
+        if index > 0:
+            step_a = a.t_ms - left[index - 1].t_ms
+            step_b = b.t_ms - right[index - 1].t_ms
+            allowed = step_tolerance(max(step_a, step_b))
+            if abs(step_a - step_b) > allowed:
+                previous = left[index - 1].label()
+                return diverge(index, "time",
+                               f"call {index + 1}: {a.label()} comes {step_a:.1f} ms vs "
+                               f"{step_b:.1f} ms after {previous} (tolerance {allowed:.1f} ms)")
+        gap = abs(a.t_ms - b.t_ms)
+        allowed = drift_tolerance(max(a.t_ms, b.t_ms))
+        if gap > allowed:
+            return diverge(index, "time",
+                           f"call {index + 1}: {a.label()} at {a.t_ms:.1f} ms vs "
+                           f"{b.t_ms:.1f} ms, {gap:.1f} ms apart (tolerance {allowed:.1f} ms)")
+        largest = max(largest, gap)
+    if reference.end.name != other.end.name:
+        index = min(len(left), len(right))
+        return diverge(index, "ended",
+                       f"{reference.label} ended by {reference.end.name} at "
+                       f"{reference.end.t_ms:.1f} ms, {other.label} by {other.end.name} at "
+                       f"{other.end.t_ms:.1f} ms")
+    return Agreement(reference.label, other.label, min(len(left), len(right)), largest)
+
+
+def compare_runs(runs) -> list:
+    """Every run after the first compared with the first: [Divergence | Agreement]."""
+    names = compared_metamethods(runs)
+    return [compare_pair(runs[0], other, names) for other in runs[1:]]

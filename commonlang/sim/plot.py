@@ -1,0 +1,95 @@
+"""A picture of simulated runs: each robot's path from the differential-drive model,
+with its start, its end and the scenario's input events (a whisker hit) marked.
+
+matplotlib is an optional extra (`pip install 'colc[sim]'`); without it,
+`require_matplotlib` raises a CompileError that says how to get it.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.sim.drive_model import pose_at
+
+_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
+
+
+def require_matplotlib():
+    """The pyplot module, on the file-only Agg backend; CompileError when missing."""
+    try:
+        import matplotlib
+    except ImportError:
+        raise CompileError([Diagnostic(
+            Severity.ERROR, "--plot needs matplotlib, which is not installed",
+            notes=("install colc's simulator extra: pip install 'colc[sim]' "
+                   "(or: pip install matplotlib)",))])
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as pyplot
+
+    return pyplot
+
+
+def plot_runs(runs, destination, title=""):
+    """Draw the path of every SimRun into the PNG `destination` (written atomically)."""
+    pyplot = require_matplotlib()
+    figure, axes = pyplot.subplots(figsize=(7, 7), dpi=100)
+    for index, sim_run in enumerate(runs):
+        colour = _COLOURS[index % len(_COLOURS)]
+        poses = sim_run.path()
+        xs, ys = [p.x_mm for p in poses], [p.y_mm for p in poses]
+        axes.plot(xs, ys, color=colour, linewidth=1.5, label=sim_run.label)
+        axes.plot(xs[:1], ys[:1], "o", color=colour, markersize=7)
+        axes.plot(xs[-1:], ys[-1:], marker=(3, 0, poses[-1].heading_deg - 90),
+                  color=colour, markersize=11, linestyle="none")
+        _mark_inputs(axes, sim_run, poses, colour, legend=index == 0)
+    axes.set_aspect("equal", adjustable="datalim")
+    axes.set_xlabel("x (mm)")
+    axes.set_ylabel("y (mm)")
+    axes.grid(True, linewidth=0.3)
+    axes.set_title(title, fontsize=10)
+    axes.legend(loc="best", fontsize=8)
+    destination = Path(destination)
+    temporary = None
+    try:
+        destination.parent.mkdir(parents=True, exist_ok=True)
+        fd, temporary = tempfile.mkstemp(prefix=f".{destination.name}.", suffix=".png",
+                                         dir=destination.parent)
+        os.close(fd)
+        figure.savefig(temporary, format="png", bbox_inches="tight")
+        os.replace(temporary, destination)
+        temporary = None
+    except OSError as exc:
+        raise CompileError([Diagnostic(Severity.ERROR,
+                                       f"cannot write the plot: {exc.strerror}",
+                                       str(destination))])
+    finally:
+        pyplot.close(figure)
+        if temporary is not None and os.path.exists(temporary):
+            os.unlink(temporary)
+
+
+def _mark_inputs(axes, sim_run, poses, colour, legend):
+    """An X where a boolean input turned true (labelled with its names and time, one
+    label for inputs that changed together, like a bumper's two whiskers), an x
+    where it turned false."""
+    changes = {}
+    for event in sim_run.events:
+        if event.source == "input" and event.detail.startswith(("true", "false")):
+            changes.setdefault((event.t_ms, event.detail.startswith("true")),
+                               []).append(event.name)
+    labelled = set()
+    for (t_ms, on), names in sorted(changes.items()):
+        pose = pose_at(poses, t_ms)
+        label = None
+        if legend and on not in labelled:
+            label = "input on" if on else "input off"
+            labelled.add(on)
+        axes.plot([pose.x_mm], [pose.y_mm], "X" if on else "x", color=colour,
+                  markersize=10 if on else 6, linestyle="none", label=label)
+        if on:
+            axes.annotate(f"{', '.join(names)} {t_ms / 1000:.2f} s", (pose.x_mm, pose.y_mm),
+                          textcoords="offset points", xytext=(6, 6), fontsize=7,
+                          color=colour)

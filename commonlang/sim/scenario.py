@@ -1,0 +1,274 @@
+"""Scenario files: what the world does to a simulated robot, read from TOML.
+
+    description = "a whisker hit at 450 ms"
+    duration = "5s"
+
+    [inputs]                        # for every simulated robot
+    bumper = [[0, false], [450, true], [750, false]]
+
+    [inputs.LegoMindstormsEV3]      # only robots of this kind (or configuration)
+    distance_cm = [[0, 100], ["2s", 15]]
+
+    [start]
+    x_mm = 0
+    y_mm = 0
+    heading_deg = 90
+
+An input is a constant (`touch = true`) or a timeline of `[time, value]` pairs,
+times in milliseconds or as "450ms" / "1.5s". This module checks the file's own
+shape and reports problems as `file:line` diagnostics; whether a robot has the
+inputs named is checked against the robot's <simulation> section (robot_model).
+The format is documented in docs/simulator.md.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+try:
+    import tomllib
+except ModuleNotFoundError:         # Python 3.10: the same parser as a package
+    import tomli as tomllib
+
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
+
+DEFAULT_DURATION_MS = 10_000.0
+MAX_DURATION_MS = 3_600_000.0
+_TOP_LEVEL = ("description", "duration", "inputs", "start")
+_START_KEYS = ("x_mm", "y_mm", "heading_deg")
+_TIME = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*(ms|s|min)?\s*$")
+_UNIT_MS = {None: 1.0, "ms": 1.0, "s": 1000.0, "min": 60_000.0}
+
+
+@dataclass(frozen=True)
+class Timeline:
+    """One input's values over time: [(t_ms, value)], sorted by time."""
+
+    name: str
+    points: tuple
+    line: int                # where the scenario sets it
+
+
+@dataclass
+class Scenario:
+    file: str
+    description: str = ""
+    duration_ms: float | None = None
+    # scope -> {input name: Timeline}; scope "" is [inputs], else a kind or
+    # configuration name ([inputs.NAME])
+    inputs: dict = field(default_factory=dict)
+    scope_lines: dict = field(default_factory=dict)      # scope -> line of its header
+    start: tuple = (0.0, 0.0, 90.0)                      # x_mm, y_mm, heading_deg
+
+    def error(self, message, line=0, notes=()) -> CompileError:
+        """A CompileError about this scenario file (the caller raises it)."""
+        return CompileError([Diagnostic(Severity.ERROR, message, self.file, line,
+                                        notes=tuple(notes))])
+
+
+def parse_time(value) -> float:
+    """Milliseconds from 450, 450.5, "450ms", "1.5s" or "2min"; ValueError otherwise."""
+    if isinstance(value, bool):
+        raise ValueError("a time is a number of milliseconds or a text like \"1.5s\"")
+    if isinstance(value, (int, float)):
+        if value < 0:
+            raise ValueError(f"a time cannot be negative ({value})")
+        return float(value)
+    if isinstance(value, str):
+        match = _TIME.match(value)
+        if match:
+            return float(match.group(1)) * _UNIT_MS[match.group(2)]
+        raise ValueError(f"'{value}' is not a time (write e.g. 450, \"450ms\" or \"1.5s\")")
+    raise ValueError("a time is a number of milliseconds or a text like \"1.5s\"")
+
+
+def parse_duration(value) -> float:
+    """A run length in milliseconds (see parse_time); must be > 0 and at most an hour."""
+    ms = parse_time(value)
+    if ms <= 0:
+        raise ValueError("a duration must be longer than 0 ms")
+    if ms > MAX_DURATION_MS:
+        raise ValueError("a duration is at most 60min")
+    return ms
+
+
+class _KeyLines:
+    """Line numbers of `key = value` lines per table: tomllib keeps no positions,
+    so errors about a key find its line here (good enough for the plain layout
+    scenario files use)."""
+
+    _HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
+    _KEY = re.compile(r'^\s*("[^"]*"|[A-Za-z0-9_.-]+)\s*=')
+
+    def __init__(self, text: str):
+        self.keys, self.tables = {}, {}
+        table = ()
+        for number, line in enumerate(text.splitlines(), start=1):
+            header = self._HEADER.match(line)
+            if header:
+                table = tuple(p.strip().strip('"') for p in header.group(1).split("."))
+                self.tables.setdefault(table, number)
+                continue
+            key = self._KEY.match(line)
+            if key:
+                path = table + tuple(p.strip('"') for p in key.group(1).split("."))
+                self.keys.setdefault(path, number)
+
+    def of(self, *path) -> int:
+        """The line of a key or table, or of its nearest enclosing one; 0 if unknown."""
+        while path:
+            if path in self.keys:
+                return self.keys[path]
+            if path in self.tables:
+                return self.tables[path]
+            path = path[:-1]
+        return 0
+
+
+def load_scenario(path) -> Scenario:
+    """Read and check a scenario file; raises CompileError with file:line messages."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise CompileError([Diagnostic(Severity.ERROR,
+                                       f"cannot read scenario: {exc.strerror}", str(path))])
+    except UnicodeDecodeError:
+        raise CompileError([Diagnostic(Severity.ERROR, "scenario is not UTF-8 text",
+                                       str(path))])
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CompileError([_syntax_error(str(exc), str(path), text)])
+    lines = _KeyLines(text)
+    scenario = Scenario(str(path))
+    problems = []
+
+    def problem(message, *key):
+        problems.append(Diagnostic(Severity.ERROR, message, str(path), lines.of(*key)))
+
+    for key in data:
+        if key not in _TOP_LEVEL:
+            problem(f"unknown scenario key '{key}' (known: {', '.join(_TOP_LEVEL)})", key)
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        problem("'description' must be a text", "description")
+    else:
+        scenario.description = description
+    if "duration" in data:
+        try:
+            scenario.duration_ms = parse_duration(data["duration"])
+        except ValueError as exc:
+            problem(f"duration: {exc}", "duration")
+    _read_start(data.get("start", {}), scenario, problem)
+    _read_inputs(data.get("inputs", {}), scenario, lines, problem)
+    if problems:
+        raise CompileError(problems)
+    return scenario
+
+
+def _syntax_error(message: str, file: str, text: str) -> Diagnostic:
+    # tomllib says e.g. "Expected '=' after a key in a key/value pair (at line 3,
+    # column 7)", or "(at end of document)"
+    match = re.search(r"\(at line (\d+), column (\d+)\)", message)
+    if match:
+        what = message[:match.start()].rstrip()
+        return Diagnostic(Severity.ERROR, f"malformed scenario (TOML): {what}", file,
+                          int(match.group(1)), int(match.group(2)))
+    if message.endswith("(at end of document)"):
+        what = message[:-len("(at end of document)")].rstrip()
+        lines = text.rstrip("\n").split("\n")
+        return Diagnostic(Severity.ERROR, f"malformed scenario (TOML): {what} at the end of "
+                          f"the file", file, len(lines), len(lines[-1]) + 1)
+    return Diagnostic(Severity.ERROR, f"malformed scenario (TOML): {message}", file)
+
+
+def _read_start(start, scenario, problem):
+    if not isinstance(start, dict):
+        problem("[start] must be a table with x_mm, y_mm, heading_deg", "start")
+        return
+    values = list(scenario.start)
+    for key, value in start.items():
+        if key not in _START_KEYS:
+            problem(f"unknown key '{key}' in [start] (known: {', '.join(_START_KEYS)})",
+                    "start", key)
+        elif isinstance(value, bool) or not isinstance(value, (int, float)):
+            problem(f"start.{key} must be a number", "start", key)
+        else:
+            values[_START_KEYS.index(key)] = float(value)
+    scenario.start = tuple(values)
+
+
+def _read_inputs(inputs, scenario, lines, problem):
+    if not isinstance(inputs, dict):
+        problem("'inputs' must be a table: [inputs] with one `name = ...` per input", "inputs")
+        return
+    scenario.inputs[""] = {}
+    scenario.scope_lines[""] = lines.of("inputs")
+    for name, value in inputs.items():
+        if isinstance(value, dict):
+            # [inputs.Kind] / [inputs.Config]: inputs for the robots of that name only
+            scenario.inputs[name] = {}
+            scenario.scope_lines[name] = lines.of("inputs", name)
+            for inner, inner_value in value.items():
+                if isinstance(inner_value, dict):
+                    problem(f"[inputs.{name}.{inner}]: sections nest one level only "
+                            f"([inputs.KIND] or [inputs.CONFIGURATION])", "inputs", name, inner)
+                    continue
+                timeline = _timeline(inner, inner_value, problem, ("inputs", name, inner),
+                                     lines)
+                if timeline:
+                    scenario.inputs[name][inner] = timeline
+        else:
+            timeline = _timeline(name, value, problem, ("inputs", name), lines)
+            if timeline:
+                scenario.inputs[""][name] = timeline
+
+
+_INPUT_NAME = re.compile(r"^[a-z][a-z0-9_]*$")
+
+
+def _timeline(name, value, problem, key, lines):
+    if not _INPUT_NAME.match(name):
+        problem(f"'{name}' is not an input name (lower case letters, digits, _)", *key)
+        return None
+    if not isinstance(value, list):
+        _check_value(name, value, problem, key)
+        return Timeline(name, ((0.0, value),), lines.of(*key))
+    points, last = [], -1.0
+    for index, point in enumerate(value):
+        if not (isinstance(point, list) and len(point) == 2):
+            problem(f"input '{name}': entry {index + 1} must be a [time, value] pair, "
+                    f"e.g. [450, true]", *key)
+            return None
+        try:
+            t_ms = parse_time(point[0])
+        except ValueError as exc:
+            problem(f"input '{name}': entry {index + 1}: {exc}", *key)
+            return None
+        if t_ms < last:
+            problem(f"input '{name}': times must not go backwards "
+                    f"({_ms(t_ms)} after {_ms(last)})", *key)
+            return None
+        if not _check_value(name, point[1], problem, key):
+            return None
+        last = t_ms
+        points.append((t_ms, point[1]))
+    if not points:
+        problem(f"input '{name}' has no [time, value] pairs", *key)
+        return None
+    return Timeline(name, tuple(points), lines.of(*key))
+
+
+def _check_value(name, value, problem, key):
+    if isinstance(value, (bool, int, float, str)):
+        return True
+    problem(f"input '{name}': a value is true/false, a number or a text, not "
+            f"{type(value).__name__}", *key)
+    return False
+
+
+def _ms(value):
+    return f"{value:g} ms"

@@ -1,0 +1,136 @@
+"""The simulator's one flow: compile the script with trace=True, read the scenario
+and each robot's <simulation> sections, check them all, then run every real
+generated program on its target's runner and collect what it did.
+
+    script --compile_file(trace=True)--> programs --+--> run_arduino (simavr)
+    scenario --load_scenario--> inputs --bind_inputs+--> run_ev3 (python-ev3dev2)
+                                                     --> SimRun: events, calls, path
+
+Every input problem (script, robot files, scenario) is reported before anything
+runs, as CompileError diagnostics.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.pipeline import compile_file
+from commonlang.sim.drive_model import integrate_path
+from commonlang.sim.robot_model import SimRobot, bind_inputs, load_robot
+from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
+from commonlang.sim.trace import Event, metamethod_calls
+
+
+@dataclass
+class SimRun:
+    """One target pair, simulated."""
+
+    output: object              # pipeline.Output
+    robot: SimRobot
+    events: list                # trace.Event, by time
+    speeds: dict                # side -> [(t_ms, mm_per_s)]
+    duration_ms: float
+    wall_s: float
+    start: tuple = (0.0, 0.0, 90.0)
+    _calls: list | None = field(default=None, repr=False)
+
+    @property
+    def label(self) -> str:
+        return f"{self.robot.config} ({self.robot.kind})"
+
+    @property
+    def calls(self) -> list:
+        if self._calls is None:
+            self._calls = metamethod_calls(self.events)
+        return self._calls
+
+    @property
+    def end(self) -> Event:
+        return self.events[-1]
+
+    @property
+    def implemented(self) -> set:
+        """The metamethods this robot kind implements."""
+        return set(self.output.program.kind.metamethods)
+
+    def path(self):
+        """The robot's path [Pose] from the differential-drive model."""
+        return integrate_path(self.speeds.get("left", []), self.speeds.get("right", []),
+                              self.robot.track_width_mm, self.end.t_ms, self.start)
+
+    def realtime_factor(self) -> float:
+        return (self.end.t_ms / 1000.0) / self.wall_s if self.wall_s > 0 else float("inf")
+
+
+@dataclass
+class Plan:
+    """Everything checked and ready to run."""
+
+    scenario: Scenario
+    duration_ms: float
+    targets: list               # (Output, SimRobot, bound inputs)
+    warnings: list
+
+
+def _runners():
+    from commonlang.sim.arduino import run_arduino
+    from commonlang.sim.ev3 import run_ev3
+
+    return {"arduino": run_arduino, "python_ev3": run_ev3}
+
+
+def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=()) -> Plan:
+    """Compile, read and check everything a simulation needs; run nothing."""
+    result = compile_file(script, config_paths=config_paths, only=only, trace=True)
+    scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
+    if duration_ms is None:
+        duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
+    every_pair = compile_file(script, config_paths=config_paths).outputs if only else \
+        result.outputs
+    robot_names = {name for o in every_pair for name in (o.kind, o.config)}
+    runners = _runners()
+    targets, problems = [], []
+    for output in result.outputs:
+        if output.target.name not in runners:
+            problems.append(Diagnostic(
+                Severity.ERROR, f"colc sim cannot simulate target '{output.target.name}' of "
+                f"({output.kind}, {output.config}) (it runs: {', '.join(sorted(runners))})",
+                output.program.kind.file))
+            continue
+        try:
+            robot = load_robot(output.program, output.target.name)
+            inputs = bind_inputs(scenario, robot, robot_names)
+        except CompileError as exc:
+            problems.extend(d for d in exc.diagnostics if d not in problems)
+            continue
+        targets.append((output, robot, inputs))
+    if problems:
+        raise CompileError(problems)
+    return Plan(scenario, duration_ms, targets, result.diagnostics)
+
+
+def run(plan_: Plan) -> list:
+    """Run every planned target; [SimRun] in the script's target order."""
+    runners, runs = _runners(), []
+    for output, robot, inputs in plan_.targets:
+        started = time.perf_counter()
+        events, speeds = runners[output.target.name](output, robot, inputs,
+                                                     plan_.duration_ms)
+        wall = time.perf_counter() - started
+        events = sorted(events[:-1] + _wheel_events(speeds), key=lambda e: e.t_ms) \
+            + events[-1:]
+        runs.append(SimRun(output, robot, events, speeds, plan_.duration_ms, wall,
+                           plan_.scenario.start))
+    return runs
+
+
+def simulate(script, scenario_path=None, only=None, duration_ms=None, config_paths=()):
+    """plan() then run(): [SimRun] for every target pair (or those named `only`)."""
+    return run(plan(script, scenario_path, only, duration_ms, config_paths))
+
+
+def _wheel_events(speeds):
+    return [Event(t, "wheel", side, f"{speed:.1f}mm/s")
+            for side, changes in speeds.items() for t, speed in changes]
