@@ -65,7 +65,7 @@ void serialStart() {
 }
 #line 67 "BumpCounterShieldBot1.ino"
 
-#line 227 "<colc-library>/ArduinoShieldBot.xml"
+#line 247 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -74,63 +74,63 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 248 "<colc-library>/ArduinoShieldBot.xml"
+#line 268 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 80 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 253 "<colc-library>/ArduinoShieldBot.xml"
+#line 273 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 87 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 301 "<colc-library>/ArduinoShieldBot.xml"
+#line 321 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 94 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 307 "<colc-library>/ArduinoShieldBot.xml"
+#line 327 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 101 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 313 "<colc-library>/ArduinoShieldBot.xml"
+#line 333 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 108 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 319 "<colc-library>/ArduinoShieldBot.xml"
+#line 339 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 115 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 325 "<colc-library>/ArduinoShieldBot.xml"
+#line 345 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 122 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 331 "<colc-library>/ArduinoShieldBot.xml"
+#line 351 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
 #line 129 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 337 "<colc-library>/ArduinoShieldBot.xml"
+#line 357 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
 #line 137 "BumpCounterShieldBot1.ino"
@@ -138,7 +138,7 @@ void LightOn() {
 
 // Switch the LED off.
 void LightOff() {
-#line 345 "<colc-library>/ArduinoShieldBot.xml"
+#line 365 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
 #line 145 "BumpCounterShieldBot1.ino"
@@ -146,7 +146,7 @@ void LightOff() {
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(String text) {
-#line 412 "<colc-library>/ArduinoShieldBot.xml"
+#line 432 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
 #line 153 "BumpCounterShieldBot1.ino"

@@ -139,12 +139,32 @@ bool bridgeUnescape(char *text) {
     return true;
 }
 
-// The bridge forwards only what the broker sent for the board's subscriptions;
-// a message for a topic the board never subscribed to is ignored.
+// MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
+bool bridgeMatches(const char *filter, const char *topic) {
+    while (*filter) {
+        if (*filter == '#') {
+            return true;
+        }
+        if (*filter == '+') {
+            while (*topic && *topic != '/') {
+                topic++;
+            }
+            filter++;
+            continue;
+        }
+        if (*filter != *topic) {
+            return filter[0] == '/' && filter[1] == '#' && !*topic;
+        }
+        filter++;
+        topic++;
+    }
+    return !*topic;
+}
+
+// A message for a topic the board did not subscribe to is ignored.
 bool bridgeWants(const char *topic) {
     for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-        const char *mine = bridgeTopics[i];
-        if (strcmp(mine, topic) == 0 || strchr(mine, '#') || strchr(mine, '+')) {
+        if (bridgeMatches(bridgeTopics[i], topic)) {
             return true;
         }
     }
@@ -235,21 +255,21 @@ void bridgePoll() {
     bridgeAnswering = false;    // no bridge listening: poll again only now and then
     bridgeUp = false;
 }
-#line 239 "FollowerShieldBot1.ino"
+#line 259 "FollowerShieldBot1.ino"
 
 // Ask colc bridge for its state and one incoming message (about once a second while no bridge answers); call it on every loop.
 void StartConnection() {
-#line 353 "<colc-library>/ArduinoShieldBot.xml"
+#line 373 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (bridgeAnswering || millis() - bridgePolledAt >= 1000) {
         bridgePoll();
     }
-#line 248 "FollowerShieldBot1.ino"
+#line 268 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 364 "<colc-library>/ArduinoShieldBot.xml"
+#line 384 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -266,20 +286,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic.c_str(), 0);
     }
-#line 270 "FollowerShieldBot1.ino"
+#line 290 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 388 "<colc-library>/ArduinoShieldBot.xml"
+#line 408 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic.c_str(), message.c_str());
-#line 278 "FollowerShieldBot1.ino"
+#line 298 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 397 "<colc-library>/ArduinoShieldBot.xml"
+#line 417 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -288,44 +308,44 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 292 "FollowerShieldBot1.ino"
+#line 312 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 301 "<colc-library>/ArduinoShieldBot.xml"
+#line 321 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 299 "FollowerShieldBot1.ino"
+#line 319 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 319 "<colc-library>/ArduinoShieldBot.xml"
+#line 339 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 306 "FollowerShieldBot1.ino"
+#line 326 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 331 "<colc-library>/ArduinoShieldBot.xml"
+#line 351 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 313 "FollowerShieldBot1.ino"
+#line 333 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 337 "<colc-library>/ArduinoShieldBot.xml"
+#line 357 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 321 "FollowerShieldBot1.ino"
+#line 341 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 345 "<colc-library>/ArduinoShieldBot.xml"
+#line 365 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 329 "FollowerShieldBot1.ino"
+#line 349 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -334,7 +354,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 338 "FollowerShieldBot1.ino"
+#line 358 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

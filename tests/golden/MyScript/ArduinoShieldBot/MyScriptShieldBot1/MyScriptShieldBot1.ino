@@ -48,7 +48,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 50 "MyScriptShieldBot1.ino"
 
-#line 227 "<colc-library>/ArduinoShieldBot.xml"
+#line 247 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -57,35 +57,35 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 248 "<colc-library>/ArduinoShieldBot.xml"
+#line 268 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 63 "MyScriptShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 253 "<colc-library>/ArduinoShieldBot.xml"
+#line 273 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 70 "MyScriptShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 301 "<colc-library>/ArduinoShieldBot.xml"
+#line 321 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 77 "MyScriptShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 307 "<colc-library>/ArduinoShieldBot.xml"
+#line 327 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 84 "MyScriptShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 313 "<colc-library>/ArduinoShieldBot.xml"
+#line 333 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 91 "MyScriptShieldBot1.ino"
 }

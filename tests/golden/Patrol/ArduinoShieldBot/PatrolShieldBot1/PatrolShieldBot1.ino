@@ -52,14 +52,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 54 "PatrolShieldBot1.ino"
 
-#line 227 "<colc-library>/ArduinoShieldBot.xml"
+#line 247 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
 #line 61 "PatrolShieldBot1.ino"
 
-#line 234 "<colc-library>/ArduinoShieldBot.xml"
+#line 254 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -74,21 +74,21 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 248 "<colc-library>/ArduinoShieldBot.xml"
+#line 268 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 80 "PatrolShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 253 "<colc-library>/ArduinoShieldBot.xml"
+#line 273 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 87 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 274 "<colc-library>/ArduinoShieldBot.xml"
+#line 294 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 95 "PatrolShieldBot1.ino"
@@ -96,28 +96,28 @@ bool Seeing() {
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 301 "<colc-library>/ArduinoShieldBot.xml"
+#line 321 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 102 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 307 "<colc-library>/ArduinoShieldBot.xml"
+#line 327 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 109 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 313 "<colc-library>/ArduinoShieldBot.xml"
+#line 333 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 116 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 319 "<colc-library>/ArduinoShieldBot.xml"
+#line 339 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 123 "PatrolShieldBot1.ino"
 }
