@@ -6,9 +6,10 @@ into MQTT subscriptions and publications, and answers each of its `@mqtt poll`
 lines with the broker's state or one waiting message (`up`, `idle`, `down`, `msg`):
 the board reads one line at a time, so its small serial buffer never overflows.
 It reconnects on either side: the broker with backoff (and then subscribes again
-to everything the board asked for), the serial port whenever it comes back. What the board publishes while the broker is away is kept (up to
-OUTBOX_LIMIT messages, the oldest dropped first) and sent on reconnection. Lines
-from the board that are not protocol lines (its Log output) are passed to `show`.
+to everything the board asked for), the serial port whenever it comes back. What
+the board publishes while the broker is away is kept (up to OUTBOX_LIMIT messages,
+the oldest dropped first) and sent on reconnection. Lines from the board that are
+not protocol lines (its Log output) are passed to `show`.
 """
 
 from __future__ import annotations
@@ -139,8 +140,9 @@ class Bridge:
         self.said.discard("serial-gone")
         self.show(f"colc bridge: serial port {self.port_name} open")
         self.pending = b""
-        self.fresh = True   # a board that was reset has forgotten nothing; a new one
-                            # may have: it sends its subscriptions again on 'up' 
+        # a board plugged in (or reset) may be new to this bridge: the next poll
+        # is answered 'up', and the board sends its subscriptions again
+        self.fresh = True
 
     def _serial_gone(self, exc):
         self.note(f"serial port {self.port_name} is gone ({exc}); waiting for it",

@@ -6,7 +6,6 @@ avr_uart_pty.c is the test's stand-in for the USB cable of a real board.
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 import time

@@ -3,7 +3,6 @@ against the real python-ev3dev2 on a fake sysfs (tests/fixtures/fake_ev3_sysfs.p
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 from pathlib import Path
