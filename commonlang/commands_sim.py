@@ -11,6 +11,7 @@ input or the targets differ; 2 wrong usage. docs/simulator.md describes it all.
 
 from __future__ import annotations
 
+from collections import Counter
 from pathlib import Path
 
 from commonlang.cli import UsageError
@@ -72,9 +73,11 @@ def run_sim(args, console):
         require_matplotlib()               # before minutes of simulation, not after
     ready = plan(args.script, args.scenario, args.target, duration_ms, args.config_path)
     console.diagnostics(ready.warnings)
-    if args.compare and len(ready.targets) < 2:
-        raise UsageError(f"--compare needs at least two targets; {args.script} has "
-                         f"{len(ready.targets)}")
+    if args.compare:
+        per_script = Counter(output.script for output, _, _ in ready.targets)
+        if max(per_script.values(), default=0) < 2:
+            raise UsageError(f"--compare needs a script with at least two targets; "
+                             f"{args.script} has none")
     runs = run(ready)
     for sim_run in runs:
         console.info(f"colc sim: {sim_run.label}: {sim_run.end.t_ms / 1000:.3f} s simulated in "

@@ -141,6 +141,13 @@ def compare_pair(reference, other, names):
 
 
 def compare_runs(runs) -> list:
-    """Every run after the first compared with the first: [Divergence | Agreement]."""
-    names = compared_metamethods(runs)
-    return [compare_pair(runs[0], other, names) for other in runs[1:]]
+    """[Divergence | Agreement]: within each script of the file, every run after the
+    first compared with the first (different scripts are different behaviours)."""
+    by_script = {}
+    for sim_run in runs:
+        by_script.setdefault(sim_run.output.script, []).append(sim_run)
+    outcomes = []
+    for group in by_script.values():
+        names = compared_metamethods(group)
+        outcomes += [compare_pair(group[0], other, names) for other in group[1:]]
+    return outcomes

@@ -36,6 +36,7 @@ def plot_runs(runs, destination, title=""):
     """Draw the path of every SimRun into the PNG `destination` (written atomically)."""
     pyplot = require_matplotlib()
     figure, axes = pyplot.subplots(figsize=(7, 7), dpi=100)
+    legended = set()                 # marker kinds already in the legend
     for index, sim_run in enumerate(runs):
         colour = _COLOURS[index % len(_COLOURS)]
         poses = sim_run.path()
@@ -44,7 +45,7 @@ def plot_runs(runs, destination, title=""):
         axes.plot(xs[:1], ys[:1], "o", color=colour, markersize=7)
         axes.plot(xs[-1:], ys[-1:], marker=(3, 0, poses[-1].heading_deg - 90),
                   color=colour, markersize=11, linestyle="none")
-        _mark_inputs(axes, sim_run, poses, colour, legend=index == 0)
+        _mark_inputs(axes, sim_run, poses, colour, legended)
     axes.set_aspect("equal", adjustable="datalim")
     axes.set_xlabel("x (mm)")
     axes.set_ylabel("y (mm)")
@@ -71,25 +72,29 @@ def plot_runs(runs, destination, title=""):
             os.unlink(temporary)
 
 
-def _mark_inputs(axes, sim_run, poses, colour, legend):
+def _mark_inputs(axes, sim_run, poses, colour, labelled):
     """An X where a boolean input turned true (labelled with its names and time, one
     label for inputs that changed together, like a bumper's two whiskers), an x
-    where it turned false."""
+    where it turned false, a diamond where a number input changed (labelled with
+    its value)."""
     changes = {}
     for event in sim_run.events:
-        if event.source == "input" and event.detail.startswith(("true", "false")):
-            changes.setdefault((event.t_ms, event.detail.startswith("true")),
-                               []).append(event.name)
-    labelled = set()
-    for (t_ms, on), names in sorted(changes.items()):
+        if event.source != "input" or event.t_ms <= 0:
+            continue
+        value = event.detail.split(" ", 1)[0]
+        state = value if value in ("true", "false") else "value"
+        label = event.name if state != "value" else f"{event.name} {value}"
+        changes.setdefault((event.t_ms, state), []).append(label)
+    styles = {"true": ("X", 10, "input on"), "false": ("x", 6, "input off"),
+              "value": ("D", 6, "input value")}
+    for (t_ms, state), names in sorted(changes.items()):
         pose = pose_at(poses, t_ms)
-        label = None
-        if legend and on not in labelled:
-            label = "input on" if on else "input off"
-            labelled.add(on)
-        axes.plot([pose.x_mm], [pose.y_mm], "X" if on else "x", color=colour,
-                  markersize=10 if on else 6, linestyle="none", label=label)
-        if on:
+        marker, size, text = styles[state]
+        label = text if state not in labelled else None
+        labelled.add(state)
+        axes.plot([pose.x_mm], [pose.y_mm], marker, color=colour, markersize=size,
+                  linestyle="none", label=label)
+        if state != "false":
             axes.annotate(f"{', '.join(names)} {t_ms / 1000:.2f} s", (pose.x_mm, pose.y_mm),
                           textcoords="offset points", xytext=(6, 6), fontsize=7,
                           color=colour)

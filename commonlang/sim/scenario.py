@@ -62,11 +62,6 @@ class Scenario:
     scope_lines: dict = field(default_factory=dict)      # scope -> line of its header
     start: tuple = (0.0, 0.0, 90.0)                      # x_mm, y_mm, heading_deg
 
-    def error(self, message, line=0, notes=()) -> CompileError:
-        """A CompileError about this scenario file (the caller raises it)."""
-        return CompileError([Diagnostic(Severity.ERROR, message, self.file, line,
-                                        notes=tuple(notes))])
-
 
 def parse_time(value) -> float:
     """Milliseconds from 450, 450.5, "450ms", "1.5s" or "2min"; ValueError otherwise."""

@@ -34,11 +34,15 @@ class SimRun:
     duration_ms: float
     wall_s: float
     start: tuple = (0.0, 0.0, 90.0)
+    qualified: bool = False     # the file has several scripts: name the script too
     _calls: list | None = field(default=None, repr=False)
 
     @property
     def label(self) -> str:
-        return f"{self.robot.config} ({self.robot.kind})"
+        """'ShieldBot1 (ArduinoShieldBot)', or 'Follower/ShieldBot1 (ArduinoShieldBot)'
+        when the file holds several scripts."""
+        prefix = f"{self.output.script}/" if self.qualified else ""
+        return f"{prefix}{self.robot.config} ({self.robot.kind})"
 
     @property
     def calls(self) -> list:
@@ -114,6 +118,7 @@ def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(
 def run(plan_: Plan) -> list:
     """Run every planned target; [SimRun] in the script's target order."""
     runners, runs = _runners(), []
+    qualified = len({output.script for output, _, _ in plan_.targets}) > 1
     for output, robot, inputs in plan_.targets:
         started = time.perf_counter()
         events, speeds = runners[output.target.name](output, robot, inputs,
@@ -122,7 +127,7 @@ def run(plan_: Plan) -> list:
         events = sorted(events[:-1] + _wheel_events(speeds), key=lambda e: e.t_ms) \
             + events[-1:]
         runs.append(SimRun(output, robot, events, speeds, plan_.duration_ms, wall,
-                           plan_.scenario.start))
+                           plan_.scenario.start, qualified))
     return runs
 
 

@@ -45,6 +45,7 @@ class MetaCall:
     text: str             # the arguments as printed, for messages
 
     def label(self) -> str:
+        """The call as the trace printed it: 'TurnLeft 90'."""
         return f"{self.name} {self.text}".rstrip()
 
 

@@ -26,6 +26,7 @@ EXAMPLE_SCENARIOS = {
     "MyScript": "whisker.toml",
     "BumpCounter": "bumps.toml",
     "Patrol": "obstacle.toml",
+    "Messages": "messages.toml",
 }
 
 _runs = {}
@@ -33,14 +34,15 @@ _runs = {}
 
 @pytest.fixture(scope="session")
 def example_runs():
-    """example_runs(name) -> {target config name: SimRun} of examples/NAME.commonlang
-    under its scenario, simulated once per session."""
+    """example_runs(name) -> {run: SimRun} of examples/NAME.commonlang under its
+    scenario, simulated once per session; a run is named by its configuration
+    ('ShieldBot1'), or 'Script/Configuration' in a file of several scripts."""
 
     def get(name):
         if name not in _runs:
             runs = simulate(ROOT / "examples" / f"{name}.commonlang",
                             SCENARIOS / EXAMPLE_SCENARIOS[name])
-            _runs[name] = {r.robot.config: r for r in runs}
+            _runs[name] = {r.label.split(" (")[0]: r for r in runs}
         return _runs[name]
 
     return get

@@ -1,13 +1,15 @@
 """Every example on both targets under a scenario: the real generated programs (the
 sketch as firmware in simavr, the Python program on python-ev3dev2) behave as the
-script says, read from their actuator traces, and `compare` finds no difference."""
+script says, read from their actuator traces, and `compare` finds no difference
+(except the one the messaging example has without a broker, pinned below)."""
 
 from __future__ import annotations
 
 import pytest
+from colc_testing import EXAMPLES
 from conftest import EXAMPLE_SCENARIOS, drive_phases
 
-from commonlang.sim.compare import Agreement, compare_runs
+from commonlang.sim.compare import Agreement, Divergence, compare_runs
 
 TARGETS = ("ShieldBot1", "EV3_1")
 
@@ -110,7 +112,11 @@ def test_patrol_zigzags_and_backs_away_from_obstacles(example_runs, config):
     assert bumped and duration(bumped[0]) == pytest.approx(400, abs=30)
 
 
-@pytest.mark.parametrize("name", sorted(EXAMPLE_SCENARIOS))
+def test_every_example_has_a_scenario():
+    assert {path.stem for path in EXAMPLES} == set(EXAMPLE_SCENARIOS)
+
+
+@pytest.mark.parametrize("name", ["BumpCounter", "MyScript", "Patrol"])
 def test_every_example_agrees_across_targets(example_runs, name):
     runs = list(example_runs(name).values())
     assert len(runs) == 2
@@ -118,3 +124,26 @@ def test_every_example_agrees_across_targets(example_runs, name):
     assert all(isinstance(o, Agreement) for o in outcomes), \
         "\n".join(getattr(o, "diff", lambda: "")() for o in outcomes)
     assert outcomes[0].calls > 40
+
+
+def test_messages_without_a_broker(example_runs):
+    runs = example_runs("Messages")
+    assert sorted(runs) == ["Coordinator/EV3_1", "Follower/EV3_1", "Follower/ShieldBot1"]
+    published = [c for c in runs["Coordinator/EV3_1"].calls if c.name == "Publish"]
+    assert [c.args for c in published] == [("fleet/follower", "go")]     # the one bump
+    assert 500 <= published[0].t_ms <= 650
+    for name in ("Follower/EV3_1", "Follower/ShieldBot1"):
+        follower = runs[name]
+        assert drive_phases(follower) == []                  # no message: it never drives
+        received = {c.args for c in follower.calls if c.name == "ReceivedMessage"}
+        assert received == {("go",), ("TurnRight",)}
+
+
+def test_messages_shieldbot_waits_for_a_bridge(example_runs):
+    """The known difference of docs/simulator.md: with no `colc bridge` on its serial
+    line, the Shield-Bot's StartConnection waits for an answer about once a second;
+    the EV3's returns at once without a broker."""
+    runs = example_runs("Messages")
+    (outcome,) = compare_runs([runs["Follower/ShieldBot1"], runs["Follower/EV3_1"]])
+    assert isinstance(outcome, Divergence) and outcome.reason == "time"
+    assert "after StartConnection" in outcome.summary

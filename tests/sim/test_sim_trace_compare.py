@@ -5,6 +5,7 @@ must agree within their tolerances; a run cut off by its end is no divergence.""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import pytest
 
@@ -64,6 +65,11 @@ class FakeRun:
     end_reason: str = "time"
     implemented: set = field(default_factory=lambda: {"ReadSensors", "MoveForward",
                                                       "TurnLeft", "LightOn"})
+    script: str = "MyScript"
+
+    @property
+    def output(self):
+        return SimpleNamespace(script=self.script)
 
     @property
     def calls(self):
@@ -154,3 +160,12 @@ def test_metamethods_some_kind_lacks_are_not_compared():
                                                            "TurnLeft"}
     (outcome,) = compare_runs([with_light, without])
     assert isinstance(outcome, Agreement)
+
+
+def test_only_targets_of_one_script_are_compared():
+    coordinator = FakeRun("Coordinator/EV3_1", [(0.0, "TurnLeft 90")], script="Coordinator")
+    follower_a = FakeRun("Follower/ShieldBot1", LOOP, script="Follower")
+    follower_b = FakeRun("Follower/EV3_1", LOOP, script="Follower")
+    outcomes = compare_runs([coordinator, follower_a, follower_b])
+    assert [(o.reference, o.other) for o in outcomes] == [("Follower/ShieldBot1",
+                                                           "Follower/EV3_1")]
