@@ -71,7 +71,8 @@ def run_sim(args, console):
         from commonlang.sim.plot import require_matplotlib
 
         require_matplotlib()               # before minutes of simulation, not after
-    ready = plan(args.script, args.scenario, args.target, duration_ms, args.config_path)
+    ready = plan(args.script, args.scenario, args.target, duration_ms, args.config_path,
+                 console)
     console.diagnostics(ready.warnings)
     if args.compare:
         per_script = Counter(output.script for output, _, _ in ready.targets)

@@ -292,6 +292,12 @@ class ProgramOutput:
     def flush(self):
         pass
 
+    def close_line(self):
+        """A last line without its newline still counts."""
+        if self.buffer:
+            self.output.record("line", self.clock.now, self.buffer)
+            self.buffer = ""
+
     def isatty(self):
         return False
 
@@ -385,7 +391,7 @@ def main():
         install(clock, devices, output, root)
         sys.argv = [program]
         sys.path.insert(0, os.path.dirname(program))
-        sys.stdout = ProgramOutput(clock, output)
+        program_output = sys.stdout = ProgramOutput(clock, output)
         try:
             runpy.run_path(program, run_name="__main__")
             reason = "exit"
@@ -399,6 +405,7 @@ def main():
             file, line = _error_location(exc, program)
         finally:
             sys.stdout = sys.__stdout__
+            program_output.close_line()
     output.record("end", clock.now, reason, message, file, line)
     results.flush()
 

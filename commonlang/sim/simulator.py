@@ -85,9 +85,12 @@ def _runners():
     return {"arduino": run_arduino, "python_ev3": run_ev3}
 
 
-def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=()) -> Plan:
-    """Compile, read and check everything a simulation needs; run nothing."""
-    result = compile_file(script, config_paths=config_paths, only=only, trace=True)
+def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
+         console=None) -> Plan:
+    """Compile, read and check everything a simulation needs; run nothing. `console`
+    (the CLI's) hears which robot files are used, as with colc build -v."""
+    result = compile_file(script, config_paths=config_paths, only=only, trace=True,
+                          console=console)
     scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
     if duration_ms is None:
         duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
