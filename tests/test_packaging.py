@@ -29,3 +29,10 @@ def test_the_installed_package_finds_its_data():
                          ("metamethods", "ArduinoShieldBot.xml"),
                          ("targets", "arduino/target.toml")]:
         assert (data_dir(name) / sample).is_file(), name
+
+
+def test_ci_runs_the_readme_test_command():
+    readme = (ROOT / "README.md").read_text().split("```")[1].strip().splitlines()
+    assert len(readme) == 2 and readme[0].startswith("pip install . && colc build examples/")
+    ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
+    assert ci.replace(" -q", "") == readme[1]
