@@ -197,3 +197,24 @@ def test_every_example_builds(tmp_path):
     for example in EXAMPLES:
         result = run_colc("build", example, "-o", tmp_path / example.stem)
         assert result.returncode == 0, result.stderr
+
+
+def test_build_parameters_from_the_command_line(tmp_path):
+    messages = ROOT / "examples" / "Messages.commonlang"
+    ok = run_colc("build", messages, "-o", tmp_path / "a", "-D", "MQTT_HOST=10.1.2.3",
+                  "-D", "MQTT_PORT=8883")
+    assert ok.returncode == 0, ok.stderr
+    program = (tmp_path / "a/LegoMindstormsEV3/FollowerEV3_1.py").read_text()
+    assert 'MQTT_HOST = os.environ.get("COLC_MQTT_HOST", "10.1.2.3")' in program
+    assert 'MQTT_PORT = int(os.environ.get("COLC_MQTT_PORT", "8883"))' in program
+    unknown = run_colc("build", messages, "-o", tmp_path / "b", "-D", "MQTT_HOTS=x")
+    assert unknown.returncode == 1
+    assert "-D MQTT_HOTS: no robot kind of this script has a parameter 'MQTT_HOTS'" \
+        in unknown.stderr
+    bad_type = run_colc("build", messages, "-o", tmp_path / "c", "-D", "MQTT_PORT=abc")
+    assert bad_type.returncode == 1
+    assert "-D MQTT_PORT=abc: expected an integer, not 'abc'" in bad_type.stderr
+    malformed = run_colc("build", messages, "-o", tmp_path / "d", "-D", "MQTT_HOST")
+    assert malformed.returncode == 2
+    assert "takes NAME=VALUE" in malformed.stderr
+    assert not any((tmp_path / name).exists() for name in "bcd")
