@@ -43,10 +43,45 @@ static avr_irq_t *pin_irq[sizeof(PORTS)][8];
 static int driving;           /* set while we raise an input, so it is logged as I */
 static volatile int time_is_up;
 
+/*
+ * The serial line's other end: a `colc bridge` that has no broker. A board that
+ * talks MQTT through the bridge (docs/mqtt.md) polls with "@mqtt poll"; the answer
+ * "@mqtt down" comes back at once, as from a bridge on a real USB line, so the
+ * board's loop is not held up waiting for a bridge that is not there.
+ */
+static char uart_line[128];
+static int uart_line_len;
+static const char *reply;          /* bytes still to send to the firmware */
+static avr_irq_t *uart_in;
+static int uart_ready = 1;
+
+static avr_cycle_count_t send_reply(avr_t *avr, avr_cycle_count_t when, void *param)
+{
+	if (!reply || !*reply)
+		return 0;
+	if (uart_ready)
+		avr_raise_irq(uart_in, (unsigned char)*reply++);
+	return *reply ? when + 1400 : 0;   /* about one byte time at 115200 baud */
+}
+
+static void on_uart_xon(struct avr_irq_t *irq, uint32_t value, void *param) { uart_ready = 1; }
+static void on_uart_xoff(struct avr_irq_t *irq, uint32_t value, void *param) { uart_ready = 0; }
+
 static void on_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
 {
 	avr_t *avr = param;
+	char c = (char)(value & 0xff);
 	printf("U %llu %u\n", (unsigned long long)avr->cycle, value & 0xff);
+	if (c == '\n') {
+		uart_line[uart_line_len] = '\0';
+		if (strcmp(uart_line, "@mqtt poll") == 0 && uart_in && (!reply || !*reply)) {
+			reply = "@mqtt down\n";
+			avr_cycle_timer_register(avr, 1400, send_reply, NULL);
+		}
+		uart_line_len = 0;
+	} else if (uart_line_len < (int)sizeof uart_line - 1) {
+		uart_line[uart_line_len++] = c;
+	}
 }
 
 static void on_pin(struct avr_irq_t *irq, uint32_t value, void *param)
@@ -150,6 +185,13 @@ int main(int argc, char **argv)
 	avr_irq_t *uart = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
 	if (uart)
 		avr_irq_register_notify(uart, on_uart_byte, avr);
+	uart_in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+	avr_irq_t *xon = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON);
+	avr_irq_t *xoff = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF);
+	if (xon && xoff) {
+		avr_irq_register_notify(xon, on_uart_xon, NULL);
+		avr_irq_register_notify(xoff, on_uart_xoff, NULL);
+	}
 
 	/* Every pin of every port the MCU has; the name travels with the callback. */
 	for (int p = 0; PORTS[p]; p++) {

@@ -24,7 +24,9 @@ from dataclasses import dataclass
 STEP_TOLERANCE_MS = 25.0
 STEP_TOLERANCE_FRACTION = 0.10
 DRIFT_TOLERANCE_MS = 100.0
-DRIFT_TOLERANCE_FRACTION = 0.05
+# A Shield-Bot that talks over its serial line (trace lines, bridge polls) spends a
+# few ms a loop on it; in loops of ~20 ms that drifts up to ~17 % behind an EV3.
+DRIFT_TOLERANCE_FRACTION = 0.20
 CONTEXT = 3
 
 

@@ -139,11 +139,12 @@ def test_messages_without_a_broker(example_runs):
         assert received == {("go",), ("TurnRight",)}
 
 
-def test_messages_shieldbot_waits_for_a_bridge(example_runs):
-    """The known difference of docs/simulator.md: with no `colc bridge` on its serial
-    line, the Shield-Bot's StartConnection waits for an answer about once a second;
-    the EV3's returns at once without a broker."""
+def test_messages_followers_agree_with_a_bridge_that_has_no_broker(example_runs):
+    """The harness answers the Shield-Bot's polls as a `colc bridge` without a broker
+    would ("@mqtt down"), so its StartConnection returns at once like the EV3's, and
+    the two followers make the same calls."""
     runs = example_runs("Messages")
     (outcome,) = compare_runs([runs["Follower/ShieldBot1"], runs["Follower/EV3_1"]])
-    assert isinstance(outcome, Divergence) and outcome.reason == "time"
-    assert "after StartConnection" in outcome.summary
+    assert isinstance(outcome, Agreement), outcome.diff()
+    polls = [c for c in runs["Follower/ShieldBot1"].calls if c.name == "StartConnection"]
+    assert len(polls) > 40

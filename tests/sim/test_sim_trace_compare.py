@@ -129,10 +129,10 @@ def test_a_call_taking_half_the_time_is_a_step_divergence():
 
 def test_slow_drift_beyond_the_tolerance():
     lines = [(i * 100.0, "MoveForward 100") for i in range(60)]
-    outcome = compare_pair(FakeRun("a", lines), FakeRun("b", shifted(lines, scale=1.08)),
+    outcome = compare_pair(FakeRun("a", lines), FakeRun("b", shifted(lines, scale=1.3)),
                            {"MoveForward"})
     assert outcome.reason == "time" and "apart (tolerance" in outcome.summary
-    assert drift_tolerance(1000) == 150.0 and step_tolerance(100) == 35.0
+    assert drift_tolerance(1000) == 300.0 and step_tolerance(100) == 35.0
 
 
 def test_calls_cut_off_by_the_end_are_no_divergence():
