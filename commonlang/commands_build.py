@@ -54,13 +54,14 @@ def _defines(args):
 
 def add_compile_options(parser):
     """--compile and what it needs: the board and where the Arduino core and libraries are."""
-    from commonlang.firmware import board_names
-
     parser.add_argument("--compile", action="store_true",
                         help="also build firmware (.elf/.hex) for every Arduino target "
                              "with avr-gcc and print its size")
-    parser.add_argument("--board", choices=board_names(),
-                        help="the Arduino board (default: the robot kind's board, else uno)")
+    # (not argparse choices: naming them would import the firmware package at
+    # every start; an unknown board is reported with the known ones)
+    parser.add_argument("--board", metavar="NAME",
+                        help="the Arduino board: uno, nano, mega2560 (default: the robot "
+                             "kind's board, else uno)")
     parser.add_argument("--arduino-dir", metavar="DIR",
                         help="an Arduino AVR core (default: COLC_ARDUINO_DIR, Debian's, or "
                              "arduino-cli's)")

@@ -1,15 +1,10 @@
 """`colc ports` and `colc boards`: what serial ports and board profiles colc sees.
 
-Also the shared options of the commands that compile, flash or deploy
-(`add_board_options`, `add_ev3_options`), so every command spells them the same way.
+The firmware package is imported when a command runs, not when the CLI starts:
+every `colc` invocation builds the whole argument parser.
 """
 
 from __future__ import annotations
-
-from commonlang.firmware import board_names, board_profile, serial_ports
-from commonlang.firmware.ev3_deploy import DEFAULT_REMOTE_DIR, DEFAULT_USER
-from commonlang.firmware.platform_dir import ENV_VAR, find_platform
-from commonlang.firmware.ports import describe
 
 
 def register(sub):
@@ -29,34 +24,15 @@ def register(sub):
 
 def _add_arduino_dir(parser):
     parser.add_argument("--arduino-dir", metavar="DIR",
-                        help=f"the Arduino AVR core to use (default: ${ENV_VAR}, "
+                        help="the Arduino AVR core to use (default: $COLC_ARDUINO_DIR, "
                              "Debian's arduino-core-avr, or arduino-cli's)")
-
-
-def add_board_options(parser):
-    """--board, --arduino-dir, --libraries and --port, for commands that compile or flash."""
-    parser.add_argument("--board", choices=board_names(), default="uno",
-                        help="the Arduino board (default: uno)")
-    _add_arduino_dir(parser)
-    parser.add_argument("--libraries", metavar="DIR", action="append", default=[],
-                        help="a folder of Arduino libraries (may be repeated)")
-    parser.add_argument("--port", default="auto",
-                        help="serial port of the board (default: auto, the one "
-                             "connected Arduino)")
-
-
-def add_ev3_options(parser):
-    """--host, --user, --remote-dir and --run, for commands that deploy to an EV3."""
-    parser.add_argument("--host", help="host name or address of the ev3dev brick")
-    parser.add_argument("--user", default=DEFAULT_USER,
-                        help=f"user on the brick (default: {DEFAULT_USER})")
-    parser.add_argument("--remote-dir", default=DEFAULT_REMOTE_DIR,
-                        help=f"folder on the brick (default: {DEFAULT_REMOTE_DIR})")
-    parser.add_argument("--run", action="store_true", help="start the program after copying")
 
 
 def run_ports(args, console) -> int:
     """List serial ports; the last line says what `--port auto` would do."""
+    from commonlang.firmware import serial_ports
+    from commonlang.firmware.ports import describe
+
     ports = serial_ports(args.arduino_dir)
     if not ports:
         console.info("no serial ports found")
@@ -80,6 +56,9 @@ def run_ports(args, console) -> int:
 
 
 def run_boards(args, console) -> int:
+    from commonlang.firmware import board_names, board_profile
+    from commonlang.firmware.platform_dir import find_platform
+
     """List the board profiles with the numbers read from boards.txt."""
     platform = find_platform(args.arduino_dir)
     rows = [("board", "MCU", "clock", "flash", "RAM", "upload", "boards.txt")]
