@@ -17,7 +17,8 @@ def _common(parser):
     parser.add_argument("--strict", action="store_true",
                         help="treat warnings (e.g. a metamethod a target lacks) as errors")
     parser.add_argument("--target", metavar="NAME",
-                        help="only the target pairs whose configuration or kind is NAME")
+                        help="only the target pairs NAME selects: a configuration, a kind, "
+                             "a script, or Script/Configuration (e.g. Follower/EV3_1)")
     parser.add_argument("-D", "--define", action="append", default=[], metavar="NAME=VALUE",
                         help="a build parameter of a robot kind, e.g. -D MQTT_HOST=10.0.0.2 "
                              "(Python programs also read COLC_NAME from the environment)")

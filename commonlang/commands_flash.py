@@ -34,7 +34,11 @@ def _pairs(script):
     from commonlang.source import read_source
 
     program = parse(read_source(str(script), "CommonLang file"))
-    return [(p.kind, p.config) for s in program.scripts for p in s.targets]
+    pairs = [(s.name, p.config) for s in program.scripts for p in s.targets]
+    configs = [config for _, config in pairs]
+    # a configuration that one script alone targets is name enough
+    return [config if configs.count(config) == 1 else f"{script}/{config}"
+            for script, config in pairs]
 
 
 def run_flash(args, console):
@@ -43,14 +47,14 @@ def run_flash(args, console):
     if args.target is None:
         pairs = sorted(set(_pairs(args.script)))
         if len(pairs) != 1:
-            names = ", ".join(config for _, config in pairs)
+            names = ", ".join(pairs)
             raise UsageError(f"say which robot to flash with --target (one of: {names})")
-        args.target = pairs[0][1]
+        args.target = pairs[0]
     result, firmware = build_programs(args, console, compile_firmware=True)
     if len(result.outputs) != 1:
-        names = ", ".join(f"{o.script} ({o.kind}, {o.config})" for o in result.outputs)
-        raise UsageError(f"--target {args.target} names {len(result.outputs)} programs "
-                         f"({names}); name a configuration that only one script targets")
+        names = ", ".join(f"{o.script}/{o.config}" for o in result.outputs)
+        raise UsageError(f"--target {args.target} names {len(result.outputs)} programs: "
+                         f"choose one of {names}")
     output = result.outputs[0]
     path = Path(args.output) / output.path
     if output.target.language == "cpp":

@@ -79,6 +79,11 @@ def deep_recursion(limit=20000):
         sys.setrecursionlimit(previous)
 
 
+def _target_names(script, pair):
+    """The names that select a target pair with --target."""
+    return (pair.kind, pair.config, script.name, f"{script.name}/{pair.config}")
+
+
 def _sorted(diagnostics):
     return sorted(diagnostics, key=lambda d: (d.file, d.line, d.col))
 
@@ -86,8 +91,8 @@ def _sorted(diagnostics):
 def compile_file(path, *args, **kwargs) -> "CompileResult":
     """Compile one file in memory; raises CompileError with every diagnostic.
 
-    `only`, when given, keeps the target pairs whose configuration or kind has
-    that name; `target_name` keeps those whose kind uses that target (e.g. 'arduino');
+    `only`, when given, keeps the target pairs it names: a configuration, a kind, a
+    script, or `Script/Configuration`; `target_name` keeps those whose kind uses that target (e.g. 'arduino');
     `trace` instruments every metamethod to report its calls (for the simulator);
     `defines` maps build parameter names to their -D values.
     """
@@ -143,7 +148,7 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
     for checked_script in checked.scripts:
         script = checked_script.script
         for pair in script.targets:
-            if only is not None and only not in (pair.kind, pair.config):
+            if only is not None and only not in _target_names(script, pair):
                 continue
             robot = robots[(pair.kind, pair.config)]
             if target_name is not None and robot.kind.target != target_name:
@@ -163,8 +168,9 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
                 outputs.append(Output(script.name, pair.kind, pair.config, target, rel, text,
                                       ir_program))
     if only is not None and not outputs and not reporter.errors:
-        names = sorted({n for s in program.scripts for p in s.targets for n in (p.kind, p.config)})
-        reporter.error(f"no target pair names '{only}' (targets: {', '.join(names)})",
+        names = sorted({f"{s.name}/{p.config}" for s in program.scripts for p in s.targets})
+        reporter.error(f"no target pair names '{only}' (targets: {', '.join(names)}; a "
+                       "script, configuration or kind name selects all of its pairs)",
                        program.file)
     diagnostics = reporter.diagnostics
     if strict:

@@ -84,3 +84,19 @@ def test_flash_an_ev3_copies_the_program(tmp_path, stand_in_ssh):
     assert any("robot@ev3dev.local:" in arg for arg in copies[0])
     missing = run_colc("flash", MYSCRIPT, "--target", "EV3_1", "-o", tmp_path)
     assert missing.returncode == 2 and "--host" in missing.stderr
+
+
+def test_flash_picks_one_script_of_several_by_script_and_configuration(tmp_path, stand_in_ssh):
+    stand_in_ssh()
+    messages = ROOT / "examples" / "Messages.commonlang"
+    both = run_colc("flash", messages, "--target", "EV3_1", "-o", tmp_path, "--host", "brick",
+                    "-D", "MQTT_HOST=10.0.0.2")
+    assert both.returncode == 2
+    assert "choose one of Coordinator/EV3_1, Follower/EV3_1" in both.stderr
+    none = run_colc("flash", messages, "-o", tmp_path)
+    assert none.returncode == 2
+    assert "one of: Coordinator/EV3_1, Follower/EV3_1, ShieldBot1" in none.stderr
+    one = run_colc("flash", messages, "--target", "Follower/EV3_1", "-o", tmp_path,
+                   "--host", "brick", "-D", "MQTT_HOST=10.0.0.2")
+    assert one.returncode == 0, one.stderr
+    assert str(tmp_path / "LegoMindstormsEV3" / "FollowerEV3_1.py") in stand_in_ssh.calls("scp")[0]
