@@ -88,6 +88,7 @@ def _describe(rule):
 
 
 def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
+    """What was expected, what was found, and where a person would look."""
     expected = []
     for rule in exc.expected_rules:
         label = _describe(rule)
@@ -95,22 +96,41 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
             expected.append(label)
     if {"a literal", "a name"} <= set(expected):
         expected = ["an expression"] + [e for e in expected if e not in _EXPRESSION_STARTERS]
+    if "an operator" in expected and "'('" in expected:
+        expected.remove("'('")   # a call's '(' after a name is rarely what is missing
     line, col = exc.line, exc.col
-    offset = source._line_starts[line - 1] + col - 1 if line <= len(source._line_starts) else len(source.text)
-    found = _TOKEN.match(source.text, offset) if offset < len(source.text) else None
+    text = source.text
+    offset = source._line_starts[line - 1] + col - 1 if line <= len(source._line_starts) \
+        else len(text)
+    found = _TOKEN.match(text, offset) if offset < len(text) else None
+    notes = []
     if found is None:
-        rest = source.text[offset:].lstrip()
+        rest = text[offset:].lstrip()
         found_text = "end of file" if not rest else f"'{rest[0]}'"
         length = 1
     else:
-        found_text = f"'{found.group()}'"
-        length = len(found.group())
+        token = found.group()
+        found_text = f"'{token}'"
+        length = len(token)
+        if token.startswith('"') and (len(token) == 1 or not token.endswith('"')):
+            return Diagnostic(Severity.ERROR, "string literal is not closed on its line",
+                              source.path, line, col, length,
+                              ('a string ends with " on the line it starts',))
+        if token == "=" and "an operator" in expected:
+            notes.append("'=' assigns a value; '==' compares")
+    if "';'" in expected:
+        # like gcc and rustc: a missing ';' is reported right after what precedes it,
+        # not at the start of the next line
+        before = text[:offset].rstrip()
+        if "\n" in text[len(before):offset]:
+            line, col = source.position(len(before))
+            length = 1
     if len(expected) == 1:
         wanted = expected[0]
     else:
         wanted = ", ".join(expected[:-1]) + " or " + expected[-1]
     return Diagnostic(Severity.ERROR, f"expected {wanted}, found {found_text}",
-                      source.path, line, col, length)
+                      source.path, line, col, length, tuple(notes))
 
 
 # ----- textX model -> syntax tree -------------------------------------------------

@@ -66,3 +66,11 @@ def test_suggestions_name_the_close_match():
         by_message = {d.message: d for d in exc.diagnostics}
     assert "did you mean 'count'?" in by_message["unknown variable 'cnt'"].notes
     assert "did you mean 'MoveForward'?" in by_message["unknown metamethod 'MoveFrward'"].notes
+
+
+def test_assignment_in_a_condition_gets_a_note():
+    try:
+        compile_file(ERRORS / "syntax_assign_in_condition.commonlang")
+    except CompileError as exc:
+        (diagnostic,) = exc.diagnostics
+    assert diagnostic.notes == ("'=' assigns a value; '==' compares",)

@@ -120,8 +120,9 @@ def test_a_syntax_error_and_then_its_fix(lsp, folder):
     broken = FEATURES.replace("ReadSensors();\n        int near", "ReadSensors()\n        int near")
     got = lsp.open(uri, broken)
     assert len(got) == 1 and got[0].severity.name == "Error"
-    line, char = at(broken, "int near")
-    assert span(got[0]) == (line, char, line, char + 3)
+    # a missing ';' is reported right after what precedes it, as gcc and rustc do
+    line, char = at(broken, "ReadSensors()\n        int near")
+    assert span(got[0])[:2] == (line, char + len("ReadSensors()"))
     assert got[0].message.startswith("expected")
     fixed = lsp.change(uri, FEATURES)
     assert [d.severity.name for d in fixed] == ["Warning", "Warning"]
