@@ -29,27 +29,23 @@ def register(sub):
     p.set_defaults(func=run_flash, failed_note=None)
 
 
-def _pairs(script):
+def _target_choices(script):
     from commonlang.parser import parse
+    from commonlang.pipeline import target_choices
     from commonlang.source import read_source
 
-    program = parse(read_source(str(script), "CommonLang file"))
-    pairs = [(s.name, p.config) for s in program.scripts for p in s.targets]
-    configs = [config for _, config in pairs]
-    # a configuration that one script alone targets is name enough
-    return [config if configs.count(config) == 1 else f"{script}/{config}"
-            for script, config in pairs]
+    return target_choices(parse(read_source(str(script), "CommonLang file")))
 
 
 def run_flash(args, console):
     from commonlang.firmware import deploy_ev3, flash
 
     if args.target is None:
-        pairs = sorted(set(_pairs(args.script)))
-        if len(pairs) != 1:
-            names = ", ".join(pairs)
-            raise UsageError(f"say which robot to flash with --target (one of: {names})")
-        args.target = pairs[0]
+        choices = _target_choices(args.script)
+        if len(choices) != 1:
+            raise UsageError(f"say which robot to flash with --target (one of: "
+                             f"{', '.join(choices)})")
+        args.target = choices[0]
     result, firmware = build_programs(args, console, compile_firmware=True)
     if len(result.outputs) != 1:
         names = ", ".join(f"{o.script}/{o.config}" for o in result.outputs)

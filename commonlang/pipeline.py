@@ -79,6 +79,15 @@ def deep_recursion(limit=20000):
         sys.setrecursionlimit(previous)
 
 
+def target_choices(program) -> list:
+    """How to name each target pair with --target: its configuration, or
+    Script/Configuration when several scripts target that configuration."""
+    pairs = [(s.name, p.config) for s in program.scripts for p in s.targets]
+    configs = [config for _, config in pairs]
+    return sorted({config if configs.count(config) == 1 else f"{script}/{config}"
+                   for script, config in pairs})
+
+
 def _target_names(script, pair):
     """The names that select a target pair with --target."""
     return (pair.kind, pair.config, script.name, f"{script.name}/{pair.config}")
@@ -168,10 +177,8 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
                 outputs.append(Output(script.name, pair.kind, pair.config, target, rel, text,
                                       ir_program))
     if only is not None and not outputs and not reporter.errors:
-        names = sorted({f"{s.name}/{p.config}" for s in program.scripts for p in s.targets})
-        reporter.error(f"no target pair names '{only}' (targets: {', '.join(names)}; a "
-                       "script, configuration or kind name selects all of its pairs)",
-                       program.file)
+        reporter.error(f"no target pair names '{only}' (targets: "
+                       f"{', '.join(target_choices(program))})", program.file)
     diagnostics = reporter.diagnostics
     if strict:
         diagnostics = [replace(d, severity=Severity.ERROR,

@@ -19,18 +19,7 @@ ROOT = HERE.parent.parent
 HANDWRITTEN = ROOT / "bench" / "handwritten"
 sys.path.insert(0, str(HERE))        # fake_stk500 sits beside the tests
 
-BLINK = """\
-void setup() {
-  pinMode(13, OUTPUT);
-}
-
-void loop() {
-  digitalWrite(13, HIGH);
-  delay(100);
-  digitalWrite(13, LOW);
-  delay(100);
-}
-"""
+from firmware_testing import STAND_IN_TOOL  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -66,35 +55,6 @@ def handwritten(tmp_path):
     return copy
 
 
-def read_hex(path) -> bytes:
-    """The flash image of an Intel HEX file, from address 0, gaps filled with 0xFF."""
-    memory: dict[int, int] = {}
-    base = 0
-    for line in Path(path).read_text().split():
-        record = bytes.fromhex(line.lstrip(":"))
-        count, address, kind = record[0], record[1] << 8 | record[2], record[3]
-        data = record[4:4 + count]
-        assert sum(record) & 0xFF == 0, f"bad checksum in {line}"
-        if kind == 0:
-            for offset, byte in enumerate(data):
-                memory[base + address + offset] = byte
-        elif kind == 2:
-            base = (data[0] << 8 | data[1]) << 4
-        elif kind == 4:
-            base = (data[0] << 8 | data[1]) << 16
-        elif kind == 1:
-            break
-    size = max(memory) + 1 if memory else 0
-    return bytes(memory.get(i, 0xFF) for i in range(size))
-
-
-class StandInPort:
-    """Stand-in for a pyserial ListPortInfo (no hardware in the tests)."""
-
-    def __init__(self, device, vid=None, pid=None, description="n/a"):
-        self.device, self.vid, self.pid, self.description = device, vid, pid, description
-
-
 @pytest.fixture
 def stand_in_ports(monkeypatch):
     """stand_in_ports([StandInPort...]): what serial.tools.list_ports.comports() returns."""
@@ -104,15 +64,6 @@ def stand_in_ports(monkeypatch):
         monkeypatch.setattr(serial.tools.list_ports, "comports", lambda: list(ports))
 
     return install
-
-
-STAND_IN_TOOL = """#!/bin/sh
-# Stand-in for {name}: records its arguments, one per line, then a separator.
-for arg in "$@"; do printf '%s\\n' "$arg" >> "{log}"; done
-echo "--" >> "{log}"
-{extra}
-exit {status}
-"""
 
 
 @pytest.fixture

@@ -8,7 +8,7 @@ import re
 import sys
 from pathlib import Path
 
-from conftest import read_hex
+from firmware_testing import read_hex
 from fake_stk500 import FakeBootloader
 
 ROOT = Path(__file__).resolve().parents[2]

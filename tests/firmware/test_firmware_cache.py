@@ -6,7 +6,7 @@ import dataclasses
 import os
 import threading
 
-from conftest import BLINK
+from firmware_testing import BLINK
 
 from commonlang.firmware import board_profile, compile_sketch
 from commonlang.firmware.build_flags import build_flags

@@ -6,7 +6,7 @@ import re
 import subprocess
 
 import pytest
-from conftest import BLINK
+from firmware_testing import BLINK
 
 from commonlang.diagnostics import CompileError
 from commonlang.firmware import board_names, compile_sketch

@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 
 import pytest
-from conftest import BLINK, StandInPort, read_hex
+from firmware_testing import BLINK, StandInPort, read_hex
 from fake_stk500 import ATMEGA2560_SIGNATURE, FakeBootloader
 
 from commonlang.diagnostics import CompileError

@@ -5,7 +5,7 @@ from __future__ import annotations
 import io
 
 import pytest
-from conftest import StandInPort
+from firmware_testing import StandInPort
 
 from commonlang.cli import Console
 from commonlang.commands_firmware import run_ports

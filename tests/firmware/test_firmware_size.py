@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
-from conftest import BLINK
+from firmware_testing import BLINK
 
 from commonlang.diagnostics import CompileError
 from commonlang.firmware import board_profile, compile_sketch

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 from colc_testing import ROOT, run_colc
-from conftest import SCENARIOS, SIM_FIXTURES
+from sim_testing import SCENARIOS, SIM_FIXTURES
 
 from commonlang.sim.trace import parse_line
 
@@ -107,8 +107,8 @@ def test_unknown_target():
     done = run_colc("sim", MYSCRIPT, "--target", "ShieldBot9", "--scenario", WHISKER)
     assert done.returncode == 1
     assert_clean(done)
-    assert "error: no target pair names 'ShieldBot9' (targets: ArduinoShieldBot, EV3_1, " \
-           "LegoMindstormsEV3, ShieldBot1)" in done.stderr
+    assert "error: no target pair names 'ShieldBot9' (targets: EV3_1, ShieldBot1)" \
+        in done.stderr
 
 
 def test_scenario_naming_an_input_the_robot_lacks(tmp_path):

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import pytest
 from colc_testing import EXAMPLES
-from conftest import EXAMPLE_SCENARIOS, drive_phases
+from sim_testing import EXAMPLE_SCENARIOS, drive_phases
 
-from commonlang.sim.compare import Agreement, Divergence, compare_runs
+from commonlang.sim.compare import Agreement, compare_runs
 
 TARGETS = ("ShieldBot1", "EV3_1")
 
