@@ -123,13 +123,14 @@ class Lowering:
         for impl in metamethods:
             mentioned |= identifiers(impl.body.text)
         self.mentioned = mentioned
+        provides = {h.name: {h.name} | defined_names(h.code.text, self.target.language)
+                    for h in self.robot.helpers}
         reached = set()
         changed = True
         while changed:
             changed = False
             for helper in self.robot.helpers:
-                provides = {helper.name} | defined_names(helper.code.text, self.target.language)
-                if helper.name not in reached and provides & mentioned:
+                if helper.name not in reached and provides[helper.name] & mentioned:
                     reached.add(helper.name)
                     mentioned |= identifiers(helper.code.text)
                     changed = True
