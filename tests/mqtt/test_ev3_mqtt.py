@@ -32,6 +32,16 @@ def ev3_program(tmp_path, source, script, defines):
     return path
 
 
+def settle(step, seconds=0.3):
+    """Keep a robot's loop (its network traffic) going for a while of real time: what
+    paho queues inside a callback — the subscriptions made on connect — is written
+    on the next loop, and the broker must have it before anyone publishes."""
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        step()
+        real_sleep(0.002)
+
+
 def until(condition, step, seconds=15.0):
     """Call step() until condition() holds; fail after `seconds` of real time."""
     deadline = time.monotonic() + seconds
@@ -83,7 +93,7 @@ def test_follower_receives_go_runs_its_motors_and_answers(tmp_path, broker, bric
     try:
         program.setup()
         until(lambda: connected(program), program.loop)
-        real_sleep(0.3)   # let the broker register the subscription
+        settle(program.loop)   # the broker must have the subscription
         assert brick.runs("outA") == []
         listener.publish("fleet/follower", "go")
         until(lambda: brick.runs("outA"), program.loop)
@@ -132,7 +142,7 @@ def test_broker_restart_mid_run_reconnects_and_resubscribes(tmp_path, broker, br
     broker.restart()
     until(lambda: not connected(program), program.loop)
     until(lambda: connected(program), program.loop, seconds=10)
-    real_sleep(0.3)
+    settle(program.loop)
     listener = Listener(broker.port, "fleet/coordinator")
     try:
         listener.publish("fleet/follower", "go")
@@ -148,9 +158,7 @@ def test_malformed_oversized_and_unexpected_payloads(tmp_path, broker, brick):
     program.setup()
     until(lambda: connected(program), program.loop)
     program.Subscribe("fleet/#")   # so that other fleet topics reach the robot
-    for _ in range(20):
-        program.loop()
-    real_sleep(0.3)
+    settle(program.loop)
     listener = Listener(broker.port)
     try:
         listener.publish("fleet/follower", b"\xff\xfe go")      # not UTF-8
@@ -176,7 +184,7 @@ def test_received_message_takes_exactly_one_and_the_queue_is_bounded(tmp_path, b
     program = load_program(path, "ponger_queue")
     program.setup()
     until(lambda: connected(program), program.loop)
-    real_sleep(0.3)
+    settle(program.loop)
     link = program.mqtt_link()
     assert link.topics == ["pingpong/ponger"]      # subscribing twice is harmless
     listener = Listener(broker.port)
@@ -201,10 +209,9 @@ def test_two_generated_robots_play_ping_pong_without_losing_a_message(
     pinger = load_program(ev3_program(tmp_path, PINGPONG, "Pinger", defines), "pp_pinger")
     ponger.setup()
     until(lambda: connected(ponger), ponger.loop)
-    real_sleep(0.3)
+    settle(ponger.loop)
     pinger.setup()
     until(lambda: connected(pinger), pinger.loop)
-    real_sleep(0.3)
 
     def both():
         pinger.loop()
