@@ -28,8 +28,8 @@ def register(sub):
                     "with a virtual clock) against a scenario, and report what it did.")
     p.add_argument("script", help="the .commonlang file")
     p.add_argument("--target", metavar="NAME",
-                   help="only the target pairs whose configuration or kind is NAME "
-                        "(default: every target)")
+                   help="only the target pairs NAME selects: a configuration, a kind, "
+                        "a script, or Script/Configuration (default: every target)")
     p.add_argument("--scenario", metavar="FILE",
                    help="scenario file (TOML): inputs over time (default: none, 10 s)")
     p.add_argument("--duration", metavar="TIME",

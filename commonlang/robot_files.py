@@ -128,17 +128,23 @@ def _doc(element):
     return " ".join((doc.text or "").split()) if doc is not None else ""
 
 
-def read_kind(path: Path, expected_name: str) -> RobotKind:
-    """Read a robot kind file (validated) into a RobotKind."""
+def _root(path: Path, tag: str, what: str, expected_name: str):
+    """The validated root element of a robot file that must be a <tag> named expected_name."""
     root = load_xml(path)
-    if root.tag != "robot-kind":
-        raise _error(f"'{path.name}' is a <{root.tag}>, but a robot kind was expected "
-                     f"for '{expected_name}'", path, root.sourceline)
+    if root.tag != tag:
+        raise _error(f"'{path.name}' is a <{root.tag}>, but a {what} was expected for "
+                     f"'{expected_name}'", path, root.sourceline)
     name = root.get("name")
     if name != expected_name:
-        raise _error(f"robot kind file '{path.name}' is named '{name}' inside; "
+        raise _error(f"{what} file '{path.name}' is named '{name}' inside; "
                      f"expected '{expected_name}'", path, root.sourceline)
-    kind = RobotKind(name=name, target=root.get("target"), file=str(path), doc=_doc(root),
+    return root
+
+
+def read_kind(path: Path, expected_name: str) -> RobotKind:
+    """Read a robot kind file (validated) into a RobotKind."""
+    root = _root(path, "robot-kind", "robot kind", expected_name)
+    kind = RobotKind(name=expected_name, target=root.get("target"), file=str(path), doc=_doc(root),
                      extension=root.get("extension"), board=root.get("board"))
     for element in root:
         tag = element.tag
@@ -166,15 +172,8 @@ def read_kind(path: Path, expected_name: str) -> RobotKind:
 
 def read_configuration(path: Path, expected_name: str) -> RobotConfiguration:
     """Read a robot configuration file (validated) into a RobotConfiguration."""
-    root = load_xml(path)
-    if root.tag != "robot-configuration":
-        raise _error(f"'{path.name}' is a <{root.tag}>, but a robot configuration was "
-                     f"expected for '{expected_name}'", path, root.sourceline)
-    name = root.get("name")
-    if name != expected_name:
-        raise _error(f"robot configuration file '{path.name}' is named '{name}' inside; "
-                     f"expected '{expected_name}'", path, root.sourceline)
-    config = RobotConfiguration(name, root.get("kind"), str(path), root.sourceline,
+    root = _root(path, "robot-configuration", "robot configuration", expected_name)
+    config = RobotConfiguration(expected_name, root.get("kind"), str(path), root.sourceline,
                                 _doc(root))
     for element in root:
         if element.tag == "assign":
