@@ -5,8 +5,10 @@
     colc sim X.commonlang --compare --scenario whisker.toml
     colc sim X.commonlang --target ShieldBot1 --scenario whisker.toml --plot path.png
 
-Exit status: 0 simulated (and, with --compare, every target agrees); 1 errors in the
-input or the targets differ; 2 wrong usage. docs/simulator.md describes it all.
+Exit status: 0 simulated (and, with --compare, every target agrees, or differs only
+where LANGUAGE.md §5 lets it: after a default for a metamethod a robot lacks); 1
+errors in the input or the targets differ; 2 wrong usage. A fault (division by
+zero) is the program's own behaviour: it ends that run, and is compared like a call. docs/simulator.md describes it all.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from pathlib import Path
 from commonlang.cli import UsageError
 
 # what a run prints to stdout; --trace FILE gets every source
-_SHOWN = ("input", "meta", "out", "end")
+_SHOWN = ("input", "meta", "absent", "out", "end")
 
 
 def register(sub):
@@ -54,7 +56,8 @@ def register(sub):
 
 
 def run_sim(args, console):
-    from commonlang.sim.compare import Divergence, compare_runs, describe_tolerance
+    from commonlang.sim.compare import (Divergence, ExpectedDivergence, compare_runs,
+                                        describe_tolerance)
     from commonlang.sim.scenario import parse_duration
     from commonlang.sim.simulator import plan, run
     from commonlang.sim.trace import format_trace
@@ -102,7 +105,10 @@ def run_sim(args, console):
         return 0
     status = 0
     for outcome in compare_runs(runs):
-        if isinstance(outcome, Divergence):
+        if isinstance(outcome, ExpectedDivergence):
+            console.info(f"colc sim: {outcome.reference} and {outcome.other} differ as "
+                         f"expected (LANGUAGE.md §5): {outcome.summary}")
+        elif isinstance(outcome, Divergence):
             status = 1
             console.info(f"colc sim: {outcome.reference} and {outcome.other} differ at "
                          f"{outcome.summary}")

@@ -14,6 +14,8 @@ INDENT = "    "
 _PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4, ">=": 4,
                "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
 _UNARY, _ATOM = 7, 8
+# '/' and '%' whose divisor may be 0 or -1 call the template's checked helpers
+_CHECKED = {"/": "colcDiv", "%": "colcMod"}
 
 
 def string_literal(value: str) -> str:
@@ -46,13 +48,21 @@ def literal(const: ir.Const) -> str:
     return int_literal(const.value)
 
 
+def _updates(name, value) -> bool:
+    """Whether `value` is `name OP e` for an int OP that C++ can spell `name OP= e`."""
+    return isinstance(value, ir.Binary) and value.type == "int" and not value.line and \
+        value.op in ("+", "-", "*", "/") and isinstance(value.left, ir.Var) and \
+        value.left.name == name
+
+
 class CppWriter:
     """Turns IR functions and statements into C++ lines."""
 
-    def __init__(self, types, line_directive=None):
+    def __init__(self, types, line_directive=None, trace=False):
         self.types = types
         # called with a source line number, returns a '#line' line or None
         self.line_directive = line_directive
+        self.trace = trace       # colc sim: report calls on the trace channel
 
     def type(self, name):
         return self.types[name]
@@ -64,6 +74,8 @@ class CppWriter:
 
     def _expr(self, e):
         """(text, precedence) of an expression."""
+        if isinstance(e, ir.Default) and self.trace:
+            return f'(colcTraceDefault(F("{e.metamethod}")), {literal(e)})', _ATOM
         if isinstance(e, ir.Const):
             text = literal(e)
             return text, (_UNARY if text.startswith("-") else _ATOM)
@@ -73,6 +85,11 @@ class CppWriter:
             return f"{e.name}({', '.join(self.expr(a) for a in e.args)})", _ATOM
         if isinstance(e, ir.ToString):
             return f"String({self.expr(e.operand)})", _ATOM
+        if isinstance(e, ir.Wrap):
+            return self._expr(e.operand)     # the sketch's ints wrap already (-fwrapv)
+        if isinstance(e, ir.Binary) and e.line and e.op in _CHECKED:
+            args = f"{self.expr(e.left)}, {self.expr(e.right)}, {e.line}"
+            return f"{_CHECKED[e.op]}({args})", _ATOM
         if isinstance(e, ir.Unary):
             text, prec = self._expr(e.operand)
             if prec < _UNARY or (e.op == "-" and text.startswith("-")):
@@ -110,6 +127,9 @@ class CppWriter:
             value = st.value
             if st.op == "+=" and isinstance(value, ir.ToString):
                 value = value.operand
+            if st.op == "=" and _updates(st.name, value):
+                # x = x / 2 (lowered from x /= 2) reads better as written
+                return f"{st.name} {value.op}= {self.expr(value.right)}"
             return f"{st.name} {st.op} {self.expr(value)}"
         if isinstance(st, ir.Increment):
             return f"{st.name}{'++' if st.delta > 0 else '--'}"
@@ -131,6 +151,11 @@ class CppWriter:
                 lines.append(directive)
         if isinstance(st, (ir.Declare, ir.Assign, ir.Increment, ir.Evaluate)):
             lines.append(f"{pad}{self.simple(st)};")
+        elif isinstance(st, ir.Omitted):
+            if self.trace:
+                lines.append(f'{pad}colcTraceSkipped(F("{st.metamethod}"));')
+        elif isinstance(st, ir.Break):
+            lines.append(f"{pad}break;")
         elif isinstance(st, ir.Return):
             lines.append(f"{pad}return;" if st.value is None else f"{pad}return {self.expr(st.value)};")
         elif isinstance(st, ir.If):
@@ -194,21 +219,20 @@ class CppWriter:
         return f"const {self.type('int')} {parameter.name} = {int_literal(value or 0)};"
 
     def trace_call(self, impl) -> str:
-        """Lines that report a metamethod call over Serial (for `colc sim --trace`):
-        `@meta Name arg ...`, booleans as true/false, strings in double quotes."""
+        """Lines that report a metamethod call on the trace channel (for `colc sim`):
+        `M<Name>` and ` <arg>` each, booleans as true/false, strings length-prefixed
+        (`#5:hello`) so that no text can end or fake a record (sim/trace.py)."""
         pad = INDENT
-        lines = [f'{pad}Serial.print(F("@meta {impl.name}"));']
+        lines = [f'{pad}colcTrace.print(F("M{impl.name}"));']
         for kind, name in impl.params:
-            lines.append(f"{pad}Serial.print(' ');")
+            lines.append(f"{pad}colcTrace.write(' ');")
             if kind == "boolean":
-                lines.append(f'{pad}Serial.print({name} ? "true" : "false");')
+                lines.append(f'{pad}colcTrace.print({name} ? F("true") : F("false"));')
             elif kind == "string":
-                lines.append(f"{pad}Serial.print('\"');")
-                lines.append(f"{pad}Serial.print({name});")
-                lines.append(f"{pad}Serial.print('\"');")
+                lines.append(f"{pad}colcTrace.text({name});")
             else:
-                lines.append(f"{pad}Serial.print({name});")
-        lines.append(f"{pad}Serial.println();")
+                lines.append(f"{pad}colcTrace.print({name});")
+        lines.append(f"{pad}colcTrace.write('\\n');")
         return "\n".join(lines)
 
     def function(self, fn: ir.Function) -> str:

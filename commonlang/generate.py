@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from jinja2 import Environment, FileSystemLoader, StrictUndefined
 
-from commonlang import __version__
+from commonlang import __version__, ir
 from commonlang.cpp_code import CppWriter
 from commonlang.cpp_code import literal as cpp_literal
 from commonlang.python_code import PythonWriter
@@ -72,7 +72,8 @@ def generate(program, target, line_directives="native", trace=False) -> dict:
         text = _render_cpp(template, program, target, path, line_directives, trace)
     elif target.language == "python":
         text = template.render(p=program, target=target, header=header(program),
-                               writer=PythonWriter(), literal=python_literal, trace=trace)
+                               writer=PythonWriter(trace), literal=python_literal, trace=trace,
+                               string_const=_string)
     else:
         raise AssertionError(f"no writer for language {target.language}")
     return {path: text}
@@ -95,9 +96,10 @@ def _render_cpp(template, program, target, path, line_directives, trace):
         """A #line directive pointing at a statement's line in the script."""
         return f'#line {line} "{_c_path(program.source_path)}"'
 
-    writer = CppWriter(target.types, script_line if line_directives == "all" else None)
+    writer = CppWriter(target.types, script_line if line_directives == "all" else None, trace)
     text = template.render(p=program, target=target, header=header(program), writer=writer,
-                           literal=cpp_literal, native_block=native_block, trace=trace)
+                           literal=cpp_literal, native_block=native_block, trace=trace,
+                           string_const=_string)
     if not use_lines:
         return text
     # After a native body, point the compiler back at the generated file itself.
@@ -107,6 +109,11 @@ def _render_cpp(template, program, target, path, line_directives, trace):
         if line == _RESTORE:
             lines[index] = f'#line {index + 2} "{filename}"'
     return "\n".join(lines)
+
+
+def _string(value: str) -> ir.Const:
+    """A string constant, for templates that spell one (the script's file name)."""
+    return ir.Const("string", value)
 
 
 def _c_path(path: str) -> str:

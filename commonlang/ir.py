@@ -3,8 +3,10 @@
 Everything a generator needs is decided here: final identifier names (after
 collision renaming), which metamethods and helpers are reachable, which calls a
 target lacks (already dropped or replaced by a default), constant int arithmetic
-folded, `!&&`/`!||` expanded, int-to-string conversions made explicit. Generators
-only choose spelling and layout.
+folded, `!&&`/`!||` expanded, int-to-string conversions made explicit, 32-bit
+wrapping made explicit where the target's ints do not wrap (int_wrapping.py), and
+side effects ordered left to right where the target's compiler would not
+(operand_order.py). Generators only choose spelling and layout.
 """
 
 from __future__ import annotations
@@ -19,6 +21,14 @@ from typing import Optional
 class Const:
     type: str
     value: object
+
+
+@dataclass
+class Default(Const):
+    """The value a call to a metamethod this robot lacks evaluates to (LANGUAGE.md
+    §5); a traced program also reports that it was used."""
+
+    metamethod: str = ""
 
 
 @dataclass
@@ -48,6 +58,17 @@ class Binary:
     left: object
     right: object
     type: str
+    # '/' and '%' whose divisor may be 0 (a fault) or -1 (INT32_MIN / -1 wraps): the
+    # script line the fault reports; 0 when the divisor is a constant that is neither
+    line: int = 0
+
+
+@dataclass
+class Wrap:
+    """An int result that may leave 32 bits, wrapped into them (two's complement)."""
+
+    operand: object
+    type: str = "int"
 
 
 @dataclass
@@ -116,6 +137,22 @@ class For:
 
 
 @dataclass
+class Omitted:
+    """A call statement to a metamethod this robot lacks, left out (LANGUAGE.md §5);
+    only a traced program says it was skipped."""
+
+    metamethod: str
+    line: int = 0
+
+
+@dataclass
+class Break:
+    """Leaves the innermost loop (only lowering makes these: CommonLang has no break)."""
+
+    line: int = 0
+
+
+@dataclass
 class Return:
     value: object
     line: int = 0
@@ -158,4 +195,5 @@ class Program:
     setup: Function             # robot setup code runs first, then this body
     loop: Function
     functions: list             # the other user methods, in source order
-    runtime: set                # names of runtime helpers used ('c_div', 'c_mod')
+    runtime: set                # runtime helpers used: 'c_div', 'c_mod', 'fault', 'wrap'
+    fault: object = None        # robots.NativeCode the kind runs on a fault, or None

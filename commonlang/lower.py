@@ -13,7 +13,9 @@ from __future__ import annotations
 from commonlang import ir
 from commonlang import syntax as s
 from commonlang.constants import try_evaluate
+from commonlang.int_wrapping import wrap_function
 from commonlang.native_names import defined_names, identifiers
+from commonlang.operand_order import order_function
 from commonlang.parameters import value_of
 from commonlang.robots import Import
 from commonlang.syntax import BOOLEAN, INT, STRING
@@ -43,6 +45,7 @@ class Lowering:
         self.source_file = source_file
         self.implemented = robot.kind.metamethods
         self.called_meta = set()
+        self.may_fault = False     # a division whose divisor may be 0 (or -1) at run time
         self.runtime = set()
         self.names = {}          # Symbol or Method -> final name
         self.method_names = {}   # method name -> final name
@@ -58,6 +61,7 @@ class Lowering:
         # (through the helpers they reach), and names are assigned afterwards
         bodies = {m.name: m for m in script.methods if self.script.methods.get(m.name) is m}
         metamethods = self._reachable_metamethods(bodies.values())
+        self.fault = kind.fault if self.may_fault else None
         helpers = self._reachable_helpers(metamethods)
         self.local_reserved, self.reserved = self._reserved_names(helpers)
         taken = set(self.reserved)
@@ -72,7 +76,7 @@ class Lowering:
         self.local_taken = self.local_reserved | set(self.names.values()) | \
             set(self.method_names.values())
         for name, method in bodies.items():
-            functions[name] = self._function(method)
+            functions[name] = self._semantics(self._function(method))
         globals_ = [ir.Declare(self.names[g.symbol], g.type,
                                self._expr(g.init) if g.init is not None
                                else ir.Const(g.type, DEFAULTS[g.type]), g.line)
@@ -85,7 +89,20 @@ class Lowering:
             imports=self._used_imports(), constants=list(config.constants),
             parameters=self._parameters(), helpers=helpers,
             metamethods=metamethods, globals=globals_, setup=setup, loop=loop,
-            functions=list(functions.values()), runtime=self.runtime)
+            functions=list(functions.values()), runtime=self.runtime, fault=self.fault)
+
+    def _semantics(self, function):
+        """What the target's own semantics leave to lowering (LANGUAGE.md §2, §4)."""
+        global_names = set(self.names[g.symbol] for g in self.script.script.globals
+                           if g.symbol is not None)
+        if self.target.int_overflow == "unbounded":
+            function, wrapped = wrap_function(function, global_names)
+            if wrapped:
+                self.runtime.add("wrap")
+        if self.target.operand_order == "unspecified":
+            function = order_function(function, global_names,
+                                      self.local_taken | self.global_names)
+        return function
 
     def _reachable_metamethods(self, methods):
         for method in methods:
@@ -94,7 +111,12 @@ class Lowering:
         return [self.implemented[name] for name in order if name in self.called_meta]
 
     def _scan_calls(self, node):
-        """Collect the implemented metamethods a syntax subtree calls."""
+        """Collect the implemented metamethods a syntax subtree calls, and whether it
+        divides by something that may be zero."""
+        if isinstance(node, s.Binary) and node.op in ("/", "%") and _needs_check(node.right):
+            self.may_fault = True
+        elif isinstance(node, s.Assign) and node.op == "/=" and _needs_check(node.value):
+            self.may_fault = True
         if isinstance(node, s.Call):
             if isinstance(node.callee, s.MetamethodDecl) and node.name in self.implemented:
                 self.called_meta.add(node.name)
@@ -117,7 +139,7 @@ class Lowering:
         in self.mentioned every name the emitted native code uses."""
         kind = self.robot.kind
         mentioned = set()
-        for code in (kind.globals, kind.setup, kind.main):
+        for code in (kind.globals, kind.setup, kind.main, self.fault):
             if code is not None:
                 mentioned |= identifiers(code.text)
         for impl in metamethods:
@@ -245,13 +267,16 @@ class Lowering:
             if st.symbol.type == STRING and st.value.type == INT:
                 value = ir.ToString(value)
             if st.op == "/=":
-                self.runtime.add("c_div")
+                # x /= e is x = x / e, where the division may fault like any other
+                quotient = self._division("/", ir.Var(self._target_name(st.symbol), INT),
+                                          value, st.value, st.line)
+                return ir.Assign(self._target_name(st.symbol), "=", quotient, INT, st.line)
             return ir.Assign(self._target_name(st.symbol), st.op, value, st.symbol.type, st.line)
         if isinstance(st, s.Increment):
             return ir.Increment(self._target_name(st.symbol), 1 if st.op == "++" else -1, st.line)
         if isinstance(st, s.CallStmt):
             call = self._call(st.call, statement=True)
-            return ir.Evaluate(call, st.line) if call is not None else None
+            return call if isinstance(call, ir.Omitted) else ir.Evaluate(call, st.line)
         if isinstance(st, s.Block):
             return ir.Block(self._block_body(st.statements), st.line)
         if isinstance(st, s.If):
@@ -299,12 +324,22 @@ class Lowering:
                     left = ir.ToString(left)
                 if expr.right.type == INT:
                     right = ir.ToString(right)
-            elif expr.op == "/":
-                self.runtime.add("c_div")
-            elif expr.op == "%":
-                self.runtime.add("c_mod")
+            elif expr.op in ("/", "%"):
+                return self._division(expr.op, left, right, expr.right,
+                                      expr.op_line or expr.line)
             return ir.Binary(expr.op, left, right, expr.type)
         raise AssertionError(f"unknown expression {expr!r}")
+
+    def _division(self, op, left, right, divisor, line):
+        """`/` or `%`: C rules through a runtime helper; one that checks for zero
+        (and INT32_MIN / -1) unless the divisor is a constant that is neither."""
+        helper = "c_div" if op == "/" else "c_mod"
+        self.runtime.add(helper)
+        if not _needs_check(divisor):
+            line = 0
+        else:
+            self.runtime |= {"checked_" + helper[2:], "fault"}
+        return ir.Binary(op, left, right, INT, line)
 
     def _call(self, call, statement):
         callee = call.callee
@@ -312,8 +347,9 @@ class Lowering:
             if call.name not in self.implemented:
                 self._warn_missing(call, statement, callee.return_type)
                 if statement:
-                    return None
-                return ir.Const(callee.return_type, DEFAULTS[callee.return_type])
+                    return ir.Omitted(call.name, call.line)
+                return ir.Default(callee.return_type, DEFAULTS[callee.return_type],
+                                  call.name)
             return ir.Call(call.name, [self._expr(a) for a in call.args], callee.return_type, True)
         return ir.Call(self.method_names[call.name], [self._expr(a) for a in call.args],
                        callee.return_type, False)
@@ -327,6 +363,12 @@ class Lowering:
         self.report.warning(f"metamethod '{call.name}' is not implemented by robot kind "
                             f"'{self.robot.kind.name}' (target {pair}); {effect}",
                             self.program.file, call.line, call.col, len(call.name))
+
+
+def _needs_check(divisor) -> bool:
+    """Whether a divisor may be 0 or -1 at run time, so that its division needs the
+    checked helper (a constant 0 is a compile error)."""
+    return try_evaluate(divisor) in (None, -1)
 
 
 def lower(checked_program, checked_script, robot, target, reporter, source_file,

@@ -21,7 +21,6 @@ from commonlang import targets
 from commonlang.checker import check
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
-from commonlang.evaluation_order import check_evaluation_order
 from commonlang.generate import generate
 from commonlang.lower import lower
 from commonlang.parameters import check_defines
@@ -134,7 +133,6 @@ def check_source(source, config_paths=(), console=None, environ=None) -> FrontEn
     reporter = Reporter()
     program = parse(source, reporter)
     checked = check(program, reporter)
-    check_evaluation_order(program, reporter)
     folders = search_path(source.path, config_paths, environ)
     robots = resolve(program, folders, reporter, targets.available(), console)
     check_signatures(program, robots, reporter)

@@ -47,12 +47,17 @@ def literal(const: ir.Const) -> str:
 class PythonWriter:
     """Turns IR functions and statements into Python lines."""
 
+    def __init__(self, trace=False):
+        self.trace = trace       # colc sim: report calls to the runner's _colc_* hooks
+
     # ----- expressions ------------------------------------------------------------
 
     def expr(self, e) -> str:
         return self._expr(e)[0]
 
     def _expr(self, e):
+        if isinstance(e, ir.Default) and self.trace:
+            return f'_colc_default("{e.metamethod}", {literal(e)})', _ATOM
         if isinstance(e, ir.Const):
             text = literal(e)
             return text, (_NEG if text.startswith("-") else _ATOM)
@@ -62,6 +67,8 @@ class PythonWriter:
             return f"{e.name}({', '.join(self.expr(a) for a in e.args)})", _ATOM
         if isinstance(e, ir.ToString):
             return f"str({self.expr(e.operand)})", _ATOM
+        if isinstance(e, ir.Wrap):
+            return f"_wrap({self.expr(e.operand)})", _ATOM
         if isinstance(e, ir.Unary):
             if e.op == "!":
                 text, prec = self._expr(e.operand)
@@ -72,7 +79,10 @@ class PythonWriter:
             return f"-{text}", _NEG
         if isinstance(e, ir.Binary):
             if e.op in RUNTIME_FUNCTIONS:
-                return f"{RUNTIME_FUNCTIONS[e.op]}({self.expr(e.left)}, {self.expr(e.right)})", _ATOM
+                args = f"{self.expr(e.left)}, {self.expr(e.right)}"
+                if e.line:
+                    args += f", {e.line}"     # reported if the divisor is 0
+                return f"{RUNTIME_FUNCTIONS[e.op]}({args})", _ATOM
             spelling, level = _BINARY[e.op]
             left, lp = self._expr(e.left)
             right, rp = self._expr(e.right)
@@ -89,8 +99,6 @@ class PythonWriter:
         if isinstance(st, ir.Declare):
             return f"{st.name} = {self.expr(st.init)}"
         if isinstance(st, ir.Assign):
-            if st.op == "/=":
-                return f"{st.name} = _c_div({st.name}, {self.expr(st.value)})"
             return f"{st.name} {st.op} {self.expr(st.value)}"
         if isinstance(st, ir.Increment):
             return f"{st.name} {'+=' if st.delta > 0 else '-='} 1"
@@ -109,6 +117,11 @@ class PythonWriter:
         pad = INDENT * depth
         if isinstance(st, (ir.Declare, ir.Assign, ir.Increment, ir.Evaluate)):
             lines.append(pad + self.simple(st))
+        elif isinstance(st, ir.Omitted):
+            if self.trace:
+                lines.append(f'{pad}_colc_skipped("{st.metamethod}")')
+        elif isinstance(st, ir.Break):
+            lines.append(pad + "break")
         elif isinstance(st, ir.Return):
             lines.append(pad + "return" if st.value is None else f"{pad}return {self.expr(st.value)}")
         elif isinstance(st, ir.If):
@@ -168,17 +181,12 @@ class PythonWriter:
         return f'{parameter.name} = os.environ.get("{env}", {string_literal(value or "")})'
 
     def trace_call(self, impl) -> str:
-        """A line that reports a metamethod call on stdout (for `colc sim --trace`):
-        `@meta Name arg ...`, booleans as true/false, strings in double quotes."""
-        parts = [f'"@meta {impl.name}"']
-        for kind, name in impl.params:
-            if kind == "boolean":
-                parts.append(f'"true" if {name} else "false"')
-            elif kind == "string":
-                parts.append(f"'\"' + {name} + '\"'")
-            else:
-                parts.append(name)
-        return f"{INDENT}print({', '.join(parts)}, flush=True)"
+        """A line that reports a metamethod call with its argument values to the
+        simulator, which runs the program with `_colc_trace` defined
+        (sim/ev3_runner.py): no printed text, so nothing the program prints can
+        pass for a call."""
+        args = "".join(f", {name}" for _, name in impl.params)
+        return f'{INDENT}_colc_trace("{impl.name}"{args})'
 
     def function(self, fn: ir.Function, prologue=None) -> str:
         """A def; `prologue` is native code (already indented) run before the body."""

@@ -157,7 +157,7 @@ def read_kind(path: Path, expected_name: str) -> RobotKind:
                 element.get("name"), element.get("type", "string"), element.get("default"),
                 element.get("required", "false") in ("true", "1"), _doc(element), str(path),
                 element.sourceline))
-        elif tag in ("globals", "setup", "main"):
+        elif tag in ("globals", "setup", "main", "fault"):
             setattr(kind, tag, _native(element, path))
         elif tag == "helper":
             kind.helpers.append(Helper(element.get("name"), _native(element, path)))

@@ -99,6 +99,7 @@ class RobotKind:
     globals: Optional[NativeCode] = None
     setup: Optional[NativeCode] = None
     main: Optional[NativeCode] = None
+    fault: Optional[NativeCode] = None     # stops the robot before a fault is reported
     metamethods: dict = field(default_factory=dict)     # name -> MetamethodImpl
     helpers: list = field(default_factory=list)
 

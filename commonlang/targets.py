@@ -32,6 +32,12 @@ class Target:
     types: dict
     reserved: frozenset
     executable: bool = False
+    # LANGUAGE.md §4 on this target: "wraps" when its ints already wrap in 32 bits
+    # (C++ with -fwrapv), "unbounded" when lowering must wrap (Python ints)
+    int_overflow: str = "wraps"
+    # "unspecified" when the compiler may evaluate operands and arguments in any
+    # order (C++): lowering then hoists them into temporaries, left to right
+    operand_order: str = "left-to-right"
 
     def output_path(self, program_name: str, extension: str | None = None) -> str:
         """Relative path of a program's file, e.g. 'MyScriptShieldBot1/MyScriptShieldBot1.ino'."""
@@ -42,6 +48,21 @@ class Target:
 
 
 _cache: dict = {}
+_SEMANTICS = {"int_overflow": ("wraps", "unbounded"),
+              "operand_order": ("left-to-right", "unspecified")}
+
+
+def _semantics(table: dict, folder: Path) -> dict:
+    """The [semantics] table of a target.toml, checked (a typo must not silently
+    change what programs mean)."""
+    out = {}
+    for key, value in table.items():
+        if key not in _SEMANTICS or value not in _SEMANTICS[key]:
+            choices = ", ".join(f"{k} = {'|'.join(v)}" for k, v in _SEMANTICS.items())
+            raise ValueError(f"{folder / 'target.toml'}: [semantics] {key} = {value!r} is "
+                             f"not one of: {choices}")
+        out[key] = value
+    return out
 
 
 def available() -> list:
@@ -60,5 +81,6 @@ def load(name: str) -> Target:
             frozenset(data["reserved"].get("builtins", []))
         _cache[name] = Target(data["name"], data["description"], data["language"],
                               data["extension"], data["layout"], data["template"], folder,
-                              dict(data["types"]), reserved, bool(data.get("executable")))
+                              dict(data["types"]), reserved, bool(data.get("executable")),
+                              **_semantics(data.get("semantics", {}), folder))
     return _cache[name]

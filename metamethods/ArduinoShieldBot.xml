@@ -19,6 +19,14 @@
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
   ]]></setup>
 
+  <!-- a fault (LANGUAGE.md §4): stop the wheels and open the serial line, on which
+       colc then reports it -->
+  <fault><![CDATA[
+    digitalWrite(LEFT_SERVO_PIN, LOW);    // no more pulses: the servos stop
+    digitalWrite(RIGHT_SERVO_PIN, LOW);
+    serialStart();
+  ]]></fault>
+
   <helper name="driveFor"><![CDATA[
     // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
     // one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
@@ -368,10 +376,11 @@
   </metamethod>
 
   <metamethod name="StartConnection">
-    <doc>Ask colc bridge for its state and one incoming message (about once a second while no bridge answers); call it on every loop.</doc>
+    <doc>Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.</doc>
     <body><![CDATA[
       serialStart();
-      if (bridgeAnswering || millis() - bridgePolledAt >= 1000) {
+      // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
+      if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
           bridgePoll();
       }
     ]]></body>

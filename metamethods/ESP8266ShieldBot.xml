@@ -33,6 +33,14 @@
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
   ]]></setup>
 
+  <!-- a fault (LANGUAGE.md §4): stop the wheels and open the serial line, on which
+       colc then reports it -->
+  <fault><![CDATA[
+    digitalWrite(LEFT_SERVO_PIN, LOW);    // no more pulses: the servos stop
+    digitalWrite(RIGHT_SERVO_PIN, LOW);
+    serialStart();
+  ]]></fault>
+
   <helper name="driveFor"><![CDATA[
     // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
     // one 20 ms servo frame at a time: a pulse to each servo, then the rest of the

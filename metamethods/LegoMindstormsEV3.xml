@@ -48,6 +48,12 @@
         main()
   ]]></main>
 
+  <!-- a fault (LANGUAGE.md §4): stop the wheels before colc reports it on stderr -->
+  <fault><![CDATA[
+    if _tank is not None:
+        _tank.off()
+  ]]></fault>
+
   <helper name="tank"><![CDATA[
     def tank():
         global _tank

@@ -49,7 +49,7 @@ def test_names_colliding_with_target_or_robot_are_renamed(collisions):
 def test_shadowing_local_gets_its_own_name_in_python(collisions):
     outputs, _ = collisions
     body = body_of(outputs["python_ev3"], "def driveFor", "\n\n")
-    assert "total_ = 2" in body and "print_ = total_" in body and "return total + print_" in body
+    assert "total_ = 2" in body and "print_ = total_" in body and "return _wrap(total + print_)" in body
 
 
 def test_metamethod_a_target_lacks(collisions):
@@ -101,14 +101,15 @@ def test_parentheses_are_minimal_and_keep_the_meaning():
     cpp = body_of(outputs["arduino"], "void loop()", "\n}")
     py = body_of(outputs["python_ev3"], "def loop()", "\n\n")
     for line in ["int32_t x = (a + b) * c - (a - b) + -c;", "x = a - (b - c);",
-                 "x = a - b - c;", "x = -(a + b) / c % 2;", "bool r = !(p && q) || q;",
+                 "x = a - b - c;", "x = colcDiv(-(a + b), c, 11) % 2;", "bool r = !(p && q) || q;",
                  "r = !p == q;", "r = a < b == p;", "r = !(p && q);", "r = !(p || q && r);",
                  'String s = String("n=") + a + b;', 's = String(a + b) + "=n";',
                  'r = s == "n=12";', "x = 60000;"]:
         assert f"    {line}\n" in cpp + "\n", line
-    for line in ["x = (a + b) * c - (a - b) + -c", "x = a - (b - c)", "x = a - b - c",
-                 "x = _c_mod(_c_div(-(a + b), c), 2)", "r = not (p and q) or q",
+    for line in ["x = _wrap((a + b) * c - (a - b) + -c)", "x = _wrap(a - (b - c))",
+                 "x = _wrap(a - b - c)", "x = _c_mod(_c_div(_wrap(-(a + b)), c, 11), 2)",
+                 "r = not (p and q) or q",
                  "r = (not p) == q", "r = (a < b) == p", "r = not (p and q)",
                  "r = not (p or q and r)", 's = "n=" + str(a) + str(b)',
-                 's = str(a + b) + "=n"', 'r = s == "n=12"', "x = 60000"]:
+                 's = str(_wrap(a + b)) + "=n"', 'r = s == "n=12"', "x = 60000"]:
         assert f"    {line}\n" in py + "\n", line

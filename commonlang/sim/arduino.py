@@ -10,10 +10,12 @@ import tempfile
 from pathlib import Path
 
 from commonlang.firmware import board_profile, compile_sketch
+from commonlang.firmware.errors import firmware_error
 from commonlang.sim.avr import run_firmware
 from commonlang.sim.drive_model import PULSE_HOLD_MS, servo_speeds
 from commonlang.sim.pin_map import read_pin_map
-from commonlang.sim.trace import Event, program_line_events, value_text
+from commonlang.sim.trace import (ChannelError, Event, channel_events, decode_channel,
+                                  output_event, value_text)
 
 # simavr runs a little over 2x real time here at worst; anything far slower is stuck
 _MIN_SPEED = 0.2
@@ -53,6 +55,12 @@ def run_arduino(output, robot, inputs, duration_ms: float):
         run = run_firmware(firmware.elf, profile.mcu, clock, end_cycle, schedule,
                            timeout=30 + duration_ms / 1000.0 / _MIN_SPEED)
     events += _serial_lines(run.uart, cycles_per_ms)
+    try:
+        calls, fault = channel_events(decode_channel(run.trace, cycles_per_ms),
+                                      output.program.source_file)
+    except ChannelError as exc:
+        raise firmware_error(f"the trace of {sketch_name} cannot be read: {exc}")
+    events += calls
     for cycle, port, bit, level in run.pins:
         events.append(Event(cycle / cycles_per_ms, "pin", pins.name(port, bit),
                             "HIGH" if level else "LOW"))
@@ -64,8 +72,11 @@ def run_arduino(output, robot, inputs, duration_ms: float):
         speeds[side] = servo_speeds(pulses, wheel, robot.servo_full_rpm,
                                     robot.wheel_diameter_mm)
     events.sort(key=lambda e: e.t_ms)
-    events.append(Event(run.end_cycle / cycles_per_ms, "end", run.end_reason,
-                        "" if run.end_reason == "time" else "the firmware stopped"))
+    if fault is not None:
+        events.append(fault)
+    else:
+        events.append(Event(run.end_cycle / cycles_per_ms, "end", run.end_reason,
+                            "" if run.end_reason == "time" else "the firmware stopped"))
     return events, speeds
 
 
@@ -78,13 +89,13 @@ def _serial_lines(uart, cycles_per_ms):
             start = cycle
         if byte == 10:
             text = buffer.decode("utf-8", errors="replace").rstrip("\r")
-            events.append(program_line_events(start / cycles_per_ms, text))
+            events.append(output_event(start / cycles_per_ms, text))
             buffer, start = bytearray(), None
         else:
             buffer.append(byte)
     if buffer:
         text = buffer.decode("utf-8", errors="replace").rstrip("\r")
-        events.append(program_line_events(start / cycles_per_ms, text))
+        events.append(output_event(start / cycles_per_ms, text))
     return events
 
 

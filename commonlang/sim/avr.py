@@ -30,10 +30,11 @@ class AvrRun:
     """What one firmware run produced; times are CPU cycles since reset."""
 
     uart: list              # [(cycle, byte)] sent on UART0
+    trace: list             # [(cycle, byte)] written to the trace channel (GPIOR0)
     pins: list              # [(cycle, port, bit, level)] changed by the firmware
     driven: list            # [(cycle, port, bit, level)] driven by the harness
     end_cycle: int
-    end_reason: str         # time | done | crashed
+    end_reason: str         # time | done | crashed | halted (a fault)
     stderr: str
 
 
@@ -130,16 +131,18 @@ def run_firmware(elf, mcu: str, clock_hz: int, end_cycle: int, inputs=(), cache_
 
 
 def _parse(stdout: str, stderr: str) -> AvrRun:
-    uart, pins, driven = [], [], []
+    uart, trace, pins, driven = [], [], [], []
     end_cycle, reason = 0, "time"
     for line in stdout.splitlines():
         parts = line.split()
         # simavr itself prints a few lines (e.g. "Loaded 3094 .text"): not events
         if len(parts) == 3 and parts[0] == "U":
             uart.append((int(parts[1]), int(parts[2])))
+        elif len(parts) == 3 and parts[0] == "T":
+            trace.append((int(parts[1]), int(parts[2])))
         elif len(parts) == 4 and parts[0] in ("P", "I") and len(parts[2]) == 2:
             entry = (int(parts[1]), parts[2][0], int(parts[2][1]), int(parts[3]))
             (pins if parts[0] == "P" else driven).append(entry)
         elif len(parts) == 3 and parts[0] == "END":
             end_cycle, reason = int(parts[1]), parts[2]
-    return AvrRun(uart, pins, driven, end_cycle, reason, stderr)
+    return AvrRun(uart, trace, pins, driven, end_cycle, reason, stderr)

@@ -12,7 +12,13 @@
  *     U CYCLE BYTE                a byte the firmware sent on UART0
  *     P CYCLE PORTBIT LEVEL       a pin the firmware changed (e.g. "P 3200 B5 1")
  *     I CYCLE PORTBIT LEVEL       a pin this harness drove from the schedule
- *     END CYCLE REASON            time | done | crashed
+ *     T CYCLE BYTE                a byte of the trace channel (GPIOR0, see below)
+ *     END CYCLE REASON            time | done | crashed | halted
+ *
+ * The trace channel: a sketch built for `colc sim` reports its metamethod calls by
+ * writing bytes to GPIOR0, a general-purpose I/O register, so they cost no serial
+ * time and cannot mix with what the program itself prints. A write to GPIOR1 says
+ * the firmware has halted (a fault): the run ends there.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -90,6 +96,22 @@ static void on_pin(struct avr_irq_t *irq, uint32_t value, void *param)
 	const char *name = (const char *)param + sizeof(avr_t *);
 	printf("%c %llu %s %u\n", driving ? 'I' : 'P', (unsigned long long)avr->cycle, name,
 	       value ? 1 : 0);
+}
+
+#define TRACE_REGISTER 0x3E     /* GPIOR0 in data space (I/O 0x1E) */
+#define HALT_REGISTER 0x4A      /* GPIOR1 (I/O 0x2A) */
+static volatile int halted;
+
+static void on_trace_write(struct avr_t *avr, avr_io_addr_t addr, uint8_t v, void *param)
+{
+	avr->data[addr] = v;
+	printf("T %llu %u\n", (unsigned long long)avr->cycle, v);
+}
+
+static void on_halt_write(struct avr_t *avr, avr_io_addr_t addr, uint8_t v, void *param)
+{
+	avr->data[addr] = v;
+	halted = 1;
 }
 
 static int port_index(char port)
@@ -193,6 +215,9 @@ int main(int argc, char **argv)
 		avr_irq_register_notify(xoff, on_uart_xoff, NULL);
 	}
 
+	avr_register_io_write(avr, TRACE_REGISTER, on_trace_write, NULL);
+	avr_register_io_write(avr, HALT_REGISTER, on_halt_write, NULL);
+
 	/* Every pin of every port the MCU has; the name travels with the callback. */
 	for (int p = 0; PORTS[p]; p++) {
 		for (int bit = 0; bit < 8; bit++) {
@@ -215,6 +240,10 @@ int main(int argc, char **argv)
 
 	const char *reason = "time";
 	while (!time_is_up) {
+		if (halted) {
+			reason = "halted";
+			break;
+		}
 		int state = avr_run(avr);
 		if (state == cpu_Done) {
 			reason = "done";

@@ -1,9 +1,14 @@
 """Comparing simulated runs: do all targets of a script call the same metamethods,
-with the same arguments, in the same order, at about the same times?
+with the same arguments, in the same order, at about the same times, and end the
+same way (a fault at the same line counts like a call)?
 
 Only metamethods that every compared robot kind implements are compared: a call
 to one that some target lacks is left out of that target's program (LANGUAGE.md
-§5), so its absence there is the language's promise, not a divergence.
+§5), so its absence there is the language's promise, not a divergence. Where such
+a call was used in an expression it evaluated to its default on that robot (the
+trace has an `absent` event): what happens after that may differ, so a difference
+from then on is an *expected* divergence, reported apart, naming the metamethod
+and the robot; it does not make `colc sim --compare` fail.
 
 Times are compared twice, so that a call that takes a different time shows up at
 once while the small drift every target has does not add up to a failure:
@@ -11,8 +16,8 @@ once while the small drift every target has does not add up to a failure:
   STEP_TOLERANCE_MS plus STEP_TOLERANCE_FRACTION of the longer of the two steps (a
   TurnLeft(90) that turns 45 degrees takes half the time: caught here);
 - drift: the times since start may differ by at most DRIFT_TOLERANCE_MS plus
-  DRIFT_TOLERANCE_FRACTION of the time (the Shield-Bot drives in 20 ms servo frames,
-  so a 70 ms turn takes 80 ms there; each EV3 attribute access costs simulated time).
+  DRIFT_TOLERANCE_FRACTION of the time (start-up differs by a few ms; every loop
+  round may add up to 1 ms of overhead on one robot and not on the other).
 Near the end of the shorter run, a call the other run made but this one had no
 time left for is not a divergence.
 """
@@ -21,12 +26,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-STEP_TOLERANCE_MS = 25.0
-STEP_TOLERANCE_FRACTION = 0.10
-DRIFT_TOLERANCE_MS = 100.0
-# A Shield-Bot that talks over its serial line (trace lines, bridge polls) spends a
-# few ms a loop on it; in loops of ~20 ms that drifts up to ~17 % behind an EV3.
-DRIFT_TOLERANCE_FRACTION = 0.20
+from commonlang.sim.trace import DEFAULTED, MetaCall
+
+# 2 ms: LANGUAGE.md §8's promise for a duration; 3 ms more for calls that take
+# time of their own on some robots (a Shield-Bot's IR detector reads for 2 ms a
+# side, a poll of colc bridge takes 2 ms of serial time).
+STEP_TOLERANCE_MS = 5.0
+STEP_TOLERANCE_FRACTION = 0.05
+DRIFT_TOLERANCE_MS = 10.0
+DRIFT_TOLERANCE_FRACTION = 0.02
 CONTEXT = 3
 
 
@@ -54,7 +62,7 @@ class Divergence:
     reference: str                  # labels of the two runs
     other: str
     index: int                      # 0-based position in the compared calls
-    reason: str                     # call | missing | time | ended
+    reason: str                     # call | missing | time | ended | fault
     left: tuple                     # the compared calls of the reference run
     right: tuple                    # ... and of the other
     summary: str
@@ -77,6 +85,25 @@ class Divergence:
 
 
 @dataclass(frozen=True)
+class ExpectedDivergence:
+    """Two runs that differ after one of them used the default of a metamethod its
+    robot lacks (LANGUAGE.md §5): the language's promise, not a bug."""
+
+    reference: str
+    other: str
+    metamethod: str
+    robot: str                      # the label of the run whose robot lacks it
+    used_ms: float                  # when that robot first used the default
+    divergence: Divergence          # what differs, from then on
+
+    @property
+    def summary(self) -> str:
+        return (f"{self.metamethod} is not implemented by {self.robot}, where it evaluated "
+                f"to its default at {self.used_ms:.1f} ms; from then on the runs may "
+                f"differ ({self.divergence.summary})")
+
+
+@dataclass(frozen=True)
 class Agreement:
     """Two runs that agree: how many calls and how far apart their times were."""
 
@@ -94,10 +121,48 @@ def compared_metamethods(runs) -> set:
     return names or set()
 
 
+def _compared_calls(sim_run, names) -> tuple:
+    """The calls of a run that are compared, a fault at its end as the last one."""
+    calls = [c for c in sim_run.calls if c.name in names]
+    if sim_run.end.name == "fault":
+        calls.append(MetaCall(sim_run.end.t_ms, "fault", (sim_run.end.detail,),
+                              sim_run.end.detail))
+    return tuple(calls)
+
+
+def _first_default(runs, until_ms):
+    """(metamethod, run) of the first default a run used by until_ms, or None."""
+    found = None
+    for sim_run in runs:
+        for event in sim_run.events:
+            if event.source == "absent" and event.detail == DEFAULTED and \
+                    event.t_ms <= until_ms:
+                if found is None or event.t_ms < found[2]:
+                    found = (event.name, sim_run, event.t_ms)
+                break
+    return found
+
+
 def compare_pair(reference, other, names):
-    """Divergence or Agreement of two SimRuns over the metamethods `names`."""
-    left = tuple(c for c in reference.calls if c.name in names)
-    right = tuple(c for c in other.calls if c.name in names)
+    """Divergence, ExpectedDivergence or Agreement of two SimRuns over the
+    metamethods `names`."""
+    outcome = _compare_calls(reference, other, names)
+    if isinstance(outcome, Divergence):
+        left, right = outcome.left, outcome.right
+        times = [calls[outcome.index].t_ms for calls in (left, right)
+                 if outcome.index < len(calls)]
+        until = max(times) if times else max(reference.end.t_ms, other.end.t_ms)
+        default = _first_default((reference, other), until)
+        if default is not None:
+            metamethod, sim_run, used_ms = default
+            return ExpectedDivergence(reference.label, other.label, metamethod,
+                                      sim_run.label, used_ms, outcome)
+    return outcome
+
+
+def _compare_calls(reference, other, names):
+    left = _compared_calls(reference, names)
+    right = _compared_calls(other, names)
     horizon = min(reference.end.t_ms, other.end.t_ms)
     largest = 0.0
 
@@ -116,7 +181,8 @@ def compare_pair(reference, other, names):
                            f"call {index + 1}: {present.label()} at {present.t_ms:.1f} ms "
                            f"is missing from {missing}")
         if (a.name, a.args) != (b.name, b.args):
-            return diverge(index, "call", f"call {index + 1}: {a.label()} vs {b.label()}")
+            reason = "fault" if "fault" in (a.name, b.name) else "call"
+            return diverge(index, reason, f"call {index + 1}: {a.label()} vs {b.label()}")
         if index > 0:
             step_a = a.t_ms - left[index - 1].t_ms
             step_b = b.t_ms - right[index - 1].t_ms
@@ -143,7 +209,7 @@ def compare_pair(reference, other, names):
 
 
 def compare_runs(runs) -> list:
-    """[Divergence | Agreement]: within each script of the file, every run after the
+    """[Divergence | ExpectedDivergence | Agreement]: within each script of the file, every run after the
     first compared with the first (different scripts are different behaviours)."""
     by_script = {}
     for sim_run in runs:

@@ -17,7 +17,8 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.firmware.errors import firmware_error
 from commonlang.sim.drive_model import motor_speeds
 from commonlang.sim.robot_model import raw_value
-from commonlang.sim.trace import Event, program_line_events, value_text
+from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, fault_message,
+                                  output_event, value_text)
 
 # The virtual clock is far faster than this; a program slower than it is spinning
 # without ever sleeping or touching a device (the clock cannot move then).
@@ -82,10 +83,19 @@ def run_ev3(output, robot, inputs, duration_ms: float):
                              notes=done.stderr.strip().splitlines()[-6:])
     port_side = {w.port: side for side, w in robot.wheels.items()}
     speed_changes = {side: [] for side in robot.wheels}
+    fault = None
     for record in records[:-1]:
         kind, t_ms = record[0], record[1]
         if kind == "line":
-            events.append(program_line_events(t_ms, record[2]))
+            events.append(output_event(t_ms, record[2]))
+        elif kind == "meta":
+            events.append(Event(t_ms, "meta", record[2], arguments_text(record[3])))
+        elif kind == "absent":
+            events.append(Event(t_ms, "absent", record[2],
+                                DEFAULTED if record[3] == "default" else SKIPPED))
+        elif kind == "fault" and fault is None:
+            fault = Event(t_ms, "end", "fault",
+                          fault_message(output.program.source_file, record[2]))
         elif kind == "write":
             source = "motor" if record[2] in port_side else "sensor"
             events.append(Event(t_ms, source, record[2], f"{record[3]}={record[4]}"))
@@ -98,7 +108,8 @@ def run_ev3(output, robot, inputs, duration_ms: float):
             f"{message}", output.path, line if file else 0,
             notes=("the line is in the generated program: colc build writes it",))])
     events.sort(key=lambda e: e.t_ms)
-    events.append(Event(end_ms, "end", reason, message))
+    # a fault ends the run where it happened; the robot halts (exits) after it
+    events.append(fault or Event(end_ms, "end", reason, message))
     speeds = {side: motor_speeds(changes, robot.wheels[side], robot.wheel_diameter_mm)
               for side, changes in speed_changes.items()}
     return events, speeds

@@ -15,7 +15,13 @@ simulated time at once, so a minute of simulated driving takes a fraction of a
 second. Each attribute access and each printed line also costs ACCESS_COST_MS, so
 a loop that only polls a sensor still moves time on.
 
+The program, generated with trace=True, reports its metamethod calls through the
+hooks this runner defines in its globals (`_colc_trace` ...; sim/trace.py).
+
 Results go to the original stdout as JSON arrays, one a line:
+    ["meta", t_ms, name, [args]]            a metamethod call
+    ["absent", t_ms, name, "default"|"skipped"]  a call to a metamethod it lacks
+    ["fault", t_ms, line]                   a fault (division by zero) at a script line
     ["line", t_ms, text]                    a line the program printed
     ["write", t_ms, port, attribute, value] an attribute the program wrote
     ["speed", t_ms, port, counts_per_s]     a motor's actual speed changed
@@ -364,6 +370,26 @@ def install(clock, devices, output, root):
     select.poll = lambda: VirtualPoll(clock)
 
 
+def trace_hooks(clock, output):
+    """The functions a traced program calls to report what it does."""
+
+    def trace(name, *args):
+        output.record("meta", clock.now, name, list(args))
+
+    def default(name, value):
+        output.record("absent", clock.now, name, "default")
+        return value
+
+    def skipped(name):
+        output.record("absent", clock.now, name, "skipped")
+
+    def fault(line):
+        output.record("fault", clock.now, line)
+
+    return {"_colc_trace": trace, "_colc_default": default, "_colc_skipped": skipped,
+            "_colc_fault": fault}
+
+
 def _error_location(exc, program):
     """The innermost frame of the exception that is in the program itself."""
     frames = [f for f in traceback.extract_tb(exc.__traceback__)
@@ -393,7 +419,8 @@ def main():
         sys.path.insert(0, os.path.dirname(program))
         program_output = sys.stdout = ProgramOutput(clock, output)
         try:
-            runpy.run_path(program, run_name="__main__")
+            runpy.run_path(program, init_globals=trace_hooks(clock, output),
+                           run_name="__main__")
             reason = "exit"
         except TimeUp:
             pass

@@ -1,16 +1,27 @@
 """Simulation traces: one event per line, `t_ms source name detail`, and the
 metamethod calls a traced program reported.
 
-A program generated with trace=True reports each metamethod call as a line
-`@meta Name arg ...` (booleans true/false, strings in double quotes) on its Serial
-port or stdout; every other line it prints is program output. Both runners turn
-what they saw into `Event`s; this module parses the `@meta` lines into `MetaCall`s
-and reads and writes the text form of a trace.
+A program generated with trace=True reports what it does on a channel of its own,
+apart from what it prints, so that no printed text can pass for a call:
+- the Python program calls the runner's `_colc_trace(name, *args)`,
+  `_colc_default(name, value)`, `_colc_skipped(name)` and `_colc_fault(line)`
+  (sim/ev3_runner.py hands over the values themselves);
+- the Arduino sketch writes records to GPIOR0, which the simavr harness reads
+  (`decode_channel` below): `M<Name>` then ` <arg>` per argument and a newline for a
+  call; `D<Name>\\n` when a call to a metamethod the robot lacks evaluated to its
+  default, `S<Name>\\n` when such a call statement was left out; `F<line>\\n` at a
+  fault. An argument is an int (`-12`), `true`/`false`, or a string with its length
+  in bytes in front (`#5:hello`), so any text fits.
 
-Sources: `input` (a scenario input changed), `meta` (a metamethod call), `out`
-(a line the program printed), `pin` (an Arduino pin the firmware changed),
-`servo` (a new servo pulse width), `motor` (an EV3 motor attribute written, or its
-speed changed), `end` (why the run stopped).
+Sources: `input` (a scenario input changed), `meta` (a metamethod call), `absent` (a
+call to a metamethod the robot lacks: LANGUAGE.md §5), `out` (a line the program
+printed), `pin` (an Arduino pin the firmware changed), `servo` (a new servo pulse
+width), `motor` (an EV3 motor attribute written, or its speed changed), `end` (why
+the run stopped: time, exit, done, fault ...).
+
+In the text form, strings (a call's string arguments, a printed line) are written
+as CommonLang string literals, escapes and all, so every line reads back as the
+event it was (`parse_line(event.line()) == event`).
 """
 
 from __future__ import annotations
@@ -18,7 +29,14 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-META_PREFIX = "@meta "
+# what an `absent` event's detail says
+DEFAULTED = "evaluated to its default"
+SKIPPED = "left out"
+
+_ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b",
+            "\f": "\\f"}
+_UNESCAPES = {"n": "\n", "t": "\t", "r": "\r", "b": "\b", "f": "\f", '"': '"', "'": "'",
+              "\\": "\\"}
 
 
 @dataclass(frozen=True)
@@ -42,18 +60,39 @@ class MetaCall:
     t_ms: float
     name: str
     args: tuple           # int, bool or str values, in parameter order
-    text: str             # the arguments as printed, for messages
+    text: str             # the arguments as the trace writes them, for messages
 
     def label(self) -> str:
-        """The call as the trace printed it: 'TurnLeft 90'."""
+        """The call as the trace writes it: 'TurnLeft 90', 'Log "hi\\n"'."""
         return f"{self.name} {self.text}".rstrip()
 
 
+def string_literal(text: str) -> str:
+    """`text` as a CommonLang string literal: one line, every character recoverable."""
+    out = []
+    for ch in text:
+        if ch in _ESCAPES:
+            out.append(_ESCAPES[ch])
+        elif ord(ch) < 0x20 or 0x7F <= ord(ch) < 0xA0 or ch in "\u2028\u2029":
+            # (and the two that str.splitlines() would also end a line at)
+            out.append(f"\\u{ord(ch):04x}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
 def value_text(value) -> str:
-    """An input value as trace lines show it: true/false, 450, 12.5, red."""
+    """A value as trace lines show it: true/false, 450, 12.5, red; strings quoted."""
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, str):
+        return string_literal(value)
     return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def arguments_text(args) -> str:
+    """A call's argument values as a `meta` event's detail."""
+    return " ".join(value_text(v) for v in args)
 
 
 def parse_line(line: str) -> Event:
@@ -70,30 +109,42 @@ def format_trace(events) -> str:
     return "".join(event.line() + "\n" for event in events)
 
 
-def program_line_events(t_ms: float, text: str):
-    """The event for one line a traced program printed: a `meta` call or `out`put."""
-    if text.startswith(META_PREFIX):
-        rest = text[len(META_PREFIX):]
-        name, _, args = rest.partition(" ")
-        return Event(t_ms, "meta", name, args)
-    return Event(t_ms, "out", "text", text)
+def output_event(t_ms: float, text: str) -> Event:
+    """The event for one line the program printed."""
+    return Event(t_ms, "out", "text", string_literal(text))
 
 
-# An argument: a double-quoted string (no escapes: the trace prints strings as they
-# are), true/false, or an integer.
-_ARGUMENT = re.compile(r'\s*(?:"(?P<s>[^"]*)"|(?P<b>true|false)\b|(?P<i>-?\d+))')
+def printed_text(event: Event) -> str:
+    """The line an `out` event stands for."""
+    values = parse_arguments(event.detail)
+    return values[0] if len(values) == 1 and isinstance(values[0], str) else event.detail
+
+
+# An argument: a string literal with escapes, true/false, or an integer.
+_ARGUMENT = re.compile(r'\s*(?:"(?P<s>(?:[^"\\]|\\.)*)"|(?P<b>true|false)\b|(?P<i>-?\d+))')
+_ESCAPE = re.compile(r"\\(u[0-9a-fA-F]{4}|.)")
+
+
+def _unescape(body: str) -> str:
+    def one(match):
+        code = match.group(1)
+        if code[0] == "u" and len(code) == 5:
+            return chr(int(code[1:], 16))
+        return _UNESCAPES.get(code, code)
+
+    return _ESCAPE.sub(one, body)
 
 
 def parse_arguments(text: str) -> tuple:
-    """The values of a `@meta` line's argument text; unparsable text is kept as one
-    string so that two differing lines still compare unequal."""
+    """The values of a `meta` event's detail; unparsable text is kept as one string
+    so that two differing details still compare unequal."""
     values, pos = [], 0
     while pos < len(text):
         match = _ARGUMENT.match(text, pos)
         if not match:
             return (text,)
         if match.group("s") is not None:
-            values.append(match.group("s"))
+            values.append(_unescape(match.group("s")))
         elif match.group("b") is not None:
             values.append(match.group("b") == "true")
         else:
@@ -108,3 +159,79 @@ def metamethod_calls(events) -> list:
     """The `meta` events of a run as MetaCalls, in order."""
     return [MetaCall(e.t_ms, e.name, parse_arguments(e.detail), e.detail)
             for e in events if e.source == "meta"]
+
+
+def fault_message(source_file: str, line: int) -> str:
+    """What a robot prints at a fault (LANGUAGE.md §4)."""
+    return f"{source_file}:{line}: division by zero"
+
+
+# ----- the Arduino trace channel ----------------------------------------------------
+
+
+class ChannelError(ValueError):
+    """Bytes on the trace channel that are not records (a firmware bug)."""
+
+
+def decode_channel(data, cycles_per_ms: float):
+    """[(t_ms, kind, name, values)] from the trace channel's [(cycle, byte)]: kind
+    is 'meta', 'default', 'skipped' or 'fault' (name: the line as text)."""
+    records, pos = [], 0
+    while pos < len(data):
+        start_cycle, kind_byte = data[pos]
+        kind = {ord("M"): "meta", ord("D"): "default", ord("S"): "skipped",
+                ord("F"): "fault"}.get(kind_byte)
+        if kind is None:
+            raise ChannelError(f"unknown trace record {chr(kind_byte)!r}")
+        pos += 1
+        name, pos = _token(data, pos)
+        values = []
+        while pos < len(data) and data[pos][1] == ord(" "):
+            value, pos = _value(data, pos + 1)
+            values.append(value)
+        if pos < len(data):
+            if data[pos][1] != ord("\n"):
+                raise ChannelError(f"trace record {name} does not end with a newline")
+            pos += 1
+        records.append((start_cycle / cycles_per_ms, kind, name, tuple(values)))
+    return records
+
+
+def _token(data, pos):
+    out = bytearray()
+    while pos < len(data) and data[pos][1] not in (ord(" "), ord("\n")):
+        out.append(data[pos][1])
+        pos += 1
+    return out.decode("utf-8", errors="replace"), pos
+
+
+def _value(data, pos):
+    if pos < len(data) and data[pos][1] == ord("#"):
+        length_text, pos = bytearray(), pos + 1
+        while pos < len(data) and data[pos][1] != ord(":"):
+            length_text.append(data[pos][1])
+            pos += 1
+        length = int(length_text or b"0")
+        raw = bytes(b for _, b in data[pos + 1:pos + 1 + length])
+        return raw.decode("utf-8", errors="replace"), pos + 1 + length
+    token, pos = _token(data, pos)
+    if token in ("true", "false"):
+        return token == "true", pos
+    try:
+        return int(token), pos
+    except ValueError:
+        raise ChannelError(f"bad trace argument {token!r}") from None
+
+
+def channel_events(records, source_file: str) -> tuple:
+    """(events, fault end event or None) for decoded channel records."""
+    events, fault = [], None
+    for t_ms, kind, name, values in records:
+        if kind == "meta":
+            events.append(Event(t_ms, "meta", name, arguments_text(values)))
+        elif kind in ("default", "skipped"):
+            events.append(Event(t_ms, "absent", name,
+                                DEFAULTED if kind == "default" else SKIPPED))
+        elif kind == "fault" and fault is None:
+            fault = Event(t_ms, "end", "fault", fault_message(source_file, int(name)))
+    return events, fault

@@ -4,6 +4,8 @@ a message and exit status 1 (2 for wrong usage), never a traceback."""
 
 from __future__ import annotations
 
+import re
+
 import pytest
 from colc_testing import ROOT, run_colc
 from sim_testing import SCENARIOS, SIM_FIXTURES
@@ -76,8 +78,12 @@ def test_compare_finds_the_robots_that_break_the_promise():
                                                          ["+", "#19", "TurnLeft"]]
     assert extra[5].split()[3] == "90" and extra[6].split()[3] == "45"
     # the half turn: the call after TurnLeft(90) comes 315 ms early
-    assert "EV3_1 (LegoMindstormsEV3) and HalfTurnBot (HalfTurnEV3) differ at call 20: " \
-           "ReadSensors comes 630.9 ms vs 315.9 ms after TurnLeft 90" in out
+    half = re.search(r"EV3_1 \(LegoMindstormsEV3\) and HalfTurnBot \(HalfTurnEV3\) differ at "
+                     r"call 20: ReadSensors comes ([\d.]+) ms vs ([\d.]+) ms after TurnLeft 90",
+                     out)
+    assert half, out
+    assert float(half.group(1)) == pytest.approx(630, abs=2)      # 90 * 7 ms, within §8
+    assert float(half.group(2)) == pytest.approx(315, abs=2)
 
 
 def test_plot(tmp_path):

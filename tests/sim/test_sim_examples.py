@@ -10,6 +10,7 @@ from colc_testing import EXAMPLES
 from sim_testing import EXAMPLE_SCENARIOS, drive_phases
 
 from commonlang.sim.compare import Agreement, compare_runs
+from commonlang.sim.trace import printed_text
 
 TARGETS = ("ShieldBot1", "EV3_1")
 
@@ -78,7 +79,7 @@ def test_bumpcounter_turns_left_then_right_and_logs(example_runs, config):
     assert duration(phases[1]) == pytest.approx(300, abs=30)
     assert phases[4][0] >= 3000                     # the second bump at 3 s
     assert duration(phases[4]) == pytest.approx(300, abs=30)
-    out = [e.detail for e in sim_run.events if e.source == "out"]
+    out = [printed_text(e) for e in sim_run.events if e.source == "out"]
     assert out == ["ready", "bumps: 1", "bumps: 2"]
 
 

@@ -9,9 +9,13 @@ from types import SimpleNamespace
 
 import pytest
 
+from hypothesis import given
+from hypothesis import strategies as st
+
 from commonlang.sim.compare import (
     Agreement,
     Divergence,
+    ExpectedDivergence,
     compare_pair,
     compare_runs,
     compared_metamethods,
@@ -19,21 +23,27 @@ from commonlang.sim.compare import (
     step_tolerance,
 )
 from commonlang.sim.trace import (
+    DEFAULTED,
     Event,
+    arguments_text,
+    channel_events,
+    decode_channel,
     format_trace,
     metamethod_calls,
+    output_event,
     parse_arguments,
     parse_line,
-    program_line_events,
+    printed_text,
+    string_literal,
 )
 
 
 def test_trace_lines_round_trip():
     events = [Event(0.0, "meta", "ReadSensors"), Event(450.0, "input", "bumper", "true (in1)"),
-              Event(1234.5678, "out", "text", "bumps: 1")]
+              output_event(1234.5678, "bumps: 1")]
     text = format_trace(events)
     assert text.splitlines() == ["0.000 meta ReadSensors", "450.000 input bumper true (in1)",
-                                 "1234.568 out text bumps: 1"]
+                                 '1234.568 out text "bumps: 1"']
     assert [parse_line(line) for line in text.splitlines()][1] == events[1]
     with pytest.raises(ValueError):
         parse_line("nonsense")
@@ -42,19 +52,67 @@ def test_trace_lines_round_trip():
 @pytest.mark.parametrize("text, values", [
     ("", ()), ("90", (90,)), ("-5 true", (-5, True)), ('"bumps: 1"', ("bumps: 1",)),
     ('"a b" false 3', ("a b", False, 3)), ('"" 0', ("", 0)),
+    (r'"say \"hi\"" "\\" "a\tb\nc"', ('say "hi"', "\\", "a\tb\nc")),
+    (r'"\u0001\u00e9"', ("\x01\u00e9",)),
     ('"say "hi""', ('"say "hi""',)),            # an unescaped quote: kept whole, still compares
 ])
 def test_arguments(text, values):
     assert parse_arguments(text) == values
 
 
-def test_program_lines_are_calls_or_output():
-    assert program_line_events(5.0, "@meta TurnLeft 90") == Event(5.0, "meta", "TurnLeft", "90")
-    assert program_line_events(6.0, "ready") == Event(6.0, "out", "text", "ready")
-    calls = metamethod_calls([Event(1.0, "meta", "Log", '"hi there"'),
-                              Event(2.0, "out", "text", "hi there")])
-    assert [(c.name, c.args, c.label()) for c in calls] == [("Log", ("hi there",),
-                                                              'Log "hi there"')]
+def test_printed_text_cannot_pass_for_a_call():
+    # what Log("hello\n@meta TurnLeft 90") prints is two lines of output, never a call
+    events = [output_event(1.0, "hello"), output_event(2.0, "@meta TurnLeft 90")]
+    lines = format_trace(events).splitlines()
+    assert lines == ['1.000 out text "hello"', '2.000 out text "@meta TurnLeft 90"']
+    assert metamethod_calls([parse_line(line) for line in lines]) == []
+    assert [printed_text(parse_line(line)) for line in lines] == ["hello", "@meta TurnLeft 90"]
+
+
+# Any text a program may print or pass, control characters, quotes, line and
+# paragraph separators included
+_TEXT = st.text(st.characters(blacklist_categories=("Cs",)), max_size=40)
+_VALUE = st.one_of(st.integers(-2 ** 31, 2 ** 31 - 1), st.booleans(), _TEXT)
+
+
+@given(st.lists(_VALUE, max_size=4), _TEXT)
+def test_any_call_and_output_read_back_unambiguously(args, printed):
+    events = [Event(3.25, "meta", "Log", arguments_text(args)), output_event(4.5, printed)]
+    text = format_trace(events)
+    lines = text.split("\n")[:-1]
+    assert len(lines) == 2 and len(text.splitlines()) == 2     # one line an event
+    back = [parse_line(line) for line in lines]
+    assert back == events
+    (call,) = metamethod_calls(back)
+    assert call.args == tuple(args)
+    assert printed_text(back[1]) == printed
+
+
+def _channel(data: bytes, start=100):
+    return [(start + 16 * i, byte) for i, byte in enumerate(data)]
+
+
+def test_the_arduino_trace_channel_frames_any_text():
+    raw = "hi\n@meta TurnLeft 90 \"#3:".encode()
+    data = b"MLog #%d:" % len(raw) + raw + b"\nMTurnLeft -90\nMSet true false\nDSeeing\n" \
+        b"SIdle\nF12\n"
+    records = decode_channel(_channel(data), 16.0)
+    assert [(kind, name, values) for _, kind, name, values in records] == [
+        ("meta", "Log", (raw.decode(),)), ("meta", "TurnLeft", (-90,)),
+        ("meta", "Set", (True, False)), ("default", "Seeing", ()), ("skipped", "Idle", ()),
+        ("fault", "12", ())]
+    assert records[0][0] == pytest.approx(100 / 16.0)
+    events, fault = channel_events(records, "Edge.commonlang")
+    assert [e.line() for e in events][:2] == [
+        '6.250 meta Log "hi\\n@meta TurnLeft 90 \\"#3:"',
+        f"{(100 + 16 * (len(raw) + 10)) / 16:.3f} meta TurnLeft -90"]
+    assert [e.source for e in events[3:]] == ["absent", "absent"]
+    assert fault.name == "fault" and fault.detail == "Edge.commonlang:12: division by zero"
+
+
+def test_string_literals_escape_like_the_language():
+    assert string_literal('a"b\\c\n\t\r\b\f\x00\u2028é') == \
+        '"a\\"b\\\\c\\n\\t\\r\\b\\f\\u0000\\u2028é"'
 
 
 @dataclass
@@ -71,13 +129,24 @@ class FakeRun:
     def output(self):
         return SimpleNamespace(script=self.script)
 
+    defaults: list = field(default_factory=list)     # (t_ms, metamethod)
+    fault_line: int = 0
+
+    @property
+    def events(self):
+        calls = [Event(t, "meta", *(text.split(" ", 1) + [""])[:2]) for t, text in self.lines]
+        absent = [Event(t, "absent", name, DEFAULTED) for t, name in self.defaults]
+        return sorted(calls + absent, key=lambda e: e.t_ms) + [self.end]
+
     @property
     def calls(self):
-        return metamethod_calls([program_line_events(t, "@meta " + text)
-                                 for t, text in self.lines])
+        return metamethod_calls(self.events)
 
     @property
     def end(self):
+        if self.fault_line:
+            return Event(self.end_ms, "end", "fault",
+                         f"X.commonlang:{self.fault_line}: division by zero")
         return Event(self.end_ms, "end", self.end_reason)
 
 
@@ -94,6 +163,17 @@ def test_the_same_calls_agree():
                            {"ReadSensors", "MoveForward", "TurnLeft"})
     assert isinstance(outcome, Agreement)
     assert outcome.calls == 6 and outcome.largest_gap_ms == pytest.approx(3.0 + 733 * 0.02)
+
+
+def test_the_default_tolerances_are_5_percent_a_step_and_2_percent_in_all():
+    assert step_tolerance(100) == pytest.approx(10.0)        # 5 ms + 5 %
+    assert drift_tolerance(60_000) == pytest.approx(1210.0)  # 10 ms + 2 %
+    lines = [(i * 100.0, "MoveForward 100") for i in range(600)]
+    slower = shifted(lines, scale=1.03)                       # 3 % slower: 1.8 s at 60 s
+    outcome = compare_pair(FakeRun("a", lines), FakeRun("b", slower), {"MoveForward"})
+    assert isinstance(outcome, Divergence) and outcome.reason == "time"
+    assert isinstance(compare_pair(FakeRun("a", lines), FakeRun("b", shifted(lines, 5.0, 1.01)),
+                                   {"MoveForward"}), Agreement)
 
 
 def test_a_different_argument_is_the_first_divergence():
@@ -129,10 +209,10 @@ def test_a_call_taking_half_the_time_is_a_step_divergence():
 
 def test_slow_drift_beyond_the_tolerance():
     lines = [(i * 100.0, "MoveForward 100") for i in range(60)]
-    outcome = compare_pair(FakeRun("a", lines), FakeRun("b", shifted(lines, scale=1.3)),
+    outcome = compare_pair(FakeRun("a", lines), FakeRun("b", shifted(lines, scale=1.03)),
                            {"MoveForward"})
     assert outcome.reason == "time" and "apart (tolerance" in outcome.summary
-    assert drift_tolerance(1000) == 300.0 and step_tolerance(100) == 35.0
+    assert drift_tolerance(1000) == 30.0 and step_tolerance(100) == 10.0
 
 
 def test_calls_cut_off_by_the_end_are_no_divergence():
@@ -169,3 +249,35 @@ def test_only_targets_of_one_script_are_compared():
     outcomes = compare_runs([coordinator, follower_a, follower_b])
     assert [(o.reference, o.other) for o in outcomes] == [("Follower/ShieldBot1",
                                                            "Follower/EV3_1")]
+
+
+def test_faults_are_compared_like_calls():
+    names = {"ReadSensors", "MoveForward", "TurnLeft"}
+    a = FakeRun("a", LOOP[:3], end_ms=101.5, fault_line=7)
+    same = FakeRun("b", shifted(LOOP[:3], 0.5), end_ms=102.0, fault_line=7)
+    agreed = compare_pair(a, same, names)
+    assert isinstance(agreed, Agreement) and agreed.calls == 4        # the fault counts
+    other_line = compare_pair(a, FakeRun("b", LOOP[:3], end_ms=101.5, fault_line=8), names)
+    assert (other_line.reason, other_line.index) == ("fault", 3)
+    assert "X.commonlang:7" in other_line.summary and "X.commonlang:8" in other_line.summary
+    no_fault = compare_pair(a, FakeRun("b", LOOP), names)
+    assert isinstance(no_fault, Divergence) and no_fault.reason == "fault"
+    late = compare_pair(a, FakeRun("b", LOOP[:3], end_ms=160.0, fault_line=7), names)
+    assert late.reason == "time"                          # a fault at another time
+
+
+def test_a_difference_after_a_default_is_expected():
+    names = {"ReadSensors", "MoveForward", "TurnLeft"}
+    turned = LOOP[:3] + [(102.0, "TurnLeft 90")]
+    straight = LOOP[:3] + [(102.0, "MoveForward 100")]
+    lacking = FakeRun("EV3_1", straight, defaults=[(101.5, "Seeing")])
+    outcome = compare_pair(FakeRun("ShieldBot1", turned), lacking, names)
+    assert isinstance(outcome, ExpectedDivergence)
+    assert (outcome.metamethod, outcome.robot) == ("Seeing", "EV3_1")
+    assert outcome.divergence.summary == "call 4: TurnLeft 90 vs MoveForward 100"
+    # the same difference before any default was used is a real one
+    early = FakeRun("EV3_1", straight, defaults=[(500.0, "Seeing")])
+    assert isinstance(compare_pair(FakeRun("ShieldBot1", turned), early, names), Divergence)
+    # a default that changed nothing leaves the runs agreeing
+    quiet = FakeRun("EV3_1", turned, defaults=[(1.5, "Seeing")])
+    assert isinstance(compare_pair(FakeRun("ShieldBot1", turned), quiet, names), Agreement)

@@ -26,7 +26,12 @@ touched = False
 distance_cm = 255
 
 
-def _c_mod(a, b):
+def _wrap(n):
+    # CommonLang ints are 32-bit two's complement on every robot: wrap around
+    return ((n + 0x80000000) & 0xFFFFFFFF) - 0x80000000
+
+
+def _c_mod(a, b, line=0):
     # CommonLang remainder takes the sign of the dividend, as in C
     r = abs(a) % abs(b)
     return -r if a < 0 else r
@@ -118,7 +123,7 @@ def loop():
     global bumps, turnLeftNext
     ReadSensors()
     if Touching():
-        bumps += 1
+        bumps = _wrap(bumps + 1)
         MoveBackward(300)
         if turnLeftNext:
             TurnLeft(90)

@@ -26,7 +26,12 @@ touched = False
 distance_cm = 255
 
 
-def _c_mod(a, b):
+def _wrap(n):
+    # CommonLang ints are 32-bit two's complement on every robot: wrap around
+    return ((n + 0x80000000) & 0xFFFFFFFF) - 0x80000000
+
+
+def _c_mod(a, b, line=0):
     # CommonLang remainder takes the sign of the dividend, as in C
     r = abs(a) % abs(b)
     return -r if a < 0 else r
@@ -106,7 +111,7 @@ def loop():
     global side
     if zigzag(4, 250):
         TurnRight(90)
-        side = _c_mod(side + 1, 4)
+        side = _c_mod(_wrap(side + 1), 4)
     else:
         MoveBackward(400)
         TurnLeft(135)
@@ -128,7 +133,7 @@ def zigzag(legs, legTime):
 
 
 def turnFor(leg):
-    angle = 10 + leg * 5
+    angle = _wrap(10 + leg * 5)
     if angle > 30:
         angle = 30
     return angle

@@ -1,4 +1,6 @@
 // generated from BumpCounter.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
+// CommonLang ints wrap around in 32 bits on every robot (-fwrapv: no overflow is undefined)
+#pragma GCC optimize ("wrapv")
 #include <Arduino.h>
 
 // Robot configuration ShieldBot1
@@ -35,7 +37,7 @@ void LightOn();
 void LightOff();
 void Log(String text);
 
-#line 23 "<colc-library>/ArduinoShieldBot.xml"
+#line 31 "<colc-library>/ArduinoShieldBot.xml"
 // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
 // one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
 // frame (measured with micros(): delayMicroseconds is exact only to 16383 us).
@@ -52,9 +54,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 56 "BumpCounterShieldBot1.ino"
+#line 58 "BumpCounterShieldBot1.ino"
 
-#line 42 "<colc-library>/ArduinoShieldBot.xml"
+#line 50 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -63,93 +65,93 @@ void serialStart() {
         started = true;
     }
 }
-#line 67 "BumpCounterShieldBot1.ino"
+#line 69 "BumpCounterShieldBot1.ino"
 
-#line 247 "<colc-library>/ArduinoShieldBot.xml"
+#line 255 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 74 "BumpCounterShieldBot1.ino"
+#line 76 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 268 "<colc-library>/ArduinoShieldBot.xml"
+#line 276 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 80 "BumpCounterShieldBot1.ino"
+#line 82 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 273 "<colc-library>/ArduinoShieldBot.xml"
+#line 281 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 87 "BumpCounterShieldBot1.ino"
+#line 89 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 321 "<colc-library>/ArduinoShieldBot.xml"
+#line 329 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 94 "BumpCounterShieldBot1.ino"
+#line 96 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 327 "<colc-library>/ArduinoShieldBot.xml"
+#line 335 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 101 "BumpCounterShieldBot1.ino"
+#line 103 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 333 "<colc-library>/ArduinoShieldBot.xml"
+#line 341 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 108 "BumpCounterShieldBot1.ino"
+#line 110 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 339 "<colc-library>/ArduinoShieldBot.xml"
+#line 347 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 115 "BumpCounterShieldBot1.ino"
+#line 117 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 345 "<colc-library>/ArduinoShieldBot.xml"
+#line 353 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 122 "BumpCounterShieldBot1.ino"
+#line 124 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 351 "<colc-library>/ArduinoShieldBot.xml"
+#line 359 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 129 "BumpCounterShieldBot1.ino"
+#line 131 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 357 "<colc-library>/ArduinoShieldBot.xml"
+#line 365 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 137 "BumpCounterShieldBot1.ino"
+#line 139 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 365 "<colc-library>/ArduinoShieldBot.xml"
+#line 373 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 145 "BumpCounterShieldBot1.ino"
+#line 147 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(String text) {
-#line 432 "<colc-library>/ArduinoShieldBot.xml"
+#line 441 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
-#line 153 "BumpCounterShieldBot1.ino"
+#line 155 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -162,7 +164,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 166 "BumpCounterShieldBot1.ino"
+#line 168 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

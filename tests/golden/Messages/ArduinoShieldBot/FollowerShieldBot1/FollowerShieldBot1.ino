@@ -1,4 +1,6 @@
 // generated from Messages.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
+// CommonLang ints wrap around in 32 bits on every robot (-fwrapv: no overflow is undefined)
+#pragma GCC optimize ("wrapv")
 #include <Arduino.h>
 
 // Robot configuration ShieldBot1
@@ -33,7 +35,7 @@ void Delay(int32_t time);
 void LightOn();
 void LightOff();
 
-#line 23 "<colc-library>/ArduinoShieldBot.xml"
+#line 31 "<colc-library>/ArduinoShieldBot.xml"
 // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
 // one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
 // frame (measured with micros(): delayMicroseconds is exact only to 16383 us).
@@ -50,9 +52,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 54 "FollowerShieldBot1.ino"
+#line 56 "FollowerShieldBot1.ino"
 
-#line 42 "<colc-library>/ArduinoShieldBot.xml"
+#line 50 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -61,9 +63,9 @@ void serialStart() {
         started = true;
     }
 }
-#line 65 "FollowerShieldBot1.ino"
+#line 67 "FollowerShieldBot1.ino"
 
-#line 53 "<colc-library>/ArduinoShieldBot.xml"
+#line 61 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("@mqtt poll") and reads the answer at once, so no
@@ -255,21 +257,22 @@ void bridgePoll() {
     bridgeAnswering = false;    // no bridge listening: poll again only now and then
     bridgeUp = false;
 }
-#line 259 "FollowerShieldBot1.ino"
+#line 261 "FollowerShieldBot1.ino"
 
-// Ask colc bridge for its state and one incoming message (about once a second while no bridge answers); call it on every loop.
+// Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 373 "<colc-library>/ArduinoShieldBot.xml"
+#line 381 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    if (bridgeAnswering || millis() - bridgePolledAt >= 1000) {
+    // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
+    if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
         bridgePoll();
     }
-#line 268 "FollowerShieldBot1.ino"
+#line 271 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 384 "<colc-library>/ArduinoShieldBot.xml"
+#line 393 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -286,20 +289,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic.c_str(), 0);
     }
-#line 290 "FollowerShieldBot1.ino"
+#line 293 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 408 "<colc-library>/ArduinoShieldBot.xml"
+#line 417 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic.c_str(), message.c_str());
-#line 298 "FollowerShieldBot1.ino"
+#line 301 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 417 "<colc-library>/ArduinoShieldBot.xml"
+#line 426 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -308,44 +311,44 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 312 "FollowerShieldBot1.ino"
+#line 315 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 321 "<colc-library>/ArduinoShieldBot.xml"
+#line 329 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 319 "FollowerShieldBot1.ino"
+#line 322 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 339 "<colc-library>/ArduinoShieldBot.xml"
+#line 347 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 326 "FollowerShieldBot1.ino"
+#line 329 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 351 "<colc-library>/ArduinoShieldBot.xml"
+#line 359 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 333 "FollowerShieldBot1.ino"
+#line 336 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 357 "<colc-library>/ArduinoShieldBot.xml"
+#line 365 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 341 "FollowerShieldBot1.ino"
+#line 344 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 365 "<colc-library>/ArduinoShieldBot.xml"
+#line 373 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 349 "FollowerShieldBot1.ino"
+#line 352 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -354,7 +357,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 358 "FollowerShieldBot1.ino"
+#line 361 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

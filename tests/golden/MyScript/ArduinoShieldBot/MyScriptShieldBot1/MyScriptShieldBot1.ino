@@ -1,4 +1,6 @@
 // generated from MyScript.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
+// CommonLang ints wrap around in 32 bits on every robot (-fwrapv: no overflow is undefined)
+#pragma GCC optimize ("wrapv")
 #include <Arduino.h>
 
 // Robot configuration ShieldBot1
@@ -29,7 +31,7 @@ void MoveForward(int32_t time);
 void MoveBackward(int32_t time);
 void TurnLeft(int32_t degrees);
 
-#line 23 "<colc-library>/ArduinoShieldBot.xml"
+#line 31 "<colc-library>/ArduinoShieldBot.xml"
 // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
 // one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
 // frame (measured with micros(): delayMicroseconds is exact only to 16383 us).
@@ -46,48 +48,48 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 50 "MyScriptShieldBot1.ino"
+#line 52 "MyScriptShieldBot1.ino"
 
-#line 247 "<colc-library>/ArduinoShieldBot.xml"
+#line 255 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 57 "MyScriptShieldBot1.ino"
+#line 59 "MyScriptShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 268 "<colc-library>/ArduinoShieldBot.xml"
+#line 276 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 63 "MyScriptShieldBot1.ino"
+#line 65 "MyScriptShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 273 "<colc-library>/ArduinoShieldBot.xml"
+#line 281 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 70 "MyScriptShieldBot1.ino"
+#line 72 "MyScriptShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 321 "<colc-library>/ArduinoShieldBot.xml"
+#line 329 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 77 "MyScriptShieldBot1.ino"
+#line 79 "MyScriptShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 327 "<colc-library>/ArduinoShieldBot.xml"
+#line 335 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 84 "MyScriptShieldBot1.ino"
+#line 86 "MyScriptShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 333 "<colc-library>/ArduinoShieldBot.xml"
+#line 341 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 91 "MyScriptShieldBot1.ino"
+#line 93 "MyScriptShieldBot1.ino"
 }
 
 void setup() {
@@ -96,7 +98,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 100 "MyScriptShieldBot1.ino"
+#line 102 "MyScriptShieldBot1.ino"
 }
 
 void loop() {

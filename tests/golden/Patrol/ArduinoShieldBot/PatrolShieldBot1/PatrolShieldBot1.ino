@@ -1,4 +1,6 @@
 // generated from Patrol.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
+// CommonLang ints wrap around in 32 bits on every robot (-fwrapv: no overflow is undefined)
+#pragma GCC optimize ("wrapv")
 #include <Arduino.h>
 
 // Robot configuration ShieldBot1
@@ -33,7 +35,7 @@ void TurnRight(int32_t degrees);
 bool zigzag(int32_t legs, int32_t legTime);
 int32_t turnFor(int32_t leg);
 
-#line 23 "<colc-library>/ArduinoShieldBot.xml"
+#line 31 "<colc-library>/ArduinoShieldBot.xml"
 // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
 // one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
 // frame (measured with micros(): delayMicroseconds is exact only to 16383 us).
@@ -50,16 +52,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 54 "PatrolShieldBot1.ino"
+#line 56 "PatrolShieldBot1.ino"
 
-#line 247 "<colc-library>/ArduinoShieldBot.xml"
+#line 255 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 61 "PatrolShieldBot1.ino"
+#line 63 "PatrolShieldBot1.ino"
 
-#line 254 "<colc-library>/ArduinoShieldBot.xml"
+#line 262 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -70,56 +72,56 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 74 "PatrolShieldBot1.ino"
+#line 76 "PatrolShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 268 "<colc-library>/ArduinoShieldBot.xml"
+#line 276 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 80 "PatrolShieldBot1.ino"
+#line 82 "PatrolShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 273 "<colc-library>/ArduinoShieldBot.xml"
+#line 281 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 87 "PatrolShieldBot1.ino"
+#line 89 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 294 "<colc-library>/ArduinoShieldBot.xml"
+#line 302 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 95 "PatrolShieldBot1.ino"
+#line 97 "PatrolShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 321 "<colc-library>/ArduinoShieldBot.xml"
+#line 329 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 102 "PatrolShieldBot1.ino"
+#line 104 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 327 "<colc-library>/ArduinoShieldBot.xml"
+#line 335 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 109 "PatrolShieldBot1.ino"
+#line 111 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 333 "<colc-library>/ArduinoShieldBot.xml"
+#line 341 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 116 "PatrolShieldBot1.ino"
+#line 118 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 339 "<colc-library>/ArduinoShieldBot.xml"
+#line 347 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 123 "PatrolShieldBot1.ino"
+#line 125 "PatrolShieldBot1.ino"
 }
 
 // Script Patrol
@@ -131,7 +133,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 135 "PatrolShieldBot1.ino"
+#line 137 "PatrolShieldBot1.ino"
 }
 
 void loop() {
