@@ -8,9 +8,11 @@ when interval arithmetic says its value can leave the range (variables, calls an
 parameters hold any int; constants only themselves). `/` and `%` wrap inside
 their runtime helpers (only INT32_MIN / -1 leaves the range).
 
-Compound assignments and `++`/`--` become `x = wrap(x op e)`, except the step of
-a counting loop whose condition bounds the counter (`for (...; i < n; i++)` with
-`i` not assigned in the body): the condition keeps `i + 1` in range.
+Compound assignments become `x = wrap(x op e)`; `x++`, `x--`, `x += 5` and
+`x -= 5` are marked `wraps` instead, for a one-sided check after the update (a
+comparison costs far less than a call on a Python robot), except the step of a
+counting loop whose condition bounds the counter (`for (...; i < n; i++)` with `i`
+not assigned in the body): the condition keeps `i + 1` in range.
 """
 
 from __future__ import annotations
@@ -50,7 +52,8 @@ class Wrapping:
 
     def __init__(self, global_names):
         self.global_names = set(global_names)
-        self.used = False
+        self.used = False           # an ir.Wrap was needed (the _wrap helper)
+        self.used_check = False     # only in-place checks after += / ++
 
     # ----- expressions ------------------------------------------------------------
 
@@ -84,16 +87,16 @@ class Wrapping:
         if isinstance(st, ir.Declare):
             return ir.Declare(st.name, st.type, self.expr(st.init), st.line)
         if isinstance(st, ir.Assign):
+            if st.type == "int" and st.op in ("+=", "-=") and _constant(st.value):
+                # one comparison after the update is far cheaper than a call
+                self.used_check = True
+                return ir.Assign(st.name, st.op, st.value, "int", st.line, wraps=True)
             if st.type == "int" and st.op in ("+=", "-=", "*="):
                 value = ir.Binary(st.op[0], ir.Var(st.name, "int"), st.value, "int")
                 return ir.Assign(st.name, "=", self.expr(value), "int", st.line)
             return ir.Assign(st.name, st.op, self.expr(st.value), st.type, st.line)
         if isinstance(st, ir.Increment):
-            if bounded:
-                return st
-            value = ir.Binary("+" if st.delta > 0 else "-", ir.Var(st.name, "int"),
-                              ir.Const("int", 1), "int")
-            return ir.Assign(st.name, "=", self.expr(value), "int", st.line)
+            return ir.Increment(st.name, st.delta, st.line, wraps=not bounded)
         if isinstance(st, ir.Evaluate):
             return ir.Evaluate(self.expr(st.call), st.line)
         if isinstance(st, ir.Return):
@@ -130,6 +133,10 @@ class Wrapping:
         if name in self.global_names and _has_call(loop.body):
             return False       # a user method may change a global counter
         return not _assigns(loop.body, name)
+
+
+def _constant(e) -> bool:
+    return isinstance(e, ir.Const) and type(e.value) is int
 
 
 def _has_call(node) -> bool:

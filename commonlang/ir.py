@@ -97,6 +97,7 @@ class Assign:
     value: object
     type: str
     line: int = 0
+    wraps: bool = False  # `+=`/`-=` of a constant: bring the result back into 32 bits
 
 
 @dataclass
@@ -104,6 +105,7 @@ class Increment:
     name: str
     delta: int          # +1 or -1
     line: int = 0
+    wraps: bool = False  # the target must bring the result back into 32 bits
 
 
 @dataclass

@@ -117,6 +117,8 @@ class PythonWriter:
         pad = INDENT * depth
         if isinstance(st, (ir.Declare, ir.Assign, ir.Increment, ir.Evaluate)):
             lines.append(pad + self.simple(st))
+            if getattr(st, "wraps", False):
+                lines.extend(self._wrap_check(st, pad))
         elif isinstance(st, ir.Omitted):
             if self.trace:
                 lines.append(f'{pad}_colc_skipped("{st.metamethod}")')
@@ -152,7 +154,7 @@ class PythonWriter:
             for inner in st.body:
                 self._statement(inner, depth + 1, body)
             if st.step is not None:
-                body.append(INDENT * (depth + 1) + self.simple(st.step))
+                self._statement(st.step, depth + 1, body)
             lines.extend(body or [INDENT * (depth + 1) + "pass"])
         elif isinstance(st, ir.Block):
             # Python has no block scope; lowering already made local names unique
@@ -160,6 +162,18 @@ class PythonWriter:
                 self._statement(inner, depth, lines)
         else:
             raise AssertionError(f"unknown IR statement {st!r}")
+
+    def _wrap_check(self, st, pad) -> list:
+        """After `x++` or `x += 5`: the one bound the update can cross, and back into
+        32 bits (two's complement) if it did."""
+        if isinstance(st, ir.Increment):
+            up = st.delta > 0
+            fix = f"{st.name} = {'-0x80000000' if up else '0x7FFFFFFF'}"
+        else:
+            up = (st.value.value >= 0) == (st.op == "+=")
+            fix = f"{st.name} {'-=' if up else '+='} 0x100000000"
+        test = f"{st.name} > 0x7FFFFFFF" if up else f"{st.name} < -0x80000000"
+        return [f"{pad}if {test}:", f"{pad}{INDENT}{fix}"]
 
     # ----- declarations -------------------------------------------------------------
 

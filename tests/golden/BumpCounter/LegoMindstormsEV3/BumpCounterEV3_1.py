@@ -26,11 +26,6 @@ touched = False
 distance_cm = 255
 
 
-def _wrap(n):
-    # CommonLang ints are 32-bit two's complement on every robot: wrap around
-    return ((n + 0x80000000) & 0xFFFFFFFF) - 0x80000000
-
-
 def _c_mod(a, b, line=0):
     # CommonLang remainder takes the sign of the dividend, as in C
     r = abs(a) % abs(b)
@@ -123,7 +118,9 @@ def loop():
     global bumps, turnLeftNext
     ReadSensors()
     if Touching():
-        bumps = _wrap(bumps + 1)
+        bumps += 1
+        if bumps > 0x7FFFFFFF:
+            bumps = -0x80000000
         MoveBackward(300)
         if turnLeftNext:
             TurnLeft(90)

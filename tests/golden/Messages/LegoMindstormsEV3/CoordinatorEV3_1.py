@@ -36,11 +36,6 @@ touched = False
 distance_cm = 255
 
 
-def _wrap(n):
-    # CommonLang ints are 32-bit two's complement on every robot: wrap around
-    return ((n + 0x80000000) & 0xFFFFFFFF) - 0x80000000
-
-
 def sensor(kind, port):
     if port not in _devices:
         _devices[port] = kind(port)
@@ -230,7 +225,9 @@ def loop():
         Publish("fleet/follower", "go")
         Delay(500)
     if ReceivedMessage("done"):
-        rounds = _wrap(rounds + 1)
+        rounds += 1
+        if rounds > 0x7FFFFFFF:
+            rounds = -0x80000000
         Log("follower done, round " + str(rounds))
         Publish("fleet/follower", "TurnRight")
     Delay(20)
