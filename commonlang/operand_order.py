@@ -40,7 +40,8 @@ def _calls(e) -> bool:
 
 
 class Ordering:
-    """Rewrites one function's statements; `temporary(type)` names a fresh local."""
+    """Rewrites one function's statements; `temporary(type)` names a fresh local
+    (a Temporaries)."""
 
     def __init__(self, global_names, temporary):
         self.global_names = set(global_names)
@@ -99,11 +100,12 @@ class Ordering:
 
     def _short_circuit(self, e):
         before, left = self.expr(e.left)
+        name = self.temporary("boolean")       # named before the right side's own
         after, right = self.expr(e.right)
         if not after:
+            self.temporary.release(name)
             return before, ir.Binary(e.op, left, right, e.type, e.line)
         # the right side's temporaries run only when the left side does not decide
-        name = self.temporary("boolean")
         result = ir.Var(name, "boolean")
         test = result if e.op == "&&" else ir.Unary("!", result, "boolean")
         return before + [
@@ -174,18 +176,29 @@ class Ordering:
         return [ir.Block(init + [loop], st.line)]
 
 
+class Temporaries:
+    """Names for temporaries: _t1, _t2, ... in the order they are taken."""
+
+    def __init__(self, taken):
+        self.taken = taken
+        self.count = 0
+
+    def __call__(self, _type) -> str:
+        while True:
+            self.count += 1
+            name = f"_t{self.count}"
+            if name not in self.taken:
+                return name
+
+    def release(self, name):
+        """Give back the name just taken, when it was not needed after all."""
+        if name == f"_t{self.count}":
+            self.count -= 1
+
+
 def order_function(function: ir.Function, global_names, taken) -> ir.Function:
     """The function with every order-sensitive operand evaluated left to right;
     temporaries are named _t1, _t2, ... avoiding the names in `taken`."""
-    counter = [0]
-
-    def temporary(_type):
-        while True:
-            counter[0] += 1
-            name = f"_t{counter[0]}"
-            if name not in taken:
-                return name
-
-    body = Ordering(global_names, temporary).body(function.body)
+    body = Ordering(global_names, Temporaries(taken)).body(function.body)
     return ir.Function(function.name, function.return_type, function.params, body,
                        function.line, function.globals_written)

@@ -87,7 +87,7 @@ def run_ev3(output, robot, inputs, duration_ms: float):
     for record in records[:-1]:
         kind, t_ms = record[0], record[1]
         if kind == "line":
-            events.append(output_event(t_ms, record[2]))
+            events.append(output_event(t_ms, record[2], record[3]))
         elif kind == "meta":
             events.append(Event(t_ms, "meta", record[2], arguments_text(record[3])))
         elif kind == "absent":

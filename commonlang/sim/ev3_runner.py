@@ -22,7 +22,7 @@ Results go to the original stdout as JSON arrays, one a line:
     ["meta", t_ms, name, [args]]            a metamethod call
     ["absent", t_ms, name, "default"|"skipped"]  a call to a metamethod it lacks
     ["fault", t_ms, line]                   a fault (division by zero) at a script line
-    ["line", t_ms, text]                    a line the program printed
+    ["line", t_ms, text, stream]            a line the program printed (stdout|stderr)
     ["write", t_ms, port, attribute, value] an attribute the program wrote
     ["speed", t_ms, port, counts_per_s]     a motor's actual speed changed
     ["end", t_ms, reason, message, file, line]   reason: time | exit | error
@@ -282,16 +282,18 @@ def _write_files(folder, files):
 
 
 class ProgramOutput:
-    """The program's sys.stdout: each complete line becomes a record at its time."""
+    """The program's sys.stdout or sys.stderr (both are the brick's console): each
+    complete line becomes a record at its time."""
 
-    def __init__(self, clock, output):
+    def __init__(self, clock, output, stream="stdout"):
         self.clock, self.output, self.buffer = clock, output, ""
+        self.stream = stream
 
     def write(self, text):
         self.buffer += text
         while "\n" in self.buffer:
             line, self.buffer = self.buffer.split("\n", 1)
-            self.output.record("line", self.clock.now, line)
+            self.output.record("line", self.clock.now, line, self.stream)
             self.clock.advance(ACCESS_COST_MS)
         return len(text)
 
@@ -301,7 +303,7 @@ class ProgramOutput:
     def close_line(self):
         """A last line without its newline still counts."""
         if self.buffer:
-            self.output.record("line", self.clock.now, self.buffer)
+            self.output.record("line", self.clock.now, self.buffer, self.stream)
             self.buffer = ""
 
     def isatty(self):
@@ -336,6 +338,15 @@ def install(clock, devices, output, root):
     import ev3dev2
 
     ev3dev2.Device.DEVICE_ROOT_PATH = root
+    # Off the brick, some modules warn on stderr that a library of the brick's is
+    # missing (evdev); imported here, before the program's console is captured, the
+    # warning stays out of its output.
+    for module in ("ev3dev2.button", "ev3dev2.sound", "ev3dev2.display", "ev3dev2.led",
+                   "ev3dev2.console"):
+        try:
+            __import__(module)
+        except Exception:          # the program will meet the same failure itself
+            pass
     original_get = ev3dev2.Device._get_attribute
     original_set = ev3dev2.Device._set_attribute
 
@@ -418,6 +429,7 @@ def main():
         sys.argv = [program]
         sys.path.insert(0, os.path.dirname(program))
         program_output = sys.stdout = ProgramOutput(clock, output)
+        program_errors = sys.stderr = ProgramOutput(clock, output, "stderr")
         try:
             runpy.run_path(program, init_globals=trace_hooks(clock, output),
                            run_name="__main__")
@@ -431,8 +443,9 @@ def main():
             message = "".join(traceback.format_exception_only(type(exc), exc)).strip()
             file, line = _error_location(exc, program)
         finally:
-            sys.stdout = sys.__stdout__
+            sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__
             program_output.close_line()
+            program_errors.close_line()
     output.record("end", clock.now, reason, message, file, line)
     results.flush()
 

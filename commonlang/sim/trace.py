@@ -109,9 +109,11 @@ def format_trace(events) -> str:
     return "".join(event.line() + "\n" for event in events)
 
 
-def output_event(t_ms: float, text: str) -> Event:
-    """The event for one line the program printed."""
-    return Event(t_ms, "out", "text", string_literal(text))
+def output_event(t_ms: float, text: str, stream: str = "stdout") -> Event:
+    """The event for one line the program printed: `out text` on its console (a
+    Serial line, stdout), `out stderr` on a Python program's stderr."""
+    return Event(t_ms, "out", "text" if stream == "stdout" else stream,
+                 string_literal(text))
 
 
 def printed_text(event: Event) -> str:
