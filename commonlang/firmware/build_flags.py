@@ -75,7 +75,10 @@ def build_flags(profile: BoardProfile, compiler_major: int, extra_flags=()) -> B
     def flags(key, default=""):
         return _split(expand(props.get(key, default), props))
 
-    extra = list(extra_flags)
+    # LANGUAGE.md §2: ints wrap. For the whole image, core included, so that no
+    # function differs in its options (that would stop inlining across them);
+    # COLC_WRAPV tells the sketch it need not ask for it itself.
+    extra = ["-fwrapv", "-DCOLC_WRAPV", *extra_flags]
     defines = [f"-mmcu={profile.mcu}", f"-DF_CPU={profile.f_cpu}",
                f"-DARDUINO={ARDUINO_IDE_VERSION}", f"-DARDUINO_{profile.build_board}",
                "-DARDUINO_ARCH_AVR"]

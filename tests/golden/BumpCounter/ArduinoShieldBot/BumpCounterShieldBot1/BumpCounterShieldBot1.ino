@@ -1,7 +1,11 @@
 // generated from BumpCounter.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
-// CommonLang ints wrap around in 32 bits on every robot (-fwrapv: no overflow is undefined)
-#pragma GCC optimize ("wrapv")
 #include <Arduino.h>
+// CommonLang ints wrap around in 32 bits on every robot: signed overflow must not be
+// undefined. colc's own builds pass -fwrapv for the whole image (COLC_WRAPV); any
+// other build (the Arduino IDE) gets it here, for this sketch's code.
+#ifndef COLC_WRAPV
+#pragma GCC optimize ("wrapv")
+#endif
 
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
@@ -54,7 +58,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 58 "BumpCounterShieldBot1.ino"
+#line 62 "BumpCounterShieldBot1.ino"
 
 #line 50 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -65,69 +69,69 @@ void serialStart() {
         started = true;
     }
 }
-#line 69 "BumpCounterShieldBot1.ino"
+#line 73 "BumpCounterShieldBot1.ino"
 
 #line 255 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 76 "BumpCounterShieldBot1.ino"
+#line 80 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
 #line 276 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 82 "BumpCounterShieldBot1.ino"
+#line 86 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
 #line 281 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 89 "BumpCounterShieldBot1.ino"
+#line 93 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
 #line 329 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 96 "BumpCounterShieldBot1.ino"
+#line 100 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
 #line 335 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 103 "BumpCounterShieldBot1.ino"
+#line 107 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
 #line 341 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 110 "BumpCounterShieldBot1.ino"
+#line 114 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
 #line 347 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 117 "BumpCounterShieldBot1.ino"
+#line 121 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 353 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 124 "BumpCounterShieldBot1.ino"
+#line 128 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
 #line 359 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 131 "BumpCounterShieldBot1.ino"
+#line 135 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
@@ -135,7 +139,7 @@ void LightOn() {
 #line 365 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 139 "BumpCounterShieldBot1.ino"
+#line 143 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
@@ -143,7 +147,7 @@ void LightOff() {
 #line 373 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 147 "BumpCounterShieldBot1.ino"
+#line 151 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
@@ -151,7 +155,7 @@ void Log(String text) {
 #line 441 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
-#line 155 "BumpCounterShieldBot1.ino"
+#line 159 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -164,7 +168,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 168 "BumpCounterShieldBot1.ino"
+#line 172 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

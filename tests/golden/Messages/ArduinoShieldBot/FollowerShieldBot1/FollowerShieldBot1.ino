@@ -1,7 +1,11 @@
 // generated from Messages.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
-// CommonLang ints wrap around in 32 bits on every robot (-fwrapv: no overflow is undefined)
-#pragma GCC optimize ("wrapv")
 #include <Arduino.h>
+// CommonLang ints wrap around in 32 bits on every robot: signed overflow must not be
+// undefined. colc's own builds pass -fwrapv for the whole image (COLC_WRAPV); any
+// other build (the Arduino IDE) gets it here, for this sketch's code.
+#ifndef COLC_WRAPV
+#pragma GCC optimize ("wrapv")
+#endif
 
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
@@ -52,7 +56,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 56 "FollowerShieldBot1.ino"
+#line 60 "FollowerShieldBot1.ino"
 
 #line 50 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -63,7 +67,7 @@ void serialStart() {
         started = true;
     }
 }
-#line 67 "FollowerShieldBot1.ino"
+#line 71 "FollowerShieldBot1.ino"
 
 #line 61 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
@@ -257,7 +261,7 @@ void bridgePoll() {
     bridgeAnswering = false;    // no bridge listening: poll again only now and then
     bridgeUp = false;
 }
-#line 261 "FollowerShieldBot1.ino"
+#line 265 "FollowerShieldBot1.ino"
 
 // Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
@@ -267,7 +271,7 @@ void StartConnection() {
     if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
         bridgePoll();
     }
-#line 271 "FollowerShieldBot1.ino"
+#line 275 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
@@ -289,7 +293,7 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic.c_str(), 0);
     }
-#line 293 "FollowerShieldBot1.ino"
+#line 297 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
@@ -297,7 +301,7 @@ void Publish(String topic, String message) {
 #line 417 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic.c_str(), message.c_str());
-#line 301 "FollowerShieldBot1.ino"
+#line 305 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
@@ -311,28 +315,28 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 315 "FollowerShieldBot1.ino"
+#line 319 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
 #line 329 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 322 "FollowerShieldBot1.ino"
+#line 326 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
 #line 347 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 329 "FollowerShieldBot1.ino"
+#line 333 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
 #line 359 "<colc-library>/ArduinoShieldBot.xml"
     delay(time);
-#line 336 "FollowerShieldBot1.ino"
+#line 340 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
@@ -340,7 +344,7 @@ void LightOn() {
 #line 365 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 344 "FollowerShieldBot1.ino"
+#line 348 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
@@ -348,7 +352,7 @@ void LightOff() {
 #line 373 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 352 "FollowerShieldBot1.ino"
+#line 356 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -357,7 +361,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 361 "FollowerShieldBot1.ino"
+#line 365 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

@@ -1,7 +1,11 @@
 // generated from MyScript.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
-// CommonLang ints wrap around in 32 bits on every robot (-fwrapv: no overflow is undefined)
-#pragma GCC optimize ("wrapv")
 #include <Arduino.h>
+// CommonLang ints wrap around in 32 bits on every robot: signed overflow must not be
+// undefined. colc's own builds pass -fwrapv for the whole image (COLC_WRAPV); any
+// other build (the Arduino IDE) gets it here, for this sketch's code.
+#ifndef COLC_WRAPV
+#pragma GCC optimize ("wrapv")
+#endif
 
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
@@ -48,48 +52,48 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 52 "MyScriptShieldBot1.ino"
+#line 56 "MyScriptShieldBot1.ino"
 
 #line 255 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 59 "MyScriptShieldBot1.ino"
+#line 63 "MyScriptShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
 #line 276 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 65 "MyScriptShieldBot1.ino"
+#line 69 "MyScriptShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
 #line 281 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 72 "MyScriptShieldBot1.ino"
+#line 76 "MyScriptShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
 #line 329 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 79 "MyScriptShieldBot1.ino"
+#line 83 "MyScriptShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
 #line 335 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 86 "MyScriptShieldBot1.ino"
+#line 90 "MyScriptShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
 #line 341 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 93 "MyScriptShieldBot1.ino"
+#line 97 "MyScriptShieldBot1.ino"
 }
 
 void setup() {
@@ -98,7 +102,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 102 "MyScriptShieldBot1.ino"
+#line 106 "MyScriptShieldBot1.ino"
 }
 
 void loop() {

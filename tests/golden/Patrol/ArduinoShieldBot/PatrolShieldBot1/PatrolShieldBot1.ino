@@ -1,7 +1,11 @@
 // generated from Patrol.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
-// CommonLang ints wrap around in 32 bits on every robot (-fwrapv: no overflow is undefined)
-#pragma GCC optimize ("wrapv")
 #include <Arduino.h>
+// CommonLang ints wrap around in 32 bits on every robot: signed overflow must not be
+// undefined. colc's own builds pass -fwrapv for the whole image (COLC_WRAPV); any
+// other build (the Arduino IDE) gets it here, for this sketch's code.
+#ifndef COLC_WRAPV
+#pragma GCC optimize ("wrapv")
+#endif
 
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
@@ -52,14 +56,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 56 "PatrolShieldBot1.ino"
+#line 60 "PatrolShieldBot1.ino"
 
 #line 255 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 63 "PatrolShieldBot1.ino"
+#line 67 "PatrolShieldBot1.ino"
 
 #line 262 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
@@ -72,20 +76,20 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 76 "PatrolShieldBot1.ino"
+#line 80 "PatrolShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
 #line 276 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 82 "PatrolShieldBot1.ino"
+#line 86 "PatrolShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
 #line 281 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 89 "PatrolShieldBot1.ino"
+#line 93 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
@@ -93,35 +97,35 @@ bool Seeing() {
 #line 302 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 97 "PatrolShieldBot1.ino"
+#line 101 "PatrolShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
 #line 329 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 104 "PatrolShieldBot1.ino"
+#line 108 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
 #line 335 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 111 "PatrolShieldBot1.ino"
+#line 115 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
 #line 341 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 118 "PatrolShieldBot1.ino"
+#line 122 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
 #line 347 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 125 "PatrolShieldBot1.ino"
+#line 129 "PatrolShieldBot1.ino"
 }
 
 // Script Patrol
@@ -133,7 +137,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 137 "PatrolShieldBot1.ino"
+#line 141 "PatrolShieldBot1.ino"
 }
 
 void loop() {
