@@ -42,22 +42,64 @@
   ]]></fault>
 
   <helper name="driveFor"><![CDATA[
+    // One pulse to each servo, both at once, so that the pair takes only as long as
+    // its longer pulse; the shorter one ends first.
+    void servoPulses(uint16_t leftUs, uint16_t rightUs) {
+        bool leftShorter = leftUs <= rightUs;
+        uint8_t shortPin = leftShorter ? LEFT_SERVO_PIN : RIGHT_SERVO_PIN;
+        uint8_t longPin = leftShorter ? RIGHT_SERVO_PIN : LEFT_SERVO_PIN;
+        uint16_t shortUs = leftShorter ? leftUs : rightUs;
+        uint16_t longUs = leftShorter ? rightUs : leftUs;
+        digitalWrite(shortPin, HIGH);
+        digitalWrite(longPin, HIGH);
+        delayMicroseconds(shortUs);
+        digitalWrite(shortPin, LOW);
+        delayMicroseconds(longUs - shortUs);
+        digitalWrite(longPin, LOW);
+    }
+
     // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
-    // one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
-    // frame, during which the WiFi stack gets its turn (yield()): an ESP8266 that
-    // does not let it run for about 3 s resets itself.
+    // counted from the call: it returns ms after it started, whatever servo frames
+    // that spans (LANGUAGE.md section 8). A servo keeps the speed of its last pulse
+    // until the next one, which it wants about every 20 ms: a pulse pair goes out at
+    // once when the widths change and then every 20 ms, across calls too (a loop of
+    // short drives keeps the servos' 20 ms frame), and a drive that ends between two
+    // pulses just returns, its last frame cut short. A pair that would not end before
+    // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
+    // leaves the wheels as they were. Times are differences of micros(), right
+    // across its wrap every 71 minutes (a longer drive is counted a minute at a
+    // time, and millis() tells a last pulse that old from a recent one). While it
+    // waits, the WiFi stack gets its turn (yield()): an ESP8266 that does not let it
+    // run for about 3 s resets itself.
     void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
-        for (int32_t elapsed = 0; elapsed < ms; elapsed += 20) {
-            uint32_t frameStart = micros();
-            digitalWrite(LEFT_SERVO_PIN, HIGH);
-            delayMicroseconds(leftUs);
-            digitalWrite(LEFT_SERVO_PIN, LOW);
-            digitalWrite(RIGHT_SERVO_PIN, HIGH);
-            delayMicroseconds(rightUs);
-            digitalWrite(RIGHT_SERVO_PIN, LOW);
-            while (micros() - frameStart < 20000) {
+        static uint32_t pulsedUs, pulsedMs;           // when the last pair started
+        static uint16_t pulsedLeft, pulsedRight;      // its widths (0: none yet)
+        uint32_t start = micros();
+        uint32_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+        while (ms > 0) {
+            int32_t part = ms < 60000 ? ms : 60000;
+            ms -= part;
+            uint32_t partUs = (uint32_t)part * 1000;
+            for (;;) {
+                uint32_t now = micros();
+                uint32_t done = now - start;
+                if (done >= partUs) {
+                    break;
+                }
+                bool same = leftUs == pulsedLeft && rightUs == pulsedRight &&
+                            millis() - pulsedMs < 1000;
+                uint32_t since = now - pulsedUs;
+                if ((!same || since >= 20000) && partUs - done >= pairUs) {
+                    // on the 20 ms grid of the pulses before, unless a frame was missed
+                    pulsedUs = same && since < 40000 ? pulsedUs + 20000 : now;
+                    pulsedMs = millis();
+                    pulsedLeft = leftUs;
+                    pulsedRight = rightUs;
+                    servoPulses(leftUs, rightUs);
+                }
                 yield();
             }
+            start += partUs;
         }
     }
   ]]></helper>
@@ -82,18 +124,28 @@
   ]]></helper>
 
   <helper name="mqttLink"><![CDATA[
-    // The robot's MQTT link over WiFi. service() joins the WiFi network once (the
-    // WiFi stack keeps reconnecting by itself), connects to the broker when the
-    // link is down and then subscribes again to every topic: the session is clean,
-    // the broker forgets them. Between two broker attempts it waits a backoff that
-    // starts at MQTT_RETRY_MS and doubles up to MQTT_MAX_RETRY_MS, so a robot whose
-    // broker is away keeps driving. Messages on subscribed topics wait in a queue
-    // of MQTT_QUEUE_LIMIT; when it is full the oldest is dropped. Payloads longer
-    // than MQTT_PAYLOAD_LIMIT bytes and messages on topics not subscribed are
-    // ignored. What the robot publishes while not connected waits too (up to
+    // The robot's MQTT link over WiFi: one broker attempt at a time. service()
+    // joins the WiFi network once (the WiFi stack keeps reconnecting by itself),
+    // and while the link is down and the next attempt is due, makes one attempt:
+    // PubSubClient's connect() opens the TCP connection (at most
+    // MQTT_CONNECT_TIMEOUT_MS) and waits for the broker's CONNACK (at most
+    // MQTT_SOCKET_TIMEOUT_S). Connected, it subscribes again to every topic (the
+    // session is clean, the broker forgets them) and sends what was kept. After a
+    // refusal, a timeout or a lost connection it waits MQTT_RETRY_MS, doubling
+    // with each failure in a row up to MQTT_MAX_RETRY_MS, each wait up to 10 %
+    // longer at random (robots that lost the same broker do not all come back at
+    // once); the waits start again from MQTT_RETRY_MS once a connection has lasted
+    // STEADY_MS, so a broker that drops the robot at once is not hammered. A robot
+    // whose broker is away keeps driving. Every change of state is one line on
+    // Serial. Messages on subscribed topics wait in a queue of MQTT_QUEUE_LIMIT;
+    // when it is full the oldest is dropped. Payloads longer than
+    // MQTT_PAYLOAD_LIMIT bytes and messages on topics not subscribed are ignored.
+    // What the robot publishes while not connected waits too (up to
     // MQTT_QUEUE_LIMIT, the oldest dropped first) and is sent once the link is up,
-    // as on the EV3. Every buffer has a fixed size: nothing grows while the robot
-    // runs.
+    // as on the EV3. A topic the broker would refuse (and drop the robot for) is
+    // ignored with one note: an invalid filter in Subscribe, a wildcard in
+    // Publish, an empty or over-long topic, a control character, bytes that are
+    // not UTF-8. Every buffer has a fixed size: nothing grows while the robot runs.
     void mqttArrived(char *topic, uint8_t *payload, unsigned int length);
 
     class MqttLink {
@@ -114,19 +166,20 @@
                 return;
             }
             saidNoWifi = false;
-            uint32_t now = millis();
-            if (up && !client.connected()) {
+            if (up && !client.loop()) {     // false once the connection is gone
                 up = false;
-                retryAt = now + backoff;
+                int state = client.state();
+                uint32_t wait = waitBeforeRetry();
                 serialStart();
-                Serial.printf("colc: MQTT: lost the broker (state %d); next try in %lu ms\r\n",
-                              client.state(), (unsigned long)backoff);
+                Serial.printf("colc: MQTT: lost the broker %s:%d (state %d); retrying in %lu.%lu s\r\n",
+                              MQTT_HOST, (int)MQTT_PORT, state,
+                              (unsigned long)(wait / 1000), (unsigned long)(wait % 1000 / 100));
             }
-            if (!up && (int32_t)(now - retryAt) >= 0) {
+            if (up && (uint32_t)(millis() - connectedAt) >= STEADY_MS) {
+                failures = 0;
+            }
+            if (!up && (int32_t)(millis() - retryAt) >= 0) {
                 connect();
-            }
-            if (up) {
-                client.loop();
             }
         }
 
@@ -136,10 +189,15 @@
                     return;   // subscribing twice is harmless
                 }
             }
-            if (topic.length() == 0 || topic.length() > (unsigned)MQTT_TOPIC_LIMIT || topicCount == MQTT_TOPICS) {
+            const char *problem = topicProblem(topic, true);
+            if (problem != NULL) {
+                noteTopic("Subscribe", topic, problem);
+                return;
+            }
+            if (topicCount == MQTT_TOPICS) {
                 serialStart();
-                Serial.printf("colc: MQTT: cannot subscribe to %s (at most %d topics of %d characters)\r\n",
-                              topic.c_str(), (int)MQTT_TOPICS, (int)MQTT_TOPIC_LIMIT);
+                Serial.printf("colc: MQTT: cannot subscribe to %s (at most %d topics)\r\n",
+                              topic.c_str(), (int)MQTT_TOPICS);
                 return;
             }
             memcpy(topics[topicCount], topic.c_str(), topic.length() + 1);
@@ -150,6 +208,11 @@
         }
 
         void publish(const String &topic, const String &message) {
+            const char *problem = topicProblem(topic, false);
+            if (problem != NULL) {
+                noteTopic("Publish", topic, problem);
+                return;
+            }
             if (up && client.connected()) {
                 if (client.publish(topic.c_str(), message.c_str())) {
                     return;
@@ -249,14 +312,23 @@
                 : client.connect(MQTT_CLIENT_ID);
             serialStart();
             if (!ok) {
-                retryAt = millis() + backoff;
-                Serial.printf("colc: MQTT: cannot connect to %s:%d (state %d); next try in %lu ms\r\n",
-                              MQTT_HOST, (int)MQTT_PORT, client.state(), (unsigned long)backoff);
-                backoff = backoff >= (uint32_t)MQTT_MAX_RETRY_MS / 2 ? (uint32_t)MQTT_MAX_RETRY_MS : backoff * 2;
+                int state = client.state();
+                uint32_t wait = waitBeforeRetry();
+                unsigned long s = wait / 1000, tenths = wait % 1000 / 100;
+                if (state >= MQTT_CONNECT_BAD_PROTOCOL && state <= MQTT_CONNECT_UNAUTHORIZED) {
+                    Serial.printf("colc: MQTT: the broker %s:%d refused the connection: %s (state %d); retrying in %lu.%lu s\r\n",
+                                  MQTT_HOST, (int)MQTT_PORT, refusal(state), state, s, tenths);
+                } else if (state == MQTT_CONNECTION_TIMEOUT) {
+                    Serial.printf("colc: MQTT: no answer from the broker %s:%d in time (state %d); retrying in %lu.%lu s\r\n",
+                                  MQTT_HOST, (int)MQTT_PORT, state, s, tenths);
+                } else {
+                    Serial.printf("colc: MQTT: cannot reach the broker %s:%d (state %d); retrying in %lu.%lu s\r\n",
+                                  MQTT_HOST, (int)MQTT_PORT, state, s, tenths);
+                }
                 return;
             }
             up = true;
-            backoff = MQTT_RETRY_MS;
+            connectedAt = millis();
             for (uint16_t i = 0; i < topicCount; i++) {
                 client.subscribe(topics[i]);
             }
@@ -268,6 +340,117 @@
             }
             memmove(&outbox[0], &outbox[sent], (outgoing - sent) * sizeof outbox[0]);
             outgoing -= sent;
+        }
+
+        // The wait before the next attempt, from now: MQTT_RETRY_MS doubled for
+        // each failure in a row, at most MQTT_MAX_RETRY_MS, plus up to 10 % at
+        // random (the ESP8266's random() reads its hardware generator).
+        uint32_t waitBeforeRetry() {
+            uint32_t wait = MQTT_RETRY_MS;
+            for (uint16_t i = 0; i < failures && wait < (uint32_t)MQTT_MAX_RETRY_MS; i++) {
+                wait *= 2;
+            }
+            if (wait > (uint32_t)MQTT_MAX_RETRY_MS) {
+                wait = MQTT_MAX_RETRY_MS;
+            }
+            if (failures < 100) {
+                failures++;
+            }
+            wait += (uint32_t)random((long)(wait / 10) + 1);
+            retryAt = millis() + wait;
+            return wait;
+        }
+
+        // What a CONNACK refusal (PubSubClient states 1..5) means.
+        static const char *refusal(int state) {
+            switch (state) {
+            case MQTT_CONNECT_BAD_PROTOCOL: return "unacceptable protocol version";
+            case MQTT_CONNECT_BAD_CLIENT_ID: return "client id rejected";
+            case MQTT_CONNECT_UNAVAILABLE: return "server unavailable";
+            case MQTT_CONNECT_BAD_CREDENTIALS: return "bad user name or password";
+            default: return "not authorised";
+            }
+        }
+
+        // Why the broker would refuse topic (a subscription filter when filter
+        // is true) and drop the robot for it, or NULL when it is fine: the rules
+        // of commonlang/mqtt_topics.py, which colc check applies to constant
+        // topics, on the topic's bytes, and this robot's MQTT_TOPIC_LIMIT.
+        static const char *topicProblem(const String &topic, bool filter) {
+            const uint8_t *bytes = (const uint8_t *)topic.c_str();
+            uint16_t length = topic.length() > 0xFFFF ? 0xFFFF : (uint16_t)topic.length();
+            if (length == 0) {
+                return "it is empty";
+            }
+            if (topic.length() > (unsigned)MQTT_TOPIC_LIMIT) {
+                return "it is longer than the robot's MQTT_TOPIC_LIMIT";
+            }
+            for (uint16_t i = 0; i < length;) {
+                bool valid;
+                uint16_t step = utf8Step(bytes + i, length - i, &valid);
+                if (!valid) {
+                    return "it is not UTF-8";
+                }
+                uint32_t code = step == 1 ? bytes[i] : bytes[i] & (0x7F >> step);
+                for (uint16_t k = 1; k < step; k++) {
+                    code = (code << 6) | (bytes[i + k] & 0x3F);
+                }
+                if (code < 0x20 || (code >= 0x7F && code <= 0x9F)) {
+                    return "it holds a control character";
+                }
+                if ((code >= 0xFDD0 && code <= 0xFDEF) || (code & 0xFFFE) == 0xFFFE) {
+                    return "it holds a Unicode non-character";
+                }
+                i += step;
+            }
+            for (uint16_t start = 0; start <= length;) {
+                uint16_t end = start;
+                while (end < length && bytes[end] != '/') {
+                    end++;
+                }
+                for (uint16_t k = start; k < end; k++) {
+                    if (bytes[k] != '#' && bytes[k] != '+') {
+                        continue;
+                    }
+                    if (!filter) {
+                        return "it holds a wildcard (wildcards are for subscriptions only)";
+                    }
+                    if (bytes[k] == '#' && (end - start != 1 || end != length)) {
+                        return "'#' must be a whole level, and the last one (as in 'a/#')";
+                    }
+                    if (bytes[k] == '+' && end - start != 1) {
+                        return "'+' must be a whole level (as in 'a/+/b')";
+                    }
+                }
+                start = end + 1;
+            }
+            return NULL;
+        }
+
+        // One note per refused topic: the last few are remembered (by a hash),
+        // so a loop that keeps trying one does not flood Serial.
+        void noteTopic(const char *call, const String &topic, const char *problem) {
+            uint32_t hash = 2166136261u ^ (uint8_t)call[0];     // FNV-1a
+            for (unsigned i = 0; i < topic.length(); i++) {
+                hash = (hash ^ (uint8_t)topic.c_str()[i]) * 16777619u;
+            }
+            for (uint16_t i = 0; i < NOTED_TOPICS; i++) {
+                if (noted[i] == hash) {
+                    return;
+                }
+            }
+            noted[notedNext] = hash;
+            notedNext = (notedNext + 1) % NOTED_TOPICS;
+            char shown[MQTT_TOPIC_LIMIT + 1];       // printable: a control byte shows as '?'
+            unsigned n = 0;
+            for (; n < topic.length() && n < (unsigned)MQTT_TOPIC_LIMIT; n++) {
+                uint8_t b = (uint8_t)topic.c_str()[n];
+                shown[n] = b < 0x20 || b == 0x7F ? '?' : (char)b;
+            }
+            shown[n] = '\0';
+            serialStart();
+            Serial.printf("colc: MQTT: ignored %s(\"%s%s\"): %s\r\n", call, shown,
+                          topic.length() > n ? "..." : "", problem);
         }
 
         bool wanted(const char *topic) {
@@ -380,7 +563,12 @@
         bool saidNoWifi = false;
         bool saidTooLong = false;
         uint32_t retryAt = 0;
-        uint32_t backoff = MQTT_RETRY_MS;
+        uint32_t connectedAt = 0;
+        uint16_t failures = 0;         // attempts or connections failed in a row
+        static const uint32_t STEADY_MS = 10000;
+        static const uint16_t NOTED_TOPICS = 8;
+        uint32_t noted[NOTED_TOPICS] = {0};
+        uint16_t notedNext = 0;
         char topics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
         uint16_t topicCount = 0;
         Message queue[MQTT_QUEUE_LIMIT];
@@ -454,7 +642,11 @@
   <metamethod name="Delay">
     <doc>Wait time milliseconds without driving the servos.</doc>
     <param name="time" type="int"/>
-    <body>delay(time);</body>
+    <body><![CDATA[
+      if (time > 0) {
+          delay(time);
+      }
+    ]]></body>
   </metamethod>
 
   <metamethod name="LightOn">
@@ -480,13 +672,13 @@
 
   <metamethod name="Subscribe">
     <doc>Receive the messages published on topic (MQTT wildcards allowed, at most MQTT_TOPICS topics); subscribing twice is harmless.</doc>
-    <param name="topic" type="string"/>
+    <param name="topic" type="string" role="mqtt-filter" max-length="MQTT_TOPIC_LIMIT"/>
     <body>mqttLink.subscribe(topic);</body>
   </metamethod>
 
   <metamethod name="Publish">
     <doc>Publish message on topic (kept until the connection is up when it is not, at most MQTT_QUEUE_LIMIT messages).</doc>
-    <param name="topic" type="string"/>
+    <param name="topic" type="string" role="mqtt-topic" max-length="MQTT_TOPIC_LIMIT"/>
     <param name="message" type="string"/>
     <body>mqttLink.publish(topic, message);</body>
   </metamethod>

@@ -11,10 +11,12 @@
   <!-- how long a pivot at DRIVE_SPEED_PERCENT takes per degree (630 ms a quarter turn) -->
   <assign name="TURN_MS_PER_DEGREE">7</assign>
   <assign name="SEEING_DISTANCE_CM">20</assign>
-  <!-- messaging: queued messages, the largest payload accepted, the longest retry wait -->
+  <!-- messaging: queued messages, the largest payload accepted, the longest retry
+       wait, and how long an attempt waits for the broker's answer (CONNACK) -->
   <assign name="MQTT_QUEUE_LIMIT">32</assign>
   <assign name="MQTT_PAYLOAD_LIMIT">1024</assign>
   <assign name="MQTT_MAX_BACKOFF_S">30</assign>
+  <assign name="MQTT_CONNECT_TIMEOUT_S">5</assign>
   <!-- colc sim: 43.2 mm wheels on a 159 mm track: a pivot at 50 % speed turns a
        quarter turn in about 630 ms -->
   <simulation>

@@ -12,6 +12,8 @@
   <import>sys</import>
   <import names="deque">collections</import>
   <import names="monotonic, sleep">time</import>
+  <import names="uniform">random</import>
+  <import names="perf_counter">time</import>
   <import names="MoveTank, SpeedPercent">ev3dev2.motor</import>
   <import names="ColorSensor, GyroSensor, TouchSensor, UltrasonicSensor">ev3dev2.sensor.lego</import>
   <import as="mqtt">paho.mqtt.client</import>
@@ -69,11 +71,42 @@
         return _devices[port]
   ]]></helper>
 
+  <helper name="wait_until"><![CDATA[
+    def wait_until(deadline):
+        """Sleep until monotonic() reaches deadline (at once when it has)."""
+        left = deadline - monotonic()
+        if left > 0:
+            sleep(left)
+  ]]></helper>
+
   <helper name="drive"><![CDATA[
+    # The shortest times tank().on() and tank().off() have taken (None: not yet).
+    _on_s = _off_s = None
+
+
     def drive(left_percent, right_percent, ms):
-        tank().on(SpeedPercent(left_percent), SpeedPercent(right_percent))
-        sleep(ms / 1000.0)
-        tank().off()
+        # The call lasts ms from its start (LANGUAGE.md section 8). Starting and
+        # stopping the motors take time too (a few sysfs writes each), so it sleeps
+        # only what is left of ms after tank().on(), less what tank().off() takes
+        # (the first time: what on() took). A drive too short to start and stop
+        # the motors in leaves them stopped and only waits.
+        global _on_s, _off_s
+        end = monotonic() + ms / 1000.0
+        if ms <= 0:
+            return
+        motors = tank()
+        if _off_s is not None and ms / 1000.0 < _on_s + _off_s:
+            wait_until(end)
+            return
+        starting = monotonic()
+        motors.on(SpeedPercent(left_percent), SpeedPercent(right_percent))
+        took = monotonic() - starting
+        _on_s = took if _on_s is None else min(_on_s, took)
+        wait_until(end - (_on_s if _off_s is None else _off_s))
+        stopping = monotonic()
+        motors.off()
+        took = monotonic() - stopping
+        _off_s = took if _off_s is None else min(_off_s, took)
   ]]></helper>
 
   <helper name="turn_time"><![CDATA[
@@ -83,32 +116,68 @@
 
   <helper name="mqtt_link"><![CDATA[
     class MqttLink(object):
-        """The robot's connection to its MQTT broker.
+        """The robot's connection to its MQTT broker: one attempt at a time.
+
+        service() drives a small state machine. WAITING until retry_at; then one
+        connect() (TCP, and the CONNECT packet) and CONNECTING until the broker's
+        CONNACK arrives, or MQTT_CONNECT_TIMEOUT_S passes; then CONNECTED, which
+        subscribes again to every topic (the session is clean) and sends what was
+        kept. A refusal, a timeout or a lost connection means WAITING again, for
+        1 s doubling up to MQTT_MAX_BACKOFF_S, each wait up to 10 % longer at
+        random so that robots that lost the same broker do not come back all at
+        once; the waits start again from 1 s when a connection has lasted
+        STEADY_S (a broker that drops the robot at once is not hammered). Every
+        change of state is one line on stderr. Its times come from the system's
+        monotonic clock through perf_counter(), not from the program's
+        monotonic(): on the brick they are the same, but where the program's
+        clock is simulated (colc's tests) the broker still answers in real time.
 
         Works with paho-mqtt 1.x (what pip gives the brick's Python 3.5) and 2.x.
         Messages on subscribed topics wait in a queue of MQTT_QUEUE_LIMIT; when it
         is full the oldest is dropped. Payloads over MQTT_PAYLOAD_LIMIT bytes and
         messages on topics the robot did not subscribe to are ignored. What the
         robot publishes while not connected waits too (up to MQTT_QUEUE_LIMIT, the
-        oldest dropped first) and is sent once the connection is up.
+        oldest dropped first) and is sent once the connection is up. A topic the
+        broker would refuse (and drop the robot for) is ignored with one note:
+        an invalid filter in Subscribe, a wildcard in Publish, an empty or
+        over-long topic, a control character.
         """
+
+        WAITING, CONNECTING, CONNECTED = "waiting", "connecting", "connected"
+        STEADY_S = 10.0
+        # CONNACK return codes of MQTT 3.1.1 (paho 1.x passes the number)
+        REFUSALS = {1: "unacceptable protocol version", 2: "client id rejected",
+                    3: "server unavailable", 4: "bad user name or password",
+                    5: "not authorised"}
 
         def __init__(self):
             self.client = None
-            self.connected = False
+            self.state = self.WAITING
             self.topics = []
             self.queue = deque(maxlen=MQTT_QUEUE_LIMIT)
             self.outbox = deque(maxlen=MQTT_QUEUE_LIMIT)
             self.retry_at = 0.0
-            self.backoff = 1.0
+            self.deadline = 0.0
+            self.failures = 0
+            self.connected_at = 0.0
             self.said = set()
 
+        @property
+        def connected(self):
+            return self.state == self.CONNECTED
+
+        def say(self, text):
+            sys.stderr.write("colc: MQTT: %s\n" % text)
+            sys.stderr.flush()
+
         def note(self, text):
-            # one line on stderr per distinct problem, so a loop does not flood it
+            # a problem is said once, so that a loop does not flood stderr
             if text not in self.said:
                 self.said.add(text)
-                sys.stderr.write("colc: MQTT: %s\n" % text)
-                sys.stderr.flush()
+                self.say(text)
+
+        def broker(self):
+            return "%s:%d" % (MQTT_HOST, MQTT_PORT)
 
         def make_client(self):
             try:
@@ -122,21 +191,70 @@
             client.on_message = self.on_message
             return client
 
-        def on_connect(self, client, userdata, flags, reason, *rest):
-            if int(getattr(reason, "value", reason)) != 0:
-                self.note("the broker refused the connection (%s)" % reason)
+        def service(self):
+            """One step of the connection, then the network traffic; never blocks
+            for long (a TCP connect at most paho's 5 s, when the host is silent)."""
+            if not MQTT_HOST:
+                self.note("no broker configured: set COLC_MQTT_HOST or build with "
+                          "-D MQTT_HOST=...")
                 return
-            self.connected = True
-            self.backoff = 1.0
-            self.said = set()
+            if self.client is None:
+                self.client = self.make_client()
+            now = perf_counter()
+            if self.state == self.WAITING and now >= self.retry_at:
+                self.attempt()
+            elif self.state == self.CONNECTING and now >= self.deadline:
+                self.fail("no answer from the broker %s within %d s"
+                          % (self.broker(), MQTT_CONNECT_TIMEOUT_S))
+            elif self.state == self.CONNECTED and now - self.connected_at >= self.STEADY_S:
+                self.failures = 0
+            self.poll()
+
+        def attempt(self):
+            self.state = self.CONNECTING
+            self.deadline = perf_counter() + MQTT_CONNECT_TIMEOUT_S
+            try:
+                self.client.connect(MQTT_HOST, MQTT_PORT, 30)
+            except (OSError, ValueError) as exc:
+                self.fail("cannot reach the broker %s (%s)" % (self.broker(), exc))
+
+        def fail(self, why):
+            """End an attempt or a connection, and wait before the next attempt."""
+            self.state = self.WAITING
+            wait = min(2.0 ** min(self.failures, 16), MQTT_MAX_BACKOFF_S) * uniform(1.0, 1.1)
+            self.failures += 1
+            self.retry_at = perf_counter() + wait
+            self.say("%s; retrying in %.1f s" % (why, wait))
+            try:
+                self.client.disconnect()      # closes the attempt's socket, if any
+            except Exception:
+                pass
+
+        def on_connect(self, client, userdata, flags, reason, *rest):
+            if self.state != self.CONNECTING:
+                return
+            if int(getattr(reason, "value", reason)) != 0:
+                why = self.REFUSALS.get(reason, reason) if isinstance(reason, int) else reason
+                self.fail("the broker %s refused the connection: %s"
+                          % (self.broker(), str(why).lower()))
+                return
+            self.state = self.CONNECTED
+            self.connected_at = perf_counter()
             for topic in self.topics:
                 client.subscribe(topic)
+            kept = len(self.outbox)
             while self.outbox:
                 client.publish(*self.outbox.popleft())
+            self.say("connected to %s (subscribed to %d topics, sent %d kept messages)"
+                     % (self.broker(), len(self.topics), kept))
 
         def on_disconnect(self, client, userdata, *rest):
-            self.connected = False
-            self.retry_at = monotonic() + self.backoff
+            # in WAITING this is the end of an attempt that already failed
+            if self.state == self.CONNECTED:
+                self.fail("lost the broker %s" % self.broker())
+            elif self.state == self.CONNECTING:
+                self.fail("the broker %s closed the connection without answering"
+                          % self.broker())
 
         def on_message(self, client, userdata, message):
             if not any(mqtt.topic_matches_sub(t, message.topic) for t in self.topics):
@@ -147,36 +265,56 @@
                 return
             self.queue.append(message.payload.decode("utf-8", "replace"))
 
-        def service(self):
-            """Connect when not connected (with backoff), then handle network traffic."""
-            if not MQTT_HOST:
-                self.note("no broker configured: set COLC_MQTT_HOST or build with "
-                          "-D MQTT_HOST=...")
-                return
-            if self.client is None:
-                self.client = self.make_client()
-            if not self.connected and monotonic() >= self.retry_at:
-                try:
-                    self.client.connect(MQTT_HOST, MQTT_PORT, 30)
-                except (OSError, ValueError) as exc:
-                    self.retry_at = monotonic() + self.backoff
-                    self.note("broker %s:%d unreachable (%s); retrying every %d s at most"
-                              % (MQTT_HOST, MQTT_PORT, exc, MQTT_MAX_BACKOFF_S))
-                    self.backoff = min(self.backoff * 2, MQTT_MAX_BACKOFF_S)
-                    return
-            self.poll()
-
         def poll(self):
             if self.client is not None:
                 self.client.loop(0)
 
+        @staticmethod
+        def topic_problem(topic, wildcards):
+            """Why the broker would refuse topic (a subscription filter when
+            wildcards is true) and drop the robot for it; None when it is fine.
+            The rules of commonlang/mqtt_topics.py, which colc check applies to
+            constant topics, plus mosquitto's 200 levels."""
+            if not topic:
+                return "it is empty"
+            for ch in topic:
+                code = ord(ch)
+                if 0xD800 <= code <= 0xDFFF:
+                    return "it holds a lone surrogate (\\u%04x), which is not UTF-8" % code
+                if code < 0x20 or 0x7F <= code <= 0x9F:
+                    return "it holds a control character (\\u%04x)" % code
+                if 0xFDD0 <= code <= 0xFDEF or (code & 0xFFFF) in (0xFFFE, 0xFFFF):
+                    return "it holds a Unicode non-character (\\u%04x)" % code
+            if len(topic.encode("utf-8")) > 65535:
+                return "it is longer than MQTT's 65535 bytes"
+            levels = topic.split("/")
+            if len(levels) > 200:
+                return "it has more than 200 levels"
+            for index, level in enumerate(levels):
+                if not wildcards and ("#" in level or "+" in level):
+                    return "it holds a wildcard (wildcards are for subscriptions only)"
+                if "#" in level and (level != "#" or index != len(levels) - 1):
+                    return "'#' must be a whole level, and the last one (as in 'a/#')"
+                if "+" in level and level != "+":
+                    return "'+' must be a whole level (as in 'a/+/b')"
+            return None
+
         def subscribe(self, topic):
-            if topic not in self.topics:
-                self.topics.append(topic)
-                if self.connected:
-                    self.client.subscribe(topic)
+            if topic in self.topics:
+                return
+            problem = self.topic_problem(topic, True)
+            if problem:
+                self.note("ignored Subscribe(%r): %s" % (topic, problem))
+                return
+            self.topics.append(topic)
+            if self.connected:
+                self.client.subscribe(topic)
 
         def publish(self, topic, message):
+            problem = self.topic_problem(topic, False)
+            if problem:
+                self.note("ignored Publish(%r, ...): %s" % (topic, problem))
+                return
             if not self.connected:
                 self.outbox.append((topic, message))
                 return
@@ -294,15 +432,20 @@
     <doc>Stand still, motors braked, for time milliseconds.</doc>
     <param name="time" type="int"/>
     <body><![CDATA[
-      tank().off(brake=True)
-      sleep(time / 1000.0)
+      end = monotonic() + time / 1000.0
+      if time > 0:
+          tank().off(brake=True)
+          wait_until(end)
     ]]></body>
   </metamethod>
 
   <metamethod name="Delay">
     <doc>Wait time milliseconds, leaving the motors as they are.</doc>
     <param name="time" type="int"/>
-    <body>sleep(time / 1000.0)</body>
+    <body><![CDATA[
+      if time > 0:
+          sleep(time / 1000.0)
+    ]]></body>
   </metamethod>
 
   <metamethod name="StartConnection">
@@ -312,13 +455,13 @@
 
   <metamethod name="Subscribe">
     <doc>Receive the messages published on topic (MQTT wildcards allowed); subscribing twice is harmless.</doc>
-    <param name="topic" type="string"/>
+    <param name="topic" type="string" role="mqtt-filter"/>
     <body>mqtt_link().subscribe(topic)</body>
   </metamethod>
 
   <metamethod name="Publish">
     <doc>Publish message on topic (kept until the connection is up when it is not).</doc>
-    <param name="topic" type="string"/>
+    <param name="topic" type="string" role="mqtt-topic"/>
     <param name="message" type="string"/>
     <body>mqtt_link().publish(topic, message)</body>
   </metamethod>

@@ -18,7 +18,8 @@
   <assign name="MQTT_TOPIC_LIMIT">31</assign>
   <assign name="MQTT_QUEUE_LIMIT">4</assign>
   <assign name="MQTT_PAYLOAD_LIMIT">32</assign>
-  <assign name="MQTT_LINE_LIMIT">96</assign>
+  <!-- the longest protocol line the board takes, marker and checksum included -->
+  <assign name="MQTT_LINE_LIMIT">108</assign>
   <!-- how long the board waits for the bridge to answer a poll -->
   <assign name="MQTT_ANSWER_MS">50</assign>
   <!-- servo calibration: 1500 us stops a wheel, +/-200 us is full speed -->

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # generated from Patrol.commonlang by colc 0.1.0 for (LegoMindstormsEV3, EV3_1) -- do not edit
-from time import sleep
+from time import monotonic, sleep
 from ev3dev2.motor import MoveTank, SpeedPercent
 from ev3dev2.sensor.lego import TouchSensor, UltrasonicSensor
 
@@ -17,6 +17,7 @@ SEEING_DISTANCE_CM = 20
 MQTT_QUEUE_LIMIT = 32
 MQTT_PAYLOAD_LIMIT = 1024
 MQTT_MAX_BACKOFF_S = 30
+MQTT_CONNECT_TIMEOUT_S = 5
 
 # Robot kind LegoMindstormsEV3
 # Devices, opened on first use; sensor values as of the last ReadSensors().
@@ -50,10 +51,40 @@ def sensor(kind, port):
     return _devices[port]
 
 
+def wait_until(deadline):
+    """Sleep until monotonic() reaches deadline (at once when it has)."""
+    left = deadline - monotonic()
+    if left > 0:
+        sleep(left)
+
+
+# The shortest times tank().on() and tank().off() have taken (None: not yet).
+_on_s = _off_s = None
+
+
 def drive(left_percent, right_percent, ms):
-    tank().on(SpeedPercent(left_percent), SpeedPercent(right_percent))
-    sleep(ms / 1000.0)
-    tank().off()
+    # The call lasts ms from its start (LANGUAGE.md section 8). Starting and
+    # stopping the motors take time too (a few sysfs writes each), so it sleeps
+    # only what is left of ms after tank().on(), less what tank().off() takes
+    # (the first time: what on() took). A drive too short to start and stop
+    # the motors in leaves them stopped and only waits.
+    global _on_s, _off_s
+    end = monotonic() + ms / 1000.0
+    if ms <= 0:
+        return
+    motors = tank()
+    if _off_s is not None and ms / 1000.0 < _on_s + _off_s:
+        wait_until(end)
+        return
+    starting = monotonic()
+    motors.on(SpeedPercent(left_percent), SpeedPercent(right_percent))
+    took = monotonic() - starting
+    _on_s = took if _on_s is None else min(_on_s, took)
+    wait_until(end - (_on_s if _off_s is None else _off_s))
+    stopping = monotonic()
+    motors.off()
+    took = monotonic() - stopping
+    _off_s = took if _off_s is None else min(_off_s, took)
 
 
 def turn_time(degrees):

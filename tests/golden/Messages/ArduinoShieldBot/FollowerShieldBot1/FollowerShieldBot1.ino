@@ -23,7 +23,7 @@ const int32_t MQTT_TOPICS = 4;
 const int32_t MQTT_TOPIC_LIMIT = 31;
 const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
-const int32_t MQTT_LINE_LIMIT = 96;
+const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
@@ -40,25 +40,72 @@ void LightOn();
 void LightOff();
 
 #line 31 "<colc-library>/ArduinoShieldBot.xml"
-// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
-// one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
-// frame (measured with micros(): delayMicroseconds is exact only to 16383 us).
-void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
-    for (int32_t elapsed = 0; elapsed < ms; elapsed += 20) {
-        uint16_t frameStart = micros();
-        digitalWrite(LEFT_SERVO_PIN, HIGH);
-        delayMicroseconds(leftUs);
-        digitalWrite(LEFT_SERVO_PIN, LOW);
-        digitalWrite(RIGHT_SERVO_PIN, HIGH);
-        delayMicroseconds(rightUs);
-        digitalWrite(RIGHT_SERVO_PIN, LOW);
-        while ((uint16_t)((uint16_t)micros() - frameStart) < 20000) {
+// One pulse to each servo, both at once, so that the pair takes only as long as
+// its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
+// counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
+// the pulse.
+void servoPulses(uint16_t leftUs, uint16_t rightUs) {
+    bool leftHigh = true, rightHigh = true;
+    uint32_t rise = micros();
+    digitalWrite(LEFT_SERVO_PIN, HIGH);
+    digitalWrite(RIGHT_SERVO_PIN, HIGH);
+    while (leftHigh || rightHigh) {
+        uint32_t high = micros() - rise;
+        if (leftHigh && high >= leftUs) {
+            digitalWrite(LEFT_SERVO_PIN, LOW);
+            leftHigh = false;
+        }
+        if (rightHigh && high >= rightUs) {
+            digitalWrite(RIGHT_SERVO_PIN, LOW);
+            rightHigh = false;
         }
     }
 }
-#line 60 "FollowerShieldBot1.ino"
 
-#line 50 "<colc-library>/ArduinoShieldBot.xml"
+// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
+// counted from the call: it returns ms after it started, whatever servo frames
+// that spans (LANGUAGE.md section 8). A servo keeps the speed of its last pulse
+// until the next one, which it wants about every 20 ms: a pulse pair goes out at
+// once when the widths change and then every 20 ms, across calls too (a loop of
+// short drives keeps the servos' 20 ms frame), and a drive that ends between two
+// pulses just returns, its last frame cut short. A pair that would not end before
+// the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
+// leaves the wheels as they were. Times are differences of micros(), right
+// across its wrap every 71 minutes (a longer drive is counted a minute at a
+// time, and millis() tells a last pulse that old from a recent one).
+void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
+    static uint32_t pulsedUs, pulsedMs;           // when the last pair started
+    static uint16_t pulsedLeft, pulsedRight;      // its widths (0: none yet)
+    uint32_t start = micros();
+    uint32_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    while (ms > 0) {
+        int32_t part = ms < 60000 ? ms : 60000;
+        ms -= part;
+        uint32_t partUs = (uint32_t)part * 1000;
+        for (;;) {
+            uint32_t now = micros();
+            uint32_t done = now - start;
+            if (done >= partUs) {
+                break;
+            }
+            bool same = leftUs == pulsedLeft && rightUs == pulsedRight &&
+                        millis() - pulsedMs < 1000;
+            uint32_t since = now - pulsedUs;
+            if ((!same || since >= 20000) && partUs - done >= pairUs) {
+                // on the 20 ms grid of the pulses before, unless a frame was missed
+                pulsedUs = same && since < 40000 ? pulsedUs + 20000 : now;
+                pulsedMs = millis();
+                pulsedLeft = leftUs;
+                pulsedRight = rightUs;
+                servoPulses(leftUs, rightUs);
+            }
+        }
+        start += partUs;
+    }
+}
+#line 107 "FollowerShieldBot1.ino"
+
+#line 97 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -67,57 +114,115 @@ void serialStart() {
         started = true;
     }
 }
-#line 71 "FollowerShieldBot1.ino"
+#line 118 "FollowerShieldBot1.ino"
 
-#line 61 "<colc-library>/ArduinoShieldBot.xml"
+#line 108 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
-// one message at a time ("@mqtt poll") and reads the answer at once, so no
-// more than one line is ever in flight: the Uno's serial input buffer holds
-// only 64 bytes while a metamethod like MoveForward blocks. Buffers are
-// fixed: the Uno has 2 KB of RAM. Lines that do not start with "@mqtt " are
-// not for the board; the bridge shows the board's own (Log) as its output.
+// one message at a time ("poll") and reads the answer at once, so no more than
+// one line is ever in flight: the Uno's serial input buffer holds only 64
+// bytes while a metamethod like MoveForward blocks. Buffers are fixed: the Uno
+// has 2 KB of RAM. Every protocol line is "@mqtt BODY *LLCCCC": it starts at
+// the '@' (which no field holds: it is escaped) and ends with the length and
+// the CRC-16 of BODY, so a stray byte can neither merge into a line nor
+// change one unnoticed. What is not a protocol line is not for the board; the
+// bridge shows the board's own lines (Log) as its output.
 char bridgeTopics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
 uint8_t bridgeTopicCount = 0;
 char bridgeQueue[MQTT_QUEUE_LIMIT][MQTT_PAYLOAD_LIMIT + 1];
 uint8_t bridgeQueued = 0;
 char bridgeLine[MQTT_LINE_LIMIT + 1];
 uint8_t bridgeLineLength = 0;
+bool bridgeInLine = false;      // between an '@' and the end of its line
 bool bridgeOverflow = false;
 bool bridgeUp = false;          // the bridge answers and has a broker
-bool bridgeAnswering = false;   // the bridge answered the last poll
+bool bridgeAnswering = false;   // the bridge answered one of the last polls
+uint8_t bridgeMissed = 0;       // polls in a row without an answer
+uint16_t bridgeEpoch = 0;       // of the bridge's last "up"; every poll echoes it
+uint8_t bridgeTaken = 0;        // number of the last message taken; polls echo it
 uint32_t bridgePolledAt = 0;
+uint16_t bridgeCrc;             // of the line being sent
+uint8_t bridgeSent;             // bytes of its BODY so far
 
-// '\\', newline and CR are escaped everywhere, a space also in topics (it ends the field).
-void bridgeWriteEscaped(const char *text, bool topic) {
+// CRC-16/CCITT-FALSE: polynomial 0x1021, starting from 0xFFFF.
+uint16_t bridgeCrcAdd(uint16_t crc, char c) {
+    crc ^= (uint16_t)(uint8_t)c << 8;
+    for (uint8_t bit = 0; bit < 8; bit++) {
+        crc = (crc & 0x8000) ? (uint16_t)((crc << 1) ^ 0x1021) : (uint16_t)(crc << 1);
+    }
+    return crc;
+}
+
+void bridgePut(char c) {
+    bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
+    bridgeSent++;
+    Serial.write(c);
+}
+
+void bridgePutHex(uint16_t value, int8_t digits) {
+    for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
+        Serial.write("0123456789ABCDEF"[(value >> shift) & 0xF]);
+    }
+}
+
+void bridgePutText(const char *text) {
+    while (*text) {
+        bridgePut(*text++);
+    }
+}
+
+void bridgePutNumber(uint16_t n) {
+    char digits[6];
+    uint8_t at = sizeof digits - 1;
+    digits[at] = '\0';
+    do {
+        digits[--at] = (char)('0' + n % 10);
+        n /= 10;
+    } while (n);
+    bridgePut(' ');
+    bridgePutText(digits + at);
+}
+
+// '\\', newline, CR and '@' are escaped everywhere, a space also in topics (it ends the field).
+void bridgePutEscaped(const char *text, bool topic) {
     for (; *text; text++) {
         char c = *text;
-        if (c == '\\') {
-            Serial.print(F("\\\\"));
-        } else if (c == '\n') {
-            Serial.print(F("\\n"));
-        } else if (c == '\r') {
-            Serial.print(F("\\r"));
-        } else if (c == ' ' && topic) {
-            Serial.print(F("\\s"));
+        char code = c == '\\' ? '\\' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '@' ? 'a'
+                  : (c == ' ' && topic) ? 's' : 0;
+        if (code) {
+            bridgePut('\\');
+            bridgePut(code);
         } else {
-            Serial.write(c);
+            bridgePut(c);
         }
     }
 }
 
-void bridgeSend(const __FlashStringHelper *verb, const char *topic, const char *payload) {
+void bridgeBegin(const char *verb) {
     Serial.print(F("@mqtt "));
-    Serial.print(verb);
+    bridgeCrc = 0xFFFF;
+    bridgeSent = 0;
+    bridgePutText(verb);
+}
+
+void bridgeEnd() {
+    Serial.print(F(" *"));
+    bridgePutHex(bridgeSent, 2);
+    bridgePutHex(bridgeCrc, 4);
+    Serial.write('\n');
+}
+
+void bridgeSend(const char *verb, const char *topic, const char *payload) {
+    bridgeBegin(verb);
     if (topic) {
-        Serial.write(' ');
-        bridgeWriteEscaped(topic, true);
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
     }
     if (payload) {
-        Serial.write(' ');
-        bridgeWriteEscaped(payload, false);
+        bridgePut(' ');
+        bridgePutEscaped(payload, false);
     }
-    Serial.write('\n');
+    bridgeEnd();
 }
 
 // Undo the escapes in place; false for a malformed field.
@@ -137,6 +242,8 @@ bool bridgeUnescape(char *text) {
             *out++ = '\r';
         } else if (*in == 's') {
             *out++ = ' ';
+        } else if (*in == 'a') {
+            *out++ = '@';
         } else {
             return false;
         }
@@ -190,28 +297,68 @@ void bridgeEnqueue(const char *payload) {
 
 void bridgeSubscribeAll() {
     for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-        bridgeSend(F("sub"), bridgeTopics[i], 0);
+        bridgeSend("sub", bridgeTopics[i], 0);
     }
 }
 
-// One answer of the bridge: "up" (fresh: send the subscriptions again),
-// "idle", "down" (no broker) or "msg TOPIC PAYLOAD".
-void bridgeHandle(char *line) {
-    if (strncmp(line, "@mqtt ", 6) != 0) {
-        return;
+// The BODY of a received line ("@mqtt BODY *LLCCCC"), or 0 when its check fails.
+char *bridgeBody(char *line, uint8_t length) {
+    if (length < 6 + 1 + 8 || strncmp(line, "@mqtt ", 6) != 0 || line[length - 8] != ' ' ||
+        line[length - 7] != '*') {
+        return 0;
     }
-    char *verb = line + 6;
+    uint8_t bodyLength = length - 6 - 8;
+    uint16_t crc = 0xFFFF, check = 0;
+    for (uint8_t i = 6; i < length - 8; i++) {
+        crc = bridgeCrcAdd(crc, line[i]);
+    }
+    for (uint8_t i = length - 6; i < length; i++) {
+        char c = line[i];
+        if (c >= '0' && c <= '9') {
+            check = (uint16_t)(check << 4 | (c - '0'));
+        } else if (c >= 'A' && c <= 'F') {
+            check = (uint16_t)(check << 4 | (c - 'A' + 10));
+        } else {
+            return 0;
+        }
+        if (i == length - 5) {       // the two digits of the length
+            if (check != bodyLength) {
+                return 0;
+            }
+            check = 0;
+        }
+    }
+    if (crc != check) {
+        return 0;
+    }
+    line[length - 8] = '\0';
+    return line + 6;
+}
+
+// One answer of the bridge: "up EPOCH" (fresh: send the subscriptions again),
+// "idle", "down" (no broker) or "msg NUMBER TOPIC PAYLOAD" (sent again until a
+// poll says it was taken, so a repeated NUMBER is a message the board has).
+void bridgeHandle(char *body) {
     bridgeAnswering = true;
-    if (strcmp(verb, "up") == 0) {
+    bridgeMissed = 0;
+    if (strncmp(body, "up ", 3) == 0) {
         bridgeUp = true;
+        bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
+        bridgeTaken = 0;
         bridgeSubscribeAll();
-    } else if (strcmp(verb, "idle") == 0) {
+    } else if (strcmp(body, "idle") == 0) {
         bridgeUp = true;
-    } else if (strcmp(verb, "down") == 0) {
+    } else if (strcmp(body, "down") == 0) {
         bridgeUp = false;
-    } else if (strncmp(verb, "msg ", 4) == 0) {
+    } else if (strncmp(body, "msg ", 4) == 0) {
         bridgeUp = true;
-        char *topic = verb + 4;
+        char *topic;
+        uint8_t number = (uint8_t)strtoul(body + 4, &topic, 10);
+        if (number == bridgeTaken || *topic != ' ') {
+            return;
+        }
+        bridgeTaken = number;
+        topic++;
         char *payload = strchr(topic, ' ');
         if (!payload) {
             return;
@@ -223,27 +370,31 @@ void bridgeHandle(char *line) {
     }
 }
 
-// Read what has arrived; true once a whole line was handled.
+// Read what has arrived; true once a whole line was handled. A line starts at
+// an '@': what came before it was noise.
 bool bridgeRead() {
     while (Serial.available() > 0) {
         char c = Serial.read();
-        if (c == '\n') {
-            bool complete = !bridgeOverflow;
-            if (complete) {
-                bridgeLine[bridgeLineLength] = '\0';
-                bridgeHandle(bridgeLine);
-            }
-            bridgeLineLength = 0;
+        if (c == '@') {
+            bridgeInLine = true;
             bridgeOverflow = false;
-            if (complete) {
+            bridgeLineLength = 0;
+        }
+        if (!bridgeInLine || c == '\r') {
+            continue;
+        }
+        if (c == '\n') {
+            bridgeInLine = false;
+            bridgeLine[bridgeLineLength] = '\0';
+            char *body = bridgeOverflow ? 0 : bridgeBody(bridgeLine, bridgeLineLength);
+            if (body) {
+                bridgeHandle(body);
                 return true;
             }
-        } else if (c != '\r') {
-            if (bridgeLineLength < MQTT_LINE_LIMIT) {
-                bridgeLine[bridgeLineLength++] = c;
-            } else {
-                bridgeOverflow = true;  // too long for the board: the line is dropped
-            }
+        } else if (bridgeLineLength < MQTT_LINE_LIMIT) {
+            bridgeLine[bridgeLineLength++] = c;
+        } else {
+            bridgeOverflow = true;  // too long for the board: the line is dropped
         }
     }
     return false;
@@ -252,31 +403,39 @@ bool bridgeRead() {
 // Ask the bridge for its state and one message, and wait briefly for the answer.
 void bridgePoll() {
     bridgePolledAt = millis();
-    Serial.print(F("@mqtt poll\n"));
+    bridgeBegin("poll");
+    bridgePutNumber(bridgeEpoch);
+    bridgePutNumber(bridgeTaken);
+    bridgePutNumber(bridgeTopicCount);
+    bridgeEnd();
     while (millis() - bridgePolledAt < MQTT_ANSWER_MS) {
         if (bridgeRead()) {
             return;
         }
     }
-    bridgeAnswering = false;    // no bridge listening: poll again only now and then
-    bridgeUp = false;
+    // one lost answer is noise; three in a row, no bridge listening: poll again
+    // only now and then
+    if (bridgeMissed < 3 && ++bridgeMissed == 3) {
+        bridgeAnswering = false;
+        bridgeUp = false;
+    }
 }
-#line 265 "FollowerShieldBot1.ino"
+#line 424 "FollowerShieldBot1.ino"
 
 // Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 381 "<colc-library>/ArduinoShieldBot.xml"
+#line 544 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
     if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
         bridgePoll();
     }
-#line 275 "FollowerShieldBot1.ino"
+#line 434 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 393 "<colc-library>/ArduinoShieldBot.xml"
+#line 556 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -291,22 +450,22 @@ void Subscribe(String topic) {
     }
     strcpy(bridgeTopics[bridgeTopicCount++], topic.c_str());
     if (bridgeUp) {
-        bridgeSend(F("sub"), topic.c_str(), 0);
+        bridgeSend("sub", topic.c_str(), 0);
     }
-#line 297 "FollowerShieldBot1.ino"
+#line 456 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 417 "<colc-library>/ArduinoShieldBot.xml"
+#line 580 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    bridgeSend(F("pub"), topic.c_str(), message.c_str());
-#line 305 "FollowerShieldBot1.ino"
+    bridgeSend("pub", topic.c_str(), message.c_str());
+#line 464 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 426 "<colc-library>/ArduinoShieldBot.xml"
+#line 589 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -315,44 +474,46 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 319 "FollowerShieldBot1.ino"
+#line 478 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 329 "<colc-library>/ArduinoShieldBot.xml"
+#line 488 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 326 "FollowerShieldBot1.ino"
+#line 485 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 347 "<colc-library>/ArduinoShieldBot.xml"
+#line 506 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 333 "FollowerShieldBot1.ino"
+#line 492 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 359 "<colc-library>/ArduinoShieldBot.xml"
-    delay(time);
-#line 340 "FollowerShieldBot1.ino"
+#line 519 "<colc-library>/ArduinoShieldBot.xml"
+    if (time > 0) {
+        delay(time);
+    }
+#line 501 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 365 "<colc-library>/ArduinoShieldBot.xml"
+#line 528 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 348 "FollowerShieldBot1.ino"
+#line 509 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 373 "<colc-library>/ArduinoShieldBot.xml"
+#line 536 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 356 "FollowerShieldBot1.ino"
+#line 517 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -361,7 +522,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 365 "FollowerShieldBot1.ino"
+#line 526 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

@@ -23,7 +23,7 @@ const int32_t MQTT_TOPICS = 4;
 const int32_t MQTT_TOPIC_LIMIT = 31;
 const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
-const int32_t MQTT_LINE_LIMIT = 96;
+const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
@@ -40,32 +40,79 @@ bool zigzag(int32_t legs, int32_t legTime);
 int32_t turnFor(int32_t leg);
 
 #line 31 "<colc-library>/ArduinoShieldBot.xml"
-// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
-// one 20 ms servo frame at a time: a pulse to each servo, then the rest of the
-// frame (measured with micros(): delayMicroseconds is exact only to 16383 us).
-void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
-    for (int32_t elapsed = 0; elapsed < ms; elapsed += 20) {
-        uint16_t frameStart = micros();
-        digitalWrite(LEFT_SERVO_PIN, HIGH);
-        delayMicroseconds(leftUs);
-        digitalWrite(LEFT_SERVO_PIN, LOW);
-        digitalWrite(RIGHT_SERVO_PIN, HIGH);
-        delayMicroseconds(rightUs);
-        digitalWrite(RIGHT_SERVO_PIN, LOW);
-        while ((uint16_t)((uint16_t)micros() - frameStart) < 20000) {
+// One pulse to each servo, both at once, so that the pair takes only as long as
+// its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
+// counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
+// the pulse.
+void servoPulses(uint16_t leftUs, uint16_t rightUs) {
+    bool leftHigh = true, rightHigh = true;
+    uint32_t rise = micros();
+    digitalWrite(LEFT_SERVO_PIN, HIGH);
+    digitalWrite(RIGHT_SERVO_PIN, HIGH);
+    while (leftHigh || rightHigh) {
+        uint32_t high = micros() - rise;
+        if (leftHigh && high >= leftUs) {
+            digitalWrite(LEFT_SERVO_PIN, LOW);
+            leftHigh = false;
+        }
+        if (rightHigh && high >= rightUs) {
+            digitalWrite(RIGHT_SERVO_PIN, LOW);
+            rightHigh = false;
         }
     }
 }
-#line 60 "PatrolShieldBot1.ino"
 
-#line 255 "<colc-library>/ArduinoShieldBot.xml"
+// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
+// counted from the call: it returns ms after it started, whatever servo frames
+// that spans (LANGUAGE.md section 8). A servo keeps the speed of its last pulse
+// until the next one, which it wants about every 20 ms: a pulse pair goes out at
+// once when the widths change and then every 20 ms, across calls too (a loop of
+// short drives keeps the servos' 20 ms frame), and a drive that ends between two
+// pulses just returns, its last frame cut short. A pair that would not end before
+// the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
+// leaves the wheels as they were. Times are differences of micros(), right
+// across its wrap every 71 minutes (a longer drive is counted a minute at a
+// time, and millis() tells a last pulse that old from a recent one).
+void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
+    static uint32_t pulsedUs, pulsedMs;           // when the last pair started
+    static uint16_t pulsedLeft, pulsedRight;      // its widths (0: none yet)
+    uint32_t start = micros();
+    uint32_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    while (ms > 0) {
+        int32_t part = ms < 60000 ? ms : 60000;
+        ms -= part;
+        uint32_t partUs = (uint32_t)part * 1000;
+        for (;;) {
+            uint32_t now = micros();
+            uint32_t done = now - start;
+            if (done >= partUs) {
+                break;
+            }
+            bool same = leftUs == pulsedLeft && rightUs == pulsedRight &&
+                        millis() - pulsedMs < 1000;
+            uint32_t since = now - pulsedUs;
+            if ((!same || since >= 20000) && partUs - done >= pairUs) {
+                // on the 20 ms grid of the pulses before, unless a frame was missed
+                pulsedUs = same && since < 40000 ? pulsedUs + 20000 : now;
+                pulsedMs = millis();
+                pulsedLeft = leftUs;
+                pulsedRight = rightUs;
+                servoPulses(leftUs, rightUs);
+            }
+        }
+        start += partUs;
+    }
+}
+#line 107 "PatrolShieldBot1.ino"
+
+#line 414 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 67 "PatrolShieldBot1.ino"
+#line 114 "PatrolShieldBot1.ino"
 
-#line 262 "<colc-library>/ArduinoShieldBot.xml"
+#line 421 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -76,56 +123,56 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 80 "PatrolShieldBot1.ino"
+#line 127 "PatrolShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 276 "<colc-library>/ArduinoShieldBot.xml"
+#line 435 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 86 "PatrolShieldBot1.ino"
+#line 133 "PatrolShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 281 "<colc-library>/ArduinoShieldBot.xml"
+#line 440 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 93 "PatrolShieldBot1.ino"
+#line 140 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 302 "<colc-library>/ArduinoShieldBot.xml"
+#line 461 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 101 "PatrolShieldBot1.ino"
+#line 148 "PatrolShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 329 "<colc-library>/ArduinoShieldBot.xml"
+#line 488 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 108 "PatrolShieldBot1.ino"
+#line 155 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 335 "<colc-library>/ArduinoShieldBot.xml"
+#line 494 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 115 "PatrolShieldBot1.ino"
+#line 162 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 341 "<colc-library>/ArduinoShieldBot.xml"
+#line 500 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 122 "PatrolShieldBot1.ino"
+#line 169 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 347 "<colc-library>/ArduinoShieldBot.xml"
+#line 506 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 129 "PatrolShieldBot1.ino"
+#line 176 "PatrolShieldBot1.ino"
 }
 
 // Script Patrol
@@ -137,7 +184,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 141 "PatrolShieldBot1.ino"
+#line 188 "PatrolShieldBot1.ino"
 }
 
 void loop() {
