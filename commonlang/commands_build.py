@@ -6,7 +6,7 @@ from pathlib import Path
 
 from commonlang.cli import UsageError
 from commonlang.parameters import parse_define
-from commonlang.pipeline import build, compile_file
+from commonlang.pipeline import compile_file, write_outputs
 
 
 def _common(parser):
@@ -70,15 +70,21 @@ def add_compile_options(parser):
                         help="a folder of Arduino libraries (may be repeated)")
 
 
-def build_programs(args, console, compile_firmware=False):
-    """Run `colc build` for args; returns (CompileResult, {output path: FirmwareResult})."""
-    result = build(args.script, args.output, config_paths=args.config_path,
-                   strict=args.strict, console=console, only=args.target,
-                   defines=_defines(args),
-                   # sketches that get compiled map every statement back to its
-                   # .commonlang line, so gcc's messages point at the script
-                   line_directives="all" if compile_firmware else "native")
+def build_programs(args, console, compile_firmware=False, before_writing=None):
+    """Run `colc build` for args; returns (CompileResult, {output path: FirmwareResult}).
+
+    `before_writing(result)`, when given, runs after the compile and before any file
+    is written: the place for a command's checks of what was compiled."""
+    result = compile_file(args.script, config_paths=args.config_path,
+                          strict=args.strict, console=console, only=args.target,
+                          defines=_defines(args),
+                          # sketches that get compiled map every statement back to its
+                          # .commonlang line, so gcc's messages point at the script
+                          line_directives="all" if compile_firmware else "native")
     console.diagnostics(result.diagnostics)
+    if before_writing is not None:
+        before_writing(result)
+    write_outputs(result, args.output)
     for output in result.outputs:
         console.info(f"colc: wrote {Path(args.output) / output.path}")
     firmware = {}

@@ -38,7 +38,7 @@ def _target_choices(script):
 
 
 def run_flash(args, console):
-    from commonlang.firmware import deploy_ev3, flash
+    from commonlang.firmware import check_deploy, deploy_ev3, flash
 
     if args.target is None:
         choices = _target_choices(args.script)
@@ -46,11 +46,23 @@ def run_flash(args, console):
             raise UsageError(f"say which robot to flash with --target (one of: "
                              f"{', '.join(choices)})")
         args.target = choices[0]
-    result, firmware = build_programs(args, console, compile_firmware=True)
-    if len(result.outputs) != 1:
-        names = ", ".join(f"{o.script}/{o.config}" for o in result.outputs)
-        raise UsageError(f"--target {args.target} names {len(result.outputs)} programs: "
-                         f"choose one of {names}")
+
+    def check_before_writing(result):
+        """Every check that can fail before anything is written."""
+        if len(result.outputs) != 1:
+            names = ", ".join(f"{o.script}/{o.config}" for o in result.outputs)
+            raise UsageError(f"--target {args.target} names {len(result.outputs)} programs: "
+                             f"choose one of {names}")
+        output = result.outputs[0]
+        if output.target.language != "cpp":
+            if not args.host:
+                raise UsageError(f"{output.config} is an EV3: give the brick with --host")
+            # the host, user and folder are usable, and ssh/scp are installed
+            check_deploy(Path(args.output) / output.path, args.host, user=args.user,
+                         remote_dir=args.remote_dir)
+
+    result, firmware = build_programs(args, console, compile_firmware=True,
+                                      before_writing=check_before_writing)
     output = result.outputs[0]
     path = Path(args.output) / output.path
     if output.target.language == "cpp":
@@ -59,8 +71,6 @@ def run_flash(args, console):
                      arduino_dir=args.arduino_dir)
         console.info(f"colc: flashed {built.hex.name} to {done.port}")
     else:
-        if not args.host:
-            raise UsageError(f"{output.config} is an EV3: give the brick with --host")
         deployed = deploy_ev3(path, args.host, user=args.user, run=args.run,
                               remote_dir=args.remote_dir)
         console.info(f"colc: copied {path.name} to {args.user}@{args.host}:"

@@ -50,6 +50,9 @@ def register(sub):
                    help="also look for robot kind/configuration XML files in DIR")
     p.add_argument("-q", "--quiet", action="store_true",
                    help="print only the summary lines, not the events")
+    p.add_argument("--show-protocol", action="store_true",
+                   help="also print the lines a robot sends to colc bridge (mqtt events: "
+                        "the Shield-Bot's polls, subscriptions and publications)")
     p.add_argument("-v", "--verbose", action="store_true",
                    help="say which robot files are used")
     p.set_defaults(func=run_sim)
@@ -88,8 +91,9 @@ def run_sim(args, console):
                      f"{sim_run.wall_s:.2f} s ({sim_run.realtime_factor():.1f}x real time), "
                      f"{len(sim_run.calls)} metamethod calls, ended by {sim_run.end.name}")
         if not (args.quiet or args.compare):
+            shown = _SHOWN + ("mqtt",) if args.show_protocol else _SHOWN
             for event in sim_run.events:
-                if event.source in _SHOWN:
+                if event.source in shown:
                     console.info("  " + event.line())
     if args.trace:
         _write_trace(Path(args.trace), runs, ready, format_trace)

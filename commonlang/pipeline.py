@@ -26,7 +26,7 @@ from commonlang.lower import lower
 from commonlang.parameters import check_defines
 from commonlang.parser import parse
 from commonlang.robot_files import search_path
-from commonlang.robot_lookup import check_signatures, resolve
+from commonlang.robot_lookup import check_parameter_roles, check_signatures, resolve
 from commonlang.source import read_source
 
 
@@ -136,6 +136,7 @@ def check_source(source, config_paths=(), console=None, environ=None) -> FrontEn
     folders = search_path(source.path, config_paths, environ)
     robots = resolve(program, folders, reporter, targets.available(), console)
     check_signatures(program, robots, reporter)
+    check_parameter_roles(program, robots, reporter)
     return FrontEnd(program, checked, robots, folders, reporter)
 
 
@@ -190,6 +191,12 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
 def build(path, output_dir="build", **options) -> CompileResult:
     """Compile and write every program under output_dir (all or nothing)."""
     result = compile_file(path, **options)
+    write_outputs(result, output_dir)
+    return result
+
+
+def write_outputs(result: CompileResult, output_dir="build"):
+    """The emit step: write a compile's programs under output_dir (all or nothing)."""
     out = Path(output_dir)
     if out.exists() and not out.is_dir():
         raise CompileError([Diagnostic(Severity.ERROR,
@@ -198,4 +205,3 @@ def build(path, output_dir="build", **options) -> CompileResult:
     files = {out / o.path: o.text for o in result.outputs}
     executable = {out / o.path for o in result.outputs if o.target.executable}
     write_files(files, executable)
-    return result

@@ -18,7 +18,7 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.resources import data_dir
 from commonlang.robots import (Constant, Helper, Import, MetamethodImpl, NativeCode,
-                               Parameter, RobotConfiguration, RobotKind)
+                               Parameter, ParamRole, RobotConfiguration, RobotKind)
 
 
 def search_path(script_path, config_paths=(), environ=None):
@@ -163,10 +163,13 @@ def read_kind(path: Path, expected_name: str) -> RobotKind:
             kind.helpers.append(Helper(element.get("name"), _native(element, path)))
         elif tag == "metamethod":
             params = [(p.get("type"), p.get("name")) for p in element.findall("param")]
+            roles = {index: ParamRole(p.get("role"), p.get("max-length"), str(path),
+                                      p.sourceline)
+                     for index, p in enumerate(element.findall("param")) if p.get("role")}
             kind.metamethods[element.get("name")] = MetamethodImpl(
                 element.get("name"), element.get("returns", "void"), params,
                 _native(element.find("body"), path), _doc(element), str(path),
-                element.sourceline)
+                element.sourceline, roles)
     return kind
 
 

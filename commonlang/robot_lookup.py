@@ -3,12 +3,18 @@
 For each `(Kind, Config)` pair: find and read both files (robot_files.py), check
 that the configuration belongs to that kind and that the kind's target exists;
 then check that every metamethod the kind implements with a name from
-metamethodscollection has the declared signature.
+metamethodscollection has the declared signature, and that every constant
+argument whose <param> has a role (an MQTT topic) is one the robot can use.
 """
 
 from __future__ import annotations
 
+import dataclasses
+
+from commonlang import syntax as s
+from commonlang.constants import ConstantError, NotConstant, evaluate
 from commonlang.diagnostics import CompileError
+from commonlang.mqtt_topics import byte_length, filter_problem, topic_problem
 from commonlang.robot_files import find, read_configuration, read_kind
 from commonlang.robots import Robot
 
@@ -108,3 +114,98 @@ def check_signatures(program, robots, reporter):
                     f"metamethodscollection declares '{decl.signature}'",
                     program.file, decl.line, decl.name_col, len(decl.name),
                     notes=[f"the implementation is at {impl.file}:{impl.line}"])
+
+
+# role -> (what the argument must be, the check of its text)
+_ROLE_CHECKS = {
+    "mqtt-filter": ("a valid MQTT topic filter", filter_problem),
+    "mqtt-topic": ("a topic that can be published to", topic_problem),
+}
+
+
+def check_parameter_roles(program, robots, reporter):
+    """A constant argument of a metamethod whose <param> has a role must suit it on
+    every robot its script targets: a valid filter, a topic without wildcards, no
+    longer than the robot's max-length. Arguments computed at run time are the
+    robot's to check. Each problem is reported once, at the argument."""
+    reported = set()
+
+    def report(message, file, line, col=0, length=1, notes=()):
+        key = (file, line, col, message)
+        if key not in reported:
+            reported.add(key)
+            reporter.error(message, file, line, col, length, notes=notes)
+
+    for script in program.scripts:
+        pairs = dict.fromkeys((p.kind, p.config) for p in script.targets)
+        targeted = [robots[pair] for pair in pairs if pair in robots]
+        calls = [c for m in script.methods for c in _calls(m.body)
+                 if isinstance(c.callee, s.MetamethodDecl)]
+        for robot in targeted:
+            for call in calls:
+                impl = robot.kind.metamethods.get(call.name)
+                if impl is None or len(call.args) != len(impl.params):
+                    continue
+                for index, role in sorted(impl.roles.items()):
+                    _check_argument(program.file, call.args[index], role, robot, report)
+
+
+def _check_argument(file, arg, role, robot, report):
+    try:
+        value = evaluate(arg)
+    except (NotConstant, ConstantError):
+        return                    # computed at run time: the robot checks it
+    if not isinstance(value, str) or role.role not in _ROLE_CHECKS:
+        return
+    length = getattr(arg, "length", 1)
+    wanted, problem_of = _ROLE_CHECKS[role.role]
+    problem = problem_of(value)
+    if problem:
+        report(f"{_shown(value)} is not {wanted}: {problem}", file, arg.line, arg.col, length)
+        return
+    limit = _limit(role, robot, report)
+    if limit is not None and byte_length(value) > limit:
+        note = f"{role.file}:{role.line} limits this argument to {role.max_length}"
+        robot_name = f"robot kind '{robot.kind.name}'"
+        if not role.max_length.isdigit():      # the configuration's constant
+            note += f", which {robot.config.file} assigns {limit}"
+            robot_name = f"robot '{robot.config.name}'"
+        report(f"topic {_shown(value)} is {byte_length(value)} bytes, longer than {robot_name} "
+               f"takes ({limit} bytes)", file, arg.line, arg.col, length, notes=[note])
+
+
+def _shown(text, limit=40):
+    """A topic quoted for a message: shortened, control characters escaped."""
+    shown = text if len(text) <= limit else text[:limit - 3] + "..."
+    return "'" + "".join(ch if ch.isprintable() else f"\\u{ord(ch):04x}" for ch in shown) + "'"
+
+
+def _limit(role, robot, report):
+    """The max-length of a role on one robot, in bytes (None: no limit)."""
+    if role.max_length is None:
+        return None
+    if role.max_length.isdigit():
+        return int(role.max_length)
+    for constant in robot.config.constants:
+        if constant.name == role.max_length and constant.type == "int":
+            return constant.value
+    report(f"max-length names '{role.max_length}', but robot configuration "
+           f"'{robot.config.name}' assigns no int constant of that name", role.file, role.line,
+           notes=[f"see {robot.config.file}"])
+    return None
+
+
+def _calls(node):
+    """Every call in a statement or expression tree, outermost first."""
+    if isinstance(node, list):
+        for item in node:
+            yield from _calls(item)
+        return
+    if isinstance(node, s.Call):
+        yield node
+    if isinstance(node, s.Node):
+        for f in dataclasses.fields(node):
+            if f.name not in ("callee", "symbol", "type"):
+                value = getattr(node, f.name)
+                if isinstance(value, (s.Node, list)):
+                    yield from _calls(value)

@@ -36,6 +36,19 @@ class Import:
         return self.alias or self.module.split(".")[0]
 
 
+@dataclass(frozen=True)
+class ParamRole:
+    """What a metamethod argument means (a `role` on its <param>), so that a
+    constant argument can be checked at compile time: 'mqtt-filter' or
+    'mqtt-topic', with the most bytes the robot takes (a number, or the name of an
+    int constant of the configuration), or None for no limit of its own."""
+
+    role: str
+    max_length: Optional[str]
+    file: str
+    line: int
+
+
 @dataclass
 class MetamethodImpl:
     """A robot kind's implementation of one metamethod."""
@@ -47,6 +60,7 @@ class MetamethodImpl:
     doc: str
     file: str
     line: int
+    roles: dict = field(default_factory=dict)     # parameter index -> ParamRole
 
     @property
     def signature(self):

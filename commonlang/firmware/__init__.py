@@ -12,9 +12,11 @@ Every failure is a `commonlang.diagnostics.CompileError`; nothing here prints.
 from commonlang.firmware.avr_compile import FirmwareResult, compile_sketch
 from commonlang.firmware.avrdude import FlashResult, avrdude_command, flash
 from commonlang.firmware.boards import BoardProfile, board_names, board_profile
-from commonlang.firmware.ev3_deploy import DeployResult, deploy_commands, deploy_ev3
+from commonlang.firmware.ev3_deploy import (DeployResult, check_deploy, deploy_commands,
+                                             deploy_ev3)
 from commonlang.firmware.ports import SerialPort, choose_port, serial_ports
 
 __all__ = ["BoardProfile", "DeployResult", "FirmwareResult", "FlashResult", "SerialPort",
            "avrdude_command", "board_names", "board_profile", "choose_port",
-           "compile_sketch", "deploy_commands", "deploy_ev3", "flash", "serial_ports"]
+           "check_deploy", "compile_sketch", "deploy_commands", "deploy_ev3", "flash",
+           "serial_ports"]

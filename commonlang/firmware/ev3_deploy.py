@@ -7,6 +7,8 @@ character set instead of being quoted: scp (SFTP mode) and the remote shell woul
 each read quoting differently, and an argument that starts with '-' would be taken
 as an option. Copying and chmod have a timeout; running does not, because a robot
 program runs until it is stopped, and its output goes straight to the user's terminal.
+When copying or chmod fails, ssh's own words say why (ssh_failures.py): the error
+names the cause, with a hint.
 """
 
 from __future__ import annotations
@@ -18,12 +20,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from commonlang.firmware.errors import firmware_error
+from commonlang.firmware.ssh_failures import explain, telling_lines
 from commonlang.firmware.toolchain import find_tools
 
 DEFAULT_USER = "robot"                 # ev3dev's default account
 DEFAULT_REMOTE_DIR = "/home/robot"
 DEFAULT_TIMEOUT = 60.0
-_SSH_OPTIONS = ("-o", "ConnectTimeout=10")
+CONNECT_TIMEOUT = 10                   # seconds for TCP and ssh's first exchange
 
 _HOST = re.compile(r"^[A-Za-z0-9][A-Za-z0-9.:%-]*$")
 _USER = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9._-]*$")
@@ -57,7 +60,8 @@ def _check(value, pattern, what):
 
 
 def deploy_commands(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOTE_DIR,
-                    run=False, ssh="ssh", scp="scp") -> DeployPlan:
+                    run=False, ssh="ssh", scp="scp",
+                    connect_timeout=CONNECT_TIMEOUT) -> DeployPlan:
     """The scp/ssh command lines that copy `program_path` to `user@host:remote_dir`,
     make it executable and, with `run`, start it there."""
     _check(host, _HOST, "host name")
@@ -71,39 +75,59 @@ def deploy_commands(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_RE
     destination = f"{user}@{host}"
     # scp needs an IPv6 address in brackets to tell it from the ':path' part.
     scp_host = f"[{host}]" if ":" in host else host
-    copy = (scp, "-q", *_SSH_OPTIONS, str(program_path), f"{user}@{scp_host}:{remote_path}")
-    chmod = (ssh, *_SSH_OPTIONS, destination, "chmod", "+x", remote_path)
+    options = ("-o", f"ConnectTimeout={connect_timeout:g}")
+    # no -q: ssh's messages are how a failure gets its cause (scp shows no progress
+    # meter when its output is not a terminal)
+    copy = (scp, *options, str(program_path), f"{user}@{scp_host}:{remote_path}")
+    chmod = (ssh, *options, destination, "chmod", "+x", remote_path)
     # -t: a terminal on the brick, so Ctrl-C here stops the program there.
-    start = (ssh, "-t", *_SSH_OPTIONS, destination, remote_path) if run else None
+    start = (ssh, "-t", *options, destination, remote_path) if run else None
     return DeployPlan(copy, chmod, start, remote_path)
 
 
-def _run_captured(argv, timeout, what):
+def _run_captured(argv, timeout, what, host, user, remote_path):
     try:
-        result = subprocess.run(list(argv), check=False, capture_output=True, text=True, errors="replace",
-                                timeout=timeout)
+        result = subprocess.run(list(argv), check=False, capture_output=True, text=True,
+                                errors="replace", timeout=timeout)
     except subprocess.TimeoutExpired:
         raise firmware_error(f"{what}: no answer within {timeout:g} s")
     except OSError as exc:
         raise firmware_error(f"{what}: cannot run {argv[0]}: {exc.strerror}")
     if result.returncode != 0:
-        notes = [line for line in (result.stderr + result.stdout).splitlines() if line.strip()]
-        raise firmware_error(f"{what} failed (exit status {result.returncode})",
-                             notes=notes[-10:])
+        output = result.stderr + result.stdout
+        failure = explain(output, host, user, remote_path)
+        if failure is None:
+            raise firmware_error(f"{what} failed (exit status {result.returncode})",
+                                 notes=telling_lines(output))
+        raise firmware_error(f"{what} failed: {failure.cause}",
+                             notes=[failure.hint] + telling_lines(output, 3))
+
+
+def check_deploy(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOTE_DIR):
+    """Raise CompileError now if a deployment of `program_path` (which need not exist
+    yet) could not even start: an unusable host, user or folder, no ssh/scp."""
+    deploy_commands(program_path, host, user, remote_dir)
+    find_tools("ssh", "scp")
 
 
 def deploy_ev3(program_path, host, user=DEFAULT_USER, run=False,
-               remote_dir=DEFAULT_REMOTE_DIR, timeout=DEFAULT_TIMEOUT) -> DeployResult:
+               remote_dir=DEFAULT_REMOTE_DIR, timeout=DEFAULT_TIMEOUT,
+               connect_timeout=CONNECT_TIMEOUT) -> DeployResult:
     """Copy the program to the brick at `host`, make it executable and, with `run`,
-    run it there (its output on this terminal). Raises CompileError on failure."""
+    run it there (its output on this terminal). Raises CompileError on failure, with
+    its cause when ssh told it."""
     program = Path(program_path).expanduser()
     if not program.is_file():
         raise firmware_error(f"no program '{program_path}' to deploy")
     tools = find_tools("ssh", "scp")
-    plan = deploy_commands(program, host, user, remote_dir, run, tools["ssh"], tools["scp"])
+    plan = deploy_commands(program, host, user, remote_dir, run, tools["ssh"], tools["scp"],
+                           connect_timeout)
     where = f"{user}@{host}"
-    _run_captured(plan.copy, timeout, f"copying {program.name} to {where}:{plan.remote_path}")
-    _run_captured(plan.chmod, timeout, f"making {plan.remote_path} executable on {where}")
+    context = (host, user, plan.remote_path)
+    _run_captured(plan.copy, timeout, f"copying {program.name} to {where}:{plan.remote_path}",
+                  *context)
+    _run_captured(plan.chmod, timeout, f"making {plan.remote_path} executable on {where}",
+                  *context)
     if plan.run is None:
         return DeployResult(plan.remote_path, False, None)
     try:

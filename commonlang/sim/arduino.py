@@ -14,8 +14,9 @@ from commonlang.firmware.errors import firmware_error
 from commonlang.sim.avr import run_firmware
 from commonlang.sim.drive_model import PULSE_HOLD_MS, servo_speeds
 from commonlang.sim.pin_map import read_pin_map
+from commonlang.mqtt_line import PREFIX, unframe
 from commonlang.sim.trace import (ChannelError, Event, channel_events, decode_channel,
-                                  output_event, value_text)
+                                  output_event, string_literal, value_text)
 
 # simavr runs a little over 2x real time here at worst; anything far slower is stuck
 _MIN_SPEED = 0.2
@@ -88,15 +89,25 @@ def _serial_lines(uart, cycles_per_ms):
         if start is None:
             start = cycle
         if byte == 10:
-            text = buffer.decode("utf-8", errors="replace").rstrip("\r")
-            events.append(output_event(start / cycles_per_ms, text))
+            events.append(_line_event(start / cycles_per_ms, bytes(buffer)))
             buffer, start = bytearray(), None
         else:
             buffer.append(byte)
     if buffer:
-        text = buffer.decode("utf-8", errors="replace").rstrip("\r")
-        events.append(output_event(start / cycles_per_ms, text))
+        events.append(_line_event(start / cycles_per_ms, bytes(buffer)))
     return events
+
+
+def _line_event(t_ms, raw):
+    """A line of protocol for `colc bridge` (docs/mqtt.md) is `mqtt VERB "fields"`,
+    not program output: the sketch polls the bridge on every loop."""
+    if PREFIX.encode() in raw:
+        body, problem = unframe(raw.rstrip(b"\r"))
+        if body is None:
+            return Event(t_ms, "mqtt", problem, string_literal(raw.decode("utf-8", "replace")))
+        verb, _, fields = body.partition(" ")
+        return Event(t_ms, "mqtt", verb, string_literal(fields))
+    return output_event(t_ms, raw.decode("utf-8", errors="replace").rstrip("\r"))
 
 
 def servo_pulses(pin_changes, port, bit, cycles_per_ms):

@@ -51,13 +51,39 @@ static volatile int time_is_up;
 
 /*
  * The serial line's other end: a `colc bridge` that has no broker. A board that
- * talks MQTT through the bridge (docs/mqtt.md) polls with "@mqtt poll"; the answer
- * "@mqtt down" comes back at once, as from a bridge on a real USB line, so the
- * board's loop is not held up waiting for a bridge that is not there.
+ * talks MQTT through the bridge (docs/mqtt.md) polls with "@mqtt poll ... *CCCC";
+ * the answer "@mqtt down *CCCC" comes back at once, as from a bridge on a real USB
+ * line, so the board's loop is not held up waiting for a bridge that is not there.
+ * A protocol line starts at its '@' and ends with the length and the
+ * CRC-16/CCITT-FALSE of the text between "@mqtt " and " *", in hex.
  */
 static char uart_line[128];
 static int uart_line_len;
 static const char *reply;          /* bytes still to send to the firmware */
+static char down_line[32];         /* "@mqtt down *LLCCCC\n" */
+
+static unsigned crc16(const char *text, int length)
+{
+	unsigned crc = 0xFFFF;
+	for (int i = 0; i < length; i++) {
+		crc ^= (unsigned)(unsigned char)text[i] << 8;
+		for (int bit = 0; bit < 8; bit++)
+			crc = (crc & 0x8000 ? (crc << 1) ^ 0x1021 : crc << 1) & 0xFFFF;
+	}
+	return crc;
+}
+
+/* A whole, intact "@mqtt poll ..." line (without its newline)? */
+static int is_poll(const char *line, int length)
+{
+	char check[7];
+	if (length < 6 + 4 + 8 || strncmp(line, "@mqtt poll", 10) != 0 ||
+	    strncmp(line + length - 8, " *", 2) != 0)
+		return 0;
+	snprintf(check, sizeof check, "%02X%04X", (length - 14) & 0xFF,
+	         crc16(line + 6, length - 14));
+	return memcmp(check, line + length - 6, 6) == 0;
+}
 static avr_irq_t *uart_in;
 static int uart_ready = 1;
 
@@ -78,10 +104,11 @@ static void on_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
 	avr_t *avr = param;
 	char c = (char)(value & 0xff);
 	printf("U %llu %u\n", (unsigned long long)avr->cycle, value & 0xff);
+	if (c == '@')
+		uart_line_len = 0;         /* a protocol line starts here */
 	if (c == '\n') {
-		uart_line[uart_line_len] = '\0';
-		if (strcmp(uart_line, "@mqtt poll") == 0 && uart_in && (!reply || !*reply)) {
-			reply = "@mqtt down\n";
+		if (is_poll(uart_line, uart_line_len) && uart_in && (!reply || !*reply)) {
+			reply = down_line;
 			avr_cycle_timer_register(avr, 1400, send_reply, NULL);
 		}
 		uart_line_len = 0;
@@ -191,6 +218,7 @@ int main(int argc, char **argv)
 	}
 	avr_init(avr);
 	avr_load_firmware(avr, &firmware);
+	snprintf(down_line, sizeof down_line, "@mqtt down *04%04X\n", crc16("down", 4));
 	avr->sleep = no_sleep;
 	/* simavr re-checks a low INTn pin on every cycle while its sense control is
 	 * "low level" (the reset default), even with the interrupt disabled: an output

@@ -15,7 +15,7 @@ apart from what it prints, so that no printed text can pass for a call:
 
 Sources: `input` (a scenario input changed), `meta` (a metamethod call), `absent` (a
 call to a metamethod the robot lacks: LANGUAGE.md §5), `out` (a line the program
-printed), `pin` (an Arduino pin the firmware changed), `servo` (a new servo pulse
+printed), `mqtt` (a protocol line between a Shield-Bot and `colc bridge`), `pin` (an Arduino pin the firmware changed), `servo` (a new servo pulse
 width), `motor` (an EV3 motor attribute written, or its speed changed), `end` (why
 the run stopped: time, exit, done, fault ...).
 

@@ -10,7 +10,7 @@ from commonlang.firmware import deploy_commands, deploy_ev3
 
 def test_commands_copy_chmod_and_run():
     plan = deploy_commands("/build/MyScriptEV3_1.py", "ev3dev.local", run=True)
-    assert plan.copy == ("scp", "-q", "-o", "ConnectTimeout=10", "/build/MyScriptEV3_1.py",
+    assert plan.copy == ("scp", "-o", "ConnectTimeout=10", "/build/MyScriptEV3_1.py",
                          "robot@ev3dev.local:/home/robot/MyScriptEV3_1.py")
     assert plan.chmod == ("ssh", "-o", "ConnectTimeout=10", "robot@ev3dev.local",
                           "chmod", "+x", "/home/robot/MyScriptEV3_1.py")
@@ -45,7 +45,7 @@ def test_deploy_runs_scp_then_ssh(tmp_path, stand_in_ssh):
     result = deploy_ev3(program, "192.168.0.5", run=True)
     assert result.remote_path == "/home/robot/Prog.py" and result.ran and result.exit_status == 0
     assert stand_in_ssh.calls("scp") == [
-        ["-q", "-o", "ConnectTimeout=10", str(program), "robot@192.168.0.5:/home/robot/Prog.py"]]
+        ["-o", "ConnectTimeout=10", str(program), "robot@192.168.0.5:/home/robot/Prog.py"]]
     assert stand_in_ssh.calls("ssh") == [
         ["-o", "ConnectTimeout=10", "robot@192.168.0.5", "chmod", "+x", "/home/robot/Prog.py"],
         ["-t", "-o", "ConnectTimeout=10", "robot@192.168.0.5", "/home/robot/Prog.py"]]
@@ -66,10 +66,21 @@ def test_copy_failure_reports_scp_and_stops(tmp_path, stand_in_ssh):
     with pytest.raises(CompileError) as caught:
         deploy_ev3(program, "ev3dev", run=True)
     [error] = caught.value.diagnostics
-    assert error.message == ("copying Prog.py to robot@ev3dev:/home/robot/Prog.py failed "
-                             "(exit status 1)")
-    assert error.notes == ("ssh: connect to host ev3dev port 22: No route to host",)
+    assert error.message == ("copying Prog.py to robot@ev3dev:/home/robot/Prog.py failed: "
+                             "no route to ev3dev")
+    assert error.notes[1:] == ("ssh: connect to host ev3dev port 22: No route to host",)
     assert stand_in_ssh.calls("ssh") == []
+
+
+def test_a_failure_ssh_does_not_explain_keeps_its_exit_status(tmp_path, stand_in_ssh):
+    stand_in_ssh(scp_status=1, scp_stderr="something unheard of")
+    program = tmp_path / "Prog.py"
+    program.write_text("pass\n")
+    with pytest.raises(CompileError) as caught:
+        deploy_ev3(program, "ev3dev")
+    [error] = caught.value.diagnostics
+    assert error.message.endswith("failed (exit status 1)")
+    assert error.notes == ("something unheard of",)
 
 
 def test_unreachable_brick_when_starting(tmp_path, stand_in_ssh):

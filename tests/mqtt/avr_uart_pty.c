@@ -5,12 +5,20 @@
  * pins (digital 12 and 13 = PB4, PB5) is logged as "t_us pin level" to a file.
  *
  *   avr_uart_pty FIRMWARE.elf RUN_MS PIN_LOG      (prints "pty /dev/pts/N" first)
+ *   avr_uart_pty FIRMWARE.elf RUN_MS PIN_LOG NOISE_PER_S SEED LINE_LOG
  *
  * Simulated time is paced to wall time, like a board on the table.
+ *
+ * With NOISE_PER_S, the line is noisy: random bytes (any value, at random times,
+ * NOISE_PER_S a second on average in each direction, from SEED) are inserted into
+ * what the board sends and into what it receives. LINE_LOG then gets the clean
+ * lines of both directions, before the noise, as "t_us > line" (from the board)
+ * and "t_us < line" (to the board), and each noise byte as "t_us ! > NN" / "! < NN".
  */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,8 +37,43 @@ static FILE *pins;
 static int uart_ready = 1;
 static avr_irq_t *uart_in;
 
+static double noise_per_s;           /* 0: a clean line */
+static unsigned long long noise_state = 88172645463325252ULL;
+static FILE *line_log;
+
+/* xorshift64: the same noise for the same seed */
+static unsigned long long noise_next(void) {
+    noise_state ^= noise_state << 13;
+    noise_state ^= noise_state >> 7;
+    noise_state ^= noise_state << 17;
+    return noise_state;
+}
+
+/* the cycle of the next noise byte: exponential gaps, noise_per_s on average */
+static unsigned long long noise_after(unsigned long long cycle) {
+    double u = ((noise_next() >> 11) + 1.0) / 9007199254740993.0;
+    return cycle + (unsigned long long)(-log(u) / noise_per_s * 16000000.0);
+}
+
+/* one direction's clean bytes, logged a line at a time */
+typedef struct { char text[512]; int len; char mark; } line_buffer;
+static line_buffer from_board = {.mark = '>'}, to_board = {.mark = '<'};
+
+static void log_byte(line_buffer *b, unsigned char byte) {
+    if (!line_log)
+        return;
+    if (byte == '\n') {
+        fprintf(line_log, "%llu %c %.*s\n", (unsigned long long)(avr->cycle / 16), b->mark,
+                b->len, b->text);
+        b->len = 0;
+    } else if (b->len < (int)sizeof b->text) {
+        b->text[b->len++] = byte == '\r' ? ' ' : (char)byte;
+    }
+}
+
 static void on_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param) {
     unsigned char byte = (unsigned char)value;
+    log_byte(&from_board, byte);
     if (write(master, &byte, 1) < 0 && errno != EAGAIN) {
         perror("write pty");
     }
@@ -51,9 +94,16 @@ static double wall_ms(void) {
 }
 
 int main(int argc, char **argv) {
-    if (argc != 4) {
-        fprintf(stderr, "usage: %s firmware.elf run_ms pin_log\n", argv[0]);
+    if (argc != 4 && argc != 7) {
+        fprintf(stderr, "usage: %s firmware.elf run_ms pin_log [noise_per_s seed line_log]\n",
+                argv[0]);
         return 2;
+    }
+    if (argc == 7) {
+        noise_per_s = strtod(argv[4], NULL);
+        noise_state ^= strtoull(argv[5], NULL, 10) * 0x9E3779B97F4A7C15ULL;
+        line_log = fopen(argv[6], "w");
+        setvbuf(line_log, NULL, _IOLBF, 0);
     }
     elf_firmware_t firmware;
     memset(&firmware, 0, sizeof firmware);
@@ -103,6 +153,8 @@ int main(int argc, char **argv) {
     double start = wall_ms();
     unsigned char inbox[256];
     int inbox_len = 0, inbox_pos = 0;
+    unsigned long long noise_out_at = noise_per_s > 0 ? noise_after(0) : ~0ULL;
+    unsigned long long noise_in_at = noise_per_s > 0 ? noise_after(0) : ~0ULL;
     while (avr->cycle < run_cycles) {
         for (int i = 0; i < 2000; i++) {
             int state = avr_run(avr);
@@ -116,7 +168,19 @@ int main(int argc, char **argv) {
             inbox_len = got > 0 ? (int)got : 0;
             inbox_pos = 0;
         }
-        if (inbox_pos < inbox_len && uart_ready) {
+        if (avr->cycle >= noise_out_at) {      /* a stray byte towards the bridge */
+            unsigned char byte = (unsigned char)noise_next();
+            if (write(master, &byte, 1) == 1)
+                fprintf(line_log, "%llu ! > %02x\n", (unsigned long long)(avr->cycle / 16), byte);
+            noise_out_at = noise_after(avr->cycle);
+        }
+        if (avr->cycle >= noise_in_at && uart_ready) {   /* and one towards the board */
+            unsigned char byte = (unsigned char)noise_next();
+            avr_raise_irq(uart_in, byte);
+            fprintf(line_log, "%llu ! < %02x\n", (unsigned long long)(avr->cycle / 16), byte);
+            noise_in_at = noise_after(avr->cycle);
+        } else if (inbox_pos < inbox_len && uart_ready) {
+            log_byte(&to_board, inbox[inbox_pos]);
             avr_raise_irq(uart_in, inbox[inbox_pos++]);
         }
         double simulated = avr->cycle / 16000.0;

@@ -6,6 +6,7 @@ avr_uart_pty.c is the test's stand-in for the USB cable of a real board.
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 import time
@@ -22,19 +23,11 @@ sys.path.insert(0, str(ROOT / "tests"))
 from colc_testing import colc_command  # noqa: E402
 
 from commonlang.firmware import compile_sketch  # noqa: E402
-from commonlang.mqtt_bridge import Bridge, BrokerAddress, escape, unescape  # noqa: E402
+from commonlang.mqtt_bridge import Bridge, BrokerAddress, escape, frame, unescape  # noqa: E402
 from commonlang.pipeline import build  # noqa: E402
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
-
-
-@pytest.fixture(scope="module")
-def harness(tmp_path_factory):
-    exe = tmp_path_factory.mktemp("harness") / "avr_uart_pty"
-    result = subprocess.run(["gcc", "-O2", "-o", str(exe), str(HERE / "avr_uart_pty.c"),
-                             "-I/usr/include/simavr", "-lsimavr"], capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
-    return exe
+POLL = re.compile(rb"@mqtt poll (\d+) (\d+) (\d+) \*[0-9A-F]{6}\n")
 
 
 @pytest.fixture(scope="module")
@@ -147,7 +140,7 @@ def test_firmware_receives_turn_right_through_the_bridge_and_its_servos_turn(
         output = bridge.communicate(timeout=10)[0]
         board.stop()
     assert "connected to 127.0.0.1" in output
-    assert "lost the broker; reconnecting" in output
+    assert re.search(r"lost the broker 127\.0\.0\.1:\d+; retrying in 1\.[01] s", output)
     assert "Traceback" not in output
 
 
@@ -155,43 +148,64 @@ def test_board_protocol_escapes_limits_and_unexpected_topics(harness, follower_e
     """The test plays the bridge on the pty itself, to send what a bridge never would."""
     board = Board(harness, follower_elf, tmp_path)
     line = serial.serial_for_url(board.pty, baudrate=115200, timeout=0)
-    received = b""
+    received = everything = b""
 
     def read_for(seconds, until=None):
         """Collect what the board sends for `seconds`, or until `until` arrives
         (then waiting up to 20 s: simavr runs slower than the wall clock on a
         loaded machine)."""
-        nonlocal received
+        nonlocal received, everything
         deadline = time.monotonic() + (20 if until else seconds)
         while time.monotonic() < deadline:
-            received += line.read(1000)
+            data = line.read(1000)
+            received += data
+            everything += data
             if until and until in received:
                 return
             time.sleep(0.02)
 
     def answer(reply, then_expect=None):
-        """Wait for the board's next poll and answer it like a bridge would."""
-        nonlocal received
-        read_for(0, until=b"@mqtt poll\n")
-        assert b"@mqtt poll\n" in received
+        """Wait for the board's next poll and answer it like a bridge would; the
+        poll's fields (epoch, last message taken, topics)."""
+        nonlocal received, everything
+        # answer at once, well within the board's 50 ms (MQTT_ANSWER_MS): a late
+        # answer would be taken by the board's next poll, not this one
+        deadline = time.monotonic() + 20
+        while not POLL.search(received) and time.monotonic() < deadline:
+            data = line.read(1000)
+            received += data
+            everything += data
+            time.sleep(0.001)
+        polls = POLL.findall(received)
+        assert polls, received
         received = b""
         line.write(reply)
         if then_expect:
             read_for(0, until=then_expect)
             assert then_expect in received
+        return tuple(map(int, polls[-1]))
 
     try:
-        answer(b"@mqtt up\n", then_expect=b"@mqtt sub fleet/follower\n")
-        too_long = b"@mqtt msg fleet/follower " + b"x" * 120 + b"\n"
-        answer(too_long)                                    # over the board's line limit
-        answer(b"@mqtt msg other/topic go\n")              # never subscribed
-        answer(b"@mqtt msg fleet/follower go\\q\n")       # malformed escape
-        answer(b"garbage without a prefix\n@mqtt idle\n")
-        answer(b"@mqtt idle\n")
-        assert b"done" not in received
+        assert answer(frame("up 77"), then_expect=frame("sub fleet/follower")) == (0, 0, 1)
+        too_long = frame("msg 3 fleet/follower " + "x" * 120)
+        assert answer(too_long) == (77, 0, 1)               # over the board's line limit
+        assert answer(frame("msg 4 other/topic go")) == (77, 0, 1)    # never subscribed
+        assert answer(frame("msg 5 fleet/follower go\\q")) == (77, 4, 1)  # bad escape
+        damaged = frame("msg 6 fleet/follower go").replace(b"go", b"Go")
+        assert answer(b"noise before \xff" + frame("idle")) == (77, 5, 1)
+        assert answer(damaged) == (77, 5, 1)
+        assert answer(frame("idle")) == (77, 5, 1)          # the damaged one was not taken
+        assert frame("pub fleet/coordinator done") not in everything
         before = board.now_us()
-        answer(b"@mqtt msg fleet/follower go\n", then_expect=b"@mqtt pub fleet/coordinator done\n")
+        # noise with a line start in it, then the line: the board starts over at '@'
+        answer(b"@mq\x07" + frame("msg 6 fleet/follower go"),
+               then_expect=frame("pub fleet/coordinator done"))
         assert len(near(board.pulses(12, before), 1300)) >= 10
+        assert answer(frame("msg 6 fleet/follower go")) == (77, 6, 1)   # a repeat...
+        assert answer(frame("idle")) == (77, 6, 1)
+        assert answer(frame("up 78"), then_expect=frame("sub fleet/follower")) == (77, 6, 1)
+        assert answer(frame("idle")) == (78, 0, 1)          # a fresh bridge: numbers anew
+        assert everything.count(frame("pub fleet/coordinator done")) == 1  # no repeat obeyed
     finally:
         line.close()
         board.stop()
@@ -216,7 +230,7 @@ def test_bridge_with_an_unreachable_broker_keeps_the_board_informed(tmp_path):
         """Stand-in for the board's serial line: records what the bridge sends."""
 
         def __init__(self):
-            self.inbox = b"@mqtt poll\n@mqtt sub a\\sb\n@mqtt pub x y\n"
+            self.inbox = frame("poll 0 0 1") + frame("sub a\\sb") + frame("pub x y")
 
         def read(self, n):
             data, self.inbox = self.inbox, b""
@@ -233,7 +247,7 @@ def test_bridge_with_an_unreachable_broker_keeps_the_board_informed(tmp_path):
                     open_serial=lambda name, baud: FakeSerial())
     for _ in range(20):
         bridge.step(0.01)
-    assert b"@mqtt down\n" in sent and b"@mqtt up\n" not in sent
+    assert frame("down") in sent and not any(b"@mqtt up" in s for s in sent)
     assert bridge.topics == ["a b"]
     assert any("unreachable" in n for n in notes)
     assert list(bridge.outbox) == [("x", "y")]      # kept for when the broker is back
@@ -251,21 +265,21 @@ def test_bridge_drops_what_the_board_cannot_take():
                     open_serial=lambda name, baud: None)
     bridge.serial = type("S", (), {"write": lambda self, d: sent.append(d)})()
     bridge.topics = ["fleet/#"]
-    bridge.broker_up, bridge.fresh = True, False
+    bridge.broker_up, bridge.fresh, bridge.epoch, bridge.next_seq = True, False, 9, 1
     bridge._on_message(None, None, Message("fleet/a", b"x" * 33))
     bridge._on_message(None, None, Message("fleet/a", b"\xff"))
     bridge._on_message(None, None, Message("other/a", b"go"))
     bridge._on_message(None, None, Message("fleet/a b", b"line\none \\ two"))
     assert sent == []                       # nothing until the board polls
-    bridge._board_line("@mqtt poll")
-    bridge._board_line("@mqtt poll")
-    assert sent == [b"@mqtt msg fleet/a\\sb line\\none \\\\ two\n", b"@mqtt idle\n"]
+    bridge._board_line(frame("poll 9 0 0")[:-1])
+    bridge._board_line(frame("poll 9 1 0")[:-1])       # took message 1
+    assert sent == [frame("msg 1 fleet/a\\sb line\\none \\\\ two"), frame("idle")]
     assert any("longer than the board takes" in n for n in notes)
     assert any("not UTF-8" in n for n in notes)
 
 
 def test_escaping_round_trips():
-    for text in ["plain", "a b", "back\\slash", "new\nline", "cr\r", "\\n literal"]:
+    for text in ["plain", "a b", "back\\slash", "new\nline", "cr\r", "\\n literal", "a@b"]:
         assert unescape(escape(text, topic=True)) == text
         assert unescape(escape(text)) == text
     with pytest.raises(ValueError):
