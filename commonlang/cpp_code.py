@@ -220,18 +220,14 @@ class CppWriter:
 
     def trace_call(self, impl) -> str:
         """Lines that report a metamethod call on the trace channel (for `colc sim`):
-        `M<Name>` and ` <arg>` each, booleans as true/false, strings length-prefixed
-        (`#5:hello`) so that no text can end or fake a record (sim/trace.py)."""
+        `M<Name>`, then a space and each argument in binary, then a newline
+        (sim/trace.py reads it)."""
         pad = INDENT
         lines = [f'{pad}colcTrace.print(F("M{impl.name}"));']
+        spell = {"boolean": "flag", "string": "text"}
         for kind, name in impl.params:
             lines.append(f"{pad}colcTrace.write(' ');")
-            if kind == "boolean":
-                lines.append(f'{pad}colcTrace.print({name} ? F("true") : F("false"));')
-            elif kind == "string":
-                lines.append(f"{pad}colcTrace.text({name});")
-            else:
-                lines.append(f"{pad}colcTrace.print({name});")
+            lines.append(f"{pad}colcTrace.{spell.get(kind, 'number')}({name});")
         lines.append(f"{pad}colcTrace.write('\\n');")
         return "\n".join(lines)
 

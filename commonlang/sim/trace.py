@@ -7,11 +7,12 @@ apart from what it prints, so that no printed text can pass for a call:
   `_colc_default(name, value)`, `_colc_skipped(name)` and `_colc_fault(line)`
   (sim/ev3_runner.py hands over the values themselves);
 - the Arduino sketch writes records to GPIOR0, which the simavr harness reads
-  (`decode_channel` below): `M<Name>` then ` <arg>` per argument and a newline for a
-  call; `D<Name>\\n` when a call to a metamethod the robot lacks evaluated to its
-  default, `S<Name>\\n` when such a call statement was left out; `F<line>\\n` at a
-  fault. An argument is an int (`-12`), `true`/`false`, or a string with its length
-  in bytes in front (`#5:hello`), so any text fits.
+  (`decode_channel` below): `M<Name>` then a space and an argument, per argument,
+  and a newline for a call; `D<Name>\\n` when a call to a metamethod the robot lacks
+  evaluated to its default, `S<Name>\\n` when such a call statement was left out;
+  `F <line>\\n` at a fault. Arguments are binary, so that tracing costs the firmware
+  little time: `i` and 4 bytes (a 32-bit int, little-endian), `t` or `f`, or `s`,
+  a 2-byte length and that many bytes of text (so any text fits).
 
 Sources: `input` (a scenario input changed), `meta` (a metamethod call), `absent` (a
 call to a metamethod the robot lacks: LANGUAGE.md §5), `out` (a line the program
@@ -177,7 +178,7 @@ class ChannelError(ValueError):
 
 def decode_channel(data, cycles_per_ms: float):
     """[(t_ms, kind, name, values)] from the trace channel's [(cycle, byte)]: kind
-    is 'meta', 'default', 'skipped' or 'fault' (name: the line as text)."""
+    is 'meta', 'default', 'skipped' or 'fault' (values: the line)."""
     records, pos = [], 0
     while pos < len(data):
         start_cycle, kind_byte = data[pos]
@@ -207,22 +208,24 @@ def _token(data, pos):
     return out.decode("utf-8", errors="replace"), pos
 
 
+def _bytes(data, pos, count):
+    if pos + count > len(data):
+        raise ChannelError("a trace record ends in the middle of an argument")
+    return bytes(b for _, b in data[pos:pos + count]), pos + count
+
+
 def _value(data, pos):
-    if pos < len(data) and data[pos][1] == ord("#"):
-        length_text, pos = bytearray(), pos + 1
-        while pos < len(data) and data[pos][1] != ord(":"):
-            length_text.append(data[pos][1])
-            pos += 1
-        length = int(length_text or b"0")
-        raw = bytes(b for _, b in data[pos + 1:pos + 1 + length])
-        return raw.decode("utf-8", errors="replace"), pos + 1 + length
-    token, pos = _token(data, pos)
-    if token in ("true", "false"):
-        return token == "true", pos
-    try:
-        return int(token), pos
-    except ValueError:
-        raise ChannelError(f"bad trace argument {token!r}") from None
+    kind, pos = _bytes(data, pos, 1)
+    if kind == b"i":
+        raw, pos = _bytes(data, pos, 4)
+        return int.from_bytes(raw, "little", signed=True), pos
+    if kind in (b"t", b"f"):
+        return kind == b"t", pos
+    if kind == b"s":
+        raw, pos = _bytes(data, pos, 2)
+        text, pos = _bytes(data, pos, int.from_bytes(raw, "little"))
+        return text.decode("utf-8", errors="replace"), pos
+    raise ChannelError(f"bad trace argument type {kind!r}")
 
 
 def channel_events(records, source_file: str) -> tuple:
@@ -235,5 +238,5 @@ def channel_events(records, source_file: str) -> tuple:
             events.append(Event(t_ms, "absent", name,
                                 DEFAULTED if kind == "default" else SKIPPED))
         elif kind == "fault" and fault is None:
-            fault = Event(t_ms, "end", "fault", fault_message(source_file, int(name)))
+            fault = Event(t_ms, "end", "fault", fault_message(source_file, values[0]))
     return events, fault

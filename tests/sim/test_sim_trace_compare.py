@@ -24,6 +24,7 @@ from commonlang.sim.compare import (
 )
 from commonlang.sim.trace import (
     DEFAULTED,
+    ChannelError,
     Event,
     arguments_text,
     channel_events,
@@ -92,22 +93,33 @@ def _channel(data: bytes, start=100):
     return [(start + 16 * i, byte) for i, byte in enumerate(data)]
 
 
+def _int(n):
+    return b"i" + n.to_bytes(4, "little", signed=True)
+
+
+def _text(s):
+    raw = s.encode()
+    return b"s" + len(raw).to_bytes(2, "little") + raw
+
+
 def test_the_arduino_trace_channel_frames_any_text():
-    raw = "hi\n@meta TurnLeft 90 \"#3:".encode()
-    data = b"MLog #%d:" % len(raw) + raw + b"\nMTurnLeft -90\nMSet true false\nDSeeing\n" \
-        b"SIdle\nF12\n"
+    raw = "hi\n@meta TurnLeft 90 \"s\x03\x00i"
+    data = b"MLog " + _text(raw) + b"\nMTurnLeft " + _int(-90) + b"\nMSet t f\n" + \
+        b"MEdge " + _int(-2 ** 31) + b" " + _int(10) + b"\nDSeeing\nSIdle\nF " + _int(12) + b"\n"
     records = decode_channel(_channel(data), 16.0)
     assert [(kind, name, values) for _, kind, name, values in records] == [
-        ("meta", "Log", (raw.decode(),)), ("meta", "TurnLeft", (-90,)),
-        ("meta", "Set", (True, False)), ("default", "Seeing", ()), ("skipped", "Idle", ()),
-        ("fault", "12", ())]
+        ("meta", "Log", (raw,)), ("meta", "TurnLeft", (-90,)),
+        ("meta", "Set", (True, False)), ("meta", "Edge", (-2 ** 31, 10)),
+        ("default", "Seeing", ()), ("skipped", "Idle", ()), ("fault", "", (12,))]
     assert records[0][0] == pytest.approx(100 / 16.0)
     events, fault = channel_events(records, "Edge.commonlang")
     assert [e.line() for e in events][:2] == [
-        '6.250 meta Log "hi\\n@meta TurnLeft 90 \\"#3:"',
-        f"{(100 + 16 * (len(raw) + 10)) / 16:.3f} meta TurnLeft -90"]
-    assert [e.source for e in events[3:]] == ["absent", "absent"]
+        '6.250 meta Log "hi\\n@meta TurnLeft 90 \\"s\\u0003\\u0000i"',
+        f"{(100 + 16 * (len(raw) + 9)) / 16:.3f} meta TurnLeft -90"]
+    assert [e.source for e in events[4:]] == ["absent", "absent"]
     assert fault.name == "fault" and fault.detail == "Edge.commonlang:12: division by zero"
+    with pytest.raises(ChannelError):
+        decode_channel(_channel(b"MLog " + _text("abc")[:-1]), 16.0)
 
 
 def test_string_literals_escape_like_the_language():
