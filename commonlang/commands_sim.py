@@ -19,7 +19,7 @@ from pathlib import Path
 from commonlang.cli import UsageError
 
 # what a run prints to stdout; --trace FILE gets every source
-_SHOWN = ("input", "meta", "absent", "out", "end")
+_SHOWN = ("input", "meta", "absent", "out", "fault", "end")
 
 
 def register(sub):
@@ -59,10 +59,9 @@ def register(sub):
 
 
 def run_sim(args, console):
-    from commonlang.sim.compare import (Divergence, ExpectedDivergence, compare_runs,
-                                        describe_tolerance)
     from commonlang.sim.scenario import parse_duration
     from commonlang.sim.simulator import plan, run
+    from commonlang.diagnostics import CompileError
     from commonlang.sim.trace import format_trace
 
     if args.compare and args.target:
@@ -105,8 +104,18 @@ def run_sim(args, console):
                                                 if args.scenario else "")
         plot_runs(runs, args.plot, title)
         console.info(f"colc sim: wrote {args.plot}")
-    if not args.compare:
-        return 0
+    status = _compare(runs, console) if args.compare else 0
+    failures = [d for sim_run in runs for d in sim_run.failure]
+    if failures:           # a program that failed: after its trace, plot and comparison
+        raise CompileError(failures)
+    return status
+
+
+def _compare(runs, console):
+    """Print how each run compares with its script's first; the exit status."""
+    from commonlang.sim.compare import (Divergence, ExpectedDivergence, compare_runs,
+                                        describe_tolerance)
+
     status = 0
     for outcome in compare_runs(runs):
         if isinstance(outcome, ExpectedDivergence):
@@ -119,7 +128,8 @@ def run_sim(args, console):
             console.info(outcome.diff())
         else:
             console.info(f"colc sim: {outcome.reference} and {outcome.other} agree: "
-                         f"{outcome.calls} metamethod calls, times at most "
+                         f"{outcome.calls} metamethod calls"
+                         f"{' and the fault' if outcome.fault else ''}, times at most "
                          f"{outcome.largest_gap_ms:.1f} ms apart ({describe_tolerance()})")
     return status
 

@@ -335,6 +335,13 @@ class Lowering:
         (and INT32_MIN / -1) unless the divisor is a constant that is neither."""
         helper = "c_div" if op == "/" else "c_mod"
         self.runtime.add(helper)
+        if isinstance(right, ir.Default) and right.value == 0:
+            pair = f"({self.robot.kind.name}, {self.robot.config.name})"
+            self.report.warning(
+                f"'{right.metamethod}' evaluates to 0 on {pair}, so this "
+                f"{'division' if op == '/' else 'remainder'} faults there whenever it runs",
+                self.program.file, divisor.line, divisor.col, len(right.metamethod),
+                notes=["division by zero stops the robot (LANGUAGE.md §4)"])
         if not _needs_check(divisor):
             line = 0
         else:

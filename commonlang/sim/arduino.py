@@ -16,7 +16,7 @@ from commonlang.sim.drive_model import PULSE_HOLD_MS, servo_speeds
 from commonlang.sim.pin_map import read_pin_map
 from commonlang.mqtt_line import PREFIX, unframe
 from commonlang.sim.trace import (ChannelError, Event, channel_events, decode_channel,
-                                  output_event, string_literal, value_text)
+                                  end_after, output_event, string_literal, value_text)
 
 # simavr runs a little over 2x real time here at worst; anything far slower is stuck
 _MIN_SPEED = 0.2
@@ -72,9 +72,11 @@ def run_arduino(output, robot, inputs, duration_ms: float):
         events += _pulse_events(pulses, side)
         speeds[side] = servo_speeds(pulses, wheel, robot.servo_full_rpm,
                                     robot.wheel_diameter_mm)
-    events.sort(key=lambda e: e.t_ms)
     if fault is not None:
         events.append(fault)
+    events.sort(key=lambda e: e.t_ms)
+    if fault is not None:
+        events.append(end_after(events, "fault", fault.t_ms, fault.detail))
     else:
         events.append(Event(run.end_cycle / cycles_per_ms, "end", run.end_reason,
                             "" if run.end_reason == "time" else "the firmware stopped"))

@@ -28,6 +28,8 @@ from dataclasses import dataclass
 
 from commonlang.sim.trace import DEFAULTED, MetaCall
 
+FAULT = "fault"          # a fault, compared like a last call (no metamethod is lower-case)
+
 # 2 ms: LANGUAGE.md §8's promise for a duration; 3 ms more for calls that take
 # time of their own on some robots (a Shield-Bot's IR detector reads for 2 ms a
 # side, a poll of colc bridge takes 2 ms of serial time).
@@ -109,8 +111,9 @@ class Agreement:
 
     reference: str
     other: str
-    calls: int
+    calls: int                      # metamethod calls compared
     largest_gap_ms: float
+    fault: bool = False             # both ended by the same fault, compared too
 
 
 def compared_metamethods(runs) -> set:
@@ -124,9 +127,8 @@ def compared_metamethods(runs) -> set:
 def _compared_calls(sim_run, names) -> tuple:
     """The calls of a run that are compared, a fault at its end as the last one."""
     calls = [c for c in sim_run.calls if c.name in names]
-    if sim_run.end.name == "fault":
-        calls.append(MetaCall(sim_run.end.t_ms, "fault", (sim_run.end.detail,),
-                              sim_run.end.detail))
+    calls += [MetaCall(e.t_ms, FAULT, (e.detail,), e.detail)
+              for e in sim_run.events if e.source == "fault"][:1]
     return tuple(calls)
 
 
@@ -181,7 +183,7 @@ def _compare_calls(reference, other, names):
                            f"call {index + 1}: {present.label()} at {present.t_ms:.1f} ms "
                            f"is missing from {missing}")
         if (a.name, a.args) != (b.name, b.args):
-            reason = "fault" if "fault" in (a.name, b.name) else "call"
+            reason = "fault" if FAULT in (a.name, b.name) else "call"
             return diverge(index, reason, f"call {index + 1}: {a.label()} vs {b.label()}")
         if index > 0:
             step_a = a.t_ms - left[index - 1].t_ms
@@ -205,7 +207,9 @@ def _compare_calls(reference, other, names):
                        f"{reference.label} ended by {reference.end.name} at "
                        f"{reference.end.t_ms:.1f} ms, {other.label} by {other.end.name} at "
                        f"{other.end.t_ms:.1f} ms")
-    return Agreement(reference.label, other.label, min(len(left), len(right)), largest)
+    calls = min(len(left), len(right))
+    faulted = bool(calls) and left[calls - 1].name == FAULT
+    return Agreement(reference.label, other.label, calls - faulted, largest, faulted)
 
 
 def compare_runs(runs) -> list:

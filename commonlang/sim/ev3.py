@@ -17,13 +17,22 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.firmware.errors import firmware_error
 from commonlang.sim.drive_model import motor_speeds
 from commonlang.sim.robot_model import raw_value
-from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, fault_message,
-                                  output_event, value_text)
+from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, end_after,
+                                  fault_event, output_event, value_text)
 
 # The virtual clock is far faster than this; a program slower than it is spinning
 # without ever sleeping or touching a device (the clock cannot move then).
 MIN_SPEED = 1.0
 STARTUP_S = 30.0
+
+
+class ProgramFailed(CompileError):
+    """The program itself failed (an exception in a robot file's native code, a
+    recursion too deep for Python): the diagnostics, and what it did until then."""
+
+    def __init__(self, diagnostics, events, speeds):
+        super().__init__(diagnostics)
+        self.events, self.speeds = events, speeds
 
 
 def runner_spec(program_path, robot, inputs, duration_ms: float) -> dict:
@@ -94,22 +103,24 @@ def run_ev3(output, robot, inputs, duration_ms: float):
             events.append(Event(t_ms, "absent", record[2],
                                 DEFAULTED if record[3] == "default" else SKIPPED))
         elif kind == "fault" and fault is None:
-            fault = Event(t_ms, "end", "fault",
-                          fault_message(output.program.source_file, record[2]))
+            fault = fault_event(t_ms, output.program.source_file, record[2])
+            events.append(fault)
         elif kind == "write":
             source = "motor" if record[2] in port_side else "sensor"
             events.append(Event(t_ms, source, record[2], f"{record[3]}={record[4]}"))
         elif kind == "speed" and record[2] in port_side:
             speed_changes[port_side[record[2]]].append((t_ms, record[3]))
     _, end_ms, reason, message, file, line = records[-1]
-    if reason == "error":
-        raise CompileError([Diagnostic(
-            Severity.ERROR, f"the EV3 program stopped at {end_ms:.0f} ms of simulated time: "
-            f"{message}", output.path, line if file else 0,
-            notes=("the line is in the generated program: colc build writes it",))])
     events.sort(key=lambda e: e.t_ms)
-    # a fault ends the run where it happened; the robot halts (exits) after it
-    events.append(fault or Event(end_ms, "end", reason, message))
     speeds = {side: motor_speeds(changes, robot.wheels[side], robot.wheel_diameter_mm)
               for side, changes in speed_changes.items()}
+    if reason == "error":
+        raise ProgramFailed([Diagnostic(
+            Severity.ERROR, f"the EV3 program stopped at {end_ms:.0f} ms of simulated time: "
+            f"{message}", output.path, line if file else 0,
+            notes=("the line is in the generated program: colc build writes it",))],
+            events + [Event(end_ms, "end", "error", message)], speeds)
+    # after a fault the program stops the motors, reports it and exits (halts)
+    events.append(end_after(events, "fault", fault.t_ms, fault.detail) if fault else
+                  Event(end_ms, "end", reason, message))
     return events, speeds

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.pipeline import compile_file
 from commonlang.sim.drive_model import integrate_path
+from commonlang.sim.ev3 import ProgramFailed
 from commonlang.sim.robot_model import SimRobot, bind_inputs, load_robot
 from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
 from commonlang.sim.trace import Event, metamethod_calls
@@ -35,6 +36,7 @@ class SimRun:
     wall_s: float
     start: tuple = (0.0, 0.0, 90.0)
     qualified: bool = False     # the file has several scripts: name the script too
+    failure: list = field(default_factory=list)   # diagnostics: the program failed
     _calls: list | None = field(default=None, repr=False)
 
     @property
@@ -124,13 +126,19 @@ def run(plan_: Plan) -> list:
     qualified = len({output.script for output, _, _ in plan_.targets}) > 1
     for output, robot, inputs in plan_.targets:
         started = time.perf_counter()
-        events, speeds = runners[output.target.name](output, robot, inputs,
-                                                     plan_.duration_ms)
+        failure = []
+        try:
+            events, speeds = runners[output.target.name](output, robot, inputs,
+                                                         plan_.duration_ms)
+        except ProgramFailed as exc:          # keep what it did until it failed
+            events, speeds, failure = exc.events, exc.speeds, exc.diagnostics
         wall = time.perf_counter() - started
-        events = sorted(events[:-1] + _wheel_events(speeds), key=lambda e: e.t_ms) \
-            + events[-1:]
+        end = events[-1]
+        # the drive model's last speed changes may come after the run ended
+        wheels = [e for e in _wheel_events(speeds) if e.t_ms <= end.t_ms]
+        events = sorted(events[:-1] + wheels, key=lambda e: e.t_ms) + [end]
         runs.append(SimRun(output, robot, events, speeds, plan_.duration_ms, wall,
-                           plan_.scenario.start, qualified))
+                           plan_.scenario.start, qualified, failure=failure))
     return runs
 
 

@@ -18,7 +18,8 @@ Sources: `input` (a scenario input changed), `meta` (a metamethod call), `absent
 call to a metamethod the robot lacks: LANGUAGE.md §5), `out` (a line the program
 printed), `mqtt` (a protocol line between a Shield-Bot and `colc bridge`), `pin` (an Arduino pin the firmware changed), `servo` (a new servo pulse
 width), `motor` (an EV3 motor attribute written, or its speed changed), `end` (why
-the run stopped: time, exit, done, fault ...).
+the run stopped: time, exit, done, fault ...; always the last event), `fault` (a
+division by zero, when it ran: the robot then stops, reports it and halts).
 
 In the text form, strings (a call's string arguments, a printed line) are written
 as CommonLang string literals, escapes and all, so every line reads back as the
@@ -74,9 +75,13 @@ def string_literal(text: str) -> str:
     for ch in text:
         if ch in _ESCAPES:
             out.append(_ESCAPES[ch])
-        elif ord(ch) < 0x20 or 0x7F <= ord(ch) < 0xA0 or ch in "\u2028\u2029":
-            # (and the two that str.splitlines() would also end a line at)
-            out.append(f"\\u{ord(ch):04x}")
+        elif not ch.isprintable() and ch != " ":
+            # control and format characters, line and paragraph separators: nothing
+            # invisible, nothing str.splitlines() would end a line at; beyond the
+            # BMP as a UTF-16 pair, as Java's \\u escapes do
+            units = ch.encode("utf-16-be", "surrogatepass")
+            out.extend(f"\\u{int.from_bytes(units[i:i + 2], 'big'):04x}"
+                       for i in range(0, len(units), 2))
         else:
             out.append(ch)
     return '"' + "".join(out) + '"'
@@ -135,7 +140,9 @@ def _unescape(body: str) -> str:
             return chr(int(code[1:], 16))
         return _UNESCAPES.get(code, code)
 
-    return _ESCAPE.sub(one, body)
+    text = _ESCAPE.sub(one, body)
+    # \\u pairs of UTF-16 surrogates stand for one character beyond the BMP
+    return text.encode("utf-16-le", "surrogatepass").decode("utf-16-le", "surrogatepass")
 
 
 def parse_arguments(text: str) -> tuple:
@@ -229,7 +236,7 @@ def _value(data, pos):
 
 
 def channel_events(records, source_file: str) -> tuple:
-    """(events, fault end event or None) for decoded channel records."""
+    """(events, the `fault` event or None) for decoded channel records."""
     events, fault = [], None
     for t_ms, kind, name, values in records:
         if kind == "meta":
@@ -238,5 +245,18 @@ def channel_events(records, source_file: str) -> tuple:
             events.append(Event(t_ms, "absent", name,
                                 DEFAULTED if kind == "default" else SKIPPED))
         elif kind == "fault" and fault is None:
-            fault = Event(t_ms, "end", "fault", fault_message(source_file, values[0]))
+            fault = fault_event(t_ms, source_file, values[0])
     return events, fault
+
+
+def fault_event(t_ms: float, source_file: str, line: int) -> Event:
+    """The `fault` event: when the division by zero ran (the run's `end` follows once
+    the robot has stopped and reported it)."""
+    return Event(t_ms, "fault", "division", fault_message(source_file, line))
+
+
+def end_after(events, reason: str, t_ms: float, detail: str = "") -> Event:
+    """The `end` event of a run: at t_ms, or after its last event if later (a
+    fault's report still goes out after the fault)."""
+    last = max((e.t_ms for e in events), default=t_ms)
+    return Event(max(t_ms, last), "end", reason, detail)

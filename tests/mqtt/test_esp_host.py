@@ -321,7 +321,10 @@ def test_broker_restart_mid_run_reconnects_and_subscribes_again(tmp_path, broker
     fleet.publish(b"TurnRight", topic="fleet/after-restart")
     fleet.wait_for(b"done")
     robot.stop()
-    assert robot.said("colc: MQTT: lost the broker (state -3); next try in 1000 ms") == 1
+    lost = [line for line in robot.out if "lost the broker" in line]
+    assert len(lost) == 1 and re.fullmatch(
+        rf"colc: MQTT: lost the broker 127\.0\.0\.1:{broker.port} \(state -3\); "
+        r"retrying in 1\.[01] s", lost[0])
     assert robot.said("subscribed to 2 topics") == 2
     assert turns(robot.frames()) == [TURN_RIGHT_90, TURN_RIGHT_90]
 
@@ -378,22 +381,28 @@ def test_unreachable_broker_is_retried_with_backoff_while_the_robot_keeps_runnin
     port = broker.port
     broker.stop()
     robot = robots(follower(tmp_path, stand_in, port), tmp_path)
-    until(lambda: robot.said("next try in 30000 ms") >= 2, 10, "backoff at its maximum")
+    at_most = re.compile(r"retrying in 3[0-3]\.\d s")     # 30 s, up to 10 % longer
+    until(lambda: sum(bool(at_most.search(line)) for line in list(robot.out)) >= 2, 10,
+          "backoff at its maximum")
     broker.start()
     until(lambda: robot.said("colc: MQTT: connected to") == 1, 10, "connected once the broker is up")
     fleet = fleets(port)
     fleet.handshake()
     robot.stop()
-    waits = [int(m.group(1)) for line in robot.out
-             if (m := re.search(r"cannot connect to 127\.0\.0\.1:\d+ \(state -2\); "
-                                r"next try in (\d+) ms", line))]
-    assert waits[:6] == [1000, 2000, 4000, 8000, 16000, 30000]
-    assert set(waits[6:]) == {30000}
+    # 1, 2, 4, 8, 16, 30, 30 ... s, each up to 10 % longer at random (said to 0.1 s)
+    waits = [int(m.group(1)) * 1000 + int(m.group(2)) * 100 for line in robot.out
+             if (m := re.search(r"cannot reach the broker 127\.0\.0\.1:\d+ \(state -2\); "
+                                r"retrying in (\d+)\.(\d) s", line))]
+    bases = [1000, 2000, 4000, 8000, 16000] + [30000] * (len(waits) - 5)
+    assert len(waits) >= 7
+    for wait, base in zip(waits, bases):
+        assert base <= wait <= base * 1.1
+    assert any(wait > base for wait, base in zip(waits, bases))    # the random part
     attempts = [int(m.group(1)) for line in robot.err
                 if (m := re.search(r"t=(\d+) ms PubSubClient\.connect", line))]
     assert len(attempts) == len(waits) + 1
     for gap, wait in zip((b - a for a, b in pairwise(attempts)), waits):
-        assert wait <= gap < wait + 200     # one attempt per interval, and on time
+        assert wait <= gap < wait + 300     # one attempt per interval, and on time
     # the loop never stalled: a servo frame every 20 ms, connection attempts or not
     rises = robot.rises(LEFT_SERVO)
     assert rises[-1] - rises[0] > sum(waits)

@@ -3,6 +3,7 @@ against the real python-ev3dev2 on a fake sysfs (tests/fixtures/fake_ev3_sysfs.p
 
 from __future__ import annotations
 
+import re
 import sys
 import time
 from pathlib import Path
@@ -128,7 +129,9 @@ def test_unreachable_broker_keeps_the_loop_running_and_connects_later(
         program.loop()        # must neither raise nor block
     assert not connected(program)
     err = capsys.readouterr().err
-    assert err.count(f"colc: MQTT: broker 127.0.0.1:{port} unreachable") == 1
+    # one attempt so far (the next one waits about a second): one line
+    assert err.count(f"colc: MQTT: cannot reach the broker 127.0.0.1:{port}") == 1
+    assert re.search(r"\(\[Errno 111\] Connection refused\); retrying in 1\.[01] s\n$", err)
     broker.start()
     until(lambda: connected(program), program.loop, seconds=10)
 

@@ -117,7 +117,7 @@ def test_the_arduino_trace_channel_frames_any_text():
         '6.250 meta Log "hi\\n@meta TurnLeft 90 \\"s\\u0003\\u0000i"',
         f"{(100 + 16 * (len(raw) + 9)) / 16:.3f} meta TurnLeft -90"]
     assert [e.source for e in events[4:]] == ["absent", "absent"]
-    assert fault.name == "fault" and fault.detail == "Edge.commonlang:12: division by zero"
+    assert (fault.source, fault.detail) == ("fault", "Edge.commonlang:12: division by zero")
     with pytest.raises(ChannelError):
         decode_channel(_channel(b"MLog " + _text("abc")[:-1]), 16.0)
 
@@ -148,7 +148,9 @@ class FakeRun:
     def events(self):
         calls = [Event(t, "meta", *(text.split(" ", 1) + [""])[:2]) for t, text in self.lines]
         absent = [Event(t, "absent", name, DEFAULTED) for t, name in self.defaults]
-        return sorted(calls + absent, key=lambda e: e.t_ms) + [self.end]
+        fault = [Event(self.end_ms, "fault", "division", self.end.detail)] \
+            if self.fault_line else []
+        return sorted(calls + absent + fault, key=lambda e: e.t_ms) + [self.end]
 
     @property
     def calls(self):
@@ -268,7 +270,7 @@ def test_faults_are_compared_like_calls():
     a = FakeRun("a", LOOP[:3], end_ms=101.5, fault_line=7)
     same = FakeRun("b", shifted(LOOP[:3], 0.5), end_ms=102.0, fault_line=7)
     agreed = compare_pair(a, same, names)
-    assert isinstance(agreed, Agreement) and agreed.calls == 4        # the fault counts
+    assert isinstance(agreed, Agreement) and (agreed.calls, agreed.fault) == (3, True)
     other_line = compare_pair(a, FakeRun("b", LOOP[:3], end_ms=101.5, fault_line=8), names)
     assert (other_line.reason, other_line.index) == ("fault", 3)
     assert "X.commonlang:7" in other_line.summary and "X.commonlang:8" in other_line.summary

@@ -52,6 +52,12 @@ void delayMicroseconds(unsigned int us);
 uint32_t millis();
 uint32_t micros();
 void yield();
+// The core's random numbers (the ESP8266 reads its hardware generator unless
+// randomSeed() was called); here seeded from the process id and the clock, or
+// from COLC_HOST_RANDOM_SEED when set.
+long random(long howbig);
+long random(long howsmall, long howbig);
+void randomSeed(unsigned long seed);
 
 class String {
 public:

@@ -89,6 +89,7 @@ boolean PubSubClient::connect(const char *id, const char *user, const char *pass
         mosquitto_username_pw_set(mosq_, user, pass);
     }
     connack_ = false;
+    broker_closing_ = false;
     int rc = mosquitto_connect_async(mosq_, domain_, port_, keep_alive_);
     uint32_t start = millis();
     while (rc == MOSQ_ERR_SUCCESS && !connack_) {
@@ -140,8 +141,11 @@ boolean PubSubClient::publish(const char *topic, const uint8_t *payload, unsigne
     if (buffer_size_ < MQTT_MAX_HEADER_SIZE + 2 + strnlen(topic, buffer_size_) + plength) {
         return false;
     }
-    return mosquitto_publish(mosq_, NULL, topic, (int)plength, payload, 0, retained)
-        == MOSQ_ERR_SUCCESS;
+    int rc = mosquitto_publish(mosq_, NULL, topic, (int)plength, payload, 0, retained);
+    if (rc == MOSQ_ERR_INVAL || rc == MOSQ_ERR_MALFORMED_UTF8) {
+        return refused_by_broker("PUBLISH", topic);
+    }
+    return rc == MOSQ_ERR_SUCCESS;
 }
 
 boolean PubSubClient::subscribe(const char *topic) { return subscribe(topic, 0); }
@@ -150,7 +154,22 @@ boolean PubSubClient::subscribe(const char *topic, uint8_t qos) {
     if (qos > 1 || buffer_size_ < 9 + strnlen(topic, buffer_size_) || !connected()) {
         return false;
     }
-    return mosquitto_subscribe(mosq_, NULL, topic, qos) == MOSQ_ERR_SUCCESS;
+    int rc = mosquitto_subscribe(mosq_, NULL, topic, qos);
+    if (rc == MOSQ_ERR_INVAL || rc == MOSQ_ERR_MALFORMED_UTF8) {
+        return refused_by_broker("SUBSCRIBE", topic);
+    }
+    return rc == MOSQ_ERR_SUCCESS;
+}
+
+// libmosquitto will not send a topic that MQTT forbids (a misplaced wildcard, a
+// wildcard in a publication, an empty topic, a control character); the real
+// library sends it, and the broker closes the connection. So does the stand-in:
+// the packet "is sent" (true), and the next loop() finds the connection lost.
+boolean PubSubClient::refused_by_broker(const char *packet, const char *topic) {
+    fprintf(stderr, "stand-in: t=%lu ms PubSubClient sent a %s for \"%s\": the broker closes "
+            "the connection\n", (unsigned long)millis(), packet, topic);
+    broker_closing_ = true;
+    return true;
 }
 
 boolean PubSubClient::unsubscribe(const char *topic) {
@@ -164,7 +183,8 @@ boolean PubSubClient::loop() {
     if (!connected()) {
         return false;
     }
-    if (mosquitto_loop(mosq_, 0, 1) != MOSQ_ERR_SUCCESS || state_ != MQTT_CONNECTED) {
+    if (broker_closing_ || mosquitto_loop(mosq_, 0, 1) != MOSQ_ERR_SUCCESS
+        || state_ != MQTT_CONNECTED) {
         state_ = MQTT_CONNECTION_LOST;
         drop();
         fprintf(stderr, "stand-in: t=%lu ms PubSubClient lost the connection\n",

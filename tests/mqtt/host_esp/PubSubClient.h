@@ -11,7 +11,10 @@
 // connect() blocks until the broker's CONNACK or the socket timeout, and
 // state() uses the library's codes. Differences: a lost connection is noticed
 // when loop() next reads the socket, and one loop() may deliver several
-// messages (the real one reads at most one packet per call). Every connect()
+// messages (the real one reads at most one packet per call). A SUBSCRIBE or
+// PUBLISH with a topic MQTT forbids is "sent" and the next loop() finds the
+// connection closed, as the broker closes it (libmosquitto itself would refuse
+// to send it). Every connect()
 // is noted on stderr with the sketch's clock, so a test can check the
 // sketch's retry timing.
 #ifndef COLC_HOST_ESP_PUBSUBCLIENT_STAND_IN_H
@@ -78,6 +81,7 @@ private:
     static void on_disconnect(struct mosquitto *, void *self, int rc);
     static void on_message(struct mosquitto *, void *self, const struct mosquitto_message *m);
     void drop();
+    boolean refused_by_broker(const char *packet, const char *topic);
 
     struct mosquitto *mosq_ = nullptr;
     Client *client_ = nullptr;
@@ -89,6 +93,7 @@ private:
     uint16_t buffer_size_ = MQTT_MAX_PACKET_SIZE;
     int state_ = MQTT_DISCONNECTED;
     bool connack_ = false;
+    bool broker_closing_ = false;     // sent a topic the broker drops a client for
     int connack_code_ = 0;
 };
 

@@ -3,10 +3,14 @@
 // clock and pin model). It defines the Arduino calls, Serial and WiFi, and
 // main(): setup() once, then loop() until COLC_HOST_RUN_MS milliseconds of wall
 // time have passed (default 10000) or the file COLC_HOST_STOP_FILE exists; the
-// exit status is 0 then.
+// exit status is 0 then. With COLC_HOST_REAL_TIME=1 the sketch's clock is the
+// wall clock: delay() and delayMicroseconds() really wait and micros() costs
+// nothing, so that timeouts and backoff waits take as long as on a board (the
+// network fault tests).
 #include <sched.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "Arduino.h"
 #include "ESP8266WiFi.h"
@@ -21,6 +25,7 @@ static const uint64_t MICROS_COST_US = 5;
 static uint64_t wall_start_us;
 static uint64_t wall_read_us;      // the wall clock at the last read
 static uint64_t skipped_us;        // time spent in delay() and delayMicroseconds()
+static bool real_time;             // COLC_HOST_REAL_TIME: no time is skipped
 static FILE *pin_log;
 static bool low_pins[256];
 
@@ -36,7 +41,9 @@ static void read_wall_clock() { wall_read_us = wall_us(); }
 
 uint32_t micros() {
     read_wall_clock();
-    skipped_us += MICROS_COST_US;
+    if (!real_time) {
+        skipped_us += MICROS_COST_US;
+    }
     return (uint32_t)clock_us();
 }
 
@@ -46,13 +53,42 @@ uint32_t millis() {
 }
 
 void delay(unsigned long ms) {
+    if (real_time) {
+        struct timespec wait = {(time_t)(ms / 1000), (long)(ms % 1000) * 1000000L};
+        nanosleep(&wait, NULL);
+    } else {
+        skipped_us += (uint64_t)ms * 1000u;
+    }
     read_wall_clock();
-    skipped_us += (uint64_t)ms * 1000u;
 }
 
-void delayMicroseconds(unsigned int us) { skipped_us += us; }
+void delayMicroseconds(unsigned int us) {
+    if (real_time) {
+        uint64_t end = wall_us() + us;
+        while (wall_us() < end) {
+        }
+    } else {
+        skipped_us += us;
+    }
+}
 
 void yield() {}
+
+static unsigned int random_state;
+
+void randomSeed(unsigned long seed) {
+    if (seed != 0) {
+        random_state = (unsigned int)seed;
+    }
+}
+
+long random(long howbig) {
+    return howbig <= 0 ? 0 : (long)(rand_r(&random_state) % howbig);
+}
+
+long random(long howsmall, long howbig) {
+    return howsmall >= howbig ? howsmall : howsmall + random(howbig - howsmall);
+}
 
 void pinMode(uint8_t, uint8_t) {}
 
@@ -92,6 +128,9 @@ int main() {
         low_pins[pin] = true;
         p = *end == ',' ? end + 1 : end;
     }
+    real_time = env_number("COLC_HOST_REAL_TIME", 0) != 0;
+    random_state = (unsigned int)env_number("COLC_HOST_RANDOM_SEED",
+                                            (unsigned long)getpid() ^ (unsigned long)wall_start_us);
     unsigned long run_ms = env_number("COLC_HOST_RUN_MS", 10000);
     const char *stop_file = getenv("COLC_HOST_STOP_FILE");
     struct stat info;
