@@ -79,7 +79,7 @@ def _command_modules():
     import importlib
 
     names = ["commands_build", "commands_flash", "commands_firmware", "commands_sim",
-             "commands_bridge",
+             "commands_bridge", "commands_robots", "commands_doc",
              "commands_editor", "commands_lsp"]
     modules = []
     for name in names:

@@ -2,6 +2,9 @@
 
 In a wheel these folders are installed inside the package (see pyproject.toml); in a
 checkout or an editable install they are the top-level folders of the repository.
+Robot files are not looked up here: the shipped robot library is the package
+`commonlang.metamethods`, found through its `colc.robots` entry point like any
+other (robot_libraries.py).
 """
 
 from __future__ import annotations

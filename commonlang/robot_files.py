@@ -1,11 +1,15 @@
 """Finding, validating and reading robot kind and robot configuration XML files.
 
 Lookup of a name N is the file N.xml in, in order: the script's folder, each
---config-path, each entry of COLC_PATH, the shipped library (metamethods/).
-Every file is parsed with entity expansion and network access off and validated
-against schema/robot.xsd with xmlschema before anything in it is used; a file
-that passed is remembered by content hash in the user cache, so an unchanged file
-is not validated again on every build.
+--config-path, each entry of COLC_PATH, then the installed robot libraries
+(robot_libraries.py: the shipped one and every package registered under the
+`colc.robots` entry point). The first folder that has the file wins, so a file
+next to the script overrides a library's on purpose; among the installed
+libraries a name must be defined once, and a name two of them define is an error
+that names both. Every file is parsed with entity expansion and network access
+off and validated against schema/robot.xsd with xmlschema before anything in it
+is used; a file that passed is remembered by content hash in the user cache, so
+an unchanged file is not validated again on every build.
 """
 
 from __future__ import annotations
@@ -13,30 +17,100 @@ from __future__ import annotations
 import hashlib
 import os
 import textwrap
+from dataclasses import dataclass
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.resources import data_dir
+from commonlang.robot_libraries import installed_libraries
 from commonlang.robots import (Constant, Helper, Import, MetamethodImpl, NativeCode,
                                Parameter, ParamRole, RobotConfiguration, RobotKind)
 
 
-def search_path(script_path, config_paths=(), environ=None):
-    """The folders searched for robot files, in lookup order."""
+class AmbiguousRobotName(Exception):
+    """A robot file name that two or more installed robot libraries define."""
+
+    def __init__(self, name, candidates):
+        self.name = name
+        self.candidates = list(candidates)       # [(RobotLibrary, Path)]
+        distributions = ", ".join(library.distribution.split(" ")[0] or library.package
+                                  for library, _ in self.candidates)
+        self.notes = [f"pip uninstall one of them ({distributions}), or put the file you "
+                      "mean next to the script or in a --config-path folder (those come "
+                      "first)"]
+        super().__init__(self.describe())
+
+    def describe(self, what="robot kind or configuration") -> str:
+        both = " and ".join(f"{library.package} of {library.distribution or '?'} ({path})"
+                            for library, path in self.candidates)
+        return f"{what} '{self.name}' is defined by more than one installed robot " \
+               f"library: {both}"
+
+
+@dataclass(frozen=True)
+class SearchPath:
+    """Where robot files are looked up: `folders` in order (the script's, each
+    --config-path, COLC_PATH), then the installed `libraries`. Iterating gives every
+    folder in lookup order."""
+
+    folders: tuple
+    libraries: tuple = ()           # robot_libraries.RobotLibrary
+    problems: tuple = ()            # robot_libraries.LibraryProblem
+
+    def __iter__(self):
+        yield from self.folders
+        for library in self.libraries:
+            if library.folder not in self.folders:
+                yield library.folder
+
+    def find(self, name):
+        """The file N.xml that defines `name`, or None; raises AmbiguousRobotName
+        when it is in no folder and two installed libraries define it."""
+        for folder in self.folders:
+            candidate = folder / f"{name}.xml"
+            if candidate.is_file():
+                return candidate
+        found = [(library, library.folder / f"{name}.xml") for library in self.libraries]
+        found = [(library, path) for library, path in found if path.is_file()]
+        if len(found) > 1:
+            raise AmbiguousRobotName(name, found)
+        return found[0][1] if found else None
+
+    def describe(self) -> str:
+        """The places searched, for a message: folders, then the libraries by package."""
+        places = [str(folder) for folder in self.folders]
+        if self.libraries:
+            places.append("the installed robot libraries ("
+                          + ", ".join(lib.package for lib in self.libraries) + ")")
+        else:
+            # e.g. an editable install made before colc registered its own library
+            places.append("the installed robot libraries (none is installed: installing "
+                          "colc with pip registers the shipped one)")
+        return ", ".join(places)
+
+
+def search_path(script_path, config_paths=(), environ=None, libraries=None) -> SearchPath:
+    """The robot file search path of a script, in lookup order. `libraries` defaults
+    to the installed robot libraries (robot_libraries.installed_libraries)."""
     environ = os.environ if environ is None else environ
-    folders = [Path(script_path).resolve().parent]
+    folders = [Path(script_path).resolve().parent] if script_path is not None else []
     folders += [Path(p) for p in config_paths]
     folders += [Path(p) for p in environ.get("COLC_PATH", "").split(os.pathsep) if p]
-    folders.append(data_dir("metamethods"))
     unique = []
     for folder in folders:
         if folder not in unique:
             unique.append(folder)
-    return unique
+    problems = ()
+    if libraries is None:
+        libraries, problems = installed_libraries()
+    return SearchPath(tuple(unique), tuple(libraries), tuple(problems))
 
 
 def find(name, folders):
-    """The first N.xml in `folders`, or None."""
+    """The N.xml that defines `name` in a SearchPath (or the first in a list of
+    folders), or None."""
+    if isinstance(folders, SearchPath):
+        return folders.find(name)
     for folder in folders:
         candidate = folder / f"{name}.xml"
         if candidate.is_file():
@@ -143,7 +217,24 @@ def _root(path: Path, tag: str, what: str, expected_name: str):
 
 def read_kind(path: Path, expected_name: str) -> RobotKind:
     """Read a robot kind file (validated) into a RobotKind."""
-    root = _root(path, "robot-kind", "robot kind", expected_name)
+    return _kind(_root(path, "robot-kind", "robot kind", expected_name), path, expected_name)
+
+
+def read_robot_file(path: Path):
+    """Read any robot file (validated), named after its file: a RobotKind or a
+    RobotConfiguration, whichever its root element says."""
+    root = load_xml(path)
+    if root.tag not in _READERS:
+        raise _error(f"'{path.name}' is a <{root.tag}>, not a robot kind or robot "
+                     "configuration", path, root.sourceline)
+    what, reader = _READERS[root.tag]
+    if root.get("name") != path.stem:
+        raise _error(f"{what} file '{path.name}' is named '{root.get('name')}' inside; "
+                     f"expected '{path.stem}'", path, root.sourceline)
+    return reader(root, path, path.stem)
+
+
+def _kind(root, path: Path, expected_name: str) -> RobotKind:
     kind = RobotKind(name=expected_name, target=root.get("target"), file=str(path), doc=_doc(root),
                      extension=root.get("extension"), board=root.get("board"))
     for element in root:
@@ -176,6 +267,10 @@ def read_kind(path: Path, expected_name: str) -> RobotKind:
 def read_configuration(path: Path, expected_name: str) -> RobotConfiguration:
     """Read a robot configuration file (validated) into a RobotConfiguration."""
     root = _root(path, "robot-configuration", "robot configuration", expected_name)
+    return _configuration(root, path, expected_name)
+
+
+def _configuration(root, path: Path, expected_name: str) -> RobotConfiguration:
     config = RobotConfiguration(expected_name, root.get("kind"), str(path), root.sourceline,
                                 _doc(root))
     for element in root:
@@ -184,6 +279,10 @@ def read_configuration(path: Path, expected_name: str) -> RobotConfiguration:
         elif element.tag == "helper":
             config.helpers.append(Helper(element.get("name"), _native(element, path)))
     return config
+
+
+_READERS = {"robot-kind": ("robot kind", _kind),
+            "robot-configuration": ("robot configuration", _configuration)}
 
 
 def _constant(element, path) -> Constant:

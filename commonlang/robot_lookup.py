@@ -1,6 +1,7 @@
 """Resolving the target pairs of scripts to robots, and the checks that need them.
 
-For each `(Kind, Config)` pair: find and read both files (robot_files.py), check
+For each `(Kind, Config)` pair: find and read both files (robot_files.py: the
+script's folder, --config-path, COLC_PATH, then the installed robot libraries), check
 that the configuration belongs to that kind and that the kind's target exists;
 then check that every metamethod the kind implements with a name from
 metamethodscollection has the declared signature, and that every constant
@@ -15,8 +16,8 @@ from commonlang import syntax as s
 from commonlang.constants import ConstantError, NotConstant, evaluate
 from commonlang.diagnostics import CompileError
 from commonlang.mqtt_topics import byte_length, filter_problem, topic_problem
-from commonlang.robot_files import find, read_configuration, read_kind
-from commonlang.robots import Robot
+from commonlang.robot_files import AmbiguousRobotName, find, read_configuration, read_kind
+from commonlang.robots import Robot, RobotConfiguration, RobotKind
 
 
 def resolve(program, folders, reporter, known_targets, console=None):
@@ -26,7 +27,10 @@ def resolve(program, folders, reporter, known_targets, console=None):
     kind) or in the XML file (malformed, schema violation), once per file.
     """
     loader = _Loader(folders, reporter, console)
-    where = ", ".join(str(f) for f in folders)
+    where = folders.describe() if hasattr(folders, "describe") else \
+        ", ".join(str(f) for f in folders)
+    # an installed library that could not be loaded may be the one a name is in
+    broken = [str(problem) for problem in getattr(folders, "problems", ())]
     robots = {}
     for script in program.scripts:
         for pair in script.targets:
@@ -39,13 +43,21 @@ def resolve(program, folders, reporter, known_targets, console=None):
                                f"{where})", program.file, pair.line, pair.kind_col,
                                len(pair.kind),
                                notes=["add the folder that has it with --config-path or "
-                                      "COLC_PATH"])
+                                      "COLC_PATH, or pip install the robot library that "
+                                      "has it", *broken])
+            elif isinstance(kind, AmbiguousRobotName):
+                reporter.error(kind.describe("robot kind"), program.file, pair.line,
+                               pair.kind_col, len(pair.kind), notes=kind.notes)
             config = loader.get(pair.config, read_configuration, "robot configuration")
             if config is _MISSING:
                 reporter.error(f"robot configuration '{pair.config}' not found (no "
                                f"{pair.config}.xml in {where})", program.file, pair.line,
-                               pair.config_col, len(pair.config))
-            if kind in (_MISSING, _BROKEN) or config in (_MISSING, _BROKEN):
+                               pair.config_col, len(pair.config), notes=broken)
+            elif isinstance(config, AmbiguousRobotName):
+                reporter.error(config.describe("robot configuration"), program.file,
+                               pair.line, pair.config_col, len(pair.config),
+                               notes=config.notes)
+            if not isinstance(kind, RobotKind) or not isinstance(config, RobotConfiguration):
                 continue
             if kind.target not in known_targets:
                 reporter.error(f"robot kind '{kind.name}' asks for target '{kind.target}', "
@@ -80,7 +92,12 @@ class _Loader:
             value = self.cache[name]
             # a missing file is reported at every pair naming it; a broken one once
             return _BROKEN if value is _BROKEN else value
-        path = find(name, self.folders)
+        try:
+            path = find(name, self.folders)
+        except AmbiguousRobotName as exc:
+            # reported at every pair naming it, like a missing file
+            self.cache[name] = exc
+            return exc
         if path is None:
             self.cache[name] = _MISSING
             return _MISSING
@@ -139,7 +156,7 @@ def check_parameter_roles(program, robots, reporter):
     for script in program.scripts:
         pairs = dict.fromkeys((p.kind, p.config) for p in script.targets)
         targeted = [robots[pair] for pair in pairs if pair in robots]
-        calls = [c for m in script.methods for c in _calls(m.body)
+        calls = [c for m in script.methods for c in calls_in(m.body)
                  if isinstance(c.callee, s.MetamethodDecl)]
         for robot in targeted:
             for call in calls:
@@ -195,11 +212,11 @@ def _limit(role, robot, report):
     return None
 
 
-def _calls(node):
+def calls_in(node):
     """Every call in a statement or expression tree, outermost first."""
     if isinstance(node, list):
         for item in node:
-            yield from _calls(item)
+            yield from calls_in(item)
         return
     if isinstance(node, s.Call):
         yield node
@@ -208,4 +225,4 @@ def _calls(node):
             if f.name not in ("callee", "symbol", "type"):
                 value = getattr(node, f.name)
                 if isinstance(value, (s.Node, list)):
-                    yield from _calls(value)
+                    yield from calls_in(value)

@@ -66,6 +66,17 @@ class MetamethodImpl:
     def signature(self):
         return signature_text(self.return_type, self.name, [t for t, _ in self.params])
 
+    @property
+    def named_signature(self):
+        """The signature with parameter names, e.g. `void MoveForward(int time)`."""
+        params = ", ".join(f"{t} {n}" for t, n in self.params)
+        return f"{self.return_type} {self.name}({params})"
+
+    @property
+    def declaration(self):
+        """The declaration a script puts in metamethodscollection to call it."""
+        return f"meta {self.named_signature};"
+
 
 @dataclass
 class Helper:

@@ -36,3 +36,56 @@ def test_ci_runs_the_readme_test_command():
     assert len(readme) == 2 and readme[0].startswith("pip install . && colc build examples/")
     ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
     assert ci.replace(" -q", "") == readme[1]
+
+
+def test_the_shipped_robot_library_registers_through_its_entry_point():
+    from commonlang.resources import data_dir
+    from commonlang.robot_libraries import installed_libraries
+
+    libraries, problems = installed_libraries()
+    shipped = [lib for lib in libraries if lib.package == "commonlang.metamethods"]
+    assert problems == () and len(shipped) == 1
+    assert shipped[0].name == "colc" and shipped[0].distribution.startswith("colc ")
+    assert shipped[0].folder == data_dir("metamethods").resolve()
+
+
+def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_path):
+    """Build the wheel from a copy of the sources (setuptools writes build/ next to
+    them), install it into a folder of its own, and run colc from there."""
+    import os
+    import shutil
+    import subprocess
+    import zipfile
+
+    source = tmp_path / "src"
+    source.mkdir()
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(ROOT / name, source)
+    for name in ("commonlang", "grammar", "targets", "metamethods", "schema"):
+        shutil.copytree(ROOT / name, source / name,
+                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    pip = [sys.executable, "-m", "pip", "--disable-pip-version-check"]
+    built = subprocess.run(pip + ["wheel", "-q", "--no-deps", "--no-build-isolation",
+                                  "--no-index", "-w", str(tmp_path / "dist"), str(source)],
+                           capture_output=True, text=True, timeout=300)
+    assert built.returncode == 0, built.stdout + built.stderr
+    (wheel,) = (tmp_path / "dist").glob("colc-*.whl")
+    names = set(zipfile.ZipFile(wheel).namelist())
+    assert {"commonlang/metamethods/__init__.py", "commonlang/metamethods/EV3_1.xml",
+            "commonlang/robot_doc_templates/kind.html.jinja"} <= names
+    site = tmp_path / "site"
+    installed = subprocess.run(pip + ["install", "-q", "--no-deps", "--no-index", "--target",
+                                      str(site), str(wheel)],
+                               capture_output=True, text=True, timeout=300)
+    assert installed.returncode == 0, installed.stdout + installed.stderr
+    env = dict(os.environ, PYTHONPATH=str(site))
+    listed = subprocess.run([sys.executable, "-m", "commonlang", "robots"], cwd=tmp_path,
+                            env=env, capture_output=True, text=True, timeout=120)
+    assert listed.returncode == 0, listed.stderr
+    assert "commonlang.metamethods  (colc " in listed.stdout
+    assert f"{site}/commonlang/metamethods)" in listed.stdout
+    documented = subprocess.run([sys.executable, "-m", "commonlang", "doc", "-o", "site-doc"],
+                                cwd=tmp_path, env=env, capture_output=True, text=True,
+                                timeout=120)
+    assert documented.returncode == 0, documented.stderr
+    assert (tmp_path / "site-doc" / "kind-LegoMindstormsEV3.html").is_file()

@@ -3,7 +3,11 @@ definition locations. language_server.py only turns these into LSP messages.
 
 Hover on a metamethod shows its declared signature, the `<doc>` of each robot kind
 the script targets, and which of the script's target pairs implement it (a call is
-left out of, or evaluates to a default on, the others: LANGUAGE.md §5).
+left out of, or evaluates to a default on, the others: LANGUAGE.md §5). A metamethod
+the script calls but has not declared yet is looked up in the robot libraries
+(robot_library.py): hover shows the declaration to add, go-to-definition its robot
+files, and completion inside metamethodscollection offers every declaration the
+libraries implement.
 """
 
 from __future__ import annotations
@@ -11,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from commonlang import syntax as s
+from commonlang.editor import robot_library
 from commonlang.editor.vocabulary import vocabulary
 from commonlang.lower import DEFAULT_TEXT
 
@@ -32,6 +37,9 @@ class CompletionItem:
     detail: str = ""
     documentation: str = ""   # markdown
     snippet: str = ""         # insert text with ${n:...} placeholders, when not the label
+    insert: str = ""          # plain text that replaces the line from `replace_from`
+    replace_from: int = 0     # 1-based column on the cursor's line (0: the client's word)
+    sort_text: str = ""
 
 
 def _code(text):
@@ -116,9 +124,27 @@ def _pair_hover(occ, analysis) -> str:
            f"`{config.file}`"
 
 
+def library_hover(name, analysis) -> str:
+    """Markdown for a metamethod the script has not declared: what the robot
+    libraries implement under that name, and the declaration to add."""
+    offered = robot_library.offers(analysis).get(name)
+    if not offered:
+        return f"**{name}** is not declared in metamethodscollection, and no robot " \
+               "library implements it."
+    parts = []
+    for _, group in robot_library.signatures(offered).items():
+        parts.append(_code(group[0].impl.declaration))
+        parts.append(robot_library.documentation(group))
+    parts.append("Not declared in metamethodscollection yet: add the declaration above "
+                 "to call it.")
+    return "\n\n".join(parts)
+
+
 def hover(index, analysis, line, col):
     """Markdown for the name at (line, col), or None."""
     occ = index.occurrence_at(line, col)
+    if occ is not None and occ.kind == "metamethod" and occ.target is None:
+        return library_hover(occ.name, analysis)
     if occ is None or occ.target is None:
         return None
     if occ.kind == "metamethod":
@@ -140,6 +166,10 @@ def definition(index, analysis, line, col) -> list:
     """Where the name at (line, col) is declared. A metamethod is declared in
     metamethodscollection and implemented in robot kind files: all are returned."""
     occ = index.occurrence_at(line, col)
+    if occ is not None and occ.kind == "metamethod" and occ.target is None:
+        # not declared yet: the robot files that implement it
+        return [Location(o.impl.file, o.impl.line, 1)
+                for o in robot_library.offers(analysis).get(occ.name, [])]
     if occ is None or occ.target is None:
         return []
     path = analysis.path
@@ -172,10 +202,36 @@ def _call_snippet(decl):
     return f"{decl.name}({args})"
 
 
-def completions(index, analysis, line, col) -> list:
-    """What may be typed at (line, col): in a method body the metamethods, the
-    script's methods and the variables in scope; everywhere the keywords and types."""
+def declaration_completions(analysis, lines, line, col) -> list:
+    """Inside metamethodscollection: a `meta ...;` declaration for every metamethod
+    the robot libraries implement and the text does not declare yet; those of the
+    robots the script targets first."""
+    declared = robot_library.declared_names(lines)
+    start = robot_library.declaration_start(lines, line, col)
+    targeted = {robot.kind.name for robot in analysis.robots.values()} if analysis else set()
     items = []
+    for name, offered in sorted(robot_library.offers(analysis).items()):
+        if name in declared:
+            continue
+        for _, group in robot_library.signatures(offered).items():
+            impl = group[0].impl
+            kinds = ", ".join(o.kind for o in group)
+            first = "0" if any(o.kind in targeted for o in group) else "1"
+            items.append(CompletionItem(
+                impl.declaration, "metamethod", f"implemented by {kinds}",
+                _code(impl.declaration) + "\n\n" + robot_library.documentation(group),
+                insert=impl.declaration, replace_from=start, sort_text=f"{first}{name}"))
+    return items
+
+
+def completions(index, analysis, line, col, lines=None) -> list:
+    """What may be typed at (line, col): in a method body the metamethods, the
+    script's methods and the variables in scope; inside metamethodscollection the
+    declarations the robot libraries offer (when the document's `lines` are given);
+    everywhere the keywords and types."""
+    items = []
+    if lines is not None and robot_library.in_collection(lines, line, col):
+        items += declaration_completions(analysis, lines, line, col)
     script = index.script_at(line, col) if index is not None else None
     in_body = index is not None and index.method_at(line, col) is not None
     if in_body:

@@ -353,21 +353,31 @@ def create_server(config_paths=()) -> CommonLangServer:
     @_guarded(types.CompletionList(is_incomplete=False, items=[]))
     def completion(params: types.CompletionParams):
         found = server.completion_index(params.text_document.uri, params.position)
-        if found is None:
-            analysis, index = None, None
-            line, col = params.position.line + 1, params.position.character + 1
-        else:
-            analysis, index, line, col = found[:4]
+        document = server.workspace.get_text_document(params.text_document.uri)
+        lines = document.source.split("\n")
+        codec = document.position_codec
+        server_pos = codec.position_from_client_units(lines, params.position)
+        line, col = server_pos.line + 1, server_pos.character + 1
+        analysis, index = (None, None) if found is None else found[:2]
         items = []
-        for item in features.completions(index, analysis, line, col):
+        for item in features.completions(index, analysis, line, col, lines):
             lsp_item = types.CompletionItem(label=item.label, kind=_COMPLETION_KIND[item.kind],
-                                            detail=item.detail or None)
+                                            detail=item.detail or None,
+                                            sort_text=item.sort_text or None)
             if item.documentation:
                 lsp_item.documentation = types.MarkupContent(
                     kind=types.MarkupKind.Markdown, value=item.documentation)
             if item.snippet:
                 lsp_item.insert_text = item.snippet
                 lsp_item.insert_text_format = types.InsertTextFormat.Snippet
+            if item.replace_from:
+                # the whole declaration typed so far is replaced (and filtered on)
+                start = codec.position_to_client_units(
+                    lines, types.Position(line - 1, item.replace_from - 1))
+                lsp_item.text_edit = types.TextEdit(
+                    range=types.Range(start=start, end=params.position),
+                    new_text=item.insert)
+                lsp_item.filter_text = item.insert
             items.append(lsp_item)
         return types.CompletionList(is_incomplete=False, items=items)
 

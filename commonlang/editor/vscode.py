@@ -106,23 +106,16 @@ def language_configuration() -> dict:
     }
 
 
-def _shipped_pairs():
-    """(kind, configuration) pairs of the robot library shipped with colc."""
-    from commonlang.diagnostics import CompileError
-    from commonlang.resources import data_dir
-    from commonlang.robot_files import load_xml
+def _installed_pairs():
+    """(kind, configuration) pairs of the installed robot libraries (the shipped one
+    and every `colc.robots` plug-in), for the script snippet's choice."""
+    from commonlang.robot_catalog import read_catalog
+    from commonlang.robot_files import search_path
 
-    kinds, configs = [], []
-    for path in sorted(data_dir("metamethods").glob("*.xml")):
-        try:
-            root = load_xml(path)
-        except CompileError:
-            continue  # a broken library file only loses its snippet choice
-        if root.tag == "robot-kind":
-            kinds.append(root.get("name"))
-        elif root.tag == "robot-configuration":
-            configs.append((root.get("kind"), root.get("name")))
-    return [(kind, name) for kind, name in configs if kind in kinds]
+    # a broken library file only loses its snippet choice
+    catalog = read_catalog(search_path(None, environ={}))
+    return [(e.robot.kind, e.name) for e in catalog.configurations.values()
+            if e.robot.kind in catalog.kinds]
 
 
 def _choice(options):
@@ -134,7 +127,7 @@ def _choice(options):
 
 def snippets() -> dict:
     """snippets/commonlang.json: a script, the collection, loop/setup, control flow."""
-    pairs = [f"{kind}, {config}" for kind, config in _shipped_pairs()] or ["Kind, Config"]
+    pairs = [f"{kind}, {config}" for kind, config in _installed_pairs()] or ["Kind, Config"]
     types = vocabulary().types
     return {
         "Script": {

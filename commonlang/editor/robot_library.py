@@ -1,0 +1,107 @@
+"""The metamethods the robot libraries offer, for the language server: what a
+script can declare in metamethodscollection, and where each is implemented.
+
+The robots a document's scripts target come first (they may be files next to the
+script); then every robot kind of the same search path (robot_catalog.py: the
+script's folder, --config-path, COLC_PATH, the installed robot libraries). A
+broken robot file only loses its metamethods here; its errors are the document's
+diagnostics when a script targets it.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from commonlang.robot_catalog import read_catalog
+from commonlang.robot_files import SearchPath, search_path
+
+
+@dataclass(frozen=True)
+class Offer:
+    """One robot kind's implementation of a metamethod, and where the kind is from."""
+
+    kind: str
+    source: str             # the library's package, or the folder
+    impl: object            # robots.MetamethodImpl
+
+
+def _search(analysis):
+    if analysis is not None and isinstance(analysis.folders, SearchPath):
+        return analysis.folders
+    return search_path(analysis.path if analysis is not None else None)
+
+
+def offers(analysis) -> dict:
+    """{metamethod name: [Offer]}: targeted kinds first, then the search path's."""
+    found, seen = {}, set()
+
+    def add(kind, source):
+        if kind.name in seen:
+            return
+        seen.add(kind.name)
+        for impl in kind.metamethods.values():
+            found.setdefault(impl.name, []).append(Offer(kind.name, source, impl))
+
+    catalog = read_catalog(_search(analysis)).kinds
+    for robot in (analysis.robots.values() if analysis is not None else ()):
+        entry = catalog.get(robot.kind.name)
+        source = entry.source if entry is not None and entry.robot.file == robot.kind.file \
+            else str(Path(robot.kind.file).parent)
+        add(robot.kind, f"{source}; targeted")
+    for entry in catalog.values():
+        add(entry.robot, entry.source)
+    return found
+
+
+def signatures(offered) -> dict:
+    """{named signature: [Offer]} of one metamethod's offers, in first-seen order:
+    kinds that agree on a signature are one choice."""
+    grouped = {}
+    for offer in offered:
+        grouped.setdefault(offer.impl.named_signature, []).append(offer)
+    return grouped
+
+
+def documentation(offered) -> str:
+    """Markdown: each kind's <doc> of a metamethod, with where the kind comes from."""
+    return "\n\n".join(f"**{o.kind}** ({o.source}): {o.impl.doc or '(no doc)'}"
+                       for o in offered)
+
+
+# ----- where the cursor is (from the text: it may not parse) ---------------------------
+
+_NOISE = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"', re.S)
+_COLLECTION = re.compile(r"\bmetamethodscollection\s*\{")
+_DECLARED = re.compile(r"\bmeta\s+\w+\s+([A-Za-z_]\w*)\s*\(")
+
+
+def _before(lines, line, col):
+    text = "\n".join(lines[:line - 1] + [lines[line - 1][:col - 1]]) \
+        if 0 < line <= len(lines) else "\n".join(lines)
+    return _NOISE.sub(" ", text)
+
+
+def in_collection(lines, line, col) -> bool:
+    """True when (line, col) is inside `metamethodscollection { ... }`."""
+    text = _before(lines, line, col)
+    opened = None
+    for opened in _COLLECTION.finditer(text):
+        pass
+    return opened is not None and "}" not in text[opened.end():]
+
+
+def declared_names(lines) -> set:
+    """The metamethod names the text declares already."""
+    return set(_DECLARED.findall(_NOISE.sub(" ", "\n".join(lines))))
+
+
+def declaration_start(lines, line, col) -> int:
+    """The column where the declaration being typed at (line, col) starts: after the
+    last `;` or `{` on the line before the cursor, past blanks."""
+    text = lines[line - 1][:col - 1] if 0 < line <= len(lines) else ""
+    start = max(text.rfind(";"), text.rfind("{")) + 1
+    while start < len(text) and text[start] in " \t":
+        start += 1
+    return start + 1

@@ -1,0 +1,119 @@
+"""The installed robot libraries: Python packages registered under the entry-point
+group `colc.robots`, whose `*.xml` files (next to the package's `__init__.py`) are
+robot kinds and robot configurations.
+
+colc's own library (the package `commonlang.metamethods`) registers the same way in
+colc's pyproject.toml, so the core names no robot and a library installed with pip
+works like the shipped one:
+
+    [project.entry-points."colc.robots"]
+    raspberrypi = "colc_raspberrypi"          # a package holding RaspberryPi.xml, ...
+
+A name N is the file N.xml; it must be defined by at most one installed library
+(robot_files.SearchPath reports a name two libraries define when it is looked up).
+A library whose package cannot be found is not an error by itself: its problem is
+kept and shown where it matters (a name not found, `colc robots`, `colc doc`).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib.metadata import entry_points
+from pathlib import Path
+
+ENTRY_POINT_GROUP = "colc.robots"
+
+
+@dataclass(frozen=True)
+class RobotLibrary:
+    """One installed robot library."""
+
+    name: str               # the entry point's name, e.g. 'colc'
+    package: str            # the package it names, e.g. 'commonlang.metamethods'
+    folder: Path            # where that package's robot files are
+    distribution: str       # the distribution that registered it, e.g. 'colc 0.1.0'
+
+    def files(self) -> list:
+        """The robot files of the library, by name."""
+        return sorted(self.folder.glob("*.xml"))
+
+    def __str__(self):
+        return f"{self.package} ({self.distribution})" if self.distribution else self.package
+
+
+@dataclass(frozen=True)
+class LibraryProblem:
+    """An entry point of the group that names no usable package."""
+
+    entry_point: str        # 'name = value'
+    distribution: str
+    message: str
+
+    def __str__(self):
+        source = f" of {self.distribution}" if self.distribution else ""
+        return f"robot library entry point '{self.entry_point}'{source}: {self.message}"
+
+
+def _distribution(entry_point) -> str:
+    dist = getattr(entry_point, "dist", None)
+    if dist is None:
+        return ""
+    return f"{dist.metadata['Name'] or dist.name} {dist.version}".strip()
+
+
+def _package_folder(package: str):
+    """The folder of an importable package, or the reason there is none. Only
+    find_spec: the package's parent packages are imported, its own code is not run."""
+    try:
+        spec = importlib.util.find_spec(package)
+    except (ImportError, ValueError) as exc:
+        return None, f"package '{package}' cannot be imported ({exc})"
+    except Exception as exc:  # noqa: BLE001 -- a parent package's own import failed
+        return None, f"package '{package}' cannot be imported ({type(exc).__name__}: {exc})"
+    if spec is None:
+        return None, f"package '{package}' is not installed"
+    if not spec.submodule_search_locations:
+        return None, (f"'{package}' is a module, not a package (robot files sit next to a "
+                      "package's __init__.py)")
+    if spec.origin and spec.origin.endswith("__init__.py"):
+        return Path(spec.origin).parent, None
+    return Path(list(spec.submodule_search_locations)[0]), None
+
+
+@lru_cache(maxsize=1)
+def installed_libraries() -> tuple:
+    """(libraries, problems): every robot library the entry points name, sorted by
+    package name, and the entry points that name none. Read once per process
+    (`refresh()` reads them again, e.g. after a pip install in a long-lived server)."""
+    libraries, problems, folders = [], [], set()
+    for entry_point in entry_points(group=ENTRY_POINT_GROUP):
+        package = entry_point.module
+        distribution = _distribution(entry_point)
+        folder, problem = _package_folder(package)
+        if folder is None:
+            problems.append(LibraryProblem(f"{entry_point.name} = {entry_point.value}",
+                                           distribution, problem))
+            continue
+        folder = folder.resolve()
+        if folder in folders:
+            continue            # one package registered twice is still one library
+        folders.add(folder)
+        libraries.append(RobotLibrary(entry_point.name, package, folder, distribution))
+    libraries.sort(key=lambda lib: (lib.package, lib.name))
+    return tuple(libraries), tuple(problems)
+
+
+def refresh():
+    """Forget what was read, so the next call sees the libraries installed now."""
+    installed_libraries.cache_clear()
+
+
+def definitions(libraries) -> dict:
+    """{name: [(library, path), ...]}: which libraries define each robot file name."""
+    found = {}
+    for library in libraries:
+        for path in library.files():
+            found.setdefault(path.stem, []).append((library, path))
+    return found
