@@ -36,7 +36,9 @@ def string_literal(value: str) -> str:
 
 def int_literal(value: int) -> str:
     if value == -(2 ** 31):
-        return "(-2147483647L - 1)"   # 2147483648 alone is not a long
+        # (2147483648 alone does not fit; `-2147483647L - 1` would be 64 bits where a
+        # long is, and take the arithmetic around it out of 32 bits with it)
+        return "INT32_MIN"
     return str(value)
 
 
