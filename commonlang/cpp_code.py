@@ -129,6 +129,11 @@ class CppWriter:
             value = st.value
             if st.op == "+=" and isinstance(value, ir.ToString):
                 value = value.operand
+            if st.op == "+=" and st.type == "string" and isinstance(value, ir.Var) and \
+                    value.name == st.name:
+                # the core's String::concat reads its argument after moving its own
+                # buffer: `s += s` reads freed memory (found by tests/differential)
+                return f"{st.name} = {st.name} + {st.name}"
             if st.op == "=" and _updates(st.name, value):
                 # x = x / 2 (lowered from x /= 2) reads better as written
                 return f"{st.name} {value.op}= {self.expr(value.right)}"
