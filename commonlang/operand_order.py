@@ -29,11 +29,12 @@ _LOGICAL = ("&&", "||")
 
 
 def _calls(e) -> bool:
-    """Whether evaluating e can act on the world or change a global."""
+    """Whether evaluating e can act on the world, change a global or fault."""
     if isinstance(e, ir.Call):
         return True
     if isinstance(e, ir.Binary):
-        return _calls(e.left) or _calls(e.right)
+        # a checked division may fault: nothing to its right may run before it
+        return bool(e.line) or _calls(e.left) or _calls(e.right)
     if isinstance(e, (ir.Unary, ir.ToString, ir.Wrap)):
         return _calls(e.operand)
     return False
