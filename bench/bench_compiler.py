@@ -21,16 +21,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from commonlang.checker import check  # noqa: E402
+from commonlang.frontend.checker import check  # noqa: E402
 from commonlang.diagnostics import Reporter  # noqa: E402
-from commonlang.generate import generate  # noqa: E402
-from commonlang.lower import lower  # noqa: E402
-from commonlang.parser import metamodel, parse  # noqa: E402
-from commonlang.pipeline import collector_paused  # noqa: E402
-from commonlang.robot_files import search_path  # noqa: E402
-from commonlang.robot_lookup import resolve  # noqa: E402
-from commonlang import targets  # noqa: E402
-from commonlang.source import SourceFile  # noqa: E402
+from commonlang.backends.generate import generate  # noqa: E402
+from commonlang.middle.lower import lower  # noqa: E402
+from commonlang.frontend.parser import metamodel, parse  # noqa: E402
+from commonlang.driver import collector_paused  # noqa: E402
+from commonlang.robots.files import search_path  # noqa: E402
+from commonlang.robots.lookup import resolve  # noqa: E402
+from commonlang.backends import targets  # noqa: E402
+from commonlang.frontend.source import SourceFile  # noqa: E402
 
 METAS = """metamethodscollection {
     meta void ReadSensors();

@@ -31,7 +31,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from commonlang.diagnostics import CompileError  # noqa: E402, RUF100
-from commonlang.firmware import board_names, compile_sketch  # noqa: E402, RUF100
+from commonlang.devices import board_names, compile_sketch  # noqa: E402, RUF100
 
 HANDWRITTEN = HERE / "handwritten"
 # generated sketch -> the hand-written sketch with the same behaviour
@@ -42,7 +42,7 @@ DEFAULT_PAIRS = [("MyScriptShieldBot1", "WhiskerAvoid"),
 
 def build_examples(out: Path) -> Path:
     """Generate every example's ShieldBot1 sketch into `out` (as `colc build` does)."""
-    from commonlang.pipeline import build
+    from commonlang.driver import build
 
     for example in sorted((HERE.parent / "examples").glob("*.commonlang")):
         try:

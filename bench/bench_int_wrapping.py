@@ -1,4 +1,4 @@
-"""What 32-bit wrapping costs a Python robot (LANGUAGE.md §2, commonlang/int_wrapping.py).
+"""What 32-bit wrapping costs a Python robot (LANGUAGE.md §2, commonlang/middle/int_wrapping.py).
 
     python bench/bench_int_wrapping.py [--repeat N]
 
@@ -24,8 +24,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from commonlang import lower as lowering  # noqa: E402
-from commonlang.pipeline import compile_file  # noqa: E402
+from commonlang.middle import lower as lowering  # noqa: E402
+from commonlang.driver import compile_file  # noqa: E402
 
 KINDS = ROOT / "tests" / "fixtures" / "semantics"
 METAS = """

@@ -52,7 +52,7 @@ from timing_testing import (
     write_script,
 )
 
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 from commonlang.sim.arduino import run_arduino
 from commonlang.sim.simulator import plan, simulate
 

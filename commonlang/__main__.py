@@ -2,6 +2,6 @@
 
 import sys
 
-from commonlang.cli import main
+from commonlang.cli.main import main
 
 sys.exit(main())

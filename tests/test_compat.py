@@ -5,7 +5,7 @@
 from __future__ import annotations
 
 from colc_testing import FIXTURES
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 
 SCRIPT = FIXTURES / "compat" / "FirstGeneration.commonlang"
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 
 ERRORS = Path(__file__).parent / "errors"
 FIXTURES = sorted(ERRORS.glob("*.commonlang"))

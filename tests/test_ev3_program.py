@@ -15,7 +15,7 @@ import sys
 import pytest
 from colc_testing import FIXTURES, ROOT
 
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 
 sys.path.insert(0, str(FIXTURES))
 from fake_ev3_sysfs import MAX_SPEED, FakeBrick, Run, load_program

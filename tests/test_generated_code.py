@@ -12,7 +12,7 @@ import sys
 import pytest
 
 from colc_testing import EXAMPLES, FIXTURES
-from commonlang.pipeline import build
+from commonlang.driver import build
 
 SOURCES = EXAMPLES + [FIXTURES / "lowering" / "Collisions.commonlang",
                       FIXTURES / "lowering" / "Parens.commonlang"]
@@ -62,7 +62,7 @@ def test_python_runs_on_python_3_5(built):
 
 
 def test_every_sketch_compiles_with_the_real_arduino_core(built, tmp_path):
-    from commonlang.firmware import compile_sketch
+    from commonlang.devices import compile_sketch
 
     found = sketches(built)
     assert len(found) >= len(SOURCES)

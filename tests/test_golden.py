@@ -10,7 +10,7 @@ import os
 
 import pytest
 
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 from commonlang.resources import data_dir
 from colc_testing import EXAMPLES, ROOT
 

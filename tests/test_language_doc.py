@@ -25,7 +25,7 @@ import pytest
 from colc_testing import ROOT
 
 from commonlang.diagnostics import CompileError, Severity, render
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 
 PAGE = ROOT / "docs" / "language.md"
 EXAMPLE_FILE = "example.commonlang"       # the name the page's outputs show

@@ -9,7 +9,7 @@ import py_compile
 import pytest
 
 from colc_testing import FIXTURES, ROOT
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 
 LOWERING = FIXTURES / "lowering"
 

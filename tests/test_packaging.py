@@ -40,7 +40,7 @@ def test_ci_runs_the_readme_test_command():
 
 def test_the_shipped_robot_library_registers_through_its_entry_point():
     from commonlang.resources import data_dir
-    from commonlang.robot_libraries import installed_libraries
+    from commonlang.robots.libraries import installed_libraries
 
     libraries, problems = installed_libraries()
     shipped = [lib for lib in libraries if lib.package == "commonlang.metamethods"]
@@ -72,7 +72,7 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
     (wheel,) = (tmp_path / "dist").glob("colc-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {"commonlang/metamethods/__init__.py", "commonlang/metamethods/EV3_1.xml",
-            "commonlang/robot_doc_templates/kind.html.jinja"} <= names
+            "commonlang/robots/doc_templates/kind.html.jinja"} <= names
     site = tmp_path / "site"
     installed = subprocess.run(pip + ["install", "-q", "--no-deps", "--no-index", "--target",
                                       str(site), str(wheel)],

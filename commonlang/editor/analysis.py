@@ -13,11 +13,11 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from commonlang import targets
+from commonlang.backends import targets
 from commonlang.diagnostics import CompileError
-from commonlang.lower import lower
-from commonlang.pipeline import check_source
-from commonlang.source import SourceFile
+from commonlang.middle.lower import lower
+from commonlang.driver import check_source
+from commonlang.frontend.source import SourceFile
 
 
 @dataclass

@@ -12,8 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from commonlang import syntax as s
-
+from commonlang.frontend import syntax as s
 _FAR = (10 ** 9, 0)
 
 

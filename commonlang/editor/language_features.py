@@ -14,10 +14,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from commonlang import syntax as s
+from commonlang.frontend import syntax as s
 from commonlang.editor import robot_library
 from commonlang.editor.vocabulary import vocabulary
-from commonlang.lower import DEFAULT_TEXT
+from commonlang.middle.lower import DEFAULT_TEXT
 
 
 @dataclass(frozen=True)

@@ -14,8 +14,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from commonlang.robot_catalog import read_catalog
-from commonlang.robot_files import SearchPath, search_path
+from commonlang.robots.catalog import read_catalog
+from commonlang.robots.files import SearchPath, search_path
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ this, never from a list of their own, so they cannot drift from the parser:
   textX metamodel built from grammar/commonlang.tx);
 - types are the string matches of the grammar's type rules;
 - keywords are the reserved words that are neither types nor literal values;
-- the expression operators and their classes come from commonlang/expressions.py,
+- the expression operators and their classes come from commonlang/frontend/expressions.py,
   the table the parser applies.
 
 What the grammar cannot say by itself (which reserved words are literal values,
@@ -21,9 +21,7 @@ import re
 from dataclasses import dataclass
 from functools import cache
 
-from commonlang import expressions
-
-# Rules of grammar/commonlang.tx whose string matches are types, not keywords.
+from commonlang.frontend import expressions  # Rules of grammar/commonlang.tx whose string matches are types, not keywords.
 TYPE_RULES = ("ReturnType", "VariableType")
 VARIABLE_TYPE_RULE = "VariableType"
 NAME_RULE = "Name"
@@ -78,7 +76,7 @@ def grammar_terminals(metamodel=None):
     metamodel is built with autokwd, which matches keywords with a word boundary.
     """
     if metamodel is None:
-        from commonlang.parser import metamodel as build
+        from commonlang.frontend.parser import metamodel as build
 
         metamodel = build()
     out = []
@@ -114,7 +112,7 @@ def _operators():
 @cache
 def vocabulary() -> Vocabulary:
     """The vocabulary of the grammar the compiler parses with (computed once)."""
-    from commonlang.parser import metamodel
+    from commonlang.frontend.parser import metamodel
 
     mm = metamodel()
     terminals = grammar_terminals(mm)

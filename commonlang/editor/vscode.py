@@ -109,8 +109,8 @@ def language_configuration() -> dict:
 def _installed_pairs():
     """(kind, configuration) pairs of the installed robot libraries (the shipped one
     and every `colc.robots` plug-in), for the script snippet's choice."""
-    from commonlang.robot_catalog import read_catalog
-    from commonlang.robot_files import search_path
+    from commonlang.robots.catalog import read_catalog
+    from commonlang.robots.files import search_path
 
     # a broken library file only loses its snippet choice
     catalog = read_catalog(search_path(None, environ={}))

@@ -1,5 +1,5 @@
 """Simulating an Arduino target: the generated sketch, compiled with the real core
-(commonlang.firmware.compile_sketch), runs as firmware in simavr (avr.py) with the
+(commonlang.devices.compile_sketch), runs as firmware in simavr (avr.py) with the
 scenario's inputs on its pins; Serial lines, pin changes and servo pulses come back
 as trace events, and the servo pulses as wheel speeds.
 """
@@ -9,12 +9,12 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-from commonlang.firmware import board_profile, compile_sketch
-from commonlang.firmware.errors import firmware_error
+from commonlang.devices import board_profile, compile_sketch
+from commonlang.devices.errors import firmware_error
 from commonlang.sim.avr import run_firmware
 from commonlang.sim.drive_model import PULSE_HOLD_MS, servo_speeds
 from commonlang.sim.pin_map import read_pin_map
-from commonlang.mqtt_line import PREFIX, unframe
+from commonlang.messaging.line import PREFIX, unframe
 from commonlang.sim.trace import (ChannelError, Event, channel_events, decode_channel,
                                   end_after, output_event, string_literal, value_text)
 

@@ -16,9 +16,9 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from commonlang.firmware.core_cache import cache_root
-from commonlang.firmware.errors import firmware_error
-from commonlang.firmware.toolchain import install_hint
+from commonlang.devices.core_cache import cache_root
+from commonlang.devices.errors import firmware_error
+from commonlang.devices.toolchain import install_hint
 
 HARNESS_SOURCE = Path(__file__).with_name("avr_harness.c")
 SIMAVR_PACKAGES = ("simavr", "libsimavr-dev")

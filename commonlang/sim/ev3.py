@@ -14,7 +14,7 @@ import tempfile
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.firmware.errors import firmware_error
+from commonlang.devices.errors import firmware_error
 from commonlang.sim.drive_model import motor_speeds
 from commonlang.sim.robot_model import raw_value
 from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, end_after,

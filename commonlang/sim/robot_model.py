@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.robot_files import load_xml
+from commonlang.robots.files import load_xml
 
 # ColorSensor.color codes, so a scenario may write colour = "red"
 COLOUR_CODES = ("none", "black", "blue", "green", "yellow", "red", "white", "brown")

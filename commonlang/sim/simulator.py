@@ -16,7 +16,7 @@ import time
 from dataclasses import dataclass, field
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 from commonlang.sim.drive_model import integrate_path
 from commonlang.sim.ev3 import ProgramFailed
 from commonlang.sim.robot_model import SimRobot, bind_inputs, load_robot

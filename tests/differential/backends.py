@@ -9,7 +9,7 @@
                 (setup(), loop() once); its Serial is stdout, and a halted board
                 (noInterrupts()) ends the process with status 0
     avr-simavr  the same sketch built by colc's real avr-gcc build
-                (commonlang.firmware.compile_sketch) and run in simavr
+                (commonlang.devices.compile_sketch) and run in simavr
                 (commonlang.sim.avr.run_firmware); the console is the UART bytes
 
 A `Run` is what one back end printed, line by line (Serial's "\\r\\n" read as a line
@@ -134,7 +134,7 @@ class Backends:
     def compile(self, source: str, folder: Path) -> dict:
         """{target name: generated text}; ColcFailed when colc does not compile it."""
         from commonlang.diagnostics import CompileError
-        from commonlang.pipeline import compile_file
+        from commonlang.driver import compile_file
 
         path = folder / SOURCE_NAME
         path.write_text(source, encoding="utf-8")
@@ -213,7 +213,7 @@ class Backends:
 
     def run_avr(self, text: str, folder: Path, expected_bytes: int) -> Run:
         from commonlang.diagnostics import CompileError
-        from commonlang.firmware import compile_sketch
+        from commonlang.devices import compile_sketch
         from commonlang.sim.avr import run_firmware
 
         start = time.perf_counter()

@@ -8,12 +8,12 @@ import re
 import pytest
 from colc_testing import ROOT
 
-from commonlang import syntax as s
+from commonlang.frontend import syntax as s
 from commonlang.diagnostics import CompileError
 from commonlang.editor.textmate import ESCAPES, grammar
 from commonlang.editor.vocabulary import vocabulary
-from commonlang.parser import parse
-from commonlang.source import SourceFile
+from commonlang.frontend.parser import parse
+from commonlang.frontend.source import SourceFile
 
 # LANGUAGE.md §2: the types and literal words every CommonLang file may use
 TYPES = {"int", "boolean", "string", "void"}

@@ -12,8 +12,8 @@ import pytest
 from colc_testing import run_colc
 
 from commonlang.editor.analysis import analyse
-from commonlang.parser import parse
-from commonlang.source import SourceFile
+from commonlang.frontend.parser import parse
+from commonlang.frontend.source import SourceFile
 
 
 @pytest.fixture(scope="module")

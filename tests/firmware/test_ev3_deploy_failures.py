@@ -18,8 +18,8 @@ from pathlib import Path
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.firmware import deploy_ev3
-from commonlang.firmware.ssh_failures import explain
+from commonlang.devices import deploy_ev3
+from commonlang.devices.ssh_failures import explain
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests"))

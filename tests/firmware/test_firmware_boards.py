@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.firmware import board_names, board_profile
-from commonlang.firmware.platform_dir import DEBIAN_PLATFORM, find_platform
+from commonlang.devices import board_names, board_profile
+from commonlang.devices.platform_dir import DEBIAN_PLATFORM, find_platform
 
 
 def copy_platform(destination, edit=None):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.firmware import deploy_commands, deploy_ev3
+from commonlang.devices import deploy_commands, deploy_ev3
 
 
 def test_commands_copy_chmod_and_run():

@@ -6,10 +6,10 @@ import io
 
 import pytest
 
-from commonlang.cli import Console
+from commonlang.cli.main import Console
 from commonlang.diagnostics import CompileError, Severity
-from commonlang.firmware import compile_sketch
-from commonlang.firmware.gcc_messages import parse_gcc_output
+from commonlang.devices import compile_sketch
+from commonlang.devices.gcc_messages import parse_gcc_output
 
 ROBOT_XML = """\
 <robotKind name="ShieldBot">

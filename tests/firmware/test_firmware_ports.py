@@ -7,10 +7,10 @@ import io
 import pytest
 from firmware_testing import StandInPort
 
-from commonlang.cli import Console
-from commonlang.commands_firmware import run_ports
+from commonlang.cli.main import Console
+from commonlang.cli.firmware import run_ports
 from commonlang.diagnostics import CompileError
-from commonlang.firmware import choose_port, serial_ports
+from commonlang.devices import choose_port, serial_ports
 
 UNO = StandInPort("/dev/ttyACM0", 0x2341, 0x0043, "Arduino Uno")
 CLONE = StandInPort("/dev/ttyUSB0", 0x1A86, 0x7523, "USB2.0-Serial")

@@ -153,7 +153,7 @@ class Ev3Runtime:
     name, queue_limit = "ev3", 32
 
     def __init__(self, folder: Path, python_path: str | None = None):
-        from commonlang.pipeline import compile_file
+        from commonlang.driver import compile_file
 
         folder.mkdir(parents=True, exist_ok=True)
         result = compile_file(PROBE, only="EV3_1")
@@ -232,7 +232,7 @@ class BridgeInProcess(Watched):
     for, `kept` what it published while the broker was away."""
 
     def __init__(self, port, folder, username="", password="", topics=ROBOT_TOPICS, kept=()):
-        from commonlang.mqtt_bridge import Bridge, BrokerAddress
+        from commonlang.messaging.bridge import Bridge, BrokerAddress
 
         super().__init__()
 

@@ -22,9 +22,9 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from colc_testing import colc_command  # noqa: E402
 
-from commonlang.firmware import compile_sketch  # noqa: E402
-from commonlang.mqtt_bridge import Bridge, BrokerAddress, escape, frame, unescape  # noqa: E402
-from commonlang.pipeline import build  # noqa: E402
+from commonlang.devices import compile_sketch  # noqa: E402
+from commonlang.messaging.bridge import Bridge, BrokerAddress, escape, frame, unescape  # noqa: E402
+from commonlang.driver import build  # noqa: E402
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
 POLL = re.compile(rb"@mqtt poll (\d+) (\d+) (\d+) \*[0-9A-F]{6}\n")

@@ -1,7 +1,7 @@
 """The serial side of `colc bridge` without a board: the line check (a stray or
 changed byte never forges a line), the poll's epoch / taken / topics fields, and
 topics the board sends that no broker would take. Also the topic rules they share
-with `colc check` (commonlang/mqtt_topics.py)."""
+with `colc check` (commonlang/messaging/topics.py)."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ import random
 
 import pytest
 
-from commonlang.mqtt_bridge import SEND_TRIES, Bridge, BrokerAddress
-from commonlang.mqtt_line import crc16, frame, unframe
-from commonlang.mqtt_topics import filter_problem, topic_problem
+from commonlang.messaging.bridge import SEND_TRIES, Bridge, BrokerAddress
+from commonlang.messaging.line import crc16, frame, unframe
+from commonlang.messaging.topics import filter_problem, topic_problem
 
 
 class FakeClient:

@@ -16,7 +16,7 @@ sys.path.insert(0, str(ROOT / "tests" / "fixtures"))
 
 from fake_ev3_sysfs import FakeBrick, load_program  # noqa: E402
 
-from commonlang.pipeline import compile_file  # noqa: E402
+from commonlang.driver import compile_file  # noqa: E402
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
 # The fake brick replaces time.sleep with its virtual clock while a test runs; the

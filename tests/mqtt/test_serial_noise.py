@@ -24,8 +24,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from test_arduino_bridge import start_bridge  # noqa: E402
 
-from commonlang.firmware import compile_sketch  # noqa: E402
-from commonlang.pipeline import build  # noqa: E402
+from commonlang.devices import compile_sketch  # noqa: E402
+from commonlang.driver import build  # noqa: E402
 
 ECHO = HERE / "fixtures" / "SerialEcho.commonlang"
 ANSWER_MS = 50          # MQTT_ANSWER_MS of ShieldBot1: how long the board waits

@@ -9,7 +9,7 @@ import os
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.firmware import board_profile, compile_sketch
+from commonlang.devices import board_profile, compile_sketch
 from commonlang.sim.avr import harness_command, run_firmware
 from commonlang.sim.pin_map import read_pin_map
 

@@ -10,7 +10,7 @@ import pytest
 from colc_testing import ROOT
 
 from commonlang.diagnostics import CompileError
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 from commonlang.sim.robot_model import bind_inputs, load_robot, raw_value
 from commonlang.sim.scenario import load_scenario
 

@@ -38,7 +38,7 @@ from timing_testing import (
     write_script,
 )
 
-from commonlang.pipeline import compile_file
+from commonlang.driver import compile_file
 from commonlang.sim import ev3
 from commonlang.sim.simulator import simulate
 

@@ -1,0 +1,1 @@
+"""Back ends: how an IR program is spelt in a language."""

@@ -1,0 +1,1 @@
+"""The Python back end (ev3dev, and any Python robot)."""

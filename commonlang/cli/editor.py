@@ -1,0 +1,55 @@
+"""`colc editor vscode -o DIR` and `colc editor textmate -o FILE`: editor support files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from commonlang.cli.main import UsageError
+from commonlang.emit import write_files
+
+
+def register(sub):
+    p = sub.add_parser("editor", help="write editor support (VS Code extension, TextMate "
+                                      "grammar)",
+                       description="Write editor support generated from colc's own "
+                                   "grammar: a VS Code extension folder or a TextMate "
+                                   "grammar.")
+    kinds = p.add_subparsers(dest="editor", metavar="WHAT")
+    kinds.required = True
+    v = kinds.add_parser("vscode", help="a complete VS Code extension folder",
+                         description="Write a VS Code extension folder: language, grammar, "
+                                     "snippets, and a client that starts `colc lsp`.")
+    v.add_argument("-o", "--output", default="commonlang-vscode", metavar="DIR",
+                   help="the extension folder (default: ./commonlang-vscode)")
+    v.set_defaults(func=run_vscode)
+    t = kinds.add_parser("textmate", help="the TextMate grammar (.tmLanguage.json)",
+                         description="Write the TextMate grammar of CommonLang as JSON.")
+    t.add_argument("-o", "--output", default="commonlang.tmLanguage.json", metavar="FILE",
+                   help="the grammar file (default: ./commonlang.tmLanguage.json)")
+    t.set_defaults(func=run_textmate)
+
+
+def run_vscode(args, console):
+    from commonlang.editor.vscode import extension_files
+
+    folder = Path(args.output)
+    if folder.exists() and not folder.is_dir():
+        raise UsageError(f"'{folder}' exists and is not a folder")
+    files = extension_files()
+    write_files({folder / rel: text for rel, text in files.items()})
+    console.info(f"colc: wrote the VS Code extension to {folder}/ ({len(files)} files)")
+    console.info(f"colc: next: cd {folder} && npm install, then copy the folder to "
+                 "~/.vscode/extensions/ or run npx @vscode/vsce package "
+                 "--allow-missing-repository")
+    return 0
+
+
+def run_textmate(args, console):
+    from commonlang.editor.textmate import grammar_json
+
+    path = Path(args.output)
+    if path.is_dir():
+        raise UsageError(f"'{path}' is a folder; give the grammar file's name")
+    write_files({path: grammar_json()})
+    console.info(f"colc: wrote {path}")
+    return 0

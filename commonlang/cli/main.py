@@ -1,0 +1,114 @@
+"""The `colc` command line: parses arguments, runs the pipeline, prints, exits.
+
+Only this module prints diagnostics and picks exit codes (0 = done, 1 = errors in
+the input, 2 = wrong usage); every other module raises or returns diagnostics.
+Each subcommand lives in its own module of this package with a `register(sub)`
+function, so adding a command never touches the others.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from commonlang import __version__
+from commonlang.diagnostics import CompileError, Severity, render, use_colour
+
+EXIT_OK, EXIT_INPUT, EXIT_USAGE = 0, 1, 2
+
+
+class UsageError(Exception):
+    """Wrong use of the command line (exit status 2)."""
+
+
+class Console:
+    """Where the CLI writes: diagnostics to stderr with source lines, info to stdout."""
+
+    def __init__(self, verbose=False, out=None, err=None):
+        self.verbose = verbose
+        self.out = out or sys.stdout
+        self.err = err or sys.stderr
+        self.colour = use_colour(self.err)
+        self._lines_cache = {}
+
+    def _lines(self, path):
+        if path not in self._lines_cache:
+            try:
+                with open(path, encoding="utf-8", errors="replace") as handle:
+                    self._lines_cache[path] = handle.read().split("\n")
+            except OSError:
+                self._lines_cache[path] = None
+        return self._lines_cache[path]
+
+    def diagnostics(self, diagnostics, failed_note="nothing was written"):
+        for diag in diagnostics:
+            lines = self._lines(diag.file) if diag.file and diag.line else None
+            print(render(diag, lines, self.colour), file=self.err)
+        errors = sum(1 for d in diagnostics if d.severity is Severity.ERROR)
+        warnings = sum(1 for d in diagnostics if d.severity is Severity.WARNING)
+        if errors:
+            summary = f"{errors} error{'s' if errors != 1 else ''}"
+            if warnings:
+                summary += f" and {warnings} warning{'s' if warnings != 1 else ''}"
+            print(f"colc: {summary}" + (f"; {failed_note}" if failed_note else ""),
+                  file=self.err)
+
+    def info(self, text):
+        print(text, file=self.out)
+
+    def detail(self, text):
+        """Printed only with -v."""
+        if self.verbose:
+            print(text, file=self.err)
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog="colc",
+        description="colc — compile a CommonLang (.commonlang) script into the native "
+                    "program of every robot it targets.")
+    parser.add_argument("--version", action="version", version=f"colc {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for module in _command_modules():
+        module.register(sub)
+    return parser
+
+
+def _command_modules():
+    import importlib
+
+    names = ["build", "flash", "firmware", "sim", "bridge", "robots", "doc", "editor",
+             "lsp"]
+    modules = []
+    for name in names:
+        try:
+            modules.append(importlib.import_module(f"commonlang.cli.{name}"))
+        except ModuleNotFoundError as exc:
+            # A command module not written yet is simply absent; a missing
+            # dependency *inside* a present module is a real error.
+            if exc.name != f"commonlang.cli.{name}":
+                raise
+    return modules
+
+
+def main(argv=None) -> int:
+    """Entry point of the `colc` console script; returns the exit status."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse exits 2 on bad usage, 0 on --help
+        return int(exc.code or 0)
+    console = Console(verbose=getattr(args, "verbose", False))
+    try:
+        return int(args.func(args, console) or EXIT_OK)
+    except UsageError as exc:
+        print(f"colc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except CompileError as exc:
+        # a command that writes files says so on failure; flash, sim... do not
+        console.diagnostics(exc.diagnostics, getattr(args, "failed_note", None))
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("colc: interrupted", file=sys.stderr)
+        return 130

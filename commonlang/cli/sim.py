@@ -1,0 +1,146 @@
+"""`colc sim`: run a script's real generated programs against a scenario.
+
+    colc sim X.commonlang --target ShieldBot1 --scenario whisker.toml --duration 10s
+    colc sim X.commonlang --target EV3_1 --scenario whisker.toml --trace out.trace
+    colc sim X.commonlang --compare --scenario whisker.toml
+    colc sim X.commonlang --target ShieldBot1 --scenario whisker.toml --plot path.png
+
+Exit status: 0 simulated (and, with --compare, every target agrees, or differs only
+where LANGUAGE.md §5 lets it: after a default for a metamethod a robot lacks); 1
+errors in the input or the targets differ; 2 wrong usage. A fault (division by
+zero) is the program's own behaviour: it ends that run, and is compared like a call. docs/simulator.md describes it all.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+
+from commonlang.cli.main import UsageError
+
+# what a run prints to stdout; --trace FILE gets every source
+_SHOWN = ("input", "meta", "absent", "out", "fault", "end")
+
+
+def register(sub):
+    p = sub.add_parser(
+        "sim", help="simulate a script's programs (simavr, python-ev3dev2) on a scenario",
+        description="Compile the script with metamethod tracing, run each target's real "
+                    "program (Arduino firmware in simavr, EV3 Python on python-ev3dev2 "
+                    "with a virtual clock) against a scenario, and report what it did.")
+    p.add_argument("script", help="the .commonlang file")
+    p.add_argument("--target", metavar="NAME",
+                   help="only the target pairs NAME selects: a configuration, a kind, "
+                        "a script, or Script/Configuration (default: every target)")
+    p.add_argument("--scenario", metavar="FILE",
+                   help="scenario file (TOML): inputs over time (default: none, 10 s)")
+    p.add_argument("--duration", metavar="TIME",
+                   help="simulated time, e.g. 10s or 2500ms (default: the scenario's, "
+                        "else 10s)")
+    p.add_argument("--trace", metavar="FILE",
+                   help="write every event (`t_ms source name detail`, pins and motor "
+                        "writes included) to FILE")
+    p.add_argument("--compare", action="store_true",
+                   help="run every target and compare their metamethod calls; exit 1 at "
+                        "the first difference")
+    p.add_argument("--plot", metavar="PNG",
+                   help="draw the robots' paths with the scenario's events (needs "
+                        "matplotlib: pip install 'colc[sim]')")
+    p.add_argument("--config-path", action="append", default=[], metavar="DIR",
+                   help="also look for robot kind/configuration XML files in DIR")
+    p.add_argument("-q", "--quiet", action="store_true",
+                   help="print only the summary lines, not the events")
+    p.add_argument("--show-protocol", action="store_true",
+                   help="also print the lines a robot sends to colc bridge (mqtt events: "
+                        "the Shield-Bot's polls, subscriptions and publications)")
+    p.add_argument("-v", "--verbose", action="store_true",
+                   help="say which robot files are used")
+    p.set_defaults(func=run_sim)
+
+
+def run_sim(args, console):
+    from commonlang.sim.scenario import parse_duration
+    from commonlang.sim.simulator import plan, run
+    from commonlang.diagnostics import CompileError
+    from commonlang.sim.trace import format_trace
+
+    if args.compare and args.target:
+        raise UsageError("--compare runs every target of the script; leave out --target")
+    duration_ms = None
+    if args.duration is not None:
+        try:
+            duration_ms = parse_duration(args.duration)
+        except ValueError as exc:
+            raise UsageError(f"--duration: {exc}")
+    if args.plot:
+        from commonlang.sim.plot import require_matplotlib
+
+        require_matplotlib()               # before minutes of simulation, not after
+    ready = plan(args.script, args.scenario, args.target, duration_ms, args.config_path,
+                 console)
+    console.diagnostics(ready.warnings)
+    if args.compare:
+        per_script = Counter(output.script for output, _, _ in ready.targets)
+        if max(per_script.values(), default=0) < 2:
+            raise UsageError(f"--compare needs a script with at least two targets; "
+                             f"{args.script} has none")
+    runs = run(ready)
+    for sim_run in runs:
+        console.info(f"colc sim: {sim_run.label}: {sim_run.end.t_ms / 1000:.3f} s simulated in "
+                     f"{sim_run.wall_s:.2f} s ({sim_run.realtime_factor():.1f}x real time), "
+                     f"{len(sim_run.calls)} metamethod calls, ended by {sim_run.end.name}")
+        if not (args.quiet or args.compare):
+            shown = _SHOWN + ("mqtt",) if args.show_protocol else _SHOWN
+            for event in sim_run.events:
+                if event.source in shown:
+                    console.info("  " + event.line())
+    if args.trace:
+        _write_trace(Path(args.trace), runs, ready, format_trace)
+        console.info(f"colc sim: wrote {args.trace}")
+    if args.plot:
+        from commonlang.sim.plot import plot_runs
+
+        title = f"{Path(args.script).name}" + (f" — {Path(args.scenario).name}"
+                                                if args.scenario else "")
+        plot_runs(runs, args.plot, title)
+        console.info(f"colc sim: wrote {args.plot}")
+    status = _compare(runs, console) if args.compare else 0
+    failures = [d for sim_run in runs for d in sim_run.failure]
+    if failures:           # a program that failed: after its trace, plot and comparison
+        raise CompileError(failures)
+    return status
+
+
+def _compare(runs, console):
+    """Print how each run compares with its script's first; the exit status."""
+    from commonlang.sim.compare import (Divergence, ExpectedDivergence, compare_runs,
+                                        describe_tolerance)
+
+    status = 0
+    for outcome in compare_runs(runs):
+        if isinstance(outcome, ExpectedDivergence):
+            console.info(f"colc sim: {outcome.reference} and {outcome.other} differ as "
+                         f"expected (LANGUAGE.md §5): {outcome.summary}")
+        elif isinstance(outcome, Divergence):
+            status = 1
+            console.info(f"colc sim: {outcome.reference} and {outcome.other} differ at "
+                         f"{outcome.summary}")
+            console.info(outcome.diff())
+        else:
+            console.info(f"colc sim: {outcome.reference} and {outcome.other} agree: "
+                         f"{outcome.calls} metamethod calls"
+                         f"{' and the fault' if outcome.fault else ''}, times at most "
+                         f"{outcome.largest_gap_ms:.1f} ms apart ({describe_tolerance()})")
+    return status
+
+
+def _write_trace(path, runs, ready, format_trace):
+    from commonlang.emit import write_files
+
+    parts = []
+    for sim_run in runs:
+        scenario = ready.scenario.file or "no scenario"
+        parts.append(f"# {sim_run.label}: {sim_run.output.path}, {scenario}, "
+                     f"{ready.duration_ms:g} ms\n")
+        parts.append(format_trace(sim_run.events))
+    write_files({path: "".join(parts)})

@@ -1,0 +1,467 @@
+"""Static checks of LANGUAGE.md §6: names, scopes, types, returns, naming rules.
+
+`check(program, robots, reporter)` annotates the syntax tree in place — every
+expression gets its `type`, every reference its `symbol` or `callee` — and reports
+every problem it finds to the reporter, so one run shows all errors of a file.
+Checks that need robot files (missing implementations, signature mismatches) run
+here too, given the robots the target pairs resolved to.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+
+from commonlang.frontend import syntax as s
+from commonlang.frontend.constant_eval import ConstantError, NotConstant, evaluate
+from commonlang.frontend.expressions import ARITHMETIC, EQUALITY, LOGICAL, RELATIONAL
+from commonlang.frontend.syntax import BOOLEAN, INT, STRING, VOID
+
+SPECIAL_METHODS = {"loop": "the robot calls it forever", "setup": "it runs once at start"}
+
+
+@dataclass(eq=False)
+class Symbol:
+    """A variable: a script global, a method parameter or a local."""
+
+    name: str
+    type: str
+    role: str                  # 'global', 'param', 'local'
+    line: int
+    col: int
+
+
+@dataclass
+class CheckedScript:
+    script: s.Script
+    methods: dict = field(default_factory=dict)      # name -> s.Method
+    globals: list = field(default_factory=list)      # Symbols in order
+
+
+@dataclass
+class CheckedProgram:
+    program: s.Program
+    scripts: list
+    metamethods: dict                                # name -> s.MetamethodDecl
+
+
+def article(type_name):
+    """'an int', 'a string': the type with its indefinite article."""
+    return ("an " if type_name[0] in "aeiou" else "a ") + type_name
+
+
+def _suggest(name, candidates):
+    close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.7)
+    return f"did you mean '{close[0]}'?" if close else None
+
+
+class _Scope:
+    def __init__(self, parent=None):
+        self.parent = parent
+        self.names = {}
+
+    def lookup(self, name):
+        scope = self
+        while scope is not None:
+            if name in scope.names:
+                return scope.names[name]
+            scope = scope.parent
+        return None
+
+    def visible(self):
+        scope, names = self, set()
+        while scope is not None:
+            names.update(scope.names)
+            scope = scope.parent
+        return names
+
+
+class Checker:
+    def __init__(self, program: s.Program, reporter):
+        self.program = program
+        self.file = program.file
+        self.report = reporter
+        self.metamethods = {}
+        self.methods = {}
+        self.method = None
+
+    def error(self, node_or_pos, message, length=1, notes=(), col=None, line=None):
+        line = line or node_or_pos.line
+        col = col or node_or_pos.col
+        self.report.error(message, self.file, line, col, length, notes)
+
+    # ----- top level -----------------------------------------------------------
+
+    def run(self) -> CheckedProgram:
+        self._declare_metamethods()
+        scripts = []
+        seen_scripts = {}
+        for script in self.program.scripts:
+            if script.name in seen_scripts:
+                self.error(script, f"script '{script.name}' is defined twice (first at line "
+                                   f"{seen_scripts[script.name].line})",
+                           len(script.name), col=script.name_col)
+            seen_scripts.setdefault(script.name, script)
+            scripts.append(self._script(script))
+        return CheckedProgram(self.program, scripts, self.metamethods)
+
+    def _declare_metamethods(self):
+        for meta in self.program.metamethods:
+            if not meta.name[0].isupper():
+                self.error(meta, f"metamethod '{meta.name}' must start with a capital letter",
+                           len(meta.name), col=meta.name_col,
+                           notes=["metamethods start with a capital letter, user methods and "
+                                  "variables with a lower-case letter"])
+            if meta.name in self.metamethods:
+                first = self.metamethods[meta.name]
+                self.error(meta, f"metamethod '{meta.name}' is declared twice (first at line "
+                                 f"{first.line})", len(meta.name), col=meta.name_col)
+                continue
+            self._check_params(meta.params)
+            self.metamethods[meta.name] = meta
+
+    def _check_params(self, params):
+        seen = set()
+        for param in params:
+            if param.name in seen:
+                self.error(param, f"parameter '{param.name}' is declared twice", len(param.name))
+            seen.add(param.name)
+
+    def _script(self, script: s.Script) -> CheckedScript:
+        checked = CheckedScript(script)
+        if not script.name[0].isupper():
+            self.error(script, f"script name '{script.name}' must start with a capital letter",
+                       len(script.name), col=script.name_col)
+        global_scope = _Scope()
+        for var in script.globals:
+            self._naming(var, var.name, "variable", var.name_col)
+            if var.name in global_scope.names:
+                self._duplicate(var, var.name, global_scope.names[var.name], var.name_col)
+                continue
+            symbol = Symbol(var.name, var.type, "global", var.line, var.name_col)
+            if var.init is not None:
+                # a global is initialised before the robot is set up, so only
+                # constants are allowed (no calls, no other variables)
+                self._expect(var.init, var.type, global_scope, f"initial value of '{var.name}'")
+                try:
+                    evaluate(var.init)
+                except NotConstant:
+                    self.error(var.init, f"the initial value of global '{var.name}' must be "
+                                         "a constant", notes=["assign other values in setup()"])
+                except ConstantError:
+                    pass  # already reported while checking the expression
+            var.symbol = symbol
+            global_scope.names[var.name] = symbol
+            checked.globals.append(symbol)
+        self.methods = {}
+        for method in script.methods:
+            self._naming(method, method.name, "method", method.name_col)
+            if method.name in self.methods:
+                self._duplicate(method, method.name, self.methods[method.name], method.name_col)
+                continue
+            if method.name in global_scope.names:
+                self._duplicate(method, method.name, global_scope.names[method.name],
+                                method.name_col)
+                continue
+            self.methods[method.name] = method
+            if method.name in SPECIAL_METHODS:
+                if method.return_type != VOID or method.params:
+                    self.error(method, f"'{method.name}' must be declared 'void "
+                                       f"{method.name}()' ({SPECIAL_METHODS[method.name]})",
+                               len(method.name), col=method.name_col)
+        if "loop" not in self.methods:
+            self.error(script, f"script '{script.name}' has no 'void loop()' method",
+                       len(script.name), col=script.name_col,
+                       notes=["the robot runs its setup once and then calls loop() forever"])
+        checked.methods = dict(self.methods)
+        for method in script.methods:
+            if self.methods.get(method.name) is method:
+                self._method(method, global_scope)
+        return checked
+
+    def _naming(self, node, name, what, col):
+        if not name[0].islower():
+            self.error(node, f"{what} name '{name}' must start with a lower-case letter",
+                       len(name), col=col,
+                       notes=["metamethods start with a capital letter, user methods and "
+                              "variables with a lower-case letter"])
+
+    def _duplicate(self, node, name, first, col):
+        self.error(node, f"'{name}' is already declared in this scope (first at line "
+                         f"{first.line})", len(name), col=col)
+
+    # ----- methods and statements ------------------------------------------------
+
+    def _method(self, method: s.Method, global_scope):
+        self.method = method
+        scope = _Scope(global_scope)
+        for param in method.params:
+            self._naming(param, param.name, "parameter", param.col + len(param.type) + 1)
+            if param.name in scope.names:
+                self.error(param, f"parameter '{param.name}' is declared twice", len(param.name))
+                continue
+            param.symbol = Symbol(param.name, param.type, "param", param.line, param.col)
+            scope.names[param.name] = param.symbol
+        # parameters and the body's top level share one scope, as in Java and C
+        completes = self._statements(method.body.statements, scope)
+        if method.return_type != VOID and completes:
+            self.report.error(
+                f"method '{method.name}' must return {article(method.return_type)} on every path",
+                self.file, method.body.end_line, method.body.end_col,
+                notes=[f"the end of '{method.name}' can be reached without a return"])
+
+    def _block(self, block, parent):
+        return self._statements(block.statements, _Scope(parent))
+
+    def _statements(self, statements, scope):
+        """Check statements; True when the end of the list can be reached."""
+        completes = True
+        for statement in statements:
+            if not self._statement(statement, scope):
+                completes = False
+        return completes
+
+    def _statement(self, st, scope) -> bool:
+        """Check one statement; False when it never completes normally."""
+        if isinstance(st, s.VarDecl):
+            self._naming(st, st.name, "variable", st.name_col)
+            if st.init is not None:
+                self._expect(st.init, st.type, scope, f"initial value of '{st.name}'")
+            if st.name in scope.names:
+                self._duplicate(st, st.name, scope.names[st.name], st.name_col)
+            else:
+                st.symbol = Symbol(st.name, st.type, "local", st.line, st.name_col)
+                scope.names[st.name] = st.symbol
+            return True
+        if isinstance(st, s.Assign):
+            st.symbol = self._variable(st, st.target, scope)
+            value_type = self._expr(st.value, scope)
+            if st.symbol is None or value_type is None:
+                return True
+            target_type = st.symbol.type
+            if st.op == "=":
+                if value_type != target_type:
+                    self.error(st.value, f"cannot assign {article(value_type)} to '{st.target}', "
+                                         f"which is {article(target_type)}")
+            elif st.op == "+=" and target_type == STRING:
+                if value_type not in (STRING, INT):
+                    self.error(st.value, f"cannot append {article(value_type)} to string '{st.target}'")
+            elif target_type != INT or value_type != INT:
+                self.error(st, f"'{st.op}' needs an int variable and an int value, got "
+                               f"{target_type} '{st.target}' and {value_type}", len(st.target))
+            if st.op == "/=":
+                self._check_divisor(st.value)
+            return True
+        if isinstance(st, s.Increment):
+            st.symbol = self._variable(st, st.target, scope)
+            if st.symbol is not None and st.symbol.type != INT:
+                self.error(st, f"'{st.op}' needs an int variable, but '{st.target}' is a "
+                               f"{st.symbol.type}", len(st.target))
+            return True
+        if isinstance(st, s.CallStmt):
+            self._call(st.call, scope, statement=True)
+            return True
+        if isinstance(st, s.Block):
+            return self._block(st, scope)
+        if isinstance(st, s.If):
+            self._condition(st.condition, scope, "if")
+            then = self._block(st.then, scope)
+            if st.otherwise is None:
+                return True
+            otherwise = self._statement(st.otherwise, scope)
+            return then or otherwise
+        if isinstance(st, s.While):
+            self._condition(st.condition, scope, "while")
+            self._block(st.body, scope)
+            return not self._always_true(st.condition)
+        if isinstance(st, s.For):
+            inner = _Scope(scope)
+            if st.init is not None:
+                self._statement(st.init, inner)
+            if st.condition is not None:
+                self._condition(st.condition, inner, "for")
+            if st.step is not None:
+                if isinstance(st.step, s.VarDecl):
+                    self.error(st.step, "the step of a for loop cannot declare a variable")
+                self._statement(st.step, inner)
+            self._block(st.body, inner)
+            return st.condition is not None and not self._always_true(st.condition)
+        if isinstance(st, s.Return):
+            self._return(st, scope)
+            return False
+        raise AssertionError(f"unknown statement {st!r}")
+
+    def _always_true(self, condition):
+        try:
+            return evaluate(condition) is True
+        except (NotConstant, ConstantError):
+            return False
+
+    def _return(self, st, scope):
+        expected = self.method.return_type
+        if st.value is None:
+            if expected != VOID:
+                self.error(st, f"'{self.method.name}' must return {article(expected)}", len("return"))
+            return
+        if expected == VOID:
+            self._expr(st.value, scope)
+            self.error(st.value, f"'{self.method.name}' is void and cannot return a value")
+            return
+        self._expect(st.value, expected, scope, f"return value of '{self.method.name}'")
+
+    def _condition(self, expr, scope, keyword):
+        actual = self._expr(expr, scope)
+        if actual is not None and actual != BOOLEAN:
+            self.error(expr, f"the condition of '{keyword}' must be a boolean, not {actual}")
+
+    def _expect(self, expr, expected, scope, what):
+        actual = self._expr(expr, scope)
+        if actual is not None and actual != expected:
+            self.error(expr, f"the {what} must be {article(expected)}, not {actual}")
+
+    def _variable(self, node, name, scope):
+        symbol = scope.lookup(name)
+        if symbol is None:
+            hint = _suggest(name, scope.visible())
+            if name in self.methods or name in self.metamethods:
+                hint = f"'{name}' is a method; call it as {name}(...)"
+            self.error(node, f"unknown variable '{name}'", len(name),
+                       notes=[hint] if hint else ())
+        return symbol
+
+    # ----- expressions -----------------------------------------------------------
+
+    def _expr(self, expr, scope):
+        """Check an expression; sets and returns its type (None after an error)."""
+        expr.type = self._expr_type(expr, scope)
+        return expr.type
+
+    def _expr_type(self, expr, scope):
+        if isinstance(expr, s.IntLiteral):
+            return INT
+        if isinstance(expr, s.BoolLiteral):
+            return BOOLEAN
+        if isinstance(expr, s.StringLiteral):
+            return STRING
+        if isinstance(expr, s.VarRef):
+            expr.symbol = self._variable(expr, expr.name, scope)
+            return expr.symbol.type if expr.symbol else None
+        if isinstance(expr, s.Call):
+            return self._call(expr, scope, statement=False)
+        if isinstance(expr, s.Unary):
+            operand = self._expr(expr.operand, scope)
+            if operand is None:
+                return None
+            wanted = INT if expr.op == "-" else BOOLEAN
+            if operand != wanted:
+                self.error(expr, f"unary '{expr.op}' needs {article(wanted)} operand, "
+                                 f"not {operand}")
+                return None
+            return self._fold_check(expr, wanted)
+        if isinstance(expr, s.Binary):
+            return self._binary(expr, scope)
+        raise AssertionError(f"unknown expression {expr!r}")
+
+    def _binary(self, expr, scope):
+        left = self._expr(expr.left, scope)
+        right = self._expr(expr.right, scope)
+        if left is None or right is None:
+            return None
+        op = expr.op
+        result = None
+        if op in LOGICAL:
+            result = BOOLEAN if left == right == BOOLEAN else None
+        elif op in EQUALITY:
+            result = BOOLEAN if left == right else None
+        elif op in RELATIONAL:
+            result = BOOLEAN if left == right == INT else None
+        elif op == "+":
+            if left == right == INT:
+                result = INT
+            elif STRING in (left, right) and {left, right} <= {STRING, INT}:
+                result = STRING
+        elif op in ARITHMETIC:
+            result = INT if left == right == INT else None
+        if result is None:
+            shown = {"&&": "&&", "||": "||"}.get(op, op)
+            if op == "+" and BOOLEAN in (left, right) and STRING in (left, right):
+                note = ["a boolean cannot be joined to a string; use if/else to pick a text"]
+            else:
+                note = []
+            self.error(expr, f"operator '{shown}' cannot be applied to {left} and {right}",
+                       len(op), col=expr.op_col, line=expr.op_line, notes=note)
+            return None
+        if op in ("/", "%"):
+            self._check_divisor(expr.right)
+        return self._fold_check(expr, result)
+
+    def _check_divisor(self, divisor):
+        try:
+            if evaluate(divisor) == 0:
+                self.error(divisor, "division by zero")
+        except (NotConstant, ConstantError):
+            pass
+
+    def _fold_check(self, expr, result_type):
+        """Report an overflowing constant int expression (once, at its outermost node)."""
+        if result_type == INT:
+            try:
+                evaluate(expr)
+            except ConstantError as exc:
+                # division by zero is reported at the divisor by _check_divisor
+                if exc.node is expr and exc.overflow:
+                    if isinstance(expr, s.Binary):
+                        self.error(expr, str(exc), len(expr.op), line=expr.op_line,
+                                   col=expr.op_col)
+                    else:
+                        self.error(expr, str(exc))
+            except NotConstant:
+                pass
+        return result_type
+
+    def _call(self, call, scope, statement):
+        name = call.name
+        arg_types = [self._expr(a, scope) for a in call.args]
+        if name in self.methods:
+            callee = self.methods[name]
+            params = [p.type for p in callee.params]
+            return_type = callee.return_type
+            what = f"method '{name}'"
+        elif name in self.metamethods:
+            callee = self.metamethods[name]
+            params = [p.type for p in callee.params]
+            return_type = callee.return_type
+            what = f"metamethod '{name}'"
+        else:
+            if name[0].isupper():
+                hint = _suggest(name, self.metamethods)
+                self.error(call, f"unknown metamethod '{name}'", len(name),
+                           notes=[hint] if hint else
+                           [f"declare it in metamethodscollection: meta void {name}(...);"])
+            else:
+                hint = _suggest(name, self.methods)
+                self.error(call, f"unknown method '{name}'", len(name),
+                           notes=[hint] if hint else ())
+            return None
+        call.callee = callee
+        if len(arg_types) != len(params):
+            self.error(call, f"{what} takes {len(params)} argument"
+                             f"{'s' if len(params) != 1 else ''} but {len(arg_types)} "
+                             f"{'were' if len(arg_types) != 1 else 'was'} given", len(name),
+                       notes=[f"declared as {s.signature_text(return_type, name, params)}"])
+        else:
+            for index, (arg, actual, wanted) in enumerate(zip(call.args, arg_types, params), 1):
+                if actual is not None and actual != wanted:
+                    self.error(arg, f"argument {index} of {what} must be {article(wanted)}, not "
+                                    f"{actual}",
+                               notes=[f"declared as {s.signature_text(return_type, name, params)}"])
+        if return_type == VOID and not statement:
+            self.error(call, f"{what} returns no value (void) and cannot be used in an "
+                             "expression", len(name))
+            return None
+        return return_type
+
+
+def check(program: s.Program, reporter) -> CheckedProgram:
+    """Run every check of LANGUAGE.md §6 that needs only the .commonlang file."""
+    return Checker(program, reporter).run()

@@ -1,0 +1,308 @@
+"""Parsing: .commonlang text -> textX model -> syntax tree (syntax.py).
+
+The textX metamodel is built once per process. Syntax errors become diagnostics that
+say what was expected and what was found; literal errors (bad escapes, integers out
+of range) are collected so one run reports all of them.
+"""
+
+from __future__ import annotations
+
+import gc
+import re
+
+from commonlang.frontend import syntax as s
+from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
+from commonlang.frontend.expressions import INT32_MAX, NEGATED, fold_precedence
+from commonlang.resources import data_dir
+from commonlang.frontend.source import SourceFile
+
+_metamodel = None
+
+
+def metamodel():
+    """The textX metamodel of CommonLang (built on first use)."""
+    global _metamodel
+    if _metamodel is None:
+        from textx import metamodel_from_file
+
+        _metamodel = metamodel_from_file(str(data_dir("grammar") / "commonlang.tx"),
+                                         autokwd=True, use_regexp_group=False)
+    return _metamodel
+
+
+def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
+    """Parse one file into a syntax tree.
+
+    A syntax error raises CompileError. Errors in literals (bad escapes, ints out
+    of range) go to `reporter` when one is given, so checking can go on and
+    report more; without one they raise.
+    """
+    from textx.exceptions import TextXSyntaxError
+
+    # textX builds many small objects; the cyclic collector would walk all of
+    # them again and again (quadratic on big files), and nothing here is garbage.
+    if not source.text.strip():
+        # (textX would read the file named file_name instead of an empty string)
+        raise CompileError([Diagnostic(Severity.ERROR, "expected 'script' or "
+                                       "'metamethodscollection', found end of file",
+                                       source.path, 1, 1)])
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        try:
+            model = metamodel().model_from_str(source.text, file_name=source.path)
+        except TextXSyntaxError as exc:
+            raise CompileError([_syntax_diagnostic(source, exc)]) from None
+        builder = _TreeBuilder(source, reporter or Reporter())
+        program = builder.program(model)
+    finally:
+        if was_enabled:
+            gc.enable()
+    if reporter is None:
+        builder.reporter.raise_if_errors()
+    return program
+
+
+# ----- syntax errors -----------------------------------------------------------
+
+_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+|\"[^\"\n]*\"?|!&&|!\|\||&&|\|\||[=!<>+\-*/]=|\+\+|--|\S")
+_EXPRESSION_STARTERS = {"a literal", "a name", "'('", "'-'", "'!'"}
+# regex rules of the grammar, by rule name, as a person would call them
+_RULE_LABELS = {"Name": "a name", "BinarySymbol": "an operator",
+                "IncrementOperator": "'++' or '--'", "AssignmentOperator": "'='"}
+
+
+def _describe(rule):
+    """How a person calls what the parser wanted; None for what is never 'expected'."""
+    name = getattr(rule, "rule_name", "")
+    if name == "Comment":
+        return None   # comments may stand anywhere; they are never what is missing
+    if name == "EOF":
+        return "end of file"
+    if name in _RULE_LABELS:
+        return _RULE_LABELS[name]
+    text = getattr(rule, "to_match", "")
+    if text.startswith("[0-9]+|"):
+        return "a literal"
+    return f"'{text}'"
+
+
+def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
+    """What was expected, what was found, and where a person would look."""
+    expected = []
+    for rule in exc.expected_rules:
+        label = _describe(rule)
+        if label is not None and label not in expected:
+            expected.append(label)
+    if {"a literal", "a name"} <= set(expected):
+        expected = ["an expression"] + [e for e in expected if e not in _EXPRESSION_STARTERS]
+    if "an operator" in expected and "'('" in expected:
+        expected.remove("'('")   # a call's '(' after a name is rarely what is missing
+    line, col = exc.line, exc.col
+    text = source.text
+    offset = source._line_starts[line - 1] + col - 1 if line <= len(source._line_starts) \
+        else len(text)
+    found = _TOKEN.match(text, offset) if offset < len(text) else None
+    notes = []
+    if found is None:
+        rest = text[offset:].lstrip()
+        found_text = "end of file" if not rest else f"'{rest[0]}'"
+        length = 1
+    else:
+        token = found.group()
+        found_text = f"'{token}'"
+        length = len(token)
+        if token.startswith('"') and (len(token) == 1 or not token.endswith('"')):
+            return Diagnostic(Severity.ERROR, "string literal is not closed on its line",
+                              source.path, line, col, length,
+                              ('a string ends with " on the line it starts',))
+        if token == "=" and "an operator" in expected:
+            notes.append("'=' assigns a value; '==' compares")
+    if "';'" in expected:
+        # like gcc and rustc: a missing ';' is reported right after what precedes it,
+        # not at the start of the next line
+        before = text[:offset].rstrip()
+        if "\n" in text[len(before):offset]:
+            line, col = source.position(len(before))
+            length = 1
+    if len(expected) == 1:
+        wanted = expected[0]
+    else:
+        wanted = ", ".join(expected[:-1]) + " or " + expected[-1]
+    return Diagnostic(Severity.ERROR, f"expected {wanted}, found {found_text}",
+                      source.path, line, col, length, tuple(notes))
+
+
+# ----- textX model -> syntax tree -------------------------------------------------
+
+_ESCAPES = {'"': '"', "\\": "\\", "n": "\n", "t": "\t"}
+
+
+class _TreeBuilder:
+    """Walks the textX model once and builds syntax.py nodes with positions."""
+
+    def __init__(self, source: SourceFile, reporter: Reporter):
+        self.source = source
+        self.reporter = reporter
+        self.text = source.text
+
+    def pos(self, obj):
+        return self.source.position(obj._tx_position)
+
+    def name_col(self, obj, name, skip=0):
+        """Column of `name` inside the text of obj (after `skip` characters)."""
+        start = obj._tx_position + skip
+        found = self.text.find(name, start)
+        return self.source.position(found if found >= 0 else start)[1]
+
+    def program(self, model) -> s.Program:
+        scripts = [self.script(x) for x in model.scripts]
+        coll = model.collection
+        metas = [self.metamethod(m) for m in coll.metamethods]
+        return s.Program(1, 1, self.source.path, scripts, metas)
+
+    def script(self, obj) -> s.Script:
+        line, col = self.pos(obj)
+        targets = []
+        for pair in obj.targets:
+            pline, pcol = self.pos(pair)
+            targets.append(s.TargetPair(pline, pcol, pair.kind, pair.config,
+                                        self.name_col(pair, pair.kind),
+                                        self.name_col(pair, pair.config, len(pair.kind) + 1)))
+        globals_, methods = [], []
+        for member in obj.members:
+            kind = member.__class__.__name__
+            mline, mcol = self.pos(member)
+            if kind == "Method":
+                methods.append(s.Method(mline, mcol, member.type, member.name,
+                                        [self.param(p) for p in member.parameters],
+                                        self.block(member.body),
+                                        self.name_col(member, member.name, len(member.type))))
+            else:
+                globals_.append(s.GlobalVar(mline, mcol, member.type, member.name,
+                                            self.expr(member.initial) if member.initial else None,
+                                            self.name_col(member, member.name, len(member.type))))
+        return s.Script(line, col, obj.name, targets, globals_, methods,
+                        self.name_col(obj, obj.name, len("script")))
+
+    def metamethod(self, obj) -> s.MetamethodDecl:
+        line, col = self.pos(obj)
+        return s.MetamethodDecl(line, col, obj.type, obj.name,
+                                [self.param(p) for p in obj.parameters],
+                                self.name_col(obj, obj.name, len("meta") + len(obj.type) + 1))
+
+    def param(self, obj) -> s.Param:
+        line, col = self.pos(obj)
+        return s.Param(line, col, obj.type, obj.name)
+
+    # statements
+
+    def block(self, obj) -> s.Block:
+        line, col = self.pos(obj)
+        end_line, end_col = self.source.position(obj._tx_position_end - 1)
+        return s.Block(line, col, [self.statement(x) for x in obj.statements], end_line, end_col)
+
+    def statement(self, obj):
+        kind = obj.__class__.__name__
+        line, col = self.pos(obj)
+        if kind == "VariableDeclaration":
+            return s.VarDecl(line, col, obj.type, obj.name,
+                             self.expr(obj.initial) if obj.initial is not None else None,
+                             self.name_col(obj, obj.name, len(obj.type)))
+        if kind == "NameStatement":
+            if obj.increment:
+                return s.Increment(line, col, obj.target, obj.increment)
+            if obj.assignment:
+                return s.Assign(line, col, obj.target, obj.assignment, self.expr(obj.value))
+            call = s.Call(line, col, obj.target, [self.expr(a) for a in obj.arguments])
+            return s.CallStmt(line, col, call)
+        if kind == "IfStatement":
+            otherwise = None
+            if obj.otherwise is not None:
+                otherwise = self.statement(obj.otherwise)
+            return s.If(line, col, self.expr(obj.condition), self.block(obj.then), otherwise)
+        if kind == "WhileStatement":
+            return s.While(line, col, self.expr(obj.condition), self.block(obj.body))
+        if kind == "ForStatement":
+            return s.For(line, col,
+                         self.statement(obj.init) if obj.init is not None else None,
+                         self.expr(obj.condition) if obj.condition is not None else None,
+                         self.statement(obj.step) if obj.step is not None else None,
+                         self.block(obj.body))
+        if kind == "ReturnStatement":
+            return s.Return(line, col, self.expr(obj.value) if obj.value is not None else None)
+        if kind == "Block":
+            return self.block(obj)
+        raise AssertionError(f"unknown statement {kind}")
+
+    # expressions
+
+    def expr(self, obj):
+        kind = obj.__class__.__name__
+        if kind == "Expression":
+            operands = [self.expr(o) for o in obj.operands]
+            if len(operands) == 1:
+                return operands[0]
+            operators = [(op.symbol, op) for op in obj.operators]
+            return fold_precedence(operands, operators, self._binary)
+        line, col = self.pos(obj)
+        if kind == "Literal":
+            return self._literal(obj.value, line, col)
+        if kind == "Reference":
+            if obj.call:
+                return s.Call(line, col, obj.name, [self.expr(a) for a in obj.arguments])
+            return s.VarRef(line, col, obj.name)
+        if kind == "UnaryOperation":
+            operand = obj.operand
+            # `-2147483648` is a valid int although 2147483648 alone is not.
+            if obj.operator == "-" and operand.__class__.__name__ == "Literal" \
+                    and operand.value[0].isdigit():
+                return self._integer(operand.value, line, col, negative=True)
+            return s.Unary(line, col, obj.operator, self.expr(operand))
+        raise AssertionError(f"unknown expression {kind}")
+
+    def _literal(self, text, line, col):
+        first = text[0]
+        if first.isdigit():
+            return self._integer(text, line, col, negative=False)
+        if first == '"':
+            return s.StringLiteral(line, col, self._string(text, line, col), len(text))
+        return s.BoolLiteral(line, col, text == "true")
+
+    def _binary(self, symbol, token, left, right):
+        op_line, op_col = self.pos(token)
+        if symbol in NEGATED:
+            inner = s.Binary(left.line, left.col, NEGATED[symbol], left, right, op_line, op_col)
+            return s.Unary(left.line, left.col, "!", inner)
+        return s.Binary(left.line, left.col, symbol, left, right, op_line, op_col)
+
+    def _integer(self, digits, line, col, negative):
+        value = int(digits)
+        length = len(digits) + (1 if negative else 0)
+        limit = INT32_MAX + 1 if negative else INT32_MAX
+        if value > limit:
+            self.reporter.error(f"integer literal {'-' if negative else ''}{digits} does not fit "
+                                f"in a 32-bit int", self.source.path, line, col, length,
+                                notes=["int ranges from -2147483648 to 2147483647"])
+            value = 0
+        return s.IntLiteral(line, col, -value if negative else value, length)
+
+    def _string(self, text, line, col):
+        out = []
+        i, body = 0, text[1:-1]
+        while i < len(body):
+            ch = body[i]
+            if ch == "\\":
+                nxt = body[i + 1]
+                if nxt not in _ESCAPES:
+                    self.reporter.error(f"unknown escape sequence '\\{nxt}' in string",
+                                        self.source.path, line, col + 1 + i, 2,
+                                        notes=['the escapes are \\" \\\\ \\n \\t'])
+                    out.append(nxt)
+                else:
+                    out.append(_ESCAPES[nxt])
+                i += 2
+            else:
+                out.append(ch)
+                i += 1
+        return "".join(out)

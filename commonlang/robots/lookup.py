@@ -1,0 +1,228 @@
+"""Resolving the target pairs of scripts to robots, and the checks that need them.
+
+For each `(Kind, Config)` pair: find and read both files (robot_files.py: the
+script's folder, --config-path, COLC_PATH, then the installed robot libraries), check
+that the configuration belongs to that kind and that the kind's target exists;
+then check that every metamethod the kind implements with a name from
+metamethodscollection has the declared signature, and that every constant
+argument whose <param> has a role (an MQTT topic) is one the robot can use.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from commonlang.frontend import syntax as s
+from commonlang.frontend.constant_eval import ConstantError, NotConstant, evaluate
+from commonlang.diagnostics import CompileError
+from commonlang.messaging.topics import byte_length, filter_problem, topic_problem
+from commonlang.robots.files import AmbiguousRobotName, find, read_configuration, read_kind
+from commonlang.robots.model import Robot, RobotConfiguration, RobotKind
+
+
+def resolve(program, folders, reporter, known_targets, console=None):
+    """Map (kind, config) -> Robot for every target pair that resolves.
+
+    Problems are reported at the pair's position in the script (not found, other
+    kind) or in the XML file (malformed, schema violation), once per file.
+    """
+    loader = _Loader(folders, reporter, console)
+    where = folders.describe() if hasattr(folders, "describe") else \
+        ", ".join(str(f) for f in folders)
+    # an installed library that could not be loaded may be the one a name is in
+    broken = [str(problem) for problem in getattr(folders, "problems", ())]
+    robots = {}
+    for script in program.scripts:
+        for pair in script.targets:
+            key = (pair.kind, pair.config)
+            if key in robots:
+                continue
+            kind = loader.get(pair.kind, read_kind, "robot kind")
+            if kind is _MISSING:
+                reporter.error(f"robot kind '{pair.kind}' not found (no {pair.kind}.xml in "
+                               f"{where})", program.file, pair.line, pair.kind_col,
+                               len(pair.kind),
+                               notes=["add the folder that has it with --config-path or "
+                                      "COLC_PATH, or pip install the robot library that "
+                                      "has it", *broken])
+            elif isinstance(kind, AmbiguousRobotName):
+                reporter.error(kind.describe("robot kind"), program.file, pair.line,
+                               pair.kind_col, len(pair.kind), notes=kind.notes)
+            config = loader.get(pair.config, read_configuration, "robot configuration")
+            if config is _MISSING:
+                reporter.error(f"robot configuration '{pair.config}' not found (no "
+                               f"{pair.config}.xml in {where})", program.file, pair.line,
+                               pair.config_col, len(pair.config), notes=broken)
+            elif isinstance(config, AmbiguousRobotName):
+                reporter.error(config.describe("robot configuration"), program.file,
+                               pair.line, pair.config_col, len(pair.config),
+                               notes=config.notes)
+            if not isinstance(kind, RobotKind) or not isinstance(config, RobotConfiguration):
+                continue
+            if kind.target not in known_targets:
+                reporter.error(f"robot kind '{kind.name}' asks for target '{kind.target}', "
+                               f"which colc does not have (known: {', '.join(known_targets)})",
+                               program.file, pair.line, pair.kind_col, len(pair.kind),
+                               notes=[f"see {kind.file}"])
+                continue
+            if config.kind != kind.name:
+                reporter.error(f"robot configuration '{pair.config}' belongs to robot kind "
+                               f"'{config.kind}', not '{kind.name}'", program.file, pair.line,
+                               pair.config_col, len(pair.config),
+                               notes=[f"see {config.file}:{config.line}"])
+                continue
+            robots[key] = Robot(kind, config)
+    return robots
+
+
+_MISSING, _BROKEN = "missing", "broken"
+
+
+class _Loader:
+    """Reads each robot file once per run; remembers files that are missing or broken."""
+
+    def __init__(self, folders, reporter, console):
+        self.folders = folders
+        self.reporter = reporter
+        self.console = console
+        self.cache = {}
+
+    def get(self, name, reader, what):
+        if name in self.cache:
+            value = self.cache[name]
+            # a missing file is reported at every pair naming it; a broken one once
+            return _BROKEN if value is _BROKEN else value
+        try:
+            path = find(name, self.folders)
+        except AmbiguousRobotName as exc:
+            # reported at every pair naming it, like a missing file
+            self.cache[name] = exc
+            return exc
+        if path is None:
+            self.cache[name] = _MISSING
+            return _MISSING
+        if self.console is not None:
+            self.console.detail(f"colc: {what} '{name}': {path}")
+        try:
+            self.cache[name] = reader(path, name)
+        except CompileError as exc:
+            self.reporter.extend(exc.diagnostics)
+            self.cache[name] = _BROKEN
+        return self.cache[name]
+
+
+def check_signatures(program, robots, reporter):
+    """A kind implementing a declared metamethod must use the declared signature."""
+    declared = {m.name: m for m in program.metamethods}
+    seen_kinds = set()
+    for robot in robots.values():
+        kind = robot.kind
+        if kind.name in seen_kinds:
+            continue
+        seen_kinds.add(kind.name)
+        for impl in kind.metamethods.values():
+            decl = declared.get(impl.name)
+            if decl is None:
+                continue
+            if (impl.return_type, [t for t, _ in impl.params]) != \
+                    (decl.return_type, [p.type for p in decl.params]):
+                reporter.error(
+                    f"robot kind '{kind.name}' implements '{impl.signature}', but "
+                    f"metamethodscollection declares '{decl.signature}'",
+                    program.file, decl.line, decl.name_col, len(decl.name),
+                    notes=[f"the implementation is at {impl.file}:{impl.line}"])
+
+
+# role -> (what the argument must be, the check of its text)
+_ROLE_CHECKS = {
+    "mqtt-filter": ("a valid MQTT topic filter", filter_problem),
+    "mqtt-topic": ("a topic that can be published to", topic_problem),
+}
+
+
+def check_parameter_roles(program, robots, reporter):
+    """A constant argument of a metamethod whose <param> has a role must suit it on
+    every robot its script targets: a valid filter, a topic without wildcards, no
+    longer than the robot's max-length. Arguments computed at run time are the
+    robot's to check. Each problem is reported once, at the argument."""
+    reported = set()
+
+    def report(message, file, line, col=0, length=1, notes=()):
+        key = (file, line, col, message)
+        if key not in reported:
+            reported.add(key)
+            reporter.error(message, file, line, col, length, notes=notes)
+
+    for script in program.scripts:
+        pairs = dict.fromkeys((p.kind, p.config) for p in script.targets)
+        targeted = [robots[pair] for pair in pairs if pair in robots]
+        calls = [c for m in script.methods for c in calls_in(m.body)
+                 if isinstance(c.callee, s.MetamethodDecl)]
+        for robot in targeted:
+            for call in calls:
+                impl = robot.kind.metamethods.get(call.name)
+                if impl is None or len(call.args) != len(impl.params):
+                    continue
+                for index, role in sorted(impl.roles.items()):
+                    _check_argument(program.file, call.args[index], role, robot, report)
+
+
+def _check_argument(file, arg, role, robot, report):
+    try:
+        value = evaluate(arg)
+    except (NotConstant, ConstantError):
+        return                    # computed at run time: the robot checks it
+    if not isinstance(value, str) or role.role not in _ROLE_CHECKS:
+        return
+    length = getattr(arg, "length", 1)
+    wanted, problem_of = _ROLE_CHECKS[role.role]
+    problem = problem_of(value)
+    if problem:
+        report(f"{_shown(value)} is not {wanted}: {problem}", file, arg.line, arg.col, length)
+        return
+    limit = _limit(role, robot, report)
+    if limit is not None and byte_length(value) > limit:
+        note = f"{role.file}:{role.line} limits this argument to {role.max_length}"
+        robot_name = f"robot kind '{robot.kind.name}'"
+        if not role.max_length.isdigit():      # the configuration's constant
+            note += f", which {robot.config.file} assigns {limit}"
+            robot_name = f"robot '{robot.config.name}'"
+        report(f"topic {_shown(value)} is {byte_length(value)} bytes, longer than {robot_name} "
+               f"takes ({limit} bytes)", file, arg.line, arg.col, length, notes=[note])
+
+
+def _shown(text, limit=40):
+    """A topic quoted for a message: shortened, control characters escaped."""
+    shown = text if len(text) <= limit else text[:limit - 3] + "..."
+    return "'" + "".join(ch if ch.isprintable() else f"\\u{ord(ch):04x}" for ch in shown) + "'"
+
+
+def _limit(role, robot, report):
+    """The max-length of a role on one robot, in bytes (None: no limit)."""
+    if role.max_length is None:
+        return None
+    if role.max_length.isdigit():
+        return int(role.max_length)
+    for constant in robot.config.constants:
+        if constant.name == role.max_length and constant.type == "int":
+            return constant.value
+    report(f"max-length names '{role.max_length}', but robot configuration "
+           f"'{robot.config.name}' assigns no int constant of that name", role.file, role.line,
+           notes=[f"see {robot.config.file}"])
+    return None
+
+
+def calls_in(node):
+    """Every call in a statement or expression tree, outermost first."""
+    if isinstance(node, list):
+        for item in node:
+            yield from calls_in(item)
+        return
+    if isinstance(node, s.Call):
+        yield node
+    if isinstance(node, s.Node):
+        for f in dataclasses.fields(node):
+            if f.name not in ("callee", "symbol", "type"):
+                value = getattr(node, f.name)
+                if isinstance(value, (s.Node, list)):
+                    yield from calls_in(value)

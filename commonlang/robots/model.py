@@ -1,0 +1,152 @@
+"""Robot kinds and robot configurations, as loaded from their XML files.
+
+A robot kind is generic for all robots of that kind (target, imports, globals, setup
+code, the metamethods it implements); a robot configuration is one concrete robot of
+a kind (helper functions and named constants for its pins and ports). Native code
+is kept as `NativeCode`: the text plus where it came from, so generated code and
+compiler messages can point back at the XML line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+from commonlang.frontend.syntax import signature_text
+
+
+@dataclass(frozen=True)
+class NativeCode:
+    """A piece of native code from an XML file; `line` is where its text starts."""
+
+    text: str
+    file: str
+    line: int
+
+
+@dataclass(frozen=True)
+class Import:
+    module: str                 # 'Arduino.h', 'time', 'ev3dev2.motor'
+    names: tuple = ()           # Python 'from module import names'
+    alias: str = ""             # Python 'import module as alias'
+
+    @property
+    def bound_name(self):
+        """The name a plain import binds in Python."""
+        return self.alias or self.module.split(".")[0]
+
+
+@dataclass(frozen=True)
+class ParamRole:
+    """What a metamethod argument means (a `role` on its <param>), so that a
+    constant argument can be checked at compile time: 'mqtt-filter' or
+    'mqtt-topic', with the most bytes the robot takes (a number, or the name of an
+    int constant of the configuration), or None for no limit of its own."""
+
+    role: str
+    max_length: Optional[str]
+    file: str
+    line: int
+
+
+@dataclass
+class MetamethodImpl:
+    """A robot kind's implementation of one metamethod."""
+
+    name: str
+    return_type: str
+    params: list                # [(type, name)]
+    body: NativeCode
+    doc: str
+    file: str
+    line: int
+    roles: dict = field(default_factory=dict)     # parameter index -> ParamRole
+
+    @property
+    def signature(self):
+        return signature_text(self.return_type, self.name, [t for t, _ in self.params])
+
+    @property
+    def named_signature(self):
+        """The signature with parameter names, e.g. `void MoveForward(int time)`."""
+        params = ", ".join(f"{t} {n}" for t, n in self.params)
+        return f"{self.return_type} {self.name}({params})"
+
+    @property
+    def declaration(self):
+        """The declaration a script puts in metamethodscollection to call it."""
+        return f"meta {self.named_signature};"
+
+
+@dataclass
+class Helper:
+    """A native function (or other top-level definition) metamethods may use."""
+
+    name: str
+    code: NativeCode
+
+
+@dataclass
+class Constant:
+    """An <assign>: a named constant of the generated program."""
+
+    name: str
+    type: str                   # int, boolean, string, native
+    value: object               # int, bool, str; native: the verbatim expression
+    file: str
+    line: int
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A <parameter> of a robot kind: a value the build (or, on Python targets,
+    the environment at run time) supplies, e.g. a broker address."""
+
+    name: str
+    type: str                   # int, boolean, string
+    default: Optional[str]
+    required: bool
+    doc: str
+    file: str
+    line: int
+
+
+@dataclass
+class RobotKind:
+    name: str
+    target: str
+    file: str
+    doc: str = ""
+    extension: Optional[str] = None
+    board: Optional[str] = None
+    imports: list = field(default_factory=list)
+    parameters: list = field(default_factory=list)
+    globals: Optional[NativeCode] = None
+    setup: Optional[NativeCode] = None
+    main: Optional[NativeCode] = None
+    fault: Optional[NativeCode] = None     # stops the robot before a fault is reported
+    metamethods: dict = field(default_factory=dict)     # name -> MetamethodImpl
+    helpers: list = field(default_factory=list)
+
+
+@dataclass
+class RobotConfiguration:
+    name: str
+    kind: str
+    file: str
+    line: int
+    doc: str = ""
+    constants: list = field(default_factory=list)
+    helpers: list = field(default_factory=list)
+
+
+@dataclass
+class Robot:
+    """One target pair resolved: a kind and one configuration of it."""
+
+    kind: RobotKind
+    config: RobotConfiguration
+
+    @property
+    def helpers(self):
+        return self.kind.helpers + self.config.helpers
