@@ -42,11 +42,11 @@ DEFAULT_PAIRS = [("MyScriptShieldBot1", "WhiskerAvoid"),
 
 def build_examples(out: Path) -> Path:
     """Generate every example's ShieldBot1 sketch into `out` (as `colc build` does)."""
-    from commonlang.driver import build
+    from commonlang.driver import CompileOptions, build
 
     for example in sorted((HERE.parent / "examples").glob("*.commonlang")):
         try:
-            build(example, out, only="ShieldBot1")
+            build(example, out, CompileOptions(only="ShieldBot1"))
         except CompileError:
             pass  # an example without a ShieldBot1 target
     return out

@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from commonlang.middle import lower as lowering  # noqa: E402
-from commonlang.driver import compile_file  # noqa: E402
+from commonlang.driver import CompileOptions, compile_file  # noqa: E402
 
 KINDS = ROOT / "tests" / "fixtures" / "semantics"
 METAS = """
@@ -96,7 +96,7 @@ print(time.perf_counter() - started, file=sys.stderr)
 def program_text(script: Path, wrapping: bool) -> str:
     """The Python program of `script`, with or without 32-bit wrapping."""
     if wrapping:
-        return compile_file(script, config_paths=[KINDS]).outputs[0].text
+        return compile_file(script, CompileOptions(config_paths=[KINDS])).outputs[0].text
     original = lowering.Lowering._semantics
 
     def without_wrapping(self, function):
@@ -105,7 +105,7 @@ def program_text(script: Path, wrapping: bool) -> str:
 
     lowering.Lowering._semantics = without_wrapping
     try:
-        return compile_file(script, config_paths=[KINDS]).outputs[0].text
+        return compile_file(script, CompileOptions(config_paths=[KINDS])).outputs[0].text
     finally:
         lowering.Lowering._semantics = original
 

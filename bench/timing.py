@@ -52,7 +52,7 @@ from timing_testing import (
     write_script,
 )
 
-from commonlang.driver import compile_file
+from commonlang.driver import CompileOptions, compile_file
 from commonlang.sim.arduino import run_arduino
 from commonlang.sim.simulator import plan, simulate
 
@@ -124,7 +124,7 @@ def untraced_iterations(script, duration_ms):
     """When the untraced Shield-Bot's left wheel started forward, loop after loop."""
     ready = plan(script, only=ROBOTS[0], duration_ms=duration_ms)
     ((_, robot, inputs),) = ready.targets
-    (output,) = compile_file(script, only=ROBOTS[0]).outputs
+    (output,) = compile_file(script, CompileOptions(only=ROBOTS[0])).outputs
     events, _ = run_arduino(output, robot, inputs, duration_ms)
     wheel, pin, rise, commands = robot.wheels["left"], f"D{robot.wheels['left'].pin}", None, []
     for event in events:

@@ -14,20 +14,48 @@ import gc
 import os
 import sys
 from contextlib import contextmanager
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
+from types import MappingProxyType
 
 from commonlang.backends import targets
-from commonlang.frontend.checker import check
+from commonlang.backends.generate import GenerateOptions, generate
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
-from commonlang.backends.generate import generate
-from commonlang.middle.lower import lower
-from commonlang.robots.parameters import check_defines
+from commonlang.frontend.checker import check
 from commonlang.frontend.parser import parse
+from commonlang.frontend.source import read_source
+from commonlang.middle.lower import lower
 from commonlang.robots.files import search_path
 from commonlang.robots.lookup import check_parameter_roles, check_signatures, resolve
-from commonlang.frontend.source import read_source
+from commonlang.robots.parameters import check_defines
+
+
+@dataclass(frozen=True)
+class CompileOptions:
+    """Everything that changes what a compile produces; immutable, so one object can
+    be shared by a command, the simulator and the language server.
+
+    config_paths: more folders to look for robot files in (after the script's);
+    strict: warnings are errors; only: keep the target pairs it names (a
+    configuration, a kind, a script, or Script/Configuration); target_name: keep
+    the pairs whose kind uses that target (e.g. 'arduino'); trace: instrument every
+    metamethod to report its calls (for the simulator); defines: build parameter
+    name -> -D value; line_directives: see backends/generate.GenerateOptions.
+    """
+
+    config_paths: tuple = ()
+    strict: bool = False
+    only: str | None = None
+    target_name: str | None = None
+    trace: bool = False
+    defines: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    line_directives: str = "native"
+
+    def __post_init__(self):
+        # callers may pass a list and a dict; keep them unchangeable
+        object.__setattr__(self, "config_paths", tuple(self.config_paths))
+        object.__setattr__(self, "defines", MappingProxyType(dict(self.defines)))
 
 
 @dataclass
@@ -47,6 +75,7 @@ class Output:
 class CompileResult:
     outputs: list
     diagnostics: list       # warnings (errors raise)
+    robot_files: list = field(default_factory=list)   # (what, name, path) read
 
 
 @contextmanager
@@ -96,17 +125,11 @@ def _sorted(diagnostics):
     return sorted(diagnostics, key=lambda d: (d.file, d.line, d.col))
 
 
-def compile_file(path, *args, **kwargs) -> "CompileResult":
-    """Compile one file in memory; raises CompileError with every diagnostic.
-
-    `only`, when given, keeps the target pairs it names: a configuration, a kind, a
-    script, or `Script/Configuration`; `target_name` keeps those whose kind uses that target (e.g. 'arduino');
-    `trace` instruments every metamethod to report its calls (for the simulator);
-    `defines` maps build parameter names to their -D values.
-    """
+def compile_file(path, options: CompileOptions = CompileOptions()) -> CompileResult:
+    """Compile one file in memory; raises CompileError with every diagnostic."""
     with collector_paused(), deep_recursion():
         try:
-            return _compile_file(path, *args, **kwargs)
+            return _compile_file(path, options)
         except RecursionError:
             raise CompileError([Diagnostic(
                 Severity.ERROR, "expressions or blocks are nested too deeply to compile",
@@ -122,9 +145,10 @@ class FrontEnd:
     robots: dict            # (kind, config) -> robots.Robot, for pairs that resolved
     folders: list           # where robot files were looked up
     reporter: Reporter      # every diagnostic so far
+    robot_files: list = field(default_factory=list)   # (what, name, path) read
 
 
-def check_source(source, config_paths=(), console=None, environ=None) -> FrontEnd:
+def check_source(source, config_paths=(), environ=None) -> FrontEnd:
     """Parse, check and resolve the robots of a file's text (which may be unsaved
     editor text: robot files are looked up next to `source.path`).
 
@@ -134,20 +158,20 @@ def check_source(source, config_paths=(), console=None, environ=None) -> FrontEn
     program = parse(source, reporter)
     checked = check(program, reporter)
     folders = search_path(source.path, config_paths, environ)
-    robots = resolve(program, folders, reporter, targets.available(), console)
+    used = []
+    robots = resolve(program, folders, reporter, targets.available(), used)
     check_signatures(program, robots, reporter)
     check_parameter_roles(program, robots, reporter)
-    return FrontEnd(program, checked, robots, folders, reporter)
+    return FrontEnd(program, checked, robots, folders, reporter, used)
 
 
-def _compile_file(path, config_paths=(), strict=False, console=None,
-                  line_directives="native", only=None, target_name=None,
-                  trace=False, defines=None) -> CompileResult:
+def _compile_file(path, options: CompileOptions) -> CompileResult:
     source = read_source(str(path), "CommonLang file")
-    front = check_source(source, config_paths, console)
+    front = check_source(source, options.config_paths)
     program, checked, robots, reporter = front.program, front.checked, front.robots, \
         front.reporter
-    defines = dict(defines or {})
+    only, target_name, defines = options.only, options.target_name, dict(options.defines)
+    generating = GenerateOptions(options.line_directives, options.trace)
     check_defines(defines, robots, reporter, program.file)
     if reporter.errors:
         raise CompileError(_sorted(reporter.diagnostics))
@@ -161,10 +185,15 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
             robot = robots[(pair.kind, pair.config)]
             if target_name is not None and robot.kind.target != target_name:
                 continue
-            target = targets.load(robot.kind.target)
+            try:
+                target = targets.load(robot.kind.target)
+            except targets.TargetError as exc:
+                reporter.error(f"robot kind '{robot.kind.name}' cannot be built: {exc}",
+                               robot.kind.file)
+                continue
             ir_program = lower(checked, checked_script, robot, target, reporter, display_name,
                                defines)
-            for rel, text in generate(ir_program, target, line_directives, trace).items():
+            for rel, text in generate(ir_program, target, generating).items():
                 rel = f"{robot.kind.name}/{rel}"
                 if rel in seen:
                     reporter.error(f"target pair ({pair.kind}, {pair.config}) of script "
@@ -179,18 +208,18 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
         reporter.error(f"no target pair names '{only}' (targets: "
                        f"{', '.join(target_choices(program))})", program.file)
     diagnostics = reporter.diagnostics
-    if strict:
+    if options.strict:
         diagnostics = [replace(d, severity=Severity.ERROR,
                                message=d.message + " [--strict]")
                        if d.severity is Severity.WARNING else d for d in diagnostics]
     if any(d.severity is Severity.ERROR for d in diagnostics):
         raise CompileError(_sorted(diagnostics))
-    return CompileResult(outputs, _sorted(diagnostics))
+    return CompileResult(outputs, _sorted(diagnostics), front.robot_files)
 
 
-def build(path, output_dir="build", **options) -> CompileResult:
+def build(path, output_dir="build", options: CompileOptions = CompileOptions()) -> CompileResult:
     """Compile and write every program under output_dir (all or nothing)."""
-    result = compile_file(path, **options)
+    result = compile_file(path, options)
     write_outputs(result, output_dir)
     return result
 

@@ -5,7 +5,7 @@
 from __future__ import annotations
 
 from colc_testing import FIXTURES
-from commonlang.driver import compile_file
+from commonlang.driver import CompileOptions, compile_file
 
 SCRIPT = FIXTURES / "compat" / "FirstGeneration.commonlang"
 
@@ -20,7 +20,7 @@ def test_first_generation_script_builds_for_every_target_pair():
 
 
 def test_nand_nor_else_if_and_negative_literals_keep_their_meaning():
-    outputs = {o.target.name: o.text for o in compile_file(SCRIPT, only="FirstGeneration").outputs}
+    outputs = {o.target.name: o.text for o in compile_file(SCRIPT, CompileOptions(only="FirstGeneration")).outputs}
     cpp, py = outputs["arduino"], outputs["python_ev3"]
     assert "    if (!(TouchingLeft() && TouchingRight())) {\n        MoveForward(100);" in cpp
     assert "    } else if (!(SeeingLeft() || SeeingRight())) {\n        TurnLeft(90);" in cpp

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.driver import compile_file
+from commonlang.driver import CompileOptions, compile_file
 
 ERRORS = Path(__file__).parent / "errors"
 FIXTURES = sorted(ERRORS.glob("*.commonlang"))
@@ -29,7 +29,7 @@ def expectations(path):
 
 def actual(path):
     try:
-        result = compile_file(path, config_paths=[ERRORS / "robots"])
+        result = compile_file(path, CompileOptions(config_paths=[ERRORS / "robots"]))
         diagnostics = result.diagnostics
     except CompileError as exc:
         diagnostics = exc.diagnostics

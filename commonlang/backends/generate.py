@@ -1,20 +1,18 @@
 """Generation: ir.Program -> {relative path: text}. Pure: never touches the disk.
 
 One Jinja Environment factory (StrictUndefined, no autoescape, templates next to
-their target); the template lays the file out, the language writer
-(cpp_code.py / python_code.py) spells statements and expressions.
+their target); the template lays the file out, the target's back end gives the writer
+that spells statements and expressions, and post-processes the text.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass, replace
 
 from jinja2 import Environment, FileSystemLoader, StrictUndefined
 
 from commonlang import __version__
 from commonlang.middle import ir
-from commonlang.backends.cpp.writer import CppWriter
-from commonlang.backends.cpp.writer import literal as cpp_literal
-from commonlang.backends.python.writer import PythonWriter
-from commonlang.backends.python.writer import literal as python_literal
 
 _environments = {}
 
@@ -58,64 +56,34 @@ def header(program) -> str:
             f"({program.kind.name}, {program.config.name}) -- do not edit")
 
 
-def generate(program, target, line_directives="native", trace=False) -> dict:
-    """Render one program; returns {relative output path: file text}.
+@dataclass(frozen=True)
+class GenerateOptions:
+    """How a program is written out.
 
-    line_directives (C++ only): 'native' puts `#line` directives around the native
-    bodies from the robot files, 'all' also before each translated statement,
-    'none' emits none. trace=True makes every metamethod report its call
-    (`@meta Name args` on Serial / stdout) for the simulator's call trace.
+    line_directives (back ends that have them, C++): 'native' puts `#line` directives
+    around the native bodies from the robot files, 'all' also before each translated
+    statement, 'none' emits none. trace=True makes every metamethod report its call
+    on the simulator's trace channel. source_path is the script as #line names it.
     """
-    name = program_name(program)
-    path = target.output_path(name, program.kind.extension)
+
+    line_directives: str = "native"
+    trace: bool = False
+    source_path: str = ""
+
+
+def generate(program, target, options: GenerateOptions = GenerateOptions()) -> dict:
+    """Render one program with its target's back end; {relative output path: text}."""
+    backend = target.backend_plugin()
+    options = replace(options, source_path=options.source_path or program.source_path)
+    path = backend.output_path(target, program_name(program), program.kind.extension)
     template = environment(target).get_template(target.template)
-    if target.language == "cpp":
-        text = _render_cpp(template, program, target, path, line_directives, trace)
-    elif target.language == "python":
-        text = template.render(p=program, target=target, header=header(program),
-                               writer=PythonWriter(trace), literal=python_literal, trace=trace,
-                               string_const=_string)
-    else:
-        raise AssertionError(f"no writer for language {target.language}")
-    return {path: text}
-
-
-_RESTORE = "#line __colc_restore__"
-
-
-def _render_cpp(template, program, target, path, line_directives, trace):
-    use_lines = line_directives in ("native", "all")
-
-    def native_block(code, depth=0):
-        """Native code re-indented, between #line directives naming its XML file."""
-        body = native(code, depth)
-        if not use_lines:
-            return body
-        return f'#line {code.line} "{_c_path(code.file)}"\n{body}\n{_RESTORE}'
-
-    def script_line(line):
-        """A #line directive pointing at a statement's line in the script."""
-        return f'#line {line} "{_c_path(program.source_path)}"'
-
-    writer = CppWriter(target.types, script_line if line_directives == "all" else None, trace)
+    writer = backend.writer(target, options)
     text = template.render(p=program, target=target, header=header(program), writer=writer,
-                           literal=cpp_literal, native_block=native_block, trace=trace,
-                           string_const=_string)
-    if not use_lines:
-        return text
-    # After a native body, point the compiler back at the generated file itself.
-    filename = path.rsplit("/", 1)[-1]
-    lines = text.split("\n")
-    for index, line in enumerate(lines):
-        if line == _RESTORE:
-            lines[index] = f'#line {index + 2} "{filename}"'
-    return "\n".join(lines)
+                           literal=writer.literal, trace=options.trace, string_const=_string,
+                           **backend.template_names(program, writer, options))
+    return {path: backend.finish(text, path, program, options)}
 
 
 def _string(value: str) -> ir.Const:
     """A string constant, for templates that spell one (the script's file name)."""
     return ir.Const("string", value)
-
-
-def _c_path(path: str) -> str:
-    return path.replace("\\", "\\\\").replace('"', '\\"')

@@ -1,43 +1,44 @@
-"""Names in native code: which identifiers a piece of C++ or Python uses, and which
-top-level names a helper defines.
+"""Names in native code: which identifiers a piece of native code uses, and which
+top-level names a helper defines, for any language; a back end passes its
+language's comment-and-string pattern (backend.py) and may scan definitions its own
+way (cpp/names.py, python/names.py).
 
 colc never parses native code; these are deliberately simple scans that err on
-the safe side: `identifiers` over-estimates what code uses (so renaming avoids
-every possible collision and no needed helper is left out), `defined_names`
-finds a helper's top-level functions and variables (so a metamethod that uses
-`bridgeUp` pulls in the helper that declares it).
+the safe side: `identifiers_in` over-estimates what code uses (so renaming avoids
+every possible collision and no needed helper is left out), `defined_names_in`
+finds a helper's top-level names (so a metamethod that uses `bridgeUp` pulls in
+the helper that declares it).
 """
 
 from __future__ import annotations
 
 import re
+from functools import cache
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-# comments and string literals of C++ and Python: their words define no names
-_NOT_CODE = re.compile(r'//[^\n]*|/\*.*?\*/|#[^\n]*|"""(?:.|\n)*?"""|\'\'\'(?:.|\n)*?\'\'\''
-                       r'|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\'', re.S)
-_PYTHON_TOP = re.compile(r"^(?:def|class)\s+([A-Za-z_]\w*)|^([A-Za-z_]\w*)\s*(?::[^=\n]*)?=(?!=)",
-                         re.M)
-_CPP_TOKEN = re.compile(r"[A-Za-z_]\w*|\S")
+_TOKEN = re.compile(r"[A-Za-z_]\w*|\S")
 
 
-def identifiers(text: str) -> set:
-    """Every identifier of a piece of native code outside comments and strings.
-
-    A safe over-estimate of the names it defines or uses (`#include` and
-    `#define` lines count as comments here; their names come from the robot
-    file's <import> and <assign> elements instead).
-    """
-    return set(_IDENTIFIER.findall(_NOT_CODE.sub(" ", text or "")))
+@cache
+def _pattern(not_code: str):
+    return re.compile(not_code, re.DOTALL)
 
 
-def defined_names(text: str, language: str) -> set:
-    """Top-level names a helper defines: functions, classes and variables."""
-    code = _NOT_CODE.sub(" ", text or "") if language == "cpp" else text or ""
-    if language == "python":
-        return {m.group(1) or m.group(2) for m in _PYTHON_TOP.finditer(code)}
+def code_only(text: str, not_code: str) -> str:
+    """Native code with its comments and string literals blanked out."""
+    return _pattern(not_code).sub(" ", text or "")
+
+
+def identifiers_in(text: str, not_code: str) -> set:
+    """Every identifier of a piece of native code outside comments and strings."""
+    return set(_IDENTIFIER.findall(code_only(text, not_code)))
+
+
+def defined_names_in(text: str, not_code: str) -> set:
+    """Top-level names of brace-structured code: the name before a `(` or `{` at
+    depth 0 (a function), before `[ = ; ,` (a variable or array)."""
     names, depth, previous, initialiser = set(), 0, None, False
-    for token in _CPP_TOKEN.findall(code):
+    for token in _TOKEN.findall(code_only(text, not_code)):
         is_name = previous is not None and (previous[0].isalpha() or previous[0] == "_")
         if token in "{(":
             if depth == 0 and token == "(" and is_name and not initialiser:

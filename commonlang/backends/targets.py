@@ -1,18 +1,22 @@
-"""Targets: the folders under targets/ that say how a program is written out.
+"""Targets: folders holding a `target.toml` and its templates, found in the packages
+registered under the entry-point group `colc.targets` (colc's own, `targets/` of
+the repository, registers like any other).
 
-A target folder holds only what differs between targets: `target.toml` (language,
-file layout, type names, reserved words) and its Jinja templates. The code that
-spells expressions and statements is per language (cpp_code.py, python_code.py),
-so a new robot family on an existing language is a new folder and no Python.
+A target holds only what differs between targets: its back end, deployer and
+simulator (by plug-in name), file layout, type names beyond the back end's,
+reserved names of its platform (the Arduino API, ...), the [semantics] it gives
+CommonLang's ints and operands, and its Jinja templates. A new robot family on an
+existing language is a new folder and no Python.
 """
 
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cache, lru_cache
 from pathlib import Path
 
-from commonlang.resources import data_dir
+from commonlang import plugins
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -24,20 +28,23 @@ else:  # pragma: no cover
 class Target:
     name: str
     description: str
-    language: str
+    backend: str            # a colc.backends plug-in name, e.g. 'cpp'
     extension: str
     layout: str             # 'sketch-folder' or 'file'
     template: str
     folder: Path
     types: dict
-    reserved: frozenset
+    reserved: frozenset     # the back end's keywords and the target's builtins
     executable: bool = False
+    deployer: str | None = None     # a colc.deployers plug-in name, e.g. 'avrdude'
+    simulator: str | None = None    # a colc.simulators plug-in name, e.g. 'simavr'
     # LANGUAGE.md §4 on this target: "wraps" when its ints already wrap in 32 bits
     # (C++ with -fwrapv), "unbounded" when lowering must wrap (Python ints)
     int_overflow: str = "wraps"
     # "unspecified" when the compiler may evaluate operands and arguments in any
     # order (C++): lowering then hoists them into temporaries, left to right
     operand_order: str = "left-to-right"
+    package: str = field(default="", compare=False)   # the package it came from
 
     def output_path(self, program_name: str, extension: str | None = None) -> str:
         """Relative path of a program's file, e.g. 'MyScriptShieldBot1/MyScriptShieldBot1.ino'."""
@@ -46,41 +53,93 @@ class Target:
             return f"{program_name}/{filename}"
         return filename
 
+    def backend_plugin(self):
+        """The Backend object this target names."""
+        return plugins.named(plugins.BACKENDS, self.backend)
 
-_cache: dict = {}
+    def deployer_plugin(self):
+        """The Deployer object this target names, or None."""
+        return plugins.named(plugins.DEPLOYERS, self.deployer) if self.deployer else None
+
+    def simulator_plugin(self):
+        """The Simulator object this target names, or None."""
+        return plugins.named(plugins.SIMULATORS, self.simulator) if self.simulator else None
+
+
+class TargetError(ValueError):
+    """A target.toml colc cannot use; the message names the file."""
+
+
 _SEMANTICS = {"int_overflow": ("wraps", "unbounded"),
               "operand_order": ("left-to-right", "unspecified")}
+_LAYOUTS = ("sketch-folder", "file")
 
 
-def _semantics(table: dict, folder: Path) -> dict:
+def _semantics(table: dict, file: Path) -> dict:
     """The [semantics] table of a target.toml, checked (a typo must not silently
     change what programs mean)."""
     out = {}
     for key, value in table.items():
         if key not in _SEMANTICS or value not in _SEMANTICS[key]:
             choices = ", ".join(f"{k} = {'|'.join(v)}" for k, v in _SEMANTICS.items())
-            raise ValueError(f"{folder / 'target.toml'}: [semantics] {key} = {value!r} is "
-                             f"not one of: {choices}")
+            raise TargetError(f"{file}: [semantics] {key} = {value!r} is not one of: "
+                              f"{choices}")
         out[key] = value
     return out
 
 
+@lru_cache(maxsize=1)
+def _folders() -> dict:
+    """{target name: (folder, package)} over every installed target package; the
+    first package (by entry-point name) that has a name wins."""
+    found = {}
+    for entry_point in plugins.registered(plugins.TARGETS):
+        folder, _problem = plugins.package_folder(entry_point.module)
+        if folder is None:
+            continue        # reported by `colc robots`; a target of it is just unknown
+        for sub in sorted(folder.iterdir()):
+            if (sub / "target.toml").is_file():
+                found.setdefault(sub.name, (sub, entry_point.module))
+    return found
+
+
 def available() -> list:
-    """Names of every target folder shipped with colc."""
-    root = data_dir("targets")
-    return sorted(p.name for p in root.iterdir() if (p / "target.toml").is_file())
+    """Names of every installed target."""
+    return sorted(_folders())
 
 
+@cache
 def load(name: str) -> Target:
-    """The target called `name` (a folder under targets/)."""
-    if name not in _cache:
-        folder = data_dir("targets") / name
-        with open(folder / "target.toml", "rb") as handle:
-            data = tomllib.load(handle)
-        reserved = frozenset(data["reserved"].get("keywords", [])) | \
-            frozenset(data["reserved"].get("builtins", []))
-        _cache[name] = Target(data["name"], data["description"], data["language"],
-                              data["extension"], data["layout"], data["template"], folder,
-                              dict(data["types"]), reserved, bool(data.get("executable")),
-                              **_semantics(data.get("semantics", {}), folder))
-    return _cache[name]
+    """The target called `name`; TargetError if it is not installed or unusable."""
+    folders = _folders()
+    if name not in folders:
+        raise TargetError(f"no installed target is called '{name}' (installed: "
+                          f"{', '.join(sorted(folders)) or 'none'})")
+    folder, package = folders[name]
+    file = folder / "target.toml"
+    with open(file, "rb") as handle:
+        data = tomllib.load(handle)
+    try:
+        backend = plugins.named(plugins.BACKENDS, data["backend"])
+        layout = data.get("layout", "file")
+        if layout not in _LAYOUTS:
+            raise TargetError(f"{file}: layout = {layout!r} is not one of "
+                              f"{', '.join(_LAYOUTS)}")
+        reserved = frozenset(backend.keywords) | \
+            frozenset(data.get("reserved", {}).get("builtins", []))
+        types = {**backend.types, **data.get("types", {})}
+        return Target(data.get("name", name), data.get("description", name),
+                      data["backend"], data["extension"], layout, data["template"], folder,
+                      types, reserved, bool(data.get("executable")),
+                      data.get("deployer"), data.get("simulator"),
+                      **_semantics(data.get("semantics", {}), file), package=package)
+    except KeyError as exc:
+        raise TargetError(f"{file}: the key {exc.args[0]!r} is missing") from None
+    except plugins.PluginError as exc:
+        raise TargetError(f"{file}: {exc}") from None
+
+
+def refresh():
+    """Forget what was read (after a pip install in a long-lived process)."""
+    _folders.cache_clear()
+    load.cache_clear()

@@ -4,33 +4,20 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from commonlang.cli.main import UsageError
-from commonlang.robots.parameters import parse_define
+from commonlang.cli.options import (
+    add_deployer_options,
+    add_script_options,
+    compile_options,
+    deployer_settings,
+)
 from commonlang.driver import compile_file, write_outputs
-
-
-def _common(parser):
-    parser.add_argument("script", help="the .commonlang file")
-    parser.add_argument("--config-path", action="append", default=[], metavar="DIR",
-                        help="also look for robot kind/configuration XML files in DIR "
-                             "(after the script's folder; may be repeated)")
-    parser.add_argument("--strict", action="store_true",
-                        help="treat warnings (e.g. a metamethod a target lacks) as errors")
-    parser.add_argument("--target", metavar="NAME",
-                        help="only the target pairs NAME selects: a configuration, a kind, "
-                             "a script, or Script/Configuration (e.g. Follower/EV3_1)")
-    parser.add_argument("-D", "--define", action="append", default=[], metavar="NAME=VALUE",
-                        help="a build parameter of a robot kind, e.g. -D MQTT_HOST=10.0.0.2 "
-                             "(Python programs also read COLC_NAME from the environment)")
-    parser.add_argument("-v", "--verbose", action="store_true",
-                        help="say which robot files are used and what is written")
 
 
 def register(sub):
     p = sub.add_parser("build", help="compile a script into a program for every target",
                        description="Compile a CommonLang script into the native program of "
                                    "each target pair: build/<Kind>/... per pair.")
-    _common(p)
+    add_script_options(p)
     p.add_argument("-o", "--output", default="build", metavar="DIR",
                    help="output folder (default: ./build)")
     add_compile_options(p)
@@ -38,70 +25,58 @@ def register(sub):
     c = sub.add_parser("check", help="report every diagnostic of a script; write nothing",
                        description="Parse and check a script against its robot files and "
                                    "report every error and warning; no file is written.")
-    _common(c)
+    add_script_options(c)
     c.set_defaults(func=run_check, failed_note=None)
 
 
-def _defines(args):
-    defines = {}
-    for text in args.define:
-        try:
-            name, value = parse_define(text)
-        except ValueError as exc:
-            raise UsageError(str(exc)) from None
-        defines[name] = value
-    return defines
-
-
 def add_compile_options(parser):
-    """--compile and what it needs: the board and where the Arduino core and libraries are."""
+    """--compile and the options the deployers that build firmware read (the board,
+    where the Arduino core and libraries are, ...)."""
     parser.add_argument("--compile", action="store_true",
-                        help="also build firmware (.elf/.hex) for every Arduino target "
-                             "with avr-gcc and print its size")
-    # (not argparse choices: naming them would import the firmware package at
-    # every start; an unknown board is reported with the known ones)
-    parser.add_argument("--board", metavar="NAME",
-                        help="the Arduino board: uno, nano, mega2560 (default: the robot "
-                             "kind's board, else uno)")
-    parser.add_argument("--arduino-dir", metavar="DIR",
-                        help="an Arduino AVR core (default: COLC_ARDUINO_DIR, Debian's, or "
-                             "arduino-cli's)")
-    parser.add_argument("--libraries", metavar="DIR", action="append", default=[],
-                        help="a folder of Arduino libraries (may be repeated)")
+                        help="also build the firmware of every target whose programs are "
+                             "compiled before they go onto the robot (Arduino: .elf/.hex "
+                             "with avr-gcc) and print its size")
+    add_deployer_options(parser, building_only=True)
+
+
+def _show_robot_files(result, console):
+    for what, name, path in result.robot_files:
+        console.detail(f"colc: {what} '{name}': {path}")
 
 
 def build_programs(args, console, compile_firmware=False, before_writing=None):
-    """Run `colc build` for args; returns (CompileResult, {output path: FirmwareResult}).
+    """Run `colc build` for args; returns (CompileResult, {output path: firmware}).
 
-    `before_writing(result)`, when given, runs after the compile and before any file
-    is written: the place for a command's checks of what was compiled."""
-    result = compile_file(args.script, config_paths=args.config_path,
-                          strict=args.strict, console=console, only=args.target,
-                          defines=_defines(args),
-                          # sketches that get compiled map every statement back to its
-                          # .commonlang line, so gcc's messages point at the script
-                          line_directives="all" if compile_firmware else "native")
+    Every check that can fail runs before any file is written: the compile, each
+    firmware-building deployer's check of its options (an unknown board), and
+    `before_writing(result)` when given (a command's own checks)."""
+    result = compile_file(args.script, compile_options(
+        args,
+        # sketches that get compiled map every statement back to its .commonlang
+        # line, so the compiler's messages point at the script
+        line_directives="all" if compile_firmware else "native"))
+    _show_robot_files(result, console)
     console.diagnostics(result.diagnostics)
+    out = Path(args.output)
+    building = []
+    if compile_firmware:
+        for output in result.outputs:
+            deployer = output.target.deployer_plugin()
+            if deployer is not None and deployer.builds_firmware:
+                settings = deployer_settings(args, deployer)
+                deployer.check(output, out / output.path, settings)
+                building.append((output, deployer, settings))
     if before_writing is not None:
         before_writing(result)
     write_outputs(result, args.output)
     for output in result.outputs:
-        console.info(f"colc: wrote {Path(args.output) / output.path}")
+        console.info(f"colc: wrote {out / output.path}")
     firmware = {}
-    if compile_firmware:
-        from commonlang.devices import compile_sketch
-
-        for output in result.outputs:
-            if output.target.language != "cpp":
-                continue
-            sketch = (Path(args.output) / output.path).parent
-            board = args.board or output.program.kind.board or "uno"
-            built = compile_sketch(sketch, board=board, arduino_dir=args.arduino_dir,
-                                   libraries=args.libraries)
-            console.diagnostics(built.warnings, failed_note=None)
-            console.info(f"colc: {sketch.name} for {board}:")
-            console.info(built.report())
-            firmware[output.path] = built
+    for output, deployer, settings in building:
+        built = deployer.firmware(output, out / output.path, settings, console.info)
+        console.diagnostics(built.warnings, failed_note=None)
+        console.info(built.report())
+        firmware[output.path] = built
     return result, firmware
 
 
@@ -111,8 +86,8 @@ def run_build(args, console):
 
 
 def run_check(args, console):
-    result = compile_file(args.script, config_paths=args.config_path, strict=args.strict,
-                          console=console, only=args.target, defines=_defines(args))
+    result = compile_file(args.script, compile_options(args))
+    _show_robot_files(result, console)
     console.diagnostics(result.diagnostics)
     pairs = len(result.outputs)
     console.info(f"colc: {args.script}: ok ({pairs} target{'s' if pairs != 1 else ''})")

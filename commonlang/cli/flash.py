@@ -1,51 +1,44 @@
-"""`colc flash`: build one target pair of a script and put it on the robot —
-avrdude for an Arduino board, scp/ssh for an ev3dev brick."""
+"""`colc flash`: build one target pair of a script and put it onto its robot, the
+way its target's deployer does (avrdude for an Arduino board, scp/ssh for an ev3dev
+brick, whatever an installed deployer does for its robots)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from commonlang.cli.build import build_programs
 from commonlang.cli.main import UsageError
-from commonlang.cli.build import _common, add_compile_options, build_programs
+from commonlang.cli.options import add_deployer_options, add_script_options, deployer_settings
 
 
 def register(sub):
     p = sub.add_parser("flash", help="build one target and upload it to its robot",
-                       description="Build one target pair of a script and upload it: "
-                                   "compile and flash with avrdude (Arduino), or copy over "
-                                   "SSH (EV3, ev3dev).")
-    _common(p)
+                       description="Build one target pair of a script and put it onto its "
+                                   "robot with the target's deployer: compile and flash "
+                                   "with avrdude (Arduino), copy over SSH (EV3), ...")
+    add_script_options(p)
     p.add_argument("-o", "--output", default="build", metavar="DIR",
                    help="output folder (default: ./build)")
-    add_compile_options(p)
-    p.add_argument("--port", default="auto",
-                   help="Arduino: serial port of the board (default: auto, the one "
-                        "connected Arduino-like port)")
-    p.add_argument("--host", help="EV3: host name or address of the brick")
-    p.add_argument("--user", default="robot", help="EV3: user on the brick (default: robot)")
-    p.add_argument("--remote-dir", default="/home/robot",
-                   help="EV3: folder on the brick (default: /home/robot)")
-    p.add_argument("--run", action="store_true", help="EV3: start the program after copying")
+    add_deployer_options(p)
     p.set_defaults(func=run_flash, failed_note=None)
 
 
 def _target_choices(script):
-    from commonlang.frontend.parser import parse
     from commonlang.driver import target_choices
+    from commonlang.frontend.parser import parse
     from commonlang.frontend.source import read_source
 
     return target_choices(parse(read_source(str(script), "CommonLang file")))
 
 
 def run_flash(args, console):
-    from commonlang.devices import check_deploy, deploy_ev3, flash
-
     if args.target is None:
         choices = _target_choices(args.script)
         if len(choices) != 1:
             raise UsageError(f"say which robot to flash with --target (one of: "
                              f"{', '.join(choices)})")
         args.target = choices[0]
+    chosen = {}
 
     def check_before_writing(result):
         """Every check that can fail before anything is written."""
@@ -54,27 +47,20 @@ def run_flash(args, console):
             raise UsageError(f"--target {args.target} names {len(result.outputs)} programs: "
                              f"choose one of {names}")
         output = result.outputs[0]
-        if output.target.language != "cpp":
-            if not args.host:
-                raise UsageError(f"{output.config} is an EV3: give the brick with --host")
-            # the host, user and folder are usable, and ssh/scp are installed
-            check_deploy(Path(args.output) / output.path, args.host, user=args.user,
-                         remote_dir=args.remote_dir)
+        deployer = output.target.deployer_plugin()
+        if deployer is None:
+            raise UsageError(f"target '{output.target.name}' of {output.config} names no "
+                             f"deployer: colc cannot put its programs onto a robot")
+        settings = deployer_settings(args, deployer)
+        if not deployer.builds_firmware:     # (build_programs checks those)
+            deployer.check(output, Path(args.output) / output.path, settings)
+        chosen.update(deployer=deployer, settings=settings)
 
     result, firmware = build_programs(args, console, compile_firmware=True,
                                       before_writing=check_before_writing)
     output = result.outputs[0]
-    path = Path(args.output) / output.path
-    if output.target.language == "cpp":
-        built = firmware[output.path]
-        done = flash(built.hex, board=built.board.name, port=args.port,
-                     arduino_dir=args.arduino_dir)
-        console.info(f"colc: flashed {built.hex.name} to {done.port}")
-    else:
-        deployed = deploy_ev3(path, args.host, user=args.user, run=args.run,
-                              remote_dir=args.remote_dir)
-        console.info(f"colc: copied {path.name} to {args.user}@{args.host}:"
-                     f"{deployed.remote_path}")
-        if deployed.ran and deployed.exit_status:
-            return 1
-    return 0
+    deployed = chosen["deployer"].deploy(output, Path(args.output) / output.path,
+                                         firmware.get(output.path), chosen["settings"],
+                                         console.info)
+    console.info(deployed.message)
+    return 1 if deployed.exit_status else 0

@@ -12,6 +12,7 @@ import argparse
 import sys
 
 from commonlang import __version__
+from commonlang.devices.deployer import DeployUsageError
 from commonlang.diagnostics import CompileError, Severity, render, use_colour
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE = 0, 1, 2
@@ -102,7 +103,7 @@ def main(argv=None) -> int:
     console = Console(verbose=getattr(args, "verbose", False))
     try:
         return int(args.func(args, console) or EXIT_OK)
-    except UsageError as exc:
+    except (UsageError, DeployUsageError) as exc:
         print(f"colc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except CompileError as exc:

@@ -76,11 +76,12 @@ def run_sim(args, console):
         from commonlang.sim.plot import require_matplotlib
 
         require_matplotlib()               # before minutes of simulation, not after
-    ready = plan(args.script, args.scenario, args.target, duration_ms, args.config_path,
-                 console)
+    ready = plan(args.script, args.scenario, args.target, duration_ms, args.config_path)
+    for what, name, path in ready.robot_files:
+        console.detail(f"colc: {what} '{name}': {path}")
     console.diagnostics(ready.warnings)
     if args.compare:
-        per_script = Counter(output.script for output, _, _ in ready.targets)
+        per_script = Counter(output.script for output, *_ in ready.targets)
         if max(per_script.values(), default=0) < 2:
             raise UsageError(f"--compare needs a script with at least two targets; "
                              f"{args.script} has none")

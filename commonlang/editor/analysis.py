@@ -72,5 +72,8 @@ def _lower_all(checked, robots, reporter, path):
             robot = robots.get((pair.kind, pair.config))
             if robot is None:
                 continue
-            target = targets.load(robot.kind.target)
+            try:
+                target = targets.load(robot.kind.target)
+            except targets.TargetError:
+                continue            # a build reports it, at the robot kind
             lower(checked, checked_script, robot, target, reporter, display_name)

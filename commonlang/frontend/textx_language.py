@@ -1,13 +1,15 @@
 """textX registration: `textx check x.commonlang` and `textx generate --target ...`.
 
 The language entry point gives textX its own metamodel (with a model processor that
-runs colc's checks, so `textx check` reports semantic errors too); the generators
-run colc's pipeline for the target pairs of one target.
+runs colc's checks, so `textx check` reports semantic errors too). Generators are
+made per target by `target_generator`: a target package registers one under
+textX's `textx_generators` group for each of its targets (colc's own targets do so
+in targets/__init__.py), and `colc` builds every target pair at once.
 """
 
 from __future__ import annotations
 
-from textx import generator, language
+from textx import GeneratorDesc, generator, language
 from textx.exceptions import TextXSemanticError
 
 
@@ -39,19 +41,24 @@ def commonlang_language():
     return mm
 
 
-def _generate(target_name, model, output_path):
-    from commonlang.driver import build
+def _build(model, output_path, target=None):
+    from commonlang.driver import CompileOptions, build
 
-    build(model._tx_filename, output_path or "build", target_name=target_name)
-
-
-@generator("commonlang", "arduino")
-def arduino_generator(metamodel, model, output_path, overwrite, debug, **custom_args):
-    "Arduino C++ sketches for the script's Arduino target pairs"
-    _generate("arduino", model, output_path)
+    build(model._tx_filename, output_path or "build", CompileOptions(target_name=target))
 
 
-@generator("commonlang", "python_ev3")
-def python_ev3_generator(metamodel, model, output_path, overwrite, debug, **custom_args):
-    "Python (ev3dev2) programs for the script's EV3 target pairs"
-    _generate("python_ev3", model, output_path)
+@generator("commonlang", "colc")
+def every_target(metamodel, model, output_path, overwrite, debug, **custom_args):
+    "the native program of every target pair of the script (as colc build)"
+    _build(model, output_path)
+
+
+def target_generator(target: str, description: str) -> GeneratorDesc:
+    """A textX generator writing the programs of the script's target pairs whose
+    robot kind uses `target`."""
+
+    def generate(metamodel, model, output_path, overwrite, debug, **custom_args):
+        _build(model, output_path, target)
+
+    return GeneratorDesc(language="commonlang", target=target, description=description,
+                         generator=generate)

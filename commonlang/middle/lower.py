@@ -14,7 +14,6 @@ from commonlang.middle import ir
 from commonlang.frontend import syntax as s
 from commonlang.frontend.constant_eval import try_evaluate
 from commonlang.middle.int_wrapping import wrap_function
-from commonlang.backends.native_names import defined_names, identifiers
 from commonlang.middle.operand_order import order_function
 from commonlang.robots.parameters import value_of
 from commonlang.robots.model import Import
@@ -41,6 +40,8 @@ class Lowering:
         self.script = checked_script
         self.robot = robot
         self.target = target
+        # the questions whose answer depends on the language (backends/backend.py)
+        self.backend = target.backend_plugin()
         self.report = reporter
         self.source_file = source_file
         self.implemented = robot.kind.metamethods
@@ -141,11 +142,11 @@ class Lowering:
         mentioned = set()
         for code in (kind.globals, kind.setup, kind.main, self.fault):
             if code is not None:
-                mentioned |= identifiers(code.text)
+                mentioned |= self.backend.identifiers(code.text)
         for impl in metamethods:
-            mentioned |= identifiers(impl.body.text)
+            mentioned |= self.backend.identifiers(impl.body.text)
         self.mentioned = mentioned
-        provides = {h.name: {h.name} | defined_names(h.code.text, self.target.language)
+        provides = {h.name: {h.name} | self.backend.defined_names(h.code.text)
                     for h in self.robot.helpers}
         reached = set()
         changed = True
@@ -154,7 +155,7 @@ class Lowering:
             for helper in self.robot.helpers:
                 if helper.name not in reached and provides[helper.name] & mentioned:
                     reached.add(helper.name)
-                    mentioned |= identifiers(helper.code.text)
+                    mentioned |= self.backend.identifiers(helper.code.text)
                     changed = True
         return [h for h in self.robot.helpers if h.name in reached]
 
@@ -169,7 +170,8 @@ class Lowering:
             if parameter.name not in self.mentioned:
                 continue
             value = value_of(parameter, self.defines)
-            if value is None and parameter.required and self.target.language != "python":
+            if value is None and parameter.required and \
+                    not self.backend.parameters_at_run_time:
                 self.report.error(f"robot kind '{self.robot.kind.name}' needs the parameter "
                                   f"'{parameter.name}': build with -D {parameter.name}=VALUE",
                                   parameter.file, parameter.line)
@@ -177,24 +179,14 @@ class Lowering:
         return out
 
     def _used_imports(self):
-        """The kind's imports, keeping only the imported names emitted code uses.
-
-        `from m import a, b` loses the names no emitted native body mentions
-        (and disappears when none is left); a plain import stays when its
-        module is mentioned. A C++ include with `names` (what the header
-        declares that the kind uses) stays when one of them is mentioned, one
-        without names always.
-        """
+        """The kind's imports the emitted native code needs, as its back end keeps
+        them (Python trims `from m import a, b` to the names used; a C++ include
+        stays whole)."""
         used = []
         for imp in self.robot.kind.imports:
-            if imp.names:
-                names = tuple(n for n in imp.names if n in self.mentioned)
-                if names and self.target.language == "cpp":
-                    used.append(imp)
-                elif names:
-                    used.append(Import(imp.module, names))
-            elif self.target.language != "python" or imp.bound_name in self.mentioned:
-                used.append(imp)
+            kept = self.backend.used_import(imp, self.mentioned)
+            if kept is not None:
+                used.append(kept)
         return used
 
     def _reserved_names(self, helpers):
@@ -214,10 +206,10 @@ class Lowering:
             local |= set(imp.names) | {imp.bound_name}
         top = set(local)
         for helper in helpers:
-            top |= identifiers(helper.code.text)
+            top |= self.backend.identifiers(helper.code.text)
         for code in (kind.globals, kind.setup, kind.main):
             if code is not None:
-                top |= identifiers(code.text)
+                top |= self.backend.identifiers(code.text)
         return local, top
 
     # ----- functions and statements ------------------------------------------------

@@ -17,13 +17,14 @@ kept and shown where it matters (a name not found, `colc robots`, `colc doc`).
 
 from __future__ import annotations
 
-import importlib.util
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib.metadata import entry_points
 from pathlib import Path
 
-ENTRY_POINT_GROUP = "colc.robots"
+from commonlang.plugins import ROBOTS, distribution_of, package_folder
+
+ENTRY_POINT_GROUP = ROBOTS
 
 
 @dataclass(frozen=True)
@@ -56,32 +57,6 @@ class LibraryProblem:
         return f"robot library entry point '{self.entry_point}'{source}: {self.message}"
 
 
-def _distribution(entry_point) -> str:
-    dist = getattr(entry_point, "dist", None)
-    if dist is None:
-        return ""
-    return f"{dist.metadata['Name'] or dist.name} {dist.version}".strip()
-
-
-def _package_folder(package: str):
-    """The folder of an importable package, or the reason there is none. Only
-    find_spec: the package's parent packages are imported, its own code is not run."""
-    try:
-        spec = importlib.util.find_spec(package)
-    except (ImportError, ValueError) as exc:
-        return None, f"package '{package}' cannot be imported ({exc})"
-    except Exception as exc:  # noqa: BLE001 -- a parent package's own import failed
-        return None, f"package '{package}' cannot be imported ({type(exc).__name__}: {exc})"
-    if spec is None:
-        return None, f"package '{package}' is not installed"
-    if not spec.submodule_search_locations:
-        return None, (f"'{package}' is a module, not a package (robot files sit next to a "
-                      "package's __init__.py)")
-    if spec.origin and spec.origin.endswith("__init__.py"):
-        return Path(spec.origin).parent, None
-    return Path(list(spec.submodule_search_locations)[0]), None
-
-
 @lru_cache(maxsize=1)
 def installed_libraries() -> tuple:
     """(libraries, problems): every robot library the entry points name, sorted by
@@ -90,8 +65,8 @@ def installed_libraries() -> tuple:
     libraries, problems, folders = [], [], set()
     for entry_point in entry_points(group=ENTRY_POINT_GROUP):
         package = entry_point.module
-        distribution = _distribution(entry_point)
-        folder, problem = _package_folder(package)
+        distribution = distribution_of(entry_point)
+        folder, problem = package_folder(package)
         if folder is None:
             problems.append(LibraryProblem(f"{entry_point.name} = {entry_point.value}",
                                            distribution, problem))

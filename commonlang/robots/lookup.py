@@ -20,13 +20,16 @@ from commonlang.robots.files import AmbiguousRobotName, find, read_configuration
 from commonlang.robots.model import Robot, RobotConfiguration, RobotKind
 
 
-def resolve(program, folders, reporter, known_targets, console=None):
+def resolve(program, folders, reporter, known_targets, used_files=None):
     """Map (kind, config) -> Robot for every target pair that resolves.
+
+    `used_files`, when given, is a list that gets (what, name, path) for every robot
+    file read (`colc build -v` says which were used).
 
     Problems are reported at the pair's position in the script (not found, other
     kind) or in the XML file (malformed, schema violation), once per file.
     """
-    loader = _Loader(folders, reporter, console)
+    loader = _Loader(folders, reporter, used_files)
     where = folders.describe() if hasattr(folders, "describe") else \
         ", ".join(str(f) for f in folders)
     # an installed library that could not be loaded may be the one a name is in
@@ -81,10 +84,10 @@ _MISSING, _BROKEN = "missing", "broken"
 class _Loader:
     """Reads each robot file once per run; remembers files that are missing or broken."""
 
-    def __init__(self, folders, reporter, console):
+    def __init__(self, folders, reporter, used_files):
         self.folders = folders
         self.reporter = reporter
-        self.console = console
+        self.used_files = used_files
         self.cache = {}
 
     def get(self, name, reader, what):
@@ -101,8 +104,8 @@ class _Loader:
         if path is None:
             self.cache[name] = _MISSING
             return _MISSING
-        if self.console is not None:
-            self.console.detail(f"colc: {what} '{name}': {path}")
+        if self.used_files is not None:
+            self.used_files.append((what, name, path))
         try:
             self.cache[name] = reader(path, name)
         except CompileError as exc:

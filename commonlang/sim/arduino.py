@@ -14,6 +14,7 @@ from commonlang.devices.errors import firmware_error
 from commonlang.sim.avr import run_firmware
 from commonlang.sim.drive_model import PULSE_HOLD_MS, servo_speeds
 from commonlang.sim.pin_map import read_pin_map
+from commonlang.sim.simulator_api import Simulator
 from commonlang.messaging.line import PREFIX, unframe
 from commonlang.sim.trace import (ChannelError, Event, channel_events, decode_channel,
                                   end_after, output_event, string_literal, value_text)
@@ -140,3 +141,13 @@ def _pulse_events(pulses, side):
             last = width
         last_end = end
     return events
+
+
+class SimavrSimulator(Simulator):
+    """AVR boards: the sketch compiled with the real core, run as firmware in simavr."""
+
+    name = "simavr"
+    elements = frozenset({"pin-input", "servo-wheel"})
+
+    def run(self, output, robot, inputs, duration_ms):
+        return run_arduino(output, robot, inputs, duration_ms)

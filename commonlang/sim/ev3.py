@@ -17,6 +17,7 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.devices.errors import firmware_error
 from commonlang.sim.drive_model import motor_speeds
 from commonlang.sim.robot_model import raw_value
+from commonlang.sim.simulator_api import ProgramFailed, Simulator
 from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, end_after,
                                   fault_event, output_event, value_text)
 
@@ -24,15 +25,6 @@ from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, end
 # without ever sleeping or touching a device (the clock cannot move then).
 MIN_SPEED = 1.0
 STARTUP_S = 30.0
-
-
-class ProgramFailed(CompileError):
-    """The program itself failed (an exception in a robot file's native code, a
-    recursion too deep for Python): the diagnostics, and what it did until then."""
-
-    def __init__(self, diagnostics, events, speeds):
-        super().__init__(diagnostics)
-        self.events, self.speeds = events, speeds
 
 
 def runner_spec(program_path, robot, inputs, duration_ms: float) -> dict:
@@ -124,3 +116,13 @@ def run_ev3(output, robot, inputs, duration_ms: float):
     events.append(end_after(events, "fault", fault.t_ms, fault.detail) if fault else
                   Event(end_ms, "end", reason, message))
     return events, speeds
+
+
+class Ev3devSimulator(Simulator):
+    """ev3dev bricks: the program against the real python-ev3dev2 on a fake sysfs."""
+
+    name = "ev3dev-sysfs"
+    elements = frozenset({"sensor-input", "motor-wheel"})
+
+    def run(self, output, robot, inputs, duration_ms):
+        return run_ev3(output, robot, inputs, duration_ms)

@@ -130,9 +130,10 @@ class _Constants:
                              f"{', '.join(sorted(self.values)) or 'none'}"])
 
 
-def load_robot(program, target_name: str) -> SimRobot:
-    """The SimRobot of one generated program (ir.Program) for target `target_name`
-    ('arduino' or 'python_ev3'); raises CompileError pointing into the XML files."""
+def load_robot(program, simulator) -> SimRobot:
+    """The SimRobot of one generated program (ir.Program), as `simulator` (its
+    target's, sim/simulator_api.py) will run it: an element it does not read is an
+    error. Raises CompileError pointing into the XML files."""
     kind, config = program.kind, program.config
     robot = SimRobot(kind.name, config.name, kind.file, config.file)
     kind_sim = load_xml(Path(kind.file)).find("simulation")
@@ -149,14 +150,12 @@ def load_robot(program, target_name: str) -> SimRobot:
     for element in kind_sim:
         if not isinstance(element.tag, str):
             continue                                    # comments
+        _need_reader(simulator, program, element, kind.file)
         if element.tag == "pin-input":
-            _need_target(target_name, "arduino", element, kind.file)
             robot.inputs.append(_pin_input(element, constants, kind.file))
         elif element.tag == "sensor-input":
-            _need_target(target_name, "python_ev3", element, kind.file)
             robot.inputs.append(_sensor_input(element, constants, kind.file))
         elif element.tag == "servo-wheel":
-            _need_target(target_name, "arduino", element, kind.file)
             robot.wheels[element.get("side")] = Wheel(
                 element.get("side"), int(element.get("forward")),
                 pin=constants.integer(element.get("pin"), element, "pin", kind.file),
@@ -165,7 +164,6 @@ def load_robot(program, target_name: str) -> SimRobot:
                 full_us=constants.integer(element.get("full-us"), element, "full-us",
                                           kind.file))
         elif element.tag == "motor-wheel":
-            _need_target(target_name, "python_ev3", element, kind.file)
             robot.wheels[element.get("side")] = Wheel(
                 element.get("side"), int(element.get("forward", "1")),
                 port=constants.port(element.get("port"), element, "port", kind.file),
@@ -186,10 +184,12 @@ def load_robot(program, target_name: str) -> SimRobot:
     return robot
 
 
-def _need_target(target_name, wanted, element, file):
-    if target_name != wanted:
-        raise _error(f"<{element.tag}> is for robot kinds of target '{wanted}'; this kind's "
-                     f"target is '{target_name}'", file, element.sourceline)
+def _need_reader(simulator, program, element, file):
+    if element.tag not in simulator.elements:
+        raise _error(f"<{element.tag}> is not read by the simulator '{simulator.name}' of "
+                     f"target '{program.kind.target}' (it reads: "
+                     f"{', '.join(sorted(simulator.elements)) or 'nothing'})", file,
+                     element.sourceline)
 
 
 def _shared(element, value_type, file):

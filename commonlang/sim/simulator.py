@@ -2,9 +2,12 @@
 and each robot's <simulation> sections, check them all, then run every real
 generated program on its target's runner and collect what it did.
 
-    script --compile_file(trace=True)--> programs --+--> run_arduino (simavr)
-    scenario --load_scenario--> inputs --bind_inputs+--> run_ev3 (python-ev3dev2)
+    script --compile_file(trace=True)--> programs --+--> each target's Simulator
+    scenario --load_scenario--> inputs --bind_inputs+    (simavr, python-ev3dev2, ...)
                                                      --> SimRun: events, calls, path
+
+Which simulator runs a program is data: its target's target.toml names one
+(sim/simulator_api.py, registered under `colc.simulators`).
 
 Every input problem (script, robot files, scenario) is reported before anything
 runs, as CompileError diagnostics.
@@ -16,10 +19,11 @@ import time
 from dataclasses import dataclass, field
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.driver import compile_file
+from commonlang import plugins
+from commonlang.driver import CompileOptions, compile_file
 from commonlang.sim.drive_model import integrate_path
-from commonlang.sim.ev3 import ProgramFailed
 from commonlang.sim.robot_model import SimRobot, bind_inputs, load_robot
+from commonlang.sim.simulator_api import ProgramFailed
 from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
 from commonlang.sim.trace import Event, metamethod_calls
 
@@ -76,60 +80,61 @@ class Plan:
 
     scenario: Scenario
     duration_ms: float
-    targets: list               # (Output, SimRobot, bound inputs)
+    targets: list               # (Output, SimRobot, bound inputs, Simulator)
     warnings: list
+    robot_files: list = field(default_factory=list)    # (what, name, path) read
 
 
-def _runners():
-    from commonlang.sim.arduino import run_arduino
-    from commonlang.sim.ev3 import run_ev3
+def _simulator(output):
+    """(the Simulator of an output's target, None) or (None, why there is none)."""
+    target = output.target
+    if not target.simulator:
+        return None, f"target '{target.name}' names no simulator"
+    try:
+        return output.target.simulator_plugin(), None
+    except plugins.PluginError as exc:
+        return None, str(exc)
 
-    return {"arduino": run_arduino, "python_ev3": run_ev3}
 
-
-def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
-         console=None) -> Plan:
-    """Compile, read and check everything a simulation needs; run nothing. `console`
-    (the CLI's) hears which robot files are used, as with colc build -v."""
-    result = compile_file(script, config_paths=config_paths, only=only, trace=True,
-                          console=console)
+def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=()) -> Plan:
+    """Compile, read and check everything a simulation needs; run nothing."""
+    result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
+                                                 trace=True))
     scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
     if duration_ms is None:
         duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
-    every_pair = compile_file(script, config_paths=config_paths).outputs if only else \
-        result.outputs
+    every_pair = compile_file(script, CompileOptions(config_paths=config_paths)).outputs \
+        if only else result.outputs
     robot_names = {name for o in every_pair for name in (o.kind, o.config)}
-    runners = _runners()
     targets, problems = [], []
     for output in result.outputs:
-        if output.target.name not in runners:
+        simulator, why = _simulator(output)
+        if simulator is None:
             problems.append(Diagnostic(
-                Severity.ERROR, f"colc sim cannot simulate target '{output.target.name}' of "
-                f"({output.kind}, {output.config}) (it runs: {', '.join(sorted(runners))})",
-                output.program.kind.file))
+                Severity.ERROR, f"colc sim cannot simulate ({output.kind}, {output.config}): "
+                f"{why}", output.program.kind.file))
             continue
         try:
-            robot = load_robot(output.program, output.target.name)
+            robot = load_robot(output.program, simulator)
             inputs = bind_inputs(scenario, robot, robot_names)
         except CompileError as exc:
             problems.extend(d for d in exc.diagnostics if d not in problems)
             continue
-        targets.append((output, robot, inputs))
+        targets.append((output, robot, inputs, simulator))
     if problems:
         raise CompileError(problems)
-    return Plan(scenario, duration_ms, targets, result.diagnostics)
+    return Plan(scenario, duration_ms, targets, result.diagnostics, result.robot_files)
 
 
 def run(plan_: Plan) -> list:
     """Run every planned target; [SimRun] in the script's target order."""
-    runners, runs = _runners(), []
-    qualified = len({output.script for output, _, _ in plan_.targets}) > 1
-    for output, robot, inputs in plan_.targets:
+    runs = []
+    qualified = len({output.script for output, _, _, _ in plan_.targets}) > 1
+    for output, robot, inputs, simulator in plan_.targets:
         started = time.perf_counter()
         failure = []
         try:
-            events, speeds = runners[output.target.name](output, robot, inputs,
-                                                         plan_.duration_ms)
+            events, speeds = simulator.run(output, robot, inputs, plan_.duration_ms)
         except ProgramFailed as exc:          # keep what it did until it failed
             events, speeds, failure = exc.events, exc.speeds, exc.diagnostics
         wall = time.perf_counter() - started

@@ -134,12 +134,12 @@ class Backends:
     def compile(self, source: str, folder: Path) -> dict:
         """{target name: generated text}; ColcFailed when colc does not compile it."""
         from commonlang.diagnostics import CompileError
-        from commonlang.driver import compile_file
+        from commonlang.driver import CompileOptions, compile_file
 
         path = folder / SOURCE_NAME
         path.write_text(source, encoding="utf-8")
         try:
-            result = compile_file(path, config_paths=(SEMANTICS,))
+            result = compile_file(path, CompileOptions(config_paths=(SEMANTICS,)))
         except CompileError as exc:
             raise ColcFailed("colc rejected the program:\n"
                              + "\n".join(f"  {d.line}:{d.col}: {d.message}"

@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.devices import deploy_ev3
+from commonlang.devices import deploy_program
 from commonlang.devices.ssh_failures import explain
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -77,7 +77,7 @@ def program(tmp_path):
 
 def failure(program, host, **options):
     with pytest.raises(CompileError) as caught:
-        deploy_ev3(program, host, **options)
+        deploy_program(program, host, **options)
     [error] = caught.value.diagnostics
     return error
 

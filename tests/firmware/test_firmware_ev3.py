@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.devices import deploy_commands, deploy_ev3
+from commonlang.devices import deploy_commands, deploy_program
 
 
 def test_commands_copy_chmod_and_run():
@@ -42,7 +42,7 @@ def test_deploy_runs_scp_then_ssh(tmp_path, stand_in_ssh):
     stand_in_ssh()
     program = tmp_path / "Prog.py"
     program.write_text("#!/usr/bin/env python3\nprint('hi')\n")
-    result = deploy_ev3(program, "192.168.0.5", run=True)
+    result = deploy_program(program, "192.168.0.5", run=True)
     assert result.remote_path == "/home/robot/Prog.py" and result.ran and result.exit_status == 0
     assert stand_in_ssh.calls("scp") == [
         ["-o", "ConnectTimeout=10", str(program), "robot@192.168.0.5:/home/robot/Prog.py"]]
@@ -55,7 +55,7 @@ def test_deploy_without_run_does_not_start_it(tmp_path, stand_in_ssh):
     stand_in_ssh()
     program = tmp_path / "Prog.py"
     program.write_text("pass\n")
-    result = deploy_ev3(program, "ev3dev")
+    result = deploy_program(program, "ev3dev")
     assert not result.ran and len(stand_in_ssh.calls("ssh")) == 1
 
 
@@ -64,7 +64,7 @@ def test_copy_failure_reports_scp_and_stops(tmp_path, stand_in_ssh):
     program = tmp_path / "Prog.py"
     program.write_text("pass\n")
     with pytest.raises(CompileError) as caught:
-        deploy_ev3(program, "ev3dev", run=True)
+        deploy_program(program, "ev3dev", run=True)
     [error] = caught.value.diagnostics
     assert error.message == ("copying Prog.py to robot@ev3dev:/home/robot/Prog.py failed: "
                              "no route to ev3dev")
@@ -77,7 +77,7 @@ def test_a_failure_ssh_does_not_explain_keeps_its_exit_status(tmp_path, stand_in
     program = tmp_path / "Prog.py"
     program.write_text("pass\n")
     with pytest.raises(CompileError) as caught:
-        deploy_ev3(program, "ev3dev")
+        deploy_program(program, "ev3dev")
     [error] = caught.value.diagnostics
     assert error.message.endswith("failed (exit status 1)")
     assert error.notes == ("something unheard of",)
@@ -88,17 +88,17 @@ def test_unreachable_brick_when_starting(tmp_path, stand_in_ssh):
     program = tmp_path / "Prog.py"
     program.write_text("pass\n")
     with pytest.raises(CompileError) as caught:
-        deploy_ev3(program, "ev3dev", run=True)
+        deploy_program(program, "ev3dev", run=True)
     assert "making /home/robot/Prog.py executable on robot@ev3dev failed" in \
         caught.value.diagnostics[0].message
 
 
 def test_missing_program_and_missing_ssh(tmp_path, monkeypatch):
     with pytest.raises(CompileError) as caught:
-        deploy_ev3(tmp_path / "none.py", "ev3dev")
+        deploy_program(tmp_path / "none.py", "ev3dev")
     assert "no program" in caught.value.diagnostics[0].message
     (tmp_path / "p.py").write_text("pass\n")
     monkeypatch.setenv("PATH", str(tmp_path / "empty"))
     with pytest.raises(CompileError) as caught:
-        deploy_ev3(tmp_path / "p.py", "ev3dev")
+        deploy_program(tmp_path / "p.py", "ev3dev")
     assert "openssh-client" in caught.value.diagnostics[0].notes[0]

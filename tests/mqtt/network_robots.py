@@ -153,10 +153,10 @@ class Ev3Runtime:
     name, queue_limit = "ev3", 32
 
     def __init__(self, folder: Path, python_path: str | None = None):
-        from commonlang.driver import compile_file
+        from commonlang.driver import CompileOptions, compile_file
 
         folder.mkdir(parents=True, exist_ok=True)
-        result = compile_file(PROBE, only="EV3_1")
+        result = compile_file(PROBE, CompileOptions(only="EV3_1"))
         self.program = folder / "NetworkProbe.py"
         self.program.write_text(result.outputs[0].text)
         self.python_path = python_path      # e.g. a folder holding paho-mqtt 1.x

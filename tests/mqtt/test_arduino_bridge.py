@@ -24,7 +24,7 @@ from colc_testing import colc_command  # noqa: E402
 
 from commonlang.devices import compile_sketch  # noqa: E402
 from commonlang.messaging.bridge import Bridge, BrokerAddress, escape, frame, unescape  # noqa: E402
-from commonlang.driver import build  # noqa: E402
+from commonlang.driver import CompileOptions, build  # noqa: E402
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
 POLL = re.compile(rb"@mqtt poll (\d+) (\d+) (\d+) \*[0-9A-F]{6}\n")
@@ -33,7 +33,7 @@ POLL = re.compile(rb"@mqtt poll (\d+) (\d+) (\d+) \*[0-9A-F]{6}\n")
 @pytest.fixture(scope="module")
 def follower_elf(tmp_path_factory):
     out = tmp_path_factory.mktemp("follower")
-    result = build(MESSAGES, out, only="ShieldBot1")
+    result = build(MESSAGES, out, CompileOptions(only="ShieldBot1"))
     sketch = out / result.outputs[0].path
     firmware = compile_sketch(sketch.parent, cache_dir=out / "core")
     return firmware.elf

@@ -16,7 +16,7 @@ sys.path.insert(0, str(ROOT / "tests" / "fixtures"))
 
 from fake_ev3_sysfs import FakeBrick, load_program  # noqa: E402
 
-from commonlang.driver import compile_file  # noqa: E402
+from commonlang.driver import CompileOptions, compile_file  # noqa: E402
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
 # The fake brick replaces time.sleep with its virtual clock while a test runs; the
@@ -26,7 +26,7 @@ PINGPONG = Path(__file__).parent / "fixtures" / "PingPong.commonlang"
 
 
 def ev3_program(tmp_path, source, script, defines):
-    result = compile_file(source, only="EV3_1", defines=defines)
+    result = compile_file(source, CompileOptions(only="EV3_1", defines=defines))
     output = next(o for o in result.outputs if o.script == script)
     path = tmp_path / f"{script}.py"
     path.write_text(output.text)

@@ -10,7 +10,7 @@ import pytest
 from colc_testing import ROOT
 
 from commonlang.diagnostics import CompileError
-from commonlang.driver import compile_file
+from commonlang.driver import CompileOptions, compile_file
 from commonlang.sim.robot_model import bind_inputs, load_robot, raw_value
 from commonlang.sim.scenario import load_scenario
 
@@ -20,8 +20,8 @@ NAMES = {"ShieldBot1", "ArduinoShieldBot", "EV3_1", "LegoMindstormsEV3"}
 
 @pytest.fixture(scope="module")
 def robots():
-    outputs = compile_file(MYSCRIPT, trace=True).outputs
-    return {o.config: load_robot(o.program, o.target.name) for o in outputs}
+    outputs = compile_file(MYSCRIPT, CompileOptions(trace=True)).outputs
+    return {o.config: load_robot(o.program, o.target.simulator_plugin()) for o in outputs}
 
 
 def scenario(tmp_path, text):
@@ -172,8 +172,8 @@ def tiny_robot(tmp_path, kind_simulation, config_simulation=GEOMETRY):
     (tmp_path / "TinyKind.xml").write_text(KIND.format(simulation=kind_simulation))
     (tmp_path / "TinyBot.xml").write_text(CONFIG.format(simulation=config_simulation))
     (tmp_path / "Tiny.commonlang").write_text(SCRIPT)
-    (output,) = compile_file(tmp_path / "Tiny.commonlang", trace=True).outputs
-    return load_robot(output.program, output.target.name)
+    (output,) = compile_file(tmp_path / "Tiny.commonlang", CompileOptions(trace=True)).outputs
+    return load_robot(output.program, output.target.simulator_plugin())
 
 
 def robot_error(tmp_path, kind_simulation, config_simulation=GEOMETRY):
@@ -204,12 +204,12 @@ def test_a_constant_the_configuration_lacks(tmp_path):
         "has no string constant 'TOUCH_PROT'")
 
 
-def test_an_element_for_the_other_target(tmp_path):
+def test_an_element_the_targets_simulator_does_not_read(tmp_path):
     simulation = ('  <simulation>\n    <pin-input name="whisker" pin="TOUCH_PIN"/>\n'
                   '  </simulation>\n')
     assert robot_error(tmp_path, simulation) == (
-        "TinyKind.xml", 8, "<pin-input> is for robot kinds of target 'arduino'; this kind's "
-        "target is 'python_ev3'")
+        "TinyKind.xml", 8, "<pin-input> is not read by the simulator 'ev3dev-sysfs' of "
+        "target 'python_ev3' (it reads: motor-wheel, sensor-input)")
 
 
 def test_a_number_input_shared_without_values(tmp_path):

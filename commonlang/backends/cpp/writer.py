@@ -8,45 +8,14 @@ comparison whose left side is a literal or an int starts with `String(...)`, sin
 
 from __future__ import annotations
 
+from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
-INDENT = "    "
+
 _PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4, ">=": 4,
                "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
 _UNARY, _ATOM = 7, 8
 # '/' and '%' whose divisor may be 0 or -1 call the template's checked helpers
 _CHECKED = {"/": "colcDiv", "%": "colcMod"}
-
-
-def string_literal(value: str) -> str:
-    out = []
-    for ch in value:
-        if ch in '"\\':
-            out.append("\\" + ch)
-        elif ch == "\n":
-            out.append("\\n")
-        elif ch == "\t":
-            out.append("\\t")
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\{ord(ch):03o}")   # octal: never swallows the next character
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
-
-
-def int_literal(value: int) -> str:
-    if value == -(2 ** 31):
-        # (2147483648 alone does not fit; `-2147483647L - 1` would be 64 bits where a
-        # long is, and take the arithmetic around it out of 32 bits with it)
-        return "INT32_MIN"
-    return str(value)
-
-
-def literal(const: ir.Const) -> str:
-    if const.type == "boolean":
-        return "true" if const.value else "false"
-    if const.type == "string":
-        return string_literal(const.value)
-    return int_literal(const.value)
 
 
 def _updates(name, value) -> bool:
@@ -56,55 +25,52 @@ def _updates(name, value) -> bool:
         value.left.name == name
 
 
-class CppWriter:
+class CppWriter(Writer):
     """Turns IR functions and statements into C++ lines."""
 
+    UNARY, ATOM = _UNARY, _ATOM
+    TERMINATOR = ";"
+
     def __init__(self, types, line_directive=None, trace=False):
-        self.types = types
+        super().__init__(types, trace)
         # called with a source line number, returns a '#line' line or None
         self.line_directive = line_directive
-        self.trace = trace       # colc sim: report calls on the trace channel
 
-    def type(self, name):
-        return self.types[name]
+    def control_escape(self, code):
+        return f"\\{code:03o}"   # octal: never swallows the next character
+
+    def int_literal(self, value):
+        if value == -(2 ** 31):
+            # (2147483648 alone does not fit; `-2147483647L - 1` would be 64 bits where a
+            # long is, and take the arithmetic around it out of 32 bits with it)
+            return "INT32_MIN"
+        return str(value)
 
     # ----- expressions ------------------------------------------------------------
 
-    def expr(self, e) -> str:
-        return self._expr(e)[0]
+    def default_reported(self, e):
+        return f'(colcTraceDefault(F("{e.metamethod}")), {self.literal(e)})'
 
-    def _expr(self, e):
-        """(text, precedence) of an expression."""
-        if isinstance(e, ir.Default) and self.trace:
-            return f'(colcTraceDefault(F("{e.metamethod}")), {literal(e)})', _ATOM
-        if isinstance(e, ir.Const):
-            text = literal(e)
-            return text, (_UNARY if text.startswith("-") else _ATOM)
-        if isinstance(e, ir.Var):
-            return e.name, _ATOM
-        if isinstance(e, ir.Call):
-            return f"{e.name}({', '.join(self.expr(a) for a in e.args)})", _ATOM
-        if isinstance(e, ir.ToString):
-            return f"String({self.expr(e.operand)})", _ATOM
-        if isinstance(e, ir.Wrap):
-            return self._expr(e.operand)     # the sketch's ints wrap already (-fwrapv)
-        if isinstance(e, ir.Binary) and e.line and e.op in _CHECKED:
+    def expr_ToString(self, e):
+        return f"String({self.expr(e.operand)})", _ATOM
+
+    def expr_Wrap(self, e):
+        return self._expr(e.operand)     # the sketch's ints wrap already (-fwrapv)
+
+    def expr_Unary(self, e):
+        text, prec = self._expr(e.operand)
+        if prec < _UNARY or (e.op == "-" and text.startswith("-")):
+            text = f"({text})"
+        return f"{e.op}{text}", _UNARY
+
+    def expr_Binary(self, e):
+        if e.line and e.op in _CHECKED:
             args = f"{self.expr(e.left)}, {self.expr(e.right)}, {e.line}"
             return f"{_CHECKED[e.op]}({args})", _ATOM
-        if isinstance(e, ir.Unary):
-            text, prec = self._expr(e.operand)
-            if prec < _UNARY or (e.op == "-" and text.startswith("-")):
-                text = f"({text})"
-            return f"{e.op}{text}", _UNARY
-        if isinstance(e, ir.Binary):
-            return self._binary(e)
-        raise AssertionError(f"unknown IR expression {e!r}")
-
-    def _binary(self, e):
         level = _PRECEDENCE[e.op]
         strings = e.op in ("+", "==", "!=") and e.left.type == "string"
         if strings and isinstance(e.left, ir.Const):
-            left = f"String({literal(e.left)})"
+            left = f"String({self.literal(e.left)})"
         else:
             left, lp = self._expr(e.left)
             if lp < level:
@@ -120,83 +86,66 @@ class CppWriter:
 
     # ----- statements ------------------------------------------------------------
 
-    def simple(self, st) -> str:
-        """A statement that can also stand in a for header (no ';')."""
-        if isinstance(st, ir.Declare):
-            return f"{self.type(st.type)} {st.name} = {self.expr(st.init)}"
-        if isinstance(st, ir.Assign):
-            value = st.value
-            if st.op == "+=" and isinstance(value, ir.ToString):
-                value = value.operand
-            if st.op == "+=" and st.type == "string" and isinstance(value, ir.Var) and \
-                    value.name == st.name:
-                # the core's String::concat reads its argument after moving its own
-                # buffer: `s += s` reads freed memory (found by tests/differential)
-                return f"{st.name} = {st.name} + {st.name}"
-            if st.op == "=" and _updates(st.name, value):
-                # x = x / 2 (lowered from x /= 2) reads better as written
-                return f"{st.name} {value.op}= {self.expr(value.right)}"
-            return f"{st.name} {st.op} {self.expr(value)}"
-        if isinstance(st, ir.Increment):
-            return f"{st.name}{'++' if st.delta > 0 else '--'}"
-        if isinstance(st, ir.Evaluate):
-            return self.expr(st.call)
-        raise AssertionError(f"not a simple statement: {st!r}")
+    def simple_Declare(self, st):
+        return f"{self.type(st.type)} {st.name} = {self.expr(st.init)}"
 
-    def statements(self, body, depth) -> list:
-        lines = []
-        for st in body:
-            self._statement(st, depth, lines)
-        return lines
+    def simple_Assign(self, st):
+        value = st.value
+        if st.op == "+=" and isinstance(value, ir.ToString):
+            value = value.operand
+        if st.op == "+=" and st.type == "string" and isinstance(value, ir.Var) and \
+                value.name == st.name:
+            # the core's String::concat reads its argument after moving its own
+            # buffer: `s += s` reads freed memory (found by tests/differential)
+            return f"{st.name} = {st.name} + {st.name}"
+        if st.op == "=" and _updates(st.name, value):
+            # x = x / 2 (lowered from x /= 2) reads better as written
+            return f"{st.name} {value.op}= {self.expr(value.right)}"
+        return f"{st.name} {st.op} {self.expr(value)}"
 
-    def _statement(self, st, depth, lines):
-        pad = INDENT * depth
+    def simple_Increment(self, st):
+        return f"{st.name}{'++' if st.delta > 0 else '--'}"
+
+    def before_statement(self, st):
         if self.line_directive is not None and getattr(st, "line", 0):
             directive = self.line_directive(st.line)
             if directive:
-                lines.append(directive)
-        if isinstance(st, (ir.Declare, ir.Assign, ir.Increment, ir.Evaluate)):
-            lines.append(f"{pad}{self.simple(st)};")
-        elif isinstance(st, ir.Omitted):
-            if self.trace:
-                lines.append(f'{pad}colcTraceSkipped(F("{st.metamethod}"));')
-        elif isinstance(st, ir.Break):
-            lines.append(f"{pad}break;")
-        elif isinstance(st, ir.Return):
-            lines.append(f"{pad}return;" if st.value is None else f"{pad}return {self.expr(st.value)};")
-        elif isinstance(st, ir.If):
-            lines.append(f"{pad}if ({self.expr(st.condition)}) {{")
-            node = st
-            while True:
-                lines.extend(self.statements(node.then, depth + 1))
-                other = node.otherwise
-                if other is not None and len(other) == 1 and isinstance(other[0], ir.If):
-                    node = other[0]
-                    lines.append(f"{pad}}} else if ({self.expr(node.condition)}) {{")
-                    continue
-                if other is not None:
-                    lines.append(f"{pad}}} else {{")
-                    lines.extend(self.statements(other, depth + 1))
-                lines.append(f"{pad}}}")
-                break
-        elif isinstance(st, ir.While):
-            lines.append(f"{pad}while ({self.expr(st.condition)}) {{")
-            lines.extend(self.statements(st.body, depth + 1))
-            lines.append(f"{pad}}}")
-        elif isinstance(st, ir.For):
-            init = self.simple(st.init) if st.init is not None else ""
-            cond = self.expr(st.condition) if st.condition is not None else ""
-            step = self.simple(st.step) if st.step is not None else ""
-            header = init + ";" + (f" {cond}" if cond else "") + ";" + (f" {step}" if step else "")
-            lines.append(f"{pad}for ({header}) {{")
-            lines.extend(self.statements(st.body, depth + 1))
-            lines.append(f"{pad}}}")
-        elif isinstance(st, ir.Block):
-            lines.append(f"{pad}{{")
-            lines.extend(self.statements(st.body, depth + 1))
-            lines.append(f"{pad}}}")
-        else:
-            raise AssertionError(f"unknown IR statement {st!r}")
+                return [directive]
+        return []
+
+    def skipped_reported(self, st):
+        return f'colcTraceSkipped(F("{st.metamethod}"))'
+
+    def if_header(self, condition):
+        return f"if ({condition}) {{"
+
+    def else_if_header(self, condition):
+        return f"}} else if ({condition}) {{"
+
+    def else_header(self):
+        return "} else {"
+
+    def while_header(self, condition):
+        return f"while ({condition}) {{"
+
+    def block_end(self):
+        return ["}"]
+
+    def statement_For(self, st, depth, lines):
+        pad = INDENT * depth
+        init = self.simple(st.init) if st.init is not None else ""
+        cond = self.expr(st.condition) if st.condition is not None else ""
+        step = self.simple(st.step) if st.step is not None else ""
+        header = init + ";" + (f" {cond}" if cond else "") + ";" + (f" {step}" if step else "")
+        lines.append(f"{pad}for ({header}) {{")
+        lines.extend(self.block(st.body, depth + 1))
+        lines.append(f"{pad}}}")
+
+    def statement_Block(self, st, depth, lines):
+        pad = INDENT * depth
+        lines.append(f"{pad}{{")
+        lines.extend(self.block(st.body, depth + 1))
+        lines.append(f"{pad}}}")
 
     # ----- declarations -------------------------------------------------------------
 
@@ -212,17 +161,17 @@ class CppWriter:
         if c.type == "native":
             return f"#define {c.name} {c.value}"
         if c.type == "string":
-            return f"const char *const {c.name} = {string_literal(c.value)};"
-        value = ("true" if c.value else "false") if c.type == "boolean" else int_literal(c.value)
+            return f"const char *const {c.name} = {self.string_literal(c.value)};"
+        value = ("true" if c.value else "false") if c.type == "boolean" else self.int_literal(c.value)
         return f"const {self.type(c.type)} {c.name} = {value};"
 
     def parameter(self, parameter, value) -> str:
         """A build parameter as a constant (value None: the type's default)."""
         if parameter.type == "string":
-            return f"const char *const {parameter.name} = {string_literal(value or '')};"
+            return f"const char *const {parameter.name} = {self.string_literal(value or '')};"
         if parameter.type == "boolean":
             return f"const bool {parameter.name} = {'true' if value else 'false'};"
-        return f"const {self.type('int')} {parameter.name} = {int_literal(value or 0)};"
+        return f"const {self.type('int')} {parameter.name} = {self.int_literal(value or 0)};"
 
     def trace_call(self, impl) -> str:
         """Lines that report a metamethod call on the trace channel (for `colc sim`):
@@ -239,6 +188,6 @@ class CppWriter:
 
     def function(self, fn: ir.Function) -> str:
         lines = [f"{self.signature(fn.name, fn.return_type, fn.params)} {{"]
-        lines.extend(self.statements(fn.body, 1))
+        lines.extend(self.block(fn.body, 1))
         lines.append("}")
         return "\n".join(lines)

@@ -9,8 +9,9 @@ since Python's `//` and `%` round toward minus infinity.
 
 from __future__ import annotations
 
+from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
-INDENT = "    "
+
 _OR, _AND, _NOT, _COMPARE, _ADD, _MUL, _NEG, _ATOM = 1, 2, 3, 4, 5, 6, 7, 8
 _BINARY = {"||": ("or", _OR), "&&": ("and", _AND),
            "==": ("==", _COMPARE), "!=": ("!=", _COMPARE), "<": ("<", _COMPARE),
@@ -19,148 +20,101 @@ _BINARY = {"||": ("or", _OR), "&&": ("and", _AND),
 RUNTIME_FUNCTIONS = {"/": "_c_div", "%": "_c_mod"}
 
 
-def string_literal(value: str) -> str:
-    out = []
-    for ch in value:
-        if ch in '"\\':
-            out.append("\\" + ch)
-        elif ch == "\n":
-            out.append("\\n")
-        elif ch == "\t":
-            out.append("\\t")
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\x{ord(ch):02x}")
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
-
-
-def literal(const: ir.Const) -> str:
-    if const.type == "boolean":
-        return "True" if const.value else "False"
-    if const.type == "string":
-        return string_literal(const.value)
-    return str(const.value)
-
-
-class PythonWriter:
+class PythonWriter(Writer):
     """Turns IR functions and statements into Python lines."""
 
-    def __init__(self, trace=False):
-        self.trace = trace       # colc sim: report calls to the runner's _colc_* hooks
+    UNARY, ATOM = _NEG, _ATOM
+    TRUE, FALSE = "True", "False"
+
+    def control_escape(self, code):
+        return f"\\x{code:02x}"
 
     # ----- expressions ------------------------------------------------------------
 
-    def expr(self, e) -> str:
-        return self._expr(e)[0]
+    def default_reported(self, e):
+        return f'_colc_default("{e.metamethod}", {self.literal(e)})'
 
-    def _expr(self, e):
-        if isinstance(e, ir.Default) and self.trace:
-            return f'_colc_default("{e.metamethod}", {literal(e)})', _ATOM
-        if isinstance(e, ir.Const):
-            text = literal(e)
-            return text, (_NEG if text.startswith("-") else _ATOM)
-        if isinstance(e, ir.Var):
-            return e.name, _ATOM
-        if isinstance(e, ir.Call):
-            return f"{e.name}({', '.join(self.expr(a) for a in e.args)})", _ATOM
-        if isinstance(e, ir.ToString):
-            return f"str({self.expr(e.operand)})", _ATOM
-        if isinstance(e, ir.Wrap):
-            return f"_wrap({self.expr(e.operand)})", _ATOM
-        if isinstance(e, ir.Unary):
-            if e.op == "!":
-                text, prec = self._expr(e.operand)
-                return (f"not {text}" if prec >= _NOT else f"not ({text})"), _NOT
-            text, prec = self._expr(e.operand)
-            if prec < _NEG or text.startswith("-"):
-                text = f"({text})"
-            return f"-{text}", _NEG
-        if isinstance(e, ir.Binary):
-            if e.op in RUNTIME_FUNCTIONS:
-                args = f"{self.expr(e.left)}, {self.expr(e.right)}"
-                if e.line:
-                    args += f", {e.line}"     # reported if the divisor is 0
-                return f"{RUNTIME_FUNCTIONS[e.op]}({args})", _ATOM
-            spelling, level = _BINARY[e.op]
-            left, lp = self._expr(e.left)
-            right, rp = self._expr(e.right)
-            if lp < level or (level == _COMPARE and lp == _COMPARE):
-                left = f"({left})"
-            if rp <= level:
-                right = f"({right})"
-            return f"{left} {spelling} {right}", level
-        raise AssertionError(f"unknown IR expression {e!r}")
+    def expr_ToString(self, e):
+        return f"str({self.expr(e.operand)})", _ATOM
+
+    def expr_Wrap(self, e):
+        return f"_wrap({self.expr(e.operand)})", _ATOM
+
+    def expr_Unary(self, e):
+        text, prec = self._expr(e.operand)
+        if e.op == "!":
+            return (f"not {text}" if prec >= _NOT else f"not ({text})"), _NOT
+        if prec < _NEG or text.startswith("-"):
+            text = f"({text})"
+        return f"-{text}", _NEG
+
+    def expr_Binary(self, e):
+        if e.op in RUNTIME_FUNCTIONS:
+            args = f"{self.expr(e.left)}, {self.expr(e.right)}"
+            if e.line:
+                args += f", {e.line}"     # reported if the divisor is 0
+            return f"{RUNTIME_FUNCTIONS[e.op]}({args})", _ATOM
+        spelling, level = _BINARY[e.op]
+        left, lp = self._expr(e.left)
+        right, rp = self._expr(e.right)
+        if lp < level or (level == _COMPARE and lp == _COMPARE):
+            left = f"({left})"
+        if rp <= level:
+            right = f"({right})"
+        return f"{left} {spelling} {right}", level
 
     # ----- statements ------------------------------------------------------------
 
-    def simple(self, st) -> str:
-        if isinstance(st, ir.Declare):
-            return f"{st.name} = {self.expr(st.init)}"
-        if isinstance(st, ir.Assign):
-            return f"{st.name} {st.op} {self.expr(st.value)}"
-        if isinstance(st, ir.Increment):
-            return f"{st.name} {'+=' if st.delta > 0 else '-='} 1"
-        if isinstance(st, ir.Evaluate):
-            return self.expr(st.call)
-        raise AssertionError(f"not a simple statement: {st!r}")
+    def simple_Declare(self, st):
+        return f"{st.name} = {self.expr(st.init)}"
 
-    def suite(self, body, depth) -> list:
+    def simple_Assign(self, st):
+        return f"{st.name} {st.op} {self.expr(st.value)}"
+
+    def simple_Increment(self, st):
+        return f"{st.name} {'+=' if st.delta > 0 else '-='} 1"
+
+    def block(self, body, depth) -> list:
         """The lines of an indented block; `pass` when it would be empty."""
-        lines = []
-        for st in body:
-            self._statement(st, depth, lines)
-        return lines or [INDENT * depth + "pass"]
+        return super().block(body, depth) or [INDENT * depth + "pass"]
 
-    def _statement(self, st, depth, lines):
+    def after_simple(self, st, pad):
+        return self._wrap_check(st, pad) if getattr(st, "wraps", False) else []
+
+    def skipped_reported(self, st):
+        return f'_colc_skipped("{st.metamethod}")'
+
+    def if_header(self, condition):
+        return f"if {condition}:"
+
+    def else_if_header(self, condition):
+        return f"elif {condition}:"
+
+    def else_header(self):
+        return "else:"
+
+    def while_header(self, condition):
+        return f"while {condition}:"
+
+    def statement_For(self, st, depth, lines):
+        # for (init; cond; step) body  ==  init; while cond: body; step
+        # (CommonLang has no 'continue', so the step always runs)
         pad = INDENT * depth
-        if isinstance(st, (ir.Declare, ir.Assign, ir.Increment, ir.Evaluate)):
-            lines.append(pad + self.simple(st))
-            if getattr(st, "wraps", False):
-                lines.extend(self._wrap_check(st, pad))
-        elif isinstance(st, ir.Omitted):
-            if self.trace:
-                lines.append(f'{pad}_colc_skipped("{st.metamethod}")')
-        elif isinstance(st, ir.Break):
-            lines.append(pad + "break")
-        elif isinstance(st, ir.Return):
-            lines.append(pad + "return" if st.value is None else f"{pad}return {self.expr(st.value)}")
-        elif isinstance(st, ir.If):
-            lines.append(f"{pad}if {self.expr(st.condition)}:")
-            node = st
-            while True:
-                lines.extend(self.suite(node.then, depth + 1))
-                other = node.otherwise
-                if other is not None and len(other) == 1 and isinstance(other[0], ir.If):
-                    node = other[0]
-                    lines.append(f"{pad}elif {self.expr(node.condition)}:")
-                    continue
-                if other:
-                    lines.append(f"{pad}else:")
-                    lines.extend(self.suite(other, depth + 1))
-                break
-        elif isinstance(st, ir.While):
-            lines.append(f"{pad}while {self.expr(st.condition)}:")
-            lines.extend(self.suite(st.body, depth + 1))
-        elif isinstance(st, ir.For):
-            # for (init; cond; step) body  ==  init; while cond: body; step
-            # (CommonLang has no 'continue', so the step always runs)
-            if st.init is not None:
-                lines.append(pad + self.simple(st.init))
-            cond = self.expr(st.condition) if st.condition is not None else "True"
-            lines.append(f"{pad}while {cond}:")
-            body = []
-            for inner in st.body:
-                self._statement(inner, depth + 1, body)
-            if st.step is not None:
-                self._statement(st.step, depth + 1, body)
-            lines.extend(body or [INDENT * (depth + 1) + "pass"])
-        elif isinstance(st, ir.Block):
-            # Python has no block scope; lowering already made local names unique
-            for inner in st.body:
-                self._statement(inner, depth, lines)
-        else:
-            raise AssertionError(f"unknown IR statement {st!r}")
+        if st.init is not None:
+            lines.append(pad + self.simple(st.init))
+        cond = self.expr(st.condition) if st.condition is not None else "True"
+        lines.append(f"{pad}while {cond}:")
+        body = []
+        for inner in st.body:
+            self._statement(inner, depth + 1, body)
+        if st.step is not None:
+            self._statement(st.step, depth + 1, body)
+        lines.extend(body or [INDENT * (depth + 1) + "pass"])
+
+    def statement_Block(self, st, depth, lines):
+        # Python has no block scope; lowering already made local names unique
+        for inner in st.body:
+            self._statement(inner, depth, lines)
 
     def _wrap_check(self, st, pad) -> list:
         """After `x++` or `x += 5`: the one bound the update can cross, and back into
@@ -180,7 +134,7 @@ class PythonWriter:
         """A robot configuration <assign> as a module constant."""
         if c.type == "native":
             return f"{c.name} = {c.value}"
-        return f"{c.name} = {literal(ir.Const(c.type, c.value))}"
+        return f"{c.name} = {self.literal(ir.Const(c.type, c.value))}"
 
     def parameter(self, parameter, value) -> str:
         """A build parameter, read from COLC_<NAME> at run time, else the build value."""
@@ -191,7 +145,7 @@ class PythonWriter:
             default = "true" if value else "false"
             return (f'{parameter.name} = os.environ.get("{env}", "{default}").lower() in '
                     f'("1", "true", "yes")')
-        return f'{parameter.name} = os.environ.get("{env}", {string_literal(value or "")})'
+        return f'{parameter.name} = os.environ.get("{env}", {self.string_literal(value or "")})'
 
     def trace_call(self, impl) -> str:
         """A line that reports a metamethod call with its argument values to the
@@ -208,7 +162,7 @@ class PythonWriter:
             lines.append(f"{INDENT}global {', '.join(fn.globals_written)}")
         if prologue:
             lines.extend(prologue)
-        body = self.suite(fn.body, 1)
+        body = self.block(fn.body, 1)
         if prologue and body == [INDENT + "pass"]:
             body = []
         lines.extend(body)

@@ -1,4 +1,5 @@
-"""Putting a generated Python program on an ev3dev brick: scp it, chmod +x, optionally
+"""Putting a generated Python program on a Linux robot (an ev3dev brick, a
+Raspberry Pi, ...): scp it, chmod +x, optionally
 run it, all with the system's OpenSSH client.
 
 The command lines are built by `deploy_commands`, a pure function, so they can be
@@ -23,7 +24,7 @@ from commonlang.devices.errors import firmware_error
 from commonlang.devices.ssh_failures import explain, telling_lines
 from commonlang.devices.toolchain import find_tools
 
-DEFAULT_USER = "robot"                 # ev3dev's default account
+DEFAULT_USER = "robot"                 # ev3dev's default account (deployers set theirs)
 DEFAULT_REMOTE_DIR = "/home/robot"
 DEFAULT_TIMEOUT = 60.0
 CONNECT_TIMEOUT = 10                   # seconds for TCP and ssh's first exchange
@@ -110,10 +111,10 @@ def check_deploy(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOT
     find_tools("ssh", "scp")
 
 
-def deploy_ev3(program_path, host, user=DEFAULT_USER, run=False,
+def deploy_program(program_path, host, user=DEFAULT_USER, run=False,
                remote_dir=DEFAULT_REMOTE_DIR, timeout=DEFAULT_TIMEOUT,
                connect_timeout=CONNECT_TIMEOUT) -> DeployResult:
-    """Copy the program to the brick at `host`, make it executable and, with `run`,
+    """Copy the program to the robot at `host`, make it executable and, with `run`,
     run it there (its output on this terminal). Raises CompileError on failure, with
     its cause when ssh told it."""
     program = Path(program_path).expanduser()

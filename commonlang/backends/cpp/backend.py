@@ -1,0 +1,72 @@
+"""The C++ back end: Arduino sketches today, any C++ target tomorrow.
+
+Besides the writer it owns what only C++ has: `#line` directives that point the
+compiler's messages at the robot files' native code (and, for builds colc compiles
+itself, at the script's statements), and includes that stay whole.
+"""
+
+from __future__ import annotations
+
+from commonlang.backends.backend import Backend
+from commonlang.backends.cpp.writer import CppWriter
+
+# a marker the template's native blocks end with; finish() turns each into a #line
+# naming the generated file again, once the final line numbers are known
+_RESTORE = "#line __colc_restore__"
+
+
+def _c_path(path: str) -> str:
+    return path.replace("\\", "\\\\").replace('"', '\\"')
+
+
+class CppBackend(Backend):
+    name = "cpp"
+    keywords = frozenset(["alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case", "catch", "char", "char16_t", "char32_t", "class", "compl", "const", "constexpr", "const_cast", "continue", "decltype", "default", "delete", "do", "double", "dynamic_cast", "else", "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or", "or_eq", "private", "protected", "public", "register", "reinterpret_cast", "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast", "struct", "switch", "template", "this", "thread_local", "throw", "true", "try", "typedef", "typeid", "typename", "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq", "main", "std"])
+    # CommonLang ints are 32-bit on every robot (int is 16 bits on an AVR)
+    types = {"int": "int32_t", "boolean": "bool", "string": "String", "void": "void"}
+    # comments, preprocessor lines (their names come from <import>/<assign>) and
+    # string and character literals
+    not_code = r'//[^\n]*|/\*.*?\*/|#[^\n]*|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\''
+
+    def used_import(self, imp, mentioned):
+        # an #include cannot be trimmed to some names: kept whole when one of the
+        # names it declares for the kind is used, always when it lists none
+        if imp.names and not set(imp.names) & mentioned:
+            return None
+        return imp
+
+    def writer(self, target, options):
+        script_line = None
+        if options.line_directives == "all":
+            source = _c_path(options.source_path)
+
+            def script_line(line):
+                """A #line directive pointing at a statement's line in the script."""
+                return f'#line {line} "{source}"'
+
+        return CppWriter(target.types, script_line, options.trace)
+
+    def template_names(self, program, writer, options):
+        use_lines = options.line_directives in ("native", "all")
+
+        def native_block(code, depth=0):
+            """Native code re-indented, between #line directives naming its XML file."""
+            from commonlang.backends.generate import native
+
+            body = native(code, depth)
+            if not use_lines:
+                return body
+            return f'#line {code.line} "{_c_path(code.file)}"\n{body}\n{_RESTORE}'
+
+        return {"native_block": native_block}
+
+    def finish(self, text, path, program, options):
+        if options.line_directives not in ("native", "all"):
+            return text
+        # after a native body, point the compiler back at the generated file itself
+        filename = path.rsplit("/", 1)[-1]
+        lines = text.split("\n")
+        for index, line in enumerate(lines):
+            if line == _RESTORE:
+                lines[index] = f'#line {index + 2} "{filename}"'
+        return "\n".join(lines)

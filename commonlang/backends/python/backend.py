@@ -1,0 +1,40 @@
+"""The Python back end: programs for ev3dev bricks and any other Python robot.
+
+A Python program reads its build parameters from the environment when it starts
+(COLC_<NAME>), so a required parameter may be left for the robot to supply; and a
+`from m import a, b` keeps only the names the program's native code uses.
+"""
+
+from __future__ import annotations
+
+import re
+
+from commonlang.backends.backend import Backend
+from commonlang.backends.python.writer import PythonWriter
+from commonlang.robots.model import Import
+
+# a module-level def or class, or an assignment at the start of a line
+_TOP = re.compile(r"^(?:def|class)\s+([A-Za-z_]\w*)|^([A-Za-z_]\w*)\s*(?::[^=\n]*)?=(?!=)",
+                  re.MULTILINE)
+
+
+class PythonBackend(Backend):
+    name = "python"
+    keywords = frozenset(["False", "None", "True", "and", "as", "assert", "async", "await", "break", "class", "continue", "def", "del", "elif", "else", "except", "finally", "for", "from", "global", "if", "import", "in", "is", "lambda", "nonlocal", "not", "or", "pass", "raise", "return", "try", "while", "with", "yield", "match", "case"])
+    types = {"int": "int", "boolean": "bool", "string": "str", "void": "None"}
+    not_code = (r'#[^\n]*|"""(?:.|\n)*?"""|\'\'\'(?:.|\n)*?\'\'\''
+                r'|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\'')
+    parameters_at_run_time = True
+
+    def defined_names(self, native_text):
+        # indentation is structure: what starts a line defines a top-level name
+        return {m.group(1) or m.group(2) for m in _TOP.finditer(native_text or "")}
+
+    def used_import(self, imp, mentioned):
+        if imp.names:
+            names = tuple(n for n in imp.names if n in mentioned)
+            return Import(imp.module, names) if names else None
+        return imp if imp.bound_name in mentioned else None
+
+    def writer(self, target, options):
+        return PythonWriter(target.types, options.trace)

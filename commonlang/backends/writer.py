@@ -1,0 +1,189 @@
+"""What every language writer shares: dispatch over the IR, the if/else-if chain,
+and string-literal escaping. A language's writer (cpp/writer.py, python/writer.py)
+only says how each construct is spelt.
+
+Dispatch is by IR class name: an expression `ir.Call` is written by `expr_Call`, a
+statement `ir.While` by `statement_While`, the simple statements a for header can
+hold by `simple_Assign`... A writer for a new language starts from this class and
+fills in the spellings its language needs; every writer gets the same tree.
+"""
+
+from __future__ import annotations
+
+from commonlang.middle import ir
+
+INDENT = "    "
+
+
+class Writer:
+    """Turns IR functions and statements into lines of one language."""
+
+    # precedence of what binds tightest: a name, a call, a literal
+    ATOM = 100
+    # precedence of a unary minus (a negative literal needs parentheses where one would)
+    UNARY = 90
+    # the spelling of `true` and `false`
+    TRUE, FALSE = "true", "false"
+    # what ends a simple statement (';' in C++)
+    TERMINATOR = ""
+    # characters with a short escape in string literals
+    ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t"}
+
+    def __init__(self, types, trace=False):
+        self.types = types
+        self.trace = trace       # colc sim: metamethods report their calls
+
+    def type(self, name) -> str:
+        return self.types[name]
+
+    # ----- literals -------------------------------------------------------------
+
+    def control_escape(self, code: int) -> str:
+        """The escape of a control character without a short one."""
+        raise NotImplementedError
+
+    def string_literal(self, value: str) -> str:
+        out = []
+        for ch in value:
+            if ch in self.ESCAPES:
+                out.append(self.ESCAPES[ch])
+            elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+                out.append(self.control_escape(ord(ch)))
+            else:
+                out.append(ch)
+        return '"' + "".join(out) + '"'
+
+    def int_literal(self, value: int) -> str:
+        return str(value)
+
+    def literal(self, const: ir.Const) -> str:
+        if const.type == "boolean":
+            return self.TRUE if const.value else self.FALSE
+        if const.type == "string":
+            return self.string_literal(const.value)
+        return self.int_literal(const.value)
+
+    # ----- expressions ----------------------------------------------------------
+
+    def expr(self, e) -> str:
+        return self._expr(e)[0]
+
+    def _expr(self, e):
+        """(text, precedence) of an expression."""
+        method = getattr(self, f"expr_{type(e).__name__}", None)
+        if method is None:
+            raise AssertionError(f"unknown IR expression {e!r}")
+        return method(e)
+
+    def expr_Const(self, e):
+        text = self.literal(e)
+        return text, (self.UNARY if text.startswith("-") else self.ATOM)
+
+    def expr_Default(self, e):
+        """A default value standing in for a metamethod the robot lacks; the
+        simulator hears of it through `default_reported`."""
+        if self.trace:
+            return self.default_reported(e), self.ATOM
+        return self.expr_Const(e)
+
+    def default_reported(self, e) -> str:
+        raise NotImplementedError
+
+    def expr_Var(self, e):
+        return e.name, self.ATOM
+
+    def expr_Call(self, e):
+        return f"{e.name}({', '.join(self.expr(a) for a in e.args)})", self.ATOM
+
+    # ----- statements -----------------------------------------------------------
+
+    def simple(self, st) -> str:
+        """A statement that can also stand in a for header (no terminator)."""
+        method = getattr(self, f"simple_{type(st).__name__}", None)
+        if method is None:
+            raise AssertionError(f"not a simple statement: {st!r}")
+        return method(st)
+
+    def simple_Evaluate(self, st) -> str:
+        return self.expr(st.call)
+
+    def block(self, body, depth) -> list:
+        """The lines of the statements of a block, at `depth` levels."""
+        lines = []
+        for st in body:
+            self._statement(st, depth, lines)
+        return lines
+
+    def _statement(self, st, depth, lines):
+        lines.extend(self.before_statement(st))
+        method = getattr(self, f"statement_{type(st).__name__}", None)
+        if method is not None:
+            method(st, depth, lines)
+        elif hasattr(self, f"simple_{type(st).__name__}"):
+            lines.append(INDENT * depth + self.simple(st) + self.TERMINATOR)
+            lines.extend(self.after_simple(st, INDENT * depth))
+        else:
+            raise AssertionError(f"unknown IR statement {st!r}")
+
+    def before_statement(self, st) -> list:
+        """Lines before a statement (C++: a #line directive)."""
+        return []
+
+    def after_simple(self, st, pad) -> list:
+        """Lines after a simple statement (Python: the wrap-around of `x++`)."""
+        return []
+
+    def statement_Omitted(self, st, depth, lines):
+        # a call of a metamethod the robot lacks: nothing runs; the simulator is told
+        if self.trace:
+            lines.append(INDENT * depth + self.skipped_reported(st) + self.TERMINATOR)
+
+    def skipped_reported(self, st) -> str:
+        raise NotImplementedError
+
+    def statement_Break(self, st, depth, lines):
+        lines.append(INDENT * depth + "break" + self.TERMINATOR)
+
+    def statement_Return(self, st, depth, lines):
+        value = "" if st.value is None else " " + self.expr(st.value)
+        lines.append(INDENT * depth + "return" + value + self.TERMINATOR)
+
+    def statement_If(self, st, depth, lines):
+        """if / else if ... / else: an else holding only an if continues the chain."""
+        pad = INDENT * depth
+        lines.append(pad + self.if_header(self.expr(st.condition)))
+        node = st
+        while True:
+            lines.extend(self.block(node.then, depth + 1))
+            other = node.otherwise
+            if other is not None and len(other) == 1 and isinstance(other[0], ir.If):
+                node = other[0]
+                lines.append(pad + self.else_if_header(self.expr(node.condition)))
+                continue
+            if other:
+                lines.append(pad + self.else_header())
+                lines.extend(self.block(other, depth + 1))
+            lines.extend(pad + end for end in self.block_end())
+            break
+
+    def statement_While(self, st, depth, lines):
+        pad = INDENT * depth
+        lines.append(pad + self.while_header(self.expr(st.condition)))
+        lines.extend(self.block(st.body, depth + 1))
+        lines.extend(pad + end for end in self.block_end())
+
+    def if_header(self, condition) -> str:
+        raise NotImplementedError
+
+    def else_if_header(self, condition) -> str:
+        raise NotImplementedError
+
+    def else_header(self) -> str:
+        raise NotImplementedError
+
+    def while_header(self, condition) -> str:
+        raise NotImplementedError
+
+    def block_end(self) -> list:
+        """The lines that close a block (none where indentation does)."""
+        return []

@@ -1,0 +1,73 @@
+"""Options several commands share: the script and its robots, build parameters, and
+the options of every installed deployer (devices/deployer.py), so that a deployer
+installed with pip brings its own options to `colc flash` and `colc build`."""
+
+from __future__ import annotations
+
+from commonlang.cli.main import UsageError
+from commonlang.driver import CompileOptions
+from commonlang.robots.parameters import parse_define
+
+
+def add_script_options(parser):
+    parser.add_argument("script", help="the .commonlang file")
+    parser.add_argument("--config-path", action="append", default=[], metavar="DIR",
+                        help="also look for robot kind/configuration XML files in DIR "
+                             "(after the script's folder; may be repeated)")
+    parser.add_argument("--strict", action="store_true",
+                        help="treat warnings (e.g. a metamethod a target lacks) as errors")
+    parser.add_argument("--target", metavar="NAME",
+                        help="only the target pairs NAME selects: a configuration, a kind, "
+                             "a script, or Script/Configuration (e.g. Follower/EV3_1)")
+    parser.add_argument("-D", "--define", action="append", default=[], metavar="NAME=VALUE",
+                        help="a build parameter of a robot kind, e.g. -D MQTT_HOST=10.0.0.2 "
+                             "(Python programs also read COLC_NAME from the environment)")
+    parser.add_argument("-v", "--verbose", action="store_true",
+                        help="say which robot files are used and what is written")
+
+
+def defines(args) -> dict:
+    out = {}
+    for text in args.define:
+        try:
+            name, value = parse_define(text)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+        out[name] = value
+    return out
+
+
+def compile_options(args, **fields) -> CompileOptions:
+    """The CompileOptions the script options of `args` ask for, with `fields` on top."""
+    return CompileOptions(config_paths=tuple(args.config_path), strict=args.strict,
+                          only=args.target, defines=defines(args), **fields)
+
+
+def _deployers():
+    from commonlang import plugins
+
+    found = []
+    for entry_point in plugins.registered(plugins.DEPLOYERS):
+        try:
+            found.append(plugins.named(plugins.DEPLOYERS, entry_point.name))
+        except plugins.PluginError:
+            continue        # reported when a target that names it is deployed
+    return found
+
+
+def add_deployer_options(parser, building_only=False):
+    """Every installed deployer's options (those for building firmware only, for
+    `colc build --compile`); an option two deployers share is added once."""
+    seen = set()
+    for deployer in _deployers():
+        for option in deployer.options:
+            if (building_only and not option.build) or option.flags in seen:
+                continue
+            seen.add(option.flags)
+            parser.add_argument(*option.flags, dest=option.dest,
+                                **{k: v for k, v in option.settings.items() if k != "dest"})
+
+
+def deployer_settings(args, deployer) -> dict:
+    """{dest: value} of the options `deployer` reads."""
+    return {option.dest: getattr(args, option.dest, None) for option in deployer.options}

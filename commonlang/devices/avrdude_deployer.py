@@ -1,0 +1,57 @@
+"""The avrdude deployer: an Arduino sketch is compiled with avr-gcc against the real
+core (avr_compile.py) and written to the board over its serial port by avrdude."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from commonlang.devices.deployer import Deployed, Deployer, Option
+
+
+class AvrdudeDeployer(Deployer):
+    name = "avrdude"
+    robots = "Arduino boards"
+    builds_firmware = True
+    options = (
+        # (not argparse choices: naming them would read boards.txt at every start; an
+        # unknown board is reported with the known ones)
+        Option(("--board",), {"metavar": "NAME",
+                              "help": "Arduino: the board: uno, nano, mega2560 (default: "
+                                      "the robot kind's board, else uno)"}, build=True),
+        Option(("--arduino-dir",), {"metavar": "DIR",
+                                    "help": "Arduino: an AVR core (default: "
+                                            "COLC_ARDUINO_DIR, Debian's, or arduino-cli's)"},
+               build=True),
+        Option(("--libraries",), {"metavar": "DIR", "action": "append", "default": [],
+                                  "help": "Arduino: a folder of Arduino libraries (may be "
+                                          "repeated)"}, build=True),
+        Option(("--port",), {"default": "auto",
+                             "help": "Arduino: serial port of the board (default: auto, "
+                                     "the one connected Arduino-like port)"}),
+    )
+
+    def board(self, output, settings):
+        return settings.get("board") or output.program.kind.board or "uno"
+
+    def check(self, output, program_path, settings):
+        from commonlang.devices import board_profile
+
+        # an unknown board fails here, before any program is written
+        board_profile(self.board(output, settings), settings.get("arduino_dir"))
+
+    def firmware(self, output, program_path, settings, progress):
+        from commonlang.devices import compile_sketch
+
+        sketch = Path(program_path).parent
+        board = self.board(output, settings)
+        progress(f"colc: compiling {sketch.name} for {board} with avr-gcc")
+        return compile_sketch(sketch, board=board, arduino_dir=settings.get("arduino_dir"),
+                              libraries=settings.get("libraries") or ())
+
+    def deploy(self, output, program_path, firmware, settings, progress):
+        from commonlang.devices import flash
+
+        done = flash(firmware.hex, board=firmware.board.name,
+                     port=settings.get("port") or "auto",
+                     arduino_dir=settings.get("arduino_dir"))
+        return Deployed(f"colc: flashed {firmware.hex.name} to {done.port}")
