@@ -5,6 +5,7 @@
     colc.backends    a Backend (backends/backend.py): how IR is spelt in a language
     colc.deployers   a Deployer (devices/deployer.py): how a program gets onto a robot
     colc.simulators  a Simulator (sim/simulator_api.py): how `colc sim` runs a program
+    colc.commands    a module with `register(sub)`: more `colc` subcommands
 
 colc registers its own robots, targets, back ends, deployers and simulators in its
 pyproject.toml exactly as an outside package does, so the core names none of them.
@@ -24,6 +25,7 @@ TARGETS = "colc.targets"
 BACKENDS = "colc.backends"
 DEPLOYERS = "colc.deployers"
 SIMULATORS = "colc.simulators"
+COMMANDS = "colc.commands"
 
 
 class PluginError(Exception):

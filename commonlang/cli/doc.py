@@ -1,6 +1,6 @@
 """`colc doc -o site/`: a static HTML reference of every installed robot library.
 
-The robots are those `colc robots` lists (robot_catalog.py); robot_doc.py renders
+The robots are those `colc robots` lists (robots/catalog.py); robots/doc.py renders
 the pages and this command writes them through emit.write_files: atomically, and
 nothing at all when a robot file has an error or two installed libraries define
 one name. Open site/index.html in a browser; no server is needed.

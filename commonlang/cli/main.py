@@ -77,19 +77,22 @@ def _parser():
 
 
 def _command_modules():
+    """The core's commands, then those installed packages add under the entry-point
+    group `colc.commands` (each a module with `register(sub)`; colc's own `ports`
+    and `boards`, for the avrdude deployer's boards, register that way)."""
     import importlib
 
-    names = ["build", "flash", "firmware", "sim", "bridge", "robots", "doc", "editor",
-             "lsp"]
-    modules = []
-    for name in names:
+    from commonlang import plugins
+
+    names = ["build", "flash", "sim", "bridge", "robots", "doc", "editor", "lsp"]
+    modules = [importlib.import_module(f"commonlang.cli.{name}") for name in names]
+    for entry_point in plugins.registered(plugins.COMMANDS):
         try:
-            modules.append(importlib.import_module(f"commonlang.cli.{name}"))
-        except ModuleNotFoundError as exc:
-            # A command module not written yet is simply absent; a missing
-            # dependency *inside* a present module is a real error.
-            if exc.name != f"commonlang.cli.{name}":
-                raise
+            modules.append(entry_point.load())
+        except Exception as exc:  # noqa: BLE001 -- an outside package's import failed
+            print(f"colc: warning: the commands of {entry_point.value} "
+                  f"({plugins.distribution_of(entry_point)}) cannot be loaded: "
+                  f"{type(exc).__name__}: {exc}", file=sys.stderr)
     return modules
 
 

@@ -6,7 +6,7 @@
                                         configuration, which of the script's
                                         metamethods it implements, and what it lacks
 
-The robots are those a build would find (robot_catalog.py): --config-path folders,
+The robots are those a build would find (robots/catalog.py): --config-path folders,
 COLC_PATH, the installed robot libraries (and, with --script, the script's folder).
 Exit status: 0 listed; 1 a robot file or the script has errors, or two installed
 libraries define one name; 2 wrong usage. A robot that cannot run the script is an

@@ -2,7 +2,7 @@
 script can declare in metamethodscollection, and where each is implemented.
 
 The robots a document's scripts target come first (they may be files next to the
-script); then every robot kind of the same search path (robot_catalog.py: the
+script); then every robot kind of the same search path (robots/catalog.py: the
 script's folder, --config-path, COLC_PATH, the installed robot libraries). A
 broken robot file only loses its metamethods here; its errors are the document's
 diagnostics when a script targets it.

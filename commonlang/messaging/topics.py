@@ -2,7 +2,7 @@
 brokers robots meet accept.
 
 One set of rules for both places a topic is checked: `colc check` for a constant
-topic (robot_lookup.check_parameter_roles), and `colc bridge` at run time for a
+topic (robots.lookup.check_parameter_roles), and `colc bridge` at run time for a
 topic the board computed. A problem is a short phrase ("'#' must be the last
 level"), or None for a usable topic.
 """

@@ -1,7 +1,7 @@
 """Every robot kind and robot configuration a search path offers, read at once: what
 `colc robots`, `colc doc` and the editor show of the robot libraries.
 
-A build looks up only the names its script names (robot_lookup.py); the catalog
+A build looks up only the names its script names (lookup.py); the catalog
 reads every robot file of the same search path (robot_files.SearchPath), with the
 same rules: a file in an earlier folder hides a later one of that name, and a name
 two installed libraries define is an error. In the explicit folders (the script's,

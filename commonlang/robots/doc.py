@@ -112,6 +112,17 @@ def implementation_table(catalog):
     return kinds, rows
 
 
+def reads_environment(target_name: str) -> bool:
+    """Whether programs of the target can take build parameters from their
+    environment when they start (its back end says so)."""
+    from commonlang.backends import targets
+
+    try:
+        return targets.load(target_name).backend_plugin().parameters_at_run_time
+    except targets.TargetError:
+        return False
+
+
 def site(catalog) -> dict:
     """{relative path: HTML text} of the whole reference."""
     env = environment()
@@ -126,7 +137,8 @@ def site(catalog) -> dict:
     for entry in catalog.kinds.values():
         pages[kind_page(entry.name)] = kind_template.render(
             **common, title=f"Robot kind {entry.name}", entry=entry, kind=entry.robot,
-            configurations=catalog.configurations_of(entry.name))
+            configurations=catalog.configurations_of(entry.name),
+            reads_environment=reads_environment(entry.robot.target))
     config_template = env.get_template("configuration.html.jinja")
     for entry in catalog.configurations.values():
         pages[configuration_page(entry.name)] = config_template.render(

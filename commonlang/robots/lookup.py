@@ -1,6 +1,6 @@
 """Resolving the target pairs of scripts to robots, and the checks that need them.
 
-For each `(Kind, Config)` pair: find and read both files (robot_files.py: the
+For each `(Kind, Config)` pair: find and read both files (files.py: the
 script's folder, --config-path, COLC_PATH, then the installed robot libraries), check
 that the configuration belongs to that kind and that the kind's target exists;
 then check that every metamethod the kind implements with a name from
