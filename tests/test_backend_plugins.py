@@ -66,6 +66,8 @@ def test_colc_robots_lists_the_robot_of_the_new_target(node_site):
     assert listed.returncode == 0, listed.stderr
     assert "NodeKind" in listed.stdout and "NodeBot" in listed.stdout
     assert "colc_node" in listed.stdout
+    assert "node_js  back end javascript, deployer none, simulator none; from colc_node" \
+        in listed.stdout
 
 
 def test_the_semantics_program_runs_in_node_as_specified(node_site, node, tmp_path):

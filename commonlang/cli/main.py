@@ -9,6 +9,7 @@ function, so adding a command never touches the others.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from commonlang import __version__
@@ -112,6 +113,10 @@ def main(argv=None) -> int:
     except CompileError as exc:
         # a command that writes files says so on failure; flash, sim... do not
         console.diagnostics(exc.diagnostics, getattr(args, "failed_note", None))
+        return EXIT_INPUT
+    except BrokenPipeError:
+        # the reader went away (colc robots | head): stop quietly, as other tools do
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("colc: interrupted", file=sys.stderr)

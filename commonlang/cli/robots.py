@@ -77,6 +77,24 @@ def _wrapped(label, text, indent="    "):
                          subsequent_indent=indent + " " * len(label)) or [f"{indent}{label}"]
 
 
+def _target_lines() -> list:
+    """One line per installed target: the plug-ins that write, deploy and simulate its
+    programs, and the package it comes from."""
+    from commonlang.backends import targets
+
+    lines = []
+    for name in targets.available():
+        try:
+            target = targets.load(name)
+        except targets.TargetError as exc:
+            lines.append(f"  {name}  (cannot be used: {exc})")
+            continue
+        lines.append(f"  {name}  back end {target.backend}, deployer "
+                     f"{target.deployer or 'none'}, simulator {target.simulator or 'none'}; "
+                     f"from {target.package}")
+    return lines or ["  none installed"]
+
+
 def listing(catalog) -> list:
     """The lines of `colc robots`."""
     out = [f"robot libraries (entry point group '{ENTRY_POINT_GROUP}'):"]
@@ -85,6 +103,7 @@ def listing(catalog) -> list:
                    f"{library.folder})")
     if not catalog.libraries:
         out.append("  none installed")
+    out += ["", "targets (entry point group 'colc.targets'):", *_target_lines()]
     for entry in catalog.kinds.values():
         kind = entry.robot
         board = f", board {kind.board}" if kind.board else ""
