@@ -59,19 +59,30 @@ def package_folder(package: str):
     return Path(list(spec.submodule_search_locations)[0]), None
 
 
+@lru_cache(maxsize=1)
+def _every_entry_point() -> dict:
+    """{group: [entry points]} of colc's groups. Reading the installed distributions'
+    entry points costs milliseconds per call, so it is done once per process (the
+    result, on every Python colc supports, answers select(group=...) cheaply)."""
+    every = entry_points()
+    groups = (ROBOTS, TARGETS, BACKENDS, DEPLOYERS, SIMULATORS, COMMANDS)
+    return {group: list(every.select(group=group)) for group in groups}
+
+
 def registered(group: str) -> list:
     """The entry points of a group, by name (the first of a name wins; see `named`)."""
-    return sorted(entry_points(group=group), key=lambda ep: ep.name)
+    return sorted(_every_entry_point()[group], key=lambda ep: ep.name)
 
 
 @lru_cache(maxsize=None)
 def named(group: str, name: str):
     """The object the entry point `name` of `group` names, loaded (a class is
     instantiated); PluginError when there is none, two, or it fails to load."""
-    found = [ep for ep in entry_points(group=group) if ep.name == name]
+    every = _every_entry_point()[group]
+    found = [ep for ep in every if ep.name == name]
     values = {ep.value for ep in found}
     if not found:
-        known = ", ".join(sorted({ep.name for ep in entry_points(group=group)})) or "none"
+        known = ", ".join(sorted({ep.name for ep in every})) or "none"
         raise PluginError(f"no {group} plug-in is called '{name}' (installed: {known})")
     if len(values) > 1:
         owners = " and ".join(f"{ep.value} ({distribution_of(ep)})" for ep in found)
@@ -88,4 +99,5 @@ def named(group: str, name: str):
 
 def refresh():
     """Forget loaded plug-ins (after a pip install in a long-lived process)."""
+    _every_entry_point.cache_clear()
     named.cache_clear()

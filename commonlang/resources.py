@@ -9,6 +9,7 @@ other (robot_libraries.py).
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent
@@ -20,3 +21,17 @@ def data_dir(name: str) -> Path:
     if inside.is_dir():
         return inside
     return _PACKAGE.parent / name
+
+
+def cache_root(cache_dir=None) -> Path:
+    """colc's cache folder: `cache_dir`, else $XDG_CACHE_HOME/colc, else ~/.cache/colc.
+    What is kept there (built Arduino cores, the simulator's harness, compiled
+    templates) is keyed by everything it was made from, so a stale entry is never
+    used; deleting the folder is always safe."""
+    if cache_dir:
+        return Path(cache_dir)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    # The XDG spec says a relative value is invalid and must be ignored.
+    if xdg and os.path.isabs(xdg):
+        return Path(xdg) / "colc"
+    return Path.home() / ".cache" / "colc"

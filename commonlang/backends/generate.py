@@ -7,6 +7,7 @@ that spells statements and expressions, and post-processes the text.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, replace
 
 from jinja2 import Environment, FileSystemLoader, StrictUndefined
@@ -21,12 +22,30 @@ def environment(target) -> Environment:
     """The Jinja environment of a target's template folder (one per target)."""
     if target.name not in _environments:
         env = Environment(loader=FileSystemLoader(str(target.folder)),
+                          bytecode_cache=_bytecode_cache(),
                           undefined=StrictUndefined, autoescape=False,
                           keep_trailing_newline=True, trim_blocks=True, lstrip_blocks=True)
         env.filters["native"] = native
         env.filters["docstring"] = docstring
         _environments[target.name] = env
     return _environments[target.name]
+
+
+def _bytecode_cache():
+    """Compiled templates kept in the user cache: compiling a target's template costs
+    more than generating a program. Jinja checks each entry against the template's
+    source, so an edited template is compiled again; without a writable cache folder
+    templates are simply compiled every time."""
+    from jinja2 import FileSystemBytecodeCache
+
+    from commonlang.resources import cache_root
+
+    folder = cache_root() / "templates"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    return FileSystemBytecodeCache(str(folder)) if os.access(folder, os.W_OK) else None
 
 
 def native(code, depth=0, indent="    ") -> str:

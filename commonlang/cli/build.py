@@ -10,7 +10,6 @@ from commonlang.cli.options import (
     compile_options,
     deployer_settings,
 )
-from commonlang.driver import compile_file, write_outputs
 
 
 def register(sub):
@@ -50,6 +49,8 @@ def build_programs(args, console, compile_firmware=False, before_writing=None):
     Every check that can fail runs before any file is written: the compile, each
     firmware-building deployer's check of its options (an unknown board), and
     `before_writing(result)` when given (a command's own checks)."""
+    from commonlang.driver import compile_file, write_outputs
+
     result = compile_file(args.script, compile_options(
         args,
         # sketches that get compiled map every statement back to its .commonlang
@@ -86,6 +87,8 @@ def run_build(args, console):
 
 
 def run_check(args, console):
+    from commonlang.driver import compile_file
+
     result = compile_file(args.script, compile_options(args))
     _show_robot_files(result, console)
     console.diagnostics(result.diagnostics)

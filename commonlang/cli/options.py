@@ -5,8 +5,6 @@ installed with pip brings its own options to `colc flash` and `colc build`."""
 from __future__ import annotations
 
 from commonlang.cli.main import UsageError
-from commonlang.driver import CompileOptions
-from commonlang.robots.parameters import parse_define
 
 
 def add_script_options(parser):
@@ -27,6 +25,8 @@ def add_script_options(parser):
 
 
 def defines(args) -> dict:
+    from commonlang.robots.parameters import parse_define
+
     out = {}
     for text in args.define:
         try:
@@ -39,6 +39,9 @@ def defines(args) -> dict:
 
 def compile_options(args, **fields) -> CompileOptions:
     """The CompileOptions the script options of `args` ask for, with `fields` on top."""
+    # (imported when a command runs: every colc start builds every command's parser)
+    from commonlang.driver import CompileOptions
+
     return CompileOptions(config_paths=tuple(args.config_path), strict=args.strict,
                           only=args.target, defines=defines(args), **fields)
 

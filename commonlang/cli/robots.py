@@ -19,13 +19,11 @@ import textwrap
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Reporter
-from commonlang.robots.catalog import (DIFFERS, MISSING, OK, called_metamethods, read_catalog,
-                                      script_capabilities)
-from commonlang.robots.files import search_path
-from commonlang.robots.libraries import ENTRY_POINT_GROUP
+from commonlang.plugins import ROBOTS as ENTRY_POINT_GROUP
 
 WIDTH = 100
-_CELL = {OK: "yes", MISSING: "-", DIFFERS: "differs"}
+# the catalog's verdicts (robots/catalog.py: OK, MISSING, DIFFERS) as matrix cells
+_CELL = {"ok": "yes", "missing": "-", "differs": "differs"}
 
 
 def register(sub):
@@ -45,6 +43,10 @@ def register(sub):
 
 
 def run_robots(args, console):
+    # (imported when the command runs: every colc start builds every command's parser)
+    from commonlang.robots.catalog import read_catalog
+    from commonlang.robots.files import search_path
+
     search = search_path(args.script, args.config_path)
     catalog = read_catalog(search)
     if args.script is None:
@@ -146,6 +148,7 @@ def matrix(program, catalog) -> list:
     column per robot configuration, then what each robot would do with the script."""
     from commonlang.backends import targets
     from commonlang.middle.lower import DEFAULT_TEXT
+    from commonlang.robots.catalog import called_metamethods, script_capabilities
 
     capabilities = script_capabilities(program, catalog, targets.available())
     script_name = Path(program.file).name

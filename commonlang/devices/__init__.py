@@ -10,14 +10,20 @@ under `colc.deployers` -- avrdude_deployer.py, ssh_deployer.py here.
 Every failure is a `commonlang.diagnostics.CompileError`; nothing here prints.
 """
 
-from commonlang.devices.avr_compile import FirmwareResult, compile_sketch
-from commonlang.devices.avrdude import FlashResult, avrdude_command, flash
-from commonlang.devices.boards import BoardProfile, board_names, board_profile
-from commonlang.devices.ssh_deploy import (DeployResult, check_deploy, deploy_commands,
-                                           deploy_program)
-from commonlang.devices.ports import SerialPort, choose_port, serial_ports
+# Imported on first use: every colc start loads the deployer plug-ins (deployer.py),
+# and none of the toolchain is needed until something is compiled or flashed.
+_EXPORTS = {"FirmwareResult": "avr_compile", "compile_sketch": "avr_compile",
+            "FlashResult": "avrdude", "avrdude_command": "avrdude", "flash": "avrdude",
+            "BoardProfile": "boards", "board_names": "boards", "board_profile": "boards",
+            "DeployResult": "ssh_deploy", "check_deploy": "ssh_deploy",
+            "deploy_commands": "ssh_deploy", "deploy_program": "ssh_deploy",
+            "SerialPort": "ports", "choose_port": "ports", "serial_ports": "ports"}
+__all__ = sorted(_EXPORTS)
 
-__all__ = ["BoardProfile", "DeployResult", "FirmwareResult", "FlashResult", "SerialPort",
-           "avrdude_command", "board_names", "board_profile", "choose_port",
-           "check_deploy", "compile_sketch", "deploy_commands", "deploy_program", "flash",
-           "serial_ports"]
+
+def __getattr__(name):
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'commonlang.devices' has no attribute '{name}'")
+    import importlib
+
+    return getattr(importlib.import_module(f"commonlang.devices.{_EXPORTS[name]}"), name)

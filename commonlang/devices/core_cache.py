@@ -19,6 +19,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from commonlang.resources import cache_root
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.devices.boards import BoardProfile
 from commonlang.devices.build_flags import BuildFlags
@@ -48,17 +49,6 @@ class BuiltCore:
     variant_objects: tuple[Path, ...]
     folder: Path
     built_now: bool
-
-
-def cache_root(cache_dir=None) -> Path:
-    """colc's cache folder: `cache_dir`, else $XDG_CACHE_HOME/colc, else ~/.cache/colc."""
-    if cache_dir:
-        return Path(cache_dir)
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    # The XDG spec says a relative value is invalid and must be ignored.
-    if xdg and os.path.isabs(xdg):
-        return Path(xdg) / "colc"
-    return Path.home() / ".cache" / "colc"
 
 
 def _sources(folder: Path) -> list[Path]:

@@ -22,6 +22,7 @@ from functools import lru_cache
 from importlib.metadata import entry_points
 from pathlib import Path
 
+from commonlang import plugins
 from commonlang.plugins import ROBOTS, distribution_of, package_folder
 
 ENTRY_POINT_GROUP = ROBOTS
@@ -63,7 +64,7 @@ def installed_libraries() -> tuple:
     package name, and the entry points that name none. Read once per process
     (`refresh()` reads them again, e.g. after a pip install in a long-lived server)."""
     libraries, problems, folders = [], [], set()
-    for entry_point in entry_points(group=ENTRY_POINT_GROUP):
+    for entry_point in plugins.registered(ENTRY_POINT_GROUP):
         package = entry_point.module
         distribution = distribution_of(entry_point)
         folder, problem = package_folder(package)
@@ -83,6 +84,7 @@ def installed_libraries() -> tuple:
 def refresh():
     """Forget what was read, so the next call sees the libraries installed now."""
     installed_libraries.cache_clear()
+    plugins.refresh()
 
 
 def definitions(libraries) -> dict:
