@@ -36,31 +36,58 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
     A syntax error raises CompileError. Errors in literals (bad escapes, ints out
     of range) go to `reporter` when one is given, so checking can go on and
     report more; without one they raise.
-    """
-    from textx.exceptions import TextXSyntaxError
 
-    # textX builds many small objects; the cyclic collector would walk all of
-    # them again and again (quadratic on big files), and nothing here is garbage.
+    The hand-written parser (fast_parser.py) reads every file it accepts; the rest
+    goes to the textX grammar, which defines the language and words its errors.
+    """
     if not source.text.strip():
         # (textX would read the file named file_name instead of an empty string)
         raise CompileError([Diagnostic(Severity.ERROR, "expected 'script' or "
                                        "'metamethodscollection', found end of file",
                                        source.path, 1, 1)])
+    # Parsing builds many small objects; the cyclic collector would walk all of
+    # them again and again (quadratic on big files), and nothing here is garbage.
     was_enabled = gc.isenabled()
     gc.disable()
     try:
-        try:
-            model = metamodel().model_from_str(source.text, file_name=source.path)
-        except TextXSyntaxError as exc:
-            raise CompileError([_syntax_diagnostic(source, exc)]) from None
-        builder = _TreeBuilder(source, reporter or Reporter())
-        program = builder.program(model)
+        program, builder = _parse_fast(source, reporter)
+        if program is None:
+            program, builder = _parse_textx(source, reporter)
     finally:
         if was_enabled:
             gc.enable()
     if reporter is None:
         builder.reporter.raise_if_errors()
     return program
+
+
+def _parse_textx(source: SourceFile, reporter):
+    """(tree, builder) through the textX model; a syntax error raises CompileError."""
+    from textx.exceptions import TextXSyntaxError
+
+    try:
+        model = metamodel().model_from_str(source.text, file_name=source.path)
+    except TextXSyntaxError as exc:
+        raise CompileError([_syntax_diagnostic(source, exc)]) from None
+    builder = _TreeBuilder(source, reporter or Reporter())
+    return builder.program(model), builder
+
+
+def _parse_fast(source: SourceFile, reporter):
+    """(tree, builder) from the hand-written parser (fast_parser.py), or (None, None)
+    when it does not accept the text and textX must decide. Its literal errors are
+    kept apart until it succeeds, so a text parsed twice reports them once."""
+    from commonlang.frontend.fast_parser import NotAccepted, parse_fast
+
+    builder = _TreeBuilder(source, Reporter())
+    try:
+        program = parse_fast(source, builder)
+    except NotAccepted:
+        return None, None
+    if reporter is not None:
+        reporter.extend(builder.reporter.diagnostics)
+        builder.reporter = reporter
+    return program, builder
 
 
 # ----- syntax errors -----------------------------------------------------------

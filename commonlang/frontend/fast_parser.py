@@ -1,0 +1,358 @@
+"""The fast path of parsing: .commonlang text -> syntax tree, by hand.
+
+grammar/commonlang.tx stays the definition of the language; this module is a
+recursive-descent reading of that same grammar over a token list, which builds the
+syntax tree directly instead of a textX model first (5-10x faster, far less memory).
+It only ever answers "here is the tree" or "not mine": on anything it does not
+accept it gives up (NotAccepted), and parser.py parses the file again with textX,
+which then reports the syntax error exactly as before, or — if the two ever
+disagree — builds the tree the grammar defines. tests/test_fast_parser.py checks
+that both accept the same programs and build the same trees, over the golden
+examples, the error corpus and generated programs.
+
+Literals (escapes, int range) and positions go through parser.py's _TreeBuilder, so
+there is one definition of what a literal means.
+"""
+
+from __future__ import annotations
+
+import re
+
+from commonlang.frontend import syntax as s
+from commonlang.frontend.expressions import BINARY_PRECEDENCE, fold_precedence
+
+# Arpeggio's whitespace is exactly these four; comments may stand between any tokens
+_SKIP = r"[ \t\n\r]+|//[^\n]*|/\*[\s\S]*?\*/"
+_TOKENS = re.compile(
+    rf"(?P<skip>{_SKIP})"
+    r'|(?P<string>"(?:\\.|[^"\\\n])*")'
+    r"|(?P<number>[0-9]+)"
+    r"|(?P<word>[A-Za-z_][A-Za-z0-9_]*)"
+    r"|(?P<op>!\|\||\|\||!&&|&&|==|!=|<=|>=|\+\+|--|[-+*/]=|[-+*/%<>=!(){};,])")
+KEYWORDS = frozenset("int boolean string void if else while for return true false script "
+                     "targets meta metamethodscollection".split())
+VARIABLE_TYPES = frozenset({"int", "boolean", "string"})
+RETURN_TYPES = VARIABLE_TYPES | {"void"}
+ASSIGNMENTS = frozenset({"=", "+=", "-=", "*=", "/="})
+
+
+class NotAccepted(Exception):
+    """The fast path does not accept the text; the textX parser decides."""
+
+
+class Token:
+    """One token: its kind ('name', 'keyword', 'number', 'string', 'op', 'end'), its
+    text and where it starts (named as textX names it, for _TreeBuilder.pos)."""
+
+    __slots__ = ("kind", "text", "_tx_position")
+
+    def __init__(self, kind, text, offset):
+        self.kind, self.text, self._tx_position = kind, text, offset
+
+
+def tokens(text: str) -> list:
+    out = []
+    position, length = 0, len(text)
+    match = _TOKENS.match
+    while position < length:
+        found = match(text, position)
+        if found is None:
+            raise NotAccepted(position)
+        kind = found.lastgroup
+        if kind != "skip":
+            word = found.group()
+            if kind == "word":
+                kind = "keyword" if word in KEYWORDS else "name"
+            out.append(Token(kind, word, position))
+        position = found.end()
+    out.append(Token("end", "", length))
+    return out
+
+
+class FastParser:
+    """Recursive descent over the tokens of one file, mirroring the grammar's rules."""
+
+    def __init__(self, source, builder):
+        self.source = source
+        self.builder = builder          # parser._TreeBuilder: literals and positions
+        self.toks = tokens(source.text)
+        self.i = 0
+
+    # ----- tokens -------------------------------------------------------------------
+
+    def peek(self, ahead=0) -> Token:
+        return self.toks[min(self.i + ahead, len(self.toks) - 1)]
+
+    def next(self) -> Token:
+        token = self.toks[self.i]
+        self.i += 1
+        return token
+
+    def at(self, text) -> bool:
+        token = self.toks[self.i]
+        return token.text == text and token.kind in ("op", "keyword")
+
+    def expect(self, text) -> Token:
+        if not self.at(text):
+            raise NotAccepted(self.peek()._tx_position)
+        return self.next()
+
+    def name(self) -> Token:
+        token = self.toks[self.i]
+        if token.kind != "name":
+            raise NotAccepted(token._tx_position)
+        self.i += 1
+        return token
+
+    def type_word(self, allowed) -> Token:
+        token = self.toks[self.i]
+        if token.kind != "keyword" or token.text not in allowed:
+            raise NotAccepted(token._tx_position)
+        self.i += 1
+        return token
+
+    def pos(self, token):
+        return self.source.position(token._tx_position)
+
+    def col(self, token):
+        return self.source.position(token._tx_position)[1]
+
+    def separated(self, item, closer):
+        """`item (',' item)*` up to `closer`, or nothing (textX's `*=X[',']`)."""
+        items = []
+        if self.at(closer):
+            return items
+        items.append(item())
+        while self.at(","):
+            self.next()
+            items.append(item())
+        return items
+
+    # ----- program --------------------------------------------------------------------
+
+    def program(self) -> s.Program:
+        scripts = []
+        while self.at("script"):
+            scripts.append(self.script())
+        self.expect("metamethodscollection")
+        self.expect("{")
+        metas = []
+        while self.at("meta"):
+            metas.append(self.metamethod())
+        self.expect("}")
+        if self.peek().kind != "end":
+            raise NotAccepted(self.peek()._tx_position)
+        return s.Program(1, 1, self.source.path, scripts, metas)
+
+    def script(self) -> s.Script:
+        start = self.expect("script")
+        name = self.name()
+        self.expect("targets")
+        targets = [self.target_pair()]
+        while self.at(","):
+            self.next()
+            targets.append(self.target_pair())
+        self.expect("{")
+        globals_, methods = [], []
+        while not self.at("}"):
+            self.member(globals_, methods)
+        self.next()
+        line, col = self.pos(start)
+        return s.Script(line, col, name.text, targets, globals_, methods, self.col(name))
+
+    def target_pair(self) -> s.TargetPair:
+        start = self.expect("(")
+        kind = self.name()
+        self.expect(",")
+        config = self.name()
+        self.expect(")")
+        line, col = self.pos(start)
+        return s.TargetPair(line, col, kind.text, config.text, self.col(kind),
+                            self.col(config))
+
+    def member(self, globals_, methods):
+        start = self.type_word(RETURN_TYPES)
+        name = self.name()
+        line, col = self.pos(start)
+        if self.at("("):
+            self.next()
+            params = self.separated(self.param, ")")
+            self.expect(")")
+            methods.append(s.Method(line, col, start.text, name.text, params, self.block(),
+                                    self.col(name)))
+            return
+        if start.text == "void":
+            raise NotAccepted(start._tx_position)
+        initial = None
+        if self.at("="):
+            self.next()
+            initial = self.expression()
+        self.expect(";")
+        globals_.append(s.GlobalVar(line, col, start.text, name.text, initial, self.col(name)))
+
+    def metamethod(self) -> s.MetamethodDecl:
+        start = self.expect("meta")
+        kind = self.type_word(RETURN_TYPES)
+        name = self.name()
+        self.expect("(")
+        params = self.separated(self.param, ")")
+        self.expect(")")
+        self.expect(";")
+        line, col = self.pos(start)
+        return s.MetamethodDecl(line, col, kind.text, name.text, params, self.col(name))
+
+    def param(self) -> s.Param:
+        kind = self.type_word(VARIABLE_TYPES)
+        name = self.name()
+        line, col = self.pos(kind)
+        return s.Param(line, col, kind.text, name.text)
+
+    # ----- statements -----------------------------------------------------------------
+
+    def block(self) -> s.Block:
+        start = self.expect("{")
+        statements = []
+        while not self.at("}"):
+            statements.append(self.statement())
+        end = self.next()
+        line, col = self.pos(start)
+        end_line, end_col = self.pos(end)
+        return s.Block(line, col, statements, end_line, end_col)
+
+    def statement(self):
+        token = self.peek()
+        if token.kind == "keyword":
+            word = token.text
+            if word == "if":
+                return self.if_statement()
+            if word == "while":
+                return self.while_statement()
+            if word == "for":
+                return self.for_statement()
+            if word == "return":
+                self.next()
+                value = None if self.at(";") else self.expression()
+                self.expect(";")
+                line, col = self.pos(token)
+                return s.Return(line, col, value)
+        elif token.kind == "op" and token.text == "{":
+            return self.block()
+        simple = self.simple_statement()
+        self.expect(";")
+        return simple
+
+    def simple_statement(self):
+        token = self.peek()
+        line, col = self.pos(token)
+        if token.kind == "keyword":
+            kind = self.type_word(VARIABLE_TYPES)
+            name = self.name()
+            initial = None
+            if self.at("="):
+                self.next()
+                initial = self.expression()
+            return s.VarDecl(line, col, kind.text, name.text, initial, self.col(name))
+        target = self.name().text
+        operator = self.peek()
+        if operator.kind == "op" and operator.text in ("++", "--"):
+            self.next()
+            return s.Increment(line, col, target, operator.text)
+        if operator.kind == "op" and operator.text in ASSIGNMENTS:
+            self.next()
+            return s.Assign(line, col, target, operator.text, self.expression())
+        self.expect("(")
+        arguments = self.separated(self.expression, ")")
+        self.expect(")")
+        return s.CallStmt(line, col, s.Call(line, col, target, arguments))
+
+    def if_statement(self) -> s.If:
+        start = self.expect("if")
+        self.expect("(")
+        condition = self.expression()
+        self.expect(")")
+        then = self.block()
+        otherwise = None
+        if self.at("else"):
+            self.next()
+            otherwise = self.if_statement() if self.at("if") else self.block()
+        line, col = self.pos(start)
+        return s.If(line, col, condition, then, otherwise)
+
+    def while_statement(self) -> s.While:
+        start = self.expect("while")
+        self.expect("(")
+        condition = self.expression()
+        self.expect(")")
+        line, col = self.pos(start)
+        return s.While(line, col, condition, self.block())
+
+    def for_statement(self) -> s.For:
+        start = self.expect("for")
+        self.expect("(")
+        init = None if self.at(";") else self.simple_statement()
+        self.expect(";")
+        condition = None if self.at(";") else self.expression()
+        self.expect(";")
+        step = None if self.at(")") else self.simple_statement()
+        self.expect(")")
+        line, col = self.pos(start)
+        return s.For(line, col, init, condition, step, self.block())
+
+    # ----- expressions ----------------------------------------------------------------
+
+    def expression(self):
+        operands = [self.unary()]
+        operators = []
+        while True:
+            token = self.toks[self.i]
+            if token.kind != "op" or token.text not in BINARY_PRECEDENCE:
+                break
+            self.i += 1
+            operators.append((token.text, token))
+            operands.append(self.unary())
+        if len(operands) == 1:
+            return operands[0]
+        return fold_precedence(operands, operators, self.builder._binary)
+
+    def unary(self):
+        token = self.toks[self.i]
+        if token.kind == "op":
+            if token.text == "--":
+                # '--x' in an operand is two minus signs, as the grammar reads it
+                self.toks[self.i:self.i + 1] = [Token("op", "-", token._tx_position),
+                                                Token("op", "-", token._tx_position + 1)]
+                token = self.toks[self.i]
+            if token.text in ("-", "!"):
+                self.i += 1
+                line, col = self.pos(token)
+                operand = self.toks[self.i]
+                if token.text == "-" and operand.kind == "number":
+                    # `-2147483648` is a valid int although 2147483648 alone is not
+                    self.i += 1
+                    return self.builder._integer(operand.text, line, col, negative=True)
+                return s.Unary(line, col, token.text, self.unary())
+            if token.text == "(":
+                self.i += 1
+                inner = self.expression()
+                self.expect(")")
+                return inner
+            raise NotAccepted(token._tx_position)
+        self.i += 1
+        line, col = self.pos(token)
+        if token.kind in ("number", "string"):
+            return self.builder._literal(token.text, line, col)
+        if token.kind == "keyword" and token.text in ("true", "false"):
+            return self.builder._literal(token.text, line, col)
+        if token.kind != "name":
+            raise NotAccepted(token._tx_position)
+        if self.at("("):
+            self.i += 1
+            arguments = self.separated(self.expression, ")")
+            self.expect(")")
+            return s.Call(line, col, token.text, arguments)
+        return s.VarRef(line, col, token.text)
+
+
+def parse_fast(source, builder) -> s.Program:
+    """The syntax tree of `source`, or NotAccepted."""
+    return FastParser(source, builder).program()
