@@ -1,10 +1,15 @@
-"""Compiler speed: parse, check and generate on generated 1k- and 10k-line scripts,
-and the wall time of `colc build examples/MyScript.commonlang` as a user runs it.
+"""Compiler speed and memory, each figure beside its reference from the same run
+(these machines are noisy: compare within a run, never across runs).
 
     python bench/bench_compiler.py [--repeat N]
 
-Prints lines/s per stage and end to end (both shipped targets), the 10k/1k time
-ratio (linear would be 10), and the example build's wall time.
+- lines/s per stage and end to end (both shipped targets) on generated 1k-, 10k- and
+  50k-line scripts, and t(50k)/t(10k) (linear: 5; issue 13 asks <= 5.5);
+- parsing: the hand-written parser against the textX path it stands in for;
+- peak memory (max RSS) of compiling the 10k- and 50k-line scripts in a fresh
+  process, beside the same process that only imports colc;
+- `colc build examples/MyScript.commonlang` against `python3 -c pass`, medians
+  (issue 13 asks <= 8x, goal 4x).
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ from commonlang.frontend.checker import check  # noqa: E402
 from commonlang.diagnostics import Reporter  # noqa: E402
 from commonlang.backends.generate import generate  # noqa: E402
 from commonlang.middle.lower import lower  # noqa: E402
-from commonlang.frontend.parser import metamodel, parse  # noqa: E402
+from commonlang.frontend.parser import parse  # noqa: E402
 from commonlang.driver import collector_paused  # noqa: E402
 from commonlang.robots.files import search_path  # noqa: E402
 from commonlang.robots.lookup import resolve  # noqa: E402
@@ -109,12 +114,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
-    metamodel()  # built once per process, like in colc
     tmp = Path(tempfile.mkdtemp(prefix="colc-bench-"))
     totals = {}
     print(f"{'lines':>7} {'parse l/s':>11} {'check l/s':>11} {'generate l/s':>13} "
           f"{'end-to-end l/s':>15} {'total s':>8}")
-    for lines in (1000, 10000):
+    for lines in (1000, 10000, 50000):
         text = script(lines)
         n = text.count("\n")
         path = tmp / f"Bench{lines}.commonlang"
@@ -124,20 +128,88 @@ def main():
         totals[lines] = total
         print(f"{n:7d} {n / parse_s:11.0f} {n / check_s:11.0f} {n / gen_s:13.0f} "
               f"{n / total:15.0f} {total:8.3f}")
-    print(f"time(10k) / time(1k) = {totals[10000] / totals[1000]:.2f}  (linear: 10, target <= 11)")
-    exe = shutil.which("colc")
-    if exe:
-        walls = []
-        for _ in range(5):
-            out = tmp / "build"
-            t0 = time.perf_counter()
-            subprocess.run([exe, "build", str(ROOT / "examples" / "MyScript.commonlang"),
-                            "-o", str(out)], check=True, capture_output=True,
-                           env=dict(os.environ))
-            walls.append(time.perf_counter() - t0)
-        print(f"colc build examples/MyScript.commonlang: {min(walls):.3f} s wall "
-              f"(best of 5, median {sorted(walls)[2]:.3f} s; target < 0.4 s)")
+    print(f"time(10k) / time(1k) = {totals[10000] / totals[1000]:.2f}  (linear: 10)")
+    print(f"time(50k) / time(10k) = {totals[50000] / totals[10000]:.2f}  (linear: 5, "
+          f"issue 13: <= 5.5)")
+    parsers(tmp, args.repeat)
+    memory(tmp)
+    startup(tmp)
     shutil.rmtree(tmp, ignore_errors=True)
+
+
+def parsers(tmp, repeat):
+    """The fast path against the textX path, on the same 10k-line text."""
+    from commonlang.frontend import parser as parsing
+
+    text = script(10000)
+    n = text.count("\n")
+    source = SourceFile(str(tmp / "Bench10000.commonlang"), text)
+    timings = {}
+    with collector_paused():
+        for name, run in (("textX path", lambda: parsing._parse_textx(source, Reporter())),
+                          ("fast path", lambda: parsing._parse_fast(source, Reporter()))):
+            best = float("inf")
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                run()
+                best = min(best, time.perf_counter() - t0)
+            timings[name] = best
+    slow, fast = timings["textX path"], timings["fast path"]
+    print(f"parse 10k lines: textX path {n / slow:.0f} l/s, fast path {n / fast:.0f} l/s "
+          f"({slow / fast:.1f}x)")
+
+
+# VmHWM, not ru_maxrss: Linux keeps ru_maxrss across fork and exec, so a child of this
+# (big) process would report the parent's peak
+_PEAK = """
+import sys
+sys.setrecursionlimit(20000)
+from commonlang.driver import compile_file
+if len(sys.argv) > 1:
+    compile_file(sys.argv[1])
+with open("/proc/self/status") as status:
+    print(next(line.split()[1] for line in status if line.startswith("VmHWM:")))
+"""
+
+
+def _peak_kib(*args):
+    done = subprocess.run([sys.executable, "-c", _PEAK, *map(str, args)], check=True,
+                          capture_output=True, text=True, cwd=ROOT)
+    return int(done.stdout.split()[-1])
+
+
+def memory(tmp):
+    """Max RSS of a process compiling a big script, beside one that only imports colc."""
+    base = _peak_kib()
+    for lines in (10000, 50000):
+        path = tmp / f"Bench{lines}.commonlang"
+        peak = _peak_kib(path)
+        print(f"peak memory, {lines // 1000}k lines: {peak / 1024:.0f} MB (colc imported, "
+              f"nothing compiled: {base / 1024:.0f} MB; issue 13: <= 60 MB at 10k)")
+
+
+def _median_wall(argv, runs=9):
+    walls = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        subprocess.run(argv, check=True, capture_output=True, env=dict(os.environ))
+        walls.append(time.perf_counter() - t0)
+    return sorted(walls)[runs // 2]
+
+
+def startup(tmp):
+    exe = shutil.which("colc")
+    if not exe:
+        print("colc is not installed: no start-up figure (pip install .)")
+        return
+    # warm the caches a user's second build finds (compiled templates)
+    example = str(ROOT / "examples" / "MyScript.commonlang")
+    subprocess.run([exe, "build", example, "-o", str(tmp / "build")], check=True,
+                   capture_output=True)
+    python = _median_wall([sys.executable, "-c", "pass"])
+    build = _median_wall([exe, "build", example, "-o", str(tmp / "build")])
+    print(f"colc build examples/MyScript.commonlang: {build * 1000:.0f} ms, python3 -c pass: "
+          f"{python * 1000:.0f} ms ({build / python:.1f}x; issue 13: <= 8x, goal 4x)")
 
 
 if __name__ == "__main__":

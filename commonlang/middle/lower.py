@@ -10,6 +10,8 @@ and folds constant int arithmetic.
 
 from __future__ import annotations
 
+import dataclasses
+
 from commonlang.middle import ir
 from commonlang.frontend import syntax as s
 from commonlang.frontend.constant_eval import try_evaluate
@@ -29,6 +31,32 @@ def fresh(name, taken):
     while candidate in taken:
         candidate, n = f"{name}_{n}", n + 1
     return candidate
+
+
+# fields of syntax nodes that never hold a child: positions, names, spellings, values,
+# and the checker's references (callee, symbol) to nodes elsewhere in the tree
+_NOT_CHILDREN = {"int", "str", "bool", "Optional[str]", "object"}
+_children_of = {}
+
+
+def _children(cls) -> tuple:
+    """The fields of a syntax node class that may hold child nodes."""
+    if cls not in _children_of:
+        _children_of[cls] = tuple(f.name for f in dataclasses.fields(cls)
+                                  if f.type not in _NOT_CHILDREN)
+    return _children_of[cls]
+
+
+class _Taken:
+    """The names a new local may not take: the program's (one big set, shared) and
+    those of the enclosing blocks. A view, not a union: copying the program's names
+    for every local made lowering quadratic in the number of methods."""
+
+    def __init__(self, program_names, scopes):
+        self.program_names, self.scopes = program_names, scopes
+
+    def __contains__(self, name):
+        return name in self.program_names or any(name in scope for scope in self.scopes)
 
 
 class Lowering:
@@ -76,6 +104,10 @@ class Lowering:
         self.global_names = taken
         self.local_taken = self.local_reserved | set(self.names.values()) | \
             set(self.method_names.values())
+        # (computed once: a union per function would make lowering quadratic)
+        self.script_globals = {self.names[g.symbol] for g in self.script.script.globals
+                               if g.symbol is not None}
+        self.temporaries_avoid = self.local_taken | self.global_names
         for name, method in bodies.items():
             functions[name] = self._semantics(self._function(method))
         globals_ = [ir.Declare(self.names[g.symbol], g.type,
@@ -94,15 +126,13 @@ class Lowering:
 
     def _semantics(self, function):
         """What the target's own semantics leave to lowering (LANGUAGE.md §2, §4)."""
-        global_names = set(self.names[g.symbol] for g in self.script.script.globals
-                           if g.symbol is not None)
+        global_names = self.script_globals
         if self.target.int_overflow == "unbounded":
             function, wrapped = wrap_function(function, global_names)
             if wrapped:
                 self.runtime.add("wrap")
         if self.target.operand_order == "unspecified":
-            function = order_function(function, global_names,
-                                      self.local_taken | self.global_names)
+            function = order_function(function, global_names, self.temporaries_avoid)
         return function
 
     def _reachable_metamethods(self, methods):
@@ -124,9 +154,8 @@ class Lowering:
             for arg in node.args:
                 self._scan_calls(arg)
             return
-        for key, value in vars(node).items():
-            if key in ("callee", "symbol"):
-                continue  # references, not children
+        for key in _children(type(node)):
+            value = getattr(node, key)
             if isinstance(value, s.Node):
                 self._scan_calls(value)
             elif isinstance(value, list):
@@ -227,8 +256,7 @@ class Lowering:
                            method.line, sorted(set(self.written_globals)))
 
     def _local_name(self, symbol):
-        taken = self.local_taken.union(*self.visible)
-        name = fresh(symbol.name, taken)
+        name = fresh(symbol.name, _Taken(self.local_taken, self.visible))
         self.names[symbol] = name
         self.visible[-1].add(name)
         return name
