@@ -50,8 +50,9 @@ class Backend:
 
     # ----- what generation asks ----------------------------------------------------
 
-    def writer(self, target, options):
-        """The language writer for one program (options: generate.GenerateOptions)."""
+    def writer(self, target, program, options):
+        """The language writer for one program (an ir.Program; options:
+        generate.GenerateOptions)."""
         raise NotImplementedError
 
     def template_names(self, program, writer, options) -> dict:

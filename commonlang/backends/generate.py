@@ -96,7 +96,7 @@ def generate(program, target, options: GenerateOptions = GenerateOptions()) -> d
     options = replace(options, source_path=options.source_path or program.source_path)
     path = backend.output_path(target, program_name(program), program.kind.extension)
     template = environment(target).get_template(target.template)
-    writer = backend.writer(target, options)
+    writer = backend.writer(target, program, options)
     text = template.render(p=program, target=target, header=header(program), writer=writer,
                            literal=writer.literal, trace=options.trace, string_const=_string,
                            **backend.template_names(program, writer, options))

@@ -8,6 +8,7 @@ itself, at the script's statements), and includes that stay whole.
 from __future__ import annotations
 
 from commonlang.backends.backend import Backend
+from commonlang.backends.cpp.printable import printable_parameters
 from commonlang.backends.cpp.writer import CppWriter
 
 # a marker the template's native blocks end with; finish() turns each into a #line
@@ -48,7 +49,7 @@ class CppBackend(Backend):
             return None
         return imp
 
-    def writer(self, target, options):
+    def writer(self, target, program, options):
         script_line = None
         if options.line_directives == "all":
             source = _c_path(options.source_path)
@@ -57,7 +58,12 @@ class CppBackend(Backend):
                 """A #line directive pointing at a statement's line in the script."""
                 return f'#line {line} "{source}"'
 
-        return CppWriter(target.types, script_line, options.trace)
+        # a traced build (colc sim) keeps Strings: the trace records a string's bytes
+        # once, where pieces would be formatted again for the trace, and that time
+        # would count against the robot in `colc sim --compare`
+        printable = {} if options.trace else printable_parameters(program.metamethods,
+                                                                    self.not_code)
+        return CppWriter(target.types, script_line, options.trace, printable)
 
     def template_names(self, program, writer, options):
         use_lines = options.line_directives in ("native", "all")

@@ -31,10 +31,13 @@ class CppWriter(Writer):
     UNARY, ATOM = _UNARY, _ATOM
     TERMINATOR = ";"
 
-    def __init__(self, types, line_directive=None, trace=False):
+    def __init__(self, types, line_directive=None, trace=False, printable=None):
         super().__init__(types, trace)
         # called with a source line number, returns a '#line' line or None
         self.line_directive = line_directive
+        # metamethod -> indexes of the string parameters it takes as Printable
+        # (printable.py): the template adds the join helpers when there are any
+        self.printable = printable or {}
 
     def control_escape(self, code):
         return f"\\{code:03o}"   # octal: never swallows the next character
@@ -50,6 +53,40 @@ class CppWriter(Writer):
 
     def default_reported(self, e):
         return f'(colcTraceDefault(F("{e.metamethod}")), {self.literal(e)})'
+
+    def expr_Call(self, e):
+        joined = self.printable.get(e.name)
+        if not joined:
+            return super().expr_Call(e)
+        args = [self.printable_text(a) if i in joined else self.expr(a)
+                for i, a in enumerate(e.args)]
+        return f"{e.name}({', '.join(args)})", _ATOM
+
+    def printable_text(self, e) -> str:
+        """A string argument as its pieces, printed in turn: literals stay in flash,
+        numbers are printed as numbers, and no String is built (printable.py)."""
+        pieces = []
+
+        def collect(node):
+            if isinstance(node, ir.Binary) and node.op == "+" and node.type == "string":
+                collect(node.left)
+                collect(node.right)
+            elif isinstance(node, ir.ToString):
+                pieces.append(self.expr(node.operand))
+            elif isinstance(node, ir.Const) and node.type == "string" and \
+                    not isinstance(node, ir.Default):
+                if node.value or not pieces:
+                    pieces.append(f"F({self.string_literal(node.value)})")
+            else:
+                pieces.append(self.expr(node))
+
+        collect(e)
+        text = pieces[-1]
+        if len(pieces) == 1:
+            return f"colcText({text})"
+        for piece in reversed(pieces[:-1]):
+            text = f"colcJoin({piece}, {text})"
+        return text
 
     def expr_ToString(self, e):
         return f"String({self.expr(e.operand)})", _ATOM
@@ -154,7 +191,10 @@ class CppWriter(Writer):
         return f"{self.type(return_type)} {name}({args})"
 
     def metamethod_signature(self, impl) -> str:
-        return self.signature(impl.name, impl.return_type, [(n, t) for t, n in impl.params])
+        joined = self.printable.get(impl.name, ())
+        args = ", ".join(f"const Printable &{n}" if i in joined else f"{self.type(t)} {n}"
+                         for i, (t, n) in enumerate(impl.params))
+        return f"{self.type(impl.return_type)} {impl.name}({args})"
 
     def constant(self, c) -> str:
         """A robot configuration <assign> as a C++ constant."""

@@ -41,5 +41,5 @@ class PythonBackend(Backend):
             return Import(imp.module, names) if names else None
         return imp if imp.bound_name in mentioned else None
 
-    def writer(self, target, options):
+    def writer(self, target, program, options):
         return PythonWriter(target.types, options.trace)

@@ -106,28 +106,51 @@ inline String operator+(const char *left, const String &right) {
     return sum;
 }
 
-// Serial on stdout, lines ended by "\r\n" like the real core's println.
-class HostSerial {
+class Print;
+
+// What Print::print(const Printable &) prints: an object that prints itself.
+class Printable {
 public:
-    void begin(unsigned long) {}
-    size_t write(uint8_t c) { return fputc(c, stdout) == EOF ? 0 : 1; }
-    size_t print(const String &text) { return fputs(text.c_str(), stdout), text.length(); }
-    size_t print(const char *text) { return fputs(text, stdout), strlen(text); }
+    virtual size_t printTo(Print &out) const = 0;
+};
+
+// The overloads of the core's Print that sketches use, all through write(); lines
+// end with "\r\n" like the real core's println.
+class Print {
+public:
+    virtual size_t write(uint8_t c) = 0;
+    size_t print(const String &text) { return print(text.c_str()); }
+    size_t print(const char *text) {
+        size_t n = 0;
+        while (*text) {
+            n += write((uint8_t)*text++);
+        }
+        return n;
+    }
     size_t print(char c) { return write((uint8_t)c); }
     size_t print(int value) { return printf("%d", value); }
     size_t print(unsigned int value) { return printf("%u", value); }
     size_t print(long value) { return printf("%ld", value); }
     size_t print(unsigned long value) { return printf("%lu", value); }
+    size_t print(const Printable &value) { return value.printTo(*this); }
     size_t println() { return print("\r\n"); }
     template <typename T>
     size_t println(const T &value) { size_t n = print(value); return n + println(); }
     size_t printf(const char *format, ...) __attribute__((format(printf, 2, 3))) {
+        char text[256];
         va_list args;
         va_start(args, format);
-        int n = vprintf(format, args);
+        int n = vsnprintf(text, sizeof(text), format, args);
         va_end(args);
-        return n < 0 ? 0 : (size_t)n;
+        return n < 0 ? 0 : print(text);
     }
+};
+
+// Serial on stdout.
+class HostSerial : public Print {
+public:
+    void begin(unsigned long) {}
+    size_t write(uint8_t c) override { return fputc(c, stdout) == EOF ? 0 : 1; }
 };
 
 extern HostSerial Serial;

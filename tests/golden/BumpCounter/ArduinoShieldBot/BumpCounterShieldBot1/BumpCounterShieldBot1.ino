@@ -7,6 +7,42 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
+// A string argument made of pieces (literals in flash, numbers, strings), printed
+// piece by piece: building an Arduino String would need the heap. The pieces live
+// until the call they are passed to returns.
+template <typename A, typename B>
+class ColcJoin : public Printable {
+public:
+    ColcJoin(const A &a, const B &b) : a(a), b(b) {}
+    size_t printTo(Print &out) const {
+        return out.print(a) + out.print(b);
+    }
+private:
+    const A &a;
+    const B &b;
+};
+
+template <typename A, typename B>
+ColcJoin<A, B> colcJoin(const A &a, const B &b) {
+    return ColcJoin<A, B>(a, b);
+}
+
+template <typename A>
+class ColcText : public Printable {
+public:
+    explicit ColcText(const A &a) : a(a) {}
+    size_t printTo(Print &out) const {
+        return out.print(a);
+    }
+private:
+    const A &a;
+};
+
+template <typename A>
+ColcText<A> colcText(const A &a) {
+    return ColcText<A>(a);
+}
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -39,7 +75,7 @@ void Idle(int32_t time);
 void Delay(int32_t time);
 void LightOn();
 void LightOff();
-void Log(String text);
+void Log(const Printable &text);
 
 #line 31 "<colc-library>/ArduinoShieldBot.xml"
 // One pulse to each servo, both at once, so that the pair takes only as long as
@@ -105,7 +141,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         start += partUs;
     }
 }
-#line 109 "BumpCounterShieldBot1.ino"
+#line 145 "BumpCounterShieldBot1.ino"
 
 #line 97 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -116,62 +152,62 @@ void serialStart() {
         started = true;
     }
 }
-#line 120 "BumpCounterShieldBot1.ino"
+#line 156 "BumpCounterShieldBot1.ino"
 
 #line 414 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 127 "BumpCounterShieldBot1.ino"
+#line 163 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
 #line 435 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 133 "BumpCounterShieldBot1.ino"
+#line 169 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
 #line 440 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 140 "BumpCounterShieldBot1.ino"
+#line 176 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
 #line 488 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 147 "BumpCounterShieldBot1.ino"
+#line 183 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
 #line 494 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 154 "BumpCounterShieldBot1.ino"
+#line 190 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
 #line 500 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 161 "BumpCounterShieldBot1.ino"
+#line 197 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
 #line 506 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 168 "BumpCounterShieldBot1.ino"
+#line 204 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 512 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 175 "BumpCounterShieldBot1.ino"
+#line 211 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
@@ -180,7 +216,7 @@ void Delay(int32_t time) {
     if (time > 0) {
         delay(time);
     }
-#line 184 "BumpCounterShieldBot1.ino"
+#line 220 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
@@ -188,7 +224,7 @@ void LightOn() {
 #line 528 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 192 "BumpCounterShieldBot1.ino"
+#line 228 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
@@ -196,15 +232,15 @@ void LightOff() {
 #line 536 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 200 "BumpCounterShieldBot1.ino"
+#line 236 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(String text) {
+void Log(const Printable &text) {
 #line 604 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
-#line 208 "BumpCounterShieldBot1.ino"
+#line 244 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -217,11 +253,11 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 221 "BumpCounterShieldBot1.ino"
+#line 257 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();
-    Log("ready");
+    Log(colcText(F("ready")));
 }
 
 void loop() {
@@ -235,7 +271,7 @@ void loop() {
             TurnRight(90);
         }
         turnLeftNext = !turnLeftNext;
-        Log(String("bumps: ") + bumps);
+        Log(colcJoin(F("bumps: "), bumps));
         if (bumps % 5 == 0) {
             Idle(2000);
         }

@@ -1,0 +1,78 @@
+"""No Arduino String unless the script stores strings (commonlang/backends/cpp/
+printable.py): a metamethod whose body only prints its string parameter takes the
+pieces of a concatenation and prints them in turn, so a sketch that only logs
+numbers next to text links no malloc and no String class. The printed bytes are the
+same (tests/test_semantics.py runs every concatenation of LANGUAGE.md §4 through
+this path on the host, the Uno in simavr and Python).
+"""
+
+from __future__ import annotations
+
+import subprocess
+
+from colc_testing import EXAMPLES, run_colc
+
+from commonlang.backends.cpp.backend import CppBackend
+from commonlang.backends.cpp.printable import printable_parameters
+from commonlang.robots.model import NativeCode
+
+
+class Impl:
+    def __init__(self, name, params, body):
+        self.name, self.params = name, params
+        self.body = NativeCode(body, "Kind.xml", 1)
+
+
+def test_a_parameter_that_is_only_printed_is_printable():
+    found = printable_parameters([
+        Impl("Log", [("string", "text")], "serialStart();\nSerial.println(text);"),
+        Impl("Say", [("int", "n"), ("string", "text")],
+             "Serial.print(n);\nSerial.print( text );  // text, again\nSerial.println(text);"),
+    ], CppBackend.not_code)
+    assert found == {"Log": frozenset({0}), "Say": frozenset({1})}
+
+
+def test_any_other_use_keeps_the_string():
+    found = printable_parameters([
+        Impl("Keep", [("string", "text")], "last = text;\nSerial.println(text);"),
+        Impl("Size", [("string", "text")], "Serial.println(text.length());"),
+        Impl("Twice", [("string", "text")], "Serial.println(text + text);"),
+        Impl("Unused", [("string", "text")], "Serial.println(\"text\");"),
+    ], CppBackend.not_code)
+    assert found == {}
+
+
+def _symbols(elf):
+    done = subprocess.run(["avr-nm", "-C", str(elf)], capture_output=True, text=True,
+                          check=True)
+    return done.stdout
+
+
+def test_bump_counter_links_no_heap_and_no_string(tmp_path):
+    (example,) = [e for e in EXAMPLES if e.stem == "BumpCounter"]
+    built = run_colc("build", example, "--compile", "--target", "ShieldBot1", "-o", tmp_path,
+                     timeout=300)
+    assert built.returncode == 0, built.stderr
+    (elf,) = tmp_path.rglob("*.elf")
+    symbols = _symbols(elf)
+    assert "ColcJoin" in symbols
+    for absent in ("malloc", "realloc", "String::"):
+        assert absent not in symbols, f"{absent} is linked"
+
+
+def test_a_script_that_stores_a_string_still_gets_one(tmp_path):
+    script = tmp_path / "Keep.commonlang"
+    script.write_text("script Keep targets (ArduinoShieldBot, ShieldBot1) {\n"
+                      "    string last = \"\";\n"
+                      "    void loop() {\n"
+                      "        last = \"seen \" + 3;\n"
+                      "        Log(last);\n"
+                      "    }\n"
+                      "}\n\n"
+                      "metamethodscollection {\n"
+                      "    meta void Log(string text);\n"
+                      "}\n")
+    built = run_colc("build", script, "--compile", "-o", tmp_path / "out", timeout=300)
+    assert built.returncode == 0, built.stderr
+    (elf,) = (tmp_path / "out").rglob("*.elf")
+    assert "String::" in _symbols(elf)
