@@ -85,7 +85,8 @@ def _command_modules():
 
     from commonlang import plugins
 
-    names = ["build", "flash", "sim", "bridge", "robots", "doc", "editor", "lsp"]
+    names = ["build", "flash", "sim", "bridge", "robots", "doc", "editor", "lsp",
+             "migrate"]
     modules = [importlib.import_module(f"commonlang.cli.{name}") for name in names]
     for entry_point in plugins.registered(plugins.COMMANDS):
         try:

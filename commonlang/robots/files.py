@@ -169,6 +169,7 @@ def load_xml(path: Path):
     if tree.docinfo.doctype:
         raise _error("a DOCTYPE is not allowed in robot files (entities are never expanded)",
                      path, 1)
+    _refuse_original(root, path, data)
     marker = _cache_marker(data)
     if not marker.exists():
         problems = [
@@ -185,6 +186,26 @@ def load_xml(path: Path):
         except OSError:
             pass  # a read-only cache only costs time
     return root
+
+
+def _refuse_original(root, path: Path, data: bytes):
+    """A robot file of the original CommonLang is an error that says so and gives the
+    `colc migrate` command, not a schema error. It is not skipped in favour of a
+    library's robot of the same name: a file next to a script is there on purpose,
+    and its pins and bodies are what the author means the robot to run."""
+    from commonlang.robots.migration import looks_original, migrate_command
+
+    if not looks_original(root):
+        return
+    line = root.sourceline or 1
+    text = data.decode("utf-8", errors="replace").split("\n")
+    col = text[line - 1].find(f"<{root.tag}") + 1 if line <= len(text) else 0
+    raise RobotFileError([Diagnostic(
+        Severity.ERROR, f"'{path.name}' is a robot file of the original CommonLang (root "
+        f"<{root.tag}>), which colc reads only once it is migrated", str(path), line,
+        max(col, 0), len(root.tag) + 1,
+        (f"migrate it (the original is kept as {path.name}.orig): "
+         f"{migrate_command(path)}",))])
 
 
 def _native(element, path) -> NativeCode:

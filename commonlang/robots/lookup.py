@@ -66,7 +66,7 @@ def resolve(program, folders, reporter, known_targets, used_files=None):
                 reporter.error(f"robot kind '{kind.name}' asks for target '{kind.target}', "
                                f"which colc does not have (known: {', '.join(known_targets)})",
                                program.file, pair.line, pair.kind_col, len(pair.kind),
-                               notes=[f"see {kind.file}"])
+                               notes=[f"see {kind.file}", *_target_hint(kind.target)])
                 continue
             if config.kind != kind.name:
                 reporter.error(f"robot configuration '{pair.config}' belongs to robot kind "
@@ -76,6 +76,14 @@ def resolve(program, folders, reporter, known_targets, used_files=None):
                 continue
             robots[key] = Robot(kind, config)
     return robots
+
+
+def _target_hint(target):
+    """Where a target colc does not have comes from, when colc knows."""
+    if target == "python_pi":
+        return ["the Raspberry Pi target python_pi comes with the Raspberry Pi plug-in "
+                "(colc migrate gives the original fork's Raspberry Pi robots this target)"]
+    return []
 
 
 _MISSING, _BROKEN = "missing", "broken"
