@@ -284,9 +284,9 @@ def test_a_secret_left_elsewhere_in_the_file_stops_the_migration(tmp_path, capsy
     status, _, err = migrate(capsys, folder / "WifiBot.xml", folder / "WifiBot1.xml",
                              "-o", tmp_path / "robots")
     assert status == 1
-    assert f"{folder / 'WifiBot.xml'}:19:" in err
-    assert "a secret (WIFI_PASSWORD) from here would still be in WifiBot.xml" in err
-    assert "tr0ub4dor-and-3" not in err.split("\n")[0]
+    assert f"{folder / 'WifiBot.xml'}: error: the secret on line 19 (WIFI_PASSWORD) would " \
+           "still be in WifiBot.xml" in err
+    assert "tr0ub4dor-and-3" not in err          # the message shows no line of the file
     assert not (tmp_path / "robots").exists()
 
 
@@ -410,3 +410,31 @@ def test_an_original_file_next_to_a_script_gets_the_migrate_command(tmp_path, mo
     # the hint's command, as given, makes the script build
     assert main(shlex.split(command)[1:]) == 0
     assert compile_file(folder / "Avoid.commonlang").outputs
+
+
+def test_python_kind_warnings_point_at_their_line(tmp_path, capsys):
+    """An ev3dev 1.x name with no python-ev3dev2 place, and a body that is not
+    Python 3, are kept with a warning at their line; --target settles a kind that
+    imports neither ev3dev nor RPi.GPIO."""
+    kind = tmp_path / "Old.xml"
+    kind.write_text(
+        "<robot>\n  <setup>\n    <parsertype>Python</parsertype>\n"
+        "    <globalvariables><e name=\"ev3dev.ev3 as ev3\" type=\"import\"/>"
+        "</globalvariables>\n  </setup>\n  <metamethods>\n"
+        "    <Show parameter=\"string s\" return=\"void\">ev3.Screen().draw(s)</Show>\n"
+        "    <Say parameter=\"string s\" return=\"void\">\n      print 'said', s\n    </Say>\n"
+        "  </metamethods>\n</robot>\n")
+    status, _, err = migrate(capsys, kind, "-o", tmp_path / "robots")
+    assert status == 0, err
+    assert f"{kind}:1:1: warning: ev3.Screen (python-ev3dev 1.x) has no python-ev3dev2 " \
+           "counterpart" in err
+    assert f"{kind}:9:7: warning: 'Say' is not valid Python 3 here" in err
+    plain = tmp_path / "Plain.xml"
+    plain.write_text("<robot>\n  <setup>\n    <parsertype>Python</parsertype>\n  </setup>\n"
+                     "  <metamethods><Go parameter=\"\" return=\"void\">pass</Go></metamethods>\n"
+                     "</robot>\n")
+    status, _, err = migrate(capsys, plain, "-o", tmp_path / "robots")
+    assert status == 1 and "cannot tell which robot the Python kind 'Plain' is for" in err
+    status, _, err = migrate(capsys, plain, "--target", "python_ev3", "-o", tmp_path / "robots")
+    assert status == 0, err
+    assert read_robot_file(tmp_path / "robots/Plain.xml").target == "python_ev3"

@@ -138,9 +138,10 @@ def _check(rendered, files, secrets, reporter):
         for path, text in files.items():
             if found.value in text:
                 number = text[:text.index(found.value)].count("\n") + 1
-                reporter.error(f"a secret ({found.setting}) from here would still be in "
-                               f"{path.name} (line {number}): nothing is written",
-                               str(source), found.line,
+                # no line in the location: the console would print it, secret and all
+                reporter.error(f"the secret on line {found.line} ({found.setting}) would "
+                               f"still be in {path.name} (line {number}): nothing is written",
+                               str(source),
                                notes=["remove the value from the original by hand, then "
                                       "migrate again"])
 

@@ -174,11 +174,11 @@ class Converter:
             report.add(f"{len(declarations)} global declaration"
                        f"{'s' if len(declarations) != 1 else ''} -> <globals>")
         if old.setup is not None:
+            report.add("setup code kept -> <setup>", old.setup.line)
             lines = self._statements(old.path, old.setup, language, report)
             lines, found = take_settings(lines, language)
             self._found(work, found, old.path)
             new.setup = b.native_text(lines)
-            report.add(f"setup code kept ({len(lines)} lines) -> <setup>", old.setup.line)
         if language == "python":
             # the original ended every program with a call of main(), which the
             # configuration defined: every migrated configuration has one (a helper)
