@@ -438,3 +438,15 @@ def test_python_kind_warnings_point_at_their_line(tmp_path, capsys):
     status, _, err = migrate(capsys, plain, "--target", "python_ev3", "-o", tmp_path / "robots")
     assert status == 0, err
     assert read_robot_file(tmp_path / "robots/Plain.xml").target == "python_ev3"
+
+
+def test_colc_robots_warns_about_an_original_file_in_a_folder(tmp_path, capsys, monkeypatch):
+    folder = tmp_path / "old"
+    shutil.copytree(MIGRATE / "original/ArduinoBot", folder)
+    monkeypatch.chdir(tmp_path)
+    assert main(["robots", "--config-path", str(folder)]) == 0
+    captured = capsys.readouterr()
+    assert "old/ArduinoBot1.xml:4:1: warning: 'ArduinoBot1.xml' is a robot file of the " \
+           "original CommonLang" in captured.err
+    assert "colc migrate old/ArduinoBot.xml old/ArduinoBot1.xml -o old" in captured.err
+    assert "robot kind ArduinoBot " not in captured.out

@@ -15,7 +15,7 @@ metamethods it calls each robot implements, with which signature.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from commonlang.frontend import syntax as s
@@ -101,6 +101,11 @@ def read_catalog(search) -> Catalog:
     for folder in search.folders:
         for path in sorted(Path(folder).glob("*.xml")):
             tag = _root_tag(path)
+            if tag in ("robot", "assignments") and path.stem not in taken:
+                # what a build would find under that name: not the library's robot
+                taken.add(path.stem)
+                _original(catalog, path)
+                continue
             # other XML is skipped; a malformed file may be a robot's, and a build
             # would stop at it too
             if path.stem in taken or (tag is not None and tag not in _ROBOT_TAGS):
@@ -120,6 +125,18 @@ def read_catalog(search) -> Catalog:
         library, path = found[0]
         _add(catalog, path, library.package, library)
     return catalog
+
+
+def _original(catalog, path):
+    """An original CommonLang robot file in a folder: a build would stop at it (with
+    the migrate command); listing the robots goes on, with that as a warning."""
+    from commonlang.robots.files import load_xml
+
+    try:
+        load_xml(path)
+    except CompileError as exc:
+        catalog.diagnostics.extend(replace(d, severity=Severity.WARNING)
+                                   for d in exc.diagnostics)
 
 
 def _add(catalog, path, source, library):
