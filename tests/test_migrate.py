@@ -323,6 +323,10 @@ BROKEN = {
     "not original": ("<robots>\n  <robot/>\n</robots>\n", 1, 1, "its root is <robots>"),
     "already today's": ('<robot-configuration name="Broken" kind="X"/>\n', 1, 1,
                         "already a colc robot file"),
+    "assignments in a kind": ("<robot>\n  <setup><parsertype>C</parsertype></setup>\n"
+                              "  <assignments><Led value=\"8\"/></assignments>\n</robot>\n",
+                              3, 3, "has <assignments>, which the original compiler read "
+                              "only from configuration files"),
     "extension": ("<robot>\n  <setup>\n    <parsertype>Python</parsertype>\n"
                   "    <extension>.ino</extension>\n  </setup>\n</robot>\n", 4, 16,
                   "<extension> '.ino' does not go with parsertype Python"),
@@ -450,3 +454,15 @@ def test_colc_robots_warns_about_an_original_file_in_a_folder(tmp_path, capsys, 
            "original CommonLang" in captured.err
     assert "colc migrate old/ArduinoBot.xml old/ArduinoBot1.xml -o old" in captured.err
     assert "robot kind ArduinoBot " not in captured.out
+
+
+def test_an_element_the_original_did_not_have_is_left_out_with_a_warning(tmp_path, capsys):
+    folder = tmp_path / "old"
+    shutil.copytree(MIGRATE / "original/ArduinoBot", folder)
+    config = folder / "ArduinoBot1.xml"
+    config.write_text(config.read_text().replace("\t<assignments>",
+                                                 "\t<notes>wired in 2016</notes>\n\t<assignments>"))
+    status, _, err = migrate(capsys, folder / "ArduinoBot.xml", config, "-o", tmp_path / "new")
+    assert status == 0, err
+    assert f"{config}:26:2: warning: <notes> is not part of an original robot configuration " \
+           "file; it is left out" in err

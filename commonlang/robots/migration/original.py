@@ -133,6 +133,10 @@ def read(path: Path, data: bytes, reporter: Reporter):
                     "file) nor <methods>/<assignments> (a robot configuration file)",
                     root, "<robot")
         return None
+    for child in _children(root):
+        if child.tag not in ("methods", "assignments"):
+            where.warning(f"<{child.tag}> is not part of an original robot configuration "
+                          "file; it is left out", child, f"<{child.tag}")
     config = OldConfig(path, name, root.sourceline)
     for methods in root.findall("methods"):
         config.methods += _methods(methods, where, "helper method")
@@ -153,6 +157,11 @@ class _Where:
         line = element.sourceline or 0
         self.reporter.error(message, str(self.path), line, self.source.column(line, needle),
                             max(1, len(needle)), notes=notes)
+
+    def warning(self, message, element, needle=""):
+        line = element.sourceline or 0
+        self.reporter.warning(message, str(self.path), line,
+                              self.source.column(line, needle), max(1, len(needle)))
 
 
 def _children(element):
@@ -190,6 +199,16 @@ def _kind(root, setup, path, name, where) -> OldKind | None:
     found = method.find("setup") if method is not None else None
     if found is not None:
         kind.setup = OldMethod("setup", [], "void", "".join(found.itertext()), found.sourceline)
+    for block in root.findall("assignments"):
+        # the original read assignments only from configuration files: these did
+        # nothing, and a pin that silently went missing is worse than a stop
+        where.error(f"robot kind file '{path.name}' has <assignments>, which the original "
+                    "compiler read only from configuration files", block, "<assignments",
+                    notes=["move them into the configuration file, or delete them"])
+    for child in _children(root):
+        if child.tag not in ("setup", "metamethods", "methods", "assignments"):
+            where.warning(f"<{child.tag}> is not part of an original robot kind file; it is "
+                          "left out", child, f"<{child.tag}")
     for metamethods in root.findall("metamethods"):
         kind.metamethods += _methods(metamethods, where, "metamethod")
     for methods in root.findall("methods"):
