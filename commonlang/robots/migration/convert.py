@@ -162,7 +162,7 @@ class Converter:
         new.imports = imports
         work = _KindWork(old, new, language, report=report)
         self.kinds[old.name] = work
-        for module, names, alias in imports:
+        for module, _names, alias in imports:
             if module == "ev3dev.ev3" and alias and target == "python_ev3":
                 work.ev3_alias = alias
         work_lines, found = take_settings(global_lines, language)
