@@ -64,7 +64,15 @@ class Console:
             print(text, file=self.err)
 
 
-def _parser():
+# The core's commands and the module of each. A command given on the command line
+# needs only its own module's parser, so a start imports just that one; --help, no
+# command or any other word (a plug-in's, a typo) reads them all.
+_CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
+                  "bridge": "bridge", "robots": "robots", "doc": "doc", "editor": "editor",
+                  "lsp": "lsp", "migrate": "migrate"}
+
+
+def _parser(argv=None):
     parser = argparse.ArgumentParser(
         prog="colc",
         description="colc — compile a CommonLang (.commonlang) script into the native "
@@ -72,21 +80,24 @@ def _parser():
     parser.add_argument("--version", action="version", version=f"colc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for module in _command_modules():
+    for module in _command_modules(argv):
         module.register(sub)
     return parser
 
 
-def _command_modules():
+def _command_modules(argv=None):
     """The core's commands, then those installed packages add under the entry-point
     group `colc.commands` (each a module with `register(sub)`; colc's own `ports`
-    and `boards`, for the avrdude deployer's boards, register that way)."""
+    and `boards`, for the avrdude deployer's boards, register that way). Only the
+    named command's module when argv names a core command."""
     import importlib
 
     from commonlang import plugins
 
-    names = ["build", "flash", "sim", "bridge", "robots", "doc", "editor", "lsp",
-             "migrate"]
+    words = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("-")]
+    if words and words[0] in _CORE_COMMANDS:
+        return [importlib.import_module(f"commonlang.cli.{_CORE_COMMANDS[words[0]]}")]
+    names = list(dict.fromkeys(_CORE_COMMANDS.values()))
     modules = [importlib.import_module(f"commonlang.cli.{name}") for name in names]
     for entry_point in plugins.registered(plugins.COMMANDS):
         try:
@@ -100,7 +111,7 @@ def _command_modules():
 
 def main(argv=None) -> int:
     """Entry point of the `colc` console script; returns the exit status."""
-    parser = _parser()
+    parser = _parser(argv)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse exits 2 on bad usage, 0 on --help

@@ -193,6 +193,8 @@ def _refuse_original(root, path: Path, data: bytes):
     `colc migrate` command, not a schema error. It is not skipped in favour of a
     library's robot of the same name: a file next to a script is there on purpose,
     and its pins and bodies are what the author means the robot to run."""
+    if root.tag in ("robot-kind", "robot-configuration"):
+        return          # today's format (and no need to load the migration code)
     from commonlang.robots.migration import looks_original, migrate_command
 
     if not looks_original(root):
