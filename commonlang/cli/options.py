@@ -7,16 +7,25 @@ from __future__ import annotations
 from commonlang.cli.main import UsageError
 
 
-def add_script_options(parser):
-    parser.add_argument("script", help="the .commonlang file")
+def add_config_path_option(parser):
     parser.add_argument("--config-path", action="append", default=[], metavar="DIR",
                         help="also look for robot kind/configuration XML files in DIR "
                              "(after the script's folder; may be repeated)")
-    parser.add_argument("--strict", action="store_true",
-                        help="treat warnings (e.g. a metamethod a target lacks) as errors")
+
+
+def add_target_option(parser, default=""):
     parser.add_argument("--target", metavar="NAME",
                         help="only the target pairs NAME selects: a configuration, a kind, "
-                             "a script, or Script/Configuration (e.g. Follower/EV3_1)")
+                             "a script, or Script/Configuration (e.g. Follower/EV3_1)"
+                             + default)
+
+
+def add_script_options(parser):
+    parser.add_argument("script", help="the .commonlang file")
+    add_config_path_option(parser)
+    parser.add_argument("--strict", action="store_true",
+                        help="treat warnings (e.g. a metamethod a target lacks) as errors")
+    add_target_option(parser)
     parser.add_argument("-D", "--define", action="append", default=[], metavar="NAME=VALUE",
                         help="a build parameter of a robot kind, e.g. -D MQTT_HOST=10.0.0.2 "
                              "(Python programs also read COLC_NAME from the environment)")

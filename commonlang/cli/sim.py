@@ -17,6 +17,7 @@ from collections import Counter
 from pathlib import Path
 
 from commonlang.cli.main import UsageError
+from commonlang.cli.options import add_config_path_option, add_target_option
 
 # what a run prints to stdout; --trace FILE gets every source
 _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
@@ -29,9 +30,7 @@ def register(sub):
                     "program (Arduino firmware in simavr, EV3 Python on python-ev3dev2 "
                     "with a virtual clock) against a scenario, and report what it did.")
     p.add_argument("script", help="the .commonlang file")
-    p.add_argument("--target", metavar="NAME",
-                   help="only the target pairs NAME selects: a configuration, a kind, "
-                        "a script, or Script/Configuration (default: every target)")
+    add_target_option(p, "; default: every target")
     p.add_argument("--scenario", metavar="FILE",
                    help="scenario file (TOML): inputs over time (default: none, 10 s)")
     p.add_argument("--duration", metavar="TIME",
@@ -46,8 +45,7 @@ def register(sub):
     p.add_argument("--plot", metavar="PNG",
                    help="draw the robots' paths with the scenario's events (needs "
                         "matplotlib: pip install 'colc[sim]')")
-    p.add_argument("--config-path", action="append", default=[], metavar="DIR",
-                   help="also look for robot kind/configuration XML files in DIR")
+    add_config_path_option(p)
     p.add_argument("-q", "--quiet", action="store_true",
                    help="print only the summary lines, not the events")
     p.add_argument("--show-protocol", action="store_true",
