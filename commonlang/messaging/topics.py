@@ -62,3 +62,18 @@ def topic_problem(text: str):
         return (f"it holds the wildcard {' and '.join(repr(w) for w in wildcards)} "
                 "(wildcards are for subscriptions only)")
     return None
+
+
+def topic_matches(topic_filter: str, topic: str) -> bool:
+    """Whether a valid filter matches a valid topic name (MQTT 3.1.1 §4.7): '+' is
+    one level, a last '#' the parent level and everything below it, and neither
+    matches a first level starting with '$' (the brokers' own topics)."""
+    if topic.startswith("$") and topic_filter[:1] in ("+", "#"):
+        return False
+    wanted, levels = topic_filter.split("/"), topic.split("/")
+    for index, level in enumerate(wanted):
+        if level == "#":
+            return True
+        if index >= len(levels) or (level != "+" and level != levels[index]):
+            return False
+    return len(wanted) == len(levels)
