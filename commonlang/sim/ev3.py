@@ -52,15 +52,7 @@ def run_ev3(output, robot, inputs, duration_ms: float):
 
     Returns (events, wheel speeds {side: [(t_ms, mm_per_s)]}).
     """
-    events = []
-    for sim_input in robot.inputs:
-        previous = None
-        for t_ms, value in inputs[sim_input.name]:
-            if t_ms < duration_ms and value != previous and \
-                    not (t_ms == 0 and value == sim_input.default):
-                events.append(Event(t_ms, "input", sim_input.name,
-                                    f"{value_text(value)} ({sim_input.binding()})"))
-            previous = value
+    events = input_events(robot, inputs, duration_ms)
     timeout = STARTUP_S + duration_ms / 1000.0 / MIN_SPEED
     with tempfile.TemporaryDirectory(prefix="colc-sim-") as folder:
         program = Path(folder) / Path(output.path).name
@@ -79,9 +71,29 @@ def run_ev3(output, robot, inputs, duration_ms: float):
                        "motor or uses a device: a loop doing none of these never ends"])
     records = [json.loads(line) for line in done.stdout.splitlines()
                if line.startswith("[")]
+    return run_events(output, robot, records, events, done.stderr)
+
+
+def input_events(robot, inputs, duration_ms: float) -> list:
+    """The `input` events: when the scenario changes one of the robot's inputs."""
+    events = []
+    for sim_input in robot.inputs:
+        previous = None
+        for t_ms, value in inputs[sim_input.name]:
+            if t_ms < duration_ms and value != previous and \
+                    not (t_ms == 0 and value == sim_input.default):
+                events.append(Event(t_ms, "input", sim_input.name,
+                                    f"{value_text(value)} ({sim_input.binding()})"))
+            previous = value
+    return events
+
+
+def run_events(output, robot, records, events, stderr=""):
+    """(events, speeds) from the runner's records, after `events` (its inputs);
+    ProgramFailed when the program failed."""
     if not records or records[-1][0] != "end":
         raise firmware_error(f"the EV3 simulation of {Path(output.path).name} failed",
-                             notes=done.stderr.strip().splitlines()[-6:])
+                             notes=stderr.strip().splitlines()[-6:])
     port_side = {w.port: side for side, w in robot.wheels.items()}
     speed_changes = {side: [] for side in robot.wheels}
     fault = None
@@ -126,3 +138,8 @@ class Ev3devSimulator(Simulator):
 
     def run(self, output, robot, inputs, duration_ms):
         return run_ev3(output, robot, inputs, duration_ms)
+
+    def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+        from commonlang.sim.ev3_fleet import Ev3FleetMember
+
+        return Ev3FleetMember(output, robot, inputs, duration_ms, lockstep)

@@ -27,6 +27,16 @@ Results go to the original stdout as JSON arrays, one a line:
     ["speed", t_ms, port, counts_per_s]     a motor's actual speed changed
     ["end", t_ms, reason, message, file, line]   reason: time | exit | error
 Anything else the program writes to file descriptor 1 goes to stderr instead.
+
+In a fleet (`colc sim --fleet`, sim/fleet.py) the spec also holds "fleet":
+{"step_ms", "seed"}, and the runner runs in lockstep with the coordinator: the
+virtual clock stops at every multiple of step_ms, the runner writes
+    ["sync", t_ms]                          everything before t_ms is written
+and waits on stdin for the coordinator's line
+    ["go", [[t_ms, "connack"], [t_ms, "message", topic, payload], [t_ms, "disconnect"]]]
+with what reaches this robot in the next step. The program's paho-mqtt is the
+stand-in paho_standin.py, whose traffic goes out as
+    ["mqtt", t_ms, "connect" | "subscribe" | "unsubscribe" | "publish" | "disconnect", args...]
 """
 
 import bisect
@@ -50,16 +60,19 @@ class TimeUp(BaseException):
 class Clock:
     """Simulated milliseconds since the program started."""
 
-    def __init__(self, end_ms, motors):
+    def __init__(self, end_ms, motors, lockstep=None):
         self.now = 0.0
         self.end = end_ms
         self.motors = motors
         self.over = False
+        self.lockstep = lockstep      # a FleetLink in a fleet, else None
 
     def advance(self, ms):
         if self.over:
             return                    # the program's cleanup after the end costs nothing
         target = self.now + max(0.0, ms)
+        if self.lockstep is not None:
+            self.lockstep.reach(min(target, self.end), self._move_to)
         if target >= self.end:
             self._move_to(self.end)
             self.over = True
@@ -86,6 +99,67 @@ class Clock:
     def next_motor_change(self):
         due = [t for t in (m.next_change() for m in self.motors) if t is not None]
         return min(due) if due else None
+
+
+class FleetLink:
+    """The runner's side of a fleet's lockstep, and the network under the paho
+    stand-in: the clock stops at each step boundary to exchange traffic with the
+    coordinator (see the module's doc)."""
+
+    def __init__(self, step_ms, end_ms, output, commands):
+        self.step = float(step_ms)
+        self.end = end_ms
+        self.output, self.commands = output, commands
+        self.steps = 1                # the next boundary is steps * step
+        self.pending = []             # deliveries [t_ms, kind, ...], by time
+        self.clock = None
+
+    def reach(self, target, move_to):
+        """Move the clock towards target, stopping at every boundary before the end."""
+        while True:
+            boundary = self.steps * self.step
+            if boundary > target or boundary >= self.end:
+                return
+            move_to(boundary)
+            self.sync(boundary)
+            self.steps += 1
+
+    def sync(self, boundary):
+        self.output.record("sync", boundary)
+        self.output.stream.flush()
+        line = self.commands.readline()
+        if not line:                  # the coordinator is gone: nothing more to simulate
+            raise TimeUp()
+        command = json.loads(line)
+        self.pending.extend(command[1])
+        self.pending.sort(key=lambda delivery: delivery[0])
+
+    # the paho stand-in's network
+    def now(self):
+        return self.clock.now
+
+    def send(self, op, *args):
+        self.output.record("mqtt", self.clock.now, op, *args)
+
+    def due(self):
+        count = 0
+        while count < len(self.pending) and self.pending[count][0] <= self.clock.now:
+            count += 1
+        due, self.pending = self.pending[:count], self.pending[count:]
+        return [delivery[1:] for delivery in due]
+
+
+def install_network(link):
+    """Make the stand-in the program's paho.mqtt.client."""
+    import types
+    from commonlang.sim import paho_standin
+
+    paho_standin.attach(link)
+    paho, paho_mqtt = types.ModuleType("paho"), types.ModuleType("paho.mqtt")
+    paho.__path__, paho_mqtt.__path__ = [], []
+    paho.mqtt, paho_mqtt.client = paho_mqtt, paho_standin
+    sys.modules.update({"paho": paho, "paho.mqtt": paho_mqtt,
+                        "paho.mqtt.client": paho_standin})
 
 
 class Output:
@@ -411,14 +485,25 @@ def _error_location(exc, program):
 
 
 def main():
-    spec = json.load(sys.stdin)
+    spec = json.loads(sys.stdin.readline())
     # keep the real stdout for the records; the program's fd 1 goes to stderr
     results = os.fdopen(os.dup(1), "w", buffering=1 << 16)
     os.dup2(2, 1)
     output = Output(results)
     motors = [Motor(m, output) for m in spec["motors"]]
     sensors = [Sensor(s) for s in spec["sensors"]]
-    clock = Clock(float(spec["duration_ms"]), motors)
+    link = None
+    if "fleet" in spec:
+        import random
+
+        link = FleetLink(spec["fleet"]["step_ms"], float(spec["duration_ms"]), output,
+                         sys.stdin)
+        install_network(link)
+        # the robot code's own randomness (MqttLink's backoff) follows the run's seed
+        random.seed("%s/%s" % (spec["fleet"]["seed"], spec["fleet"]["client"]))
+    clock = Clock(float(spec["duration_ms"]), motors, link)
+    if link is not None:
+        link.clock = clock
     for device in motors + sensors:
         device.clock = clock
     program = os.path.abspath(spec["program"])

@@ -267,14 +267,15 @@ def _check_ports(robot):
 
 # ----- a scenario's inputs, for one robot ------------------------------------------
 
-def bind_inputs(scenario, robot: SimRobot, script_robot_names) -> dict:
+def bind_inputs(scenario, robot: SimRobot, script_robot_names, script=None) -> dict:
     """{input name: ((t_ms, value), ...)} for every input of `robot`, defaults included.
 
-    Per input, the most specific setting wins: [inputs.CONFIG], then [inputs.KIND],
-    then [inputs]; within one of them the input's own name before a shared name. A
-    name the robot does not know, in a section that applies to it, is an error;
-    `script_robot_names` are the kinds and configurations of the script's targets,
-    the only names an [inputs.NAME] section may have.
+    Per input, the most specific setting wins: [inputs."SCRIPT/CONFIG"], then
+    [inputs.SCRIPT] (when `script` is given: the robots of a fleet), then
+    [inputs.CONFIG], then [inputs.KIND], then [inputs]; within one of them the
+    input's own name before a shared name. A name the robot does not know, in a
+    section that applies to it, is an error; `script_robot_names` are the names of
+    the file's targets, the only names an [inputs.NAME] section may have.
     """
     problems = []
     for scope, line in scenario.scope_lines.items():
@@ -283,7 +284,8 @@ def bind_inputs(scenario, robot: SimRobot, script_robot_names) -> dict:
                 Severity.ERROR, f"[inputs.{scope}] names no robot kind or configuration "
                 f"of the script (its robots: {', '.join(sorted(script_robot_names))})",
                 scenario.file, line))
-    scopes = [s for s in (robot.config, robot.kind, "") if s in scenario.inputs]
+    own = (f"{script}/{robot.config}", script) if script else ()
+    scopes = [s for s in own + (robot.config, robot.kind, "") if s in scenario.inputs]
     known = robot.input_names()
     for scope in scopes:
         for name, timeline in scenario.inputs[scope].items():

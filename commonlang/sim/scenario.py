@@ -14,6 +14,14 @@
     y_mm = 0
     heading_deg = 90
 
+    [network]                       # a fleet's links to its broker (colc sim --fleet)
+    latency = "5ms"                 # one way, each robot's link
+    jitter = "0ms"                  # a message may take up to this much longer
+    loss = 0.0                      # the chance a message is lost, per hop
+
+    [network.Follower]              # one robot's link: a script, "Script/Config",
+    latency = "40ms"                # a configuration or a kind
+
 An input is a constant (`touch = true`) or a timeline of `[time, value]` pairs,
 times in milliseconds or as "450ms" / "1.5s". This module checks the file's own
 shape and reports problems as `file:line` diagnostics; whether a robot has the
@@ -36,7 +44,8 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity
 
 DEFAULT_DURATION_MS = 10_000.0
 MAX_DURATION_MS = 3_600_000.0
-_TOP_LEVEL = ("description", "duration", "inputs", "start")
+_TOP_LEVEL = ("description", "duration", "inputs", "start", "network")
+_NETWORK_KEYS = ("latency", "jitter", "loss")
 _START_KEYS = ("x_mm", "y_mm", "heading_deg")
 _TIME = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*(ms|s|min)?\s*$")
 _UNIT_MS = {None: 1.0, "ms": 1.0, "s": 1000.0, "min": 60_000.0}
@@ -61,6 +70,9 @@ class Scenario:
     inputs: dict = field(default_factory=dict)
     scope_lines: dict = field(default_factory=dict)      # scope -> line of its header
     start: tuple = (0.0, 0.0, 90.0)                      # x_mm, y_mm, heading_deg
+    # scope -> {"latency_ms" | "jitter_ms" | "loss": value}; scope "" is [network]
+    network: dict = field(default_factory=dict)
+    network_lines: dict = field(default_factory=dict)    # scope -> line of its header
 
 
 def parse_time(value) -> float:
@@ -159,6 +171,7 @@ def load_scenario(path) -> Scenario:
             problem(f"duration: {exc}", "duration")
     _read_start(data.get("start", {}), scenario, problem)
     _read_inputs(data.get("inputs", {}), scenario, lines, problem)
+    _read_network(data.get("network", {}), scenario, lines, problem)
     if problems:
         raise CompileError(problems)
     return scenario
@@ -220,6 +233,40 @@ def _read_inputs(inputs, scenario, lines, problem):
             timeline = _timeline(name, value, problem, ("inputs", name), lines)
             if timeline:
                 scenario.inputs[""][name] = timeline
+
+
+def _read_network(network, scenario, lines, problem):
+    if not isinstance(network, dict):
+        problem("[network] must be a table: latency, jitter, loss", "network")
+        return
+    tables = {"": {k: v for k, v in network.items() if not isinstance(v, dict)}}
+    tables.update({k: v for k, v in network.items() if isinstance(v, dict)})
+    for scope, table in tables.items():
+        key = ("network", scope) if scope else ("network",)
+        section = f"[network.{scope}]" if scope else "[network]"
+        settings = {}
+        for name, value in table.items():
+            where = key + (name,)
+            if isinstance(value, dict):
+                problem(f"{section}.{name}: sections nest one level only "
+                        f"([network.ROBOT])", *where)
+            elif name not in _NETWORK_KEYS:
+                problem(f"unknown key '{name}' in {section} (known: "
+                        f"{', '.join(_NETWORK_KEYS)})", *where)
+            elif name == "loss":
+                if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                        not 0.0 <= value <= 1.0:
+                    problem(f"{section} loss must be a number from 0 to 1 (the chance "
+                            f"that a message is lost on one hop)", *where)
+                else:
+                    settings["loss"] = float(value)
+            else:
+                try:
+                    settings[f"{name}_ms"] = parse_time(value)
+                except ValueError as exc:
+                    problem(f"{section} {name}: {exc}", *where)
+        scenario.network[scope] = settings
+        scenario.network_lines[scope] = lines.of(*key)
 
 
 _INPUT_NAME = re.compile(r"^[a-z][a-z0-9_]*$")

@@ -13,9 +13,21 @@ scenario's inputs, and calls `run`:
                              speeds: {side: [(t_ms, mm_per_s)]} for the drive model
 
 A program that fails while it runs raises ProgramFailed with what it did until then.
+
+A simulator that can run its program in a fleet (`colc sim --fleet`, sim/fleet.py)
+also offers
+
+    fleet_member(output, robot, inputs, duration_ms, lockstep) -> a member that
+                             runs to each step boundary and trades MQTT traffic
+                             with the fleet's virtual broker (see FleetMember)
+
+and returns None from it otherwise (the default): the fleet then says that this
+robot is not yet simulated in a fleet.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 from commonlang.diagnostics import CompileError
 
@@ -37,3 +49,31 @@ class Simulator:
 
     def run(self, output, robot, inputs, duration_ms: float):
         raise NotImplementedError
+
+    def fleet_member(self, output, robot, inputs, duration_ms: float, lockstep):
+        return None
+
+
+@dataclass(frozen=True)
+class Lockstep:
+    """How a fleet member runs: its name on the broker, the step (every member stops
+    at each multiple of step_ms), the run's seed."""
+
+    client: str
+    step_ms: float
+    seed: int
+
+
+class FleetMember:
+    """One robot of a fleet, running in its own process:
+
+    start()                  start the program
+    run_step() -> (traffic, ended_at)
+                             let it run to the next boundary; traffic is
+                             [(t_ms, op, args)] with op connect, subscribe,
+                             unsubscribe, publish, disconnect; ended_at is the time
+                             its run ended, or None while it goes on
+    go(deliveries)           what reaches it in the next step: broker.Delivery
+    finish() -> (events, speeds)   as Simulator.run; ProgramFailed as there
+    stop()                   end its process, if it still runs
+    """

@@ -1,0 +1,132 @@
+"""An EV3 robot in a fleet: its runner (ev3_runner.py) in lockstep mode, one child
+process per robot, driven step by step over its stdin and stdout (the line protocol
+in ev3_runner's doc). Records other than the lockstep's are kept and read at the
+end exactly as a single run's are (ev3.run_events).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import select
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from commonlang.devices.errors import firmware_error
+from commonlang.sim.ev3 import MIN_SPEED, STARTUP_S, input_events, run_events, runner_spec
+from commonlang.sim.simulator_api import FleetMember
+
+# what the program believes its broker is: nothing resolves it, the stand-in ignores it
+VIRTUAL_BROKER_HOST = "colc-sim-broker"
+
+
+class Ev3FleetMember(FleetMember):
+    def __init__(self, output, robot, inputs, duration_ms, lockstep):
+        self.output, self.robot, self.inputs = output, robot, inputs
+        self.duration_ms, self.lockstep = duration_ms, lockstep
+        self.records = []
+        self.ended_at = None
+        self.process = None
+        self._buffer = b""
+        self._lines = []
+        self._deadline = 0.0
+
+    def start(self):
+        self._folder = tempfile.TemporaryDirectory(prefix="colc-fleet-")
+        program = Path(self._folder.name) / Path(self.output.path).name
+        program.write_text(self.output.text, encoding="utf-8")
+        spec = runner_spec(program, self.robot, self.inputs, self.duration_ms)
+        spec["fleet"] = {"step_ms": self.lockstep.step_ms, "seed": self.lockstep.seed,
+                         "client": self.lockstep.client}
+        # the broker's address comes from the environment, as on a brick (docs/mqtt.md)
+        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", PYTHONHASHSEED="0",
+                   COLC_MQTT_HOST=VIRTUAL_BROKER_HOST, COLC_MQTT_PORT="1883")
+        self._stderr = open(Path(self._folder.name) / "stderr.txt", "w+b")
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "commonlang.sim.ev3_runner"], stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE, stderr=self._stderr, env=env)
+        self.process.stdin.write(json.dumps(spec).encode() + b"\n")
+        self.process.stdin.flush()
+        self._deadline = time.monotonic() + STARTUP_S + \
+            self.duration_ms / 1000.0 / MIN_SPEED
+
+    def run_step(self):
+        traffic = []
+        while True:
+            line = self._read_line()
+            if line is None:
+                self.ended_at = self.duration_ms      # no end record: finish() says why
+                return traffic, self.ended_at
+            if not line.startswith(b"["):
+                continue
+            record = json.loads(line)
+            kind = record[0]
+            if kind == "sync":
+                return traffic, None
+            if kind == "mqtt":
+                traffic.append((record[1], record[2], tuple(record[3:])))
+                continue
+            self.records.append(record)
+            if kind == "end":
+                self.ended_at = record[1]
+                return traffic, self.ended_at
+
+    def go(self, deliveries):
+        command = []
+        for delivery in deliveries:
+            if delivery.kind == "message":
+                command.append([delivery.t_ms, "message", delivery.topic, delivery.payload])
+            else:
+                command.append([delivery.t_ms, delivery.kind])
+        try:
+            self.process.stdin.write(json.dumps(["go", command]).encode() + b"\n")
+            self.process.stdin.flush()
+        except BrokenPipeError:              # it died: run_step reads why
+            pass
+
+    def finish(self):
+        self.stop()
+        self._stderr.seek(0)
+        stderr = self._stderr.read().decode("utf-8", "replace")
+        self._stderr.close()
+        self._folder.cleanup()
+        events = input_events(self.robot, self.inputs, self.duration_ms)
+        return run_events(self.output, self.robot, self.records, events, stderr)
+
+    def stop(self):
+        if self.process is not None and self.process.poll() is None:
+            try:
+                self.process.stdin.close()
+            except OSError:
+                pass
+            try:
+                self.process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+
+    def _read_line(self):
+        """The child's next line, or None at its end; a child that lets its virtual
+        clock stand still for too long is an error, as in a single run."""
+        while b"\n" not in self._buffer:
+            left = self._deadline - time.monotonic()
+            ready = select.select([self.process.stdout], [], [], max(left, 0))[0] \
+                if left > 0 else []
+            if not ready:
+                self.process.kill()
+                raise firmware_error(
+                    f"the EV3 program {Path(self.output.path).name} of "
+                    f"{self.lockstep.client} did not reach "
+                    f"{self.duration_ms / 1000:g} s of simulated time in time",
+                    notes=["the virtual clock moves only when the program sleeps, waits "
+                           "for a motor or uses a device: a loop doing none of these "
+                           "never ends"])
+            chunk = os.read(self.process.stdout.fileno(), 1 << 16)
+            if not chunk:
+                return None
+            self._buffer += chunk
+        line, self._buffer = self._buffer.split(b"\n", 1)
+        return line

@@ -1,0 +1,283 @@
+"""`colc sim --fleet`: every target pair of every script in a file, run together in
+one virtual time and talking through one virtual MQTT broker (broker.py).
+
+    plan_fleet   compile (trace=True), read the scenario, bind each robot's inputs and
+                 its link settings ([network] tables), check that every robot's
+                 simulator can run in a fleet; run nothing
+    run_fleet    start every robot's program (one process each), then lockstep:
+                 every robot runs to the next step boundary and reports what it sent;
+                 the broker routes it; each robot gets what reaches it in the next step
+
+The step is the shortest time from anything a robot sends to anything it can cause
+at a robot (twice the shortest link latency), so nothing a robot does within a step
+can reach another robot within the same step, and every message arrives exactly
+when its links say. Below 1 ms of latency the step stays 1 ms and a message
+arrives at the next boundary if that is later (FleetRun.step_ms says which).
+
+A robot is named `Script/Configuration` ('Follower/EV3_1') in the broker, the
+scenario's [network.NAME] and [inputs.NAME] sections, and the merged trace, whose
+lines are `t_ms ROBOT source name detail`; messages appear as `send TOPIC "payload"`
+at the sender, `receive TOPIC "payload" from ROBOT` at each receiver and
+`lost TOPIC ...` where the network dropped one; `net` events are the connection
+(connect, connack, subscribe, a drop by the broker).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.driver import CompileOptions, compile_file
+from commonlang.messaging.line import escape
+from commonlang.sim.broker import LinkSettings, VirtualBroker
+from commonlang.sim.robot_model import bind_inputs, load_robot
+from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
+from commonlang.sim.simulator import SimRun, _simulator, _wheel_events
+from commonlang.sim.simulator_api import Lockstep, ProgramFailed, Simulator
+from commonlang.sim.trace import Event, string_literal
+
+MIN_STEP_MS = 1.0
+
+
+@dataclass
+class FleetRobot:
+    name: str                   # 'Follower/EV3_1'
+    output: object
+    robot: object               # SimRobot
+    inputs: dict
+    simulator: object
+    link: LinkSettings
+
+
+@dataclass
+class FleetPlan:
+    scenario: Scenario
+    duration_ms: float
+    robots: list                # FleetRobot, in the file's order
+    seed: int
+    warnings: list
+    robot_files: list = field(default_factory=list)
+
+
+@dataclass
+class FleetRun:
+    runs: list                  # SimRun per robot, its events with its messages
+    names: list                 # the robots' names, in the same order
+    seed: int
+    step_ms: float
+    wall_s: float
+
+    def merged(self) -> list:
+        """(robot name, Event) of every robot, by time; at one time in the fleet's
+        order of robots, and each robot's events in its own order."""
+        tagged = [(event.t_ms, index, order, self.names[index], event)
+                  for index, run in enumerate(self.runs)
+                  for order, event in enumerate(run.events)]
+        return [(name, event) for *_, name, event in sorted(tagged,
+                                                             key=lambda x: x[:3])]
+
+    def lines(self, sources=None) -> list:
+        """The merged trace's lines (only the events of `sources`, when given)."""
+        return [fleet_line(name, event) for name, event in self.merged()
+                if sources is None or event.source in sources]
+
+
+def fleet_line(name: str, event: Event) -> str:
+    return f"{event.t_ms:.3f} {name} {event.source} {event.name} {event.detail}".rstrip()
+
+
+def robot_name(output) -> str:
+    return f"{output.script}/{output.config}"
+
+
+def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
+               seed=0) -> FleetPlan:
+    """Compile, read and check everything a fleet run needs; run nothing."""
+    result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
+                                                 trace=True))
+    scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
+    if duration_ms is None:
+        duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
+    names = {name for o in result.outputs
+             for name in (o.kind, o.config, o.script, robot_name(o))}
+    robots, problems = [], []
+    for output in result.outputs:
+        simulator, why = _simulator(output)
+        if simulator is None:
+            problems.append(_pair_diagnostic(
+                script, output, f"colc sim cannot simulate ({output.kind}, "
+                f"{output.config}) of script '{output.script}': {why}"))
+            continue
+        if type(simulator).fleet_member is Simulator.fleet_member:
+            problems.append(_pair_diagnostic(
+                script, output, f"({output.kind}, {output.config}) of script "
+                f"'{output.script}' is not yet simulated in a fleet: colc sim --fleet "
+                f"runs only robots whose simulator has a lockstep, and its simulator "
+                f"'{simulator.name}' has none yet",
+                notes=("colc sim --fleet --target NAME runs only the robots NAME selects "
+                       "(a script, a configuration, a kind or Script/Configuration)",)))
+            continue
+        try:
+            robot = load_robot(output.program, simulator)
+            inputs = bind_inputs(scenario, robot, names, script=output.script)
+        except CompileError as exc:
+            problems.extend(d for d in exc.diagnostics if d not in problems)
+            continue
+        robots.append(FleetRobot(robot_name(output), output, robot, inputs, simulator,
+                                 _link(scenario, output)))
+    for scope, line in scenario.network_lines.items():
+        if scope and scope not in names:
+            problems.append(Diagnostic(
+                Severity.ERROR, f"[network.{scope}] names no robot of the fleet (its "
+                f"names: {', '.join(sorted(names))})", scenario.file, line))
+    if problems:
+        raise CompileError(problems)
+    if not robots:
+        raise CompileError([Diagnostic(Severity.ERROR, "colc sim --fleet: no robot to "
+                                       "simulate", str(script))])
+    return FleetPlan(scenario, duration_ms, robots, seed, result.diagnostics,
+                     result.robot_files)
+
+
+def _link(scenario, output) -> LinkSettings:
+    """The most specific setting of each key: "Script/Config", Script, Config, Kind,
+    then [network]."""
+    settings = {}
+    for scope in ("", output.kind, output.config, output.script, robot_name(output)):
+        settings.update(scenario.network.get(scope, {}))
+    return LinkSettings(**settings)
+
+
+def _pair_diagnostic(script, output, message, notes=()):
+    """A diagnostic at the target pair in the script's `targets` list."""
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import read_source
+
+    line = col = 0
+    length = 1
+    try:
+        program = parse(read_source(str(script), "CommonLang file"))
+        for candidate in program.scripts:
+            if candidate.name != output.script:
+                continue
+            for pair in candidate.targets:
+                if (pair.kind, pair.config) == (output.kind, output.config):
+                    line, col = pair.line, pair.kind_col or pair.col
+                    length = max(1, pair.config_col + len(pair.config) - col) \
+                        if pair.config_col else len(pair.kind)
+    except CompileError:          # it compiled a moment ago; the location is a bonus
+        pass
+    return Diagnostic(Severity.ERROR, message, str(script), line, col, length, tuple(notes))
+
+
+def run_fleet(plan: FleetPlan) -> FleetRun:
+    """Run every robot of the plan together; a FleetRun with one SimRun each."""
+    names = [r.name for r in plan.robots]
+    broker = VirtualBroker({r.name: r.link for r in plan.robots}, plan.seed)
+    step = max(broker.min_delay_ms(), MIN_STEP_MS)
+    members = {r.name: r.simulator.fleet_member(r.output, r.robot, r.inputs,
+                                                plan.duration_ms,
+                                                Lockstep(r.name, step, plan.seed))
+               for r in plan.robots}
+    network = {name: [] for name in names}       # send, receive, net, lost events
+    ended = {}
+    started = time.perf_counter()
+    try:
+        for member in members.values():
+            member.start()
+        steps = 1
+        while len(ended) < len(names):
+            live = [n for n in names if n not in ended]
+            for name in live:
+                traffic, ended_at = members[name].run_step()
+                for t_ms, op, args in traffic:
+                    _send(broker, network[name], name, t_ms, op, args)
+                if ended_at is not None:
+                    ended[name] = ended_at
+                    broker.disconnect(name, ended_at)
+            boundary = steps * step
+            due = {name: [] for name in names}
+            for delivery in broker.advance(boundary + step):
+                due[delivery.client].append(delivery)
+            for name in names:
+                if name in ended:
+                    continue
+                handed = [_at_least(d, boundary) for d in due[name]]
+                network[name].extend(_received(d) for d in handed)
+                members[name].go(handed)
+            steps += 1
+        for lost in broker.lost:
+            if not lost.to:
+                network[lost.sender].append(Event(
+                    lost.t_ms, "lost", escape(lost.topic, topic=True),
+                    f"{string_literal(lost.payload)} on the way to the broker"))
+            else:
+                network[lost.to].append(Event(
+                    lost.t_ms, "lost", escape(lost.topic, topic=True),
+                    f"{string_literal(lost.payload)} from {lost.sender} on the way "
+                    f"from the broker"))
+        results = {}
+        for name in names:
+            try:
+                results[name] = members[name].finish() + ([],)
+            except ProgramFailed as exc:
+                results[name] = (exc.events, exc.speeds, exc.diagnostics)
+    finally:
+        for member in members.values():
+            member.stop()
+    wall = time.perf_counter() - started
+    runs = []
+    for fleet_robot in plan.robots:
+        name = fleet_robot.name
+        events, speeds, failure = results[name]
+        end = events[-1]
+        extra = [e for e in network[name] if e.t_ms < end.t_ms]
+        wheels = [e for e in _wheel_events(speeds) if e.t_ms <= end.t_ms]
+        events = sorted(events[:-1] + wheels + extra, key=lambda e: e.t_ms) + [end]
+        runs.append(SimRun(fleet_robot.output, fleet_robot.robot, events, speeds,
+                           plan.duration_ms, wall, plan.scenario.start, True,
+                           failure=failure))
+    return FleetRun(runs, names, plan.seed, step, wall)
+
+
+def simulate_fleet(script, scenario_path=None, only=None, duration_ms=None,
+                   config_paths=(), seed=0) -> FleetRun:
+    return run_fleet(plan_fleet(script, scenario_path, only, duration_ms, config_paths,
+                                seed))
+
+
+def _send(broker, events, name, t_ms, op, args):
+    """What a robot sent: to the broker, and as its events."""
+    if op == "connect":
+        broker.connect(name, t_ms)
+        events.append(Event(t_ms, "net", "connect"))
+    elif op == "disconnect":
+        broker.disconnect(name, t_ms)
+        events.append(Event(t_ms, "net", "disconnect"))
+    elif op in ("subscribe", "unsubscribe"):
+        getattr(broker, op)(name, args[0], t_ms)
+        events.append(Event(t_ms, "net", op, escape(args[0], topic=True)))
+    elif op == "publish":
+        broker.publish(name, args[0], args[1], t_ms)
+        events.append(Event(t_ms, "send", escape(args[0], topic=True),
+                            string_literal(args[1])))
+
+
+def _at_least(delivery, boundary):
+    """A delivery that is due before the step it is handed over in (links under
+    MIN_STEP_MS / 2) arrives at the step's start."""
+    if delivery.t_ms >= boundary:
+        return delivery
+    from dataclasses import replace
+
+    return replace(delivery, t_ms=boundary)
+
+
+def _received(delivery) -> Event:
+    if delivery.kind == "message":
+        return Event(delivery.t_ms, "receive", escape(delivery.topic, topic=True),
+                     f"{string_literal(delivery.payload)} from {delivery.sender}")
+    if delivery.kind == "connack":
+        return Event(delivery.t_ms, "net", "connack")
+    return Event(delivery.t_ms, "net", "dropped", string_literal(delivery.reason))
