@@ -4,6 +4,7 @@
     colc sim X.commonlang --target EV3_1 --scenario whisker.toml --trace out.trace
     colc sim X.commonlang --compare --scenario whisker.toml
     colc sim X.commonlang --target ShieldBot1 --scenario whisker.toml --plot path.png
+    colc sim X.commonlang --fleet --scenario fleet.toml --seed 7
 
 Exit status: 0 simulated (and, with --compare, every target agrees, or differs only
 where LANGUAGE.md §5 lets it: after a default for a metamethod a robot lacks); 1
@@ -21,6 +22,8 @@ from commonlang.cli.options import add_config_path_option, add_target_option
 
 # what a run prints to stdout; --trace FILE gets every source
 _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
+# and in a fleet's merged trace (`net`, the connections, with --show-protocol)
+_FLEET_SHOWN = ("send", "receive", "lost")
 
 
 def register(sub):
@@ -51,6 +54,12 @@ def register(sub):
     p.add_argument("--show-protocol", action="store_true",
                    help="also print the lines a robot sends to colc bridge (mqtt events: "
                         "the Shield-Bot's polls, subscriptions and publications)")
+    p.add_argument("--fleet", action="store_true",
+                   help="run every target pair of every script together in one virtual "
+                        "time, talking through a virtual MQTT broker; one merged trace")
+    p.add_argument("--seed", type=int, default=0, metavar="N",
+                   help="with --fleet: the seed of the network's loss and jitter "
+                        "(default 0); the same seed gives the same run")
     p.add_argument("-v", "--verbose", action="store_true",
                    help="say which robot files are used")
     p.set_defaults(func=run_sim)
@@ -70,6 +79,8 @@ def run_sim(args, console):
             duration_ms = parse_duration(args.duration)
         except ValueError as exc:
             raise UsageError(f"--duration: {exc}")
+    if args.fleet:
+        return _run_fleet(args, console, duration_ms)
     if args.plot:
         from commonlang.sim.plot import require_matplotlib
 
@@ -108,6 +119,49 @@ def run_sim(args, console):
     if failures:           # a program that failed: after its trace, plot and comparison
         raise CompileError(failures)
     return status
+
+
+def _run_fleet(args, console, duration_ms):
+    """--fleet: every robot together, one merged trace."""
+    from commonlang.diagnostics import CompileError
+    from commonlang.sim.fleet import plan_fleet, run_fleet
+
+    for option, given in (("--compare", args.compare), ("--plot", args.plot)):
+        if given:
+            raise UsageError(f"{option} does not work with --fleet yet")
+    ready = plan_fleet(args.script, args.scenario, args.target, duration_ms,
+                       args.config_path, args.seed)
+    for what, name, path in ready.robot_files:
+        console.detail(f"colc: {what} '{name}': {path}")
+    console.diagnostics(ready.warnings)
+    fleet = run_fleet(ready)
+    simulated = max(sim_run.end.t_ms for sim_run in fleet.runs) / 1000
+    console.info(f"colc sim: fleet of {len(fleet.runs)} robots, seed {fleet.seed}: "
+                 f"{simulated:.3f} s simulated in {fleet.wall_s:.2f} s "
+                 f"({simulated / fleet.wall_s if fleet.wall_s else 0:.1f}x real time), "
+                 f"lockstep {fleet.step_ms:g} ms")
+    for name, sim_run in zip(fleet.names, fleet.runs):
+        sent = sum(1 for e in sim_run.events if e.source == "send")
+        received = sum(1 for e in sim_run.events if e.source == "receive")
+        console.info(f"colc sim: {name} ({sim_run.robot.kind}): {len(sim_run.calls)} "
+                     f"metamethod calls, {sent} sent, {received} received, "
+                     f"ended by {sim_run.end.name}")
+    if not args.quiet:
+        shown = _SHOWN + _FLEET_SHOWN + (("net",) if args.show_protocol else ())
+        for line in fleet.lines(shown):
+            console.info("  " + line)
+    if args.trace:
+        from commonlang.emit import write_files
+
+        scenario = ready.scenario.file or "no scenario"
+        header = (f"# fleet: {', '.join(fleet.names)}; {scenario}; "
+                  f"{ready.duration_ms:g} ms; seed {fleet.seed}\n")
+        write_files({Path(args.trace): header + "".join(l + "\n" for l in fleet.lines())})
+        console.info(f"colc sim: wrote {args.trace}")
+    failures = [d for sim_run in fleet.runs for d in sim_run.failure]
+    if failures:
+        raise CompileError(failures)
+    return 0
 
 
 def _compare(runs, console):
