@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import pytest
 from colc_testing import ROOT, run_colc
-from sim_testing import SIM_FIXTURES
+from sim_testing import SCENARIOS, SIM_FIXTURES
 
 from commonlang.sim.fleet import simulate_fleet
 
@@ -142,11 +142,15 @@ def test_an_arduino_robot_is_not_yet_in_a_fleet():
     assert "^~~~" in done.stderr
 
 
-def test_the_example_fleet_without_its_arduino_robot(tmp_path):
+def test_the_example_fleet_without_its_arduino_robot():
     done = run_colc("sim", ROOT / "examples" / "Messages.commonlang", "--fleet",
-                    "--target", "EV3_1", "--scenario", scenario(tmp_path), "-q")
+                    "--target", "EV3_1", "--scenario", SCENARIOS / "fleet.toml")
     assert done.returncode == 0, done.stderr
-    assert "Follower/EV3_1 (LegoMindstormsEV3)" in done.stdout
+    assert f"colc sim: {FOLLOWER} (LegoMindstormsEV3): " in done.stdout
+    go = [line for line in done.stdout.splitlines()
+          if f'{FOLLOWER} receive fleet/follower "go"' in line]
+    rounds = [line for line in done.stdout.splitlines() if "follower done, round" in line]
+    assert go and len(rounds) >= 4
 
 
 def test_a_network_section_for_no_robot_is_an_error(tmp_path):
