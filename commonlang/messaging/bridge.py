@@ -81,8 +81,14 @@ class Bridge:
     """One board, one broker. Call `step()` repeatedly (or `run()`)."""
 
     def __init__(self, port, broker: BrokerAddress, baud=115200, show=print,
-                 topic_limit=31, payload_limit=32, open_serial=None, clock=time.monotonic):
-        import paho.mqtt.client as mqtt
+                 topic_limit=31, payload_limit=32, open_serial=None, clock=time.monotonic,
+                 mqtt_module=None):
+        # mqtt_module: paho.mqtt.client, or what stands in for it (a fleet
+        # simulation's network, sim/paho_standin.py)
+        if mqtt_module is None:
+            import paho.mqtt.client as mqtt
+        else:
+            mqtt = mqtt_module
 
         self.port_name = port
         self.baud = baud

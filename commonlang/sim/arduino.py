@@ -7,6 +7,7 @@ as trace events, and the servo pulses as wheel speeds.
 from __future__ import annotations
 
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 from commonlang.devices import board_profile, compile_sketch
@@ -29,10 +30,32 @@ def run_arduino(output, robot, inputs, duration_ms: float):
     `inputs` is {input name: ((t_ms, value), ...)} from robot_model.bind_inputs.
     Returns (events, wheel speeds {side: [(t_ms, mm_per_s)]}).
     """
+    board = prepare(output, robot, inputs, duration_ms)
+    with tempfile.TemporaryDirectory(prefix="colc-sim-") as folder:
+        firmware = build_firmware(output, board, folder)
+        run = run_firmware(firmware.elf, board.profile.mcu, board.profile.clock_hz,
+                           board.end_cycle, board.schedule,
+                           timeout=30 + duration_ms / 1000.0 / _MIN_SPEED)
+    return run_events(output, robot, board, run)
+
+
+@dataclass
+class Board:
+    """What a run of one sketch needs: the board, its pins, the input schedule
+    [(cycle, port, bit, level)] and the `input` events."""
+
+    profile: object
+    pins: object
+    cycles_per_ms: float
+    schedule: list
+    events: list
+    end_cycle: int
+
+
+def prepare(output, robot, inputs, duration_ms: float) -> Board:
     profile = board_profile(output.program.kind.board or "uno")
     pins = read_pin_map(profile.variant_dir)
-    clock = profile.clock_hz
-    cycles_per_ms = clock / 1000.0
+    cycles_per_ms = profile.clock_hz / 1000.0
     schedule, events = [], []
     for sim_input in robot.inputs:
         port, bit = pins.port_bit(sim_input.pin, robot.kind_file, sim_input.line)
@@ -47,15 +70,24 @@ def run_arduino(output, robot, inputs, duration_ms: float):
             if not (t_ms == 0 and value == sim_input.default):
                 events.append(Event(t_ms, "input", sim_input.name,
                                     f"{value_text(value)} ({sim_input.binding()})"))
-    with tempfile.TemporaryDirectory(prefix="colc-sim-") as folder:
-        sketch_name = Path(output.path).parent.name
-        sketch = Path(folder) / sketch_name
-        sketch.mkdir()
-        (sketch / f"{sketch_name}.ino").write_text(output.text, encoding="utf-8")
-        firmware = compile_sketch(sketch, board=profile.name)
-        end_cycle = int(round(duration_ms * cycles_per_ms))
-        run = run_firmware(firmware.elf, profile.mcu, clock, end_cycle, schedule,
-                           timeout=30 + duration_ms / 1000.0 / _MIN_SPEED)
+    return Board(profile, pins, cycles_per_ms, schedule, events,
+                 int(round(duration_ms * cycles_per_ms)))
+
+
+def build_firmware(output, board: Board, folder):
+    """The sketch compiled with the real core (cached), in `folder`."""
+    sketch_name = Path(output.path).parent.name
+    sketch = Path(folder) / sketch_name
+    sketch.mkdir()
+    (sketch / f"{sketch_name}.ino").write_text(output.text, encoding="utf-8")
+    return compile_sketch(sketch, board=board.profile.name)
+
+
+def run_events(output, robot, board: Board, run):
+    """(events, speeds) of a firmware run (avr.AvrRun)."""
+    pins, cycles_per_ms = board.pins, board.cycles_per_ms
+    sketch_name = Path(output.path).parent.name
+    events = list(board.events)
     events += _serial_lines(run.uart, cycles_per_ms)
     try:
         calls, fault = channel_events(decode_channel(run.trace, cycles_per_ms),
@@ -82,7 +114,6 @@ def run_arduino(output, robot, inputs, duration_ms: float):
         events.append(Event(run.end_cycle / cycles_per_ms, "end", run.end_reason,
                             "" if run.end_reason == "time" else "the firmware stopped"))
     return events, speeds
-
 
 
 def _serial_lines(uart, cycles_per_ms):
@@ -151,3 +182,8 @@ class SimavrSimulator(Simulator):
 
     def run(self, output, robot, inputs, duration_ms):
         return run_arduino(output, robot, inputs, duration_ms)
+
+    def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+        from commonlang.sim.arduino_fleet import ArduinoFleetMember
+
+        return ArduinoFleetMember(output, robot, inputs, duration_ms, lockstep)

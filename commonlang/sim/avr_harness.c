@@ -15,6 +15,17 @@
  *     T CYCLE BYTE                a byte of the trace channel (GPIOR0, see below)
  *     END CYCLE REASON            time | done | crashed | halted
  *
+ * In a fleet (`colc sim --fleet`, sim/arduino_fleet.py) a fifth argument, STEP_CYCLES,
+ * makes the harness run in lockstep with the fleet's coordinator, which runs the
+ * board's `colc bridge` (messaging/bridge.py) on a virtual serial line. The schedule
+ * then ends with a line "GO", and the harness
+ *     SYNC CYCLE                  stops at every multiple of STEP_CYCLES, and waits
+ *                                 for a line "GO" (end of stdin: the run ends)
+ *     POLL CYCLE                  stops after each intact "@mqtt poll" line and waits
+ *                                 for the bridge's answer, "R HEX" (the bytes, maybe
+ *                                 none), which it sends to the board at once
+ * instead of answering polls with "@mqtt down" itself.
+ *
  * The trace channel: a sketch built for `colc sim` reports its metamethod calls by
  * writing bytes to GPIOR0, a general-purpose I/O register, so they cost no serial
  * time and cannot mix with what the program itself prints. A write to GPIOR1 says
@@ -47,7 +58,6 @@ static input_change inputs[MAX_INPUTS];
 static int input_count, next_input;
 static avr_irq_t *pin_irq[sizeof(PORTS)][8];
 static int driving;           /* set while we raise an input, so it is logged as I */
-static volatile int time_is_up;
 
 /*
  * The serial line's other end: a `colc bridge` that has no broker. A board that
@@ -86,6 +96,58 @@ static int is_poll(const char *line, int length)
 }
 static avr_irq_t *uart_in;
 static int uart_ready = 1;
+static int lockstep;                /* in a fleet: SYNC and POLL (see the top) */
+static avr_cycle_count_t step_cycles, end_cycle;
+static char reply_buf[512];
+static volatile int time_is_up;
+
+/* A command line from the coordinator, or 0 when it is gone. */
+static int read_command(char *line, int size)
+{
+	if (!fgets(line, size, stdin)) {
+		time_is_up = 1;
+		return 0;
+	}
+	return 1;
+}
+
+static int hex_digit(char c)
+{
+	return c >= '0' && c <= '9' ? c - '0' : c >= 'A' && c <= 'F' ? c - 'A' + 10 :
+	       c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+}
+
+/* "R 406D..." -> reply_buf (unless busy: it is still being sent); the number of
+ * bytes. */
+static int read_reply(int busy)
+{
+	char line[2 * sizeof reply_buf + 8];
+	int count = 0;
+	if (!read_command(line, sizeof line) || line[0] != 'R')
+		return 0;
+	char *at = line + 1;
+	while (*at == ' ')
+		at++;
+	while (count < (int)sizeof reply_buf - 1 && hex_digit(at[0]) >= 0 && hex_digit(at[1]) >= 0) {
+		if (!busy)
+			reply_buf[count] = (char)(hex_digit(at[0]) * 16 + hex_digit(at[1]));
+		count++;
+		at += 2;
+	}
+	if (!busy)
+		reply_buf[count] = 0;
+	return count;
+}
+
+static avr_cycle_count_t sync_step(avr_t *avr, avr_cycle_count_t when, void *param)
+{
+	char line[16];
+	printf("SYNC %llu\n", (unsigned long long)when);
+	fflush(stdout);
+	if (!read_command(line, sizeof line))
+		return 0;
+	return when + step_cycles < end_cycle ? when + step_cycles : 0;
+}
 
 static avr_cycle_count_t send_reply(avr_t *avr, avr_cycle_count_t when, void *param)
 {
@@ -93,7 +155,11 @@ static avr_cycle_count_t send_reply(avr_t *avr, avr_cycle_count_t when, void *pa
 		return 0;
 	if (uart_ready)
 		avr_raise_irq(uart_in, (unsigned char)*reply++);
-	return *reply ? when + 1400 : 0;   /* about one byte time at 115200 baud */
+	if (!*reply) {
+		reply = NULL;               /* sent: the buffer may take the next one */
+		return 0;
+	}
+	return when + 1400;              /* about one byte time at 115200 baud */
 }
 
 static void on_uart_xon(struct avr_irq_t *irq, uint32_t value, void *param) { uart_ready = 1; }
@@ -107,7 +173,17 @@ static void on_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
 	if (c == '@')
 		uart_line_len = 0;         /* a protocol line starts here */
 	if (c == '\n') {
-		if (is_poll(uart_line, uart_line_len) && uart_in && (!reply || !*reply)) {
+		if (lockstep && is_poll(uart_line, uart_line_len)) {
+			printf("POLL %llu\n", (unsigned long long)avr->cycle);
+			fflush(stdout);
+			/* the board waits for the answer before it polls again, so no answer
+			 * is still being sent; if one were, the new one would be lost */
+			int busy = reply && *reply;
+			if (read_reply(busy) > 0 && uart_in && !busy) {
+				reply = reply_buf;
+				avr_cycle_timer_register(avr, 1400, send_reply, NULL);
+			}
+		} else if (is_poll(uart_line, uart_line_len) && uart_in && (!reply || !*reply)) {
 			reply = down_line;
 			avr_cycle_timer_register(avr, 1400, send_reply, NULL);
 		}
@@ -192,16 +268,26 @@ static int read_inputs(void)
 
 int main(int argc, char **argv)
 {
-	if (argc != 5) {
-		fprintf(stderr, "usage: %s FIRMWARE.elf MCU FREQUENCY_HZ END_CYCLE < inputs\n",
-		        argv[0]);
+	if (argc != 5 && argc != 6) {
+		fprintf(stderr, "usage: %s FIRMWARE.elf MCU FREQUENCY_HZ END_CYCLE [STEP_CYCLES] "
+		        "< inputs\n", argv[0]);
 		return 2;
 	}
 	static char out_buffer[1 << 16];
 	setvbuf(stdout, out_buffer, _IOFBF, sizeof(out_buffer));
 	avr_cycle_count_t end = strtoull(argv[4], NULL, 10);
+	end_cycle = end;
+	if (argc == 6) {
+		lockstep = 1;
+		step_cycles = strtoull(argv[5], NULL, 10);
+	}
 	if (read_inputs() != 0)
 		return 2;
+	if (lockstep) {
+		char line[16];          /* the "GO" that ends the schedule */
+		if (!fgets(line, sizeof line, stdin))
+			return 2;
+	}
 
 	elf_firmware_t firmware;
 	memset(&firmware, 0, sizeof(firmware));
@@ -265,6 +351,8 @@ int main(int argc, char **argv)
 	if (next_input < input_count)
 		avr_cycle_timer_register(avr, inputs[next_input].cycle - avr->cycle, apply_inputs, NULL);
 	avr_cycle_timer_register(avr, end, stop_now, NULL);
+	if (lockstep && step_cycles > 0 && step_cycles < end)
+		avr_cycle_timer_register(avr, step_cycles, sync_step, NULL);
 
 	const char *reason = "time";
 	while (!time_is_up) {

@@ -22,9 +22,13 @@ then anyway).
 
 `attach(network)` names the runner's link: `network.now()` (the virtual ms),
 `network.send(op, *args)` and `network.due()` (the deliveries the clock reached).
+`module_for(network)` is the same surface bound to one network, for a process
+that carries several connections (the fleet's coordinator, where each Arduino
+robot's `colc bridge` runs).
 """
 
 import enum
+import types
 
 from commonlang.messaging.topics import topic_matches
 
@@ -66,6 +70,15 @@ class MQTTMessageInfo(object):
         pass
 
 
+def module_for(network):
+    """A `paho.mqtt.client` whose Clients all use `network`."""
+    client = type("Client", (Client,), {"network": network})
+    return types.SimpleNamespace(Client=client, CallbackAPIVersion=CallbackAPIVersion,
+                                 MQTTMessage=MQTTMessage, topic_matches_sub=topic_matches_sub,
+                                 MQTT_ERR_SUCCESS=MQTT_ERR_SUCCESS,
+                                 MQTT_ERR_NO_CONN=MQTT_ERR_NO_CONN)
+
+
 def topic_matches_sub(sub, topic):
     return topic_matches(sub, topic)
 
@@ -84,6 +97,7 @@ class Client(object):
     """One connection of the robot's, carried by the fleet's coordinator."""
 
     IDLE, CONNECTING, CONNECTED = "idle", "connecting", "connected"
+    network = None            # module_for() binds one; else attach()'s
 
     def __init__(self, callback_api_version=CallbackAPIVersion.VERSION1, client_id="",
                  *args, **kwargs):
@@ -97,6 +111,7 @@ class Client(object):
         self.state = self.IDLE
         self.on_connect = self.on_disconnect = self.on_message = None
         self._mid = 0
+        self._net = self.network or _network
 
     def username_pw_set(self, username, password=None):
         self.username, self.password = username, password
@@ -106,41 +121,41 @@ class Client(object):
         return self._mid
 
     def connect(self, host, port=1883, keepalive=60, *args, **kwargs):
-        if _network is None:
+        if self._net is None:
             raise OSError("no fleet network attached to the paho stand-in")
-        _network.send("connect")
+        self._net.send("connect")
         self.state = self.CONNECTING
         return MQTT_ERR_SUCCESS
 
     def disconnect(self, *args, **kwargs):
         if self.state != self.IDLE:
-            _network.send("disconnect")
+            self._net.send("disconnect")
             self.state = self.IDLE
         return MQTT_ERR_SUCCESS
 
     def subscribe(self, topic, qos=0, *args, **kwargs):
         if self.state != self.CONNECTED:
             return MQTT_ERR_NO_CONN, None
-        _network.send("subscribe", topic)
+        self._net.send("subscribe", topic)
         return MQTT_ERR_SUCCESS, self._next_mid()
 
     def unsubscribe(self, topic, *args, **kwargs):
         if self.state != self.CONNECTED:
             return MQTT_ERR_NO_CONN, None
-        _network.send("unsubscribe", topic)
+        self._net.send("unsubscribe", topic)
         return MQTT_ERR_SUCCESS, self._next_mid()
 
     def publish(self, topic, payload=None, qos=0, retain=False, *args, **kwargs):
         if self.state != self.CONNECTED:
             return MQTTMessageInfo(MQTT_ERR_NO_CONN, None)
-        _network.send("publish", topic, _payload_text(payload))
+        self._net.send("publish", topic, _payload_text(payload))
         return MQTTMessageInfo(MQTT_ERR_SUCCESS, self._next_mid())
 
     def loop(self, timeout=1.0, *args, **kwargs):
         """Hand over what reached the robot by now, running the callbacks."""
         if self.state == self.IDLE:
             return MQTT_ERR_NO_CONN
-        for delivery in _network.due():
+        for delivery in self._net.due():
             kind = delivery[0]
             if kind == "connack" and self.state == self.CONNECTING:
                 self.state = self.CONNECTED

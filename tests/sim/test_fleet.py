@@ -3,8 +3,9 @@ on an EV3 too) on the real python-ev3dev2, in lockstep through the virtual broke
 
 The follower moves when the coordinator says so and answers; the same seed gives
 the same merged trace; a link's latency shows exactly in every receive time; loss
-drops messages, the same ones for the same seed. An Arduino robot in a fleet is
-refused at its target pair, since its lockstep does not exist yet.
+drops messages, the same ones for the same seed. The example as shipped adds a
+Shield-Bot follower: its firmware in simavr behind the real `colc bridge` logic.
+A robot whose simulator has no lockstep is refused at its target pair.
 """
 
 from __future__ import annotations
@@ -13,10 +14,13 @@ import pytest
 from colc_testing import ROOT, run_colc
 from sim_testing import SCENARIOS, SIM_FIXTURES
 
+from commonlang.diagnostics import CompileError
 from commonlang.sim.fleet import simulate_fleet
 
 FLEET = SIM_FIXTURES / "FleetMessages.commonlang"
+MESSAGES = ROOT / "examples" / "Messages.commonlang"
 COORDINATOR, FOLLOWER = "Coordinator/EV3_1", "Follower/EV3_1"
+SHIELDBOT = "Follower/ShieldBot1"
 PRESS = """
 description = "the coordinator's touch sensor pressed once, at 1 s"
 duration = "{duration}"
@@ -134,23 +138,54 @@ def test_cli_fleet_prints_one_merged_trace(tmp_path):
     assert times == sorted(times)
 
 
-def test_an_arduino_robot_is_not_yet_in_a_fleet():
-    done = run_colc("sim", ROOT / "examples" / "Messages.commonlang", "--fleet")
-    assert done.returncode == 1 and "Traceback" not in done.stderr
-    assert "examples/Messages.commonlang:31:26: error: (ArduinoShieldBot, ShieldBot1) of " \
-           "script 'Follower' is not yet simulated in a fleet" in done.stderr
-    assert "^~~~" in done.stderr
+@pytest.fixture(scope="module")
+def mixed():
+    """examples/Messages.commonlang as shipped: the Shield-Bot follower's firmware in
+    simavr behind the real bridge logic, with the two EV3 robots."""
+    return simulate_fleet(MESSAGES, SCENARIOS / "fleet.toml")
 
 
-def test_the_example_fleet_without_its_arduino_robot():
-    done = run_colc("sim", ROOT / "examples" / "Messages.commonlang", "--fleet",
-                    "--target", "EV3_1", "--scenario", SCENARIOS / "fleet.toml")
-    assert done.returncode == 0, done.stderr
-    assert f"colc sim: {FOLLOWER} (LegoMindstormsEV3): " in done.stdout
-    go = [line for line in done.stdout.splitlines()
-          if f'{FOLLOWER} receive fleet/follower "go"' in line]
-    rounds = [line for line in done.stdout.splitlines() if "follower done, round" in line]
-    assert go and len(rounds) >= 4
+def test_a_shieldbot_behind_its_bridge_plays_along(mixed):
+    assert mixed.names == [COORDINATOR, SHIELDBOT, FOLLOWER]
+    receives = events(mixed, SHIELDBOT, "receive")
+    go = first(receives, lambda e: e.detail.startswith('"go"'))
+    # both followers get the same message at the same time: 5 ms + 5 ms after it left
+    go_sent = first(events(mixed, COORDINATOR, "send"), bool)
+    assert go.t_ms == pytest.approx(go_sent.t_ms + 10.0)
+    assert first(events(mixed, FOLLOWER, "receive"), bool).t_ms == go.t_ms
+    # the firmware takes it at its next poll and drives: servo pulses after it
+    drive = first(mixed.runs[1].calls, lambda c: c.name == "MoveForward")
+    assert go.t_ms < drive.t_ms < go.t_ms + 60
+    servos = [e for e in events(mixed, SHIELDBOT, "servo") if e.t_ms > go.t_ms]
+    assert servos and servos[0].t_ms > drive.t_ms
+    # its "done" goes through the bridge: the `pub` line, then the broker
+    pub = first(events(mixed, SHIELDBOT, "mqtt"), lambda e: e.name == "pub")
+    done = first(events(mixed, SHIELDBOT, "send"), bool)
+    assert (done.name, done.detail) == ("fleet/coordinator", '"done"')
+    assert pub.t_ms < done.t_ms < pub.t_ms + 10        # when its line was complete
+    heard = first(events(mixed, COORDINATOR, "receive"), lambda e: SHIELDBOT in e.detail)
+    assert heard.t_ms == pytest.approx(done.t_ms + 10.0)
+    said = [e.detail for e in events(mixed, SHIELDBOT, "net") if e.name == "bridge"]
+    assert any("connected to colc-sim-broker:1883" in text for text in said)
+
+
+def test_a_mixed_fleet_is_deterministic(mixed):
+    again = simulate_fleet(MESSAGES, SCENARIOS / "fleet.toml")
+    assert again.lines() == mixed.lines()
+
+
+def test_a_simulator_without_a_lockstep_is_refused(monkeypatch):
+    from commonlang.sim.arduino import SimavrSimulator
+    from commonlang.sim.fleet import plan_fleet
+    from commonlang.sim.simulator_api import Simulator
+
+    monkeypatch.setattr(SimavrSimulator, "fleet_member", Simulator.fleet_member)
+    with pytest.raises(CompileError) as caught:
+        plan_fleet(MESSAGES)
+    [problem] = caught.value.diagnostics
+    assert (problem.line, problem.col) == (31, 26)
+    assert problem.message.startswith("(ArduinoShieldBot, ShieldBot1) of script 'Follower' "
+                                      "is not yet simulated in a fleet")
 
 
 def test_a_network_section_for_no_robot_is_an_error(tmp_path):
