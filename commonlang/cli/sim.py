@@ -147,7 +147,7 @@ def _run_fleet(args, console, duration_ms):
                      f"metamethod calls, {sent} sent, {received} received, "
                      f"ended by {sim_run.end.name}")
     if not args.quiet:
-        shown = _SHOWN + _FLEET_SHOWN + (("net",) if args.show_protocol else ())
+        shown = _SHOWN + _FLEET_SHOWN + (("net", "mqtt") if args.show_protocol else ())
         for line in fleet.lines(shown):
             console.info("  " + line)
     if args.trace:

@@ -99,7 +99,10 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
     scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
     if duration_ms is None:
         duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
-    names = {name for o in result.outputs
+    # a section may name a robot that --target leaves out
+    every_pair = compile_file(script, CompileOptions(config_paths=config_paths)).outputs \
+        if only else result.outputs
+    names = {name for o in every_pair
              for name in (o.kind, o.config, o.script, robot_name(o))}
     robots, problems = [], []
     for output in result.outputs:

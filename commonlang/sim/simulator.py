@@ -105,7 +105,8 @@ def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(
         duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
     every_pair = compile_file(script, CompileOptions(config_paths=config_paths)).outputs \
         if only else result.outputs
-    robot_names = {name for o in every_pair for name in (o.kind, o.config)}
+    robot_names = {name for o in every_pair
+                   for name in (o.kind, o.config, o.script, f"{o.script}/{o.config}")}
     targets, problems = [], []
     for output in result.outputs:
         simulator, why = _simulator(output)
@@ -116,7 +117,7 @@ def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(
             continue
         try:
             robot = load_robot(output.program, simulator)
-            inputs = bind_inputs(scenario, robot, robot_names)
+            inputs = bind_inputs(scenario, robot, robot_names, script=output.script)
         except CompileError as exc:
             problems.extend(d for d in exc.diagnostics if d not in problems)
             continue

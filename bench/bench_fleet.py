@@ -1,0 +1,107 @@
+"""Benchmark of `colc sim --fleet`: simulated seconds per wall-clock second for fleets
+of 1, 2, 3 and 4 robots, beside the same robots simulated one at a time.
+
+    python bench/bench_fleet.py [--seconds 20]
+
+The fleets are examples/Messages.commonlang grown a robot at a time: the EV3
+coordinator; then an EV3 follower; then the Shield-Bot follower (simavr behind the
+bridge logic); then a second EV3 follower. The coordinator's touch sensor is
+pressed at 2.5 s, so every run carries messages and driving. *fleet* is the whole
+run_fleet (every process started, the lockstep, the traces read); *one at a time*
+is the same robots through plain `colc sim` (no broker), one after the other, the
+reference: the lockstep's cost is the difference. The issue's goal is at least 1x
+real time for four robots; the exit status is 1 if the four-robot fleet misses it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+
+from commonlang.sim.fleet import plan_fleet, run_fleet  # noqa: E402
+from commonlang.sim.simulator import plan, run  # noqa: E402
+
+MESSAGES = ROOT / "examples" / "Messages.commonlang"
+SCENARIO = """
+duration = "{seconds}s"
+[inputs.Coordinator]
+touch = [[0, false], ["2.5s", true], ["2.7s", false]]
+"""
+SECOND_FOLLOWER = """
+script Helper targets (LegoMindstormsEV3, EV3_1) {
+    void setup() {
+        StartConnection();
+        Subscribe("fleet/follower");
+    }
+
+    void loop() {
+        StartConnection();
+        if (ReceivedMessage("go")) {
+            MoveForward(300);
+            Publish("fleet/coordinator", "done");
+        }
+        if (ReceivedMessage("TurnRight")) {
+            TurnRight(45);
+        }
+        Delay(20);
+    }
+}
+"""
+FLEETS = {1: ("Coordinator",), 2: ("Coordinator", "Follower/EV3_1"),
+          3: ("Coordinator", "Follower"), 4: ("Coordinator", "Follower", "Helper")}
+
+
+def fleet_file(folder: Path) -> Path:
+    text = MESSAGES.read_text(encoding="utf-8")
+    at = text.index("metamethodscollection")
+    path = folder / "Fleet4.commonlang"
+    path.write_text(text[:at] + SECOND_FOLLOWER + "\n" + text[at:], encoding="utf-8")
+    return path
+
+
+def measure(script, scenario, names):
+    """(simulated s, fleet wall s, one-at-a-time wall s) for the robots `names` select."""
+    ready = [plan_fleet(script, scenario, name) for name in names]
+    robots = [robot for p in ready for robot in p.robots]
+    fleet_plan = ready[0]
+    fleet_plan.robots = robots
+    start = time.perf_counter()
+    fleet = run_fleet(fleet_plan)
+    fleet_wall = time.perf_counter() - start
+    start = time.perf_counter()
+    for name in names:
+        run(plan(script, scenario, name))
+    single_wall = time.perf_counter() - start
+    return fleet_plan.duration_ms / 1000.0, fleet_wall, single_wall, len(fleet.runs)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=20.0)
+    args = parser.parse_args()
+    status = 0
+    with tempfile.TemporaryDirectory() as folder:
+        script = fleet_file(Path(folder))
+        scenario = Path(folder) / "bench.toml"
+        scenario.write_text(SCENARIO.format(seconds=args.seconds), encoding="utf-8")
+        print(f"{'robots':>6}  {'simulated':>9}  {'fleet':>16}  {'one at a time':>16}")
+        for size, names in FLEETS.items():
+            simulated, fleet_wall, single_wall, count = measure(script, scenario, names)
+            assert count == size, (count, size)
+            print(f"{size:>6}  {simulated:>8.0f}s  {fleet_wall:>6.2f}s {simulated / fleet_wall:>6.1f}x"
+                  f"   {single_wall:>6.2f}s {simulated / single_wall:>6.1f}x")
+            if size == 4 and simulated / fleet_wall < 1.0:
+                status = 1
+                print("the four-robot fleet is slower than real time (goal: at least 1x)")
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
