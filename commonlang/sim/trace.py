@@ -19,7 +19,9 @@ call to a metamethod the robot lacks: LANGUAGE.md §5), `out` (a line the progra
 printed), `mqtt` (a protocol line between a Shield-Bot and `colc bridge`), `pin` (an Arduino pin the firmware changed), `servo` (a new servo pulse
 width), `motor` (an EV3 motor attribute written, or its speed changed), `end` (why
 the run stopped: time, exit, done, fault ...; always the last event), `fault` (a
-division by zero, when it ran: the robot then stops, reports it and halts).
+division by zero, when it ran: the robot then stops, reports it and halts); in a
+fleet (sim/fleet.py) also `send`, `receive` and `lost` (MQTT messages) and `net`
+(the robot's connection to the virtual broker).
 
 In the text form, strings (a call's string arguments, a printed line) are written
 as CommonLang string literals, escapes and all, so every line reads back as the
