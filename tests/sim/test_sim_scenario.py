@@ -140,3 +140,35 @@ def test_sections_nest_one_level(tmp_path):
 def test_unreadable_scenario(tmp_path):
     assert errors(tmp_path / "missing.toml")[0][1] == \
         "cannot read scenario: No such file or directory"
+
+
+def test_network_links(tmp_path):
+    path = scenario_file(tmp_path, """
+        [network]
+        latency = "8ms"
+        loss = 0.25
+        [network."Follower/EV3_1"]
+        jitter = 3
+        """)
+    scenario = load_scenario(path)
+    assert scenario.network == {"": {"latency_ms": 8.0, "loss": 0.25},
+                                "Follower/EV3_1": {"jitter_ms": 3.0}}
+    assert scenario.network_lines == {"": 2, "Follower/EV3_1": 5}
+
+
+def test_network_mistakes_at_their_lines(tmp_path):
+    path = scenario_file(tmp_path, """
+        [network]
+        latency = "fast"
+        loss = 1.5
+        delay = 3
+        [network.Follower]
+        loss = true
+        """)
+    assert errors(path) == [
+        (3, "[network] latency: 'fast' is not a time (write e.g. 450, \"450ms\" or \"1.5s\")"),
+        (4, "[network] loss must be a number from 0 to 1 (the chance that a message is "
+            "lost on one hop)"),
+        (5, "unknown key 'delay' in [network] (known: latency, jitter, loss)"),
+        (7, "[network.Follower] loss must be a number from 0 to 1 (the chance that a "
+            "message is lost on one hop)")]
