@@ -191,6 +191,11 @@ def test_textx_entry_points(tmp_path):
     assert generated.returncode == 0, generated.stderr
     assert (tmp_path / "LegoMindstormsEV3/MyScriptEV3_1.py").is_file()
     assert not (tmp_path / "ArduinoShieldBot").exists()
+    every = subprocess.run([textx, "generate", str(MYSCRIPT), "--target", "colc",
+                            "-o", str(tmp_path / "all")], capture_output=True, text=True)
+    assert every.returncode == 0, every.stderr
+    assert {p.name for p in (tmp_path / "all").rglob("MyScript*.*")} == \
+        {"MyScriptEV3_1.py", "MyScriptShieldBot1.ino"}
 
 
 def test_every_example_builds(tmp_path):
