@@ -57,6 +57,14 @@ def motor_speeds(speed_changes, wheel, wheel_diameter_mm: float):
     return [(t, counts * mm_per_count * wheel.forward) for t, counts in speed_changes]
 
 
+def pwm_speeds(duty_changes, wheel, full_speed_rpm: float, wheel_diameter_mm: float):
+    """[(t_ms, mm_per_s)] of one PWM wheel from its effective duty cycles
+    [(t_ms, -1..1)] (robot_model.py: enable times forward minus backward)."""
+    full_mm_s = full_speed_rpm / 60.0 * math.pi * wheel_diameter_mm
+    # + 0.0: a stopped wheel reads 0.0, never -0.0
+    return [(t, round(duty * full_mm_s * wheel.forward, 1) + 0.0) for t, duty in duty_changes]
+
+
 def integrate_path(left, right, track_width_mm: float, end_ms: float, start=(0.0, 0.0, 90.0),
                    step_ms: float = 20.0):
     """The path [Pose] for wheel speed changes `left`/`right` [(t_ms, mm_per_s)].

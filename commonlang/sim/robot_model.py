@@ -1,12 +1,12 @@
 """What the simulator knows of one robot, read from the <simulation> sections of its
 robot kind and robot configuration files.
 
-The kind says which inputs a scenario can drive (a digital pin of an Arduino, a
-mode of an EV3 sensor port), under which names (its own, e.g. left_whisker, and
+The kind says which inputs a scenario can drive (a digital pin, a mode of an EV3
+sensor port, an echo distance sensor on two pins), under which names (its own, e.g. left_whisker, and
 shared ones, e.g. bumper), and which actuators turn the wheels; pins and ports are
 written as the configuration's constants, exactly as the native code uses them. The
 configuration gives the geometry (wheel diameter, track width) and, for servo
-wheels, the full speed. `bind_inputs` then turns a scenario into the timelines of
+and PWM wheels, the full speed. `bind_inputs` then turns a scenario into the timelines of
 this robot's own inputs.
 """
 
@@ -50,11 +50,17 @@ class SimInput:
     driver: str | None = None
     mode: str | None = None
     decimals: int = 0
+    # an echo distance sensor (HC-SR04 and kin): the trigger and echo pins
+    trigger: int | None = None
+    echo: int | None = None
 
     def binding(self) -> str:
-        """Where the input goes, for trace lines: 'pin 7 LOW=true', 'in1 TOUCH'."""
+        """Where the input goes, for trace lines: 'pin 7 LOW=true', 'in1 TOUCH',
+        'echo pin 18 (trigger 17)'."""
         if self.pin is not None:
             return f"pin {self.pin} {'LOW' if self.active_low else 'HIGH'}=true"
+        if self.echo is not None:
+            return f"echo pin {self.echo} (trigger {self.trigger})"
         return f"{self.port} {self.mode}"
 
 
@@ -71,6 +77,15 @@ class Wheel:
     driver: str = "lego-ev3-l-motor"
     max_speed: int = 1050
     count_per_rot: int = 360
+    # PWM wheels (a DC motor behind a motor driver): None where a pin is left out
+    enable_pin: int | None = None
+    forward_pin: int | None = None
+    backward_pin: int | None = None
+
+    @property
+    def pwm(self) -> bool:
+        return any(p is not None for p in (self.enable_pin, self.forward_pin,
+                                            self.backward_pin))
 
 
 @dataclass
@@ -86,6 +101,7 @@ class SimRobot:
     wheel_diameter_mm: float = 0.0
     track_width_mm: float = 0.0
     servo_full_rpm: float | None = None
+    pwm_full_rpm: float | None = None
 
     def input_names(self):
         """Every name a scenario may use for this robot: own names, then shared ones."""
@@ -163,6 +179,10 @@ def load_robot(program, simulator) -> SimRobot:
                                           kind.file),
                 full_us=constants.integer(element.get("full-us"), element, "full-us",
                                           kind.file))
+        elif element.tag == "echo-distance-input":
+            robot.inputs.append(_echo_distance_input(element, constants, kind.file))
+        elif element.tag == "pwm-wheel":
+            robot.wheels[element.get("side")] = _pwm_wheel(element, constants, kind.file)
         elif element.tag == "motor-wheel":
             robot.wheels[element.get("side")] = Wheel(
                 element.get("side"), int(element.get("forward", "1")),
@@ -180,6 +200,13 @@ def load_robot(program, simulator) -> SimRobot:
     if any(w.pin is not None for w in robot.wheels.values()) and robot.servo_full_rpm is None:
         raise _error(f"robot configuration '{config.name}' drives servo wheels but its "
                      f"<simulation> has no <servo-response full-speed-rpm=\"...\"/>",
+                     config.file, config_sim.sourceline)
+    response = config_sim.find("pwm-response")
+    if response is not None:
+        robot.pwm_full_rpm = float(response.get("full-speed-rpm"))
+    if any(w.pwm for w in robot.wheels.values()) and robot.pwm_full_rpm is None:
+        raise _error(f"robot configuration '{config.name}' drives PWM wheels but its "
+                     f"<simulation> has no <pwm-response full-speed-rpm=\"...\"/>",
                      config.file, config_sim.sourceline)
     return robot
 
@@ -250,6 +277,29 @@ def _sensor_input(element, constants, file):
         port=constants.port(element.get("port"), element, "port", file),
         driver=element.get("driver"), mode=element.get("mode"),
         decimals=int(element.get("decimals", "0")))
+
+
+def _echo_distance_input(element, constants, file):
+    return SimInput(
+        name=element.get("name"), type="number",
+        default=_typed(element.get("default"), "number", element, file),
+        shared=_shared(element, "number", file), line=element.sourceline,
+        trigger=constants.integer(element.get("trigger"), element, "trigger", file),
+        echo=constants.integer(element.get("echo"), element, "echo", file))
+
+
+def _pwm_wheel(element, constants, file):
+    pins = {}
+    for attribute in ("enable", "forward-pin", "backward-pin"):
+        text = element.get(attribute)
+        pins[attribute] = None if text is None else \
+            constants.integer(text, element, attribute, file)
+    if all(pin is None for pin in pins.values()):
+        raise _error(f"<pwm-wheel side=\"{element.get('side')}\"> names no pin: give its "
+                     f"enable, forward-pin and/or backward-pin", file, element.sourceline)
+    return Wheel(element.get("side"), int(element.get("forward", "1")),
+                 enable_pin=pins["enable"], forward_pin=pins["forward-pin"],
+                 backward_pin=pins["backward-pin"])
 
 
 def _check_ports(robot):

@@ -235,3 +235,74 @@ def test_the_schema_checks_the_section(tmp_path):
     file, line, message = robot_error(tmp_path, simulation)
     assert (file, line) == ("TinyKind.xml", 8)
     assert message.startswith("robot file does not match the schema")
+
+
+class BoardSimulator:
+    """A simulator of any board that reads the generic pin elements."""
+
+    name = "board-pins"
+    elements = frozenset({"pin-input", "echo-distance-input", "pwm-wheel"})
+
+
+def pin_robot(tmp_path, kind_simulation, config_simulation):
+    tiny_robot_files = tmp_path / "Tiny.commonlang"
+    (tmp_path / "TinyKind.xml").write_text(KIND.format(simulation=kind_simulation))
+    (tmp_path / "TinyBot.xml").write_text(CONFIG.format(simulation=config_simulation))
+    tiny_robot_files.write_text(SCRIPT)
+    (output,) = compile_file(tiny_robot_files, CompileOptions(trace=True)).outputs
+    return load_robot(output.program, BoardSimulator())
+
+
+PWM_RESPONSE = ('  <simulation><geometry wheel-diameter-mm="65" track-width-mm="120"/>'
+                '<pwm-response full-speed-rpm="120"/></simulation>\n')
+
+
+def test_pwm_wheels_and_an_echo_distance_sensor(tmp_path):
+    simulation = ('  <simulation>\n'
+                  '    <echo-distance-input name="distance_cm" trigger="17" echo="TOUCH_PIN" '
+                  'default="255">\n      <shared name="obstacle" when-true="10" '
+                  'when-false="255"/>\n    </echo-distance-input>\n'
+                  '    <pwm-wheel side="left" enable="12" forward-pin="22" backward-pin="24"/>\n'
+                  '    <pwm-wheel side="right" enable="13" backward-pin="25" forward="-1"/>\n'
+                  '  </simulation>\n')
+    robot = pin_robot(tmp_path, simulation, PWM_RESPONSE)
+    (distance,) = robot.inputs
+    assert (distance.trigger, distance.echo, distance.default, distance.type) == \
+        (17, 4, 255.0, "number")
+    assert distance.binding() == "echo pin 4 (trigger 17)"
+    assert distance.shared[0].when_true == 10.0
+    left, right = robot.wheels["left"], robot.wheels["right"]
+    assert (left.enable_pin, left.forward_pin, left.backward_pin, left.forward) == \
+        (12, 22, 24, 1)
+    assert (right.enable_pin, right.forward_pin, right.backward_pin, right.forward) == \
+        (13, None, 25, -1)
+    assert left.pwm and robot.pwm_full_rpm == 120.0
+
+
+def test_pwm_wheels_need_their_full_speed(tmp_path):
+    simulation = '  <simulation>\n    <pwm-wheel side="left" enable="12"/>\n  </simulation>\n'
+    with pytest.raises(CompileError) as caught:
+        pin_robot(tmp_path, simulation, GEOMETRY)
+    assert caught.value.diagnostics[0].message == (
+        "robot configuration 'TinyBot' drives PWM wheels but its <simulation> has no "
+        "<pwm-response full-speed-rpm=\"...\"/>")
+
+
+def test_a_pwm_wheel_without_pins(tmp_path):
+    simulation = '  <simulation>\n    <pwm-wheel side="left"/>\n  </simulation>\n'
+    with pytest.raises(CompileError) as caught:
+        pin_robot(tmp_path, simulation, PWM_RESPONSE)
+    diag = caught.value.diagnostics[0]
+    assert (diag.line, diag.message) == (8, '<pwm-wheel side="left"> names no pin: give its '
+                                            "enable, forward-pin and/or backward-pin")
+
+
+def test_pwm_wheel_speeds_from_duty_cycles(tmp_path):
+    from commonlang.sim.drive_model import pwm_speeds
+
+    simulation = '  <simulation>\n    <pwm-wheel side="left" enable="12" forward="-1"/>\n' \
+                 '  </simulation>\n'
+    wheel = pin_robot(tmp_path, simulation, PWM_RESPONSE).wheels["left"]
+    # 120 rpm on 65 mm wheels: 408.4 mm/s at full duty; forward="-1" mirrors it
+    assert pwm_speeds([(0.0, 0.5), (100.0, -1.0), (200.0, 0.0)], wheel, 120.0, 65.0) == \
+        [(0.0, -204.2), (100.0, 408.4), (200.0, 0.0)]
