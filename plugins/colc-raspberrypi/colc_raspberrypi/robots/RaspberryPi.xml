@@ -1,0 +1,567 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  A Raspberry Pi robot (any current Pi, Pi 5 included) programmed in Python 3 with
+  gpiozero, as Raspberry Pi OS ships it (python3-gpiozero, python3-paho-mqtt): two
+  DC motors behind an H-bridge motor driver (an L298N or kin: a PWM enable pin and
+  two direction pins per motor), an HC-SR04 ultrasonic distance sensor and, when
+  wired, a bumper switch; MQTT over paho.
+
+  Pins are BCM numbers (GPIO17 is 17), as gpiozero takes them. Devices are opened on
+  first use, so a program needs only what it drives. Every configuration of this
+  kind assigns the pins and calibration constants named below.
+-->
+<robot-kind name="RaspberryPi" target="python_pi">
+  <doc>Raspberry Pi robot (Python 3, gpiozero) with two PWM-driven DC motors, an HC-SR04 ultrasonic sensor and an optional bumper</doc>
+  <import>sys</import>
+  <import names="deque">collections</import>
+  <import names="monotonic, sleep">time</import>
+  <import names="uniform">random</import>
+  <import names="perf_counter">time</import>
+  <import names="Button, DigitalOutputDevice, InputDevice, PWMOutputDevice">gpiozero</import>
+  <import as="mqtt">paho.mqtt.client</import>
+
+  <parameter name="MQTT_HOST" required="true"><doc>MQTT broker host name or address</doc></parameter>
+  <parameter name="MQTT_PORT" type="int" default="1883"><doc>MQTT broker port</doc></parameter>
+  <parameter name="MQTT_CLIENT_ID"><doc>MQTT client id (empty: the broker picks one)</doc></parameter>
+  <parameter name="MQTT_USERNAME"><doc>MQTT user name (empty: anonymous)</doc></parameter>
+  <parameter name="MQTT_PASSWORD"><doc>MQTT password</doc></parameter>
+
+  <globals><![CDATA[
+    # Devices, opened on first use; sensor values as of the last ReadSensors().
+    _wheels = None
+    _ranger = None
+    _bumper = None
+    touched = False
+    distance_cm = ULTRASONIC_MAX_CM
+  ]]></globals>
+
+  <!-- the ranger pings from the start and waits a moment for its first echo, so
+       the first ReadSensors() has one when something is near (an echo takes
+       0.45 ms + 58 us a cm: FIRST_ECHO_WAIT_MS 3 hears up to 43 cm); farther
+       objects are heard about 15 ms later, until then it reads nothing -->
+  <setup><![CDATA[
+    ranger().settle(FIRST_ECHO_WAIT_MS)
+  ]]></setup>
+
+  <main><![CDATA[
+    def main():
+        setup()
+        try:
+            while True:
+                loop()
+        except KeyboardInterrupt:
+            pass
+        finally:
+            # never leave the motors running when the program ends
+            if _wheels is not None:
+                _wheels.stop()
+
+
+    if __name__ == "__main__":
+        main()
+  ]]></main>
+
+  <!-- a fault (LANGUAGE.md §4): stop the wheels before colc reports it on stderr -->
+  <fault><![CDATA[
+    if _wheels is not None:
+        _wheels.stop()
+  ]]></fault>
+
+  <helper name="wheels"><![CDATA[
+    class HBridgeMotor(object):
+        """One DC motor on a channel of an H-bridge driver: the duty cycle on the
+        enable pin sets its speed, the two direction pins which way it turns (both
+        low: it runs free; both high with enable on: it brakes)."""
+
+        def __init__(self, enable, forward, backward):
+            self.enable = PWMOutputDevice(enable, frequency=PWM_FREQUENCY_HZ)
+            self.forward = DigitalOutputDevice(forward)
+            self.backward = DigitalOutputDevice(backward)
+
+        def run(self, percent):
+            # direction first, then the duty cycle: the motor never starts the wrong way
+            share = max(-100, min(100, percent)) / 100.0
+            self.forward.value = share > 0
+            self.backward.value = share < 0
+            self.enable.value = abs(share)
+
+        def stop(self):
+            self.enable.value = 0
+            self.forward.off()
+            self.backward.off()
+
+        def brake(self):
+            self.forward.on()
+            self.backward.on()
+            self.enable.value = 1
+
+
+    class Wheels(object):
+        def __init__(self):
+            self.left = HBridgeMotor(LEFT_MOTOR_ENABLE_PIN, LEFT_MOTOR_FORWARD_PIN,
+                                     LEFT_MOTOR_BACKWARD_PIN)
+            self.right = HBridgeMotor(RIGHT_MOTOR_ENABLE_PIN, RIGHT_MOTOR_FORWARD_PIN,
+                                      RIGHT_MOTOR_BACKWARD_PIN)
+
+        def run(self, left_percent, right_percent):
+            self.left.run(left_percent)
+            self.right.run(right_percent)
+
+        def stop(self):
+            self.left.stop()
+            self.right.stop()
+
+        def brake(self):
+            self.left.brake()
+            self.right.brake()
+
+
+    def wheels():
+        global _wheels
+        if _wheels is None:
+            _wheels = Wheels()
+        return _wheels
+  ]]></helper>
+
+  <helper name="ranger"><![CDATA[
+    class EchoRanger(object):
+        """The HC-SR04: a 10 us pulse on the trigger pin sends a ping, and the echo
+        pin stays high as long as the sound took there and back. It pings all the
+        time, the next ping as soon as an echo ends, and the echo pin's edge
+        callbacks (gpiozero runs them on its own thread, with the edges' own
+        timestamps) keep the last distance heard: a read never waits for an echo,
+        so ReadSensors() takes no time of its own, as on the other robots, and its
+        value is at most one round trip (15 ms at ULTRASONIC_MAX_CM) old."""
+
+        def __init__(self):
+            self.trigger = DigitalOutputDevice(ULTRASONIC_TRIGGER_PIN)
+            self.echo = InputDevice(ULTRASONIC_ECHO_PIN)
+            self.rose = None
+            self.centimetres = None
+            self.sent = 0.0
+            self.silent = False
+            self.echo.pin.edges = "both"
+            self.echo.pin.when_changed = self.changed
+            self.ping()
+
+        def settle(self, ms):
+            """Wait up to ms for the first echo to end."""
+            end = monotonic() + ms / 1000.0
+            while self.centimetres is None and monotonic() < end:
+                sleep(0.0002)
+
+        def ping(self):
+            self.rose = None
+            self.sent = monotonic()
+            self.trigger.on()
+            sleep(0.00001)
+            self.trigger.off()
+
+        def changed(self, ticks, high):
+            if high:
+                self.rose = ticks
+                return
+            if self.rose is None:
+                return                      # an echo whose start was missed
+            seconds = self.echo.pin_factory.ticks_diff(ticks, self.rose)
+            self.centimetres = min(seconds * SPEED_OF_SOUND_CM_S / 2.0, ULTRASONIC_MAX_CM)
+            self.silent = False
+            self.ping()
+
+        def distance(self):
+            # no echo for far longer than the sensor's longest (38 ms): ping again
+            if monotonic() - self.sent > ECHO_TIMEOUT_MS / 1000.0:
+                if not self.silent:
+                    self.silent = True
+                    sys.stderr.write("colc: no echo from the ultrasonic sensor (trigger "
+                                     "GPIO%d, echo GPIO%d): check its wiring and its 5 V "
+                                     "supply\n" % (ULTRASONIC_TRIGGER_PIN, ULTRASONIC_ECHO_PIN))
+                    sys.stderr.flush()
+                self.centimetres = None
+                self.ping()
+            if self.centimetres is None:
+                return ULTRASONIC_MAX_CM
+            return self.centimetres
+
+
+    def ranger():
+        global _ranger
+        if _ranger is None:
+            _ranger = EchoRanger()
+        return _ranger
+  ]]></helper>
+
+  <helper name="bumper"><![CDATA[
+    def bumper_pressed():
+        # BUMPER_PIN -1: this robot has no bumper, nothing ever touches
+        global _bumper
+        if BUMPER_PIN < 0:
+            return False
+        if _bumper is None:
+            _bumper = Button(BUMPER_PIN, pull_up=True)
+        return _bumper.is_pressed
+  ]]></helper>
+
+  <helper name="wait_until"><![CDATA[
+    def wait_until(deadline):
+        """Sleep until monotonic() reaches deadline (at once when it has)."""
+        left = deadline - monotonic()
+        if left > 0:
+            sleep(left)
+  ]]></helper>
+
+  <helper name="drive"><![CDATA[
+    def drive(left_percent, right_percent, ms):
+        # The call lasts ms from its start (LANGUAGE.md section 8): a few pin writes
+        # start and stop the motors, each some microseconds, so the wait is what is
+        # left of ms once they have started.
+        end = monotonic() + ms / 1000.0
+        if ms <= 0:
+            return
+        motors = wheels()
+        motors.run(left_percent, right_percent)
+        wait_until(end)
+        motors.stop()
+  ]]></helper>
+
+  <helper name="turn_time"><![CDATA[
+    def turn_time(degrees):
+        return degrees * TURN_MS_PER_DEGREE
+  ]]></helper>
+
+  <helper name="mqtt_link"><![CDATA[
+    class MqttLink(object):
+        """The robot's connection to its MQTT broker: one attempt at a time.
+
+        service() drives a small state machine. WAITING until retry_at; then one
+        connect() (TCP, and the CONNECT packet) and CONNECTING until the broker's
+        CONNACK arrives, or MQTT_CONNECT_TIMEOUT_S passes; then CONNECTED, which
+        subscribes again to every topic (the session is clean) and sends what was
+        kept. A refusal, a timeout or a lost connection means WAITING again, for
+        1 s doubling up to MQTT_MAX_BACKOFF_S, each wait up to 10 % longer at
+        random so that robots that lost the same broker do not come back all at
+        once; the waits start again from 1 s when a connection has lasted
+        STEADY_S (a broker that drops the robot at once is not hammered). Every
+        change of state is one line on stderr. Its times come from the system's
+        monotonic clock through perf_counter(), not from the program's
+        monotonic(): on the Pi they are the same, but where the program's
+        clock is simulated (colc's tests) the broker still answers in real time.
+
+        Works with paho-mqtt 1.x and 2.x (Raspberry Pi OS bookworm ships 1.6).
+        Messages on subscribed topics wait in a queue of MQTT_QUEUE_LIMIT; when it
+        is full the oldest is dropped. Payloads over MQTT_PAYLOAD_LIMIT bytes and
+        messages on topics the robot did not subscribe to are ignored. What the
+        robot publishes while not connected waits too (up to MQTT_QUEUE_LIMIT, the
+        oldest dropped first) and is sent once the connection is up. A topic the
+        broker would refuse (and drop the robot for) is ignored with one note:
+        an invalid filter in Subscribe, a wildcard in Publish, an empty or
+        over-long topic, a control character.
+        """
+
+        WAITING, CONNECTING, CONNECTED = "waiting", "connecting", "connected"
+        STEADY_S = 10.0
+        # CONNACK return codes of MQTT 3.1.1 (paho 1.x passes the number)
+        REFUSALS = {1: "unacceptable protocol version", 2: "client id rejected",
+                    3: "server unavailable", 4: "bad user name or password",
+                    5: "not authorised"}
+
+        def __init__(self):
+            self.client = None
+            self.state = self.WAITING
+            self.topics = []
+            self.queue = deque(maxlen=MQTT_QUEUE_LIMIT)
+            self.outbox = deque(maxlen=MQTT_QUEUE_LIMIT)
+            self.retry_at = 0.0
+            self.deadline = 0.0
+            self.failures = 0
+            self.connected_at = 0.0
+            self.said = set()
+
+        @property
+        def connected(self):
+            return self.state == self.CONNECTED
+
+        def say(self, text):
+            sys.stderr.write("colc: MQTT: %s\n" % text)
+            sys.stderr.flush()
+
+        def note(self, text):
+            # a problem is said once, so that a loop does not flood stderr
+            if text not in self.said:
+                self.said.add(text)
+                self.say(text)
+
+        def broker(self):
+            return "%s:%d" % (MQTT_HOST, MQTT_PORT)
+
+        def make_client(self):
+            try:
+                client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2, client_id=MQTT_CLIENT_ID)
+            except AttributeError:
+                client = mqtt.Client(client_id=MQTT_CLIENT_ID)
+            if MQTT_USERNAME:
+                client.username_pw_set(MQTT_USERNAME, MQTT_PASSWORD or None)
+            client.on_connect = self.on_connect
+            client.on_disconnect = self.on_disconnect
+            client.on_message = self.on_message
+            return client
+
+        def service(self):
+            """One step of the connection, then the network traffic; never blocks
+            for long (a TCP connect at most paho's 5 s, when the host is silent)."""
+            if not MQTT_HOST:
+                self.note("no broker configured: set COLC_MQTT_HOST or build with "
+                          "-D MQTT_HOST=...")
+                return
+            if self.client is None:
+                self.client = self.make_client()
+            now = perf_counter()
+            if self.state == self.WAITING and now >= self.retry_at:
+                self.attempt()
+            elif self.state == self.CONNECTING and now >= self.deadline:
+                self.fail("no answer from the broker %s within %d s"
+                          % (self.broker(), MQTT_CONNECT_TIMEOUT_S))
+            elif self.state == self.CONNECTED and now - self.connected_at >= self.STEADY_S:
+                self.failures = 0
+            self.poll()
+
+        def attempt(self):
+            self.state = self.CONNECTING
+            self.deadline = perf_counter() + MQTT_CONNECT_TIMEOUT_S
+            try:
+                self.client.connect(MQTT_HOST, MQTT_PORT, 30)
+            except (OSError, ValueError) as exc:
+                self.fail("cannot reach the broker %s (%s)" % (self.broker(), exc))
+
+        def fail(self, why):
+            """End an attempt or a connection, and wait before the next attempt."""
+            self.state = self.WAITING
+            wait = min(2.0 ** min(self.failures, 16), MQTT_MAX_BACKOFF_S) * uniform(1.0, 1.1)
+            self.failures += 1
+            self.retry_at = perf_counter() + wait
+            self.say("%s; retrying in %.1f s" % (why, wait))
+            try:
+                self.client.disconnect()      # closes the attempt's socket, if any
+            except Exception:
+                pass
+
+        def on_connect(self, client, userdata, flags, reason, *rest):
+            if self.state != self.CONNECTING:
+                return
+            if int(getattr(reason, "value", reason)) != 0:
+                why = self.REFUSALS.get(reason, reason) if isinstance(reason, int) else reason
+                self.fail("the broker %s refused the connection: %s"
+                          % (self.broker(), str(why).lower()))
+                return
+            self.state = self.CONNECTED
+            self.connected_at = perf_counter()
+            for topic in self.topics:
+                client.subscribe(topic)
+            kept = len(self.outbox)
+            while self.outbox:
+                client.publish(*self.outbox.popleft())
+            self.say("connected to %s (subscribed to %d topics, sent %d kept messages)"
+                     % (self.broker(), len(self.topics), kept))
+
+        def on_disconnect(self, client, userdata, *rest):
+            # in WAITING this is the end of an attempt that already failed
+            if self.state == self.CONNECTED:
+                self.fail("lost the broker %s" % self.broker())
+            elif self.state == self.CONNECTING:
+                self.fail("the broker %s closed the connection without answering"
+                          % self.broker())
+
+        def on_message(self, client, userdata, message):
+            if not any(mqtt.topic_matches_sub(t, message.topic) for t in self.topics):
+                return
+            if len(message.payload) > MQTT_PAYLOAD_LIMIT:
+                self.note("ignored a message of %d bytes on %s (limit %d)"
+                          % (len(message.payload), message.topic, MQTT_PAYLOAD_LIMIT))
+                return
+            self.queue.append(message.payload.decode("utf-8", "replace"))
+
+        def poll(self):
+            if self.client is not None:
+                self.client.loop(0)
+
+        @staticmethod
+        def topic_problem(topic, wildcards):
+            """Why the broker would refuse topic (a subscription filter when
+            wildcards is true) and drop the robot for it; None when it is fine.
+            The rules of commonlang/mqtt_topics.py, which colc check applies to
+            constant topics, plus mosquitto's 200 levels."""
+            if not topic:
+                return "it is empty"
+            for ch in topic:
+                code = ord(ch)
+                if 0xD800 <= code <= 0xDFFF:
+                    return "it holds a lone surrogate (\\u%04x), which is not UTF-8" % code
+                if code < 0x20 or 0x7F <= code <= 0x9F:
+                    return "it holds a control character (\\u%04x)" % code
+                if 0xFDD0 <= code <= 0xFDEF or (code & 0xFFFF) in (0xFFFE, 0xFFFF):
+                    return "it holds a Unicode non-character (\\u%04x)" % code
+            if len(topic.encode("utf-8")) > 65535:
+                return "it is longer than MQTT's 65535 bytes"
+            levels = topic.split("/")
+            if len(levels) > 200:
+                return "it has more than 200 levels"
+            for index, level in enumerate(levels):
+                if not wildcards and ("#" in level or "+" in level):
+                    return "it holds a wildcard (wildcards are for subscriptions only)"
+                if "#" in level and (level != "#" or index != len(levels) - 1):
+                    return "'#' must be a whole level, and the last one (as in 'a/#')"
+                if "+" in level and level != "+":
+                    return "'+' must be a whole level (as in 'a/+/b')"
+            return None
+
+        def subscribe(self, topic):
+            if topic in self.topics:
+                return
+            problem = self.topic_problem(topic, True)
+            if problem:
+                self.note("ignored Subscribe(%r): %s" % (topic, problem))
+                return
+            self.topics.append(topic)
+            if self.connected:
+                self.client.subscribe(topic)
+
+        def publish(self, topic, message):
+            problem = self.topic_problem(topic, False)
+            if problem:
+                self.note("ignored Publish(%r, ...): %s" % (topic, problem))
+                return
+            if not self.connected:
+                self.outbox.append((topic, message))
+                return
+            self.client.publish(topic, message)
+            self.poll()
+
+        def take(self, message):
+            self.poll()
+            try:
+                self.queue.remove(message)
+            except ValueError:
+                return False
+            return True
+
+
+    _mqtt_link = None
+
+
+    def mqtt_link():
+        global _mqtt_link
+        if _mqtt_link is None:
+            _mqtt_link = MqttLink()
+        return _mqtt_link
+  ]]></helper>
+
+  <metamethod name="ReadSensors">
+    <doc>Read the bumper and the ultrasonic sensor; Touching(), Seeing() and Distance() report what was read here.</doc>
+    <body><![CDATA[
+      global touched, distance_cm
+      touched = bumper_pressed()
+      distance_cm = ranger().distance()
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="Touching" returns="boolean">
+    <doc>True when the bumper was pressed at the last ReadSensors() (always false without one: BUMPER_PIN -1).</doc>
+    <body>return touched</body>
+  </metamethod>
+
+  <metamethod name="Seeing" returns="boolean">
+    <doc>True when the ultrasonic sensor saw an object closer than SEEING_DISTANCE_CM at the last ReadSensors().</doc>
+    <body>return distance_cm &lt; SEEING_DISTANCE_CM</body>
+  </metamethod>
+
+  <metamethod name="Distance" returns="int">
+    <doc>Distance in centimetres to the nearest object (at most ULTRASONIC_MAX_CM), as of the last ReadSensors().</doc>
+    <body>return int(round(distance_cm))</body>
+  </metamethod>
+
+  <metamethod name="MoveForward">
+    <doc>Drive forward for time milliseconds.</doc>
+    <param name="time" type="int"/>
+    <body>drive(DRIVE_SPEED_PERCENT, DRIVE_SPEED_PERCENT, time)</body>
+  </metamethod>
+
+  <metamethod name="MoveBackward">
+    <doc>Drive backward for time milliseconds.</doc>
+    <param name="time" type="int"/>
+    <body>drive(-DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, time)</body>
+  </metamethod>
+
+  <metamethod name="TurnLeft">
+    <doc>Pivot left (counter-clockwise) on the spot by about degrees degrees.</doc>
+    <param name="degrees" type="int"/>
+    <body>drive(-DRIVE_SPEED_PERCENT, DRIVE_SPEED_PERCENT, turn_time(degrees))</body>
+  </metamethod>
+
+  <metamethod name="TurnRight">
+    <doc>Pivot right (clockwise) on the spot by about degrees degrees.</doc>
+    <param name="degrees" type="int"/>
+    <body>drive(DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, turn_time(degrees))</body>
+  </metamethod>
+
+  <metamethod name="Idle">
+    <doc>Stand still, motors braked, for time milliseconds.</doc>
+    <param name="time" type="int"/>
+    <body><![CDATA[
+      end = monotonic() + time / 1000.0
+      if time > 0:
+          wheels().brake()
+          wait_until(end)
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="Delay">
+    <doc>Wait time milliseconds, leaving the motors as they are.</doc>
+    <param name="time" type="int"/>
+    <body><![CDATA[
+      if time > 0:
+          sleep(time / 1000.0)
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="StartConnection">
+    <doc>Connect to the MQTT broker when not connected (subscribing again to every topic) and handle network traffic; call it on every loop.</doc>
+    <body>mqtt_link().service()</body>
+  </metamethod>
+
+  <metamethod name="Subscribe">
+    <doc>Receive the messages published on topic (MQTT wildcards allowed); subscribing twice is harmless.</doc>
+    <param name="topic" type="string" role="mqtt-filter"/>
+    <body>mqtt_link().subscribe(topic)</body>
+  </metamethod>
+
+  <metamethod name="Publish">
+    <doc>Publish message on topic (kept until the connection is up when it is not).</doc>
+    <param name="topic" type="string" role="mqtt-topic"/>
+    <param name="message" type="string"/>
+    <body>mqtt_link().publish(topic, message)</body>
+  </metamethod>
+
+  <metamethod name="ReceivedMessage" returns="boolean">
+    <doc>True when message has arrived on a subscribed topic; takes exactly one such message from the queue.</doc>
+    <param name="message" type="string"/>
+    <body>return mqtt_link().take(message)</body>
+  </metamethod>
+
+  <metamethod name="Log">
+    <doc>Print a line of text on the Pi's console (stdout).</doc>
+    <param name="text" type="string"/>
+    <body>print(text, flush=True)</body>
+  </metamethod>
+
+  <!-- colc sim (docs/simulator.md): the program runs on gpiozero's mock pins; the
+       bumper is a pin, the ultrasonic sensor echoes its trigger, and the duty cycles
+       and direction pins of the motor driver turn the wheels. -->
+  <simulation>
+    <pin-input name="bumper" pin="BUMPER_PIN" active="low"/>
+    <echo-distance-input name="distance_cm" trigger="ULTRASONIC_TRIGGER_PIN" echo="ULTRASONIC_ECHO_PIN" default="255">
+      <shared name="obstacle" when-true="10" when-false="255"/>
+    </echo-distance-input>
+    <pwm-wheel side="left" enable="LEFT_MOTOR_ENABLE_PIN" forward-pin="LEFT_MOTOR_FORWARD_PIN" backward-pin="LEFT_MOTOR_BACKWARD_PIN"/>
+    <pwm-wheel side="right" enable="RIGHT_MOTOR_ENABLE_PIN" forward-pin="RIGHT_MOTOR_FORWARD_PIN" backward-pin="RIGHT_MOTOR_BACKWARD_PIN"/>
+  </simulation>
+</robot-kind>

@@ -1,0 +1,232 @@
+"""Runs one generated Raspberry Pi program against the real gpiozero, in its own
+process (`python -m colc_raspberrypi.sim_runner < spec.json`), on gpiozero's mock
+pins and a virtual clock.
+
+The spec (JSON on stdin, written by simulator.py) names the program, the simulated
+duration, the scenario's pin inputs (a bumper: a pin and its level over time), the
+echo distance sensors (trigger pin, echo pin, distance over time) and the PWM
+wheels (enable, forward and backward pins). gpiozero's pin factory is a
+MockFactory whose pins (MockPWMPin, so an enable pin takes a duty cycle) report
+every change: a wheel's effective duty (enable x (forward - backward)) drives the
+drive model, a trigger that falls makes its echo pin rise 0.45 ms later (the
+sensor's burst) and fall the sound's round trip after that, and an input pin reads
+its level from the scenario.
+
+The clock is virtual, as for the EV3 (commonlang/sim/ev3_runner.py, whose output
+records, console capture and trace hooks this reuses): `time.sleep`, `monotonic`,
+`perf_counter`, `time` and the mock pins' own clock run on it, so a sleep moves
+simulated time at once; each pin read or write costs PIN_ACCESS_MS (a few
+microseconds, as lgpio on a Pi takes), so a loop that only polls a pin moves on.
+Echo edges are events on the clock, delivered to the program's edge callbacks at
+their time, as gpiozero's own thread would; a callback's own waits move the clock
+without delivering further events (no re-entry).
+
+Results go to stdout as JSON arrays, one a line (see ev3_runner.py), plus:
+    ["pin", t_ms, pin, value]          an output pin changed (a duty cycle 0..1)
+    ["duty", t_ms, side, share]        a wheel's effective duty changed (-1..1)
+"""
+
+import heapq
+import json
+import os
+import runpy
+import sys
+import time
+import traceback
+
+from commonlang.sim.ev3_runner import Output, ProgramOutput, TimeUp, trace_hooks
+
+PIN_ACCESS_MS = 0.005
+ECHO_DELAY_MS = 0.45           # trigger fall to echo rise: the sensor sends its burst
+SPEED_OF_SOUND_M_S = 343.26
+
+
+class Clock:
+    """Simulated milliseconds since the program started, with timed events."""
+
+    def __init__(self, end_ms):
+        self.now = 0.0
+        self.end = end_ms
+        self.over = False
+        self.events = []
+        self.dispatching = False
+        self.count = 0
+
+    def at(self, t_ms, action):
+        self.count += 1
+        heapq.heappush(self.events, (t_ms, self.count, action))
+
+    def advance(self, ms):
+        if self.over:
+            return                    # the program's cleanup after the end costs nothing
+        target = self.now + max(0.0, ms)
+        if self.dispatching:
+            self.now = target         # a callback's own wait; events come after it
+            return
+        while self.events and self.events[0][0] <= min(target, self.end):
+            t_ms, _, action = heapq.heappop(self.events)
+            self.now = max(self.now, t_ms)
+            self.dispatching = True
+            try:
+                action()
+            finally:
+                self.dispatching = False
+            target = max(target, self.now)
+        if target >= self.end:
+            self.now = self.end
+            self.over = True
+            raise TimeUp()
+        self.now = target
+
+    def seconds(self):
+        return self.now / 1000.0
+
+
+class Board:
+    """What the scenario and the drive model see of the pins."""
+
+    def __init__(self, spec, clock, output):
+        self.clock, self.output = clock, output
+        self.inputs = {i["pin"]: i for i in spec["inputs"]}
+        self.echoes = {e["trigger"]: e for e in spec["echoes"]}
+        self.wheels = spec["wheels"]
+        self.duties = {w["side"]: 0.0 for w in self.wheels}
+        self.pins = {}
+
+    def level(self, number):
+        """The scenario's level on an input pin now."""
+        entry = self.inputs[number]
+        value = False
+        for t_ms, pressed in entry["points"]:
+            if t_ms > self.clock.now:
+                break
+            value = pressed
+        return (not value) if entry["active_low"] else bool(value)
+
+    def changed(self, number, old, new):
+        self.output.record("pin", self.clock.now, number, new)
+        if any(number in (w["enable"], w["forward"], w["backward"]) for w in self.wheels):
+            self._wheels()
+        echo = self.echoes.get(number)
+        if echo is not None and old and not new:
+            self._echo(echo)
+
+    def _state(self, number):
+        pin = self.pins.get(number)
+        return float(pin._state) if pin is not None and pin.function == "output" else 0.0
+
+    def _wheels(self):
+        for wheel in self.wheels:
+            enable = 1.0 if wheel["enable"] is None else self._state(wheel["enable"])
+            forward = None if wheel["forward"] is None else self._state(wheel["forward"])
+            backward = None if wheel["backward"] is None else self._state(wheel["backward"])
+            if forward is None:
+                forward = 1.0 - (backward or 0.0)
+            if backward is None:
+                backward = 1.0 - forward if wheel["forward"] is not None else 0.0
+            duty = round(enable * (forward - backward), 6)
+            if duty != self.duties[wheel["side"]]:
+                self.duties[wheel["side"]] = duty
+                self.output.record("duty", self.clock.now, wheel["side"], duty)
+
+    def _echo(self, echo):
+        distance_cm = echo["points"][0][1]
+        for t_ms, value in echo["points"]:
+            if t_ms > self.clock.now:
+                break
+            distance_cm = value
+        pin = self.pins.get(echo["echo"])
+        if pin is None or pin.function != "input":
+            return                    # nothing listens on the echo pin
+        rise = self.clock.now + ECHO_DELAY_MS
+        fall = rise + 2.0 * distance_cm / 100.0 / SPEED_OF_SOUND_M_S * 1000.0
+        self.clock.at(rise, pin.drive_high)
+        self.clock.at(fall, pin.drive_low)
+
+
+def install(clock, board):
+    """Put `time` and gpiozero's mock pins on the clock; gpiozero's default pin
+    factory becomes a MockFactory of pins that tell `board` what happens."""
+    start = time.time()
+    time.sleep = lambda seconds: clock.advance(float(seconds) * 1000.0)
+    time.time = lambda: start + clock.seconds()
+    time.monotonic = clock.seconds
+    time.perf_counter = clock.seconds
+    from gpiozero import Device
+    from gpiozero.pins import mock
+
+    mock.monotonic = clock.seconds
+    mock.sleep = time.sleep
+
+    class SimPin(mock.MockPWMPin):
+        def __init__(self, factory, info):
+            super().__init__(factory, info)
+            self.gpio = int(info.name[len("GPIO"):]) if info.name.startswith("GPIO") else -1
+            board.pins[self.gpio] = self
+
+        def _get_state(self):
+            clock.advance(PIN_ACCESS_MS)
+            if self._function == "input" and self.gpio in board.inputs:
+                return board.level(self.gpio)
+            return self._state
+
+        def _change_state(self, value):
+            old = self._state
+            changed = super()._change_state(value)
+            if changed and self._function == "output":
+                board.changed(self.gpio, old, self._state)
+            if self._function == "output":
+                clock.advance(PIN_ACCESS_MS)
+            return changed
+
+    Device.pin_factory = mock.MockFactory(pin_class=SimPin)
+
+
+def _error_location(exc, program):
+    """The innermost frame of the exception that is in the program itself."""
+    frames = [f for f in traceback.extract_tb(exc.__traceback__)
+              if os.path.abspath(f.filename) == program]
+    if frames:
+        return frames[-1].filename, frames[-1].lineno
+    return program, 0
+
+
+def main():
+    spec = json.load(sys.stdin)
+    # keep the real stdout for the records; the program's fd 1 goes to stderr
+    results = os.fdopen(os.dup(1), "w", buffering=1 << 16)
+    os.dup2(2, 1)
+    output = Output(results)
+    clock = Clock(float(spec["duration_ms"]))
+    board = Board(spec, clock, output)
+    program = os.path.abspath(spec["program"])
+    reason, message, file, line = "time", "", "", 0
+    install(clock, board)
+    sys.argv = [program]
+    sys.path.insert(0, os.path.dirname(program))
+    program_output = sys.stdout = ProgramOutput(clock, output)
+    program_errors = sys.stderr = ProgramOutput(clock, output, "stderr")
+    try:
+        runpy.run_path(program, init_globals=trace_hooks(clock, output),
+                       run_name="__main__")
+        reason = "exit"
+    except TimeUp:
+        pass
+    except SystemExit as exc:
+        reason, message = "exit", "" if exc.code in (None, 0) else str(exc.code)
+    except BaseException as exc:            # the program's own failure, reported
+        reason = "error"
+        message = "".join(traceback.format_exception_only(type(exc), exc)).strip()
+        file, line = _error_location(exc, program)
+    finally:
+        sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__
+        program_output.close_line()
+        program_errors.close_line()
+    output.record("end", clock.now, reason, message, file, line)
+    results.flush()
+    # gpiozero closes its devices at exit: on mock pins that is only bookkeeping
+    os._exit(0)
+
+
+if __name__ == "__main__":
+    main()

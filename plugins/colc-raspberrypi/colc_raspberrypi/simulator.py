@@ -1,0 +1,137 @@
+"""`colc sim` for the python_pi target: the real generated program runs against the
+real gpiozero on mock pins and a virtual clock, in a child process (sim_runner.py);
+its printed lines and metamethod calls come back as trace events, every output pin
+change as a `pin` event, and the wheels' effective duty cycles as wheel speeds.
+
+It reads the generic <simulation> elements of colc's schema: pin-input (the bumper),
+echo-distance-input (the HC-SR04) and pwm-wheel (the motor driver's channels).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from commonlang.devices.errors import firmware_error
+from commonlang.diagnostics import Diagnostic, Severity
+from commonlang.sim.drive_model import pwm_speeds
+from commonlang.sim.simulator_api import ProgramFailed, Simulator
+from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, end_after,
+                                  fault_event, output_event, value_text)
+
+# the virtual clock is far faster; a program slower than this spins without sleeping
+MIN_SPEED = 1.0
+STARTUP_S = 30.0
+
+
+def runner_spec(program_path, robot, inputs, duration_ms: float) -> dict:
+    """The JSON spec sim_runner.py reads."""
+    pins, echoes = [], []
+    for sim_input in robot.inputs:
+        points = [[t, v] for t, v in inputs[sim_input.name]]
+        if sim_input.echo is not None:
+            echoes.append({"trigger": sim_input.trigger, "echo": sim_input.echo,
+                           "points": points})
+        elif sim_input.pin is not None and sim_input.pin >= 0:
+            pins.append({"pin": sim_input.pin, "active_low": sim_input.active_low,
+                         "points": points})
+    wheels = [{"side": side, "enable": w.enable_pin, "forward": w.forward_pin,
+               "backward": w.backward_pin} for side, w in sorted(robot.wheels.items())]
+    return {"program": str(program_path), "duration_ms": duration_ms, "inputs": pins,
+            "echoes": echoes, "wheels": wheels}
+
+
+def _input_events(robot, inputs, duration_ms):
+    events = []
+    for sim_input in robot.inputs:
+        previous = None
+        for t_ms, value in inputs[sim_input.name]:
+            if t_ms < duration_ms and value != previous and \
+                    not (t_ms == 0 and value == sim_input.default):
+                events.append(Event(t_ms, "input", sim_input.name,
+                                    f"{value_text(value)} ({sim_input.binding()})"))
+            previous = value
+    return events
+
+
+def _run_child(output, spec, duration_ms):
+    timeout = STARTUP_S + duration_ms / 1000.0 / MIN_SPEED
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", PYTHONUNBUFFERED="1")
+    try:
+        return subprocess.run([sys.executable, "-m", "colc_raspberrypi.sim_runner"],
+                              input=json.dumps(spec), capture_output=True, text=True,
+                              errors="replace", timeout=timeout, env=env, check=False)
+    except subprocess.TimeoutExpired:
+        raise firmware_error(
+            f"the Raspberry Pi program {Path(output.path).name} did not reach "
+            f"{duration_ms / 1000:g} s of simulated time within {timeout:g} s",
+            notes=["the virtual clock moves only when the program sleeps or uses a pin: "
+                   "a loop doing neither never ends"]) from None
+
+
+def run_pi(output, robot, inputs, duration_ms: float):
+    """Run one Pi program (a pipeline Output generated with trace=True); returns
+    (events, wheel speeds {side: [(t_ms, mm_per_s)]})."""
+    if importlib.util.find_spec("gpiozero") is None:
+        raise firmware_error("colc sim runs Raspberry Pi programs on gpiozero's mock pins, "
+                             "and gpiozero is not installed",
+                             notes=["pip install 'colc-raspberrypi[sim]' (or: pip install "
+                                    "gpiozero)"])
+    events = _input_events(robot, inputs, duration_ms)
+    with tempfile.TemporaryDirectory(prefix="colc-sim-") as folder:
+        program = Path(folder) / Path(output.path).name
+        program.write_text(output.text, encoding="utf-8")
+        done = _run_child(output, runner_spec(program, robot, inputs, duration_ms),
+                          duration_ms)
+    records = [json.loads(line) for line in done.stdout.splitlines() if line.startswith("[")]
+    if not records or records[-1][0] != "end":
+        raise firmware_error(f"the Raspberry Pi simulation of {Path(output.path).name} failed",
+                             notes=done.stderr.strip().splitlines()[-6:])
+    duties = {side: [] for side in robot.wheels}
+    fault = None
+    for record in records[:-1]:
+        kind, t_ms = record[0], record[1]
+        if kind == "line":
+            events.append(output_event(t_ms, record[2], record[3]))
+        elif kind == "meta":
+            events.append(Event(t_ms, "meta", record[2], arguments_text(record[3])))
+        elif kind == "absent":
+            events.append(Event(t_ms, "absent", record[2],
+                                DEFAULTED if record[3] == "default" else SKIPPED))
+        elif kind == "fault" and fault is None:
+            fault = fault_event(t_ms, output.program.source_file, record[2])
+            events.append(fault)
+        elif kind == "pin":
+            events.append(Event(t_ms, "pin", f"GPIO{record[2]}", f"{record[3]:g}"))
+        elif kind == "duty" and record[2] in duties:
+            duties[record[2]].append((t_ms, record[3]))
+    _, end_ms, reason, message, file, line = records[-1]
+    events.sort(key=lambda e: e.t_ms)
+    speeds = {side: pwm_speeds(changes, robot.wheels[side], robot.pwm_full_rpm,
+                               robot.wheel_diameter_mm)
+              for side, changes in duties.items()}
+    if reason == "error":
+        raise ProgramFailed([Diagnostic(
+            Severity.ERROR, f"the Raspberry Pi program stopped at {end_ms:.0f} ms of "
+            f"simulated time: {message}", output.path, line if file else 0,
+            notes=("the line is in the generated program: colc build writes it",))],
+            events + [Event(end_ms, "end", "error", message)], speeds)
+    # after a fault the program stops the motors, reports it and exits (halts)
+    events.append(end_after(events, "fault", fault.t_ms, fault.detail) if fault else
+                  Event(end_ms, "end", reason, message))
+    return events, speeds
+
+
+class GpiozeroMockSimulator(Simulator):
+    """Raspberry Pi robots: the program against the real gpiozero on mock pins."""
+
+    name = "gpiozero-mock"
+    elements = frozenset({"pin-input", "echo-distance-input", "pwm-wheel"})
+
+    def run(self, output, robot, inputs, duration_ms):
+        return run_pi(output, robot, inputs, duration_ms)
