@@ -205,3 +205,11 @@ def test_every_example_on_the_pi_is_lint_clean_python3(examples_on_the_pi):
     vermin = subprocess.run([command, "--no-tips", "--violations", "-t=3.9-", *programs],
                             capture_output=True, text=True, check=False)
     assert vermin.returncode == 0, vermin.stdout + vermin.stderr
+
+
+def test_robots_script_matches_the_pi_against_a_script(pi_env):
+    # Patrol does not target the Pi; the Pi could run all of it
+    done = run_colc("robots", "--script", ROOT / "examples" / "Patrol.commonlang", env=pi_env)
+    assert done.returncode == 0, done.stderr
+    assert re.search(r"^ExampleRaspberryPiRobot \(RaspberryPi, from colc_raspberrypi\.robots\):"
+                     r"\s+runs all of it$", done.stdout, re.MULTILINE), done.stdout
