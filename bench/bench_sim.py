@@ -49,7 +49,7 @@ def measure(script, scenario, target, seconds):
     """(run wall seconds, total wall seconds) of one simulation of `seconds`."""
     start = time.perf_counter()
     ready = plan(script, scenario, target, seconds * 1000.0)
-    ((output, robot, inputs),) = ready.targets
+    ((output, robot, inputs, _simulator),) = ready.targets
     if output.target.name == "arduino":
         timed = _Timed(avr.run_firmware)
         with mock.patch.object(arduino, "run_firmware", timed):     # time simavr alone
