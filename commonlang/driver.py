@@ -23,6 +23,7 @@ from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
 from commonlang.backends.generate import generate
 from commonlang.middle.lower import lower
+from commonlang.middle.lowering_warnings import warnings_despite_errors
 from commonlang.robots.parameters import check_defines
 from commonlang.frontend.parser import parse
 from commonlang.robots.files import search_path
@@ -124,14 +125,17 @@ class FrontEnd:
     reporter: Reporter      # every diagnostic so far
 
 
-def check_source(source, config_paths=(), console=None, environ=None) -> FrontEnd:
+def check_source(source, config_paths=(), console=None, environ=None,
+                 parser=parse) -> FrontEnd:
     """Parse, check and resolve the robots of a file's text (which may be unsaved
     editor text: robot files are looked up next to `source.path`).
 
     A syntax error raises CompileError; every other problem is in `.reporter`.
+    `parser` is `parse` or one that gives the same tree faster for a text that
+    changed a little (the language server's).
     """
     reporter = Reporter()
-    program = parse(source, reporter)
+    program = parser(source, reporter)
     checked = check(program, reporter)
     folders = search_path(source.path, config_paths, environ)
     robots = resolve(program, folders, reporter, targets.available(), console)
@@ -150,6 +154,9 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
     defines = dict(defines or {})
     check_defines(defines, robots, reporter, program.file)
     if reporter.errors:
+        # the methods without errors still say what their robots lack
+        reporter.extend(warnings_despite_errors(checked, robots, reporter.diagnostics,
+                                                program.file, os.path.basename(str(path))))
         raise CompileError(_sorted(reporter.diagnostics))
     outputs, seen = [], {}
     display_name = os.path.basename(str(path))

@@ -156,6 +156,8 @@ def check_parameter_roles(program, robots, reporter):
     for script in program.scripts:
         pairs = dict.fromkeys((p.kind, p.config) for p in script.targets)
         targeted = [robots[pair] for pair in pairs if pair in robots]
+        if not any(impl.roles for robot in targeted for impl in robot.kind.metamethods.values()):
+            continue   # no argument has a role: the walk over every call is not needed
         calls = [c for m in script.methods for c in calls_in(m.body)
                  if isinstance(c.callee, s.MetamethodDecl)]
         for robot in targeted:

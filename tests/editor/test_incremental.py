@@ -1,0 +1,109 @@
+"""The language server's member-by-member parsing and lowering give exactly what a
+fresh whole-file check gives, for every script of the repository and a run of edits."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from colc_testing import ROOT
+
+from commonlang.diagnostics import CompileError, Reporter
+from commonlang.editor.analysis import DocumentAnalyser, analyse
+from commonlang.editor.incremental import IncrementalParser, cut
+from commonlang.frontend import syntax as s
+from commonlang.frontend.parser import parse
+from commonlang.frontend.source import SourceFile
+
+SCRIPTS = sorted(p for p in ROOT.glob("**/*.commonlang")
+                 if ".git" not in p.parts and "node_modules" not in p.parts)
+
+
+def tree(node):
+    """A syntax tree as plain data, without the checker's annotations."""
+    if isinstance(node, list):
+        return [tree(x) for x in node]
+    if isinstance(node, s.Node):
+        return (type(node).__name__, tuple((k, tree(v)) for k, v in vars(node).items()
+                                           if k not in ("type", "symbol", "callee")))
+    return node
+
+
+def outcome(parse_function, path, text):
+    reporter = Reporter()
+    try:
+        return tree(parse_function(SourceFile(path, text), reporter)), reporter.diagnostics
+    except CompileError as exc:
+        return None, exc.diagnostics
+
+
+def edits(text, rng):
+    """Versions of `text` an editor could send one after another."""
+    yield text
+    lines = text.split("\n")
+    for _ in range(6):
+        row = rng.randrange(len(lines))
+        choice = rng.random()
+        if choice < 0.3:
+            lines.insert(row, "")                              # Enter
+        elif choice < 0.5 and lines[row].strip():
+            lines[row] = lines[row][:-1]                       # Backspace
+        elif choice < 0.7:
+            lines[row] = lines[row] + " // note"               # a comment
+        elif choice < 0.85:
+            lines[row] = lines[row].replace("1", "2", 1)       # a digit
+        else:
+            lines[row] = lines[row] + "x"                      # a half-typed name
+        yield "\n".join(lines)
+    yield text
+
+
+@pytest.mark.parametrize("path", SCRIPTS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_same_tree_and_diagnostics_as_a_whole_parse(path):
+    text = path.read_text(encoding="utf-8").replace("\r\n", "\n")
+    incremental = IncrementalParser()
+    rng = random.Random(str(path.name))
+    for version in edits(text, rng):
+        assert outcome(incremental.parse, str(path), version) == \
+            outcome(parse, str(path), version), version
+
+
+def test_a_keystroke_parses_one_member_again():
+    text = (ROOT / "examples" / "Patrol.commonlang").read_text()
+    incremental = IncrementalParser()
+    incremental.parse(SourceFile("P.commonlang", text), Reporter())
+    changed = text.replace("void loop() {", "void loop() { ", 1)
+    incremental.parse(SourceFile("P.commonlang", changed), Reporter())
+    assert incremental.reparsed == 1
+    incremental.parse(SourceFile("P.commonlang", "\n" + changed), Reporter())
+    assert incremental.reparsed == 0          # only moved down one line
+
+
+def test_texts_that_cannot_be_cut_are_parsed_whole():
+    assert cut("script A targets (K, C) { void loop() { /* } }")[1] is False
+    assert cut('script A targets (K, C) { void loop() { Log("}); } }')[1] is False
+    assert cut("script A targets (K, C) { void loop() { } } }")[1] is False
+    members, ok = cut("script A targets (K, C) { int x = 1; void loop() { { } } }\n"
+                      "metamethodscollection { meta void A(); }")
+    assert ok and len(members) == 2
+
+
+@pytest.mark.parametrize("path", [p for p in SCRIPTS if "examples" in p.parts],
+                         ids=lambda p: p.name)
+def test_the_analyser_reports_what_a_fresh_analysis_reports(path):
+    text = path.read_text(encoding="utf-8")
+    analyser = DocumentAnalyser(str(path))
+    rng = random.Random(path.name)
+    for version in edits(text, rng):
+        assert analyser.analyse(version).diagnostics == \
+            analyse(str(path), version).diagnostics
+
+
+def test_only_the_edited_method_is_lowered_again():
+    text = (ROOT / "examples" / "Patrol.commonlang").read_text()
+    analyser = DocumentAnalyser(str(ROOT / "examples" / "Patrol.commonlang"))
+    analyser.analyse(text)
+    assert analyser.lowered_methods > 1
+    analyser.analyse(text.replace("void loop() {", "void loop() { ", 1))
+    pairs = sum(len(sc.targets) for sc in analyser.analyse(text).program.scripts)
+    assert analyser.lowered_methods == pairs       # loop, once per target pair
