@@ -79,7 +79,7 @@ def _command_modules():
     import importlib
 
     names = ["build", "flash", "firmware", "sim", "bridge", "robots", "doc", "editor",
-             "lsp"]
+             "lsp", "fmt"]
     modules = []
     for name in names:
         try:

@@ -1,0 +1,99 @@
+"""`colc fmt`: formatting keeps every program's meaning and comments, and is stable.
+
+Every example and test script is formatted; the result formats to itself, and it
+compiles to the very same programs, byte for byte, for every target pair."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+from colc_testing import ROOT, run_colc
+
+from commonlang.diagnostics import CompileError
+from commonlang.driver import compile_file
+from commonlang.frontend.formatter import FormatError, format_text
+
+SCRIPTS = sorted(p for p in ROOT.glob("**/*.commonlang")
+                 if ".git" not in p.parts and "node_modules" not in p.parts)
+
+
+def programs(path, config_paths):
+    try:
+        result = compile_file(path, config_paths=config_paths)
+    except CompileError as exc:
+        # (messages name the folders searched, which differ: places must not)
+        return "errors", [(d.line, d.col, d.severity) for d in exc.diagnostics]
+    return "ok", {o.path: o.text for o in result.outputs}
+
+
+@pytest.mark.parametrize("path", SCRIPTS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_formatting_is_stable_and_keeps_the_programs(path, tmp_path):
+    text = path.read_text(encoding="utf-8")
+    try:
+        formatted = format_text(text, str(path))
+    except FormatError:
+        pytest.skip("does not parse (an error fixture)")
+    assert format_text(formatted, str(path)) == formatted
+    comments = [line.strip() for line in text.split("\n") if "//" in line or "/*" in line]
+    for comment in comments:
+        start = comment.find("//") if "//" in comment else comment.find("/*")
+        assert comment[start:] in formatted
+    copy = tmp_path / path.name
+    copy.write_text(formatted, encoding="utf-8")
+    assert programs(copy, [str(path.parent)]) == programs(path, [])
+
+
+def test_a_messy_script_reads_like_the_language_reference():
+    messy = ("script A targets (ArduinoShieldBot,ShieldBot1){int n=0;// counts\n"
+             "void loop(){if(n>=-3&&!Touching()){n+=1;}else{MoveForward(n*2);}\n"
+             "for(int i=0;i<2;i++){n--;}}}\n"
+             "metamethodscollection{meta boolean Touching();meta void MoveForward(int t);}")
+    assert format_text(messy) == """\
+script A targets (ArduinoShieldBot, ShieldBot1) {
+    int n = 0; // counts
+    void loop() {
+        if (n >= -3 && !Touching()) {
+            n += 1;
+        } else {
+            MoveForward(n * 2);
+        }
+        for (int i = 0; i < 2; i++) {
+            n--;
+        }
+    }
+}
+metamethodscollection {
+    meta boolean Touching();
+    meta void MoveForward(int t);
+}
+"""
+
+
+def test_colc_fmt_check_and_rewrite(tmp_path):
+    ok = tmp_path / "Ok.commonlang"
+    shutil.copy(ROOT / "examples" / "MyScript.commonlang", ok)
+    messy = tmp_path / "Messy.commonlang"
+    messy.write_text(ok.read_text().replace("    void loop() {", "  void loop(){ // main"))
+    done = run_colc("fmt", "--check", ok, messy)
+    assert done.returncode == 1
+    assert f"would reformat {messy}" in done.stdout and str(ok) not in done.stdout
+    assert "// main" in messy.read_text() and "  void loop(){" in messy.read_text()
+    done = run_colc("fmt", ok, messy)
+    assert done.returncode == 0, done.stderr
+    assert "    void loop() { // main" in messy.read_text()
+    assert run_colc("fmt", "--check", ok, messy).returncode == 0
+
+
+def test_colc_fmt_leaves_a_broken_file_alone(tmp_path):
+    broken = tmp_path / "Broken.commonlang"
+    broken.write_text("script X {\n")
+    good = tmp_path / "Good.commonlang"
+    good.write_text((ROOT / "examples" / "MyScript.commonlang").read_text().replace(
+        "    void loop() {", "void loop() {"))
+    before = good.read_text()
+    done = run_colc("fmt", good, broken)
+    assert done.returncode == 1
+    assert "Broken.commonlang:1:10: error: expected 'targets'" in done.stderr
+    assert "no file was changed" in done.stderr
+    assert good.read_text() == before and broken.read_text() == "script X {\n"
