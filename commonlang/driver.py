@@ -27,6 +27,7 @@ from commonlang.middle.lowering_warnings import warnings_despite_errors
 from commonlang.robots.parameters import check_defines
 from commonlang.frontend.parser import parse
 from commonlang.robots.files import search_path
+from commonlang.robots.hints import with_declaration_hints
 from commonlang.robots.lookup import check_parameter_roles, check_signatures, resolve
 from commonlang.frontend.source import read_source
 
@@ -141,6 +142,7 @@ def check_source(source, config_paths=(), console=None, environ=None,
     robots = resolve(program, folders, reporter, targets.available(), console)
     check_signatures(program, robots, reporter)
     check_parameter_roles(program, robots, reporter)
+    reporter.diagnostics[:] = with_declaration_hints(reporter.diagnostics, robots, folders)
     return FrontEnd(program, checked, robots, folders, reporter)
 
 

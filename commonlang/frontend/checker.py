@@ -51,7 +51,10 @@ def article(type_name):
 
 
 def _suggest(name, candidates):
-    close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.7)
+    candidates = list(candidates)
+    # the same name in another case first: `turnLeft` for `TurnLeft`
+    same = [c for c in candidates if c.lower() == name.lower() and c != name]
+    close = same or difflib.get_close_matches(name, candidates, n=1, cutoff=0.7)
     return f"did you mean '{close[0]}'?" if close else None
 
 
@@ -85,9 +88,13 @@ class Checker:
         self.methods = {}
         self.method = None
 
-    def error(self, node_or_pos, message, length=1, notes=(), col=None, line=None):
+    def error(self, node_or_pos, message, length=None, notes=(), col=None, line=None):
         line = line or node_or_pos.line
         col = col or node_or_pos.col
+        if length is None:
+            # an expression is underlined whole: `MoveForward("fast")` marks "fast"
+            length = s.expression_length(node_or_pos) \
+                if isinstance(node_or_pos, s.Expr) and col == node_or_pos.col else 1
         self.report.error(message, self.file, line, col, length, notes)
 
     # ----- top level -----------------------------------------------------------
@@ -434,12 +441,12 @@ class Checker:
             what = f"metamethod '{name}'"
         else:
             if name[0].isupper():
-                hint = _suggest(name, self.metamethods)
+                hint = _suggest(name, list(self.metamethods) + list(self.methods))
                 self.error(call, f"unknown metamethod '{name}'", len(name),
                            notes=[hint] if hint else
                            [f"declare it in metamethodscollection: meta void {name}(...);"])
             else:
-                hint = _suggest(name, self.methods)
+                hint = _suggest(name, list(self.methods) + list(self.metamethods))
                 self.error(call, f"unknown method '{name}'", len(name),
                            notes=[hint] if hint else ())
             return None

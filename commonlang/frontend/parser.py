@@ -102,7 +102,14 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
     text = source.text
     offset = source._line_starts[line - 1] + col - 1 if line <= len(source._line_starts) \
         else len(text)
+    if text.startswith("/*", offset) and "*/" not in text[offset + 2:]:
+        return Diagnostic(Severity.ERROR, "comment is not closed: this '/*' has no '*/'",
+                          source.path, line, col, 2, ("a block comment ends with */",))
     found = _TOKEN.match(text, offset) if offset < len(text) else None
+    if "'}'" in expected and (found is None or found.group() == "metamethodscollection"):
+        unclosed = _unclosed_block(source, offset)
+        if unclosed is not None:
+            return unclosed
     notes = []
     if found is None:
         rest = text[offset:].lstrip()
@@ -118,10 +125,18 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
                               ('a string ends with " on the line it starts',))
         if token == "=" and "an operator" in expected:
             notes.append("'=' assigns a value; '==' compares")
+    before = text[:offset].rstrip()
+    typed = re.search(r"[A-Za-z_][A-Za-z0-9_]*\Z", before)
+    if "'='" in expected and "'('" in expected and typed and "\n" in text[len(before):offset]:
+        # a name alone at the end of its line (half typed): point at it, not at what
+        # comes on the next line
+        line, col = source.position(typed.start())
+        return Diagnostic(Severity.ERROR, f"'{typed.group()}' is not a statement: expected "
+                          f"'=', '(' or '++'/'--' after it, found {found_text}",
+                          source.path, line, col, len(typed.group()), tuple(notes))
     if "';'" in expected:
         # like gcc and rustc: a missing ';' is reported right after what precedes it,
         # not at the start of the next line
-        before = text[:offset].rstrip()
         if "\n" in text[len(before):offset]:
             line, col = source.position(len(before))
             length = 1
@@ -131,6 +146,42 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         wanted = ", ".join(expected[:-1]) + " or " + expected[-1]
     return Diagnostic(Severity.ERROR, f"expected {wanted}, found {found_text}",
                       source.path, line, col, length, tuple(notes))
+
+
+_BRACES = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"|[{}]', re.S)
+
+
+def _unclosed_block(source, offset):
+    """The block a missing '}' leaves open, found by the braces before `offset` and
+    their indentation: the first '{' closed by a '}' that starts its line indented
+    differently from the line that opened it, else the innermost '{' still open.
+    None when every block is closed."""
+    opened, suspect = [], None
+    for match in _BRACES.finditer(source.text, 0, offset):
+        if match.group() == "{":
+            opened.append(match.start())
+        elif match.group() == "}" and opened:
+            start = opened.pop()
+            before, indent = _line_before(source, match.start())
+            if suspect is None and not before.strip() and \
+                    indent != _line_before(source, start)[1]:
+                suspect = (start, match.start())
+    if not opened:
+        return None
+    start = suspect[0] if suspect else opened[-1]
+    line, col = source.position(start)
+    notes = [f"the '}}' at line {source.position(suspect[1])[0]} is indented like another "
+             "block: it may close this one too early"] if suspect else []
+    return Diagnostic(Severity.ERROR, "this block is not closed: a '}' is missing",
+                      source.path, line, col, 1, tuple(notes))
+
+
+def _line_before(source, offset):
+    """(the text of its line before `offset`, that line's indentation)."""
+    line_start = source._line_starts[source.position(offset)[0] - 1]
+    before = source.text[line_start:offset]
+    line = source.text[line_start:].split("\n", 1)[0]
+    return before, len(line) - len(line.lstrip())
 
 
 # ----- textX model -> syntax tree -------------------------------------------------

@@ -202,3 +202,30 @@ class Program(Node):
 def signature_text(return_type, name, param_types) -> str:
     """A signature as a person writes it, e.g. `void MoveForward(int)`."""
     return f"{return_type} {name}({', '.join(param_types)})"
+
+
+def expression_end(expr) -> tuple:
+    """(line, column) just after an expression, as far as the tree tells: a call is
+    taken to close right after its last argument (or its name's `()`), and the
+    parentheses around a sub-expression are not in the tree."""
+    if isinstance(expr, Binary):
+        return expression_end(expr.right)
+    if isinstance(expr, Unary):
+        return expression_end(expr.operand)
+    if isinstance(expr, Call):
+        if expr.args:
+            line, col = expression_end(expr.args[-1])
+            return line, col + 1
+        return expr.line, expr.col + len(expr.name) + 2
+    if isinstance(expr, VarRef):
+        return expr.line, expr.col + len(expr.name)
+    if isinstance(expr, BoolLiteral):
+        return expr.line, expr.col + (4 if expr.value else 5)
+    return expr.line, expr.col + getattr(expr, "length", 1)
+
+
+def expression_length(expr) -> int:
+    """How many characters to underline for an expression: all of it when it is on
+    one line, else its first character."""
+    line, col = expression_end(expr)
+    return col - expr.col if line == expr.line and col > expr.col else 1
