@@ -32,7 +32,6 @@ from commonlang.frontend.source import SourceFile
 
 _WRAP_HEAD = "script S targets (K, C) {\n"
 _WRAP_TAIL = "\n}\nmetamethodscollection {\n}\n"
-_ANNOTATIONS = ("type", "symbol", "callee")
 _SCRIPT = re.compile(r"\bscript\b")
 
 
@@ -110,7 +109,11 @@ def _move(members, delta, clear):
                 if getattr(node, name, 0):
                     setattr(node, name, getattr(node, name) + delta)
         if clear:
-            for name in _ANNOTATIONS:
+            # (a declaration's `type` is what it declares; only an expression's is
+            # the checker's)
+            if isinstance(node, s.Expr):
+                node.type = None
+            for name in ("symbol", "callee"):
                 if name in vars(node):
                     setattr(node, name, None)
 

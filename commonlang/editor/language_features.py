@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from commonlang.frontend import syntax as s
-from commonlang.editor import robot_library
+from commonlang.editor import call_context, robot_library
 from commonlang.editor.vocabulary import vocabulary
 from commonlang.middle.lower import DEFAULT_TEXT
 
@@ -224,33 +224,113 @@ def declaration_completions(analysis, lines, line, col) -> list:
     return items
 
 
-def completions(index, analysis, line, col, lines=None) -> list:
-    """What may be typed at (line, col): in a method body the metamethods, the
-    script's methods and the variables in scope; inside metamethodscollection the
-    declarations the robot libraries offer (when the document's `lines` are given);
-    everywhere the keywords and types."""
-    items = []
-    if lines is not None and robot_library.in_collection(lines, line, col):
-        items += declaration_completions(analysis, lines, line, col)
-    script = index.script_at(line, col) if index is not None else None
-    in_body = index is not None and index.method_at(line, col) is not None
-    if in_body:
-        for meta in index.metamethods.values():
-            items.append(CompletionItem(meta.name, "metamethod", declared_signature(meta),
-                                        metamethod_hover(meta, script, analysis),
-                                        _call_snippet(meta)))
-        for method in index.methods_of(script):
-            items.append(CompletionItem(method.name, "method", declared_signature(method),
-                                        snippet=_call_snippet(method)))
-        for variable in index.variables_at(line, col):
-            items.append(CompletionItem(variable.name, "variable",
-                                        f"{variable.type} {variable.name} ({variable.role})"))
+def _callables(index, script):
+    """(declaration, kind) of every metamethod and method of `script`."""
+    out = [(meta, "metamethod") for meta in index.metamethods.values()]
+    out += [(method, "method") for method in index.methods_of(script)]
+    return out
+
+
+def _params_of(index, analysis, script, name):
+    """The parameter types of the method or metamethod `name` (the robot
+    libraries' when it is not declared yet), or None."""
+    for decl, _ in _callables(index, script) if index is not None else ():
+        if decl.name == name:
+            return [p.type for p in decl.params]
+    offered = robot_library.offers(analysis).get(name) if analysis is not None else None
+    if offered:
+        return [t for t, _ in offered[0].impl.params]
+    return None
+
+
+def completions(index, analysis, line, col, lines=None, where=None) -> list:
+    """What may be typed at (line, col) of the current `lines`; `where` is the same
+    place in the analysed text (it differs while the text does not parse).
+
+    Outside any script: the top-level blocks. In a script, between members: the
+    types a global or method starts with. Inside metamethodscollection: `meta` and
+    the declarations the robot libraries offer. In a method body, at the start of a
+    statement: the statement keywords, types, variables in scope, and every method
+    and metamethod; inside an expression: variables, literals and the methods and
+    metamethods that return a value — of the type the place needs, when it is known
+    (an argument, a condition, the right side of an assignment, a return)."""
+    where = where or (line, col)
     v = vocabulary()
-    for word in v.keywords:
-        items.append(CompletionItem(word, "keyword"))
-    for word in v.types:
-        items.append(CompletionItem(word, "type"))
-    if in_body:
+    if lines is not None and robot_library.in_collection(lines, line, col):
+        return declaration_completions(analysis, lines, line, col) + [
+            CompletionItem("meta", "keyword")] + [CompletionItem(w, "type") for w in v.types]
+    depth = call_context.brace_depth(lines or [], line, col)
+    if depth == 0:
+        return [CompletionItem(w, "keyword") for w in ("script", "metamethodscollection")]
+    script = index.script_at(*where) if index is not None else None
+    method = index.method_at(*where) if index is not None else None
+    if depth == 1 or method is None:
+        return [CompletionItem(w, "type") for w in v.types]
+    before = call_context.text_before(lines or [], line, col)
+    visible = index.variables_at(*where)
+    types_of = {variable.name: variable.type for variable in visible}
+    place = call_context.place_in_body(
+        before, types_of.get, lambda name: _params_of(index, analysis, script, name),
+        method.return_type)
+    if place.kind == "name":
+        return []
+    statement = place.kind == "statement"
+    wanted = place.expected
+    items = []
+    for decl, kind in _callables(index, script):
+        returns = decl.return_type
+        if not statement and (returns == s.VOID or (wanted and returns != wanted)):
+            continue
+        documentation = metamethod_hover(decl, script, analysis) if kind == "metamethod" else ""
+        items.append(CompletionItem(decl.name, kind, declared_signature(decl), documentation,
+                                    _call_snippet(decl)))
+    for variable in visible:
+        if wanted and variable.type != wanted:
+            continue
+        items.append(CompletionItem(variable.name, "variable",
+                                    f"{variable.type} {variable.name} ({variable.role})"))
+    if statement:
+        for word in ("if", "else", "while", "for", "return"):
+            items.append(CompletionItem(word, "keyword"))
+        for word in v.variable_types:
+            items.append(CompletionItem(word, "type"))
+    elif wanted in (None, s.BOOLEAN):
         for word in v.booleans:
             items.append(CompletionItem(word, "literal", "boolean"))
     return items
+
+
+@dataclass(frozen=True)
+class Signature:
+    label: str              # e.g. `void MoveForward(int time)`
+    parameters: tuple       # the label of each parameter, e.g. `int time`
+    documentation: str = ""
+
+
+@dataclass(frozen=True)
+class SignatureHelp:
+    signatures: tuple
+    active_parameter: int
+
+
+def signature_help(index, analysis, lines, line, col):
+    """The signature of the call whose argument list the cursor is in, or None."""
+    call = call_context.open_call(call_context.text_before(lines, line, col))
+    if call is None:
+        return None
+    script = index.script_at(line, col) if index is not None else None
+    for decl, kind in _callables(index, script) if index is not None else ():
+        if decl.name == call.name:
+            params = tuple(f"{p.type} {p.name}" for p in decl.params)
+            doc = metamethod_hover(decl, script, analysis) if kind == "metamethod" else ""
+            label = f"{decl.return_type} {decl.name}({', '.join(params)})"
+            return SignatureHelp((Signature(label, params, doc),), call.argument)
+    offered = robot_library.offers(analysis).get(call.name) if analysis is not None else None
+    if not offered:
+        return None
+    signatures = []
+    for named, group in robot_library.signatures(offered).items():
+        params = tuple(f"{t} {n}" for t, n in group[0].impl.params)
+        signatures.append(Signature(named, params, robot_library.documentation(group) +
+                                    "\n\nNot declared in metamethodscollection yet."))
+    return SignatureHelp(tuple(signatures), call.argument)

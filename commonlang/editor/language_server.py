@@ -3,9 +3,18 @@
 On every open and change it checks the editor's text — saved or not — like
 `colc check` (analysis.py) and publishes every error and warning with its range;
 errors inside robot files go to those files and are summed up at the target pair
-that names them. Hover, completion, go-to-definition and the outline come from the
-document index of the latest version that parsed (document_index.py,
-language_features.py).
+that names them.
+
+Keeping up with typing: the first change after a pause is checked at once, the
+ones that follow it quickly only when the typing pauses (`debounce`), so a burst
+of keystrokes costs one more check, of its last version; a check parses and
+lowers again only what the edit touched (DocumentAnalyser). Requests are answered
+at once from the index of the last version that parsed (document_index.py), its
+places moved by the edits made since (edit_log.py); completion, signature help,
+rename and code actions run a pending check first, as they must see the text as
+it is now. The features themselves are plain functions over the index
+(language_features.py, editing.py, quick_fixes.py, semantic.py, structure.py)
+and the formatter (frontend/formatter.py); this module only turns them into LSP.
 
 A broken document must never stop the server: every handler catches everything at
 its boundary; a failure while checking becomes a diagnostic, a failing request gets
@@ -14,6 +23,7 @@ an empty answer.
 
 from __future__ import annotations
 
+import asyncio
 import functools
 import logging
 import os
@@ -22,14 +32,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lsprotocol import types
+from pygls.exceptions import JsonRpcInvalidParams
 from pygls.lsp.server import LanguageServer
 from pygls.uris import from_fs_path, to_fs_path
 
 from commonlang import __version__
 from commonlang.diagnostics import Severity
+from commonlang.editor import editing, quick_fixes, semantic, structure
 from commonlang.editor import language_features as features
-from commonlang.editor.analysis import analyse
+from commonlang.frontend.formatter import FormatError, format_text
+from commonlang.editor.analysis import DocumentAnalyser
 from commonlang.editor.document_index import index_document
+from commonlang.editor.edit_log import EditLog
 
 log = logging.getLogger(__name__)
 
@@ -50,8 +64,14 @@ class DocumentState:
     """What the server knows about one open document."""
 
     analysis: object = None       # the latest Analysis
-    good: object = None           # (Analysis, DocumentIndex) of the latest version that parsed
+    good: object = None           # (Analysis, DocumentIndex or None) of the last version parsed
     foreign: set = field(default_factory=set)   # other files' URIs it published to
+    analyser: object = None       # the DocumentAnalyser that keeps its pieces
+    pending: object = None        # the timer of a check not run yet (asyncio.TimerHandle)
+    checked_version: object = None  # the document version `analysis` is of
+    edit_log: EditLog = field(default_factory=EditLog)   # edits since `good`'s text
+    retried: object = None        # (version, line) last re-checked without that line
+    last_change: float = float("-inf")   # event-loop time of the last didChange
 
 
 def _guarded(default):
@@ -83,9 +103,14 @@ def document_path(document) -> str:
 class CommonLangServer(LanguageServer):
     """The server object; `create_server` registers its features."""
 
-    def __init__(self, config_paths=()):
+    def __init__(self, config_paths=(), debounce=None):
         super().__init__("colc", __version__)
         self.config_paths = list(config_paths)
+        # seconds of quiet typing before a change is checked: long enough to take a
+        # burst of keystrokes as one change, short enough not to be noticed
+        if debounce is None:
+            debounce = float(os.environ.get("COLC_LSP_DEBOUNCE_MS", "30")) / 1000
+        self.debounce = debounce
         self.documents: dict = {}                 # uri -> DocumentState
         # robot file uri -> {document uri: (file, [Diagnostic])}
         self.foreign: dict = {}
@@ -109,16 +134,58 @@ class CommonLangServer(LanguageServer):
 
     # ----- diagnostics -------------------------------------------------------------
 
+    def schedule_check(self, uri):
+        """Check the document once the typing pauses; an earlier pending check of
+        it is dropped (its version is already stale)."""
+        state = self.documents.setdefault(uri, DocumentState())
+        if state.pending is not None:
+            state.pending.cancel()
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:       # not under an event loop (direct calls): check now
+            self.check_document(uri)
+            return
+        # the first change after a pause is checked at once; the ones that follow
+        # it quickly wait for the typing to pause, and only the last is checked
+        now = loop.time()
+        quiet = now - state.last_change > 4 * self.debounce
+        state.last_change = now
+        state.pending = loop.call_later(0 if quiet else self.debounce, self._run_pending, uri)
+
+    def _run_pending(self, uri):
+        state = self.documents.get(uri)
+        if state is None:
+            return
+        state.pending = None
+        try:
+            self.check_document(uri)
+        except Exception as exc:  # noqa: BLE001 -- a timer callback: nothing may escape
+            log.error("checking %s failed: %s", uri, _short_traceback(exc))
+
+    def flush(self, uri):
+        """Run the document's pending check now (a request wants the current text)."""
+        state = self.documents.get(uri)
+        if state is not None and state.pending is not None:
+            state.pending.cancel()
+            self._run_pending(uri)
+
     def check_document(self, uri):
         """Analyse the document's current text and publish its diagnostics."""
         document = self.workspace.get_text_document(uri)
         state = self.documents.setdefault(uri, DocumentState())
+        if state.pending is not None:
+            state.pending.cancel()
+            state.pending = None
         path = document_path(document)
         lines = document.source.split("\n")
+        if state.analyser is None or state.analyser.path != str(path):
+            state.analyser = DocumentAnalyser(path, self.config_paths)
+        state.checked_version = document.version
         try:
-            analysis = analyse(path, document.source, self.config_paths)
+            analysis = state.analyser.analyse(document.source)
         except RecursionError:
             state.analysis = None
+            state.analyser = None       # its pieces may be half moved
             self._publish(uri, document, [self._internal(
                 lines, document, "this file nests too deeply for colc to check it "
                                  "(expression or block nesting)")])
@@ -126,13 +193,15 @@ class CommonLangServer(LanguageServer):
         except Exception as exc:  # noqa: BLE001 -- a compiler bug must not stop the editor
             log.error("checking %s failed: %s", uri, _short_traceback(exc))
             state.analysis = None
+            state.analyser = None
             self._publish(uri, document, [self._internal(
                 lines, document, f"colc could not check this file (internal error: "
                                  f"{type(exc).__name__}: {exc})")])
             return
         state.analysis = analysis
         if analysis.parsed:
-            state.good = (analysis, index_document(analysis.program, analysis.source))
+            state.good = (analysis, None)     # indexed when a request needs it
+            state.edit_log.mark()
         own, others = [], {}
         for diag in analysis.diagnostics:
             if not diag.file or os.path.abspath(diag.file) == os.path.abspath(path):
@@ -161,7 +230,8 @@ class CommonLangServer(LanguageServer):
     def _summaries(self, others, state, lines, codec):
         """One diagnostic in the script per broken robot file, at the pair naming it."""
         out = []
-        index = state.good[1] if state.good and state.good[0] is state.analysis else None
+        index = self.good_index(state) if state.good and state.good[0] is state.analysis \
+            else None
         for file, diags in others.items():
             stem = Path(file).stem
             where = (0, 0, 0)
@@ -209,6 +279,8 @@ class CommonLangServer(LanguageServer):
 
     def forget(self, uri):
         state = self.documents.pop(uri, None)
+        if state is not None and state.pending is not None:
+            state.pending.cancel()
         self.text_document_publish_diagnostics(types.PublishDiagnosticsParams(
             uri=uri, diagnostics=[]))
         if state is not None:
@@ -217,40 +289,119 @@ class CommonLangServer(LanguageServer):
 
     # ----- requests ----------------------------------------------------------------
 
-    def index_for(self, uri, position):
-        """(analysis, index, line, col, lines, codec) for a request, 1-based columns.
+    @staticmethod
+    def good_index(state):
+        """The DocumentIndex of `state.good`, built on first use."""
+        analysis, index = state.good
+        if index is None:
+            index = index_document(analysis.program, analysis.source)
+            state.good = (analysis, index)
+        return index
 
-        The index is the current version's when it parsed, else the last version that
-        did (positions may be a little stale then; callers check the name)."""
+    def index_for(self, uri, position, fresh=False):
+        """A View for a request at `position` (client units of the current text).
+
+        The answer comes from the last version that parsed, its places moved by the
+        edits since (edit_log.py), so a request during a burst of typing is answered
+        at once. With `fresh` (completion, rename: they must see the current text) a
+        pending check runs first, and a text that does not parse is tried once more
+        without the line of its syntax error. None when no version parsed yet, or
+        the place is inside what was edited since."""
+        state = self.documents.get(uri)
+        if state is None:
+            return None
+        if fresh:
+            self.flush(uri)
         document = self.workspace.get_text_document(uri)
         lines = document.source.split("\n")
-        server_pos = document.position_codec.position_from_client_units(lines, position)
-        state = self.documents.get(uri)
-        if state is None or state.good is None:
+        if fresh and state.analysis is not None and not state.analysis.parsed:
+            first = state.analysis.diagnostics[0] if state.analysis.diagnostics else None
+            if first is not None and first.line:
+                self._retry_without(uri, state, document, lines, first.line - 1)
+        if state.good is None:
             return None
-        analysis, index = state.good
-        return analysis, index, server_pos.line + 1, server_pos.character + 1, lines, \
-            document.position_codec
+        analysis, index = state.good[0], self.good_index(state)
+        log = state.edit_log if state.edit_log.edits or not state.edit_log.known else None
+        at = (position.line, position.character)
+        if log is not None:
+            at = log.back(at)
+            if at is None:
+                return None
+        codec = document.position_codec
+        old_lines = analysis.source.text.split("\n")
+        server_pos = codec.position_from_client_units(old_lines, types.Position(*at))
+        return View(analysis, index, server_pos.line + 1, server_pos.character + 1, lines,
+                    codec, old_lines, log)
+
+    def _retry_without(self, uri, state, document, lines, row):
+        """Analyse the text with line `row` blanked; when that parses it becomes the
+        version requests are answered from (once per document version)."""
+        if state.retried == (document.version, row) or not 0 <= row < len(lines):
+            return False
+        state.retried = (document.version, row)
+        without = list(lines)
+        without[row] = ""
+        if state.analyser is None:
+            state.analyser = DocumentAnalyser(document_path(document), self.config_paths)
+        try:
+            retry = state.analyser.analyse("\n".join(without))
+        except Exception as exc:  # noqa: BLE001 -- only a help for requests
+            log.error("re-checking %s failed: %s", uri, _short_traceback(exc))
+            state.analyser = None
+            return False
+        if not retry.parsed:
+            return False
+        state.good = (retry, None)
+        state.edit_log.mark()
+        return True
 
     def completion_index(self, uri, position):
-        """Like index_for, but a text that does not parse is tried once more without
-        the line being typed, so completion sees the scopes of what is there now."""
-        found = self.index_for(uri, position)
+        """Like index_for, but a text that does not parse is tried without the line
+        being typed, so completion sees the scopes of what is there now."""
+        self.flush(uri)
         state = self.documents.get(uri)
-        if state is None or state.analysis is None or state.analysis.parsed:
+        if state is not None and state.analysis is not None and not state.analysis.parsed:
+            document = self.workspace.get_text_document(uri)
+            self._retry_without(uri, state, document, document.source.split("\n"),
+                                position.line)
+        return self.index_for(uri, position, fresh=True)
+
+
+@dataclass
+class View:
+    """What a request is answered from: an analysis, its index, the request's place
+    in it (1-based line and column in characters), and how to show its places in
+    the current text (`log` is None when the analysis is of the current text)."""
+
+    analysis: object
+    index: object
+    line: int
+    col: int
+    lines: list             # the current text
+    codec: object
+    old_lines: list         # the analysed text
+    log: object = None
+
+    def range(self, line, col, length):
+        """The current client range of a 1-based place of the analysed text, or None."""
+        found = CommonLangServer.client_range(self.old_lines, self.codec, line, col, length)
+        if self.log is None:
             return found
-        document = self.workspace.get_text_document(uri)
-        lines = document.source.split("\n")
-        server_pos = document.position_codec.position_from_client_units(lines, position)
-        if not 0 <= server_pos.line < len(lines):
-            return found
-        without = list(lines)
-        without[server_pos.line] = ""
-        retry = analyse(document_path(document), "\n".join(without), self.config_paths)
-        if not retry.parsed:
-            return found
-        return (retry, index_document(retry.program, retry.source), server_pos.line + 1,
-                server_pos.character + 1, lines, document.position_codec)
+        start = self.log.forward((found.start.line, found.start.character))
+        end = self.log.forward((found.end.line, found.end.character))
+        if start is None or end is None:
+            return None
+        return types.Range(start=types.Position(*start), end=types.Position(*end))
+
+    def still_there(self, occ) -> bool:
+        """Whether the current text still has the occurrence's name at its place."""
+        where = self.range(occ.line, occ.col, occ.length)
+        if where is None or where.start.line != where.end.line \
+                or not 0 <= where.start.line < len(self.lines):
+            return False
+        text = self.lines[where.start.line]
+        start = self.codec.position_from_client_units(self.lines, where.start).character
+        return text[start:start + occ.length] == occ.name
 
 
 def _read_lines(path):
@@ -271,21 +422,25 @@ def _unique_diagnostics(diagnostics):
     return out
 
 
-def _name_matches(lines, occ):
-    """True when the current text still has occ's name at occ's place."""
-    if not 0 < occ.line <= len(lines):
-        return False
-    return lines[occ.line - 1][occ.col - 1: occ.col - 1 + occ.length] == occ.name
-
-
 def _location(file, line, col, length, lines, codec):
     return types.Location(uri=from_fs_path(os.path.abspath(file)),
                           range=CommonLangServer.client_range(lines, codec, line, col, length))
 
 
-def create_server(config_paths=()) -> CommonLangServer:
+def _occurrence(server, params, fresh=False):
+    """(View, Occurrence) under a request's position, or None."""
+    view = server.index_for(params.text_document.uri, params.position, fresh)
+    if view is None:
+        return None
+    occ = view.index.occurrence_at(view.line, view.col)
+    if occ is None or not view.still_there(occ):
+        return None
+    return view, occ
+
+
+def create_server(config_paths=(), debounce=None) -> CommonLangServer:
     """A server with every feature registered (started by `serve`, or by tests)."""
-    server = CommonLangServer(config_paths)
+    server = CommonLangServer(config_paths, debounce)
 
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     @_guarded(None)
@@ -295,7 +450,10 @@ def create_server(config_paths=()) -> CommonLangServer:
     @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
     @_guarded(None)
     def did_change(params: types.DidChangeTextDocumentParams):
-        server.check_document(params.text_document.uri)
+        uri = params.text_document.uri
+        server.documents.setdefault(uri, DocumentState()).edit_log.record(
+            params.content_changes)
+        server.schedule_check(uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
     @_guarded(None)
@@ -311,56 +469,190 @@ def create_server(config_paths=()) -> CommonLangServer:
     @_guarded(None)
     def watched_files_changed(params: types.DidChangeWatchedFilesParams):
         # a robot file changed: every open script may now check differently
-        for uri in list(server.documents):
-            server.check_document(uri)
+        for uri, state in list(server.documents.items()):
+            if state.analyser is not None:
+                state.analyser.forget()
+            server.schedule_check(uri)
 
     @server.feature(types.TEXT_DOCUMENT_HOVER)
     @_guarded(None)
     def hover(params: types.HoverParams):
-        found = server.index_for(params.text_document.uri, params.position)
+        found = _occurrence(server, params)
         if found is None:
             return None
-        analysis, index, line, col, lines, codec = found
-        occ = index.occurrence_at(line, col)
-        if occ is None or not _name_matches(lines, occ):
-            return None
-        text = features.hover(index, analysis, line, col)
+        view, occ = found
+        text = features.hover(view.index, view.analysis, view.line, view.col)
         if text is None:
             return None
         return types.Hover(
             contents=types.MarkupContent(kind=types.MarkupKind.Markdown, value=text),
-            range=server.client_range(lines, codec, occ.line, occ.col, occ.length))
+            range=view.range(occ.line, occ.col, occ.length))
 
     @server.feature(types.TEXT_DOCUMENT_DEFINITION)
     @_guarded(None)
     def definition(params: types.DefinitionParams):
-        found = server.index_for(params.text_document.uri, params.position)
+        found = _occurrence(server, params)
         if found is None:
             return None
-        analysis, index, line, col, lines, codec = found
-        occ = index.occurrence_at(line, col)
-        if occ is None or not _name_matches(lines, occ):
-            return None
+        view, _ = found
         out = []
-        for loc in features.definition(index, analysis, line, col):
-            same = os.path.abspath(loc.file) == os.path.abspath(analysis.path)
-            file_lines = lines if same else _read_lines(loc.file)
-            out.append(_location(loc.file, loc.line, loc.col, loc.length, file_lines,
-                                 codec if same else server.workspace.position_codec))
+        for loc in features.definition(view.index, view.analysis, view.line, view.col):
+            if os.path.abspath(loc.file) == os.path.abspath(view.analysis.path):
+                where = view.range(loc.line, loc.col, loc.length)
+                if where is not None:
+                    out.append(types.Location(uri=params.text_document.uri, range=where))
+            else:
+                out.append(_location(loc.file, loc.line, loc.col, loc.length,
+                                     _read_lines(loc.file), server.workspace.position_codec))
         return out or None
 
-    @server.feature(types.TEXT_DOCUMENT_COMPLETION)
+    @server.feature(types.TEXT_DOCUMENT_REFERENCES)
+    @_guarded(None)
+    def references(params: types.ReferenceParams):
+        found = _occurrence(server, params)
+        if found is None:
+            return None
+        view, occ = found
+        include = params.context.include_declaration if params.context else True
+        out = []
+        for other in editing.references(view.index, occ, include):
+            where = view.range(other.line, other.col, other.length)
+            if where is not None:
+                out.append(types.Location(uri=params.text_document.uri, range=where))
+        return out or None
+
+    @server.feature(types.TEXT_DOCUMENT_PREPARE_RENAME)
+    @_guarded(None)
+    def prepare_rename(params: types.PrepareRenameParams):
+        found = _occurrence(server, params)
+        if found is None or not editing.renamable(found[1]):
+            return None
+        view, occ = found
+        return view.range(occ.line, occ.col, occ.length)
+
+    @server.feature(types.TEXT_DOCUMENT_RENAME)
+    def rename(params: types.RenameParams):
+        # not guarded: a name that cannot be used is an error the editor shows
+        found = _occurrence(server, params, fresh=True)
+        if found is None or not editing.renamable(found[1]):
+            return None
+        view, occ = found
+        problem = editing.rename_problem(occ, params.new_name, view.index)
+        if problem:
+            raise JsonRpcInvalidParams(problem)
+        edits = []
+        for other in editing.references(view.index, occ, True):
+            where = view.range(other.line, other.col, other.length)
+            if where is not None:
+                edits.append(types.TextEdit(range=where, new_text=params.new_name))
+        return types.WorkspaceEdit(changes={params.text_document.uri: edits})
+
+    @server.feature(types.TEXT_DOCUMENT_SIGNATURE_HELP, types.SignatureHelpOptions(
+        trigger_characters=["(", ","], retrigger_characters=[","]))
+    @_guarded(None)
+    def signature_help(params: types.SignatureHelpParams):
+        document = server.workspace.get_text_document(params.text_document.uri)
+        lines = document.source.split("\n")
+        pos = document.position_codec.position_from_client_units(lines, params.position)
+        view = server.completion_index(params.text_document.uri, params.position)
+        help_ = features.signature_help(view.index if view else None,
+                                        view.analysis if view else None, lines,
+                                        pos.line + 1, pos.character + 1)
+        if help_ is None:
+            return None
+        signatures = [types.SignatureInformation(
+            label=sig.label,
+            documentation=types.MarkupContent(kind=types.MarkupKind.Markdown,
+                                              value=sig.documentation)
+            if sig.documentation else None,
+            parameters=[types.ParameterInformation(label=p) for p in sig.parameters])
+            for sig in help_.signatures]
+        return types.SignatureHelp(signatures=signatures, active_signature=0,
+                                   active_parameter=help_.active_parameter)
+
+    @server.feature(types.TEXT_DOCUMENT_CODE_ACTION, types.CodeActionOptions(
+        code_action_kinds=[types.CodeActionKind.QuickFix]))
+    @_guarded(None)
+    def code_action(params: types.CodeActionParams):
+        uri = params.text_document.uri
+        server.flush(uri)
+        state = server.documents.get(uri)
+        if state is None or state.analysis is None:
+            return None
+        document = server.workspace.get_text_document(uri)
+        lines = document.source.split("\n")
+        codec = document.position_codec
+        first = codec.position_from_client_units(lines, params.range.start)
+        last = codec.position_from_client_units(lines, params.range.end)
+        out = []
+        for fix in quick_fixes.fixes(state.analysis, (first.line + 1, first.character + 1),
+                                     (last.line + 1, last.character + 1)):
+            edits = [types.TextEdit(range=types.Range(
+                start=codec.position_to_client_units(lines, types.Position(e.line - 1, e.col - 1)),
+                end=codec.position_to_client_units(lines, types.Position(e.end_line - 1,
+                                                                          e.end_col - 1))),
+                new_text=e.text) for e in fix.edits]
+            diagnostic = server._lsp_diagnostic(fix.diagnostic, lines, codec)
+            out.append(types.CodeAction(title=fix.title, kind=types.CodeActionKind.QuickFix,
+                                        diagnostics=[diagnostic], is_preferred=fix.preferred,
+                                        edit=types.WorkspaceEdit(changes={uri: edits})))
+        return out or None
+
+    @server.feature(types.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL, types.SemanticTokensLegend(
+        token_types=list(semantic.TOKEN_TYPES), token_modifiers=list(semantic.MODIFIERS)))
+    @_guarded(None)
+    def semantic_tokens(params: types.SemanticTokensParams):
+        view = server.index_for(params.text_document.uri, types.Position(line=0, character=0))
+        if view is None:
+            return types.SemanticTokens(data=[])
+        places = []
+        for token in semantic.tokens(view.index):
+            where = view.range(token.line, token.col, token.length)
+            if where is not None and where.start.line == where.end.line:
+                places.append((where.start.line, where.start.character,
+                               where.end.character - where.start.character,
+                               token.type, token.modifiers))
+        return types.SemanticTokens(data=semantic.encode(places))
+
+    @server.feature(types.TEXT_DOCUMENT_FOLDING_RANGE)
+    @_guarded(None)
+    def folding(params: types.FoldingRangeParams):
+        document = server.workspace.get_text_document(params.text_document.uri)
+        return [types.FoldingRange(start_line=r.start - 1, end_line=r.end - 1,
+                                   kind=types.FoldingRangeKind.Comment if r.comment else None)
+                for r in structure.folding_ranges(document.source)]
+
+    @server.feature(types.TEXT_DOCUMENT_FORMATTING)
+    @_guarded(None)
+    def formatting(params: types.DocumentFormattingParams):
+        document = server.workspace.get_text_document(params.text_document.uri)
+        indent = " " * params.options.tab_size if params.options.insert_spaces else "\t"
+        try:
+            formatted = format_text(document.source, indent=indent)
+        except FormatError:
+            return None          # a text that does not parse is left as it is
+        if formatted == document.source:
+            return []
+        lines = document.source.split("\n")
+        end = document.position_codec.position_to_client_units(
+            lines, types.Position(len(lines) - 1, len(lines[-1])))
+        return [types.TextEdit(range=types.Range(start=types.Position(0, 0), end=end),
+                               new_text=formatted)]
+
+    @server.feature(types.TEXT_DOCUMENT_COMPLETION, types.CompletionOptions(
+        trigger_characters=["(", ","]))
     @_guarded(types.CompletionList(is_incomplete=False, items=[]))
     def completion(params: types.CompletionParams):
-        found = server.completion_index(params.text_document.uri, params.position)
+        view = server.completion_index(params.text_document.uri, params.position)
         document = server.workspace.get_text_document(params.text_document.uri)
         lines = document.source.split("\n")
         codec = document.position_codec
         server_pos = codec.position_from_client_units(lines, params.position)
         line, col = server_pos.line + 1, server_pos.character + 1
-        analysis, index = (None, None) if found is None else found[:2]
+        analysis, index = (None, None) if view is None else (view.analysis, view.index)
+        where = (view.line, view.col) if view is not None else (line, col)
         items = []
-        for item in features.completions(index, analysis, line, col, lines):
+        for item in features.completions(index, analysis, line, col, lines, where):
             lsp_item = types.CompletionItem(label=item.label, kind=_COMPLETION_KIND[item.kind],
                                             detail=item.detail or None,
                                             sort_text=item.sort_text or None)
@@ -384,36 +676,31 @@ def create_server(config_paths=()) -> CommonLangServer:
     @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
     @_guarded([])
     def document_symbols(params: types.DocumentSymbolParams):
-        found = server.index_for(params.text_document.uri, types.Position(line=0, character=0))
-        if found is None:
+        view = server.index_for(params.text_document.uri, types.Position(line=0, character=0))
+        if view is None:
             return []
-        analysis, _, _, _, lines, codec = found
-        return _outline(analysis.program, lines, codec)
+        return _outline(structure.outline(view.analysis.program, view.analysis.source), view)
 
     return server
 
 
-def _outline(program, lines, codec):
-    def symbol(name, kind, line, col, end=None, children=None):
-        selection = CommonLangServer.client_range(lines, codec, line, col, len(name))
-        whole = selection
-        if end is not None:
-            whole = types.Range(start=selection.start, end=CommonLangServer.client_range(
-                lines, codec, end[0], end[1], 1).end)
-        return types.DocumentSymbol(name=name, kind=kind, range=whole,
-                                    selection_range=selection, children=children or [])
+_SYMBOL_KIND = {"script": types.SymbolKind.Class, "global": types.SymbolKind.Variable,
+                "method": types.SymbolKind.Method, "collection": types.SymbolKind.Namespace,
+                "metamethod": types.SymbolKind.Function}
 
+
+def _outline(symbols, view):
     out = []
-    for script in program.scripts:
-        children = [symbol(g.name, types.SymbolKind.Variable, g.line, g.name_col or g.col)
-                    for g in script.globals]
-        children += [symbol(m.name, types.SymbolKind.Method, m.line, m.name_col or m.col,
-                            (m.body.end_line, m.body.end_col)) for m in script.methods]
-        out.append(symbol(script.name, types.SymbolKind.Class, script.line,
-                          script.name_col or script.col, children=children))
-    for meta in program.metamethods:
-        out.append(symbol(meta.name, types.SymbolKind.Function, meta.line,
-                          meta.name_col or meta.col))
+    for sym in symbols:
+        whole = view.range(sym.line, sym.col, 1)
+        end = view.range(sym.end_line, sym.end_col, 1)
+        selection = view.range(sym.name_line, sym.name_col, len(sym.name))
+        if whole is None or end is None or selection is None:
+            continue
+        out.append(types.DocumentSymbol(
+            name=sym.name, kind=_SYMBOL_KIND[sym.kind], detail=sym.detail or None,
+            range=types.Range(start=whole.start, end=end.end), selection_range=selection,
+            children=_outline(sym.children, view)))
     return out
 
 

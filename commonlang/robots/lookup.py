@@ -156,8 +156,10 @@ def check_parameter_roles(program, robots, reporter):
     for script in program.scripts:
         pairs = dict.fromkeys((p.kind, p.config) for p in script.targets)
         targeted = [robots[pair] for pair in pairs if pair in robots]
-        if not any(impl.roles for robot in targeted for impl in robot.kind.metamethods.values()):
-            continue   # no argument has a role: the walk over every call is not needed
+        with_roles = {impl.name for robot in targeted
+                      for impl in robot.kind.metamethods.values() if impl.roles}
+        if not with_roles & {m.name for m in program.metamethods}:
+            continue   # no declared metamethod has an argument with a role: no walk
         calls = [c for m in script.methods for c in calls_in(m.body)
                  if isinstance(c.callee, s.MetamethodDecl)]
         for robot in targeted:
@@ -216,15 +218,17 @@ def _limit(role, robot, report):
 
 def calls_in(node):
     """Every call in a statement or expression tree, outermost first."""
-    if isinstance(node, list):
-        for item in node:
-            yield from calls_in(item)
-        return
-    if isinstance(node, s.Call):
-        yield node
-    if isinstance(node, s.Node):
-        for f in dataclasses.fields(node):
-            if f.name not in ("callee", "symbol", "type"):
-                value = getattr(node, f.name)
-                if isinstance(value, (s.Node, list)):
-                    yield from calls_in(value)
+    # a loop with a stack, not recursive generators: a 2,000-line script has tens
+    # of thousands of nodes, and the language server walks them after every edit
+    stack = [node]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, list):
+            stack.extend(reversed(item))
+            continue
+        if isinstance(item, s.Call):
+            yield item
+        if isinstance(item, s.Node):
+            stack.extend(reversed([value for key, value in vars(item).items()
+                                   if key not in ("callee", "symbol", "type")
+                                   and isinstance(value, (s.Node, list))]))

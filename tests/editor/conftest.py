@@ -108,7 +108,7 @@ class LspSession:
         capabilities = types.ClientCapabilities(
             general=types.GeneralClientCapabilities(
                 position_encodings=[types.PositionEncodingKind.Utf16]))
-        self.run(self.client.initialize_async(types.InitializeParams(
+        self.initialized = self.run(self.client.initialize_async(types.InitializeParams(
             capabilities=capabilities, process_id=os.getpid(), root_uri=None)))
         self.client.initialized(types.InitializedParams())
 

@@ -24,8 +24,10 @@ def tree(node):
     if isinstance(node, list):
         return [tree(x) for x in node]
     if isinstance(node, s.Node):
+        # (an expression's type is the checker's; a declaration's is what it declares)
+        skip = ("symbol", "callee") + (("type",) if isinstance(node, s.Expr) else ())
         return (type(node).__name__, tuple((k, tree(v)) for k, v in vars(node).items()
-                                           if k not in ("type", "symbol", "callee")))
+                                           if k not in skip))
     return node
 
 
@@ -50,8 +52,13 @@ def edits(text, rng):
             lines[row] = lines[row][:-1]                       # Backspace
         elif choice < 0.7:
             lines[row] = lines[row] + " // note"               # a comment
-        elif choice < 0.85:
+        elif choice < 0.8:
             lines[row] = lines[row].replace("1", "2", 1)       # a digit
+        elif choice < 0.9:
+            # a new declaration: every name may now resolve differently
+            first = next((i for i, x in enumerate(lines) if x.startswith("script")), None)
+            if first is not None and lines[first].rstrip().endswith("{"):
+                lines.insert(first + 1, "    int added = 1;")
         else:
             lines[row] = lines[row] + "x"                      # a half-typed name
         yield "\n".join(lines)
@@ -95,6 +102,10 @@ def test_the_analyser_reports_what_a_fresh_analysis_reports(path):
     analyser = DocumentAnalyser(str(path))
     rng = random.Random(path.name)
     for version in edits(text, rng):
+        assert analyser.analyse(version).diagnostics == \
+            analyse(str(path), version).diagnostics
+    # a declaration removed and put back: the cached members are checked afresh
+    for version in (text.replace("meta ", "meta  ", 1), text, text + "\n// end"):
         assert analyser.analyse(version).diagnostics == \
             analyse(str(path), version).diagnostics
 

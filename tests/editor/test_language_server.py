@@ -88,9 +88,10 @@ def test_every_error_of_a_document_with_its_exact_range(lsp, folder):
     uri = (folder / "Errors.commonlang").as_uri()
     got = lsp.open(uri, ERRORS)
     expected = [
-        ((3, 16, 3, 17), "cannot assign a string to 'count'"),
+        # an expression is underlined whole: '"x"', 'true'
+        ((3, 16, 3, 19), "cannot assign a string to 'count'"),
         ((4, 8, 4, 12), "unknown metamethod 'Beep'"),
-        ((5, 20, 5, 21), "argument 1 of metamethod 'MoveForward' must be an int"),
+        ((5, 20, 5, 24), "argument 1 of metamethod 'MoveForward' must be an int"),
         ((6, 8, 6, 22), "unknown variable 'undefinedThing'"),
     ]
     assert [span(d) for d in got] == [where for where, _ in expected]
@@ -240,7 +241,9 @@ def test_completion_in_a_method_body(lsp, features_doc):
     assert {"helper", "loop"} <= names                                     # methods
     assert {"count", "near"} <= names                                      # in scope
     assert not {"later", "other", "step"} & names                          # not in scope
-    assert {"while", "if", "return", "int", "true"} <= names               # keywords
+    assert {"while", "if", "return", "int"} <= names                       # statements
+    # what cannot start a statement is not offered there
+    assert not {"script", "meta", "metamethodscollection", "targets", "true"} & names
     distance = next(i for i in got if i.label == "Distance")
     assert distance.detail == "meta int Distance()"
     assert "Distance in centimetres" in distance.documentation.value
@@ -290,9 +293,31 @@ def test_definition_of_a_metamethod_includes_its_implementations(lsp, features_d
 def test_outline(lsp, features_doc):
     uri, _ = features_doc
     symbols = lsp.symbols(uri)
-    assert [s.name for s in symbols] == ["Demo", "ReadSensors", "Touching", "Distance",
-                                         "LightOn"]
+    assert [s.name for s in symbols] == ["Demo", "metamethodscollection"]
     assert [c.name for c in symbols[0].children] == ["count", "helper", "loop"]
+    assert [c.name for c in symbols[1].children] == ["ReadSensors", "Touching", "Distance",
+                                                     "LightOn"]
+    # LSP's rule: a symbol's range holds its selection range and its children's ranges
+    def key(position):
+        return (position.line, position.character)
+
+    def holds(outer, inner):
+        return key(outer.start) <= key(inner.start) and key(inner.end) <= key(outer.end)
+
+    def check(symbol):
+        assert holds(symbol.range, symbol.selection_range), symbol.name
+        for child in symbol.children or []:
+            assert holds(symbol.range, child.range), (symbol.name, child.name)
+            check(child)
+
+    for symbol in symbols:
+        check(symbol)
+    script = symbols[0]
+    closing = FEATURES[:FEATURES.index("\n\nmetamethodscollection")].count("\n")
+    assert (script.range.start.line, script.range.end.line) == (0, closing)
+    loop = script.children[2]
+    assert key(loop.range.start) == at(FEATURES, "void loop")
+    assert key(loop.range.end) == at(FEATURES, "    }\n}", offset=5)
 
 
 # ----- robustness -------------------------------------------------------------------
