@@ -123,12 +123,24 @@ def grammar() -> dict:
             "patterns": [
                 {"include": "#comments"},
                 {"match": r"\btargets\b", "name": "keyword.control" + _SUFFIX},
-                _match("meta.target-pair" + _SUFFIX,
-                       (r"\(", "punctuation.section.parens.begin" + _SUFFIX), ws,
-                       (name, "entity.name.type.robot-kind" + _SUFFIX), ws,
-                       (",", "punctuation.separator.comma" + _SUFFIX), ws,
-                       (name, "entity.name.type.robot-configuration" + _SUFFIX), ws,
-                       (r"\)", "punctuation.section.parens.end" + _SUFFIX)),
+                # a target pair may be split over lines and hold comments: begin/end
+                # rules (which span lines), the kind's rule running to the ')' so
+                # that the one name after it is the configuration
+                {"name": "meta.target-pair" + _SUFFIX,
+                 "begin": r"\(", "end": r"\)",
+                 "beginCaptures": {"0": {"name": "punctuation.section.parens.begin" + _SUFFIX}},
+                 "endCaptures": {"0": {"name": "punctuation.section.parens.end" + _SUFFIX}},
+                 "patterns": [
+                     {"include": "#comments"},
+                     {"begin": name, "end": r"(?=\))",
+                      "beginCaptures": {"0": {"name": "entity.name.type.robot-kind" + _SUFFIX}},
+                      "patterns": [
+                          {"include": "#comments"},
+                          {"match": ",", "name": "punctuation.separator.comma" + _SUFFIX},
+                          {"match": name,
+                           "name": "entity.name.type.robot-configuration" + _SUFFIX},
+                      ]},
+                 ]},
                 {"include": "#punctuation"},
                 # what is left in a header is the script's name
                 _match("entity.name.type.script" + _SUFFIX, name),
@@ -148,12 +160,19 @@ def grammar() -> dict:
         "booleans": {"match": _words(v.booleans),
                      "name": "constant.language.boolean" + _SUFFIX},
         "calls": {"patterns": [
-            # naming rule (LANGUAGE.md §1): metamethods are capitalised
-            _match(None, ("(?=[A-Z])" + name, "support.function.metamethod" + _SUFFIX),
-                   r"(?=\s*\()"),
+            # naming rule (LANGUAGE.md §1): in a body only a metamethod is capitalised,
+            # so it is one with its '(' on the next line too (a line is all a
+            # TextMate rule sees; the language server's semantic tokens tell a user
+            # method's call from a variable in that case)
+            _match(None, ("(?=[A-Z])" + name, "support.function.metamethod" + _SUFFIX)),
             _match(None, (name, "entity.name.function.call" + _SUFFIX), r"(?=\s*\()"),
         ]},
-        "numbers": {"match": rf"\b{v.integer_pattern}\b", "name": "constant.numeric" + _SUFFIX},
+        "numbers": {"patterns": [
+            # what looks like a number but is none: 12abc, 0x1F, 3.14 (ints only)
+            {"match": r"\b[0-9]+(?:\.[0-9]*|[A-Za-z_][A-Za-z0-9_]*)",
+             "name": "invalid.illegal.number" + _SUFFIX},
+            {"match": rf"\b{v.integer_pattern}\b", "name": "constant.numeric" + _SUFFIX},
+        ]},
         "operators": {"patterns": _operator_rules(v.operators)},
         "punctuation": {"patterns": [
             {"match": ";", "name": "punctuation.terminator.statement" + _SUFFIX},

@@ -25,6 +25,10 @@ TRICKY = {
     "unterminated_string": 'x = "abc\nint y;',
     "header": "script Demo targets (ArduinoShieldBot, ShieldBot1), (LegoMindstormsEV3, EV3_1) {",
     "keyword_prefix": "iffy = returned + format;",
+    "split_header": "script Split targets (ArduinoShieldBot,\n    ShieldBot1),\n"
+                    "    (LegoMindstormsEV3, /* the brick */ EV3_1) {",
+    "not_numbers": "x = 12abc + 0x1F + 3.14 + 7;",
+    "call_on_two_lines": "    MoveForward\n        (100);",
 }
 
 
@@ -199,3 +203,27 @@ def test_examples_agree_with_the_parser(tokenize, example):
     for number, line in enumerate(text.split("\n"), 1):
         if line.lstrip().startswith("//"):
             assert all(has(sc, "comment") for t, sc in lines[number - 1] if t.strip())
+
+
+def test_a_target_pair_split_over_lines_or_with_a_comment(tricky):
+    lines = tricky["split_header"]
+    assert "entity.name.type.script.commonlang" in scopes_of(lines, "Split")
+    assert "entity.name.type.robot-kind.commonlang" in scopes_of(lines, "ArduinoShieldBot")
+    assert "entity.name.type.robot-configuration.commonlang" in scopes_of(lines, "ShieldBot1")
+    assert "entity.name.type.robot-kind.commonlang" in scopes_of(lines, "LegoMindstormsEV3")
+    assert "entity.name.type.robot-configuration.commonlang" in scopes_of(lines, "EV3_1")
+    assert has(scopes_of(lines, " the brick "), "comment.block")
+    for name in ("ShieldBot1", "EV3_1", "LegoMindstormsEV3"):
+        assert not has(scopes_of(lines, name), "entity.name.type.script"), name
+
+
+def test_what_looks_like_a_number_but_is_not_is_invalid(tricky):
+    lines = tricky["not_numbers"]
+    for text in ("12abc", "0x1F", "3.14"):
+        assert has(scopes_of(lines, text), "invalid.illegal"), text
+    assert "constant.numeric.commonlang" in scopes_of(lines, "7")
+
+
+def test_a_metamethod_call_with_its_parenthesis_on_the_next_line(tricky):
+    lines = tricky["call_on_two_lines"]
+    assert "support.function.metamethod.commonlang" in scopes_of(lines, "MoveForward")
