@@ -10,6 +10,7 @@ prints.
 
 from __future__ import annotations
 
+import difflib
 import gc
 import os
 import sys
@@ -185,8 +186,11 @@ def _compile_file(path, config_paths=(), strict=False, console=None,
                 outputs.append(Output(script.name, pair.kind, pair.config, target, rel, text,
                                       ir_program))
     if only is not None and not outputs and not reporter.errors:
-        reporter.error(f"no target pair names '{only}' (targets: "
-                       f"{', '.join(target_choices(program))})", program.file)
+        choices = target_choices(program)
+        names = {n for sc in program.scripts for p in sc.targets for n in _target_names(sc, p)}
+        close = difflib.get_close_matches(only, sorted(names), n=1, cutoff=0.6)
+        reporter.error(f"no target pair names '{only}' (targets: {', '.join(choices)})",
+                       program.file, notes=[f"did you mean '{close[0]}'?"] if close else ())
     diagnostics = reporter.diagnostics
     if strict:
         diagnostics = [replace(d, severity=Severity.ERROR,

@@ -50,8 +50,9 @@ def test_the_shipped_robot_library_registers_through_its_entry_point():
 
 
 def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_path):
-    """Build the wheel from a copy of the sources (setuptools writes build/ next to
-    them), install it into a folder of its own, and run colc from there."""
+    """Build the wheel from a copy of the sources, install it into a folder of its
+    own, and run colc from there. setuptools builds in .setuptools-build/ (setup.cfg):
+    never in build/, the folder colc writes robot programs to by default."""
     import os
     import shutil
     import subprocess
@@ -59,7 +60,7 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
 
     source = tmp_path / "src"
     source.mkdir()
-    for name in ("pyproject.toml", "README.md"):
+    for name in ("pyproject.toml", "setup.cfg", "README.md"):
         shutil.copy(ROOT / name, source)
     for name in ("commonlang", "grammar", "targets", "metamethods", "schema"):
         shutil.copytree(ROOT / name, source / name,
@@ -69,6 +70,7 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
                                   "--no-index", "-w", str(tmp_path / "dist"), str(source)],
                            capture_output=True, text=True, timeout=300)
     assert built.returncode == 0, built.stdout + built.stderr
+    assert not (source / "build").exists() and (source / ".setuptools-build").is_dir()
     (wheel,) = (tmp_path / "dist").glob("colc-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {"commonlang/metamethods/__init__.py", "commonlang/metamethods/EV3_1.xml",

@@ -97,12 +97,22 @@ def build_programs(args, console, compile_firmware=False, before_writing=None):
             sketch = (Path(args.output) / output.path).parent
             board = args.board or output.program.kind.board or "uno"
             built = compile_sketch(sketch, board=board, arduino_dir=args.arduino_dir,
-                                   libraries=args.libraries)
+                                   libraries=args.libraries, progress=console.progress)
             console.diagnostics(built.warnings, failed_note=None)
             console.info(f"colc: {sketch.name} for {board}:")
             console.info(built.report())
+            console.info(f"colc: wrote {_shown(built.hex)}")
+            console.info(f"colc: wrote {_shown(built.elf)}")
             firmware[output.path] = built
     return result, firmware
+
+
+def _shown(path):
+    """A path as the user can type it: relative to the current folder when inside."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
 
 
 def run_build(args, console):

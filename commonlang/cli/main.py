@@ -56,6 +56,17 @@ class Console:
     def info(self, text):
         print(text, file=self.out)
 
+    def progress(self, step, done, total):
+        """A long step's progress on stderr, as the Arduino tools show theirs: one
+        line rewritten in place on a terminal; elsewhere (a log, CI) the step's
+        first and last line only."""
+        line = f"colc: {step}: {done}/{total}" if total > 1 else f"colc: {step}"
+        if getattr(self.err, "isatty", lambda: False)():
+            end = "\n" if done >= total else ""
+            print(f"\r\033[K{line}", end=end, file=self.err, flush=True)
+        elif done == 0 or (done >= total > 1):
+            print(line, file=self.err, flush=True)
+
     def detail(self, text):
         """Printed only with -v."""
         if self.verbose:
@@ -79,7 +90,7 @@ def _command_modules():
     import importlib
 
     names = ["build", "flash", "firmware", "sim", "bridge", "robots", "doc", "editor",
-             "lsp", "fmt"]
+             "lsp", "fmt", "new"]
     modules = []
     for name in names:
         try:
@@ -92,9 +103,31 @@ def _command_modules():
     return modules
 
 
+def _mistyped_command(parser, argv):
+    """`colc biuld`: the message with the command meant, or None."""
+    import difflib
+
+    words = [a for a in argv if not a.startswith("-")]
+    if not words or any(a in ("-h", "--help", "--version") for a in argv[:1]):
+        return None
+    commands = next(a.choices for a in parser._actions
+                    if isinstance(a, argparse._SubParsersAction))
+    word = words[0]
+    if word in commands or argv.index(word) != 0:
+        return None
+    close = difflib.get_close_matches(word, list(commands), n=1, cutoff=0.6)
+    hint = f"; did you mean '{close[0]}'?" if close else \
+        f" (commands: {', '.join(sorted(commands))})"
+    return f"unknown command '{word}'{hint}"
+
+
 def main(argv=None) -> int:
     """Entry point of the `colc` console script; returns the exit status."""
     parser = _parser()
+    mistyped = _mistyped_command(parser, sys.argv[1:] if argv is None else list(argv))
+    if mistyped:
+        print(f"colc: error: {mistyped}", file=sys.stderr)
+        return EXIT_USAGE
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse exits 2 on bad usage, 0 on --help

@@ -62,13 +62,13 @@ class FirmwareResult:
 
 
 def compile_sketch(sketch_dir, board="uno", arduino_dir=None, libraries=(), cache_dir=None,
-                   extra_flags=()) -> FirmwareResult:
+                   extra_flags=(), progress=None) -> FirmwareResult:
     """Build the sketch folder `sketch_dir` (X/X.ino) for `board`.
 
     `libraries` are extra library folders, searched before ~/Arduino/libraries and the
     core's own; `cache_dir` overrides the core cache location; `extra_flags` are added
-    to every compile (and so to the core cache key). Writes X.ino.elf and X.ino.hex next
-    to X.ino. Raises CompileError with gcc's messages (pointing wherever the sketch's
+    to every compile (and so to the core cache key); `progress(step, done, total)` hears
+    about the steps that take seconds. Writes X.ino.elf and X.ino.hex next to X.ino. Raises CompileError with gcc's messages (pointing wherever the sketch's
     `#line` directives point) or when the firmware does not fit the board.
     """
     if isinstance(libraries, (str, os.PathLike)):
@@ -78,14 +78,14 @@ def compile_sketch(sketch_dir, board="uno", arduino_dir=None, libraries=(), cach
     tools = avr_toolchain()
     flags = build_flags(profile, tools.major_version, extra_flags)
     try:
-        return _build(sketch, profile, tools, flags, libraries, cache_dir)
+        return _build(sketch, profile, tools, flags, libraries, cache_dir, progress)
     except CompileError as exc:
         raise CompileError(_anchor(exc.diagnostics, sketch.folder)) from None
 
 
 def _build(sketch: Sketch, profile: BoardProfile, tools, flags, libraries,
-           cache_dir) -> FirmwareResult:
-    core = core_build(profile, flags, tools, cache_dir)
+           cache_dir, progress=None) -> FirmwareResult:
+    core = core_build(profile, flags, tools, cache_dir, progress)
     search_dirs = library_search_dirs(libraries, profile.platform)
     builtin = [profile.core_dir, profile.variant_dir]
     needed = resolve_libraries(list(sketch.inos) + list(sketch.sources), search_dirs, builtin)
@@ -95,13 +95,18 @@ def _build(sketch: Sketch, profile: BoardProfile, tools, flags, libraries,
         units, includes = _units(sketch, needed, build)
         includes = include_flags(builtin) + includes
         try:
-            warnings = compile_units(tools, flags, units, includes, what="compiling")
+            step = f"compiling {sketch.name} for {profile.name}"
+            warnings = compile_units(tools, flags, units, includes, what="compiling",
+                                     progress=(lambda done, total: progress(step, done, total))
+                                     if progress else None)
         except CompileError as exc:
             raise CompileError(_explain_missing_headers(exc.diagnostics, search_dirs))
         elf, hex_file = build / f"{sketch.name}.ino.elf", build / f"{sketch.name}.ino.hex"
         objects = [u.object for u in units] + list(core.variant_objects)
         link = [tools.gcc, *flags.link, "-o", str(elf), *map(str, objects),
                 str(core.archive), f"-L{build}", "-lm"]
+        if progress is not None:
+            progress(f"linking {sketch.name}.ino.elf", 0, 1)
         result = run_tool(link, timeout=LINK_TIMEOUT)
         if result.returncode != 0:
             _link_failed(result.stderr, link, elf, tools, flags, profile, sketch)

@@ -96,8 +96,12 @@ def _usb_ids(board: dict) -> tuple[tuple[int, int], ...]:
 def board_profile(name: str, arduino_dir=None) -> BoardProfile:
     """The profile of board `name` (see `board_names()`), read from boards.txt."""
     if name not in _PROFILES:
+        import difflib
+
+        close = difflib.get_close_matches(name, board_names(), n=1, cutoff=0.6)
         raise firmware_error(f"unknown board '{name}'",
-                             notes=[f"known boards: {', '.join(board_names())}"])
+                             notes=([f"did you mean '{close[0]}'?"] if close else []) +
+                             [f"known boards: {', '.join(board_names())}"])
     board_id, cpu_option, cpu_note = _PROFILES[name]
     platform = find_platform(arduino_dir)
     props = board_properties(board_id, cpu_option, platform)

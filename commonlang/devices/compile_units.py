@@ -8,6 +8,7 @@ messages are collected, so one run reports all broken files, not just the first.
 from __future__ import annotations
 
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -64,14 +65,26 @@ def unit_command(tools: AvrToolchain, flags: BuildFlags, unit: Unit, include_fla
 
 
 def compile_units(tools: AvrToolchain, flags: BuildFlags, units, include_flags,
-                  what="compiling") -> list[Diagnostic]:
-    """Compile every unit; returns the warnings, raises CompileError with all errors."""
+                  what="compiling", progress=None) -> list[Diagnostic]:
+    """Compile every unit; returns the warnings, raises CompileError with all errors.
+
+    `progress(done, total)`, when given, is called as units finish (from worker
+    threads, one call at a time)."""
     units = list(units)
     if not units:
         return []
+    finished = [0]
+    lock = threading.Lock()
+    if progress is not None:
+        progress(0, len(units))
 
     def run(unit):
-        return run_tool(unit_command(tools, flags, unit, include_flags), timeout=UNIT_TIMEOUT)
+        result = run_tool(unit_command(tools, flags, unit, include_flags), timeout=UNIT_TIMEOUT)
+        if progress is not None:
+            with lock:
+                finished[0] += 1
+                progress(finished[0], len(units))
+        return result
 
     workers = min(len(units), os.cpu_count() or 1)
     with ThreadPoolExecutor(max_workers=workers) as pool:

@@ -105,8 +105,9 @@ def _complete(folder: Path) -> bool:
 
 
 def core_build(profile: BoardProfile, flags: BuildFlags, tools: AvrToolchain,
-               cache_dir=None) -> BuiltCore:
-    """The core for `profile`, from the cache or built into it now."""
+               cache_dir=None, progress=None) -> BuiltCore:
+    """The core for `profile`, from the cache or built into it now; `progress(step,
+    done, total)` hears about a build (it takes seconds, once per board and flags)."""
     if not profile.core_dir.is_dir():
         raise firmware_error(f"the core folder {profile.core_dir} does not exist",
                              file=profile.platform / "boards.txt")
@@ -123,7 +124,7 @@ def core_build(profile: BoardProfile, flags: BuildFlags, tools: AvrToolchain,
         raise firmware_error(f"cannot write the build cache {root}: {exc.strerror}",
                              notes=["set XDG_CACHE_HOME to a writable folder"])
     try:
-        _build_into(scratch, profile, flags, tools, key)
+        _build_into(scratch, profile, flags, tools, key, progress)
         if final.exists() and not _complete(final):
             # Left half-deleted by hand; an entry is only ever renamed in whole.
             shutil.rmtree(final, ignore_errors=True)
@@ -153,15 +154,18 @@ def _remove_abandoned_scratch(root: Path):
 
 
 def _build_into(folder: Path, profile: BoardProfile, flags: BuildFlags,
-                tools: AvrToolchain, key: str):
+                tools: AvrToolchain, key: str, progress=None):
     includes = include_flags([profile.core_dir, profile.variant_dir])
     core_units = [Unit(src, folder / object_name(src)) for src in _sources(profile.core_dir)]
     (folder / "variant").mkdir()
     variant_units = [Unit(src, folder / "variant" / object_name(src))
                      for src in _sources(profile.variant_dir)]
     try:
+        step = f"building the Arduino core for {profile.name} (once; it is cached)"
         compile_units(tools, flags, core_units + variant_units, includes,
-                      what="compiling the Arduino core file")
+                      what="compiling the Arduino core file",
+                      progress=(lambda done, total: progress(step, done, total))
+                      if progress else None)
     except CompileError as exc:
         exc.diagnostics.append(Diagnostic(
             Severity.NOTE, f"while building the Arduino core {profile.core_dir} for "

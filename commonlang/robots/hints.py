@@ -1,5 +1,6 @@
 """Hints that need the robot files: the declaration of a metamethod a script calls
-but has not declared, with the signature the robots implement it with.
+but has not declared, with the signature the robots implement it with; and "did you
+mean" for a robot kind or configuration name that no file has.
 
 The checker runs before the robots are looked up, so it can only say
 `meta void TurnRight(...);`; once they are known, that note is replaced by the
@@ -9,6 +10,7 @@ of the search path (the installed robot libraries among them).
 
 from __future__ import annotations
 
+import difflib
 import re
 from dataclasses import replace
 
@@ -17,6 +19,7 @@ from commonlang.robots.files import SearchPath
 
 _UNKNOWN = re.compile(r"unknown metamethod '([A-Za-z_][A-Za-z0-9_]*)'")
 _VAGUE = "declare it in metamethodscollection:"
+_NOT_FOUND = re.compile(r"robot (kind|configuration) '([A-Za-z_][A-Za-z0-9_]*)' not found")
 
 
 def _implementations(name, robots, folders, catalog_cache):
@@ -40,9 +43,21 @@ def _implementations(name, robots, folders, catalog_cache):
 
 
 def with_declaration_hints(diagnostics, robots, folders) -> list:
-    """The diagnostics, each unknown metamethod's vague note made its declaration."""
+    """The diagnostics, each unknown metamethod's vague note made its declaration, and
+    a robot name no file has given the closest name one has."""
     out, catalog_cache = [], []
     for diag in diagnostics:
+        missing = _NOT_FOUND.match(diag.message)
+        if missing is not None and isinstance(folders, SearchPath):
+            if not catalog_cache:
+                catalog_cache.append(read_catalog(folders))
+            catalog = catalog_cache[0]
+            names = catalog.kinds if missing.group(1) == "kind" else catalog.configurations
+            close = difflib.get_close_matches(missing.group(2), list(names), n=1, cutoff=0.75)
+            if close:
+                diag = replace(diag, notes=(f"did you mean '{close[0]}'?",) + diag.notes)
+            out.append(diag)
+            continue
         unknown = _UNKNOWN.match(diag.message)
         if unknown is None or not any(n.startswith(_VAGUE) for n in diag.notes):
             out.append(diag)
