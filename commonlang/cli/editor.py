@@ -38,9 +38,8 @@ def run_vscode(args, console):
     files = extension_files()
     write_files({folder / rel: text for rel, text in files.items()})
     console.info(f"colc: wrote the VS Code extension to {folder}/ ({len(files)} files)")
-    console.info(f"colc: next: cd {folder} && npm install, then copy the folder to "
-                 "~/.vscode/extensions/ or run npx @vscode/vsce package "
-                 "--allow-missing-repository")
+    console.info(f"colc: next: cd {folder} && npm install && npx vsce package, then "
+                 "install the .vsix (code --install-extension commonlang-*.vsix)")
     return 0
 
 

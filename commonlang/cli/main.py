@@ -90,7 +90,7 @@ def _command_modules():
     import importlib
 
     names = ["build", "flash", "firmware", "sim", "bridge", "robots", "doc", "editor",
-             "lsp", "fmt", "new"]
+             "lsp", "fmt", "new", "monitor"]
     modules = []
     for name in names:
         try:

@@ -1,9 +1,17 @@
 """The VS Code extension for CommonLang, as a folder of files built in memory.
 
 `extension_files()` returns {relative path: text}: package.json, the language
-configuration, the TextMate grammar (textmate.py), snippets, extension.js (which
-starts `colc lsp`), a README and a licence. Every JSON file is a dict passed to
-json.dumps; nothing here writes to disk (the command does, through emit.py).
+configuration, the TextMate grammar (textmate.py), snippets, src/extension.js (the
+language client and the Build / Flash / Simulate / Serial monitor commands), a
+README and a licence. Every JSON file is a dict passed to json.dumps; nothing here
+writes to disk (the command does, through emit.py).
+
+The extension is bundled: package.json has no runtime dependencies, and vsce's
+`vscode:prepublish` step runs esbuild, which puts vscode-languageclient into
+dist/extension.js, so `npm ci && npx vsce package` makes a .vsix that needs no
+node_modules. The repository keeps a generated copy with its package-lock.json in
+editors/vscode/ (tests/editor/test_vscode_package.py keeps the two equal and
+packages it).
 """
 
 from __future__ import annotations
@@ -20,12 +28,60 @@ GRAMMAR_PATH = "syntaxes/commonlang.tmLanguage.json"
 SNIPPETS_PATH = "snippets/commonlang.json"
 CONFIGURATION_PATH = "language-configuration.json"
 # vscode-languageclient 9 is the last major version that supports VS Code 1.82
-CLIENT_VERSION = "^9.0.1"
+CLIENT_VERSION = "9.0.1"
 VSCODE_ENGINE = "^1.82.0"
+# build tools, pinned: the committed package-lock.json was made with these
+ESBUILD_VERSION = "0.28.2"
+VSCE_VERSION = "3.9.2"      # the last major version that runs on Node 20
+SOURCE_PATH = "src/extension.js"
+BUNDLE_PATH = "dist/extension.js"
 
 
 def _json(data) -> str:
     return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
+
+
+COMMANDS = [
+    {"command": "commonlang.build", "title": "Build", "category": "CommonLang",
+     "icon": "$(tools)"},
+    {"command": "commonlang.flash", "title": "Flash to a Robot", "category": "CommonLang",
+     "icon": "$(zap)"},
+    {"command": "commonlang.simulate", "title": "Simulate (show the plot)",
+     "category": "CommonLang", "icon": "$(play)"},
+    {"command": "commonlang.serialMonitor", "title": "Serial Monitor", "category": "CommonLang"},
+    {"command": "commonlang.pickBoard", "title": "Select Arduino Board", "category": "CommonLang"},
+    {"command": "commonlang.pickPort", "title": "Select Serial Port", "category": "CommonLang"},
+]
+_NEEDS_SCRIPT = ("commonlang.build", "commonlang.flash", "commonlang.simulate")
+
+# what the commands need; colc's own defaults where it has them
+SETTINGS = {
+    "commonlang.build.output": {
+        "type": "string", "default": "build",
+        "description": "Folder (next to the script) the programs are written to (colc -o)."},
+    "commonlang.build.compile": {
+        "type": "boolean", "default": True,
+        "description": "Build also compiles the Arduino firmware (.hex/.elf) with avr-gcc."},
+    "commonlang.board": {
+        "type": "string", "default": "",
+        "description": "Arduino board (uno, nano, mega2560); empty: the robot kind's. "
+                       "Set it with 'CommonLang: Select Arduino Board'."},
+    "commonlang.port": {
+        "type": "string", "default": "auto",
+        "description": "Serial port to flash and monitor; 'auto': the one Arduino-like "
+                       "port. Set it with 'CommonLang: Select Serial Port'."},
+    "commonlang.serial.baud": {
+        "type": "number", "default": 9600, "description": "Serial monitor speed."},
+    "commonlang.ev3.host": {
+        "type": "string", "default": "",
+        "description": "EV3 brick (host name or address) that Flash copies to over SSH."},
+    "commonlang.sim.scenario": {
+        "type": "string", "default": "",
+        "description": "Scenario file for Simulate; empty: pick one of the workspace's."},
+    "commonlang.sim.duration": {
+        "type": "string", "default": "10s", "description": "Simulated time (colc sim "
+                                                           "--duration)."},
+}
 
 
 def package_manifest() -> dict:
@@ -41,9 +97,24 @@ def package_manifest() -> dict:
         "engines": {"vscode": VSCODE_ENGINE},
         "categories": ["Programming Languages", "Snippets", "Linters"],
         "keywords": ["commonlang", "robot", "arduino", "ev3"],
-        "main": "./extension.js",
-        "activationEvents": [f"onLanguage:{LANGUAGE_ID}"],
+        "main": f"./{BUNDLE_PATH}",
+        "activationEvents": [f"onLanguage:{LANGUAGE_ID}"] +
+                            [f"onCommand:{c['command']}" for c in COMMANDS],
+        "scripts": {
+            "bundle": f"esbuild {SOURCE_PATH} --bundle --outfile={BUNDLE_PATH} "
+                      "--external:vscode --format=cjs --platform=node --target=node18 --minify",
+            "vscode:prepublish": "npm run bundle",
+            "package": "vsce package --allow-missing-repository",
+        },
         "contributes": {
+            "commands": COMMANDS,
+            "menus": {
+                "commandPalette": [{"command": c["command"],
+                                    "when": f"editorLangId == {LANGUAGE_ID}"}
+                                   for c in COMMANDS if c["command"] in _NEEDS_SCRIPT],
+                "editor/title/run": [{"command": c, "when": f"resourceLangId == {LANGUAGE_ID}",
+                                      "group": "navigation"} for c in _NEEDS_SCRIPT],
+            },
             "languages": [{
                 "id": LANGUAGE_ID,
                 "aliases": ["CommonLang", "commonlang", "CoL"],
@@ -67,10 +138,13 @@ def package_manifest() -> dict:
                         "type": "array", "items": {"type": "string"}, "default": ["lsp"],
                         "description": "Arguments that make colc serve the language server "
                                        "protocol on stdio."},
+                    **SETTINGS,
                 },
             },
         },
-        "dependencies": {"vscode-languageclient": CLIENT_VERSION},
+        # everything is bundled into dist/extension.js: nothing to install at run time
+        "devDependencies": {"vscode-languageclient": CLIENT_VERSION,
+                            "esbuild": ESBUILD_VERSION, "@vscode/vsce": VSCE_VERSION},
     }
 
 
@@ -197,18 +271,28 @@ editing it.
 {rows}
 
 - With colc installed: every error and warning of `colc check` while you type
-  (unsaved text included), hovers on metamethods with the documentation of each
-  robot kind the script targets, completion of metamethods, methods, variables in
-  scope and keywords, and go-to-definition.
+  (unsaved text included), quick fixes, hovers with the documentation of each
+  robot kind the script targets, completion, signature help, go-to-definition,
+  references, rename, formatting, folding and semantic highlighting.
+- Commands (Command Palette, and the editor's run menu):
+
+| command | runs |
+|---|---|
+| CommonLang: Build | `colc build SCRIPT -o build --compile` |
+| CommonLang: Flash to a Robot | `colc flash SCRIPT --target CONFIG --port PORT` (a picker when the script has several robots) |
+| CommonLang: Simulate (show the plot) | `colc sim SCRIPT --target CONFIG --scenario FILE --plot ...`, then opens the plot |
+| CommonLang: Serial Monitor | `colc monitor --port PORT --baud BAUD` in a terminal |
+| CommonLang: Select Arduino Board / Select Serial Port | pick from `colc boards` / `colc ports`; saved as settings |
 
 ## Requirements
 
-Highlighting and snippets need nothing. The language features need `colc` on
-`PATH` (install colc with pip), or `commonlang.server.path` set to it. Without colc the
-extension only highlights; the *CommonLang* output channel says why.
+Highlighting and snippets need nothing. The language features and commands need
+`colc` on `PATH` (install colc with pip), or `commonlang.server.path` set to it.
+Without colc the extension only highlights; the *CommonLang* output channel says
+why.
 
 Robot kind and configuration files are looked up like `colc build` does: next to
-the script, in `COLC_PATH`, then in the robot library shipped with colc.
+the script, in `COLC_PATH`, then in the robot libraries installed with colc.
 
 ## Settings
 
@@ -217,13 +301,14 @@ the script, in `COLC_PATH`, then in the robot library shipped with colc.
 | `commonlang.server.enabled` | `true` | start the language server |
 | `commonlang.server.path` | `colc` | the colc command |
 | `commonlang.server.args` | `["lsp"]` | arguments that start the server on stdio |
+""" + "\n".join(f"| `{name}` | `{json.dumps(spec['default'])}` | {spec['description']} |"
+               for name, spec in SETTINGS.items()) + """
 
 ## Installing
 
-From this folder: `npm install`, then either copy the folder into
-`~/.vscode/extensions/` or package it with `npx @vscode/vsce package
---allow-missing-repository` and install the `.vsix` with *Extensions: Install
-from VSIX...*.
+From this folder: `npm ci` (or `npm install`), then `npx vsce package` — it
+bundles the extension into `dist/extension.js` first — and install the `.vsix`
+with *Extensions: Install from VSIX...* (or `code --install-extension`).
 """
 
 
@@ -259,8 +344,10 @@ def extension_files() -> dict:
         CONFIGURATION_PATH: _json(language_configuration()),
         GRAMMAR_PATH: grammar_json(),
         SNIPPETS_PATH: _json(snippet_table),
-        "extension.js": EXTENSION_JS,
+        SOURCE_PATH: EXTENSION_JS,
         "README.md": readme(snippet_table),
         "LICENSE": LICENSE,
-        ".vscodeignore": "**/*.vsix\n",
+        # the package holds the bundle, not its sources or the build tools
+        ".vscodeignore": "**/*.vsix\nsrc/**\nnode_modules/**\n",
+        ".gitignore": "node_modules/\ndist/\n*.vsix\n",
     }

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -40,9 +41,21 @@ def test_manifest_contributes_language_grammar_snippets(extension, grammar_file)
     (snippets,) = manifest["contributes"]["snippets"]
     assert (extension / snippets["path"]).is_file()
     assert (extension / language["configuration"]).is_file()
-    assert (extension / manifest["main"]).is_file()
-    assert "vscode-languageclient" in manifest["dependencies"]
+    # main is the bundle `npm run bundle` (vsce's prepublish step) makes from src/
+    assert manifest["main"] == "./dist/extension.js"
+    assert "src/extension.js" in manifest["scripts"]["bundle"]
+    assert manifest["scripts"]["vscode:prepublish"] == "npm run bundle"
+    assert (extension / "src" / "extension.js").is_file()
+    # nothing to install at run time: the client library is inside the bundle
+    assert "dependencies" not in manifest
+    assert "vscode-languageclient" in manifest["devDependencies"]
     assert manifest["engines"]["vscode"].startswith("^")
+    commands = {c["command"] for c in manifest["contributes"]["commands"]}
+    assert {"commonlang.build", "commonlang.flash", "commonlang.simulate",
+            "commonlang.serialMonitor", "commonlang.pickBoard", "commonlang.pickPort"} <= commands
+    settings = manifest["contributes"]["configuration"]["properties"]
+    assert {"commonlang.board", "commonlang.port", "commonlang.serial.baud",
+            "commonlang.sim.scenario", "commonlang.build.output"} <= set(settings)
     for rel in ("README.md", "LICENSE"):
         assert (extension / rel).read_text().strip()
 
@@ -122,16 +135,44 @@ def test_language_configuration_patterns_work_in_javascript(extension):
         assert pair["open"] and pair["close"]
 
 
+# Stand-ins for the `vscode` module (VS Code cannot run here): just the API the
+# extension calls, recording what it does; the picker answers STUB_PICK's label.
 STUB_VSCODE = """
+const fs = require("fs");
 const settings = JSON.parse(process.env.STUB_SETTINGS || "{}");
-global.stubLog = [];
+const file = process.env.STUB_DOCUMENT;
+const stub = { log: [], messages: [], updates: [], executed: [], terminals: [], commands: {} };
+global.stub = stub;
+global.stubLog = stub.log;
 module.exports = {
-  window: { createOutputChannel: () => ({ appendLine: (t) => global.stubLog.push(t),
-                                          dispose() {} }) },
-  workspace: {
-    getConfiguration: () => ({ get: (k, d) => (k in settings ? settings[k] : d) }),
-    createFileSystemWatcher: (glob) => ({ glob }),
+  window: {
+    createOutputChannel: () => ({ appendLine: (t) => stub.log.push(t),
+                                  append: (t) => stub.log.push(t), show() {}, dispose() {} }),
+    activeTextEditor: file ? { document: {
+      languageId: "commonlang", fileName: file, isDirty: false,
+      getText: () => fs.readFileSync(file, "utf8"), save: async () => true } } : undefined,
+    showQuickPick: async (items) =>
+      items.find((i) => i.label === process.env.STUB_PICK) || items[0],
+    showInformationMessage: (m) => stub.messages.push(["info", m]),
+    showErrorMessage: (m) => stub.messages.push(["error", m]),
+    withProgress: (options, task) => task(),
+    createTerminal: (options) => { stub.terminals.push(options); return { show() {} }; },
   },
+  workspace: {
+    getConfiguration: () => ({ get: (k, d) => (k in settings ? settings[k] : d),
+                               update: async (k, v) => stub.updates.push([k, v]) }),
+    createFileSystemWatcher: (glob) => ({ glob }),
+    findFiles: async () => [],
+    workspaceFolders: undefined,
+  },
+  commands: {
+    registerCommand: (name, handler) => { stub.commands[name] = handler; return {}; },
+    executeCommand: async (name, ...args) =>
+      stub.executed.push([name, ...args.map((a) => (a && a.fsPath) || a)]),
+  },
+  ProgressLocation: { Notification: 15 },
+  ConfigurationTarget: { Global: 1, Workspace: 2 },
+  Uri: { file: (p) => ({ fsPath: p }) },
 };
 """
 
@@ -148,38 +189,48 @@ module.exports = { LanguageClient, TransportKind: { stdio: 0 } };
 """
 
 RUN_EXTENSION = """
-require("./extension.js").activate({ subscriptions: [] }).then(() => {
-  console.log(JSON.stringify({ log: global.stubLog, clients: global.stubClients || [] }));
-});
+(async () => {
+  await require("./extension.js").activate({ subscriptions: [] });
+  const command = process.env.STUB_COMMAND;
+  if (command) await global.stub.commands[command]();
+  const s = global.stub;
+  console.log(JSON.stringify({ log: s.log, clients: global.stubClients || [],
+    messages: s.messages, updates: s.updates, executed: s.executed,
+    terminals: s.terminals, commands: Object.keys(s.commands) }));
+})();
 """
 
 
 @pytest.fixture
 def stubbed(extension, tmp_path):
-    """The generated extension.js next to stand-ins for the `vscode` module."""
-    shutil.copy(extension / "extension.js", tmp_path / "extension.js")
+    """The generated src/extension.js next to stand-ins for the `vscode` module."""
+    shutil.copy(extension / "src" / "extension.js", tmp_path / "extension.js")
     (tmp_path / "node_modules" / "vscode").mkdir(parents=True)
     (tmp_path / "node_modules" / "vscode" / "index.js").write_text(STUB_VSCODE)
 
-    def activate(settings, with_client):
+    def activate(settings, with_client, command=None, document=None, pick=None):
         client_dir = tmp_path / "node_modules" / "vscode-languageclient"
         if with_client:
             client_dir.mkdir(exist_ok=True)
             (client_dir / "node.js").write_text(STUB_CLIENT)
         elif client_dir.exists():
             shutil.rmtree(client_dir)
+        env = {"PATH": "/usr/bin:/bin:" + str(shutil.which("colc") or "").rsplit("/", 1)[0],
+               "STUB_SETTINGS": json.dumps(settings), "STUB_COMMAND": command or "",
+               "STUB_DOCUMENT": str(document or ""), "STUB_PICK": pick or ""}
+        for name in ("HOME", "XDG_CACHE_HOME", "COLC_ARDUINO_DIR"):
+            if name in os.environ:
+                env[name] = os.environ[name]
         done = subprocess.run(["node", "-e", RUN_EXTENSION], cwd=tmp_path,
-                              check=False, capture_output=True, text=True, timeout=60,
-                              env={"PATH": "/usr/bin:/bin:" + str(shutil.which("colc")
-                                                                   or "").rsplit("/", 1)[0],
-                                   "STUB_SETTINGS": json.dumps(settings)})
+                              check=False, capture_output=True, text=True, timeout=300,
+                              env=env)
         assert done.returncode == 0, done.stderr
         return json.loads(done.stdout)
     return activate
 
 
 def test_extension_js_is_valid_javascript(extension):
-    done = subprocess.run(["node", "--check", str(extension / "extension.js")],
+    done = subprocess.run(["node", "--check", str(extension / "src" / "extension.js")],
                           check=False, capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
 
@@ -212,3 +263,78 @@ def test_lsp_command_accepts_the_stdio_flag_vscode_adds():
     assert done.returncode == 0 and "language server" in done.stdout.lower()
     done = run_colc("lsp", "--stdio", "--no-such-option")
     assert done.returncode == 2 and "--no-such-option" in done.stderr
+
+
+@pytest.fixture
+def script_copy(tmp_path):
+    from colc_testing import ROOT
+
+    folder = tmp_path / "project"
+    folder.mkdir()
+    shutil.copy(ROOT / "examples" / "MyScript.commonlang", folder)
+    return folder / "MyScript.commonlang"
+
+
+def test_the_commands_are_registered_without_colc(stubbed):
+    result = stubbed({"server.path": "no-such-colc-here"}, with_client=True)
+    assert {"commonlang.build", "commonlang.flash", "commonlang.simulate",
+            "commonlang.serialMonitor", "commonlang.pickBoard",
+            "commonlang.pickPort"} <= set(result["commands"])
+
+
+def test_build_runs_colc_build_in_the_scripts_folder(stubbed, script_copy):
+    colc = shutil.which("colc")
+    result = stubbed({"server.path": colc, "server.enabled": False, "build.compile": False},
+                     with_client=False, command="commonlang.build", document=script_copy)
+    assert f"$ {colc} build MyScript.commonlang -o build" in "".join(result["log"])
+    assert result["messages"] == [["info", "CommonLang: build done."]]
+    assert (script_copy.parent / "build" / "LegoMindstormsEV3" / "MyScriptEV3_1.py").is_file()
+
+
+def test_simulate_runs_the_chosen_robot_and_opens_the_plot(stubbed, script_copy):
+    from colc_testing import ROOT
+
+    colc = shutil.which("colc")
+    scenario = ROOT / "examples" / "scenarios" / "whisker.toml"
+    result = stubbed({"server.path": colc, "server.enabled": False,
+                      "sim.scenario": str(scenario), "sim.duration": "1s"},
+                     with_client=False, command="commonlang.simulate", document=script_copy,
+                     pick="EV3_1")
+    log = "".join(result["log"])
+    assert f"sim MyScript.commonlang --target EV3_1 --plot" in log
+    assert f"--scenario {scenario}" in log
+    ((command, plot),) = result["executed"]
+    assert command == "vscode.open" and plot.endswith(".png")
+    assert os.path.getsize(plot) > 0
+    os.unlink(plot)
+
+
+def test_flash_passes_the_picked_target_board_and_port(stubbed, script_copy):
+    colc = shutil.which("colc")
+    result = stubbed({"server.path": colc, "server.enabled": False, "board": "nano",
+                      "port": "/dev/no-such-board"},
+                     with_client=False, command="commonlang.flash", document=script_copy,
+                     pick="ShieldBot1")
+    assert (f"$ {colc} flash MyScript.commonlang --target ShieldBot1 -o build "
+            "--port /dev/no-such-board --board nano") in "".join(result["log"])
+    # no board there: colc says so, and the extension shows the error
+    assert result["messages"][-1][0] == "error"
+
+
+def test_board_and_port_pickers_save_settings(stubbed):
+    colc = shutil.which("colc")
+    result = stubbed({"server.path": colc, "server.enabled": False}, with_client=False,
+                     command="commonlang.pickBoard", pick="mega2560")
+    assert result["updates"] == [["board", "mega2560"]]
+    result = stubbed({"server.path": colc, "server.enabled": False}, with_client=False,
+                     command="commonlang.pickPort", pick="auto")
+    assert result["updates"] == [["port", "auto"]]
+
+
+def test_serial_monitor_opens_colc_monitor_in_a_terminal(stubbed):
+    result = stubbed({"server.path": "colc", "server.enabled": False, "port": "/dev/ttyACM0",
+                      "serial.baud": 115200}, with_client=False,
+                     command="commonlang.serialMonitor")
+    (terminal,) = result["terminals"]
+    assert terminal["shellPath"] == "colc"
+    assert terminal["shellArgs"] == ["monitor", "--port", "/dev/ttyACM0", "--baud", "115200"]
