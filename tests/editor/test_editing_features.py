@@ -260,3 +260,18 @@ def test_a_burst_of_typing_is_checked_once_and_requests_stay_quick(lsp, tmp_path
     published.append(lsp.diagnostics[uri].version)
     assert published == [version]
     lsp.close(uri)
+
+
+def test_warnings_stay_while_other_methods_have_errors(lsp, tmp_path):
+    uri = (tmp_path / "Mixed.commonlang").as_uri()
+    text = SCRIPT.replace("meta boolean Touching();", "meta boolean Touching();\n"
+                          "    meta void LightOn();").replace(
+        "        int count2 = twice(count);", "        LightOn();\n        int count2 = twice(count);"
+    ).replace("        int other = step * 2;", '        int other = "two";')
+    got = lsp.open(uri, text)
+    severities = sorted(d.severity.name for d in got)
+    assert severities == ["Error", "Warning"], [d.message for d in got]
+    warning = next(d for d in got if d.severity.name == "Warning")
+    assert warning.range.start.line == at(text, "LightOn();")[0]
+    assert "robot kind 'LegoMindstormsEV3'" in warning.message
+    lsp.close(uri)
