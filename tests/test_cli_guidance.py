@@ -4,6 +4,7 @@ and the firmware's paths; `colc new` for a starter project."""
 
 from __future__ import annotations
 
+import re
 import shutil
 
 from colc_testing import ROOT, run_colc
@@ -40,8 +41,10 @@ def test_a_cold_core_compile_shows_progress_and_the_firmware_paths(tmp_path):
     done = run_colc("build", "MyScript.commonlang", "--compile", "-o", "out", cwd=tmp_path,
                     env={"XDG_CACHE_HOME": str(tmp_path / "cache")}, timeout=600)
     assert done.returncode == 0, done.stderr
-    assert "colc: building the Arduino core for uno (once; it is cached): 0/" in done.stderr
-    assert "colc: linking MyScriptShieldBot1.ino.elf" in done.stderr
+    assert "colc: building the Arduino core for uno (once; it is cached)\n" in done.stdout
+    assert re.search(r"colc: building the Arduino core for uno \(once; it is cached\): "
+                     r"(\d+)/\1 files", done.stdout)
+    assert "colc: linking MyScriptShieldBot1.ino.elf" in done.stdout
     sketch = "out/ArduinoShieldBot/MyScriptShieldBot1/MyScriptShieldBot1.ino"
     assert f"colc: wrote {sketch}.hex" in done.stdout
     assert f"colc: wrote {sketch}.elf" in done.stdout
@@ -49,7 +52,7 @@ def test_a_cold_core_compile_shows_progress_and_the_firmware_paths(tmp_path):
     # warm: the core comes from the cache, nothing says it is built
     again = run_colc("build", "MyScript.commonlang", "--compile", "-o", "out", cwd=tmp_path,
                      env={"XDG_CACHE_HOME": str(tmp_path / "cache")}, timeout=600)
-    assert "building the Arduino core" not in again.stderr
+    assert "building the Arduino core" not in again.stdout + again.stderr
 
 
 def test_colc_new_writes_a_project_that_checks_and_simulates(tmp_path):

@@ -11,7 +11,7 @@ import pytest
 from colc_testing import ROOT, run_colc
 
 from commonlang.diagnostics import CompileError
-from commonlang.driver import compile_file
+from commonlang.driver import CompileOptions, compile_file
 from commonlang.frontend.formatter import FormatError, format_text
 
 SCRIPTS = sorted(p for p in ROOT.glob("**/*.commonlang")
@@ -20,7 +20,7 @@ SCRIPTS = sorted(p for p in ROOT.glob("**/*.commonlang")
 
 def programs(path, config_paths):
     try:
-        result = compile_file(path, config_paths=config_paths)
+        result = compile_file(path, CompileOptions(config_paths=config_paths))
     except CompileError as exc:
         # (messages name the folders searched, which differ: places must not)
         return "errors", [(d.line, d.col, d.severity) for d in exc.diagnostics]

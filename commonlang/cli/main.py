@@ -9,9 +9,11 @@ function, so adding a command never touches the others.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from commonlang import __version__
+from commonlang.devices.deployer import DeployUsageError
 from commonlang.diagnostics import CompileError, Severity, render, use_colour
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE = 0, 1, 2
@@ -56,17 +58,6 @@ class Console:
     def info(self, text):
         print(text, file=self.out)
 
-    def progress(self, step, done, total):
-        """A long step's progress on stderr, as the Arduino tools show theirs: one
-        line rewritten in place on a terminal; elsewhere (a log, CI) the step's
-        first and last line only."""
-        line = f"colc: {step}: {done}/{total}" if total > 1 else f"colc: {step}"
-        if getattr(self.err, "isatty", lambda: False)():
-            end = "\n" if done >= total else ""
-            print(f"\r\033[K{line}", end=end, file=self.err, flush=True)
-        elif done == 0 or (done >= total > 1):
-            print(line, file=self.err, flush=True)
-
     def detail(self, text):
         """Printed only with -v."""
         if self.verbose:
@@ -87,19 +78,23 @@ def _parser():
 
 
 def _command_modules():
+    """The core's commands, then those installed packages add under the entry-point
+    group `colc.commands` (each a module with `register(sub)`; colc's own `ports`
+    and `boards`, for the avrdude deployer's boards, register that way)."""
     import importlib
 
-    names = ["build", "flash", "firmware", "sim", "bridge", "robots", "doc", "editor",
-             "lsp", "fmt", "new", "monitor"]
-    modules = []
-    for name in names:
+    from commonlang import plugins
+
+    names = ["build", "flash", "sim", "bridge", "robots", "doc", "editor", "lsp", "fmt",
+             "new", "monitor"]
+    modules = [importlib.import_module(f"commonlang.cli.{name}") for name in names]
+    for entry_point in plugins.registered(plugins.COMMANDS):
         try:
-            modules.append(importlib.import_module(f"commonlang.cli.{name}"))
-        except ModuleNotFoundError as exc:
-            # A command module not written yet is simply absent; a missing
-            # dependency *inside* a present module is a real error.
-            if exc.name != f"commonlang.cli.{name}":
-                raise
+            modules.append(entry_point.load())
+        except Exception as exc:  # noqa: BLE001 -- an outside package's import failed
+            print(f"colc: warning: the commands of {entry_point.value} "
+                  f"({plugins.distribution_of(entry_point)}) cannot be loaded: "
+                  f"{type(exc).__name__}: {exc}", file=sys.stderr)
     return modules
 
 
@@ -135,12 +130,16 @@ def main(argv=None) -> int:
     console = Console(verbose=getattr(args, "verbose", False))
     try:
         return int(args.func(args, console) or EXIT_OK)
-    except UsageError as exc:
+    except (UsageError, DeployUsageError) as exc:
         print(f"colc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except CompileError as exc:
         # a command that writes files says so on failure; flash, sim... do not
         console.diagnostics(exc.diagnostics, getattr(args, "failed_note", None))
+        return EXIT_INPUT
+    except BrokenPipeError:
+        # the reader went away (colc robots | head): stop quietly, as other tools do
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("colc: interrupted", file=sys.stderr)

@@ -6,7 +6,7 @@
                                         configuration, which of the script's
                                         metamethods it implements, and what it lacks
 
-The robots are those a build would find (robot_catalog.py): --config-path folders,
+The robots are those a build would find (robots/catalog.py): --config-path folders,
 COLC_PATH, the installed robot libraries (and, with --script, the script's folder).
 Exit status: 0 listed; 1 a robot file or the script has errors, or two installed
 libraries define one name; 2 wrong usage. A robot that cannot run the script is an
@@ -19,13 +19,11 @@ import textwrap
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Reporter
-from commonlang.robots.catalog import (DIFFERS, MISSING, OK, called_metamethods, read_catalog,
-                                      script_capabilities)
-from commonlang.robots.files import search_path
-from commonlang.robots.libraries import ENTRY_POINT_GROUP
+from commonlang.plugins import ROBOTS as ENTRY_POINT_GROUP
 
 WIDTH = 100
-_CELL = {OK: "yes", MISSING: "-", DIFFERS: "differs"}
+# the catalog's verdicts (robots/catalog.py: OK, MISSING, DIFFERS) as matrix cells
+_CELL = {"ok": "yes", "missing": "-", "differs": "differs"}
 
 
 def register(sub):
@@ -45,6 +43,10 @@ def register(sub):
 
 
 def run_robots(args, console):
+    # (imported when the command runs: every colc start builds every command's parser)
+    from commonlang.robots.catalog import read_catalog
+    from commonlang.robots.files import search_path
+
     search = search_path(args.script, args.config_path)
     catalog = read_catalog(search)
     if args.script is None:
@@ -77,6 +79,24 @@ def _wrapped(label, text, indent="    "):
                          subsequent_indent=indent + " " * len(label)) or [f"{indent}{label}"]
 
 
+def _target_lines() -> list:
+    """One line per installed target: the plug-ins that write, deploy and simulate its
+    programs, and the package it comes from."""
+    from commonlang.backends import targets
+
+    lines = []
+    for name in targets.available():
+        try:
+            target = targets.load(name)
+        except targets.TargetError as exc:
+            lines.append(f"  {name}  (cannot be used: {exc})")
+            continue
+        lines.append(f"  {name}  back end {target.backend}, deployer "
+                     f"{target.deployer or 'none'}, simulator {target.simulator or 'none'}; "
+                     f"from {target.package}")
+    return lines or ["  none installed"]
+
+
 def listing(catalog) -> list:
     """The lines of `colc robots`."""
     out = [f"robot libraries (entry point group '{ENTRY_POINT_GROUP}'):"]
@@ -85,6 +105,7 @@ def listing(catalog) -> list:
                    f"{library.folder})")
     if not catalog.libraries:
         out.append("  none installed")
+    out += ["", "targets (entry point group 'colc.targets'):", *_target_lines()]
     for entry in catalog.kinds.values():
         kind = entry.robot
         board = f", board {kind.board}" if kind.board else ""
@@ -127,6 +148,7 @@ def matrix(program, catalog) -> list:
     column per robot configuration, then what each robot would do with the script."""
     from commonlang.backends import targets
     from commonlang.middle.lower import DEFAULT_TEXT
+    from commonlang.robots.catalog import called_metamethods, script_capabilities
 
     capabilities = script_capabilities(program, catalog, targets.available())
     script_name = Path(program.file).name

@@ -95,10 +95,7 @@ def _build(sketch: Sketch, profile: BoardProfile, tools, flags, libraries,
         units, includes = _units(sketch, needed, build)
         includes = include_flags(builtin) + includes
         try:
-            step = f"compiling {sketch.name} for {profile.name}"
-            warnings = compile_units(tools, flags, units, includes, what="compiling",
-                                     progress=(lambda done, total: progress(step, done, total))
-                                     if progress else None)
+            warnings = compile_units(tools, flags, units, includes, what="compiling")
         except CompileError as exc:
             raise CompileError(_explain_missing_headers(exc.diagnostics, search_dirs))
         elf, hex_file = build / f"{sketch.name}.ino.elf", build / f"{sketch.name}.ino.hex"

@@ -10,11 +10,12 @@ and folds constant int arithmetic.
 
 from __future__ import annotations
 
+import dataclasses
+
 from commonlang.middle import ir
 from commonlang.frontend import syntax as s
 from commonlang.frontend.constant_eval import try_evaluate
 from commonlang.middle.int_wrapping import wrap_function
-from commonlang.backends.native_names import defined_names, identifiers
 from commonlang.middle.operand_order import order_function
 from commonlang.robots.parameters import value_of
 from commonlang.robots.model import Import
@@ -32,6 +33,32 @@ def fresh(name, taken):
     return candidate
 
 
+# fields of syntax nodes that never hold a child: positions, names, spellings, values,
+# and the checker's references (callee, symbol) to nodes elsewhere in the tree
+_NOT_CHILDREN = {"int", "str", "bool", "Optional[str]", "object"}
+_children_of = {}
+
+
+def _children(cls) -> tuple:
+    """The fields of a syntax node class that may hold child nodes."""
+    if cls not in _children_of:
+        _children_of[cls] = tuple(f.name for f in dataclasses.fields(cls)
+                                  if f.type not in _NOT_CHILDREN)
+    return _children_of[cls]
+
+
+class _Taken:
+    """The names a new local may not take: the program's (one big set, shared) and
+    those of the enclosing blocks. A view, not a union: copying the program's names
+    for every local made lowering quadratic in the number of methods."""
+
+    def __init__(self, program_names, scopes):
+        self.program_names, self.scopes = program_names, scopes
+
+    def __contains__(self, name):
+        return name in self.program_names or any(name in scope for scope in self.scopes)
+
+
 class Lowering:
     def __init__(self, checked_program, checked_script, robot, target, reporter, source_file,
                  defines=None):
@@ -41,6 +68,8 @@ class Lowering:
         self.script = checked_script
         self.robot = robot
         self.target = target
+        # the questions whose answer depends on the language (backends/backend.py)
+        self.backend = target.backend_plugin()
         self.report = reporter
         self.source_file = source_file
         self.implemented = robot.kind.metamethods
@@ -75,6 +104,10 @@ class Lowering:
         self.global_names = taken
         self.local_taken = self.local_reserved | set(self.names.values()) | \
             set(self.method_names.values())
+        # (computed once: a union per function would make lowering quadratic)
+        self.script_globals = {self.names[g.symbol] for g in self.script.script.globals
+                               if g.symbol is not None}
+        self.temporaries_avoid = self.local_taken | self.global_names
         for name, method in bodies.items():
             functions[name] = self._semantics(self._function(method))
         globals_ = [ir.Declare(self.names[g.symbol], g.type,
@@ -93,15 +126,13 @@ class Lowering:
 
     def _semantics(self, function):
         """What the target's own semantics leave to lowering (LANGUAGE.md §2, §4)."""
-        global_names = set(self.names[g.symbol] for g in self.script.script.globals
-                           if g.symbol is not None)
+        global_names = self.script_globals
         if self.target.int_overflow == "unbounded":
             function, wrapped = wrap_function(function, global_names)
             if wrapped:
                 self.runtime.add("wrap")
         if self.target.operand_order == "unspecified":
-            function = order_function(function, global_names,
-                                      self.local_taken | self.global_names)
+            function = order_function(function, global_names, self.temporaries_avoid)
         return function
 
     def _reachable_metamethods(self, methods):
@@ -123,9 +154,8 @@ class Lowering:
             for arg in node.args:
                 self._scan_calls(arg)
             return
-        for key, value in vars(node).items():
-            if key in ("callee", "symbol"):
-                continue  # references, not children
+        for key in _children(type(node)):
+            value = getattr(node, key)
             if isinstance(value, s.Node):
                 self._scan_calls(value)
             elif isinstance(value, list):
@@ -141,11 +171,11 @@ class Lowering:
         mentioned = set()
         for code in (kind.globals, kind.setup, kind.main, self.fault):
             if code is not None:
-                mentioned |= identifiers(code.text)
+                mentioned |= self.backend.identifiers(code.text)
         for impl in metamethods:
-            mentioned |= identifiers(impl.body.text)
+            mentioned |= self.backend.identifiers(impl.body.text)
         self.mentioned = mentioned
-        provides = {h.name: {h.name} | defined_names(h.code.text, self.target.language)
+        provides = {h.name: {h.name} | self.backend.defined_names(h.code.text)
                     for h in self.robot.helpers}
         reached = set()
         changed = True
@@ -154,7 +184,7 @@ class Lowering:
             for helper in self.robot.helpers:
                 if helper.name not in reached and provides[helper.name] & mentioned:
                     reached.add(helper.name)
-                    mentioned |= identifiers(helper.code.text)
+                    mentioned |= self.backend.identifiers(helper.code.text)
                     changed = True
         return [h for h in self.robot.helpers if h.name in reached]
 
@@ -169,7 +199,8 @@ class Lowering:
             if parameter.name not in self.mentioned:
                 continue
             value = value_of(parameter, self.defines)
-            if value is None and parameter.required and self.target.language != "python":
+            if value is None and parameter.required and \
+                    not self.backend.parameters_at_run_time:
                 self.report.error(f"robot kind '{self.robot.kind.name}' needs the parameter "
                                   f"'{parameter.name}': build with -D {parameter.name}=VALUE",
                                   parameter.file, parameter.line)
@@ -177,24 +208,14 @@ class Lowering:
         return out
 
     def _used_imports(self):
-        """The kind's imports, keeping only the imported names emitted code uses.
-
-        `from m import a, b` loses the names no emitted native body mentions
-        (and disappears when none is left); a plain import stays when its
-        module is mentioned. A C++ include with `names` (what the header
-        declares that the kind uses) stays when one of them is mentioned, one
-        without names always.
-        """
+        """The kind's imports the emitted native code needs, as its back end keeps
+        them (Python trims `from m import a, b` to the names used; a C++ include
+        stays whole)."""
         used = []
         for imp in self.robot.kind.imports:
-            if imp.names:
-                names = tuple(n for n in imp.names if n in self.mentioned)
-                if names and self.target.language == "cpp":
-                    used.append(imp)
-                elif names:
-                    used.append(Import(imp.module, names))
-            elif self.target.language != "python" or imp.bound_name in self.mentioned:
-                used.append(imp)
+            kept = self.backend.used_import(imp, self.mentioned)
+            if kept is not None:
+                used.append(kept)
         return used
 
     def _reserved_names(self, helpers):
@@ -214,10 +235,10 @@ class Lowering:
             local |= set(imp.names) | {imp.bound_name}
         top = set(local)
         for helper in helpers:
-            top |= identifiers(helper.code.text)
+            top |= self.backend.identifiers(helper.code.text)
         for code in (kind.globals, kind.setup, kind.main):
             if code is not None:
-                top |= identifiers(code.text)
+                top |= self.backend.identifiers(code.text)
         return local, top
 
     # ----- functions and statements ------------------------------------------------
@@ -235,8 +256,7 @@ class Lowering:
                            method.line, sorted(set(self.written_globals)))
 
     def _local_name(self, symbol):
-        taken = self.local_taken.union(*self.visible)
-        name = fresh(symbol.name, taken)
+        name = fresh(symbol.name, _Taken(self.local_taken, self.visible))
         self.names[symbol] = name
         self.visible[-1].add(name)
         return name

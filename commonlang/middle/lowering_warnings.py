@@ -46,8 +46,12 @@ def lower_some(checked, checked_script, robot, keep, source_file) -> list:
         names["loop"] = loop
     reduced = CheckedScript(dataclasses.replace(script, methods=methods), names,
                             checked_script.globals)
+    try:
+        target = targets.load(robot.kind.target)
+    except targets.TargetError:
+        return []                  # a build reports it, at the robot kind
     reporter = Reporter()
-    lower(checked, reduced, robot, targets.load(robot.kind.target), reporter, source_file)
+    lower(checked, reduced, robot, target, reporter, source_file)
     return reporter.diagnostics
 
 
