@@ -40,10 +40,10 @@ from commonlang import __version__
 from commonlang.diagnostics import Severity
 from commonlang.editor import editing, quick_fixes, semantic, structure
 from commonlang.editor import language_features as features
-from commonlang.frontend.formatter import FormatError, format_text
 from commonlang.editor.analysis import DocumentAnalyser
 from commonlang.editor.document_index import index_document
 from commonlang.editor.edit_log import EditLog
+from commonlang.frontend.formatter import FormatError, format_text
 
 log = logging.getLogger(__name__)
 

@@ -75,7 +75,7 @@ def _declarations(analysis, diag, name):
     if where is None:
         return []
     out = []
-    for signature, group in robot_library.signatures(offered).items():
+    for group in robot_library.signatures(offered).values():
         kinds = ", ".join(o.kind for o in group)
         declaration = group[0].impl.declaration
         out.append(Fix(f"Declare '{declaration}' (implemented by {kinds})", diag,

@@ -91,7 +91,6 @@ def grammar() -> dict:
                            f"{', '.join(missing)} the TextMate grammar is built around")
     name = r"\b" + v.name_pattern + r"\b"
     types = _words(v.types)
-    ws = r"\s*"
     escapes = "".join(re.escape(e) for e in ESCAPES)
     repository = {
         "comments": {"patterns": [

@@ -161,12 +161,11 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         return Diagnostic(Severity.ERROR, f"'{typed.group()}' is not a statement: expected "
                           f"'=', '(' or '++'/'--' after it, found {found_text}",
                           source.path, line, col, len(typed.group()), tuple(notes))
-    if "';'" in expected:
+    if "';'" in expected and "\n" in text[len(before):offset]:
         # like gcc and rustc: a missing ';' is reported right after what precedes it,
         # not at the start of the next line
-        if "\n" in text[len(before):offset]:
-            line, col = source.position(len(before))
-            length = 1
+        line, col = source.position(len(before))
+        length = 1
     if len(expected) == 1:
         wanted = expected[0]
     else:
@@ -197,8 +196,8 @@ def _unclosed_block(source, offset):
         return None
     start = suspect[0] if suspect else opened[-1]
     line, col = source.position(start)
-    notes = [f"the '}}' at line {source.position(suspect[1])[0]} is indented like another "
-             "block: it may close this one too early"] if suspect else []
+    notes = [(f"the '}}' at line {source.position(suspect[1])[0]} is indented like "
+              "another block: it may close this one too early")] if suspect else []
     return Diagnostic(Severity.ERROR, "this block is not closed: a '}' is missing",
                       source.path, line, col, 1, tuple(notes))
 

@@ -301,7 +301,7 @@ def test_simulate_runs_the_chosen_robot_and_opens_the_plot(stubbed, script_copy)
                      with_client=False, command="commonlang.simulate", document=script_copy,
                      pick="EV3_1")
     log = "".join(result["log"])
-    assert f"sim MyScript.commonlang --target EV3_1 --plot" in log
+    assert "sim MyScript.commonlang --target EV3_1 --plot" in log
     assert f"--scenario {scenario}" in log
     ((command, plot),) = result["executed"]
     assert command == "vscode.open" and plot.endswith(".png")

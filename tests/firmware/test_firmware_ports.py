@@ -8,7 +8,7 @@ import pytest
 from firmware_testing import StandInPort
 
 from commonlang.cli.main import Console
-from commonlang.cli.firmware import run_ports
+from commonlang.cli.boards import run_ports
 from commonlang.diagnostics import CompileError
 from commonlang.devices import choose_port, serial_ports
 
