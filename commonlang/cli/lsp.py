@@ -7,9 +7,12 @@ import argparse
 
 def register(sub):
     p = sub.add_parser("lsp", help="run the language server on stdin/stdout",
-                       description="Serve the Language Server Protocol on stdin/stdout: "
-                                   "diagnostics as you type, hovers, completion and "
-                                   "go-to-definition for .commonlang files.")
+                       description="Serve the Language Server Protocol on stdin/stdout "
+                                   "for .commonlang files: diagnostics as you type, quick "
+                                   "fixes, hovers, completion, signature help, "
+                                   "go-to-definition, references, rename, formatting, "
+                                   "folding, semantic tokens and the outline "
+                                   "(docs/editor.md).")
     p.add_argument("--config-path", action="append", default=[], metavar="DIR",
                    help="also look for robot kind/configuration XML files in DIR (after "
                         "the script's folder; may be repeated)")
