@@ -77,8 +77,19 @@ def build_programs(args, console, compile_firmware=False, before_writing=None):
         built = deployer.firmware(output, out / output.path, settings, console.info)
         console.diagnostics(built.warnings, failed_note=None)
         console.info(built.report())
+        for kind in ("hex", "elf"):            # what a firmware-building deployer made
+            if getattr(built, kind, None) is not None:
+                console.info(f"colc: wrote {_shown(getattr(built, kind))}")
         firmware[output.path] = built
     return result, firmware
+
+
+def _shown(path):
+    """A path as the user can type it: relative to the current folder when inside."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
 
 
 def run_build(args, console):
