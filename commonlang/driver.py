@@ -10,6 +10,7 @@ prints.
 
 from __future__ import annotations
 
+import difflib
 import gc
 import os
 import sys
@@ -23,10 +24,12 @@ from commonlang.backends.generate import GenerateOptions, generate
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
 from commonlang.frontend.checker import check
+from commonlang.middle.lowering_warnings import warnings_despite_errors
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import read_source
 from commonlang.middle.lower import lower
 from commonlang.robots.files import search_path
+from commonlang.robots.hints import with_declaration_hints
 from commonlang.robots.lookup import check_parameter_roles, check_signatures, resolve
 from commonlang.robots.parameters import check_defines
 
@@ -148,20 +151,23 @@ class FrontEnd:
     robot_files: list = field(default_factory=list)   # (what, name, path) read
 
 
-def check_source(source, config_paths=(), environ=None) -> FrontEnd:
+def check_source(source, config_paths=(), environ=None, parser=parse) -> FrontEnd:
     """Parse, check and resolve the robots of a file's text (which may be unsaved
     editor text: robot files are looked up next to `source.path`).
 
     A syntax error raises CompileError; every other problem is in `.reporter`.
+    `parser` is `parse` or one that gives the same tree faster for a text that
+    changed a little (the language server's).
     """
     reporter = Reporter()
-    program = parse(source, reporter)
+    program = parser(source, reporter)
     checked = check(program, reporter)
     folders = search_path(source.path, config_paths, environ)
     used = []
     robots = resolve(program, folders, reporter, targets.available(), used)
     check_signatures(program, robots, reporter)
     check_parameter_roles(program, robots, reporter)
+    reporter.diagnostics[:] = with_declaration_hints(reporter.diagnostics, robots, folders)
     return FrontEnd(program, checked, robots, folders, reporter, used)
 
 
@@ -174,6 +180,9 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
     generating = GenerateOptions(options.line_directives, options.trace)
     check_defines(defines, robots, reporter, program.file)
     if reporter.errors:
+        # the methods without errors still say what their robots lack
+        reporter.extend(warnings_despite_errors(checked, robots, reporter.diagnostics,
+                                                program.file, os.path.basename(str(path))))
         raise CompileError(_sorted(reporter.diagnostics))
     outputs, seen = [], {}
     display_name = os.path.basename(str(path))
@@ -205,8 +214,11 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
                 outputs.append(Output(script.name, pair.kind, pair.config, target, rel, text,
                                       ir_program))
     if only is not None and not outputs and not reporter.errors:
-        reporter.error(f"no target pair names '{only}' (targets: "
-                       f"{', '.join(target_choices(program))})", program.file)
+        choices = target_choices(program)
+        names = {n for sc in program.scripts for p in sc.targets for n in _target_names(sc, p)}
+        close = difflib.get_close_matches(only, sorted(names), n=1, cutoff=0.6)
+        reporter.error(f"no target pair names '{only}' (targets: {', '.join(choices)})",
+                       program.file, notes=[f"did you mean '{close[0]}'?"] if close else ())
     diagnostics = reporter.diagnostics
     if options.strict:
         diagnostics = [replace(d, severity=Severity.ERROR,

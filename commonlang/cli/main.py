@@ -69,7 +69,8 @@ class Console:
 # command or any other word (a plug-in's, a typo) reads them all.
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
                   "bridge": "bridge", "robots": "robots", "doc": "doc", "editor": "editor",
-                  "lsp": "lsp", "migrate": "migrate"}
+                  "lsp": "lsp", "migrate": "migrate", "fmt": "fmt", "new": "new",
+                  "monitor": "monitor"}
 
 
 def _parser(argv=None):
@@ -109,9 +110,31 @@ def _command_modules(argv=None):
     return modules
 
 
+def _mistyped_command(parser, argv):
+    """`colc biuld`: the message with the command meant, or None."""
+    import difflib
+
+    words = [a for a in argv if not a.startswith("-")]
+    if not words or any(a in ("-h", "--help", "--version") for a in argv[:1]):
+        return None
+    commands = next(a.choices for a in parser._actions
+                    if isinstance(a, argparse._SubParsersAction))
+    word = words[0]
+    if word in commands or argv.index(word) != 0:
+        return None
+    close = difflib.get_close_matches(word, list(commands), n=1, cutoff=0.6)
+    hint = f"; did you mean '{close[0]}'?" if close else \
+        f" (commands: {', '.join(sorted(commands))})"
+    return f"unknown command '{word}'{hint}"
+
+
 def main(argv=None) -> int:
     """Entry point of the `colc` console script; returns the exit status."""
     parser = _parser(argv)
+    mistyped = _mistyped_command(parser, sys.argv[1:] if argv is None else list(argv))
+    if mistyped:
+        print(f"colc: error: {mistyped}", file=sys.stderr)
+        return EXIT_USAGE
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse exits 2 on bad usage, 0 on --help

@@ -45,8 +45,15 @@ class AvrdudeDeployer(Deployer):
         sketch = Path(program_path).parent
         board = self.board(output, settings)
         progress(f"colc: compiling {sketch.name} for {board} with avr-gcc")
+
+        def steps(step, done, total):
+            # the slow steps (the core's first compile, the link) say when they start,
+            # and a step of many files when it is through
+            if done == 0 or done >= total > 1:
+                progress(f"colc: {step}" + (f": {done}/{total} files" if done else ""))
+
         return compile_sketch(sketch, board=board, arduino_dir=settings.get("arduino_dir"),
-                              libraries=settings.get("libraries") or ())
+                              libraries=settings.get("libraries") or (), progress=steps)
 
     def deploy(self, output, program_path, firmware, settings, progress):
         from commonlang.devices import flash
