@@ -163,3 +163,15 @@ def test_durations_last_their_time_within_2_ms(pi_env, tmp_path):
     assert [(round(end - start), speed) for start, end, speed in runs] == [
         (300, 149.7), (630, -149.7), (120, -149.7)]
     assert abs(runs[0][0] - calls[0][0]) <= 0.1
+
+
+def test_a_fleet_refuses_the_pi_at_its_target_pair(pi_env, tmp_path):
+    # its simulator has no lockstep yet (docs/simulator.md, "Fleets")
+    script = with_the_pi("Messages", tmp_path)
+    done = run_colc("sim", script, "--fleet", env=pi_env)
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    line = next(number for number, text in enumerate(script.read_text().splitlines(), 1)
+                if PI_PAIR in text)
+    column = script.read_text().splitlines()[line - 1].index(PI_PAIR) + 2
+    assert f"{script}:{line}:{column}: error: {PI_PAIR} of script 'Coordinator' is not yet " \
+           f"simulated in a fleet" in done.stderr
