@@ -25,8 +25,8 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
-from commonlang.sim.fleet import plan_fleet, run_fleet  # noqa: E402
-from commonlang.sim.simulator import plan, run  # noqa: E402
+from commonlang.sim.fleet import plan_fleet, run_fleet
+from commonlang.sim.simulator import plan, run
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
 SCENARIO = """

@@ -92,7 +92,7 @@ class ArduinoFleetMember(FleetMember):
         self._folder = tempfile.TemporaryDirectory(prefix="colc-fleet-")
         firmware = build_firmware(self.output, self.board, self._folder.name)
         exe = harness_command()
-        step_cycles = int(round(self.lockstep.step_ms * self.board.cycles_per_ms))
+        step_cycles = round(self.lockstep.step_ms * self.board.cycles_per_ms)
         self.network = BridgeNetwork()
         self.serial = VirtualSerial()
         state = random.getstate()

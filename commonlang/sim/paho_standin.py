@@ -50,7 +50,7 @@ class CallbackAPIVersion(enum.Enum):
     VERSION2 = 2
 
 
-class MQTTMessage(object):
+class MQTTMessage:
     def __init__(self, topic, payload):
         self.topic = topic
         self.payload = payload
@@ -59,7 +59,7 @@ class MQTTMessage(object):
         self.mid = 0
 
 
-class MQTTMessageInfo(object):
+class MQTTMessageInfo:
     def __init__(self, rc, mid):
         self.rc, self.mid = rc, mid
 
@@ -93,7 +93,7 @@ def _payload_text(payload):
     return str(payload)
 
 
-class Client(object):
+class Client:
     """One connection of the robot's, carried by the fleet's coordinator."""
 
     IDLE, CONNECTING, CONNECTED = "idle", "connecting", "connected"
