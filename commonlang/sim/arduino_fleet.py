@@ -98,9 +98,15 @@ class ArduinoFleetMember(FleetMember):
         state = random.getstate()
         # the bridge numbers its epochs and messages from random starts: the seed's
         random.seed(f"{self.lockstep.seed}/{self.lockstep.client}/bridge")
+        # what the board takes, as `colc bridge --topic-limit --payload-limit` is told
+        limits = {c.name: c.value for c in self.output.program.constants
+                  if c.name in ("MQTT_TOPIC_LIMIT", "MQTT_PAYLOAD_LIMIT")
+                  and isinstance(c.value, int)}
         try:
             self.bridge = Bridge(f"simavr:{self.lockstep.client}", VIRTUAL_BROKER,
                                  show=self._bridge_said,
+                                 topic_limit=limits.get("MQTT_TOPIC_LIMIT", 31),
+                                 payload_limit=limits.get("MQTT_PAYLOAD_LIMIT", 32),
                                  open_serial=lambda name, baud: self.serial,
                                  clock=lambda: self.network.now_ms / 1000.0,
                                  mqtt_module=paho_standin.module_for(self.network))
