@@ -23,8 +23,9 @@ with `git archive`, say) with this checkout's tester.
     python bench/differential.py --run reproducer.commonlang [--avr-every 0]
 
 runs one file (its script must target (HostKind, HostBot), (PyKind, PyBot), like
-the generated ones) on every back end and prints what each printed: the way to
-check a reproducer by hand, or a fix. There is no reference model for a file.
+the generated ones, and its setup() end with Log("end")) on every back end and
+prints what each printed: the way to check a reproducer by hand, or a fix. There
+is no reference model for a file.
 """
 
 from __future__ import annotations

@@ -65,6 +65,17 @@ def _semantics(table: dict, folder: Path) -> dict:
     return out
 
 
+def _names_files(folder: Path, files) -> frozenset:
+    """The names listed in a target's name files (one a line, `#` starts a comment
+    line): lists too long to keep by hand, generated from the target's own tools."""
+    names = set()
+    for name in files:
+        with open(folder / name, encoding="utf-8") as handle:
+            names.update(line.strip() for line in handle
+                         if line.strip() and not line.startswith("#"))
+    return frozenset(names)
+
+
 def available() -> list:
     """Names of every target folder shipped with colc."""
     root = data_dir("targets")
@@ -78,7 +89,8 @@ def load(name: str) -> Target:
         with open(folder / "target.toml", "rb") as handle:
             data = tomllib.load(handle)
         reserved = frozenset(data["reserved"].get("keywords", [])) | \
-            frozenset(data["reserved"].get("builtins", []))
+            frozenset(data["reserved"].get("builtins", [])) | \
+            _names_files(folder, data["reserved"].get("files", []))
         _cache[name] = Target(data["name"], data["description"], data["language"],
                               data["extension"], data["layout"], data["template"], folder,
                               dict(data["types"]), reserved, bool(data.get("executable")),

@@ -150,9 +150,12 @@ class Backends:
 
     # ----- running -------------------------------------------------------------------
 
-    def run(self, source: str, avr: bool, expected_bytes: int = 2000, only=None) -> dict:
+    def run(self, source: str, avr: bool, expected_bytes: int = 2000, only=None,
+            ends=True) -> dict:
         """{back end: Run} of one program (the back ends run side by side); `only`
-        names the one back end to run (shrinking a divergence of that back end)."""
+        names the one back end to run (shrinking a divergence of that back end);
+        `ends`: the program's last line is `end` or a fault (else simavr cannot
+        tell a finished program from one still running)."""
         self.count += 1
         folder = self.folder / f"p{self.count}"
         folder.mkdir()
@@ -161,7 +164,8 @@ class Backends:
             texts = self.compile(source, folder)
             work = {"python": (self.run_python, texts["python_ev3"], folder),
                     "host-g++": (self.run_host, texts["arduino"], folder),
-                    "avr-simavr": (self.run_avr, texts["arduino"], folder, expected_bytes)}
+                    "avr-simavr": (self.run_avr, texts["arduino"], folder, expected_bytes,
+                                   ends)}
             jobs = {name: self.pool.submit(*work[name]) for name in wanted if name in work}
             return {name: job.result() for name, job in jobs.items()}
         finally:
@@ -211,7 +215,7 @@ class Backends:
         return Run("host-g++", console_lines(done.stdout, serial=True), notes,
                    time.perf_counter() - start)
 
-    def run_avr(self, text: str, folder: Path, expected_bytes: int) -> Run:
+    def run_avr(self, text: str, folder: Path, expected_bytes: int, ends=True) -> Run:
         from commonlang.diagnostics import CompileError
         from commonlang.devices import compile_sketch
         from commonlang.sim.avr import run_firmware
@@ -233,7 +237,7 @@ class Backends:
         notes = []
         if run.end_reason == "crashed":
             notes.append("simavr: the AVR crashed")
-        elif not lines or (lines[-1] != END and not _ends_with_fault(lines)):
+        elif ends and (not lines or (lines[-1] != END and not _ends_with_fault(lines))):
             notes.append(f"simavr: still running after {seconds:.1f} s simulated")
         return Run("avr-simavr", lines, notes, time.perf_counter() - start)
 
@@ -296,12 +300,17 @@ def check(backends: Backends, program, avr: bool, only=None):
     from divergence import Divergence, compare
 
     observed = {"reference": model_run(program).observed()}
+    lines = program.outcome.lines
+    ends = bool(lines) and (lines[-1] == END or program.outcome.fault_line is not None)
     try:
-        runs = backends.run(program.source, avr, program.outcome.text_bytes, only)
+        runs = backends.run(program.source, avr, program.outcome.text_bytes, only, ends)
     except ColcFailed as exc:
-        message = str(exc)
-        return Divergence({**observed, "colc": message.splitlines()},
-                          {"colc": message.splitlines()[0]}, [["reference"], ["colc"]],
-                          program.source)
+        from divergence import general
+
+        lines = str(exc).splitlines()
+        kind = lines[0].rstrip(":") + (": " + lines[1].split(": ", 1)[-1] if len(lines) > 1
+                                       else "")
+        return Divergence({**observed, "colc": lines}, {"colc": general(kind)},
+                          [["reference"], ["colc"]], program.source)
     observed.update({name: run.observed() for name, run in runs.items()})
     return compare(observed, program.source)

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 INT32 = (-2 ** 31, 2 ** 31 - 1)
 _NUMBER = re.compile(r"-?\d+")
 _FAULT = re.compile(r":\d+: division by zero$")
+_QUOTED = re.compile(r"‘[^’]*’|'[^']*'|\"[^\"]*\"")
 
 
 @dataclass
@@ -84,6 +85,12 @@ def compare(observed: dict, source: str = "") -> Divergence | None:
     return Divergence(observed, kinds, groups, source)
 
 
+def general(message: str) -> str:
+    """A tool's message without what changes from program to program (names in
+    quotes, numbers), so that one bug makes one class."""
+    return re.sub(r"\d+(\.\d+)?", "N", _QUOTED.sub("'…'", message))
+
+
 def is_fault(line: str) -> bool:
     return bool(_FAULT.search(line))
 
@@ -95,7 +102,7 @@ def kind_of(expected: list, actual: list) -> str:
         last = next((line for line in reversed(actual) if not line.startswith("<")), "")
         return f"Python exception {last.split(':')[0]}"
     if notes and not any(line == notes[0] for line in expected):
-        return re.sub(r"\d+(\.\d+)? s", "N s", notes[0].strip("<>"))
+        return general(notes[0].strip("<>"))
     if sorted(expected) == sorted(actual):
         return "the same lines in another order"
     index = next((i for i, (a, b) in enumerate(zip(expected, actual)) if a != b),

@@ -500,9 +500,12 @@ RESERVED_NAMES = [
     "interrupts", "colcDiv", "colcMod", "colcFault", "t1", "g_", "setup_", "loop_", "main",
     "map", "random", "constrain", "round", "pow", "sq", "sqrt", "xor", "bitand", "not_eq",
     "decltype", "constexpr", "export", "word", "byte", "text", "line", "serial",
-    # declared by the C library and avr-libc headers the Arduino core includes
-    "std", "putchar", "getchar", "printf", "sprintf", "atoi", "atol", "itoa", "ltoa",
-    "cli", "sei", "ptrdiff_t", "makeWord", "dtostrf",
+    # declared by the C library, avr-libc and Arduino core headers a sketch includes
+    "putchar", "getchar", "printf", "sprintf", "fprintf", "scanf", "sscanf", "fputs",
+    "vsnprintf", "fdevopen", "atoi", "atol", "itoa", "ltoa", "dtostrf", "isdigit",
+    "isalpha", "isspace", "isupper", "islower", "tolower", "toupper", "cli", "sei",
+    "ptrdiff_t", "makeWord", "isAlpha", "isDigit", "digitalPinToPort", "bitToggle",
+    "pgm_read_byte", "eeprom_read_byte", "timer0_millis", "serialEventRun",
 ]
 
 EDGE_INTS = {INT_MAX: "int max", INT_MIN: "int min", 46341: "46341", 0: "0", 1: "1",

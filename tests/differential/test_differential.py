@@ -37,6 +37,7 @@ from backends import (
 from divergence import compare, kind_of
 from hypothesis import HealthCheck, Phase, given, settings
 from program_tree import (
+    RESERVED_NAMES,
     SOURCE_NAME,
     Assign,
     Binary,
@@ -179,6 +180,12 @@ def test_a_seeded_sample_covers_every_feature():
     assert all(p.outcome.lines[-1] == "end" or p.outcome.fault_line for p in sample)
 
 
+def test_each_reserved_name_is_listed_once():
+    # a name listed twice could be drawn twice: a duplicate declaration colc rejects
+    assert len(set(RESERVED_NAMES)) == len(RESERVED_NAMES)
+    assert all(name[0].islower() for name in RESERVED_NAMES)     # the naming rule
+
+
 def test_the_avr_sample_is_one_in_avr_every_until_a_failure():
     sample = AvrSample(10)
     assert sum(sample.next() for _ in range(300)) == 30
@@ -265,6 +272,13 @@ def test_the_comparer_names_how_a_back_end_differs():
                              "ZeroDivisionError: integer division or modulo by zero"]) == \
         "Python exception ZeroDivisionError"
     assert kind_of(["a 1", "end"], ["a 1", "<killed by SIGFPE>"]) == "killed by SIGFPE"
+    # one class for one bug, whatever name or number it meets
+    clash = ("<g++ could not build the sketch: error: ‘int32_t atoi’ redeclared as "
+             "different kind of entity>")
+    assert kind_of(["end"], [clash]) == \
+        "g++ could not build the sketch: error: '…' redeclared as different kind of entity"
+    assert kind_of(["end"], ["<simavr: still running after 1.5 s simulated>"]) == \
+        "simavr: still running after N s simulated"
 
 
 def test_a_planted_difference_in_a_real_run_is_found(backends):
