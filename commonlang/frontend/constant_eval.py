@@ -44,7 +44,26 @@ def _int_result(value, node):
 
 
 def evaluate(expr):
-    """The value of a constant expression, or raise NotConstant / ConstantError."""
+    """The value of a constant expression, or raise NotConstant / ConstantError.
+
+    Each node remembers its answer: the checker asks at every node of a chain like
+    `1 + 1 + ... + 1` and lowering asks again, so without the memo a chain of n
+    terms would cost n * n steps (a subtree's value depends on nothing outside it).
+    """
+    memo = expr.constant
+    if memo is None:
+        try:
+            memo = (_evaluate(expr),)
+        except (NotConstant, ConstantError) as exc:
+            memo = exc
+        expr.constant = memo
+    if isinstance(memo, Exception):
+        # the stored exception, without the traceback of an earlier raise
+        raise memo.with_traceback(None)
+    return memo[0]
+
+
+def _evaluate(expr):
     if isinstance(expr, (s.IntLiteral, s.BoolLiteral, s.StringLiteral)):
         return expr.value
     if isinstance(expr, s.Unary):

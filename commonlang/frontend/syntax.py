@@ -24,6 +24,8 @@ class Node:
 @dataclass(eq=False)
 class Expr(Node):
     type: Optional[str] = field(default=None, init=False)
+    # constant_eval's memo of this subtree's value (or why it has none)
+    constant: object = field(default=None, init=False, repr=False)
 
 
 @dataclass(eq=False)

@@ -27,18 +27,6 @@ from commonlang.middle import ir
 _LOGICAL = ("&&", "||")
 
 
-def _calls(e) -> bool:
-    """Whether evaluating e can act on the world, change a global or fault."""
-    if isinstance(e, ir.Call):
-        return True
-    if isinstance(e, ir.Binary):
-        # a checked division may fault: nothing to its right may run before it
-        return bool(e.line) or _calls(e.left) or _calls(e.right)
-    if isinstance(e, (ir.Unary, ir.ToString, ir.Wrap)):
-        return _calls(e.operand)
-    return False
-
-
 class Ordering:
     """Rewrites one function's statements; `temporary(type)` names a fresh local
     (a Temporaries)."""
@@ -46,17 +34,37 @@ class Ordering:
     def __init__(self, global_names, temporary):
         self.global_names = set(global_names)
         self.temporary = temporary
+        # id(expression) -> (calls, reads globals); an operand is asked about at every
+        # level of the chain above it, so the answers are kept (linear, not quadratic)
+        self._facts = {}
+
+    def _calls(self, e) -> bool:
+        """Whether evaluating e can act on the world, change a global or fault."""
+        return self._facts_of(e)[0]
 
     def _reads_globals(self, e) -> bool:
+        """Whether e reads a global (a call may read any)."""
+        return self._facts_of(e)[1]
+
+    def _facts_of(self, e):
+        known = self._facts.get(id(e))
+        if known is not None:
+            return known[1]
         if isinstance(e, ir.Var):
-            return e.name in self.global_names
-        if isinstance(e, ir.Call):
-            return True
-        if isinstance(e, ir.Binary):
-            return self._reads_globals(e.left) or self._reads_globals(e.right)
-        if isinstance(e, (ir.Unary, ir.ToString, ir.Wrap)):
-            return self._reads_globals(e.operand)
-        return False
+            facts = (False, e.name in self.global_names)
+        elif isinstance(e, ir.Call):
+            facts = (True, True)
+        elif isinstance(e, ir.Binary):
+            left, right = self._facts_of(e.left), self._facts_of(e.right)
+            # a checked division may fault: nothing to its right may run before it
+            facts = (bool(e.line) or left[0] or right[0], left[1] or right[1])
+        elif isinstance(e, (ir.Unary, ir.ToString, ir.Wrap)):
+            facts = self._facts_of(e.operand)
+        else:
+            facts = (False, False)
+        # keeping `e` keeps its id from being reused by a later node
+        self._facts[id(e)] = (e, facts)
+        return facts
 
     # ----- expressions: (statements to run first, the expression) ---------------------
 
@@ -82,7 +90,7 @@ class Ordering:
 
     def _in_order(self, operands):
         """Operands whose order is unspecified, made to run left to right."""
-        calls = [_calls(o) for o in operands]
+        calls = [self._calls(o) for o in operands]
         reads = [self._reads_globals(o) for o in operands]
         before, out = [], []
         for index, operand in enumerate(operands):
@@ -127,7 +135,7 @@ class Ordering:
             return before + [ir.Declare(st.name, st.type, init, st.line)]
         if isinstance(st, ir.Assign):
             value = st.value
-            if st.op != "=" and st.name in self.global_names and _calls(value):
+            if st.op != "=" and st.name in self.global_names and self._calls(value):
                 # g += f(): g is read before f() runs, which may change it
                 value = ir.Binary(st.op[0], ir.Var(st.name, st.type), value, st.type)
                 before, value = self.expr(value)
