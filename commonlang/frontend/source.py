@@ -35,17 +35,29 @@ class SourceFile:
         return index + 1, offset - self._line_starts[index] + 1
 
 
+# The largest input colc reads: 2 MiB is some 60,000 lines of script, more than any
+# robot program needs (parsing 50,000 lines takes ~430 MB of memory); without a
+# limit `colc build /dev/zero` would read until memory runs out.
+MAX_SOURCE_BYTES = 2 * 1024 * 1024
+
+
 def read_source(path: str, what: str = "file") -> SourceFile:
-    """Read a UTF-8 text file; unreadable or undecodable input is a CompileError."""
+    """Read a UTF-8 text file; unreadable, undecodable or oversized input (more than
+    MAX_SOURCE_BYTES) is a CompileError."""
     try:
         with open(path, "rb") as handle:
-            data = handle.read()
+            data = handle.read(MAX_SOURCE_BYTES + 1)
     except FileNotFoundError:
         raise CompileError([Diagnostic(Severity.ERROR, f"no such {what}: '{path}'", path)])
     except IsADirectoryError:
         raise CompileError([Diagnostic(Severity.ERROR, f"'{path}' is a directory, not a {what}", path)])
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR, f"cannot read {what}: {exc.strerror}", path)])
+    if len(data) > MAX_SOURCE_BYTES:
+        raise CompileError([Diagnostic(
+            Severity.ERROR, f"{what} is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB, "
+            "the most colc reads", path,
+            notes=["split the program, or check that this is the file you meant"])])
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -154,10 +154,16 @@ def load_xml(path: Path):
     """Parse and validate one robot file; returns the lxml root element."""
     from lxml import etree
 
+    from commonlang.frontend.source import MAX_SOURCE_BYTES
+
     try:
-        data = path.read_bytes()
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_SOURCE_BYTES + 1)
     except OSError as exc:
         raise _error(f"cannot read robot file: {exc.strerror}", path)
+    if len(data) > MAX_SOURCE_BYTES:
+        raise _error(f"robot file is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB, "
+                     "the most colc reads", path)
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
                              huge_tree=False)
     try:
@@ -242,7 +248,7 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
         if tag == "import":
             names = tuple(n.strip() for n in (element.get("names") or "").split(",") if n.strip())
             kind.imports.append(Import((element.text or "").strip(), names,
-                                       element.get("as") or ""))
+                                       element.get("as") or "", element.sourceline))
         elif tag == "parameter":
             kind.parameters.append(Parameter(
                 element.get("name"), element.get("type", "string"), element.get("default"),
@@ -251,7 +257,8 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
         elif tag in ("globals", "setup", "main", "fault"):
             setattr(kind, tag, _native(element, path))
         elif tag == "helper":
-            kind.helpers.append(Helper(element.get("name"), _native(element, path)))
+            kind.helpers.append(Helper(element.get("name"), _native(element, path),
+                                       element.sourceline))
         elif tag == "metamethod":
             params = [(p.get("type"), p.get("name")) for p in element.findall("param")]
             roles = {index: ParamRole(p.get("role"), p.get("max-length"), str(path),
@@ -277,7 +284,8 @@ def _configuration(root, path: Path, expected_name: str) -> RobotConfiguration:
         if element.tag == "assign":
             config.constants.append(_constant(element, path))
         elif element.tag == "helper":
-            config.helpers.append(Helper(element.get("name"), _native(element, path)))
+            config.helpers.append(Helper(element.get("name"), _native(element, path),
+                                         element.sourceline))
     return config
 
 
