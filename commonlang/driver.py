@@ -107,10 +107,41 @@ def compile_file(path, *args, **kwargs) -> "CompileResult":
     with collector_paused(), deep_recursion():
         try:
             return _compile_file(path, *args, **kwargs)
-        except RecursionError:
+        except RecursionError as exc:
+            line, col = _deepest_position(exc.__traceback__)
             raise CompileError([Diagnostic(
-                Severity.ERROR, "expressions or blocks are nested too deeply to compile",
-                str(path), notes=["split the expression with local variables"])]) from None
+                Severity.ERROR, "expressions or statements are nested too deeply to compile",
+                str(path), line, col,
+                notes=["split the expression with local variables, or long else-if chains "
+                       "into methods"])]) from None
+
+
+def _deepest_position(traceback) -> tuple:
+    """(line, col) of the innermost piece of the file a stage was working on when
+    the stack ran out: a syntax node, or the parser's position; (0, 0) if none.
+
+    The limits the checker and parser enforce (brackets, loops, expression depth)
+    keep ordinary input away from this; it is the safety net for the shapes they
+    do not measure, such as thousands of `else if` in a row."""
+    from commonlang.frontend.syntax import Node
+
+    frames = []
+    while traceback is not None:
+        frames.append(traceback.tb_frame)
+        traceback = traceback.tb_next
+    for frame in reversed(frames):
+        for value in frame.f_locals.values():
+            if isinstance(value, Node) and getattr(value, "line", 0):
+                return value.line, value.col
+            position = getattr(value, "_tx_position", None)
+            parser = getattr(getattr(value, "_tx_parser", None), "pos_to_linecol", None)
+            if isinstance(position, int) and parser is not None:
+                return parser(position)
+            # the parser of this file (robot files are read by lxml, not recursively)
+            if hasattr(value, "pos_to_linecol") and isinstance(getattr(value, "position",
+                                                                        None), int):
+                return value.pos_to_linecol(value.position)
+    return 0, 0
 
 
 @dataclass

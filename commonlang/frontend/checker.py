@@ -17,6 +17,13 @@ from commonlang.frontend.constant_eval import ConstantError, NotConstant, evalua
 from commonlang.frontend.expressions import ARITHMETIC, EQUALITY, LOGICAL, RELATIONAL
 from commonlang.frontend.syntax import BOOLEAN, INT, STRING, VOID
 
+# docs/language.md, Limits: what every target can compile. Python, the EV3's language,
+# is the narrow one: "too many statically nested blocks" past 20 loops, and a
+# RecursionError compiling an expression some 3,000 operators deep (lowering may wrap
+# each level once more, so 1,000 leaves room).
+MAX_LOOP_NESTING = 20
+MAX_EXPRESSION_DEPTH = 1000
+
 SPECIAL_METHODS = {"loop": "the robot calls it forever", "setup": "it runs once at start"}
 
 
@@ -84,6 +91,8 @@ class Checker:
         self.metamethods = {}
         self.methods = {}
         self.method = None
+        self.loops = 0            # loops around the statement being checked
+        self.depths = {}          # id(expression) -> levels of operators it lowers to
 
     def error(self, node_or_pos, message, length=1, notes=(), col=None, line=None):
         line = line or node_or_pos.line
@@ -270,6 +279,23 @@ class Checker:
                 return True
             otherwise = self._statement(st.otherwise, scope)
             return then or otherwise
+        if isinstance(st, (s.While, s.For)):
+            self.loops += 1
+            if self.loops == MAX_LOOP_NESTING + 1:
+                self.error(st, f"loops nested more than {MAX_LOOP_NESTING} deep",
+                           len("while" if isinstance(st, s.While) else "for"),
+                           notes=["Python, the EV3's language, compiles at most 20 nested "
+                                  "loops; move the inner loops into a method"])
+            try:
+                return self._loop(st, scope)
+            finally:
+                self.loops -= 1
+        if isinstance(st, s.Return):
+            self._return(st, scope)
+            return False
+        raise AssertionError(f"unknown statement {st!r}")
+
+    def _loop(self, st, scope) -> bool:
         if isinstance(st, s.While):
             self._condition(st.condition, scope, "while")
             self._block(st.body, scope)
@@ -286,10 +312,6 @@ class Checker:
                 self._statement(st.step, inner)
             self._block(st.body, inner)
             return st.condition is not None and not self._always_true(st.condition)
-        if isinstance(st, s.Return):
-            self._return(st, scope)
-            return False
-        raise AssertionError(f"unknown statement {st!r}")
 
     def _always_true(self, condition):
         try:
@@ -334,7 +356,33 @@ class Checker:
     def _expr(self, expr, scope):
         """Check an expression; sets and returns its type (None after an error)."""
         expr.type = self._expr_type(expr, scope)
+        self._depth(expr)
         return expr.type
+
+    def _depth(self, expr):
+        """Record how deep `expr` is once lowered (its operands were checked first),
+        and report the level that goes past MAX_EXPRESSION_DEPTH, once per chain."""
+        if isinstance(expr, s.Binary):
+            children = (expr.left, expr.right)
+        elif isinstance(expr, s.Unary):
+            children = (expr.operand,)
+        elif isinstance(expr, s.Call):
+            children = expr.args
+        else:
+            children = ()
+        folded = expr.type == INT and isinstance(expr.constant, tuple)
+        # a leaf or a folded constant is 0 deep; each operator or call adds a level
+        depth = 0 if folded else 1 + max((self.depths.get(id(c), 0) for c in children),
+                                         default=-1)
+        # keyed by id: the tree outlives the checker, so no id is reused meanwhile
+        self.depths[id(expr)] = depth
+        if depth == MAX_EXPRESSION_DEPTH + 1:
+            line, col = (expr.op_line, expr.op_col) if isinstance(expr, s.Binary) \
+                else (expr.line, expr.col)
+            self.error(expr, f"expression more than {MAX_EXPRESSION_DEPTH} operators deep",
+                       line=line, col=col,
+                       notes=["Python, the EV3's language, cannot compile expressions a few "
+                              "thousand levels deep; split it with local variables"])
 
     def _expr_type(self, expr, scope):
         if isinstance(expr, s.IntLiteral):

@@ -46,6 +46,7 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
         raise CompileError([Diagnostic(Severity.ERROR, "expected 'script' or "
                                        "'metamethodscollection', found end of file",
                                        source.path, 1, 1)])
+    _check_nesting(source)
     was_enabled = gc.isenabled()
     gc.disable()
     try:
@@ -61,6 +62,37 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
     if reporter is None:
         builder.reporter.raise_if_errors()
     return program
+
+
+# ----- nesting -------------------------------------------------------------------
+
+# LANGUAGE.md §1 (limits): brackets nest at most this deep. The parser, the checker and
+# the generated programs all recurse once per level, and Python, the EV3's language,
+# refuses 100 levels of indentation and 200 of parentheses; 64 leaves room for what
+# lowering adds (a loop's own level, `_wrap(...)` around arithmetic).
+MAX_NESTING = 64
+_BRACKETS = re.compile(r'"(?:\\.|[^"\\\n])*"?|//[^\n]*|/\*[\s\S]*?\*/|[(){}\[\]]')
+_CLOSING = {")": "(", "}": "{", "]": "["}
+
+
+def _check_nesting(source: SourceFile):
+    """A located error for brackets nested deeper than MAX_NESTING, found by a
+    scan of the text before the (recursive) parser runs; strings and comments are
+    skipped, unbalanced brackets are left to the parser to report."""
+    depth = 0
+    for match in _BRACKETS.finditer(source.text):
+        bracket = match.group()
+        if bracket in "({[":
+            depth += 1
+            if depth > MAX_NESTING:
+                line, col = source.position(match.start())
+                raise CompileError([Diagnostic(
+                    Severity.ERROR, f"brackets nested more than {MAX_NESTING} deep",
+                    source.path, line, col, 1,
+                    notes=["split the expression or the statement with local variables "
+                           "or methods"])])
+        elif bracket in _CLOSING:
+            depth = max(depth - 1, 0)
 
 
 # ----- syntax errors -----------------------------------------------------------
@@ -277,12 +309,18 @@ class _TreeBuilder:
         return s.Binary(left.line, left.col, symbol, left, right, op_line, op_col)
 
     def _integer(self, digits, line, col, negative):
-        value = int(digits)
+        # int() of thousands of digits is slow, and from 4,301 digits CPython refuses
+        # it; a literal with more than 10 significant digits is too big anyway
+        significant = digits.lstrip("0")
+        value = int(significant or "0") if len(significant) <= 10 else None
         length = len(digits) + (1 if negative else 0)
         limit = INT32_MAX + 1 if negative else INT32_MAX
-        if value > limit:
-            self.reporter.error(f"integer literal {'-' if negative else ''}{digits} does not fit "
-                                f"in a 32-bit int", self.source.path, line, col, length,
+        if value is None or value > limit:
+            sign = "-" if negative else ""
+            shown = f"{sign}{digits}" if len(digits) <= 40 else \
+                f"{sign}{digits[:12]}...{digits[-4:]} ({len(digits)} digits)"
+            self.reporter.error(f"integer literal {shown} does not fit in a 32-bit int",
+                                self.source.path, line, col, length,
                                 notes=["int ranges from -2147483648 to 2147483647"])
             value = 0
         return s.IntLiteral(line, col, -value if negative else value, length)
