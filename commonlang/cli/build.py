@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 from commonlang.cli.main import UsageError
+from commonlang.diagnostics import CompileError
 from commonlang.robots.parameters import parse_define
 from commonlang.driver import compile_file, write_outputs
 
@@ -74,7 +79,10 @@ def build_programs(args, console, compile_firmware=False, before_writing=None):
     """Run `colc build` for args; returns (CompileResult, {output path: FirmwareResult}).
 
     `before_writing(result)`, when given, runs after the compile and before any file
-    is written: the place for a command's checks of what was compiled."""
+    is written: the place for a command's checks of what was compiled. With
+    `compile_firmware` the firmware is built too, in a scratch folder, before anything
+    is written: an unknown board, a missing avr-gcc or a sketch gcc refuses leaves the
+    output folder as it was."""
     result = compile_file(args.script, config_paths=args.config_path,
                           strict=args.strict, console=console, only=args.target,
                           defines=_defines(args),
@@ -84,25 +92,62 @@ def build_programs(args, console, compile_firmware=False, before_writing=None):
     console.diagnostics(result.diagnostics)
     if before_writing is not None:
         before_writing(result)
-    write_outputs(result, args.output)
-    for output in result.outputs:
-        console.info(f"colc: wrote {Path(args.output) / output.path}")
-    firmware = {}
-    if compile_firmware:
-        from commonlang.devices import compile_sketch
-
+    with tempfile.TemporaryDirectory(prefix="colc-firmware-") as scratch:
+        built = _firmware(result, args, Path(scratch)) if compile_firmware else {}
+        write_outputs(result, args.output)
         for output in result.outputs:
-            if output.target.language != "cpp":
-                continue
-            sketch = (Path(args.output) / output.path).parent
-            board = args.board or output.program.kind.board or "uno"
-            built = compile_sketch(sketch, board=board, arduino_dir=args.arduino_dir,
-                                   libraries=args.libraries)
-            console.diagnostics(built.warnings, failed_note=None)
+            console.info(f"colc: wrote {Path(args.output) / output.path}")
+        firmware = {}
+        for path, (board, done) in built.items():
+            sketch = (Path(args.output) / path).parent
+            done = dataclasses.replace(done, sketch=sketch / done.sketch.name,
+                                       elf=_install(done.elf, sketch),
+                                       hex=_install(done.hex, sketch),
+                                       warnings=_moved(done.warnings, Path(scratch),
+                                                       Path(args.output)))
+            console.diagnostics(done.warnings, failed_note=None)
             console.info(f"colc: {sketch.name} for {board}:")
-            console.info(built.report())
-            firmware[output.path] = built
+            console.info(done.report())
+            firmware[path] = done
     return result, firmware
+
+
+def _firmware(result, args, scratch: Path) -> dict:
+    """{output path: (board, FirmwareResult)} of every Arduino program, built from a
+    copy of the programs under `scratch`; CompileError (pointing at the output
+    folder, where the sketch will be) when one cannot be built."""
+    from commonlang.devices import board_profile, compile_sketch
+
+    cpp = [o for o in result.outputs if o.target.language == "cpp"]
+    boards = {o.path: args.board or o.program.kind.board or "uno" for o in cpp}
+    for board in sorted(set(boards.values())):
+        board_profile(board, args.arduino_dir)        # an unknown board fails here
+    write_outputs(result, scratch)
+    built = {}
+    for output in cpp:
+        try:
+            built[output.path] = (boards[output.path], compile_sketch(
+                (scratch / output.path).parent, board=boards[output.path],
+                arduino_dir=args.arduino_dir, libraries=args.libraries))
+        except CompileError as exc:
+            raise CompileError(_moved(exc.diagnostics, scratch, Path(args.output))) from None
+    return built
+
+
+def _moved(diagnostics, scratch: Path, output: Path) -> tuple:
+    """Diagnostics about files in `scratch`, pointed at the same files under `output`."""
+    prefix = str(scratch)
+    return tuple(dataclasses.replace(d, file=str(output) + d.file[len(prefix):])
+                 if d.file.startswith(prefix) else d for d in diagnostics)
+
+
+def _install(built: Path, folder: Path) -> Path:
+    """Copy a built file into `folder` under a temporary name, then rename it."""
+    destination = folder / built.name
+    temporary = folder / f".{built.name}.tmp"
+    shutil.copyfile(built, temporary)
+    os.replace(temporary, destination)
+    return destination
 
 
 def run_build(args, console):
