@@ -27,6 +27,7 @@ from commonlang.robots.parameters import check_defines
 from commonlang.frontend.parser import parse
 from commonlang.robots.files import search_path
 from commonlang.robots.lookup import check_parameter_roles, check_signatures, resolve
+from commonlang.robots.names import check_robot_names
 from commonlang.frontend.source import read_source
 
 
@@ -166,6 +167,7 @@ def check_source(source, config_paths=(), console=None, environ=None) -> FrontEn
     checked = check(program, reporter)
     folders = search_path(source.path, config_paths, environ)
     robots = resolve(program, folders, reporter, targets.available(), console)
+    check_robot_names(robots, reporter)
     check_signatures(program, robots, reporter)
     check_parameter_roles(program, robots, reporter)
     return FrontEnd(program, checked, robots, folders, reporter)

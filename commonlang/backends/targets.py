@@ -30,7 +30,7 @@ class Target:
     template: str
     folder: Path
     types: dict
-    reserved: frozenset
+    reserved: frozenset     # every name a user identifier must not take
     executable: bool = False
     # LANGUAGE.md §4 on this target: "wraps" when its ints already wrap in 32 bits
     # (C++ with -fwrapv), "unbounded" when lowering must wrap (Python ints)
@@ -38,6 +38,10 @@ class Target:
     # "unspecified" when the compiler may evaluate operands and arguments in any
     # order (C++): lowering then hoists them into temporaries, left to right
     operand_order: str = "left-to-right"
+    # the language's keywords, and the names colc's generated code defines (subsets of
+    # `reserved`): what even a local name (a metamethod's parameter) cannot be
+    keywords: frozenset = frozenset()
+    generated: frozenset = frozenset()
 
     def output_path(self, program_name: str, extension: str | None = None) -> str:
         """Relative path of a program's file, e.g. 'MyScriptShieldBot1/MyScriptShieldBot1.ino'."""
@@ -88,11 +92,14 @@ def load(name: str) -> Target:
         folder = data_dir("targets") / name
         with open(folder / "target.toml", "rb") as handle:
             data = tomllib.load(handle)
-        reserved = frozenset(data["reserved"].get("keywords", [])) | \
-            frozenset(data["reserved"].get("builtins", [])) | \
-            _names_files(folder, data["reserved"].get("files", []))
+        table = data["reserved"]
+        keywords = frozenset(table.get("keywords", []))
+        generated = frozenset(table.get("generated", []))
+        reserved = keywords | generated | frozenset(table.get("builtins", [])) | \
+            _names_files(folder, table.get("files", []))
         _cache[name] = Target(data["name"], data["description"], data["language"],
                               data["extension"], data["layout"], data["template"], folder,
                               dict(data["types"]), reserved, bool(data.get("executable")),
-                              **_semantics(data.get("semantics", {}), folder))
+                              **_semantics(data.get("semantics", {}), folder),
+                              keywords=keywords, generated=generated)
     return _cache[name]

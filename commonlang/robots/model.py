@@ -29,6 +29,7 @@ class Import:
     module: str                 # 'Arduino.h', 'time', 'ev3dev2.motor'
     names: tuple = ()           # Python 'from module import names'
     alias: str = ""             # Python 'import module as alias'
+    line: int = 0               # of the <import> in the kind's file (0: made by colc)
 
     @property
     def bound_name(self):
@@ -84,6 +85,7 @@ class Helper:
 
     name: str
     code: NativeCode
+    line: int = 0               # of the <helper> element
 
 
 @dataclass
