@@ -68,10 +68,10 @@ class SearchPath:
         when it is in no folder and two installed libraries define it."""
         for folder in self.folders:
             candidate = folder / f"{name}.xml"
-            if candidate.is_file():
+            if _is_file(candidate):
                 return candidate
         found = [(library, library.folder / f"{name}.xml") for library in self.libraries]
-        found = [(library, path) for library, path in found if path.is_file()]
+        found = [(library, path) for library, path in found if _is_file(path)]
         if len(found) > 1:
             raise AmbiguousRobotName(name, found)
         return found[0][1] if found else None
@@ -87,6 +87,15 @@ class SearchPath:
             places.append("the installed robot libraries (none is installed: installing "
                           "colc with pip registers the shipped one)")
         return ", ".join(places)
+
+
+def _is_file(path: Path) -> bool:
+    """Whether `path` is a file; a name the system refuses (longer than a file name
+    may be) is no file, so a long robot name is "not found", not a traceback."""
+    try:
+        return path.is_file()
+    except OSError:
+        return False
 
 
 def search_path(script_path, config_paths=(), environ=None, libraries=None) -> SearchPath:
@@ -113,7 +122,7 @@ def find(name, folders):
         return folders.find(name)
     for folder in folders:
         candidate = folder / f"{name}.xml"
-        if candidate.is_file():
+        if _is_file(candidate):
             return candidate
     return None
 
