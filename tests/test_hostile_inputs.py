@@ -259,6 +259,13 @@ def test_a_metamethod_parameter_that_is_a_keyword_is_an_error(tmp_path):
                and "(a python keyword)" in m for f, _, m in found), found
 
 
+def test_a_metamethod_with_two_parameters_of_one_name_is_an_error(tmp_path):
+    param = '<param name="time" type="int"/>'
+    path = robots_with(tmp_path, {"ArduinoShieldBot": [(param, param + param)]})
+    assert any(f == "ArduinoShieldBot.xml" and m.startswith("metamethod '")
+               and m.endswith("has two parameters named 'time'") for f, _, m in robot_errors(path))
+
+
 def test_a_parameter_may_shadow_a_library_name(tmp_path):
     # ArduinoShieldBot's TurnLeft(int degrees): degrees is an Arduino macro, but one
     # taking arguments, so a parameter of that name compiles

@@ -49,6 +49,13 @@ def check_robot_names(robots, reporter):
     for robot in robots.values():
         target = targets.load(robot.kind.target)
         first = {}
+        for meta in robot.kind.metamethods.values():
+            names = [param for _type, param in meta.params]
+            for param in sorted({n for n in names if names.count(n) > 1}):
+                if (meta.file, meta.line, param) not in reported:
+                    reported.add((meta.file, meta.line, param))
+                    reporter.error(f"metamethod '{meta.name}' has two parameters named "
+                                   f"'{param}'", meta.file, meta.line, 0)
         for what, name, file, line, top in robot_names(robot):
             problem = None
             # a parameter is local to its metamethod: it may shadow a library name,
