@@ -116,7 +116,9 @@ def atheris_engine(run: Run, inputs: int, seconds: float | None):
             sys.stdout.flush()
             os._exit(1 if run.kinds else 0)
 
-    atheris.Setup([sys.argv[0], "-max_len=512", "-timeout=60", "-rss_limit_mb=4096"],
+    # -len_control=0: inputs up to max_len from the start (the mutations need the bytes)
+    atheris.Setup([sys.argv[0], "-max_len=512", "-len_control=0", "-timeout=60",
+                   "-rss_limit_mb=4096"],
                   one_input)
     atheris.Fuzz()
 
