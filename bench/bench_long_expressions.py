@@ -6,7 +6,8 @@ a reference of the same n terms as n short statements, in the same run.
 Each row is one script compiled in memory (parse, check, lower, generate for both
 shipped targets; no start-up, no files written): a flat sum of constants (folded), a
 flat sum of a global (not folded: every operand is asked whether it calls or reads
-a global), and the reference, `x = x + 1;` written n times. Medians of --repeat
+a global; past 1,000 operators the checker rejects it, marked *), and the reference,
+`x = x + 1;` written n times. Medians of --repeat
 runs. Linear code gives t(5000)/t(1000) near 5 on each row and the flat rows stay
 within a small factor of the reference; issue 13 measured 29-47 s for 5,000
 constant terms before the memo in constant_eval and operand_order.
@@ -24,6 +25,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from commonlang.diagnostics import CompileError  # noqa: E402
 from commonlang.driver import compile_file  # noqa: E402
 
 HEAD = ("script Long targets (ArduinoShieldBot, ShieldBot1), (LegoMindstormsEV3, EV3_1) {\n"
@@ -38,13 +40,18 @@ SHAPES = {
 }
 
 
-def seconds(path: Path, repeat: int) -> float:
-    times = []
+def seconds(path: Path, repeat: int) -> tuple:
+    """(median seconds, whether colc rejected it): past 1,000 operators an expression
+    that does not fold is an error (docs/language.md, Limits), found by the checker."""
+    times, rejected = [], False
     for _ in range(repeat):
         start = time.perf_counter()
-        compile_file(path)
+        try:
+            compile_file(path)
+        except CompileError:
+            rejected = True
         times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    return statistics.median(times), rejected
 
 
 def main(argv=None):
@@ -62,8 +69,10 @@ def main(argv=None):
                 path = Path(scratch) / f"Long{n}.commonlang"
                 path.write_text(HEAD + body(n) + TAIL)
                 row.append(seconds(path, args.repeat))
-            print(f"{name:<26}" + "".join(f"{t * 1000:>12.0f} ms" for t in row)
-                  + f"   {row[-1] / row[0]:>6.1f} (linear: {counts[-1] / counts[0]:g})")
+            print(f"{name:<26}" + "".join(f"{t * 1000:>10.0f} ms{'*' if no else ' '}"
+                                          for t, no in row)
+                  + f"   {row[-1][0] / row[0][0]:>6.1f} (linear: {counts[-1] / counts[0]:g})")
+    print("* rejected: more than 1,000 operators deep (the time is parse and check)")
     return 0
 
 

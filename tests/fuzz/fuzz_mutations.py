@@ -149,22 +149,27 @@ def script_input(pick) -> tuple:
 
 # ----- robot files -------------------------------------------------------------------
 
+# the names colc itself writes into programs (a simulator input's name, say, is the
+# name of a native variable, which colc does not check)
+_DECLARATION = re.compile(r'(?:<(?:assign|helper|metamethod|param|parameter)\s+name'
+                          r'|<import\b[^>]*\bas)="([^"]*)"')
 _NAME_ATTRIBUTE = re.compile(r'\b(name|as|kind|target|board|role|max-length)="([^"]*)"')
 _CONSTANT = re.compile(r'(<assign name="[^"]*"(?: type="(?:int|boolean|string)")?>)([^<]*)(</assign>)')
 _ELEMENT = re.compile(r"[ \t]*<(assign|param|parameter|import|metamethod|helper)\b[\s\S]*?"
                       r"(?:/>|</\1>)\n?")
-VALUES = ["0", "-1", "2147483648", "9" * 5000, "true", "maybe", "", " ", "a\"b", "a\\b",
-          "*/ int x; /*", "\"); system(\"rm -rf /\"); (\"", "\\n", "line\nbreak", "%s%n",
-          "&amp;", "&lt;", "\u00e9", "\u202e", "${x}", "{{ x }}", "??/", "'''", '"""']
+STRING_VALUES = ["", " ", "a\"b", "a\\b", "*/ int x; /*", "\"); system(\"rm -rf /\"); (\"",
+                 "\\n", "line\nbreak", "%s%n", "&amp;", "&lt;", "\u00e9", "\u202e", "${x}",
+                 "{{ x }}", "??/", "'''", '"""', "\\", "\\\"", "\x01", "\t"]
+BAD_VALUES = ["2147483648", "-2147483649", "9" * 5000, "maybe", "", " ", "1x", "0x10", "1.5",
+              "\u0661", "1_000", "+", "truee"]
 
 
 def _rename_declared(pick, files):
     """A name a robot file declares (a constant, metamethod, parameter, helper...)
     renamed in every robot file and the script, so the native code that uses it
     follows: the program stays valid unless the new name is one a target reserves."""
-    declared = sorted({m.group(2) for text in files.values()
-                       for m in _NAME_ATTRIBUTE.finditer(text)
-                       if m.group(1) in ("name", "as") and _IDENTIFIER.fullmatch(m.group(2))})
+    declared = sorted({m.group(1) for text in files.values() for m in _DECLARATION.finditer(text)
+                       if _IDENTIFIER.fullmatch(m.group(1))})
     if not declared:
         return files
     old = declared[pick.below(len(declared))]
@@ -196,11 +201,15 @@ def _attribute(pick, text):
 
 
 def _constant_value(pick, text):
+    """A constant's value replaced: a string constant by text that must come out
+    escaped, any other by a value colc must refuse (a valid but unsuitable number,
+    a negative queue size say, is the robot file's own business)."""
     found = list(_CONSTANT.finditer(text))
     if not found:
         return text
     match = found[pick.below(len(found))]
-    value = VALUES[pick.below(len(VALUES))]
+    pool = STRING_VALUES if 'type="string"' in match.group(1) else BAD_VALUES
+    value = pool[pick.below(len(pool))]
     value = value.replace("&", "&amp;").replace("<", "&lt;") if pick.below(2) else value
     return text[:match.start(2)] + value + text[match.end(2):]
 
