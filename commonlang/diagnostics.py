@@ -102,11 +102,12 @@ def render(diag: Diagnostic, source_lines=None, colour=False) -> str:
     out = [head]
     if source_lines is not None and 0 < diag.line <= len(source_lines):
         text = source_lines[diag.line - 1].rstrip("\r\n").expandtabs(1)
+        col = min(diag.col, len(text) + 1)
+        text, col, end = _window(text, col)
         gutter = f"{diag.line:5d} | "
         out.append(gutter + text)
         if diag.col:
-            col = min(diag.col, len(text) + 1)
-            length = max(1, min(diag.length, len(text) - col + 1))
+            length = max(1, min(diag.length, end - col + 1))
             marker = "^" + "~" * (length - 1)
             if colour:
                 marker = f"{_GREEN}{marker}{_RESET}"
@@ -114,6 +115,22 @@ def render(diag: Diagnostic, source_lines=None, colour=False) -> str:
     for note in diag.notes:
         out.append(f"      = note: {note}")
     return "\n".join(out)
+
+
+_SHOWN = 120     # the most characters of a source line a diagnostic shows
+
+
+def _window(text: str, col: int) -> tuple:
+    """(the part of a long line around column `col`, the column within it, the last
+    column of source in it): a line of a hundred thousand digits is shown as a
+    screenful, with '...' for the rest."""
+    if len(text) <= _SHOWN:
+        return text, col, len(text)
+    start = max(0, min(col - 1 - _SHOWN // 3, len(text) - _SHOWN))
+    before = "..." if start else ""
+    after = "..." if start + _SHOWN < len(text) else ""
+    shown = before + text[start:start + _SHOWN]
+    return shown + after, col - start + len(before), len(shown)
 
 
 def use_colour(stream) -> bool:

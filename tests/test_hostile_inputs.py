@@ -58,6 +58,23 @@ def test_an_integer_literal_of_any_length_is_a_located_error(tmp_path, digits):
     assert len(message) < 120       # the digits are not all repeated
 
 
+def test_a_long_line_is_shown_around_the_caret(tmp_path):
+    from commonlang.diagnostics import render
+
+    path = script(tmp_path, f"    void setup() {{ g = {'7' * 100_000}; }}\n")
+    with pytest.raises(CompileError) as caught:
+        compile_file(path)
+    [diagnostic] = caught.value.diagnostics
+    lines = path.read_text().splitlines()
+    shown = render(diagnostic, lines).splitlines()
+    assert shown[1] == "    3 |     void setup() { g = " + "7" * 97 + "..."
+    assert shown[2] == "      |" + " " * 24 + "^" + "~" * 96
+    # a caret far into the line: the window moves with it
+    far = type(diagnostic)(diagnostic.severity, "x", diagnostic.file, 3, 50_000)
+    assert render(far, lines).splitlines()[1:] == ["    3 | ..." + "7" * 120 + "...",
+                                                   "      |" + " " * 44 + "^"]
+
+
 def test_leading_zeros_do_not_make_a_literal_too_big(tmp_path):
     path = script(tmp_path, f"    void setup() {{ g = {'0' * 5000}42; }}\n")
     assert "g = 42;" in outputs(path)["arduino"]
