@@ -18,9 +18,10 @@ _spec.loader.exec_module(arduino_names)
 
 
 @pytest.mark.skipif(shutil.which("avr-g++") is None, reason="needs avr-g++ and the Arduino core")
-def test_the_committed_list_is_what_the_toolchain_says():
-    assert arduino_names.OUTPUT.read_text() == arduino_names.current_text(), \
-        "targets/arduino/core_names.txt is out of date: run python tools/arduino_names.py"
+def test_the_committed_lists_are_what_the_toolchain_says():
+    for path, text in arduino_names.current_texts().items():
+        assert path.read_text() == text, \
+            f"{path.name} is out of date: run python tools/arduino_names.py"
 
 
 def test_file_scope_names_are_declarations_not_parameters_or_members():
@@ -41,8 +42,9 @@ def test_file_scope_names_are_declarations_not_parameters_or_members():
 
 
 def test_macros_and_symbols_are_read_by_name():
-    assert arduino_names.macro_names("#define cli() __asm__ (\"cli\")\n#define PI 3.14\n") == \
-        {"cli", "PI"}
+    defines = "#define cli() __asm__ (\"cli\")\n#define PI 3.14\n#define EMPTY\n"
+    assert arduino_names.macro_names(defines) == {"cli", "PI", "EMPTY"}
+    assert arduino_names.macro_names(defines, with_parameters=False) == {"PI", "EMPTY"}
     nm = ("00000000 T timer0_millis\n00000000 W serialEventRun()\n00000000 U free\n"
           "00000000 T String::concat(char)\n00000000 T makeWord(unsigned int)\n"
           "00000000 T operator new(unsigned int)\n")
@@ -56,6 +58,9 @@ def test_the_arduino_target_reserves_what_the_sketch_sees():
             "loop_until_bit_is_set", "clockCyclesPerMicrosecond", "eeprom_write_byte",
             "memcpy_P", "ptrdiff_t", "serialEvent", "colcDiv", "class"} <= reserved
     assert "sleep" not in reserved     # not an avr-libc name (tests/test_lowering.py)
+    keywords = targets.load("arduino").keywords
+    assert {"NULL", "HIGH", "PORTB", "class"} <= keywords
+    assert not keywords & {"degrees", "cli", "delay"}      # macros with parameters, functions
 
 
 def test_a_user_method_named_like_libc_is_renamed_and_called(tmp_path):

@@ -245,8 +245,8 @@ def line_of(path, text):
 
 
 @pytest.mark.parametrize("file, old, name, why", [
-    ("EV3_1", 'name="LEFT_MOTOR_PORT"', "class", "a python keyword"),
-    ("EV3_1", 'name="LEFT_MOTOR_PORT"', "None", "a python keyword"),
+    ("EV3_1", 'name="LEFT_MOTOR_PORT"', "class", "a Python keyword"),
+    ("EV3_1", 'name="LEFT_MOTOR_PORT"', "None", "a Python keyword"),
     ("EV3_1", 'name="LEFT_MOTOR_PORT"', "_wrap", "colc's generated code defines it"),
     ("EV3_1", 'name="LEFT_MOTOR_PORT"', "str", "a name the program's language or libraries "
                                                "define"),
@@ -254,7 +254,10 @@ def line_of(path, text):
     ("ShieldBot1", 'name="LEFT_SERVO_PIN"', "loop", "colc's generated code defines it"),
     ("ShieldBot1", 'name="LEFT_SERVO_PIN"', "delay", "a name the program's language or "
                                                      "libraries define"),
-    ("ShieldBot1", 'name="LEFT_SERVO_PIN"', "class", "a cpp keyword"),
+    ("ShieldBot1", 'name="LEFT_SERVO_PIN"', "class", "a C++ keyword or a macro without "
+                                                     "parameters"),
+    ("ShieldBot1", 'name="LEFT_SERVO_PIN"', "HIGH", "a C++ keyword or a macro without "
+                                                    "parameters"),
 ])
 def test_a_robot_constant_with_a_reserved_name_is_an_error_at_its_line(tmp_path, file, old,
                                                                        name, why):
@@ -273,7 +276,7 @@ def test_a_metamethod_parameter_that_is_a_keyword_is_an_error(tmp_path):
                                          "lambda"))]})
     found = robot_errors(path)
     assert any(f == "LegoMindstormsEV3.xml" and "parameter 'lambda' of metamethod" in m
-               and "(a python keyword)" in m for f, _, m in found), found
+               and "(a Python keyword)" in m for f, _, m in found), found
 
 
 def test_a_metamethod_with_two_parameters_of_one_name_is_an_error(tmp_path):
@@ -281,6 +284,15 @@ def test_a_metamethod_with_two_parameters_of_one_name_is_an_error(tmp_path):
     path = robots_with(tmp_path, {"ArduinoShieldBot": [(param, param + param)]})
     assert any(f == "ArduinoShieldBot.xml" and m.startswith("metamethod '")
                and m.endswith("has two parameters named 'time'") for f, _, m in robot_errors(path))
+
+
+def test_a_metamethod_parameter_named_like_a_plain_macro_is_an_error(tmp_path):
+    # found by bench/fuzz.py: `void MoveForward(int32_t NULL)` is `int32_t __null`
+    param = '<param name="time" type="int"/>'
+    path = robots_with(tmp_path, {"ArduinoShieldBot": [(param, param.replace("time", "NULL"))]})
+    assert any(f == "ArduinoShieldBot.xml" and "parameter 'NULL' of metamethod" in m
+               and "(a C++ keyword or a macro without parameters)" in m
+               for f, _, m in robot_errors(path))
 
 
 def test_a_parameter_may_shadow_a_library_name(tmp_path):

@@ -93,7 +93,9 @@ def load(name: str) -> Target:
         with open(folder / "target.toml", "rb") as handle:
             data = tomllib.load(handle)
         table = data["reserved"]
-        keywords = frozenset(table.get("keywords", []))
+        # names even a local cannot take: keywords, and (C++) macros without parameters
+        keywords = frozenset(table.get("keywords", [])) | \
+            _names_files(folder, table.get("keyword_files", []))
         generated = frozenset(table.get("generated", []))
         reserved = keywords | generated | frozenset(table.get("builtins", [])) | \
             _names_files(folder, table.get("files", []))

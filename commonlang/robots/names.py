@@ -77,7 +77,10 @@ def check_robot_names(robots, reporter):
 
 def _why(name, target) -> str:
     if name in target.keywords:
-        return f"a {target.language} keyword"
+        # a C++ target's keywords include the macros without parameters (NULL, HIGH)
+        return {"cpp": "a C++ keyword or a macro without parameters",
+                "python": "a Python keyword"}.get(target.language,
+                                                   f"a keyword of {target.language}")
     if name in target.generated:
         return "colc's generated code defines it"
     return "a name the program's language or libraries define"
