@@ -3,6 +3,18 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis.internal.conjecture import providers
+from hypothesis.internal.constants_ast import Constants
+
+# Hypothesis (6.155) mixes the literal constants of the non-test modules loaded at the
+# time, colc's own, into what it draws. The seeded CI slices (tests/differential,
+# tests/fuzz) would then draw other inputs whenever colc's code gains a constant, or
+# when another test happened to import more of colc first (test_a_seeded_sample_
+# covers_every_feature passed alone and failed in the whole suite): a seeded draw
+# must depend on its seed alone. hypothesis is pinned, so this private hook is known;
+# tests/test_seeded_draws.py fails if it moves.
+_NO_LOCAL_CONSTANTS = Constants()
+providers._get_local_constants = lambda: _NO_LOCAL_CONSTANTS
 
 
 @pytest.fixture(autouse=True)
