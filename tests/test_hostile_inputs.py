@@ -75,6 +75,12 @@ def test_a_long_line_is_shown_around_the_caret(tmp_path):
                                                    "      |" + " " * 44 + "^"]
 
 
+def test_a_user_errno_is_renamed_for_cores_whose_c_library_makes_it_a_macro(tmp_path):
+    # found by bench/fuzz.py on the host stand-in (glibc's errno is a macro)
+    path = script(tmp_path, "    void setup() { errno = 1; }\n", globals_="    int errno = 0;\n")
+    assert "int32_t errno_ = 0;" in outputs(path)["arduino"]
+
+
 def test_leading_zeros_do_not_make_a_literal_too_big(tmp_path):
     path = script(tmp_path, f"    void setup() {{ g = {'0' * 5000}42; }}\n")
     assert "g = 42;" in outputs(path)["arduino"]

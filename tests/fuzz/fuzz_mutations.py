@@ -174,6 +174,10 @@ def _rename_declared(pick, files):
         return files
     old = declared[pick.below(len(declared))]
     new = NAMES[pick.below(len(NAMES))]
+    if any(re.search(rf"\b{re.escape(new)}\b", text) for text in files.values()):
+        # not a rename but a merge of two names (a parameter `Serial` in a body that
+        # calls Serial.println): the native code's meaning would change, not colc's
+        return files
     return {name: re.sub(rf"\b{re.escape(old)}\b", new, text) for name, text in files.items()}
 
 
