@@ -13,7 +13,7 @@ from colc_testing import ROOT, run_colc
 from commonlang.diagnostics import CompileError
 from commonlang.driver import compile_file
 from commonlang.frontend import constant_eval
-from commonlang.frontend.checker import MAX_EXPRESSION_DEPTH, MAX_LOOP_NESTING
+from commonlang.frontend.checker import MAX_BRACKETED, MAX_EXPRESSION_DEPTH, MAX_LOOP_NESTING
 from commonlang.frontend.parser import MAX_NESTING
 from commonlang.frontend.source import MAX_SOURCE_BYTES
 from commonlang.middle.operand_order import Ordering
@@ -133,6 +133,23 @@ def test_a_deeper_expression_is_an_error_at_the_operator_past_the_limit(tmp_path
     # the operator after the 1,000th: columns count "g + " per term from column 24
     assert (line, col) == (3, 24 + 4 * MAX_EXPRESSION_DEPTH + 2)
     assert message == f"expression more than {MAX_EXPRESSION_DEPTH} operators deep"
+
+
+@pytest.mark.parametrize("shape, make", [
+    ("unary minus", lambda n: "g = " + "- " * n + "g;"),
+    ("division", lambda n: "g = g" + " / 3" * n + ";"),
+    ("comparison", lambda n: "boolean b = g == 1" + " == true" * (n - 1) + ";"),
+])
+def test_what_the_generated_code_brackets_has_a_limit_python_compiles(tmp_path, shape, make):
+    # found by bench/fuzz.py: 2,000 unary minuses were -(-(-...)) in Python, past its
+    # 200 nested brackets, with no bracket in the script
+    allowed = script(tmp_path, f"    void setup() {{ {make(MAX_BRACKETED)} }}\n")
+    python_compiles(outputs(allowed)["python_ev3"], tmp_path)
+    refused = script(tmp_path, f"    void setup() {{ {make(3000)} }}\n", name="Refused")
+    found = errors(refused)        # (and, at 1,000 levels, the expression depth limit)
+    assert any(line == 3 and message.startswith(
+        f"calls, unary operators, divisions and comparisons nested more than {MAX_BRACKETED}")
+        for line, _col, message in found), found
 
 
 # ----- nesting -----------------------------------------------------------------------

@@ -23,6 +23,10 @@ from commonlang.frontend.syntax import BOOLEAN, INT, STRING, VOID
 # each level once more, so 1,000 leaves room).
 MAX_LOOP_NESTING = 20
 MAX_EXPRESSION_DEPTH = 1000
+# levels the generated code brackets (see Checker._depth), with the 64 bracket levels
+# the script may write itself and a few of its own, stay under Python's 200
+MAX_BRACKETED = 100
+_BRACKETED = {"/", "%", "==", "!=", "<", ">", "<=", ">="}
 
 SPECIAL_METHODS = {"loop": "the robot calls it forever", "setup": "it runs once at start"}
 
@@ -371,11 +375,28 @@ class Checker:
         else:
             children = ()
         folded = expr.type == INT and isinstance(expr.constant, tuple)
-        # a leaf or a folded constant is 0 deep; each operator or call adds a level
-        depth = 0 if folded else 1 + max((self.depths.get(id(c), 0) for c in children),
-                                         default=-1)
+        # a leaf or a folded constant is 0 deep; each operator or call adds a level.
+        # Separately, the levels the generated code writes in brackets although the
+        # script needs none: calls, unary operators (`-(-(-x))`), divisions (a call
+        # of colc's runtime) and comparisons (Python would chain `a == b == c`)
+        inner = [self.depths.get(id(c), (0, 0)) for c in children]
+        if folded:
+            depth = brackets = 0
+        else:
+            depth = 1 + max((d for d, _ in inner), default=-1)
+            bracketed = isinstance(expr, (s.Unary, s.Call)) or (
+                isinstance(expr, s.Binary) and expr.op in _BRACKETED)
+            brackets = int(bracketed) + max((b for _, b in inner), default=0)
         # keyed by id: the tree outlives the checker, so no id is reused meanwhile
-        self.depths[id(expr)] = depth
+        self.depths[id(expr)] = (depth, brackets)
+        if brackets == MAX_BRACKETED + 1:
+            line, col = (expr.op_line, expr.op_col) if isinstance(expr, s.Binary) \
+                else (expr.line, expr.col)
+            self.error(expr, f"calls, unary operators, divisions and comparisons nested more "
+                             f"than {MAX_BRACKETED} deep", line=line, col=col,
+                       notes=["the generated code brackets each of them, and Python, the "
+                              "EV3's language, refuses 200 nested brackets; split the "
+                              "expression with local variables"])
         if depth == MAX_EXPRESSION_DEPTH + 1:
             line, col = (expr.op_line, expr.op_col) if isinstance(expr, s.Binary) \
                 else (expr.line, expr.col)
