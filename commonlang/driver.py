@@ -26,6 +26,7 @@ from commonlang.emit import write_files
 from commonlang.frontend.checker import check
 from commonlang.middle.lowering_warnings import warnings_despite_errors
 from commonlang.frontend.parser import parse
+from commonlang.robots.names import check_robot_names
 from commonlang.frontend.source import read_source
 from commonlang.middle.lower import lower
 from commonlang.robots.files import search_path
@@ -133,10 +134,46 @@ def compile_file(path, options: CompileOptions = CompileOptions()) -> CompileRes
     with collector_paused(), deep_recursion():
         try:
             return _compile_file(path, options)
-        except RecursionError:
+        except RecursionError as exc:
+            line, col = _deepest_position(exc.__traceback__)
             raise CompileError([Diagnostic(
-                Severity.ERROR, "expressions or blocks are nested too deeply to compile",
-                str(path), notes=["split the expression with local variables"])]) from None
+                Severity.ERROR, "expressions or statements are nested too deeply to compile",
+                str(path), line, col,
+                notes=["split the expression with local variables, or long else-if chains "
+                       "into methods"])]) from None
+
+
+def _deepest_position(traceback) -> tuple:
+    """(line, col) of the innermost piece of the file a stage was working on when
+    the stack ran out: a syntax node, or the parser's position; (0, 0) if none.
+
+    The limits the checker and parser enforce (brackets, loops, expression depth)
+    keep ordinary input away from this; it is the safety net for the shapes they
+    do not measure, such as thousands of `else if` in a row."""
+    from commonlang.frontend.syntax import Node
+
+    frames = []
+    while traceback is not None:
+        frames.append(traceback.tb_frame)
+        traceback = traceback.tb_next
+    for frame in reversed(frames):
+        for value in frame.f_locals.values():
+            if isinstance(value, Node) and getattr(value, "line", 0):
+                return value.line, value.col
+            position = getattr(value, "_tx_position", None)
+            parser = getattr(getattr(value, "_tx_parser", None), "pos_to_linecol", None)
+            if isinstance(position, int) and parser is not None:
+                return parser(position)
+            # the hand-written parser's next token
+            toks, index = getattr(value, "toks", None), getattr(value, "i", None)
+            if isinstance(toks, list) and isinstance(index, int) and toks and \
+                    hasattr(value, "source"):
+                return value.source.position(toks[min(index, len(toks) - 1)]._tx_position)
+            # the parser of this file (robot files are read by lxml, not recursively)
+            if hasattr(value, "pos_to_linecol") and isinstance(getattr(value, "position",
+                                                                        None), int):
+                return value.pos_to_linecol(value.position)
+    return 0, 0
 
 
 @dataclass
@@ -165,6 +202,7 @@ def check_source(source, config_paths=(), environ=None, parser=parse) -> FrontEn
     folders = search_path(source.path, config_paths, environ)
     used = []
     robots = resolve(program, folders, reporter, targets.available(), used)
+    check_robot_names(robots, reporter)
     check_signatures(program, robots, reporter)
     check_parameter_roles(program, robots, reporter)
     reporter.diagnostics[:] = with_declaration_hints(reporter.diagnostics, robots, folders)

@@ -115,7 +115,10 @@ def test_bodies_keep_their_code_in_todays_spelling(tmp_path, capsys):
     assert ev3.metamethods["Free"].body.text == "return not touching"
     ev3_1 = read_robot_file(out / "Ev3Bot1.xml")
     helpers = {h.name: h.code.text for h in ev3_1.helpers}
-    assert helpers["main"] == "def main():\n    setup()\n    while True:\n        loop()"
+    # main is a name colc's programs keep for themselves: the original's is renamed
+    assert helpers["original_main"] == \
+        "def original_main():\n    setup()\n    while True:\n        loop()"
+    assert "main" not in helpers
     assert "    if time > 0 :\n        _sleep(time * 0.001)\n    leftMotor.stop()" in \
         helpers["run"]
     # LeftPort was the whole of a string literal: now the string constant it names

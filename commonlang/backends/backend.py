@@ -24,6 +24,8 @@ class Backend:
     name = ""
     #: words of the language a user identifier must never be spelt as
     keywords: frozenset = frozenset()
+    #: what a name among `keywords` or a target's keyword files is, in a message
+    keyword_meaning = "a keyword of the target's language"
     #: CommonLang type -> the language's spelling (a target's [types] may override)
     types: dict = {}
     #: comments and string literals of the language, as a regular expression: the

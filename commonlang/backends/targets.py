@@ -34,7 +34,7 @@ class Target:
     template: str
     folder: Path
     types: dict
-    reserved: frozenset     # the back end's keywords and the target's builtins
+    reserved: frozenset     # every name a user identifier must not take
     executable: bool = False
     deployer: str | None = None     # a colc.deployers plug-in name, e.g. 'avrdude'
     simulator: str | None = None    # a colc.simulators plug-in name, e.g. 'simavr'
@@ -44,6 +44,10 @@ class Target:
     # "unspecified" when the compiler may evaluate operands and arguments in any
     # order (C++): lowering then hoists them into temporaries, left to right
     operand_order: str = "left-to-right"
+    # the language's keywords, and the names colc's generated code defines (subsets of
+    # `reserved`): what even a local name (a metamethod's parameter) cannot be
+    keywords: frozenset = frozenset()
+    generated: frozenset = frozenset()
     package: str = field(default="", compare=False)   # the package it came from
 
     def output_path(self, program_name: str, extension: str | None = None) -> str:
@@ -103,6 +107,17 @@ def _folders() -> dict:
     return found
 
 
+def _names_files(folder: Path, files) -> frozenset:
+    """The names listed in a target's name files (one a line, `#` starts a comment
+    line): lists too long to keep by hand, generated from the target's own tools."""
+    names = set()
+    for name in files:
+        with open(folder / name, encoding="utf-8") as handle:
+            names.update(line.strip() for line in handle
+                         if line.strip() and not line.startswith("#"))
+    return frozenset(names)
+
+
 def available() -> list:
     """Names of every installed target."""
     return sorted(_folders())
@@ -125,16 +140,25 @@ def load(name: str) -> Target:
         if layout not in _LAYOUTS:
             raise TargetError(f"{file}: layout = {layout!r} is not one of "
                               f"{', '.join(_LAYOUTS)}")
-        reserved = frozenset(backend.keywords) | \
-            frozenset(data.get("reserved", {}).get("builtins", []))
+        table = data.get("reserved", {})
+        # names even a local cannot take: the language's keywords, the target's (C++:
+        # macros without parameters), and the names colc's generated code defines
+        keywords = frozenset(backend.keywords) | frozenset(table.get("keywords", [])) | \
+            _names_files(folder, table.get("keyword_files", []))
+        generated = frozenset(table.get("generated", []))
+        reserved = keywords | generated | frozenset(table.get("builtins", [])) | \
+            _names_files(folder, table.get("files", []))
         types = {**backend.types, **data.get("types", {})}
         return Target(data.get("name", name), data.get("description", name),
                       data["backend"], data["extension"], layout, data["template"], folder,
                       types, reserved, bool(data.get("executable")),
                       data.get("deployer"), data.get("simulator"),
-                      **_semantics(data.get("semantics", {}), file), package=package)
+                      **_semantics(data.get("semantics", {}), file),
+                      keywords=keywords, generated=generated, package=package)
     except KeyError as exc:
         raise TargetError(f"{file}: the key {exc.args[0]!r} is missing") from None
+    except OSError as exc:
+        raise TargetError(f"{file}: a names file cannot be read: {exc}") from None
     except plugins.PluginError as exc:
         raise TargetError(f"{file}: {exc}") from None
 

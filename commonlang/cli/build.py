@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import tempfile
 from pathlib import Path
 
 from commonlang.cli.options import (
@@ -10,6 +12,7 @@ from commonlang.cli.options import (
     compile_options,
     deployer_settings,
 )
+from commonlang.diagnostics import CompileError
 
 
 def register(sub):
@@ -47,8 +50,10 @@ def build_programs(args, console, compile_firmware=False, before_writing=None):
     """Run `colc build` for args; returns (CompileResult, {output path: firmware}).
 
     Every check that can fail runs before any file is written: the compile, each
-    firmware-building deployer's check of its options (an unknown board), and
-    `before_writing(result)` when given (a command's own checks)."""
+    firmware-building deployer's check of its options (an unknown board),
+    `before_writing(result)` when given (a command's own checks), and with
+    `compile_firmware` the firmware itself, built in a scratch folder: a missing
+    toolchain or a sketch the compiler refuses leaves the output folder as it was."""
     from commonlang.driver import compile_file, write_outputs
 
     result = compile_file(args.script, compile_options(
@@ -69,19 +74,46 @@ def build_programs(args, console, compile_firmware=False, before_writing=None):
                 building.append((output, deployer, settings))
     if before_writing is not None:
         before_writing(result)
-    write_outputs(result, args.output)
-    for output in result.outputs:
-        console.info(f"colc: wrote {out / output.path}")
     firmware = {}
-    for output, deployer, settings in building:
-        built = deployer.firmware(output, out / output.path, settings, console.info)
-        console.diagnostics(built.warnings, failed_note=None)
-        console.info(built.report())
-        for kind in ("hex", "elf"):            # what a firmware-building deployer made
-            if getattr(built, kind, None) is not None:
-                console.info(f"colc: wrote {_shown(getattr(built, kind))}")
-        firmware[output.path] = built
+    with tempfile.TemporaryDirectory(prefix="colc-firmware-") as scratch:
+        scratch = Path(scratch)
+        built = _firmware(result, building, scratch, out, console) if building else {}
+        write_outputs(result, args.output)
+        for output in result.outputs:
+            console.info(f"colc: wrote {out / output.path}")
+        for output, deployer, _ in building:
+            done = deployer.install(built[output.path], scratch / output.path,
+                                    out / output.path)
+            console.diagnostics(_moved(done.warnings, scratch, out), failed_note=None)
+            console.info(done.report())
+            for path in deployer.artifacts(done):
+                console.info(f"colc: wrote {_shown(path)}")
+            firmware[output.path] = done
     return result, firmware
+
+
+def _firmware(result, building, scratch: Path, out: Path, console) -> dict:
+    """{output path: firmware} of every program a deployer builds, from a copy of the
+    programs under `scratch`; a CompileError points at the output folder, where the
+    program will be."""
+    from commonlang.driver import write_outputs
+
+    write_outputs(result, scratch)
+    built = {}
+    for output, deployer, settings in building:
+        try:
+            built[output.path] = deployer.firmware(output, scratch / output.path, settings,
+                                                   console.info)
+        except CompileError as exc:
+            raise CompileError(_moved(exc.diagnostics, scratch, out)) from None
+    return built
+
+
+def _moved(diagnostics, scratch: Path, output: Path) -> tuple:
+    """Diagnostics about files in `scratch`, pointed at the same files under `output`."""
+    prefix = str(scratch)
+    return tuple(dataclasses.replace(d, file=str(output) + d.file[len(prefix):])
+                 if d.file and d.file.startswith(prefix) else d for d in diagnostics)
 
 
 def _shown(path):

@@ -55,6 +55,17 @@ class AvrdudeDeployer(Deployer):
         return compile_sketch(sketch, board=board, arduino_dir=settings.get("arduino_dir"),
                               libraries=settings.get("libraries") or (), progress=steps)
 
+    def install(self, firmware, built_from, program_path):
+        import dataclasses
+
+        sketch = Path(program_path).parent
+        return dataclasses.replace(firmware, sketch=sketch / firmware.sketch.name,
+                                   elf=_install(firmware.elf, sketch),
+                                   hex=_install(firmware.hex, sketch))
+
+    def artifacts(self, firmware):
+        return [firmware.hex, firmware.elf]
+
     def deploy(self, output, program_path, firmware, settings, progress):
         from commonlang.devices import flash
 
@@ -62,3 +73,15 @@ class AvrdudeDeployer(Deployer):
                      port=settings.get("port") or "auto",
                      arduino_dir=settings.get("arduino_dir"))
         return Deployed(f"colc: flashed {firmware.hex.name} to {done.port}")
+
+
+def _install(built: Path, folder: Path) -> Path:
+    """Copy a built file into `folder` under a temporary name, then rename it (atomic)."""
+    import os
+    import shutil
+
+    destination = folder / built.name
+    temporary = folder / f".{built.name}.tmp"
+    shutil.copyfile(built, temporary)
+    os.replace(temporary, destination)
+    return destination

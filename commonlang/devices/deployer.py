@@ -9,7 +9,8 @@ flash` ask the target of each program for its deployer and never which robot it 
     builds_firmware  True when the written program is compiled before it can go
                      onto the robot (`colc build --compile` then does so)
     check(...)       before anything is written: could a deployment start at all?
-    firmware(...)    after writing: build what goes onto the robot
+    firmware(...)    before writing, from a copy in a scratch folder: build what goes
+                     onto the robot; install(...) then moves it beside the program
     deploy(...)      put it there
 
 Every failure is a CompileError (with its cause) or a DeployUsageError (a missing
@@ -64,6 +65,15 @@ class Deployer:
         """Build what goes onto the robot from the written program (a FirmwareResult
         with .report() and .warnings), or None when the program itself goes."""
         return
+
+    def install(self, firmware, built_from, program_path):
+        """The firmware built (in a scratch folder) from `built_from`, with what it made
+        moved next to the written program at `program_path`."""
+        return firmware
+
+    def artifacts(self, firmware) -> list:
+        """The files the firmware put next to the program (said after a build)."""
+        return []
 
     def deploy(self, output, program_path, firmware, settings: dict, progress) -> Deployed:
         raise NotImplementedError

@@ -17,6 +17,17 @@ from commonlang.frontend.constant_eval import ConstantError, NotConstant, evalua
 from commonlang.frontend.expressions import ARITHMETIC, EQUALITY, LOGICAL, RELATIONAL
 from commonlang.frontend.syntax import BOOLEAN, INT, STRING, VOID
 
+# docs/language.md, Limits: what every target can compile. Python, the EV3's language,
+# is the narrow one: "too many statically nested blocks" past 20 loops, and a
+# RecursionError compiling an expression some 3,000 operators deep (lowering may wrap
+# each level once more, so 1,000 leaves room).
+MAX_LOOP_NESTING = 20
+MAX_EXPRESSION_DEPTH = 1000
+# levels the generated code brackets (see Checker._depth), with the 64 bracket levels
+# the script may write itself and a few of its own, stay under Python's 200
+MAX_BRACKETED = 100
+_BRACKETED = {"/", "%", "==", "!=", "<", ">", "<=", ">="}
+
 SPECIAL_METHODS = {"loop": "the robot calls it forever", "setup": "it runs once at start"}
 
 
@@ -87,6 +98,8 @@ class Checker:
         self.metamethods = {}
         self.methods = {}
         self.method = None
+        self.loops = 0            # loops around the statement being checked
+        self.depths = {}          # id(expression) -> levels of operators it lowers to
 
     def error(self, node_or_pos, message, length=None, notes=(), col=None, line=None):
         line = line or node_or_pos.line
@@ -277,6 +290,23 @@ class Checker:
                 return True
             otherwise = self._statement(st.otherwise, scope)
             return then or otherwise
+        if isinstance(st, (s.While, s.For)):
+            self.loops += 1
+            if self.loops == MAX_LOOP_NESTING + 1:
+                self.error(st, f"loops nested more than {MAX_LOOP_NESTING} deep",
+                           len("while" if isinstance(st, s.While) else "for"),
+                           notes=["Python, the EV3's language, compiles at most 20 nested "
+                                  "loops; move the inner loops into a method"])
+            try:
+                return self._loop(st, scope)
+            finally:
+                self.loops -= 1
+        if isinstance(st, s.Return):
+            self._return(st, scope)
+            return False
+        raise AssertionError(f"unknown statement {st!r}")
+
+    def _loop(self, st, scope) -> bool:
         if isinstance(st, s.While):
             self._condition(st.condition, scope, "while")
             self._block(st.body, scope)
@@ -293,10 +323,6 @@ class Checker:
                 self._statement(st.step, inner)
             self._block(st.body, inner)
             return st.condition is not None and not self._always_true(st.condition)
-        if isinstance(st, s.Return):
-            self._return(st, scope)
-            return False
-        raise AssertionError(f"unknown statement {st!r}")
 
     def _always_true(self, condition):
         try:
@@ -341,7 +367,50 @@ class Checker:
     def _expr(self, expr, scope):
         """Check an expression; sets and returns its type (None after an error)."""
         expr.type = self._expr_type(expr, scope)
+        self._depth(expr)
         return expr.type
+
+    def _depth(self, expr):
+        """Record how deep `expr` is once lowered (its operands were checked first),
+        and report the level that goes past MAX_EXPRESSION_DEPTH, once per chain."""
+        if isinstance(expr, s.Binary):
+            children = (expr.left, expr.right)
+        elif isinstance(expr, s.Unary):
+            children = (expr.operand,)
+        elif isinstance(expr, s.Call):
+            children = expr.args
+        else:
+            children = ()
+        folded = expr.type == INT and isinstance(expr.constant, tuple)
+        # a leaf or a folded constant is 0 deep; each operator or call adds a level.
+        # Separately, the levels the generated code writes in brackets although the
+        # script needs none: calls, unary operators (`-(-(-x))`), divisions (a call
+        # of colc's runtime) and comparisons (Python would chain `a == b == c`)
+        inner = [self.depths.get(id(c), (0, 0)) for c in children]
+        if folded:
+            depth = brackets = 0
+        else:
+            depth = 1 + max((d for d, _ in inner), default=-1)
+            bracketed = isinstance(expr, (s.Unary, s.Call)) or (
+                isinstance(expr, s.Binary) and expr.op in _BRACKETED)
+            brackets = int(bracketed) + max((b for _, b in inner), default=0)
+        # keyed by id: the tree outlives the checker, so no id is reused meanwhile
+        self.depths[id(expr)] = (depth, brackets)
+        if brackets == MAX_BRACKETED + 1:
+            line, col = (expr.op_line, expr.op_col) if isinstance(expr, s.Binary) \
+                else (expr.line, expr.col)
+            self.error(expr, f"calls, unary operators, divisions and comparisons nested more "
+                             f"than {MAX_BRACKETED} deep", line=line, col=col,
+                       notes=["the generated code brackets each of them, and Python, the "
+                              "EV3's language, refuses 200 nested brackets; split the "
+                              "expression with local variables"])
+        if depth == MAX_EXPRESSION_DEPTH + 1:
+            line, col = (expr.op_line, expr.op_col) if isinstance(expr, s.Binary) \
+                else (expr.line, expr.col)
+            self.error(expr, f"expression more than {MAX_EXPRESSION_DEPTH} operators deep",
+                       line=line, col=col,
+                       notes=["Python, the EV3's language, cannot compile expressions a few "
+                              "thousand levels deep; split it with local variables"])
 
     def _expr_type(self, expr, scope):
         if isinstance(expr, s.IntLiteral):

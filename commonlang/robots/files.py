@@ -68,10 +68,10 @@ class SearchPath:
         when it is in no folder and two installed libraries define it."""
         for folder in self.folders:
             candidate = folder / f"{name}.xml"
-            if candidate.is_file():
+            if _is_file(candidate):
                 return candidate
         found = [(library, library.folder / f"{name}.xml") for library in self.libraries]
-        found = [(library, path) for library, path in found if path.is_file()]
+        found = [(library, path) for library, path in found if _is_file(path)]
         if len(found) > 1:
             raise AmbiguousRobotName(name, found)
         return found[0][1] if found else None
@@ -87,6 +87,15 @@ class SearchPath:
             places.append("the installed robot libraries (none is installed: installing "
                           "colc with pip registers the shipped one)")
         return ", ".join(places)
+
+
+def _is_file(path: Path) -> bool:
+    """Whether `path` is a file; a name the system refuses (longer than a file name
+    may be) is no file, so a long robot name is "not found", not a traceback."""
+    try:
+        return path.is_file()
+    except OSError:
+        return False
 
 
 def search_path(script_path, config_paths=(), environ=None, libraries=None) -> SearchPath:
@@ -113,7 +122,7 @@ def find(name, folders):
         return folders.find(name)
     for folder in folders:
         candidate = folder / f"{name}.xml"
-        if candidate.is_file():
+        if _is_file(candidate):
             return candidate
     return None
 
@@ -154,10 +163,16 @@ def load_xml(path: Path):
     """Parse and validate one robot file; returns the lxml root element."""
     from lxml import etree
 
+    from commonlang.frontend.source import MAX_SOURCE_BYTES
+
     try:
-        data = path.read_bytes()
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_SOURCE_BYTES + 1)
     except OSError as exc:
         raise _error(f"cannot read robot file: {exc.strerror}", path)
+    if len(data) > MAX_SOURCE_BYTES:
+        raise _error(f"robot file is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB, "
+                     "the most colc reads", path)
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
                              huge_tree=False)
     try:
@@ -265,7 +280,7 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
         if tag == "import":
             names = tuple(n.strip() for n in (element.get("names") or "").split(",") if n.strip())
             kind.imports.append(Import((element.text or "").strip(), names,
-                                       element.get("as") or ""))
+                                       element.get("as") or "", element.sourceline))
         elif tag == "parameter":
             kind.parameters.append(Parameter(
                 element.get("name"), element.get("type", "string"), element.get("default"),
@@ -274,7 +289,8 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
         elif tag in ("globals", "setup", "main", "fault"):
             setattr(kind, tag, _native(element, path))
         elif tag == "helper":
-            kind.helpers.append(Helper(element.get("name"), _native(element, path)))
+            kind.helpers.append(Helper(element.get("name"), _native(element, path),
+                                       element.sourceline))
         elif tag == "metamethod":
             params = [(p.get("type"), p.get("name")) for p in element.findall("param")]
             roles = {index: ParamRole(p.get("role"), p.get("max-length"), str(path),
@@ -300,7 +316,8 @@ def _configuration(root, path: Path, expected_name: str) -> RobotConfiguration:
         if element.tag == "assign":
             config.constants.append(_constant(element, path))
         elif element.tag == "helper":
-            config.helpers.append(Helper(element.get("name"), _native(element, path)))
+            config.helpers.append(Helper(element.get("name"), _native(element, path),
+                                         element.sourceline))
     return config
 
 

@@ -22,6 +22,7 @@ def _c_path(path: str) -> str:
 
 class CppBackend(Backend):
     name = "cpp"
+    keyword_meaning = "a C++ keyword or a macro without parameters"
     keywords = frozenset([
         "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool",
         "break", "case", "catch", "char", "char16_t", "char32_t", "class", "compl",

@@ -20,6 +20,7 @@ _TOP = re.compile(r"^(?:def|class)\s+([A-Za-z_]\w*)|^([A-Za-z_]\w*)\s*(?::[^=\n]
 
 class PythonBackend(Backend):
     name = "python"
+    keyword_meaning = "a Python keyword"
     keywords = frozenset([
         "False", "None", "True", "and", "as", "assert", "async", "await", "break",
         "class", "continue", "def", "del", "elif", "else", "except", "finally", "for",

@@ -182,7 +182,7 @@ class Converter:
         if language == "python":
             # the original ended every program with a call of main(), which the
             # configuration defined: every migrated configuration has one (a helper)
-            new.main = 'if __name__ == "__main__":\n    main()'
+            new.main = 'if __name__ == "__main__":\n    original_main()'
         for method in old.methods:
             text, found = self._helper(old.path, method, language, report)
             if text is not None:
@@ -361,7 +361,8 @@ class Converter:
         converted = []
         for method in old.methods:
             if language == "python" and method.name == "main":
-                report.add("main() kept as the helper main, which the program runs",
+                report.add("main() kept as the helper original_main, which the program "
+                           "runs (main is a name colc's programs keep for themselves)",
                            method.line)
             text, found = self._helper(old.path, method, language, report)
             if text is None:
@@ -374,10 +375,12 @@ class Converter:
             converted.append((method, text))
         if language == "python" and not any(m.name == "main" for m, _ in converted):
             converted.append((None, "def main():\n    setup()\n    while True:\n        loop()"))
-            report.add("no main(): the helper main runs setup() and then loop() forever")
+            report.add("no main(): the helper original_main runs setup() and then loop() "
+                       "forever")
         if language == "cpp":
             converted = _callees_first(converted)
-        new.helpers = [(method.name if method else "main", text) for method, text in converted]
+        new.helpers = [_renamed_main(method.name if method else "main", text, language)
+                       for method, text in converted]
         self._assignments(old, new, work, language, report)
         taken = {}
         for name, *_ in new.assigns + new.helpers:
@@ -547,3 +550,11 @@ def _language_beside(path: Path, kind_name: str):
 
 
 __all__ = ["Converter", "Report", "SourceLines"]
+
+
+def _renamed_main(name, text, language):
+    """(name, text) of a helper; a Python main() becomes original_main(), since main
+    is among the names colc's generated programs define."""
+    if language != "python" or name != "main":
+        return name, text
+    return "original_main", re.sub(r"^def main\(", "def original_main(", text, flags=re.M)
