@@ -1,10 +1,23 @@
 """Scripts written for the first (Xtext) CommonLang implementation compile unchanged:
 `!&&` / `!||`, `else if` chains, negative literals, several scripts in one file,
-`void loop ()` spacing, no comments, no globals."""
+`void loop ()` spacing, no comments, no globals; and the forms of the original
+grammar a colc script would not need (single quotes, the escapes of LANGUAGE.md §2,
+`else` with one statement, empty list elements, no loop()), read as LANGUAGE.md
+says and run for real."""
 
 from __future__ import annotations
 
-from colc_testing import FIXTURES
+import importlib.util
+import io
+import re
+import shutil
+import subprocess
+from contextlib import redirect_stdout
+
+import pytest
+from colc_testing import FIXTURES, ROOT
+
+from commonlang.diagnostics import CompileError, Severity
 from commonlang.driver import CompileOptions, compile_file
 
 SCRIPT = FIXTURES / "compat" / "FirstGeneration.commonlang"
@@ -28,3 +41,138 @@ def test_nand_nor_else_if_and_negative_literals_keep_their_meaning():
     assert "    if not (TouchingLeft() and TouchingRight()):\n        MoveForward(100)" in py
     assert "    elif not (SeeingLeft() or SeeingRight()):\n        TurnLeft(90)" in py
     assert "    elif Touching():\n        MoveBackward(500)" in py
+
+
+# ----- the forms of the original grammar colc reads as LANGUAGE.md says ---------------
+
+ORIGINAL_FORMS = FIXTURES / "compat" / "OriginalForms.commonlang"
+SAME_BEHAVIOUR_FORMS = ROOT / "tests" / "same_behaviour" / "compat_forms.commonlang"
+HOST_ARDUINO = FIXTURES / "host_arduino"
+
+# LANGUAGE.md §1: each comma that separates nothing is ignored with a warning; a
+# script without loop() compiles with a warning. (line, col, message) in
+# OriginalForms.commonlang, worked out from the file by hand.
+ORIGINAL_FORMS_WARNINGS = [
+    (9, 23, "empty argument in the argument list of 'TurnRight': the extra ',' is ignored"),
+    (13, 28, "empty argument in the argument list of 'MoveForward': the extra ',' is ignored"),
+    (15, 31, "empty argument in the argument list of 'report': the extra ',' is ignored"),
+    (27, 26, "empty parameter in the parameter list of 'report': the extra ',' is ignored"),
+    (39, 8, "script 'Standby' has no 'void loop()' method: after its setup the robot idles"),
+    (40, 16, "empty parameter in the parameter list of 'blink': the extra ',' is ignored"),
+    (58, 28, "empty parameter in the parameter list of 'Idle': the extra ',' is ignored"),
+    (58, 29, "empty parameter in the parameter list of 'Idle': the extra ',' is ignored"),
+]
+
+
+def test_original_forms_build_for_every_target_with_one_warning_each():
+    result = compile_file(ORIGINAL_FORMS)
+    assert sorted(o.path for o in result.outputs) == [
+        "ArduinoShieldBot/OriginalFormsShieldBot1/OriginalFormsShieldBot1.ino",
+        "ArduinoShieldBot/StandbyShieldBot1/StandbyShieldBot1.ino",
+        "LegoMindstormsEV3/OriginalFormsEV3_1.py",
+        "LegoMindstormsEV3/StandbyEV3_1.py"]
+    got = [(d.line, d.col, d.message) for d in result.diagnostics]
+    assert got == ORIGINAL_FORMS_WARNINGS
+    assert all(d.severity is Severity.WARNING and d.file == str(ORIGINAL_FORMS)
+               for d in result.diagnostics)
+
+
+def test_the_warnings_show_what_the_list_is_read_as():
+    notes = {(d.line, d.col): d.notes for d in compile_file(ORIGINAL_FORMS).diagnostics}
+    assert notes[(15, 31)] == ("the call is read as report(i, 10)",)
+    assert notes[(58, 28)] == ("the declaration is read as meta void Idle(int time)",)
+
+
+def test_strict_makes_the_compat_warnings_errors():
+    with pytest.raises(CompileError) as raised:
+        compile_file(ORIGINAL_FORMS, CompileOptions(strict=True))
+    errors = [d for d in raised.value.diagnostics if d.severity is Severity.ERROR]
+    assert len(errors) == len(ORIGINAL_FORMS_WARNINGS)
+
+
+def test_single_quotes_and_escapes_are_spelled_right_in_both_languages():
+    only = CompileOptions(only="OriginalForms")
+    outputs = {o.path: o.text for o in compile_file(ORIGINAL_FORMS, only).outputs}
+    cpp = outputs["ArduinoShieldBot/OriginalFormsShieldBot1/OriginalFormsShieldBot1.ino"]
+    py = outputs["LegoMindstormsEV3/OriginalFormsEV3_1.py"]
+    for text in (cpp, py):
+        assert 'Log("single quotes, \\"double\\" ones inside")' in text
+        assert 'Log("escapes: \' \\" \\\\ \\t \\r\\n \\b \\f \u00e9t\u00e9 \U0001F916")' in text
+
+
+def test_else_with_one_statement_is_that_statement_in_braces():
+    outputs = {o.target.name: o.text
+               for o in compile_file(ORIGINAL_FORMS, CompileOptions(only="OriginalForms")).outputs}
+    cpp, py = outputs["arduino"], outputs["python_ev3"]
+    assert "    } else {\n        while (TouchingLeft()) {\n            TurnRight(45);" in cpp
+    assert "    } else {\n        for (int32_t i = 0; i < 2; i++) {" in cpp
+    assert "    } else {\n        Idle(1);\n    }" in cpp
+    assert "    } else {\n        return value;\n    }" in cpp
+    assert "    else:\n        while TouchingLeft():\n            TurnRight(45)" in py
+    assert "    else:\n        Idle(1)\n" in py
+    assert "    elif SeeingBoth():\n        Delay(6)\n    else:\n        Delay(7)\n" in py
+
+
+def test_a_script_without_loop_idles_after_setup():
+    only = CompileOptions(only="Standby")
+    outputs = {o.target.name: o.text for o in compile_file(ORIGINAL_FORMS, only).outputs}
+    assert re.search(r"void loop\(\) \{\n    //[^\n]*idles[^\n]*\n\}", outputs["arduino"])
+    # the EV3 program sleeps rather than spin: the brick's processor stays free
+    assert re.search(r"def loop\(\):\n(    #[^\n]*\n)+    import time\n    time.sleep\(0.1\)\n",
+                     outputs["python_ev3"])
+
+
+# What the same-behaviour script compat_forms.commonlang logs (LANGUAGE.md §2 and
+# §3, worked out by hand), run here on the PC: its Python program imported, its
+# sketch built with the host g++ against the Arduino stand-in. (tests/sim runs it
+# on the EV3 and the Shield-Bot simulators.)
+FORMS_LINES = [
+    "it's \"quoted\"", "it's \"quoted\" too", "cr\r bs\b ff\f tab\t",
+    "\u00e9t\u00e9 \U0001F916 \u2028 A", "while 3", "while 2", "while 1", "for 0",
+    "for 1", "else call", "then", "4 and 5", "-1 0 1"]
+
+
+@pytest.fixture(scope="module")
+def forms_programs(tmp_path_factory):
+    """compat_forms.commonlang for the test robots of tests/fixtures/semantics."""
+    folder = tmp_path_factory.mktemp("compat-forms")
+    text = SAME_BEHAVIOUR_FORMS.read_text(encoding="utf-8")
+    pairs = "(LegoMindstormsEV3, EV3_1), (ArduinoShieldBot, ShieldBot1)"
+    assert pairs in text
+    script = folder / "CompatForms.commonlang"
+    script.write_text(text.replace(pairs, "(PyKind, PyBot), (HostKind, HostBot)"),
+                      encoding="utf-8")
+    result = compile_file(script, CompileOptions(config_paths=[FIXTURES / "semantics"]))
+    return folder, {o.target.name: o for o in result.outputs}
+
+
+def test_the_python_program_logs_what_the_reference_says(forms_programs):
+    folder, outputs = forms_programs
+    path = folder / "compat_forms_program.py"
+    path.write_text(outputs["python_ev3"].text, encoding="utf-8")
+    spec = importlib.util.spec_from_file_location("compat_forms_program", path)
+    module = importlib.util.module_from_spec(spec)
+    printed = io.StringIO()
+    with redirect_stdout(printed):
+        spec.loader.exec_module(module)
+        module.setup()
+        module.loop()                     # idles: prints nothing
+    assert printed.getvalue().split("\n") == FORMS_LINES + [""]
+
+
+def test_the_sketch_logs_what_the_reference_says(forms_programs):
+    folder, outputs = forms_programs
+    compiler = shutil.which("g++")
+    assert compiler, "g++ is not installed"
+    ino = folder / "CompatForms.ino"
+    ino.write_text(outputs["arduino"].text, encoding="utf-8")
+    exe = folder / "compat-forms-host"
+    build = subprocess.run(
+        [compiler, "-std=gnu++11", "-O1", f"-I{HOST_ARDUINO}", "-x", "c++",
+         "-include", "Arduino.h", str(ino), "-x", "none", str(HOST_ARDUINO / "main.cpp"),
+         "-o", str(exe)], check=False, capture_output=True, text=True, timeout=120)
+    assert build.returncode == 0, f"the sketch does not compile with g++:\n{build.stderr}"
+    run = subprocess.run([str(exe)], check=False, capture_output=True, timeout=30)
+    assert run.returncode == 0, run.stderr
+    # setup() and then loop() once, which idles; println ends each line with CR LF
+    assert run.stdout.decode("utf-8").split("\r\n") == FORMS_LINES + [""]

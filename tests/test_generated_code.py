@@ -15,7 +15,8 @@ from colc_testing import EXAMPLES, FIXTURES
 from commonlang.driver import build
 
 SOURCES = EXAMPLES + [FIXTURES / "lowering" / "Collisions.commonlang",
-                      FIXTURES / "lowering" / "Parens.commonlang"]
+                      FIXTURES / "lowering" / "Parens.commonlang",
+                      FIXTURES / "compat" / "OriginalForms.commonlang"]
 
 
 @pytest.fixture(scope="module")

@@ -12,9 +12,13 @@ import pytest
 
 from commonlang.driver import compile_file
 from commonlang.resources import data_dir
-from colc_testing import EXAMPLES, ROOT
+from colc_testing import EXAMPLES, FIXTURES, ROOT
 
 GOLDEN = ROOT / "tests" / "golden"
+# the examples, and the forms of the original language colc reads as it did
+# (LANGUAGE.md, compat: single quotes, escapes, else + one statement, empty list
+# elements, no loop())
+SOURCES = EXAMPLES + [FIXTURES / "compat" / "OriginalForms.commonlang"]
 
 
 def normalised(text):
@@ -26,7 +30,7 @@ def outputs_of(example):
     return {o.path: normalised(o.text) for o in compile_file(example).outputs}
 
 
-CASES = [(example, path) for example in EXAMPLES for path in outputs_of(example)]
+CASES = [(example, path) for example in SOURCES for path in outputs_of(example)]
 
 
 @pytest.mark.parametrize("example,path", CASES,
@@ -46,13 +50,13 @@ def test_generated_program_matches_golden_file(example, path):
 
 
 def test_every_example_builds_for_both_shipped_targets():
-    for example in EXAMPLES:
+    for example in SOURCES:
         targets = {o.target.name for o in compile_file(example).outputs}
         assert targets == {"arduino", "python_ev3"}, example.name
 
 
 def test_output_is_deterministic():
-    for example in EXAMPLES:
+    for example in SOURCES:
         first = outputs_of(example)
         second = outputs_of(example)
         assert first == second

@@ -26,8 +26,10 @@ class Writer:
     TRUE, FALSE = "true", "false"
     # what ends a simple statement (';' in C++)
     TERMINATOR = ""
-    # characters with a short escape in string literals
-    ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t"}
+    # characters with a short escape in string literals (the control characters
+    # LANGUAGE.md §2 names: C++ and Python spell them alike)
+    ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b",
+               "\f": "\\f"}
 
     def __init__(self, types, trace=False):
         self.types = types

@@ -177,9 +177,12 @@ class Checker:
                                        f"{method.name}()' ({SPECIAL_METHODS[method.name]})",
                                len(method.name), col=method.name_col)
         if "loop" not in self.methods:
-            self.error(script, f"script '{script.name}' has no 'void loop()' method",
-                       len(script.name), col=script.name_col,
-                       notes=["the robot runs its setup once and then calls loop() forever"])
+            # LANGUAGE.md §1: the first implementation accepted it (compat)
+            self.report.warning(f"script '{script.name}' has no 'void loop()' method: after "
+                                "its setup the robot idles", self.file, script.line,
+                                script.name_col, len(script.name),
+                                notes=["the robot runs its setup once and then calls loop() "
+                                       "forever; without one it makes no call after setup"])
         checked.methods = dict(self.methods)
         for method in script.methods:
             if self.methods.get(method.name) is method:

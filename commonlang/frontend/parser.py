@@ -92,7 +92,7 @@ def _parse_fast(source: SourceFile, reporter):
 
 # ----- syntax errors -----------------------------------------------------------
 
-_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+|\"[^\"\n]*\"?|!&&|!\|\||&&|\|\||[=!<>+\-*/]=|\+\+|--|\S")
+_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+|\"[^\"\n]*\"?|'[^'\n]*'?|!&&|!\|\||&&|\|\||[=!<>+\-*/]=|\+\+|--|\S")
 _EXPRESSION_STARTERS = {"a literal", "a name", "'('", "'-'", "'!'"}
 # regex rules of the grammar, by rule name, as a person would call them
 _RULE_LABELS = {"Name": "a name", "BinarySymbol": "an operator",
@@ -146,10 +146,11 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         token = found.group()
         found_text = f"'{token}'"
         length = len(token)
-        if token.startswith('"') and (len(token) == 1 or not token.endswith('"')):
+        quote = token[0]
+        if quote in "\"'" and (len(token) == 1 or not token.endswith(quote)):
             return Diagnostic(Severity.ERROR, "string literal is not closed on its line",
                               source.path, line, col, length,
-                              ('a string ends with " on the line it starts',))
+                              (f"a string ends with {quote} on the line it starts",))
         if token == "=" and "an operator" in expected:
             notes.append("'=' assigns a value; '==' compares")
     before = text[:offset].rstrip()
@@ -212,7 +213,13 @@ def _line_before(source, offset):
 
 # ----- textX model -> syntax tree -------------------------------------------------
 
-_ESCAPES = {'"': '"', "\\": "\\", "n": "\n", "t": "\t"}
+# LANGUAGE.md §2, the escapes of the first implementation's (Java-like) strings;
+# \uXXXX is read separately
+_ESCAPES = {'"': '"', "'": "'", "\\": "\\", "n": "\n", "t": "\t", "r": "\r", "b": "\b",
+            "f": "\f"}
+_ESCAPES_NOTE = "the escapes are \\\" \\' \\\\ \\n \\t \\r \\b \\f and \\u with four hex digits"
+_HEX4 = re.compile(r"[0-9A-Fa-f]{1,4}")
+_LOW_SURROGATE = re.compile(r"\\u([dD][c-fC-F][0-9A-Fa-f]{2})")
 
 
 class _TreeBuilder:
@@ -252,7 +259,8 @@ class _TreeBuilder:
             mline, mcol = self.pos(member)
             if kind == "Method":
                 methods.append(s.Method(mline, mcol, member.type, member.name,
-                                        [self.param(p) for p in member.parameters],
+                                        self.params(member.parameters, member.name,
+                                                    member.type),
                                         self.block(member.body),
                                         self.name_col(member, member.name, len(member.type))))
             else:
@@ -265,12 +273,63 @@ class _TreeBuilder:
     def metamethod(self, obj) -> s.MetamethodDecl:
         line, col = self.pos(obj)
         return s.MetamethodDecl(line, col, obj.type, obj.name,
-                                [self.param(p) for p in obj.parameters],
+                                self.params(obj.parameters, obj.name, "meta " + obj.type),
                                 self.name_col(obj, obj.name, len("meta") + len(obj.type) + 1))
 
     def param(self, obj) -> s.Param:
         line, col = self.pos(obj)
         return s.Param(line, col, obj.type, obj.name)
+
+    def params(self, listing, name, declared) -> list:
+        """The parameters of a method or metamethod declaration."""
+        params = [self.param(p) for p in self._elements(listing, "parameter")]
+        shown = ", ".join(f"{p.type} {p.name}" for p in params)
+        self._warn_extra_commas(listing, "parameter", "parameter", name,
+                                f"the declaration is read as {declared} {name}({shown})")
+        return params
+
+    def arguments(self, listing, name) -> list:
+        """The arguments of a call."""
+        elements = self._elements(listing, "argument")
+        args = [self.expr(a) for a in elements]
+        shown = ", ".join(self._text_of(a) for a in elements)
+        self._warn_extra_commas(listing, "argument", "argument", name,
+                                f"the call is read as {name}({shown})")
+        return args
+
+    # `X? (',' X?)*` (grammar: ParameterList, ArgumentList): the first
+    # implementation let list elements out, and LANGUAGE.md §1 keeps that, each
+    # comma that separates nothing ignored with a warning.
+
+    @staticmethod
+    def _elements(listing, attribute):
+        slots = [listing.first] + [getattr(tail, attribute) for tail in listing.rest]
+        return [x for x in slots if x is not None]
+
+    def _warn_extra_commas(self, listing, attribute, what, name, reading):
+        """Warn at each comma that is not needed between two elements."""
+        if not listing.rest:
+            return
+        later = sum(getattr(tail, attribute) is not None for tail in listing.rest)
+        # an element stands since the last comma that was needed
+        pending = listing.first is not None
+        for tail in listing.rest:
+            element = getattr(tail, attribute)
+            if pending and later > 0:
+                pending = element is not None       # this comma separates two elements
+            else:
+                line, col = self.pos(tail)
+                self.reporter.warning(f"empty {what} in the {what} list of '{name}': the "
+                                      "extra ',' is ignored", self.source.path, line, col,
+                                      notes=[reading])
+                pending = pending or element is not None
+            if element is not None:
+                later -= 1
+
+    def _text_of(self, obj):
+        """The source text of a model object, on one line."""
+        text = self.text[obj._tx_position:obj._tx_position_end]
+        return re.sub(r"\s*\n\s*", " ", text.strip())
 
     # statements
 
@@ -291,12 +350,18 @@ class _TreeBuilder:
                 return s.Increment(line, col, obj.target, obj.increment)
             if obj.assignment:
                 return s.Assign(line, col, obj.target, obj.assignment, self.expr(obj.value))
-            call = s.Call(line, col, obj.target, [self.expr(a) for a in obj.arguments])
+            call = s.Call(line, col, obj.target, self.arguments(obj.call, obj.target))
             return s.CallStmt(line, col, call)
         if kind == "IfStatement":
             otherwise = None
             if obj.otherwise is not None:
                 otherwise = self.statement(obj.otherwise)
+                if not isinstance(otherwise, (s.If, s.Block)):
+                    # `else Idle(1);` means `else { Idle(1); }` (LANGUAGE.md §3): a
+                    # block of its own, so a declaration there is local to it
+                    end_line, end_col = self.source.position(obj.otherwise._tx_position_end - 1)
+                    otherwise = s.Block(otherwise.line, otherwise.col, [otherwise],
+                                        end_line, end_col)
             return s.If(line, col, self.expr(obj.condition), self.block(obj.then), otherwise)
         if kind == "WhileStatement":
             return s.While(line, col, self.expr(obj.condition), self.block(obj.body))
@@ -327,7 +392,7 @@ class _TreeBuilder:
             return self._literal(obj.value, line, col)
         if kind == "Reference":
             if obj.call:
-                return s.Call(line, col, obj.name, [self.expr(a) for a in obj.arguments])
+                return s.Call(line, col, obj.name, self.arguments(obj.call, obj.name))
             return s.VarRef(line, col, obj.name)
         if kind == "UnaryOperation":
             operand = obj.operand
@@ -342,7 +407,7 @@ class _TreeBuilder:
         first = text[0]
         if first.isdigit():
             return self._integer(text, line, col, negative=False)
-        if first == '"':
+        if first in "\"'":
             return s.StringLiteral(line, col, self._string(text, line, col), len(text))
         return s.BoolLiteral(line, col, text == "true")
 
@@ -365,21 +430,65 @@ class _TreeBuilder:
         return s.IntLiteral(line, col, -value if negative else value, length)
 
     def _string(self, text, line, col):
+        """The value of a string literal (either quote) with its escapes read."""
         out = []
         i, body = 0, text[1:-1]
         while i < len(body):
             ch = body[i]
-            if ch == "\\":
-                nxt = body[i + 1]
-                if nxt not in _ESCAPES:
-                    self.reporter.error(f"unknown escape sequence '\\{nxt}' in string",
-                                        self.source.path, line, col + 1 + i, 2,
-                                        notes=['the escapes are \\" \\\\ \\n \\t'])
-                    out.append(nxt)
-                else:
-                    out.append(_ESCAPES[nxt])
-                i += 2
-            else:
+            at = col + 1 + i             # a literal never spans lines
+            if ch != "\\":
+                if ch == "\0":
+                    self._nul(line, at, 1)
                 out.append(ch)
                 i += 1
+                continue
+            nxt = body[i + 1]
+            if nxt == "u":
+                code, length = self._unicode_escape(body, i, line, at)
+                if code is not None:
+                    out.append(code)
+                i += length
+                continue
+            if nxt not in _ESCAPES:
+                self.reporter.error(f"unknown escape sequence '\\{nxt}' in string",
+                                    self.source.path, line, at, 2, notes=[_ESCAPES_NOTE])
+                out.append(nxt)
+            else:
+                out.append(_ESCAPES[nxt])
+            i += 2
         return "".join(out)
+
+    def _unicode_escape(self, body, i, line, at):
+        """`\\uXXXX` at body[i] -> (character or None after an error, length read).
+
+        As in Java, each escape is one UTF-16 code unit: a character beyond U+FFFF
+        is written as a surrogate pair, `\\ud83d\\ude00`, and read as one."""
+        digits = _HEX4.match(body, i + 2)
+        if digits is None or len(digits.group()) < 4:
+            found = len(digits.group()) if digits else 0
+            self.reporter.error("'\\u' must be followed by four hexadecimal digits",
+                                self.source.path, line, at, 2 + found,
+                                notes=["e.g. \\u00e9 for \u00e9"])
+            return None, 2 + found
+        unit = int(digits.group(), 16)
+        if 0xD800 <= unit <= 0xDBFF:
+            low = _LOW_SURROGATE.match(body, i + 6)
+            if low:
+                pair = (unit - 0xD800) * 0x400 + int(low.group(1), 16) - 0xDC00 + 0x10000
+                return chr(pair), 12
+        if 0xD800 <= unit <= 0xDFFF:
+            self.reporter.error(f"'\\u{digits.group()}' is half of a UTF-16 surrogate pair "
+                                "and stands for no character on its own", self.source.path,
+                                line, at, 6,
+                                notes=["a character beyond U+FFFF is written as a pair: "
+                                       "\\ud83d\\ude00 for U+1F600"])
+            return None, 6
+        if unit == 0:
+            self._nul(line, at, 6)
+        return chr(unit), 6
+
+    def _nul(self, line, col, length):
+        self.reporter.error("a string cannot hold the character U+0000", self.source.path,
+                            line, col, length,
+                            notes=["a C++ target's string would end there, so the same "
+                                   "script would print differently on each robot"])

@@ -115,7 +115,12 @@ class Lowering:
                                else ir.Const(g.type, DEFAULTS[g.type]), g.line)
                     for g in script.globals if g.symbol is not None]
         setup = functions.pop("setup", None) or ir.Function("setup", "void", [], [], script.line)
-        loop = functions.pop("loop")
+        loop = functions.pop("loop", None)
+        if loop is None:
+            # a script without loop() idles after its setup (LANGUAGE.md §1); the
+            # template spells idling for its target
+            self.runtime.add("idle")
+            loop = ir.Function("loop", "void", [], [], script.line)
         return ir.Program(
             script=script.name, source_file=self.source_file,
             source_path=self.program.file, kind=kind, config=config,

@@ -6,8 +6,10 @@ division fault reports its line); reference_model.py runs the same tree with the
 semantics of LANGUAGE.md; `features` lists what a program exercises, so the tests
 can check that a seeded sample covers everything the tester is meant to probe.
 
-Only what colc accepts today is generated (double-quoted strings with the escapes
-\\" \\\\ \\n \\t, `else` followed by a block or an `if`).
+Programs use double-quoted strings with the escapes \\" \\\\ \\n \\t and `else`
+followed by a block or an `if`; the other forms the first implementation accepted
+(single quotes, more escapes, `else` with one statement, empty list elements) are
+tested in tests/test_compat.py and tests/same_behaviour/compat_forms.commonlang.
 """
 
 from __future__ import annotations

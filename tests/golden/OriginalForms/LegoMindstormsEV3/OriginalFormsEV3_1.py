@@ -1,0 +1,233 @@
+#!/usr/bin/env python3
+# generated from OriginalForms.commonlang by colc 0.1.0 for (LegoMindstormsEV3, EV3_1) -- do not edit
+from time import monotonic, sleep
+from ev3dev2.motor import MoveTank, SpeedPercent
+from ev3dev2.sensor.lego import TouchSensor, UltrasonicSensor
+
+# Robot configuration EV3_1
+LEFT_MOTOR_PORT = "outA"
+RIGHT_MOTOR_PORT = "outB"
+TOUCH_PORT = "in1"
+ULTRASONIC_PORT = "in2"
+GYRO_PORT = "in3"
+COLOR_PORT = "in4"
+DRIVE_SPEED_PERCENT = 50
+TURN_MS_PER_DEGREE = 7
+SEEING_DISTANCE_CM = 20
+MQTT_QUEUE_LIMIT = 32
+MQTT_PAYLOAD_LIMIT = 1024
+MQTT_MAX_BACKOFF_S = 30
+MQTT_CONNECT_TIMEOUT_S = 5
+
+# Robot kind LegoMindstormsEV3
+# Devices, opened on first use; sensor values as of the last ReadSensors().
+_tank = None
+_devices = {}
+touched = False
+distance_cm = 255
+
+
+def _wrap(n):
+    # CommonLang ints are 32-bit two's complement on every robot: wrap around
+    return ((n + 0x80000000) & 0xFFFFFFFF) - 0x80000000
+
+
+def tank():
+    global _tank
+    if _tank is None:
+        _tank = MoveTank(LEFT_MOTOR_PORT, RIGHT_MOTOR_PORT)
+    return _tank
+
+
+def sensor(kind, port):
+    if port not in _devices:
+        _devices[port] = kind(port)
+    return _devices[port]
+
+
+def wait_until(deadline):
+    """Sleep until monotonic() reaches deadline (at once when it has)."""
+    left = deadline - monotonic()
+    if left > 0:
+        sleep(left)
+
+
+# The shortest times tank().on() and tank().off() have taken (None: not yet).
+_on_s = _off_s = None
+
+
+def drive(left_percent, right_percent, ms):
+    # The call lasts ms from its start (LANGUAGE.md section 8). Starting and
+    # stopping the motors take time too (a few sysfs writes each), so it sleeps
+    # only what is left of ms after tank().on(), less what tank().off() takes
+    # (the first time: what on() took). A drive too short to start and stop
+    # the motors in leaves them stopped and only waits.
+    global _on_s, _off_s
+    end = monotonic() + ms / 1000.0
+    if ms <= 0:
+        return
+    motors = tank()
+    if _off_s is not None and ms / 1000.0 < _on_s + _off_s:
+        wait_until(end)
+        return
+    starting = monotonic()
+    motors.on(SpeedPercent(left_percent), SpeedPercent(right_percent))
+    took = monotonic() - starting
+    _on_s = took if _on_s is None else min(_on_s, took)
+    wait_until(end - (_on_s if _off_s is None else _off_s))
+    stopping = monotonic()
+    motors.off()
+    took = monotonic() - stopping
+    _off_s = took if _off_s is None else min(_off_s, took)
+
+
+def turn_time(degrees):
+    return degrees * TURN_MS_PER_DEGREE
+
+
+def ReadSensors():
+    """Read the touch and ultrasonic sensors; Touching*() and Seeing*() report what was
+    read here."""
+    global touched, distance_cm
+    touched = sensor(TouchSensor, TOUCH_PORT).is_pressed
+    distance_cm = sensor(UltrasonicSensor, ULTRASONIC_PORT).distance_centimeters
+
+
+def Touching():
+    """True when the touch sensor was pressed at the last ReadSensors()."""
+    return touched
+
+
+def TouchingBoth():
+    """Same as Touching(): this robot has one touch sensor across its front."""
+    return touched
+
+
+def TouchingLeft():
+    """Same as Touching(): this robot has one touch sensor across its front."""
+    return touched
+
+
+def Seeing():
+    """True when the ultrasonic sensor saw an object closer than SEEING_DISTANCE_CM at
+    the last ReadSensors()."""
+    return distance_cm < SEEING_DISTANCE_CM
+
+
+def SeeingBoth():
+    """Same as Seeing(): this robot has one ultrasonic sensor."""
+    return distance_cm < SEEING_DISTANCE_CM
+
+
+def SeeingLeft():
+    """Same as Seeing(): this robot has one ultrasonic sensor."""
+    return distance_cm < SEEING_DISTANCE_CM
+
+
+def SeeingRight():
+    """Same as Seeing(): this robot has one ultrasonic sensor."""
+    return distance_cm < SEEING_DISTANCE_CM
+
+
+def MoveForward(time):
+    """Drive forward for time milliseconds."""
+    drive(DRIVE_SPEED_PERCENT, DRIVE_SPEED_PERCENT, time)
+
+
+def MoveBackward(time):
+    """Drive backward for time milliseconds."""
+    drive(-DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, time)
+
+
+def TurnLeft(degrees):
+    """Pivot left (counter-clockwise) on the spot by about degrees degrees."""
+    drive(-DRIVE_SPEED_PERCENT, DRIVE_SPEED_PERCENT, turn_time(degrees))
+
+
+def TurnRight(degrees):
+    """Pivot right (clockwise) on the spot by about degrees degrees."""
+    drive(DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, turn_time(degrees))
+
+
+def Idle(time):
+    """Stand still, motors braked, for time milliseconds."""
+    end = monotonic() + time / 1000.0
+    if time > 0:
+        tank().off(brake=True)
+        wait_until(end)
+
+
+def Delay(time):
+    """Wait time milliseconds, leaving the motors as they are."""
+    if time > 0:
+        sleep(time / 1000.0)
+
+
+def Log(text):
+    """Print a line of text on the brick's console (stdout)."""
+    print(text)
+
+
+def setup():
+    pass
+
+
+def loop():
+    ReadSensors()
+    Log("single quotes, \"double\" ones inside")
+    Log("escapes: ' \" \\ \t \r\n \b \f été 🤖")
+    if Touching():
+        MoveBackward(300)
+    else:
+        while TouchingLeft():
+            TurnRight(45)
+            ReadSensors()
+    if not (SeeingLeft() or SeeingRight()):
+        MoveForward(100)
+    else:
+        i = 0
+        while i < 2:
+            TurnLeft(report(i, 10))
+            i += 1
+    if Seeing():
+        Idle(10)
+    else:
+        Idle(1)
+    if TouchingBoth():
+        Delay(5)
+    elif SeeingBoth():
+        Delay(6)
+    else:
+        Delay(7)
+
+
+def report(round_, step):
+    value = _wrap(round_ * step)
+    if round_ == 0:
+        value = 5
+    else:
+        value += 1
+        if value > 0x7FFFFFFF:
+            value = -0x80000000
+    Log("round " + str(round_) + ": " + str(value))
+    if value > 100:
+        return 100
+    else:
+        return value
+
+
+def main():
+    setup()
+    try:
+        while True:
+            loop()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        # never leave the motors running when the program ends
+        if _tank is not None:
+            _tank.off()
+
+
+if __name__ == "__main__":
+    main()
