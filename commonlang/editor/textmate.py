@@ -16,8 +16,11 @@ from commonlang.editor.vocabulary import vocabulary
 
 SCOPE_NAME = "source.commonlang"
 FILE_EXTENSION = "commonlang"
-# LANGUAGE.md §2: the escapes a string literal may use; anything else is an error
-ESCAPES = ('"', "\\", "n", "t")
+# LANGUAGE.md §2: the escapes a string literal may use (and \uXXXX, four hex digits);
+# anything else is an error
+ESCAPES = ('"', "'", "\\", "n", "t", "r", "b", "f")
+# LANGUAGE.md §2: strings in double or single quotes mean the same
+QUOTES = {'"': "double", "'": "single"}
 # Words the structure patterns below are written around; the generator refuses a
 # grammar that lost one of them rather than silently highlighting wrongly.
 STRUCTURE_WORDS = ("script", "targets", "meta")
@@ -102,16 +105,17 @@ def grammar() -> dict:
              "endCaptures": {"0": {"name": "punctuation.definition.comment.end" + _SUFFIX}}},
         ]},
         "strings": {"patterns": [{
-            "name": "string.quoted.double" + _SUFFIX,
+            "name": f"string.quoted.{style}" + _SUFFIX,
             # a string cannot span lines (the grammar excludes \n): end at the line end
-            "begin": '"', "end": '"|$',
+            "begin": quote, "end": f"{quote}|$",
             "beginCaptures": {"0": {"name": "punctuation.definition.string.begin" + _SUFFIX}},
             "endCaptures": {"0": {"name": "punctuation.definition.string.end" + _SUFFIX}},
             "patterns": [
-                {"match": rf"\\[{escapes}]", "name": "constant.character.escape" + _SUFFIX},
+                {"match": rf"\\(?:[{escapes}]|u[0-9A-Fa-f]{{4}})",
+                 "name": "constant.character.escape" + _SUFFIX},
                 {"match": r"\\.", "name": "invalid.illegal.unknown-escape" + _SUFFIX},
             ],
-        }]},
+        } for quote, style in QUOTES.items()]},
         "script-header": {"patterns": [{
             "name": "meta.script.header" + _SUFFIX,
             "begin": r"\bscript\b",

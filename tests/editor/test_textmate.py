@@ -15,6 +15,8 @@ TRICKY = {
     "keyword_in_string": 'string s = "if while return int true";',
     "escaped_quote": 's = "a\\"b"; t = 1;',
     "unknown_escape": 's = "bad \\q";',
+    "single_quoted": "s = 'it\\'s \"x\" \\u00e9\\r'; t = 1;",
+    "quote_in_double": 's = "it\'s"; u = 2;',
     "nand_nor": "b = a !&& c !|| d != !e;",
     "integer": "integer = interval(1); int x = 2;",
     "metamethod_declaration": "    meta boolean Touching();",
@@ -83,6 +85,26 @@ def test_escaped_quote_is_inside_one_string(tricky):
     assert "constant.character.escape.commonlang" in scopes_of(tricky["escaped_quote"], '\\"')
     # after the string, code again: 't' is a variable, not string text
     assert not has(scopes_of(tricky["escaped_quote"], "t"), "string")
+
+
+def test_single_quoted_string_holds_double_quotes_and_escapes(tricky):
+    lines = tricky["single_quoted"]
+    toks = tokens(lines)
+    start = next(i for i, (t, _) in enumerate(toks) if t == "'")
+    end = next(i for i, (t, _) in enumerate(toks) if i > start and t == "'")
+    string_part = toks[start:end + 1]
+    assert "".join(t for t, _ in string_part) == "'it\\'s \"x\" \\u00e9\\r'"
+    assert all("string.quoted.single.commonlang" in sc for _, sc in string_part)
+    assert not any(has(sc, "string.quoted.double") for _, sc in string_part)
+    for escape in ("\\'", "\\u00e9", "\\r"):
+        assert "constant.character.escape.commonlang" in scopes_of(lines, escape)
+    assert not has(scopes_of(lines, "t"), "string")
+
+
+def test_single_quote_inside_double_quotes_is_text(tricky):
+    lines = tricky["quote_in_double"]
+    assert "string.quoted.double.commonlang" in scopes_of(lines, "it's")
+    assert not has(scopes_of(lines, "u"), "string")
 
 
 def test_unknown_escape_is_marked_invalid(tricky):

@@ -112,8 +112,9 @@ def test_increment_operators_and_unary_operators_parse():
 
 
 def test_string_escapes_match_the_parser():
-    for escape in ESCAPES:
+    for escape in (*ESCAPES, "u00e9"):
         _parse_statement(f'x = "a\\{escape}b";')
+        _parse_statement(f"x = 'a\\{escape}b';")
     with pytest.raises(CompileError) as caught:
         _parse_statement('x = "a\\qb";')
     assert "unknown escape" in caught.value.diagnostics[0].message
