@@ -94,6 +94,8 @@ def _parse_fast(source: SourceFile, reporter):
 
 _TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+|\"[^\"\n]*\"?|'[^'\n]*'?|!&&|!\|\||&&|\|\||[=!<>+\-*/]=|\+\+|--|\S")
 _EXPRESSION_STARTERS = {"a literal", "a name", "'('", "'-'", "'!'"}
+_STATEMENT_STARTERS = {"'int'", "'boolean'", "'string'", "a name", "'if'", "'while'", "'for'",
+                       "'return'", "'{'"}
 # regex rules of the grammar, by rule name, as a person would call them
 _RULE_LABELS = {"Name": "a name", "BinarySymbol": "an operator",
                 "IncrementOperator": "'++' or '--'", "AssignmentOperator": "'='"}
@@ -123,6 +125,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
             expected.append(label)
     if {"a literal", "a name"} <= set(expected):
         expected = ["an expression"] + [e for e in expected if e not in _EXPRESSION_STARTERS]
+    if _STATEMENT_STARTERS <= set(expected):
+        expected = ["a statement"] + [e for e in expected if e not in _STATEMENT_STARTERS]
     if "an operator" in expected and "'('" in expected:
         expected.remove("'('")   # a call's '(' after a name is rarely what is missing
     line, col = exc.line, exc.col
