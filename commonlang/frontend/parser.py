@@ -287,45 +287,44 @@ class _TreeBuilder:
     def params(self, listing, name, declared) -> list:
         """The parameters of a method or metamethod declaration."""
         params = [self.param(p) for p in self._elements(listing, "parameter")]
-        shown = ", ".join(f"{p.type} {p.name}" for p in params)
-        self._warn_extra_commas(listing, "parameter", "parameter", name,
-                                f"the declaration is read as {declared} {name}({shown})")
+        self._warn_extra_commas(listing, "parameter", name, lambda: (
+            f"the declaration is read as {declared} {name}"
+            f"({', '.join(f'{p.type} {p.name}' for p in params)})"))
         return params
 
     def arguments(self, listing, name) -> list:
         """The arguments of a call."""
         elements = self._elements(listing, "argument")
-        args = [self.expr(a) for a in elements]
-        shown = ", ".join(self._text_of(a) for a in elements)
-        self._warn_extra_commas(listing, "argument", "argument", name,
-                                f"the call is read as {name}({shown})")
-        return args
+        self._warn_extra_commas(listing, "argument", name, lambda: (
+            f"the call is read as {name}({', '.join(self._text_of(a) for a in elements)})"))
+        return [self.expr(a) for a in elements]
 
     # `X? (',' X?)*` (grammar: ParameterList, ArgumentList): the first
     # implementation let list elements out, and LANGUAGE.md §1 keeps that, each
     # comma that separates nothing ignored with a warning.
 
     @staticmethod
-    def _elements(listing, attribute):
-        slots = [listing.first] + [getattr(tail, attribute) for tail in listing.rest]
+    def _elements(listing, what):
+        slots = [listing.first] + [getattr(tail, what) for tail in listing.rest]
         return [x for x in slots if x is not None]
 
-    def _warn_extra_commas(self, listing, attribute, what, name, reading):
-        """Warn at each comma that is not needed between two elements."""
+    def _warn_extra_commas(self, listing, what, name, reading):
+        """Warn at each comma that is not needed between two elements; `reading()`
+        says how the list is read (built only when there is a warning)."""
         if not listing.rest:
             return
-        later = sum(getattr(tail, attribute) is not None for tail in listing.rest)
+        later = sum(getattr(tail, what) is not None for tail in listing.rest)
         # an element stands since the last comma that was needed
         pending = listing.first is not None
         for tail in listing.rest:
-            element = getattr(tail, attribute)
+            element = getattr(tail, what)
             if pending and later > 0:
                 pending = element is not None       # this comma separates two elements
             else:
                 line, col = self.pos(tail)
                 self.reporter.warning(f"empty {what} in the {what} list of '{name}': the "
                                       "extra ',' is ignored", self.source.path, line, col,
-                                      notes=[reading])
+                                      notes=[reading()])
                 pending = pending or element is not None
             if element is not None:
                 later -= 1
