@@ -176,3 +176,25 @@ def test_the_sketch_logs_what_the_reference_says(forms_programs):
     assert run.returncode == 0, run.stderr
     # setup() and then loop() once, which idles; println ends each line with CR LF
     assert run.stdout.decode("utf-8").split("\r\n") == FORMS_LINES + [""]
+
+
+def test_a_declaration_after_else_belongs_to_the_else(tmp_path):
+    script = tmp_path / "ElseDeclares.commonlang"
+    script.write_text("""script ElseDeclares targets (ArduinoShieldBot, ShieldBot1) {
+    void loop() {
+        if (Touching()) {
+            Idle(1);
+        } else int wait = 5;
+        Idle(wait);
+    }
+}
+
+metamethodscollection {
+    meta boolean Touching();
+    meta void Idle(int time);
+}
+""", encoding="utf-8")
+    with pytest.raises(CompileError) as raised:
+        compile_file(script)
+    got = [(d.line, d.col, d.message) for d in raised.value.diagnostics]
+    assert got == [(6, 14, "unknown variable 'wait'")]
