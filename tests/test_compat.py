@@ -59,16 +59,18 @@ ORIGINAL_FORMS_WARNINGS = [
     (27, 26, "empty parameter in the parameter list of 'report': the extra ',' is ignored"),
     (39, 8, "script 'Standby' has no 'void loop()' method: after its setup the robot idles"),
     (40, 16, "empty parameter in the parameter list of 'blink': the extra ',' is ignored"),
-    (58, 28, "empty parameter in the parameter list of 'Idle': the extra ',' is ignored"),
-    (58, 29, "empty parameter in the parameter list of 'Idle': the extra ',' is ignored"),
+    (106, 28, "empty parameter in the parameter list of 'Idle': the extra ',' is ignored"),
+    (106, 29, "empty parameter in the parameter list of 'Idle': the extra ',' is ignored"),
 ]
 
 
 def test_original_forms_build_for_every_target_with_one_warning_each():
     result = compile_file(ORIGINAL_FORMS)
     assert sorted(o.path for o in result.outputs) == [
+        "ArduinoShieldBot/EverythingShieldBot1/EverythingShieldBot1.ino",
         "ArduinoShieldBot/OriginalFormsShieldBot1/OriginalFormsShieldBot1.ino",
         "ArduinoShieldBot/StandbyShieldBot1/StandbyShieldBot1.ino",
+        "LegoMindstormsEV3/EverythingEV3_1.py",
         "LegoMindstormsEV3/OriginalFormsEV3_1.py",
         "LegoMindstormsEV3/StandbyEV3_1.py"]
     got = [(d.line, d.col, d.message) for d in result.diagnostics]
@@ -80,7 +82,7 @@ def test_original_forms_build_for_every_target_with_one_warning_each():
 def test_the_warnings_show_what_the_list_is_read_as():
     notes = {(d.line, d.col): d.notes for d in compile_file(ORIGINAL_FORMS).diagnostics}
     assert notes[(15, 31)] == ("the call is read as report(i, 10)",)
-    assert notes[(58, 28)] == ("the declaration is read as meta void Idle(int time)",)
+    assert notes[(106, 28)] == ("the declaration is read as meta void Idle(int time)",)
 
 
 def test_strict_makes_the_compat_warnings_errors():
@@ -198,3 +200,63 @@ metamethodscollection {
         compile_file(script)
     got = [(d.line, d.col, d.message) for d in raised.value.diagnostics]
     assert got == [(6, 14, "unknown variable 'wait'")]
+
+
+# ----- the corpus in the original syntax uses every rule ------------------------------
+
+CORPUS = [SCRIPT, ORIGINAL_FORMS]
+# rules of grammar/commonlang.tx for what colc adds (LANGUAGE.md, ext): never in the
+# original syntax
+EXTENSION_RULES = {"GlobalVariable"}
+
+
+def _corpus_models():
+    from commonlang.frontend.parser import metamodel
+
+    return [metamodel().model_from_file(str(path)) for path in CORPUS]
+
+
+def _objects(models):
+    from textx import get_children
+
+    return [o for model in models for o in get_children(lambda _: True, model)]
+
+
+def test_the_original_syntax_corpus_uses_every_rule_of_the_grammar():
+    from commonlang.frontend.parser import metamodel
+
+    objects = _objects(_corpus_models())
+    rules = {cls.__name__ for cls in metamodel() if getattr(cls, "_tx_type", "") == "common"}
+    used = {type(o).__name__ for o in objects}
+    assert rules - EXTENSION_RULES - used == set()
+    assert used & EXTENSION_RULES == set()
+
+
+def test_the_original_syntax_corpus_uses_every_operator_type_and_form():
+    from commonlang.editor.vocabulary import ASSIGNMENT_OPERATORS, INCREMENT_OPERATORS
+    from commonlang.frontend.expressions import BINARY_PRECEDENCE, UNARY_OPERATORS
+
+    objects = _objects(_corpus_models())
+
+    def values(rule, attribute):
+        return {getattr(o, attribute) for o in objects if type(o).__name__ == rule}
+
+    assert set(BINARY_PRECEDENCE) <= values("BinaryOperator", "symbol")
+    assert set(UNARY_OPERATORS) <= values("UnaryOperation", "operator")
+    assert set(ASSIGNMENT_OPERATORS) <= values("NameStatement", "assignment")
+    assert set(INCREMENT_OPERATORS) <= values("NameStatement", "increment")
+    assert values("Method", "type") >= {"void", "int", "boolean", "string"}
+    assert values("MetamethodDeclaration", "type") >= {"void", "boolean"}
+    assert values("VariableDeclaration", "type") | values("Parameter", "type") >= \
+        {"int", "boolean", "string"}
+    literals = values("Literal", "value")
+    assert {text[0] for text in literals if text[0] in "'\""} == {"'", '"'}
+    for escape in ("\\'", '\\"', "\\\\", "\\n", "\\t", "\\r", "\\b", "\\f", "\\u"):
+        assert any(escape in text for text in literals), escape
+    otherwise = {type(o.otherwise).__name__ for o in objects
+                 if type(o).__name__ == "IfStatement" and o.otherwise is not None}
+    assert otherwise == {"IfStatement", "Block", "WhileStatement", "ForStatement",
+                         "NameStatement", "ReturnStatement"}
+    text = "".join(path.read_text(encoding="utf-8") for path in CORPUS)
+    assert "//" not in text and "/*" not in text     # comments are an extension
+    assert "void setup()" not in text                # and so is setup()
