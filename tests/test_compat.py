@@ -98,8 +98,8 @@ def test_single_quotes_and_escapes_are_spelled_right_in_both_languages():
     cpp = outputs["ArduinoShieldBot/OriginalFormsShieldBot1/OriginalFormsShieldBot1.ino"]
     py = outputs["LegoMindstormsEV3/OriginalFormsEV3_1.py"]
     for text in (cpp, py):
-        assert 'Log("single quotes, \\"double\\" ones inside")' in text
-        assert 'Log("escapes: \' \\" \\\\ \\t \\r\\n \\b \\f \u00e9t\u00e9 \U0001F916")' in text
+        assert '("single quotes, \\"double\\" ones inside")' in text
+        assert '("escapes: \' \\" \\\\ \\t \\r\\n \\b \\f \u00e9t\u00e9 \U0001F916")' in text
 
 
 def test_else_with_one_statement_is_that_statement_in_braces():

@@ -25,7 +25,7 @@ from commonlang.frontend.expressions import BINARY_PRECEDENCE, fold_precedence
 _SKIP = r"[ \t\n\r]+|//[^\n]*|/\*[\s\S]*?\*/"
 _TOKENS = re.compile(
     rf"(?P<skip>{_SKIP})"
-    r'|(?P<string>"(?:\\.|[^"\\\n])*")'
+    r'|(?P<string>"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\')'
     r"|(?P<number>[0-9]+)"
     r"|(?P<word>[A-Za-z_][A-Za-z0-9_]*)"
     r"|(?P<op>!\|\||\|\||!&&|&&|==|!=|<=|>=|\+\+|--|[-+*/]=|[-+*/%<>=!(){};,])")
@@ -117,16 +117,44 @@ class FastParser:
     def col(self, token):
         return self.source.position(token._tx_position)[1]
 
-    def separated(self, item, closer):
-        """`item (',' item)*` up to `closer`, or nothing (textX's `*=X[',']`)."""
-        items = []
-        if self.at(closer):
-            return items
-        items.append(item())
+    def listed(self, item):
+        """`item? (',' item?)*` and the closing ')' (grammar: ParameterList,
+        ArgumentList) -> (items, whether the list starts with one, [(offset of a
+        comma, whether an item follows it)], [(start, end) offsets of each item])."""
+        items, commas, spans = [], [], []
+        first = not self.at(",") and not self.at(")")
+        if first:
+            items.append(self._spanned(item, spans))
         while self.at(","):
-            self.next()
-            items.append(item())
-        return items
+            comma = self.next()
+            follows = not self.at(",") and not self.at(")")
+            if follows:
+                items.append(self._spanned(item, spans))
+            commas.append((comma._tx_position, follows))
+        self.expect(")")
+        return items, first, commas, spans
+
+    def _spanned(self, item, spans):
+        start = self.toks[self.i]._tx_position
+        value = item()
+        last = self.toks[self.i - 1]
+        spans.append((start, last._tx_position + len(last.text)))
+        return value
+
+    def params(self, declared, name):
+        """A parameter list after its '(', warned about as parser.py does."""
+        params, first, commas, _ = self.listed(self.param)
+        builder = self.builder
+        builder.warn_extra_commas(first, commas, "parameter", name, lambda: (
+            builder.declaration_reading(declared, name, params)))
+        return params
+
+    def arguments(self, name):
+        """An argument list after its '(', warned about as parser.py does."""
+        args, first, commas, spans = self.listed(self.expression)
+        self.builder.warn_extra_commas(first, commas, "argument", name, lambda: (
+            self.builder.call_reading(name, spans)))
+        return args
 
     # ----- program --------------------------------------------------------------------
 
@@ -176,8 +204,7 @@ class FastParser:
         line, col = self.pos(start)
         if self.at("("):
             self.next()
-            params = self.separated(self.param, ")")
-            self.expect(")")
+            params = self.params(start.text, name.text)
             methods.append(s.Method(line, col, start.text, name.text, params, self.block(),
                                     self.col(name)))
             return
@@ -195,8 +222,7 @@ class FastParser:
         kind = self.type_word(RETURN_TYPES)
         name = self.name()
         self.expect("(")
-        params = self.separated(self.param, ")")
-        self.expect(")")
+        params = self.params("meta " + kind.text, name.text)
         self.expect(";")
         line, col = self.pos(start)
         return s.MetamethodDecl(line, col, kind.text, name.text, params, self.col(name))
@@ -261,8 +287,7 @@ class FastParser:
             self.next()
             return s.Assign(line, col, target, operator.text, self.expression())
         self.expect("(")
-        arguments = self.separated(self.expression, ")")
-        self.expect(")")
+        arguments = self.arguments(target)
         return s.CallStmt(line, col, s.Call(line, col, target, arguments))
 
     def if_statement(self) -> s.If:
@@ -274,9 +299,23 @@ class FastParser:
         otherwise = None
         if self.at("else"):
             self.next()
-            otherwise = self.if_statement() if self.at("if") else self.block()
+            otherwise = self.else_branch()
         line, col = self.pos(start)
         return s.If(line, col, condition, then, otherwise)
+
+    def else_branch(self):
+        """`else` and any one statement; one that is neither an `if` nor a block is
+        read as that statement in braces (as parser.py does, LANGUAGE.md §3)."""
+        if self.at("if"):
+            return self.if_statement()
+        if self.at("{"):
+            return self.block()
+        statement = self.statement()
+        last = self.toks[self.i - 1]
+        if isinstance(statement, (s.VarDecl, s.Assign, s.Increment, s.CallStmt)):
+            last = self.toks[self.i - 2]            # its ';' is not part of it
+        end_line, end_col = self.source.position(last._tx_position + len(last.text) - 1)
+        return s.Block(statement.line, statement.col, [statement], end_line, end_col)
 
     def while_statement(self) -> s.While:
         start = self.expect("while")
@@ -347,8 +386,7 @@ class FastParser:
             raise NotAccepted(token._tx_position)
         if self.at("("):
             self.i += 1
-            arguments = self.separated(self.expression, ")")
-            self.expect(")")
+            arguments = self.arguments(token.text)
             return s.Call(line, col, token.text, arguments)
         return s.VarRef(line, col, token.text)
 

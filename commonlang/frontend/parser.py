@@ -287,17 +287,21 @@ class _TreeBuilder:
     def params(self, listing, name, declared) -> list:
         """The parameters of a method or metamethod declaration."""
         params = [self.param(p) for p in self._elements(listing, "parameter")]
-        self._warn_extra_commas(listing, "parameter", name, lambda: (
-            f"the declaration is read as {declared} {name}"
-            f"({', '.join(f'{p.type} {p.name}' for p in params)})"))
+        self.warn_extra_commas(listing.first is not None, self._commas(listing, "parameter"),
+                               "parameter", name,
+                               lambda: self.declaration_reading(declared, name, params))
         return params
 
     def arguments(self, listing, name) -> list:
         """The arguments of a call."""
         elements = self._elements(listing, "argument")
-        self._warn_extra_commas(listing, "argument", name, lambda: (
-            f"the call is read as {name}({', '.join(self._text_of(a) for a in elements)})"))
-        return [self.expr(a) for a in elements]
+        # the arguments first, so that the warnings of a call inside come first, in
+        # the order the fast parser (fast_parser.py) finds them
+        args = [self.expr(a) for a in elements]
+        self.warn_extra_commas(listing.first is not None, self._commas(listing, "argument"),
+                               "argument", name, lambda: self.call_reading(
+                                   name, [(a._tx_position, a._tx_position_end) for a in elements]))
+        return args
 
     # `X? (',' X?)*` (grammar: ParameterList, ArgumentList): the first
     # implementation let list elements out, and LANGUAGE.md §1 keeps that, each
@@ -308,31 +312,41 @@ class _TreeBuilder:
         slots = [listing.first] + [getattr(tail, what) for tail in listing.rest]
         return [x for x in slots if x is not None]
 
-    def _warn_extra_commas(self, listing, what, name, reading):
-        """Warn at each comma that is not needed between two elements; `reading()`
-        says how the list is read (built only when there is a warning)."""
-        if not listing.rest:
+    @staticmethod
+    def _commas(listing, what):
+        return [(tail._tx_position, getattr(tail, what) is not None) for tail in listing.rest]
+
+    def warn_extra_commas(self, first, commas, what, name, reading):
+        """Warn at each comma that is not needed between two elements.
+
+        `first`: the list starts with an element; `commas`: (offset of a comma,
+        whether an element follows it) in order; `reading()` says how the list is
+        read (built only when there is a warning)."""
+        if not commas:
             return
-        later = sum(getattr(tail, what) is not None for tail in listing.rest)
+        later = sum(follows for _, follows in commas)
         # an element stands since the last comma that was needed
-        pending = listing.first is not None
-        for tail in listing.rest:
-            element = getattr(tail, what)
+        pending = first
+        for offset, follows in commas:
             if pending and later > 0:
-                pending = element is not None       # this comma separates two elements
+                pending = follows                   # this comma separates two elements
             else:
-                line, col = self.pos(tail)
+                line, col = self.source.position(offset)
                 self.reporter.warning(f"empty {what} in the {what} list of '{name}': the "
                                       "extra ',' is ignored", self.source.path, line, col,
                                       notes=[reading()])
-                pending = pending or element is not None
-            if element is not None:
-                later -= 1
+                pending = pending or follows
+            later -= follows
 
-    def _text_of(self, obj):
-        """The source text of a model object, on one line."""
-        text = self.text[obj._tx_position:obj._tx_position_end]
-        return re.sub(r"\s*\n\s*", " ", text.strip())
+    @staticmethod
+    def declaration_reading(declared, name, params) -> str:
+        shown = ", ".join(f"{p.type} {p.name}" for p in params)
+        return f"the declaration is read as {declared} {name}({shown})"
+
+    def call_reading(self, name, spans) -> str:
+        """How a call is read, its arguments given as (start, end) offsets."""
+        shown = ", ".join(re.sub(r"\s*\n\s*", " ", self.text[a:b].strip()) for a, b in spans)
+        return f"the call is read as {name}({shown})"
 
     # statements
 
@@ -356,6 +370,9 @@ class _TreeBuilder:
             call = s.Call(line, col, obj.target, self.arguments(obj.call, obj.target))
             return s.CallStmt(line, col, call)
         if kind == "IfStatement":
+            # in text order, as the fast parser reads it (literal errors and
+            # warnings come in the same order)
+            condition, then = self.expr(obj.condition), self.block(obj.then)
             otherwise = None
             if obj.otherwise is not None:
                 otherwise = self.statement(obj.otherwise)
@@ -365,7 +382,7 @@ class _TreeBuilder:
                     end_line, end_col = self.source.position(obj.otherwise._tx_position_end - 1)
                     otherwise = s.Block(otherwise.line, otherwise.col, [otherwise],
                                         end_line, end_col)
-            return s.If(line, col, self.expr(obj.condition), self.block(obj.then), otherwise)
+            return s.If(line, col, condition, then, otherwise)
         if kind == "WhileStatement":
             return s.While(line, col, self.expr(obj.condition), self.block(obj.body))
         if kind == "ForStatement":

@@ -7,6 +7,42 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
+// A string argument made of pieces (literals in flash, numbers, strings), printed
+// piece by piece: building an Arduino String would need the heap. The pieces live
+// until the call they are passed to returns.
+template <typename A, typename B>
+class ColcJoin : public Printable {
+public:
+    ColcJoin(const A &a, const B &b) : a(a), b(b) {}
+    size_t printTo(Print &out) const {
+        return out.print(a) + out.print(b);
+    }
+private:
+    const A &a;
+    const B &b;
+};
+
+template <typename A, typename B>
+ColcJoin<A, B> colcJoin(const A &a, const B &b) {
+    return ColcJoin<A, B>(a, b);
+}
+
+template <typename A>
+class ColcText : public Printable {
+public:
+    explicit ColcText(const A &a) : a(a) {}
+    size_t printTo(Print &out) const {
+        return out.print(a);
+    }
+private:
+    const A &a;
+};
+
+template <typename A>
+ColcText<A> colcText(const A &a) {
+    return ColcText<A>(a);
+}
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -31,7 +67,7 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 
 void Idle(int32_t time);
 void Delay(int32_t time);
-void Log(String text);
+void Log(const Printable &text);
 String describe(String text, bool flag);
 int32_t twice(int32_t x);
 bool positive(int32_t x);
@@ -101,7 +137,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         start += partUs;
     }
 }
-#line 105 "EverythingShieldBot1.ino"
+#line 141 "EverythingShieldBot1.ino"
 
 #line 97 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -112,13 +148,13 @@ void serialStart() {
         started = true;
     }
 }
-#line 116 "EverythingShieldBot1.ino"
+#line 152 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 512 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 122 "EverythingShieldBot1.ino"
+#line 158 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
@@ -127,15 +163,15 @@ void Delay(int32_t time) {
     if (time > 0) {
         delay(time);
     }
-#line 131 "EverythingShieldBot1.ino"
+#line 167 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(String text) {
+void Log(const Printable &text) {
 #line 604 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
-#line 139 "EverythingShieldBot1.ino"
+#line 175 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -144,7 +180,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 148 "EverythingShieldBot1.ino"
+#line 184 "EverythingShieldBot1.ino"
 }
 
 void loop() {
@@ -162,7 +198,7 @@ void loop() {
     String text = String("n is ") + n;
     text += "!";
     if (flag || other) {
-        Log(describe(text, flag));
+        Log(colcText(describe(text, flag)));
     }
     {
         int32_t inner = twice(n);

@@ -7,6 +7,42 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
+// A string argument made of pieces (literals in flash, numbers, strings), printed
+// piece by piece: building an Arduino String would need the heap. The pieces live
+// until the call they are passed to returns.
+template <typename A, typename B>
+class ColcJoin : public Printable {
+public:
+    ColcJoin(const A &a, const B &b) : a(a), b(b) {}
+    size_t printTo(Print &out) const {
+        return out.print(a) + out.print(b);
+    }
+private:
+    const A &a;
+    const B &b;
+};
+
+template <typename A, typename B>
+ColcJoin<A, B> colcJoin(const A &a, const B &b) {
+    return ColcJoin<A, B>(a, b);
+}
+
+template <typename A>
+class ColcText : public Printable {
+public:
+    explicit ColcText(const A &a) : a(a) {}
+    size_t printTo(Print &out) const {
+        return out.print(a);
+    }
+private:
+    const A &a;
+};
+
+template <typename A>
+ColcText<A> colcText(const A &a) {
+    return ColcText<A>(a);
+}
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -43,7 +79,7 @@ void TurnLeft(int32_t degrees);
 void TurnRight(int32_t degrees);
 void Idle(int32_t time);
 void Delay(int32_t time);
-void Log(String text);
+void Log(const Printable &text);
 int32_t report(int32_t round_, int32_t step);
 
 #line 31 "<colc-library>/ArduinoShieldBot.xml"
@@ -110,7 +146,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         start += partUs;
     }
 }
-#line 114 "OriginalFormsShieldBot1.ino"
+#line 150 "OriginalFormsShieldBot1.ino"
 
 #line 97 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -121,14 +157,14 @@ void serialStart() {
         started = true;
     }
 }
-#line 125 "OriginalFormsShieldBot1.ino"
+#line 161 "OriginalFormsShieldBot1.ino"
 
 #line 414 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 132 "OriginalFormsShieldBot1.ino"
+#line 168 "OriginalFormsShieldBot1.ino"
 
 #line 421 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
@@ -141,34 +177,34 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 145 "OriginalFormsShieldBot1.ino"
+#line 181 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
 #line 435 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 151 "OriginalFormsShieldBot1.ino"
+#line 187 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
 #line 440 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 158 "OriginalFormsShieldBot1.ino"
+#line 194 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
 #line 445 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 165 "OriginalFormsShieldBot1.ino"
+#line 201 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
 #line 450 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 172 "OriginalFormsShieldBot1.ino"
+#line 208 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
@@ -176,7 +212,7 @@ bool Seeing() {
 #line 461 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 180 "OriginalFormsShieldBot1.ino"
+#line 216 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
@@ -185,56 +221,56 @@ bool SeeingBoth() {
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 189 "OriginalFormsShieldBot1.ino"
+#line 225 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
 #line 477 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 196 "OriginalFormsShieldBot1.ino"
+#line 232 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
 #line 482 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 203 "OriginalFormsShieldBot1.ino"
+#line 239 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
 #line 488 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 210 "OriginalFormsShieldBot1.ino"
+#line 246 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
 #line 494 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 217 "OriginalFormsShieldBot1.ino"
+#line 253 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
 #line 500 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 224 "OriginalFormsShieldBot1.ino"
+#line 260 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
 #line 506 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 231 "OriginalFormsShieldBot1.ino"
+#line 267 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 512 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 238 "OriginalFormsShieldBot1.ino"
+#line 274 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
@@ -243,15 +279,15 @@ void Delay(int32_t time) {
     if (time > 0) {
         delay(time);
     }
-#line 247 "OriginalFormsShieldBot1.ino"
+#line 283 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(String text) {
+void Log(const Printable &text) {
 #line 604 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
-#line 255 "OriginalFormsShieldBot1.ino"
+#line 291 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -260,13 +296,13 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 264 "OriginalFormsShieldBot1.ino"
+#line 300 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {
     ReadSensors();
-    Log("single quotes, \"double\" ones inside");
-    Log("escapes: ' \" \\ \t \r\n \b \f été 🤖");
+    Log(colcText(F("single quotes, \"double\" ones inside")));
+    Log(colcText(F("escapes: ' \" \\ \t \r\n \b \f été 🤖")));
     if (Touching()) {
         MoveBackward(300);
     } else {
@@ -303,7 +339,7 @@ int32_t report(int32_t round_, int32_t step) {
     } else {
         value++;
     }
-    Log(String("round ") + round_ + ": " + value);
+    Log(colcJoin(F("round "), colcJoin(round_, colcJoin(F(": "), value))));
     if (value > 100) {
         return 100;
     } else {
