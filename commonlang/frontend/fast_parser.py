@@ -119,41 +119,49 @@ class FastParser:
 
     def listed(self, item):
         """`item? (',' item?)*` and the closing ')' (grammar: ParameterList,
-        ArgumentList) -> (items, whether the list starts with one, [(offset of a
-        comma, whether an item follows it)], [(start, end) offsets of each item])."""
+        ArgumentList) -> (items, None) when no element is left out, else (items,
+        (whether the list starts with an item, [(offset of a comma, whether an item
+        follows it)], [(start, end) offsets of each item])) for the warnings."""
+        toks = self.toks
         items, commas, spans = [], [], []
         first = not self.at(",") and not self.at(")")
         if first:
-            items.append(self._spanned(item, spans))
+            start = toks[self.i]._tx_position
+            items.append(item())
+            last = toks[self.i - 1]
+            spans.append((start, last._tx_position + len(last.text)))
+        regular = first or not self.at(",")
         while self.at(","):
             comma = self.next()
             follows = not self.at(",") and not self.at(")")
             if follows:
-                items.append(self._spanned(item, spans))
+                start = toks[self.i]._tx_position
+                items.append(item())
+                last = toks[self.i - 1]
+                spans.append((start, last._tx_position + len(last.text)))
+            else:
+                regular = False
             commas.append((comma._tx_position, follows))
         self.expect(")")
-        return items, first, commas, spans
-
-    def _spanned(self, item, spans):
-        start = self.toks[self.i]._tx_position
-        value = item()
-        last = self.toks[self.i - 1]
-        spans.append((start, last._tx_position + len(last.text)))
-        return value
+        return items, None if regular else (first, commas, spans)
 
     def params(self, declared, name):
         """A parameter list after its '(', warned about as parser.py does."""
-        params, first, commas, _ = self.listed(self.param)
-        builder = self.builder
-        builder.warn_extra_commas(first, commas, "parameter", name, lambda: (
-            builder.declaration_reading(declared, name, params)))
+        params, irregular = self.listed(self.param)
+        if irregular:
+            first, commas, _ = irregular
+            builder = self.builder
+            builder.warn_extra_commas(first, commas, "parameter", name, lambda: (
+                builder.declaration_reading(declared, name, params)))
         return params
 
     def arguments(self, name):
         """An argument list after its '(', warned about as parser.py does."""
-        args, first, commas, spans = self.listed(self.expression)
-        self.builder.warn_extra_commas(first, commas, "argument", name, lambda: (
-            self.builder.call_reading(name, spans)))
+        args, irregular = self.listed(self.expression)
+        if irregular:
+            first, commas, spans = irregular
+            self.builder.warn_extra_commas(first, commas, "argument", name, lambda: (
+                self.builder.call_reading(name, spans)))
         return args
 
     # ----- program --------------------------------------------------------------------
