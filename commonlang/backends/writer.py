@@ -143,6 +143,13 @@ class Writer:
     def skipped_reported(self, st) -> str:
         raise NotImplementedError
 
+    def statement_Idle(self, st, depth, lines):
+        lines.extend(INDENT * depth + line for line in self.idle())
+
+    def idle(self) -> list:
+        """The lines of a loop body that only lets time pass (ir.Idle)."""
+        raise NotImplementedError
+
     def statement_Break(self, st, depth, lines):
         lines.append(INDENT * depth + "break" + self.TERMINATOR)
 

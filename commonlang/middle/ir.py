@@ -148,6 +148,15 @@ class Omitted:
 
 
 @dataclass
+class Idle:
+    """Lets time pass doing nothing: the loop of a script without loop() (LANGUAGE.md
+    §1). Each language spells it; one where a busy loop would hold the processor (or
+    a simulator's virtual clock) waits."""
+
+    line: int = 0
+
+
+@dataclass
 class Break:
     """Leaves the innermost loop (only lowering makes these: CommonLang has no break)."""
 

@@ -117,10 +117,8 @@ class Lowering:
         setup = functions.pop("setup", None) or ir.Function("setup", "void", [], [], script.line)
         loop = functions.pop("loop", None)
         if loop is None:
-            # a script without loop() idles after its setup (LANGUAGE.md §1); the
-            # template spells idling for its target
-            self.runtime.add("idle")
-            loop = ir.Function("loop", "void", [], [], script.line)
+            # a script without loop() idles after its setup (LANGUAGE.md §1)
+            loop = ir.Function("loop", "void", [], [ir.Idle(script.line)], script.line)
         return ir.Program(
             script=script.name, source_file=self.source_file,
             source_path=self.program.file, kind=kind, config=config,

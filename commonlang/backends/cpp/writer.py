@@ -226,6 +226,10 @@ class CppWriter(Writer):
         lines.append(f"{pad}colcTrace.write('\\n');")
         return "\n".join(lines)
 
+    def idle(self):
+        # the Arduino core calls loop() again and again: an empty one idles
+        return ["// the script has no loop(): after its setup the robot idles (LANGUAGE.md §1)"]
+
     def function(self, fn: ir.Function) -> str:
         lines = [f"{self.signature(fn.name, fn.return_type, fn.params)} {{"]
         lines.extend(self.block(fn.body, 1))

@@ -74,6 +74,13 @@ class PythonWriter(Writer):
     def simple_Increment(self, st):
         return f"{st.name} {'+=' if st.delta > 0 else '-='} 1"
 
+    def idle(self):
+        # a sleep, not `pass`: loop() is called again at once, and a busy loop would
+        # hold the brick's processor (and colc sim's virtual clock, which moves only
+        # when the program waits); imported here, where no script name can shadow it
+        return ["# the script has no loop(): after its setup the robot idles (LANGUAGE.md §1)",
+                "import time", "time.sleep(0.1)"]
+
     def block(self, body, depth) -> list:
         """The lines of an indented block; `pass` when it would be empty."""
         return super().block(body, depth) or [INDENT * depth + "pass"]

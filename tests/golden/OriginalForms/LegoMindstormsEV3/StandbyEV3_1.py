@@ -53,8 +53,7 @@ def setup():
 
 
 def loop():
-    # the script has no loop(): after its setup the robot idles (LANGUAGE.md §1),
-    # asleep, so that it leaves the processor to the brick
+    # the script has no loop(): after its setup the robot idles (LANGUAGE.md §1)
     import time
     time.sleep(0.1)
 
