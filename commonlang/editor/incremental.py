@@ -178,7 +178,6 @@ class IncrementalParser:
         by_script = _assign(scripts, spans, source)
         globals_ = {id(sc): [] for sc in scripts}
         methods = {id(sc): [] for sc in scripts}
-        reporter.extend(skeleton_diagnostics)
         for (piece, line, _), script in zip(pieces, by_script):
             delta = line - piece.line
             clear = piece.environment is not None and piece.environment != environment
@@ -190,6 +189,10 @@ class IncrementalParser:
             reporter.extend(piece.diagnostics)
             for member in piece.members:
                 (methods if isinstance(member, s.Method) else globals_)[id(script)].append(member)
+        # the skeleton's come last, as in a whole parse: the only ones it can have
+        # are in metamethodscollection (empty parameter list elements), after every
+        # script
+        reporter.extend(skeleton_diagnostics)
         # keep only what this version uses: memory stays that of one document
         self._pieces = {key: self._pieces.get(key) or fresh[key] for key in used}
         self._pieces.update(fresh)
