@@ -26,8 +26,10 @@ class Writer:
     TRUE, FALSE = "true", "false"
     # what ends a simple statement (';' in C++)
     TERMINATOR = ""
-    # characters with a short escape in string literals
-    ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t"}
+    # characters with a short escape in string literals (the control characters
+    # LANGUAGE.md §2 names: C++ and Python spell them alike)
+    ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b",
+               "\f": "\\f"}
 
     def __init__(self, types, trace=False):
         self.types = types
@@ -139,6 +141,13 @@ class Writer:
             lines.append(INDENT * depth + self.skipped_reported(st) + self.TERMINATOR)
 
     def skipped_reported(self, st) -> str:
+        raise NotImplementedError
+
+    def statement_Idle(self, st, depth, lines):
+        lines.extend(INDENT * depth + line for line in self.idle())
+
+    def idle(self) -> list:
+        """The lines of a loop body that only lets time pass (ir.Idle)."""
         raise NotImplementedError
 
     def statement_Break(self, st, depth, lines):
