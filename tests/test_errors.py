@@ -74,3 +74,23 @@ def test_assignment_in_a_condition_gets_a_note():
     except CompileError as exc:
         (diagnostic,) = exc.diagnostics
     assert diagnostic.notes == ("'=' assigns a value; '==' compares",)
+
+
+def test_a_file_without_its_metamethodscollection_is_told_what_it_lacks(tmp_path):
+    script = "script Demo targets (ArduinoShieldBot, ShieldBot1) {\n    void loop() {\n" \
+             "        Idle(1);\n    }\n}\n"
+    only_scripts = tmp_path / "OnlyScripts.commonlang"
+    only_scripts.write_text(script)
+    with pytest.raises(CompileError) as caught:
+        compile_file(only_scripts)
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.message == "expected 'script' or 'metamethodscollection', found end of file"
+    assert (diagnostic.line, diagnostic.col) == (6, 1)
+    assert diagnostic.notes == ("a file ends with one 'metamethodscollection { meta ...; }' "
+                                "block declaring the metamethods its scripts call",)
+    # a collection that is there but unfinished is another mistake: no such note
+    unfinished = tmp_path / "Unfinished.commonlang"
+    unfinished.write_text(script + "\nmetamethodscollection {\n    meta void Idle(int t);\n")
+    with pytest.raises(CompileError) as caught:
+        compile_file(unfinished)
+    assert all("block declaring" not in " ".join(d.notes) for d in caught.value.diagnostics)

@@ -179,6 +179,11 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         rest = text[offset:].lstrip()
         found_text = "end of file" if not rest else f"'{rest[0]}'"
         length = 1
+        if not rest and "'metamethodscollection'" in expected and \
+                not re.search(r"\bmetamethodscollection\b", text):
+            # the most common reason: a file that has only scripts (LANGUAGE.md §1)
+            notes.append("a file ends with one 'metamethodscollection { meta ...; }' "
+                         "block declaring the metamethods its scripts call")
     else:
         token = found.group()
         found_text = f"'{token}'"
