@@ -13,13 +13,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.devices.errors import firmware_error
 from commonlang.sim.drive_model import motor_speeds
 from commonlang.sim.robot_model import raw_value
-from commonlang.sim.simulator_api import ProgramFailed, Simulator
-from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, end_after,
-                                  fault_event, output_event, value_text)
+from commonlang.sim.simulator_api import Simulator, finished, input_events
+from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, fault_event, output_event)
 
 # The virtual clock is far faster than this; a program slower than it is spinning
 # without ever sleeping or touching a device (the clock cannot move then).
@@ -74,20 +72,6 @@ def run_ev3(output, robot, inputs, duration_ms: float):
     return run_events(output, robot, records, events, done.stderr)
 
 
-def input_events(robot, inputs, duration_ms: float) -> list:
-    """The `input` events: when the scenario changes one of the robot's inputs."""
-    events = []
-    for sim_input in robot.inputs:
-        previous = None
-        for t_ms, value in inputs[sim_input.name]:
-            if t_ms < duration_ms and value != previous and \
-                    not (t_ms == 0 and value == sim_input.default):
-                events.append(Event(t_ms, "input", sim_input.name,
-                                    f"{value_text(value)} ({sim_input.binding()})"))
-            previous = value
-    return events
-
-
 def run_events(output, robot, records, events, stderr=""):
     """(events, speeds) from the runner's records, after `events` (its inputs);
     ProgramFailed when the program failed."""
@@ -114,20 +98,9 @@ def run_events(output, robot, records, events, stderr=""):
             events.append(Event(t_ms, source, record[2], f"{record[3]}={record[4]}"))
         elif kind == "speed" and record[2] in port_side:
             speed_changes[port_side[record[2]]].append((t_ms, record[3]))
-    _, end_ms, reason, message, file, line = records[-1]
-    events.sort(key=lambda e: e.t_ms)
     speeds = {side: motor_speeds(changes, robot.wheels[side], robot.wheel_diameter_mm)
               for side, changes in speed_changes.items()}
-    if reason == "error":
-        raise ProgramFailed([Diagnostic(
-            Severity.ERROR, f"the EV3 program stopped at {end_ms:.0f} ms of simulated time: "
-            f"{message}", output.path, line if file else 0,
-            notes=("the line is in the generated program: colc build writes it",))],
-            events + [Event(end_ms, "end", "error", message)], speeds)
-    # after a fault the program stops the motors, reports it and exits (halts)
-    events.append(end_after(events, "fault", fault.t_ms, fault.detail) if fault else
-                  Event(end_ms, "end", reason, message))
-    return events, speeds
+    return finished(output, "the EV3 program", records[-1], events, speeds, fault)
 
 
 class Ev3devSimulator(Simulator):

@@ -16,7 +16,8 @@ import time
 from pathlib import Path
 
 from commonlang.devices.errors import firmware_error
-from commonlang.sim.ev3 import MIN_SPEED, STARTUP_S, input_events, run_events, runner_spec
+from commonlang.sim.ev3 import MIN_SPEED, STARTUP_S, run_events, runner_spec
+from commonlang.sim.simulator_api import input_events
 from commonlang.sim.simulator_api import FleetMember
 
 # what the program believes its broker is: nothing resolves it, the stand-in ignores it

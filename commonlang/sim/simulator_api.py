@@ -29,7 +29,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from commonlang.diagnostics import CompileError
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.sim.trace import Event, end_after, value_text
 
 
 class ProgramFailed(CompileError):
@@ -77,3 +78,36 @@ class FleetMember:
     finish() -> (events, speeds)   as Simulator.run; ProgramFailed as there
     stop()                   end its process, if it still runs
     """
+
+
+def input_events(robot, inputs, duration_ms: float) -> list:
+    """The `input` events: when the scenario changes one of the robot's inputs."""
+    events = []
+    for sim_input in robot.inputs:
+        previous = None
+        for t_ms, value in inputs[sim_input.name]:
+            if t_ms < duration_ms and value != previous and \
+                    not (t_ms == 0 and value == sim_input.default):
+                events.append(Event(t_ms, "input", sim_input.name,
+                                    f"{value_text(value)} ({sim_input.binding()})"))
+            previous = value
+    return events
+
+
+def finished(output, what, end, events, speeds, fault):
+    """(events, speeds) of a program a runner child ran, completed by the runner's
+    `end` record (kind, t_ms, reason, message, file, line): ProgramFailed when the
+    program itself failed, the end after a fault when it faulted. `what` names the
+    program in the message ('the EV3 program')."""
+    _, end_ms, reason, message, file, line = end
+    events.sort(key=lambda e: e.t_ms)
+    if reason == "error":
+        raise ProgramFailed([Diagnostic(
+            Severity.ERROR, f"{what} stopped at {end_ms:.0f} ms of simulated time: {message}",
+            output.path, line if file else 0,
+            notes=("the line is in the generated program: colc build writes it",))],
+            events + [Event(end_ms, "end", "error", message)], speeds)
+    # after a fault the program stops the motors, reports it and exits (halts)
+    events.append(end_after(events, "fault", fault.t_ms, fault.detail) if fault else
+                  Event(end_ms, "end", reason, message))
+    return events, speeds

@@ -18,11 +18,9 @@ import tempfile
 from pathlib import Path
 
 from commonlang.devices.errors import firmware_error
-from commonlang.diagnostics import Diagnostic, Severity
 from commonlang.sim.drive_model import pwm_speeds
-from commonlang.sim.simulator_api import ProgramFailed, Simulator
-from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, end_after,
-                                  fault_event, output_event, value_text)
+from commonlang.sim.simulator_api import Simulator, finished, input_events
+from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, fault_event, output_event)
 
 # the virtual clock is far faster; a program slower than this spins without sleeping
 MIN_SPEED = 1.0
@@ -44,19 +42,6 @@ def runner_spec(program_path, robot, inputs, duration_ms: float) -> dict:
                "backward": w.backward_pin} for side, w in sorted(robot.wheels.items())]
     return {"program": str(program_path), "duration_ms": duration_ms, "inputs": pins,
             "echoes": echoes, "wheels": wheels}
-
-
-def _input_events(robot, inputs, duration_ms):
-    events = []
-    for sim_input in robot.inputs:
-        previous = None
-        for t_ms, value in inputs[sim_input.name]:
-            if t_ms < duration_ms and value != previous and \
-                    not (t_ms == 0 and value == sim_input.default):
-                events.append(Event(t_ms, "input", sim_input.name,
-                                    f"{value_text(value)} ({sim_input.binding()})"))
-            previous = value
-    return events
 
 
 def _run_child(output, spec, duration_ms):
@@ -82,7 +67,7 @@ def run_pi(output, robot, inputs, duration_ms: float):
                              "and gpiozero is not installed",
                              notes=["pip install 'colc-raspberrypi[sim]' (or: pip install "
                                     "gpiozero)"])
-    events = _input_events(robot, inputs, duration_ms)
+    events = input_events(robot, inputs, duration_ms)
     with tempfile.TemporaryDirectory(prefix="colc-sim-") as folder:
         program = Path(folder) / Path(output.path).name
         program.write_text(output.text, encoding="utf-8")
@@ -110,21 +95,10 @@ def run_pi(output, robot, inputs, duration_ms: float):
             events.append(Event(t_ms, "pin", f"GPIO{record[2]}", f"{record[3]:g}"))
         elif kind == "duty" and record[2] in duties:
             duties[record[2]].append((t_ms, record[3]))
-    _, end_ms, reason, message, file, line = records[-1]
-    events.sort(key=lambda e: e.t_ms)
     speeds = {side: pwm_speeds(changes, robot.wheels[side], robot.pwm_full_rpm,
                                robot.wheel_diameter_mm)
               for side, changes in duties.items()}
-    if reason == "error":
-        raise ProgramFailed([Diagnostic(
-            Severity.ERROR, f"the Raspberry Pi program stopped at {end_ms:.0f} ms of "
-            f"simulated time: {message}", output.path, line if file else 0,
-            notes=("the line is in the generated program: colc build writes it",))],
-            events + [Event(end_ms, "end", "error", message)], speeds)
-    # after a fault the program stops the motors, reports it and exits (halts)
-    events.append(end_after(events, "fault", fault.t_ms, fault.detail) if fault else
-                  Event(end_ms, "end", reason, message))
-    return events, speeds
+    return finished(output, "the Raspberry Pi program", records[-1], events, speeds, fault)
 
 
 class GpiozeroMockSimulator(Simulator):
