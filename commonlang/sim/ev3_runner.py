@@ -484,6 +484,35 @@ def _error_location(exc, program):
     return program, 0
 
 
+def run_program(program, clock, output) -> tuple:
+    """Run the generated program as __main__ with the trace hooks, its console on the
+    trace as `line` records, until it ends or the virtual clock reaches the end;
+    (reason, message, file, line) for the `end` record: 'time', 'exit' or 'error'
+    (the program's own failure, located in it). Shared by the runners of simulator
+    plug-ins that run Python programs on a virtual clock."""
+    reason, message, file, line = "time", "", "", 0
+    sys.argv = [program]
+    sys.path.insert(0, os.path.dirname(program))
+    program_output = sys.stdout = ProgramOutput(clock, output)
+    program_errors = sys.stderr = ProgramOutput(clock, output, "stderr")
+    try:
+        runpy.run_path(program, init_globals=trace_hooks(clock, output), run_name="__main__")
+        reason = "exit"
+    except TimeUp:
+        pass
+    except SystemExit as exc:
+        reason, message = "exit", "" if exc.code in (None, 0) else str(exc.code)
+    except BaseException as exc:            # the program's own failure, reported
+        reason = "error"
+        message = "".join(traceback.format_exception_only(type(exc), exc)).strip()
+        file, line = _error_location(exc, program)
+    finally:
+        sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__
+        program_output.close_line()
+        program_errors.close_line()
+    return reason, message, file, line
+
+
 def main():
     spec = json.loads(sys.stdin.readline())
     # keep the real stdout for the records; the program's fd 1 goes to stderr
@@ -507,30 +536,10 @@ def main():
     for device in motors + sensors:
         device.clock = clock
     program = os.path.abspath(spec["program"])
-    reason, message, file, line = "time", "", "", 0
     with tempfile.TemporaryDirectory(prefix="colc-ev3-sysfs-") as root:
         devices = build_tree(root, motors, spec["motors"], sensors)
         install(clock, devices, output, root)
-        sys.argv = [program]
-        sys.path.insert(0, os.path.dirname(program))
-        program_output = sys.stdout = ProgramOutput(clock, output)
-        program_errors = sys.stderr = ProgramOutput(clock, output, "stderr")
-        try:
-            runpy.run_path(program, init_globals=trace_hooks(clock, output),
-                           run_name="__main__")
-            reason = "exit"
-        except TimeUp:
-            pass
-        except SystemExit as exc:
-            reason, message = "exit", "" if exc.code in (None, 0) else str(exc.code)
-        except BaseException as exc:            # the program's own failure, reported
-            reason = "error"
-            message = "".join(traceback.format_exception_only(type(exc), exc)).strip()
-            file, line = _error_location(exc, program)
-        finally:
-            sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__
-            program_output.close_line()
-            program_errors.close_line()
+        reason, message, file, line = run_program(program, clock, output)
     output.record("end", clock.now, reason, message, file, line)
     results.flush()
 

@@ -29,12 +29,10 @@ Results go to stdout as JSON arrays, one a line (see ev3_runner.py), plus:
 import heapq
 import json
 import os
-import runpy
 import sys
 import time
-import traceback
 
-from commonlang.sim.ev3_runner import Output, ProgramOutput, TimeUp, trace_hooks
+from commonlang.sim.ev3_runner import Output, TimeUp, run_program
 
 PIN_ACCESS_MS = 0.005
 ECHO_DELAY_MS = 0.45           # trigger fall to echo rise: the sensor sends its burst
@@ -182,15 +180,6 @@ def install(clock, board):
     Device.pin_factory = mock.MockFactory(pin_class=SimPin)
 
 
-def _error_location(exc, program):
-    """The innermost frame of the exception that is in the program itself."""
-    frames = [f for f in traceback.extract_tb(exc.__traceback__)
-              if os.path.abspath(f.filename) == program]
-    if frames:
-        return frames[-1].filename, frames[-1].lineno
-    return program, 0
-
-
 def main():
     spec = json.load(sys.stdin)
     # keep the real stdout for the records; the program's fd 1 goes to stderr
@@ -200,28 +189,8 @@ def main():
     clock = Clock(float(spec["duration_ms"]))
     board = Board(spec, clock, output)
     program = os.path.abspath(spec["program"])
-    reason, message, file, line = "time", "", "", 0
     install(clock, board)
-    sys.argv = [program]
-    sys.path.insert(0, os.path.dirname(program))
-    program_output = sys.stdout = ProgramOutput(clock, output)
-    program_errors = sys.stderr = ProgramOutput(clock, output, "stderr")
-    try:
-        runpy.run_path(program, init_globals=trace_hooks(clock, output),
-                       run_name="__main__")
-        reason = "exit"
-    except TimeUp:
-        pass
-    except SystemExit as exc:
-        reason, message = "exit", "" if exc.code in (None, 0) else str(exc.code)
-    except BaseException as exc:            # the program's own failure, reported
-        reason = "error"
-        message = "".join(traceback.format_exception_only(type(exc), exc)).strip()
-        file, line = _error_location(exc, program)
-    finally:
-        sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__
-        program_output.close_line()
-        program_errors.close_line()
+    reason, message, file, line = run_program(program, clock, output)
     output.record("end", clock.now, reason, message, file, line)
     results.flush()
     # gpiozero closes its devices at exit: on mock pins that is only bookkeeping
