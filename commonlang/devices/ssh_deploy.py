@@ -86,7 +86,7 @@ def deploy_commands(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_RE
     return DeployPlan(copy, chmod, start, remote_path)
 
 
-def _run_captured(argv, timeout, what, host, user, remote_path):
+def _run_captured(argv, timeout, what, host, user, remote_path, causes=None):
     try:
         result = subprocess.run(list(argv), check=False, capture_output=True, text=True,
                                 errors="replace", timeout=timeout)
@@ -96,7 +96,7 @@ def _run_captured(argv, timeout, what, host, user, remote_path):
         raise firmware_error(f"{what}: cannot run {argv[0]}: {exc.strerror}")
     if result.returncode != 0:
         output = result.stderr + result.stdout
-        failure = explain(output, host, user, remote_path)
+        failure = explain(output, host, user, remote_path, causes)
         if failure is None:
             raise firmware_error(f"{what} failed (exit status {result.returncode})",
                                  notes=telling_lines(output))
@@ -113,10 +113,10 @@ def check_deploy(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOT
 
 def deploy_program(program_path, host, user=DEFAULT_USER, run=False,
                remote_dir=DEFAULT_REMOTE_DIR, timeout=DEFAULT_TIMEOUT,
-               connect_timeout=CONNECT_TIMEOUT) -> DeployResult:
+               connect_timeout=CONNECT_TIMEOUT, causes=None) -> DeployResult:
     """Copy the program to the robot at `host`, make it executable and, with `run`,
     run it there (its output on this terminal). Raises CompileError on failure, with
-    its cause when ssh told it."""
+    its cause when ssh told it, explained by `causes` (ssh_failures.explain)."""
     program = Path(program_path).expanduser()
     if not program.is_file():
         raise firmware_error(f"no program '{program_path}' to deploy")
@@ -124,7 +124,7 @@ def deploy_program(program_path, host, user=DEFAULT_USER, run=False,
     plan = deploy_commands(program, host, user, remote_dir, run, tools["ssh"], tools["scp"],
                            connect_timeout)
     where = f"{user}@{host}"
-    context = (host, user, plan.remote_path)
+    context = (host, user, plan.remote_path, causes)
     _run_captured(plan.copy, timeout, f"copying {program.name} to {where}:{plan.remote_path}",
                   *context)
     _run_captured(plan.chmod, timeout, f"making {plan.remote_path} executable on {where}",

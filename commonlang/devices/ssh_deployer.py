@@ -29,6 +29,9 @@ class SshDeployer(Deployer):
     options = SSH_OPTIONS
     default_user = "robot"
     default_remote_dir = "/home/robot"
+    # (pattern, cause, hint) that explain ssh's failures for these robots, or None for
+    # colc's own (ssh_failures.py), which speak of ev3dev bricks
+    failure_causes = None
 
     def _where(self, settings):
         return (settings.get("user") or self.default_user,
@@ -51,7 +54,7 @@ class SshDeployer(Deployer):
         host, path = settings["host"], Path(program_path)
         progress(f"colc: copying {path.name} to {user}@{host}")
         deployed = deploy_program(path, host, user=user, run=bool(settings.get("run")),
-                                  remote_dir=remote_dir)
+                                  remote_dir=remote_dir, causes=self.failure_causes)
         status = deployed.exit_status if deployed.ran else None
         return Deployed(f"colc: copied {path.name} to {user}@{host}:{deployed.remote_path}",
                         status)

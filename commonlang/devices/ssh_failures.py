@@ -67,9 +67,11 @@ _NOISE = re.compile(r"^(\S*scp: Connection closed|lost connection|Warning: Perma
                     re.IGNORECASE)
 
 
-def explain(stderr: str, host: str, user: str, remote_path: str):
-    """The SshFailure that ssh's (or scp's) error output shows, or None."""
-    for pattern, cause, hint in _CAUSES:
+def explain(stderr: str, host: str, user: str, remote_path: str, causes=None):
+    """The SshFailure that ssh's (or scp's) error output shows, or None. `causes` is a
+    table like this module's own (pattern, cause, hint), for robots whose hints
+    differ (a deployer's `failure_causes`)."""
+    for pattern, cause, hint in causes or _CAUSES:
         if re.search(pattern, stderr, re.IGNORECASE):
             values = {"host": host, "user": user, "remote_path": remote_path,
                       "remote_dir": posixpath.dirname(remote_path) or "."}

@@ -4,19 +4,15 @@ this table reads the same words of OpenSSH and gives hints that fit Raspberry Pi
 OS (SSH is off until enabled; since bookworm there is no default password, the
 user is the one set in Raspberry Pi Imager).
 
-`explain` is pure: ssh's stderr in, an SshFailure (cause, hint) or None out.
+The table is given to colc's own reader (ssh_failures.explain) through the
+deployer's `failure_causes`.
 """
 
 from __future__ import annotations
 
-import posixpath
-import re
-
-from commonlang.devices.ssh_failures import SshFailure
-
 # (pattern in ssh's or scp's stderr, cause, hint); the first that matches wins, so
 # the login's "Permission denied (publickey,...)" comes before a file's
-_CAUSES = (
+CAUSES = (
     (r"could not resolve hostname|name or service not known|temporary failure in name "
      r"resolution|nodename nor servname",
      "could not resolve host '{host}'",
@@ -56,12 +52,3 @@ _CAUSES = (
      "the Pi may be rebooting or busy; try again"),
 )
 
-
-def explain(stderr: str, host: str, user: str, remote_path: str):
-    """The SshFailure that ssh's (or scp's) error output shows, or None."""
-    for pattern, cause, hint in _CAUSES:
-        if re.search(pattern, stderr, re.IGNORECASE):
-            values = {"host": host, "user": user, "remote_path": remote_path,
-                      "remote_dir": posixpath.dirname(remote_path) or "."}
-            return SshFailure(cause.format(**values), hint.format(**values))
-    return None
