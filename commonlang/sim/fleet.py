@@ -28,12 +28,11 @@ import time
 from dataclasses import dataclass, field
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.driver import CompileOptions, compile_file
 from commonlang.messaging.line import escape
 from commonlang.sim.broker import LinkSettings, VirtualBroker
 from commonlang.sim.robot_model import bind_inputs, load_robot
-from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
-from commonlang.sim.simulator import SimRun, _simulator, _wheel_events
+from commonlang.sim.scenario import Scenario
+from commonlang.sim.simulator import SimRun, compiled, simulator_of, wheel_events
 from commonlang.sim.simulator_api import Lockstep, ProgramFailed, Simulator
 from commonlang.sim.trace import Event, string_literal
 
@@ -94,19 +93,11 @@ def robot_name(output) -> str:
 def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
                seed=0) -> FleetPlan:
     """Compile, read and check everything a fleet run needs; run nothing."""
-    result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
-                                                 trace=True))
-    scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
-    if duration_ms is None:
-        duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
-    # a section may name a robot that --target leaves out
-    every_pair = compile_file(script, CompileOptions(config_paths=config_paths)).outputs \
-        if only else result.outputs
-    names = {name for o in every_pair
-             for name in (o.kind, o.config, o.script, robot_name(o))}
+    result, scenario, duration_ms, names = compiled(script, scenario_path, only,
+                                                    duration_ms, config_paths)
     robots, problems = [], []
     for output in result.outputs:
-        simulator, why = _simulator(output)
+        simulator, why = simulator_of(output)
         if simulator is None:
             problems.append(_pair_diagnostic(
                 script, output, f"colc sim cannot simulate ({output.kind}, "
@@ -236,7 +227,7 @@ def run_fleet(plan: FleetPlan) -> FleetRun:
         events, speeds, failure = results[name]
         end = events[-1]
         extra = [e for e in network[name] if e.t_ms < end.t_ms]
-        wheels = [e for e in _wheel_events(speeds) if e.t_ms <= end.t_ms]
+        wheels = [e for e in wheel_events(speeds) if e.t_ms <= end.t_ms]
         events = sorted(events[:-1] + wheels + extra, key=lambda e: e.t_ms) + [end]
         runs.append(SimRun(fleet_robot.output, fleet_robot.robot, events, speeds,
                            plan.duration_ms, wall, plan.scenario.start, True,

@@ -85,7 +85,7 @@ class Plan:
     robot_files: list = field(default_factory=list)    # (what, name, path) read
 
 
-def _simulator(output):
+def simulator_of(output):
     """(the Simulator of an output's target, None) or (None, why there is none)."""
     target = output.target
     if not target.simulator:
@@ -96,8 +96,10 @@ def _simulator(output):
         return None, str(exc)
 
 
-def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=()) -> Plan:
-    """Compile, read and check everything a simulation needs; run nothing."""
+def compiled(script, scenario_path, only, duration_ms, config_paths):
+    """What every simulation starts from: (the traced compile of the pairs `only`
+    selects, the scenario, the duration, every name a scenario section may give a
+    robot of the file -- also those --target leaves out)."""
     result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
                                                  trace=True))
     scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
@@ -105,11 +107,18 @@ def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(
         duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
     every_pair = compile_file(script, CompileOptions(config_paths=config_paths)).outputs \
         if only else result.outputs
-    robot_names = {name for o in every_pair
-                   for name in (o.kind, o.config, o.script, f"{o.script}/{o.config}")}
+    names = {name for o in every_pair
+             for name in (o.kind, o.config, o.script, f"{o.script}/{o.config}")}
+    return result, scenario, duration_ms, names
+
+
+def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=()) -> Plan:
+    """Compile, read and check everything a simulation needs; run nothing."""
+    result, scenario, duration_ms, robot_names = compiled(script, scenario_path, only,
+                                                          duration_ms, config_paths)
     targets, problems = [], []
     for output in result.outputs:
-        simulator, why = _simulator(output)
+        simulator, why = simulator_of(output)
         if simulator is None:
             problems.append(Diagnostic(
                 Severity.ERROR, f"colc sim cannot simulate ({output.kind}, {output.config}): "
@@ -141,7 +150,7 @@ def run(plan_: Plan) -> list:
         wall = time.perf_counter() - started
         end = events[-1]
         # the drive model's last speed changes may come after the run ended
-        wheels = [e for e in _wheel_events(speeds) if e.t_ms <= end.t_ms]
+        wheels = [e for e in wheel_events(speeds) if e.t_ms <= end.t_ms]
         events = sorted(events[:-1] + wheels, key=lambda e: e.t_ms) + [end]
         runs.append(SimRun(output, robot, events, speeds, plan_.duration_ms, wall,
                            plan_.scenario.start, qualified, failure=failure))
@@ -153,6 +162,6 @@ def simulate(script, scenario_path=None, only=None, duration_ms=None, config_pat
     return run(plan(script, scenario_path, only, duration_ms, config_paths))
 
 
-def _wheel_events(speeds):
+def wheel_events(speeds):
     return [Event(t, "wheel", side, f"{speed:.1f}mm/s")
             for side, changes in speeds.items() for t, speed in changes]
