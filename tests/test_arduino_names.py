@@ -4,9 +4,7 @@ toolchain, read correctly from headers, and kept away from user identifiers."""
 from __future__ import annotations
 
 import importlib.util
-import shutil
 
-import pytest
 
 from colc_testing import ROOT
 from commonlang.backends import targets
@@ -17,8 +15,8 @@ arduino_names = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(arduino_names)
 
 
-@pytest.mark.skipif(shutil.which("avr-g++") is None, reason="needs avr-g++ and the Arduino core")
 def test_the_committed_lists_are_what_the_toolchain_says():
+    # (needs avr-g++ and the Arduino core, as every firmware test: a missing one fails)
     for path, text in arduino_names.current_texts().items():
         assert path.read_text() == text, \
             f"{path.name} is out of date: run python tools/arduino_names.py"

@@ -11,6 +11,8 @@ import pytest
 from colc_testing import ROOT, run_colc
 
 from commonlang.diagnostics import CompileError
+from commonlang.frontend.parser import parse
+from commonlang.frontend.source import SourceFile
 from commonlang.driver import CompileOptions, compile_file
 from commonlang.frontend.formatter import FormatError, format_text
 
@@ -33,7 +35,10 @@ def test_formatting_is_stable_and_keeps_the_programs(path, tmp_path):
     try:
         formatted = format_text(text, str(path))
     except FormatError:
-        pytest.skip("does not parse (an error fixture)")
+        # an error fixture: the formatter refuses exactly the files that do not parse
+        with pytest.raises(CompileError):
+            parse(SourceFile(str(path), text))
+        return
     assert format_text(formatted, str(path)) == formatted
     comments = [line.strip() for line in text.split("\n") if "//" in line or "/*" in line]
     for comment in comments:
