@@ -27,6 +27,7 @@ from commonlang.frontend.checker import check
 from commonlang.middle.lowering_warnings import warnings_despite_errors
 from commonlang.frontend.parser import parse
 from commonlang.robots.names import check_robot_names
+from commonlang.robots.settings import check_settings
 from commonlang.frontend.source import read_source
 from commonlang.middle.lower import lower
 from commonlang.robots.files import search_path
@@ -203,6 +204,7 @@ def check_source(source, config_paths=(), environ=None, parser=parse) -> FrontEn
     used = []
     robots = resolve(program, folders, reporter, targets.available(), used)
     check_robot_names(robots, reporter)
+    check_settings(robots, reporter)
     check_signatures(program, robots, reporter)
     check_parameter_roles(program, robots, reporter)
     reporter.diagnostics[:] = with_declaration_hints(reporter.diagnostics, robots, folders)

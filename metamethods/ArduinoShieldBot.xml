@@ -12,6 +12,30 @@
 <robot-kind name="ArduinoShieldBot" target="arduino" board="uno">
   <doc>Parallax BOE Shield-Bot: two continuous-rotation servos, two whiskers, two IR detectors, an LED</doc>
 
+  <!-- What a configuration assigns. The MQTT limits keep the bridge's buffers (topics,
+       queue and line, about 1.1 KB at the most) inside the Uno's 2 KB of RAM and its
+       counts inside a byte. -->
+  <setting name="LEFT_SERVO_PIN" min="0" max="19"><doc>an Uno pin: 0-13 digital, 14-19 are A0-A5</doc></setting>
+  <setting name="RIGHT_SERVO_PIN" min="0" max="19"/>
+  <setting name="LEFT_WHISKER_PIN" min="0" max="19"/>
+  <setting name="RIGHT_WHISKER_PIN" min="0" max="19"/>
+  <setting name="LEFT_IR_LED_PIN" min="0" max="19"/>
+  <setting name="LEFT_IR_RECEIVER_PIN" min="0" max="19"/>
+  <setting name="RIGHT_IR_LED_PIN" min="0" max="19"/>
+  <setting name="RIGHT_IR_RECEIVER_PIN" min="0" max="19"/>
+  <setting name="LED_PIN" min="0" max="19"/>
+  <setting name="IR_FREQUENCY_HZ" min="31" max="65535"><doc>what tone() can make</doc></setting>
+  <setting name="SERIAL_BAUD" min="300" max="2000000"/>
+  <setting name="MQTT_TOPICS" min="1" max="8"><doc>topics subscribed at once</doc></setting>
+  <setting name="MQTT_TOPIC_LIMIT" min="1" max="48"><doc>characters in a topic</doc></setting>
+  <setting name="MQTT_QUEUE_LIMIT" min="1" max="8"><doc>received messages held until ReceivedMessage takes them</doc></setting>
+  <setting name="MQTT_PAYLOAD_LIMIT" min="1" max="64"><doc>characters in a message</doc></setting>
+  <setting name="MQTT_LINE_LIMIT" min="16" max="160"><doc>characters in a bridge protocol line</doc></setting>
+  <setting name="MQTT_ANSWER_MS" min="1" max="1000"><doc>how long the board waits for the bridge's answer</doc></setting>
+  <setting name="SERVO_STOP_US" min="1000" max="2000"><doc>the servo pulse that stops a wheel</doc></setting>
+  <setting name="SERVO_SPEED_US" min="0" max="500"><doc>how far from the stop pulse full speed is</doc></setting>
+  <setting name="TURN_MS_PER_DEGREE" min="1" max="100"/>
+
   <setup><![CDATA[
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);

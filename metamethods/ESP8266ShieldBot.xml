@@ -26,6 +26,27 @@
   <parameter name="MQTT_USERNAME"><doc>MQTT user name (empty: anonymous)</doc></parameter>
   <parameter name="MQTT_PASSWORD"><doc>MQTT password</doc></parameter>
 
+  <!-- What a configuration assigns: GPIO numbers of the ESP8266, and MQTT limits whose
+       buffers (queue, outbox and topics, about 20 KB at the most) fit its RAM. -->
+  <setting name="LEFT_SERVO_PIN" min="0" max="16"><doc>a GPIO number (D5 is 14)</doc></setting>
+  <setting name="RIGHT_SERVO_PIN" min="0" max="16"/>
+  <setting name="LEFT_WHISKER_PIN" min="0" max="16"/>
+  <setting name="RIGHT_WHISKER_PIN" min="0" max="16"/>
+  <setting name="LED_PIN" min="0" max="16"/>
+  <setting name="SERIAL_BAUD" min="300" max="2000000"/>
+  <setting name="SERVO_STOP_US" min="1000" max="2000"><doc>the servo pulse that stops a wheel</doc></setting>
+  <setting name="SERVO_SPEED_US" min="0" max="500"><doc>how far from the stop pulse full speed is</doc></setting>
+  <setting name="TURN_MS_PER_DEGREE" min="1" max="100"/>
+  <setting name="MQTT_TOPICS" min="1" max="32"><doc>topics subscribed at once</doc></setting>
+  <setting name="MQTT_TOPIC_LIMIT" min="1" max="256"><doc>characters in a topic</doc></setting>
+  <setting name="MQTT_QUEUE_LIMIT" min="1" max="16"><doc>messages held each way: received, and waiting for the connection</doc></setting>
+  <setting name="MQTT_PAYLOAD_LIMIT" min="1" max="512"><doc>characters in a message</doc></setting>
+  <setting name="MQTT_RETRY_MS" min="100" max="60000"><doc>the first wait before connecting again</doc></setting>
+  <setting name="MQTT_MAX_RETRY_MS" min="100" max="600000"><doc>the longest wait before connecting again</doc></setting>
+  <setting name="MQTT_CONNECT_TIMEOUT_MS" min="100" max="60000"/>
+  <setting name="MQTT_SOCKET_TIMEOUT_S" min="1" max="255"/>
+  <setting name="MQTT_KEEPALIVE_S" min="1" max="65535"><doc>MQTT's keep-alive interval; 65535 is the most MQTT allows</doc></setting>
+
   <setup><![CDATA[
     pinMode(LEFT_WHISKER_PIN, INPUT_PULLUP);
     pinMode(RIGHT_WHISKER_PIN, INPUT_PULLUP);

@@ -24,6 +24,21 @@
   <parameter name="MQTT_USERNAME"><doc>MQTT user name (empty: anonymous)</doc></parameter>
   <parameter name="MQTT_PASSWORD"><doc>MQTT password</doc></parameter>
 
+  <!-- What a configuration assigns. -->
+  <setting name="LEFT_MOTOR_PORT" type="string" one-of="outA outB outC outD"><doc>an output port of the brick</doc></setting>
+  <setting name="RIGHT_MOTOR_PORT" type="string" one-of="outA outB outC outD"/>
+  <setting name="TOUCH_PORT" type="string" one-of="in1 in2 in3 in4"><doc>an input port of the brick</doc></setting>
+  <setting name="ULTRASONIC_PORT" type="string" one-of="in1 in2 in3 in4"/>
+  <setting name="GYRO_PORT" type="string" one-of="in1 in2 in3 in4"/>
+  <setting name="COLOR_PORT" type="string" one-of="in1 in2 in3 in4"/>
+  <setting name="DRIVE_SPEED_PERCENT" min="1" max="100"><doc>motor speed when driving, in percent of the most</doc></setting>
+  <setting name="TURN_MS_PER_DEGREE" min="1" max="100"/>
+  <setting name="SEEING_DISTANCE_CM" min="1" max="255"><doc>how near an object is seen (the sensor reads up to 255 cm)</doc></setting>
+  <setting name="MQTT_QUEUE_LIMIT" min="1" max="10000"><doc>messages held each way: received, and waiting for the connection</doc></setting>
+  <setting name="MQTT_PAYLOAD_LIMIT" min="1" max="268435455"><doc>characters in a message; MQTT allows up to 268435455 bytes</doc></setting>
+  <setting name="MQTT_MAX_BACKOFF_S" min="1" max="3600"><doc>the longest wait before connecting again</doc></setting>
+  <setting name="MQTT_CONNECT_TIMEOUT_S" min="1" max="600"/>
+
   <globals><![CDATA[
     # Devices, opened on first use; sensor values as of the last ReadSensors().
     _tank = None

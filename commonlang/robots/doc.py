@@ -10,7 +10,8 @@ site works from file:// without a server.
 
     index.html                   libraries, kinds, configurations, the search box
     metamethods.html             which robot kind implements which metamethod
-    kind-<Name>.html             metamethods (signature, doc, native body), parameters
+    kind-<Name>.html             metamethods (signature, doc, native body), parameters,
+                                 settings
     configuration-<Name>.html    assigns (pins, ports, calibration), helpers
 """
 
@@ -86,6 +87,9 @@ def search_index(catalog) -> list:
         for parameter in kind.parameters:
             entries.append({"title": parameter.name, "what": f"parameter of {kind.name}",
                             "text": parameter.doc, "url": f"{page}#param-{parameter.name}"})
+        for setting in kind.settings:
+            entries.append({"title": setting.name, "what": f"setting of {kind.name}",
+                            "text": setting.doc, "url": f"{page}#setting-{setting.name}"})
     for entry in catalog.configurations.values():
         config = entry.robot
         page = configuration_page(config.name)

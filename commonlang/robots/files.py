@@ -24,7 +24,7 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.resources import data_dir
 from commonlang.robots.libraries import installed_libraries
 from commonlang.robots.model import (Constant, Helper, Import, MetamethodImpl, NativeCode,
-                               Parameter, ParamRole, RobotConfiguration, RobotKind)
+                               Parameter, Setting, ParamRole, RobotConfiguration, RobotKind)
 
 
 class AmbiguousRobotName(Exception):
@@ -286,6 +286,12 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
                 element.get("name"), element.get("type", "string"), element.get("default"),
                 element.get("required", "false") in ("true", "1"), _doc(element), str(path),
                 element.sourceline))
+        elif tag == "setting":
+            kind.settings.append(Setting(
+                element.get("name"), element.get("type", "int"),
+                _optional_int(element.get("min")), _optional_int(element.get("max")),
+                tuple((element.get("one-of") or "").split()), _doc(element), str(path),
+                element.sourceline))
         elif tag in ("globals", "setup", "main", "fault"):
             setattr(kind, tag, _native(element, path))
         elif tag == "helper":
@@ -301,6 +307,10 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
                 _native(element.find("body"), path), _doc(element), str(path),
                 element.sourceline, roles)
     return kind
+
+
+def _optional_int(text):
+    return None if text is None else int(text)     # the schema made it an integer
 
 
 def read_configuration(path: Path, expected_name: str) -> RobotConfiguration:

@@ -113,6 +113,21 @@ class Parameter:
     line: int
 
 
+@dataclass(frozen=True)
+class Setting:
+    """A <setting> of a robot kind: a constant each configuration must assign, of a
+    type and (int) within a range or (string) one of some values."""
+
+    name: str
+    type: str                   # int, boolean, string, native
+    minimum: Optional[int]
+    maximum: Optional[int]
+    one_of: tuple               # allowed string values; empty: any
+    doc: str
+    file: str
+    line: int
+
+
 @dataclass
 class RobotKind:
     name: str
@@ -123,6 +138,7 @@ class RobotKind:
     board: Optional[str] = None
     imports: list = field(default_factory=list)
     parameters: list = field(default_factory=list)
+    settings: list = field(default_factory=list)        # of Setting
     globals: Optional[NativeCode] = None
     setup: Optional[NativeCode] = None
     main: Optional[NativeCode] = None

@@ -26,6 +26,29 @@
   <parameter name="MQTT_USERNAME"><doc>MQTT user name (empty: anonymous)</doc></parameter>
   <parameter name="MQTT_PASSWORD"><doc>MQTT password</doc></parameter>
 
+  <!-- What a configuration assigns. -->
+  <setting name="LEFT_MOTOR_ENABLE_PIN" min="0" max="27"><doc>a BCM GPIO number of the 40-pin header</doc></setting>
+  <setting name="RIGHT_MOTOR_ENABLE_PIN" min="0" max="27"/>
+  <setting name="LEFT_MOTOR_FORWARD_PIN" min="0" max="27"/>
+  <setting name="LEFT_MOTOR_BACKWARD_PIN" min="0" max="27"/>
+  <setting name="RIGHT_MOTOR_FORWARD_PIN" min="0" max="27"/>
+  <setting name="RIGHT_MOTOR_BACKWARD_PIN" min="0" max="27"/>
+  <setting name="ULTRASONIC_TRIGGER_PIN" min="0" max="27"/>
+  <setting name="ULTRASONIC_ECHO_PIN" min="0" max="27"/>
+  <setting name="BUMPER_PIN" min="0" max="27"/>
+  <setting name="PWM_FREQUENCY_HZ" min="1" max="100000"><doc>the motors' PWM frequency</doc></setting>
+  <setting name="DRIVE_SPEED_PERCENT" min="1" max="100"><doc>motor speed when driving, in percent of the most</doc></setting>
+  <setting name="TURN_MS_PER_DEGREE" min="1" max="100"/>
+  <setting name="SEEING_DISTANCE_CM" min="1" max="400"/>
+  <setting name="ULTRASONIC_MAX_CM" min="2" max="400"><doc>the HC-SR04 measures 2 to 400 cm</doc></setting>
+  <setting name="SPEED_OF_SOUND_CM_S" min="30000" max="40000"/>
+  <setting name="FIRST_ECHO_WAIT_MS" min="0" max="100"/>
+  <setting name="ECHO_TIMEOUT_MS" min="1" max="1000"/>
+  <setting name="MQTT_QUEUE_LIMIT" min="1" max="10000"><doc>messages held each way: received, and waiting for the connection</doc></setting>
+  <setting name="MQTT_PAYLOAD_LIMIT" min="1" max="268435455"><doc>characters in a message; MQTT allows up to 268435455 bytes</doc></setting>
+  <setting name="MQTT_MAX_BACKOFF_S" min="1" max="3600"><doc>the longest wait before connecting again</doc></setting>
+  <setting name="MQTT_CONNECT_TIMEOUT_S" min="1" max="600"/>
+
   <globals><![CDATA[
     # Devices, opened on first use; sensor values as of the last ReadSensors().
     _wheels = None

@@ -77,7 +77,7 @@ void LightOn();
 void LightOff();
 void Log(const Printable &text);
 
-#line 31 "<colc-library>/ArduinoShieldBot.xml"
+#line 55 "<colc-library>/ArduinoShieldBot.xml"
 // One pulse to each servo, both at once, so that the pair takes only as long as
 // its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
 // counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
@@ -143,7 +143,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 145 "BumpCounterShieldBot1.ino"
 
-#line 97 "<colc-library>/ArduinoShieldBot.xml"
+#line 121 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -154,7 +154,7 @@ void serialStart() {
 }
 #line 156 "BumpCounterShieldBot1.ino"
 
-#line 414 "<colc-library>/ArduinoShieldBot.xml"
+#line 438 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -163,56 +163,56 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 435 "<colc-library>/ArduinoShieldBot.xml"
+#line 459 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 169 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 440 "<colc-library>/ArduinoShieldBot.xml"
+#line 464 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 176 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 488 "<colc-library>/ArduinoShieldBot.xml"
+#line 512 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 183 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 494 "<colc-library>/ArduinoShieldBot.xml"
+#line 518 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 190 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 500 "<colc-library>/ArduinoShieldBot.xml"
+#line 524 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 197 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 506 "<colc-library>/ArduinoShieldBot.xml"
+#line 530 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 204 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 512 "<colc-library>/ArduinoShieldBot.xml"
+#line 536 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 211 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 519 "<colc-library>/ArduinoShieldBot.xml"
+#line 543 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
@@ -221,7 +221,7 @@ void Delay(int32_t time) {
 
 // Switch the LED on.
 void LightOn() {
-#line 528 "<colc-library>/ArduinoShieldBot.xml"
+#line 552 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
 #line 228 "BumpCounterShieldBot1.ino"
@@ -229,7 +229,7 @@ void LightOn() {
 
 // Switch the LED off.
 void LightOff() {
-#line 536 "<colc-library>/ArduinoShieldBot.xml"
+#line 560 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
 #line 236 "BumpCounterShieldBot1.ino"
@@ -237,7 +237,7 @@ void LightOff() {
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(const Printable &text) {
-#line 604 "<colc-library>/ArduinoShieldBot.xml"
+#line 628 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
 #line 244 "BumpCounterShieldBot1.ino"
@@ -248,7 +248,7 @@ int32_t bumps = 0;
 bool turnLeftNext = true;
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);

@@ -39,7 +39,7 @@ void Delay(int32_t time);
 void LightOn();
 void LightOff();
 
-#line 31 "<colc-library>/ArduinoShieldBot.xml"
+#line 55 "<colc-library>/ArduinoShieldBot.xml"
 // One pulse to each servo, both at once, so that the pair takes only as long as
 // its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
 // counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
@@ -105,7 +105,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 107 "FollowerShieldBot1.ino"
 
-#line 97 "<colc-library>/ArduinoShieldBot.xml"
+#line 121 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -116,7 +116,7 @@ void serialStart() {
 }
 #line 118 "FollowerShieldBot1.ino"
 
-#line 108 "<colc-library>/ArduinoShieldBot.xml"
+#line 132 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -424,7 +424,7 @@ void bridgePoll() {
 
 // Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 544 "<colc-library>/ArduinoShieldBot.xml"
+#line 568 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
     if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
@@ -435,7 +435,7 @@ void StartConnection() {
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 556 "<colc-library>/ArduinoShieldBot.xml"
+#line 580 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -457,7 +457,7 @@ void Subscribe(String topic) {
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 580 "<colc-library>/ArduinoShieldBot.xml"
+#line 604 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
 #line 464 "FollowerShieldBot1.ino"
@@ -465,7 +465,7 @@ void Publish(String topic, String message) {
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 589 "<colc-library>/ArduinoShieldBot.xml"
+#line 613 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -479,21 +479,21 @@ bool ReceivedMessage(String message) {
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 488 "<colc-library>/ArduinoShieldBot.xml"
+#line 512 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 485 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 506 "<colc-library>/ArduinoShieldBot.xml"
+#line 530 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 492 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 519 "<colc-library>/ArduinoShieldBot.xml"
+#line 543 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
@@ -502,7 +502,7 @@ void Delay(int32_t time) {
 
 // Switch the LED on.
 void LightOn() {
-#line 528 "<colc-library>/ArduinoShieldBot.xml"
+#line 552 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
 #line 509 "FollowerShieldBot1.ino"
@@ -510,14 +510,14 @@ void LightOn() {
 
 // Switch the LED off.
 void LightOff() {
-#line 536 "<colc-library>/ArduinoShieldBot.xml"
+#line 560 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
 #line 517 "FollowerShieldBot1.ino"
 }
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);

@@ -35,7 +35,7 @@ void MoveForward(int32_t time);
 void MoveBackward(int32_t time);
 void TurnLeft(int32_t degrees);
 
-#line 31 "<colc-library>/ArduinoShieldBot.xml"
+#line 55 "<colc-library>/ArduinoShieldBot.xml"
 // One pulse to each servo, both at once, so that the pair takes only as long as
 // its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
 // counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
@@ -101,7 +101,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 103 "MyScriptShieldBot1.ino"
 
-#line 414 "<colc-library>/ArduinoShieldBot.xml"
+#line 438 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -110,41 +110,41 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 435 "<colc-library>/ArduinoShieldBot.xml"
+#line 459 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 116 "MyScriptShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 440 "<colc-library>/ArduinoShieldBot.xml"
+#line 464 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 123 "MyScriptShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 488 "<colc-library>/ArduinoShieldBot.xml"
+#line 512 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 130 "MyScriptShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 494 "<colc-library>/ArduinoShieldBot.xml"
+#line 518 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 137 "MyScriptShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 500 "<colc-library>/ArduinoShieldBot.xml"
+#line 524 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 144 "MyScriptShieldBot1.ino"
 }
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);

@@ -73,7 +73,7 @@ int32_t twice(int32_t x);
 bool positive(int32_t x);
 void stop(int32_t m);
 
-#line 31 "<colc-library>/ArduinoShieldBot.xml"
+#line 55 "<colc-library>/ArduinoShieldBot.xml"
 // One pulse to each servo, both at once, so that the pair takes only as long as
 // its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
 // counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
@@ -139,7 +139,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 141 "EverythingShieldBot1.ino"
 
-#line 97 "<colc-library>/ArduinoShieldBot.xml"
+#line 121 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -152,14 +152,14 @@ void serialStart() {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 512 "<colc-library>/ArduinoShieldBot.xml"
+#line 536 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 158 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 519 "<colc-library>/ArduinoShieldBot.xml"
+#line 543 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
@@ -168,14 +168,14 @@ void Delay(int32_t time) {
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(const Printable &text) {
-#line 604 "<colc-library>/ArduinoShieldBot.xml"
+#line 628 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
 #line 175 "EverythingShieldBot1.ino"
 }
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);

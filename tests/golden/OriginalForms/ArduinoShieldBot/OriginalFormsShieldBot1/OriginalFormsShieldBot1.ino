@@ -82,7 +82,7 @@ void Delay(int32_t time);
 void Log(const Printable &text);
 int32_t report(int32_t round_, int32_t step);
 
-#line 31 "<colc-library>/ArduinoShieldBot.xml"
+#line 55 "<colc-library>/ArduinoShieldBot.xml"
 // One pulse to each servo, both at once, so that the pair takes only as long as
 // its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
 // counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
@@ -148,7 +148,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 150 "OriginalFormsShieldBot1.ino"
 
-#line 97 "<colc-library>/ArduinoShieldBot.xml"
+#line 121 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -159,14 +159,14 @@ void serialStart() {
 }
 #line 161 "OriginalFormsShieldBot1.ino"
 
-#line 414 "<colc-library>/ArduinoShieldBot.xml"
+#line 438 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
 #line 168 "OriginalFormsShieldBot1.ino"
 
-#line 421 "<colc-library>/ArduinoShieldBot.xml"
+#line 445 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -181,35 +181,35 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 435 "<colc-library>/ArduinoShieldBot.xml"
+#line 459 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 187 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 440 "<colc-library>/ArduinoShieldBot.xml"
+#line 464 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 194 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 445 "<colc-library>/ArduinoShieldBot.xml"
+#line 469 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
 #line 201 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 450 "<colc-library>/ArduinoShieldBot.xml"
+#line 474 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
 #line 208 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 461 "<colc-library>/ArduinoShieldBot.xml"
+#line 485 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 216 "OriginalFormsShieldBot1.ino"
@@ -217,7 +217,7 @@ bool Seeing() {
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 469 "<colc-library>/ArduinoShieldBot.xml"
+#line 493 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
@@ -226,56 +226,56 @@ bool SeeingBoth() {
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 477 "<colc-library>/ArduinoShieldBot.xml"
+#line 501 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
 #line 232 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 482 "<colc-library>/ArduinoShieldBot.xml"
+#line 506 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 239 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 488 "<colc-library>/ArduinoShieldBot.xml"
+#line 512 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 246 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 494 "<colc-library>/ArduinoShieldBot.xml"
+#line 518 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 253 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 500 "<colc-library>/ArduinoShieldBot.xml"
+#line 524 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 260 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 506 "<colc-library>/ArduinoShieldBot.xml"
+#line 530 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 267 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 512 "<colc-library>/ArduinoShieldBot.xml"
+#line 536 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 274 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 519 "<colc-library>/ArduinoShieldBot.xml"
+#line 543 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
@@ -284,14 +284,14 @@ void Delay(int32_t time) {
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(const Printable &text) {
-#line 604 "<colc-library>/ArduinoShieldBot.xml"
+#line 628 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
 #line 291 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);

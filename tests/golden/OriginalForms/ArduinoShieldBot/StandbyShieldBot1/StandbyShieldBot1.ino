@@ -32,7 +32,7 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 void Idle(int32_t time);
 void blink(int32_t times);
 
-#line 31 "<colc-library>/ArduinoShieldBot.xml"
+#line 55 "<colc-library>/ArduinoShieldBot.xml"
 // One pulse to each servo, both at once, so that the pair takes only as long as
 // its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
 // counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
@@ -100,13 +100,13 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 512 "<colc-library>/ArduinoShieldBot.xml"
+#line 536 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 106 "StandbyShieldBot1.ino"
 }
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
