@@ -6,8 +6,8 @@ import re
 from pathlib import Path
 
 import pytest
-
 from colc_testing import run_colc
+
 from commonlang.robots.files import read_robot_file
 from commonlang.robots.model import RobotKind
 

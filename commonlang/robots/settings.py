@@ -36,27 +36,27 @@ def check_settings(robots, reporter):
 
 def _problem(setting, constant, config, kind):
     """(message, file, line) of what is wrong with one setting's value, or None."""
-    if constant is None:
-        return (f"robot configuration '{config.name}' does not assign '{setting.name}', "
-                f"which robot kind '{kind}' needs ({_a(setting.type)}"
-                + (f", {_range(setting.minimum, setting.maximum)}"
-                   if setting.minimum is not None or setting.maximum is not None else "")
-                + ")", config.file, config.line)
-    where = constant.file, constant.line
     name = setting.name
+    if constant is None:
+        bounds = setting.minimum is not None or setting.maximum is not None
+        message = (f"robot configuration '{config.name}' does not assign '{name}', which "
+                   f"robot kind '{kind}' needs ({_a(setting.type)}"
+                   + (f", {_range(setting.minimum, setting.maximum)}" if bounds else "") + ")")
+        return message, config.file, config.line
+    message = None
     if constant.type != setting.type:
-        return (f"constant '{name}' is {_a(constant.type)} here, but robot kind '{kind}' "
-                f"needs {_a(setting.type)}", *where)
-    if setting.type == "int":
+        message = (f"constant '{name}' is {_a(constant.type)} here, but robot kind '{kind}' "
+                   f"needs {_a(setting.type)}")
+    elif setting.type == "int":
         low, high = setting.minimum, setting.maximum
         if (low is not None and constant.value < low) or \
                 (high is not None and constant.value > high):
-            return (f"constant '{name}' = {constant.value} is outside {_range(low, high)}, "
-                    f"the values robot kind '{kind}' is written for", *where)
-    if setting.type == "string" and setting.one_of and constant.value not in setting.one_of:
-        return (f"constant '{name}' = '{constant.value}' is not one of "
-                f"{', '.join(setting.one_of)}, the values robot kind '{kind}' takes", *where)
-    return None
+            message = (f"constant '{name}' = {constant.value} is outside "
+                       f"{_range(low, high)}, the values robot kind '{kind}' is written for")
+    elif setting.type == "string" and setting.one_of and constant.value not in setting.one_of:
+        message = (f"constant '{name}' = '{constant.value}' is not one of "
+                   f"{', '.join(setting.one_of)}, the values robot kind '{kind}' takes")
+    return None if message is None else (message, constant.file, constant.line)
 
 
 def _a(type_name):
