@@ -1,0 +1,92 @@
+"""Each robot of a fleet as the `colc build` / `colc flash` command line that handles
+it alone, so a fleet is built and put onto its robots by exactly the code that does
+it for one robot (cli/build.py, cli/flash.py and the deployers behind them).
+
+The broker of the fleet file becomes the build parameters the robots' kinds
+declare: MQTT_HOST and MQTT_PORT, MQTT_USERNAME and MQTT_PASSWORD from the
+environment, and MQTT_CLIENT_ID = the robot's name (a broker drops a client when
+another connects with its id, so every robot gets its own). A robot's own
+`defines` win. Only parameters some robot kind of the script declares are given:
+`colc build` refuses a -D that names none.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from commonlang.fleet.fleet_file import Credentials, Fleet, FleetRobot
+
+SECRET_PARAMETERS = ("MQTT_PASSWORD",)
+
+
+@dataclass(frozen=True)
+class RobotCommand:
+    """One robot's command: `words` for colc's own parser, and what to show."""
+
+    robot: FleetRobot
+    words: tuple
+
+    def shown(self) -> str:
+        """The command line as the user could type it, secrets masked."""
+        out = []
+        for word in self.words:
+            name, sep, _ = word.partition("=")
+            out.append(f"{name}=***" if sep and name in SECRET_PARAMETERS else word)
+        return "colc " + " ".join(_quoted(w) for w in out)
+
+
+def _quoted(word: str) -> str:
+    import shlex
+
+    return shlex.quote(word)
+
+
+def declared_parameters(script, config_paths=()) -> set:
+    """The build parameter names of every robot kind the script's targets use."""
+    from commonlang.driver import check_source
+    from commonlang.frontend.source import read_source
+
+    front = check_source(read_source(str(script), "CommonLang file"), tuple(config_paths))
+    return {parameter.name for robot in front.robots.values()
+            for parameter in robot.kind.parameters}
+
+
+def broker_defines(fleet: Fleet, robot: FleetRobot, credentials: Credentials,
+                   declared: set) -> dict:
+    """{parameter: value} for one robot: from the broker, then its own defines."""
+    values = {"MQTT_CLIENT_ID": robot.name}
+    if fleet.broker is not None:
+        values.update(MQTT_HOST=fleet.broker.host, MQTT_PORT=str(fleet.broker.port))
+        if credentials.username:
+            values["MQTT_USERNAME"] = credentials.username
+        if credentials.password:
+            values["MQTT_PASSWORD"] = credentials.password
+    chosen = {name: value for name, value in values.items() if name in declared}
+    chosen.update(robot.defines)
+    return chosen
+
+
+def robot_command(action: str, fleet: Fleet, robot: FleetRobot, output: Path,
+                  defines: dict) -> RobotCommand:
+    """`colc build --compile ...` (action build) or `colc flash ...` for one robot;
+    its programs go to output/NAME."""
+    words = ["build", str(robot.script), "--compile"] if action == "build" else \
+        ["flash", str(robot.script)]
+    words += ["--target", robot.target, "-o", str(Path(output) / robot.name)]
+    for folder in fleet.config_paths:
+        words += ["--config-path", folder]
+    for name, value in defines.items():
+        words += ["-D", f"{name}={value}"]
+    if robot.board:
+        words += ["--board", robot.board]
+    if action != "build":
+        if robot.port:
+            words += ["--port", robot.port]
+        else:
+            words += ["--host", robot.host]
+            if robot.user:
+                words += ["--user", robot.user]
+            if robot.remote_dir:
+                words += ["--remote-dir", robot.remote_dir]
+    return RobotCommand(robot, tuple(words))

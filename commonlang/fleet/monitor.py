@@ -1,0 +1,217 @@
+"""`colc fleet monitor`: every robot's console and the broker's traffic, live, one
+line each, prefixed with where it comes from.
+
+    serial robots   the board's serial line, through the serial-MQTT bridge it
+                    needs anyway (messaging/bridge.py): its own lines are its
+                    console, the bridge's notes are marked [bridge]
+    SSH robots      `ssh USER@HOST COMMAND`: the fleet file's `console` command,
+                    else the deployed program itself, started as `colc flash
+                    --run` starts it; its output is the console
+    mqtt            one client subscribed to '#' on the fleet's broker: every
+                    message any robot (or anyone else) publishes
+
+Everything runs in this one process: the bridges and the MQTT client are stepped
+in turn, the ssh consoles are read by one thread each (a pipe cannot be polled the
+same way everywhere), and lines reach `show(source, text)` from this thread only.
+"""
+
+from __future__ import annotations
+
+import queue
+import subprocess
+import threading
+import time
+from dataclasses import dataclass
+
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.devices.errors import firmware_error
+from commonlang.messaging.bridge import Bridge, BrokerAddress
+from commonlang.messaging.line import escape
+
+STEP_S = 0.005
+CONNECT_TIMEOUT_S = 10
+
+
+@dataclass(frozen=True)
+class SshConsole:
+    """Where an SSH robot's console comes from."""
+
+    robot: str
+    argv: tuple
+
+
+def ssh_console(robot, program_name="", default_user="robot",
+                default_remote_dir="/home/robot") -> SshConsole:
+    """The ssh command whose output is the robot's console."""
+    from commonlang.devices.ssh_deploy import deploy_commands
+    from commonlang.devices.toolchain import find_tools
+
+    ssh = find_tools("ssh")["ssh"]
+    user = robot.user or default_user
+    command = robot.console
+    if not command:
+        if not program_name:
+            raise firmware_error(f"robot '{robot.name}': no program to start and no "
+                                 f"console command in the fleet file")
+        plan = deploy_commands(program_name, robot.host, user,
+                               robot.remote_dir or default_remote_dir, run=True)
+        command = plan.remote_path
+    else:
+        deploy_commands("console", robot.host, user)      # the host and user are usable
+    return SshConsole(robot.name, (ssh, "-o", "BatchMode=yes", "-o",
+                                   f"ConnectTimeout={CONNECT_TIMEOUT_S}",
+                                   f"{user}@{robot.host}", command))
+
+
+class FleetMonitor:
+    def __init__(self, fleet, robots, credentials, show, consoles=(), mqtt_module=None):
+        """`consoles`: SshConsole of the SSH robots; `show(source, text)` prints."""
+        self.show = show
+        self.lines = queue.Queue()
+        self.bridges = []
+        self.processes = []
+        self.client = None
+        broker = fleet.broker
+        address = BrokerAddress(broker.host, broker.port, credentials.username,
+                                credentials.password) if broker else None
+        serial = [robot for robot in robots if robot.serial]
+        if serial and address is None:
+            raise CompileError([Diagnostic(
+                Severity.ERROR, "the serial robots need a broker for their bridges: add "
+                "[broker] url = \"mqtt://HOST\" to the fleet file", fleet.file,
+                serial[0].place.line, serial[0].place.col, serial[0].place.length)])
+        for robot in serial:
+            self.bridges.append(Bridge(robot.port, address, baud=robot.baud,
+                                       show=self._bridge_line(robot.name),
+                                       mqtt_module=mqtt_module))
+        if address is not None:
+            self.client = _traffic_client(address, self._message, mqtt_module)
+            self.address = address
+        for console in consoles:
+            self._start(console)
+
+    # ----- sources ------------------------------------------------------------------
+
+    def _bridge_line(self, name):
+        def show(line):
+            if line.startswith("robot: "):
+                self.show(name, line[len("robot: "):])
+            elif line.startswith("colc bridge: "):
+                self.show(name, "[bridge] " + line[len("colc bridge: "):])
+            else:
+                self.show(name, line)
+        return show
+
+    def _message(self, topic, payload: bytes):
+        text = payload.decode("utf-8", "replace")
+        self.show("mqtt", f"{escape(topic, topic=True)} {escape(text)}")
+
+    def _start(self, console: SshConsole):
+        try:
+            process = subprocess.Popen(list(console.argv), stdout=subprocess.PIPE,
+                                       stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        except OSError as exc:
+            self.show(console.robot, f"[ssh] cannot run {console.argv[0]}: {exc.strerror}")
+            return
+        self.processes.append((console.robot, process))
+
+        def read():
+            for raw in process.stdout:
+                self.lines.put((console.robot, raw.decode("utf-8", "replace").rstrip("\r\n")))
+            self.lines.put((console.robot, f"[ssh] ended (exit status {process.wait()})"))
+
+        threading.Thread(target=read, daemon=True).start()
+
+    # ----- running ------------------------------------------------------------------
+
+    def step(self):
+        for bridge in self.bridges:
+            bridge.step(wait=0)
+        if self.client is not None:
+            try:
+                self.client.loop(STEP_S)
+            except (OSError, ValueError):
+                time.sleep(STEP_S)
+        else:
+            time.sleep(STEP_S)
+        while True:
+            try:
+                source, text = self.lines.get_nowait()
+            except queue.Empty:
+                break
+            self.show(source, text)
+
+    def run(self, seconds=None):
+        """Show everything until `seconds` have passed (forever when None)."""
+        if self.client is not None:
+            self.show("mqtt", f"[watching every topic on "
+                              f"mqtt://{self.address.host}:{self.address.port}]")
+        end = None if seconds is None else time.monotonic() + seconds
+        while end is None or time.monotonic() < end:
+            self.step()
+
+    def close(self):
+        for bridge in self.bridges:
+            bridge.close()
+        for _, process in self.processes:
+            if process.poll() is None:
+                process.terminate()
+                try:
+                    process.wait(5)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+                    process.wait()
+        if self.client is not None:
+            try:
+                self.client.disconnect()
+            except Exception:
+                pass
+        self.step_lines()
+
+    def step_lines(self):
+        """What the consoles said before they were stopped."""
+        while True:
+            try:
+                source, text = self.lines.get(timeout=0.2)
+            except queue.Empty:
+                return
+            self.show(source, text)
+
+
+class _TrafficClient:
+    """An MQTT client on '#' that keeps trying to connect, for the traffic column."""
+
+    def __init__(self, address, on_message, mqtt):
+        self.address, self.mqtt = address, mqtt
+        try:
+            self.client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
+        except AttributeError:
+            self.client = mqtt.Client()
+        if address.username:
+            self.client.username_pw_set(address.username, address.password or None)
+        self.client.on_connect = lambda client, *rest: client.subscribe("#")
+        self.client.on_message = lambda client, userdata, message: on_message(
+            message.topic, message.payload)
+        self.retry_at = 0.0
+        self.connected = False
+
+    def loop(self, wait):
+        now = time.monotonic()
+        if not self.connected and now >= self.retry_at:
+            try:
+                self.client.connect(self.address.host, self.address.port, 30)
+                self.connected = True
+            except (OSError, ValueError):
+                self.retry_at = now + 1.0
+        if self.client.loop(wait) != 0:
+            self.connected = False
+            time.sleep(wait)
+
+    def disconnect(self):
+        self.client.disconnect()
+
+
+def _traffic_client(address, on_message, mqtt_module=None):
+    if mqtt_module is None:
+        import paho.mqtt.client as mqtt_module
+    return _TrafficClient(address, on_message, mqtt_module)

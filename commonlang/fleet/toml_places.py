@@ -1,0 +1,68 @@
+"""Where each key of a TOML file is, for errors that point at it.
+
+tomllib returns plain values without positions, so this reads the text once more,
+line by line, for the plain layout a hand-written configuration file uses: table
+headers (`[broker]`), arrays of tables (`[[robot]]`, counted, so the second robot's
+`port` is ("robot", 1, "port")) and `key = value` lines. A key it cannot place
+falls back to its table's header, then to the top of the file.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+_HEADER = re.compile(r"^(\s*)(\[\[?)\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
+_KEY = re.compile(r'^(\s*)("[^"]*"|[A-Za-z0-9_.-]+)\s*=\s*(.*?)\s*(#.*)?$')
+
+
+@dataclass(frozen=True)
+class Place:
+    """A line (1-based), a column (1-based) and how many characters to underline."""
+
+    line: int
+    col: int = 0
+    length: int = 1
+
+
+class KeyPlaces:
+    def __init__(self, text: str):
+        self._places: dict[tuple, Place] = {}
+        counts: dict[tuple, int] = {}
+        table: tuple = ()
+        for number, line in enumerate(text.splitlines(), start=1):
+            header = _HEADER.match(line)
+            if header:
+                name = tuple(p.strip().strip('"') for p in header.group(3).split("."))
+                if header.group(2) == "[[":
+                    index = counts.get(name, 0)
+                    counts[name] = index + 1
+                    table = name + (index,)
+                else:
+                    table = name
+                col = len(header.group(1)) + 1
+                self._places.setdefault(table, Place(number, col, len(line.strip())))
+                continue
+            key = _KEY.match(line)
+            if key:
+                path = table + tuple(p.strip('"') for p in key.group(2).split("."))
+                value = key.group(3)
+                # errors about a value point at the value, the rest at the key
+                value_col = line.index(value, len(key.group(1)) + len(key.group(2))) + 1 \
+                    if value else len(line) + 1
+                self._places.setdefault(path, Place(number, value_col, max(1, len(value))))
+                self._places.setdefault(path + ("=",),
+                                        Place(number, len(key.group(1)) + 1,
+                                              len(key.group(2))))
+
+    def value(self, *path) -> Place:
+        """The value of a key (or its nearest enclosing table's header)."""
+        while path:
+            if path in self._places:
+                return self._places[path]
+            path = path[:-1]
+        return Place(0)
+
+    def key(self, *path) -> Place:
+        """The key itself (for a key that should not be there)."""
+        return self._places.get(tuple(path) + ("=",)) or self.value(*path)
