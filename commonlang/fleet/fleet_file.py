@@ -168,7 +168,7 @@ def load_fleet(path) -> Fleet:
     robots = _robots(data.get("robot"), folder, default_script, common_defines, places,
                      problem)
     if problems:
-        raise CompileError(problems)
+        raise CompileError(sorted(problems, key=lambda d: (d.line, d.col)))
     return Fleet(file, tuple(robots), broker, tuple(config_paths))
 
 

@@ -1,0 +1,122 @@
+"""Fleet files: the shipped example reads, and every mistake is reported at once,
+each at its key or value with the line and a caret, never a traceback."""
+
+from __future__ import annotations
+
+import pytest
+
+from colc_testing import ROOT, run_colc
+from commonlang.diagnostics import CompileError
+from commonlang.fleet.fleet_file import load_fleet
+
+EXAMPLE = ROOT / "examples" / "fleet.toml"
+
+
+def test_the_shipped_example_reads():
+    fleet = load_fleet(EXAMPLE)
+    assert [(r.name, r.target, r.connection) for r in fleet.robots] == [
+        ("coordinator", "Coordinator/EV3_1", "ev3-coordinator.local"),
+        ("uno-follower", "Follower/ShieldBot1", "/dev/ttyACM0"),
+        ("ev3-follower", "Follower/EV3_1", "ev3-follower.local")]
+    assert fleet.robots[0].script == ROOT / "examples" / "Messages.commonlang"
+    assert (fleet.broker.host, fleet.broker.port) == ("192.168.1.10", 1883)
+    assert fleet.credentials({"FLEET_MQTT_USER": "u", "FLEET_MQTT_PASSWORD": "p"}) \
+        .password == "p"
+
+
+def problems(tmp_path, text):
+    path = tmp_path / "fleet.toml"
+    path.write_text(text)
+    (tmp_path / "Messages.commonlang").write_text(
+        (ROOT / "examples" / "Messages.commonlang").read_text())
+    with pytest.raises(CompileError) as caught:
+        load_fleet(path)
+    return [(d.line, d.col, d.message) for d in caught.value.diagnostics]
+
+
+def test_every_mistake_at_its_place_in_the_file_s_order(tmp_path):
+    found = problems(tmp_path, """\
+[fleet]
+script = "Messages.commonlang"
+
+[broker]
+url = "mqtt://10.0.0.2"
+password = "hunter2"
+
+[[robot]]
+name = "a"
+target = "Coordinator/EV3_1"
+host = "ev3.local"
+baud = 9600
+
+[[robot]]
+name = "a"
+target = "Follower/ShieldBot1"
+port = "/dev/ttyACM0"
+host = "x.local"
+
+[[robot]]
+target = "Follower/EV3_1"
+script = "Missing.commonlang"
+colour = "red"
+""")
+    assert found == [
+        (6, 1, "a broker password is never written in the fleet file: it comes from the "
+               "environment"),
+        (12, 1, "'baud' is only for serial robots (port)"),
+        (15, 8, "two robots are named 'a' (the first on line 9)"),
+        (18, 1, "robot 'a' has both a port and a host: a robot is either on a serial port "
+                "or reached over SSH"),
+        (20, 1, "this robot has no name = \"...\""),
+        (20, 1, "robot '3' needs port = \"...\" (a board on a serial port) or host = \"...\" "
+                "(a robot reached over SSH)"),
+        (22, 10, f"no script file '{tmp_path / 'Missing.commonlang'}'"),
+        (23, 1, "unknown key 'colour' in [[robot]] (known: name, script, target, port, "
+                "board, baud, host, user, remote_dir, console, defines)"),
+    ]
+
+
+def test_a_password_in_the_url_or_the_defines_is_refused(tmp_path):
+    found = problems(tmp_path, """\
+[broker]
+url = "mqtt://robots:hunter2@10.0.0.2"
+
+[[robot]]
+name = "a"
+script = "Messages.commonlang"
+target = "Coordinator/EV3_1"
+host = "ev3.local"
+defines = { MQTT_PASSWORD = "hunter2" }
+""")
+    assert [(line, message.split(":")[0]) for line, _, message in found] == [
+        (2, "a password is never written in the fleet file"),
+        (9, "defines.MQTT_PASSWORD")]
+
+
+def test_a_scenario_file_given_by_mistake_is_named_as_one():
+    scenario = ROOT / "examples" / "scenarios" / "fleet.toml"
+    result = run_colc("fleet", "build", scenario)
+    assert result.returncode == 1
+    first = next(line for line in scenario.read_text().splitlines()
+                 if line.startswith("description"))
+    number = scenario.read_text().splitlines().index(first) + 1
+    assert f"{scenario}:{number}:1: error: this is a scenario file (colc sim --scenario), " \
+           f"not a fleet file" in result.stderr
+    assert f"{number:5d} | description" in result.stderr
+    assert "      | ^~~~~~~~~~~" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_malformed_toml_is_located(tmp_path):
+    path = tmp_path / "fleet.toml"
+    path.write_text('[[robot]]\nname = "a"\ntarget = \n')
+    result = run_colc("fleet", "monitor", path, "--seconds", "0")
+    assert result.returncode == 1
+    assert f"{path}:3:10: error: malformed fleet file (TOML): Invalid value" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_a_fleet_without_robots(tmp_path):
+    assert problems(tmp_path, '[fleet]\nscript = "Messages.commonlang"\n') == [
+        (1, 1, "a fleet file lists its robots: one [[robot]] table each (name, target, and "
+               "port or host)")]
