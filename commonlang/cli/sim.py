@@ -60,6 +60,10 @@ def register(sub):
     p.add_argument("--seed", type=int, default=0, metavar="N",
                    help="with --fleet: the seed of the network's loss and jitter "
                         "(default 0); the same seed gives the same run")
+    p.add_argument("--broker", metavar="URL",
+                   help="with --fleet: connect the simulated robots to this real MQTT "
+                        "broker (mqtt://[user@]host[:port]) instead of the virtual one, "
+                        "paced to the wall clock, so real robots can join in")
     p.add_argument("-v", "--verbose", action="store_true",
                    help="say which robot files are used")
     p.set_defaults(func=run_sim)
@@ -81,6 +85,8 @@ def run_sim(args, console):
             raise UsageError(f"--duration: {exc}")
     if args.fleet:
         return _run_fleet(args, console, duration_ms)
+    if args.broker:
+        raise UsageError("--broker connects a fleet to a real broker: give --fleet too")
     if args.plot:
         from commonlang.sim.plot import require_matplotlib
 
@@ -134,7 +140,12 @@ def _run_fleet(args, console, duration_ms):
     for what, name, path in ready.robot_files:
         console.detail(f"colc: {what} '{name}': {path}")
     console.diagnostics(ready.warnings)
-    fleet = run_fleet(ready)
+    if args.broker:
+        from commonlang.sim.real_broker import run_on_real_broker
+
+        fleet = run_on_real_broker(ready, args.broker, console.info)
+    else:
+        fleet = run_fleet(ready)
     simulated = max(sim_run.end.t_ms for sim_run in fleet.runs) / 1000
     console.info(f"colc sim: fleet of {len(fleet.runs)} robots, seed {fleet.seed}: "
                  f"{simulated:.3f} s simulated in {fleet.wall_s:.2f} s "

@@ -165,10 +165,12 @@ def _pair_diagnostic(script, output, message, notes=()):
     return Diagnostic(Severity.ERROR, message, str(script), line, col, length, tuple(notes))
 
 
-def run_fleet(plan: FleetPlan) -> FleetRun:
-    """Run every robot of the plan together; a FleetRun with one SimRun each."""
+def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
+    """Run every robot of the plan together; a FleetRun with one SimRun each.
+    `network(links, seed)` makes the broker: the virtual one by default, a real one
+    for --broker (real_broker.RealNetwork)."""
     names = [r.name for r in plan.robots]
-    broker = VirtualBroker({r.name: r.link for r in plan.robots}, plan.seed)
+    broker = (network or VirtualBroker)({r.name: r.link for r in plan.robots}, plan.seed)
     step = max(broker.min_delay_ms(), MIN_STEP_MS)
     members = {r.name: r.simulator.fleet_member(r.output, r.robot, r.inputs,
                                                 plan.duration_ms,

@@ -1,0 +1,228 @@
+"""`colc sim --fleet --broker URL`: the simulated robots on a real MQTT broker, so
+that simulated and real robots (or any MQTT client) can play together.
+
+The fleet's coordinator (fleet.py) talks to its broker through five calls and
+`advance`; this module answers them with one real paho-mqtt connection per
+simulated robot instead of the virtual broker (broker.py):
+
+    connect, subscribe, unsubscribe, publish, disconnect
+                  the robot's packet, sent on its own connection at once
+    advance(until_ms)
+                  waits until the wall clock has caught up with the robots'
+                  virtual time, then hands over what the broker sent each
+                  connection since the last call (its CONNACK, messages, a drop)
+
+A real broker lives in real time, so the simulation is paced to it: virtual time
+runs at most as fast as the wall clock (each lockstep step of STEP_MS is one step
+of wall time), and what arrives during a step reaches the robot at the start of
+the next. A run is therefore no longer deterministic (the network and the other
+clients decide), and the scenario's [network] latency, jitter and loss are not
+applied: the real network has its own. A robot that publishes does so at most one
+step (STEP_MS) before the wall clock reaches the publication's virtual time.
+
+Messages a robot receives name their sender as the broker (`from mqtt://HOST:PORT`):
+over a real broker nobody can tell who published.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import time
+from dataclasses import dataclass
+
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.messaging.bridge import BrokerAddress, parse_broker
+from commonlang.sim.broker import Delivery
+
+STEP_MS = 10.0
+KEEPALIVE_S = 30
+REACH_TIMEOUT_S = 5.0
+
+
+class BrokerUnreachable(CompileError):
+    pass
+
+
+@dataclass
+class _Connection:
+    client: object
+    pending: list                # Delivery, oldest first
+    connected: bool = False
+
+
+def broker_address(url: str) -> BrokerAddress:
+    """The address of --broker URL; a CompileError saying why it is not one."""
+    from commonlang.messaging.bridge import BridgeError
+
+    try:
+        return parse_broker(url)
+    except BridgeError as exc:
+        raise CompileError([Diagnostic(Severity.ERROR, f"--broker: {exc}")]) from None
+
+
+class RealNetwork:
+    """What fleet.run_fleet takes as `network`: it builds the broker of a run
+    (`network(links, seed)`) and closes its connections afterwards."""
+
+    def __init__(self, address: BrokerAddress, mqtt_module=None, clock=time.monotonic):
+        if mqtt_module is None:
+            import paho.mqtt.client as mqtt_module
+        self.address, self.mqtt, self.clock = address, mqtt_module, clock
+        self.broker = None
+
+    def check_reachable(self):
+        """Raise now, before minutes of compiling and simulating, when nothing answers
+        at the broker's address."""
+        try:
+            with socket.create_connection((self.address.host, self.address.port),
+                                          timeout=REACH_TIMEOUT_S):
+                pass
+        except OSError as exc:
+            raise BrokerUnreachable([Diagnostic(
+                Severity.ERROR, f"--broker: cannot reach mqtt://{self.address.host}:"
+                f"{self.address.port} ({exc.strerror or exc})",
+                notes=("is the broker running, and is the address right?",))]) from None
+
+    def address_text(self) -> str:
+        return f"mqtt://{self.address.host}:{self.address.port}"
+
+    def __call__(self, links, seed):
+        self.broker = RealBroker(self.address, list(links), self.mqtt, self.clock)
+        return self.broker
+
+    def close(self):
+        if self.broker is not None:
+            self.broker.close()
+
+
+class RealBroker:
+    """The virtual broker's surface (connect ... advance, lost), over real MQTT."""
+
+    def __init__(self, address: BrokerAddress, clients, mqtt, clock=time.monotonic):
+        self.address, self.mqtt, self.clock = address, mqtt, clock
+        self.url = f"mqtt://{address.host}:{address.port}"
+        self.lost = []                  # a real network's losses cannot be seen
+        self.started = None
+        self.lag_ms = 0.0               # the most the simulation fell behind the wall
+        self.connections = {name: self._connection(name) for name in clients}
+
+    def _connection(self, name):
+        mqtt = self.mqtt
+        try:
+            client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2,
+                                 client_id=f"colc-sim-{os.getpid()}-{name}")
+        except AttributeError:
+            client = mqtt.Client(client_id=f"colc-sim-{os.getpid()}-{name}")
+        if self.address.username:
+            client.username_pw_set(self.address.username, self.address.password or None)
+        connection = _Connection(client, [])
+
+        def on_connect(client, userdata, flags, reason, *rest):
+            code = int(getattr(reason, "value", reason))
+            if code == 0:
+                connection.connected = True
+                connection.pending.append(Delivery(0.0, name, "connack"))
+            else:
+                connection.pending.append(Delivery(
+                    0.0, name, "disconnect",
+                    reason=f"the broker refused the connection: {str(reason).lower()}"))
+
+        def on_disconnect(client, userdata, *rest):
+            if connection.connected:
+                connection.connected = False
+                connection.pending.append(Delivery(0.0, name, "disconnect",
+                                                   reason="the broker closed the connection"))
+
+        def on_message(client, userdata, message):
+            payload = bytes(message.payload).decode("utf-8", "surrogateescape")
+            connection.pending.append(Delivery(0.0, name, "message", message.topic,
+                                               payload, self.url))
+
+        client.on_connect, client.on_disconnect = on_connect, on_disconnect
+        client.on_message = on_message
+        return connection
+
+    # ----- what a robot sends ---------------------------------------------------------
+
+    def connect(self, client: str, t_ms: float):
+        connection = self.connections[client]
+        try:
+            connection.client.connect(self.address.host, self.address.port, KEEPALIVE_S)
+        except (OSError, ValueError) as exc:
+            connection.pending.append(Delivery(0.0, client, "disconnect",
+                                               reason=f"cannot reach {self.url}: {exc}"))
+
+    def subscribe(self, client: str, topic_filter: str, t_ms: float):
+        self.connections[client].client.subscribe(topic_filter)
+
+    def unsubscribe(self, client: str, topic_filter: str, t_ms: float):
+        self.connections[client].client.unsubscribe(topic_filter)
+
+    def publish(self, client: str, topic: str, payload: str, t_ms: float):
+        self.connections[client].client.publish(
+            topic, payload.encode("utf-8", "surrogateescape"))
+
+    def disconnect(self, client: str, t_ms: float):
+        connection = self.connections[client]
+        connection.connected = False
+        connection.client.disconnect()
+
+    # ----- time -----------------------------------------------------------------------
+
+    def min_delay_ms(self) -> float:
+        return STEP_MS
+
+    def advance(self, until_ms: float) -> list:
+        """What reached each robot by now, once the wall clock has reached the
+        robots' time (until_ms - STEP_MS): at the start of the step that follows."""
+        now = self.clock()
+        if self.started is None:
+            self.started = now
+        robots_at = until_ms - STEP_MS
+        while True:
+            self._pump()
+            wall_ms = (self.clock() - self.started) * 1000.0
+            if wall_ms >= robots_at:
+                self.lag_ms = max(self.lag_ms, wall_ms - robots_at)
+                break
+            time.sleep(min(0.002, (robots_at - wall_ms) / 1000.0))
+        due = []
+        for connection in self.connections.values():
+            due.extend(Delivery(robots_at, d.client, d.kind, d.topic, d.payload, d.sender,
+                                reason=d.reason) for d in connection.pending)
+            connection.pending.clear()
+        return due
+
+    def _pump(self):
+        for connection in self.connections.values():
+            try:
+                connection.client.loop(0)
+            except (OSError, ValueError):
+                pass
+
+    def close(self):
+        for connection in self.connections.values():
+            try:
+                connection.client.disconnect()
+                connection.client.loop(0)
+            except Exception:           # noqa: BLE001 -- leaving a broker that went away
+                pass
+
+
+def run_on_real_broker(plan, url: str, progress):
+    """fleet.run_fleet on the real broker at `url`; says where and how far the
+    simulation fell behind the wall clock."""
+    from commonlang.sim.fleet import run_fleet
+
+    network = RealNetwork(broker_address(url))
+    network.check_reachable()
+    progress(f"colc sim: on the real broker {network.address_text()}, paced to the wall "
+             f"clock (about {plan.duration_ms / 1000:g} s)")
+    try:
+        fleet = run_fleet(plan, network=network)
+    finally:
+        network.close()
+    lag = network.broker.lag_ms if network.broker else 0.0
+    progress(f"colc sim: the simulation kept up with the wall clock within {lag:.0f} ms")
+    return fleet
