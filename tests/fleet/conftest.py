@@ -34,3 +34,17 @@ def broker(tmp_path):
     instance = Broker(folder).start()
     yield instance
     instance.stop()
+
+
+@pytest.fixture(scope="session")
+def uart_pty_harness(tmp_path_factory):
+    """tests/mqtt/avr_uart_pty.c built: a firmware in simavr with its UART on a
+    pseudo-terminal, the stand-in for a Uno on a USB cable."""
+    import subprocess
+
+    exe = tmp_path_factory.mktemp("harness") / "avr_uart_pty"
+    result = subprocess.run(["gcc", "-O2", "-o", str(exe), str(TESTS / "mqtt" / "avr_uart_pty.c"),
+                             "-I/usr/include/simavr", "-lsimavr", "-lm"], capture_output=True,
+                            text=True)
+    assert result.returncode == 0, result.stderr
+    return exe

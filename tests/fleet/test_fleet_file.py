@@ -120,3 +120,17 @@ def test_a_fleet_without_robots(tmp_path):
     assert problems(tmp_path, '[fleet]\nscript = "Messages.commonlang"\n') == [
         (1, 1, "a fleet file lists its robots: one [[robot]] table each (name, target, and "
                "port or host)")]
+
+
+def test_an_ssh_robot_s_console_is_its_deployed_program_unless_the_file_names_one():
+    from commonlang.fleet.monitor import ssh_console
+
+    robot = load_fleet(EXAMPLE).robots[0]
+    console = ssh_console(robot, "CoordinatorEV3_1.py", "robot", "/home/robot")
+    assert console.argv[-2:] == ("robot@ev3-coordinator.local",
+                                 "/home/robot/CoordinatorEV3_1.py")
+    assert "BatchMode=yes" in console.argv       # never a password prompt in a column
+    import dataclasses
+
+    named = dataclasses.replace(robot, console="journalctl -f", user="me")
+    assert ssh_console(named).argv[-2:] == ("me@ev3-coordinator.local", "journalctl -f")

@@ -1,0 +1,104 @@
+"""`colc fleet monitor`: a Uno's firmware in simavr on a pseudo-terminal (its USB
+cable), reached through the bridge the monitor runs for it, an SSH robot's console
+over a real sshd, and the traffic on a real mosquitto, side by side."""
+
+from __future__ import annotations
+
+import subprocess
+import time
+
+import paho.mqtt.client as mqtt
+import pytest
+
+from colc_testing import ROOT, colc_command
+from commonlang.devices import compile_sketch
+from commonlang.driver import CompileOptions, build
+
+MESSAGES = ROOT / "examples" / "Messages.commonlang"
+
+
+@pytest.fixture(scope="module")
+def follower_elf(tmp_path_factory):
+    out = tmp_path_factory.mktemp("follower")
+    result = build(MESSAGES, out, CompileOptions(only="ShieldBot1"))
+    sketch = out / result.outputs[0].path
+    return compile_sketch(sketch.parent, cache_dir=out / "core").elf
+
+
+def test_monitor_shows_consoles_and_traffic_and_bridges_the_uno(
+        tmp_path, broker, ssh_host, uart_pty_harness, follower_elf):
+    board = subprocess.Popen([str(uart_pty_harness), str(follower_elf), "30000",
+                              str(tmp_path / "pins.log")], stdout=subprocess.PIPE, text=True)
+    pty = next(line.split()[1] for line in board.stdout if line.startswith("pty "))
+    fleet = tmp_path / "fleet.toml"
+    fleet.write_text(f"""\
+[fleet]
+script = "{MESSAGES}"
+
+[broker]
+url = "mqtt://127.0.0.1:{broker.port}"
+
+[[robot]]
+name = "uno"
+target = "Follower/ShieldBot1"
+port = "{pty}"
+
+[[robot]]
+name = "brick"
+target = "Coordinator/EV3_1"
+host = "ev3-a.test"
+user = "{ssh_host.user}"
+console = "echo hello from the brick; sleep 1; echo still here"
+""")
+    monitor = subprocess.Popen([colc_command(), "fleet", "monitor", str(fleet), "--seconds",
+                                "15"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    answers = []
+    client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
+    client.on_message = lambda c, u, m: answers.append(m.payload)
+    client.connect("127.0.0.1", broker.port)
+    client.subscribe("fleet/coordinator")
+    client.loop_start()
+    try:
+        deadline = time.monotonic() + 12
+        while b"done" not in answers and time.monotonic() < deadline:
+            client.publish("fleet/follower", "go")      # until the Uno, bridged, answers
+            time.sleep(1.0)
+        out, err = monitor.communicate(timeout=30)
+    finally:
+        client.loop_stop()
+        client.disconnect()
+        board.kill()
+        board.wait()
+        if monitor.poll() is None:
+            monitor.kill()
+    assert monitor.returncode == 0, err
+    assert b"done" in answers, out
+    lines = out.splitlines()
+    # columns: the source, padded to the widest name, then a bar
+    assert f"mqtt  | [watching every topic on mqtt://127.0.0.1:{broker.port}]" in lines
+    assert "mqtt  | fleet/follower go" in lines
+    assert "mqtt  | fleet/coordinator done" in lines           # the Uno answered
+    assert any(line.startswith(f"uno   | [bridge] serial port {pty} open") for line in lines)
+    assert any(line.startswith(f"uno   | [bridge] connected to 127.0.0.1:{broker.port}")
+               for line in lines), out
+    assert "brick | hello from the brick" in lines
+    assert "brick | still here" in lines
+    assert "brick | [ssh] ended (exit status 0)" in lines
+    assert "Traceback" not in err
+
+
+def test_serial_robots_need_a_broker(tmp_path):
+    fleet = tmp_path / "fleet.toml"
+    fleet.write_text(f"""\
+[[robot]]
+name = "uno"
+script = "{MESSAGES}"
+target = "Follower/ShieldBot1"
+port = "/dev/ttyACM7"
+""")
+    result = subprocess.run([colc_command(), "fleet", "monitor", str(fleet), "--seconds", "1"],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 1
+    assert f"{fleet}:1:1: error: the serial robots need a broker for their bridges" \
+        in result.stderr
