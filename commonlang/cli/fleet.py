@@ -53,13 +53,16 @@ class RobotConsole:
     def info(self, text):
         for line in str(text).splitlines() or [""]:
             self.console.info(f"{self.name}: {line}")
+        self.console.out.flush()
 
     def detail(self, text):
         if self.verbose:
             self.console.detail(f"{self.name}: {text}")
 
     def diagnostics(self, diagnostics, failed_note=None):
-        # located diagnostics need no prefix: they name their file
+        # located diagnostics need no prefix: they name their file; what the robot
+        # said before goes out first, also when stdout is a pipe
+        self.console.out.flush()
         self.console.diagnostics(diagnostics, failed_note=None)
 
 
