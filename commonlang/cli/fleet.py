@@ -104,9 +104,13 @@ def _single_robot_parser():
 def _each_robot(fleet, robots, args, console):
     from commonlang.diagnostics import CompileError
     from commonlang.devices.deployer import DeployUsageError
-    from commonlang.fleet.commands import broker_defines, declared_parameters, robot_command
+    from commonlang.fleet.commands import (broker_defines, check_targets, declared_parameters,
+                                          robot_command)
 
-    credentials = fleet.credentials()       # a missing variable stops before any robot
+    # a missing variable or a target that names no single program stops the run
+    # before any robot
+    credentials = fleet.credentials()
+    check_targets(fleet, robots)
     parser = _single_robot_parser()
     declared_by_script = {}
     outcomes = []              # (robot, "ok" | "failed" | "skipped", why)
@@ -173,7 +177,10 @@ def _summary(action, outcomes, console) -> int:
 def _monitor(fleet, robots, args, console):
     from commonlang.fleet.monitor import FleetMonitor
 
+    from commonlang.fleet.commands import check_targets
+
     credentials = fleet.credentials()
+    check_targets(fleet, robots)
     width = max([len(robot.name) for robot in robots] + [len("mqtt")])
 
     def show(source, text):

@@ -42,6 +42,44 @@ def _quoted(word: str) -> str:
     return shlex.quote(word)
 
 
+def check_targets(fleet: Fleet, robots) -> None:
+    """Before any robot is handled: each robot's `target` names exactly one target
+    pair of its script (a CompileError at the fleet file's `target` otherwise). A
+    script that does not parse is left for its robot's own build to report, so the
+    other robots still go on."""
+    from commonlang.diagnostics import CompileError, Diagnostic, Severity
+    from commonlang.driver import target_choices
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import read_source
+
+    problems, programs = [], {}
+    for robot in robots:
+        if robot.script not in programs:
+            try:
+                programs[robot.script] = parse(read_source(str(robot.script),
+                                                           "CommonLang file"))
+            except CompileError:
+                programs[robot.script] = None
+        program = programs[robot.script]
+        if program is None:
+            continue
+        pairs = [(script.name, pair.config) for script in program.scripts
+                 for pair in script.targets
+                 if robot.target in (pair.kind, pair.config, script.name,
+                                     f"{script.name}/{pair.config}")]
+        if len(pairs) == 1:
+            continue
+        choices = ", ".join(target_choices(program))
+        what = "no target pair" if not pairs else f"{len(pairs)} target pairs"
+        place = robot.target_place
+        problems.append(Diagnostic(
+            Severity.ERROR, f"robot '{robot.name}': target '{robot.target}' names {what} "
+            f"of {robot.script.name}; a robot runs one (choose one of: {choices})",
+            fleet.file, place.line, place.col, place.length))
+    if problems:
+        raise CompileError(problems)
+
+
 def declared_parameters(script, config_paths=()) -> set:
     """The build parameter names of every robot kind the script's targets use."""
     from commonlang.driver import check_source

@@ -84,6 +84,7 @@ class FleetRobot:
     console: str = ""           # the command whose output is an SSH robot's console
     defines: dict = field(default_factory=dict)
     place: Place = Place(0)     # its [[robot]] header
+    target_place: Place = Place(0)
 
     @property
     def connection(self) -> str:
@@ -350,7 +351,7 @@ def _robots(value, folder, default_script, common_defines, places, problem) -> l
             user=_text(table, where + ("user",), places, problem),
             remote_dir=_text(table, where + ("remote_dir",), places, problem),
             console=_text(table, where + ("console",), places, problem),
-            defines=defines, place=header))
+            defines=defines, place=header, target_place=places.value(*where, "target")))
     if not value:
         problem("the fleet has no robots", places.key("robot"))
     return robots

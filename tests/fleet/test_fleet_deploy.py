@@ -148,3 +148,39 @@ def test_a_missing_credential_stops_before_any_robot(tmp_path, ssh_host):
            f"set: it holds the broker's password" in result.stderr
     assert '    7 | password_env = "TEST_FLEET_PASSWORD"' in result.stderr
     assert not out.exists()
+
+
+def test_a_robot_whose_script_does_not_compile_is_reported_and_the_others_built(tmp_path):
+    broken = tmp_path / "Broken.commonlang"
+    broken.write_text((ROOT / "examples" / "Messages.commonlang").read_text().replace(
+        "rounds++;", "rounds = rounds + undefinedThing;"))
+    path = tmp_path / "fleet.toml"
+    path.write_text(f"""\
+[[robot]]
+name = "first"
+script = "{MESSAGES}"
+target = "Coordinator/EV3_1"
+host = "ev3.local"
+
+[[robot]]
+name = "broken"
+script = "Broken.commonlang"
+target = "Coordinator/EV3_1"
+host = "ev3.local"
+
+[[robot]]
+name = "last"
+script = "{MESSAGES}"
+target = "Follower/EV3_1"
+host = "ev3.local"
+""")
+    out = tmp_path / "out"
+    result = run_colc("fleet", "build", path, "-o", out, timeout=120)
+    assert result.returncode == 1
+    line = next(n for n, text in enumerate(broken.read_text().splitlines(), start=1)
+                if "undefinedThing" in text)
+    assert f"{broken}:{line}:" in result.stderr and "undefinedThing" in result.stderr
+    assert "colc fleet: 2 of 3 robots built; 1 failed (broken)" in result.stdout
+    assert (out / "first/LegoMindstormsEV3/CoordinatorEV3_1.py").is_file()
+    assert (out / "last/LegoMindstormsEV3/FollowerEV3_1.py").is_file()
+    assert not (out / "broken").exists()        # nothing written for a failed compile

@@ -134,3 +134,32 @@ def test_an_ssh_robot_s_console_is_its_deployed_program_unless_the_file_names_on
 
     named = dataclasses.replace(robot, console="journalctl -f", user="me")
     assert ssh_console(named).argv[-2:] == ("me@ev3-coordinator.local", "journalctl -f")
+
+
+def test_a_target_that_names_no_single_program_stops_before_any_robot(tmp_path):
+    path = tmp_path / "fleet.toml"
+    path.write_text(f"""\
+[fleet]
+script = "{ROOT / 'examples' / 'Messages.commonlang'}"
+
+[[robot]]
+name = "one"
+target = "Follower"
+host = "ev3.local"
+
+[[robot]]
+name = "two"
+target = "Nobody/EV3_1"
+host = "ev3.local"
+""")
+    out = tmp_path / "out"
+    result = run_colc("fleet", "build", path, "-o", out)
+    assert result.returncode == 1
+    assert f"{path}:6:10: error: robot 'one': target 'Follower' names 2 target pairs of " \
+           f"Messages.commonlang; a robot runs one (choose one of: Coordinator/EV3_1, " \
+           f"Follower/EV3_1, ShieldBot1)" in result.stderr
+    assert f"{path}:11:10: error: robot 'two': target 'Nobody/EV3_1' names no target pair" \
+        in result.stderr
+    assert '    6 | target = "Follower"' in result.stderr
+    assert "      |          ^~~~~~~~~~" in result.stderr
+    assert not out.exists()
