@@ -219,6 +219,9 @@ def run_on_real_broker(plan, url: str, progress):
     network.check_reachable()
     progress(f"colc sim: on the real broker {network.address_text()}, paced to the wall "
              f"clock (about {plan.duration_ms / 1000:g} s)")
+    if any(plan.scenario.network.values()):
+        progress("colc sim: the scenario's [network] latency, jitter and loss are not "
+                 "applied on a real broker: the real network has its own")
     try:
         fleet = run_fleet(plan, network=network)
     finally:
