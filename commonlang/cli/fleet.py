@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 from commonlang.cli.main import UsageError
@@ -113,18 +114,19 @@ def _each_robot(fleet, robots, args, console):
     check_targets(fleet, robots)
     parser = _single_robot_parser()
     declared_by_script = {}
-    outcomes = []              # (robot, "ok" | "failed" | "skipped", why)
+    outcomes = []              # (robot, "ok" | "failed" | "skipped", why, seconds)
     total = len(robots)
     for number, robot in enumerate(robots, start=1):
         where = f"{robot.target} on {robot.connection}"
         if args.action == "flash" and not robot.serial:
             console.info(f"colc fleet: [{number}/{total}] {robot.name} ({where}): skipped "
                          f"(an SSH robot: colc fleet deploy copies its program)")
-            outcomes.append((robot, "skipped", "SSH robot: not flashed"))
+            outcomes.append((robot, "skipped", "SSH robot: not flashed", 0.0))
             continue
         console.info(f"colc fleet: [{number}/{total}] {robot.name} ({where}): "
                      f"{'building' if args.action == 'build' else args.action + 'ing'}")
         robot_console = RobotConsole(console, robot.name)
+        started = time.monotonic()
         try:
             if robot.script not in declared_by_script:
                 declared_by_script[robot.script] = declared_parameters(robot.script,
@@ -140,30 +142,28 @@ def _each_robot(fleet, robots, args, console):
                                  f"{command.shown()}") from None
             robot_args.verbose = args.verbose
             status = int(robot_args.func(robot_args, robot_console) or 0)
-            if status:
-                outcomes.append((robot, "failed", f"exit status {status}"))
-            else:
-                outcomes.append((robot, "ok", ""))
+            outcome = ("failed", f"exit status {status}") if status else ("ok", "")
         except CompileError as exc:
             robot_console.diagnostics(exc.diagnostics)
-            first = exc.diagnostics[0].message if exc.diagnostics else "failed"
-            outcomes.append((robot, "failed", first))
+            outcome = ("failed", exc.diagnostics[0].message if exc.diagnostics else "failed")
         except (UsageError, DeployUsageError) as exc:
             console.info(f"{robot.name}: error: {exc}")
-            outcomes.append((robot, "failed", str(exc)))
+            outcome = ("failed", str(exc))
+        outcomes.append((robot, *outcome, time.monotonic() - started))
     return _summary(args.action, outcomes, console)
 
 
 def _summary(action, outcomes, console) -> int:
     width = max(len(robot.name) for robot, *_ in outcomes)
     console.info(f"colc fleet: {action} summary")
-    for robot, state, why in outcomes:
+    for robot, state, why, seconds in outcomes:
         shown = {"ok": "ok", "failed": "FAILED", "skipped": "skipped"}[state]
-        console.info(f"  {robot.name:<{width}}  {shown:<7}  {robot.target}"
+        took = f"{seconds:5.1f} s" if state != "skipped" else " " * 7
+        console.info(f"  {robot.name:<{width}}  {shown:<7}  {took}  {robot.target}"
                      + (f": {why}" if why else ""))
-    done = sum(1 for _, state, _ in outcomes if state == "ok")
-    failed = [robot.name for robot, state, _ in outcomes if state == "failed"]
-    skipped = sum(1 for _, state, _ in outcomes if state == "skipped")
+    done = sum(1 for _, state, *_ in outcomes if state == "ok")
+    failed = [robot.name for robot, state, *_ in outcomes if state == "failed"]
+    skipped = sum(1 for _, state, *_ in outcomes if state == "skipped")
     past = {"build": "built", "flash": "flashed", "deploy": "deployed"}[action]
     line = f"colc fleet: {done} of {len(outcomes)} robots {past}"
     if skipped:
