@@ -103,10 +103,14 @@ def _single_robot_parser():
 
 
 def _each_robot(fleet, robots, args, console):
-    from commonlang.diagnostics import CompileError
     from commonlang.devices.deployer import DeployUsageError
-    from commonlang.fleet.commands import (broker_defines, check_targets, declared_parameters,
-                                          robot_command)
+    from commonlang.diagnostics import CompileError
+    from commonlang.fleet.commands import (
+        broker_defines,
+        check_targets,
+        declared_parameters,
+        robot_command,
+    )
 
     # a missing variable or a target that names no single program stops the run
     # before any robot
@@ -175,9 +179,8 @@ def _summary(action, outcomes, console) -> int:
 
 
 def _monitor(fleet, robots, args, console):
-    from commonlang.fleet.monitor import FleetMonitor
-
     from commonlang.fleet.commands import check_targets
+    from commonlang.fleet.monitor import FleetMonitor
 
     credentials = fleet.credentials()
     check_targets(fleet, robots)

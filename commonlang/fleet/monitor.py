@@ -23,8 +23,8 @@ import threading
 import time
 from dataclasses import dataclass
 
-from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.devices.errors import firmware_error
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.bridge import Bridge, BrokerAddress
 from commonlang.messaging.line import escape
 

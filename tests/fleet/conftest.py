@@ -14,8 +14,8 @@ TESTS = HERE.parent
 for folder in (HERE, TESTS, TESTS / "mqtt", TESTS / "firmware"):
     sys.path.insert(0, str(folder))
 
-from mqtt_broker import Broker  # noqa: E402
-from ssh_host import SshHost  # noqa: E402
+from mqtt_broker import Broker
+from ssh_host import SshHost
 
 
 @pytest.fixture

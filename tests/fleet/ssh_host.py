@@ -55,9 +55,9 @@ StrictModes no
 PidFile {folder / 'sshd.pid'}
 Subsystem sftp internal-sftp
 """)
+        self.log = open(folder / "sshd.log", "ab")       # noqa: SIM115 -- closed in stop()
         self.process = subprocess.Popen([sshd, "-D", "-e", "-f", str(folder / "sshd_config")],
-                                        stdout=open(folder / "sshd.log", "ab"),
-                                        stderr=subprocess.STDOUT)
+                                        stdout=self.log, stderr=subprocess.STDOUT)
         hosts = "".join(f"Host {name}\n    HostName 127.0.0.1\n    Port {self.port}\n"
                         for name in self.names)
         (folder / "ssh_config").write_text(hosts + f"""\
@@ -92,3 +92,5 @@ Host *
         if self.process is not None and self.process.poll() is None:
             self.process.terminate()
             self.process.wait(5)
+        if self.process is not None:
+            self.log.close()

@@ -6,7 +6,6 @@ others are deployed, and the summary names it."""
 from __future__ import annotations
 
 import socket
-from pathlib import Path
 
 from colc_testing import ROOT, run_colc
 from fake_stk500 import FakeBootloader

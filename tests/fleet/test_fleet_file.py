@@ -4,8 +4,8 @@ each at its key or value with the line and a caret, never a traceback."""
 from __future__ import annotations
 
 import pytest
-
 from colc_testing import ROOT, run_colc
+
 from commonlang.diagnostics import CompileError
 from commonlang.fleet.fleet_file import load_fleet
 

@@ -9,8 +9,8 @@ import time
 
 import paho.mqtt.client as mqtt
 import pytest
-
 from colc_testing import ROOT, colc_command
+
 from commonlang.devices import compile_sketch
 from commonlang.driver import CompileOptions, build
 
