@@ -86,6 +86,7 @@ class FleetMonitor:
                                        mqtt_module=mqtt_module))
         if address is not None:
             self.client = _traffic_client(address, self._message, mqtt_module)
+            self.client.on_note = lambda text: self.show("mqtt", text)
             self.address = address
         for console in consoles:
             self._start(console)
@@ -194,6 +195,8 @@ class _TrafficClient:
             message.topic, message.payload)
         self.retry_at = 0.0
         self.connected = False
+        self.said_unreachable = False
+        self.on_note = lambda text: None
 
     def loop(self, wait):
         now = time.monotonic()
@@ -201,8 +204,13 @@ class _TrafficClient:
             try:
                 self.client.connect(self.address.host, self.address.port, 30)
                 self.connected = True
-            except (OSError, ValueError):
+                self.said_unreachable = False
+            except (OSError, ValueError) as exc:
                 self.retry_at = now + 1.0
+                if not self.said_unreachable:     # once until it works again
+                    self.said_unreachable = True
+                    self.on_note(f"[cannot reach mqtt://{self.address.host}:"
+                                 f"{self.address.port} ({exc}); retrying every second]")
         if self.client.loop(wait) != 0:
             self.connected = False
             time.sleep(wait)
