@@ -4,6 +4,7 @@ over a real sshd, and the traffic on a real mosquitto, side by side."""
 
 from __future__ import annotations
 
+import signal
 import subprocess
 import time
 
@@ -51,7 +52,7 @@ user = "{ssh_host.user}"
 console = "echo hello from the brick; sleep 1; echo still here"
 """)
     monitor = subprocess.Popen([colc_command(), "fleet", "monitor", str(fleet), "--seconds",
-                                "15"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                "30"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
     answers = []
     client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
@@ -64,6 +65,8 @@ console = "echo hello from the brick; sleep 1; echo still here"
         while b"done" not in answers and time.monotonic() < deadline:
             client.publish("fleet/follower", "go")      # until the Uno, bridged, answers
             time.sleep(1.0)
+        time.sleep(1.0)                     # for the monitor to show the answer too
+        monitor.send_signal(signal.SIGINT)  # Ctrl-C: it closes everything and ends
         out, err = monitor.communicate(timeout=30)
     finally:
         client.loop_stop()
