@@ -190,13 +190,21 @@ class _TrafficClient:
             self.client = mqtt.Client()
         if address.username:
             self.client.username_pw_set(address.username, address.password or None)
-        self.client.on_connect = lambda client, *rest: client.subscribe("#")
+        self.client.on_connect = self._connected
         self.client.on_message = lambda client, userdata, message: on_message(
             message.topic, message.payload)
         self.retry_at = 0.0
         self.connected = False
-        self.said_unreachable = False
+        self.said_unreachable = self.said_refused = False
         self.on_note = lambda text: None
+
+    def _connected(self, client, userdata, flags, reason, *rest):
+        if int(getattr(reason, "value", reason)) == 0:
+            client.subscribe("#")
+            self.said_refused = False
+        elif not self.said_refused:          # paho tries again; say it once
+            self.said_refused = True
+            self.on_note(f"[the broker refused the connection: {str(reason).lower()}]")
 
     def loop(self, wait):
         now = time.monotonic()

@@ -105,3 +105,48 @@ port = "/dev/ttyACM7"
     assert result.returncode == 1
     assert f"{fleet}:1:1: error: the serial robots need a broker for their bridges" \
         in result.stderr
+
+
+@pytest.mark.parametrize("password, shown", [
+    ("right-one", "mqtt  | fleet/coordinator hello"),
+    ("wrong-one", "mqtt  | [the broker refused the connection: not authorized]")])
+def test_the_monitor_logs_in_with_the_credentials_the_environment_holds(
+        tmp_path, password, shown):
+    from mqtt_broker import Broker
+
+    (tmp_path / "broker").mkdir()
+    broker = Broker(tmp_path / "broker", users={"fleet": "right-one"}).start()
+    fleet = tmp_path / "fleet.toml"
+    fleet.write_text(f"""\
+[broker]
+url = "mqtt://127.0.0.1:{broker.port}"
+username_env = "TEST_MQTT_USER"
+password_env = "TEST_MQTT_PASSWORD"
+
+[[robot]]
+name = "brick"
+script = "{MESSAGES}"
+target = "Coordinator/EV3_1"
+host = "nowhere.invalid"
+console = "true"
+""")
+    env = dict(__import__("os").environ, TEST_MQTT_USER="fleet", TEST_MQTT_PASSWORD=password)
+    monitor = subprocess.Popen([colc_command(), "fleet", "monitor", str(fleet), "--seconds",
+                                "4"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True, env=env)
+    try:
+        time.sleep(2.0)
+        client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
+        client.username_pw_set("fleet", "right-one")
+        client.connect("127.0.0.1", broker.port)
+        client.publish("fleet/coordinator", "hello")
+        client.loop(0.5)
+        client.disconnect()
+        out, err = monitor.communicate(timeout=30)
+    finally:
+        if monitor.poll() is None:
+            monitor.kill()
+        broker.stop()
+    assert monitor.returncode == 0, err
+    assert shown in out.splitlines(), out
+    assert password not in out + err
