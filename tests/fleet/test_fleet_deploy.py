@@ -183,3 +183,13 @@ host = "ev3.local"
     assert (out / "first/LegoMindstormsEV3/CoordinatorEV3_1.py").is_file()
     assert (out / "last/LegoMindstormsEV3/FollowerEV3_1.py").is_file()
     assert not (out / "broken").exists()        # nothing written for a failed compile
+
+
+def test_the_shipped_example_builds(tmp_path):
+    result = run_colc("fleet", "build", ROOT / "examples" / "fleet.toml", "-o", tmp_path,
+                      env={"FLEET_MQTT_USER": "robots", "FLEET_MQTT_PASSWORD": "x"},
+                      timeout=240)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "colc fleet: 3 of 3 robots built" in result.stdout
+    program = (tmp_path / "coordinator/LegoMindstormsEV3/CoordinatorEV3_1.py").read_text()
+    assert "192.168.1.10" in program          # the fleet's broker, as a build parameter
