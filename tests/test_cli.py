@@ -166,13 +166,13 @@ def test_robot_file_lookup_order(tmp_path):
         return next(line for line in text.splitlines() if " LED_PIN =" in line)
 
     assert led_pin().endswith("= 8;")
-    variant(tmp_path / "envdir", 30)
-    assert led_pin(env={"COLC_PATH": str(tmp_path / "envdir")}).endswith("= 30;")
-    variant(tmp_path / "cfg", 20)
+    variant(tmp_path / "envdir", 13)
+    assert led_pin(env={"COLC_PATH": str(tmp_path / "envdir")}).endswith("= 13;")
+    variant(tmp_path / "cfg", 12)
     assert led_pin("--config-path", tmp_path / "cfg",
-                   env={"COLC_PATH": str(tmp_path / "envdir")}).endswith("= 20;")
-    variant(script.parent, 10)
-    assert led_pin("--config-path", tmp_path / "cfg").endswith("= 10;")
+                   env={"COLC_PATH": str(tmp_path / "envdir")}).endswith("= 12;")
+    variant(script.parent, 11)
+    assert led_pin("--config-path", tmp_path / "cfg").endswith("= 11;")
 
 
 def test_textx_entry_points(tmp_path):
