@@ -2,6 +2,10 @@
 process per robot, driven step by step over its stdin and stdout (the line protocol
 in ev3_runner's doc). Records other than the lockstep's are kept and read at the
 end exactly as a single run's are (ev3.run_events).
+
+RunnerFleetMember is that member for any runner that speaks the same protocol (a
+Python program on a virtual clock: the Raspberry Pi plug-in's runner is one); a
+subclass says which module runs, what its spec is and how its records become events.
 """
 
 from __future__ import annotations
@@ -24,7 +28,20 @@ from commonlang.sim.simulator_api import FleetMember
 VIRTUAL_BROKER_HOST = "colc-sim-broker"
 
 
-class Ev3FleetMember(FleetMember):
+class RunnerFleetMember(FleetMember):
+    """A robot whose runner is `python -m RUNNER_MODULE`, spec on its first stdin line."""
+
+    runner_module = ""
+    what = "the program"            # for messages: 'the EV3 program'
+    startup_s = STARTUP_S
+    min_speed = MIN_SPEED
+
+    def runner_spec(self, program):
+        raise NotImplementedError
+
+    def run_events(self, records, events, stderr):
+        raise NotImplementedError
+
     def __init__(self, output, robot, inputs, duration_ms, lockstep):
         self.output, self.robot, self.inputs = output, robot, inputs
         self.duration_ms, self.lockstep = duration_ms, lockstep
@@ -39,7 +56,7 @@ class Ev3FleetMember(FleetMember):
         self._folder = tempfile.TemporaryDirectory(prefix="colc-fleet-")
         program = Path(self._folder.name) / Path(self.output.path).name
         program.write_text(self.output.text, encoding="utf-8")
-        spec = runner_spec(program, self.robot, self.inputs, self.duration_ms)
+        spec = self.runner_spec(program)
         spec["fleet"] = {"step_ms": self.lockstep.step_ms, "seed": self.lockstep.seed,
                          "client": self.lockstep.client}
         # the broker's address comes from the environment, as on a brick (docs/mqtt.md)
@@ -47,12 +64,12 @@ class Ev3FleetMember(FleetMember):
                    COLC_MQTT_HOST=VIRTUAL_BROKER_HOST, COLC_MQTT_PORT="1883")
         self._stderr = open(Path(self._folder.name) / "stderr.txt", "w+b")
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "commonlang.sim.ev3_runner"], stdin=subprocess.PIPE,
+            [sys.executable, "-m", self.runner_module], stdin=subprocess.PIPE,
             stdout=subprocess.PIPE, stderr=self._stderr, env=env)
         self.process.stdin.write(json.dumps(spec).encode() + b"\n")
         self.process.stdin.flush()
-        self._deadline = time.monotonic() + STARTUP_S + \
-            self.duration_ms / 1000.0 / MIN_SPEED
+        self._deadline = time.monotonic() + self.startup_s + \
+            self.duration_ms / 1000.0 / self.min_speed
 
     def run_step(self):
         traffic = []
@@ -95,7 +112,7 @@ class Ev3FleetMember(FleetMember):
         self._stderr.close()
         self._folder.cleanup()
         events = input_events(self.robot, self.inputs, self.duration_ms)
-        return run_events(self.output, self.robot, self.records, events, stderr)
+        return self.run_events(self.records, events, stderr)
 
     def stop(self):
         if self.process is not None and self.process.poll() is None:
@@ -119,7 +136,7 @@ class Ev3FleetMember(FleetMember):
             if not ready:
                 self.process.kill()
                 raise firmware_error(
-                    f"the EV3 program {Path(self.output.path).name} of "
+                    f"{self.what} {Path(self.output.path).name} of "
                     f"{self.lockstep.client} did not reach "
                     f"{self.duration_ms / 1000:g} s of simulated time in time",
                     notes=["the virtual clock moves only when the program sleeps, waits "
@@ -131,3 +148,14 @@ class Ev3FleetMember(FleetMember):
             self._buffer += chunk
         line, self._buffer = self._buffer.split(b"\n", 1)
         return line
+
+
+class Ev3FleetMember(RunnerFleetMember):
+    runner_module = "commonlang.sim.ev3_runner"
+    what = "the EV3 program"
+
+    def runner_spec(self, program):
+        return runner_spec(program, self.robot, self.inputs, self.duration_ms)
+
+    def run_events(self, records, events, stderr):
+        return run_events(self.output, self.robot, records, events, stderr)

@@ -24,6 +24,11 @@ without delivering further events (no re-entry).
 Results go to stdout as JSON arrays, one a line (see ev3_runner.py), plus:
     ["pin", t_ms, pin, value]          an output pin changed (a duty cycle 0..1)
     ["duty", t_ms, side, share]        a wheel's effective duty changed (-1..1)
+
+In a fleet (`colc sim --fleet`) the spec holds "fleet" and the runner speaks the EV3
+runner's lockstep protocol (ev3_runner.FleetLink: `sync` at every step boundary,
+`go` with what reaches the robot, `mqtt` records from the paho stand-in), so the
+Pi program's own MqttLink talks to the fleet's virtual broker.
 """
 
 import heapq
@@ -32,7 +37,7 @@ import os
 import sys
 import time
 
-from commonlang.sim.ev3_runner import Output, TimeUp, run_program
+from commonlang.sim.ev3_runner import FleetLink, Output, TimeUp, install_network, run_program
 
 PIN_ACCESS_MS = 0.005
 ECHO_DELAY_MS = 0.45           # trigger fall to echo rise: the sensor sends its burst
@@ -42,7 +47,8 @@ SPEED_OF_SOUND_M_S = 343.26
 class Clock:
     """Simulated milliseconds since the program started, with timed events."""
 
-    def __init__(self, end_ms):
+    def __init__(self, end_ms, lockstep=None):
+        self.lockstep = lockstep      # a FleetLink in a fleet, else None
         self.now = 0.0
         self.end = end_ms
         self.over = False
@@ -61,7 +67,21 @@ class Clock:
         if self.dispatching:
             self.now = target         # a callback's own wait; events come after it
             return
-        while self.events and self.events[0][0] <= min(target, self.end):
+        if self.lockstep is not None:
+            # stop at every step boundary on the way, its events delivered first
+            self.lockstep.reach(min(target, self.end), self._run_to)
+        self._run_to(min(target, self.end))
+        target = max(target, self.now)
+        if target >= self.end:
+            self.now = self.end
+            self.over = True
+            raise TimeUp()
+        self.now = target
+
+    def _run_to(self, limit):
+        """Deliver the timed events due by `limit`, then stand at it (or later, when
+        a callback's own waits went past it)."""
+        while self.events and self.events[0][0] <= limit:
             t_ms, _, action = heapq.heappop(self.events)
             self.now = max(self.now, t_ms)
             self.dispatching = True
@@ -69,12 +89,7 @@ class Clock:
                 action()
             finally:
                 self.dispatching = False
-            target = max(target, self.now)
-        if target >= self.end:
-            self.now = self.end
-            self.over = True
-            raise TimeUp()
-        self.now = target
+        self.now = max(self.now, limit)
 
     def seconds(self):
         return self.now / 1000.0
@@ -181,12 +196,24 @@ def install(clock, board):
 
 
 def main():
-    spec = json.load(sys.stdin)
+    # one line: in a fleet, stdin then carries the coordinator's commands
+    spec = json.loads(sys.stdin.readline())
     # keep the real stdout for the records; the program's fd 1 goes to stderr
     results = os.fdopen(os.dup(1), "w", buffering=1 << 16)
     os.dup2(2, 1)
     output = Output(results)
-    clock = Clock(float(spec["duration_ms"]))
+    link = None
+    if "fleet" in spec:
+        import random
+
+        link = FleetLink(spec["fleet"]["step_ms"], float(spec["duration_ms"]), output,
+                         sys.stdin)
+        install_network(link)
+        # the robot code's own randomness (MqttLink's backoff) follows the run's seed
+        random.seed("%s/%s" % (spec["fleet"]["seed"], spec["fleet"]["client"]))
+    clock = Clock(float(spec["duration_ms"]), link)
+    if link is not None:
+        link.clock = clock
     board = Board(spec, clock, output)
     program = os.path.abspath(spec["program"])
     install(clock, board)

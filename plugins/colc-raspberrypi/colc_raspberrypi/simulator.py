@@ -19,6 +19,7 @@ from pathlib import Path
 
 from commonlang.devices.errors import firmware_error
 from commonlang.sim.drive_model import pwm_speeds
+from commonlang.sim.ev3_fleet import RunnerFleetMember
 from commonlang.sim.simulator_api import Simulator, finished, input_events
 from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, fault_event, output_event)
 
@@ -59,14 +60,18 @@ def _run_child(output, spec, duration_ms):
                    "a loop doing neither never ends"]) from None
 
 
-def run_pi(output, robot, inputs, duration_ms: float):
-    """Run one Pi program (a pipeline Output generated with trace=True); returns
-    (events, wheel speeds {side: [(t_ms, mm_per_s)]})."""
+def need_gpiozero():
     if importlib.util.find_spec("gpiozero") is None:
         raise firmware_error("colc sim runs Raspberry Pi programs on gpiozero's mock pins, "
                              "and gpiozero is not installed",
                              notes=["pip install 'colc-raspberrypi[sim]' (or: pip install "
                                     "gpiozero)"])
+
+
+def run_pi(output, robot, inputs, duration_ms: float):
+    """Run one Pi program (a pipeline Output generated with trace=True); returns
+    (events, wheel speeds {side: [(t_ms, mm_per_s)]})."""
+    need_gpiozero()
     events = input_events(robot, inputs, duration_ms)
     with tempfile.TemporaryDirectory(prefix="colc-sim-") as folder:
         program = Path(folder) / Path(output.path).name
@@ -74,9 +79,15 @@ def run_pi(output, robot, inputs, duration_ms: float):
         done = _run_child(output, runner_spec(program, robot, inputs, duration_ms),
                           duration_ms)
     records = [json.loads(line) for line in done.stdout.splitlines() if line.startswith("[")]
+    return run_events(output, robot, records, events, done.stderr)
+
+
+def run_events(output, robot, records, events, stderr=""):
+    """(events, speeds) from the runner's records, after `events` (its inputs);
+    ProgramFailed when the program failed."""
     if not records or records[-1][0] != "end":
         raise firmware_error(f"the Raspberry Pi simulation of {Path(output.path).name} failed",
-                             notes=done.stderr.strip().splitlines()[-6:])
+                             notes=stderr.strip().splitlines()[-6:])
     duties = {side: [] for side in robot.wheels}
     fault = None
     for record in records[:-1]:
@@ -109,3 +120,23 @@ class GpiozeroMockSimulator(Simulator):
 
     def run(self, output, robot, inputs, duration_ms):
         return run_pi(output, robot, inputs, duration_ms)
+
+    def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+        need_gpiozero()
+        return PiFleetMember(output, robot, inputs, duration_ms, lockstep)
+
+
+class PiFleetMember(RunnerFleetMember):
+    """A Pi robot in `colc sim --fleet`: sim_runner.py in the EV3 runner's lockstep
+    protocol, its paho-mqtt the fleet's virtual broker."""
+
+    runner_module = "colc_raspberrypi.sim_runner"
+    what = "the Raspberry Pi program"
+    startup_s = STARTUP_S
+    min_speed = MIN_SPEED
+
+    def runner_spec(self, program):
+        return runner_spec(program, self.robot, self.inputs, self.duration_ms)
+
+    def run_events(self, records, events, stderr):
+        return run_events(self.output, self.robot, records, events, stderr)
