@@ -183,6 +183,15 @@ class SimavrSimulator(Simulator):
     def run(self, output, robot, inputs, duration_ms):
         return run_arduino(output, robot, inputs, duration_ms)
 
+    def refusal(self, kind):
+        from commonlang.devices.boards import board_names
+
+        board = kind.board or "uno"
+        if board not in board_names():
+            return (f"simavr simulates AVR boards ({', '.join(board_names())}), and robot "
+                    f"kind '{kind.name}' runs on board '{board}'")
+        return None
+
     def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
         from commonlang.sim.arduino_fleet import ArduinoFleetMember
 

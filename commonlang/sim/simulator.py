@@ -100,16 +100,56 @@ def compiled(script, scenario_path, only, duration_ms, config_paths):
     """What every simulation starts from: (the traced compile of the pairs `only`
     selects, the scenario, the duration, every name a scenario section may give a
     robot of the file -- also those --target leaves out)."""
+    refused, names = refusals(script, only, config_paths)
+    if refused:
+        raise CompileError(refused)
     result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
                                                  trace=True))
     scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
     if duration_ms is None:
         duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
-    every_pair = compile_file(script, CompileOptions(config_paths=config_paths)).outputs \
-        if only else result.outputs
-    names = {name for o in every_pair
-             for name in (o.kind, o.config, o.script, f"{o.script}/{o.config}")}
+    names |= {name for o in result.outputs
+              for name in (o.kind, o.config, o.script, f"{o.script}/{o.config}")}
     return result, scenario, duration_ms, names
+
+
+def refusals(script, only, config_paths):
+    """(a diagnostic at each target pair, of those `only` selects, whose simulator
+    refuses its robot kind (Simulator.refusal), every name a scenario section may
+    give a robot of the file), from the front end alone: a program colc sim cannot
+    run is not compiled (its build parameters, say) first."""
+    from commonlang.backends import targets
+    from commonlang.driver import _target_names, check_source
+    from commonlang.frontend.source import read_source
+
+    try:
+        front = check_source(read_source(str(script), "CommonLang file"), config_paths)
+    except CompileError:
+        return [], set()            # the compile reports it, with everything else
+    problems, names = [], set()
+    for script_node in front.program.scripts:
+        for pair in script_node.targets:
+            names |= {pair.kind, pair.config, script_node.name,
+                      f"{script_node.name}/{pair.config}"}
+            robot = front.robots.get((pair.kind, pair.config))
+            if robot is None or (only is not None and
+                                 only not in _target_names(script_node, pair)):
+                continue
+            try:
+                simulator = targets.load(robot.kind.target).simulator_plugin()
+            except (targets.TargetError, plugins.PluginError):
+                continue            # said by the compile or by simulator_of
+            why = simulator.refusal(robot.kind) if simulator is not None else None
+            if why:
+                length = max(1, pair.config_col + len(pair.config) - pair.kind_col) \
+                    if pair.config_col and pair.kind_col else len(pair.kind)
+                problems.append(Diagnostic(
+                    Severity.ERROR, f"colc sim cannot simulate ({pair.kind}, {pair.config}) "
+                    f"of script '{script_node.name}': {why}", str(script), pair.line,
+                    pair.kind_col or pair.col, length,
+                    ("colc sim --target NAME runs only the robots NAME selects (a script, "
+                     "a configuration, a kind or Script/Configuration)",)))
+    return problems, names
 
 
 def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=()) -> Plan:

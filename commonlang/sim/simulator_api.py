@@ -23,6 +23,14 @@ also offers
 
 and returns None from it otherwise (the default): the fleet then says that this
 robot is not yet simulated in a fleet.
+
+    refusal(kind) -> str | None
+                             why this simulator cannot run programs of a robot kind
+                             (robots.model.RobotKind) at all, or None (the default).
+                             It is asked before anything is compiled, so a pair it
+                             cannot run is named at its place in the `targets` list
+                             instead of failing with a build-parameter error or deep
+                             inside a run (simavr cannot run an ESP8266).
 """
 
 from __future__ import annotations
@@ -52,6 +60,9 @@ class Simulator:
         raise NotImplementedError
 
     def fleet_member(self, output, robot, inputs, duration_ms: float, lockstep):
+        return None
+
+    def refusal(self, kind):
         return None
 
 
