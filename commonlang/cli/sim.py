@@ -57,6 +57,9 @@ def register(sub):
     p.add_argument("--fleet", action="store_true",
                    help="run every target pair of every script together in one virtual "
                         "time, talking through a virtual MQTT broker; one merged trace")
+    p.add_argument("--sequence", metavar="SVG|PNG",
+                   help="with --fleet: draw a message sequence chart (who sent what to "
+                        "whom, when) to FILE.svg or FILE.png (needs matplotlib)")
     p.add_argument("--seed", type=int, default=0, metavar="N",
                    help="with --fleet: the seed of the network's loss and jitter "
                         "(default 0); the same seed gives the same run")
@@ -79,6 +82,8 @@ def run_sim(args, console):
             duration_ms = parse_duration(args.duration)
         except ValueError as exc:
             raise UsageError(f"--duration: {exc}")
+    if args.sequence and not args.fleet:
+        raise UsageError("--sequence draws the messages of a fleet: add --fleet")
     if args.fleet:
         return _run_fleet(args, console, duration_ms)
     if args.plot:
@@ -126,9 +131,16 @@ def _run_fleet(args, console, duration_ms):
     from commonlang.diagnostics import CompileError
     from commonlang.sim.fleet import plan_fleet, run_fleet
 
-    for option, given in (("--compare", args.compare), ("--plot", args.plot)):
-        if given:
-            raise UsageError(f"{option} does not work with --fleet yet")
+    if args.plot or args.sequence:
+        from commonlang.sim.plot import require_matplotlib
+
+        require_matplotlib()               # before the simulation, not after
+    if args.sequence:
+        from commonlang.sim.sequence import chart_format
+
+        chart_format(args.sequence)
+    if args.compare:
+        return _compare_fleets(args, console, duration_ms)
     ready = plan_fleet(args.script, args.scenario, args.target, duration_ms,
                        args.config_path, args.seed)
     for what, name, path in ready.robot_files:
@@ -158,19 +170,84 @@ def _run_fleet(args, console, duration_ms):
                   f"{ready.duration_ms:g} ms; seed {fleet.seed}\n")
         write_files({Path(args.trace): header + "".join(l + "\n" for l in fleet.lines())})
         console.info(f"colc sim: wrote {args.trace}")
+    _fleet_pictures(args, console, ready, fleet)
     failures = [d for sim_run in fleet.runs for d in sim_run.failure]
     if failures:
         raise CompileError(failures)
     return 0
 
 
+def _fleet_pictures(args, console, ready, fleet):
+    """--plot (every robot's path, on the arena) and --sequence (the messages)."""
+    title = f"{Path(args.script).name}" + (f" — {Path(args.scenario).name}"
+                                            if args.scenario else "")
+    if args.plot:
+        from commonlang.sim.plot import plot_runs
+
+        plot_runs(fleet.runs, args.plot, f"{title}, seed {fleet.seed}", ready.scenario.arena)
+        console.info(f"colc sim: wrote {args.plot}")
+    if args.sequence:
+        from commonlang.sim.sequence import draw_sequence
+
+        draw_sequence(fleet, args.sequence, f"{title}, seed {fleet.seed}")
+        console.info(f"colc sim: wrote {args.sequence}")
+
+
 def _compare(runs, console):
     """Print how each run compares with its script's first; the exit status."""
-    from commonlang.sim.compare import (Divergence, ExpectedDivergence, compare_runs,
-                                        describe_tolerance)
+    from commonlang.sim.compare import compare_runs
+
+    return _report(compare_runs(runs), console)
+
+
+def _compare_fleets(args, console, duration_ms):
+    """--fleet --compare: the file's fleet in each of its set-ups (set-up N gives
+    every script its N-th target pair), every script's robot compared with its
+    robot in the first set-up."""
+    from dataclasses import replace
+
+    from commonlang.sim.compare import compare_pair, compared_metamethods
+    from commonlang.sim.fleet import plan_setups, run_fleet
+
+    if args.target:
+        raise UsageError("--fleet --compare runs the file's set-ups; leave out --target")
+    setups = plan_setups(args.script, args.scenario, duration_ms, args.config_path,
+                         args.seed)
+    fleets = []
+    for number, ready in enumerate(setups, start=1):
+        if number == 1:
+            console.diagnostics(ready.warnings)
+        fleet = run_fleet(ready)
+        fleets.append(fleet)
+        console.info(f"colc sim: set-up {number}: {', '.join(fleet.names)} "
+                     f"({fleet.wall_s:.2f} s)")
+    outcomes = []
+    first = fleets[0]
+    for number, fleet in enumerate(fleets[1:], start=2):
+        for reference in first.runs:
+            other = next(r for r in fleet.runs if r.output.script == reference.output.script)
+            if (other.output.kind, other.output.config) == \
+                    (reference.output.kind, reference.output.config) and number > 2:
+                continue              # the same robot again: compared in set-up 2
+            outcome = compare_pair(reference, other,
+                                   compared_metamethods((reference, other)))
+            outcomes.append(replace(outcome, reference=f"{reference.label} in set-up 1",
+                                    other=f"{other.label} in set-up {number}"))
+    status = _report(outcomes, console)
+    failures = [d for fleet in fleets for sim_run in fleet.runs for d in sim_run.failure]
+    if failures:
+        from commonlang.diagnostics import CompileError
+
+        raise CompileError(failures)
+    return status
+
+
+def _report(outcomes, console):
+    """Print each comparison's outcome; the exit status (1: a divergence)."""
+    from commonlang.sim.compare import Divergence, ExpectedDivergence, describe_tolerance
 
     status = 0
-    for outcome in compare_runs(runs):
+    for outcome in outcomes:
         if isinstance(outcome, ExpectedDivergence):
             console.info(f"colc sim: {outcome.reference} and {outcome.other} differ as "
                          f"expected (LANGUAGE.md §5): {outcome.summary}")

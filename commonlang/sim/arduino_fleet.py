@@ -25,6 +25,7 @@ from commonlang.messaging.bridge import Bridge, BrokerAddress
 from commonlang.sim import paho_standin
 from commonlang.sim.arduino import _MIN_SPEED, build_firmware, prepare, run_events
 from commonlang.sim.avr import _parse, harness_command
+from commonlang.sim.drive_model import PULSE_HOLD_MS, servo_speed
 from commonlang.sim.simulator_api import FleetMember
 from commonlang.sim.trace import Event, string_literal
 
@@ -78,6 +79,24 @@ class BridgeNetwork:
                 for d in due]
 
 
+class _ServoWatch:
+    """One servo wheel's pulses as they come, for the arena."""
+
+    def __init__(self, side, wheel):
+        self.side, self.wheel = side, wheel
+        self.rise = None
+        self.last_end = None
+        self.speed = 0.0
+
+    def hold_until(self, t_ms):
+        """The stop, if no pulse came within PULSE_HOLD_MS of the last one by t_ms."""
+        if self.speed and self.rise is None and self.last_end is not None and \
+                t_ms > self.last_end + PULSE_HOLD_MS:
+            self.speed = 0.0
+            return [(self.last_end + PULSE_HOLD_MS, self.side, 0.0)]
+        return []
+
+
 class ArduinoFleetMember(FleetMember):
     def __init__(self, output, robot, inputs, duration_ms, lockstep):
         self.output, self.robot, self.inputs = output, robot, inputs
@@ -86,6 +105,9 @@ class ArduinoFleetMember(FleetMember):
         self.lines = []            # the harness's output, for avr._parse at the end
         self.bridge_events = []
         self._buffer = b""
+        self._sensed = []          # schedule lines for the next GO (the arena)
+        self._wheel_lines = 0      # lines wheels() has looked at
+        self._synced_ms = 0.0
 
     def start(self):
         self.board = prepare(self.output, self.robot, self.inputs, self.duration_ms)
@@ -150,6 +172,7 @@ class ArduinoFleetMember(FleetMember):
             elif parts[:1] == [b"POLL"]:
                 self._command("R " + self.serial.take().hex().upper() + "\n")
             elif parts[:1] == [b"SYNC"]:
+                self._synced_ms = int(parts[1]) / self.board.cycles_per_ms
                 return self._traffic(), None
             else:
                 self.lines.append(line)
@@ -172,7 +195,46 @@ class ArduinoFleetMember(FleetMember):
     def go(self, deliveries):
         self.network.pending.extend(deliveries)
         self.network.pending.sort(key=lambda d: d.t_ms)
-        self._command("GO\n")
+        lines, self._sensed = "".join(self._sensed), []
+        self._command(lines + "GO\n")
+
+    def sense(self, changes):
+        for t_ms, sim_input, value in changes:
+            port, bit = self.board.pins.port_bit(sim_input.pin, self.robot.kind_file)
+            # active low: true drives the pin LOW, as in arduino.prepare
+            level = int(bool(value) != sim_input.active_low)
+            self._sensed.append(f"{round(t_ms * self.board.cycles_per_ms)} {port} {bit} "
+                                f"{level}\n")
+
+    def wheels(self):
+        """The servo wheels' speed changes in the lines since the last call: a pulse
+        sets its speed when it ends, PULSE_HOLD_MS without one stops the wheel."""
+        if not hasattr(self, "_servos"):
+            self._servos = {}
+            for side, wheel in self.robot.wheels.items():
+                port, bit = self.board.pins.port_bit(wheel.pin, self.robot.kind_file)
+                self._servos[f"{port}{bit}".encode()] = _ServoWatch(side, wheel)
+        changes = []
+        new, self._wheel_lines = self.lines[self._wheel_lines:], len(self.lines)
+        for line in new:
+            parts = line.split()
+            if parts[:1] != [b"P"] or len(parts) != 4 or parts[2] not in self._servos:
+                continue
+            watch = self._servos[parts[2]]
+            t_ms = int(parts[1]) / self.board.cycles_per_ms
+            if parts[3] == b"1":
+                changes += watch.hold_until(t_ms)
+                watch.rise = t_ms
+            elif watch.rise is not None:
+                speed = servo_speed((t_ms - watch.rise) * 1000.0, watch.wheel,
+                                    self.robot.servo_full_rpm, self.robot.wheel_diameter_mm)
+                if speed != watch.speed:
+                    changes.append((watch.rise, watch.side, speed))
+                    watch.speed = speed
+                watch.rise, watch.last_end = None, t_ms
+        for watch in self._servos.values():
+            changes += watch.hold_until(self._synced_ms)
+        return sorted(changes, key=lambda change: change[0])
 
     def finish(self):
         self.stop()

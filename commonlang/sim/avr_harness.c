@@ -20,7 +20,10 @@
  * board's `colc bridge` (messaging/bridge.py) on a virtual serial line. The schedule
  * then ends with a line "GO", and the harness
  *     SYNC CYCLE                  stops at every multiple of STEP_CYCLES, and waits
- *                                 for a line "GO" (end of stdin: the run ends)
+ *                                 for a line "GO" (end of stdin: the run ends);
+ *                                 lines "CYCLE PORT BIT LEVEL" before it add input
+ *                                 changes (the fleet's arena: a whisker that touches
+ *                                 a wall), due from that cycle on
  *     POLL CYCLE                  stops after each intact "@mqtt poll" line and waits
  *                                 for the bridge's answer, "R HEX" (the bytes, maybe
  *                                 none), which it sends to the board at once
@@ -139,13 +142,48 @@ static int read_reply(int busy)
 	return count;
 }
 
+static avr_cycle_count_t apply_inputs(avr_t *avr, avr_cycle_count_t when, void *param);
+static int port_index(char port);
+
+/* An input change the coordinator sends at a step boundary; 0 when the line is not
+ * one. A change for a cycle already past is due at once. */
+static int add_input(avr_t *avr, const char *line)
+{
+	unsigned long long cycle;
+	char port;
+	int bit, level;
+	if (sscanf(line, "%llu %c %d %d", &cycle, &port, &bit, &level) != 4)
+		return 0;
+	if (input_count == MAX_INPUTS || bit < 0 || bit > 7 || port_index(port) < 0) {
+		fprintf(stderr, "avr_harness: bad input change %llu %c %d\n", cycle, port, bit);
+		return 1;
+	}
+	if (cycle < avr->cycle)
+		cycle = avr->cycle;
+	/* in cycle order among those still due (the schedule may hold later ones),
+	 * after any change due at the same cycle */
+	int at = input_count;
+	while (at > next_input && inputs[at - 1].cycle > cycle)
+		at--;
+	memmove(&inputs[at + 1], &inputs[at], (size_t)(input_count - at) * sizeof inputs[0]);
+	inputs[at] = (input_change){cycle, port, bit, level};
+	input_count++;
+	/* re-arm for the earliest change still due (registering again replaces the
+	 * timer this callback had) */
+	avr_cycle_timer_register(avr, inputs[next_input].cycle > avr->cycle ?
+	                         inputs[next_input].cycle - avr->cycle : 1, apply_inputs, NULL);
+	return 1;
+}
+
 static avr_cycle_count_t sync_step(avr_t *avr, avr_cycle_count_t when, void *param)
 {
-	char line[16];
+	char line[64];
 	printf("SYNC %llu\n", (unsigned long long)when);
 	fflush(stdout);
-	if (!read_command(line, sizeof line))
-		return 0;
+	do {
+		if (!read_command(line, sizeof line))
+			return 0;
+	} while (add_input(avr, line));
 	return when + step_cycles < end_cycle ? when + step_cycles : 0;
 }
 

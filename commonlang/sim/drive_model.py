@@ -36,11 +36,9 @@ def servo_speeds(pulses, wheel, full_speed_rpm: float, wheel_diameter_mm: float)
     and a linear curve would turn that into a steady drift. The sign is the wheel's
     `forward`; a speed holds until the next pulse or PULSE_HOLD_MS after this one.
     """
-    full_mm_s = full_speed_rpm / 60.0 * math.pi * wheel_diameter_mm
     changes, current = [], 0.0
     for index, (start, end, width) in enumerate(pulses):
-        offset = max(-1.0, min(1.0, (width - wheel.stop_us) / float(wheel.full_us)))
-        speed = round(math.sin(offset * math.pi / 2) * full_mm_s * wheel.forward, 1)
+        speed = servo_speed(width, wheel, full_speed_rpm, wheel_diameter_mm)
         if speed != current:
             changes.append((start, speed))
             current = speed
@@ -49,6 +47,13 @@ def servo_speeds(pulses, wheel, full_speed_rpm: float, wheel_diameter_mm: float)
             changes.append((end + PULSE_HOLD_MS, 0.0))
             current = 0.0
     return changes
+
+
+def servo_speed(width_us, wheel, full_speed_rpm: float, wheel_diameter_mm: float) -> float:
+    """The wheel surface speed (mm/s) one pulse of width_us sets (see servo_speeds)."""
+    full_mm_s = full_speed_rpm / 60.0 * math.pi * wheel_diameter_mm
+    offset = max(-1.0, min(1.0, (width_us - wheel.stop_us) / float(wheel.full_us)))
+    return round(math.sin(offset * math.pi / 2) * full_mm_s * wheel.forward, 1)
 
 
 def motor_speeds(speed_changes, wheel, wheel_diameter_mm: float):
@@ -82,7 +87,7 @@ def integrate_path(left, right, track_width_mm: float, end_ms: float, start=(0.0
     for next_t in events:
         while t < next_t:
             dt_ms = min(step_ms, next_t - t)
-            x, y, heading = _advance(x, y, heading, speeds["left"], speeds["right"],
+            x, y, heading = advance_pose(x, y, heading, speeds["left"], speeds["right"],
                                      track_width_mm, dt_ms / 1000.0)
             t += dt_ms
             poses.append(Pose(t, x, y, math.degrees(heading)))
@@ -93,7 +98,8 @@ def integrate_path(left, right, track_width_mm: float, end_ms: float, start=(0.0
     return poses
 
 
-def _advance(x, y, heading, v_left, v_right, track, dt):
+def advance_pose(x, y, heading, v_left, v_right, track, dt):
+    """The pose after dt seconds at constant wheel speeds (heading in radians)."""
     v = (v_left + v_right) / 2.0
     omega = (v_right - v_left) / track
     if abs(omega) < 1e-9:

@@ -21,6 +21,8 @@ from pathlib import Path
 
 from commonlang.devices.errors import firmware_error
 from commonlang.sim.ev3 import MIN_SPEED, STARTUP_S, run_events, runner_spec
+from commonlang.sim.drive_model import motor_speeds
+from commonlang.sim.robot_model import raw_value
 from commonlang.sim.simulator_api import input_events
 from commonlang.sim.simulator_api import FleetMember
 
@@ -42,6 +44,22 @@ class RunnerFleetMember(FleetMember):
     def run_events(self, records, events, stderr):
         raise NotImplementedError
 
+    def wheel_change(self, record):
+        """(t_ms, side, mm_per_s) if a runner record changed a wheel's speed."""
+        return None
+
+    def input_change(self, t_ms, sim_input, value):
+        """The runner's form of an arena's input change (a `go` line's third part)."""
+        raise NotImplementedError
+
+    def wheels(self):
+        changes = [self.wheel_change(r) for r in self.records[self._wheel_records:]]
+        self._wheel_records = len(self.records)
+        return [change for change in changes if change is not None]
+
+    def sense(self, changes):
+        self._sensed += [self.input_change(t, i, v) for t, i, v in changes]
+
     def __init__(self, output, robot, inputs, duration_ms, lockstep):
         self.output, self.robot, self.inputs = output, robot, inputs
         self.duration_ms, self.lockstep = duration_ms, lockstep
@@ -51,6 +69,8 @@ class RunnerFleetMember(FleetMember):
         self._buffer = b""
         self._lines = []
         self._deadline = 0.0
+        self._wheel_records = 0       # records wheels() has looked at
+        self._sensed = []             # input changes for the next go
 
     def start(self):
         self._folder = tempfile.TemporaryDirectory(prefix="colc-fleet-")
@@ -99,8 +119,10 @@ class RunnerFleetMember(FleetMember):
                 command.append([delivery.t_ms, "message", delivery.topic, delivery.payload])
             else:
                 command.append([delivery.t_ms, delivery.kind])
+        line = ["go", command] + ([self._sensed] if self._sensed else [])
+        self._sensed = []
         try:
-            self.process.stdin.write(json.dumps(["go", command]).encode() + b"\n")
+            self.process.stdin.write(json.dumps(line).encode() + b"\n")
             self.process.stdin.flush()
         except BrokenPipeError:              # it died: run_step reads why
             pass
@@ -159,3 +181,16 @@ class Ev3FleetMember(RunnerFleetMember):
 
     def run_events(self, records, events, stderr):
         return run_events(self.output, self.robot, records, events, stderr)
+
+    def wheel_change(self, record):
+        if record[0] != "speed":
+            return None
+        for side, wheel in self.robot.wheels.items():
+            if wheel.port == record[2]:
+                [(t_ms, speed)] = motor_speeds([(record[1], record[3])], wheel,
+                                               self.robot.wheel_diameter_mm)
+                return t_ms, side, speed
+        return None
+
+    def input_change(self, t_ms, sim_input, value):
+        return [t_ms, sim_input.port, sim_input.mode, raw_value(sim_input, value)]

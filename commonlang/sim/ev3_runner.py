@@ -33,8 +33,10 @@ In a fleet (`colc sim --fleet`, sim/fleet.py) the spec also holds "fleet":
 virtual clock stops at every multiple of step_ms, the runner writes
     ["sync", t_ms]                          everything before t_ms is written
 and waits on stdin for the coordinator's line
-    ["go", [[t_ms, "connack"], [t_ms, "message", topic, payload], [t_ms, "disconnect"]]]
-with what reaches this robot in the next step. The program's paho-mqtt is the
+    ["go", [[t_ms, "connack"], [t_ms, "message", topic, payload], [t_ms, "disconnect"]],
+     [[t_ms, ...input change]]]
+with what reaches this robot in the next step and, in an arena, what its sensors
+see from t_ms on (the EV3's: [t_ms, port, mode, value0]). The program's paho-mqtt is the
 stand-in paho_standin.py, whose traffic goes out as
     ["mqtt", t_ms, "connect" | "subscribe" | "unsubscribe" | "publish" | "disconnect", args...]
 """
@@ -113,6 +115,7 @@ class FleetLink:
         self.steps = 1                # the next boundary is steps * step
         self.pending = []             # deliveries [t_ms, kind, ...], by time
         self.clock = None
+        self.on_inputs = None         # takes the arena's input changes of a `go`
 
     def reach(self, target, move_to):
         """Move the clock towards target, stopping at every boundary before the end."""
@@ -131,6 +134,8 @@ class FleetLink:
         if not line:                  # the coordinator is gone: nothing more to simulate
             raise TimeUp()
         command = json.loads(line)
+        if len(command) > 2 and command[2] and self.on_inputs is not None:
+            self.on_inputs(command[2])
         self.pending.extend(command[1])
         self.pending.sort(key=lambda delivery: delivery[0])
 
@@ -330,6 +335,26 @@ class Sensor:
     def write(self, name, value, now):
         if name == "mode":
             self.mode = value
+
+    def change(self, t_ms, mode, value):
+        """value0 of `mode` is `value` from t_ms on (the fleet's arena)."""
+        if mode not in self.values:
+            return
+        _, times, values = self.values[mode]
+        index = bisect.bisect_right(times, t_ms)
+        times.insert(index, t_ms)
+        values.insert(index, value)
+
+
+def sensor_changes(sensors):
+    """The FleetLink's on_inputs: [t_ms, port, mode, value0] changes to the sensors."""
+    by_port = {sensor.port: sensor for sensor in sensors}
+
+    def apply(changes):
+        for t_ms, port, mode, value in changes:
+            if port in by_port:
+                by_port[port].change(t_ms, mode, value)
+    return apply
 
 
 def build_tree(root, motors, motor_specs, sensors):
@@ -533,6 +558,7 @@ def main():
     clock = Clock(float(spec["duration_ms"]), motors, link)
     if link is not None:
         link.clock = clock
+        link.on_inputs = sensor_changes(sensors)
     for device in motors + sensors:
         device.clock = clock
     program = os.path.abspath(spec["program"])

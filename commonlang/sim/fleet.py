@@ -30,6 +30,8 @@ from dataclasses import dataclass, field
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.line import escape
 from commonlang.sim.broker import LinkSettings, VirtualBroker
+from commonlang.sim.fleet_world import (arena_world, initial_inputs, world_senses,
+                                        world_takes)
 from commonlang.sim.robot_model import bind_inputs, load_robot
 from commonlang.sim.scenario import Scenario
 from commonlang.sim.simulator import SimRun, compiled, simulator_of, wheel_events
@@ -47,6 +49,8 @@ class FleetRobot:
     inputs: dict
     simulator: object
     link: LinkSettings
+    start: tuple = (0.0, 0.0, 90.0)     # x_mm, y_mm, heading_deg ([start.NAME])
+    radius_mm: float | None = None      # its body in an arena (None: from its track)
 
 
 @dataclass
@@ -66,6 +70,8 @@ class FleetRun:
     seed: int
     step_ms: float
     wall_s: float
+    deliveries: list = field(default_factory=list)   # broker.Delivery of each message
+    lost: list = field(default_factory=list)         # broker.Lost
 
     def merged(self) -> list:
         """(robot name, Event) of every robot, by time; at one time in the fleet's
@@ -118,13 +124,16 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
         except CompileError as exc:
             problems.extend(d for d in exc.diagnostics if d not in problems)
             continue
+        *start, radius = scenario.start_of(_scopes(output))
         robots.append(FleetRobot(robot_name(output), output, robot, inputs, simulator,
-                                 _link(scenario, output)))
-    for scope, line in scenario.network_lines.items():
-        if scope and scope not in names:
-            problems.append(Diagnostic(
-                Severity.ERROR, f"[network.{scope}] names no robot of the fleet (its "
-                f"names: {', '.join(sorted(names))})", scenario.file, line))
+                                 _link(scenario, output), tuple(start), radius))
+    for section, lines in (("network", scenario.network_lines),
+                           ("start", scenario.start_lines)):
+        for scope, line in lines.items():
+            if scope and scope not in names:
+                problems.append(Diagnostic(
+                    Severity.ERROR, f"[{section}.{scope}] names no robot of the fleet (its "
+                    f"names: {', '.join(sorted(names))})", scenario.file, line))
     if problems:
         raise CompileError(problems)
     if not robots:
@@ -134,11 +143,38 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
                      result.robot_files)
 
 
+def plan_setups(script, scenario_path=None, duration_ms=None, config_paths=(),
+                seed=0) -> list:
+    """The fleet plans of a file's set-ups, for --compare: set-up N gives every
+    script its N-th target pair (a script with fewer keeps its last), so
+    Messages.commonlang's Follower is the Shield-Bot in set-up 1 and the EV3 in
+    set-up 2 while the Coordinator is the same EV3 in both."""
+    whole = plan_fleet(script, scenario_path, None, duration_ms, config_paths, seed)
+    by_script = {}
+    for fleet_robot in whole.robots:
+        by_script.setdefault(fleet_robot.output.script, []).append(fleet_robot)
+    count = max(len(robots) for robots in by_script.values())
+    if count < 2:
+        raise CompileError([Diagnostic(
+            Severity.ERROR, "colc sim --fleet --compare needs a script with at least two "
+            "target pairs: each set-up gives every script one of them", str(script))])
+    from dataclasses import replace
+
+    return [replace(whole, robots=[robots[min(n, len(robots) - 1)]
+                                   for robots in by_script.values()])
+            for n in range(count)]
+
+
+def _scopes(output) -> tuple:
+    """The names a scenario section may give a robot, the most general first."""
+    return ("", output.kind, output.config, output.script, robot_name(output))
+
+
 def _link(scenario, output) -> LinkSettings:
     """The most specific setting of each key: "Script/Config", Script, Config, Kind,
     then [network]."""
     settings = {}
-    for scope in ("", output.kind, output.config, output.script, robot_name(output)):
+    for scope in _scopes(output):
         settings.update(scenario.network.get(scope, {}))
     return LinkSettings(**settings)
 
@@ -170,11 +206,14 @@ def run_fleet(plan: FleetPlan) -> FleetRun:
     names = [r.name for r in plan.robots]
     broker = VirtualBroker({r.name: r.link for r in plan.robots}, plan.seed)
     step = max(broker.min_delay_ms(), MIN_STEP_MS)
-    members = {r.name: r.simulator.fleet_member(r.output, r.robot, r.inputs,
+    world = arena_world(plan)                    # None without an [arena]
+    inputs = initial_inputs(world, plan)
+    members = {r.name: r.simulator.fleet_member(r.output, r.robot, inputs[r.name],
                                                 plan.duration_ms,
                                                 Lockstep(r.name, step, plan.seed))
                for r in plan.robots}
     network = {name: [] for name in names}       # send, receive, net, lost events
+    deliveries = []
     ended = {}
     started = time.perf_counter()
     try:
@@ -190,7 +229,11 @@ def run_fleet(plan: FleetPlan) -> FleetRun:
                 if ended_at is not None:
                     ended[name] = ended_at
                     broker.disconnect(name, ended_at)
+                if world is not None:
+                    world_takes(world, name, members[name], ended_at)
             boundary = steps * step
+            if world is not None:
+                world_senses(world, members, ended, boundary)
             due = {name: [] for name in names}
             for delivery in broker.advance(boundary + step):
                 due[delivery.client].append(delivery)
@@ -199,6 +242,7 @@ def run_fleet(plan: FleetPlan) -> FleetRun:
                     continue
                 handed = [_at_least(d, boundary) for d in due[name]]
                 network[name].extend(_received(d) for d in handed)
+                deliveries.extend(d for d in handed if d.kind == "message")
                 members[name].go(handed)
             steps += 1
         for lost in broker.lost:
@@ -228,11 +272,14 @@ def run_fleet(plan: FleetPlan) -> FleetRun:
         end = events[-1]
         extra = [e for e in network[name] if e.t_ms < end.t_ms]
         wheels = [e for e in wheel_events(speeds) if e.t_ms <= end.t_ms]
+        if world is not None:
+            extra += [e for e in world.bodies[name].events if e.t_ms < end.t_ms]
         events = sorted(events[:-1] + wheels + extra, key=lambda e: e.t_ms) + [end]
         runs.append(SimRun(fleet_robot.output, fleet_robot.robot, events, speeds,
-                           plan.duration_ms, wall, plan.scenario.start, True,
-                           failure=failure))
-    return FleetRun(runs, names, plan.seed, step, wall)
+                           plan.duration_ms, wall, fleet_robot.start, True,
+                           failure=failure,
+                           poses=world.bodies[name].poses if world is not None else None))
+    return FleetRun(runs, names, plan.seed, step, wall, deliveries, list(broker.lost))
 
 
 def simulate_fleet(script, scenario_path=None, only=None, duration_ms=None,

@@ -32,10 +32,13 @@ def require_matplotlib():
     return pyplot
 
 
-def plot_runs(runs, destination, title=""):
-    """Draw the path of every SimRun into the PNG `destination` (written atomically)."""
+def plot_runs(runs, destination, title="", arena=None):
+    """Draw the path of every SimRun into the PNG `destination` (written atomically),
+    on the fleet's arena (world.Arena: walls and obstacles) when given."""
     pyplot = require_matplotlib()
     figure, axes = pyplot.subplots(figsize=(7, 7), dpi=100)
+    if arena is not None:
+        _draw_arena(axes, arena)
     legended = set()                 # marker kinds already in the legend
     for index, sim_run in enumerate(runs):
         colour = _COLOURS[index % len(_COLOURS)]
@@ -52,24 +55,42 @@ def plot_runs(runs, destination, title=""):
     axes.grid(True, linewidth=0.3)
     axes.set_title(title, fontsize=10)
     axes.legend(loc="best", fontsize=8)
+    save_figure(pyplot, figure, destination, "png", "the plot")
+
+
+def save_figure(pyplot, figure, destination, image_format, what):
+    """Write a figure to `destination` atomically (a temporary file, then a rename)."""
     destination = Path(destination)
     temporary = None
     try:
         destination.parent.mkdir(parents=True, exist_ok=True)
-        fd, temporary = tempfile.mkstemp(prefix=f".{destination.name}.", suffix=".png",
-                                         dir=destination.parent)
+        fd, temporary = tempfile.mkstemp(prefix=f".{destination.name}.",
+                                         suffix=f".{image_format}", dir=destination.parent)
         os.close(fd)
-        figure.savefig(temporary, format="png", bbox_inches="tight")
+        figure.savefig(temporary, format=image_format, bbox_inches="tight")
         os.replace(temporary, destination)
         temporary = None
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR,
-                                       f"cannot write the plot: {exc.strerror}",
+                                       f"cannot write {what}: {exc.strerror}",
                                        str(destination))])
     finally:
         pyplot.close(figure)
         if temporary is not None and os.path.exists(temporary):
             os.unlink(temporary)
+
+
+def _draw_arena(axes, arena):
+    """Walls as thick grey lines, obstacles as hatched grey boxes."""
+    from matplotlib.patches import Rectangle
+
+    for x1, y1, x2, y2 in arena.walls:
+        axes.plot([x1, x2], [y1, y2], color="dimgray", linewidth=3, solid_capstyle="butt")
+    for index, (x1, y1, x2, y2) in enumerate(arena.boxes):
+        axes.add_patch(Rectangle((x1, y1), x2 - x1, y2 - y1, facecolor="lightgray",
+                                 edgecolor="dimgray", hatch="//"))
+        axes.annotate(arena.box_names[index], ((x1 + x2) / 2, (y1 + y2) / 2), fontsize=7,
+                      ha="center", va="center", color="dimgray")
 
 
 def _mark_inputs(axes, sim_run, poses, colour, labelled):

@@ -357,6 +357,17 @@ def bind_inputs(scenario, robot: SimRobot, script_robot_names, script=None) -> d
     return bound
 
 
+def inputs_set_by(scenario, robot: SimRobot, script=None) -> set:
+    """The names of the robot's inputs that a section of the scenario that applies
+    to it sets (by their own or a shared name); the arena drives the others."""
+    own = (f"{script}/{robot.config}", script) if script else ()
+    tables = [scenario.inputs[s] for s in own + (robot.config, robot.kind, "")
+              if s in scenario.inputs]
+    return {i.name for i in robot.inputs
+            if any(name in table for table in tables
+                   for name in [i.name] + [s.name for s in i.shared])}
+
+
 def _points_for(sim_input, scenario, scopes, problems):
     for scope in scopes:
         section = scenario.inputs[scope]

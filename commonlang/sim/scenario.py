@@ -22,6 +22,16 @@
     [network.Follower]              # one robot's link: a script, "Script/Config",
     latency = "40ms"                # a configuration or a kind
 
+    [arena]                         # a fleet's shared floor (colc sim --fleet)
+    width_mm = 2000                 # walls round (0, 0)-(width, height), if given
+    height_mm = 1500
+    walls = [[1000, 0, 1000, 600]]  # more walls: [x1, y1, x2, y2] each
+    obstacles = [[400, 900, 600, 1100]]   # boxes: [x_min, y_min, x_max, y_max]
+
+    [start.Follower]                # one robot's start (names as for [network.NAME])
+    x_mm = 500
+    radius_mm = 110                 # its body, a disc (default: 0.7 track widths)
+
 An input is a constant (`touch = true`) or a timeline of `[time, value]` pairs,
 times in milliseconds or as "450ms" / "1.5s". This module checks the file's own
 shape and reports problems as `file:line` diagnostics; whether a robot has the
@@ -44,9 +54,10 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity
 
 DEFAULT_DURATION_MS = 10_000.0
 MAX_DURATION_MS = 3_600_000.0
-_TOP_LEVEL = ("description", "duration", "inputs", "start", "network")
+_TOP_LEVEL = ("description", "duration", "inputs", "start", "network", "arena")
 _NETWORK_KEYS = ("latency", "jitter", "loss")
-_START_KEYS = ("x_mm", "y_mm", "heading_deg")
+_START_KEYS = ("x_mm", "y_mm", "heading_deg", "radius_mm")
+_ARENA_KEYS = ("width_mm", "height_mm", "walls", "obstacles")
 _TIME = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*(ms|s|min)?\s*$")
 _UNIT_MS = {None: 1.0, "ms": 1.0, "s": 1000.0, "min": 60_000.0}
 
@@ -73,6 +84,19 @@ class Scenario:
     # scope -> {"latency_ms" | "jitter_ms" | "loss": value}; scope "" is [network]
     network: dict = field(default_factory=dict)
     network_lines: dict = field(default_factory=dict)    # scope -> line of its header
+    # scope -> {"x_mm" | "y_mm" | "heading_deg" | "radius_mm": value}; "" is [start]
+    starts: dict = field(default_factory=dict)
+    start_lines: dict = field(default_factory=dict)      # scope -> line of its header
+    arena: object = None          # world.Arena, when the file has an [arena]
+    arena_line: int = 0
+
+    def start_of(self, scopes) -> tuple:
+        """(x_mm, y_mm, heading_deg, radius_mm or None) of a robot: per key, the
+        most specific of `scopes` (from the most general, "" first) that sets it."""
+        values = dict(zip(_START_KEYS, self.start + (None,)))
+        for scope in scopes:
+            values.update(self.starts.get(scope, {}))
+        return tuple(values[key] for key in _START_KEYS)
 
 
 def parse_time(value) -> float:
@@ -169,9 +193,11 @@ def load_scenario(path) -> Scenario:
             scenario.duration_ms = parse_duration(data["duration"])
         except ValueError as exc:
             problem(f"duration: {exc}", "duration")
-    _read_start(data.get("start", {}), scenario, problem)
+    _read_start(data.get("start", {}), scenario, lines, problem)
     _read_inputs(data.get("inputs", {}), scenario, lines, problem)
     _read_network(data.get("network", {}), scenario, lines, problem)
+    if "arena" in data:
+        _read_arena(data["arena"], scenario, lines, problem)
     if problems:
         raise CompileError(problems)
     return scenario
@@ -193,20 +219,35 @@ def _syntax_error(message: str, file: str, text: str) -> Diagnostic:
     return Diagnostic(Severity.ERROR, f"malformed scenario (TOML): {message}", file)
 
 
-def _read_start(start, scenario, problem):
+def _read_start(start, scenario, lines, problem):
     if not isinstance(start, dict):
         problem("[start] must be a table with x_mm, y_mm, heading_deg", "start")
         return
-    values = list(scenario.start)
-    for key, value in start.items():
-        if key not in _START_KEYS:
-            problem(f"unknown key '{key}' in [start] (known: {', '.join(_START_KEYS)})",
-                    "start", key)
-        elif isinstance(value, bool) or not isinstance(value, (int, float)):
-            problem(f"start.{key} must be a number", "start", key)
-        else:
-            values[_START_KEYS.index(key)] = float(value)
-    scenario.start = tuple(values)
+    tables = {"": {k: v for k, v in start.items() if not isinstance(v, dict)}}
+    tables.update({k: v for k, v in start.items() if isinstance(v, dict)})
+    for scope, table in tables.items():
+        section = f"[start.{scope}]" if scope else "[start]"
+        key = ("start", scope) if scope else ("start",)
+        settings = {}
+        for name, value in table.items():
+            where = key + (name,)
+            if isinstance(value, dict):
+                problem(f"{section}.{name}: sections nest one level only ([start.ROBOT])",
+                        *where)
+            elif name not in _START_KEYS:
+                problem(f"unknown key '{name}' in {section} (known: "
+                        f"{', '.join(_START_KEYS)})", *where)
+            elif isinstance(value, bool) or not isinstance(value, (int, float)):
+                problem(f"{'start' if not scope else section}.{name} must be a number",
+                        *where)
+            elif name == "radius_mm" and value <= 0:
+                problem(f"{section} radius_mm must be more than 0", *where)
+            else:
+                settings[name] = float(value)
+        scenario.starts[scope] = settings
+        scenario.start_lines[scope] = lines.of(*key)
+    top = scenario.starts.get("", {})
+    scenario.start = tuple(top.get(k, d) for k, d in zip(_START_KEYS, scenario.start))
 
 
 def _read_inputs(inputs, scenario, lines, problem):
@@ -267,6 +308,62 @@ def _read_network(network, scenario, lines, problem):
                     problem(f"{section} {name}: {exc}", *where)
         scenario.network[scope] = settings
         scenario.network_lines[scope] = lines.of(*key)
+
+
+def _read_arena(arena, scenario, lines, problem):
+    from commonlang.sim.world import Arena
+
+    scenario.arena_line = lines.of("arena")
+    if not isinstance(arena, dict):
+        problem("[arena] must be a table: width_mm, height_mm, walls, obstacles", "arena")
+        return
+    ok = True
+    for name in arena:
+        if name not in _ARENA_KEYS:
+            problem(f"unknown key '{name}' in [arena] (known: {', '.join(_ARENA_KEYS)})",
+                    "arena", name)
+            ok = False
+    size = [arena.get(k) for k in ("width_mm", "height_mm")]
+    walls, wall_names = [], []
+    if any(v is not None for v in size):
+        if not all(_number(v) and v > 0 for v in size):
+            problem("[arena] width_mm and height_mm go together, both numbers above 0 "
+                    "(the walls round the floor from (0, 0))", "arena",
+                    "width_mm" if "width_mm" in arena else "height_mm")
+            ok = False
+        else:
+            w, h = float(size[0]), float(size[1])
+            walls += [(0.0, 0.0, w, 0.0), (w, 0.0, w, h), (w, h, 0.0, h), (0.0, h, 0.0, 0.0)]
+            wall_names += ["edge south", "edge east", "edge north", "edge west"]
+    boxes = []
+    for key, out, what in (("walls", walls, "[x1, y1, x2, y2] (a wall from one end to "
+                                             "the other)"),
+                           ("obstacles", boxes, "[x_min, y_min, x_max, y_max] (a box)")):
+        items = arena.get(key, [])
+        if not isinstance(items, list):
+            problem(f"[arena] {key} must be a list of {what}", "arena", key)
+            ok = False
+            continue
+        for index, item in enumerate(items):
+            if not (isinstance(item, list) and len(item) == 4 and all(map(_number, item))):
+                problem(f"[arena] {key}: entry {index + 1} must be {what}, in mm",
+                        "arena", key)
+                ok = False
+            elif key == "obstacles" and not (item[0] < item[2] and item[1] < item[3]):
+                problem(f"[arena] obstacles: entry {index + 1} must have x_min < x_max "
+                        f"and y_min < y_max", "arena", key)
+                ok = False
+            else:
+                out.append(tuple(float(v) for v in item))
+    if ok:
+        scenario.arena = Arena(tuple(walls), tuple(boxes),
+                               tuple(wall_names) + tuple(f"wall {i + 1}" for i in
+                                                         range(len(walls) - len(wall_names))),
+                               tuple(f"obstacle {i + 1}" for i in range(len(boxes))))
+
+
+def _number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 _INPUT_NAME = re.compile(r"^[a-z][a-z0-9_]*$")

@@ -41,6 +41,7 @@ class SimRun:
     start: tuple = (0.0, 0.0, 90.0)
     qualified: bool = False     # the file has several scripts: name the script too
     failure: list = field(default_factory=list)   # diagnostics: the program failed
+    poses: list | None = None   # its path as a fleet's arena moved it (walls stop it)
     _calls: list | None = field(default=None, repr=False)
 
     @property
@@ -67,6 +68,8 @@ class SimRun:
 
     def path(self):
         """The robot's path [Pose] from the differential-drive model."""
+        if self.poses is not None:
+            return self.poses
         return integrate_path(self.speeds.get("left", []), self.speeds.get("right", []),
                               self.robot.track_width_mm, self.end.t_ms, self.start)
 

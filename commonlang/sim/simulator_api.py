@@ -88,6 +88,15 @@ class FleetMember:
     go(deliveries)           what reaches it in the next step: broker.Delivery
     finish() -> (events, speeds)   as Simulator.run; ProgramFailed as there
     stop()                   end its process, if it still runs
+
+    and, to take part in a scenario's arena (sim/world.py; a member without them
+    stands still at its start and sees only its scenario):
+
+    wheels() -> [(t_ms, side, mm_per_s)]
+                             its wheel speed changes since the last call (after
+                             run_step)
+    sense(changes)           [(t_ms, SimInput, value)]: what its sensors read from
+                             t_ms on, to go with the next go()
     """
 
 

@@ -115,9 +115,9 @@ def test_every_mistake_at_its_line(tmp_path):
         """)
     found = errors(path)
     assert found == [
-        (1, "unknown scenario key 'durration' (known: description, duration, inputs, start, network)"),
+        (1, "unknown scenario key 'durration' (known: description, duration, inputs, start, network, arena)"),
         (2, "duration: 'forever' is not a time (write e.g. 450, \"450ms\" or \"1.5s\")"),
-        (12, "unknown key 'z_mm' in [start] (known: x_mm, y_mm, heading_deg)"),
+        (12, "unknown key 'z_mm' in [start] (known: x_mm, y_mm, heading_deg, radius_mm)"),
         (13, "start.x_mm must be a number"),
         (5, "input 'bumper': times must not go backwards (400 ms after 500 ms)"),
         (6, "input 'touch': a value is true/false, a number or a text, not dict"),

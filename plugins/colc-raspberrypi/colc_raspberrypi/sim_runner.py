@@ -28,7 +28,9 @@ Results go to stdout as JSON arrays, one a line (see ev3_runner.py), plus:
 In a fleet (`colc sim --fleet`) the spec holds "fleet" and the runner speaks the EV3
 runner's lockstep protocol (ev3_runner.FleetLink: `sync` at every step boundary,
 `go` with what reaches the robot, `mqtt` records from the paho stand-in), so the
-Pi program's own MqttLink talks to the fleet's virtual broker.
+Pi program's own MqttLink talks to the fleet's virtual broker. In an arena, a `go`
+also carries what the sensors see: [t_ms, "pin", pin, pressed] for a bumper and
+[t_ms, "echo", trigger pin, distance_cm] for an HC-SR04.
 """
 
 import heapq
@@ -115,6 +117,17 @@ class Board:
                 break
             value = pressed
         return (not value) if entry["active_low"] else bool(value)
+
+    def change(self, changes):
+        """The fleet's arena: input pins and echo distances from a time on."""
+        for t_ms, what, number, value in changes:
+            table = self.inputs if what == "pin" else self.echoes
+            if number in table:
+                points = table[number]["points"]
+                at = len(points)
+                while at > 0 and points[at - 1][0] > t_ms:
+                    at -= 1
+                points.insert(at, [t_ms, value])
 
     def changed(self, number, old, new):
         self.output.record("pin", self.clock.now, number, new)
@@ -215,6 +228,8 @@ def main():
     if link is not None:
         link.clock = clock
     board = Board(spec, clock, output)
+    if link is not None:
+        link.on_inputs = board.change
     program = os.path.abspath(spec["program"])
     install(clock, board)
     reason, message, file, line = run_program(program, clock, output)

@@ -140,3 +140,15 @@ class PiFleetMember(RunnerFleetMember):
 
     def run_events(self, records, events, stderr):
         return run_events(self.output, self.robot, records, events, stderr)
+
+    def wheel_change(self, record):
+        if record[0] != "duty" or record[2] not in self.robot.wheels:
+            return None
+        [(t_ms, speed)] = pwm_speeds([(record[1], record[3])], self.robot.wheels[record[2]],
+                                     self.robot.pwm_full_rpm, self.robot.wheel_diameter_mm)
+        return t_ms, record[2], speed
+
+    def input_change(self, t_ms, sim_input, value):
+        if sim_input.echo is not None:
+            return [t_ms, "echo", sim_input.trigger, float(value)]
+        return [t_ms, "pin", sim_input.pin, bool(value)]

@@ -1,0 +1,64 @@
+"""The fleet's side of the shared world (world.py): which robot gets which body,
+and the two calls of each lockstep step: what a robot's wheels did in it
+(`world_takes`), what every robot's sensors see at its boundary (`world_senses`).
+
+A fleet member tells its wheel speed changes through `wheels()` and takes sensor
+readings through `sense(changes)` (simulator_api.FleetMember); one that offers
+neither stands still at its start and sees only its scenario.
+"""
+
+from __future__ import annotations
+
+import math
+
+from commonlang.sim.robot_model import inputs_set_by
+from commonlang.sim.world import BODY_SHARE_OF_TRACK, Body, World, sensors_of
+
+
+def arena_world(plan):
+    """The World of a fleet plan whose scenario has an [arena], else None."""
+    arena = plan.scenario.arena
+    if arena is None:
+        return None
+    bodies = []
+    for fleet_robot in plan.robots:
+        robot = fleet_robot.robot
+        x_mm, y_mm, heading_deg = fleet_robot.start
+        radius = fleet_robot.radius_mm or BODY_SHARE_OF_TRACK * robot.track_width_mm
+        set_by_scenario = inputs_set_by(plan.scenario, robot, fleet_robot.output.script)
+        bodies.append(Body(fleet_robot.name, x_mm, y_mm, math.radians(heading_deg), radius,
+                           robot.track_width_mm, sensors_of(robot, set_by_scenario)))
+    return World(arena, bodies)
+
+
+def initial_inputs(world, plan) -> dict:
+    """{robot name: its bound inputs}, where the arena drives an input its reading
+    at the start instead of the input's default (before any program runs)."""
+    inputs = {r.name: dict(r.inputs) for r in plan.robots}
+    if world is None:
+        return inputs
+    for name, changes in world.sense(0.0).items():
+        for _, sim_input, value in changes:
+            inputs[name][sim_input.name] = ((0.0, value),)
+    for body in world.bodies.values():
+        # the start is told by the inputs' own events (simulator_api.input_events)
+        body.events = [e for e in body.events if e.source != "input"]
+    return inputs
+
+
+def world_takes(world, name, member, ended_at):
+    """After a robot's step: its wheel speed changes into the world."""
+    changes = member.wheels() if hasattr(member, "wheels") else None
+    if changes:
+        world.wheels(name, changes)
+    if ended_at is not None:
+        world.stop(name, ended_at)
+
+
+def world_senses(world, members, ended, boundary):
+    """At a step boundary: move the world there, and hand every running robot what
+    its sensors see now, to go with its next step."""
+    world.advance(boundary)
+    for name, changes in world.sense(boundary).items():
+        if name not in ended and hasattr(members[name], "sense"):
+            members[name].sense(changes)
