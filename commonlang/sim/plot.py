@@ -104,6 +104,8 @@ def _mark_inputs(axes, sim_run, poses, colour, labelled):
             continue
         value = event.detail.split(" ", 1)[0]
         state = value if value in ("true", "false") else "value"
+        if state == "value" and event.detail.endswith(", arena)"):
+            continue               # a distance the arena reads all the time: its path says it
         label = event.name if state != "value" else f"{event.name} {value}"
         changes.setdefault((event.t_ms, state), []).append(label)
     styles = {"true": ("X", 10, "input on"), "false": ("x", 6, "input off"),

@@ -1,9 +1,9 @@
 """A message sequence chart of a fleet run (`colc sim --fleet --sequence FILE`): one
 lifeline per robot, time running down, and an arrow for every message from the
-robot that sent it (at the time it left) to each robot that got it (at the time it
-arrived), labelled with its topic and payload. A message the network lost is an
-arrow that ends in a red cross: half-way to the broker when it was lost on the way
-up, short of its receiver when it was lost on the way down.
+robot that sent it to each robot that got it, labelled with its topic and payload
+and, in the margin, when it left and when it arrived. A message the network lost
+is a dotted line that ends in a red cross: short of the broker when it was lost on
+the way up, short of its receiver when it was lost on the way down.
 
 SVG or PNG, by the file's extension; drawn with matplotlib (`colc[sim]`).
 """
@@ -18,6 +18,7 @@ from commonlang.sim.plot import require_matplotlib, save_figure
 from commonlang.sim.trace import string_literal
 
 FORMATS = ("svg", "png")
+MAX_ROWS = 400
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
 
 
@@ -49,43 +50,49 @@ def _label(topic, payload):
 
 
 def draw_sequence(fleet, destination, title=""):
-    """Write the chart of a FleetRun to `destination` (.svg or .png, atomically)."""
+    """Write the chart of a FleetRun to `destination` (.svg or .png, atomically).
+
+    Time runs down in the order things happened, one row per delivery (a message
+    published to three robots is three rows), so that the messages of a busy
+    moment stay apart; the left margin gives each row's times in ms (sent -> got).
+    At most MAX_ROWS rows: a note says how many more the trace holds."""
     image_format = chart_format(destination)
     pyplot = require_matplotlib()
     found = arrows(fleet)
-    end_s = max(run.end.t_ms for run in fleet.runs) / 1000.0
-    height = min(60.0, max(5.0, 1.5 + 0.28 * len(found)))
-    figure, axes = pyplot.subplots(figsize=(2.4 * len(fleet.names) + 1.5, height), dpi=100)
+    shown = found[:MAX_ROWS]
+    rows = max(1, len(shown))
+    figure, axes = pyplot.subplots(figsize=(2.6 * len(fleet.names) + 2.0,
+                                            1.4 + 0.26 * rows), dpi=100)
     column = {name: index for index, name in enumerate(fleet.names)}
     for name, index in column.items():
-        axes.plot([index, index], [0, end_s], color="gray", linewidth=1, linestyle="--")
-        axes.text(index, -0.01 * end_s, name, ha="center", va="bottom", fontsize=8,
+        axes.plot([index, index], [-0.5, rows], color="gray", linewidth=1, linestyle="--")
+        axes.text(index, -0.7, name, ha="center", va="bottom", fontsize=8,
                   fontweight="bold")
-    for sent_ms, sender, arrived_ms, receiver, label in found:
+    for row, (sent_ms, sender, arrived_ms, receiver, label) in enumerate(shown):
         colour = _COLOURS[column[sender] % len(_COLOURS)]
-        x0, y0 = column[sender], sent_ms / 1000.0
+        x0 = column[sender]
         if arrived_ms is None:
-            # lost: on the way up (no receiver) half-way to nowhere; on the way down,
-            # short of the receiver
-            x1 = x0 + 0.35 if not receiver else x0 + 0.8 * (column[receiver] - x0)
-            y1 = y0
-            axes.annotate("", (x1, y1), (x0, y0),
-                          arrowprops=dict(arrowstyle="-", color=colour, linestyle=":"))
-            axes.plot([x1], [y1], "x", color="red", markersize=7)
-            axes.text(x1, y1, f" lost {label}", fontsize=6, color="red", va="center")
-            continue
-        x1, y1 = column[receiver], arrived_ms / 1000.0
-        if x1 == x0:
-            x1 = x0 + 0.15                    # to itself: a little loop to the right
-        axes.annotate("", (x1, y1), (x0, y0),
-                      arrowprops=dict(arrowstyle="->", color=colour, linewidth=0.9))
-        axes.text((x0 + x1) / 2, (y0 + y1) / 2, label, fontsize=6, color=colour,
-                  ha="center", va="bottom")
-    axes.set_xlim(-0.6, len(fleet.names) - 0.4)
-    axes.set_ylim(end_s * 1.01, -0.04 * end_s)
-    axes.set_xticks([])
-    axes.set_ylabel("simulated time (s)")
-    for side in ("top", "right", "bottom"):
-        axes.spines[side].set_visible(False)
-    axes.set_title(title, fontsize=10)
+            # lost on the way up: short of the broker; on the way down: short of
+            # its receiver
+            x1 = x0 + 0.35 if not receiver else x0 + 0.75 * (column[receiver] - x0)
+            axes.plot([x0, x1], [row, row], color=colour, linestyle=":", linewidth=0.9)
+            axes.plot([x1], [row], "x", color="red", markersize=7)
+            axes.text((x0 + x1) / 2, row - 0.08, f"{label} lost", fontsize=6, color="red",
+                      ha="center", va="bottom")
+            times = f"{sent_ms:.1f} ms"
+        else:
+            x1 = column[receiver] if receiver != sender else x0 + 0.2
+            axes.annotate("", (x1, row + 0.3), (x0, row),
+                          arrowprops=dict(arrowstyle="->", color=colour, linewidth=0.9))
+            axes.text((x0 + x1) / 2, row + 0.05, label, fontsize=6, color=colour,
+                      ha="center", va="bottom")
+            times = f"{sent_ms:.1f} -> {arrived_ms:.1f} ms"
+        axes.text(-0.55, row, times, fontsize=6, ha="right", va="center", color="dimgray")
+    if len(found) > len(shown):
+        axes.text(-0.55, rows, f"... {len(found) - len(shown)} more (see --trace)",
+                  fontsize=7, ha="right", va="center")
+    axes.set_xlim(-1.6, len(fleet.names) - 0.4)
+    axes.set_ylim(rows + 0.5, -1.0)
+    axes.axis("off")
+    axes.set_title(title, fontsize=10, pad=18)
     save_figure(pyplot, figure, destination, image_format, "the sequence chart")

@@ -176,7 +176,13 @@ def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(
         targets.append((output, robot, inputs, simulator))
     if problems:
         raise CompileError(problems)
-    return Plan(scenario, duration_ms, targets, result.diagnostics, result.robot_files)
+    warnings = list(result.diagnostics)
+    if scenario.arena is not None:
+        warnings.append(Diagnostic(
+            Severity.WARNING, "the scenario's [arena] is simulated only with colc sim "
+            "--fleet (a single run takes its inputs from the scenario alone)",
+            scenario.file, scenario.arena_line))
+    return Plan(scenario, duration_ms, targets, warnings, result.robot_files)
 
 
 def run(plan_: Plan) -> list:
