@@ -1,0 +1,136 @@
+"""`colc sim --fleet` from the command line: the issue's "done when" on the shipped
+example and scenario, the message sequence chart, and --compare of a file's fleet
+set-ups.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+from colc_testing import ROOT, run_colc
+from sim_testing import SCENARIOS, SIM_FIXTURES
+
+MESSAGES = ROOT / "examples" / "Messages.commonlang"
+FLEET_SCENARIO = SCENARIOS / "fleet.toml"
+COORDINATOR = "Coordinator/EV3_1"
+FOLLOWERS = ("Follower/ShieldBot1", "Follower/EV3_1")
+
+
+def trace_lines(path):
+    return [line for line in path.read_text().splitlines() if not line.startswith("#")]
+
+
+def first_index(lines, pattern, after=-1):
+    for index, line in enumerate(lines):
+        if index > after and re.search(pattern, line):
+            return index
+    raise AssertionError(f"no line matches {pattern!r} after line {after}")
+
+
+@pytest.fixture(scope="module")
+def shipped(tmp_path_factory):
+    """The command of the issue's "done when", twice, with the trace written."""
+    folder = tmp_path_factory.mktemp("shipped")
+    runs = []
+    for number in (1, 2):
+        trace = folder / f"run{number}.trace"
+        done = run_colc("sim", MESSAGES, "--fleet", "--scenario", FLEET_SCENARIO,
+                        "--trace", trace, timeout=180)
+        assert done.returncode == 0, done.stderr
+        runs.append((done.stdout.splitlines(), trace_lines(trace)))
+    return runs
+
+
+def test_done_when_go_drive_and_done(shipped):
+    stdout, trace = shipped[0]
+    shown = [line.strip() for line in stdout]
+    go = first_index(shown, rf"^\S+ {COORDINATOR} send fleet/follower \"go\"$")
+    for follower in FOLLOWERS:
+        heard = first_index(shown, rf"^\S+ {follower} receive fleet/follower \"go\" from "
+                                   rf"{COORDINATOR}$", go)
+        drives = first_index(shown, rf"^\S+ {follower} meta MoveForward 500$", heard)
+        answers = first_index(shown, rf"^\S+ {follower} send fleet/coordinator \"done\"$",
+                              drives)
+        first_index(shown, rf"^\S+ {COORDINATOR} receive fleet/coordinator \"done\" from "
+                           rf"{follower}$", answers)
+        # and its wheels really turn after the "go", as the trace's wheel events say
+        heard_ms = float(shown[heard].split()[0])
+        moving = [line for line in trace if line.split()[1:3] == [follower, "wheel"]
+                  and float(line.split()[0]) > heard_ms and
+                  float(line.split()[4].rstrip("mm/s")) > 50]
+        assert moving, f"{follower} never drove after the go"
+    first_index(shown, rf"^\S+ {COORDINATOR} out \S+ \"follower done, round 1\"$", go)
+    assert stdout[0].startswith("colc sim: fleet of 3 robots, seed 0: 6.000 s simulated")
+
+
+def test_done_when_deterministically(shipped):
+    (first_out, first_trace), (second_out, second_trace) = shipped
+    # all but the summary's wall-clock time and the trace file's name
+    assert first_out[1:-1] == second_out[1:-1]
+    assert first_out[-1].endswith("run1.trace") and second_out[-1].endswith("run2.trace")
+    assert first_trace == second_trace
+    assert len(first_trace) > 1000
+
+
+def test_a_sequence_chart_of_who_sent_what_to_whom(tmp_path):
+    chart = tmp_path / "messages.svg"
+    done = run_colc("sim", MESSAGES, "--fleet", "--scenario", FLEET_SCENARIO, "--duration",
+                    "3.5s", "--sequence", chart, "-q", timeout=180)
+    assert done.returncode == 0, done.stderr
+    assert f"colc sim: wrote {chart}" in done.stdout
+    svg = chart.read_text()
+    assert svg.lstrip().startswith("<?xml") and "<svg" in svg
+    for name in (COORDINATOR,) + FOLLOWERS:
+        assert name in svg
+    # one row per delivery: the go to both followers, their answers, ...
+    assert svg.count('fleet/follower "go"') == 2
+    assert svg.count('fleet/coordinator "done"') >= 2
+    assert "2509.8 -&gt; 2519.8 ms" in svg
+
+
+def test_a_sequence_chart_shows_lost_messages(tmp_path):
+    scenario = tmp_path / "lossy.toml"
+    scenario.write_text(FLEET_SCENARIO.read_text() + '\n[network.Follower]\nloss = 1.0\n')
+    chart = tmp_path / "lost.png"
+    done = run_colc("sim", MESSAGES, "--fleet", "--scenario", scenario, "--duration", "3s",
+                    "--sequence", chart, "-q", timeout=180)
+    assert done.returncode == 0, done.stderr
+    assert chart.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_sequence_needs_a_fleet_and_an_svg_or_png(tmp_path):
+    done = run_colc("sim", MESSAGES, "--sequence", tmp_path / "x.svg")
+    assert done.returncode == 2
+    assert "--sequence draws the messages of a fleet: add --fleet" in done.stderr
+    done = run_colc("sim", MESSAGES, "--fleet", "--sequence", tmp_path / "x.pdf")
+    assert done.returncode == 1
+    assert "--sequence writes .svg or .png files, not 'x.pdf'" in done.stderr
+    assert not (tmp_path / "x.pdf").exists()
+
+
+def test_compare_runs_the_files_fleet_set_ups(tmp_path):
+    # set-up 1: the Shield-Bot follower, set-up 2: the EV3 follower; the coordinator
+    # is the same EV3 in both, and what it does depends on when the answers come
+    done = run_colc("sim", MESSAGES, "--fleet", "--compare", "--scenario", FLEET_SCENARIO,
+                    "--duration", "4s", timeout=180)
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith(f"colc sim: set-up 1: {COORDINATOR}, Follower/ShieldBot1 (")
+    assert lines[1].startswith(f"colc sim: set-up 2: {COORDINATOR}, Follower/EV3_1 (")
+    compared = [line for line in lines if " in set-up 1 and " in line]
+    assert [line.split(" in set-up 1 and ")[0] for line in compared] == [
+        f"colc sim: {COORDINATOR} (LegoMindstormsEV3)",
+        "colc sim: Follower/ShieldBot1 (ArduinoShieldBot)"]
+    # the followers' calls agree until the "go", which reaches the slower-starting
+    # Shield-Bot at its own loop's pace
+    assert done.returncode == (1 if any(" differ at " in line for line in compared) else 0)
+    again = run_colc("sim", MESSAGES, "--fleet", "--compare", "--scenario", FLEET_SCENARIO,
+                     "--duration", "4s", timeout=180)
+    assert [l for l in again.stdout.splitlines() if "set-up 1 and" in l] == compared
+
+
+def test_compare_needs_a_script_with_two_targets():
+    done = run_colc("sim", SIM_FIXTURES / "FleetMessages.commonlang", "--fleet", "--compare")
+    assert done.returncode == 1
+    assert "colc sim --fleet --compare needs a script with at least two target pairs" \
+        in done.stderr
