@@ -182,9 +182,12 @@ def _fleet_pictures(args, console, ready, fleet):
     title = f"{Path(args.script).name}" + (f" — {Path(args.scenario).name}"
                                             if args.scenario else "")
     if args.plot:
+        from commonlang.sim.fleet_world import body_radius
         from commonlang.sim.plot import plot_runs
 
-        plot_runs(fleet.runs, args.plot, f"{title}, seed {fleet.seed}", ready.scenario.arena)
+        arena = ready.scenario.arena
+        plot_runs(fleet.runs, args.plot, f"{title}, seed {fleet.seed}", arena,
+                  [body_radius(r) for r in ready.robots] if arena is not None else None)
         console.info(f"colc sim: wrote {args.plot}")
     if args.sequence:
         from commonlang.sim.sequence import draw_sequence

@@ -15,6 +15,11 @@ from commonlang.sim.robot_model import inputs_set_by
 from commonlang.sim.world import BODY_SHARE_OF_TRACK, Body, World, sensors_of
 
 
+def body_radius(fleet_robot) -> float:
+    """A robot's body in the arena: its [start] radius_mm, else 0.7 of its track."""
+    return fleet_robot.radius_mm or BODY_SHARE_OF_TRACK * fleet_robot.robot.track_width_mm
+
+
 def arena_world(plan):
     """The World of a fleet plan whose scenario has an [arena], else None."""
     arena = plan.scenario.arena
@@ -24,7 +29,7 @@ def arena_world(plan):
     for fleet_robot in plan.robots:
         robot = fleet_robot.robot
         x_mm, y_mm, heading_deg = fleet_robot.start
-        radius = fleet_robot.radius_mm or BODY_SHARE_OF_TRACK * robot.track_width_mm
+        radius = body_radius(fleet_robot)
         set_by_scenario = inputs_set_by(plan.scenario, robot, fleet_robot.output.script)
         bodies.append(Body(fleet_robot.name, x_mm, y_mm, math.radians(heading_deg), radius,
                            robot.track_width_mm, sensors_of(robot, set_by_scenario)))

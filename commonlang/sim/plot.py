@@ -32,9 +32,10 @@ def require_matplotlib():
     return pyplot
 
 
-def plot_runs(runs, destination, title="", arena=None):
+def plot_runs(runs, destination, title="", arena=None, radii=None):
     """Draw the path of every SimRun into the PNG `destination` (written atomically),
-    on the fleet's arena (world.Arena: walls and obstacles) when given."""
+    on the fleet's arena (world.Arena: walls and obstacles) when given, with each
+    robot's body (a disc of radii[i] mm) at its start and end."""
     pyplot = require_matplotlib()
     figure, axes = pyplot.subplots(figsize=(7, 7), dpi=100)
     if arena is not None:
@@ -48,6 +49,12 @@ def plot_runs(runs, destination, title="", arena=None):
         axes.plot(xs[:1], ys[:1], "o", color=colour, markersize=7)
         axes.plot(xs[-1:], ys[-1:], marker=(3, 0, poses[-1].heading_deg - 90),
                   color=colour, markersize=11, linestyle="none")
+        if radii is not None:
+            from matplotlib.patches import Circle
+
+            for pose, style in ((poses[0], ":"), (poses[-1], "-")):
+                axes.add_patch(Circle((pose.x_mm, pose.y_mm), radii[index], fill=False,
+                                      edgecolor=colour, linestyle=style, linewidth=0.8))
         _mark_inputs(axes, sim_run, poses, colour, legended)
     axes.set_aspect("equal", adjustable="datalim")
     axes.set_xlabel("x (mm)")

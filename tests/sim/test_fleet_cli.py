@@ -134,3 +134,44 @@ def test_compare_needs_a_script_with_two_targets():
     assert done.returncode == 1
     assert "colc sim --fleet --compare needs a script with at least two target pairs" \
         in done.stderr
+
+
+def test_the_shipped_arena_scenario(tmp_path):
+    trace, picture, chart = tmp_path / "a.trace", tmp_path / "a.png", tmp_path / "a.svg"
+    done = run_colc("sim", MESSAGES, "--fleet", "--scenario", SCENARIOS / "fleet-arena.toml",
+                    "--trace", trace, "--plot", picture, "--sequence", chart, "-q",
+                    timeout=180)
+    assert done.returncode == 0, done.stderr
+    lines = trace_lines(trace)
+    go = t_of(next(line for line in lines if line.endswith(f'{COORDINATOR} send '
+                                                           f'fleet/follower "go"')))
+    contacts = {line.split()[1]: (t_of(line), line.split(" ", 4)[4]) for line in lines
+                if " world contact " in line}
+    assert set(contacts) == set(FOLLOWERS)
+    assert contacts["Follower/EV3_1"][1] == "edge north"
+    assert contacts["Follower/ShieldBot1"][1] == "obstacle 1"
+    assert all(t_ms > go for t_ms, _ in contacts.values())
+    for follower in FOLLOWERS:
+        assert any(line.endswith(f'{follower} send fleet/coordinator "done"') for line in lines)
+    assert picture.read_bytes()[:4] == b"\x89PNG" and "<svg" in chart.read_text()
+
+
+def t_of(line):
+    return float(line.split()[0])
+
+
+def test_a_robot_kind_no_simulator_runs_is_refused_at_its_pair(tmp_path):
+    script = tmp_path / "Wifi.commonlang"
+    script.write_text(MESSAGES.read_text().replace(
+        "script Follower targets (ArduinoShieldBot, ShieldBot1)",
+        "script Follower targets (ESP8266ShieldBot, ShieldBotWiFi1)"))
+    done = run_colc("sim", script, "--fleet")
+    assert done.returncode == 1
+    assert f"{script}:31:26: error: colc sim cannot simulate (ESP8266ShieldBot, " \
+           f"ShieldBotWiFi1) of script 'Follower': simavr simulates AVR boards (uno, nano, " \
+           f"mega2560), and robot kind 'ESP8266ShieldBot' runs on board 'esp8266'" \
+        in done.stderr
+    assert "WIFI_SSID" not in done.stderr          # not a build-parameter error first
+    # --target leaves it out
+    done = run_colc("sim", script, "--fleet", "--target", "Coordinator", "-q")
+    assert done.returncode == 0, done.stderr
