@@ -30,8 +30,8 @@ from dataclasses import dataclass, field
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.line import escape
 from commonlang.sim.broker import LinkSettings, VirtualBroker
-from commonlang.sim.fleet_world import (arena_world, initial_inputs, world_senses,
-                                        world_takes)
+from commonlang.sim.fleet_world import (arena_world, initial_inputs, overlaps,
+                                        world_senses, world_takes)
 from commonlang.sim.robot_model import bind_inputs, load_robot
 from commonlang.sim.scenario import Scenario
 from commonlang.sim.simulator import SimRun, compiled, simulator_of, wheel_events
@@ -139,8 +139,19 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
     if not robots:
         raise CompileError([Diagnostic(Severity.ERROR, "colc sim --fleet: no robot to "
                                        "simulate", str(script))])
-    return FleetPlan(scenario, duration_ms, robots, seed, result.diagnostics,
-                     result.robot_files)
+    ready = FleetPlan(scenario, duration_ms, robots, seed, list(result.diagnostics),
+                      result.robot_files)
+    for name, what in overlaps(ready):
+        ready.warnings.append(Diagnostic(
+            Severity.WARNING, f"{name} starts inside {what} of the arena: it can only "
+            f"drive out of it", scenario.file,
+            next((scenario.start_lines[s] for s in reversed(_scopes(_output_of(ready, name)))
+                  if s in scenario.start_lines), scenario.arena_line)))
+    return ready
+
+
+def _output_of(ready, name):
+    return next(r.output for r in ready.robots if r.name == name)
 
 
 def plan_setups(script, scenario_path=None, duration_ms=None, config_paths=(),

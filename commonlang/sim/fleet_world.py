@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 
 from commonlang.sim.robot_model import inputs_set_by
-from commonlang.sim.world import BODY_SHARE_OF_TRACK, Body, World, sensors_of
+from commonlang.sim.world import BODY_SHARE_OF_TRACK, CONTACT_MM, Body, World, sensors_of
 
 
 def body_radius(fleet_robot) -> float:
@@ -49,6 +49,21 @@ def initial_inputs(world, plan) -> dict:
         # the start is told by the inputs' own events (simulator_api.input_events)
         body.events = [e for e in body.events if e.source != "input"]
     return inputs
+
+
+def overlaps(plan) -> list:
+    """(robot name, what) for each robot whose body starts inside a wall, an
+    obstacle or another robot (it can only drive out of it)."""
+    world = arena_world(plan)
+    if world is None:
+        return []
+    found = []
+    for body in world.bodies.values():
+        for name, closest in world.obstacles(body):
+            px, py, extra = closest(body.x, body.y)
+            if math.hypot(px - body.x, py - body.y) - extra - body.radius < -CONTACT_MM:
+                found.append((body.name, name))
+    return found
 
 
 def world_takes(world, name, member, ended_at):

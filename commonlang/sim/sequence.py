@@ -83,7 +83,7 @@ def draw_sequence(fleet, destination, title=""):
         else:
             x1 = column[receiver] if receiver != sender else x0 + 0.2
             axes.annotate("", (x1, row + 0.3), (x0, row),
-                          arrowprops=dict(arrowstyle="->", color=colour, linewidth=0.9))
+                          arrowprops={"arrowstyle": "->", "color": colour, "linewidth": 0.9})
             axes.text((x0 + x1) / 2, row + 0.05, label, fontsize=6, color=colour,
                       ha="center", va="bottom")
             times = f"{sent_ms:.1f} -> {arrived_ms:.1f} ms"

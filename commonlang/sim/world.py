@@ -174,7 +174,7 @@ class World:
 
     # ----- geometry -----------------------------------------------------------------
 
-    def _obstacles(self, body):
+    def obstacles(self, body):
         """(name, clearance function of a centre, direction function) of everything
         but `body`."""
         for name, (x1, y1, x2, y2) in zip(self.arena.wall_names, self.arena.walls):
@@ -187,7 +187,7 @@ class World:
 
     def _clearance(self, body, x, y):
         clearance = math.inf
-        for _, closest in self._obstacles(body):
+        for _, closest in self.obstacles(body):
             px, py, extra = closest(x, y)
             clearance = min(clearance, math.hypot(px - x, py - y) - extra - body.radius)
         return clearance
@@ -195,7 +195,7 @@ class World:
     def _contacts(self, body):
         """{what: direction (radians)} of everything touching the body."""
         touching = {}
-        for name, closest in self._obstacles(body):
+        for name, closest in self.obstacles(body):
             px, py, extra = closest(body.x, body.y)
             if math.hypot(px - body.x, py - body.y) - extra - body.radius <= CONTACT_MM:
                 touching[name] = math.atan2(py - body.y, px - body.x)

@@ -101,13 +101,13 @@ def test_four_robots_of_three_kinds_exchange_messages(four):
 
 def test_the_pi_drives_into_the_wall_of_the_arena(four):
     _, trace = four[0]
-    [go] = [line for line in lines_of(trace, PI, "receive") if '"go"' in line][:1]
+    go = next(line for line in lines_of(trace, PI, "receive") if '"go"' in line)
     # its HC-SR04 sees the north wall at the start: 1500 - 1380 mm less its body
-    start = [line for line in lines_of(trace, PI, "input") if " distance_cm " in line][0]
+    start = next(line for line in lines_of(trace, PI, "input") if " distance_cm " in line)
     assert start.startswith(f"0.000 {PI} input distance_cm 4 (echo pin 18")
     wheels = [line for line in lines_of(trace, PI, "wheel") if t(line) > t(go)]
     assert wheels and "149.7mm/s" in wheels[0]
-    [contact] = lines_of(trace, PI, "world")[:1]
+    contact = lines_of(trace, PI, "world")[0]
     assert contact.endswith("world contact edge north") and t(contact) > t(go)
     assert f"{contact.split()[0]} {PI} input bumper true (pin 27 LOW=true, arena)" in trace
 

@@ -58,7 +58,7 @@ def test_done_when_go_drive_and_done(shipped):
         heard_ms = float(shown[heard].split()[0])
         moving = [line for line in trace if line.split()[1:3] == [follower, "wheel"]
                   and float(line.split()[0]) > heard_ms and
-                  float(line.split()[4].rstrip("mm/s")) > 50]
+                  float(line.split()[4].removesuffix("mm/s")) > 50]
         assert moving, f"{follower} never drove after the go"
     first_index(shown, rf"^\S+ {COORDINATOR} out \S+ \"follower done, round 1\"$", go)
     assert stdout[0].startswith("colc sim: fleet of 3 robots, seed 0: 6.000 s simulated")

@@ -115,7 +115,8 @@ def test_every_mistake_at_its_line(tmp_path):
         """)
     found = errors(path)
     assert found == [
-        (1, "unknown scenario key 'durration' (known: description, duration, inputs, start, network, arena)"),
+        (1, "unknown scenario key 'durration' (known: description, duration, inputs, start, "
+            "network, arena)"),
         (2, "duration: 'forever' is not a time (write e.g. 450, \"450ms\" or \"1.5s\")"),
         (12, "unknown key 'z_mm' in [start] (known: x_mm, y_mm, heading_deg, radius_mm)"),
         (13, "start.x_mm must be a number"),
