@@ -214,6 +214,11 @@ def _compare_fleets(args, console, duration_ms):
 
     if args.target:
         raise UsageError("--fleet --compare runs the file's set-ups; leave out --target")
+    for option, given in (("--trace", args.trace), ("--plot", args.plot),
+                          ("--sequence", args.sequence)):
+        if given:
+            raise UsageError(f"{option} draws one fleet run, and --fleet --compare makes "
+                             f"several: run the fleet without --compare for them")
     setups = plan_setups(args.script, args.scenario, duration_ms, args.config_path,
                          args.seed)
     fleets = []
