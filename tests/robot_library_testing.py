@@ -64,8 +64,13 @@ def pip_install(source: Path, target: Path):
 
 
 def library_env(*sites) -> dict:
-    """The environment of a colc process that sees the libraries installed in `sites`."""
-    return {"PYTHONPATH": os.pathsep.join(str(site) for site in sites)}
+    """The environment of a colc process that sees the libraries installed in `sites`,
+    besides whatever this environment's PYTHONPATH already shows it (a checkout
+    under test, say)."""
+    paths = [str(site) for site in sites] + [p for p in
+                                             os.environ.get("PYTHONPATH", "").split(os.pathsep)
+                                             if p]
+    return {"PYTHONPATH": os.pathsep.join(paths)}
 
 
 @pytest.fixture(scope="module")

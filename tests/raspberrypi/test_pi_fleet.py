@@ -7,11 +7,11 @@ stand-in; the arena presses its bumper pin and sets its HC-SR04's echo.
 
 from __future__ import annotations
 
-import os
 import re
 
 import pytest
 from colc_testing import ROOT, run_colc
+from robot_library_testing import library_env
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
 PI = "Follower/ExampleRaspberryPiRobot"
@@ -56,9 +56,7 @@ def four(pi_site, tmp_path_factory):
     script = with_a_pi_follower(folder)
     scenario = folder / "arena.toml"
     scenario.write_text(ARENA)
-    # the plug-in beside whatever colc this environment already sees
-    env = {"PYTHONPATH": os.pathsep.join(filter(None, [str(pi_site),
-                                                       os.environ.get("PYTHONPATH")]))}
+    env = library_env(pi_site)
     runs = []
     for number in (1, 2):
         trace = folder / f"run{number}.trace"
