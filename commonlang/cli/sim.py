@@ -148,8 +148,8 @@ def _run_fleet(args, console, duration_ms):
     console.diagnostics(ready.warnings)
     fleet = run_fleet(ready)
     simulated = max(sim_run.end.t_ms for sim_run in fleet.runs) / 1000
-    console.info(f"colc sim: fleet of {len(fleet.runs)} robot{"s" if len(fleet.runs) != 1 else ""}, "
-                 f"seed {fleet.seed}: "
+    plural = "s" if len(fleet.runs) != 1 else ""
+    console.info(f"colc sim: fleet of {len(fleet.runs)} robot{plural}, seed {fleet.seed}: "
                  f"{simulated:.3f} s simulated in {fleet.wall_s:.2f} s "
                  f"({simulated / fleet.wall_s if fleet.wall_s else 0:.1f}x real time), "
                  f"lockstep {fleet.step_ms:g} ms")
