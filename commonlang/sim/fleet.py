@@ -20,6 +20,13 @@ lines are `t_ms ROBOT source name detail`; messages appear as `send TOPIC "paylo
 at the sender, `receive TOPIC "payload" from ROBOT` at each receiver and
 `lost TOPIC ...` where the network dropped one; `net` events are the connection
 (connect, connack, subscribe, a drop by the broker).
+
+A scenario with an [arena] puts the robots on one floor (world.py; the calls per
+step are in fleet_world.py): after each step the coordinator hands the world every
+robot's wheel speed changes, moves it to the boundary and gives each robot what its
+sensors see there with its next step; contacts are `world` events of the trace.
+FleetRun keeps every delivered message and every lost one for the sequence chart
+(sequence.py).
 """
 
 from __future__ import annotations
