@@ -165,13 +165,27 @@ def test_durations_last_their_time_within_2_ms(pi_env, tmp_path):
     assert abs(runs[0][0] - calls[0][0]) <= 0.1
 
 
-def test_a_fleet_refuses_the_pi_at_its_target_pair(pi_env, tmp_path):
-    # its simulator has no lockstep yet (docs/simulator.md, "Fleets")
+def test_a_pi_coordinator_commands_the_fleet(pi_env, tmp_path):
+    # the Pi takes part in a fleet through its simulator's lockstep (docs/fleet-sim.md):
+    # here it is a second coordinator, its bumper pressed, and its "go" reaches both
+    # followers through the virtual broker
     script = with_the_pi("Messages", tmp_path)
-    done = run_colc("sim", script, "--fleet", env=pi_env)
-    assert done.returncode == 1 and "Traceback" not in done.stderr
-    line = next(number for number, text in enumerate(script.read_text().splitlines(), 1)
-                if PI_PAIR in text)
-    column = script.read_text().splitlines()[line - 1].index(PI_PAIR) + 2
-    assert f"{script}:{line}:{column}: error: {PI_PAIR} of script 'Coordinator' is not yet " \
-           f"simulated in a fleet" in done.stderr
+    scenario = tmp_path / "press.toml"
+    scenario.write_text('duration = "4s"\n[inputs."Coordinator/ExampleRaspberryPiRobot"]\n'
+                        'bumper = [[0, false], ["2.5s", true], ["2.7s", false]]\n')
+    done = run_colc("sim", script, "--fleet", "--scenario", scenario, "-q", "--trace",
+                    tmp_path / "fleet.trace", env=pi_env, timeout=180)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr
+    pi = "Coordinator/ExampleRaspberryPiRobot"
+    assert f"colc sim: {pi} (RaspberryPi): " in done.stdout
+    trace = (tmp_path / "fleet.trace").read_text().splitlines()
+    sent = [line for line in trace if f" {pi} send fleet/follower \"go\"" in line]
+    assert sent and float(sent[0].split()[0]) > 2500
+    for follower in ("Follower/ShieldBot1", "Follower/EV3_1"):
+        assert any(line.endswith(f'{follower} receive fleet/follower "go" from {pi}')
+                   for line in trace)
+    # the EV3 coordinator, never pressed, says no "go" (it hears the answers too, and
+    # sends its own "TurnRight" for each)
+    assert not [line for line in trace if ' Coordinator/EV3_1 send fleet/follower "go"' in line]
+    assert any(line.endswith('Coordinator/EV3_1 send fleet/follower "TurnRight"')
+               for line in trace)
