@@ -15,7 +15,9 @@ The world sees the robots' sensors that a scenario does not set for them:
   heading from the disc's edge to the first wall, obstacle or robot, in whole cm, at
   most MAX_DISTANCE_CM;
 - an infrared detector (a boolean shared as `obstacle`, left/right by its name:
-  ±30°) sees anything within IR_RANGE_MM of the disc's edge in its direction.
+  ±30°) sees anything within IR_RANGE_MM of the disc's edge in its direction;
+- a gyro (a number input `gyro_angle`) reads the degrees the body turned since its
+  start, clockwise positive as the EV3's gyro counts them.
 
 The fleet's coordinator drives it in lockstep: after every step it hands each
 robot's wheel speed changes in (`wheels`), moves everything to the boundary
@@ -78,6 +80,7 @@ class Body:
     poses: list = field(default_factory=list)
     touching: set = field(default_factory=set)     # what it touches now
     events: list = field(default_factory=list)
+    start_heading: float = 0.0
 
 
 def sensors_of(robot, set_by_scenario) -> list:
@@ -98,6 +101,8 @@ def sensors_of(robot, set_by_scenario) -> list:
                                   value=sim_input.default))
         elif sim_input.type == "number" and sim_input.name == "distance_cm":
             sensors.append(Sensor(sim_input, "distance", value=sim_input.default))
+        elif sim_input.type == "number" and sim_input.name == "gyro_angle":
+            sensors.append(Sensor(sim_input, "gyro", value=sim_input.default))
     return sensors
 
 
@@ -108,6 +113,7 @@ class World:
         self.now = 0.0
         for body in bodies:
             body.poses.append(_pose(0.0, body))
+            body.start_heading = body.heading
 
     # ----- what the robots do -------------------------------------------------------
 
@@ -164,6 +170,8 @@ class World:
         return changes
 
     def _reading(self, body, sensor, touching):
+        if sensor.role == "gyro":
+            return float(round(-math.degrees(body.heading - body.start_heading))) + 0.0
         if sensor.role == "bumper":
             return any(sensor.low_deg <= _relative(body, angle) <= sensor.high_deg
                        for angle in touching.values())

@@ -64,6 +64,15 @@ def test_turning_against_a_wall_is_allowed():
     assert math.degrees(a.heading) == pytest.approx(-57.3, abs=0.1)
 
 
+def test_a_gyro_counts_the_turn_clockwise():
+    gyro = SimInput("gyro_angle", "number", 0.0, (), 1)
+    world = World(BOX, [body("A", 500, 250, 90, gyro)])
+    assert readings(world) == {}                         # 0 at the start, its default
+    world.wheels("A", [(0.0, "left", 100.0), (0.0, "right", -100.0)])
+    world.advance(500.0)                                 # 1 rad clockwise
+    assert readings(world, 500.0) == {("A", "gyro_angle"): 57.0}
+
+
 def test_whiskers_by_side_and_robots_in_the_way():
     # B stands ahead and to the left of A: only A's left whisker touches it
     a = body("A", 300, 250, 0, LEFT, RIGHT, LEFT_IR)
