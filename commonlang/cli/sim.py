@@ -22,8 +22,9 @@ from commonlang.cli.options import add_config_path_option, add_target_option
 
 # what a run prints to stdout; --trace FILE gets every source
 _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
-# and in a fleet's merged trace (`net`, the connections, with --show-protocol)
-_FLEET_SHOWN = ("send", "receive", "lost")
+# and in a fleet's merged trace (`world`: contacts in an arena; `net`, the
+# connections, with --show-protocol)
+_FLEET_SHOWN = ("send", "receive", "lost", "world")
 
 
 def register(sub):
