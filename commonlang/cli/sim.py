@@ -58,6 +58,9 @@ def register(sub):
     p.add_argument("--fleet", action="store_true",
                    help="run every target pair of every script together in one virtual "
                         "time, talking through a virtual MQTT broker; one merged trace")
+    p.add_argument("--against", metavar="SCENARIO",
+                   help="with --fleet --compare: compare the fleet under --scenario with "
+                        "the same fleet under SCENARIO (another network, arena, inputs)")
     p.add_argument("--sequence", metavar="SVG|PNG",
                    help="with --fleet: draw a message sequence chart (who sent what to "
                         "whom, when) to FILE.svg or FILE.png (needs matplotlib)")
@@ -85,6 +88,8 @@ def run_sim(args, console):
             raise UsageError(f"--duration: {exc}")
     if args.sequence and not args.fleet:
         raise UsageError("--sequence draws the messages of a fleet: add --fleet")
+    if args.against and not (args.fleet and args.compare):
+        raise UsageError("--against SCENARIO goes with --fleet --compare")
     if args.fleet:
         return _run_fleet(args, console, duration_ms)
     if args.plot:
@@ -208,34 +213,46 @@ def _compare(runs, console):
 def _compare_fleets(args, console, duration_ms):
     """--fleet --compare: the file's fleet in each of its set-ups (set-up N gives
     every script its N-th target pair), every script's robot compared with its
-    robot in the first set-up."""
+    robot in the first set-up; with --against SCENARIO, the same fleet under
+    --scenario and under SCENARIO, every robot compared with itself."""
     from dataclasses import replace
 
     from commonlang.sim.compare import compare_pair, compared_metamethods
-    from commonlang.sim.fleet import plan_setups, run_fleet
+    from commonlang.sim.fleet import plan_fleet, plan_setups, run_fleet
 
-    if args.target:
-        raise UsageError("--fleet --compare runs the file's set-ups; leave out --target")
+    if args.target and not args.against:
+        raise UsageError("--fleet --compare runs the file's set-ups; leave out --target "
+                         "(or compare two scenarios with --against)")
     for option, given in (("--trace", args.trace), ("--plot", args.plot),
                           ("--sequence", args.sequence)):
         if given:
             raise UsageError(f"{option} draws one fleet run, and --fleet --compare makes "
                              f"several: run the fleet without --compare for them")
-    setups = plan_setups(args.script, args.scenario, duration_ms, args.config_path,
-                         args.seed)
+    if args.against:
+        setups = [plan_fleet(args.script, scenario, args.target, duration_ms,
+                             args.config_path, args.seed)
+                  for scenario in (args.scenario, args.against)]
+        scenarios = [f" under {Path(args.scenario).name if args.scenario else 'no scenario'}",
+                     f" under {Path(args.against).name}"]
+    else:
+        setups = plan_setups(args.script, args.scenario, duration_ms, args.config_path,
+                             args.seed)
+        scenarios = [""] * len(setups)
     fleets = []
     for number, ready in enumerate(setups, start=1):
-        if number == 1:
-            console.diagnostics(ready.warnings)
+        console.diagnostics(ready.warnings if number == 1 else
+                            [d for d in ready.warnings if d not in setups[0].warnings])
         fleet = run_fleet(ready)
         fleets.append(fleet)
-        console.info(f"colc sim: set-up {number}: {', '.join(fleet.names)} "
-                     f"({fleet.wall_s:.2f} s)")
+        console.info(f"colc sim: set-up {number}: {', '.join(fleet.names)}"
+                     f"{scenarios[number - 1]} ({fleet.wall_s:.2f} s)")
     outcomes = []
     first = fleets[0]
     for number, fleet in enumerate(fleets[1:], start=2):
-        for reference in first.runs:
-            other = next(r for r in fleet.runs if r.output.script == reference.output.script)
+        for index, reference in enumerate(first.runs):
+            # with --against the same robot, else the same script's robot
+            other = fleet.runs[fleet.names.index(first.names[index])] if args.against else \
+                next(r for r in fleet.runs if r.output.script == reference.output.script)
             if (other.output.kind, other.output.config) == \
                     (reference.output.kind, reference.output.config) and number > 2:
                 continue              # the same robot again: compared in set-up 2

@@ -175,3 +175,37 @@ def test_a_robot_kind_no_simulator_runs_is_refused_at_its_pair(tmp_path):
     # --target leaves it out
     done = run_colc("sim", script, "--fleet", "--target", "Coordinator", "-q")
     assert done.returncode == 0, done.stderr
+
+
+def test_compare_against_another_scenario(tmp_path):
+    # the same fleet twice: under its own scenario, then with a slow follower link,
+    # which makes the follower drive 55 ms later (test_fleet.py measures it exactly)
+    press = '[inputs.Coordinator]\ntouch = [[0, false], ["1s", true], ["1.2s", false]]\n'
+    fast, slow = tmp_path / "fast.toml", tmp_path / "slow.toml"
+    fast.write_text('duration = "2.5s"\n' + press)
+    slow.write_text('duration = "2.5s"\n' + press + '[network.Follower]\nlatency = "60ms"\n')
+    fleet = SIM_FIXTURES / "FleetMessages.commonlang"
+    done = run_colc("sim", fleet, "--fleet", "--compare", "--scenario", fast, "--against", slow,
+                    timeout=180)
+    assert done.returncode == 1, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith(f"colc sim: set-up 1: {COORDINATOR}, Follower/EV3_1 under "
+                               f"fast.toml (")
+    assert lines[1].startswith(f"colc sim: set-up 2: {COORDINATOR}, Follower/EV3_1 under "
+                               f"slow.toml (")
+    follower = next(line for line in lines if line.startswith(
+        "colc sim: Follower/EV3_1 (LegoMindstormsEV3) in set-up 1 and Follower/EV3_1 "
+        "(LegoMindstormsEV3) in set-up 2 differ at "))
+    assert 'MoveForward 500 vs ReceivedMessage "TurnRight"' in follower
+    # against itself, everything agrees, to the millisecond
+    same = run_colc("sim", fleet, "--fleet", "--compare", "--scenario", fast, "--against", fast,
+                    timeout=180)
+    assert same.returncode == 0, same.stdout + same.stderr
+    agree = [line for line in same.stdout.splitlines() if " agree: " in line]
+    assert len(agree) == 2 and all("times at most 0.0 ms apart" in line for line in agree)
+
+
+def test_against_needs_fleet_compare(tmp_path):
+    done = run_colc("sim", MESSAGES, "--fleet", "--against", FLEET_SCENARIO)
+    assert done.returncode == 2
+    assert "--against SCENARIO goes with --fleet --compare" in done.stderr
