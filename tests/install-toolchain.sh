@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Installs the real toolchains the tests drive (Debian 12): avr-gcc with Debian's
-# Arduino core, simavr, avrdude, mosquitto, the ssh client (EV3 deployment). Safe to
-# run again.
+# Arduino core, simavr, avrdude, mosquitto, the ssh client (EV3 deployment), chromium
+# (the studio's browser tests). Safe to run again.
 set -euo pipefail
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends \
     gcc-avr avr-libc binutils-avr arduino-core-avr simavr libsimavr-dev avrdude \
-    mosquitto mosquitto-clients libmosquitto-dev g++ openssh-client >/dev/null
+    mosquitto mosquitto-clients libmosquitto-dev g++ openssh-client chromium >/dev/null

@@ -1,0 +1,32 @@
+"""The robot palette: every metamethod the installed robot libraries (and the robot
+files next to the script) implement, one block each, with its parameters' types and
+the kinds' <doc> texts, read through the same catalog as `colc robots` and the
+language server."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from commonlang.robots.catalog import read_catalog
+from commonlang.robots.files import search_path
+
+
+def palette(script_path: Path) -> dict:
+    """{'metamethods': [...], 'kinds': {kind: [metamethod names]}, 'configurations':
+    {configuration: kind}, 'problems': [...]} for a script's search path."""
+    catalog = read_catalog(search_path(script_path))
+    metamethods = []
+    for name, offers in catalog.metamethods().items():
+        entry, impl = offers[0]
+        metamethods.append({
+            "name": name, "returns": impl.return_type,
+            "params": [[t, n] for t, n in impl.params],
+            "signature": impl.named_signature,
+            "declaration": impl.declaration,
+            "docs": [{"kind": e.name, "source": e.source, "doc": i.doc or "",
+                      "signature": i.named_signature} for e, i in offers],
+            "kinds": [e.name for e, _ in offers]})
+    return {"metamethods": metamethods,
+            "kinds": {name: sorted(e.robot.metamethods) for name, e in catalog.kinds.items()},
+            "configurations": {name: e.robot.kind for name, e in catalog.configurations.items()},
+            "problems": [d.message for d in catalog.diagnostics]}

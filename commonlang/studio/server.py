@@ -1,0 +1,260 @@
+"""The studio's web server: the page, its static assets, a JSON API and a websocket.
+
+Starlette (on uvicorn) serves it: an ASGI app whose API tests run in-process
+with Starlette's TestClient, websocket included, and uvicorn, the server it is
+made for. It listens on the loopback interface only, and every request must name
+that host and port in its Host header (so a page of another site cannot reach it
+through a DNS name that points at 127.0.0.1) and, when a browser sends an Origin,
+come from this server's own origin (so another site's page cannot make it read,
+write or run anything).
+
+API (JSON in and out; errors are {"error": message} with 400, 403, 404 or 413):
+  GET  /api/session             the folder, the file to open, the files and scenarios
+  GET  /api/file?name=N         {"name", "text"}
+  PUT  /api/file                {"name", "text"} -> saved
+  GET  /api/palette?name=N      the robot palette (palette.py)
+  POST /api/text                {"name", "text"} -> the view of that text (analysis.py)
+  POST /api/blocks              {"name", "blocks"} -> the view of those blocks
+  POST /api/simulate            {"name", "text", "scenario"?, "target"?, "duration_ms"?}
+  WS   /ws                      {"id", "kind": text|blocks|simulate|build|flash, ...}:
+                                replies {"id", "kind": "view"|"simulation"|"line"|
+                                "done"|"error", ...}; build and flash stream their lines
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+from pathlib import Path
+
+from starlette.applications import Starlette
+from starlette.responses import FileResponse, JSONResponse, PlainTextResponse, Response
+from starlette.routing import Mount, Route, WebSocketRoute
+from starlette.staticfiles import StaticFiles
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+from commonlang.editor.vocabulary import vocabulary
+from commonlang.studio import analysis, jobs
+from commonlang.studio.folder import SCENARIO_SUFFIX, Folder, FolderError
+from commonlang.studio.palette import palette
+
+STATIC = Path(__file__).resolve().parent / "static"
+MAX_REQUEST_BYTES = 4_000_000
+LOOPBACK_NAMES = ("127.0.0.1", "localhost", "[::1]")
+
+
+class RequestError(Exception):
+    def __init__(self, status, message):
+        super().__init__(message)
+        self.status = status
+
+
+class LocalOnly:
+    """ASGI middleware: refuse requests for another host or from another origin."""
+
+    def __init__(self, app, port_of):
+        self.app = app
+        self.port_of = port_of          # the port the server listens on (known once bound)
+
+    def allowed_hosts(self):
+        port = self.port_of()
+        return {f"{name}:{port}" for name in LOOPBACK_NAMES}
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] not in ("http", "websocket"):
+            return await self.app(scope, receive, send)
+        headers = {k.decode("latin-1").lower(): v.decode("latin-1")
+                   for k, v in scope.get("headers", [])}
+        hosts = self.allowed_hosts()
+        host = headers.get("host", "")
+        origin = headers.get("origin")
+        why = None
+        if host not in hosts:
+            why = f"host '{host}' is not this studio's (it serves {sorted(hosts)[0]})"
+        elif origin is not None and origin not in {f"http://{h}" for h in hosts}:
+            why = f"requests from '{origin}' are refused"
+        if why is None:
+            return await self.app(scope, receive, send)
+        if scope["type"] == "websocket":
+            await receive()                 # websocket.connect
+            await send({"type": "websocket.close", "code": 1008})
+            return
+        response = PlainTextResponse(f"colc studio: {why}\n", status_code=403)
+        await response(scope, receive, send)
+
+
+def create_app(root, first_file=None, port_of=lambda: 8000):
+    """The studio app for a folder; `first_file` (a name inside it) opens first."""
+    folder = Folder(root)
+
+    async def body(request) -> dict:
+        raw = await request.body()
+        if len(raw) > MAX_REQUEST_BYTES:
+            raise RequestError(413, "the request is too large")
+        try:
+            data = json.loads(raw or b"null")
+        except (ValueError, UnicodeDecodeError):
+            raise RequestError(400, "the request is not JSON") from None
+        if not isinstance(data, dict):
+            raise RequestError(400, "the request is not a JSON object")
+        return data
+
+    def text_field(data, key, required=True):
+        value = data.get(key)
+        if value is None and not required:
+            return None
+        if not isinstance(value, str):
+            raise RequestError(400, f"'{key}' must be a string")
+        return value
+
+    def guarded(handler):
+        async def run(request):
+            try:
+                return JSONResponse(await handler(request))
+            except RequestError as exc:
+                return JSONResponse({"error": str(exc)}, status_code=exc.status)
+            except FolderError as exc:
+                return JSONResponse({"error": str(exc)}, status_code=403)
+            except FileNotFoundError as exc:
+                return JSONResponse({"error": f"no file '{exc}'"}, status_code=404)
+        return run
+
+    async def index(request):
+        page = STATIC / "index.html"
+        if not page.is_file():
+            return PlainTextResponse("colc studio: the page is not built "
+                                     "(cd studio/web && npm ci && npm run build)\n", 500)
+        return FileResponse(page, headers={"Cache-Control": "no-store"})
+
+    async def session(request):
+        words = vocabulary()
+        return {"folder": str(folder.root), "file": first_file, "files": folder.listing(),
+                "scenarios": folder.listing(SCENARIO_SUFFIX),
+                "vocabulary": {"keywords": list(words.keywords), "types": list(words.types),
+                               "booleans": list(words.booleans)}}
+
+    async def read_file(request):
+        name = request.query_params.get("name", "")
+        return {"name": name, "text": folder.read(name)}
+
+    async def save_file(request):
+        data = await body(request)
+        name, text = text_field(data, "name"), text_field(data, "text")
+        folder.save(name, text)
+        return {"name": name, "saved": True}
+
+    async def robot_palette(request):
+        path = folder.resolve(request.query_params.get("name", ""))
+        return await asyncio.to_thread(palette, path)
+
+    def view(data):
+        name = text_field(data, "name")
+        path = folder.resolve(name)
+        if "blocks" in data:
+            if not isinstance(data["blocks"], dict):
+                raise RequestError(400, "'blocks' must be a Blockly workspace (an object)")
+            return analysis.view_of_blocks(path, data["blocks"])
+        return analysis.view_of_text(path, text_field(data, "text"))
+
+    async def text_view(request):
+        data = await body(request)
+        data.pop("blocks", None)
+        return await asyncio.to_thread(view, data)
+
+    async def blocks_view(request):
+        data = await body(request)
+        if "blocks" not in data:
+            raise RequestError(400, "'blocks' is missing")
+        return await asyncio.to_thread(view, data)
+
+    def simulation(data):
+        path = folder.resolve(text_field(data, "name"))
+        scenario = text_field(data, "scenario", required=False)
+        duration = data.get("duration_ms")
+        if duration is not None and (not isinstance(duration, (int, float)) or
+                                     isinstance(duration, bool) or
+                                     not 0 < duration <= 600_000):
+            raise RequestError(400, "'duration_ms' must be a number of milliseconds "
+                                    "up to 600000")
+        return jobs.simulate(path, text_field(data, "text"),
+                             folder.resolve(scenario, SCENARIO_SUFFIX) if scenario else None,
+                             text_field(data, "target", required=False), duration)
+
+    async def simulate(request):
+        return await asyncio.to_thread(simulation, await body(request))
+
+    def command(data, emit):
+        path = folder.resolve(text_field(data, "name"))
+        kind = data.get("kind")
+        argv = [kind, str(path), "-o", str(folder.root / "build")]
+        if kind == "build" and data.get("compile"):
+            argv.append("--compile")
+        target = text_field(data, "target", required=False)
+        if target:
+            argv += ["--target", target]
+        port = text_field(data, "port", required=False)
+        if kind == "flash" and port:
+            argv += ["--port", port]
+        return jobs.run_command(argv, emit)
+
+    async def socket(ws: WebSocket):
+        await ws.accept()
+        loop = asyncio.get_running_loop()
+        try:
+            while True:
+                try:
+                    data = json.loads(await ws.receive_text())
+                    if not isinstance(data, dict):
+                        raise ValueError
+                except (ValueError, KeyError):
+                    await ws.send_json({"kind": "error", "error": "a message is a JSON object"})
+                    continue
+                asked = data.get("id")
+                kind = data.get("kind")
+                try:
+                    if kind in ("text", "blocks"):
+                        if kind == "text":
+                            data.pop("blocks", None)
+                        result = await asyncio.to_thread(view, data)
+                        await ws.send_json({"id": asked, "kind": "view", **result})
+                    elif kind == "simulate":
+                        result = await asyncio.to_thread(simulation, data)
+                        await ws.send_json({"id": asked, "kind": "simulation", **result})
+                    elif kind in ("build", "flash"):
+                        queue = asyncio.Queue()
+
+                        def emit(stream, line):
+                            loop.call_soon_threadsafe(queue.put_nowait, (stream, line))
+                        job = asyncio.ensure_future(asyncio.to_thread(command, data, emit))
+                        while not (job.done() and queue.empty()):
+                            try:
+                                stream, line = await asyncio.wait_for(queue.get(), 0.1)
+                            except asyncio.TimeoutError:
+                                continue
+                            await ws.send_json({"id": asked, "kind": "line",
+                                                "stream": stream, "line": line})
+                        await ws.send_json({"id": asked, "kind": "done", "job": kind,
+                                            "status": job.result()})
+                    else:
+                        raise RequestError(400, f"unknown kind of message '{kind}'")
+                except (RequestError, FolderError, FileNotFoundError) as exc:
+                    await ws.send_json({"id": asked, "kind": "error", "error": str(exc)})
+        except WebSocketDisconnect:
+            return
+
+    routes = [
+        Route("/", index),
+        Route("/favicon.ico", lambda request: Response(status_code=204)),
+        Route("/api/session", guarded(session)),
+        Route("/api/file", guarded(read_file), methods=["GET"]),
+        Route("/api/file", guarded(save_file), methods=["PUT"]),
+        Route("/api/palette", guarded(robot_palette)),
+        Route("/api/text", guarded(text_view), methods=["POST"]),
+        Route("/api/blocks", guarded(blocks_view), methods=["POST"]),
+        Route("/api/simulate", guarded(simulate), methods=["POST"]),
+        WebSocketRoute("/ws", socket),
+    ]
+    if STATIC.is_dir():
+        routes.append(Mount("/static", StaticFiles(directory=STATIC), name="static"))
+    app = Starlette(routes=routes)
+    return LocalOnly(app, port_of)

@@ -1,0 +1,336 @@
+// CommonLang Studio's page. It edits and shows; every judgement about the program
+// (its blocks, its text, its diagnostics, its generated code, its simulation) comes
+// from colc itself through the server's websocket.
+import * as Blockly from 'blockly/core';
+import * as En from 'blockly/msg/en';
+import { EditorView, basicSetup } from 'codemirror';
+import { EditorState } from '@codemirror/state';
+import { setDiagnostics, lintGutter } from '@codemirror/lint';
+import { COLOURS, context } from './blocks.js';
+import { commonlang } from './language.js';
+import { toolbox } from './toolbox.js';
+import { Simulation } from './simulation.js';
+
+Blockly.setLocale(En);
+
+const studio = { name: null, view: null, palette: null, robots: [], requests: 0, latest: 0,
+  loadingBlocks: false, applyingText: false, sim: null, views: 0 };
+window.studio = studio;            // for the browser tests and the curious
+
+const $ = (id) => document.getElementById(id);
+function status(text) { $('status').textContent = text; }
+
+// ----- the websocket ----------------------------------------------------------------
+
+let socket; const waiting = new Map(); const listeners = new Map();
+function connect() {
+  return new Promise((resolve) => {
+    socket = new WebSocket(`ws://${location.host}/ws`);
+    socket.onopen = () => resolve();
+    socket.onmessage = (event) => {
+      const message = JSON.parse(event.data);
+      const listener = listeners.get(message.id);
+      if (listener && message.kind === 'line') { listener(message); return; }
+      const done = waiting.get(message.id);
+      if (done) { waiting.delete(message.id); listeners.delete(message.id); done(message); }
+    };
+    socket.onclose = () => status('the studio server has stopped');
+  });
+}
+function ask(kind, payload, onLine) {
+  const id = ++studio.requests;
+  socket.send(JSON.stringify({ id, kind, name: studio.name, ...payload }));
+  if (onLine) listeners.set(id, onLine);
+  return new Promise((resolve) => waiting.set(id, (m) => resolve({ ...m, id })));
+}
+async function api(path, options = {}) {
+  const response = await fetch(path, { headers: { 'Content-Type': 'application/json' }, ...options });
+  const data = await response.json();
+  if (!response.ok) throw new Error(data.error || response.statusText);
+  return data;
+}
+
+// ----- the text pane ------------------------------------------------------------------
+
+let editor;
+function makeEditor(vocabulary) {
+  editor = new EditorView({
+    parent: $('text'),
+    state: EditorState.create({
+      doc: '',
+      extensions: [basicSetup, commonlang(vocabulary), lintGutter(),
+        EditorView.updateListener.of((update) => {
+          if (update.docChanged && !studio.applyingText) textChanged();
+        })],
+    }),
+  });
+  studio.editor = editor;
+}
+function setText(text) {
+  if (editor.state.doc.toString() === text) return;
+  studio.applyingText = true;
+  editor.dispatch({ changes: { from: 0, to: editor.state.doc.length, insert: text } });
+  studio.applyingText = false;
+}
+function offset(doc, line, col) {
+  if (!line || line > doc.lines) return 0;
+  const l = doc.line(line);
+  return Math.min(l.from + Math.max(col - 1, 0), l.to);
+}
+
+// ----- the block workspace -----------------------------------------------------------
+
+let workspace;
+function makeWorkspace() {
+  workspace = Blockly.inject('blocks', {
+    toolbox: toolbox(studio.palette, studio.robots, []),
+    media: 'static/media/', trashcan: true, sounds: false, renderer: 'geras',
+    zoom: { controls: true, wheel: true, startScale: 0.8 }, move: { scrollbars: true, drag: true, wheel: false },
+  });
+  studio.workspace = workspace;
+  const fit = () => Blockly.svgResize(workspace);
+  window.addEventListener('resize', fit);
+  new ResizeObserver(fit).observe($('blocks'));
+  workspace.addChangeListener((event) => {
+    if (studio.loadingBlocks || event.isUiEvent) return;
+    if (event.type === Blockly.Events.BLOCK_CREATE) declareUsed(event.ids);
+    blocksChanged();
+  });
+}
+
+function lackingOf(name) {
+  return studio.robots.filter((r) => r.found && !r.implements.includes(name)).map((r) => r.config);
+}
+context.lacking = lackingOf;
+
+// a robot block dragged in is declared in metamethodscollection (added when missing)
+function declareUsed(ids) {
+  for (const id of ids || []) {
+    const block = workspace.getBlockById(id);
+    if (!block || !['cl_call', 'cl_call_stmt'].includes(block.type) || !block.state_.meta) continue;
+    const { name, params, returns } = block.state_;
+    const decls = workspace.getAllBlocks(false).filter((b) => b.type === 'cl_meta_decl');
+    if (decls.some((d) => d.getFieldValue('NAME') === name)) continue;
+    let collection = workspace.getAllBlocks(false).find((b) => b.type === 'cl_metamethods');
+    if (!collection) {
+      collection = workspace.newBlock('cl_metamethods');
+      collection.initSvg(); collection.render();
+      const scripts = workspace.getAllBlocks(false).filter((b) => b.type === 'cl_script');
+      let last = scripts.length ? scripts[scripts.length - 1] : null;
+      while (last && last.getNextBlock()) last = last.getNextBlock();
+      if (last) last.nextConnection.connect(collection.previousConnection);
+    }
+    const decl = workspace.newBlock('cl_meta_decl');
+    decl.setFieldValue(returns || 'void', 'TYPE');
+    decl.setFieldValue(name, 'NAME');
+    decl.setFieldValue(params.map(([t, n]) => `${t} ${n}`).join(', '), 'PARAMS');
+    decl.initSvg(); decl.render();
+    let tail = collection.getInputTargetBlock('DECLS');
+    while (tail && tail.getNextBlock()) tail = tail.getNextBlock();
+    (tail ? tail.nextConnection : collection.getInput('DECLS').connection).connect(decl.previousConnection);
+  }
+}
+
+function loadBlocks(state) {
+  studio.loadingBlocks = true;
+  Blockly.Events.disable();
+  try {
+    const metrics = [workspace.scrollX, workspace.scrollY];
+    workspace.clear();
+    Blockly.serialization.workspaces.load(state, workspace);
+    if (studio.views > 1) workspace.scroll(metrics[0], metrics[1]);
+  } finally {
+    Blockly.Events.enable();
+    studio.loadingBlocks = false;
+  }
+}
+
+function showBlockDiagnostics(list) {
+  const byBlock = new Map();
+  for (const d of list) {
+    if (!byBlock.has(d.id)) byBlock.set(d.id, []);
+    byBlock.get(d.id).push(`${d.severity}: ${d.message}`);
+  }
+  studio.loadingBlocks = true;
+  Blockly.Events.disable();
+  try {
+    for (const block of workspace.getAllBlocks(false)) {
+      const messages = byBlock.get(block.id);
+      block.setWarningText(messages ? messages.join('\n') : null);
+    }
+  } finally { Blockly.Events.enable(); studio.loadingBlocks = false; }
+}
+
+// ----- one program, two editors ---------------------------------------------------------
+
+let textTimer, blocksTimer;
+function textChanged() {
+  clearTimeout(textTimer);
+  const version = ++studio.latest;
+  textTimer = setTimeout(async () => {
+    const view = await ask('text', { text: editor.state.doc.toString() });
+    if (version !== studio.latest) return;         // an older edit's answer
+    show(view, true);
+  }, 300);
+}
+function blocksChanged() {
+  clearTimeout(blocksTimer);
+  const version = ++studio.latest;
+  blocksTimer = setTimeout(async () => {
+    const blocks = Blockly.serialization.workspaces.save(workspace);
+    const view = await ask('blocks', { blocks });
+    if (version !== studio.latest) return;
+    show(view, false);
+  }, 300);
+}
+
+function show(view, fromText) {
+  studio.view = view;
+  studio.views += 1;
+  const robotsChanged = JSON.stringify(view.robots) !== JSON.stringify(studio.robots);
+  studio.robots = view.robots || [];
+  if (!fromText) setText(view.text);
+  if (fromText && view.blocks) loadBlocks(view.blocks);
+  $('blocks').classList.toggle('stale', fromText && !view.blocks);
+  showDiagnostics(view.diagnostics);
+  showBlockDiagnostics(view.block_diagnostics || []);
+  showGenerated(view.generated);
+  showRobots();
+  if (robotsChanged || fromText) refreshToolbox();
+  if (robotsChanged) for (const b of workspace.getAllBlocks(false)) if (b.refreshLacking_) b.refreshLacking_();
+  document.body.dataset.views = String(studio.views);
+  status(view.diagnostics.some((d) => d.severity === 'error') ? 'errors: see the text pane' : 'up to date');
+}
+
+function refreshToolbox() {
+  const methods = workspace.getAllBlocks(false).filter((b) => b.type === 'cl_method')
+    .map((b) => ({ name: b.getFieldValue('NAME'), returns: b.getFieldValue('TYPE'),
+      params: (b.getFieldValue('PARAMS') || '').split(',').map((p) => p.trim().split(/\s+/)).filter((p) => p.length === 2) }));
+  workspace.updateToolbox(toolbox(studio.palette, studio.robots, methods));
+}
+
+function showDiagnostics(list) {
+  const doc = editor.state.doc;
+  const marks = list.filter((d) => d.line).map((d) => {
+    const from = offset(doc, d.line, d.col);
+    return { from, to: Math.min(from + Math.max(d.length || 1, 1), doc.length), severity: d.severity === 'note' ? 'info' : d.severity,
+      message: d.message + (d.notes.length ? `\n${d.notes.join('\n')}` : '') };
+  });
+  editor.dispatch(setDiagnostics(editor.state, marks));
+  const box = $('problems');
+  box.replaceChildren(...list.map((d) => {
+    const item = document.createElement('li');
+    item.className = d.severity;
+    item.textContent = `${d.file || studio.name}${d.line ? `:${d.line}:${d.col}` : ''}: ${d.severity}: ${d.message}`;
+    return item;
+  }));
+}
+
+function showGenerated(outputs) {
+  const box = $('generated');
+  box.replaceChildren(...outputs.map((o) => {
+    const pane = document.createElement('section');
+    pane.className = `program ${o.language}`;
+    pane.dataset.config = o.config;
+    pane.dataset.language = o.language;
+    const title = document.createElement('h3');
+    title.textContent = `${o.config} (${o.kind}) — ${o.path}`;
+    const code = document.createElement('pre');
+    code.textContent = o.text;
+    pane.append(title, code);
+    return pane;
+  }));
+}
+
+function showRobots() {
+  $('robots').textContent = studio.robots.map((r) => `${r.config} (${r.kind})${r.found ? '' : ' — not found'}`).join(' · ');
+  const select = $('target');
+  const chosen = select.value;
+  select.replaceChildren(new Option('every target', ''),
+    ...studio.robots.map((r) => new Option(`${r.script}/${r.config}`, `${r.script}/${r.config}`)));
+  select.value = [...select.options].some((o) => o.value === chosen) ? chosen : '';
+}
+
+// ----- files -----------------------------------------------------------------------------
+
+async function open(name) {
+  studio.name = name;
+  const [file, palette] = await Promise.all([
+    api(`api/file?name=${encodeURIComponent(name)}`), api(`api/palette?name=${encodeURIComponent(name)}`)]);
+  studio.palette = palette;
+  context.docs = Object.fromEntries(palette.metamethods.map((m) => [m.name,
+    `${m.signature}\n${m.docs.map((d) => `${d.kind}: ${d.doc}`).join('\n')}`]));
+  setText(file.text);
+  $('file').value = name;
+  document.title = `${name} — CommonLang Studio`;
+  const view = await ask('text', { text: file.text });
+  show(view, true);
+  if (!view.blocks) loadBlocks({ blocks: { languageVersion: 0, blocks: [] } });
+}
+
+async function save() {
+  await api('api/file', { method: 'PUT', body: JSON.stringify({ name: studio.name, text: editor.state.doc.toString() }) });
+  status(`saved ${studio.name}`);
+}
+
+// ----- simulate, build, flash --------------------------------------------------------------
+
+async function simulate() {
+  status('simulating…');
+  document.body.dataset.sim = 'running';
+  const duration = Number($('duration').value) * 1000 || undefined;
+  const result = await ask('simulate', { text: editor.state.doc.toString(), scenario: $('scenario').value || null,
+    target: $('target').value || null, duration_ms: duration });
+  if (result.kind === 'error' || !result.ok) {
+    document.body.dataset.sim = 'failed';
+    const messages = result.error ? [result.error] : result.diagnostics.map((d) => `${d.line ? `${d.line}:${d.col}: ` : ''}${d.message}`);
+    log(messages.join('\n'), 'err', true);
+    status('the simulation could not run');
+    return;
+  }
+  status(`simulated ${result.runs.length} robot(s)`);
+  studio.sim.play(result);
+}
+
+function log(text, stream = 'out', fresh = false) {
+  const box = $('log');
+  if (fresh) box.textContent = '';
+  box.textContent += `${text}\n`;
+  box.scrollTop = box.scrollHeight;
+  box.dataset.stream = stream;
+}
+
+async function job(kind) {
+  await save();
+  log(`colc ${kind} ${studio.name}`, 'out', true);
+  document.body.dataset.job = 'running';
+  const result = await ask(kind, { target: $('target').value || null, port: $('port').value || null },
+    (line) => log(line.line, line.stream));
+  if (result.kind === 'error') log(result.error, 'err');
+  else log(`colc ${kind}: ${result.status === 0 ? 'done' : `failed (exit status ${result.status})`}`);
+  document.body.dataset.job = result.status === 0 ? 'done' : 'failed';
+}
+
+// ----- start ---------------------------------------------------------------------------------
+
+async function start() {
+  const session = await api('api/session');
+  await connect();
+  makeEditor(session.vocabulary);
+  studio.palette = await api(`api/palette?name=${encodeURIComponent(session.file || session.files[0] || 'new.commonlang')}`)
+    .catch(() => ({ metamethods: [], configurations: {}, kinds: {} }));
+  makeWorkspace();
+  studio.sim = new Simulation($('sim'), $('trace'));
+  const files = $('file');
+  files.replaceChildren(...session.files.map((f) => new Option(f, f)));
+  files.onchange = () => open(files.value);
+  $('scenario').replaceChildren(new Option('no scenario', ''), ...session.scenarios.map((s) => new Option(s, s)));
+  $('save').onclick = save;
+  $('simulate').onclick = simulate;
+  $('build').onclick = () => job('build');
+  $('flash').onclick = () => job('flash');
+  const first = session.file || session.files[0];
+  if (first) await open(first);
+  document.body.dataset.ready = 'yes';
+}
+start().catch((error) => { status(`the studio could not start: ${error.message}`); throw error; });
