@@ -265,8 +265,7 @@ class _Converter:
         params = getattr(callee, "params", None)
         if params is not None and len(params) == len(call.args):
             shape = [[p.type, p.name] for p in params]
-            returns = callee.return_type if isinstance(callee, s.MetamethodDecl) \
-                else callee.return_type
+            returns = callee.return_type
         else:
             shape = [[a.type, f"arg{i + 1}"] for i, a in enumerate(call.args)]
             returns = call.type

@@ -17,7 +17,7 @@ def palette(script_path: Path) -> dict:
     catalog = read_catalog(search_path(script_path))
     metamethods = []
     for name, offers in catalog.metamethods().items():
-        entry, impl = offers[0]
+        _, impl = offers[0]
         metamethods.append({
             "name": name, "returns": impl.return_type,
             "params": [[t, n] for t, n in impl.params],

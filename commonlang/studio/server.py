@@ -70,7 +70,7 @@ class LocalOnly:
         origin = headers.get("origin")
         why = None
         if host not in hosts:
-            why = f"host '{host}' is not this studio's (it serves {sorted(hosts)[0]})"
+            why = f"host '{host}' is not this studio's (it serves {min(hosts)})"
         elif origin is not None and origin not in {f"http://{h}" for h in hosts}:
             why = f"requests from '{origin}' are refused"
         if why is None:
@@ -223,7 +223,7 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
                     elif kind in ("build", "flash"):
                         queue = asyncio.Queue()
 
-                        def emit(stream, line):
+                        def emit(stream, line, queue=queue):
                             loop.call_soon_threadsafe(queue.put_nowait, (stream, line))
                         job = asyncio.ensure_future(asyncio.to_thread(command, data, emit))
                         while not (job.done() and queue.empty()):

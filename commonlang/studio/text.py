@@ -35,18 +35,24 @@ class Printed:
     problems: list = field(default_factory=list)  # (block id, message)
 
     def block_at(self, line, col):
-        """The id of the innermost block whose text holds (line, col); col 0 means
-        anywhere on the line. None when no block does."""
+        """The id of the innermost block whose text holds (line, col); with col 0 (a
+        diagnostic about a whole line), the widest block that starts on the line and
+        ends there soonest. None when no block holds it."""
         best, size = None, None
         for block_id, (l1, c1, l2, c2) in self.spans.items():
             if col:
-                inside = (l1, c1) <= (line, col) <= (l2, c2)
-            else:
-                inside = l1 <= line <= l2
-            if inside:
+                if not (l1, c1) <= (line, col) <= (l2, c2):
+                    continue
                 extent = (l2 - l1, (c2 - c1) if l1 == l2 else 0)
-                if size is None or extent < size:
-                    best, size = block_id, extent
+            else:
+                if l1 != line:
+                    continue
+                extent = (l2 - l1, -(c2 - c1) if l1 == l2 else 0)
+            if size is None or extent < size:
+                best, size = block_id, extent
+        if best is None and not col:
+            return self.block_at(line, 1 << 30) or next(
+                (i for i, (l1, _, l2, _) in self.spans.items() if l1 <= line <= l2), None)
         return best
 
 

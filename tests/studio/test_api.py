@@ -1,0 +1,234 @@
+"""The studio server's API (commonlang/studio/server.py), in-process through
+Starlette's TestClient: what it answers, and what it refuses."""
+
+from __future__ import annotations
+
+import os
+import shutil
+
+import pytest
+
+from starlette.testclient import TestClient
+from starlette.websockets import WebSocketDisconnect
+
+from colc_testing import ROOT
+from commonlang.studio.server import create_app
+
+PORT = 8123
+BASE = f"http://127.0.0.1:{PORT}"
+
+
+@pytest.fixture
+def folder(tmp_path):
+    work = tmp_path / "work"
+    (work / "scenarios").mkdir(parents=True)
+    for name in ("MyScript", "BumpCounter"):
+        shutil.copy(ROOT / "examples" / f"{name}.commonlang", work)
+    shutil.copy(ROOT / "examples" / "scenarios" / "whisker.toml", work / "scenarios")
+    (tmp_path / "Secret.commonlang").write_text("outside\n")
+    return work
+
+
+@pytest.fixture
+def client(folder):
+    app = create_app(folder, "MyScript.commonlang", port_of=lambda: PORT)
+    with TestClient(app, base_url=BASE) as c:
+        yield c
+
+
+def test_the_session_names_the_folder_its_files_and_scenarios(client, folder):
+    session = client.get("/api/session").json()
+    assert session["folder"] == str(folder.resolve())
+    assert session["file"] == "MyScript.commonlang"
+    assert session["files"] == ["BumpCounter.commonlang", "MyScript.commonlang"]
+    assert session["scenarios"] == ["scenarios/whisker.toml"]
+    assert "metamethodscollection" in session["vocabulary"]["keywords"]
+
+
+def test_the_page_and_its_bundle_are_served(client):
+    page = client.get("/")
+    assert page.status_code == 200 and 'src="static/studio.js"' in page.text
+    bundle = client.get("/static/studio.js")
+    assert bundle.status_code == 200 and len(bundle.content) > 100_000
+    assert client.get("/static/media/sprites.png").status_code == 200
+
+
+def test_a_file_is_read_and_saved(client, folder):
+    text = client.get("/api/file", params={"name": "MyScript.commonlang"}).json()["text"]
+    assert text == (folder / "MyScript.commonlang").read_text()
+    answer = client.put("/api/file", json={"name": "MyScript.commonlang", "text": "x\n"})
+    assert answer.status_code == 200
+    assert (folder / "MyScript.commonlang").read_text() == "x\n"
+    assert client.put("/api/file", json={"name": "New.commonlang", "text": "y\n"}).status_code \
+        == 200
+    assert (folder / "New.commonlang").read_text() == "y\n"
+
+
+@pytest.mark.parametrize("name", ["../Secret.commonlang", "/etc/passwd",
+                                  "sub/../../Secret.commonlang", "scenarios/whisker.toml", "MyScript.py", "", "~/x.commonlang",
+                                  "a\\..\\..\\Secret.commonlang"])
+def test_paths_outside_the_folder_or_not_commonlang_are_refused(client, name):
+    assert client.get("/api/file", params={"name": name}).status_code == 403
+    answer = client.put("/api/file", json={"name": name, "text": "pwned"})
+    assert answer.status_code == 403, answer.text
+    assert "error" in answer.json()
+
+
+def test_a_symbolic_link_out_of_the_folder_is_refused(client, folder):
+    os.symlink(folder.parent / "Secret.commonlang", folder / "Link.commonlang")
+    assert client.get("/api/file", params={"name": "Link.commonlang"}).status_code == 403
+    assert client.put("/api/file", json={"name": "Link.commonlang", "text": "pwned"}) \
+        .status_code == 403
+    assert (folder.parent / "Secret.commonlang").read_text() == "outside\n"
+    assert "Link.commonlang" not in client.get("/api/session").json()["files"]
+
+
+def test_a_missing_file_is_404(client):
+    assert client.get("/api/file", params={"name": "Nope.commonlang"}).status_code == 404
+
+
+@pytest.mark.parametrize("body", [b"not json", b"[1, 2]", b'{"name": 3, "text": "x"}',
+                                  b'{"name": "MyScript.commonlang"}'])
+def test_bad_requests_are_400(client, body):
+    for path in ("/api/text", "/api/blocks", "/api/simulate"):
+        answer = client.post(path, content=body, headers={"Content-Type": "application/json"})
+        assert answer.status_code == 400, (path, body, answer.text)
+        assert answer.json()["error"]
+
+
+def test_a_huge_request_is_413(client):
+    answer = client.post("/api/text", content=b"x" * 4_000_001)
+    assert answer.status_code == 413
+
+
+@pytest.mark.parametrize("origin", ["http://evil.example", f"http://127.0.0.1:{PORT + 1}",
+                                    "null", f"https://127.0.0.1:{PORT}"])
+def test_foreign_origins_are_refused(client, folder, origin):
+    before = (folder / "MyScript.commonlang").read_text()
+    answer = client.put("/api/file", json={"name": "MyScript.commonlang", "text": "x"},
+                        headers={"Origin": origin})
+    assert answer.status_code == 403
+    assert client.get("/api/session", headers={"Origin": origin}).status_code == 403
+    assert (folder / "MyScript.commonlang").read_text() == before
+    with pytest.raises(WebSocketDisconnect):
+        with client.websocket_connect(f"ws://127.0.0.1:{PORT}/ws",
+                                      headers={"Origin": origin}) as ws:
+            ws.receive_json()
+
+
+def test_the_own_origin_is_served(client):
+    for host in ("127.0.0.1", "localhost"):
+        answer = client.get("/api/session", headers={"Origin": f"http://{host}:{PORT}"})
+        assert answer.status_code == 200
+
+
+@pytest.mark.parametrize("host", ["evil.example", f"evil.example:{PORT}", "127.0.0.1:1",
+                                  "192.168.1.2:8123", ""])
+def test_another_host_name_is_refused(folder, host):
+    """DNS rebinding: a name of another site that points at 127.0.0.1."""
+    app = create_app(folder, None, port_of=lambda: PORT)
+    with TestClient(app, base_url=BASE) as c:
+        assert c.get("/api/session", headers={"Host": host}).status_code == 403
+
+
+def test_the_view_of_a_text_has_blocks_diagnostics_and_the_generated_programs(client, folder):
+    text = (folder / "MyScript.commonlang").read_text()
+    view = client.post("/api/text", json={"name": "MyScript.commonlang", "text": text}).json()
+    assert view["diagnostics"] == []
+    assert view["blocks"]["blocks"]["blocks"][0]["type"] == "cl_comment"
+    paths = sorted(g["path"] for g in view["generated"])
+    assert paths == ["ArduinoShieldBot/MyScriptShieldBot1/MyScriptShieldBot1.ino",
+                     "LegoMindstormsEV3/MyScriptEV3_1.py"]
+    sketch = next(g for g in view["generated"] if g["language"] == "cpp")["text"]
+    assert "void loop()" in sketch and "generated from MyScript.commonlang" in sketch
+    assert {r["config"] for r in view["robots"]} == {"EV3_1", "ShieldBot1"}
+
+
+def test_an_error_is_in_the_text_and_on_its_block(client, folder):
+    text = (folder / "MyScript.commonlang").read_text().replace("TurnLeft(90)", 'TurnLeft("x")')
+    view = client.post("/api/text", json={"name": "MyScript.commonlang", "text": text}).json()
+    errors = [d for d in view["diagnostics"] if d["severity"] == "error"]
+    assert len(errors) == 1 and errors[0]["line"] == 8
+    on_blocks = [d for d in view["block_diagnostics"] if d["severity"] == "error"]
+    assert len(on_blocks) == 1 and on_blocks[0]["message"] == errors[0]["message"]
+    assert view["generated"] == []
+
+
+def test_a_text_that_does_not_parse_keeps_its_diagnostic_and_no_blocks(client):
+    view = client.post("/api/text", json={"name": "MyScript.commonlang",
+                                          "text": "script {"}).json()
+    assert view["blocks"] is None
+    assert view["diagnostics"][0]["line"] == 1
+
+
+def test_blocks_become_text(client, folder):
+    text = (folder / "BumpCounter.commonlang").read_text()
+    blocks = client.post("/api/text", json={"name": "BumpCounter.commonlang",
+                                            "text": text}).json()["blocks"]
+    view = client.post("/api/blocks", json={"name": "BumpCounter.commonlang",
+                                            "blocks": blocks}).json()
+    assert view["text"] == text
+    # the EV3 lacks LightOn: the compiler's warning lands on the LightOn block
+    lacking = [d for d in view["block_diagnostics"] if "LightOn" in d["message"]]
+    assert lacking and all(d["severity"] == "warning" for d in lacking)
+
+
+def test_the_palette_has_every_metamethod_with_types_and_docs(client):
+    palette = client.get("/api/palette", params={"name": "MyScript.commonlang"}).json()
+    move = next(m for m in palette["metamethods"] if m["name"] == "MoveForward")
+    assert move["params"] == [["int", "time"]] and move["returns"] == "void"
+    assert all(d["doc"] for d in move["docs"])
+    assert set(move["kinds"]) >= {"ArduinoShieldBot", "LegoMindstormsEV3"}
+    assert palette["configurations"]["EV3_1"] == "LegoMindstormsEV3"
+
+
+def test_the_websocket_gives_views_and_refuses_nonsense(client, folder):
+    text = (folder / "MyScript.commonlang").read_text()
+    with client.websocket_connect(f"ws://127.0.0.1:{PORT}/ws") as ws:
+        ws.send_json({"id": 1, "kind": "text", "name": "MyScript.commonlang", "text": text})
+        view = ws.receive_json()
+        assert view["id"] == 1 and view["kind"] == "view" and len(view["generated"]) == 2
+        ws.send_text("[]")
+        assert ws.receive_json()["kind"] == "error"
+        ws.send_json({"id": 2, "kind": "text", "name": "../Secret.commonlang", "text": text})
+        refused = ws.receive_json()
+        assert refused["kind"] == "error" and "outside" in refused["error"]
+        ws.send_json({"id": 3, "kind": "format-disk"})
+        assert ws.receive_json()["kind"] == "error"
+
+
+def test_simulate_runs_colc_sim_and_returns_paths_and_traces(client, folder):
+    text = (folder / "MyScript.commonlang").read_text()
+    result = client.post("/api/simulate", json={
+        "name": "MyScript.commonlang", "text": text, "scenario": "scenarios/whisker.toml",
+        "target": "EV3_1", "duration_ms": 2000}).json()
+    assert result["ok"], result
+    (run,) = result["runs"]
+    assert run["config"] == "EV3_1" and run["end"][0] == 2000
+    assert any(e[1] == "meta" and e[2] == "MoveForward" for e in run["events"])
+    assert len(run["path"]) > 10
+    assert client.post("/api/simulate", json={
+        "name": "MyScript.commonlang", "text": text, "scenario": "../x.toml"}).status_code == 403
+    assert client.post("/api/simulate", json={
+        "name": "MyScript.commonlang", "text": text, "duration_ms": -1}).status_code == 400
+
+
+def test_build_streams_the_commands_lines(client, folder):
+    with client.websocket_connect(f"ws://127.0.0.1:{PORT}/ws") as ws:
+        ws.send_json({"id": 7, "kind": "build", "name": "MyScript.commonlang"})
+        lines = []
+        while True:
+            message = ws.receive_json()
+            if message["kind"] != "line":
+                break
+            lines.append(message["line"])
+        assert message == {"id": 7, "kind": "done", "job": "build", "status": 0}
+        assert any(line.startswith("colc: wrote ") for line in lines)
+        assert (folder / "build" / "LegoMindstormsEV3" / "MyScriptEV3_1.py").is_file()
+        # a flash without a robot attached: the command's own error, in the page
+        ws.send_json({"id": 8, "kind": "flash", "name": "MyScript.commonlang"})
+        lines = []
+        while (message := ws.receive_json())["kind"] == "line":
+            lines.append(message["line"])
+        assert message["status"] == 2
+        assert any("--target" in line for line in lines)
