@@ -63,6 +63,9 @@ def run_studio(args, console):
         listener.close()
         raise UsageError(f"--port {args.port}: cannot listen there ({exc.strerror}); "
                          f"choose another port, or 0 for any free one") from None
+    # listening before the address is printed: a browser (or a test) that connects at
+    # once waits in the backlog until uvicorn serves, instead of being refused
+    listener.listen(64)
     port = listener.getsockname()[1]
     app = create_app(root, first, port_of=lambda: port)
     server = uvicorn.Server(uvicorn.Config(app, log_level="warning", ws="websockets-sansio",

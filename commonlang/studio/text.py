@@ -82,7 +82,10 @@ def _chain(block):
 
 
 def _input(block, name):
-    return ((block.get("inputs") or {}).get(name) or {}).get("block")
+    """The block plugged into an input, else the shadow block Blockly shows there
+    (the value a palette block comes with)."""
+    plugged = (block.get("inputs") or {}).get(name) or {}
+    return plugged.get("block") or plugged.get("shadow")
 
 
 def _field(block, name, default=""):

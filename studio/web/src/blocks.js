@@ -131,18 +131,26 @@ Blockly.Blocks.cl_var_ref = {
   },
 };
 
+// Rebuilding a block's inputs would dispose of what is plugged into them: the real
+// blocks are unplugged first and plugged back, the shadows restored from their state.
 function keepChildren(block, rebuild) {
-  const children = {};
+  const kept = {};
   for (const input of block.inputList) {
-    const target = input.connection && input.connection.targetBlock();
-    if (target) children[input.name] = target;
+    const connection = input.connection;
+    if (!connection) continue;
+    const target = connection.targetBlock();
+    const real = target && !target.isShadow() ? target : null;
+    kept[input.name] = { shadow: connection.getShadowState(true), real };
+    if (real) real.unplug();
   }
   rebuild();
-  for (const [name, child] of Object.entries(children)) {
+  for (const [name, { shadow, real }] of Object.entries(kept)) {
     const input = block.getInput(name);
-    if (input && input.connection && !child.isDisposed()) {
-      const link = child.outputConnection || child.previousConnection;
-      if (link && block.workspace.connectionChecker.canConnect(input.connection, link, false)) input.connection.connect(link);
+    if (!input || !input.connection) continue;
+    if (shadow) input.connection.setShadowState(shadow);
+    const link = real && (real.outputConnection || real.previousConnection);
+    if (link && block.workspace.connectionChecker.canConnect(input.connection, link, false)) {
+      input.connection.connect(link);
     }
   }
 }
@@ -166,20 +174,25 @@ function callBlock(statement) {
     },
     rebuild_() {
       for (const input of [...this.inputList]) this.removeInput(input.name);
-      const head = this.appendDummyInput('HEAD').appendField(this.state_.name, 'LABEL');
-      const lacking = this.state_.meta ? context.lacking(this.state_.name) : [];
-      if (lacking.length) head.appendField(`(not on ${lacking.join(', ')})`, 'LACKING');
+      this.appendDummyInput('HEAD').appendField(this.state_.name, 'LABEL');
+      this.markLacking_();
       this.state_.params.forEach((param, i) => {
         const [type, name] = Array.isArray(param) ? param : [null, `arg${i + 1}`];
         this.appendValueInput(`ARG${i}`).setCheck(typed(type)).appendField(name || '');
       });
       if (!statement) this.setOutput(true, typed(this.state_.returns));
-      const colour = this.state_.meta ? (lacking.length ? COLOURS.lacking : COLOURS.robot) : COLOURS.user;
-      this.setColour(colour);
       const doc = context.docs[this.state_.name];
       this.setTooltip(doc || (this.state_.meta ? `metamethod ${this.state_.name}` : `user method ${this.state_.name}`));
     },
-    refreshLacking_() { keepChildren(this, () => this.rebuild_()); },
+    // the robots of the script that lack this metamethod, said on the block
+    markLacking_() {
+      const head = this.getInput('HEAD');
+      if (this.getField('LACKING')) head.removeField('LACKING');
+      const lacking = this.state_.meta ? context.lacking(this.state_.name) : [];
+      if (lacking.length) head.appendField(`(not on ${lacking.join(', ')})`, 'LACKING');
+      this.setColour(this.state_.meta ? (lacking.length ? COLOURS.lacking : COLOURS.robot) : COLOURS.user);
+    },
+    refreshLacking_() { this.markLacking_(); },
   };
 }
 Blockly.Blocks.cl_call_stmt = callBlock(true);

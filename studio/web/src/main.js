@@ -15,6 +15,7 @@ Blockly.setLocale(En);
 
 const studio = { name: null, view: null, palette: null, robots: [], requests: 0, latest: 0,
   loadingBlocks: false, applyingText: false, sim: null, views: 0 };
+studio.Blockly = Blockly;
 window.studio = studio;            // for the browser tests and the curious
 
 const $ = (id) => document.getElementById(id);
@@ -37,11 +38,17 @@ function connect() {
     socket.onclose = () => status('the studio server has stopped');
   });
 }
+let pending = 0;
+function busy(change) {
+  pending += change;
+  document.body.dataset.pending = String(pending);
+}
 function ask(kind, payload, onLine) {
   const id = ++studio.requests;
+  busy(1);
   socket.send(JSON.stringify({ id, kind, name: studio.name, ...payload }));
   if (onLine) listeners.set(id, onLine);
-  return new Promise((resolve) => waiting.set(id, (m) => resolve({ ...m, id })));
+  return new Promise((resolve) => waiting.set(id, (m) => { busy(-1); resolve({ ...m, id }); }));
 }
 async function api(path, options = {}) {
   const response = await fetch(path, { headers: { 'Content-Type': 'application/json' }, ...options });
@@ -80,10 +87,19 @@ function offset(doc, line, col) {
 
 // ----- the block workspace -----------------------------------------------------------
 
+// While a text's blocks are loaded, a block sits where the text put it even when its
+// type does not fit (`TurnLeft(true)`): the checker's error then shows on it. Edits
+// by hand are checked by type as usual.
+class ProgramChecker extends Blockly.ConnectionChecker {
+  doTypeChecks(a, b) { return studio.loadingBlocks || super.doTypeChecks(a, b); }
+}
+Blockly.registry.register(Blockly.registry.Type.CONNECTION_CHECKER, 'cl_program', ProgramChecker);
+
 let workspace;
 function makeWorkspace() {
   workspace = Blockly.inject('blocks', {
     toolbox: toolbox(studio.palette, studio.robots, []),
+    plugins: { connectionChecker: 'cl_program' },
     media: 'static/media/', trashcan: true, sounds: false, renderer: 'geras',
     zoom: { controls: true, wheel: true, startScale: 0.8 }, move: { scrollbars: true, drag: true, wheel: false },
   });
@@ -93,7 +109,6 @@ function makeWorkspace() {
   new ResizeObserver(fit).observe($('blocks'));
   workspace.addChangeListener((event) => {
     if (studio.loadingBlocks || event.isUiEvent) return;
-    if (event.type === Blockly.Events.BLOCK_CREATE) declareUsed(event.ids);
     blocksChanged();
   });
 }
@@ -104,10 +119,9 @@ function lackingOf(name) {
 context.lacking = lackingOf;
 
 // a robot block dragged in is declared in metamethodscollection (added when missing)
-function declareUsed(ids) {
-  for (const id of ids || []) {
-    const block = workspace.getBlockById(id);
-    if (!block || !['cl_call', 'cl_call_stmt'].includes(block.type) || !block.state_.meta) continue;
+function declareUsed() {
+  for (const block of workspace.getAllBlocks(true)) {
+    if (!['cl_call', 'cl_call_stmt'].includes(block.type) || !block.state_.meta || !block.getParent()) continue;
     const { name, params, returns } = block.state_;
     const decls = workspace.getAllBlocks(false).filter((b) => b.type === 'cl_meta_decl');
     if (decls.some((d) => d.getFieldValue('NAME') === name)) continue;
@@ -165,18 +179,27 @@ function showBlockDiagnostics(list) {
 
 let textTimer, blocksTimer;
 function textChanged() {
-  clearTimeout(textTimer);
+  if (textTimer) { clearTimeout(textTimer); busy(-1); }
   const version = ++studio.latest;
+  busy(1);
   textTimer = setTimeout(async () => {
+    textTimer = null; busy(-1);
     const view = await ask('text', { text: editor.state.doc.toString() });
     if (version !== studio.latest) return;         // an older edit's answer
     show(view, true);
   }, 300);
 }
 function blocksChanged() {
-  clearTimeout(blocksTimer);
+  if (blocksTimer) { clearTimeout(blocksTimer); busy(-1); }
   const version = ++studio.latest;
+  busy(1);
   blocksTimer = setTimeout(async () => {
+    blocksTimer = null; busy(-1);
+    if (workspace.isDragging()) { blocksChanged(); return; }
+    Blockly.Events.setGroup(true);
+    declareUsed();
+    Blockly.Events.setGroup(false);
+    if (version !== studio.latest) return;        // declaring changed the blocks again
     const blocks = Blockly.serialization.workspaces.save(workspace);
     const view = await ask('blocks', { blocks });
     if (version !== studio.latest) return;
@@ -202,11 +225,16 @@ function show(view, fromText) {
   status(view.diagnostics.some((d) => d.severity === 'error') ? 'errors: see the text pane' : 'up to date');
 }
 
+let shownToolbox = '';
 function refreshToolbox() {
   const methods = workspace.getAllBlocks(false).filter((b) => b.type === 'cl_method')
     .map((b) => ({ name: b.getFieldValue('NAME'), returns: b.getFieldValue('TYPE'),
       params: (b.getFieldValue('PARAMS') || '').split(',').map((p) => p.trim().split(/\s+/)).filter((p) => p.length === 2) }));
-  workspace.updateToolbox(toolbox(studio.palette, studio.robots, methods));
+  const wanted = toolbox(studio.palette, studio.robots, methods);
+  const json = JSON.stringify(wanted);
+  if (json === shownToolbox) return;        // (an update closes an open palette)
+  shownToolbox = json;
+  workspace.updateToolbox(wanted);
 }
 
 function showDiagnostics(list) {

@@ -1,0 +1,264 @@
+"""CommonLang Studio in a real browser: `colc studio` serving Debian's headless
+Chromium, driven by Playwright as a user would (drag and drop, typing, buttons).
+Screenshots are kept (conftest.py says where)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from colc_testing import ROOT
+from commonlang.driver import compile_file
+from commonlang.frontend.formatter import format_text
+
+# Helpers the tests call in the page; they only read where things are on the
+# screen: every change is made with the mouse and the keyboard.
+HELPERS = """
+window.t = {
+  Blockly: studio.Blockly,
+  flyout(pred) {
+    const fw = studio.workspace.getFlyout().getWorkspace();
+    return fw.getTopBlocks(false).find((b) => pred(b));
+  },
+  screen(ws, x, y) {
+    const c = this.Blockly.utils.svgMath.wsToScreenCoordinates(ws, new this.Blockly.utils.Coordinate(x, y));
+    return [c.x, c.y];
+  },
+  grab(block) {
+    const r = block.pathObject.svgPath.getBoundingClientRect();
+    return [r.left + 12, r.top + 10];
+  },
+  connection(block, which) {
+    const c = which === 'out' ? block.outputConnection : which === 'prev' ? block.previousConnection
+      : which === 'next' ? block.nextConnection : block.getInput(which).connection;
+    return this.screen(block.workspace, c.x, c.y);
+  },
+  byLabel(type, label) {
+    return studio.workspace.getAllBlocks(false).find((b) => b.type === type &&
+      (label === null || (b.state_ ? b.state_.name : b.getFieldValue('CONFIG') || b.getFieldValue('NAME')) === label));
+  },
+};
+"""
+
+
+def open_studio(page, studio):
+    page.goto(studio.url)
+    page.wait_for_selector("body[data-ready=yes]", timeout=30000)
+    page.evaluate(HELPERS)
+
+
+def views(page):
+    return int(page.evaluate("document.body.dataset.views || '0'"))
+
+
+def wait_for_view(page, before, timeout=20000):
+    page.wait_for_function(f"Number(document.body.dataset.views || 0) > {before}",
+                           timeout=timeout)
+    page.wait_for_timeout(400)      # the page may ask once more (declarations it added)
+    settled(page)
+
+
+def workspace_calls(page):
+    return page.evaluate("""studio.workspace.getAllBlocks(true)
+        .filter((b) => b.type === 'cl_call_stmt' || b.type === 'cl_call')
+        .map((b) => [b.state_.name, b.inputList.filter((i) => i.name.startsWith('ARG'))
+            .map((i) => i.connection.targetBlock() && i.connection.targetBlock().getFieldValue('NUM'))])""")
+
+
+def settled(page):
+    """Wait until the page has no edit waiting for the server's answer."""
+    page.wait_for_function("(document.body.dataset.pending || '0') === '0'", timeout=20000)
+
+
+def open_category(page, name):
+    settled(page)
+    page.locator(".blocklyToolboxCategory, .blocklyTreeRow").filter(has_text=name).first.click()
+    page.wait_for_timeout(250)
+
+
+def drag_in(page, category, flyout_pred, which, target_js, target_which):
+    """Drag a block of the palette so that its connection `which` meets the connection
+    `target_which` of the block `target_js` finds (None: drop it on empty workspace)."""
+    open_category(page, category)
+    for _ in range(30):                 # scroll the palette until the block is in view
+        below, x, y = page.evaluate(f"""() => {{
+            const r = t.flyout({flyout_pred}).pathObject.svgPath.getBoundingClientRect();
+            const f = document.getElementById('blocks').getBoundingClientRect();
+            return [r.bottom + 10 - f.bottom, r.left + 10, (f.top + f.bottom) / 2]; }}""")
+        if below <= 0:
+            break
+        page.mouse.move(x, y)
+        page.mouse.wheel(0, min(below + 40, 300))
+        page.wait_for_timeout(100)
+    grab, own = page.evaluate(f"""() => {{
+        const b = t.flyout({flyout_pred});
+        if (!b) throw new Error('no such block in the palette: ' + {json.dumps(flyout_pred)});
+        return [t.grab(b), {'null' if which is None else f't.connection(b, {json.dumps(which)})'}];
+    }}""")
+    if target_js is None:
+        box = page.locator("#blocks").bounding_box()
+        drop = [box["x"] + box["width"] * 0.45, box["y"] + 60]
+    else:
+        target = page.evaluate(f"() => t.connection({target_js}, {json.dumps(target_which)})")
+        drop = [grab[0] + target[0] - own[0], grab[1] + target[1] - own[1]]
+    page.mouse.move(*grab)
+    page.mouse.down()
+    page.mouse.move(grab[0] + 30, grab[1] + 10, steps=4)
+    page.mouse.move(*drop, steps=12)
+    page.mouse.up()
+    page.wait_for_timeout(150)
+
+
+
+def type_in_field(page, block_js, field, text):
+    box = page.evaluate(f"""() => {{
+        const r = ({block_js}).getField({json.dumps(field)}).getSvgRoot().getBoundingClientRect();
+        return [r.left + r.width / 2, r.top + r.height / 2];
+    }}""")
+    page.mouse.click(*box)
+    page.wait_for_selector(".blocklyHtmlInput", timeout=5000)  # the field's editor
+    page.keyboard.press("Control+A")
+    page.keyboard.type(text)
+    page.keyboard.press("Enter")
+    page.wait_for_timeout(100)
+
+
+def test_the_script_shows_as_blocks_with_the_robot_palette_and_the_generated_code(
+        page, start_studio, artifacts):
+    """The issue's 'done when': colc studio examples/MyScript.commonlang --no-browser
+    --port N shows the script as blocks, the robots' metamethods in the palette and
+    the generated C++ and Python."""
+    studio = start_studio("MyScript.commonlang")
+    open_studio(page, studio)
+    assert [name for name, _ in workspace_calls(page)] == [
+        "ReadSensors", "Touching", "MoveBackward", "TurnLeft", "MoveForward"]
+    assert page.evaluate("t.byLabel('cl_script', null).getFieldValue('NAME')") == "MyScript"
+    sketch = page.locator("#generated .program[data-language=cpp] pre").inner_text()
+    program = page.locator("#generated .program[data-language=python] pre").inner_text()
+    expected = {o.target.backend: o.text for o in
+                compile_file(studio.folder / "MyScript.commonlang").outputs}
+    assert sketch.strip() == expected["cpp"].strip()
+    assert program.strip() == expected["python"].strip()
+    open_category(page, "Robot")
+    palette = page.evaluate("""studio.workspace.getFlyout().getWorkspace().getTopBlocks(false)
+        .map((b) => [b.state_.name, b.getFieldValue('LACKING') || '', b.tooltip])""")
+    names = [name for name, _, _ in palette]
+    assert {"MoveForward", "TurnLeft", "Touching", "LightOn", "Brightness"} <= set(names)
+    # the EV3 has no LightOn: its block says so; every block has its robot docs
+    assert dict((n, lack) for n, lack, _ in palette)["LightOn"] == "(not on EV3_1)"
+    assert all(tip.startswith(("void ", "int ", "boolean ", "string ")) for _, _, tip in palette)
+    page.screenshot(path=str(artifacts / "myscript.png"))
+
+
+def test_myscript_built_by_drag_and_drop(page, start_studio, studio_folder, artifacts):
+    (studio_folder / "Blank.commonlang").write_text("")
+    studio = start_studio("Blank.commonlang")
+    open_studio(page, studio)
+    script = "t.byLabel('cl_script', null)"
+    drag_in(page, "Program", "(b) => b.type === 'cl_script'", None, None, None)
+    drag_in(page, "Program", "(b) => b.getFieldValue('CONFIG') === 'EV3_1'", "prev", script,
+            "TARGETS")
+    drag_in(page, "Program", "(b) => b.getFieldValue('CONFIG') === 'ShieldBot1'", "prev",
+            "t.byLabel('cl_target', 'EV3_1')", "next")
+    drag_in(page, "Program", "(b) => b.type === 'cl_method' && b.getFieldValue('NAME') === 'loop'",
+            "prev", script, "MEMBERS")
+    loop = "t.byLabel('cl_method', 'loop')"
+    robot = "(b) => b.state_ && b.state_.name === '{}'"
+    drag_in(page, "Robot", robot.format("ReadSensors"), "prev", loop, "BODY")
+    drag_in(page, "Statements", "(b) => b.type === 'cl_if' && b.state_.else && !b.state_.elseif",
+            "prev", "t.byLabel('cl_call_stmt', 'ReadSensors')", "next")
+    the_if = "t.byLabel('cl_if', null)"
+    drag_in(page, "Robot", robot.format("Touching"), "out", the_if, "IF0")
+    drag_in(page, "Robot", robot.format("MoveForward"), "prev", the_if, "ELSE")
+    drag_in(page, "Robot", robot.format("MoveBackward"), "prev", the_if, "DO0")
+    drag_in(page, "Robot", robot.format("TurnLeft"), "prev",
+            "t.byLabel('cl_call_stmt', 'MoveBackward')", "next")
+    type_in_field(page, "t.byLabel('cl_call_stmt', 'MoveBackward').getInputTargetBlock('ARG0')",
+                  "NUM", "500")
+    before = views(page)
+    type_in_field(page, "t.byLabel('cl_call_stmt', 'TurnLeft').getInputTargetBlock('ARG0')",
+                  "NUM", "90")
+    wait_for_view(page, before)
+    page.screenshot(path=str(artifacts / "drag-and-drop.png"))
+    example = (ROOT / "examples" / "MyScript.commonlang").read_text(encoding="utf-8")
+    # the example less its opening comment: the blocks have none
+    expected = format_text(example[example.index("script "):])
+    text = page.evaluate("studio.editor.state.doc.toString()")
+    assert text == expected
+    (studio_folder / "Expected.commonlang").write_text(expected)
+    generated = {o.target.backend: o.text.replace("Expected.commonlang", "Blank.commonlang")
+                 for o in compile_file(studio_folder / "Expected.commonlang").outputs}
+    shown = {p.get_attribute("data-language"): p.locator("pre").inner_text()
+             for p in page.locator("#generated .program").all()}
+    assert {k: v.strip() for k, v in shown.items()} == \
+        {k: v.strip() for k, v in generated.items()}
+    assert page.locator("#problems li.error").count() == 0
+
+
+def test_editing_the_text_updates_the_blocks(page, start_studio, artifacts):
+    studio = start_studio("MyScript.commonlang")
+    open_studio(page, studio)
+    before = views(page)
+    page.locator(".cm-line", has_text="MoveForward(100);").click()
+    page.keyboard.press("End")
+    page.keyboard.press("Enter")
+    page.keyboard.type("TurnLeft(45);")
+    wait_for_view(page, before)
+    assert workspace_calls(page)[-2:] == [["MoveForward", [100]], ["TurnLeft", [45]]]
+    in_else = page.evaluate("""t.byLabel('cl_if', null).getInputTargetBlock('ELSE')
+        .getNextBlock().state_.name""")
+    assert in_else == "TurnLeft"
+    page.screenshot(path=str(artifacts / "text-to-blocks.png"))
+
+
+def test_an_error_shows_on_its_block_and_in_the_text(page, start_studio, artifacts):
+    studio = start_studio("MyScript.commonlang")
+    open_studio(page, studio)
+    before = views(page)
+    page.locator(".cm-line", has_text="TurnLeft(90);").locator("text=90").dblclick()
+    page.keyboard.type("true")
+    wait_for_view(page, before)
+    warned = page.evaluate("""studio.workspace.getAllBlocks(false)
+        .filter((b) => b.getIcon(t.Blockly.icons.IconType.WARNING))
+        .map((b) => [b.type, b.getFieldValue('VALUE'),
+                     b.getIcon(t.Blockly.icons.IconType.WARNING).getText()])""")
+    assert len(warned) == 1, warned
+    block_type, value, message = warned[0]
+    assert (block_type, value) == ("cl_bool", "true")
+    assert "error:" in message and "int" in message
+    assert page.locator(".cm-lintRange-error").count() == 1
+    assert "8:" in page.locator("#problems li.error").inner_text()
+    assert page.locator("#generated .program").count() == 0
+    page.screenshot(path=str(artifacts / "error-on-block.png"))
+
+
+def test_the_simulation_animates_the_robots_and_their_trace(page, start_studio, artifacts):
+    studio = start_studio("MyScript.commonlang")
+    open_studio(page, studio)
+    page.select_option("#scenario", "scenarios/whisker.toml")
+    page.fill("#duration", "3")
+    page.click("#simulate")
+    page.wait_for_function("document.body.dataset.sim === 'done'", timeout=60000)
+    frames = int(page.locator("#sim").get_attribute("data-frames"))
+    assert frames > 10
+    assert page.locator("#sim").get_attribute("data-t") == "3000"
+    trace = page.locator("#trace li").all_inner_texts()
+    assert any("EV3_1: meta MoveForward 100" in line for line in trace)
+    assert any("ShieldBot1: meta MoveForward 100" in line for line in trace)
+    assert any("input" in line for line in trace)        # the scenario's whisker
+    # the canvas has been drawn on
+    drawn = page.evaluate("""(() => { const c = document.getElementById('sim');
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let n = 0; for (let i = 3; i < d.length; i += 4) if (d[i]) n++; return n; })()""")
+    assert drawn > 200
+    page.screenshot(path=str(artifacts / "simulation.png"))
+
+
+@pytest.mark.parametrize("where", ["../outside", "/"])
+def test_colc_studio_refuses_a_file_outside_its_folder(studio_folder, where):
+    from colc_testing import run_colc
+
+    result = run_colc("studio", f"{where}/x.commonlang", "--no-browser", cwd=studio_folder)
+    assert result.returncode == 2
+    assert "inside the folder it is started in" in result.stderr
