@@ -74,7 +74,11 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
     (wheel,) = (tmp_path / "dist").glob("colc-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {"commonlang/metamethods/__init__.py", "commonlang/metamethods/EV3_1.xml",
-            "commonlang/robots/doc_templates/kind.html.jinja"} <= names
+            "commonlang/robots/doc_templates/kind.html.jinja",
+            # the studio's page, so `colc studio` works offline from the wheel
+            "commonlang/studio/static/index.html", "commonlang/studio/static/studio.js",
+            "commonlang/studio/static/studio.css",
+            "commonlang/studio/static/media/sprites.png"} <= names
     site = tmp_path / "site"
     installed = subprocess.run(pip + ["install", "-q", "--no-deps", "--no-index", "--target",
                                       str(site), str(wheel)],

@@ -40,10 +40,10 @@ def artifacts():
 class Studio:
     """A running `colc studio` in a folder of its own."""
 
-    def __init__(self, folder: Path, first: str):
+    def __init__(self, folder: Path, first: str, port=0):
         self.folder = folder
         self.process = subprocess.Popen(
-            [colc_command(), "studio", first, "--no-browser", "--port", "0"], cwd=folder,
+            [colc_command(), "studio", first, "--no-browser", "--port", str(port)], cwd=folder,
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         line = self.process.stdout.readline()
         found = re.search(r"http://127\.0\.0\.1:\d+/", line)
@@ -73,8 +73,8 @@ def studio_folder(tmp_path):
 def start_studio(studio_folder):
     started = []
 
-    def start(first="MyScript.commonlang"):
-        studio = Studio(studio_folder, first)
+    def start(first="MyScript.commonlang", port=0):
+        studio = Studio(studio_folder, first, port)
         started.append(studio)
         return studio
     yield start

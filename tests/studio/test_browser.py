@@ -9,6 +9,7 @@ import json
 import pytest
 
 from colc_testing import ROOT
+from studio_testing import free_port
 from commonlang.driver import compile_file
 from commonlang.frontend.formatter import format_text
 
@@ -129,7 +130,9 @@ def test_the_script_shows_as_blocks_with_the_robot_palette_and_the_generated_cod
     """The issue's 'done when': colc studio examples/MyScript.commonlang --no-browser
     --port N shows the script as blocks, the robots' metamethods in the palette and
     the generated C++ and Python."""
-    studio = start_studio("MyScript.commonlang")
+    port = free_port()
+    studio = start_studio("MyScript.commonlang", port)
+    assert studio.url == f"http://127.0.0.1:{port}/"
     open_studio(page, studio)
     assert [name for name, _ in workspace_calls(page)] == [
         "ReadSensors", "Touching", "MoveBackward", "TurnLeft", "MoveForward"]
