@@ -88,18 +88,26 @@ def _thinned(items, limit):
 
 
 def simulate(path: Path, text: str, scenario: Path | None, target: str | None,
-             duration_ms: float | None) -> dict:
-    """Simulate `text` as the file `path` (like `colc sim`); the runs as the page
-    draws them, or the diagnostics that stopped it."""
+             duration_ms: float | None, fleet: bool = False, seed: int = 0) -> dict:
+    """Simulate `text` as the file `path` (like `colc sim`, or `colc sim --fleet`:
+    every robot in one virtual time, talking through the virtual broker); the runs
+    as the page draws them, or the diagnostics that stopped it."""
+    from commonlang.sim.fleet import plan_fleet, run_fleet
     from commonlang.sim.simulator import plan, run
 
     with tempfile.TemporaryDirectory(prefix="colc-studio-sim-") as scratch:
         copy = Path(scratch) / path.name
         copy.write_text(text, encoding="utf-8")
+        scenario_path = str(scenario) if scenario else None
         try:
-            ready = plan(str(copy), str(scenario) if scenario else None, target or None,
-                         duration_ms, (path.parent,))
-            runs = run(ready)
+            if fleet:
+                ready = plan_fleet(str(copy), scenario_path, target or None, duration_ms,
+                                   (path.parent,), seed)
+                runs = run_fleet(ready).runs
+            else:
+                ready = plan(str(copy), scenario_path, target or None, duration_ms,
+                             (path.parent,))
+                runs = run(ready)
         except CompileError as exc:
             own = str(copy)
             return {"ok": False, "diagnostics": [
@@ -109,7 +117,8 @@ def simulate(path: Path, text: str, scenario: Path | None, target: str | None,
     for sim_run in runs:
         poses = sim_run.path()
         out.append({
-            "label": sim_run.label, "script": sim_run.output.script,
+            "label": f"{sim_run.output.script}/{sim_run.output.config}" if fleet
+                     else sim_run.label, "script": sim_run.output.script,
             "kind": sim_run.output.kind, "config": sim_run.output.config,
             "duration_ms": sim_run.end.t_ms,
             "path": [[p.t_ms, p.x_mm, p.y_mm, p.heading_deg]
@@ -121,5 +130,5 @@ def simulate(path: Path, text: str, scenario: Path | None, target: str | None,
             "failure": [diagnostic_json(d, str(path)) for d in sim_run.failure]})
     return {"ok": True, "runs": out,
             "warnings": [diagnostic_json(d, str(copy)) for d in ready.warnings],
-            "scenario": scenario.name if scenario else None,
+            "scenario": scenario.name if scenario else None, "fleet": fleet,
             "duration_ms": ready.duration_ms}

@@ -15,7 +15,8 @@ API (JSON in and out; errors are {"error": message} with 400, 403, 404 or 413):
   GET  /api/palette?name=N      the robot palette (palette.py)
   POST /api/text                {"name", "text"} -> the view of that text (analysis.py)
   POST /api/blocks              {"name", "blocks"} -> the view of those blocks
-  POST /api/simulate            {"name", "text", "scenario"?, "target"?, "duration_ms"?}
+  POST /api/simulate            {"name", "text", "scenario"?, "target"?, "duration_ms"?,
+                                "fleet"?, "seed"?}
   WS   /ws                      {"id", "kind": text|blocks|simulate|build|flash, ...}:
                                 replies {"id", "kind": "view"|"simulation"|"line"|
                                 "done"|"error", ...}; build and flash stream their lines
@@ -176,9 +177,13 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
                                      not 0 < duration <= 600_000):
             raise RequestError(400, "'duration_ms' must be a number of milliseconds "
                                     "up to 600000")
+        seed = data.get("seed", 0)
+        if not isinstance(seed, int) or isinstance(seed, bool):
+            raise RequestError(400, "'seed' must be an integer")
         return jobs.simulate(path, text_field(data, "text"),
                              folder.resolve(scenario, SCENARIO_SUFFIX) if scenario else None,
-                             text_field(data, "target", required=False), duration)
+                             text_field(data, "target", required=False), duration,
+                             fleet=data.get("fleet") is True, seed=seed)
 
     async def simulate(request):
         return await asyncio.to_thread(simulation, await body(request))

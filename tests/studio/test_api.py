@@ -232,3 +232,16 @@ def test_build_streams_the_commands_lines(client, folder):
             lines.append(message["line"])
         assert message["status"] == 2
         assert any("--target" in line for line in lines)
+
+
+def test_simulate_a_fleet_like_colc_sim_fleet(client, folder):
+    shutil.copy(ROOT / "examples" / "Messages.commonlang", folder)
+    shutil.copy(ROOT / "examples" / "scenarios" / "messages.toml", folder / "scenarios")
+    result = client.post("/api/simulate", json={
+        "name": "Messages.commonlang", "text": (folder / "Messages.commonlang").read_text(),
+        "scenario": "scenarios/messages.toml", "duration_ms": 3000, "fleet": True}).json()
+    assert result["ok"], result
+    labels = [run["label"] for run in result["runs"]]
+    assert labels == ["Coordinator/EV3_1", "Follower/ShieldBot1", "Follower/EV3_1"]
+    sources = {e[1] for run in result["runs"] for e in run["events"]}
+    assert {"send", "receive"} <= sources

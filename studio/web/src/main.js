@@ -308,7 +308,7 @@ async function simulate() {
   document.body.dataset.sim = 'running';
   const duration = Number($('duration').value) * 1000 || undefined;
   const result = await ask('simulate', { text: editor.state.doc.toString(), scenario: $('scenario').value || null,
-    target: $('target').value || null, duration_ms: duration });
+    target: $('target').value || null, duration_ms: duration, fleet: $('fleet').checked });
   if (result.kind === 'error' || !result.ok) {
     document.body.dataset.sim = 'failed';
     const messages = result.error ? [result.error] : result.diagnostics.map((d) => `${d.line ? `${d.line}:${d.col}: ` : ''}${d.message}`);

@@ -12,7 +12,7 @@ export class Simulation {
     cancelAnimationFrame(this.handle);
     this.result = result; this.frames = 0; this.t = 0; this.shown = 0;
     this.trace.replaceChildren();
-    this.events = result.runs.flatMap((run, i) => run.events.map((e) => ({ run: i, label: run.config, t: e[0], text: `${e[1]} ${e[2]} ${e[3]}`.trim() })))
+    this.events = result.runs.flatMap((run, i) => run.events.map((e) => ({ run: i, label: result.fleet ? run.label : run.config, t: e[0], text: `${e[1]} ${e[2]} ${e[3]}`.trim() })))
       .sort((a, b) => a.t - b.t);
     this.end = Math.max(1, ...result.runs.map((r) => r.duration_ms));
     const points = result.runs.flatMap((r) => r.path.map((p) => [p[1], p[2]]));
