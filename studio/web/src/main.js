@@ -231,7 +231,8 @@ function refreshToolbox() {
     .map((b) => ({ name: b.getFieldValue('NAME'), returns: b.getFieldValue('TYPE'),
       params: (b.getFieldValue('PARAMS') || '').split(',').map((p) => p.trim().split(/\s+/)).filter((p) => p.length === 2) }));
   const wanted = toolbox(studio.palette, studio.robots, methods);
-  const json = JSON.stringify(wanted);
+  // (the robots too: the palette's blocks say which of them lack a metamethod)
+  const json = JSON.stringify([wanted, studio.robots]);
   if (json === shownToolbox) return;        // (an update closes an open palette)
   shownToolbox = json;
   workspace.updateToolbox(wanted);
