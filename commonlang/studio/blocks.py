@@ -52,6 +52,8 @@ class _Converter:
         self.at = {t.start: t for t in self.toks}
         self.ids = count(1)
         self.trailing = {}          # id(node) -> comment text
+        self.sequences = {}         # id(script or block) -> its _Sequence
+        self.collection = None      # the metamethodscollection's _Sequence
         self.top = _Sequence((0, 0), FAR)
         self._outline()
         self._place_comments()
@@ -67,7 +69,7 @@ class _Converter:
             members = sorted(script.globals + script.methods, key=lambda m: (m.line, m.col))
             body.items = [((m.line, m.col), m) for m in members]
             top.inner.append(body)
-            script._studio_members = body
+            self.sequences[id(script)] = body
             for method in script.methods:
                 body.inner.append(self._block(method.body))
         keyword = next((t for t in self.toks if t.text == "metamethodscollection"
@@ -78,12 +80,12 @@ class _Converter:
             decls = _Sequence(keyword.start, brace.start if brace else FAR,
                               [((m.line, m.col), m) for m in self.program.metamethods])
             top.inner.append(decls)
-            self.program._studio_collection = (keyword, decls)
+            self.collection = decls
 
     def _block(self, block: s.Block) -> _Sequence:
         seq = _Sequence((block.line, block.col), (block.end_line, block.end_col),
                         [((x.line, x.col), x) for x in block.statements])
-        block._studio_sequence = seq
+        self.sequences[id(block)] = seq
         for statement in block.statements:
             for inner in _inner_blocks(statement):
                 seq.inner.append(self._block(inner))
@@ -172,13 +174,12 @@ class _Converter:
             inputs = {}
             if targets:
                 inputs["TARGETS"] = {"block": targets}
-            members = self._stack(item._studio_members.items, self._member)
+            members = self._stack(self.sequences[id(item)].items, self._member)
             if members:
                 inputs["MEMBERS"] = {"block": members}
             return self._new("cl_script", fields={"NAME": item.name}, inputs=inputs)
-        keyword, decls = item._studio_collection
         inputs = {}
-        head = self._stack(decls.items, self._meta_decl)
+        head = self._stack(self.collection.items, self._meta_decl)
         if head:
             inputs["DECLS"] = {"block": head}
         return self._new("cl_metamethods", inputs=inputs)
@@ -203,7 +204,7 @@ class _Converter:
                          inputs={"BODY": body} if body else None)
 
     def _body(self, block):
-        head = self._stack(block._studio_sequence.items, self._statement)
+        head = self._stack(self.sequences[id(block)].items, self._statement)
         return {"block": head} if head else None
 
     def _value_input(self, name, expr):

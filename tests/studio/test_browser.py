@@ -258,6 +258,23 @@ def test_the_simulation_animates_the_robots_and_their_trace(page, start_studio, 
     page.screenshot(path=str(artifacts / "simulation.png"))
 
 
+def test_build_and_flash_show_the_commands_progress_and_errors(page, start_studio, artifacts):
+    studio = start_studio("MyScript.commonlang")
+    open_studio(page, studio)
+    page.click("#build")
+    page.wait_for_function("document.body.dataset.job === 'done'", timeout=60000)
+    log = page.locator("#log").inner_text()
+    assert "colc: wrote " in log and "MyScriptShieldBot1.ino" in log
+    assert (studio.folder / "build" / "LegoMindstormsEV3" / "MyScriptEV3_1.py").is_file()
+    # flashing needs a robot: without --target the command says so, in the page
+    page.click("#flash")
+    page.wait_for_function("document.body.dataset.job === 'failed'", timeout=60000)
+    log = page.locator("#log").inner_text()
+    assert "say which robot to flash with --target" in log
+    assert "failed (exit status 2)" in log
+    page.screenshot(path=str(artifacts / "build-and-flash.png"))
+
+
 @pytest.mark.parametrize("where", ["../outside", "/"])
 def test_colc_studio_refuses_a_file_outside_its_folder(studio_folder, where):
     from colc_testing import run_colc
