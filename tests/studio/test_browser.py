@@ -43,6 +43,14 @@ window.t = {
 """
 
 
+def generated_text(page, language):
+    """The generated program of that language the page shows (read from its editor:
+    the screen holds only the lines in view)."""
+    path = page.locator(f"#generated .program[data-language={language}]").get_attribute(
+        "data-path")
+    return page.evaluate(f"studio.generated.get({json.dumps(path)}).view.state.doc.toString()")
+
+
 def open_studio(page, studio):
     page.goto(studio.url)
     page.wait_for_selector("body[data-ready=yes]", timeout=30000)
@@ -137,8 +145,7 @@ def test_the_script_shows_as_blocks_with_the_robot_palette_and_the_generated_cod
     assert [name for name, _ in workspace_calls(page)] == [
         "ReadSensors", "Touching", "MoveBackward", "TurnLeft", "MoveForward"]
     assert page.evaluate("t.byLabel('cl_script', null).getFieldValue('NAME')") == "MyScript"
-    sketch = page.locator("#generated .program[data-language=cpp] pre").inner_text()
-    program = page.locator("#generated .program[data-language=python] pre").inner_text()
+    sketch, program = (generated_text(page, language) for language in ("cpp", "python"))
     expected = {o.target.backend: o.text for o in
                 compile_file(studio.folder / "MyScript.commonlang").outputs}
     assert sketch.strip() == expected["cpp"].strip()
@@ -192,8 +199,7 @@ def test_myscript_built_by_drag_and_drop(page, start_studio, studio_folder, arti
     (studio_folder / "Expected.commonlang").write_text(expected)
     generated = {o.target.backend: o.text.replace("Expected.commonlang", "Blank.commonlang")
                  for o in compile_file(studio_folder / "Expected.commonlang").outputs}
-    shown = {p.get_attribute("data-language"): p.locator("pre").inner_text()
-             for p in page.locator("#generated .program").all()}
+    shown = {language: generated_text(page, language) for language in ("cpp", "python")}
     assert {k: v.strip() for k, v in shown.items()} == \
         {k: v.strip() for k, v in generated.items()}
     assert page.locator("#problems li.error").count() == 0

@@ -6,6 +6,9 @@ import * as En from 'blockly/msg/en';
 import { EditorView, basicSetup } from 'codemirror';
 import { EditorState } from '@codemirror/state';
 import { setDiagnostics, lintGutter } from '@codemirror/lint';
+import { StreamLanguage } from '@codemirror/language';
+import { cpp } from '@codemirror/legacy-modes/mode/clike';
+import { python } from '@codemirror/legacy-modes/mode/python';
 import { COLOURS, context } from './blocks.js';
 import { commonlang } from './language.js';
 import { toolbox } from './toolbox.js';
@@ -255,20 +258,39 @@ function showDiagnostics(list) {
   }));
 }
 
+// one read-only editor per generated program, kept across updates (and its scroll)
+const HIGHLIGHT = { cpp: StreamLanguage.define(cpp), python: StreamLanguage.define(python) };
+const generatedViews = new Map();
+studio.generated = generatedViews;
 function showGenerated(outputs) {
   const box = $('generated');
-  box.replaceChildren(...outputs.map((o) => {
-    const pane = document.createElement('section');
-    pane.className = `program ${o.language}`;
-    pane.dataset.config = o.config;
-    pane.dataset.language = o.language;
-    const title = document.createElement('h3');
-    title.textContent = `${o.config} (${o.kind}) — ${o.path}`;
-    const code = document.createElement('pre');
-    code.textContent = o.text;
-    pane.append(title, code);
-    return pane;
-  }));
+  const wanted = new Set(outputs.map((o) => o.path));
+  for (const [path, entry] of generatedViews) {
+    if (!wanted.has(path)) { entry.pane.remove(); entry.view.destroy(); generatedViews.delete(path); }
+  }
+  outputs.forEach((o) => {
+    let entry = generatedViews.get(o.path);
+    if (!entry) {
+      const pane = document.createElement('section');
+      pane.className = `program ${o.language}`;
+      pane.dataset.config = o.config;
+      pane.dataset.language = o.language;
+      pane.dataset.path = o.path;
+      const title = document.createElement('h3');
+      title.textContent = `${o.config} (${o.kind}) — ${o.path}`;
+      const code = document.createElement('div');
+      code.className = 'code';
+      pane.append(title, code);
+      const view = new EditorView({ parent: code, state: EditorState.create({ doc: o.text,
+        extensions: [basicSetup, EditorState.readOnly.of(true), EditorView.editable.of(false),
+          ...(HIGHLIGHT[o.language] ? [HIGHLIGHT[o.language]] : [])] }) });
+      entry = { pane, view };
+      generatedViews.set(o.path, entry);
+    } else if (entry.view.state.doc.toString() !== o.text) {
+      entry.view.dispatch({ changes: { from: 0, to: entry.view.state.doc.length, insert: o.text } });
+    }
+    box.append(entry.pane);          // in the order of the outputs
+  });
 }
 
 function showRobots() {
