@@ -197,9 +197,12 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
         target = text_field(data, "target", required=False)
         if target:
             argv += ["--target", target]
-        port = text_field(data, "port", required=False)
-        if kind == "flash" and port:
-            argv += ["--port", port]
+        if kind == "flash":
+            # the deployers' own options: a board's serial port, an SSH robot's host
+            for key in ("port", "host"):
+                value = text_field(data, key, required=False)
+                if value:
+                    argv += [f"--{key}", value]
         return jobs.run_command(argv, emit)
 
     async def socket(ws: WebSocket):

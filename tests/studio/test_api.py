@@ -245,3 +245,27 @@ def test_simulate_a_fleet_like_colc_sim_fleet(client, folder):
     assert labels == ["Coordinator/EV3_1", "Follower/ShieldBot1", "Follower/EV3_1"]
     sources = {e[1] for run in result["runs"] for e in run["events"]}
     assert {"send", "receive"} <= sources
+
+
+def job_lines(ws, message):
+    ws.send_json(message)
+    lines = []
+    while (answer := ws.receive_json())["kind"] == "line":
+        lines.append(answer["line"])
+    return lines, answer
+
+
+def test_build_compiles_firmware_and_deploy_names_its_failure(client, folder):
+    with client.websocket_connect(f"ws://127.0.0.1:{PORT}/ws") as ws:
+        lines, done = job_lines(ws, {"id": 1, "kind": "build", "name": "MyScript.commonlang",
+                                     "compile": True})
+        assert done["status"] == 0, lines
+        assert any(line.startswith("Sketch uses ") for line in lines)
+        assert (folder / "build" / "ArduinoShieldBot" / "MyScriptShieldBot1" /
+                "MyScriptShieldBot1.ino.hex").is_file()
+        # deploying to an EV3 whose name does not resolve: ssh's own cause, as
+        # `colc flash` prints it
+        lines, done = job_lines(ws, {"id": 2, "kind": "flash", "name": "MyScript.commonlang",
+                                     "target": "EV3_1", "host": "robot.invalid"})
+        assert done["status"] == 1
+        assert any("Could not resolve hostname robot.invalid" in line for line in lines), lines

@@ -355,7 +355,8 @@ async function job(kind) {
   await save();
   log(`colc ${kind} ${studio.name}`, 'out', true);
   document.body.dataset.job = 'running';
-  const result = await ask(kind, { target: $('target').value || null, port: $('port').value || null },
+  const result = await ask(kind, { target: $('target').value || null, port: $('port').value || null,
+    host: $('host').value || null, compile: $('compile').checked },
     (line) => log(line.line, line.stream));
   if (result.kind === 'error') log(result.error, 'err');
   else log(`colc ${kind}: ${result.status === 0 ? 'done' : `failed (exit status ${result.status})`}`);
