@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import traceback
 from pathlib import Path
 
 from starlette.applications import Starlette
@@ -247,6 +248,13 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
                         raise RequestError(400, f"unknown kind of message '{kind}'")
                 except (RequestError, FolderError, FileNotFoundError) as exc:
                     await ws.send_json({"id": asked, "kind": "error", "error": str(exc)})
+                except WebSocketDisconnect:
+                    raise
+                except Exception as exc:  # noqa: BLE001 -- a bug must not end the session
+                    traceback.print_exc()
+                    await ws.send_json({"id": asked, "kind": "error",
+                                        "error": f"colc studio failed: {type(exc).__name__}: "
+                                                 f"{exc} (a bug: please report it)"})
         except WebSocketDisconnect:
             return
 

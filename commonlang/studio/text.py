@@ -290,6 +290,9 @@ class _Printer:
             self.problem(block, "a for loop's first and last parts are a declaration, an "
                                 "assignment, ++/-- or a call")
             return []
+        if block.get("next"):
+            self.problem(block, "a for loop's first and last parts are one statement each; "
+                                "the ones after it were left out")
         head, parts = self.simple_parts(block)
         # header_parts records the part's own span when it writes the line
         return [("__start__", block["id"]), head] + parts + [("__end__", block["id"])]

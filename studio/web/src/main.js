@@ -211,6 +211,7 @@ function blocksChanged() {
 }
 
 function show(view, fromText) {
+  if (view.kind === 'error') { status(view.error); return; }
   studio.view = view;
   studio.views += 1;
   const robotsChanged = JSON.stringify(view.robots) !== JSON.stringify(studio.robots);
