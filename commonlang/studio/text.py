@@ -112,8 +112,12 @@ class _Printer:
         pad = self.indent * self.depth
         if note:
             text = f"{text} {note}"
-        self.lines.append(pad + text)
-        return len(self.lines), len(pad) + 1
+        first, *rest = text.split("\n")
+        self.lines.append(pad + first)
+        start = len(self.lines), len(pad) + 1
+        # a block comment's later lines stay as they were written
+        self.lines.extend(rest)
+        return start
 
     def blank(self):
         if self.lines and self.lines[-1] != "":
@@ -162,7 +166,7 @@ class _Printer:
                 continue
             write(block, note or None)
 
-    def body(self, block, name, header, start, note):
+    def body(self, block, name, header, note):
         """`header {`, the statements of input `name` one level deeper, `}`."""
         self.line(header + " {", note=note)
         self.depth += 1
@@ -188,22 +192,16 @@ class _Printer:
             return
         start = self.line("metamethodscollection {", note=note)
         self.depth += 1
-        for decl in _chain(_input(block, "DECLS")):
-            if decl.get("type") == "cl_comment":
-                self.span(decl, self.line(_field(decl, "TEXT")))
-                continue
-            if decl.get("type") != "cl_meta_decl":
-                self.problem(decl, "only metamethod declarations go in metamethodscollection")
-                continue
-            decl_note = ((decl.get("icons") or {}).get("comment") or {}).get("text")
-            if decl.get("data") == "blank":
-                self.blank()
-            at = self.line(f"meta {_field(decl, 'TYPE', 'void')} {_field(decl, 'NAME')}"
-                           f"({_field(decl, 'PARAMS')});", note=decl_note)
-            self.span(decl, at)
+        self.sequence(list(_chain(_input(block, "DECLS"))), ("cl_comment", "cl_meta_decl"),
+                      "in metamethodscollection", self.meta_decl)
         self.depth -= 1
         self.line("}")
         self.span(block, start)
+
+    def meta_decl(self, decl, note):
+        at = self.line(f"meta {_field(decl, 'TYPE', 'void')} {_field(decl, 'NAME')}"
+                       f"({_field(decl, 'PARAMS')});", note=note)
+        self.span(decl, at)
 
     def member(self, block, note):
         if block["type"] == "cl_global":
@@ -217,7 +215,7 @@ class _Printer:
         start = (len(self.lines) + 1, len(self.indent * self.depth) + 1)
         header = f"{_field(block, 'TYPE', 'void')} {_field(block, 'NAME')}" \
                  f"({_field(block, 'PARAMS')})"
-        self.body(block, "BODY", header, start, note)
+        self.body(block, "BODY", header, note)
         self.line("}")
         self.span(block, start)
 

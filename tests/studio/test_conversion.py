@@ -183,3 +183,16 @@ def test_diagnostics_find_their_block():
 
 def test_string_literals_are_written_back_with_their_escapes():
     assert string_literal('a"b\\c\n\t\x01') == '"a\\"b\\\\c\\n\\t\\u0001"'
+
+
+def test_diagnostics_find_their_block_after_a_block_comment():
+    """Patrol opens with a comment over three lines: the lines after it still
+    point at their blocks."""
+    text = (ROOT / "examples" / "Patrol.commonlang").read_text(encoding="utf-8")
+    blocks = blocks_of(text)
+    printed = program_text(blocks)
+    assert printed.text == text
+    line = text.splitlines().index("            side = (side + 1) % 4;") + 1
+    statement = printed.block_at(line, 0)
+    assert f'"type": "cl_assign", "id": "{statement}", "fields": {{"NAME": "side"' in \
+        json.dumps(blocks)
