@@ -34,6 +34,7 @@ def run_studio(args, console):
 
     try:
         import uvicorn
+        import uvicorn.config
 
         from commonlang.studio.server import create_app
     except ImportError as exc:
@@ -68,8 +69,10 @@ def run_studio(args, console):
     listener.listen(64)
     port = listener.getsockname()[1]
     app = create_app(root, first, port_of=lambda: port)
-    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", ws="websockets-sansio",
-                                           lifespan="off"))
+    # uvicorn's own websockets implementation; older releases have only the legacy one
+    ws = "websockets-sansio" if "websockets-sansio" in uvicorn.config.WS_PROTOCOLS \
+        else "websockets"
+    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", ws=ws, lifespan="off"))
     url = f"http://127.0.0.1:{port}/"
     console.info(f"colc studio: {root} at {url} (Ctrl+C stops it)")
     console.out.flush()
