@@ -104,10 +104,14 @@ def browser_context():
 @pytest.fixture
 def page(browser_context, artifacts, request):
     page = browser_context.new_page()
-    errors = []
+    errors, elsewhere = [], []
     page.on("pageerror", lambda exc: errors.append(str(exc)))
+    # offline: the page asks nothing of any host but the studio's own
+    page.on("request", lambda r: None if r.url.startswith(
+        ("http://127.0.0.1:", "ws://127.0.0.1:", "data:", "blob:")) else elsewhere.append(r.url))
     page.errors = errors
     yield page
+    assert elsewhere == [], f"the page asked other hosts: {elsewhere}"
     if getattr(request.node, "failed", False) or errors:
         page.screenshot(path=str(artifacts / f"failed-{request.node.name}.png"))
     page.close()
