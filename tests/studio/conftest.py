@@ -34,6 +34,8 @@ def pytest_runtest_makereport(item, call):
 def artifacts():
     folder = Path(os.environ.get("COLC_TEST_ARTIFACTS", ROOT / "test-artifacts")) / "studio"
     folder.mkdir(parents=True, exist_ok=True)
+    for old in folder.glob("failed-*.png"):      # a previous run's
+        old.unlink()
     return folder
 
 
