@@ -27,6 +27,18 @@
     serialStart();
   ]]></fault>
 
+  <!-- Goals and tasks (docs/robots.md, "Actions for planning"): the facts the
+       transport actions below speak about. A script declares the rooms and items
+       and which of these facts hold at the start; `achieve` plans with GoTo,
+       PickUp and PutDown. -->
+  <world>
+    <fact name="at" args="room"><doc>the robot is in this room</doc></fact>
+    <fact name="path" args="room room"><doc>the robot can drive from the first room to the second</doc></fact>
+    <fact name="carrying" args="item"><doc>the robot carries this item</doc></fact>
+    <fact name="placed" args="item room"><doc>the item lies in the room</doc></fact>
+    <fact name="free"><doc>the robot carries nothing</doc></fact>
+  </world>
+
   <helper name="driveFor"><![CDATA[
     // One pulse to each servo, both at once, so that the pair takes only as long as
     // its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
@@ -603,6 +615,73 @@
     <body><![CDATA[
       serialStart();
       Serial.println(text);
+    ]]></body>
+  </metamethod>
+
+  <!-- transport actions (the <world> above): a plan is a row of these calls -->
+  <metamethod name="GoTo" returns="boolean">
+    <doc>Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.</doc>
+    <param name="origin" type="int" object="room"/>
+    <param name="destination" type="int" object="room"/>
+    <action cost="2" can-fail="true">
+      <pre>at(origin)</pre>
+      <pre>path(origin, destination)</pre>
+      <add>at(destination)</add>
+      <del>at(origin)</del>
+      <!-- a blocked way stays blocked: the robot plans around it -->
+      <on-failure><del>path(origin, destination)</del></on-failure>
+    </action>
+    <body><![CDATA[
+      // a second forward in 50 ms slices, watching the whiskers: a bump means the
+      // way is blocked, so back off and report the failure
+      for (int32_t driven = 0; driven < 1000; driven += 50) {
+          if (pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN)) {
+              driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, 300);
+              driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
+              return false;
+          }
+          driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, 50);
+      }
+      driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
+      return true;
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="PickUp">
+    <doc>Pick item up from the floor of room.</doc>
+    <param name="item" type="int" object="item"/>
+    <param name="room" type="int" object="room"/>
+    <action>
+      <pre>at(room)</pre>
+      <pre>placed(item, room)</pre>
+      <pre>free()</pre>
+      <add>carrying(item)</add>
+      <del>placed(item, room)</del>
+      <del>free()</del>
+    </action>
+    <body><![CDATA[
+      // the LED is lit while the robot carries something
+      pinMode(LED_PIN, OUTPUT);
+      digitalWrite(LED_PIN, HIGH);
+      driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="PutDown">
+    <doc>Put the carried item down in room.</doc>
+    <param name="item" type="int" object="item"/>
+    <param name="room" type="int" object="room"/>
+    <action>
+      <pre>at(room)</pre>
+      <pre>carrying(item)</pre>
+      <add>placed(item, room)</add>
+      <add>free()</add>
+      <del>carrying(item)</del>
+    </action>
+    <body><![CDATA[
+      pinMode(LED_PIN, OUTPUT);
+      digitalWrite(LED_PIN, LOW);
+      driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
     ]]></body>
   </metamethod>
 

@@ -189,12 +189,79 @@ class FastParser:
             self.next()
             targets.append(self.target_pair())
         self.expect("{")
-        globals_, methods = [], []
+        globals_, methods, worlds = [], [], []
         while not self.at("}"):
+            if self.at_word("world") and self.peek(1).text == "{" and \
+                    self.peek(1).kind == "op":
+                worlds.append(self.world())
+                continue
             self.member(globals_, methods)
         self.next()
         line, col = self.pos(start)
-        return s.Script(line, col, name.text, targets, globals_, methods, self.col(name))
+        return s.Script(line, col, name.text, targets, globals_, methods, self.col(name),
+                        worlds)
+
+    def at_word(self, word) -> bool:
+        """The next token is `word` read as a name: the words of goals and tasks
+        (world, achieve, observe) are no keywords, only where they start a form."""
+        token = self.toks[self.i]
+        return token.kind == "name" and token.text == word
+
+    # grammar: World, WorldEntry, WorldObjects, InitialFact
+    def world(self) -> s.World:
+        start = self.next()
+        self.expect("{")
+        objects, facts = [], []
+        while not self.at("}"):
+            if self.peek(1).kind == "name":
+                kind = self.name()
+                names = [self.name()]
+                while self.at(","):
+                    self.next()
+                    names.append(self.name())
+                self.expect(";")
+                line, col = self.pos(kind)
+                objects.append(s.WorldObjects(line, col, kind.text, [n.text for n in names],
+                                              [self.col(n) for n in names]))
+            else:
+                facts.append(self.fact())
+                self.expect(";")
+        self.next()
+        line, col = self.pos(start)
+        return s.World(line, col, objects, facts)
+
+    # grammar: Fact
+    def fact(self) -> s.Fact:
+        name = self.name()
+        self.expect("(")
+        args = []
+        if not self.at(")"):
+            args.append(self.name())
+            while self.at(","):
+                self.next()
+                args.append(self.name())
+        self.expect(")")
+        line, col = self.pos(name)
+        return s.Fact(line, col, name.text, [a.text for a in args], [self.col(a) for a in args])
+
+    # grammar: AchieveStatement, ObserveStatement (after SimpleStatement did not match)
+    def goal_statement(self):
+        start = self.next()
+        line, col = self.pos(start)
+        if start.text == "achieve":
+            facts = [self.fact()]
+            while self.at("&&"):
+                self.next()
+                facts.append(self.fact())
+            self.expect(";")
+            return s.Achieve(line, col, facts)
+        holds = True
+        if self.at("!"):
+            self.next()
+            holds = False
+        fact = self.fact()
+        self.expect(";")
+        return s.Observe(line, col, fact, holds)
 
     def target_pair(self) -> s.TargetPair:
         start = self.expect("(")
@@ -271,6 +338,13 @@ class FastParser:
                 return s.Return(line, col, value)
         elif token.kind == "op" and token.text == "{":
             return self.block()
+        elif token.kind == "name" and token.text in ("achieve", "observe"):
+            after = self.peek(1)
+            # a name after the word (or '!' after observe) starts the goal form; any
+            # other token leaves the word to be a plain name, as in the grammar
+            if after.kind == "name" or (token.text == "observe" and after.text == "!"
+                                        and after.kind == "op"):
+                return self.goal_statement()
         simple = self.simple_statement()
         self.expect(";")
         return simple

@@ -295,11 +295,13 @@ class _TreeBuilder:
             targets.append(s.TargetPair(pline, pcol, pair.kind, pair.config,
                                         self.name_col(pair, pair.kind),
                                         self.name_col(pair, pair.config, len(pair.kind) + 1)))
-        globals_, methods = [], []
+        globals_, methods, worlds = [], [], []
         for member in obj.members:
             kind = member.__class__.__name__
             mline, mcol = self.pos(member)
-            if kind == "Method":
+            if kind == "World":
+                worlds.append(self.world(member))
+            elif kind == "Method":
                 methods.append(s.Method(mline, mcol, member.type, member.name,
                                         self.params(member.parameters, member.name,
                                                     member.type),
@@ -310,7 +312,35 @@ class _TreeBuilder:
                                             self.expr(member.initial) if member.initial else None,
                                             self.name_col(member, member.name, len(member.type))))
         return s.Script(line, col, obj.name, targets, globals_, methods,
-                        self.name_col(obj, obj.name, len("script")))
+                        self.name_col(obj, obj.name, len("script")), worlds)
+
+    def world(self, obj) -> s.World:
+        line, col = self.pos(obj)
+        objects, facts = [], []
+        for entry in obj.entries:
+            if entry.__class__.__name__ == "WorldObjects":
+                eline, ecol = self.pos(entry)
+                cols = self.word_cols(entry._tx_position + len(entry.type), entry.names)
+                objects.append(s.WorldObjects(eline, ecol, entry.type, list(entry.names), cols))
+            else:
+                facts.append(self.fact(entry.fact))
+        return s.World(line, col, objects, facts)
+
+    def fact(self, obj) -> s.Fact:
+        line, col = self.pos(obj)
+        cols = self.word_cols(obj._tx_position + len(obj.name), obj.arguments)
+        return s.Fact(line, col, obj.name, list(obj.arguments), cols)
+
+    def word_cols(self, start, names) -> list:
+        """The columns of `names`, found as whole words in that order from `start`
+        (textX keeps no position for a plain matched name)."""
+        cols = []
+        for name in names:
+            found = re.compile(rf"\b{name}\b").search(self.text, start)
+            offset = found.start() if found else start
+            cols.append(self.source.position(offset)[1])
+            start = offset + len(name)
+        return cols
 
     def metamethod(self, obj) -> s.MetamethodDecl:
         line, col = self.pos(obj)
@@ -421,6 +451,10 @@ class _TreeBuilder:
                     otherwise = s.Block(otherwise.line, otherwise.col, [otherwise],
                                         end_line, end_col)
             return s.If(line, col, condition, then, otherwise)
+        if kind == "AchieveStatement":
+            return s.Achieve(line, col, [self.fact(f) for f in obj.facts])
+        if kind == "ObserveStatement":
+            return s.Observe(line, col, self.fact(obj.fact), not obj.negated)
         if kind == "WhileStatement":
             return s.While(line, col, self.expr(obj.condition), self.block(obj.body))
         if kind == "ForStatement":

@@ -138,6 +138,50 @@ class Return(Node):
     value: Optional[Expr]
 
 
+# ----- goals and tasks (commonlang/planning) ------------------------------------
+
+@dataclass(eq=False)
+class Fact(Node):
+    """`name(arg, ...)`: a fact about world objects; `arg_cols` are the columns of
+    the arguments (a fact never spans lines in what the checks point at)."""
+
+    name: str
+    args: list                  # object names
+    arg_cols: list = field(default_factory=list)
+
+
+@dataclass(eq=False)
+class Achieve(Node):
+    """`achieve fact && fact ...;`: make the conjunction true (a goal)."""
+
+    facts: list
+
+
+@dataclass(eq=False)
+class Observe(Node):
+    """`observe fact;` / `observe !fact;`: a sensor found the fact true / false."""
+
+    fact: Fact
+    holds: bool
+
+
+@dataclass(eq=False)
+class WorldObjects(Node):
+    """`room hall, kitchen;` in a world block."""
+
+    type: str
+    names: list
+    name_cols: list = field(default_factory=list)
+
+
+@dataclass(eq=False)
+class World(Node):
+    """`world { objects and initial facts }` in a script."""
+
+    objects: list               # WorldObjects
+    facts: list                 # Fact, true at the start
+
+
 # ----- declarations -----------------------------------------------------------
 
 @dataclass(eq=False)
@@ -180,6 +224,7 @@ class Script(Node):
     globals: list
     methods: list
     name_col: int = 0
+    worlds: list = field(default_factory=list)      # World blocks (one is allowed)
 
 
 @dataclass(eq=False)

@@ -23,7 +23,7 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.resources import data_dir
 from commonlang.robots.libraries import installed_libraries
-from commonlang.robots.model import (Constant, Helper, Import, MetamethodImpl, NativeCode,
+from commonlang.robots.model import (Constant, FactDecl, Helper, Import, MetamethodImpl, NativeCode,
                                Parameter, ParamRole, RobotConfiguration, RobotKind)
 
 
@@ -291,15 +291,31 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
         elif tag == "helper":
             kind.helpers.append(Helper(element.get("name"), _native(element, path),
                                        element.sourceline))
+        elif tag == "world":
+            for fact in element.findall("fact"):
+                kind.facts[fact.get("name")] = FactDecl(
+                    fact.get("name"), tuple((fact.get("args") or "").split()), _doc(fact),
+                    str(path), fact.sourceline)
         elif tag == "metamethod":
             params = [(p.get("type"), p.get("name")) for p in element.findall("param")]
             roles = {index: ParamRole(p.get("role"), p.get("max-length"), str(path),
                                       p.sourceline)
                      for index, p in enumerate(element.findall("param")) if p.get("role")}
-            kind.metamethods[element.get("name")] = MetamethodImpl(
+            objects = {index: p.get("object")
+                       for index, p in enumerate(element.findall("param")) if p.get("object")}
+            impl = MetamethodImpl(
                 element.get("name"), element.get("returns", "void"), params,
                 _native(element.find("body"), path), _doc(element), str(path),
-                element.sourceline, roles)
+                element.sourceline, roles, objects)
+            if element.find("action") is not None:
+                from commonlang.robots.actions import read_action
+
+                impl.action = read_action(element, impl, path)
+            kind.metamethods[element.get("name")] = impl
+    if any(m.action for m in kind.metamethods.values()):
+        from commonlang.robots.actions import check_actions
+
+        check_actions(kind)
     return kind
 
 

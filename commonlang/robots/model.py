@@ -50,6 +50,49 @@ class ParamRole:
     line: int
 
 
+@dataclass(frozen=True)
+class FactDecl:
+    """A <fact> of a robot kind's <world>: a relation between world objects of the
+    given types (`placed(item, room)`), or a plain condition (no types)."""
+
+    name: str
+    types: tuple
+    doc: str
+    file: str
+    line: int
+
+
+@dataclass(frozen=True)
+class FactUse:
+    """A fact in an action, over the metamethod's parameter names."""
+
+    name: str
+    params: tuple
+
+    def __str__(self):
+        return f"{self.name}({', '.join(self.params)})"
+
+
+@dataclass(frozen=True)
+class ActionDecl:
+    """The <action> of a metamethod: preconditions and effects for planning."""
+
+    pre: tuple                  # FactUse
+    add: tuple
+    delete: tuple
+    fail_add: tuple = ()        # what holds instead when a can-fail action failed
+    fail_delete: tuple = ()
+    cost: int = 1
+    can_fail: bool = False
+    file: str = ""
+    line: int = 0
+
+    def same_as(self, other) -> bool:
+        """Whether two kinds declare the same action (where it is written aside)."""
+        keys = ("pre", "add", "delete", "fail_add", "fail_delete", "cost", "can_fail")
+        return all(getattr(self, k) == getattr(other, k) for k in keys)
+
+
 @dataclass
 class MetamethodImpl:
     """A robot kind's implementation of one metamethod."""
@@ -62,6 +105,8 @@ class MetamethodImpl:
     file: str
     line: int
     roles: dict = field(default_factory=dict)     # parameter index -> ParamRole
+    objects: dict = field(default_factory=dict)   # parameter index -> world object type
+    action: Optional[ActionDecl] = None           # planning: preconditions, effects
 
     @property
     def signature(self):
@@ -129,6 +174,7 @@ class RobotKind:
     fault: Optional[NativeCode] = None     # stops the robot before a fault is reported
     metamethods: dict = field(default_factory=dict)     # name -> MetamethodImpl
     helpers: list = field(default_factory=list)
+    facts: dict = field(default_factory=dict)           # name -> FactDecl (<world>)
 
 
 @dataclass
