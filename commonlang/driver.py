@@ -29,6 +29,7 @@ from commonlang.frontend.parser import parse
 from commonlang.robots.names import check_robot_names
 from commonlang.frontend.source import read_source
 from commonlang.middle.lower import lower
+from commonlang.planning.expand import planned
 from commonlang.robots.files import search_path
 from commonlang.robots.hints import with_declaration_hints
 from commonlang.robots.lookup import check_parameter_roles, check_signatures, resolve
@@ -198,8 +199,10 @@ def check_source(source, config_paths=(), environ=None, parser=parse) -> FrontEn
     """
     reporter = Reporter()
     program = parser(source, reporter)
-    checked = check(program, reporter)
     folders = search_path(source.path, config_paths, environ)
+    # goals and tasks: planned now, so that the checks see what they become
+    program, _ = planned(program, folders, reporter)
+    checked = check(program, reporter)
     used = []
     robots = resolve(program, folders, reporter, targets.available(), used)
     check_robot_names(robots, reporter)

@@ -1,0 +1,274 @@
+"""The front-end stage of goals and tasks: plan every `achieve` of a script at
+compile time and put what it becomes into the syntax tree, before the checks.
+
+`achieve G;` becomes a call of a generated method that runs G's plan (as
+ordinary metamethod calls) and replans on the robot when the world is not as
+planned; `observe F;` becomes an assignment of the robot's copy of fact F. Goals
+are planned in the order they stand in the file, each from the state the plans
+before it leave: a script's task is its goals one after another.
+
+A goal no plan reaches is an error at its `achieve` naming the facts no action
+can make true. Programs without world blocks or goals are left as they are.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from commonlang.diagnostics import Reporter
+from commonlang.frontend import syntax as s
+from commonlang.planning import onboard
+from commonlang.planning.domain import check_fact, check_world, fact_text, ground, \
+    script_domain
+from commonlang.planning.solve import solve, unreachable
+
+
+@dataclass
+class ScriptPlans:
+    """What planning made of one script (`colc plan` prints it)."""
+
+    script: str
+    domain: object
+    world: object
+    grounded: object
+    goals: list = field(default_factory=list)      # onboard.GoalCode
+    goal_text: dict = field(default_factory=dict)  # number -> the goal as written
+    depth: int = 0
+    ram: tuple = (0, "")
+    board_ram: dict = field(default_factory=dict)  # kind -> (board, bytes) checked
+
+
+def goal_statements(script) -> list:
+    """Every Achieve and Observe of a script, in the order they stand in the file."""
+    found = []
+
+    def walk(node):
+        if isinstance(node, (s.Achieve, s.Observe)):
+            found.append(node)
+        elif isinstance(node, s.Block):
+            for statement in node.statements:
+                walk(statement)
+        elif isinstance(node, s.If):
+            walk(node.then)
+            if node.otherwise is not None:
+                walk(node.otherwise)
+        elif isinstance(node, (s.While, s.For)):
+            walk(node.body)
+
+    for method in script.methods:
+        walk(method.body)
+    return sorted(found, key=lambda n: (n.line, n.col))
+
+
+def uses_goals(program) -> bool:
+    return any(script.worlds or goal_statements(script) for script in program.scripts)
+
+
+def planned(program, folders, reporter):
+    """(the program with its goals expanded, script name -> ScriptPlans). A program
+    that plans is copied first: the language server keeps the parsed tree to
+    reuse its unchanged parts."""
+    if not uses_goals(program):
+        return program, {}
+    import copy
+
+    program = copy.deepcopy(program)
+    return program, expand_goals(program, folders, reporter)
+
+
+def expand_goals(program, folders, reporter, robots=None) -> dict:
+    """Plan and expand every script of `program` in place; returns script name ->
+    ScriptPlans for the scripts that plan. Problems go to `reporter`."""
+    if not uses_goals(program):
+        return {}
+    if robots is None:
+        from commonlang.backends import targets
+        from commonlang.robots.lookup import resolve
+
+        # the checks after this resolve them again and report what is wrong there
+        robots = resolve(program, folders, Reporter(), targets.available())
+    plans = {}
+    for script in program.scripts:
+        statements = goal_statements(script)
+        if not script.worlds and not statements:
+            continue
+        before = len(reporter.errors)
+        result = _plan_script(program, script, statements, robots, reporter)
+        replacements = {}
+        if result is not None and len(reporter.errors) == before:
+            plans[script.name] = result
+            replacements = _expand(program, script, result, statements, robots)
+        _replace(script, replacements)
+    return plans
+
+
+def _plan_script(program, script, statements, robots, reporter):
+    file = program.file
+    if not script.worlds:
+        first = statements[0]
+        reporter.error(f"'{'achieve' if isinstance(first, s.Achieve) else 'observe'}' needs "
+                       f"a world block in script '{script.name}'", file, first.line,
+                       first.col, 7, notes=["declare the objects and the facts that hold "
+                                            "at the start: world { room hall; at(hall); }"])
+        return None
+    if any((p.kind, p.config) not in robots for p in script.targets):
+        return None     # reported by the robot checks
+    domain = script_domain(script, program.metamethods, robots, reporter, file)
+    if domain is None:
+        return None
+    world = check_world(script, domain, reporter, file)
+    goals, observed, observed_true = [], set(), set()
+    for statement in statements:
+        if isinstance(statement, s.Observe):
+            fact = check_fact(statement.fact, domain, world, reporter, file)
+            if fact is not None:
+                observed.add(fact)
+                if statement.holds:
+                    observed_true.add(fact)
+                statement.ground = fact
+        else:
+            facts = [check_fact(f, domain, world, reporter, file) for f in statement.facts]
+            statement.ground = None if None in facts else frozenset(facts)
+    grounded = ground(domain, world, observed, observed_true)
+    plans = ScriptPlans(script.name, domain, world, grounded)
+    state = world.initial
+    for statement in statements:
+        if not isinstance(statement, s.Achieve) or statement.ground is None:
+            continue
+        goal = statement.ground
+        number = len(plans.goals) + 1
+        plan = solve(domain, world, grounded, state, goal)
+        if plan is None:
+            missing = unreachable(grounded, state, goal)
+            if missing:
+                why = (f"no action can make {', '.join(fact_text(f) for f in missing)} "
+                       "true")
+            else:
+                why = (f"no sequence of actions makes "
+                       f"{', '.join(fact_text(f) for f in sorted(goal))} true together")
+            reporter.error(f"this goal cannot be reached: {why}", file, statement.line,
+                           statement.col, len("achieve"),
+                           notes=[f"planned from: {_state_text(state)}"])
+            continue
+        dynamic_goal = frozenset(f for f in goal if f not in grounded.static)
+        plans.goals.append(onboard.GoalCode(number, dynamic_goal, plan, statement.line))
+        plans.goal_text[number] = " && ".join(fact_text(f) for f in sorted(goal))
+        statement.number = number
+        state = plan.end
+    plans.depth = onboard.search_depth(plans.goals, grounded)
+    plans.ram = onboard.ram_needed(grounded, plans.depth)
+    _check_memory(script, robots, plans, world, reporter, file)
+    return plans
+
+
+def _state_text(state) -> str:
+    return ", ".join(fact_text(f) for f in sorted(state)) or "nothing true"
+
+
+def _check_memory(script, robots, plans, world, reporter, file):
+    """The on-board search must fit a board's RAM with room for the rest of the
+    program: it may take at most half of it."""
+    needed, how = plans.ram
+    for pair in script.targets:
+        robot = robots[(pair.kind, pair.config)]
+        board = robot.kind.board
+        if not board or robot.kind.name in plans.board_ram:
+            continue
+        try:
+            from commonlang.devices.boards import board_profile
+
+            ram = board_profile(board).ram_max
+        except Exception:       # no Arduino core installed: the build cannot size it
+            continue
+        plans.board_ram[robot.kind.name] = (board, ram)
+        if needed > ram // 2:
+            reporter.error(f"replanning on the robot needs about {needed} bytes of RAM, "
+                           f"more than half of the {ram} bytes of board '{board}' "
+                           f"({robot.kind.name})", file, world.line, world.col,
+                           len("world"), notes=[how, "declare fewer objects, or facts "
+                                                "that change, in the world block"])
+
+
+def _log_available(program, robots, script) -> bool:
+    decl = next((m for m in program.metamethods if m.name == "Log"), None)
+    if decl is None or decl.return_type != "void" or [p.type for p in decl.params] != \
+            ["string"]:
+        return False
+    return all("Log" in robots[(p.kind, p.config)].kind.metamethods for p in script.targets)
+
+
+def _expand(program, script, plans, statements, robots) -> dict:
+    """Add the generated members to the script; returns statement -> replacement."""
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import SourceFile
+
+    text = onboard.members(plans.grounded, plans.world.initial, plans.goals,
+                           _log_available(program, robots, script), plans.depth)
+    body = "script Plans targets (A, B) {\n" + text + "}\nmetamethodscollection {\n}\n"
+    generated = parse(SourceFile(program.file, body)).scripts[0]
+    world = script.worlds[0]
+    for node in generated.globals + generated.methods:
+        _place(node, world.line, world.col)
+    script.globals.extend(generated.globals)
+    script.methods.extend(generated.methods)
+    names = onboard.fact_names(plans.grounded.dynamic)
+    replacements = {}
+    for statement in statements:
+        if isinstance(statement, s.Achieve) and getattr(statement, "number", None):
+            line, col = statement.line, statement.col
+            call = s.Call(line, col, f"{onboard.PREFIX}achieve_{statement.number}", [])
+            replacements[statement] = s.CallStmt(line, col, call)
+        elif isinstance(statement, s.Observe) and getattr(statement, "ground", None):
+            line, col = statement.line, statement.col
+            value = s.BoolLiteral(line, col, statement.holds)
+            replacements[statement] = s.Assign(line, col, names[statement.ground], "=", value)
+    return replacements
+
+
+def _place(node, line, col):
+    """Put a generated subtree at (line, col): where the script's world block is, the
+    place a message about it can point at."""
+    if isinstance(node, list):
+        for item in node:
+            _place(item, line, col)
+        return
+    if not dataclasses.is_dataclass(node):
+        return
+    for f in dataclasses.fields(node):
+        value = getattr(node, f.name)
+        if f.name.endswith("line") and isinstance(value, int):
+            setattr(node, f.name, line)
+        elif f.name.endswith("col") and isinstance(value, int):
+            setattr(node, f.name, col)
+        elif isinstance(value, (list, s.Node)):
+            _place(value, line, col)
+
+
+def _replace(script, replacements):
+    """Put each goal statement's replacement in its place; a goal statement
+    without one (planning failed) is dropped, its error already reported."""
+
+    def block(node):
+        kept = []
+        for statement in node.statements:
+            if isinstance(statement, (s.Achieve, s.Observe)):
+                if statement in replacements:
+                    kept.append(replacements[statement])
+                continue
+            visit(statement)
+            kept.append(statement)
+        node.statements[:] = kept
+
+    def visit(node):
+        if isinstance(node, s.Block):
+            block(node)
+        elif isinstance(node, s.If):
+            block(node.then)
+            if node.otherwise is not None:
+                visit(node.otherwise)
+        elif isinstance(node, (s.While, s.For)):
+            block(node.body)
+
+    for method in script.methods:
+        block(method.body)
