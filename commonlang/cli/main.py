@@ -70,7 +70,7 @@ class Console:
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
                   "bridge": "bridge", "robots": "robots", "doc": "doc", "editor": "editor",
                   "lsp": "lsp", "migrate": "migrate", "fmt": "fmt", "new": "new",
-                  "monitor": "monitor"}
+                  "monitor": "monitor", "plan": "plan"}
 
 
 def _parser(argv=None):

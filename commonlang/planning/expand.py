@@ -152,7 +152,7 @@ def _plan_script(program, script, statements, robots, reporter):
                            notes=[f"planned from: {_state_text(state)}"])
             continue
         dynamic_goal = frozenset(f for f in goal if f not in grounded.static)
-        plans.goals.append(onboard.GoalCode(number, dynamic_goal, plan, statement.line))
+        plans.goals.append(onboard.GoalCode(number, dynamic_goal, plan, statement.line, goal))
         plans.goal_text[number] = " && ".join(fact_text(f) for f in sorted(goal))
         statement.number = number
         state = plan.end

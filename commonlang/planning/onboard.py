@@ -35,6 +35,7 @@ class GoalCode:
     goal: frozenset             # dynamic GroundFacts to make true
     plan: object                # solve.Plan
     line: int
+    written: frozenset = frozenset()    # the goal as written (static facts too)
 
 
 def fact_names(dynamic) -> dict:
@@ -160,6 +161,15 @@ def members(grounded, initial, goals, log, depth) -> str:
         out(2, "}")
     out(2, "return false;")
     out(1, "}")
+    if log:
+        # what the trace shows for a step the robot chose itself
+        out(1, f"string {PREFIX}name(int action) {{")
+        for action in grounded.actions:
+            out(2, f"if (action == {action.index}) {{")
+            out(3, f'return "{action.text}";')
+            out(2, "}")
+        out(2, 'return "";')
+        out(1, "}")
     # replanning until the goal holds
     out(1, f"void {PREFIX}reach(int goal) {{")
     out(2, "int failures = 0;")
@@ -177,8 +187,8 @@ def members(grounded, initial, goals, log, depth) -> str:
     out(4, "return;")
     out(3, "}")
     if log:
-        out(3, f'Log("colc replan " + goal + ": " + depth + " steps, next action " + '
-               f'{PREFIX}next);')
+        out(3, f'Log("colc replan " + goal + ": " + depth + " step(s), next " + '
+               f'{PREFIX}name({PREFIX}next));')
     out(3, f"if (!{PREFIX}do({PREFIX}next)) {{")
     out(4, "failures++;")
     out(3, "}")

@@ -1,0 +1,91 @@
+"""`colc plan FILE`: the PDDL domain and problems of a script's goals, and their plans.
+
+The same planning `colc build` does (commonlang/planning): each goal planned by
+pyperplan from the state the goals before it leave, each plan validated. The PDDL
+is what any other PDDL planner reads; `-o DIR` writes it as files as well.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from commonlang.cli.options import add_config_path_option
+from commonlang.diagnostics import CompileError
+
+
+def register(sub):
+    p = sub.add_parser("plan", help="print the PDDL and the plans of a script's goals",
+                       description="Plan every `achieve` of a script as `colc build` "
+                                   "does and print the PDDL domain, each goal's PDDL "
+                                   "problem and its validated plan, and what replanning "
+                                   "on the robot needs.")
+    p.add_argument("script", help="the .commonlang file")
+    add_config_path_option(p)
+    p.add_argument("-o", "--output", metavar="DIR",
+                   help="also write SCRIPT-domain.pddl and SCRIPT-goalN.pddl into DIR")
+    p.set_defaults(func=run_plan, failed_note="")
+
+
+def run_plan(args, console):
+    from commonlang.diagnostics import Reporter
+    from commonlang.driver import check_source
+    from commonlang.emit import write_files
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import read_source
+    from commonlang.planning.expand import planned
+    from commonlang.robots.files import search_path
+
+    source = read_source(args.script, "CommonLang file")
+    front = check_source(source, args.config_path)
+    if front.reporter.errors:
+        raise CompileError(sorted(front.reporter.diagnostics,
+                                  key=lambda d: (d.file, d.line, d.col)))
+    console.diagnostics(front.reporter.diagnostics, failed_note=None)
+    reporter = Reporter()
+    _, plans = planned(parse(source, reporter), search_path(source.path, args.config_path),
+                       reporter)
+    if not plans:
+        console.info(f"colc: {args.script} has no world block and no goals to plan")
+        return 0
+    files = {}
+    for name, script in plans.items():
+        for line in script_text(script, files, Path(args.output or "."), name):
+            console.info(line)
+    if args.output:
+        write_files(files)
+        for path in files:
+            console.info(f"colc: wrote {path}")
+    return 0
+
+
+def script_text(plans, files, folder, name):
+    """The lines `colc plan` prints for one script; fills `files` with the PDDL."""
+    from commonlang.planning.pddl import domain_text, problem_text
+
+    domain = domain_text(plans.domain, name=name)
+    files[folder / f"{name}-domain.pddl"] = domain
+    yield f";; script {name}: the domain (robot kinds {', '.join(plans.domain.kinds)})"
+    yield domain.rstrip("\n")
+    for goal in plans.goals:
+        plan = goal.plan
+        problem = problem_text(plans.domain, plans.world, plan.start,
+                               goal.written, name=f"{name}-goal{goal.number}",
+                               domain_name=name)
+        files[folder / f"{name}-goal{goal.number}.pddl"] = problem
+        yield ""
+        yield f";; goal {goal.number} (line {goal.line}): achieve " \
+              f"{plans.goal_text[goal.number]}"
+        yield problem.rstrip("\n")
+        yield f";; plan (validated: {len(plan.steps)} step(s), cost {plan.cost})"
+        for step in plan.steps:
+            yield f"({' '.join([step.metamethod.lower(), *(a.lower() for a in step.args)])})"
+    needed, how = plans.ram
+    yield ""
+    yield (f";; replanning on the robot: {len(plans.grounded.actions)} grounded actions over "
+           f"{len(plans.grounded.dynamic)} facts that change, plans of up to {plans.depth} "
+           f"steps")
+    board = "; ".join(f"{kind}: board {b} has {ram} bytes" for kind, (b, ram) in
+                      sorted(plans.board_ram.items()))
+    yield f";; RAM it needs on an 8-bit board: about {needed} bytes ({how})" + \
+          (f"; {board}" if board else "")
+
