@@ -632,15 +632,16 @@
       <on-failure><del>path(origin, destination)</del></on-failure>
     </action>
     <body><![CDATA[
-      // a second forward in 50 ms slices, watching the whiskers: a bump means the
-      // way is blocked, so back off and report the failure
-      for (int32_t driven = 0; driven < 1000; driven += 50) {
+      // a second forward in 20 ms slices (the servos' frame), watching the
+      // whiskers: a bump means the way is blocked, so back off and report the
+      // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
+      for (int32_t driven = 0; driven < 980; driven += 20) {
           if (pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN)) {
-              driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, 300);
+              driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, 280);
               driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
               return false;
           }
-          driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, 50);
+          driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, 20);
       }
       driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
       return true;

@@ -504,13 +504,16 @@
       <on-failure><del>path(origin, destination)</del></on-failure>
     </action>
     <body><![CDATA[
-      # a second forward in 50 ms legs, watching the touch sensor: a bump means
+      # a second forward, looking at the touch sensor every 20 ms: a bump means
       # the way is blocked, so back off and report the failure
-      for _ in range(20):
+      end = monotonic() + 1.0
+      tank().on(SpeedPercent(DRIVE_SPEED_PERCENT), SpeedPercent(DRIVE_SPEED_PERCENT))
+      while monotonic() < end:
           if sensor(TouchSensor, TOUCH_PORT).is_pressed:
               drive(-DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, 300)
               return False
-          drive(DRIVE_SPEED_PERCENT, DRIVE_SPEED_PERCENT, 50)
+          sleep(min(0.02, max(0.0, end - monotonic())))
+      tank().off(brake=True)
       return True
     ]]></body>
   </metamethod>

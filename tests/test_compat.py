@@ -207,7 +207,10 @@ metamethodscollection {
 CORPUS = [SCRIPT, ORIGINAL_FORMS]
 # rules of grammar/commonlang.tx for what colc adds (LANGUAGE.md, ext): never in the
 # original syntax
-EXTENSION_RULES = {"GlobalVariable"}
+EXTENSION_RULES = {"GlobalVariable",
+                   # goals and tasks (docs/language.md, "Goals and tasks")
+                   "World", "WorldObjects", "InitialFact", "Fact", "AchieveStatement",
+                   "ObserveStatement"}
 
 
 def _corpus_models():

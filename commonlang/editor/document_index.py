@@ -109,7 +109,7 @@ class DocumentIndex:
         return list(visible.values())
 
     def methods_of(self, script) -> list:
-        return list(script.methods) if script is not None else []
+        return [m for m in script.methods if not s.generated(m)] if script is not None else []
 
 
 def index_document(program, source) -> DocumentIndex:
@@ -160,6 +160,8 @@ class _Indexer:
                 self.add(pair.line, pair.config_col, pair.config, "robot-configuration", pair)
             globals_ = []
             for var in script.globals:
+                if s.generated(var):
+                    continue
                 col = var.name_col or self.name_col(var.line, var.col, var.name)
                 variable = Variable(var.name, var.type, "global", var.line, col, script)
                 # a duplicate declaration got no symbol from the checker: not visible
@@ -170,7 +172,8 @@ class _Indexer:
                     self.expression(var.init)
             self.index._globals[script] = globals_
             for method in script.methods:
-                self.method(method)
+                if not s.generated(method):
+                    self.method(method)
         self.script = None
         for meta in program.metamethods:
             self.add(meta.line, meta.name_col or meta.col, meta.name, "metamethod", meta, True)
@@ -198,6 +201,8 @@ class _Indexer:
             self.statement(st, scope_end, method)
 
     def statement(self, st, scope_end, method):
+        if s.generated(st):
+            return      # what `achieve` / `observe` became: no name of it is in the file
         if isinstance(st, s.VarDecl):
             if st.init is not None:
                 self.expression(st.init)

@@ -178,6 +178,7 @@ class IncrementalParser:
         by_script = _assign(scripts, spans, source)
         globals_ = {id(sc): [] for sc in scripts}
         methods = {id(sc): [] for sc in scripts}
+        worlds = {id(sc): [] for sc in scripts}
         for (piece, line, _), script in zip(pieces, by_script):
             delta = line - piece.line
             clear = piece.environment is not None and piece.environment != environment
@@ -188,7 +189,9 @@ class IncrementalParser:
             piece.environment = environment
             reporter.extend(piece.diagnostics)
             for member in piece.members:
-                (methods if isinstance(member, s.Method) else globals_)[id(script)].append(member)
+                group = methods if isinstance(member, s.Method) else \
+                    worlds if isinstance(member, s.World) else globals_
+                group[id(script)].append(member)
         # the skeleton's come last, as in a whole parse: the only ones it can have
         # are in metamethodscollection (empty parameter list elements), after every
         # script
@@ -199,7 +202,7 @@ class IncrementalParser:
         out = []
         for sc in scripts:
             out.append(dataclasses.replace(sc, globals=globals_[id(sc)],
-                                           methods=methods[id(sc)]))
+                                           methods=methods[id(sc)], worlds=worlds[id(sc)]))
         return s.Program(program_skeleton.line, program_skeleton.col, source.path, out,
                          program_skeleton.metamethods)
 
@@ -222,7 +225,8 @@ class IncrementalParser:
         except CompileError as exc:
             raise CompileError([_shift(d, delta, path) for d in exc.diagnostics]) from None
         script = program.scripts[0]
-        members = sorted(script.globals + script.methods, key=lambda m: (m.line, m.col))
+        members = sorted(script.globals + script.methods + script.worlds,
+                         key=lambda m: (m.line, m.col))
         _move(members, delta, False)
         return _Piece(members, [_shift(d, delta, path) for d in reporter.diagnostics], line)
 
@@ -236,6 +240,8 @@ def _environment(program, pieces):
         for m in piece.members:
             if isinstance(m, s.Method):
                 members.append((m.return_type, m.name, tuple(p.type for p in m.params)))
+            elif isinstance(m, s.World):
+                continue    # world objects are no names an expression can use
             else:
                 members.append((m.type, m.name))
     return metas, tuple(members)

@@ -16,6 +16,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
+from commonlang.frontend import syntax as s
+
 # comments and strings are skipped; braces and ';' are what counts
 _TOKENS = re.compile(r"""//[^\n]*|/\*.*?(?:\*/|\Z)|"(?:\\.|[^"\\\n])*"?|'(?:\\.|[^'\\\n])*'?|[{};]""",
                      re.S)
@@ -79,8 +81,10 @@ def outline(program, source) -> list:
     out = []
     for script in program.scripts:
         members = [symbol(g.name, "global", g.line, g.col, g.line, g.name_col or g.col, g.type)
-                   for g in script.globals]
+                   for g in script.globals if not s.generated(g)]
         for m in script.methods:
+            if s.generated(m):
+                continue
             params = ", ".join(f"{p.type} {p.name}" for p in m.params)
             members.append(Symbol(m.name, "method", m.line, m.col, m.body.end_line,
                                   m.body.end_col, m.line, m.name_col or m.col,

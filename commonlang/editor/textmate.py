@@ -159,6 +159,13 @@ def grammar() -> dict:
                    (name, "entity.name.function" + _SUFFIX), r"(?=\s*\()"),
         ]},
         "keywords": {"match": _words(v.keywords), "name": "keyword.control" + _SUFFIX},
+        # the words of goals and tasks are keywords only where they start their form
+        # (a name may be spelt like them anywhere else)
+        "goal-words": {"patterns": [
+            {"match": r"\bworld\b(?=\s*\{)", "name": "keyword.control" + _SUFFIX},
+            {"match": _words(tuple(w for w in v.contextual if w != "world")) +
+             r"(?=\s*!?\s*[A-Za-z_])", "name": "keyword.control" + _SUFFIX},
+        ]} if v.contextual else {"patterns": []},
         "types": {"match": types, "name": "storage.type" + _SUFFIX},
         "booleans": {"match": _words(v.booleans),
                      "name": "constant.language.boolean" + _SUFFIX},
@@ -187,7 +194,8 @@ def grammar() -> dict:
         ]},
         "identifiers": {"match": name, "name": "variable.other" + _SUFFIX},
     }
-    order = ["comments", "strings", "script-header", "declarations", "keywords", "types",
+    order = ["comments", "strings", "script-header", "declarations", "keywords",
+             "goal-words", "types",
              "booleans", "calls", "numbers", "operators", "punctuation", "identifiers"]
     return {
         "information_for_contributors": [

@@ -46,6 +46,9 @@ class Vocabulary:
     operators: dict          # spelling -> class: logical, comparison, arithmetic, ...
     name_pattern: str        # the grammar's regular expression for names
     integer_pattern: str     # decimal integer literals
+    # words the grammar matches that the Name rule still accepts: they start a form
+    # only where no name could stand (goals and tasks: world, achieve, observe)
+    contextual: tuple = ()
 
     @property
     def reserved(self) -> tuple:
@@ -135,5 +138,6 @@ def vocabulary() -> Vocabulary:
     ordered = _unique([text for _, text in word_matches] + reserved)
     keywords = tuple(w for w in ordered
                      if w in reserved and w not in types and w not in booleans)
+    contextual = _unique(text for _, text in word_matches if name.fullmatch(text))
     return Vocabulary(keywords, types, variable_types, booleans, _operators(),
-                      name_pattern, INTEGER_PATTERN)
+                      name_pattern, INTEGER_PATTERN, contextual)

@@ -129,6 +129,8 @@ _TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+|\"[^\"\n]*\"?|'[^'\n]*'?|!&&
 _EXPRESSION_STARTERS = {"a literal", "a name", "'('", "'-'", "'!'"}
 _STATEMENT_STARTERS = {"'int'", "'boolean'", "'string'", "a name", "'if'", "'while'", "'for'",
                        "'return'", "'{'"}
+# the words of goals and tasks: no keywords, and a name may stand where they do
+_GOAL_WORDS = {"world", "achieve", "observe"}
 # regex rules of the grammar, by rule name, as a person would call them
 _RULE_LABELS = {"Name": "a name", "BinarySymbol": "an operator",
                 "IncrementOperator": "'++' or '--'", "AssignmentOperator": "'='"}
@@ -141,6 +143,8 @@ def _describe(rule):
         return None   # comments may stand anywhere; they are never what is missing
     if name == "EOF":
         return "end of file"
+    if getattr(rule, "to_match", "") in _GOAL_WORDS:
+        return None   # they start goal forms only; saying so would crowd every message
     if name in _RULE_LABELS:
         return _RULE_LABELS[name]
     text = getattr(rule, "to_match", "")

@@ -246,6 +246,13 @@ class Program(Node):
     metamethods: list
 
 
+def generated(node) -> bool:
+    """Whether the compiler made this member or statement (goals and tasks,
+    commonlang/planning): it is checked and compiled, but an editor shows no
+    names of it, as nothing of it is written in the file."""
+    return getattr(node, "generated", False)
+
+
 def signature_text(return_type, name, param_types) -> str:
     """A signature as a person writes it, e.g. `void MoveForward(int)`."""
     return f"{return_type} {name}({', '.join(param_types)})"

@@ -210,6 +210,7 @@ def _expand(program, script, plans, statements, robots) -> dict:
     world = script.worlds[0]
     for node in generated.globals + generated.methods:
         _place(node, world.line, world.col)
+        node.generated = True
     script.globals.extend(generated.globals)
     script.methods.extend(generated.methods)
     names = onboard.fact_names(plans.grounded.dynamic)
@@ -219,10 +220,12 @@ def _expand(program, script, plans, statements, robots) -> dict:
             line, col = statement.line, statement.col
             call = s.Call(line, col, f"{onboard.PREFIX}achieve_{statement.number}", [])
             replacements[statement] = s.CallStmt(line, col, call)
+            replacements[statement].generated = True
         elif isinstance(statement, s.Observe) and getattr(statement, "ground", None):
             line, col = statement.line, statement.col
             value = s.BoolLiteral(line, col, statement.holds)
             replacements[statement] = s.Assign(line, col, names[statement.ground], "=", value)
+            replacements[statement].generated = True
     return replacements
 
 

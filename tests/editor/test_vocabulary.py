@@ -56,7 +56,10 @@ def test_generated_keywords_are_the_grammar_keywords():
     words = set(_quoted_words((ROOT / "grammar" / "commonlang.tx").read_text()))
     expected = words - TYPES - LITERALS
     tm = grammar()["repository"]
-    assert set(_alternatives(tm["keywords"]["match"])) == expected
+    # goals and tasks: words the grammar matches but the Name rule accepts
+    contextual = {"world", "achieve", "observe"}
+    assert set(vocabulary().contextual) == contextual
+    assert set(_alternatives(tm["keywords"]["match"])) == expected - contextual
     assert set(_alternatives(tm["types"]["match"])) == TYPES
     assert set(_alternatives(tm["booleans"]["match"])) == LITERALS
     # the keywords the issue names are all there
