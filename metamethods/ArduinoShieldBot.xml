@@ -27,18 +27,6 @@
     serialStart();
   ]]></fault>
 
-  <!-- Goals and tasks (docs/robots.md, "Actions for planning"): the facts the
-       transport actions below speak about. A script declares the rooms and items
-       and which of these facts hold at the start; `achieve` plans with GoTo,
-       PickUp and PutDown. -->
-  <world>
-    <fact name="at" args="room"><doc>the robot is in this room</doc></fact>
-    <fact name="path" args="room room"><doc>the robot can drive from the first room to the second</doc></fact>
-    <fact name="carrying" args="item"><doc>the robot carries this item</doc></fact>
-    <fact name="placed" args="item room"><doc>the item lies in the room</doc></fact>
-    <fact name="free"><doc>the robot carries nothing</doc></fact>
-  </world>
-
   <helper name="driveFor"><![CDATA[
     // One pulse to each servo, both at once, so that the pair takes only as long as
     // its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
@@ -618,7 +606,7 @@
     ]]></body>
   </metamethod>
 
-  <!-- transport actions (the <world> above): a plan is a row of these calls -->
+  <!-- transport actions (the <world> below): a plan is a row of these calls -->
   <metamethod name="GoTo" returns="boolean">
     <doc>Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.</doc>
     <param name="origin" type="int" object="room"/>
@@ -685,6 +673,18 @@
       driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
     ]]></body>
   </metamethod>
+
+  <!-- Goals and tasks (docs/robots.md, "Actions for planning"): the facts the
+       transport actions above speak about. A script declares the rooms and items
+       and which of these facts hold at the start; `achieve` plans with GoTo,
+       PickUp and PutDown. -->
+  <world>
+    <fact name="at" args="room"><doc>the robot is in this room</doc></fact>
+    <fact name="path" args="room room"><doc>the robot can drive from the first room to the second</doc></fact>
+    <fact name="carrying" args="item"><doc>the robot carries this item</doc></fact>
+    <fact name="placed" args="item room"><doc>the item lies in the room</doc></fact>
+    <fact name="free"><doc>the robot carries nothing</doc></fact>
+  </world>
 
   <!-- colc sim (docs/simulator.md): the whiskers and IR receivers a scenario can
        drive, and the servo pulses that turn the wheels. -->

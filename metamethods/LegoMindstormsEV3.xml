@@ -56,18 +56,6 @@
         _tank.off()
   ]]></fault>
 
-  <!-- Goals and tasks (docs/robots.md, "Actions for planning"): the facts the
-       transport actions below speak about. A script declares the rooms and items
-       and which of these facts hold at the start; `achieve` plans with GoTo,
-       PickUp and PutDown. -->
-  <world>
-    <fact name="at" args="room"><doc>the robot is in this room</doc></fact>
-    <fact name="path" args="room room"><doc>the robot can drive from the first room to the second</doc></fact>
-    <fact name="carrying" args="item"><doc>the robot carries this item</doc></fact>
-    <fact name="placed" args="item room"><doc>the item lies in the room</doc></fact>
-    <fact name="free"><doc>the robot carries nothing</doc></fact>
-  </world>
-
   <helper name="tank"><![CDATA[
     def tank():
         global _tank
@@ -490,7 +478,7 @@
     <body>print(text)</body>
   </metamethod>
 
-  <!-- transport actions (the <world> above): a plan is a row of these calls -->
+  <!-- transport actions (the <world> below): a plan is a row of these calls -->
   <metamethod name="GoTo" returns="boolean">
     <doc>Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.</doc>
     <param name="origin" type="int" object="room"/>
@@ -552,6 +540,18 @@
       sleep(0.2)
     ]]></body>
   </metamethod>
+
+  <!-- Goals and tasks (docs/robots.md, "Actions for planning"): the facts the
+       transport actions above speak about. A script declares the rooms and items
+       and which of these facts hold at the start; `achieve` plans with GoTo,
+       PickUp and PutDown. -->
+  <world>
+    <fact name="at" args="room"><doc>the robot is in this room</doc></fact>
+    <fact name="path" args="room room"><doc>the robot can drive from the first room to the second</doc></fact>
+    <fact name="carrying" args="item"><doc>the robot carries this item</doc></fact>
+    <fact name="placed" args="item room"><doc>the item lies in the room</doc></fact>
+    <fact name="free"><doc>the robot carries nothing</doc></fact>
+  </world>
 
   <!-- colc sim (docs/simulator.md): the sensor values a scenario can set, by port
        and mode, and the motors that turn the wheels. -->

@@ -50,7 +50,7 @@ _TOKEN = re.compile(r"""
 _KEYWORDS = {"if", "while", "for", "return", "else", "targets", "script", "meta",
              "metamethodscollection", "int", "boolean", "string", "void", "true", "false"}
 _POSITIONS = {"line", "col", "end_line", "end_col", "op_line", "op_col", "name_col",
-              "kind_col", "config_col", "length", "file"}
+              "kind_col", "config_col", "length", "file", "arg_cols", "name_cols"}
 
 
 @dataclass
@@ -210,7 +210,10 @@ def _mark_unary(tokens):
         token.unary = token.kind == "op" and token.text in ("-", "!") and not (
             previous is not None and (previous.text == ")" or previous.kind == "string" or
                                       (previous.kind == "word" and
-                                       previous.text not in _KEYWORDS)))
+                                       previous.text not in _KEYWORDS and
+                                       # `observe !fact;` (a goal form, see the grammar)
+                                       not (previous.text == "observe" and
+                                            token.text == "!"))))
         previous = token
 
 

@@ -15,6 +15,10 @@ from dataclasses import dataclass, field
 GroundFact = tuple          # (fact name, (object name, ...))
 
 
+def _a(word) -> str:
+    return ("an " if word[:1].lower() in "aeiou" else "a ") + word
+
+
 def fact_text(fact: GroundFact) -> str:
     """`placed(cup, office)`, as a script writes it."""
     return f"{fact[0]}({', '.join(fact[1])})"
@@ -176,8 +180,8 @@ def check_fact(fact, domain, world, reporter, file) -> GroundFact | None:
                                   f"`{wanted} {name};`"])
             ok = False
         elif world.objects[name] != wanted:
-            reporter.error(f"'{name}' is a {world.objects[name]}, but fact '{fact.name}' "
-                           f"wants a {wanted} there", file, fact.line, col, len(name))
+            reporter.error(f"'{name}' is {_a(world.objects[name])}, but fact '{fact.name}' "
+                           f"wants {_a(wanted)} there", file, fact.line, col, len(name))
             ok = False
     return (fact.name, tuple(fact.args)) if ok else None
 

@@ -95,7 +95,7 @@ def check_actions(kind):
                     error(f"'{param}' in {use} is not a parameter of '{impl.name}' that "
                           "names a world object (object=\"TYPE\")", line)
                 elif types[param] != wanted:
-                    error(f"'{param}' is a {types[param]}, but fact '{use.name}' wants "
-                          f"a {wanted} there, in action '{impl.name}'", line)
+                    error(f"'{param}' names {types[param]} objects, but fact '{use.name}' "
+                          f"wants {wanted} there, in action '{impl.name}'", line)
     if problems:
         raise RobotFileError(problems)

@@ -21,6 +21,7 @@ EXAMPLE_SCENARIOS = {
     "BumpCounter": "bumps.toml",
     "Patrol": "obstacle.toml",
     "Messages": "messages.toml",
+    "Delivery": "delivery.toml",
 }
 
 def _pulses(events, pin_name):

@@ -1,0 +1,1173 @@
+// generated from Delivery.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
+#include <Arduino.h>
+// CommonLang ints wrap around in 32 bits on every robot: signed overflow must not be
+// undefined. colc's own builds pass -fwrapv for the whole image (COLC_WRAPV); any
+// other build (the Arduino IDE) gets it here, for this sketch's code.
+#ifndef COLC_WRAPV
+#pragma GCC optimize ("wrapv")
+#endif
+
+// A string argument made of pieces (literals in flash, numbers, strings), printed
+// piece by piece: building an Arduino String would need the heap. The pieces live
+// until the call they are passed to returns.
+template <typename A, typename B>
+class ColcJoin : public Printable {
+public:
+    ColcJoin(const A &a, const B &b) : a(a), b(b) {}
+    size_t printTo(Print &out) const {
+        return out.print(a) + out.print(b);
+    }
+private:
+    const A &a;
+    const B &b;
+};
+
+template <typename A, typename B>
+ColcJoin<A, B> colcJoin(const A &a, const B &b) {
+    return ColcJoin<A, B>(a, b);
+}
+
+template <typename A>
+class ColcText : public Printable {
+public:
+    explicit ColcText(const A &a) : a(a) {}
+    size_t printTo(Print &out) const {
+        return out.print(a);
+    }
+private:
+    const A &a;
+};
+
+template <typename A>
+ColcText<A> colcText(const A &a) {
+    return ColcText<A>(a);
+}
+
+// Robot configuration ShieldBot1
+const int32_t LEFT_SERVO_PIN = 13;
+const int32_t RIGHT_SERVO_PIN = 12;
+const int32_t LEFT_WHISKER_PIN = 7;
+const int32_t RIGHT_WHISKER_PIN = 5;
+const int32_t LEFT_IR_LED_PIN = 9;
+const int32_t LEFT_IR_RECEIVER_PIN = 10;
+const int32_t RIGHT_IR_LED_PIN = 2;
+const int32_t RIGHT_IR_RECEIVER_PIN = 3;
+const int32_t LED_PIN = 8;
+const int32_t IR_FREQUENCY_HZ = 38000;
+const int32_t SERIAL_BAUD = 115200;
+const int32_t MQTT_TOPICS = 4;
+const int32_t MQTT_TOPIC_LIMIT = 31;
+const int32_t MQTT_QUEUE_LIMIT = 4;
+const int32_t MQTT_PAYLOAD_LIMIT = 32;
+const int32_t MQTT_LINE_LIMIT = 108;
+const int32_t MQTT_ANSWER_MS = 50;
+const int32_t SERVO_STOP_US = 1500;
+const int32_t SERVO_SPEED_US = 200;
+const int32_t TURN_MS_PER_DEGREE = 7;
+
+bool GoTo(int32_t origin, int32_t destination);
+void PickUp(int32_t item, int32_t room);
+void PutDown(int32_t item, int32_t room);
+void Idle(int32_t time);
+void Log(const Printable &text);
+void errand();
+bool colc_goal(int32_t goal);
+bool colc_do(int32_t action);
+bool colc_search(int32_t goal, int32_t depth);
+String colc_name(int32_t action);
+void colc_reach(int32_t goal);
+void colc_achieve_1();
+void colc_achieve_2();
+
+#line 31 "<colc-library>/ArduinoShieldBot.xml"
+// One pulse to each servo, both at once, so that the pair takes only as long as
+// its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
+// counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
+// the pulse.
+void servoPulses(uint16_t leftUs, uint16_t rightUs) {
+    bool leftHigh = true, rightHigh = true;
+    uint32_t rise = micros();
+    digitalWrite(LEFT_SERVO_PIN, HIGH);
+    digitalWrite(RIGHT_SERVO_PIN, HIGH);
+    while (leftHigh || rightHigh) {
+        uint32_t high = micros() - rise;
+        if (leftHigh && high >= leftUs) {
+            digitalWrite(LEFT_SERVO_PIN, LOW);
+            leftHigh = false;
+        }
+        if (rightHigh && high >= rightUs) {
+            digitalWrite(RIGHT_SERVO_PIN, LOW);
+            rightHigh = false;
+        }
+    }
+}
+
+// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
+// counted from the call: it returns ms after it started, whatever servo frames
+// that spans (LANGUAGE.md section 8). A servo keeps the speed of its last pulse
+// until the next one, which it wants about every 20 ms: a pulse pair goes out at
+// once when the widths change and then every 20 ms, across calls too (a loop of
+// short drives keeps the servos' 20 ms frame), and a drive that ends between two
+// pulses just returns, its last frame cut short. A pair that would not end before
+// the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
+// leaves the wheels as they were. Times are differences of micros(), right
+// across its wrap every 71 minutes (a longer drive is counted a minute at a
+// time, and millis() tells a last pulse that old from a recent one).
+void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
+    static uint32_t pulsedUs, pulsedMs;           // when the last pair started
+    static uint16_t pulsedLeft, pulsedRight;      // its widths (0: none yet)
+    uint32_t start = micros();
+    uint32_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    while (ms > 0) {
+        int32_t part = ms < 60000 ? ms : 60000;
+        ms -= part;
+        uint32_t partUs = (uint32_t)part * 1000;
+        for (;;) {
+            uint32_t now = micros();
+            uint32_t done = now - start;
+            if (done >= partUs) {
+                break;
+            }
+            bool same = leftUs == pulsedLeft && rightUs == pulsedRight &&
+                        millis() - pulsedMs < 1000;
+            uint32_t since = now - pulsedUs;
+            if ((!same || since >= 20000) && partUs - done >= pairUs) {
+                // on the 20 ms grid of the pulses before, unless a frame was missed
+                pulsedUs = same && since < 40000 ? pulsedUs + 20000 : now;
+                pulsedMs = millis();
+                pulsedLeft = leftUs;
+                pulsedRight = rightUs;
+                servoPulses(leftUs, rightUs);
+            }
+        }
+        start += partUs;
+    }
+}
+#line 147 "DeliveryShieldBot1.ino"
+
+#line 97 "<colc-library>/ArduinoShieldBot.xml"
+// Serial costs flash and RAM, so it starts only in programs that use it.
+void serialStart() {
+    static bool started = false;
+    if (!started) {
+        Serial.begin(SERIAL_BAUD);
+        started = true;
+    }
+}
+#line 158 "DeliveryShieldBot1.ino"
+
+#line 414 "<colc-library>/ArduinoShieldBot.xml"
+// A whisker closes its switch to ground when it touches something.
+bool pressed(uint8_t pin) {
+    return digitalRead(pin) == LOW;
+}
+#line 165 "DeliveryShieldBot1.ino"
+
+// Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
+bool GoTo(int32_t origin, int32_t destination) {
+#line 623 "<colc-library>/ArduinoShieldBot.xml"
+    // a second forward in 20 ms slices (the servos' frame), watching the
+    // whiskers: a bump means the way is blocked, so back off and report the
+    // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
+    for (int32_t driven = 0; driven < 980; driven += 20) {
+        if (pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN)) {
+            driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, 280);
+            driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
+            return false;
+        }
+        driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, 20);
+    }
+    driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
+    return true;
+#line 183 "DeliveryShieldBot1.ino"
+}
+
+// Pick item up from the floor of room.
+void PickUp(int32_t item, int32_t room) {
+#line 652 "<colc-library>/ArduinoShieldBot.xml"
+    // the LED is lit while the robot carries something
+    pinMode(LED_PIN, OUTPUT);
+    digitalWrite(LED_PIN, HIGH);
+    driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
+#line 193 "DeliveryShieldBot1.ino"
+}
+
+// Put the carried item down in room.
+void PutDown(int32_t item, int32_t room) {
+#line 671 "<colc-library>/ArduinoShieldBot.xml"
+    pinMode(LED_PIN, OUTPUT);
+    digitalWrite(LED_PIN, LOW);
+    driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
+#line 202 "DeliveryShieldBot1.ino"
+}
+
+// Stand still, wheels held at stop, for time milliseconds.
+void Idle(int32_t time) {
+#line 512 "<colc-library>/ArduinoShieldBot.xml"
+    driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
+#line 209 "DeliveryShieldBot1.ino"
+}
+
+// Send a line of text over the USB serial port (SERIAL_BAUD baud).
+void Log(const Printable &text) {
+#line 604 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    Serial.println(text);
+#line 217 "DeliveryShieldBot1.ino"
+}
+
+// Script Delivery
+int32_t errands = 0;
+bool colc_at_hall = true;
+bool colc_at_kitchen = false;
+bool colc_at_lab = false;
+bool colc_at_office = false;
+bool colc_carrying_book = false;
+bool colc_carrying_cup = false;
+bool colc_free = true;
+bool colc_path_hall_kitchen = true;
+bool colc_path_hall_lab = true;
+bool colc_path_kitchen_hall = true;
+bool colc_path_kitchen_office = true;
+bool colc_path_lab_hall = true;
+bool colc_path_lab_office = true;
+bool colc_path_office_kitchen = true;
+bool colc_path_office_lab = true;
+bool colc_placed_book_hall = false;
+bool colc_placed_book_kitchen = false;
+bool colc_placed_book_lab = true;
+bool colc_placed_book_office = false;
+bool colc_placed_cup_hall = false;
+bool colc_placed_cup_kitchen = true;
+bool colc_placed_cup_lab = false;
+bool colc_placed_cup_office = false;
+int32_t colc_next = 0;
+int32_t colc_budget = 0;
+
+void setup() {
+#line 16 "<colc-library>/ArduinoShieldBot.xml"
+    pinMode(LEFT_WHISKER_PIN, INPUT);
+    pinMode(RIGHT_WHISKER_PIN, INPUT);
+    pinMode(LEFT_SERVO_PIN, OUTPUT);
+    pinMode(RIGHT_SERVO_PIN, OUTPUT);
+#line 254 "DeliveryShieldBot1.ino"
+}
+
+void loop() {
+    if (errands == 0) {
+        errand();
+        errands++;
+        Log(colcText(F("errand done")));
+    }
+    Idle(500);
+}
+
+void errand() {
+    colc_achieve_1();
+    colc_achieve_2();
+}
+
+bool colc_goal(int32_t goal) {
+    if (goal == 1) {
+        return colc_placed_cup_office;
+    }
+    if (goal == 2) {
+        return colc_at_hall && colc_placed_book_kitchen;
+    }
+    return false;
+}
+
+bool colc_do(int32_t action) {
+    bool done = false;
+    if (action == 0) {
+        if (!(colc_at_hall && colc_path_hall_kitchen)) {
+            return false;
+        }
+        done = GoTo(0, 1);
+        if (done) {
+            colc_at_hall = false;
+            colc_at_kitchen = true;
+        } else {
+            Log(colcText(F("colc failed: GoTo(hall, kitchen)")));
+            colc_path_hall_kitchen = false;
+        }
+        return done;
+    }
+    if (action == 1) {
+        if (!(colc_at_hall && colc_path_hall_lab)) {
+            return false;
+        }
+        done = GoTo(0, 3);
+        if (done) {
+            colc_at_hall = false;
+            colc_at_lab = true;
+        } else {
+            Log(colcText(F("colc failed: GoTo(hall, lab)")));
+            colc_path_hall_lab = false;
+        }
+        return done;
+    }
+    if (action == 2) {
+        if (!(colc_at_kitchen && colc_path_kitchen_hall)) {
+            return false;
+        }
+        done = GoTo(1, 0);
+        if (done) {
+            colc_at_kitchen = false;
+            colc_at_hall = true;
+        } else {
+            Log(colcText(F("colc failed: GoTo(kitchen, hall)")));
+            colc_path_kitchen_hall = false;
+        }
+        return done;
+    }
+    if (action == 3) {
+        if (!(colc_at_kitchen && colc_path_kitchen_office)) {
+            return false;
+        }
+        done = GoTo(1, 2);
+        if (done) {
+            colc_at_kitchen = false;
+            colc_at_office = true;
+        } else {
+            Log(colcText(F("colc failed: GoTo(kitchen, office)")));
+            colc_path_kitchen_office = false;
+        }
+        return done;
+    }
+    if (action == 4) {
+        if (!(colc_at_office && colc_path_office_kitchen)) {
+            return false;
+        }
+        done = GoTo(2, 1);
+        if (done) {
+            colc_at_office = false;
+            colc_at_kitchen = true;
+        } else {
+            Log(colcText(F("colc failed: GoTo(office, kitchen)")));
+            colc_path_office_kitchen = false;
+        }
+        return done;
+    }
+    if (action == 5) {
+        if (!(colc_at_office && colc_path_office_lab)) {
+            return false;
+        }
+        done = GoTo(2, 3);
+        if (done) {
+            colc_at_office = false;
+            colc_at_lab = true;
+        } else {
+            Log(colcText(F("colc failed: GoTo(office, lab)")));
+            colc_path_office_lab = false;
+        }
+        return done;
+    }
+    if (action == 6) {
+        if (!(colc_at_lab && colc_path_lab_hall)) {
+            return false;
+        }
+        done = GoTo(3, 0);
+        if (done) {
+            colc_at_lab = false;
+            colc_at_hall = true;
+        } else {
+            Log(colcText(F("colc failed: GoTo(lab, hall)")));
+            colc_path_lab_hall = false;
+        }
+        return done;
+    }
+    if (action == 7) {
+        if (!(colc_at_lab && colc_path_lab_office)) {
+            return false;
+        }
+        done = GoTo(3, 2);
+        if (done) {
+            colc_at_lab = false;
+            colc_at_office = true;
+        } else {
+            Log(colcText(F("colc failed: GoTo(lab, office)")));
+            colc_path_lab_office = false;
+        }
+        return done;
+    }
+    if (action == 8) {
+        if (!(colc_at_hall && colc_free && colc_placed_cup_hall)) {
+            return false;
+        }
+        PickUp(4, 0);
+        colc_free = false;
+        colc_placed_cup_hall = false;
+        colc_carrying_cup = true;
+        done = true;
+        return done;
+    }
+    if (action == 9) {
+        if (!(colc_at_kitchen && colc_free && colc_placed_cup_kitchen)) {
+            return false;
+        }
+        PickUp(4, 1);
+        colc_free = false;
+        colc_placed_cup_kitchen = false;
+        colc_carrying_cup = true;
+        done = true;
+        return done;
+    }
+    if (action == 10) {
+        if (!(colc_at_office && colc_free && colc_placed_cup_office)) {
+            return false;
+        }
+        PickUp(4, 2);
+        colc_free = false;
+        colc_placed_cup_office = false;
+        colc_carrying_cup = true;
+        done = true;
+        return done;
+    }
+    if (action == 11) {
+        if (!(colc_at_lab && colc_free && colc_placed_cup_lab)) {
+            return false;
+        }
+        PickUp(4, 3);
+        colc_free = false;
+        colc_placed_cup_lab = false;
+        colc_carrying_cup = true;
+        done = true;
+        return done;
+    }
+    if (action == 12) {
+        if (!(colc_at_hall && colc_free && colc_placed_book_hall)) {
+            return false;
+        }
+        PickUp(5, 0);
+        colc_free = false;
+        colc_placed_book_hall = false;
+        colc_carrying_book = true;
+        done = true;
+        return done;
+    }
+    if (action == 13) {
+        if (!(colc_at_kitchen && colc_free && colc_placed_book_kitchen)) {
+            return false;
+        }
+        PickUp(5, 1);
+        colc_free = false;
+        colc_placed_book_kitchen = false;
+        colc_carrying_book = true;
+        done = true;
+        return done;
+    }
+    if (action == 14) {
+        if (!(colc_at_office && colc_free && colc_placed_book_office)) {
+            return false;
+        }
+        PickUp(5, 2);
+        colc_free = false;
+        colc_placed_book_office = false;
+        colc_carrying_book = true;
+        done = true;
+        return done;
+    }
+    if (action == 15) {
+        if (!(colc_at_lab && colc_free && colc_placed_book_lab)) {
+            return false;
+        }
+        PickUp(5, 3);
+        colc_free = false;
+        colc_placed_book_lab = false;
+        colc_carrying_book = true;
+        done = true;
+        return done;
+    }
+    if (action == 16) {
+        if (!(colc_at_hall && colc_carrying_cup)) {
+            return false;
+        }
+        PutDown(4, 0);
+        colc_carrying_cup = false;
+        colc_free = true;
+        colc_placed_cup_hall = true;
+        done = true;
+        return done;
+    }
+    if (action == 17) {
+        if (!(colc_at_kitchen && colc_carrying_cup)) {
+            return false;
+        }
+        PutDown(4, 1);
+        colc_carrying_cup = false;
+        colc_free = true;
+        colc_placed_cup_kitchen = true;
+        done = true;
+        return done;
+    }
+    if (action == 18) {
+        if (!(colc_at_office && colc_carrying_cup)) {
+            return false;
+        }
+        PutDown(4, 2);
+        colc_carrying_cup = false;
+        colc_free = true;
+        colc_placed_cup_office = true;
+        done = true;
+        return done;
+    }
+    if (action == 19) {
+        if (!(colc_at_lab && colc_carrying_cup)) {
+            return false;
+        }
+        PutDown(4, 3);
+        colc_carrying_cup = false;
+        colc_free = true;
+        colc_placed_cup_lab = true;
+        done = true;
+        return done;
+    }
+    if (action == 20) {
+        if (!(colc_at_hall && colc_carrying_book)) {
+            return false;
+        }
+        PutDown(5, 0);
+        colc_carrying_book = false;
+        colc_free = true;
+        colc_placed_book_hall = true;
+        done = true;
+        return done;
+    }
+    if (action == 21) {
+        if (!(colc_at_kitchen && colc_carrying_book)) {
+            return false;
+        }
+        PutDown(5, 1);
+        colc_carrying_book = false;
+        colc_free = true;
+        colc_placed_book_kitchen = true;
+        done = true;
+        return done;
+    }
+    if (action == 22) {
+        if (!(colc_at_office && colc_carrying_book)) {
+            return false;
+        }
+        PutDown(5, 2);
+        colc_carrying_book = false;
+        colc_free = true;
+        colc_placed_book_office = true;
+        done = true;
+        return done;
+    }
+    if (action == 23) {
+        if (!(colc_at_lab && colc_carrying_book)) {
+            return false;
+        }
+        PutDown(5, 3);
+        colc_carrying_book = false;
+        colc_free = true;
+        colc_placed_book_lab = true;
+        done = true;
+        return done;
+    }
+    return false;
+}
+
+bool colc_search(int32_t goal, int32_t depth) {
+    if (colc_goal(goal)) {
+        return true;
+    }
+    colc_budget--;
+    if (depth == 0 || colc_budget < 0) {
+        return false;
+    }
+    if (colc_at_hall && colc_path_hall_kitchen) {
+        bool was0 = colc_at_hall;
+        bool was1 = colc_at_kitchen;
+        colc_at_hall = false;
+        colc_at_kitchen = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_at_hall = was0;
+        colc_at_kitchen = was1;
+        if (found) {
+            colc_next = 0;
+            return true;
+        }
+    }
+    if (colc_at_hall && colc_path_hall_lab) {
+        bool was0 = colc_at_hall;
+        bool was1 = colc_at_lab;
+        colc_at_hall = false;
+        colc_at_lab = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_at_hall = was0;
+        colc_at_lab = was1;
+        if (found) {
+            colc_next = 1;
+            return true;
+        }
+    }
+    if (colc_at_kitchen && colc_path_kitchen_hall) {
+        bool was0 = colc_at_hall;
+        bool was1 = colc_at_kitchen;
+        colc_at_kitchen = false;
+        colc_at_hall = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_at_hall = was0;
+        colc_at_kitchen = was1;
+        if (found) {
+            colc_next = 2;
+            return true;
+        }
+    }
+    if (colc_at_kitchen && colc_path_kitchen_office) {
+        bool was0 = colc_at_kitchen;
+        bool was1 = colc_at_office;
+        colc_at_kitchen = false;
+        colc_at_office = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_at_kitchen = was0;
+        colc_at_office = was1;
+        if (found) {
+            colc_next = 3;
+            return true;
+        }
+    }
+    if (colc_at_office && colc_path_office_kitchen) {
+        bool was0 = colc_at_kitchen;
+        bool was1 = colc_at_office;
+        colc_at_office = false;
+        colc_at_kitchen = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_at_kitchen = was0;
+        colc_at_office = was1;
+        if (found) {
+            colc_next = 4;
+            return true;
+        }
+    }
+    if (colc_at_office && colc_path_office_lab) {
+        bool was0 = colc_at_lab;
+        bool was1 = colc_at_office;
+        colc_at_office = false;
+        colc_at_lab = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_at_lab = was0;
+        colc_at_office = was1;
+        if (found) {
+            colc_next = 5;
+            return true;
+        }
+    }
+    if (colc_at_lab && colc_path_lab_hall) {
+        bool was0 = colc_at_hall;
+        bool was1 = colc_at_lab;
+        colc_at_lab = false;
+        colc_at_hall = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_at_hall = was0;
+        colc_at_lab = was1;
+        if (found) {
+            colc_next = 6;
+            return true;
+        }
+    }
+    if (colc_at_lab && colc_path_lab_office) {
+        bool was0 = colc_at_lab;
+        bool was1 = colc_at_office;
+        colc_at_lab = false;
+        colc_at_office = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_at_lab = was0;
+        colc_at_office = was1;
+        if (found) {
+            colc_next = 7;
+            return true;
+        }
+    }
+    if (colc_at_hall && colc_free && colc_placed_cup_hall) {
+        bool was0 = colc_carrying_cup;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_cup_hall;
+        colc_free = false;
+        colc_placed_cup_hall = false;
+        colc_carrying_cup = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_cup = was0;
+        colc_free = was1;
+        colc_placed_cup_hall = was2;
+        if (found) {
+            colc_next = 8;
+            return true;
+        }
+    }
+    if (colc_at_kitchen && colc_free && colc_placed_cup_kitchen) {
+        bool was0 = colc_carrying_cup;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_cup_kitchen;
+        colc_free = false;
+        colc_placed_cup_kitchen = false;
+        colc_carrying_cup = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_cup = was0;
+        colc_free = was1;
+        colc_placed_cup_kitchen = was2;
+        if (found) {
+            colc_next = 9;
+            return true;
+        }
+    }
+    if (colc_at_office && colc_free && colc_placed_cup_office) {
+        bool was0 = colc_carrying_cup;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_cup_office;
+        colc_free = false;
+        colc_placed_cup_office = false;
+        colc_carrying_cup = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_cup = was0;
+        colc_free = was1;
+        colc_placed_cup_office = was2;
+        if (found) {
+            colc_next = 10;
+            return true;
+        }
+    }
+    if (colc_at_lab && colc_free && colc_placed_cup_lab) {
+        bool was0 = colc_carrying_cup;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_cup_lab;
+        colc_free = false;
+        colc_placed_cup_lab = false;
+        colc_carrying_cup = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_cup = was0;
+        colc_free = was1;
+        colc_placed_cup_lab = was2;
+        if (found) {
+            colc_next = 11;
+            return true;
+        }
+    }
+    if (colc_at_hall && colc_free && colc_placed_book_hall) {
+        bool was0 = colc_carrying_book;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_book_hall;
+        colc_free = false;
+        colc_placed_book_hall = false;
+        colc_carrying_book = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_book = was0;
+        colc_free = was1;
+        colc_placed_book_hall = was2;
+        if (found) {
+            colc_next = 12;
+            return true;
+        }
+    }
+    if (colc_at_kitchen && colc_free && colc_placed_book_kitchen) {
+        bool was0 = colc_carrying_book;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_book_kitchen;
+        colc_free = false;
+        colc_placed_book_kitchen = false;
+        colc_carrying_book = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_book = was0;
+        colc_free = was1;
+        colc_placed_book_kitchen = was2;
+        if (found) {
+            colc_next = 13;
+            return true;
+        }
+    }
+    if (colc_at_office && colc_free && colc_placed_book_office) {
+        bool was0 = colc_carrying_book;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_book_office;
+        colc_free = false;
+        colc_placed_book_office = false;
+        colc_carrying_book = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_book = was0;
+        colc_free = was1;
+        colc_placed_book_office = was2;
+        if (found) {
+            colc_next = 14;
+            return true;
+        }
+    }
+    if (colc_at_lab && colc_free && colc_placed_book_lab) {
+        bool was0 = colc_carrying_book;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_book_lab;
+        colc_free = false;
+        colc_placed_book_lab = false;
+        colc_carrying_book = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_book = was0;
+        colc_free = was1;
+        colc_placed_book_lab = was2;
+        if (found) {
+            colc_next = 15;
+            return true;
+        }
+    }
+    if (colc_at_hall && colc_carrying_cup) {
+        bool was0 = colc_carrying_cup;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_cup_hall;
+        colc_carrying_cup = false;
+        colc_free = true;
+        colc_placed_cup_hall = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_cup = was0;
+        colc_free = was1;
+        colc_placed_cup_hall = was2;
+        if (found) {
+            colc_next = 16;
+            return true;
+        }
+    }
+    if (colc_at_kitchen && colc_carrying_cup) {
+        bool was0 = colc_carrying_cup;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_cup_kitchen;
+        colc_carrying_cup = false;
+        colc_free = true;
+        colc_placed_cup_kitchen = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_cup = was0;
+        colc_free = was1;
+        colc_placed_cup_kitchen = was2;
+        if (found) {
+            colc_next = 17;
+            return true;
+        }
+    }
+    if (colc_at_office && colc_carrying_cup) {
+        bool was0 = colc_carrying_cup;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_cup_office;
+        colc_carrying_cup = false;
+        colc_free = true;
+        colc_placed_cup_office = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_cup = was0;
+        colc_free = was1;
+        colc_placed_cup_office = was2;
+        if (found) {
+            colc_next = 18;
+            return true;
+        }
+    }
+    if (colc_at_lab && colc_carrying_cup) {
+        bool was0 = colc_carrying_cup;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_cup_lab;
+        colc_carrying_cup = false;
+        colc_free = true;
+        colc_placed_cup_lab = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_cup = was0;
+        colc_free = was1;
+        colc_placed_cup_lab = was2;
+        if (found) {
+            colc_next = 19;
+            return true;
+        }
+    }
+    if (colc_at_hall && colc_carrying_book) {
+        bool was0 = colc_carrying_book;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_book_hall;
+        colc_carrying_book = false;
+        colc_free = true;
+        colc_placed_book_hall = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_book = was0;
+        colc_free = was1;
+        colc_placed_book_hall = was2;
+        if (found) {
+            colc_next = 20;
+            return true;
+        }
+    }
+    if (colc_at_kitchen && colc_carrying_book) {
+        bool was0 = colc_carrying_book;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_book_kitchen;
+        colc_carrying_book = false;
+        colc_free = true;
+        colc_placed_book_kitchen = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_book = was0;
+        colc_free = was1;
+        colc_placed_book_kitchen = was2;
+        if (found) {
+            colc_next = 21;
+            return true;
+        }
+    }
+    if (colc_at_office && colc_carrying_book) {
+        bool was0 = colc_carrying_book;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_book_office;
+        colc_carrying_book = false;
+        colc_free = true;
+        colc_placed_book_office = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_book = was0;
+        colc_free = was1;
+        colc_placed_book_office = was2;
+        if (found) {
+            colc_next = 22;
+            return true;
+        }
+    }
+    if (colc_at_lab && colc_carrying_book) {
+        bool was0 = colc_carrying_book;
+        bool was1 = colc_free;
+        bool was2 = colc_placed_book_lab;
+        colc_carrying_book = false;
+        colc_free = true;
+        colc_placed_book_lab = true;
+        bool found = colc_search(goal, depth - 1);
+        colc_carrying_book = was0;
+        colc_free = was1;
+        colc_placed_book_lab = was2;
+        if (found) {
+            colc_next = 23;
+            return true;
+        }
+    }
+    return false;
+}
+
+String colc_name(int32_t action) {
+    if (action == 0) {
+        return "GoTo(hall, kitchen)";
+    }
+    if (action == 1) {
+        return "GoTo(hall, lab)";
+    }
+    if (action == 2) {
+        return "GoTo(kitchen, hall)";
+    }
+    if (action == 3) {
+        return "GoTo(kitchen, office)";
+    }
+    if (action == 4) {
+        return "GoTo(office, kitchen)";
+    }
+    if (action == 5) {
+        return "GoTo(office, lab)";
+    }
+    if (action == 6) {
+        return "GoTo(lab, hall)";
+    }
+    if (action == 7) {
+        return "GoTo(lab, office)";
+    }
+    if (action == 8) {
+        return "PickUp(cup, hall)";
+    }
+    if (action == 9) {
+        return "PickUp(cup, kitchen)";
+    }
+    if (action == 10) {
+        return "PickUp(cup, office)";
+    }
+    if (action == 11) {
+        return "PickUp(cup, lab)";
+    }
+    if (action == 12) {
+        return "PickUp(book, hall)";
+    }
+    if (action == 13) {
+        return "PickUp(book, kitchen)";
+    }
+    if (action == 14) {
+        return "PickUp(book, office)";
+    }
+    if (action == 15) {
+        return "PickUp(book, lab)";
+    }
+    if (action == 16) {
+        return "PutDown(cup, hall)";
+    }
+    if (action == 17) {
+        return "PutDown(cup, kitchen)";
+    }
+    if (action == 18) {
+        return "PutDown(cup, office)";
+    }
+    if (action == 19) {
+        return "PutDown(cup, lab)";
+    }
+    if (action == 20) {
+        return "PutDown(book, hall)";
+    }
+    if (action == 21) {
+        return "PutDown(book, kitchen)";
+    }
+    if (action == 22) {
+        return "PutDown(book, office)";
+    }
+    if (action == 23) {
+        return "PutDown(book, lab)";
+    }
+    return "";
+}
+
+void colc_reach(int32_t goal) {
+    int32_t failures = 0;
+    while (!colc_goal(goal) && failures < 8) {
+        int32_t depth = 0;
+        bool found = false;
+        colc_budget = 20000;
+        while (!found && depth < 10 && colc_budget > 0) {
+            depth++;
+            found = colc_search(goal, depth);
+        }
+        if (!found) {
+            Log(colcJoin(F("colc: goal "), colcJoin(goal, F(" cannot be reached from here"))));
+            return;
+        }
+        Log(colcJoin(F("colc replan "), colcJoin(goal, colcJoin(F(": "), colcJoin(depth, colcJoin(F(" step(s), next "), colc_name(colc_next)))))));
+        if (!colc_do(colc_next)) {
+            failures++;
+        }
+    }
+}
+
+void colc_achieve_1() {
+    bool on_plan = !colc_goal(1);
+    if (on_plan) {
+        Log(colcText(F("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)")));
+    }
+    if (on_plan) {
+        on_plan = colc_at_hall && colc_path_hall_kitchen;
+        if (on_plan) {
+            on_plan = GoTo(0, 1);
+            if (on_plan) {
+                colc_at_hall = false;
+                colc_at_kitchen = true;
+            } else {
+                Log(colcText(F("colc failed: GoTo(hall, kitchen)")));
+                colc_path_hall_kitchen = false;
+            }
+        }
+    }
+    if (on_plan) {
+        on_plan = colc_at_kitchen && colc_free && colc_placed_cup_kitchen;
+        if (on_plan) {
+            PickUp(4, 1);
+            colc_free = false;
+            colc_placed_cup_kitchen = false;
+            colc_carrying_cup = true;
+            on_plan = true;
+        }
+    }
+    if (on_plan) {
+        on_plan = colc_at_kitchen && colc_path_kitchen_office;
+        if (on_plan) {
+            on_plan = GoTo(1, 2);
+            if (on_plan) {
+                colc_at_kitchen = false;
+                colc_at_office = true;
+            } else {
+                Log(colcText(F("colc failed: GoTo(kitchen, office)")));
+                colc_path_kitchen_office = false;
+            }
+        }
+    }
+    if (on_plan) {
+        on_plan = colc_at_office && colc_carrying_cup;
+        if (on_plan) {
+            PutDown(4, 2);
+            colc_carrying_cup = false;
+            colc_free = true;
+            colc_placed_cup_office = true;
+            on_plan = true;
+        }
+    }
+    colc_reach(1);
+}
+
+void colc_achieve_2() {
+    bool on_plan = !colc_goal(2);
+    if (on_plan) {
+        Log(colcText(F("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen), PutDown(book, kitchen), GoTo(kitchen, hall)")));
+    }
+    if (on_plan) {
+        on_plan = colc_at_office && colc_path_office_lab;
+        if (on_plan) {
+            on_plan = GoTo(2, 3);
+            if (on_plan) {
+                colc_at_office = false;
+                colc_at_lab = true;
+            } else {
+                Log(colcText(F("colc failed: GoTo(office, lab)")));
+                colc_path_office_lab = false;
+            }
+        }
+    }
+    if (on_plan) {
+        on_plan = colc_at_lab && colc_free && colc_placed_book_lab;
+        if (on_plan) {
+            PickUp(5, 3);
+            colc_free = false;
+            colc_placed_book_lab = false;
+            colc_carrying_book = true;
+            on_plan = true;
+        }
+    }
+    if (on_plan) {
+        on_plan = colc_at_lab && colc_path_lab_hall;
+        if (on_plan) {
+            on_plan = GoTo(3, 0);
+            if (on_plan) {
+                colc_at_lab = false;
+                colc_at_hall = true;
+            } else {
+                Log(colcText(F("colc failed: GoTo(lab, hall)")));
+                colc_path_lab_hall = false;
+            }
+        }
+    }
+    if (on_plan) {
+        on_plan = colc_at_hall && colc_path_hall_kitchen;
+        if (on_plan) {
+            on_plan = GoTo(0, 1);
+            if (on_plan) {
+                colc_at_hall = false;
+                colc_at_kitchen = true;
+            } else {
+                Log(colcText(F("colc failed: GoTo(hall, kitchen)")));
+                colc_path_hall_kitchen = false;
+            }
+        }
+    }
+    if (on_plan) {
+        on_plan = colc_at_kitchen && colc_carrying_book;
+        if (on_plan) {
+            PutDown(5, 1);
+            colc_carrying_book = false;
+            colc_free = true;
+            colc_placed_book_kitchen = true;
+            on_plan = true;
+        }
+    }
+    if (on_plan) {
+        on_plan = colc_at_kitchen && colc_path_kitchen_hall;
+        if (on_plan) {
+            on_plan = GoTo(1, 0);
+            if (on_plan) {
+                colc_at_kitchen = false;
+                colc_at_hall = true;
+            } else {
+                Log(colcText(F("colc failed: GoTo(kitchen, hall)")));
+                colc_path_kitchen_hall = false;
+            }
+        }
+    }
+    colc_reach(2);
+}

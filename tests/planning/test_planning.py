@@ -1,0 +1,218 @@
+"""Goals and tasks (commonlang/planning): planning with pyperplan at compile time,
+validating every plan, the PDDL `colc plan` prints, what `achieve` and `observe`
+become in the program, and the checks of robot files' actions."""
+
+from __future__ import annotations
+
+import re
+import shutil
+
+import pytest
+from colc_testing import ROOT, run_colc
+
+from commonlang.diagnostics import CompileError, Reporter
+from commonlang.driver import CompileOptions, compile_file
+from commonlang.frontend.parser import parse
+from commonlang.frontend.source import SourceFile, read_source
+from commonlang.planning import onboard
+from commonlang.planning.expand import planned
+from commonlang.planning.solve import Plan, solve, validate
+from commonlang.robots.files import RobotFileError, read_kind, search_path
+
+DELIVERY = ROOT / "examples" / "Delivery.commonlang"
+GOALS = ROOT / "tests" / "fixtures" / "goals"
+LIBRARY = ROOT / "metamethods"
+
+
+def plans_of(path, config_paths=()):
+    source = read_source(str(path), "CommonLang file")
+    reporter = Reporter()
+    _, plans = planned(parse(source), search_path(source.path, config_paths), reporter)
+    assert not reporter.errors, reporter.errors
+    return plans
+
+
+def test_the_delivery_goals_are_planned_in_order_and_every_plan_validates():
+    delivery = plans_of(DELIVERY)["Delivery"]
+    first, second = delivery.goals
+    assert [s.text for s in first.plan.steps] == [
+        "GoTo(hall, kitchen)", "PickUp(cup, kitchen)", "GoTo(kitchen, office)",
+        "PutDown(cup, office)"]
+    # the second goal starts where the first left the robot: in the office
+    assert ("at", ("office",)) in second.plan.start
+    assert len(second.plan.steps) == 6
+    for goal in (first, second):
+        assert validate(goal.plan, goal.written) is None
+        assert goal.written <= goal.plan.end
+    assert first.plan.cost == 2 + 1 + 2 + 1            # GoTo costs 2
+
+
+def test_validation_catches_a_plan_whose_steps_cannot_run():
+    """The validator is colc's own reading of the robot files, not the planner's."""
+    goal = plans_of(DELIVERY)["Delivery"].goals[0]
+    steps = goal.plan.steps
+    swapped = Plan([steps[1], steps[0], *steps[2:]], goal.plan.start, goal.plan.end)
+    assert validate(swapped, goal.written) == \
+        "step 1, PickUp(cup, kitchen), needs at(kitchen)"
+    short = Plan(steps[:3], goal.plan.start, goal.plan.end)
+    assert validate(short, goal.written) == "the goal's placed(cup, office) do not hold"
+
+
+def test_pyperplan_finds_no_plan_for_a_goal_out_of_reach():
+    delivery = plans_of(DELIVERY)["Delivery"]
+    no_way = delivery.world.initial - {("path", ("hall", "kitchen")),
+                                       ("path", ("hall", "lab"))}
+    goal = frozenset({("placed", ("cup", "office"))})
+    assert solve(delivery.domain, delivery.world, delivery.grounded, no_way, goal) is None
+
+
+def test_colc_plan_prints_the_pddl_and_the_validated_plans(tmp_path):
+    result = run_colc("plan", DELIVERY, "-o", tmp_path)
+    assert result.returncode == 0, result.stderr
+    out = result.stdout
+    assert "(define (domain delivery)" in out
+    assert "(:requirements :strips :typing :action-costs)" in out
+    assert "(:action goto\n    :parameters (?origin - room ?destination - room)" in out
+    assert ";; goal 1 (line 30): achieve placed(cup, office)" in out
+    assert ";; plan (validated: 4 step(s), cost 6)\n(goto hall kitchen)\n(pickup cup kitchen)\n" \
+           "(goto kitchen office)\n(putdown cup office)\n" in out
+    assert re.search(r";; RAM it needs on an 8-bit board: about \d+ bytes", out)
+    written = sorted(p.name for p in tmp_path.iterdir())
+    assert written == ["Delivery-domain.pddl", "Delivery-goal1.pddl", "Delivery-goal2.pddl"]
+    assert (tmp_path / "Delivery-domain.pddl").read_text() in out
+
+
+def test_the_printed_pddl_without_costs_is_what_pyperplan_solves(tmp_path):
+    """pyperplan's own command line, on the files: the same plan as colc's."""
+    import subprocess
+    import sys
+
+    from commonlang.planning.pddl import domain_text, problem_text
+
+    delivery = plans_of(DELIVERY)["Delivery"]
+    goal = delivery.goals[0]
+    (tmp_path / "d.pddl").write_text(domain_text(delivery.domain, costs=False))
+    (tmp_path / "p.pddl").write_text(problem_text(delivery.domain, delivery.world,
+                                                  goal.plan.start, goal.written,
+                                                  costs=False))
+    done = subprocess.run([sys.executable, "-m", "pyperplan", "-s", "astar", "-H", "lmcut",
+                           str(tmp_path / "d.pddl"), str(tmp_path / "p.pddl")],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    soln = (tmp_path / "p.pddl.soln").read_text().split("\n")
+    assert [line for line in soln if line] == [
+        "(goto hall kitchen)", "(pickup cup kitchen)", "(goto kitchen office)",
+        "(putdown cup office)"]
+
+
+def test_an_unreachable_goal_is_a_located_error_through_the_cli():
+    result = run_colc("build", ROOT / "tests" / "errors" / "goals.commonlang", "-o",
+                      "/nonexistent/never-written")
+    assert result.returncode == 1
+    assert "goals.commonlang:18:9: error: this goal cannot be reached: no action can make " \
+           "placed(cup, attic) true\n   18 |         achieve placed(cup, attic);\n" \
+           "      |         ^~~~~~~" in result.stderr
+
+
+def test_goal_words_stay_names_in_scripts_that_use_them():
+    outputs = compile_file(GOALS / "GoalWords.commonlang").outputs
+    python = next(o.text for o in outputs if o.target.name == "python_ev3")
+    assert "achieve = _wrap(achieve + n)" in python and "observe(world)" in python
+    assert "colc_" not in python
+
+
+def test_achieve_becomes_calls_and_observe_an_assignment():
+    outputs = compile_file(GOALS / "Sensed.commonlang").outputs
+    python = next(o.text for o in outputs if o.target.name == "python_ev3")
+    assert "colc_path_dock_bench = False\n    else:\n        colc_path_dock_bench = True\n" \
+           "    colc_achieve_1()" in python
+    # the compile-time plan, as ordinary calls with the objects' numbers
+    assert "on_plan = GoTo(0, 1)" in python and "PickUp(3, 1)" in python
+    # an observed fact can change, so the search and the guards read it
+    assert "if colc_at_dock and colc_path_dock_bench:" in python
+
+
+def test_a_search_too_big_for_the_board_is_an_error_that_says_what_it_needs(monkeypatch):
+    monkeypatch.setattr(onboard, "ram_needed", lambda grounded, depth: (1500, "how it adds up"))
+    with pytest.raises(CompileError) as raised:
+        compile_file(DELIVERY)
+    (error,) = raised.value.diagnostics
+    assert (error.line, error.col) == (8, 5)             # the world block
+    assert error.message == ("replanning on the robot needs about 1500 bytes of RAM, more "
+                             "than half of the 2048 bytes of board 'uno' (ArduinoShieldBot)")
+    assert error.notes[0] == "how it adds up"
+
+
+def test_the_estimate_counts_facts_and_search_levels():
+    delivery = plans_of(DELIVERY)["Delivery"]
+    needed, how = onboard.ram_needed(delivery.grounded, delivery.depth)
+    assert needed == len(delivery.grounded.dynamic) + 8 + (delivery.depth + 2) * 31
+    assert how.startswith(f"{len(delivery.grounded.dynamic)} fact(s) x 1 byte")
+
+
+# ----- robot files ------------------------------------------------------------------
+
+def _kind_copy(tmp_path, name, edit):
+    text = (LIBRARY / "ArduinoShieldBot.xml").read_text()
+    new = edit(text).replace('name="ArduinoShieldBot"', f'name="{name}"')
+    path = tmp_path / f"{name}.xml"
+    path.write_text(new)
+    return path
+
+
+def test_an_action_over_an_undeclared_fact_is_an_error_at_its_line(tmp_path):
+    path = _kind_copy(tmp_path, "BadBot",
+                      lambda t: t.replace("<pre>at(origin)</pre>", "<pre>att(origin)</pre>"))
+    with pytest.raises(RobotFileError) as raised:
+        read_kind(path, "BadBot")
+    (error,) = raised.value.diagnostics
+    line = path.read_text().split("\n").index("      <pre>att(origin)</pre>") + 1
+    assert (error.file, error.line) == (str(path), line)
+    assert error.message.startswith("action 'GoTo' uses fact 'att', which the kind's <world> "
+                                    "does not declare")
+
+
+def test_only_a_boolean_metamethod_can_fail(tmp_path):
+    path = _kind_copy(tmp_path, "BadBot", lambda t: t.replace(
+        '<metamethod name="GoTo" returns="boolean">', '<metamethod name="GoTo" returns="int">'))
+    with pytest.raises(RobotFileError) as raised:
+        read_kind(path, "BadBot")
+    assert any("only a boolean metamethod can fail" in d.message
+               for d in raised.value.diagnostics)
+
+
+def test_kinds_of_one_script_must_declare_the_same_actions(tmp_path):
+    _kind_copy(tmp_path, "DearBot", lambda t: t.replace('<action cost="2" can-fail="true">',
+                                                        '<action cost="5" can-fail="true">'))
+    shutil.copy(LIBRARY / "ShieldBot1.xml", tmp_path / "DearBot1.xml")
+    config = (tmp_path / "DearBot1.xml").read_text()
+    (tmp_path / "DearBot1.xml").write_text(
+        config.replace('name="ShieldBot1" kind="ArduinoShieldBot"',
+                       'name="DearBot1" kind="DearBot"'))
+    script = DELIVERY.read_text().replace(
+        "(LegoMindstormsEV3, EV3_1)", "(DearBot, DearBot1)")
+    (tmp_path / "Two.commonlang").write_text(script)
+    with pytest.raises(CompileError) as raised:
+        compile_file(tmp_path / "Two.commonlang", CompileOptions(config_paths=[tmp_path]))
+    messages = [(d.line, d.col, d.message) for d in raised.value.diagnostics]
+    assert (7, 58, "robot kinds ArduinoShieldBot and DearBot of script 'Delivery' declare "
+            "action 'GoTo' differently") in messages
+
+
+def test_colc_plan_on_a_script_without_goals():
+    result = run_colc("plan", ROOT / "examples" / "MyScript.commonlang")
+    assert result.returncode == 0
+    assert "has no world block and no goals to plan" in result.stdout
+
+
+def test_a_generated_member_is_placed_at_the_world_block():
+    source = read_source(str(DELIVERY), "CommonLang file")
+    program, _ = planned(parse(source), search_path(source.path), Reporter())
+    script = program.scripts[0]
+    generated = [m for m in script.methods if getattr(m, "generated", False)]
+    assert {m.name for m in generated} >= {"colc_goal", "colc_do", "colc_search",
+                                            "colc_reach", "colc_achieve_1", "colc_achieve_2"}
+    assert {(m.line, m.col) for m in generated} == {(8, 5)}
+    # the parsed tree itself is left as it was (the language server reuses it)
+    original = parse(SourceFile(str(DELIVERY), DELIVERY.read_text()))
+    assert not any(getattr(m, "generated", False) for m in original.scripts[0].methods)
