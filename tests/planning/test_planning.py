@@ -216,3 +216,17 @@ def test_a_generated_member_is_placed_at_the_world_block():
     # the parsed tree itself is left as it was (the language server reuses it)
     original = parse(SourceFile(str(DELIVERY), DELIVERY.read_text()))
     assert not any(getattr(m, "generated", False) for m in original.scripts[0].methods)
+
+
+def test_colc_doc_documents_facts_and_actions(tmp_path):
+    result = run_colc("doc", "-o", tmp_path / "site")
+    assert result.returncode == 0, result.stderr
+    page = (tmp_path / "site" / "kind-LegoMindstormsEV3.html").read_text()
+    assert '<tr id="fact-placed"><td><code>placed(item, room)</code></td>' \
+           "<td>the item lies in the room</td></tr>" in page
+    goto = page[page.index('id="meta-GoTo"'):]
+    goto = goto[:goto.index("</section>")]
+    assert "cost 2; can fail (returns false)" in goto
+    assert "<th>needs</th><td><code>at(origin)</code>, <code>path(origin, destination)</code>" \
+           in goto
+    assert "<code>path(origin, destination)</code> no longer holds" in goto
