@@ -76,7 +76,8 @@ def script_text(plans, files, folder, name):
         yield f";; goal {goal.number} (line {goal.line}): achieve " \
               f"{plans.goal_text[goal.number]}"
         yield problem.rstrip("\n")
-        yield f";; plan (validated: {len(plan.steps)} step(s), cost {plan.cost})"
+        yield f";; plan (validated: {len(plan.steps)} step(s), cost {plan.cost}; " \
+              f"search: {plan.search})"
         for step in plan.steps:
             yield f"({' '.join([step.metamethod.lower(), *(a.lower() for a in step.args)])})"
     needed, how = plans.ram

@@ -13,7 +13,6 @@ can make true. Programs without world blocks or goals are left as they are.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
 
 from commonlang.diagnostics import Reporter
@@ -232,20 +231,21 @@ def _expand(program, script, plans, statements, robots) -> dict:
 def _place(node, line, col):
     """Put a generated subtree at (line, col): where the script's world block is, the
     place a message about it can point at."""
-    if isinstance(node, list):
-        for item in node:
-            _place(item, line, col)
-        return
-    if not dataclasses.is_dataclass(node):
-        return
-    for f in dataclasses.fields(node):
-        value = getattr(node, f.name)
-        if f.name.endswith("line") and isinstance(value, int):
-            setattr(node, f.name, line)
-        elif f.name.endswith("col") and isinstance(value, int):
-            setattr(node, f.name, col)
-        elif isinstance(value, (list, s.Node)):
-            _place(value, line, col)
+    stack = [node]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, list):
+            stack.extend(item)
+            continue
+        if not isinstance(item, s.Node):
+            continue
+        for name, value in vars(item).items():
+            if name.endswith("line") and isinstance(value, int):
+                setattr(item, name, line)
+            elif name.endswith("col") and isinstance(value, int):
+                setattr(item, name, col)
+            elif isinstance(value, (list, s.Node)):
+                stack.append(value)
 
 
 def _replace(script, replacements):

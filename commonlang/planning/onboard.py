@@ -124,13 +124,17 @@ def members(grounded, initial, goals, log, depth) -> str:
     out(2, "return false;")
     out(1, "}")
     # one action by its number: preconditions, call, effects
-    out(1, f"boolean {PREFIX}do(int action) {{")
+    # (with Log, `note` says why it runs: the trace names the step there, and the
+    # step's name is a literal of a Log argument, which stays in flash on an AVR)
+    out(1, f"boolean {PREFIX}do(int action{', string note' if log else ''}) {{")
     out(2, "boolean done = false;")
     for action in grounded.actions:
         out(2, f"if (action == {action.index}) {{")
         out(3, f"if (!({_condition(action.pre, names)})) {{")
         out(4, "return false;")
         out(3, "}")
+        if log:
+            out(3, f'Log(note + "{action.text}");')
         _step(out, 3, action, names, "done", log)
         out(3, "return done;")
         out(2, "}")
@@ -161,15 +165,6 @@ def members(grounded, initial, goals, log, depth) -> str:
         out(2, "}")
     out(2, "return false;")
     out(1, "}")
-    if log:
-        # what the trace shows for a step the robot chose itself
-        out(1, f"string {PREFIX}name(int action) {{")
-        for action in grounded.actions:
-            out(2, f"if (action == {action.index}) {{")
-            out(3, f'return "{action.text}";')
-            out(2, "}")
-        out(2, 'return "";')
-        out(1, "}")
     # replanning until the goal holds
     out(1, f"void {PREFIX}reach(int goal) {{")
     out(2, "int failures = 0;")
@@ -186,10 +181,8 @@ def members(grounded, initial, goals, log, depth) -> str:
         out(4, 'Log("colc: goal " + goal + " cannot be reached from here");')
     out(4, "return;")
     out(3, "}")
-    if log:
-        out(3, f'Log("colc replan " + goal + ": " + depth + " step(s), next " + '
-               f'{PREFIX}name({PREFIX}next));')
-    out(3, f"if (!{PREFIX}do({PREFIX}next)) {{")
+    note = ', "colc replan " + goal + ": " + depth + " step(s), next "' if log else ""
+    out(3, f"if (!{PREFIX}do({PREFIX}next{note})) {{")
     out(4, "failures++;")
     out(3, "}")
     out(2, "}")

@@ -7,9 +7,12 @@ for an errand, installs everywhere Python does (CI included), and is small
 enough to keep `colc build` fast. unified-planning would add a large framework
 and an engine plug-in on top of the same search for no gain here.
 
-pyperplan plans STRIPS with unit costs: its A* with the LM-cut heuristic (which
-never overestimates) gives a plan with the fewest steps. Action costs are written
-into the printed PDDL for cost-aware planners and summed for each plan.
+pyperplan plans STRIPS with unit costs. Up to OPTIMAL_LIMIT grounded operators
+its A* with the LM-cut heuristic (which never overestimates) gives a plan with the
+fewest steps; above that, A* with LM-cut grows too slow for a compile (seconds at
+20 objects, minutes at 50), and greedy best-first search with the FF heuristic
+finds a plan in a fraction of that, not always the shortest. Action costs are
+written into the printed PDDL for cost-aware planners and summed for each plan.
 
 Every plan is validated independently of the planner, by applying its steps to
 the state with colc's own reading of the robot files (validate()).
@@ -26,11 +29,15 @@ from commonlang.planning.domain import fact_text
 from commonlang.planning.pddl import domain_text, problem_text
 
 
+OPTIMAL_LIMIT = 150
+
+
 @dataclass
 class Plan:
     steps: list                 # GroundAction
     start: frozenset            # the state it starts from
     end: frozenset              # the state it leaves (all steps succeeded)
+    search: str = ""            # how pyperplan found it
 
     @property
     def cost(self) -> int:
@@ -53,10 +60,11 @@ def solve(domain, world, grounded, state, goal):
     """A validated Plan from `state` to `goal` (GroundFacts), or None when there is
     none. Raises AssertionError if the planner's plan does not validate."""
     from pyperplan.heuristics.lm_cut import LmCutHeuristic
-    from pyperplan.search.a_star import astar_search
+    from pyperplan.heuristics.relaxation import hFFHeuristic
+    from pyperplan.search.a_star import astar_search, greedy_best_first_search
 
     if goal <= state:
-        return Plan([], state, state)
+        return Plan([], state, state, "none: the goal holds")
     # pyperplan logs through the root logger and prints nothing else we want
     logger = logging.getLogger()
     level = logger.level
@@ -64,14 +72,20 @@ def solve(domain, world, grounded, state, goal):
     try:
         with contextlib.redirect_stdout(io.StringIO()):
             task = _pyperplan_task(domain, world, state, goal)
-            found = astar_search(task, LmCutHeuristic(task))
+            if len(task.operators) <= OPTIMAL_LIMIT:
+                search = "A* with LM-cut: fewest steps"
+                found = astar_search(task, LmCutHeuristic(task))
+            else:
+                search = (f"greedy best-first with hFF ({len(task.operators)} operators, "
+                          f"over {OPTIMAL_LIMIT})")
+                found = greedy_best_first_search(task, hFFHeuristic(task))
     finally:
         logger.setLevel(level)
     if found is None:
         return None
     by_name = {_operator_name(a): a for a in grounded.actions}
     steps = [by_name[op.name] for op in found]
-    plan = Plan(steps, state, _end(steps, state))
+    plan = Plan(steps, state, _end(steps, state), search)
     problem = validate(plan, goal)
     if problem:
         raise AssertionError(f"pyperplan's plan does not validate: {problem}")

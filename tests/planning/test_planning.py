@@ -74,8 +74,9 @@ def test_colc_plan_prints_the_pddl_and_the_validated_plans(tmp_path):
     assert "(:requirements :strips :typing :action-costs)" in out
     assert "(:action goto\n    :parameters (?origin - room ?destination - room)" in out
     assert ";; goal 1 (line 30): achieve placed(cup, office)" in out
-    assert ";; plan (validated: 4 step(s), cost 6)\n(goto hall kitchen)\n(pickup cup kitchen)\n" \
-           "(goto kitchen office)\n(putdown cup office)\n" in out
+    assert ";; plan (validated: 4 step(s), cost 6; search: A* with LM-cut: fewest steps)\n" \
+           "(goto hall kitchen)\n(pickup cup kitchen)\n(goto kitchen office)\n" \
+           "(putdown cup office)\n" in out
     assert re.search(r";; RAM it needs on an 8-bit board: about \d+ bytes", out)
     written = sorted(p.name for p in tmp_path.iterdir())
     assert written == ["Delivery-domain.pddl", "Delivery-goal1.pddl", "Delivery-goal2.pddl"]

@@ -179,12 +179,13 @@ def colc_goal(goal):
     return False
 
 
-def colc_do(action):
+def colc_do(action, note):
     global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_carrying_book, colc_carrying_cup, colc_free, colc_path_hall_kitchen, colc_path_hall_lab, colc_path_kitchen_hall, colc_path_kitchen_office, colc_path_lab_hall, colc_path_lab_office, colc_path_office_kitchen, colc_path_office_lab, colc_placed_book_hall, colc_placed_book_kitchen, colc_placed_book_lab, colc_placed_book_office, colc_placed_cup_hall, colc_placed_cup_kitchen, colc_placed_cup_lab, colc_placed_cup_office
     done = False
     if action == 0:
         if not (colc_at_hall and colc_path_hall_kitchen):
             return False
+        Log(note + "GoTo(hall, kitchen)")
         done = GoTo(0, 1)
         if done:
             colc_at_hall = False
@@ -196,6 +197,7 @@ def colc_do(action):
     if action == 1:
         if not (colc_at_hall and colc_path_hall_lab):
             return False
+        Log(note + "GoTo(hall, lab)")
         done = GoTo(0, 3)
         if done:
             colc_at_hall = False
@@ -207,6 +209,7 @@ def colc_do(action):
     if action == 2:
         if not (colc_at_kitchen and colc_path_kitchen_hall):
             return False
+        Log(note + "GoTo(kitchen, hall)")
         done = GoTo(1, 0)
         if done:
             colc_at_kitchen = False
@@ -218,6 +221,7 @@ def colc_do(action):
     if action == 3:
         if not (colc_at_kitchen and colc_path_kitchen_office):
             return False
+        Log(note + "GoTo(kitchen, office)")
         done = GoTo(1, 2)
         if done:
             colc_at_kitchen = False
@@ -229,6 +233,7 @@ def colc_do(action):
     if action == 4:
         if not (colc_at_office and colc_path_office_kitchen):
             return False
+        Log(note + "GoTo(office, kitchen)")
         done = GoTo(2, 1)
         if done:
             colc_at_office = False
@@ -240,6 +245,7 @@ def colc_do(action):
     if action == 5:
         if not (colc_at_office and colc_path_office_lab):
             return False
+        Log(note + "GoTo(office, lab)")
         done = GoTo(2, 3)
         if done:
             colc_at_office = False
@@ -251,6 +257,7 @@ def colc_do(action):
     if action == 6:
         if not (colc_at_lab and colc_path_lab_hall):
             return False
+        Log(note + "GoTo(lab, hall)")
         done = GoTo(3, 0)
         if done:
             colc_at_lab = False
@@ -262,6 +269,7 @@ def colc_do(action):
     if action == 7:
         if not (colc_at_lab and colc_path_lab_office):
             return False
+        Log(note + "GoTo(lab, office)")
         done = GoTo(3, 2)
         if done:
             colc_at_lab = False
@@ -273,6 +281,7 @@ def colc_do(action):
     if action == 8:
         if not (colc_at_hall and colc_free and colc_placed_cup_hall):
             return False
+        Log(note + "PickUp(cup, hall)")
         PickUp(4, 0)
         colc_free = False
         colc_placed_cup_hall = False
@@ -282,6 +291,7 @@ def colc_do(action):
     if action == 9:
         if not (colc_at_kitchen and colc_free and colc_placed_cup_kitchen):
             return False
+        Log(note + "PickUp(cup, kitchen)")
         PickUp(4, 1)
         colc_free = False
         colc_placed_cup_kitchen = False
@@ -291,6 +301,7 @@ def colc_do(action):
     if action == 10:
         if not (colc_at_office and colc_free and colc_placed_cup_office):
             return False
+        Log(note + "PickUp(cup, office)")
         PickUp(4, 2)
         colc_free = False
         colc_placed_cup_office = False
@@ -300,6 +311,7 @@ def colc_do(action):
     if action == 11:
         if not (colc_at_lab and colc_free and colc_placed_cup_lab):
             return False
+        Log(note + "PickUp(cup, lab)")
         PickUp(4, 3)
         colc_free = False
         colc_placed_cup_lab = False
@@ -309,6 +321,7 @@ def colc_do(action):
     if action == 12:
         if not (colc_at_hall and colc_free and colc_placed_book_hall):
             return False
+        Log(note + "PickUp(book, hall)")
         PickUp(5, 0)
         colc_free = False
         colc_placed_book_hall = False
@@ -318,6 +331,7 @@ def colc_do(action):
     if action == 13:
         if not (colc_at_kitchen and colc_free and colc_placed_book_kitchen):
             return False
+        Log(note + "PickUp(book, kitchen)")
         PickUp(5, 1)
         colc_free = False
         colc_placed_book_kitchen = False
@@ -327,6 +341,7 @@ def colc_do(action):
     if action == 14:
         if not (colc_at_office and colc_free and colc_placed_book_office):
             return False
+        Log(note + "PickUp(book, office)")
         PickUp(5, 2)
         colc_free = False
         colc_placed_book_office = False
@@ -336,6 +351,7 @@ def colc_do(action):
     if action == 15:
         if not (colc_at_lab and colc_free and colc_placed_book_lab):
             return False
+        Log(note + "PickUp(book, lab)")
         PickUp(5, 3)
         colc_free = False
         colc_placed_book_lab = False
@@ -345,6 +361,7 @@ def colc_do(action):
     if action == 16:
         if not (colc_at_hall and colc_carrying_cup):
             return False
+        Log(note + "PutDown(cup, hall)")
         PutDown(4, 0)
         colc_carrying_cup = False
         colc_free = True
@@ -354,6 +371,7 @@ def colc_do(action):
     if action == 17:
         if not (colc_at_kitchen and colc_carrying_cup):
             return False
+        Log(note + "PutDown(cup, kitchen)")
         PutDown(4, 1)
         colc_carrying_cup = False
         colc_free = True
@@ -363,6 +381,7 @@ def colc_do(action):
     if action == 18:
         if not (colc_at_office and colc_carrying_cup):
             return False
+        Log(note + "PutDown(cup, office)")
         PutDown(4, 2)
         colc_carrying_cup = False
         colc_free = True
@@ -372,6 +391,7 @@ def colc_do(action):
     if action == 19:
         if not (colc_at_lab and colc_carrying_cup):
             return False
+        Log(note + "PutDown(cup, lab)")
         PutDown(4, 3)
         colc_carrying_cup = False
         colc_free = True
@@ -381,6 +401,7 @@ def colc_do(action):
     if action == 20:
         if not (colc_at_hall and colc_carrying_book):
             return False
+        Log(note + "PutDown(book, hall)")
         PutDown(5, 0)
         colc_carrying_book = False
         colc_free = True
@@ -390,6 +411,7 @@ def colc_do(action):
     if action == 21:
         if not (colc_at_kitchen and colc_carrying_book):
             return False
+        Log(note + "PutDown(book, kitchen)")
         PutDown(5, 1)
         colc_carrying_book = False
         colc_free = True
@@ -399,6 +421,7 @@ def colc_do(action):
     if action == 22:
         if not (colc_at_office and colc_carrying_book):
             return False
+        Log(note + "PutDown(book, office)")
         PutDown(5, 2)
         colc_carrying_book = False
         colc_free = True
@@ -408,6 +431,7 @@ def colc_do(action):
     if action == 23:
         if not (colc_at_lab and colc_carrying_book):
             return False
+        Log(note + "PutDown(book, lab)")
         PutDown(5, 3)
         colc_carrying_book = False
         colc_free = True
@@ -741,58 +765,6 @@ def colc_search(goal, depth):
     return False
 
 
-def colc_name(action):
-    if action == 0:
-        return "GoTo(hall, kitchen)"
-    if action == 1:
-        return "GoTo(hall, lab)"
-    if action == 2:
-        return "GoTo(kitchen, hall)"
-    if action == 3:
-        return "GoTo(kitchen, office)"
-    if action == 4:
-        return "GoTo(office, kitchen)"
-    if action == 5:
-        return "GoTo(office, lab)"
-    if action == 6:
-        return "GoTo(lab, hall)"
-    if action == 7:
-        return "GoTo(lab, office)"
-    if action == 8:
-        return "PickUp(cup, hall)"
-    if action == 9:
-        return "PickUp(cup, kitchen)"
-    if action == 10:
-        return "PickUp(cup, office)"
-    if action == 11:
-        return "PickUp(cup, lab)"
-    if action == 12:
-        return "PickUp(book, hall)"
-    if action == 13:
-        return "PickUp(book, kitchen)"
-    if action == 14:
-        return "PickUp(book, office)"
-    if action == 15:
-        return "PickUp(book, lab)"
-    if action == 16:
-        return "PutDown(cup, hall)"
-    if action == 17:
-        return "PutDown(cup, kitchen)"
-    if action == 18:
-        return "PutDown(cup, office)"
-    if action == 19:
-        return "PutDown(cup, lab)"
-    if action == 20:
-        return "PutDown(book, hall)"
-    if action == 21:
-        return "PutDown(book, kitchen)"
-    if action == 22:
-        return "PutDown(book, office)"
-    if action == 23:
-        return "PutDown(book, lab)"
-    return ""
-
-
 def colc_reach(goal):
     global colc_budget
     failures = 0
@@ -808,8 +780,7 @@ def colc_reach(goal):
         if not found:
             Log("colc: goal " + str(goal) + " cannot be reached from here")
             return
-        Log("colc replan " + str(goal) + ": " + str(depth) + " step(s), next " + colc_name(colc_next))
-        if not colc_do(colc_next):
+        if not colc_do(colc_next, "colc replan " + str(goal) + ": " + str(depth) + " step(s), next "):
             failures += 1
             if failures > 0x7FFFFFFF:
                 failures = -0x80000000

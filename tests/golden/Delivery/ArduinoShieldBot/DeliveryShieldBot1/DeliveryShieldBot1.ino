@@ -72,9 +72,8 @@ void Idle(int32_t time);
 void Log(const Printable &text);
 void errand();
 bool colc_goal(int32_t goal);
-bool colc_do(int32_t action);
+bool colc_do(int32_t action, String note);
 bool colc_search(int32_t goal, int32_t depth);
-String colc_name(int32_t action);
 void colc_reach(int32_t goal);
 void colc_achieve_1();
 void colc_achieve_2();
@@ -143,7 +142,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         start += partUs;
     }
 }
-#line 147 "DeliveryShieldBot1.ino"
+#line 146 "DeliveryShieldBot1.ino"
 
 #line 97 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -154,14 +153,14 @@ void serialStart() {
         started = true;
     }
 }
-#line 158 "DeliveryShieldBot1.ino"
+#line 157 "DeliveryShieldBot1.ino"
 
 #line 414 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 165 "DeliveryShieldBot1.ino"
+#line 164 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
@@ -179,7 +178,7 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 183 "DeliveryShieldBot1.ino"
+#line 182 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
@@ -189,7 +188,7 @@ void PickUp(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 193 "DeliveryShieldBot1.ino"
+#line 192 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
@@ -198,14 +197,14 @@ void PutDown(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 202 "DeliveryShieldBot1.ino"
+#line 201 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 512 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 209 "DeliveryShieldBot1.ino"
+#line 208 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
@@ -213,7 +212,7 @@ void Log(const Printable &text) {
 #line 604 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
-#line 217 "DeliveryShieldBot1.ino"
+#line 216 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -250,7 +249,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 254 "DeliveryShieldBot1.ino"
+#line 253 "DeliveryShieldBot1.ino"
 }
 
 void loop() {
@@ -277,12 +276,13 @@ bool colc_goal(int32_t goal) {
     return false;
 }
 
-bool colc_do(int32_t action) {
+bool colc_do(int32_t action, String note) {
     bool done = false;
     if (action == 0) {
         if (!(colc_at_hall && colc_path_hall_kitchen)) {
             return false;
         }
+        Log(colcJoin(note, F("GoTo(hall, kitchen)")));
         done = GoTo(0, 1);
         if (done) {
             colc_at_hall = false;
@@ -297,6 +297,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_hall && colc_path_hall_lab)) {
             return false;
         }
+        Log(colcJoin(note, F("GoTo(hall, lab)")));
         done = GoTo(0, 3);
         if (done) {
             colc_at_hall = false;
@@ -311,6 +312,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_kitchen && colc_path_kitchen_hall)) {
             return false;
         }
+        Log(colcJoin(note, F("GoTo(kitchen, hall)")));
         done = GoTo(1, 0);
         if (done) {
             colc_at_kitchen = false;
@@ -325,6 +327,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_kitchen && colc_path_kitchen_office)) {
             return false;
         }
+        Log(colcJoin(note, F("GoTo(kitchen, office)")));
         done = GoTo(1, 2);
         if (done) {
             colc_at_kitchen = false;
@@ -339,6 +342,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_office && colc_path_office_kitchen)) {
             return false;
         }
+        Log(colcJoin(note, F("GoTo(office, kitchen)")));
         done = GoTo(2, 1);
         if (done) {
             colc_at_office = false;
@@ -353,6 +357,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_office && colc_path_office_lab)) {
             return false;
         }
+        Log(colcJoin(note, F("GoTo(office, lab)")));
         done = GoTo(2, 3);
         if (done) {
             colc_at_office = false;
@@ -367,6 +372,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_lab && colc_path_lab_hall)) {
             return false;
         }
+        Log(colcJoin(note, F("GoTo(lab, hall)")));
         done = GoTo(3, 0);
         if (done) {
             colc_at_lab = false;
@@ -381,6 +387,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_lab && colc_path_lab_office)) {
             return false;
         }
+        Log(colcJoin(note, F("GoTo(lab, office)")));
         done = GoTo(3, 2);
         if (done) {
             colc_at_lab = false;
@@ -395,6 +402,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_hall && colc_free && colc_placed_cup_hall)) {
             return false;
         }
+        Log(colcJoin(note, F("PickUp(cup, hall)")));
         PickUp(4, 0);
         colc_free = false;
         colc_placed_cup_hall = false;
@@ -406,6 +414,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_kitchen && colc_free && colc_placed_cup_kitchen)) {
             return false;
         }
+        Log(colcJoin(note, F("PickUp(cup, kitchen)")));
         PickUp(4, 1);
         colc_free = false;
         colc_placed_cup_kitchen = false;
@@ -417,6 +426,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_office && colc_free && colc_placed_cup_office)) {
             return false;
         }
+        Log(colcJoin(note, F("PickUp(cup, office)")));
         PickUp(4, 2);
         colc_free = false;
         colc_placed_cup_office = false;
@@ -428,6 +438,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_lab && colc_free && colc_placed_cup_lab)) {
             return false;
         }
+        Log(colcJoin(note, F("PickUp(cup, lab)")));
         PickUp(4, 3);
         colc_free = false;
         colc_placed_cup_lab = false;
@@ -439,6 +450,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_hall && colc_free && colc_placed_book_hall)) {
             return false;
         }
+        Log(colcJoin(note, F("PickUp(book, hall)")));
         PickUp(5, 0);
         colc_free = false;
         colc_placed_book_hall = false;
@@ -450,6 +462,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_kitchen && colc_free && colc_placed_book_kitchen)) {
             return false;
         }
+        Log(colcJoin(note, F("PickUp(book, kitchen)")));
         PickUp(5, 1);
         colc_free = false;
         colc_placed_book_kitchen = false;
@@ -461,6 +474,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_office && colc_free && colc_placed_book_office)) {
             return false;
         }
+        Log(colcJoin(note, F("PickUp(book, office)")));
         PickUp(5, 2);
         colc_free = false;
         colc_placed_book_office = false;
@@ -472,6 +486,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_lab && colc_free && colc_placed_book_lab)) {
             return false;
         }
+        Log(colcJoin(note, F("PickUp(book, lab)")));
         PickUp(5, 3);
         colc_free = false;
         colc_placed_book_lab = false;
@@ -483,6 +498,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_hall && colc_carrying_cup)) {
             return false;
         }
+        Log(colcJoin(note, F("PutDown(cup, hall)")));
         PutDown(4, 0);
         colc_carrying_cup = false;
         colc_free = true;
@@ -494,6 +510,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_kitchen && colc_carrying_cup)) {
             return false;
         }
+        Log(colcJoin(note, F("PutDown(cup, kitchen)")));
         PutDown(4, 1);
         colc_carrying_cup = false;
         colc_free = true;
@@ -505,6 +522,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_office && colc_carrying_cup)) {
             return false;
         }
+        Log(colcJoin(note, F("PutDown(cup, office)")));
         PutDown(4, 2);
         colc_carrying_cup = false;
         colc_free = true;
@@ -516,6 +534,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_lab && colc_carrying_cup)) {
             return false;
         }
+        Log(colcJoin(note, F("PutDown(cup, lab)")));
         PutDown(4, 3);
         colc_carrying_cup = false;
         colc_free = true;
@@ -527,6 +546,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_hall && colc_carrying_book)) {
             return false;
         }
+        Log(colcJoin(note, F("PutDown(book, hall)")));
         PutDown(5, 0);
         colc_carrying_book = false;
         colc_free = true;
@@ -538,6 +558,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_kitchen && colc_carrying_book)) {
             return false;
         }
+        Log(colcJoin(note, F("PutDown(book, kitchen)")));
         PutDown(5, 1);
         colc_carrying_book = false;
         colc_free = true;
@@ -549,6 +570,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_office && colc_carrying_book)) {
             return false;
         }
+        Log(colcJoin(note, F("PutDown(book, office)")));
         PutDown(5, 2);
         colc_carrying_book = false;
         colc_free = true;
@@ -560,6 +582,7 @@ bool colc_do(int32_t action) {
         if (!(colc_at_lab && colc_carrying_book)) {
             return false;
         }
+        Log(colcJoin(note, F("PutDown(book, lab)")));
         PutDown(5, 3);
         colc_carrying_book = false;
         colc_free = true;
@@ -941,82 +964,6 @@ bool colc_search(int32_t goal, int32_t depth) {
     return false;
 }
 
-String colc_name(int32_t action) {
-    if (action == 0) {
-        return "GoTo(hall, kitchen)";
-    }
-    if (action == 1) {
-        return "GoTo(hall, lab)";
-    }
-    if (action == 2) {
-        return "GoTo(kitchen, hall)";
-    }
-    if (action == 3) {
-        return "GoTo(kitchen, office)";
-    }
-    if (action == 4) {
-        return "GoTo(office, kitchen)";
-    }
-    if (action == 5) {
-        return "GoTo(office, lab)";
-    }
-    if (action == 6) {
-        return "GoTo(lab, hall)";
-    }
-    if (action == 7) {
-        return "GoTo(lab, office)";
-    }
-    if (action == 8) {
-        return "PickUp(cup, hall)";
-    }
-    if (action == 9) {
-        return "PickUp(cup, kitchen)";
-    }
-    if (action == 10) {
-        return "PickUp(cup, office)";
-    }
-    if (action == 11) {
-        return "PickUp(cup, lab)";
-    }
-    if (action == 12) {
-        return "PickUp(book, hall)";
-    }
-    if (action == 13) {
-        return "PickUp(book, kitchen)";
-    }
-    if (action == 14) {
-        return "PickUp(book, office)";
-    }
-    if (action == 15) {
-        return "PickUp(book, lab)";
-    }
-    if (action == 16) {
-        return "PutDown(cup, hall)";
-    }
-    if (action == 17) {
-        return "PutDown(cup, kitchen)";
-    }
-    if (action == 18) {
-        return "PutDown(cup, office)";
-    }
-    if (action == 19) {
-        return "PutDown(cup, lab)";
-    }
-    if (action == 20) {
-        return "PutDown(book, hall)";
-    }
-    if (action == 21) {
-        return "PutDown(book, kitchen)";
-    }
-    if (action == 22) {
-        return "PutDown(book, office)";
-    }
-    if (action == 23) {
-        return "PutDown(book, lab)";
-    }
-    return "";
-}
-
 void colc_reach(int32_t goal) {
     int32_t failures = 0;
     while (!colc_goal(goal) && failures < 8) {
@@ -1031,8 +978,7 @@ void colc_reach(int32_t goal) {
             Log(colcJoin(F("colc: goal "), colcJoin(goal, F(" cannot be reached from here"))));
             return;
         }
-        Log(colcJoin(F("colc replan "), colcJoin(goal, colcJoin(F(": "), colcJoin(depth, colcJoin(F(" step(s), next "), colc_name(colc_next)))))));
-        if (!colc_do(colc_next)) {
+        if (!colc_do(colc_next, String("colc replan ") + goal + ": " + depth + " step(s), next ")) {
             failures++;
         }
     }

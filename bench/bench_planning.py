@@ -1,0 +1,209 @@
+"""Goals and tasks: planning time and the cost of replanning on the robot, each
+figure beside a reference from the same run (compare within a run only).
+
+    python bench/bench_planning.py [--repeat N] [--no-firmware]
+
+- planning time (pyperplan for every goal of the script: A* with LM-cut up to
+  150 grounded operators, greedy best-first with hFF above; and generating the
+  on-board code) of errands over 5, 20 and 50 world objects, beside the time colc takes to compile a
+  script of the same shape without goals (parse, check, lower, generate: the rest
+  of `colc build`), medians of N runs;
+- for each errand: the grounded domain's size, the on-board search's RAM estimate,
+  and whether it fits an Uno;
+- the Delivery example's firmware (avr-gcc, `colc build --compile`): flash and RAM
+  with goals and on-board replanning, beside the same errand written as its plain
+  metamethod calls (what the plans are, without replanning);
+- how long the Uno takes to replan after the injected failure of the Delivery
+  scenario (simavr), beside the failed GoTo's own duration.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from commonlang.diagnostics import Reporter  # noqa: E402
+from commonlang.driver import compile_file  # noqa: E402
+from commonlang.frontend.parser import parse  # noqa: E402
+from commonlang.frontend.source import SourceFile  # noqa: E402
+from commonlang.planning.expand import planned  # noqa: E402
+from commonlang.robots.files import search_path  # noqa: E402
+
+METAS = """metamethodscollection {
+    meta boolean GoTo(int origin, int destination);
+    meta void PickUp(int item, int room);
+    meta void PutDown(int item, int room);
+    meta void Idle(int time);
+    meta void Log(string text);
+}
+"""
+
+
+def errand(objects: int, goals=True, targets="(LegoMindstormsEV3, EV3_1)") -> str:
+    """A script over `objects` world objects: rooms on a ring (three in five of the
+    objects) and items, each item to be brought half way round the ring. Without
+    goals: the same script with Idle() where the goals stand (the reference). For
+    the EV3 by default: an Uno's RAM check would refuse the largest errand."""
+    rooms = max(2, objects * 3 // 5)
+    items = objects - rooms
+    room = [f"r{i}" for i in range(rooms)]
+    item = [f"i{i}" for i in range(items)]
+    lines = [f"script Errand{objects} targets {targets} {{"]
+    if goals:
+        lines += ["    world {", f"        room {', '.join(room)};"]
+        if item:
+            lines.append(f"        item {', '.join(item)};")
+        for i in range(rooms):
+            a, b = room[i], room[(i + 1) % rooms]
+            lines += [f"        path({a}, {b});", f"        path({b}, {a});"]
+        lines += [f"        at({room[0]});", "        free();"]
+        lines += [f"        placed({it}, {room[(k * 3) % rooms]});" for k, it in enumerate(item)]
+        lines.append("    }")
+    lines.append("    void loop() {")
+    for k, it in enumerate(item[:3]):
+        target = room[((k * 3) + rooms // 2) % rooms]
+        lines.append(f"        achieve placed({it}, {target});" if goals else
+                     "        Idle(1);")
+    lines += ["        Idle(100);", "    }", "}", ""]
+    return "\n".join(lines) + METAS
+
+
+def median_time(action, repeat):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        action()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def planning_figures(repeat):
+    print("planning time (pyperplan, every goal, and the on-board code it becomes) beside "
+          "the rest of a compile")
+    print(f"{'objects':>8} {'goals':>5} {'actions':>8} {'facts':>6} {'steps':>6} "
+          f"{'planning':>10} {'reference':>10}  RAM estimate (Uno: 2048 B, search may take half)")
+    folder = Path(tempfile.mkdtemp(prefix="colc-bench-planning-"))
+    for objects in (5, 20, 50):
+        text = errand(objects)
+        path = folder / f"Errand{objects}.commonlang"
+        path.write_text(text)
+        reference_path = folder / f"Plain{objects}.commonlang"
+        reference_path.write_text(errand(objects, goals=False))
+        source = SourceFile(str(path), text)
+        folders = search_path(str(path))
+        result = {}
+
+        def plan_once():
+            reporter = Reporter()
+            _, plans = planned(parse(source, reporter), folders, reporter)
+            result["plans"], result["errors"] = plans, reporter.errors
+
+        planning = median_time(plan_once, repeat)
+        reference = median_time(lambda: compile_file(reference_path), repeat)
+        plans = result["plans"].get(f"Errand{objects}")
+        if plans is None:
+            print(f"{objects:>8}  planning failed: {result['errors'][:1]}")
+            continue
+        steps = sum(len(g.plan.steps) for g in plans.goals)
+        needed, _ = plans.ram
+        fits = "fits" if needed <= 1024 else "too big: colc build refuses it for an Uno"
+        print(f"{objects:>8} {len(plans.goals):>5} {len(plans.grounded.actions):>8} "
+              f"{len(plans.grounded.dynamic):>6} {steps:>6} {planning * 1000:>8.1f}ms "
+              f"{reference * 1000:>8.1f}ms  {needed} B ({fits})")
+    print("  (reference: compile_file of the same script with Idle(1) for each goal and "
+          "no world)")
+
+
+def _colc(*args):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "commonlang", *map(str, args)],
+                          capture_output=True, text=True, env=env, timeout=600)
+
+
+def _sizes(stdout):
+    flash = re.search(r"Sketch uses (\d+) bytes", stdout)
+    ram = re.search(r"Global variables use (\d+) bytes", stdout)
+    return (int(flash.group(1)), int(ram.group(1))) if flash and ram else None
+
+
+def plain_delivery() -> str:
+    """The Delivery example with each `achieve` replaced by its plan's calls."""
+    delivery = ROOT / "examples" / "Delivery.commonlang"
+    source = SourceFile(str(delivery), delivery.read_text())
+    reporter = Reporter()
+    _, plans = planned(parse(source, reporter), search_path(str(delivery)), reporter)
+    goals = plans["Delivery"].goals
+    text = delivery.read_text()
+    text = re.sub(r"    world \{.*?\n    \}\n", "", text, flags=re.S)
+    for goal in goals:
+        calls = "\n".join(f"        {s.metamethod}({', '.join(map(str, s.numbers))});"
+                          for s in goal.plan.steps)
+        text = re.sub(r"        achieve [^;]*;", lambda _: calls, text, count=1)
+    return text
+
+
+def firmware_figures():
+    print()
+    print("Delivery firmware on the Uno (avr-gcc -Os, colc build --compile)")
+    folder = Path(tempfile.mkdtemp(prefix="colc-bench-planning-fw-"))
+    plain = folder / "Delivery.commonlang"
+    plain.write_text(plain_delivery())
+    rows = [("goals + on-board replanning", ROOT / "examples" / "Delivery.commonlang"),
+            ("reference: the plans as plain calls", plain)]
+    for label, path in rows:
+        built = _colc("build", path, "-o", folder / label.split(":")[0].replace(" ", "_"),
+                      "--compile", "--target", "ShieldBot1")
+        sizes = _sizes(built.stdout)
+        if sizes is None:
+            print(f"  {label}: build failed\n{built.stderr}")
+            return
+        print(f"  {label:<38} flash {sizes[0]:>6} B   RAM (globals) {sizes[1]:>5} B")
+    planned_out = _colc("plan", ROOT / "examples" / "Delivery.commonlang").stdout
+    estimate = re.search(r"RAM it needs on an 8-bit board: about (\d+) bytes \((.*?)\)",
+                         planned_out)
+    if estimate:
+        print(f"  search's RAM estimate (stack + facts): {estimate.group(1)} B "
+              f"({estimate.group(2)})")
+
+
+def replanning_latency():
+    from commonlang.sim.simulator import simulate
+    from commonlang.sim.trace import printed_text
+
+    runs = simulate(ROOT / "examples" / "Delivery.commonlang",
+                    ROOT / "examples" / "scenarios" / "delivery.toml", only="ShieldBot1")
+    events = [(e.t_ms, printed_text(e)) for e in runs[0].events if e.source == "out"]
+    failed = next(t for t, text in events if text.startswith("colc failed"))
+    replan = next(t for t, text in events if text.startswith("colc replan"))
+    calls = [c for c in runs[0].calls if c.name == "GoTo"]
+    print()
+    print("replanning on the Uno after the injected failure (simavr)")
+    print(f"  failure -> first replan logged: {replan - failed:8.1f} ms   "
+          f"reference: the failed GoTo lasted {failed - calls[0].t_ms:8.1f} ms")
+    print("  (both include the serial line's time for the log lines, 115200 baud)")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--no-firmware", action="store_true",
+                        help="skip avr-gcc and simavr (planning figures only)")
+    args = parser.parse_args()
+    planning_figures(args.repeat)
+    if not args.no_firmware:
+        firmware_figures()
+        replanning_latency()
+
+
+if __name__ == "__main__":
+    main()
