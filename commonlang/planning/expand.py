@@ -117,7 +117,7 @@ def _plan_script(program, script, statements, robots, reporter):
     if domain is None:
         return None
     world = check_world(script, domain, reporter, file)
-    goals, observed, observed_true = [], set(), set()
+    observed, observed_true = set(), set()
     for statement in statements:
         if isinstance(statement, s.Observe):
             fact = check_fact(statement.fact, domain, world, reporter, file)

@@ -197,9 +197,9 @@ def _achieve(out, goal, names, log):
     out(2, f"boolean on_plan = !{PREFIX}goal({goal.number});")
     steps = goal.plan.steps
     if log and steps:
-        shown = ", ".join(s.text for s in steps)
         out(2, "if (on_plan) {")
-        out(3, f'Log("colc plan {goal.number}: {shown}");')
+        for line in _plan_lines(goal.number, steps):
+            out(3, f'Log("{line}");')
         out(2, "}")
     for step in steps:
         out(2, "if (on_plan) {")
@@ -210,6 +210,20 @@ def _achieve(out, goal, names, log):
         out(2, "}")
     out(2, f"{PREFIX}reach({goal.number});")
     out(1, "}")
+
+
+def _plan_lines(number, steps, width=100) -> list:
+    """The plan as the robot logs it: its steps on lines of at most about `width`
+    characters (a long line would be long in the generated program too)."""
+    lines, line = [], f"colc plan {number}:"
+    for i, step in enumerate(steps):
+        text = step.text + ("," if i < len(steps) - 1 else "")
+        if len(line) + 1 + len(text) > width and not line.endswith(":"):
+            lines.append(line)
+            line = f"colc plan {number} continued:"
+        line += " " + text
+    lines.append(line)
+    return lines
 
 
 def ram_needed(grounded, depth) -> tuple:

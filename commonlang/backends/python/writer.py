@@ -166,7 +166,15 @@ class PythonWriter(Writer):
         """A def; `prologue` is native code (already indented) run before the body."""
         lines = [f"def {fn.name}({', '.join(n for n, _ in fn.params)}):"]
         if fn.globals_written:
-            lines.append(f"{INDENT}global {', '.join(fn.globals_written)}")
+            # one `global` statement per line of at most about 100 characters, so a
+            # function that writes many globals stays within a linter's line length
+            line = ""
+            for name in fn.globals_written:
+                if line and len(line) + len(name) + 2 > 100:
+                    lines.append(line)
+                    line = ""
+                line = f"{line}, {name}" if line else f"{INDENT}global {name}"
+            lines.append(line)
         if prologue:
             lines.extend(prologue)
         body = self.block(fn.body, 1)

@@ -180,7 +180,13 @@ def colc_goal(goal):
 
 
 def colc_do(action, note):
-    global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_carrying_book, colc_carrying_cup, colc_free, colc_path_hall_kitchen, colc_path_hall_lab, colc_path_kitchen_hall, colc_path_kitchen_office, colc_path_lab_hall, colc_path_lab_office, colc_path_office_kitchen, colc_path_office_lab, colc_placed_book_hall, colc_placed_book_kitchen, colc_placed_book_lab, colc_placed_book_office, colc_placed_cup_hall, colc_placed_cup_kitchen, colc_placed_cup_lab, colc_placed_cup_office
+    global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_carrying_book
+    global colc_carrying_cup, colc_free, colc_path_hall_kitchen, colc_path_hall_lab
+    global colc_path_kitchen_hall, colc_path_kitchen_office, colc_path_lab_hall
+    global colc_path_lab_office, colc_path_office_kitchen, colc_path_office_lab
+    global colc_placed_book_hall, colc_placed_book_kitchen, colc_placed_book_lab
+    global colc_placed_book_office, colc_placed_cup_hall, colc_placed_cup_kitchen
+    global colc_placed_cup_lab, colc_placed_cup_office
     done = False
     if action == 0:
         if not (colc_at_hall and colc_path_hall_kitchen):
@@ -442,7 +448,11 @@ def colc_do(action, note):
 
 
 def colc_search(goal, depth):
-    global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_budget, colc_carrying_book, colc_carrying_cup, colc_free, colc_next, colc_placed_book_hall, colc_placed_book_kitchen, colc_placed_book_lab, colc_placed_book_office, colc_placed_cup_hall, colc_placed_cup_kitchen, colc_placed_cup_lab, colc_placed_cup_office
+    global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_budget
+    global colc_carrying_book, colc_carrying_cup, colc_free, colc_next, colc_placed_book_hall
+    global colc_placed_book_kitchen, colc_placed_book_lab, colc_placed_book_office
+    global colc_placed_cup_hall, colc_placed_cup_kitchen, colc_placed_cup_lab
+    global colc_placed_cup_office
     if colc_goal(goal):
         return True
     colc_budget -= 1
@@ -787,7 +797,9 @@ def colc_reach(goal):
 
 
 def colc_achieve_1():
-    global colc_at_hall, colc_at_kitchen, colc_at_office, colc_carrying_cup, colc_free, colc_path_hall_kitchen, colc_path_kitchen_office, colc_placed_cup_kitchen, colc_placed_cup_office
+    global colc_at_hall, colc_at_kitchen, colc_at_office, colc_carrying_cup, colc_free
+    global colc_path_hall_kitchen, colc_path_kitchen_office, colc_placed_cup_kitchen
+    global colc_placed_cup_office
     on_plan = not colc_goal(1)
     if on_plan:
         Log("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)")
@@ -831,10 +843,13 @@ def colc_achieve_1():
 
 
 def colc_achieve_2():
-    global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_carrying_book, colc_free, colc_path_hall_kitchen, colc_path_kitchen_hall, colc_path_lab_hall, colc_path_office_lab, colc_placed_book_kitchen, colc_placed_book_lab
+    global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_carrying_book, colc_free
+    global colc_path_hall_kitchen, colc_path_kitchen_hall, colc_path_lab_hall, colc_path_office_lab
+    global colc_placed_book_kitchen, colc_placed_book_lab
     on_plan = not colc_goal(2)
     if on_plan:
-        Log("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen), PutDown(book, kitchen), GoTo(kitchen, hall)")
+        Log("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),")
+        Log("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)")
     if on_plan:
         on_plan = colc_at_office and colc_path_office_lab
         if on_plan:

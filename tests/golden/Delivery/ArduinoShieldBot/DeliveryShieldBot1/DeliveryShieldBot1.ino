@@ -1041,7 +1041,8 @@ void colc_achieve_1() {
 void colc_achieve_2() {
     bool on_plan = !colc_goal(2);
     if (on_plan) {
-        Log(colcText(F("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen), PutDown(book, kitchen), GoTo(kitchen, hall)")));
+        Log(colcText(F("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),")));
+        Log(colcText(F("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)")));
     }
     if (on_plan) {
         on_plan = colc_at_office && colc_path_office_lab;
