@@ -128,8 +128,9 @@ def test_achieve_becomes_calls_and_observe_an_assignment():
     assert "colc_path_dock_bench = False\n    else:\n        colc_path_dock_bench = True\n" \
            "    colc_achieve_1()" in python
     # the compile-time plan, as ordinary calls with the objects' numbers
-    assert "on_plan = GoTo(0, 1)" in python and "PickUp(3, 1)" in python
+    assert "on_plan = GoTo(0, 2)" in python and "PickUp(3, 2)" in python
     # an observed fact can change, so the search and the guards read it
+    assert "on_plan = colc_at_dock and colc_path_dock_bench" in python
     assert "if colc_at_dock and colc_path_dock_bench:" in python
 
 

@@ -75,3 +75,24 @@ def test_without_a_failure_the_robot_runs_the_compile_time_plans_alone(tmp_path)
     expected = [f"{s.metamethod} {' '.join(map(str, s.numbers))}"
                 for goal in plans.goals for s in goal.plan.steps]
     assert [c.label() for c in sim_run.calls if c.name in ACTIONS] == expected
+
+
+@pytest.mark.parametrize("config", TARGETS)
+def test_a_fact_a_sensor_changes_makes_the_robot_replan(tmp_path, config):
+    """tests/fixtures/goals/Sensed.commonlang: the plan made at compile time starts
+    by the way from the dock to the bench; the robot sees an obstacle there, observes
+    that the way is gone before it moves, and plans round by the shelf."""
+    from commonlang.sim.simulator import simulate
+
+    scenario = tmp_path / "seen.toml"
+    scenario.write_text('description = "something between the dock and the bench"\n'
+                        'duration = "8s"\n\n[inputs]\nobstacle = true\n')
+    (sim_run,) = simulate(ROOT / "tests" / "fixtures" / "goals" / "Sensed.commonlang",
+                          scenario, only=config)
+    out = [printed_text(e) for e in sim_run.events if e.source == "out"]
+    assert out[0].startswith("colc plan 1: GoTo(dock, bench), PickUp(box, bench)")
+    assert "colc replan 1: 6 step(s), next GoTo(dock, shelf)" in out
+    calls = [c.label() for c in sim_run.calls if c.name in ACTIONS]
+    # dock 0, shelf 1, bench 2; the box is 3
+    assert calls == ["GoTo 0 1", "GoTo 1 2", "PickUp 3 2", "GoTo 2 1", "PutDown 3 1",
+                     "GoTo 1 0"]
