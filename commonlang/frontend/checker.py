@@ -307,6 +307,10 @@ class Checker:
         if isinstance(st, s.Return):
             self._return(st, scope)
             return False
+        if isinstance(st, (s.Achieve, s.Observe)):
+            # left only where the planning stage did not run (commonlang/planning,
+            # which replaces them before the checks of a build): nothing to check here
+            return False
         raise AssertionError(f"unknown statement {st!r}")
 
     def _loop(self, st, scope) -> bool:

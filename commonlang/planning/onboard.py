@@ -113,6 +113,9 @@ def members(grounded, initial, goals, log, depth) -> str:
     for fact in grounded.dynamic:
         value = "true" if fact in initial else "false"
         out(1, f"boolean {names[fact]} = {value};")
+    if not goals:
+        # a world without goals: only the facts, for what `observe` tells
+        return "\n".join(out.lines) + "\n"
     out(1, f"int {PREFIX}next = 0;")
     out(1, f"int {PREFIX}budget = 0;")
     # the goals

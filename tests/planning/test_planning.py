@@ -232,3 +232,9 @@ def test_colc_doc_documents_facts_and_actions(tmp_path):
     assert "<th>needs</th><td><code>at(origin)</code>, <code>path(origin, destination)</code>" \
            in goto
     assert "<code>path(origin, destination)</code> no longer holds" in goto
+
+
+def test_colc_robots_reads_a_script_with_goals():
+    result = run_colc("robots", "--script", DELIVERY)
+    assert result.returncode == 0, result.stderr
+    assert "GoTo" in result.stdout and "Traceback" not in result.stderr

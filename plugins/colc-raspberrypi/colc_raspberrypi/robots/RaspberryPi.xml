@@ -553,6 +553,81 @@
     <body>print(text, flush=True)</body>
   </metamethod>
 
+  <!-- transport actions (the <world> below, docs/robots.md "Actions for planning"):
+       the same actions as the Shield-Bot's and the EV3's, so a script's goals plan
+       the same way for the Pi -->
+  <metamethod name="GoTo" returns="boolean">
+    <doc>Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.</doc>
+    <param name="origin" type="int" object="room"/>
+    <param name="destination" type="int" object="room"/>
+    <action cost="2" can-fail="true">
+      <pre>at(origin)</pre>
+      <pre>path(origin, destination)</pre>
+      <add>at(destination)</add>
+      <del>at(origin)</del>
+      <!-- a blocked way stays blocked: the robot plans around it -->
+      <on-failure><del>path(origin, destination)</del></on-failure>
+    </action>
+    <body><![CDATA[
+      # a second forward, looking at the bumper every 20 ms: a bump means the way
+      # is blocked, so back off and report the failure
+      end = monotonic() + 1.0
+      wheels().run(DRIVE_SPEED_PERCENT, DRIVE_SPEED_PERCENT)
+      while monotonic() < end:
+          if bumper_pressed():
+              wheels().stop()
+              drive(-DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, 300)
+              return False
+          sleep(min(0.02, max(0.0, end - monotonic())))
+      wheels().stop()
+      return True
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="PickUp">
+    <doc>Pick item up from the floor of room.</doc>
+    <param name="item" type="int" object="item"/>
+    <param name="room" type="int" object="room"/>
+    <action>
+      <pre>at(room)</pre>
+      <pre>placed(item, room)</pre>
+      <pre>free()</pre>
+      <add>carrying(item)</add>
+      <del>placed(item, room)</del>
+      <del>free()</del>
+    </action>
+    <body><![CDATA[
+      wheels().stop()
+      sleep(0.2)
+    ]]></body>
+  </metamethod>
+
+  <metamethod name="PutDown">
+    <doc>Put the carried item down in room.</doc>
+    <param name="item" type="int" object="item"/>
+    <param name="room" type="int" object="room"/>
+    <action>
+      <pre>at(room)</pre>
+      <pre>carrying(item)</pre>
+      <add>placed(item, room)</add>
+      <add>free()</add>
+      <del>carrying(item)</del>
+    </action>
+    <body><![CDATA[
+      wheels().stop()
+      sleep(0.2)
+    ]]></body>
+  </metamethod>
+
+  <!-- Goals and tasks: the facts the transport actions above speak about -->
+  <world>
+    <fact name="at" args="room"><doc>the robot is in this room</doc></fact>
+    <fact name="path" args="room room"><doc>the robot can drive from the first room to the second</doc></fact>
+    <fact name="carrying" args="item"><doc>the robot carries this item</doc></fact>
+    <fact name="placed" args="item room"><doc>the item lies in the room</doc></fact>
+    <fact name="free"><doc>the robot carries nothing</doc></fact>
+  </world>
+
   <!-- colc sim (docs/simulator.md): the program runs on gpiozero's mock pins; the
        bumper is a pin, the ultrasonic sensor echoes its trigger, and the duty cycles
        and direction pins of the motor driver turn the wheels. -->
