@@ -169,8 +169,8 @@ def firmware_figures():
             return
         print(f"  {label:<38} flash {sizes[0]:>6} B   RAM (globals) {sizes[1]:>5} B")
     planned_out = _colc("plan", ROOT / "examples" / "Delivery.commonlang").stdout
-    estimate = re.search(r"RAM it needs on an 8-bit board: about (\d+) bytes \((.*?)\)",
-                         planned_out)
+    estimate = re.search(r"RAM it needs on an 8-bit board: about (\d+) bytes \((.+?)\)(?:;|$)",
+                         planned_out, re.MULTILINE)
     if estimate:
         print(f"  search's RAM estimate (stack + facts): {estimate.group(1)} B "
               f"({estimate.group(2)})")
