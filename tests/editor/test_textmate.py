@@ -31,6 +31,8 @@ TRICKY = {
                     "    (LegoMindstormsEV3, /* the brick */ EV3_1) {",
     "not_numbers": "x = 12abc + 0x1F + 3.14 + 7;",
     "call_on_two_lines": "    MoveForward\n        (100);",
+    "goals": "    world {\n        achieve placed(cup, office);\n        observe !path(a, b);\n"
+             "        achieve = world + observe;",
 }
 
 
@@ -52,6 +54,16 @@ def scopes_of(lines, text, nth=0):
 
 def has(scopes, prefix):
     return any(sc == prefix or sc.startswith(prefix + ".") for sc in scopes)
+
+
+def test_goal_words_are_keywords_only_where_they_start_their_form(tricky):
+    lines = tricky["goals"]
+    for word in ("world", "achieve", "observe"):
+        assert has(scopes_of(lines, word), "keyword.control"), word
+    # the same words as plain names: variables
+    assert not has(scopes_of(lines, "achieve", 1), "keyword.control")
+    assert not has(scopes_of(lines, "world", 1), "keyword.control")
+    assert not has(scopes_of(lines, "observe", 1), "keyword.control")
 
 
 def test_metamethod_call(tricky):
