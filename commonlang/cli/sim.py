@@ -22,8 +22,9 @@ from commonlang.cli.options import add_config_path_option, add_target_option
 
 # what a run prints to stdout; --trace FILE gets every source
 _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
-# and in a fleet's merged trace (`net`, the connections, with --show-protocol)
-_FLEET_SHOWN = ("send", "receive", "lost")
+# and in a fleet's merged trace (`world`: contacts in an arena; `net`, the
+# connections, with --show-protocol)
+_FLEET_SHOWN = ("send", "receive", "lost", "world")
 
 
 def register(sub):
@@ -57,9 +58,19 @@ def register(sub):
     p.add_argument("--fleet", action="store_true",
                    help="run every target pair of every script together in one virtual "
                         "time, talking through a virtual MQTT broker; one merged trace")
+    p.add_argument("--against", metavar="SCENARIO",
+                   help="with --fleet --compare: compare the fleet under --scenario with "
+                        "the same fleet under SCENARIO (another network, arena, inputs)")
+    p.add_argument("--sequence", metavar="SVG|PNG",
+                   help="with --fleet: draw a message sequence chart (who sent what to "
+                        "whom, when) to FILE.svg or FILE.png (needs matplotlib)")
     p.add_argument("--seed", type=int, default=0, metavar="N",
                    help="with --fleet: the seed of the network's loss and jitter "
                         "(default 0); the same seed gives the same run")
+    p.add_argument("--broker", metavar="URL",
+                   help="with --fleet: connect the simulated robots to this real MQTT "
+                        "broker (mqtt://[user@]host[:port]) instead of the virtual one, "
+                        "paced to the wall clock, so real robots can join in")
     p.add_argument("-v", "--verbose", action="store_true",
                    help="say which robot files are used")
     p.set_defaults(func=run_sim)
@@ -79,8 +90,14 @@ def run_sim(args, console):
             duration_ms = parse_duration(args.duration)
         except ValueError as exc:
             raise UsageError(f"--duration: {exc}")
+    if args.sequence and not args.fleet:
+        raise UsageError("--sequence draws the messages of a fleet: add --fleet")
+    if args.against and not (args.fleet and args.compare):
+        raise UsageError("--against SCENARIO goes with --fleet --compare")
     if args.fleet:
         return _run_fleet(args, console, duration_ms)
+    if args.broker:
+        raise UsageError("--broker connects a fleet to a real broker: give --fleet too")
     if args.plot:
         from commonlang.sim.plot import require_matplotlib
 
@@ -126,17 +143,30 @@ def _run_fleet(args, console, duration_ms):
     from commonlang.diagnostics import CompileError
     from commonlang.sim.fleet import plan_fleet, run_fleet
 
-    for option, given in (("--compare", args.compare), ("--plot", args.plot)):
-        if given:
-            raise UsageError(f"{option} does not work with --fleet yet")
+    if args.plot or args.sequence:
+        from commonlang.sim.plot import require_matplotlib
+
+        require_matplotlib()               # before the simulation, not after
+    if args.sequence:
+        from commonlang.sim.sequence import chart_format
+
+        chart_format(args.sequence)
+    if args.compare:
+        return _compare_fleets(args, console, duration_ms)
     ready = plan_fleet(args.script, args.scenario, args.target, duration_ms,
                        args.config_path, args.seed)
     for what, name, path in ready.robot_files:
         console.detail(f"colc: {what} '{name}': {path}")
     console.diagnostics(ready.warnings)
-    fleet = run_fleet(ready)
+    if args.broker:
+        from commonlang.sim.real_broker import run_on_real_broker
+
+        fleet = run_on_real_broker(ready, args.broker, console.info)
+    else:
+        fleet = run_fleet(ready)
     simulated = max(sim_run.end.t_ms for sim_run in fleet.runs) / 1000
-    console.info(f"colc sim: fleet of {len(fleet.runs)} robots, seed {fleet.seed}: "
+    plural = "s" if len(fleet.runs) != 1 else ""
+    console.info(f"colc sim: fleet of {len(fleet.runs)} robot{plural}, seed {fleet.seed}: "
                  f"{simulated:.3f} s simulated in {fleet.wall_s:.2f} s "
                  f"({simulated / fleet.wall_s if fleet.wall_s else 0:.1f}x real time), "
                  f"lockstep {fleet.step_ms:g} ms")
@@ -158,19 +188,104 @@ def _run_fleet(args, console, duration_ms):
                   f"{ready.duration_ms:g} ms; seed {fleet.seed}\n")
         write_files({Path(args.trace): header + "".join(l + "\n" for l in fleet.lines())})
         console.info(f"colc sim: wrote {args.trace}")
+    _fleet_pictures(args, console, ready, fleet)
     failures = [d for sim_run in fleet.runs for d in sim_run.failure]
     if failures:
         raise CompileError(failures)
     return 0
 
 
+def _fleet_pictures(args, console, ready, fleet):
+    """--plot (every robot's path, on the arena) and --sequence (the messages)."""
+    title = f"{Path(args.script).name}" + (f" — {Path(args.scenario).name}"
+                                            if args.scenario else "")
+    if args.plot:
+        from commonlang.sim.fleet_world import body_radius
+        from commonlang.sim.plot import plot_runs
+
+        arena = ready.scenario.arena
+        plot_runs(fleet.runs, args.plot, f"{title}, seed {fleet.seed}", arena,
+                  [body_radius(r) for r in ready.robots] if arena is not None else None)
+        console.info(f"colc sim: wrote {args.plot}")
+    if args.sequence:
+        from commonlang.sim.sequence import draw_sequence
+
+        draw_sequence(fleet, args.sequence, f"{title}, seed {fleet.seed}")
+        console.info(f"colc sim: wrote {args.sequence}")
+
+
 def _compare(runs, console):
     """Print how each run compares with its script's first; the exit status."""
-    from commonlang.sim.compare import (Divergence, ExpectedDivergence, compare_runs,
-                                        describe_tolerance)
+    from commonlang.sim.compare import compare_runs
+
+    return _report(compare_runs(runs), console)
+
+
+def _compare_fleets(args, console, duration_ms):
+    """--fleet --compare: the file's fleet in each of its set-ups (set-up N gives
+    every script its N-th target pair), every script's robot compared with its
+    robot in the first set-up; with --against SCENARIO, the same fleet under
+    --scenario and under SCENARIO, every robot compared with itself."""
+    from dataclasses import replace
+
+    from commonlang.sim.compare import compare_pair, compared_metamethods
+    from commonlang.sim.fleet import plan_fleet, plan_setups, run_fleet
+
+    if args.target and not args.against:
+        raise UsageError("--fleet --compare runs the file's set-ups; leave out --target "
+                         "(or compare two scenarios with --against)")
+    for option, given in (("--trace", args.trace), ("--plot", args.plot),
+                          ("--sequence", args.sequence)):
+        if given:
+            raise UsageError(f"{option} draws one fleet run, and --fleet --compare makes "
+                             f"several: run the fleet without --compare for them")
+    if args.against:
+        setups = [plan_fleet(args.script, scenario, args.target, duration_ms,
+                             args.config_path, args.seed)
+                  for scenario in (args.scenario, args.against)]
+        scenarios = [f" under {Path(args.scenario).name if args.scenario else 'no scenario'}",
+                     f" under {Path(args.against).name}"]
+    else:
+        setups = plan_setups(args.script, args.scenario, duration_ms, args.config_path,
+                             args.seed)
+        scenarios = [""] * len(setups)
+    fleets = []
+    for number, ready in enumerate(setups, start=1):
+        console.diagnostics(ready.warnings if number == 1 else
+                            [d for d in ready.warnings if d not in setups[0].warnings])
+        fleet = run_fleet(ready)
+        fleets.append(fleet)
+        console.info(f"colc sim: set-up {number}: {', '.join(fleet.names)}"
+                     f"{scenarios[number - 1]} ({fleet.wall_s:.2f} s)")
+    outcomes = []
+    first = fleets[0]
+    for number, fleet in enumerate(fleets[1:], start=2):
+        for index, reference in enumerate(first.runs):
+            # with --against the same robot, else the same script's robot
+            other = fleet.runs[fleet.names.index(first.names[index])] if args.against else \
+                next(r for r in fleet.runs if r.output.script == reference.output.script)
+            if (other.output.kind, other.output.config) == \
+                    (reference.output.kind, reference.output.config) and number > 2:
+                continue              # the same robot again: compared in set-up 2
+            outcome = compare_pair(reference, other,
+                                   compared_metamethods((reference, other)))
+            outcomes.append(replace(outcome, reference=f"{reference.label} in set-up 1",
+                                    other=f"{other.label} in set-up {number}"))
+    status = _report(outcomes, console)
+    failures = [d for fleet in fleets for sim_run in fleet.runs for d in sim_run.failure]
+    if failures:
+        from commonlang.diagnostics import CompileError
+
+        raise CompileError(failures)
+    return status
+
+
+def _report(outcomes, console):
+    """Print each comparison's outcome; the exit status (1: a divergence)."""
+    from commonlang.sim.compare import Divergence, ExpectedDivergence, describe_tolerance
 
     status = 0
-    for outcome in compare_runs(runs):
+    for outcome in outcomes:
         if isinstance(outcome, ExpectedDivergence):
             console.info(f"colc sim: {outcome.reference} and {outcome.other} differ as "
                          f"expected (LANGUAGE.md §5): {outcome.summary}")

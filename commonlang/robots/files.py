@@ -23,8 +23,9 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.resources import data_dir
 from commonlang.robots.libraries import installed_libraries
-from commonlang.robots.model import (Constant, FactDecl, Helper, Import, MetamethodImpl, NativeCode,
-                               Parameter, ParamRole, RobotConfiguration, RobotKind)
+from commonlang.robots.model import (Constant, FactDecl, Helper, Import, MetamethodImpl,
+                               NativeCode, Parameter, Setting, ParamRole,
+                               RobotConfiguration, RobotKind)
 
 
 class AmbiguousRobotName(Exception):
@@ -286,6 +287,12 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
                 element.get("name"), element.get("type", "string"), element.get("default"),
                 element.get("required", "false") in ("true", "1"), _doc(element), str(path),
                 element.sourceline))
+        elif tag == "setting":
+            kind.settings.append(Setting(
+                element.get("name"), element.get("type", "int"),
+                _optional_int(element.get("min")), _optional_int(element.get("max")),
+                tuple((element.get("one-of") or "").split()), _doc(element), str(path),
+                element.sourceline))
         elif tag in ("globals", "setup", "main", "fault"):
             setattr(kind, tag, _native(element, path))
         elif tag == "helper":
@@ -317,6 +324,10 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
 
         check_actions(kind)
     return kind
+
+
+def _optional_int(text):
+    return None if text is None else int(text)     # the schema made it an integer
 
 
 def read_configuration(path: Path, expected_name: str) -> RobotConfiguration:

@@ -23,6 +23,14 @@ also offers
 
 and returns None from it otherwise (the default): the fleet then says that this
 robot is not yet simulated in a fleet.
+
+    refusal(kind) -> str | None
+                             why this simulator cannot run programs of a robot kind
+                             (robots.model.RobotKind) at all, or None (the default).
+                             It is asked before anything is compiled, so a pair it
+                             cannot run is named at its place in the `targets` list
+                             instead of failing with a build-parameter error or deep
+                             inside a run (simavr cannot run an ESP8266).
 """
 
 from __future__ import annotations
@@ -54,6 +62,9 @@ class Simulator:
     def fleet_member(self, output, robot, inputs, duration_ms: float, lockstep):
         return None
 
+    def refusal(self, kind):
+        return None
+
 
 @dataclass(frozen=True)
 class Lockstep:
@@ -77,6 +88,15 @@ class FleetMember:
     go(deliveries)           what reaches it in the next step: broker.Delivery
     finish() -> (events, speeds)   as Simulator.run; ProgramFailed as there
     stop()                   end its process, if it still runs
+
+    and, to take part in a scenario's arena (sim/world.py; a member without them
+    stands still at its start and sees only its scenario):
+
+    wheels() -> [(t_ms, side, mm_per_s)]
+                             its wheel speed changes since the last call (after
+                             run_step)
+    sense(changes)           [(t_ms, SimInput, value)]: what its sensors read from
+                             t_ms on, to go with the next go()
     """
 
 

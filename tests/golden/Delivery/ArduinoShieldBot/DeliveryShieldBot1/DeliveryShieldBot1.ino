@@ -78,7 +78,7 @@ void colc_reach(int32_t goal);
 void colc_achieve_1();
 void colc_achieve_2();
 
-#line 31 "<colc-library>/ArduinoShieldBot.xml"
+#line 55 "<colc-library>/ArduinoShieldBot.xml"
 // One pulse to each servo, both at once, so that the pair takes only as long as
 // its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
 // counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
@@ -144,7 +144,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 146 "DeliveryShieldBot1.ino"
 
-#line 97 "<colc-library>/ArduinoShieldBot.xml"
+#line 121 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -155,7 +155,7 @@ void serialStart() {
 }
 #line 157 "DeliveryShieldBot1.ino"
 
-#line 414 "<colc-library>/ArduinoShieldBot.xml"
+#line 438 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -164,7 +164,7 @@ bool pressed(uint8_t pin) {
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 623 "<colc-library>/ArduinoShieldBot.xml"
+#line 647 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -183,7 +183,7 @@ bool GoTo(int32_t origin, int32_t destination) {
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 652 "<colc-library>/ArduinoShieldBot.xml"
+#line 676 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
@@ -193,7 +193,7 @@ void PickUp(int32_t item, int32_t room) {
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 671 "<colc-library>/ArduinoShieldBot.xml"
+#line 695 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
@@ -202,14 +202,14 @@ void PutDown(int32_t item, int32_t room) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 512 "<colc-library>/ArduinoShieldBot.xml"
+#line 536 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 208 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(const Printable &text) {
-#line 604 "<colc-library>/ArduinoShieldBot.xml"
+#line 628 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
 #line 216 "DeliveryShieldBot1.ino"
@@ -244,7 +244,7 @@ int32_t colc_next = 0;
 int32_t colc_budget = 0;
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
