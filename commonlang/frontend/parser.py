@@ -129,6 +129,8 @@ _TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+|\"[^\"\n]*\"?|'[^'\n]*'?|!&&
 _EXPRESSION_STARTERS = {"a literal", "a name", "'('", "'-'", "'!'"}
 _STATEMENT_STARTERS = {"'int'", "'boolean'", "'string'", "a name", "'if'", "'while'", "'for'",
                        "'return'", "'{'"}
+# the words of goals and tasks: no keywords, and a name may stand where they do
+_GOAL_WORDS = {"world", "achieve", "observe"}
 # regex rules of the grammar, by rule name, as a person would call them
 _RULE_LABELS = {"Name": "a name", "BinarySymbol": "an operator",
                 "IncrementOperator": "'++' or '--'", "AssignmentOperator": "'='"}
@@ -141,6 +143,8 @@ def _describe(rule):
         return None   # comments may stand anywhere; they are never what is missing
     if name == "EOF":
         return "end of file"
+    if getattr(rule, "to_match", "") in _GOAL_WORDS:
+        return None   # they start goal forms only; saying so would crowd every message
     if name in _RULE_LABELS:
         return _RULE_LABELS[name]
     text = getattr(rule, "to_match", "")
@@ -295,11 +299,13 @@ class _TreeBuilder:
             targets.append(s.TargetPair(pline, pcol, pair.kind, pair.config,
                                         self.name_col(pair, pair.kind),
                                         self.name_col(pair, pair.config, len(pair.kind) + 1)))
-        globals_, methods = [], []
+        globals_, methods, worlds = [], [], []
         for member in obj.members:
             kind = member.__class__.__name__
             mline, mcol = self.pos(member)
-            if kind == "Method":
+            if kind == "World":
+                worlds.append(self.world(member))
+            elif kind == "Method":
                 methods.append(s.Method(mline, mcol, member.type, member.name,
                                         self.params(member.parameters, member.name,
                                                     member.type),
@@ -310,7 +316,35 @@ class _TreeBuilder:
                                             self.expr(member.initial) if member.initial else None,
                                             self.name_col(member, member.name, len(member.type))))
         return s.Script(line, col, obj.name, targets, globals_, methods,
-                        self.name_col(obj, obj.name, len("script")))
+                        self.name_col(obj, obj.name, len("script")), worlds)
+
+    def world(self, obj) -> s.World:
+        line, col = self.pos(obj)
+        objects, facts = [], []
+        for entry in obj.entries:
+            if entry.__class__.__name__ == "WorldObjects":
+                eline, ecol = self.pos(entry)
+                cols = self.word_cols(entry._tx_position + len(entry.type), entry.names)
+                objects.append(s.WorldObjects(eline, ecol, entry.type, list(entry.names), cols))
+            else:
+                facts.append(self.fact(entry.fact))
+        return s.World(line, col, objects, facts)
+
+    def fact(self, obj) -> s.Fact:
+        line, col = self.pos(obj)
+        cols = self.word_cols(obj._tx_position + len(obj.name), obj.arguments)
+        return s.Fact(line, col, obj.name, list(obj.arguments), cols)
+
+    def word_cols(self, start, names) -> list:
+        """The columns of `names`, found as whole words in that order from `start`
+        (textX keeps no position for a plain matched name)."""
+        cols = []
+        for name in names:
+            found = re.compile(rf"\b{name}\b").search(self.text, start)
+            offset = found.start() if found else start
+            cols.append(self.source.position(offset)[1])
+            start = offset + len(name)
+        return cols
 
     def metamethod(self, obj) -> s.MetamethodDecl:
         line, col = self.pos(obj)
@@ -421,6 +455,10 @@ class _TreeBuilder:
                     otherwise = s.Block(otherwise.line, otherwise.col, [otherwise],
                                         end_line, end_col)
             return s.If(line, col, condition, then, otherwise)
+        if kind == "AchieveStatement":
+            return s.Achieve(line, col, [self.fact(f) for f in obj.facts])
+        if kind == "ObserveStatement":
+            return s.Observe(line, col, self.fact(obj.fact), not obj.negated)
         if kind == "WhileStatement":
             return s.While(line, col, self.expr(obj.condition), self.block(obj.body))
         if kind == "ForStatement":
