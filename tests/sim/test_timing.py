@@ -276,6 +276,32 @@ void yield();
 void pinMode(uint8_t pin, uint8_t mode);
 void digitalWrite(uint8_t pin, uint8_t level);
 int digitalRead(uint8_t pin);
+// The Uno's Timer1 as the Shield-Bot's setup() sets it for driveFor: TCNT1 counts
+// ticks of 64 cycles (4 us at 16 MHz) of the same clock, from the value last
+// written to it up to ICR1 and round again from 0; TIFR1's TOV1 is set each time it
+// goes round, until a 1 is written to it. Reading TCNT1 or TIFR1 costs 1 us (16
+// cycles: more than the AVR's 2, but the clock must move while the sketch waits on
+// a flag).
+#define F_CPU 16000000L
+#define _BV(bit) (1 << (bit))
+#define TOV1 0
+#define CS10 0
+#define CS11 1
+#define WGM11 1
+#define WGM12 3
+#define WGM13 4
+extern uint8_t TCCR1A, TCCR1B;
+extern uint16_t OCR1A, OCR1B, ICR1;
+struct Timer1Count {
+    operator uint16_t();
+    Timer1Count &operator=(uint16_t value);
+};
+struct Timer1Flags {
+    operator uint8_t();
+    Timer1Flags &operator=(uint8_t ones);
+};
+extern Timer1Count TCNT1;
+extern Timer1Flags TIFR1;
 """
 
 CLOCK_MAIN = r"""
@@ -296,15 +322,52 @@ void digitalWrite(uint8_t pin, uint8_t level) {
     if (level) rises[pin]++;
     if (logPins) printf("P %llu %u %u\n", (unsigned long long)clockUs, pin, level);
 }
+uint8_t TCCR1A, TCCR1B;
+uint16_t OCR1A, OCR1B, ICR1;
+Timer1Count TCNT1;
+Timer1Flags TIFR1;
+static uint64_t timer1Zero;     // the tick at which TCNT1 last was (or would have been) 0
+static uint64_t timer1Rounds;   // the times it went round since then, as far as TIFR1 knows
+static bool timer1Overflow;
+static uint64_t ticks() { return (startUs + clockUs) / 4; }
+static void timer1Update() {
+    uint64_t rounds = (ticks() - timer1Zero) / ((uint64_t)ICR1 + 1);
+    if (rounds != timer1Rounds) timer1Overflow = true;
+    timer1Rounds = rounds;
+}
+Timer1Count::operator uint16_t() {
+    clockUs += 1;
+    timer1Update();
+    return (uint16_t)((ticks() - timer1Zero) % ((uint64_t)ICR1 + 1));
+}
+Timer1Count &Timer1Count::operator=(uint16_t value) {
+    timer1Update();
+    timer1Zero = ticks() - value;
+    timer1Rounds = 0;
+    return *this;
+}
+Timer1Flags::operator uint8_t() {
+    clockUs += 1;
+    timer1Update();
+    return timer1Overflow ? _BV(TOV1) : 0;
+}
+Timer1Flags &Timer1Flags::operator=(uint8_t ones) {
+    timer1Update();
+    if (ones & _BV(TOV1)) timer1Overflow = false;
+    return *this;
+}
 void MoveForward(int32_t time);
 void Idle(int32_t time);
 void Delay(int32_t time);
-// argv: MICROS_COST_US START_US LOG(0/1) then NAME ARGUMENT ...; prints each call's
-// start and end on the clock, and how many pulses each pin got
+void setup();
+// argv: MICROS_COST_US START_US LOG(0/1) then NAME ARGUMENT ...; runs the sketch's
+// setup() (the robot's own: pins, Timer1) and the calls, printing each call's start
+// and end on the clock, and how many pulses each pin got
 int main(int argc, char **argv) {
     costUs = strtoull(argv[1], 0, 10);
     startUs = strtoull(argv[2], 0, 10);
     logPins = argv[3][0] == '1';
+    setup();
     for (int i = 4; i + 1 < argc; i += 2) {
         long argument = strtol(argv[i + 1], 0, 10);
         uint64_t before = clockUs;
@@ -392,7 +455,8 @@ def test_a_drive_longer_than_the_micros_wrap_keeps_its_time(host_drive):
 
 def test_a_pulse_a_whole_micros_wrap_old_is_not_taken_for_a_new_one(host_drive):
     """A drive after a Delay of almost 2^32 us: micros() - (the last pulse) is then
-    under 20 ms again, but millis() says the pulse is 71 minutes old, so the drive
+    under 20 ms again, but the drive knows the pulse is old (on the Uno Timer1 has
+    overflowed since, on the ESP8266 millis() says it is 71 minutes old), so it
     pulses at once instead of waiting for the frame it thinks is running."""
     calls = [("MoveForward", 30), ("Delay", 4294967), ("MoveForward", 30)]
     done, events, _ = host_drive(4, 0, calls)

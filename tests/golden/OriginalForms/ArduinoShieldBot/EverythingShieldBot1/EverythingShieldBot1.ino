@@ -73,25 +73,42 @@ int32_t twice(int32_t x);
 bool positive(int32_t x);
 void stop(int32_t m);
 
-#line 31 "<colc-library>/ArduinoShieldBot.xml"
-// One pulse to each servo, both at once, so that the pair takes only as long as
-// its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
-// counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
-// the pulse.
-void servoPulses(uint16_t leftUs, uint16_t rightUs) {
-    bool leftHigh = true, rightHigh = true;
-    uint32_t rise = micros();
+#line 37 "<colc-library>/ArduinoShieldBot.xml"
+// Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
+// it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
+// time into the frame and TOV1 says a frame has ended since the last pulse pair.
+// OCR1A and OCR1B, whose compare units nothing uses, keep that pair's widths.
+// That is all a drive remembers from the one before, and it takes no RAM.
+const uint16_t SERVO_US_PER_TICK = 64 / (F_CPU / 1000000L);
+const uint16_t SERVO_FRAME_TICKS = 20000 / SERVO_US_PER_TICK;
+
+// One pulse to each servo, both at once (widths in Timer1 ticks), so that the
+// pair takes only as long as its longer pulse. It goes out on the frames of the
+// pairs before when it is the next of theirs and less than 5 ms late; otherwise
+// it starts a new frame.
+__attribute__((noinline)) void servoPulses(uint16_t left, uint16_t right, bool next) {
+    uint16_t rise = TCNT1;
+    if (!next || rise >= SERVO_FRAME_TICKS / 4) {
+        TCNT1 = rise = 0;
+    }
+    OCR1A = left;
+    OCR1B = right;
+    TIFR1 = _BV(TOV1);                  // a flag clears by writing 1
     digitalWrite(LEFT_SERVO_PIN, HIGH);
     digitalWrite(RIGHT_SERVO_PIN, HIGH);
-    while (leftHigh || rightHigh) {
-        uint32_t high = micros() - rise;
-        if (leftHigh && high >= leftUs) {
-            digitalWrite(LEFT_SERVO_PIN, LOW);
-            leftHigh = false;
+    uint8_t high = 3;                   // bit 0: left, bit 1: right
+    while (high) {
+        uint16_t width = TCNT1 - rise;
+        if (TIFR1 & _BV(TOV1)) {        // a pulse longer than its frame ends with it
+            width = 0xFFFF;
         }
-        if (rightHigh && high >= rightUs) {
+        if ((high & 1) && width >= left) {
+            digitalWrite(LEFT_SERVO_PIN, LOW);
+            high &= ~1;
+        }
+        if ((high & 2) && width >= right) {
             digitalWrite(RIGHT_SERVO_PIN, LOW);
-            rightHigh = false;
+            high &= ~2;
         }
     }
 }
@@ -104,42 +121,32 @@ void servoPulses(uint16_t leftUs, uint16_t rightUs) {
 // short drives keeps the servos' 20 ms frame), and a drive that ends between two
 // pulses just returns, its last frame cut short. A pair that would not end before
 // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
-// leaves the wheels as they were. Times are differences of micros(), right
-// across its wrap every 71 minutes (a longer drive is counted a minute at a
-// time, and millis() tells a last pulse that old from a recent one).
+// leaves the wheels as they were. The time is counted down a millisecond at a
+// time from micros(), so no product overflows and its wrap every 71 minutes does
+// not matter.
 void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
-    static uint32_t pulsedUs, pulsedMs;           // when the last pair started
-    static uint16_t pulsedLeft, pulsedRight;      // its widths (0: none yet)
-    uint32_t start = micros();
-    uint32_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    uint16_t left = leftUs / SERVO_US_PER_TICK, right = rightUs / SERVO_US_PER_TICK;
+    uint16_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    uint32_t start = micros();                  // of the millisecond under way
     while (ms > 0) {
-        int32_t part = ms < 60000 ? ms : 60000;
-        ms -= part;
-        uint32_t partUs = (uint32_t)part * 1000;
-        for (;;) {
-            uint32_t now = micros();
-            uint32_t done = now - start;
-            if (done >= partUs) {
-                break;
-            }
-            bool same = leftUs == pulsedLeft && rightUs == pulsedRight &&
-                        millis() - pulsedMs < 1000;
-            uint32_t since = now - pulsedUs;
-            if ((!same || since >= 20000) && partUs - done >= pairUs) {
-                // on the 20 ms grid of the pulses before, unless a frame was missed
-                pulsedUs = same && since < 40000 ? pulsedUs + 20000 : now;
-                pulsedMs = millis();
-                pulsedLeft = leftUs;
-                pulsedRight = rightUs;
-                servoPulses(leftUs, rightUs);
-            }
+        uint32_t done = micros() - start;
+        if (done >= 1000) {
+            start += 1000;
+            ms--;
+            continue;
         }
-        start += partUs;
+        bool same = OCR1A == left && OCR1B == right;
+        // (a pair lasts under 65 ms: a drive with more left has time for it, and
+        // the microseconds left of a shorter one fit 16 bits)
+        if ((!same || (TIFR1 & _BV(TOV1))) &&
+            (ms > 65 || (uint16_t)ms * 1000u - (uint16_t)done >= pairUs)) {
+            servoPulses(left, right, same);
+        }
     }
 }
-#line 141 "EverythingShieldBot1.ino"
+#line 148 "EverythingShieldBot1.ino"
 
-#line 97 "<colc-library>/ArduinoShieldBot.xml"
+#line 110 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -148,30 +155,30 @@ void serialStart() {
         started = true;
     }
 }
-#line 152 "EverythingShieldBot1.ino"
+#line 159 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 512 "<colc-library>/ArduinoShieldBot.xml"
+#line 525 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 158 "EverythingShieldBot1.ino"
+#line 165 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 519 "<colc-library>/ArduinoShieldBot.xml"
+#line 532 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
-#line 167 "EverythingShieldBot1.ino"
+#line 174 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(const Printable &text) {
-#line 604 "<colc-library>/ArduinoShieldBot.xml"
+#line 617 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     Serial.println(text);
-#line 175 "EverythingShieldBot1.ino"
+#line 182 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -180,7 +187,13 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 184 "EverythingShieldBot1.ino"
+    // Timer1 counts driveFor's 20 ms servo frames: fast PWM mode up to ICR1 (its
+    // outputs off), 64 cycles a tick; the core's init() left it in 8-bit PWM mode
+    // for analogWrite on pins 9 and 10
+    ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
+    TCCR1A = _BV(WGM11);
+    TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
+#line 197 "EverythingShieldBot1.ino"
 }
 
 void loop() {

@@ -39,25 +39,42 @@ void TurnRight(int32_t degrees);
 bool zigzag(int32_t legs, int32_t legTime);
 int32_t turnFor(int32_t leg);
 
-#line 31 "<colc-library>/ArduinoShieldBot.xml"
-// One pulse to each servo, both at once, so that the pair takes only as long as
-// its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
-// counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
-// the pulse.
-void servoPulses(uint16_t leftUs, uint16_t rightUs) {
-    bool leftHigh = true, rightHigh = true;
-    uint32_t rise = micros();
+#line 37 "<colc-library>/ArduinoShieldBot.xml"
+// Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
+// it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
+// time into the frame and TOV1 says a frame has ended since the last pulse pair.
+// OCR1A and OCR1B, whose compare units nothing uses, keep that pair's widths.
+// That is all a drive remembers from the one before, and it takes no RAM.
+const uint16_t SERVO_US_PER_TICK = 64 / (F_CPU / 1000000L);
+const uint16_t SERVO_FRAME_TICKS = 20000 / SERVO_US_PER_TICK;
+
+// One pulse to each servo, both at once (widths in Timer1 ticks), so that the
+// pair takes only as long as its longer pulse. It goes out on the frames of the
+// pairs before when it is the next of theirs and less than 5 ms late; otherwise
+// it starts a new frame.
+__attribute__((noinline)) void servoPulses(uint16_t left, uint16_t right, bool next) {
+    uint16_t rise = TCNT1;
+    if (!next || rise >= SERVO_FRAME_TICKS / 4) {
+        TCNT1 = rise = 0;
+    }
+    OCR1A = left;
+    OCR1B = right;
+    TIFR1 = _BV(TOV1);                  // a flag clears by writing 1
     digitalWrite(LEFT_SERVO_PIN, HIGH);
     digitalWrite(RIGHT_SERVO_PIN, HIGH);
-    while (leftHigh || rightHigh) {
-        uint32_t high = micros() - rise;
-        if (leftHigh && high >= leftUs) {
-            digitalWrite(LEFT_SERVO_PIN, LOW);
-            leftHigh = false;
+    uint8_t high = 3;                   // bit 0: left, bit 1: right
+    while (high) {
+        uint16_t width = TCNT1 - rise;
+        if (TIFR1 & _BV(TOV1)) {        // a pulse longer than its frame ends with it
+            width = 0xFFFF;
         }
-        if (rightHigh && high >= rightUs) {
+        if ((high & 1) && width >= left) {
+            digitalWrite(LEFT_SERVO_PIN, LOW);
+            high &= ~1;
+        }
+        if ((high & 2) && width >= right) {
             digitalWrite(RIGHT_SERVO_PIN, LOW);
-            rightHigh = false;
+            high &= ~2;
         }
     }
 }
@@ -70,49 +87,39 @@ void servoPulses(uint16_t leftUs, uint16_t rightUs) {
 // short drives keeps the servos' 20 ms frame), and a drive that ends between two
 // pulses just returns, its last frame cut short. A pair that would not end before
 // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
-// leaves the wheels as they were. Times are differences of micros(), right
-// across its wrap every 71 minutes (a longer drive is counted a minute at a
-// time, and millis() tells a last pulse that old from a recent one).
+// leaves the wheels as they were. The time is counted down a millisecond at a
+// time from micros(), so no product overflows and its wrap every 71 minutes does
+// not matter.
 void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
-    static uint32_t pulsedUs, pulsedMs;           // when the last pair started
-    static uint16_t pulsedLeft, pulsedRight;      // its widths (0: none yet)
-    uint32_t start = micros();
-    uint32_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    uint16_t left = leftUs / SERVO_US_PER_TICK, right = rightUs / SERVO_US_PER_TICK;
+    uint16_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    uint32_t start = micros();                  // of the millisecond under way
     while (ms > 0) {
-        int32_t part = ms < 60000 ? ms : 60000;
-        ms -= part;
-        uint32_t partUs = (uint32_t)part * 1000;
-        for (;;) {
-            uint32_t now = micros();
-            uint32_t done = now - start;
-            if (done >= partUs) {
-                break;
-            }
-            bool same = leftUs == pulsedLeft && rightUs == pulsedRight &&
-                        millis() - pulsedMs < 1000;
-            uint32_t since = now - pulsedUs;
-            if ((!same || since >= 20000) && partUs - done >= pairUs) {
-                // on the 20 ms grid of the pulses before, unless a frame was missed
-                pulsedUs = same && since < 40000 ? pulsedUs + 20000 : now;
-                pulsedMs = millis();
-                pulsedLeft = leftUs;
-                pulsedRight = rightUs;
-                servoPulses(leftUs, rightUs);
-            }
+        uint32_t done = micros() - start;
+        if (done >= 1000) {
+            start += 1000;
+            ms--;
+            continue;
         }
-        start += partUs;
+        bool same = OCR1A == left && OCR1B == right;
+        // (a pair lasts under 65 ms: a drive with more left has time for it, and
+        // the microseconds left of a shorter one fit 16 bits)
+        if ((!same || (TIFR1 & _BV(TOV1))) &&
+            (ms > 65 || (uint16_t)ms * 1000u - (uint16_t)done >= pairUs)) {
+            servoPulses(left, right, same);
+        }
     }
 }
-#line 107 "PatrolShieldBot1.ino"
+#line 114 "PatrolShieldBot1.ino"
 
-#line 414 "<colc-library>/ArduinoShieldBot.xml"
+#line 427 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 114 "PatrolShieldBot1.ino"
+#line 121 "PatrolShieldBot1.ino"
 
-#line 421 "<colc-library>/ArduinoShieldBot.xml"
+#line 434 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -123,56 +130,56 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 127 "PatrolShieldBot1.ino"
+#line 134 "PatrolShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 435 "<colc-library>/ArduinoShieldBot.xml"
+#line 448 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 133 "PatrolShieldBot1.ino"
+#line 140 "PatrolShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 440 "<colc-library>/ArduinoShieldBot.xml"
+#line 453 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 140 "PatrolShieldBot1.ino"
+#line 147 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 461 "<colc-library>/ArduinoShieldBot.xml"
+#line 474 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 148 "PatrolShieldBot1.ino"
+#line 155 "PatrolShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 488 "<colc-library>/ArduinoShieldBot.xml"
+#line 501 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 155 "PatrolShieldBot1.ino"
+#line 162 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 494 "<colc-library>/ArduinoShieldBot.xml"
+#line 507 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 162 "PatrolShieldBot1.ino"
+#line 169 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 500 "<colc-library>/ArduinoShieldBot.xml"
+#line 513 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 169 "PatrolShieldBot1.ino"
+#line 176 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 506 "<colc-library>/ArduinoShieldBot.xml"
+#line 519 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 176 "PatrolShieldBot1.ino"
+#line 183 "PatrolShieldBot1.ino"
 }
 
 // Script Patrol
@@ -184,7 +191,13 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 188 "PatrolShieldBot1.ino"
+    // Timer1 counts driveFor's 20 ms servo frames: fast PWM mode up to ICR1 (its
+    // outputs off), 64 cycles a tick; the core's init() left it in 8-bit PWM mode
+    // for analogWrite on pins 9 and 10
+    ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
+    TCCR1A = _BV(WGM11);
+    TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
+#line 201 "PatrolShieldBot1.ino"
 }
 
 void loop() {
