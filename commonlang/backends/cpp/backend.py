@@ -64,7 +64,7 @@ class CppBackend(Backend):
         # would count against the robot in `colc sim --compare`
         printable = {} if options.trace else printable_parameters(program.metamethods,
                                                                     self.not_code)
-        return CppWriter(target.types, script_line, options.trace, printable)
+        return CppWriter(target.types, script_line, options.trace, printable, self.not_code)
 
     def template_names(self, program, writer, options):
         use_lines = options.line_directives in ("native", "all")

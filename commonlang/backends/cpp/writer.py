@@ -8,6 +8,9 @@ comparison whose left side is a literal or an int starts with `String(...)`, sin
 
 from __future__ import annotations
 
+import dataclasses
+
+from commonlang.backends.cpp.printable import printing_body
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
 
@@ -31,8 +34,11 @@ class CppWriter(Writer):
     UNARY, ATOM = _UNARY, _ATOM
     TERMINATOR = ";"
 
-    def __init__(self, types, line_directive=None, trace=False, printable=None):
+    def __init__(self, types, line_directive=None, trace=False, printable=None,
+                 not_code=r"(?!)"):
         super().__init__(types, trace)
+        # what of native code is comments and literals (CppBackend.not_code)
+        self.not_code = not_code
         # called with a source line number, returns a '#line' line or None
         self.line_directive = line_directive
         # metamethod -> indexes of the string parameters it takes as Printable
@@ -82,8 +88,6 @@ class CppWriter(Writer):
 
         collect(e)
         text = pieces[-1]
-        if len(pieces) == 1:
-            return f"colcText({text})"
         for piece in reversed(pieces[:-1]):
             text = f"colcJoin({piece}, {text})"
         return text
@@ -191,10 +195,26 @@ class CppWriter(Writer):
         return f"{self.type(return_type)} {name}({args})"
 
     def metamethod_signature(self, impl) -> str:
+        """A metamethod's C++ signature; one that only prints a string parameter is a
+        template over its type (a piece or a ColcJoin of pieces: printable.py)."""
         joined = self.printable.get(impl.name, ())
-        args = ", ".join(f"const Printable &{n}" if i in joined else f"{self.type(t)} {n}"
+        args = ", ".join(f"const ColcText{i} &{n}" if i in joined else f"{self.type(t)} {n}"
                          for i, (t, n) in enumerate(impl.params))
-        return f"{self.type(impl.return_type)} {impl.name}({args})"
+        signature = f"{self.type(impl.return_type)} {impl.name}({args})"
+        if not joined:
+            return signature
+        types = ", ".join(f"typename ColcText{i}" for i in sorted(joined))
+        return f"template <{types}>\n{signature}"
+
+    def metamethod_body(self, impl):
+        """A metamethod's native body, its prints of printable parameters written as
+        colcPrint()/colcPrintln() (printable.py)."""
+        joined = self.printable.get(impl.name, ())
+        if not joined:
+            return impl.body
+        names = [impl.params[i][1] for i in sorted(joined)]
+        return dataclasses.replace(impl.body, text=printing_body(impl.body.text, names,
+                                                                 self.not_code))
 
     def constant(self, c) -> str:
         """A robot configuration <assign> as a C++ constant."""

@@ -8,39 +8,37 @@
 #endif
 
 // A string argument made of pieces (literals in flash, numbers, strings), printed
-// piece by piece: building an Arduino String would need the heap. The pieces live
-// until the call they are passed to returns.
+// piece by piece: building an Arduino String would need the heap. A metamethod that
+// only prints its string parameter takes the pieces (a ColcJoin of them, or one
+// alone) and prints them with colcPrint/colcPrintln, each with the output's own
+// print(), so no virtual call stands between them. The pieces live until the call
+// they are passed to returns.
 template <typename A, typename B>
-class ColcJoin : public Printable {
-public:
-    ColcJoin(const A &a, const B &b) : a(a), b(b) {}
-    size_t printTo(Print &out) const {
-        return out.print(a) + out.print(b);
-    }
-private:
+struct ColcJoin {
     const A &a;
     const B &b;
 };
 
 template <typename A, typename B>
 ColcJoin<A, B> colcJoin(const A &a, const B &b) {
-    return ColcJoin<A, B>(a, b);
+    return ColcJoin<A, B>{a, b};
 }
 
-template <typename A>
-class ColcText : public Printable {
-public:
-    explicit ColcText(const A &a) : a(a) {}
-    size_t printTo(Print &out) const {
-        return out.print(a);
-    }
-private:
-    const A &a;
-};
+template <typename Out, typename A>
+size_t colcPrint(Out &out, const A &piece) {
+    return out.print(piece);
+}
 
-template <typename A>
-ColcText<A> colcText(const A &a) {
-    return ColcText<A>(a);
+template <typename Out, typename A, typename B>
+size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
+    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
+    return printed + colcPrint(out, text.b);
+}
+
+template <typename Out, typename A>
+size_t colcPrintln(Out &out, const A &text) {
+    size_t printed = colcPrint(out, text);
+    return printed + out.println();
 }
 
 // Robot configuration ShieldBot1
@@ -75,7 +73,8 @@ void Idle(int32_t time);
 void Delay(int32_t time);
 void LightOn();
 void LightOff();
-void Log(const Printable &text);
+template <typename ColcText0>
+void Log(const ColcText0 &text);
 
 #line 37 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -148,7 +147,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 152 "BumpCounterShieldBot1.ino"
+#line 151 "BumpCounterShieldBot1.ino"
 
 #line 110 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -159,62 +158,62 @@ void serialStart() {
         started = true;
     }
 }
-#line 163 "BumpCounterShieldBot1.ino"
+#line 162 "BumpCounterShieldBot1.ino"
 
 #line 427 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 170 "BumpCounterShieldBot1.ino"
+#line 169 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
 #line 448 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 176 "BumpCounterShieldBot1.ino"
+#line 175 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
 #line 453 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 183 "BumpCounterShieldBot1.ino"
+#line 182 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
 #line 501 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 190 "BumpCounterShieldBot1.ino"
+#line 189 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
 #line 507 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 197 "BumpCounterShieldBot1.ino"
+#line 196 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
 #line 513 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 204 "BumpCounterShieldBot1.ino"
+#line 203 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
 #line 519 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 211 "BumpCounterShieldBot1.ino"
+#line 210 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 525 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 218 "BumpCounterShieldBot1.ino"
+#line 217 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
@@ -223,7 +222,7 @@ void Delay(int32_t time) {
     if (time > 0) {
         delay(time);
     }
-#line 227 "BumpCounterShieldBot1.ino"
+#line 226 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
@@ -231,7 +230,7 @@ void LightOn() {
 #line 541 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 235 "BumpCounterShieldBot1.ino"
+#line 234 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
@@ -239,14 +238,15 @@ void LightOff() {
 #line 549 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 243 "BumpCounterShieldBot1.ino"
+#line 242 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(const Printable &text) {
+template <typename ColcText0>
+void Log(const ColcText0 &text) {
 #line 617 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    Serial.println(text);
+    colcPrintln(Serial, text);
 #line 251 "BumpCounterShieldBot1.ino"
 }
 
@@ -270,7 +270,7 @@ void setup() {
     LightOn();
     Delay(200);
     LightOff();
-    Log(colcText(F("ready")));
+    Log(F("ready"));
 }
 
 void loop() {

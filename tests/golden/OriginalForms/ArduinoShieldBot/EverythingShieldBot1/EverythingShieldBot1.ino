@@ -8,39 +8,37 @@
 #endif
 
 // A string argument made of pieces (literals in flash, numbers, strings), printed
-// piece by piece: building an Arduino String would need the heap. The pieces live
-// until the call they are passed to returns.
+// piece by piece: building an Arduino String would need the heap. A metamethod that
+// only prints its string parameter takes the pieces (a ColcJoin of them, or one
+// alone) and prints them with colcPrint/colcPrintln, each with the output's own
+// print(), so no virtual call stands between them. The pieces live until the call
+// they are passed to returns.
 template <typename A, typename B>
-class ColcJoin : public Printable {
-public:
-    ColcJoin(const A &a, const B &b) : a(a), b(b) {}
-    size_t printTo(Print &out) const {
-        return out.print(a) + out.print(b);
-    }
-private:
+struct ColcJoin {
     const A &a;
     const B &b;
 };
 
 template <typename A, typename B>
 ColcJoin<A, B> colcJoin(const A &a, const B &b) {
-    return ColcJoin<A, B>(a, b);
+    return ColcJoin<A, B>{a, b};
 }
 
-template <typename A>
-class ColcText : public Printable {
-public:
-    explicit ColcText(const A &a) : a(a) {}
-    size_t printTo(Print &out) const {
-        return out.print(a);
-    }
-private:
-    const A &a;
-};
+template <typename Out, typename A>
+size_t colcPrint(Out &out, const A &piece) {
+    return out.print(piece);
+}
 
-template <typename A>
-ColcText<A> colcText(const A &a) {
-    return ColcText<A>(a);
+template <typename Out, typename A, typename B>
+size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
+    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
+    return printed + colcPrint(out, text.b);
+}
+
+template <typename Out, typename A>
+size_t colcPrintln(Out &out, const A &text) {
+    size_t printed = colcPrint(out, text);
+    return printed + out.println();
 }
 
 // Robot configuration ShieldBot1
@@ -67,7 +65,8 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 
 void Idle(int32_t time);
 void Delay(int32_t time);
-void Log(const Printable &text);
+template <typename ColcText0>
+void Log(const ColcText0 &text);
 String describe(String text, bool flag);
 int32_t twice(int32_t x);
 bool positive(int32_t x);
@@ -144,7 +143,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 148 "EverythingShieldBot1.ino"
+#line 147 "EverythingShieldBot1.ino"
 
 #line 110 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -155,13 +154,13 @@ void serialStart() {
         started = true;
     }
 }
-#line 159 "EverythingShieldBot1.ino"
+#line 158 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 525 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 165 "EverythingShieldBot1.ino"
+#line 164 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
@@ -170,14 +169,15 @@ void Delay(int32_t time) {
     if (time > 0) {
         delay(time);
     }
-#line 174 "EverythingShieldBot1.ino"
+#line 173 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(const Printable &text) {
+template <typename ColcText0>
+void Log(const ColcText0 &text) {
 #line 617 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    Serial.println(text);
+    colcPrintln(Serial, text);
 #line 182 "EverythingShieldBot1.ino"
 }
 
@@ -211,7 +211,7 @@ void loop() {
     String text = String("n is ") + n;
     text += "!";
     if (flag || other) {
-        Log(colcText(describe(text, flag)));
+        Log(describe(text, flag));
     }
     {
         int32_t inner = twice(n);

@@ -8,39 +8,37 @@
 #endif
 
 // A string argument made of pieces (literals in flash, numbers, strings), printed
-// piece by piece: building an Arduino String would need the heap. The pieces live
-// until the call they are passed to returns.
+// piece by piece: building an Arduino String would need the heap. A metamethod that
+// only prints its string parameter takes the pieces (a ColcJoin of them, or one
+// alone) and prints them with colcPrint/colcPrintln, each with the output's own
+// print(), so no virtual call stands between them. The pieces live until the call
+// they are passed to returns.
 template <typename A, typename B>
-class ColcJoin : public Printable {
-public:
-    ColcJoin(const A &a, const B &b) : a(a), b(b) {}
-    size_t printTo(Print &out) const {
-        return out.print(a) + out.print(b);
-    }
-private:
+struct ColcJoin {
     const A &a;
     const B &b;
 };
 
 template <typename A, typename B>
 ColcJoin<A, B> colcJoin(const A &a, const B &b) {
-    return ColcJoin<A, B>(a, b);
+    return ColcJoin<A, B>{a, b};
 }
 
-template <typename A>
-class ColcText : public Printable {
-public:
-    explicit ColcText(const A &a) : a(a) {}
-    size_t printTo(Print &out) const {
-        return out.print(a);
-    }
-private:
-    const A &a;
-};
+template <typename Out, typename A>
+size_t colcPrint(Out &out, const A &piece) {
+    return out.print(piece);
+}
 
-template <typename A>
-ColcText<A> colcText(const A &a) {
-    return ColcText<A>(a);
+template <typename Out, typename A, typename B>
+size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
+    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
+    return printed + colcPrint(out, text.b);
+}
+
+template <typename Out, typename A>
+size_t colcPrintln(Out &out, const A &text) {
+    size_t printed = colcPrint(out, text);
+    return printed + out.println();
 }
 
 // Robot configuration ShieldBot1
@@ -79,7 +77,8 @@ void TurnLeft(int32_t degrees);
 void TurnRight(int32_t degrees);
 void Idle(int32_t time);
 void Delay(int32_t time);
-void Log(const Printable &text);
+template <typename ColcText0>
+void Log(const ColcText0 &text);
 int32_t report(int32_t round_, int32_t step);
 
 #line 37 "<colc-library>/ArduinoShieldBot.xml"
@@ -153,7 +152,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 157 "OriginalFormsShieldBot1.ino"
+#line 156 "OriginalFormsShieldBot1.ino"
 
 #line 110 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -164,14 +163,14 @@ void serialStart() {
         started = true;
     }
 }
-#line 168 "OriginalFormsShieldBot1.ino"
+#line 167 "OriginalFormsShieldBot1.ino"
 
 #line 427 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 175 "OriginalFormsShieldBot1.ino"
+#line 174 "OriginalFormsShieldBot1.ino"
 
 #line 434 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
@@ -184,34 +183,34 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 188 "OriginalFormsShieldBot1.ino"
+#line 187 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
 #line 448 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 194 "OriginalFormsShieldBot1.ino"
+#line 193 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
 #line 453 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 201 "OriginalFormsShieldBot1.ino"
+#line 200 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
 #line 458 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 208 "OriginalFormsShieldBot1.ino"
+#line 207 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
 #line 463 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 215 "OriginalFormsShieldBot1.ino"
+#line 214 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
@@ -219,7 +218,7 @@ bool Seeing() {
 #line 474 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 223 "OriginalFormsShieldBot1.ino"
+#line 222 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
@@ -228,56 +227,56 @@ bool SeeingBoth() {
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 232 "OriginalFormsShieldBot1.ino"
+#line 231 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
 #line 490 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 239 "OriginalFormsShieldBot1.ino"
+#line 238 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
 #line 495 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 246 "OriginalFormsShieldBot1.ino"
+#line 245 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
 #line 501 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 253 "OriginalFormsShieldBot1.ino"
+#line 252 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
 #line 507 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 260 "OriginalFormsShieldBot1.ino"
+#line 259 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
 #line 513 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 267 "OriginalFormsShieldBot1.ino"
+#line 266 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
 #line 519 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 274 "OriginalFormsShieldBot1.ino"
+#line 273 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 525 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 281 "OriginalFormsShieldBot1.ino"
+#line 280 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
@@ -286,14 +285,15 @@ void Delay(int32_t time) {
     if (time > 0) {
         delay(time);
     }
-#line 290 "OriginalFormsShieldBot1.ino"
+#line 289 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(const Printable &text) {
+template <typename ColcText0>
+void Log(const ColcText0 &text) {
 #line 617 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    Serial.println(text);
+    colcPrintln(Serial, text);
 #line 298 "OriginalFormsShieldBot1.ino"
 }
 
@@ -314,8 +314,8 @@ void setup() {
 
 void loop() {
     ReadSensors();
-    Log(colcText(F("single quotes, \"double\" ones inside")));
-    Log(colcText(F("escapes: ' \" \\ \t \r\n \b \f été 🤖")));
+    Log(F("single quotes, \"double\" ones inside"));
+    Log(F("escapes: ' \" \\ \t \r\n \b \f été 🤖"));
     if (Touching()) {
         MoveBackward(300);
     } else {
