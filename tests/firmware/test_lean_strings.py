@@ -55,7 +55,8 @@ def test_bump_counter_links_no_heap_and_no_string(tmp_path):
     assert built.returncode == 0, built.stderr
     (elf,) = tmp_path.rglob("*.elf")
     symbols = _symbols(elf)
-    assert "ColcJoin" in symbols
+    # the pieces are printed as they are: the F() text straight from flash
+    assert "Print::print(__FlashStringHelper const*)" in symbols
     for absent in ("malloc", "realloc", "String::"):
         assert absent not in symbols, f"{absent} is linked"
 
@@ -76,3 +77,28 @@ def test_a_script_that_stores_a_string_still_gets_one(tmp_path):
     assert built.returncode == 0, built.stderr
     (elf,) = (tmp_path / "out").rglob("*.elf")
     assert "String::" in _symbols(elf)
+
+
+def test_script_names_like_the_print_helpers_do_not_clash_with_them(tmp_path):
+    """colcJoin/colcPrint/colcPrintln are the template's (targets/arduino/target.toml
+    reserves them): a script's variable or method of that name is renamed, and the
+    sketch still compiles and prints through them."""
+    script = tmp_path / "Clash.commonlang"
+    script.write_text("script Clash targets (ArduinoShieldBot, ShieldBot1) {\n"
+                      "    int colcPrint = 3;\n"
+                      "    int colcJoin(int x) { return x + 1; }\n"
+                      "    int colcPrintln() { return 7; }\n"
+                      "    void loop() {\n"
+                      "        Log(\"n \" + colcJoin(colcPrint));\n"
+                      "        Log(\"m \" + colcPrintln());\n"
+                      "    }\n"
+                      "}\n\n"
+                      "metamethodscollection {\n"
+                      "    meta void Log(string text);\n"
+                      "}\n")
+    built = run_colc("build", script, "--compile", "-o", tmp_path / "out", timeout=300)
+    assert built.returncode == 0, built.stderr
+    (sketch,) = (tmp_path / "out").rglob("*.ino")
+    text = sketch.read_text()
+    assert "Log(colcJoin(F(\"n \"), colcJoin_(colcPrint_)));" in text
+    assert "Log(colcJoin(F(\"m \"), colcPrintln_()));" in text
