@@ -82,14 +82,15 @@
     // pulses just returns, its last frame cut short. A pair that would not end before
     // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
     // leaves the wheels as they were. The time is counted down a millisecond at a
-    // time from micros(), so no product overflows and its wrap every 71 minutes does
-    // not matter.
+    // time from the low 16 bits of micros(), so no product overflows and no wrap
+    // matters.
     void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         uint16_t left = leftUs / SERVO_US_PER_TICK, right = rightUs / SERVO_US_PER_TICK;
         uint16_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
-        uint32_t start = micros();                  // of the millisecond under way
+        // (16 bits of micros() are enough: nothing in the loop takes 65 ms)
+        uint16_t start = micros();                  // of the millisecond under way
         while (ms > 0) {
-            uint32_t done = micros() - start;
+            uint16_t done = (uint16_t)micros() - start;
             if (done >= 1000) {
                 start += 1000;
                 ms--;
@@ -99,7 +100,7 @@
             // (a pair lasts under 65 ms: a drive with more left has time for it, and
             // the microseconds left of a shorter one fit 16 bits)
             if ((!same || (TIFR1 & _BV(TOV1))) &&
-                (ms > 65 || (uint16_t)ms * 1000u - (uint16_t)done >= pairUs)) {
+                (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
                 servoPulses(left, right, same);
             }
         }

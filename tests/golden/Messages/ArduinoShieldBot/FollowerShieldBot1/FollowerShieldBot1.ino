@@ -88,14 +88,15 @@ __attribute__((noinline)) void servoPulses(uint16_t left, uint16_t right, bool n
 // pulses just returns, its last frame cut short. A pair that would not end before
 // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
 // leaves the wheels as they were. The time is counted down a millisecond at a
-// time from micros(), so no product overflows and its wrap every 71 minutes does
-// not matter.
+// time from the low 16 bits of micros(), so no product overflows and no wrap
+// matters.
 void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint16_t left = leftUs / SERVO_US_PER_TICK, right = rightUs / SERVO_US_PER_TICK;
     uint16_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
-    uint32_t start = micros();                  // of the millisecond under way
+    // (16 bits of micros() are enough: nothing in the loop takes 65 ms)
+    uint16_t start = micros();                  // of the millisecond under way
     while (ms > 0) {
-        uint32_t done = micros() - start;
+        uint16_t done = (uint16_t)micros() - start;
         if (done >= 1000) {
             start += 1000;
             ms--;
@@ -105,14 +106,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         // (a pair lasts under 65 ms: a drive with more left has time for it, and
         // the microseconds left of a shorter one fit 16 bits)
         if ((!same || (TIFR1 & _BV(TOV1))) &&
-            (ms > 65 || (uint16_t)ms * 1000u - (uint16_t)done >= pairUs)) {
+            (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
         }
     }
 }
-#line 114 "FollowerShieldBot1.ino"
+#line 115 "FollowerShieldBot1.ino"
 
-#line 110 "<colc-library>/ArduinoShieldBot.xml"
+#line 111 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -121,9 +122,9 @@ void serialStart() {
         started = true;
     }
 }
-#line 125 "FollowerShieldBot1.ino"
+#line 126 "FollowerShieldBot1.ino"
 
-#line 121 "<colc-library>/ArduinoShieldBot.xml"
+#line 122 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -427,22 +428,22 @@ void bridgePoll() {
         bridgeUp = false;
     }
 }
-#line 431 "FollowerShieldBot1.ino"
+#line 432 "FollowerShieldBot1.ino"
 
 // Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 557 "<colc-library>/ArduinoShieldBot.xml"
+#line 558 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
     if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
         bridgePoll();
     }
-#line 441 "FollowerShieldBot1.ino"
+#line 442 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 569 "<colc-library>/ArduinoShieldBot.xml"
+#line 570 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -459,20 +460,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 463 "FollowerShieldBot1.ino"
+#line 464 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 593 "<colc-library>/ArduinoShieldBot.xml"
+#line 594 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 471 "FollowerShieldBot1.ino"
+#line 472 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 602 "<colc-library>/ArduinoShieldBot.xml"
+#line 603 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -481,46 +482,46 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 485 "FollowerShieldBot1.ino"
+#line 486 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 501 "<colc-library>/ArduinoShieldBot.xml"
+#line 502 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 492 "FollowerShieldBot1.ino"
+#line 493 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 519 "<colc-library>/ArduinoShieldBot.xml"
+#line 520 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 499 "FollowerShieldBot1.ino"
+#line 500 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 532 "<colc-library>/ArduinoShieldBot.xml"
+#line 533 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
-#line 508 "FollowerShieldBot1.ino"
+#line 509 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 541 "<colc-library>/ArduinoShieldBot.xml"
+#line 542 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 516 "FollowerShieldBot1.ino"
+#line 517 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 549 "<colc-library>/ArduinoShieldBot.xml"
+#line 550 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 524 "FollowerShieldBot1.ino"
+#line 525 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -535,7 +536,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 539 "FollowerShieldBot1.ino"
+#line 540 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

@@ -121,14 +121,15 @@ __attribute__((noinline)) void servoPulses(uint16_t left, uint16_t right, bool n
 // pulses just returns, its last frame cut short. A pair that would not end before
 // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
 // leaves the wheels as they were. The time is counted down a millisecond at a
-// time from micros(), so no product overflows and its wrap every 71 minutes does
-// not matter.
+// time from the low 16 bits of micros(), so no product overflows and no wrap
+// matters.
 void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint16_t left = leftUs / SERVO_US_PER_TICK, right = rightUs / SERVO_US_PER_TICK;
     uint16_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
-    uint32_t start = micros();                  // of the millisecond under way
+    // (16 bits of micros() are enough: nothing in the loop takes 65 ms)
+    uint16_t start = micros();                  // of the millisecond under way
     while (ms > 0) {
-        uint32_t done = micros() - start;
+        uint16_t done = (uint16_t)micros() - start;
         if (done >= 1000) {
             start += 1000;
             ms--;
@@ -138,14 +139,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         // (a pair lasts under 65 ms: a drive with more left has time for it, and
         // the microseconds left of a shorter one fit 16 bits)
         if ((!same || (TIFR1 & _BV(TOV1))) &&
-            (ms > 65 || (uint16_t)ms * 1000u - (uint16_t)done >= pairUs)) {
+            (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
         }
     }
 }
-#line 147 "EverythingShieldBot1.ino"
+#line 148 "EverythingShieldBot1.ino"
 
-#line 110 "<colc-library>/ArduinoShieldBot.xml"
+#line 111 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -154,31 +155,31 @@ void serialStart() {
         started = true;
     }
 }
-#line 158 "EverythingShieldBot1.ino"
+#line 159 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 525 "<colc-library>/ArduinoShieldBot.xml"
+#line 526 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 164 "EverythingShieldBot1.ino"
+#line 165 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 532 "<colc-library>/ArduinoShieldBot.xml"
+#line 533 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
-#line 173 "EverythingShieldBot1.ino"
+#line 174 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 617 "<colc-library>/ArduinoShieldBot.xml"
+#line 618 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(Serial, text);
-#line 182 "EverythingShieldBot1.ino"
+#line 183 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -193,7 +194,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 197 "EverythingShieldBot1.ino"
+#line 198 "EverythingShieldBot1.ino"
 }
 
 void loop() {

@@ -130,14 +130,15 @@ __attribute__((noinline)) void servoPulses(uint16_t left, uint16_t right, bool n
 // pulses just returns, its last frame cut short. A pair that would not end before
 // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
 // leaves the wheels as they were. The time is counted down a millisecond at a
-// time from micros(), so no product overflows and its wrap every 71 minutes does
-// not matter.
+// time from the low 16 bits of micros(), so no product overflows and no wrap
+// matters.
 void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint16_t left = leftUs / SERVO_US_PER_TICK, right = rightUs / SERVO_US_PER_TICK;
     uint16_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
-    uint32_t start = micros();                  // of the millisecond under way
+    // (16 bits of micros() are enough: nothing in the loop takes 65 ms)
+    uint16_t start = micros();                  // of the millisecond under way
     while (ms > 0) {
-        uint32_t done = micros() - start;
+        uint16_t done = (uint16_t)micros() - start;
         if (done >= 1000) {
             start += 1000;
             ms--;
@@ -147,14 +148,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         // (a pair lasts under 65 ms: a drive with more left has time for it, and
         // the microseconds left of a shorter one fit 16 bits)
         if ((!same || (TIFR1 & _BV(TOV1))) &&
-            (ms > 65 || (uint16_t)ms * 1000u - (uint16_t)done >= pairUs)) {
+            (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
         }
     }
 }
-#line 156 "OriginalFormsShieldBot1.ino"
+#line 157 "OriginalFormsShieldBot1.ino"
 
-#line 110 "<colc-library>/ArduinoShieldBot.xml"
+#line 111 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -163,16 +164,16 @@ void serialStart() {
         started = true;
     }
 }
-#line 167 "OriginalFormsShieldBot1.ino"
+#line 168 "OriginalFormsShieldBot1.ino"
 
-#line 427 "<colc-library>/ArduinoShieldBot.xml"
+#line 428 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 174 "OriginalFormsShieldBot1.ino"
+#line 175 "OriginalFormsShieldBot1.ino"
 
-#line 434 "<colc-library>/ArduinoShieldBot.xml"
+#line 435 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -183,118 +184,118 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 187 "OriginalFormsShieldBot1.ino"
+#line 188 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 448 "<colc-library>/ArduinoShieldBot.xml"
+#line 449 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 193 "OriginalFormsShieldBot1.ino"
+#line 194 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 453 "<colc-library>/ArduinoShieldBot.xml"
+#line 454 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 200 "OriginalFormsShieldBot1.ino"
+#line 201 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 458 "<colc-library>/ArduinoShieldBot.xml"
+#line 459 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 207 "OriginalFormsShieldBot1.ino"
+#line 208 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 463 "<colc-library>/ArduinoShieldBot.xml"
+#line 464 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 214 "OriginalFormsShieldBot1.ino"
+#line 215 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 474 "<colc-library>/ArduinoShieldBot.xml"
+#line 475 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 222 "OriginalFormsShieldBot1.ino"
+#line 223 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 482 "<colc-library>/ArduinoShieldBot.xml"
+#line 483 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 231 "OriginalFormsShieldBot1.ino"
+#line 232 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 490 "<colc-library>/ArduinoShieldBot.xml"
+#line 491 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 238 "OriginalFormsShieldBot1.ino"
+#line 239 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 495 "<colc-library>/ArduinoShieldBot.xml"
+#line 496 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 245 "OriginalFormsShieldBot1.ino"
+#line 246 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 501 "<colc-library>/ArduinoShieldBot.xml"
+#line 502 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 252 "OriginalFormsShieldBot1.ino"
+#line 253 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 507 "<colc-library>/ArduinoShieldBot.xml"
+#line 508 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 259 "OriginalFormsShieldBot1.ino"
+#line 260 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 513 "<colc-library>/ArduinoShieldBot.xml"
+#line 514 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 266 "OriginalFormsShieldBot1.ino"
+#line 267 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 519 "<colc-library>/ArduinoShieldBot.xml"
+#line 520 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 273 "OriginalFormsShieldBot1.ino"
+#line 274 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 525 "<colc-library>/ArduinoShieldBot.xml"
+#line 526 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 280 "OriginalFormsShieldBot1.ino"
+#line 281 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 532 "<colc-library>/ArduinoShieldBot.xml"
+#line 533 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
-#line 289 "OriginalFormsShieldBot1.ino"
+#line 290 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 617 "<colc-library>/ArduinoShieldBot.xml"
+#line 618 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(Serial, text);
-#line 298 "OriginalFormsShieldBot1.ino"
+#line 299 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -309,7 +310,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 313 "OriginalFormsShieldBot1.ino"
+#line 314 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {

@@ -88,14 +88,15 @@ __attribute__((noinline)) void servoPulses(uint16_t left, uint16_t right, bool n
 // pulses just returns, its last frame cut short. A pair that would not end before
 // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
 // leaves the wheels as they were. The time is counted down a millisecond at a
-// time from micros(), so no product overflows and its wrap every 71 minutes does
-// not matter.
+// time from the low 16 bits of micros(), so no product overflows and no wrap
+// matters.
 void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint16_t left = leftUs / SERVO_US_PER_TICK, right = rightUs / SERVO_US_PER_TICK;
     uint16_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
-    uint32_t start = micros();                  // of the millisecond under way
+    // (16 bits of micros() are enough: nothing in the loop takes 65 ms)
+    uint16_t start = micros();                  // of the millisecond under way
     while (ms > 0) {
-        uint32_t done = micros() - start;
+        uint16_t done = (uint16_t)micros() - start;
         if (done >= 1000) {
             start += 1000;
             ms--;
@@ -105,21 +106,21 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         // (a pair lasts under 65 ms: a drive with more left has time for it, and
         // the microseconds left of a shorter one fit 16 bits)
         if ((!same || (TIFR1 & _BV(TOV1))) &&
-            (ms > 65 || (uint16_t)ms * 1000u - (uint16_t)done >= pairUs)) {
+            (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
         }
     }
 }
-#line 114 "PatrolShieldBot1.ino"
+#line 115 "PatrolShieldBot1.ino"
 
-#line 427 "<colc-library>/ArduinoShieldBot.xml"
+#line 428 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 121 "PatrolShieldBot1.ino"
+#line 122 "PatrolShieldBot1.ino"
 
-#line 434 "<colc-library>/ArduinoShieldBot.xml"
+#line 435 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -130,56 +131,56 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 134 "PatrolShieldBot1.ino"
+#line 135 "PatrolShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 448 "<colc-library>/ArduinoShieldBot.xml"
+#line 449 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 140 "PatrolShieldBot1.ino"
+#line 141 "PatrolShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 453 "<colc-library>/ArduinoShieldBot.xml"
+#line 454 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 147 "PatrolShieldBot1.ino"
+#line 148 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 474 "<colc-library>/ArduinoShieldBot.xml"
+#line 475 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 155 "PatrolShieldBot1.ino"
+#line 156 "PatrolShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 501 "<colc-library>/ArduinoShieldBot.xml"
+#line 502 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 162 "PatrolShieldBot1.ino"
+#line 163 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 507 "<colc-library>/ArduinoShieldBot.xml"
+#line 508 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 169 "PatrolShieldBot1.ino"
+#line 170 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 513 "<colc-library>/ArduinoShieldBot.xml"
+#line 514 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 176 "PatrolShieldBot1.ino"
+#line 177 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 519 "<colc-library>/ArduinoShieldBot.xml"
+#line 520 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 183 "PatrolShieldBot1.ino"
+#line 184 "PatrolShieldBot1.ino"
 }
 
 // Script Patrol
@@ -197,7 +198,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 201 "PatrolShieldBot1.ino"
+#line 202 "PatrolShieldBot1.ino"
 }
 
 void loop() {
