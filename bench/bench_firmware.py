@@ -13,7 +13,7 @@ sketch arguments it takes every sketch folder (X/X.ino) below --build-dir, plus 
 hand-written references in bench/handwritten/.
 
 --pair compares a generated sketch with its hand-written reference (folders, or names
-from the table) against colc's budget: generated flash <= 1.05x and RAM <= 1.10x the
+from the table) against colc's budget: generated flash and RAM <= 1.05x the
 hand-written one. The exit status is 1 if a sketch fails to compile or a pair is over.
 """
 
@@ -34,8 +34,10 @@ from commonlang.diagnostics import CompileError  # noqa: E402, RUF100
 from commonlang.devices import board_names, compile_sketch  # noqa: E402, RUF100
 
 HANDWRITTEN = HERE / "handwritten"
-# generated sketch -> the hand-written sketch with the same behaviour
-DEFAULT_PAIRS = [("MyScriptShieldBot1", "WhiskerAvoid"),
+# generated sketch -> the hand-written sketch with the same behaviour, LANGUAGE.md §8's
+# exact durations included (tests/sim/test_handwritten_twins.py runs each pair in simavr);
+# WhiskerAvoid, WhiskerCounter and WhiskerHelper are older references of other shapes
+DEFAULT_PAIRS = [("MyScriptShieldBot1", "MyScriptByHand"),
                  ("BumpCounterShieldBot1", "BumpCounterByHand"),
                  ("PatrolShieldBot1", "PatrolByHand")]
 
@@ -50,7 +52,9 @@ def build_examples(out: Path) -> Path:
         except CompileError:
             pass  # an example without a ShieldBot1 target
     return out
-FLASH_BUDGET, RAM_BUDGET = 1.05, 1.10
+
+
+FLASH_BUDGET, RAM_BUDGET = 1.05, 1.05     # issue 13: both within 1.05x
 
 
 def sketch_folders(root: Path) -> list[Path]:
