@@ -76,7 +76,7 @@ void LightOff();
 template <typename ColcText0>
 void Log(const ColcText0 &text);
 
-#line 37 "<colc-library>/ArduinoShieldBot.xml"
+#line 61 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -150,7 +150,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 152 "BumpCounterShieldBot1.ino"
 
-#line 111 "<colc-library>/ArduinoShieldBot.xml"
+#line 135 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -161,7 +161,7 @@ void serialStart() {
 }
 #line 163 "BumpCounterShieldBot1.ino"
 
-#line 428 "<colc-library>/ArduinoShieldBot.xml"
+#line 452 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -170,56 +170,56 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 449 "<colc-library>/ArduinoShieldBot.xml"
+#line 473 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 176 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 454 "<colc-library>/ArduinoShieldBot.xml"
+#line 478 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 183 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 502 "<colc-library>/ArduinoShieldBot.xml"
+#line 526 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 190 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 508 "<colc-library>/ArduinoShieldBot.xml"
+#line 532 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 197 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 514 "<colc-library>/ArduinoShieldBot.xml"
+#line 538 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 204 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 520 "<colc-library>/ArduinoShieldBot.xml"
+#line 544 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 211 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 526 "<colc-library>/ArduinoShieldBot.xml"
+#line 550 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 218 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 533 "<colc-library>/ArduinoShieldBot.xml"
+#line 557 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
@@ -228,7 +228,7 @@ void Delay(int32_t time) {
 
 // Switch the LED on.
 void LightOn() {
-#line 542 "<colc-library>/ArduinoShieldBot.xml"
+#line 566 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
 #line 235 "BumpCounterShieldBot1.ino"
@@ -236,7 +236,7 @@ void LightOn() {
 
 // Switch the LED off.
 void LightOff() {
-#line 550 "<colc-library>/ArduinoShieldBot.xml"
+#line 574 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
 #line 243 "BumpCounterShieldBot1.ino"
@@ -245,7 +245,7 @@ void LightOff() {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 618 "<colc-library>/ArduinoShieldBot.xml"
+#line 642 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(Serial, text);
 #line 252 "BumpCounterShieldBot1.ino"
@@ -256,7 +256,7 @@ int32_t bumps = 0;
 bool turnLeftNext = true;
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);

@@ -39,7 +39,7 @@ void Delay(int32_t time);
 void LightOn();
 void LightOff();
 
-#line 37 "<colc-library>/ArduinoShieldBot.xml"
+#line 61 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -113,7 +113,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 115 "FollowerShieldBot1.ino"
 
-#line 111 "<colc-library>/ArduinoShieldBot.xml"
+#line 135 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -124,7 +124,7 @@ void serialStart() {
 }
 #line 126 "FollowerShieldBot1.ino"
 
-#line 122 "<colc-library>/ArduinoShieldBot.xml"
+#line 146 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -432,7 +432,7 @@ void bridgePoll() {
 
 // Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 558 "<colc-library>/ArduinoShieldBot.xml"
+#line 582 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
     if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
@@ -443,7 +443,7 @@ void StartConnection() {
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 570 "<colc-library>/ArduinoShieldBot.xml"
+#line 594 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -465,7 +465,7 @@ void Subscribe(String topic) {
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 594 "<colc-library>/ArduinoShieldBot.xml"
+#line 618 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
 #line 472 "FollowerShieldBot1.ino"
@@ -473,7 +473,7 @@ void Publish(String topic, String message) {
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 603 "<colc-library>/ArduinoShieldBot.xml"
+#line 627 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -487,21 +487,21 @@ bool ReceivedMessage(String message) {
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 502 "<colc-library>/ArduinoShieldBot.xml"
+#line 526 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 493 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 520 "<colc-library>/ArduinoShieldBot.xml"
+#line 544 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 500 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 533 "<colc-library>/ArduinoShieldBot.xml"
+#line 557 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
@@ -510,7 +510,7 @@ void Delay(int32_t time) {
 
 // Switch the LED on.
 void LightOn() {
-#line 542 "<colc-library>/ArduinoShieldBot.xml"
+#line 566 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
 #line 517 "FollowerShieldBot1.ino"
@@ -518,14 +518,14 @@ void LightOn() {
 
 // Switch the LED off.
 void LightOff() {
-#line 550 "<colc-library>/ArduinoShieldBot.xml"
+#line 574 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
 #line 525 "FollowerShieldBot1.ino"
 }
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);

@@ -35,7 +35,7 @@ void MoveForward(int32_t time);
 void MoveBackward(int32_t time);
 void TurnLeft(int32_t degrees);
 
-#line 37 "<colc-library>/ArduinoShieldBot.xml"
+#line 61 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -109,7 +109,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 111 "MyScriptShieldBot1.ino"
 
-#line 428 "<colc-library>/ArduinoShieldBot.xml"
+#line 452 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -118,41 +118,41 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 449 "<colc-library>/ArduinoShieldBot.xml"
+#line 473 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 124 "MyScriptShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 454 "<colc-library>/ArduinoShieldBot.xml"
+#line 478 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 131 "MyScriptShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 502 "<colc-library>/ArduinoShieldBot.xml"
+#line 526 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 138 "MyScriptShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 508 "<colc-library>/ArduinoShieldBot.xml"
+#line 532 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 145 "MyScriptShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 514 "<colc-library>/ArduinoShieldBot.xml"
+#line 538 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 152 "MyScriptShieldBot1.ino"
 }
 
 void setup() {
-#line 16 "<colc-library>/ArduinoShieldBot.xml"
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
