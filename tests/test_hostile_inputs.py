@@ -331,3 +331,23 @@ def test_a_robot_name_taken_twice_is_an_error(tmp_path):
     assert any(f == "ShieldBot1.xml" and m.startswith(
         "constant 'MoveForward' has the name of the metamethod 'MoveForward' at ")
         for f, _, m in robot_errors(path))
+
+
+@pytest.mark.parametrize("file, old", [("ArduinoShieldBot", 'helper name="driveFor"'),
+                                       ("ShieldBot1", 'assign name="RIGHT_SERVO_PIN"')])
+def test_a_name_driveFor_uses_renamed_to_a_c_library_function_is_an_error(tmp_path, file, old):
+    """The only robot-file names the Shield-Bot's driveFor uses are its own and the
+    servo pins' (a long atheris run once reported "too few arguments to function
+    'int isdigit(int)'" in driveFor; no single rename reproduces it today): each
+    renamed everywhere to that C function is an error at the robot file's line,
+    not a sketch avr-g++ refuses."""
+    kind, name = old.split(" name=")
+    path = robots_with(tmp_path, {})
+    for robot in ("ArduinoShieldBot", "ShieldBot1"):
+        xml = tmp_path / f"{robot}.xml"
+        xml.write_text(xml.read_text().replace(name.strip('"'), "isdigit"))
+    what = "helper" if kind == "helper" else "constant"
+    line = line_of(tmp_path / f"{file}.xml", f'{kind} name="isdigit"')
+    assert (f"{file}.xml", line, f"{what} 'isdigit' is a reserved name of target arduino (a "
+            "name the program's language or libraries define), so the program would not "
+            "compile") in robot_errors(path)
