@@ -8,39 +8,37 @@
 #endif
 
 // A string argument made of pieces (literals in flash, numbers, strings), printed
-// piece by piece: building an Arduino String would need the heap. The pieces live
-// until the call they are passed to returns.
+// piece by piece: building an Arduino String would need the heap. A metamethod that
+// only prints its string parameter takes the pieces (a ColcJoin of them, or one
+// alone) and prints them with colcPrint/colcPrintln, each with the output's own
+// print(), so no virtual call stands between them. The pieces live until the call
+// they are passed to returns.
 template <typename A, typename B>
-class ColcJoin : public Printable {
-public:
-    ColcJoin(const A &a, const B &b) : a(a), b(b) {}
-    size_t printTo(Print &out) const {
-        return out.print(a) + out.print(b);
-    }
-private:
+struct ColcJoin {
     const A &a;
     const B &b;
 };
 
 template <typename A, typename B>
 ColcJoin<A, B> colcJoin(const A &a, const B &b) {
-    return ColcJoin<A, B>(a, b);
+    return ColcJoin<A, B>{a, b};
 }
 
-template <typename A>
-class ColcText : public Printable {
-public:
-    explicit ColcText(const A &a) : a(a) {}
-    size_t printTo(Print &out) const {
-        return out.print(a);
-    }
-private:
-    const A &a;
-};
+template <typename Out, typename A>
+size_t colcPrint(Out &out, const A &piece) {
+    return out.print(piece);
+}
 
-template <typename A>
-ColcText<A> colcText(const A &a) {
-    return ColcText<A>(a);
+template <typename Out, typename A, typename B>
+size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
+    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
+    return printed + colcPrint(out, text.b);
+}
+
+template <typename Out, typename A>
+size_t colcPrintln(Out &out, const A &text) {
+    size_t printed = colcPrint(out, text);
+    return printed + out.println();
 }
 
 // Robot configuration ShieldBot1
@@ -69,7 +67,8 @@ bool GoTo(int32_t origin, int32_t destination);
 void PickUp(int32_t item, int32_t room);
 void PutDown(int32_t item, int32_t room);
 void Idle(int32_t time);
-void Log(const Printable &text);
+template <typename ColcText0>
+void Log(const ColcText0 &text);
 void errand();
 bool colc_goal(int32_t goal);
 bool colc_do(int32_t action, String note);
@@ -78,25 +77,42 @@ void colc_reach(int32_t goal);
 void colc_achieve_1();
 void colc_achieve_2();
 
-#line 55 "<colc-library>/ArduinoShieldBot.xml"
-// One pulse to each servo, both at once, so that the pair takes only as long as
-// its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
-// counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
-// the pulse.
-void servoPulses(uint16_t leftUs, uint16_t rightUs) {
-    bool leftHigh = true, rightHigh = true;
-    uint32_t rise = micros();
+#line 61 "<colc-library>/ArduinoShieldBot.xml"
+// Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
+// it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
+// time into the frame and TOV1 says a frame has ended since the last pulse pair.
+// OCR1A and OCR1B, whose compare units nothing uses, keep that pair's widths.
+// That is all a drive remembers from the one before, and it takes no RAM.
+const uint16_t SERVO_US_PER_TICK = 64 / (F_CPU / 1000000L);
+const uint16_t SERVO_FRAME_TICKS = 20000 / SERVO_US_PER_TICK;
+
+// One pulse to each servo, both at once (widths in Timer1 ticks), so that the
+// pair takes only as long as its longer pulse. It goes out on the frames of the
+// pairs before when it is the next of theirs and less than 5 ms late; otherwise
+// it starts a new frame.
+__attribute__((noinline)) void servoPulses(uint16_t left, uint16_t right, bool next) {
+    uint16_t rise = TCNT1;
+    if (!next || rise >= SERVO_FRAME_TICKS / 4) {
+        TCNT1 = rise = 0;
+    }
+    OCR1A = left;
+    OCR1B = right;
+    TIFR1 = _BV(TOV1);                  // a flag clears by writing 1
     digitalWrite(LEFT_SERVO_PIN, HIGH);
     digitalWrite(RIGHT_SERVO_PIN, HIGH);
-    while (leftHigh || rightHigh) {
-        uint32_t high = micros() - rise;
-        if (leftHigh && high >= leftUs) {
-            digitalWrite(LEFT_SERVO_PIN, LOW);
-            leftHigh = false;
+    uint8_t high = 3;                   // bit 0: left, bit 1: right
+    while (high) {
+        uint16_t width = TCNT1 - rise;
+        if (TIFR1 & _BV(TOV1)) {        // a pulse longer than its frame ends with it
+            width = 0xFFFF;
         }
-        if (rightHigh && high >= rightUs) {
+        if ((high & 1) && width >= left) {
+            digitalWrite(LEFT_SERVO_PIN, LOW);
+            high &= ~1;
+        }
+        if ((high & 2) && width >= right) {
             digitalWrite(RIGHT_SERVO_PIN, LOW);
-            rightHigh = false;
+            high &= ~2;
         }
     }
 }
@@ -109,42 +125,33 @@ void servoPulses(uint16_t leftUs, uint16_t rightUs) {
 // short drives keeps the servos' 20 ms frame), and a drive that ends between two
 // pulses just returns, its last frame cut short. A pair that would not end before
 // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
-// leaves the wheels as they were. Times are differences of micros(), right
-// across its wrap every 71 minutes (a longer drive is counted a minute at a
-// time, and millis() tells a last pulse that old from a recent one).
+// leaves the wheels as they were. The time is counted down a millisecond at a
+// time from the low 16 bits of micros(), so no product overflows and no wrap
+// matters.
 void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
-    static uint32_t pulsedUs, pulsedMs;           // when the last pair started
-    static uint16_t pulsedLeft, pulsedRight;      // its widths (0: none yet)
-    uint32_t start = micros();
-    uint32_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    uint16_t left = leftUs / SERVO_US_PER_TICK, right = rightUs / SERVO_US_PER_TICK;
+    uint16_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    // (16 bits of micros() are enough: nothing in the loop takes 65 ms)
+    uint16_t start = micros();                  // of the millisecond under way
     while (ms > 0) {
-        int32_t part = ms < 60000 ? ms : 60000;
-        ms -= part;
-        uint32_t partUs = (uint32_t)part * 1000;
-        for (;;) {
-            uint32_t now = micros();
-            uint32_t done = now - start;
-            if (done >= partUs) {
-                break;
-            }
-            bool same = leftUs == pulsedLeft && rightUs == pulsedRight &&
-                        millis() - pulsedMs < 1000;
-            uint32_t since = now - pulsedUs;
-            if ((!same || since >= 20000) && partUs - done >= pairUs) {
-                // on the 20 ms grid of the pulses before, unless a frame was missed
-                pulsedUs = same && since < 40000 ? pulsedUs + 20000 : now;
-                pulsedMs = millis();
-                pulsedLeft = leftUs;
-                pulsedRight = rightUs;
-                servoPulses(leftUs, rightUs);
-            }
+        uint16_t done = (uint16_t)micros() - start;
+        if (done >= 1000) {
+            start += 1000;
+            ms--;
+            continue;
         }
-        start += partUs;
+        bool same = OCR1A == left && OCR1B == right;
+        // (a pair lasts under 65 ms: a drive with more left has time for it, and
+        // the microseconds left of a shorter one fit 16 bits)
+        if ((!same || (TIFR1 & _BV(TOV1))) &&
+            (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
+            servoPulses(left, right, same);
+        }
     }
 }
-#line 146 "DeliveryShieldBot1.ino"
+#line 153 "DeliveryShieldBot1.ino"
 
-#line 121 "<colc-library>/ArduinoShieldBot.xml"
+#line 135 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -153,18 +160,18 @@ void serialStart() {
         started = true;
     }
 }
-#line 157 "DeliveryShieldBot1.ino"
+#line 164 "DeliveryShieldBot1.ino"
 
-#line 438 "<colc-library>/ArduinoShieldBot.xml"
+#line 452 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 164 "DeliveryShieldBot1.ino"
+#line 171 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 647 "<colc-library>/ArduinoShieldBot.xml"
+#line 661 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -178,41 +185,42 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 182 "DeliveryShieldBot1.ino"
+#line 189 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 676 "<colc-library>/ArduinoShieldBot.xml"
+#line 690 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 192 "DeliveryShieldBot1.ino"
+#line 199 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 695 "<colc-library>/ArduinoShieldBot.xml"
+#line 709 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 201 "DeliveryShieldBot1.ino"
+#line 208 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 536 "<colc-library>/ArduinoShieldBot.xml"
+#line 550 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 208 "DeliveryShieldBot1.ino"
+#line 215 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(const Printable &text) {
-#line 628 "<colc-library>/ArduinoShieldBot.xml"
+template <typename ColcText0>
+void Log(const ColcText0 &text) {
+#line 642 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    Serial.println(text);
-#line 216 "DeliveryShieldBot1.ino"
+    colcPrintln(Serial, text);
+#line 224 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -249,14 +257,20 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 253 "DeliveryShieldBot1.ino"
+    // Timer1 counts driveFor's 20 ms servo frames: fast PWM mode up to ICR1 (its
+    // outputs off), 64 cycles a tick; the core's init() left it in 8-bit PWM mode
+    // for analogWrite on pins 9 and 10
+    ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
+    TCCR1A = _BV(WGM11);
+    TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
+#line 267 "DeliveryShieldBot1.ino"
 }
 
 void loop() {
     if (errands == 0) {
         errand();
         errands++;
-        Log(colcText(F("errand done")));
+        Log(F("errand done"));
     }
     Idle(500);
 }
@@ -288,7 +302,7 @@ bool colc_do(int32_t action, String note) {
             colc_at_hall = false;
             colc_at_kitchen = true;
         } else {
-            Log(colcText(F("colc failed: GoTo(hall, kitchen)")));
+            Log(F("colc failed: GoTo(hall, kitchen)"));
             colc_path_hall_kitchen = false;
         }
         return done;
@@ -303,7 +317,7 @@ bool colc_do(int32_t action, String note) {
             colc_at_hall = false;
             colc_at_lab = true;
         } else {
-            Log(colcText(F("colc failed: GoTo(hall, lab)")));
+            Log(F("colc failed: GoTo(hall, lab)"));
             colc_path_hall_lab = false;
         }
         return done;
@@ -318,7 +332,7 @@ bool colc_do(int32_t action, String note) {
             colc_at_kitchen = false;
             colc_at_hall = true;
         } else {
-            Log(colcText(F("colc failed: GoTo(kitchen, hall)")));
+            Log(F("colc failed: GoTo(kitchen, hall)"));
             colc_path_kitchen_hall = false;
         }
         return done;
@@ -333,7 +347,7 @@ bool colc_do(int32_t action, String note) {
             colc_at_kitchen = false;
             colc_at_office = true;
         } else {
-            Log(colcText(F("colc failed: GoTo(kitchen, office)")));
+            Log(F("colc failed: GoTo(kitchen, office)"));
             colc_path_kitchen_office = false;
         }
         return done;
@@ -348,7 +362,7 @@ bool colc_do(int32_t action, String note) {
             colc_at_office = false;
             colc_at_kitchen = true;
         } else {
-            Log(colcText(F("colc failed: GoTo(office, kitchen)")));
+            Log(F("colc failed: GoTo(office, kitchen)"));
             colc_path_office_kitchen = false;
         }
         return done;
@@ -363,7 +377,7 @@ bool colc_do(int32_t action, String note) {
             colc_at_office = false;
             colc_at_lab = true;
         } else {
-            Log(colcText(F("colc failed: GoTo(office, lab)")));
+            Log(F("colc failed: GoTo(office, lab)"));
             colc_path_office_lab = false;
         }
         return done;
@@ -378,7 +392,7 @@ bool colc_do(int32_t action, String note) {
             colc_at_lab = false;
             colc_at_hall = true;
         } else {
-            Log(colcText(F("colc failed: GoTo(lab, hall)")));
+            Log(F("colc failed: GoTo(lab, hall)"));
             colc_path_lab_hall = false;
         }
         return done;
@@ -393,7 +407,7 @@ bool colc_do(int32_t action, String note) {
             colc_at_lab = false;
             colc_at_office = true;
         } else {
-            Log(colcText(F("colc failed: GoTo(lab, office)")));
+            Log(F("colc failed: GoTo(lab, office)"));
             colc_path_lab_office = false;
         }
         return done;
@@ -987,7 +1001,7 @@ void colc_reach(int32_t goal) {
 void colc_achieve_1() {
     bool on_plan = !colc_goal(1);
     if (on_plan) {
-        Log(colcText(F("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)")));
+        Log(F("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)"));
     }
     if (on_plan) {
         on_plan = colc_at_hall && colc_path_hall_kitchen;
@@ -997,7 +1011,7 @@ void colc_achieve_1() {
                 colc_at_hall = false;
                 colc_at_kitchen = true;
             } else {
-                Log(colcText(F("colc failed: GoTo(hall, kitchen)")));
+                Log(F("colc failed: GoTo(hall, kitchen)"));
                 colc_path_hall_kitchen = false;
             }
         }
@@ -1020,7 +1034,7 @@ void colc_achieve_1() {
                 colc_at_kitchen = false;
                 colc_at_office = true;
             } else {
-                Log(colcText(F("colc failed: GoTo(kitchen, office)")));
+                Log(F("colc failed: GoTo(kitchen, office)"));
                 colc_path_kitchen_office = false;
             }
         }
@@ -1041,8 +1055,8 @@ void colc_achieve_1() {
 void colc_achieve_2() {
     bool on_plan = !colc_goal(2);
     if (on_plan) {
-        Log(colcText(F("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),")));
-        Log(colcText(F("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)")));
+        Log(F("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),"));
+        Log(F("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)"));
     }
     if (on_plan) {
         on_plan = colc_at_office && colc_path_office_lab;
@@ -1052,7 +1066,7 @@ void colc_achieve_2() {
                 colc_at_office = false;
                 colc_at_lab = true;
             } else {
-                Log(colcText(F("colc failed: GoTo(office, lab)")));
+                Log(F("colc failed: GoTo(office, lab)"));
                 colc_path_office_lab = false;
             }
         }
@@ -1075,7 +1089,7 @@ void colc_achieve_2() {
                 colc_at_lab = false;
                 colc_at_hall = true;
             } else {
-                Log(colcText(F("colc failed: GoTo(lab, hall)")));
+                Log(F("colc failed: GoTo(lab, hall)"));
                 colc_path_lab_hall = false;
             }
         }
@@ -1088,7 +1102,7 @@ void colc_achieve_2() {
                 colc_at_hall = false;
                 colc_at_kitchen = true;
             } else {
-                Log(colcText(F("colc failed: GoTo(hall, kitchen)")));
+                Log(F("colc failed: GoTo(hall, kitchen)"));
                 colc_path_hall_kitchen = false;
             }
         }
@@ -1111,7 +1125,7 @@ void colc_achieve_2() {
                 colc_at_kitchen = false;
                 colc_at_hall = true;
             } else {
-                Log(colcText(F("colc failed: GoTo(kitchen, hall)")));
+                Log(F("colc failed: GoTo(kitchen, hall)"));
                 colc_path_kitchen_hall = false;
             }
         }
