@@ -55,12 +55,22 @@ def evaluate(expr):
         try:
             memo = (_evaluate(expr),)
         except (NotConstant, ConstantError) as exc:
-            memo = exc
+            # kept without its traceback, which would keep alive every frame it went
+            # through, with their locals, for as long as the tree lives
+            memo = exc.with_traceback(None)
         expr.constant = memo
     if isinstance(memo, Exception):
-        # the stored exception, without the traceback of an earlier raise
-        raise memo.with_traceback(None)
+        # a new exception each time: the raise hangs its traceback on what it raises,
+        # and through it the frames of whoever asked (the checker's: 11 MB of peak memory
+        # for a 10,000-line script) would stay reachable from the memo
+        raise _again(memo)
     return memo[0]
+
+
+def _again(exc):
+    if isinstance(exc, ConstantError):
+        return ConstantError(str(exc), exc.node, exc.overflow)
+    return NotConstant(*exc.args)
 
 
 def _evaluate(expr):
