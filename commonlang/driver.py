@@ -244,6 +244,18 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
                                defines)
             for rel, text in generate(ir_program, target, generating).items():
                 rel = f"{robot.kind.name}/{rel}"
+                too_long = _too_long_name(rel)
+                if too_long:
+                    reporter.error(f"the program of target pair ({pair.kind}, {pair.config}) "
+                                   f"would be written to a file or folder name of "
+                                   f"{len(too_long.encode())} bytes; at most {_NAME_BYTES} "
+                                   f"can be written", program.file, script.line,
+                                   script.name_col or script.col, len(script.name),
+                                   notes=["the name is made of the script's and the robot "
+                                          "configuration's names: shorten one of them",
+                                          "file systems take 255 bytes, and colc first writes "
+                                          "each file under a longer temporary name beside it"])
+                    continue
                 if rel in seen:
                     reporter.error(f"target pair ({pair.kind}, {pair.config}) of script "
                                    f"'{script.name}' would overwrite '{rel}', already "
@@ -267,6 +279,16 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
     if any(d.severity is Severity.ERROR for d in diagnostics):
         raise CompileError(_sorted(diagnostics))
     return CompileResult(outputs, _sorted(diagnostics), front.robot_files)
+
+
+# A file or folder name takes at most 255 bytes on the usual file systems; the emit
+# step writes each file beside its place under a temporary name 15 bytes longer.
+_NAME_BYTES = 240
+
+
+def _too_long_name(rel):
+    """The first part of an output path too long to be written, or None."""
+    return next((part for part in rel.split("/") if len(part.encode()) > _NAME_BYTES), None)
 
 
 def build(path, output_dir="build", options: CompileOptions = CompileOptions()) -> CompileResult:

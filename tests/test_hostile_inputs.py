@@ -351,3 +351,26 @@ def test_a_name_driveFor_uses_renamed_to_a_c_library_function_is_an_error(tmp_pa
     assert (f"{file}.xml", line, f"{what} 'isdigit' is a reserved name of target arduino (a "
             "name the program's language or libraries define), so the program would not "
             "compile") in robot_errors(path)
+
+
+def test_a_program_name_too_long_for_the_file_system_is_an_error_at_the_script(tmp_path):
+    # found by the atheris run: a 250-character script name made the Shield-Bot's
+    # sketch folder 260 bytes long, which the write refused after every check
+    name = "Paren" * 50
+    path = tmp_path / "Long.commonlang"
+    path.write_text(f"script {name} targets (ArduinoShieldBot, ShieldBot1), "
+                    "(LegoMindstormsEV3, EV3_1) {\n    void loop() { MoveForward(10); }\n}\n"
+                    "metamethodscollection { meta void MoveForward(int time); }\n")
+    (tmp_path / "build").mkdir()
+    result = run_colc("build", path.name, cwd=tmp_path)
+    assert result.returncode == 1
+    assert "Long.commonlang:1:8: error: the program of target pair (ArduinoShieldBot, " \
+           "ShieldBot1) would be written to a file or folder name of 260 bytes; at most " \
+           "240 can be written" in result.stderr
+    assert "(LegoMindstormsEV3, EV3_1) would be written to a file or folder name of 258" \
+        in result.stderr
+    assert "Traceback" not in result.stderr
+    assert list((tmp_path / "build").iterdir()) == []
+    # a name that fits is built
+    path.write_text(path.read_text().replace(name, "Paren" * 40))
+    assert run_colc("build", path.name, cwd=tmp_path).returncode == 0
