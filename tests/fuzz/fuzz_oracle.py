@@ -184,7 +184,13 @@ class Oracle:
         from commonlang.driver import write_outputs
 
         self.counts["avr-gcc builds"] += 1
-        write_outputs(type("One", (), {"outputs": [output]})(), work / "out")
+        try:
+            write_outputs(type("One", (), {"outputs": [output]})(), work / "out")
+        except CompileError as exc:
+            # colc accepted a program it cannot write (a name too long for the file system)
+            message = exc.diagnostics[0].message if exc.diagnostics else "?"
+            return f"colc cannot write the program it accepted: {_general(message)}", \
+                "\n".join(str(d) for d in exc.diagnostics)
         try:
             compile_sketch((work / "out" / output.path).parent, board=board)
         except CompileError as exc:
