@@ -16,8 +16,10 @@ import threading
 from dataclasses import replace
 from pathlib import Path
 
-from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.driver import CompileOptions, check_source, compile_file
+from commonlang.frontend.checker import check
+from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
 from commonlang.studio.blocks import workspace_state
 from commonlang.studio.text import program_text
@@ -52,12 +54,24 @@ def compiled(path: Path, text: str):
 
 
 def _front(path: Path, text: str):
-    """The checked front end of a text, or None when it does not parse."""
+    """(the checked front end, the program as written) of a text, or (None, None)
+    when it does not parse. The front end plans a script's goals in a copy of the
+    tree, expanded into calls; the blocks show the goals as the text says them, so
+    the tree the parser gave is kept, and checked for its expressions' types."""
+    written = []
+
+    def parse_keeping(source, reporter):
+        written.append(parse(source, reporter))
+        return written[-1]
+
     with _COMPILING:
         try:
-            return check_source(SourceFile(str(path), text))
+            front = check_source(SourceFile(str(path), text), parser=parse_keeping)
+            if written[0] is not front.program:
+                check(written[0], Reporter())
+            return front, written[0]
         except (CompileError, RecursionError):
-            return None
+            return None, None
 
 
 def _robots(front) -> list:
@@ -97,13 +111,13 @@ def view_of_text(path: Path, text: str) -> dict:
     """The page's view of a text the user typed: its diagnostics, its blocks (None
     when it does not parse: the blocks then stay as they were), the generated code."""
     diagnostics, outputs = compiled(path, text)
-    front = _front(path, text)
+    front, written = _front(path, text)
     own = str(path)
     view = {"text": text, "diagnostics": [diagnostic_json(d, own) for d in diagnostics],
             "generated": _outputs_json(outputs), "robots": _robots(front), "blocks": None,
             "block_diagnostics": []}
     if front is not None:
-        blocks = workspace_state(front.program, text)
+        blocks = workspace_state(written, text)
         printed = program_text(blocks)
         # the blocks' own text: the same as the user's when it is formatted, else
         # checked again so each diagnostic finds its block
@@ -119,11 +133,11 @@ def view_of_blocks(path: Path, blocks: dict) -> dict:
     diagnostics, outputs = compiled(path, printed.text)
     own = str(path)
     return {"text": printed.text, "diagnostics": [diagnostic_json(d, own) for d in diagnostics],
-            "generated": _outputs_json(outputs), "robots": _robots(_front(path, printed.text)),
+            "generated": _outputs_json(outputs), "robots": _robots(_front(path, printed.text)[0]),
             "blocks": None, "block_diagnostics": _on_blocks(printed, diagnostics, own)}
 
 
 def blocks_of_text(path: Path, text: str):
     """The workspace of a text, or None when it does not parse (for the round trip)."""
-    front = _front(path, text)
-    return workspace_state(front.program, text) if front is not None else None
+    written = _front(path, text)[1]
+    return workspace_state(written, text) if written is not None else None

@@ -3,15 +3,18 @@ own front end) with the comments and blank lines layout.py finds, in Blockly's J
 serialisation, so the page loads it as it is.
 
 One stack holds the file: the comments before and between scripts, each script, the
-metamethodscollection. A script's members (globals and user methods) and a block's
-statements are stacks inside it, in the text's order. A comment on a line of its
+metamethodscollection. A script's members (globals, user methods, its world) and a
+block's statements are stacks inside it, in the text's order; so are a world's
+objects and initial facts. A comment on a line of its
 own is a comment block where it stood; a comment after code on its line is the
 comment icon of the block that starts on that line. A block's `data` is "blank"
 when a blank line came before it in the text, "tight" otherwise, so text.py writes
 the same layout back; blocks the page creates have no data and get the usual one.
 
 Expression blocks carry their type as the checker found it: a boolean socket takes
-only boolean blocks, an int socket only int blocks.
+only boolean blocks, an int socket only int blocks. A fact (`at(hall)`) is no
+expression: its block fits only the sockets of `achieve` and `observe`, and a
+world's initial fact is a block of its own that fits only in the world.
 """
 
 from __future__ import annotations
@@ -66,10 +69,13 @@ class _Converter:
             top.items.append(((script.line, script.col), script))
             brace = closing_brace(self.toks, (script.line, script.col))
             body = _Sequence((script.line, script.col), brace.start if brace else FAR)
-            members = sorted(script.globals + script.methods, key=lambda m: (m.line, m.col))
+            members = sorted(script.globals + script.methods + script.worlds,
+                             key=lambda m: (m.line, m.col))
             body.items = [((m.line, m.col), m) for m in members]
             top.inner.append(body)
             self.sequences[id(script)] = body
+            for world in script.worlds:
+                body.inner.append(self._world(world))
             for method in script.methods:
                 body.inner.append(self._block(method.body))
         keyword = next((t for t in self.toks if t.text == "metamethodscollection"
@@ -81,6 +87,16 @@ class _Converter:
                               [((m.line, m.col), m) for m in self.program.metamethods])
             top.inner.append(decls)
             self.collection = decls
+
+    def _world(self, world: s.World) -> _Sequence:
+        """The world block's entries, objects and facts in the text's order (the
+        syntax tree keeps them apart), with the comments between them."""
+        brace = closing_brace(self.toks, (world.line, world.col))
+        entries = sorted(world.objects + world.facts, key=lambda e: (e.line, e.col))
+        seq = _Sequence((world.line, world.col), brace.start if brace else FAR,
+                        [((e.line, e.col), e) for e in entries])
+        self.sequences[id(world)] = seq
+        return seq
 
     def _block(self, block: s.Block) -> _Sequence:
         seq = _Sequence((block.line, block.col), (block.end_line, block.end_col),
@@ -195,6 +211,9 @@ class _Converter:
                                                  "PARAMS": _params(decl.params)})
 
     def _member(self, member):
+        if isinstance(member, s.World):
+            head = self._stack(self.sequences[id(member)].items, self._world_entry)
+            return self._new("cl_world", inputs={"ENTRIES": {"block": head}} if head else None)
         if isinstance(member, s.GlobalVar):
             return self._new("cl_global", fields={"TYPE": member.type, "NAME": member.name},
                              inputs=self._value_input("INIT", member.init))
@@ -202,6 +221,15 @@ class _Converter:
         return self._new("cl_method", fields={"TYPE": member.return_type, "NAME": member.name,
                                               "PARAMS": _params(member.params)},
                          inputs={"BODY": body} if body else None)
+
+    def _world_entry(self, entry):
+        if isinstance(entry, s.WorldObjects):
+            return self._new("cl_objects", fields={"TYPE": entry.type,
+                                                   "NAMES": ", ".join(entry.names)})
+        return self._new("cl_world_fact", fields=_fact_fields(entry))
+
+    def _fact(self, fact):
+        return self._new("cl_fact", fields=_fact_fields(fact))
 
     def _body(self, block):
         head = self._stack(self.sequences[id(block)].items, self._statement)
@@ -240,6 +268,13 @@ class _Converter:
             if body:
                 inputs["DO"] = body
             return self._new("cl_for", inputs=inputs)
+        if isinstance(node, s.Achieve):
+            inputs = {f"FACT{i}": {"block": self._fact(f)} for i, f in enumerate(node.facts)}
+            return self._new("cl_achieve", inputs=inputs,
+                             extraState={"facts": len(node.facts)})
+        if isinstance(node, s.Observe):
+            return self._new("cl_observe", fields={"HOLDS": "true" if node.holds else "false"},
+                             inputs={"FACT": {"block": self._fact(node.fact)}})
         if isinstance(node, s.Block):
             body = self._body(node)
             return self._new("cl_block", inputs={"DO": body} if body else None)
@@ -308,6 +343,10 @@ def _is_text(e):
         return e.type == s.STRING
     return any(isinstance(x, s.StringLiteral) or (isinstance(x, s.Binary) and x.op == "+"
                                                    and _is_text(x)) for x in (e.left, e.right))
+
+
+def _fact_fields(fact) -> dict:
+    return {"NAME": fact.name, "ARGS": ", ".join(fact.args)}
 
 
 def _params(params) -> str:

@@ -12,8 +12,10 @@ from commonlang.robots.files import search_path
 
 
 def palette(script_path: Path) -> dict:
-    """{'metamethods': [...], 'kinds': {kind: [metamethod names]}, 'configurations':
-    {configuration: kind}, 'problems': [...]} for a script's search path."""
+    """{'metamethods': [...], 'facts': [...], 'kinds': {kind: [metamethod names]},
+    'configurations': {configuration: kind}, 'problems': [...]} for a script's search
+    path. The facts are those the robot kinds' <world> declare (what a world block and
+    a goal may say), each with its object types and docs."""
     catalog = read_catalog(search_path(script_path))
     metamethods = []
     for name, offers in catalog.metamethods().items():
@@ -26,7 +28,14 @@ def palette(script_path: Path) -> dict:
             "docs": [{"kind": e.name, "source": e.source, "doc": i.doc or "",
                       "signature": i.named_signature} for e, i in offers],
             "kinds": [e.name for e, _ in offers]})
-    return {"metamethods": metamethods,
+    facts = {}
+    for entry in catalog.kinds.values():
+        for name, decl in sorted(entry.robot.facts.items()):
+            fact = facts.setdefault(name, {"name": name, "types": list(decl.types),
+                                           "docs": [], "kinds": []})
+            fact["docs"].append({"kind": entry.name, "doc": decl.doc or ""})
+            fact["kinds"].append(entry.name)
+    return {"metamethods": metamethods, "facts": [facts[n] for n in sorted(facts)],
             "kinds": {name: sorted(e.robot.metamethods) for name, e in catalog.kinds.items()},
             "configurations": {name: e.robot.kind for name, e in catalog.configurations.items()},
             "problems": [d.message for d in catalog.diagnostics]}

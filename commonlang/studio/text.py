@@ -15,9 +15,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 TOP = ("cl_comment", "cl_script", "cl_metamethods")
-MEMBERS = ("cl_comment", "cl_global", "cl_method")
+MEMBERS = ("cl_comment", "cl_global", "cl_method", "cl_world")
+WORLD_ENTRIES = ("cl_comment", "cl_objects", "cl_world_fact")
 STATEMENTS = ("cl_comment", "cl_var", "cl_assign", "cl_incr", "cl_call_stmt", "cl_return",
-              "cl_if", "cl_while", "cl_for", "cl_block")
+              "cl_if", "cl_while", "cl_for", "cl_block", "cl_achieve", "cl_observe")
 # how tightly each expression block binds (LANGUAGE.md §4); literals and calls: 8
 _LEVEL = {"||": 1, "!||": 1, "&&": 2, "!&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4,
           ">=": 4, "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
@@ -155,7 +156,7 @@ class _Printer:
                 continue
             data = block.get("data")
             if not first and (data == "blank" or (data is None and kind in (
-                    "cl_script", "cl_metamethods", "cl_method"))):
+                    "cl_script", "cl_metamethods", "cl_method", "cl_world"))):
                 self.blank()
             first = False
             note = ((block.get("icons") or {}).get("comment") or {}).get("text")
@@ -204,6 +205,15 @@ class _Printer:
         self.span(decl, at)
 
     def member(self, block, note):
+        if block["type"] == "cl_world":
+            start = self.line("world {", note=note)
+            self.depth += 1
+            self.sequence(list(_chain(_input(block, "ENTRIES"))), WORLD_ENTRIES,
+                          "in a world block", self.world_entry)
+            self.depth -= 1
+            self.line("}")
+            self.span(block, start)
+            return
         if block["type"] == "cl_global":
             start = (len(self.lines) + 1, len(self.indent * self.depth) + 1)
             head = f"{_field(block, 'TYPE', 'int')} {_field(block, 'NAME')}"
@@ -218,6 +228,45 @@ class _Printer:
         self.body(block, "BODY", header, note)
         self.line("}")
         self.span(block, start)
+
+    def world_entry(self, block, note):
+        start = (len(self.lines) + 1, len(self.indent * self.depth) + 1)
+        if block["type"] == "cl_objects":
+            names = _names(_field(block, "NAMES"))
+            if not names:
+                self.problem(block, "objects need at least one name; the line was left out")
+                return
+            self.simple(block, f"{_field(block, 'TYPE', 'room')} {', '.join(names)}", [], ";",
+                        note, start)
+            return
+        self.simple(block, _fact_text(block), [], ";", note, start)
+
+    def goal(self, block, note, start):
+        """`achieve f && g;` or `observe [!]f;`, with each fact block's span; the
+        empty sockets are left out (a fact has no default), the statement too when
+        none is filled."""
+        if block["type"] == "cl_achieve":
+            count = max(int(_extra(block).get("facts", 1) or 0), 0)
+            facts = [_input(block, f"FACT{i}") for i in range(count)]
+            head = "achieve "
+        else:
+            facts = [_input(block, "FACT")]
+            holds = _field(block, "HOLDS", "true").lower() != "false"
+            head = "observe " if holds else "observe !"
+        parts = []
+        for fact in (f for f in facts if f is not None):
+            if fact.get("type") != "cl_fact":
+                self.problem(fact, "this block is not a fact; it was left out")
+                continue
+            text = _fact_text(fact)
+            parts += [" && "] if parts else []
+            parts.append((text, [(fact["id"], 0, len(text))]))
+        if not parts:
+            self.problem(block, "this block has no fact; it was left out")
+            return
+        if any(f is None for f in facts):
+            self.problem(block, "a fact socket of this block is empty; it was left out")
+        self.simple(block, head, parts, ";", note, start)
 
     # ----- statements -----------------------------------------------------------
 
@@ -243,6 +292,9 @@ class _Printer:
         if kind in ("cl_var", "cl_assign", "cl_incr", "cl_call_stmt", "cl_return"):
             head, parts = self.simple_parts(block)
             self.simple(block, head, parts, ";", note, start)
+            return
+        if kind in ("cl_achieve", "cl_observe"):
+            self.goal(block, note, start)
             return
         if kind == "cl_if":
             state = _extra(block)
@@ -409,6 +461,15 @@ class _Printer:
             return f"{a} {op} {b}", a_spans + [(i, x + shift, y + shift) for i, x, y in b_spans]
         self.problem(block, "this block is not an expression")
         return "0", []
+
+
+def _names(text):
+    """The object names of a comma-separated field, as the text writes them."""
+    return [n.strip() for n in text.split(",") if n.strip()]
+
+
+def _fact_text(block):
+    return f"{_field(block, 'NAME')}({', '.join(_names(_field(block, 'ARGS')))})"
 
 
 def _level(block):

@@ -180,6 +180,10 @@ def test_the_palette_has_every_metamethod_with_types_and_docs(client):
     assert all(d["doc"] for d in move["docs"])
     assert set(move["kinds"]) >= {"ArduinoShieldBot", "LegoMindstormsEV3"}
     assert palette["configurations"]["EV3_1"] == "LegoMindstormsEV3"
+    # the facts the robot kinds' <world> declare, for the Goals blocks
+    placed = next(f for f in palette["facts"] if f["name"] == "placed")
+    assert placed["types"] == ["item", "room"] and all(d["doc"] for d in placed["docs"])
+    assert {f["name"] for f in palette["facts"]} >= {"at", "path", "carrying", "free"}
 
 
 def test_the_websocket_gives_views_and_refuses_nonsense(client, folder):

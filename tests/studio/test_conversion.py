@@ -196,3 +196,139 @@ def test_diagnostics_find_their_block_after_a_block_comment():
     statement = printed.block_at(line, 0)
     assert f'"type": "cl_assign", "id": "{statement}", "fields": {{"NAME": "side"' in \
         json.dumps(blocks)
+
+
+def _members(script):
+    member = script["inputs"]["MEMBERS"]["block"]
+    while member:
+        yield member
+        member = (member.get("next") or {}).get("block")
+
+
+def _stack_of(block):
+    while block:
+        yield block
+        block = (block.get("next") or {}).get("block")
+
+
+def _script(state):
+    top = state["blocks"]["blocks"][0]
+    while top["type"] != "cl_script":
+        top = top["next"]["block"]
+    return top
+
+
+def test_delivery_has_its_world_and_its_goals_as_their_own_blocks():
+    """The world block holds the objects and the initial facts in the text's order,
+    with the comment between them; achieve holds one fact block per fact."""
+    text = (ROOT / "examples" / "Delivery.commonlang").read_text(encoding="utf-8")
+    blocks = blocks_of(text)
+    world = next(m for m in _members(_script(blocks)) if m["type"] == "cl_world")
+    entries = [(e["type"], e["fields"].get("TYPE") or e["fields"].get("NAME")
+                or e["fields"].get("TEXT"),
+                e["fields"].get("NAMES", e["fields"].get("ARGS")))
+               for e in _stack_of(world["inputs"]["ENTRIES"]["block"])]
+    assert entries[:4] == [("cl_objects", "room", "hall, kitchen, office, lab"),
+                           ("cl_objects", "item", "cup, book"),
+                           ("cl_comment", "// the floor plan: a ring hall - kitchen - "
+                                          "office - lab - hall", None),
+                           ("cl_world_fact", "path", "hall, kitchen")]
+    assert ("cl_world_fact", "free", "") in entries and len(entries) == 15
+    errand = next(m for m in _members(_script(blocks)) if m.get("fields", {}).get("NAME") == "errand")
+    goals = list(_stack_of(errand["inputs"]["BODY"]["block"]))
+    assert [g["type"] for g in goals] == ["cl_achieve", "cl_achieve"]
+    assert goals[1]["extraState"] == {"facts": 2}
+    assert [goals[1]["inputs"][f"FACT{i}"]["block"]["fields"] for i in range(2)] == [
+        {"NAME": "placed", "ARGS": "book, kitchen"}, {"NAME": "at", "ARGS": "hall"}]
+    assert program_text(blocks).text == text
+
+
+def test_observe_keeps_its_sign_and_an_empty_world_stays():
+    text = ("script S targets (A, B) {\n    world {\n    }\n\n    void loop() {\n"
+            "        observe !path(hall, lab);\n        observe free();\n"
+            "        achieve a(x) && b() && c(y, z);\n    }\n}\n\nmetamethodscollection {\n}\n")
+    assert format_text(text) == text
+    blocks = blocks_of(text)
+    body = list(_stack_of(list(_members(_script(blocks)))[1]["inputs"]["BODY"]["block"]))
+    assert [(b["type"], b.get("fields", {}).get("HOLDS")) for b in body] == [
+        ("cl_observe", "false"), ("cl_observe", "true"), ("cl_achieve", None)]
+    assert program_text(blocks).text == text
+
+
+def test_goal_blocks_built_by_hand_read_and_say_what_is_missing():
+    """Blocks the page makes (no layout data): names are tidied, an empty fact
+    socket is left out and said so, an achieve with no fact at all is left out."""
+    fact = {"type": "cl_fact", "id": "f1", "fields": {"NAME": "at", "ARGS": " hall ,lab,"}}
+    loop_body = {"type": "cl_achieve", "id": "a1", "extraState": {"facts": 3},
+                 "inputs": {"FACT1": {"block": fact}},
+                 "next": {"block": {"type": "cl_achieve", "id": "a2",
+                                    "extraState": {"facts": 1},
+                                    "next": {"block": {"type": "cl_observe", "id": "o1",
+                                                       "fields": {"HOLDS": "false"},
+                                                       "inputs": {"FACT": {"block": {
+                                                           "type": "cl_fact", "id": "f2",
+                                                           "fields": {"NAME": "free",
+                                                                      "ARGS": ""}}}}}}}}}
+    world = {"type": "cl_world", "id": "w1", "inputs": {"ENTRIES": {"block": {
+        "type": "cl_objects", "id": "o2", "fields": {"TYPE": "room", "NAMES": "hall,lab"},
+        "next": {"block": {"type": "cl_objects", "id": "o3", "fields": {"TYPE": "item",
+                                                                        "NAMES": " "},
+                           "next": {"block": {"type": "cl_world_fact", "id": "i1",
+                                              "fields": {"NAME": "at", "ARGS": "hall"}}}}}}}}}
+    loop = {"type": "cl_method", "id": "m1",
+            "fields": {"TYPE": "void", "NAME": "loop", "PARAMS": ""},
+            "inputs": {"BODY": {"block": loop_body}}}
+    world["next"] = {"block": loop}
+    state = {"blocks": {"languageVersion": 0, "blocks": [{
+        "type": "cl_script", "id": "s1", "x": 0, "y": 0, "fields": {"NAME": "S"},
+        "inputs": {"TARGETS": {"block": {"type": "cl_target", "id": "t1",
+                                         "fields": {"KIND": "A", "CONFIG": "B"}}},
+                   "MEMBERS": {"block": world}}}]}}
+    printed = program_text(state)
+    assert printed.text == ("script S targets (A, B) {\n    world {\n        room hall, lab;\n"
+                            "        at(hall);\n    }\n\n    void loop() {\n"
+                            "        achieve at(hall, lab);\n        observe !free();\n"
+                            "    }\n}\n")
+    assert [block_id for block_id, _ in printed.problems] == ["o3", "a1", "a2"]
+    line = printed.text.splitlines().index("        achieve at(hall, lab);") + 1
+    assert printed.block_at(line, 17) == "f1" and printed.block_at(line, 9) == "a1"
+    assert printed.block_at(line, 0) == "a1"
+
+
+def test_a_goal_s_diagnostics_land_on_its_fact_and_its_achieve():
+    """An unknown object is the fact's fault; a goal no plan reaches is the
+    achieve's (colc's own planner says so). The blocks are the goals as written,
+    not what the planner expands them into."""
+    from commonlang.studio.analysis import view_of_text
+
+    path = ROOT / "examples" / "Delivery.commonlang"
+    text = path.read_text(encoding="utf-8")
+
+    def errors_on_blocks(changed):
+        view = view_of_text(path, changed)
+        ids = {}
+
+        def walk(node):
+            if isinstance(node, dict):
+                if "type" in node and "id" in node:
+                    ids[node["id"]] = node
+                for value in node.values():
+                    walk(value)
+            elif isinstance(node, list):
+                for value in node:
+                    walk(value)
+        walk(view["blocks"])
+        assert sum(b["type"] == "cl_achieve" for b in ids.values()) == 2
+        assert not any(b.get("extraState", {}).get("name", "").startswith("colc_")
+                       for b in ids.values())
+        return [(ids[d["id"]]["type"], d["message"]) for d in view["block_diagnostics"]
+                if d["severity"] == "error"]
+
+    unknown = errors_on_blocks(text.replace("achieve placed(cup, office);",
+                                            "achieve placed(cup, attic);"))
+    assert unknown == [("cl_fact", "unknown world object 'attic'")]
+    # no way into the office any more
+    unreachable = errors_on_blocks(text.replace("path(kitchen, office);", "").replace(
+        "path(lab, office);", ""))
+    assert [kind for kind, _ in unreachable] == ["cl_achieve"], unreachable
+    assert "cannot be reached" in unreachable[0][1]

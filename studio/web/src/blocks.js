@@ -4,6 +4,9 @@
 // a boolean block. Calls are one block type each for statements and values, their
 // name and parameters in extraState, so the robot palette can offer every
 // metamethod without a block type per metamethod.
+// Goals (LANGUAGE.md §14): a fact is no expression, so its block has the check
+// "fact" and fits only achieve's and observe's sockets; a world's entries (its
+// objects and initial facts) fit only a world block ("world").
 import * as Blockly from 'blockly/core';
 
 export const TYPES = ['int', 'boolean', 'string'];
@@ -12,11 +15,11 @@ const returnOptions = [['void', 'void'], ...typeOptions];
 export const COLOURS = {
   program: '#5b67a5', member: '#5b80a5', statement: '#a5745b', control: '#a5935b',
   value: '#5ba58c', logic: '#5b9aa5', robot: '#8c5ba5', user: '#a55b80', comment: '#888888',
-  lacking: '#b9a7c4',
+  lacking: '#b9a7c4', goal: '#5ba55b',
 };
 
 // set by the page: metamethod name -> documentation; robots the script targets
-export const context = { docs: {}, lacking: () => [] };
+export const context = { docs: {}, factDocs: {}, lacking: () => [] };
 
 function typed(check) { return TYPES.includes(check) ? check : null; }
 
@@ -24,6 +27,12 @@ Blockly.Extensions.register('cl_typed_init', function () {
   const follow = (type) => { const input = this.getInput('INIT'); if (input) input.setCheck(typed(type)); return type; };
   this.getField('TYPE').setValidator(follow);
   follow(this.getFieldValue('TYPE'));
+});
+
+// a fact's tooltip: what the robot kinds' <world> say of it
+Blockly.Extensions.register('cl_fact_doc', function () {
+  this.setTooltip(() => context.factDocs[this.getFieldValue('NAME')]
+    || 'A fact about world objects: its name, then the objects, separated by commas.');
 });
 
 Blockly.defineBlocksWithJsonArray([
@@ -57,6 +66,24 @@ Blockly.defineBlocksWithJsonArray([
     message1: '%1', args1: [{ type: 'input_statement', name: 'BODY', check: 'stmt' }],
     previousStatement: 'member', nextStatement: 'member', colour: COLOURS.member,
     tooltip: 'A user method; loop() runs forever, setup() once.' },
+  { type: 'cl_world', message0: 'world', message1: '%1', args1: [{ type: 'input_statement', name: 'ENTRIES', check: 'world' }],
+    previousStatement: 'member', nextStatement: 'member', colour: COLOURS.goal,
+    tooltip: 'The world the robots plan in: its objects by type, and the facts that hold at the start.' },
+  { type: 'cl_objects', message0: '%1 %2',
+    args0: [{ type: 'field_input', name: 'TYPE', text: 'room' }, { type: 'field_input', name: 'NAMES', text: 'hall, kitchen' }],
+    previousStatement: 'world', nextStatement: 'world', colour: COLOURS.goal,
+    tooltip: 'World objects of one type: the type (from the robot kinds), then their names, separated by commas.' },
+  { type: 'cl_world_fact', message0: '%1 ( %2 )',
+    args0: [{ type: 'field_input', name: 'NAME', text: 'at' }, { type: 'field_input', name: 'ARGS', text: 'hall' }],
+    previousStatement: 'world', nextStatement: 'world', colour: COLOURS.goal, extensions: ['cl_fact_doc'] },
+  { type: 'cl_fact', message0: '%1 ( %2 )',
+    args0: [{ type: 'field_input', name: 'NAME', text: 'at' }, { type: 'field_input', name: 'ARGS', text: 'hall' }],
+    output: 'fact', colour: COLOURS.goal, extensions: ['cl_fact_doc'] },
+  { type: 'cl_observe', message0: 'observe %1 %2', inputsInline: true,
+    args0: [{ type: 'input_value', name: 'FACT', check: 'fact' },
+      { type: 'field_dropdown', name: 'HOLDS', options: [['holds', 'true'], ['no longer holds', 'false']] }],
+    previousStatement: 'stmt', nextStatement: 'stmt', colour: COLOURS.goal,
+    tooltip: 'A sensor found that the fact holds (or no longer holds): the robot\'s copy of the world changes.' },
   { type: 'cl_var', message0: '%1 %2 = %3',
     args0: [{ type: 'field_dropdown', name: 'TYPE', options: typeOptions }, { type: 'field_input', name: 'NAME', text: 'x' },
       { type: 'input_value', name: 'INIT' }],
@@ -234,5 +261,42 @@ Blockly.Blocks.cl_if = {
     options.push(this.state_.else
       ? { text: 'remove else', enabled: true, callback: change(() => { this.state_.else = false; }) }
       : { text: 'add else', enabled: true, callback: change(() => { this.state_.else = true; }) });
+  },
+};
+
+// achieve fact && fact ...: how many facts is extraState; the context menu adds them.
+Blockly.Blocks.cl_achieve = {
+  init() {
+    this.state_ = { facts: 1 };
+    this.setPreviousStatement(true, 'stmt');
+    this.setNextStatement(true, 'stmt');
+    this.setInputsInline(true);
+    this.setColour(COLOURS.goal);
+    this.setTooltip('A goal: colc plans the action calls that make every fact true.');
+    this.rebuild_();
+  },
+  saveExtraState() { return { ...this.state_ }; },
+  loadExtraState(state) {
+    this.state_ = { facts: Math.max(1, Number(state.facts) || 1) };
+    this.rebuild_();
+  },
+  rebuild_() {
+    for (const input of [...this.inputList]) this.removeInput(input.name);
+    for (let i = 0; i < this.state_.facts; i++) {
+      this.appendValueInput(`FACT${i}`).setCheck('fact').appendField(i === 0 ? 'achieve' : 'and');
+    }
+  },
+  customContextMenu(options) {
+    const change = (update) => () => {
+      Blockly.Events.setGroup(true);
+      const before = JSON.stringify(this.saveExtraState());
+      keepChildren(this, () => { update(); this.rebuild_(); });
+      Blockly.Events.fire(new (Blockly.Events.get(Blockly.Events.BLOCK_CHANGE))(
+        this, 'mutation', null, before, JSON.stringify(this.saveExtraState())));
+      Blockly.Events.setGroup(false);
+    };
+    options.push({ text: 'add a fact', enabled: true, callback: change(() => { this.state_.facts += 1; }) });
+    options.push({ text: 'remove the last fact', enabled: this.state_.facts > 1,
+      callback: change(() => { this.state_.facts = Math.max(1, this.state_.facts - 1); }) });
   },
 };

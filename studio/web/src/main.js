@@ -312,6 +312,8 @@ async function open(name) {
   studio.palette = palette;
   context.docs = Object.fromEntries(palette.metamethods.map((m) => [m.name,
     `${m.signature}\n${m.docs.map((d) => `${d.kind}: ${d.doc}`).join('\n')}`]));
+  context.factDocs = Object.fromEntries((palette.facts || []).map((f) => [f.name,
+    `${f.name}(${f.types.join(', ')})\n${f.docs.map((d) => `${d.kind}: ${d.doc}`).join('\n')}`]));
   setText(file.text);
   $('file').value = name;
   document.title = `${name} — CommonLang Studio`;

@@ -16,6 +16,27 @@ function callEntry(name, params, returns, meta) {
   return block(isStatement ? 'cl_call_stmt' : 'cl_call', { extraState: { name, params, returns: returns || 'void', meta }, inputs });
 }
 
+// The world block, an objects line for each object type and a fact block for each
+// fact the robot kinds declare (its arguments named by their types, to be replaced
+// by the world's objects), achieve and observe.
+function goalBlocks(facts) {
+  const types = [...new Set(facts.flatMap((f) => f.types))];
+  const fact = (f) => ({ NAME: f.name, ARGS: f.types.join(', ') });
+  const first = facts.find((f) => f.types.length) || { name: 'at', types: ['room'] };
+  const firstFact = { block: { type: 'cl_fact', fields: fact(first) } };
+  return [
+    block('cl_world', { inputs: { ENTRIES: { block: { type: 'cl_objects', fields: { TYPE: 'room', NAMES: 'hall, kitchen' },
+      next: { block: { type: 'cl_world_fact', fields: { NAME: 'at', ARGS: 'hall' } } } } } } }),
+    ...(types.length ? types : ['room']).map((t) => block('cl_objects', { fields: { TYPE: t, NAMES: `${t}1, ${t}2` } })),
+    ...facts.map((f) => block('cl_world_fact', { fields: fact(f) })),
+    block('cl_achieve', { inputs: { FACT0: firstFact } }),
+    block('cl_achieve', { extraState: { facts: 2 }, inputs: { FACT0: firstFact } }),
+    block('cl_observe', { inputs: { FACT: firstFact } }),
+    block('cl_observe', { fields: { HOLDS: 'false' }, inputs: { FACT: firstFact } }),
+    ...facts.map((f) => block('cl_fact', { fields: fact(f) })),
+  ];
+}
+
 export function toolbox(palette, robots, methods) {
   palette = palette || { metamethods: [], configurations: {} };
   const configurations = Object.entries(palette.configurations || {});
@@ -50,6 +71,7 @@ export function toolbox(palette, robots, methods) {
         block('cl_var', { fields: { TYPE: 'int', NAME: 'x' }, inputs: { INIT: { shadow: { type: 'cl_int', fields: { NUM: 0 } } } } }),
         block('cl_assign'), block('cl_incr'), block('cl_return'), block('cl_block'), block('cl_comment'),
       ] },
+      { kind: 'category', name: 'Goals', colour: COLOURS.goal, contents: goalBlocks(palette.facts || []) },
       { kind: 'category', name: 'Values', colour: COLOURS.value, contents: [
         block('cl_int', { fields: { NUM: 0 } }), block('cl_bool'), block('cl_string'),
         block('cl_var_ref', { extraState: { type: 'int' } }), block('cl_var_ref', { extraState: { type: 'boolean' }, fields: { NAME: 'done' } }),
