@@ -242,6 +242,56 @@ def test_an_error_shows_on_its_block_and_in_the_text(page, start_studio, artifac
     page.screenshot(path=str(artifacts / "error-on-block.png"))
 
 
+GOALS = """studio.workspace.getAllBlocks(true).filter((b) => b.type === 'cl_achieve')
+    .map((b) => b.inputList.map((i) => i.connection.targetBlock())
+        .map((f) => f ? `${f.getFieldValue('NAME')}(${f.getFieldValue('ARGS')})` : null))"""
+
+
+def test_delivery_shows_its_world_and_goals_and_a_fact_is_added_by_hand(
+        page, start_studio, artifacts):
+    studio = start_studio("Delivery.commonlang")
+    open_studio(page, studio)
+    assert page.evaluate(GOALS) == [["placed(cup, office)"],
+                                    ["placed(book, kitchen)", "at(hall)"]]
+    world = page.evaluate("""(() => { const out = [];
+        for (let b = t.byLabel('cl_world', null).getInputTargetBlock('ENTRIES'); b;
+             b = b.getNextBlock()) if (b.type !== 'cl_comment') out.push(b.type);
+        return out; })()""")
+    assert world == ["cl_objects"] * 2 + ["cl_world_fact"] * 12
+    # a fact fits only a fact socket, and only a fact fits there
+    checks = page.evaluate("""(() => { const a = t.byLabel('cl_achieve', null);
+        return [a.getInput('FACT0').connection.getCheck(),
+                a.getInputTargetBlock('FACT0').outputConnection.getCheck()]; })()""")
+    assert checks == [["fact"], ["fact"]]
+    page.screenshot(path=str(artifacts / "delivery.png"))
+    # a second fact for the first goal: the context menu adds its socket, the
+    # Goals palette gives the fact (its object named by its type, not yet an object)
+    first = "t.byLabel('cl_achieve', null)"
+    spot = page.evaluate(f"t.grab({first})")
+    page.mouse.click(*spot, button="right")
+    page.locator(".blocklyContextMenu .blocklyMenuItem", has_text="add a fact").click()
+    page.wait_for_timeout(200)
+    before = views(page)
+    drag_in(page, "Goals", "(b) => b.type === 'cl_fact' && b.getFieldValue('NAME') === 'at'",
+            "out", first, "FACT1")
+    wait_for_view(page, before)
+    text = page.evaluate("studio.editor.state.doc.toString()")
+    assert "        achieve placed(cup, office) && at(room);\n" in text
+    warned = page.evaluate("""studio.workspace.getAllBlocks(false)
+        .filter((b) => b.getIcon(t.Blockly.icons.IconType.WARNING))
+        .map((b) => [b.type, b.getIcon(t.Blockly.icons.IconType.WARNING).getText()])""")
+    assert len(warned) == 1 and warned[0][0] == "cl_fact", warned
+    assert "unknown world object 'room'" in warned[0][1]
+    before = views(page)
+    type_in_field(page, f"{first}.getInputTargetBlock('FACT1')", "ARGS", "hall")
+    wait_for_view(page, before)
+    text = page.evaluate("studio.editor.state.doc.toString()")
+    assert "        achieve placed(cup, office) && at(hall);\n" in text
+    assert page.locator("#problems li.error").count() == 0
+    assert page.evaluate(GOALS)[0] == ["placed(cup, office)", "at(hall)"]
+    page.screenshot(path=str(artifacts / "delivery-goal-edited.png"))
+
+
 def test_the_simulation_animates_the_robots_and_their_trace(page, start_studio, artifacts):
     studio = start_studio("MyScript.commonlang")
     open_studio(page, studio)
