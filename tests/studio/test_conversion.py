@@ -243,10 +243,13 @@ def test_delivery_has_its_world_and_its_goals_as_their_own_blocks():
     assert program_text(blocks).text == text
 
 
-def test_observe_keeps_its_sign_and_an_empty_world_stays():
+def test_observe_keeps_its_sign_and_a_world_its_layout():
+    # (two worlds are the checker's error; the blocks keep what the text says)
     text = ("script S targets (A, B) {\n    world {\n    }\n\n    void loop() {\n"
             "        observe !path(hall, lab);\n        observe free();\n"
-            "        achieve a(x) && b() && c(y, z);\n    }\n}\n\nmetamethodscollection {\n}\n")
+            "        achieve a(x) && b() && c(y, z); // three\n    }\n"
+            "    world {\n        room a, b; // two rooms\n\n        f(a);\n"
+            "        /* last */\n    }\n}\n\nmetamethodscollection {\n}\n")
     assert format_text(text) == text
     blocks = blocks_of(text)
     body = list(_stack_of(list(_members(_script(blocks)))[1]["inputs"]["BODY"]["block"]))
