@@ -561,11 +561,11 @@
        and which of these facts hold at the start; `achieve` plans with GoTo,
        PickUp and PutDown. -->
   <world>
-    <fact name="at" args="room"><doc>the robot is in this room</doc></fact>
-    <fact name="path" args="room room"><doc>the robot can drive from the first room to the second</doc></fact>
-    <fact name="carrying" args="item"><doc>the robot carries this item</doc></fact>
+    <fact name="at" args="room" of="robot"><doc>the robot is in this room</doc></fact>
+    <fact name="path" args="room room" of="robot"><doc>the robot can drive from the first room to the second</doc></fact>
+    <fact name="carrying" args="item" of="robot"><doc>the robot carries this item</doc></fact>
     <fact name="placed" args="item room"><doc>the item lies in the room</doc></fact>
-    <fact name="free"><doc>the robot carries nothing</doc></fact>
+    <fact name="free" of="robot"><doc>the robot carries nothing</doc></fact>
   </world>
 
   <!-- colc sim (docs/simulator.md): the sensor values a scenario can set, by port

@@ -48,14 +48,55 @@ def run_plan(args, console):
         console.info(f"colc: {args.script} has no world block and no goals to plan")
         return 0
     files = {}
+    from commonlang.planning.teamscript import TeamPlans
+
     for name, script in plans.items():
-        for line in script_text(script, files, Path(args.output or "."), name):
+        text = team_text if isinstance(script, TeamPlans) else script_text
+        for line in text(script, files, Path(args.output or "."), name):
             console.info(line)
     if args.output:
         write_files(files)
         for path in files:
             console.info(f"colc: wrote {path}")
     return 0
+
+
+def team_text(plans, files, folder, name):
+    """The lines `colc plan` prints for a team script; fills `files` with the PDDL."""
+    from commonlang.planning import team
+
+    domain = team.domain_text(plans.members, name=name)
+    files[folder / f"{name}-domain.pddl"] = domain
+    robots = ", ".join(f"{m.robot} ({m.kind}: {', '.join(sorted(m.domain.actions))})"
+                       for m in plans.members)
+    yield f";; script {name}: a team of {robots}"
+    yield domain.rstrip("\n")
+    for number, (line, text, plan) in enumerate(plans.goals, 1):
+        problem = team.problem_text(plans.members, plans.objects, plan.start, plan.goal,
+                                    name=f"{name}-goal{number}", domain_name=name)
+        files[folder / f"{name}-goal{number}.pddl"] = problem
+        yield ""
+        yield f";; goal {number} (line {line}): achieve {text}"
+        yield problem.rstrip("\n")
+        yield (f";; team plan (validated: {len(plan.steps)} step(s); split validated: "
+               f"every order the robots' programs allow reaches the goal; search: "
+               f"{plan.search})")
+        for step in plan.steps:
+            action = step.action
+            yield "(" + " ".join(x.lower() for x in (action.metamethod, step.robot,
+                                                      *action.args)) + ")"
+        for member in plans.members:
+            mine = [plan.steps[i].action.text for i in plan.of(member.robot)]
+            yield f";; {member.robot} runs: {', '.join(mine) or 'nothing'}"
+        for h in plan.handovers:
+            yield (f";; hand-over {h.number}: {h.sender} publishes \"g{number}{h.message}\" "
+                   f"on {team.topic(name, h.receiver)} after "
+                   f"{plan.steps[h.after].action.text}; {h.receiver} waits for it with "
+                   f"ReceivedMessage before {plan.steps[h.before].action.text} "
+                   f"(it depends on {', '.join(h.facts)})")
+    yield ""
+    yield (f";; colc build writes each robot its own program: script "
+           f"{', '.join(name + '_' + m.robot for m in plans.members)}")
 
 
 def script_text(plans, files, folder, name):

@@ -78,7 +78,8 @@ def planned(program, folders, reporter):
 
 def expand_goals(program, folders, reporter, robots=None) -> dict:
     """Plan and expand every script of `program` in place; returns script name ->
-    ScriptPlans for the scripts that plan. Problems go to `reporter`."""
+    ScriptPlans (a TeamPlans for a team) for the scripts that plan; a team script
+    is replaced by one script per robot. Problems go to `reporter`."""
     if not uses_goals(program):
         return {}
     if robots is None:
@@ -87,19 +88,42 @@ def expand_goals(program, folders, reporter, robots=None) -> dict:
 
         # the checks after this resolve them again and report what is wrong there
         robots = resolve(program, folders, Reporter(), targets.available())
-    plans = {}
+    from commonlang.planning.teamscript import expand_team, is_team, messaging_decls
+
+    plans, teams = {}, {}
     for script in program.scripts:
         statements = goal_statements(script)
         if not script.worlds and not statements:
             continue
         before = len(reporter.errors)
+        if is_team(script):
+            team = _plan_team(program, script, statements, robots, reporter)
+            if team is not None and len(reporter.errors) == before:
+                plans[script.name] = team
+                teams[script.name] = expand_team(program, script, team, statements)
+            else:
+                _replace(script, {})
+            continue
         result = _plan_script(program, script, statements, robots, reporter)
         replacements = {}
         if result is not None and len(reporter.errors) == before:
             plans[script.name] = result
             replacements = _expand(program, script, result, statements, robots)
         _replace(script, replacements)
+    if teams:
+        # each team script becomes its robots' scripts, which talk over messages
+        program.scripts[:] = [mine for script in program.scripts
+                              for mine in teams.get(script.name, [script])]
+        program.metamethods.extend(messaging_decls(program))
     return plans
+
+
+def _plan_team(program, script, statements, robots, reporter):
+    from commonlang.planning.teamscript import plan_team_script
+
+    if any((p.kind, p.config) not in robots for p in script.targets):
+        return None     # reported by the robot checks
+    return plan_team_script(program, script, statements, robots, reporter)
 
 
 def _plan_script(program, script, statements, robots, reporter):

@@ -302,7 +302,7 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
             for fact in element.findall("fact"):
                 kind.facts[fact.get("name")] = FactDecl(
                     fact.get("name"), tuple((fact.get("args") or "").split()), _doc(fact),
-                    str(path), fact.sourceline)
+                    str(path), fact.sourceline, fact.get("of") == "robot")
         elif tag == "metamethod":
             params = [(p.get("type"), p.get("name")) for p in element.findall("param")]
             roles = {index: ParamRole(p.get("role"), p.get("max-length"), str(path),

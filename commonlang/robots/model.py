@@ -60,6 +60,9 @@ class FactDecl:
     doc: str
     file: str
     line: int
+    # of="robot": a fact about the robot itself (where it is, what it carries);
+    # a team plan gives each robot its own copy of it (commonlang/planning/team.py)
+    of_robot: bool = False
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,257 @@
+"""A team script (its world block declares `robot` objects, commonlang/planning/team.py):
+checked, its goals planned once over all its robots, and each robot's part of the
+plan written as a CommonLang program of its own, hand-overs as Publish and a wait
+on ReceivedMessage. `colc plan FILE -o DIR` writes those programs; `colc build`
+builds each of them like any script.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from commonlang.frontend import syntax as s
+from commonlang.planning.domain import Domain, fact_text
+from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team, topic
+
+# what a generated program calls besides the actions, with the signatures the
+# messaging robot files give them (examples/Messages.commonlang)
+MESSAGING = {
+    "StartConnection": "meta void StartConnection();",
+    "Subscribe": "meta void Subscribe(string topic);",
+    "Publish": "meta void Publish(string topic, string message);",
+    "ReceivedMessage": "meta boolean ReceivedMessage(string message);",
+    "Delay": "meta void Delay(int time);",
+}
+
+
+@dataclass
+class TeamPlans:
+    script: str
+    members: list
+    objects: dict
+    goals: list = field(default_factory=list)      # (line, goal text, TeamPlan)
+
+
+def is_team(script) -> bool:
+    """A world block with `robot` objects naming robots the script targets (a
+    `robot` object naming none of them is the error of an unknown object type, as
+    in a script without a team)."""
+    configs = {p.config for p in script.targets}
+    return any(g.type == ROBOT and configs & set(g.names)
+               for w in script.worlds[:1] for g in w.objects)
+
+
+def _error(reporter, file, node, col, length, message, notes=()):
+    reporter.error(message, file, node.line, col, length, notes=list(notes))
+
+
+def team_members(script, collection, robots, reporter, file) -> list | None:
+    """One Member per target pair named by a `robot` object of the world block."""
+    declared = {m.name for m in collection}
+    names = [n for g in script.worlds[0].objects if g.type == ROBOT for n in g.names]
+    members, ok = [], True
+    for pair in script.targets:
+        robot = robots.get((pair.kind, pair.config))
+        if robot is None:
+            return None
+        if pair.config not in names:
+            _error(reporter, file, pair, pair.config_col, len(pair.config),
+                   f"robot '{pair.config}' of team script '{script.name}' is not a "
+                   "`robot` object of its world block",
+                   [f"declare it: robot {', '.join(names + [pair.config])};"])
+            ok = False
+            continue
+        kind = robot.kind
+        actions = {n: (m, m.action) for n, m in kind.metamethods.items()
+                   if m.action and n in declared}
+        members.append(Member(pair.config, kind.name, Domain(dict(kind.facts), actions,
+                                                             [kind.name])))
+    for group in script.worlds[0].objects:
+        if group.type != ROBOT:
+            continue
+        for name, col in zip(group.names, group.name_cols):
+            if name not in {m.robot for m in members} and \
+                    name not in {p.config for p in script.targets}:
+                _error(reporter, file, group, col, len(name),
+                       f"robot '{name}' is not one of the robots script '{script.name}' "
+                       "targets")
+                ok = False
+    return members if ok else None
+
+
+def _check_fact(fact, facts, own, objects, reporter, file):
+    decl = facts.get(fact.name)
+    if decl is None:
+        _error(reporter, file, fact, fact.col, len(fact.name), f"unknown fact '{fact.name}'",
+               [f"the robots' facts: {', '.join(sorted(facts))}"])
+        return None
+    types = ((ROBOT,) if fact.name in own else ()) + tuple(decl.types)
+    if len(fact.args) != len(types):
+        _error(reporter, file, fact, fact.col, len(fact.name),
+               f"fact '{fact.name}' takes {len(types)} object(s) in a team "
+               f"({', '.join(types) or 'none'}), not {len(fact.args)}",
+               [f"{fact.name}({', '.join(types)})"
+                + ("; it is about one robot, which comes first" if fact.name in own else "")])
+        return None
+    for name, col, wanted in zip(fact.args, fact.arg_cols, types):
+        if objects.get(name) != wanted:
+            what = f"is a {objects[name]}" if name in objects else "is no world object"
+            _error(reporter, file, fact, col, len(name),
+                   f"'{name}' {what}, but fact '{fact.name}' wants a {wanted} there")
+            return None
+    return (fact.name, tuple(fact.args))
+
+
+def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans | None:
+    file = program.file
+    members = team_members(script, program.metamethods, robots, reporter, file)
+    if members is None:
+        return None
+    facts = {}
+    for m in members:
+        for name, f in m.domain.facts.items():
+            facts.setdefault(name, f)
+    own = own_facts(members)
+    objects = {n: g.type for g in script.worlds[0].objects for n in g.names}
+    initial = {_check_fact(f, facts, own, objects, reporter, file)
+               for f in script.worlds[0].facts}
+    if None in initial:
+        return None
+    plans = TeamPlans(script.name, members, objects)
+    state = frozenset(initial)
+    for statement in statements:
+        if not isinstance(statement, s.Achieve):
+            _error(reporter, file, statement, statement.col, len("observe"),
+                   "a team script cannot observe facts yet: its plan is made once, at "
+                   "compile time")
+            return None
+        goal = [_check_fact(f, facts, own, objects, reporter, file) for f in statement.facts]
+        if None in goal:
+            return None
+        goal = frozenset(goal)
+        try:
+            plan = plan_team(members, objects, state, goal, name=script.name)
+        except TeamError as error:
+            _error(reporter, file, script, script.col, len("script"), str(error))
+            return None
+        if plan is None:
+            _error(reporter, file, statement, statement.col, len("achieve"),
+                   "this goal cannot be reached by the team: no sequence of its robots' "
+                   f"actions makes {', '.join(fact_text(f) for f in sorted(goal))} true",
+                   [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"])
+            return None
+        plans.goals.append((statement.line, " && ".join(fact_text(f) for f in sorted(goal)),
+                            plan))
+        state = plan.end
+    return plans
+
+
+PREFIX = "colc_team_"
+
+
+def robot_members(plans, robot) -> str:
+    """The generated members of one robot's script: connecting to the broker on
+    its team topic, and one method per goal with the robot's steps of its plan,
+    each hand-over it sends published after its step, each it waits for received
+    before its step."""
+    lines = [f"    void {PREFIX}connect() {{", "        StartConnection();",
+             f'        Subscribe("{topic(plans.script, robot)}");', "    }"]
+    for number, (_, text, plan) in enumerate(plans.goals, 1):
+        lines.append(f"    void {PREFIX}achieve_{number}() {{")
+        for index in plan.of(robot):
+            for h in plan.handovers:
+                if h.before == index:
+                    # wait for the sender's step (what this step depends on)
+                    lines += [f'        while (!ReceivedMessage("g{number}{h.message}")) {{',
+                              "            Delay(20);", "            StartConnection();",
+                              "        }"]
+            step = plan.steps[index].action
+            lines.append(f"        {step.metamethod}({', '.join(map(str, step.numbers))});")
+            for h in plan.handovers:
+                if h.after == index:
+                    lines.append(f'        Publish("{topic(plans.script, h.receiver)}", '
+                                 f'"g{number}{h.message}");')
+        lines.append("    }")
+    return "\n".join(lines) + "\n"
+
+
+def expand_team(program, script, plans, statements) -> list:
+    """The scripts a team script becomes, one per robot: the team script's own
+    variables and methods, its `achieve`s calling that robot's part of each
+    plan, its setup connecting to the team's broker first."""
+    import copy
+
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import SourceFile
+
+    numbers = {}
+    for statement in statements:
+        numbers[id(statement)] = len(numbers) + 1
+    world = script.worlds[0]
+    scripts = []
+    for member in plans.members:
+        mine = copy.deepcopy(script)
+        mine.name = f"{script.name}_{member.robot}"
+        mine.targets = [p for p in mine.targets if p.config == member.robot]
+        mine.worlds = []
+        body = (f"script P targets (A, B) {{\n{robot_members(plans, member.robot)}}}\n"
+                "metamethodscollection {\n}\n")
+        generated = parse(SourceFile(program.file, body)).scripts[0]
+        for node in generated.methods:
+            _place(node, world.line, world.col)
+            node.generated = True
+        mine.methods.extend(generated.methods)
+        connect = s.CallStmt(world.line, world.col,
+                             s.Call(world.line, world.col, f"{PREFIX}connect", []))
+        connect.generated = True
+        setup = next((m for m in mine.methods if m.name == "setup"), None)
+        if setup is None:
+            setup = parse(SourceFile(program.file, "script P targets (A, B) {\n"
+                                     "    void setup() {\n    }\n}\n"
+                                     "metamethodscollection {\n}\n")).scripts[0].methods[0]
+            _place(setup, world.line, world.col)
+            setup.generated = True
+            mine.methods.insert(0, setup)
+        setup.body.statements.insert(0, connect)
+        _replace_achieves(mine, [n for n in statements], numbers, script)
+        scripts.append(mine)
+    return scripts
+
+
+def _replace_achieves(mine, statements, numbers, original):
+    """In the copy, each achieve becomes the call of this robot's part of its plan
+    (the copy's statements stand where the original's do: found by position)."""
+    from commonlang.planning.expand import goal_statements
+
+    copies = goal_statements(mine)
+    replacements = {}
+    for statement in copies:
+        number = next(numbers[id(o)] for o in statements
+                      if (o.line, o.col) == (statement.line, statement.col))
+        call = s.Call(statement.line, statement.col, f"{PREFIX}achieve_{number}", [])
+        replacements[statement] = s.CallStmt(statement.line, statement.col, call)
+        replacements[statement].generated = True
+    from commonlang.planning.expand import _replace
+
+    _replace(mine, replacements)
+
+
+def _place(node, line, col):
+    from commonlang.planning.expand import _place as place
+
+    place(node, line, col)
+
+
+def messaging_decls(program) -> list:
+    """The messaging metamethods a team's programs call that the file's
+    metamethodscollection does not declare yet."""
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import SourceFile
+
+    declared = {m.name for m in program.metamethods}
+    text = "script P targets (A, B) {\n}\nmetamethodscollection {\n" + "\n".join(
+        d for n, d in MESSAGING.items() if n not in declared) + "\n}\n"
+    decls = parse(SourceFile(program.file, text)).metamethods
+    for decl in decls:
+        decl.generated = True
+    return decls

@@ -1,0 +1,549 @@
+// generated from Relay.commonlang by colc 0.1.0 for (ArduinoShieldBot, ShieldBot1) -- do not edit
+#include <Arduino.h>
+// CommonLang ints wrap around in 32 bits on every robot: signed overflow must not be
+// undefined. colc's own builds pass -fwrapv for the whole image (COLC_WRAPV); any
+// other build (the Arduino IDE) gets it here, for this sketch's code.
+#ifndef COLC_WRAPV
+#pragma GCC optimize ("wrapv")
+#endif
+
+// Robot configuration ShieldBot1
+const int32_t LEFT_SERVO_PIN = 13;
+const int32_t RIGHT_SERVO_PIN = 12;
+const int32_t LEFT_WHISKER_PIN = 7;
+const int32_t RIGHT_WHISKER_PIN = 5;
+const int32_t LEFT_IR_LED_PIN = 9;
+const int32_t LEFT_IR_RECEIVER_PIN = 10;
+const int32_t RIGHT_IR_LED_PIN = 2;
+const int32_t RIGHT_IR_RECEIVER_PIN = 3;
+const int32_t LED_PIN = 8;
+const int32_t IR_FREQUENCY_HZ = 38000;
+const int32_t SERIAL_BAUD = 115200;
+const int32_t MQTT_TOPICS = 4;
+const int32_t MQTT_TOPIC_LIMIT = 31;
+const int32_t MQTT_QUEUE_LIMIT = 4;
+const int32_t MQTT_PAYLOAD_LIMIT = 32;
+const int32_t MQTT_LINE_LIMIT = 108;
+const int32_t MQTT_ANSWER_MS = 50;
+const int32_t SERVO_STOP_US = 1500;
+const int32_t SERVO_SPEED_US = 200;
+const int32_t TURN_MS_PER_DEGREE = 7;
+
+bool GoTo(int32_t origin, int32_t destination);
+void PickUp(int32_t item, int32_t room);
+void PutDown(int32_t item, int32_t room);
+void Idle(int32_t time);
+void StartConnection();
+void Subscribe(String topic);
+void Publish(String topic, String message);
+void colc_team_connect();
+void colc_team_achieve_1();
+
+#line 55 "<colc-library>/ArduinoShieldBot.xml"
+// One pulse to each servo, both at once, so that the pair takes only as long as
+// its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
+// counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
+// the pulse.
+void servoPulses(uint16_t leftUs, uint16_t rightUs) {
+    bool leftHigh = true, rightHigh = true;
+    uint32_t rise = micros();
+    digitalWrite(LEFT_SERVO_PIN, HIGH);
+    digitalWrite(RIGHT_SERVO_PIN, HIGH);
+    while (leftHigh || rightHigh) {
+        uint32_t high = micros() - rise;
+        if (leftHigh && high >= leftUs) {
+            digitalWrite(LEFT_SERVO_PIN, LOW);
+            leftHigh = false;
+        }
+        if (rightHigh && high >= rightUs) {
+            digitalWrite(RIGHT_SERVO_PIN, LOW);
+            rightHigh = false;
+        }
+    }
+}
+
+// Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
+// counted from the call: it returns ms after it started, whatever servo frames
+// that spans (LANGUAGE.md section 8). A servo keeps the speed of its last pulse
+// until the next one, which it wants about every 20 ms: a pulse pair goes out at
+// once when the widths change and then every 20 ms, across calls too (a loop of
+// short drives keeps the servos' 20 ms frame), and a drive that ends between two
+// pulses just returns, its last frame cut short. A pair that would not end before
+// the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
+// leaves the wheels as they were. Times are differences of micros(), right
+// across its wrap every 71 minutes (a longer drive is counted a minute at a
+// time, and millis() tells a last pulse that old from a recent one).
+void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
+    static uint32_t pulsedUs, pulsedMs;           // when the last pair started
+    static uint16_t pulsedLeft, pulsedRight;      // its widths (0: none yet)
+    uint32_t start = micros();
+    uint32_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    while (ms > 0) {
+        int32_t part = ms < 60000 ? ms : 60000;
+        ms -= part;
+        uint32_t partUs = (uint32_t)part * 1000;
+        for (;;) {
+            uint32_t now = micros();
+            uint32_t done = now - start;
+            if (done >= partUs) {
+                break;
+            }
+            bool same = leftUs == pulsedLeft && rightUs == pulsedRight &&
+                        millis() - pulsedMs < 1000;
+            uint32_t since = now - pulsedUs;
+            if ((!same || since >= 20000) && partUs - done >= pairUs) {
+                // on the 20 ms grid of the pulses before, unless a frame was missed
+                pulsedUs = same && since < 40000 ? pulsedUs + 20000 : now;
+                pulsedMs = millis();
+                pulsedLeft = leftUs;
+                pulsedRight = rightUs;
+                servoPulses(leftUs, rightUs);
+            }
+        }
+        start += partUs;
+    }
+}
+#line 107 "Relay_ShieldBot1ShieldBot1.ino"
+
+#line 121 "<colc-library>/ArduinoShieldBot.xml"
+// Serial costs flash and RAM, so it starts only in programs that use it.
+void serialStart() {
+    static bool started = false;
+    if (!started) {
+        Serial.begin(SERIAL_BAUD);
+        started = true;
+    }
+}
+#line 118 "Relay_ShieldBot1ShieldBot1.ino"
+
+#line 132 "<colc-library>/ArduinoShieldBot.xml"
+// Messaging through `colc bridge`, which relays between this serial line and an
+// MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
+// one message at a time ("poll") and reads the answer at once, so no more than
+// one line is ever in flight: the Uno's serial input buffer holds only 64
+// bytes while a metamethod like MoveForward blocks. Buffers are fixed: the Uno
+// has 2 KB of RAM. Every protocol line is "@mqtt BODY *LLCCCC": it starts at
+// the '@' (which no field holds: it is escaped) and ends with the length and
+// the CRC-16 of BODY, so a stray byte can neither merge into a line nor
+// change one unnoticed. What is not a protocol line is not for the board; the
+// bridge shows the board's own lines (Log) as its output.
+char bridgeTopics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
+uint8_t bridgeTopicCount = 0;
+char bridgeQueue[MQTT_QUEUE_LIMIT][MQTT_PAYLOAD_LIMIT + 1];
+uint8_t bridgeQueued = 0;
+char bridgeLine[MQTT_LINE_LIMIT + 1];
+uint8_t bridgeLineLength = 0;
+bool bridgeInLine = false;      // between an '@' and the end of its line
+bool bridgeOverflow = false;
+bool bridgeUp = false;          // the bridge answers and has a broker
+bool bridgeAnswering = false;   // the bridge answered one of the last polls
+uint8_t bridgeMissed = 0;       // polls in a row without an answer
+uint16_t bridgeEpoch = 0;       // of the bridge's last "up"; every poll echoes it
+uint8_t bridgeTaken = 0;        // number of the last message taken; polls echo it
+uint32_t bridgePolledAt = 0;
+uint16_t bridgeCrc;             // of the line being sent
+uint8_t bridgeSent;             // bytes of its BODY so far
+
+// CRC-16/CCITT-FALSE: polynomial 0x1021, starting from 0xFFFF.
+uint16_t bridgeCrcAdd(uint16_t crc, char c) {
+    crc ^= (uint16_t)(uint8_t)c << 8;
+    for (uint8_t bit = 0; bit < 8; bit++) {
+        crc = (crc & 0x8000) ? (uint16_t)((crc << 1) ^ 0x1021) : (uint16_t)(crc << 1);
+    }
+    return crc;
+}
+
+void bridgePut(char c) {
+    bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
+    bridgeSent++;
+    Serial.write(c);
+}
+
+void bridgePutHex(uint16_t value, int8_t digits) {
+    for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
+        Serial.write("0123456789ABCDEF"[(value >> shift) & 0xF]);
+    }
+}
+
+void bridgePutText(const char *text) {
+    while (*text) {
+        bridgePut(*text++);
+    }
+}
+
+void bridgePutNumber(uint16_t n) {
+    char digits[6];
+    uint8_t at = sizeof digits - 1;
+    digits[at] = '\0';
+    do {
+        digits[--at] = (char)('0' + n % 10);
+        n /= 10;
+    } while (n);
+    bridgePut(' ');
+    bridgePutText(digits + at);
+}
+
+// '\\', newline, CR and '@' are escaped everywhere, a space also in topics (it ends the field).
+void bridgePutEscaped(const char *text, bool topic) {
+    for (; *text; text++) {
+        char c = *text;
+        char code = c == '\\' ? '\\' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '@' ? 'a'
+                  : (c == ' ' && topic) ? 's' : 0;
+        if (code) {
+            bridgePut('\\');
+            bridgePut(code);
+        } else {
+            bridgePut(c);
+        }
+    }
+}
+
+void bridgeBegin(const char *verb) {
+    Serial.print(F("@mqtt "));
+    bridgeCrc = 0xFFFF;
+    bridgeSent = 0;
+    bridgePutText(verb);
+}
+
+void bridgeEnd() {
+    Serial.print(F(" *"));
+    bridgePutHex(bridgeSent, 2);
+    bridgePutHex(bridgeCrc, 4);
+    Serial.write('\n');
+}
+
+void bridgeSend(const char *verb, const char *topic, const char *payload) {
+    bridgeBegin(verb);
+    if (topic) {
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
+    }
+    if (payload) {
+        bridgePut(' ');
+        bridgePutEscaped(payload, false);
+    }
+    bridgeEnd();
+}
+
+// Undo the escapes in place; false for a malformed field.
+bool bridgeUnescape(char *text) {
+    char *out = text;
+    for (char *in = text; *in; in++) {
+        if (*in != '\\') {
+            *out++ = *in;
+            continue;
+        }
+        in++;
+        if (*in == '\\') {
+            *out++ = '\\';
+        } else if (*in == 'n') {
+            *out++ = '\n';
+        } else if (*in == 'r') {
+            *out++ = '\r';
+        } else if (*in == 's') {
+            *out++ = ' ';
+        } else if (*in == 'a') {
+            *out++ = '@';
+        } else {
+            return false;
+        }
+    }
+    *out = '\0';
+    return true;
+}
+
+// MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
+bool bridgeMatches(const char *filter, const char *topic) {
+    while (*filter) {
+        if (*filter == '#') {
+            return true;
+        }
+        if (*filter == '+') {
+            while (*topic && *topic != '/') {
+                topic++;
+            }
+            filter++;
+            continue;
+        }
+        if (*filter != *topic) {
+            return filter[0] == '/' && filter[1] == '#' && !*topic;
+        }
+        filter++;
+        topic++;
+    }
+    return !*topic;
+}
+
+// A message for a topic the board did not subscribe to is ignored.
+bool bridgeWants(const char *topic) {
+    for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+        if (bridgeMatches(bridgeTopics[i], topic)) {
+            return true;
+        }
+    }
+    return false;
+}
+
+void bridgeEnqueue(const char *payload) {
+    if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
+        return;
+    }
+    if (bridgeQueued == MQTT_QUEUE_LIMIT) {  // full: the oldest message goes
+        memmove(bridgeQueue[0], bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
+        bridgeQueued--;
+    }
+    strcpy(bridgeQueue[bridgeQueued++], payload);
+}
+
+void bridgeSubscribeAll() {
+    for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+        bridgeSend("sub", bridgeTopics[i], 0);
+    }
+}
+
+// The BODY of a received line ("@mqtt BODY *LLCCCC"), or 0 when its check fails.
+char *bridgeBody(char *line, uint8_t length) {
+    if (length < 6 + 1 + 8 || strncmp(line, "@mqtt ", 6) != 0 || line[length - 8] != ' ' ||
+        line[length - 7] != '*') {
+        return 0;
+    }
+    uint8_t bodyLength = length - 6 - 8;
+    uint16_t crc = 0xFFFF, check = 0;
+    for (uint8_t i = 6; i < length - 8; i++) {
+        crc = bridgeCrcAdd(crc, line[i]);
+    }
+    for (uint8_t i = length - 6; i < length; i++) {
+        char c = line[i];
+        if (c >= '0' && c <= '9') {
+            check = (uint16_t)(check << 4 | (c - '0'));
+        } else if (c >= 'A' && c <= 'F') {
+            check = (uint16_t)(check << 4 | (c - 'A' + 10));
+        } else {
+            return 0;
+        }
+        if (i == length - 5) {       // the two digits of the length
+            if (check != bodyLength) {
+                return 0;
+            }
+            check = 0;
+        }
+    }
+    if (crc != check) {
+        return 0;
+    }
+    line[length - 8] = '\0';
+    return line + 6;
+}
+
+// One answer of the bridge: "up EPOCH" (fresh: send the subscriptions again),
+// "idle", "down" (no broker) or "msg NUMBER TOPIC PAYLOAD" (sent again until a
+// poll says it was taken, so a repeated NUMBER is a message the board has).
+void bridgeHandle(char *body) {
+    bridgeAnswering = true;
+    bridgeMissed = 0;
+    if (strncmp(body, "up ", 3) == 0) {
+        bridgeUp = true;
+        bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
+        bridgeTaken = 0;
+        bridgeSubscribeAll();
+    } else if (strcmp(body, "idle") == 0) {
+        bridgeUp = true;
+    } else if (strcmp(body, "down") == 0) {
+        bridgeUp = false;
+    } else if (strncmp(body, "msg ", 4) == 0) {
+        bridgeUp = true;
+        char *topic;
+        uint8_t number = (uint8_t)strtoul(body + 4, &topic, 10);
+        if (number == bridgeTaken || *topic != ' ') {
+            return;
+        }
+        bridgeTaken = number;
+        topic++;
+        char *payload = strchr(topic, ' ');
+        if (!payload) {
+            return;
+        }
+        *payload++ = '\0';
+        if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
+            bridgeEnqueue(payload);
+        }
+    }
+}
+
+// Read what has arrived; true once a whole line was handled. A line starts at
+// an '@': what came before it was noise.
+bool bridgeRead() {
+    while (Serial.available() > 0) {
+        char c = Serial.read();
+        if (c == '@') {
+            bridgeInLine = true;
+            bridgeOverflow = false;
+            bridgeLineLength = 0;
+        }
+        if (!bridgeInLine || c == '\r') {
+            continue;
+        }
+        if (c == '\n') {
+            bridgeInLine = false;
+            bridgeLine[bridgeLineLength] = '\0';
+            char *body = bridgeOverflow ? 0 : bridgeBody(bridgeLine, bridgeLineLength);
+            if (body) {
+                bridgeHandle(body);
+                return true;
+            }
+        } else if (bridgeLineLength < MQTT_LINE_LIMIT) {
+            bridgeLine[bridgeLineLength++] = c;
+        } else {
+            bridgeOverflow = true;  // too long for the board: the line is dropped
+        }
+    }
+    return false;
+}
+
+// Ask the bridge for its state and one message, and wait briefly for the answer.
+void bridgePoll() {
+    bridgePolledAt = millis();
+    bridgeBegin("poll");
+    bridgePutNumber(bridgeEpoch);
+    bridgePutNumber(bridgeTaken);
+    bridgePutNumber(bridgeTopicCount);
+    bridgeEnd();
+    while (millis() - bridgePolledAt < MQTT_ANSWER_MS) {
+        if (bridgeRead()) {
+            return;
+        }
+    }
+    // one lost answer is noise; three in a row, no bridge listening: poll again
+    // only now and then
+    if (bridgeMissed < 3 && ++bridgeMissed == 3) {
+        bridgeAnswering = false;
+        bridgeUp = false;
+    }
+}
+#line 424 "Relay_ShieldBot1ShieldBot1.ino"
+
+#line 438 "<colc-library>/ArduinoShieldBot.xml"
+// A whisker closes its switch to ground when it touches something.
+bool pressed(uint8_t pin) {
+    return digitalRead(pin) == LOW;
+}
+#line 431 "Relay_ShieldBot1ShieldBot1.ino"
+
+// Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
+bool GoTo(int32_t origin, int32_t destination) {
+#line 647 "<colc-library>/ArduinoShieldBot.xml"
+    // a second forward in 20 ms slices (the servos' frame), watching the
+    // whiskers: a bump means the way is blocked, so back off and report the
+    // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
+    for (int32_t driven = 0; driven < 980; driven += 20) {
+        if (pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN)) {
+            driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, 280);
+            driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
+            return false;
+        }
+        driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, 20);
+    }
+    driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
+    return true;
+#line 449 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Pick item up from the floor of room.
+void PickUp(int32_t item, int32_t room) {
+#line 676 "<colc-library>/ArduinoShieldBot.xml"
+    // the LED is lit while the robot carries something
+    pinMode(LED_PIN, OUTPUT);
+    digitalWrite(LED_PIN, HIGH);
+    driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
+#line 459 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Put the carried item down in room.
+void PutDown(int32_t item, int32_t room) {
+#line 695 "<colc-library>/ArduinoShieldBot.xml"
+    pinMode(LED_PIN, OUTPUT);
+    digitalWrite(LED_PIN, LOW);
+    driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
+#line 468 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Stand still, wheels held at stop, for time milliseconds.
+void Idle(int32_t time) {
+#line 536 "<colc-library>/ArduinoShieldBot.xml"
+    driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
+#line 475 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
+void StartConnection() {
+#line 568 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
+    if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
+        bridgePoll();
+    }
+#line 486 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
+void Subscribe(String topic) {
+#line 580 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    if (topic.length() > MQTT_TOPIC_LIMIT) {
+        return;
+    }
+    for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+        if (topic == bridgeTopics[i]) {
+            return;
+        }
+    }
+    if (bridgeTopicCount == MQTT_TOPICS) {
+        return;
+    }
+    strcpy(bridgeTopics[bridgeTopicCount++], topic.c_str());
+    if (bridgeUp) {
+        bridgeSend("sub", topic.c_str(), 0);
+    }
+#line 508 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Publish message on topic through colc bridge (which keeps it while the broker is away).
+void Publish(String topic, String message) {
+#line 604 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    bridgeSend("pub", topic.c_str(), message.c_str());
+#line 516 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Script Relay_ShieldBot1
+int32_t errands = 0;
+
+void setup() {
+#line 40 "<colc-library>/ArduinoShieldBot.xml"
+    pinMode(LEFT_WHISKER_PIN, INPUT);
+    pinMode(RIGHT_WHISKER_PIN, INPUT);
+    pinMode(LEFT_SERVO_PIN, OUTPUT);
+    pinMode(RIGHT_SERVO_PIN, OUTPUT);
+#line 528 "Relay_ShieldBot1ShieldBot1.ino"
+    colc_team_connect();
+}
+
+void loop() {
+    if (errands == 0) {
+        colc_team_achieve_1();
+        errands++;
+    }
+    Idle(1000);
+}
+
+void colc_team_connect() {
+    StartConnection();
+    Subscribe("colc/relay/shieldbot1");
+}
+
+void colc_team_achieve_1() {
+    PickUp(3, 0);
+    GoTo(0, 1);
+    PutDown(3, 1);
+    Publish("colc/relay/ev3_1", "g1handover1");
+}
