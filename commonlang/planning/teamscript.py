@@ -164,13 +164,21 @@ def robot_members(plans, robot) -> str:
                     # wait for the sender's step (what this step depends on)
                     lines += [f'        while (!ReceivedMessage("g{number}{h.message}")) {{',
                               "            Delay(20);", "            StartConnection();",
-                              "        }"]
+                              "        }",
+                              f'        Publish("{topic(plans.script, h.sender)}", '
+                              f'"g{number}{h.message}ok");']
             step = plan.steps[index].action
             lines.append(f"        {step.metamethod}({', '.join(map(str, step.numbers))});")
             for h in plan.handovers:
                 if h.after == index:
-                    lines.append(f'        Publish("{topic(plans.script, h.receiver)}", '
-                                 f'"g{number}{h.message}");')
+                    # sent again until the receiver confirms it: a robot's link to
+                    # the broker may not be up yet (a Shield-Bot's bridge connects
+                    # when the board first talks to it), and the broker keeps nothing
+                    lines += [f'        while (!ReceivedMessage("g{number}{h.message}ok")) {{',
+                              f'            Publish("{topic(plans.script, h.receiver)}", '
+                              f'"g{number}{h.message}");',
+                              "            Delay(200);", "            StartConnection();",
+                              "        }"]
         lines.append("    }")
     return "\n".join(lines) + "\n"
 

@@ -362,6 +362,11 @@ def Subscribe(topic):
     mqtt_link().subscribe(topic)
 
 
+def Publish(topic, message):
+    """Publish message on topic (kept until the connection is up when it is not)."""
+    mqtt_link().publish(topic, message)
+
+
 def ReceivedMessage(message):
     """True when message has arrived on a subscribed topic; takes exactly one such
     message from the queue."""
@@ -402,6 +407,7 @@ def colc_team_achieve_1():
     while not ReceivedMessage("g1handover1"):
         Delay(20)
         StartConnection()
+    Publish("colc/relay/shieldbot1", "g1handover1ok")
     PickUp(3, 1)
     GoTo(1, 2)
     PutDown(3, 2)

@@ -36,6 +36,8 @@ void Idle(int32_t time);
 void StartConnection();
 void Subscribe(String topic);
 void Publish(String topic, String message);
+bool ReceivedMessage(String message);
+void Delay(int32_t time);
 void colc_team_connect();
 void colc_team_achieve_1();
 
@@ -103,7 +105,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         start += partUs;
     }
 }
-#line 107 "Relay_ShieldBot1ShieldBot1.ino"
+#line 109 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 121 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -114,7 +116,7 @@ void serialStart() {
         started = true;
     }
 }
-#line 118 "Relay_ShieldBot1ShieldBot1.ino"
+#line 120 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 132 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
@@ -420,14 +422,14 @@ void bridgePoll() {
         bridgeUp = false;
     }
 }
-#line 424 "Relay_ShieldBot1ShieldBot1.ino"
+#line 426 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 438 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 431 "Relay_ShieldBot1ShieldBot1.ino"
+#line 433 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
@@ -445,7 +447,7 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 449 "Relay_ShieldBot1ShieldBot1.ino"
+#line 451 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
@@ -455,7 +457,7 @@ void PickUp(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 459 "Relay_ShieldBot1ShieldBot1.ino"
+#line 461 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
@@ -464,14 +466,14 @@ void PutDown(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 468 "Relay_ShieldBot1ShieldBot1.ino"
+#line 470 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 536 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 475 "Relay_ShieldBot1ShieldBot1.ino"
+#line 477 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
@@ -482,7 +484,7 @@ void StartConnection() {
     if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
         bridgePoll();
     }
-#line 486 "Relay_ShieldBot1ShieldBot1.ino"
+#line 488 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
@@ -504,7 +506,7 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 508 "Relay_ShieldBot1ShieldBot1.ino"
+#line 510 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
@@ -512,7 +514,30 @@ void Publish(String topic, String message) {
 #line 604 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 516 "Relay_ShieldBot1ShieldBot1.ino"
+#line 518 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
+bool ReceivedMessage(String message) {
+#line 613 "<colc-library>/ArduinoShieldBot.xml"
+    for (uint8_t i = 0; i < bridgeQueued; i++) {
+        if (message == bridgeQueue[i]) {
+            memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+            bridgeQueued--;
+            return true;
+        }
+    }
+    return false;
+#line 532 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Wait time milliseconds without driving the servos.
+void Delay(int32_t time) {
+#line 543 "<colc-library>/ArduinoShieldBot.xml"
+    if (time > 0) {
+        delay(time);
+    }
+#line 541 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -524,7 +549,7 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 528 "Relay_ShieldBot1ShieldBot1.ino"
+#line 553 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
@@ -545,5 +570,9 @@ void colc_team_achieve_1() {
     PickUp(3, 0);
     GoTo(0, 1);
     PutDown(3, 1);
-    Publish("colc/relay/ev3_1", "g1handover1");
+    while (!ReceivedMessage("g1handover1ok")) {
+        Publish("colc/relay/ev3_1", "g1handover1");
+        Delay(200);
+        StartConnection();
+    }
 }
