@@ -153,7 +153,10 @@ class _Indexer:
         program = self.index.program
         for script in program.scripts:
             self.script = script
-            self.add(script.line, script.name_col or script.col, script.name, "script", script,
+            # a team script's robots' scripts (commonlang/planning/teamscript.py) are
+            # named after it and its robot, and stand where it stands
+            written = getattr(script, "name_in_source", script.name)
+            self.add(script.line, script.name_col or script.col, written, "script", script,
                      True)
             for pair in script.targets:
                 self.add(pair.line, pair.kind_col, pair.kind, "robot-kind", pair)

@@ -88,7 +88,7 @@ def expand_goals(program, folders, reporter, robots=None) -> dict:
 
         # the checks after this resolve them again and report what is wrong there
         robots = resolve(program, folders, Reporter(), targets.available())
-    from commonlang.planning.teamscript import expand_team, is_team, messaging_decls
+    from commonlang.planning.teamscript import expand_team, is_team
 
     plans, teams = {}, {}
     for script in program.scripts:
@@ -114,7 +114,6 @@ def expand_goals(program, folders, reporter, robots=None) -> dict:
         # each team script becomes its robots' scripts, which talk over messages
         program.scripts[:] = [mine for script in program.scripts
                               for mine in teams.get(script.name, [script])]
-        program.metamethods.extend(messaging_decls(program))
     return plans
 
 

@@ -117,6 +117,14 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
                for f in script.worlds[0].facts}
     if None in initial:
         return None
+    declared = {m.name: m.signature for m in program.metamethods}
+    missing = [text for name, text in MESSAGING.items() if name not in declared]
+    if missing:
+        _error(reporter, file, script, script.name_col or script.col, len(script.name),
+               f"team script '{script.name}' needs the messaging metamethods for its "
+               "hand-overs", ["declare them in the metamethodscollection: " +
+                              " ".join(missing)])
+        return None
     plans = TeamPlans(script.name, members, objects)
     state = frozenset(initial)
     for statement in statements:
@@ -200,6 +208,7 @@ def expand_team(program, script, plans, statements) -> list:
     for member in plans.members:
         mine = copy.deepcopy(script)
         mine.name = f"{script.name}_{member.robot}"
+        mine.name_in_source = script.name      # what the editor finds in the file
         mine.targets = [p for p in mine.targets if p.config == member.robot]
         mine.worlds = []
         body = (f"script P targets (A, B) {{\n{robot_members(plans, member.robot)}}}\n"
@@ -248,18 +257,3 @@ def _place(node, line, col):
     from commonlang.planning.expand import _place as place
 
     place(node, line, col)
-
-
-def messaging_decls(program) -> list:
-    """The messaging metamethods a team's programs call that the file's
-    metamethodscollection does not declare yet."""
-    from commonlang.frontend.parser import parse
-    from commonlang.frontend.source import SourceFile
-
-    declared = {m.name for m in program.metamethods}
-    text = "script P targets (A, B) {\n}\nmetamethodscollection {\n" + "\n".join(
-        d for n, d in MESSAGING.items() if n not in declared) + "\n}\n"
-    decls = parse(SourceFile(program.file, text)).metamethods
-    for decl in decls:
-        decl.generated = True
-    return decls

@@ -133,3 +133,12 @@ def test_colc_build_writes_each_robot_its_part_and_the_ev3_program_compiles(tmp_
     # the Shield-Bot publishes after leaving the cup, until the EV3 confirms
     assert sketch.index("PutDown(3, 1)") < sketch.index('"colc/relay/ev3_1"')
     assert "PickUp(3, 1)" not in sketch
+
+
+def test_a_team_without_the_messaging_metamethods_is_a_located_error():
+    text = RELAY.read_text().replace("    meta void Subscribe(string topic);\n", "")
+    _, reporter = relay(text)
+    (error,) = reporter.errors
+    assert error.message == ("team script 'Relay' needs the messaging metamethods for its "
+                             "hand-overs")
+    assert "meta void Subscribe(string topic);" in error.notes[0]

@@ -178,11 +178,14 @@ def test_doc_has_the_pi_pages(pi_env, tmp_path):
 
 @pytest.fixture(scope="module")
 def examples_on_the_pi(pi_env, tmp_path_factory):
-    """Every example built with a Pi target pair added to each of its scripts."""
+    """Every example built with a Pi target pair added to each of its scripts (and
+    to the robots of a team)."""
     folder = tmp_path_factory.mktemp("pi-examples")
     for example in sorted((ROOT / "examples").glob("*.commonlang")):
         text = re.sub(r"(script \w+ targets [^{]*?)\s*\{",
                       r"\1, (RaspberryPi, ExampleRaspberryPiRobot) {", example.read_text())
+        # a team (examples/Relay.commonlang) names its robots in its world too
+        text = re.sub(r"(\n\s*robot [^;]*);", r"\1, ExampleRaspberryPiRobot;", text)
         (folder / example.name).write_text(text)
         done = run_colc("build", folder / example.name, "-o", folder / "out",
                         "-D", "MQTT_HOST=broker.local", env=pi_env)
