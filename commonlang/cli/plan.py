@@ -2,7 +2,9 @@
 
 The same planning `colc build` does (commonlang/planning): each goal planned by
 pyperplan from the state the goals before it leave, each plan validated. The PDDL
-is what any other PDDL planner reads; `-o DIR` writes it as files as well.
+is what any other PDDL planner reads; `-o DIR` writes it as files as well. A
+team script (commonlang/planning/team.py) prints its team plan, each robot's part
+and the hand-over messages between them.
 """
 
 from __future__ import annotations
