@@ -98,11 +98,13 @@ def check_actions(members):
     declare must mean the same to the planner (one PDDL action serves both)."""
     seen = {}
     for member in members:
-        for name, (_, action) in member.domain.actions.items():
-            if name in seen and not action.same_as(seen[name][1]):
+        for name, (impl, action) in member.domain.actions.items():
+            # the same preconditions and effects over the same parameters
+            shape = (tuple(impl.params), tuple(sorted(impl.objects.items())))
+            if name in seen and (not action.same_as(seen[name][1]) or shape != seen[name][2]):
                 raise TeamError(f"robot kinds {seen[name][0]} and {member.kind} declare "
                                 f"action '{name}' differently")
-            seen.setdefault(name, (member.kind, action))
+            seen.setdefault(name, (member.kind, action, shape))
 
 
 def ground_team(members, objects) -> list:
@@ -229,6 +231,9 @@ def plan_team(members, objects, state, goal, name="team") -> TeamPlan | None:
         return None
     by_name = {"(" + " ".join(_n(x) for x in (s.action.metamethod, s.robot, *s.action.args))
                + ")": s for s in candidates}
+    unknown = [op.name for op in found if op.name not in by_name]
+    if unknown:
+        raise AssertionError(f"pyperplan's team plan has steps colc did not ground: {unknown}")
     steps = [by_name[op.name] for op in found]
     end = state
     for step in steps:
