@@ -69,7 +69,7 @@ def test_mutated_robot_files_get_a_located_error_or_compile(oracle, random):
 def test_the_mutations_reach_errors_and_compiled_programs_on_every_compiler():
     judge = Oracle(avr_every=10)
     try:
-        for seed in range(150):
+        for seed in range(300):
             judge_input(Seeded(seed), judge, robots=seed % 2 == 1)
     finally:
         judge.close()
