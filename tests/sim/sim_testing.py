@@ -22,6 +22,7 @@ EXAMPLE_SCENARIOS = {
     "Patrol": "obstacle.toml",
     "Messages": "messages.toml",
     "Delivery": "delivery.toml",
+    "Relay": "relay.toml",
 }
 
 def _pulses(events, pin_name):
