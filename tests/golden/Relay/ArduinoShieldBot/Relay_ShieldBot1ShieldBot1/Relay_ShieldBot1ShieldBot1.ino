@@ -41,25 +41,42 @@ void Delay(int32_t time);
 void colc_team_connect();
 void colc_team_achieve_1();
 
-#line 55 "<colc-library>/ArduinoShieldBot.xml"
-// One pulse to each servo, both at once, so that the pair takes only as long as
-// its longer pulse. Each pulse ends by micros(): on the Uno, delayMicroseconds
-// counts cycles, so every interrupt it spans (Serial, millis()) would lengthen
-// the pulse.
-void servoPulses(uint16_t leftUs, uint16_t rightUs) {
-    bool leftHigh = true, rightHigh = true;
-    uint32_t rise = micros();
+#line 61 "<colc-library>/ArduinoShieldBot.xml"
+// Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
+// it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
+// time into the frame and TOV1 says a frame has ended since the last pulse pair.
+// OCR1A and OCR1B, whose compare units nothing uses, keep that pair's widths.
+// That is all a drive remembers from the one before, and it takes no RAM.
+const uint16_t SERVO_US_PER_TICK = 64 / (F_CPU / 1000000L);
+const uint16_t SERVO_FRAME_TICKS = 20000 / SERVO_US_PER_TICK;
+
+// One pulse to each servo, both at once (widths in Timer1 ticks), so that the
+// pair takes only as long as its longer pulse. It goes out on the frames of the
+// pairs before when it is the next of theirs and less than 5 ms late; otherwise
+// it starts a new frame.
+__attribute__((noinline)) void servoPulses(uint16_t left, uint16_t right, bool next) {
+    uint16_t rise = TCNT1;
+    if (!next || rise >= SERVO_FRAME_TICKS / 4) {
+        TCNT1 = rise = 0;
+    }
+    OCR1A = left;
+    OCR1B = right;
+    TIFR1 = _BV(TOV1);                  // a flag clears by writing 1
     digitalWrite(LEFT_SERVO_PIN, HIGH);
     digitalWrite(RIGHT_SERVO_PIN, HIGH);
-    while (leftHigh || rightHigh) {
-        uint32_t high = micros() - rise;
-        if (leftHigh && high >= leftUs) {
-            digitalWrite(LEFT_SERVO_PIN, LOW);
-            leftHigh = false;
+    uint8_t high = 3;                   // bit 0: left, bit 1: right
+    while (high) {
+        uint16_t width = TCNT1 - rise;
+        if (TIFR1 & _BV(TOV1)) {        // a pulse longer than its frame ends with it
+            width = 0xFFFF;
         }
-        if (rightHigh && high >= rightUs) {
+        if ((high & 1) && width >= left) {
+            digitalWrite(LEFT_SERVO_PIN, LOW);
+            high &= ~1;
+        }
+        if ((high & 2) && width >= right) {
             digitalWrite(RIGHT_SERVO_PIN, LOW);
-            rightHigh = false;
+            high &= ~2;
         }
     }
 }
@@ -72,42 +89,33 @@ void servoPulses(uint16_t leftUs, uint16_t rightUs) {
 // short drives keeps the servos' 20 ms frame), and a drive that ends between two
 // pulses just returns, its last frame cut short. A pair that would not end before
 // the deadline is not sent, so a drive shorter than its longer pulse (under 2 ms)
-// leaves the wheels as they were. Times are differences of micros(), right
-// across its wrap every 71 minutes (a longer drive is counted a minute at a
-// time, and millis() tells a last pulse that old from a recent one).
+// leaves the wheels as they were. The time is counted down a millisecond at a
+// time from the low 16 bits of micros(), so no product overflows and no wrap
+// matters.
 void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
-    static uint32_t pulsedUs, pulsedMs;           // when the last pair started
-    static uint16_t pulsedLeft, pulsedRight;      // its widths (0: none yet)
-    uint32_t start = micros();
-    uint32_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    uint16_t left = leftUs / SERVO_US_PER_TICK, right = rightUs / SERVO_US_PER_TICK;
+    uint16_t pairUs = (leftUs > rightUs ? leftUs : rightUs) + 40;   // + the pin writes
+    // (16 bits of micros() are enough: nothing in the loop takes 65 ms)
+    uint16_t start = micros();                  // of the millisecond under way
     while (ms > 0) {
-        int32_t part = ms < 60000 ? ms : 60000;
-        ms -= part;
-        uint32_t partUs = (uint32_t)part * 1000;
-        for (;;) {
-            uint32_t now = micros();
-            uint32_t done = now - start;
-            if (done >= partUs) {
-                break;
-            }
-            bool same = leftUs == pulsedLeft && rightUs == pulsedRight &&
-                        millis() - pulsedMs < 1000;
-            uint32_t since = now - pulsedUs;
-            if ((!same || since >= 20000) && partUs - done >= pairUs) {
-                // on the 20 ms grid of the pulses before, unless a frame was missed
-                pulsedUs = same && since < 40000 ? pulsedUs + 20000 : now;
-                pulsedMs = millis();
-                pulsedLeft = leftUs;
-                pulsedRight = rightUs;
-                servoPulses(leftUs, rightUs);
-            }
+        uint16_t done = (uint16_t)micros() - start;
+        if (done >= 1000) {
+            start += 1000;
+            ms--;
+            continue;
         }
-        start += partUs;
+        bool same = OCR1A == left && OCR1B == right;
+        // (a pair lasts under 65 ms: a drive with more left has time for it, and
+        // the microseconds left of a shorter one fit 16 bits)
+        if ((!same || (TIFR1 & _BV(TOV1))) &&
+            (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
+            servoPulses(left, right, same);
+        }
     }
 }
-#line 109 "Relay_ShieldBot1ShieldBot1.ino"
+#line 117 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 121 "<colc-library>/ArduinoShieldBot.xml"
+#line 135 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -116,9 +124,9 @@ void serialStart() {
         started = true;
     }
 }
-#line 120 "Relay_ShieldBot1ShieldBot1.ino"
+#line 128 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 132 "<colc-library>/ArduinoShieldBot.xml"
+#line 146 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -422,18 +430,18 @@ void bridgePoll() {
         bridgeUp = false;
     }
 }
-#line 426 "Relay_ShieldBot1ShieldBot1.ino"
+#line 434 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 438 "<colc-library>/ArduinoShieldBot.xml"
+#line 452 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 433 "Relay_ShieldBot1ShieldBot1.ino"
+#line 441 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 647 "<colc-library>/ArduinoShieldBot.xml"
+#line 661 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -447,49 +455,49 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 451 "Relay_ShieldBot1ShieldBot1.ino"
+#line 459 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 676 "<colc-library>/ArduinoShieldBot.xml"
+#line 690 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 461 "Relay_ShieldBot1ShieldBot1.ino"
+#line 469 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 695 "<colc-library>/ArduinoShieldBot.xml"
+#line 709 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 470 "Relay_ShieldBot1ShieldBot1.ino"
+#line 478 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 536 "<colc-library>/ArduinoShieldBot.xml"
+#line 550 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 477 "Relay_ShieldBot1ShieldBot1.ino"
+#line 485 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 568 "<colc-library>/ArduinoShieldBot.xml"
+#line 582 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
     if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
         bridgePoll();
     }
-#line 488 "Relay_ShieldBot1ShieldBot1.ino"
+#line 496 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 580 "<colc-library>/ArduinoShieldBot.xml"
+#line 594 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -506,20 +514,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 510 "Relay_ShieldBot1ShieldBot1.ino"
+#line 518 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 604 "<colc-library>/ArduinoShieldBot.xml"
+#line 618 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 518 "Relay_ShieldBot1ShieldBot1.ino"
+#line 526 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 613 "<colc-library>/ArduinoShieldBot.xml"
+#line 627 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -528,16 +536,16 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 532 "Relay_ShieldBot1ShieldBot1.ino"
+#line 540 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 543 "<colc-library>/ArduinoShieldBot.xml"
+#line 557 "<colc-library>/ArduinoShieldBot.xml"
     if (time > 0) {
         delay(time);
     }
-#line 541 "Relay_ShieldBot1ShieldBot1.ino"
+#line 549 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -549,7 +557,13 @@ void setup() {
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
-#line 553 "Relay_ShieldBot1ShieldBot1.ino"
+    // Timer1 counts driveFor's 20 ms servo frames: fast PWM mode up to ICR1 (its
+    // outputs off), 64 cycles a tick; the core's init() left it in 8-bit PWM mode
+    // for analogWrite on pins 9 and 10
+    ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
+    TCCR1A = _BV(WGM11);
+    TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
+#line 567 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
