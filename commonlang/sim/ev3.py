@@ -16,8 +16,8 @@ from pathlib import Path
 from commonlang.devices.errors import firmware_error
 from commonlang.sim.drive_model import motor_speeds
 from commonlang.sim.robot_model import raw_value
-from commonlang.sim.simulator_api import Simulator, finished, input_events
-from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, fault_event, output_event)
+from commonlang.sim.simulator_api import Simulator, finished, input_events, program_event
+from commonlang.sim.trace import Event
 
 # The virtual clock is far faster than this; a program slower than it is spinning
 # without ever sleeping or touching a device (the clock cannot move then).
@@ -83,16 +83,13 @@ def run_events(output, robot, records, events, stderr=""):
     fault = None
     for record in records[:-1]:
         kind, t_ms = record[0], record[1]
-        if kind == "line":
-            events.append(output_event(t_ms, record[2], record[3]))
-        elif kind == "meta":
-            events.append(Event(t_ms, "meta", record[2], arguments_text(record[3])))
-        elif kind == "absent":
-            events.append(Event(t_ms, "absent", record[2],
-                                DEFAULTED if record[3] == "default" else SKIPPED))
-        elif kind == "fault" and fault is None:
-            fault = fault_event(t_ms, output.program.source_file, record[2])
-            events.append(fault)
+        event = program_event(output, record)
+        if event is not None:
+            if kind == "fault":
+                if fault is not None:
+                    continue            # the first fault is the one that stopped the run
+                fault = event
+            events.append(event)
         elif kind == "write":
             source = "motor" if record[2] in port_side else "sensor"
             events.append(Event(t_ms, source, record[2], f"{record[3]}={record[4]}"))

@@ -38,7 +38,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.sim.trace import Event, end_after, value_text
+from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, end_after,
+                                  fault_event, output_event, value_text)
 
 
 class ProgramFailed(CompileError):
@@ -112,6 +113,23 @@ def input_events(robot, inputs, duration_ms: float) -> list:
                                     f"{value_text(value)} ({sim_input.binding()})"))
             previous = value
     return events
+
+
+def program_event(output, record):
+    """The trace event of a record every Python runner writes the same way (a line the
+    program printed, a metamethod call, a call left out, a fault), or None for a
+    record of the runner's own devices."""
+    kind, t_ms = record[0], record[1]
+    if kind == "line":
+        return output_event(t_ms, record[2], record[3])
+    if kind == "meta":
+        return Event(t_ms, "meta", record[2], arguments_text(record[3]))
+    if kind == "absent":
+        return Event(t_ms, "absent", record[2],
+                     DEFAULTED if record[3] == "default" else SKIPPED)
+    if kind == "fault":
+        return fault_event(t_ms, output.program.source_file, record[2])
+    return None
 
 
 def finished(output, what, end, events, speeds, fault):

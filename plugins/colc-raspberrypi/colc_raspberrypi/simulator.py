@@ -20,8 +20,8 @@ from pathlib import Path
 from commonlang.devices.errors import firmware_error
 from commonlang.sim.drive_model import pwm_speeds
 from commonlang.sim.ev3_fleet import RunnerFleetMember
-from commonlang.sim.simulator_api import Simulator, finished, input_events
-from commonlang.sim.trace import (DEFAULTED, SKIPPED, Event, arguments_text, fault_event, output_event)
+from commonlang.sim.simulator_api import Simulator, finished, input_events, program_event
+from commonlang.sim.trace import Event
 
 # the virtual clock is far faster; a program slower than this spins without sleeping
 MIN_SPEED = 1.0
@@ -92,16 +92,13 @@ def run_events(output, robot, records, events, stderr=""):
     fault = None
     for record in records[:-1]:
         kind, t_ms = record[0], record[1]
-        if kind == "line":
-            events.append(output_event(t_ms, record[2], record[3]))
-        elif kind == "meta":
-            events.append(Event(t_ms, "meta", record[2], arguments_text(record[3])))
-        elif kind == "absent":
-            events.append(Event(t_ms, "absent", record[2],
-                                DEFAULTED if record[3] == "default" else SKIPPED))
-        elif kind == "fault" and fault is None:
-            fault = fault_event(t_ms, output.program.source_file, record[2])
-            events.append(fault)
+        event = program_event(output, record)
+        if event is not None:
+            if kind == "fault":
+                if fault is not None:
+                    continue            # the first fault is the one that stopped the run
+                fault = event
+            events.append(event)
         elif kind == "pin":
             events.append(Event(t_ms, "pin", f"GPIO{record[2]}", f"{record[3]:g}"))
         elif kind == "duty" and record[2] in duties:
