@@ -538,6 +538,20 @@ def run_program(program, clock, output) -> tuple:
     return reason, message, file, line
 
 
+def join_fleet(spec, output):
+    """In a fleet (the spec says so): the lockstep link to the coordinator, with the
+    network in place of paho's; None for a run on its own."""
+    if "fleet" not in spec:
+        return None
+    import random
+
+    link = FleetLink(spec["fleet"]["step_ms"], float(spec["duration_ms"]), output, sys.stdin)
+    install_network(link)
+    # the robot code's own randomness (MqttLink's backoff) follows the run's seed
+    random.seed("%s/%s" % (spec["fleet"]["seed"], spec["fleet"]["client"]))
+    return link
+
+
 def main():
     spec = json.loads(sys.stdin.readline())
     # keep the real stdout for the records; the program's fd 1 goes to stderr
@@ -546,15 +560,7 @@ def main():
     output = Output(results)
     motors = [Motor(m, output) for m in spec["motors"]]
     sensors = [Sensor(s) for s in spec["sensors"]]
-    link = None
-    if "fleet" in spec:
-        import random
-
-        link = FleetLink(spec["fleet"]["step_ms"], float(spec["duration_ms"]), output,
-                         sys.stdin)
-        install_network(link)
-        # the robot code's own randomness (MqttLink's backoff) follows the run's seed
-        random.seed("%s/%s" % (spec["fleet"]["seed"], spec["fleet"]["client"]))
+    link = join_fleet(spec, output)
     clock = Clock(float(spec["duration_ms"]), motors, link)
     if link is not None:
         link.clock = clock

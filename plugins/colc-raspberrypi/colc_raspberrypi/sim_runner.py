@@ -39,7 +39,7 @@ import os
 import sys
 import time
 
-from commonlang.sim.ev3_runner import FleetLink, Output, TimeUp, install_network, run_program
+from commonlang.sim.ev3_runner import Output, TimeUp, join_fleet, run_program
 
 PIN_ACCESS_MS = 0.005
 ECHO_DELAY_MS = 0.45           # trigger fall to echo rise: the sensor sends its burst
@@ -215,15 +215,7 @@ def main():
     results = os.fdopen(os.dup(1), "w", buffering=1 << 16)
     os.dup2(2, 1)
     output = Output(results)
-    link = None
-    if "fleet" in spec:
-        import random
-
-        link = FleetLink(spec["fleet"]["step_ms"], float(spec["duration_ms"]), output,
-                         sys.stdin)
-        install_network(link)
-        # the robot code's own randomness (MqttLink's backoff) follows the run's seed
-        random.seed("%s/%s" % (spec["fleet"]["seed"], spec["fleet"]["client"]))
+    link = join_fleet(spec, output)
     clock = Clock(float(spec["duration_ms"]), link)
     if link is not None:
         link.clock = clock
