@@ -34,7 +34,7 @@ from commonlang.frontend.parser import parse  # noqa: E402
 from commonlang.driver import collector_paused  # noqa: E402
 from commonlang.robots.files import search_path  # noqa: E402
 from commonlang.robots.lookup import resolve  # noqa: E402
-from commonlang.backends import targets  # noqa: E402
+from commonlang import targets  # noqa: E402
 from commonlang.frontend.source import SourceFile  # noqa: E402
 
 METAS = """metamethodscollection {

@@ -31,7 +31,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from commonlang.diagnostics import CompileError  # noqa: E402, RUF100
-from commonlang.devices import board_names, compile_sketch  # noqa: E402, RUF100
+from commonlang.platforms.arduino import board_names, compile_sketch  # noqa: E402, RUF100
 
 HANDWRITTEN = HERE / "handwritten"
 # generated sketch -> the hand-written sketch with the same behaviour, LANGUAGE.md §8's

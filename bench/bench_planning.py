@@ -178,7 +178,7 @@ def firmware_figures():
 
 def replanning_latency():
     from commonlang.sim.simulator import simulate
-    from commonlang.sim.trace import printed_text
+    from commonlang.platform.trace import printed_text
 
     runs = simulate(ROOT / "examples" / "Delivery.commonlang",
                     ROOT / "examples" / "scenarios" / "delivery.toml", only="ShieldBot1")

@@ -24,7 +24,8 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
 from commonlang.diagnostics import CompileError  # noqa: E402
-from commonlang.sim import arduino, avr, ev3  # noqa: E402
+from commonlang.platforms.arduino.simavr import harness as avr, simulator as arduino
+from commonlang.platforms.ev3dev import simulator as ev3  # noqa: E402
 from commonlang.sim.simulator import plan  # noqa: E402
 
 EXAMPLES = {"MyScript": "whisker.toml", "BumpCounter": "bumps.toml", "Patrol": "obstacle.toml"}

@@ -53,7 +53,7 @@ from timing_testing import (
 )
 
 from commonlang.driver import CompileOptions, compile_file
-from commonlang.sim.arduino import run_arduino
+from commonlang.platforms.arduino.simavr.simulator import run_arduino
 from commonlang.sim.simulator import plan, simulate
 
 METAMETHODS = ("MoveForward", "MoveBackward", "TurnLeft", "TurnRight", "Idle", "Delay")

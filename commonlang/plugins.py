@@ -3,8 +3,8 @@
     colc.robots      a package whose *.xml files are robot kinds and configurations
     colc.targets     a package whose sub-folders holding a target.toml are targets
     colc.backends    a Backend (backends/backend.py): how IR is spelt in a language
-    colc.deployers   a Deployer (devices/deployer.py): how a program gets onto a robot
-    colc.simulators  a Simulator (sim/simulator_api.py): how `colc sim` runs a program
+    colc.deployers   a Deployer (commonlang/platform/deployer.py): how a program gets onto a robot
+    colc.simulators  a Simulator (commonlang/platform/simulator.py): how `colc sim` runs a program
     colc.commands    a module with `register(sub)`: more `colc` subcommands
 
 colc registers its own robots, targets, back ends, deployers and simulators in its

@@ -1,10 +1,10 @@
-"""Where the shipped data lives: grammar, target folders, robot library, schema.
+"""Where the core's shipped data lives: the grammar and the robot-file schema.
 
 In a wheel these folders are installed inside the package (see pyproject.toml); in a
 checkout or an editable install they are the top-level folders of the repository.
-Robot files are not looked up here: the shipped robot library is the package
-`commonlang.metamethods`, found through its `colc.robots` entry point like any
-other (robot_libraries.py).
+Robot files and target folders are not looked up here: they belong to the platforms
+(commonlang/platforms/*), found through their `colc.robots` and `colc.targets`
+entry points like any other (robots/libraries.py, targets.py).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ _PACKAGE = Path(__file__).resolve().parent
 
 
 def data_dir(name: str) -> Path:
-    """The folder `name` ('grammar', 'targets', 'metamethods', 'schema')."""
+    """The folder `name` ('grammar', 'schema')."""
     inside = _PACKAGE / name
     if inside.is_dir():
         return inside

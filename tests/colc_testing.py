@@ -12,6 +12,26 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples").glob("*.commonlang"))
 FIXTURES = ROOT / "tests" / "fixtures"
+# the shipped platforms' robot libraries (each platform's robots/ package)
+ROBOT_FOLDERS = (ROOT / "commonlang" / "platforms" / "arduino" / "robots",
+                 ROOT / "commonlang" / "platforms" / "ev3dev" / "robots")
+
+
+class _ShippedRobots:
+    """`SHIPPED_ROBOTS / "ShieldBot1.xml"`: a shipped robot file, whichever platform
+    has it."""
+
+    def __truediv__(self, name) -> Path:
+        for folder in ROBOT_FOLDERS:
+            if (folder / name).is_file():
+                return folder / name
+        raise FileNotFoundError(f"no shipped robot file {name}")
+
+    def glob(self, pattern):
+        return sorted(p for folder in ROBOT_FOLDERS for p in folder.glob(pattern))
+
+
+SHIPPED_ROBOTS = _ShippedRobots()
 
 
 def colc_command():

@@ -1,4 +1,4 @@
-"""The names a sketch sees (targets/arduino/core_names.txt): current with the installed
+"""The names a sketch sees (commonlang/platforms/arduino/targets/arduino/core_names.txt): current with the installed
 toolchain, read correctly from headers, and kept away from user identifiers."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import importlib.util
 
 
 from colc_testing import ROOT
-from commonlang.backends import targets
+from commonlang import targets
 from commonlang.driver import compile_file
 
 _spec = importlib.util.spec_from_file_location("arduino_names", ROOT / "tools" / "arduino_names.py")

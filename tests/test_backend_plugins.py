@@ -32,6 +32,15 @@ def guide_package() -> dict:
             if path == "pyproject.toml" or path.startswith("colc_node/")}
 
 
+def test_the_guides_package_imports_only_the_sdk():
+    # what docs/plugins.md teaches a plug-in author to build on: commonlang.platform
+    imports = [line.split()[1] for text in guide_package().values()
+               for line in text.splitlines() if line.startswith(("from ", "import "))]
+    colc = [module for module in imports if module.split(".")[0] == "commonlang"]
+    assert colc and all(m == "commonlang.platform" or m.startswith("commonlang.platform.")
+                        for m in colc), colc
+
+
 @pytest.fixture(scope="module")
 def node_site(tmp_path_factory):
     root = tmp_path_factory.mktemp("node-backend")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import shutil
 
-from colc_testing import EXAMPLES, ROOT, run_colc
+from colc_testing import EXAMPLES, ROOT, run_colc, SHIPPED_ROBOTS
 
 MYSCRIPT = ROOT / "examples" / "MyScript.commonlang"
 ERRORS = ROOT / "tests" / "errors"
@@ -131,7 +131,7 @@ def test_verbose_names_the_robot_files_used(tmp_path):
     result = run_colc("build", MYSCRIPT, "-o", tmp_path / "out", "-v")
     assert result.returncode == 0
     assert "robot kind 'ArduinoShieldBot': " in result.stderr
-    assert "metamethods/ShieldBot1.xml" in result.stderr
+    assert "commonlang/platforms/arduino/robots/ShieldBot1.xml" in result.stderr
 
 
 def test_target_option_builds_one_pair(tmp_path):
@@ -145,7 +145,7 @@ def test_target_option_builds_one_pair(tmp_path):
 
 def test_robot_file_lookup_order(tmp_path):
     """script folder, then --config-path, then COLC_PATH, then the shipped library."""
-    library = ROOT / "metamethods" / "ShieldBot1.xml"
+    library = SHIPPED_ROBOTS / "ShieldBot1.xml"
 
     def variant(folder, pin):
         folder.mkdir(exist_ok=True)

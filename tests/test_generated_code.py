@@ -63,7 +63,7 @@ def test_python_runs_on_python_3_5(built):
 
 
 def test_every_sketch_compiles_with_the_real_arduino_core(built, tmp_path):
-    from commonlang.devices import compile_sketch
+    from commonlang.platforms.arduino import compile_sketch
 
     found = sketches(built)
     assert len(found) >= len(SOURCES)

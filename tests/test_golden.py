@@ -11,8 +11,7 @@ import os
 import pytest
 
 from commonlang.driver import compile_file
-from commonlang.resources import data_dir
-from colc_testing import EXAMPLES, FIXTURES, ROOT
+from colc_testing import EXAMPLES, FIXTURES, ROBOT_FOLDERS, ROOT
 
 GOLDEN = ROOT / "tests" / "golden"
 # the examples, and the forms of the original language colc reads as it did
@@ -23,7 +22,9 @@ SOURCES = EXAMPLES + [FIXTURES / "compat" / "OriginalForms.commonlang"]
 
 def normalised(text):
     """#line directives name robot files by absolute path; make them portable."""
-    return text.replace(str(data_dir("metamethods")), "<colc-library>")
+    for folder in ROBOT_FOLDERS:
+        text = text.replace(str(folder), "<colc-library>")
+    return text
 
 
 def outputs_of(example):

@@ -9,7 +9,7 @@ import shutil
 
 import pytest
 
-from colc_testing import ROOT, run_colc
+from colc_testing import ROOT, run_colc, SHIPPED_ROBOTS
 from commonlang.diagnostics import CompileError
 from commonlang.driver import compile_file
 from commonlang.frontend import constant_eval
@@ -20,7 +20,6 @@ from commonlang.middle.operand_order import Ordering
 
 PAIRS = "(ArduinoShieldBot, ShieldBot1), (LegoMindstormsEV3, EV3_1)"
 TAIL = "    void loop() { }\n}\nmetamethodscollection {\n    meta void Log(string text);\n}\n"
-METAMETHODS = ROOT / "metamethods"
 
 
 def script(tmp_path, body, globals_="    int g = 0;\n", name="Hostile"):
@@ -228,7 +227,9 @@ def test_compile_for_an_unknown_board_writes_nothing(tmp_path):
 def test_a_sketch_gcc_refuses_writes_nothing(tmp_path):
     # a native body the C++ compiler rejects: found by --compile before any write
     robots = tmp_path / "robots"
-    shutil.copytree(METAMETHODS, robots, ignore=shutil.ignore_patterns("*.py"))
+    robots.mkdir()
+    for file in SHIPPED_ROBOTS.glob("*.xml"):
+        shutil.copy(file, robots)
     kind = robots / "ArduinoShieldBot.xml"
     text = kind.read_text()
     kind.write_text(text.replace("<body>", "<body>\n    this is not C++;", 1))
@@ -248,7 +249,7 @@ def robots_with(tmp_path, edits):
     """The shipped robot files copied into the script's folder with `edits`
     ({file: [(old, new)]}); returns the script, which finds them there first."""
     for name in ("ArduinoShieldBot", "ShieldBot1", "LegoMindstormsEV3", "EV3_1"):
-        text = (METAMETHODS / f"{name}.xml").read_text()
+        text = (SHIPPED_ROBOTS / f"{name}.xml").read_text()
         for old, new in edits.get(name, []):
             assert old in text
             text = text.replace(old, new, 1)
@@ -292,7 +293,7 @@ def test_a_robot_constant_with_a_reserved_name_is_an_error_at_its_line(tmp_path,
 
 
 def test_a_metamethod_parameter_that_is_a_keyword_is_an_error(tmp_path):
-    kind = (METAMETHODS / "LegoMindstormsEV3.xml").read_text()
+    kind = (SHIPPED_ROBOTS / "LegoMindstormsEV3.xml").read_text()
     first_param = kind[kind.index("<param "):kind.index("/>", kind.index("<param ")) + 2]
     path = robots_with(tmp_path, {"LegoMindstormsEV3": [(
         first_param, first_param.replace(first_param.split('name="')[1].split('"')[0],

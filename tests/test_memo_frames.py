@@ -5,7 +5,7 @@ with them the checker and its locals, for as long as the syntax tree lived: 11 M
 of a 10,000-line script's peak memory (bench/bench_compiler.py prints the peak).
 """
 
-from commonlang.backends import targets
+from commonlang import targets
 from commonlang.driver import check_source, read_source
 from commonlang.frontend import syntax as s
 from commonlang.middle.lower import lower

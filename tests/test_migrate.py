@@ -23,9 +23,9 @@ from pathlib import Path
 import pytest
 from colc_testing import FIXTURES, ROOT
 
-from commonlang.backends.targets import available
+from commonlang.targets import available
 from commonlang.cli.main import main
-from commonlang.devices import compile_sketch
+from commonlang.platforms.arduino import compile_sketch
 from commonlang.diagnostics import CompileError
 from commonlang.driver import CompileOptions, build, compile_file
 from commonlang.robots.files import load_xml, read_robot_file

@@ -25,9 +25,7 @@ def test_every_python_package_is_listed_in_pyproject():
 def test_the_installed_package_finds_its_data():
     from commonlang.resources import data_dir
 
-    for name, sample in [("grammar", "commonlang.tx"), ("schema", "robot.xsd"),
-                         ("metamethods", "ArduinoShieldBot.xml"),
-                         ("targets", "arduino/target.toml")]:
+    for name, sample in [("grammar", "commonlang.tx"), ("schema", "robot.xsd")]:
         assert (data_dir(name) / sample).is_file(), name
 
 
@@ -38,15 +36,15 @@ def test_ci_runs_the_readme_test_command():
     assert ci.replace(" -q", "") == readme[1]
 
 
-def test_the_shipped_robot_library_registers_through_its_entry_point():
-    from commonlang.resources import data_dir
+def test_the_shipped_robot_libraries_register_through_their_entry_points():
     from commonlang.robots.libraries import installed_libraries
 
     libraries, problems = installed_libraries()
-    shipped = [lib for lib in libraries if lib.package == "commonlang.metamethods"]
-    assert problems == () and len(shipped) == 1
-    assert shipped[0].name == "colc" and shipped[0].distribution.startswith("colc ")
-    assert shipped[0].folder == data_dir("metamethods").resolve()
+    shipped = {lib.name: lib for lib in libraries if lib.distribution.startswith("colc ")}
+    assert problems == () and sorted(shipped) == ["arduino", "ev3dev"]
+    for name, library in shipped.items():
+        assert library.package == f"commonlang.platforms.{name}.robots"
+        assert library.folder == (ROOT / "commonlang" / "platforms" / name / "robots").resolve()
 
 
 def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_path):
@@ -62,7 +60,7 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
     source.mkdir()
     for name in ("pyproject.toml", "setup.cfg", "README.md"):
         shutil.copy(ROOT / name, source)
-    for name in ("commonlang", "grammar", "targets", "metamethods", "schema"):
+    for name in ("commonlang", "grammar", "schema"):
         shutil.copytree(ROOT / name, source / name,
                         ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check"]
@@ -73,7 +71,12 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
     assert not (source / "build").exists() and (source / ".setuptools-build").is_dir()
     (wheel,) = (tmp_path / "dist").glob("colc-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
-    assert {"commonlang/metamethods/__init__.py", "commonlang/metamethods/EV3_1.xml",
+    assert {"commonlang/platforms/ev3dev/robots/__init__.py",
+            "commonlang/platforms/ev3dev/robots/EV3_1.xml",
+            "commonlang/platforms/arduino/targets/arduino/target.toml",
+            "commonlang/platforms/arduino/targets/arduino/core_names.txt",
+            "commonlang/platforms/ev3dev/targets/python_ev3/program.py.jinja",
+            "commonlang/platforms/arduino/simavr/avr_harness.c",
             "commonlang/robots/doc_templates/kind.html.jinja",
             # the studio's page, so `colc studio` works offline from the wheel
             "commonlang/studio/static/index.html", "commonlang/studio/static/studio.js",
@@ -88,8 +91,8 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
     listed = subprocess.run([sys.executable, "-m", "commonlang", "robots"], cwd=tmp_path,
                             env=env, capture_output=True, text=True, timeout=120)
     assert listed.returncode == 0, listed.stderr
-    assert "commonlang.metamethods  (colc " in listed.stdout
-    assert f"{site}/commonlang/metamethods)" in listed.stdout
+    assert "commonlang.platforms.ev3dev.robots  (colc " in listed.stdout
+    assert f"{site}/commonlang/platforms/ev3dev/robots)" in listed.stdout
     documented = subprocess.run([sys.executable, "-m", "commonlang", "doc", "-o", "site-doc"],
                                 cwd=tmp_path, env=env, capture_output=True, text=True,
                                 timeout=120)

@@ -55,7 +55,10 @@ def test_without_the_library_the_robot_is_not_found(rover_script, tmp_path):
     done = run_colc("build", rover_script, "-o", tmp_path / "out")
     assert done.returncode == 1
     assert "error: robot kind 'DemoRover' not found (no DemoRover.xml in" in done.stderr
-    assert "the installed robot libraries (commonlang.metamethods)" in done.stderr
+    # (other installed libraries, the Pi plug-in's, may be listed beside colc's own)
+    libraries = done.stderr.split("the installed robot libraries (")[1].split(")")[0]
+    assert {"commonlang.platforms.arduino.robots",
+            "commonlang.platforms.ev3dev.robots"} <= set(libraries.split(", "))
     assert "pip install the robot library that has it" in done.stderr
 
 
@@ -79,10 +82,11 @@ def test_robots_lists_every_installed_kind_and_configuration(rover_site):
     out = done.stdout
     assert re.search(r"^  colc_demo_rover  \(colc-demo-rover 1\.0; .*colc_demo_rover\)$", out,
                      re.MULTILINE)
-    assert re.search(r"^  commonlang\.metamethods  \(colc [0-9.]+; ", out, re.MULTILINE)
+    assert re.search(r"^  commonlang\.platforms\.arduino\.robots  \(colc [0-9.]+; ", out,
+                     re.MULTILINE)
     assert "robot kind DemoRover  (target python_ev3; from colc_demo_rover)" in out
     assert "robot kind ArduinoShieldBot  (target arduino, board uno; from " \
-           "commonlang.metamethods)" in out
+           "commonlang.platforms.arduino.robots)" in out
     kind = out.split("robot kind DemoRover ")[1].split("\n\n")[0]
     assert re.search(r"^    boolean Bumped\(\) +True while the bumper \(front & sides\) is "
                      r"pressed\.$", kind, re.MULTILINE)
@@ -108,8 +112,10 @@ def test_robots_script_gives_the_capability_matrix(rover_site, rover_script):
     assert rows["void MoveForward(int time)"] == ["yes", "yes", "yes", "yes"]
     assert "DemoRover1 (DemoRover, from colc_demo_rover, targeted by the script): runs all " \
            "of it" in lines
-    assert "EV3_1 (LegoMindstormsEV3, from commonlang.metamethods): runs it without Bumped " \
-           "(gives false)" in lines
+    # (a verdict longer than the line width goes on over indented lines)
+    verdicts = "\n".join(lines).replace("\n    ", " ")
+    assert "EV3_1 (LegoMindstormsEV3, from commonlang.platforms.ev3dev.robots): runs it " \
+           "without Bumped (gives false)" in verdicts.splitlines()
 
 
 def test_robots_script_names_a_signature_a_robot_cannot_take(rover_site, rover_script):

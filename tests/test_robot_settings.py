@@ -6,13 +6,13 @@ import re
 from pathlib import Path
 
 import pytest
-from colc_testing import run_colc
+from colc_testing import run_colc, SHIPPED_ROBOTS
 
 from commonlang.robots.files import read_robot_file
 from commonlang.robots.model import RobotKind
 
 ROOT = Path(__file__).resolve().parent.parent
-METAMETHODS = ROOT / "metamethods"
+METAMETHODS = SHIPPED_ROBOTS
 PI_ROBOTS = ROOT / "plugins" / "colc-raspberrypi" / "colc_raspberrypi" / "robots"
 
 SCRIPT = """script Go targets (ArduinoShieldBot, ShieldBot1) {

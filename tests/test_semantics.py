@@ -9,7 +9,7 @@ taken from a target's output. The same program is then run three ways:
 - the Python program (python_ev3 target), imported and its setup() called;
 - the Arduino sketch compiled with the host g++ against the Arduino stand-in in
   tests/fixtures/host_arduino and run on the PC;
-- the same sketch built by commonlang.devices.compile_sketch with avr-gcc and the
+- the same sketch built by commonlang.platforms.arduino.compile_sketch with avr-gcc and the
   real Arduino core, and run in simavr, where a C `int` is 16 bits: only a sketch
   that really uses 32-bit ints prints the i32 lines right.
 
@@ -30,7 +30,7 @@ from contextlib import redirect_stdout
 import pytest
 from colc_testing import FIXTURES
 
-from commonlang.devices import compile_sketch
+from commonlang.platforms.arduino import compile_sketch
 from commonlang.driver import compile_file
 
 SEMANTICS = FIXTURES / "semantics"

@@ -1,4 +1,4 @@
-"""Regenerate targets/arduino/core_names.txt: every name an Arduino sketch sees.
+"""Regenerate commonlang/platforms/arduino/targets/arduino/core_names.txt: every name an Arduino sketch sees.
 
 (And core_macros.txt, its macros without parameters: NULL, HIGH, PORTB...)
 
@@ -34,8 +34,8 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-OUTPUT = ROOT / "targets" / "arduino" / "core_names.txt"
-MACROS = ROOT / "targets" / "arduino" / "core_macros.txt"
+OUTPUT = ROOT / "commonlang" / "platforms" / "arduino" / "targets" / "arduino" / "core_names.txt"
+MACROS = OUTPUT.with_name("core_macros.txt")
 HEADER = """\
 # Every name an Arduino sketch sees through Arduino.h, for every colc board: macros,
 # file-scope declarations of the headers it includes, and global symbols of the core.
@@ -145,11 +145,11 @@ def symbol_names(nm_output: str) -> set:
 def board_names(board: str) -> tuple:
     """(everything a sketch built for `board` sees, its macros without parameters),
     from the real toolchain."""
-    from commonlang.devices.boards import board_profile
-    from commonlang.devices.build_flags import build_flags
-    from commonlang.devices.compile_units import include_flags
-    from commonlang.devices.core_cache import core_build
-    from commonlang.devices.toolchain import avr_toolchain
+    from commonlang.platforms.arduino.firmware.boards import board_profile
+    from commonlang.platforms.arduino.firmware.build_flags import build_flags
+    from commonlang.platforms.arduino.firmware.compile_units import include_flags
+    from commonlang.platforms.arduino.firmware.core_cache import core_build
+    from commonlang.platforms.arduino.firmware.avr_toolchain import avr_toolchain
 
     profile = board_profile(board)
     tools = avr_toolchain()
@@ -178,7 +178,7 @@ def _run(argv) -> str:
 
 def current_texts() -> dict:
     """{file: text} of both files as the installed toolchain would have them."""
-    from commonlang.devices.boards import board_names as colc_boards
+    from commonlang.platforms.arduino.firmware.boards import board_names as colc_boards
 
     names, macros = set(), set()
     for board in colc_boards():

@@ -103,7 +103,7 @@ def _single_robot_parser():
 
 
 def _each_robot(fleet, robots, args, console):
-    from commonlang.devices.deployer import DeployUsageError
+    from commonlang.platform.deployer import DeployUsageError
     from commonlang.diagnostics import CompileError
     from commonlang.fleet.commands import (
         broker_defines,

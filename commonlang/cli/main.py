@@ -13,14 +13,11 @@ import os
 import sys
 
 from commonlang import __version__
-from commonlang.devices.deployer import DeployUsageError
 from commonlang.diagnostics import CompileError, Severity, render, use_colour
+# wrong usage, raised by commands here and by platforms' commands and deployers
+from commonlang.platform.errors import UsageError
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE = 0, 1, 2
-
-
-class UsageError(Exception):
-    """Wrong use of the command line (exit status 2)."""
 
 
 class Console:
@@ -68,9 +65,9 @@ class Console:
 # needs only its own module's parser, so a start imports just that one; --help, no
 # command or any other word (a plug-in's, a typo) reads them all.
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
-                  "bridge": "bridge", "robots": "robots", "doc": "doc", "editor": "editor",
-                  "lsp": "lsp", "migrate": "migrate", "fmt": "fmt", "new": "new",
-                  "monitor": "monitor", "fleet": "fleet", "studio": "studio", "plan": "plan"}
+                  "robots": "robots", "doc": "doc", "editor": "editor", "lsp": "lsp",
+                  "migrate": "migrate", "fmt": "fmt", "new": "new", "fleet": "fleet",
+                  "plan": "plan"}
 
 
 def _parser(argv=None):
@@ -88,8 +85,9 @@ def _parser(argv=None):
 
 def _command_modules(argv=None):
     """The core's commands, then those installed packages add under the entry-point
-    group `colc.commands` (each a module with `register(sub)`; colc's own `ports`
-    and `boards`, for the avrdude deployer's boards, register that way). Only the
+    group `colc.commands` (each a module with `register(sub)`; the Arduino
+    platform's `ports`, `boards`, `monitor` and `bridge`, and `studio`, register
+    that way). Only the
     named command's module when argv names a core command."""
     import importlib
 
@@ -142,7 +140,7 @@ def main(argv=None) -> int:
     console = Console(verbose=getattr(args, "verbose", False))
     try:
         return int(args.func(args, console) or EXIT_OK)
-    except (UsageError, DeployUsageError) as exc:
+    except UsageError as exc:   # a deployer's DeployUsageError too
         print(f"colc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except CompileError as exc:

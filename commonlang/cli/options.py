@@ -1,5 +1,5 @@
 """Options several commands share: the script and its robots, build parameters, and
-the options of every installed deployer (devices/deployer.py), so that a deployer
+the options of every installed deployer (commonlang/platform/deployer.py), so that a deployer
 installed with pip brings its own options to `colc flash` and `colc build`."""
 
 from __future__ import annotations

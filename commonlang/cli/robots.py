@@ -82,7 +82,7 @@ def _wrapped(label, text, indent="    "):
 def _target_lines() -> list:
     """One line per installed target: the plug-ins that write, deploy and simulate its
     programs, and the package it comes from."""
-    from commonlang.backends import targets
+    from commonlang import targets
 
     lines = []
     for name in targets.available():
@@ -146,7 +146,7 @@ def listing(catalog) -> list:
 def matrix(program, catalog) -> list:
     """The lines of `colc robots --script`: one row per declared metamethod, one
     column per robot configuration, then what each robot would do with the script."""
-    from commonlang.backends import targets
+    from commonlang import targets
     from commonlang.middle.lower import DEFAULT_TEXT
     from commonlang.robots.catalog import called_metamethods, script_capabilities
 

@@ -80,7 +80,7 @@ def run_sim(args, console):
     from commonlang.sim.scenario import parse_duration
     from commonlang.sim.simulator import plan, run
     from commonlang.diagnostics import CompileError
-    from commonlang.sim.trace import format_trace
+    from commonlang.platform.trace import format_trace
 
     if args.compare and args.target:
         raise UsageError("--compare runs every target of the script; leave out --target")

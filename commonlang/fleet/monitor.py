@@ -23,7 +23,7 @@ import threading
 import time
 from dataclasses import dataclass
 
-from commonlang.devices.errors import firmware_error
+from commonlang.platform.errors import firmware_error
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.bridge import Bridge, BrokerAddress
 from commonlang.messaging.line import escape
@@ -43,8 +43,8 @@ class SshConsole:
 def ssh_console(robot, program_name="", default_user="robot",
                 default_remote_dir="/home/robot") -> SshConsole:
     """The ssh command whose output is the robot's console."""
-    from commonlang.devices.ssh_deploy import deploy_commands
-    from commonlang.devices.toolchain import find_tools
+    from commonlang.platform.ssh.deploy import deploy_commands
+    from commonlang.platform.toolchain import find_tools
 
     ssh = find_tools("ssh")["ssh"]
     user = robot.user or default_user

@@ -6,11 +6,13 @@ holds (fields escape it), so what stands before the '@' is noise; LL is the leng
 of BODY in bytes and CCCC its CRC-16/CCITT-FALSE, both in upper-case hex. A stray
 byte inserted into a line changes its length and a changed byte its CRC, so either
 is always seen; more damage passes with a chance of 1 in 65536 at most. The board's
-side is the `bridge` helper of metamethods/ArduinoShieldBot.xml; the simulator's
-stand-in bridge is in sim/avr_harness.c.
+side is the `bridge` helper of commonlang/platforms/arduino/robots/ArduinoShieldBot.xml; the simulator's
+stand-in bridge is in commonlang/platforms/arduino/simavr/avr_harness.c.
 """
 
 from __future__ import annotations
+
+import binascii
 
 PREFIX = "@mqtt "
 _ESCAPES = {"\\": "\\\\", "\n": "\\n", "\r": "\\r", "@": "\\a"}
@@ -18,13 +20,9 @@ _UNESCAPES = {"\\": "\\", "n": "\n", "r": "\r", "s": " ", "a": "@"}
 
 
 def crc16(data: bytes) -> int:
-    """CRC-16/CCITT-FALSE (polynomial 0x1021, start 0xFFFF): the check of a line."""
-    crc = 0xFFFF
-    for byte in data:
-        crc ^= byte << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021 if crc & 0x8000 else crc << 1) & 0xFFFF
-    return crc
+    """CRC-16/CCITT-FALSE (polynomial 0x1021, start 0xFFFF): the check of a line.
+    binascii's CRC-HQX is that polynomial, unreflected, with the start value given."""
+    return binascii.crc_hqx(data, 0xFFFF)
 
 
 def frame(body: str) -> bytes:

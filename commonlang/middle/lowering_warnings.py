@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from commonlang.backends import targets
+from commonlang import targets
 from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
 from commonlang.frontend.checker import CheckedScript

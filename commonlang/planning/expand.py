@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
 from commonlang.planning import onboard
+from commonlang.planning.goal_statements import goal_statements, place, replace_goals
 from commonlang.planning.domain import check_fact, check_world, fact_text, ground, \
     script_domain
 from commonlang.planning.solve import solve, unreachable
@@ -37,27 +38,6 @@ class ScriptPlans:
     ram: tuple = (0, "")
     board_ram: dict = field(default_factory=dict)  # kind -> (board, bytes) checked
 
-
-def goal_statements(script) -> list:
-    """Every Achieve and Observe of a script, in the order they stand in the file."""
-    found = []
-
-    def walk(node):
-        if isinstance(node, (s.Achieve, s.Observe)):
-            found.append(node)
-        elif isinstance(node, s.Block):
-            for statement in node.statements:
-                walk(statement)
-        elif isinstance(node, s.If):
-            walk(node.then)
-            if node.otherwise is not None:
-                walk(node.otherwise)
-        elif isinstance(node, (s.While, s.For)):
-            walk(node.body)
-
-    for method in script.methods:
-        walk(method.body)
-    return sorted(found, key=lambda n: (n.line, n.col))
 
 
 def uses_goals(program) -> bool:
@@ -83,7 +63,7 @@ def expand_goals(program, folders, reporter, robots=None) -> dict:
     if not uses_goals(program):
         return {}
     if robots is None:
-        from commonlang.backends import targets
+        from commonlang import targets
         from commonlang.robots.lookup import resolve
 
         # the checks after this resolve them again and report what is wrong there
@@ -102,14 +82,14 @@ def expand_goals(program, folders, reporter, robots=None) -> dict:
                 plans[script.name] = team
                 teams[script.name] = expand_team(program, script, team, statements)
             else:
-                _replace(script, {})
+                replace_goals(script, {})
             continue
         result = _plan_script(program, script, statements, robots, reporter)
         replacements = {}
         if result is not None and len(reporter.errors) == before:
             plans[script.name] = result
             replacements = _expand(program, script, result, statements, robots)
-        _replace(script, replacements)
+        replace_goals(script, replacements)
     if teams:
         # each team script becomes its robots' scripts, which talk over messages
         program.scripts[:] = [mine for script in program.scripts
@@ -188,6 +168,21 @@ def _state_text(state) -> str:
     return ", ".join(fact_text(f) for f in sorted(state)) or "nothing true"
 
 
+def _board_memory(target_name, board):
+    """(flash, RAM) of a board, from the deployer of the robot kind's target, or None
+    (a target without a deployer, or one that cannot tell)."""
+    from commonlang import plugins, targets
+
+    try:
+        target = targets.load(target_name)
+        if not target.deployer:
+            return None
+        deployer = plugins.named(plugins.DEPLOYERS, target.deployer)
+    except (targets.TargetError, plugins.PluginError):    # reported where it is built
+        return None
+    return deployer.board_memory(board)
+
+
 def _check_memory(script, robots, plans, world, reporter, file):
     """The on-board search must fit a board's RAM with room for the rest of the
     program: it may take at most half of it."""
@@ -197,12 +192,10 @@ def _check_memory(script, robots, plans, world, reporter, file):
         board = robot.kind.board
         if not board or robot.kind.name in plans.board_ram:
             continue
-        try:
-            from commonlang.devices.boards import board_profile
-
-            ram = board_profile(board).ram_max
-        except Exception:       # no Arduino core installed: the build cannot size it
+        memory = _board_memory(robot.kind.target, board)
+        if memory is None:      # the deployer cannot size it (e.g. no core installed)
             continue
+        ram = memory[1]
         plans.board_ram[robot.kind.name] = (board, ram)
         if needed > ram // 2:
             reporter.error(f"replanning on the robot needs about {needed} bytes of RAM, "
@@ -231,7 +224,7 @@ def _expand(program, script, plans, statements, robots) -> dict:
     generated = parse(SourceFile(program.file, body)).scripts[0]
     world = script.worlds[0]
     for node in generated.globals + generated.methods:
-        _place(node, world.line, world.col)
+        place(node, world.line, world.col)
         node.generated = True
     script.globals.extend(generated.globals)
     script.methods.extend(generated.methods)
@@ -250,51 +243,3 @@ def _expand(program, script, plans, statements, robots) -> dict:
             replacements[statement].generated = True
     return replacements
 
-
-def _place(node, line, col):
-    """Put a generated subtree at (line, col): where the script's world block is, the
-    place a message about it can point at."""
-    stack = [node]
-    while stack:
-        item = stack.pop()
-        if isinstance(item, list):
-            stack.extend(item)
-            continue
-        if not isinstance(item, s.Node):
-            continue
-        for name, value in vars(item).items():
-            if name.endswith("line") and isinstance(value, int):
-                setattr(item, name, line)
-            elif name.endswith("col") and isinstance(value, int):
-                setattr(item, name, col)
-            elif isinstance(value, (list, s.Node)):
-                stack.append(value)
-
-
-def _replace(script, replacements):
-    """Put each goal statement's replacement in its place; a goal statement
-    without one (planning failed) is dropped, its error already reported."""
-
-    def block(node):
-        kept = []
-        for statement in node.statements:
-            if isinstance(statement, (s.Achieve, s.Observe)):
-                if statement in replacements:
-                    kept.append(replacements[statement])
-                continue
-            visit(statement)
-            kept.append(statement)
-        node.statements[:] = kept
-
-    def visit(node):
-        if isinstance(node, s.Block):
-            block(node)
-        elif isinstance(node, s.If):
-            block(node.then)
-            if node.otherwise is not None:
-                visit(node.otherwise)
-        elif isinstance(node, (s.While, s.For)):
-            block(node.body)
-
-    for method in script.methods:
-        block(method.body)

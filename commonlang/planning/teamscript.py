@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from commonlang.frontend import syntax as s
 from commonlang.planning.domain import Domain, fact_text
 from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team, topic
+from commonlang.planning.goal_statements import goal_statements, place, replace_goals
 
 # what a generated program calls besides the actions, with the signatures the
 # messaging robot files give them (examples/Messages.commonlang)
@@ -238,7 +239,6 @@ def expand_team(program, script, plans, statements) -> list:
 def _replace_achieves(mine, statements, numbers, original):
     """In the copy, each achieve becomes the call of this robot's part of its plan
     (the copy's statements stand where the original's do: found by position)."""
-    from commonlang.planning.expand import goal_statements
 
     copies = goal_statements(mine)
     replacements = {}
@@ -248,12 +248,10 @@ def _replace_achieves(mine, statements, numbers, original):
         call = s.Call(statement.line, statement.col, f"{PREFIX}achieve_{number}", [])
         replacements[statement] = s.CallStmt(statement.line, statement.col, call)
         replacements[statement].generated = True
-    from commonlang.planning.expand import _replace
 
-    _replace(mine, replacements)
+    replace_goals(mine, replacements)
 
 
 def _place(node, line, col):
-    from commonlang.planning.expand import _place as place
 
     place(node, line, col)

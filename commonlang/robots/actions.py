@@ -13,7 +13,7 @@ from __future__ import annotations
 import re
 
 from commonlang.diagnostics import Diagnostic, Severity
-from commonlang.robots.model import ActionDecl, FactUse
+from commonlang.robots.model import ActionDecl, FactUse, RobotFileError
 
 _ATOM = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*\((.*)\)\s*\Z", re.S)
 
@@ -52,8 +52,6 @@ def read_action(element, impl, path) -> ActionDecl:
 def check_actions(kind):
     """Every action's facts are declared, over object parameters of the right types;
     only a boolean metamethod can fail. Raises RobotFileError with every problem."""
-    from commonlang.robots.files import RobotFileError
-
     problems = []
 
     def error(message, line):

@@ -119,7 +119,7 @@ def implementation_table(catalog):
 def reads_environment(target_name: str) -> bool:
     """Whether programs of the target can take build parameters from their
     environment when they start (its back end says so)."""
-    from commonlang.backends import targets
+    from commonlang import targets
 
     try:
         return targets.load(target_name).backend_plugin().parameters_at_run_time

@@ -20,12 +20,12 @@ import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
-from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.diagnostics import Diagnostic, Severity
 from commonlang.resources import data_dir
 from commonlang.robots.libraries import installed_libraries
 from commonlang.robots.model import (Constant, FactDecl, Helper, Import, MetamethodImpl,
-                               NativeCode, Parameter, Setting, ParamRole,
-                               RobotConfiguration, RobotKind)
+                                     NativeCode, Parameter, ParamRole, RobotConfiguration,
+                                     RobotFileError, RobotKind, Setting)
 
 
 class AmbiguousRobotName(Exception):
@@ -128,10 +128,6 @@ def find(name, folders):
     return None
 
 
-class RobotFileError(CompileError):
-    pass
-
-
 def _error(message, file, line=0):
     return RobotFileError([Diagnostic(Severity.ERROR, message, str(file), line)])
 
@@ -211,7 +207,7 @@ def _refuse_original(root, path: Path, data: bytes):
     and its pins and bodies are what the author means the robot to run."""
     if root.tag in ("robot-kind", "robot-configuration"):
         return          # today's format (and no need to load the migration code)
-    from commonlang.robots.migration import looks_original, migrate_command
+    from commonlang.robots.migration.original import looks_original, migrate_command
 
     if not looks_original(root):
         return

@@ -2,7 +2,7 @@
 group `colc.robots`, whose `*.xml` files (next to the package's `__init__.py`) are
 robot kinds and robot configurations.
 
-colc's own library (the package `commonlang.metamethods`) registers the same way in
+colc's own libraries (each shipped platform's `robots` package) register the same way in
 colc's pyproject.toml, so the core names no robot and a library installed with pip
 works like the shipped one:
 
@@ -33,7 +33,7 @@ class RobotLibrary:
     """One installed robot library."""
 
     name: str               # the entry point's name, e.g. 'colc'
-    package: str            # the package it names, e.g. 'commonlang.metamethods'
+    package: str            # the package it names, e.g. 'commonlang.platforms.ev3dev.robots'
     folder: Path            # where that package's robot files are
     distribution: str       # the distribution that registered it, e.g. 'colc 0.1.0'
 

@@ -12,7 +12,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Optional
 
+from commonlang.diagnostics import CompileError
 from commonlang.frontend.syntax import signature_text
+
+
+class RobotFileError(CompileError):
+    """A robot kind or configuration file that cannot be used: its diagnostics."""
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ is an error at its line of the robot file instead of a program that does not com
 
 from __future__ import annotations
 
-from commonlang.backends import targets
+from commonlang import targets
 
 
 def robot_names(robot) -> list:

@@ -13,7 +13,7 @@
 Nothing here prints; failures are commonlang.diagnostics.CompileError.
 """
 
-# Imported on first use: ev3_runner runs as `python -m commonlang.sim.ev3_runner`
+# Imported on first use: ev3_runner runs as `python -m commonlang.platforms.ev3dev.runner`
 # in every EV3 simulation and needs none of the compiler.
 _EXPORTS = {"Agreement": "compare", "Divergence": "compare", "compare_runs": "compare",
             "load_scenario": "scenario", "parse_duration": "scenario", "SimRun": "simulator",

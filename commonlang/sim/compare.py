@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from commonlang.sim.trace import DEFAULTED, MetaCall
+from commonlang.platform.trace import DEFAULTED, MetaCall
 
 FAULT = "fault"          # a fault, compared like a last call (no metamethod is lower-case)
 

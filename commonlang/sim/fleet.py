@@ -39,11 +39,11 @@ from commonlang.messaging.line import escape
 from commonlang.sim.broker import LinkSettings, VirtualBroker
 from commonlang.sim.fleet_world import (arena_world, initial_inputs, overlaps,
                                         world_senses, world_takes)
-from commonlang.sim.robot_model import bind_inputs, load_robot
+from commonlang.platform.sim_robot import bind_inputs, load_robot
 from commonlang.sim.scenario import Scenario
 from commonlang.sim.simulator import SimRun, compiled, simulator_of, wheel_events
-from commonlang.sim.simulator_api import Lockstep, ProgramFailed, Simulator
-from commonlang.sim.trace import Event, string_literal
+from commonlang.platform.simulator import Lockstep, ProgramFailed, Simulator
+from commonlang.platform.trace import Event, string_literal
 
 MIN_STEP_MS = 1.0
 

@@ -3,7 +3,7 @@ and the two calls of each lockstep step: what a robot's wheels did in it
 (`world_takes`), what every robot's sensors see at its boundary (`world_senses`).
 
 A fleet member tells its wheel speed changes through `wheels()` and takes sensor
-readings through `sense(changes)` (simulator_api.FleetMember); one that offers
+readings through `sense(changes)` (commonlang.platform.simulator.FleetMember); one that offers
 neither stands still at its start and sees only its scenario.
 """
 
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from commonlang.sim.robot_model import inputs_set_by
+from commonlang.platform.sim_robot import inputs_set_by
 from commonlang.sim.world import BODY_SHARE_OF_TRACK, CONTACT_MM, Body, World, sensors_of
 
 
@@ -46,7 +46,7 @@ def initial_inputs(world, plan) -> dict:
         for _, sim_input, value in changes:
             inputs[name][sim_input.name] = ((0.0, value),)
     for body in world.bodies.values():
-        # the start is told by the inputs' own events (simulator_api.input_events)
+        # the start is told by the inputs' own events (commonlang.platform.simulator.input_events)
         body.events = [e for e in body.events if e.source != "input"]
     return inputs
 

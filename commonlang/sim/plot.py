@@ -12,7 +12,7 @@ import tempfile
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.sim.drive_model import pose_at
+from commonlang.platform.drive_model import pose_at
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
 

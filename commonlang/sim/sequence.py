@@ -15,7 +15,7 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.line import escape
 from commonlang.sim.plot import require_matplotlib, save_figure
-from commonlang.sim.trace import string_literal
+from commonlang.platform.trace import string_literal
 
 FORMATS = ("svg", "png")
 MAX_ROWS = 400

@@ -7,7 +7,7 @@ generated program on its target's runner and collect what it did.
                                                      --> SimRun: events, calls, path
 
 Which simulator runs a program is data: its target's target.toml names one
-(sim/simulator_api.py, registered under `colc.simulators`).
+(commonlang/platform/simulator.py, registered under `colc.simulators`).
 
 Every input problem (script, robot files, scenario) is reported before anything
 runs, as CompileError diagnostics.
@@ -21,11 +21,11 @@ from dataclasses import dataclass, field
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang import plugins
 from commonlang.driver import CompileOptions, compile_file
-from commonlang.sim.drive_model import integrate_path
-from commonlang.sim.robot_model import SimRobot, bind_inputs, load_robot
-from commonlang.sim.simulator_api import ProgramFailed
+from commonlang.platform.drive_model import integrate_path
+from commonlang.platform.sim_robot import SimRobot, bind_inputs, load_robot
+from commonlang.platform.simulator import ProgramFailed
 from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
-from commonlang.sim.trace import Event, metamethod_calls
+from commonlang.platform.trace import Event, metamethod_calls
 
 
 @dataclass
@@ -121,7 +121,7 @@ def refusals(script, only, config_paths):
     refuses its robot kind (Simulator.refusal), every name a scenario section may
     give a robot of the file), from the front end alone: a program colc sim cannot
     run is not compiled (its build parameters, say) first."""
-    from commonlang.backends import targets
+    from commonlang import targets
     from commonlang.driver import _target_names, check_source
     from commonlang.frontend.source import read_source
 

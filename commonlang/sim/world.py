@@ -31,8 +31,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from commonlang.sim.drive_model import Pose, advance_pose
-from commonlang.sim.trace import Event, value_text
+from commonlang.platform.drive_model import Pose, advance_pose
+from commonlang.platform.trace import Event, value_text
 
 SUBSTEP_MS = 5.0            # the longest move integrated in one piece
 CONTACT_MM = 1.0            # a gap this small is a touch
@@ -57,7 +57,7 @@ class Arena:
 
 @dataclass
 class Sensor:
-    sim_input: object          # robot_model.SimInput
+    sim_input: object          # sim_robot.SimInput
     role: str                  # bumper | distance | infrared
     low_deg: float = 0.0       # a bumper's sector, relative to the heading
     high_deg: float = 0.0

@@ -50,7 +50,7 @@ def run_command(argv: list, emit) -> int:
     `colc` entry point does; its output goes line by line to emit(stream, line).
     Returns the exit status."""
     from commonlang.cli.main import EXIT_INPUT, EXIT_USAGE, Console, UsageError
-    from commonlang.devices.deployer import DeployUsageError
+    from commonlang.platform.deployer import DeployUsageError
 
     out, err = _Lines(emit, "out"), _Lines(emit, "err")
     parser = argparse.ArgumentParser(prog="colc", exit_on_error=False)

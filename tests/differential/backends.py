@@ -9,8 +9,8 @@
                 (setup(), loop() once); its Serial is stdout, and a halted board
                 (noInterrupts()) ends the process with status 0
     avr-simavr  the same sketch built by colc's real avr-gcc build
-                (commonlang.devices.compile_sketch) and run in simavr
-                (commonlang.sim.avr.run_firmware); the console is the UART bytes
+                (commonlang.platforms.arduino.compile_sketch) and run in simavr
+                (commonlang.platforms.arduino.simavr.harness.run_firmware); the console is the UART bytes
 
 A `Run` is what one back end printed, line by line (Serial's "\\r\\n" read as a line
 end), plus notes for how it ended when that was not the program's doing (an exit
@@ -217,8 +217,8 @@ class Backends:
 
     def run_avr(self, text: str, folder: Path, expected_bytes: int, ends=True) -> Run:
         from commonlang.diagnostics import CompileError
-        from commonlang.devices import compile_sketch
-        from commonlang.sim.avr import run_firmware
+        from commonlang.platforms.arduino import compile_sketch
+        from commonlang.platforms.arduino.simavr.harness import run_firmware
 
         start = time.perf_counter()
         sketch = folder / "avr" / "Sketch" / "Sketch.ino"

@@ -8,7 +8,7 @@ from __future__ import annotations
 import os
 
 import pytest
-from colc_testing import ROOT
+from colc_testing import ROOT, SHIPPED_ROBOTS
 from robot_library_testing import library_env, rover_site
 
 __all__ = ["rover_site"]          # the fixture, imported for the tests below
@@ -62,7 +62,7 @@ def test_meta_in_the_collection_offers_the_library_declarations(lsp, folder):
     forward = items["meta void MoveForward(int time);"]
     assert forward.detail == "implemented by LegoMindstormsEV3, ArduinoShieldBot, " \
                              "ESP8266ShieldBot"
-    assert "**LegoMindstormsEV3** (commonlang.metamethods; targeted): Drive forward for " \
+    assert "**LegoMindstormsEV3** (commonlang.platforms.ev3dev.robots; targeted): Drive forward for " \
            "time milliseconds." in forward.documentation.value
     # the typed `meta` is replaced by the whole declaration
     edit = forward.text_edit
@@ -105,7 +105,7 @@ def test_hover_on_a_metamethod_not_declared_yet(lsp, folder):
     lsp.open(uri, CALLING)
     hover = lsp.hover(uri, *at(CALLING, "MoveForward", offset=2)).contents.value
     assert "meta void MoveForward(int time);" in hover
-    assert "**ArduinoShieldBot** (commonlang.metamethods): Drive forward for time " \
+    assert "**ArduinoShieldBot** (commonlang.platforms.arduino.robots): Drive forward for time " \
            "milliseconds." in hover
     assert "Not declared in metamethodscollection yet" in hover
     nothing = CALLING.replace("MoveForward(100)", "Frobnicate(100)")
@@ -120,7 +120,7 @@ def test_definition_of_a_metamethod_not_declared_yet_goes_to_the_robot_files(lsp
     lsp.open(uri, CALLING)
     found = lsp.definition(uri, *at(CALLING, "MoveForward"))
     where = {loc.uri.rsplit("/", 1)[1]: loc.range.start.line for loc in found}
-    library = ROOT / "metamethods"
+    library = SHIPPED_ROBOTS
     assert where == {
         name: xml_line(library / name, '<metamethod name="MoveForward">')
         for name in ("LegoMindstormsEV3.xml", "ArduinoShieldBot.xml", "ESP8266ShieldBot.xml")}

@@ -18,8 +18,8 @@ from pathlib import Path
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.devices import deploy_program
-from commonlang.devices.ssh_failures import explain
+from commonlang.platform.ssh.deploy import deploy_program
+from commonlang.platform.ssh.failures import explain
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests"))

@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.devices import board_names, board_profile
-from commonlang.devices.platform_dir import DEBIAN_PLATFORM, find_platform
+from commonlang.platforms.arduino import board_names, board_profile
+from commonlang.platforms.arduino.firmware.platform_dir import DEBIAN_PLATFORM, find_platform
 
 
 def copy_platform(destination, edit=None):

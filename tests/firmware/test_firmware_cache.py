@@ -8,10 +8,10 @@ import threading
 
 from firmware_testing import BLINK
 
-from commonlang.devices import board_profile, compile_sketch
-from commonlang.devices.build_flags import build_flags
-from commonlang.devices.core_cache import cache_root, core_build, core_key
-from commonlang.devices.toolchain import avr_toolchain
+from commonlang.platforms.arduino import board_profile, compile_sketch
+from commonlang.platforms.arduino.firmware.build_flags import build_flags
+from commonlang.platforms.arduino.firmware.core_cache import cache_root, core_build, core_key
+from commonlang.platforms.arduino.firmware.avr_toolchain import avr_toolchain
 
 
 def entries(cache):

@@ -9,7 +9,7 @@ import pytest
 from firmware_testing import BLINK
 
 from commonlang.diagnostics import CompileError
-from commonlang.devices import board_names, compile_sketch
+from commonlang.platforms.arduino import board_names, compile_sketch
 
 BOARDS = board_names()
 HANDWRITTEN = ["WhiskerAvoid", "WhiskerCounter", "WhiskerHelper"]

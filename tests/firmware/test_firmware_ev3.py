@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.devices import deploy_commands, deploy_program
+from commonlang.platform.ssh.deploy import deploy_commands, deploy_program
 
 
 def test_commands_copy_chmod_and_run():

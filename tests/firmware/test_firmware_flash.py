@@ -9,7 +9,7 @@ from firmware_testing import BLINK, StandInPort, read_hex
 from fake_stk500 import ATMEGA2560_SIGNATURE, FakeBootloader
 
 from commonlang.diagnostics import CompileError
-from commonlang.devices import avrdude_command, board_profile, compile_sketch, flash
+from commonlang.platforms.arduino import avrdude_command, board_profile, compile_sketch, flash
 
 OTHER_328_SIGNATURE = bytes([0x1E, 0x95, 0x14])      # ATmega328 (no P)
 

@@ -8,8 +8,8 @@ import pytest
 
 from commonlang.cli.main import Console
 from commonlang.diagnostics import CompileError, Severity
-from commonlang.devices import compile_sketch
-from commonlang.devices.gcc_messages import parse_gcc_output
+from commonlang.platforms.arduino import compile_sketch
+from commonlang.platforms.arduino.firmware.gcc_messages import parse_gcc_output
 
 ROBOT_XML = """\
 <robotKind name="ShieldBot">

@@ -8,9 +8,9 @@ import pytest
 from firmware_testing import StandInPort
 
 from commonlang.cli.main import Console
-from commonlang.cli.boards import run_ports
+from commonlang.platforms.arduino.commands.boards import run_ports
 from commonlang.diagnostics import CompileError
-from commonlang.devices import choose_port, serial_ports
+from commonlang.platforms.arduino import choose_port, serial_ports
 
 UNO = StandInPort("/dev/ttyACM0", 0x2341, 0x0043, "Arduino Uno")
 CLONE = StandInPort("/dev/ttyUSB0", 0x1A86, 0x7523, "USB2.0-Serial")

@@ -8,9 +8,9 @@ import pytest
 from firmware_testing import BLINK
 
 from commonlang.diagnostics import CompileError
-from commonlang.devices import board_profile, compile_sketch
-from commonlang.devices.build_flags import build_flags
-from commonlang.devices.size_report import (
+from commonlang.platforms.arduino import board_profile, compile_sketch
+from commonlang.platforms.arduino.firmware.build_flags import build_flags
+from commonlang.platforms.arduino.firmware.size_report import (
     FirmwareSize,
     check_fits,
     flash_line,

@@ -80,7 +80,7 @@ def test_a_script_that_stores_a_string_still_gets_one(tmp_path):
 
 
 def test_script_names_like_the_print_helpers_do_not_clash_with_them(tmp_path):
-    """colcJoin/colcPrint/colcPrintln are the template's (targets/arduino/target.toml
+    """colcJoin/colcPrint/colcPrintln are the template's (commonlang/platforms/arduino/targets/arduino/target.toml
     reserves them): a script's variable or method of that name is renamed, and the
     sketch still compiles and prints through them."""
     script = tmp_path / "Clash.commonlang"

@@ -12,7 +12,7 @@ import paho.mqtt.client as mqtt
 import pytest
 from colc_testing import ROOT, colc_command
 
-from commonlang.devices import compile_sketch
+from commonlang.platforms.arduino import compile_sketch
 from commonlang.driver import CompileOptions, build
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"

@@ -21,6 +21,7 @@ import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
+PLATFORMS = ROOT / "commonlang" / "platforms"
 SCRIPTS = sorted([*ROOT.glob("examples/*.commonlang"), *ROOT.glob("tests/errors/*.commonlang"),
                   *ROOT.glob("tests/fixtures/lowering/*.commonlang"),
                   *ROOT.glob("tests/fixtures/semantics/*.commonlang")])
@@ -264,7 +265,7 @@ XML_MUTATORS = (_attribute, _constant_value, _element, _xml_text)
 def robot_input(pick) -> tuple:
     """({robot name: XML}, script text): the shipped Shield-Bot and EV3 robot files
     and an example script using them, with robot-file mutations."""
-    files = {name: (ROOT / "metamethods" / f"{name}.xml").read_text(encoding="utf-8")
+    files = {name: next(PLATFORMS.glob(f"*/robots/{name}.xml")).read_text(encoding="utf-8")
              for name in ROBOTS}
     files["script"] = ROBOT_SCRIPTS[pick.below(len(ROBOT_SCRIPTS))].read_text(encoding="utf-8")
     for _ in range(1 + pick.below(3)):

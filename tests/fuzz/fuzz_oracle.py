@@ -149,10 +149,10 @@ class Oracle:
         return self._avr_syntax(output.text, work, board)
 
     def _avr_syntax(self, text, work: Path, board: str):
-        from commonlang.devices.boards import board_profile
-        from commonlang.devices.build_flags import build_flags
-        from commonlang.devices.compile_units import include_flags
-        from commonlang.devices.toolchain import avr_toolchain
+        from commonlang.platforms.arduino.firmware.boards import board_profile
+        from commonlang.platforms.arduino.firmware.build_flags import build_flags
+        from commonlang.platforms.arduino.firmware.compile_units import include_flags
+        from commonlang.platforms.arduino.firmware.avr_toolchain import avr_toolchain
 
         if self._avr_flags is None or self._avr_flags[0] != board:
             profile = board_profile(board)
@@ -180,7 +180,7 @@ class Oracle:
 
     def _avr_build(self, output, work: Path, board: str):
         from commonlang.diagnostics import CompileError
-        from commonlang.devices import compile_sketch
+        from commonlang.platforms.arduino import compile_sketch
         from commonlang.driver import write_outputs
 
         self.counts["avr-gcc builds"] += 1

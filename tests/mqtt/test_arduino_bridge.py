@@ -22,7 +22,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from colc_testing import colc_command  # noqa: E402
 
-from commonlang.devices import compile_sketch  # noqa: E402
+from commonlang.platforms.arduino import compile_sketch  # noqa: E402
 from commonlang.messaging.bridge import Bridge, BrokerAddress, escape, frame, unescape  # noqa: E402
 from commonlang.driver import CompileOptions, build  # noqa: E402
 

@@ -1,4 +1,4 @@
-"""The WiFi Shield-Bot (metamethods/ESP8266ShieldBot.xml) against a real mosquitto.
+"""The WiFi Shield-Bot (commonlang/platforms/arduino/robots/ESP8266ShieldBot.xml) against a real mosquitto.
 
 No ESP toolchain is packaged, so the sketch that the installed colc builds is
 compiled with the host g++ (address and undefined-behaviour sanitizers on)
@@ -21,13 +21,13 @@ from pathlib import Path
 
 import paho.mqtt.client as mqtt
 import pytest
-from colc_testing import ROOT, run_colc
+from colc_testing import ROOT, run_colc, SHIPPED_ROBOTS
 
 HERE = Path(__file__).resolve().parent
 HOST_ESP = HERE / "host_esp"
 FOLLOWER = HERE / "fixtures" / "WiFiFollower.commonlang"
 WHISKERS = HERE / "fixtures" / "WiFiWhiskers.commonlang"
-KIND_FILE = ROOT / "metamethods" / "ESP8266ShieldBot.xml"
+KIND_FILE = SHIPPED_ROBOTS / "ESP8266ShieldBot.xml"
 CXX = ["g++", "-std=gnu++17", "-g", "-O0", "-Wall", "-Wextra", "-Werror",
        "-fsanitize=address,undefined", "-fno-sanitize-recover=all", f"-I{HOST_ESP}"]
 
@@ -269,7 +269,7 @@ def test_the_shipped_robot_files_hold_no_address_and_no_secret():
     for name in ("WIFI_PASSWORD", "MQTT_USERNAME", "MQTT_PASSWORD"):
         assert parameters[name].get("default") is None
     assert parameters["MQTT_PORT"].get("type") == "int"
-    configuration = ET.parse(ROOT / "metamethods" / "ShieldBotWiFi1.xml").getroot()
+    configuration = ET.parse(SHIPPED_ROBOTS / "ShieldBotWiFi1.xml").getroot()
     assert not {a.get("name") for a in configuration.iter("assign")} & set(parameters)
 
 

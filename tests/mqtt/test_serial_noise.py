@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from test_arduino_bridge import start_bridge  # noqa: E402
 
-from commonlang.devices import compile_sketch  # noqa: E402
+from commonlang.platforms.arduino import compile_sketch  # noqa: E402
 from commonlang.driver import build  # noqa: E402
 
 ECHO = HERE / "fixtures" / "SerialEcho.commonlang"

@@ -8,7 +8,7 @@ import re
 import shutil
 
 import pytest
-from colc_testing import ROOT, run_colc
+from colc_testing import ROOT, run_colc, SHIPPED_ROBOTS
 
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.driver import CompileOptions, compile_file
@@ -21,7 +21,7 @@ from commonlang.robots.files import RobotFileError, read_kind, search_path
 
 DELIVERY = ROOT / "examples" / "Delivery.commonlang"
 GOALS = ROOT / "tests" / "fixtures" / "goals"
-LIBRARY = ROOT / "metamethods"
+LIBRARY = SHIPPED_ROBOTS
 
 
 def plans_of(path, config_paths=()):

@@ -9,7 +9,7 @@ import py_compile
 
 from colc_testing import ROOT, run_colc
 
-from commonlang.backends import targets
+from commonlang import targets
 from commonlang.diagnostics import Reporter
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile, read_source

@@ -15,13 +15,13 @@ import subprocess
 import sys
 
 import pytest
-from colc_testing import ROOT, run_colc
+from colc_testing import ROOT, run_colc, SHIPPED_ROBOTS
 from pi_testing import PLUGIN
 
 from commonlang.robots.files import load_xml
 
 PI_KIND = PLUGIN / "colc_raspberrypi" / "robots" / "RaspberryPi.xml"
-EV3_KIND = ROOT / "metamethods" / "LegoMindstormsEV3.xml"
+EV3_KIND = SHIPPED_ROBOTS / "LegoMindstormsEV3.xml"
 
 # Drives, turns, reads its sensors and logs; then a division by zero ends it (the
 # fault stops the motors first), so the real program runs to an end on its own.

@@ -175,9 +175,9 @@ def test_a_mixed_fleet_is_deterministic(mixed):
 
 
 def test_a_simulator_without_a_lockstep_is_refused(monkeypatch):
-    from commonlang.sim.arduino import SimavrSimulator
+    from commonlang.platforms.arduino.simavr.simulator import SimavrSimulator
     from commonlang.sim.fleet import plan_fleet
-    from commonlang.sim.simulator_api import Simulator
+    from commonlang.platform.simulator import Simulator
 
     monkeypatch.setattr(SimavrSimulator, "fleet_member", Simulator.fleet_member)
     with pytest.raises(CompileError) as caught:

@@ -19,10 +19,10 @@ from colc_testing import ROOT
 from sim_testing import EXAMPLE_SCENARIOS, SCENARIOS
 from timing_testing import SERVO_DEAD_US, TOLERANCE_MS
 
-from commonlang.devices import compile_sketch
+from commonlang.platforms.arduino import compile_sketch
 from commonlang.driver import CompileOptions, compile_file
-from commonlang.sim.arduino import prepare, servo_pulses
-from commonlang.sim.avr import run_firmware
+from commonlang.platforms.arduino.simavr.firmware_run import prepare, servo_pulses
+from commonlang.platforms.arduino.simavr.harness import run_firmware
 from commonlang.sim.simulator import plan
 
 HANDWRITTEN = ROOT / "bench" / "handwritten"

@@ -43,10 +43,10 @@ import pytest
 from colc_testing import ROOT, run_colc
 
 from commonlang.sim import compare as sim_compare
-from commonlang.sim import trace as sim_trace
+from commonlang.platform import trace as sim_trace
 from commonlang.sim.scenario import parse_duration
 from commonlang.sim.simulator import simulate
-from commonlang.sim.trace import metamethod_calls, parse_line
+from commonlang.platform.trace import metamethod_calls, parse_line
 
 # the line an `out` event stands for (its detail is a string literal)
 printed_text = getattr(sim_trace, "printed_text", lambda event: event.detail)

@@ -9,9 +9,9 @@ import os
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.devices import board_profile, compile_sketch
-from commonlang.sim.avr import harness_command, run_firmware
-from commonlang.sim.pin_map import read_pin_map
+from commonlang.platforms.arduino import board_profile, compile_sketch
+from commonlang.platforms.arduino.simavr.harness import harness_command, run_firmware
+from commonlang.platforms.arduino.simavr.pin_map import read_pin_map
 
 ECHO = """\
 // Copies pin 7 to pin 8, blinks pin 13 every 100 ms, says hello on Serial.

@@ -10,7 +10,7 @@ import pytest
 from colc_testing import ROOT, run_colc
 from sim_testing import SCENARIOS, SIM_FIXTURES
 
-from commonlang.sim.trace import parse_line
+from commonlang.platform.trace import parse_line
 
 MYSCRIPT = ROOT / "examples" / "MyScript.commonlang"
 WHISKER = SCENARIOS / "whisker.toml"

@@ -6,14 +6,14 @@ import math
 
 import pytest
 
-from commonlang.sim.drive_model import (
+from commonlang.platform.drive_model import (
     PULSE_HOLD_MS,
     integrate_path,
     motor_speeds,
     pose_at,
     servo_speeds,
 )
-from commonlang.sim.robot_model import Wheel
+from commonlang.platform.sim_robot import Wheel
 
 
 def test_straight_line():

@@ -15,8 +15,8 @@ from types import SimpleNamespace
 import pytest
 
 from commonlang.diagnostics import CompileError
-from commonlang.sim import ev3
-from commonlang.sim.robot_model import SimInput, SimRobot, Wheel
+from commonlang.platforms.ev3dev import simulator as ev3
+from commonlang.platform.sim_robot import SimInput, SimRobot, Wheel
 
 LIBRARY_TOUR = """\
 from time import monotonic, sleep
@@ -46,7 +46,7 @@ MOTORS = [{"port": port, "driver": "lego-ev3-l-motor", "max_speed": 1050, "count
 def run_runner(program_path, duration_ms, sensors=()):
     spec = {"program": str(program_path), "duration_ms": duration_ms,
             "sensors": list(sensors), "motors": MOTORS}
-    done = subprocess.run([sys.executable, "-m", "commonlang.sim.ev3_runner"],
+    done = subprocess.run([sys.executable, "-m", "commonlang.platforms.ev3dev.runner"],
                           input=json.dumps(spec), capture_output=True, text=True, timeout=60)
     return [json.loads(line) for line in done.stdout.splitlines()]
 

@@ -10,7 +10,7 @@ from colc_testing import EXAMPLES
 from sim_testing import EXAMPLE_SCENARIOS, drive_phases
 
 from commonlang.sim.compare import Agreement, compare_runs
-from commonlang.sim.trace import printed_text
+from commonlang.platform.trace import printed_text
 
 TARGETS = ("ShieldBot1", "EV3_1")
 

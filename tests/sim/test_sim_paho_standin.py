@@ -1,9 +1,9 @@
-"""The stand-in for the network under paho-mqtt (commonlang/sim/paho_standin.py):
+"""The stand-in for the network under paho-mqtt (commonlang/platform/paho_standin.py):
 it must behave as a real connection does for the robots' MqttLink and the bridge."""
 
 from __future__ import annotations
 
-from commonlang.sim import paho_standin
+from commonlang.platform import paho_standin
 
 
 class FakeNetwork:

@@ -15,7 +15,7 @@ from commonlang.frontend.parser import parse
 from commonlang.frontend.source import read_source
 from commonlang.planning.expand import planned
 from commonlang.robots.files import search_path
-from commonlang.sim.trace import printed_text
+from commonlang.platform.trace import printed_text
 
 DELIVERY = ROOT / "examples" / "Delivery.commonlang"
 TARGETS = ("ShieldBot1", "EV3_1")

@@ -7,7 +7,7 @@ import re
 
 from colc_testing import ROOT, run_colc
 
-from commonlang.sim.trace import parse_line
+from commonlang.platform.trace import parse_line
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
 POLL = re.compile(r'^  \d+\.\d{3} mqtt poll "0 0 1"$', re.MULTILINE)

@@ -11,7 +11,7 @@ from colc_testing import ROOT
 
 from commonlang.diagnostics import CompileError
 from commonlang.driver import CompileOptions, compile_file
-from commonlang.sim.robot_model import bind_inputs, load_robot, raw_value
+from commonlang.platform.sim_robot import bind_inputs, load_robot, raw_value
 from commonlang.sim.scenario import load_scenario
 
 MYSCRIPT = ROOT / "examples" / "MyScript.commonlang"
@@ -298,7 +298,7 @@ def test_a_pwm_wheel_without_pins(tmp_path):
 
 
 def test_pwm_wheel_speeds_from_duty_cycles(tmp_path):
-    from commonlang.sim.drive_model import pwm_speeds
+    from commonlang.platform.drive_model import pwm_speeds
 
     simulation = '  <simulation>\n    <pwm-wheel side="left" enable="12" forward="-1"/>\n' \
                  '  </simulation>\n'

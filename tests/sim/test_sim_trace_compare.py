@@ -22,7 +22,7 @@ from commonlang.sim.compare import (
     drift_tolerance,
     step_tolerance,
 )
-from commonlang.sim.trace import (
+from commonlang.platform.trace import (
     DEFAULTED,
     ChannelError,
     Event,

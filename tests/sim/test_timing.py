@@ -39,7 +39,7 @@ from timing_testing import (
 )
 
 from commonlang.driver import compile_file
-from commonlang.sim import ev3
+from commonlang.platforms.ev3dev import simulator as ev3
 from commonlang.sim.simulator import simulate
 
 DURATIONS = (1, 5, 19, 20, 21, 30, 49, 100, 630)
@@ -192,10 +192,10 @@ def test_an_ev3_whose_sysfs_is_ten_times_slower_keeps_its_times(tmp_path):
              ("Delay", 20), ("MoveForward", 630), ("Idle", 40)]
     script = write_script(tmp_path, calls, name="SlowBrick")
     real_run = subprocess.run
-    slow = ["-c", "import commonlang.sim.ev3_runner as r; r.ACCESS_COST_MS = 1.0; r.main()"]
+    slow = ["-c", "import commonlang.platforms.ev3dev.runner as r; r.ACCESS_COST_MS = 1.0; r.main()"]
 
     def slow_runner(argv, **kwargs):
-        if argv[1:] == ["-m", "commonlang.sim.ev3_runner"]:
+        if argv[1:] == ["-m", "commonlang.platforms.ev3dev.runner"]:
             argv = [argv[0], *slow]
         return real_run(argv, **kwargs)
 

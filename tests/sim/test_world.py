@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from commonlang.sim.robot_model import Shared, SimInput
+from commonlang.platform.sim_robot import Shared, SimInput
 from commonlang.sim.world import Arena, Body, World, sensors_of
 
 BUMPER = SimInput("touch", "boolean", False, (Shared("bumper"),), 1)

@@ -157,7 +157,7 @@ class PythonWriter(Writer):
     def trace_call(self, impl) -> str:
         """A line that reports a metamethod call with its argument values to the
         simulator, which runs the program with `_colc_trace` defined
-        (sim/ev3_runner.py): no printed text, so nothing the program prints can
+        (commonlang/platforms/ev3dev/runner.py): no printed text, so nothing the program prints can
         pass for a call."""
         args = "".join(f", {name}" for _, name in impl.params)
         return f'{INDENT}_colc_trace("{impl.name}"{args})'

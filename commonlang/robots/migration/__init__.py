@@ -16,7 +16,8 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.robots.migration.convert import Converter
 from commonlang.robots.migration.document import configuration_text, kind_text
-from commonlang.robots.migration.original import SourceLines, looks_original, read
+from commonlang.robots.migration.original import (SourceLines, looks_original, migrate_command,
+                                                  read)
 
 __all__ = ["Migration", "looks_original", "migrate", "migrate_command"]
 
@@ -31,7 +32,7 @@ class Migration:
 
 def migrate(paths, output_dir, kind_name=None, target=None) -> Migration:
     """Convert original robot files; raises CompileError with every problem found."""
-    from commonlang.backends.targets import available
+    from commonlang.targets import available
 
     reporter = Reporter()
     olds, sources, data = [], {}, {}
@@ -146,43 +147,7 @@ def _check(rendered, files, secrets, reporter):
                                       "migrate again"])
 
 
-def migrate_command(path: Path, script_dir: Path | None = None) -> str:
-    """The `colc migrate` command that converts an original file found during lookup,
-    with the other original robot files of its folder (its kind or configurations)."""
-    import os
 
-    folder = path.parent
-    group = [path]
-    for other in sorted(folder.glob("*.xml")):
-        if other != path and _is_original(other):
-            group.append(other)
-
-    def shown(p):
-        try:
-            relative = os.path.relpath(p)
-        except ValueError:
-            return str(p)
-        return relative if not relative.startswith("../../") else str(p)
-
-    inputs = " ".join(_quoted(shown(p)) for p in sorted(group))
-    return f"colc migrate {inputs} -o {_quoted(shown(folder))}"
-
-
-def _quoted(text):
-    import shlex
-
-    return shlex.quote(text)
-
-
-def _is_original(path: Path) -> bool:
-    from lxml import etree
-
-    try:
-        root = etree.parse(str(path), etree.XMLParser(resolve_entities=False, no_network=True,
-                                                      load_dtd=False)).getroot()
-    except (OSError, etree.XMLSyntaxError):
-        return False
-    return looks_original(root)
 
 
 def report_lines(migration: Migration, check: bool) -> list:

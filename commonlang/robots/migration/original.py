@@ -262,3 +262,42 @@ def _assignments(block, where) -> list:
         seen[word] = element.sourceline
         out.append(OldAssignment(word, element.get("value"), element.sourceline))
     return out
+
+
+def migrate_command(path: Path, script_dir: Path | None = None) -> str:
+    """The `colc migrate` command that converts an original file found during lookup,
+    with the other original robot files of its folder (its kind or configurations)."""
+    import os
+
+    folder = path.parent
+    group = [path]
+    for other in sorted(folder.glob("*.xml")):
+        if other != path and _is_original(other):
+            group.append(other)
+
+    def shown(p):
+        try:
+            relative = os.path.relpath(p)
+        except ValueError:
+            return str(p)
+        return relative if not relative.startswith("../../") else str(p)
+
+    inputs = " ".join(_quoted(shown(p)) for p in sorted(group))
+    return f"colc migrate {inputs} -o {_quoted(shown(folder))}"
+
+
+def _quoted(text):
+    import shlex
+
+    return shlex.quote(text)
+
+
+def _is_original(path: Path) -> bool:
+    from lxml import etree
+
+    try:
+        root = etree.parse(str(path), etree.XMLParser(resolve_entities=False, no_network=True,
+                                                      load_dtd=False)).getroot()
+    except (OSError, etree.XMLSyntaxError):
+        return False
+    return looks_original(root)

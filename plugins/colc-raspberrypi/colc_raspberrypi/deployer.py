@@ -5,7 +5,7 @@ colc's SshDeployer; a failure is explained in a Pi's terms (ssh_failures.py).
 
 from __future__ import annotations
 
-from commonlang.devices.ssh_deployer import SshDeployer
+from commonlang.platform.ssh.deployer import SshDeployer
 
 from colc_raspberrypi.ssh_failures import CAUSES
 

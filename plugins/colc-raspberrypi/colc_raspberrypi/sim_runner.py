@@ -12,7 +12,7 @@ drive model, a trigger that falls makes its echo pin rise 0.45 ms later (the
 sensor's burst) and fall the sound's round trip after that, and an input pin reads
 its level from the scenario.
 
-The clock is virtual, as for the EV3 (commonlang/sim/ev3_runner.py, whose output
+The clock is virtual, as for the EV3 (commonlang/platforms/ev3dev/runner.py, whose output
 records, console capture and trace hooks this reuses): `time.sleep`, `monotonic`,
 `perf_counter`, `time` and the mock pins' own clock run on it, so a sleep moves
 simulated time at once; each pin read or write costs PIN_ACCESS_MS (a few
@@ -21,12 +21,12 @@ Echo edges are events on the clock, delivered to the program's edge callbacks at
 their time, as gpiozero's own thread would; a callback's own waits move the clock
 without delivering further events (no re-entry).
 
-Results go to stdout as JSON arrays, one a line (see ev3_runner.py), plus:
+Results go to stdout as JSON arrays, one a line (see commonlang/platform/python_runner.py), plus:
     ["pin", t_ms, pin, value]          an output pin changed (a duty cycle 0..1)
     ["duty", t_ms, side, share]        a wheel's effective duty changed (-1..1)
 
 In a fleet (`colc sim --fleet`) the spec holds "fleet" and the runner speaks the EV3
-runner's lockstep protocol (ev3_runner.FleetLink: `sync` at every step boundary,
+runner's lockstep protocol (commonlang.platform.python_runner.FleetLink: `sync` at every step boundary,
 `go` with what reaches the robot, `mqtt` records from the paho stand-in), so the
 Pi program's own MqttLink talks to the fleet's virtual broker. In an arena, a `go`
 also carries what the sensors see: [t_ms, "pin", pin, pressed] for a bumper and
@@ -39,7 +39,7 @@ import os
 import sys
 import time
 
-from commonlang.sim.ev3_runner import Output, TimeUp, join_fleet, run_program
+from commonlang.platform.python_runner import Output, TimeUp, join_fleet, run_program
 
 PIN_ACCESS_MS = 0.005
 ECHO_DELAY_MS = 0.45           # trigger fall to echo rise: the sensor sends its burst

@@ -17,11 +17,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-from commonlang.devices.errors import firmware_error
-from commonlang.sim.drive_model import pwm_speeds
-from commonlang.sim.ev3_fleet import RunnerFleetMember
-from commonlang.sim.simulator_api import Simulator, finished, input_events, program_event
-from commonlang.sim.trace import Event
+from commonlang.platform.errors import firmware_error
+from commonlang.platform.drive_model import pwm_speeds
+from commonlang.platform.runner_member import RunnerFleetMember
+from commonlang.platform.simulator import Simulator, finished, input_events, program_event
+from commonlang.platform.trace import Event
 
 # the virtual clock is far faster; a program slower than this spins without sleeping
 MIN_SPEED = 1.0

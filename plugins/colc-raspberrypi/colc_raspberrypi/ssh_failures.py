@@ -1,5 +1,5 @@
 """What a failed ssh or scp run to a Raspberry Pi means, in a Pi's terms: colc's
-ssh failure reader (commonlang.devices.ssh_failures) says it for ev3dev bricks;
+ssh failure reader (commonlang.platform.ssh.failures) says it for ev3dev bricks;
 this table reads the same words of OpenSSH and gives hints that fit Raspberry Pi
 OS (SSH is off until enabled; since bookworm there is no default password, the
 user is the one set in Raspberry Pi Imager).

@@ -1,0 +1,79 @@
+"""Goal statements in a script's syntax tree: finding every `achieve` and `observe`,
+putting what planning made of each in its place, and placing generated subtrees at
+a position of the script. Shared by the planning of one robot (expand.py) and of a
+team (teamscript.py)."""
+
+from __future__ import annotations
+
+from commonlang.frontend import syntax as s
+
+
+def goal_statements(script) -> list:
+    """Every Achieve and Observe of a script, in the order they stand in the file."""
+    found = []
+
+    def walk(node):
+        if isinstance(node, (s.Achieve, s.Observe)):
+            found.append(node)
+        elif isinstance(node, s.Block):
+            for statement in node.statements:
+                walk(statement)
+        elif isinstance(node, s.If):
+            walk(node.then)
+            if node.otherwise is not None:
+                walk(node.otherwise)
+        elif isinstance(node, (s.While, s.For)):
+            walk(node.body)
+
+    for method in script.methods:
+        walk(method.body)
+    return sorted(found, key=lambda n: (n.line, n.col))
+
+
+def place(node, line, col):
+    """Put a generated subtree at (line, col): where the script's world block is, the
+    place a message about it can point at."""
+    stack = [node]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, list):
+            stack.extend(item)
+            continue
+        if not isinstance(item, s.Node):
+            continue
+        for name, value in vars(item).items():
+            if name.endswith("line") and isinstance(value, int):
+                setattr(item, name, line)
+            elif name.endswith("col") and isinstance(value, int):
+                setattr(item, name, col)
+            elif isinstance(value, (list, s.Node)):
+                stack.append(value)
+
+
+def replace_goals(script, replacements):
+    """Put each goal statement's replacement in its place; a goal statement
+    without one (planning failed) is dropped, its error already reported."""
+
+    def block(node):
+        kept = []
+        for statement in node.statements:
+            if isinstance(statement, (s.Achieve, s.Observe)):
+                if statement in replacements:
+                    kept.append(replacements[statement])
+                continue
+            visit(statement)
+            kept.append(statement)
+        node.statements[:] = kept
+
+    def visit(node):
+        if isinstance(node, s.Block):
+            block(node)
+        elif isinstance(node, s.If):
+            block(node.then)
+            if node.otherwise is not None:
+                visit(node.otherwise)
+        elif isinstance(node, (s.While, s.For)):
+            block(node.body)
+
+    for method in script.methods:
+        block(method.body)

@@ -1,0 +1,183 @@
+"""A stand-in for the network under paho-mqtt, for EV3 programs in a fleet simulation.
+
+In `colc sim --fleet` the EV3 runner (runner.py) installs this module as
+`paho.mqtt.client` before the generated program starts, so the program's
+`import paho.mqtt.client as mqtt` and its robot file's MqttLink run exactly as
+built. What would go over TCP to a broker goes instead to the fleet's coordinator,
+which runs the virtual broker (broker.py) in the same virtual time:
+
+    connect(), subscribe(), publish(), disconnect()  -> a record to the coordinator,
+                                                       at the robot's virtual time
+    loop()                                           <- CONNACK, messages, a drop by
+                                                       the broker, each once the
+                                                       robot's clock has reached it
+
+The part of paho's surface this offers is what a robot's code uses (Client with
+either callback API version, username_pw_set, the on_connect / on_disconnect /
+on_message callbacks, topic_matches_sub, MQTTMessage), and it behaves as a real
+connection does: connect() only sends CONNECT, the callbacks run inside loop(),
+subscribe and publish before the CONNACK fail with MQTT_ERR_NO_CONN, and a
+disconnect() the program asks for calls no on_disconnect here (MqttLink ignores it
+then anyway).
+
+`attach(network)` names the runner's link: `network.now()` (the virtual ms),
+`network.send(op, *args)` and `network.due()` (the deliveries the clock reached).
+`module_for(network)` is the same surface bound to one network, for a process
+that carries several connections (the fleet's coordinator, where each Arduino
+robot's `colc bridge` runs).
+"""
+
+import enum
+import types
+
+from commonlang.messaging.topics import topic_matches
+
+MQTT_ERR_SUCCESS = 0
+MQTT_ERR_NO_CONN = 4
+CONNACK_ACCEPTED = 0
+
+_network = None
+
+
+def attach(network):
+    """Use `network` for every Client from now on."""
+    global _network
+    _network = network
+
+
+class CallbackAPIVersion(enum.Enum):
+    VERSION1 = 1
+    VERSION2 = 2
+
+
+class MQTTMessage:
+    def __init__(self, topic, payload):
+        self.topic = topic
+        self.payload = payload
+        self.qos = 0
+        self.retain = False
+        self.mid = 0
+
+
+class MQTTMessageInfo:
+    def __init__(self, rc, mid):
+        self.rc, self.mid = rc, mid
+
+    def is_published(self):
+        return self.rc == MQTT_ERR_SUCCESS
+
+    def wait_for_publish(self, timeout=None):
+        pass
+
+
+def module_for(network):
+    """A `paho.mqtt.client` whose Clients all use `network`."""
+    client = type("Client", (Client,), {"network": network})
+    return types.SimpleNamespace(Client=client, CallbackAPIVersion=CallbackAPIVersion,
+                                 MQTTMessage=MQTTMessage, topic_matches_sub=topic_matches_sub,
+                                 MQTT_ERR_SUCCESS=MQTT_ERR_SUCCESS,
+                                 MQTT_ERR_NO_CONN=MQTT_ERR_NO_CONN)
+
+
+def topic_matches_sub(sub, topic):
+    return topic_matches(sub, topic)
+
+
+def _payload_text(payload):
+    """What travels to the coordinator: text; bytes that are not UTF-8 survive the
+    trip through JSON as escaped surrogates."""
+    if payload is None:
+        return ""
+    if isinstance(payload, (bytes, bytearray)):
+        return bytes(payload).decode("utf-8", "surrogateescape")
+    return str(payload)
+
+
+class Client:
+    """One connection of the robot's, carried by the fleet's coordinator."""
+
+    IDLE, CONNECTING, CONNECTED = "idle", "connecting", "connected"
+    network = None            # module_for() binds one; else attach()'s
+
+    def __init__(self, callback_api_version=CallbackAPIVersion.VERSION1, client_id="",
+                 *args, **kwargs):
+        if not isinstance(callback_api_version, CallbackAPIVersion):
+            # paho 1.x: Client(client_id="", ...) with the id first
+            client_id, callback_api_version = callback_api_version or client_id, \
+                CallbackAPIVersion.VERSION1
+        self.version = callback_api_version
+        self.client_id = client_id
+        self.userdata = kwargs.get("userdata")
+        self.state = self.IDLE
+        self.on_connect = self.on_disconnect = self.on_message = None
+        self._mid = 0
+        self._net = self.network or _network
+
+    def username_pw_set(self, username, password=None):
+        self.username, self.password = username, password
+
+    def _next_mid(self):
+        self._mid += 1
+        return self._mid
+
+    def connect(self, host, port=1883, keepalive=60, *args, **kwargs):
+        if self._net is None:
+            raise OSError("no fleet network attached to the paho stand-in")
+        self._net.send("connect")
+        self.state = self.CONNECTING
+        return MQTT_ERR_SUCCESS
+
+    def disconnect(self, *args, **kwargs):
+        if self.state != self.IDLE:
+            self._net.send("disconnect")
+            self.state = self.IDLE
+        return MQTT_ERR_SUCCESS
+
+    def subscribe(self, topic, qos=0, *args, **kwargs):
+        if self.state != self.CONNECTED:
+            return MQTT_ERR_NO_CONN, None
+        self._net.send("subscribe", topic)
+        return MQTT_ERR_SUCCESS, self._next_mid()
+
+    def unsubscribe(self, topic, *args, **kwargs):
+        if self.state != self.CONNECTED:
+            return MQTT_ERR_NO_CONN, None
+        self._net.send("unsubscribe", topic)
+        return MQTT_ERR_SUCCESS, self._next_mid()
+
+    def publish(self, topic, payload=None, qos=0, retain=False, *args, **kwargs):
+        if self.state != self.CONNECTED:
+            return MQTTMessageInfo(MQTT_ERR_NO_CONN, None)
+        self._net.send("publish", topic, _payload_text(payload))
+        return MQTTMessageInfo(MQTT_ERR_SUCCESS, self._next_mid())
+
+    def loop(self, timeout=1.0, *args, **kwargs):
+        """Hand over what reached the robot by now, running the callbacks."""
+        if self.state == self.IDLE:
+            return MQTT_ERR_NO_CONN
+        for delivery in self._net.due():
+            kind = delivery[0]
+            if kind == "connack" and self.state == self.CONNECTING:
+                self.state = self.CONNECTED
+                self._call(self.on_connect, {"session present": 0}, CONNACK_ACCEPTED)
+            elif kind == "message" and self.state == self.CONNECTED:
+                if self.on_message is not None:
+                    message = MQTTMessage(delivery[1],
+                                          delivery[2].encode("utf-8", "surrogateescape"))
+                    self.on_message(self, self.userdata, message)
+            elif kind == "disconnect" and self.state != self.IDLE:
+                self.state = self.IDLE
+                if self.on_disconnect is not None:
+                    if self.version == CallbackAPIVersion.VERSION2:
+                        self.on_disconnect(self, self.userdata, {}, 7, None)
+                    else:
+                        self.on_disconnect(self, self.userdata, 7)
+        return MQTT_ERR_SUCCESS
+
+    def _call(self, callback, flags, reason):
+        if callback is None:
+            return
+        if self.version == CallbackAPIVersion.VERSION2:
+            callback(self, self.userdata, flags, reason, None)
+        else:
+            callback(self, self.userdata, flags, reason)

@@ -1,0 +1,46 @@
+"""`colc monitor`: show what a robot prints on its serial port (the Arduino
+sketches' Serial output, a fault's "FILE:LINE: division by zero"), until Ctrl-C.
+
+The VS Code extension's *Serial monitor* command runs it in a terminal."""
+
+from __future__ import annotations
+
+
+def register(sub):
+    p = sub.add_parser("monitor", help="print what a board sends on its serial port",
+                       description="Open a serial port and print what arrives, until "
+                                   "Ctrl-C (or --seconds).")
+    p.add_argument("--port", default="auto",
+                   help="the serial port (default: auto, the one connected Arduino-like "
+                        "port)")
+    p.add_argument("--baud", type=int, default=9600, help="speed (default: 9600, the "
+                                                          "sketches' Serial.begin)")
+    p.add_argument("--seconds", type=float, metavar="S",
+                   help="stop after S seconds (default: run until Ctrl-C)")
+    p.set_defaults(func=run_monitor, failed_note=None)
+
+
+def run_monitor(args, console):
+    import sys
+    import time
+
+    import serial
+
+    from commonlang.platform.errors import UsageError
+    from commonlang.platforms.arduino import choose_port
+
+    port = choose_port(args.port)
+    try:
+        link = serial.serial_for_url(port, baudrate=args.baud, timeout=0.1)
+    except (serial.SerialException, ValueError) as exc:
+        raise UsageError(f"cannot open {port}: {exc}") from None
+    print(f"colc: {port} at {args.baud} baud; Ctrl-C ends", file=sys.stderr, flush=True)
+    end = time.monotonic() + args.seconds if args.seconds else None
+    out = sys.stdout.buffer
+    with link:
+        while end is None or time.monotonic() < end:
+            data = link.read(256)
+            if data:
+                out.write(data)
+                out.flush()
+    return 0

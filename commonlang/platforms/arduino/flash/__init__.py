@@ -1,0 +1,1 @@
+"""Putting firmware on a board: avrdude, the `avrdude` deployer, serial ports."""

@@ -1,0 +1,97 @@
+"""The avrdude deployer: an Arduino sketch is compiled with avr-gcc against the real
+core (avr_compile.py) and written to the board over its serial port by avrdude."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from commonlang.platform.deployer import Deployed, Deployer, Option
+
+
+class AvrdudeDeployer(Deployer):
+    name = "avrdude"
+    robots = "Arduino boards"
+    builds_firmware = True
+    options = (
+        # (not argparse choices: naming them would read boards.txt at every start; an
+        # unknown board is reported with the known ones)
+        Option(("--board",), {"metavar": "NAME",
+                              "help": "Arduino: the board: uno, nano, mega2560 (default: "
+                                      "the robot kind's board, else uno)"}, build=True),
+        Option(("--arduino-dir",), {"metavar": "DIR",
+                                    "help": "Arduino: an AVR core (default: "
+                                            "COLC_ARDUINO_DIR, Debian's, or arduino-cli's)"},
+               build=True),
+        Option(("--libraries",), {"metavar": "DIR", "action": "append", "default": [],
+                                  "help": "Arduino: a folder of Arduino libraries (may be "
+                                          "repeated)"}, build=True),
+        Option(("--port",), {"default": "auto",
+                             "help": "Arduino: serial port of the board (default: auto, "
+                                     "the one connected Arduino-like port)"}),
+    )
+
+    def board(self, output, settings):
+        return settings.get("board") or output.program.kind.board or "uno"
+
+    def board_memory(self, board):
+        from commonlang.platform.diagnostics import CompileError
+        from commonlang.platforms.arduino import board_profile
+
+        try:
+            profile = board_profile(board)
+        except CompileError:        # no Arduino core installed, or an unknown board
+            return None
+        return profile.flash_max, profile.ram_max
+
+    def check(self, output, program_path, settings):
+        from commonlang.platforms.arduino import board_profile
+
+        # an unknown board fails here, before any program is written
+        board_profile(self.board(output, settings), settings.get("arduino_dir"))
+
+    def firmware(self, output, program_path, settings, progress):
+        from commonlang.platforms.arduino import compile_sketch
+
+        sketch = Path(program_path).parent
+        board = self.board(output, settings)
+        progress(f"colc: compiling {sketch.name} for {board} with avr-gcc")
+
+        def steps(step, done, total):
+            # the slow steps (the core's first compile, the link) say when they start,
+            # and a step of many files when it is through
+            if done == 0 or done >= total > 1:
+                progress(f"colc: {step}" + (f": {done}/{total} files" if done else ""))
+
+        return compile_sketch(sketch, board=board, arduino_dir=settings.get("arduino_dir"),
+                              libraries=settings.get("libraries") or (), progress=steps)
+
+    def install(self, firmware, built_from, program_path):
+        import dataclasses
+
+        sketch = Path(program_path).parent
+        return dataclasses.replace(firmware, sketch=sketch / firmware.sketch.name,
+                                   elf=_install(firmware.elf, sketch),
+                                   hex=_install(firmware.hex, sketch))
+
+    def artifacts(self, firmware):
+        return [firmware.hex, firmware.elf]
+
+    def deploy(self, output, program_path, firmware, settings, progress):
+        from commonlang.platforms.arduino import flash
+
+        done = flash(firmware.hex, board=firmware.board.name,
+                     port=settings.get("port") or "auto",
+                     arduino_dir=settings.get("arduino_dir"))
+        return Deployed(f"colc: flashed {firmware.hex.name} to {done.port}")
+
+
+def _install(built: Path, folder: Path) -> Path:
+    """Copy a built file into `folder` under a temporary name, then rename it (atomic)."""
+    import os
+    import shutil
+
+    destination = folder / built.name
+    temporary = folder / f".{built.name}.tmp"
+    shutil.copyfile(built, temporary)
+    os.replace(temporary, destination)
+    return destination

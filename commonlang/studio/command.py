@@ -1,0 +1,82 @@
+"""`colc studio [FILE]`: CommonLang Studio, a block editor with live code and
+simulation, served on this computer (docs/studio.md)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from commonlang.platform.errors import UsageError
+
+DEFAULT_PORT = 8765
+
+
+def register(sub):
+    p = sub.add_parser("studio", help="open CommonLang Studio: blocks, text, generated code "
+                                      "and simulation in the browser",
+                       description="Serve CommonLang Studio on 127.0.0.1 for the current "
+                                   "folder: edit a script as blocks or text, see the checker's "
+                                   "diagnostics and every robot's generated program live, "
+                                   "simulate, build and flash. Only .commonlang files in this "
+                                   "folder (and below) can be opened and saved.")
+    p.add_argument("file", nargs="?", metavar="FILE",
+                   help="the .commonlang file to open first (inside the current folder)")
+    p.add_argument("--port", type=int, default=DEFAULT_PORT, metavar="N",
+                   help=f"the port to listen on (default {DEFAULT_PORT}; 0: any free port)")
+    p.add_argument("--no-browser", action="store_true",
+                   help="only print the address; do not open a browser")
+    p.set_defaults(func=run_studio, failed_note=None)
+
+
+def run_studio(args, console):
+    import socket
+    import threading
+    import webbrowser
+
+    try:
+        import uvicorn
+        import uvicorn.config
+
+        from commonlang.studio.server import create_app
+    except ImportError as exc:
+        raise UsageError(f"colc studio needs its server ({exc.name} is missing): "
+                         f"pip install 'colc[studio]'") from None
+    root = Path.cwd().resolve()
+    first = None
+    if args.file is not None:
+        from commonlang.studio.folder import Folder, FolderError
+
+        try:
+            relative = Path(args.file).resolve().relative_to(root).as_posix()
+            Folder(root).resolve(relative)
+        except (ValueError, FolderError):
+            raise UsageError(f"{args.file}: the studio opens .commonlang files inside the "
+                             f"folder it is started in ({root}); start it there") from None
+        if not (root / relative).is_file():
+            raise UsageError(f"{args.file}: no such file")
+        first = relative
+    if not 0 <= args.port <= 65535:
+        raise UsageError(f"--port {args.port}: a port is 0 to 65535")
+    listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        listener.bind(("127.0.0.1", args.port))
+    except OSError as exc:
+        listener.close()
+        raise UsageError(f"--port {args.port}: cannot listen there ({exc.strerror}); "
+                         f"choose another port, or 0 for any free one") from None
+    # listening before the address is printed: a browser (or a test) that connects at
+    # once waits in the backlog until uvicorn serves, instead of being refused
+    listener.listen(64)
+    port = listener.getsockname()[1]
+    app = create_app(root, first, port_of=lambda: port)
+    # uvicorn's own websockets implementation; older releases have only the legacy one
+    ws = "websockets-sansio" if "websockets-sansio" in uvicorn.config.WS_PROTOCOLS \
+        else "websockets"
+    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", ws=ws, lifespan="off"))
+    url = f"http://127.0.0.1:{port}/"
+    console.info(f"colc studio: {root} at {url} (Ctrl+C stops it)")
+    console.out.flush()
+    if not args.no_browser:
+        threading.Timer(0.5, webbrowser.open, (url,)).start()
+    server.run(sockets=[listener])
+    return 0
