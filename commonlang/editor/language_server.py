@@ -24,10 +24,8 @@ an empty answer.
 from __future__ import annotations
 
 import asyncio
-import functools
 import logging
 import os
-import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -38,6 +36,7 @@ from pygls.uris import from_fs_path, to_fs_path
 from commonlang import __version__
 from commonlang.diagnostics import Severity
 from commonlang.editor.analysis import DocumentAnalyser
+from commonlang.editor.lsp_support import short_traceback, client_range, guarded, read_lines
 from commonlang.editor.document_index import index_document
 from commonlang.editor.edit_log import EditLog
 
@@ -64,26 +63,6 @@ class DocumentState:
     last_change: float = float("-inf")   # event-loop time of the last didChange
 
 
-def guarded(default):
-    """Catch everything a request handler raises: log it, answer `default`."""
-    def wrap(handler):
-        @functools.wraps(handler)
-        def guarded(*args):
-            try:
-                return handler(*args)
-            except Exception as exc:  # noqa: BLE001 -- the boundary: nothing may reach pygls' loop
-                log.error("%s failed: %s", handler.__name__, _short_traceback(exc))
-                return default
-        return guarded
-    return wrap
-
-
-def _short_traceback(exc, frames=8) -> str:
-    """The last few frames only: a RecursionError's full traceback is thousands of
-    lines, and stderr is a pipe the client may read slowly."""
-    return "".join(traceback.format_exception(exc, limit=-frames)).rstrip()
-
-
 def document_path(document) -> str:
     """The file a document stands for; unsaved 'untitled:' ones live in the cwd."""
     path = to_fs_path(document.uri) if document.uri.startswith("file:") else None
@@ -107,20 +86,7 @@ class CommonLangServer(LanguageServer):
 
     # ----- positions -------------------------------------------------------------
 
-    @staticmethod
-    def client_range(lines, codec, line, col, length):
-        """LSP range of a 1-based (line, col, length) in characters of `lines`."""
-        if line <= 0 or line > max(len(lines), 1):
-            first = lines[0] if lines else ""
-            start, end = (0, 0), (0, len(first))
-        elif col <= 0:
-            text = lines[line - 1] if line <= len(lines) else ""
-            start, end = (line - 1, 0), (line - 1, len(text.rstrip("\r\n")))
-        else:
-            start, end = (line - 1, col - 1), (line - 1, col - 1 + max(length, 1))
-        return types.Range(
-            start=codec.position_to_client_units(lines, types.Position(*start)),
-            end=codec.position_to_client_units(lines, types.Position(*end)))
+    client_range = staticmethod(client_range)
 
     # ----- diagnostics -------------------------------------------------------------
 
@@ -150,7 +116,7 @@ class CommonLangServer(LanguageServer):
         try:
             self.check_document(uri)
         except Exception as exc:  # noqa: BLE001 -- a timer callback: nothing may escape
-            log.error("checking %s failed: %s", uri, _short_traceback(exc))
+            log.error("checking %s failed: %s", uri, short_traceback(exc))
 
     def flush(self, uri):
         """Run the document's pending check now (a request wants the current text)."""
@@ -181,7 +147,7 @@ class CommonLangServer(LanguageServer):
                                  "(expression or block nesting)")])
             return
         except Exception as exc:  # noqa: BLE001 -- a compiler bug must not stop the editor
-            log.error("checking %s failed: %s", uri, _short_traceback(exc))
+            log.error("checking %s failed: %s", uri, short_traceback(exc))
             state.analysis = None
             state.analyser = None
             self._publish(uri, document, [self._internal(
@@ -336,7 +302,7 @@ class CommonLangServer(LanguageServer):
         try:
             retry = state.analyser.analyse("\n".join(without))
         except Exception as exc:  # noqa: BLE001 -- only a help for requests
-            log.error("re-checking %s failed: %s", uri, _short_traceback(exc))
+            log.error("re-checking %s failed: %s", uri, short_traceback(exc))
             state.analyser = None
             return False
         if not retry.parsed:
@@ -392,14 +358,6 @@ class View:
         text = self.lines[where.start.line]
         start = self.codec.position_from_client_units(self.lines, where.start).character
         return text[start:start + occ.length] == occ.name
-
-
-def read_lines(path):
-    try:
-        with open(path, encoding="utf-8", errors="replace") as handle:
-            return handle.read().split("\n")
-    except OSError:
-        return []
 
 
 def _unique_diagnostics(diagnostics):

@@ -17,7 +17,7 @@ from pygls.uris import from_fs_path
 
 from commonlang.editor import editing, quick_fixes, semantic, structure
 from commonlang.editor import language_features as features
-from commonlang.editor.language_server import CommonLangServer, guarded, read_lines
+from commonlang.editor.lsp_support import client_range, guarded, read_lines
 from commonlang.frontend.formatter import FormatError, format_text
 
 _COMPLETION_KIND = {"metamethod": types.CompletionItemKind.Function,
@@ -29,7 +29,7 @@ _COMPLETION_KIND = {"metamethod": types.CompletionItemKind.Function,
 
 def _location(file, line, col, length, lines, codec):
     return types.Location(uri=from_fs_path(os.path.abspath(file)),
-                          range=CommonLangServer.client_range(lines, codec, line, col, length))
+                          range=client_range(lines, codec, line, col, length))
 
 
 def _occurrence(server, params, fresh=False):
