@@ -25,14 +25,15 @@ a major SDK_VERSION; anything else of colc may change without notice.
     serial_line     the serial line protocol of boards behind `colc bridge`
     bridge          Bridge: that line to an MQTT broker; parse_broker
     textx           target_generator: a target's `textx generate` generator
-    backend         a language: Backend, the Writer base, the IR (ir) it writes from
+    backend         a language: Backend, the Writer base, the IR (ir) it writes from;
+                    colc's Python back end and writer to extend (since 1.1)
 
 Import the module you need (`from commonlang.platform.simulator import Simulator`);
 the names below are also importable from this package itself, loaded on first use
 so that a runner child process stays free of the compiler.
 """
 
-SDK_VERSION = "1.0"
+SDK_VERSION = "1.1"
 
 _EXPORTS = {
     "firmware_error": "errors", "UsageError": "errors",
@@ -52,6 +53,7 @@ _EXPORTS = {
     "motor_speeds": "drive_model", "pwm_speeds": "drive_model", "servo_speed": "drive_model",
     "RunnerFleetMember": "runner_member",
     "target_generator": "textx", "Backend": "backend", "Writer": "backend",
+    "PythonBackend": "backend", "PythonWriter": "backend",
 }
 __all__ = ["SDK_VERSION", *sorted(_EXPORTS)]
 

@@ -1,0 +1,65 @@
+"""The `micropython` back end: colc's Python back end (SDK), held to what the
+target's firmware has (target.toml's [micropython]: dialect.py, memory.py).
+
+Against Python 3 it differs only where MicroPython on a micro:bit does: a program
+has no environment to read build parameters from, so they are fixed when built;
+an idle loop sleeps with utime; and before anything is written the program is
+checked against the firmware's language level, its modules and its RAM.
+"""
+
+from __future__ import annotations
+
+from commonlang.platform.backend import PythonBackend, PythonWriter
+from commonlang.platform.diagnostics import CompileError
+
+from colc_microbit import dialect, memory
+from colc_microbit.target_data import micropython
+
+
+class MicroPythonWriter(PythonWriter):
+    """Python spelt for MicroPython 1.9 (the Python writer emits no f-strings)."""
+
+    def idle(self):
+        # a sleep, not `pass`: loop() is called again at once (LANGUAGE.md §1)
+        return ["# the script has no loop(): after its setup the robot idles (LANGUAGE.md §1)",
+                "import utime", "utime.sleep_ms(100)"]
+
+    def parameter(self, parameter, value) -> str:
+        """A build parameter: its build value (a micro:bit has no environment)."""
+        if parameter.type == "int":
+            return f"{parameter.name} = {int(value or 0)}"
+        if parameter.type == "boolean":
+            return f"{parameter.name} = {bool(value)}"
+        return f"{parameter.name} = {self.string_literal(value or '')}"
+
+
+class MicroPythonBackend(PythonBackend):
+    name = "micropython"
+    parameters_at_run_time = False
+
+    def writer(self, target, program, options):
+        return MicroPythonWriter(target.types, options.trace)
+
+    def template_names(self, program, writer, options) -> dict:
+        """`hardware`: (bound name, module.name) of everything the program imports
+        from the firmware's hardware modules: a tracing build passes each through
+        the simulator's stand-in."""
+        modules = micropython(program.kind.target).hardware_modules
+        hardware = []
+        for imp in program.imports:
+            if imp.module not in modules:
+                continue
+            if imp.names:
+                hardware.extend((name, f"{imp.module}.{name}") for name in imp.names)
+            else:
+                hardware.append((imp.bound_name, imp.module))
+        return {"hardware": hardware}
+
+    def finish(self, text, path, program, options):
+        firmware = micropython(program.kind.target)
+        found = dialect.problems(text, path, firmware)
+        if not found and not options.trace:
+            found = memory.problems(text, path, firmware)
+        if found:
+            raise CompileError(found)
+        return text

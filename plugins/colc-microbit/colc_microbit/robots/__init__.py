@@ -1,0 +1,1 @@
+"""The micro:bit robot library: robot kinds and configurations (package data)."""

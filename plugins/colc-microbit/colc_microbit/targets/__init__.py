@@ -1,0 +1,1 @@
+"""The micro:bit targets (package data): micropython_microbit/."""
