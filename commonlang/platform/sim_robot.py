@@ -81,11 +81,14 @@ class Wheel:
     enable_pin: int | None = None
     forward_pin: int | None = None
     backward_pin: int | None = None
+    # a motor of a driver chip that takes speeds as commands (I2C): which of its
+    # motors, as the chip numbers them (since SDK 1.1)
+    channel: int | None = None
 
     @property
     def pwm(self) -> bool:
-        return any(p is not None for p in (self.enable_pin, self.forward_pin,
-                                            self.backward_pin))
+        return self.channel is not None or any(
+            p is not None for p in (self.enable_pin, self.forward_pin, self.backward_pin))
 
 
 @dataclass
@@ -294,12 +297,15 @@ def _pwm_wheel(element, constants, file):
         text = element.get(attribute)
         pins[attribute] = None if text is None else \
             constants.integer(text, element, attribute, file)
-    if all(pin is None for pin in pins.values()):
+    channel = element.get("channel")
+    channel = None if channel is None else constants.integer(channel, element, "channel", file)
+    if all(pin is None for pin in pins.values()) and channel is None:
         raise _error(f"<pwm-wheel side=\"{element.get('side')}\"> names no pin: give its "
-                     f"enable, forward-pin and/or backward-pin", file, element.sourceline)
+                     f"enable, forward-pin and/or backward-pin (or the channel of its "
+                     f"driver chip)", file, element.sourceline)
     return Wheel(element.get("side"), int(element.get("forward", "1")),
                  enable_pin=pins["enable"], forward_pin=pins["forward-pin"],
-                 backward_pin=pins["backward-pin"])
+                 backward_pin=pins["backward-pin"], channel=channel)
 
 
 def _check_ports(robot):

@@ -53,11 +53,23 @@ class MicroPythonBackend(PythonBackend):
                 hardware.extend((name, f"{imp.module}.{name}") for name in imp.names)
             else:
                 hardware.append((imp.bound_name, imp.module))
-        return {"hardware": hardware}
+        return {"hardware": hardware, "used_constants": self.used_constants(program)}
+
+    def used_constants(self, program) -> list:
+        """The configuration's constants the program's robot code names: every
+        global costs the micro:bit's heap, the unused ones stay out."""
+        kind = program.kind
+        native = [kind.globals, kind.setup, kind.main, program.fault,
+                  *(h.code for h in program.helpers), *(m.body for m in program.metamethods)]
+        mentioned = set()
+        for code in native:
+            if code is not None:
+                mentioned |= self.identifiers(code.text)
+        return [c for c in program.constants if c.name in mentioned]
 
     def finish(self, text, path, program, options):
         firmware = micropython(program.kind.target)
-        found = dialect.problems(text, path, firmware)
+        found = dialect.problems(text, path, firmware, options.trace)
         if not found and not options.trace:
             found = memory.problems(text, path, firmware)
         if found:

@@ -11,8 +11,10 @@ import ast
 from commonlang.platform.diagnostics import Diagnostic, Severity
 
 
-def problems(text: str, path: str, micropython) -> list:
-    """Error diagnostics for what `text` (a whole program) uses beyond the firmware."""
+def problems(text: str, path: str, micropython, trace: bool = False) -> list:
+    """Error diagnostics for what `text` (a whole program) uses beyond the firmware
+    (a tracing build may import the simulator's stand-in too)."""
+    modules = micropython.modules | (micropython.trace_modules if trace else frozenset())
     try:
         tree = ast.parse(text, path, feature_version=micropython.language_level)
     except SyntaxError as exc:
@@ -29,7 +31,7 @@ def problems(text: str, path: str, micropython) -> list:
         elif isinstance(node, ast.ImportFrom) and node.module:
             names = [node.module]
         for name in names:
-            if name.split(".")[0] not in micropython.modules:
+            if name.split(".")[0] not in modules:
                 found.append(Diagnostic(
                     Severity.ERROR, f"the module '{name}' is not part of "
                     f"{micropython.firmware}", path, node.lineno, node.col_offset + 1,

@@ -50,7 +50,7 @@
     # sensor values as of the last ReadSensors()
     touched = False
     distance_cm = 255
-    on_line = False
+    on_line = None
   ]]></globals>
 
   <main><![CDATA[
@@ -69,9 +69,16 @@
   ]]></fault>
 
   <helper name="pin"><![CDATA[
+    _pins = {}
+
+
     def pin(number):
-        # microbit.pin0 .. pin20 by number, as a configuration names them
-        return getattr(microbit, "pin" + str(number))
+        # microbit.pin0 .. pin20 by number, as a configuration names them; looked up
+        # once (MicroPython on the nRF51 takes about 0.5 ms to build the name)
+        found = _pins.get(number)
+        if found is None:
+            found = _pins[number] = getattr(microbit, "pin" + str(number))
+        return found
   ]]></helper>
 
   <helper name="motors"><![CDATA[
@@ -103,9 +110,19 @@
 
   <helper name="ranging"><![CDATA[
     def ranging():
+        # the distance as of the last ReadSensors(), measured at the first look
+        # after it: a ping takes up to 3.4 ms, which a script that never looks
+        # at the distance does not spend
+        global distance_cm
+        if distance_cm is None:
+            distance_cm = ping()
+        return distance_cm
+
+
+    def ping():
         # an HC-SR04 ping: a pulse on the trigger, then the echo lasts the sound's
-        # round trip (58 us a cm); listening only ULTRASONIC_RANGE_CM far keeps a
-        # ReadSensors() short when nothing is near, which then reads 255
+        # round trip (58 us a cm); listening only ULTRASONIC_RANGE_CM far keeps it
+        # short when nothing is near, which then reads 255
         trigger = pin(ULTRASONIC_TRIGGER_PIN)
         trigger.write_digital(1)
         trigger.write_digital(0)
@@ -136,13 +153,14 @@
   ]]></helper>
 
   <metamethod name="ReadSensors">
-    <doc>Read the bumper, the line sensors and the ultrasonic sensor; Touching(), OnLine(), Seeing() and Distance() report what was read here.</doc>
+    <doc>Read the bumper, the line sensors and the ultrasonic sensor (these two at the first OnLine(), Seeing() or Distance() after it); Touching(), OnLine(), Seeing() and Distance() report what was read here.</doc>
     <body><![CDATA[
+      # the bumper now; the line sensors and the distance at the first look after
+      # this (each look costs the nRF51 about a millisecond: a script that does
+      # not look does not spend it)
       global touched, distance_cm, on_line
       touched = pin(BUMPER_PIN).read_digital() == 0
-      on_line = pin(LINE_LEFT_PIN).read_digital() == LINE_LEVEL or \
-          pin(LINE_RIGHT_PIN).read_digital() == LINE_LEVEL
-      distance_cm = ranging()
+      on_line = distance_cm = None
     ]]></body>
   </metamethod>
 
@@ -153,17 +171,23 @@
 
   <metamethod name="OnLine" returns="boolean">
     <doc>True when a line sensor was over the line at the last ReadSensors().</doc>
-    <body>return on_line</body>
+    <body><![CDATA[
+      global on_line
+      if on_line is None:
+          on_line = pin(LINE_LEFT_PIN).read_digital() == LINE_LEVEL or \
+              pin(LINE_RIGHT_PIN).read_digital() == LINE_LEVEL
+      return on_line
+    ]]></body>
   </metamethod>
 
   <metamethod name="Seeing" returns="boolean">
     <doc>True when the ultrasonic sensor saw an object closer than SEEING_DISTANCE_CM at the last ReadSensors().</doc>
-    <body>return distance_cm &lt; SEEING_DISTANCE_CM</body>
+    <body>return ranging() &lt; SEEING_DISTANCE_CM</body>
   </metamethod>
 
   <metamethod name="Distance" returns="int">
     <doc>Distance in centimetres to the nearest object within ULTRASONIC_RANGE_CM (255: none), as of the last ReadSensors().</doc>
-    <body>return distance_cm</body>
+    <body>return ranging()</body>
   </metamethod>
 
   <metamethod name="MoveForward">
@@ -500,15 +524,17 @@
   </world>
 
   <!-- colc sim: the bumper and line sensors are pins, the ultrasonic sensor an
-       echo; the wheels are the motor driver's two channels (no pins: the
-       simulator reads the driver's I2C writes, the one part QEMU lacks) -->
+       echo; the wheels are the motor driver's two motors, by the register that
+       drives each (no pins: the simulator reads the driver's I2C writes, the
+       one part QEMU lacks) -->
   <simulation>
     <pin-input name="bumper" pin="BUMPER_PIN" active="low"/>
-    <pin-input name="line" pin="LINE_LEFT_PIN" active="low"/>
+    <pin-input name="line_left" pin="LINE_LEFT_PIN" active="low"><shared name="line"/></pin-input>
+    <pin-input name="line_right" pin="LINE_RIGHT_PIN" active="low"><shared name="line"/></pin-input>
     <echo-distance-input name="distance_cm" trigger="ULTRASONIC_TRIGGER_PIN" echo="ULTRASONIC_ECHO_PIN" default="255">
       <shared name="obstacle" when-true="10" when-false="255"/>
     </echo-distance-input>
-    <pwm-wheel side="left"/>
-    <pwm-wheel side="right"/>
+    <pwm-wheel side="left" channel="0"/>
+    <pwm-wheel side="right" channel="2"/>
   </simulation>
 </robot-kind>

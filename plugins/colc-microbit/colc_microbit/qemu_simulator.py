@@ -1,0 +1,154 @@
+"""`colc sim` on the real firmware: the tracing build of a micro:bit program runs on
+Debian's MicroPython firmware in QEMU (qemu_board.py), fed over the emulated UART
+with the stand-in board/colc_standin.py, which records the program's calls into
+what QEMU does not emulate (the motor driver's I2C chip, the sensors) and writes
+the trace over the UART; this side turns those records into trace events and
+wheel speeds (buggy_model.py).
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+import time
+from pathlib import Path
+
+from commonlang.platform.errors import firmware_error
+from commonlang.platform.simulator import finished, input_events, program_event
+
+from colc_microbit import buggy_model
+from colc_microbit.qemu_board import Board
+
+BOARD = Path(__file__).resolve().parent / "board"
+RECORD = b"\x1e"
+WHAT = "the micro:bit program"
+# wall seconds a simulated second may take at most (a loop that never sleeps runs
+# on without end; QEMU's instruction clock runs several times faster than that)
+WALL_S_PER_SIM_S = 4.0
+_TRACEBACK_LINE = re.compile(r'File "__main__", line (\d+)')
+
+
+def board_spec(robot, inputs, duration_ms: float) -> dict:
+    """What the stand-in needs: the program, the run's length, the scenario."""
+    return {"duration_ms": float(duration_ms),
+            "levels": buggy_model.pin_levels(robot, inputs),
+            "echoes": buggy_model.echo_distances(robot, inputs)}
+
+
+def board_literal(spec: dict) -> str:
+    """The spec as the stand-in reads it: a tuple literal, for the fewest bytes of
+    the board's heap (see board/colc_standin.py)."""
+    def series(table):
+        return {pin: tuple((t, v) for t, v in points) for pin, points in table.items()}
+
+    return repr(("main", int(spec["duration_ms"] * 1000), series(spec["levels"]),
+                 series(spec["echoes"])))
+
+
+def load_program(board: Board, text: str, spec: dict):
+    """The stand-in with the run's spec, and the program as main.py, into the
+    firmware's file system."""
+    standin = (BOARD / "colc_trace.py").read_text(encoding="utf-8")
+    board.put("colc_trace.py", f"SPEC = {board_literal(spec)}\n{standin}")
+    board.put("main.py", text)
+
+
+def run_records(board: Board, text: str, duration_ms: float) -> list:
+    """Run the program; its records, in order, the `end` record last."""
+    # MicroPython starts again and runs main.py from a fresh heap, as at power-on
+    board.restart()
+    records, buffer = [], b""
+    end_us = duration_ms * 1000.0
+    deadline = time.monotonic() + 30.0 + duration_ms / 1000.0 * WALL_S_PER_SIM_S
+    while True:
+        if time.monotonic() > deadline:
+            raise firmware_error(f"{WHAT} did not reach {duration_ms / 1000:g} s of "
+                                 f"simulated time in QEMU within the wall-clock limit",
+                                 notes=["a loop that never waits keeps the "
+                                        "firmware's clock from reaching the end"])
+        buffer += board.read_some(0.5)
+        while b"\n" in buffer:
+            line, buffer = buffer.split(b"\n", 1)
+            at = line.find(RECORD)
+            text = line.decode("utf-8", "replace").rstrip("\r")
+            if at < 0:
+                # the program's own output, at the time of the record before it
+                records.append(("line", records[-1][1] if records else 0, text))
+                continue
+            record = parse_record(text[text.index("\x1e") + 1:])
+            if record[1] >= end_us:
+                records.append(("end", end_us, "time"))
+                return records
+            records.append(record)
+        if b">>> " in buffer:
+            # the REPL is back: the program ended, or failed (its traceback is
+            # among its lines)
+            lines = [r[2] for r in records if r[0] == "line"]
+            failed = _traceback(lines) and not _traceback(lines)[-1].startswith("SystemExit")
+            records.append(("end", records[-1][1] if records else 0,
+                            "error" if failed else "exit"))
+            return records
+
+
+def run_qemu(output, robot, inputs, duration_ms: float):
+    """(events, speeds) of one run on the firmware in QEMU."""
+    events = input_events(robot, inputs, duration_ms)
+    with Board() as board:
+        load_program(board, output.text, board_spec(robot, inputs, duration_ms))
+        records = run_records(board, output.text, duration_ms)
+    return records_to_events(output, robot, records, events)
+
+
+def parse_record(text: str) -> tuple:
+    """A stand-in record (board/colc_trace.py), its fields as values."""
+    fields = text.split("\x1f")[1:]
+    kind, t_us = fields[0], int(fields[1])
+    if kind in ("meta", "i2c"):
+        last = ast.literal_eval(fields[-1])
+        return (kind, t_us, *(int(f) for f in fields[2:-1]), last) if kind == "i2c" else \
+            (kind, t_us, fields[2], last)
+    if kind == "fault":
+        return (kind, t_us, int(fields[2]))
+    return (kind, t_us, *fields[2:])
+
+
+def _traceback(lines) -> list:
+    """The last traceback the firmware printed among the program's lines."""
+    starts = [i for i, line in enumerate(lines) if line.startswith("Traceback (most")]
+    return lines[starts[-1]:] if starts else []
+
+
+def records_to_events(output, robot, records, events):
+    """Trace events and wheel speeds from the stand-in's records (times in us)."""
+    writes, fault = [], None
+    for record in records[:-1]:
+        kind, t_ms = record[0], record[1] / 1000.0
+        if kind == "i2c":
+            writes.append((t_ms, record[2], list(record[3])))
+            continue
+        if kind == "line":
+            record = ["line", t_ms, record[2], "stdout"]
+        elif kind == "meta":
+            record = [kind, t_ms, record[2], list(record[3])]
+        else:
+            record = [kind, t_ms, *record[2:]]
+        event = program_event(output, record)
+        if event is None:
+            continue
+        if kind == "fault":
+            if fault is not None:
+                continue
+            fault = event
+        events.append(event)
+    _, t_us, reason = records[-1]
+    message, line = "", 0
+    if reason == "error":
+        # the firmware printed the traceback itself, as the lines before the end
+        traceback = _traceback([r[2] for r in records if r[0] == "line"])
+        found = _TRACEBACK_LINE.findall("\n".join(traceback))
+        line = int(found[-1]) if found else 0
+        message = traceback[-1] if traceback else "error"
+        events = [e for e in events if e.source != "out" or e.t_ms < t_us / 1000.0 or
+                  all(part not in traceback for part in [e.detail.strip('"')])]
+    end = ("end", t_us / 1000.0, reason, message, output.path if line else "", line)
+    return finished(output, WHAT, end, events, buggy_model.wheel_speeds(robot, writes), fault)

@@ -1,0 +1,69 @@
+"""Runs one generated micro:bit program on CPython, in its own process
+(`python -m colc_microbit.sim_runner < spec.json`), over the stand-in firmware
+modules of microbit_standin.py and a virtual clock: the fast simulator, for
+`--compare` runs that need no firmware and for fleets.
+
+The spec (JSON on stdin, written by simulator.py) names the program, the
+simulated duration, the pins' levels and the echo distances over time
+(buggy_model.py). Records go to stdout as JSON arrays, one a line, as every
+Python runner writes them (commonlang/platform/python_runner.py), plus
+    ["i2c", t_ms, address, [bytes]]     a write to an I2C device (the motor driver)
+"""
+
+import builtins
+import json
+import os
+import sys
+import types
+
+from commonlang.platform.python_runner import Output, TimeUp, run_program
+
+from colc_microbit import microbit_standin
+
+
+class Clock:
+    """Simulated milliseconds since the program started."""
+
+    def __init__(self, end_ms):
+        self.now = 0.0
+        self.end = end_ms
+        self.over = False
+
+    def advance(self, ms):
+        if self.over:
+            return                    # the program's cleanup after the end costs nothing
+        self.now += max(0.0, ms)
+        if self.now >= self.end:
+            self.now = self.end
+            self.over = True
+            raise TimeUp()
+
+
+def _int_keys(table):
+    return {int(key): value for key, value in table.items()}
+
+
+def main():
+    spec = json.loads(sys.stdin.readline())
+    # keep the real stdout for the records; the program's fd 1 goes to stderr
+    results = os.fdopen(os.dup(1), "w", buffering=1 << 16)
+    os.dup2(2, 1)
+    output = Output(results)
+    clock = Clock(float(spec["duration_ms"]))
+    board = microbit_standin.Board(clock, output, _int_keys(spec["levels"]),
+                                   _int_keys(spec["echoes"]))
+    sys.modules.update(microbit_standin.modules(board))
+    # the tracing build imports the simulator's colc_trace and hands its hardware
+    # to it: here the modules are stand-ins already, and the hooks run_program's
+    sys.modules["colc_trace"] = types.ModuleType("colc_trace")
+    builtins._colc_hardware = lambda name, thing: thing
+    reason, message, file, line = run_program(os.path.abspath(spec["program"]), clock,
+                                              output,
+                                              microbit_standin.COSTS_MS["line"])
+    output.record("end", clock.now, reason, message, file, line)
+    results.flush()
+    os._exit(0)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,89 @@
+"""`colc sim` for micro:bit robots: one simulator, two ways to run a program.
+
+By default the real generated program runs on the real firmware in QEMU
+(qemu_simulator.py). `COLC_MICROBIT_SIMULATOR=python` runs it on CPython over the
+stand-in firmware modules instead (sim_runner.py): many times faster, and what a
+fleet uses. Both read the same <simulation> elements of the robot kind (pin-input,
+echo-distance-input, pwm-wheel) and the same buggy model (buggy_model.py), and the
+tests check that they agree on the examples.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from commonlang.platform.errors import firmware_error
+from commonlang.platform.simulator import Simulator, finished, input_events, program_event
+
+from colc_microbit import buggy_model
+from colc_microbit.qemu_simulator import board_spec, run_qemu
+
+CHOICE = "COLC_MICROBIT_SIMULATOR"
+STARTUP_S = 30.0
+MIN_SPEED = 1.0
+WHAT = "the micro:bit program"
+
+
+def chosen() -> str:
+    """'qemu' (the default) or 'python', from the environment."""
+    choice = os.environ.get(CHOICE, "qemu")
+    if choice not in ("qemu", "python"):
+        raise firmware_error(f"{CHOICE}={choice!r} is not one of qemu, python")
+    return choice
+
+
+def run_python(output, robot, inputs, duration_ms: float):
+    """(events, speeds) of one run on CPython over the stand-in modules."""
+    events = input_events(robot, inputs, duration_ms)
+    with tempfile.TemporaryDirectory(prefix="colc-sim-") as folder:
+        program = Path(folder) / Path(output.path).name
+        program.write_text(output.text, encoding="utf-8")
+        spec = dict(board_spec(robot, inputs, duration_ms), program=str(program))
+        timeout = STARTUP_S + duration_ms / 1000.0 / MIN_SPEED
+        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", PYTHONUNBUFFERED="1")
+        try:
+            done = subprocess.run([sys.executable, "-m", "colc_microbit.sim_runner"],
+                                  input=json.dumps(spec), capture_output=True, text=True,
+                                  errors="replace", timeout=timeout, env=env, check=False)
+        except subprocess.TimeoutExpired:
+            raise firmware_error(f"{WHAT} {Path(output.path).name} did not reach "
+                                 f"{duration_ms / 1000:g} s of simulated time within "
+                                 f"{timeout:g} s",
+                                 notes=["the virtual clock moves only when the program "
+                                        "waits or uses the hardware"]) from None
+    records = [json.loads(line) for line in done.stdout.splitlines() if line.startswith("[")]
+    if not records or records[-1][0] != "end":
+        raise firmware_error(f"the CPython simulation of {Path(output.path).name} failed",
+                             notes=done.stderr.strip().splitlines()[-6:])
+    writes, fault = [], None
+    for record in records[:-1]:
+        if record[0] == "i2c":
+            writes.append((record[1], record[2], record[3]))
+            continue
+        event = program_event(output, record)
+        if event is None:
+            continue
+        if record[0] == "fault":
+            if fault is not None:
+                continue
+            fault = event
+        events.append(event)
+    return finished(output, WHAT, records[-1], events,
+                    buggy_model.wheel_speeds(robot, writes), fault)
+
+
+class MicrobitSimulator(Simulator):
+    """micro:bit robots: the real firmware in QEMU, or CPython over stand-in modules."""
+
+    name = "microbit"
+    elements = frozenset({"pin-input", "echo-distance-input", "pwm-wheel"})
+
+    def run(self, output, robot, inputs, duration_ms):
+        if chosen() == "python":
+            return run_python(output, robot, inputs, duration_ms)
+        return run_qemu(output, robot, inputs, duration_ms)
