@@ -41,17 +41,16 @@ class MicroPythonBackend(PythonBackend):
         return MicroPythonWriter(target.types, options.trace)
 
     def template_names(self, program, writer, options) -> dict:
-        """`hardware`: (bound name, module.name) of everything the program imports
-        from the firmware's hardware modules: a tracing build passes each through
-        the simulator's stand-in."""
-        modules = micropython(program.kind.target).hardware_modules
+        """`hardware`: (bound name, module.name) of what the program imports that
+        the target's stand_ins name: a tracing build passes each through the
+        simulator's stand-in; `used_constants`: see used_constants."""
+        stand_ins = micropython(program.kind.target).stand_ins
         hardware = []
         for imp in program.imports:
-            if imp.module not in modules:
-                continue
             if imp.names:
-                hardware.extend((name, f"{imp.module}.{name}") for name in imp.names)
-            else:
+                hardware.extend((name, f"{imp.module}.{name}") for name in imp.names
+                                if f"{imp.module}.{name}" in stand_ins)
+            elif imp.module in stand_ins:
                 hardware.append((imp.bound_name, imp.module))
         return {"hardware": hardware, "used_constants": self.used_constants(program)}
 

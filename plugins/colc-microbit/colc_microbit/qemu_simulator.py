@@ -37,12 +37,18 @@ def board_spec(robot, inputs, duration_ms: float) -> dict:
 
 def board_literal(spec: dict) -> str:
     """The spec as the stand-in reads it: a tuple literal, for the fewest bytes of
-    the board's heap (see board/colc_standin.py)."""
+    the board's heap (see board/colc_trace.py)."""
     def series(table):
         return {pin: tuple((t, v) for t, v in points) for pin, points in table.items()}
 
-    return repr(("main", int(spec["duration_ms"] * 1000), series(spec["levels"]),
+    return repr((int(spec["duration_ms"] * 1000), series(spec["levels"]),
                  series(spec["echoes"])))
+
+
+# the stand-in's other parts, each sent only to a program that needs it
+PARTS = {"colc_part.py": ("microbit", "time_pulse_us"),
+         "colc_board.py": ("microbit", "time_pulse_us"), "colc_echo.py": ("time_pulse_us",),
+         "colc_absent.py": ("_colc_default(", "_colc_skipped(")}
 
 
 def load_program(board: Board, text: str, spec: dict):
@@ -50,6 +56,9 @@ def load_program(board: Board, text: str, spec: dict):
     firmware's file system."""
     standin = (BOARD / "colc_trace.py").read_text(encoding="utf-8")
     board.put("colc_trace.py", f"SPEC = {board_literal(spec)}\n{standin}")
+    for part, needs in PARTS.items():
+        if any(word in text for word in needs):
+            board.put(part, (BOARD / part).read_text(encoding="utf-8"))
     board.put("main.py", text)
 
 
@@ -104,7 +113,7 @@ def parse_record(text: str) -> tuple:
     fields = text.split("\x1f")[1:]
     kind, t_us = fields[0], int(fields[1])
     if kind in ("meta", "i2c"):
-        last = ast.literal_eval(fields[-1])
+        last = ast.literal_eval(fields[-1])     # args (a tuple), data (bytes)
         return (kind, t_us, *(int(f) for f in fields[2:-1]), last) if kind == "i2c" else \
             (kind, t_us, fields[2], last)
     if kind == "fault":
@@ -115,7 +124,12 @@ def parse_record(text: str) -> tuple:
 def _traceback(lines) -> list:
     """The last traceback the firmware printed among the program's lines."""
     starts = [i for i, line in enumerate(lines) if line.startswith("Traceback (most")]
-    return lines[starts[-1]:] if starts else []
+    if not starts:
+        return []
+    lines = lines[starts[-1]:]
+    # the firmware's banner follows it when the REPL comes back
+    ends = [i for i, line in enumerate(lines) if line.startswith("MicroPython v")]
+    return lines[:ends[0]] if ends else lines
 
 
 def records_to_events(output, robot, records, events):

@@ -23,7 +23,7 @@ class MicroPython:
     firmware: str
     language_level: tuple          # (3, 4): the Python syntax the firmware parses
     modules: frozenset             # modules the firmware has
-    hardware_modules: frozenset    # whose names a tracing build hands to the stand-in
+    stand_ins: frozenset           # what a tracing build hands to the stand-in
     trace_modules: frozenset       # what a tracing build imports besides (the stand-in)
     ram_bytes: int
     heap_bytes: int
@@ -37,6 +37,6 @@ def micropython(target_name: str) -> MicroPython:
         table = tomllib.load(handle)["micropython"]
     major, minor = (int(part) for part in table["language_level"].split("."))
     return MicroPython(table["firmware"], (major, minor), frozenset(table["modules"]),
-                       frozenset(table["hardware_modules"]), frozenset(table["trace_modules"]),
+                       frozenset(table["stand_ins"]), frozenset(table["trace_modules"]),
                        int(table["ram_bytes"]),
                        int(table["heap_bytes"]), int(table["runtime_bytes"]))

@@ -73,11 +73,11 @@
 
 
     def pin(number):
-        # microbit.pin0 .. pin20 by number, as a configuration names them; looked up
-        # once (MicroPython on the nRF51 takes about 0.5 ms to build the name)
+        # microbit.pin0 .. pin20 by number, as a configuration names them; each
+        # looked up once (building the name takes the nRF51 about half a ms)
         found = _pins.get(number)
         if found is None:
-            found = _pins[number] = getattr(microbit, "pin" + str(number))
+            found = _pins[number] = getattr(microbit, "pin%d" % number)
         return found
   ]]></helper>
 
@@ -111,25 +111,18 @@
   <helper name="ranging"><![CDATA[
     def ranging():
         # the distance as of the last ReadSensors(), measured at the first look
-        # after it: a ping takes up to 3.4 ms, which a script that never looks
-        # at the distance does not spend
+        # after it (a script that never looks does not spend the time): an HC-SR04
+        # ping, a pulse on the trigger, then the echo lasts the sound's round trip
+        # (58 us a cm); listening only ULTRASONIC_RANGE_CM far keeps it short when
+        # nothing is near, which then reads 255
         global distance_cm
         if distance_cm is None:
-            distance_cm = ping()
+            trigger = pin(ULTRASONIC_TRIGGER_PIN)
+            trigger.write_digital(1)
+            trigger.write_digital(0)
+            echo_us = time_pulse_us(pin(ULTRASONIC_ECHO_PIN), 1, ULTRASONIC_RANGE_CM * 58)
+            distance_cm = 255 if echo_us < 0 else echo_us // 58
         return distance_cm
-
-
-    def ping():
-        # an HC-SR04 ping: a pulse on the trigger, then the echo lasts the sound's
-        # round trip (58 us a cm); listening only ULTRASONIC_RANGE_CM far keeps it
-        # short when nothing is near, which then reads 255
-        trigger = pin(ULTRASONIC_TRIGGER_PIN)
-        trigger.write_digital(1)
-        trigger.write_digital(0)
-        echo_us = time_pulse_us(pin(ULTRASONIC_ECHO_PIN), 1, ULTRASONIC_RANGE_CM * 58 + 500)
-        if echo_us < 0 or echo_us > ULTRASONIC_RANGE_CM * 58:
-            return 255
-        return echo_us // 58
   ]]></helper>
 
   <helper name="radio_inbox"><![CDATA[
