@@ -1,0 +1,78 @@
+"""`colc flash X --target Maqueen1 [--drive PATH]`: the program into the firmware's
+.hex (hex_image.py), copied onto the micro:bit's USB drive (found by itself,
+drives.py) or written to a path; the micro:bit flashes itself and runs it. Every
+check happens before anything is written, and a failure says what to do.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from commonlang.platform.deployer import Deployed, Deployer, DeployUsageError, Option
+from commonlang.platform.errors import firmware_error
+
+from colc_microbit import drives
+from colc_microbit.hex_image import program_hex
+from colc_microbit.qemu_board import firmware_path
+
+HEX_NAME = "micropython.hex"
+
+
+class MicrobitDeployer(Deployer):
+    name = "microbit-hex"
+    robots = "BBC micro:bit robots"
+    options = (Option(("--drive",), {"metavar": "PATH",
+                                     "help": "micro:bit: its USB drive, or a .hex file to "
+                                             "write (default: the one MICROBIT drive "
+                                             "mounted)"}),)
+
+    def _destination(self, output, settings) -> Path:
+        given = settings.get("drive")
+        if given:
+            path = Path(given)
+            if path.suffix.lower() == ".hex":
+                if not path.parent.is_dir():
+                    raise firmware_error(f"cannot write {path}: the folder {path.parent} "
+                                         f"does not exist")
+                return path
+            if not path.is_dir():
+                raise firmware_error(f"{path} is neither a folder (the micro:bit's drive) "
+                                     f"nor a .hex file to write")
+            return path / HEX_NAME
+        found = drives.microbit_drives()
+        if not found:
+            raise DeployUsageError(
+                f"{output.config}: no micro:bit drive is mounted (a micro:bit plugged in "
+                f"by USB shows a drive called MICROBIT); plug it in, or give the drive or "
+                f"a .hex file with --drive")
+        if len(found) > 1:
+            raise DeployUsageError(f"{output.config}: {len(found)} micro:bit drives are "
+                                   f"mounted ({', '.join(str(p) for p in found)}): choose "
+                                   f"one with --drive")
+        return found[0] / HEX_NAME
+
+    def check(self, output, program_path, settings):
+        if not firmware_path().is_file():
+            raise firmware_error(f"the micro:bit's MicroPython firmware is not at "
+                                 f"{firmware_path()}",
+                                 notes=["sudo apt install firmware-microbit-micropython, or "
+                                        "set COLC_MICROBIT_FIRMWARE to a v1 firmware .hex"])
+        destination = self._destination(output, settings)
+        if not drives.writable(destination.parent):
+            raise firmware_error(f"cannot write to {destination.parent}: no permission",
+                                 notes=["a micro:bit drive is writable by the user who "
+                                        "mounted it"])
+
+    def deploy(self, output, program_path, firmware, settings, progress):
+        destination = self._destination(output, settings)
+        progress(f"colc: writing the firmware with {Path(program_path).name} to {destination}")
+        text = program_hex(firmware_path(), Path(program_path).read_text(encoding="utf-8"))
+        try:
+            destination.write_text(text, encoding="ascii")
+        except OSError as exc:
+            raise firmware_error(f"writing {destination} failed: {exc.strerror}",
+                                 notes=["the micro:bit's drive goes away while it flashes: "
+                                        "wait for its light to stop blinking and try "
+                                        "again"]) from None
+        return Deployed(f"colc: wrote {destination} (the micro:bit flashes it and runs "
+                        f"the program)")
