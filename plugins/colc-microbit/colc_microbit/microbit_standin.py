@@ -14,8 +14,9 @@ QEMU, so both simulators keep the same time.
 import types
 
 TICKS_PERIOD = 1 << 30
-# simulated ms a call takes, measured on the firmware in QEMU at 16 MHz pace
-COSTS_MS = {"i2c": 0.15, "pin": 0.02, "line": 0.3}
+# simulated ms a call takes, with the MicroPython around it, as measured on the
+# firmware in QEMU at a 16 MHz pace (a pin read through the robot code's pin(): 0.6)
+COSTS_MS = {"i2c": 0.3, "pin": 0.6, "line": 0.3, "ticks": 0.02}
 US_PER_CM = 58.27           # an HC-SR04 echo: the sound's round trip
 ECHO_DELAY_US = 450
 
@@ -163,9 +164,11 @@ def modules(board):
         clock.advance(max(0, ms))
 
     def ticks_ms():
+        clock.advance(COSTS_MS["ticks"])       # a loop that only reads it moves on
         return int(clock.now) % TICKS_PERIOD
 
     def ticks_us():
+        clock.advance(COSTS_MS["ticks"])
         return int(clock.now * 1000) % TICKS_PERIOD
 
     def ticks_add(ticks, delta):

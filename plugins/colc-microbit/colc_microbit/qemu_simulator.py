@@ -39,26 +39,40 @@ def board_literal(spec: dict) -> str:
     """The spec as the stand-in reads it: a tuple literal, for the fewest bytes of
     the board's heap (see board/colc_trace.py)."""
     def series(table):
-        return {pin: tuple((t, v) for t, v in points) for pin, points in table.items()}
+        return {pin: tuple(int(round(n)) for point in points for n in point)
+                for pin, points in table.items()}
 
-    return repr((int(spec["duration_ms"] * 1000), series(spec["levels"]),
-                 series(spec["echoes"])))
+    # one table: a pin is a sensor's (its level) or an echo's (the distance)
+    return repr((int(spec["duration_ms"] * 1000),
+                 {**series(spec["levels"]), **series(spec["echoes"])}))
 
 
 # the stand-in's other parts, each sent only to a program that needs it
-PARTS = {"colc_part.py": ("microbit", "time_pulse_us"),
-         "colc_board.py": ("microbit", "time_pulse_us"), "colc_echo.py": ("time_pulse_us",),
-         "colc_absent.py": ("_colc_default(", "_colc_skipped(")}
+PARTS = {"colc_part.py": ("",), "colc_absent.py": ("_colc_default(", "_colc_skipped(")}
+
+
+def needed_lines(standin: str, program: str) -> str:
+    """The stand-in without its "# [if X]" ... "# [end]" sections whose X (words
+    separated by |) the program does not mention: every line costs the heap."""
+    kept, keep = [], True
+    for line in standin.splitlines():
+        if line.startswith("# [if "):
+            keep = any(word in program for word in line[6:-1].split("|"))
+        elif line.startswith("# [end]"):
+            keep = True
+        elif keep:
+            kept.append(line)
+    return "\n".join(kept) + "\n"
 
 
 def load_program(board: Board, text: str, spec: dict):
     """The stand-in with the run's spec, and the program as main.py, into the
     firmware's file system."""
-    standin = (BOARD / "colc_trace.py").read_text(encoding="utf-8")
+    standin = needed_lines((BOARD / "colc_trace.py").read_text(encoding="utf-8"), text)
     board.put("colc_trace.py", f"SPEC = {board_literal(spec)}\n{standin}")
     for part, needs in PARTS.items():
         if any(word in text for word in needs):
-            board.put(part, (BOARD / part).read_text(encoding="utf-8"))
+            board.put(part, needed_lines((BOARD / part).read_text(encoding="utf-8"), text))
     board.put("main.py", text)
 
 

@@ -1,31 +1,51 @@
-# colc sim on the firmware in QEMU: the board (n = 0), a sensor pin (n > 0) or
-# the I2C bus (n = -1) as the program sees it (see colc_board.py)
+# colc sim on the firmware in QEMU: what QEMU does not emulate, at the program's
+# call into it (see colc_trace.py, which imports this).
+import microbit
 import utime
 from colc_trace import SPEC, clock, writes
 
 
+def level(series):
+    # the scenario's value now: the last (t_ms, value) at or before it
+    t = (utime.ticks_diff(utime.ticks_us(), clock[0]) - clock[1]) // 1000
+    i, v = 0, series[1]
+    while i < len(series) and series[i] <= t:
+        v = series[i + 1]
+        i += 2
+    return v
+
+
 class Part:
-    def __init__(self, n):
-        self.n = n
+    # the program's microbit (n = 0), a sensor pin (n > 0), the I2C bus (n < 0)
+    n = 0
 
     def __getattr__(self, name):
-        # the board's other names are the firmware's; robot code looks each pin
-        # up once (the stack would not take this call often, deep in a script)
-        return self.parts.get(name) or getattr(self.real, name)
+        # robot code looks each pin up once: the stack would not take this often
+        if name[:3] == "pin" and int(name[3:]) in SPEC[1]:
+            part = Part()
+            part.n = int(name[3:])
+            return part
+        return getattr(microbit, name)
 
     def read_digital(self):
-        # the scenario's level now: the last point at or before it (written out
-        # here and in colc_echo.py: one call more and the stack would not take it)
-        t = (utime.ticks_diff(utime.ticks_us(), clock[0]) - clock[1]) // 1000
-        v = 0
-        for p in SPEC[1][self.n]:
-            if p[0] > t:
-                break
-            v = p[1]
+        # the firmware's own read takes 0.1 ms; the stand-in's more is left out
+        start = utime.ticks_us()
+        v = level(SPEC[1][self.n])
+        clock[1] += utime.ticks_diff(utime.ticks_us(), start) - 100
         return v
 
     def write(self, a, d, r=False):
-        # kept, and printed at the next trace record: a print here, in the
-        # program's deepest call, would overflow the stack
-        writes.append((utime.ticks_diff(utime.ticks_us(), clock[0]) - clock[1], a, d))
-        self.real.i2c.write(a, d, r)
+        # kept for the next record: a print in the program's deepest call would
+        # overflow the stack
+        start = utime.ticks_us()
+        writes.append((utime.ticks_diff(start, clock[0]) - clock[1], a, d))
+        clock[1] += utime.ticks_diff(utime.ticks_us(), start)
+        microbit.i2c.write(a, d, r)
+
+
+def pulse(pin, value, timeout):
+    # the HC-SR04: the echo rises 450 us after the trigger and lasts the sound's
+    # round trip to the scenario's distance (58.27 us a cm)
+    echo = level(SPEC[1][pin.n]) * 5827 // 100 if pin.n in SPEC[1] else timeout
+    utime.sleep_us(450 + min(echo, timeout))
+    return echo if echo < timeout else -1

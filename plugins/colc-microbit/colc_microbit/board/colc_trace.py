@@ -1,20 +1,24 @@
 # colc sim on the micro:bit's real MicroPython firmware, in QEMU: the stand-in.
 # The host sends it over the emulated UART with the tracing build of a program
 # as main.py, which the firmware runs when it starts, as on a real micro:bit,
-# and puts the run's SPEC at its top: (end in us, {pin: levels}, {echo pin: cm}),
-# each series ((t_ms, value), ...). The tracing build imports it first: it sets
+# and puts the run's SPEC at its top: (end in us, {pin: level or cm}),
+# each series a flat tuple (t_ms, value, t_ms, value, ...) of small ints, which
+# cost the heap nothing each. The host leaves out the lines between "# [if X]"
+# and "# [end]" for a program that does not mention X. The tracing build imports it first: it sets
 # the hooks the build calls; what QEMU does not emulate stands in at the
-# program's call into it (colc_board.py: the motor driver's I2C bus, the sensor
-# pins; colc_echo.py: an HC-SR04's echo), imported when the program first hands
-# over its hardware. The rest of the microbit module, utime and print are the
-# firmware's own. Every part is as small as it can be, and compiled apart: they
-# come in while the program's bytecode fills half the heap, which by then has
-# room only for small pieces, and their calls share the firmware's 1.8 KB stack.
+# program's call into it (colc_part.py): the motor driver's I2C writes are kept for the next
+# record (and still made: QEMU drops them), the sensor pins read the scenario,
+# an HC-SR04's echo lasts the scenario's distance. The rest of the microbit
+# module, utime and print are the firmware's own. It is as small as it can be,
+# with as few new names as can be: it is compiled while the program's bytecode
+# fills half the heap, and its calls share the firmware's 1.8 KB stack with the
+# program's.
 # A record is a line, "\x1e" and fields after "\x1f" each, times in us since the
 # program's setup (any other line is the program's own output):
 #   meta t name repr(args)   i2c t address data   absent t name how
 #   fault t line
 import builtins
+import gc
 import utime
 
 # the program's time is the firmware's since clock[0], less clock[1]: what the
@@ -23,10 +27,6 @@ import utime
 # stack takes only a few calls past the program's deepest.
 clock = [0, 0]
 writes = []                 # the motor driver's, until the next record
-
-
-def now():
-    return utime.ticks_diff(utime.ticks_us(), clock[0]) - clock[1]
 
 
 def trace(name, *a):
@@ -42,19 +42,26 @@ def hardware(name, real):
     if name == "start":
         clock[0] = utime.ticks_us()
     elif name == "microbit":
-        import colc_part  # noqa: F401  (one small piece at a time: colc_board.py)
-        import colc_board
-        return colc_board.board()
+        real = colc_part.Part()
+        real.i2c = colc_part.Part()
+        real.i2c.n = -1
     elif name == "machine.time_pulse_us":
-        import colc_echo
-        return colc_echo.pulse
+        real = colc_part.pulse
     return real
+
+
 
 
 builtins._colc_trace = trace
 builtins._colc_hardware = hardware
-builtins._colc_fault = lambda line: print("\x1e", "fault", now(), line, sep="\x1f")
-try:
-    import colc_absent  # noqa: F401  (sent only to a program that needs it)
-except ImportError:
-    pass
+# the rest in a module of its own, compiled apart: the heap has room only for
+# small pieces by now
+gc.collect()
+import colc_part  # noqa: E402
+# [if _colc_fault(]
+builtins._colc_fault = lambda line: print("\x1e", "fault", utime.ticks_diff(
+    utime.ticks_us(), clock[0]) - clock[1], line, sep="\x1f")
+# [end]
+# [if _colc_default(|_colc_skipped(]
+import colc_absent  # noqa: E402,F401  (sent only to a program that needs it)
+# [end]

@@ -23,7 +23,7 @@
 <robot-kind name="MicrobitMaqueen" target="micropython_microbit">
   <doc>DFRobot Maqueen buggy with a BBC micro:bit (MicroPython 1.9): two motors on an I2C driver, HC-SR04 ultrasonic, two line sensors, two LEDs, the 5x5 display, radio and messaging through colc bridge</doc>
   <import>microbit</import>
-  <import names="sleep_ms, ticks_ms, ticks_add, ticks_diff">utime</import>
+  <import names="sleep_ms, sleep_us, ticks_ms, ticks_us, ticks_add, ticks_diff">utime</import>
   <import names="time_pulse_us">machine</import>
   <import>radio</import>
 
@@ -90,10 +90,13 @@
 
   <helper name="wait_until"><![CDATA[
     def wait_until(deadline):
-        # sleep until ticks_ms() reaches deadline (at once when it has)
-        left = ticks_diff(deadline, ticks_ms())
+        # until ticks_us() reaches deadline: sleep_ms sleeps the processor but ends
+        # up to 2 ms late, so it sleeps the most of it and a spin the rest
+        left = ticks_diff(deadline, ticks_us()) // 1000 - 2
         if left > 0:
             sleep_ms(left)
+        while ticks_diff(deadline, ticks_us()) > 0:
+            pass
   ]]></helper>
 
   <helper name="drive"><![CDATA[
@@ -102,7 +105,7 @@
         # before the motors start, so their I2C writes are inside the time
         if ms <= 0:
             return
-        end = ticks_add(ticks_ms(), ms)
+        end = ticks_add(ticks_us(), ms * 1000)
         motors(left, right)
         wait_until(end)
         motors(0, 0)
@@ -212,7 +215,7 @@
     <param name="time" type="int"/>
     <body><![CDATA[
       if time > 0:
-          end = ticks_add(ticks_ms(), time)
+          end = ticks_add(ticks_us(), time * 1000)
           motors(0, 0)
           wait_until(end)
     ]]></body>
