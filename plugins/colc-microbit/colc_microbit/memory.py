@@ -1,11 +1,14 @@
 """Will a program fit the micro:bit's RAM? An estimate, before anything is written.
 
-MicroPython on the micro:bit compiles main.py on the board: the parse tree, the
-bytecode of every function and the program's own objects all live in the heap
-(about 10 KB of the nRF51822's 16 KB), and a program that needs more fails with
-MemoryError before its first line runs. The estimate counts what the compiler
-keeps (calibrated on the real firmware in QEMU, see COSTS) and compares it with
-the heap the target declares; the figures go into the refusal.
+MicroPython on the micro:bit compiles main.py on the board, the whole module at
+once: its parse tree and its bytecode are in the heap together (of the nRF51822's
+16 KB, the firmware leaves MicroPython a 10 KB heap, of which about 9.3 KB are
+free when main.py starts), and a program whose compilation needs more stops with
+MemoryError before its first line runs. What the compilation needs grows with the
+program's tokens; BYTES_PER_TOKEN and BASE_BYTES are fitted on the real firmware
+in QEMU (the compilation of the examples' programs, MyScript's and Patrol's with
+a Maqueen: about 6.0 and 8.5 KB), and tests/microbit checks the line from both
+sides on the firmware. The figures go into the refusal.
 """
 
 from __future__ import annotations
@@ -15,26 +18,22 @@ import tokenize
 
 from commonlang.platform.diagnostics import Diagnostic, Severity
 
-# bytes of heap per unit of the program, fitted on the firmware in QEMU
-# (tests/microbit/test_microbit_memory.py runs programs on both sides of the line)
-COSTS = {"token": 6.0, "function": 60.0, "name": 12.0}
+BYTES_PER_TOKEN = 11.7
+BASE_BYTES = 170
+_NOT_TOKENS = (tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT,
+               tokenize.DEDENT, tokenize.ENDMARKER)
+
+
+def tokens(text: str) -> int:
+    """The program's tokens as MicroPython's parser sees them (comments, line ends
+    and indentation cost its heap nothing)."""
+    return sum(1 for token in tokenize.generate_tokens(io.StringIO(text).readline)
+               if token.type not in _NOT_TOKENS)
 
 
 def estimate(text: str) -> int:
-    """Bytes of heap the program needs to load and start, estimated."""
-    tokens = functions = 0
-    names = set()
-    for token in tokenize.generate_tokens(io.StringIO(text).readline):
-        if token.type in (tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT,
-                          tokenize.DEDENT, tokenize.ENDMARKER):
-            continue
-        tokens += 1
-        if token.type == tokenize.NAME:
-            names.add(token.string)
-            if token.string in ("def", "class", "lambda"):
-                functions += 1
-    return int(COSTS["token"] * tokens + COSTS["function"] * functions +
-               COSTS["name"] * len(names))
+    """Bytes of heap the firmware needs to compile the program, estimated."""
+    return int(BASE_BYTES + BYTES_PER_TOKEN * tokens(text))
 
 
 def problems(text: str, path: str, micropython) -> list:
@@ -44,11 +43,12 @@ def problems(text: str, path: str, micropython) -> list:
     if needed <= free:
         return []
     return [Diagnostic(Severity.ERROR, (
-        f"the program needs about {needed} bytes of RAM to load, and "
-        f"{micropython.firmware} leaves it {free} bytes "
-        f"({micropython.heap_bytes} bytes of heap of {micropython.ram_bytes // 1024} KB RAM, "
-        f"less {micropython.runtime_bytes} for the runtime)"), path,
-        notes=("on the micro:bit the program is compiled in RAM: it would stop with "
+        f"the program needs about {needed} bytes of RAM to load ({tokens(text)} tokens), "
+        f"and {micropython.firmware} has {free} bytes free for it "
+        f"({micropython.heap_bytes} bytes of heap in {micropython.ram_bytes // 1024} KB "
+        f"of RAM, less {micropython.runtime_bytes} the firmware takes before main.py)"),
+        path,
+        notes=("the micro:bit compiles the program in its RAM: it would stop with "
                "MemoryError before its first line",
-               "make the script smaller, or use fewer metamethods (each one used "
-               "brings its robot code)"))]
+               "make the script smaller, or call fewer metamethods (each one brings "
+               "its robot code)"))]

@@ -102,13 +102,24 @@
   <helper name="drive"><![CDATA[
     def drive(left, right, ms):
         # lasts ms from its start (LANGUAGE.md section 8): the deadline is taken
-        # before the motors start, so their I2C writes are inside the time
+        # before the motors start, so their I2C writes are inside the time. No
+        # calls of its own: the firmware's 1.8 KB stack ends a script's methods
+        # three deep in a loop() when drive calls motors() to write to the driver
+        # (found on the firmware in QEMU)
         if ms <= 0:
             return
         end = ticks_add(ticks_us(), ms * 1000)
-        motors(left, right)
-        wait_until(end)
-        motors(0, 0)
+        microbit.i2c.write(MOTOR_DRIVER_ADDRESS, bytes([0, 1 if left < 0 else 0, abs(left)]))
+        microbit.i2c.write(MOTOR_DRIVER_ADDRESS, bytes([2, 1 if right < 0 else 0, abs(right)]))
+        # sleep_ms sleeps the processor but ends up to 2 ms late: it sleeps the
+        # most of the time, a spin the rest
+        left = ticks_diff(end, ticks_us()) // 1000 - 2
+        if left > 0:
+            sleep_ms(left)
+        while ticks_diff(end, ticks_us()) > 0:
+            pass
+        microbit.i2c.write(MOTOR_DRIVER_ADDRESS, b"\x00\x00\x00")
+        microbit.i2c.write(MOTOR_DRIVER_ADDRESS, b"\x02\x00\x00")
   ]]></helper>
 
   <helper name="ranging"><![CDATA[
