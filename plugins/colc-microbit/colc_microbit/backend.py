@@ -9,6 +9,8 @@ checked against the firmware's language level, its modules and its RAM.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from commonlang.platform.backend import PythonBackend, PythonWriter
 from commonlang.platform.diagnostics import CompileError
 
@@ -68,9 +70,41 @@ class MicroPythonBackend(PythonBackend):
 
     def finish(self, text, path, program, options):
         firmware = micropython(program.kind.target)
-        found = dialect.problems(text, path, firmware, options.trace)
+        found = [located(d, text, program)
+                 for d in dialect.problems(text, path, firmware, options.trace)]
         if not found and not options.trace:
             found = memory.problems(text, path, firmware)
         if found:
             raise CompileError(found)
         return text
+
+
+def native_code(program) -> list:
+    """Every piece of robot file code the program holds."""
+    kind = program.kind
+    return [code for code in (kind.globals, kind.setup, kind.main, program.fault,
+                              *(h.code for h in program.helpers),
+                              *(m.body for m in program.metamethods)) if code is not None]
+
+
+def located(diagnostic, text, program):
+    """The diagnostic at the robot file's line when the program's line comes from
+    exactly one piece of robot code (native bodies are copied verbatim, re-indented),
+    else as it is (at the generated program's line)."""
+    lines = text.splitlines()
+    if not 0 < diagnostic.line <= len(lines):
+        return diagnostic
+    wanted = lines[diagnostic.line - 1]
+    found = []
+    for code in native_code(program):
+        for offset, line in enumerate(code.text.splitlines()):
+            if line.strip() and line.strip() == wanted.strip():
+                indent = len(line) - len(line.lstrip()) - (len(wanted) - len(wanted.lstrip()))
+                found.append((code, offset, indent))
+    if len(found) != 1:
+        return diagnostic
+    code, offset, indent = found[0]
+    return replace(diagnostic, file=code.file, line=code.line + offset,
+                   col=diagnostic.col + indent if diagnostic.col else 0,
+                   notes=diagnostic.notes + (f"in the program colc writes, "
+                                             f"{diagnostic.file}:{diagnostic.line}",))
