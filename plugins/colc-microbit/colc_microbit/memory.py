@@ -5,10 +5,11 @@ once: its parse tree and its bytecode are in the heap together (of the nRF51822'
 16 KB, the firmware leaves MicroPython a 10 KB heap, of which about 9.3 KB are
 free when main.py starts), and a program whose compilation needs more stops with
 MemoryError before its first line runs. What the compilation needs grows with the
-program's tokens; BYTES_PER_TOKEN and BASE_BYTES are fitted on the real firmware
-in QEMU (the compilation of the examples' programs, MyScript's and Patrol's with
-a Maqueen: about 6.0 and 8.5 KB), and tests/microbit checks the line from both
-sides on the firmware. The figures go into the refusal.
+program's tokens and with its string constants, which stay in the heap; the
+factors are fitted on the real firmware in QEMU (the compilation of the examples'
+programs, MyScript's and Patrol's with a Maqueen, about 6.0 and 8.5 KB; a program
+of many distinct Log() lines, whose strings fill the rest), and tests/microbit
+checks the line from both sides on the firmware. The figures go into the refusal.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import tokenize
 from commonlang.platform.diagnostics import Diagnostic, Severity
 
 BYTES_PER_TOKEN = 11.7
+BYTES_PER_STRING_CHARACTER = 1.1      # a string constant's characters stay in the heap
 BASE_BYTES = 170
 _NOT_TOKENS = (tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT,
                tokenize.DEDENT, tokenize.ENDMARKER)
@@ -31,9 +33,19 @@ def tokens(text: str) -> int:
                if token.type not in _NOT_TOKENS)
 
 
+def string_characters(text: str) -> int:
+    """The characters of the program's string constants."""
+    total = 0
+    for token in tokenize.generate_tokens(io.StringIO(text).readline):
+        if token.type == tokenize.STRING:
+            total += len(token.string)
+    return total
+
+
 def estimate(text: str) -> int:
     """Bytes of heap the firmware needs to compile the program, estimated."""
-    return int(BASE_BYTES + BYTES_PER_TOKEN * tokens(text))
+    return int(BASE_BYTES + BYTES_PER_TOKEN * tokens(text) +
+               BYTES_PER_STRING_CHARACTER * string_characters(text))
 
 
 def problems(text: str, path: str, micropython) -> list:
