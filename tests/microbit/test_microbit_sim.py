@@ -36,9 +36,9 @@ def test_the_wheels_follow_the_motor_drivers_writes(microbit_env, tmp_path):
     assert done.returncode == 0, done.stderr
     events = trace.read_text().splitlines()
     # speed 128 of 255 forward, 77.2 rpm at full duty on 43 mm wheels: 87.2 mm/s
-    assert any(re.fullmatch(r"\S+ wheel left 87\.3mm/s", e) for e in events)
+    assert any(re.fullmatch(r"\S+ wheel left 87\.2mm/s", e) for e in events)
     # the pivot of TurnLeft(90): left backward, right forward
-    assert any(re.fullmatch(r"\S+ wheel left -87\.3mm/s", e) for e in events)
+    assert any(re.fullmatch(r"\S+ wheel left -87\.2mm/s", e) for e in events)
     assert "input bumper true (pin 5 LOW=true)" in done.stdout
 
 
