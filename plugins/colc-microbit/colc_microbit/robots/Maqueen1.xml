@@ -25,10 +25,9 @@
   <assign name="TURN_MS_PER_DEGREE">7</assign>
   <assign name="SEEING_DISTANCE_CM">20</assign>
   <assign name="RADIO_GROUP">1</assign>
-  <!-- messaging: how long a poll waits for the bridge, the longest line, queued messages -->
+  <assign name="RADIO_QUEUE_LIMIT">8</assign>
+  <!-- messaging: how long a poll waits for colc bridge's answer -->
   <assign name="MQTT_ANSWER_MS">50</assign>
-  <assign name="MQTT_LINE_LIMIT">108</assign>
-  <assign name="MQTT_QUEUE_LIMIT">8</assign>
   <!-- colc sim: 43 mm wheels on a 70 mm track; at DRIVE_SPEED (duty 128/255) a
        pivot turns a quarter turn in about 630 ms -->
   <simulation>

@@ -42,9 +42,8 @@
   <setting name="TURN_MS_PER_DEGREE" min="1" max="100"/>
   <setting name="SEEING_DISTANCE_CM" min="1" max="255"/>
   <setting name="RADIO_GROUP" min="0" max="255"><doc>the radio group the robot sends and listens on</doc></setting>
+  <setting name="RADIO_QUEUE_LIMIT" min="1" max="64"><doc>radio messages kept until taken (the oldest go first)</doc></setting>
   <setting name="MQTT_ANSWER_MS" min="1" max="1000"><doc>how long a poll waits for colc bridge's answer</doc></setting>
-  <setting name="MQTT_LINE_LIMIT" min="16" max="250"/>
-  <setting name="MQTT_QUEUE_LIMIT" min="1" max="64"/>
 
   <globals><![CDATA[
     # sensor values as of the last ReadSensors()
@@ -154,7 +153,7 @@
             message = radio.receive()
             if message is None:
                 return _radio_inbox
-            if len(_radio_inbox) >= MQTT_QUEUE_LIMIT:
+            if len(_radio_inbox) >= RADIO_QUEUE_LIMIT:
                 _radio_inbox.pop(0)
             _radio_inbox.append(message)
   ]]></helper>
@@ -291,151 +290,77 @@
   </metamethod>
 
   <helper name="bridge"><![CDATA[
-    class Bridge(object):
-        # Messaging through `colc bridge` on the USB serial line, in the line
-        # protocol of colc's docs/mqtt.md (the Shield-Bot's): the board polls, the
-        # bridge answers one line a poll, every line "@mqtt BODY *LLCCCC" with the
-        # length and CRC-16/CCITT-FALSE of BODY, so noise is dropped, never obeyed.
-        # The micro:bit's UART is also its console: Log() lines pass the bridge by.
-
-        def __init__(self):
-            self.topics = []
-            self.queue = []
-            self.up = False
-            self.answering = False
-            self.missed = 0
-            self.epoch = 0
-            self.taken = 0
-            self.polled = ticks_add(ticks_ms(), -1000)
-
-        def send(self, body):
-            data = body.encode()
-            crc = 0xFFFF
-            for byte in data:
-                crc ^= byte << 8
-                for _ in range(8):
-                    crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
-            print("@mqtt %s *%02X%04X" % (body, len(data), crc))
-
-        def poll(self):
-            self.polled = ticks_ms()
-            self.send("poll %d %d %d" % (self.epoch, self.taken, len(self.topics)))
-            end = ticks_add(self.polled, MQTT_ANSWER_MS)
-            while ticks_diff(end, ticks_ms()) > 0:
-                line = microbit.uart.readline() if microbit.uart.any() else None
-                if line is None:
-                    sleep_ms(1)
-                    continue
-                body = self.body(line)
-                if body is not None:
-                    self.answering = True
-                    self.missed = 0
-                    self.handle(body)
-                    return
-            self.missed += 1
-            if self.missed >= 3:
-                self.answering = False
-
-        def body(self, raw):
-            # BODY of a protocol line whose check holds, else None
-            at = raw.rfind(b"@mqtt ")
-            line = raw[at + 6:].rstrip(b"\r\n") if at >= 0 else b""
-            if len(line) < 9 or line[-8:-6] != b" *":
-                return None
-            body = line[:-8]
-            crc = 0xFFFF
-            for byte in body:
-                crc ^= byte << 8
-                for _ in range(8):
-                    crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
-            if line[-6:] != (b"%02X%04X" % (len(body), crc)):
-                return None
-            return str(body, "utf-8")
-
-        def handle(self, body):
-            verb, _, rest = body.partition(" ")
-            if verb == "up":
-                self.up = True
-                self.epoch = int(rest)
-                self.taken = 0
-                for topic in self.topics:
-                    self.send("sub " + escape(topic, True))
-            elif verb == "idle":
-                self.up = True
-            elif verb == "down":
-                self.up = False
-            elif verb == "msg":
-                self.up = True
-                number, _, rest = rest.partition(" ")
-                topic, _, payload = rest.partition(" ")
-                if int(number) == self.taken:
-                    return
-                self.taken = int(number)
-                topic, payload = unescape(topic), unescape(payload)
-                if any(matches(f, topic) for f in self.topics):
-                    if len(self.queue) >= MQTT_QUEUE_LIMIT:
-                        self.queue.pop(0)
-                    self.queue.append(payload)
+    # Messaging through `colc bridge` on the USB serial line, in the line protocol
+    # of colc's docs/mqtt.md (the Shield-Bot's): the board polls and the bridge
+    # answers one line a poll, every line "@mqtt BODY *LLCCCC" with the length and
+    # CRC-16/CCITT-FALSE of BODY, so noise is dropped, never obeyed. The UART is
+    # also the console: Log() lines pass the bridge by. Written as small as it
+    # goes: all of it must fit the micro:bit's heap with the script. A payload's
+    # escapes are undone but for a line break (\n stays as it came).
+    _topics, _queue, _state = [], [], [0, 0, 0]     # epoch (0: no broker), taken, polled
 
 
-    def escape(text, topic):
-        out = text.replace("\\", "\\\\").replace("\n", "\\n").replace("\r", "\\r")
-        out = out.replace("@", "\\a")
-        return out.replace(" ", "\\s") if topic else out
+    def _crc(data):
+        crc = 0xFFFF
+        for byte in data:
+            crc ^= byte << 8
+            for _ in range(8):
+                crc = (crc << 1) ^ 0x1021 if crc & 0x8000 else crc << 1
+        return crc & 0xFFFF
 
 
-    def unescape(text):
-        out, i = "", 0
-        while i < len(text):
-            if text[i] == "\\" and i + 1 < len(text):
-                out += {"\\": "\\", "n": "\n", "r": "\r", "s": " ", "a": "@"}.get(text[i + 1], "")
-                i += 2
-            else:
-                out += text[i]
-                i += 1
-        return out
+    def _send(body):
+        data = bytes(body, "utf-8")      # MicroPython 1.9's str has no encode()
+        print("@mqtt %s *%02X%04X" % (body, len(data), _crc(data)))
 
 
-    def matches(topic_filter, topic):
-        # MQTT matching: '+' one level, '#' the rest ("a/#" also matches "a")
-        wanted, levels = topic_filter.split("/"), topic.split("/")
-        for i, part in enumerate(wanted):
-            if part == "#":
-                return True
-            if i >= len(levels) or (part != "+" and part != levels[i]):
-                return False
-        return len(wanted) == len(levels)
+    def _escape(text, space):
+        text = text.replace("\\", "\\\\").replace("@", "\\a")
+        return text.replace(" ", "\\s") if space else text
 
 
-    _bridge = None
-
-
-    def bridge():
-        global _bridge
-        if _bridge is None:
-            microbit.uart.init(115200)
-            _bridge = Bridge()
-        return _bridge
+    def _poll():
+        # one poll, and the answer within MQTT_ANSWER_MS: "up EPOCH", "idle",
+        # "down" or "msg NUMBER TOPIC PAYLOAD" (sent again until a poll takes it)
+        _state[2] = ticks_ms()
+        _send("poll %d %d %d" % (_state[0], _state[1], len(_topics)))
+        while ticks_diff(ticks_ms(), _state[2]) < MQTT_ANSWER_MS:
+            line = (microbit.uart.readline() or b"").rstrip()
+            body = line[line.rfind(b"@mqtt ") + 6:-8]
+            if b"@mqtt " in line and line[-6:] == b"%02X%04X" % (len(body), _crc(body)):
+                words = str(body, "utf-8").split(" ", 1)  # no str.partition here
+                verb, rest = words[0], words[-1]
+                if verb == "up":
+                    _state[:2] = [int(rest), 0]
+                    for topic in _topics:
+                        _send("sub " + _escape(topic, True))
+                elif verb == "down":
+                    _state[0] = 0
+                elif verb == "msg" and int(rest.split(" ")[0]) != _state[1]:
+                    _state[1] = int(rest.split(" ")[0])
+                    if len(_queue) < 8:             # a full queue drops the newest
+                        _queue.append(rest.split(" ", 2)[2].replace("\\a", "@")
+                                      .replace("\\\\", "\\"))
+                return
+            sleep_ms(1)
   ]]></helper>
 
   <metamethod name="StartConnection">
-    <doc>Ask colc bridge for its state and one incoming message (about once a second while no bridge answers); call it on every loop.</doc>
+    <doc>Ask colc bridge for its state and one incoming message (once a second while it has no broker); call it on every loop.</doc>
     <body><![CDATA[
-      link = bridge()
-      if (link.answering and link.up) or ticks_diff(ticks_ms(), link.polled) >= 1000:
-          link.poll()
+      if _state[0] or ticks_diff(ticks_ms(), _state[2]) >= 1000:
+          _poll()
     ]]></body>
   </metamethod>
 
   <metamethod name="Subscribe">
-    <doc>Receive the messages published on topic (MQTT wildcards allowed); subscribing twice is harmless.</doc>
+    <doc>Receive the messages published on topic (subscribing twice is harmless).</doc>
     <param name="topic" type="string" role="mqtt-filter"/>
     <body><![CDATA[
-      link = bridge()
-      if topic not in link.topics:
-          link.topics.append(topic)
-          if link.up:
-              link.send("sub " + escape(topic, True))
+      if topic not in _topics:
+          _topics.append(topic)
+          if _state[0]:
+              _send("sub " + _escape(topic, True))
     ]]></body>
   </metamethod>
 
@@ -443,18 +368,15 @@
     <doc>Publish message on topic through colc bridge (which keeps it while the broker is away).</doc>
     <param name="topic" type="string" role="mqtt-topic"/>
     <param name="message" type="string"/>
-    <body><![CDATA[
-      bridge().send("pub " + escape(topic, True) + " " + escape(message, False))
-    ]]></body>
+    <body>_send("pub " + _escape(topic, True) + " " + _escape(message, False))</body>
   </metamethod>
 
   <metamethod name="ReceivedMessage" returns="boolean">
     <doc>True when message has arrived on a subscribed topic; takes exactly one such message from the queue.</doc>
     <param name="message" type="string"/>
     <body><![CDATA[
-      queue = bridge().queue
-      if message in queue:
-          queue.remove(message)
+      if message in _queue:
+          _queue.remove(message)
           return True
       return False
     ]]></body>
