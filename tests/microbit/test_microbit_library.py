@@ -150,3 +150,20 @@ def test_doc_and_new_know_the_maqueen(microbit_env, tmp_path):
     assert done.returncode == 0, done.stderr
     script = next((tmp_path / "Buggy").glob("*.commonlang")).read_text()
     assert "(MicrobitMaqueen, Maqueen1)" in script
+
+
+def test_a_str_method_the_firmware_lacks_is_refused_where_it_is(microbit_env, tmp_path):
+    # MicroPython 1.9's str on the micro:bit has no encode() or partition(): robot code
+    # that calls one would fail on the board at its first run
+    (tmp_path / "Drive.commonlang").write_text(DRIVE)
+    kind = KIND.read_text().replace("<body>print(text)</body>",
+                                    "<body>print(text.partition(' ')[0])</body>")
+    (tmp_path / "MicrobitMaqueen.xml").write_text(kind)
+    done = run_colc("build", tmp_path / "Drive.commonlang", "-o", tmp_path / "out",
+                    env=microbit_env)
+    assert done.returncode == 1
+    line = next(n for n, text in enumerate(kind.splitlines(), 1) if "partition" in text)
+    column = kind.splitlines()[line - 1].index("partition") + 1
+    assert f"MicrobitMaqueen.xml:{line}:{column}: error: the str of MicroPython 1.9.2 for " \
+           f"the BBC micro:bit v1 (nRF51822) has no method 'partition'" in done.stderr, \
+        done.stderr

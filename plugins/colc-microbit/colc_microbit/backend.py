@@ -10,6 +10,7 @@ checked against the firmware's language level, its modules and its RAM.
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 from commonlang.platform.backend import PythonBackend, PythonWriter
 from commonlang.platform.diagnostics import CompileError
@@ -104,7 +105,15 @@ def located(diagnostic, text, program):
     if len(found) != 1:
         return diagnostic
     code, offset, indent = found[0]
-    return replace(diagnostic, file=code.file, line=code.line + offset,
-                   col=diagnostic.col + indent if diagnostic.col else 0,
+    col = diagnostic.col + indent if diagnostic.col else 0
+    try:        # the column in the robot file's own line (a body may follow <body>)
+        xml_line = Path(code.file).read_text(encoding="utf-8").splitlines()[
+            code.line + offset - 1]
+        if wanted.strip() in xml_line and diagnostic.col:
+            col = xml_line.index(wanted.strip()) + diagnostic.col - \
+                (len(wanted) - len(wanted.lstrip()))
+    except (OSError, IndexError):
+        pass
+    return replace(diagnostic, file=code.file, line=code.line + offset, col=col,
                    notes=diagnostic.notes + (f"in the program colc writes, "
                                              f"{diagnostic.file}:{diagnostic.line}",))

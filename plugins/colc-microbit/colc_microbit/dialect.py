@@ -1,7 +1,9 @@
 """Does a program stay within its MicroPython's language? The target declares the
-language level and the modules (target_data.py); CPython's own parser, held to
-that level (`feature_version`), finds syntax the firmware would reject (an
-f-string needs 3.6), and the imports are checked against the firmware's modules.
+language level, the modules and the str methods (target_data.py); CPython's own
+parser, held to that level (`feature_version`), finds syntax the firmware would
+reject (an f-string needs 3.6), the imports are checked against the firmware's
+modules, and a call of a method Python's str has and the firmware's lacks
+(`s.partition(" ")`, `s.encode()`: both found the hard way) is an error.
 A robot file's native code is checked in the program it ends up in."""
 
 from __future__ import annotations
@@ -24,7 +26,18 @@ def problems(text: str, path: str, micropython, trace: bool = False) -> list:
                            notes=(f"the firmware parses the Python {level} language "
                                   f"(the target's language_level)",))]
     found = []
+    lacking = set(dir(str)) - micropython.str_methods - {n for n in dir(str) if n[:1] == "_"}
     for node in ast.walk(tree):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and \
+                node.func.attr in lacking:
+            found.append(Diagnostic(
+                Severity.ERROR, f"the str of {micropython.firmware} has no method "
+                f"'{node.func.attr}'", path, node.func.end_lineno,
+                node.func.end_col_offset - len(node.func.attr) + 1,
+                len(node.func.attr),
+                notes=("its str and bytes have: " + ", ".join(sorted(micropython.str_methods)),
+                       "(a method of that name on another object is not told apart: "
+                       "rename it)")))
         names = []
         if isinstance(node, ast.Import):
             names = [alias.name for alias in node.names]

@@ -25,6 +25,7 @@ class MicroPython:
     modules: frozenset             # modules the firmware has
     stand_ins: frozenset           # what a tracing build hands to the stand-in
     trace_modules: frozenset       # what a tracing build imports besides (the stand-in)
+    str_methods: frozenset         # the methods the firmware's str and bytes have
     ram_bytes: int
     heap_bytes: int
     runtime_bytes: int
@@ -38,5 +39,6 @@ def micropython(target_name: str) -> MicroPython:
     major, minor = (int(part) for part in table["language_level"].split("."))
     return MicroPython(table["firmware"], (major, minor), frozenset(table["modules"]),
                        frozenset(table["stand_ins"]), frozenset(table["trace_modules"]),
+                       frozenset(table["str_methods"]),
                        int(table["ram_bytes"]),
                        int(table["heap_bytes"]), int(table["runtime_bytes"]))
