@@ -4,7 +4,7 @@
     robots/           the Shield-Bot kinds and configurations (colc.robots)
     firmware/         sketch folder -> .elf/.hex with the real Arduino core and
                       avr-gcc, the size report, what colc knows of a board
-    flash/            avrdude and the `avrdude` deployer, serial ports
+    upload/           avrdude and the `avrdude` deployer, serial ports
     simavr/           the `simavr` simulator: the firmware in simavr through a
                       small C harness, alone or as a fleet member behind the bridge
     commands/         `colc boards`, `colc ports`, `colc monitor`, `colc bridge`
@@ -15,12 +15,12 @@ Every failure is a `commonlang.diagnostics.CompileError`; nothing here prints.
 # Imported on first use: every colc start loads the deployer plug-ins, and none of
 # the toolchain is needed until something is compiled or flashed.
 _EXPORTS = {"FirmwareResult": "firmware.avr_compile", "compile_sketch": "firmware.avr_compile",
-            "FlashResult": "flash.avrdude", "avrdude_command": "flash.avrdude",
-            "flash": "flash.avrdude",
+            "FlashResult": "upload.avrdude", "avrdude_command": "upload.avrdude",
+            "flash": "upload.avrdude",
             "BoardProfile": "firmware.boards", "board_names": "firmware.boards",
             "board_profile": "firmware.boards",
-            "SerialPort": "flash.ports", "choose_port": "flash.ports",
-            "serial_ports": "flash.ports"}
+            "SerialPort": "upload.ports", "choose_port": "upload.ports",
+            "serial_ports": "upload.ports"}
 __all__ = sorted(_EXPORTS)
 
 

@@ -31,7 +31,7 @@ def _add_arduino_dir(parser):
 def run_ports(args, console) -> int:
     """List serial ports; the last line says what `--port auto` would do."""
     from commonlang.platforms.arduino import serial_ports
-    from commonlang.platforms.arduino.flash.ports import describe
+    from commonlang.platforms.arduino.upload.ports import describe
 
     ports = serial_ports(args.arduino_dir)
     if not ports:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from commonlang.platforms.arduino.firmware.boards import BoardProfile, board_profile
 from commonlang.platform.errors import firmware_error
-from commonlang.platforms.arduino.flash.ports import choose_port
+from commonlang.platforms.arduino.upload.ports import choose_port
 from commonlang.platform.toolchain import find_tools, tool_environment
 from commonlang.platforms.arduino.firmware.avr_toolchain import AVR_PACKAGES
 

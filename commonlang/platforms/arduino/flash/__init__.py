@@ -1,1 +1,0 @@
-"""Putting firmware on a board: avrdude, the `avrdude` deployer, serial ports."""

@@ -1,0 +1,2 @@
+"""Putting firmware on a board (the Arduino IDE's "upload"): avrdude, the `avrdude`
+deployer, serial ports."""
