@@ -294,7 +294,16 @@ def test_a_pwm_wheel_without_pins(tmp_path):
         pin_robot(tmp_path, simulation, PWM_RESPONSE)
     diag = caught.value.diagnostics[0]
     assert (diag.line, diag.message) == (8, '<pwm-wheel side="left"> names no pin: give its '
-                                            "enable, forward-pin and/or backward-pin")
+                                            "enable, forward-pin and/or backward-pin (or "
+                                            "the channel of its driver chip)")
+
+
+def test_a_pwm_wheel_of_a_driver_chip_has_its_channel(tmp_path):
+    simulation = ('  <simulation>\n    <pwm-wheel side="left" channel="2" forward="-1"/>\n'
+                  '  </simulation>\n')
+    robot = pin_robot(tmp_path, simulation, PWM_RESPONSE)
+    wheel = robot.wheels["left"]
+    assert (wheel.channel, wheel.forward, wheel.pwm, wheel.enable_pin) == (2, -1, True, None)
 
 
 def test_pwm_wheel_speeds_from_duty_cycles(tmp_path):
