@@ -63,6 +63,25 @@ def boot(image, until, timeout_s=30.0) -> str:
     return said.decode("utf-8", "replace").replace("\r\n", "\n")
 
 
+def run_for(image, seconds) -> str:
+    """What the firmware image says on its UART in `seconds` of wall-clock time."""
+    qemu = subprocess.Popen(["qemu-system-arm", "-M", "microbit", "-device",
+                             f"loader,file={image}", "-nographic", "-serial", "stdio",
+                             "-monitor", "none", "-icount", "shift=6,sleep=off"],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT)
+    said, deadline = b"", time.monotonic() + seconds
+    try:
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([qemu.stdout], [], [], 0.2)
+            if ready:
+                said += os.read(qemu.stdout.fileno(), 4096)
+    finally:
+        qemu.kill()
+        qemu.wait()
+    return said.decode("utf-8", "replace")
+
+
 def test_myscript_on_the_firmware_agrees_with_the_ev3_and_the_shieldbot(microbit_env,
                                                                           tmp_path):
     script = with_the_microbit("MyScript", tmp_path)
@@ -167,3 +186,24 @@ def write_hex(env, program, image):
     done = subprocess.run([os.sys.executable, "-c", code, str(source), str(image)],
                           env=dict(os.environ, **env), capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_a_tracing_build_too_big_for_the_stand_in_says_what_to_do(microbit_env, tmp_path):
+    # Patrol's program fits the micro:bit (colc flash's .hex runs it), but its
+    # tracing build and the stand-in together do not: the run says so, located
+    script = with_the_microbit("Patrol", tmp_path)
+    done = run_colc("sim", script, "--target", "Maqueen1", "--duration", "1s",
+                    env=microbit_env, timeout=120)
+    assert done.returncode == 1
+    assert re.search(r"PatrolMaqueen1\.py:\d+: error: the micro:bit program stopped at 0 ms "
+                     r"of simulated time: MemoryError", done.stderr), done.stderr
+    assert "note: run it on CPython instead: COLC_MICROBIT_SIMULATOR=python colc sim" \
+        in done.stderr
+    assert "Traceback" not in done.stderr
+    image = tmp_path / "patrol.hex"
+    done = run_colc("flash", script, "--target", "Maqueen1", "--drive", image, cwd=tmp_path,
+                    env=microbit_env)
+    assert done.returncode == 0, done.stderr
+    # on the firmware, the program alone patrols: three seconds without a traceback
+    said = run_for(image, 3.0)
+    assert "Traceback" not in said and "Error" not in said, said

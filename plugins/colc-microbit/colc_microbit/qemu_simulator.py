@@ -11,10 +11,12 @@ from __future__ import annotations
 import ast
 import re
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from commonlang.platform.errors import firmware_error
-from commonlang.platform.simulator import finished, input_events, program_event
+from commonlang.platform.simulator import (ProgramFailed, finished, input_events,
+                                           program_event)
 
 from colc_microbit import buggy_model
 from colc_microbit.qemu_board import Board
@@ -22,6 +24,7 @@ from colc_microbit.qemu_board import Board
 BOARD = Path(__file__).resolve().parent / "board"
 RECORD = b"\x1e"
 WHAT = "the micro:bit program"
+CHOICE = "COLC_MICROBIT_SIMULATOR"         # simulator.py reads it
 # wall seconds a simulated second may take at most (a loop that never sleeps runs
 # on without end; QEMU's instruction clock runs several times faster than that)
 WALL_S_PER_SIM_S = 4.0
@@ -179,4 +182,15 @@ def records_to_events(output, robot, records, events):
         events = [e for e in events if e.source != "out" or e.t_ms < t_us / 1000.0 or
                   all(part not in traceback for part in [e.detail.strip('"')])]
     end = ("end", t_us / 1000.0, reason, message, output.path if line else "", line)
-    return finished(output, WHAT, end, events, buggy_model.wheel_speeds(robot, writes), fault)
+    try:
+        return finished(output, WHAT, end, events, buggy_model.wheel_speeds(robot, writes),
+                        fault)
+    except ProgramFailed as failed:
+        if message.startswith("MemoryError") and not any(e.source == "meta" for e in events):
+            # before its first call: the tracing build with the stand-in beside it
+            failed.diagnostics[0] = replace(failed.diagnostics[0], notes=(
+                "the program and colc sim's stand-in for the buggy do not fit the "
+                "micro:bit's heap together (about 9 KB free); the program alone may: "
+                "colc build says whether it does",
+                f"run it on CPython instead: {CHOICE}=python colc sim ..."))
+        raise

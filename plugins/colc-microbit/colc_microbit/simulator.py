@@ -21,9 +21,8 @@ from commonlang.platform.errors import firmware_error
 from commonlang.platform.simulator import Simulator, finished, input_events, program_event
 
 from colc_microbit import buggy_model
-from colc_microbit.qemu_simulator import board_spec, run_qemu
+from colc_microbit.qemu_simulator import CHOICE, board_spec, run_qemu
 
-CHOICE = "COLC_MICROBIT_SIMULATOR"
 STARTUP_S = 30.0
 MIN_SPEED = 1.0
 WHAT = "the micro:bit program"
