@@ -62,3 +62,22 @@ def test_the_maqueens_metamethods_are_offered_and_found(microbit_lsp, microbit_s
     line = next(loc.range.start.line for loc in found if loc.uri == kind.as_uri())
     assert '<metamethod name="OnLine"' in kind.read_text().splitlines()[line]
     microbit_lsp.close(uri)
+
+
+def test_the_studio_palette_has_the_maqueen(microbit_env, tmp_path):
+    # the studio's palette, in a process that sees the plug-in
+    import json
+    import subprocess
+    import sys
+
+    code = ("import json, sys, pathlib\nfrom commonlang.studio.palette import palette\n"
+            "print(json.dumps(palette(pathlib.Path(sys.argv[1]))))\n")
+    (tmp_path / "Liner.commonlang").write_text(SCRIPT.replace("    meta\n", ""))
+    done = subprocess.run([sys.executable, "-c", code, str(tmp_path / "Liner.commonlang")],
+                          capture_output=True, text=True, env=dict(os.environ, **microbit_env))
+    assert done.returncode == 0, done.stderr
+    found = json.loads(done.stdout)
+    assert found["configurations"]["Maqueen1"] == "MicrobitMaqueen"
+    assert {"OnLine", "RadioSend", "GoTo"} <= set(found["kinds"]["MicrobitMaqueen"])
+    on_line = next(m for m in found["metamethods"] if m["name"] == "OnLine")
+    assert on_line["kinds"] == ["MicrobitMaqueen"] and on_line["returns"] == "boolean"
