@@ -99,6 +99,9 @@
   ]]></helper>
 
   <helper name="drive"><![CDATA[
+    _stop = [0]
+
+
     def drive(left, right, ms):
         # lasts ms from its start (LANGUAGE.md section 8): the deadline is taken
         # before the motors start, so their I2C writes are inside the time. No
@@ -107,7 +110,9 @@
         # (found on the firmware in QEMU)
         if ms <= 0:
             return
-        end = ticks_add(ticks_us(), ms * 1000)
+        # the stop is inside the time too: the wait ends early by what the
+        # shortest stop so far took (_stop[0], in us), as the EV3's drive does
+        end = ticks_add(ticks_us(), ms * 1000 - _stop[0])
         microbit.i2c.write(MOTOR_DRIVER_ADDRESS, bytes([0, 1 if left < 0 else 0, abs(left)]))
         microbit.i2c.write(MOTOR_DRIVER_ADDRESS, bytes([2, 1 if right < 0 else 0, abs(right)]))
         # sleep_ms sleeps the processor but ends up to 2 ms late: it sleeps the
@@ -117,8 +122,12 @@
             sleep_ms(left)
         while ticks_diff(end, ticks_us()) > 0:
             pass
+        left = ticks_us()
         microbit.i2c.write(MOTOR_DRIVER_ADDRESS, b"\x00\x00\x00")
         microbit.i2c.write(MOTOR_DRIVER_ADDRESS, b"\x02\x00\x00")
+        left = ticks_diff(ticks_us(), left)
+        if not _stop[0] or left < _stop[0]:
+            _stop[0] = min(left, ms * 1000)
   ]]></helper>
 
   <helper name="ranging"><![CDATA[
