@@ -48,3 +48,64 @@ def test_an_unknown_simulator_choice_is_said(microbit_env, tmp_path):
                     env=dict(microbit_env, COLC_MICROBIT_SIMULATOR="fast"))
     assert done.returncode == 1
     assert "COLC_MICROBIT_SIMULATOR='fast' is not one of qemu, python" in done.stderr
+
+
+PING_PONG = """\
+script Pinger targets (LegoMindstormsEV3, EV3_1) {
+    void setup() {
+        StartConnection();
+        Subscribe("pong/answer");
+    }
+    void loop() {
+        StartConnection();
+        Publish("pong/ask", "ping");
+        if (ReceivedMessage("pong 1")) {
+            Log("got pong 1");
+        }
+        Delay(300);
+    }
+}
+
+script Pong targets (MicrobitMaqueen, Maqueen1) {
+    int pongs = 0;
+    void setup() {
+        StartConnection();
+        Subscribe("pong/ask");
+    }
+    void loop() {
+        StartConnection();
+        if (ReceivedMessage("ping")) {
+            pongs++;
+            Publish("pong/answer", "pong " + pongs);
+        }
+        Delay(20);
+    }
+}
+
+metamethodscollection {
+    meta void StartConnection();
+    meta void Subscribe(string topic);
+    meta void Publish(string topic, string message);
+    meta boolean ReceivedMessage(string message);
+    meta void Delay(int time);
+    meta void Log(string text);
+}
+"""
+
+
+def test_a_microbit_in_a_fleet_talks_through_the_bridge_to_an_ev3(microbit_env, tmp_path):
+    # the micro:bit's serial line behind colc bridge's stand-in (fleet_bridge.py), on
+    # the fleet's virtual broker with an EV3's paho-mqtt
+    (tmp_path / "PingPong.commonlang").write_text(PING_PONG)
+    trace = tmp_path / "fleet.trace"
+    done = run_colc("sim", tmp_path / "PingPong.commonlang", "--fleet", "--duration", "3s",
+                    "-q", "--trace", trace, env=microbit_env, timeout=180)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr
+    assert "colc sim: Pong/Maqueen1 (MicrobitMaqueen): " in done.stdout
+    lines = trace.read_text().splitlines()
+    heard = [line for line in lines
+             if line.endswith('Pong/Maqueen1 receive pong/ask "ping" from Pinger/EV3_1')]
+    answered = [line for line in lines
+                if line.endswith('Pong/Maqueen1 send pong/answer "pong 1"')]
+    assert heard and answered and float(answered[0].split()[0]) > float(heard[0].split()[0])
+    assert any(line.endswith('Pinger/EV3_1 out text "got pong 1"') for line in lines)

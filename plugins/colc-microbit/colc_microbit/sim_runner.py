@@ -8,6 +8,10 @@ simulated duration, the pins' levels and the echo distances over time
 (buggy_model.py). Records go to stdout as JSON arrays, one a line, as every
 Python runner writes them (commonlang/platform/python_runner.py), plus
     ["i2c", t_ms, address, [bytes]]     a write to an I2C device (the motor driver)
+
+In a fleet (`colc sim --fleet`) the spec holds "fleet": the runner speaks the
+lockstep protocol of python_runner.FleetLink, and the program's serial line goes
+to colc bridge's stand-in (fleet_bridge.py) on the fleet's virtual broker.
 """
 
 import builtins
@@ -16,27 +20,36 @@ import os
 import sys
 import types
 
-from commonlang.platform.python_runner import Output, TimeUp, run_program
+from commonlang.platform.python_runner import Output, TimeUp, join_fleet, run_program
 
 from colc_microbit import microbit_standin
+from colc_microbit.fleet_bridge import FleetBridge
 
 
 class Clock:
-    """Simulated milliseconds since the program started."""
+    """Simulated milliseconds since the program started; in a fleet it stops at
+    every step boundary of the lockstep (python_runner.FleetLink.reach)."""
 
-    def __init__(self, end_ms):
+    def __init__(self, end_ms, lockstep=None):
         self.now = 0.0
         self.end = end_ms
         self.over = False
+        self.lockstep = lockstep
 
     def advance(self, ms):
         if self.over:
             return                    # the program's cleanup after the end costs nothing
-        self.now += max(0.0, ms)
+        target = self.now + max(0.0, ms)
+        if self.lockstep is not None:
+            self.lockstep.reach(min(target, self.end), self._stand_at)
+        self.now = max(self.now, target)
         if self.now >= self.end:
             self.now = self.end
             self.over = True
             raise TimeUp()
+
+    def _stand_at(self, t_ms):
+        self.now = max(self.now, t_ms)
 
 
 def _int_keys(table):
@@ -49,10 +62,23 @@ def main():
     results = os.fdopen(os.dup(1), "w", buffering=1 << 16)
     os.dup2(2, 1)
     output = Output(results)
-    clock = Clock(float(spec["duration_ms"]))
+    link = join_fleet(spec, output)
+    clock = Clock(float(spec["duration_ms"]), link)
     board = microbit_standin.Board(clock, output, _int_keys(spec["levels"]),
                                    _int_keys(spec["echoes"]))
     sys.modules.update(microbit_standin.modules(board))
+    if link is not None:
+        # in a fleet: colc bridge on the program's serial line, to the fleet's broker
+        link.clock = clock
+        bridge = FleetBridge(link, board)
+        console = builtins.print
+
+        def serial_print(*args, **kwargs):
+            text = kwargs.get("sep", " ").join(str(a) for a in args)
+            if not bridge.handle(text):
+                console(*args, **kwargs)
+
+        builtins.print = serial_print
     # the tracing build imports the simulator's colc_trace and hands its hardware
     # to it: here the modules are stand-ins already, and the hooks run_program's
     sys.modules["colc_trace"] = types.ModuleType("colc_trace")

@@ -3,7 +3,7 @@
 By default the real generated program runs on the real firmware in QEMU
 (qemu_simulator.py). `COLC_MICROBIT_SIMULATOR=python` runs it on CPython over the
 stand-in firmware modules instead (sim_runner.py): many times faster, and what a
-fleet uses. Both read the same <simulation> elements of the robot kind (pin-input,
+fleet uses (MicrobitFleetMember: its serial line behind colc bridge's stand-in). Both read the same <simulation> elements of the robot kind (pin-input,
 echo-distance-input, pwm-wheel) and the same buggy model (buggy_model.py), and the
 tests check that they agree on the examples.
 """
@@ -18,6 +18,8 @@ import tempfile
 from pathlib import Path
 
 from commonlang.platform.errors import firmware_error
+from commonlang.platform.drive_model import pwm_speeds
+from commonlang.platform.runner_member import RunnerFleetMember
 from commonlang.platform.simulator import Simulator, finished, input_events, program_event
 
 from colc_microbit import buggy_model
@@ -56,9 +58,14 @@ def run_python(output, robot, inputs, duration_ms: float):
                                  notes=["the virtual clock moves only when the program "
                                         "waits or uses the hardware"]) from None
     records = [json.loads(line) for line in done.stdout.splitlines() if line.startswith("[")]
+    return run_records(output, robot, records, events, done.stderr)
+
+
+def run_records(output, robot, records, events, stderr=""):
+    """(events, speeds) from the CPython runner's records, after `events`."""
     if not records or records[-1][0] != "end":
         raise firmware_error(f"the CPython simulation of {Path(output.path).name} failed",
-                             notes=done.stderr.strip().splitlines()[-6:])
+                             notes=stderr.strip().splitlines()[-6:])
     writes, fault = [], None
     for record in records[:-1]:
         if record[0] == "i2c":
@@ -86,3 +93,37 @@ class MicrobitSimulator(Simulator):
         if chosen() == "python":
             return run_python(output, robot, inputs, duration_ms)
         return run_qemu(output, robot, inputs, duration_ms)
+
+    def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+        return MicrobitFleetMember(output, robot, inputs, duration_ms, lockstep)
+
+
+class MicrobitFleetMember(RunnerFleetMember):
+    """A micro:bit in `colc sim --fleet`: the CPython runner in the lockstep, its
+    serial line behind colc bridge's stand-in on the fleet's virtual broker (the
+    firmware in QEMU keeps no lockstep)."""
+
+    runner_module = "colc_microbit.sim_runner"
+    what = WHAT
+    startup_s = STARTUP_S
+    min_speed = MIN_SPEED
+
+    def runner_spec(self, program):
+        return dict(board_spec(self.robot, self.inputs, self.duration_ms), program=str(program))
+
+    def run_events(self, records, events, stderr):
+        return run_records(self.output, self.robot, records, events, stderr)
+
+    def wheel_change(self, record):
+        if record[0] != "i2c":
+            return None
+        change = buggy_model.motor_duty(self.robot, record[3])
+        if change is None:
+            return None
+        side, duty = change
+        [(t_ms, speed)] = pwm_speeds([(record[1], duty)], self.robot.wheels[side],
+                                     self.robot.pwm_full_rpm, self.robot.wheel_diameter_mm)
+        return t_ms, side, speed
+
+    def input_change(self, t_ms, sim_input, value):
+        return [t_ms, "pin", sim_input.pin, bool(value)]
