@@ -2,6 +2,10 @@
 
 A `Diagnostic` carries its position as fields (file, line, col) so that the CLI,
 the language server and the tests can all use it; only the CLI turns it into text.
+Each has a stable `code` (`E0201`, explained by `colc explain E0201`; the registry
+is diagnostic_codes.py) and, where a hint or a quick fix needs them, the facts
+behind its message as `fields` (the unknown name, its suggestions...): those key on
+the code and the fields, never on the English text, which may be reworded.
 Stages collect diagnostics in a `Reporter` so a run can report every error of a
 file at once; `CompileError` is raised when a stage cannot go on.
 """
@@ -21,7 +25,11 @@ class Severity(str, Enum):
 
 @dataclass(frozen=True)
 class Diagnostic:
-    """One message about one place in one file (line/col are 1-based; 0 = unknown)."""
+    """One message about one place in one file (line/col are 1-based; 0 = unknown).
+
+    `code` is the stable code of the kind of problem ("" for a compiler's own
+    message passed through, such as gcc's); `fields` are (name, value) pairs of
+    the facts a hint or fix uses (a tuple, so that a diagnostic stays hashable)."""
 
     severity: Severity
     message: str
@@ -30,6 +38,15 @@ class Diagnostic:
     col: int = 0
     length: int = 1
     notes: tuple[str, ...] = field(default=())
+    code: str = ""
+    fields: tuple[tuple[str, object], ...] = field(default=())
+
+    def get(self, name: str, default=None):
+        """The value of the field `name`, or `default`."""
+        for key, value in self.fields:
+            if key == name:
+                return value
+        return default
 
     @property
     def location(self) -> str:
@@ -42,6 +59,12 @@ class Diagnostic:
 
     def sort_key(self):
         return (self.file, self.line, self.col)
+
+
+def as_fields(fields) -> tuple:
+    """A dict of fields as Diagnostic.fields: (name, value) pairs, lists made tuples."""
+    return tuple((name, tuple(value) if isinstance(value, list) else value)
+                 for name, value in (fields or {}).items())
 
 
 class CompileError(Exception):
@@ -59,13 +82,15 @@ class Reporter:
     def __init__(self):
         self.diagnostics: list[Diagnostic] = []
 
-    def error(self, message, file="", line=0, col=0, length=1, notes=()):
-        self.diagnostics.append(
-            Diagnostic(Severity.ERROR, message, file, line, col, length, tuple(notes)))
+    def error(self, message, file="", line=0, col=0, length=1, notes=(), code="",
+              fields=None):
+        self.diagnostics.append(Diagnostic(Severity.ERROR, message, file, line, col, length,
+                                           tuple(notes), code, as_fields(fields)))
 
-    def warning(self, message, file="", line=0, col=0, length=1, notes=()):
-        self.diagnostics.append(
-            Diagnostic(Severity.WARNING, message, file, line, col, length, tuple(notes)))
+    def warning(self, message, file="", line=0, col=0, length=1, notes=(), code="",
+                fields=None):
+        self.diagnostics.append(Diagnostic(Severity.WARNING, message, file, line, col,
+                                           length, tuple(notes), code, as_fields(fields)))
 
     def extend(self, diagnostics):
         self.diagnostics.extend(diagnostics)
@@ -89,11 +114,12 @@ _BOLD, _GREEN, _RESET = "\033[1m", "\033[1;32m", "\033[0m"
 
 
 def render(diag: Diagnostic, source_lines=None, colour=False) -> str:
-    """Format like gcc: `file:line:col: error: msg`, the source line, a caret.
+    """Format like gcc, with the code as rustc shows it: `file:line:col:
+    error[E0201]: msg`, the source line, a caret.
 
     `source_lines` is the list of lines of `diag.file`, when it could be read.
     """
-    sev = diag.severity.value
+    sev = diag.severity.value + (f"[{diag.code}]" if diag.code else "")
     if colour:
         head = f"{_BOLD}{diag.location}:{_RESET} {_COLOURS[diag.severity]}{sev}:{_RESET} " \
                f"{_BOLD}{diag.message}{_RESET}"

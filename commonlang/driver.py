@@ -142,7 +142,7 @@ def compile_file(path, options: CompileOptions = CompileOptions()) -> CompileRes
                 Severity.ERROR, "expressions or statements are nested too deeply to compile",
                 str(path), line, col,
                 notes=["split the expression with local variables, or long else-if chains "
-                       "into methods"])]) from None
+                       "into methods"], code="E0113")]) from None
 
 
 def _deepest_position(traceback) -> tuple:
@@ -241,7 +241,7 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
                 target = targets.load(robot.kind.target)
             except targets.TargetError as exc:
                 reporter.error(f"robot kind '{robot.kind.name}' cannot be built: {exc}",
-                               robot.kind.file)
+                               robot.kind.file, code="E0501")
                 continue
             ir_program = lower(checked, checked_script, robot, target, reporter, display_name,
                                defines)
@@ -257,13 +257,14 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
                                    notes=["the name is made of the script's and the robot "
                                           "configuration's names: shorten one of them",
                                           "file systems take 255 bytes, and colc first writes "
-                                          "each file under a longer temporary name beside it"])
+                                          "each file under a longer temporary name beside it"],
+                                   code="E0503")
                     continue
                 if rel in seen:
                     reporter.error(f"target pair ({pair.kind}, {pair.config}) of script "
                                    f"'{script.name}' would overwrite '{rel}', already "
                                    f"generated for {seen[rel]}", program.file, pair.line,
-                                   pair.col)
+                                   pair.col, code="E0504")
                     continue
                 seen[rel] = f"script '{script.name}'"
                 outputs.append(Output(script.name, pair.kind, pair.config, target, rel, text,
@@ -273,7 +274,8 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
         names = {n for sc in program.scripts for p in sc.targets for n in _target_names(sc, p)}
         close = difflib.get_close_matches(only, sorted(names), n=1, cutoff=0.6)
         reporter.error(f"no target pair names '{only}' (targets: {', '.join(choices)})",
-                       program.file, notes=[f"did you mean '{close[0]}'?"] if close else ())
+                       program.file, notes=[f"did you mean '{close[0]}'?"] if close else (),
+                       code="E0502", fields={"name": only, "suggestions": close})
     diagnostics = reporter.diagnostics
     if options.strict:
         diagnostics = [replace(d, severity=Severity.ERROR,
@@ -307,7 +309,7 @@ def write_outputs(result: CompileResult, output_dir="build"):
     if out.exists() and not out.is_dir():
         raise CompileError([Diagnostic(Severity.ERROR,
                                        f"output folder '{out}' exists and is not a folder",
-                                       str(out))])
+                                       str(out), code="E0007")])
     files = {out / o.path: o.text for o in result.outputs}
     executable = {out / o.path for o in result.outputs if o.target.executable}
     write_files(files, executable)

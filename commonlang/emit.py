@@ -17,7 +17,7 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity
 def _fail(path, exc):
     reason = exc.strerror or str(exc)
     return CompileError([Diagnostic(Severity.ERROR, f"cannot write output '{path}': {reason}",
-                                    str(path))])
+                                    str(path), code="E0006")])
 
 
 def write_files(files, executable=()):
@@ -42,7 +42,7 @@ def write_files(files, executable=()):
             if path.is_dir():
                 raise CompileError([Diagnostic(
                     Severity.ERROR, f"cannot write output '{path}': it is a directory",
-                    str(path))])
+                    str(path), code="E0006")])
         for tmp, path in staged:
             try:
                 os.replace(tmp, path)

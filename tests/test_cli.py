@@ -47,7 +47,7 @@ def test_check_reports_errors_with_caret_and_exit_1(tmp_path):
     assert result.returncode == 1
     lines = result.stderr.splitlines()
     first = lines.index(next(x for x in lines if "unknown variable 'cnt'" in x))
-    assert lines[first].endswith("unknown_names.commonlang:4:9: error: unknown variable 'cnt'")
+    assert lines[first].endswith("unknown_names.commonlang:4:9: error[E0201]: unknown variable 'cnt'")
     assert lines[first + 1] == "    4 |         cnt = 3;"
     assert lines[first + 2] == "      |         ^~~"
     assert "Traceback" not in result.stderr
@@ -77,7 +77,7 @@ def test_missing_and_unreadable_input(tmp_path):
     bad.write_bytes(b"script A targets (B, C) {\n  // caf\xe9\n}\n")
     result = run_colc("build", bad, "-o", tmp_path / "out")
     assert result.returncode == 1
-    assert f"{bad}:2:9: error: CommonLang file is not valid UTF-8 (byte 0xe9)" in result.stderr
+    assert f"{bad}:2:9: error[E0005]: CommonLang file is not valid UTF-8 (byte 0xe9)" in result.stderr
     assert "Traceback" not in result.stderr
     assert run_colc("check", tmp_path).returncode == 1
 
@@ -120,10 +120,10 @@ def test_strict_turns_missing_metamethod_warnings_into_errors(tmp_path):
     bump = ROOT / "examples" / "BumpCounter.commonlang"
     relaxed = run_colc("build", bump, "-o", tmp_path / "a")
     assert relaxed.returncode == 0
-    assert relaxed.stderr.count("warning: metamethod 'LightO") == 2
+    assert relaxed.stderr.count("warning[W0401]: metamethod 'LightO") == 2
     strict = run_colc("build", bump, "-o", tmp_path / "b", "--strict")
     assert strict.returncode == 1
-    assert strict.stderr.count("error: metamethod 'LightO") == 2
+    assert strict.stderr.count("error[W0401]: metamethod 'LightO") == 2
     assert not (tmp_path / "b").exists()
 
 

@@ -1,6 +1,7 @@
 """Every check of LANGUAGE.md §6 has a fixture in tests/errors/; the `// expect:`
 lines at its end list every diagnostic the file must produce, with exact positions
-(`line:col` in the script, or `File.xml:line` in a robot file)."""
+(`line:col` in the script, or `File.xml:line` in a robot file) and its code
+(`error[E0306]`, as colc prints it)."""
 
 from __future__ import annotations
 
@@ -15,7 +16,7 @@ from commonlang.driver import CompileOptions, compile_file
 
 ERRORS = Path(__file__).parent / "errors"
 FIXTURES = sorted(ERRORS.glob("*.commonlang"))
-_EXPECT = re.compile(r"^// expect: (\S+?): (error|warning): (.*)$")
+_EXPECT = re.compile(r"^// expect: (\S+?): ((?:error|warning)\[[EW]\d{4}\]): (.*)$")
 
 
 def expectations(path):
@@ -39,7 +40,7 @@ def actual(path):
             where = f"{d.line}:{d.col}"
         else:
             where = f"{os.path.basename(d.file)}:{d.line}"
-        out.append((where, d.severity.value, d.message))
+        out.append((where, f"{d.severity.value}[{d.code}]", d.message))
     return out
 
 
@@ -56,7 +57,7 @@ def test_fixture_reports_exactly_the_expected_diagnostics(path):
 
 def test_all_errors_of_a_file_come_in_one_run():
     got = actual(ERRORS / "types.commonlang")
-    assert len([g for g in got if g[1] == "error"]) == 10
+    assert len([g for g in got if g[1].startswith("error[")]) == 10
 
 
 def test_suggestions_name_the_close_match():

@@ -99,6 +99,6 @@ def test_colc_fmt_leaves_a_broken_file_alone(tmp_path):
     before = good.read_text()
     done = run_colc("fmt", good, broken)
     assert done.returncode == 1
-    assert "Broken.commonlang:1:10: error: expected 'targets'" in done.stderr
+    assert "Broken.commonlang:1:10: error[E0101]: expected 'targets'" in done.stderr
     assert "no file was changed" in done.stderr
     assert good.read_text() == before and broken.read_text() == "script X {\n"

@@ -200,7 +200,7 @@ def test_other_deep_shapes_end_in_a_located_error(tmp_path, shape):
 def test_build_of_dev_zero_is_a_clean_error_and_writes_nothing(tmp_path):
     done = run_colc("build", "/dev/zero", "-o", tmp_path / "out", timeout=60)
     assert done.returncode == 1
-    assert "/dev/zero: error: CommonLang file is larger than 2 MiB" in done.stderr
+    assert "/dev/zero: error[E0004]: CommonLang file is larger than 2 MiB" in done.stderr
     assert "Traceback" not in done.stderr and not (tmp_path / "out").exists()
 
 
@@ -364,7 +364,7 @@ def test_a_program_name_too_long_for_the_file_system_is_an_error_at_the_script(t
     (tmp_path / "build").mkdir()
     result = run_colc("build", path.name, cwd=tmp_path)
     assert result.returncode == 1
-    assert "Long.commonlang:1:8: error: the program of target pair (ArduinoShieldBot, " \
+    assert "Long.commonlang:1:8: error[E0503]: the program of target pair (ArduinoShieldBot, " \
            "ShieldBot1) would be written to a file or folder name of 260 bytes; at most " \
            "240 can be written" in result.stderr
     assert "(LegoMindstormsEV3, EV3_1) would be written to a file or folder name of 258" \

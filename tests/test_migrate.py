@@ -287,7 +287,7 @@ def test_a_secret_left_elsewhere_in_the_file_stops_the_migration(tmp_path, capsy
     status, _, err = migrate(capsys, folder / "WifiBot.xml", folder / "WifiBot1.xml",
                              "-o", tmp_path / "robots")
     assert status == 1
-    assert f"{folder / 'WifiBot.xml'}: error: the secret on line 19 (WIFI_PASSWORD) would " \
+    assert f"{folder / 'WifiBot.xml'}: error[E1004]: the secret on line 19 (WIFI_PASSWORD) would " \
            "still be in WifiBot.xml" in err
     assert "tr0ub4dor-and-3" not in err          # the message shows no line of the file
     assert not (tmp_path / "robots").exists()
@@ -334,17 +334,22 @@ BROKEN = {
                   "    <extension>.ino</extension>\n  </setup>\n</robot>\n", 4, 16,
                   "<extension> '.ino' does not go with parsertype Python"),
 }
+# the code each of them is reported with
+CODES = {"malformed": "E0411", "unknown parsertype": "E1007", "no parsertype": "E1007",
+         "parameter type": "E1005", "parameter shape": "E1007", "not original": "E1006",
+         "already today's": "E1006", "assignments in a kind": "E1007", "extension": "E1007"}
 
 
 @pytest.mark.parametrize("case", sorted(BROKEN))
 def test_a_file_it_cannot_understand_gets_a_located_error(case, tmp_path, capsys):
     text, line, col, message = BROKEN[case]
+    code = CODES[case]
     path = tmp_path / "Broken.xml"
     path.write_text(text)
     status, _, err = migrate(capsys, path, "-o", tmp_path / "robots")
     assert status == 1
     first = err.split("\n")
-    assert first[0].startswith(f"{path}:{line}:{col}: error: "), err
+    assert first[0].startswith(f"{path}:{line}:{col}: error[{code}]: "), err
     assert message in first[0]
     assert first[1].strip().startswith(f"{line} |")         # the offending line
     assert first[2].strip().startswith("|") and "^" in first[2]   # and a caret
@@ -356,7 +361,7 @@ def test_a_configuration_without_its_kind_is_told_how_to_name_it(tmp_path, capsy
     path.write_text("<assignments>\n  <LedPin value=\"8\"/>\n</assignments>\n")
     status, _, err = migrate(capsys, path, "-o", tmp_path / "robots")
     assert status == 1
-    assert f"{path}:1:1: error: cannot tell which robot kind configuration 'Lonely1' " \
+    assert f"{path}:1:1: error[E1005]: cannot tell which robot kind configuration 'Lonely1' " \
            "belongs to" in err
     assert "--kind KIND" in err
     # the earliest shape (a bare <assignments>) with --kind and its kind's file beside
@@ -433,9 +438,9 @@ def test_python_kind_warnings_point_at_their_line(tmp_path, capsys):
         "  </metamethods>\n</robot>\n")
     status, _, err = migrate(capsys, kind, "-o", tmp_path / "robots")
     assert status == 0, err
-    assert f"{kind}:1:1: warning: ev3.Screen (python-ev3dev 1.x) has no python-ev3dev2 " \
+    assert f"{kind}:1:1: warning[W1003]: ev3.Screen (python-ev3dev 1.x) has no python-ev3dev2 " \
            "counterpart" in err
-    assert f"{kind}:9:7: warning: 'Say' is not valid Python 3 here" in err
+    assert f"{kind}:9:7: warning[W1002]: 'Say' is not valid Python 3 here" in err
     plain = tmp_path / "Plain.xml"
     plain.write_text("<robot>\n  <setup>\n    <parsertype>Python</parsertype>\n  </setup>\n"
                      "  <metamethods><Go parameter=\"\" return=\"void\">pass</Go></metamethods>\n"
@@ -453,7 +458,7 @@ def test_colc_robots_warns_about_an_original_file_in_a_folder(tmp_path, capsys, 
     monkeypatch.chdir(tmp_path)
     assert main(["robots", "--config-path", str(folder)]) == 0
     captured = capsys.readouterr()
-    assert "old/ArduinoBot1.xml:4:1: warning: 'ArduinoBot1.xml' is a robot file of the " \
+    assert "old/ArduinoBot1.xml:4:1: warning[E0408]: 'ArduinoBot1.xml' is a robot file of the " \
            "original CommonLang" in captured.err
     assert "colc migrate old/ArduinoBot.xml old/ArduinoBot1.xml -o old" in captured.err
     assert "robot kind ArduinoBot " not in captured.out
@@ -467,5 +472,5 @@ def test_an_element_the_original_did_not_have_is_left_out_with_a_warning(tmp_pat
                                                  "\t<notes>wired in 2016</notes>\n\t<assignments>"))
     status, _, err = migrate(capsys, folder / "ArduinoBot.xml", config, "-o", tmp_path / "new")
     assert status == 0, err
-    assert f"{config}:26:2: warning: <notes> is not part of an original robot configuration " \
+    assert f"{config}:26:2: warning[W1004]: <notes> is not part of an original robot configuration " \
            "file; it is left out" in err

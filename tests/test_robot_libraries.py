@@ -54,7 +54,7 @@ def test_build_uses_the_installed_library(rover_site, rover_script, tmp_path):
 def test_without_the_library_the_robot_is_not_found(rover_script, tmp_path):
     done = run_colc("build", rover_script, "-o", tmp_path / "out")
     assert done.returncode == 1
-    assert "error: robot kind 'DemoRover' not found (no DemoRover.xml in" in done.stderr
+    assert "error[E0401]: robot kind 'DemoRover' not found (no DemoRover.xml in" in done.stderr
     assert "the installed robot libraries (commonlang.metamethods)" in done.stderr
     assert "pip install the robot library that has it" in done.stderr
 
@@ -134,7 +134,7 @@ def test_robots_script_with_errors_is_an_input_error(tmp_path):
     broken.write_text(MYSCRIPT.read_text().replace("ReadSensors();", "ReadSensorz();", 1))
     done = run_colc("robots", "--script", broken)
     assert done.returncode == 1
-    assert "error: unknown metamethod 'ReadSensorz'" in done.stderr
+    assert "error[E0202]: unknown metamethod 'ReadSensorz'" in done.stderr
     assert run_colc("robots", "--script", tmp_path / "missing.commonlang").returncode == 1
 
 
@@ -148,7 +148,7 @@ def test_a_name_two_installed_libraries_define_is_an_error_naming_both(
     first = f"colc_demo_rover of colc-demo-rover 1.0 ({rover_site}/colc_demo_rover/DemoRover.xml)"
     second = f"colc_other_rover of colc-other-rover 1.0 " \
              f"({other_rover_site}/colc_other_rover/DemoRover.xml)"
-    assert f"Rover.commonlang:1:23: error: robot kind 'DemoRover' is defined by more than one " \
+    assert f"Rover.commonlang:1:23: error[E0403]: robot kind 'DemoRover' is defined by more than one " \
            f"installed robot library: {first} and {second}" in done.stderr
     assert "pip uninstall one of them (colc-demo-rover, colc-other-rover)" in done.stderr
     assert not (tmp_path / "out").exists()
@@ -156,7 +156,7 @@ def test_a_name_two_installed_libraries_define_is_an_error_naming_both(
     assert "DemoRover1'" not in done.stderr
     listed = run_colc("robots", env=env)
     assert listed.returncode == 1
-    assert f"error: robot kind 'DemoRover' is defined by more than one installed robot " \
+    assert f"error[E0403]: robot kind 'DemoRover' is defined by more than one installed robot " \
            f"library: {first} and {second}" in listed.stderr
     doc = run_colc("doc", "-o", tmp_path / "site", env=env)
     assert doc.returncode == 1 and not (tmp_path / "site").exists()
@@ -175,7 +175,7 @@ def test_an_entry_point_naming_no_package_is_a_warning(tmp_path):
     site = pip_install(source, tmp_path / "site")
     done = run_colc("robots", env=library_env(site))
     assert done.returncode == 0
-    assert "warning: robot library entry point 'colc-hollow = colc_gone' of colc-hollow 1.0: " \
+    assert "warning[W0402]: robot library entry point 'colc-hollow = colc_gone' of colc-hollow 1.0: " \
            "package 'colc_gone' is not installed" in done.stderr
     assert run_colc("check", MYSCRIPT, env=library_env(site)).returncode == 0
 

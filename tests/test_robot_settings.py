@@ -44,7 +44,7 @@ def test_a_queue_too_large_for_the_uno_is_an_error_at_its_assign(tmp_path):
     result = run_colc("build", "Go.commonlang", cwd=folder)
     assert result.returncode == 1
     line = _line_of(folder / "ShieldBot1.xml", "MQTT_QUEUE_LIMIT")
-    assert f"ShieldBot1.xml:{line}: error: constant 'MQTT_QUEUE_LIMIT' = 1000 is outside " \
+    assert f"ShieldBot1.xml:{line}: error[E0507]: constant 'MQTT_QUEUE_LIMIT' = 1000 is outside " \
            "1..8, the values robot kind 'ArduinoShieldBot' is written for" in result.stderr
     assert '<assign name="MQTT_QUEUE_LIMIT">1000</assign>' in result.stderr
     kind_line = _line_of(METAMETHODS / "ArduinoShieldBot.xml", 'setting name="MQTT_QUEUE_LIMIT"')
@@ -58,7 +58,7 @@ def test_a_missing_setting_is_an_error_at_the_configuration(tmp_path):
                                                     "", x))
     result = run_colc("build", "Go.commonlang", cwd=folder)
     assert result.returncode == 1
-    assert "ShieldBot1.xml:3: error: robot configuration 'ShieldBot1' does not assign " \
+    assert "ShieldBot1.xml:3: error[E0507]: robot configuration 'ShieldBot1' does not assign " \
            "'LED_PIN', which robot kind 'ArduinoShieldBot' needs (an int, 0..19)" \
            in result.stderr
 

@@ -36,7 +36,8 @@ def run_fmt(args, console):
             problems += exc.diagnostics
             continue
         except FormatError as exc:
-            problems += exc.diagnostics or [Diagnostic(Severity.ERROR, str(exc), name)]
+            problems += exc.diagnostics or [Diagnostic(Severity.ERROR, str(exc), name,
+                                                       code="E0114")]
             continue
         with open(name, encoding="utf-8", newline="") as handle:
             if handle.read() != formatted:

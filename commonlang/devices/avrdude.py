@@ -109,14 +109,14 @@ def upload_error(output, profile: BoardProfile, port, hex_file, sync_attempts=No
             f"'{profile.name}' ({profile.title}) has an {expected.group('part')}, "
             f"signature {expected.group('sig').strip()}",
             notes=[("choose the board that is connected with --board "
-                   "(`colc boards` lists them)")] + notes, file=hex_file)
+                   "(`colc boards` lists them)")] + notes, file=hex_file, code="E0805")
     if re.search(r"cannot open port|cannot connect|can't open device|cannot set attributes",
                  text):
         hint = []
         if "Permission denied" in text:
             hint = ["add your user to the 'dialout' group (then log in again)"]
         return firmware_error(f"cannot open serial port {port}",
-                              notes=hint + notes, file=hex_file)
+                              notes=hint + notes, file=hex_file, code="E0805")
     if re.search(r"not responding|not in sync|cannot get into sync|out of sync", text):
         attempts = sync_attempts or 10
         return firmware_error(
@@ -125,8 +125,8 @@ def upload_error(output, profile: BoardProfile, port, hex_file, sync_attempts=No
             notes=[(f"check that {port} is the board, that no serial monitor has it open, "
                    f"and that the board is '{profile.name}' ({profile.title}, bootloader "
                    f"at {profile.speed} baud)")]
-            + notes, file=hex_file)
+            + notes, file=hex_file, code="E0805")
     if "verification error" in text or "verify error" in text:
         return firmware_error(f"flash verification failed on {port}: the board's flash "
-                              f"differs from {hex_file.name}", notes=notes, file=hex_file)
-    return firmware_error("avrdude failed to write the firmware", notes=notes, file=hex_file)
+                              f"differs from {hex_file.name}", notes=notes, file=hex_file, code="E0805")
+    return firmware_error("avrdude failed to write the firmware", notes=notes, file=hex_file, code="E0805")

@@ -101,7 +101,7 @@ def board_profile(name: str, arduino_dir=None) -> BoardProfile:
         close = difflib.get_close_matches(name, board_names(), n=1, cutoff=0.6)
         raise firmware_error(f"unknown board '{name}'",
                              notes=([f"did you mean '{close[0]}'?"] if close else []) +
-                             [f"known boards: {', '.join(board_names())}"])
+                             [f"known boards: {', '.join(board_names())}"], code="E0807")
     board_id, cpu_option, cpu_note = _PROFILES[name]
     platform = find_platform(arduino_dir)
     props = board_properties(board_id, cpu_option, platform)

@@ -9,7 +9,9 @@ from __future__ import annotations
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 
 
-def firmware_error(message, notes=(), file="", line=0) -> CompileError:
-    """A CompileError holding one error diagnostic; the caller raises it."""
+def firmware_error(message, notes=(), file="", line=0, code="E0801") -> CompileError:
+    """A CompileError holding one error diagnostic; the caller raises it. `code` is
+    the diagnostic code; E0801 (a tool or the board failed) unless a more precise
+    one is known, so that a platform plug-in needs to know none."""
     return CompileError([Diagnostic(Severity.ERROR, message, str(file or ""), line,
-                                    notes=tuple(notes))])
+                                    notes=tuple(notes), code=code)])

@@ -65,7 +65,10 @@ def parse_gcc_output(text: str) -> list[Diagnostic]:
             notes += tuple(text for where, text in context if where == file)
         includes.clear()
         message = message.replace("`", "'").strip()
-        diagnostic = Diagnostic(severity, message, file, line, col, notes=notes)
+        # gcc's own words, with colc's code for "the C++ compiler said so" (notes
+        # explain the message before them and have none, as in rustc)
+        code = {Severity.ERROR: "E0802", Severity.WARNING: "W0801"}.get(severity, "")
+        diagnostic = Diagnostic(severity, message, file, line, col, notes=notes, code=code)
         if diagnostic not in diagnostics:
             diagnostics.append(diagnostic)
 
@@ -128,7 +131,7 @@ def failure_diagnostics(text: str, what: str) -> list[Diagnostic]:
     """The diagnostics of a failed tool run; never empty, so a failure is never silent."""
     diagnostics = parse_gcc_output(text)
     if not any(d.severity is Severity.ERROR for d in diagnostics):
-        diagnostics.insert(0, Diagnostic(Severity.ERROR, f"{what} failed"))
+        diagnostics.insert(0, Diagnostic(Severity.ERROR, f"{what} failed", code="E0802"))
     if _NO_LIBC.search(text):
         diagnostics.append(Diagnostic(
             Severity.NOTE, "the AVR C library is missing: install the Debian package "

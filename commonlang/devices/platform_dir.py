@@ -65,7 +65,7 @@ def find_platform(arduino_dir=None) -> Path:
                 f"no Arduino AVR core in '{folder}' (from {origin})",
                 notes=[("expected boards.txt and cores/arduino there, or in "
                        "hardware/arduino/avr or packages/arduino/hardware/avr/<version> "
-                       "below it")])
+                       "below it")], code="E0803")
         return platform.resolve()
     if _is_platform(DEBIAN_PLATFORM):
         return DEBIAN_PLATFORM
@@ -77,4 +77,4 @@ def find_platform(arduino_dir=None) -> Path:
         "the Arduino AVR core is not installed",
         notes=[("install the Debian package arduino-core-avr "
                "(apt-get install arduino-core-avr)"),
-               f"or point --arduino-dir or {ENV_VAR} at an Arduino AVR core"])
+               f"or point --arduino-dir or {ENV_VAR} at an Arduino AVR core"], code="E0803")

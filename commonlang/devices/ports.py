@@ -111,7 +111,7 @@ def choose_port(port="auto", arduino_dir=None) -> str:
         others = [f"seen, but not Arduino-like: {describe(p)}" for p in ports]
         raise firmware_error("no Arduino board found on any serial port",
                              notes=others + [("connect the board by USB, or name its "
-                                             "port with --port")])
+                                             "port with --port")], code="E0804")
     raise firmware_error(
         f"{len(candidates)} Arduino-like boards are connected; choose one with --port",
-        notes=[describe(p) for p in candidates])
+        notes=[describe(p) for p in candidates], code="E0804")

@@ -72,7 +72,7 @@ def check_fits(size: FirmwareSize, profile: BoardProfile, file="") -> list[Diagn
             f"{profile.flash_max} available",
             notes=[flash_line(size.flash, profile.flash_max),
                    f"Sketch too big; see {TIPS_URL} for tips on reducing it."],
-            file=file)
+            file=file, code="E0808")
     if size.ram > profile.ram_max:
         raise firmware_error(
             f"the firmware does not fit the {board}: its global variables need "
@@ -81,11 +81,11 @@ def check_fits(size: FirmwareSize, profile: BoardProfile, file="") -> list[Diagn
             notes=[ram_line(size.ram, profile.ram_max),
                    (f"Not enough memory; see {TIPS_URL} for tips on reducing your "
                    f"footprint.")],
-            file=file)
+            file=file, code="E0808")
     warnings = []
     threshold = profile.warn_data_percentage
     if threshold and size.ram > profile.ram_max * threshold // 100:
         warnings.append(Diagnostic(Severity.WARNING,
                                    "Low memory available, stability problems may occur.",
-                                   str(file or "")))
+                                   str(file or ""), code="W0802"))
     return warnings

@@ -57,7 +57,7 @@ def _check(value, pattern, what):
     if not value or not pattern.match(value) or value.startswith("-"):
         raise firmware_error(f"{what} '{value}' is not usable",
                              notes=[(f"a {what} may use letters, digits and . _ - "
-                                    f"{'/ ~ + ' if pattern is _PATH else ''}only")])
+                                    f"{'/ ~ + ' if pattern is _PATH else ''}only")], code="E0806")
 
 
 def deploy_commands(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOTE_DIR,
@@ -91,17 +91,17 @@ def _run_captured(argv, timeout, what, host, user, remote_path, causes=None):
         result = subprocess.run(list(argv), check=False, capture_output=True, text=True,
                                 errors="replace", timeout=timeout)
     except subprocess.TimeoutExpired:
-        raise firmware_error(f"{what}: no answer within {timeout:g} s")
+        raise firmware_error(f"{what}: no answer within {timeout:g} s", code="E0806")
     except OSError as exc:
-        raise firmware_error(f"{what}: cannot run {argv[0]}: {exc.strerror}")
+        raise firmware_error(f"{what}: cannot run {argv[0]}: {exc.strerror}", code="E0806")
     if result.returncode != 0:
         output = result.stderr + result.stdout
         failure = explain(output, host, user, remote_path, causes)
         if failure is None:
             raise firmware_error(f"{what} failed (exit status {result.returncode})",
-                                 notes=telling_lines(output))
+                                 notes=telling_lines(output), code="E0806")
         raise firmware_error(f"{what} failed: {failure.cause}",
-                             notes=[failure.hint] + telling_lines(output, 3))
+                             notes=[failure.hint] + telling_lines(output, 3), code="E0806")
 
 
 def check_deploy(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOTE_DIR):
@@ -119,7 +119,7 @@ def deploy_program(program_path, host, user=DEFAULT_USER, run=False,
     its cause when ssh told it, explained by `causes` (ssh_failures.explain)."""
     program = Path(program_path).expanduser()
     if not program.is_file():
-        raise firmware_error(f"no program '{program_path}' to deploy")
+        raise firmware_error(f"no program '{program_path}' to deploy", code="E0806")
     tools = find_tools("ssh", "scp")
     plan = deploy_commands(program, host, user, remote_dir, run, tools["ssh"], tools["scp"],
                            connect_timeout)
@@ -134,7 +134,7 @@ def deploy_program(program_path, host, user=DEFAULT_USER, run=False,
     try:
         status = subprocess.run(list(plan.run), check=False).returncode
     except OSError as exc:
-        raise firmware_error(f"cannot run {plan.run[0]}: {exc.strerror}")
+        raise firmware_error(f"cannot run {plan.run[0]}: {exc.strerror}", code="E0806")
     if status == 255:
-        raise firmware_error(f"ssh could not reach {where} to start {plan.remote_path}")
+        raise firmware_error(f"ssh could not reach {where} to start {plan.remote_path}", code="E0806")
     return DeployResult(plan.remote_path, True, status)

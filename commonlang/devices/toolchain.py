@@ -44,7 +44,7 @@ def find_tools(*names) -> dict[str, str]:
     if missing:
         packages = [DEBIAN_PACKAGES.get(name, name) for name in missing]
         raise firmware_error(f"{', '.join(missing)} not found on PATH",
-                             notes=[install_hint(packages)])
+                             notes=[install_hint(packages)], code="E0803")
     return found
 
 

@@ -75,7 +75,7 @@ def check_targets(fleet: Fleet, robots) -> None:
         problems.append(Diagnostic(
             Severity.ERROR, f"robot '{robot.name}': target '{robot.target}' names {what} "
             f"of {robot.script.name}; a robot runs one (choose one of: {choices})",
-            fleet.file, place.line, place.col, place.length))
+            fleet.file, place.line, place.col, place.length, code="E0904"))
     if problems:
         raise CompileError(problems)
 

@@ -118,7 +118,7 @@ class Fleet:
                 problems.append(Diagnostic(
                     Severity.ERROR, f"the environment variable {variable} is not set: "
                     f"it holds the broker's {key[:-4]}", self.file, place.line, place.col,
-                    place.length, (f"export {variable}=... before running colc fleet",)))
+                    place.length, (f"export {variable}=... before running colc fleet",), code="E0903"))
             values[key[:-4]] = environ.get(variable, "")
         if problems:
             raise CompileError(problems)
@@ -133,9 +133,9 @@ def load_fleet(path) -> Fleet:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR,
-                                       f"cannot read fleet file: {exc.strerror}", file)])
+                                       f"cannot read fleet file: {exc.strerror}", file, code="E0003")])
     except UnicodeDecodeError:
-        raise CompileError([Diagnostic(Severity.ERROR, "fleet file is not UTF-8 text", file)])
+        raise CompileError([Diagnostic(Severity.ERROR, "fleet file is not UTF-8 text", file, code="E0005")])
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -145,7 +145,7 @@ def load_fleet(path) -> Fleet:
 
     def problem(message, place: Place, notes=()):
         problems.append(Diagnostic(Severity.ERROR, message, file, place.line, place.col,
-                                   place.length, tuple(notes)))
+                                   place.length, tuple(notes), code="E0902"))
 
     scenario_keys = [k for k in data if k in _SCENARIO_KEYS]
     if scenario_keys and "robot" not in data:
@@ -179,11 +179,11 @@ def _syntax_error(message: str, file: str, text: str) -> Diagnostic:
     if match:
         return Diagnostic(Severity.ERROR, f"malformed fleet file (TOML): "
                           f"{message[:match.start()].rstrip()}", file, int(match.group(1)),
-                          int(match.group(2)))
+                          int(match.group(2)), code="E0901")
     lines = text.rstrip("\n").split("\n")
     what = message.replace("(at end of document)", "at the end of the file").strip()
     return Diagnostic(Severity.ERROR, f"malformed fleet file (TOML): {what}", file,
-                      len(lines), len(lines[-1]) + 1)
+                      len(lines), len(lines[-1]) + 1, code="E0901")
 
 
 def _table(data, key, places, problem) -> dict:

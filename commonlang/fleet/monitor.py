@@ -52,7 +52,7 @@ def ssh_console(robot, program_name="", default_user="robot",
     if not command:
         if not program_name:
             raise firmware_error(f"robot '{robot.name}': no program to start and no "
-                                 f"console command in the fleet file")
+                                 f"console command in the fleet file", code="E0902")
         plan = deploy_commands(program_name, robot.host, user,
                                robot.remote_dir or default_remote_dir, run=True)
         command = plan.remote_path
@@ -79,7 +79,7 @@ class FleetMonitor:
             raise CompileError([Diagnostic(
                 Severity.ERROR, "the serial robots need a broker for their bridges: add "
                 "[broker] url = \"mqtt://HOST\" to the fleet file", fleet.file,
-                serial[0].place.line, serial[0].place.col, serial[0].place.length)])
+                serial[0].place.line, serial[0].place.col, serial[0].place.length, code="E0905")])
         for robot in serial:
             self.bridges.append(Bridge(robot.port, address, baud=robot.baud,
                                        show=self._bridge_line(robot.name),

@@ -61,11 +61,21 @@ def article(type_name):
     return ("an " if type_name[0] in "aeiou" else "a ") + type_name
 
 
-def _suggest(name, candidates):
-    candidates = list(candidates)
-    # the same name in another case first: `turnLeft` for `TurnLeft`
+# the note of an unknown metamethod no name is close to; robots/hints.py makes it the
+# declaration the robots implement once they are known
+DECLARE_NOTE = "declare it in metamethodscollection:"
+
+
+def _closest(name, candidates) -> list:
+    """The name meant, as a list of at most one (sorted, so the same run twice
+    suggests the same): the same name in another case first (`turnLeft` for
+    `TurnLeft`), else the closest."""
+    candidates = sorted(candidates)
     same = [c for c in candidates if c.lower() == name.lower() and c != name]
-    close = same or difflib.get_close_matches(name, candidates, n=1, cutoff=0.7)
+    return (same or difflib.get_close_matches(name, candidates, n=1, cutoff=0.7))[:1]
+
+
+def _did_you_mean(close):
     return f"did you mean '{close[0]}'?" if close else None
 
 
@@ -101,14 +111,16 @@ class Checker:
         self.loops = 0            # loops around the statement being checked
         self.depths = {}          # id(expression) -> levels of operators it lowers to
 
-    def error(self, node_or_pos, message, length=None, notes=(), col=None, line=None):
+    def error(self, node_or_pos, code, message, length=None, notes=(), col=None, line=None,
+              fields=None):
+        """Report `message` (of diagnostic code `code`, with `fields`) at the node."""
         line = line or node_or_pos.line
         col = col or node_or_pos.col
         if length is None:
             # an expression is underlined whole: `MoveForward("fast")` marks "fast"
             length = s.expression_length(node_or_pos) \
                 if isinstance(node_or_pos, s.Expr) and col == node_or_pos.col else 1
-        self.report.error(message, self.file, line, col, length, notes)
+        self.report.error(message, self.file, line, col, length, notes, code, fields)
 
     # ----- top level -----------------------------------------------------------
 
@@ -118,7 +130,7 @@ class Checker:
         seen_scripts = {}
         for script in self.program.scripts:
             if script.name in seen_scripts:
-                self.error(script, f"script '{script.name}' is defined twice (first at line "
+                self.error(script, "E0205", f"script '{script.name}' is defined twice (first at line "
                                    f"{seen_scripts[script.name].line})",
                            len(script.name), col=script.name_col)
             seen_scripts.setdefault(script.name, script)
@@ -128,13 +140,14 @@ class Checker:
     def _declare_metamethods(self):
         for meta in self.program.metamethods:
             if not meta.name[0].isupper():
-                self.error(meta, f"metamethod '{meta.name}' must start with a capital letter",
+                self.error(meta, "E0208", f"metamethod '{meta.name}' must start with a capital "
+                           "letter",
                            len(meta.name), col=meta.name_col,
                            notes=["metamethods start with a capital letter, user methods and "
                                   "variables with a lower-case letter"])
             if meta.name in self.metamethods:
                 first = self.metamethods[meta.name]
-                self.error(meta, f"metamethod '{meta.name}' is declared twice (first at line "
+                self.error(meta, "E0206", f"metamethod '{meta.name}' is declared twice (first at line "
                                  f"{first.line})", len(meta.name), col=meta.name_col)
                 continue
             self._check_params(meta.params)
@@ -144,13 +157,15 @@ class Checker:
         seen = set()
         for param in params:
             if param.name in seen:
-                self.error(param, f"parameter '{param.name}' is declared twice", len(param.name))
+                self.error(param, "E0207", f"parameter '{param.name}' is declared twice",
+                           len(param.name))
             seen.add(param.name)
 
     def _script(self, script: s.Script) -> CheckedScript:
         checked = CheckedScript(script)
         if not script.name[0].isupper():
-            self.error(script, f"script name '{script.name}' must start with a capital letter",
+            self.error(script, "E0209", f"script name '{script.name}' must start with a capital "
+                       "letter",
                        len(script.name), col=script.name_col)
         global_scope = _Scope()
         for var in script.globals:
@@ -166,7 +181,7 @@ class Checker:
                 try:
                     evaluate(var.init)
                 except NotConstant:
-                    self.error(var.init, f"the initial value of global '{var.name}' must be "
+                    self.error(var.init, "E0317", f"the initial value of global '{var.name}' must be "
                                          "a constant", notes=["assign other values in setup()"])
                 except ConstantError:
                     pass  # already reported while checking the expression
@@ -186,14 +201,14 @@ class Checker:
             self.methods[method.name] = method
             if method.name in SPECIAL_METHODS:
                 if method.return_type != VOID or method.params:
-                    self.error(method, f"'{method.name}' must be declared 'void "
+                    self.error(method, "E0211", f"'{method.name}' must be declared 'void "
                                        f"{method.name}()' ({SPECIAL_METHODS[method.name]})",
                                len(method.name), col=method.name_col)
         if "loop" not in self.methods:
             # LANGUAGE.md §1: the first implementation accepted it (compat)
             self.report.warning(f"script '{script.name}' has no 'void loop()' method: after "
                                 "its setup the robot idles", self.file, script.line,
-                                script.name_col, len(script.name),
+                                script.name_col, len(script.name), code="W0201",
                                 notes=["the robot runs its setup once and then calls loop() "
                                        "forever; without one it makes no call after setup"])
         checked.methods = dict(self.methods)
@@ -204,14 +219,15 @@ class Checker:
 
     def _naming(self, node, name, what, col):
         if not name[0].islower():
-            self.error(node, f"{what} name '{name}' must start with a lower-case letter",
+            self.error(node, "E0210", f"{what} name '{name}' must start with a lower-case letter",
                        len(name), col=col,
                        notes=["metamethods start with a capital letter, user methods and "
                               "variables with a lower-case letter"])
 
     def _duplicate(self, node, name, first, col):
-        self.error(node, f"'{name}' is already declared in this scope (first at line "
-                         f"{first.line})", len(name), col=col)
+        self.error(node, "E0204", f"'{name}' is already declared in this scope (first at line "
+                                 f"{first.line})", len(name), col=col,
+                   fields={"name": name, "first_line": first.line})
 
     # ----- methods and statements ------------------------------------------------
 
@@ -221,7 +237,8 @@ class Checker:
         for param in method.params:
             self._naming(param, param.name, "parameter", param.col + len(param.type) + 1)
             if param.name in scope.names:
-                self.error(param, f"parameter '{param.name}' is declared twice", len(param.name))
+                self.error(param, "E0207", f"parameter '{param.name}' is declared twice",
+                           len(param.name))
                 continue
             param.symbol = Symbol(param.name, param.type, "param", param.line, param.col)
             scope.names[param.name] = param.symbol
@@ -231,7 +248,8 @@ class Checker:
             self.report.error(
                 f"method '{method.name}' must return {article(method.return_type)} on every path",
                 self.file, method.body.end_line, method.body.end_col,
-                notes=[f"the end of '{method.name}' can be reached without a return"])
+                notes=[f"the end of '{method.name}' can be reached without a return"],
+                code="E0314", fields={"method": method.name, "type": method.return_type})
 
     def _block(self, block, parent):
         return self._statements(block.statements, _Scope(parent))
@@ -264,13 +282,17 @@ class Checker:
             target_type = st.symbol.type
             if st.op == "=":
                 if value_type != target_type:
-                    self.error(st.value, f"cannot assign {article(value_type)} to '{st.target}', "
-                                         f"which is {article(target_type)}")
+                    self.error(st.value, "E0301", f"cannot assign {article(value_type)} to "
+                                                  f"'{st.target}', which is "
+                                                  f"{article(target_type)}",
+                               fields={"expected": target_type, "actual": value_type})
             elif st.op == "+=" and target_type == STRING:
                 if value_type not in (STRING, INT):
-                    self.error(st.value, f"cannot append {article(value_type)} to string '{st.target}'")
+                    self.error(st.value, "E0302", f"cannot append {article(value_type)} to string "
+                                                  f"'{st.target}'",
+                               fields={"actual": value_type})
             elif target_type != INT or value_type != INT:
-                self.error(st, f"'{st.op}' needs an int variable and an int value, got "
+                self.error(st, "E0303", f"'{st.op}' needs an int variable and an int value, got "
                                f"{target_type} '{st.target}' and {value_type}", len(st.target))
             if st.op == "/=":
                 self._check_divisor(st.value)
@@ -278,7 +300,7 @@ class Checker:
         if isinstance(st, s.Increment):
             st.symbol = self._variable(st, st.target, scope)
             if st.symbol is not None and st.symbol.type != INT:
-                self.error(st, f"'{st.op}' needs an int variable, but '{st.target}' is a "
+                self.error(st, "E0304", f"'{st.op}' needs an int variable, but '{st.target}' is a "
                                f"{st.symbol.type}", len(st.target))
             return True
         if isinstance(st, s.CallStmt):
@@ -296,7 +318,7 @@ class Checker:
         if isinstance(st, (s.While, s.For)):
             self.loops += 1
             if self.loops == MAX_LOOP_NESTING + 1:
-                self.error(st, f"loops nested more than {MAX_LOOP_NESTING} deep",
+                self.error(st, "E0319", f"loops nested more than {MAX_LOOP_NESTING} deep",
                            len("while" if isinstance(st, s.While) else "for"),
                            notes=["Python, the EV3's language, compiles at most 20 nested "
                                   "loops; move the inner loops into a method"])
@@ -326,7 +348,7 @@ class Checker:
                 self._condition(st.condition, inner, "for")
             if st.step is not None:
                 if isinstance(st.step, s.VarDecl):
-                    self.error(st.step, "the step of a for loop cannot declare a variable")
+                    self.error(st.step, "E0318", "the step of a for loop cannot declare a variable")
                 self._statement(st.step, inner)
             self._block(st.body, inner)
             return st.condition is not None and not self._always_true(st.condition)
@@ -341,32 +363,38 @@ class Checker:
         expected = self.method.return_type
         if st.value is None:
             if expected != VOID:
-                self.error(st, f"'{self.method.name}' must return {article(expected)}", len("return"))
+                self.error(st, "E0312", f"'{self.method.name}' must return {article(expected)}",
+                           len("return"), fields={"type": expected})
             return
         if expected == VOID:
             self._expr(st.value, scope)
-            self.error(st.value, f"'{self.method.name}' is void and cannot return a value")
+            self.error(st.value, "E0313", f"'{self.method.name}' is void and cannot return a "
+                                      "value")
             return
         self._expect(st.value, expected, scope, f"return value of '{self.method.name}'")
 
     def _condition(self, expr, scope, keyword):
         actual = self._expr(expr, scope)
         if actual is not None and actual != BOOLEAN:
-            self.error(expr, f"the condition of '{keyword}' must be a boolean, not {actual}")
+            self.error(expr, "E0305", f"the condition of '{keyword}' must be a boolean, not "
+                                     f"{actual}", fields={"expected": BOOLEAN, "actual": actual})
 
     def _expect(self, expr, expected, scope, what):
         actual = self._expr(expr, scope)
         if actual is not None and actual != expected:
-            self.error(expr, f"the {what} must be {article(expected)}, not {actual}")
+            self.error(expr, "E0306", f"the {what} must be {article(expected)}, not {actual}",
+                       fields={"expected": expected, "actual": actual})
 
     def _variable(self, node, name, scope):
         symbol = scope.lookup(name)
         if symbol is None:
-            hint = _suggest(name, scope.visible())
+            close = _closest(name, scope.visible())
+            hint = _did_you_mean(close)
             if name in self.methods or name in self.metamethods:
-                hint = f"'{name}' is a method; call it as {name}(...)"
-            self.error(node, f"unknown variable '{name}'", len(name),
-                       notes=[hint] if hint else ())
+                hint, close = f"'{name}' is a method; call it as {name}(...)", []
+            self.error(node, "E0201", f"unknown variable '{name}'", len(name),
+                       notes=[hint] if hint else (),
+                       fields={"name": name, "suggestions": close})
         return symbol
 
     # ----- expressions -----------------------------------------------------------
@@ -406,7 +434,7 @@ class Checker:
         if brackets == MAX_BRACKETED + 1:
             line, col = (expr.op_line, expr.op_col) if isinstance(expr, s.Binary) \
                 else (expr.line, expr.col)
-            self.error(expr, f"calls, unary operators, divisions and comparisons nested more "
+            self.error(expr, "E0320", f"calls, unary operators, divisions and comparisons nested more "
                              f"than {MAX_BRACKETED} deep", line=line, col=col,
                        notes=["the generated code brackets each of them, and Python, the "
                               "EV3's language, refuses 200 nested brackets; split the "
@@ -414,7 +442,7 @@ class Checker:
         if depth == MAX_EXPRESSION_DEPTH + 1:
             line, col = (expr.op_line, expr.op_col) if isinstance(expr, s.Binary) \
                 else (expr.line, expr.col)
-            self.error(expr, f"expression more than {MAX_EXPRESSION_DEPTH} operators deep",
+            self.error(expr, "E0321", f"expression more than {MAX_EXPRESSION_DEPTH} operators deep",
                        line=line, col=col,
                        notes=["Python, the EV3's language, cannot compile expressions a few "
                               "thousand levels deep; split it with local variables"])
@@ -437,8 +465,9 @@ class Checker:
                 return None
             wanted = INT if expr.op == "-" else BOOLEAN
             if operand != wanted:
-                self.error(expr, f"unary '{expr.op}' needs {article(wanted)} operand, "
-                                 f"not {operand}")
+                self.error(expr, "E0308", f"unary '{expr.op}' needs {article(wanted)} operand, "
+                                          f"not {operand}",
+                           fields={"expected": wanted, "actual": operand})
                 return None
             return self._fold_check(expr, wanted)
         if isinstance(expr, s.Binary):
@@ -471,8 +500,9 @@ class Checker:
                 note = ["a boolean cannot be joined to a string; use if/else to pick a text"]
             else:
                 note = []
-            self.error(expr, f"operator '{shown}' cannot be applied to {left} and {right}",
-                       len(op), col=expr.op_col, line=expr.op_line, notes=note)
+            self.error(expr, "E0307", f"operator '{shown}' cannot be applied to {left} and "
+                                      f"{right}", len(op), col=expr.op_col, line=expr.op_line,
+                       notes=note, fields={"operator": op, "left": left, "right": right})
             return None
         if op in ("/", "%"):
             self._check_divisor(expr.right)
@@ -481,7 +511,7 @@ class Checker:
     def _check_divisor(self, divisor):
         try:
             if evaluate(divisor) == 0:
-                self.error(divisor, "division by zero")
+                self.error(divisor, "E0315", "division by zero")
         except (NotConstant, ConstantError):
             pass
 
@@ -494,10 +524,10 @@ class Checker:
                 # division by zero is reported at the divisor by _check_divisor
                 if exc.node is expr and exc.overflow:
                     if isinstance(expr, s.Binary):
-                        self.error(expr, str(exc), len(expr.op), line=expr.op_line,
-                                   col=expr.op_col)
+                        self.error(expr, "E0316", str(exc), len(expr.op),
+                                   line=expr.op_line, col=expr.op_col)
                     else:
-                        self.error(expr, str(exc))
+                        self.error(expr, "E0316", str(exc))
             except NotConstant:
                 pass
         return result_type
@@ -517,29 +547,32 @@ class Checker:
             what = f"metamethod '{name}'"
         else:
             if name[0].isupper():
-                hint = _suggest(name, list(self.metamethods) + list(self.methods))
-                self.error(call, f"unknown metamethod '{name}'", len(name),
-                           notes=[hint] if hint else
-                           [f"declare it in metamethodscollection: meta void {name}(...);"])
+                close = _closest(name, list(self.metamethods) + list(self.methods))
+                self.error(call, "E0202", f"unknown metamethod '{name}'", len(name),
+                           notes=[_did_you_mean(close)] if close else
+                           [f"{DECLARE_NOTE} meta void {name}(...);"],
+                           fields={"name": name, "suggestions": close})
             else:
-                hint = _suggest(name, list(self.methods) + list(self.metamethods))
-                self.error(call, f"unknown method '{name}'", len(name),
-                           notes=[hint] if hint else ())
+                close = _closest(name, list(self.methods) + list(self.metamethods))
+                self.error(call, "E0203", f"unknown method '{name}'", len(name),
+                           notes=[_did_you_mean(close)] if close else (),
+                           fields={"name": name, "suggestions": close})
             return None
         call.callee = callee
         if len(arg_types) != len(params):
-            self.error(call, f"{what} takes {len(params)} argument"
+            self.error(call, "E0310", f"{what} takes {len(params)} argument"
                              f"{'s' if len(params) != 1 else ''} but {len(arg_types)} "
                              f"{'were' if len(arg_types) != 1 else 'was'} given", len(name),
                        notes=[f"declared as {s.signature_text(return_type, name, params)}"])
         else:
             for index, (arg, actual, wanted) in enumerate(zip(call.args, arg_types, params), 1):
                 if actual is not None and actual != wanted:
-                    self.error(arg, f"argument {index} of {what} must be {article(wanted)}, not "
-                                    f"{actual}",
-                               notes=[f"declared as {s.signature_text(return_type, name, params)}"])
+                    self.error(arg, "E0309", f"argument {index} of {what} must be "
+                                             f"{article(wanted)}, not {actual}",
+                               notes=[f"declared as {s.signature_text(return_type, name, params)}"],
+                               fields={"expected": wanted, "actual": actual, "index": index})
         if return_type == VOID and not statement:
-            self.error(call, f"{what} returns no value (void) and cannot be used in an "
+            self.error(call, "E0311", f"{what} returns no value (void) and cannot be used in an "
                              "expression", len(name))
             return None
         return return_type

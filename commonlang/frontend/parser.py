@@ -11,7 +11,7 @@ import gc
 import re
 
 from commonlang.frontend import syntax as s
-from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
+from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity, as_fields
 from commonlang.frontend.expressions import INT32_MAX, NEGATED, fold_precedence
 from commonlang.resources import data_dir
 from commonlang.frontend.source import SourceFile
@@ -44,7 +44,7 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
         # (textX would read the file named file_name instead of an empty string)
         raise CompileError([Diagnostic(Severity.ERROR, "expected 'script' or "
                                        "'metamethodscollection', found end of file",
-                                       source.path, 1, 1)])
+                                       source.path, 1, 1, code="E0101")])
     _check_nesting(source)
     # Parsing builds many small objects; the cyclic collector would walk all of
     # them again and again (quadratic on big files), and nothing here is garbage.
@@ -118,7 +118,7 @@ def _check_nesting(source: SourceFile):
                     Severity.ERROR, f"brackets nested more than {MAX_NESTING} deep",
                     source.path, line, col, 1,
                     notes=["split the expression or the statement with local variables "
-                           "or methods"])])
+                           "or methods"], code="E0112")])
         elif bracket in _CLOSING:
             depth = max(depth - 1, 0)
 
@@ -172,7 +172,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         else len(text)
     if text.startswith("/*", offset) and "*/" not in text[offset + 2:]:
         return Diagnostic(Severity.ERROR, "comment is not closed: this '/*' has no '*/'",
-                          source.path, line, col, 2, ("a block comment ends with */",))
+                          source.path, line, col, 2, ("a block comment ends with */",),
+                          code="E0102")
     found = _TOKEN.match(text, offset) if offset < len(text) else None
     if "'}'" in expected and (found is None or found.group() == "metamethodscollection"):
         unclosed = _unclosed_block(source, offset)
@@ -196,7 +197,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         if quote in "\"'" and (len(token) == 1 or not token.endswith(quote)):
             return Diagnostic(Severity.ERROR, "string literal is not closed on its line",
                               source.path, line, col, length,
-                              (f"a string ends with {quote} on the line it starts",))
+                              (f"a string ends with {quote} on the line it starts",),
+                              code="E0103")
         if token == "=" and "an operator" in expected:
             notes.append("'=' assigns a value; '==' compares")
     before = text[:offset].rstrip()
@@ -207,7 +209,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         line, col = source.position(typed.start())
         return Diagnostic(Severity.ERROR, f"'{typed.group()}' is not a statement: expected "
                           f"'=', '(' or '++'/'--' after it, found {found_text}",
-                          source.path, line, col, len(typed.group()), tuple(notes))
+                          source.path, line, col, len(typed.group()), tuple(notes),
+                          code="E0104")
     if "';'" in expected and "\n" in text[len(before):offset]:
         # like gcc and rustc: a missing ';' is reported right after what precedes it,
         # not at the start of the next line
@@ -218,7 +221,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
     else:
         wanted = ", ".join(expected[:-1]) + " or " + expected[-1]
     return Diagnostic(Severity.ERROR, f"expected {wanted}, found {found_text}",
-                      source.path, line, col, length, tuple(notes))
+                      source.path, line, col, length, tuple(notes), code="E0101",
+                      fields=as_fields({"expected": expected, "found": found_text}))
 
 
 _BRACES = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"|[{}]', re.S)
@@ -246,7 +250,7 @@ def _unclosed_block(source, offset):
     notes = [(f"the '}}' at line {source.position(suspect[1])[0]} is indented like "
               "another block: it may close this one too early")] if suspect else []
     return Diagnostic(Severity.ERROR, "this block is not closed: a '}' is missing",
-                      source.path, line, col, 1, tuple(notes))
+                      source.path, line, col, 1, tuple(notes), code="E0105")
 
 
 def _line_before(source, offset):
@@ -406,7 +410,7 @@ class _TreeBuilder:
                 line, col = self.source.position(offset)
                 self.reporter.warning(f"empty {what} in the {what} list of '{name}': the "
                                       "extra ',' is ignored", self.source.path, line, col,
-                                      notes=[reading()])
+                                      notes=[reading()], code="W0101")
                 pending = pending or follows
             later -= follows
 
@@ -527,7 +531,8 @@ class _TreeBuilder:
                 f"{sign}{digits[:12]}...{digits[-4:]} ({len(digits)} digits)"
             self.reporter.error(f"integer literal {shown} does not fit in a 32-bit int",
                                 self.source.path, line, col, length,
-                                notes=["int ranges from -2147483648 to 2147483647"])
+                                notes=["int ranges from -2147483648 to 2147483647"],
+                                code="E0106")
             value = 0
         return s.IntLiteral(line, col, -value if negative else value, length)
 
@@ -553,7 +558,8 @@ class _TreeBuilder:
                 continue
             if nxt not in _ESCAPES:
                 self.reporter.error(f"unknown escape sequence '\\{nxt}' in string",
-                                    self.source.path, line, at, 2, notes=[_ESCAPES_NOTE])
+                                    self.source.path, line, at, 2, notes=[_ESCAPES_NOTE],
+                                    code="E0107")
                 out.append(nxt)
             else:
                 out.append(_ESCAPES[nxt])
@@ -570,7 +576,7 @@ class _TreeBuilder:
             found = len(digits.group()) if digits else 0
             self.reporter.error("'\\u' must be followed by four hexadecimal digits",
                                 self.source.path, line, at, 2 + found,
-                                notes=["e.g. \\u00e9 for \u00e9"])
+                                notes=["e.g. \\u00e9 for \u00e9"], code="E0108")
             return None, 2 + found
         unit = int(digits.group(), 16)
         if 0xD800 <= unit <= 0xDBFF:
@@ -583,7 +589,7 @@ class _TreeBuilder:
                                 "and stands for no character on its own", self.source.path,
                                 line, at, 6,
                                 notes=["a character beyond U+FFFF is written as a pair: "
-                                       "\\ud83d\\ude00 for U+1F600"])
+                                       "\\ud83d\\ude00 for U+1F600"], code="E0109")
             return None, 6
         if unit == 0:
             self._nul(line, at, 6)
@@ -593,4 +599,5 @@ class _TreeBuilder:
         self.reporter.error("a string cannot hold the character U+0000", self.source.path,
                             line, col, length,
                             notes=["a C++ target's string would end there, so the same "
-                                   "script would print differently on each robot"])
+                                   "script would print differently on each robot"],
+                            code="E0110")

@@ -48,16 +48,20 @@ def read_source(path: str, what: str = "file") -> SourceFile:
         with open(path, "rb") as handle:
             data = handle.read(MAX_SOURCE_BYTES + 1)
     except FileNotFoundError:
-        raise CompileError([Diagnostic(Severity.ERROR, f"no such {what}: '{path}'", path)])
+        raise CompileError([Diagnostic(Severity.ERROR, f"no such {what}: '{path}'", path,
+                                        code="E0001")])
     except IsADirectoryError:
-        raise CompileError([Diagnostic(Severity.ERROR, f"'{path}' is a directory, not a {what}", path)])
+        raise CompileError([Diagnostic(Severity.ERROR, f"'{path}' is a directory, not a {what}",
+                                        path, code="E0002")])
     except OSError as exc:
-        raise CompileError([Diagnostic(Severity.ERROR, f"cannot read {what}: {exc.strerror}", path)])
+        raise CompileError([Diagnostic(Severity.ERROR, f"cannot read {what}: {exc.strerror}",
+                                        path, code="E0003")])
     if len(data) > MAX_SOURCE_BYTES:
         raise CompileError([Diagnostic(
             Severity.ERROR, f"{what} is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB, "
             "the most colc reads", path,
-            notes=["split the program, or check that this is the file you meant"])])
+            notes=["split the program, or check that this is the file you meant"],
+            code="E0004")])
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -65,7 +69,7 @@ def read_source(path: str, what: str = "file") -> SourceFile:
         col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
         raise CompileError([Diagnostic(
             Severity.ERROR, f"{what} is not valid UTF-8 (byte 0x{data[exc.start]:02x})",
-            path, line, col)])
+            path, line, col, code="E0005")])
     if text.startswith("\ufeff"):
         text = text[1:]
     return SourceFile(path, text.replace("\r\n", "\n"))

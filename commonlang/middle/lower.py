@@ -206,7 +206,8 @@ class Lowering:
                     not self.backend.parameters_at_run_time:
                 self.report.error(f"robot kind '{self.robot.kind.name}' needs the parameter "
                                   f"'{parameter.name}': build with -D {parameter.name}=VALUE",
-                                  parameter.file, parameter.line)
+                                  parameter.file, parameter.line, code="E0505",
+                                  fields={"parameter": parameter.name})
             out.append((parameter, value))
         return out
 
@@ -364,7 +365,7 @@ class Lowering:
                 f"'{right.metamethod}' evaluates to 0 on {pair}, so this "
                 f"{'division' if op == '/' else 'remainder'} faults there whenever it runs",
                 self.program.file, divisor.line, divisor.col, len(right.metamethod),
-                notes=["division by zero stops the robot (LANGUAGE.md §4)"])
+                notes=["division by zero stops the robot (LANGUAGE.md §4)"], code="W0301")
         if not _needs_check(divisor):
             line = 0
         else:
@@ -392,7 +393,9 @@ class Lowering:
             effect = f"the call evaluates to {DEFAULT_TEXT[return_type]} there"
         self.report.warning(f"metamethod '{call.name}' is not implemented by robot kind "
                             f"'{self.robot.kind.name}' (target {pair}); {effect}",
-                            self.program.file, call.line, call.col, len(call.name))
+                            self.program.file, call.line, call.col, len(call.name),
+                            code="W0401", fields={"metamethod": call.name,
+                                                  "kind": self.robot.kind.name})
 
 
 def _needs_check(divisor) -> bool:

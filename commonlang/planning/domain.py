@@ -98,7 +98,7 @@ def script_domain(script, collection, robots, reporter, file) -> Domain | None:
                 reporter.error(f"robot kinds of script '{script.name}' declare fact '{name}' "
                                f"differently: ({' '.join(facts[name].types)}) and "
                                f"({' '.join(fact.types)}) in {kind.name}", file, pair.line,
-                               pair.kind_col, len(pair.kind))
+                               pair.kind_col, len(pair.kind), code="E0604")
                 ok = False
             facts.setdefault(name, fact)
         mine = {n: m for n, m in kind.metamethods.items() if m.action and n in declared}
@@ -112,7 +112,7 @@ def script_domain(script, collection, robots, reporter, file) -> Domain | None:
                                f"'{script.name}' declare action '{name}' differently",
                                file, pair.line, pair.kind_col, len(pair.kind),
                                notes=["a script is one plan for all its robots: give their "
-                                      "kinds the same <action> for each metamethod"])
+                                      "kinds the same <action> for each metamethod"], code="E0605")
                 ok = False
     return Domain(facts, actions, kinds) if ok else None
 
@@ -125,7 +125,7 @@ def check_world(script, domain, reporter, file) -> World | None:
     for extra in worlds[1:]:
         reporter.error(f"script '{script.name}' has more than one world block", file,
                        extra.line, extra.col, len("world"),
-                       notes=[f"the first is at line {worlds[0].line}"])
+                       notes=[f"the first is at line {worlds[0].line}"], code="E0606")
     block = worlds[0]
     types = {t for fact in domain.facts.values() for t in fact.types}
     objects, folded = {}, {}
@@ -134,16 +134,16 @@ def check_world(script, domain, reporter, file) -> World | None:
             reporter.error(f"'{group.type}' is not a type of world object the robots of "
                            f"'{script.name}' know", file, group.line, group.col,
                            len(group.type),
-                           notes=[f"types: {', '.join(sorted(types)) or 'none'}"])
+                           notes=[f"types: {', '.join(sorted(types)) or 'none'}"], code="E0607")
             continue
         for name, col in zip(group.names, group.name_cols):
             if name in objects:
                 reporter.error(f"world object '{name}' is declared twice", file, group.line,
-                               col, len(name))
+                               col, len(name), code="E0608")
             elif name.lower() in folded:
                 # PDDL does not tell upper from lower case
                 reporter.error(f"world objects '{folded[name.lower()]}' and '{name}' differ "
-                               "only in case", file, group.line, col, len(name))
+                               "only in case", file, group.line, col, len(name), code="E0609")
             else:
                 objects[name] = group.type
                 folded[name.lower()] = name
@@ -163,25 +163,25 @@ def check_fact(fact, domain, world, reporter, file) -> GroundFact | None:
     if declared is None:
         known = ", ".join(sorted(domain.facts)) or "none"
         reporter.error(f"unknown fact '{fact.name}'", file, fact.line, fact.col,
-                       len(fact.name), notes=[f"the robots' facts: {known}"])
+                       len(fact.name), notes=[f"the robots' facts: {known}"], code="E0610")
         return None
     if len(fact.args) != len(declared.types):
         shown = ", ".join(declared.types)
         reporter.error(f"fact '{fact.name}' takes {len(declared.types)} object(s) "
                        f"({shown or 'none'}), not {len(fact.args)}", file, fact.line,
                        fact.col, len(fact.name),
-                       notes=[f"{fact.name}({shown})"])
+                       notes=[f"{fact.name}({shown})"], code="E0611")
         return None
     ok = True
     for name, col, wanted in zip(fact.args, fact.arg_cols, declared.types):
         if name not in world.objects:
             reporter.error(f"unknown world object '{name}'", file, fact.line, col, len(name),
                            notes=["declare it in the script's world block, e.g. "
-                                  f"`{wanted} {name};`"])
+                                  f"`{wanted} {name};`"], code="E0612")
             ok = False
         elif world.objects[name] != wanted:
             reporter.error(f"'{name}' is {_a(world.objects[name])}, but fact '{fact.name}' "
-                           f"wants {_a(wanted)} there", file, fact.line, col, len(name))
+                           f"wants {_a(wanted)} there", file, fact.line, col, len(name), code="E0613")
             ok = False
     return (fact.name, tuple(fact.args)) if ok else None
 

@@ -132,7 +132,7 @@ def _plan_script(program, script, statements, robots, reporter):
         reporter.error(f"'{'achieve' if isinstance(first, s.Achieve) else 'observe'}' needs "
                        f"a world block in script '{script.name}'", file, first.line,
                        first.col, 7, notes=["declare the objects and the facts that hold "
-                                            "at the start: world { room hall; at(hall); }"])
+                                            "at the start: world { room hall; at(hall); }"], code="E0601")
         return None
     if any((p.kind, p.config) not in robots for p in script.targets):
         return None     # reported by the robot checks
@@ -171,7 +171,7 @@ def _plan_script(program, script, statements, robots, reporter):
                        f"{', '.join(fact_text(f) for f in sorted(goal))} true together")
             reporter.error(f"this goal cannot be reached: {why}", file, statement.line,
                            statement.col, len("achieve"),
-                           notes=[f"planned from: {_state_text(state)}"])
+                           notes=[f"planned from: {_state_text(state)}"], code="E0602")
             continue
         dynamic_goal = frozenset(f for f in goal if f not in grounded.static)
         plans.goals.append(onboard.GoalCode(number, dynamic_goal, plan, statement.line, goal))
@@ -209,7 +209,7 @@ def _check_memory(script, robots, plans, world, reporter, file):
                            f"more than half of the {ram} bytes of board '{board}' "
                            f"({robot.kind.name})", file, world.line, world.col,
                            len("world"), notes=[how, "declare fewer objects, or facts "
-                                                "that change, in the world block"])
+                                                "that change, in the world block"], code="E0603")
 
 
 def _log_available(program, robots, script) -> bool:

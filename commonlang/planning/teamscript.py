@@ -41,8 +41,8 @@ def is_team(script) -> bool:
                for w in script.worlds[:1] for g in w.objects)
 
 
-def _error(reporter, file, node, col, length, message, notes=()):
-    reporter.error(message, file, node.line, col, length, notes=list(notes))
+def _error(reporter, file, node, col, length, message, notes=(), *, code):
+    reporter.error(message, file, node.line, col, length, notes=list(notes), code=code)
 
 
 def team_members(script, collection, robots, reporter, file) -> list | None:
@@ -58,7 +58,7 @@ def team_members(script, collection, robots, reporter, file) -> list | None:
             _error(reporter, file, pair, pair.config_col, len(pair.config),
                    f"robot '{pair.config}' of team script '{script.name}' is not a "
                    "`robot` object of its world block",
-                   [f"declare it: robot {', '.join(names + [pair.config])};"])
+                   [f"declare it: robot {', '.join(names + [pair.config])};"], code="E0614")
             ok = False
             continue
         kind = robot.kind
@@ -74,7 +74,7 @@ def team_members(script, collection, robots, reporter, file) -> list | None:
                     name not in {p.config for p in script.targets}:
                 _error(reporter, file, group, col, len(name),
                        f"robot '{name}' is not one of the robots script '{script.name}' "
-                       "targets")
+                       "targets", code="E0615")
                 ok = False
     return members if ok else None
 
@@ -83,7 +83,7 @@ def _check_fact(fact, facts, own, objects, reporter, file):
     decl = facts.get(fact.name)
     if decl is None:
         _error(reporter, file, fact, fact.col, len(fact.name), f"unknown fact '{fact.name}'",
-               [f"the robots' facts: {', '.join(sorted(facts))}"])
+               [f"the robots' facts: {', '.join(sorted(facts))}"], code="E0610")
         return None
     types = ((ROBOT,) if fact.name in own else ()) + tuple(decl.types)
     if len(fact.args) != len(types):
@@ -91,13 +91,13 @@ def _check_fact(fact, facts, own, objects, reporter, file):
                f"fact '{fact.name}' takes {len(types)} object(s) in a team "
                f"({', '.join(types) or 'none'}), not {len(fact.args)}",
                [f"{fact.name}({', '.join(types)})"
-                + ("; it is about one robot, which comes first" if fact.name in own else "")])
+                + ("; it is about one robot, which comes first" if fact.name in own else "")], code="E0611")
         return None
     for name, col, wanted in zip(fact.args, fact.arg_cols, types):
         if objects.get(name) != wanted:
             what = f"is a {objects[name]}" if name in objects else "is no world object"
             _error(reporter, file, fact, col, len(name),
-                   f"'{name}' {what}, but fact '{fact.name}' wants a {wanted} there")
+                   f"'{name}' {what}, but fact '{fact.name}' wants a {wanted} there", code="E0613")
             return None
     return (fact.name, tuple(fact.args))
 
@@ -123,7 +123,7 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
         _error(reporter, file, script, script.name_col or script.col, len(script.name),
                f"team script '{script.name}' needs the messaging metamethods for its "
                "hand-overs", ["declare them in the metamethodscollection: " +
-                              " ".join(missing)])
+                              " ".join(missing)], code="E0616")
         return None
     plans = TeamPlans(script.name, members, objects)
     state = frozenset(initial)
@@ -131,7 +131,7 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
         if not isinstance(statement, s.Achieve):
             _error(reporter, file, statement, statement.col, len("observe"),
                    "a team script cannot observe facts yet: its plan is made once, at "
-                   "compile time")
+                   "compile time", code="E0617")
             return None
         goal = [_check_fact(f, facts, own, objects, reporter, file) for f in statement.facts]
         if None in goal:
@@ -140,13 +140,13 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
         try:
             plan = plan_team(members, objects, state, goal, name=script.name)
         except TeamError as error:
-            _error(reporter, file, script, script.col, len("script"), str(error))
+            _error(reporter, file, script, script.col, len("script"), str(error), code="E0618")
             return None
         if plan is None:
             _error(reporter, file, statement, statement.col, len("achieve"),
                    "this goal cannot be reached by the team: no sequence of its robots' "
                    f"actions makes {', '.join(fact_text(f) for f in sorted(goal))} true",
-                   [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"])
+                   [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"], code="E0602")
             return None
         plans.goals.append((statement.line, " && ".join(fact_text(f) for f in sorted(goal)),
                             plan))

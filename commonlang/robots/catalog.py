@@ -96,7 +96,7 @@ def read_catalog(search) -> Catalog:
     become its diagnostics (never raised)."""
     catalog = Catalog(libraries=tuple(search.libraries))
     for problem in search.problems:
-        catalog.diagnostics.append(Diagnostic(Severity.WARNING, str(problem)))
+        catalog.diagnostics.append(Diagnostic(Severity.WARNING, str(problem), code="W0402"))
     taken = set()
     for folder in search.folders:
         for path in sorted(Path(folder).glob("*.xml")):
@@ -120,7 +120,8 @@ def read_catalog(search) -> Catalog:
             what = {"robot-kind": "robot kind", "robot-configuration": "robot configuration"}
             message = ambiguous.describe(what.get(_root_tag(found[0][1]), "robot file"))
             catalog.diagnostics.append(Diagnostic(Severity.ERROR, message,
-                                                  notes=tuple(ambiguous.notes)))
+                                                  notes=tuple(ambiguous.notes),
+                                                  code="E0403"))
             continue
         library, path = found[0]
         _add(catalog, path, library.package, library)

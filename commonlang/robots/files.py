@@ -132,8 +132,8 @@ class RobotFileError(CompileError):
     pass
 
 
-def _error(message, file, line=0):
-    return RobotFileError([Diagnostic(Severity.ERROR, message, str(file), line)])
+def _error(message, file, line=0, *, code):
+    return RobotFileError([Diagnostic(Severity.ERROR, message, str(file), line, code=code)])
 
 
 # ----- XML reading and validation ------------------------------------------------
@@ -170,28 +170,28 @@ def load_xml(path: Path):
         with open(path, "rb") as handle:
             data = handle.read(MAX_SOURCE_BYTES + 1)
     except OSError as exc:
-        raise _error(f"cannot read robot file: {exc.strerror}", path)
+        raise _error(f"cannot read robot file: {exc.strerror}", path, code="E0003")
     if len(data) > MAX_SOURCE_BYTES:
         raise _error(f"robot file is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB, "
-                     "the most colc reads", path)
+                     "the most colc reads", path, code="E0004")
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
                              huge_tree=False)
     try:
         root = etree.fromstring(data, parser, base_url=str(path))
     except etree.XMLSyntaxError as exc:
         line = exc.position[0] if exc.position else 0
-        raise _error(f"malformed XML: {exc.msg}", path, line)
+        raise _error(f"malformed XML: {exc.msg}", path, line, code="E0411")
     tree = root.getroottree()
     if tree.docinfo.doctype:
         raise _error("a DOCTYPE is not allowed in robot files (entities are never expanded)",
-                     path, 1)
+                     path, 1, code="E0412")
     _refuse_original(root, path, data)
     marker = _cache_marker(data)
     if not marker.exists():
         problems = [
             Diagnostic(Severity.ERROR, f"robot file does not match the schema: {err.reason}"
                        + (f" (at {err.path})" if err.path else ""),
-                       str(path), getattr(err, "sourceline", None) or 0)
+                       str(path), getattr(err, "sourceline", None) or 0, code="E0407")
             for err in _validator().iter_errors(tree)
         ]
         if problems:
@@ -223,7 +223,7 @@ def _refuse_original(root, path: Path, data: bytes):
         f"<{root.tag}>), which colc reads only once it is migrated", str(path), line,
         max(col, 0), len(root.tag) + 1,
         (f"migrate it (the original is kept as {path.name}.orig): "
-         f"{migrate_command(path)}",))])
+         f"{migrate_command(path)}",), code="E0408")])
 
 
 def _native(element, path) -> NativeCode:
@@ -246,11 +246,11 @@ def _root(path: Path, tag: str, what: str, expected_name: str):
     root = load_xml(path)
     if root.tag != tag:
         raise _error(f"'{path.name}' is a <{root.tag}>, but a {what} was expected for "
-                     f"'{expected_name}'", path, root.sourceline)
+                     f"'{expected_name}'", path, root.sourceline, code="E0413")
     name = root.get("name")
     if name != expected_name:
         raise _error(f"{what} file '{path.name}' is named '{name}' inside; "
-                     f"expected '{expected_name}'", path, root.sourceline)
+                     f"expected '{expected_name}'", path, root.sourceline, code="E0413")
     return root
 
 
@@ -265,11 +265,11 @@ def read_robot_file(path: Path):
     root = load_xml(path)
     if root.tag not in _READERS:
         raise _error(f"'{path.name}' is a <{root.tag}>, not a robot kind or robot "
-                     "configuration", path, root.sourceline)
+                     "configuration", path, root.sourceline, code="E0413")
     what, reader = _READERS[root.tag]
     if root.get("name") != path.stem:
         raise _error(f"{what} file '{path.name}' is named '{root.get('name')}' inside; "
-                     f"expected '{path.stem}'", path, root.sourceline)
+                     f"expected '{path.stem}'", path, root.sourceline, code="E0413")
     return reader(root, path, path.stem)
 
 
@@ -361,19 +361,19 @@ def _constant(element, path) -> Constant:
             value = int(text.strip())
         except ValueError:
             raise _error(f"constant '{name}' is declared int but its value is '{text.strip()}'",
-                         path, element.sourceline)
+                         path, element.sourceline, code="E0414")
         if not -(2 ** 31) <= value < 2 ** 31:
             raise _error(f"constant '{name}' = {value} does not fit in a 32-bit int",
-                         path, element.sourceline)
+                         path, element.sourceline, code="E0414")
     elif kind == "boolean":
         if text.strip() not in ("true", "false"):
             raise _error(f"constant '{name}' is declared boolean; its value must be true or "
-                         f"false, not '{text.strip()}'", path, element.sourceline)
+                         f"false, not '{text.strip()}'", path, element.sourceline, code="E0414")
         value = text.strip() == "true"
     elif kind == "native":
         value = text.strip()
         if not value:
-            raise _error(f"native constant '{name}' has no value", path, element.sourceline)
+            raise _error(f"native constant '{name}' has no value", path, element.sourceline, code="E0414")
     else:
         value = text
     return Constant(name, kind, value, str(path), element.sourceline)

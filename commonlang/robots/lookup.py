@@ -47,32 +47,32 @@ def resolve(program, folders, reporter, known_targets, used_files=None):
                                len(pair.kind),
                                notes=["add the folder that has it with --config-path or "
                                       "COLC_PATH, or pip install the robot library that "
-                                      "has it", *broken])
+                                      "has it", *broken], code="E0401")
             elif isinstance(kind, AmbiguousRobotName):
                 reporter.error(kind.describe("robot kind"), program.file, pair.line,
-                               pair.kind_col, len(pair.kind), notes=kind.notes)
+                               pair.kind_col, len(pair.kind), notes=kind.notes, code="E0403")
             config = loader.get(pair.config, read_configuration, "robot configuration")
             if config is _MISSING:
                 reporter.error(f"robot configuration '{pair.config}' not found (no "
                                f"{pair.config}.xml in {where})", program.file, pair.line,
-                               pair.config_col, len(pair.config), notes=broken)
+                               pair.config_col, len(pair.config), notes=broken, code="E0402")
             elif isinstance(config, AmbiguousRobotName):
                 reporter.error(config.describe("robot configuration"), program.file,
                                pair.line, pair.config_col, len(pair.config),
-                               notes=config.notes)
+                               notes=config.notes, code="E0403")
             if not isinstance(kind, RobotKind) or not isinstance(config, RobotConfiguration):
                 continue
             if kind.target not in known_targets:
                 reporter.error(f"robot kind '{kind.name}' asks for target '{kind.target}', "
                                f"which colc does not have (known: {', '.join(known_targets)})",
                                program.file, pair.line, pair.kind_col, len(pair.kind),
-                               notes=[f"see {kind.file}", *_target_hint(kind.target)])
+                               notes=[f"see {kind.file}", *_target_hint(kind.target)], code="E0506")
                 continue
             if config.kind != kind.name:
                 reporter.error(f"robot configuration '{pair.config}' belongs to robot kind "
                                f"'{config.kind}', not '{kind.name}'", program.file, pair.line,
                                pair.config_col, len(pair.config),
-                               notes=[f"see {config.file}:{config.line}"])
+                               notes=[f"see {config.file}:{config.line}"], code="E0405")
                 continue
             robots[key] = Robot(kind, config)
     return robots
@@ -141,7 +141,7 @@ def check_signatures(program, robots, reporter):
                     f"robot kind '{kind.name}' implements '{impl.signature}', but "
                     f"metamethodscollection declares '{decl.signature}'",
                     program.file, decl.line, decl.name_col, len(decl.name),
-                    notes=[f"the implementation is at {impl.file}:{impl.line}"])
+                    notes=[f"the implementation is at {impl.file}:{impl.line}"], code="E0406")
 
 
 # role -> (what the argument must be, the check of its text)
@@ -158,11 +158,11 @@ def check_parameter_roles(program, robots, reporter):
     robot's to check. Each problem is reported once, at the argument."""
     reported = set()
 
-    def report(message, file, line, col=0, length=1, notes=()):
+    def report(message, file, line, col=0, length=1, notes=(), *, code):
         key = (file, line, col, message)
         if key not in reported:
             reported.add(key)
-            reporter.error(message, file, line, col, length, notes=notes)
+            reporter.error(message, file, line, col, length, notes=notes, code=code)
 
     for script in program.scripts:
         pairs = dict.fromkeys((p.kind, p.config) for p in script.targets)
@@ -193,7 +193,8 @@ def _check_argument(file, arg, role, robot, report):
     wanted, problem_of = _ROLE_CHECKS[role.role]
     problem = problem_of(value)
     if problem:
-        report(f"{_shown(value)} is not {wanted}: {problem}", file, arg.line, arg.col, length)
+        report(f"{_shown(value)} is not {wanted}: {problem}", file, arg.line, arg.col, length,
+               code="E0409")
         return
     limit = _limit(role, robot, report)
     if limit is not None and byte_length(value) > limit:
@@ -203,7 +204,8 @@ def _check_argument(file, arg, role, robot, report):
             note += f", which {robot.config.file} assigns {limit}"
             robot_name = f"robot '{robot.config.name}'"
         report(f"topic {_shown(value)} is {byte_length(value)} bytes, longer than {robot_name} "
-               f"takes ({limit} bytes)", file, arg.line, arg.col, length, notes=[note])
+               f"takes ({limit} bytes)", file, arg.line, arg.col, length, notes=[note],
+               code="E0410")
 
 
 def _shown(text, limit=40):
@@ -223,7 +225,7 @@ def _limit(role, robot, report):
             return constant.value
     report(f"max-length names '{role.max_length}', but robot configuration "
            f"'{robot.config.name}' assigns no int constant of that name", role.file, role.line,
-           notes=[f"see {robot.config.file}"])
+           notes=[f"see {robot.config.file}"], code="E0415")
     return None
 
 

@@ -58,7 +58,7 @@ def check_robot_names(robots, reporter):
                 if (meta.file, meta.line, param) not in reported:
                     reported.add((meta.file, meta.line, param))
                     reporter.error(f"metamethod '{meta.name}' has two parameters named "
-                                   f"'{param}'", meta.file, meta.line, 0)
+                                   f"'{param}'", meta.file, meta.line, 0, code="E0416")
         for what, name, file, line, top in robot_names(robot):
             problem = None
             # a parameter is local to its metamethod: it may shadow a library name,
@@ -75,7 +75,7 @@ def check_robot_names(robots, reporter):
             if problem and (file, line, name) not in reported:
                 reported.add((file, line, name))
                 reporter.error(problem, file, line, 0,
-                               notes=[f"rename it in {file}"])
+                               notes=[f"rename it in {file}"], code="E0417")
 
 
 def _why(name, target) -> str:

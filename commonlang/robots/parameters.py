@@ -51,14 +51,15 @@ def check_defines(defines: dict, robots, reporter, script_file):
         if name not in declared:
             known = ", ".join(sorted(declared)) or "none"
             reporter.error(f"-D {name}: no robot kind of this script has a parameter "
-                           f"'{name}' (parameters: {known})", script_file)
+                           f"'{name}' (parameters: {known})", script_file,
+                           code="E0509", fields={"name": name, "known": sorted(declared)})
             continue
         for parameter in declared[name]:
             try:
                 convert(parameter.type, text)
             except ValueError as exc:
                 reporter.error(f"-D {name}={text}: {exc} (parameter '{name}' is "
-                               f"{parameter.type})", script_file)
+                               f"{parameter.type})", script_file, code="E0510")
                 break
 
 

@@ -31,7 +31,8 @@ def check_settings(robots, reporter):
             reporter.error(message, file, line, 0,
                            notes=[f"robot kind '{kind.name}' declares the setting at "
                                   f"{setting.file}:{setting.line}"
-                                  + (f": {setting.doc}" if setting.doc else "")])
+                                  + (f": {setting.doc}" if setting.doc else "")],
+                           code="E0507", fields={"setting": setting.name})
 
 
 def _problem(setting, constant, config, kind):

@@ -93,7 +93,7 @@ def run_events(output, robot, board: Board, run):
         calls, fault = channel_events(decode_channel(run.trace, cycles_per_ms),
                                       output.program.source_file)
     except ChannelError as exc:
-        raise firmware_error(f"the trace of {sketch_name} cannot be read: {exc}")
+        raise firmware_error(f"the trace of {sketch_name} cannot be read: {exc}", code="E0713")
     events += calls
     for cycle, port, bit, level in run.pins:
         events.append(Event(cycle / cycles_per_ms, "pin", pins.name(port, bit),

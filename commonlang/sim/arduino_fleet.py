@@ -246,7 +246,7 @@ class ArduinoFleetMember(FleetMember):
         run = _parse(text, stderr)
         if not any(line.startswith(b"END ") for line in self.lines):
             raise firmware_error(f"simavr could not run {Path(self.output.path).name} in "
-                                 f"the fleet", notes=stderr.strip().splitlines()[-4:])
+                                 f"the fleet", notes=stderr.strip().splitlines()[-4:], code="E0713")
         events, speeds = run_events(self.output, self.robot, self.board, run)
         return events[:-1] + self.bridge_events + events[-1:], speeds
 
@@ -269,7 +269,7 @@ class ArduinoFleetMember(FleetMember):
             if not ready:
                 self.process.kill()
                 raise firmware_error(f"simavr did not finish {self.duration_ms / 1000:g} s "
-                                     f"of simulated time for {self.lockstep.client} in time")
+                                     f"of simulated time for {self.lockstep.client} in time", code="E0713")
             chunk = os.read(self.process.stdout.fileno(), 1 << 16)
             if not chunk:
                 return None

@@ -47,7 +47,7 @@ def _compiler() -> str:
         if name and shutil.which(name):
             return shutil.which(name)
     raise firmware_error("no C compiler found to build the simavr harness (tried $CC, cc, "
-                         "gcc)", notes=[install_hint(("gcc", *SIMAVR_PACKAGES))])
+                         "gcc)", notes=[install_hint(("gcc", *SIMAVR_PACKAGES))], code="E0803")
 
 
 def _library_identity(prefix: Path) -> str:
@@ -68,7 +68,7 @@ def harness_command(cache_dir=None) -> Path:
     if not (include / "sim_avr.h").is_file():
         raise firmware_error(f"simavr's headers are not installed ({include}/sim_avr.h not "
                              f"found): colc sim runs Arduino sketches in simavr",
-                             notes=[install_hint(SIMAVR_PACKAGES)])
+                             notes=[install_hint(SIMAVR_PACKAGES)], code="E0803")
     compiler = _compiler()
     source = HARNESS_SOURCE.read_bytes()
     libs = _library_identity(prefix)
@@ -81,7 +81,7 @@ def harness_command(cache_dir=None) -> Path:
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise firmware_error(f"cannot write colc's cache {folder}: {exc.strerror}")
+        raise firmware_error(f"cannot write colc's cache {folder}: {exc.strerror}", code="E0713")
     libdirs = [prefix / "lib"] if prefix != Path("/usr") else []
     fd, temporary = tempfile.mkstemp(prefix=exe.name + ".", dir=folder)
     os.close(fd)
@@ -92,7 +92,7 @@ def harness_command(cache_dir=None) -> Path:
                               timeout=120, env={**os.environ, "LC_ALL": "C"})
     except (OSError, subprocess.TimeoutExpired) as exc:
         os.unlink(temporary)
-        raise firmware_error(f"cannot build the simavr harness: {exc}")
+        raise firmware_error(f"cannot build the simavr harness: {exc}", code="E0713")
     if done.returncode != 0:
         os.unlink(temporary)
         message = done.stderr.strip().splitlines()
@@ -100,7 +100,7 @@ def harness_command(cache_dir=None) -> Path:
         raise firmware_error(
             "cannot build the simavr harness" + (": libsimavr is not installed" if missing
                                                  else ""),
-            notes=[*message[-4:], install_hint(SIMAVR_PACKAGES)])
+            notes=[*message[-4:], install_hint(SIMAVR_PACKAGES)], code="E0713")
     # rename is atomic: a concurrent colc sees the old harness or the whole new one
     os.replace(temporary, exe)
     return exe
@@ -118,15 +118,15 @@ def run_firmware(elf, mcu: str, clock_hz: int, end_cycle: int, inputs=(), cache_
                               errors="replace", timeout=timeout)
     except subprocess.TimeoutExpired:
         raise firmware_error(f"simavr did not finish {end_cycle / clock_hz:g} s of "
-                             f"simulated time within {timeout:g} s and was stopped")
+                             f"simulated time within {timeout:g} s and was stopped", code="E0713")
     except OSError as exc:
-        raise firmware_error(f"cannot run the simavr harness: {exc.strerror}")
+        raise firmware_error(f"cannot run the simavr harness: {exc.strerror}", code="E0713")
     if done.returncode != 0:
         notes = done.stderr.strip().splitlines()[-4:]
         if "libsimavr" in done.stderr:
             notes.append(install_hint(SIMAVR_PACKAGES))
         raise firmware_error(f"simavr could not run {Path(elf).name} (exit status "
-                             f"{done.returncode})", notes=notes)
+                             f"{done.returncode})", notes=notes, code="E0713")
     return _parse(done.stdout, done.stderr)
 
 

@@ -66,7 +66,7 @@ def run_ev3(output, robot, inputs, duration_ms: float):
                 f"the EV3 program {Path(output.path).name} did not reach "
                 f"{duration_ms / 1000:g} s of simulated time within {timeout:g} s",
                 notes=["the virtual clock moves only when the program sleeps, waits for a "
-                       "motor or uses a device: a loop doing none of these never ends"])
+                       "motor or uses a device: a loop doing none of these never ends"], code="E0713")
     records = [json.loads(line) for line in done.stdout.splitlines()
                if line.startswith("[")]
     return run_events(output, robot, records, events, done.stderr)
@@ -77,7 +77,7 @@ def run_events(output, robot, records, events, stderr=""):
     ProgramFailed when the program failed."""
     if not records or records[-1][0] != "end":
         raise firmware_error(f"the EV3 simulation of {Path(output.path).name} failed",
-                             notes=stderr.strip().splitlines()[-6:])
+                             notes=stderr.strip().splitlines()[-6:], code="E0713")
     port_side = {w.port: side for side, w in robot.wheels.items()}
     speed_changes = {side: [] for side in robot.wheels}
     fault = None

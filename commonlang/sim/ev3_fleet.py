@@ -163,7 +163,7 @@ class RunnerFleetMember(FleetMember):
                     f"{self.duration_ms / 1000:g} s of simulated time in time",
                     notes=["the virtual clock moves only when the program sleeps, waits "
                            "for a motor or uses a device: a loop doing none of these "
-                           "never ends"])
+                           "never ends"], code="E0713")
             chunk = os.read(self.process.stdout.fileno(), 1 << 16)
             if not chunk:
                 return None

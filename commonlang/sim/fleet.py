@@ -114,7 +114,7 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
         if simulator is None:
             problems.append(_pair_diagnostic(
                 script, output, f"colc sim cannot simulate ({output.kind}, "
-                f"{output.config}) of script '{output.script}': {why}"))
+                f"{output.config}) of script '{output.script}': {why}", code="E0706"))
             continue
         if type(simulator).fleet_member is Simulator.fleet_member:
             problems.append(_pair_diagnostic(
@@ -140,12 +140,12 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
             if scope and scope not in names:
                 problems.append(Diagnostic(
                     Severity.ERROR, f"[{section}.{scope}] names no robot of the fleet (its "
-                    f"names: {', '.join(sorted(names))})", scenario.file, line))
+                    f"names: {', '.join(sorted(names))})", scenario.file, line, code="E0703"))
     if problems:
         raise CompileError(problems)
     if not robots:
         raise CompileError([Diagnostic(Severity.ERROR, "colc sim --fleet: no robot to "
-                                       "simulate", str(script))])
+                                       "simulate", str(script), code="E0712")])
     ready = FleetPlan(scenario, duration_ms, robots, seed, list(result.diagnostics),
                       result.robot_files)
     for name, what in overlaps(ready):
@@ -153,7 +153,7 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
             Severity.WARNING, f"{name} starts inside {what} of the arena: it can only "
             f"drive out of it", scenario.file,
             next((scenario.start_lines[s] for s in reversed(_scopes(_output_of(ready, name)))
-                  if s in scenario.start_lines), scenario.arena_line)))
+                  if s in scenario.start_lines), scenario.arena_line), code="W0702"))
     return ready
 
 
@@ -175,7 +175,8 @@ def plan_setups(script, scenario_path=None, duration_ms=None, config_paths=(),
     if count < 2:
         raise CompileError([Diagnostic(
             Severity.ERROR, "colc sim --fleet --compare needs a script with at least two "
-            "target pairs: each set-up gives every script one of them", str(script))])
+            "target pairs: each set-up gives every script one of them", str(script),
+            code="E0712")])
     from dataclasses import replace
 
     return [replace(whole, robots=[robots[min(n, len(robots) - 1)]
@@ -197,7 +198,7 @@ def _link(scenario, output) -> LinkSettings:
     return LinkSettings(**settings)
 
 
-def _pair_diagnostic(script, output, message, notes=()):
+def _pair_diagnostic(script, output, message, notes=(), code="E0706"):
     """A diagnostic at the target pair in the script's `targets` list."""
     from commonlang.frontend.parser import parse
     from commonlang.frontend.source import read_source
@@ -216,7 +217,8 @@ def _pair_diagnostic(script, output, message, notes=()):
                         if pair.config_col else len(pair.kind)
     except CompileError:          # it compiled a moment ago; the location is a bonus
         pass
-    return Diagnostic(Severity.ERROR, message, str(script), line, col, length, tuple(notes))
+    return Diagnostic(Severity.ERROR, message, str(script), line, col, length, tuple(notes),
+                      code=code)
 
 
 def run_fleet(plan: FleetPlan, network=None) -> FleetRun:

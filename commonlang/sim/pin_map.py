@@ -26,7 +26,7 @@ class PinMap:
             return self.pins[pin]
         raise CompileError([Diagnostic(
             Severity.ERROR, f"this board has no pin {pin} (pins 0 to {len(self.pins) - 1})",
-            str(file), line)])
+            str(file), line, code="E0709")])
 
     def name(self, port: str, bit: int) -> str:
         """'D13' for the port pin of Arduino pin 13; 'PB6' for one no Arduino pin uses."""
@@ -53,7 +53,7 @@ def read_pin_map(variant_dir) -> PinMap:
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR,
                                        f"cannot read the board's pin map: {exc.strerror}",
-                                       str(header))])
+                                       str(header), code="E0709")])
     ports = _array(text, "digital_pin_to_port_PGM")
     masks = _array(text, "digital_pin_to_bit_mask_PGM")
     pins = []
@@ -65,5 +65,5 @@ def read_pin_map(variant_dir) -> PinMap:
         pins.append((port_match.group(1), int(bit_match.group(1))))
     if not pins:
         raise CompileError([Diagnostic(Severity.ERROR, "cannot read the board's pin map "
-                                       "(digital_pin_to_port_PGM)", str(header))])
+                                       "(digital_pin_to_port_PGM)", str(header), code="E0709")])
     return PinMap(tuple(pins))

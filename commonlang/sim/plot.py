@@ -25,7 +25,7 @@ def require_matplotlib():
         raise CompileError([Diagnostic(
             Severity.ERROR, "--plot needs matplotlib, which is not installed",
             notes=("install colc's simulator extra: pip install 'colc[sim]' "
-                   "(or: pip install matplotlib)",))])
+                   "(or: pip install matplotlib)",), code="E0711")])
     matplotlib.use("Agg")
     import matplotlib.pyplot as pyplot
 
@@ -80,7 +80,7 @@ def save_figure(pyplot, figure, destination, image_format, what):
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR,
                                        f"cannot write {what}: {exc.strerror}",
-                                       str(destination))])
+                                       str(destination), code="E0006")])
     finally:
         pyplot.close(figure)
         if temporary is not None and os.path.exists(temporary):

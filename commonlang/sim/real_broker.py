@@ -58,7 +58,7 @@ def broker_address(url: str) -> BrokerAddress:
     try:
         return parse_broker(url)
     except BridgeError as exc:
-        raise CompileError([Diagnostic(Severity.ERROR, f"--broker: {exc}")]) from None
+        raise CompileError([Diagnostic(Severity.ERROR, f"--broker: {exc}", code="E0710")]) from None
 
 
 class RealNetwork:
@@ -82,7 +82,7 @@ class RealNetwork:
             raise BrokerUnreachable([Diagnostic(
                 Severity.ERROR, f"--broker: cannot reach mqtt://{self.address.host}:"
                 f"{self.address.port} ({exc.strerror or exc})",
-                notes=("is the broker running, and is the address right?",))]) from None
+                notes=("is the broker running, and is the address right?",), code="E0710")]) from None
 
     def address_text(self) -> str:
         return f"mqtt://{self.address.host}:{self.address.port}"

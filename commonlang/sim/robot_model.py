@@ -16,7 +16,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.diagnostics import CompileError, Diagnostic, Severity, as_fields
 from commonlang.robots.files import load_xml
 
 # ColorSensor.color codes, so a scenario may write colour = "red"
@@ -112,8 +112,9 @@ class SimRobot:
 
 
 def _error(message, file, line=0, notes=()):
+    # every problem of a robot file's <simulation> section is one kind of problem
     return CompileError([Diagnostic(Severity.ERROR, message, str(file), line or 0,
-                                    notes=tuple(notes))])
+                                    notes=tuple(notes), code="E0707")])
 
 
 class _Constants:
@@ -333,7 +334,7 @@ def bind_inputs(scenario, robot: SimRobot, script_robot_names, script=None) -> d
             problems.append(Diagnostic(
                 Severity.ERROR, f"[inputs.{scope}] names no robot kind or configuration "
                 f"of the script (its robots: {', '.join(sorted(script_robot_names))})",
-                scenario.file, line))
+                scenario.file, line, code="E0703"))
     own = (f"{script}/{robot.config}", script) if script else ()
     scopes = [s for s in own + (robot.config, robot.kind, "") if s in scenario.inputs]
     known = robot.input_names()
@@ -347,7 +348,8 @@ def bind_inputs(scenario, robot: SimRobot, script_robot_names, script=None) -> d
                     timeline.line,
                     notes=(f"inputs of {robot.kind}: {', '.join(known) or 'none'}",
                            "an input for some robots only goes under [inputs.KIND] or "
-                           "[inputs.CONFIGURATION]")))
+                           "[inputs.CONFIGURATION]"), code="E0704",
+                    fields=as_fields({"input": name, "known": known})))
     bound = {}
     for sim_input in robot.inputs:
         points = _points_for(sim_input, scenario, scopes, problems)
@@ -393,7 +395,7 @@ def _convert(timeline, sim_input, shared, scenario, problems):
             problems.append(Diagnostic(
                 Severity.ERROR, f"input '{timeline.name}' at {t_ms:g} ms: {value!r} is not "
                 f"{wanted_text} (it drives {sim_input.name} of robot kind(s) using it)",
-                scenario.file, timeline.line))
+                scenario.file, timeline.line, code="E0705"))
             return ((0.0, sim_input.default),)
         points.append((t_ms, converted))
     if points[0][0] > 0:

@@ -165,10 +165,11 @@ def load_scenario(path) -> Scenario:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR,
-                                       f"cannot read scenario: {exc.strerror}", str(path))])
+                                       f"cannot read scenario: {exc.strerror}", str(path),
+                                       code="E0003")])
     except UnicodeDecodeError:
         raise CompileError([Diagnostic(Severity.ERROR, "scenario is not UTF-8 text",
-                                       str(path))])
+                                       str(path), code="E0005")])
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -178,7 +179,8 @@ def load_scenario(path) -> Scenario:
     problems = []
 
     def problem(message, *key):
-        problems.append(Diagnostic(Severity.ERROR, message, str(path), lines.of(*key)))
+        problems.append(Diagnostic(Severity.ERROR, message, str(path), lines.of(*key),
+                                   code="E0702"))
 
     for key in data:
         if key not in _TOP_LEVEL:
@@ -210,13 +212,14 @@ def _syntax_error(message: str, file: str, text: str) -> Diagnostic:
     if match:
         what = message[:match.start()].rstrip()
         return Diagnostic(Severity.ERROR, f"malformed scenario (TOML): {what}", file,
-                          int(match.group(1)), int(match.group(2)))
+                          int(match.group(1)), int(match.group(2)), code="E0701")
     if message.endswith("(at end of document)"):
         what = message[:-len("(at end of document)")].rstrip()
         lines = text.rstrip("\n").split("\n")
         return Diagnostic(Severity.ERROR, f"malformed scenario (TOML): {what} at the end of "
-                          f"the file", file, len(lines), len(lines[-1]) + 1)
-    return Diagnostic(Severity.ERROR, f"malformed scenario (TOML): {message}", file)
+                          f"the file", file, len(lines), len(lines[-1]) + 1, code="E0701")
+    return Diagnostic(Severity.ERROR, f"malformed scenario (TOML): {message}", file,
+                      code="E0701")
 
 
 def _read_start(start, scenario, lines, problem):

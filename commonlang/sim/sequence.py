@@ -28,7 +28,7 @@ def chart_format(destination) -> str:
     if suffix not in FORMATS:
         raise CompileError([Diagnostic(
             Severity.ERROR, f"--sequence writes .svg or .png files, not '{Path(destination).name}'",
-            str(destination))])
+            str(destination), code="E0711")])
     return suffix
 
 

@@ -151,7 +151,7 @@ def refusals(script, only, config_paths):
                     f"of script '{script_node.name}': {why}", str(script), pair.line,
                     pair.kind_col or pair.col, length,
                     ("colc sim --target NAME runs only the robots NAME selects (a script, "
-                     "a configuration, a kind or Script/Configuration)",)))
+                     "a configuration, a kind or Script/Configuration)",), code="E0706"))
     return problems, names
 
 
@@ -165,7 +165,7 @@ def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(
         if simulator is None:
             problems.append(Diagnostic(
                 Severity.ERROR, f"colc sim cannot simulate ({output.kind}, {output.config}): "
-                f"{why}", output.program.kind.file))
+                f"{why}", output.program.kind.file, code="E0706"))
             continue
         try:
             robot = load_robot(output.program, simulator)
@@ -181,7 +181,7 @@ def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(
         warnings.append(Diagnostic(
             Severity.WARNING, "the scenario's [arena] is simulated only with colc sim "
             "--fleet (a single run takes its inputs from the scenario alone)",
-            scenario.file, scenario.arena_line))
+            scenario.file, scenario.arena_line, code="W0701"))
     return Plan(scenario, duration_ms, targets, warnings, result.robot_files)
 
 

@@ -143,7 +143,7 @@ def finished(output, what, end, events, speeds, fault):
         raise ProgramFailed([Diagnostic(
             Severity.ERROR, f"{what} stopped at {end_ms:.0f} ms of simulated time: {message}",
             output.path, line if file else 0,
-            notes=("the line is in the generated program: colc build writes it",))],
+            notes=("the line is in the generated program: colc build writes it",), code="E0708")],
             events + [Event(end_ms, "end", "error", message)], speeds)
     # after a fault the program stops the motors, reports it and exits (halts)
     events.append(end_after(events, "fault", fault.t_ms, fault.detail) if fault else

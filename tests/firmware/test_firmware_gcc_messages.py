@@ -65,7 +65,7 @@ def test_cli_shows_the_robot_file_line(make_sketch, tmp_path, core_cache):
     err = io.StringIO()
     Console(out=io.StringIO(), err=err).diagnostics(caught.value.diagnostics)
     text = err.getvalue()
-    assert f"{robot_xml}:7: error: 'undeclaredSpeed' was not declared in this scope" in text
+    assert f"{robot_xml}:7: error[E0802]: 'undeclaredSpeed' was not declared in this scope" in text
     assert "    7 |   <code>wheelSpeed = undeclaredSpeed + 1;</code>" in text
 
 

@@ -143,7 +143,7 @@ def test_a_missing_credential_stops_before_any_robot(tmp_path, ssh_host):
     result = run_colc("fleet", "build", path, "-o", out,
                       env={"TEST_FLEET_USER": "robots"})
     assert result.returncode == 1
-    assert f"{path}:7:16: error: the environment variable TEST_FLEET_PASSWORD is not " \
+    assert f"{path}:7:16: error[E0903]: the environment variable TEST_FLEET_PASSWORD is not " \
            f"set: it holds the broker's password" in result.stderr
     assert '    7 | password_env = "TEST_FLEET_PASSWORD"' in result.stderr
     assert not out.exists()

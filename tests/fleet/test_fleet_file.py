@@ -100,7 +100,7 @@ def test_a_scenario_file_given_by_mistake_is_named_as_one():
     first = next(line for line in scenario.read_text().splitlines()
                  if line.startswith("description"))
     number = scenario.read_text().splitlines().index(first) + 1
-    assert f"{scenario}:{number}:1: error: this is a scenario file (colc sim --scenario), " \
+    assert f"{scenario}:{number}:1: error[E0902]: this is a scenario file (colc sim --scenario), " \
            f"not a fleet file" in result.stderr
     assert f"{number:5d} | description" in result.stderr
     assert "      | ^~~~~~~~~~~" in result.stderr
@@ -112,7 +112,7 @@ def test_malformed_toml_is_located(tmp_path):
     path.write_text('[[robot]]\nname = "a"\ntarget = \n')
     result = run_colc("fleet", "monitor", path, "--seconds", "0")
     assert result.returncode == 1
-    assert f"{path}:3:10: error: malformed fleet file (TOML): Invalid value" in result.stderr
+    assert f"{path}:3:10: error[E0901]: malformed fleet file (TOML): Invalid value" in result.stderr
     assert "Traceback" not in result.stderr
 
 
@@ -155,10 +155,10 @@ host = "ev3.local"
     out = tmp_path / "out"
     result = run_colc("fleet", "build", path, "-o", out)
     assert result.returncode == 1
-    assert f"{path}:6:10: error: robot 'one': target 'Follower' names 2 target pairs of " \
+    assert f"{path}:6:10: error[E0904]: robot 'one': target 'Follower' names 2 target pairs of " \
            f"Messages.commonlang; a robot runs one (choose one of: Coordinator/EV3_1, " \
            f"Follower/EV3_1, ShieldBot1)" in result.stderr
-    assert f"{path}:11:10: error: robot 'two': target 'Nobody/EV3_1' names no target pair" \
+    assert f"{path}:11:10: error[E0904]: robot 'two': target 'Nobody/EV3_1' names no target pair" \
         in result.stderr
     assert '    6 | target = "Follower"' in result.stderr
     assert "      |          ^~~~~~~~~~" in result.stderr

@@ -103,7 +103,7 @@ port = "/dev/ttyACM7"
     result = subprocess.run([colc_command(), "fleet", "monitor", str(fleet), "--seconds", "1"],
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 1
-    assert f"{fleet}:1:1: error: the serial robots need a broker for their bridges" \
+    assert f"{fleet}:1:1: error[E0905]: the serial robots need a broker for their bridges" \
         in result.stderr
 
 

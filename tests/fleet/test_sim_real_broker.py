@@ -66,7 +66,7 @@ def test_a_broker_nobody_answers_is_said_before_simulating():
     result = run_colc("sim", MESSAGES, "--fleet", "--broker", f"mqtt://127.0.0.1:{port}",
                       "--duration", "1s")
     assert result.returncode == 1
-    assert f"colc: error: --broker: cannot reach mqtt://127.0.0.1:{port}" in result.stderr
+    assert f"colc: error[E0710]: --broker: cannot reach mqtt://127.0.0.1:{port}" in result.stderr
     assert "Traceback" not in result.stderr
 
 

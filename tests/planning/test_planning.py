@@ -110,7 +110,7 @@ def test_an_unreachable_goal_is_a_located_error_through_the_cli():
     result = run_colc("build", ROOT / "tests" / "errors" / "goals.commonlang", "-o",
                       "/nonexistent/never-written")
     assert result.returncode == 1
-    assert "goals.commonlang:18:9: error: this goal cannot be reached: no action can make " \
+    assert "goals.commonlang:18:9: error[E0602]: this goal cannot be reached: no action can make " \
            "placed(cup, attic) true\n   18 |         achieve placed(cup, attic);\n" \
            "      |         ^~~~~~~" in result.stderr
 

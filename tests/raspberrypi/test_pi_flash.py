@@ -143,7 +143,7 @@ def test_a_failed_copy_says_why_in_a_pis_terms(pi_env, script, tmp_path, real_ss
     done = run_colc("flash", script, "--target", "ExampleRaspberryPiRobot", "-o",
                     tmp_path / "out", "--host", host, env={**pi_env, "PATH": real_ssh})
     assert done.returncode == 1
-    assert f"error: copying HelloExampleRaspberryPiRobot.py to pi@{host}:/home/pi/" \
+    assert f"error[E0806]: copying HelloExampleRaspberryPiRobot.py to pi@{host}:/home/pi/" \
            f"HelloExampleRaspberryPiRobot.py failed: {cause}" in done.stderr
     assert f"= note: {hint}" in done.stderr
     assert "Traceback" not in done.stderr

@@ -91,7 +91,7 @@ def test_without_the_plugin_there_is_no_pi(tmp_path):
     (tmp_path / "Drive.commonlang").write_text(DRIVE)
     done = run_colc("build", tmp_path / "Drive.commonlang", "-o", tmp_path / "out")
     assert done.returncode == 1
-    assert "error: robot kind 'RaspberryPi' not found" in done.stderr
+    assert "error[E0401]: robot kind 'RaspberryPi' not found" in done.stderr
 
 
 def test_build_writes_a_python3_gpiozero_program(built):

@@ -192,4 +192,4 @@ def test_a_network_section_for_no_robot_is_an_error(tmp_path):
     bad = scenario(tmp_path, '[network.Leader]\nlatency = "1ms"\n')
     done = run_colc("sim", FLEET, "--fleet", "--scenario", bad)
     assert done.returncode == 1
-    assert f"{bad}:6: error: [network.Leader] names no robot of the fleet" in done.stderr
+    assert f"{bad}:6: error[E0703]: [network.Leader] names no robot of the fleet" in done.stderr

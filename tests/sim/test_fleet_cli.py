@@ -167,7 +167,7 @@ def test_a_robot_kind_no_simulator_runs_is_refused_at_its_pair(tmp_path):
         "script Follower targets (ESP8266ShieldBot, ShieldBotWiFi1)"))
     done = run_colc("sim", script, "--fleet")
     assert done.returncode == 1
-    assert f"{script}:31:26: error: colc sim cannot simulate (ESP8266ShieldBot, " \
+    assert f"{script}:31:26: error[E0706]: colc sim cannot simulate (ESP8266ShieldBot, " \
            f"ShieldBotWiFi1) of script 'Follower': simavr simulates AVR boards (uno, nano, " \
            f"mega2560), and robot kind 'ESP8266ShieldBot' runs on board 'esp8266'" \
         in done.stderr

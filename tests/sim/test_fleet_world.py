@@ -177,13 +177,13 @@ def test_a_start_for_no_robot_is_an_error(tmp_path):
     bad = arena(tmp_path, extra='[start.Lander]\nx_mm = 1\n')
     done = run_colc("sim", ROVERS, "--fleet", "--scenario", bad)
     assert done.returncode == 1
-    assert f"{bad}:15: error: [start.Lander] names no robot of the fleet" in done.stderr
+    assert f"{bad}:15: error[E0703]: [start.Lander] names no robot of the fleet" in done.stderr
 
 
 def test_a_single_run_says_it_leaves_the_arena_out(tmp_path):
     done = run_colc("sim", ROVERS, "--target", EV3, "--scenario", arena(tmp_path), "-q")
     assert done.returncode == 0, done.stderr
-    assert "warning: the scenario's [arena] is simulated only with colc sim --fleet" \
+    assert "warning[W0701]: the scenario's [arena] is simulated only with colc sim --fleet" \
         in done.stderr
 
 

@@ -104,7 +104,7 @@ def test_plot_without_matplotlib(tmp_path):
                     env={"PYTHONPATH": str(blocker.parent)})
     assert done.returncode == 1
     assert_clean(done)
-    assert "error: --plot needs matplotlib, which is not installed" in done.stderr
+    assert "error[E0711]: --plot needs matplotlib, which is not installed" in done.stderr
     assert "pip install 'colc[sim]'" in done.stderr
     assert not (tmp_path / "p.png").exists()
 
@@ -113,7 +113,7 @@ def test_unknown_target():
     done = run_colc("sim", MYSCRIPT, "--target", "ShieldBot9", "--scenario", WHISKER)
     assert done.returncode == 1
     assert_clean(done)
-    assert "error: no target pair names 'ShieldBot9' (targets: EV3_1, ShieldBot1)" \
+    assert "error[E0502]: no target pair names 'ShieldBot9' (targets: EV3_1, ShieldBot1)" \
         in done.stderr
 
 
@@ -123,7 +123,7 @@ def test_scenario_naming_an_input_the_robot_lacks(tmp_path):
     done = run_colc("sim", MYSCRIPT, "--target", "ShieldBot1", "--scenario", scenario)
     assert done.returncode == 1
     assert_clean(done)
-    assert f"{scenario}:3: error: [inputs] sets 'distance_cm', which is not an input of " \
+    assert f"{scenario}:3: error[E0704]: [inputs] sets 'distance_cm', which is not an input of " \
            f"ShieldBot1 (robot kind ArduinoShieldBot)" in done.stderr
     assert "= note: inputs of ArduinoShieldBot: left_whisker, right_whisker" in done.stderr
     assert run_colc("sim", MYSCRIPT, "--target", "EV3_1", "--scenario", scenario,
@@ -136,7 +136,7 @@ def test_malformed_scenario(tmp_path):
     done = run_colc("sim", MYSCRIPT, "--scenario", scenario)
     assert done.returncode == 1
     assert_clean(done)
-    assert f"{scenario}:3:28: error: malformed scenario (TOML): Unclosed array" in done.stderr
+    assert f"{scenario}:3:28: error[E0701]: malformed scenario (TOML): Unclosed array" in done.stderr
     assert "    3 | bumper = [[0, false], [450 true]]" in done.stderr
 
 
@@ -145,7 +145,7 @@ def test_missing_simavr(tmp_path):
                     env={"COLC_SIMAVR_PREFIX": str(tmp_path)})
     assert done.returncode == 1
     assert_clean(done)
-    assert "error: simavr's headers are not installed" in done.stderr
+    assert "error[E0803]: simavr's headers are not installed" in done.stderr
     assert "install the Debian packages libsimavr-dev, simavr" in done.stderr
 
 

@@ -40,12 +40,12 @@ def migrate(paths, output_dir, kind_name=None, target=None) -> Migration:
         try:
             raw = path.read_bytes()
         except OSError as exc:
-            reporter.error(f"cannot read robot file: {exc.strerror}", str(path))
+            reporter.error(f"cannot read robot file: {exc.strerror}", str(path), code="E0003")
             continue
         name = path.name.split(".", 1)[0]
         if name in stems:
             reporter.error(f"two inputs are both robot '{name}' ({stems[name]} and {path}): "
-                           "their migrated files would be the same", str(path))
+                           "their migrated files would be the same", str(path), code="E1001")
             continue
         stems[name] = path
         data[path] = raw
@@ -72,7 +72,7 @@ def migrate(paths, output_dir, kind_name=None, target=None) -> Migration:
                 "them until it is", str(work.old.path), work.old.line,
                 notes=["the Raspberry Pi target comes with the Raspberry Pi plug-in"
                        if work.new.target == "python_pi" else
-                       f"known targets: {', '.join(available())}"])
+                       f"known targets: {', '.join(available())}"], code="W1001")
     for new, old, report in configurations:
         path = out / f"{new.name}.xml"
         report.output = path
@@ -90,7 +90,7 @@ def migrate(paths, output_dir, kind_name=None, target=None) -> Migration:
                 reporter.error(f"migrating {original} in place would replace it, and "
                                f"{backup} (where the original is kept) exists already",
                                str(original), notes=["move it away, or write to another "
-                                                     "folder with -o"])
+                                                     "folder with -o"], code="E1002")
                 continue
             try:
                 # kept byte for byte: write_files writes the text as given, in UTF-8
@@ -98,7 +98,7 @@ def migrate(paths, output_dir, kind_name=None, target=None) -> Migration:
             except UnicodeDecodeError:
                 reporter.error(f"migrating {original} in place would replace it, and it is "
                                "not UTF-8, so it cannot be kept beside", str(original),
-                               notes=["write to another folder with -o"])
+                               notes=["write to another folder with -o"], code="E1002")
                 continue
             kept.append(backup)
     reporter.raise_if_errors()
@@ -117,13 +117,13 @@ def _check(rendered, files, secrets, reporter):
             root = etree.fromstring(text.encode("utf-8"))
         except etree.XMLSyntaxError as exc:
             reporter.error(f"colc migrate made a malformed {path.name} ({exc.msg}): please "
-                           "report this", str(source), line)
+                           "report this", str(source), line, code="E1003")
             continue
         problems = list(_validator().iter_errors(root.getroottree()))
         for problem in problems:
             reporter.error(f"the migrated {path.name} would not match the schema: "
                            f"{problem.reason}", str(source), line,
-                           notes=["please report this with the original file"])
+                           notes=["please report this with the original file"], code="E1003")
         if problems:
             continue
         try:
@@ -131,7 +131,7 @@ def _check(rendered, files, secrets, reporter):
         except RobotFileError as exc:
             for diagnostic in exc.diagnostics:
                 reporter.error(f"the migrated {path.name} would not load: {diagnostic.message}",
-                               str(source), line)
+                               str(source), line, code="E1003")
     for found, source in secrets:
         if len(found.value) < 3:
             continue            # too short to tell from other text; it was replaced anyway
@@ -143,7 +143,7 @@ def _check(rendered, files, secrets, reporter):
                                f"still be in {path.name} (line {number}): nothing is written",
                                str(source),
                                notes=["remove the value from the original by hand, then "
-                                      "migrate again"])
+                                      "migrate again"], code="E1004")
 
 
 def migrate_command(path: Path, script_dir: Path | None = None) -> str:

@@ -93,15 +93,18 @@ class Converter:
 
     # ----- helpers ----------------------------------------------------------------
 
-    def error(self, path, line, message, needle="", notes=()):
+    # E1005 / W1002: what of an original robot file cannot be carried over as it is
+    def error(self, path, line, message, needle="", notes=(), code="E1005"):
         source = self.sources.get(path)
         col = source.column(line, needle) if source and line else 0
-        self.reporter.error(message, str(path), line, col, max(1, len(needle)), notes=notes)
+        self.reporter.error(message, str(path), line, col, max(1, len(needle)), notes=notes,
+                            code=code)
 
-    def warning(self, path, line, message, needle="", notes=()):
+    def warning(self, path, line, message, needle="", notes=(), code="W1002"):
         source = self.sources.get(path)
         col = source.column(line, needle) if source and line else 0
-        self.reporter.warning(message, str(path), line, col, max(1, len(needle)), notes=notes)
+        self.reporter.warning(message, str(path), line, col, max(1, len(needle)),
+                              notes=notes, code=code)
 
     # ----- kinds ------------------------------------------------------------------
 
@@ -465,7 +468,7 @@ class Converter:
         for name in unknown:
             self.warning(work.old.path, work.old.line, f"{alias}.{name} (python-ev3dev 1.x) "
                          "has no python-ev3dev2 counterpart colc knows: the lines using it are "
-                         "kept, edit them in the migrated files", "<robot")
+                         "kept, edit them in the migrated files", "<robot", code="W1003")
         work.new.imports = [imp for imp in work.new.imports if imp[0] != "ev3dev.ev3"]
         by_module = {}
         for name in used:

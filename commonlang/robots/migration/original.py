@@ -111,16 +111,16 @@ def read(path: Path, data: bytes, reporter: Reporter):
         root = etree.fromstring(data, parser)
     except etree.XMLSyntaxError as exc:
         line, col = exc.position if exc.position else (0, 0)
-        reporter.error(f"malformed XML: {exc.msg}", str(path), line, col)
+        reporter.error(f"malformed XML: {exc.msg}", str(path), line, col, code="E0411")
         return None
     where = _Where(path, source, reporter)
     if root.tag in ("robot-kind", "robot-configuration"):
         where.error(f"'{path.name}' is already a colc robot file (<{root.tag}>): there is "
-                    "nothing to migrate", root, f"<{root.tag}")
+                    "nothing to migrate", root, f"<{root.tag}", code="E1006")
         return None
     if not looks_original(root):
         where.error(f"'{path.name}' is not a robot file of the original CommonLang: its root "
-                    f"is <{root.tag}>, not <robot> (or <assignments>)", root, f"<{root.tag}")
+                    f"is <{root.tag}>, not <robot> (or <assignments>)", root, f"<{root.tag}", code="E1006")
         return None
     name = path.name.split(".", 1)[0]        # EV3_1.xml.orig is EV3_1 too
     if root.tag == "assignments":
@@ -152,16 +152,18 @@ class _Where:
         self.path, self.source, self.reporter = path, source, reporter
         self.failed = False
 
-    def error(self, message, element, needle="", notes=()):
+    # E1007 / W1004: an original robot file that breaks the original format
+    def error(self, message, element, needle="", notes=(), code="E1007"):
         self.failed = True
         line = element.sourceline or 0
         self.reporter.error(message, str(self.path), line, self.source.column(line, needle),
-                            max(1, len(needle)), notes=notes)
+                            max(1, len(needle)), notes=notes, code=code)
 
-    def warning(self, message, element, needle=""):
+    def warning(self, message, element, needle="", code="W1004"):
         line = element.sourceline or 0
         self.reporter.warning(message, str(self.path), line,
-                              self.source.column(line, needle), max(1, len(needle)))
+                              self.source.column(line, needle), max(1, len(needle)),
+                              code=code)
 
 
 def _children(element):
