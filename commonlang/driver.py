@@ -142,7 +142,7 @@ def compile_file(path, options: CompileOptions = CompileOptions()) -> CompileRes
                 Severity.ERROR, "expressions or statements are nested too deeply to compile",
                 str(path), line, col,
                 notes=["split the expression with local variables, or long else-if chains "
-                       "into methods"], code="E0113")]) from None
+                       "into methods"], code="E0112")]) from None
 
 
 def _deepest_position(traceback) -> tuple:

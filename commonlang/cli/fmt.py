@@ -37,7 +37,7 @@ def run_fmt(args, console):
             continue
         except FormatError as exc:
             problems += exc.diagnostics or [Diagnostic(Severity.ERROR, str(exc), name,
-                                                       code="E0114")]
+                                                       code="E0113")]
             continue
         with open(name, encoding="utf-8", newline="") as handle:
             if handle.read() != formatted:

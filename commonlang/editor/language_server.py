@@ -35,7 +35,7 @@ from lsprotocol import types
 from pygls.lsp.server import LanguageServer
 from pygls.uris import from_fs_path, to_fs_path
 
-from commonlang import __version__
+from commonlang import __version__, diagnostic_codes
 from commonlang.diagnostics import Severity
 from commonlang.editor.analysis import DocumentAnalyser
 from commonlang.editor.document_index import index_document
@@ -47,6 +47,16 @@ _SEVERITY = {Severity.ERROR: types.DiagnosticSeverity.Error,
              Severity.WARNING: types.DiagnosticSeverity.Warning,
              Severity.NOTE: types.DiagnosticSeverity.Information}
 SOURCE = "colc"
+
+
+def _code_description(code):
+    """A link to the explanation of `code` (the file `colc explain` prints, which
+    the client opens beside the script), or None for a diagnostic without one."""
+    try:
+        path = diagnostic_codes.explanation(code).path if code else None
+    except diagnostic_codes.UnknownCode:
+        return None
+    return types.CodeDescription(href=from_fs_path(str(path))) if path else None
 
 
 @dataclass
@@ -215,7 +225,8 @@ class CommonLangServer(LanguageServer):
         return types.Diagnostic(range=self.client_range(lines, codec, diag.line, diag.col,
                                                         diag.length),
                                 message=message, severity=_SEVERITY[diag.severity],
-                                source=SOURCE)
+                                source=SOURCE, code=diag.code or None,
+                                code_description=_code_description(diag.code))
 
     def _summaries(self, others, state, lines, codec):
         """One diagnostic in the script per broken robot file, at the pair naming it."""

@@ -1,11 +1,14 @@
 """Quick fixes for the diagnostics of a document, as text edits.
 
-- a note "did you mean 'X'?" replaces the name with X;
-- an unknown metamethod that robot libraries implement gets one fix per
+Each fix keys on a diagnostic's code and fields (diagnostic_codes.py), never on
+its English text:
+- a diagnostic with `suggestions` (an unknown name: "did you mean 'X'?") replaces
+  the name it underlines with X;
+- an unknown metamethod (E0202) that robot libraries implement gets one fix per
   signature they implement it with: its `meta` declaration, inserted at the end of
   metamethodscollection (robot_library.py);
-- "must return ... on every path" adds a `return` of the type's default value
-  before the method's closing brace.
+- a method that must return on every path (E0314) gets a `return` of the type's
+  default value before the method's closing brace.
 """
 
 from __future__ import annotations
@@ -18,8 +21,7 @@ from commonlang.editor.structure import _closing, _without_noise
 from commonlang.frontend import syntax as s
 from commonlang.middle.lower import DEFAULT_TEXT
 
-_DID_YOU_MEAN = re.compile(r"did you mean '([A-Za-z_][A-Za-z0-9_]*)'")
-_UNKNOWN_META = re.compile(r"unknown metamethod '([A-Za-z_][A-Za-z0-9_]*)'")
+UNKNOWN_METAMETHOD, MISSING_RETURN = "E0202", "E0314"
 
 
 @dataclass(frozen=True)
@@ -55,16 +57,14 @@ def fixes(analysis, start, end) -> list:
     for diag in analysis.diagnostics:
         if diag.file and diag.file != analysis.path or not _overlaps(diag, start, end):
             continue
-        for note in diag.notes:
-            found = _DID_YOU_MEAN.search(note)
-            if found and diag.col:
-                out.append(Fix(f"Change to '{found.group(1)}'", diag, (Edit(
-                    diag.line, diag.col, diag.line, diag.col + diag.length, found.group(1)),),
-                    preferred=True))
-        unknown = _UNKNOWN_META.match(diag.message)
-        if unknown and analysis.parsed:
-            out += _declarations(analysis, diag, unknown.group(1))
-        if "on every path" in diag.message and analysis.parsed:
+        suggestions = (diag.get("suggestions") or ()) if diag.col else ()
+        for name in suggestions:
+            out.append(Fix(f"Change to '{name}'", diag, (Edit(
+                diag.line, diag.col, diag.line, diag.col + diag.length, name),),
+                preferred=True))
+        if diag.code == UNKNOWN_METAMETHOD and analysis.parsed:
+            out += _declarations(analysis, diag, diag.get("name"))
+        if diag.code == MISSING_RETURN and analysis.parsed:
             out += _missing_return(analysis, diag)
     return out
 

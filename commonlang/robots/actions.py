@@ -57,7 +57,7 @@ def check_actions(kind):
     problems = []
 
     def error(message, line):
-        problems.append(Diagnostic(Severity.ERROR, message, kind.file, line, code="E0418"))
+        problems.append(Diagnostic(Severity.ERROR, message, kind.file, line, code="E0404"))
 
     for impl in kind.metamethods.values():
         action = impl.action

@@ -47,7 +47,8 @@ def resolve(program, folders, reporter, known_targets, used_files=None):
                                len(pair.kind),
                                notes=["add the folder that has it with --config-path or "
                                       "COLC_PATH, or pip install the robot library that "
-                                      "has it", *broken], code="E0401")
+                                      "has it", *broken], code="E0401",
+                               fields={"name": pair.kind})
             elif isinstance(kind, AmbiguousRobotName):
                 reporter.error(kind.describe("robot kind"), program.file, pair.line,
                                pair.kind_col, len(pair.kind), notes=kind.notes, code="E0403")
@@ -55,7 +56,8 @@ def resolve(program, folders, reporter, known_targets, used_files=None):
             if config is _MISSING:
                 reporter.error(f"robot configuration '{pair.config}' not found (no "
                                f"{pair.config}.xml in {where})", program.file, pair.line,
-                               pair.config_col, len(pair.config), notes=broken, code="E0402")
+                               pair.config_col, len(pair.config), notes=broken, code="E0402",
+                               fields={"name": pair.config})
             elif isinstance(config, AmbiguousRobotName):
                 reporter.error(config.describe("robot configuration"), program.file,
                                pair.line, pair.config_col, len(pair.config),

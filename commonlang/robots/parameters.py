@@ -52,14 +52,14 @@ def check_defines(defines: dict, robots, reporter, script_file):
             known = ", ".join(sorted(declared)) or "none"
             reporter.error(f"-D {name}: no robot kind of this script has a parameter "
                            f"'{name}' (parameters: {known})", script_file,
-                           code="E0509", fields={"name": name, "known": sorted(declared)})
+                           code="E0508", fields={"name": name, "known": sorted(declared)})
             continue
         for parameter in declared[name]:
             try:
                 convert(parameter.type, text)
             except ValueError as exc:
                 reporter.error(f"-D {name}={text}: {exc} (parameter '{name}' is "
-                               f"{parameter.type})", script_file, code="E0510")
+                               f"{parameter.type})", script_file, code="E0509")
                 break
 
 

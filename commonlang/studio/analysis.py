@@ -48,7 +48,7 @@ def compiled(path: Path, text: str):
             diagnostics, outputs = exc.diagnostics, []
         except RecursionError:
             diagnostics, outputs = [Diagnostic(Severity.ERROR, "the program is nested too "
-                                               "deeply", str(path), code="E0113")], []
+                                               "deeply", str(path), code="E0112")], []
     own = str(copy)
     return [replace(d, file=str(path)) if d.file == own else d for d in diagnostics], outputs
 
