@@ -78,7 +78,9 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
             # the studio's page, so `colc studio` works offline from the wheel
             "commonlang/studio/static/index.html", "commonlang/studio/static/studio.js",
             "commonlang/studio/static/studio.css",
-            "commonlang/studio/static/media/sprites.png"} <= names
+            "commonlang/studio/static/media/sprites.png",
+            # what `colc explain` prints
+            "commonlang/explanations/E0201.md"} <= names
     site = tmp_path / "site"
     installed = subprocess.run(pip + ["install", "-q", "--no-deps", "--no-index", "--target",
                                       str(site), str(wheel)],
@@ -95,3 +97,8 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
                                 timeout=120)
     assert documented.returncode == 0, documented.stderr
     assert (tmp_path / "site-doc" / "kind-LegoMindstormsEV3.html").is_file()
+    explained = subprocess.run([sys.executable, "-m", "commonlang", "explain", "E0201"],
+                               cwd=tmp_path, env=env, capture_output=True, text=True,
+                               timeout=120)
+    assert explained.returncode == 0, explained.stderr
+    assert explained.stdout.startswith("# E0201: unknown variable\n")

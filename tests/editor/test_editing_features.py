@@ -5,6 +5,8 @@ formatting and context-aware completion, through the real `colc lsp` over stdio
 from __future__ import annotations
 
 import time
+from pathlib import Path
+from urllib.parse import unquote, urlparse
 
 import pytest
 from lsprotocol import types
@@ -147,6 +149,13 @@ def test_quick_fixes_did_you_mean_declare_and_return(lsp, tmp_path):
     text = text.replace("        return other;\n", "")
     diagnostics = lsp.open(uri, text)
     assert len([d for d in diagnostics if d.severity.name == "Error"]) == 3
+    # each carries its code, and a link to the explanation `colc explain` prints
+    errors = sorted((d for d in diagnostics if d.severity.name == "Error"),
+                    key=lambda d: d.code)
+    assert [d.code for d in errors] == ["E0202", "E0203", "E0314"]
+    assert [Path(unquote(urlparse(d.code_description.href).path)).name
+            for d in errors] == ["E0202.md", "E0203.md", "E0314.md"]
+    assert Path(unquote(urlparse(errors[0].code_description.href).path)).is_file()
     (fix,) = fixes_at(lsp, uri, text, "moveForward")
     assert fix.title == "Change to 'MoveForward'" and fix.is_preferred
     text = apply(text, fix.edit.changes[uri])
