@@ -1,7 +1,9 @@
 """The `colc` command line: parses arguments, runs the pipeline, prints, exits.
 
-Only this module prints diagnostics and picks exit codes (0 = done, 1 = errors in
-the input, 2 = wrong usage); every other module raises or returns diagnostics.
+Only the command line (and the studio, for the page) prints diagnostics; every
+other module raises or returns them. The exit status a failure gives (0 = done,
+1 = errors in the input, 2 = wrong usage) is exit_status.ending's, the one policy
+the studio follows too.
 Each subcommand lives in its own module of this package with a `register(sub)`
 function, so adding a command never touches the others.
 """
@@ -13,55 +15,10 @@ import os
 import sys
 
 from commonlang import __version__
-from commonlang.devices.deployer import DeployUsageError
-from commonlang.diagnostics import CompileError, Severity, render, use_colour
+from commonlang.console import Console
+from commonlang.exit_status import EXIT_OK, EXIT_USAGE, UsageError, ending
 
-EXIT_OK, EXIT_INPUT, EXIT_USAGE = 0, 1, 2
-
-
-class UsageError(Exception):
-    """Wrong use of the command line (exit status 2)."""
-
-
-class Console:
-    """Where the CLI writes: diagnostics to stderr with source lines, info to stdout."""
-
-    def __init__(self, verbose=False, out=None, err=None):
-        self.verbose = verbose
-        self.out = out or sys.stdout
-        self.err = err or sys.stderr
-        self.colour = use_colour(self.err)
-        self._lines_cache = {}
-
-    def _lines(self, path):
-        if path not in self._lines_cache:
-            try:
-                with open(path, encoding="utf-8", errors="replace") as handle:
-                    self._lines_cache[path] = handle.read().split("\n")
-            except OSError:
-                self._lines_cache[path] = None
-        return self._lines_cache[path]
-
-    def diagnostics(self, diagnostics, failed_note="nothing was written"):
-        for diag in diagnostics:
-            lines = self._lines(diag.file) if diag.file and diag.line else None
-            print(render(diag, lines, self.colour), file=self.err)
-        errors = sum(1 for d in diagnostics if d.severity is Severity.ERROR)
-        warnings = sum(1 for d in diagnostics if d.severity is Severity.WARNING)
-        if errors:
-            summary = f"{errors} error{'s' if errors != 1 else ''}"
-            if warnings:
-                summary += f" and {warnings} warning{'s' if warnings != 1 else ''}"
-            print(f"colc: {summary}" + (f"; {failed_note}" if failed_note else ""),
-                  file=self.err)
-
-    def info(self, text):
-        print(text, file=self.out)
-
-    def detail(self, text):
-        """Printed only with -v."""
-        if self.verbose:
-            print(text, file=self.err)
+__all__ = ["Console", "UsageError", "main"]
 
 
 # The core's commands and the module of each. A command given on the command line
@@ -143,17 +100,13 @@ def main(argv=None) -> int:
     console = Console(verbose=getattr(args, "verbose", False))
     try:
         return int(args.func(args, console) or EXIT_OK)
-    except (UsageError, DeployUsageError) as exc:
-        print(f"colc: error: {exc}", file=sys.stderr)
-        return EXIT_USAGE
-    except CompileError as exc:
+    except BaseException as exc:  # noqa: BLE001 -- exit_status.ending decides
+        end = ending(exc)
+        if end is None:
+            raise
+        if isinstance(exc, BrokenPipeError):
+            # nothing more can be written to the pipe; flushing at exit must not fail
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         # a command that writes files says so on failure; flash, sim... do not
-        console.diagnostics(exc.diagnostics, getattr(args, "failed_note", None))
-        return EXIT_INPUT
-    except BrokenPipeError:
-        # the reader went away (colc robots | head): stop quietly, as other tools do
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return EXIT_INPUT
-    except KeyboardInterrupt:
-        print("colc: interrupted", file=sys.stderr)
-        return 130
+        console.ended(end, getattr(args, "failed_note", None))
+        return end.status

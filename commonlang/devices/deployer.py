@@ -22,8 +22,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from commonlang.exit_status import UsageError
 
-class DeployUsageError(Exception):
+
+class DeployUsageError(UsageError):
     """A deployment option is missing or wrong (the CLI's exit status 2)."""
 
 

@@ -16,7 +16,9 @@ import tempfile
 from dataclasses import replace
 from pathlib import Path
 
+from commonlang.console import Console
 from commonlang.diagnostics import CompileError
+from commonlang.exit_status import EXIT_OK, EXIT_USAGE, ending
 from commonlang.studio.analysis import diagnostic_json
 
 MAX_POSES = 1500           # points of a path sent to the page (the animation's frames)
@@ -49,9 +51,6 @@ def run_command(argv: list, emit) -> int:
     """Run one colc command (`argv[0]` names its module in commonlang.cli) the way the
     `colc` entry point does; its output goes line by line to emit(stream, line).
     Returns the exit status."""
-    from commonlang.cli.main import EXIT_INPUT, EXIT_USAGE, Console, UsageError
-    from commonlang.devices.deployer import DeployUsageError
-
     out, err = _Lines(emit, "out"), _Lines(emit, "err")
     parser = argparse.ArgumentParser(prog="colc", exit_on_error=False)
     sub = parser.add_subparsers(dest="command")
@@ -64,16 +63,13 @@ def run_command(argv: list, emit) -> int:
     console = Console(out=out, err=err)
     console.colour = False
     try:
-        status = int(args.func(args, console) or 0)
-    except (UsageError, DeployUsageError) as exc:
-        err.write(f"colc: error: {exc}\n")
-        status = EXIT_USAGE
-    except CompileError as exc:
-        console.diagnostics(exc.diagnostics, getattr(args, "failed_note", None))
-        status = EXIT_INPUT
-    except OSError as exc:
-        err.write(f"colc: error: {exc}\n")
-        status = EXIT_INPUT
+        status = int(args.func(args, console) or EXIT_OK)
+    except Exception as exc:  # noqa: BLE001 -- exit_status.ending decides, as for colc
+        end = ending(exc)
+        if end is None:
+            raise
+        console.ended(end, getattr(args, "failed_note", None))
+        status = end.status
     out.flush()
     err.flush()
     return status

@@ -1,0 +1,62 @@
+"""The console a colc command writes to: diagnostics with their source lines and
+a summary to stderr, information to stdout (or to the streams it is given: the
+studio hands a command streams whose lines go to its page).
+
+The `colc` command line and the studio both run commands with one, so it sits
+below both; no stage below them writes to it (they raise or return diagnostics).
+"""
+
+from __future__ import annotations
+
+import sys
+
+from commonlang.diagnostics import Severity, render, use_colour
+
+
+class Console:
+    """Where the CLI writes: diagnostics to stderr with source lines, info to stdout."""
+
+    def __init__(self, verbose=False, out=None, err=None):
+        self.verbose = verbose
+        self.out = out or sys.stdout
+        self.err = err or sys.stderr
+        self.colour = use_colour(self.err)
+        self._lines_cache = {}
+
+    def _lines(self, path):
+        if path not in self._lines_cache:
+            try:
+                with open(path, encoding="utf-8", errors="replace") as handle:
+                    self._lines_cache[path] = handle.read().split("\n")
+            except OSError:
+                self._lines_cache[path] = None
+        return self._lines_cache[path]
+
+    def diagnostics(self, diagnostics, failed_note="nothing was written"):
+        for diag in diagnostics:
+            lines = self._lines(diag.file) if diag.file and diag.line else None
+            print(render(diag, lines, self.colour), file=self.err)
+        errors = sum(1 for d in diagnostics if d.severity is Severity.ERROR)
+        warnings = sum(1 for d in diagnostics if d.severity is Severity.WARNING)
+        if errors:
+            summary = f"{errors} error{'s' if errors != 1 else ''}"
+            if warnings:
+                summary += f" and {warnings} warning{'s' if warnings != 1 else ''}"
+            print(f"colc: {summary}" + (f"; {failed_note}" if failed_note else ""),
+                  file=self.err)
+
+    def ended(self, end, failed_note=None):
+        """Print how a command ended (an exit_status.Ending): its diagnostics with
+        their source lines, or its `colc: ...` line."""
+        if end.diagnostics:
+            self.diagnostics(end.diagnostics, failed_note)
+        if end.message and not end.quiet:
+            print(f"colc: {end.message}", file=self.err)
+
+    def info(self, text):
+        print(text, file=self.out)
+
+    def detail(self, text):
+        """Printed only with -v."""
+        if self.verbose:
+            print(text, file=self.err)
