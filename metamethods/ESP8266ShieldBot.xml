@@ -54,7 +54,7 @@
     pinMode(RIGHT_SERVO_PIN, OUTPUT);
   ]]></setup>
 
-  <!-- a fault (LANGUAGE.md §4): stop the wheels and open the serial line, on which
+  <!-- a fault (docs/language.md#division-by-zero): stop the wheels and open the serial line, on which
        colc then reports it -->
   <fault><![CDATA[
     digitalWrite(LEFT_SERVO_PIN, LOW);    // no more pulses: the servos stop
@@ -81,7 +81,7 @@
 
     // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
     // counted from the call: it returns ms after it started, whatever servo frames
-    // that spans (LANGUAGE.md section 8). A servo keeps the speed of its last pulse
+    // that spans (docs/language.md#time). A servo keeps the speed of its last pulse
     // until the next one, which it wants about every 20 ms: a pulse pair goes out at
     // once when the widths change and then every 20 ms, across calls too (a loop of
     // short drives keeps the servos' 20 ms frame), and a drive that ends between two

@@ -65,7 +65,7 @@
         main()
   ]]></main>
 
-  <!-- a fault (LANGUAGE.md §4): stop the wheels before colc reports it on stderr -->
+  <!-- a fault (docs/language.md#division-by-zero): stop the wheels before colc reports it on stderr -->
   <fault><![CDATA[
     if _tank is not None:
         _tank.off()
@@ -100,7 +100,7 @@
 
 
     def drive(left_percent, right_percent, ms):
-        # The call lasts ms from its start (LANGUAGE.md section 8). Starting and
+        # The call lasts ms from its start (docs/language.md#time). Starting and
         # stopping the motors take time too (a few sysfs writes each), so it sleeps
         # only what is left of ms after tank().on(), less what tank().off() takes
         # (the first time: what on() took). A drive too short to start and stop

@@ -1,8 +1,8 @@
 """Scripts written for the first (Xtext) CommonLang implementation compile unchanged:
 `!&&` / `!||`, `else if` chains, negative literals, several scripts in one file,
 `void loop ()` spacing, no comments, no globals; and the forms of the original
-grammar a colc script would not need (single quotes, the escapes of LANGUAGE.md §2,
-`else` with one statement, empty list elements, no loop()), read as LANGUAGE.md
+grammar a colc script would not need (single quotes, the escapes of docs/language.md#string-literals,
+`else` with one statement, empty list elements, no loop()), read as docs/language.md#original-forms
 says and run for real."""
 
 from __future__ import annotations
@@ -43,13 +43,13 @@ def test_nand_nor_else_if_and_negative_literals_keep_their_meaning():
     assert "    elif Touching():\n        MoveBackward(500)" in py
 
 
-# ----- the forms of the original grammar colc reads as LANGUAGE.md says ---------------
+# ----- the forms of the original grammar colc reads as docs/language.md#original-forms says ---------------
 
 ORIGINAL_FORMS = FIXTURES / "compat" / "OriginalForms.commonlang"
 SAME_BEHAVIOUR_FORMS = ROOT / "tests" / "same_behaviour" / "compat_forms.commonlang"
 HOST_ARDUINO = FIXTURES / "host_arduino"
 
-# LANGUAGE.md §1: each comma that separates nothing is ignored with a warning; a
+# docs/language.md#original-forms: each comma that separates nothing is ignored with a warning; a
 # script without loop() compiles with a warning. (line, col, message) in
 # OriginalForms.commonlang, worked out from the file by hand.
 ORIGINAL_FORMS_WARNINGS = [
@@ -124,8 +124,8 @@ def test_a_script_without_loop_idles_after_setup():
                      outputs["python_ev3"])
 
 
-# What the same-behaviour script compat_forms.commonlang logs (LANGUAGE.md §2 and
-# §3, worked out by hand), run here on the PC: its Python program imported, its
+# What the same-behaviour script compat_forms.commonlang logs (docs/language.md#original-forms,
+# worked out by hand), run here on the PC: its Python program imported, its
 # sketch built with the host g++ against the Arduino stand-in. (tests/sim runs it
 # on the EV3 and the Shield-Bot simulators.)
 FORMS_LINES = [
@@ -205,7 +205,7 @@ metamethodscollection {
 # ----- the corpus in the original syntax uses every rule ------------------------------
 
 CORPUS = [SCRIPT, ORIGINAL_FORMS]
-# rules of grammar/commonlang.tx for what colc adds (LANGUAGE.md, ext): never in the
+# rules of grammar/commonlang.tx for what colc adds (docs/language.md): never in the
 # original syntax
 EXTENSION_RULES = {"GlobalVariable",
                    # goals and tasks (docs/language.md, "Goals and tasks")

@@ -1,4 +1,4 @@
-"""Every check of LANGUAGE.md §6 has a fixture in tests/errors/; the `// expect:`
+"""Every check (docs/language.md#diagnostics) has a fixture in tests/errors/; the `// expect:`
 lines at its end list every diagnostic the file must produce, with exact positions
 (`line:col` in the script, or `File.xml:line` in a robot file) and its code
 (`error[E0306]`, as colc prints it)."""

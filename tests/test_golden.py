@@ -16,7 +16,7 @@ from colc_testing import EXAMPLES, FIXTURES, ROOT
 
 GOLDEN = ROOT / "tests" / "golden"
 # the examples, and the forms of the original language colc reads as it did
-# (LANGUAGE.md, compat: single quotes, escapes, else + one statement, empty list
+# (docs/language.md#original-forms: single quotes, escapes, else + one statement, empty list
 # elements, no loop())
 SOURCES = EXAMPLES + [FIXTURES / "compat" / "OriginalForms.commonlang"]
 

@@ -38,7 +38,7 @@ class Target:
     executable: bool = False
     deployer: str | None = None     # a colc.deployers plug-in name, e.g. 'avrdude'
     simulator: str | None = None    # a colc.simulators plug-in name, e.g. 'simavr'
-    # LANGUAGE.md §4 on this target: "wraps" when its ints already wrap in 32 bits
+    # docs/language.md#integers-wrap on this target: "wraps" when its ints already wrap in 32 bits
     # (C++ with -fwrapv), "unbounded" when lowering must wrap (Python ints)
     int_overflow: str = "wraps"
     # "unspecified" when the compiler may evaluate operands and arguments in any

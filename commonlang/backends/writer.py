@@ -27,7 +27,7 @@ class Writer:
     # what ends a simple statement (';' in C++)
     TERMINATOR = ""
     # characters with a short escape in string literals (the control characters
-    # LANGUAGE.md §2 names: C++ and Python spell them alike)
+    # docs/language.md#names: C++ and Python spell them alike)
     ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b",
                "\f": "\\f"}
 

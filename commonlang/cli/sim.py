@@ -7,7 +7,7 @@
     colc sim X.commonlang --fleet --scenario fleet.toml --seed 7
 
 Exit status: 0 simulated (and, with --compare, every target agrees, or differs only
-where LANGUAGE.md §5 lets it: after a default for a metamethod a robot lacks); 1
+where docs/language.md#missing-metamethods lets it: after a default for a metamethod a robot lacks); 1
 errors in the input or the targets differ; 2 wrong usage. A fault (division by
 zero) is the program's own behaviour: it ends that run, and is compared like a call. docs/simulator.md describes it all.
 """
@@ -288,7 +288,7 @@ def _report(outcomes, console):
     for outcome in outcomes:
         if isinstance(outcome, ExpectedDivergence):
             console.info(f"colc sim: {outcome.reference} and {outcome.other} differ as "
-                         f"expected (LANGUAGE.md §5): {outcome.summary}")
+                         f"expected (docs/language.md#missing-metamethods): {outcome.summary}")
         elif isinstance(outcome, Divergence):
             status = 1
             console.info(f"colc sim: {outcome.reference} and {outcome.other} differ at "

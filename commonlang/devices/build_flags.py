@@ -75,7 +75,7 @@ def build_flags(profile: BoardProfile, compiler_major: int, extra_flags=()) -> B
     def flags(key, default=""):
         return _split(expand(props.get(key, default), props))
 
-    # LANGUAGE.md §2: ints wrap. For the whole image, core included, so that no
+    # docs/language.md#integers-wrap: ints wrap. For the whole image, core included, so that no
     # function differs in its options (that would stop inlining across them);
     # COLC_WRAPV tells the sketch it need not ask for it itself.
     extra = ["-fwrapv", "-DCOLC_WRAPV", *extra_flags]

@@ -4,7 +4,7 @@ A variable's occurrences are those the checker resolved to the same declaration
 (an inner `int x` hiding an outer one is another variable); a user method's are
 its declaration and its calls in its script; a metamethod's are its declaration in
 metamethodscollection and every call of it, in every script of the file. Renaming
-keeps the naming rule of LANGUAGE.md §1 and refuses reserved words, names already
+keeps the naming rule (docs/language.md#naming-rule) and refuses reserved words, names already
 declared where the new name would clash, and `loop`/`setup`, which the robot calls
 by name. A metamethod's implementations in robot files are not renamed: they are
 the robots' (the server's rename says so when they exist).

@@ -16,10 +16,10 @@ from commonlang.editor.vocabulary import vocabulary
 
 SCOPE_NAME = "source.commonlang"
 FILE_EXTENSION = "commonlang"
-# LANGUAGE.md §2: the escapes a string literal may use (and \uXXXX, four hex digits);
+# docs/language.md#string-literals: the escapes a string literal may use (and \uXXXX, four hex digits);
 # anything else is an error
 ESCAPES = ('"', "'", "\\", "n", "t", "r", "b", "f")
-# LANGUAGE.md §2: strings in double or single quotes mean the same
+# docs/language.md#string-literals: strings in double or single quotes mean the same
 QUOTES = {'"': "double", "'": "single"}
 # Words the structure patterns below are written around; the generator refuses a
 # grammar that lost one of them rather than silently highlighting wrongly.
@@ -170,7 +170,7 @@ def grammar() -> dict:
         "booleans": {"match": _words(v.booleans),
                      "name": "constant.language.boolean" + _SUFFIX},
         "calls": {"patterns": [
-            # naming rule (LANGUAGE.md §1): in a body only a metamethod is capitalised,
+            # naming rule (docs/language.md#naming-rule): in a body only a metamethod is capitalised,
             # so it is one with its '(' on the next line too (a line is all a
             # TextMate rule sees; the language server's semantic tokens tell a user
             # method's call from a variable in that case)

@@ -12,7 +12,7 @@ this, never from a list of their own, so they cannot drift from the parser:
 
 What the grammar cannot say by itself (which reserved words are literal values,
 the spellings of assignment operators, which it matches with a regular expression)
-is written here once, from LANGUAGE.md, and the tests check it against the parser.
+is written here once, from docs/language.md, and the tests check it against the parser.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from commonlang.frontend import expressions  # Rules of grammar/commonlang.tx wh
 TYPE_RULES = ("ReturnType", "VariableType")
 VARIABLE_TYPE_RULE = "VariableType"
 NAME_RULE = "Name"
-# LANGUAGE.md §2 and §3
+# docs/language.md#types and docs/language.md#statements
 LITERAL_WORDS = ("true", "false")
 ASSIGNMENT_OPERATORS = ("=", "+=", "-=", "*=", "/=")
 INCREMENT_OPERATORS = ("++", "--")

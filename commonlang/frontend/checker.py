@@ -1,4 +1,4 @@
-"""Static checks of LANGUAGE.md §6: names, scopes, types, returns, naming rules.
+"""Static checks (docs/language.md#diagnostics): names, scopes, types, returns, naming rules.
 
 `check(program, robots, reporter)` annotates the syntax tree in place — every
 expression gets its `type`, every reference its `symbol` or `callee` — and reports
@@ -205,7 +205,7 @@ class Checker:
                                        f"{method.name}()' ({SPECIAL_METHODS[method.name]})",
                                len(method.name), col=method.name_col)
         if "loop" not in self.methods:
-            # LANGUAGE.md §1: the first implementation accepted it (compat)
+            # docs/language.md#original-forms: the first implementation accepted it
             self.report.warning(f"script '{script.name}' has no 'void loop()' method: after "
                                 "its setup the robot idles", self.file, script.line,
                                 script.name_col, len(script.name), code="W0201",
@@ -579,5 +579,5 @@ class Checker:
 
 
 def check(program: s.Program, reporter) -> CheckedProgram:
-    """Run every check of LANGUAGE.md §6 that needs only the .commonlang file."""
+    """Run every check (docs/language.md#diagnostics) that needs only the .commonlang file."""
     return Checker(program, reporter).run()

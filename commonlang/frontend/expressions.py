@@ -1,4 +1,4 @@
-"""Operators of CommonLang expressions and their precedence (LANGUAGE.md §4).
+"""Operators of CommonLang expressions and their precedence (docs/language.md#precedence).
 
 This table is the one place the precedence lives: the parser applies it to the flat
 operand/operator lists the grammar produces, and the editor grammar reads the

@@ -387,7 +387,7 @@ class FastParser:
 
     def else_branch(self):
         """`else` and any one statement; one that is neither an `if` nor a block is
-        read as that statement in braces (as parser.py does, LANGUAGE.md §3)."""
+        read as that statement in braces (as parser.py does, docs/language.md#statements)."""
         if self.at("if"):
             return self.if_statement()
         if self.at("{"):

@@ -2,7 +2,7 @@
 
 It works on tokens, not on the syntax tree, because the tree has no comments: the
 text is cut into tokens (comments included), and written out again with one
-statement or member per line, braces in the K&R style LANGUAGE.md uses, one space
+statement or member per line, braces in the K&R style docs/language.md uses, one space
 around binary operators and after commas, the indentation of the block depth, and
 at most one blank line where the text had blank lines. A statement the text broke
 over lines stays broken at the same tokens, its later lines indented one level

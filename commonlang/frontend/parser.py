@@ -93,7 +93,7 @@ def _parse_fast(source: SourceFile, reporter):
 
 # ----- nesting -------------------------------------------------------------------
 
-# LANGUAGE.md §1 (limits): brackets nest at most this deep. The parser, the checker and
+# docs/language.md#limits: brackets nest at most this deep. The parser, the checker and
 # the generated programs all recurse once per level, and Python, the EV3's language,
 # refuses 100 levels of indentation and 200 of parentheses; 64 leaves room for what
 # lowering adds (a loop's own level, `_wrap(...)` around arithmetic).
@@ -186,7 +186,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         length = 1
         if not rest and "'metamethodscollection'" in expected and \
                 not re.search(r"\bmetamethodscollection\b", text):
-            # the most common reason: a file that has only scripts (LANGUAGE.md §1)
+            # the most common reason: a file that has only scripts (docs/language.md#files)
             notes.append("a file ends with one 'metamethodscollection { meta ...; }' "
                          "block declaring the metamethods its scripts call")
     else:
@@ -263,7 +263,7 @@ def _line_before(source, offset):
 
 # ----- textX model -> syntax tree -------------------------------------------------
 
-# LANGUAGE.md §2, the escapes of the first implementation's (Java-like) strings;
+# docs/language.md#string-literals, the escapes of the first implementation's (Java-like) strings;
 # \uXXXX is read separately
 _ESCAPES = {'"': '"', "'": "'", "\\": "\\", "n": "\n", "t": "\t", "r": "\r", "b": "\b",
             "f": "\f"}
@@ -380,7 +380,7 @@ class _TreeBuilder:
         return args
 
     # `X? (',' X?)*` (grammar: ParameterList, ArgumentList): the first
-    # implementation let list elements out, and LANGUAGE.md §1 keeps that, each
+    # implementation let list elements out, and docs/language.md#original-forms keeps that, each
     # comma that separates nothing ignored with a warning.
 
     @staticmethod
@@ -453,7 +453,7 @@ class _TreeBuilder:
             if obj.otherwise is not None:
                 otherwise = self.statement(obj.otherwise)
                 if not isinstance(otherwise, (s.If, s.Block)):
-                    # `else Idle(1);` means `else { Idle(1); }` (LANGUAGE.md §3): a
+                    # `else Idle(1);` means `else { Idle(1); }` (docs/language.md#statements): a
                     # block of its own, so a declaration there is local to it
                     end_line, end_col = self.source.position(obj.otherwise._tx_position_end - 1)
                     otherwise = s.Block(otherwise.line, otherwise.col, [otherwise],

@@ -1,6 +1,6 @@
 """32-bit wrapping for targets whose ints never overflow (Python): IR -> IR.
 
-LANGUAGE.md §2: an int is 32-bit two's complement on every target and arithmetic
+docs/language.md#integers-wrap: an int is 32-bit two's complement on every target and arithmetic
 that leaves the range wraps. `+`, `-`, `*` and unary `-` are ring operations:
 wrapping once at the end of a chain of them gives the same value as wrapping
 after each step, so only the root of such a chain gets an `ir.Wrap`, and only

@@ -25,8 +25,8 @@ class Const:
 
 @dataclass
 class Default(Const):
-    """The value a call to a metamethod this robot lacks evaluates to (LANGUAGE.md
-    §5); a traced program also reports that it was used."""
+    """The value a call to a metamethod this robot lacks evaluates to
+    (docs/language.md#missing-metamethods); a traced program also reports that it was used."""
 
     metamethod: str = ""
 
@@ -140,7 +140,7 @@ class For:
 
 @dataclass
 class Omitted:
-    """A call statement to a metamethod this robot lacks, left out (LANGUAGE.md §5);
+    """A call statement to a metamethod this robot lacks, left out (docs/language.md#missing-metamethods);
     only a traced program says it was skipped."""
 
     metamethod: str
@@ -149,8 +149,8 @@ class Omitted:
 
 @dataclass
 class Idle:
-    """Lets time pass doing nothing: the loop of a script without loop() (LANGUAGE.md
-    §1). Each language spells it; one where a busy loop would hold the processor (or
+    """Lets time pass doing nothing: the loop of a script without loop()
+    (docs/language.md#loop-and-setup). Each language spells it; one where a busy loop would hold the processor (or
     a simulator's virtual clock) waits."""
 
     line: int = 0

@@ -3,7 +3,7 @@
 Decides, for one target pair: final names (user identifiers that collide with the
 target's keywords and builtins or with names the robot files define get a `_`
 suffix, deterministically), what to do with calls to metamethods the robot kind
-lacks (LANGUAGE.md §5: a statement is left out, an expression becomes the default
+lacks (docs/language.md#missing-metamethods: a statement is left out, an expression becomes the default
 value, one warning per call site), which metamethods and helpers are reachable,
 and folds constant int arithmetic.
 """
@@ -117,7 +117,7 @@ class Lowering:
         setup = functions.pop("setup", None) or ir.Function("setup", "void", [], [], script.line)
         loop = functions.pop("loop", None)
         if loop is None:
-            # a script without loop() idles after its setup (LANGUAGE.md §1)
+            # a script without loop() idles after its setup (docs/language.md#loop-and-setup)
             loop = ir.Function("loop", "void", [], [ir.Idle(script.line)], script.line)
         return ir.Program(
             script=script.name, source_file=self.source_file,
@@ -128,7 +128,7 @@ class Lowering:
             functions=list(functions.values()), runtime=self.runtime, fault=self.fault)
 
     def _semantics(self, function):
-        """What the target's own semantics leave to lowering (LANGUAGE.md §2, §4)."""
+        """What the target's own semantics leave to lowering (docs/language.md#same-on-every-robot)."""
         global_names = self.script_globals
         if self.target.int_overflow == "unbounded":
             function, wrapped = wrap_function(function, global_names)
@@ -365,7 +365,7 @@ class Lowering:
                 f"'{right.metamethod}' evaluates to 0 on {pair}, so this "
                 f"{'division' if op == '/' else 'remainder'} faults there whenever it runs",
                 self.program.file, divisor.line, divisor.col, len(right.metamethod),
-                notes=["division by zero stops the robot (LANGUAGE.md §4)"], code="W0301")
+                notes=["division by zero stops the robot (docs/language.md#division-by-zero)"], code="W0301")
         if not _needs_check(divisor):
             line = 0
         else:

@@ -1,7 +1,7 @@
 """Left-to-right evaluation for targets whose compiler may pick any order (C++):
 IR -> IR.
 
-LANGUAGE.md §4: operands, call arguments and compound assignments are evaluated
+docs/language.md#left-to-right: operands, call arguments and compound assignments are evaluated
 left to right on every target. C++ leaves the order of a call's arguments and of
 the operands of `+`, `==`, ... unspecified (avr-gcc evaluates arguments right to
 left). Two operands can only tell the order apart when one contains a call (a

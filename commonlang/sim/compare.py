@@ -3,8 +3,8 @@ with the same arguments, in the same order, at about the same times, and end the
 same way (a fault at the same line counts like a call)?
 
 Only metamethods that every compared robot kind implements are compared: a call
-to one that some target lacks is left out of that target's program (LANGUAGE.md
-§5), so its absence there is the language's promise, not a divergence. Where such
+to one that some target lacks is left out of that target's program
+(docs/language.md#missing-metamethods), so its absence there is the language's promise, not a divergence. Where such
 a call was used in an expression it evaluated to its default on that robot (the
 trace has an `absent` event): what happens after that may differ, so a difference
 from then on is an *expected* divergence, reported apart, naming the metamethod
@@ -30,7 +30,7 @@ from commonlang.sim.trace import DEFAULTED, MetaCall
 
 FAULT = "fault"          # a fault, compared like a last call (no metamethod is lower-case)
 
-# 2 ms: LANGUAGE.md §8's promise for a duration; 3 ms more for calls that take
+# 2 ms: the promise of docs/language.md#time for a duration; 3 ms more for calls that take
 # time of their own on some robots (a Shield-Bot's IR detector reads for 2 ms a
 # side, a poll of colc bridge takes 2 ms of serial time).
 STEP_TOLERANCE_MS = 5.0
@@ -89,7 +89,7 @@ class Divergence:
 @dataclass(frozen=True)
 class ExpectedDivergence:
     """Two runs that differ after one of them used the default of a metamethod its
-    robot lacks (LANGUAGE.md §5): the language's promise, not a bug."""
+    robot lacks (docs/language.md#missing-metamethods): the language's promise, not a bug."""
 
     reference: str
     other: str

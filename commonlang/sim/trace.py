@@ -15,7 +15,7 @@ apart from what it prints, so that no printed text can pass for a call:
   a 2-byte length and that many bytes of text (so any text fits).
 
 Sources: `input` (a scenario input changed), `meta` (a metamethod call), `absent` (a
-call to a metamethod the robot lacks: LANGUAGE.md §5), `out` (a line the program
+call to a metamethod the robot lacks: docs/language.md#missing-metamethods), `out` (a line the program
 printed), `mqtt` (a protocol line between a Shield-Bot and `colc bridge`), `pin` (an Arduino pin the firmware changed), `servo` (a new servo pulse
 width), `motor` (an EV3 motor attribute written, or its speed changed), `end` (why
 the run stopped: time, exit, done, fault ...; always the last event), `fault` (a
@@ -174,7 +174,7 @@ def metamethod_calls(events) -> list:
 
 
 def fault_message(source_file: str, line: int) -> str:
-    """What a robot prints at a fault (LANGUAGE.md §4)."""
+    """What a robot prints at a fault (docs/language.md#division-by-zero)."""
     return f"{source_file}:{line}: division by zero"
 
 

@@ -7,7 +7,7 @@ blocks follow their `next` connections. A block in a place the language has no
 room for (a statement among a script's members, a loose expression) is left out
 and said so on that block; an empty socket is written as its type's default
 value (`false`, `0`, `""`) and said so too, so a half-built program still reads.
-Expressions get the parentheses the precedence of LANGUAGE.md §4 needs, and no more.
+Expressions get the parentheses the precedence of docs/language.md#precedence needs, and no more.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ MEMBERS = ("cl_comment", "cl_global", "cl_method", "cl_world")
 WORLD_ENTRIES = ("cl_comment", "cl_objects", "cl_world_fact")
 STATEMENTS = ("cl_comment", "cl_var", "cl_assign", "cl_incr", "cl_call_stmt", "cl_return",
               "cl_if", "cl_while", "cl_for", "cl_block", "cl_achieve", "cl_observe")
-# how tightly each expression block binds (LANGUAGE.md §4); literals and calls: 8
+# how tightly each expression block binds (docs/language.md#precedence); literals and calls: 8
 _LEVEL = {"||": 1, "!||": 1, "&&": 2, "!&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4,
           ">=": 4, "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
 _DEFAULTS = {"boolean": "false", "int": "0", "string": '""'}

@@ -2,7 +2,7 @@
 
 Every back end's observation (backends.Run.observed: console lines, then notes) is
 compared line by line with every other one and with the reference model's. Nothing
-is normalised beyond what LANGUAGE.md leaves open, which backends.console_lines has
+is normalised beyond what docs/language.md leaves open, which backends.console_lines has
 already done (Serial's "\\r\\n" is a line end); the fault line, its file name
 included, is compared literally.
 

@@ -3,7 +3,7 @@
 programs.py builds these trees with Hypothesis; `Program.source` prints one as
 CommonLang text, one statement a line, and records the line of every statement (a
 division fault reports its line); reference_model.py runs the same tree with the
-semantics of LANGUAGE.md; `features` lists what a program exercises, so the tests
+semantics of docs/language.md#same-on-every-robot; `features` lists what a program exercises, so the tests
 can check that a seeded sample covers everything the tester is meant to probe.
 
 Programs use double-quoted strings with the escapes \\" \\\\ \\n \\t and `else`
@@ -22,7 +22,7 @@ SOURCE_NAME = f"{SCRIPT}.commonlang"      # the FILE of `FILE:LINE: division by 
 TARGETS = "(HostKind, HostBot), (PyKind, PyBot)"
 END = "end"                                # the last line setup() logs
 
-# LANGUAGE.md §4: loosest (1) to tightest; unary operators are 7, primaries 8
+# docs/language.md#precedence: loosest (1) to tightest; unary operators are 7, primaries 8
 LEVEL = {"||": 1, "!||": 1, "&&": 2, "!&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4,
          "<=": 4, ">=": 4, "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
 LOGICAL = ("&&", "||", "!&&", "!||")
@@ -342,7 +342,7 @@ def simple_statement(s) -> str:
     raise TypeError(s)
 
 
-# ----- constants (the checker's rules, LANGUAGE.md §2 and §4) ----------------------
+# ----- constants (the checker's rules, docs/language.md#constant-expressions) ----------------------
 
 class NotConstant(Exception):
     pass
@@ -487,7 +487,7 @@ def _loop_depth(statements) -> int:
 
 # lower-case names a target reserves or its generated code uses (Python keywords and
 # builtins, C++ keywords, Arduino and C library functions, colc's own helpers): colc
-# must rename them (LANGUAGE.md §7), and rejects none of these
+# must rename them (docs/language.md#generated-names), and rejects none of these
 RESERVED_NAMES = [
     "abs", "str", "print", "len", "sys", "lambda", "def", "pass", "class", "global",
     "import", "from", "yield", "none", "min", "max", "sum", "range", "list", "type", "id",

@@ -1,5 +1,5 @@
 """The reference model: a generated program run straight from its tree with the
-semantics LANGUAGE.md prescribes, as a fourth opinion beside the back ends.
+semantics docs/language.md#same-on-every-robot prescribes, as a fourth opinion beside the back ends.
 
 - ints are 32-bit two's complement and wrap after every operation (§2);
 - `/` truncates toward zero, `%` takes the dividend's sign; INT_MIN / -1 wraps to

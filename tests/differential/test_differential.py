@@ -6,7 +6,7 @@ side-effecting methods, string building and comparison, globals, compound
 assignments, ++/--, and `/` `%` whose divisor may be zero at run time. Each runs
 on the Python target, as a C++ sketch compiled by the host g++ against the Arduino
 stand-in, and (one in AVR_EVERY) built by avr-gcc and run in simavr; with the
-reference model of LANGUAGE.md (reference_model.py) beside them, every
+reference model of docs/language.md#same-on-every-robot (reference_model.py) beside them, every
 observation must be the same, line by line.
 
 The CI slice is seeded (derandomize), keeps no example database and runs

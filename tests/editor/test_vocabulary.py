@@ -15,7 +15,7 @@ from commonlang.editor.vocabulary import vocabulary
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
 
-# LANGUAGE.md §2: the types and literal words every CommonLang file may use
+# docs/language.md#types: the types and literal words every CommonLang file may use
 TYPES = {"int", "boolean", "string", "void"}
 LITERALS = {"true", "false"}
 

@@ -152,7 +152,7 @@ def test_durations_last_their_time_within_2_ms(pi_env, tmp_path):
     assert done.returncode == 0, done.stderr
     events = [(line.split(" ", 3) + [""])[:4] for line in trace.read_text().splitlines()[1:]]
     calls = [(float(t), name) for t, source, name, _ in events if source == "meta"]
-    # LANGUAGE.md §8: each lasts its time (a pivot 7 ms a degree) from its start
+    # docs/language.md#time: each lasts its time (a pivot 7 ms a degree) from its start
     steps = [later - earlier for (earlier, _), (later, _) in zip(calls, calls[1:])]
     for step, expected in zip(steps, (300, 630, 120, 200)):
         assert abs(step - expected) <= 2.0, (calls, steps)

@@ -4,8 +4,8 @@ of two programs that do the same thing.
 
 Each pair runs in simavr under the example's scenario, both untraced and with the
 same input schedule: their servo pulses must make the same wheel moves (a change of
-a wheel's command: forward, stop, backward) at the same times, within LANGUAGE.md
-§8's 2 ms, and they must print the same lines at the same times. A twin that drives
+a wheel's command: forward, stop, backward) at the same times, within the 2 ms of
+docs/language.md#time, and they must print the same lines at the same times. A twin that drives
 in whole 20 ms servo frames (a 630 ms turn taking 640 ms) drifts out of step within
 a few seconds and fails.
 """

@@ -1,14 +1,14 @@
 """Same behaviour on every robot: the edge-case scripts of tests/same_behaviour/,
 each run on (LegoMindstormsEV3, EV3_1) and (ArduinoShieldBot, ShieldBot1) through
 the real `colc sim SCRIPT --compare [--scenario S]` command line with its default
-tolerances, and each robot's run checked against what LANGUAGE.md prescribes.
+tolerances, and each robot's run checked against what docs/language.md#same-on-every-robot prescribes.
 
 The expectations are written by hand, from the language reference, in each
 script's header comments (never copied from a target's output):
 
     // expect: Log "a -2147483648"     the next metamethod call of every robot, with
                                        its arguments (strings with the escapes of
-                                       LANGUAGE.md §2, true/false, integers)
+                                       docs/language.md#types, true/false, integers)
     // expect[EV3_1]: Distance         ... of one robot configuration only
     // cycle: MoveForward 30           the calls repeat these, in order, to the end
     // lasts: MoveForward 1            every MoveForward lasts 1 ms per unit of its
@@ -55,7 +55,7 @@ SAME = ROOT / "tests" / "same_behaviour"
 SCRIPTS = sorted(SAME.glob("*.commonlang"))
 CONFIGS = ("EV3_1", "ShieldBot1")
 SHIELDBOT_NAMES = ("ShieldBot1", "ArduinoShieldBot")
-TIME_TOLERANCE_MS = 2.0          # LANGUAGE.md §8
+TIME_TOLERANCE_MS = 2.0          # docs/language.md#time
 DEFAULT_DURATION = "1s"
 
 # ----- the scripts' expectations ---------------------------------------------------
@@ -67,7 +67,7 @@ _ESCAPES = {'"': '"', "'": "'", "\\": "\\", "n": "\n", "t": "\t", "r": "\r", "b"
 
 
 def _string_literal(text: str, start: int):
-    """A double-quoted string with the escapes of LANGUAGE.md §2 -> (value, end)."""
+    """A double-quoted string with the escapes of docs/language.md#string-literals -> (value, end)."""
     out, i = [], start + 1
     while text[i] != '"':
         if text[i] == "\\":
@@ -384,7 +384,7 @@ def test_calls_repeat(results, name, config):
 
 @pytest.mark.parametrize("name, config", _pairs(WITH_LASTS))
 def test_durations(results, name, config):
-    """Every timed call lasts its time within 2 ms (LANGUAGE.md §8): the next call
+    """Every timed call lasts its time within 2 ms (docs/language.md#time): the next call
     comes that long after it, and the last one is still running when time is up."""
     spec = SPECS[name]
     run = _run(results, name, config)
@@ -431,7 +431,7 @@ def test_compare_outcomes(results, name):
 @pytest.mark.parametrize("name", WITH_WARNINGS)
 def test_warnings_for_absent_metamethods(results, name):
     """One warning per call site and target that lacks the metamethod, naming both
-    (LANGUAGE.md §5), and none for the robots that have it."""
+    (docs/language.md#missing-metamethods), and none for the robots that have it."""
     spec = SPECS[name]
     warnings = [line for line in _result(results, name).cli.stderr.splitlines()
                 if "warning" in line]

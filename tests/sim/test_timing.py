@@ -1,4 +1,4 @@
-"""LANGUAGE.md section 8 on the real programs: a metamethod that takes a duration
+"""docs/language.md#time on the real programs: a metamethod that takes a duration
 (MoveForward, MoveBackward, TurnLeft/TurnRight by degrees * TURN_MS_PER_DEGREE,
 Idle, Delay) lasts that long on every robot, within 2 ms, and a loop iteration adds
 less than 1 ms to what its calls ask.

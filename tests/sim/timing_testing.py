@@ -1,4 +1,4 @@
-"""How long metamethod calls last in the simulator (LANGUAGE.md section 8: a call
+"""How long metamethod calls last in the simulator (docs/language.md#time: a call
 that takes a duration lasts that long on every robot, within 2 ms), measured two
 ways on the real programs:
 
@@ -16,7 +16,7 @@ from __future__ import annotations
 from itertools import pairwise
 from pathlib import Path
 
-TOLERANCE_MS = 2.0          # LANGUAGE.md section 8
+TOLERANCE_MS = 2.0          # docs/language.md#time
 ROBOTS = ("ShieldBot1", "EV3_1")
 TURN_MS_PER_DEGREE = 7      # ShieldBot1 and EV3_1 alike
 # A phase shorter than this is no phase: a drive shorter than a servo pulse pair

@@ -4,7 +4,7 @@
 // a boolean block. Calls are one block type each for statements and values, their
 // name and parameters in extraState, so the robot palette can offer every
 // metamethod without a block type per metamethod.
-// Goals (LANGUAGE.md §14): a fact is no expression, so its block has the check
+// Goals (docs/language.md#goals): a fact is no expression, so its block has the check
 // "fact" and fits only achieve's and observe's sockets; a world's entries (its
 // objects and initial facts) fit only a world block ("world").
 import * as Blockly from 'blockly/core';

@@ -84,7 +84,7 @@
         main()
   ]]></main>
 
-  <!-- a fault (LANGUAGE.md §4): stop the wheels before colc reports it on stderr -->
+  <!-- a fault (docs/language.md#division-by-zero): stop the wheels before colc reports it on stderr -->
   <fault><![CDATA[
     if _wheels is not None:
         _wheels.stop()
@@ -235,7 +235,7 @@
 
   <helper name="drive"><![CDATA[
     def drive(left_percent, right_percent, ms):
-        # The call lasts ms from its start (LANGUAGE.md section 8): a few pin writes
+        # The call lasts ms from its start (docs/language.md#time): a few pin writes
         # start and stop the motors, each some microseconds, so the wait is what is
         # left of ms once they have started.
         end = monotonic() + ms / 1000.0

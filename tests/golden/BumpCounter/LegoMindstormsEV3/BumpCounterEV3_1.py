@@ -58,7 +58,7 @@ _on_s = _off_s = None
 
 
 def drive(left_percent, right_percent, ms):
-    # The call lasts ms from its start (LANGUAGE.md section 8). Starting and
+    # The call lasts ms from its start (docs/language.md#time). Starting and
     # stopping the motors take time too (a few sysfs writes each), so it sleeps
     # only what is left of ms after tank().on(), less what tank().off() takes
     # (the first time: what on() took). A drive too short to start and stop

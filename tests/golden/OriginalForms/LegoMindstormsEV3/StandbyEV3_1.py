@@ -53,7 +53,7 @@ def setup():
 
 
 def loop():
-    # the script has no loop(): after its setup the robot idles (LANGUAGE.md §1)
+    # the script has no loop(): after its setup the robot idles (docs/language.md#loop-and-setup)
     import time
     time.sleep(0.1)
 

@@ -119,7 +119,7 @@ __attribute__((noinline)) void servoPulses(uint16_t left, uint16_t right, bool n
 
 // Hold both wheels at the given pulse widths (microseconds) for ms milliseconds,
 // counted from the call: it returns ms after it started, whatever servo frames
-// that spans (LANGUAGE.md section 8). A servo keeps the speed of its last pulse
+// that spans (docs/language.md#time). A servo keeps the speed of its last pulse
 // until the next one, which it wants about every 20 ms: a pulse pair goes out at
 // once when the widths change and then every 20 ms, across calls too (a loop of
 // short drives keeps the servos' 20 ms frame), and a drive that ends between two
