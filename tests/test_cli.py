@@ -47,7 +47,8 @@ def test_check_reports_errors_with_caret_and_exit_1(tmp_path):
     assert result.returncode == 1
     lines = result.stderr.splitlines()
     first = lines.index(next(x for x in lines if "unknown variable 'cnt'" in x))
-    assert lines[first].endswith("unknown_names.commonlang:4:9: error[E0201]: unknown variable 'cnt'")
+    assert lines[first].endswith(
+        "unknown_names.commonlang:4:9: error[E0201]: unknown variable 'cnt'")
     assert lines[first + 1] == "    4 |         cnt = 3;"
     assert lines[first + 2] == "      |         ^~~"
     assert "Traceback" not in result.stderr
@@ -77,7 +78,8 @@ def test_missing_and_unreadable_input(tmp_path):
     bad.write_bytes(b"script A targets (B, C) {\n  // caf\xe9\n}\n")
     result = run_colc("build", bad, "-o", tmp_path / "out")
     assert result.returncode == 1
-    assert f"{bad}:2:9: error[E0005]: CommonLang file is not valid UTF-8 (byte 0xe9)" in result.stderr
+    assert f"{bad}:2:9: error[E0005]: CommonLang file is not valid UTF-8 (byte 0xe9)" \
+        in result.stderr
     assert "Traceback" not in result.stderr
     assert run_colc("check", tmp_path).returncode == 1
 

@@ -1,9 +1,9 @@
 """Scripts written for the first (Xtext) CommonLang implementation compile unchanged:
 `!&&` / `!||`, `else if` chains, negative literals, several scripts in one file,
 `void loop ()` spacing, no comments, no globals; and the forms of the original
-grammar a colc script would not need (single quotes, the escapes of docs/language.md#string-literals,
-`else` with one statement, empty list elements, no loop()), read as docs/language.md#original-forms
-says and run for real."""
+grammar a colc script would not need (single quotes, the escapes of
+docs/language.md#string-literals, `else` with one statement, empty list elements, no
+loop()), read as docs/language.md#original-forms says and run for real."""
 
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ def test_nand_nor_else_if_and_negative_literals_keep_their_meaning():
     assert "    elif Touching():\n        MoveBackward(500)" in py
 
 
-# ----- the forms of the original grammar colc reads as docs/language.md#original-forms says ---------------
+# ----- the forms of the original grammar colc reads as docs/language.md#original-forms says
 
 ORIGINAL_FORMS = FIXTURES / "compat" / "OriginalForms.commonlang"
 SAME_BEHAVIOUR_FORMS = ROOT / "tests" / "same_behaviour" / "compat_forms.commonlang"

@@ -472,5 +472,5 @@ def test_an_element_the_original_did_not_have_is_left_out_with_a_warning(tmp_pat
                                                  "\t<notes>wired in 2016</notes>\n\t<assignments>"))
     status, _, err = migrate(capsys, folder / "ArduinoBot.xml", config, "-o", tmp_path / "new")
     assert status == 0, err
-    assert f"{config}:26:2: warning[W1004]: <notes> is not part of an original robot configuration " \
-           "file; it is left out" in err
+    assert f"{config}:26:2: warning[W1004]: <notes> is not part of an original robot " \
+           "configuration file; it is left out" in err

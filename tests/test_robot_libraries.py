@@ -148,8 +148,8 @@ def test_a_name_two_installed_libraries_define_is_an_error_naming_both(
     first = f"colc_demo_rover of colc-demo-rover 1.0 ({rover_site}/colc_demo_rover/DemoRover.xml)"
     second = f"colc_other_rover of colc-other-rover 1.0 " \
              f"({other_rover_site}/colc_other_rover/DemoRover.xml)"
-    assert f"Rover.commonlang:1:23: error[E0403]: robot kind 'DemoRover' is defined by more than one " \
-           f"installed robot library: {first} and {second}" in done.stderr
+    assert f"Rover.commonlang:1:23: error[E0403]: robot kind 'DemoRover' is defined by " \
+           f"more than one installed robot library: {first} and {second}" in done.stderr
     assert "pip uninstall one of them (colc-demo-rover, colc-other-rover)" in done.stderr
     assert not (tmp_path / "out").exists()
     # the configuration is defined once: only the kind is reported
@@ -175,8 +175,8 @@ def test_an_entry_point_naming_no_package_is_a_warning(tmp_path):
     site = pip_install(source, tmp_path / "site")
     done = run_colc("robots", env=library_env(site))
     assert done.returncode == 0
-    assert "warning[W0402]: robot library entry point 'colc-hollow = colc_gone' of colc-hollow 1.0: " \
-           "package 'colc_gone' is not installed" in done.stderr
+    assert "warning[W0402]: robot library entry point 'colc-hollow = colc_gone' of " \
+           "colc-hollow 1.0: package 'colc_gone' is not installed" in done.stderr
     assert run_colc("check", MYSCRIPT, env=library_env(site)).returncode == 0
 
 

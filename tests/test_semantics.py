@@ -1,4 +1,5 @@
-"""Expression semantics (docs/language.md#same-on-every-robot) reproduced by every target, run for real.
+"""Expression semantics (docs/language.md#same-on-every-robot) reproduced by every
+target, run for real.
 
 tests/fixtures/semantics/Semantics.commonlang logs one line per tricky expression
 from setup(). EXPECTED below is the specification: each line worked out by hand

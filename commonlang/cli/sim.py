@@ -7,8 +7,8 @@
     colc sim X.commonlang --fleet --scenario fleet.toml --seed 7
 
 Exit status: 0 simulated (and, with --compare, every target agrees, or differs only
-where docs/language.md#missing-metamethods lets it: after a default for a metamethod a robot lacks); 1
-errors in the input or the targets differ; 2 wrong usage. A fault (division by
+where docs/language.md#missing-metamethods lets it: after a default for a metamethod
+a robot lacks); 1 errors in the input or the targets differ; 2 wrong usage. A fault (division by
 zero) is the program's own behaviour: it ends that run, and is compared like a call. docs/simulator.md describes it all.
 """
 

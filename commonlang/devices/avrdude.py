@@ -128,5 +128,7 @@ def upload_error(output, profile: BoardProfile, port, hex_file, sync_attempts=No
             + notes, file=hex_file, code="E0805")
     if "verification error" in text or "verify error" in text:
         return firmware_error(f"flash verification failed on {port}: the board's flash "
-                              f"differs from {hex_file.name}", notes=notes, file=hex_file, code="E0805")
-    return firmware_error("avrdude failed to write the firmware", notes=notes, file=hex_file, code="E0805")
+                              f"differs from {hex_file.name}", notes=notes, file=hex_file,
+                              code="E0805")
+    return firmware_error("avrdude failed to write the firmware", notes=notes, file=hex_file,
+                          code="E0805")

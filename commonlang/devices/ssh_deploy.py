@@ -136,5 +136,6 @@ def deploy_program(program_path, host, user=DEFAULT_USER, run=False,
     except OSError as exc:
         raise firmware_error(f"cannot run {plan.run[0]}: {exc.strerror}", code="E0806")
     if status == 255:
-        raise firmware_error(f"ssh could not reach {where} to start {plan.remote_path}", code="E0806")
+        raise firmware_error(f"ssh could not reach {where} to start {plan.remote_path}",
+                             code="E0806")
     return DeployResult(plan.remote_path, True, status)

@@ -3,7 +3,8 @@ definition locations. language_server.py only turns these into LSP messages.
 
 Hover on a metamethod shows its declared signature, the `<doc>` of each robot kind
 the script targets, and which of the script's target pairs implement it (a call is
-left out of, or evaluates to a default on, the others: docs/language.md#missing-metamethods). A metamethod
+left out of, or evaluates to a default on, the others:
+docs/language.md#missing-metamethods). A metamethod
 the script calls but has not declared yet is looked up in the robot libraries
 (robot_library.py): hover shows the declaration to add, go-to-definition its robot
 files, and completion inside metamethodscollection offers every declaration the

@@ -16,8 +16,8 @@ from commonlang.editor.vocabulary import vocabulary
 
 SCOPE_NAME = "source.commonlang"
 FILE_EXTENSION = "commonlang"
-# docs/language.md#string-literals: the escapes a string literal may use (and \uXXXX, four hex digits);
-# anything else is an error
+# docs/language.md#string-literals: the escapes a string literal may use (and
+# \uXXXX, four hex digits); anything else is an error
 ESCAPES = ('"', "'", "\\", "n", "t", "r", "b", "f")
 # docs/language.md#string-literals: strings in double or single quotes mean the same
 QUOTES = {'"': "double", "'": "single"}
@@ -170,7 +170,8 @@ def grammar() -> dict:
         "booleans": {"match": _words(v.booleans),
                      "name": "constant.language.boolean" + _SUFFIX},
         "calls": {"patterns": [
-            # naming rule (docs/language.md#naming-rule): in a body only a metamethod is capitalised,
+            # naming rule (docs/language.md#naming-rule): in a body only a metamethod is
+            # capitalised,
             # so it is one with its '(' on the next line too (a line is all a
             # TextMate rule sees; the language server's semantic tokens tell a user
             # method's call from a variable in that case)

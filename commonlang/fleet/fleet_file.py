@@ -118,7 +118,8 @@ class Fleet:
                 problems.append(Diagnostic(
                     Severity.ERROR, f"the environment variable {variable} is not set: "
                     f"it holds the broker's {key[:-4]}", self.file, place.line, place.col,
-                    place.length, (f"export {variable}=... before running colc fleet",), code="E0903"))
+                    place.length, (f"export {variable}=... before running colc fleet",),
+                    code="E0903"))
             values[key[:-4]] = environ.get(variable, "")
         if problems:
             raise CompileError(problems)
@@ -133,9 +134,11 @@ def load_fleet(path) -> Fleet:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR,
-                                       f"cannot read fleet file: {exc.strerror}", file, code="E0003")])
+                                       f"cannot read fleet file: {exc.strerror}", file,
+                                       code="E0003")])
     except UnicodeDecodeError:
-        raise CompileError([Diagnostic(Severity.ERROR, "fleet file is not UTF-8 text", file, code="E0005")])
+        raise CompileError([Diagnostic(Severity.ERROR, "fleet file is not UTF-8 text", file,
+                                       code="E0005")])
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -130,8 +130,8 @@ class Checker:
         seen_scripts = {}
         for script in self.program.scripts:
             if script.name in seen_scripts:
-                self.error(script, "E0205", f"script '{script.name}' is defined twice (first at line "
-                                   f"{seen_scripts[script.name].line})",
+                self.error(script, "E0205", f"script '{script.name}' is defined twice (first "
+                                            f"at line {seen_scripts[script.name].line})",
                            len(script.name), col=script.name_col)
             seen_scripts.setdefault(script.name, script)
             scripts.append(self._script(script))
@@ -147,8 +147,9 @@ class Checker:
                                   "variables with a lower-case letter"])
             if meta.name in self.metamethods:
                 first = self.metamethods[meta.name]
-                self.error(meta, "E0206", f"metamethod '{meta.name}' is declared twice (first at line "
-                                 f"{first.line})", len(meta.name), col=meta.name_col)
+                self.error(meta, "E0206", f"metamethod '{meta.name}' is declared twice (first "
+                                          f"at line {first.line})", len(meta.name),
+                           col=meta.name_col)
                 continue
             self._check_params(meta.params)
             self.metamethods[meta.name] = meta
@@ -181,8 +182,9 @@ class Checker:
                 try:
                     evaluate(var.init)
                 except NotConstant:
-                    self.error(var.init, "E0317", f"the initial value of global '{var.name}' must be "
-                                         "a constant", notes=["assign other values in setup()"])
+                    self.error(var.init, "E0317", f"the initial value of global '{var.name}' "
+                                                  "must be a constant",
+                               notes=["assign other values in setup()"])
                 except ConstantError:
                     pass  # already reported while checking the expression
             var.symbol = symbol
@@ -434,8 +436,9 @@ class Checker:
         if brackets == MAX_BRACKETED + 1:
             line, col = (expr.op_line, expr.op_col) if isinstance(expr, s.Binary) \
                 else (expr.line, expr.col)
-            self.error(expr, "E0320", f"calls, unary operators, divisions and comparisons nested more "
-                             f"than {MAX_BRACKETED} deep", line=line, col=col,
+            self.error(expr, "E0320", f"calls, unary operators, divisions and comparisons "
+                                      f"nested more than {MAX_BRACKETED} deep", line=line,
+                       col=col,
                        notes=["the generated code brackets each of them, and Python, the "
                               "EV3's language, refuses 200 nested brackets; split the "
                               "expression with local variables"])

@@ -1,4 +1,5 @@
-"""Compile-time evaluation of constant expressions with the semantics of docs/language.md#constant-expressions.
+"""Compile-time evaluation of constant expressions with the semantics of
+docs/language.md#constant-expressions.
 
 Used by the checker (overflowing constants and division by a constant zero are
 errors; `while (true)` never ends; global initialisers must be constant) and by

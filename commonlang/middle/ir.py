@@ -140,8 +140,8 @@ class For:
 
 @dataclass
 class Omitted:
-    """A call statement to a metamethod this robot lacks, left out (docs/language.md#missing-metamethods);
-    only a traced program says it was skipped."""
+    """A call statement to a metamethod this robot lacks, left out
+    (docs/language.md#missing-metamethods); only a traced program says it was skipped."""
 
     metamethod: str
     line: int = 0
@@ -150,8 +150,8 @@ class Omitted:
 @dataclass
 class Idle:
     """Lets time pass doing nothing: the loop of a script without loop()
-    (docs/language.md#loop-and-setup). Each language spells it; one where a busy loop would hold the processor (or
-    a simulator's virtual clock) waits."""
+    (docs/language.md#loop-and-setup). Each language spells it; one where a busy loop
+    would hold the processor (or a simulator's virtual clock) waits."""
 
     line: int = 0
 

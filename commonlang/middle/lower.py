@@ -3,8 +3,8 @@
 Decides, for one target pair: final names (user identifiers that collide with the
 target's keywords and builtins or with names the robot files define get a `_`
 suffix, deterministically), what to do with calls to metamethods the robot kind
-lacks (docs/language.md#missing-metamethods: a statement is left out, an expression becomes the default
-value, one warning per call site), which metamethods and helpers are reachable,
+lacks (docs/language.md#missing-metamethods: a statement is left out, an expression
+becomes the default value, one warning per call site), which metamethods and helpers are reachable,
 and folds constant int arithmetic.
 """
 
@@ -128,7 +128,8 @@ class Lowering:
             functions=list(functions.values()), runtime=self.runtime, fault=self.fault)
 
     def _semantics(self, function):
-        """What the target's own semantics leave to lowering (docs/language.md#same-on-every-robot)."""
+        """What the target's own semantics leave to lowering
+        (docs/language.md#same-on-every-robot)."""
         global_names = self.script_globals
         if self.target.int_overflow == "unbounded":
             function, wrapped = wrap_function(function, global_names)
@@ -365,7 +366,8 @@ class Lowering:
                 f"'{right.metamethod}' evaluates to 0 on {pair}, so this "
                 f"{'division' if op == '/' else 'remainder'} faults there whenever it runs",
                 self.program.file, divisor.line, divisor.col, len(right.metamethod),
-                notes=["division by zero stops the robot (docs/language.md#division-by-zero)"], code="W0301")
+                notes=["division by zero stops the robot (docs/language.md#division-by-zero)"],
+                code="W0301")
         if not _needs_check(divisor):
             line = 0
         else:

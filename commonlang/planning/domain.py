@@ -181,7 +181,8 @@ def check_fact(fact, domain, world, reporter, file) -> GroundFact | None:
             ok = False
         elif world.objects[name] != wanted:
             reporter.error(f"'{name}' is {_a(world.objects[name])}, but fact '{fact.name}' "
-                           f"wants {_a(wanted)} there", file, fact.line, col, len(name), code="E0613")
+                           f"wants {_a(wanted)} there", file, fact.line, col, len(name),
+                           code="E0613")
             ok = False
     return (fact.name, tuple(fact.args)) if ok else None
 

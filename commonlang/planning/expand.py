@@ -132,7 +132,8 @@ def _plan_script(program, script, statements, robots, reporter):
         reporter.error(f"'{'achieve' if isinstance(first, s.Achieve) else 'observe'}' needs "
                        f"a world block in script '{script.name}'", file, first.line,
                        first.col, 7, notes=["declare the objects and the facts that hold "
-                                            "at the start: world { room hall; at(hall); }"], code="E0601")
+                                            "at the start: world { room hall; at(hall); }"],
+                       code="E0601")
         return None
     if any((p.kind, p.config) not in robots for p in script.targets):
         return None     # reported by the robot checks

@@ -91,7 +91,8 @@ def _check_fact(fact, facts, own, objects, reporter, file):
                f"fact '{fact.name}' takes {len(types)} object(s) in a team "
                f"({', '.join(types) or 'none'}), not {len(fact.args)}",
                [f"{fact.name}({', '.join(types)})"
-                + ("; it is about one robot, which comes first" if fact.name in own else "")], code="E0611")
+                + ("; it is about one robot, which comes first" if fact.name in own else "")],
+               code="E0611")
         return None
     for name, col, wanted in zip(fact.args, fact.arg_cols, types):
         if objects.get(name) != wanted:
@@ -146,7 +147,8 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
             _error(reporter, file, statement, statement.col, len("achieve"),
                    "this goal cannot be reached by the team: no sequence of its robots' "
                    f"actions makes {', '.join(fact_text(f) for f in sorted(goal))} true",
-                   [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"], code="E0602")
+                   [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"],
+                   code="E0602")
             return None
         plans.goals.append((statement.line, " && ".join(fact_text(f) for f in sorted(goal)),
                             plan))

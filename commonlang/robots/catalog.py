@@ -169,8 +169,8 @@ class Capability:
     @property
     def runs(self) -> bool:
         """True when colc builds the script for this robot (a lacking metamethod is
-        left out or gives its default, docs/language.md#missing-metamethods; a differing signature is an
-        error, as is a kind or target colc does not have)."""
+        left out or gives its default, docs/language.md#missing-metamethods; a differing
+        signature is an error, as is a kind or target colc does not have)."""
         return self.kind is not None and self.target_known and not self.conflicts
 
     @property

@@ -373,7 +373,8 @@ def _constant(element, path) -> Constant:
     elif kind == "native":
         value = text.strip()
         if not value:
-            raise _error(f"native constant '{name}' has no value", path, element.sourceline, code="E0414")
+            raise _error(f"native constant '{name}' has no value", path, element.sourceline,
+                         code="E0414")
     else:
         value = text
     return Constant(name, kind, value, str(path), element.sourceline)

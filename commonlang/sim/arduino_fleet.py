@@ -269,7 +269,8 @@ class ArduinoFleetMember(FleetMember):
             if not ready:
                 self.process.kill()
                 raise firmware_error(f"simavr did not finish {self.duration_ms / 1000:g} s "
-                                     f"of simulated time for {self.lockstep.client} in time", code="E0713")
+                                     f"of simulated time for {self.lockstep.client} in time",
+                                     code="E0713")
             chunk = os.read(self.process.stdout.fileno(), 1 << 16)
             if not chunk:
                 return None

@@ -4,7 +4,8 @@ same way (a fault at the same line counts like a call)?
 
 Only metamethods that every compared robot kind implements are compared: a call
 to one that some target lacks is left out of that target's program
-(docs/language.md#missing-metamethods), so its absence there is the language's promise, not a divergence. Where such
+(docs/language.md#missing-metamethods), so its absence there is the language's
+promise, not a divergence. Where such
 a call was used in an expression it evaluated to its default on that robot (the
 trace has an `absent` event): what happens after that may differ, so a difference
 from then on is an *expected* divergence, reported apart, naming the metamethod

@@ -82,7 +82,8 @@ class RealNetwork:
             raise BrokerUnreachable([Diagnostic(
                 Severity.ERROR, f"--broker: cannot reach mqtt://{self.address.host}:"
                 f"{self.address.port} ({exc.strerror or exc})",
-                notes=("is the broker running, and is the address right?",), code="E0710")]) from None
+                notes=("is the broker running, and is the address right?",),
+                code="E0710")]) from None
 
     def address_text(self) -> str:
         return f"mqtt://{self.address.host}:{self.address.port}"

@@ -15,8 +15,9 @@ apart from what it prints, so that no printed text can pass for a call:
   a 2-byte length and that many bytes of text (so any text fits).
 
 Sources: `input` (a scenario input changed), `meta` (a metamethod call), `absent` (a
-call to a metamethod the robot lacks: docs/language.md#missing-metamethods), `out` (a line the program
-printed), `mqtt` (a protocol line between a Shield-Bot and `colc bridge`), `pin` (an Arduino pin the firmware changed), `servo` (a new servo pulse
+call to a metamethod the robot lacks: docs/language.md#missing-metamethods), `out`
+(a line the program printed), `mqtt` (a protocol line between a Shield-Bot and
+`colc bridge`), `pin` (an Arduino pin the firmware changed), `servo` (a new servo pulse
 width), `motor` (an EV3 motor attribute written, or its speed changed), `end` (why
 the run stopped: time, exit, done, fault ...; always the last event), `fault` (a
 division by zero, when it ran: the robot then stops, reports it and halts); in a

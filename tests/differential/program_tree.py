@@ -3,8 +3,9 @@
 programs.py builds these trees with Hypothesis; `Program.source` prints one as
 CommonLang text, one statement a line, and records the line of every statement (a
 division fault reports its line); reference_model.py runs the same tree with the
-semantics of docs/language.md#same-on-every-robot; `features` lists what a program exercises, so the tests
-can check that a seeded sample covers everything the tester is meant to probe.
+semantics of docs/language.md#same-on-every-robot; `features` lists what a program
+exercises, so the tests can check that a seeded sample covers everything the tester
+is meant to probe.
 
 Programs use double-quoted strings with the escapes \\" \\\\ \\n \\t and `else`
 followed by a block or an `if`; the other forms the first implementation accepted
@@ -342,7 +343,7 @@ def simple_statement(s) -> str:
     raise TypeError(s)
 
 
-# ----- constants (the checker's rules, docs/language.md#constant-expressions) ----------------------
+# ----- constants (the checker's rules, docs/language.md#constant-expressions) -----
 
 class NotConstant(Exception):
     pass

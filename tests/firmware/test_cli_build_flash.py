@@ -41,7 +41,8 @@ def test_compile_error_in_a_native_body_points_at_the_robot_file(tmp_path):
     result = run_colc("build", BROKEN, "-o", tmp_path, "--compile")
     assert result.returncode == 1
     xml = BROKEN.parent / "BrokenBodyKind.xml"
-    assert f"{xml}:9: error[E0802]: 'undeclaredThing' was not declared in this scope" in result.stderr
+    assert f"{xml}:9: error[E0802]: 'undeclaredThing' was not declared in this scope" \
+        in result.stderr
     assert "undeclaredThing(time);" in result.stderr          # the XML line is shown
     assert "Traceback" not in result.stderr
 

@@ -111,8 +111,9 @@ def test_flash_names_the_cause_through_the_cli(loopback_ssh, tmp_path):
     result = run_colc("flash", MYSCRIPT, "--target", "EV3_1", "-o", tmp_path / "out",
                       "--host", "refused.test")
     assert result.returncode == 1
-    assert "error[E0806]: copying MyScriptEV3_1.py to robot@refused.test:/home/robot/MyScriptEV3_1.py" \
-        " failed: refused.test refused the connection" in result.stderr
+    assert "error[E0806]: copying MyScriptEV3_1.py to " \
+        "robot@refused.test:/home/robot/MyScriptEV3_1.py failed: refused.test refused the " \
+        "connection" in result.stderr
     assert "= note: the brick is there but its SSH server is not (yet)" in result.stderr
     assert "exit status" not in result.stderr and "Traceback" not in result.stderr
 

@@ -2,8 +2,8 @@
 printable.py): a metamethod whose body only prints its string parameter takes the
 pieces of a concatenation and prints them in turn, so a sketch that only logs
 numbers next to text links no malloc and no String class. The printed bytes are the
-same (tests/test_semantics.py runs every concatenation of docs/language.md#types-in-expressions through
-this path on the host, the Uno in simavr and Python).
+same (tests/test_semantics.py runs every concatenation of
+docs/language.md#types-in-expressions through this path on the host, the Uno in simavr and Python).
 """
 
 from __future__ import annotations

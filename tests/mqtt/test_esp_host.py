@@ -251,7 +251,8 @@ def turns(frames):
 def test_building_without_mqtt_host_fails_naming_the_parameter(tmp_path):
     result, out = build(tmp_path, FOLLOWER, {"WIFI_SSID": "test"})
     assert result.returncode == 1
-    assert re.search(r"ESP8266ShieldBot\.xml:\d+: error\[E0505\]: robot kind 'ESP8266ShieldBot' needs "
+    assert re.search(r"ESP8266ShieldBot\.xml:\d+: error\[E0505\]: robot kind "
+                     r"'ESP8266ShieldBot' needs "
                      r"the parameter 'MQTT_HOST': build with -D MQTT_HOST=VALUE", result.stderr)
     assert "WIFI_SSID" not in result.stderr
     assert not out.exists()

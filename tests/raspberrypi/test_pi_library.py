@@ -153,7 +153,8 @@ def _code_of(kind_file, helper):
 
 
 def test_the_mqtt_link_is_the_ev3s():
-    # same topics, queueing, reconnection and timing: the one behaviour of docs/language.md#same-on-every-robot
+    # same topics, queueing, reconnection and timing: the one behaviour of
+    # docs/language.md#same-on-every-robot
     assert _code_of(PI_KIND, "mqtt_link") == _code_of(EV3_KIND, "mqtt_link")
     pi, ev3 = load_xml(PI_KIND), load_xml(EV3_KIND)
     for name in ("StartConnection", "Subscribe", "Publish", "ReceivedMessage"):

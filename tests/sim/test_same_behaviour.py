@@ -1,7 +1,8 @@
 """Same behaviour on every robot: the edge-case scripts of tests/same_behaviour/,
 each run on (LegoMindstormsEV3, EV3_1) and (ArduinoShieldBot, ShieldBot1) through
 the real `colc sim SCRIPT --compare [--scenario S]` command line with its default
-tolerances, and each robot's run checked against what docs/language.md#same-on-every-robot prescribes.
+tolerances, and each robot's run checked against what
+docs/language.md#same-on-every-robot prescribes.
 
 The expectations are written by hand, from the language reference, in each
 script's header comments (never copied from a target's output):
@@ -67,7 +68,8 @@ _ESCAPES = {'"': '"', "'": "'", "\\": "\\", "n": "\n", "t": "\t", "r": "\r", "b"
 
 
 def _string_literal(text: str, start: int):
-    """A double-quoted string with the escapes of docs/language.md#string-literals -> (value, end)."""
+    """A double-quoted string with the escapes of docs/language.md#string-literals ->
+    (value, end)."""
     out, i = [], start + 1
     while text[i] != '"':
         if text[i] == "\\":

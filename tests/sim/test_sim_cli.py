@@ -136,7 +136,8 @@ def test_malformed_scenario(tmp_path):
     done = run_colc("sim", MYSCRIPT, "--scenario", scenario)
     assert done.returncode == 1
     assert_clean(done)
-    assert f"{scenario}:3:28: error[E0701]: malformed scenario (TOML): Unclosed array" in done.stderr
+    assert f"{scenario}:3:28: error[E0701]: malformed scenario (TOML): Unclosed array" \
+        in done.stderr
     assert "    3 | bumper = [[0, false], [450 true]]" in done.stderr
 
 

@@ -248,7 +248,8 @@ class CppWriter(Writer):
 
     def idle(self):
         # the Arduino core calls loop() again and again: an empty one idles
-        return ["// the script has no loop(): after its setup the robot idles (docs/language.md#loop-and-setup)"]
+        return ["// the script has no loop(): after its setup the robot idles "
+                "(docs/language.md#loop-and-setup)"]
 
     def function(self, fn: ir.Function) -> str:
         lines = [f"{self.signature(fn.name, fn.return_type, fn.params)} {{"]

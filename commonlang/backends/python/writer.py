@@ -78,7 +78,8 @@ class PythonWriter(Writer):
         # a sleep, not `pass`: loop() is called again at once, and a busy loop would
         # hold the brick's processor (and colc sim's virtual clock, which moves only
         # when the program waits); imported here, where no script name can shadow it
-        return ["# the script has no loop(): after its setup the robot idles (docs/language.md#loop-and-setup)",
+        return ["# the script has no loop(): after its setup the robot idles "
+                "(docs/language.md#loop-and-setup)",
                 "import time", "time.sleep(0.1)"]
 
     def block(self, body, depth) -> list:

@@ -120,7 +120,8 @@ def read(path: Path, data: bytes, reporter: Reporter):
         return None
     if not looks_original(root):
         where.error(f"'{path.name}' is not a robot file of the original CommonLang: its root "
-                    f"is <{root.tag}>, not <robot> (or <assignments>)", root, f"<{root.tag}", code="E1006")
+                    f"is <{root.tag}>, not <robot> (or <assignments>)", root, f"<{root.tag}",
+                    code="E1006")
         return None
     name = path.name.split(".", 1)[0]        # EV3_1.xml.orig is EV3_1 too
     if root.tag == "assignments":
