@@ -14,10 +14,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 PAGE = ROOT / "docs" / "language.md"
-# where citations are: the package, the target templates and robot files, the
-# plug-ins, the examples, the studio's sources, the docs, the tests and golden files
-PLACES = ["commonlang", "targets", "metamethods", "plugins", "examples", "studio/web/src",
-          "editors", "docs", "tests", "README.md"]
+# where citations are: the package (the platforms' target templates and robot files
+# among it), the plug-ins, the examples, the studio's sources, the docs, the tests
+# and golden files
+PLACES = ["commonlang", "plugins", "examples", "studio/web/src", "editors", "docs", "tests",
+          "README.md"]
 SUFFIXES = {".py", ".md", ".toml", ".jinja", ".xml", ".commonlang", ".js", ".ino", ".txt",
             ".json", ".h", ".cpp"}
 _CITATION = re.compile(r"docs/language\.md#([A-Za-z0-9_-]*)")

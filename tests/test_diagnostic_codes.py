@@ -19,7 +19,7 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity, render
 from commonlang.driver import compile_file
 
 ROOT = Path(__file__).resolve().parent.parent
-SOURCES = [ROOT / "commonlang", ROOT / "targets"]
+SOURCES = [ROOT / "commonlang"]
 _CODE_LITERAL = re.compile(r"""["']([EW]\d{4})["']""")
 
 

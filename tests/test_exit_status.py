@@ -11,7 +11,7 @@ import types
 
 import pytest
 
-from commonlang.devices.deployer import DeployUsageError
+from commonlang.platform.deployer import DeployUsageError
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.exit_status import EXIT_INPUT, EXIT_USAGE, UsageError, ending
 from commonlang.studio.jobs import run_command

@@ -25,10 +25,9 @@ __all__ = ["Console", "UsageError", "main"]
 # needs only its own module's parser, so a start imports just that one; --help, no
 # command or any other word (a plug-in's, a typo) reads them all.
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
-                  "bridge": "bridge", "robots": "robots", "doc": "doc", "editor": "editor",
-                  "lsp": "lsp", "migrate": "migrate", "fmt": "fmt", "new": "new",
-                  "monitor": "monitor", "fleet": "fleet", "studio": "studio", "plan": "plan",
-                  "explain": "explain"}
+                  "robots": "robots", "doc": "doc", "editor": "editor", "lsp": "lsp",
+                  "migrate": "migrate", "fmt": "fmt", "new": "new", "fleet": "fleet",
+                  "plan": "plan", "explain": "explain"}
 
 
 def _parser(argv=None):
@@ -46,8 +45,9 @@ def _parser(argv=None):
 
 def _command_modules(argv=None):
     """The core's commands, then those installed packages add under the entry-point
-    group `colc.commands` (each a module with `register(sub)`; colc's own `ports`
-    and `boards`, for the avrdude deployer's boards, register that way). Only the
+    group `colc.commands` (each a module with `register(sub)`; the Arduino
+    platform's `ports`, `boards`, `monitor` and `bridge`, and `studio`, register
+    that way). Only the
     named command's module when argv names a core command."""
     import importlib
 
