@@ -33,7 +33,8 @@ def diagnostic_json(d: Diagnostic, own_file: str) -> dict:
     return {"severity": d.severity.value, "message": d.message,
             "line": d.line if d.file == own_file else 0,
             "col": d.col if d.file == own_file else 0, "length": d.length,
-            "notes": list(d.notes), "file": "" if d.file == own_file else d.file}
+            "notes": list(d.notes), "file": "" if d.file == own_file else d.file,
+            "code": d.code}
 
 
 def compiled(path: Path, text: str):

@@ -149,6 +149,7 @@ def test_an_error_is_in_the_text_and_on_its_block(client, folder):
     view = client.post("/api/text", json={"name": "MyScript.commonlang", "text": text}).json()
     errors = [d for d in view["diagnostics"] if d["severity"] == "error"]
     assert len(errors) == 1 and errors[0]["line"] == 8
+    assert errors[0]["code"] == "E0309"             # the page can link `colc explain`
     on_blocks = [d for d in view["block_diagnostics"] if d["severity"] == "error"]
     assert len(on_blocks) == 1 and on_blocks[0]["message"] == errors[0]["message"]
     assert view["generated"] == []
