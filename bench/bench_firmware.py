@@ -34,8 +34,8 @@ from commonlang.diagnostics import CompileError  # noqa: E402, RUF100
 from commonlang.platforms.arduino import board_names, compile_sketch  # noqa: E402, RUF100
 
 HANDWRITTEN = HERE / "handwritten"
-# generated sketch -> the hand-written sketch with the same behaviour, LANGUAGE.md §8's
-# exact durations included (tests/sim/test_handwritten_twins.py runs each pair in simavr);
+# generated sketch -> the hand-written sketch with the same behaviour, the exact
+# durations of docs/language.md#time included (tests/sim/test_handwritten_twins.py runs each pair in simavr);
 # WhiskerAvoid, WhiskerCounter and WhiskerHelper are older references of other shapes
 DEFAULT_PAIRS = [("MyScriptShieldBot1", "MyScriptByHand"),
                  ("BumpCounterShieldBot1", "BumpCounterByHand"),

@@ -1,4 +1,5 @@
-"""What 32-bit wrapping costs a Python robot (LANGUAGE.md §2, commonlang/middle/int_wrapping.py).
+"""What 32-bit wrapping costs a Python robot (docs/language.md#integers-wrap,
+commonlang/middle/int_wrapping.py).
 
     python bench/bench_int_wrapping.py [--repeat N]
 

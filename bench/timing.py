@@ -2,7 +2,7 @@
 
     python bench/timing.py [--durations 1,5,19,20,21,30,49,100,630] [--drift-seconds 60]
 
-LANGUAGE.md section 8: a metamethod that takes a duration lasts that long on every
+docs/language.md#time: a metamethod that takes a duration lasts that long on every
 robot, within 2 ms. The real programs of small scripts run in `colc sim`'s
 simulator (the Shield-Bot's firmware in simavr, the EV3 program on python-ev3dev2
 and the virtual clock), and each call is measured two ways:

@@ -16,11 +16,11 @@ ROOT = Path(__file__).resolve().parent.parent
 PAGE = ROOT / "docs" / "language.md"
 # where citations are: the package (the platforms' target templates and robot files
 # among it), the plug-ins, the examples, the studio's sources, the docs, the tests
-# and golden files
+# and golden files, the schema, the grammar, the benchmarks and tools
 PLACES = ["commonlang", "plugins", "examples", "studio/web/src", "editors", "docs", "tests",
-          "README.md"]
+          "schema", "grammar", "bench", "tools", "README.md"]
 SUFFIXES = {".py", ".md", ".toml", ".jinja", ".xml", ".commonlang", ".js", ".ino", ".txt",
-            ".json", ".h", ".cpp"}
+            ".json", ".h", ".cpp", ".xsd", ".tx"}
 _CITATION = re.compile(r"docs/language\.md#([A-Za-z0-9_-]*)")
 _RELATIVE = re.compile(r"\]\(language\.md#([A-Za-z0-9_-]*)\)")
 _OWN = re.compile(r"\]\(#([A-Za-z0-9_-]*)\)")

@@ -3,7 +3,7 @@
 // whisker touch count the bump, back up 300 ms, pivot 90 degrees alternately left
 // and right, report the count over Serial and rest 2 s after every fifth bump;
 // otherwise drive forward 100 ms. Every movement lasts exactly its time, as the
-// script's do (LANGUAGE.md section 8), so the drives are timed by micros(), not
+// script's do (docs/language.md#time), so the drives are timed by micros(), not
 // counted in 20 ms servo frames.
 
 const uint8_t LEFT_SERVO = 13;

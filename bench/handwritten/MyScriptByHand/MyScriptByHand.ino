@@ -2,7 +2,7 @@
 // reference of its generated sketch: when a whisker touches something, back up for
 // 500 ms and pivot left 90 degrees (630 ms at full speed); otherwise drive forward
 // for 100 ms. Every movement lasts exactly its time, as the script's do
-// (LANGUAGE.md section 8), so the drives are timed by micros(), not counted in
+// (docs/language.md#time), so the drives are timed by micros(), not counted in
 // 20 ms servo frames.
 //
 // Continuous-rotation servos: left on pin 13, right on pin 12; 1500 us holds a wheel

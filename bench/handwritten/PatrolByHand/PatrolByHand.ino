@@ -2,8 +2,8 @@
 // reference of its generated sketch: patrol a square whose sides are zig-zags of
 // four 250 ms legs with small alternating turns; on a whisker touch or an IR
 // detection stop the side, back up 400 ms and pivot left 135 degrees.
-// Every movement lasts exactly its time, as the script's do (LANGUAGE.md
-// section 8), so the drives are timed by micros(), not counted in 20 ms servo frames.
+// Every movement lasts exactly its time, as the script's do (docs/language.md#time),
+// so the drives are timed by micros(), not counted in 20 ms servo frames.
 
 const uint8_t LEFT_SERVO = 13;
 const uint8_t RIGHT_SERVO = 12;
