@@ -10,8 +10,10 @@ blocks whose info string names the language and `wrong` or `right`:
     ...
     ```
 
+A whole robot file names itself after the kind: ```` ```xml wrong Porter.xml ````.
 tests/test_diagnostic_codes.py runs every CommonLang example through the
-compiler: a wrong one must produce its code, a right one must compile without it.
+compiler and reads every robot file example as colc reads robot files: a wrong one
+must produce its code, a right one must go through without it.
 A code starts with E (an error) or W (a warning), then two digits for the stage
 (00 files, 01 syntax, 02 names, 03 types and values, 04 robot files, 05 targets and
 settings, 06 goals, 07 simulation, 08 firmware and deployment, 09 fleet files,
@@ -29,7 +31,7 @@ from pathlib import Path
 EXPLANATIONS = Path(__file__).parent / "explanations"
 CODE = re.compile(r"[EW]\d{4}")
 _TITLE = re.compile(r"# ([EW]\d{4}): (.+)")
-_FENCE = re.compile(r"^```([a-z]+) (wrong|right)\n(.*?)^```$", re.M | re.S)
+_FENCE = re.compile(r"^```([a-z]+) (wrong|right)(?: ([\w.-]+))?\n(.*?)^```$", re.M | re.S)
 
 
 class UnknownCode(LookupError):
@@ -45,11 +47,13 @@ class UnknownCode(LookupError):
 
 @dataclass(frozen=True)
 class Example:
-    """One example of an explanation: `text` in `language`, `wrong` or `right`."""
+    """One example of an explanation: `text` in `language`, `wrong` or `right`, and
+    the name of the file it is (a robot file's), or ""."""
 
     language: str
     kind: str
     text: str
+    file: str = ""
 
 
 @dataclass(frozen=True)
@@ -87,7 +91,7 @@ def _read(code: str) -> Explanation:
     title = _TITLE.match(text.split("\n", 1)[0])
     if title is None or title.group(1) != code:
         raise ValueError(f"{path}: the first line must be '# {code}: TITLE'")
-    examples = tuple(Example(m.group(1), m.group(2), m.group(3))
+    examples = tuple(Example(m.group(1), m.group(2), m.group(4), m.group(3) or "")
                      for m in _FENCE.finditer(text))
     return Explanation(code, title.group(2).strip(), text, examples, path)
 

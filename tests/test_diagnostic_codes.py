@@ -41,11 +41,25 @@ def _compile(tmp_path, text):
         return exc.diagnostics
 
 
-def _examples(kind):
-    return [pytest.param(code, example.text, id=f"{code}-{index}")
+def _examples(kind, language="commonlang"):
+    return [pytest.param(code, example, id=f"{code}-{index}")
             for code in diagnostic_codes.codes()
             for index, example in enumerate(diagnostic_codes.explanation(code).examples)
-            if example.language == "commonlang" and example.kind == kind]
+            if example.language == language and example.kind == kind and
+            (language == "commonlang" or example.file)]
+
+
+def _read_robot_file(tmp_path, example):
+    """The diagnostics of reading the example as the robot file it names."""
+    from commonlang.robots.files import read_robot_file
+
+    path = tmp_path / example.file
+    path.write_text(example.text, encoding="utf-8")
+    try:
+        read_robot_file(path)
+    except CompileError as exc:
+        return exc.diagnostics
+    return []
 
 
 def test_every_code_the_compiler_emits_is_explained_and_every_explanation_is_used():
@@ -86,16 +100,33 @@ def test_colc_explain_prints_each_explanation(code, capsys):
     assert found.examples or "For example:" in out, f"{code} has no example"
 
 
-@pytest.mark.parametrize("code, text", _examples("wrong"))
-def test_a_wrong_example_produces_its_code(code, text, tmp_path):
-    got = _compile(tmp_path, text)
+@pytest.mark.parametrize("code, example", _examples("wrong"))
+def test_a_wrong_example_produces_its_code(code, example, tmp_path):
+    got = _compile(tmp_path, example.text)
     assert code in [d.code for d in got], [f"{d.code}: {d.message}" for d in got]
 
 
-@pytest.mark.parametrize("code, text", _examples("right"))
-def test_a_right_example_compiles_without_it(code, text, tmp_path):
-    got = _compile(tmp_path, text)
+@pytest.mark.parametrize("code, example", _examples("right"))
+def test_a_right_example_compiles_without_it(code, example, tmp_path):
+    got = _compile(tmp_path, example.text)
     assert [d for d in got if d.severity is Severity.ERROR or d.code == code] == []
+
+
+@pytest.mark.parametrize("code, example", _examples("wrong", "xml"))
+def test_a_wrong_robot_file_produces_its_code(code, example, tmp_path):
+    got = _read_robot_file(tmp_path, example)
+    assert code in [d.code for d in got], [f"{d.code}: {d.message}" for d in got]
+
+
+@pytest.mark.parametrize("code, example", _examples("right", "xml"))
+def test_a_right_robot_file_reads_without_error(code, example, tmp_path):
+    assert _read_robot_file(tmp_path, example) == []
+
+
+def test_the_robot_file_codes_have_files_that_are_checked():
+    checked = {code for code in diagnostic_codes.codes()
+               for e in diagnostic_codes.explanation(code).examples if e.file}
+    assert checked == {"E0404", "E0407", "E0408", "E0411", "E0412", "E0413", "E0414"}
 
 
 def test_the_language_codes_have_examples_that_are_checked():
