@@ -49,14 +49,16 @@ def _examples(kind, language="commonlang"):
             (language == "commonlang" or example.file)]
 
 
-def _read_robot_file(tmp_path, example):
-    """The diagnostics of reading the example as the robot file it names."""
+def _read_file(tmp_path, example):
+    """The diagnostics of reading the example as the file it names: a robot file,
+    or a scenario."""
     from commonlang.robots.files import read_robot_file
+    from commonlang.sim.scenario import load_scenario
 
     path = tmp_path / example.file
     path.write_text(example.text, encoding="utf-8")
     try:
-        read_robot_file(path)
+        (load_scenario if example.language == "toml" else read_robot_file)(path)
     except CompileError as exc:
         return exc.diagnostics
     return []
@@ -112,21 +114,22 @@ def test_a_right_example_compiles_without_it(code, example, tmp_path):
     assert [d for d in got if d.severity is Severity.ERROR or d.code == code] == []
 
 
-@pytest.mark.parametrize("code, example", _examples("wrong", "xml"))
-def test_a_wrong_robot_file_produces_its_code(code, example, tmp_path):
-    got = _read_robot_file(tmp_path, example)
+@pytest.mark.parametrize("code, example", _examples("wrong", "xml") + _examples("wrong", "toml"))
+def test_a_wrong_file_produces_its_code(code, example, tmp_path):
+    got = _read_file(tmp_path, example)
     assert code in [d.code for d in got], [f"{d.code}: {d.message}" for d in got]
 
 
-@pytest.mark.parametrize("code, example", _examples("right", "xml"))
-def test_a_right_robot_file_reads_without_error(code, example, tmp_path):
-    assert _read_robot_file(tmp_path, example) == []
+@pytest.mark.parametrize("code, example", _examples("right", "xml") + _examples("right", "toml"))
+def test_a_right_file_reads_without_error(code, example, tmp_path):
+    assert _read_file(tmp_path, example) == []
 
 
-def test_the_robot_file_codes_have_files_that_are_checked():
+def test_the_file_codes_have_files_that_are_checked():
     checked = {code for code in diagnostic_codes.codes()
                for e in diagnostic_codes.explanation(code).examples if e.file}
-    assert checked == {"E0404", "E0407", "E0408", "E0411", "E0412", "E0413", "E0414"}
+    assert checked == {"E0404", "E0407", "E0408", "E0411", "E0412", "E0413", "E0414",
+                       "E0701", "E0702"}
 
 
 def test_the_language_codes_have_examples_that_are_checked():
