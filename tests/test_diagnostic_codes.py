@@ -212,3 +212,15 @@ def test_quick_fixes_key_on_the_code_and_fields(tmp_path):
     assert fix.title == "Change to 'count'" and fix.edits[0].text == "count"
     no_fields = replace(analysis, diagnostics=[replace(diag, fields=())])
     assert fixes(no_fields, (diag.line, diag.col), (diag.line, diag.col)) == []
+
+
+def test_the_language_reference_names_registered_codes():
+    """docs/language.md's table of diagnostics gives each kind its codes, and the
+    page's own error examples show the codes colc prints (test_language_doc.py)."""
+    page = (ROOT / "docs" / "language.md").read_text(encoding="utf-8")
+    table = page[page.index("| category | when | example message | codes |"):]
+    rows = [line for line in table.split("\n\n")[0].split("\n")[2:]]
+    named = {code for row in rows for code in re.findall(r"[EW]\d{4}", row.split("|")[-2])}
+    assert len(rows) > 30 and all(re.search(r"[EW]\d{4} \|$", row) for row in rows)
+    assert named - set(diagnostic_codes.codes()) == set()
+    assert {"E0101", "E0201", "E0315", "W0401"} <= named
