@@ -224,3 +224,18 @@ def test_the_language_reference_names_registered_codes():
     assert len(rows) > 30 and all(re.search(r"[EW]\d{4} \|$", row) for row in rows)
     assert named - set(diagnostic_codes.codes()) == set()
     assert {"E0101", "E0201", "E0315", "W0401"} <= named
+
+
+def test_a_robot_name_no_file_has_gets_a_fix_from_its_fields(tmp_path):
+    """robots/hints.py adds the suggestion as a field as well as a note, so the editor
+    offers the fix for a misspelt configuration as for a misspelt variable."""
+    from commonlang.editor.analysis import analyse
+    from commonlang.editor.quick_fixes import fixes
+
+    text = diagnostic_codes.explanation("E0402").examples[0].text
+    analysis = analyse(str(tmp_path / "Demo.commonlang"), text)
+    (diag,) = [d for d in analysis.diagnostics if d.code == "E0402"]
+    assert diag.get("suggestions") == ("ShieldBot1",)
+    (fix,) = fixes(analysis, (diag.line, diag.col), (diag.line, diag.col))
+    assert fix.title == "Change to 'ShieldBot1'"
+    assert (fix.edits[0].col, fix.edits[0].end_col) == (diag.col, diag.col + len("ShieldBot9"))
