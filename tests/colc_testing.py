@@ -47,3 +47,21 @@ def run_colc(*args, cwd=None, env=None, timeout=60):
     full_env.update(env or {})
     return subprocess.run([colc_command(), *map(str, args)], cwd=cwd, env=full_env,
                           capture_output=True, text=True, timeout=timeout)
+
+
+def foreign_robots() -> tuple[set, set]:
+    """(kind names, configuration names) of the installed robot libraries that are
+    neither colc's own nor the tests' (a plug-in installed beside colc, such as the
+    Raspberry Pi's). Tests that list robots expect colc's and allow these besides, so
+    the suite passes whatever else is installed."""
+    from commonlang.robots.catalog import read_catalog
+    from commonlang.robots.files import search_path
+
+    catalog = read_catalog(search_path(None, environ={}))
+
+    def foreign(entry):
+        library = entry.library
+        return library is not None and library.distribution.split(" ")[0] != "colc"
+
+    return ({name for name, e in catalog.kinds.items() if foreign(e)},
+            {name for name, e in catalog.configurations.items() if foreign(e)})

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import pytest
 from hypothesis.internal.conjecture import providers
+
+from lanes import lanes_of, slow_tests
 from hypothesis.internal.constants_ast import Constants
 
 # Hypothesis (6.155) mixes the literal constants of the non-test modules loaded at the
@@ -24,3 +26,13 @@ def isolated_cache(tmp_path_factory, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(cache))
     monkeypatch.delenv("COLC_PATH", raising=False)
     monkeypatch.setenv("NO_COLOR", "1")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark each test with its lanes (tests/lanes.py) and `slow` when measured so."""
+    slow = slow_tests()
+    for item in items:
+        for lane in lanes_of(item.path):
+            item.add_marker(lane)
+        if item.nodeid.split("[")[0].removeprefix("tests/") in slow:
+            item.add_marker("slow")

@@ -12,7 +12,7 @@ import shutil
 import subprocess
 
 import pytest
-from colc_testing import ROOT, run_colc
+from colc_testing import ROOT, foreign_robots, run_colc
 from robot_library_testing import (ROVER_KIND, ROVER_SCRIPT, library_env, pip_install,
                                    rover_site, write_library)
 
@@ -103,11 +103,15 @@ def test_robots_script_gives_the_capability_matrix(rover_site, rover_script):
     done = run_colc("robots", "--script", rover_script, env=library_env(rover_site))
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
-    assert lines[0] == "Rover.commonlang: 4 of 4 declared metamethods called; 4 robot " \
-                       "configurations"
+    _, foreign = foreign_robots()        # other installed libraries' columns, if any
+    assert lines[0] == "Rover.commonlang: 4 of 4 declared metamethods called; " \
+                       f"{4 + len(foreign)} robot configurations"
     header = lines[2].split()
-    assert header == ["metamethod", "DemoRover1", "EV3_1", "ShieldBot1", "ShieldBotWiFi1"]
-    rows = {line.rsplit(")", 1)[0] + ")": line.rsplit(")", 1)[1].split() for line in lines[3:7]}
+    kept = [i for i, name in enumerate(header) if name not in foreign]
+    assert [header[i] for i in kept] == ["metamethod", "DemoRover1", "EV3_1", "ShieldBot1",
+                                         "ShieldBotWiFi1"]
+    rows = {line.rsplit(")", 1)[0] + ")": [line.rsplit(")", 1)[1].split()[i - 1]
+                                           for i in kept[1:]] for line in lines[3:7]}
     assert rows["boolean Bumped()"] == ["yes", "-", "-", "-"]
     assert rows["void MoveForward(int time)"] == ["yes", "yes", "yes", "yes"]
     assert "DemoRover1 (DemoRover, from colc_demo_rover, targeted by the script): runs all " \
@@ -193,12 +197,17 @@ def site(rover_site, tmp_path_factory):
     folder = tmp_path_factory.mktemp("doc") / "site"
     done = run_colc("doc", "-o", folder, env=library_env(rover_site))
     assert done.returncode == 0, done.stderr
-    assert done.stdout.startswith("colc: wrote 10 pages to ")
+    kinds, configurations = foreign_robots()
+    assert done.stdout.startswith(f"colc: wrote {10 + len(kinds) + len(configurations)} "
+                                  "pages to ")
     return folder
 
 
 def test_doc_writes_a_page_per_kind_and_configuration(site):
-    names = sorted(p.name for p in site.iterdir())
+    kinds, configurations = foreign_robots()
+    others = {f"kind-{n}.html" for n in kinds} | {f"configuration-{n}.html"
+                                                  for n in configurations}
+    names = sorted(p.name for p in site.iterdir() if p.name not in others)
     assert names == ["configuration-DemoRover1.html", "configuration-EV3_1.html",
                      "configuration-ShieldBot1.html", "configuration-ShieldBotWiFi1.html",
                      "index.html", "kind-ArduinoShieldBot.html", "kind-DemoRover.html",
@@ -239,15 +248,20 @@ def test_doc_metamethod_table_says_which_robot_implements_what(site):
     from lxml import html
 
     tree = html.fromstring((site / "metamethods.html").read_text())
-    kinds = [a.text for a in tree.xpath("//tr[1]/th/a[not(@class)]")]
+    foreign, foreign_configurations = foreign_robots()   # other installed libraries'
+    every_kind = [a.text for a in tree.xpath("//tr[1]/th/a[not(@class)]")]
+    kinds = [k for k in every_kind if k not in foreign]
     assert kinds == ["ArduinoShieldBot", "DemoRover", "ESP8266ShieldBot", "LegoMindstormsEV3"]
     # under each kind, its configurations
-    assert [a.text for a in tree.xpath("//tr[1]/th/a[@class]")] == [
+    assert [a.text for a in tree.xpath("//tr[1]/th/a[@class]")
+            if a.text not in foreign_configurations] == [
         "ShieldBot1", "DemoRover1", "ShieldBotWiFi1", "EV3_1"]
+    kept = [0] + [i + 1 for i, k in enumerate(every_kind) if k not in foreign]
 
     def row(name):
         cells = tree.xpath(f'//tr[@id="meta-{name}"]/td')
-        return [cell.text_content().strip() for cell in cells]
+        texts = [cell.text_content().strip() for cell in cells]
+        return [texts[i] for i in kept if i < len(texts)]
 
     assert row("Bumped") == ["boolean Bumped()", "–", "yes", "–", "–"]
     assert row("LightOn") == ["void LightOn()", "yes", "–", "yes", "–"]

@@ -180,16 +180,23 @@ def language_configuration() -> dict:
     }
 
 
-def _installed_pairs():
-    """(kind, configuration) pairs of the installed robot libraries (the shipped one
-    and every `colc.robots` plug-in), for the script snippet's choice."""
+def _installed_pairs(shipped_only=False):
+    """(kind, configuration) pairs of the installed robot libraries (the shipped ones
+    and every `colc.robots` plug-in; with `shipped_only`, colc's own), for the script
+    snippet's choice."""
     from commonlang.robots.catalog import read_catalog
     from commonlang.robots.files import search_path
 
     # a broken library file only loses its snippet choice
     catalog = read_catalog(search_path(None, environ={}))
     return [(e.robot.kind, e.name) for e in catalog.configurations.values()
-            if e.robot.kind in catalog.kinds]
+            if e.robot.kind in catalog.kinds and (not shipped_only or _shipped(e))]
+
+
+def _shipped(entry) -> bool:
+    """Whether a catalog entry comes from a robot library colc itself ships."""
+    library = entry.library
+    return library is not None and library.distribution.split(" ")[0] == "colc"
 
 
 def _choice(options):
@@ -199,9 +206,10 @@ def _choice(options):
     return ",".join(escape(o) for o in options)
 
 
-def snippets() -> dict:
+def snippets(shipped_only=False) -> dict:
     """snippets/commonlang.json: a script, the collection, loop/setup, control flow."""
-    pairs = [f"{kind}, {config}" for kind, config in _installed_pairs()] or ["Kind, Config"]
+    pairs = [f"{kind}, {config}" for kind, config in _installed_pairs(shipped_only)] or \
+        ["Kind, Config"]
     types = vocabulary().types
     return {
         "Script": {
@@ -336,9 +344,11 @@ SOFTWARE.
 """
 
 
-def extension_files() -> dict:
-    """Every file of the extension folder: {relative path: text}."""
-    snippet_table = snippets()
+def extension_files(shipped_only=False) -> dict:
+    """Every file of the extension folder: {relative path: text}; its snippets offer
+    the installed robots, or with `shipped_only` colc's own (the copy kept in the
+    repository, which must not depend on what else is installed)."""
+    snippet_table = snippets(shipped_only)
     return {
         "package.json": _json(package_manifest()),
         CONFIGURATION_PATH: _json(language_configuration()),

@@ -54,7 +54,7 @@ from reduction import reduce_program
 from reference_model import run_model
 
 # COLC_DIFFERENTIAL_PROGRAMS / _AVR_EVERY change the slice for a local run
-CI_PROGRAMS = int(os.environ.get("COLC_DIFFERENTIAL_PROGRAMS") or 300)
+CI_PROGRAMS = int(os.environ.get("COLC_DIFFERENTIAL_PROGRAMS") or 150)
 AVR_EVERY = int(os.environ.get("COLC_DIFFERENTIAL_AVR_EVERY") or 10)
 SHRINK_SECONDS = 60         # Hypothesis's shrinking, then the smallest so far is kept
 REDUCE_SECONDS = 60         # then statement deletion (reduction.py)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import os
 
 import pytest
-from colc_testing import ROOT, SHIPPED_ROBOTS
+from colc_testing import ROOT, SHIPPED_ROBOTS, foreign_robots
 from robot_library_testing import library_env, rover_site
 
 __all__ = ["rover_site"]          # the fixture, imported for the tests below
@@ -60,8 +60,14 @@ def test_meta_in_the_collection_offers_the_library_declarations(lsp, folder):
     line, char = at(UNDECLARED, "    meta\n", offset=8)
     items = by_label(lsp.completion(uri, line, char))
     forward = items["meta void MoveForward(int time);"]
-    assert forward.detail == "implemented by LegoMindstormsEV3, ArduinoShieldBot, " \
-                             "ESP8266ShieldBot"
+    foreign, _ = foreign_robots()        # other installed libraries' kinds, if any
+
+    def implementers(item):
+        return [n for n in item.detail.removeprefix("implemented by ").split(", ")
+                if n not in foreign]
+
+    assert implementers(forward) == ["LegoMindstormsEV3", "ArduinoShieldBot",
+                                     "ESP8266ShieldBot"]
     assert "**LegoMindstormsEV3** (commonlang.platforms.ev3dev.robots; targeted): Drive forward for " \
            "time milliseconds." in forward.documentation.value
     # the typed `meta` is replaced by the whole declaration
@@ -73,8 +79,8 @@ def test_meta_in_the_collection_offers_the_library_declarations(lsp, folder):
     # the targeted robot's metamethods sort first; one it lacks comes later
     assert items["meta int Distance();"].sort_text == "0Distance"
     assert items["meta void LightOn();"].sort_text == "1LightOn"
-    assert items["meta void LightOn();"].detail == "implemented by ArduinoShieldBot, " \
-                                                   "ESP8266ShieldBot"
+    assert implementers(items["meta void LightOn();"]) == ["ArduinoShieldBot",
+                                                           "ESP8266ShieldBot"]
     # what is declared already is not offered again; keywords still are
     assert "meta void ReadSensors();" not in items
     assert {"meta", "int", "void"} <= set(items)
@@ -119,7 +125,9 @@ def test_definition_of_a_metamethod_not_declared_yet_goes_to_the_robot_files(lsp
     uri = (folder / "Definition.commonlang").as_uri()
     lsp.open(uri, CALLING)
     found = lsp.definition(uri, *at(CALLING, "MoveForward"))
-    where = {loc.uri.rsplit("/", 1)[1]: loc.range.start.line for loc in found}
+    foreign, _ = foreign_robots()        # other installed libraries' kinds, if any
+    where = {loc.uri.rsplit("/", 1)[1]: loc.range.start.line for loc in found
+             if loc.uri.rsplit("/", 1)[1].removesuffix(".xml") not in foreign}
     library = SHIPPED_ROBOTS
     assert where == {
         name: xml_line(library / name, '<metamethod name="MoveForward">')

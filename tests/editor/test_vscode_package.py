@@ -1,5 +1,5 @@
 """The VS Code extension kept in editors/vscode/ is what `colc editor vscode`
-writes, and it packages into a .vsix from a clean copy with `npm ci` and `vsce
+writes (its snippets offering colc's own robots, whatever else is installed), and it packages into a .vsix from a clean copy with `npm ci` and `vsce
 package` alone: the bundle (esbuild, run by vsce's prepublish step) holds
 vscode-languageclient, so the package carries no node_modules.
 
@@ -24,7 +24,7 @@ FOLDER = ROOT / "editors" / "vscode"
 
 
 def test_the_kept_folder_is_what_colc_writes():
-    files = extension_files()
+    files = extension_files(shipped_only=True)
     if os.environ.get("COLC_REGENERATE"):
         for rel, text in files.items():
             (FOLDER / rel).parent.mkdir(parents=True, exist_ok=True)

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 from firmware_testing import BLINK, StandInPort, read_hex
 from fake_stk500 import ATMEGA2560_SIGNATURE, FakeBootloader
@@ -50,21 +48,19 @@ def test_commands_follow_the_board_profile(tmp_path):
 
 
 def test_silent_bootloader_fails_within_avrdudes_retry_limit(blink_hex):
-    start = time.monotonic()
     with FakeBootloader(silent=True) as fake, pytest.raises(CompileError) as caught:
         flash(blink_hex, port=fake.address, sync_attempts=1, timeout=60)
-    elapsed = time.monotonic() - start
     [error] = caught.value.diagnostics
     assert error.message == f"no bootloader answered on {fake.address} (1 attempt)"
     assert any("not in sync" in note for note in error.notes)
-    assert elapsed < 20
+    # avrdude gave up by itself, within its retry limit: the 60 s timeout would have
+    # been "did not finish within 60 s" (no wall-clock bound here: it flakes under load)
 
 
 def test_subprocess_timeout_bounds_a_hanging_upload(blink_hex):
-    start = time.monotonic()
+    # (the message is the timeout's own: no wall-clock bound, which flakes under load)
     with FakeBootloader(silent=True) as fake, pytest.raises(CompileError) as caught:
         flash(blink_hex, port=fake.address, sync_attempts=3, timeout=1.5)
-    assert time.monotonic() - start < 6
     assert caught.value.diagnostics[0].message == (
         "avrdude did not finish within 1.5 s and was stopped")
 

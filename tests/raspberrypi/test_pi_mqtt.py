@@ -81,9 +81,11 @@ def test_the_follower_obeys_go_and_answers_done(pi_env, broker, tmp_path):
     threading.Thread(target=lines_of, args=(robot.stderr, said), daemon=True).start()
     try:
         assert "connected to 127.0.0.1" in wait_for(said, r"colc: MQTT: connected")
-        time.sleep(0.3)                 # its subscription reaches the broker
-        listener.publish("fleet/follower", "go")
+        # retained: the broker hands it over when the robot's subscription arrives,
+        # or at once if it is there already -- once either way, with no wait for it
+        listener.publish("fleet/follower", "go", retain=True)
         assert answers.get(timeout=5) == b"done"
+        listener.publish("fleet/follower", b"", retain=True)     # the broker forgets it
     finally:
         robot.send_signal(signal.SIGINT)
         out, _ = robot.communicate(timeout=10)

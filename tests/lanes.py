@@ -1,0 +1,67 @@
+"""The test suite's lanes: which tests need what, as pytest markers.
+
+    slow       over a few seconds on a quiet machine (tests/slow_tests.txt, written
+               from a measured run by tools/slow_tests.py); `pytest -m "not slow"` is
+               the fast lane (README, "Tests and benchmarks")
+    toolchain  drives a real external toolchain: avr-gcc, simavr, avrdude, the host
+               C/C++ compiler, node/npm, qemu
+    network    talks to a real server on loopback: mosquitto, sshd, a Dask scheduler
+    realtime   waits on the wall clock (a serial line at its baud rate, a broker's
+               keep-alive): its time does not shrink on a faster machine
+    browser    drives the real headless Chromium
+
+The markers are given here, by test module, rather than by a decorator on each
+test, so that one table says what each part of the suite needs. A module may be
+named by its path relative to tests/ or by a folder (every module below it).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+LANES = {
+    "toolchain": [
+        "firmware/", "fleet/", "fuzz/", "differential/", "mqtt/",
+        "sim/test_sim_avr.py", "sim/test_handwritten_twins.py", "sim/test_same_behaviour.py",
+        "sim/test_sim_examples.py", "sim/test_timing.py", "sim/test_fleet.py",
+        "sim/test_fleet_cli.py", "sim/test_fleet_world.py", "sim/test_sim_cli.py",
+        "sim/test_sim_planning.py", "sim/test_sim_teams.py",
+        "raspberrypi/test_pi_fleet.py", "raspberrypi/test_pi_same_behaviour.py",
+        "editor/test_textmate.py", "editor/test_vscode_extension.py",
+        "editor/test_vscode_package.py", "studio/test_bundle.py",
+        "test_arduino_names.py", "test_backend_plugins.py", "test_compat.py",
+        "test_generated_code.py", "test_hostile_inputs.py", "test_migrate.py",
+        "test_semantics.py",
+    ],
+    "network": [
+        "mqtt/", "fleet/", "raspberrypi/test_pi_mqtt.py", "sweep/",
+    ],
+    "realtime": [
+        "mqtt/test_arduino_bridge.py", "mqtt/test_esp_host.py", "mqtt/test_network_faults.py",
+        "mqtt/test_serial_noise.py", "fleet/test_fleet_monitor.py",
+        "fleet/test_sim_real_broker.py",
+    ],
+    "browser": [
+        "studio/test_browser.py", "studio/test_classroom.py",
+    ],
+}
+SLOW_LIST = HERE / "slow_tests.txt"
+
+
+def lanes_of(path: Path) -> set[str]:
+    """The lanes of the test module at `path`."""
+    relative = path.resolve().relative_to(HERE).as_posix()
+    return {lane for lane, places in LANES.items()
+            if any(relative == p or (p.endswith("/") and relative.startswith(p))
+                   for p in places)}
+
+
+def slow_tests() -> set[str]:
+    """The node ids measured slow, without parameters ('file.py::test_name'): every
+    parametrisation of a slow test counts as slow."""
+    if not SLOW_LIST.is_file():
+        return set()
+    return {line.strip() for line in SLOW_LIST.read_text(encoding="utf-8").splitlines()
+            if line.strip() and not line.startswith("#")}
