@@ -51,7 +51,19 @@ def test_fixture_reports_exactly_the_expected_diagnostics(path):
     assert len(got) == len(expected), "\n".join(map(str, got))
     for (where, severity, message), (g_where, g_severity, g_message) in zip(expected, got):
         assert (g_where, g_severity) == (where, severity), g_message
-        assert g_message.startswith(message), (g_message, message)
+        assert without_foreign_targets(g_message).startswith(message), (g_message, message)
+
+
+def without_foreign_targets(message: str) -> str:
+    """A message listing the known targets, as it reads with colc's own alone: the
+    fixtures expect those, and another installed package (the Pi plug-in) adds its."""
+    from commonlang import targets
+
+    foreign = {name for name in targets.available()
+               if not targets.load(name).package.startswith("commonlang.")}
+    for name in sorted(foreign):
+        message = message.replace(f", {name})", ")").replace(f", {name},", ",")
+    return message
 
 
 def test_all_errors_of_a_file_come_in_one_run():

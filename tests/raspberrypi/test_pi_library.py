@@ -88,6 +88,10 @@ def test_robots_lists_the_pi_with_its_package(pi_env, pi_site):
 
 
 def test_without_the_plugin_there_is_no_pi(tmp_path):
+    import importlib.util
+
+    if importlib.util.find_spec("colc_raspberrypi") is not None:
+        pytest.skip("the Pi plug-in is installed in this environment: nothing to check")
     (tmp_path / "Drive.commonlang").write_text(DRIVE)
     done = run_colc("build", tmp_path / "Drive.commonlang", "-o", tmp_path / "out")
     assert done.returncode == 1
