@@ -29,6 +29,8 @@ LANES = {
         "sim/test_fleet_cli.py", "sim/test_fleet_world.py", "sim/test_sim_cli.py",
         "sim/test_sim_planning.py", "sim/test_sim_teams.py",
         "raspberrypi/test_pi_fleet.py", "raspberrypi/test_pi_same_behaviour.py",
+        "microbit/test_microbit_firmware.py", "microbit/test_microbit_messages.py",
+        "microbit/test_microbit_sim.py",
         "editor/test_textmate.py", "editor/test_vscode_extension.py",
         "editor/test_vscode_package.py", "studio/test_bundle.py",
         "test_arduino_names.py", "test_backend_plugins.py", "test_compat.py",
@@ -37,11 +39,13 @@ LANES = {
     ],
     "network": [
         "mqtt/", "fleet/", "raspberrypi/test_pi_mqtt.py", "sweep/",
+        "microbit/test_microbit_messages.py",
     ],
     "realtime": [
         "mqtt/test_arduino_bridge.py", "mqtt/test_esp_host.py", "mqtt/test_network_faults.py",
         "mqtt/test_serial_noise.py", "fleet/test_fleet_monitor.py",
         "fleet/test_sim_real_broker.py",
+        "microbit/test_microbit_messages.py",
     ],
     "browser": [
         "studio/test_browser.py", "studio/test_classroom.py",
