@@ -195,8 +195,8 @@ def test_a_tracing_build_too_big_for_the_stand_in_says_what_to_do(microbit_env, 
     done = run_colc("sim", script, "--target", "Maqueen1", "--duration", "1s",
                     env=microbit_env, timeout=120)
     assert done.returncode == 1
-    assert re.search(r"PatrolMaqueen1\.py:\d+: error: the micro:bit program stopped at 0 ms "
-                     r"of simulated time: MemoryError", done.stderr), done.stderr
+    assert re.search(r"PatrolMaqueen1\.py:\d+: error(\[E\d+\])?: the micro:bit program "
+                     r"stopped at 0 ms of simulated time: MemoryError", done.stderr), done.stderr
     assert "note: run it on CPython instead: COLC_MICROBIT_SIMULATOR=python colc sim" \
         in done.stderr
     assert "Traceback" not in done.stderr
