@@ -128,11 +128,6 @@ class Board:
         text, _, errors = out[:-2].partition(b"\x04")
         return (text + errors).decode("utf-8", "replace").replace("\r\n", "\n")
 
-    def start(self, code: str):
-        """Start code at the raw REPL and return at once (read its output yourself)."""
-        self._send(code)
-        self.read_until(b"OK", 20.0)
-
     def _send(self, code: str):
         command = code.encode("utf-8") + b"\x04"
         if len(command) > COMMAND_LIMIT:
