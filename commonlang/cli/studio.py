@@ -8,6 +8,7 @@ from pathlib import Path
 from commonlang.cli.main import UsageError
 
 DEFAULT_PORT = 8765
+GRACEFUL_S = 10                 # what uvicorn waits for open connections when stopping
 
 
 def register(sub):
@@ -23,8 +24,25 @@ def register(sub):
     p.add_argument("--port", type=int, default=DEFAULT_PORT, metavar="N",
                    help=f"the port to listen on (default {DEFAULT_PORT}; 0: any free port)")
     p.add_argument("--no-browser", action="store_true",
-                   help="only print the address; do not open a browser")
+                   help="only print the address (with its token); do not open a browser")
+    p.add_argument("--token", metavar="TOKEN",
+                   help="the token every request must carry (default: a new random one "
+                        "per launch, printed in the address)")
     p.set_defaults(func=run_studio, failed_note=None)
+
+
+def _studio_server(config, running):
+    """A uvicorn server whose SIGTERM and Ctrl+C first end the studio's running jobs
+    and their child processes (stopping.py): a worker thread in a simulation would
+    otherwise keep the process, and its simavr, alive."""
+    import uvicorn
+
+    class StudioServer(uvicorn.Server):
+        def handle_exit(self, sig, frame):
+            running.stop()
+            super().handle_exit(sig, frame)
+
+    return StudioServer(config)
 
 
 def run_studio(args, console):
@@ -36,7 +54,10 @@ def run_studio(args, console):
         import uvicorn
         import uvicorn.config
 
+        from commonlang.studio.door import new_token
+        from commonlang.studio.incoming import MAX_REQUEST_BYTES
         from commonlang.studio.server import create_app
+        from commonlang.studio.stopping import Jobs
     except ImportError as exc:
         raise UsageError(f"colc studio needs its server ({exc.name} is missing): "
                          f"pip install 'colc[studio]'") from None
@@ -56,6 +77,10 @@ def run_studio(args, console):
         first = relative
     if not 0 <= args.port <= 65535:
         raise UsageError(f"--port {args.port}: a port is 0 to 65535")
+    token = new_token() if args.token is None else args.token
+    if not token or not all(c.isalnum() or c in "-_.~" for c in token):
+        raise UsageError("--token: a token is one or more letters, digits, '-', '_', '.' "
+                         "or '~' (it goes into the address)")
     listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
     try:
@@ -68,12 +93,15 @@ def run_studio(args, console):
     # once waits in the backlog until uvicorn serves, instead of being refused
     listener.listen(64)
     port = listener.getsockname()[1]
-    app = create_app(root, first, port_of=lambda: port)
+    running = Jobs()
+    app = create_app(root, first, port_of=lambda: port, token=token, running=running)
     # uvicorn's own websockets implementation; older releases have only the legacy one
     ws = "websockets-sansio" if "websockets-sansio" in uvicorn.config.WS_PROTOCOLS \
         else "websockets"
-    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", ws=ws, lifespan="off"))
-    url = f"http://127.0.0.1:{port}/"
+    server = _studio_server(uvicorn.Config(
+        app, log_level="warning", ws=ws, lifespan="off", ws_max_size=MAX_REQUEST_BYTES,
+        timeout_graceful_shutdown=GRACEFUL_S), running)
+    url = f"http://127.0.0.1:{port}/?token={token}"
     console.info(f"colc studio: {root} at {url} (Ctrl+C stops it)")
     console.out.flush()
     if not args.no_browser:

@@ -2,21 +2,21 @@
 
 Starlette (on uvicorn) serves it: an ASGI app whose API tests run in-process
 with Starlette's TestClient, websocket included, and uvicorn, the server it is
-made for. It listens on the loopback interface only, and every request must name
-that host and port in its Host header (so a page of another site cannot reach it
-through a DNS name that points at 127.0.0.1) and, when a browser sends an Origin,
-come from this server's own origin (so another site's page cannot make it read,
-write or run anything).
+made for. It listens on the loopback interface only; door.py decides who may come
+in (this host, this origin, this launch's token) before anything else runs, and
+incoming.py reads what comes in with limits (body size while it arrives, strict
+JSON).
 
-API (JSON in and out; errors are {"error": message} with 400, 403, 404 or 413):
+API (JSON in and out; errors are {"error": message} with 400, 403, 404, 409 or 413):
   GET  /api/session             the folder, the file to open, the files and scenarios
   GET  /api/file?name=N         {"name", "text"}
-  PUT  /api/file                {"name", "text"} -> saved
+  PUT  /api/file                {"name", "text", "create"?} -> saved (create: only a
+                                file that does not exist yet, else 409)
   GET  /api/palette?name=N      the robot palette (palette.py)
   POST /api/text                {"name", "text"} -> the view of that text (analysis.py)
   POST /api/blocks              {"name", "blocks"} -> the view of those blocks
   POST /api/simulate            {"name", "text", "scenario"?, "target"?, "duration_ms"?,
-                                "fleet"?, "seed"?}
+                                "fleet"?, "seed"?} (simulation.py)
   WS   /ws                      {"id", "kind": text|blocks|simulate|build|flash, ...}:
                                 replies {"id", "kind": "view"|"simulation"|"line"|
                                 "done"|"error", ...}; build and flash stream their lines
@@ -25,7 +25,6 @@ API (JSON in and out; errors are {"error": message} with 400, 403, 404 or 413):
 from __future__ import annotations
 
 import asyncio
-import json
 import traceback
 from pathlib import Path
 
@@ -36,70 +35,26 @@ from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from commonlang.editor.vocabulary import vocabulary
-from commonlang.studio import analysis, jobs
+from commonlang.studio import analysis, jobs, simulation as simulator
+from commonlang.studio.door import Door
 from commonlang.studio.folder import SCENARIO_SUFFIX, Folder, FolderError
+from commonlang.studio.incoming import RequestError, parse_object, read_body
 from commonlang.studio.palette import palette
+from commonlang.studio.stopping import Jobs, Stopping
 
 STATIC = Path(__file__).resolve().parent / "static"
-MAX_REQUEST_BYTES = 4_000_000
-LOOPBACK_NAMES = ("127.0.0.1", "localhost", "[::1]")
 
 
-class RequestError(Exception):
-    def __init__(self, status, message):
-        super().__init__(message)
-        self.status = status
-
-
-class LocalOnly:
-    """ASGI middleware: refuse requests for another host or from another origin."""
-
-    def __init__(self, app, port_of):
-        self.app = app
-        self.port_of = port_of          # the port the server listens on (known once bound)
-
-    def allowed_hosts(self):
-        port = self.port_of()
-        return {f"{name}:{port}" for name in LOOPBACK_NAMES}
-
-    async def __call__(self, scope, receive, send):
-        if scope["type"] not in ("http", "websocket"):
-            return await self.app(scope, receive, send)
-        headers = {k.decode("latin-1").lower(): v.decode("latin-1")
-                   for k, v in scope.get("headers", [])}
-        hosts = self.allowed_hosts()
-        host = headers.get("host", "")
-        origin = headers.get("origin")
-        why = None
-        if host not in hosts:
-            why = f"host '{host}' is not this studio's (it serves {min(hosts)})"
-        elif origin is not None and origin not in {f"http://{h}" for h in hosts}:
-            why = f"requests from '{origin}' are refused"
-        if why is None:
-            return await self.app(scope, receive, send)
-        if scope["type"] == "websocket":
-            await receive()                 # websocket.connect
-            await send({"type": "websocket.close", "code": 1008})
-            return
-        response = PlainTextResponse(f"colc studio: {why}\n", status_code=403)
-        await response(scope, receive, send)
-
-
-def create_app(root, first_file=None, port_of=lambda: 8000):
-    """The studio app for a folder; `first_file` (a name inside it) opens first."""
+def create_app(root, first_file=None, port_of=lambda: 8000, *, token: str,
+               running: Jobs | None = None):
+    """The studio app for a folder; `first_file` (a name inside it) opens first.
+    Every request needs `token` (door.py); `running` counts the jobs (simulate,
+    build, flash) so that stopping the server can end them (stopping.py)."""
     folder = Folder(root)
+    running = running if running is not None else Jobs()
 
     async def body(request) -> dict:
-        raw = await request.body()
-        if len(raw) > MAX_REQUEST_BYTES:
-            raise RequestError(413, "the request is too large")
-        try:
-            data = json.loads(raw or b"null")
-        except (ValueError, UnicodeDecodeError):
-            raise RequestError(400, "the request is not JSON") from None
-        if not isinstance(data, dict):
-            raise RequestError(400, "the request is not a JSON object")
-        return data
+        return parse_object(await read_body(request))
 
     def text_field(data, key, required=True):
         value = data.get(key)
@@ -119,6 +74,10 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
                 return JSONResponse({"error": str(exc)}, status_code=403)
             except FileNotFoundError as exc:
                 return JSONResponse({"error": f"no file '{exc}'"}, status_code=404)
+            except FileExistsError as exc:
+                return JSONResponse({"error": f"'{exc}' exists already"}, status_code=409)
+            except Stopping as exc:
+                return JSONResponse({"error": str(exc)}, status_code=503)
         return run
 
     async def index(request):
@@ -142,8 +101,10 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
     async def save_file(request):
         data = await body(request)
         name, text = text_field(data, "name"), text_field(data, "text")
+        if data.get("create") is True and folder.resolve(name).exists():
+            raise FileExistsError(name)
         folder.save(name, text)
-        return {"name": name, "saved": True}
+        return {"name": name, "saved": True, "files": folder.listing()}
 
     async def robot_palette(request):
         path = folder.resolve(request.query_params.get("name", ""))
@@ -181,10 +142,12 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
         seed = data.get("seed", 0)
         if not isinstance(seed, int) or isinstance(seed, bool):
             raise RequestError(400, "'seed' must be an integer")
-        return jobs.simulate(path, text_field(data, "text"),
-                             folder.resolve(scenario, SCENARIO_SUFFIX) if scenario else None,
-                             text_field(data, "target", required=False), duration,
-                             fleet=data.get("fleet") is True, seed=seed)
+        with running.job():
+            return simulator.simulate(
+                path, text_field(data, "text"),
+                folder.resolve(scenario, SCENARIO_SUFFIX) if scenario else None,
+                text_field(data, "target", required=False), duration,
+                fleet=data.get("fleet") is True, seed=seed, stopping=running.stopping)
 
     async def simulate(request):
         return await asyncio.to_thread(simulation, await body(request))
@@ -204,7 +167,8 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
                 value = text_field(data, key, required=False)
                 if value:
                     argv += [f"--{key}", value]
-        return jobs.run_command(argv, emit)
+        with running.job():
+            return jobs.run_command(argv, emit)
 
     async def socket(ws: WebSocket):
         await ws.accept()
@@ -212,11 +176,9 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
         try:
             while True:
                 try:
-                    data = json.loads(await ws.receive_text())
-                    if not isinstance(data, dict):
-                        raise ValueError
-                except (ValueError, KeyError):
-                    await ws.send_json({"kind": "error", "error": "a message is a JSON object"})
+                    data = parse_object(await ws.receive_text())
+                except RequestError as exc:
+                    await ws.send_json({"kind": "error", "error": str(exc)})
                     continue
                 asked = data.get("id")
                 kind = data.get("kind")
@@ -246,7 +208,7 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
                                             "status": job.result()})
                     else:
                         raise RequestError(400, f"unknown kind of message '{kind}'")
-                except (RequestError, FolderError, FileNotFoundError) as exc:
+                except (RequestError, FolderError, FileNotFoundError, Stopping) as exc:
                     await ws.send_json({"id": asked, "kind": "error", "error": str(exc)})
                 except WebSocketDisconnect:
                     raise
@@ -273,4 +235,4 @@ def create_app(root, first_file=None, port_of=lambda: 8000):
     if STATIC.is_dir():
         routes.append(Mount("/static", StaticFiles(directory=STATIC), name="static"))
     app = Starlette(routes=routes)
-    return LocalOnly(app, port_of)
+    return Door(app, port_of, token)

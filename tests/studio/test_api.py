@@ -16,6 +16,8 @@ from commonlang.studio.server import create_app
 
 PORT = 8123
 BASE = f"http://127.0.0.1:{PORT}"
+TOKEN = "a-test-token-of-this-launch"
+WITH_TOKEN = {"Authorization": f"token {TOKEN}"}
 
 
 @pytest.fixture
@@ -31,8 +33,8 @@ def folder(tmp_path):
 
 @pytest.fixture
 def client(folder):
-    app = create_app(folder, "MyScript.commonlang", port_of=lambda: PORT)
-    with TestClient(app, base_url=BASE) as c:
+    app = create_app(folder, "MyScript.commonlang", port_of=lambda: PORT, token=TOKEN)
+    with TestClient(app, base_url=BASE, headers=WITH_TOKEN) as c:
         yield c
 
 
@@ -126,8 +128,8 @@ def test_the_own_origin_is_served(client):
                                   "192.168.1.2:8123", ""])
 def test_another_host_name_is_refused(folder, host):
     """DNS rebinding: a name of another site that points at 127.0.0.1."""
-    app = create_app(folder, None, port_of=lambda: PORT)
-    with TestClient(app, base_url=BASE) as c:
+    app = create_app(folder, None, port_of=lambda: PORT, token=TOKEN)
+    with TestClient(app, base_url=BASE, headers=WITH_TOKEN) as c:
         assert c.get("/api/session", headers={"Host": host}).status_code == 403
 
 
