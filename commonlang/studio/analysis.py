@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import tempfile
 import threading
-from dataclasses import replace
+from dataclasses import fields, replace
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
@@ -21,6 +21,7 @@ from commonlang.driver import CompileOptions, check_source, compile_file
 from commonlang.frontend.checker import check
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
+from commonlang.frontend.syntax import Call, Node
 from commonlang.studio.blocks import workspace_state
 from commonlang.studio.text import program_text
 
@@ -88,6 +89,28 @@ def _robots(front) -> list:
     return out
 
 
+def _calls(program) -> list:
+    """Every call in a program as written, {"name", "line", "col"} in text order:
+    where the page shows a trace's metamethod call (the trace names the metamethod,
+    not the call site, so every call of that name is shown)."""
+    if program is None:
+        return []
+    found, stack, seen = [], [program], set()
+    while stack:
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if isinstance(node, Call):
+            found.append({"name": node.name, "line": node.line, "col": node.col})
+        if isinstance(node, list):
+            stack.extend(node)
+        elif isinstance(node, Node):
+            stack.extend(getattr(node, f.name) for f in fields(node)
+                         if f.init and isinstance(getattr(node, f.name), (Node, list)))
+    return sorted(found, key=lambda c: (c["line"], c["col"]))
+
+
 def _outputs_json(outputs) -> list:
     return [{"script": o.script, "kind": o.kind, "config": o.config, "path": o.path,
              "target": o.target.name, "language": o.target.backend, "text": o.text}
@@ -115,7 +138,7 @@ def view_of_text(path: Path, text: str) -> dict:
     own = str(path)
     view = {"text": text, "diagnostics": [diagnostic_json(d, own) for d in diagnostics],
             "generated": _outputs_json(outputs), "robots": _robots(front), "blocks": None,
-            "block_diagnostics": []}
+            "block_diagnostics": [], "calls": _calls(written)}
     if front is not None:
         blocks = workspace_state(written, text)
         printed = program_text(blocks)
@@ -132,9 +155,11 @@ def view_of_blocks(path: Path, blocks: dict) -> dict:
     printed = program_text(blocks)
     diagnostics, outputs = compiled(path, printed.text)
     own = str(path)
+    front, written = _front(path, printed.text)
     return {"text": printed.text, "diagnostics": [diagnostic_json(d, own) for d in diagnostics],
-            "generated": _outputs_json(outputs), "robots": _robots(_front(path, printed.text)[0]),
-            "blocks": None, "block_diagnostics": _on_blocks(printed, diagnostics, own)}
+            "generated": _outputs_json(outputs), "robots": _robots(front),
+            "blocks": None, "block_diagnostics": _on_blocks(printed, diagnostics, own),
+            "calls": _calls(written)}
 
 
 def blocks_of_text(path: Path, text: str):

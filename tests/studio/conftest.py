@@ -17,6 +17,8 @@ import pytest
 from colc_testing import ROOT, colc_command
 
 CHROMIUM = Path("/usr/bin/chromium")
+# a classroom's laptop and most projectors (issue 24): the page must work at this size
+VIEWPORT = {"width": 1366, "height": 768}
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync"]
@@ -42,17 +44,20 @@ def artifacts():
 class Studio:
     """A running `colc studio` in a folder of its own."""
 
-    def __init__(self, folder: Path, first: str, port=0):
+    def __init__(self, folder: Path, first: str, port=0, extra=()):
         self.folder = folder
         self.process = subprocess.Popen(
-            [colc_command(), "studio", first, "--no-browser", "--port", str(port)], cwd=folder,
+            [colc_command(), "studio", first, "--no-browser", "--port", str(port), *extra],
+            cwd=folder,
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         line = self.process.stdout.readline()
-        found = re.search(r"http://127\.0\.0\.1:\d+/", line)
+        found = re.search(r"(http://127\.0\.0\.1:(\d+)/)\?token=([A-Za-z0-9_.~-]+)", line)
         if found is None:
             self.process.kill()
             pytest.fail(f"colc studio did not start: {line}{self.process.stderr.read()}")
-        self.url = found.group()
+        # the address as printed (with its token), the server's root, the token
+        self.url, self.base, self.port, self.token = (
+            found.group(), found.group(1), int(found.group(2)), found.group(3))
 
     def stop(self):
         self.process.terminate()
@@ -75,8 +80,8 @@ def studio_folder(tmp_path):
 def start_studio(studio_folder):
     started = []
 
-    def start(first="MyScript.commonlang", port=0):
-        studio = Studio(studio_folder, first, port)
+    def start(first="MyScript.commonlang", port=0, extra=()):
+        studio = Studio(studio_folder, first, port, extra)
         started.append(studio)
         return studio
     yield start
@@ -95,7 +100,7 @@ def browser_context():
     with sync_playwright() as playwright:
         context = playwright.chromium.launch_persistent_context(
             profile, executable_path=str(CHROMIUM), args=CHROMIUM_ARGS, headless=True,
-            viewport={"width": 1600, "height": 1000})
+            viewport=VIEWPORT)
         try:
             yield context
         finally:

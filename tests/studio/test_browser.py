@@ -121,6 +121,10 @@ def drag_in(page, category, flyout_pred, which, target_js, target_which):
 
 
 def type_in_field(page, block_js, field, text):
+    # in view first, as a user scrolls the workspace to reach a block at its edge
+    page.evaluate(f"""() => {{ const b = ({block_js});
+        b.workspace.scrollBoundsIntoView(b.getBoundingRectangleWithoutChildren()); }}""")
+    page.wait_for_timeout(100)
     box = page.evaluate(f"""() => {{
         const r = ({block_js}).getField({json.dumps(field)}).getSvgRoot().getBoundingClientRect();
         return [r.left + r.width / 2, r.top + r.height / 2];
@@ -140,7 +144,7 @@ def test_the_script_shows_as_blocks_with_the_robot_palette_and_the_generated_cod
     the generated C++ and Python."""
     port = free_port()
     studio = start_studio("MyScript.commonlang", port)
-    assert studio.url == f"http://127.0.0.1:{port}/"
+    assert studio.base == f"http://127.0.0.1:{port}/" and len(studio.token) >= 32
     open_studio(page, studio)
     assert [name for name, _ in workspace_calls(page)] == [
         "ReadSensors", "Touching", "MoveBackward", "TurnLeft", "MoveForward"]
@@ -150,11 +154,20 @@ def test_the_script_shows_as_blocks_with_the_robot_palette_and_the_generated_cod
                 compile_file(studio.folder / "MyScript.commonlang").outputs}
     assert sketch.strip() == expected["cpp"].strip()
     assert program.strip() == expected["python"].strip()
-    open_category(page, "Robot")
-    palette = page.evaluate("""studio.workspace.getFlyout().getWorkspace().getTopBlocks(false)
-        .map((b) => [b.state_.name, b.getFieldValue('LACKING') || '', b.tooltip])""")
+    # the robot blocks, grouped by what they do: each metamethod in one group
+    palette, group_of = [], {}
+    for group in ("Move", "Sense", "Messages", "Do"):
+        open_category(page, group)
+        shown = page.evaluate("""studio.workspace.getFlyout().getWorkspace().getTopBlocks(false)
+            .map((b) => [b.state_.name, b.getFieldValue('LACKING') || '', b.tooltip])""")
+        palette += shown
+        group_of.update((name, group) for name, _, _ in shown)
     names = [name for name, _, _ in palette]
+    assert len(names) == len(set(names)), names
     assert {"MoveForward", "TurnLeft", "Touching", "LightOn", "Brightness"} <= set(names)
+    assert [group_of[n] for n in ("MoveForward", "TurnLeft", "Touching", "Brightness",
+                                  "ReceivedMessage", "Publish", "LightOn")] == \
+        ["Move", "Move", "Sense", "Sense", "Messages", "Messages", "Do"]
     # the EV3 has no LightOn: its block says so; every block has its robot docs
     assert dict((n, lack) for n, lack, _ in palette)["LightOn"] == "(not on EV3_1)"
     assert all(tip.startswith(("void ", "int ", "boolean ", "string ")) for _, _, tip in palette)
@@ -175,14 +188,14 @@ def test_myscript_built_by_drag_and_drop(page, start_studio, studio_folder, arti
             "prev", script, "MEMBERS")
     loop = "t.byLabel('cl_method', 'loop')"
     robot = "(b) => b.state_ && b.state_.name === '{}'"
-    drag_in(page, "Robot", robot.format("ReadSensors"), "prev", loop, "BODY")
-    drag_in(page, "Statements", "(b) => b.type === 'cl_if' && b.state_.else && !b.state_.elseif",
+    drag_in(page, "Sense", robot.format("ReadSensors"), "prev", loop, "BODY")
+    drag_in(page, "Logic", "(b) => b.type === 'cl_if' && b.state_.else && !b.state_.elseif",
             "prev", "t.byLabel('cl_call_stmt', 'ReadSensors')", "next")
     the_if = "t.byLabel('cl_if', null)"
-    drag_in(page, "Robot", robot.format("Touching"), "out", the_if, "IF0")
-    drag_in(page, "Robot", robot.format("MoveForward"), "prev", the_if, "ELSE")
-    drag_in(page, "Robot", robot.format("MoveBackward"), "prev", the_if, "DO0")
-    drag_in(page, "Robot", robot.format("TurnLeft"), "prev",
+    drag_in(page, "Sense", robot.format("Touching"), "out", the_if, "IF0")
+    drag_in(page, "Move", robot.format("MoveForward"), "prev", the_if, "ELSE")
+    drag_in(page, "Move", robot.format("MoveBackward"), "prev", the_if, "DO0")
+    drag_in(page, "Move", robot.format("TurnLeft"), "prev",
             "t.byLabel('cl_call_stmt', 'MoveBackward')", "next")
     type_in_field(page, "t.byLabel('cl_call_stmt', 'MoveBackward').getInputTargetBlock('ARG0')",
                   "NUM", "500")
@@ -238,7 +251,12 @@ def test_an_error_shows_on_its_block_and_in_the_text(page, start_studio, artifac
     assert "error:" in message and "int" in message
     assert page.locator(".cm-lintRange-error").count() == 1
     assert "8:" in page.locator("#problems li.error").inner_text()
-    assert page.locator("#generated .program").count() == 0
+    # colc generates nothing for a program with errors: the panes keep the last
+    # code that compiled, dimmed, under the error (issue 24)
+    assert page.locator("#generated .program").count() == 2
+    assert page.locator("#generated").get_attribute("data-stale") == "yes"
+    banner = page.locator("#code-error").inner_text()
+    assert ":8:" in banner and "last that compiled" in banner
     page.screenshot(path=str(artifacts / "error-on-block.png"))
 
 

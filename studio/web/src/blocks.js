@@ -16,6 +16,8 @@ export const COLOURS = {
   program: '#5b67a5', member: '#5b80a5', statement: '#a5745b', control: '#a5935b',
   value: '#5ba58c', logic: '#5b9aa5', robot: '#8c5ba5', user: '#a55b80', comment: '#888888',
   lacking: '#b9a7c4', goal: '#5ba55b',
+  // the palette's robot groups (their blocks keep the robot colour)
+  move: '#8c5ba5', sense: '#6d5ba5', message: '#a55ba0',
 };
 
 // set by the page: metamethod name -> documentation; robots the script targets

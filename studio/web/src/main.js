@@ -6,13 +6,15 @@ import * as En from 'blockly/msg/en';
 import { EditorView, basicSetup } from 'codemirror';
 import { EditorState } from '@codemirror/state';
 import { setDiagnostics, lintGutter } from '@codemirror/lint';
-import { StreamLanguage } from '@codemirror/language';
-import { cpp } from '@codemirror/legacy-modes/mode/clike';
-import { python } from '@codemirror/legacy-modes/mode/python';
-import { COLOURS, context } from './blocks.js';
+import { context } from './blocks.js';
 import { commonlang } from './language.js';
 import { toolbox } from './toolbox.js';
 import { Simulation } from './simulation.js';
+import { generatedViews, showGenerated } from './code.js';
+import { log, selectTab, status, wireTabs } from './stage.js';
+import { Files } from './files.js';
+import { tracedCalls, showTraced } from './traced.js';
+import { preference, setPreference } from './drafts.js';
 
 Blockly.setLocale(En);
 
@@ -22,7 +24,6 @@ studio.Blockly = Blockly;
 window.studio = studio;            // for the browser tests and the curious
 
 const $ = (id) => document.getElementById(id);
-function status(text) { $('status').textContent = text; }
 
 // ----- the websocket ----------------------------------------------------------------
 
@@ -38,7 +39,7 @@ function connect() {
       const done = waiting.get(message.id);
       if (done) { waiting.delete(message.id); listeners.delete(message.id); done(message); }
     };
-    socket.onclose = () => status('the studio server has stopped');
+    socket.onclose = () => status('the studio server has stopped: start colc studio again (your changes are kept as a draft)', 'failed');
   });
 }
 let pending = 0;
@@ -55,7 +56,7 @@ function ask(kind, payload, onLine) {
 }
 async function api(path, options = {}) {
   const response = await fetch(path, { headers: { 'Content-Type': 'application/json' }, ...options });
-  const data = await response.json();
+  const data = await response.json().catch(() => ({ error: `the server answered ${response.status} ${response.statusText}` }));
   if (!response.ok) throw new Error(data.error || response.statusText);
   return data;
 }
@@ -68,17 +69,20 @@ function makeEditor(vocabulary) {
     parent: $('text'),
     state: EditorState.create({
       doc: '',
-      extensions: [basicSetup, commonlang(vocabulary), lintGutter(),
+      extensions: [basicSetup, commonlang(vocabulary), lintGutter(), EditorView.lineWrapping, tracedCalls,
         EditorView.updateListener.of((update) => {
-          if (update.docChanged && !studio.applyingText) textChanged();
+          if (!update.docChanged) return;
+          files.edited();
+          if (!studio.applyingText) textChanged();
         })],
     }),
   });
   studio.editor = editor;
 }
-function setText(text) {
+// asEdit: the change counts as the user's (a restored draft): the blocks follow it
+function setText(text, asEdit = false) {
   if (editor.state.doc.toString() === text) return;
-  studio.applyingText = true;
+  studio.applyingText = !asEdit;
   editor.dispatch({ changes: { from: 0, to: editor.state.doc.length, insert: text } });
   studio.applyingText = false;
 }
@@ -211,7 +215,7 @@ function blocksChanged() {
 }
 
 function show(view, fromText) {
-  if (view.kind === 'error') { status(view.error); return; }
+  if (view.kind === 'error') { status(view.error, 'failed'); return; }
   studio.view = view;
   studio.views += 1;
   const robotsChanged = JSON.stringify(view.robots) !== JSON.stringify(studio.robots);
@@ -221,12 +225,15 @@ function show(view, fromText) {
   $('blocks').classList.toggle('stale', fromText && !view.blocks);
   showDiagnostics(view.diagnostics);
   showBlockDiagnostics(view.block_diagnostics || []);
-  showGenerated(view.generated);
+  showGenerated(view.generated, view.diagnostics, studio.name);
+  studio.calls = view.calls || [];
   showRobots();
   if (robotsChanged || fromText) refreshToolbox();
   if (robotsChanged) for (const b of workspace.getAllBlocks(false)) if (b.refreshLacking_) b.refreshLacking_();
   document.body.dataset.views = String(studio.views);
-  status(view.diagnostics.some((d) => d.severity === 'error') ? 'errors: see the text pane' : 'up to date');
+  const errors = view.diagnostics.filter((d) => d.severity === 'error');
+  if (errors.length) status(`${errors.length} error(s): ${errors[0].line ? `line ${errors[0].line}: ` : ''}${errors[0].message}`, 'errors');
+  else if (!['running', 'failed'].includes($('status').dataset.state)) status('up to date', 'idle');
 }
 
 let shownToolbox = '';
@@ -234,12 +241,14 @@ function refreshToolbox() {
   const methods = workspace.getAllBlocks(false).filter((b) => b.type === 'cl_method')
     .map((b) => ({ name: b.getFieldValue('NAME'), returns: b.getFieldValue('TYPE'),
       params: (b.getFieldValue('PARAMS') || '').split(',').map((p) => p.trim().split(/\s+/)).filter((p) => p.length === 2) }));
-  const wanted = toolbox(studio.palette, studio.robots, methods);
+  const wanted = toolbox(studio.palette, studio.robots, methods, $('search').value);
   // (the robots too: the palette's blocks say which of them lack a metamethod)
   const json = JSON.stringify([wanted, studio.robots]);
   if (json === shownToolbox) return;        // (an update closes an open palette)
   shownToolbox = json;
   workspace.updateToolbox(wanted);
+  // a search shows what it found at once
+  if ($('search').value.trim()) workspace.getToolbox().selectItemByPosition(0);
 }
 
 function showDiagnostics(list) {
@@ -259,40 +268,7 @@ function showDiagnostics(list) {
   }));
 }
 
-// one read-only editor per generated program, kept across updates (and its scroll)
-const HIGHLIGHT = { cpp: StreamLanguage.define(cpp), python: StreamLanguage.define(python) };
-const generatedViews = new Map();
 studio.generated = generatedViews;
-function showGenerated(outputs) {
-  const box = $('generated');
-  const wanted = new Set(outputs.map((o) => o.path));
-  for (const [path, entry] of generatedViews) {
-    if (!wanted.has(path)) { entry.pane.remove(); entry.view.destroy(); generatedViews.delete(path); }
-  }
-  outputs.forEach((o) => {
-    let entry = generatedViews.get(o.path);
-    if (!entry) {
-      const pane = document.createElement('section');
-      pane.className = `program ${o.language}`;
-      pane.dataset.config = o.config;
-      pane.dataset.language = o.language;
-      pane.dataset.path = o.path;
-      const title = document.createElement('h3');
-      title.textContent = `${o.config} (${o.kind}) — ${o.path}`;
-      const code = document.createElement('div');
-      code.className = 'code';
-      pane.append(title, code);
-      const view = new EditorView({ parent: code, state: EditorState.create({ doc: o.text,
-        extensions: [basicSetup, EditorState.readOnly.of(true), EditorView.editable.of(false),
-          ...(HIGHLIGHT[o.language] ? [HIGHLIGHT[o.language]] : [])] }) });
-      entry = { pane, view };
-      generatedViews.set(o.path, entry);
-    } else if (entry.view.state.doc.toString() !== o.text) {
-      entry.view.dispatch({ changes: { from: 0, to: entry.view.state.doc.length, insert: o.text } });
-    }
-    box.append(entry.pane);          // in the order of the outputs
-  });
-}
 
 function showRobots() {
   $('robots').textContent = studio.robots.map((r) => `${r.config} (${r.kind})${r.found ? '' : ' — not found'}`).join(' · ');
@@ -303,67 +279,103 @@ function showRobots() {
   select.value = [...select.options].some((o) => o.value === chosen) ? chosen : '';
 }
 
-// ----- files -----------------------------------------------------------------------------
+// ----- files, simulate, build, flash ---------------------------------------------------
 
-async function open(name) {
-  studio.name = name;
-  const [file, palette] = await Promise.all([
-    api(`api/file?name=${encodeURIComponent(name)}`), api(`api/palette?name=${encodeURIComponent(name)}`)]);
-  studio.palette = palette;
-  context.docs = Object.fromEntries(palette.metamethods.map((m) => [m.name,
-    `${m.signature}\n${m.docs.map((d) => `${d.kind}: ${d.doc}`).join('\n')}`]));
-  context.factDocs = Object.fromEntries((palette.facts || []).map((f) => [f.name,
-    `${f.name}(${f.types.join(', ')})\n${f.docs.map((d) => `${d.kind}: ${d.doc}`).join('\n')}`]));
-  setText(file.text);
-  $('file').value = name;
-  document.title = `${name} — CommonLang Studio`;
-  const view = await ask('text', { text: file.text });
-  show(view, true);
-  if (!view.blocks) loadBlocks({ blocks: { languageVersion: 0, blocks: [] } });
+const files = new Files({
+  text: () => editor.state.doc.toString(),
+  setText: (text) => setText(text),
+  api,
+  opened: async (name, text, palette) => {
+    studio.name = name;
+    studio.palette = palette;
+    context.docs = Object.fromEntries(palette.metamethods.map((m) => [m.name,
+      `${m.signature}\n${m.docs.map((d) => `${d.kind}: ${d.doc}`).join('\n')}`]));
+    context.factDocs = Object.fromEntries((palette.facts || []).map((f) => [f.name,
+      `${f.name}(${f.types.join(', ')})\n${f.docs.map((d) => `${d.kind}: ${d.doc}`).join('\n')}`]));
+    const view = await ask('text', { text });
+    show(view, true);
+    if (!view.blocks) loadBlocks({ blocks: { languageVersion: 0, blocks: [] } });
+  },
+  robots: () => studio.robots,
+});
+studio.files = files;
+
+// the last error line of a command's output, as the cause of its failure
+function causeOf(lines, fallback) {
+  const errors = lines.filter((l) => l.stream === 'err' && l.line.trim());
+  const said = errors.filter((l) => /error/i.test(l.line));
+  const line = (said.length ? said[said.length - 1] : errors[errors.length - 1])?.line;
+  return line ? line.replace(/^colc: error: /, '') : fallback;
 }
-
-async function save() {
-  await api('api/file', { method: 'PUT', body: JSON.stringify({ name: studio.name, text: editor.state.doc.toString() }) });
-  status(`saved ${studio.name}`);
-}
-
-// ----- simulate, build, flash --------------------------------------------------------------
 
 async function simulate() {
-  status('simulating…');
+  status('Simulate: running…', 'running');
   document.body.dataset.sim = 'running';
   const duration = Number($('duration').value) * 1000 || undefined;
   const result = await ask('simulate', { text: editor.state.doc.toString(), scenario: $('scenario').value || null,
     target: $('target').value || null, duration_ms: duration, fleet: $('fleet').checked });
+  log(`colc sim ${studio.name}${$('scenario').value ? ` --scenario ${$('scenario').value}` : ''}${$('fleet').checked ? ' --fleet' : ''}`, 'out', true);
+  for (const s of result.skipped || []) log(`${s.config} (${s.kind}) is not simulated: ${s.reason}`, 'err');
   if (result.kind === 'error' || !result.ok) {
     document.body.dataset.sim = 'failed';
-    const messages = result.error ? [result.error] : result.diagnostics.map((d) => `${d.line ? `${d.line}:${d.col}: ` : ''}${d.message}`);
-    log(messages.join('\n'), 'err', true);
-    status('the simulation could not run');
+    const messages = result.error ? [result.error] : (result.diagnostics || []).map((d) => `${d.line ? `${d.line}:${d.col}: ` : ''}${d.message}`);
+    if (result.message) messages.push(result.message);
+    log(messages.join('\n'), 'err');
+    status(`Simulate failed: ${messages[0] || 'no robot could run'}`, 'failed');
+    studio.sim.load({ runs: [], skipped: result.skipped || [], arena: null, fleet: false });
+    selectTab('sim');
     return;
   }
-  status(`simulated ${result.runs.length} robot(s)`);
-  studio.sim.play(result);
-}
-
-function log(text, stream = 'out', fresh = false) {
-  const box = $('log');
-  if (fresh) box.textContent = '';
-  box.textContent += `${text}\n`;
-  box.scrollTop = box.scrollHeight;
-  box.dataset.stream = stream;
+  const failed = result.runs.filter((r) => r.failure.length);
+  for (const run of result.runs) log(`${run.label}: ${run.events.length} events, ended ${run.end[1]} at ${run.end[0]} ms`);
+  for (const run of failed) log(`${run.label}: ${run.failure.map((d) => d.message).join('; ')}`, 'err');
+  const skipped = (result.skipped || []).map((s) => s.config);
+  if (failed.length) status(`Simulate: ${failed[0].label} failed: ${failed[0].failure[0].message}`, 'failed');
+  else status(`Simulate succeeded: ${result.runs.length} robot(s)${skipped.length ? `; not simulated: ${skipped.join(', ')} (see the simulator)` : ''}`, 'succeeded');
+  selectTab('sim');
+  studio.sim.load(result);
 }
 
 async function job(kind) {
-  await save();
+  if (!(await files.save())) return;
   log(`colc ${kind} ${studio.name}`, 'out', true);
+  status(`${kind === 'build' ? 'Build' : 'Flash'}: running…`, 'running');
   document.body.dataset.job = 'running';
+  const lines = [];
   const result = await ask(kind, { target: $('target').value || null, port: $('port').value || null,
     host: $('host').value || null, compile: $('compile').checked },
-    (line) => log(line.line, line.stream));
-  if (result.kind === 'error') log(result.error, 'err');
-  else log(`colc ${kind}: ${result.status === 0 ? 'done' : `failed (exit status ${result.status})`}`);
+  (line) => { lines.push(line); log(line.line, line.stream); });
+  const what = kind === 'build' ? 'Build' : 'Flash';
+  if (result.kind === 'error') {
+    log(result.error, 'err');
+    status(`${what} failed: ${result.error}`, 'failed');
+    document.body.dataset.job = 'failed';
+    return;
+  }
+  log(`colc ${kind}: ${result.status === 0 ? 'done' : `failed (exit status ${result.status})`}`);
+  if (result.status === 0) status(`${what} succeeded${kind === 'build' ? ': the programs are in build/' : ''}`, 'succeeded');
+  else status(`${what} failed: ${causeOf(lines, `exit status ${result.status}`)}`, 'failed');
   document.body.dataset.job = result.status === 0 ? 'done' : 'failed';
+}
+
+// the event under the playback's cursor: its metamethod's calls in the text and blocks
+function traced(event) {
+  const name = event && event.source === 'meta' ? event.name : null;
+  const calls = name ? (studio.calls || []).filter((c) => c.name === name) : [];
+  showTraced(editor, calls);
+  for (const id of studio.highlighted || []) workspace.highlightBlock(id, false);
+  studio.highlighted = name ? workspace.getAllBlocks(false)
+    .filter((b) => ['cl_call', 'cl_call_stmt'].includes(b.type) && b.state_ && b.state_.name === name).map((b) => b.id) : [];
+  for (const id of studio.highlighted) workspace.highlightBlock(id, true);
+  document.body.dataset.traced = name || '';
+}
+
+function largeText(on) {
+  document.body.classList.toggle('large', on);
+  $('large').setAttribute('aria-pressed', String(on));
+  setPreference('large', on ? 'yes' : 'no');
+  if (workspace) { workspace.setScale(on ? 1.15 : 0.8); Blockly.svgResize(workspace); }
+  editor?.requestMeasure();
 }
 
 // ----- start ---------------------------------------------------------------------------------
@@ -375,17 +387,25 @@ async function start() {
   studio.palette = await api(`api/palette?name=${encodeURIComponent(session.file || session.files[0] || 'new.commonlang')}`)
     .catch(() => ({ metamethods: [], configurations: {}, kinds: {} }));
   makeWorkspace();
-  studio.sim = new Simulation($('sim'), $('trace'));
-  const files = $('file');
-  files.replaceChildren(...session.files.map((f) => new Option(f, f)));
-  files.onchange = () => open(files.value);
+  wireTabs();
+  studio.sim = new Simulation({ canvas: $('sim'), trace: $('trace'), play: $('play'), step: $('step'),
+    scrub: $('scrub'), time: $('sim-time'), speed: $('speed'), skipped: $('skipped') }, traced);
+  files.start(session);
   $('scenario').replaceChildren(new Option('no scenario', ''), ...session.scenarios.map((s) => new Option(s, s)));
-  $('save').onclick = save;
+  $('save').onclick = () => files.save();
+  $('new').onclick = () => files.create();
   $('simulate').onclick = simulate;
   $('build').onclick = () => job('build');
   $('flash').onclick = () => job('flash');
+  $('large').onclick = () => largeText(!document.body.classList.contains('large'));
+  $('guide-button').onclick = () => selectTab('guide');
+  let searchTimer;
+  $('search').oninput = () => { clearTimeout(searchTimer); searchTimer = setTimeout(refreshToolbox, 150); };
+  largeText(preference('large', 'no') === 'yes');
+  if (preference('guided', 'no') !== 'yes') { selectTab('guide'); setPreference('guided', 'yes'); } else selectTab('sim');
   const first = session.file || session.files[0];
-  if (first) await open(first);
+  if (first) { await files.open(first); if ($('status').dataset.state === 'running') status(`opened ${first}`, 'idle'); }
+  else status('no .commonlang file here yet: press New', 'idle');
   document.body.dataset.ready = 'yes';
 }
-start().catch((error) => { status(`the studio could not start: ${error.message}`); throw error; });
+start().catch((error) => { status(`the studio could not start: ${error.message}`, 'failed'); throw error; });
