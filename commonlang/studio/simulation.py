@@ -140,12 +140,15 @@ def _marks(sim_run, poses):
     out = []
     for e in sim_run.events:
         if e.source == "input" and e.name in bumpers and e.detail.startswith("true"):
-            kind, text = "bump", f"bump ({e.name})"
+            kind, text = "bump", f"bump: {e.name}"
         elif e.source == "world" and e.name == "contact":
             kind, text = "contact", f"contact: {e.detail}"
         elif e.source in ("send", "receive"):
             kind, text = e.source, e.detail
         else:
+            continue
+        if out and out[-1][0] == e.t_ms and out[-1][3] == kind and kind == "bump":
+            out[-1][4] += f", {e.name}"     # both whiskers at once: one bump
             continue
         at = poses[max(0, bisect.bisect_right(times, e.t_ms) - 1)] if poses else None
         out.append([e.t_ms, at.x_mm if at else 0.0, at.y_mm if at else 0.0, kind, text])

@@ -137,7 +137,7 @@ export class Files {
     const robots = this.hooks.robots().filter((r) => r.found);
     if (!robots.length) return '';
     const pairs = [...new Map(robots.map((r) => [r.config, `(${r.kind}, ${r.config})`])).values()];
-    return `script ${script} targets ${pairs.join(', ')} {\n    void loop() {\n    }\n}\n`;
+    return `script ${script} targets ${pairs.join(', ')} {\n    void loop() {\n    }\n}\n\nmetamethodscollection {\n}\n`;
   }
 
   async create() {

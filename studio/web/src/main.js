@@ -283,7 +283,7 @@ function showRobots() {
 
 const files = new Files({
   text: () => editor.state.doc.toString(),
-  setText: (text) => setText(text),
+  setText: (text, asEdit) => setText(text, asEdit),
   api,
   opened: async (name, text, palette) => {
     studio.name = name;

@@ -228,6 +228,7 @@ export class Simulation {
     this.canvas.dataset.walls = String(drawn.walls);
     this.canvas.dataset.boxes = String(drawn.boxes);
     this.canvas.dataset.marks = String(drawn.marks);
+    this.canvas.dataset.messages = String(drawn.messages);
   }
 
   grid(ctx, r) {

@@ -55,10 +55,15 @@ const WORDS = {
   cl_achieve: 'achieve goal plan', cl_observe: 'observe watch fact', cl_fact: 'fact goal',
 };
 
-function searchText(entry) {
+// the words of a palette entry: its block's words, its name and fields split at
+// capitals (TurnLeft: turn, left), its docs; a search word finds the words it begins
+function searchWords(entry) {
   const state = entry.extraState || {};
-  const fields = Object.values(entry.fields || {}).join(' ');
-  return `${entry.type} ${WORDS[entry.type] || ''} ${state.name || ''} ${fields} ${entry.doc || ''}`.toLowerCase();
+  // a declaration is found by what it is, not by the metamethod it declares (the
+  // robot block is the one to use: dragged in, it is declared by itself)
+  const fields = entry.type === 'cl_meta_decl' ? '' : Object.values(entry.fields || {}).join(' ');
+  const text = `${WORDS[entry.type] || ''} ${state.name || ''} ${fields} ${entry.doc || ''}`;
+  return text.replace(/([a-z])([A-Z])/g, '$1 $2').toLowerCase().split(/[^a-z0-9_+\-*/<>=!&|]+/).filter(Boolean);
 }
 
 const ROBOT_GROUPS = [['Move', 'move'], ['Sense', 'sense'], ['Messages', 'message'], ['Do', 'robot']];
@@ -121,9 +126,9 @@ export function toolbox(palette, robots, methods, search = '') {
     const seen = new Set();
     const found = contents.flatMap((c) => c.contents).filter((entry) => {
       if (entry.kind !== 'block') return false;
-      const text = searchText(entry);
+      const own = searchWords(entry);
       const key = JSON.stringify(entry);
-      if (!words.every((w) => text.includes(w)) || seen.has(key)) return false;
+      if (!words.every((w) => own.some((o) => o.startsWith(w))) || seen.has(key)) return false;
       seen.add(key);
       return true;
     });
