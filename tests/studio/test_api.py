@@ -275,3 +275,77 @@ def test_build_compiles_firmware_and_deploy_names_its_failure(client, folder):
                                      "target": "EV3_1", "host": "robot.invalid"})
         assert done["status"] == 1
         assert any("Could not resolve hostname robot.invalid" in line for line in lines), lines
+
+
+def test_simulate_lists_a_robot_it_cannot_run_and_runs_the_others(client, folder):
+    """simavr runs no ESP8266: without --fleet each robot runs on its own, so the
+    others still run, and the page says which one did not, and why."""
+    text = (folder / "MyScript.commonlang").read_text().replace(
+        "(ArduinoShieldBot, ShieldBot1)",
+        "(ESP8266ShieldBot, ShieldBotWiFi1), (ArduinoShieldBot, ShieldBot1)")
+    request = {"name": "MyScript.commonlang", "text": text,
+               "scenario": "scenarios/whisker.toml", "duration_ms": 1000}
+    result = client.post("/api/simulate", json=request).json()
+    assert result["ok"], result
+    assert [r["config"] for r in result["runs"]] == ["EV3_1", "ShieldBot1"]
+    (skipped,) = result["skipped"]
+    assert (skipped["config"], skipped["kind"]) == ("ShieldBotWiFi1", "ESP8266ShieldBot")
+    assert "esp8266" in skipped["reason"]
+    # the one it cannot run, chosen alone: nothing runs, and it says why
+    alone = client.post("/api/simulate", json={**request, "target": "ShieldBotWiFi1"}).json()
+    assert not alone["ok"] and alone["skipped"][0]["config"] == "ShieldBotWiFi1"
+    # the same robots as a fleet run together: the ESP8266 stops it, as colc sim --fleet
+    fleet = client.post("/api/simulate", json={**request, "fleet": True}).json()
+    assert not fleet["ok"]
+    assert any("ShieldBotWiFi1" in d["message"] for d in fleet["diagnostics"])
+
+
+def test_simulate_marks_the_bumps_where_they_happened(client, folder):
+    text = (folder / "MyScript.commonlang").read_text()
+    result = client.post("/api/simulate", json={
+        "name": "MyScript.commonlang", "text": text, "scenario": "scenarios/whisker.toml",
+        "duration_ms": 1500}).json()
+    assert result["arena"] is None and result["skipped"] == []
+    for run in result["runs"]:
+        (bump,) = [m for m in run["marks"] if m[3] == "bump"]
+        assert bump[0] == 450.0                     # the scenario's bump
+        at = max((p for p in run["path"] if p[0] <= 450.0), key=lambda p: p[0])
+        assert bump[1:3] == pytest.approx(at[1:3], abs=5.0)
+        assert bump[2] > 20                         # it had driven forward (+y) by then
+        assert run["radius_mm"] > 30
+    # the Shield-Bot's two whiskers pressed at once are one bump
+    shield = next(r for r in result["runs"] if r["config"] == "ShieldBot1")
+    assert "left_whisker" in shield["marks"][0][4] and "right_whisker" in shield["marks"][0][4]
+
+
+def test_simulate_a_fleet_on_an_arena_gives_walls_boxes_contacts_and_messages(client, folder):
+    shutil.copy(ROOT / "examples" / "Messages.commonlang", folder)
+    shutil.copy(ROOT / "examples" / "scenarios" / "fleet-arena.toml", folder / "scenarios")
+    result = client.post("/api/simulate", json={
+        "name": "Messages.commonlang", "text": (folder / "Messages.commonlang").read_text(),
+        "scenario": "scenarios/fleet-arena.toml", "fleet": True}).json()
+    assert result["ok"], result
+    arena = result["arena"]
+    assert arena["walls"][2] == [2000.0, 1500.0, 0.0, 1500.0]
+    assert arena["wall_names"][:4] == ["edge south", "edge east", "edge north", "edge west"]
+    assert arena["boxes"] == [[900.0, 720.0, 1100.0, 900.0]]
+    runs = {r["label"]: r for r in result["runs"]}
+    assert runs["Follower/EV3_1"]["path"][0][1:3] == [1600.0, 1330.0]     # its [start]
+    contacts = {label: [m[4] for m in r["marks"] if m[3] == "contact"]
+                for label, r in runs.items()}
+    assert "contact: edge north" in contacts["Follower/EV3_1"]
+    assert "contact: obstacle 1" in contacts["Follower/ShieldBot1"]
+    sent = [m for m in runs["Coordinator/EV3_1"]["marks"] if m[3] == "send"]
+    got = [m for m in runs["Follower/ShieldBot1"]["marks"] if m[3] == "receive"]
+    assert sent and got and got[0][0] > sent[0][0]
+    assert got[0][4].endswith("from Coordinator/EV3_1")
+
+
+def test_the_view_names_every_call_with_its_place(client, folder):
+    text = (folder / "MyScript.commonlang").read_text()
+    view = client.post("/api/text", json={"name": "MyScript.commonlang", "text": text}).json()
+    lines = text.splitlines()
+    assert [c["name"] for c in view["calls"]] == [
+        "ReadSensors", "Touching", "MoveBackward", "TurnLeft", "MoveForward"]
+    for call in view["calls"]:
+        assert lines[call["line"] - 1][call["col"] - 1:].startswith(call["name"] + "(")

@@ -13,17 +13,18 @@ const $ = (id) => document.getElementById(id);
 const HIGHLIGHT = { cpp: StreamLanguage.define(cpp), python: StreamLanguage.define(python) };
 export const generatedViews = new Map();
 
-function tabOf(o) {
+// a robot's tab names its configuration, and its script where two scripts share one
+function tabOf(o, named) {
   const tab = document.createElement('button');
   tab.setAttribute('role', 'tab');
   tab.dataset.tab = `code:${o.path}`;
   tab.dataset.config = o.config;
-  tab.textContent = `${o.config} code`;
+  tab.textContent = `${named ? `${o.script}/` : ''}${o.config} code`;
   tab.title = `${o.config} (${o.kind}): ${o.path}`;
   return tab;
 }
 
-function paneOf(o) {
+function paneOf(o, named) {
   const pane = document.createElement('section');
   pane.className = `program ${o.language}`;
   pane.dataset.config = o.config;
@@ -37,7 +38,7 @@ function paneOf(o) {
   const view = new EditorView({ parent: code, state: EditorState.create({ doc: o.text,
     extensions: [basicSetup, EditorState.readOnly.of(true), EditorView.editable.of(false),
       ...(HIGHLIGHT[o.language] ? [HIGHLIGHT[o.language]] : [])] }) });
-  return { pane, view, tab: tabOf(o) };
+  return { pane, view, tab: tabOf(o, named) };
 }
 
 export function showGenerated(outputs, diagnostics, fileName) {
@@ -64,10 +65,16 @@ export function showGenerated(outputs, diagnostics, fileName) {
     activeGone ||= entry.tab.classList.contains('active');
     entry.pane.remove(); entry.tab.remove(); entry.view.destroy(); generatedViews.delete(path);
   }
+  const configs = outputs.map((o) => o.config);
   outputs.forEach((o) => {
+    const named = configs.indexOf(o.config) !== configs.lastIndexOf(o.config);
     let entry = generatedViews.get(o.path);
+    if (entry && entry.named !== named) {
+      entry.tab.textContent = `${named ? `${o.script}/` : ''}${o.config} code`;
+      entry.named = named;
+    }
     if (!entry) {
-      entry = paneOf(o);
+      entry = { ...paneOf(o, named), named };
       generatedViews.set(o.path, entry);
     } else if (entry.view.state.doc.toString() !== o.text) {
       entry.view.dispatch({ changes: { from: 0, to: entry.view.state.doc.length, insert: o.text } });
