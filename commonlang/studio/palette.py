@@ -35,8 +35,9 @@ def group_of(name: str, returns: str) -> str:
 
 
 def palette(script_path: Path) -> dict:
-    """{'metamethods': [...] (each with its palette group), 'facts': [...], 'kinds': {kind: [metamethod names]},
-    'configurations': {configuration: kind}, 'problems': [...]} for a script's search
+    """{'metamethods': [...] (each with its palette group), 'facts': [...],
+    'kinds': {kind: [metamethod names]}, 'configurations': {configuration: kind},
+    'problems': [...]} for a script's search
     path. The facts are those the robot kinds' <world> declare (what a world block and
     a goal may say), each with its object types and docs."""
     catalog = read_catalog(search_path(script_path))
