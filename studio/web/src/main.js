@@ -374,7 +374,7 @@ function largeText(on) {
   document.body.classList.toggle('large', on);
   $('large').setAttribute('aria-pressed', String(on));
   setPreference('large', on ? 'yes' : 'no');
-  if (workspace) { workspace.setScale(on ? 1.15 : 0.8); Blockly.svgResize(workspace); }
+  if (workspace) { workspace.setScale(on ? 1.15 : 0.8); Blockly.svgResize(workspace); workspace.scrollCenter(); }
   editor?.requestMeasure();
 }
 

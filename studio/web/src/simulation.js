@@ -45,7 +45,16 @@ export class Simulation {
     this.canvas.width = Math.round(box.width * ratio);
     this.canvas.height = Math.round(box.height * ratio);
     this.ratio = ratio;
-    if (this.result) this.draw();
+    if (this.result) this.draw(); else this.hint();
+  }
+
+  // before the first run: what to do
+  hint() {
+    const ctx = this.canvas.getContext('2d'); const r = this.ratio || 1;
+    ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
+    ctx.fillStyle = '#868e96'; ctx.font = `${15 * r}px sans-serif`; ctx.textAlign = 'center';
+    ctx.fillText('Choose a scenario and press ▶ Simulate:', this.canvas.width / 2, this.canvas.height / 2 - 10 * r);
+    ctx.fillText('the robots drive here.', this.canvas.width / 2, this.canvas.height / 2 + 12 * r);
   }
 
   load(result) {
