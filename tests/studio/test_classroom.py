@@ -290,7 +290,8 @@ def test_the_simulation_shows_the_arena_and_both_robots_moving(page, start_studi
     page.wait_for_timeout(300)
     assert canvas_state(page)["t"] == paused and paused < 1500
     # step: to the next event, its trace line current, its call marked in text and block
-    for _ in range(40):
+    seek(page, 0)
+    for _ in range(400):
         page.click("#step")
         if page.evaluate("document.body.dataset.traced") == "TurnLeft":
             break

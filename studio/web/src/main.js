@@ -370,11 +370,15 @@ function traced(event) {
   document.body.dataset.traced = name || '';
 }
 
-function largeText(on) {
+function largeText(on, toggled = true) {
   document.body.classList.toggle('large', on);
   $('large').setAttribute('aria-pressed', String(on));
   setPreference('large', on ? 'yes' : 'no');
-  if (workspace) { workspace.setScale(on ? 1.15 : 0.8); Blockly.svgResize(workspace); workspace.scrollCenter(); }
+  if (workspace && (toggled || on)) {
+    workspace.setScale(on ? 1.15 : 0.8);
+    Blockly.svgResize(workspace);
+    if (toggled) workspace.scrollCenter();       // the blocks stay in view
+  }
   editor?.requestMeasure();
 }
 
@@ -401,7 +405,7 @@ async function start() {
   $('guide-button').onclick = () => selectTab('guide');
   let searchTimer;
   $('search').oninput = () => { clearTimeout(searchTimer); searchTimer = setTimeout(refreshToolbox, 150); };
-  largeText(preference('large', 'no') === 'yes');
+  largeText(preference('large', 'no') === 'yes', false);
   if (preference('guided', 'no') !== 'yes') { selectTab('guide'); setPreference('guided', 'yes'); } else selectTab('sim');
   const first = session.file || session.files[0];
   if (first) { await files.open(first); if ($('status').dataset.state === 'running') status(`opened ${first}`, 'idle'); }
