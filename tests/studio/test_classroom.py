@@ -436,6 +436,9 @@ def test_the_browser_needs_the_token_then_keeps_it_in_a_cookie(page, start_studi
     page.screenshot(path=str(artifacts / "token-refused.png"))
     open_studio(page, studio)                            # the printed address
     assert page.evaluate("document.cookie") == ""        # HttpOnly: no script reads it
+    # the token leaves the address bar (a projector shows it) and the history
+    assert page.url == studio.base
+    assert page.evaluate("history.length") >= 1 and "token" not in page.evaluate("location.href")
     # the cookie now lets the page in without the token in the address
     again = page.goto(studio.base)
     assert again.status == 200

@@ -166,6 +166,17 @@ function loadBlocks(state) {
   }
 }
 
+// a file just opened shows its blocks from their top left, whatever the palette's
+// width did to the workspace's scroll meanwhile
+function scrollToContent() {
+  const box = workspace.getBlocksBoundingBox();
+  if (!box || box.right <= box.left) return;
+  const view = workspace.getMetricsManager().getViewMetrics(true);
+  const margin = 20 / workspace.scale;
+  workspace.scroll(workspace.scrollX + (view.left - box.left + margin) * workspace.scale,
+    workspace.scrollY + (view.top - box.top + margin) * workspace.scale);
+}
+
 function showBlockDiagnostics(list) {
   const byBlock = new Map();
   for (const d of list) {
@@ -295,6 +306,7 @@ const files = new Files({
     const view = await ask('text', { text });
     show(view, true);
     if (!view.blocks) loadBlocks({ blocks: { languageVersion: 0, blocks: [] } });
+    scrollToContent();
   },
   robots: () => studio.robots,
 });
@@ -386,6 +398,9 @@ function largeText(on, toggled = true) {
 
 async function start() {
   const session = await api('api/session');
+  // the cookie carries the token from now on: out of the address bar (a projector
+  // shows it to the class) and the history, and a reload still works
+  if (new URLSearchParams(location.search).has('token')) history.replaceState(null, '', location.pathname);
   await connect();
   makeEditor(session.vocabulary);
   studio.palette = await api(`api/palette?name=${encodeURIComponent(session.file || session.files[0] || 'new.commonlang')}`)
