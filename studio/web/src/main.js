@@ -11,8 +11,9 @@ import { commonlang } from './language.js';
 import { toolbox } from './toolbox.js';
 import { Simulation } from './simulation.js';
 import { generatedViews, showGenerated } from './code.js';
-import { log, selectTab, status, wireTabs } from './stage.js';
+import { selectTab, status, wireTabs } from './stage.js';
 import { Files } from './files.js';
+import { Jobs } from './jobs.js';
 import { tracedCalls, showTraced } from './traced.js';
 import { preference, setPreference } from './drafts.js';
 
@@ -312,63 +313,8 @@ const files = new Files({
 });
 studio.files = files;
 
-// the last error line of a command's output, as the cause of its failure
-function causeOf(lines, fallback) {
-  const errors = lines.filter((l) => l.stream === 'err' && l.line.trim());
-  const said = errors.filter((l) => /error/i.test(l.line));
-  const line = (said.length ? said[said.length - 1] : errors[errors.length - 1])?.line;
-  return line ? line.replace(/^colc: error: /, '') : fallback;
-}
-
-async function simulate() {
-  status('Simulate: running…', 'running');
-  document.body.dataset.sim = 'running';
-  const duration = Number($('duration').value) * 1000 || undefined;
-  const result = await ask('simulate', { text: editor.state.doc.toString(), scenario: $('scenario').value || null,
-    target: $('target').value || null, duration_ms: duration, fleet: $('fleet').checked });
-  log(`colc sim ${studio.name}${$('scenario').value ? ` --scenario ${$('scenario').value}` : ''}${$('fleet').checked ? ' --fleet' : ''}`, 'out', true);
-  for (const s of result.skipped || []) log(`${s.config} (${s.kind}) is not simulated: ${s.reason}`, 'err');
-  if (result.kind === 'error' || !result.ok) {
-    document.body.dataset.sim = 'failed';
-    const messages = result.error ? [result.error] : (result.diagnostics || []).map((d) => `${d.line ? `${d.line}:${d.col}: ` : ''}${d.message}`);
-    if (result.message) messages.push(result.message);
-    log(messages.join('\n'), 'err');
-    status(`Simulate failed: ${messages[0] || 'no robot could run'}`, 'failed');
-    studio.sim.load({ runs: [], skipped: result.skipped || [], arena: null, fleet: false });
-    selectTab('sim');
-    return;
-  }
-  const failed = result.runs.filter((r) => r.failure.length);
-  for (const run of result.runs) log(`${run.label}: ${run.events.length} events, ended ${run.end[1]} at ${run.end[0]} ms`);
-  for (const run of failed) log(`${run.label}: ${run.failure.map((d) => d.message).join('; ')}`, 'err');
-  const skipped = (result.skipped || []).map((s) => s.config);
-  if (failed.length) status(`Simulate: ${failed[0].label} failed: ${failed[0].failure[0].message}`, 'failed');
-  else status(`Simulate succeeded: ${result.runs.length} robot(s)${skipped.length ? `; not simulated: ${skipped.join(', ')} (see the simulator)` : ''}`, 'succeeded');
-  selectTab('sim');
-  studio.sim.load(result);
-}
-
-async function job(kind) {
-  if (!(await files.save())) return;
-  log(`colc ${kind} ${studio.name}`, 'out', true);
-  status(`${kind === 'build' ? 'Build' : 'Flash'}: running…`, 'running');
-  document.body.dataset.job = 'running';
-  const lines = [];
-  const result = await ask(kind, { target: $('target').value || null, port: $('port').value || null,
-    host: $('host').value || null, compile: $('compile').checked },
-  (line) => { lines.push(line); log(line.line, line.stream); });
-  const what = kind === 'build' ? 'Build' : 'Flash';
-  if (result.kind === 'error') {
-    log(result.error, 'err');
-    status(`${what} failed: ${result.error}`, 'failed');
-    document.body.dataset.job = 'failed';
-    return;
-  }
-  log(`colc ${kind}: ${result.status === 0 ? 'done' : `failed (exit status ${result.status})`}`);
-  if (result.status === 0) status(`${what} succeeded${kind === 'build' ? ': the programs are in build/' : ''}`, 'succeeded');
-  else status(`${what} failed: ${causeOf(lines, `exit status ${result.status}`)}`, 'failed');
-  document.body.dataset.job = result.status === 0 ? 'done' : 'failed';
-}
+const jobs = new Jobs({ ask, text: () => editor.state.doc.toString(), files,
+  name: () => studio.name, sim: () => studio.sim });
 
 // the event under the playback's cursor: its metamethod's calls in the text and blocks
 function traced(event) {
@@ -413,9 +359,9 @@ async function start() {
   $('scenario').replaceChildren(new Option('no scenario', ''), ...session.scenarios.map((s) => new Option(s, s)));
   $('save').onclick = () => files.save();
   $('new').onclick = () => files.create();
-  $('simulate').onclick = simulate;
-  $('build').onclick = () => job('build');
-  $('flash').onclick = () => job('flash');
+  $('simulate').onclick = () => jobs.simulate();
+  $('build').onclick = () => jobs.run('build');
+  $('flash').onclick = () => jobs.run('flash');
   $('large').onclick = () => largeText(!document.body.classList.contains('large'));
   $('guide-button').onclick = () => selectTab('guide');
   let searchTimer;
