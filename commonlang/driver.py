@@ -44,7 +44,9 @@ class CompileOptions:
 
     config_paths: more folders to look for robot files in (after the script's);
     strict: warnings are errors; only: keep the target pairs it names (a
-    configuration, a kind, a script, or Script/Configuration); target_name: keep
+    configuration, a kind, a script, or Script/Configuration); leave_out: the
+    Script/Configuration names of pairs to leave out (the studio's simulation of
+    the robots a simulator can run); target_name: keep
     the pairs whose kind uses that target (e.g. 'arduino'); trace: instrument every
     metamethod to report its calls (for the simulator); defines: build parameter
     name -> -D value; line_directives: see backends/generate.GenerateOptions.
@@ -53,6 +55,7 @@ class CompileOptions:
     config_paths: tuple = ()
     strict: bool = False
     only: str | None = None
+    leave_out: frozenset = frozenset()
     target_name: str | None = None
     trace: bool = False
     defines: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
@@ -233,6 +236,8 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
         script = checked_script.script
         for pair in script.targets:
             if only is not None and only not in _target_names(script, pair):
+                continue
+            if f"{script.name}/{pair.config}" in options.leave_out:
                 continue
             robot = robots[(pair.kind, pair.config)]
             if target_name is not None and robot.kind.target != target_name:

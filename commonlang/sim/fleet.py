@@ -104,10 +104,11 @@ def robot_name(output) -> str:
 
 
 def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
-               seed=0) -> FleetPlan:
-    """Compile, read and check everything a fleet run needs; run nothing."""
+               seed=0, leave_out=frozenset()) -> FleetPlan:
+    """Compile, read and check everything a fleet run needs; run nothing.
+    `leave_out`: Script/Configuration names of robots not to run."""
     result, scenario, duration_ms, names = compiled(script, scenario_path, only,
-                                                    duration_ms, config_paths)
+                                                    duration_ms, config_paths, leave_out)
     robots, problems = [], []
     for output in result.outputs:
         simulator, why = simulator_of(output)

@@ -99,15 +99,16 @@ def simulator_of(output):
         return None, str(exc)
 
 
-def compiled(script, scenario_path, only, duration_ms, config_paths):
+def compiled(script, scenario_path, only, duration_ms, config_paths, leave_out=frozenset()):
     """What every simulation starts from: (the traced compile of the pairs `only`
-    selects, the scenario, the duration, every name a scenario section may give a
-    robot of the file -- also those --target leaves out)."""
-    refused, names = refusals(script, only, config_paths)
+    selects, less those `leave_out` names (Script/Configuration), the scenario, the
+    duration, every name a scenario section may give a robot of the file -- also
+    those --target leaves out)."""
+    refused, names = refusals(script, only, config_paths, leave_out)
     if refused:
         raise CompileError(refused)
     result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
-                                                 trace=True))
+                                                 leave_out=frozenset(leave_out), trace=True))
     scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
     if duration_ms is None:
         duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
@@ -116,7 +117,7 @@ def compiled(script, scenario_path, only, duration_ms, config_paths):
     return result, scenario, duration_ms, names
 
 
-def refusals(script, only, config_paths):
+def refusals(script, only, config_paths, leave_out=frozenset()):
     """(a diagnostic at each target pair, of those `only` selects, whose simulator
     refuses its robot kind (Simulator.refusal), every name a scenario section may
     give a robot of the file), from the front end alone: a program colc sim cannot
@@ -136,7 +137,8 @@ def refusals(script, only, config_paths):
                       f"{script_node.name}/{pair.config}"}
             robot = front.robots.get((pair.kind, pair.config))
             if robot is None or (only is not None and
-                                 only not in _target_names(script_node, pair)):
+                                 only not in _target_names(script_node, pair)) or \
+                    f"{script_node.name}/{pair.config}" in leave_out:
                 continue
             try:
                 simulator = targets.load(robot.kind.target).simulator_plugin()
@@ -155,10 +157,12 @@ def refusals(script, only, config_paths):
     return problems, names
 
 
-def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=()) -> Plan:
-    """Compile, read and check everything a simulation needs; run nothing."""
+def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
+         leave_out=frozenset()) -> Plan:
+    """Compile, read and check everything a simulation needs; run nothing.
+    `leave_out`: Script/Configuration names of pairs not to run."""
     result, scenario, duration_ms, robot_names = compiled(script, scenario_path, only,
-                                                          duration_ms, config_paths)
+                                                          duration_ms, config_paths, leave_out)
     targets, problems = [], []
     for output in result.outputs:
         simulator, why = simulator_of(output)

@@ -8,9 +8,8 @@ What the page gets, besides each robot's path and trace as `colc sim` makes them
   by the scenario or by the arena), a contact with a wall, box or robot (fleet),
   a message sent or received (fleet), each at the pose the robot had then;
 - the robots that cannot be simulated (a simulator refuses their kind: simavr runs
-  no ESP8266), each with its reason. Without --fleet every robot runs on its own,
-  so the others still run; a fleet runs together, so a refused robot stops it as
-  `colc sim --fleet` does.
+  no ESP8266), each with its reason, while the others run (left out of the plan,
+  alone or as a fleet: what the refused robot would have sent never comes).
 """
 
 from __future__ import annotations
@@ -49,22 +48,20 @@ def _pairs(copy: Path, only, config_paths):
 
 
 def _refused(copy: Path, only, config_paths):
-    """([(script, kind, config, reason)] the simulators refuse, the other pairs'
-    `Script/Configuration` names), or ([], None) when none is refused."""
+    """([{script, kind, config, reason}] of the pairs `only` selects that a simulator
+    refuses, the number of pairs it selects)."""
     from commonlang.sim.simulator import refusals
 
     if not refusals(copy, only, config_paths)[0]:
         return [], None
-    refused, runnable = [], []
-    for script, kind, config in _pairs(copy, only, config_paths):
+    pairs = _pairs(copy, only, config_paths)
+    refused = []
+    for script, kind, config in pairs:
         own = refusals(copy, f"{script}/{config}", config_paths)[0]
         if own:
-            reason = own[0].message.split(": ", 1)[-1]
             refused.append({"script": script, "kind": kind, "config": config,
-                            "reason": reason})
-        else:
-            runnable.append(f"{script}/{config}")
-    return refused, runnable
+                            "reason": own[0].message.split(": ", 1)[-1]})
+    return refused, len(pairs)
 
 
 def _own(diagnostics, copy, path):
@@ -90,26 +87,22 @@ def simulate(path: Path, text: str, scenario: Path | None, target: str | None,
         scenario_path = str(scenario) if scenario else None
         refused = []
         try:
+            refused, selected = _refused(copy, target or None, paths)
+            if refused and len(refused) == selected:
+                return {"ok": False, "skipped": refused, "diagnostics": [],
+                        "message": "no robot chosen can be simulated"}
+            leave_out = frozenset(f"{r['script']}/{r['config']}" for r in refused)
+            if stopping is not None and stopping.is_set():
+                raise Stopping("the studio is stopping")
             if fleet:
                 ready = plan_fleet(str(copy), scenario_path, target or None, duration_ms,
-                                   paths, seed)
+                                   paths, seed, leave_out=leave_out)
                 runs = run_fleet(ready).runs
-                scene = ready.scenario
             else:
-                refused, runnable = _refused(copy, target or None, paths)
-                selections = [target or None] if runnable is None else runnable
-                if not selections:
-                    return {"ok": False, "skipped": refused, "diagnostics": [],
-                            "message": "no robot of this script can be simulated"}
-                runs, warnings = [], []
-                for only in selections:
-                    if stopping is not None and stopping.is_set():
-                        raise Stopping("the studio is stopping")
-                    ready = plan(str(copy), scenario_path, only, duration_ms, paths)
-                    runs += run(ready)
-                    warnings += [w for w in ready.warnings if w not in warnings]
-                ready.warnings = warnings
-                scene = ready.scenario
+                ready = plan(str(copy), scenario_path, target or None, duration_ms, paths,
+                             leave_out=leave_out)
+                runs = run(ready)
+            scene = ready.scenario
         except CompileError as exc:
             return {"ok": False, "skipped": refused,
                     "diagnostics": _own(exc.diagnostics, copy, path)}

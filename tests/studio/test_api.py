@@ -278,8 +278,8 @@ def test_build_compiles_firmware_and_deploy_names_its_failure(client, folder):
 
 
 def test_simulate_lists_a_robot_it_cannot_run_and_runs_the_others(client, folder):
-    """simavr runs no ESP8266: without --fleet each robot runs on its own, so the
-    others still run, and the page says which one did not, and why."""
+    """simavr runs no ESP8266: the others still run (alone or as a fleet), and the
+    page says which one did not, and why."""
     text = (folder / "MyScript.commonlang").read_text().replace(
         "(ArduinoShieldBot, ShieldBot1)",
         "(ESP8266ShieldBot, ShieldBotWiFi1), (ArduinoShieldBot, ShieldBot1)")
@@ -294,10 +294,15 @@ def test_simulate_lists_a_robot_it_cannot_run_and_runs_the_others(client, folder
     # the one it cannot run, chosen alone: nothing runs, and it says why
     alone = client.post("/api/simulate", json={**request, "target": "ShieldBotWiFi1"}).json()
     assert not alone["ok"] and alone["skipped"][0]["config"] == "ShieldBotWiFi1"
-    # the same robots as a fleet run together: the ESP8266 stops it, as colc sim --fleet
+    # as a fleet too: the others run together, the ESP8266 is listed
     fleet = client.post("/api/simulate", json={**request, "fleet": True}).json()
-    assert not fleet["ok"]
-    assert any("ShieldBotWiFi1" in d["message"] for d in fleet["diagnostics"])
+    assert fleet["ok"], fleet
+    assert [r["label"] for r in fleet["runs"]] == ["MyScript/EV3_1", "MyScript/ShieldBot1"]
+    assert [s["config"] for s in fleet["skipped"]] == ["ShieldBotWiFi1"]
+    # the same result as without the ESP8266 in the file: it is only left out
+    plain = client.post("/api/simulate", json={
+        **request, "text": (folder / "MyScript.commonlang").read_text()}).json()
+    assert [r["events"] for r in plain["runs"]] == [r["events"] for r in result["runs"]]
 
 
 def test_simulate_marks_the_bumps_where_they_happened(client, folder):
