@@ -41,6 +41,17 @@ def wait_status(page, state, timeout=60000):
     return status_of(page)[1]
 
 
+def record_states(page):
+    """Keep every state the status line takes from now on (window.states)."""
+    page.evaluate("""(() => { window.states = []; const line = document.getElementById('status');
+        new MutationObserver(() => window.states.push(line.dataset.state))
+            .observe(line, { attributes: true, attributeFilter: ['data-state'] }); })()""")
+
+
+def states(page):
+    return page.evaluate("window.states")
+
+
 def wait_unsaved(page, flag):
     page.wait_for_function(f"document.body.dataset.unsaved === '{flag}'", timeout=10000)
 
@@ -59,10 +70,12 @@ def test_an_edit_shows_the_unsaved_marker_and_ctrl_s_saves_it(page, start_studio
     page.screenshot(path=str(artifacts / "unsaved-marker.png"))
     on_disk = (studio.folder / "MyScript.commonlang").read_text()
     assert "TurnRight(30);" not in on_disk
+    record_states(page)
     page.keyboard.press("Control+s")
     wait_unsaved(page, "no")
     assert wait_status(page, "succeeded") == "saved MyScript.commonlang"
     assert (studio.folder / "MyScript.commonlang").read_text() == editor_text(page)
+    assert states(page)[:2] == ["running", "succeeded"]
     assert page.title() == "MyScript.commonlang — CommonLang Studio"
     assert page.locator("#file option:checked").inner_text() == "MyScript.commonlang"
     # Cmd+S (a Mac's Meta), from the blocks' side this time
@@ -114,6 +127,23 @@ def test_a_reload_asks_first_and_offers_the_draft_back(page, start_studio, artif
     page.wait_for_selector("body[data-ready=yes]", timeout=30000)
     assert not bar.is_visible() and editor_text(page) == saved
     assert asked == ["beforeunload", "beforeunload"]   # no change, no question
+
+
+def test_a_crash_loses_nothing_typed(page, browser_context, start_studio, artifacts):
+    """A page that ends without its beforeunload (a crash, a killed browser) has
+    kept its draft as it was typed."""
+    studio = start_studio()
+    crashing = browser_context.new_page()
+    open_studio(crashing, studio)
+    type_after(crashing, EDIT_LINE, "TurnRight(75);")
+    crashing.wait_for_function("""Object.keys(localStorage).some((k) =>
+        k.startsWith('colc-studio:draft:') && localStorage[k].includes('TurnRight(75);'))""")
+    crashing.close(run_before_unload=False)
+    open_studio(page, studio)
+    assert page.locator("#draft").is_visible()
+    page.click("#restore")
+    assert "TurnRight(75);" in editor_text(page)
+    page.screenshot(path=str(artifacts / "draft-after-crash.png"))
 
 
 def test_switching_files_asks_before_it_discards_changes(page, start_studio, artifacts):
@@ -170,10 +200,16 @@ def test_a_failed_flash_is_red_with_its_cause_and_the_full_log_a_click_away(
         page, start_studio, artifacts):
     studio = start_studio()
     open_studio(page, studio)
+    record_states(page)
     page.click("#build")
     assert wait_status(page, "succeeded") == "Build succeeded: the programs are in build/"
     page.click("#flash")
     page.wait_for_function("document.body.dataset.job === 'failed'", timeout=60000)
+    # save, build (running, succeeded); save, flash (running, failed)
+    assert states(page) == ["running", "succeeded",     # save
+                            "running", "succeeded",     # build
+                            "running", "succeeded",     # save
+                            "running", "failed"]        # flash
     state, text = status_of(page)
     assert state == "failed"
     assert text.startswith("Flash failed: ") and "--target" in text
@@ -242,11 +278,13 @@ def simulate(page, scenario, seconds, fleet=False):
     page.fill("#duration", str(seconds))
     if fleet:
         page.check("#fleet")
+    record_states(page)
     page.click("#simulate")
     page.wait_for_function("['playing', 'done'].includes(document.body.dataset.sim)",
                            timeout=120000)
     page.click("#play")                       # pause: the test moves the time itself
     page.wait_for_function("!studio.sim.playing")
+    assert states(page) == ["running", "succeeded"]
 
 
 def seek(page, t_ms):
