@@ -175,8 +175,13 @@ def create_app(root, first_file=None, port_of=lambda: 8000, *, token: str,
         loop = asyncio.get_running_loop()
         try:
             while True:
+                message = await ws.receive()
+                if message["type"] == "websocket.disconnect":
+                    return
                 try:
-                    data = parse_object(await ws.receive_text())
+                    # a binary frame is read as UTF-8 JSON too (parse_object says
+                    # when it is not)
+                    data = parse_object(message.get("text") or message.get("bytes") or b"")
                 except RequestError as exc:
                     await ws.send_json({"kind": "error", "error": str(exc)})
                     continue

@@ -5,6 +5,7 @@ must not (lone surrogates, deep nesting, NaN), new files that must not overwrite
 
 from __future__ import annotations
 
+import json
 import shutil
 
 import pytest
@@ -140,6 +141,17 @@ def test_the_websocket_answers_bad_json_with_an_error_and_goes_on(client, folder
         assert "bug" not in answer["error"]
         ws.send_json({"id": 2, "kind": "text", "name": "MyScript.commonlang",
                       "text": (folder / "MyScript.commonlang").read_text()})
+        assert ws.receive_json()["kind"] == "view"
+
+
+def test_a_binary_websocket_frame_is_read_or_refused_like_text(client, folder):
+    with client.websocket_connect(f"ws://127.0.0.1:{PORT}/ws") as ws:
+        ws.send_bytes(b"\xff\xfe")
+        answer = ws.receive_json()
+        assert answer["kind"] == "error" and "not UTF-8" in answer["error"]
+        ws.send_bytes(json.dumps({"id": 4, "kind": "text", "name": "MyScript.commonlang",
+                                  "text": (folder / "MyScript.commonlang").read_text()})
+                      .encode())
         assert ws.receive_json()["kind"] == "view"
 
 
