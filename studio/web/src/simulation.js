@@ -95,7 +95,7 @@ export class Simulation {
     if (!this.result) return;
     if (this.t >= this.end) this.seek(0);
     this.playing = true;
-    this.play.textContent = '⏸ Pause';
+    this.play.textContent = '■ Pause';
     document.body.dataset.sim = 'playing';
     let last = performance.now();
     const tick = (now) => {
