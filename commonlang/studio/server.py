@@ -7,7 +7,8 @@ in (this host, this origin, this launch's token) before anything else runs, and
 incoming.py reads what comes in with limits (body size while it arrives, strict
 JSON).
 
-API (JSON in and out; errors are {"error": message} with 400, 403, 404, 409 or 413):
+API (JSON in and out; errors are {"error": message} with 400, 403, 404, 409, 413, or
+503 while the studio stops):
   GET  /api/session             the folder, the file to open, the files and scenarios
   GET  /api/file?name=N         {"name", "text"}
   PUT  /api/file                {"name", "text", "create"?} -> saved (create: only a
