@@ -31,12 +31,14 @@ LANES = {
         "raspberrypi/test_pi_fleet.py", "raspberrypi/test_pi_same_behaviour.py",
         "editor/test_textmate.py", "editor/test_vscode_extension.py",
         "editor/test_vscode_package.py", "studio/test_bundle.py",
+        "studio/test_server_process.py",
         "test_arduino_names.py", "test_backend_plugins.py", "test_compat.py",
         "test_generated_code.py", "test_hostile_inputs.py", "test_migrate.py",
         "test_semantics.py",
     ],
     "network": [
         "mqtt/", "fleet/", "raspberrypi/test_pi_mqtt.py", "sweep/",
+        "studio/test_server_process.py",
     ],
     "realtime": [
         "mqtt/test_arduino_bridge.py", "mqtt/test_esp_host.py", "mqtt/test_network_faults.py",

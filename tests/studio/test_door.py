@@ -122,7 +122,11 @@ BAD_JSON = [
 ]
 
 
-@pytest.mark.parametrize("body, reason", BAD_JSON)
+BAD_JSON_IDS = ["lone-surrogate", "lone-surrogate-key", "lone-high-surrogate", "deep-list",
+                "deep-object", "over-max-depth", "nan", "not-utf8"]
+
+
+@pytest.mark.parametrize("body, reason", BAD_JSON, ids=BAD_JSON_IDS)
 def test_json_the_studio_cannot_use_is_400_with_a_message(client, body, reason):
     for path in ("/api/text", "/api/simulate"):
         answer = client.post(path, content=body)
@@ -132,7 +136,7 @@ def test_json_the_studio_cannot_use_is_400_with_a_message(client, body, reason):
     assert answer.status_code == 400
 
 
-@pytest.mark.parametrize("body, reason", BAD_JSON[:6])
+@pytest.mark.parametrize("body, reason", BAD_JSON[:6], ids=BAD_JSON_IDS[:6])
 def test_the_websocket_answers_bad_json_with_an_error_and_goes_on(client, folder, body, reason):
     with client.websocket_connect(f"ws://127.0.0.1:{PORT}/ws") as ws:
         ws.send_text(body.decode("utf-8"))
