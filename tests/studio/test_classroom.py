@@ -44,8 +44,10 @@ def wait_status(page, state, timeout=60000):
 def record_states(page):
     """Keep every state the status line takes from now on (window.states)."""
     page.evaluate("""(() => { window.states = []; const line = document.getElementById('status');
-        new MutationObserver(() => window.states.push(line.dataset.state))
-            .observe(line, { attributes: true, attributeFilter: ['data-state'] }); })()""")
+        if (window.stateObserver) window.stateObserver.disconnect();
+        window.stateObserver = new MutationObserver(() => window.states.push(line.dataset.state));
+        window.stateObserver.observe(line, { attributes: true, attributeFilter: ['data-state'] });
+    })()""")
 
 
 def states(page):
@@ -353,6 +355,7 @@ def test_a_fleet_on_an_arena_shows_walls_boxes_contacts_and_messages(page, start
     studio = start_studio("Messages.commonlang")
     open_studio(page, studio)
     simulate(page, "scenarios/fleet-arena.toml", 6, fleet=True)
+    assert page.locator("#skipped li").count() == 0
     seek(page, 6000)
     end = canvas_state(page)
     assert end["walls"] == 4 and end["boxes"] == 1
@@ -368,6 +371,12 @@ def test_a_fleet_on_an_arena_shows_walls_boxes_contacts_and_messages(page, start
     page.screenshot(path=str(artifacts / "simulator-fleet-arena.png"))
     seek(page, int(received) - 50)
     assert canvas_state(page)["messages"] == 0
+    # the same arena without --fleet: drawn, and the page says a single run ignores it
+    page.uncheck("#fleet")
+    simulate(page, "scenarios/fleet-arena.toml", 1)
+    assert canvas_state(page)["walls"] == 4
+    notes = page.locator("#skipped li.warning").all_inner_texts()
+    assert len(notes) == 1 and "simulated only with colc sim --fleet" in notes[0]
 
 
 MIXED = """script Mixed targets (LegoMindstormsEV3, EV3_1), (ESP8266ShieldBot, ShieldBotWiFi1),

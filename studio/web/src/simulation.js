@@ -65,16 +65,25 @@ export class Simulation {
     this.events = this.runs.flatMap((run, i) => run.events.map((e) => ({ run: i, label: run.name, t: e[0],
       source: e[1], name: e[2], text: `${e[1]} ${e[2]} ${e[3]}`.trim() }))).sort((a, b) => a.t - b.t);
     this.end = Math.max(1, ...this.runs.map((r) => r.duration_ms));
+    // who is not simulated, and what the run says of its scenario (an arena a single
+    // run does not simulate, say; the script's own warnings are in the text pane)
     this.skipped.replaceChildren(...(result.skipped || []).map((s) => {
       const item = document.createElement('li');
       item.textContent = `${s.config} (${s.kind}) is not simulated: ${s.reason}`;
       item.dataset.config = s.config;
+      return item;
+    }), ...(result.warnings || []).filter((w) => w.file).map((w) => {
+      const item = document.createElement('li');
+      item.className = 'warning';
+      item.textContent = `warning: ${w.message}`;
       return item;
     }));
     this.bounds();
     this.scrub.max = String(Math.round(this.end));
     for (const control of [this.play, this.step, this.scrub]) control.disabled = false;
     this.frames = 0;
+    // a new run's trace from its start (the last run's lines are not its own)
+    this.shown = 0; this.current = -2; this.trace.replaceChildren();
     this.seek(0);
     this.resume();
   }
