@@ -80,7 +80,6 @@ def run_sim(args, console):
     from commonlang.sim.scenario import parse_duration
     from commonlang.sim.simulator import plan, run
     from commonlang.diagnostics import CompileError
-    from commonlang.sim.trace import format_trace
 
     if args.compare and args.target:
         raise UsageError("--compare runs every target of the script; leave out --target")
@@ -122,7 +121,10 @@ def run_sim(args, console):
                 if event.source in shown:
                     console.info("  " + event.line())
     if args.trace:
-        _write_trace(Path(args.trace), runs, ready, format_trace)
+        from commonlang.emit import write_files
+        from commonlang.sim.simulator import trace_text
+
+        write_files({Path(args.trace): trace_text(ready, runs)})
         console.info(f"colc sim: wrote {args.trace}")
     if args.plot:
         from commonlang.sim.plot import plot_runs
@@ -182,11 +184,9 @@ def _run_fleet(args, console, duration_ms):
             console.info("  " + line)
     if args.trace:
         from commonlang.emit import write_files
+        from commonlang.sim.fleet import trace_text
 
-        scenario = ready.scenario.file or "no scenario"
-        header = (f"# fleet: {', '.join(fleet.names)}; {scenario}; "
-                  f"{ready.duration_ms:g} ms; seed {fleet.seed}\n")
-        write_files({Path(args.trace): header + "".join(l + "\n" for l in fleet.lines())})
+        write_files({Path(args.trace): trace_text(ready, fleet)})
         console.info(f"colc sim: wrote {args.trace}")
     _fleet_pictures(args, console, ready, fleet)
     failures = [d for sim_run in fleet.runs for d in sim_run.failure]
@@ -301,14 +301,3 @@ def _report(outcomes, console):
                          f"{outcome.largest_gap_ms:.1f} ms apart ({describe_tolerance()})")
     return status
 
-
-def _write_trace(path, runs, ready, format_trace):
-    from commonlang.emit import write_files
-
-    parts = []
-    for sim_run in runs:
-        scenario = ready.scenario.file or "no scenario"
-        parts.append(f"# {sim_run.label}: {sim_run.output.path}, {scenario}, "
-                     f"{ready.duration_ms:g} ms\n")
-        parts.append(format_trace(sim_run.events))
-    write_files({path: "".join(parts)})

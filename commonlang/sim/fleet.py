@@ -95,6 +95,15 @@ class FleetRun:
                 if sources is None or event.source in sources]
 
 
+def trace_text(plan: FleetPlan, fleet: FleetRun) -> str:
+    """What `colc sim --fleet --trace FILE` writes: a header line naming the robots,
+    the scenario, the duration and the seed, then the merged trace."""
+    scenario = plan.scenario.file or "no scenario"
+    header = (f"# fleet: {', '.join(fleet.names)}; {scenario}; "
+              f"{plan.duration_ms:g} ms; seed {fleet.seed}\n")
+    return header + "".join(line + "\n" for line in fleet.lines())
+
+
 def fleet_line(name: str, event: Event) -> str:
     return f"{event.t_ms:.3f} {name} {event.source} {event.name} {event.detail}".rstrip()
 
@@ -104,10 +113,13 @@ def robot_name(output) -> str:
 
 
 def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
-               seed=0) -> FleetPlan:
-    """Compile, read and check everything a fleet run needs; run nothing."""
+               seed=0, ready=None, scenario=None) -> FleetPlan:
+    """Compile, read and check everything a fleet run needs; run nothing. `ready`
+    (simulator.compile_script) and `scenario` (load_scenario) skip the compile and
+    the read."""
     result, scenario, duration_ms, names = compiled(script, scenario_path, only,
-                                                    duration_ms, config_paths)
+                                                    duration_ms, config_paths, ready,
+                                                    scenario)
     robots, problems = [], []
     for output in result.outputs:
         simulator, why = simulator_of(output)

@@ -158,11 +158,14 @@ class _KeyLines:
         return 0
 
 
-def load_scenario(path) -> Scenario:
-    """Read and check a scenario file; raises CompileError with file:line messages."""
+def load_scenario(path, text=None) -> Scenario:
+    """Read and check a scenario file; raises CompileError with file:line messages.
+    `text`, when given, is the file's content, read elsewhere (a sweep's worker
+    on another machine gets a run's scenario that way)."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        if text is None:
+            text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR,
                                        f"cannot read scenario: {exc.strerror}", str(path))])

@@ -99,21 +99,44 @@ def simulator_of(output):
         return None, str(exc)
 
 
-def compiled(script, scenario_path, only, duration_ms, config_paths):
-    """What every simulation starts from: (the traced compile of the pairs `only`
-    selects, the scenario, the duration, every name a scenario section may give a
-    robot of the file -- also those --target leaves out)."""
+@dataclass(frozen=True)
+class CompiledScript:
+    """A script compiled for simulation once, to be planned against many scenarios
+    (colc sweep): the traced compile of the pairs `only` selected and every name a
+    scenario section may give a robot of the file."""
+
+    script: str
+    only: str | None
+    result: object              # driver.CompileResult
+    names: frozenset
+
+
+def compile_script(script, only=None, config_paths=()) -> CompiledScript:
+    """The traced compile every simulation of `script` starts from; CompileError
+    (also for a pair whose simulator refuses its robot kind) before anything runs."""
     refused, names = refusals(script, only, config_paths)
     if refused:
         raise CompileError(refused)
     result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
                                                  trace=True))
-    scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
-    if duration_ms is None:
-        duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
     names |= {name for o in result.outputs
               for name in (o.kind, o.config, o.script, f"{o.script}/{o.config}")}
-    return result, scenario, duration_ms, names
+    return CompiledScript(str(script), only, result, frozenset(names))
+
+
+def compiled(script, scenario_path, only, duration_ms, config_paths, ready=None,
+             scenario=None):
+    """What every simulation starts from: (the traced compile of the pairs `only`
+    selects, the scenario, the duration, every name a scenario section may give a
+    robot of the file -- also those --target leaves out). `ready` is that compile
+    done before (compile_script), `scenario` the scenario read before."""
+    if ready is None:
+        ready = compile_script(script, only, config_paths)
+    if scenario is None:
+        scenario = load_scenario(scenario_path) if scenario_path else Scenario("")
+    if duration_ms is None:
+        duration_ms = scenario.duration_ms or DEFAULT_DURATION_MS
+    return ready.result, scenario, duration_ms, set(ready.names)
 
 
 def refusals(script, only, config_paths):
@@ -155,10 +178,13 @@ def refusals(script, only, config_paths):
     return problems, names
 
 
-def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=()) -> Plan:
-    """Compile, read and check everything a simulation needs; run nothing."""
+def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
+         ready=None, scenario=None) -> Plan:
+    """Compile, read and check everything a simulation needs; run nothing. `ready`
+    (compile_script) and `scenario` (load_scenario) skip the compile and the read."""
     result, scenario, duration_ms, robot_names = compiled(script, scenario_path, only,
-                                                          duration_ms, config_paths)
+                                                          duration_ms, config_paths,
+                                                          ready, scenario)
     targets, problems = [], []
     for output in result.outputs:
         simulator, why = simulator_of(output)
@@ -209,6 +235,17 @@ def run(plan_: Plan) -> list:
 def simulate(script, scenario_path=None, only=None, duration_ms=None, config_paths=()):
     """plan() then run(): [SimRun] for every target pair (or those named `only`)."""
     return run(plan(script, scenario_path, only, duration_ms, config_paths))
+
+
+def trace_text(ready: Plan, runs) -> str:
+    """What `colc sim --trace FILE` writes for single runs: each run's header line
+    (`# LABEL: PROGRAM, SCENARIO, DURATION ms`), then its events."""
+    from commonlang.sim.trace import format_trace
+
+    scenario = ready.scenario.file or "no scenario"
+    return "".join(f"# {sim_run.label}: {sim_run.output.path}, {scenario}, "
+                   f"{ready.duration_ms:g} ms\n" + format_trace(sim_run.events)
+                   for sim_run in runs)
 
 
 def wheel_events(speeds):
