@@ -12,8 +12,15 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+_PART = r'(?:"[^"]*"|[A-Za-z0-9_-]+)'
 _HEADER = re.compile(r"^(\s*)(\[\[?)\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
-_KEY = re.compile(r'^(\s*)("[^"]*"|[A-Za-z0-9_.-]+)\s*=\s*(.*?)\s*(#.*)?$')
+_KEY = re.compile(rf'^(\s*)({_PART}(?:\s*\.\s*{_PART})*)\s*=\s*(.*?)\s*(#.*)?$')
+
+
+def _parts(dotted: str) -> tuple:
+    """The parts of a dotted key or table name; a quoted part keeps its dots
+    (`"network.loss"` is one key, `start."A/B".x_mm` three)."""
+    return tuple(p.strip('"') for p in re.findall(_PART, dotted))
 
 
 @dataclass(frozen=True)
@@ -33,7 +40,7 @@ class KeyPlaces:
         for number, line in enumerate(text.splitlines(), start=1):
             header = _HEADER.match(line)
             if header:
-                name = tuple(p.strip().strip('"') for p in header.group(3).split("."))
+                name = _parts(header.group(3))
                 if header.group(2) == "[[":
                     index = counts.get(name, 0)
                     counts[name] = index + 1
@@ -45,7 +52,7 @@ class KeyPlaces:
                 continue
             key = _KEY.match(line)
             if key:
-                path = table + tuple(p.strip('"') for p in key.group(2).split("."))
+                path = table + _parts(key.group(2))
                 value = key.group(3)
                 # errors about a value point at the value, the rest at the key
                 value_col = line.index(value, len(key.group(1)) + len(key.group(2))) + 1 \
