@@ -70,7 +70,8 @@ class Console:
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
                   "bridge": "bridge", "robots": "robots", "doc": "doc", "editor": "editor",
                   "lsp": "lsp", "migrate": "migrate", "fmt": "fmt", "new": "new",
-                  "monitor": "monitor", "fleet": "fleet", "studio": "studio", "plan": "plan"}
+                  "monitor": "monitor", "fleet": "fleet", "studio": "studio", "plan": "plan",
+                  "sweep": "sweep"}
 
 
 def _parser(argv=None):

@@ -1,0 +1,91 @@
+"""A sweep's runs on dask.distributed: a LocalCluster on this machine's cores, or
+the cluster whose scheduler is given (`dask scheduler` + `dask worker`s).
+
+Each script's compile (sim.simulator.compile_script, done once here) goes to the
+cluster as a task of its own that every run of that script depends on: a worker
+fetches it once and keeps it, and if the worker holding it is lost the
+scheduler makes it again from the task, as it does the runs that were on that
+worker (a run is a pure function of its spec, so a run made twice is the same
+run). The results come back as they finish, in any order; the table sorts them.
+"""
+
+from __future__ import annotations
+
+import uuid
+
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.sweep.runs import execute_run
+
+
+def _held(compiled):
+    """A task whose result is the compiled script it was given."""
+    return compiled
+
+
+def run_serial(specs, compiled, properties, on_result=None) -> list:
+    """Every run in this process, one after the other: the reference a cluster's
+    results must equal."""
+    results = []
+    for spec in specs:
+        result = execute_run(spec, compiled[spec.script], properties)
+        results.append(result)
+        if on_result:
+            on_result(result, len(results), len(specs))
+    return results
+
+
+def run_on_dask(specs, compiled, properties, workers=None, scheduler=None,
+                on_result=None, on_cluster=None) -> list:
+    """Every run on a Dask cluster: a LocalCluster of `workers` processes (one
+    thread each: a run is a simulator process of its own to keep busy) or the
+    scheduler at `scheduler` (tcp://HOST:PORT). `on_result(result, done, total)`
+    hears of each run as it finishes, `on_cluster(text)` what was started."""
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise CompileError([Diagnostic(
+            Severity.ERROR, "colc sweep runs on Dask, which is not installed",
+            notes=("install colc's sweep extra: pip install 'colc[sweep]' "
+                   "(or: pip install 'dask[distributed]')",))])
+    cluster = None
+    try:
+        if scheduler:
+            try:
+                client = Client(scheduler, timeout="20s")
+            except (OSError, TimeoutError) as exc:
+                raise CompileError([Diagnostic(
+                    Severity.ERROR, f"cannot reach the Dask scheduler {scheduler}: {exc}",
+                    notes=("start one with: dask scheduler --port PORT, and workers with: "
+                           "dask worker tcp://HOST:PORT",))])
+        else:
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None)
+            client = Client(cluster)
+        with client:
+            if on_cluster:
+                count = len(client.scheduler_info().get("workers", {}))
+                on_cluster(f"{'scheduler ' + scheduler if scheduler else 'a LocalCluster'}"
+                           f" with {count} worker{'s' if count != 1 else ''}")
+            return _submit_all(client, as_completed, specs, compiled, properties,
+                               on_result)
+    finally:
+        if cluster is not None:
+            cluster.close()
+
+
+def _submit_all(client, as_completed, specs, compiled, properties, on_result):
+    sweep = uuid.uuid4().hex[:12]           # keys of this sweep only, on a shared cluster
+    held = {script: client.submit(_held, ready, key=f"colc-compiled-{index}-{sweep}",
+                                  pure=False)
+            for index, (script, ready) in enumerate(compiled.items())}
+    futures = [client.submit(execute_run, spec, held[spec.script], properties,
+                             key=f"colc-run-{index}-{sweep}", pure=False)
+               for index, spec in enumerate(specs)]
+    results = []
+    for future in as_completed(futures):
+        result = future.result()
+        results.append(result)
+        if on_result:
+            on_result(result, len(results), len(specs))
+        future.release()
+    return results

@@ -1,0 +1,96 @@
+"""The sweep's static HTML report: one self-contained file, no server.
+
+Pass rates per property and per script, a plot of pass rate against each
+parameter, every run with its replay command, and the worst runs run once more
+here (colc sim's own functions, the same spec) for their trace and their path
+picture (sim/plot.py's plot_runs, the picture `colc sim --plot` draws). A worst run
+whose replay does not decide its properties as the sweep's run did is flagged:
+that would be a run that is not reproducible from its seed.
+"""
+
+from __future__ import annotations
+
+import base64
+from dataclasses import dataclass
+from pathlib import Path
+
+from jinja2 import Environment, FileSystemLoader, StrictUndefined
+
+from commonlang.sweep import plots
+from commonlang.sweep.results import pass_rates
+from commonlang.sweep.runs import outcome_of, sim_runs, simulate
+
+TEMPLATES = Path(__file__).parent
+CONTEXT_LINES = 3           # trace lines shown around each deciding line
+
+
+@dataclass
+class WorstRun:
+    row: object             # results.Row
+    trace_file: str         # written next to the report
+    picture: str            # a data: URL of the path picture, "" when none
+    excerpt: list           # [(line number, text, deciding)]
+    reproduced: bool
+
+
+def environment() -> Environment:
+    """The report's Jinja environment (autoescape on: it is HTML)."""
+    env = Environment(loader=FileSystemLoader(str(TEMPLATES)), undefined=StrictUndefined,
+                      autoescape=True, keep_trailing_newline=True, trim_blocks=True,
+                      lstrip_blocks=True)
+    env.globals.update(zip=zip, dict=dict)
+    return env
+
+
+def replay_worst(rows, compiled, properties, folder) -> tuple:
+    """([WorstRun], {path: text} to write): each row run again, its trace and its
+    picture (the PNG is written by plot_runs itself, atomically)."""
+    worst, files = [], {}
+    for row in rows:
+        spec = row.spec
+        text, ready, ran = simulate(spec, compiled[spec.script])
+        again = outcome_of(spec, text, ran, properties, 0.0)
+        stem = f"{Path(spec.script).stem}-run-{spec.number:04d}"
+        trace_path = Path(folder) / "worst" / f"{stem}.trace"
+        files[trace_path] = text
+        picture = _picture(ready, ran, Path(folder) / "worst" / f"{stem}.png",
+                           f"{Path(spec.script).name}, run {spec.number}, seed {spec.seed}")
+        deciding = {o.line for o in row.result.outcomes if not o.passed}
+        lines = text.split("\n")
+        shown = sorted({n for d in deciding for n in
+                        range(max(1, d - CONTEXT_LINES), min(len(lines), d + CONTEXT_LINES) + 1)})
+        excerpt = [(n, lines[n - 1], n in deciding) for n in shown]
+        worst.append(WorstRun(row, f"worst/{stem}.trace", picture, excerpt,
+                              again.outcomes == row.result.outcomes))
+    return worst, files
+
+
+def _picture(ready, ran, path, title) -> str:
+    from commonlang.sim.plot import plot_runs
+
+    runs = sim_runs(ran)
+    arena = getattr(ready.scenario, "arena", None) if hasattr(ran, "runs") else None
+    radii = None
+    if arena is not None:
+        from commonlang.sim.fleet_world import body_radius
+
+        radii = [body_radius(r) for r in ready.robots]
+    plot_runs(runs, path, title, arena, radii)
+    return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode("ascii")
+
+
+def report_html(sweep, table, properties, scripts, worst, command, cluster) -> str:
+    """The report's text."""
+    overall = pass_rates(table, properties, lambda row: "")
+    per_script = pass_rates(table, properties, lambda row: row.spec.script)
+    charts = [(p, plots.parameter_chart(p, table, properties)) for p in sweep.parameters]
+    return environment().get_template("report.html.jinja").render(
+        sweep=sweep, table=table, properties=properties, scripts=scripts, worst=worst,
+        command=command, cluster=cluster, overall=overall, per_script=per_script,
+        scripts_chart=plots.scripts_chart(table, properties, scripts), charts=charts,
+        parameter_keys=[p.key for p in sweep.parameters], percent=_percent)
+
+
+def _percent(counts) -> str:
+    passed, total = counts
+    return f"{100.0 * passed / total:.1f} % ({passed}/{total})" if total else "-"
