@@ -206,7 +206,7 @@ def _check_robots(sweep, compiled, problems):
             problems.append(Diagnostic(
                 Severity.ERROR, f"property '{prop.name}': robot '{prop.robot}' is no robot "
                 f"of the scripts (their names: {', '.join(sorted(names))})", sweep.file,
-                prop.line))
+                *prop.robot_at))
 
 
 def _summary(console, sweep, table, compiled, worst):

@@ -11,6 +11,7 @@ run). The results come back as they finish, in any order; the table sorts them.
 
 from __future__ import annotations
 
+import logging
 import uuid
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
@@ -58,8 +59,11 @@ def run_on_dask(specs, compiled, properties, workers=None, scheduler=None,
                     notes=("start one with: dask scheduler --port PORT, and workers with: "
                            "dask worker tcp://HOST:PORT",))])
         else:
+            # the scheduler of a LocalCluster runs here and logs at INFO: every
+            # worker's arrival and departure would drown the progress lines
+            logging.getLogger("distributed").setLevel(logging.WARNING)
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+                                   dashboard_address=None, silence_logs=logging.WARNING)
             client = Client(cluster)
         with client:
             if on_cluster:

@@ -49,6 +49,7 @@ class Property:
     robot: str | None = None  # a configuration, script, kind or Script/Configuration
     within_ms: float | None = None
     line: int = 0             # where the sweep file declares it
+    robot_at: tuple = (0, 0, 1)   # (line, col, length) of its `robot` value
 
     def describe(self) -> str:
         text = f"{self.kind.replace('_', ' ')} {self.what}"
@@ -96,10 +97,12 @@ def robot_names(name: str) -> frozenset:
     return frozenset(names)
 
 
-def read_trace(text: str) -> list:
+def read_trace(text: str, kinds=None) -> list:
     """[TraceLine] of a trace file: a fleet's (`# fleet: ...` then `t ROBOT source
     name detail`) or single runs' (`# LABEL: ...` before each run's `t source name
-    detail` lines)."""
+    detail` lines). A fleet's lines do not name a robot's kind: `kinds` {robot
+    name: kind} adds it."""
+    kinds = kinds or {}
     lines = text.split("\n")
     fleet = lines[0].startswith("# fleet:")
     out, robot = [], frozenset()
@@ -112,7 +115,8 @@ def read_trace(text: str) -> list:
             continue
         parts = line.split(" ", 4 if fleet else 3)
         if fleet:
-            robot = robot_names(parts[1])
+            robot = robot_names(parts[1]) | ({kinds[parts[1]]} if parts[1] in kinds
+                                             else set())
             parts = parts[:1] + parts[2:]
         parts += [""] * (4 - len(parts))
         out.append(TraceLine(number, robot, float(parts[0]), parts[1], parts[2],

@@ -59,7 +59,11 @@ def replay_worst(rows, compiled, properties, folder) -> tuple:
         lines = text.split("\n")
         shown = sorted({n for d in deciding for n in
                         range(max(1, d - CONTEXT_LINES), min(len(lines), d + CONTEXT_LINES) + 1)})
-        excerpt = [(n, lines[n - 1], n in deciding) for n in shown]
+        excerpt = []
+        for n in shown:
+            if excerpt and excerpt[-1][0] != n - 1:
+                excerpt.append((None, "...", False))      # lines left out
+            excerpt.append((n, lines[n - 1], n in deciding))
         worst.append(WorstRun(row, f"worst/{stem}.trace", picture, excerpt,
                               again.outcomes == row.result.outcomes))
     return worst, files

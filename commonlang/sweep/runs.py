@@ -144,8 +144,10 @@ def execute_run(spec: RunSpec, compiled, properties) -> RunResult:
 
 
 def outcome_of(spec, text, ran, properties, wall_s) -> RunResult:
-    trace = read_trace(text)
     runs = sim_runs(ran)
+    kinds = dict(zip(ran.names, (r.robot.kind for r in runs))) if hasattr(ran, "names") \
+        else {}
+    trace = read_trace(text, kinds)
     failure = "; ".join(f"{d.location}: {d.message}" for r in runs for d in r.failure)
     return RunResult(spec.number, spec.script, tuple(check(p, trace) for p in properties),
                      max(r.end.t_ms for r in runs), round(wall_s, 3), failure)

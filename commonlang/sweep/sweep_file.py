@@ -309,5 +309,7 @@ def _properties(items, places, problem):
             problem(f"two properties are named '{name}'", places.value(*where, "name"))
             continue
         names.add(name)
-        out.append(props.Property(name, kind, what, robot, within, header.line))
+        at = places.value(*where, "robot")
+        out.append(props.Property(name, kind, what, robot, within, header.line,
+                                  (at.line, at.col, at.length)))
     return out
