@@ -77,10 +77,9 @@ def run_sweep(args, console):
     scripts = _scripts(args.files[:-1])
     sweep = load_sweep(args.files[-1])
     folder = Path(args.output or Path("build") / f"sweep-{Path(sweep.file).stem}")
-    if args.worst or True:
-        from commonlang.sim.plot import require_matplotlib
+    from commonlang.sim.plot import require_matplotlib
 
-        require_matplotlib()            # the report's plots: say so before the runs
+    require_matplotlib()                # the report's plots: say so before the runs
     compiled = _compile(scripts, sweep, console)
     return _sweep(args, console, sweep, folder, compiled, CompileError)
 

@@ -9,9 +9,9 @@ import json
 import shlex
 
 import pytest
+from colc_testing import run_colc
 from sweep_testing import CLASSROOM, grading
 
-from colc_testing import run_colc
 from commonlang.sweep.properties import Outcome, Property, check, read_trace
 
 FLEET = """\

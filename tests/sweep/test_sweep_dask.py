@@ -7,13 +7,10 @@ through the virtual broker) runs a few runs once on two workers."""
 from __future__ import annotations
 
 import subprocess
-import sys
 
 import pytest
-from sweep_testing import (CLASSROOM, EXAMPLES, LoopbackCluster, grading, sweep_file,
-                           table, wait_for)
-
 from colc_testing import colc_command, run_colc
+from sweep_testing import CLASSROOM, EXAMPLES, LoopbackCluster, grading, sweep_file, table, wait_for
 
 SCRIPTS = [CLASSROOM / f"{name}.commonlang" for name in ("Alice", "Bob", "Carol")]
 
@@ -89,7 +86,7 @@ def test_a_worker_killed_mid_sweep_loses_no_run(reference, tmp_path):
             cluster.kill_worker(int(names[victim][1:]))
             wait_for(lambda: victim not in client.scheduler_info()["workers"], 120,
                      "the scheduler to notice the lost worker")
-            out, err = sweep_process.communicate(timeout=600)
+            _, err = sweep_process.communicate(timeout=600)
     finally:
         cluster.close()
     assert sweep_process.returncode == 0, err
