@@ -78,6 +78,8 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
             # the studio's page, so `colc studio` works offline from the wheel
             "commonlang/studio/static/index.html", "commonlang/studio/static/studio.js",
             "commonlang/studio/static/studio.css",
+            # colc sweep's report
+            "commonlang/sweep/report.html.jinja",
             "commonlang/studio/static/media/sprites.png"} <= names
     site = tmp_path / "site"
     installed = subprocess.run(pip + ["install", "-q", "--no-deps", "--no-index", "--target",
