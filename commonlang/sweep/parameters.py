@@ -52,6 +52,7 @@ class Parameter:
     hold_ms: float = 300.0   # press: how long the input stays pressed
     digits: int = 1          # uniform: decimals kept
     line: int = 0            # where the sweep file declares it
+    at: tuple = (0, 0, 1)    # (line, col, length) of its value there
 
     @property
     def drawn(self) -> bool:

@@ -219,13 +219,15 @@ def _parameter(key, path, spec, place, problem):
             if why:
                 problem(f"parameter '{key}': {item!r}: {why}", place)
                 return None
-        return params.Parameter(key, path, kind, tuple(value), line=place.line)
+        return params.Parameter(key, path, kind, tuple(value), line=place.line,
+                                at=(place.line, place.col, place.length))
     if kind == "noise":
         if path[0] != "inputs" or not params._number(value) or value < 0:
             problem(f"parameter '{key}': noise is an amplitude (a number >= 0) on an "
                     f"input's timeline", place)
             return None
-        return params.Parameter(key, path, kind, (value,), line=place.line)
+        return params.Parameter(key, path, kind, (value,), line=place.line,
+                                at=(place.line, place.col, place.length))
     if not (isinstance(value, list) and len(value) == 2):
         problem(f"parameter '{key}': {kind} must be [LOW, HIGH]", place)
         return None
@@ -243,7 +245,8 @@ def _parameter(key, path, spec, place, problem):
             problem(f"parameter '{key}': press needs LOW <= HIGH and a hold above 0", place)
             return None
         return params.Parameter(key, path, kind, tuple(value), hold_ms=hold,
-                                line=place.line)
+                                line=place.line,
+                                at=(place.line, place.col, place.length))
     whole = kind == "integers"
     if not all(params._number(v) and (not whole or isinstance(v, int)) for v in value) \
             or value[0] > value[1]:
@@ -259,7 +262,8 @@ def _parameter(key, path, spec, place, problem):
     if not isinstance(digits, int) or isinstance(digits, bool) or not 0 <= digits <= 9:
         problem(f"parameter '{key}': digits must be a whole number from 0 to 9", place)
         return None
-    return params.Parameter(key, path, kind, tuple(value), digits=digits, line=place.line)
+    return params.Parameter(key, path, kind, tuple(value), digits=digits, line=place.line,
+                                at=(place.line, place.col, place.length))
 
 
 def _properties(items, places, problem):

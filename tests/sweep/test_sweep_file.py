@@ -177,3 +177,45 @@ called = "X"
     assert released == [pressed[0] + 100.0, False]
     x1, y1, x2, y2 = scenario["arena"]["obstacles"][0]
     assert 100 <= x1 <= 900 and (x2 - x1, y1, y2) == (200, 720, 900)   # moved, same box
+
+
+def test_noise_moves_each_value_of_the_base_timeline_and_keeps_its_times(tmp_path):
+    from commonlang.sweep.runs import scenario_files
+
+    (tmp_path / "base.toml").write_text(
+        '[inputs.EV3_1]\ndistance_cm = [[0, 100], ["1s", 40], ["2s", 12]]\n')
+    sweep = load_sweep(sweep_file(tmp_path, """\
+scenario = "base.toml"
+runs = 6
+[parameters]
+"inputs.EV3_1.distance_cm" = { noise = 5 }
+[[property]]
+called = "X"
+"""))
+    timelines = [tomllib.loads(text)["inputs"]["EV3_1"]["distance_cm"]
+                 for *_, text in scenario_files(sweep, tmp_path / "out")]
+    for timeline in timelines:
+        assert [t for t, _ in timeline] == [0, "1s", "2s"]
+        for (_, value), base in zip(timeline, (100, 40, 12)):
+            assert isinstance(value, int) and abs(value - base) <= 5
+    assert len({str(t) for t in timelines}) > 1          # the runs differ
+
+
+def test_noise_on_an_input_the_base_does_not_set_is_located(tmp_path):
+    sweep = sweep_file(tmp_path, """\
+runs = 2
+
+[parameters]
+"inputs.distance_cm" = { noise = 5 }
+
+[[property]]
+called = "X"
+""")
+    done = run_colc("sweep", SCRIPT, sweep, "-o", tmp_path / "out")
+    assert done.returncode == 1
+    assert done.stderr.startswith(f"{sweep}:4:24: error: noise on 'inputs.distance_cm' "
+                                  f"needs the base scenario to set that input")
+    assert done.stderr.splitlines()[1:3] == [
+        '    4 | "inputs.distance_cm" = { noise = 5 }',
+        "      |                        ^~~~~~~~~~~~~"]
+    assert "Traceback" not in done.stderr
