@@ -52,7 +52,7 @@ def run_on_dask(specs, compiled, properties, workers=None, scheduler=None,
     try:
         if scheduler:
             try:
-                client = Client(scheduler, timeout="20s")
+                client = Client(scheduler, timeout="10s")
             except (OSError, TimeoutError) as exc:
                 raise CompileError([Diagnostic(
                     Severity.ERROR, f"cannot reach the Dask scheduler {scheduler}: {exc}",
@@ -85,9 +85,22 @@ def _submit_all(client, as_completed, specs, compiled, properties, on_result):
     futures = [client.submit(execute_run, spec, held[spec.script], properties,
                              key=f"colc-run-{index}-{sweep}", pure=False)
                for index, spec in enumerate(specs)]
+    from distributed import KilledWorker
+
+    spec_of = {future.key: spec for future, spec in zip(futures, specs)}
     results = []
     for future in as_completed(futures):
-        result = future.result()
+        try:
+            result = future.result()
+        except KilledWorker as exc:
+            # the scheduler gives up on a task whose workers died under it again
+            # and again (distributed.scheduler.allowed-failures): a run that kills
+            # its worker, not a worker that happened to go
+            spec = spec_of[future.key]
+            raise CompileError([Diagnostic(
+                Severity.ERROR, f"run {spec.number} of {spec.script} was lost with every "
+                f"worker that ran it ({exc})", spec.scenario_file,
+                notes=(f"run it alone: {spec.replay()}",))]) from None
         results.append(result)
         if on_result:
             on_result(result, len(results), len(specs))

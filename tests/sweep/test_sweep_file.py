@@ -219,3 +219,15 @@ called = "X"
         '    4 | "inputs.distance_cm" = { noise = 5 }',
         "      |                        ^~~~~~~~~~~~~"]
     assert "Traceback" not in done.stderr
+
+
+def test_a_scheduler_that_does_not_answer_is_a_clear_error(tmp_path):
+    from sweep_testing import free_port
+
+    sweep = sweep_file(tmp_path, 'runs = 1\ntarget = "EV3_1"\n[[property]]\ncalled = "X"\n')
+    address = f"tcp://127.0.0.1:{free_port()}"           # nothing listens there
+    done = run_colc("sweep", SCRIPT, sweep, "-o", tmp_path / "out", "--scheduler", address,
+                    timeout=120)
+    assert done.returncode == 1
+    assert done.stderr.startswith(f"colc: error: cannot reach the Dask scheduler {address}")
+    assert "Traceback" not in done.stderr
