@@ -64,7 +64,6 @@ def _scripts(words):
 
 
 def run_sweep(args, console):
-    from commonlang.diagnostics import CompileError
     from commonlang.sweep.sweep_file import load_sweep
 
     if len(args.files) < 2 or not args.files[-1].endswith(".toml"):
@@ -81,7 +80,7 @@ def run_sweep(args, console):
 
     require_matplotlib()                # the report's plots: say so before the runs
     compiled = _compile(scripts, sweep, console)
-    return _sweep(args, console, sweep, folder, compiled, CompileError)
+    return _sweep(args, console, sweep, folder, compiled)
 
 
 def _compile(scripts, sweep, console):
@@ -100,11 +99,15 @@ def _compile(scripts, sweep, console):
     for script in broken:
         console.info(f"colc sweep: {script} does not compile; it is left out of the sweep")
     if not compiled:
-        raise CompileError([])
+        from commonlang.diagnostics import Diagnostic, Severity
+
+        raise CompileError([Diagnostic(Severity.ERROR, "no script compiles, "
+                                       "so nothing was swept")])
     return compiled
 
 
-def _sweep(args, console, sweep, folder, compiled, CompileError):
+def _sweep(args, console, sweep, folder, compiled):
+    """Write the runs' scenarios, run them, write the tables and the report."""
     from commonlang.emit import write_files
     from commonlang.sweep import results
     from commonlang.sweep.report import replay_worst, report_html
