@@ -99,17 +99,25 @@ def main(argv=None) -> int:
     folder.mkdir(parents=True, exist_ok=True)
     sweep = sweep_file(folder, args.runs)
     figures, tables = {}, {}
+    print(f"{args.runs} runs of {RELAY.name} ({SWEEP.name}) on {os.cpu_count()} cores; "
+          f"load average at the start {os.getloadavg()[0]:.1f}", flush=True)
+    print(f"  {'how':44} {'wall s':>8} {'runs/s':>8}", flush=True)
+
+    def measured(how, seconds):
+        figures[how] = seconds
+        print(f"  {how:44} {seconds:8.1f} {args.runs / seconds:8.2f}", flush=True)
+
     for workers in (1, 2):
         out = folder / f"workers{workers}"
-        figures[f"colc sweep --workers {workers}"] = timed(
-            [COLC, "sweep", RELAY, sweep, "-o", out, "--workers", str(workers), "-q"])
+        measured(f"colc sweep --workers {workers}", timed(
+            [COLC, "sweep", RELAY, sweep, "-o", out, "--workers", str(workers), "-q"]))
         tables[workers] = table(out)
     if args.scheduler:
         address, processes = start_cluster(folder, 2)
         try:
             out = folder / "scheduler"
-            figures["colc sweep --scheduler (2 dask workers)"] = timed(
-                [COLC, "sweep", RELAY, sweep, "-o", out, "--scheduler", address, "-q"])
+            measured("colc sweep --scheduler (2 dask workers)", timed(
+                [COLC, "sweep", RELAY, sweep, "-o", out, "--scheduler", address, "-q"]))
             tables["scheduler"] = table(out)
         finally:
             stop_cluster(processes)
@@ -123,12 +131,8 @@ def main(argv=None) -> int:
                                "--scenario", scenario, "-q"], capture_output=True)
         if done.returncode != 0:
             sys.exit(f"colc sim of {scenario} failed:\n{done.stderr.decode()}")
-    figures["serial loop of colc sim processes"] = time.perf_counter() - started
-    print(f"{args.runs} runs of {RELAY.name} ({SWEEP.name}) on {os.cpu_count()} cores; "
-          f"load average {os.getloadavg()[0]:.1f}")
-    print(f"  {'how':44} {'wall s':>8} {'runs/s':>8}")
-    for how, seconds in figures.items():
-        print(f"  {how:44} {seconds:8.1f} {args.runs / seconds:8.2f}")
+    measured("serial loop of colc sim processes", time.perf_counter() - started)
+    print(f"load average at the end {os.getloadavg()[0]:.1f}")
     reference = tables[1]
     same = all(t == reference for t in tables.values())
     print(f"same table from every sweep ({', '.join(map(str, tables))}): "
