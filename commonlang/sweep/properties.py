@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from commonlang.sim.trace import string_literal
+from commonlang.platform.trace import string_literal
 
 ASKING = ("called", "sent", "received", "acknowledged")
 FORBIDDING = ("never_called", "no_contact")
