@@ -56,7 +56,7 @@ def replay_worst(rows, compiled, properties, folder) -> tuple:
         picture = _picture(ready, ran, Path(folder) / "worst" / f"{stem}.png",
                            f"{Path(spec.script).name}, run {spec.number}, seed {spec.seed}")
         deciding = {o.line for o in row.result.outcomes if not o.passed}
-        lines = text.split("\n")
+        lines = text.rstrip("\n").split("\n")
         shown = sorted({n for d in deciding for n in
                         range(max(1, d - CONTEXT_LINES), min(len(lines), d + CONTEXT_LINES) + 1)})
         excerpt = []
