@@ -7,7 +7,8 @@
     runs          the runs of a sweep and one run on colc's own simulator functions
     dask_runner   the runs on a dask.distributed cluster (local or given)
     results       the CSV and JSON tables, one row per run
-    report        the static HTML report with its plots
+    plots         the report's plots, inline SVG
+    report        the static HTML report
 
 Only commonlang/cli/sweep.py prints; everything here raises CompileError.
 """
