@@ -117,6 +117,7 @@ def _sweep(args, console, sweep, folder, compiled):
     write_files({Path(path): text for _, _, _, path, text in scenarios})
     check_scenarios(scenarios)
     _check_plans(sweep, compiled, scenarios[0], console)
+    properties = _resolved(sweep, compiled)
     specs = make_runs(sweep, list(compiled), scenarios)
     total = len(specs)
 
@@ -136,7 +137,7 @@ def _sweep(args, console, sweep, folder, compiled):
 
         cluster = "this process, one run after the other (--serial)"
         console.info(f"colc sweep: {total} runs in {cluster}")
-        done = run_serial(specs, compiled, sweep.properties, finished)
+        done = run_serial(specs, compiled, properties, finished)
     else:
         from commonlang.sweep.dask_runner import run_on_dask
 
@@ -146,14 +147,14 @@ def _sweep(args, console, sweep, folder, compiled):
         def on_cluster(text):
             described.append(text)
             console.info(f"colc sweep: {total} runs on {text}")
-        done = run_on_dask(specs, compiled, sweep.properties,
+        done = run_on_dask(specs, compiled, properties,
                            None if args.scheduler else workers, args.scheduler,
                            finished, on_cluster)
         cluster = described[0] if described else "Dask"
     table = results.rows(specs, done)
     keys = [p.key for p in sweep.parameters]
-    worst, files = replay_worst(results.worst(table, args.worst), compiled,
-                                sweep.properties, folder)
+    worst, files = replay_worst(results.worst(table, args.worst), compiled, properties,
+                                folder)
     command = "colc sweep " + " ".join(args.files) + \
         (f" -o {args.output}" if args.output else "")
     files[folder / "results.csv"] = results.csv_text(table, keys, sweep.properties)
@@ -165,6 +166,30 @@ def _sweep(args, console, sweep, folder, compiled):
     console.info(f"colc sweep: wrote {folder / 'results.csv'}, {folder / 'results.json'} "
                  f"and {folder / 'report.html'}")
     return 0
+
+
+def _resolved(sweep, compiled) -> dict:
+    """{script: its properties}, a `goal` resolved to the call that reaches it in
+    that script's team plan; a goal no script plans is an error at its property."""
+    from commonlang.diagnostics import CompileError, Diagnostic, Severity
+    from commonlang.sweep.goals import goal_calls, resolve
+
+    if not any(p.kind == "goal" for p in sweep.properties):
+        return {script: sweep.properties for script in compiled}
+    resolved = {script: resolve(sweep.properties, goal_calls(script, sweep.config_paths))
+                for script in compiled}
+    problems = []
+    for index, prop in enumerate(sweep.properties):
+        if prop.kind == "goal" and not any(r[index].call for r in resolved.values()):
+            problems.append(Diagnostic(
+                Severity.ERROR, f"property '{prop.name}': no team script of the sweep plans "
+                f"the goal {prop.what}", sweep.file, prop.line,
+                notes=("a team script's goals are planned when it compiles (colc plan shows "
+                       "them); a script that replans on board may reach a goal by any "
+                       "step: declare the call that reaches it with `called`",)))
+    if problems:
+        raise CompileError(problems)
+    return resolved
 
 
 def _check_plans(sweep, compiled, first, console):

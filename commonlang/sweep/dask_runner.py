@@ -25,10 +25,10 @@ def _held(compiled):
 
 def run_serial(specs, compiled, properties, on_result=None) -> list:
     """Every run in this process, one after the other: the reference a cluster's
-    results must equal."""
+    results must equal. `properties` is {script: its properties}."""
     results = []
     for spec in specs:
-        result = execute_run(spec, compiled[spec.script], properties)
+        result = execute_run(spec, compiled[spec.script], properties[spec.script])
         results.append(result)
         if on_result:
             on_result(result, len(results), len(specs))
@@ -82,7 +82,7 @@ def _submit_all(client, as_completed, specs, compiled, properties, on_result):
     held = {script: client.submit(_held, ready, key=f"colc-compiled-{index}-{sweep}",
                                   pure=False)
             for index, (script, ready) in enumerate(compiled.items())}
-    futures = [client.submit(execute_run, spec, held[spec.script], properties,
+    futures = [client.submit(execute_run, spec, held[spec.script], properties[spec.script],
                              key=f"colc-run-{index}-{sweep}", pure=False)
                for index, spec in enumerate(specs)]
     from distributed import KilledWorker

@@ -11,6 +11,8 @@ Kinds (each names what a trace line must show):
 
     called = "M" | "M ARGS"         a metamethod called (with these arguments, as the
                                     trace writes them: `PutDown 3 2`, `Log "hi"`)
+    goal = "placed(cup, office)"    a team script's goal reached: the call of the last
+                                    step of its plan, by its robot (goals.py)
     never_called = "M" | "M ARGS"   ... never called
     sent = "PAYLOAD"                a message with this payload published
     received = "PAYLOAD"            ... delivered to the robot
@@ -32,7 +34,7 @@ from dataclasses import dataclass
 
 from commonlang.platform.trace import string_literal
 
-ASKING = ("called", "sent", "received", "acknowledged")
+ASKING = ("called", "goal", "sent", "received", "acknowledged")
 FORBIDDING = ("never_called", "no_contact")
 KINDS = ASKING + FORBIDDING
 CONTACTS = {"wall": ("edge ", "wall "), "obstacle": ("obstacle ",), "robot": ("robot ",),
@@ -50,6 +52,7 @@ class Property:
     within_ms: float | None = None
     line: int = 0             # where the sweep file declares it
     robot_at: tuple = (0, 0, 1)   # (line, col, length) of its `robot` value
+    call: str = ""            # a goal's: the call that reaches it (goals.py)
 
     def describe(self) -> str:
         text = f"{self.kind.replace('_', ' ')} {self.what}"
@@ -142,8 +145,10 @@ def check(prop: Property, trace) -> Outcome:
 
 
 def _matcher(prop, lines):
-    if prop.kind in ("called", "never_called"):
-        name, _, args = prop.what.partition(" ")
+    if prop.kind == "goal" and not prop.call:
+        return lambda line: False           # a goal this script does not plan
+    if prop.kind in ("called", "never_called", "goal"):
+        name, _, args = (prop.call or prop.what).partition(" ")
         return lambda line: line.source == "meta" and line.name == name and \
             (not args or line.detail == args)
     if prop.kind == "sent":

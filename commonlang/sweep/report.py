@@ -44,12 +44,13 @@ def environment() -> Environment:
 
 def replay_worst(rows, compiled, properties, folder) -> tuple:
     """([WorstRun], {path: text} to write): each row run again, its trace and its
-    picture (the PNG is written by plot_runs itself, atomically)."""
+    picture (the PNG is written by plot_runs itself, atomically). `properties`
+    is {script: its properties}."""
     worst, files = [], {}
     for row in rows:
         spec = row.spec
         text, ready, ran = simulate(spec, compiled[spec.script])
-        again = outcome_of(spec, text, ran, properties, 0.0)
+        again = outcome_of(spec, text, ran, properties[spec.script], 0.0)
         stem = f"{Path(spec.script).stem}-run-{spec.number:04d}"
         trace_path = Path(folder) / "worst" / f"{stem}.trace"
         files[trace_path] = text

@@ -10,7 +10,7 @@ import shlex
 
 import pytest
 from colc_testing import run_colc
-from sweep_testing import CLASSROOM, grading
+from sweep_testing import CLASSROOM, EXAMPLES, grading
 
 from commonlang.sweep.properties import Outcome, Property, check, read_trace
 
@@ -126,3 +126,20 @@ def _kind(checks):
         within = float(words[words.index("within") + 1])
         words = words[:words.index("within")]
     return words[0], " ".join(words[1:]), None, within
+
+
+def test_a_team_goal_is_reached_by_the_last_step_of_its_plan():
+    from commonlang.sweep.goals import goal_calls, resolve
+
+    calls = goal_calls(EXAMPLES / "Relay.commonlang")
+    # colc plan: "EV3_1 runs: GoTo(office, kitchen), PickUp(cup, kitchen),
+    # GoTo(kitchen, office), PutDown(cup, office)"; office is 2, cup 3
+    assert calls == {"placed(cup,office)": ("EV3_1", "PutDown 3 2")}
+    (goal,) = resolve((Property("cup", "goal", "placed(cup,  office)"),), calls)
+    assert (goal.call, goal.robot) == ("PutDown 3 2", "EV3_1")
+    relay = read_trace(FLEET.replace("B/Y", "Relay_EV3_1/EV3_1"))
+    assert check(goal, relay).line == 8
+    # a goal the script does not plan: never reached
+    (other,) = resolve((Property("x", "goal", "placed(cup, hall)"),), calls)
+    assert not check(other, relay).passed
+    assert goal_calls(EXAMPLES / "MyScript.commonlang") == {}

@@ -231,3 +231,12 @@ def test_a_scheduler_that_does_not_answer_is_a_clear_error(tmp_path):
     assert done.returncode == 1
     assert done.stderr.startswith(f"colc: error: cannot reach the Dask scheduler {address}")
     assert "Traceback" not in done.stderr
+
+
+def test_a_goal_no_script_plans_is_located_at_its_property(tmp_path):
+    sweep = sweep_file(tmp_path, 'runs = 1\n\n[[property]]\ngoal = "placed(cup, office)"\n')
+    done = run_colc("sweep", SCRIPT, sweep, "-o", tmp_path / "out", "--serial", timeout=300)
+    assert done.returncode == 1
+    assert done.stderr.startswith(f"{sweep}:3: error: property 'goal placed(cup, office)': "
+                                  f"no team script of the sweep plans the goal")
+    assert "Traceback" not in done.stderr
