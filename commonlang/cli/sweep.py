@@ -244,6 +244,13 @@ def _summary(console, sweep, table, compiled, worst):
         rates = ", ".join(f"{p.name} {per_script[script, p.name][0]}/"
                           f"{per_script[script, p.name][1]}" for p in sweep.properties)
         console.info(f"colc sweep: {script}: {rates}")
+    unsimulated = [row for row in table if row.result.failure.startswith("not simulated")]
+    if unsimulated:
+        first = unsimulated[0]
+        console.info(f"colc sweep: warning: {len(unsimulated)} run"
+                     f"{'s' if len(unsimulated) != 1 else ''} could not be simulated, "
+                     f"their properties counted as failed (the first: run "
+                     f"{first.spec.number} of {first.spec.script}: {first.result.failure})")
     for item in worst:
         if not item.reproduced:
             console.info(f"colc sweep: warning: run {item.row.spec.number} of "

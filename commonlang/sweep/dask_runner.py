@@ -15,7 +15,7 @@ import logging
 import uuid
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.sweep.runs import execute_run
+from commonlang.sweep.runs import ATTEMPTS, execute_run, unsimulated
 
 
 def _held(compiled):
@@ -28,7 +28,14 @@ def run_serial(specs, compiled, properties, on_result=None) -> list:
     results must equal. `properties` is {script: its properties}."""
     results = []
     for spec in specs:
-        result = execute_run(spec, compiled[spec.script], properties[spec.script])
+        for attempt in range(1, ATTEMPTS + 1):
+            try:
+                result = execute_run(spec, compiled[spec.script], properties[spec.script])
+                break
+            except CompileError as exc:
+                # a simulator that failed (not the program: that is in the row)
+                if attempt == ATTEMPTS:
+                    result = unsimulated(spec, properties[spec.script], exc, attempt)
         results.append(result)
         if on_result:
             on_result(result, len(results), len(specs))
@@ -82,8 +89,11 @@ def _submit_all(client, as_completed, specs, compiled, properties, on_result):
     held = {script: client.submit(_held, ready, key=f"colc-compiled-{index}-{sweep}",
                                   pure=False)
             for index, (script, ready) in enumerate(compiled.items())}
+    # retries: a run whose simulator failed (a runner that missed its deadline on a
+    # busy machine) is made again, as a serial sweep does
     futures = [client.submit(execute_run, spec, held[spec.script], properties[spec.script],
-                             key=f"colc-run-{index}-{sweep}", pure=False)
+                             key=f"colc-run-{index}-{sweep}", pure=False,
+                             retries=ATTEMPTS - 1)
                for index, spec in enumerate(specs)]
     from distributed import KilledWorker
 
@@ -92,6 +102,9 @@ def _submit_all(client, as_completed, specs, compiled, properties, on_result):
     for future in as_completed(futures):
         try:
             result = future.result()
+        except CompileError as exc:
+            spec = spec_of[future.key]
+            result = unsimulated(spec, properties[spec.script], exc, ATTEMPTS)
         except KilledWorker as exc:
             # the scheduler gives up on a task whose workers died under it again
             # and again (distributed.scheduler.allowed-failures): a run that kills

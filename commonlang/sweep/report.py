@@ -16,6 +16,7 @@ from pathlib import Path
 
 from jinja2 import Environment, FileSystemLoader, StrictUndefined
 
+from commonlang.diagnostics import CompileError
 from commonlang.sweep import plots
 from commonlang.sweep.results import pass_rates
 from commonlang.sweep.runs import outcome_of, sim_runs, simulate
@@ -49,7 +50,12 @@ def replay_worst(rows, compiled, properties, folder) -> tuple:
     worst, files = [], {}
     for row in rows:
         spec = row.spec
-        text, ready, ran = simulate(spec, compiled[spec.script])
+        try:
+            text, ready, ran = simulate(spec, compiled[spec.script])
+        except CompileError as exc:          # not simulated here either
+            excerpt = [(None, d.message, True) for d in exc.diagnostics]
+            worst.append(WorstRun(row, "", "", excerpt, not row.result.simulated_ms))
+            continue
         again = outcome_of(spec, text, ran, properties[spec.script], 0.0)
         stem = f"{Path(spec.script).stem}-run-{spec.number:04d}"
         trace_path = Path(folder) / "worst" / f"{stem}.trace"
@@ -63,7 +69,7 @@ def replay_worst(rows, compiled, properties, folder) -> tuple:
         excerpt = []
         for n in shown:
             if excerpt and excerpt[-1][0] != n - 1:
-                excerpt.append((None, "...", False))      # lines left out
+                excerpt.append((None, "", False))      # lines left out
             excerpt.append((n, lines[n - 1], n in deciding))
         worst.append(WorstRun(row, f"worst/{stem}.trace", picture, excerpt,
                               again.outcomes == row.result.outcomes))

@@ -18,7 +18,7 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.sim.scenario import load_scenario
 from commonlang.sweep import parameters as params
-from commonlang.sweep.properties import check, read_trace
+from commonlang.sweep.properties import Outcome, check, read_trace
 from commonlang.sweep.scenario_toml import scenario_text
 
 
@@ -141,6 +141,20 @@ def execute_run(spec: RunSpec, compiled, properties) -> RunResult:
     started = time.perf_counter()
     text, _, ran = simulate(spec, compiled)
     return outcome_of(spec, text, ran, properties, time.perf_counter() - started)
+
+
+ATTEMPTS = 3
+
+
+def unsimulated(spec, properties, error: CompileError, attempts: int) -> RunResult:
+    """The row of a run the simulators could not finish (a runner that did not keep
+    up with its deadline on a machine busy with other work, a tool that failed)
+    `attempts` times: every property failed at no line, and why in `failure`."""
+    first = error.diagnostics[0] if error.diagnostics else None
+    why = f"{first.message}" if first else str(error)
+    return RunResult(spec.number, spec.script,
+                     tuple(Outcome(False, 0.0, 0, "") for _ in properties), 0.0, 0.0,
+                     f"not simulated ({attempts} attempts): {why}")
 
 
 def outcome_of(spec, text, ran, properties, wall_s) -> RunResult:

@@ -5,6 +5,7 @@ under any PYTHONHASHSEED, the scenario files written for each run."""
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -240,3 +241,22 @@ def test_a_goal_no_script_plans_is_located_at_its_property(tmp_path):
     assert done.stderr.startswith(f"{sweep}:3: error: property 'goal placed(cup, office)': "
                                   f"no team script of the sweep plans the goal")
     assert "Traceback" not in done.stderr
+
+
+def test_a_run_the_simulator_cannot_finish_is_a_row_that_says_so(tmp_path):
+    """simavr "missing" (COLC_SIMAVR_PREFIX elsewhere): each Shield-Bot run fails in
+    the simulator, three times, serially and on Dask alike; the sweep goes on and
+    says so, the runs' properties failed at no line."""
+    sweep = sweep_file(tmp_path, 'runs = 2\ntarget = "ShieldBot1"\nduration = "1s"\n'
+                                 '[[property]]\ncalled = "MoveForward"\n')
+    for how in (["--serial"], ["--workers", "1"]):
+        out = tmp_path / how[0].strip("-")
+        done = run_colc("sweep", SCRIPT, sweep, "-o", out, *how, timeout=300,
+                        env={"COLC_SIMAVR_PREFIX": str(tmp_path / "no-simavr")})
+        assert done.returncode == 0, done.stderr
+        assert "colc sweep: warning: 2 runs could not be simulated" in done.stdout
+        runs = json.loads((out / "results.json").read_text())["runs"]
+        assert [r["failure"].split(":")[0] for r in runs] == ["not simulated (3 attempts)"] * 2
+        assert "simavr's headers are not installed" in runs[0]["failure"]
+        assert runs[0]["properties"]["called MoveForward"] == \
+            {"passed": False, "t_ms": 0.0, "line": 0, "text": ""}
