@@ -94,7 +94,13 @@ def main(argv=None) -> int:
     parser.add_argument("--scheduler", action="store_true",
                         help="also a scheduler and two workers started separately")
     parser.add_argument("--keep", metavar="DIR", help="keep the results in DIR")
+    parser.add_argument("--modes", default="workers1,workers2,scheduler,loop",
+                        help="which to measure (comma-separated; default all); a sweep "
+                             "left out is compared by its table in --keep DIR, if there")
+    parser.add_argument("--loop-runs", type=int, metavar="N",
+                        help="time the colc sim loop on the first N runs only")
     args = parser.parse_args(argv)
+    modes = set(args.modes.split(","))
     folder = Path(args.keep or tempfile.mkdtemp(prefix="colc-bench-sweep-"))
     folder.mkdir(parents=True, exist_ok=True)
     sweep = sweep_file(folder, args.runs)
@@ -109,10 +115,16 @@ def main(argv=None) -> int:
 
     for workers in (1, 2):
         out = folder / f"workers{workers}"
+        if f"workers{workers}" not in modes:
+            if (out / "results.csv").exists():
+                tables[workers] = table(out)
+                print(f"  colc sweep --workers {workers}: not measured, its table from "
+                      f"{out}", flush=True)
+            continue
         measured(f"colc sweep --workers {workers}", timed(
             [COLC, "sweep", RELAY, sweep, "-o", out, "--workers", str(workers), "-q"]))
         tables[workers] = table(out)
-    if args.scheduler:
+    if args.scheduler and "scheduler" in modes:
         address, processes = start_cluster(folder, 2)
         try:
             out = folder / "scheduler"
@@ -121,9 +133,24 @@ def main(argv=None) -> int:
             tables["scheduler"] = table(out)
         finally:
             stop_cluster(processes)
-    # the shell loop a sweep replaces: one colc sim process per run, same scenarios
-    scenarios = sorted((folder / "workers1" / "scenarios").glob("run-*.toml"))
-    seeds = {row[0]: row[2] for row in tables[1][1:]}
+    reference = next(iter(tables.values()))
+    if "loop" in modes:
+        loop(folder, reference, args, figures)
+    print(f"load average at the end {os.getloadavg()[0]:.1f}")
+    same = all(t == reference for t in tables.values())
+    print(f"same table from every sweep ({', '.join(map(str, tables))}): "
+          f"{'yes' if same else 'NO'}; results in {folder}")
+    return 0 if same else 1
+
+
+def loop(folder, reference, args, figures):
+    """The shell loop a sweep replaces: one colc sim process per run, the same
+    scenarios and seeds."""
+    source = next(f for f in ("workers1", "workers2", "scheduler")
+                  if (folder / f / "scenarios").is_dir())
+    scenarios = sorted((folder / source / "scenarios").glob("run-*.toml"))
+    scenarios = scenarios[:args.loop_runs] if args.loop_runs else scenarios
+    seeds = {row[0]: row[2] for row in reference[1:]}
     started = time.perf_counter()
     for scenario in scenarios:
         number = str(int(scenario.stem.split("-")[1]))
@@ -131,13 +158,11 @@ def main(argv=None) -> int:
                                "--scenario", scenario, "-q"], capture_output=True)
         if done.returncode != 0:
             sys.exit(f"colc sim of {scenario} failed:\n{done.stderr.decode()}")
-    measured("serial loop of colc sim processes", time.perf_counter() - started)
-    print(f"load average at the end {os.getloadavg()[0]:.1f}")
-    reference = tables[1]
-    same = all(t == reference for t in tables.values())
-    print(f"same table from every sweep ({', '.join(map(str, tables))}): "
-          f"{'yes' if same else 'NO'}; results in {folder}")
-    return 0 if same else 1
+    seconds = time.perf_counter() - started
+    how = "serial loop of colc sim processes"
+    figures[how] = seconds
+    print(f"  {how + f' ({len(scenarios)} runs)':44} {seconds:8.1f} "
+          f"{len(scenarios) / seconds:8.2f}", flush=True)
 
 
 if __name__ == "__main__":
