@@ -3,8 +3,8 @@
 Decides, for one target pair: final names (user identifiers that collide with the
 target's keywords and builtins or with names the robot files define get a `_`
 suffix, deterministically), what to do with calls to metamethods the robot kind
-lacks (LANGUAGE.md §5: a statement is left out, an expression becomes the default
-value, one warning per call site), which metamethods and helpers are reachable,
+lacks (docs/language.md#missing-metamethods: a statement is left out, an expression
+becomes the default value, one warning per call site), which metamethods and helpers are reachable,
 and folds constant int arithmetic.
 """
 
@@ -117,7 +117,7 @@ class Lowering:
         setup = functions.pop("setup", None) or ir.Function("setup", "void", [], [], script.line)
         loop = functions.pop("loop", None)
         if loop is None:
-            # a script without loop() idles after its setup (LANGUAGE.md §1)
+            # a script without loop() idles after its setup (docs/language.md#loop-and-setup)
             loop = ir.Function("loop", "void", [], [ir.Idle(script.line)], script.line)
         return ir.Program(
             script=script.name, source_file=self.source_file,
@@ -128,7 +128,8 @@ class Lowering:
             functions=list(functions.values()), runtime=self.runtime, fault=self.fault)
 
     def _semantics(self, function):
-        """What the target's own semantics leave to lowering (LANGUAGE.md §2, §4)."""
+        """What the target's own semantics leave to lowering
+        (docs/language.md#same-on-every-robot)."""
         global_names = self.script_globals
         if self.target.int_overflow == "unbounded":
             function, wrapped = wrap_function(function, global_names)
@@ -206,7 +207,8 @@ class Lowering:
                     not self.backend.parameters_at_run_time:
                 self.report.error(f"robot kind '{self.robot.kind.name}' needs the parameter "
                                   f"'{parameter.name}': build with -D {parameter.name}=VALUE",
-                                  parameter.file, parameter.line)
+                                  parameter.file, parameter.line, code="E0505",
+                                  fields={"parameter": parameter.name})
             out.append((parameter, value))
         return out
 
@@ -364,7 +366,8 @@ class Lowering:
                 f"'{right.metamethod}' evaluates to 0 on {pair}, so this "
                 f"{'division' if op == '/' else 'remainder'} faults there whenever it runs",
                 self.program.file, divisor.line, divisor.col, len(right.metamethod),
-                notes=["division by zero stops the robot (LANGUAGE.md §4)"])
+                notes=["division by zero stops the robot (docs/language.md#division-by-zero)"],
+                code="W0301")
         if not _needs_check(divisor):
             line = 0
         else:
@@ -392,7 +395,9 @@ class Lowering:
             effect = f"the call evaluates to {DEFAULT_TEXT[return_type]} there"
         self.report.warning(f"metamethod '{call.name}' is not implemented by robot kind "
                             f"'{self.robot.kind.name}' (target {pair}); {effect}",
-                            self.program.file, call.line, call.col, len(call.name))
+                            self.program.file, call.line, call.col, len(call.name),
+                            code="W0401", fields={"metamethod": call.name,
+                                                  "kind": self.robot.kind.name})
 
 
 def _needs_check(divisor) -> bool:

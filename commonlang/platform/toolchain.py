@@ -42,7 +42,7 @@ def find_tools(*names, packages=None) -> dict[str, str]:
         known = {**DEBIAN_PACKAGES, **(packages or {})}
         wanted = [known.get(name, name) for name in missing]
         raise firmware_error(f"{', '.join(missing)} not found on PATH",
-                             notes=[install_hint(wanted)])
+                             notes=[install_hint(wanted)], code="E0803")
     return found
 
 

@@ -38,7 +38,7 @@ def run_events(output, robot, records, events, stderr=""):
     ProgramFailed when the program failed."""
     if not records or records[-1][0] != "end":
         raise firmware_error(f"the EV3 simulation of {Path(output.path).name} failed",
-                             notes=stderr.strip().splitlines()[-6:])
+                             notes=stderr.strip().splitlines()[-6:], code="E0713")
     port_side = {w.port: side for side, w in robot.wheels.items()}
     speed_changes = {side: [] for side in robot.wheels}
     fault = None
