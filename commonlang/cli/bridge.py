@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from commonlang.cli.main import UsageError
+from commonlang.cli.options import add_baud_option, add_duration_option, add_port_option
 
 
 def register(sub):
@@ -12,13 +13,12 @@ def register(sub):
                        description="Relay between a board's serial line (the @mqtt line "
                                    "protocol of the Shield-Bot kind) and an MQTT broker, "
                                    "reconnecting on either side. Stop with Ctrl-C.")
-    p.add_argument("--port", required=True,
-                   help="serial port of the board, or 'auto' for the one Arduino-like port")
+    add_port_option(p, required=True)
     p.add_argument("--broker", required=True, metavar="URL",
                    help="mqtt://[user[:password]@]host[:port]")
-    p.add_argument("--baud", type=int, default=115200, help="serial speed (default 115200)")
-    p.add_argument("--duration", type=float, metavar="SECONDS",
-                   help="stop after this many seconds (default: run until Ctrl-C)")
+    add_baud_option(p)
+    # (a bare number was seconds here: it stays so, with a warning, for one release)
+    add_duration_option(p, legacy_unit="s")
     p.add_argument("--payload-limit", type=int, default=32, metavar="BYTES",
                    help="longest payload the board takes (ShieldBot1: 32)")
     p.add_argument("--topic-limit", type=int, default=31, metavar="BYTES",
@@ -47,7 +47,7 @@ def run_bridge(args, console):
                     topic_limit=args.topic_limit, payload_limit=args.payload_limit)
     show(f"colc bridge: {port} <-> mqtt://{broker.host}:{broker.port}")
     try:
-        bridge.run(args.duration)
+        bridge.run(None if args.duration is None else args.duration / 1000)
     except KeyboardInterrupt:
         pass
     finally:

@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 from commonlang.cli.main import UsageError
+from commonlang.cli.options import add_duration_option
 
 ACTIONS = ("build", "flash", "deploy", "monitor")
 
@@ -37,8 +38,7 @@ def register(sub):
                    help="only this robot (may be repeated; default: every robot)")
     p.add_argument("-o", "--output", default="build/fleet", metavar="DIR",
                    help="output folder, one sub-folder per robot (default: ./build/fleet)")
-    p.add_argument("--seconds", type=float, metavar="S",
-                   help="monitor: stop after S seconds (default: run until Ctrl-C)")
+    add_duration_option(p, "monitor: stop after TIME", old_seconds=True)
     p.add_argument("-v", "--verbose", action="store_true",
                    help="say which robot files are used and the command for each robot")
     p.set_defaults(func=run_fleet_command, failed_note=None)
@@ -85,8 +85,8 @@ def run_fleet_command(args, console):
     robots = _chosen(fleet, args.robot)
     if args.action == "monitor":
         return _monitor(fleet, robots, args, console)
-    if args.seconds is not None:
-        raise UsageError("--seconds is an option of colc fleet monitor")
+    if args.duration is not None:
+        raise UsageError("--duration is an option of colc fleet monitor")
     return _each_robot(fleet, robots, args, console)
 
 
@@ -193,7 +193,7 @@ def _monitor(fleet, robots, args, console):
     monitor = FleetMonitor(fleet, robots, credentials, show,
                            consoles=_ssh_consoles(fleet, robots, credentials))
     try:
-        monitor.run(args.seconds)
+        monitor.run(None if args.duration is None else args.duration / 1000)
     except KeyboardInterrupt:
         pass
     finally:

@@ -139,6 +139,9 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse exits 2 on bad usage, 0 on --help
         return int(exc.code or 0)
+    except UsageError as exc:  # a value an option's own action refuses (cli/options.py)
+        print(f"colc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
     console = Console(verbose=getattr(args, "verbose", False))
     try:
         return int(args.func(args, console) or EXIT_OK)

@@ -5,18 +5,16 @@ The VS Code extension's *Serial monitor* command runs it in a terminal."""
 
 from __future__ import annotations
 
+from commonlang.cli.options import add_baud_option, add_duration_option, add_port_option
+
 
 def register(sub):
     p = sub.add_parser("monitor", help="print what a board sends on its serial port",
                        description="Open a serial port and print what arrives, until "
-                                   "Ctrl-C (or --seconds).")
-    p.add_argument("--port", default="auto",
-                   help="the serial port (default: auto, the one connected Arduino-like "
-                        "port)")
-    p.add_argument("--baud", type=int, default=9600, help="speed (default: 9600, the "
-                                                          "sketches' Serial.begin)")
-    p.add_argument("--seconds", type=float, metavar="S",
-                   help="stop after S seconds (default: run until Ctrl-C)")
+                                   "Ctrl-C (or --duration).")
+    add_port_option(p)
+    add_baud_option(p)
+    add_duration_option(p, old_seconds=True)
     p.set_defaults(func=run_monitor, failed_note=None)
 
 
@@ -35,7 +33,7 @@ def run_monitor(args, console):
     except (serial.SerialException, ValueError) as exc:
         raise UsageError(f"cannot open {port}: {exc}") from None
     print(f"colc: {port} at {args.baud} baud; Ctrl-C ends", file=sys.stderr, flush=True)
-    end = time.monotonic() + args.seconds if args.seconds else None
+    end = time.monotonic() + args.duration / 1000 if args.duration else None
     out = sys.stdout.buffer
     with link:
         while end is None or time.monotonic() < end:

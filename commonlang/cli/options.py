@@ -1,10 +1,113 @@
-"""Options several commands share: the script and its robots, build parameters, and
-the options of every installed deployer (devices/deployer.py), so that a deployer
-installed with pip brings its own options to `colc flash` and `colc build`."""
+"""Options several commands share: the script and its robots, build parameters,
+durations, serial ports and speeds, and the options of every installed deployer
+(devices/deployer.py), so that a deployer installed with pip brings its own options
+to `colc flash` and `colc build`.
+
+The conventions these follow are written down in docs/cli.md, and
+tests/test_cli_conventions.py holds every subcommand's parser to them: a thing two
+commands share has one name, one short flag and one default, defined here.
+"""
 
 from __future__ import annotations
 
+import argparse
+import re
+import sys
+
 from commonlang.cli.main import UsageError
+
+# the shipped robot configurations' SERIAL_BAUD (metamethods/ShieldBot1.xml): what
+# `colc monitor` and `colc bridge` must speak to talk to them unasked
+DEFAULT_BAUD = 115200
+DURATION_UNITS_MS = {"ms": 1.0, "s": 1000.0, "min": 60_000.0}
+_DURATION = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*(ms|s|min)?\s*$")
+
+
+def warn_deprecated(old: str, new: str):
+    """The one-line warning an old spelling gets for the release it still works."""
+    print(f"colc: warning: {old} is deprecated and will be removed in the next release; "
+          f"write {new}", file=sys.stderr)
+
+
+def parse_duration(option: str, text: str, legacy_unit: str | None = None,
+                   warn=True) -> float:
+    """Milliseconds from a duration with its unit ('500ms', '10s', '2min'); a
+    UsageError naming `option` otherwise. A bare number is refused with the hint,
+    since it meant milliseconds to one command and seconds to another; where an
+    option took bare numbers before, `legacy_unit` keeps them working (in that unit,
+    0 included) for one release, with a warning."""
+    match = _DURATION.match(text)
+    if not match:
+        raise UsageError(f"{option}: '{text}' is not a time: write a number with its "
+                         f"unit, e.g. 500ms, 10s or 2min")
+    number, unit = match.group(1), match.group(2)
+    if unit is None and legacy_unit is not None:
+        if warn:
+            warn_deprecated(f"{option} {text} (a number without a unit)",
+                            f"{option} {number}{legacy_unit}")
+        return float(number) * DURATION_UNITS_MS[legacy_unit]
+    if float(number) <= 0:
+        raise UsageError(f"{option}: a duration must be longer than 0 ms")
+    if unit is None:
+        raise UsageError(f"{option}: '{text}' has no unit: write {number}ms, {number}s "
+                         f"or {number}min")
+    return float(number) * DURATION_UNITS_MS[unit]
+
+
+class DurationAction(argparse.Action):
+    """Stores a duration option's value in milliseconds (parse_duration); a refused
+    value is a UsageError, which `colc` prints as `colc: error: --duration: ...`."""
+
+    def __init__(self, option_strings, dest, legacy_unit=None, new=None, **kwargs):
+        self.legacy_unit, self.new = legacy_unit, new
+        super().__init__(option_strings, dest, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        if self.new:                     # an old spelling of the option
+            warn_deprecated(option_string, self.new)
+        # (an old spelling warns once, not again for its unit-less number)
+        setattr(namespace, self.dest, parse_duration(option_string, values,
+                                                     self.legacy_unit, warn=not self.new))
+
+
+class DeprecatedAlias(argparse.Action):
+    """An option's old spelling: works as the new one, with a warning, for one
+    release. Hidden from --help (docs/cli.md lists the old spellings)."""
+
+    def __init__(self, option_strings, dest, new="", **kwargs):
+        self.new = new
+        super().__init__(option_strings, dest, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        warn_deprecated(option_string, self.new)
+        setattr(namespace, self.dest, values)
+
+
+def add_duration_option(parser, what="stop after TIME", default="run until Ctrl-C",
+                        legacy_unit=None, old_seconds=False):
+    """--duration TIME, in milliseconds in args.duration (None when not given);
+    `old_seconds` also takes the old `--seconds S` for one release."""
+    parser.add_argument("--duration", metavar="TIME", action=DurationAction,
+                        legacy_unit=legacy_unit,
+                        help=f"{what}, e.g. 500ms, 10s or 2min (default: {default})")
+    if old_seconds:
+        parser.add_argument("--seconds", dest="duration", action=DurationAction,
+                            legacy_unit="s", new="--duration TIME (e.g. --duration 10s)",
+                            help=argparse.SUPPRESS)
+
+
+def add_port_option(parser, required=False):
+    """-p/--port: the serial port of a board, as arduino-cli spells it."""
+    parser.add_argument("-p", "--port", required=required,
+                        default=None if required else "auto",
+                        help="the serial port of the board, or auto: the one connected "
+                             "Arduino-like port" + ("" if required else " (default: auto)"))
+
+
+def add_baud_option(parser):
+    parser.add_argument("--baud", type=int, default=DEFAULT_BAUD, metavar="N",
+                        help=f"serial speed in baud (default: {DEFAULT_BAUD}, the shipped "
+                             f"robots' SERIAL_BAUD)")
 
 
 def add_config_path_option(parser):

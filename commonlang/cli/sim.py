@@ -18,7 +18,7 @@ from collections import Counter
 from pathlib import Path
 
 from commonlang.cli.main import UsageError
-from commonlang.cli.options import add_config_path_option, add_target_option
+from commonlang.cli.options import add_config_path_option, add_duration_option, add_target_option
 
 # what a run prints to stdout; --trace FILE gets every source
 _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
@@ -37,9 +37,7 @@ def register(sub):
     add_target_option(p, "; default: every target")
     p.add_argument("--scenario", metavar="FILE",
                    help="scenario file (TOML): inputs over time (default: none, 10 s)")
-    p.add_argument("--duration", metavar="TIME",
-                   help="simulated time, e.g. 10s or 2500ms (default: the scenario's, "
-                        "else 10s)")
+    add_duration_option(p, "simulated time", "the scenario's, else 10s")
     p.add_argument("--trace", metavar="FILE",
                    help="write every event (`t_ms source name detail`, pins and motor "
                         "writes included) to FILE")
@@ -87,7 +85,7 @@ def run_sim(args, console):
     duration_ms = None
     if args.duration is not None:
         try:
-            duration_ms = parse_duration(args.duration)
+            duration_ms = parse_duration(args.duration)      # (at most an hour)
         except ValueError as exc:
             raise UsageError(f"--duration: {exc}")
     if args.sequence and not args.fleet:
@@ -120,7 +118,7 @@ def run_sim(args, console):
             shown = _SHOWN + ("mqtt",) if args.show_protocol else _SHOWN
             for event in sim_run.events:
                 if event.source in shown:
-                    console.info("  " + event.line())
+                    console.info("  " + event.line(unit=True))
     if args.trace:
         _write_trace(Path(args.trace), runs, ready, format_trace)
         console.info(f"colc sim: wrote {args.trace}")
@@ -178,7 +176,7 @@ def _run_fleet(args, console, duration_ms):
                      f"ended by {sim_run.end.name}")
     if not args.quiet:
         shown = _SHOWN + _FLEET_SHOWN + (("net", "mqtt") if args.show_protocol else ())
-        for line in fleet.lines(shown):
+        for line in fleet.lines(shown, unit=True):
             console.info("  " + line)
     if args.trace:
         from commonlang.emit import write_files

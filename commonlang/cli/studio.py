@@ -3,9 +3,11 @@ simulation, served on this computer (docs/studio.md)."""
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from commonlang.cli.main import UsageError
+from commonlang.cli.options import DeprecatedAlias
 
 DEFAULT_PORT = 8765
 
@@ -20,8 +22,12 @@ def register(sub):
                                    "folder (and below) can be opened and saved.")
     p.add_argument("file", nargs="?", metavar="FILE",
                    help="the .commonlang file to open first (inside the current folder)")
-    p.add_argument("--port", type=int, default=DEFAULT_PORT, metavar="N",
-                   help=f"the port to listen on (default {DEFAULT_PORT}; 0: any free port)")
+    # (--port is a serial port in every other command: the studio's is --http-port)
+    p.add_argument("--http-port", type=int, default=DEFAULT_PORT, metavar="N",
+                   help=f"the TCP port the studio serves on (default {DEFAULT_PORT}; 0: any "
+                        f"free port)")
+    p.add_argument("--port", dest="http_port", type=int, action=DeprecatedAlias,
+                   new="--http-port N", help=argparse.SUPPRESS)
     p.add_argument("--no-browser", action="store_true",
                    help="only print the address; do not open a browser")
     p.set_defaults(func=run_studio, failed_note=None)
@@ -54,15 +60,15 @@ def run_studio(args, console):
         if not (root / relative).is_file():
             raise UsageError(f"{args.file}: no such file")
         first = relative
-    if not 0 <= args.port <= 65535:
-        raise UsageError(f"--port {args.port}: a port is 0 to 65535")
+    if not 0 <= args.http_port <= 65535:
+        raise UsageError(f"--http-port {args.http_port}: a port is 0 to 65535")
     listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
     try:
-        listener.bind(("127.0.0.1", args.port))
+        listener.bind(("127.0.0.1", args.http_port))
     except OSError as exc:
         listener.close()
-        raise UsageError(f"--port {args.port}: cannot listen there ({exc.strerror}); "
+        raise UsageError(f"--http-port {args.http_port}: cannot listen there ({exc.strerror}); "
                          f"choose another port, or 0 for any free one") from None
     # listening before the address is printed: a browser (or a test) that connects at
     # once waits in the backlog until uvicorn serves, instead of being refused

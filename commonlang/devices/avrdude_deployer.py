@@ -15,7 +15,8 @@ class AvrdudeDeployer(Deployer):
     options = (
         # (not argparse choices: naming them would read boards.txt at every start; an
         # unknown board is reported with the known ones)
-        Option(("--board",), {"metavar": "NAME",
+        # (-b and -p as arduino-cli spells them; docs/cli.md)
+        Option(("-b", "--board"), {"metavar": "NAME",
                               "help": "Arduino: the board: uno, nano, mega2560 (default: "
                                       "the robot kind's board, else uno)"}, build=True),
         Option(("--arduino-dir",), {"metavar": "DIR",
@@ -25,9 +26,10 @@ class AvrdudeDeployer(Deployer):
         Option(("--libraries",), {"metavar": "DIR", "action": "append", "default": [],
                                   "help": "Arduino: a folder of Arduino libraries (may be "
                                           "repeated)"}, build=True),
-        Option(("--port",), {"default": "auto",
-                             "help": "Arduino: serial port of the board (default: auto, "
-                                     "the one connected Arduino-like port)"}),
+        Option(("-p", "--port"), {"default": "auto",
+                                  "help": "Arduino: the serial port of the board, or auto: "
+                                          "the one connected Arduino-like port (default: "
+                                          "auto)"}),
     )
 
     def board(self, output, settings):

@@ -37,7 +37,9 @@ class Option:
 
     @property
     def dest(self) -> str:
-        return self.settings.get("dest") or self.flags[0].lstrip("-").replace("-", "_")
+        # the long spelling names it: ("-p", "--port") is `port`
+        long = next((f for f in self.flags if f.startswith("--")), self.flags[0])
+        return self.settings.get("dest") or long.lstrip("-").replace("-", "_")
 
 
 @dataclass(frozen=True)

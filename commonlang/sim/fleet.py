@@ -89,14 +89,16 @@ class FleetRun:
         return [(name, event) for *_, name, event in sorted(tagged,
                                                              key=lambda x: x[:3])]
 
-    def lines(self, sources=None) -> list:
-        """The merged trace's lines (only the events of `sources`, when given)."""
-        return [fleet_line(name, event) for name, event in self.merged()
+    def lines(self, sources=None, unit=False) -> list:
+        """The merged trace's lines (only the events of `sources`, when given; with
+        `unit`, each time followed by "ms", as `colc sim` prints them)."""
+        return [fleet_line(name, event, unit) for name, event in self.merged()
                 if sources is None or event.source in sources]
 
 
-def fleet_line(name: str, event: Event) -> str:
-    return f"{event.t_ms:.3f} {name} {event.source} {event.name} {event.detail}".rstrip()
+def fleet_line(name: str, event: Event, unit=False) -> str:
+    return f"{event.t_ms:.3f}{' ms' if unit else ''} {name} {event.source} {event.name} " \
+           f"{event.detail}".rstrip()
 
 
 def robot_name(output) -> str:

@@ -52,9 +52,11 @@ class Event:
     name: str
     detail: str = ""
 
-    def line(self) -> str:
-        """The event as one trace line."""
-        return f"{self.t_ms:.3f} {self.source} {self.name} {self.detail}".rstrip()
+    def line(self, unit=False) -> str:
+        """The event as one trace line; with `unit`, as `colc sim` prints it, the
+        time followed by "ms" (a trace file's header says its times are ms)."""
+        return f"{self.t_ms:.3f}{' ms' if unit else ''} {self.source} {self.name} " \
+               f"{self.detail}".rstrip()
 
 
 @dataclass(frozen=True)
@@ -104,7 +106,10 @@ def arguments_text(args) -> str:
 
 
 def parse_line(line: str) -> Event:
-    """A trace line back into an Event; ValueError when it is not one."""
+    """A trace line (or a line `colc sim` printed, its time followed by "ms") back
+    into an Event; ValueError when it is not one."""
+    if line.split(" ", 2)[1:2] == ["ms"]:
+        line = line.replace(" ms", "", 1)
     parts = line.split(" ", 3)
     if len(parts) < 3:
         raise ValueError(f"not a trace line: {line!r}")

@@ -47,8 +47,8 @@ def test_a_run_shows_the_scenario_reaching_the_pins(pi_env, tmp_path):
     lines = done.stdout.splitlines()
     assert lines[0].startswith("colc sim: ExampleRaspberryPiRobot (RaspberryPi): 6.000 s "
                                "simulated")
-    assert "  900.000 input distance_cm 10 (echo pin 18 (trigger 17))" in lines
-    assert "  4000.000 input bumper true (pin 27 LOW=true)" in lines
+    assert "  900.000 ms input distance_cm 10 (echo pin 18 (trigger 17))" in lines
+    assert "  4000.000 ms input bumper true (pin 27 LOW=true)" in lines
     # the obstacle is seen at the first look after 0.9 s: the patrol backs away
     seen = next(i for i, line in enumerate(lines) if line.endswith("meta Seeing")
                 and float(line.split()[0]) > 900)

@@ -44,7 +44,8 @@ def shipped(tmp_path_factory):
 
 def test_done_when_go_drive_and_done(shipped):
     stdout, trace = shipped[0]
-    shown = [line.strip() for line in stdout]
+    # (the printed times carry their unit: 12.000 ms ...)
+    shown = [line.strip().replace(" ms ", " ", 1) for line in stdout]
     go = first_index(shown, rf"^\S+ {COORDINATOR} send fleet/follower \"go\"$")
     for follower in FOLLOWERS:
         heard = first_index(shown, rf"^\S+ {follower} receive fleet/follower \"go\" from "

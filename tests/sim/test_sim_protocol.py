@@ -10,7 +10,7 @@ from colc_testing import ROOT, run_colc
 from commonlang.sim.trace import parse_line
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
-POLL = re.compile(r'^  \d+\.\d{3} mqtt poll "0 0 1"$', re.MULTILINE)
+POLL = re.compile(r'^  \d+\.\d{3} ms mqtt poll "0 0 1"$', re.MULTILINE)
 
 
 def test_protocol_lines_are_mqtt_events_shown_only_when_asked(tmp_path):
