@@ -225,11 +225,13 @@ async function simulate() {
 }
 
 function serialMonitor() {
+  // unset: colc monitor's own default speed
+  const baud = settings().get("serial.baud");
   const terminal = vscode.window.createTerminal({
     name: "CommonLang serial",
     shellPath: colcCommand(),
     shellArgs: ["monitor", "--port", settings().get("port", "auto"),
-                "--baud", String(settings().get("serial.baud", 9600))],
+                ...(baud ? ["--baud", String(baud)] : [])],
   });
   terminal.show();
   return terminal;

@@ -71,7 +71,10 @@ SETTINGS = {
         "description": "Serial port to flash and monitor; 'auto': the one Arduino-like "
                        "port. Set it with 'CommonLang: Select Serial Port'."},
     "commonlang.serial.baud": {
-        "type": "number", "default": 9600, "description": "Serial monitor speed."},
+        # (unset: colc monitor's own default, the one every colc command shares)
+        "type": ["number", "null"], "default": None,
+        "description": "Serial monitor speed in baud; empty: colc monitor's default "
+                       "(the shipped robots' speed)."},
     "commonlang.ev3.host": {
         "type": "string", "default": "",
         "description": "EV3 brick (host name or address) that Flash copies to over SSH."},
