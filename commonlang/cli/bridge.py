@@ -13,7 +13,7 @@ def register(sub):
                        description="Relay between a board's serial line (the @mqtt line "
                                    "protocol of the Shield-Bot kind) and an MQTT broker, "
                                    "reconnecting on either side. Stop with Ctrl-C.")
-    add_port_option(p, required=True)
+    add_port_option(p)
     p.add_argument("--broker", required=True, metavar="URL",
                    help="mqtt://[user[:password]@]host[:port]")
     add_baud_option(p)

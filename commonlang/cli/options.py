@@ -96,12 +96,11 @@ def add_duration_option(parser, what="stop after TIME", default="run until Ctrl-
                             help=argparse.SUPPRESS)
 
 
-def add_port_option(parser, required=False):
+def add_port_option(parser):
     """-p/--port: the serial port of a board, as arduino-cli spells it."""
-    parser.add_argument("-p", "--port", required=required,
-                        default=None if required else "auto",
+    parser.add_argument("-p", "--port", default="auto",
                         help="the serial port of the board, or auto: the one connected "
-                             "Arduino-like port" + ("" if required else " (default: auto)"))
+                             "Arduino-like port (default: auto)")
 
 
 def add_baud_option(parser):
