@@ -15,6 +15,7 @@ import sys
 from commonlang import __version__
 from commonlang.devices.deployer import DeployUsageError
 from commonlang.diagnostics import CompileError, Severity, render, use_colour
+from commonlang.extras import MissingExtra, missing_extra
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE = 0, 1, 2
 
@@ -148,6 +149,16 @@ def main(argv=None) -> int:
     except (UsageError, DeployUsageError) as exc:
         print(f"colc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
+    except MissingExtra as exc:
+        print(f"colc: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except ModuleNotFoundError as exc:
+        # an optional dependency imported without a require() first: the same line
+        missing = missing_extra(exc, f"colc {args.command}")
+        if missing is None:
+            raise
+        print(f"colc: error: {missing}", file=sys.stderr)
+        return EXIT_INPUT
     except CompileError as exc:
         # a command that writes files says so on failure; flash, sim... do not
         console.diagnostics(exc.diagnostics, getattr(args, "failed_note", None))

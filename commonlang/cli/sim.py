@@ -144,7 +144,7 @@ def _run_fleet(args, console, duration_ms):
     if args.plot or args.sequence:
         from commonlang.sim.plot import require_matplotlib
 
-        require_matplotlib()               # before the simulation, not after
+        require_matplotlib("--plot" if args.plot else "--sequence")  # before, not after
     if args.sequence:
         from commonlang.sim.sequence import chart_format
 

@@ -38,14 +38,14 @@ def run_studio(args, console):
     import threading
     import webbrowser
 
-    try:
-        import uvicorn
-        import uvicorn.config
+    from commonlang.extras import require
 
-        from commonlang.studio.server import create_app
-    except ImportError as exc:
-        raise UsageError(f"colc studio needs its server ({exc.name} is missing): "
-                         f"pip install 'colc[studio]'") from None
+    for module in ("starlette", "uvicorn", "websockets"):
+        require(module, "colc studio")
+    import uvicorn
+    import uvicorn.config
+
+    from commonlang.studio.server import create_app
     root = Path.cwd().resolve()
     first = None
     if args.file is not None:

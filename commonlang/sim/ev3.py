@@ -100,6 +100,14 @@ def run_events(output, robot, records, events, stderr=""):
     return finished(output, "the EV3 program", records[-1], events, speeds, fault)
 
 
+def _require_ev3dev2():
+    """Before the runner's process starts: without the library it would die with a
+    traceback of its own."""
+    from commonlang.extras import require
+
+    require("ev3dev2", "colc sim of an ev3dev brick")
+
+
 class Ev3devSimulator(Simulator):
     """ev3dev bricks: the program against the real python-ev3dev2 on a fake sysfs."""
 
@@ -107,9 +115,11 @@ class Ev3devSimulator(Simulator):
     elements = frozenset({"sensor-input", "motor-wheel"})
 
     def run(self, output, robot, inputs, duration_ms):
+        _require_ev3dev2()
         return run_ev3(output, robot, inputs, duration_ms)
 
     def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
         from commonlang.sim.ev3_fleet import Ev3FleetMember
 
+        _require_ev3dev2()
         return Ev3FleetMember(output, robot, inputs, duration_ms, lockstep)

@@ -2,7 +2,7 @@
 with its start, its end and the scenario's input events (a whisker hit) marked.
 
 matplotlib is an optional extra (`pip install 'colc[sim]'`); without it,
-`require_matplotlib` raises a CompileError that says how to get it.
+`require_matplotlib` raises a MissingExtra (extras.py) naming the extra to install.
 """
 
 from __future__ import annotations
@@ -17,15 +17,14 @@ from commonlang.sim.drive_model import pose_at
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
 
 
-def require_matplotlib():
-    """The pyplot module, on the file-only Agg backend; CompileError when missing."""
+def require_matplotlib(needed_for="--plot"):
+    """The pyplot module, on the file-only Agg backend; MissingExtra when missing."""
+    from commonlang.extras import MissingExtra, message
+
     try:
         import matplotlib
     except ImportError:
-        raise CompileError([Diagnostic(
-            Severity.ERROR, "--plot needs matplotlib, which is not installed",
-            notes=("install colc's simulator extra: pip install 'colc[sim]' "
-                   "(or: pip install matplotlib)",))])
+        raise MissingExtra(message("matplotlib", needed_for), "matplotlib") from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as pyplot
 

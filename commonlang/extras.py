@@ -1,0 +1,82 @@
+"""colc's optional dependencies: which Python module each optional feature imports,
+and the extra of colc that brings it (`pip install 'colc[sim]'`).
+
+The extras themselves are declared once, in pyproject.toml; this module reads them
+back from the installed package's metadata, so the message a missing module gets
+always names the extra that really holds it. Library code calls `require` before
+work that needs a module (a simulation of minutes, a server); the CLI prints the
+MissingExtra it raises as one line, and turns a ModuleNotFoundError of a module
+named here that slipped through into the same line (`missing_extra`).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+from importlib import metadata
+
+# import name -> the distribution on the package index that provides it
+DISTRIBUTIONS = {
+    "ev3dev2": "python-ev3dev2",
+    "matplotlib": "matplotlib",
+    "starlette": "starlette",
+    "uvicorn": "uvicorn",
+    "websockets": "websockets",
+}
+_REQUIREMENT = re.compile(r"^\s*([A-Za-z0-9][A-Za-z0-9._-]*).*;\s*extra\s*==\s*['\"]([^'\"]+)")
+
+
+class MissingExtra(Exception):
+    """An optional dependency is not installed; the message names the extra."""
+
+    def __init__(self, message: str, module: str):
+        super().__init__(message)
+        self.module = module
+
+
+def _normalized(name: str) -> str:
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+def extra_of(distribution: str) -> str | None:
+    """The first extra of the installed colc that requires `distribution` (not
+    counting `test`, a developer's extra, or `all`), or None."""
+    try:
+        requirements = metadata.requires("colc") or []
+    except metadata.PackageNotFoundError:
+        return None
+    extras = [match.group(2) for match in map(_REQUIREMENT.match, requirements)
+              if match and _normalized(match.group(1)) == _normalized(distribution)]
+    return next((e for e in extras if e not in ("test", "all")), extras[0] if extras else None)
+
+
+def install_hint(module: str) -> str:
+    """`pip install 'colc[EXTRA]'` for the module (or the bare distribution)."""
+    distribution = DISTRIBUTIONS.get(module, module)
+    extra = extra_of(distribution)
+    return f"pip install 'colc[{extra}]'" if extra else f"pip install {distribution}"
+
+
+def message(module: str, needed_for: str) -> str:
+    distribution = DISTRIBUTIONS.get(module, module)
+    return f"{needed_for} needs {distribution}, which is not installed: {install_hint(module)}"
+
+
+def require(module: str, needed_for: str) -> None:
+    """Raise MissingExtra unless `module` can be imported; `needed_for` says what
+    wants it ("colc studio", "colc sim of an ev3dev brick")."""
+    try:
+        found = importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):
+        found = False
+    if not found:
+        raise MissingExtra(message(module, needed_for), module)
+
+
+def missing_extra(exc: ImportError, needed_for: str) -> MissingExtra | None:
+    """The MissingExtra for an ImportError of one of the modules named here, or None
+    when the import that failed is not an optional dependency (a real bug)."""
+    name = (getattr(exc, "name", None) or "").split(".")[0]
+    if name not in DISTRIBUTIONS:
+        return None
+    return MissingExtra(message(name, needed_for), name)
