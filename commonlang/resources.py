@@ -16,7 +16,8 @@ _PACKAGE = Path(__file__).resolve().parent
 
 
 def data_dir(name: str) -> Path:
-    """The folder `name` ('grammar', 'targets', 'metamethods', 'schema')."""
+    """The folder `name` ('grammar', 'targets', 'metamethods', 'schema', 'docs',
+    'examples')."""
     inside = _PACKAGE / name
     if inside.is_dir():
         return inside

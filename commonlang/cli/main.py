@@ -70,7 +70,7 @@ class Console:
 # command or any other word (a plug-in's, a typo) reads them all.
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
                   "bridge": "bridge", "robots": "robots", "doc": "doc", "editor": "editor",
-                  "lsp": "lsp", "migrate": "migrate", "fmt": "fmt", "new": "new",
+                  "lsp": "lsp", "docs": "docs", "migrate": "migrate", "fmt": "fmt", "new": "new",
                   "monitor": "monitor", "fleet": "fleet", "studio": "studio", "plan": "plan"}
 
 

@@ -144,9 +144,17 @@ def script_text(name, pairs, metas):
         ""])
 
 
+def _installed_page(name):
+    """The installed copy of a documentation page (the wheel carries docs/)."""
+    from commonlang.cli.docs import pages
+
+    return pages()[name]
+
+
 def scenario_text(inputs):
     lines = ["# A scenario for `colc sim`: what the robots' inputs do, and when.",
-             "# Times are \"450ms\", \"1.5s\"; see docs/simulator.md.",
+             "# Times are \"450ms\", \"1.5s\"; the format: `colc docs simulator`, at",
+             f"# {_installed_page('simulator')}",
              'description = "a starter scenario"', 'duration = "5s"', "", "[inputs]"]
     for name in inputs[:1]:
         lines.append(f'{name} = [[0, false], ["1s", true], ["1.5s", false]]')
@@ -202,4 +210,8 @@ def run_new(args, console):
     for path in files:
         console.info(f"colc: wrote {path}")
     console.info(f"colc: next: cd {folder} && colc check {args.name}.commonlang")
+    from commonlang.resources import data_dir
+
+    console.info(f"colc: the examples and the getting-started guide are installed with "
+                 f"colc: {data_dir('examples')}, {_installed_page('getting-started')}")
     return 0
