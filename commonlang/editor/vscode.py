@@ -351,6 +351,8 @@ def extension_files() -> dict:
         "README.md": readme(snippet_table),
         "LICENSE": LICENSE,
         # the package holds the bundle, not its sources or the build tools
-        ".vscodeignore": "**/*.vsix\nsrc/**\nnode_modules/**\n",
+        # (.gitignore too: a file without an extension has no content type in the
+        # package's [Content_Types].xml)
+        ".vscodeignore": "**/*.vsix\nsrc/**\nnode_modules/**\n.gitignore\n",
         ".gitignore": "node_modules/\ndist/\n*.vsix\n",
     }
