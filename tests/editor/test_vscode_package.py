@@ -62,6 +62,12 @@ def test_a_clean_copy_packages_with_npm_ci_and_vsce(tmp_path):
     # the language client is inside; only `vscode` itself is left to VS Code
     assert "textDocument/semanticTokens" in bundle
     assert 'require("vscode")' in bundle
+    # the package shipped inside colc was built from these same sources
+    from commonlang.editor.vsix import VSIX_PATH
+
+    shipped = zipfile.ZipFile(VSIX_PATH).read("extension/dist/extension.js").decode()
+    assert shipped == bundle, "commonlang/editor/commonlang.vsix is stale: " \
+                              "python tools/build_vsix.py"
     keep = os.environ.get("COLC_VSIX_DIR")      # CI keeps the package it built
     if keep:
         Path(keep).mkdir(parents=True, exist_ok=True)
