@@ -94,3 +94,40 @@ def test_a_file_without_its_metamethodscollection_is_told_what_it_lacks(tmp_path
     with pytest.raises(CompileError) as caught:
         compile_file(unfinished)
     assert all("block declaring" not in " ".join(d.notes) for d in caught.value.diagnostics)
+
+
+def test_a_decimal_literal_says_what_to_write_instead():
+    try:
+        compile_file(ERRORS / "syntax_decimal_literal.commonlang")
+    except CompileError as exc:
+        (diagnostic,) = exc.diagnostics
+    assert diagnostic.length == 3                    # '2.5' underlined whole
+    assert diagnostic.notes == (
+        "its numbers are whole (int): write the value in a smaller unit (1.5 s as "
+        "1500 ms, 2.5 cm as 25 mm)",
+        "or scale with whole numbers: (x * 5) / 2 is x times 2.5")
+
+
+@pytest.mark.parametrize("text", ["x1.5", "a.b", "\"1.5\""])
+def test_what_is_no_decimal_literal_keeps_its_own_message(tmp_path, text):
+    script = tmp_path / "Dots.commonlang"
+    script.write_text("script Dots targets (ArduinoShieldBot, ShieldBot1) {\n"
+                      f"    void loop() {{\n        Log({text});\n    }}\n}}\n\n"
+                      "metamethodscollection {\n    meta void Log(string text);\n}\n")
+    try:
+        result = compile_file(script, CompileOptions(config_paths=[ERRORS / "robots"]))
+        messages = [d.message for d in result.diagnostics]
+    except CompileError as exc:
+        messages = [d.message for d in exc.diagnostics]
+    assert not any("decimal" in m for m in messages), messages
+
+
+def test_a_special_method_in_another_case_gets_did_you_mean():
+    try:
+        compile_file(ERRORS / "special_method_case.commonlang",
+                     CompileOptions(config_paths=[ERRORS / "robots"]))
+    except CompileError as exc:
+        notes = {d.message.split("'")[1]: d.notes for d in exc.diagnostics}
+    assert notes["Setup"] == ("did you mean 'setup'? names are case-sensitive, and only "
+                              "'void setup()' is special: it runs once at start",)
+    assert notes["lOOP"][0].startswith("did you mean 'loop'?")

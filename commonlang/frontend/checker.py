@@ -174,8 +174,12 @@ class Checker:
             global_scope.names[var.name] = symbol
             checked.globals.append(symbol)
         self.methods = {}
+        misspelt = set()
         for method in script.methods:
-            self._naming(method, method.name, "method", method.name_col)
+            if self._special_in_another_case(method):
+                misspelt.add(method.name.lower())
+            else:
+                self._naming(method, method.name, "method", method.name_col)
             if method.name in self.methods:
                 self._duplicate(method, method.name, self.methods[method.name], method.name_col)
                 continue
@@ -189,7 +193,7 @@ class Checker:
                     self.error(method, f"'{method.name}' must be declared 'void "
                                        f"{method.name}()' ({SPECIAL_METHODS[method.name]})",
                                len(method.name), col=method.name_col)
-        if "loop" not in self.methods:
+        if "loop" not in self.methods and "loop" not in misspelt:
             # LANGUAGE.md §1: the first implementation accepted it (compat)
             self.report.warning(f"script '{script.name}' has no 'void loop()' method: after "
                                 "its setup the robot idles", self.file, script.line,
@@ -201,6 +205,23 @@ class Checker:
             if self.methods.get(method.name) is method:
                 self._method(method, global_scope)
         return checked
+
+    def _special_in_another_case(self, method) -> bool:
+        """`void Loop()`: a special method's name in another case, which the robot
+        never calls; reported as such (an error when it breaks the naming rule too,
+        else a warning). True when it was."""
+        special = method.name.lower()
+        if special not in SPECIAL_METHODS or method.name == special:
+            return False
+        notes = [f"did you mean '{special}'? names are case-sensitive, and only 'void "
+                 f"{special}()' is special: {SPECIAL_METHODS[special]}"]
+        message = f"'{method.name}' is not '{special}': the robot never calls it"
+        report = self.error if method.name[0].isupper() else self._warning
+        report(method, message, len(method.name), notes=notes, col=method.name_col)
+        return True
+
+    def _warning(self, node, message, length, notes=(), col=None):
+        self.report.warning(message, self.file, node.line, col or node.col, length, notes)
 
     def _naming(self, node, name, what, col):
         if not name[0].islower():

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import gc
 import re
+from fractions import Fraction
 
 from commonlang.frontend import syntax as s
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
@@ -174,6 +175,9 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         return Diagnostic(Severity.ERROR, "comment is not closed: this '/*' has no '*/'",
                           source.path, line, col, 2, ("a block comment ends with */",))
     found = _TOKEN.match(text, offset) if offset < len(text) else None
+    decimal = _decimal_literal(source, offset)
+    if decimal is not None:
+        return decimal
     if "'}'" in expected and (found is None or found.group() == "metamethodscollection"):
         unclosed = _unclosed_block(source, offset)
         if unclosed is not None:
@@ -219,6 +223,35 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         wanted = ", ".join(expected[:-1]) + " or " + expected[-1]
     return Diagnostic(Severity.ERROR, f"expected {wanted}, found {found_text}",
                       source.path, line, col, length, tuple(notes))
+
+
+_DECIMAL = re.compile(r"[0-9]*\.[0-9]+")
+
+
+def _decimal_literal(source, offset):
+    """`1.5` or `.5` where the parser stopped at the '.': a number CommonLang cannot
+    write (LANGUAGE.md: int is its only number type), said as such instead of as a
+    stray '.'; None otherwise."""
+    text = source.text
+    if not text.startswith(".", offset):
+        return None
+    start = offset
+    while start > 0 and text[start - 1].isdigit():
+        start -= 1
+    if start > 0 and (text[start - 1].isalnum() or text[start - 1] == "_"):
+        return None                              # a name's digits: x1.5 is no number
+    match = _DECIMAL.match(text, start)
+    if match is None or match.end() <= offset + 1:
+        return None
+    literal = match.group()
+    ratio = Fraction(literal)
+    line, col = source.position(start)
+    return Diagnostic(Severity.ERROR, f"'{literal}' is a decimal number: CommonLang has "
+                      "no decimal literals", source.path, line, col, len(literal),
+                      ("its numbers are whole (int): write the value in a smaller unit "
+                       "(1.5 s as 1500 ms, 2.5 cm as 25 mm)",
+                       f"or scale with whole numbers: (x * {ratio.numerator}) / "
+                       f"{ratio.denominator} is x times {literal}"))
 
 
 _BRACES = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"|[{}]', re.S)
