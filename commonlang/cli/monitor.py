@@ -31,7 +31,10 @@ def run_monitor(args, console):
     try:
         link = serial.serial_for_url(port, baudrate=args.baud, timeout=0.1)
     except (serial.SerialException, ValueError) as exc:
-        raise UsageError(f"cannot open {port}: {exc}") from None
+        from commonlang.devices.ports import PERMISSION_HINT
+
+        hint = f"; {PERMISSION_HINT}" if "Permission denied" in str(exc) else ""
+        raise UsageError(f"cannot open {port}: {exc}{hint}") from None
     print(f"colc: {port} at {args.baud} baud; Ctrl-C ends", file=sys.stderr, flush=True)
     end = time.monotonic() + args.duration / 1000 if args.duration else None
     out = sys.stdout.buffer

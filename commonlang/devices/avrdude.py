@@ -16,7 +16,7 @@ from pathlib import Path
 
 from commonlang.devices.boards import BoardProfile, board_profile
 from commonlang.devices.errors import firmware_error
-from commonlang.devices.ports import choose_port
+from commonlang.devices.ports import PERMISSION_HINT, choose_port
 from commonlang.devices.toolchain import find_tools, tool_environment
 
 DEFAULT_TIMEOUT = 120.0
@@ -114,7 +114,7 @@ def upload_error(output, profile: BoardProfile, port, hex_file, sync_attempts=No
                  text):
         hint = []
         if "Permission denied" in text:
-            hint = ["add your user to the 'dialout' group (then log in again)"]
+            hint = [PERMISSION_HINT]
         return firmware_error(f"cannot open serial port {port}",
                               notes=hint + notes, file=hex_file)
     if re.search(r"not responding|not in sync|cannot get into sync|out of sync", text):

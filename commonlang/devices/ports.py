@@ -99,6 +99,12 @@ def describe(port: SerialPort) -> str:
     return "  ".join(parts)
 
 
+# Linux gives serial ports to the group dialout; a user outside it gets "Permission
+# denied" from avrdude and from the monitor alike (docs/getting-started.md)
+PERMISSION_HINT = ("add your user to the 'dialout' group: sudo usermod -aG dialout $USER, "
+                   "then log out and in again")
+
+
 def choose_port(port="auto", arduino_dir=None) -> str:
     """`port` itself, or for "auto" the one connected Arduino-like port."""
     if port and port != "auto":
