@@ -50,16 +50,15 @@ def extra_of(distribution: str) -> str | None:
     return next((e for e in extras if e not in ("test", "all")), extras[0] if extras else None)
 
 
-def install_hint(module: str) -> str:
-    """`pip install 'colc[EXTRA]'` for the module (or the bare distribution)."""
+def message(module: str, needed_for: str) -> str:
+    """`<needed_for> needs <distribution>, which is not installed: pip install ...`"""
     distribution = DISTRIBUTIONS.get(module, module)
     extra = extra_of(distribution)
-    return f"pip install 'colc[{extra}]'" if extra else f"pip install {distribution}"
-
-
-def message(module: str, needed_for: str) -> str:
-    distribution = DISTRIBUTIONS.get(module, module)
-    return f"{needed_for} needs {distribution}, which is not installed: {install_hint(module)}"
+    if extra:
+        return (f"{needed_for} needs {distribution}, which is not installed: "
+                f"pip install 'colc[{extra}]'")
+    return f"{needed_for} needs {distribution}, which is not installed: pip install " \
+           f"{distribution}"
 
 
 def require(module: str, needed_for: str) -> None:
