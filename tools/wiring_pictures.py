@@ -17,8 +17,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-# configuration -> the board it is wired on, as the picture names it
-ROBOTS = {"ShieldBot1": "Arduino Uno + BOE Shield", "EV3_1": "EV3 brick"}
+# configuration -> (the robot library holding it, the board it is wired on, as the
+# picture names it)
+ROBOTS = {"ShieldBot1": ("commonlang.platforms.arduino.robots", "Arduino Uno + BOE Shield"),
+          "EV3_1": ("commonlang.platforms.ev3dev.robots", "EV3 brick")}
 PICTURES = ROOT / "docs" / "pictures"
 GUIDE = ROOT / "docs" / "getting-started.md"
 # the table of a configuration sits between these lines in the guide
@@ -26,10 +28,12 @@ TABLE = re.compile(r"(<!-- wiring: (\w+) -->\n)(.*?)(<!-- /wiring -->)", re.S)
 
 
 def configuration(name):
-    from commonlang.resources import data_dir
+    import importlib
+
     from commonlang.robots.files import read_configuration
 
-    return read_configuration(data_dir("metamethods") / f"{name}.xml", name)
+    library = Path(importlib.import_module(ROBOTS[name][0]).__file__).parent
+    return read_configuration(library / f"{name}.xml", name)
 
 
 def pictures() -> dict:
@@ -37,7 +41,7 @@ def pictures() -> dict:
     from commonlang.robots.wiring import wiring_svg
 
     return {PICTURES / f"{name}-wiring.svg": wiring_svg(configuration(name), board)
-            for name, board in ROBOTS.items()}
+            for name, (_, board) in ROBOTS.items()}
 
 
 def guide_with_tables(text: str) -> str:

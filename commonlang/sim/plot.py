@@ -12,14 +12,14 @@ import tempfile
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.sim.drive_model import pose_at
+from commonlang.platform.drive_model import pose_at
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
 
 
 def require_matplotlib(needed_for="--plot"):
     """The pyplot module, on the file-only Agg backend; MissingExtra when missing."""
-    from commonlang.extras import MissingExtra, message
+    from commonlang.platform.extras import MissingExtra, message
 
     try:
         import matplotlib

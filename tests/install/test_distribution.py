@@ -96,7 +96,7 @@ def test_all_is_every_extra_a_user_may_want():
 
 def test_the_sim_extra_simulates_every_shipped_robot():
     """Each simulator of colc's own targets has its Python library in the extra."""
-    from commonlang.extras import DISTRIBUTIONS
+    from commonlang.platform.extras import DISTRIBUTIONS
 
     sim = " ".join(PROJECT["optional-dependencies"]["sim"])
     assert DISTRIBUTIONS["ev3dev2"] in sim and "matplotlib" in sim
