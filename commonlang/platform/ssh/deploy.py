@@ -111,18 +111,47 @@ def check_deploy(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOT
     find_tools("ssh", "scp")
 
 
+def login_note(host, user=DEFAULT_USER, ssh="ssh", connect_timeout=CONNECT_TIMEOUT):
+    """What a newcomer should know before scp runs, from one login that may not ask
+    anything (BatchMode): None when a key lets `user` in; a note when ssh will ask
+    for a password (no key is set up) or to accept an unknown host key. Any other
+    failure is left to the copy, which explains it (failures.py)."""
+    try:
+        done = subprocess.run([ssh, "-o", "BatchMode=yes", "-o",
+                               f"ConnectTimeout={connect_timeout:g}", f"{user}@{host}", "true"],
+                              check=False, capture_output=True, text=True, errors="replace",
+                              timeout=connect_timeout + 10, stdin=subprocess.DEVNULL)
+    except (subprocess.TimeoutExpired, OSError):
+        return None
+    if done.returncode == 0:
+        return None
+    output = (done.stderr + done.stdout).lower()
+    if "permission denied (" in output:
+        return (f"colc: no SSH key lets {user}@{host} in: ssh will ask for its password "
+                f"(set one up once: ssh-keygen -t ed25519, then ssh-copy-id {user}@{host})")
+    if "host key verification failed" in output and "has changed" not in output:
+        return (f"colc: the host key of {host} is not known here yet: ssh will ask you to "
+                f"accept it (yes)")
+    return None
+
+
 def deploy_program(program_path, host, user=DEFAULT_USER, run=False,
                remote_dir=DEFAULT_REMOTE_DIR, timeout=DEFAULT_TIMEOUT,
-               connect_timeout=CONNECT_TIMEOUT, causes=None) -> DeployResult:
+               connect_timeout=CONNECT_TIMEOUT, causes=None, progress=None) -> DeployResult:
     """Copy the program to the robot at `host`, make it executable and, with `run`,
     run it there (its output on this terminal). Raises CompileError on failure, with
-    its cause when ssh told it, explained by `causes` (ssh_failures.explain)."""
+    its cause when ssh told it, explained by `causes` (ssh_failures.explain). Before
+    copying, the login is checked (login_note) and what it finds told to `progress`."""
     program = Path(program_path).expanduser()
     if not program.is_file():
         raise firmware_error(f"no program '{program_path}' to deploy")
     tools = find_tools("ssh", "scp")
     plan = deploy_commands(program, host, user, remote_dir, run, tools["ssh"], tools["scp"],
                            connect_timeout)
+    if progress is not None:
+        note = login_note(host, user, tools["ssh"], connect_timeout)
+        if note:
+            progress(note)
     where = f"{user}@{host}"
     context = (host, user, plan.remote_path, causes)
     _run_captured(plan.copy, timeout, f"copying {program.name} to {where}:{plan.remote_path}",

@@ -54,7 +54,8 @@ class SshDeployer(Deployer):
         host, path = settings["host"], Path(program_path)
         progress(f"colc: copying {path.name} to {user}@{host}")
         deployed = deploy_program(path, host, user=user, run=bool(settings.get("run")),
-                                  remote_dir=remote_dir, causes=self.failure_causes)
+                                  remote_dir=remote_dir, causes=self.failure_causes,
+                                  progress=progress)
         status = deployed.exit_status if deployed.ran else None
         return Deployed(f"colc: copied {path.name} to {user}@{host}:{deployed.remote_path}",
                         status)
