@@ -31,7 +31,7 @@ def run_monitor(args, console):
     try:
         link = serial.serial_for_url(port, baudrate=args.baud, timeout=0.1)
     except (serial.SerialException, ValueError) as exc:
-        from commonlang.platforms.arduino.flash.ports import PERMISSION_HINT
+        from commonlang.platforms.arduino.upload.ports import PERMISSION_HINT
 
         hint = f"; {PERMISSION_HINT}" if "Permission denied" in str(exc) else ""
         raise UsageError(f"cannot open {port}: {exc}{hint}") from None
