@@ -27,13 +27,16 @@ def install_hint(packages) -> str:
             f"(apt-get install {' '.join(packages)})")
 
 
-def find_tools(*names, packages=None) -> dict[str, str]:
-    """Absolute paths of `names` on PATH; one CompileError naming every missing one
-    and the Debian packages to install (`packages`: tool -> package, beyond the
-    SDK's own)."""
+def find_tools(*names, packages=None, first=(), after=()) -> dict[str, str]:
+    """Absolute paths of `names`: in the folders `first` (a platform's own tools, say
+    those installed with its core), then on PATH, then in the folders `after`; one
+    CompileError naming every missing one and the Debian packages to install
+    (`packages`: tool -> package, beyond the SDK's own)."""
     found, missing = {}, []
     for name in names:
-        path = shutil.which(name)
+        path = (shutil.which(name, path=os.pathsep.join(map(str, first))) if first else None) \
+            or shutil.which(name) \
+            or (shutil.which(name, path=os.pathsep.join(map(str, after))) if after else None)
         if path:
             found[name] = path
         else:

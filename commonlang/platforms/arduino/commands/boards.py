@@ -23,9 +23,10 @@ def register(sub):
 
 
 def _add_arduino_dir(parser):
-    parser.add_argument("--arduino-dir", metavar="DIR",
-                        help="the Arduino AVR core to use (default: $COLC_ARDUINO_DIR, "
-                             "Debian's arduino-core-avr, or arduino-cli's)")
+    from commonlang.platforms.arduino.upload.deployer import ARDUINO_CORE_OPTIONS
+
+    for option in ARDUINO_CORE_OPTIONS:          # the same as colc flash's
+        parser.add_argument(*option.flags, **option.settings)
 
 
 def run_ports(args, console) -> int:

@@ -76,7 +76,7 @@ def compile_sketch(sketch_dir, board="uno", arduino_dir=None, libraries=(), cach
         libraries = [libraries]          # one folder, not a sequence of characters
     sketch = find_sketch(sketch_dir)
     profile = board_profile(board, arduino_dir)
-    tools = avr_toolchain()
+    tools = avr_toolchain(profile.platform)
     flags = build_flags(profile, tools.major_version, extra_flags)
     try:
         return _build(sketch, profile, tools, flags, libraries, cache_dir, progress)

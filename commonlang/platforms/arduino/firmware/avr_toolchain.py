@@ -34,10 +34,15 @@ def _fingerprint(path: str) -> str:
     return f"{real}:{stat.st_size}:{stat.st_mtime_ns}"
 
 
-def avr_toolchain() -> AvrToolchain:
-    """Find avr-gcc and friends; a CompileError saying what to install if any is missing."""
+def avr_toolchain(platform=None) -> AvrToolchain:
+    """Find avr-gcc and friends (first those installed with the core `platform` by an
+    Arduino IDE or arduino-cli, then on PATH, then in any Arduino data folder:
+    arduino_tools.py); a CompileError saying what to install if any is missing."""
+    from commonlang.platforms.arduino.firmware.arduino_tools import tool_dirs
+
+    first, after = tool_dirs("avr-gcc", platform)
     tools = find_tools("avr-gcc", "avr-g++", "avr-gcc-ar", "avr-objcopy", "avr-size",
-                       packages=AVR_PACKAGES)
+                       packages=AVR_PACKAGES, first=first, after=after)
     version = run_tool([tools["avr-gcc"], "--version"], timeout=30)
     dumped = run_tool([tools["avr-gcc"], "-dumpversion"], timeout=30).stdout.strip()
     try:

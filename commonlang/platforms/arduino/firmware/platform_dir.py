@@ -1,8 +1,8 @@
 """Finding the Arduino AVR platform folder (boards.txt, platform.txt, cores/, variants/).
 
-Looked for, in order: the `--arduino-dir` argument, the COLC_ARDUINO_DIR variable,
-Debian's arduino-core-avr package, then an arduino-cli data folder (the newest
-installed `arduino:avr` version). The argument and variable may name the platform
+Looked for, in order: the `--arduino-core` argument, the COLC_ARDUINO_DIR variable,
+Debian's arduino-core-avr package, then an Arduino data folder of arduino-cli or the
+Arduino IDE 2 (the newest installed `arduino:avr` version). The argument and variable may name the platform
 folder itself, an Arduino IDE folder or an arduino-cli data folder; all three layouts
 are tried, so users can pass whatever folder they know.
 """
@@ -22,7 +22,7 @@ def _is_platform(path: Path) -> bool:
     return (path / "boards.txt").is_file() and (path / "cores" / "arduino").is_dir()
 
 
-def _version_key(name: str):
+def version_key(name: str):
     # "1.8.6" sorts after "1.8.10" as text; compare the numbers instead.
     return tuple(int(part) if part.isdigit() else -1 for part in name.split("."))
 
@@ -32,7 +32,7 @@ def _arduino_cli_platform(data_dir: Path):
     if not versions.is_dir():
         return None
     found = sorted((p for p in versions.iterdir() if _is_platform(p)),
-                   key=lambda p: _version_key(p.name))
+                   key=lambda p: version_key(p.name))
     return found[-1] if found else None
 
 
@@ -45,17 +45,21 @@ def _platform_in(folder: Path):
 
 
 def arduino_cli_data_dirs():
-    """arduino-cli's data folders: its own variable first, then the default."""
+    """The Arduino data folders (arduino-cli's, and the Arduino IDE 2's, which is the
+    same): arduino-cli's own variable first, then each system's default
+    (docs/getting-started.md lists them)."""
     dirs = []
     if os.environ.get("ARDUINO_DIRECTORIES_DATA"):
         dirs.append(Path(os.environ["ARDUINO_DIRECTORIES_DATA"]))
-    dirs.append(Path.home() / ".arduino15")
+    dirs += [Path.home() / ".arduino15", Path.home() / "Library" / "Arduino15"]
+    if os.environ.get("LOCALAPPDATA"):
+        dirs.append(Path(os.environ["LOCALAPPDATA"]) / "Arduino15")
     return dirs
 
 
 def find_platform(arduino_dir=None) -> Path:
     """The Arduino AVR platform folder to build with; a CompileError if none is found."""
-    explicit = [(arduino_dir, "--arduino-dir")] if arduino_dir else []
+    explicit = [(arduino_dir, "--arduino-core")] if arduino_dir else []
     if not explicit and os.environ.get(ENV_VAR):
         explicit = [(os.environ[ENV_VAR], ENV_VAR)]
     for folder, origin in explicit:
@@ -77,4 +81,6 @@ def find_platform(arduino_dir=None) -> Path:
         "the Arduino AVR core is not installed",
         notes=[("install the Debian package arduino-core-avr "
                "(apt-get install arduino-core-avr)"),
-               f"or point --arduino-dir or {ENV_VAR} at an Arduino AVR core"])
+               "or install it with the Arduino IDE or arduino-cli (arduino-cli core "
+               "install arduino:avr)",
+               f"or point --arduino-core or {ENV_VAR} at an Arduino AVR core"])

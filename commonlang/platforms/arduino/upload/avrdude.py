@@ -18,6 +18,7 @@ from commonlang.platforms.arduino.firmware.boards import BoardProfile, board_pro
 from commonlang.platform.errors import firmware_error
 from commonlang.platforms.arduino.upload.ports import PERMISSION_HINT, choose_port
 from commonlang.platform.toolchain import find_tools, tool_environment
+from commonlang.platforms.arduino.firmware.arduino_tools import tool_dirs
 from commonlang.platforms.arduino.firmware.avr_toolchain import AVR_PACKAGES
 
 DEFAULT_TIMEOUT = 120.0
@@ -49,6 +50,11 @@ def avrdude_command(profile: BoardProfile, hex_path, port, sync_attempts=None,
         raise firmware_error(f"avrdude cannot take a file name containing ':': {hex_path}")
     argv = [avrdude, "-c", profile.protocol, "-p", profile.mcu, "-P", port,
             "-b", str(profile.speed), "-D"]
+    # an Arduino-installed avrdude keeps its configuration beside it, not in /etc,
+    # and is always given it (-C), as the Arduino IDE does
+    conf = Path(avrdude).resolve().parent.parent / "etc" / "avrdude.conf"
+    if conf.is_file():
+        argv[1:1] = ["-C", str(conf)]
     if sync_attempts and profile.protocol == "arduino":
         argv += ["-x", f"attempts={int(sync_attempts)}"]
     argv += ["-U", f"flash:w:{hex_path}:i"]
@@ -64,7 +70,8 @@ def flash(hex_path, board="uno", port="auto", timeout=DEFAULT_TIMEOUT,
         raise firmware_error(f"no firmware image '{hex_path}'",
                              notes=["build it first (colc build --compile)"])
     profile = board_profile(board, arduino_dir)
-    avrdude = find_tools("avrdude", packages=AVR_PACKAGES)["avrdude"]
+    first, after = tool_dirs("avrdude", profile.platform)
+    avrdude = find_tools("avrdude", packages=AVR_PACKAGES, first=first, after=after)["avrdude"]
     device = choose_port(port, arduino_dir)
     argv = avrdude_command(profile, hex_file, device, sync_attempts, avrdude)
     try:

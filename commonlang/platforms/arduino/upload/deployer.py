@@ -3,9 +3,26 @@ core (avr_compile.py) and written to the board over its serial port by avrdude."
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from commonlang.platform.deployer import Deployed, Deployer, Option
+from commonlang.platform.options import DeprecatedAlias
+
+
+# the core to build with (platform_dir.py; its avr-gcc and avrdude come with it when
+# an Arduino IDE or arduino-cli installed it), and its old spelling for one release
+ARDUINO_CORE_OPTIONS = (
+    Option(("--arduino-core",), {"metavar": "DIR", "dest": "arduino_dir",
+                                 "help": "Arduino: the AVR core (and the avr-gcc and "
+                                         "avrdude installed with it): its folder, an "
+                                         "Arduino IDE's or an Arduino data folder "
+                                         "(default: COLC_ARDUINO_DIR, Debian's, or "
+                                         "arduino-cli's)"}, build=True),
+    Option(("--arduino-dir",), {"metavar": "DIR", "dest": "arduino_dir",
+                                "action": DeprecatedAlias, "new": "--arduino-core DIR",
+                                "help": argparse.SUPPRESS}, build=True),
+)
 
 
 class AvrdudeDeployer(Deployer):
@@ -19,10 +36,7 @@ class AvrdudeDeployer(Deployer):
         Option(("-b", "--board"), {"metavar": "NAME",
                               "help": "Arduino: the board: uno, nano, mega2560 (default: "
                                       "the robot kind's board, else uno)"}, build=True),
-        Option(("--arduino-dir",), {"metavar": "DIR",
-                                    "help": "Arduino: an AVR core (default: "
-                                            "COLC_ARDUINO_DIR, Debian's, or arduino-cli's)"},
-               build=True),
+        *ARDUINO_CORE_OPTIONS,
         Option(("--libraries",), {"metavar": "DIR", "action": "append", "default": [],
                                   "help": "Arduino: a folder of Arduino libraries (may be "
                                           "repeated)"}, build=True),
