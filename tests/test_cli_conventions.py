@@ -165,3 +165,11 @@ def test_arduino_cli_short_flags_reach_the_deployer():
     args = _parser(["flash"]).parse_args(["flash", "x.commonlang", "-p", "/dev/ttyUSB0",
                                           "-b", "nano"])
     assert (args.port, args.board) == ("/dev/ttyUSB0", "nano")
+
+
+def test_a_fleets_lines_carry_their_unit_too():
+    messages = next(p for p in EXAMPLES if p.name == "Messages.commonlang")
+    done = run_colc("sim", messages, "--fleet", "--duration", "1s", timeout=180)
+    assert done.returncode == 0, done.stderr
+    events = [line for line in done.stdout.splitlines() if line.startswith("  ")]
+    assert events and all(re.match(r"^  \d+\.\d{3} ms \S+/\S+ \S+", line) for line in events)
