@@ -69,7 +69,8 @@ def test_sim_runs_the_installed_robot(rover_site, rover_script):
     lines = [line.strip() for line in done.stdout.splitlines()]
     assert lines[0].startswith("colc sim: DemoRover1 (DemoRover): 2.000 s simulated")
     bump = next(i for i, line in enumerate(lines) if line.endswith("input bump true (in2 TOUCH)"))
-    after = [line.split(" ", 1)[1] for line in lines[bump + 1:] if " meta " in f" {line}"]
+    # (each line: the time and its unit, then the event)
+    after = [line.split(" ms ", 1)[1] for line in lines[bump + 1:] if " meta " in f" {line}"]
     assert after[:3] == ['meta Bumped', 'meta Log "bump"', "meta TurnLeft 90"]
     assert "meta MoveForward 200" in lines[2]
 
