@@ -35,7 +35,7 @@ def test_the_wiring_pictures_are_the_robot_files():
             path.write_text(svg, encoding="utf-8")
         assert path.read_text(encoding="utf-8") == svg, \
             f"{path.name} is stale: python tools/wiring_pictures.py"
-        assert f"![" in GUIDE.read_text() and f"pictures/{path.name}" in GUIDE.read_text()
+        assert f"](pictures/{path.name})" in GUIDE.read_text()
 
 
 def test_a_picture_draws_every_pin_of_its_robot():

@@ -38,7 +38,8 @@ def test_it_is_an_opc_package_every_file_of_which_has_a_content_type(vsix):
     assert "extension.vsixmanifest" in names and "[Content_Types].xml" in names
     types = etree.fromstring(vsix.read("[Content_Types].xml"))
     assert types.tag == f"{CONTENT_TYPES}Types"
-    defaults = {d.get("Extension").lower().lstrip(".") for d in types.iter(f"{CONTENT_TYPES}Default")}
+    defaults = {d.get("Extension").lower().lstrip(".")
+                for d in types.iter(f"{CONTENT_TYPES}Default")}
     for name in names:
         if name != "[Content_Types].xml" and not name.endswith("/"):
             suffix = PurePosixPath(name).suffix.lstrip(".").lower()

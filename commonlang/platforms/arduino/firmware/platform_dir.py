@@ -2,9 +2,9 @@
 
 Looked for, in order: the `--arduino-core` argument, the COLC_ARDUINO_DIR variable,
 Debian's arduino-core-avr package, then an Arduino data folder of arduino-cli or the
-Arduino IDE 2 (the newest installed `arduino:avr` version). The argument and variable may name the platform
-folder itself, an Arduino IDE folder or an arduino-cli data folder; all three layouts
-are tried, so users can pass whatever folder they know.
+Arduino IDE 2 (the newest installed `arduino:avr` version). The argument and variable
+may name the platform folder itself, an Arduino IDE folder or an arduino-cli data
+folder; all three layouts are tried, so users can pass whatever folder they know.
 """
 
 from __future__ import annotations
