@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import re
+from pathlib import Path
 
 import pytest
 from colc_testing import EXAMPLES, ROOT, run_colc
@@ -173,3 +174,17 @@ def test_a_fleets_lines_carry_their_unit_too():
     assert done.returncode == 0, done.stderr
     events = [line for line in done.stdout.splitlines() if line.startswith("  ")]
     assert events and all(re.match(r"^  \d+\.\d{3} ms \S+/\S+ \S+", line) for line in events)
+
+
+def test_the_default_baud_is_the_shipped_robots_serial_baud():
+    import importlib
+
+    from commonlang.platform.options import DEFAULT_BAUD
+    from commonlang.robots.files import read_configuration
+
+    library = importlib.import_module("commonlang.platforms.arduino.robots")
+    folder = Path(library.__file__).parent
+    for name in ("ShieldBot1", "ShieldBotWiFi1"):
+        config = read_configuration(folder / f"{name}.xml", name)
+        (baud,) = [c.value for c in config.constants if c.name == "SERIAL_BAUD"]
+        assert baud == DEFAULT_BAUD, name

@@ -161,6 +161,21 @@ def test_quick_fixes_did_you_mean_declare_and_return(lsp, tmp_path):
     lsp.close(uri)
 
 
+def test_a_special_method_in_another_case_is_fixed_to_its_name(lsp, tmp_path):
+    uri = (tmp_path / "Cased.commonlang").as_uri()
+    text = SCRIPT.replace("void loop()", "void Loop()")
+    assert "void Loop()" in text
+    diagnostics = lsp.open(uri, text)
+    assert any(d.message.startswith("'Loop' is not 'loop': the robot never calls it")
+               for d in diagnostics)
+    (fix,) = fixes_at(lsp, uri, text, "Loop()")
+    assert fix.title == "Change to 'loop'"
+    text = apply(text, fix.edit.changes[uri])
+    assert "void loop()" in text
+    assert [d.message for d in lsp.change(uri, text) if d.severity.name == "Error"] == []
+    lsp.close(uri)
+
+
 def test_semantic_tokens_tell_variables_parameters_methods_metamethods(lsp, doc):
     got = lsp.run(lsp.client.text_document_semantic_tokens_full_async(
         types.SemanticTokensParams(text_document=types.TextDocumentIdentifier(uri=doc))))
