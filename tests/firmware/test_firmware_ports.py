@@ -78,3 +78,20 @@ def test_ports_command_without_ports(stand_in_ports):
     out = io.StringIO()
     run_ports(Args(), Console(out=out, err=io.StringIO()))
     assert out.getvalue() == "no serial ports found\n"
+
+
+def test_ports_command_says_when_the_user_may_not_open_the_board(stand_in_ports, tmp_path,
+                                                                 monkeypatch):
+    # a device file this user may not open: as root every file opens, so the
+    # permission check itself is the stand-in here
+    device = tmp_path / "ttyACM0"
+    device.write_text("")
+    stand_in_ports([StandInPort(str(device), 0x2341, 0x0043, "Arduino Uno")])
+    from commonlang.platforms.arduino.upload import ports
+
+    monkeypatch.setattr(ports.os, "access", lambda path, mode: path != str(device))
+    out = io.StringIO()
+    assert run_ports(Args(), Console(out=out, err=io.StringIO())) == 0
+    assert out.getvalue().splitlines()[-1] == (
+        f"{device}: you may not open it: add your user to the 'dialout' group: sudo "
+        "usermod -aG dialout $USER, then log out and in again")

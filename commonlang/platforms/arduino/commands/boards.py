@@ -32,7 +32,7 @@ def _add_arduino_dir(parser):
 def run_ports(args, console) -> int:
     """List serial ports; the last line says what `--port auto` would do."""
     from commonlang.platforms.arduino import serial_ports
-    from commonlang.platforms.arduino.upload.ports import describe
+    from commonlang.platforms.arduino.upload.ports import PERMISSION_HINT, describe, forbidden
 
     ports = serial_ports(args.arduino_dir)
     if not ports:
@@ -53,6 +53,8 @@ def run_ports(args, console) -> int:
                      "name one with --port")
     for port in candidates:
         console.detail(describe(port))
+        if forbidden(port.device):        # before a flash fails on it
+            console.info(f"{port.device}: you may not open it: {PERMISSION_HINT}")
     return 0
 
 

@@ -9,6 +9,7 @@ named from the ids listed in the core's boards.txt where possible.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import serial.tools.list_ports
@@ -103,6 +104,12 @@ def describe(port: SerialPort) -> str:
 # denied" from avrdude and from the monitor alike (docs/getting-started.md)
 PERMISSION_HINT = ("add your user to the 'dialout' group: sudo usermod -aG dialout $USER, "
                    "then log out and in again")
+
+
+def forbidden(device: str) -> bool:
+    """Whether a serial port that exists cannot be opened by this user (on Linux: not
+    in the group dialout); then PERMISSION_HINT says what to do."""
+    return os.path.exists(device) and not os.access(device, os.R_OK | os.W_OK)
 
 
 def choose_port(port="auto", arduino_dir=None) -> str:
