@@ -79,7 +79,8 @@ def test_bad_arduino_dir_says_what_was_expected(tmp_path):
     with pytest.raises(CompileError) as caught:
         find_platform(tmp_path)
     [error] = caught.value.diagnostics
-    assert error.message == f"no Arduino AVR core in '{tmp_path}' (from --arduino-dir)"
+    # (the option's name since --arduino-dir became --arduino-core)
+    assert error.message == f"no Arduino AVR core in '{tmp_path}' (from --arduino-core)"
 
 
 def test_boards_command(tmp_path):
