@@ -12,7 +12,7 @@ import re
 from fractions import Fraction
 
 from commonlang.frontend import syntax as s
-from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
+from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity, as_fields
 from commonlang.frontend.expressions import INT32_MAX, NEGATED, fold_precedence
 from commonlang.resources import data_dir
 from commonlang.frontend.source import SourceFile
@@ -45,7 +45,7 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
         # (textX would read the file named file_name instead of an empty string)
         raise CompileError([Diagnostic(Severity.ERROR, "expected 'script' or "
                                        "'metamethodscollection', found end of file",
-                                       source.path, 1, 1)])
+                                       source.path, 1, 1, code="E0101")])
     _check_nesting(source)
     # Parsing builds many small objects; the cyclic collector would walk all of
     # them again and again (quadratic on big files), and nothing here is garbage.
@@ -94,7 +94,7 @@ def _parse_fast(source: SourceFile, reporter):
 
 # ----- nesting -------------------------------------------------------------------
 
-# LANGUAGE.md §1 (limits): brackets nest at most this deep. The parser, the checker and
+# docs/language.md#limits: brackets nest at most this deep. The parser, the checker and
 # the generated programs all recurse once per level, and Python, the EV3's language,
 # refuses 100 levels of indentation and 200 of parentheses; 64 leaves room for what
 # lowering adds (a loop's own level, `_wrap(...)` around arithmetic).
@@ -119,7 +119,7 @@ def _check_nesting(source: SourceFile):
                     Severity.ERROR, f"brackets nested more than {MAX_NESTING} deep",
                     source.path, line, col, 1,
                     notes=["split the expression or the statement with local variables "
-                           "or methods"])])
+                           "or methods"], code="E0111")])
         elif bracket in _CLOSING:
             depth = max(depth - 1, 0)
 
@@ -173,7 +173,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         else len(text)
     if text.startswith("/*", offset) and "*/" not in text[offset + 2:]:
         return Diagnostic(Severity.ERROR, "comment is not closed: this '/*' has no '*/'",
-                          source.path, line, col, 2, ("a block comment ends with */",))
+                          source.path, line, col, 2, ("a block comment ends with */",),
+                          code="E0102")
     found = _TOKEN.match(text, offset) if offset < len(text) else None
     decimal = _decimal_literal(source, offset)
     if decimal is not None:
@@ -189,7 +190,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         length = 1
         if not rest and "'metamethodscollection'" in expected and \
                 not re.search(r"\bmetamethodscollection\b", text):
-            # the most common reason: a file that has only scripts (LANGUAGE.md §1)
+            # the most common reason: a file that has only scripts (docs/language.md#files)
             notes.append("a file ends with one 'metamethodscollection { meta ...; }' "
                          "block declaring the metamethods its scripts call")
     else:
@@ -200,7 +201,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         if quote in "\"'" and (len(token) == 1 or not token.endswith(quote)):
             return Diagnostic(Severity.ERROR, "string literal is not closed on its line",
                               source.path, line, col, length,
-                              (f"a string ends with {quote} on the line it starts",))
+                              (f"a string ends with {quote} on the line it starts",),
+                              code="E0103")
         if token == "=" and "an operator" in expected:
             notes.append("'=' assigns a value; '==' compares")
     before = text[:offset].rstrip()
@@ -211,7 +213,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         line, col = source.position(typed.start())
         return Diagnostic(Severity.ERROR, f"'{typed.group()}' is not a statement: expected "
                           f"'=', '(' or '++'/'--' after it, found {found_text}",
-                          source.path, line, col, len(typed.group()), tuple(notes))
+                          source.path, line, col, len(typed.group()), tuple(notes),
+                          code="E0104")
     if "';'" in expected and "\n" in text[len(before):offset]:
         # like gcc and rustc: a missing ';' is reported right after what precedes it,
         # not at the start of the next line
@@ -222,7 +225,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
     else:
         wanted = ", ".join(expected[:-1]) + " or " + expected[-1]
     return Diagnostic(Severity.ERROR, f"expected {wanted}, found {found_text}",
-                      source.path, line, col, length, tuple(notes))
+                      source.path, line, col, length, tuple(notes), code="E0101",
+                      fields=as_fields({"expected": expected, "found": found_text}))
 
 
 _DECIMAL = re.compile(r"[0-9]*\.[0-9]+")
@@ -251,7 +255,7 @@ def _decimal_literal(source, offset):
                       ("its numbers are whole (int): write the value in a smaller unit "
                        "(1.5 s as 1500 ms, 2.5 cm as 25 mm)",
                        f"or scale with whole numbers: (x * {ratio.numerator}) / "
-                       f"{ratio.denominator} is x times {literal}"))
+                       f"{ratio.denominator} is x times {literal}"), code="E0114")
 
 
 _BRACES = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"|[{}]', re.S)
@@ -279,7 +283,7 @@ def _unclosed_block(source, offset):
     notes = [(f"the '}}' at line {source.position(suspect[1])[0]} is indented like "
               "another block: it may close this one too early")] if suspect else []
     return Diagnostic(Severity.ERROR, "this block is not closed: a '}' is missing",
-                      source.path, line, col, 1, tuple(notes))
+                      source.path, line, col, 1, tuple(notes), code="E0105")
 
 
 def _line_before(source, offset):
@@ -292,7 +296,7 @@ def _line_before(source, offset):
 
 # ----- textX model -> syntax tree -------------------------------------------------
 
-# LANGUAGE.md §2, the escapes of the first implementation's (Java-like) strings;
+# docs/language.md#string-literals, the escapes of the first implementation's (Java-like) strings;
 # \uXXXX is read separately
 _ESCAPES = {'"': '"', "'": "'", "\\": "\\", "n": "\n", "t": "\t", "r": "\r", "b": "\b",
             "f": "\f"}
@@ -409,7 +413,7 @@ class _TreeBuilder:
         return args
 
     # `X? (',' X?)*` (grammar: ParameterList, ArgumentList): the first
-    # implementation let list elements out, and LANGUAGE.md §1 keeps that, each
+    # implementation let list elements out, and docs/language.md#original-forms keeps that, each
     # comma that separates nothing ignored with a warning.
 
     @staticmethod
@@ -439,7 +443,7 @@ class _TreeBuilder:
                 line, col = self.source.position(offset)
                 self.reporter.warning(f"empty {what} in the {what} list of '{name}': the "
                                       "extra ',' is ignored", self.source.path, line, col,
-                                      notes=[reading()])
+                                      notes=[reading()], code="W0101")
                 pending = pending or follows
             later -= follows
 
@@ -482,7 +486,7 @@ class _TreeBuilder:
             if obj.otherwise is not None:
                 otherwise = self.statement(obj.otherwise)
                 if not isinstance(otherwise, (s.If, s.Block)):
-                    # `else Idle(1);` means `else { Idle(1); }` (LANGUAGE.md §3): a
+                    # `else Idle(1);` means `else { Idle(1); }` (docs/language.md#statements): a
                     # block of its own, so a declaration there is local to it
                     end_line, end_col = self.source.position(obj.otherwise._tx_position_end - 1)
                     otherwise = s.Block(otherwise.line, otherwise.col, [otherwise],
@@ -560,7 +564,8 @@ class _TreeBuilder:
                 f"{sign}{digits[:12]}...{digits[-4:]} ({len(digits)} digits)"
             self.reporter.error(f"integer literal {shown} does not fit in a 32-bit int",
                                 self.source.path, line, col, length,
-                                notes=["int ranges from -2147483648 to 2147483647"])
+                                notes=["int ranges from -2147483648 to 2147483647"],
+                                code="E0106")
             value = 0
         return s.IntLiteral(line, col, -value if negative else value, length)
 
@@ -586,7 +591,8 @@ class _TreeBuilder:
                 continue
             if nxt not in _ESCAPES:
                 self.reporter.error(f"unknown escape sequence '\\{nxt}' in string",
-                                    self.source.path, line, at, 2, notes=[_ESCAPES_NOTE])
+                                    self.source.path, line, at, 2, notes=[_ESCAPES_NOTE],
+                                    code="E0107")
                 out.append(nxt)
             else:
                 out.append(_ESCAPES[nxt])
@@ -603,7 +609,7 @@ class _TreeBuilder:
             found = len(digits.group()) if digits else 0
             self.reporter.error("'\\u' must be followed by four hexadecimal digits",
                                 self.source.path, line, at, 2 + found,
-                                notes=["e.g. \\u00e9 for \u00e9"])
+                                notes=["e.g. \\u00e9 for \u00e9"], code="E0108")
             return None, 2 + found
         unit = int(digits.group(), 16)
         if 0xD800 <= unit <= 0xDBFF:
@@ -616,7 +622,7 @@ class _TreeBuilder:
                                 "and stands for no character on its own", self.source.path,
                                 line, at, 6,
                                 notes=["a character beyond U+FFFF is written as a pair: "
-                                       "\\ud83d\\ude00 for U+1F600"])
+                                       "\\ud83d\\ude00 for U+1F600"], code="E0109")
             return None, 6
         if unit == 0:
             self._nul(line, at, 6)
@@ -626,4 +632,5 @@ class _TreeBuilder:
         self.reporter.error("a string cannot hold the character U+0000", self.source.path,
                             line, col, length,
                             notes=["a C++ target's string would end there, so the same "
-                                   "script would print differently on each robot"])
+                                   "script would print differently on each robot"],
+                            code="E0110")

@@ -16,6 +16,11 @@ import importlib.util
 import re
 from importlib import metadata
 
+# (the exit-status policy's own, below the SDK, as UsageError is)
+from commonlang.exit_status import MissingExtra
+
+__all__ = ["DISTRIBUTIONS", "MissingExtra", "extra_of", "message", "missing_extra", "require"]
+
 # import name -> the distribution on the package index that provides it
 DISTRIBUTIONS = {
     "ev3dev2": "python-ev3dev2",
@@ -25,14 +30,6 @@ DISTRIBUTIONS = {
     "websockets": "websockets",
 }
 _REQUIREMENT = re.compile(r"^\s*([A-Za-z0-9][A-Za-z0-9._-]*).*;\s*extra\s*==\s*['\"]([^'\"]+)")
-
-
-class MissingExtra(Exception):
-    """An optional dependency is not installed; the message names the extra."""
-
-    def __init__(self, message: str, module: str):
-        super().__init__(message)
-        self.module = module
 
 
 def _normalized(name: str) -> str:

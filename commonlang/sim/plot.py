@@ -24,7 +24,8 @@ def require_matplotlib(needed_for="--plot"):
     try:
         import matplotlib
     except ImportError:
-        raise MissingExtra(message("matplotlib", needed_for), "matplotlib") from None
+        raise MissingExtra(message("matplotlib", needed_for), "matplotlib",
+                           code="E0711") from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as pyplot
 
@@ -79,7 +80,7 @@ def save_figure(pyplot, figure, destination, image_format, what):
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR,
                                        f"cannot write {what}: {exc.strerror}",
-                                       str(destination))])
+                                       str(destination), code="E0006")])
     finally:
         pyplot.close(figure)
         if temporary is not None and os.path.exists(temporary):

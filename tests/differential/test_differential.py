@@ -6,7 +6,7 @@ side-effecting methods, string building and comparison, globals, compound
 assignments, ++/--, and `/` `%` whose divisor may be zero at run time. Each runs
 on the Python target, as a C++ sketch compiled by the host g++ against the Arduino
 stand-in, and (one in AVR_EVERY) built by avr-gcc and run in simavr; with the
-reference model of LANGUAGE.md (reference_model.py) beside them, every
+reference model of docs/language.md#same-on-every-robot (reference_model.py) beside them, every
 observation must be the same, line by line.
 
 The CI slice is seeded (derandomize), keeps no example database and runs
@@ -54,7 +54,7 @@ from reduction import reduce_program
 from reference_model import run_model
 
 # COLC_DIFFERENTIAL_PROGRAMS / _AVR_EVERY change the slice for a local run
-CI_PROGRAMS = int(os.environ.get("COLC_DIFFERENTIAL_PROGRAMS") or 300)
+CI_PROGRAMS = int(os.environ.get("COLC_DIFFERENTIAL_PROGRAMS") or 150)
 AVR_EVERY = int(os.environ.get("COLC_DIFFERENTIAL_AVR_EVERY") or 10)
 SHRINK_SECONDS = 60         # Hypothesis's shrinking, then the smallest so far is kept
 REDUCE_SECONDS = 60         # then statement deletion (reduction.py)

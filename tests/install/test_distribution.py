@@ -11,7 +11,6 @@ import subprocess
 import sys
 import zipfile
 
-import pytest
 from colc_testing import ROOT
 
 if sys.version_info >= (3, 11):
@@ -19,7 +18,6 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-pytestmark = pytest.mark.slow
 PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
 
 

@@ -19,7 +19,6 @@ from pathlib import Path
 
 import pytest
 
-pytestmark = pytest.mark.slow
 PIP_TIMEOUT = 900
 
 
@@ -70,7 +69,9 @@ def _one_line_naming(done, extra):
     assert done.returncode == 1, done.stdout + done.stderr
     assert "Traceback" not in done.stderr
     (line,) = done.stderr.strip().splitlines()
-    assert line.startswith("colc: error: ") and line.endswith(f"pip install 'colc[{extra}]'")
+    # (colc: error: ..., or colc: error[E0711]: ... where what it stops has a code)
+    assert re.match(r"colc: error(\[[EW]\d{4}\])?: ", line), line
+    assert line.endswith(f"pip install 'colc[{extra}]'"), line
     return line
 
 

@@ -88,10 +88,14 @@ def test_robots_lists_the_pi_with_its_package(pi_env, pi_site):
 
 
 def test_without_the_plugin_there_is_no_pi(tmp_path):
+    import importlib.util
+
+    if importlib.util.find_spec("colc_raspberrypi") is not None:
+        pytest.skip("the Pi plug-in is installed in this environment: nothing to check")
     (tmp_path / "Drive.commonlang").write_text(DRIVE)
     done = run_colc("build", tmp_path / "Drive.commonlang", "-o", tmp_path / "out")
     assert done.returncode == 1
-    assert "error: robot kind 'RaspberryPi' not found" in done.stderr
+    assert "error[E0401]: robot kind 'RaspberryPi' not found" in done.stderr
 
 
 def test_build_writes_a_python3_gpiozero_program(built):
@@ -153,7 +157,8 @@ def _code_of(kind_file, helper):
 
 
 def test_the_mqtt_link_is_the_ev3s():
-    # same topics, queueing, reconnection and timing: LANGUAGE.md's one behaviour
+    # same topics, queueing, reconnection and timing: the one behaviour of
+    # docs/language.md#same-on-every-robot
     assert _code_of(PI_KIND, "mqtt_link") == _code_of(EV3_KIND, "mqtt_link")
     pi, ev3 = load_xml(PI_KIND), load_xml(EV3_KIND)
     for name in ("StartConnection", "Subscribe", "Publish", "ReceivedMessage"):

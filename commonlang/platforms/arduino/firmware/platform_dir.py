@@ -69,7 +69,7 @@ def find_platform(arduino_dir=None) -> Path:
                 f"no Arduino AVR core in '{folder}' (from {origin})",
                 notes=[("expected boards.txt and cores/arduino there, or in "
                        "hardware/arduino/avr or packages/arduino/hardware/avr/<version> "
-                       "below it")])
+                       "below it")], code="E0803")
         return platform.resolve()
     if _is_platform(DEBIAN_PLATFORM):
         return DEBIAN_PLATFORM
@@ -83,4 +83,4 @@ def find_platform(arduino_dir=None) -> Path:
                "(apt-get install arduino-core-avr)"),
                "or install it with the Arduino IDE or arduino-cli (arduino-cli core "
                "install arduino:avr)",
-               f"or point --arduino-core or {ENV_VAR} at an Arduino AVR core"])
+               f"or point --arduino-core or {ENV_VAR} at an Arduino AVR core"], code="E0803")
