@@ -34,6 +34,9 @@ LANES = {
         "test_arduino_names.py", "test_backend_plugins.py", "test_compat.py",
         "test_generated_code.py", "test_hostile_inputs.py", "test_migrate.py",
         "test_semantics.py", "sweep/",
+        # a wheel built and installed into fresh venvs, simulated with simavr; the
+        # sims of the convention checks
+        "install/", "test_cli_conventions.py",
     ],
     "network": [
         "mqtt/", "fleet/", "raspberrypi/test_pi_mqtt.py", "sweep/",

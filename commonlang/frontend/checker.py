@@ -191,8 +191,12 @@ class Checker:
             global_scope.names[var.name] = symbol
             checked.globals.append(symbol)
         self.methods = {}
+        misspelt = set()
         for method in script.methods:
-            self._naming(method, method.name, "method", method.name_col)
+            if self._special_in_another_case(method):
+                misspelt.add(method.name.lower())
+            else:
+                self._naming(method, method.name, "method", method.name_col)
             if method.name in self.methods:
                 self._duplicate(method, method.name, self.methods[method.name], method.name_col)
                 continue
@@ -206,7 +210,7 @@ class Checker:
                     self.error(method, "E0211", f"'{method.name}' must be declared 'void "
                                        f"{method.name}()' ({SPECIAL_METHODS[method.name]})",
                                len(method.name), col=method.name_col)
-        if "loop" not in self.methods:
+        if "loop" not in self.methods and "loop" not in misspelt:
             # docs/language.md#original-forms: the first implementation accepted it
             self.report.warning(f"script '{script.name}' has no 'void loop()' method: after "
                                 "its setup the robot idles", self.file, script.line,
@@ -218,6 +222,24 @@ class Checker:
             if self.methods.get(method.name) is method:
                 self._method(method, global_scope)
         return checked
+
+    def _special_in_another_case(self, method) -> bool:
+        """`void Loop()`: a special method's name in another case, which the robot
+        never calls; reported as such (an error when it breaks the naming rule too,
+        else a warning). True when it was."""
+        special = method.name.lower()
+        if special not in SPECIAL_METHODS or method.name == special:
+            return False
+        notes = [f"did you mean '{special}'? names are case-sensitive, and only 'void "
+                 f"{special}()' is special: {SPECIAL_METHODS[special]}"]
+        message = f"'{method.name}' is not '{special}': the robot never calls it"
+        if method.name[0].isupper():
+            self.error(method, "E0212", message, len(method.name), notes=notes,
+                       col=method.name_col)
+        else:
+            self.report.warning(message, self.file, method.line, method.name_col,
+                                len(method.name), notes, code="W0202")
+        return True
 
     def _naming(self, node, name, what, col):
         if not name[0].islower():

@@ -51,6 +51,14 @@ def run_ev3(output, robot, inputs, duration_ms: float):
     return run_events(output, robot, records, events, done.stderr)
 
 
+def _require_ev3dev2():
+    """Before the runner's process starts: without the library it would die with a
+    traceback of its own (colc[sim] brings it)."""
+    from commonlang.platform.extras import require
+
+    require("ev3dev2", "colc sim of an ev3dev brick")
+
+
 class Ev3devSimulator(Simulator):
     """ev3dev bricks: the program against the real python-ev3dev2 on a fake sysfs."""
 
@@ -58,7 +66,9 @@ class Ev3devSimulator(Simulator):
     elements = frozenset({"sensor-input", "motor-wheel"})
 
     def run(self, output, robot, inputs, duration_ms):
+        _require_ev3dev2()
         return run_ev3(output, robot, inputs, duration_ms)
 
     def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+        _require_ev3dev2()
         return Ev3FleetMember(output, robot, inputs, duration_ms, lockstep)
