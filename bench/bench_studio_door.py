@@ -34,7 +34,7 @@ MB = 1_000_000
 def start(folder):
     process = subprocess.Popen(
         [shutil.which("colc") or "colc", "studio", "MyScript.commonlang", "--no-browser",
-         "--port", "0"], cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+         "--http-port", "0"], cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
         text=True)
     found = re.search(r":(\d+)/\?token=(\S+)", process.stdout.readline())
     return process, int(found.group(1)), found.group(2)

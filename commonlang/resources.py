@@ -16,7 +16,7 @@ _PACKAGE = Path(__file__).resolve().parent
 
 
 def data_dir(name: str) -> Path:
-    """The folder `name` ('grammar', 'schema')."""
+    """The folder `name` ('grammar', 'schema', 'docs', 'examples')."""
     inside = _PACKAGE / name
     if inside.is_dir():
         return inside

@@ -34,7 +34,10 @@ LANES = {
         "studio/test_server_process.py",
         "test_arduino_names.py", "test_backend_plugins.py", "test_compat.py",
         "test_generated_code.py", "test_hostile_inputs.py", "test_migrate.py",
-        "test_semantics.py",
+        "test_semantics.py", "sweep/",
+        # a wheel built and installed into fresh venvs, simulated with simavr; the
+        # sims of the convention checks
+        "install/", "test_cli_conventions.py",
     ],
     "network": [
         "mqtt/", "fleet/", "raspberrypi/test_pi_mqtt.py", "sweep/",
@@ -46,7 +49,7 @@ LANES = {
         "fleet/test_sim_real_broker.py",
     ],
     "browser": [
-        "studio/test_browser.py", "studio/test_classroom.py",
+        "studio/test_browser.py", "studio/test_classroom.py", "sweep/test_report.py",
     ],
 }
 SLOW_LIST = HERE / "slow_tests.txt"

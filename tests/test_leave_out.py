@@ -7,7 +7,7 @@ from __future__ import annotations
 from colc_testing import ROOT
 
 from commonlang.driver import CompileOptions, compile_file
-from commonlang.sim.simulator import plan
+from commonlang.sim.simulator import compile_script, plan
 
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
 
@@ -24,6 +24,7 @@ def test_left_out_pairs_are_not_compiled_and_the_others_are_unchanged():
 
 
 def test_a_plan_leaves_out_the_robots_named():
-    ready = plan(str(MESSAGES), leave_out=frozenset({"Coordinator/EV3_1"}))
+    script = compile_script(str(MESSAGES), leave_out=frozenset({"Coordinator/EV3_1"}))
+    ready = plan(str(MESSAGES), ready=script)
     assert [(o.script, o.config) for o, *_ in ready.targets] == [
         ("Follower", "ShieldBot1"), ("Follower", "EV3_1")]

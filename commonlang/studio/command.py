@@ -3,8 +3,10 @@ simulation, served on this computer (docs/studio.md)."""
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
+from commonlang.cli.options import DeprecatedAlias
 from commonlang.platform.errors import UsageError
 
 DEFAULT_PORT = 8765
@@ -21,8 +23,12 @@ def register(sub):
                                    "folder (and below) can be opened and saved.")
     p.add_argument("file", nargs="?", metavar="FILE",
                    help="the .commonlang file to open first (inside the current folder)")
-    p.add_argument("--port", type=int, default=DEFAULT_PORT, metavar="N",
-                   help=f"the port to listen on (default {DEFAULT_PORT}; 0: any free port)")
+    # (--port is a serial port in every other command: the studio's is --http-port)
+    p.add_argument("--http-port", type=int, default=DEFAULT_PORT, metavar="N",
+                   help=f"the TCP port the studio serves on (default {DEFAULT_PORT}; 0: any "
+                        f"free port)")
+    p.add_argument("--port", dest="http_port", type=int, action=DeprecatedAlias,
+                   new="--http-port N", help=argparse.SUPPRESS)
     p.add_argument("--no-browser", action="store_true",
                    help="only print the address (with its token); do not open a browser")
     p.add_argument("--token", metavar="TOKEN",
@@ -50,17 +56,17 @@ def run_studio(args, console):
     import threading
     import webbrowser
 
-    try:
-        import uvicorn
-        import uvicorn.config
+    from commonlang.platform.extras import require
 
-        from commonlang.studio.door import new_token
-        from commonlang.studio.incoming import MAX_REQUEST_BYTES
-        from commonlang.studio.server import create_app
-        from commonlang.studio.stopping import Jobs
-    except ImportError as exc:
-        raise UsageError(f"colc studio needs its server ({exc.name} is missing): "
-                         f"pip install 'colc[studio]'") from None
+    for module in ("starlette", "uvicorn", "websockets", "psutil"):
+        require(module, "colc studio")
+    import uvicorn
+    import uvicorn.config
+
+    from commonlang.studio.door import new_token
+    from commonlang.studio.incoming import MAX_REQUEST_BYTES
+    from commonlang.studio.server import create_app
+    from commonlang.studio.stopping import Jobs
     root = Path.cwd().resolve()
     first = None
     if args.file is not None:
@@ -75,8 +81,8 @@ def run_studio(args, console):
         if not (root / relative).is_file():
             raise UsageError(f"{args.file}: no such file")
         first = relative
-    if not 0 <= args.port <= 65535:
-        raise UsageError(f"--port {args.port}: a port is 0 to 65535")
+    if not 0 <= args.http_port <= 65535:
+        raise UsageError(f"--http-port {args.http_port}: a port is 0 to 65535")
     token = new_token() if args.token is None else args.token
     if not token or not all(c.isalnum() or c in "-_.~" for c in token):
         raise UsageError("--token: a token is one or more letters, digits, '-', '_', '.' "
@@ -84,10 +90,10 @@ def run_studio(args, console):
     listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
     try:
-        listener.bind(("127.0.0.1", args.port))
+        listener.bind(("127.0.0.1", args.http_port))
     except OSError as exc:
         listener.close()
-        raise UsageError(f"--port {args.port}: cannot listen there ({exc.strerror}); "
+        raise UsageError(f"--http-port {args.http_port}: cannot listen there ({exc.strerror}); "
                          f"choose another port, or 0 for any free one") from None
     # listening before the address is printed: a browser (or a test) that connects at
     # once waits in the backlog until uvicorn serves, instead of being refused

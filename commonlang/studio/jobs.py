@@ -11,7 +11,8 @@ from __future__ import annotations
 import argparse
 import importlib
 
-from commonlang.diagnostics import CompileError
+from commonlang.console import Console
+from commonlang.exit_status import EXIT_OK, EXIT_USAGE, ending
 
 
 class _Lines:
@@ -40,9 +41,6 @@ def run_command(argv: list, emit) -> int:
     """Run one colc command (`argv[0]` names its module in commonlang.cli) the way the
     `colc` entry point does; its output goes line by line to emit(stream, line).
     Returns the exit status."""
-    from commonlang.cli.main import EXIT_INPUT, EXIT_USAGE, Console, UsageError
-    from commonlang.platform.deployer import DeployUsageError
-
     out, err = _Lines(emit, "out"), _Lines(emit, "err")
     parser = argparse.ArgumentParser(prog="colc", exit_on_error=False)
     sub = parser.add_subparsers(dest="command")
@@ -55,16 +53,13 @@ def run_command(argv: list, emit) -> int:
     console = Console(out=out, err=err)
     console.colour = False
     try:
-        status = int(args.func(args, console) or 0)
-    except (UsageError, DeployUsageError) as exc:
-        err.write(f"colc: error: {exc}\n")
-        status = EXIT_USAGE
-    except CompileError as exc:
-        console.diagnostics(exc.diagnostics, getattr(args, "failed_note", None))
-        status = EXIT_INPUT
-    except OSError as exc:
-        err.write(f"colc: error: {exc}\n")
-        status = EXIT_INPUT
+        status = int(args.func(args, console) or EXIT_OK)
+    except Exception as exc:  # noqa: BLE001 -- exit_status.ending decides, as for colc
+        end = ending(exc)
+        if end is None:
+            raise
+        console.ended(end, getattr(args, "failed_note", None))
+        status = end.status
     out.flush()
     err.flush()
     return status

@@ -78,7 +78,7 @@ def simulate(path: Path, text: str, scenario: Path | None, target: str | None,
     as the page draws them, or the diagnostics that stopped it. `stopping` (a
     threading.Event) set: no further robot is started."""
     from commonlang.sim.fleet import plan_fleet, run_fleet
-    from commonlang.sim.simulator import plan, run
+    from commonlang.sim.simulator import compile_script, plan, run
 
     paths = (path.parent,)
     with tempfile.TemporaryDirectory(prefix="colc-studio-sim-") as scratch:
@@ -94,13 +94,14 @@ def simulate(path: Path, text: str, scenario: Path | None, target: str | None,
             leave_out = frozenset(f"{r['script']}/{r['config']}" for r in refused)
             if stopping is not None and stopping.is_set():
                 raise Stopping("the studio is stopping")
+            script = compile_script(str(copy), target or None, paths, leave_out)
             if fleet:
                 ready = plan_fleet(str(copy), scenario_path, target or None, duration_ms,
-                                   paths, seed, leave_out=leave_out)
+                                   paths, seed, ready=script)
                 runs = run_fleet(ready).runs
             else:
                 ready = plan(str(copy), scenario_path, target or None, duration_ms, paths,
-                             leave_out=leave_out)
+                             ready=script)
                 runs = run(ready)
             scene = ready.scenario
         except CompileError as exc:

@@ -44,7 +44,8 @@ def shipped(tmp_path_factory):
 
 def test_done_when_go_drive_and_done(shipped):
     stdout, trace = shipped[0]
-    shown = [line.strip() for line in stdout]
+    # (the printed times carry their unit: 12.000 ms ...)
+    shown = [line.strip().replace(" ms ", " ", 1) for line in stdout]
     go = first_index(shown, rf"^\S+ {COORDINATOR} send fleet/follower \"go\"$")
     for follower in FOLLOWERS:
         heard = first_index(shown, rf"^\S+ {follower} receive fleet/follower \"go\" from "
@@ -167,7 +168,7 @@ def test_a_robot_kind_no_simulator_runs_is_refused_at_its_pair(tmp_path):
         "script Follower targets (ESP8266ShieldBot, ShieldBotWiFi1)"))
     done = run_colc("sim", script, "--fleet")
     assert done.returncode == 1
-    assert f"{script}:31:26: error: colc sim cannot simulate (ESP8266ShieldBot, " \
+    assert f"{script}:31:26: error[E0706]: colc sim cannot simulate (ESP8266ShieldBot, " \
            f"ShieldBotWiFi1) of script 'Follower': simavr simulates AVR boards (uno, nano, " \
            f"mega2560), and robot kind 'ESP8266ShieldBot' runs on board 'esp8266'" \
         in done.stderr

@@ -47,7 +47,7 @@ class Studio:
     def __init__(self, folder: Path, first: str, port=0, extra=()):
         self.folder = folder
         self.process = subprocess.Popen(
-            [colc_command(), "studio", first, "--no-browser", "--port", str(port), *extra],
+            [colc_command(), "studio", first, "--no-browser", "--http-port", str(port), *extra],
             cwd=folder,
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         line = self.process.stdout.readline()

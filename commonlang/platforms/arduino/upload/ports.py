@@ -9,6 +9,7 @@ named from the ids listed in the core's boards.txt where possible.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import serial.tools.list_ports
@@ -99,6 +100,18 @@ def describe(port: SerialPort) -> str:
     return "  ".join(parts)
 
 
+# Linux gives serial ports to the group dialout; a user outside it gets "Permission
+# denied" from avrdude and from the monitor alike (docs/getting-started.md)
+PERMISSION_HINT = ("add your user to the 'dialout' group: sudo usermod -aG dialout $USER, "
+                   "then log out and in again")
+
+
+def forbidden(device: str) -> bool:
+    """Whether a serial port that exists cannot be opened by this user (on Linux: not
+    in the group dialout); then PERMISSION_HINT says what to do."""
+    return os.path.exists(device) and not os.access(device, os.R_OK | os.W_OK)
+
+
 def choose_port(port="auto", arduino_dir=None) -> str:
     """`port` itself, or for "auto" the one connected Arduino-like port."""
     if port and port != "auto":
@@ -111,7 +124,7 @@ def choose_port(port="auto", arduino_dir=None) -> str:
         others = [f"seen, but not Arduino-like: {describe(p)}" for p in ports]
         raise firmware_error("no Arduino board found on any serial port",
                              notes=others + [("connect the board by USB, or name its "
-                                             "port with --port")])
+                                             "port with --port")], code="E0804")
     raise firmware_error(
         f"{len(candidates)} Arduino-like boards are connected; choose one with --port",
-        notes=[describe(p) for p in candidates])
+        notes=[describe(p) for p in candidates], code="E0804")
