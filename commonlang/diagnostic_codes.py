@@ -17,7 +17,7 @@ must produce its code, a right one must go through without it.
 A code starts with E (an error) or W (a warning), then two digits for the stage
 (00 files, 01 syntax, 02 names, 03 types and values, 04 robot files, 05 targets and
 settings, 06 goals, 07 simulation, 08 firmware and deployment, 09 fleet files,
-10 migration) and two for the problem. A code is never reused for another problem.
+10 migration, 11 sweeps) and two for the problem. A code is never reused for another problem.
 """
 
 from __future__ import annotations

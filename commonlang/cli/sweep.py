@@ -102,7 +102,7 @@ def _compile(scripts, sweep, console):
         from commonlang.diagnostics import Diagnostic, Severity
 
         raise CompileError([Diagnostic(Severity.ERROR, "no script compiles, "
-                                       "so nothing was swept")])
+                                       "so nothing was swept", code="E1105")])
     return compiled
 
 
@@ -186,7 +186,8 @@ def _resolved(sweep, compiled) -> dict:
                 f"the goal {prop.what}", sweep.file, prop.line,
                 notes=("a team script's goals are planned when it compiles (colc plan shows "
                        "them); a script that replans on board may reach a goal by any "
-                       "step: declare the call that reaches it with `called`",)))
+                       "step: declare the call that reaches it with `called`",),
+                code="E1104"))
     if problems:
         raise CompileError(problems)
     return resolved
@@ -233,7 +234,7 @@ def _check_robots(sweep, compiled, problems):
             problems.append(Diagnostic(
                 Severity.ERROR, f"property '{prop.name}': robot '{prop.robot}' is no robot "
                 f"of the scripts (their names: {', '.join(sorted(names))})", sweep.file,
-                *prop.robot_at))
+                *prop.robot_at, code="E1104"))
 
 
 def _summary(console, sweep, table, compiled, worst):

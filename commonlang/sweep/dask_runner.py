@@ -54,7 +54,7 @@ def run_on_dask(specs, compiled, properties, workers=None, scheduler=None,
         raise CompileError([Diagnostic(
             Severity.ERROR, "colc sweep runs on Dask, which is not installed",
             notes=("install colc's sweep extra: pip install 'colc[sweep]' "
-                   "(or: pip install 'dask[distributed]')",))])
+                   "(or: pip install 'dask[distributed]')",), code="E1106")])
     cluster = None
     try:
         if scheduler:
@@ -64,7 +64,7 @@ def run_on_dask(specs, compiled, properties, workers=None, scheduler=None,
                 raise CompileError([Diagnostic(
                     Severity.ERROR, f"cannot reach the Dask scheduler {scheduler}: {exc}",
                     notes=("start one with: dask scheduler --port PORT, and workers with: "
-                           "dask worker tcp://HOST:PORT",))])
+                           "dask worker tcp://HOST:PORT",), code="E1106")])
         else:
             # the scheduler of a LocalCluster runs here and logs at INFO: every
             # worker's arrival and departure would drown the progress lines
@@ -113,7 +113,7 @@ def _submit_all(client, as_completed, specs, compiled, properties, on_result):
             raise CompileError([Diagnostic(
                 Severity.ERROR, f"run {spec.number} of {spec.script} was lost with every "
                 f"worker that ran it ({exc})", spec.scenario_file,
-                notes=(f"run it alone: {spec.replay()}",))]) from None
+                notes=(f"run it alone: {spec.replay()}",), code="E1106")]) from None
         results.append(result)
         if on_result:
             on_result(result, len(results), len(specs))

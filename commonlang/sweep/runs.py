@@ -82,7 +82,7 @@ def scenario_files(sweep, folder) -> list:
             scenario = params.apply(sweep.base, sweep.parameters, values)
         except params.ParameterError as exc:
             raise CompileError([Diagnostic(Severity.ERROR, str(exc), sweep.file,
-                                           *exc.parameter.at)])
+                                           *exc.parameter.at, code="E1103")])
         path = Path(folder) / "scenarios" / f"run-{number:04d}.toml"
         shown = tuple((key, params.shown_value(by_key[key], value)) for key, value in values)
         comment = (f"run {number} of {sweep.file}, seed {seed}: " +

@@ -71,9 +71,11 @@ def load_sweep(path) -> Sweep:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise CompileError([Diagnostic(Severity.ERROR,
-                                       f"cannot read sweep file: {exc.strerror}", file)])
+                                       f"cannot read sweep file: {exc.strerror}", file,
+                                       code="E0003")])
     except UnicodeDecodeError:
-        raise CompileError([Diagnostic(Severity.ERROR, "sweep file is not UTF-8 text", file)])
+        raise CompileError([Diagnostic(Severity.ERROR, "sweep file is not UTF-8 text", file,
+                                       code="E0005")])
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -81,9 +83,9 @@ def load_sweep(path) -> Sweep:
     places = KeyPlaces(text)
     problems = []
 
-    def problem(message, place: Place, notes=()):
+    def problem(message, place: Place, notes=(), code="E1102"):
         problems.append(Diagnostic(Severity.ERROR, message, file, place.line, place.col,
-                                   place.length, tuple(notes)))
+                                   place.length, tuple(notes), code=code))
 
     for key in data:
         if key not in _TOP_LEVEL:
@@ -105,12 +107,16 @@ def load_sweep(path) -> Sweep:
             base["duration"] = data["duration"]
         except ValueError as exc:
             problem(f"duration: {exc}", places.value("duration"))
-    parameters = _parameters(data.get("parameters", {}), places, problem)
-    properties = _properties(data.get("property", []), places, problem)
+    parameters = _parameters(data.get("parameters", {}), places,
+                             lambda message, place, notes=():
+                             problem(message, place, notes, "E1103"))
+    properties = _properties(data.get("property", []), places,
+                             lambda message, place, notes=():
+                             problem(message, place, notes, "E1104"))
     if not properties and "property" not in data:
         problem("a sweep checks at least one [[property]] on each run",
-                Place(1), ("docs/sweeps.md lists the kinds: called, never_called, sent, "
-                           "received, acknowledged, no_contact",))
+                Place(1), ("docs/sweeps.md lists the kinds: called, never_called, goal, "
+                           "sent, received, acknowledged, no_contact",), "E1104")
     if problems:
         raise CompileError(sorted(problems, key=lambda d: (d.line, d.col)))
     return Sweep(file, description, base, base_file, fleet, target, runs, seed,
@@ -123,11 +129,11 @@ def _syntax_error(message: str, file: str, text: str) -> Diagnostic:
     if match:
         return Diagnostic(Severity.ERROR, f"malformed sweep file (TOML): "
                           f"{message[:match.start()].rstrip()}", file, int(match.group(1)),
-                          int(match.group(2)))
+                          int(match.group(2)), code="E1101")
     lines = text.rstrip("\n").split("\n")
     what = message.replace("(at end of document)", "at the end of the file").strip()
     return Diagnostic(Severity.ERROR, f"malformed sweep file (TOML): {what}", file,
-                      len(lines), len(lines[-1]) + 1)
+                      len(lines), len(lines[-1]) + 1, code="E1101")
 
 
 def _typed(data, key, kind, what, default, places, problem):

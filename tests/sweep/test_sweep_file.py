@@ -41,23 +41,23 @@ within = "soon"
     assert done.returncode == 1
     assert "Traceback" not in done.stderr
     assert done.stderr == f"""\
-{sweep}:2:9: error: 'fleet' must be true or false
+{sweep}:2:9: error[E1102]: 'fleet' must be true or false
     2 | fleet = "yes"
       |         ^~~~~
-{sweep}:5:18: error: parameter 'network.loss': 1.5: loss must be a number from 0 to 1 (the chance a message is lost on one hop)
+{sweep}:5:18: error[E1103]: parameter 'network.loss': 1.5: loss must be a number from 0 to 1 (the chance a message is lost on one hop)
     5 | "network.loss" = {{ grid = [0.0, 1.5] }}
       |                  ^~~~~~~~~~~~~~~~~~~~~
-{sweep}:6:1: error: 'network.speed' is not a scenario key a parameter can set: a parameter sets one of: duration, network[.ROBOT].(latency|jitter|loss), start[.ROBOT].(x_mm|y_mm|heading_deg|radius_mm), inputs[.ROBOT].INPUT, arena.obstacles.N.(x_mm|y_mm)
+{sweep}:6:1: error[E1103]: 'network.speed' is not a scenario key a parameter can set: a parameter sets one of: duration, network[.ROBOT].(latency|jitter|loss), start[.ROBOT].(x_mm|y_mm|heading_deg|radius_mm), inputs[.ROBOT].INPUT, arena.obstacles.N.(x_mm|y_mm)
     6 | "network.speed" = {{ grid = [1] }}
       | ^~~~~~~~~~~~~~~
       = note: injected action failures and noise on the arena's own sensor readings have no scenario key yet
-{sweep}:7:16: error: parameter 'start.x_mm': uniform must be [LOW, HIGH]
+{sweep}:7:16: error[E1103]: parameter 'start.x_mm': uniform must be [LOW, HIGH]
     7 | "start.x_mm" = {{ uniform = [10] }}
       |                ^~~~~~~~~~~~~~~~~~
-{sweep}:10:14: error: no_contact is one of: wall, obstacle, robot, anything
+{sweep}:10:14: error[E1104]: no_contact is one of: wall, obstacle, robot, anything
    10 | no_contact = "ceiling"
       |              ^~~~~~~~~
-{sweep}:14:10: error: within: 'soon' is not a time (write e.g. 450, "450ms" or "1.5s")
+{sweep}:14:10: error[E1104]: within: 'soon' is not a time (write e.g. 450, "450ms" or "1.5s")
    14 | within = "soon"
       |          ^~~~~~
 colc: 6 errors
@@ -70,7 +70,7 @@ def test_malformed_toml_is_located(tmp_path):
     done = run_colc("sweep", SCRIPT, sweep)
     assert done.returncode == 1
     assert done.stderr.splitlines()[:3] == [
-        (f"{sweep}:2:12: error: malformed sweep file (TOML): Expected ']' at the end of a "
+        (f"{sweep}:2:12: error[E1101]: malformed sweep file (TOML): Expected ']' at the end of a "
          f"table declaration"),
         "    2 | [parameters",
         "      |            ^"]
@@ -82,7 +82,7 @@ def test_a_property_robot_no_script_has_is_located_at_its_value(tmp_path):
     done = run_colc("sweep", SCRIPT, sweep, "-o", tmp_path / "out", "--serial")
     assert done.returncode == 1, done.stdout
     first = done.stderr.splitlines()[0]
-    assert first.startswith(f"{sweep}:5:9: error: property 'called MoveForward by Nobody': "
+    assert first.startswith(f"{sweep}:5:9: error[E1104]: property 'called MoveForward by Nobody': "
                             f"robot 'Nobody' is no robot of the scripts")
     assert "Traceback" not in done.stderr
 
@@ -92,7 +92,7 @@ def test_a_base_scenario_with_errors_is_named_at_the_scenario_key(tmp_path):
     sweep = sweep_file(tmp_path, 'scenario = "broken.toml"\n[[property]]\ncalled = "X"\n')
     done = run_colc("sweep", SCRIPT, sweep)
     assert done.returncode == 1
-    assert done.stderr.startswith(f"{sweep}:1:12: error: the base scenario "
+    assert done.stderr.startswith(f"{sweep}:1:12: error[E1102]: the base scenario "
                                   f"{tmp_path / 'broken.toml'} has errors: duration:")
 
 
@@ -105,7 +105,7 @@ def test_a_script_that_does_not_compile_is_left_out_not_the_sweep(tmp_path):
     done = run_colc("sweep", broken, SCRIPT, sweep, "-o", tmp_path / "out", "--serial",
                     timeout=300)
     assert done.returncode == 0, done.stderr
-    assert f"{broken}:7:22: error: unknown variable 'degrees'" in done.stderr
+    assert f"{broken}:7:22: error[E0201]: unknown variable 'degrees'" in done.stderr
     assert f"colc sweep: {broken} does not compile; it is left out" in done.stdout
     assert "MyScript.commonlang: called MoveForward 1/1" in done.stdout
 
@@ -214,7 +214,7 @@ called = "X"
 """)
     done = run_colc("sweep", SCRIPT, sweep, "-o", tmp_path / "out")
     assert done.returncode == 1
-    assert done.stderr.startswith(f"{sweep}:4:24: error: noise on 'inputs.distance_cm' "
+    assert done.stderr.startswith(f"{sweep}:4:24: error[E1103]: noise on 'inputs.distance_cm' "
                                   f"needs the base scenario to set that input")
     assert done.stderr.splitlines()[1:3] == [
         '    4 | "inputs.distance_cm" = { noise = 5 }',
@@ -230,7 +230,7 @@ def test_a_scheduler_that_does_not_answer_is_a_clear_error(tmp_path):
     done = run_colc("sweep", SCRIPT, sweep, "-o", tmp_path / "out", "--scheduler", address,
                     timeout=120)
     assert done.returncode == 1
-    assert done.stderr.startswith(f"colc: error: cannot reach the Dask scheduler {address}")
+    assert done.stderr.startswith(f"colc: error[E1106]: cannot reach the Dask scheduler {address}")
     assert "Traceback" not in done.stderr
 
 
@@ -238,7 +238,7 @@ def test_a_goal_no_script_plans_is_located_at_its_property(tmp_path):
     sweep = sweep_file(tmp_path, 'runs = 1\n\n[[property]]\ngoal = "placed(cup, office)"\n')
     done = run_colc("sweep", SCRIPT, sweep, "-o", tmp_path / "out", "--serial", timeout=300)
     assert done.returncode == 1
-    assert done.stderr.startswith(f"{sweep}:3: error: property 'goal placed(cup, office)': "
+    assert done.stderr.startswith(f"{sweep}:3: error[E1104]: property 'goal placed(cup, office)': "
                                   f"no team script of the sweep plans the goal")
     assert "Traceback" not in done.stderr
 
