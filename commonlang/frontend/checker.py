@@ -233,12 +233,14 @@ class Checker:
         notes = [f"did you mean '{special}'? names are case-sensitive, and only 'void "
                  f"{special}()' is special: {SPECIAL_METHODS[special]}"]
         message = f"'{method.name}' is not '{special}': the robot never calls it"
+        # (the editor's quick fix renames it from the suggestion)
+        fields = {"name": method.name, "suggestions": (special,)}
         if method.name[0].isupper():
             self.error(method, "E0212", message, len(method.name), notes=notes,
-                       col=method.name_col)
+                       col=method.name_col, fields=fields)
         else:
             self.report.warning(message, self.file, method.line, method.name_col,
-                                len(method.name), notes, code="W0202")
+                                len(method.name), notes, code="W0202", fields=fields)
         return True
 
     def _naming(self, node, name, what, col):

@@ -134,8 +134,8 @@ def test_a_core_without_its_compiler_says_what_is_missing(arduino_data, no_avr_t
     done = run_colc("build", MYSCRIPT, "--compile", "--arduino-core", core_only,
                     "-o", tmp_path / "out", env=env, timeout=120)
     assert done.returncode == 1
-    assert "error: avr-gcc, avr-g++, avr-gcc-ar, avr-objcopy, avr-size not found on PATH" \
-        in done.stderr
+    assert "error[E0803]: avr-gcc, avr-g++, avr-gcc-ar, avr-objcopy, avr-size not found on " \
+        "PATH" in done.stderr
     assert "Traceback" not in done.stderr and not (tmp_path / "out").exists()
 
 
