@@ -33,13 +33,17 @@ LANES = {
         "microbit/test_microbit_sim.py",
         "editor/test_textmate.py", "editor/test_vscode_extension.py",
         "editor/test_vscode_package.py", "studio/test_bundle.py",
+        "studio/test_server_process.py",
         "test_arduino_names.py", "test_backend_plugins.py", "test_compat.py",
         "test_generated_code.py", "test_hostile_inputs.py", "test_migrate.py",
-        "test_semantics.py",
+        "test_semantics.py", "sweep/",
+        # a wheel built and installed into fresh venvs, simulated with simavr; the
+        # sims of the convention checks
+        "install/", "test_cli_conventions.py",
     ],
     "network": [
         "mqtt/", "fleet/", "raspberrypi/test_pi_mqtt.py", "sweep/",
-        "microbit/test_microbit_messages.py",
+        "microbit/test_microbit_messages.py", "studio/test_server_process.py",
     ],
     "realtime": [
         "mqtt/test_arduino_bridge.py", "mqtt/test_esp_host.py", "mqtt/test_network_faults.py",
@@ -48,7 +52,7 @@ LANES = {
         "microbit/test_microbit_messages.py",
     ],
     "browser": [
-        "studio/test_browser.py", "studio/test_classroom.py",
+        "studio/test_browser.py", "studio/test_classroom.py", "sweep/test_report.py",
     ],
 }
 SLOW_LIST = HERE / "slow_tests.txt"

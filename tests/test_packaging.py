@@ -58,9 +58,11 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
 
     source = tmp_path / "src"
     source.mkdir()
-    for name in ("pyproject.toml", "setup.cfg", "README.md"):
+    for name in ("pyproject.toml", "setup.cfg", "README.md", "LICENSE",
+                 "LICENSE-THIRD-PARTY.md"):
         shutil.copy(ROOT / name, source)
-    for name in ("commonlang", "grammar", "schema"):
+    # (docs/ and examples/ are installed inside the package: colc docs, colc new)
+    for name in ("commonlang", "grammar", "schema", "docs", "examples"):
         shutil.copytree(ROOT / name, source / name,
                         ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check"]
@@ -83,7 +85,9 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
             "commonlang/studio/static/studio.css",
             "commonlang/studio/static/media/sprites.png",
             # what `colc explain` prints
-            "commonlang/explanations/E0201.md"} <= names
+            "commonlang/explanations/E0201.md",
+            # colc sweep's report
+            "commonlang/sweep/report.html.jinja"} <= names
     site = tmp_path / "site"
     installed = subprocess.run(pip + ["install", "-q", "--no-deps", "--no-index", "--target",
                                       str(site), str(wheel)],

@@ -27,7 +27,8 @@ __all__ = ["Console", "UsageError", "main"]
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
                   "robots": "robots", "doc": "doc", "editor": "editor", "lsp": "lsp",
                   "migrate": "migrate", "fmt": "fmt", "new": "new", "fleet": "fleet",
-                  "plan": "plan", "explain": "explain"}
+                  "plan": "plan", "explain": "explain", "sweep": "sweep",
+                  "docs": "docs"}
 
 
 def _parser(argv=None):
@@ -97,10 +98,19 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse exits 2 on bad usage, 0 on --help
         return int(exc.code or 0)
+    except UsageError as exc:  # a value an option's own action refuses (a duration)
+        print(f"colc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
     console = Console(verbose=getattr(args, "verbose", False))
     try:
         return int(args.func(args, console) or EXIT_OK)
     except BaseException as exc:  # noqa: BLE001 -- exit_status.ending decides
+        if isinstance(exc, ModuleNotFoundError):
+            # an optional dependency imported without a require() first: the one
+            # line naming its extra, as require() would have said
+            from commonlang.platform.extras import missing_extra
+
+            exc = missing_extra(exc, f"colc {args.command}") or exc
         end = ending(exc)
         if end is None:
             raise

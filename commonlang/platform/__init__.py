@@ -27,6 +27,10 @@ a major SDK_VERSION; anything else of colc may change without notice.
     textx           target_generator: a target's `textx generate` generator
     backend         a language: Backend, the Writer base, the IR (ir) it writes from;
                     colc's Python back end and writer to extend (since 1.1)
+    options         the command-line options every command spells alike (durations
+                    with units, -p/--port, --baud; docs/cli.md)
+    extras          require: an optional dependency, or one line naming the extra
+                    that brings it (MissingExtra)
 
 Import the module you need (`from commonlang.platform.simulator import Simulator`);
 the names below are also importable from this package itself, loaded on first use
@@ -54,6 +58,7 @@ _EXPORTS = {
     "RunnerFleetMember": "runner_member",
     "target_generator": "textx", "Backend": "backend", "Writer": "backend",
     "PythonBackend": "backend", "PythonWriter": "backend",
+    "require": "extras", "MissingExtra": "extras",
 }
 __all__ = ["SDK_VERSION", *sorted(_EXPORTS)]
 
