@@ -5,14 +5,15 @@ On every open and change it checks the editor's text — saved or not — like
 errors inside robot files go to those files and are summed up at the target pair
 that names them.
 
-Keeping up with typing: the first change after a pause is checked at once, the
-ones that follow it quickly only when the typing pauses (`debounce`), so a burst
-of keystrokes costs one more check, of its last version; a check parses and
-lowers again only what the edit touched (DocumentAnalyser). Requests are answered
-at once from the index of the last version that parsed (document_index.py), its
-places moved by the edits made since (edit_log.py); completion, signature help,
-rename and code actions run a pending check first, as they must see the text as
-it is now. The features themselves are plain functions over the index
+Keeping up with typing: the messages are read as they arrive and queued
+(message_loop.py); a change only records the new text, and the documents that
+changed are checked when the queue is empty, each at its newest version, so edits
+that arrive during a check cost one more check, not one each. A check parses,
+checks and lowers again only the members the edit touched (DocumentAnalyser).
+Requests are answered at once from the index of the last version checked that
+parsed (document_index.py), its places moved by the edits made since
+(edit_log.py), without waiting for a check; only rename and code actions, whose
+edits must fit the text as it is now, check a changed document first. The features themselves are plain functions over the index
 (language_features.py, editing.py, quick_fixes.py, semantic.py, structure.py)
 and the formatter (frontend/formatter.py); lsp_requests.py turns them into LSP.
 
@@ -23,7 +24,6 @@ an empty answer.
 
 from __future__ import annotations
 
-import asyncio
 import functools
 import logging
 import os
@@ -40,6 +40,7 @@ from commonlang.diagnostics import Severity
 from commonlang.editor.analysis import DocumentAnalyser
 from commonlang.editor.document_index import index_document
 from commonlang.editor.edit_log import EditLog
+from commonlang.editor.message_loop import serve_stdio
 
 log = logging.getLogger(__name__)
 
@@ -57,11 +58,10 @@ class DocumentState:
     good: object = None           # (Analysis, DocumentIndex or None) of the last version parsed
     foreign: set = field(default_factory=set)   # other files' URIs it published to
     analyser: object = None       # the DocumentAnalyser that keeps its pieces
-    pending: object = None        # the timer of a check not run yet (asyncio.TimerHandle)
+    dirty: bool = False           # changed since its last check
     checked_version: object = None  # the document version `analysis` is of
     edit_log: EditLog = field(default_factory=EditLog)   # edits since `good`'s text
     retried: object = None        # (version, line) last re-checked without that line
-    last_change: float = float("-inf")   # event-loop time of the last didChange
 
 
 def guarded(default):
@@ -93,14 +93,12 @@ def document_path(document) -> str:
 class CommonLangServer(LanguageServer):
     """The server object; `create_server` registers its features."""
 
-    def __init__(self, config_paths=(), debounce=None):
+    def __init__(self, config_paths=()):
         super().__init__("colc", __version__)
         self.config_paths = list(config_paths)
-        # seconds of quiet typing before a change is checked: long enough to take a
-        # burst of keystrokes as one change, short enough not to be noticed
-        if debounce is None:
-            debounce = float(os.environ.get("COLC_LSP_DEBOUNCE_MS", "30")) / 1000
-        self.debounce = debounce
+        # True under message_loop, which calls run_idle_checks whenever its queue is
+        # empty; else (a direct call, another loop) a change is checked at once
+        self.queued_checks = False
         self.documents: dict = {}                 # uri -> DocumentState
         # robot file uri -> {document uri: (file, [Diagnostic])}
         self.foreign: dict = {}
@@ -125,47 +123,34 @@ class CommonLangServer(LanguageServer):
     # ----- diagnostics -------------------------------------------------------------
 
     def schedule_check(self, uri):
-        """Check the document once the typing pauses; an earlier pending check of
-        it is dropped (its version is already stale)."""
+        """Check the document once no message is waiting (at once outside the
+        message loop); later changes before then make it one check."""
         state = self.documents.setdefault(uri, DocumentState())
-        if state.pending is not None:
-            state.pending.cancel()
-        try:
-            loop = asyncio.get_running_loop()
-        except RuntimeError:       # not under an event loop (direct calls): check now
-            self.check_document(uri)
-            return
-        # the first change after a pause is checked at once; the ones that follow
-        # it quickly wait for the typing to pause, and only the last is checked
-        now = loop.time()
-        quiet = now - state.last_change > 4 * self.debounce
-        state.last_change = now
-        state.pending = loop.call_later(0 if quiet else self.debounce, self._run_pending, uri)
+        state.dirty = True
+        if not self.queued_checks:
+            self.flush(uri)
 
-    def _run_pending(self, uri):
-        state = self.documents.get(uri)
-        if state is None:
-            return
-        state.pending = None
-        try:
-            self.check_document(uri)
-        except Exception as exc:  # noqa: BLE001 -- a timer callback: nothing may escape
-            log.error("checking %s failed: %s", uri, _short_traceback(exc))
+    def run_idle_checks(self):
+        """Check every changed document (the queue of messages is empty)."""
+        for uri in [u for u, state in self.documents.items() if state.dirty]:
+            self.flush(uri)
 
     def flush(self, uri):
-        """Run the document's pending check now (a request wants the current text)."""
+        """Check the document now if it changed since its last check."""
         state = self.documents.get(uri)
-        if state is not None and state.pending is not None:
-            state.pending.cancel()
-            self._run_pending(uri)
+        if state is None or not state.dirty:
+            return
+        try:
+            self.check_document(uri)
+        except Exception as exc:  # noqa: BLE001 -- called from the loop: nothing may escape
+            state.dirty = False
+            log.error("checking %s failed: %s", uri, _short_traceback(exc))
 
     def check_document(self, uri):
         """Analyse the document's current text and publish its diagnostics."""
         document = self.workspace.get_text_document(uri)
         state = self.documents.setdefault(uri, DocumentState())
-        if state.pending is not None:
-            state.pending.cancel()
-            state.pending = None
+        state.dirty = False
         path = document_path(document)
         lines = document.source.split("\n")
         if state.analyser is None or state.analyser.path != str(path):
@@ -268,9 +253,8 @@ class CommonLangServer(LanguageServer):
         state.foreign = now
 
     def forget(self, uri):
+        """A closed document: no diagnostics, in it or in the robot files it used."""
         state = self.documents.pop(uri, None)
-        if state is not None and state.pending is not None:
-            state.pending.cancel()
         self.text_document_publish_diagnostics(types.PublishDiagnosticsParams(
             uri=uri, diagnostics=[]))
         if state is not None:
@@ -293,8 +277,8 @@ class CommonLangServer(LanguageServer):
 
         The answer comes from the last version that parsed, its places moved by the
         edits since (edit_log.py), so a request during a burst of typing is answered
-        at once. With `fresh` (completion, rename: they must see the current text) a
-        pending check runs first, and a text that does not parse is tried once more
+        at once. With `fresh` (rename: its edits must fit the current text) a changed
+        document is checked first, and a text that does not parse is tried once more
         without the line of its syntax error. None when no version parsed yet, or
         the place is inside what was edited since."""
         state = self.documents.get(uri)
@@ -346,15 +330,16 @@ class CommonLangServer(LanguageServer):
         return True
 
     def completion_index(self, uri, position):
-        """Like index_for, but a text that does not parse is tried without the line
-        being typed, so completion sees the scopes of what is there now."""
-        self.flush(uri)
+        """Like index_for, without waiting for a check; but when the last check was
+        of the current text and it does not parse, that text is tried without the
+        line being typed, so completion sees the scopes of what is there now."""
         state = self.documents.get(uri)
-        if state is not None and state.analysis is not None and not state.analysis.parsed:
+        if state is not None and not state.dirty and state.analysis is not None \
+                and not state.analysis.parsed:
             document = self.workspace.get_text_document(uri)
             self._retry_without(uri, state, document, document.source.split("\n"),
                                 position.line)
-        return self.index_for(uri, position, fresh=True)
+        return self.index_for(uri, position)
 
 
 @dataclass
@@ -412,17 +397,17 @@ def _unique_diagnostics(diagnostics):
     return out
 
 
-def create_server(config_paths=(), debounce=None) -> CommonLangServer:
+def create_server(config_paths=()) -> CommonLangServer:
     """A server with every feature registered (started by `serve`, or by tests):
     the document's life cycle here, the requests in lsp_requests.py."""
     from commonlang.editor import lsp_requests   # it builds on this module's classes
 
-    server = CommonLangServer(config_paths, debounce)
+    server = CommonLangServer(config_paths)
 
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     @guarded(None)
     def did_open(params: types.DidOpenTextDocumentParams):
-        server.check_document(params.text_document.uri)
+        server.schedule_check(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
     @guarded(None)
@@ -435,7 +420,7 @@ def create_server(config_paths=(), debounce=None) -> CommonLangServer:
     @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
     @guarded(None)
     def did_save(params: types.DidSaveTextDocumentParams):
-        server.check_document(params.text_document.uri)
+        server.schedule_check(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
     @guarded(None)
@@ -464,4 +449,4 @@ def serve(config_paths=()):
     sys.stdout = sys.stderr
     logging.basicConfig(level=logging.WARNING, stream=sys.stderr,
                         format="colc lsp: %(levelname)s: %(message)s")
-    create_server(config_paths).start_io(stdin, stdout)
+    serve_stdio(create_server(config_paths), stdin, stdout)
