@@ -74,8 +74,16 @@ def _object_at(data: bytes, start: int):
     try:
         value, end = _DECODER.raw_decode(text, stripped)
     except json.JSONDecodeError as exc:
-        return _INCOMPLETE if exc.pos >= len(text) else None
+        return _INCOMPLETE if _cut_short(text, exc) else None
     return value, start + end
+
+
+def _cut_short(text, error) -> bool:
+    """Whether decoding failed only because the text stops early (an unterminated
+    string is reported where it starts, a cut `tru` where it starts)."""
+    rest = text[error.pos:]
+    return error.pos >= len(text) or error.msg.startswith("Unterminated string") \
+        or any(word.startswith(rest) for word in ("true", "false", "null", "-"))
 
 
 class Framer:

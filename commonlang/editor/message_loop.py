@@ -56,7 +56,8 @@ def _error(server, request_id, code, message):
 
 
 def _read(stdin, loop, inbox):
-    """The reader thread: frames from stdin into the loop's queue; None at the end."""
+    """The reader thread: the frames of each read from stdin into the loop's queue,
+    as one list (so what arrived together is seen together); None at the end."""
     framer = Framer()
     fd = stdin.fileno()
     try:
@@ -66,8 +67,8 @@ def _read(stdin, loop, inbox):
             except OSError:
                 data = b""
             items = framer.feed(data) if data else framer.close()
-            for item in items:
-                loop.call_soon_threadsafe(inbox.put_nowait, item)
+            if items:
+                loop.call_soon_threadsafe(inbox.put_nowait, items)
             if not data:
                 loop.call_soon_threadsafe(inbox.put_nowait, None)
                 return
@@ -105,18 +106,19 @@ async def _run(server, stdin):
     threading.Thread(target=_read, args=(stdin, loop, inbox), daemon=True,
                      name="colc-lsp-reader").start()
     while True:
-        item = await inbox.get()
-        if item is None:
+        items = await inbox.get()
+        if items is None:
             return
-        try:
-            handle(server, item)
-        except (SystemExit, KeyboardInterrupt, BrokenPipeError):
-            raise
-        except Exception:  # noqa: BLE001 -- one message must not stop the server
-            log.exception("handling a message failed")
-        # what the handler scheduled (pygls' own replies, exit) runs before the queue
-        # is looked at again
-        await asyncio.sleep(0)
+        for item in items:
+            try:
+                handle(server, item)
+            except (SystemExit, KeyboardInterrupt, BrokenPipeError):
+                raise
+            except Exception:  # noqa: BLE001 -- one message must not stop the server
+                log.exception("handling a message failed")
+            # what the handler scheduled (pygls' own replies, exit) runs before the
+            # next one
+            await asyncio.sleep(0)
         if inbox.empty():
             server.run_idle_checks()
 
