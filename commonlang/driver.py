@@ -190,20 +190,22 @@ class FrontEnd:
     robot_files: list = field(default_factory=list)   # (what, name, path) read
 
 
-def check_source(source, config_paths=(), environ=None, parser=parse) -> FrontEnd:
+def check_source(source, config_paths=(), environ=None, parser=parse,
+                 check_memo=None) -> FrontEnd:
     """Parse, check and resolve the robots of a file's text (which may be unsaved
     editor text: robot files are looked up next to `source.path`).
 
     A syntax error raises CompileError; every other problem is in `.reporter`.
     `parser` is `parse` or one that gives the same tree faster for a text that
-    changed a little (the language server's).
+    changed a little (the language server's), and `check_memo` what checking its
+    unchanged methods gave last time (frontend/check_memo.py).
     """
     reporter = Reporter()
     program = parser(source, reporter)
     folders = search_path(source.path, config_paths, environ)
     # goals and tasks: planned now, so that the checks see what they become
     program, _ = planned(program, folders, reporter)
-    checked = check(program, reporter)
+    checked = check(program, reporter, check_memo)
     used = []
     robots = resolve(program, folders, reporter, targets.available(), used)
     check_robot_names(robots, reporter)

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field, replace
 from commonlang.diagnostics import CompileError, Severity
 from commonlang.driver import check_source
 from commonlang.editor.incremental import IncrementalParser
+from commonlang.frontend.check_memo import CheckMemo
 from commonlang.frontend import syntax as s
 from commonlang.frontend.source import SourceFile
 from commonlang.middle.lowering_warnings import lower_some, methods_without_errors
@@ -69,8 +70,8 @@ class _Lowered:
 
 class DocumentAnalyser:
     """Analyses the versions of one document, redoing only what an edit touched:
-    the members whose text changed are parsed again (incremental.py), the whole
-    tree is checked (a few ms: a method's meaning depends on every declaration), and
+    the members whose text changed are parsed again (incremental.py) and checked
+    again (the others too when a declaration they may use changed: check_memo.py), and
     lowering — only there for its warnings — runs again only for the methods that
     are new, and for all of them when the declarations, the robots or the set of
     metamethods the script calls changed."""
@@ -80,6 +81,7 @@ class DocumentAnalyser:
         self.config_paths = list(config_paths)
         self.environ = environ
         self.parser = IncrementalParser()
+        self.memo = CheckMemo()
         self._lowered = {}       # (pair, id(method)) -> _Lowered
         self._pairs = {}         # pair -> (key, [robot-file diagnostics])
         self._calls = {}         # id(method) -> (method, names it calls)
@@ -88,6 +90,7 @@ class DocumentAnalyser:
     def forget(self):
         """Drop every cache (a robot file changed)."""
         self.parser = IncrementalParser()
+        self.memo = CheckMemo()
         self._lowered.clear()
         self._pairs.clear()
         self._calls.clear()
@@ -96,7 +99,7 @@ class DocumentAnalyser:
         source = source_for(self.path, text)
         try:
             front = check_source(source, self.config_paths, environ=self.environ,
-                                 parser=self.parser.parse)
+                                 parser=self.parser.parse, check_memo=self.memo)
         except CompileError as exc:
             return Analysis(self.path, source, _sorted(exc.diagnostics))
         reporter = front.reporter

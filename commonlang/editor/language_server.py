@@ -25,6 +25,7 @@ an empty answer.
 from __future__ import annotations
 
 import functools
+import gc
 import logging
 import os
 import traceback
@@ -37,6 +38,7 @@ from pygls.uris import from_fs_path, to_fs_path
 
 from commonlang import __version__
 from commonlang.diagnostics import Severity
+from commonlang.driver import collector_paused
 from commonlang.editor.analysis import DocumentAnalyser
 from commonlang.editor.document_index import index_document
 from commonlang.editor.edit_log import EditLog
@@ -48,6 +50,7 @@ _SEVERITY = {Severity.ERROR: types.DiagnosticSeverity.Error,
              Severity.WARNING: types.DiagnosticSeverity.Warning,
              Severity.NOTE: types.DiagnosticSeverity.Information}
 SOURCE = "colc"
+_FULL_COLLECTION_EVERY = 64       # checks
 
 
 @dataclass
@@ -99,6 +102,7 @@ class CommonLangServer(LanguageServer):
         # True under message_loop, which calls run_idle_checks whenever its queue is
         # empty; else (a direct call, another loop) a change is checked at once
         self.queued_checks = False
+        self._checks = 0
         self.documents: dict = {}                 # uri -> DocumentState
         # robot file uri -> {document uri: (file, [Diagnostic])}
         self.foreign: dict = {}
@@ -157,7 +161,9 @@ class CommonLangServer(LanguageServer):
             state.analyser = DocumentAnalyser(path, self.config_paths)
         state.checked_version = document.version
         try:
-            analysis = state.analyser.analyse(document.source)
+            with collector_paused():
+                analysis = state.analyser.analyse(document.source)
+            self._settle_collector()
         except RecursionError:
             state.analysis = None
             state.analyser = None       # its pieces may be half moved
@@ -189,6 +195,18 @@ class CommonLangServer(LanguageServer):
         # has then seen theirs too
         self._publish_foreign(uri, state, others)
         self._publish(uri, document, lsp)
+
+    def _settle_collector(self):
+        """What a check leaves alive (the document's trees, kept for the next check)
+        is moved out of the cyclic collector's sight: otherwise every collection
+        walks a 10,000-line document's nodes again, and a check after a few edits
+        costs twice what it should. Every so often everything is collected for
+        real, so garbage in cycles is not kept for ever."""
+        self._checks += 1
+        if self._checks % _FULL_COLLECTION_EVERY == 0:
+            gc.unfreeze()
+            gc.collect()
+        gc.freeze()
 
     def _internal(self, lines, document, message):
         return types.Diagnostic(
@@ -284,8 +302,8 @@ class CommonLangServer(LanguageServer):
         state = self.documents.get(uri)
         if state is None:
             return None
-        if fresh:
-            self.flush(uri)
+        if fresh or state.good is None:
+            self.flush(uri)        # (with nothing checked yet there is nothing to use)
         document = self.workspace.get_text_document(uri)
         lines = document.source.split("\n")
         if fresh and state.analysis is not None and not state.analysis.parsed:
@@ -407,7 +425,9 @@ def create_server(config_paths=()) -> CommonLangServer:
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     @guarded(None)
     def did_open(params: types.DidOpenTextDocumentParams):
-        server.schedule_check(params.text_document.uri)
+        # at once: the requests an editor sends right after opening (outline,
+        # semantic tokens) have no earlier version to be answered from
+        server.check_document(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
     @guarded(None)

@@ -91,8 +91,9 @@ class _Scope:
 
 
 class Checker:
-    def __init__(self, program: s.Program, reporter):
+    def __init__(self, program: s.Program, reporter, memo=None):
         self.program = program
+        self.memo = memo          # check_memo.CheckMemo of the language server, or None
         self.file = program.file
         self.report = reporter
         self.metamethods = {}
@@ -158,7 +159,10 @@ class Checker:
             if var.name in global_scope.names:
                 self._duplicate(var, var.name, global_scope.names[var.name], var.name_col)
                 continue
-            symbol = Symbol(var.name, var.type, "global", var.line, var.name_col)
+            symbol = Symbol(var.name, var.type, "global", var.line, var.name_col) \
+                if self.memo is None else self.memo.global_symbol(
+                    script, var, lambda v=var: Symbol(v.name, v.type, "global", v.line,
+                                                      v.name_col))
             if var.init is not None:
                 # a global is initialised before the robot is set up, so only
                 # constants are allowed (no calls, no other variables)
@@ -197,10 +201,21 @@ class Checker:
                                 notes=["the robot runs its setup once and then calls loop() "
                                        "forever; without one it makes no call after setup"])
         checked.methods = dict(self.methods)
+        env = None if self.memo is None else self.memo.environment(self.program, script)
         for method in script.methods:
-            if self.methods.get(method.name) is method:
+            if self.methods.get(method.name) is not method:
+                continue
+            if self.memo is None:
                 self._method(method, global_scope)
+            elif not self.memo.replay(method, env, self.report, self._callee):
+                first = len(self.report.diagnostics)
+                self._method(method, global_scope)
+                self.memo.record(method, env, self.report.diagnostics[first:])
         return checked
+
+    def _callee(self, name):
+        """What a call of `name` resolves to (as _call decides)."""
+        return self.methods.get(name) or self.metamethods.get(name)
 
     def _naming(self, node, name, what, col):
         if not name[0].islower():
@@ -545,6 +560,13 @@ class Checker:
         return return_type
 
 
-def check(program: s.Program, reporter) -> CheckedProgram:
-    """Run every check of LANGUAGE.md §6 that needs only the .commonlang file."""
-    return Checker(program, reporter).run()
+def check(program: s.Program, reporter, memo=None) -> CheckedProgram:
+    """Run every check of LANGUAGE.md §6 that needs only the .commonlang file.
+    `memo` (check_memo.CheckMemo) reuses what the methods unchanged since the last
+    check of the same document gave."""
+    if memo is None:
+        return Checker(program, reporter).run()
+    memo.begin()
+    checked = Checker(program, reporter, memo).run()
+    memo.end()
+    return checked

@@ -118,3 +118,66 @@ def test_only_the_edited_method_is_lowered_again():
     analyser.analyse(text.replace("void loop() {", "void loop() { ", 1))
     pairs = sum(len(sc.targets) for sc in analyser.analyse(text).program.scripts)
     assert analyser.lowered_methods == pairs       # loop, once per target pair
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "tests" / "errors").glob("*.commonlang")),
+                         ids=lambda p: p.name)
+def test_remembered_checks_report_what_a_fresh_check_reports(path):
+    """Scripts full of errors, edited: what the checks of unchanged methods gave last
+    time, replayed and moved, is what checking them afresh gives."""
+    text = path.read_text(encoding="utf-8")
+    analyser = DocumentAnalyser(str(path))
+    rng = random.Random(path.name)
+    for version in list(edits(text, rng)) + ["\n\n" + text, text]:
+        assert analyser.analyse(version).diagnostics == \
+            analyse(str(path), version).diagnostics
+
+
+BIG = """script Big targets (ArduinoShieldBot, ShieldBot1), (LegoMindstormsEV3, EV3_1) {
+    int count = 0;
+    int twice(int n) {
+        return n * 2;
+    }
+    void bad() {
+        count = "x";
+    }
+    void loop() {
+        count = twice(count) + 1;
+        MoveForward(count);
+    }
+}
+metamethodscollection {
+    meta void MoveForward(int time);
+}
+"""
+
+
+def test_only_the_edited_method_is_checked_again():
+    analyser = DocumentAnalyser(str(ROOT / "examples" / "Big.commonlang"))
+    analyser.analyse(BIG)
+    assert (analyser.memo.checked, analyser.memo.reused) == (3, 0)
+    edited = BIG.replace("return n * 2;", "return n * 3;")
+    analysis = analyser.analyse(edited)
+    assert (analyser.memo.checked, analyser.memo.reused) == (1, 2)
+    assert [(d.line, d.message) for d in analysis.diagnostics if d.severity.name == "ERROR"] \
+        == [(7, "cannot assign a string to 'count', which is an int")]
+    # loop was not checked again, but its call leads to the new `twice`, and its
+    # reference to `count` to this version's global
+    script = analysis.program.scripts[0]
+    twice, loop = script.methods[0], script.methods[2]
+    call = loop.body.statements[0].value.left
+    assert call.callee is twice and twice.line == 3
+    checked = analysis.checked.scripts[0]
+    assert loop.body.statements[0].symbol is checked.globals[0]
+    # everything one line down: `bad`, which has an error, is checked again
+    analysis = analyser.analyse("\n" + edited)
+    assert (analyser.memo.checked, analyser.memo.reused) == (1, 2)
+    assert [(d.line, d.message) for d in analysis.diagnostics if d.severity.name == "ERROR"] \
+        == [(8, "cannot assign a string to 'count', which is an int")]
+    # a parameter renamed is no new signature: `twice` is checked again (and `bad`,
+    # moved back up); a parameter's type changed is, and every method is
+    analyser.analyse(edited.replace("int twice(int n)", "int twice(int m)")
+                     .replace("n * 3", "m * 3"))
+    assert (analyser.memo.checked, analyser.memo.reused) == (2, 1)
+    analyser.analyse(edited.replace("int twice(int n)", "int twice(boolean n)"))
+    assert (analyser.memo.checked, analyser.memo.reused) == (3, 0)
