@@ -1,24 +1,27 @@
-"""Language server responsiveness on a 2,000-line script, this code beside a reference.
+"""Language server responsiveness on big scripts, this code beside a reference.
 
-    python bench/bench_lsp.py [--reference REV] [--lines 2000] [--edits 15] [--gap-ms 50]
+    python bench/bench_lsp.py [--reference REV] [--lines 2000 10000] [--edits 10]
+                              [--gap-ms 50]
 
 Drives `python -m commonlang lsp` over stdio with a small LSP client of its own (the
-Content-Length framing of the protocol, nothing else), twice in the same run: with
-this checkout's code, and with the code of git revision REV (default `main`,
-extracted with `git archive` into a temporary folder and put first on PYTHONPATH).
+Content-Length framing of the protocol, nothing else), for each size twice in the
+same run: with this checkout's code, and with the code of git revision REV (default
+`main`, extracted with `git archive` into a temporary folder and put first on
+PYTHONPATH).
 
-Figures, per server:
+Figures, per server and size (a generated script like bench_compiler's):
 - *edit -> diagnostics*: one character changed inside a method (an incremental
   didChange, as editors send them), then the time until the diagnostics of that
   version are published; --edits times, waiting for each. Median and max.
-- *burst*: 20 keystrokes typed --gap-ms apart (a statement typed character by
-  character, so most versions do not parse), a hover sent after every fifth one
-  without waiting for its answer (the last right after the last keystroke); the
-  time each hover takes to be answered, and the time from the last keystroke to
-  the diagnostics of the last version.
+- *hover during a burst*: 20 keystrokes typed --gap-ms apart (a statement typed
+  character by character, so most versions do not parse), a hover sent after every
+  fifth one without waiting for its answer; the time each takes to be answered.
+- *hover after 20 edits*, *completion after 20 edits*: the request sent right after
+  the last keystroke of such a burst; the time to its answer.
+- *settle*: from the last keystroke to the diagnostics of the last version.
 
-The issue's targets: edit -> diagnostics <= 100 ms median, any request during a
-burst answered <= 100 ms.
+Issue 26's targets: edit -> diagnostics <= 100 ms at 2k lines; hover and completion
+after a burst of 20 edits <= 150 ms at 2k and <= 300 ms at 10k.
 """
 
 from __future__ import annotations
@@ -136,9 +139,33 @@ def _replace(uri, version, line, character, text):
                                 "text": text}]}
 
 
+def _type(client, uri, version, row, col, typed, gap, every=None, where=None):
+    """Type `typed` at (row, col) one character per didChange, `gap` apart; with
+    `every`, a hover at `where` after each `every`-th keystroke (answers collected
+    later). Returns (version, [(sent, request id)], time of the last keystroke)."""
+    asked = []
+    for k, ch in enumerate(typed):
+        version += 1
+        client.notify("textDocument/didChange", _insert(uri, version, row, col + k, ch))
+        if every and (k + 1) % every == 0 and k < len(typed) - 1:
+            asked.append((time.perf_counter(), client.request("textDocument/hover", {
+                "textDocument": {"uri": uri},
+                "position": {"line": where[0], "character": where[1]}})))
+        if k < len(typed) - 1:
+            time.sleep(gap)
+    return version, asked, time.perf_counter()
+
+
+def _answer(client, request):
+    """(seconds from sending to the answer, its result) of an (sent, id) pair."""
+    sent, rid = request
+    arrived, body = client.response(rid)
+    return arrived - sent, body.get("result")
+
+
 def measure(label, pythonpath, folder, text, edits, gap):
-    env = dict(os.environ, PYTHONPATH=pythonpath, COLC_PATH="")
-    env.pop("COLC_PATH")
+    env = dict(os.environ, PYTHONPATH=pythonpath)
+    env.pop("COLC_PATH", None)
     client = StdioClient([sys.executable, "-m", "commonlang", "lsp", "--stdio"], env, folder)
     client.response(client.request("initialize", {"processId": os.getpid(), "rootUri": None,
                                                   "capabilities": {}}))
@@ -160,74 +187,87 @@ def measure(label, pythonpath, folder, text, edits, gap):
         row = targets[(n * 7) % len(targets)]
         col = lines[row].index("100") + 2
         version += 1
-        digit = str((n + 1) % 10)
         sent = time.perf_counter()
-        client.notify("textDocument/didChange", _replace(uri, version, row, col, digit))
+        client.notify("textDocument/didChange", _replace(uri, version, row, col,
+                                                         str((n + 1) % 10)))
         arrived, _ = client.diagnostics(uri, version)
         latencies.append(arrived - sent)
         time.sleep(0.05)
 
-    # a burst: `counter += 12345678;` typed into a method near the middle
+    # a burst of 20 keystrokes into a method near the middle, hovers during it and
+    # one right after it
     row = targets[len(targets) // 2]
     indent = len(lines[row]) - len(lines[row].lstrip())
-    hover_row = next(i for i in range(row, len(lines)) if "Touching()" in lines[i])
-    hover_col = lines[hover_row].index("Touching") + 2
+    hover_row = next(i for i in range(row, len(lines)) if "Touching()" in lines[i]) + 2
+    hover_col = lines[hover_row - 2].index("Touching") + 2
     version += 1
-    client.notify("textDocument/didChange", _insert(uri, version, row, 0, " " * indent + "\n"))
-    typed = "counter += 12345678;"
-    hover_row += 1
-    hovers, asked = [], []
-    for k, ch in enumerate(typed):
-        version += 1
-        client.notify("textDocument/didChange", _insert(uri, version, row, indent + k, ch))
-        if (k + 1) % 5 == 0:
-            # asked in the middle of the typing; the answer is collected afterwards
-            asked.append((time.perf_counter(), client.request("textDocument/hover", {
-                "textDocument": {"uri": uri},
-                "position": {"line": hover_row, "character": hover_col}})))
-        if k < len(typed) - 1:
-            time.sleep(gap)
-    last = time.perf_counter()
-    for sent, rid in asked:
-        arrived, body = client.response(rid)
-        hovers.append((arrived - sent, body.get("result") is not None))
+    client.notify("textDocument/didChange",
+                  _insert(uri, version, row, 0, (" " * indent + "\n") * 2))
+    version, asked, last = _type(client, uri, version, row, indent, "counter += 12345678;",
+                                 gap, every=5, where=(hover_row, hover_col))
+    after = (time.perf_counter(), client.request("textDocument/hover", {
+        "textDocument": {"uri": uri}, "position": {"line": hover_row,
+                                                   "character": hover_col}}))
+    during = [_answer(client, request) for request in asked]
+    hover_after = _answer(client, after)
     arrived, _ = client.diagnostics(uri, version)
     settle = arrived - last
+
+    # another burst on the next line, and completion at its end
+    typed = "MoveForward(total + "
+    version, _, last = _type(client, uri, version, row + 1, indent, typed, gap)
+    after = (time.perf_counter(), client.request("textDocument/completion", {
+        "textDocument": {"uri": uri},
+        "position": {"line": row + 1, "character": indent + len(typed)}}))
+    completion_after = _answer(client, after)
+    client.diagnostics(uri, version)
     client.close()
-    return {"label": label, "open": open_time, "edits": latencies, "hovers": hovers,
-            "settle": settle}
+    return {"label": label, "open": open_time, "edits": latencies, "during": during,
+            "hover": hover_after, "completion": completion_after, "settle": settle}
 
 
 def _ms(seconds):
-    return f"{seconds * 1000:8.1f}"
+    return f"{seconds * 1000:8.0f}"
 
 
-def report(results):
+def _items(result):
+    if isinstance(result, dict):
+        result = result.get("items")
+    return len(result or [])
+
+
+def report(lines, results):
     width = max(len(r["label"]) for r in results) + 2
-    print(f"{'':{width}}{'open':>9}{'edit→diag':>11}{'(max)':>9}{'hover burst':>13}"
-          f"{'(max)':>9}{'hover after':>13}{'settle':>9}   (ms; medians unless max)")
+    print(f"\n{lines} lines{'':{width - len(str(lines)) - 6}}{'open':>9}{'edit→diag':>11}"
+          f"{'(max)':>9}{'hover in burst':>16}{'(max)':>9}{'hover after':>13}"
+          f"{'compl. after':>14}{'settle':>9}   (ms; medians unless max)")
     for r in results:
-        burst = [t for t, _ in r["hovers"][:-1]] or [0]
+        during = [t for t, _ in r["during"]] or [0]
         print(f"{r['label']:{width}}{_ms(r['open'])} {_ms(statistics.median(r['edits']))}  "
-              f"{_ms(max(r['edits']))}    {_ms(statistics.median(burst))} {_ms(max(burst))}"
-              f"     {_ms(r['hovers'][-1][0])} {_ms(r['settle'])}")
+              f"{_ms(max(r['edits']))}       {_ms(statistics.median(during))} "
+              f"{_ms(max(during))}     {_ms(r['hover'][0])}      {_ms(r['completion'][0])} "
+              f"{_ms(r['settle'])}")
     for r in results:
-        answered = sum(1 for _, ok in r["hovers"] if ok)
-        print(f"{r['label']}: {answered}/{len(r['hovers'])} hovers had content")
+        answered = sum(1 for _, result in r["during"] + [r["hover"]] if result)
+        print(f"  {r['label']}: {answered}/{len(r['during']) + 1} hovers had content, "
+              f"completion after the burst: {_items(r['completion'][1])} items")
+    target = 150 if lines <= 2000 else 300
+    print(f"  issue 26: edit→diag <= 100 ms at 2k; hover and completion after 20 edits "
+          f"<= {target} ms at this size")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--reference", default="main",
                         help="git revision whose code is measured beside this checkout's")
-    parser.add_argument("--lines", type=int, default=2000)
-    parser.add_argument("--edits", type=int, default=15)
+    parser.add_argument("--lines", type=int, nargs="+", default=[2000, 10000])
+    parser.add_argument("--edits", type=int, default=10)
     parser.add_argument("--gap-ms", type=float, default=50,
-                        help="time between two keystrokes of the burst")
+                        help="time between two keystrokes of a burst")
     args = parser.parse_args()
-    text = script(args.lines)
-    print(f"script: {text.count(chr(10))} lines; reference: {args.reference}")
-    results = []
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", args.reference],
+                            check=True, capture_output=True, text=True).stdout.strip()
+    print(f"reference: {args.reference} ({commit}); this checkout: {ROOT}")
     with tempfile.TemporaryDirectory() as work:
         reference = Path(work) / "reference"
         reference.mkdir()
@@ -236,11 +276,13 @@ def main():
         subprocess.run(["tar", "-x", "-C", str(reference)], input=archive, check=True)
         folder = Path(work) / "scripts"
         folder.mkdir()
-        for label, code in ((f"reference ({args.reference})", reference),
-                            ("this checkout", ROOT)):
-            results.append(measure(label, str(code), str(folder), text, args.edits,
-                                   args.gap_ms / 1000))
-    report(results)
+        for size in args.lines:
+            text = script(size)
+            results = [measure(label, str(code), str(folder), text, args.edits,
+                               args.gap_ms / 1000)
+                       for label, code in ((f"reference ({commit})", reference),
+                                           ("this checkout", ROOT))]
+            report(text.count("\n"), results)
 
 
 if __name__ == "__main__":
