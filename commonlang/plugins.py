@@ -15,9 +15,13 @@ names (docs/plugins.md).
 
 from __future__ import annotations
 
+import importlib
 import importlib.util
+import json
+import os
+import re
+import sys
 from functools import lru_cache
-from importlib.metadata import entry_points
 from pathlib import Path
 
 ROBOTS = "colc.robots"
@@ -34,10 +38,48 @@ class PluginError(Exception):
 
 def distribution_of(entry_point) -> str:
     """'colc 0.1.0': the distribution that registered an entry point, or ''."""
+    if isinstance(entry_point, Registration):
+        return entry_point.distribution
     dist = getattr(entry_point, "dist", None)
     if dist is None:
         return ""
     return f"{dist.metadata['Name'] or dist.name} {dist.version}".strip()
+
+
+# importlib.metadata's reading of an entry point's value: `module[:attr.attr] [extras]`
+_VALUE = re.compile(r"(?P<module>[\w.]+)\s*(:\s*(?P<attr>[\w.]+)\s*)?((?P<extras>\[.*\])\s*)?$")
+
+
+class Registration:
+    """One entry point as colc uses it: name, value, group, the distribution that
+    registered it — plain data, so the scan can be kept in a file (`load` imports
+    what it names, as importlib.metadata.EntryPoint.load does)."""
+
+    __slots__ = ("name", "value", "group", "distribution")
+
+    def __init__(self, name, value, group, distribution=""):
+        self.name, self.value, self.group = name, value, group
+        self.distribution = distribution
+
+    @property
+    def module(self) -> str:
+        match = _VALUE.match(self.value)
+        return match.group("module") if match else self.value
+
+    @property
+    def attr(self):
+        match = _VALUE.match(self.value)
+        return match.group("attr") if match else None
+
+    def load(self):
+        value = importlib.import_module(self.module)
+        for part in (self.attr or "").split("."):
+            if part:
+                value = getattr(value, part)
+        return value
+
+    def __repr__(self):
+        return f"Registration({self.name!r}, {self.value!r}, {self.group!r})"
 
 
 def package_folder(package: str):
@@ -59,14 +101,99 @@ def package_folder(package: str):
     return Path(list(spec.submodule_search_locations)[0]), None
 
 
+GROUPS = (ROBOTS, TARGETS, BACKENDS, DEPLOYERS, SIMULATORS, COMMANDS)
+_CACHE_FORMAT = 1
+
+
 @lru_cache(maxsize=1)
 def _every_entry_point() -> dict:
-    """{group: [entry points]} of colc's groups. Reading the installed distributions'
-    entry points costs milliseconds per call, so it is done once per process (the
-    result, on every Python colc supports, answers select(group=...) cheaply)."""
+    """{group: [Registration]} of colc's groups. Reading every installed
+    distribution's metadata costs more than the rest of a small build, so the
+    result is kept in colc's cache folder, keyed by what the scan reads (see
+    `installation_key`); an entry whose key differs, or that cannot be read, is
+    never used, and the scan runs again."""
+    key = installation_key()
+    path = _cache_file()
+    found = _read_cache(path, key)
+    if found is None:
+        found = _scan()
+        _write_cache(path, key, found)
+    return found
+
+
+def _scan() -> dict:
+    from importlib.metadata import entry_points
+
     every = entry_points()
-    groups = (ROBOTS, TARGETS, BACKENDS, DEPLOYERS, SIMULATORS, COMMANDS)
-    return {group: list(every.select(group=group)) for group in groups}
+    return {group: [Registration(ep.name, ep.value, group, distribution_of(ep))
+                    for ep in every.select(group=group)] for group in GROUPS}
+
+
+def installation_key() -> list:
+    """What decides the entry points importlib.metadata finds: every folder on
+    sys.path (the current one for ''), the distributions' metadata folders in it
+    and when each one's entry_points.txt was written (pip writes a new one on every
+    install, and an uninstall removes the folder); a zip or egg on the path by its
+    own time stamp."""
+    key = [_CACHE_FORMAT, sys.version, sys.prefix]
+    for entry in sys.path:
+        folder = entry or os.getcwd()
+        try:
+            names = sorted(n for n in os.listdir(folder)
+                           if n.lower().endswith((".dist-info", ".egg-info")))
+        except NotADirectoryError:
+            key.append([entry, _stamp(folder)])
+            continue
+        except OSError:
+            continue
+        key.append([entry, [[n, _stamp(os.path.join(folder, n, "entry_points.txt"))
+                             if os.path.isdir(os.path.join(folder, n))
+                             else _stamp(os.path.join(folder, n))] for n in names]])
+    return key
+
+
+def _stamp(path):
+    try:
+        found = os.stat(path)
+    except OSError:
+        return None
+    return [found.st_mtime_ns, found.st_size]
+
+
+def _cache_file() -> Path:
+    from commonlang.resources import cache_root
+
+    return cache_root() / "entry-points.json"
+
+
+def _read_cache(path, key):
+    try:
+        with open(path, encoding="utf-8") as handle:
+            data = json.load(handle)
+        if data["key"] != key:
+            return None
+        return {group: [Registration(name, value, group, dist)
+                        for name, value, dist in data["groups"][group]]
+                for group in GROUPS}
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def _write_cache(path, key, found):
+    """Atomically (a temporary file renamed), or not at all (no writable cache)."""
+    data = {"key": key, "groups": {group: [[ep.name, ep.value, ep.distribution]
+                                           for ep in found[group]] for group in GROUPS}}
+    temporary = path.with_name(f"{path.name}.{os.getpid()}.tmp")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(temporary, "w", encoding="utf-8") as handle:
+            json.dump(data, handle)
+        os.replace(temporary, path)
+    except OSError:
+        try:
+            os.unlink(temporary)
+        except OSError:
+            pass
 
 
 def registered(group: str) -> list:

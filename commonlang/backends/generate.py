@@ -10,17 +10,19 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, replace
 
-from jinja2 import Environment, FileSystemLoader, StrictUndefined
-
 from commonlang import __version__
 from commonlang.middle import ir
 
 _environments = {}
 
 
-def environment(target) -> Environment:
-    """The Jinja environment of a target's template folder (one per target)."""
+def environment(target):
+    """The Jinja environment of a target's template folder (one per target).
+    Jinja is imported here, when a template is first rendered: a command that
+    renders none (check, --version, the language server) never loads it."""
     if target.name not in _environments:
+        from jinja2 import Environment, FileSystemLoader, StrictUndefined
+
         env = Environment(loader=FileSystemLoader(str(target.folder)),
                           bytecode_cache=_bytecode_cache(),
                           undefined=StrictUndefined, autoescape=False,

@@ -65,8 +65,9 @@ class Console:
 
 
 # The core's commands and the module of each. A command given on the command line
-# needs only its own module's parser, so a start imports just that one; --help, no
-# command or any other word (a plug-in's, a typo) reads them all.
+# needs only its own module's parser, so a start imports just that one; `--version`
+# and a bare `colc` none; --help, or any other word (a plug-in's, a typo) reads them
+# all.
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
                   "bridge": "bridge", "robots": "robots", "doc": "doc", "editor": "editor",
                   "lsp": "lsp", "migrate": "migrate", "fmt": "fmt", "new": "new",
@@ -93,11 +94,15 @@ def _command_modules(argv=None):
     named command's module when argv names a core command."""
     import importlib
 
-    from commonlang import plugins
-
-    words = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("-")]
+    given = list(sys.argv[1:] if argv is None else argv)
+    words = [a for a in given if not a.startswith("-")]
     if words and words[0] in _CORE_COMMANDS:
         return [importlib.import_module(f"commonlang.cli.{_CORE_COMMANDS[words[0]]}")]
+    if not words and not any(a in ("-h", "--help") or "--help".startswith(a) and
+                             len(a) > 2 for a in given):
+        return []       # --version, or no command: argparse needs no command's parser
+    from commonlang import plugins
+
     names = list(dict.fromkeys(_CORE_COMMANDS.values()))
     modules = [importlib.import_module(f"commonlang.cli.{name}") for name in names]
     for entry_point in plugins.registered(plugins.COMMANDS):
@@ -112,8 +117,6 @@ def _command_modules(argv=None):
 
 def _mistyped_command(parser, argv):
     """`colc biuld`: the message with the command meant, or None."""
-    import difflib
-
     words = [a for a in argv if not a.startswith("-")]
     if not words or any(a in ("-h", "--help", "--version") for a in argv[:1]):
         return None
@@ -122,6 +125,8 @@ def _mistyped_command(parser, argv):
     word = words[0]
     if word in commands or argv.index(word) != 0:
         return None
+    import difflib
+
     close = difflib.get_close_matches(word, list(commands), n=1, cutoff=0.6)
     hint = f"; did you mean '{close[0]}'?" if close else \
         f" (commands: {', '.join(sorted(commands))})"
