@@ -9,7 +9,11 @@
 - peak memory (max RSS) of compiling the 10k- and 50k-line scripts in a fresh
   process, beside the same process that only imports colc;
 - `colc build examples/MyScript.commonlang` against `python3 -c pass`, medians
-  (issue 13 asks <= 8x, goal 4x).
+  (issue 26 asks <= 6x, goal 4x), and `python -m commonlang build` with this
+  checkout's code beside the same with the reference's (--reference REV, default
+  main, extracted with `git archive`);
+- a script holding a string literal of almost 2 MiB (the most colc reads): seconds
+  and peak memory of compiling it, this checkout's code beside the reference's.
 """
 
 from __future__ import annotations
@@ -113,6 +117,8 @@ def best_of(repeat, text, path):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--reference", default="main",
+                        help="git revision measured beside this checkout (start-up, literal)")
     args = parser.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="colc-bench-"))
     totals = {}
@@ -133,7 +139,9 @@ def main():
           f"issue 13: <= 5.5)")
     parsers(tmp, args.repeat)
     memory(tmp)
-    startup(tmp)
+    reference = reference_tree(args.reference, tmp)
+    startup(tmp, reference)
+    huge_literal(tmp, reference)
     shutil.rmtree(tmp, ignore_errors=True)
 
 
@@ -188,28 +196,90 @@ def memory(tmp):
               f"nothing compiled: {base / 1024:.0f} MB; issue 13: <= 60 MB at 10k)")
 
 
-def _median_wall(argv, runs=9):
+def _median_wall(argv, runs=9, env=None, cwd=None):
     walls = []
     for _ in range(runs):
         t0 = time.perf_counter()
-        subprocess.run(argv, check=True, capture_output=True, env=dict(os.environ))
+        subprocess.run(argv, check=True, capture_output=True, env=env or dict(os.environ),
+                       cwd=cwd)
         walls.append(time.perf_counter() - t0)
     return sorted(walls)[runs // 2]
 
 
-def startup(tmp):
+def reference_tree(revision, tmp):
+    """(label, folder) of the code of a git revision, extracted for PYTHONPATH."""
+    folder = tmp / "reference"
+    folder.mkdir()
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", revision], check=True,
+                             capture_output=True).stdout
+    subprocess.run(["tar", "-x", "-C", str(folder)], input=archive, check=True)
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", revision],
+                            check=True, capture_output=True, text=True).stdout.strip()
+    return f"{revision} ({commit})", folder
+
+
+def _with_code(folder):
+    """The environment that runs `python -m commonlang` with the code in `folder`."""
+    return dict(os.environ, PYTHONPATH=str(folder))
+
+
+def startup(tmp, reference):
     exe = shutil.which("colc")
     if not exe:
         print("colc is not installed: no start-up figure (pip install .)")
         return
-    # warm the caches a user's second build finds (compiled templates)
+    # warm the caches a user's second build finds (compiled templates, the
+    # entry-point scan)
     example = str(ROOT / "examples" / "MyScript.commonlang")
     subprocess.run([exe, "build", example, "-o", str(tmp / "build")], check=True,
                    capture_output=True)
     python = _median_wall([sys.executable, "-c", "pass"])
     build = _median_wall([exe, "build", example, "-o", str(tmp / "build")])
     print(f"colc build examples/MyScript.commonlang: {build * 1000:.0f} ms, python3 -c pass: "
-          f"{python * 1000:.0f} ms ({build / python:.1f}x; issue 13: <= 8x, goal 4x)")
+          f"{python * 1000:.0f} ms ({build / python:.1f}x; issue 26: <= 6x, goal 4x)")
+    label, folder = reference
+    argv = [sys.executable, "-m", "commonlang", "build", example, "-o", str(tmp / "build")]
+    walls = {}
+    for name, code in ((f"reference {label}", folder), ("this checkout", ROOT)):
+        subprocess.run(argv, check=True, capture_output=True, env=_with_code(code), cwd=tmp)
+        walls[name] = _median_wall(argv, env=_with_code(code), cwd=tmp)
+    print("python -m commonlang build examples/MyScript.commonlang: " + ", ".join(
+        f"{name} {wall * 1000:.0f} ms ({wall / python:.1f}x)" for name, wall in walls.items()))
+
+
+_LITERAL = """
+import sys, time
+from commonlang.driver import compile_file
+started = time.perf_counter()
+compile_file(sys.argv[1])
+seconds = time.perf_counter() - started
+with open("/proc/self/status") as status:
+    peak = next(line.split()[1] for line in status if line.startswith("VmHWM:"))
+print(seconds, peak)
+"""
+
+
+def huge_literal(tmp, reference):
+    """A Log() of a string literal that brings the file to just under 2 MiB."""
+    from commonlang.frontend.source import MAX_SOURCE_BYTES
+
+    text = (ROOT / "examples" / "MyScript.commonlang").read_text()
+    text = text.replace("metamethodscollection {",
+                        "metamethodscollection {\n    meta void Log(string text);", 1)
+    room = MAX_SOURCE_BYTES - len(text.encode()) - 64
+    literal = ("robot " * (room // 6 + 1))[:room]
+    text = text.replace("ReadSensors();", f'ReadSensors();\n        Log("{literal}");', 1)
+    path = tmp / "Literal.commonlang"
+    path.write_text(text)
+    label, folder = reference
+    figures = []
+    for name, code in ((f"reference {label}", folder), ("this checkout", ROOT)):
+        done = subprocess.run([sys.executable, "-c", _LITERAL, str(path)], check=True,
+                              capture_output=True, text=True, env=_with_code(code), cwd=tmp)
+        seconds, peak = done.stdout.split()[-2:]
+        figures.append(f"{name} {float(seconds):.2f} s, {int(peak) / 1024:.0f} MB")
+    print(f"a {len(literal) / 1024 / 1024:.2f} MiB string literal: " + "; ".join(figures)
+          + f" (colc imported, nothing compiled: {_peak_kib() / 1024:.0f} MB)")
 
 
 if __name__ == "__main__":

@@ -45,15 +45,18 @@ class Writer:
         raise NotImplementedError
 
     def string_literal(self, value: str) -> str:
-        out = []
-        for ch in value:
-            if ch in self.ESCAPES:
-                out.append(self.ESCAPES[ch])
-            elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-                out.append(self.control_escape(ord(ch)))
-            else:
-                out.append(ch)
-        return '"' + "".join(out) + '"'
+        return '"' + value.translate(self._escapes()) + '"'
+
+    def _escapes(self) -> dict:
+        """The str.translate table of string_literal (per writer class: the control
+        escapes differ), built on first use: a Python loop over the characters took
+        seconds for a literal of megabytes."""
+        table = type(self).__dict__.get("_ESCAPE_TABLE")
+        if table is None:
+            table = {code: self.control_escape(code) for code in [*range(0x20), 0x7F]}
+            table.update({ord(ch): text for ch, text in self.ESCAPES.items()})
+            type(self)._ESCAPE_TABLE = table
+        return table
 
     def int_literal(self, value: int) -> str:
         return str(value)

@@ -9,7 +9,10 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-_NOISE = re.compile(r'//[^\n]*|/\*.*?(?:\*/|\Z)|"(?:\\.|[^"\\\n])*"?', re.S)
+from commonlang.frontend.literal_pattern import string_pattern
+
+_NOISE = re.compile(r'//[^\n]*|/\*.*?(?:\*/|\Z)|' + string_pattern('"', closed=False),
+                    re.S)
 _WORD_END = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _NAME_END = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\s*\Z")
 _TYPES = ("int", "boolean", "string", "void")

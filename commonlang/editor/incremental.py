@@ -27,6 +27,7 @@ import re
 
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.frontend import syntax as s
+from commonlang.frontend.literal_pattern import string_pattern
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
 
@@ -47,7 +48,8 @@ class _Piece:
 
 
 # what the cutter looks at: comments and strings (to skip), braces and ';'
-_TOKENS = re.compile(r"""//[^\n]*|/\*.*?\*/|/\*|"(?:\\.|[^"\\\n])*"|'(?:\\.|[^'\\\n])*'|["']|[{};]""",
+_TOKENS = re.compile(r"//[^\n]*|/\*.*?\*/|/\*|" + string_pattern('"') + "|"
+                     + string_pattern("'") + r"""|["']|[{};]""",
                      re.S)
 
 _SPACE = re.compile(r"(?:\s+|//[^\n]*|/\*.*?\*/)*", re.S)

@@ -17,9 +17,11 @@ import re
 from dataclasses import dataclass, field
 
 from commonlang.frontend import syntax as s
+from commonlang.frontend.literal_pattern import string_pattern
 
 # comments and strings are skipped; braces and ';' are what counts
-_TOKENS = re.compile(r"""//[^\n]*|/\*.*?(?:\*/|\Z)|"(?:\\.|[^"\\\n])*"?|'(?:\\.|[^'\\\n])*'?|[{};]""",
+_TOKENS = re.compile(r"//[^\n]*|/\*.*?(?:\*/|\Z)|" + string_pattern('"', closed=False)
+                     + "|" + string_pattern("'", closed=False) + "|[{};]",
                      re.S)
 
 

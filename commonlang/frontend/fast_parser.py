@@ -20,12 +20,13 @@ import re
 
 from commonlang.frontend import syntax as s
 from commonlang.frontend.expressions import BINARY_PRECEDENCE, fold_precedence
+from commonlang.frontend.literal_pattern import string_pattern
 
 # Arpeggio's whitespace is exactly these four; comments may stand between any tokens
 _SKIP = r"[ \t\n\r]+|//[^\n]*|/\*[\s\S]*?\*/"
 _TOKENS = re.compile(
     rf"(?P<skip>{_SKIP})"
-    r'|(?P<string>"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\')'
+    rf'|(?P<string>{string_pattern(chr(34))}|{string_pattern(chr(39))})'
     r"|(?P<number>[0-9]+)"
     r"|(?P<word>[A-Za-z_][A-Za-z0-9_]*)"
     r"|(?P<op>!\|\||\|\||!&&|&&|==|!=|<=|>=|\+\+|--|[-+*/]=|[-+*/%<>=!(){};,])")

@@ -13,6 +13,7 @@ import re
 from commonlang.frontend import syntax as s
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.frontend.expressions import INT32_MAX, NEGATED, fold_precedence
+from commonlang.frontend.literal_pattern import string_pattern
 from commonlang.resources import data_dir
 from commonlang.frontend.source import SourceFile
 
@@ -98,8 +99,9 @@ def _parse_fast(source: SourceFile, reporter):
 # refuses 100 levels of indentation and 200 of parentheses; 64 leaves room for what
 # lowering adds (a loop's own level, `_wrap(...)` around arithmetic).
 MAX_NESTING = 64
-_BRACKETS = re.compile(r'"(?:\\.|[^"\\\n])*"?|\'(?:\\.|[^\'\\\n])*\'?|//[^\n]*|/\*[\s\S]*?\*/'
-                       r'|[(){}\[\]]')
+_BRACKETS = re.compile(string_pattern('"', closed=False) + "|"
+                       + string_pattern("'", closed=False)
+                       + r'|//[^\n]*|/\*[\s\S]*?\*/|[(){}\[\]]')
 _CLOSING = {")": "(", "}": "{", "]": "["}
 
 
@@ -221,7 +223,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
                       source.path, line, col, length, tuple(notes))
 
 
-_BRACES = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"|[{}]', re.S)
+_BRACES = re.compile(r'//[^\n]*|/\*.*?\*/|' + string_pattern('"') + '|[{}]', re.S)
 
 
 def _unclosed_block(source, offset):
@@ -536,13 +538,19 @@ class _TreeBuilder:
         out = []
         i, body = 0, text[1:-1]
         while i < len(body):
-            ch = body[i]
             at = col + 1 + i             # a literal never spans lines
-            if ch != "\\":
-                if ch == "\0":
-                    self._nul(line, at, 1)
-                out.append(ch)
-                i += 1
+            if body[i] != "\\":
+                # the run up to the next escape in one piece: a literal of megabytes
+                # is a few slices, not a list of its characters
+                end = body.find("\\", i)
+                end = len(body) if end < 0 else end
+                run = body[i:end]
+                nul = run.find("\0")
+                while nul >= 0:
+                    self._nul(line, at + nul, 1)
+                    nul = run.find("\0", nul + 1)
+                out.append(run)
+                i = end
                 continue
             nxt = body[i + 1]
             if nxt == "u":
