@@ -16,7 +16,12 @@ starts with the next seed and what is left of the budget.
 
 Prints the figures (programs tried, divergent programs, classes, time,
 programs/s); --report writes them with each class's minimal reproducer and its
-diff against the reference model. The exit status is 1 when anything diverged.
+diff against the reference model. The report is written as the run goes — again
+after every --report-every programs a worker tries and after every new divergence,
+each time whole and atomically (a temporary file renamed over it) — so a run stopped
+by a time limit (SIGTERM, SIGINT) or killed leaves the report of what it had done,
+marked as stopped. The exit status is 1 when anything diverged (143 when stopped by
+SIGTERM, 130 by SIGINT).
 --colc tests the commonlang package of another checkout (an older commit unpacked
 with `git archive`, say) with this checkout's tester.
 
@@ -31,12 +36,16 @@ is no reference model for a file.
 from __future__ import annotations
 
 import argparse
+import copy
 import multiprocessing
 import os
+import queue
+import signal
 import sys
 import time
 from collections import Counter
 from dataclasses import dataclass, field
+from multiprocessing.managers import SyncManager
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -91,9 +100,10 @@ class Findings:
 
 
 def _one_hypothesis_run(backends, run_seed, budget, avr_every, known, findings,
-                        shrink_seconds):
+                        shrink_seconds, progress=None):
     """Generate up to `budget` programs; returns (class, shrunk Divergence) for the
-    first program that shows a class no worker has met yet, or None."""
+    first program that shows a class no worker has met yet, or None. `progress()`
+    is called after each program tried."""
     sample = AvrSample(avr_every)
     state = {"target": None, "shrink_started": None, "best": None}
 
@@ -109,6 +119,8 @@ def _one_hypothesis_run(backends, run_seed, budget, avr_every, known, findings,
         finally:
             if state["target"] is None or state["shrink_started"] >= started:
                 findings.run_seconds += time.monotonic() - started
+                if progress is not None:
+                    progress()
 
     def _probe(program, started):
         avr = sample.next()
@@ -153,11 +165,33 @@ def _one_hypothesis_run(backends, run_seed, budget, avr_every, known, findings,
     return None
 
 
+class _Sender:
+    """A worker's side of the report written as the run goes: a copy of its
+    findings to `sink` (a queue) after every `every` programs and every new class."""
+
+    def __init__(self, index, findings, sink, every, start):
+        self.index, self.findings, self.sink, self.every = index, findings, sink, every
+        self.start = start
+        self.sent = (0, 0)          # (programs, classes) of the last copy sent
+
+    def __call__(self, force=False):
+        now = (self.findings.tried, len(self.findings.classes))
+        if self.sink is None or now == self.sent:
+            return
+        if not force and now[1] == self.sent[1] and now[0] - self.sent[0] < self.every:
+            return
+        self.sent = now
+        self.findings.seconds = time.monotonic() - self.start
+        self.sink.put((self.index, copy.deepcopy(self.findings)))
+
+
 def worker(arguments):
     """One process: Hypothesis runs until its share of the programs is tried."""
-    index, share, base_seed, avr_every, known, shrink_seconds, reduce_seconds = arguments
+    (index, share, base_seed, avr_every, known, shrink_seconds, reduce_seconds, sink,
+     every) = arguments
     start = time.monotonic()
     findings = Findings()
+    send = _Sender(index, findings, sink, every, start)
     backends = Backends()
     try:
         run = 0
@@ -166,7 +200,7 @@ def worker(arguments):
             run += 1
             findings.hypothesis_runs += 1
             found = _one_hypothesis_run(backends, run_seed, share - findings.tried,
-                                        avr_every, known, findings, shrink_seconds)
+                                        avr_every, known, findings, shrink_seconds, send)
             if found is not None:
                 pair, divergence, program = found
                 reduced = reduce_program(program, fails_the_same_way(backends, pair),
@@ -175,10 +209,77 @@ def worker(arguments):
                 findings.shrunk.add(pair)
                 print(f"  [worker {index}] after {findings.tried} programs, a new "
                       f"divergence: {pair[0]}: {pair[1]}", flush=True)
+                send(force=True)
     finally:
         backends.close()
     findings.seconds = time.monotonic() - start
     return findings
+
+
+class _Stopped(Exception):
+    """SIGTERM or SIGINT: the run ends with the report of what was done."""
+
+    def __init__(self, signum):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+class _Lost(_Stopped):
+    """The connection to the workers' manager broke (it was killed)."""
+
+    def __init__(self, exc):
+        Exception.__init__(self, f"a lost connection to the workers ({type(exc).__name__})")
+        self.signum = signal.SIGTERM
+
+
+def _ignore_stop_signals():
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class RunReport:
+    """The main process's side: the latest findings of every worker (a finished
+    worker's final ones), merged and written out whole, atomically, each time."""
+
+    def __init__(self, args, start):
+        self.args, self.start = args, start
+        self.latest = {}            # worker index -> Findings
+
+    def update(self, index, findings):
+        self.latest[index] = findings
+        self.write()
+        merged = self.merged()
+        print(f"  [report] {merged.tried} of {self.args.programs} programs, "
+              f"{len(merged.classes)} distinct divergences", flush=True)
+
+    def merged(self) -> Findings:
+        findings = Findings()
+        for index in sorted(self.latest):
+            findings.merge(self.latest[index])
+        return findings
+
+    def text(self, stopped=None) -> str:
+        wall = max(time.monotonic() - self.start, 1e-9)
+        findings = self.merged()
+        text = report(findings, self.args, wall)
+        if stopped is not None:
+            text = text.replace("\n\n", f"\n\n- stopped by {stopped} after {wall:.1f} s: "
+                                f"{findings.tried} of {self.args.programs} programs tried; "
+                                "this is what was found until then\n", 1)
+        elif len(self.latest) < len(shares(self.args)) or \
+                findings.tried < self.args.programs:
+            text = text.replace("\n\n", f"\n\n- still running: {findings.tried} of "
+                                f"{self.args.programs} programs tried so far\n", 1)
+        return text
+
+    def write(self, stopped=None) -> str:
+        text = self.text(stopped)
+        path = self.args.report
+        if path is not None:
+            temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+            temporary.write_text(text)
+            os.replace(temporary, path)
+        return text
 
 
 def report(findings, args, wall) -> str:
@@ -269,6 +370,9 @@ def main(argv=None) -> int:
     parser.add_argument("--reduce-seconds", type=float, default=120,
                         help="then reduce it by deleting statements for this long")
     parser.add_argument("--report", type=Path)
+    parser.add_argument("--report-every", type=int, default=20, metavar="N",
+                        help="write the report again after every N programs a worker "
+                             "tries (and after every new divergence)")
     parser.add_argument("--colc", type=Path, help="test the colc of this checkout")
     parser.add_argument("--run", type=Path, metavar="FILE",
                         help="run one .commonlang file on every back end and stop")
@@ -280,29 +384,66 @@ def main(argv=None) -> int:
     if args.run:
         return run_file(args.run, avr=args.avr_every != 0)
     start = time.monotonic()
+    progress = RunReport(args, start)
     context = multiprocessing.get_context("spawn")
-    findings = Findings()
-    with context.Manager() as manager:
-        known = manager.dict()                  # classes some worker is shrinking
-        jobs = [(i, share, args.seed, args.avr_every, known, args.shrink_seconds,
-                 args.reduce_seconds)
-                for i, share in enumerate(shares(args)) if share]
-        print(f"differential: {args.programs} programs, seed {args.seed}, {len(jobs)} "
-              f"workers, avr-simavr one in {args.avr_every or 'never'}, colc from "
-              f"{os.environ.get('COLC_DIFFERENTIAL_CHECKOUT') or ROOT}", flush=True)
-        if len(jobs) == 1:
-            findings.merge(worker(jobs[0]))
-        else:
-            with context.Pool(len(jobs)) as pool:
-                for result in pool.imap_unordered(worker, jobs):
-                    findings.merge(result)
-    wall = time.monotonic() - start
-    text = report(findings, args, wall)
+
+    def stop(signum, _frame):
+        raise _Stopped(signum)
+
+    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGTERM, signal.SIGINT)}
+    stopped = None
+    try:
+        manager = SyncManager(ctx=context)
+        # the manager outlives a signal to the whole process group (a time limit's):
+        # the findings the workers sent come through it
+        manager.start(_ignore_stop_signals)
+        with manager:
+            known = manager.dict()                  # classes some worker is shrinking
+            sink = manager.Queue()                  # (worker, Findings) as they go
+            jobs = [(i, share, args.seed, args.avr_every, known, args.shrink_seconds,
+                     args.reduce_seconds, sink, args.report_every)
+                    for i, share in enumerate(shares(args)) if share]
+            print(f"differential: {args.programs} programs, seed {args.seed}, {len(jobs)} "
+                  f"workers, avr-simavr one in {args.avr_every or 'never'}, colc from "
+                  f"{os.environ.get('COLC_DIFFERENTIAL_CHECKOUT') or ROOT}", flush=True)
+            progress.write()
+            try:
+                _run_workers(context, jobs, sink, progress)
+            except _Stopped as exc:
+                stopped = exc
+    except _Stopped as exc:          # while the manager shut down
+        stopped = stopped or exc
+    except (EOFError, ConnectionError) as exc:
+        stopped = stopped or _Lost(exc)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    text = progress.write(stopped.args[0] if stopped else None)
     print(text.split("\n## ")[0])
     if args.report:
-        args.report.write_text(text)
         print(f"report written to {args.report}")
-    return 1 if findings.classes else 0
+    if stopped is not None:
+        return 128 + stopped.signum
+    return 1 if progress.merged().classes else 0
+
+
+def _run_workers(context, jobs, sink, progress):
+    """Run the jobs in worker processes, writing the report whenever one of them
+    sends its findings, until all have finished."""
+    with context.Pool(len(jobs)) as pool:
+        pending = {job[0]: pool.apply_async(worker, (job,)) for job in jobs}
+        while pending:
+            try:
+                index, findings = sink.get(timeout=0.2)
+                if index in pending:
+                    progress.update(index, findings)
+                continue
+            except queue.Empty:
+                pass
+            for index, result in list(pending.items()):
+                if result.ready():
+                    progress.update(index, result.get())
+                    del pending[index]
 
 
 if __name__ == "__main__":
