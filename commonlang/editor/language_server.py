@@ -100,10 +100,20 @@ class CommonLangServer(LanguageServer):
         if not self.queued_checks:
             self.flush(uri)
 
-    def run_idle_checks(self):
-        """Check every changed document (the queue of messages is empty)."""
+    def run_idle_checks(self, still_idle=lambda: True):
+        """Check every changed document (the queue of messages is empty); then,
+        while `still_idle()` says no message came meanwhile, index what was checked,
+        so that the next request finds the index built."""
         for uri in [u for u, state in self.documents.items() if state.dirty]:
             self.flush(uri)
+        for state in list(self.documents.values()):
+            if not still_idle():
+                return
+            if state.good is not None and state.good[1] is None and not state.dirty:
+                try:
+                    self.good_index(state)
+                except Exception as exc:  # noqa: BLE001 -- a request will say it again
+                    log.error("indexing failed: %s", short_traceback(exc))
 
     def flush(self, uri):
         """Check the document now if it changed since its last check."""

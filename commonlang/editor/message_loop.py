@@ -55,7 +55,7 @@ def _error(server, request_id, code, message):
     _send(server, {"id": request_id, "error": {"code": code, "message": message}})
 
 
-def _read(stdin, loop, inbox):
+def _read(stdin, loop, inbox, arrived):
     """The reader thread: the frames of each read from stdin into the loop's queue,
     as one list (so what arrived together is seen together); None at the end."""
     framer = Framer()
@@ -68,6 +68,9 @@ def _read(stdin, loop, inbox):
                 data = b""
             items = framer.feed(data) if data else framer.close()
             if items:
+                # counted at once, so the loop's thread sees it even in the middle of
+                # its work (the queue itself only fills when the loop gets to it)
+                arrived.read += 1
                 loop.call_soon_threadsafe(inbox.put_nowait, items)
             if not data:
                 loop.call_soon_threadsafe(inbox.put_nowait, None)
@@ -100,15 +103,29 @@ def handle(server, item):
     server.protocol.handle_message(message)
 
 
+class _Counts:
+    """Batches read by the reader thread, and taken by the loop (each counter
+    written by one thread only)."""
+
+    read = 0
+    taken = 0
+
+
 async def _run(server, stdin):
     loop = asyncio.get_running_loop()
     inbox: asyncio.Queue = asyncio.Queue()
-    threading.Thread(target=_read, args=(stdin, loop, inbox), daemon=True,
+    arrived = _Counts()
+    threading.Thread(target=_read, args=(stdin, loop, inbox, arrived), daemon=True,
                      name="colc-lsp-reader").start()
+
+    def idle():
+        return arrived.read == arrived.taken
+
     while True:
         items = await inbox.get()
         if items is None:
             return
+        arrived.taken += 1
         for item in items:
             try:
                 handle(server, item)
@@ -119,8 +136,8 @@ async def _run(server, stdin):
             # what the handler scheduled (pygls' own replies, exit) runs before the
             # next one
             await asyncio.sleep(0)
-        if inbox.empty():
-            server.run_idle_checks()
+        if inbox.empty() and idle():
+            server.run_idle_checks(idle)
 
 
 def serve_stdio(server, stdin, stdout):
