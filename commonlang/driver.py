@@ -13,6 +13,7 @@ from __future__ import annotations
 import difflib
 import gc
 import os
+import re
 import sys
 from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
@@ -30,9 +31,7 @@ from commonlang.robots.names import check_robot_names
 from commonlang.robots.settings import check_settings
 from commonlang.frontend.source import read_source
 from commonlang.middle.lower import lower
-from commonlang.planning.expand import planned
 from commonlang.robots.files import search_path
-from commonlang.robots.hints import with_declaration_hints
 from commonlang.robots.lookup import check_parameter_roles, check_signatures, resolve
 from commonlang.robots.parameters import check_defines
 
@@ -190,6 +189,11 @@ class FrontEnd:
     robot_files: list = field(default_factory=list)   # (what, name, path) read
 
 
+# the words a goal (`achieve`, `observe`) or a world block starts with: a text
+# without any has nothing to plan
+_MAY_PLAN = re.compile(r"\b(?:achieve|observe|world)\b")
+
+
 def check_source(source, config_paths=(), environ=None, parser=parse,
                  check_memo=None) -> FrontEnd:
     """Parse, check and resolve the robots of a file's text (which may be unsaved
@@ -203,8 +207,12 @@ def check_source(source, config_paths=(), environ=None, parser=parse,
     reporter = Reporter()
     program = parser(source, reporter)
     folders = search_path(source.path, config_paths, environ)
-    # goals and tasks: planned now, so that the checks see what they become
-    program, _ = planned(program, folders, reporter)
+    # goals and tasks: planned now, so that the checks see what they become (the
+    # planner is loaded only for a text that may hold some)
+    if _MAY_PLAN.search(source.text):
+        from commonlang.planning.expand import planned
+
+        program, _ = planned(program, folders, reporter)
     checked = check(program, reporter, check_memo)
     used = []
     robots = resolve(program, folders, reporter, targets.available(), used)
@@ -212,7 +220,11 @@ def check_source(source, config_paths=(), environ=None, parser=parse,
     check_settings(robots, reporter)
     check_signatures(program, robots, reporter)
     check_parameter_roles(program, robots, reporter)
-    reporter.diagnostics[:] = with_declaration_hints(reporter.diagnostics, robots, folders)
+    if reporter.diagnostics:
+        from commonlang.robots.hints import with_declaration_hints
+
+        reporter.diagnostics[:] = with_declaration_hints(reporter.diagnostics, robots,
+                                                         folders)
     return FrontEnd(program, checked, robots, folders, reporter, used)
 
 
