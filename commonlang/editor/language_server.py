@@ -13,9 +13,10 @@ checks and lowers again only the members the edit touched (DocumentAnalyser).
 Requests are answered at once from the index of the last version checked that
 parsed (document_index.py), its places moved by the edits made since
 (edit_log.py), without waiting for a check; only rename and code actions, whose
-edits must fit the text as it is now, check a changed document first. The features themselves are plain functions over the index
-(language_features.py, editing.py, quick_fixes.py, semantic.py, structure.py)
-and the formatter (frontend/formatter.py); lsp_requests.py turns them into LSP.
+edits must fit the text as it is now, check a changed document first. The
+features themselves are plain functions over the index (language_features.py,
+editing.py, quick_fixes.py, semantic.py, structure.py) and the formatter
+(frontend/formatter.py); lsp_requests.py turns them into LSP.
 
 A broken document must never stop the server: every handler catches everything at
 its boundary; a failure while checking becomes a diagnostic, a failing request gets
