@@ -251,7 +251,7 @@ def report(lines, results):
         answered = sum(1 for _, result in r["during"] + [r["hover"]] if result)
         print(f"  {r['label']}: {answered}/{len(r['during']) + 1} hovers had content, "
               f"completion after the burst: {_items(r['completion'][1])} items")
-    target = 150 if lines <= 2000 else 300
+    target = 150 if lines < 5000 else 300
     print(f"  issue 26: edit→diag <= 100 ms at 2k; hover and completion after 20 edits "
           f"<= {target} ms at this size")
 

@@ -103,18 +103,34 @@ class CommonLangServer(LanguageServer):
 
     def run_idle_checks(self, still_idle=lambda: True):
         """Check every changed document (the queue of messages is empty); then,
-        while `still_idle()` says no message came meanwhile, index what was checked,
-        so that the next request finds the index built."""
+        while `still_idle()` says no message came meanwhile, prepare what the next
+        request needs, so that it finds it done."""
         for uri in [u for u, state in self.documents.items() if state.dirty]:
             self.flush(uri)
-        for state in list(self.documents.values()):
+        for uri, state in list(self.documents.items()):
             if not still_idle():
                 return
-            if state.good is not None and state.good[1] is None and not state.dirty:
-                try:
-                    self.good_index(state)
-                except Exception as exc:  # noqa: BLE001 -- a request will say it again
-                    log.error("indexing failed: %s", short_traceback(exc))
+            try:
+                self._prepare(uri, state, still_idle)
+            except Exception as exc:  # noqa: BLE001 -- a request will say it again
+                log.error("preparing %s failed: %s", uri, short_traceback(exc))
+
+    def _prepare(self, uri, state, still_idle):
+        """What the next request would otherwise do first: a text that does not
+        parse tried without the line of its error (completion's scopes), the
+        index of the version to answer from."""
+        if state.dirty:
+            return
+        analysis = state.analysis
+        if analysis is not None and not analysis.parsed and analysis.diagnostics \
+                and analysis.diagnostics[0].line:
+            document = self.workspace.get_text_document(uri)
+            self._retry_without(uri, state, document, document.source.split("\n"),
+                                analysis.diagnostics[0].line - 1)
+            if not still_idle():
+                return
+        if state.good is not None and state.good[1] is None:
+            self.good_index(state)
 
     def flush(self, uri):
         """Check the document now if it changed since its last check."""
