@@ -83,6 +83,7 @@ class CommonLangServer(LanguageServer):
         # empty; else (a direct call, another loop) a change is checked at once
         self.queued_checks = False
         self._checks = 0
+        self._vocabulary_read = False
         self.documents: dict = {}                 # uri -> DocumentState
         # robot file uri -> {document uri: (file, [Diagnostic])}
         self.foreign: dict = {}
@@ -114,6 +115,13 @@ class CommonLangServer(LanguageServer):
                 self._prepare(uri, state, still_idle)
             except Exception as exc:  # noqa: BLE001 -- a request will say it again
                 log.error("preparing %s failed: %s", uri, short_traceback(exc))
+        if not self._vocabulary_read and self.documents and still_idle():
+            # completion's keywords come from the grammar (vocabulary.py), read once
+            # with textX: a few hundred ms the first completion need not wait for
+            from commonlang.editor.vocabulary import vocabulary
+
+            vocabulary()
+            self._vocabulary_read = True
 
     def _prepare(self, uri, state, still_idle):
         """What the next request would otherwise do first: a text that does not
