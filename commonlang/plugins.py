@@ -137,16 +137,18 @@ def installation_key() -> list:
     own time stamp."""
     key = [_CACHE_FORMAT, sys.version, sys.prefix]
     for entry in sys.path:
-        folder = entry or os.getcwd()
+        # ('' and the current folder's own name are the same place: `colc` and
+        # `python -m commonlang` share the entry)
+        folder = os.path.abspath(entry or os.curdir)
         try:
             names = sorted(n for n in os.listdir(folder)
                            if n.lower().endswith((".dist-info", ".egg-info")))
         except NotADirectoryError:
-            key.append([entry, _stamp(folder)])
+            key.append([folder, _stamp(folder)])
             continue
         except OSError:
             continue
-        key.append([entry, [[n, _stamp(os.path.join(folder, n, "entry_points.txt"))
+        key.append([folder, [[n, _stamp(os.path.join(folder, n, "entry_points.txt"))
                              if os.path.isdir(os.path.join(folder, n))
                              else _stamp(os.path.join(folder, n))] for n in names]])
     return key
@@ -161,9 +163,14 @@ def _stamp(path):
 
 
 def _cache_file() -> Path:
+    """One file per Python installation (a venv's prefix), so that two of them used
+    in turn do not overwrite each other's scan every time."""
+    import zlib
+
     from commonlang.resources import cache_root
 
-    return cache_root() / "entry-points.json"
+    tag = zlib.crc32(f"{sys.prefix}\0{sys.version}".encode())
+    return cache_root() / f"entry-points-{tag:08x}.json"
 
 
 def _read_cache(path, key):

@@ -92,7 +92,7 @@ def test_the_entry_point_cache_is_used_until_a_distribution_changes(site, tmp_pa
     info = _install(site, "1.0")
     done = _colc(site, cache, "hello")
     assert (done.returncode, done.stdout) == (0, "hello from a plug-in\n"), done.stderr
-    kept = cache / "colc" / "entry-points.json"
+    [kept] = (cache / "colc").glob("entry-points-*.json")
     data = json.loads(kept.read_text())
     commands = data["groups"]["colc.commands"]
     assert ["hello", "hello_colc", "hello-colc 1.0"] in commands
@@ -120,7 +120,9 @@ def test_an_unreadable_cache_is_not_used(site, tmp_path, content):
     cache = tmp_path / "cache"
     _install(site, "1.0")
     (cache / "colc").mkdir(parents=True)
-    (cache / "colc" / "entry-points.json").write_text(content)
+    _colc(site, cache, "hello")             # (the file it would use, written once)
+    [kept] = (cache / "colc").glob("entry-points-*.json")
+    kept.write_text(content)
     done = _colc(site, cache, "hello")
     assert (done.returncode, done.stdout) == (0, "hello from a plug-in\n"), done.stderr
 
