@@ -11,7 +11,8 @@
 - `colc build examples/MyScript.commonlang` against `python3 -c pass`, medians
   (issue 26 asks <= 6x, goal 4x), and `python -m commonlang build` with this
   checkout's code beside the same with the reference's (--reference REV, default
-  main, extracted with `git archive`);
+  main, extracted with `git archive`); as a user's second build runs: bytecode
+  written (PYTHONDONTWRITEBYTECODE dropped), caches warm;
 - a script holding a string literal of almost 2 MiB (the most colc reads): seconds
   and peak memory of compiling it, this checkout's code beside the reference's.
 """
@@ -218,9 +219,18 @@ def reference_tree(revision, tmp):
     return f"{revision} ({commit})", folder
 
 
+def _as_installed(**extra):
+    """The environment of a user's colc: bytecode is written (an installed package
+    has it; PYTHONDONTWRITEBYTECODE, set in some shells and CI, would time
+    compiling every module again instead)."""
+    env = dict(os.environ, **extra)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
 def _with_code(folder):
     """The environment that runs `python -m commonlang` with the code in `folder`."""
-    return dict(os.environ, PYTHONPATH=str(folder))
+    return _as_installed(PYTHONPATH=str(folder))
 
 
 def startup(tmp, reference):
@@ -232,9 +242,10 @@ def startup(tmp, reference):
     # entry-point scan)
     example = str(ROOT / "examples" / "MyScript.commonlang")
     subprocess.run([exe, "build", example, "-o", str(tmp / "build")], check=True,
-                   capture_output=True)
-    python = _median_wall([sys.executable, "-c", "pass"])
-    build = _median_wall([exe, "build", example, "-o", str(tmp / "build")])
+                   capture_output=True, env=_as_installed())
+    python = _median_wall([sys.executable, "-c", "pass"], env=_as_installed())
+    build = _median_wall([exe, "build", example, "-o", str(tmp / "build")],
+                         env=_as_installed())
     print(f"colc build examples/MyScript.commonlang: {build * 1000:.0f} ms, python3 -c pass: "
           f"{python * 1000:.0f} ms ({build / python:.1f}x; issue 26: <= 6x, goal 4x)")
     label, folder = reference

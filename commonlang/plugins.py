@@ -173,28 +173,41 @@ def _cache_file() -> Path:
     return cache_root() / f"entry-points-{tag:08x}.json"
 
 
+_KEPT = 4     # scans per file: `colc` and `python -m commonlang` see different sys.paths
+
+
 def _read_cache(path, key):
+    """The groups of the kept scan whose key is `key`, or None."""
     try:
         with open(path, encoding="utf-8") as handle:
             data = json.load(handle)
-        if data["key"] != key:
-            return None
-        return {group: [Registration(name, value, group, dist)
-                        for name, value, dist in data["groups"][group]]
-                for group in GROUPS}
+        for entry in data["scans"]:
+            if entry["key"] == key:
+                return {group: [Registration(name, value, group, dist)
+                                for name, value, dist in entry["groups"][group]]
+                        for group in GROUPS}
     except (OSError, ValueError, KeyError, TypeError):
-        return None
+        pass
+    return None
 
 
 def _write_cache(path, key, found):
-    """Atomically (a temporary file renamed), or not at all (no writable cache)."""
-    data = {"key": key, "groups": {group: [[ep.name, ep.value, ep.distribution]
-                                           for ep in found[group]] for group in GROUPS}}
+    """This scan first, then the others kept, atomically (a temporary file renamed),
+    or not at all (no writable cache)."""
+    scans = [{"key": key, "groups": {group: [[ep.name, ep.value, ep.distribution]
+                                             for ep in found[group]] for group in GROUPS}}]
+    try:
+        with open(path, encoding="utf-8") as handle:
+            kept = json.load(handle)["scans"]
+        scans += [entry for entry in kept if isinstance(entry, dict)
+                  and entry.get("key") != key][:_KEPT - 1]
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
     temporary = path.with_name(f"{path.name}.{os.getpid()}.tmp")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         with open(temporary, "w", encoding="utf-8") as handle:
-            json.dump(data, handle)
+            json.dump({"scans": scans}, handle)
         os.replace(temporary, path)
     except OSError:
         try:

@@ -94,7 +94,8 @@ def test_the_entry_point_cache_is_used_until_a_distribution_changes(site, tmp_pa
     assert (done.returncode, done.stdout) == (0, "hello from a plug-in\n"), done.stderr
     [kept] = (cache / "colc").glob("entry-points-*.json")
     data = json.loads(kept.read_text())
-    commands = data["groups"]["colc.commands"]
+    [scan] = data["scans"]
+    commands = scan["groups"]["colc.commands"]
     assert ["hello", "hello_colc", "hello-colc 1.0"] in commands
     # the cache is what the next start reads: pointed elsewhere, it is obeyed
     for entry in commands:
@@ -110,12 +111,14 @@ def test_the_entry_point_cache_is_used_until_a_distribution_changes(site, tmp_pa
     _install(site, "2.0")
     done = _colc(site, cache, "hello")
     assert (done.returncode, done.stdout) == (0, "hello from a plug-in\n"), done.stderr
-    assert ["hello", "hello_colc", "hello-colc 2.0"] in \
-        json.loads(kept.read_text())["groups"]["colc.commands"]
+    scans = json.loads(kept.read_text())["scans"]
+    assert ["hello", "hello_colc", "hello-colc 2.0"] in scans[0]["groups"]["colc.commands"]
+    # (the stale scans are kept beside it, never used: their keys are another's)
+    assert len(scans) == 3
 
 
-@pytest.mark.parametrize("content", ["", "{", "[]", '{"key": 1}',
-                                     '{"key": null, "groups": {}}'])
+@pytest.mark.parametrize("content", ["", "{", "[]", '{"scans": 1}', '{"scans": [1]}',
+                                     '{"scans": [{"key": null, "groups": {}}]}'])
 def test_an_unreadable_cache_is_not_used(site, tmp_path, content):
     cache = tmp_path / "cache"
     _install(site, "1.0")
