@@ -28,6 +28,7 @@ INVALID_REQUEST = -32600      # JSON-RPC 2.0: the JSON is not a valid request
 
 _HEADER = re.compile(rb"content-length[ \t]*:", re.I)
 _END = re.compile(rb"\r?\n\r?\n")
+_ANYTHING = re.compile(rb"\S")
 # a header block this long with no end is not one: give up on it
 _MAX_HEADERS = 64 * 1024
 _DECODER = json.JSONDecoder()
@@ -90,10 +91,11 @@ class Framer:
     """Incremental reader of LSP frames."""
 
     def __init__(self):
-        self._buffer = b""
+        self._buffer = bytearray()     # (appended to in place: a big body comes in pieces)
         self._body_at = None      # where the body of the frame being read starts
         self._length = None       # its Content-Length (None: none usable)
         self._fault = ""          # what was wrong with its headers
+        self._no_header_to = 0    # its body holds no header up to here (searched)
 
     def feed(self, data: bytes) -> list:
         """The Messages and Faults `data` completes, in order."""
@@ -106,7 +108,7 @@ class Framer:
 
     def _drain(self, final):
         out = []
-        while self._buffer.strip() or self._body_at is not None:
+        while self._body_at is not None or _ANYTHING.search(self._buffer):
             item = self._step(final)
             if item is None:
                 break
@@ -146,6 +148,7 @@ class Framer:
             return self._read_headers(final)
         self._body_at = end.end()
         self._length, self._fault = None, ""
+        self._no_header_to = 0
         if header is None:
             self._fault = "a header without Content-Length"
             return None
@@ -182,13 +185,17 @@ class Framer:
                 return Fault(INVALID_REQUEST, "the message is not a JSON object")
             return Message(value)
         # not all there yet; but a whole object followed by the next header means the
-        # length was too large, and waiting would wait for ever
-        found = _object_at(buffer, at)
+        # length was too large, and waiting would wait for ever (looked for only when
+        # a header has come: a big body arrives in many pieces)
+        header = _HEADER.search(buffer, max(at, self._no_header_to - 16))
+        if header is None:
+            self._no_header_to = len(buffer)
+        found = _object_at(buffer, at) if header else None
         if isinstance(found, tuple) and _HEADER.match(buffer[found[1]:].lstrip()):
             return self._wrong_frame(found, f"Content-Length {length} is more than the body")
         if not final:
             return None
-        self._buffer, self._body_at, self._length = b"", None, None
+        self._buffer, self._body_at, self._length = bytearray(), None, None
         return Fault(PARSE_ERROR, f"the input ended inside a body of {length} bytes")
 
     def _misframed(self, at, final, reason, resume=None):

@@ -184,3 +184,14 @@ def test_a_request_with_params_of_the_wrong_shape_gets_an_error(raw_server):
                     + frame(_hover(4)))
     assert raw_server.answer(3)["error"]["code"] == -32602
     assert raw_server.answer(4)["result"] is None
+
+
+def test_a_big_body_in_many_pieces_holding_header_text_is_one_message():
+    # the text of a document may say "Content-Length: 12": it is no header there
+    text = ("x" * 1000 + "Content-Length: 12\r\n\r\n{}") * 300
+    message = {"id": 3, "method": "textDocument/didOpen", "params": {"text": text}}
+    data = frame(message) + frame(NEXT)
+    framer, got = Framer(), []
+    for i in range(0, len(data), 4096):
+        got += framer.feed(data[i:i + 4096])
+    assert got == [Message({"jsonrpc": "2.0", **message}), Message({"jsonrpc": "2.0", **NEXT})]
