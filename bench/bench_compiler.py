@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -198,13 +199,23 @@ def memory(tmp):
 
 
 def _median_wall(argv, runs=9, env=None, cwd=None):
-    walls = []
+    return _medians(argv, runs, env, cwd)[0]
+
+
+def _medians(argv, runs=9, env=None, cwd=None):
+    """(wall, CPU) seconds of a command, medians of `runs`. The CPU time (user +
+    system, of the child) is what a busy shared machine disturbs least: wall time
+    there includes waiting for a core."""
+    walls, cpus = [], []
     for _ in range(runs):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         subprocess.run(argv, check=True, capture_output=True, env=env or dict(os.environ),
                        cwd=cwd)
         walls.append(time.perf_counter() - t0)
-    return sorted(walls)[runs // 2]
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return sorted(walls)[runs // 2], sorted(cpus)[runs // 2]
 
 
 def reference_tree(revision, tmp):
@@ -243,19 +254,22 @@ def startup(tmp, reference):
     example = str(ROOT / "examples" / "MyScript.commonlang")
     subprocess.run([exe, "build", example, "-o", str(tmp / "build")], check=True,
                    capture_output=True, env=_as_installed())
-    python = _median_wall([sys.executable, "-c", "pass"], env=_as_installed())
-    build = _median_wall([exe, "build", example, "-o", str(tmp / "build")],
-                         env=_as_installed())
+    python, python_cpu = _medians([sys.executable, "-c", "pass"], env=_as_installed())
+    build, build_cpu = _medians([exe, "build", example, "-o", str(tmp / "build")],
+                                env=_as_installed())
     print(f"colc build examples/MyScript.commonlang: {build * 1000:.0f} ms, python3 -c pass: "
-          f"{python * 1000:.0f} ms ({build / python:.1f}x; issue 26: <= 6x, goal 4x)")
+          f"{python * 1000:.0f} ms ({build / python:.1f}x; issue 26: <= 6x, goal 4x); "
+          f"CPU {build_cpu * 1000:.0f} ms against {python_cpu * 1000:.0f} ms "
+          f"({build_cpu / max(python_cpu, 1e-9):.1f}x)")
     label, folder = reference
     argv = [sys.executable, "-m", "commonlang", "build", example, "-o", str(tmp / "build")]
-    walls = {}
+    figures = {}
     for name, code in ((f"reference {label}", folder), ("this checkout", ROOT)):
         subprocess.run(argv, check=True, capture_output=True, env=_with_code(code), cwd=tmp)
-        walls[name] = _median_wall(argv, env=_with_code(code), cwd=tmp)
+        figures[name] = _medians(argv, env=_with_code(code), cwd=tmp)
     print("python -m commonlang build examples/MyScript.commonlang: " + ", ".join(
-        f"{name} {wall * 1000:.0f} ms ({wall / python:.1f}x)" for name, wall in walls.items()))
+        f"{name} {wall * 1000:.0f} ms ({wall / python:.1f}x), CPU {cpu * 1000:.0f} ms "
+        f"({cpu / max(python_cpu, 1e-9):.1f}x)" for name, (wall, cpu) in figures.items()))
 
 
 _LITERAL = """
