@@ -147,13 +147,19 @@ class RawServer:
         self.process.stdin.close()
 
 
-@pytest.fixture
-def raw_server(tmp_path):
-    server = RawServer(tmp_path)
+def initialized_server(cwd) -> RawServer:
+    """A `colc lsp` past its initialize handshake."""
+    server = RawServer(cwd)
     server.send(frame({"id": 0, "method": "initialize",
                        "params": {"processId": None, "rootUri": None, "capabilities": {}}}))
     assert "capabilities" in server.answer(0)["result"]
     server.send(frame({"method": "initialized", "params": {}}))
+    return server
+
+
+@pytest.fixture
+def raw_server(tmp_path):
+    server = initialized_server(tmp_path)
     yield server
     server.stop()
 

@@ -8,12 +8,20 @@ import json
 import sys
 from pathlib import Path
 
-from test_framing import frame, raw_server  # noqa: F401 -- the fixture
+import pytest
+from test_framing import frame, initialized_server
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
 from bench_compiler import script  # noqa: E402
 
 TYPED = "counter += 12345678;"
+
+
+@pytest.fixture
+def raw_server(tmp_path):
+    server = initialized_server(tmp_path)
+    yield server
+    server.stop()
 
 
 def _burst(uri, text):
