@@ -112,19 +112,27 @@ class DocumentIndex:
         return [m for m in script.methods if not s.generated(m)] if script is not None else []
 
 
-def index_document(program, source) -> DocumentIndex:
-    """Index a parsed and checked syntax tree; `source` is its SourceFile."""
+class Abandoned(Exception):
+    """index_document gave up: its `stop()` said so."""
+
+
+def index_document(program, source, stop=None) -> DocumentIndex:
+    """Index a parsed and checked syntax tree; `source` is its SourceFile. With
+    `stop`, asked between methods, indexing gives up (Abandoned) once it says True:
+    the language server indexes ahead while it is idle, and a message that arrives
+    must not wait for the rest of a 10,000-line document."""
     metamethods = {}
     for meta in program.metamethods:
         metamethods.setdefault(meta.name, meta)
     index = DocumentIndex(program, metamethods)
-    _Indexer(index, source).run()
+    _Indexer(index, source, stop).run()
     return index
 
 
 class _Indexer:
-    def __init__(self, index: DocumentIndex, source):
+    def __init__(self, index: DocumentIndex, source, stop=None):
         self.index = index
+        self.stop = stop
         self.lines = source.lines
         self.symbols = {}          # checker Symbol -> Variable
         self.pending = []          # (line, col, length, name, symbol, script)
@@ -174,7 +182,9 @@ class _Indexer:
                 if var.init is not None:
                     self.expression(var.init)
             self.index._globals[script] = globals_
-            for method in script.methods:
+            for n, method in enumerate(script.methods):
+                if self.stop is not None and n % 20 == 0 and self.stop():
+                    raise Abandoned()
                 if not s.generated(method):
                     self.method(method)
         self.script = None

@@ -40,7 +40,7 @@ from commonlang.diagnostics import Severity
 from commonlang.driver import collector_paused
 from commonlang.editor.analysis import DocumentAnalyser
 from commonlang.editor.lsp_support import short_traceback, client_range, guarded, read_lines
-from commonlang.editor.document_index import index_document
+from commonlang.editor.document_index import Abandoned, index_document
 from commonlang.editor.edit_log import EditLog
 from commonlang.editor.message_loop import serve_stdio
 
@@ -138,7 +138,10 @@ class CommonLangServer(LanguageServer):
             if not still_idle():
                 return
         if state.good is not None and state.good[1] is None:
-            self.good_index(state)
+            try:
+                self.good_index(state, stop=lambda: not still_idle())
+            except Abandoned:
+                pass        # a message came: it goes first (a request builds it then)
 
     def flush(self, uri):
         """Check the document now if it changed since its last check."""
@@ -283,11 +286,12 @@ class CommonLangServer(LanguageServer):
     # ----- requests ----------------------------------------------------------------
 
     @staticmethod
-    def good_index(state):
-        """The DocumentIndex of `state.good`, built on first use."""
+    def good_index(state, stop=None):
+        """The DocumentIndex of `state.good`, built on first use (given up when
+        `stop()` says so: Abandoned)."""
         analysis, index = state.good
         if index is None:
-            index = index_document(analysis.program, analysis.source)
+            index = index_document(analysis.program, analysis.source, stop)
             state.good = (analysis, index)
         return index
 
