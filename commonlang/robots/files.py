@@ -250,6 +250,38 @@ def _root(path: Path, tag: str, what: str, expected_name: str):
     return root
 
 
+# what reading each robot file gave, with the bytes it was read from: the language
+# server checks a script again on every edit, and parsing and validating its robot
+# files again was a quarter of that; a file whose bytes changed is read again
+_READ: dict = {}
+_READ_KEPT = 64
+
+
+def _remembered(reader):
+    """`reader(path, name)`, whose result is reused while the file's bytes are the
+    same (the robot model is never changed once read)."""
+    def read(path, expected_name):
+        from commonlang.frontend.source import MAX_SOURCE_BYTES
+
+        try:
+            with open(path, "rb") as handle:
+                data = handle.read(MAX_SOURCE_BYTES + 1)
+        except OSError:
+            return reader(path, expected_name)     # it says why
+        key = (reader.__name__, str(path), expected_name)
+        found = _READ.get(key)
+        if found is not None and found[0] == data:
+            return found[1]
+        value = reader(path, expected_name)
+        if len(_READ) >= _READ_KEPT:
+            _READ.clear()
+        _READ[key] = (data, value)
+        return value
+    read.__name__, read.__doc__ = reader.__name__, reader.__doc__
+    return read
+
+
+@_remembered
 def read_kind(path: Path, expected_name: str) -> RobotKind:
     """Read a robot kind file (validated) into a RobotKind."""
     return _kind(_root(path, "robot-kind", "robot kind", expected_name), path, expected_name)
@@ -326,6 +358,7 @@ def _optional_int(text):
     return None if text is None else int(text)     # the schema made it an integer
 
 
+@_remembered
 def read_configuration(path: Path, expected_name: str) -> RobotConfiguration:
     """Read a robot configuration file (validated) into a RobotConfiguration."""
     root = _root(path, "robot-configuration", "robot configuration", expected_name)
