@@ -102,7 +102,7 @@ def package_folder(package: str):
 
 
 GROUPS = (ROBOTS, TARGETS, BACKENDS, DEPLOYERS, SIMULATORS, COMMANDS)
-_CACHE_FORMAT = 1
+_CACHE_FORMAT = 2       # (1: one scan per file)
 
 
 @lru_cache(maxsize=1)
