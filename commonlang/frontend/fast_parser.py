@@ -16,24 +16,17 @@ there is one definition of what a literal means.
 
 from __future__ import annotations
 
-import re
-
+from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 from commonlang.frontend.expressions import BINARY_PRECEDENCE, fold_precedence
 
-# Arpeggio's whitespace is exactly these four; comments may stand between any tokens
-_SKIP = r"[ \t\n\r]+|//[^\n]*|/\*[\s\S]*?\*/"
-_TOKENS = re.compile(
-    rf"(?P<skip>{_SKIP})"
-    r'|(?P<string>"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\')'
-    r"|(?P<number>[0-9]+)"
-    r"|(?P<word>[A-Za-z_][A-Za-z0-9_]*)"
-    r"|(?P<op>!\|\||\|\||!&&|&&|==|!=|<=|>=|\+\+|--|[-+*/]=|[-+*/%<>=!(){};,])")
-KEYWORDS = frozenset("int boolean string void if else while for return true false script "
-                     "targets meta metamethodscollection".split())
+KEYWORDS = frozenset(lexicon.RESERVED)
+# what the scanner finds that the fast path never reads past (textX decides, or the
+# lexical check of parser.py reports the character)
+_REFUSED = frozenset({"open_comment", "open_string", "other"})
 VARIABLE_TYPES = frozenset({"int", "boolean", "string"})
 RETURN_TYPES = VARIABLE_TYPES | {"void"}
-ASSIGNMENTS = frozenset({"=", "+=", "-=", "*=", "/="})
+ASSIGNMENTS = frozenset(lexicon.ASSIGNMENT_OPERATORS)
 
 
 class NotAccepted(Exception):
@@ -41,7 +34,7 @@ class NotAccepted(Exception):
 
 
 class Token:
-    """One token: its kind ('name', 'keyword', 'number', 'string', 'op', 'end'), its
+    """One token: its kind ('name', 'keyword', 'number', 'string', 'symbol', 'end'), its
     text and where it starts (named as textX names it, for _TreeBuilder.pos)."""
 
     __slots__ = ("kind", "text", "_tx_position")
@@ -51,15 +44,18 @@ class Token:
 
 
 def tokens(text: str) -> list:
+    """The tokens of a text (lexicon.SCANNER's, whitespace and comments left out)
+    and an 'end' token; NotAccepted at the first text that is no token."""
     out = []
     position, length = 0, len(text)
-    match = _TOKENS.match
+    match = lexicon.SCANNER.match
+    skipped, refused = lexicon.NOT_CODE, _REFUSED
     while position < length:
         found = match(text, position)
-        if found is None:
-            raise NotAccepted(position)
         kind = found.lastgroup
-        if kind != "skip":
+        if kind not in skipped:
+            if kind in refused:
+                raise NotAccepted(position)
             word = found.group()
             if kind == "word":
                 kind = "keyword" if word in KEYWORDS else "name"
@@ -90,7 +86,7 @@ class FastParser:
 
     def at(self, text) -> bool:
         token = self.toks[self.i]
-        return token.text == text and token.kind in ("op", "keyword")
+        return token.text == text and token.kind in ("symbol", "keyword")
 
     def expect(self, text) -> Token:
         if not self.at(text):
@@ -167,6 +163,7 @@ class FastParser:
     # ----- program --------------------------------------------------------------------
 
     def program(self) -> s.Program:
+        self.builder.lexical_warnings()     # first, as _TreeBuilder.program has them
         scripts = []
         while self.at("script"):
             scripts.append(self.script())
@@ -192,7 +189,7 @@ class FastParser:
         globals_, methods, worlds = [], [], []
         while not self.at("}"):
             if self.at_word("world") and self.peek(1).text == "{" and \
-                    self.peek(1).kind == "op":
+                    self.peek(1).kind == "symbol":
                 worlds.append(self.world())
                 continue
             self.member(globals_, methods)
@@ -336,14 +333,14 @@ class FastParser:
                 self.expect(";")
                 line, col = self.pos(token)
                 return s.Return(line, col, value)
-        elif token.kind == "op" and token.text == "{":
+        elif token.kind == "symbol" and token.text == "{":
             return self.block()
         elif token.kind == "name" and token.text in ("achieve", "observe"):
             after = self.peek(1)
             # a name after the word (or '!' after observe) starts the goal form; any
             # other token leaves the word to be a plain name, as in the grammar
             if after.kind == "name" or (token.text == "observe" and after.text == "!"
-                                        and after.kind == "op"):
+                                        and after.kind == "symbol"):
                 return self.goal_statement()
         simple = self.simple_statement()
         self.expect(";")
@@ -362,10 +359,10 @@ class FastParser:
             return s.VarDecl(line, col, kind.text, name.text, initial, self.col(name))
         target = self.name().text
         operator = self.peek()
-        if operator.kind == "op" and operator.text in ("++", "--"):
+        if operator.kind == "symbol" and operator.text in ("++", "--"):
             self.next()
             return s.Increment(line, col, target, operator.text)
-        if operator.kind == "op" and operator.text in ASSIGNMENTS:
+        if operator.kind == "symbol" and operator.text in ASSIGNMENTS:
             self.next()
             return s.Assign(line, col, target, operator.text, self.expression())
         self.expect("(")
@@ -426,7 +423,7 @@ class FastParser:
         operators = []
         while True:
             token = self.toks[self.i]
-            if token.kind != "op" or token.text not in BINARY_PRECEDENCE:
+            if token.kind != "symbol" or token.text not in BINARY_PRECEDENCE:
                 break
             self.i += 1
             operators.append((token.text, token))
@@ -437,11 +434,11 @@ class FastParser:
 
     def unary(self):
         token = self.toks[self.i]
-        if token.kind == "op":
+        if token.kind == "symbol":
             if token.text == "--":
                 # '--x' in an operand is two minus signs, as the grammar reads it
-                self.toks[self.i:self.i + 1] = [Token("op", "-", token._tx_position),
-                                                Token("op", "-", token._tx_position + 1)]
+                self.toks[self.i:self.i + 1] = [Token("symbol", "-", token._tx_position),
+                                                Token("symbol", "-", token._tx_position + 1)]
                 token = self.toks[self.i]
             if token.text in ("-", "!"):
                 self.i += 1

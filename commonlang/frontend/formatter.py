@@ -19,10 +19,10 @@ the blank lines were, and the output keeps all three.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 from commonlang.diagnostics import CompileError
+from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
@@ -36,19 +36,13 @@ class FormatError(Exception):
         self.diagnostics = list(diagnostics)
 
 
-_TOKEN = re.compile(r"""
-    (?P<comment>//[^\n]*|/\*.*?\*/)
-  | (?P<string>"(?:\\.|[^"\\\n])*"|'(?:\\.|[^'\\\n])*')
-  | (?P<word>[A-Za-z_0-9]+)
-  | (?P<op>!&&|!\|\||&&|\|\||==|!=|<=|>=|\+\+|--|[-+*/]=|[-+*/%<>=!])
-  | (?P<punct>[(){};,])
-  | (?P<space>\s+)
-  | (?P<other>.)
-""", re.S | re.X)
+# the formatter's classes of the lexicon's tokens (a symbol is 'op' or 'punct');
+# a name and a number are both a 'word'
+_CLASSES = {"word": "word", "number": "word", "comment": "comment", "string": "string",
+            "open_comment": "other", "open_string": "other", "other": "other"}
 
 # words after which a '(' is not a call's: the reserved words of the grammar
-_KEYWORDS = {"if", "while", "for", "return", "else", "targets", "script", "meta",
-             "metamethodscollection", "int", "boolean", "string", "void", "true", "false"}
+_KEYWORDS = frozenset(lexicon.RESERVED)
 _POSITIONS = {"line", "col", "end_line", "end_col", "op_line", "op_col", "name_col",
               "kind_col", "config_col", "length", "file", "arg_cols", "name_cols"}
 
@@ -63,12 +57,13 @@ class _Token:
 
 def _tokens(text):
     out, newlines = [], 0
-    for match in _TOKEN.finditer(text):
-        kind = match.lastgroup
+    for kind, piece, _ in lexicon.scan(text):
         if kind == "space":
-            newlines += match.group().count("\n")
+            newlines += piece.count("\n")
             continue
-        out.append(_Token(kind, match.group(), newlines))
+        if kind == "symbol":
+            kind = "punct" if piece in lexicon.PUNCTUATION else "op"
+        out.append(_Token(_CLASSES.get(kind, kind), piece, newlines))
         newlines = 0
     return out, newlines
 

@@ -10,7 +10,9 @@ from __future__ import annotations
 import gc
 import re
 
+from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
+from commonlang.frontend.characters import bidi_warnings, unexpected_characters
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.frontend.expressions import INT32_MAX, NEGATED, fold_precedence
 from commonlang.resources import data_dir
@@ -26,7 +28,8 @@ def metamodel():
         from textx import metamodel_from_file
 
         _metamodel = metamodel_from_file(str(data_dir("grammar") / "commonlang.tx"),
-                                         autokwd=True, use_regexp_group=False)
+                                         autokwd=True, use_regexp_group=False,
+                                         ws=lexicon.WHITESPACE)
     return _metamodel
 
 
@@ -40,7 +43,7 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
     The hand-written parser (fast_parser.py) reads every file it accepts; the rest
     goes to the textX grammar, which defines the language and words its errors.
     """
-    if not source.text.strip():
+    if not source.text.strip(lexicon.WHITESPACE):
         # (textX would read the file named file_name instead of an empty string)
         raise CompileError([Diagnostic(Severity.ERROR, "expected 'script' or "
                                        "'metamethodscollection', found end of file",
@@ -63,9 +66,15 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
 
 
 def _parse_textx(source: SourceFile, reporter):
-    """(tree, builder) through the textX model; a syntax error raises CompileError."""
+    """(tree, builder) through the textX model; a syntax error raises CompileError.
+
+    A character no token starts with is reported first (characters.py): textX would
+    only say what it expected at some place before it."""
     from textx.exceptions import TextXSyntaxError
 
+    unexpected = unexpected_characters(source)
+    if unexpected:
+        raise CompileError(unexpected)
     try:
         model = metamodel().model_from_str(source.text, file_name=source.path)
     except TextXSyntaxError as exc:
@@ -98,8 +107,7 @@ def _parse_fast(source: SourceFile, reporter):
 # refuses 100 levels of indentation and 200 of parentheses; 64 leaves room for what
 # lowering adds (a loop's own level, `_wrap(...)` around arithmetic).
 MAX_NESTING = 64
-_BRACKETS = re.compile(r'"(?:\\.|[^"\\\n])*"?|\'(?:\\.|[^\'\\\n])*\'?|//[^\n]*|/\*[\s\S]*?\*/'
-                       r'|[(){}\[\]]')
+_BRACKETS = lexicon.code_pattern(r"[(){}\[\]]")
 _CLOSING = {")": "(", "}": "{", "]": "["}
 
 
@@ -109,6 +117,8 @@ def _check_nesting(source: SourceFile):
     skipped, unbalanced brackets are left to the parser to report."""
     depth = 0
     for match in _BRACKETS.finditer(source.text):
+        if match.lastgroup != "code":
+            continue
         bracket = match.group()
         if bracket in "({[":
             depth += 1
@@ -125,7 +135,6 @@ def _check_nesting(source: SourceFile):
 
 # ----- syntax errors -----------------------------------------------------------
 
-_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+|\"[^\"\n]*\"?|'[^'\n]*'?|!&&|!\|\||&&|\|\||[=!<>+\-*/]=|\+\+|--|\S")
 _EXPRESSION_STARTERS = {"a literal", "a name", "'('", "'-'", "'!'"}
 _STATEMENT_STARTERS = {"'int'", "'boolean'", "'string'", "a name", "'if'", "'while'", "'for'",
                        "'return'", "'{'"}
@@ -170,10 +179,14 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
     text = source.text
     offset = source._line_starts[line - 1] + col - 1 if line <= len(source._line_starts) \
         else len(text)
-    if text.startswith("/*", offset) and "*/" not in text[offset + 2:]:
-        return Diagnostic(Severity.ERROR, "comment is not closed: this '/*' has no '*/'",
-                          source.path, line, col, 2, ("a block comment ends with */",))
-    found = _TOKEN.match(text, offset) if offset < len(text) else None
+    found = lexicon.SCANNER.match(text, offset) if offset < len(text) else None
+    if found is not None and found.lastgroup == "space":
+        found = None
+    opener, closer = lexicon.BLOCK_COMMENT
+    if found is not None and found.lastgroup == "open_comment":
+        return Diagnostic(Severity.ERROR, f"comment is not closed: this '{opener}' has no "
+                          f"'{closer}'", source.path, line, col, len(opener),
+                          (f"a block comment ends with {closer}",))
     if "'}'" in expected and (found is None or found.group() == "metamethodscollection"):
         unclosed = _unclosed_block(source, offset)
         if unclosed is not None:
@@ -193,7 +206,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         found_text = f"'{token}'"
         length = len(token)
         quote = token[0]
-        if quote in "\"'" and (len(token) == 1 or not token.endswith(quote)):
+        if found.lastgroup == "open_string":
             return Diagnostic(Severity.ERROR, "string literal is not closed on its line",
                               source.path, line, col, length,
                               (f"a string ends with {quote} on the line it starts",))
@@ -221,7 +234,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
                       source.path, line, col, length, tuple(notes))
 
 
-_BRACES = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"|[{}]', re.S)
+_BRACES = lexicon.code_pattern(r"[{}]")
 
 
 def _unclosed_block(source, offset):
@@ -259,10 +272,8 @@ def _line_before(source, offset):
 
 # ----- textX model -> syntax tree -------------------------------------------------
 
-# LANGUAGE.md §2, the escapes of the first implementation's (Java-like) strings;
 # \uXXXX is read separately
-_ESCAPES = {'"': '"', "'": "'", "\\": "\\", "n": "\n", "t": "\t", "r": "\r", "b": "\b",
-            "f": "\f"}
+_ESCAPES = lexicon.ESCAPES
 _ESCAPES_NOTE = "the escapes are \\\" \\' \\\\ \\n \\t \\r \\b \\f and \\u with four hex digits"
 _HEX4 = re.compile(r"[0-9A-Fa-f]{1,4}")
 _LOW_SURROGATE = re.compile(r"\\u([dD][c-fC-F][0-9A-Fa-f]{2})")
@@ -285,7 +296,13 @@ class _TreeBuilder:
         found = self.text.find(name, start)
         return self.source.position(found if found >= 0 else start)[1]
 
+    def lexical_warnings(self):
+        """Report what the text's characters warn of (characters.py), before the
+        warnings of its syntax: both parsers call this first."""
+        self.reporter.extend(bidi_warnings(self.source))
+
     def program(self, model) -> s.Program:
+        self.lexical_warnings()
         scripts = [self.script(x) for x in model.scripts]
         coll = model.collection
         metas = [self.metamethod(m) for m in coll.metamethods]
