@@ -9,16 +9,13 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-_NOISE = re.compile(r'//[^\n]*|/\*.*?(?:\*/|\Z)|"(?:\\.|[^"\\\n])*"?', re.S)
+from commonlang.frontend import lexicon
+
 _WORD_END = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _NAME_END = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\s*\Z")
 _TYPES = ("int", "boolean", "string", "void")
 _CONTROL = ("if", "while", "for")
 _LOOKBACK = 4000          # characters before the cursor worth reading
-
-
-def _blank(match):
-    return re.sub(r"[^\n]", " ", match.group())
 
 
 def text_before(lines, line, col):
@@ -32,7 +29,7 @@ def text_before(lines, line, col):
         parts.append(lines[row])
         size += len(lines[row]) + 1
         row -= 1
-    return _NOISE.sub(_blank, "\n".join(reversed(parts)))
+    return lexicon.without_noise("\n".join(reversed(parts)))
 
 
 def brace_depth(lines, line, col) -> int:
@@ -41,7 +38,7 @@ def brace_depth(lines, line, col) -> int:
     if not 0 < line <= len(lines):
         return 0
     text = "\n".join(lines[:line - 1] + [lines[line - 1][:col - 1]])
-    text = _NOISE.sub(" ", text)
+    text = lexicon.without_noise(text)
     return max(text.count("{") - text.count("}"), 0)
 
 

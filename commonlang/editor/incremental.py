@@ -26,6 +26,7 @@ import dataclasses
 import re
 
 from commonlang.diagnostics import CompileError, Reporter
+from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
@@ -46,11 +47,8 @@ class _Piece:
     environment: object = None
 
 
-# what the cutter looks at: comments and strings (to skip), braces and ';'
-_TOKENS = re.compile(r"""//[^\n]*|/\*.*?\*/|/\*|"(?:\\.|[^"\\\n])*"|'(?:\\.|[^'\\\n])*'|["']|[{};]""",
-                     re.S)
-
-_SPACE = re.compile(r"(?:\s+|//[^\n]*|/\*.*?\*/)*", re.S)
+# what the cutter looks at: braces and ';' outside comments and strings
+_TOKENS = lexicon.code_pattern(r"[{};]")
 
 
 def cut(text):
@@ -59,18 +57,19 @@ def cut(text):
     members, depth = [], 0
     start, in_script, boundary, pending = None, False, 0, 0
     for match in _TOKENS.finditer(text):
-        token, i = match.group(), match.start()
-        if token.startswith("//") or (token.startswith("/*") and len(token) >= 4):
+        token, i, kind = match.group(), match.start(), match.lastgroup
+        if kind == "comment":
             continue
-        if token in ("/*", '"', "'"):
-            return members, False          # unclosed comment or string
+        if kind in ("open_comment", "open_string"):
+            return members, False
         if depth == 1 and in_script and start is None and token != "}":
-            start = _SPACE.match(text, pending).end()
+            start = lexicon.skip_space(text, pending)
         if token == "{":
             if depth == 0:
                 # a script's body holds members; the collection's is left whole
-                in_script = _SCRIPT.search(text, boundary, i) is not None and \
-                    "metamethodscollection" not in text[boundary:i]
+                header = lexicon.without_noise(text[boundary:i])
+                in_script = _SCRIPT.search(header) is not None and \
+                    "metamethodscollection" not in header
                 pending = i + 1
             depth += 1
         elif token == "}":

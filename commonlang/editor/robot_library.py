@@ -14,6 +14,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from commonlang.frontend import lexicon
 from commonlang.robots.catalog import read_catalog
 from commonlang.robots.files import SearchPath, search_path
 
@@ -72,7 +73,6 @@ def documentation(offered) -> str:
 
 # ----- where the cursor is (from the text: it may not parse) ---------------------------
 
-_NOISE = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"', re.S)
 _COLLECTION = re.compile(r"\bmetamethodscollection\s*\{")
 _DECLARED = re.compile(r"\bmeta\s+\w+\s+([A-Za-z_]\w*)\s*\(")
 
@@ -80,7 +80,7 @@ _DECLARED = re.compile(r"\bmeta\s+\w+\s+([A-Za-z_]\w*)\s*\(")
 def _before(lines, line, col):
     text = "\n".join(lines[:line - 1] + [lines[line - 1][:col - 1]]) \
         if 0 < line <= len(lines) else "\n".join(lines)
-    return _NOISE.sub(" ", text)
+    return lexicon.without_noise(text)
 
 
 def in_collection(lines, line, col) -> bool:
@@ -94,7 +94,7 @@ def in_collection(lines, line, col) -> bool:
 
 def declared_names(lines) -> set:
     """The metamethod names the text declares already."""
-    return set(_DECLARED.findall(_NOISE.sub(" ", "\n".join(lines))))
+    return set(_DECLARED.findall(lexicon.without_noise("\n".join(lines))))
 
 
 def declaration_start(lines, line, col) -> int:

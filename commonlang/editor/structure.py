@@ -16,21 +16,12 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
+from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 
-# comments and strings are skipped; braces and ';' are what counts
-_TOKENS = re.compile(r"""//[^\n]*|/\*.*?(?:\*/|\Z)|"(?:\\.|[^"\\\n])*"?|'(?:\\.|[^'\\\n])*'?|[{};]""",
-                     re.S)
-
-
-def _without_noise(text):
-    """The text with comments and strings blanked (same length, same lines)."""
-    def blank(match):
-        token = match.group()
-        if token in "{};":
-            return token
-        return re.sub(r"[^\n]", " ", token)
-    return _TOKENS.sub(blank, text)
+# comments and strings are skipped (closed or not: the text may be half typed);
+# braces and ';' are what counts
+_TOKENS = lexicon.code_pattern(r"[{};]")
 
 
 @dataclass
@@ -93,7 +84,7 @@ def outline(program, source) -> list:
         targets = ", ".join(f"({p.kind}, {p.config})" for p in script.targets)
         out.append(symbol(script.name, "script", script.line, script.col, script.line,
                           script.name_col or script.col, targets, members))
-    found = re.search(r"\bmetamethodscollection\b", _without_noise(text))
+    found = re.search(r"\bmetamethodscollection\b", lexicon.without_noise(text))
     if found is not None:
         line, col = source.position(found.start())
         metas = [symbol(m.name, "metamethod", m.line, m.col, m.line, m.name_col or m.col,
@@ -117,7 +108,7 @@ def folding_ranges(text) -> list:
     line_of = _LineIndex(text)
     for match in _TOKENS.finditer(text):
         token = match.group()
-        if token.startswith("/*"):
+        if token.startswith(lexicon.BLOCK_COMMENT[0]) and "comment" in match.lastgroup:
             first, last = line_of(match.start()), line_of(match.end() - 1)
             if last > first:
                 out.append(Fold(first, last, True))

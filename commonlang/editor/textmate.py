@@ -13,14 +13,12 @@ import json
 import re
 
 from commonlang.editor.vocabulary import vocabulary
+from commonlang.frontend import lexicon
 
 SCOPE_NAME = "source.commonlang"
 FILE_EXTENSION = "commonlang"
-# LANGUAGE.md §2: the escapes a string literal may use (and \uXXXX, four hex digits);
-# anything else is an error
-ESCAPES = ('"', "'", "\\", "n", "t", "r", "b", "f")
-# LANGUAGE.md §2: strings in double or single quotes mean the same
-QUOTES = {'"': "double", "'": "single"}
+# the scope name of a string in each of the lexicon's quotes (they mean the same)
+QUOTE_STYLES = {'"': "double", "'": "single"}
 # Words the structure patterns below are written around; the generator refuses a
 # grammar that lost one of them rather than silently highlighting wrongly.
 STRUCTURE_WORDS = ("script", "targets", "meta")
@@ -94,28 +92,31 @@ def grammar() -> dict:
                            f"{', '.join(missing)} the TextMate grammar is built around")
     name = r"\b" + v.name_pattern + r"\b"
     types = _words(v.types)
-    escapes = "".join(re.escape(e) for e in ESCAPES)
+    escapes = "".join(re.escape(e) for e in lexicon.ESCAPES)
+    unicode_escape = f"{lexicon.UNICODE_ESCAPE}[0-9A-Fa-f]{{{lexicon.UNICODE_DIGITS}}}"
+    opener, closer = (re.escape(marker) for marker in lexicon.BLOCK_COMMENT)
     repository = {
         "comments": {"patterns": [
             _match("comment.line.double-slash" + _SUFFIX,
-                   ("//", "punctuation.definition.comment" + _SUFFIX), ".*$"),
+                   (re.escape(lexicon.LINE_COMMENT), "punctuation.definition.comment" + _SUFFIX),
+                   ".*$"),
             {"name": "comment.block" + _SUFFIX,
-             "begin": r"/\*", "end": r"\*/",
+             "begin": opener, "end": closer,
              "beginCaptures": {"0": {"name": "punctuation.definition.comment.begin" + _SUFFIX}},
              "endCaptures": {"0": {"name": "punctuation.definition.comment.end" + _SUFFIX}}},
         ]},
         "strings": {"patterns": [{
-            "name": f"string.quoted.{style}" + _SUFFIX,
+            "name": f"string.quoted.{QUOTE_STYLES[quote]}" + _SUFFIX,
             # a string cannot span lines (the grammar excludes \n): end at the line end
             "begin": quote, "end": f"{quote}|$",
             "beginCaptures": {"0": {"name": "punctuation.definition.string.begin" + _SUFFIX}},
             "endCaptures": {"0": {"name": "punctuation.definition.string.end" + _SUFFIX}},
             "patterns": [
-                {"match": rf"\\(?:[{escapes}]|u[0-9A-Fa-f]{{4}})",
+                {"match": rf"\\(?:[{escapes}]|{unicode_escape})",
                  "name": "constant.character.escape" + _SUFFIX},
                 {"match": r"\\.", "name": "invalid.illegal.unknown-escape" + _SUFFIX},
             ],
-        } for quote, style in QUOTES.items()]},
+        } for quote in lexicon.QUOTES]},
         "script-header": {"patterns": [{
             "name": "meta.script.header" + _SUFFIX,
             "begin": r"\bscript\b",

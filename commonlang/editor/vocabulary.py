@@ -10,9 +10,9 @@ this, never from a list of their own, so they cannot drift from the parser:
 - the expression operators and their classes come from commonlang/frontend/expressions.py,
   the table the parser applies.
 
-What the grammar cannot say by itself (which reserved words are literal values,
-the spellings of assignment operators, which it matches with a regular expression)
-is written here once, from LANGUAGE.md, and the tests check it against the parser.
+What the grammar cannot say by itself (the spellings of the assignment and
+increment operators, which it matches with a regular expression) is written once in
+frontend/lexicon.py, from LANGUAGE.md, and the tests check it against the parser.
 """
 
 from __future__ import annotations
@@ -21,18 +21,18 @@ import re
 from dataclasses import dataclass
 from functools import cache
 
-from commonlang.frontend import expressions  # Rules of grammar/commonlang.tx whose string matches are types, not keywords.
+from commonlang.frontend import expressions, lexicon
+from commonlang.frontend.lexicon import ASSIGNMENT_OPERATORS, INCREMENT_OPERATORS
+
+# Rules of grammar/commonlang.tx whose string matches are types, not keywords.
 TYPE_RULES = ("ReturnType", "VariableType")
 VARIABLE_TYPE_RULE = "VariableType"
 NAME_RULE = "Name"
-# LANGUAGE.md §2 and §3
-LITERAL_WORDS = ("true", "false")
-ASSIGNMENT_OPERATORS = ("=", "+=", "-=", "*=", "/=")
-INCREMENT_OPERATORS = ("++", "--")
-INTEGER_PATTERN = "[0-9]+"
+# the reserved words that are values: the grammar's Literal rule has them
+LITERAL_WORDS = lexicon.BOOLEANS
 
-_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-_WORDS_IN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_WORD = re.compile(lexicon.WORD + r"\Z")
+_WORDS_IN = re.compile(lexicon.WORD)
 
 
 @dataclass(frozen=True)
@@ -140,4 +140,4 @@ def vocabulary() -> Vocabulary:
                      if w in reserved and w not in types and w not in booleans)
     contextual = _unique(text for _, text in word_matches if name.fullmatch(text))
     return Vocabulary(keywords, types, variable_types, booleans, _operators(),
-                      name_pattern, INTEGER_PATTERN, contextual)
+                      name_pattern, lexicon.INTEGER, contextual)

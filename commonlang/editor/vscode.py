@@ -22,6 +22,7 @@ from commonlang import __version__
 from commonlang.editor.extension_client import EXTENSION_JS
 from commonlang.editor.textmate import FILE_EXTENSION, SCOPE_NAME, grammar_json
 from commonlang.editor.vocabulary import vocabulary
+from commonlang.frontend import lexicon
 
 LANGUAGE_ID = "commonlang"
 GRAMMAR_PATH = "syntaxes/commonlang.tmLanguage.json"
@@ -151,7 +152,8 @@ def package_manifest() -> dict:
 def language_configuration() -> dict:
     """language-configuration.json: comments, brackets, pairs, indentation."""
     return {
-        "comments": {"lineComment": "//", "blockComment": ["/*", "*/"]},
+        "comments": {"lineComment": lexicon.LINE_COMMENT,
+                     "blockComment": list(lexicon.BLOCK_COMMENT)},
         "brackets": [["{", "}"], ["(", ")"]],
         "autoClosingPairs": [
             {"open": "{", "close": "}"},
@@ -167,7 +169,7 @@ def language_configuration() -> dict:
             "increaseIndentPattern": r"^((?!//).)*\{[^}\"]*(//.*)?$",
             "decreaseIndentPattern": r"^\s*\}",
         },
-        "wordPattern": r"-?[0-9]+|[A-Za-z_][A-Za-z0-9_]*",
+        "wordPattern": f"-?{lexicon.INTEGER}|{lexicon.WORD}",
         "onEnterRules": [
             # keep a /** ... */ or /* ... */ block comment going with ' * '
             {"beforeText": r"^\s*/\*(?!/)([^*]|\*(?!/))*$", "afterText": r"^\s*\*/$",

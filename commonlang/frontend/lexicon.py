@@ -192,6 +192,15 @@ def code_pattern(code: str) -> re.Pattern:
     return re.compile(f"{_NOISE}|(?P<code>{code})")
 
 
+_SKIP = re.compile(f"(?:{SPACE}|{COMMENT})*")
+
+
+def skip_space(text: str, start: int) -> int:
+    """The offset of the first character from `start` that is neither whitespace
+    nor part of a comment."""
+    return _SKIP.match(text, start).end()
+
+
 def _blank(match):
     return re.sub(r"[^\n]", " ", match.group())
 

@@ -1,26 +1,25 @@
 """Where the text's comments and blank lines are: what the syntax tree leaves out
 and the block editor must keep.
 
-The text is cut into tokens with positions (comments and string literals whole, so
-a `//` inside a string is no comment and a brace inside one does not count). A
-comment is *trailing* when code comes before it on its line, like the formatter's
-end-of-line comments; otherwise it stands on a line of its own. A token has a
-blank line before it when two or more line breaks separate it from the token
+The text is cut into the lexicon's tokens with positions (comments and string
+literals whole, so a `//` inside a string is no comment and a brace inside one does
+not count). A comment is *trailing* when code comes before it on its line, like the
+formatter's end-of-line comments; otherwise it stands on a line of its own. A token
+has a blank line before it when two or more line breaks separate it from the token
 before (the formatter keeps one blank line there).
 """
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
-_TOKEN = re.compile(r"""
-    (?P<comment>//[^\n]*|/\*.*?(?:\*/|\Z))
-  | (?P<string>"(?:\\.|[^"\\\n])*"?|'(?:\\.|[^'\\\n])*'?)
-  | (?P<space>\s+)
-  | (?P<word>[A-Za-z_0-9]+)
-  | (?P<other>.)
-""", re.S | re.X)
+from commonlang.frontend import lexicon
+
+# the lexicon's token kinds as the block editor tells them apart; an unclosed
+# comment or string (the text may be half typed) is still a comment or a string
+_KINDS = {"comment": "comment", "open_comment": "comment", "string": "string",
+          "open_string": "string", "word": "word", "number": "word", "space": "space",
+          "symbol": "other", "other": "other"}
 
 
 @dataclass(frozen=True)
@@ -49,9 +48,8 @@ def tokens(text: str) -> list:
     line, col = 1, 1
     newlines = 0
     last_code_line = 0          # the line the previous token ended on
-    for match in _TOKEN.finditer(text):
-        piece = match.group()
-        kind = match.lastgroup
+    for kind, piece, _ in lexicon.scan(text):
+        kind = _KINDS[kind]
         breaks = piece.count("\n")
         if breaks:
             end_line, end_col = line + breaks, len(piece) - piece.rfind("\n") - 1

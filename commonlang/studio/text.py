@@ -14,6 +14,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from commonlang.frontend import lexicon
+
 TOP = ("cl_comment", "cl_script", "cl_metamethods")
 MEMBERS = ("cl_comment", "cl_global", "cl_method", "cl_world")
 WORLD_ENTRIES = ("cl_comment", "cl_objects", "cl_world_fact")
@@ -23,8 +25,9 @@ STATEMENTS = ("cl_comment", "cl_var", "cl_assign", "cl_incr", "cl_call_stmt", "c
 _LEVEL = {"||": 1, "!||": 1, "&&": 2, "!&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4,
           ">=": 4, "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
 _DEFAULTS = {"boolean": "false", "int": "0", "string": '""'}
-_ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b",
-            "\f": "\\f"}
+# a character -> its escape, from the lexicon's escapes; the literal is written in
+# double quotes, where a single quote needs none
+_ESCAPES = {ch: "\\" + letter for letter, ch in lexicon.ESCAPES.items() if ch != "'"}
 
 
 @dataclass
@@ -69,8 +72,10 @@ def string_literal(value: str) -> str:
     for ch in value:
         if ch in _ESCAPES:
             out.append(_ESCAPES[ch])
-        elif ord(ch) < 32 or ord(ch) == 127:
-            out.append(f"\\u{ord(ch):04x}")
+        elif ord(ch) < 32 or ord(ch) == 127 or ch in lexicon.BIDI_CONTROLS:
+            # (a bidirectional control written as itself would be a Trojan-Source
+            # warning: characters.py)
+            out.append(f"\\{lexicon.UNICODE_ESCAPE}{ord(ch):0{lexicon.UNICODE_DIGITS}x}")
         else:
             out.append(ch)
     return '"' + "".join(out) + '"'
