@@ -17,6 +17,7 @@ packages it).
 from __future__ import annotations
 
 import json
+import re
 
 from commonlang import __version__
 from commonlang.editor.extension_client import EXTENSION_JS
@@ -151,6 +152,13 @@ def package_manifest() -> dict:
 
 def language_configuration() -> dict:
     """language-configuration.json: comments, brackets, pairs, indentation."""
+    # the editor's regular expressions around the lexicon's comment markers: a line
+    # that opens a block comment it does not close, the ' * ' that continues one
+    line = re.escape(lexicon.LINE_COMMENT)
+    opener, closer = lexicon.BLOCK_COMMENT
+    star, rest = re.escape(closer[0]), re.escape(closer[1:])
+    not_closed = f"([^{closer[0]}]|{star}(?!{rest}))*"
+    opened = rf"^\s*{re.escape(opener)}(?!{rest}){not_closed}$"
     return {
         "comments": {"lineComment": lexicon.LINE_COMMENT,
                      "blockComment": list(lexicon.BLOCK_COMMENT)},
@@ -166,17 +174,17 @@ def language_configuration() -> dict:
         # indent after a line that opens a block (a trailing // comment allowed),
         # outdent a line that starts by closing one
         "indentationRules": {
-            "increaseIndentPattern": r"^((?!//).)*\{[^}\"]*(//.*)?$",
+            "increaseIndentPattern": rf"^((?!{line}).)*\{{[^}}\"]*({line}.*)?$",
             "decreaseIndentPattern": r"^\s*\}",
         },
         "wordPattern": f"-?{lexicon.INTEGER}|{lexicon.WORD}",
         "onEnterRules": [
             # keep a /** ... */ or /* ... */ block comment going with ' * '
-            {"beforeText": r"^\s*/\*(?!/)([^*]|\*(?!/))*$", "afterText": r"^\s*\*/$",
+            {"beforeText": opened, "afterText": rf"^\s*{star}{rest}$",
              "action": {"indent": "indentOutdent", "appendText": " * "}},
-            {"beforeText": r"^\s*/\*(?!/)([^*]|\*(?!/))*$",
+            {"beforeText": opened,
              "action": {"indent": "none", "appendText": " * "}},
-            {"beforeText": r"^(\t|[ ])*[ ]\*([ ]([^*]|\*(?!/))*)?$",
+            {"beforeText": rf"^(\t|[ ])*[ ]{star}([ ]{not_closed})?$",
              "action": {"indent": "none", "appendText": "* "}},
         ],
     }

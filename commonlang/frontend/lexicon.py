@@ -118,7 +118,11 @@ def _lexical_rules():
 def _comments(pattern):
     """(line marker, (block opener, block closer)) of the grammar's Comment rule,
     `//[^\\n]*|/\\*[\\s\\S]*?\\*/` in shape."""
-    line, block = alternatives(pattern)
+    pieces = alternatives(pattern)
+    if len(pieces) != 2:
+        raise GrammarChanged(f"the Comment rule {pattern!r} is no longer a line comment "
+                             "and a block comment")
+    line, block = pieces
     marker, rest = literal_prefix(line)
     opener, body = literal_prefix(block)
     closer, end = literal_prefix(body[len(r"[\s\S]*?"):])
