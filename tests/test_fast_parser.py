@@ -155,3 +155,90 @@ def test_the_comparison_sees_one_column_moved():
     call = fast.scripts[0].methods[0].body.statements[0]
     call.col += 1
     assert same_tree(fast, slow) == "program.scripts[0].methods[0].body.statements[0].col: 10 != 9"
+
+
+# ----- characters no token starts with (frontend/characters.py) ------------------------
+
+_CLEAN = (ROOT / "examples" / "MyScript.commonlang").read_text(encoding="utf-8")
+
+
+def _with(character, before):
+    """MyScript with `character` put before the first `before`, and its offset."""
+    offset = _CLEAN.index(before)
+    return _CLEAN[:offset] + character + _CLEAN[offset:], offset
+
+
+@pytest.mark.parametrize("character, name", [
+    ("\u00a0", "U+00A0 NO-BREAK SPACE"), ("\x0c", "U+000C FORM FEED"),
+    ("\x0b", "U+000B LINE TABULATION"), ("\u202e", "U+202E RIGHT-TO-LEFT OVERRIDE"),
+    ("\u200b", "U+200B ZERO WIDTH SPACE"), ("@", "'@' (U+0040 COMMERCIAL AT)"),
+])
+@pytest.mark.parametrize("before", ["targets", "(LegoMindstormsEV3", "{\n        ReadSensors",
+                                    "MoveBackward(500)", "metamethodscollection"])
+def test_both_parsers_stop_at_an_unexpected_character_and_name_it(character, name, before):
+    text, offset = _with(character, before)
+    source = SourceFile("Odd.commonlang", text)
+    with pytest.raises(NotAccepted) as declined:
+        tokens(text)
+    assert declined.value.args == (offset,)
+    with pytest.raises(CompileError) as caught:
+        parser._parse_textx(source, Reporter())
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.message == f"unexpected character {name}"
+    assert (diagnostic.line, diagnostic.col) == source.position(offset)
+    with pytest.raises(CompileError) as whole:
+        parser.parse(source)
+    assert whole.value.diagnostics == caught.value.diagnostics
+
+
+def test_an_unexpected_character_is_reported_before_an_earlier_syntax_error():
+    # the fast parser cuts the whole text before it parses, so the textX path must
+    # also look at every character first for the two to say the same
+    text, offset = _with("\u00a0", "metamethodscollection")
+    text = text.replace("ReadSensors();", "ReadSensors()", 1)
+    with pytest.raises(CompileError) as caught:
+        parser.parse(SourceFile("Odd.commonlang", text))
+    assert [d.message for d in caught.value.diagnostics] == \
+        ["unexpected character U+00A0 NO-BREAK SPACE"]
+
+
+def test_a_run_of_one_character_is_one_error_and_every_run_is_reported():
+    text = _CLEAN.replace("    ", "\u00a0\u00a0\u00a0\u00a0")
+    with pytest.raises(CompileError) as caught:
+        parser.parse(SourceFile("Indented.commonlang", text))
+    indented = [n for n, line in enumerate(_CLEAN.splitlines(), 1) if line.startswith("    ")]
+    assert [(d.line, d.col, d.length) for d in caught.value.diagnostics] == \
+        [(n, 1, len(line) - len(line.lstrip(" "))) for n, line in
+         enumerate(_CLEAN.splitlines(), 1) if n in indented]
+    assert all(d.notes == ("only space, tab, carriage return and line feed may stand "
+                           "between tokens: replace it with a space",)
+               for d in caught.value.diagnostics)
+
+
+def test_in_a_10000_line_file_the_character_is_found_where_it_is():
+    text = generated_script(10000)
+    lines = text.split("\n")
+    target = len(lines) // 2
+    lines[target] = lines[target] + "\x0c"
+    source = SourceFile("Big.commonlang", "\n".join(lines))
+    with pytest.raises(CompileError) as caught:
+        parser.parse(source)
+    (diagnostic,) = caught.value.diagnostics
+    assert (diagnostic.line, diagnostic.col) == (target + 1, len(lines[target]))
+
+
+@pytest.mark.parametrize("text, strings", [
+    ('"user\u202e"', 1), ("'\u2066x\u2069'", 1), ('"\u200f" + "\u061c"', 2)])
+def test_bidirectional_controls_in_strings_and_comments_warn_the_same_on_both_paths(text,
+                                                                                     strings):
+    source = SourceFile("Trojan.commonlang", _CLEAN.replace(
+        "ReadSensors();", f"ReadSensors(); /* \u202e */ Log({text}); // \u2067", 1)
+        .replace("meta void ReadSensors();", "meta void ReadSensors();\n    "
+                 "meta void Log(string s);"))
+    assert agree(source)
+    _, notes = textx_tree(source)
+    assert [d.message.split(" character")[0] for d in notes] == \
+        ["comment holds the bidirectional control"] + \
+        ["string literal holds the bidirectional control"] * strings + \
+        ["comment holds the bidirectional control"]
+    assert all(d.severity.value == "warning" and "CVE-2021-42574" in d.notes[0] for d in notes)

@@ -261,3 +261,26 @@ def test_what_looks_like_a_number_but_is_not_is_invalid(tricky):
 def test_a_metamethod_call_with_its_parenthesis_on_the_next_line(tricky):
     lines = tricky["call_on_two_lines"]
     assert "support.function.metamethod.commonlang" in scopes_of(lines, "MoveForward")
+
+
+def _textmate_classes(lines):
+    """lexical_cases.classes of a text as the TextMate grammar scopes it (the line
+    breaks, which TextMate never sees, as '.')."""
+    marks = []
+    for line in lines:
+        for text, scopes in line:
+            comment = any(sc.startswith("comment.") for sc in scopes)
+            string = any(sc.startswith("string.") for sc in scopes)
+            marks.append(("c" if comment else "s" if string else ".") * len(text))
+        marks.append(".")
+    return "".join(marks)[:-1]
+
+
+def test_comments_and_strings_are_where_the_lexicon_has_them(tokenize):
+    from lexical_cases import TRICKY, classes
+
+    scoped = tokenize(TRICKY)
+    for name, text in TRICKY.items():
+        lexicon_marks = "".join("." if ch == "\n" else mark
+                                for ch, mark in zip(text, classes(text)))
+        assert _textmate_classes(scoped[name]) == lexicon_marks, name
