@@ -47,21 +47,18 @@ def tokens(text: str) -> list:
     """The tokens of a text (lexicon.SCANNER's, whitespace and comments left out)
     and an 'end' token; NotAccepted at the first text that is no token."""
     out = []
-    position, length = 0, len(text)
-    match = lexicon.SCANNER.match
-    skipped, refused = lexicon.NOT_CODE, _REFUSED
-    while position < length:
-        found = match(text, position)
+    append, keywords, refused = out.append, KEYWORDS, _REFUSED
+    # (a scanner object matches where its last match ended: the fastest loop re has)
+    for found in iter(lexicon.SCANNER.scanner(text).match, None):
         kind = found.lastgroup
-        if kind not in skipped:
-            if kind in refused:
-                raise NotAccepted(position)
+        if kind == "word":
             word = found.group()
-            if kind == "word":
-                kind = "keyword" if word in KEYWORDS else "name"
-            out.append(Token(kind, word, position))
-        position = found.end()
-    out.append(Token("end", "", length))
+            append(Token("keyword" if word in keywords else "name", word, found.start()))
+        elif kind != "space" and kind != "comment":
+            if kind in refused:
+                raise NotAccepted(found.start())
+            append(Token(kind, found.group(), found.start()))
+    out.append(Token("end", "", len(text)))
     return out
 
 

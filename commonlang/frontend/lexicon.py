@@ -181,10 +181,14 @@ KINDS = (("space", SPACE), ("comment", COMMENT), ("string", "|".join(STRINGS.val
          ("number", INTEGER), ("word", WORD), ("open_comment", OPEN_COMMENT),
          ("open_string", OPEN_STRING), ("symbol", SYMBOL), ("other", r"[\s\S]"))
 SCANNER = re.compile("|".join(f"(?P<{kind}>{pattern})" for kind, pattern in KINDS))
-NOT_CODE = frozenset({"space", "comment", "open_comment"})
 NOISE_KINDS = ("comment", "open_comment", "string", "open_string")
 _NOISE = "|".join(f"(?P<{kind}>{pattern})" for kind, pattern in KINDS if kind in NOISE_KINDS)
-_NOISE_PATTERN = re.compile(_NOISE)
+# The characters a comment or a string starts with. A search looks ahead for one (or
+# for the code it looks for) before it tries the alternatives at a position: three
+# times faster over a long text, where most positions start nothing.
+_NOISE_STARTS = "[" + "".join(map(re.escape, sorted({LINE_COMMENT[0], BLOCK_COMMENT[0][0],
+                                                     *QUOTES}))) + "]"
+_NOISE_PATTERN = re.compile(f"(?={_NOISE_STARTS})(?:{_NOISE})")
 
 
 @cache
@@ -193,7 +197,7 @@ def code_pattern(code: str) -> re.Pattern:
     comments and strings: with `finditer`, a match whose `lastgroup` is 'code' is
     code; the others are comments and strings, closed or not (their kind as the
     group's name), which `finditer` must see to step over them."""
-    return re.compile(f"{_NOISE}|(?P<code>{code})")
+    return re.compile(f"(?={_NOISE_STARTS}|{code})(?:{_NOISE}|(?P<code>{code}))")
 
 
 _SKIP = re.compile(f"(?:{SPACE}|{COMMENT})*")
@@ -215,12 +219,8 @@ def without_noise(text: str) -> str:
     return _NOISE_PATTERN.sub(_blank, text)
 
 
-def scan(text: str, start: int = 0):
-    """Every token of a text from `start` as (kind, text, offset), whitespace and
-    comments included, so that the pieces put together are the text."""
-    match = SCANNER.match
-    position, length = start, len(text)
-    while position < length:
-        found = match(text, position)
-        yield found.lastgroup, found.group(), position
-        position = found.end()
+def scan(text: str):
+    """Every token of a text as (kind, text, offset), whitespace and comments
+    included, so that the pieces put together are the text."""
+    for found in iter(SCANNER.scanner(text).match, None):
+        yield found.lastgroup, found.group(), found.start()
