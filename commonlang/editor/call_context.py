@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 from commonlang.frontend import lexicon
 
-_WORD_END = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-_NAME_END = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\s*\Z")
+_WORD_END = re.compile(lexicon.WORD + r"\Z")
+_NAME_END = re.compile(f"({lexicon.WORD}){lexicon.BLANK}*\\Z")
 _TYPES = ("int", "boolean", "string", "void")
 _CONTROL = ("if", "while", "for")
 _LOOKBACK = 4000          # characters before the cursor worth reading

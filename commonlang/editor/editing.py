@@ -15,9 +15,10 @@ from __future__ import annotations
 import re
 
 from commonlang.editor.vocabulary import vocabulary
+from commonlang.frontend import lexicon
 from commonlang.frontend.checker import SPECIAL_METHODS
 
-_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_IDENTIFIER = re.compile(lexicon.WORD + r"\Z")
 RENAMABLE = ("variable", "method", "metamethod")
 
 

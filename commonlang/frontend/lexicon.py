@@ -171,7 +171,8 @@ QUOTES = tuple(STRINGS)
 # the text, a string that runs to the end of its line (a backslash there included).
 OPEN_COMMENT = re.escape(BLOCK_COMMENT[0]) + r"[\s\S]*"
 OPEN_STRING = "|".join(pattern[:-1] + r"\\?" for pattern in STRINGS.values())
-SPACE = "[" + "".join(map(re.escape, WHITESPACE)) + "]+"
+BLANK = "[" + "".join(map(re.escape, WHITESPACE)) + "]"      # one whitespace character
+SPACE = BLANK + "+"
 SYMBOL = "|".join(map(re.escape, SYMBOLS))
 
 # Every token kind, tried in this order at each position: a closed comment before

@@ -213,7 +213,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         if token == "=" and "an operator" in expected:
             notes.append("'=' assigns a value; '==' compares")
     before = text[:offset].rstrip()
-    typed = re.search(r"[A-Za-z_][A-Za-z0-9_]*\Z", before)
+    typed = re.search(lexicon.WORD + r"\Z", before)
     if "'='" in expected and "'('" in expected and typed and "\n" in text[len(before):offset]:
         # a name alone at the end of its line (half typed): point at it, not at what
         # comes on the next line
