@@ -27,6 +27,7 @@ import re
 
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.frontend import lexicon
+from commonlang.frontend.characters import bidi_warnings, is_bidi_warning, unexpected_characters
 from commonlang.frontend import syntax as s
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
@@ -168,13 +169,18 @@ class IncrementalParser:
             used[key] = True
             pieces.append((piece, line, start))
         if errors:
-            # as a whole-file parse would: the first syntax error, alone
-            raise CompileError([min(errors, key=lambda d: (d.line, d.col))])
+            # as a whole-file parse would: every unexpected character, which comes
+            # before any syntax error (characters.py), else the first syntax error alone
+            raise CompileError(unexpected_characters(source) or
+                               [min(errors, key=lambda d: (d.line, d.col))])
         program_skeleton, skeleton_diagnostics = skeleton
         environment = _environment(program_skeleton, [p for p, _, _ in pieces])
         self.environment = environment
         scripts = program_skeleton.scripts
         by_script = _assign(scripts, spans, source)
+        # a whole parse warns of the text's characters first: each piece warned of its
+        # own, among its other diagnostics
+        reporter.extend(bidi_warnings(source))
         globals_ = {id(sc): [] for sc in scripts}
         methods = {id(sc): [] for sc in scripts}
         worlds = {id(sc): [] for sc in scripts}
@@ -186,7 +192,7 @@ class IncrementalParser:
                 piece.diagnostics = [_shift(d, delta, source.path) for d in piece.diagnostics]
                 piece.line = line
             piece.environment = environment
-            reporter.extend(piece.diagnostics)
+            reporter.extend(d for d in piece.diagnostics if not is_bidi_warning(d))
             for member in piece.members:
                 group = methods if isinstance(member, s.Method) else \
                     worlds if isinstance(member, s.World) else globals_
@@ -194,7 +200,7 @@ class IncrementalParser:
         # the skeleton's come last, as in a whole parse: the only ones it can have
         # are in metamethodscollection (empty parameter list elements), after every
         # script
-        reporter.extend(skeleton_diagnostics)
+        reporter.extend(d for d in skeleton_diagnostics if not is_bidi_warning(d))
         # keep only what this version uses: memory stays that of one document
         self._pieces = {key: self._pieces.get(key) or fresh[key] for key in used}
         self._pieces.update(fresh)

@@ -14,7 +14,8 @@ import re
 from dataclasses import dataclass
 
 from commonlang.editor import robot_library
-from commonlang.editor.structure import _closing, _without_noise
+from commonlang.editor.structure import _closing
+from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 from commonlang.middle.lower import DEFAULT_TEXT
 
@@ -86,7 +87,7 @@ def _declarations(analysis, diag, name):
 
 def _collection_end(source):
     """Offset of metamethodscollection's closing brace, or None."""
-    found = re.search(r"\bmetamethodscollection\b", _without_noise(source.text))
+    found = re.search(r"\bmetamethodscollection\b", lexicon.without_noise(source.text))
     if found is None:
         return None
     return _closing(source.text, found.end())

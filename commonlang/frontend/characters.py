@@ -93,6 +93,14 @@ def _unexpected(source, ch, offset, count):
                       line, col, count, _notes(ch))
 
 
+_BIDI_WARNING = "holds the bidirectional control character"
+
+
+def is_bidi_warning(diagnostic: Diagnostic) -> bool:
+    """Whether a diagnostic is one of bidi_warnings'."""
+    return diagnostic.severity is Severity.WARNING and _BIDI_WARNING in diagnostic.message
+
+
 def bidi_warnings(source: SourceFile) -> list:
     """A warning for each comment or string that holds a bidirectional control, at
     the first one; [] when there is none (found without scanning, the usual case)."""
@@ -113,7 +121,6 @@ def bidi_warnings(source: SourceFile) -> list:
         if where == "string literal":
             notes.append(f"if the string needs it, write it as an escape: "
                          f"\\u{ord(found.group()):04x}")
-        out.append(Diagnostic(Severity.WARNING, f"{where} holds the bidirectional control "
-                              f"character {controls}", source.path, line, col, 1,
-                              tuple(notes)))
+        out.append(Diagnostic(Severity.WARNING, f"{where} {_BIDI_WARNING} {controls}",
+                              source.path, line, col, 1, tuple(notes)))
     return out

@@ -175,6 +175,12 @@ BLANK = "[" + "".join(map(re.escape, WHITESPACE)) + "]"      # one whitespace ch
 SPACE = BLANK + "+"
 SYMBOL = "|".join(map(re.escape, SYMBOLS))
 
+# Every character a token or whitespace can start with; any other character between
+# tokens is unexpected (characters.py). All of them are ASCII.
+FIRST_CHARACTERS = frozenset(
+    {*WHITESPACE, *QUOTES, LINE_COMMENT[0], BLOCK_COMMENT[0][0], *(s[0] for s in SYMBOLS)}
+    | {ch for ch in map(chr, range(128)) if re.match(WORD, ch) or re.match(INTEGER, ch)})
+
 # Every token kind, tried in this order at each position: a closed comment before
 # an open one, a block comment's opener before the '/' operator, and the one
 # character no token starts with last.

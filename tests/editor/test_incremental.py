@@ -118,3 +118,16 @@ def test_only_the_edited_method_is_lowered_again():
     analyser.analyse(text.replace("void loop() {", "void loop() { ", 1))
     pairs = sum(len(sc.targets) for sc in analyser.analyse(text).program.scripts)
     assert analyser.lowered_methods == pairs       # loop, once per target pair
+
+
+def test_bidirectional_controls_warn_in_text_order_as_a_whole_parse_does():
+    # in two members, between them and in the collection: each piece of the cut
+    # warns of its own, a whole parse of all of them first
+    text = ("script T targets (K, C) {\n    int a = 1; // \u202e\n"
+            "    /* \u2066 */\n    void loop() {\n        Log(\"\u202e\" + 1 / 0);\n    }\n}\n"
+            "metamethodscollection {\n    meta void Log(string text); // \u200f\n}\n")
+    incremental = IncrementalParser()
+    expected = outcome(parse, "T.commonlang", text)
+    assert len(expected[1]) == 4
+    assert outcome(incremental.parse, "T.commonlang", text) == expected
+    assert incremental.reparsed == 2

@@ -284,3 +284,15 @@ def test_comments_and_strings_are_where_the_lexicon_has_them(tokenize):
         lexicon_marks = "".join("." if ch == "\n" else mark
                                 for ch, mark in zip(text, classes(text)))
         assert _textmate_classes(scoped[name]) == lexicon_marks, name
+
+
+def test_unexpected_characters_are_marked_where_colc_reports_them(tokenize):
+    from commonlang.frontend import lexicon
+
+    text = ("x\u00a0= 1;\x0c y = a & b && c | d || e;\u200b z = caf\u00e9 @ 2;\n"
+            '    Log("\u00a0 & ok"); // \u00a0 & ok')
+    (lines,) = tokenize({"odd": text}).values()
+    marked = [t for line in lines for t, scopes in line
+              if "invalid.illegal.character.commonlang" in scopes]
+    assert marked == [piece for kind, piece, _ in lexicon.scan(text) if kind == "other"]
+    assert marked == ["\u00a0", "\x0c", "&", "|", "\u200b", "\u00e9", "@"]
