@@ -128,8 +128,8 @@ _OTHER_LANGUAGES = {
     "backends/cpp/backend.py": "C++ native code of robot files",
     "backends/python/backend.py": "Python native code of robot files",
     "robots/migration/secrets.py": "native code of the original robot files",
-    "sim/pin_map.py": "the Arduino core's pins_arduino.h",
-    "sim/trace.py": "the argument values of a trace line (docs/simulator.md)",
+    "platforms/arduino/simavr/pin_map.py": "the Arduino core's pins_arduino.h",
+    "platform/trace.py": "the argument values of a trace line (docs/simulator.md)",
     "editor/extension_client.py": "the VS Code extension's JavaScript",
 }
 # how a regular expression spells a comment or a string literal
@@ -156,6 +156,7 @@ def spelling_comments_or_strings(source: str) -> list:
 
 
 def test_no_other_module_spells_comments_or_strings_for_itself():
+    assert all((PACKAGE / path).is_file() for path in _OTHER_LANGUAGES)   # none moved away
     found = []
     for path in sorted(PACKAGE.rglob("*.py")):
         relative = path.relative_to(PACKAGE).as_posix()
