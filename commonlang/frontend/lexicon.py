@@ -164,7 +164,6 @@ COMMENT = non_capturing(_RULES["Comment"])
 LINE_COMMENT, BLOCK_COMMENT = _comments(_RULES["Comment"])
 INTEGER, BOOLEANS, STRINGS = _literals(_RULES["Literal"])
 RESERVED, WORD = _names(_RULES["Name"])
-NAME = _RULES["Name"]
 QUOTES = tuple(STRINGS)
 
 # What an editor meets in a half-typed text: a block comment that runs to the end of

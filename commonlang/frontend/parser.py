@@ -109,6 +109,7 @@ def _parse_fast(source: SourceFile, reporter):
 MAX_NESTING = 64
 _BRACKETS = lexicon.code_pattern(r"[(){}\[\]]")
 _CLOSING = {")": "(", "}": "{", "]": "["}
+_OPENING = frozenset(_CLOSING.values())
 
 
 def _check_nesting(source: SourceFile):
@@ -117,10 +118,9 @@ def _check_nesting(source: SourceFile):
     skipped, unbalanced brackets are left to the parser to report."""
     depth = 0
     for match in _BRACKETS.finditer(source.text):
-        if match.lastgroup != "code":
-            continue
+        # (a comment or a string found on the way is never one of these exactly)
         bracket = match.group()
-        if bracket in "({[":
+        if bracket in _OPENING:
             depth += 1
             if depth > MAX_NESTING:
                 line, col = source.position(match.start())
