@@ -194,7 +194,7 @@ def test_both_parsers_stop_at_an_unexpected_character_and_name_it(character, nam
 def test_an_unexpected_character_is_reported_before_an_earlier_syntax_error():
     # the fast parser cuts the whole text before it parses, so the textX path must
     # also look at every character first for the two to say the same
-    text, offset = _with("\u00a0", "metamethodscollection")
+    text, _ = _with("\u00a0", "metamethodscollection")
     text = text.replace("ReadSensors();", "ReadSensors()", 1)
     with pytest.raises(CompileError) as caught:
         parser.parse(SourceFile("Odd.commonlang", text))
@@ -206,13 +206,12 @@ def test_a_run_of_one_character_is_one_error_and_every_run_is_reported():
     text = _CLEAN.replace("    ", "\u00a0\u00a0\u00a0\u00a0")
     with pytest.raises(CompileError) as caught:
         parser.parse(SourceFile("Indented.commonlang", text))
-    indented = [n for n, line in enumerate(_CLEAN.splitlines(), 1) if line.startswith("    ")]
     assert [(d.line, d.col, d.length) for d in caught.value.diagnostics] == \
         [(n, 1, len(line) - len(line.lstrip(" "))) for n, line in
-         enumerate(_CLEAN.splitlines(), 1) if n in indented]
-    assert all(d.notes == ("only space, tab, carriage return and line feed may stand "
-                           "between tokens: replace it with a space",)
-               for d in caught.value.diagnostics)
+         enumerate(_CLEAN.splitlines(), 1) if line.startswith("    ")]
+    note = ("only space, tab, carriage return and line feed may stand between tokens: "
+            "replace it with a space")
+    assert all(d.notes == (note,) for d in caught.value.diagnostics)
 
 
 def test_in_a_10000_line_file_the_character_is_found_where_it_is():

@@ -91,7 +91,7 @@ def test_the_incremental_cutter_finds_the_members_the_parser_finds(body):
 
 @pytest.mark.parametrize("body", ['Log("abc\\', "/* never closed 'x' \"y\""])
 def test_the_incremental_cutter_leaves_an_unclosed_string_or_comment_to_the_parser(body):
-    members, ok = cut(_program(body))
+    _, ok = cut(_program(body))
     assert not ok
 
 

@@ -27,8 +27,8 @@ import re
 
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.frontend import lexicon
-from commonlang.frontend.characters import bidi_warnings, is_bidi_warning, unexpected_characters
 from commonlang.frontend import syntax as s
+from commonlang.frontend.characters import bidi_warnings, is_bidi_warning, unexpected_characters
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
 

@@ -58,8 +58,7 @@ def _notes(ch: str) -> tuple:
     if ch in lexicon.BIDI_CONTROLS:
         return (_TROJAN_SOURCE + "; delete it",)
     if ch.isspace():
-        return (f"only {_WHITESPACE_NAMES} may stand between tokens: replace it with a "
-                "space",)
+        return (f"only {_WHITESPACE_NAMES} may stand between tokens: replace it with a space",)
     if unicodedata.category(ch) in ("Cf", "Cc", "Cn", "Co", "Cs"):
         return ("it is invisible in most editors: delete it",)
     if unicodedata.category(ch) in ("Pi", "Pf"):

@@ -50,7 +50,7 @@ BIDI_CONTROLS = frozenset("\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u206
 # `Rule: /regex/;` or `Rule: attribute=/regex/;`: a rule that is one regular
 # expression; textX ends the expression at the first '/' not escaped
 _MATCH_RULE = re.compile(r"^(?P<rule>[A-Za-z_]\w*):\s*(?:\w+=)?/(?P<regex>(?:\\.|[^/\\\n])*)/\s*;",
-                         re.M)
+                         re.MULTILINE)
 
 
 def grammar_rules(text: str) -> dict:
@@ -63,7 +63,7 @@ def _pieces(pattern):
     """The pattern cut into its atoms: an escape, a character class, a bracket, or
     one character; enough to see the structure of the grammar's expressions."""
     return re.findall(r"\\.|\[\^?\]?(?:\\.|[^\]\\])*\]|\(\?(?:[:!=]|<[=!]|P<\w+>)|.",
-                      pattern, re.S)
+                      pattern, re.DOTALL)
 
 
 def alternatives(pattern: str) -> list:

@@ -10,13 +10,13 @@ from __future__ import annotations
 import gc
 import re
 
+from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 from commonlang.frontend.characters import bidi_warnings, unexpected_characters
-from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.frontend.expressions import INT32_MAX, NEGATED, fold_precedence
-from commonlang.resources import data_dir
 from commonlang.frontend.source import SourceFile
+from commonlang.resources import data_dir
 
 _metamodel = None
 

@@ -8,11 +8,11 @@ import re
 import pytest
 from colc_testing import ROOT
 
-from commonlang.frontend import syntax as s
 from commonlang.diagnostics import CompileError
 from commonlang.editor.textmate import grammar
-from commonlang.frontend.lexicon import ESCAPES
 from commonlang.editor.vocabulary import vocabulary
+from commonlang.frontend import syntax as s
+from commonlang.frontend.lexicon import ESCAPES
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
 
