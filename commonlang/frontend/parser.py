@@ -274,8 +274,9 @@ def _line_before(source, offset):
 
 # \uXXXX is read separately
 _ESCAPES = lexicon.ESCAPES
-_ESCAPES_NOTE = "the escapes are \\\" \\' \\\\ \\n \\t \\r \\b \\f and \\u with four hex digits"
-_HEX4 = re.compile(r"[0-9A-Fa-f]{1,4}")
+_ESCAPES_NOTE = ("the escapes are " + " ".join("\\" + letter for letter in _ESCAPES) +
+                 f" and \\{lexicon.UNICODE_ESCAPE} with four hex digits")
+_HEX4 = re.compile(f"[0-9A-Fa-f]{{1,{lexicon.UNICODE_DIGITS}}}")
 _LOW_SURROGATE = re.compile(r"\\u([dD][c-fC-F][0-9A-Fa-f]{2})")
 
 
