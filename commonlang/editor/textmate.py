@@ -209,7 +209,8 @@ def grammar() -> dict:
         "booleans": {"match": _words(v.booleans),
                      "name": "constant.language.boolean" + _SUFFIX},
         "calls": {"patterns": [
-            # naming rule (LANGUAGE.md §1): in a body only a metamethod is capitalised,
+            # naming rule (docs/language.md#naming-rule): in a body only a metamethod is
+            # capitalised,
             # so it is one with its '(' on the next line too (a line is all a
             # TextMate rule sees; the language server's semantic tokens tell a user
             # method's call from a variable in that case)

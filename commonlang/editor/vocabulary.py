@@ -12,7 +12,7 @@ this, never from a list of their own, so they cannot drift from the parser:
 
 What the grammar cannot say by itself (the spellings of the assignment and
 increment operators, which it matches with a regular expression) is written once in
-frontend/lexicon.py, from LANGUAGE.md, and the tests check it against the parser.
+frontend/lexicon.py, from docs/language.md, and the tests check it against the parser.
 """
 
 from __future__ import annotations

@@ -89,7 +89,7 @@ def unexpected_characters(source: SourceFile) -> list:
 def _unexpected(source, ch, offset, count):
     line, col = source.position(offset)
     return Diagnostic(Severity.ERROR, f"unexpected character {describe(ch)}", source.path,
-                      line, col, count, _notes(ch))
+                      line, col, count, _notes(ch), code="E0115")
 
 
 _BIDI_WARNING = "holds the bidirectional control character"
@@ -97,7 +97,7 @@ _BIDI_WARNING = "holds the bidirectional control character"
 
 def is_bidi_warning(diagnostic: Diagnostic) -> bool:
     """Whether a diagnostic is one of bidi_warnings'."""
-    return diagnostic.severity is Severity.WARNING and _BIDI_WARNING in diagnostic.message
+    return diagnostic.code == "W0102"
 
 
 def bidi_warnings(source: SourceFile) -> list:
@@ -121,5 +121,5 @@ def bidi_warnings(source: SourceFile) -> list:
             notes.append(f"if the string needs it, write it as an escape: "
                          f"\\u{ord(found.group()):04x}")
         out.append(Diagnostic(Severity.WARNING, f"{where} {_BIDI_WARNING} {controls}",
-                              source.path, line, col, 1, tuple(notes)))
+                              source.path, line, col, 1, tuple(notes), code="W0102"))
     return out

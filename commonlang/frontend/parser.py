@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import gc
 import re
+from fractions import Fraction
 
-from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
+from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity, as_fields
 from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 from commonlang.frontend.characters import bidi_warnings, unexpected_characters
@@ -47,7 +48,7 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
         # (textX would read the file named file_name instead of an empty string)
         raise CompileError([Diagnostic(Severity.ERROR, "expected 'script' or "
                                        "'metamethodscollection', found end of file",
-                                       source.path, 1, 1)])
+                                       source.path, 1, 1, code="E0101")])
     _check_nesting(source)
     # Parsing builds many small objects; the cyclic collector would walk all of
     # them again and again (quadratic on big files), and nothing here is garbage.
@@ -72,7 +73,8 @@ def _parse_textx(source: SourceFile, reporter):
     only say what it expected at some place before it."""
     from textx.exceptions import TextXSyntaxError
 
-    unexpected = unexpected_characters(source)
+    unexpected = [_decimal_literal(source, _offset(source, d)) or d
+                  for d in unexpected_characters(source)]
     if unexpected:
         raise CompileError(unexpected)
     try:
@@ -81,6 +83,10 @@ def _parse_textx(source: SourceFile, reporter):
         raise CompileError([_syntax_diagnostic(source, exc)]) from None
     builder = _TreeBuilder(source, reporter or Reporter())
     return builder.program(model), builder
+
+
+def _offset(source, diagnostic):
+    return source._line_starts[diagnostic.line - 1] + diagnostic.col - 1
 
 
 def _parse_fast(source: SourceFile, reporter):
@@ -102,7 +108,7 @@ def _parse_fast(source: SourceFile, reporter):
 
 # ----- nesting -------------------------------------------------------------------
 
-# LANGUAGE.md §1 (limits): brackets nest at most this deep. The parser, the checker and
+# docs/language.md#limits: brackets nest at most this deep. The parser, the checker and
 # the generated programs all recurse once per level, and Python, the EV3's language,
 # refuses 100 levels of indentation and 200 of parentheses; 64 leaves room for what
 # lowering adds (a loop's own level, `_wrap(...)` around arithmetic).
@@ -128,7 +134,7 @@ def _check_nesting(source: SourceFile):
                     Severity.ERROR, f"brackets nested more than {MAX_NESTING} deep",
                     source.path, line, col, 1,
                     notes=["split the expression or the statement with local variables "
-                           "or methods"])])
+                           "or methods"], code="E0111")])
         elif bracket in _CLOSING:
             depth = max(depth - 1, 0)
 
@@ -186,7 +192,10 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
     if found is not None and found.lastgroup == "open_comment":
         return Diagnostic(Severity.ERROR, f"comment is not closed: this '{opener}' has no "
                           f"'{closer}'", source.path, line, col, len(opener),
-                          (f"a block comment ends with {closer}",))
+                          (f"a block comment ends with {closer}",), code="E0102")
+    decimal = _decimal_literal(source, offset)
+    if decimal is not None:
+        return decimal
     if "'}'" in expected and (found is None or found.group() == "metamethodscollection"):
         unclosed = _unclosed_block(source, offset)
         if unclosed is not None:
@@ -198,7 +207,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         length = 1
         if not rest and "'metamethodscollection'" in expected and \
                 not re.search(r"\bmetamethodscollection\b", text):
-            # the most common reason: a file that has only scripts (LANGUAGE.md §1)
+            # the most common reason: a file that has only scripts (docs/language.md#files)
             notes.append("a file ends with one 'metamethodscollection { meta ...; }' "
                          "block declaring the metamethods its scripts call")
     else:
@@ -209,7 +218,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         if found.lastgroup == "open_string":
             return Diagnostic(Severity.ERROR, "string literal is not closed on its line",
                               source.path, line, col, length,
-                              (f"a string ends with {quote} on the line it starts",))
+                              (f"a string ends with {quote} on the line it starts",),
+                              code="E0103")
         if token == "=" and "an operator" in expected:
             notes.append("'=' assigns a value; '==' compares")
     before = text[:offset].rstrip()
@@ -220,7 +230,8 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         line, col = source.position(typed.start())
         return Diagnostic(Severity.ERROR, f"'{typed.group()}' is not a statement: expected "
                           f"'=', '(' or '++'/'--' after it, found {found_text}",
-                          source.path, line, col, len(typed.group()), tuple(notes))
+                          source.path, line, col, len(typed.group()), tuple(notes),
+                          code="E0104")
     if "';'" in expected and "\n" in text[len(before):offset]:
         # like gcc and rustc: a missing ';' is reported right after what precedes it,
         # not at the start of the next line
@@ -231,7 +242,37 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
     else:
         wanted = ", ".join(expected[:-1]) + " or " + expected[-1]
     return Diagnostic(Severity.ERROR, f"expected {wanted}, found {found_text}",
-                      source.path, line, col, length, tuple(notes))
+                      source.path, line, col, length, tuple(notes), code="E0101",
+                      fields=as_fields({"expected": expected, "found": found_text}))
+
+
+_DECIMAL = re.compile(r"[0-9]*\.[0-9]+")
+
+
+def _decimal_literal(source, offset):
+    """`1.5` or `.5` where the parser stopped at the '.': a number CommonLang cannot
+    write (LANGUAGE.md: int is its only number type), said as such instead of as a
+    stray '.'; None otherwise."""
+    text = source.text
+    if not text.startswith(".", offset):
+        return None
+    start = offset
+    while start > 0 and text[start - 1].isdigit():
+        start -= 1
+    if start > 0 and (text[start - 1].isalnum() or text[start - 1] == "_"):
+        return None                              # a name's digits: x1.5 is no number
+    match = _DECIMAL.match(text, start)
+    if match is None or match.end() <= offset + 1:
+        return None
+    literal = match.group()
+    ratio = Fraction(literal)
+    line, col = source.position(start)
+    return Diagnostic(Severity.ERROR, f"'{literal}' is a decimal number: CommonLang has "
+                      "no decimal literals", source.path, line, col, len(literal),
+                      ("its numbers are whole (int): write the value in a smaller unit "
+                       "(1.5 s as 1500 ms, 2.5 cm as 25 mm)",
+                       f"or scale with whole numbers: (x * {ratio.numerator}) / "
+                       f"{ratio.denominator} is x times {literal}"), code="E0114")
 
 
 _BRACES = lexicon.code_pattern(r"[{}]")
@@ -259,7 +300,7 @@ def _unclosed_block(source, offset):
     notes = [(f"the '}}' at line {source.position(suspect[1])[0]} is indented like "
               "another block: it may close this one too early")] if suspect else []
     return Diagnostic(Severity.ERROR, "this block is not closed: a '}' is missing",
-                      source.path, line, col, 1, tuple(notes))
+                      source.path, line, col, 1, tuple(notes), code="E0105")
 
 
 def _line_before(source, offset):
@@ -272,7 +313,8 @@ def _line_before(source, offset):
 
 # ----- textX model -> syntax tree -------------------------------------------------
 
-# \uXXXX is read separately
+# docs/language.md#string-literals: the escapes are the lexicon's; \uXXXX is read
+# separately
 _ESCAPES = lexicon.ESCAPES
 _ESCAPES_NOTE = ("the escapes are " + " ".join("\\" + letter for letter in _ESCAPES) +
                  f" and \\{lexicon.UNICODE_ESCAPE} with four hex digits")
@@ -394,7 +436,7 @@ class _TreeBuilder:
         return args
 
     # `X? (',' X?)*` (grammar: ParameterList, ArgumentList): the first
-    # implementation let list elements out, and LANGUAGE.md §1 keeps that, each
+    # implementation let list elements out, and docs/language.md#original-forms keeps that, each
     # comma that separates nothing ignored with a warning.
 
     @staticmethod
@@ -424,7 +466,7 @@ class _TreeBuilder:
                 line, col = self.source.position(offset)
                 self.reporter.warning(f"empty {what} in the {what} list of '{name}': the "
                                       "extra ',' is ignored", self.source.path, line, col,
-                                      notes=[reading()])
+                                      notes=[reading()], code="W0101")
                 pending = pending or follows
             later -= follows
 
@@ -467,7 +509,7 @@ class _TreeBuilder:
             if obj.otherwise is not None:
                 otherwise = self.statement(obj.otherwise)
                 if not isinstance(otherwise, (s.If, s.Block)):
-                    # `else Idle(1);` means `else { Idle(1); }` (LANGUAGE.md §3): a
+                    # `else Idle(1);` means `else { Idle(1); }` (docs/language.md#statements): a
                     # block of its own, so a declaration there is local to it
                     end_line, end_col = self.source.position(obj.otherwise._tx_position_end - 1)
                     otherwise = s.Block(otherwise.line, otherwise.col, [otherwise],
@@ -545,7 +587,8 @@ class _TreeBuilder:
                 f"{sign}{digits[:12]}...{digits[-4:]} ({len(digits)} digits)"
             self.reporter.error(f"integer literal {shown} does not fit in a 32-bit int",
                                 self.source.path, line, col, length,
-                                notes=["int ranges from -2147483648 to 2147483647"])
+                                notes=["int ranges from -2147483648 to 2147483647"],
+                                code="E0106")
             value = 0
         return s.IntLiteral(line, col, -value if negative else value, length)
 
@@ -571,7 +614,8 @@ class _TreeBuilder:
                 continue
             if nxt not in _ESCAPES:
                 self.reporter.error(f"unknown escape sequence '\\{nxt}' in string",
-                                    self.source.path, line, at, 2, notes=[_ESCAPES_NOTE])
+                                    self.source.path, line, at, 2, notes=[_ESCAPES_NOTE],
+                                    code="E0107")
                 out.append(nxt)
             else:
                 out.append(_ESCAPES[nxt])
@@ -588,7 +632,7 @@ class _TreeBuilder:
             found = len(digits.group()) if digits else 0
             self.reporter.error("'\\u' must be followed by four hexadecimal digits",
                                 self.source.path, line, at, 2 + found,
-                                notes=["e.g. \\u00e9 for \u00e9"])
+                                notes=["e.g. \\u00e9 for \u00e9"], code="E0108")
             return None, 2 + found
         unit = int(digits.group(), 16)
         if 0xD800 <= unit <= 0xDBFF:
@@ -601,7 +645,7 @@ class _TreeBuilder:
                                 "and stands for no character on its own", self.source.path,
                                 line, at, 6,
                                 notes=["a character beyond U+FFFF is written as a pair: "
-                                       "\\ud83d\\ude00 for U+1F600"])
+                                       "\\ud83d\\ude00 for U+1F600"], code="E0109")
             return None, 6
         if unit == 0:
             self._nul(line, at, 6)
@@ -611,4 +655,5 @@ class _TreeBuilder:
         self.reporter.error("a string cannot hold the character U+0000", self.source.path,
                             line, col, length,
                             notes=["a C++ target's string would end there, so the same "
-                                   "script would print differently on each robot"])
+                                   "script would print differently on each robot"],
+                            code="E0110")

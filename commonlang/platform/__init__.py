@@ -26,6 +26,10 @@ a major SDK_VERSION; anything else of colc may change without notice.
     bridge          Bridge: that line to an MQTT broker; parse_broker
     textx           target_generator: a target's `textx generate` generator
     backend         a language: Backend, the Writer base, the IR (ir) it writes from
+    options         the command-line options every command spells alike (durations
+                    with units, -p/--port, --baud; docs/cli.md)
+    extras          require: an optional dependency, or one line naming the extra
+                    that brings it (MissingExtra)
 
 Import the module you need (`from commonlang.platform.simulator import Simulator`);
 the names below are also importable from this package itself, loaded on first use
@@ -52,6 +56,7 @@ _EXPORTS = {
     "motor_speeds": "drive_model", "pwm_speeds": "drive_model", "servo_speed": "drive_model",
     "RunnerFleetMember": "runner_member",
     "target_generator": "textx", "Backend": "backend", "Writer": "backend",
+    "require": "extras", "MissingExtra": "extras",
 }
 __all__ = ["SDK_VERSION", *sorted(_EXPORTS)]
 

@@ -45,10 +45,18 @@ def run_ev3(output, robot, inputs, duration_ms: float):
                 f"the EV3 program {Path(output.path).name} did not reach "
                 f"{duration_ms / 1000:g} s of simulated time within {timeout:g} s",
                 notes=["the virtual clock moves only when the program sleeps, waits for a "
-                       "motor or uses a device: a loop doing none of these never ends"])
+                       "motor or uses a device: a loop doing none of these never ends"], code="E0713")
     records = [json.loads(line) for line in done.stdout.splitlines()
                if line.startswith("[")]
     return run_events(output, robot, records, events, done.stderr)
+
+
+def _require_ev3dev2():
+    """Before the runner's process starts: without the library it would die with a
+    traceback of its own (colc[sim] brings it)."""
+    from commonlang.platform.extras import require
+
+    require("ev3dev2", "colc sim of an ev3dev brick")
 
 
 class Ev3devSimulator(Simulator):
@@ -58,7 +66,9 @@ class Ev3devSimulator(Simulator):
     elements = frozenset({"sensor-input", "motor-wheel"})
 
     def run(self, output, robot, inputs, duration_ms):
+        _require_ev3dev2()
         return run_ev3(output, robot, inputs, duration_ms)
 
     def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+        _require_ev3dev2()
         return Ev3FleetMember(output, robot, inputs, duration_ms, lockstep)
