@@ -25,6 +25,7 @@ __all__ = ["DISTRIBUTIONS", "MissingExtra", "extra_of", "message", "missing_extr
 DISTRIBUTIONS = {
     "ev3dev2": "python-ev3dev2",
     "matplotlib": "matplotlib",
+    "psutil": "psutil",
     "starlette": "starlette",
     "uvicorn": "uvicorn",
     "websockets": "websockets",

@@ -111,14 +111,15 @@ class CompiledScript:
     names: frozenset
 
 
-def compile_script(script, only=None, config_paths=()) -> CompiledScript:
+def compile_script(script, only=None, config_paths=(), leave_out=frozenset()) -> CompiledScript:
     """The traced compile every simulation of `script` starts from; CompileError
-    (also for a pair whose simulator refuses its robot kind) before anything runs."""
-    refused, names = refusals(script, only, config_paths)
+    (also for a pair whose simulator refuses its robot kind) before anything runs.
+    `leave_out`: Script/Configuration names of pairs not to compile (nor run)."""
+    refused, names = refusals(script, only, config_paths, leave_out)
     if refused:
         raise CompileError(refused)
     result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
-                                                 trace=True))
+                                                 leave_out=frozenset(leave_out), trace=True))
     names |= {name for o in result.outputs
               for name in (o.kind, o.config, o.script, f"{o.script}/{o.config}")}
     return CompiledScript(str(script), only, result, frozenset(names))
@@ -139,7 +140,7 @@ def compiled(script, scenario_path, only, duration_ms, config_paths, ready=None,
     return ready.result, scenario, duration_ms, set(ready.names)
 
 
-def refusals(script, only, config_paths):
+def refusals(script, only, config_paths, leave_out=frozenset()):
     """(a diagnostic at each target pair, of those `only` selects, whose simulator
     refuses its robot kind (Simulator.refusal), every name a scenario section may
     give a robot of the file), from the front end alone: a program colc sim cannot
@@ -159,7 +160,8 @@ def refusals(script, only, config_paths):
                       f"{script_node.name}/{pair.config}"}
             robot = front.robots.get((pair.kind, pair.config))
             if robot is None or (only is not None and
-                                 only not in _target_names(script_node, pair)):
+                                 only not in _target_names(script_node, pair)) or \
+                    f"{script_node.name}/{pair.config}" in leave_out:
                 continue
             try:
                 simulator = targets.load(robot.kind.target).simulator_plugin()
