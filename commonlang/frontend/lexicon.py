@@ -21,10 +21,10 @@ from functools import cache
 from commonlang.frontend import expressions
 from commonlang.resources import data_dir
 
-# docs/language.md §1 "Comments and layout": exactly Arpeggio's default `ws`, given
+# docs/language.md#comments-and-layout: exactly Arpeggio's default `ws`, given
 # to textX explicitly (parser.metamodel) so the two parsers cannot differ
 WHITESPACE = " \t\r\n"
-# docs/language.md §3: the escapes of the first implementation's (Java-like)
+# docs/language.md#string-literals: the escapes of the first implementation's (Java-like)
 # strings, and \u with exactly four hexadecimal digits (one UTF-16 code unit)
 ESCAPES = {'"': '"', "'": "'", "\\": "\\", "n": "\n", "t": "\t", "r": "\r", "b": "\b",
            "f": "\f"}
