@@ -104,7 +104,8 @@ def stop_one(process, port, token, text, simulating):
                                 "text": text, "target": "ShieldBot1", "duration_ms": 600_000}))
             deadline = time.monotonic() + 120
             while time.monotonic() < deadline and not any(
-                    "avr_harness" in cmdline(p) for p in seen.values()):
+                    cmdline(p).startswith(("avr_harness", "/")) and "avr_harness" in
+                    cmdline(p).split(" ")[0] and ".elf" in cmdline(p) for p in seen.values()):
                 seen.update((p.pid, p) for p in
                             psutil.Process(process.pid).children(recursive=True))
                 time.sleep(0.05)

@@ -131,6 +131,12 @@ def cmdline(process):
         return []
 
 
+def simavr_run(args) -> bool:
+    """The avr harness running a firmware (not the compiler building the harness,
+    whose command line names it too)."""
+    return bool(args) and "avr_harness" in args[0] and any(a.endswith(".elf") for a in args)
+
+
 def tree(pid):
     try:
         return psutil.Process(pid).children(recursive=True)
@@ -151,7 +157,7 @@ def test_stopping_during_a_simulation_leaves_no_process_behind(start_studio, stu
                             "text": text, "scenario": "scenarios/whisker.toml",
                             "target": "ShieldBot1", "duration_ms": 600_000}))
         children = wait_for(lambda: [p for p in tree(studio.process.pid)
-                                     if "avr_harness" in " ".join(cmdline(p))],
+                                     if simavr_run(cmdline(p))],
                             120, "the simulation's simavr")
         seen = {p.pid: p for p in children}
         studio.process.send_signal(sig)
