@@ -3,9 +3,8 @@ shipped scenario, and the texts and keys TOML must quote."""
 
 from __future__ import annotations
 
-import tomllib
-
 import pytest
+import tomllib
 from sweep_testing import EXAMPLES
 
 from commonlang.sim.scenario import load_scenario

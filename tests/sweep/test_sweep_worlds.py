@@ -6,9 +6,8 @@ from __future__ import annotations
 
 import json
 
-from sweep_testing import EXAMPLES, sweep_file
-
 from colc_testing import run_colc
+from sweep_testing import EXAMPLES, sweep_file
 
 
 def test_an_obstacle_moved_into_the_way_is_touched_and_the_line_says_so(tmp_path):
