@@ -85,7 +85,9 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
             "commonlang/studio/static/studio.css",
             "commonlang/studio/static/media/sprites.png",
             # what `colc explain` prints
-            "commonlang/explanations/E0201.md"} <= names
+            "commonlang/explanations/E0201.md",
+            # colc sweep's report
+            "commonlang/sweep/report.html.jinja"} <= names
     site = tmp_path / "site"
     installed = subprocess.run(pip + ["install", "-q", "--no-deps", "--no-index", "--target",
                                       str(site), str(wheel)],

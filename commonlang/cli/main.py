@@ -27,7 +27,8 @@ __all__ = ["Console", "UsageError", "main"]
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
                   "robots": "robots", "doc": "doc", "editor": "editor", "lsp": "lsp",
                   "migrate": "migrate", "fmt": "fmt", "new": "new", "fleet": "fleet",
-                  "plan": "plan", "explain": "explain", "docs": "docs"}
+                  "plan": "plan", "explain": "explain", "sweep": "sweep",
+                  "docs": "docs"}
 
 
 def _parser(argv=None):
