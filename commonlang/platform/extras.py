@@ -23,6 +23,7 @@ __all__ = ["DISTRIBUTIONS", "MissingExtra", "extra_of", "message", "missing_extr
 
 # import name -> the distribution on the package index that provides it
 DISTRIBUTIONS = {
+    "dask": "dask", "distributed": "dask",       # colc sweep on Dask (its [distributed])
     "ev3dev2": "python-ev3dev2",
     "matplotlib": "matplotlib",
     "starlette": "starlette",
