@@ -251,13 +251,8 @@ _DECIMAL = re.compile(r"[0-9]*\.[0-9]+")
 
 def _decimal_literal(source, offset):
     """`1.5` or `.5` where the parser stopped at the '.': a number CommonLang cannot
-<<<<<<< ours
-    write (docs/language.md#types: int is its only number type), said as such instead of as a
-    stray '.'; None otherwise."""
-=======
     write (docs/language.md#types: int is its only number type), said as such
     instead of as a stray '.'; None otherwise."""
->>>>>>> theirs
     text = source.text
     if not text.startswith(".", offset):
         return None
