@@ -12,7 +12,7 @@ import shutil
 import subprocess
 
 import pytest
-from colc_testing import ROOT, run_colc
+from colc_testing import ROOT, foreign_robots, run_colc
 from robot_library_testing import (ROVER_KIND, ROVER_SCRIPT, library_env, pip_install,
                                    rover_site, write_library)
 
@@ -54,7 +54,7 @@ def test_build_uses_the_installed_library(rover_site, rover_script, tmp_path):
 def test_without_the_library_the_robot_is_not_found(rover_script, tmp_path):
     done = run_colc("build", rover_script, "-o", tmp_path / "out")
     assert done.returncode == 1
-    assert "error: robot kind 'DemoRover' not found (no DemoRover.xml in" in done.stderr
+    assert "error[E0401]: robot kind 'DemoRover' not found (no DemoRover.xml in" in done.stderr
     # (other installed libraries, the Pi plug-in's, may be listed beside colc's own)
     libraries = done.stderr.split("the installed robot libraries (")[1].split(")")[0]
     assert {"commonlang.platforms.arduino.robots",
@@ -69,7 +69,8 @@ def test_sim_runs_the_installed_robot(rover_site, rover_script):
     lines = [line.strip() for line in done.stdout.splitlines()]
     assert lines[0].startswith("colc sim: DemoRover1 (DemoRover): 2.000 s simulated")
     bump = next(i for i, line in enumerate(lines) if line.endswith("input bump true (in2 TOUCH)"))
-    after = [line.split(" ", 1)[1] for line in lines[bump + 1:] if " meta " in f" {line}"]
+    # (each line: the time and its unit, then the event)
+    after = [line.split(" ms ", 1)[1] for line in lines[bump + 1:] if " meta " in f" {line}"]
     assert after[:3] == ['meta Bumped', 'meta Log "bump"', "meta TurnLeft 90"]
     assert "meta MoveForward 200" in lines[2]
 
@@ -103,11 +104,15 @@ def test_robots_script_gives_the_capability_matrix(rover_site, rover_script):
     done = run_colc("robots", "--script", rover_script, env=library_env(rover_site))
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
-    assert lines[0] == "Rover.commonlang: 4 of 4 declared metamethods called; 4 robot " \
-                       "configurations"
+    _, foreign = foreign_robots()        # other installed libraries' columns, if any
+    assert lines[0] == "Rover.commonlang: 4 of 4 declared metamethods called; " \
+                       f"{4 + len(foreign)} robot configurations"
     header = lines[2].split()
-    assert header == ["metamethod", "DemoRover1", "EV3_1", "ShieldBot1", "ShieldBotWiFi1"]
-    rows = {line.rsplit(")", 1)[0] + ")": line.rsplit(")", 1)[1].split() for line in lines[3:7]}
+    kept = [i for i, name in enumerate(header) if name not in foreign]
+    assert [header[i] for i in kept] == ["metamethod", "DemoRover1", "EV3_1", "ShieldBot1",
+                                         "ShieldBotWiFi1"]
+    rows = {line.rsplit(")", 1)[0] + ")": [line.rsplit(")", 1)[1].split()[i - 1]
+                                           for i in kept[1:]] for line in lines[3:7]}
     assert rows["boolean Bumped()"] == ["yes", "-", "-", "-"]
     assert rows["void MoveForward(int time)"] == ["yes", "yes", "yes", "yes"]
     assert "DemoRover1 (DemoRover, from colc_demo_rover, targeted by the script): runs all " \
@@ -140,7 +145,7 @@ def test_robots_script_with_errors_is_an_input_error(tmp_path):
     broken.write_text(MYSCRIPT.read_text().replace("ReadSensors();", "ReadSensorz();", 1))
     done = run_colc("robots", "--script", broken)
     assert done.returncode == 1
-    assert "error: unknown metamethod 'ReadSensorz'" in done.stderr
+    assert "error[E0202]: unknown metamethod 'ReadSensorz'" in done.stderr
     assert run_colc("robots", "--script", tmp_path / "missing.commonlang").returncode == 1
 
 
@@ -154,15 +159,15 @@ def test_a_name_two_installed_libraries_define_is_an_error_naming_both(
     first = f"colc_demo_rover of colc-demo-rover 1.0 ({rover_site}/colc_demo_rover/DemoRover.xml)"
     second = f"colc_other_rover of colc-other-rover 1.0 " \
              f"({other_rover_site}/colc_other_rover/DemoRover.xml)"
-    assert f"Rover.commonlang:1:23: error: robot kind 'DemoRover' is defined by more than one " \
-           f"installed robot library: {first} and {second}" in done.stderr
+    assert f"Rover.commonlang:1:23: error[E0403]: robot kind 'DemoRover' is defined by " \
+           f"more than one installed robot library: {first} and {second}" in done.stderr
     assert "pip uninstall one of them (colc-demo-rover, colc-other-rover)" in done.stderr
     assert not (tmp_path / "out").exists()
     # the configuration is defined once: only the kind is reported
     assert "DemoRover1'" not in done.stderr
     listed = run_colc("robots", env=env)
     assert listed.returncode == 1
-    assert f"error: robot kind 'DemoRover' is defined by more than one installed robot " \
+    assert f"error[E0403]: robot kind 'DemoRover' is defined by more than one installed robot " \
            f"library: {first} and {second}" in listed.stderr
     doc = run_colc("doc", "-o", tmp_path / "site", env=env)
     assert doc.returncode == 1 and not (tmp_path / "site").exists()
@@ -181,8 +186,8 @@ def test_an_entry_point_naming_no_package_is_a_warning(tmp_path):
     site = pip_install(source, tmp_path / "site")
     done = run_colc("robots", env=library_env(site))
     assert done.returncode == 0
-    assert "warning: robot library entry point 'colc-hollow = colc_gone' of colc-hollow 1.0: " \
-           "package 'colc_gone' is not installed" in done.stderr
+    assert "warning[W0402]: robot library entry point 'colc-hollow = colc_gone' of " \
+           "colc-hollow 1.0: package 'colc_gone' is not installed" in done.stderr
     assert run_colc("check", MYSCRIPT, env=library_env(site)).returncode == 0
 
 
@@ -193,12 +198,17 @@ def site(rover_site, tmp_path_factory):
     folder = tmp_path_factory.mktemp("doc") / "site"
     done = run_colc("doc", "-o", folder, env=library_env(rover_site))
     assert done.returncode == 0, done.stderr
-    assert done.stdout.startswith("colc: wrote 10 pages to ")
+    kinds, configurations = foreign_robots()
+    assert done.stdout.startswith(f"colc: wrote {10 + len(kinds) + len(configurations)} "
+                                  "pages to ")
     return folder
 
 
 def test_doc_writes_a_page_per_kind_and_configuration(site):
-    names = sorted(p.name for p in site.iterdir())
+    kinds, configurations = foreign_robots()
+    others = {f"kind-{n}.html" for n in kinds} | {f"configuration-{n}.html"
+                                                  for n in configurations}
+    names = sorted(p.name for p in site.iterdir() if p.name not in others)
     assert names == ["configuration-DemoRover1.html", "configuration-EV3_1.html",
                      "configuration-ShieldBot1.html", "configuration-ShieldBotWiFi1.html",
                      "index.html", "kind-ArduinoShieldBot.html", "kind-DemoRover.html",
@@ -239,15 +249,20 @@ def test_doc_metamethod_table_says_which_robot_implements_what(site):
     from lxml import html
 
     tree = html.fromstring((site / "metamethods.html").read_text())
-    kinds = [a.text for a in tree.xpath("//tr[1]/th/a[not(@class)]")]
+    foreign, foreign_configurations = foreign_robots()   # other installed libraries'
+    every_kind = [a.text for a in tree.xpath("//tr[1]/th/a[not(@class)]")]
+    kinds = [k for k in every_kind if k not in foreign]
     assert kinds == ["ArduinoShieldBot", "DemoRover", "ESP8266ShieldBot", "LegoMindstormsEV3"]
     # under each kind, its configurations
-    assert [a.text for a in tree.xpath("//tr[1]/th/a[@class]")] == [
+    assert [a.text for a in tree.xpath("//tr[1]/th/a[@class]")
+            if a.text not in foreign_configurations] == [
         "ShieldBot1", "DemoRover1", "ShieldBotWiFi1", "EV3_1"]
+    kept = [0] + [i + 1 for i, k in enumerate(every_kind) if k not in foreign]
 
     def row(name):
         cells = tree.xpath(f'//tr[@id="meta-{name}"]/td')
-        return [cell.text_content().strip() for cell in cells]
+        texts = [cell.text_content().strip() for cell in cells]
+        return [texts[i] for i in kept if i < len(texts)]
 
     assert row("Bumped") == ["boolean Bumped()", "–", "yes", "–", "–"]
     assert row("LightOn") == ["void LightOn()", "yes", "–", "yes", "–"]

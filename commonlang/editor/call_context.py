@@ -9,19 +9,13 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from commonlang.frontend.literal_pattern import string_pattern
+from commonlang.frontend import lexicon
 
-_NOISE = re.compile(r'//[^\n]*|/\*.*?(?:\*/|\Z)|' + string_pattern('"', closed=False),
-                    re.S)
-_WORD_END = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-_NAME_END = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\s*\Z")
+_WORD_END = re.compile(lexicon.WORD + r"\Z")
+_NAME_END = re.compile(f"({lexicon.WORD}){lexicon.BLANK}*\\Z")
 _TYPES = ("int", "boolean", "string", "void")
 _CONTROL = ("if", "while", "for")
 _LOOKBACK = 4000          # characters before the cursor worth reading
-
-
-def _blank(match):
-    return re.sub(r"[^\n]", " ", match.group())
 
 
 def text_before(lines, line, col):
@@ -35,7 +29,7 @@ def text_before(lines, line, col):
         parts.append(lines[row])
         size += len(lines[row]) + 1
         row -= 1
-    return _NOISE.sub(_blank, "\n".join(reversed(parts)))
+    return lexicon.without_noise("\n".join(reversed(parts)))
 
 
 def brace_depth(lines, line, col) -> int:
@@ -44,7 +38,7 @@ def brace_depth(lines, line, col) -> int:
     if not 0 < line <= len(lines):
         return 0
     text = "\n".join(lines[:line - 1] + [lines[line - 1][:col - 1]])
-    text = _NOISE.sub(" ", text)
+    text = lexicon.without_noise(text)
     return max(text.count("{") - text.count("}"), 0)
 
 

@@ -17,11 +17,13 @@ packages it).
 from __future__ import annotations
 
 import json
+import re
 
 from commonlang import __version__
 from commonlang.editor.extension_client import EXTENSION_JS
 from commonlang.editor.textmate import FILE_EXTENSION, SCOPE_NAME, grammar_json
 from commonlang.editor.vocabulary import vocabulary
+from commonlang.frontend import lexicon
 
 LANGUAGE_ID = "commonlang"
 GRAMMAR_PATH = "syntaxes/commonlang.tmLanguage.json"
@@ -71,7 +73,10 @@ SETTINGS = {
         "description": "Serial port to flash and monitor; 'auto': the one Arduino-like "
                        "port. Set it with 'CommonLang: Select Serial Port'."},
     "commonlang.serial.baud": {
-        "type": "number", "default": 9600, "description": "Serial monitor speed."},
+        # (unset: colc monitor's own default, the one every colc command shares)
+        "type": ["number", "null"], "default": None,
+        "description": "Serial monitor speed in baud; empty: colc monitor's default "
+                       "(the shipped robots' speed)."},
     "commonlang.ev3.host": {
         "type": "string", "default": "",
         "description": "EV3 brick (host name or address) that Flash copies to over SSH."},
@@ -150,8 +155,16 @@ def package_manifest() -> dict:
 
 def language_configuration() -> dict:
     """language-configuration.json: comments, brackets, pairs, indentation."""
+    # the editor's regular expressions around the lexicon's comment markers: a line
+    # that opens a block comment it does not close, the ' * ' that continues one
+    line = re.escape(lexicon.LINE_COMMENT)
+    opener, closer = lexicon.BLOCK_COMMENT
+    star, rest = re.escape(closer[0]), re.escape(closer[1:])
+    not_closed = f"([^{closer[0]}]|{star}(?!{rest}))*"
+    opened = rf"^\s*{re.escape(opener)}(?!{rest}){not_closed}$"
     return {
-        "comments": {"lineComment": "//", "blockComment": ["/*", "*/"]},
+        "comments": {"lineComment": lexicon.LINE_COMMENT,
+                     "blockComment": list(lexicon.BLOCK_COMMENT)},
         "brackets": [["{", "}"], ["(", ")"]],
         "autoClosingPairs": [
             {"open": "{", "close": "}"},
@@ -164,32 +177,39 @@ def language_configuration() -> dict:
         # indent after a line that opens a block (a trailing // comment allowed),
         # outdent a line that starts by closing one
         "indentationRules": {
-            "increaseIndentPattern": r"^((?!//).)*\{[^}\"]*(//.*)?$",
+            "increaseIndentPattern": rf"^((?!{line}).)*\{{[^}}\"]*({line}.*)?$",
             "decreaseIndentPattern": r"^\s*\}",
         },
-        "wordPattern": r"-?[0-9]+|[A-Za-z_][A-Za-z0-9_]*",
+        "wordPattern": f"-?{lexicon.INTEGER}|{lexicon.WORD}",
         "onEnterRules": [
             # keep a /** ... */ or /* ... */ block comment going with ' * '
-            {"beforeText": r"^\s*/\*(?!/)([^*]|\*(?!/))*$", "afterText": r"^\s*\*/$",
+            {"beforeText": opened, "afterText": rf"^\s*{star}{rest}$",
              "action": {"indent": "indentOutdent", "appendText": " * "}},
-            {"beforeText": r"^\s*/\*(?!/)([^*]|\*(?!/))*$",
+            {"beforeText": opened,
              "action": {"indent": "none", "appendText": " * "}},
-            {"beforeText": r"^(\t|[ ])*[ ]\*([ ]([^*]|\*(?!/))*)?$",
+            {"beforeText": rf"^(\t|[ ])*[ ]{star}([ ]{not_closed})?$",
              "action": {"indent": "none", "appendText": "* "}},
         ],
     }
 
 
-def _installed_pairs():
-    """(kind, configuration) pairs of the installed robot libraries (the shipped one
-    and every `colc.robots` plug-in), for the script snippet's choice."""
+def _installed_pairs(shipped_only=False):
+    """(kind, configuration) pairs of the installed robot libraries (the shipped ones
+    and every `colc.robots` plug-in; with `shipped_only`, colc's own), for the script
+    snippet's choice."""
     from commonlang.robots.catalog import read_catalog
     from commonlang.robots.files import search_path
 
     # a broken library file only loses its snippet choice
     catalog = read_catalog(search_path(None, environ={}))
     return [(e.robot.kind, e.name) for e in catalog.configurations.values()
-            if e.robot.kind in catalog.kinds]
+            if e.robot.kind in catalog.kinds and (not shipped_only or _shipped(e))]
+
+
+def _shipped(entry) -> bool:
+    """Whether a catalog entry comes from a robot library colc itself ships."""
+    library = entry.library
+    return library is not None and library.distribution.split(" ")[0] == "colc"
 
 
 def _choice(options):
@@ -199,9 +219,10 @@ def _choice(options):
     return ",".join(escape(o) for o in options)
 
 
-def snippets() -> dict:
+def snippets(shipped_only=False) -> dict:
     """snippets/commonlang.json: a script, the collection, loop/setup, control flow."""
-    pairs = [f"{kind}, {config}" for kind, config in _installed_pairs()] or ["Kind, Config"]
+    pairs = [f"{kind}, {config}" for kind, config in _installed_pairs(shipped_only)] or \
+        ["Kind, Config"]
     types = vocabulary().types
     return {
         "Script": {
@@ -336,9 +357,11 @@ SOFTWARE.
 """
 
 
-def extension_files() -> dict:
-    """Every file of the extension folder: {relative path: text}."""
-    snippet_table = snippets()
+def extension_files(shipped_only=False) -> dict:
+    """Every file of the extension folder: {relative path: text}; its snippets offer
+    the installed robots, or with `shipped_only` colc's own (the copy kept in the
+    repository, which must not depend on what else is installed)."""
+    snippet_table = snippets(shipped_only)
     return {
         "package.json": _json(package_manifest()),
         CONFIGURATION_PATH: _json(language_configuration()),
@@ -348,6 +371,8 @@ def extension_files() -> dict:
         "README.md": readme(snippet_table),
         "LICENSE": LICENSE,
         # the package holds the bundle, not its sources or the build tools
-        ".vscodeignore": "**/*.vsix\nsrc/**\nnode_modules/**\n",
+        # (.gitignore too: a file without an extension has no content type in the
+        # package's [Content_Types].xml)
+        ".vscodeignore": "**/*.vsix\nsrc/**\nnode_modules/**\n.gitignore\n",
         ".gitignore": "node_modules/\ndist/\n*.vsix\n",
     }

@@ -89,14 +89,25 @@ class FleetRun:
         return [(name, event) for *_, name, event in sorted(tagged,
                                                              key=lambda x: x[:3])]
 
-    def lines(self, sources=None) -> list:
-        """The merged trace's lines (only the events of `sources`, when given)."""
-        return [fleet_line(name, event) for name, event in self.merged()
+    def lines(self, sources=None, unit=False) -> list:
+        """The merged trace's lines (only the events of `sources`, when given; with
+        `unit`, each time followed by "ms", as `colc sim` prints them)."""
+        return [fleet_line(name, event, unit) for name, event in self.merged()
                 if sources is None or event.source in sources]
 
 
-def fleet_line(name: str, event: Event) -> str:
-    return f"{event.t_ms:.3f} {name} {event.source} {event.name} {event.detail}".rstrip()
+def trace_text(plan: FleetPlan, fleet: FleetRun) -> str:
+    """What `colc sim --fleet --trace FILE` writes: a header line naming the robots,
+    the scenario, the duration and the seed, then the merged trace."""
+    scenario = plan.scenario.file or "no scenario"
+    header = (f"# fleet: {', '.join(fleet.names)}; {scenario}; "
+              f"{plan.duration_ms:g} ms; seed {fleet.seed}\n")
+    return header + "".join(line + "\n" for line in fleet.lines())
+
+
+def fleet_line(name: str, event: Event, unit=False) -> str:
+    return f"{event.t_ms:.3f}{' ms' if unit else ''} {name} {event.source} {event.name} " \
+           f"{event.detail}".rstrip()
 
 
 def robot_name(output) -> str:
@@ -104,17 +115,20 @@ def robot_name(output) -> str:
 
 
 def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
-               seed=0) -> FleetPlan:
-    """Compile, read and check everything a fleet run needs; run nothing."""
+               seed=0, ready=None, scenario=None) -> FleetPlan:
+    """Compile, read and check everything a fleet run needs; run nothing. `ready`
+    (simulator.compile_script) and `scenario` (load_scenario) skip the compile and
+    the read."""
     result, scenario, duration_ms, names = compiled(script, scenario_path, only,
-                                                    duration_ms, config_paths)
+                                                    duration_ms, config_paths, ready,
+                                                    scenario)
     robots, problems = [], []
     for output in result.outputs:
         simulator, why = simulator_of(output)
         if simulator is None:
             problems.append(_pair_diagnostic(
                 script, output, f"colc sim cannot simulate ({output.kind}, "
-                f"{output.config}) of script '{output.script}': {why}"))
+                f"{output.config}) of script '{output.script}': {why}", code="E0706"))
             continue
         if type(simulator).fleet_member is Simulator.fleet_member:
             problems.append(_pair_diagnostic(
@@ -140,12 +154,12 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
             if scope and scope not in names:
                 problems.append(Diagnostic(
                     Severity.ERROR, f"[{section}.{scope}] names no robot of the fleet (its "
-                    f"names: {', '.join(sorted(names))})", scenario.file, line))
+                    f"names: {', '.join(sorted(names))})", scenario.file, line, code="E0703"))
     if problems:
         raise CompileError(problems)
     if not robots:
         raise CompileError([Diagnostic(Severity.ERROR, "colc sim --fleet: no robot to "
-                                       "simulate", str(script))])
+                                       "simulate", str(script), code="E0712")])
     ready = FleetPlan(scenario, duration_ms, robots, seed, list(result.diagnostics),
                       result.robot_files)
     for name, what in overlaps(ready):
@@ -153,7 +167,7 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
             Severity.WARNING, f"{name} starts inside {what} of the arena: it can only "
             f"drive out of it", scenario.file,
             next((scenario.start_lines[s] for s in reversed(_scopes(_output_of(ready, name)))
-                  if s in scenario.start_lines), scenario.arena_line)))
+                  if s in scenario.start_lines), scenario.arena_line), code="W0702"))
     return ready
 
 
@@ -175,7 +189,8 @@ def plan_setups(script, scenario_path=None, duration_ms=None, config_paths=(),
     if count < 2:
         raise CompileError([Diagnostic(
             Severity.ERROR, "colc sim --fleet --compare needs a script with at least two "
-            "target pairs: each set-up gives every script one of them", str(script))])
+            "target pairs: each set-up gives every script one of them", str(script),
+            code="E0712")])
     from dataclasses import replace
 
     return [replace(whole, robots=[robots[min(n, len(robots) - 1)]
@@ -197,7 +212,7 @@ def _link(scenario, output) -> LinkSettings:
     return LinkSettings(**settings)
 
 
-def _pair_diagnostic(script, output, message, notes=()):
+def _pair_diagnostic(script, output, message, notes=(), code="E0706"):
     """A diagnostic at the target pair in the script's `targets` list."""
     from commonlang.frontend.parser import parse
     from commonlang.frontend.source import read_source
@@ -216,7 +231,8 @@ def _pair_diagnostic(script, output, message, notes=()):
                         if pair.config_col else len(pair.kind)
     except CompileError:          # it compiled a moment ago; the location is a bonus
         pass
-    return Diagnostic(Severity.ERROR, message, str(script), line, col, length, tuple(notes))
+    return Diagnostic(Severity.ERROR, message, str(script), line, col, length, tuple(notes),
+                      code=code)
 
 
 def run_fleet(plan: FleetPlan, network=None) -> FleetRun:

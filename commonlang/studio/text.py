@@ -7,24 +7,27 @@ blocks follow their `next` connections. A block in a place the language has no
 room for (a statement among a script's members, a loose expression) is left out
 and said so on that block; an empty socket is written as its type's default
 value (`false`, `0`, `""`) and said so too, so a half-built program still reads.
-Expressions get the parentheses the precedence of LANGUAGE.md §4 needs, and no more.
+Expressions get the parentheses the precedence of docs/language.md#precedence needs, and no more.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from commonlang.frontend import lexicon
+
 TOP = ("cl_comment", "cl_script", "cl_metamethods")
 MEMBERS = ("cl_comment", "cl_global", "cl_method", "cl_world")
 WORLD_ENTRIES = ("cl_comment", "cl_objects", "cl_world_fact")
 STATEMENTS = ("cl_comment", "cl_var", "cl_assign", "cl_incr", "cl_call_stmt", "cl_return",
               "cl_if", "cl_while", "cl_for", "cl_block", "cl_achieve", "cl_observe")
-# how tightly each expression block binds (LANGUAGE.md §4); literals and calls: 8
+# how tightly each expression block binds (docs/language.md#precedence); literals and calls: 8
 _LEVEL = {"||": 1, "!||": 1, "&&": 2, "!&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4,
           ">=": 4, "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
 _DEFAULTS = {"boolean": "false", "int": "0", "string": '""'}
-_ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b",
-            "\f": "\\f"}
+# a character -> its escape, from the lexicon's escapes; the literal is written in
+# double quotes, where a single quote needs none
+_ESCAPES = {ch: "\\" + letter for letter, ch in lexicon.ESCAPES.items() if ch != "'"}
 
 
 @dataclass
@@ -69,8 +72,10 @@ def string_literal(value: str) -> str:
     for ch in value:
         if ch in _ESCAPES:
             out.append(_ESCAPES[ch])
-        elif ord(ch) < 32 or ord(ch) == 127:
-            out.append(f"\\u{ord(ch):04x}")
+        elif ord(ch) < 32 or ord(ch) == 127 or ch in lexicon.BIDI_CONTROLS:
+            # (a bidirectional control written as itself would be a Trojan-Source
+            # warning: characters.py)
+            out.append(f"\\{lexicon.UNICODE_ESCAPE}{ord(ch):0{lexicon.UNICODE_DIGITS}x}")
         else:
             out.append(ch)
     return '"' + "".join(out) + '"'

@@ -16,6 +16,8 @@ from commonlang.studio.server import create_app
 
 PORT = 8123
 BASE = f"http://127.0.0.1:{PORT}"
+TOKEN = "a-test-token-of-this-launch"
+WITH_TOKEN = {"Authorization": f"token {TOKEN}"}
 
 
 @pytest.fixture
@@ -31,8 +33,8 @@ def folder(tmp_path):
 
 @pytest.fixture
 def client(folder):
-    app = create_app(folder, "MyScript.commonlang", port_of=lambda: PORT)
-    with TestClient(app, base_url=BASE) as c:
+    app = create_app(folder, "MyScript.commonlang", port_of=lambda: PORT, token=TOKEN)
+    with TestClient(app, base_url=BASE, headers=WITH_TOKEN) as c:
         yield c
 
 
@@ -126,8 +128,8 @@ def test_the_own_origin_is_served(client):
                                   "192.168.1.2:8123", ""])
 def test_another_host_name_is_refused(folder, host):
     """DNS rebinding: a name of another site that points at 127.0.0.1."""
-    app = create_app(folder, None, port_of=lambda: PORT)
-    with TestClient(app, base_url=BASE) as c:
+    app = create_app(folder, None, port_of=lambda: PORT, token=TOKEN)
+    with TestClient(app, base_url=BASE, headers=WITH_TOKEN) as c:
         assert c.get("/api/session", headers={"Host": host}).status_code == 403
 
 
@@ -149,6 +151,7 @@ def test_an_error_is_in_the_text_and_on_its_block(client, folder):
     view = client.post("/api/text", json={"name": "MyScript.commonlang", "text": text}).json()
     errors = [d for d in view["diagnostics"] if d["severity"] == "error"]
     assert len(errors) == 1 and errors[0]["line"] == 8
+    assert errors[0]["code"] == "E0309"             # the page can link `colc explain`
     on_blocks = [d for d in view["block_diagnostics"] if d["severity"] == "error"]
     assert len(on_blocks) == 1 and on_blocks[0]["message"] == errors[0]["message"]
     assert view["generated"] == []
@@ -273,3 +276,82 @@ def test_build_compiles_firmware_and_deploy_names_its_failure(client, folder):
                                      "target": "EV3_1", "host": "robot.invalid"})
         assert done["status"] == 1
         assert any("Could not resolve hostname robot.invalid" in line for line in lines), lines
+
+
+def test_simulate_lists_a_robot_it_cannot_run_and_runs_the_others(client, folder):
+    """simavr runs no ESP8266: the others still run (alone or as a fleet), and the
+    page says which one did not, and why."""
+    text = (folder / "MyScript.commonlang").read_text().replace(
+        "(ArduinoShieldBot, ShieldBot1)",
+        "(ESP8266ShieldBot, ShieldBotWiFi1), (ArduinoShieldBot, ShieldBot1)")
+    request = {"name": "MyScript.commonlang", "text": text,
+               "scenario": "scenarios/whisker.toml", "duration_ms": 1000}
+    result = client.post("/api/simulate", json=request).json()
+    assert result["ok"], result
+    assert [r["config"] for r in result["runs"]] == ["EV3_1", "ShieldBot1"]
+    (skipped,) = result["skipped"]
+    assert (skipped["config"], skipped["kind"]) == ("ShieldBotWiFi1", "ESP8266ShieldBot")
+    assert "esp8266" in skipped["reason"]
+    # the one it cannot run, chosen alone: nothing runs, and it says why
+    alone = client.post("/api/simulate", json={**request, "target": "ShieldBotWiFi1"}).json()
+    assert not alone["ok"] and alone["skipped"][0]["config"] == "ShieldBotWiFi1"
+    # as a fleet too: the others run together, the ESP8266 is listed
+    fleet = client.post("/api/simulate", json={**request, "fleet": True}).json()
+    assert fleet["ok"], fleet
+    assert [r["label"] for r in fleet["runs"]] == ["MyScript/EV3_1", "MyScript/ShieldBot1"]
+    assert [s["config"] for s in fleet["skipped"]] == ["ShieldBotWiFi1"]
+    # the same result as without the ESP8266 in the file: it is only left out
+    plain = client.post("/api/simulate", json={
+        **request, "text": (folder / "MyScript.commonlang").read_text()}).json()
+    assert [r["events"] for r in plain["runs"]] == [r["events"] for r in result["runs"]]
+
+
+def test_simulate_marks_the_bumps_where_they_happened(client, folder):
+    text = (folder / "MyScript.commonlang").read_text()
+    result = client.post("/api/simulate", json={
+        "name": "MyScript.commonlang", "text": text, "scenario": "scenarios/whisker.toml",
+        "duration_ms": 1500}).json()
+    assert result["arena"] is None and result["skipped"] == []
+    for run in result["runs"]:
+        (bump,) = [m for m in run["marks"] if m[3] == "bump"]
+        assert bump[0] == 450.0                     # the scenario's bump
+        at = max((p for p in run["path"] if p[0] <= 450.0), key=lambda p: p[0])
+        assert bump[1:3] == pytest.approx(at[1:3], abs=5.0)
+        assert bump[2] > 20                         # it had driven forward (+y) by then
+        assert run["radius_mm"] > 30
+    # the Shield-Bot's two whiskers pressed at once are one bump
+    shield = next(r for r in result["runs"] if r["config"] == "ShieldBot1")
+    assert "left_whisker" in shield["marks"][0][4] and "right_whisker" in shield["marks"][0][4]
+
+
+def test_simulate_a_fleet_on_an_arena_gives_walls_boxes_contacts_and_messages(client, folder):
+    shutil.copy(ROOT / "examples" / "Messages.commonlang", folder)
+    shutil.copy(ROOT / "examples" / "scenarios" / "fleet-arena.toml", folder / "scenarios")
+    result = client.post("/api/simulate", json={
+        "name": "Messages.commonlang", "text": (folder / "Messages.commonlang").read_text(),
+        "scenario": "scenarios/fleet-arena.toml", "fleet": True}).json()
+    assert result["ok"], result
+    arena = result["arena"]
+    assert arena["walls"][2] == [2000.0, 1500.0, 0.0, 1500.0]
+    assert arena["wall_names"][:4] == ["edge south", "edge east", "edge north", "edge west"]
+    assert arena["boxes"] == [[900.0, 720.0, 1100.0, 900.0]]
+    runs = {r["label"]: r for r in result["runs"]}
+    assert runs["Follower/EV3_1"]["path"][0][1:3] == [1600.0, 1330.0]     # its [start]
+    contacts = {label: [m[4] for m in r["marks"] if m[3] == "contact"]
+                for label, r in runs.items()}
+    assert "contact: edge north" in contacts["Follower/EV3_1"]
+    assert "contact: obstacle 1" in contacts["Follower/ShieldBot1"]
+    sent = [m for m in runs["Coordinator/EV3_1"]["marks"] if m[3] == "send"]
+    got = [m for m in runs["Follower/ShieldBot1"]["marks"] if m[3] == "receive"]
+    assert sent and got and got[0][0] > sent[0][0]
+    assert got[0][4].endswith("from Coordinator/EV3_1")
+
+
+def test_the_view_names_every_call_with_its_place(client, folder):
+    text = (folder / "MyScript.commonlang").read_text()
+    view = client.post("/api/text", json={"name": "MyScript.commonlang", "text": text}).json()
+    lines = text.splitlines()
+    assert [c["name"] for c in view["calls"]] == [
+        "ReadSensors", "Touching", "MoveBackward", "TurnLeft", "MoveForward"]
+    for call in view["calls"]:
+        assert lines[call["line"] - 1][call["col"] - 1:].startswith(call["name"] + "(")
