@@ -120,7 +120,6 @@ def test_only_the_edited_method_is_lowered_again():
     assert analyser.lowered_methods == pairs       # loop, once per target pair
 
 
-<<<<<<< HEAD
 @pytest.mark.parametrize("path", sorted((ROOT / "tests" / "errors").glob("*.commonlang")),
                          ids=lambda p: p.name)
 def test_remembered_checks_report_what_a_fresh_check_reports(path):
@@ -182,7 +181,8 @@ def test_only_the_edited_method_is_checked_again():
     assert (analyser.memo.checked, analyser.memo.reused) == (2, 1)
     analyser.analyse(edited.replace("int twice(int n)", "int twice(boolean n)"))
     assert (analyser.memo.checked, analyser.memo.reused) == (3, 0)
-=======
+
+
 def test_bidirectional_controls_warn_in_text_order_as_a_whole_parse_does():
     # in two members, between them and in the collection: each piece of the cut
     # warns of its own, a whole parse of all of them first
@@ -194,4 +194,3 @@ def test_bidirectional_controls_warn_in_text_order_as_a_whole_parse_does():
     assert len(expected[1]) == 4
     assert outcome(incremental.parse, "T.commonlang", text) == expected
     assert incremental.reparsed == 2
->>>>>>> main
