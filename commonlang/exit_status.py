@@ -21,6 +21,16 @@ class UsageError(Exception):
     (exit status 2)."""
 
 
+class MissingExtra(Exception):
+    """An optional dependency is not installed (exit status 1): the message is the
+    one line naming the extra that brings it (platform/extras.py raises it), with
+    the diagnostic code of what cannot be done without it, when it has one."""
+
+    def __init__(self, message: str, module: str, code: str = ""):
+        super().__init__(message)
+        self.module, self.code = module, code
+
+
 @dataclass(frozen=True)
 class Ending:
     """What a command that raised ends with: its exit status, a line to print as
@@ -38,6 +48,8 @@ def ending(exc: BaseException) -> Ending | None:
     policy knows (a bug of colc: the caller lets it go on up)."""
     if isinstance(exc, UsageError):
         return Ending(EXIT_USAGE, f"error: {exc}")
+    if isinstance(exc, MissingExtra):
+        return Ending(EXIT_INPUT, f"error[{exc.code}]: {exc}" if exc.code else f"error: {exc}")
     if isinstance(exc, CompileError):
         return Ending(EXIT_INPUT, diagnostics=tuple(exc.diagnostics))
     if isinstance(exc, BrokenPipeError):

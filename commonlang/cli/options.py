@@ -1,10 +1,26 @@
 """Options several commands share: the script and its robots, build parameters, and
-the options of every installed deployer (commonlang/platform/deployer.py), so that a deployer
-installed with pip brings its own options to `colc flash` and `colc build`."""
+the options of every installed deployer (commonlang/platform/deployer.py), so that a
+deployer installed with pip brings its own options to `colc flash` and `colc build`.
+
+The conventions these follow are written down in docs/cli.md, and
+tests/test_cli_conventions.py holds every subcommand's parser to them: a thing two
+commands share has one name, one short flag and one default, defined here or, for
+those platforms' commands share too (durations, serial ports), in
+commonlang/platform/options.py.
+"""
 
 from __future__ import annotations
 
 from commonlang.cli.main import UsageError
+# the conventions shared with the platforms' commands live in the SDK
+from commonlang.platform.options import (  # noqa: F401 -- for the core's commands
+    DEFAULT_BAUD,
+    DeprecatedAlias,
+    DurationAction,
+    add_baud_option,
+    add_duration_option,
+    add_port_option,
+)
 
 
 def add_config_path_option(parser):

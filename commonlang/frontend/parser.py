@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import gc
 import re
+from fractions import Fraction
 
-from commonlang.frontend import syntax as s
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity, as_fields
+from commonlang.frontend import lexicon
+from commonlang.frontend import syntax as s
+from commonlang.frontend.characters import bidi_warnings, unexpected_characters
 from commonlang.frontend.expressions import INT32_MAX, NEGATED, fold_precedence
-from commonlang.resources import data_dir
 from commonlang.frontend.source import SourceFile
+from commonlang.resources import data_dir
 
 _metamodel = None
 
@@ -26,7 +29,8 @@ def metamodel():
         from textx import metamodel_from_file
 
         _metamodel = metamodel_from_file(str(data_dir("grammar") / "commonlang.tx"),
-                                         autokwd=True, use_regexp_group=False)
+                                         autokwd=True, use_regexp_group=False,
+                                         ws=lexicon.WHITESPACE)
     return _metamodel
 
 
@@ -40,7 +44,7 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
     The hand-written parser (fast_parser.py) reads every file it accepts; the rest
     goes to the textX grammar, which defines the language and words its errors.
     """
-    if not source.text.strip():
+    if not source.text.strip(lexicon.WHITESPACE):
         # (textX would read the file named file_name instead of an empty string)
         raise CompileError([Diagnostic(Severity.ERROR, "expected 'script' or "
                                        "'metamethodscollection', found end of file",
@@ -63,15 +67,26 @@ def parse(source: SourceFile, reporter: Reporter | None = None) -> s.Program:
 
 
 def _parse_textx(source: SourceFile, reporter):
-    """(tree, builder) through the textX model; a syntax error raises CompileError."""
+    """(tree, builder) through the textX model; a syntax error raises CompileError.
+
+    A character no token starts with is reported first (characters.py): textX would
+    only say what it expected at some place before it."""
     from textx.exceptions import TextXSyntaxError
 
+    unexpected = [_decimal_literal(source, _offset(source, d)) or d
+                  for d in unexpected_characters(source)]
+    if unexpected:
+        raise CompileError(unexpected)
     try:
         model = metamodel().model_from_str(source.text, file_name=source.path)
     except TextXSyntaxError as exc:
         raise CompileError([_syntax_diagnostic(source, exc)]) from None
     builder = _TreeBuilder(source, reporter or Reporter())
     return builder.program(model), builder
+
+
+def _offset(source, diagnostic):
+    return source._line_starts[diagnostic.line - 1] + diagnostic.col - 1
 
 
 def _parse_fast(source: SourceFile, reporter):
@@ -98,9 +113,9 @@ def _parse_fast(source: SourceFile, reporter):
 # refuses 100 levels of indentation and 200 of parentheses; 64 leaves room for what
 # lowering adds (a loop's own level, `_wrap(...)` around arithmetic).
 MAX_NESTING = 64
-_BRACKETS = re.compile(r'"(?:\\.|[^"\\\n])*"?|\'(?:\\.|[^\'\\\n])*\'?|//[^\n]*|/\*[\s\S]*?\*/'
-                       r'|[(){}\[\]]')
+_BRACKETS = lexicon.code_pattern(r"[(){}\[\]]")
 _CLOSING = {")": "(", "}": "{", "]": "["}
+_OPENING = frozenset(_CLOSING.values())
 
 
 def _check_nesting(source: SourceFile):
@@ -109,8 +124,9 @@ def _check_nesting(source: SourceFile):
     skipped, unbalanced brackets are left to the parser to report."""
     depth = 0
     for match in _BRACKETS.finditer(source.text):
+        # (a comment or a string found on the way is never one of these exactly)
         bracket = match.group()
-        if bracket in "({[":
+        if bracket in _OPENING:
             depth += 1
             if depth > MAX_NESTING:
                 line, col = source.position(match.start())
@@ -125,7 +141,6 @@ def _check_nesting(source: SourceFile):
 
 # ----- syntax errors -----------------------------------------------------------
 
-_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+|\"[^\"\n]*\"?|'[^'\n]*'?|!&&|!\|\||&&|\|\||[=!<>+\-*/]=|\+\+|--|\S")
 _EXPRESSION_STARTERS = {"a literal", "a name", "'('", "'-'", "'!'"}
 _STATEMENT_STARTERS = {"'int'", "'boolean'", "'string'", "a name", "'if'", "'while'", "'for'",
                        "'return'", "'{'"}
@@ -170,11 +185,17 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
     text = source.text
     offset = source._line_starts[line - 1] + col - 1 if line <= len(source._line_starts) \
         else len(text)
-    if text.startswith("/*", offset) and "*/" not in text[offset + 2:]:
-        return Diagnostic(Severity.ERROR, "comment is not closed: this '/*' has no '*/'",
-                          source.path, line, col, 2, ("a block comment ends with */",),
-                          code="E0102")
-    found = _TOKEN.match(text, offset) if offset < len(text) else None
+    found = lexicon.SCANNER.match(text, offset) if offset < len(text) else None
+    if found is not None and found.lastgroup == "space":
+        found = None
+    opener, closer = lexicon.BLOCK_COMMENT
+    if found is not None and found.lastgroup == "open_comment":
+        return Diagnostic(Severity.ERROR, f"comment is not closed: this '{opener}' has no "
+                          f"'{closer}'", source.path, line, col, len(opener),
+                          (f"a block comment ends with {closer}",), code="E0102")
+    decimal = _decimal_literal(source, offset)
+    if decimal is not None:
+        return decimal
     if "'}'" in expected and (found is None or found.group() == "metamethodscollection"):
         unclosed = _unclosed_block(source, offset)
         if unclosed is not None:
@@ -194,7 +215,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         found_text = f"'{token}'"
         length = len(token)
         quote = token[0]
-        if quote in "\"'" and (len(token) == 1 or not token.endswith(quote)):
+        if found.lastgroup == "open_string":
             return Diagnostic(Severity.ERROR, "string literal is not closed on its line",
                               source.path, line, col, length,
                               (f"a string ends with {quote} on the line it starts",),
@@ -202,7 +223,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         if token == "=" and "an operator" in expected:
             notes.append("'=' assigns a value; '==' compares")
     before = text[:offset].rstrip()
-    typed = re.search(r"[A-Za-z_][A-Za-z0-9_]*\Z", before)
+    typed = re.search(lexicon.WORD + r"\Z", before)
     if "'='" in expected and "'('" in expected and typed and "\n" in text[len(before):offset]:
         # a name alone at the end of its line (half typed): point at it, not at what
         # comes on the next line
@@ -225,7 +246,36 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
                       fields=as_fields({"expected": expected, "found": found_text}))
 
 
-_BRACES = re.compile(r'//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"|[{}]', re.S)
+_DECIMAL = re.compile(r"[0-9]*\.[0-9]+")
+
+
+def _decimal_literal(source, offset):
+    """`1.5` or `.5` where the parser stopped at the '.': a number CommonLang cannot
+    write (docs/language.md#types: int is its only number type), said as such
+    instead of as a stray '.'; None otherwise."""
+    text = source.text
+    if not text.startswith(".", offset):
+        return None
+    start = offset
+    while start > 0 and text[start - 1].isdigit():
+        start -= 1
+    if start > 0 and (text[start - 1].isalnum() or text[start - 1] == "_"):
+        return None                              # a name's digits: x1.5 is no number
+    match = _DECIMAL.match(text, start)
+    if match is None or match.end() <= offset + 1:
+        return None
+    literal = match.group()
+    ratio = Fraction(literal)
+    line, col = source.position(start)
+    return Diagnostic(Severity.ERROR, f"'{literal}' is a decimal number: CommonLang has "
+                      "no decimal literals", source.path, line, col, len(literal),
+                      ("its numbers are whole (int): write the value in a smaller unit "
+                       "(1.5 s as 1500 ms, 2.5 cm as 25 mm)",
+                       f"or scale with whole numbers: (x * {ratio.numerator}) / "
+                       f"{ratio.denominator} is x times {literal}"), code="E0114")
+
+
+_BRACES = lexicon.code_pattern(r"[{}]")
 
 
 def _unclosed_block(source, offset):
@@ -263,12 +313,12 @@ def _line_before(source, offset):
 
 # ----- textX model -> syntax tree -------------------------------------------------
 
-# docs/language.md#string-literals, the escapes of the first implementation's (Java-like) strings;
-# \uXXXX is read separately
-_ESCAPES = {'"': '"', "'": "'", "\\": "\\", "n": "\n", "t": "\t", "r": "\r", "b": "\b",
-            "f": "\f"}
-_ESCAPES_NOTE = "the escapes are \\\" \\' \\\\ \\n \\t \\r \\b \\f and \\u with four hex digits"
-_HEX4 = re.compile(r"[0-9A-Fa-f]{1,4}")
+# docs/language.md#string-literals: the escapes are the lexicon's; \uXXXX is read
+# separately
+_ESCAPES = lexicon.ESCAPES
+_ESCAPES_NOTE = ("the escapes are " + " ".join("\\" + letter for letter in _ESCAPES) +
+                 f" and \\{lexicon.UNICODE_ESCAPE} with four hex digits")
+_HEX4 = re.compile(f"[0-9A-Fa-f]{{1,{lexicon.UNICODE_DIGITS}}}")
 _LOW_SURROGATE = re.compile(r"\\u([dD][c-fC-F][0-9A-Fa-f]{2})")
 
 
@@ -289,7 +339,13 @@ class _TreeBuilder:
         found = self.text.find(name, start)
         return self.source.position(found if found >= 0 else start)[1]
 
+    def lexical_warnings(self):
+        """Report what the text's characters warn of (characters.py), before the
+        warnings of its syntax: both parsers call this first."""
+        self.reporter.extend(bidi_warnings(self.source))
+
     def program(self, model) -> s.Program:
+        self.lexical_warnings()
         scripts = [self.script(x) for x in model.scripts]
         coll = model.collection
         metas = [self.metamethod(m) for m in coll.metamethods]
