@@ -28,8 +28,8 @@ import re
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
-from commonlang.frontend.characters import bidi_warnings, is_bidi_warning, unexpected_characters
-from commonlang.frontend.parser import parse
+from commonlang.frontend.characters import bidi_warnings, is_bidi_warning
+from commonlang.frontend.parser import lexical_errors, parse
 from commonlang.frontend.source import SourceFile
 
 _WRAP_HEAD = "script S targets (K, C) {\n"
@@ -171,7 +171,7 @@ class IncrementalParser:
         if errors:
             # as a whole-file parse would: every unexpected character, which comes
             # before any syntax error (characters.py), else the first syntax error alone
-            raise CompileError(unexpected_characters(source) or
+            raise CompileError(lexical_errors(source) or
                                [min(errors, key=lambda d: (d.line, d.col))])
         program_skeleton, skeleton_diagnostics = skeleton
         environment = _environment(program_skeleton, [p for p, _, _ in pieces])

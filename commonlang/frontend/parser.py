@@ -73,8 +73,7 @@ def _parse_textx(source: SourceFile, reporter):
     only say what it expected at some place before it."""
     from textx.exceptions import TextXSyntaxError
 
-    unexpected = [_decimal_literal(source, _offset(source, d)) or d
-                  for d in unexpected_characters(source)]
+    unexpected = lexical_errors(source)
     if unexpected:
         raise CompileError(unexpected)
     try:
@@ -83,6 +82,13 @@ def _parse_textx(source: SourceFile, reporter):
         raise CompileError([_syntax_diagnostic(source, exc)]) from None
     builder = _TreeBuilder(source, reporter or Reporter())
     return builder.program(model), builder
+
+
+def lexical_errors(source: SourceFile) -> list:
+    """Every unexpected character of the text (characters.py), a decimal number's
+    '.' said as the decimal number it is (E0114); [] when there is none."""
+    return [_decimal_literal(source, _offset(source, d)) or d
+            for d in unexpected_characters(source)]
 
 
 def _offset(source, diagnostic):
