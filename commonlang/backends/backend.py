@@ -50,6 +50,12 @@ class Backend:
         mentions, or None when it is not needed. Default: kept whole."""
         return imp
 
+    def runtime_helpers(self) -> list:
+        """Helpers (robots.model.Helper) the language gives every robot of it, such
+        as a service layer (docs/runtime.md): emitted, like a robot's own, when
+        native code mentions them; a robot's helper of the same name wins."""
+        return []
+
     # ----- what generation asks ----------------------------------------------------
 
     def writer(self, target, program, options):

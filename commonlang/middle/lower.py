@@ -179,17 +179,25 @@ class Lowering:
             mentioned |= self.backend.identifiers(impl.body.text)
         self.mentioned = mentioned
         provides = {h.name: {h.name} | self.backend.defined_names(h.code.text)
-                    for h in self.robot.helpers}
+                    for h in self.available_helpers}
         reached = set()
         changed = True
         while changed:
             changed = False
-            for helper in self.robot.helpers:
+            for helper in self.available_helpers:
                 if helper.name not in reached and provides[helper.name] & mentioned:
                     reached.add(helper.name)
                     mentioned |= self.backend.identifiers(helper.code.text)
                     changed = True
-        return [h for h in self.robot.helpers if h.name in reached]
+        return [h for h in self.available_helpers if h.name in reached]
+
+    @property
+    def available_helpers(self):
+        """The robot's helpers, then the back end's runtime helpers (its service
+        layer, docs/runtime.md) that no robot file replaces by name."""
+        own = self.robot.helpers
+        names = {h.name for h in own}
+        return own + [h for h in self.backend.runtime_helpers() if h.name not in names]
 
     def _parameters(self):
         """(Parameter, build-time value or None) for each parameter emitted code uses.
@@ -232,7 +240,7 @@ class Lowering:
         kind, config = self.robot.kind, self.robot.config
         local = set(self.target.reserved)
         local |= {c.name for c in config.constants}
-        local |= {h.name for h in self.robot.helpers}
+        local |= {h.name for h in self.available_helpers}
         local |= set(kind.metamethods)
         for imp in kind.imports:
             local |= set(imp.names) | {imp.bound_name}

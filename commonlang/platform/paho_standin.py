@@ -32,6 +32,9 @@ import types
 
 from commonlang.messaging.topics import topic_matches
 
+# colc's service layer (docs/runtime.md) opens no socket of its own on this
+# module: the network under it is simulated
+SIMULATED_NETWORK = True
 MQTT_ERR_SUCCESS = 0
 MQTT_ERR_NO_CONN = 4
 CONNACK_ACCEPTED = 0
@@ -76,6 +79,7 @@ def module_for(network):
     return types.SimpleNamespace(Client=client, CallbackAPIVersion=CallbackAPIVersion,
                                  MQTTMessage=MQTTMessage, topic_matches_sub=topic_matches_sub,
                                  MQTT_ERR_SUCCESS=MQTT_ERR_SUCCESS,
+                                 SIMULATED_NETWORK=SIMULATED_NETWORK,
                                  MQTT_ERR_NO_CONN=MQTT_ERR_NO_CONN)
 
 

@@ -7,11 +7,16 @@ A Python program reads its build parameters from the environment when it starts
 
 from __future__ import annotations
 
+import functools
 import re
+from pathlib import Path
 
 from commonlang.backends.backend import Backend
 from commonlang.backends.python.writer import PythonWriter
-from commonlang.robots.model import Import
+from commonlang.robots.model import Helper, Import, NativeCode
+
+# the service layer every Python robot shares (docs/runtime.md): one helper a file
+_RUNTIME = Path(__file__).with_name("runtime")
 
 # a module-level def or class, or an assignment at the start of a line
 _TOP = re.compile(r"^(?:def|class)\s+([A-Za-z_]\w*)|^([A-Za-z_]\w*)\s*(?::[^=\n]*)?=(?!=)",
@@ -41,6 +46,14 @@ class PythonBackend(Backend):
             names = tuple(n for n in imp.names if n in mentioned)
             return Import(imp.module, names) if names else None
         return imp if imp.bound_name in mentioned else None
+
+    @functools.lru_cache(maxsize=None)
+    def runtime_helpers(self):
+        helpers = []
+        for path in sorted(_RUNTIME.glob("*.py")):
+            code = NativeCode(path.read_text(encoding="utf-8"), str(path), 1)
+            helpers.append(Helper(path.stem, code, 1))
+        return helpers
 
     def writer(self, target, program, options):
         return PythonWriter(target.types, options.trace)

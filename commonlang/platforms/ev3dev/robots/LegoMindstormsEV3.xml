@@ -9,6 +9,10 @@
 -->
 <robot-kind name="LegoMindstormsEV3" target="python_ev3">
   <doc>LEGO Mindstorms EV3 brick (ev3dev, python-ev3dev2) with two large motors and touch, ultrasonic, gyro and colour sensors</doc>
+  <import>errno</import>
+  <import>select</import>
+  <import>socket</import>
+  <import>ssl</import>
   <import>sys</import>
   <import names="deque">collections</import>
   <import names="monotonic, sleep">time</import>
@@ -23,6 +27,11 @@
   <parameter name="MQTT_CLIENT_ID"><doc>MQTT client id (empty: the broker picks one)</doc></parameter>
   <parameter name="MQTT_USERNAME"><doc>MQTT user name (empty: anonymous)</doc></parameter>
   <parameter name="MQTT_PASSWORD"><doc>MQTT password</doc></parameter>
+  <parameter name="MQTT_TLS" type="boolean" default="false"><doc>TLS to the broker (also: MQTT_HOST=mqtts://host)</doc></parameter>
+  <parameter name="MQTT_CA_FILE"><doc>the certificate authorities to trust, a PEM file (empty: the system's)</doc></parameter>
+  <parameter name="MQTT_CERT_FILE"><doc>the robot's client certificate, a PEM file (empty: none)</doc></parameter>
+  <parameter name="MQTT_KEY_FILE"><doc>the client certificate's private key, a PEM file</doc></parameter>
+  <parameter name="MQTT_TLS_INSECURE" type="boolean" default="false"><doc>skip every check of the broker's certificate (self-signed test brokers only)</doc></parameter>
 
   <!-- What a configuration assigns. -->
   <setting name="LEFT_MOTOR_PORT" type="string" one-of="outA outB outC outD"><doc>an output port of the brick</doc></setting>
@@ -53,6 +62,7 @@
         try:
             while True:
                 loop()
+                service()     # the service layer between passes (docs/runtime.md)
         except KeyboardInterrupt:
             pass
         finally:
@@ -84,14 +94,6 @@
         if port not in _devices:
             _devices[port] = kind(port)
         return _devices[port]
-  ]]></helper>
-
-  <helper name="wait_until"><![CDATA[
-    def wait_until(deadline):
-        """Sleep until monotonic() reaches deadline (at once when it has)."""
-        left = deadline - monotonic()
-        if left > 0:
-            sleep(left)
   ]]></helper>
 
   <helper name="drive"><![CDATA[
@@ -127,232 +129,6 @@
   <helper name="turn_time"><![CDATA[
     def turn_time(degrees):
         return degrees * TURN_MS_PER_DEGREE
-  ]]></helper>
-
-  <helper name="mqtt_link"><![CDATA[
-    class MqttLink(object):
-        """The robot's connection to its MQTT broker: one attempt at a time.
-
-        service() drives a small state machine. WAITING until retry_at; then one
-        connect() (TCP, and the CONNECT packet) and CONNECTING until the broker's
-        CONNACK arrives, or MQTT_CONNECT_TIMEOUT_S passes; then CONNECTED, which
-        subscribes again to every topic (the session is clean) and sends what was
-        kept. A refusal, a timeout or a lost connection means WAITING again, for
-        1 s doubling up to MQTT_MAX_BACKOFF_S, each wait up to 10 % longer at
-        random so that robots that lost the same broker do not come back all at
-        once; the waits start again from 1 s when a connection has lasted
-        STEADY_S (a broker that drops the robot at once is not hammered). Every
-        change of state is one line on stderr. Its times come from the system's
-        monotonic clock through perf_counter(), not from the program's
-        monotonic(): on the brick they are the same, but where the program's
-        clock is simulated (colc's tests) the broker still answers in real time.
-
-        Works with paho-mqtt 1.x (what pip gives the brick's Python 3.5) and 2.x.
-        Messages on subscribed topics wait in a queue of MQTT_QUEUE_LIMIT; when it
-        is full the oldest is dropped. Payloads over MQTT_PAYLOAD_LIMIT bytes and
-        messages on topics the robot did not subscribe to are ignored. What the
-        robot publishes while not connected waits too (up to MQTT_QUEUE_LIMIT, the
-        oldest dropped first) and is sent once the connection is up. A topic the
-        broker would refuse (and drop the robot for) is ignored with one note:
-        an invalid filter in Subscribe, a wildcard in Publish, an empty or
-        over-long topic, a control character.
-        """
-
-        WAITING, CONNECTING, CONNECTED = "waiting", "connecting", "connected"
-        STEADY_S = 10.0
-        # CONNACK return codes of MQTT 3.1.1 (paho 1.x passes the number)
-        REFUSALS = {1: "unacceptable protocol version", 2: "client id rejected",
-                    3: "server unavailable", 4: "bad user name or password",
-                    5: "not authorised"}
-
-        def __init__(self):
-            self.client = None
-            self.state = self.WAITING
-            self.topics = []
-            self.queue = deque(maxlen=MQTT_QUEUE_LIMIT)
-            self.outbox = deque(maxlen=MQTT_QUEUE_LIMIT)
-            self.retry_at = 0.0
-            self.deadline = 0.0
-            self.failures = 0
-            self.connected_at = 0.0
-            self.said = set()
-
-        @property
-        def connected(self):
-            return self.state == self.CONNECTED
-
-        def say(self, text):
-            sys.stderr.write("colc: MQTT: %s\n" % text)
-            sys.stderr.flush()
-
-        def note(self, text):
-            # a problem is said once, so that a loop does not flood stderr
-            if text not in self.said:
-                self.said.add(text)
-                self.say(text)
-
-        def broker(self):
-            return "%s:%d" % (MQTT_HOST, MQTT_PORT)
-
-        def make_client(self):
-            try:
-                client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2, client_id=MQTT_CLIENT_ID)
-            except AttributeError:
-                client = mqtt.Client(client_id=MQTT_CLIENT_ID)
-            if MQTT_USERNAME:
-                client.username_pw_set(MQTT_USERNAME, MQTT_PASSWORD or None)
-            client.on_connect = self.on_connect
-            client.on_disconnect = self.on_disconnect
-            client.on_message = self.on_message
-            return client
-
-        def service(self):
-            """One step of the connection, then the network traffic; never blocks
-            for long (a TCP connect at most paho's 5 s, when the host is silent)."""
-            if not MQTT_HOST:
-                self.note("no broker configured: set COLC_MQTT_HOST or build with "
-                          "-D MQTT_HOST=...")
-                return
-            if self.client is None:
-                self.client = self.make_client()
-            now = perf_counter()
-            if self.state == self.WAITING and now >= self.retry_at:
-                self.attempt()
-            elif self.state == self.CONNECTING and now >= self.deadline:
-                self.fail("no answer from the broker %s within %d s"
-                          % (self.broker(), MQTT_CONNECT_TIMEOUT_S))
-            elif self.state == self.CONNECTED and now - self.connected_at >= self.STEADY_S:
-                self.failures = 0
-            self.poll()
-
-        def attempt(self):
-            self.state = self.CONNECTING
-            self.deadline = perf_counter() + MQTT_CONNECT_TIMEOUT_S
-            try:
-                self.client.connect(MQTT_HOST, MQTT_PORT, 30)
-            except (OSError, ValueError) as exc:
-                self.fail("cannot reach the broker %s (%s)" % (self.broker(), exc))
-
-        def fail(self, why):
-            """End an attempt or a connection, and wait before the next attempt."""
-            self.state = self.WAITING
-            wait = min(2.0 ** min(self.failures, 16), MQTT_MAX_BACKOFF_S) * uniform(1.0, 1.1)
-            self.failures += 1
-            self.retry_at = perf_counter() + wait
-            self.say("%s; retrying in %.1f s" % (why, wait))
-            try:
-                self.client.disconnect()      # closes the attempt's socket, if any
-            except Exception:
-                pass
-
-        def on_connect(self, client, userdata, flags, reason, *rest):
-            if self.state != self.CONNECTING:
-                return
-            if int(getattr(reason, "value", reason)) != 0:
-                why = self.REFUSALS.get(reason, reason) if isinstance(reason, int) else reason
-                self.fail("the broker %s refused the connection: %s"
-                          % (self.broker(), str(why).lower()))
-                return
-            self.state = self.CONNECTED
-            self.connected_at = perf_counter()
-            for topic in self.topics:
-                client.subscribe(topic)
-            kept = len(self.outbox)
-            while self.outbox:
-                client.publish(*self.outbox.popleft())
-            self.say("connected to %s (subscribed to %d topics, sent %d kept messages)"
-                     % (self.broker(), len(self.topics), kept))
-
-        def on_disconnect(self, client, userdata, *rest):
-            # in WAITING this is the end of an attempt that already failed
-            if self.state == self.CONNECTED:
-                self.fail("lost the broker %s" % self.broker())
-            elif self.state == self.CONNECTING:
-                self.fail("the broker %s closed the connection without answering"
-                          % self.broker())
-
-        def on_message(self, client, userdata, message):
-            if not any(mqtt.topic_matches_sub(t, message.topic) for t in self.topics):
-                return
-            if len(message.payload) > MQTT_PAYLOAD_LIMIT:
-                self.note("ignored a message of %d bytes on %s (limit %d)"
-                          % (len(message.payload), message.topic, MQTT_PAYLOAD_LIMIT))
-                return
-            self.queue.append(message.payload.decode("utf-8", "replace"))
-
-        def poll(self):
-            if self.client is not None:
-                self.client.loop(0)
-
-        @staticmethod
-        def topic_problem(topic, wildcards):
-            """Why the broker would refuse topic (a subscription filter when
-            wildcards is true) and drop the robot for it; None when it is fine.
-            The rules of commonlang/mqtt_topics.py, which colc check applies to
-            constant topics, plus mosquitto's 200 levels."""
-            if not topic:
-                return "it is empty"
-            for ch in topic:
-                code = ord(ch)
-                if 0xD800 <= code <= 0xDFFF:
-                    return "it holds a lone surrogate (\\u%04x), which is not UTF-8" % code
-                if code < 0x20 or 0x7F <= code <= 0x9F:
-                    return "it holds a control character (\\u%04x)" % code
-                if 0xFDD0 <= code <= 0xFDEF or (code & 0xFFFF) in (0xFFFE, 0xFFFF):
-                    return "it holds a Unicode non-character (\\u%04x)" % code
-            if len(topic.encode("utf-8")) > 65535:
-                return "it is longer than MQTT's 65535 bytes"
-            levels = topic.split("/")
-            if len(levels) > 200:
-                return "it has more than 200 levels"
-            for index, level in enumerate(levels):
-                if not wildcards and ("#" in level or "+" in level):
-                    return "it holds a wildcard (wildcards are for subscriptions only)"
-                if "#" in level and (level != "#" or index != len(levels) - 1):
-                    return "'#' must be a whole level, and the last one (as in 'a/#')"
-                if "+" in level and level != "+":
-                    return "'+' must be a whole level (as in 'a/+/b')"
-            return None
-
-        def subscribe(self, topic):
-            if topic in self.topics:
-                return
-            problem = self.topic_problem(topic, True)
-            if problem:
-                self.note("ignored Subscribe(%r): %s" % (topic, problem))
-                return
-            self.topics.append(topic)
-            if self.connected:
-                self.client.subscribe(topic)
-
-        def publish(self, topic, message):
-            problem = self.topic_problem(topic, False)
-            if problem:
-                self.note("ignored Publish(%r, ...): %s" % (topic, problem))
-                return
-            if not self.connected:
-                self.outbox.append((topic, message))
-                return
-            self.client.publish(topic, message)
-            self.poll()
-
-        def take(self, message):
-            self.poll()
-            try:
-                self.queue.remove(message)
-            except ValueError:
-                return False
-            return True
-
-
-    _mqtt_link = None
-
-
-    def mqtt_link():
-        global _mqtt_link
-        if _mqtt_link is None:
-            _mqtt_link = MqttLink()
-        return _mqtt_link
   ]]></helper>
 
   <metamethod name="ReadSensors">
@@ -459,7 +235,7 @@
     <param name="time" type="int"/>
     <body><![CDATA[
       if time > 0:
-          sleep(time / 1000.0)
+          wait_until(monotonic() + time / 1000.0)
     ]]></body>
   </metamethod>
 
@@ -515,7 +291,7 @@
           if sensor(TouchSensor, TOUCH_PORT).is_pressed:
               drive(-DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, 300)
               return False
-          sleep(min(0.02, max(0.0, end - monotonic())))
+          wait_until(min(monotonic() + 0.02, end))
       tank().off(brake=True)
       return True
     ]]></body>
@@ -535,7 +311,7 @@
     </action>
     <body><![CDATA[
       tank().off(brake=True)
-      sleep(0.2)
+      wait_until(monotonic() + 0.2)
     ]]></body>
   </metamethod>
 
@@ -552,7 +328,7 @@
     </action>
     <body><![CDATA[
       tank().off(brake=True)
-      sleep(0.2)
+      wait_until(monotonic() + 0.2)
     ]]></body>
   </metamethod>
 

@@ -45,13 +45,6 @@ def sensor(kind, port):
     return _devices[port]
 
 
-def wait_until(deadline):
-    """Sleep until monotonic() reaches deadline (at once when it has)."""
-    left = deadline - monotonic()
-    if left > 0:
-        sleep(left)
-
-
 # The shortest times tank().on() and tank().off() have taken (None: not yet).
 _on_s = _off_s = None
 
@@ -81,6 +74,44 @@ def drive(left_percent, right_percent, ms):
     _off_s = took if _off_s is None else min(_off_s, took)
 
 
+# colc's service layer (docs/runtime.md): work that goes on while the behaviour
+# runs -- the MQTT link, for one -- registers a step in _services, and every wait
+# point of the program (a drive's wait, Delay, Idle, between loop() passes) runs
+# those steps, each within SERVICE_BUDGET_S, at least every SERVICE_SLICE_S.
+# A program without a service sleeps its waits whole, as it always did.
+_services = []
+SERVICE_SLICE_S = 0.005
+SERVICE_BUDGET_S = 0.003
+
+
+def service(budget=SERVICE_BUDGET_S):
+    """One bounded step of every service: each stops its work once budget
+    seconds have passed (after at least one packet)."""
+    for step in _services:
+        step(budget)
+
+
+def wait_until(deadline):
+    """Wait until monotonic() reaches deadline (at once when it has), serving
+    the services meanwhile; a step never runs past the deadline's budget, so a
+    wait still ends on time (LANGUAGE.md section 8)."""
+    left = deadline - monotonic()
+    if not _services:
+        if left > 0:
+            sleep(left)
+        return
+    while True:
+        service(min(SERVICE_BUDGET_S, max(left, 0.0)))
+        left = deadline - monotonic()
+        if left <= 0:
+            return
+        sleep(min(left, SERVICE_SLICE_S))
+        left = deadline - monotonic()
+        if left <= 0:
+            return
+
+
+
 def GoTo(origin, destination):
     """Drive from room origin to room destination (a leg of a second); false when a bump
     on the way blocked it."""
@@ -92,7 +123,7 @@ def GoTo(origin, destination):
         if sensor(TouchSensor, TOUCH_PORT).is_pressed:
             drive(-DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, 300)
             return False
-        sleep(min(0.02, max(0.0, end - monotonic())))
+        wait_until(min(monotonic() + 0.02, end))
     tank().off(brake=True)
     return True
 
@@ -100,13 +131,13 @@ def GoTo(origin, destination):
 def PickUp(item, room):
     """Pick item up from the floor of room."""
     tank().off(brake=True)
-    sleep(0.2)
+    wait_until(monotonic() + 0.2)
 
 
 def PutDown(item, room):
     """Put the carried item down in room."""
     tank().off(brake=True)
-    sleep(0.2)
+    wait_until(monotonic() + 0.2)
 
 
 def Idle(time):
@@ -914,6 +945,7 @@ def main():
     try:
         while True:
             loop()
+            service()     # the service layer between passes (docs/runtime.md)
     except KeyboardInterrupt:
         pass
     finally:

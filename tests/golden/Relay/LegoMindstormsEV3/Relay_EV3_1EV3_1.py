@@ -1,6 +1,10 @@
 #!/usr/bin/env python3
 # generated from Relay.commonlang by colc 0.1.0 for (LegoMindstormsEV3, EV3_1) -- do not edit
 import os
+import errno
+import select
+import socket
+import ssl
 import sys
 from collections import deque
 from time import monotonic, sleep
@@ -31,6 +35,11 @@ MQTT_PORT = int(os.environ.get("COLC_MQTT_PORT", "1883"))
 MQTT_CLIENT_ID = os.environ.get("COLC_MQTT_CLIENT_ID", "")
 MQTT_USERNAME = os.environ.get("COLC_MQTT_USERNAME", "")
 MQTT_PASSWORD = os.environ.get("COLC_MQTT_PASSWORD", "")
+MQTT_TLS = os.environ.get("COLC_MQTT_TLS", "false").lower() in ("1", "true", "yes")
+MQTT_CA_FILE = os.environ.get("COLC_MQTT_CA_FILE", "")
+MQTT_CERT_FILE = os.environ.get("COLC_MQTT_CERT_FILE", "")
+MQTT_KEY_FILE = os.environ.get("COLC_MQTT_KEY_FILE", "")
+MQTT_TLS_INSECURE = os.environ.get("COLC_MQTT_TLS_INSECURE", "false").lower() in ("1", "true", "yes")
 
 # Robot kind LegoMindstormsEV3
 # Devices, opened on first use; sensor values as of the last ReadSensors().
@@ -51,13 +60,6 @@ def sensor(kind, port):
     if port not in _devices:
         _devices[port] = kind(port)
     return _devices[port]
-
-
-def wait_until(deadline):
-    """Sleep until monotonic() reaches deadline (at once when it has)."""
-    left = deadline - monotonic()
-    if left > 0:
-        sleep(left)
 
 
 # The shortest times tank().on() and tank().off() have taken (None: not yet).
@@ -89,52 +91,153 @@ def drive(left_percent, right_percent, ms):
     _off_s = took if _off_s is None else min(_off_s, took)
 
 
+# colc's MQTT service (docs/runtime.md, docs/mqtt.md): the link to the broker,
+# stepped from every wait point through _services, never blocking for more than
+# its budget. Sockets are non-blocking from the TCP connect on (the TLS handshake
+# too); paho-mqtt (1.x on the brick's Python 3.5, 2.x elsewhere) only frames the
+# packets, on the socket this service opened. A robot kind that uses it imports
+# errno, select, socket, ssl, deque, perf_counter, uniform, sys and paho.mqtt.client
+# as mqtt, and declares the MQTT_* parameters and settings of docs/mqtt.md.
+
+
+class MqttConnection(object):
+    """One connection attempt's socket, opened without blocking: TCP first, then
+    the TLS handshake when the broker URL is mqtts://. step() says whether it is
+    ready; it raises OSError (or ssl.SSLError) naming what failed."""
+
+    def __init__(self, host, port, tls):
+        self.host, self.tls = host, tls
+        # the one call that may block: a name lookup (an address does not)
+        family, kind, proto, _, address = socket.getaddrinfo(
+            host, port, 0, socket.SOCK_STREAM)[0]
+        self.sock = socket.socket(family, kind, proto)
+        self.sock.setblocking(False)
+        code = self.sock.connect_ex(address)
+        if code not in (0, errno.EINPROGRESS, errno.EWOULDBLOCK, errno.EALREADY):
+            self.close()
+            raise OSError(code, os.strerror(code))
+        self.stage = "tcp"
+
+    def step(self):
+        if self.stage == "tcp":
+            if not select.select([], [self.sock], [], 0)[1]:
+                return False
+            code = self.sock.getsockopt(socket.SOL_SOCKET, socket.SO_ERROR)
+            if code:
+                raise OSError(code, os.strerror(code))
+            if self.tls is None:
+                self.stage = "ready"
+                return True
+            self.sock = self.tls.wrap_socket(self.sock, server_hostname=self.host,
+                                             do_handshake_on_connect=False)
+            self.stage = "tls"
+        if self.stage == "tls":
+            try:
+                self.sock.do_handshake()
+            except (ssl.SSLWantReadError, ssl.SSLWantWriteError):
+                return False
+            self.stage = "ready"
+        return True
+
+    def close(self):
+        try:
+            self.sock.close()
+        except OSError:
+            pass
+
+
+def mqtt_broker_url(text, port):
+    """(host, port, tls) of MQTT_HOST: a host name or address (MQTT_PORT; TLS
+    when MQTT_TLS is set), or a URL mqtt://host[:port] or mqtts://host[:port]."""
+    tls = MQTT_TLS
+    for scheme, secure, default in (("mqtt://", False, 1883), ("mqtts://", True, 8883)):
+        if text.startswith(scheme):
+            text, tls = text[len(scheme):].rstrip("/"), secure
+            if port == 1883:
+                port = default
+            break
+    host, colon, number = text.rpartition(":")
+    if colon and number.isdigit() and "]" not in number:
+        text, port = host, int(number)
+    return text.strip("[]"), port, tls
+
+
+def mqtt_tls_problem(exc, broker):
+    """What a failed TLS handshake means, in words (None when not a TLS error)."""
+    message = str(exc)
+    if isinstance(exc, getattr(ssl, "CertificateError", ())) or "mismatch" in message \
+            or "doesn't match" in message:
+        return "the certificate of the broker %s is not for that host name (%s)" % (
+            broker, getattr(exc, "verify_message", None) or message)
+    if "CERTIFICATE_VERIFY_FAILED" in message:
+        return ("the certificate of the broker %s is not trusted (%s; MQTT_CA_FILE "
+                "names the authority that signed it)"
+                % (broker, getattr(exc, "verify_message", None) or "verify failed"))
+    if "WRONG_VERSION_NUMBER" in message or "UNEXPECTED_EOF" in message or \
+            "EOF occurred" in message or isinstance(exc, (ssl.SSLEOFError, ConnectionResetError)):
+        return ("the broker %s did not answer the TLS handshake: is it a plain MQTT "
+                "port (mqtt://, usually 1883)?" % broker)
+    if isinstance(exc, ssl.SSLError):
+        return "TLS with the broker %s failed (%s)" % (broker, message)
+    return None
+
+
 class MqttLink(object):
     """The robot's connection to its MQTT broker: one attempt at a time.
 
-    service() drives a small state machine. WAITING until retry_at; then one
-    connect() (TCP, and the CONNECT packet) and CONNECTING until the broker's
-    CONNACK arrives, or MQTT_CONNECT_TIMEOUT_S passes; then CONNECTED, which
-    subscribes again to every topic (the session is clean) and sends what was
-    kept. A refusal, a timeout or a lost connection means WAITING again, for
-    1 s doubling up to MQTT_MAX_BACKOFF_S, each wait up to 10 % longer at
-    random so that robots that lost the same broker do not come back all at
-    once; the waits start again from 1 s when a connection has lasted
-    STEADY_S (a broker that drops the robot at once is not hammered). Every
-    change of state is one line on stderr. Its times come from the system's
-    monotonic clock through perf_counter(), not from the program's
-    monotonic(): on the brick they are the same, but where the program's
-    clock is simulated (colc's tests) the broker still answers in real time.
+    step(budget) drives a small state machine. WAITING until retry_at; then one
+    attempt: OPENING while the socket connects (and its TLS handshake runs),
+    CONNECTING once paho has sent CONNECT, until the broker's CONNACK arrives;
+    then CONNECTED, which subscribes again to every topic (the session is clean)
+    and sends what was kept. An attempt gives up after MQTT_CONNECT_TIMEOUT_S of
+    real silence: each step reads what has arrived before it looks at the
+    deadline, and time the link was not served (a native body that blocked)
+    does not count. A refusal, a timeout or a lost connection means WAITING
+    again, for 1 s doubling up to MQTT_MAX_BACKOFF_S, each wait up to 10 %
+    longer at random so that robots that lost the same broker do not come back
+    all at once; the waits start again from 1 s once a connection has lasted
+    STEADY_S. Every change of state is one line on stderr. Its times come from
+    perf_counter(): on the robot the system's monotonic clock, in colc sim the
+    virtual one (the network is simulated there too).
 
-    Works with paho-mqtt 1.x (what pip gives the brick's Python 3.5) and 2.x.
-    Messages on subscribed topics wait in a queue of MQTT_QUEUE_LIMIT; when it
-    is full the oldest is dropped. Payloads over MQTT_PAYLOAD_LIMIT bytes and
-    messages on topics the robot did not subscribe to are ignored. What the
-    robot publishes while not connected waits too (up to MQTT_QUEUE_LIMIT, the
-    oldest dropped first) and is sent once the connection is up. A topic the
-    broker would refuse (and drop the robot for) is ignored with one note:
-    an invalid filter in Subscribe, a wildcard in Publish, an empty or
-    over-long topic, a control character.
+    Received messages on subscribed topics wait in a queue of MQTT_QUEUE_LIMIT;
+    when it is full the oldest is dropped and counted (`dropped_in`), and one
+    note says so. Each step reads every packet that has arrived, until its
+    budget is spent, so a burst is drained by time, not a packet a step. What
+    the robot publishes while not connected waits too (up to MQTT_QUEUE_LIMIT,
+    the oldest dropped and counted in `dropped_out`). A topic the broker would
+    refuse (and drop the robot for) is ignored with one note.
     """
 
-    WAITING, CONNECTING, CONNECTED = "waiting", "connecting", "connected"
+    WAITING, OPENING, CONNECTING, CONNECTED = "waiting", "opening", "connecting", "connected"
     STEADY_S = 10.0
+    KEEPALIVE_S = 30
+    # a pause between two steps longer than this was the robot busy, not the broker
+    UNSERVED_S = 0.25
     # CONNACK return codes of MQTT 3.1.1 (paho 1.x passes the number)
     REFUSALS = {1: "unacceptable protocol version", 2: "client id rejected",
                 3: "server unavailable", 4: "bad user name or password",
                 5: "not authorised"}
 
     def __init__(self):
+        self.host, self.port, tls = mqtt_broker_url(MQTT_HOST, MQTT_PORT)
+        self.tls = None
         self.client = None
+        self.connection = None
         self.state = self.WAITING
         self.topics = []
-        self.queue = deque(maxlen=MQTT_QUEUE_LIMIT)
-        self.outbox = deque(maxlen=MQTT_QUEUE_LIMIT)
+        self.queue = deque()
+        self.outbox = deque()
+        self.dropped_in = self.dropped_out = 0
         self.retry_at = 0.0
         self.deadline = 0.0
+        self.last_step = None
         self.failures = 0
         self.connected_at = 0.0
         self.said = set()
+        self.simulated = getattr(mqtt, "SIMULATED_NETWORK", False)
+        if tls and not self.simulated:
+            self.tls = self.tls_context()
 
     @property
     def connected(self):
@@ -151,7 +254,20 @@ class MqttLink(object):
             self.say(text)
 
     def broker(self):
-        return "%s:%d" % (MQTT_HOST, MQTT_PORT)
+        return "%s:%d" % (self.host, self.port)
+
+    def tls_context(self):
+        """The TLS settings: MQTT_CA_FILE (else the system's authorities), a
+        client certificate and key, MQTT_TLS_INSECURE to skip every check (a
+        self-signed test broker only)."""
+        context = ssl.create_default_context(cafile=MQTT_CA_FILE or None)
+        if MQTT_CERT_FILE:
+            context.load_cert_chain(MQTT_CERT_FILE, MQTT_KEY_FILE or None)
+        if MQTT_TLS_INSECURE:
+            context.check_hostname = False
+            context.verify_mode = ssl.CERT_NONE
+            self.note("TLS without checking the broker's certificate (MQTT_TLS_INSECURE)")
+        return context
 
     def make_client(self):
         try:
@@ -166,31 +282,106 @@ class MqttLink(object):
         return client
 
     def service(self):
-        """One step of the connection, then the network traffic; never blocks
-        for long (a TCP connect at most paho's 5 s, when the host is silent)."""
+        """StartConnection(): one step, with the usual budget."""
+        self.step(SERVICE_BUDGET_S)
+
+    def step(self, budget):
+        """One bounded step: the connection's next move, then what arrived and
+        what waits to be sent, until budget seconds have passed."""
         if not MQTT_HOST:
             self.note("no broker configured: set COLC_MQTT_HOST or build with "
                       "-D MQTT_HOST=...")
             return
+        now = perf_counter()
+        if self.last_step is not None and now - self.last_step > self.UNSERVED_S:
+            self.deadline += now - self.last_step      # not listening: not silence
+        self.last_step = now
         if self.client is None:
             self.client = self.make_client()
-        now = perf_counter()
         if self.state == self.WAITING and now >= self.retry_at:
             self.attempt()
-        elif self.state == self.CONNECTING and now >= self.deadline:
+        if self.state == self.OPENING:
+            self.open()
+        if self.state in (self.CONNECTING, self.CONNECTED):
+            self.pump(now + budget)
+        if self.state in (self.OPENING, self.CONNECTING) and perf_counter() >= self.deadline:
             self.fail("no answer from the broker %s within %d s"
                       % (self.broker(), MQTT_CONNECT_TIMEOUT_S))
         elif self.state == self.CONNECTED and now - self.connected_at >= self.STEADY_S:
             self.failures = 0
-        self.poll()
 
     def attempt(self):
-        self.state = self.CONNECTING
         self.deadline = perf_counter() + MQTT_CONNECT_TIMEOUT_S
+        if self.simulated:
+            self.connection = None      # colc sim: the network is the stand-in's
+            self.state = self.OPENING
+            return
         try:
-            self.client.connect(MQTT_HOST, MQTT_PORT, 30)
+            self.connection = MqttConnection(self.host, self.port, self.tls)
         except (OSError, ValueError) as exc:
             self.fail("cannot reach the broker %s (%s)" % (self.broker(), exc))
+            return
+        self.state = self.OPENING
+
+    def open(self):
+        """The socket's next step; once it is ready paho sends CONNECT on it."""
+        if self.connection is not None:
+            try:
+                if not self.connection.step():
+                    return
+            except (OSError, ssl.SSLError) as exc:
+                self.connection.close()
+                problem = mqtt_tls_problem(exc, self.broker()) if self.tls else None
+                self.fail(problem or "cannot reach the broker %s (%s)" % (self.broker(), exc))
+                return
+            sock = self.connection.sock
+            # paho opens its socket in this one method (1.x and 2.x): hand it ours
+            self.client._create_socket_connection = lambda: sock
+        self.state = self.CONNECTING
+        try:
+            self.client.connect(self.host, self.port, self.KEEPALIVE_S)
+        except (OSError, ValueError) as exc:
+            self.fail("cannot reach the broker %s (%s)" % (self.broker(), exc))
+
+    def readable(self):
+        sock = self.client.socket()
+        if sock is None:
+            return False
+        if getattr(sock, "pending", None) and sock.pending():
+            return True           # TLS holds decrypted bytes select() cannot see
+        return bool(select.select([sock], [], [], 0)[0])
+
+    def pump(self, until):
+        """Every packet that has arrived, until `until`; then the writes and
+        paho's keep-alive."""
+        client = self.client
+        if self.simulated:
+            client.loop(0)
+            return
+        if self.state == self.CONNECTING and self.tls is None and self.readable():
+            self.check_plain_answer()
+        while self.state in (self.CONNECTING, self.CONNECTED) and self.readable():
+            if client.loop_read() != 0 or perf_counter() >= until:
+                break
+        if self.state in (self.CONNECTING, self.CONNECTED):
+            if client.want_write():
+                client.loop_write()
+            client.loop_misc()
+
+    def poll(self):
+        """What has arrived, without the connection's next move."""
+        if self.client is not None and self.state in (self.CONNECTING, self.CONNECTED):
+            self.pump(perf_counter() + SERVICE_BUDGET_S)
+
+    def check_plain_answer(self):
+        """A TLS port answers a plain CONNECT with a TLS record (an alert, 0x15)."""
+        try:
+            first = self.client.socket().recv(1, socket.MSG_PEEK)
+        except OSError:
+            return
+        if first in (b"\x15", b"\x16"):
+            self.fail("the broker %s answered with TLS: use mqtts:// (usually port 8883)"
+                      % self.broker())
 
     def fail(self, why):
         """End an attempt or a connection, and wait before the next attempt."""
@@ -203,6 +394,9 @@ class MqttLink(object):
             self.client.disconnect()      # closes the attempt's socket, if any
         except Exception:
             pass
+        if self.connection is not None:
+            self.connection.close()
+            self.connection = None
 
     def on_connect(self, client, userdata, flags, reason, *rest):
         if self.state != self.CONNECTING:
@@ -237,18 +431,19 @@ class MqttLink(object):
             self.note("ignored a message of %d bytes on %s (limit %d)"
                       % (len(message.payload), message.topic, MQTT_PAYLOAD_LIMIT))
             return
+        if len(self.queue) >= MQTT_QUEUE_LIMIT:
+            self.queue.popleft()
+            self.dropped_in += 1
+            self.note("the queue of received messages is full (%d): dropping the "
+                      "oldest (counted in dropped_in)" % MQTT_QUEUE_LIMIT)
         self.queue.append(message.payload.decode("utf-8", "replace"))
-
-    def poll(self):
-        if self.client is not None:
-            self.client.loop(0)
 
     @staticmethod
     def topic_problem(topic, wildcards):
         """Why the broker would refuse topic (a subscription filter when
         wildcards is true) and drop the robot for it; None when it is fine.
-        The rules of commonlang/mqtt_topics.py, which colc check applies to
-        constant topics, plus mosquitto's 200 levels."""
+        The rules of commonlang/messaging/topics.py, which colc check applies
+        to constant topics, plus mosquitto's 200 levels."""
         if not topic:
             return "it is empty"
         for ch in topic:
@@ -290,13 +485,15 @@ class MqttLink(object):
             self.note("ignored Publish(%r, ...): %s" % (topic, problem))
             return
         if not self.connected:
+            if len(self.outbox) >= MQTT_QUEUE_LIMIT:
+                self.outbox.popleft()
+                self.dropped_out += 1
             self.outbox.append((topic, message))
             return
         self.client.publish(topic, message)
-        self.poll()
 
     def take(self, message):
-        self.poll()
+        self.step(0.0)
         try:
             self.queue.remove(message)
         except ValueError:
@@ -311,7 +508,47 @@ def mqtt_link():
     global _mqtt_link
     if _mqtt_link is None:
         _mqtt_link = MqttLink()
+        _services.append(_mqtt_link.step)
     return _mqtt_link
+
+
+
+# colc's service layer (docs/runtime.md): work that goes on while the behaviour
+# runs -- the MQTT link, for one -- registers a step in _services, and every wait
+# point of the program (a drive's wait, Delay, Idle, between loop() passes) runs
+# those steps, each within SERVICE_BUDGET_S, at least every SERVICE_SLICE_S.
+# A program without a service sleeps its waits whole, as it always did.
+_services = []
+SERVICE_SLICE_S = 0.005
+SERVICE_BUDGET_S = 0.003
+
+
+def service(budget=SERVICE_BUDGET_S):
+    """One bounded step of every service: each stops its work once budget
+    seconds have passed (after at least one packet)."""
+    for step in _services:
+        step(budget)
+
+
+def wait_until(deadline):
+    """Wait until monotonic() reaches deadline (at once when it has), serving
+    the services meanwhile; a step never runs past the deadline's budget, so a
+    wait still ends on time (LANGUAGE.md section 8)."""
+    left = deadline - monotonic()
+    if not _services:
+        if left > 0:
+            sleep(left)
+        return
+    while True:
+        service(min(SERVICE_BUDGET_S, max(left, 0.0)))
+        left = deadline - monotonic()
+        if left <= 0:
+            return
+        sleep(min(left, SERVICE_SLICE_S))
+        left = deadline - monotonic()
+        if left <= 0:
+            return
+
 
 
 def GoTo(origin, destination):
@@ -325,7 +562,7 @@ def GoTo(origin, destination):
         if sensor(TouchSensor, TOUCH_PORT).is_pressed:
             drive(-DRIVE_SPEED_PERCENT, -DRIVE_SPEED_PERCENT, 300)
             return False
-        sleep(min(0.02, max(0.0, end - monotonic())))
+        wait_until(min(monotonic() + 0.02, end))
     tank().off(brake=True)
     return True
 
@@ -333,13 +570,13 @@ def GoTo(origin, destination):
 def PickUp(item, room):
     """Pick item up from the floor of room."""
     tank().off(brake=True)
-    sleep(0.2)
+    wait_until(monotonic() + 0.2)
 
 
 def PutDown(item, room):
     """Put the carried item down in room."""
     tank().off(brake=True)
-    sleep(0.2)
+    wait_until(monotonic() + 0.2)
 
 
 def Idle(time):
@@ -376,7 +613,7 @@ def ReceivedMessage(message):
 def Delay(time):
     """Wait time milliseconds, leaving the motors as they are."""
     if time > 0:
-        sleep(time / 1000.0)
+        wait_until(monotonic() + time / 1000.0)
 
 
 # Script Relay_EV3_1
@@ -418,6 +655,7 @@ def main():
     try:
         while True:
             loop()
+            service()     # the service layer between passes (docs/runtime.md)
     except KeyboardInterrupt:
         pass
     finally:

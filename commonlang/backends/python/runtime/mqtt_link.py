@@ -1,0 +1,419 @@
+# colc's MQTT service (docs/runtime.md, docs/mqtt.md): the link to the broker,
+# stepped from every wait point through _services, never blocking for more than
+# its budget. Sockets are non-blocking from the TCP connect on (the TLS handshake
+# too); paho-mqtt (1.x on the brick's Python 3.5, 2.x elsewhere) only frames the
+# packets, on the socket this service opened. A robot kind that uses it imports
+# errno, select, socket, ssl, deque, perf_counter, uniform, sys and paho.mqtt.client
+# as mqtt, and declares the MQTT_* parameters and settings of docs/mqtt.md.
+
+
+class MqttConnection(object):
+    """One connection attempt's socket, opened without blocking: TCP first, then
+    the TLS handshake when the broker URL is mqtts://. step() says whether it is
+    ready; it raises OSError (or ssl.SSLError) naming what failed."""
+
+    def __init__(self, host, port, tls):
+        self.host, self.tls = host, tls
+        # the one call that may block: a name lookup (an address does not)
+        family, kind, proto, _, address = socket.getaddrinfo(
+            host, port, 0, socket.SOCK_STREAM)[0]
+        self.sock = socket.socket(family, kind, proto)
+        self.sock.setblocking(False)
+        code = self.sock.connect_ex(address)
+        if code not in (0, errno.EINPROGRESS, errno.EWOULDBLOCK, errno.EALREADY):
+            self.close()
+            raise OSError(code, os.strerror(code))
+        self.stage = "tcp"
+
+    def step(self):
+        if self.stage == "tcp":
+            if not select.select([], [self.sock], [], 0)[1]:
+                return False
+            code = self.sock.getsockopt(socket.SOL_SOCKET, socket.SO_ERROR)
+            if code:
+                raise OSError(code, os.strerror(code))
+            if self.tls is None:
+                self.stage = "ready"
+                return True
+            self.sock = self.tls.wrap_socket(self.sock, server_hostname=self.host,
+                                             do_handshake_on_connect=False)
+            self.stage = "tls"
+        if self.stage == "tls":
+            try:
+                self.sock.do_handshake()
+            except (ssl.SSLWantReadError, ssl.SSLWantWriteError):
+                return False
+            self.stage = "ready"
+        return True
+
+    def close(self):
+        try:
+            self.sock.close()
+        except OSError:
+            pass
+
+
+def mqtt_broker_url(text, port):
+    """(host, port, tls) of MQTT_HOST: a host name or address (MQTT_PORT; TLS
+    when MQTT_TLS is set), or a URL mqtt://host[:port] or mqtts://host[:port]."""
+    tls = MQTT_TLS
+    for scheme, secure, default in (("mqtt://", False, 1883), ("mqtts://", True, 8883)):
+        if text.startswith(scheme):
+            text, tls = text[len(scheme):].rstrip("/"), secure
+            if port == 1883:
+                port = default
+            break
+    host, colon, number = text.rpartition(":")
+    if colon and number.isdigit() and "]" not in number:
+        text, port = host, int(number)
+    return text.strip("[]"), port, tls
+
+
+def mqtt_tls_problem(exc, broker):
+    """What a failed TLS handshake means, in words (None when not a TLS error)."""
+    message = str(exc)
+    if isinstance(exc, getattr(ssl, "CertificateError", ())) or "mismatch" in message \
+            or "doesn't match" in message:
+        return "the certificate of the broker %s is not for that host name (%s)" % (
+            broker, getattr(exc, "verify_message", None) or message)
+    if "CERTIFICATE_VERIFY_FAILED" in message:
+        return ("the certificate of the broker %s is not trusted (%s; MQTT_CA_FILE "
+                "names the authority that signed it)"
+                % (broker, getattr(exc, "verify_message", None) or "verify failed"))
+    if "WRONG_VERSION_NUMBER" in message or "UNEXPECTED_EOF" in message or \
+            "EOF occurred" in message or isinstance(exc, (ssl.SSLEOFError, ConnectionResetError)):
+        return ("the broker %s did not answer the TLS handshake: is it a plain MQTT "
+                "port (mqtt://, usually 1883)?" % broker)
+    if isinstance(exc, ssl.SSLError):
+        return "TLS with the broker %s failed (%s)" % (broker, message)
+    return None
+
+
+class MqttLink(object):
+    """The robot's connection to its MQTT broker: one attempt at a time.
+
+    step(budget) drives a small state machine. WAITING until retry_at; then one
+    attempt: OPENING while the socket connects (and its TLS handshake runs),
+    CONNECTING once paho has sent CONNECT, until the broker's CONNACK arrives;
+    then CONNECTED, which subscribes again to every topic (the session is clean)
+    and sends what was kept. An attempt gives up after MQTT_CONNECT_TIMEOUT_S of
+    real silence: each step reads what has arrived before it looks at the
+    deadline, and time the link was not served (a native body that blocked)
+    does not count. A refusal, a timeout or a lost connection means WAITING
+    again, for 1 s doubling up to MQTT_MAX_BACKOFF_S, each wait up to 10 %
+    longer at random so that robots that lost the same broker do not come back
+    all at once; the waits start again from 1 s once a connection has lasted
+    STEADY_S. Every change of state is one line on stderr. Its times come from
+    perf_counter(): on the robot the system's monotonic clock, in colc sim the
+    virtual one (the network is simulated there too).
+
+    Received messages on subscribed topics wait in a queue of MQTT_QUEUE_LIMIT;
+    when it is full the oldest is dropped and counted (`dropped_in`), and one
+    note says so. Each step reads every packet that has arrived, until its
+    budget is spent, so a burst is drained by time, not a packet a step. What
+    the robot publishes while not connected waits too (up to MQTT_QUEUE_LIMIT,
+    the oldest dropped and counted in `dropped_out`). A topic the broker would
+    refuse (and drop the robot for) is ignored with one note.
+    """
+
+    WAITING, OPENING, CONNECTING, CONNECTED = "waiting", "opening", "connecting", "connected"
+    STEADY_S = 10.0
+    KEEPALIVE_S = 30
+    # a pause between two steps longer than this was the robot busy, not the broker
+    UNSERVED_S = 0.25
+    # CONNACK return codes of MQTT 3.1.1 (paho 1.x passes the number)
+    REFUSALS = {1: "unacceptable protocol version", 2: "client id rejected",
+                3: "server unavailable", 4: "bad user name or password",
+                5: "not authorised"}
+
+    def __init__(self):
+        self.host, self.port, tls = mqtt_broker_url(MQTT_HOST, MQTT_PORT)
+        self.tls = None
+        self.client = None
+        self.connection = None
+        self.state = self.WAITING
+        self.topics = []
+        self.queue = deque()
+        self.outbox = deque()
+        self.dropped_in = self.dropped_out = 0
+        self.retry_at = 0.0
+        self.deadline = 0.0
+        self.last_step = None
+        self.failures = 0
+        self.connected_at = 0.0
+        self.said = set()
+        self.simulated = getattr(mqtt, "SIMULATED_NETWORK", False)
+        if tls and not self.simulated:
+            self.tls = self.tls_context()
+
+    @property
+    def connected(self):
+        return self.state == self.CONNECTED
+
+    def say(self, text):
+        sys.stderr.write("colc: MQTT: %s\n" % text)
+        sys.stderr.flush()
+
+    def note(self, text):
+        # a problem is said once, so that a loop does not flood stderr
+        if text not in self.said:
+            self.said.add(text)
+            self.say(text)
+
+    def broker(self):
+        return "%s:%d" % (self.host, self.port)
+
+    def tls_context(self):
+        """The TLS settings: MQTT_CA_FILE (else the system's authorities), a
+        client certificate and key, MQTT_TLS_INSECURE to skip every check (a
+        self-signed test broker only)."""
+        context = ssl.create_default_context(cafile=MQTT_CA_FILE or None)
+        if MQTT_CERT_FILE:
+            context.load_cert_chain(MQTT_CERT_FILE, MQTT_KEY_FILE or None)
+        if MQTT_TLS_INSECURE:
+            context.check_hostname = False
+            context.verify_mode = ssl.CERT_NONE
+            self.note("TLS without checking the broker's certificate (MQTT_TLS_INSECURE)")
+        return context
+
+    def make_client(self):
+        try:
+            client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2, client_id=MQTT_CLIENT_ID)
+        except AttributeError:
+            client = mqtt.Client(client_id=MQTT_CLIENT_ID)
+        if MQTT_USERNAME:
+            client.username_pw_set(MQTT_USERNAME, MQTT_PASSWORD or None)
+        client.on_connect = self.on_connect
+        client.on_disconnect = self.on_disconnect
+        client.on_message = self.on_message
+        return client
+
+    def service(self):
+        """StartConnection(): one step, with the usual budget."""
+        self.step(SERVICE_BUDGET_S)
+
+    def step(self, budget):
+        """One bounded step: the connection's next move, then what arrived and
+        what waits to be sent, until budget seconds have passed."""
+        if not MQTT_HOST:
+            self.note("no broker configured: set COLC_MQTT_HOST or build with "
+                      "-D MQTT_HOST=...")
+            return
+        now = perf_counter()
+        if self.last_step is not None and now - self.last_step > self.UNSERVED_S:
+            self.deadline += now - self.last_step      # not listening: not silence
+        self.last_step = now
+        if self.client is None:
+            self.client = self.make_client()
+        if self.state == self.WAITING and now >= self.retry_at:
+            self.attempt()
+        if self.state == self.OPENING:
+            self.open()
+        if self.state in (self.CONNECTING, self.CONNECTED):
+            self.pump(now + budget)
+        if self.state in (self.OPENING, self.CONNECTING) and perf_counter() >= self.deadline:
+            self.fail("no answer from the broker %s within %d s"
+                      % (self.broker(), MQTT_CONNECT_TIMEOUT_S))
+        elif self.state == self.CONNECTED and now - self.connected_at >= self.STEADY_S:
+            self.failures = 0
+
+    def attempt(self):
+        self.deadline = perf_counter() + MQTT_CONNECT_TIMEOUT_S
+        if self.simulated:
+            self.connection = None      # colc sim: the network is the stand-in's
+            self.state = self.OPENING
+            return
+        try:
+            self.connection = MqttConnection(self.host, self.port, self.tls)
+        except (OSError, ValueError) as exc:
+            self.fail("cannot reach the broker %s (%s)" % (self.broker(), exc))
+            return
+        self.state = self.OPENING
+
+    def open(self):
+        """The socket's next step; once it is ready paho sends CONNECT on it."""
+        if self.connection is not None:
+            try:
+                if not self.connection.step():
+                    return
+            except (OSError, ssl.SSLError) as exc:
+                self.connection.close()
+                problem = mqtt_tls_problem(exc, self.broker()) if self.tls else None
+                self.fail(problem or "cannot reach the broker %s (%s)" % (self.broker(), exc))
+                return
+            sock = self.connection.sock
+            # paho opens its socket in this one method (1.x and 2.x): hand it ours
+            self.client._create_socket_connection = lambda: sock
+        self.state = self.CONNECTING
+        try:
+            self.client.connect(self.host, self.port, self.KEEPALIVE_S)
+        except (OSError, ValueError) as exc:
+            self.fail("cannot reach the broker %s (%s)" % (self.broker(), exc))
+
+    def readable(self):
+        sock = self.client.socket()
+        if sock is None:
+            return False
+        if getattr(sock, "pending", None) and sock.pending():
+            return True           # TLS holds decrypted bytes select() cannot see
+        return bool(select.select([sock], [], [], 0)[0])
+
+    def pump(self, until):
+        """Every packet that has arrived, until `until`; then the writes and
+        paho's keep-alive."""
+        client = self.client
+        if self.simulated:
+            client.loop(0)
+            return
+        if self.state == self.CONNECTING and self.tls is None and self.readable():
+            self.check_plain_answer()
+        while self.state in (self.CONNECTING, self.CONNECTED) and self.readable():
+            if client.loop_read() != 0 or perf_counter() >= until:
+                break
+        if self.state in (self.CONNECTING, self.CONNECTED):
+            if client.want_write():
+                client.loop_write()
+            client.loop_misc()
+
+    def poll(self):
+        """What has arrived, without the connection's next move."""
+        if self.client is not None and self.state in (self.CONNECTING, self.CONNECTED):
+            self.pump(perf_counter() + SERVICE_BUDGET_S)
+
+    def check_plain_answer(self):
+        """A TLS port answers a plain CONNECT with a TLS record (an alert, 0x15)."""
+        try:
+            first = self.client.socket().recv(1, socket.MSG_PEEK)
+        except OSError:
+            return
+        if first in (b"\x15", b"\x16"):
+            self.fail("the broker %s answered with TLS: use mqtts:// (usually port 8883)"
+                      % self.broker())
+
+    def fail(self, why):
+        """End an attempt or a connection, and wait before the next attempt."""
+        self.state = self.WAITING
+        wait = min(2.0 ** min(self.failures, 16), MQTT_MAX_BACKOFF_S) * uniform(1.0, 1.1)
+        self.failures += 1
+        self.retry_at = perf_counter() + wait
+        self.say("%s; retrying in %.1f s" % (why, wait))
+        try:
+            self.client.disconnect()      # closes the attempt's socket, if any
+        except Exception:
+            pass
+        if self.connection is not None:
+            self.connection.close()
+            self.connection = None
+
+    def on_connect(self, client, userdata, flags, reason, *rest):
+        if self.state != self.CONNECTING:
+            return
+        if int(getattr(reason, "value", reason)) != 0:
+            why = self.REFUSALS.get(reason, reason) if isinstance(reason, int) else reason
+            self.fail("the broker %s refused the connection: %s"
+                      % (self.broker(), str(why).lower()))
+            return
+        self.state = self.CONNECTED
+        self.connected_at = perf_counter()
+        for topic in self.topics:
+            client.subscribe(topic)
+        kept = len(self.outbox)
+        while self.outbox:
+            client.publish(*self.outbox.popleft())
+        self.say("connected to %s (subscribed to %d topics, sent %d kept messages)"
+                 % (self.broker(), len(self.topics), kept))
+
+    def on_disconnect(self, client, userdata, *rest):
+        # in WAITING this is the end of an attempt that already failed
+        if self.state == self.CONNECTED:
+            self.fail("lost the broker %s" % self.broker())
+        elif self.state == self.CONNECTING:
+            self.fail("the broker %s closed the connection without answering"
+                      % self.broker())
+
+    def on_message(self, client, userdata, message):
+        if not any(mqtt.topic_matches_sub(t, message.topic) for t in self.topics):
+            return
+        if len(message.payload) > MQTT_PAYLOAD_LIMIT:
+            self.note("ignored a message of %d bytes on %s (limit %d)"
+                      % (len(message.payload), message.topic, MQTT_PAYLOAD_LIMIT))
+            return
+        if len(self.queue) >= MQTT_QUEUE_LIMIT:
+            self.queue.popleft()
+            self.dropped_in += 1
+            self.note("the queue of received messages is full (%d): dropping the "
+                      "oldest (counted in dropped_in)" % MQTT_QUEUE_LIMIT)
+        self.queue.append(message.payload.decode("utf-8", "replace"))
+
+    @staticmethod
+    def topic_problem(topic, wildcards):
+        """Why the broker would refuse topic (a subscription filter when
+        wildcards is true) and drop the robot for it; None when it is fine.
+        The rules of commonlang/messaging/topics.py, which colc check applies
+        to constant topics, plus mosquitto's 200 levels."""
+        if not topic:
+            return "it is empty"
+        for ch in topic:
+            code = ord(ch)
+            if 0xD800 <= code <= 0xDFFF:
+                return "it holds a lone surrogate (\\u%04x), which is not UTF-8" % code
+            if code < 0x20 or 0x7F <= code <= 0x9F:
+                return "it holds a control character (\\u%04x)" % code
+            if 0xFDD0 <= code <= 0xFDEF or (code & 0xFFFF) in (0xFFFE, 0xFFFF):
+                return "it holds a Unicode non-character (\\u%04x)" % code
+        if len(topic.encode("utf-8")) > 65535:
+            return "it is longer than MQTT's 65535 bytes"
+        levels = topic.split("/")
+        if len(levels) > 200:
+            return "it has more than 200 levels"
+        for index, level in enumerate(levels):
+            if not wildcards and ("#" in level or "+" in level):
+                return "it holds a wildcard (wildcards are for subscriptions only)"
+            if "#" in level and (level != "#" or index != len(levels) - 1):
+                return "'#' must be a whole level, and the last one (as in 'a/#')"
+            if "+" in level and level != "+":
+                return "'+' must be a whole level (as in 'a/+/b')"
+        return None
+
+    def subscribe(self, topic):
+        if topic in self.topics:
+            return
+        problem = self.topic_problem(topic, True)
+        if problem:
+            self.note("ignored Subscribe(%r): %s" % (topic, problem))
+            return
+        self.topics.append(topic)
+        if self.connected:
+            self.client.subscribe(topic)
+
+    def publish(self, topic, message):
+        problem = self.topic_problem(topic, False)
+        if problem:
+            self.note("ignored Publish(%r, ...): %s" % (topic, problem))
+            return
+        if not self.connected:
+            if len(self.outbox) >= MQTT_QUEUE_LIMIT:
+                self.outbox.popleft()
+                self.dropped_out += 1
+            self.outbox.append((topic, message))
+            return
+        self.client.publish(topic, message)
+
+    def take(self, message):
+        self.step(0.0)
+        try:
+            self.queue.remove(message)
+        except ValueError:
+            return False
+        return True
+
+
+_mqtt_link = None
+
+
+def mqtt_link():
+    global _mqtt_link
+    if _mqtt_link is None:
+        _mqtt_link = MqttLink()
+        _services.append(_mqtt_link.step)
+    return _mqtt_link
