@@ -153,8 +153,12 @@ def _code_of(kind_file, helper):
 
 
 def test_the_mqtt_link_is_the_ev3s():
-    # same topics, queueing, reconnection and timing: LANGUAGE.md's one behaviour
-    assert _code_of(PI_KIND, "mqtt_link") == _code_of(EV3_KIND, "mqtt_link")
+    # same topics, queueing, reconnection and timing: LANGUAGE.md's one behaviour.
+    # Both take the link and the waits from the Python back end's service layer
+    # (docs/runtime.md), so neither robot file holds a copy of its own.
+    for kind in (PI_KIND, EV3_KIND):
+        helpers = {h.get("name") for h in load_xml(kind).iter("helper")}
+        assert not helpers & {"mqtt_link", "wait_until"}, (kind, helpers)
     pi, ev3 = load_xml(PI_KIND), load_xml(EV3_KIND)
     for name in ("StartConnection", "Subscribe", "Publish", "ReceivedMessage"):
         mine = next(m for m in pi.iter("metamethod") if m.get("name") == name)
