@@ -20,6 +20,8 @@ the stream, not a refusal).
 The asyncio loop runs in a thread of its own, so a test (or an EV3 program
 loaded into the test's process) can use it synchronously. Also a command:
 `python tests/mqtt/latency_proxy.py --to 1883 --rtt-ms 30` (used by bench/).
+
+`BlackHole()` is the other fault: a port whose TCP connects are never answered.
 """
 
 from __future__ import annotations
@@ -201,6 +203,51 @@ class LatencyProxy:
                 writer.transport.abort()
             except Exception:
                 pass
+
+
+class BlackHole:
+    """A loopback port whose TCP connects are never answered: the switched-off or
+    firewalled broker host. It listens with the smallest backlog and fills that
+    backlog with connections of its own that it never accepts; with the accept
+    queue full the kernel drops every further SYN, so a client's connect hangs
+    exactly as it does towards a silent host (no refusal, no reset)."""
+
+    def __init__(self):
+        self._listener = None
+        self._fillers = []
+        self.port = None
+
+    def start(self):
+        import socket
+
+        self._listener = socket.socket()
+        self._listener.bind(("127.0.0.1", 0))
+        self._listener.listen(0)
+        self.port = self._listener.getsockname()[1]
+        for _ in range(3):
+            filler = socket.socket()
+            filler.setblocking(False)
+            filler.connect_ex(("127.0.0.1", self.port))
+            self._fillers.append(filler)
+        time.sleep(0.05)          # the fillers' handshakes complete
+        return self
+
+    def answers(self, seconds=0.5) -> bool:
+        """Whether a connect to it completes within seconds (it must not)."""
+        import socket
+
+        with socket.socket() as probe:
+            probe.settimeout(seconds)
+            try:
+                probe.connect(("127.0.0.1", self.port))
+            except OSError:
+                return False
+            return True
+
+    def stop(self):
+        for sock in self._fillers + [self._listener]:
+            if sock is not None:
+                sock.close()
 
 
 def main():

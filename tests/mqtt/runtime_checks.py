@@ -1,0 +1,105 @@
+"""What the runtime's tests check, once for every Python robot (docs/runtime.md):
+tests/mqtt/test_runtime_python.py runs them on the EV3, tests/raspberrypi/
+test_pi_runtime.py on the Pi. Each takes the robot ("ev3" or "pi"), a running
+mosquitto, a folder and the colc environment to build with."""
+
+from __future__ import annotations
+
+import queue
+import time
+
+import paho.mqtt.client as mqtt
+from latency_proxy import BlackHole, LatencyProxy
+from network_robots import CONNECTED
+from runtime_robots import build, first_pass, motor_times, mqtt_env, start
+
+
+class Listener:
+    """A paho client of the test's own, subscribed to topics; what arrives is
+    queued with its time.monotonic()."""
+
+    def __init__(self, port, topics, **tls):
+        self.arrived = queue.Queue()
+        self.client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
+        if tls:
+            self.client.tls_set(**tls)
+        self.client.on_message = lambda c, u, m: self.arrived.put(
+            (time.monotonic(), m.topic, m.payload.decode()))
+        self.client.connect("127.0.0.1", port)
+        for topic in topics:
+            self.client.subscribe(topic)
+        self.client.loop_start()
+
+    def get(self, seconds):
+        return self.arrived.get(timeout=seconds)
+
+    def close(self):
+        self.client.loop_stop()
+        self.client.disconnect()
+
+
+def long_pass_connects(robot, rtt_ms, broker, folder, env=None):
+    """A pass that drives for 6 s connects during that first pass, with one TCP
+    connection, and its greeting arrives in the same pass."""
+    program = build("LongDrive", robot, folder, env)
+    proxy = LatencyProxy(broker.port, delay_ms=rtt_ms / 2).start()
+    listener = Listener(broker.port, ["rt/hello"])
+    handle = start(robot, program, folder / "run", mqtt_env(proxy.port), seconds=8.5)
+    try:
+        connected = handle.wait_for(CONNECTED, seconds=8)
+        greeting = listener.get(8)[0]
+        time.sleep(0.5)
+    finally:
+        handle.stop()
+        listener.close()
+        proxy.stop()
+    assert connected is not None, handle.tail()
+    begin, end = first_pass(handle)
+    assert begin < connected < end, (begin, connected, end, handle.tail())
+    assert begin < greeting < end
+    # TCP (one round trip), CONNECT/CONNACK (one more), and the steps between
+    assert connected - begin < 2 * rtt_ms / 1000.0 + 0.5, connected - begin
+    assert proxy.connections == 1
+    return connected - begin
+
+
+def silent_host_keeps_the_motors_going(robot, folder, env=None, seconds=8.0):
+    """With a broker host that never answers the TCP connect, the longest gap
+    between two motor commands stays within 50 ms (two attempts time out)."""
+    program = build("ShortSteps", robot, folder, env)
+    hole = BlackHole().start()
+    assert not hole.answers()
+    handle = start(robot, program, folder / "run", mqtt_env(hole.port), seconds=seconds)
+    try:
+        handle.wait_for(r"no answer from the broker", seconds=seconds)
+        time.sleep(max(0.0, seconds - (time.monotonic() - handle.started_at) - 0.5))
+    finally:
+        handle.stop()
+        hole.stop()
+    assert handle.count(r"no answer from the broker 127\.0\.0\.1:\d+ within 5 s") >= 1, \
+        handle.tail()
+    times = motor_times(handle)
+    assert len(times) > 100
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    assert max(gaps) <= 0.050, max(gaps)
+    return max(gaps)
+
+
+def burst_then_fresh(robot, broker, folder, env=None, burst=10000):
+    """After a burst of queued messages a fresh one is handled within 2 s."""
+    program = build("Fresh", robot, folder, env)
+    listener = Listener(broker.port, ["rt/out"])
+    handle = start(robot, program, folder / "run", mqtt_env(broker.port), seconds=30)
+    try:
+        assert handle.wait_for(CONNECTED, seconds=8) is not None, handle.tail()
+        time.sleep(0.5)                  # its subscription reaches the broker
+        for number in range(burst):
+            listener.client.publish("rt/in", "m%d" % number)
+        listener.client.publish("rt/in", "fresh")
+        sent = time.monotonic()
+        answered = listener.get(10)[0]
+    finally:
+        handle.stop()
+        listener.close()
+    assert answered - sent <= 2.0, answered - sent
+    return answered - sent
