@@ -48,7 +48,8 @@ def long_pass_connects(robot, rtt_ms, broker, folder, env=None):
     try:
         connected = handle.wait_for(CONNECTED, seconds=8)
         greeting = listener.get(8)[0]
-        time.sleep(0.5)
+        # the first pass ends (6 s of driving) before the robot is stopped
+        time.sleep(max(0.0, handle.started_at + 7.5 - time.monotonic()))
     finally:
         handle.stop()
         listener.close()

@@ -33,8 +33,15 @@ Device.pin_factory = MockFactory(pin_class=MockPWMPin)
 try:
     runpy.run_path(sys.argv[1], run_name="__main__")
 finally:
-    states = {pin.info.name: [[s.timestamp, s.state] for s in pin.states]
-              for pin in Device.pin_factory.pins.values()}
+    # a mock pin keeps each change's time since the one before; the last change
+    # was at pin._last_change, which fixes them all on time.monotonic()
+    states = {}
+    for pin in Device.pin_factory.pins.values():
+        at, history = pin._last_change, []
+        for state in reversed(pin.states):
+            history.append([at, state.state])
+            at -= state.timestamp
+        states[pin.info.name] = history[::-1]
     print("PINS " + json.dumps(states), flush=True)
 """
 
