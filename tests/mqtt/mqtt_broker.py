@@ -22,11 +22,41 @@ def free_port() -> int:
         return sock.getsockname()[1]
 
 
+def _openssl(*args, cwd):
+    subprocess.run(["openssl", *map(str, args)], cwd=cwd, check=True, capture_output=True)
+
+
+def make_authority(folder: Path, name: str) -> Path:
+    """A certificate authority of the test's own: folder/NAME.crt and NAME.key."""
+    folder.mkdir(parents=True, exist_ok=True)
+    _openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", f"{name}.key",
+             "-out", f"{name}.crt", "-days", "2", "-subj", f"/CN=colc test {name}", cwd=folder)
+    return folder / f"{name}.crt"
+
+
+def make_certificate(folder: Path, authority: Path, name: str, alt_names: str) -> tuple:
+    """(certificate, key) for alt_names (e.g. 'IP:127.0.0.1,DNS:localhost'),
+    signed by authority (its .key beside it)."""
+    _openssl("req", "-newkey", "rsa:2048", "-nodes", "-keyout", f"{name}.key", "-out",
+             f"{name}.csr", "-subj", f"/CN={name}", cwd=folder)
+    (folder / f"{name}.ext").write_text(f"subjectAltName={alt_names}\n")
+    _openssl("x509", "-req", "-in", f"{name}.csr", "-CA", authority,
+             "-CAkey", authority.with_suffix(".key"), "-CAcreateserial", "-out", f"{name}.crt",
+             "-days", "2", "-extfile", f"{name}.ext", cwd=folder)
+    # mosquitto started as root reads its key as the mosquitto user (TOOLCHAIN.md)
+    os.chmod(folder / f"{name}.key", 0o644)
+    return folder / f"{name}.crt", folder / f"{name}.key"
+
+
 class Broker:
-    def __init__(self, folder: Path, port: int | None = None, users: dict | None = None):
+    """`tls=(certificate, key)` makes its listener a TLS one (mqtts)."""
+
+    def __init__(self, folder: Path, port: int | None = None, users: dict | None = None,
+                 tls=None):
         self.folder = Path(folder)
         self.port = port or free_port()
         self.users = users
+        self.tls = tls
         self.process = None
         self.conf = self.folder / "mosquitto.conf"
         self.log = self.folder / "mosquitto.log"
@@ -47,7 +77,12 @@ class Broker:
                 # as root, mosquitto reads the password file after becoming the
                 # mosquitto user, who cannot enter pytest's private folders
                 access += "user root\n"
-        self.conf.write_text(f"listener {self.port} 127.0.0.1\n{access}persistence false\n")
+        listener = f"listener {self.port} 127.0.0.1\n"
+        if self.tls is not None:
+            listener += f"certfile {self.tls[0]}\nkeyfile {self.tls[1]}\n"
+            if os.geteuid() == 0 and "user root" not in access:
+                access += "user root\n"     # the files are in pytest's private folders
+        self.conf.write_text(f"{listener}{access}persistence false\n")
         self.process = subprocess.Popen([exe, "-c", str(self.conf)],
                                         stdout=open(self.log, "ab"), stderr=subprocess.STDOUT)
         deadline = time.monotonic() + timeout

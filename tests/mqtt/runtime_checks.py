@@ -104,3 +104,71 @@ def burst_then_fresh(robot, broker, folder, env=None, burst=10000):
         listener.close()
     assert answered - sent <= 2.0, answered - sent
     return answered - sent
+
+
+def tls_brokers(folder):
+    """A TLS mosquitto and a plain one on loopback, with the authority that signed
+    the TLS one's certificate (made here with openssl), a stranger authority, and
+    a certificate for another host name: (tls, plain, authorities, wrong_name)."""
+    from mqtt_broker import Broker, make_authority, make_certificate
+
+    pki = folder / "pki"
+    trusted = make_authority(pki, "trusted")
+    stranger = make_authority(pki, "stranger")
+    server = make_certificate(pki, trusted, "server", "IP:127.0.0.1,DNS:localhost")
+    elsewhere = make_certificate(pki, trusted, "elsewhere", "DNS:elsewhere.example")
+    (folder / "tls").mkdir()
+    (folder / "plain").mkdir()
+    (folder / "wrong-name").mkdir()
+    tls = Broker(folder / "tls", tls=server).start()
+    plain = Broker(folder / "plain").start()
+    wrong_name = Broker(folder / "wrong-name", tls=elsewhere).start()
+    return tls, plain, {"trusted": trusted, "stranger": stranger}, wrong_name
+
+
+def run_until(robot, program, folder, env, pattern, seconds=8):
+    handle = start(robot, program, folder, env, seconds=seconds + 2)
+    try:
+        seen = handle.wait_for(pattern, seconds=seconds)
+    finally:
+        handle.stop()
+    assert seen is not None, handle.tail()
+    return handle
+
+
+def tls_connects_and_names_what_is_wrong(robot, folder, env=None):
+    """With mqtts:// and the authority's certificate the robot connects, receives
+    and publishes; a stranger authority, a certificate for another host, TLS to
+    a plain port and plain MQTT to a TLS port are each named."""
+    program = build("Fresh", robot, folder, env)
+    tls, plain, authorities, wrong_name = tls_brokers(folder)
+    try:
+        url = "mqtts://127.0.0.1:%d" % tls.port
+        listener = Listener(tls.port, ["rt/out"], ca_certs=str(authorities["trusted"]))
+        handle = start(robot, program, folder / "good", {
+            "COLC_MQTT_HOST": url, "COLC_MQTT_CA_FILE": str(authorities["trusted"])}, 20)
+        try:
+            assert handle.wait_for(CONNECTED, seconds=8) is not None, handle.tail()
+            time.sleep(0.5)               # its subscription reaches the broker
+            listener.client.publish("rt/in", "fresh")
+            assert listener.get(5)[2] == "fresh"
+        finally:
+            handle.stop()
+            listener.close()
+        run_until(robot, program, folder / "stranger", {
+            "COLC_MQTT_HOST": url, "COLC_MQTT_CA_FILE": str(authorities["stranger"])},
+            r"the certificate of the broker 127\.0\.0\.1:\d+ is not trusted")
+        run_until(robot, program, folder / "name", {
+            "COLC_MQTT_HOST": "mqtts://127.0.0.1:%d" % wrong_name.port,
+            "COLC_MQTT_CA_FILE": str(authorities["trusted"])},
+            r"the certificate of the broker 127\.0\.0\.1:\d+ is not for that host name")
+        run_until(robot, program, folder / "to-plain", {
+            "COLC_MQTT_HOST": "mqtts://127.0.0.1:%d" % plain.port,
+            "COLC_MQTT_CA_FILE": str(authorities["trusted"])},
+            r"did not answer the TLS handshake: is it a plain MQTT port")
+        run_until(robot, program, folder / "to-tls", {
+            "COLC_MQTT_HOST": "mqtt://127.0.0.1:%d" % tls.port},
+            r"closed the connection without answering: is it a TLS port \(mqtts://")
+    finally:
+        for broker in (tls, plain, wrong_name):
+            broker.stop()

@@ -21,3 +21,7 @@ def test_a_silent_broker_host_never_stalls_the_motors(tmp_path):
 
 def test_a_fresh_message_after_a_burst_of_ten_thousand(broker, tmp_path):
     runtime_checks.burst_then_fresh("ev3", broker, tmp_path)
+
+
+def test_tls_with_the_tests_own_authority_and_named_failures(tmp_path):
+    runtime_checks.tls_connects_and_names_what_is_wrong("ev3", tmp_path)

@@ -35,3 +35,7 @@ def test_a_silent_broker_host_never_stalls_the_motors(pi_env, tmp_path):
 
 def test_a_fresh_message_after_a_burst_of_ten_thousand(pi_env, broker, tmp_path):
     runtime_checks.burst_then_fresh("pi", broker, tmp_path, pi_env)
+
+
+def test_tls_with_the_tests_own_authority_and_named_failures(pi_env, tmp_path):
+    runtime_checks.tls_connects_and_names_what_is_wrong("pi", tmp_path, pi_env)

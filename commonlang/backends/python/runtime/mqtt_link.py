@@ -72,14 +72,15 @@ def mqtt_broker_url(text, port):
 def mqtt_tls_problem(exc, broker):
     """What a failed TLS handshake means, in words (None when not a TLS error)."""
     message = str(exc)
-    if isinstance(exc, getattr(ssl, "CertificateError", ())) or "mismatch" in message \
-            or "doesn't match" in message:
+    detail = getattr(exc, "verify_message", None) or message
+    # OpenSSL's X509_V_ERR_HOSTNAME_MISMATCH and _IP_ADDRESS_MISMATCH; before
+    # Python 3.7 a mismatch is a CertificateError ("doesn't match") of its own
+    if getattr(exc, "verify_code", None) in (62, 64) or "doesn't match" in message:
         return "the certificate of the broker %s is not for that host name (%s)" % (
-            broker, getattr(exc, "verify_message", None) or message)
+            broker, detail)
     if "CERTIFICATE_VERIFY_FAILED" in message:
         return ("the certificate of the broker %s is not trusted (%s; MQTT_CA_FILE "
-                "names the authority that signed it)"
-                % (broker, getattr(exc, "verify_message", None) or "verify failed"))
+                "names the authority that signed it)" % (broker, detail))
     if "WRONG_VERSION_NUMBER" in message or "UNEXPECTED_EOF" in message or \
             "EOF occurred" in message or isinstance(exc, (ssl.SSLEOFError, ConnectionResetError)):
         return ("the broker %s did not answer the TLS handshake: is it a plain MQTT "
@@ -236,7 +237,7 @@ class MqttLink(object):
             try:
                 if not self.connection.step():
                     return
-            except (OSError, ssl.SSLError) as exc:
+            except (OSError, ValueError) as exc:       # ssl's errors among them
                 self.connection.close()
                 problem = mqtt_tls_problem(exc, self.broker()) if self.tls else None
                 self.fail(problem or "cannot reach the broker %s (%s)" % (self.broker(), exc))
@@ -328,8 +329,10 @@ class MqttLink(object):
         if self.state == self.CONNECTED:
             self.fail("lost the broker %s" % self.broker())
         elif self.state == self.CONNECTING:
-            self.fail("the broker %s closed the connection without answering"
-                      % self.broker())
+            # a TLS listener closes on a plain CONNECT without a word (mosquitto)
+            hint = "" if self.tls else ": is it a TLS port (mqtts://, usually 8883)?"
+            self.fail("the broker %s closed the connection without answering%s"
+                      % (self.broker(), hint))
 
     def on_message(self, client, userdata, message):
         if not any(mqtt.topic_matches_sub(t, message.topic) for t in self.topics):
