@@ -20,11 +20,14 @@ from __future__ import annotations
 
 import random
 import re
+import select
 import time
 from collections import deque
 from dataclasses import dataclass
+from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
+from commonlang.messaging import broker_socket
 from commonlang.messaging.line import PREFIX, escape, frame, unescape, unframe  # noqa: F401
 from commonlang.messaging.topics import filter_problem, topic_problem
 
@@ -34,7 +37,8 @@ CONNECT_TIMEOUT_S = 5.0      # an attempt that has no CONNACK by then has failed
 MAX_BACKOFF_S = 30.0         # the longest wait between two attempts
 STEADY_S = 10.0              # a connection this old resets the waits to 1 s
 KEEPALIVE_S = 30
-WAITING, CONNECTING, CONNECTED = "waiting", "connecting", "connected"
+WAITING, OPENING, CONNECTING, CONNECTED = "waiting", "opening", "connecting", "connected"
+STEP_BUDGET_S = 0.005        # what reading the broker's packets may take in one step
 # the serial side (docs/mqtt.md, "Line protocol")
 LINE_LIMIT = 108             # MQTT_LINE_LIMIT of ShieldBot1: the longest line the board takes
 _CHECK_AT_END = re.compile(rb" \*[0-9A-F]{6}$")    # of a protocol line, maybe damaged
@@ -60,21 +64,44 @@ class BrokerAddress:
     port: int = 1883
     username: str = ""
     password: str = ""
+    # mqtts:// (docs/mqtt.md, "A broker in the cloud")
+    tls: bool = False
+    ca_file: str = ""            # the authorities to trust (empty: the system's)
+    cert_file: str = ""          # a client certificate, and its key
+    key_file: str = ""
+    insecure: bool = False       # no check of the broker's certificate at all
+
+    @property
+    def url(self) -> str:
+        return f"{'mqtts' if self.tls else 'mqtt'}://{self.host}:{self.port}"
 
 
-def parse_broker(url: str) -> BrokerAddress:
-    """mqtt://[user[:password]@]host[:port] -> BrokerAddress."""
+def parse_broker(url: str, ca_file="", cert_file="", key_file="",
+                 insecure=False) -> BrokerAddress:
+    """mqtt[s]://[user[:password]@]host[:port] -> BrokerAddress; the TLS files
+    and flag are for an mqtts:// URL only."""
     parts = urlsplit(url if "://" in url else f"mqtt://{url}")
-    if parts.scheme not in ("mqtt", "tcp"):
-        raise BridgeError(f"broker URL must start with mqtt://, not '{parts.scheme}://'")
+    if parts.scheme not in ("mqtt", "tcp", "mqtts", "ssl"):
+        raise BridgeError(f"broker URL must start with mqtt:// or mqtts://, "
+                          f"not '{parts.scheme}://'")
+    tls = parts.scheme in ("mqtts", "ssl")
     if not parts.hostname:
         raise BridgeError(f"no host in broker URL '{url}'")
     try:
-        port = parts.port or 1883
+        port = parts.port or (8883 if tls else 1883)
     except ValueError:
         raise BridgeError(f"bad port in broker URL '{url}'") from None
+    if not tls and (ca_file or cert_file or key_file or insecure):
+        raise BridgeError(f"a CA file, client certificate or --insecure is for TLS: "
+                          f"use mqtts:// in '{url}'")
+    if key_file and not cert_file:
+        raise BridgeError("a client key needs its certificate (--cert-file)")
+    for name in (ca_file, cert_file, key_file):
+        if name and not Path(name).is_file():
+            raise BridgeError(f"no such file: {name}")
     return BrokerAddress(parts.hostname, port, unquote(parts.username or ""),
-                         unquote(parts.password or ""))
+                         unquote(parts.password or ""), tls, str(ca_file or ""),
+                         str(cert_file or ""), str(key_file or ""), bool(insecure))
 
 
 class Bridge:
@@ -128,6 +155,10 @@ class Bridge:
         self.client.on_connect = self._on_connect
         self.client.on_disconnect = self._on_disconnect
         self.client.on_message = self._on_message
+        # a fleet simulation's network opens no socket (paho_standin.py)
+        self.simulated = getattr(mqtt, "SIMULATED_NETWORK", False)
+        self.tls = None if self.simulated else broker_socket.tls_context(broker)
+        self.opening = None            # the BrokerSocket of the attempt under way
 
     # ----- reporting ------------------------------------------------------------
 
@@ -179,6 +210,12 @@ class Bridge:
             self.serial.write(frame(body))
         except Exception as exc:
             self._serial_gone(exc)
+
+    def _serial_fds(self):
+        try:
+            return [self.serial.fileno()] if self.serial is not None else []
+        except (AttributeError, OSError, ValueError):   # a serial line with no descriptor
+            return []
 
     def _read_board(self):
         if self.serial is None:
@@ -335,6 +372,9 @@ class Bridge:
             self.client.disconnect()      # closes the attempt's socket, if any
         except Exception:
             pass
+        if self.opening is not None:
+            self.opening.close()
+            self.opening = None
 
     def _on_connect(self, client, userdata, flags, reason, *rest):
         if self.broker_state != CONNECTING:
@@ -373,8 +413,10 @@ class Bridge:
         if self.broker_state == CONNECTED:
             self._broker_failed(f"lost the broker {self._address()}")
         elif self.broker_state == CONNECTING:
+            # a TLS listener closes on a plain CONNECT without a word (mosquitto)
+            hint = "" if self.broker.tls else ": is it a TLS port (mqtts://, usually 8883)?"
             self._broker_failed(f"the broker {self._address()} closed the connection "
-                                "without answering")
+                                f"without answering{hint}")
 
     def _on_message(self, client, userdata, message):
         topic = message.topic
@@ -396,20 +438,70 @@ class Bridge:
         self.inbox.append((topic, payload))
 
     def _ensure_broker(self):
-        """Start an attempt when one is due; give up one that got no answer in time."""
+        """Start an attempt when one is due, move its socket on, and give up one
+        that got no answer in time (after reading what has arrived: step())."""
         now = self.clock()
         if self.broker_state == WAITING and now >= self.broker_retry_at:
-            self.broker_state = CONNECTING
             self.broker_deadline = now + CONNECT_TIMEOUT_S
-            try:
-                self.client.connect(self.broker.host, self.broker.port, KEEPALIVE_S)
-            except (OSError, ValueError) as exc:
-                self._broker_failed(f"broker {self._address()} unreachable ({exc})")
-        elif self.broker_state == CONNECTING and now >= self.broker_deadline:
-            self._broker_failed(f"no answer from the broker {self._address()} within "
-                                f"{CONNECT_TIMEOUT_S:g} s")
+            self.broker_state = OPENING
+            if not self.simulated:
+                try:
+                    self.opening = broker_socket.BrokerSocket(
+                        self.broker.host, self.broker.port, self.tls)
+                except (OSError, ValueError) as exc:
+                    self._broker_failed(f"broker {self._address()} unreachable ({exc})")
+                    return
+        if self.broker_state == OPENING:
+            self._open()
         elif self.broker_state == CONNECTED and now - self.connected_at >= STEADY_S:
             self.failures = 0
+
+    def _open(self):
+        if self.opening is not None:
+            try:
+                if not self.opening.step():
+                    return
+            except (OSError, ValueError) as exc:     # ssl's errors among them
+                problem = broker_socket.tls_problem(exc, self._address()) \
+                    if self.broker.tls else None
+                self._broker_failed(problem or f"broker {self._address()} unreachable ({exc})")
+                return
+            broker_socket.hand_to(self.client, self.opening.sock)
+            self.opening = None
+        self.broker_state = CONNECTING
+        try:
+            self.client.connect(self.broker.host, self.broker.port, KEEPALIVE_S)
+        except (OSError, ValueError) as exc:
+            self._broker_failed(f"broker {self._address()} unreachable ({exc})")
+
+    def _read_broker(self, wait):
+        """Every packet that has arrived, for up to STEP_BUDGET_S (a burst is
+        drained by time, not a packet a step); then writes and keep-alive."""
+        client = self.client
+        if self.simulated:
+            client.loop(wait)
+            return
+        if self.broker_state not in (CONNECTING, CONNECTED):
+            fds = self._serial_fds()
+            if fds:
+                select.select(fds, [], [], wait)
+            else:
+                time.sleep(wait)
+            return
+        until = time.monotonic() + STEP_BUDGET_S
+        sock = client.socket()
+        if not broker_socket.readable(sock):
+            # nothing yet: wait a little for the broker -- or the board, whose
+            # polls must not wait for the broker's silence to end
+            select.select([sock] + self._serial_fds(), [], [], wait)
+        while self.broker_state in (CONNECTING, CONNECTED) and \
+                broker_socket.readable(client.socket()):
+            if client.loop_read() != 0 or time.monotonic() >= until:
+                break
+        if self.broker_state in (CONNECTING, CONNECTED):
+            if client.want_write():
+                client.loop_write()
+            client.loop_misc()
 
     # ----- running ------------------------------------------------------------------
 
@@ -419,11 +511,13 @@ class Bridge:
         self._ensure_broker()
         self._read_board()
         try:
-            status = self.client.loop(wait)
+            self._read_broker(wait)
         except (OSError, ValueError):
-            status = -1
-        if status != 0:
-            time.sleep(wait)  # no connection: loop() returned at once
+            time.sleep(wait)
+        # a deadline is looked at only after what has arrived was read
+        if self.broker_state in (OPENING, CONNECTING) and self.clock() >= self.broker_deadline:
+            self._broker_failed(f"no answer from the broker {self._address()} within "
+                                f"{CONNECT_TIMEOUT_S:g} s")
 
     def run(self, duration=None):
         """Relay until `duration` seconds have passed (forever when None)."""

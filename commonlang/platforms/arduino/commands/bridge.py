@@ -15,7 +15,15 @@ def register(sub):
     p.add_argument("--port", required=True,
                    help="serial port of the board, or 'auto' for the one Arduino-like port")
     p.add_argument("--broker", required=True, metavar="URL",
-                   help="mqtt://[user[:password]@]host[:port]")
+                   help="mqtt://[user[:password]@]host[:port], or mqtts://... for TLS "
+                        "(port 8883 unless given)")
+    tls = p.add_argument_group("TLS (mqtts://; docs/mqtt.md, \"A broker in the cloud\")")
+    tls.add_argument("--ca-file", metavar="PEM",
+                     help="the certificate authorities to trust (default: the system's)")
+    tls.add_argument("--cert-file", metavar="PEM", help="a client certificate")
+    tls.add_argument("--key-file", metavar="PEM", help="the client certificate's key")
+    tls.add_argument("--insecure", action="store_true",
+                     help="do not check the broker's certificate (self-signed test brokers only)")
     p.add_argument("--baud", type=int, default=115200, help="serial speed (default 115200)")
     p.add_argument("--duration", type=float, metavar="SECONDS",
                    help="stop after this many seconds (default: run until Ctrl-C)")
@@ -30,7 +38,8 @@ def run_bridge(args, console):
     from commonlang.platform.bridge import Bridge, BridgeError, parse_broker
 
     try:
-        broker = parse_broker(args.broker)
+        broker = parse_broker(args.broker, args.ca_file, args.cert_file, args.key_file,
+                              args.insecure)
     except BridgeError as exc:
         raise UsageError(str(exc)) from None
     port = args.port
@@ -45,7 +54,9 @@ def run_bridge(args, console):
 
     bridge = Bridge(port, broker, baud=args.baud, show=show,
                     topic_limit=args.topic_limit, payload_limit=args.payload_limit)
-    show(f"colc bridge: {port} <-> mqtt://{broker.host}:{broker.port}")
+    show(f"colc bridge: {port} <-> {broker.url}")
+    if broker.insecure:
+        show("colc bridge: TLS without checking the broker's certificate (--insecure)")
     try:
         bridge.run(args.duration)
     except KeyboardInterrupt:

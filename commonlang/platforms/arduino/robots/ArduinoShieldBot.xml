@@ -31,7 +31,9 @@
   <setting name="MQTT_QUEUE_LIMIT" min="1" max="8"><doc>received messages held until ReceivedMessage takes them</doc></setting>
   <setting name="MQTT_PAYLOAD_LIMIT" min="1" max="64"><doc>characters in a message</doc></setting>
   <setting name="MQTT_LINE_LIMIT" min="16" max="160"><doc>characters in a bridge protocol line</doc></setting>
-  <setting name="MQTT_ANSWER_MS" min="1" max="1000"><doc>how long the board waits for the bridge's answer</doc></setting>
+  <setting name="MQTT_ANSWER_MS" min="1" max="1000"><doc>how long a poll waits for the bridge's answer before it counts as lost</doc></setting>
+  <setting name="MQTT_POLL_MS" min="1" max="1000"><doc>the time between two polls while the bridge answers and has nothing waiting</doc></setting>
+  <setting name="SERIAL_OUT_LIMIT" min="16" max="1024"><doc>bytes of serial output held while the line is busy (Log, the bridge's lines)</doc></setting>
   <setting name="SERVO_STOP_US" min="1000" max="2000"><doc>the servo pulse that stops a wheel</doc></setting>
   <setting name="SERVO_SPEED_US" min="0" max="500"><doc>how far from the stop pulse full speed is</doc></setting>
   <setting name="TURN_MS_PER_DEGREE" min="1" max="100"/>
@@ -55,7 +57,40 @@
     digitalWrite(LEFT_SERVO_PIN, LOW);    // no more pulses: the servos stop
     digitalWrite(RIGHT_SERVO_PIN, LOW);
     serialStart();
+    serialFlush();                        // what was logged before comes first
   ]]></fault>
+
+  <helper name="colcService"><![CDATA[
+    // colc's service layer (docs/runtime.md): what must go on while the robot
+    // drives -- the serial output, the bridge's polls and answers -- is one
+    // function that every wait point calls: driveFor's loop (every drive, Idle),
+    // waitFor (Delay), StartConnection. It stays a null pointer, and costs
+    // nothing, in a program that neither logs nor talks: serialStart() and
+    // StartConnection() set it.
+    void (*colcServiceStep)() = 0;
+
+    inline void colcService() {
+        if (colcServiceStep) {
+            colcServiceStep();
+        }
+    }
+  ]]></helper>
+
+  <helper name="waitFor"><![CDATA[
+    // Wait ms milliseconds from the call, serving meanwhile; counted down a
+    // millisecond at a time from the low 16 bits of micros(), like driveFor.
+    void waitFor(int32_t ms) {
+        uint16_t start = micros();
+        while (ms > 0) {
+            if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
+                start += 1000;
+                ms--;
+            } else {
+                colcService();
+            }
+        }
+    }
+  ]]></helper>
 
   <helper name="driveFor"><![CDATA[
     // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -126,8 +161,91 @@
             if ((!same || (TIFR1 & _BV(TOV1))) &&
                 (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
                 servoPulses(left, right, same);
+            } else {
+                colcService();      // between pulses only: never inside one
             }
         }
+    }
+  ]]></helper>
+
+  <helper name="serialOut"><![CDATA[
+    // Serial output that never stalls the robot: the core's interrupt-driven
+    // buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
+    // baud) once it is full, so Log and the bridge's lines go into this ring of
+    // SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
+    // buffer frees up. A line that does not fit whole is dropped whole and its
+    // bytes counted; the first time the ring has room again one line says how
+    // many were lost (reported once: a log that floods the line would
+    // otherwise flood it with reports).
+    char serialOutRing[SERIAL_OUT_LIMIT];
+    uint16_t serialOutHead = 0;     // the oldest byte
+    uint16_t serialOutCount = 0;
+    uint32_t serialDropped = 0;     // bytes of lines that did not fit
+    bool serialDropSaid = false;
+
+    bool serialRoom(uint16_t bytes) {
+        return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+    }
+
+    void serialPut(char c) {
+        uint16_t at = serialOutHead + serialOutCount;
+        if (at >= SERIAL_OUT_LIMIT) {
+            at -= SERIAL_OUT_LIMIT;
+        }
+        serialOutRing[at] = c;
+        serialOutCount++;
+    }
+
+    void serialPutText(const char *text) {
+        while (*text) {
+            serialPut(*text++);
+        }
+    }
+
+    // Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+    void serialPutText(const __FlashStringHelper *text) {
+        const char *at = (const char *)text;
+        for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+            serialPut(c);
+        }
+    }
+
+    // One line (text and "\r\n", as println sends it), whole or not at all.
+    void serialLine(const char *text, uint16_t length) {
+        if (!serialRoom(length + 2)) {
+            serialDropped += length + 2;
+            return;
+        }
+        serialPutText(text);
+        serialPut('\r');
+        serialPut('\n');
+    }
+
+    void serialDrain() {
+        int room = Serial.availableForWrite();
+        while (serialOutCount && room-- > 0) {
+            Serial.write(serialOutRing[serialOutHead]);
+            if (++serialOutHead == SERIAL_OUT_LIMIT) {
+                serialOutHead = 0;
+            }
+            serialOutCount--;
+        }
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+            char count[11];
+            ultoa(serialDropped, count, 10);
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(count);
+            serialPutText(F(" bytes\r\n"));
+        }
+    }
+
+    // Everything held, out now (before a fault halts the board).
+    void serialFlush() {
+        while (serialOutCount) {
+            serialDrain();
+        }
+        Serial.flush();
     }
   ]]></helper>
 
@@ -138,6 +256,9 @@
         if (!started) {
             Serial.begin(SERIAL_BAUD);
             started = true;
+            if (!colcServiceStep) {
+                colcServiceStep = serialDrain;
+            }
         }
     }
   ]]></helper>
@@ -167,6 +288,8 @@
     uint16_t bridgeEpoch = 0;       // of the bridge's last "up"; every poll echoes it
     uint8_t bridgeTaken = 0;        // number of the last message taken; polls echo it
     uint32_t bridgePolledAt = 0;
+    bool bridgeWaiting = false;     // a poll is out and its answer not yet read
+    bool bridgeMore = false;        // the last answer was a message: more may wait
     uint16_t bridgeCrc;             // of the line being sent
     uint8_t bridgeSent;             // bytes of its BODY so far
 
@@ -182,12 +305,12 @@
     void bridgePut(char c) {
         bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
         bridgeSent++;
-        Serial.write(c);
+        serialPut(c);
     }
 
     void bridgePutHex(uint16_t value, int8_t digits) {
         for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
-            Serial.write("0123456789ABCDEF"[(value >> shift) & 0xF]);
+            serialPut("0123456789ABCDEF"[(value >> shift) & 0xF]);
         }
     }
 
@@ -224,22 +347,32 @@
         }
     }
 
-    void bridgeBegin(const char *verb) {
-        Serial.print(F("@mqtt "));
+    // A line goes into the serial ring whole (the longest the protocol makes is
+    // MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
+    // The protocol makes good a lost poll or sub line; a lost pub is lost.
+    bool bridgeBegin(const char *verb) {
+        if (!serialRoom(MQTT_LINE_LIMIT + 1)) {
+            serialDropped += MQTT_LINE_LIMIT + 1;
+            return false;
+        }
+        serialPutText(F("@mqtt "));
         bridgeCrc = 0xFFFF;
         bridgeSent = 0;
         bridgePutText(verb);
+        return true;
     }
 
     void bridgeEnd() {
-        Serial.print(F(" *"));
+        serialPutText(F(" *"));
         bridgePutHex(bridgeSent, 2);
         bridgePutHex(bridgeCrc, 4);
-        Serial.write('\n');
+        serialPut('\n');
     }
 
     void bridgeSend(const char *verb, const char *topic, const char *payload) {
-        bridgeBegin(verb);
+        if (!bridgeBegin(verb)) {
+            return;
+        }
         if (topic) {
             bridgePut(' ');
             bridgePutEscaped(topic, true);
@@ -367,6 +500,8 @@
     void bridgeHandle(char *body) {
         bridgeAnswering = true;
         bridgeMissed = 0;
+        bridgeWaiting = false;
+        bridgeMore = strncmp(body, "msg ", 4) == 0;
         if (strncmp(body, "up ", 3) == 0) {
             bridgeUp = true;
             bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
@@ -426,25 +561,43 @@
         return false;
     }
 
-    // Ask the bridge for its state and one message, and wait briefly for the answer.
+    // Ask the bridge for its state and one message; the answer is read by a
+    // later step of the service, so the robot never waits for it.
     void bridgePoll() {
-        bridgePolledAt = millis();
-        bridgeBegin("poll");
+        if (!bridgeBegin("poll")) {
+            return;
+        }
         bridgePutNumber(bridgeEpoch);
         bridgePutNumber(bridgeTaken);
         bridgePutNumber(bridgeTopicCount);
         bridgeEnd();
-        while (millis() - bridgePolledAt < MQTT_ANSWER_MS) {
-            if (bridgeRead()) {
-                return;
+        bridgePolledAt = millis();
+        bridgeWaiting = true;
+    }
+
+    // One step of the bridge's service: what has arrived, a poll that got no
+    // answer in MQTT_ANSWER_MS, and the next poll when it is due -- at once after
+    // a message (more may wait), every MQTT_POLL_MS while the bridge answers and
+    // has a broker, about once a second otherwise (no bridge, or no broker).
+    void bridgeService() {
+        serialDrain();
+        while (bridgeRead()) {
+        }
+        uint32_t since = millis() - bridgePolledAt;
+        if (bridgeWaiting && since >= MQTT_ANSWER_MS) {
+            bridgeWaiting = false;
+            // one lost answer is noise; three in a row, no bridge listening
+            if (bridgeMissed < 3 && ++bridgeMissed == 3) {
+                bridgeAnswering = false;
+                bridgeUp = false;
             }
         }
-        // one lost answer is noise; three in a row, no bridge listening: poll again
-        // only now and then
-        if (bridgeMissed < 3 && ++bridgeMissed == 3) {
-            bridgeAnswering = false;
-            bridgeUp = false;
+        if (!bridgeWaiting && ((bridgeAnswering && bridgeUp && (bridgeMore || since >= MQTT_POLL_MS))
+                               || since >= 1000)) {
+            bridgeMore = false;
+            bridgePoll();
         }
+        serialDrain();
     }
   ]]></helper>
 
@@ -554,9 +707,7 @@
     <doc>Wait time milliseconds without driving the servos.</doc>
     <param name="time" type="int"/>
     <body><![CDATA[
-      if (time > 0) {
-          delay(time);
-      }
+      waitFor(time);
     ]]></body>
   </metamethod>
 
@@ -577,13 +728,12 @@
   </metamethod>
 
   <metamethod name="StartConnection">
-    <doc>Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.</doc>
+    <doc>Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.</doc>
     <body><![CDATA[
+      // From now on every wait point serves the bridge too (docs/runtime.md).
       serialStart();
-      // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
-      if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
-          bridgePoll();
-      }
+      colcServiceStep = bridgeService;
+      bridgeService();
     ]]></body>
   </metamethod>
 
@@ -640,7 +790,7 @@
     <param name="text" type="string"/>
     <body><![CDATA[
       serialStart();
-      Serial.println(text);
+      serialLine(text.c_str(), text.length());
     ]]></body>
   </metamethod>
 

@@ -20,8 +20,14 @@
   <assign name="MQTT_PAYLOAD_LIMIT">32</assign>
   <!-- the longest protocol line the board takes, marker and checksum included -->
   <assign name="MQTT_LINE_LIMIT">108</assign>
-  <!-- how long the board waits for the bridge to answer a poll -->
+  <!-- how long a poll waits for the bridge's answer; the time between polls -->
   <assign name="MQTT_ANSWER_MS">50</assign>
+  <assign name="MQTT_POLL_MS">20</assign>
+  <!-- serial output held while the line is busy (Log, the bridge's lines): the
+       largest of the examples (Messages) leaves 1356 of the Uno's 2048 bytes of
+       RAM; a fifth of that holds 20 log lines of 10 characters, and the stack
+       keeps more than 1 KB -->
+  <assign name="SERIAL_OUT_LIMIT">256</assign>
   <!-- servo calibration: 1500 us stops a wheel, +/-200 us is full speed -->
   <assign name="SERVO_STOP_US">1500</assign>
   <assign name="SERVO_SPEED_US">200</assign>

@@ -7,40 +7,6 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
-// A string argument made of pieces (literals in flash, numbers, strings), printed
-// piece by piece: building an Arduino String would need the heap. A metamethod that
-// only prints its string parameter takes the pieces (a ColcJoin of them, or one
-// alone) and prints them with colcPrint/colcPrintln, each with the output's own
-// print(), so no virtual call stands between them. The pieces live until the call
-// they are passed to returns.
-template <typename A, typename B>
-struct ColcJoin {
-    const A &a;
-    const B &b;
-};
-
-template <typename A, typename B>
-ColcJoin<A, B> colcJoin(const A &a, const B &b) {
-    return ColcJoin<A, B>{a, b};
-}
-
-template <typename Out, typename A>
-size_t colcPrint(Out &out, const A &piece) {
-    return out.print(piece);
-}
-
-template <typename Out, typename A, typename B>
-size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
-    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
-    return printed + colcPrint(out, text.b);
-}
-
-template <typename Out, typename A>
-size_t colcPrintln(Out &out, const A &text) {
-    size_t printed = colcPrint(out, text);
-    return printed + out.println();
-}
-
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -59,6 +25,8 @@ const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
+const int32_t MQTT_POLL_MS = 20;
+const int32_t SERIAL_OUT_LIMIT = 256;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -73,10 +41,41 @@ void Idle(int32_t time);
 void Delay(int32_t time);
 void LightOn();
 void LightOff();
-template <typename ColcText0>
-void Log(const ColcText0 &text);
+void Log(String text);
 
-#line 61 "<colc-library>/ArduinoShieldBot.xml"
+#line 64 "<colc-library>/ArduinoShieldBot.xml"
+// colc's service layer (docs/runtime.md): what must go on while the robot
+// drives -- the serial output, the bridge's polls and answers -- is one
+// function that every wait point calls: driveFor's loop (every drive, Idle),
+// waitFor (Delay), StartConnection. It stays a null pointer, and costs
+// nothing, in a program that neither logs nor talks: serialStart() and
+// StartConnection() set it.
+void (*colcServiceStep)() = 0;
+
+inline void colcService() {
+    if (colcServiceStep) {
+        colcServiceStep();
+    }
+}
+#line 61 "BumpCounterShieldBot1.ino"
+
+#line 80 "<colc-library>/ArduinoShieldBot.xml"
+// Wait ms milliseconds from the call, serving meanwhile; counted down a
+// millisecond at a time from the low 16 bits of micros(), like driveFor.
+void waitFor(int32_t ms) {
+    uint16_t start = micros();
+    while (ms > 0) {
+        if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
+            start += 1000;
+            ms--;
+        } else {
+            colcService();
+        }
+    }
+}
+#line 77 "BumpCounterShieldBot1.ino"
+
+#line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -145,110 +144,193 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
+        } else {
+            colcService();      // between pulses only: never inside one
         }
     }
 }
-#line 152 "BumpCounterShieldBot1.ino"
+#line 153 "BumpCounterShieldBot1.ino"
 
-#line 135 "<colc-library>/ArduinoShieldBot.xml"
+#line 172 "<colc-library>/ArduinoShieldBot.xml"
+// Serial output that never stalls the robot: the core's interrupt-driven
+// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
+// baud) once it is full, so Log and the bridge's lines go into this ring of
+// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
+// buffer frees up. A line that does not fit whole is dropped whole and its
+// bytes counted; the first time the ring has room again one line says how
+// many were lost (reported once: a log that floods the line would
+// otherwise flood it with reports).
+char serialOutRing[SERIAL_OUT_LIMIT];
+uint16_t serialOutHead = 0;     // the oldest byte
+uint16_t serialOutCount = 0;
+uint32_t serialDropped = 0;     // bytes of lines that did not fit
+bool serialDropSaid = false;
+
+bool serialRoom(uint16_t bytes) {
+    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+}
+
+void serialPut(char c) {
+    uint16_t at = serialOutHead + serialOutCount;
+    if (at >= SERIAL_OUT_LIMIT) {
+        at -= SERIAL_OUT_LIMIT;
+    }
+    serialOutRing[at] = c;
+    serialOutCount++;
+}
+
+void serialPutText(const char *text) {
+    while (*text) {
+        serialPut(*text++);
+    }
+}
+
+// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+void serialPutText(const __FlashStringHelper *text) {
+    const char *at = (const char *)text;
+    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+        serialPut(c);
+    }
+}
+
+// One line (text and "\r\n", as println sends it), whole or not at all.
+void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDropped += length + 2;
+        return;
+    }
+    serialPutText(text);
+    serialPut('\r');
+    serialPut('\n');
+}
+
+void serialDrain() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialDrain();
+    }
+    Serial.flush();
+}
+#line 234 "BumpCounterShieldBot1.ino"
+
+#line 253 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
     if (!started) {
         Serial.begin(SERIAL_BAUD);
         started = true;
+        if (!colcServiceStep) {
+            colcServiceStep = serialDrain;
+        }
     }
 }
-#line 163 "BumpCounterShieldBot1.ino"
+#line 248 "BumpCounterShieldBot1.ino"
 
-#line 452 "<colc-library>/ArduinoShieldBot.xml"
+#line 605 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 170 "BumpCounterShieldBot1.ino"
+#line 255 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 473 "<colc-library>/ArduinoShieldBot.xml"
+#line 626 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 176 "BumpCounterShieldBot1.ino"
+#line 261 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 478 "<colc-library>/ArduinoShieldBot.xml"
+#line 631 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 183 "BumpCounterShieldBot1.ino"
+#line 268 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 526 "<colc-library>/ArduinoShieldBot.xml"
+#line 679 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 190 "BumpCounterShieldBot1.ino"
+#line 275 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 532 "<colc-library>/ArduinoShieldBot.xml"
+#line 685 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 197 "BumpCounterShieldBot1.ino"
+#line 282 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 538 "<colc-library>/ArduinoShieldBot.xml"
+#line 691 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 204 "BumpCounterShieldBot1.ino"
+#line 289 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 544 "<colc-library>/ArduinoShieldBot.xml"
+#line 697 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 211 "BumpCounterShieldBot1.ino"
+#line 296 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 550 "<colc-library>/ArduinoShieldBot.xml"
+#line 703 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 218 "BumpCounterShieldBot1.ino"
+#line 303 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 557 "<colc-library>/ArduinoShieldBot.xml"
-    if (time > 0) {
-        delay(time);
-    }
-#line 227 "BumpCounterShieldBot1.ino"
+#line 710 "<colc-library>/ArduinoShieldBot.xml"
+    waitFor(time);
+#line 310 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 566 "<colc-library>/ArduinoShieldBot.xml"
+#line 717 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 235 "BumpCounterShieldBot1.ino"
+#line 318 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 574 "<colc-library>/ArduinoShieldBot.xml"
+#line 725 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 243 "BumpCounterShieldBot1.ino"
+#line 326 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-template <typename ColcText0>
-void Log(const ColcText0 &text) {
-#line 642 "<colc-library>/ArduinoShieldBot.xml"
+void Log(String text) {
+#line 792 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    colcPrintln(Serial, text);
-#line 252 "BumpCounterShieldBot1.ino"
+    serialLine(text.c_str(), text.length());
+#line 334 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -256,7 +338,7 @@ int32_t bumps = 0;
 bool turnLeftNext = true;
 
 void setup() {
-#line 40 "<colc-library>/ArduinoShieldBot.xml"
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
@@ -267,11 +349,11 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 271 "BumpCounterShieldBot1.ino"
+#line 353 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();
-    Log(F("ready"));
+    Log("ready");
 }
 
 void loop() {
@@ -285,7 +367,7 @@ void loop() {
             TurnRight(90);
         }
         turnLeftNext = !turnLeftNext;
-        Log(colcJoin(F("bumps: "), bumps));
+        Log(String("bumps: ") + bumps);
         if (bumps % 5 == 0) {
             Idle(2000);
         }

@@ -7,40 +7,6 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
-// A string argument made of pieces (literals in flash, numbers, strings), printed
-// piece by piece: building an Arduino String would need the heap. A metamethod that
-// only prints its string parameter takes the pieces (a ColcJoin of them, or one
-// alone) and prints them with colcPrint/colcPrintln, each with the output's own
-// print(), so no virtual call stands between them. The pieces live until the call
-// they are passed to returns.
-template <typename A, typename B>
-struct ColcJoin {
-    const A &a;
-    const B &b;
-};
-
-template <typename A, typename B>
-ColcJoin<A, B> colcJoin(const A &a, const B &b) {
-    return ColcJoin<A, B>{a, b};
-}
-
-template <typename Out, typename A>
-size_t colcPrint(Out &out, const A &piece) {
-    return out.print(piece);
-}
-
-template <typename Out, typename A, typename B>
-size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
-    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
-    return printed + colcPrint(out, text.b);
-}
-
-template <typename Out, typename A>
-size_t colcPrintln(Out &out, const A &text) {
-    size_t printed = colcPrint(out, text);
-    return printed + out.println();
-}
-
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -59,6 +25,8 @@ const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
+const int32_t MQTT_POLL_MS = 20;
+const int32_t SERIAL_OUT_LIMIT = 256;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -67,8 +35,7 @@ bool GoTo(int32_t origin, int32_t destination);
 void PickUp(int32_t item, int32_t room);
 void PutDown(int32_t item, int32_t room);
 void Idle(int32_t time);
-template <typename ColcText0>
-void Log(const ColcText0 &text);
+void Log(String text);
 void errand();
 bool colc_goal(int32_t goal);
 bool colc_do(int32_t action, String note);
@@ -77,7 +44,23 @@ void colc_reach(int32_t goal);
 void colc_achieve_1();
 void colc_achieve_2();
 
-#line 61 "<colc-library>/ArduinoShieldBot.xml"
+#line 64 "<colc-library>/ArduinoShieldBot.xml"
+// colc's service layer (docs/runtime.md): what must go on while the robot
+// drives -- the serial output, the bridge's polls and answers -- is one
+// function that every wait point calls: driveFor's loop (every drive, Idle),
+// waitFor (Delay), StartConnection. It stays a null pointer, and costs
+// nothing, in a program that neither logs nor talks: serialStart() and
+// StartConnection() set it.
+void (*colcServiceStep)() = 0;
+
+inline void colcService() {
+    if (colcServiceStep) {
+        colcServiceStep();
+    }
+}
+#line 62 "DeliveryShieldBot1.ino"
+
+#line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -146,32 +129,118 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
+        } else {
+            colcService();      // between pulses only: never inside one
         }
     }
 }
-#line 153 "DeliveryShieldBot1.ino"
+#line 138 "DeliveryShieldBot1.ino"
 
-#line 135 "<colc-library>/ArduinoShieldBot.xml"
+#line 172 "<colc-library>/ArduinoShieldBot.xml"
+// Serial output that never stalls the robot: the core's interrupt-driven
+// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
+// baud) once it is full, so Log and the bridge's lines go into this ring of
+// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
+// buffer frees up. A line that does not fit whole is dropped whole and its
+// bytes counted; the first time the ring has room again one line says how
+// many were lost (reported once: a log that floods the line would
+// otherwise flood it with reports).
+char serialOutRing[SERIAL_OUT_LIMIT];
+uint16_t serialOutHead = 0;     // the oldest byte
+uint16_t serialOutCount = 0;
+uint32_t serialDropped = 0;     // bytes of lines that did not fit
+bool serialDropSaid = false;
+
+bool serialRoom(uint16_t bytes) {
+    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+}
+
+void serialPut(char c) {
+    uint16_t at = serialOutHead + serialOutCount;
+    if (at >= SERIAL_OUT_LIMIT) {
+        at -= SERIAL_OUT_LIMIT;
+    }
+    serialOutRing[at] = c;
+    serialOutCount++;
+}
+
+void serialPutText(const char *text) {
+    while (*text) {
+        serialPut(*text++);
+    }
+}
+
+// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+void serialPutText(const __FlashStringHelper *text) {
+    const char *at = (const char *)text;
+    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+        serialPut(c);
+    }
+}
+
+// One line (text and "\r\n", as println sends it), whole or not at all.
+void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDropped += length + 2;
+        return;
+    }
+    serialPutText(text);
+    serialPut('\r');
+    serialPut('\n');
+}
+
+void serialDrain() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialDrain();
+    }
+    Serial.flush();
+}
+#line 219 "DeliveryShieldBot1.ino"
+
+#line 253 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
     if (!started) {
         Serial.begin(SERIAL_BAUD);
         started = true;
+        if (!colcServiceStep) {
+            colcServiceStep = serialDrain;
+        }
     }
 }
-#line 164 "DeliveryShieldBot1.ino"
+#line 233 "DeliveryShieldBot1.ino"
 
-#line 452 "<colc-library>/ArduinoShieldBot.xml"
+#line 605 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 171 "DeliveryShieldBot1.ino"
+#line 240 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 661 "<colc-library>/ArduinoShieldBot.xml"
+#line 811 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -185,42 +254,41 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 189 "DeliveryShieldBot1.ino"
+#line 258 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 690 "<colc-library>/ArduinoShieldBot.xml"
+#line 840 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 199 "DeliveryShieldBot1.ino"
+#line 268 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 709 "<colc-library>/ArduinoShieldBot.xml"
+#line 859 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 208 "DeliveryShieldBot1.ino"
+#line 277 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 550 "<colc-library>/ArduinoShieldBot.xml"
+#line 703 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 215 "DeliveryShieldBot1.ino"
+#line 284 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-template <typename ColcText0>
-void Log(const ColcText0 &text) {
-#line 642 "<colc-library>/ArduinoShieldBot.xml"
+void Log(String text) {
+#line 792 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    colcPrintln(Serial, text);
-#line 224 "DeliveryShieldBot1.ino"
+    serialLine(text.c_str(), text.length());
+#line 292 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -252,7 +320,7 @@ int32_t colc_next = 0;
 int32_t colc_budget = 0;
 
 void setup() {
-#line 40 "<colc-library>/ArduinoShieldBot.xml"
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
@@ -263,14 +331,14 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 267 "DeliveryShieldBot1.ino"
+#line 335 "DeliveryShieldBot1.ino"
 }
 
 void loop() {
     if (errands == 0) {
         errand();
         errands++;
-        Log(F("errand done"));
+        Log("errand done");
     }
     Idle(500);
 }
@@ -296,13 +364,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_path_hall_kitchen)) {
             return false;
         }
-        Log(colcJoin(note, F("GoTo(hall, kitchen)")));
+        Log(note + "GoTo(hall, kitchen)");
         done = GoTo(0, 1);
         if (done) {
             colc_at_hall = false;
             colc_at_kitchen = true;
         } else {
-            Log(F("colc failed: GoTo(hall, kitchen)"));
+            Log("colc failed: GoTo(hall, kitchen)");
             colc_path_hall_kitchen = false;
         }
         return done;
@@ -311,13 +379,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_path_hall_lab)) {
             return false;
         }
-        Log(colcJoin(note, F("GoTo(hall, lab)")));
+        Log(note + "GoTo(hall, lab)");
         done = GoTo(0, 3);
         if (done) {
             colc_at_hall = false;
             colc_at_lab = true;
         } else {
-            Log(F("colc failed: GoTo(hall, lab)"));
+            Log("colc failed: GoTo(hall, lab)");
             colc_path_hall_lab = false;
         }
         return done;
@@ -326,13 +394,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_path_kitchen_hall)) {
             return false;
         }
-        Log(colcJoin(note, F("GoTo(kitchen, hall)")));
+        Log(note + "GoTo(kitchen, hall)");
         done = GoTo(1, 0);
         if (done) {
             colc_at_kitchen = false;
             colc_at_hall = true;
         } else {
-            Log(F("colc failed: GoTo(kitchen, hall)"));
+            Log("colc failed: GoTo(kitchen, hall)");
             colc_path_kitchen_hall = false;
         }
         return done;
@@ -341,13 +409,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_path_kitchen_office)) {
             return false;
         }
-        Log(colcJoin(note, F("GoTo(kitchen, office)")));
+        Log(note + "GoTo(kitchen, office)");
         done = GoTo(1, 2);
         if (done) {
             colc_at_kitchen = false;
             colc_at_office = true;
         } else {
-            Log(F("colc failed: GoTo(kitchen, office)"));
+            Log("colc failed: GoTo(kitchen, office)");
             colc_path_kitchen_office = false;
         }
         return done;
@@ -356,13 +424,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_path_office_kitchen)) {
             return false;
         }
-        Log(colcJoin(note, F("GoTo(office, kitchen)")));
+        Log(note + "GoTo(office, kitchen)");
         done = GoTo(2, 1);
         if (done) {
             colc_at_office = false;
             colc_at_kitchen = true;
         } else {
-            Log(F("colc failed: GoTo(office, kitchen)"));
+            Log("colc failed: GoTo(office, kitchen)");
             colc_path_office_kitchen = false;
         }
         return done;
@@ -371,13 +439,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_path_office_lab)) {
             return false;
         }
-        Log(colcJoin(note, F("GoTo(office, lab)")));
+        Log(note + "GoTo(office, lab)");
         done = GoTo(2, 3);
         if (done) {
             colc_at_office = false;
             colc_at_lab = true;
         } else {
-            Log(F("colc failed: GoTo(office, lab)"));
+            Log("colc failed: GoTo(office, lab)");
             colc_path_office_lab = false;
         }
         return done;
@@ -386,13 +454,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_path_lab_hall)) {
             return false;
         }
-        Log(colcJoin(note, F("GoTo(lab, hall)")));
+        Log(note + "GoTo(lab, hall)");
         done = GoTo(3, 0);
         if (done) {
             colc_at_lab = false;
             colc_at_hall = true;
         } else {
-            Log(F("colc failed: GoTo(lab, hall)"));
+            Log("colc failed: GoTo(lab, hall)");
             colc_path_lab_hall = false;
         }
         return done;
@@ -401,13 +469,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_path_lab_office)) {
             return false;
         }
-        Log(colcJoin(note, F("GoTo(lab, office)")));
+        Log(note + "GoTo(lab, office)");
         done = GoTo(3, 2);
         if (done) {
             colc_at_lab = false;
             colc_at_office = true;
         } else {
-            Log(F("colc failed: GoTo(lab, office)"));
+            Log("colc failed: GoTo(lab, office)");
             colc_path_lab_office = false;
         }
         return done;
@@ -416,7 +484,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_free && colc_placed_cup_hall)) {
             return false;
         }
-        Log(colcJoin(note, F("PickUp(cup, hall)")));
+        Log(note + "PickUp(cup, hall)");
         PickUp(4, 0);
         colc_free = false;
         colc_placed_cup_hall = false;
@@ -428,7 +496,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_free && colc_placed_cup_kitchen)) {
             return false;
         }
-        Log(colcJoin(note, F("PickUp(cup, kitchen)")));
+        Log(note + "PickUp(cup, kitchen)");
         PickUp(4, 1);
         colc_free = false;
         colc_placed_cup_kitchen = false;
@@ -440,7 +508,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_free && colc_placed_cup_office)) {
             return false;
         }
-        Log(colcJoin(note, F("PickUp(cup, office)")));
+        Log(note + "PickUp(cup, office)");
         PickUp(4, 2);
         colc_free = false;
         colc_placed_cup_office = false;
@@ -452,7 +520,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_free && colc_placed_cup_lab)) {
             return false;
         }
-        Log(colcJoin(note, F("PickUp(cup, lab)")));
+        Log(note + "PickUp(cup, lab)");
         PickUp(4, 3);
         colc_free = false;
         colc_placed_cup_lab = false;
@@ -464,7 +532,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_free && colc_placed_book_hall)) {
             return false;
         }
-        Log(colcJoin(note, F("PickUp(book, hall)")));
+        Log(note + "PickUp(book, hall)");
         PickUp(5, 0);
         colc_free = false;
         colc_placed_book_hall = false;
@@ -476,7 +544,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_free && colc_placed_book_kitchen)) {
             return false;
         }
-        Log(colcJoin(note, F("PickUp(book, kitchen)")));
+        Log(note + "PickUp(book, kitchen)");
         PickUp(5, 1);
         colc_free = false;
         colc_placed_book_kitchen = false;
@@ -488,7 +556,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_free && colc_placed_book_office)) {
             return false;
         }
-        Log(colcJoin(note, F("PickUp(book, office)")));
+        Log(note + "PickUp(book, office)");
         PickUp(5, 2);
         colc_free = false;
         colc_placed_book_office = false;
@@ -500,7 +568,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_free && colc_placed_book_lab)) {
             return false;
         }
-        Log(colcJoin(note, F("PickUp(book, lab)")));
+        Log(note + "PickUp(book, lab)");
         PickUp(5, 3);
         colc_free = false;
         colc_placed_book_lab = false;
@@ -512,7 +580,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_carrying_cup)) {
             return false;
         }
-        Log(colcJoin(note, F("PutDown(cup, hall)")));
+        Log(note + "PutDown(cup, hall)");
         PutDown(4, 0);
         colc_carrying_cup = false;
         colc_free = true;
@@ -524,7 +592,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_carrying_cup)) {
             return false;
         }
-        Log(colcJoin(note, F("PutDown(cup, kitchen)")));
+        Log(note + "PutDown(cup, kitchen)");
         PutDown(4, 1);
         colc_carrying_cup = false;
         colc_free = true;
@@ -536,7 +604,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_carrying_cup)) {
             return false;
         }
-        Log(colcJoin(note, F("PutDown(cup, office)")));
+        Log(note + "PutDown(cup, office)");
         PutDown(4, 2);
         colc_carrying_cup = false;
         colc_free = true;
@@ -548,7 +616,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_carrying_cup)) {
             return false;
         }
-        Log(colcJoin(note, F("PutDown(cup, lab)")));
+        Log(note + "PutDown(cup, lab)");
         PutDown(4, 3);
         colc_carrying_cup = false;
         colc_free = true;
@@ -560,7 +628,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_carrying_book)) {
             return false;
         }
-        Log(colcJoin(note, F("PutDown(book, hall)")));
+        Log(note + "PutDown(book, hall)");
         PutDown(5, 0);
         colc_carrying_book = false;
         colc_free = true;
@@ -572,7 +640,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_carrying_book)) {
             return false;
         }
-        Log(colcJoin(note, F("PutDown(book, kitchen)")));
+        Log(note + "PutDown(book, kitchen)");
         PutDown(5, 1);
         colc_carrying_book = false;
         colc_free = true;
@@ -584,7 +652,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_carrying_book)) {
             return false;
         }
-        Log(colcJoin(note, F("PutDown(book, office)")));
+        Log(note + "PutDown(book, office)");
         PutDown(5, 2);
         colc_carrying_book = false;
         colc_free = true;
@@ -596,7 +664,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_carrying_book)) {
             return false;
         }
-        Log(colcJoin(note, F("PutDown(book, lab)")));
+        Log(note + "PutDown(book, lab)");
         PutDown(5, 3);
         colc_carrying_book = false;
         colc_free = true;
@@ -989,7 +1057,7 @@ void colc_reach(int32_t goal) {
             found = colc_search(goal, depth);
         }
         if (!found) {
-            Log(colcJoin(F("colc: goal "), colcJoin(goal, F(" cannot be reached from here"))));
+            Log(String("colc: goal ") + goal + " cannot be reached from here");
             return;
         }
         if (!colc_do(colc_next, String("colc replan ") + goal + ": " + depth + " step(s), next ")) {
@@ -1001,7 +1069,7 @@ void colc_reach(int32_t goal) {
 void colc_achieve_1() {
     bool on_plan = !colc_goal(1);
     if (on_plan) {
-        Log(F("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)"));
+        Log("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)");
     }
     if (on_plan) {
         on_plan = colc_at_hall && colc_path_hall_kitchen;
@@ -1011,7 +1079,7 @@ void colc_achieve_1() {
                 colc_at_hall = false;
                 colc_at_kitchen = true;
             } else {
-                Log(F("colc failed: GoTo(hall, kitchen)"));
+                Log("colc failed: GoTo(hall, kitchen)");
                 colc_path_hall_kitchen = false;
             }
         }
@@ -1034,7 +1102,7 @@ void colc_achieve_1() {
                 colc_at_kitchen = false;
                 colc_at_office = true;
             } else {
-                Log(F("colc failed: GoTo(kitchen, office)"));
+                Log("colc failed: GoTo(kitchen, office)");
                 colc_path_kitchen_office = false;
             }
         }
@@ -1055,8 +1123,8 @@ void colc_achieve_1() {
 void colc_achieve_2() {
     bool on_plan = !colc_goal(2);
     if (on_plan) {
-        Log(F("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),"));
-        Log(F("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)"));
+        Log("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),");
+        Log("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)");
     }
     if (on_plan) {
         on_plan = colc_at_office && colc_path_office_lab;
@@ -1066,7 +1134,7 @@ void colc_achieve_2() {
                 colc_at_office = false;
                 colc_at_lab = true;
             } else {
-                Log(F("colc failed: GoTo(office, lab)"));
+                Log("colc failed: GoTo(office, lab)");
                 colc_path_office_lab = false;
             }
         }
@@ -1089,7 +1157,7 @@ void colc_achieve_2() {
                 colc_at_lab = false;
                 colc_at_hall = true;
             } else {
-                Log(F("colc failed: GoTo(lab, hall)"));
+                Log("colc failed: GoTo(lab, hall)");
                 colc_path_lab_hall = false;
             }
         }
@@ -1102,7 +1170,7 @@ void colc_achieve_2() {
                 colc_at_hall = false;
                 colc_at_kitchen = true;
             } else {
-                Log(F("colc failed: GoTo(hall, kitchen)"));
+                Log("colc failed: GoTo(hall, kitchen)");
                 colc_path_hall_kitchen = false;
             }
         }
@@ -1125,7 +1193,7 @@ void colc_achieve_2() {
                 colc_at_kitchen = false;
                 colc_at_hall = true;
             } else {
-                Log(F("colc failed: GoTo(kitchen, hall)"));
+                Log("colc failed: GoTo(kitchen, hall)");
                 colc_path_kitchen_hall = false;
             }
         }

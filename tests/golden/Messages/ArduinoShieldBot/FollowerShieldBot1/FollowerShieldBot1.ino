@@ -25,6 +25,8 @@ const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
+const int32_t MQTT_POLL_MS = 20;
+const int32_t SERIAL_OUT_LIMIT = 256;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -39,7 +41,39 @@ void Delay(int32_t time);
 void LightOn();
 void LightOff();
 
-#line 61 "<colc-library>/ArduinoShieldBot.xml"
+#line 64 "<colc-library>/ArduinoShieldBot.xml"
+// colc's service layer (docs/runtime.md): what must go on while the robot
+// drives -- the serial output, the bridge's polls and answers -- is one
+// function that every wait point calls: driveFor's loop (every drive, Idle),
+// waitFor (Delay), StartConnection. It stays a null pointer, and costs
+// nothing, in a program that neither logs nor talks: serialStart() and
+// StartConnection() set it.
+void (*colcServiceStep)() = 0;
+
+inline void colcService() {
+    if (colcServiceStep) {
+        colcServiceStep();
+    }
+}
+#line 59 "FollowerShieldBot1.ino"
+
+#line 80 "<colc-library>/ArduinoShieldBot.xml"
+// Wait ms milliseconds from the call, serving meanwhile; counted down a
+// millisecond at a time from the low 16 bits of micros(), like driveFor.
+void waitFor(int32_t ms) {
+    uint16_t start = micros();
+    while (ms > 0) {
+        if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
+            start += 1000;
+            ms--;
+        } else {
+            colcService();
+        }
+    }
+}
+#line 75 "FollowerShieldBot1.ino"
+
+#line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -108,23 +142,109 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
+        } else {
+            colcService();      // between pulses only: never inside one
         }
     }
 }
-#line 115 "FollowerShieldBot1.ino"
+#line 151 "FollowerShieldBot1.ino"
 
-#line 135 "<colc-library>/ArduinoShieldBot.xml"
+#line 172 "<colc-library>/ArduinoShieldBot.xml"
+// Serial output that never stalls the robot: the core's interrupt-driven
+// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
+// baud) once it is full, so Log and the bridge's lines go into this ring of
+// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
+// buffer frees up. A line that does not fit whole is dropped whole and its
+// bytes counted; the first time the ring has room again one line says how
+// many were lost (reported once: a log that floods the line would
+// otherwise flood it with reports).
+char serialOutRing[SERIAL_OUT_LIMIT];
+uint16_t serialOutHead = 0;     // the oldest byte
+uint16_t serialOutCount = 0;
+uint32_t serialDropped = 0;     // bytes of lines that did not fit
+bool serialDropSaid = false;
+
+bool serialRoom(uint16_t bytes) {
+    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+}
+
+void serialPut(char c) {
+    uint16_t at = serialOutHead + serialOutCount;
+    if (at >= SERIAL_OUT_LIMIT) {
+        at -= SERIAL_OUT_LIMIT;
+    }
+    serialOutRing[at] = c;
+    serialOutCount++;
+}
+
+void serialPutText(const char *text) {
+    while (*text) {
+        serialPut(*text++);
+    }
+}
+
+// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+void serialPutText(const __FlashStringHelper *text) {
+    const char *at = (const char *)text;
+    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+        serialPut(c);
+    }
+}
+
+// One line (text and "\r\n", as println sends it), whole or not at all.
+void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDropped += length + 2;
+        return;
+    }
+    serialPutText(text);
+    serialPut('\r');
+    serialPut('\n');
+}
+
+void serialDrain() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialDrain();
+    }
+    Serial.flush();
+}
+#line 232 "FollowerShieldBot1.ino"
+
+#line 253 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
     if (!started) {
         Serial.begin(SERIAL_BAUD);
         started = true;
+        if (!colcServiceStep) {
+            colcServiceStep = serialDrain;
+        }
     }
 }
-#line 126 "FollowerShieldBot1.ino"
+#line 246 "FollowerShieldBot1.ino"
 
-#line 146 "<colc-library>/ArduinoShieldBot.xml"
+#line 267 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -149,6 +269,8 @@ uint8_t bridgeMissed = 0;       // polls in a row without an answer
 uint16_t bridgeEpoch = 0;       // of the bridge's last "up"; every poll echoes it
 uint8_t bridgeTaken = 0;        // number of the last message taken; polls echo it
 uint32_t bridgePolledAt = 0;
+bool bridgeWaiting = false;     // a poll is out and its answer not yet read
+bool bridgeMore = false;        // the last answer was a message: more may wait
 uint16_t bridgeCrc;             // of the line being sent
 uint8_t bridgeSent;             // bytes of its BODY so far
 
@@ -164,12 +286,12 @@ uint16_t bridgeCrcAdd(uint16_t crc, char c) {
 void bridgePut(char c) {
     bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
     bridgeSent++;
-    Serial.write(c);
+    serialPut(c);
 }
 
 void bridgePutHex(uint16_t value, int8_t digits) {
     for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
-        Serial.write("0123456789ABCDEF"[(value >> shift) & 0xF]);
+        serialPut("0123456789ABCDEF"[(value >> shift) & 0xF]);
     }
 }
 
@@ -206,22 +328,32 @@ void bridgePutEscaped(const char *text, bool topic) {
     }
 }
 
-void bridgeBegin(const char *verb) {
-    Serial.print(F("@mqtt "));
+// A line goes into the serial ring whole (the longest the protocol makes is
+// MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
+// The protocol makes good a lost poll or sub line; a lost pub is lost.
+bool bridgeBegin(const char *verb) {
+    if (!serialRoom(MQTT_LINE_LIMIT + 1)) {
+        serialDropped += MQTT_LINE_LIMIT + 1;
+        return false;
+    }
+    serialPutText(F("@mqtt "));
     bridgeCrc = 0xFFFF;
     bridgeSent = 0;
     bridgePutText(verb);
+    return true;
 }
 
 void bridgeEnd() {
-    Serial.print(F(" *"));
+    serialPutText(F(" *"));
     bridgePutHex(bridgeSent, 2);
     bridgePutHex(bridgeCrc, 4);
-    Serial.write('\n');
+    serialPut('\n');
 }
 
 void bridgeSend(const char *verb, const char *topic, const char *payload) {
-    bridgeBegin(verb);
+    if (!bridgeBegin(verb)) {
+        return;
+    }
     if (topic) {
         bridgePut(' ');
         bridgePutEscaped(topic, true);
@@ -349,6 +481,8 @@ char *bridgeBody(char *line, uint8_t length) {
 void bridgeHandle(char *body) {
     bridgeAnswering = true;
     bridgeMissed = 0;
+    bridgeWaiting = false;
+    bridgeMore = strncmp(body, "msg ", 4) == 0;
     if (strncmp(body, "up ", 3) == 0) {
         bridgeUp = true;
         bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
@@ -408,42 +542,59 @@ bool bridgeRead() {
     return false;
 }
 
-// Ask the bridge for its state and one message, and wait briefly for the answer.
+// Ask the bridge for its state and one message; the answer is read by a
+// later step of the service, so the robot never waits for it.
 void bridgePoll() {
-    bridgePolledAt = millis();
-    bridgeBegin("poll");
+    if (!bridgeBegin("poll")) {
+        return;
+    }
     bridgePutNumber(bridgeEpoch);
     bridgePutNumber(bridgeTaken);
     bridgePutNumber(bridgeTopicCount);
     bridgeEnd();
-    while (millis() - bridgePolledAt < MQTT_ANSWER_MS) {
-        if (bridgeRead()) {
-            return;
+    bridgePolledAt = millis();
+    bridgeWaiting = true;
+}
+
+// One step of the bridge's service: what has arrived, a poll that got no
+// answer in MQTT_ANSWER_MS, and the next poll when it is due -- at once after
+// a message (more may wait), every MQTT_POLL_MS while the bridge answers and
+// has a broker, about once a second otherwise (no bridge, or no broker).
+void bridgeService() {
+    serialDrain();
+    while (bridgeRead()) {
+    }
+    uint32_t since = millis() - bridgePolledAt;
+    if (bridgeWaiting && since >= MQTT_ANSWER_MS) {
+        bridgeWaiting = false;
+        // one lost answer is noise; three in a row, no bridge listening
+        if (bridgeMissed < 3 && ++bridgeMissed == 3) {
+            bridgeAnswering = false;
+            bridgeUp = false;
         }
     }
-    // one lost answer is noise; three in a row, no bridge listening: poll again
-    // only now and then
-    if (bridgeMissed < 3 && ++bridgeMissed == 3) {
-        bridgeAnswering = false;
-        bridgeUp = false;
-    }
-}
-#line 432 "FollowerShieldBot1.ino"
-
-// Ask colc bridge for its state and one incoming message (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
-void StartConnection() {
-#line 582 "<colc-library>/ArduinoShieldBot.xml"
-    serialStart();
-    // A poll costs about 2 ms of serial time: none is spent while nothing can arrive.
-    if ((bridgeAnswering && bridgeUp) || millis() - bridgePolledAt >= 1000) {
+    if (!bridgeWaiting && ((bridgeAnswering && bridgeUp && (bridgeMore || since >= MQTT_POLL_MS))
+                           || since >= 1000)) {
+        bridgeMore = false;
         bridgePoll();
     }
-#line 442 "FollowerShieldBot1.ino"
+    serialDrain();
+}
+#line 584 "FollowerShieldBot1.ino"
+
+// Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
+void StartConnection() {
+#line 733 "<colc-library>/ArduinoShieldBot.xml"
+    // From now on every wait point serves the bridge too (docs/runtime.md).
+    serialStart();
+    colcServiceStep = bridgeService;
+    bridgeService();
+#line 593 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 594 "<colc-library>/ArduinoShieldBot.xml"
+#line 744 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -460,20 +611,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 464 "FollowerShieldBot1.ino"
+#line 615 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 618 "<colc-library>/ArduinoShieldBot.xml"
+#line 768 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 472 "FollowerShieldBot1.ino"
+#line 623 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 627 "<colc-library>/ArduinoShieldBot.xml"
+#line 777 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -482,50 +633,48 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 486 "FollowerShieldBot1.ino"
+#line 637 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 526 "<colc-library>/ArduinoShieldBot.xml"
+#line 679 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 493 "FollowerShieldBot1.ino"
+#line 644 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 544 "<colc-library>/ArduinoShieldBot.xml"
+#line 697 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 500 "FollowerShieldBot1.ino"
+#line 651 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 557 "<colc-library>/ArduinoShieldBot.xml"
-    if (time > 0) {
-        delay(time);
-    }
-#line 509 "FollowerShieldBot1.ino"
+#line 710 "<colc-library>/ArduinoShieldBot.xml"
+    waitFor(time);
+#line 658 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 566 "<colc-library>/ArduinoShieldBot.xml"
+#line 717 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 517 "FollowerShieldBot1.ino"
+#line 666 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 574 "<colc-library>/ArduinoShieldBot.xml"
+#line 725 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 525 "FollowerShieldBot1.ino"
+#line 674 "FollowerShieldBot1.ino"
 }
 
 void setup() {
-#line 40 "<colc-library>/ArduinoShieldBot.xml"
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
@@ -536,7 +685,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 540 "FollowerShieldBot1.ino"
+#line 689 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

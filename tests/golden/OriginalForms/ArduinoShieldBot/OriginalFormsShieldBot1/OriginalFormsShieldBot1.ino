@@ -7,40 +7,6 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
-// A string argument made of pieces (literals in flash, numbers, strings), printed
-// piece by piece: building an Arduino String would need the heap. A metamethod that
-// only prints its string parameter takes the pieces (a ColcJoin of them, or one
-// alone) and prints them with colcPrint/colcPrintln, each with the output's own
-// print(), so no virtual call stands between them. The pieces live until the call
-// they are passed to returns.
-template <typename A, typename B>
-struct ColcJoin {
-    const A &a;
-    const B &b;
-};
-
-template <typename A, typename B>
-ColcJoin<A, B> colcJoin(const A &a, const B &b) {
-    return ColcJoin<A, B>{a, b};
-}
-
-template <typename Out, typename A>
-size_t colcPrint(Out &out, const A &piece) {
-    return out.print(piece);
-}
-
-template <typename Out, typename A, typename B>
-size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
-    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
-    return printed + colcPrint(out, text.b);
-}
-
-template <typename Out, typename A>
-size_t colcPrintln(Out &out, const A &text) {
-    size_t printed = colcPrint(out, text);
-    return printed + out.println();
-}
-
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -59,6 +25,8 @@ const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
+const int32_t MQTT_POLL_MS = 20;
+const int32_t SERIAL_OUT_LIMIT = 256;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -77,11 +45,42 @@ void TurnLeft(int32_t degrees);
 void TurnRight(int32_t degrees);
 void Idle(int32_t time);
 void Delay(int32_t time);
-template <typename ColcText0>
-void Log(const ColcText0 &text);
+void Log(String text);
 int32_t report(int32_t round_, int32_t step);
 
-#line 61 "<colc-library>/ArduinoShieldBot.xml"
+#line 64 "<colc-library>/ArduinoShieldBot.xml"
+// colc's service layer (docs/runtime.md): what must go on while the robot
+// drives -- the serial output, the bridge's polls and answers -- is one
+// function that every wait point calls: driveFor's loop (every drive, Idle),
+// waitFor (Delay), StartConnection. It stays a null pointer, and costs
+// nothing, in a program that neither logs nor talks: serialStart() and
+// StartConnection() set it.
+void (*colcServiceStep)() = 0;
+
+inline void colcService() {
+    if (colcServiceStep) {
+        colcServiceStep();
+    }
+}
+#line 66 "OriginalFormsShieldBot1.ino"
+
+#line 80 "<colc-library>/ArduinoShieldBot.xml"
+// Wait ms milliseconds from the call, serving meanwhile; counted down a
+// millisecond at a time from the low 16 bits of micros(), like driveFor.
+void waitFor(int32_t ms) {
+    uint16_t start = micros();
+    while (ms > 0) {
+        if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
+            start += 1000;
+            ms--;
+        } else {
+            colcService();
+        }
+    }
+}
+#line 82 "OriginalFormsShieldBot1.ino"
+
+#line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -150,30 +149,116 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
+        } else {
+            colcService();      // between pulses only: never inside one
         }
     }
 }
-#line 157 "OriginalFormsShieldBot1.ino"
+#line 158 "OriginalFormsShieldBot1.ino"
 
-#line 135 "<colc-library>/ArduinoShieldBot.xml"
+#line 172 "<colc-library>/ArduinoShieldBot.xml"
+// Serial output that never stalls the robot: the core's interrupt-driven
+// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
+// baud) once it is full, so Log and the bridge's lines go into this ring of
+// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
+// buffer frees up. A line that does not fit whole is dropped whole and its
+// bytes counted; the first time the ring has room again one line says how
+// many were lost (reported once: a log that floods the line would
+// otherwise flood it with reports).
+char serialOutRing[SERIAL_OUT_LIMIT];
+uint16_t serialOutHead = 0;     // the oldest byte
+uint16_t serialOutCount = 0;
+uint32_t serialDropped = 0;     // bytes of lines that did not fit
+bool serialDropSaid = false;
+
+bool serialRoom(uint16_t bytes) {
+    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+}
+
+void serialPut(char c) {
+    uint16_t at = serialOutHead + serialOutCount;
+    if (at >= SERIAL_OUT_LIMIT) {
+        at -= SERIAL_OUT_LIMIT;
+    }
+    serialOutRing[at] = c;
+    serialOutCount++;
+}
+
+void serialPutText(const char *text) {
+    while (*text) {
+        serialPut(*text++);
+    }
+}
+
+// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+void serialPutText(const __FlashStringHelper *text) {
+    const char *at = (const char *)text;
+    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+        serialPut(c);
+    }
+}
+
+// One line (text and "\r\n", as println sends it), whole or not at all.
+void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDropped += length + 2;
+        return;
+    }
+    serialPutText(text);
+    serialPut('\r');
+    serialPut('\n');
+}
+
+void serialDrain() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialDrain();
+    }
+    Serial.flush();
+}
+#line 239 "OriginalFormsShieldBot1.ino"
+
+#line 253 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
     if (!started) {
         Serial.begin(SERIAL_BAUD);
         started = true;
+        if (!colcServiceStep) {
+            colcServiceStep = serialDrain;
+        }
     }
 }
-#line 168 "OriginalFormsShieldBot1.ino"
+#line 253 "OriginalFormsShieldBot1.ino"
 
-#line 452 "<colc-library>/ArduinoShieldBot.xml"
+#line 605 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 175 "OriginalFormsShieldBot1.ino"
+#line 260 "OriginalFormsShieldBot1.ino"
 
-#line 459 "<colc-library>/ArduinoShieldBot.xml"
+#line 612 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -184,122 +269,119 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 188 "OriginalFormsShieldBot1.ino"
+#line 273 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 473 "<colc-library>/ArduinoShieldBot.xml"
+#line 626 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 194 "OriginalFormsShieldBot1.ino"
+#line 279 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 478 "<colc-library>/ArduinoShieldBot.xml"
+#line 631 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 201 "OriginalFormsShieldBot1.ino"
+#line 286 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 483 "<colc-library>/ArduinoShieldBot.xml"
+#line 636 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 208 "OriginalFormsShieldBot1.ino"
+#line 293 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 488 "<colc-library>/ArduinoShieldBot.xml"
+#line 641 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 215 "OriginalFormsShieldBot1.ino"
+#line 300 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 499 "<colc-library>/ArduinoShieldBot.xml"
+#line 652 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 223 "OriginalFormsShieldBot1.ino"
+#line 308 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 507 "<colc-library>/ArduinoShieldBot.xml"
+#line 660 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 232 "OriginalFormsShieldBot1.ino"
+#line 317 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 515 "<colc-library>/ArduinoShieldBot.xml"
+#line 668 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 239 "OriginalFormsShieldBot1.ino"
+#line 324 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 520 "<colc-library>/ArduinoShieldBot.xml"
+#line 673 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 246 "OriginalFormsShieldBot1.ino"
+#line 331 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 526 "<colc-library>/ArduinoShieldBot.xml"
+#line 679 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 253 "OriginalFormsShieldBot1.ino"
+#line 338 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 532 "<colc-library>/ArduinoShieldBot.xml"
+#line 685 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 260 "OriginalFormsShieldBot1.ino"
+#line 345 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 538 "<colc-library>/ArduinoShieldBot.xml"
+#line 691 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 267 "OriginalFormsShieldBot1.ino"
+#line 352 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 544 "<colc-library>/ArduinoShieldBot.xml"
+#line 697 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 274 "OriginalFormsShieldBot1.ino"
+#line 359 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 550 "<colc-library>/ArduinoShieldBot.xml"
+#line 703 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 281 "OriginalFormsShieldBot1.ino"
+#line 366 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 557 "<colc-library>/ArduinoShieldBot.xml"
-    if (time > 0) {
-        delay(time);
-    }
-#line 290 "OriginalFormsShieldBot1.ino"
+#line 710 "<colc-library>/ArduinoShieldBot.xml"
+    waitFor(time);
+#line 373 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-template <typename ColcText0>
-void Log(const ColcText0 &text) {
-#line 642 "<colc-library>/ArduinoShieldBot.xml"
+void Log(String text) {
+#line 792 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    colcPrintln(Serial, text);
-#line 299 "OriginalFormsShieldBot1.ino"
+    serialLine(text.c_str(), text.length());
+#line 381 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
-#line 40 "<colc-library>/ArduinoShieldBot.xml"
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
@@ -310,13 +392,13 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 314 "OriginalFormsShieldBot1.ino"
+#line 396 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {
     ReadSensors();
-    Log(F("single quotes, \"double\" ones inside"));
-    Log(F("escapes: ' \" \\ \t \r\n \b \f été 🤖"));
+    Log("single quotes, \"double\" ones inside");
+    Log("escapes: ' \" \\ \t \r\n \b \f été 🤖");
     if (Touching()) {
         MoveBackward(300);
     } else {
@@ -353,7 +435,7 @@ int32_t report(int32_t round_, int32_t step) {
     } else {
         value++;
     }
-    Log(colcJoin(F("round "), colcJoin(round_, colcJoin(F(": "), value))));
+    Log(String("round ") + round_ + ": " + value);
     if (value > 100) {
         return 100;
     } else {

@@ -25,6 +25,8 @@ const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
+const int32_t MQTT_POLL_MS = 20;
+const int32_t SERIAL_OUT_LIMIT = 256;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -39,7 +41,23 @@ void TurnRight(int32_t degrees);
 bool zigzag(int32_t legs, int32_t legTime);
 int32_t turnFor(int32_t leg);
 
-#line 61 "<colc-library>/ArduinoShieldBot.xml"
+#line 64 "<colc-library>/ArduinoShieldBot.xml"
+// colc's service layer (docs/runtime.md): what must go on while the robot
+// drives -- the serial output, the bridge's polls and answers -- is one
+// function that every wait point calls: driveFor's loop (every drive, Idle),
+// waitFor (Delay), StartConnection. It stays a null pointer, and costs
+// nothing, in a program that neither logs nor talks: serialStart() and
+// StartConnection() set it.
+void (*colcServiceStep)() = 0;
+
+inline void colcService() {
+    if (colcServiceStep) {
+        colcServiceStep();
+    }
+}
+#line 59 "PatrolShieldBot1.ino"
+
+#line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -108,19 +126,21 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
+        } else {
+            colcService();      // between pulses only: never inside one
         }
     }
 }
-#line 115 "PatrolShieldBot1.ino"
+#line 135 "PatrolShieldBot1.ino"
 
-#line 452 "<colc-library>/ArduinoShieldBot.xml"
+#line 605 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 122 "PatrolShieldBot1.ino"
+#line 142 "PatrolShieldBot1.ino"
 
-#line 459 "<colc-library>/ArduinoShieldBot.xml"
+#line 612 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -131,63 +151,63 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 135 "PatrolShieldBot1.ino"
+#line 155 "PatrolShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 473 "<colc-library>/ArduinoShieldBot.xml"
+#line 626 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 141 "PatrolShieldBot1.ino"
+#line 161 "PatrolShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 478 "<colc-library>/ArduinoShieldBot.xml"
+#line 631 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 148 "PatrolShieldBot1.ino"
+#line 168 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 499 "<colc-library>/ArduinoShieldBot.xml"
+#line 652 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 156 "PatrolShieldBot1.ino"
+#line 176 "PatrolShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 526 "<colc-library>/ArduinoShieldBot.xml"
+#line 679 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 163 "PatrolShieldBot1.ino"
+#line 183 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 532 "<colc-library>/ArduinoShieldBot.xml"
+#line 685 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 170 "PatrolShieldBot1.ino"
+#line 190 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 538 "<colc-library>/ArduinoShieldBot.xml"
+#line 691 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 177 "PatrolShieldBot1.ino"
+#line 197 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 544 "<colc-library>/ArduinoShieldBot.xml"
+#line 697 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 184 "PatrolShieldBot1.ino"
+#line 204 "PatrolShieldBot1.ino"
 }
 
 // Script Patrol
 int32_t side = 0;
 
 void setup() {
-#line 40 "<colc-library>/ArduinoShieldBot.xml"
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
@@ -198,7 +218,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 202 "PatrolShieldBot1.ino"
+#line 222 "PatrolShieldBot1.ino"
 }
 
 void loop() {
