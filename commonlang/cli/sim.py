@@ -71,9 +71,32 @@ def register(sub):
                    help="with --fleet: connect the simulated robots to this real MQTT "
                         "broker (mqtt://[user@]host[:port]) instead of the virtual one, "
                         "paced to the wall clock, so real robots can join in")
+    p.add_argument("--timing-tolerance", metavar="MS",
+                   help="with --compare: how far the times may differ, e.g. 5 or 5ms "
+                        "(steps between calls within MS + 5 %%, times within 2 MS + 2 %%; "
+                        "default 5); calls and values must agree whatever it is")
     p.add_argument("-v", "--verbose", action="store_true",
                    help="say which robot files are used")
     p.set_defaults(func=run_sim)
+
+
+def _tolerance(args):
+    """The --timing-tolerance, as a compare.Tolerance."""
+    from commonlang.sim.compare import DEFAULT_TOLERANCE, Tolerance
+    from commonlang.sim.scenario import parse_time
+
+    text = getattr(args, "timing_tolerance", None)
+    if text is None:
+        return DEFAULT_TOLERANCE
+    if not args.compare:
+        raise UsageError("--timing-tolerance goes with --compare")
+    try:
+        ms = parse_time(text if not text.replace(".", "", 1).isdigit() else f"{text}ms")
+    except ValueError as exc:
+        raise UsageError(f"--timing-tolerance: {exc}")
+    if ms < 0:
+        raise UsageError("--timing-tolerance: must not be negative")
+    return Tolerance(ms)
 
 
 def run_sim(args, console):
@@ -84,6 +107,8 @@ def run_sim(args, console):
 
     if args.compare and args.target:
         raise UsageError("--compare runs every target of the script; leave out --target")
+    if args.timing_tolerance is not None and not args.compare:
+        raise UsageError("--timing-tolerance goes with --compare")
     duration_ms = None
     if args.duration is not None:
         try:
@@ -131,7 +156,7 @@ def run_sim(args, console):
                                                 if args.scenario else "")
         plot_runs(runs, args.plot, title)
         console.info(f"colc sim: wrote {args.plot}")
-    status = _compare(runs, console) if args.compare else 0
+    status = _compare(runs, console, args) if args.compare else 0
     failures = [d for sim_run in runs for d in sim_run.failure]
     if failures:           # a program that failed: after its trace, plot and comparison
         raise CompileError(failures)
@@ -214,11 +239,12 @@ def _fleet_pictures(args, console, ready, fleet):
         console.info(f"colc sim: wrote {args.sequence}")
 
 
-def _compare(runs, console):
+def _compare(runs, console, args):
     """Print how each run compares with its script's first; the exit status."""
     from commonlang.sim.compare import compare_runs
 
-    return _report(compare_runs(runs), console)
+    tolerance = _tolerance(args)
+    return _report(compare_runs(runs, tolerance), console, tolerance)
 
 
 def _compare_fleets(args, console, duration_ms):
@@ -268,10 +294,10 @@ def _compare_fleets(args, console, duration_ms):
                     (reference.output.kind, reference.output.config) and number > 2:
                 continue              # the same robot again: compared in set-up 2
             outcome = compare_pair(reference, other,
-                                   compared_metamethods((reference, other)))
+                                   compared_metamethods((reference, other)), _tolerance(args))
             outcomes.append(replace(outcome, reference=f"{reference.label} in set-up 1",
                                     other=f"{other.label} in set-up {number}"))
-    status = _report(outcomes, console)
+    status = _report(outcomes, console, _tolerance(args))
     failures = [d for fleet in fleets for sim_run in fleet.runs for d in sim_run.failure]
     if failures:
         from commonlang.diagnostics import CompileError
@@ -280,15 +306,27 @@ def _compare_fleets(args, console, duration_ms):
     return status
 
 
-def _report(outcomes, console):
-    """Print each comparison's outcome; the exit status (1: a divergence)."""
-    from commonlang.sim.compare import Divergence, ExpectedDivergence, describe_tolerance
+def _report(outcomes, console, tolerance=None):
+    """Print each comparison's outcome; the exit status (1: a divergence, of the
+    values or, beyond the tolerance, of the times)."""
+    from commonlang.sim.compare import (DEFAULT_TOLERANCE, Divergence, ExpectedDivergence,
+                                        TimingDifference)
+
+    tolerance = tolerance or DEFAULT_TOLERANCE
 
     status = 0
     for outcome in outcomes:
         if isinstance(outcome, ExpectedDivergence):
             console.info(f"colc sim: {outcome.reference} and {outcome.other} differ as "
                          f"expected (LANGUAGE.md §5): {outcome.summary}")
+        elif isinstance(outcome, TimingDifference):
+            status = 1
+            console.info(f"colc sim: {outcome.reference} and {outcome.other} make the same "
+                         f"calls with the same values, but their timing differs by "
+                         f"{outcome.size_ms:.1f} ms (allowed {outcome.allowed_ms:.1f} ms) at "
+                         f"{outcome.summary}; likely cause: {outcome.cause} "
+                         "(--timing-tolerance MS allows more)")
+            console.info(outcome.diff())
         elif isinstance(outcome, Divergence):
             status = 1
             console.info(f"colc sim: {outcome.reference} and {outcome.other} differ at "
@@ -298,7 +336,7 @@ def _report(outcomes, console):
             console.info(f"colc sim: {outcome.reference} and {outcome.other} agree: "
                          f"{outcome.calls} metamethod calls"
                          f"{' and the fault' if outcome.fault else ''}, times at most "
-                         f"{outcome.largest_gap_ms:.1f} ms apart ({describe_tolerance()})")
+                         f"{outcome.largest_gap_ms:.1f} ms apart ({tolerance.describe()})")
     return status
 
 

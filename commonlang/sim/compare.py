@@ -20,6 +20,15 @@ once while the small drift every target has does not add up to a failure:
   round may add up to 1 ms of overhead on one robot and not on the other).
 Near the end of the shorter run, a call the other run made but this one had no
 time left for is not a divergence.
+
+Values and timing are judged apart: the calls, their arguments and their order are
+compared first, over the whole run, and a difference there is a Divergence; only
+when they all agree are the times compared, and a time beyond the tolerance is a
+TimingDifference (a Divergence too, so it fails the run) that says by how much
+and its likely cause: serial output (one run printed lines in that step and the
+other printed fewer), or computation (neither printed: the program's own code, or
+a native body, took the time). `Tolerance(ms)` (`colc sim --timing-tolerance MS`)
+sets the fixed part: steps within MS + 5 %, times within 2 MS + 2 %.
 """
 
 from __future__ import annotations
@@ -40,21 +49,45 @@ DRIFT_TOLERANCE_FRACTION = 0.02
 CONTEXT = 3
 
 
+@dataclass(frozen=True)
+class Tolerance:
+    """How far the times of two runs may differ: `ms` is the fixed part of a step's
+    tolerance, twice it the fixed part of the drift's."""
+
+    ms: float = STEP_TOLERANCE_MS
+
+    def step(self, step_ms: float) -> float:
+        """How much two steps between consecutive calls, of about step_ms, may differ."""
+        return self.ms + STEP_TOLERANCE_FRACTION * step_ms
+
+    def drift(self, t_ms: float) -> float:
+        """How far apart two calls at about t_ms since start may be."""
+        return self.ms * DRIFT_TOLERANCE_MS / STEP_TOLERANCE_MS + DRIFT_TOLERANCE_FRACTION * t_ms
+
+    def describe(self) -> str:
+        """The rule in words, for messages."""
+        return (f"steps between calls within {self.ms:g} ms + "
+                f"{STEP_TOLERANCE_FRACTION * 100:g} %, times within "
+                f"{self.ms * DRIFT_TOLERANCE_MS / STEP_TOLERANCE_MS:g} ms + "
+                f"{DRIFT_TOLERANCE_FRACTION * 100:g} %")
+
+
+DEFAULT_TOLERANCE = Tolerance()
+
+
 def step_tolerance(step_ms: float) -> float:
     """How much two steps between consecutive calls, of about step_ms, may differ."""
-    return STEP_TOLERANCE_MS + STEP_TOLERANCE_FRACTION * step_ms
+    return DEFAULT_TOLERANCE.step(step_ms)
 
 
 def drift_tolerance(t_ms: float) -> float:
     """How far apart two calls at about t_ms since start may be."""
-    return DRIFT_TOLERANCE_MS + DRIFT_TOLERANCE_FRACTION * t_ms
+    return DEFAULT_TOLERANCE.drift(t_ms)
 
 
-def describe_tolerance() -> str:
+def describe_tolerance(tolerance: Tolerance = DEFAULT_TOLERANCE) -> str:
     """The rule in words, for messages."""
-    return (f"steps between calls within {STEP_TOLERANCE_MS:g} ms + "
-            f"{STEP_TOLERANCE_FRACTION * 100:g} %, times within {DRIFT_TOLERANCE_MS:g} ms + "
-            f"{DRIFT_TOLERANCE_FRACTION * 100:g} %")
+    return tolerance.describe()
 
 
 @dataclass(frozen=True)
@@ -84,6 +117,17 @@ class Divergence:
             if b is not None:
                 out.append(f"+  #{i + 1:<4} {b.label():<28} {b.t_ms:10.1f} ms")
         return "\n".join(out)
+
+
+@dataclass(frozen=True)
+class TimingDifference(Divergence):
+    """Runs whose calls and values all agree but whose times do not: by how much
+    (`size_ms` beyond what was allowed is `size_ms - allowed_ms`), and the likely
+    cause in words."""
+
+    size_ms: float = 0.0
+    allowed_ms: float = 0.0
+    cause: str = ""
 
 
 @dataclass(frozen=True)
@@ -145,11 +189,13 @@ def _first_default(runs, until_ms):
     return found
 
 
-def compare_pair(reference, other, names):
-    """Divergence, ExpectedDivergence or Agreement of two SimRuns over the
-    metamethods `names`."""
-    outcome = _compare_calls(reference, other, names)
-    if isinstance(outcome, Divergence):
+def compare_pair(reference, other, names, tolerance: Tolerance = DEFAULT_TOLERANCE):
+    """Divergence (TimingDifference when only the times differ),
+    ExpectedDivergence or Agreement of two SimRuns over the metamethods `names`."""
+    outcome = _compare_values(reference, other, names, tolerance)
+    if outcome is None:
+        outcome = _compare_times(reference, other, names, tolerance)
+    if isinstance(outcome, Divergence) and not isinstance(outcome, TimingDifference):
         left, right = outcome.left, outcome.right
         times = [calls[outcome.index].t_ms for calls in (left, right)
                  if outcome.index < len(calls)]
@@ -162,11 +208,11 @@ def compare_pair(reference, other, names):
     return outcome
 
 
-def _compare_calls(reference, other, names):
+def _compare_values(reference, other, names, tolerance):
+    """The first difference of calls, arguments, order or ending; None when none."""
     left = _compared_calls(reference, names)
     right = _compared_calls(other, names)
     horizon = min(reference.end.t_ms, other.end.t_ms)
-    largest = 0.0
 
     def diverge(index, reason, summary):
         return Divergence(reference.label, other.label, index, reason, left, right, summary)
@@ -176,7 +222,7 @@ def _compare_calls(reference, other, names):
         b = right[index] if index < len(right) else None
         if a is None or b is None:
             present = a or b
-            if present.t_ms >= horizon - drift_tolerance(horizon):
+            if present.t_ms >= horizon - tolerance.drift(horizon):
                 break                  # the other run's time was up before this call
             missing = reference.label if a is None else other.label
             return diverge(index, "missing",
@@ -185,34 +231,69 @@ def _compare_calls(reference, other, names):
         if (a.name, a.args) != (b.name, b.args):
             reason = "fault" if FAULT in (a.name, b.name) else "call"
             return diverge(index, reason, f"call {index + 1}: {a.label()} vs {b.label()}")
-        if index > 0:
-            step_a = a.t_ms - left[index - 1].t_ms
-            step_b = b.t_ms - right[index - 1].t_ms
-            allowed = step_tolerance(max(step_a, step_b))
-            if abs(step_a - step_b) > allowed:
-                previous = left[index - 1].label()
-                return diverge(index, "time",
-                               f"call {index + 1}: {a.label()} comes {step_a:.1f} ms vs "
-                               f"{step_b:.1f} ms after {previous} (tolerance {allowed:.1f} ms)")
-        gap = abs(a.t_ms - b.t_ms)
-        allowed = drift_tolerance(max(a.t_ms, b.t_ms))
-        if gap > allowed:
-            return diverge(index, "time",
-                           f"call {index + 1}: {a.label()} at {a.t_ms:.1f} ms vs "
-                           f"{b.t_ms:.1f} ms, {gap:.1f} ms apart (tolerance {allowed:.1f} ms)")
-        largest = max(largest, gap)
     if reference.end.name != other.end.name:
         index = min(len(left), len(right))
         return diverge(index, "ended",
                        f"{reference.label} ended by {reference.end.name} at "
                        f"{reference.end.t_ms:.1f} ms, {other.label} by {other.end.name} at "
                        f"{other.end.t_ms:.1f} ms")
+    return None
+
+
+def _printed(sim_run, since_ms, until_ms) -> int:
+    """Lines the run printed from since_ms up to until_ms."""
+    return sum(1 for e in sim_run.events
+               if e.source == "out" and since_ms <= e.t_ms <= until_ms)
+
+
+def _likely_cause(runs, calls, index) -> str:
+    """Why one run took longer to reach calls[.][index]: what it printed on the
+    way, or else its computation."""
+    slow = 0 if calls[0][index].t_ms >= calls[1][index].t_ms else 1
+    since = [c[index - 1].t_ms if index > 0 else 0.0 for c in calls]
+    printed = [_printed(r, s, c[index].t_ms) for r, s, c in zip(runs, since, calls)]
+    if printed[slow]:
+        return (f"serial output: {runs[slow].label} printed {printed[slow]} lines "
+                f"before the call")
+    return f"computation: {runs[slow].label} spent the time between the calls"
+
+
+def _compare_times(reference, other, names, tolerance):
+    """TimingDifference at the first call whose time is beyond the tolerance, or
+    Agreement."""
+    left = _compared_calls(reference, names)
+    right = _compared_calls(other, names)
+    largest = 0.0
+    for index in range(min(len(left), len(right))):
+        a, b = left[index], right[index]
+        problem = None
+        if index > 0:
+            step_a = a.t_ms - left[index - 1].t_ms
+            step_b = b.t_ms - right[index - 1].t_ms
+            allowed = tolerance.step(max(step_a, step_b))
+            if abs(step_a - step_b) > allowed:
+                problem = (abs(step_a - step_b), allowed,
+                           f"call {index + 1}: {a.label()} comes {step_a:.1f} ms vs "
+                           f"{step_b:.1f} ms after {left[index - 1].label()} "
+                           f"(tolerance {allowed:.1f} ms)")
+        gap = abs(a.t_ms - b.t_ms)
+        allowed = tolerance.drift(max(a.t_ms, b.t_ms))
+        if problem is None and gap > allowed:
+            problem = (gap, allowed, f"call {index + 1}: {a.label()} at {a.t_ms:.1f} ms vs "
+                                     f"{b.t_ms:.1f} ms, {gap:.1f} ms apart "
+                                     f"(tolerance {allowed:.1f} ms)")
+        if problem is not None:
+            size, allowed, summary = problem
+            cause = _likely_cause((reference, other), (left, right), index)
+            return TimingDifference(reference.label, other.label, index, "time", left, right,
+                                    f"{summary}; the values agree", size, allowed, cause)
+        largest = max(largest, gap)
     calls = min(len(left), len(right))
     faulted = bool(calls) and left[calls - 1].name == FAULT
     return Agreement(reference.label, other.label, calls - faulted, largest, faulted)
 
 
-def compare_runs(runs) -> list:
+def compare_runs(runs, tolerance: Tolerance = DEFAULT_TOLERANCE) -> list:
     """[Divergence | ExpectedDivergence | Agreement]: within each script of the file, every run after the
     first compared with the first (different scripts are different behaviours)."""
     by_script = {}
@@ -221,5 +302,5 @@ def compare_runs(runs) -> list:
     outcomes = []
     for group in by_script.values():
         names = compared_metamethods(group)
-        outcomes += [compare_pair(group[0], other, names) for other in group[1:]]
+        outcomes += [compare_pair(group[0], other, names, tolerance) for other in group[1:]]
     return outcomes

@@ -13,6 +13,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from commonlang.sim.compare import (
+    TimingDifference,
+    Tolerance,
     Agreement,
     Divergence,
     ExpectedDivergence,
@@ -136,6 +138,7 @@ class FakeRun:
     implemented: set = field(default_factory=lambda: {"ReadSensors", "MoveForward",
                                                       "TurnLeft", "LightOn"})
     script: str = "MyScript"
+    printed: list = field(default_factory=list)      # t_ms of each line it printed
 
     @property
     def output(self):
@@ -150,7 +153,8 @@ class FakeRun:
         absent = [Event(t, "absent", name, DEFAULTED) for t, name in self.defaults]
         fault = [Event(self.end_ms, "fault", "division", self.end.detail)] \
             if self.fault_line else []
-        return sorted(calls + absent + fault, key=lambda e: e.t_ms) + [self.end]
+        out = [Event(t, "out", "text", '"line"') for t in self.printed]
+        return sorted(calls + absent + fault + out, key=lambda e: e.t_ms) + [self.end]
 
     @property
     def calls(self):
@@ -295,3 +299,42 @@ def test_a_difference_after_a_default_is_expected():
     # a default that changed nothing leaves the runs agreeing
     quiet = FakeRun("EV3_1", turned, defaults=[(1.5, "Seeing")])
     assert isinstance(compare_pair(FakeRun("ShieldBot1", turned), quiet, names), Agreement)
+
+
+# ----- values and timing apart (issue 22) --------------------------------------------
+
+STARTUP = [(0.0, "MoveForward 100"), (100.0, "TurnLeft 90"), (730.0, "MoveForward 100")]
+
+
+def test_a_value_difference_is_a_divergence_even_after_a_timing_one():
+    late = shifted(STARTUP, 30.0)                   # 30 ms late from the start ...
+    late[2] = (760.0, "MoveForward 50")             # ... and a different value later
+    outcome = compare_pair(FakeRun("a", STARTUP), FakeRun("b", late), {"MoveForward", "TurnLeft"})
+    assert isinstance(outcome, Divergence) and not isinstance(outcome, TimingDifference)
+    assert (outcome.index, outcome.reason) == (2, "call")
+
+
+def test_a_timing_only_difference_says_its_size_and_cause():
+    late = shifted(STARTUP, 12.0)
+    printing = compare_pair(FakeRun("a", STARTUP),
+                            FakeRun("b", late, printed=[i * 0.6 for i in range(20)]),
+                            {"MoveForward", "TurnLeft"})
+    assert isinstance(printing, TimingDifference) and printing.reason == "time"
+    assert printing.index == 0 and printing.size_ms == pytest.approx(12.0)
+    assert printing.allowed_ms == pytest.approx(10.0 + 0.02 * 12.0)   # at 12 ms
+    assert printing.cause.startswith("serial output: b printed 20 lines")
+    computing = compare_pair(FakeRun("a", STARTUP), FakeRun("b", late),
+                             {"MoveForward", "TurnLeft"})
+    assert isinstance(computing, TimingDifference)
+    assert computing.cause.startswith("computation: b")
+
+
+def test_a_timing_tolerance_of_ones_own():
+    late = shifted(STARTUP, 12.0)
+    names = {"MoveForward", "TurnLeft"}
+    assert isinstance(compare_pair(FakeRun("a", STARTUP), FakeRun("b", late), names,
+                                   Tolerance(7.0)), Agreement)        # times within 14 ms
+    assert isinstance(compare_pair(FakeRun("a", STARTUP), FakeRun("b", late), names,
+                                   Tolerance(5.0)), TimingDifference)
+    assert Tolerance(2.0).describe() == "steps between calls within 2 ms + 5 %, " \
+        "times within 4 ms + 2 %"

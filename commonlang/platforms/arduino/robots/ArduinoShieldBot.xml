@@ -183,6 +183,8 @@
     uint32_t serialDropped = 0;     // bytes of lines that did not fit
     bool serialDropSaid = false;
 
+    void serialDrain();
+
     bool serialRoom(uint16_t bytes) {
         return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
     }
@@ -212,6 +214,9 @@
 
     // One line (text and "\r\n", as println sends it), whole or not at all.
     void serialLine(const char *text, uint16_t length) {
+        if (!serialRoom(length + 2)) {
+            serialDrain();          // make room: into the core's buffer what fits now
+        }
         if (!serialRoom(length + 2)) {
             serialDropped += length + 2;
             return;

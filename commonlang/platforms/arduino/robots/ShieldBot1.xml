@@ -25,9 +25,9 @@
   <assign name="MQTT_POLL_MS">20</assign>
   <!-- serial output held while the line is busy (Log, the bridge's lines): the
        largest of the examples (Messages) leaves 1356 of the Uno's 2048 bytes of
-       RAM; a fifth of that holds 20 log lines of 10 characters, and the stack
-       keeps more than 1 KB -->
-  <assign name="SERIAL_OUT_LIMIT">256</assign>
+       RAM free; this takes 384 of them (with the core's 64 bytes, 20 log lines
+       of 16 characters at once) and leaves the stack more than 900 -->
+  <assign name="SERIAL_OUT_LIMIT">384</assign>
   <!-- servo calibration: 1500 us stops a wheel, +/-200 us is full speed -->
   <assign name="SERVO_STOP_US">1500</assign>
   <assign name="SERVO_SPEED_US">200</assign>

@@ -26,7 +26,7 @@ const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
 const int32_t MQTT_POLL_MS = 20;
-const int32_t SERIAL_OUT_LIMIT = 256;
+const int32_t SERIAL_OUT_LIMIT = 384;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -166,6 +166,8 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
+void serialDrain();
+
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
 }
@@ -195,6 +197,9 @@ void serialPutText(const __FlashStringHelper *text) {
 
 // One line (text and "\r\n", as println sends it), whole or not at all.
 void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDrain();          // make room: into the core's buffer what fits now
+    }
     if (!serialRoom(length + 2)) {
         serialDropped += length + 2;
         return;
@@ -230,9 +235,9 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 234 "BumpCounterShieldBot1.ino"
+#line 239 "BumpCounterShieldBot1.ino"
 
-#line 253 "<colc-library>/ArduinoShieldBot.xml"
+#line 258 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -244,93 +249,93 @@ void serialStart() {
         }
     }
 }
-#line 248 "BumpCounterShieldBot1.ino"
+#line 253 "BumpCounterShieldBot1.ino"
 
-#line 605 "<colc-library>/ArduinoShieldBot.xml"
+#line 610 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 255 "BumpCounterShieldBot1.ino"
+#line 260 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 626 "<colc-library>/ArduinoShieldBot.xml"
+#line 631 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 261 "BumpCounterShieldBot1.ino"
+#line 266 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 631 "<colc-library>/ArduinoShieldBot.xml"
+#line 636 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 268 "BumpCounterShieldBot1.ino"
+#line 273 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 679 "<colc-library>/ArduinoShieldBot.xml"
+#line 684 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 275 "BumpCounterShieldBot1.ino"
+#line 280 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 685 "<colc-library>/ArduinoShieldBot.xml"
+#line 690 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 282 "BumpCounterShieldBot1.ino"
+#line 287 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 691 "<colc-library>/ArduinoShieldBot.xml"
+#line 696 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 289 "BumpCounterShieldBot1.ino"
+#line 294 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 697 "<colc-library>/ArduinoShieldBot.xml"
+#line 702 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 296 "BumpCounterShieldBot1.ino"
+#line 301 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 703 "<colc-library>/ArduinoShieldBot.xml"
+#line 708 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 303 "BumpCounterShieldBot1.ino"
+#line 308 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 710 "<colc-library>/ArduinoShieldBot.xml"
+#line 715 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 310 "BumpCounterShieldBot1.ino"
+#line 315 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 717 "<colc-library>/ArduinoShieldBot.xml"
+#line 722 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 318 "BumpCounterShieldBot1.ino"
+#line 323 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 725 "<colc-library>/ArduinoShieldBot.xml"
+#line 730 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 326 "BumpCounterShieldBot1.ino"
+#line 331 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(String text) {
-#line 792 "<colc-library>/ArduinoShieldBot.xml"
+#line 797 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     serialLine(text.c_str(), text.length());
-#line 334 "BumpCounterShieldBot1.ino"
+#line 339 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -349,7 +354,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 353 "BumpCounterShieldBot1.ino"
+#line 358 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

@@ -26,7 +26,7 @@ const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
 const int32_t MQTT_POLL_MS = 20;
-const int32_t SERIAL_OUT_LIMIT = 256;
+const int32_t SERIAL_OUT_LIMIT = 384;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -151,6 +151,8 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
+void serialDrain();
+
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
 }
@@ -180,6 +182,9 @@ void serialPutText(const __FlashStringHelper *text) {
 
 // One line (text and "\r\n", as println sends it), whole or not at all.
 void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDrain();          // make room: into the core's buffer what fits now
+    }
     if (!serialRoom(length + 2)) {
         serialDropped += length + 2;
         return;
@@ -215,9 +220,9 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 219 "DeliveryShieldBot1.ino"
+#line 224 "DeliveryShieldBot1.ino"
 
-#line 253 "<colc-library>/ArduinoShieldBot.xml"
+#line 258 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -229,18 +234,18 @@ void serialStart() {
         }
     }
 }
-#line 233 "DeliveryShieldBot1.ino"
+#line 238 "DeliveryShieldBot1.ino"
 
-#line 605 "<colc-library>/ArduinoShieldBot.xml"
+#line 610 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 240 "DeliveryShieldBot1.ino"
+#line 245 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 811 "<colc-library>/ArduinoShieldBot.xml"
+#line 816 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -254,41 +259,41 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 258 "DeliveryShieldBot1.ino"
+#line 263 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 840 "<colc-library>/ArduinoShieldBot.xml"
+#line 845 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 268 "DeliveryShieldBot1.ino"
+#line 273 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 859 "<colc-library>/ArduinoShieldBot.xml"
+#line 864 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 277 "DeliveryShieldBot1.ino"
+#line 282 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 703 "<colc-library>/ArduinoShieldBot.xml"
+#line 708 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 284 "DeliveryShieldBot1.ino"
+#line 289 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(String text) {
-#line 792 "<colc-library>/ArduinoShieldBot.xml"
+#line 797 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     serialLine(text.c_str(), text.length());
-#line 292 "DeliveryShieldBot1.ino"
+#line 297 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -331,7 +336,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 335 "DeliveryShieldBot1.ino"
+#line 340 "DeliveryShieldBot1.ino"
 }
 
 void loop() {

@@ -26,7 +26,7 @@ const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
 const int32_t MQTT_POLL_MS = 20;
-const int32_t SERIAL_OUT_LIMIT = 256;
+const int32_t SERIAL_OUT_LIMIT = 384;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -164,6 +164,8 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
+void serialDrain();
+
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
 }
@@ -193,6 +195,9 @@ void serialPutText(const __FlashStringHelper *text) {
 
 // One line (text and "\r\n", as println sends it), whole or not at all.
 void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDrain();          // make room: into the core's buffer what fits now
+    }
     if (!serialRoom(length + 2)) {
         serialDropped += length + 2;
         return;
@@ -228,9 +233,9 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 232 "FollowerShieldBot1.ino"
+#line 237 "FollowerShieldBot1.ino"
 
-#line 253 "<colc-library>/ArduinoShieldBot.xml"
+#line 258 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -242,9 +247,9 @@ void serialStart() {
         }
     }
 }
-#line 246 "FollowerShieldBot1.ino"
+#line 251 "FollowerShieldBot1.ino"
 
-#line 267 "<colc-library>/ArduinoShieldBot.xml"
+#line 272 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -580,21 +585,21 @@ void bridgeService() {
     }
     serialDrain();
 }
-#line 584 "FollowerShieldBot1.ino"
+#line 589 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 733 "<colc-library>/ArduinoShieldBot.xml"
+#line 738 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
     bridgeService();
-#line 593 "FollowerShieldBot1.ino"
+#line 598 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 744 "<colc-library>/ArduinoShieldBot.xml"
+#line 749 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -611,20 +616,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 615 "FollowerShieldBot1.ino"
+#line 620 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 768 "<colc-library>/ArduinoShieldBot.xml"
+#line 773 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 623 "FollowerShieldBot1.ino"
+#line 628 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 777 "<colc-library>/ArduinoShieldBot.xml"
+#line 782 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -633,44 +638,44 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 637 "FollowerShieldBot1.ino"
+#line 642 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 679 "<colc-library>/ArduinoShieldBot.xml"
+#line 684 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 644 "FollowerShieldBot1.ino"
+#line 649 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 697 "<colc-library>/ArduinoShieldBot.xml"
+#line 702 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 651 "FollowerShieldBot1.ino"
+#line 656 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 710 "<colc-library>/ArduinoShieldBot.xml"
+#line 715 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 658 "FollowerShieldBot1.ino"
+#line 663 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 717 "<colc-library>/ArduinoShieldBot.xml"
+#line 722 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 666 "FollowerShieldBot1.ino"
+#line 671 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 725 "<colc-library>/ArduinoShieldBot.xml"
+#line 730 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 674 "FollowerShieldBot1.ino"
+#line 679 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -685,7 +690,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 689 "FollowerShieldBot1.ino"
+#line 694 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

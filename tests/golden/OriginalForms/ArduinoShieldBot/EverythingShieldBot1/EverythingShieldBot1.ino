@@ -26,7 +26,7 @@ const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
 const int32_t MQTT_POLL_MS = 20;
-const int32_t SERIAL_OUT_LIMIT = 256;
+const int32_t SERIAL_OUT_LIMIT = 384;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -162,6 +162,8 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
+void serialDrain();
+
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
 }
@@ -191,6 +193,9 @@ void serialPutText(const __FlashStringHelper *text) {
 
 // One line (text and "\r\n", as println sends it), whole or not at all.
 void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDrain();          // make room: into the core's buffer what fits now
+    }
     if (!serialRoom(length + 2)) {
         serialDropped += length + 2;
         return;
@@ -226,9 +231,9 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 230 "EverythingShieldBot1.ino"
+#line 235 "EverythingShieldBot1.ino"
 
-#line 253 "<colc-library>/ArduinoShieldBot.xml"
+#line 258 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -240,28 +245,28 @@ void serialStart() {
         }
     }
 }
-#line 244 "EverythingShieldBot1.ino"
+#line 249 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 703 "<colc-library>/ArduinoShieldBot.xml"
+#line 708 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 250 "EverythingShieldBot1.ino"
+#line 255 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 710 "<colc-library>/ArduinoShieldBot.xml"
+#line 715 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 257 "EverythingShieldBot1.ino"
+#line 262 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(String text) {
-#line 792 "<colc-library>/ArduinoShieldBot.xml"
+#line 797 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     serialLine(text.c_str(), text.length());
-#line 265 "EverythingShieldBot1.ino"
+#line 270 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -276,7 +281,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 280 "EverythingShieldBot1.ino"
+#line 285 "EverythingShieldBot1.ino"
 }
 
 void loop() {

@@ -26,7 +26,7 @@ const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
 const int32_t MQTT_POLL_MS = 20;
-const int32_t SERIAL_OUT_LIMIT = 256;
+const int32_t SERIAL_OUT_LIMIT = 384;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -171,6 +171,8 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
+void serialDrain();
+
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
 }
@@ -200,6 +202,9 @@ void serialPutText(const __FlashStringHelper *text) {
 
 // One line (text and "\r\n", as println sends it), whole or not at all.
 void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDrain();          // make room: into the core's buffer what fits now
+    }
     if (!serialRoom(length + 2)) {
         serialDropped += length + 2;
         return;
@@ -235,9 +240,9 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 239 "OriginalFormsShieldBot1.ino"
+#line 244 "OriginalFormsShieldBot1.ino"
 
-#line 253 "<colc-library>/ArduinoShieldBot.xml"
+#line 258 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -249,16 +254,16 @@ void serialStart() {
         }
     }
 }
-#line 253 "OriginalFormsShieldBot1.ino"
+#line 258 "OriginalFormsShieldBot1.ino"
 
-#line 605 "<colc-library>/ArduinoShieldBot.xml"
+#line 610 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 260 "OriginalFormsShieldBot1.ino"
+#line 265 "OriginalFormsShieldBot1.ino"
 
-#line 612 "<colc-library>/ArduinoShieldBot.xml"
+#line 617 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -269,115 +274,115 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 273 "OriginalFormsShieldBot1.ino"
+#line 278 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 626 "<colc-library>/ArduinoShieldBot.xml"
+#line 631 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 279 "OriginalFormsShieldBot1.ino"
+#line 284 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 631 "<colc-library>/ArduinoShieldBot.xml"
+#line 636 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 286 "OriginalFormsShieldBot1.ino"
+#line 291 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 636 "<colc-library>/ArduinoShieldBot.xml"
+#line 641 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 293 "OriginalFormsShieldBot1.ino"
+#line 298 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 641 "<colc-library>/ArduinoShieldBot.xml"
+#line 646 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 300 "OriginalFormsShieldBot1.ino"
+#line 305 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 652 "<colc-library>/ArduinoShieldBot.xml"
+#line 657 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 308 "OriginalFormsShieldBot1.ino"
+#line 313 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 660 "<colc-library>/ArduinoShieldBot.xml"
+#line 665 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 317 "OriginalFormsShieldBot1.ino"
+#line 322 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 668 "<colc-library>/ArduinoShieldBot.xml"
+#line 673 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 324 "OriginalFormsShieldBot1.ino"
+#line 329 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 673 "<colc-library>/ArduinoShieldBot.xml"
+#line 678 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 331 "OriginalFormsShieldBot1.ino"
+#line 336 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 679 "<colc-library>/ArduinoShieldBot.xml"
+#line 684 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 338 "OriginalFormsShieldBot1.ino"
+#line 343 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 685 "<colc-library>/ArduinoShieldBot.xml"
+#line 690 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 345 "OriginalFormsShieldBot1.ino"
+#line 350 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 691 "<colc-library>/ArduinoShieldBot.xml"
+#line 696 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 352 "OriginalFormsShieldBot1.ino"
+#line 357 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 697 "<colc-library>/ArduinoShieldBot.xml"
+#line 702 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 359 "OriginalFormsShieldBot1.ino"
+#line 364 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 703 "<colc-library>/ArduinoShieldBot.xml"
+#line 708 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 366 "OriginalFormsShieldBot1.ino"
+#line 371 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 710 "<colc-library>/ArduinoShieldBot.xml"
+#line 715 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 373 "OriginalFormsShieldBot1.ino"
+#line 378 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 void Log(String text) {
-#line 792 "<colc-library>/ArduinoShieldBot.xml"
+#line 797 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     serialLine(text.c_str(), text.length());
-#line 381 "OriginalFormsShieldBot1.ino"
+#line 386 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -392,7 +397,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 396 "OriginalFormsShieldBot1.ino"
+#line 401 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {

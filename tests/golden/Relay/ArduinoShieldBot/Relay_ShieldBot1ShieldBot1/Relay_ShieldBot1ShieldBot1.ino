@@ -26,7 +26,7 @@ const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
 const int32_t MQTT_POLL_MS = 20;
-const int32_t SERIAL_OUT_LIMIT = 256;
+const int32_t SERIAL_OUT_LIMIT = 384;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -166,6 +166,8 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
+void serialDrain();
+
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
 }
@@ -195,6 +197,9 @@ void serialPutText(const __FlashStringHelper *text) {
 
 // One line (text and "\r\n", as println sends it), whole or not at all.
 void serialLine(const char *text, uint16_t length) {
+    if (!serialRoom(length + 2)) {
+        serialDrain();          // make room: into the core's buffer what fits now
+    }
     if (!serialRoom(length + 2)) {
         serialDropped += length + 2;
         return;
@@ -230,9 +235,9 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 234 "Relay_ShieldBot1ShieldBot1.ino"
+#line 239 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 253 "<colc-library>/ArduinoShieldBot.xml"
+#line 258 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -244,9 +249,9 @@ void serialStart() {
         }
     }
 }
-#line 248 "Relay_ShieldBot1ShieldBot1.ino"
+#line 253 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 267 "<colc-library>/ArduinoShieldBot.xml"
+#line 272 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -582,18 +587,18 @@ void bridgeService() {
     }
     serialDrain();
 }
-#line 586 "Relay_ShieldBot1ShieldBot1.ino"
+#line 591 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 605 "<colc-library>/ArduinoShieldBot.xml"
+#line 610 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 593 "Relay_ShieldBot1ShieldBot1.ino"
+#line 598 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 811 "<colc-library>/ArduinoShieldBot.xml"
+#line 816 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -607,48 +612,48 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 611 "Relay_ShieldBot1ShieldBot1.ino"
+#line 616 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 840 "<colc-library>/ArduinoShieldBot.xml"
+#line 845 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 621 "Relay_ShieldBot1ShieldBot1.ino"
+#line 626 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 859 "<colc-library>/ArduinoShieldBot.xml"
+#line 864 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 630 "Relay_ShieldBot1ShieldBot1.ino"
+#line 635 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 703 "<colc-library>/ArduinoShieldBot.xml"
+#line 708 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 637 "Relay_ShieldBot1ShieldBot1.ino"
+#line 642 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 733 "<colc-library>/ArduinoShieldBot.xml"
+#line 738 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
     bridgeService();
-#line 647 "Relay_ShieldBot1ShieldBot1.ino"
+#line 652 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 744 "<colc-library>/ArduinoShieldBot.xml"
+#line 749 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -665,20 +670,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 669 "Relay_ShieldBot1ShieldBot1.ino"
+#line 674 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 768 "<colc-library>/ArduinoShieldBot.xml"
+#line 773 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 677 "Relay_ShieldBot1ShieldBot1.ino"
+#line 682 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 777 "<colc-library>/ArduinoShieldBot.xml"
+#line 782 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -687,14 +692,14 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 691 "Relay_ShieldBot1ShieldBot1.ino"
+#line 696 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 710 "<colc-library>/ArduinoShieldBot.xml"
+#line 715 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 698 "Relay_ShieldBot1ShieldBot1.ino"
+#line 703 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -712,7 +717,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 716 "Relay_ShieldBot1ShieldBot1.ino"
+#line 721 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
