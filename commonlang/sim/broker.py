@@ -3,7 +3,10 @@
 Every robot (a client, named by the fleet: 'Follower/EV3_1') reaches the broker over
 its own link, with a one-way latency, a jitter and a loss rate (LinkSettings, from
 the scenario's [network] tables). A packet a robot sends at t reaches the broker at
-t + latency; what the broker sends it arrives at + latency. Only publications are
+t + latency; what the broker sends it arrives at + latency. A connection first
+takes TCP's handshake, one round trip, before the CONNECT can go: CONNECT reaches
+the broker at t + 3 latencies and the CONNACK the robot at t + 4, two round
+trips after the attempt, as on a real network (docs/runtime.md). Only publications are
 jittered and lost (connect, subscribe and disconnect ride the same TCP stream but
 are short and rare; modelling their loss would only model reconnection, which the
 robots' own code already handles): each publication, on each of its two hops,
@@ -99,7 +102,8 @@ class VirtualBroker:
     # ----- what the robots send, at their own time ---------------------------------
 
     def connect(self, client: str, t_ms: float):
-        self._push(t_ms + self.links[client].latency_ms, "connect", client)
+        # SYN and SYN-ACK first: the CONNECT leaves one round trip after the attempt
+        self._push(t_ms + 3 * self.links[client].latency_ms, "connect", client)
 
     def subscribe(self, client: str, topic_filter: str, t_ms: float):
         self._push(t_ms + self.links[client].latency_ms, "subscribe", client, topic_filter)

@@ -27,12 +27,13 @@ def test_filters_match_as_mqtt_says(topic_filter, topic, expected):
     assert topic_matches(topic_filter, topic) is expected
 
 
-def test_connack_comes_back_after_a_round_trip():
+def test_connack_comes_back_after_two_round_trips():
+    # TCP's handshake (SYN, SYN-ACK), then CONNECT and CONNACK: 4 latencies
     broker = VirtualBroker({"A": LinkSettings(latency_ms=7)})
     broker.connect("A", 3.0)
-    assert broker.advance(16.9) == []
-    [connack] = broker.advance(17.1)
-    assert (connack.kind, connack.client, connack.t_ms) == ("connack", "A", 17.0)
+    assert broker.advance(30.9) == []
+    [connack] = broker.advance(31.1)
+    assert (connack.kind, connack.client, connack.t_ms) == ("connack", "A", 31.0)
 
 
 def test_a_publication_reaches_every_subscriber_after_both_links():
