@@ -70,7 +70,15 @@ def register(sub):
     p.add_argument("--broker", metavar="URL",
                    help="with --fleet: connect the simulated robots to this real MQTT "
                         "broker (mqtt://[user@]host[:port]) instead of the virtual one, "
-                        "paced to the wall clock, so real robots can join in")
+                        "paced to the wall clock, so real robots can join in; "
+                        "mqtts://... for TLS (port 8883 unless given)")
+    tls = p.add_argument_group("TLS of --broker mqtts:// (docs/mqtt.md)")
+    tls.add_argument("--ca-file", metavar="PEM",
+                     help="the certificate authorities to trust (default: the system's)")
+    tls.add_argument("--cert-file", metavar="PEM", help="a client certificate")
+    tls.add_argument("--key-file", metavar="PEM", help="the client certificate's key")
+    tls.add_argument("--insecure", action="store_true",
+                     help="do not check the broker's certificate (self-signed test brokers only)")
     p.add_argument("--timing-tolerance", metavar="MS",
                    help="with --compare: how far the times may differ, e.g. 5 or 5ms "
                         "(steps between calls within MS + 5 %%, times within 2 MS + 2 %%; "
@@ -107,6 +115,9 @@ def run_sim(args, console):
 
     if args.compare and args.target:
         raise UsageError("--compare runs every target of the script; leave out --target")
+    if (args.ca_file or args.cert_file or args.key_file or args.insecure) and not args.broker:
+        raise UsageError("--ca-file, --cert-file, --key-file and --insecure go with "
+                         "--broker mqtts://...")
     if args.timing_tolerance is not None and not args.compare:
         raise UsageError("--timing-tolerance goes with --compare")
     duration_ms = None
@@ -186,7 +197,9 @@ def _run_fleet(args, console, duration_ms):
     if args.broker:
         from commonlang.sim.real_broker import run_on_real_broker
 
-        fleet = run_on_real_broker(ready, args.broker, console.info)
+        fleet = run_on_real_broker(ready, args.broker, console.info,
+                                   (args.ca_file or "", args.cert_file or "",
+                                    args.key_file or "", args.insecure))
     else:
         fleet = run_fleet(ready)
     simulated = max(sim_run.end.t_ms for sim_run in fleet.runs) / 1000

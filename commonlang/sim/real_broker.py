@@ -27,7 +27,6 @@ over a real broker nobody can tell who published.
 from __future__ import annotations
 
 import os
-import socket
 import time
 from dataclasses import dataclass
 
@@ -51,14 +50,37 @@ class _Connection:
     connected: bool = False
 
 
-def broker_address(url: str) -> BrokerAddress:
-    """The address of --broker URL; a CompileError saying why it is not one."""
+# The simulation is "behind" when the wall clock passed the robots' time by more than
+# this at a step's end: what the robots send then reaches the broker that much late.
+BEHIND_MS = 2 * STEP_MS
+
+
+def broker_address(url: str, ca_file="", cert_file="", key_file="",
+                   insecure=False) -> BrokerAddress:
+    """The address of --broker URL (and its TLS files); a CompileError saying why
+    it is not one."""
     from commonlang.messaging.bridge import BridgeError
 
     try:
-        return parse_broker(url)
+        return parse_broker(url, ca_file, cert_file, key_file, insecure)
     except BridgeError as exc:
         raise CompileError([Diagnostic(Severity.ERROR, f"--broker: {exc}")]) from None
+
+
+def _client(mqtt, address: BrokerAddress, client_id: str):
+    """A paho client for address: its login and, for mqtts://, its TLS."""
+    from commonlang.messaging.broker_socket import tls_context
+
+    try:
+        client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2, client_id=client_id)
+    except AttributeError:
+        client = mqtt.Client(client_id=client_id)
+    if address.username:
+        client.username_pw_set(address.username, address.password or None)
+    context = tls_context(address)
+    if context is not None:
+        client.tls_set_context(context)
+    return client
 
 
 class RealNetwork:
@@ -72,20 +94,51 @@ class RealNetwork:
         self.broker = None
 
     def check_reachable(self):
-        """Raise now, before minutes of compiling and simulating, when nothing answers
-        at the broker's address."""
+        """Raise now, before minutes of compiling and simulating, when the broker
+        does not take an MQTT connection (TCP, TLS for mqtts://, CONNECT and its
+        CONNACK): a TLS port taken for a plain one, or the reverse, is found here."""
+        from commonlang.messaging.broker_socket import tls_problem
+
+        url = self.address_text()
+        where = f"{self.address.host}:{self.address.port}"
+        answer = []
+        client = _client(self.mqtt, self.address, f"colc-sim-{os.getpid()}-check")
+        client.on_connect = lambda c, u, flags, reason, *rest: answer.append(
+            int(getattr(reason, "value", reason)))
+
+        def unreachable(why, note="is the broker running, and is the address right?"):
+            return BrokerUnreachable([Diagnostic(
+                Severity.ERROR, f"--broker: cannot use {url}: {why}", notes=(note,))])
+
+        client.connect_timeout = REACH_TIMEOUT_S
         try:
-            with socket.create_connection((self.address.host, self.address.port),
-                                          timeout=REACH_TIMEOUT_S):
-                pass
-        except OSError as exc:
-            raise BrokerUnreachable([Diagnostic(
-                Severity.ERROR, f"--broker: cannot reach mqtt://{self.address.host}:"
-                f"{self.address.port} ({exc.strerror or exc})",
-                notes=("is the broker running, and is the address right?",))]) from None
+            client.connect(self.address.host, self.address.port, KEEPALIVE_S)
+        except (OSError, ValueError) as exc:     # ssl's errors among them
+            problem = tls_problem(exc, where) if self.address.tls else None
+            if problem is None:
+                raise BrokerUnreachable([Diagnostic(
+                    Severity.ERROR, f"--broker: cannot reach {url} "
+                    f"({getattr(exc, 'strerror', None) or exc})",
+                    notes=("is the broker running, and is the address right?",))]) from None
+            raise unreachable(problem, "with mqtts:// give --ca-file, or --insecure for a "
+                              "self-signed test broker") from None
+        deadline = time.monotonic() + REACH_TIMEOUT_S
+        while not answer and time.monotonic() < deadline:
+            if client.loop(0.05) != 0:
+                break                            # the broker closed the connection
+        try:
+            client.disconnect()
+        except Exception:                        # noqa: BLE001 -- it may be gone already
+            pass
+        if not answer:
+            hint = "" if self.address.tls else " (a TLS port? then use mqtts://)"
+            raise unreachable(f"no MQTT answer within {REACH_TIMEOUT_S:g} s{hint}")
+        if answer[0] != 0:
+            raise unreachable(f"the broker refused the connection (code {answer[0]})",
+                              "is the login right? (username_env, password_env)")
 
     def address_text(self) -> str:
-        return f"mqtt://{self.address.host}:{self.address.port}"
+        return self.address.url
 
     def __call__(self, links, seed):
         self.broker = RealBroker(self.address, list(links), self.mqtt, self.clock)
@@ -101,21 +154,17 @@ class RealBroker:
 
     def __init__(self, address: BrokerAddress, clients, mqtt, clock=time.monotonic):
         self.address, self.mqtt, self.clock = address, mqtt, clock
-        self.url = f"mqtt://{address.host}:{address.port}"
+        self.url = address.url
         self.lost = []                  # a real network's losses cannot be seen
         self.started = None
         self.lag_ms = 0.0               # the most the simulation fell behind the wall
+        self.behind_at_ms = None        # the robots' time when it fell behind the most
+        self.behind_steps = 0           # steps that ended more than BEHIND_MS late
+        self.steps = 0
         self.connections = {name: self._connection(name) for name in clients}
 
     def _connection(self, name):
-        mqtt = self.mqtt
-        try:
-            client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2,
-                                 client_id=f"colc-sim-{os.getpid()}-{name}")
-        except AttributeError:
-            client = mqtt.Client(client_id=f"colc-sim-{os.getpid()}-{name}")
-        if self.address.username:
-            client.username_pw_set(self.address.username, self.address.password or None)
+        client = _client(self.mqtt, self.address, f"colc-sim-{os.getpid()}-{name}")
         connection = _Connection(client, [])
 
         def on_connect(client, userdata, flags, reason, *rest):
@@ -184,7 +233,12 @@ class RealBroker:
             self._pump()
             wall_ms = (self.clock() - self.started) * 1000.0
             if wall_ms >= robots_at:
-                self.lag_ms = max(self.lag_ms, wall_ms - robots_at)
+                late = wall_ms - robots_at
+                self.steps += 1
+                if late > BEHIND_MS:
+                    self.behind_steps += 1
+                if late > self.lag_ms:
+                    self.lag_ms, self.behind_at_ms = late, robots_at
                 break
             time.sleep(min(0.002, (robots_at - wall_ms) / 1000.0))
         due = []
@@ -210,12 +264,13 @@ class RealBroker:
                 pass
 
 
-def run_on_real_broker(plan, url: str, progress):
-    """fleet.run_fleet on the real broker at `url`; says where and how far the
+def run_on_real_broker(plan, url: str, progress, tls=("", "", "", False)):
+    """fleet.run_fleet on the real broker at `url` (tls: its CA file, client
+    certificate, key and the insecure flag); says where and how far the
     simulation fell behind the wall clock."""
     from commonlang.sim.fleet import run_fleet
 
-    network = RealNetwork(broker_address(url))
+    network = RealNetwork(broker_address(url, *tls))
     network.check_reachable()
     progress(f"colc sim: on the real broker {network.address_text()}, paced to the wall "
              f"clock (about {plan.duration_ms / 1000:g} s)")
@@ -226,6 +281,21 @@ def run_on_real_broker(plan, url: str, progress):
         fleet = run_fleet(plan, network=network)
     finally:
         network.close()
-    lag = network.broker.lag_ms if network.broker else 0.0
-    progress(f"colc sim: the simulation kept up with the wall clock within {lag:.0f} ms")
+    progress(pacing_report(network.broker))
     return fleet
+
+
+def pacing_report(broker) -> str:
+    """How well the paced run kept up with the wall clock, said plainly: a run that
+    fell behind says by how much, when, and for how much of the run."""
+    if broker is None or not broker.steps:
+        return "colc sim: the simulation did not start on the real broker"
+    if broker.lag_ms <= BEHIND_MS:
+        return (f"colc sim: the simulation kept up with the wall clock within "
+                f"{broker.lag_ms:.0f} ms")
+    share = 100.0 * broker.behind_steps / broker.steps
+    return (f"colc sim: warning: the simulation fell behind the wall clock, by up to "
+            f"{broker.lag_ms:.0f} ms (at {broker.behind_at_ms / 1000:.1f} s of robot "
+            f"time), for {share:.0f} % of the run: what the simulated robots sent "
+            f"reached the broker that much late, and they saw the real clients that "
+            f"much early; fewer robots or a shorter --duration keep up")

@@ -79,4 +79,50 @@ def test_broker_needs_fleet():
 def test_a_bad_broker_url():
     result = run_colc("sim", MESSAGES, "--fleet", "--broker", "http://x")
     assert result.returncode == 1
-    assert "--broker: broker URL must start with mqtt://, not 'http://'" in result.stderr
+    assert "--broker: broker URL must start with mqtt:// or mqtts://, not 'http://'" \
+        in result.stderr
+
+
+def test_tls_to_a_real_broker_and_its_failures_named_before_simulating(tmp_path):
+    """mqtts:// with the test's own authority: the simulated robot connects; a
+    stranger authority, and plain MQTT to the TLS port, are named at once."""
+    from runtime_checks import tls_brokers
+
+    tls, plain, authorities, wrong_name = tls_brokers(tmp_path)
+    script = ROOT / "tests" / "mqtt" / "fixtures" / "Runtime.commonlang"
+    try:
+        url = f"mqtts://127.0.0.1:{tls.port}"
+        good = run_colc("sim", script, "--fleet", "--target", "Echo", "--broker", url,
+                        "--ca-file", authorities["trusted"], "--duration", "2s",
+                        "--trace", tmp_path / "trace.txt", timeout=120)
+        stranger = run_colc("sim", script, "--fleet", "--target", "Echo", "--broker", url,
+                            "--ca-file", authorities["stranger"], "--duration", "1s")
+        plain_to_tls = run_colc("sim", script, "--fleet", "--target", "Echo", "--broker",
+                                f"mqtt://127.0.0.1:{tls.port}", "--duration", "1s")
+    finally:
+        for broker in (tls, plain, wrong_name):
+            broker.stop()
+    assert good.returncode == 0, good.stdout + good.stderr
+    assert f"on the real broker {url}" in good.stdout
+    trace = (tmp_path / "trace.txt").read_text()
+    assert "colc: MQTT: connected" in trace and "got hello" in trace
+    assert stranger.returncode == 1
+    assert f"cannot use {url}: the certificate of the broker 127.0.0.1:{tls.port} is not " \
+        "trusted" in stranger.stderr, stranger.stderr
+    assert plain_to_tls.returncode == 1
+    assert "(a TLS port? then use mqtts://)" in plain_to_tls.stderr, plain_to_tls.stderr
+    assert "Traceback" not in stranger.stderr + plain_to_tls.stderr
+
+
+def test_a_run_that_fell_behind_the_wall_clock_says_so():
+    from types import SimpleNamespace
+
+    from commonlang.sim.real_broker import pacing_report
+
+    kept_up = SimpleNamespace(steps=600, behind_steps=0, lag_ms=4.0, behind_at_ms=None)
+    assert pacing_report(kept_up) == \
+        "colc sim: the simulation kept up with the wall clock within 4 ms"
+    behind = SimpleNamespace(steps=600, behind_steps=150, lag_ms=850.0, behind_at_ms=4200.0)
+    report = pacing_report(behind)
+    assert report.startswith("colc sim: warning: the simulation fell behind the wall clock, "
+                             "by up to 850 ms (at 4.2 s of robot time), for 25 % of the run")
