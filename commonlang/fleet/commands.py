@@ -96,6 +96,10 @@ def broker_defines(fleet: Fleet, robot: FleetRobot, credentials: Credentials,
     values = {"MQTT_CLIENT_ID": robot.name}
     if fleet.broker is not None:
         values.update(MQTT_HOST=fleet.broker.host, MQTT_PORT=str(fleet.broker.port))
+        if fleet.broker.tls:
+            # the robot's own path to its authority: the fleet file's is the host's
+            values.update(MQTT_TLS="true", MQTT_CA_FILE=fleet.broker.robot_ca_file,
+                          MQTT_TLS_INSECURE="true" if fleet.broker.insecure else "false")
         if credentials.username:
             values["MQTT_USERNAME"] = credentials.username
         if credentials.password:

@@ -41,7 +41,8 @@ from commonlang.fleet.toml_places import KeyPlaces, Place
 
 _TOP_LEVEL = ("fleet", "broker", "robot")
 _FLEET_KEYS = ("script", "config_path", "defines")
-_BROKER_KEYS = ("url", "username_env", "password_env")
+_BROKER_KEYS = ("url", "username_env", "password_env", "ca_file", "cert_file", "key_file",
+                "insecure", "robot_ca_file")
 _ROBOT_KEYS = ("name", "script", "target", "port", "board", "baud", "host", "user",
                "remote_dir", "console", "defines")
 _SERIAL_ONLY = ("board", "baud")
@@ -60,6 +61,14 @@ class BrokerSettings:
     username_env: str = ""
     password_env: str = ""
     places: dict = field(default_factory=dict, compare=False)    # key -> Place
+    # mqtts:// (docs/mqtt.md, "A broker in the cloud"): the files colc's own tools
+    # use here (bridges, the monitor), and where a Python robot finds its authority
+    tls: bool = False
+    ca_file: str = ""
+    cert_file: str = ""
+    key_file: str = ""
+    insecure: bool = False
+    robot_ca_file: str = ""
 
 
 @dataclass(frozen=True)
@@ -164,7 +173,7 @@ def load_fleet(path) -> Fleet:
     config_paths = _config_paths(settings, folder, places, problem)
     common_defines = _defines(settings.get("defines", {}), ("fleet", "defines"), places,
                               problem)
-    broker = _broker(_table(data, "broker", places, problem), places, problem) \
+    broker = _broker(_table(data, "broker", places, problem), places, problem, folder) \
         if "broker" in data else None
     robots = _robots(data.get("robot"), folder, default_script, common_defines, places,
                      problem)
@@ -258,7 +267,7 @@ def _defines(value, where, places, problem) -> dict:
     return out
 
 
-def _broker(table, places, problem) -> BrokerSettings | None:
+def _broker(table, places, problem, folder=None) -> BrokerSettings | None:
     from commonlang.messaging.bridge import BridgeError, parse_broker
 
     _unknown(table, ("broker",), _BROKER_KEYS, "[broker]", places, problem)
@@ -268,10 +277,20 @@ def _broker(table, places, problem) -> BrokerSettings | None:
     variables = {key: _text(table, ("broker", key), places, problem, _VARIABLE,
                             "an environment variable name")
                  for key in ("username_env", "password_env")}
+    files = {}
+    for key in ("ca_file", "cert_file", "key_file"):
+        name = _text(table, ("broker", key), places, problem)
+        files[key] = str(Path(folder or ".") / name) if name else ""
+    robot_ca_file = _text(table, ("broker", "robot_ca_file"), places, problem)
+    insecure = table.get("insecure", False)
+    if not isinstance(insecure, bool):
+        problem("'insecure' must be true or false", places.value("broker", "insecure"))
+        insecure = False
     if not url:
         return None
     try:
-        address = parse_broker(url)
+        address = parse_broker(url, files["ca_file"], files["cert_file"], files["key_file"],
+                               insecure)
     except BridgeError as exc:
         problem(str(exc), places.value("broker", "url"))
         return None
@@ -284,9 +303,10 @@ def _broker(table, places, problem) -> BrokerSettings | None:
         problem("the user name is given twice: in the url and by username_env",
                 places.value("broker", "url"))
     places_of = {key: places.value("broker", key) for key in _BROKER_KEYS}
-    return BrokerSettings(f"mqtt://{address.host}:{address.port}", address.host,
-                          address.port, variables["username_env"],
-                          variables["password_env"], places_of)
+    return BrokerSettings(address.url, address.host, address.port, variables["username_env"],
+                          variables["password_env"], places_of, address.tls,
+                          address.ca_file, address.cert_file, address.key_file,
+                          address.insecure, robot_ca_file)
 
 
 def _robots(value, folder, default_script, common_defines, places, problem) -> list:

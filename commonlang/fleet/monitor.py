@@ -73,7 +73,9 @@ class FleetMonitor:
         self.client = None
         broker = fleet.broker
         address = BrokerAddress(broker.host, broker.port, credentials.username,
-                                credentials.password) if broker else None
+                                credentials.password, broker.tls, broker.ca_file,
+                                broker.cert_file, broker.key_file,
+                                broker.insecure) if broker else None
         serial = [robot for robot in robots if robot.serial]
         if serial and address is None:
             raise CompileError([Diagnostic(
@@ -190,6 +192,11 @@ class _TrafficClient:
             self.client = mqtt.Client()
         if address.username:
             self.client.username_pw_set(address.username, address.password or None)
+        from commonlang.messaging.broker_socket import tls_context
+
+        context = tls_context(address)
+        if context is not None:
+            self.client.tls_set_context(context)
         self.client.on_connect = self._connected
         self.client.on_message = lambda client, userdata, message: on_message(
             message.topic, message.payload)

@@ -163,3 +163,34 @@ host = "ev3.local"
     assert '    6 | target = "Follower"' in result.stderr
     assert "      |          ^~~~~~~~~~" in result.stderr
     assert not out.exists()
+
+
+def test_a_tls_broker_in_a_fleet_file(tmp_path):
+    """mqtts:// with the host tools' authority (beside the fleet file) and where the
+    robots find theirs; the robots' builds get TLS on (issue 22)."""
+    from commonlang.fleet.commands import broker_defines
+    from commonlang.fleet.fleet_file import Credentials
+
+    (tmp_path / "Messages.commonlang").write_text(
+        (ROOT / "examples" / "Messages.commonlang").read_text())
+    (tmp_path / "ca.crt").write_text("-----BEGIN CERTIFICATE-----\n")
+    path = tmp_path / "fleet.toml"
+    path.write_text('[fleet]\nscript = "Messages.commonlang"\n\n[broker]\n'
+                    'url = "mqtts://broker.example.org"\nca_file = "ca.crt"\n'
+                    'robot_ca_file = "/home/robot/ca.crt"\n\n'
+                    '[[robot]]\nname = "ev3"\ntarget = "Follower/EV3_1"\nhost = "ev3.local"\n')
+    fleet = load_fleet(path)
+    broker = fleet.broker
+    assert (broker.url, broker.port, broker.tls) == ("mqtts://broker.example.org:8883", 8883,
+                                                     True)
+    assert broker.ca_file == str(tmp_path / "ca.crt") and not broker.insecure
+    defines = broker_defines(fleet, fleet.robots[0], Credentials(),
+                             {"MQTT_HOST", "MQTT_PORT", "MQTT_TLS", "MQTT_CA_FILE",
+                              "MQTT_TLS_INSECURE"})
+    assert defines == {"MQTT_HOST": "broker.example.org", "MQTT_PORT": "8883",
+                       "MQTT_TLS": "true", "MQTT_CA_FILE": "/home/robot/ca.crt",
+                       "MQTT_TLS_INSECURE": "false"}
+    path.write_text(path.read_text().replace("mqtts://", "mqtt://"))
+    with pytest.raises(CompileError) as caught:
+        load_fleet(path)
+    assert "is for TLS: use mqtts://" in caught.value.diagnostics[0].message
