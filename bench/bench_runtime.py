@@ -1,11 +1,15 @@
 """The robot runtime's service layer (docs/runtime.md) beside the code before it.
 
-    python bench/bench_runtime.py --today PATH [--robots ev3,uno] [--quick]
+    python bench/bench_runtime.py --today DIR --today-python PYTHON [--robots ev3,uno]
+                                  [--quick]
 
-PATH is a checkout of colc from before the service layer (e.g. `git worktree add
---detach /tmp/today 4c0c445`): its `commonlang` builds "today's" programs, this
-checkout's builds the new ones, and both run on the same harnesses, brokers and
-network, one after the other in the same run:
+DIR is a checkout of colc from before the service layer and PYTHON the
+interpreter of an environment where it is installed, so that its entry points are
+its own (e.g. `git worktree add --detach /tmp/today 4c0c445`, `python -m venv
+--system-site-packages /tmp/venv-today`, `/tmp/venv-today/bin/pip install
+--no-deps -e /tmp/today`): it builds "today's" programs and runs today's `colc
+bridge`, this checkout's the new ones, and both run on the same harnesses,
+brokers and network, one after the other in the same run:
 
 - loop gap: the longest gap between two motor commands (the EV3's sysfs writes,
   the Uno's servo pulses) of tests/mqtt/fixtures/Runtime.commonlang's ShortSteps
@@ -27,7 +31,6 @@ import argparse
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -51,18 +54,19 @@ SIZE = re.compile(r"Sketch uses (\d+) bytes.*\n.*Global variables use (\d+) byte
 
 
 class Code:
-    """One colc: this checkout's ("new") or an older one's ("today")."""
+    """One colc: this checkout's ("new") or an older one's ("today"), each in the
+    Python environment it is installed in."""
 
-    def __init__(self, label, root):
-        self.label, self.root = label, Path(root)
+    def __init__(self, label, python, root):
+        self.label, self.python, self.root = label, str(python), str(root)
 
     def env(self):
-        return dict(os.environ, PYTHONPATH=str(self.root))
+        return dict(os.environ, PYTHONPATH=self.root)
 
     def colc(self, *args, timeout=300):
-        return subprocess.run([sys.executable, "-m", "commonlang", *map(str, args)],
-                              capture_output=True, text=True, env=self.env(),
-                              timeout=timeout, check=False)
+        return subprocess.run([self.python, "-m", "commonlang", *map(str, args)],
+                              capture_output=True, text=True, timeout=timeout, check=False,
+                              env=self.env(), cwd=self.root)   # -m looks in the cwd first
 
     def build(self, script, target, folder, *more):
         done = self.colc("build", SCRIPT, "-o", folder, "--target", f"{script}/{target}",
@@ -185,10 +189,10 @@ class UnoBoard:
 
 
 def bridge(code, pty, url, seconds):
-    return subprocess.Popen([sys.executable, "-m", "commonlang", "bridge", "--port", pty,
+    return subprocess.Popen([code.python, "-m", "commonlang", "bridge", "--port", pty,
                              "--broker", url, "--duration", str(seconds)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            env=code.env())
+                            env=code.env(), cwd=code.root)
 
 
 def wait_board(board, us, seconds=40):
@@ -219,7 +223,10 @@ def uno_burst(code, work, harness, count=10000):
     listener = Listener(broker.port, ["rt/out"])
     try:
         wait_board(board, 2_000_000)
-        return _burst(listener, count)
+        before = board.now_us()
+        wall = _burst(listener, count)
+        # simavr on a loaded machine runs slower than the wall: the board's own time
+        return f"{wall} ({(board.now_us() - before) / 1e6:.2f} s board)"
     finally:
         listener.close()
         relay.terminate()
@@ -240,19 +247,22 @@ def build_harness(folder):
 def side_by_side(title, rows):
     print(f"\n{title}")
     width = max(len(r[0]) for r in rows) + 2
-    print(f"  {'':<{width}}{'today':>22}{'new':>22}")
+    print(f"  {'':<{width}}{'today':>26}{'new':>26}")
     for name, today, new in rows:
-        print(f"  {name:<{width}}{today:>22}{new:>22}")
+        print(f"  {name:<{width}}{today:>26}{new:>26}")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--today", required=True, help="a checkout of colc before the change")
+    parser.add_argument("--today", required=True, metavar="DIR",
+                        help="a checkout of colc from before the change")
+    parser.add_argument("--today-python", default=sys.executable, metavar="PYTHON",
+                        help="the Python of an environment where DIR is installed")
     parser.add_argument("--robots", default="ev3,uno")
     parser.add_argument("--quick", action="store_true", help="1,000 messages, not 10,000")
     args = parser.parse_args()
     robots = args.robots.split(",")
-    codes = [Code("today", args.today), Code("new", ROOT)]
+    codes = [Code("today", args.today_python, args.today), Code("new", sys.executable, ROOT)]
     count = 1000 if args.quick else 10000
     with tempfile.TemporaryDirectory(prefix="colc-bench-runtime-") as tmp:
         work = Path(tmp)

@@ -101,15 +101,50 @@ class BrokerSocket:
             pass
 
 
+class BufferedStream:
+    """The socket as paho sees it: reads come from a buffer filled up to 64 KB at a
+    time, so a burst costs a system call per 64 KB, not three a packet (paho reads
+    a packet's header a byte at a time)."""
+
+    def __init__(self, sock):
+        self.sock = sock
+        self.data = b""
+        self.at = 0
+
+    def recv(self, size, flags=0):
+        if self.at >= len(self.data):
+            data = self.sock.recv(65536)     # BlockingIOError when nothing came
+            if not data:
+                return data
+            self.data, self.at = data, 0
+        piece = self.data[self.at:self.at + size]
+        self.at += len(piece)
+        return piece
+
+    def readable(self) -> bool:
+        if self.at < len(self.data):
+            return True
+        if isinstance(self.sock, ssl.SSLSocket) and self.sock.pending():
+            return True
+        return bool(select.select([self.sock], [], [], 0)[0])
+
+    def __getattr__(self, name):
+        return getattr(self.sock, name)
+
+
 def hand_to(client, sock) -> None:
-    """paho (1.x and 2.x) opens its socket in this one method: give it ours."""
-    client._create_socket_connection = lambda: sock
+    """paho (1.x and 2.x) opens its socket in this one method: give it ours,
+    buffered."""
+    stream = BufferedStream(sock)
+    client._create_socket_connection = lambda: stream
 
 
 def readable(sock) -> bool:
-    """Whether a read would find something (TLS may hold decrypted bytes)."""
+    """Whether a read would find something (buffered, or TLS's decrypted bytes)."""
     if sock is None:
         return False
+    if isinstance(sock, BufferedStream):
+        return sock.readable()
     if isinstance(sock, ssl.SSLSocket) and sock.pending():
         return True
     return bool(select.select([sock], [], [], 0)[0])

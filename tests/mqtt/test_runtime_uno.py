@@ -119,14 +119,16 @@ def test_a_fresh_message_after_a_burst_of_ten_thousand(harness, firmware, broker
         for number in range(10000):
             listener.client.publish("rt/in", "m%d" % number)
         listener.client.publish("rt/in", "fresh")
-        sent = time.monotonic()
-        answered = listener.get(20)[0]
+        sent_us = board.now_us()
+        listener.get(20)
+        answered_us = board.now_us()
     finally:
         listener.close()
         bridge.terminate()
         output = bridge.communicate(timeout=10)[0]
         board.stop()
-    assert answered - sent <= 2.0, (answered - sent, output)
+    # on the board's clock: simavr on a loaded machine runs slower than the wall
+    assert answered_us - sent_us <= 2_000_000, (answered_us - sent_us, output)
 
 
 def test_tls_through_the_bridge_and_a_wrong_authority_named(harness, firmware, tmp_path):

@@ -53,6 +53,41 @@ class MqttConnection(object):
             pass
 
 
+class MqttStream(object):
+    """The connection's socket as paho sees it: reads come from a buffer filled up
+    to 64 KB at a time, so a burst costs a system call per 64 KB, not three a
+    packet (paho reads a packet's header a byte at a time)."""
+
+    def __init__(self, sock):
+        self.sock = sock
+        self.data = b""
+        self.at = 0
+
+    def recv(self, size, flags=0):
+        if self.at >= len(self.data):
+            if flags:
+                return self.sock.recv(size, flags)
+            data = self.sock.recv(65536)     # BlockingIOError when nothing came
+            if not data:
+                return data
+            self.data, self.at = data, 0
+        piece = self.data[self.at:self.at + size]
+        if not flags:
+            self.at += len(piece)
+        return piece
+
+    def readable(self):
+        """Whether a read would find something (TLS may hold decrypted bytes)."""
+        if self.at < len(self.data):
+            return True
+        if getattr(self.sock, "pending", None) and self.sock.pending():
+            return True
+        return bool(select.select([self.sock], [], [], 0)[0])
+
+    def __getattr__(self, name):
+        return getattr(self.sock, name)
+
+
 def mqtt_broker_url(text, port):
     """(host, port, tls) of MQTT_HOST: a host name or address (MQTT_PORT; TLS
     when MQTT_TLS is set), or a URL mqtt://host[:port] or mqtts://host[:port]."""
@@ -242,7 +277,7 @@ class MqttLink(object):
                 problem = mqtt_tls_problem(exc, self.broker()) if self.tls else None
                 self.fail(problem or "cannot reach the broker %s (%s)" % (self.broker(), exc))
                 return
-            sock = self.connection.sock
+            sock = MqttStream(self.connection.sock)
             # paho opens its socket in this one method (1.x and 2.x): hand it ours
             self.client._create_socket_connection = lambda: sock
         self.state = self.CONNECTING
@@ -253,11 +288,7 @@ class MqttLink(object):
 
     def readable(self):
         sock = self.client.socket()
-        if sock is None:
-            return False
-        if getattr(sock, "pending", None) and sock.pending():
-            return True           # TLS holds decrypted bytes select() cannot see
-        return bool(select.select([sock], [], [], 0)[0])
+        return sock is not None and sock.readable()
 
     def pump(self, until):
         """Every packet that has arrived, until `until`; then the writes and
