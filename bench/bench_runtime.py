@@ -20,7 +20,8 @@ brokers and network, one after the other in the same run:
   connected (or "not in 8 s"), and the TCP connections;
 - burst latency: Fresh after 10,000 messages on its topic: from publishing
   "fresh" to its answer (EV3; the Uno behind the real `colc bridge`);
-- flash and RAM of the Uno firmware (avr-gcc, the real core) of a few scripts.
+- flash and RAM of the Uno firmware (avr-gcc, the real core) of a few scripts
+  (Quiet neither logs nor talks).
 
 Real time, real mosquitto, real python-ev3dev2 (fake sysfs), real simavr.
 """
@@ -277,7 +278,7 @@ def main():
 
         sizes = []
         if "uno" in robots:
-            for script in ("ShortSteps", "LongDrive", "Fresh"):
+            for script in ("Quiet", "ShortSteps", "LongDrive", "Fresh"):
                 today, new = (uno_firmware(code, script, _mkdir(work / f"size-{script}-{code.label}"))[1]
                               for code in codes)
                 sizes.append((f"{script} flash", f"{today[0]} B", f"{new[0]} B"))
