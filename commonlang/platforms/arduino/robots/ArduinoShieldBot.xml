@@ -183,7 +183,7 @@
     uint32_t serialDropped = 0;     // bytes of lines that did not fit
     bool serialDropSaid = false;
 
-    void serialDrain();
+    void serialMove();
 
     bool serialRoom(uint16_t bytes) {
         return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
@@ -212,21 +212,61 @@
         }
     }
 
-    // One line (text and "\r\n", as println sends it), whole or not at all.
-    void serialLine(const char *text, uint16_t length) {
-        if (!serialRoom(length + 2)) {
-            serialDrain();          // make room: into the core's buffer what fits now
+    // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+    // one after the other (no String is built, backends/cpp/printable.py), and a
+    // line goes into the ring whole or not at all: when a byte does not fit, the
+    // bytes of its line so far are taken back and the rest of the line is skipped.
+    // (Nothing drains the ring in the middle of a line, so they are all still there.)
+    class SerialRing : public Print {
+    public:
+        using Print::write;
+        size_t write(uint8_t c) {
+            if (skipping) {
+                serialDropped++;
+                skipping = c != '\n';
+                return 1;
+            }
+            if (length == 0 && !serialRoom(64)) {
+                serialMove();       // make room before a line: what fits in the core's buffer
+            }
+            if (!serialRoom(1)) {
+                serialOutCount -= length;
+                serialDropped += length + 1;
+                length = 0;
+                skipping = c != '\n';
+                return 1;
+            }
+            serialPut(c);
+            length = c == '\n' ? 0 : length + 1;
+            return 1;
         }
-        if (!serialRoom(length + 2)) {
-            serialDropped += length + 2;
-            return;
+        // a number's digits and a string come in one piece: one check for the room
+        size_t write(const uint8_t *bytes, size_t size) {
+            if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+                for (size_t i = 0; i < size; i++) {
+                    write(bytes[i]);
+                }
+                return size;
+            }
+            uint16_t at = serialOutHead + serialOutCount;
+            for (size_t i = 0; i < size; i++, at++) {
+                if (at >= SERIAL_OUT_LIMIT) {
+                    at -= SERIAL_OUT_LIMIT;
+                }
+                serialOutRing[at] = bytes[i];
+                length = bytes[i] == '\n' ? 0 : length + 1;
+            }
+            serialOutCount += size;
+            return size;
         }
-        serialPutText(text);
-        serialPut('\r');
-        serialPut('\n');
-    }
+    private:
+        uint16_t length = 0;        // bytes of the line under way
+        bool skipping = false;      // the rest of a line that did not fit
+    };
+    SerialRing serialOut;
 
-    void serialDrain() {
+    // Into the core's buffer, as much as it takes now.
+    void serialMove() {
         int room = Serial.availableForWrite();
         while (serialOutCount && room-- > 0) {
             Serial.write(serialOutRing[serialOutHead]);
@@ -235,6 +275,12 @@
             }
             serialOutCount--;
         }
+    }
+
+    // The service's step: the bytes move on, and once after a loss, at the first
+    // wait point with room, one line says how many bytes were dropped until then.
+    void serialDrain() {
+        serialMove();
         if (serialDropped && !serialDropSaid && serialRoom(64)) {
             serialDropSaid = true;
             char count[11];
@@ -248,7 +294,7 @@
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
         while (serialOutCount) {
-            serialDrain();
+            serialMove();
         }
         Serial.flush();
     }
@@ -795,7 +841,7 @@
     <param name="text" type="string"/>
     <body><![CDATA[
       serialStart();
-      serialLine(text.c_str(), text.length());
+      serialOut.println(text);
     ]]></body>
   </metamethod>
 

@@ -7,6 +7,40 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
+// A string argument made of pieces (literals in flash, numbers, strings), printed
+// piece by piece: building an Arduino String would need the heap. A metamethod that
+// only prints its string parameter takes the pieces (a ColcJoin of them, or one
+// alone) and prints them with colcPrint/colcPrintln, each with the output's own
+// print(), so no virtual call stands between them. The pieces live until the call
+// they are passed to returns.
+template <typename A, typename B>
+struct ColcJoin {
+    const A &a;
+    const B &b;
+};
+
+template <typename A, typename B>
+ColcJoin<A, B> colcJoin(const A &a, const B &b) {
+    return ColcJoin<A, B>{a, b};
+}
+
+template <typename Out, typename A>
+size_t colcPrint(Out &out, const A &piece) {
+    return out.print(piece);
+}
+
+template <typename Out, typename A, typename B>
+size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
+    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
+    return printed + colcPrint(out, text.b);
+}
+
+template <typename Out, typename A>
+size_t colcPrintln(Out &out, const A &text) {
+    size_t printed = colcPrint(out, text);
+    return printed + out.println();
+}
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -41,7 +75,8 @@ void Idle(int32_t time);
 void Delay(int32_t time);
 void LightOn();
 void LightOff();
-void Log(String text);
+template <typename ColcText0>
+void Log(const ColcText0 &text);
 
 #line 64 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
@@ -57,7 +92,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 61 "BumpCounterShieldBot1.ino"
+#line 96 "BumpCounterShieldBot1.ino"
 
 #line 80 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -73,7 +108,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 77 "BumpCounterShieldBot1.ino"
+#line 112 "BumpCounterShieldBot1.ino"
 
 #line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -149,7 +184,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 153 "BumpCounterShieldBot1.ino"
+#line 188 "BumpCounterShieldBot1.ino"
 
 #line 172 "<colc-library>/ArduinoShieldBot.xml"
 // Serial output that never stalls the robot: the core's interrupt-driven
@@ -166,7 +201,7 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
-void serialDrain();
+void serialMove();
 
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
@@ -195,21 +230,61 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
-// One line (text and "\r\n", as println sends it), whole or not at all.
-void serialLine(const char *text, uint16_t length) {
-    if (!serialRoom(length + 2)) {
-        serialDrain();          // make room: into the core's buffer what fits now
+// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+// one after the other (no String is built, backends/cpp/printable.py), and a
+// line goes into the ring whole or not at all: when a byte does not fit, the
+// bytes of its line so far are taken back and the rest of the line is skipped.
+// (Nothing drains the ring in the middle of a line, so they are all still there.)
+class SerialRing : public Print {
+public:
+    using Print::write;
+    size_t write(uint8_t c) {
+        if (skipping) {
+            serialDropped++;
+            skipping = c != '\n';
+            return 1;
+        }
+        if (length == 0 && !serialRoom(64)) {
+            serialMove();       // make room before a line: what fits in the core's buffer
+        }
+        if (!serialRoom(1)) {
+            serialOutCount -= length;
+            serialDropped += length + 1;
+            length = 0;
+            skipping = c != '\n';
+            return 1;
+        }
+        serialPut(c);
+        length = c == '\n' ? 0 : length + 1;
+        return 1;
     }
-    if (!serialRoom(length + 2)) {
-        serialDropped += length + 2;
-        return;
+    // a number's digits and a string come in one piece: one check for the room
+    size_t write(const uint8_t *bytes, size_t size) {
+        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            for (size_t i = 0; i < size; i++) {
+                write(bytes[i]);
+            }
+            return size;
+        }
+        uint16_t at = serialOutHead + serialOutCount;
+        for (size_t i = 0; i < size; i++, at++) {
+            if (at >= SERIAL_OUT_LIMIT) {
+                at -= SERIAL_OUT_LIMIT;
+            }
+            serialOutRing[at] = bytes[i];
+            length = bytes[i] == '\n' ? 0 : length + 1;
+        }
+        serialOutCount += size;
+        return size;
     }
-    serialPutText(text);
-    serialPut('\r');
-    serialPut('\n');
-}
+private:
+    uint16_t length = 0;        // bytes of the line under way
+    bool skipping = false;      // the rest of a line that did not fit
+};
+SerialRing serialOut;
 
-void serialDrain() {
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
     int room = Serial.availableForWrite();
     while (serialOutCount && room-- > 0) {
         Serial.write(serialOutRing[serialOutHead]);
@@ -218,6 +293,12 @@ void serialDrain() {
         }
         serialOutCount--;
     }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
     if (serialDropped && !serialDropSaid && serialRoom(64)) {
         serialDropSaid = true;
         char count[11];
@@ -231,13 +312,13 @@ void serialDrain() {
 // Everything held, out now (before a fault halts the board).
 void serialFlush() {
     while (serialOutCount) {
-        serialDrain();
+        serialMove();
     }
     Serial.flush();
 }
-#line 239 "BumpCounterShieldBot1.ino"
+#line 320 "BumpCounterShieldBot1.ino"
 
-#line 258 "<colc-library>/ArduinoShieldBot.xml"
+#line 304 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -249,93 +330,94 @@ void serialStart() {
         }
     }
 }
-#line 253 "BumpCounterShieldBot1.ino"
+#line 334 "BumpCounterShieldBot1.ino"
 
-#line 610 "<colc-library>/ArduinoShieldBot.xml"
+#line 656 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 260 "BumpCounterShieldBot1.ino"
+#line 341 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 631 "<colc-library>/ArduinoShieldBot.xml"
+#line 677 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 266 "BumpCounterShieldBot1.ino"
+#line 347 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 636 "<colc-library>/ArduinoShieldBot.xml"
+#line 682 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 273 "BumpCounterShieldBot1.ino"
+#line 354 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 684 "<colc-library>/ArduinoShieldBot.xml"
+#line 730 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 280 "BumpCounterShieldBot1.ino"
+#line 361 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 690 "<colc-library>/ArduinoShieldBot.xml"
+#line 736 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 287 "BumpCounterShieldBot1.ino"
+#line 368 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 696 "<colc-library>/ArduinoShieldBot.xml"
+#line 742 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 294 "BumpCounterShieldBot1.ino"
+#line 375 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 702 "<colc-library>/ArduinoShieldBot.xml"
+#line 748 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 301 "BumpCounterShieldBot1.ino"
+#line 382 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 708 "<colc-library>/ArduinoShieldBot.xml"
+#line 754 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 308 "BumpCounterShieldBot1.ino"
+#line 389 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 715 "<colc-library>/ArduinoShieldBot.xml"
+#line 761 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 315 "BumpCounterShieldBot1.ino"
+#line 396 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 722 "<colc-library>/ArduinoShieldBot.xml"
+#line 768 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 323 "BumpCounterShieldBot1.ino"
+#line 404 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 730 "<colc-library>/ArduinoShieldBot.xml"
+#line 776 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 331 "BumpCounterShieldBot1.ino"
+#line 412 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(String text) {
-#line 797 "<colc-library>/ArduinoShieldBot.xml"
+template <typename ColcText0>
+void Log(const ColcText0 &text) {
+#line 843 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    serialLine(text.c_str(), text.length());
-#line 339 "BumpCounterShieldBot1.ino"
+    colcPrintln(serialOut, text);
+#line 421 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -354,11 +436,11 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 358 "BumpCounterShieldBot1.ino"
+#line 440 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();
-    Log("ready");
+    Log(F("ready"));
 }
 
 void loop() {
@@ -372,7 +454,7 @@ void loop() {
             TurnRight(90);
         }
         turnLeftNext = !turnLeftNext;
-        Log(String("bumps: ") + bumps);
+        Log(colcJoin(F("bumps: "), bumps));
         if (bumps % 5 == 0) {
             Idle(2000);
         }

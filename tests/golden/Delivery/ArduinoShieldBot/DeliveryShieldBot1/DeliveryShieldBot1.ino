@@ -7,6 +7,40 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
+// A string argument made of pieces (literals in flash, numbers, strings), printed
+// piece by piece: building an Arduino String would need the heap. A metamethod that
+// only prints its string parameter takes the pieces (a ColcJoin of them, or one
+// alone) and prints them with colcPrint/colcPrintln, each with the output's own
+// print(), so no virtual call stands between them. The pieces live until the call
+// they are passed to returns.
+template <typename A, typename B>
+struct ColcJoin {
+    const A &a;
+    const B &b;
+};
+
+template <typename A, typename B>
+ColcJoin<A, B> colcJoin(const A &a, const B &b) {
+    return ColcJoin<A, B>{a, b};
+}
+
+template <typename Out, typename A>
+size_t colcPrint(Out &out, const A &piece) {
+    return out.print(piece);
+}
+
+template <typename Out, typename A, typename B>
+size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
+    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
+    return printed + colcPrint(out, text.b);
+}
+
+template <typename Out, typename A>
+size_t colcPrintln(Out &out, const A &text) {
+    size_t printed = colcPrint(out, text);
+    return printed + out.println();
+}
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -35,7 +69,8 @@ bool GoTo(int32_t origin, int32_t destination);
 void PickUp(int32_t item, int32_t room);
 void PutDown(int32_t item, int32_t room);
 void Idle(int32_t time);
-void Log(String text);
+template <typename ColcText0>
+void Log(const ColcText0 &text);
 void errand();
 bool colc_goal(int32_t goal);
 bool colc_do(int32_t action, String note);
@@ -58,7 +93,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 62 "DeliveryShieldBot1.ino"
+#line 97 "DeliveryShieldBot1.ino"
 
 #line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -134,7 +169,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 138 "DeliveryShieldBot1.ino"
+#line 173 "DeliveryShieldBot1.ino"
 
 #line 172 "<colc-library>/ArduinoShieldBot.xml"
 // Serial output that never stalls the robot: the core's interrupt-driven
@@ -151,7 +186,7 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
-void serialDrain();
+void serialMove();
 
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
@@ -180,21 +215,61 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
-// One line (text and "\r\n", as println sends it), whole or not at all.
-void serialLine(const char *text, uint16_t length) {
-    if (!serialRoom(length + 2)) {
-        serialDrain();          // make room: into the core's buffer what fits now
+// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+// one after the other (no String is built, backends/cpp/printable.py), and a
+// line goes into the ring whole or not at all: when a byte does not fit, the
+// bytes of its line so far are taken back and the rest of the line is skipped.
+// (Nothing drains the ring in the middle of a line, so they are all still there.)
+class SerialRing : public Print {
+public:
+    using Print::write;
+    size_t write(uint8_t c) {
+        if (skipping) {
+            serialDropped++;
+            skipping = c != '\n';
+            return 1;
+        }
+        if (length == 0 && !serialRoom(64)) {
+            serialMove();       // make room before a line: what fits in the core's buffer
+        }
+        if (!serialRoom(1)) {
+            serialOutCount -= length;
+            serialDropped += length + 1;
+            length = 0;
+            skipping = c != '\n';
+            return 1;
+        }
+        serialPut(c);
+        length = c == '\n' ? 0 : length + 1;
+        return 1;
     }
-    if (!serialRoom(length + 2)) {
-        serialDropped += length + 2;
-        return;
+    // a number's digits and a string come in one piece: one check for the room
+    size_t write(const uint8_t *bytes, size_t size) {
+        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            for (size_t i = 0; i < size; i++) {
+                write(bytes[i]);
+            }
+            return size;
+        }
+        uint16_t at = serialOutHead + serialOutCount;
+        for (size_t i = 0; i < size; i++, at++) {
+            if (at >= SERIAL_OUT_LIMIT) {
+                at -= SERIAL_OUT_LIMIT;
+            }
+            serialOutRing[at] = bytes[i];
+            length = bytes[i] == '\n' ? 0 : length + 1;
+        }
+        serialOutCount += size;
+        return size;
     }
-    serialPutText(text);
-    serialPut('\r');
-    serialPut('\n');
-}
+private:
+    uint16_t length = 0;        // bytes of the line under way
+    bool skipping = false;      // the rest of a line that did not fit
+};
+SerialRing serialOut;
 
-void serialDrain() {
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
     int room = Serial.availableForWrite();
     while (serialOutCount && room-- > 0) {
         Serial.write(serialOutRing[serialOutHead]);
@@ -203,6 +278,12 @@ void serialDrain() {
         }
         serialOutCount--;
     }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
     if (serialDropped && !serialDropSaid && serialRoom(64)) {
         serialDropSaid = true;
         char count[11];
@@ -216,13 +297,13 @@ void serialDrain() {
 // Everything held, out now (before a fault halts the board).
 void serialFlush() {
     while (serialOutCount) {
-        serialDrain();
+        serialMove();
     }
     Serial.flush();
 }
-#line 224 "DeliveryShieldBot1.ino"
+#line 305 "DeliveryShieldBot1.ino"
 
-#line 258 "<colc-library>/ArduinoShieldBot.xml"
+#line 304 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -234,18 +315,18 @@ void serialStart() {
         }
     }
 }
-#line 238 "DeliveryShieldBot1.ino"
+#line 319 "DeliveryShieldBot1.ino"
 
-#line 610 "<colc-library>/ArduinoShieldBot.xml"
+#line 656 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 245 "DeliveryShieldBot1.ino"
+#line 326 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 816 "<colc-library>/ArduinoShieldBot.xml"
+#line 862 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -259,41 +340,42 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 263 "DeliveryShieldBot1.ino"
+#line 344 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 845 "<colc-library>/ArduinoShieldBot.xml"
+#line 891 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 273 "DeliveryShieldBot1.ino"
+#line 354 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 864 "<colc-library>/ArduinoShieldBot.xml"
+#line 910 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 282 "DeliveryShieldBot1.ino"
+#line 363 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 708 "<colc-library>/ArduinoShieldBot.xml"
+#line 754 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 289 "DeliveryShieldBot1.ino"
+#line 370 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(String text) {
-#line 797 "<colc-library>/ArduinoShieldBot.xml"
+template <typename ColcText0>
+void Log(const ColcText0 &text) {
+#line 843 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    serialLine(text.c_str(), text.length());
-#line 297 "DeliveryShieldBot1.ino"
+    colcPrintln(serialOut, text);
+#line 379 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -336,14 +418,14 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 340 "DeliveryShieldBot1.ino"
+#line 422 "DeliveryShieldBot1.ino"
 }
 
 void loop() {
     if (errands == 0) {
         errand();
         errands++;
-        Log("errand done");
+        Log(F("errand done"));
     }
     Idle(500);
 }
@@ -369,13 +451,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_path_hall_kitchen)) {
             return false;
         }
-        Log(note + "GoTo(hall, kitchen)");
+        Log(colcJoin(note, F("GoTo(hall, kitchen)")));
         done = GoTo(0, 1);
         if (done) {
             colc_at_hall = false;
             colc_at_kitchen = true;
         } else {
-            Log("colc failed: GoTo(hall, kitchen)");
+            Log(F("colc failed: GoTo(hall, kitchen)"));
             colc_path_hall_kitchen = false;
         }
         return done;
@@ -384,13 +466,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_path_hall_lab)) {
             return false;
         }
-        Log(note + "GoTo(hall, lab)");
+        Log(colcJoin(note, F("GoTo(hall, lab)")));
         done = GoTo(0, 3);
         if (done) {
             colc_at_hall = false;
             colc_at_lab = true;
         } else {
-            Log("colc failed: GoTo(hall, lab)");
+            Log(F("colc failed: GoTo(hall, lab)"));
             colc_path_hall_lab = false;
         }
         return done;
@@ -399,13 +481,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_path_kitchen_hall)) {
             return false;
         }
-        Log(note + "GoTo(kitchen, hall)");
+        Log(colcJoin(note, F("GoTo(kitchen, hall)")));
         done = GoTo(1, 0);
         if (done) {
             colc_at_kitchen = false;
             colc_at_hall = true;
         } else {
-            Log("colc failed: GoTo(kitchen, hall)");
+            Log(F("colc failed: GoTo(kitchen, hall)"));
             colc_path_kitchen_hall = false;
         }
         return done;
@@ -414,13 +496,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_path_kitchen_office)) {
             return false;
         }
-        Log(note + "GoTo(kitchen, office)");
+        Log(colcJoin(note, F("GoTo(kitchen, office)")));
         done = GoTo(1, 2);
         if (done) {
             colc_at_kitchen = false;
             colc_at_office = true;
         } else {
-            Log("colc failed: GoTo(kitchen, office)");
+            Log(F("colc failed: GoTo(kitchen, office)"));
             colc_path_kitchen_office = false;
         }
         return done;
@@ -429,13 +511,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_path_office_kitchen)) {
             return false;
         }
-        Log(note + "GoTo(office, kitchen)");
+        Log(colcJoin(note, F("GoTo(office, kitchen)")));
         done = GoTo(2, 1);
         if (done) {
             colc_at_office = false;
             colc_at_kitchen = true;
         } else {
-            Log("colc failed: GoTo(office, kitchen)");
+            Log(F("colc failed: GoTo(office, kitchen)"));
             colc_path_office_kitchen = false;
         }
         return done;
@@ -444,13 +526,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_path_office_lab)) {
             return false;
         }
-        Log(note + "GoTo(office, lab)");
+        Log(colcJoin(note, F("GoTo(office, lab)")));
         done = GoTo(2, 3);
         if (done) {
             colc_at_office = false;
             colc_at_lab = true;
         } else {
-            Log("colc failed: GoTo(office, lab)");
+            Log(F("colc failed: GoTo(office, lab)"));
             colc_path_office_lab = false;
         }
         return done;
@@ -459,13 +541,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_path_lab_hall)) {
             return false;
         }
-        Log(note + "GoTo(lab, hall)");
+        Log(colcJoin(note, F("GoTo(lab, hall)")));
         done = GoTo(3, 0);
         if (done) {
             colc_at_lab = false;
             colc_at_hall = true;
         } else {
-            Log("colc failed: GoTo(lab, hall)");
+            Log(F("colc failed: GoTo(lab, hall)"));
             colc_path_lab_hall = false;
         }
         return done;
@@ -474,13 +556,13 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_path_lab_office)) {
             return false;
         }
-        Log(note + "GoTo(lab, office)");
+        Log(colcJoin(note, F("GoTo(lab, office)")));
         done = GoTo(3, 2);
         if (done) {
             colc_at_lab = false;
             colc_at_office = true;
         } else {
-            Log("colc failed: GoTo(lab, office)");
+            Log(F("colc failed: GoTo(lab, office)"));
             colc_path_lab_office = false;
         }
         return done;
@@ -489,7 +571,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_free && colc_placed_cup_hall)) {
             return false;
         }
-        Log(note + "PickUp(cup, hall)");
+        Log(colcJoin(note, F("PickUp(cup, hall)")));
         PickUp(4, 0);
         colc_free = false;
         colc_placed_cup_hall = false;
@@ -501,7 +583,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_free && colc_placed_cup_kitchen)) {
             return false;
         }
-        Log(note + "PickUp(cup, kitchen)");
+        Log(colcJoin(note, F("PickUp(cup, kitchen)")));
         PickUp(4, 1);
         colc_free = false;
         colc_placed_cup_kitchen = false;
@@ -513,7 +595,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_free && colc_placed_cup_office)) {
             return false;
         }
-        Log(note + "PickUp(cup, office)");
+        Log(colcJoin(note, F("PickUp(cup, office)")));
         PickUp(4, 2);
         colc_free = false;
         colc_placed_cup_office = false;
@@ -525,7 +607,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_free && colc_placed_cup_lab)) {
             return false;
         }
-        Log(note + "PickUp(cup, lab)");
+        Log(colcJoin(note, F("PickUp(cup, lab)")));
         PickUp(4, 3);
         colc_free = false;
         colc_placed_cup_lab = false;
@@ -537,7 +619,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_free && colc_placed_book_hall)) {
             return false;
         }
-        Log(note + "PickUp(book, hall)");
+        Log(colcJoin(note, F("PickUp(book, hall)")));
         PickUp(5, 0);
         colc_free = false;
         colc_placed_book_hall = false;
@@ -549,7 +631,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_free && colc_placed_book_kitchen)) {
             return false;
         }
-        Log(note + "PickUp(book, kitchen)");
+        Log(colcJoin(note, F("PickUp(book, kitchen)")));
         PickUp(5, 1);
         colc_free = false;
         colc_placed_book_kitchen = false;
@@ -561,7 +643,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_free && colc_placed_book_office)) {
             return false;
         }
-        Log(note + "PickUp(book, office)");
+        Log(colcJoin(note, F("PickUp(book, office)")));
         PickUp(5, 2);
         colc_free = false;
         colc_placed_book_office = false;
@@ -573,7 +655,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_free && colc_placed_book_lab)) {
             return false;
         }
-        Log(note + "PickUp(book, lab)");
+        Log(colcJoin(note, F("PickUp(book, lab)")));
         PickUp(5, 3);
         colc_free = false;
         colc_placed_book_lab = false;
@@ -585,7 +667,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_carrying_cup)) {
             return false;
         }
-        Log(note + "PutDown(cup, hall)");
+        Log(colcJoin(note, F("PutDown(cup, hall)")));
         PutDown(4, 0);
         colc_carrying_cup = false;
         colc_free = true;
@@ -597,7 +679,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_carrying_cup)) {
             return false;
         }
-        Log(note + "PutDown(cup, kitchen)");
+        Log(colcJoin(note, F("PutDown(cup, kitchen)")));
         PutDown(4, 1);
         colc_carrying_cup = false;
         colc_free = true;
@@ -609,7 +691,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_carrying_cup)) {
             return false;
         }
-        Log(note + "PutDown(cup, office)");
+        Log(colcJoin(note, F("PutDown(cup, office)")));
         PutDown(4, 2);
         colc_carrying_cup = false;
         colc_free = true;
@@ -621,7 +703,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_carrying_cup)) {
             return false;
         }
-        Log(note + "PutDown(cup, lab)");
+        Log(colcJoin(note, F("PutDown(cup, lab)")));
         PutDown(4, 3);
         colc_carrying_cup = false;
         colc_free = true;
@@ -633,7 +715,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_hall && colc_carrying_book)) {
             return false;
         }
-        Log(note + "PutDown(book, hall)");
+        Log(colcJoin(note, F("PutDown(book, hall)")));
         PutDown(5, 0);
         colc_carrying_book = false;
         colc_free = true;
@@ -645,7 +727,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_kitchen && colc_carrying_book)) {
             return false;
         }
-        Log(note + "PutDown(book, kitchen)");
+        Log(colcJoin(note, F("PutDown(book, kitchen)")));
         PutDown(5, 1);
         colc_carrying_book = false;
         colc_free = true;
@@ -657,7 +739,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_office && colc_carrying_book)) {
             return false;
         }
-        Log(note + "PutDown(book, office)");
+        Log(colcJoin(note, F("PutDown(book, office)")));
         PutDown(5, 2);
         colc_carrying_book = false;
         colc_free = true;
@@ -669,7 +751,7 @@ bool colc_do(int32_t action, String note) {
         if (!(colc_at_lab && colc_carrying_book)) {
             return false;
         }
-        Log(note + "PutDown(book, lab)");
+        Log(colcJoin(note, F("PutDown(book, lab)")));
         PutDown(5, 3);
         colc_carrying_book = false;
         colc_free = true;
@@ -1062,7 +1144,7 @@ void colc_reach(int32_t goal) {
             found = colc_search(goal, depth);
         }
         if (!found) {
-            Log(String("colc: goal ") + goal + " cannot be reached from here");
+            Log(colcJoin(F("colc: goal "), colcJoin(goal, F(" cannot be reached from here"))));
             return;
         }
         if (!colc_do(colc_next, String("colc replan ") + goal + ": " + depth + " step(s), next ")) {
@@ -1074,7 +1156,7 @@ void colc_reach(int32_t goal) {
 void colc_achieve_1() {
     bool on_plan = !colc_goal(1);
     if (on_plan) {
-        Log("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)");
+        Log(F("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)"));
     }
     if (on_plan) {
         on_plan = colc_at_hall && colc_path_hall_kitchen;
@@ -1084,7 +1166,7 @@ void colc_achieve_1() {
                 colc_at_hall = false;
                 colc_at_kitchen = true;
             } else {
-                Log("colc failed: GoTo(hall, kitchen)");
+                Log(F("colc failed: GoTo(hall, kitchen)"));
                 colc_path_hall_kitchen = false;
             }
         }
@@ -1107,7 +1189,7 @@ void colc_achieve_1() {
                 colc_at_kitchen = false;
                 colc_at_office = true;
             } else {
-                Log("colc failed: GoTo(kitchen, office)");
+                Log(F("colc failed: GoTo(kitchen, office)"));
                 colc_path_kitchen_office = false;
             }
         }
@@ -1128,8 +1210,8 @@ void colc_achieve_1() {
 void colc_achieve_2() {
     bool on_plan = !colc_goal(2);
     if (on_plan) {
-        Log("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),");
-        Log("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)");
+        Log(F("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),"));
+        Log(F("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)"));
     }
     if (on_plan) {
         on_plan = colc_at_office && colc_path_office_lab;
@@ -1139,7 +1221,7 @@ void colc_achieve_2() {
                 colc_at_office = false;
                 colc_at_lab = true;
             } else {
-                Log("colc failed: GoTo(office, lab)");
+                Log(F("colc failed: GoTo(office, lab)"));
                 colc_path_office_lab = false;
             }
         }
@@ -1162,7 +1244,7 @@ void colc_achieve_2() {
                 colc_at_lab = false;
                 colc_at_hall = true;
             } else {
-                Log("colc failed: GoTo(lab, hall)");
+                Log(F("colc failed: GoTo(lab, hall)"));
                 colc_path_lab_hall = false;
             }
         }
@@ -1175,7 +1257,7 @@ void colc_achieve_2() {
                 colc_at_hall = false;
                 colc_at_kitchen = true;
             } else {
-                Log("colc failed: GoTo(hall, kitchen)");
+                Log(F("colc failed: GoTo(hall, kitchen)"));
                 colc_path_hall_kitchen = false;
             }
         }
@@ -1198,7 +1280,7 @@ void colc_achieve_2() {
                 colc_at_kitchen = false;
                 colc_at_hall = true;
             } else {
-                Log("colc failed: GoTo(kitchen, hall)");
+                Log(F("colc failed: GoTo(kitchen, hall)"));
                 colc_path_kitchen_hall = false;
             }
         }

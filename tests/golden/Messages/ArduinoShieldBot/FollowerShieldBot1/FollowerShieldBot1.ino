@@ -164,7 +164,7 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
-void serialDrain();
+void serialMove();
 
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
@@ -193,21 +193,61 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
-// One line (text and "\r\n", as println sends it), whole or not at all.
-void serialLine(const char *text, uint16_t length) {
-    if (!serialRoom(length + 2)) {
-        serialDrain();          // make room: into the core's buffer what fits now
+// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+// one after the other (no String is built, backends/cpp/printable.py), and a
+// line goes into the ring whole or not at all: when a byte does not fit, the
+// bytes of its line so far are taken back and the rest of the line is skipped.
+// (Nothing drains the ring in the middle of a line, so they are all still there.)
+class SerialRing : public Print {
+public:
+    using Print::write;
+    size_t write(uint8_t c) {
+        if (skipping) {
+            serialDropped++;
+            skipping = c != '\n';
+            return 1;
+        }
+        if (length == 0 && !serialRoom(64)) {
+            serialMove();       // make room before a line: what fits in the core's buffer
+        }
+        if (!serialRoom(1)) {
+            serialOutCount -= length;
+            serialDropped += length + 1;
+            length = 0;
+            skipping = c != '\n';
+            return 1;
+        }
+        serialPut(c);
+        length = c == '\n' ? 0 : length + 1;
+        return 1;
     }
-    if (!serialRoom(length + 2)) {
-        serialDropped += length + 2;
-        return;
+    // a number's digits and a string come in one piece: one check for the room
+    size_t write(const uint8_t *bytes, size_t size) {
+        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            for (size_t i = 0; i < size; i++) {
+                write(bytes[i]);
+            }
+            return size;
+        }
+        uint16_t at = serialOutHead + serialOutCount;
+        for (size_t i = 0; i < size; i++, at++) {
+            if (at >= SERIAL_OUT_LIMIT) {
+                at -= SERIAL_OUT_LIMIT;
+            }
+            serialOutRing[at] = bytes[i];
+            length = bytes[i] == '\n' ? 0 : length + 1;
+        }
+        serialOutCount += size;
+        return size;
     }
-    serialPutText(text);
-    serialPut('\r');
-    serialPut('\n');
-}
+private:
+    uint16_t length = 0;        // bytes of the line under way
+    bool skipping = false;      // the rest of a line that did not fit
+};
+SerialRing serialOut;
 
-void serialDrain() {
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
     int room = Serial.availableForWrite();
     while (serialOutCount && room-- > 0) {
         Serial.write(serialOutRing[serialOutHead]);
@@ -216,6 +256,12 @@ void serialDrain() {
         }
         serialOutCount--;
     }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
     if (serialDropped && !serialDropSaid && serialRoom(64)) {
         serialDropSaid = true;
         char count[11];
@@ -229,13 +275,13 @@ void serialDrain() {
 // Everything held, out now (before a fault halts the board).
 void serialFlush() {
     while (serialOutCount) {
-        serialDrain();
+        serialMove();
     }
     Serial.flush();
 }
-#line 237 "FollowerShieldBot1.ino"
+#line 283 "FollowerShieldBot1.ino"
 
-#line 258 "<colc-library>/ArduinoShieldBot.xml"
+#line 304 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -247,9 +293,9 @@ void serialStart() {
         }
     }
 }
-#line 251 "FollowerShieldBot1.ino"
+#line 297 "FollowerShieldBot1.ino"
 
-#line 272 "<colc-library>/ArduinoShieldBot.xml"
+#line 318 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -585,21 +631,21 @@ void bridgeService() {
     }
     serialDrain();
 }
-#line 589 "FollowerShieldBot1.ino"
+#line 635 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 738 "<colc-library>/ArduinoShieldBot.xml"
+#line 784 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
     bridgeService();
-#line 598 "FollowerShieldBot1.ino"
+#line 644 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 749 "<colc-library>/ArduinoShieldBot.xml"
+#line 795 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -616,20 +662,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 620 "FollowerShieldBot1.ino"
+#line 666 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 773 "<colc-library>/ArduinoShieldBot.xml"
+#line 819 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 628 "FollowerShieldBot1.ino"
+#line 674 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 782 "<colc-library>/ArduinoShieldBot.xml"
+#line 828 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -638,44 +684,44 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 642 "FollowerShieldBot1.ino"
+#line 688 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 684 "<colc-library>/ArduinoShieldBot.xml"
+#line 730 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 649 "FollowerShieldBot1.ino"
+#line 695 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 702 "<colc-library>/ArduinoShieldBot.xml"
+#line 748 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 656 "FollowerShieldBot1.ino"
+#line 702 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 715 "<colc-library>/ArduinoShieldBot.xml"
+#line 761 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 663 "FollowerShieldBot1.ino"
+#line 709 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 722 "<colc-library>/ArduinoShieldBot.xml"
+#line 768 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 671 "FollowerShieldBot1.ino"
+#line 717 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 730 "<colc-library>/ArduinoShieldBot.xml"
+#line 776 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 679 "FollowerShieldBot1.ino"
+#line 725 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -690,7 +736,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 694 "FollowerShieldBot1.ino"
+#line 740 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

@@ -7,6 +7,40 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
+// A string argument made of pieces (literals in flash, numbers, strings), printed
+// piece by piece: building an Arduino String would need the heap. A metamethod that
+// only prints its string parameter takes the pieces (a ColcJoin of them, or one
+// alone) and prints them with colcPrint/colcPrintln, each with the output's own
+// print(), so no virtual call stands between them. The pieces live until the call
+// they are passed to returns.
+template <typename A, typename B>
+struct ColcJoin {
+    const A &a;
+    const B &b;
+};
+
+template <typename A, typename B>
+ColcJoin<A, B> colcJoin(const A &a, const B &b) {
+    return ColcJoin<A, B>{a, b};
+}
+
+template <typename Out, typename A>
+size_t colcPrint(Out &out, const A &piece) {
+    return out.print(piece);
+}
+
+template <typename Out, typename A, typename B>
+size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
+    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
+    return printed + colcPrint(out, text.b);
+}
+
+template <typename Out, typename A>
+size_t colcPrintln(Out &out, const A &text) {
+    size_t printed = colcPrint(out, text);
+    return printed + out.println();
+}
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -45,7 +79,8 @@ void TurnLeft(int32_t degrees);
 void TurnRight(int32_t degrees);
 void Idle(int32_t time);
 void Delay(int32_t time);
-void Log(String text);
+template <typename ColcText0>
+void Log(const ColcText0 &text);
 int32_t report(int32_t round_, int32_t step);
 
 #line 64 "<colc-library>/ArduinoShieldBot.xml"
@@ -62,7 +97,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 66 "OriginalFormsShieldBot1.ino"
+#line 101 "OriginalFormsShieldBot1.ino"
 
 #line 80 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -78,7 +113,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 82 "OriginalFormsShieldBot1.ino"
+#line 117 "OriginalFormsShieldBot1.ino"
 
 #line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -154,7 +189,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 158 "OriginalFormsShieldBot1.ino"
+#line 193 "OriginalFormsShieldBot1.ino"
 
 #line 172 "<colc-library>/ArduinoShieldBot.xml"
 // Serial output that never stalls the robot: the core's interrupt-driven
@@ -171,7 +206,7 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
-void serialDrain();
+void serialMove();
 
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
@@ -200,21 +235,61 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
-// One line (text and "\r\n", as println sends it), whole or not at all.
-void serialLine(const char *text, uint16_t length) {
-    if (!serialRoom(length + 2)) {
-        serialDrain();          // make room: into the core's buffer what fits now
+// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+// one after the other (no String is built, backends/cpp/printable.py), and a
+// line goes into the ring whole or not at all: when a byte does not fit, the
+// bytes of its line so far are taken back and the rest of the line is skipped.
+// (Nothing drains the ring in the middle of a line, so they are all still there.)
+class SerialRing : public Print {
+public:
+    using Print::write;
+    size_t write(uint8_t c) {
+        if (skipping) {
+            serialDropped++;
+            skipping = c != '\n';
+            return 1;
+        }
+        if (length == 0 && !serialRoom(64)) {
+            serialMove();       // make room before a line: what fits in the core's buffer
+        }
+        if (!serialRoom(1)) {
+            serialOutCount -= length;
+            serialDropped += length + 1;
+            length = 0;
+            skipping = c != '\n';
+            return 1;
+        }
+        serialPut(c);
+        length = c == '\n' ? 0 : length + 1;
+        return 1;
     }
-    if (!serialRoom(length + 2)) {
-        serialDropped += length + 2;
-        return;
+    // a number's digits and a string come in one piece: one check for the room
+    size_t write(const uint8_t *bytes, size_t size) {
+        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            for (size_t i = 0; i < size; i++) {
+                write(bytes[i]);
+            }
+            return size;
+        }
+        uint16_t at = serialOutHead + serialOutCount;
+        for (size_t i = 0; i < size; i++, at++) {
+            if (at >= SERIAL_OUT_LIMIT) {
+                at -= SERIAL_OUT_LIMIT;
+            }
+            serialOutRing[at] = bytes[i];
+            length = bytes[i] == '\n' ? 0 : length + 1;
+        }
+        serialOutCount += size;
+        return size;
     }
-    serialPutText(text);
-    serialPut('\r');
-    serialPut('\n');
-}
+private:
+    uint16_t length = 0;        // bytes of the line under way
+    bool skipping = false;      // the rest of a line that did not fit
+};
+SerialRing serialOut;
 
-void serialDrain() {
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
     int room = Serial.availableForWrite();
     while (serialOutCount && room-- > 0) {
         Serial.write(serialOutRing[serialOutHead]);
@@ -223,6 +298,12 @@ void serialDrain() {
         }
         serialOutCount--;
     }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
     if (serialDropped && !serialDropSaid && serialRoom(64)) {
         serialDropSaid = true;
         char count[11];
@@ -236,13 +317,13 @@ void serialDrain() {
 // Everything held, out now (before a fault halts the board).
 void serialFlush() {
     while (serialOutCount) {
-        serialDrain();
+        serialMove();
     }
     Serial.flush();
 }
-#line 244 "OriginalFormsShieldBot1.ino"
+#line 325 "OriginalFormsShieldBot1.ino"
 
-#line 258 "<colc-library>/ArduinoShieldBot.xml"
+#line 304 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -254,16 +335,16 @@ void serialStart() {
         }
     }
 }
-#line 258 "OriginalFormsShieldBot1.ino"
+#line 339 "OriginalFormsShieldBot1.ino"
 
-#line 610 "<colc-library>/ArduinoShieldBot.xml"
+#line 656 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 265 "OriginalFormsShieldBot1.ino"
+#line 346 "OriginalFormsShieldBot1.ino"
 
-#line 617 "<colc-library>/ArduinoShieldBot.xml"
+#line 663 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -274,115 +355,116 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 278 "OriginalFormsShieldBot1.ino"
+#line 359 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 631 "<colc-library>/ArduinoShieldBot.xml"
+#line 677 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 284 "OriginalFormsShieldBot1.ino"
+#line 365 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 636 "<colc-library>/ArduinoShieldBot.xml"
+#line 682 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 291 "OriginalFormsShieldBot1.ino"
+#line 372 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 641 "<colc-library>/ArduinoShieldBot.xml"
+#line 687 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 298 "OriginalFormsShieldBot1.ino"
+#line 379 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 646 "<colc-library>/ArduinoShieldBot.xml"
+#line 692 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 305 "OriginalFormsShieldBot1.ino"
+#line 386 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 657 "<colc-library>/ArduinoShieldBot.xml"
+#line 703 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 313 "OriginalFormsShieldBot1.ino"
+#line 394 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 665 "<colc-library>/ArduinoShieldBot.xml"
+#line 711 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 322 "OriginalFormsShieldBot1.ino"
+#line 403 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 673 "<colc-library>/ArduinoShieldBot.xml"
+#line 719 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 329 "OriginalFormsShieldBot1.ino"
+#line 410 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 678 "<colc-library>/ArduinoShieldBot.xml"
+#line 724 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 336 "OriginalFormsShieldBot1.ino"
+#line 417 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 684 "<colc-library>/ArduinoShieldBot.xml"
+#line 730 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 343 "OriginalFormsShieldBot1.ino"
+#line 424 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 690 "<colc-library>/ArduinoShieldBot.xml"
+#line 736 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 350 "OriginalFormsShieldBot1.ino"
+#line 431 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 696 "<colc-library>/ArduinoShieldBot.xml"
+#line 742 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 357 "OriginalFormsShieldBot1.ino"
+#line 438 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 702 "<colc-library>/ArduinoShieldBot.xml"
+#line 748 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 364 "OriginalFormsShieldBot1.ino"
+#line 445 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 708 "<colc-library>/ArduinoShieldBot.xml"
+#line 754 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 371 "OriginalFormsShieldBot1.ino"
+#line 452 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 715 "<colc-library>/ArduinoShieldBot.xml"
+#line 761 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 378 "OriginalFormsShieldBot1.ino"
+#line 459 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
-void Log(String text) {
-#line 797 "<colc-library>/ArduinoShieldBot.xml"
+template <typename ColcText0>
+void Log(const ColcText0 &text) {
+#line 843 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    serialLine(text.c_str(), text.length());
-#line 386 "OriginalFormsShieldBot1.ino"
+    colcPrintln(serialOut, text);
+#line 468 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -397,13 +479,13 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 401 "OriginalFormsShieldBot1.ino"
+#line 483 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {
     ReadSensors();
-    Log("single quotes, \"double\" ones inside");
-    Log("escapes: ' \" \\ \t \r\n \b \f été 🤖");
+    Log(F("single quotes, \"double\" ones inside"));
+    Log(F("escapes: ' \" \\ \t \r\n \b \f été 🤖"));
     if (Touching()) {
         MoveBackward(300);
     } else {
@@ -440,7 +522,7 @@ int32_t report(int32_t round_, int32_t step) {
     } else {
         value++;
     }
-    Log(String("round ") + round_ + ": " + value);
+    Log(colcJoin(F("round "), colcJoin(round_, colcJoin(F(": "), value))));
     if (value > 100) {
         return 100;
     } else {

@@ -166,7 +166,7 @@ uint16_t serialOutCount = 0;
 uint32_t serialDropped = 0;     // bytes of lines that did not fit
 bool serialDropSaid = false;
 
-void serialDrain();
+void serialMove();
 
 bool serialRoom(uint16_t bytes) {
     return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
@@ -195,21 +195,61 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
-// One line (text and "\r\n", as println sends it), whole or not at all.
-void serialLine(const char *text, uint16_t length) {
-    if (!serialRoom(length + 2)) {
-        serialDrain();          // make room: into the core's buffer what fits now
+// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+// one after the other (no String is built, backends/cpp/printable.py), and a
+// line goes into the ring whole or not at all: when a byte does not fit, the
+// bytes of its line so far are taken back and the rest of the line is skipped.
+// (Nothing drains the ring in the middle of a line, so they are all still there.)
+class SerialRing : public Print {
+public:
+    using Print::write;
+    size_t write(uint8_t c) {
+        if (skipping) {
+            serialDropped++;
+            skipping = c != '\n';
+            return 1;
+        }
+        if (length == 0 && !serialRoom(64)) {
+            serialMove();       // make room before a line: what fits in the core's buffer
+        }
+        if (!serialRoom(1)) {
+            serialOutCount -= length;
+            serialDropped += length + 1;
+            length = 0;
+            skipping = c != '\n';
+            return 1;
+        }
+        serialPut(c);
+        length = c == '\n' ? 0 : length + 1;
+        return 1;
     }
-    if (!serialRoom(length + 2)) {
-        serialDropped += length + 2;
-        return;
+    // a number's digits and a string come in one piece: one check for the room
+    size_t write(const uint8_t *bytes, size_t size) {
+        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            for (size_t i = 0; i < size; i++) {
+                write(bytes[i]);
+            }
+            return size;
+        }
+        uint16_t at = serialOutHead + serialOutCount;
+        for (size_t i = 0; i < size; i++, at++) {
+            if (at >= SERIAL_OUT_LIMIT) {
+                at -= SERIAL_OUT_LIMIT;
+            }
+            serialOutRing[at] = bytes[i];
+            length = bytes[i] == '\n' ? 0 : length + 1;
+        }
+        serialOutCount += size;
+        return size;
     }
-    serialPutText(text);
-    serialPut('\r');
-    serialPut('\n');
-}
+private:
+    uint16_t length = 0;        // bytes of the line under way
+    bool skipping = false;      // the rest of a line that did not fit
+};
+SerialRing serialOut;
 
-void serialDrain() {
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
     int room = Serial.availableForWrite();
     while (serialOutCount && room-- > 0) {
         Serial.write(serialOutRing[serialOutHead]);
@@ -218,6 +258,12 @@ void serialDrain() {
         }
         serialOutCount--;
     }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
     if (serialDropped && !serialDropSaid && serialRoom(64)) {
         serialDropSaid = true;
         char count[11];
@@ -231,13 +277,13 @@ void serialDrain() {
 // Everything held, out now (before a fault halts the board).
 void serialFlush() {
     while (serialOutCount) {
-        serialDrain();
+        serialMove();
     }
     Serial.flush();
 }
-#line 239 "Relay_ShieldBot1ShieldBot1.ino"
+#line 285 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 258 "<colc-library>/ArduinoShieldBot.xml"
+#line 304 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -249,9 +295,9 @@ void serialStart() {
         }
     }
 }
-#line 253 "Relay_ShieldBot1ShieldBot1.ino"
+#line 299 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 272 "<colc-library>/ArduinoShieldBot.xml"
+#line 318 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -587,18 +633,18 @@ void bridgeService() {
     }
     serialDrain();
 }
-#line 591 "Relay_ShieldBot1ShieldBot1.ino"
+#line 637 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 610 "<colc-library>/ArduinoShieldBot.xml"
+#line 656 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 598 "Relay_ShieldBot1ShieldBot1.ino"
+#line 644 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 816 "<colc-library>/ArduinoShieldBot.xml"
+#line 862 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -612,48 +658,48 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 616 "Relay_ShieldBot1ShieldBot1.ino"
+#line 662 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 845 "<colc-library>/ArduinoShieldBot.xml"
+#line 891 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 626 "Relay_ShieldBot1ShieldBot1.ino"
+#line 672 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 864 "<colc-library>/ArduinoShieldBot.xml"
+#line 910 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 635 "Relay_ShieldBot1ShieldBot1.ino"
+#line 681 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 708 "<colc-library>/ArduinoShieldBot.xml"
+#line 754 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 642 "Relay_ShieldBot1ShieldBot1.ino"
+#line 688 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 738 "<colc-library>/ArduinoShieldBot.xml"
+#line 784 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
     bridgeService();
-#line 652 "Relay_ShieldBot1ShieldBot1.ino"
+#line 698 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 749 "<colc-library>/ArduinoShieldBot.xml"
+#line 795 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -670,20 +716,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 674 "Relay_ShieldBot1ShieldBot1.ino"
+#line 720 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 773 "<colc-library>/ArduinoShieldBot.xml"
+#line 819 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 682 "Relay_ShieldBot1ShieldBot1.ino"
+#line 728 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 782 "<colc-library>/ArduinoShieldBot.xml"
+#line 828 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -692,14 +738,14 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 696 "Relay_ShieldBot1ShieldBot1.ino"
+#line 742 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 715 "<colc-library>/ArduinoShieldBot.xml"
+#line 761 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 703 "Relay_ShieldBot1ShieldBot1.ino"
+#line 749 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -717,7 +763,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 721 "Relay_ShieldBot1ShieldBot1.ino"
+#line 767 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
