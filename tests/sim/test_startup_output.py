@@ -42,8 +42,8 @@ def test_twenty_lines_at_start_up_pass_compare(tmp_path):
     assert len(firsts) == 2
     # No serial stall is left (today's firmware started driving after 12 ms, 87 us
     # a character once the core's 64-byte buffer was full); what is left is each
-    # robot's computation: the EV3 charges 0.1 ms a printed line, the Uno builds
-    # each "start-up line " + i String in about 0.2 ms.
+    # robot's computation: the EV3 charges 0.1 ms a printed line, the Uno prints
+    # "start-up line " and the number's digits into its ring in about 0.2 ms.
     assert max(firsts.values()) - min(firsts.values()) <= 3.0, firsts
 
 
