@@ -168,7 +168,7 @@
     }
   ]]></helper>
 
-  <helper name="serialOut"><![CDATA[
+  <helper name="serialRing"><![CDATA[
     // Serial output that never stalls the robot: the core's interrupt-driven
     // buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
     // baud) once it is full, so Log and the bridge's lines go into this ring of
@@ -212,6 +212,43 @@
         }
     }
 
+
+    // Into the core's buffer, as much as it takes now.
+    void serialMove() {
+        int room = Serial.availableForWrite();
+        while (serialOutCount && room-- > 0) {
+            Serial.write(serialOutRing[serialOutHead]);
+            if (++serialOutHead == SERIAL_OUT_LIMIT) {
+                serialOutHead = 0;
+            }
+            serialOutCount--;
+        }
+    }
+
+    // The service's step: the bytes move on, and once after a loss, at the first
+    // wait point with room, one line says how many bytes were dropped until then.
+    void serialDrain() {
+        serialMove();
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+            char count[11];
+            ultoa(serialDropped, count, 10);
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(count);
+            serialPutText(F(" bytes\r\n"));
+        }
+    }
+
+    // Everything held, out now (before a fault halts the board).
+    void serialFlush() {
+        while (serialOutCount) {
+            serialMove();
+        }
+        Serial.flush();
+    }
+  ]]></helper>
+
+  <helper name="serialOut"><![CDATA[
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -264,40 +301,6 @@
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-
-    // Into the core's buffer, as much as it takes now.
-    void serialMove() {
-        int room = Serial.availableForWrite();
-        while (serialOutCount && room-- > 0) {
-            Serial.write(serialOutRing[serialOutHead]);
-            if (++serialOutHead == SERIAL_OUT_LIMIT) {
-                serialOutHead = 0;
-            }
-            serialOutCount--;
-        }
-    }
-
-    // The service's step: the bytes move on, and once after a loss, at the first
-    // wait point with room, one line says how many bytes were dropped until then.
-    void serialDrain() {
-        serialMove();
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-            char count[11];
-            ultoa(serialDropped, count, 10);
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(count);
-            serialPutText(F(" bytes\r\n"));
-        }
-    }
-
-    // Everything held, out now (before a fault halts the board).
-    void serialFlush() {
-        while (serialOutCount) {
-            serialMove();
-        }
-        Serial.flush();
-    }
   ]]></helper>
 
   <helper name="serialStart"><![CDATA[

@@ -230,6 +230,43 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
+
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialMove();
+    }
+    Serial.flush();
+}
+#line 268 "BumpCounterShieldBot1.ino"
+
+#line 252 "<colc-library>/ArduinoShieldBot.xml"
 // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
 // one after the other (no String is built, backends/cpp/printable.py), and a
 // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -282,43 +319,9 @@ private:
     bool skipping = false;      // the rest of a line that did not fit
 };
 SerialRing serialOut;
+#line 323 "BumpCounterShieldBot1.ino"
 
-// Into the core's buffer, as much as it takes now.
-void serialMove() {
-    int room = Serial.availableForWrite();
-    while (serialOutCount && room-- > 0) {
-        Serial.write(serialOutRing[serialOutHead]);
-        if (++serialOutHead == SERIAL_OUT_LIMIT) {
-            serialOutHead = 0;
-        }
-        serialOutCount--;
-    }
-}
-
-// The service's step: the bytes move on, and once after a loss, at the first
-// wait point with room, one line says how many bytes were dropped until then.
-void serialDrain() {
-    serialMove();
-    if (serialDropped && !serialDropSaid && serialRoom(64)) {
-        serialDropSaid = true;
-        char count[11];
-        ultoa(serialDropped, count, 10);
-        serialPutText(F("colc: serial output too fast: dropped "));
-        serialPutText(count);
-        serialPutText(F(" bytes\r\n"));
-    }
-}
-
-// Everything held, out now (before a fault halts the board).
-void serialFlush() {
-    while (serialOutCount) {
-        serialMove();
-    }
-    Serial.flush();
-}
-#line 320 "BumpCounterShieldBot1.ino"
-
-#line 304 "<colc-library>/ArduinoShieldBot.xml"
+#line 307 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -330,94 +333,94 @@ void serialStart() {
         }
     }
 }
-#line 334 "BumpCounterShieldBot1.ino"
+#line 337 "BumpCounterShieldBot1.ino"
 
-#line 656 "<colc-library>/ArduinoShieldBot.xml"
+#line 659 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 341 "BumpCounterShieldBot1.ino"
+#line 344 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 677 "<colc-library>/ArduinoShieldBot.xml"
+#line 680 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 347 "BumpCounterShieldBot1.ino"
+#line 350 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 682 "<colc-library>/ArduinoShieldBot.xml"
+#line 685 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 354 "BumpCounterShieldBot1.ino"
+#line 357 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 730 "<colc-library>/ArduinoShieldBot.xml"
+#line 733 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 361 "BumpCounterShieldBot1.ino"
+#line 364 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 736 "<colc-library>/ArduinoShieldBot.xml"
+#line 739 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 368 "BumpCounterShieldBot1.ino"
+#line 371 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 742 "<colc-library>/ArduinoShieldBot.xml"
+#line 745 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 375 "BumpCounterShieldBot1.ino"
+#line 378 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 748 "<colc-library>/ArduinoShieldBot.xml"
+#line 751 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 382 "BumpCounterShieldBot1.ino"
+#line 385 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 754 "<colc-library>/ArduinoShieldBot.xml"
+#line 757 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 389 "BumpCounterShieldBot1.ino"
+#line 392 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 761 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 396 "BumpCounterShieldBot1.ino"
+#line 399 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 768 "<colc-library>/ArduinoShieldBot.xml"
+#line 771 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 404 "BumpCounterShieldBot1.ino"
+#line 407 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 776 "<colc-library>/ArduinoShieldBot.xml"
+#line 779 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 412 "BumpCounterShieldBot1.ino"
+#line 415 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 843 "<colc-library>/ArduinoShieldBot.xml"
+#line 846 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 421 "BumpCounterShieldBot1.ino"
+#line 424 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -436,7 +439,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 440 "BumpCounterShieldBot1.ino"
+#line 443 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

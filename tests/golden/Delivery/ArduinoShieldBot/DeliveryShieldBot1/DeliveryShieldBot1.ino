@@ -215,6 +215,43 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
+
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialMove();
+    }
+    Serial.flush();
+}
+#line 253 "DeliveryShieldBot1.ino"
+
+#line 252 "<colc-library>/ArduinoShieldBot.xml"
 // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
 // one after the other (no String is built, backends/cpp/printable.py), and a
 // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -267,43 +304,9 @@ private:
     bool skipping = false;      // the rest of a line that did not fit
 };
 SerialRing serialOut;
+#line 308 "DeliveryShieldBot1.ino"
 
-// Into the core's buffer, as much as it takes now.
-void serialMove() {
-    int room = Serial.availableForWrite();
-    while (serialOutCount && room-- > 0) {
-        Serial.write(serialOutRing[serialOutHead]);
-        if (++serialOutHead == SERIAL_OUT_LIMIT) {
-            serialOutHead = 0;
-        }
-        serialOutCount--;
-    }
-}
-
-// The service's step: the bytes move on, and once after a loss, at the first
-// wait point with room, one line says how many bytes were dropped until then.
-void serialDrain() {
-    serialMove();
-    if (serialDropped && !serialDropSaid && serialRoom(64)) {
-        serialDropSaid = true;
-        char count[11];
-        ultoa(serialDropped, count, 10);
-        serialPutText(F("colc: serial output too fast: dropped "));
-        serialPutText(count);
-        serialPutText(F(" bytes\r\n"));
-    }
-}
-
-// Everything held, out now (before a fault halts the board).
-void serialFlush() {
-    while (serialOutCount) {
-        serialMove();
-    }
-    Serial.flush();
-}
-#line 305 "DeliveryShieldBot1.ino"
-
-#line 304 "<colc-library>/ArduinoShieldBot.xml"
+#line 307 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -315,18 +318,18 @@ void serialStart() {
         }
     }
 }
-#line 319 "DeliveryShieldBot1.ino"
+#line 322 "DeliveryShieldBot1.ino"
 
-#line 656 "<colc-library>/ArduinoShieldBot.xml"
+#line 659 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 326 "DeliveryShieldBot1.ino"
+#line 329 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 862 "<colc-library>/ArduinoShieldBot.xml"
+#line 865 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -340,42 +343,42 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 344 "DeliveryShieldBot1.ino"
+#line 347 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 891 "<colc-library>/ArduinoShieldBot.xml"
+#line 894 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 354 "DeliveryShieldBot1.ino"
+#line 357 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 910 "<colc-library>/ArduinoShieldBot.xml"
+#line 913 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 363 "DeliveryShieldBot1.ino"
+#line 366 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 754 "<colc-library>/ArduinoShieldBot.xml"
+#line 757 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 370 "DeliveryShieldBot1.ino"
+#line 373 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 843 "<colc-library>/ArduinoShieldBot.xml"
+#line 846 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 379 "DeliveryShieldBot1.ino"
+#line 382 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -418,7 +421,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 422 "DeliveryShieldBot1.ino"
+#line 425 "DeliveryShieldBot1.ino"
 }
 
 void loop() {

@@ -193,58 +193,6 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
-// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
-// one after the other (no String is built, backends/cpp/printable.py), and a
-// line goes into the ring whole or not at all: when a byte does not fit, the
-// bytes of its line so far are taken back and the rest of the line is skipped.
-// (Nothing drains the ring in the middle of a line, so they are all still there.)
-class SerialRing : public Print {
-public:
-    using Print::write;
-    size_t write(uint8_t c) {
-        if (skipping) {
-            serialDropped++;
-            skipping = c != '\n';
-            return 1;
-        }
-        if (length == 0 && !serialRoom(64)) {
-            serialMove();       // make room before a line: what fits in the core's buffer
-        }
-        if (!serialRoom(1)) {
-            serialOutCount -= length;
-            serialDropped += length + 1;
-            length = 0;
-            skipping = c != '\n';
-            return 1;
-        }
-        serialPut(c);
-        length = c == '\n' ? 0 : length + 1;
-        return 1;
-    }
-    // a number's digits and a string come in one piece: one check for the room
-    size_t write(const uint8_t *bytes, size_t size) {
-        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
-            for (size_t i = 0; i < size; i++) {
-                write(bytes[i]);
-            }
-            return size;
-        }
-        uint16_t at = serialOutHead + serialOutCount;
-        for (size_t i = 0; i < size; i++, at++) {
-            if (at >= SERIAL_OUT_LIMIT) {
-                at -= SERIAL_OUT_LIMIT;
-            }
-            serialOutRing[at] = bytes[i];
-            length = bytes[i] == '\n' ? 0 : length + 1;
-        }
-        serialOutCount += size;
-        return size;
-    }
-private:
-    uint16_t length = 0;        // bytes of the line under way
-    bool skipping = false;      // the rest of a line that did not fit
-};
-SerialRing serialOut;
 
 // Into the core's buffer, as much as it takes now.
 void serialMove() {
@@ -279,9 +227,9 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 283 "FollowerShieldBot1.ino"
+#line 231 "FollowerShieldBot1.ino"
 
-#line 304 "<colc-library>/ArduinoShieldBot.xml"
+#line 307 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -293,9 +241,9 @@ void serialStart() {
         }
     }
 }
-#line 297 "FollowerShieldBot1.ino"
+#line 245 "FollowerShieldBot1.ino"
 
-#line 318 "<colc-library>/ArduinoShieldBot.xml"
+#line 321 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -631,21 +579,21 @@ void bridgeService() {
     }
     serialDrain();
 }
-#line 635 "FollowerShieldBot1.ino"
+#line 583 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 784 "<colc-library>/ArduinoShieldBot.xml"
+#line 787 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
     bridgeService();
-#line 644 "FollowerShieldBot1.ino"
+#line 592 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 795 "<colc-library>/ArduinoShieldBot.xml"
+#line 798 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -662,20 +610,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 666 "FollowerShieldBot1.ino"
+#line 614 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 819 "<colc-library>/ArduinoShieldBot.xml"
+#line 822 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 674 "FollowerShieldBot1.ino"
+#line 622 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 828 "<colc-library>/ArduinoShieldBot.xml"
+#line 831 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -684,44 +632,44 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 688 "FollowerShieldBot1.ino"
+#line 636 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 730 "<colc-library>/ArduinoShieldBot.xml"
+#line 733 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 695 "FollowerShieldBot1.ino"
+#line 643 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 748 "<colc-library>/ArduinoShieldBot.xml"
+#line 751 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 702 "FollowerShieldBot1.ino"
+#line 650 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 761 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 709 "FollowerShieldBot1.ino"
+#line 657 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 768 "<colc-library>/ArduinoShieldBot.xml"
+#line 771 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 717 "FollowerShieldBot1.ino"
+#line 665 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 776 "<colc-library>/ArduinoShieldBot.xml"
+#line 779 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 725 "FollowerShieldBot1.ino"
+#line 673 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -736,7 +684,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 740 "FollowerShieldBot1.ino"
+#line 688 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

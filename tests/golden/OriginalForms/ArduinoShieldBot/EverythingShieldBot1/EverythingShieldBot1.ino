@@ -226,6 +226,43 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
+
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialMove();
+    }
+    Serial.flush();
+}
+#line 264 "EverythingShieldBot1.ino"
+
+#line 252 "<colc-library>/ArduinoShieldBot.xml"
 // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
 // one after the other (no String is built, backends/cpp/printable.py), and a
 // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -278,43 +315,9 @@ private:
     bool skipping = false;      // the rest of a line that did not fit
 };
 SerialRing serialOut;
+#line 319 "EverythingShieldBot1.ino"
 
-// Into the core's buffer, as much as it takes now.
-void serialMove() {
-    int room = Serial.availableForWrite();
-    while (serialOutCount && room-- > 0) {
-        Serial.write(serialOutRing[serialOutHead]);
-        if (++serialOutHead == SERIAL_OUT_LIMIT) {
-            serialOutHead = 0;
-        }
-        serialOutCount--;
-    }
-}
-
-// The service's step: the bytes move on, and once after a loss, at the first
-// wait point with room, one line says how many bytes were dropped until then.
-void serialDrain() {
-    serialMove();
-    if (serialDropped && !serialDropSaid && serialRoom(64)) {
-        serialDropSaid = true;
-        char count[11];
-        ultoa(serialDropped, count, 10);
-        serialPutText(F("colc: serial output too fast: dropped "));
-        serialPutText(count);
-        serialPutText(F(" bytes\r\n"));
-    }
-}
-
-// Everything held, out now (before a fault halts the board).
-void serialFlush() {
-    while (serialOutCount) {
-        serialMove();
-    }
-    Serial.flush();
-}
-#line 316 "EverythingShieldBot1.ino"
-
-#line 304 "<colc-library>/ArduinoShieldBot.xml"
+#line 307 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -326,29 +329,29 @@ void serialStart() {
         }
     }
 }
-#line 330 "EverythingShieldBot1.ino"
+#line 333 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 754 "<colc-library>/ArduinoShieldBot.xml"
+#line 757 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 336 "EverythingShieldBot1.ino"
+#line 339 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 761 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 343 "EverythingShieldBot1.ino"
+#line 346 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 843 "<colc-library>/ArduinoShieldBot.xml"
+#line 846 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 352 "EverythingShieldBot1.ino"
+#line 355 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -363,7 +366,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 367 "EverythingShieldBot1.ino"
+#line 370 "EverythingShieldBot1.ino"
 }
 
 void loop() {

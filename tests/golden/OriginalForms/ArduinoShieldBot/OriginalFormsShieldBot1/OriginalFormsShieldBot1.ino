@@ -235,6 +235,43 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
+
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialMove();
+    }
+    Serial.flush();
+}
+#line 273 "OriginalFormsShieldBot1.ino"
+
+#line 252 "<colc-library>/ArduinoShieldBot.xml"
 // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
 // one after the other (no String is built, backends/cpp/printable.py), and a
 // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -287,43 +324,9 @@ private:
     bool skipping = false;      // the rest of a line that did not fit
 };
 SerialRing serialOut;
+#line 328 "OriginalFormsShieldBot1.ino"
 
-// Into the core's buffer, as much as it takes now.
-void serialMove() {
-    int room = Serial.availableForWrite();
-    while (serialOutCount && room-- > 0) {
-        Serial.write(serialOutRing[serialOutHead]);
-        if (++serialOutHead == SERIAL_OUT_LIMIT) {
-            serialOutHead = 0;
-        }
-        serialOutCount--;
-    }
-}
-
-// The service's step: the bytes move on, and once after a loss, at the first
-// wait point with room, one line says how many bytes were dropped until then.
-void serialDrain() {
-    serialMove();
-    if (serialDropped && !serialDropSaid && serialRoom(64)) {
-        serialDropSaid = true;
-        char count[11];
-        ultoa(serialDropped, count, 10);
-        serialPutText(F("colc: serial output too fast: dropped "));
-        serialPutText(count);
-        serialPutText(F(" bytes\r\n"));
-    }
-}
-
-// Everything held, out now (before a fault halts the board).
-void serialFlush() {
-    while (serialOutCount) {
-        serialMove();
-    }
-    Serial.flush();
-}
-#line 325 "OriginalFormsShieldBot1.ino"
-
-#line 304 "<colc-library>/ArduinoShieldBot.xml"
+#line 307 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -335,16 +338,16 @@ void serialStart() {
         }
     }
 }
-#line 339 "OriginalFormsShieldBot1.ino"
+#line 342 "OriginalFormsShieldBot1.ino"
 
-#line 656 "<colc-library>/ArduinoShieldBot.xml"
+#line 659 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 346 "OriginalFormsShieldBot1.ino"
+#line 349 "OriginalFormsShieldBot1.ino"
 
-#line 663 "<colc-library>/ArduinoShieldBot.xml"
+#line 666 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -355,116 +358,116 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 359 "OriginalFormsShieldBot1.ino"
+#line 362 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 677 "<colc-library>/ArduinoShieldBot.xml"
+#line 680 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 365 "OriginalFormsShieldBot1.ino"
+#line 368 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 682 "<colc-library>/ArduinoShieldBot.xml"
+#line 685 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 372 "OriginalFormsShieldBot1.ino"
+#line 375 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 687 "<colc-library>/ArduinoShieldBot.xml"
+#line 690 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 379 "OriginalFormsShieldBot1.ino"
+#line 382 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 692 "<colc-library>/ArduinoShieldBot.xml"
+#line 695 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 386 "OriginalFormsShieldBot1.ino"
+#line 389 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 703 "<colc-library>/ArduinoShieldBot.xml"
+#line 706 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 394 "OriginalFormsShieldBot1.ino"
+#line 397 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 711 "<colc-library>/ArduinoShieldBot.xml"
+#line 714 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 403 "OriginalFormsShieldBot1.ino"
+#line 406 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 719 "<colc-library>/ArduinoShieldBot.xml"
+#line 722 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 410 "OriginalFormsShieldBot1.ino"
+#line 413 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 724 "<colc-library>/ArduinoShieldBot.xml"
+#line 727 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 417 "OriginalFormsShieldBot1.ino"
+#line 420 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 730 "<colc-library>/ArduinoShieldBot.xml"
+#line 733 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 424 "OriginalFormsShieldBot1.ino"
+#line 427 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 736 "<colc-library>/ArduinoShieldBot.xml"
+#line 739 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 431 "OriginalFormsShieldBot1.ino"
+#line 434 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 742 "<colc-library>/ArduinoShieldBot.xml"
+#line 745 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 438 "OriginalFormsShieldBot1.ino"
+#line 441 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 748 "<colc-library>/ArduinoShieldBot.xml"
+#line 751 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 445 "OriginalFormsShieldBot1.ino"
+#line 448 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 754 "<colc-library>/ArduinoShieldBot.xml"
+#line 757 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 452 "OriginalFormsShieldBot1.ino"
+#line 455 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 761 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 459 "OriginalFormsShieldBot1.ino"
+#line 462 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 843 "<colc-library>/ArduinoShieldBot.xml"
+#line 846 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 468 "OriginalFormsShieldBot1.ino"
+#line 471 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -479,7 +482,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 483 "OriginalFormsShieldBot1.ino"
+#line 486 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {

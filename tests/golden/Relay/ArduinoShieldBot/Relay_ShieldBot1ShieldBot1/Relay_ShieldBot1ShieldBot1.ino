@@ -195,58 +195,6 @@ void serialPutText(const __FlashStringHelper *text) {
     }
 }
 
-// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
-// one after the other (no String is built, backends/cpp/printable.py), and a
-// line goes into the ring whole or not at all: when a byte does not fit, the
-// bytes of its line so far are taken back and the rest of the line is skipped.
-// (Nothing drains the ring in the middle of a line, so they are all still there.)
-class SerialRing : public Print {
-public:
-    using Print::write;
-    size_t write(uint8_t c) {
-        if (skipping) {
-            serialDropped++;
-            skipping = c != '\n';
-            return 1;
-        }
-        if (length == 0 && !serialRoom(64)) {
-            serialMove();       // make room before a line: what fits in the core's buffer
-        }
-        if (!serialRoom(1)) {
-            serialOutCount -= length;
-            serialDropped += length + 1;
-            length = 0;
-            skipping = c != '\n';
-            return 1;
-        }
-        serialPut(c);
-        length = c == '\n' ? 0 : length + 1;
-        return 1;
-    }
-    // a number's digits and a string come in one piece: one check for the room
-    size_t write(const uint8_t *bytes, size_t size) {
-        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
-            for (size_t i = 0; i < size; i++) {
-                write(bytes[i]);
-            }
-            return size;
-        }
-        uint16_t at = serialOutHead + serialOutCount;
-        for (size_t i = 0; i < size; i++, at++) {
-            if (at >= SERIAL_OUT_LIMIT) {
-                at -= SERIAL_OUT_LIMIT;
-            }
-            serialOutRing[at] = bytes[i];
-            length = bytes[i] == '\n' ? 0 : length + 1;
-        }
-        serialOutCount += size;
-        return size;
-    }
-private:
-    uint16_t length = 0;        // bytes of the line under way
-    bool skipping = false;      // the rest of a line that did not fit
-};
-SerialRing serialOut;
 
 // Into the core's buffer, as much as it takes now.
 void serialMove() {
@@ -281,9 +229,9 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 285 "Relay_ShieldBot1ShieldBot1.ino"
+#line 233 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 304 "<colc-library>/ArduinoShieldBot.xml"
+#line 307 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -295,9 +243,9 @@ void serialStart() {
         }
     }
 }
-#line 299 "Relay_ShieldBot1ShieldBot1.ino"
+#line 247 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 318 "<colc-library>/ArduinoShieldBot.xml"
+#line 321 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -633,18 +581,18 @@ void bridgeService() {
     }
     serialDrain();
 }
-#line 637 "Relay_ShieldBot1ShieldBot1.ino"
+#line 585 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 656 "<colc-library>/ArduinoShieldBot.xml"
+#line 659 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 644 "Relay_ShieldBot1ShieldBot1.ino"
+#line 592 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 862 "<colc-library>/ArduinoShieldBot.xml"
+#line 865 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -658,48 +606,48 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 662 "Relay_ShieldBot1ShieldBot1.ino"
+#line 610 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 891 "<colc-library>/ArduinoShieldBot.xml"
+#line 894 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 672 "Relay_ShieldBot1ShieldBot1.ino"
+#line 620 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 910 "<colc-library>/ArduinoShieldBot.xml"
+#line 913 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 681 "Relay_ShieldBot1ShieldBot1.ino"
+#line 629 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 754 "<colc-library>/ArduinoShieldBot.xml"
+#line 757 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 688 "Relay_ShieldBot1ShieldBot1.ino"
+#line 636 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 784 "<colc-library>/ArduinoShieldBot.xml"
+#line 787 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
     bridgeService();
-#line 698 "Relay_ShieldBot1ShieldBot1.ino"
+#line 646 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 795 "<colc-library>/ArduinoShieldBot.xml"
+#line 798 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -716,20 +664,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 720 "Relay_ShieldBot1ShieldBot1.ino"
+#line 668 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 819 "<colc-library>/ArduinoShieldBot.xml"
+#line 822 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 728 "Relay_ShieldBot1ShieldBot1.ino"
+#line 676 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 828 "<colc-library>/ArduinoShieldBot.xml"
+#line 831 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -738,14 +686,14 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 742 "Relay_ShieldBot1ShieldBot1.ino"
+#line 690 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 761 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 749 "Relay_ShieldBot1ShieldBot1.ino"
+#line 697 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -763,7 +711,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 767 "Relay_ShieldBot1ShieldBot1.ino"
+#line 715 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
