@@ -193,8 +193,13 @@ def compare_pair(reference, other, names, tolerance: Tolerance = DEFAULT_TOLERAN
     """Divergence (TimingDifference when only the times differ),
     ExpectedDivergence or Agreement of two SimRuns over the metamethods `names`."""
     outcome = _compare_values(reference, other, names, tolerance)
-    if outcome is None:
-        outcome = _compare_times(reference, other, names, tolerance)
+    timing = _compare_times(reference, other, names, tolerance)
+    # A run whose times went wrong makes more or fewer calls in the same time: a
+    # call missing at the end, or another ending, then follows from the timing
+    if outcome is None or (outcome.reason in ("missing", "ended") and
+                           isinstance(timing, TimingDifference) and
+                           timing.index <= outcome.index):
+        outcome = timing
     if isinstance(outcome, Divergence) and not isinstance(outcome, TimingDifference):
         left, right = outcome.left, outcome.right
         times = [calls[outcome.index].t_ms for calls in (left, right)

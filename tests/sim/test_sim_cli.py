@@ -77,10 +77,12 @@ def test_compare_finds_the_robots_that_break_the_promise():
     assert [line.split()[:3] for line in extra[5:7]] == [["-", "#19", "TurnLeft"],
                                                          ["+", "#19", "TurnLeft"]]
     assert extra[5].split()[3] == "90" and extra[6].split()[3] == "45"
-    # the half turn: the call after TurnLeft(90) comes 315 ms early
-    half = re.search(r"EV3_1 \(LegoMindstormsEV3\) and HalfTurnBot \(HalfTurnEV3\) differ at "
-                     r"call 20: ReadSensors comes ([\d.]+) ms vs ([\d.]+) ms after TurnLeft 90",
-                     out)
+    # the half turn: the call after TurnLeft(90) comes 315 ms early -- a timing
+    # difference, reported as one (the calls and their values agree)
+    half = re.search(r"EV3_1 \(LegoMindstormsEV3\) and HalfTurnBot \(HalfTurnEV3\) make the "
+                     r"same calls with the same values, but their timing differs by [\d.]+ ms "
+                     r"\(allowed [\d.]+ ms\) at call 20: ReadSensors comes ([\d.]+) ms vs "
+                     r"([\d.]+) ms after TurnLeft 90", out)
     assert half, out
     assert float(half.group(1)) == pytest.approx(630, abs=2)      # 90 * 7 ms, within §8
     assert float(half.group(2)) == pytest.approx(315, abs=2)

@@ -1,6 +1,6 @@
 """Serial output that does not stall the Shield-Bot (docs/runtime.md): a script
 that logs 20 lines at start-up passes `colc sim --compare` with the default
-tolerance, its first drive starting within 3 ms on the EV3 and the Shield-Bot
+tolerance, its first drive starting within 5 ms on the EV3 and the Shield-Bot
 (the firmware in simavr); a flood of output is dropped whole lines at a time,
 counted, and said once."""
 
@@ -41,10 +41,13 @@ def test_twenty_lines_at_start_up_pass_compare(tmp_path):
         assert len(printed) == 20 and "start-up line 20" in printed[-1], (label, printed)
     assert len(firsts) == 2
     # No serial stall is left (today's firmware started driving after 12 ms, 87 us
-    # a character once the core's 64-byte buffer was full); what is left is each
-    # robot's computation: the EV3 charges 0.1 ms a printed line, the Uno prints
-    # "start-up line " and the number's digits into its ring in about 0.2 ms.
-    assert max(firsts.values()) - min(firsts.values()) <= 3.0, firsts
+    # a character once the core's 64-byte buffer was full, and went on falling
+    # behind); what is left is each robot's computation: the EV3 charges 0.1 ms a
+    # printed line, the Uno prints "start-up line " and the number's digits into
+    # its ring (about 0.2 ms a line) and hands each whole line to the core's
+    # buffer while that has room, so that a line leaves at once (about 2 ms for
+    # the first 64 bytes): 4.5 ms in all.
+    assert max(firsts.values()) - min(firsts.values()) <= 5.0, firsts
 
 
 def test_a_flood_of_output_is_dropped_counted_and_said_once(tmp_path):

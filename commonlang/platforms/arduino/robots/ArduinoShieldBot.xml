@@ -275,6 +275,9 @@
             }
             serialPut(c);
             length = c == '\n' ? 0 : length + 1;
+            if (c == '\n') {
+                serialMove();       // a whole line leaves now when the core has room
+            }
             return 1;
         }
         // a number's digits and a string come in one piece: one check for the room
@@ -294,6 +297,9 @@
                 length = bytes[i] == '\n' ? 0 : length + 1;
             }
             serialOutCount += size;
+            if (length == 0) {
+                serialMove();       // a whole line leaves now when the core has room
+            }
             return size;
         }
     private:

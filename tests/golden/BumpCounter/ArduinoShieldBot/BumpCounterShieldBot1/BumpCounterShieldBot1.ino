@@ -293,6 +293,9 @@ public:
         }
         serialPut(c);
         length = c == '\n' ? 0 : length + 1;
+        if (c == '\n') {
+            serialMove();       // a whole line leaves now when the core has room
+        }
         return 1;
     }
     // a number's digits and a string come in one piece: one check for the room
@@ -312,6 +315,9 @@ public:
             length = bytes[i] == '\n' ? 0 : length + 1;
         }
         serialOutCount += size;
+        if (length == 0) {
+            serialMove();       // a whole line leaves now when the core has room
+        }
         return size;
     }
 private:
@@ -319,9 +325,9 @@ private:
     bool skipping = false;      // the rest of a line that did not fit
 };
 SerialRing serialOut;
-#line 323 "BumpCounterShieldBot1.ino"
+#line 329 "BumpCounterShieldBot1.ino"
 
-#line 307 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -333,94 +339,94 @@ void serialStart() {
         }
     }
 }
-#line 337 "BumpCounterShieldBot1.ino"
+#line 343 "BumpCounterShieldBot1.ino"
 
-#line 659 "<colc-library>/ArduinoShieldBot.xml"
+#line 665 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 344 "BumpCounterShieldBot1.ino"
+#line 350 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 680 "<colc-library>/ArduinoShieldBot.xml"
+#line 686 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 350 "BumpCounterShieldBot1.ino"
+#line 356 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 685 "<colc-library>/ArduinoShieldBot.xml"
+#line 691 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 357 "BumpCounterShieldBot1.ino"
+#line 363 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 733 "<colc-library>/ArduinoShieldBot.xml"
+#line 739 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 364 "BumpCounterShieldBot1.ino"
+#line 370 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 739 "<colc-library>/ArduinoShieldBot.xml"
+#line 745 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 371 "BumpCounterShieldBot1.ino"
+#line 377 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 745 "<colc-library>/ArduinoShieldBot.xml"
+#line 751 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 378 "BumpCounterShieldBot1.ino"
+#line 384 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 751 "<colc-library>/ArduinoShieldBot.xml"
+#line 757 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 385 "BumpCounterShieldBot1.ino"
+#line 391 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 757 "<colc-library>/ArduinoShieldBot.xml"
+#line 763 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 392 "BumpCounterShieldBot1.ino"
+#line 398 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 764 "<colc-library>/ArduinoShieldBot.xml"
+#line 770 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 399 "BumpCounterShieldBot1.ino"
+#line 405 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 771 "<colc-library>/ArduinoShieldBot.xml"
+#line 777 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 407 "BumpCounterShieldBot1.ino"
+#line 413 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 779 "<colc-library>/ArduinoShieldBot.xml"
+#line 785 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 415 "BumpCounterShieldBot1.ino"
+#line 421 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 846 "<colc-library>/ArduinoShieldBot.xml"
+#line 852 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 424 "BumpCounterShieldBot1.ino"
+#line 430 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -439,7 +445,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 443 "BumpCounterShieldBot1.ino"
+#line 449 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

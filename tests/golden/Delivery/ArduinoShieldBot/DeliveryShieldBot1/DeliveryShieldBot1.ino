@@ -278,6 +278,9 @@ public:
         }
         serialPut(c);
         length = c == '\n' ? 0 : length + 1;
+        if (c == '\n') {
+            serialMove();       // a whole line leaves now when the core has room
+        }
         return 1;
     }
     // a number's digits and a string come in one piece: one check for the room
@@ -297,6 +300,9 @@ public:
             length = bytes[i] == '\n' ? 0 : length + 1;
         }
         serialOutCount += size;
+        if (length == 0) {
+            serialMove();       // a whole line leaves now when the core has room
+        }
         return size;
     }
 private:
@@ -304,9 +310,9 @@ private:
     bool skipping = false;      // the rest of a line that did not fit
 };
 SerialRing serialOut;
-#line 308 "DeliveryShieldBot1.ino"
+#line 314 "DeliveryShieldBot1.ino"
 
-#line 307 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -318,18 +324,18 @@ void serialStart() {
         }
     }
 }
-#line 322 "DeliveryShieldBot1.ino"
+#line 328 "DeliveryShieldBot1.ino"
 
-#line 659 "<colc-library>/ArduinoShieldBot.xml"
+#line 665 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 329 "DeliveryShieldBot1.ino"
+#line 335 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 865 "<colc-library>/ArduinoShieldBot.xml"
+#line 871 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -343,42 +349,42 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 347 "DeliveryShieldBot1.ino"
+#line 353 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 894 "<colc-library>/ArduinoShieldBot.xml"
+#line 900 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 357 "DeliveryShieldBot1.ino"
+#line 363 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 913 "<colc-library>/ArduinoShieldBot.xml"
+#line 919 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 366 "DeliveryShieldBot1.ino"
+#line 372 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 757 "<colc-library>/ArduinoShieldBot.xml"
+#line 763 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 373 "DeliveryShieldBot1.ino"
+#line 379 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 846 "<colc-library>/ArduinoShieldBot.xml"
+#line 852 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 382 "DeliveryShieldBot1.ino"
+#line 388 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -421,7 +427,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 425 "DeliveryShieldBot1.ino"
+#line 431 "DeliveryShieldBot1.ino"
 }
 
 void loop() {

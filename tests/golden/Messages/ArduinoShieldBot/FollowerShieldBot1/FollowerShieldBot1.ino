@@ -229,7 +229,7 @@ void serialFlush() {
 }
 #line 231 "FollowerShieldBot1.ino"
 
-#line 307 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -243,7 +243,7 @@ void serialStart() {
 }
 #line 245 "FollowerShieldBot1.ino"
 
-#line 321 "<colc-library>/ArduinoShieldBot.xml"
+#line 327 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -583,7 +583,7 @@ void bridgeService() {
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 787 "<colc-library>/ArduinoShieldBot.xml"
+#line 793 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
@@ -593,7 +593,7 @@ void StartConnection() {
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 798 "<colc-library>/ArduinoShieldBot.xml"
+#line 804 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -615,7 +615,7 @@ void Subscribe(String topic) {
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 822 "<colc-library>/ArduinoShieldBot.xml"
+#line 828 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
 #line 622 "FollowerShieldBot1.ino"
@@ -623,7 +623,7 @@ void Publish(String topic, String message) {
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 831 "<colc-library>/ArduinoShieldBot.xml"
+#line 837 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -637,28 +637,28 @@ bool ReceivedMessage(String message) {
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 733 "<colc-library>/ArduinoShieldBot.xml"
+#line 739 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 643 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 751 "<colc-library>/ArduinoShieldBot.xml"
+#line 757 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 650 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 764 "<colc-library>/ArduinoShieldBot.xml"
+#line 770 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 657 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 771 "<colc-library>/ArduinoShieldBot.xml"
+#line 777 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
 #line 665 "FollowerShieldBot1.ino"
@@ -666,7 +666,7 @@ void LightOn() {
 
 // Switch the LED off.
 void LightOff() {
-#line 779 "<colc-library>/ArduinoShieldBot.xml"
+#line 785 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
 #line 673 "FollowerShieldBot1.ino"

@@ -289,6 +289,9 @@ public:
         }
         serialPut(c);
         length = c == '\n' ? 0 : length + 1;
+        if (c == '\n') {
+            serialMove();       // a whole line leaves now when the core has room
+        }
         return 1;
     }
     // a number's digits and a string come in one piece: one check for the room
@@ -308,6 +311,9 @@ public:
             length = bytes[i] == '\n' ? 0 : length + 1;
         }
         serialOutCount += size;
+        if (length == 0) {
+            serialMove();       // a whole line leaves now when the core has room
+        }
         return size;
     }
 private:
@@ -315,9 +321,9 @@ private:
     bool skipping = false;      // the rest of a line that did not fit
 };
 SerialRing serialOut;
-#line 319 "EverythingShieldBot1.ino"
+#line 325 "EverythingShieldBot1.ino"
 
-#line 307 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -329,29 +335,29 @@ void serialStart() {
         }
     }
 }
-#line 333 "EverythingShieldBot1.ino"
+#line 339 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 757 "<colc-library>/ArduinoShieldBot.xml"
+#line 763 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 339 "EverythingShieldBot1.ino"
+#line 345 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 764 "<colc-library>/ArduinoShieldBot.xml"
+#line 770 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 346 "EverythingShieldBot1.ino"
+#line 352 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 846 "<colc-library>/ArduinoShieldBot.xml"
+#line 852 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 355 "EverythingShieldBot1.ino"
+#line 361 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -366,7 +372,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 370 "EverythingShieldBot1.ino"
+#line 376 "EverythingShieldBot1.ino"
 }
 
 void loop() {

@@ -298,6 +298,9 @@ public:
         }
         serialPut(c);
         length = c == '\n' ? 0 : length + 1;
+        if (c == '\n') {
+            serialMove();       // a whole line leaves now when the core has room
+        }
         return 1;
     }
     // a number's digits and a string come in one piece: one check for the room
@@ -317,6 +320,9 @@ public:
             length = bytes[i] == '\n' ? 0 : length + 1;
         }
         serialOutCount += size;
+        if (length == 0) {
+            serialMove();       // a whole line leaves now when the core has room
+        }
         return size;
     }
 private:
@@ -324,9 +330,9 @@ private:
     bool skipping = false;      // the rest of a line that did not fit
 };
 SerialRing serialOut;
-#line 328 "OriginalFormsShieldBot1.ino"
+#line 334 "OriginalFormsShieldBot1.ino"
 
-#line 307 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -338,16 +344,16 @@ void serialStart() {
         }
     }
 }
-#line 342 "OriginalFormsShieldBot1.ino"
+#line 348 "OriginalFormsShieldBot1.ino"
 
-#line 659 "<colc-library>/ArduinoShieldBot.xml"
+#line 665 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 349 "OriginalFormsShieldBot1.ino"
+#line 355 "OriginalFormsShieldBot1.ino"
 
-#line 666 "<colc-library>/ArduinoShieldBot.xml"
+#line 672 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -358,116 +364,116 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 362 "OriginalFormsShieldBot1.ino"
+#line 368 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 680 "<colc-library>/ArduinoShieldBot.xml"
+#line 686 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 368 "OriginalFormsShieldBot1.ino"
+#line 374 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 685 "<colc-library>/ArduinoShieldBot.xml"
+#line 691 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 375 "OriginalFormsShieldBot1.ino"
+#line 381 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 690 "<colc-library>/ArduinoShieldBot.xml"
+#line 696 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 382 "OriginalFormsShieldBot1.ino"
+#line 388 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 695 "<colc-library>/ArduinoShieldBot.xml"
+#line 701 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 389 "OriginalFormsShieldBot1.ino"
+#line 395 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 706 "<colc-library>/ArduinoShieldBot.xml"
+#line 712 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 397 "OriginalFormsShieldBot1.ino"
+#line 403 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 714 "<colc-library>/ArduinoShieldBot.xml"
+#line 720 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 406 "OriginalFormsShieldBot1.ino"
+#line 412 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 722 "<colc-library>/ArduinoShieldBot.xml"
+#line 728 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 413 "OriginalFormsShieldBot1.ino"
+#line 419 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 727 "<colc-library>/ArduinoShieldBot.xml"
+#line 733 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 420 "OriginalFormsShieldBot1.ino"
+#line 426 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 733 "<colc-library>/ArduinoShieldBot.xml"
+#line 739 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 427 "OriginalFormsShieldBot1.ino"
+#line 433 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 739 "<colc-library>/ArduinoShieldBot.xml"
+#line 745 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 434 "OriginalFormsShieldBot1.ino"
+#line 440 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 745 "<colc-library>/ArduinoShieldBot.xml"
+#line 751 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 441 "OriginalFormsShieldBot1.ino"
+#line 447 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 751 "<colc-library>/ArduinoShieldBot.xml"
+#line 757 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 448 "OriginalFormsShieldBot1.ino"
+#line 454 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 757 "<colc-library>/ArduinoShieldBot.xml"
+#line 763 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 455 "OriginalFormsShieldBot1.ino"
+#line 461 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 764 "<colc-library>/ArduinoShieldBot.xml"
+#line 770 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 462 "OriginalFormsShieldBot1.ino"
+#line 468 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 846 "<colc-library>/ArduinoShieldBot.xml"
+#line 852 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 471 "OriginalFormsShieldBot1.ino"
+#line 477 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -482,7 +488,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 486 "OriginalFormsShieldBot1.ino"
+#line 492 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {

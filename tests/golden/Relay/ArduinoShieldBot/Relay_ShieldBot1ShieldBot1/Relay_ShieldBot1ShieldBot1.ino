@@ -231,7 +231,7 @@ void serialFlush() {
 }
 #line 233 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 307 "<colc-library>/ArduinoShieldBot.xml"
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
@@ -245,7 +245,7 @@ void serialStart() {
 }
 #line 247 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 321 "<colc-library>/ArduinoShieldBot.xml"
+#line 327 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
 // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
 // one message at a time ("poll") and reads the answer at once, so no more than
@@ -583,7 +583,7 @@ void bridgeService() {
 }
 #line 585 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 659 "<colc-library>/ArduinoShieldBot.xml"
+#line 665 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -592,7 +592,7 @@ bool pressed(uint8_t pin) {
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 865 "<colc-library>/ArduinoShieldBot.xml"
+#line 871 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -611,7 +611,7 @@ bool GoTo(int32_t origin, int32_t destination) {
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 894 "<colc-library>/ArduinoShieldBot.xml"
+#line 900 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
@@ -621,7 +621,7 @@ void PickUp(int32_t item, int32_t room) {
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 913 "<colc-library>/ArduinoShieldBot.xml"
+#line 919 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
@@ -630,14 +630,14 @@ void PutDown(int32_t item, int32_t room) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 757 "<colc-library>/ArduinoShieldBot.xml"
+#line 763 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 636 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 787 "<colc-library>/ArduinoShieldBot.xml"
+#line 793 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
@@ -647,7 +647,7 @@ void StartConnection() {
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 798 "<colc-library>/ArduinoShieldBot.xml"
+#line 804 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -669,7 +669,7 @@ void Subscribe(String topic) {
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 822 "<colc-library>/ArduinoShieldBot.xml"
+#line 828 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
 #line 676 "Relay_ShieldBot1ShieldBot1.ino"
@@ -677,7 +677,7 @@ void Publish(String topic, String message) {
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 831 "<colc-library>/ArduinoShieldBot.xml"
+#line 837 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -691,7 +691,7 @@ bool ReceivedMessage(String message) {
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 764 "<colc-library>/ArduinoShieldBot.xml"
+#line 770 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 697 "Relay_ShieldBot1ShieldBot1.ino"
 }
