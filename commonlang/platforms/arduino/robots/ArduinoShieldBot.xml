@@ -637,8 +637,9 @@
 
     // One step of the bridge's service: what has arrived, a poll that got no
     // answer in MQTT_ANSWER_MS, and the next poll when it is due -- at once after
-    // a message (more may wait), every MQTT_POLL_MS while the bridge answers and
-    // has a broker, about once a second otherwise (no bridge, or no broker).
+    // a message (more may wait), every MQTT_POLL_MS while the bridge answers (with
+    // a broker or waiting for one: its `up` then reaches the board within a poll),
+    // about once a second while no bridge answers.
     void bridgeService() {
         serialDrain();
         while (bridgeRead()) {
@@ -652,7 +653,7 @@
                 bridgeUp = false;
             }
         }
-        if (!bridgeWaiting && ((bridgeAnswering && bridgeUp && (bridgeMore || since >= MQTT_POLL_MS))
+        if (!bridgeWaiting && ((bridgeAnswering && (bridgeMore || since >= MQTT_POLL_MS))
                                || since >= 1000)) {
             bridgeMore = false;
             bridgePoll();

@@ -557,8 +557,9 @@ void bridgePoll() {
 
 // One step of the bridge's service: what has arrived, a poll that got no
 // answer in MQTT_ANSWER_MS, and the next poll when it is due -- at once after
-// a message (more may wait), every MQTT_POLL_MS while the bridge answers and
-// has a broker, about once a second otherwise (no bridge, or no broker).
+// a message (more may wait), every MQTT_POLL_MS while the bridge answers (with
+// a broker or waiting for one: its `up` then reaches the board within a poll),
+// about once a second while no bridge answers.
 void bridgeService() {
     serialDrain();
     while (bridgeRead()) {
@@ -572,28 +573,28 @@ void bridgeService() {
             bridgeUp = false;
         }
     }
-    if (!bridgeWaiting && ((bridgeAnswering && bridgeUp && (bridgeMore || since >= MQTT_POLL_MS))
+    if (!bridgeWaiting && ((bridgeAnswering && (bridgeMore || since >= MQTT_POLL_MS))
                            || since >= 1000)) {
         bridgeMore = false;
         bridgePoll();
     }
     serialDrain();
 }
-#line 583 "FollowerShieldBot1.ino"
+#line 584 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 793 "<colc-library>/ArduinoShieldBot.xml"
+#line 794 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
     bridgeService();
-#line 592 "FollowerShieldBot1.ino"
+#line 593 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 804 "<colc-library>/ArduinoShieldBot.xml"
+#line 805 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -610,20 +611,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 614 "FollowerShieldBot1.ino"
+#line 615 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 828 "<colc-library>/ArduinoShieldBot.xml"
+#line 829 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 622 "FollowerShieldBot1.ino"
+#line 623 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 837 "<colc-library>/ArduinoShieldBot.xml"
+#line 838 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -632,44 +633,44 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 636 "FollowerShieldBot1.ino"
+#line 637 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 739 "<colc-library>/ArduinoShieldBot.xml"
+#line 740 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 643 "FollowerShieldBot1.ino"
+#line 644 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 757 "<colc-library>/ArduinoShieldBot.xml"
+#line 758 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 650 "FollowerShieldBot1.ino"
+#line 651 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 770 "<colc-library>/ArduinoShieldBot.xml"
+#line 771 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 657 "FollowerShieldBot1.ino"
+#line 658 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 777 "<colc-library>/ArduinoShieldBot.xml"
+#line 778 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 665 "FollowerShieldBot1.ino"
+#line 666 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 785 "<colc-library>/ArduinoShieldBot.xml"
+#line 786 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 673 "FollowerShieldBot1.ino"
+#line 674 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -684,7 +685,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 688 "FollowerShieldBot1.ino"
+#line 689 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe("fleet/follower");
 }

@@ -339,14 +339,14 @@ void serialStart() {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 763 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 345 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 770 "<colc-library>/ArduinoShieldBot.xml"
+#line 771 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 352 "EverythingShieldBot1.ino"
 }
@@ -354,7 +354,7 @@ void Delay(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 852 "<colc-library>/ArduinoShieldBot.xml"
+#line 853 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 361 "EverythingShieldBot1.ino"

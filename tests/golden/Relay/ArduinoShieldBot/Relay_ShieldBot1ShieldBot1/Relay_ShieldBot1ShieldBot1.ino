@@ -559,8 +559,9 @@ void bridgePoll() {
 
 // One step of the bridge's service: what has arrived, a poll that got no
 // answer in MQTT_ANSWER_MS, and the next poll when it is due -- at once after
-// a message (more may wait), every MQTT_POLL_MS while the bridge answers and
-// has a broker, about once a second otherwise (no bridge, or no broker).
+// a message (more may wait), every MQTT_POLL_MS while the bridge answers (with
+// a broker or waiting for one: its `up` then reaches the board within a poll),
+// about once a second while no bridge answers.
 void bridgeService() {
     serialDrain();
     while (bridgeRead()) {
@@ -574,25 +575,25 @@ void bridgeService() {
             bridgeUp = false;
         }
     }
-    if (!bridgeWaiting && ((bridgeAnswering && bridgeUp && (bridgeMore || since >= MQTT_POLL_MS))
+    if (!bridgeWaiting && ((bridgeAnswering && (bridgeMore || since >= MQTT_POLL_MS))
                            || since >= 1000)) {
         bridgeMore = false;
         bridgePoll();
     }
     serialDrain();
 }
-#line 585 "Relay_ShieldBot1ShieldBot1.ino"
+#line 586 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 665 "<colc-library>/ArduinoShieldBot.xml"
+#line 666 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 592 "Relay_ShieldBot1ShieldBot1.ino"
+#line 593 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 871 "<colc-library>/ArduinoShieldBot.xml"
+#line 872 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -606,48 +607,48 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 610 "Relay_ShieldBot1ShieldBot1.ino"
+#line 611 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 900 "<colc-library>/ArduinoShieldBot.xml"
+#line 901 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 620 "Relay_ShieldBot1ShieldBot1.ino"
+#line 621 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 919 "<colc-library>/ArduinoShieldBot.xml"
+#line 920 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 629 "Relay_ShieldBot1ShieldBot1.ino"
+#line 630 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 763 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 636 "Relay_ShieldBot1ShieldBot1.ino"
+#line 637 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.
 void StartConnection() {
-#line 793 "<colc-library>/ArduinoShieldBot.xml"
+#line 794 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     colcServiceStep = bridgeService;
     bridgeService();
-#line 646 "Relay_ShieldBot1ShieldBot1.ino"
+#line 647 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 void Subscribe(String topic) {
-#line 804 "<colc-library>/ArduinoShieldBot.xml"
+#line 805 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (topic.length() > MQTT_TOPIC_LIMIT) {
         return;
@@ -664,20 +665,20 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 668 "Relay_ShieldBot1ShieldBot1.ino"
+#line 669 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 void Publish(String topic, String message) {
-#line 828 "<colc-library>/ArduinoShieldBot.xml"
+#line 829 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 676 "Relay_ShieldBot1ShieldBot1.ino"
+#line 677 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 bool ReceivedMessage(String message) {
-#line 837 "<colc-library>/ArduinoShieldBot.xml"
+#line 838 "<colc-library>/ArduinoShieldBot.xml"
     for (uint8_t i = 0; i < bridgeQueued; i++) {
         if (message == bridgeQueue[i]) {
             memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
@@ -686,14 +687,14 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 690 "Relay_ShieldBot1ShieldBot1.ino"
+#line 691 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 770 "<colc-library>/ArduinoShieldBot.xml"
+#line 771 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 697 "Relay_ShieldBot1ShieldBot1.ino"
+#line 698 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -711,7 +712,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 715 "Relay_ShieldBot1ShieldBot1.ino"
+#line 716 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
