@@ -191,7 +191,7 @@ class UnoBoard:
 
 def bridge(code, pty, url, seconds):
     return subprocess.Popen([code.python, "-m", "commonlang", "bridge", "--port", pty,
-                             "--broker", url, "--duration", str(seconds)],
+                             "--broker", url, "--duration", f"{seconds}s"],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             env=code.env(), cwd=code.root)
 

@@ -7,8 +7,8 @@
     colc sim X.commonlang --fleet --scenario fleet.toml --seed 7
 
 Exit status: 0 simulated (and, with --compare, every target agrees, or differs only
-where LANGUAGE.md §5 lets it: after a default for a metamethod a robot lacks); 1
-errors in the input or the targets differ; 2 wrong usage. A fault (division by
+where docs/language.md#missing-metamethods lets it: after a default for a metamethod
+a robot lacks); 1 errors in the input or the targets differ; 2 wrong usage. A fault (division by
 zero) is the program's own behaviour: it ends that run, and is compared like a call. docs/simulator.md describes it all.
 """
 
@@ -18,7 +18,7 @@ from collections import Counter
 from pathlib import Path
 
 from commonlang.cli.main import UsageError
-from commonlang.cli.options import add_config_path_option, add_target_option
+from commonlang.cli.options import add_config_path_option, add_duration_option, add_target_option
 
 # what a run prints to stdout; --trace FILE gets every source
 _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
@@ -37,9 +37,7 @@ def register(sub):
     add_target_option(p, "; default: every target")
     p.add_argument("--scenario", metavar="FILE",
                    help="scenario file (TOML): inputs over time (default: none, 10 s)")
-    p.add_argument("--duration", metavar="TIME",
-                   help="simulated time, e.g. 10s or 2500ms (default: the scenario's, "
-                        "else 10s)")
+    add_duration_option(p, "simulated time", "the scenario's, else 10s")
     p.add_argument("--trace", metavar="FILE",
                    help="write every event (`t_ms source name detail`, pins and motor "
                         "writes included) to FILE")
@@ -111,7 +109,6 @@ def run_sim(args, console):
     from commonlang.sim.scenario import parse_duration
     from commonlang.sim.simulator import plan, run
     from commonlang.diagnostics import CompileError
-    from commonlang.platform.trace import format_trace
 
     if args.compare and args.target:
         raise UsageError("--compare runs every target of the script; leave out --target")
@@ -123,7 +120,7 @@ def run_sim(args, console):
     duration_ms = None
     if args.duration is not None:
         try:
-            duration_ms = parse_duration(args.duration)
+            duration_ms = parse_duration(args.duration)      # (at most an hour)
         except ValueError as exc:
             raise UsageError(f"--duration: {exc}")
     if args.sequence and not args.fleet:
@@ -156,9 +153,12 @@ def run_sim(args, console):
             shown = _SHOWN + ("mqtt",) if args.show_protocol else _SHOWN
             for event in sim_run.events:
                 if event.source in shown:
-                    console.info("  " + event.line())
+                    console.info("  " + event.line(unit=True))
     if args.trace:
-        _write_trace(Path(args.trace), runs, ready, format_trace)
+        from commonlang.emit import write_files
+        from commonlang.sim.simulator import trace_text
+
+        write_files({Path(args.trace): trace_text(ready, runs)})
         console.info(f"colc sim: wrote {args.trace}")
     if args.plot:
         from commonlang.sim.plot import plot_runs
@@ -182,7 +182,7 @@ def _run_fleet(args, console, duration_ms):
     if args.plot or args.sequence:
         from commonlang.sim.plot import require_matplotlib
 
-        require_matplotlib()               # before the simulation, not after
+        require_matplotlib("--plot" if args.plot else "--sequence")  # before, not after
     if args.sequence:
         from commonlang.sim.sequence import chart_format
 
@@ -216,15 +216,13 @@ def _run_fleet(args, console, duration_ms):
                      f"ended by {sim_run.end.name}")
     if not args.quiet:
         shown = _SHOWN + _FLEET_SHOWN + (("net", "mqtt") if args.show_protocol else ())
-        for line in fleet.lines(shown):
+        for line in fleet.lines(shown, unit=True):
             console.info("  " + line)
     if args.trace:
         from commonlang.emit import write_files
+        from commonlang.sim.fleet import trace_text
 
-        scenario = ready.scenario.file or "no scenario"
-        header = (f"# fleet: {', '.join(fleet.names)}; {scenario}; "
-                  f"{ready.duration_ms:g} ms; seed {fleet.seed}\n")
-        write_files({Path(args.trace): header + "".join(l + "\n" for l in fleet.lines())})
+        write_files({Path(args.trace): trace_text(ready, fleet)})
         console.info(f"colc sim: wrote {args.trace}")
     _fleet_pictures(args, console, ready, fleet)
     failures = [d for sim_run in fleet.runs for d in sim_run.failure]
@@ -331,7 +329,7 @@ def _report(outcomes, console, tolerance=None):
     for outcome in outcomes:
         if isinstance(outcome, ExpectedDivergence):
             console.info(f"colc sim: {outcome.reference} and {outcome.other} differ as "
-                         f"expected (LANGUAGE.md §5): {outcome.summary}")
+                         f"expected (docs/language.md#missing-metamethods): {outcome.summary}")
         elif isinstance(outcome, TimingDifference):
             status = 1
             console.info(f"colc sim: {outcome.reference} and {outcome.other} make the same "
@@ -352,14 +350,3 @@ def _report(outcomes, console, tolerance=None):
                          f"{outcome.largest_gap_ms:.1f} ms apart ({tolerance.describe()})")
     return status
 
-
-def _write_trace(path, runs, ready, format_trace):
-    from commonlang.emit import write_files
-
-    parts = []
-    for sim_run in runs:
-        scenario = ready.scenario.file or "no scenario"
-        parts.append(f"# {sim_run.label}: {sim_run.output.path}, {scenario}, "
-                     f"{ready.duration_ms:g} ms\n")
-        parts.append(format_trace(sim_run.events))
-    write_files({path: "".join(parts)})

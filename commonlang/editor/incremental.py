@@ -26,7 +26,9 @@ import dataclasses
 import re
 
 from commonlang.diagnostics import CompileError, Reporter
+from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
+from commonlang.frontend.characters import bidi_warnings, is_bidi_warning, unexpected_characters
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
 
@@ -46,11 +48,8 @@ class _Piece:
     environment: object = None
 
 
-# what the cutter looks at: comments and strings (to skip), braces and ';'
-_TOKENS = re.compile(r"""//[^\n]*|/\*.*?\*/|/\*|"(?:\\.|[^"\\\n])*"|'(?:\\.|[^'\\\n])*'|["']|[{};]""",
-                     re.S)
-
-_SPACE = re.compile(r"(?:\s+|//[^\n]*|/\*.*?\*/)*", re.S)
+# what the cutter looks at: braces and ';' outside comments and strings
+_TOKENS = lexicon.code_pattern(r"[{};]")
 
 
 def cut(text):
@@ -59,18 +58,19 @@ def cut(text):
     members, depth = [], 0
     start, in_script, boundary, pending = None, False, 0, 0
     for match in _TOKENS.finditer(text):
-        token, i = match.group(), match.start()
-        if token.startswith("//") or (token.startswith("/*") and len(token) >= 4):
+        token, i, kind = match.group(), match.start(), match.lastgroup
+        if kind == "comment":
             continue
-        if token in ("/*", '"', "'"):
-            return members, False          # unclosed comment or string
+        if kind in ("open_comment", "open_string"):
+            return members, False
         if depth == 1 and in_script and start is None and token != "}":
-            start = _SPACE.match(text, pending).end()
+            start = lexicon.skip_space(text, pending)
         if token == "{":
             if depth == 0:
                 # a script's body holds members; the collection's is left whole
-                in_script = _SCRIPT.search(text, boundary, i) is not None and \
-                    "metamethodscollection" not in text[boundary:i]
+                header = lexicon.without_noise(text[boundary:i])
+                in_script = _SCRIPT.search(header) is not None and \
+                    "metamethodscollection" not in header
                 pending = i + 1
             depth += 1
         elif token == "}":
@@ -169,13 +169,18 @@ class IncrementalParser:
             used[key] = True
             pieces.append((piece, line, start))
         if errors:
-            # as a whole-file parse would: the first syntax error, alone
-            raise CompileError([min(errors, key=lambda d: (d.line, d.col))])
+            # as a whole-file parse would: every unexpected character, which comes
+            # before any syntax error (characters.py), else the first syntax error alone
+            raise CompileError(unexpected_characters(source) or
+                               [min(errors, key=lambda d: (d.line, d.col))])
         program_skeleton, skeleton_diagnostics = skeleton
         environment = _environment(program_skeleton, [p for p, _, _ in pieces])
         self.environment = environment
         scripts = program_skeleton.scripts
         by_script = _assign(scripts, spans, source)
+        # a whole parse warns of the text's characters first: each piece warned of its
+        # own, among its other diagnostics
+        reporter.extend(bidi_warnings(source))
         globals_ = {id(sc): [] for sc in scripts}
         methods = {id(sc): [] for sc in scripts}
         worlds = {id(sc): [] for sc in scripts}
@@ -187,7 +192,7 @@ class IncrementalParser:
                 piece.diagnostics = [_shift(d, delta, source.path) for d in piece.diagnostics]
                 piece.line = line
             piece.environment = environment
-            reporter.extend(piece.diagnostics)
+            reporter.extend(d for d in piece.diagnostics if not is_bidi_warning(d))
             for member in piece.members:
                 group = methods if isinstance(member, s.Method) else \
                     worlds if isinstance(member, s.World) else globals_
@@ -195,7 +200,7 @@ class IncrementalParser:
         # the skeleton's come last, as in a whole parse: the only ones it can have
         # are in metamethodscollection (empty parameter list elements), after every
         # script
-        reporter.extend(skeleton_diagnostics)
+        reporter.extend(d for d in skeleton_diagnostics if not is_bidi_warning(d))
         # keep only what this version uses: memory stays that of one document
         self._pieces = {key: self._pieces.get(key) or fresh[key] for key in used}
         self._pieces.update(fresh)

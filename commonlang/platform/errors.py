@@ -7,14 +7,17 @@ file it is about (a sketch, a .hex image) or none, and carries hints as notes.
 from __future__ import annotations
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
+# Wrong use of the command line or of an option (the CLI's exit status 2): a
+# platform's command or deployer raises it with the message to print. It is the
+# exit-status policy's own, which sits below the SDK.
+from commonlang.exit_status import UsageError
+
+__all__ = ["UsageError", "firmware_error"]
 
 
-def firmware_error(message, notes=(), file="", line=0) -> CompileError:
-    """A CompileError holding one error diagnostic; the caller raises it."""
+def firmware_error(message, notes=(), file="", line=0, code="E0801") -> CompileError:
+    """A CompileError holding one error diagnostic; the caller raises it. `code` is
+    the diagnostic code; E0801 (a tool or the board failed) unless a more precise
+    one is known, so that a platform plug-in needs to know none."""
     return CompileError([Diagnostic(Severity.ERROR, message, str(file or ""), line,
-                                    notes=tuple(notes))])
-
-
-class UsageError(Exception):
-    """Wrong use of the command line or of an option (the CLI's exit status 2): a
-    platform's command or deployer raises it with the message to print."""
+                                    notes=tuple(notes), code=code)])

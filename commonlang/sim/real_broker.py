@@ -64,7 +64,7 @@ def broker_address(url: str, ca_file="", cert_file="", key_file="",
     try:
         return parse_broker(url, ca_file, cert_file, key_file, insecure)
     except BridgeError as exc:
-        raise CompileError([Diagnostic(Severity.ERROR, f"--broker: {exc}")]) from None
+        raise CompileError([Diagnostic(Severity.ERROR, f"--broker: {exc}", code="E0710")]) from None
 
 
 def _client(mqtt, address: BrokerAddress, client_id: str):
@@ -108,7 +108,8 @@ class RealNetwork:
 
         def unreachable(why, note="is the broker running, and is the address right?"):
             return BrokerUnreachable([Diagnostic(
-                Severity.ERROR, f"--broker: cannot use {url}: {why}", notes=(note,))])
+                Severity.ERROR, f"--broker: cannot use {url}: {why}", notes=(note,),
+                code="E0710")])
 
         client.connect_timeout = REACH_TIMEOUT_S
         try:
@@ -119,7 +120,8 @@ class RealNetwork:
                 raise BrokerUnreachable([Diagnostic(
                     Severity.ERROR, f"--broker: cannot reach {url} "
                     f"({getattr(exc, 'strerror', None) or exc})",
-                    notes=("is the broker running, and is the address right?",))]) from None
+                    notes=("is the broker running, and is the address right?",),
+                    code="E0710")]) from None
             raise unreachable(problem, "with mqtts:// give --ca-file, or --insecure for a "
                               "self-signed test broker") from None
         deadline = time.monotonic() + REACH_TIMEOUT_S

@@ -42,7 +42,7 @@ def firmware(tmp_path_factory):
 
 def start_bridge(pty, url, seconds, *options):
     return subprocess.Popen([colc_command(), "bridge", "--port", pty, "--broker", url,
-                             "--duration", str(seconds), *map(str, options)],
+                             "--duration", f"{seconds}s", *map(str, options)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
@@ -156,7 +156,7 @@ def test_tls_through_the_bridge_and_a_wrong_authority_named(harness, firmware, t
     assert f"connected to 127.0.0.1:{tls.port}" in output, output
     wrong = subprocess.run([colc_command(), "bridge", "--port", tmp_path / "no-board",
                             "--broker", url, "--ca-file", authorities["stranger"],
-                            "--duration", "3"], capture_output=True, text=True, timeout=30)
+                            "--duration", "3s"], capture_output=True, text=True, timeout=30)
     for broker in (tls, plain, wrong_name):
         broker.stop()
     assert re.search(r"the certificate of the broker 127\.0\.0\.1:\d+ is not trusted",

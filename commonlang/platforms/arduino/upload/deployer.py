@@ -3,9 +3,26 @@ core (avr_compile.py) and written to the board over its serial port by avrdude."
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from commonlang.platform.deployer import Deployed, Deployer, Option
+from commonlang.platform.options import DeprecatedAlias
+
+
+# the core to build with (platform_dir.py; its avr-gcc and avrdude come with it when
+# an Arduino IDE or arduino-cli installed it), and its old spelling for one release
+ARDUINO_CORE_OPTIONS = (
+    Option(("--arduino-core",), {"metavar": "DIR", "dest": "arduino_dir",
+                                 "help": "Arduino: the AVR core (and the avr-gcc and "
+                                         "avrdude installed with it): its folder, an "
+                                         "Arduino IDE's or an Arduino data folder "
+                                         "(default: COLC_ARDUINO_DIR, Debian's, or "
+                                         "arduino-cli's)"}, build=True),
+    Option(("--arduino-dir",), {"metavar": "DIR", "dest": "arduino_dir",
+                                "action": DeprecatedAlias, "new": "--arduino-core DIR",
+                                "help": argparse.SUPPRESS}, build=True),
+)
 
 
 class AvrdudeDeployer(Deployer):
@@ -15,19 +32,18 @@ class AvrdudeDeployer(Deployer):
     options = (
         # (not argparse choices: naming them would read boards.txt at every start; an
         # unknown board is reported with the known ones)
-        Option(("--board",), {"metavar": "NAME",
+        # (-b and -p as arduino-cli spells them; docs/cli.md)
+        Option(("-b", "--board"), {"metavar": "NAME",
                               "help": "Arduino: the board: uno, nano, mega2560 (default: "
                                       "the robot kind's board, else uno)"}, build=True),
-        Option(("--arduino-dir",), {"metavar": "DIR",
-                                    "help": "Arduino: an AVR core (default: "
-                                            "COLC_ARDUINO_DIR, Debian's, or arduino-cli's)"},
-               build=True),
+        *ARDUINO_CORE_OPTIONS,
         Option(("--libraries",), {"metavar": "DIR", "action": "append", "default": [],
                                   "help": "Arduino: a folder of Arduino libraries (may be "
                                           "repeated)"}, build=True),
-        Option(("--port",), {"default": "auto",
-                             "help": "Arduino: serial port of the board (default: auto, "
-                                     "the one connected Arduino-like port)"}),
+        Option(("-p", "--port"), {"default": "auto",
+                                  "help": "Arduino: the serial port of the board, or auto: "
+                                          "the one connected Arduino-like port (default: "
+                                          "auto)"}),
     )
 
     def board(self, output, settings):
