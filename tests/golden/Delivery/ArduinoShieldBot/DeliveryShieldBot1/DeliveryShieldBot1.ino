@@ -59,6 +59,8 @@ const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
+const int32_t MQTT_POLL_MS = 20;
+const int32_t SERIAL_OUT_LIMIT = 384;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -77,7 +79,23 @@ void colc_reach(int32_t goal);
 void colc_achieve_1();
 void colc_achieve_2();
 
-#line 61 "<colc-library>/ArduinoShieldBot.xml"
+#line 64 "<colc-library>/ArduinoShieldBot.xml"
+// colc's service layer (docs/runtime.md): what must go on while the robot
+// drives -- the serial output, the bridge's polls and answers -- is one
+// function that every wait point calls: driveFor's loop (every drive, Idle),
+// waitFor (Delay), StartConnection. It stays a null pointer, and costs
+// nothing, in a program that neither logs nor talks: serialStart() and
+// StartConnection() set it.
+void (*colcServiceStep)() = 0;
+
+inline void colcService() {
+    if (colcServiceStep) {
+        colcServiceStep();
+    }
+}
+#line 97 "DeliveryShieldBot1.ino"
+
+#line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -146,32 +164,178 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
+        } else {
+            colcService();      // between pulses only: never inside one
         }
     }
 }
-#line 153 "DeliveryShieldBot1.ino"
+#line 173 "DeliveryShieldBot1.ino"
 
-#line 135 "<colc-library>/ArduinoShieldBot.xml"
+#line 172 "<colc-library>/ArduinoShieldBot.xml"
+// Serial output that never stalls the robot: the core's interrupt-driven
+// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
+// baud) once it is full, so Log and the bridge's lines go into this ring of
+// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
+// buffer frees up. A line that does not fit whole is dropped whole and its
+// bytes counted; the first time the ring has room again one line says how
+// many were lost (reported once: a log that floods the line would
+// otherwise flood it with reports).
+char serialOutRing[SERIAL_OUT_LIMIT];
+uint16_t serialOutHead = 0;     // the oldest byte
+uint16_t serialOutCount = 0;
+uint32_t serialDropped = 0;     // bytes of lines that did not fit
+bool serialDropSaid = false;
+
+void serialMove();
+
+bool serialRoom(uint16_t bytes) {
+    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+}
+
+void serialPut(char c) {
+    uint16_t at = serialOutHead + serialOutCount;
+    if (at >= SERIAL_OUT_LIMIT) {
+        at -= SERIAL_OUT_LIMIT;
+    }
+    serialOutRing[at] = c;
+    serialOutCount++;
+}
+
+void serialPutText(const char *text) {
+    while (*text) {
+        serialPut(*text++);
+    }
+}
+
+// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+void serialPutText(const __FlashStringHelper *text) {
+    const char *at = (const char *)text;
+    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+        serialPut(c);
+    }
+}
+
+
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialMove();
+    }
+    Serial.flush();
+}
+#line 253 "DeliveryShieldBot1.ino"
+
+#line 252 "<colc-library>/ArduinoShieldBot.xml"
+// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+// one after the other (no String is built, backends/cpp/printable.py), and a
+// line goes into the ring whole or not at all: when a byte does not fit, the
+// bytes of its line so far are taken back and the rest of the line is skipped.
+// (Nothing drains the ring in the middle of a line, so they are all still there.)
+class SerialRing : public Print {
+public:
+    using Print::write;
+    size_t write(uint8_t c) {
+        if (skipping) {
+            serialDropped++;
+            skipping = c != '\n';
+            return 1;
+        }
+        if (length == 0 && !serialRoom(64)) {
+            serialMove();       // make room before a line: what fits in the core's buffer
+        }
+        if (!serialRoom(1)) {
+            serialOutCount -= length;
+            serialDropped += length + 1;
+            length = 0;
+            skipping = c != '\n';
+            return 1;
+        }
+        serialPut(c);
+        length = c == '\n' ? 0 : length + 1;
+        if (c == '\n') {
+            serialMove();       // a whole line leaves now when the core has room
+        }
+        return 1;
+    }
+    // a number's digits and a string come in one piece: one check for the room
+    size_t write(const uint8_t *bytes, size_t size) {
+        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            for (size_t i = 0; i < size; i++) {
+                write(bytes[i]);
+            }
+            return size;
+        }
+        uint16_t at = serialOutHead + serialOutCount;
+        for (size_t i = 0; i < size; i++, at++) {
+            if (at >= SERIAL_OUT_LIMIT) {
+                at -= SERIAL_OUT_LIMIT;
+            }
+            serialOutRing[at] = bytes[i];
+            length = bytes[i] == '\n' ? 0 : length + 1;
+        }
+        serialOutCount += size;
+        if (length == 0) {
+            serialMove();       // a whole line leaves now when the core has room
+        }
+        return size;
+    }
+private:
+    uint16_t length = 0;        // bytes of the line under way
+    bool skipping = false;      // the rest of a line that did not fit
+};
+SerialRing serialOut;
+#line 314 "DeliveryShieldBot1.ino"
+
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
     if (!started) {
         Serial.begin(SERIAL_BAUD);
         started = true;
+        if (!colcServiceStep) {
+            colcServiceStep = serialDrain;
+        }
     }
 }
-#line 164 "DeliveryShieldBot1.ino"
+#line 328 "DeliveryShieldBot1.ino"
 
-#line 452 "<colc-library>/ArduinoShieldBot.xml"
+#line 666 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 171 "DeliveryShieldBot1.ino"
+#line 335 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 661 "<colc-library>/ArduinoShieldBot.xml"
+#line 872 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -185,42 +349,42 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 189 "DeliveryShieldBot1.ino"
+#line 353 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 690 "<colc-library>/ArduinoShieldBot.xml"
+#line 901 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 199 "DeliveryShieldBot1.ino"
+#line 363 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 709 "<colc-library>/ArduinoShieldBot.xml"
+#line 920 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 208 "DeliveryShieldBot1.ino"
+#line 372 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 550 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 215 "DeliveryShieldBot1.ino"
+#line 379 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 642 "<colc-library>/ArduinoShieldBot.xml"
+#line 853 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    colcPrintln(Serial, text);
-#line 224 "DeliveryShieldBot1.ino"
+    colcPrintln(serialOut, text);
+#line 388 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -252,7 +416,7 @@ int32_t colc_next = 0;
 int32_t colc_budget = 0;
 
 void setup() {
-#line 40 "<colc-library>/ArduinoShieldBot.xml"
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
@@ -263,7 +427,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 267 "DeliveryShieldBot1.ino"
+#line 431 "DeliveryShieldBot1.ino"
 }
 
 void loop() {
