@@ -15,7 +15,15 @@ def register(sub):
                                    "reconnecting on either side. Stop with Ctrl-C.")
     add_port_option(p)
     p.add_argument("--broker", required=True, metavar="URL",
-                   help="mqtt://[user[:password]@]host[:port]")
+                   help="mqtt://[user[:password]@]host[:port], or mqtts://... for TLS "
+                        "(port 8883 unless given)")
+    tls = p.add_argument_group("TLS (mqtts://; docs/mqtt.md, \"A broker in the cloud\")")
+    tls.add_argument("--ca-file", metavar="PEM",
+                     help="the certificate authorities to trust (default: the system's)")
+    tls.add_argument("--cert-file", metavar="PEM", help="a client certificate")
+    tls.add_argument("--key-file", metavar="PEM", help="the client certificate's key")
+    tls.add_argument("--insecure", action="store_true",
+                     help="do not check the broker's certificate (self-signed test brokers only)")
     add_baud_option(p)
     # (a bare number was seconds here: it stays so, with a warning, for one release)
     add_duration_option(p, legacy_unit="s")
@@ -30,7 +38,8 @@ def run_bridge(args, console):
     from commonlang.platform.bridge import Bridge, BridgeError, parse_broker
 
     try:
-        broker = parse_broker(args.broker)
+        broker = parse_broker(args.broker, args.ca_file, args.cert_file, args.key_file,
+                              args.insecure)
     except BridgeError as exc:
         raise UsageError(str(exc)) from None
     port = args.port
@@ -45,7 +54,9 @@ def run_bridge(args, console):
 
     bridge = Bridge(port, broker, baud=args.baud, show=show,
                     topic_limit=args.topic_limit, payload_limit=args.payload_limit)
-    show(f"colc bridge: {port} <-> mqtt://{broker.host}:{broker.port}")
+    show(f"colc bridge: {port} <-> {broker.url}")
+    if broker.insecure:
+        show("colc bridge: TLS without checking the broker's certificate (--insecure)")
     try:
         bridge.run(None if args.duration is None else args.duration / 1000)
     except KeyboardInterrupt:
