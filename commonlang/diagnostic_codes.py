@@ -25,7 +25,7 @@ from __future__ import annotations
 import difflib
 import re
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 EXPLANATIONS = Path(__file__).parent / "explanations"
@@ -84,7 +84,7 @@ def explanation(code: str) -> Explanation:
     return _read(code)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _read(code: str) -> Explanation:
     path = EXPLANATIONS / f"{code}.md"
     text = path.read_text(encoding="utf-8")

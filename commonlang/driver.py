@@ -25,15 +25,15 @@ from commonlang.backends.generate import GenerateOptions, generate
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
 from commonlang.frontend.checker import check
-from commonlang.middle.lowering_warnings import warnings_despite_errors
 from commonlang.frontend.parser import parse
-from commonlang.robots.names import check_robot_names
-from commonlang.robots.settings import check_settings
 from commonlang.frontend.source import read_source
 from commonlang.middle.lower import lower
+from commonlang.middle.lowering_warnings import warnings_despite_errors
 from commonlang.robots.files import search_path
 from commonlang.robots.lookup import check_parameter_roles, check_signatures, resolve
+from commonlang.robots.names import check_robot_names
 from commonlang.robots.parameters import check_defines
+from commonlang.robots.settings import check_settings
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ import json
 import os
 import re
 import sys
-from functools import lru_cache
+from functools import cache, lru_cache
 from pathlib import Path
 
 ROBOTS = "colc.robots"
@@ -55,7 +55,7 @@ class Registration:
     registered it — plain data, so the scan can be kept in a file (`load` imports
     what it names, as importlib.metadata.EntryPoint.load does)."""
 
-    __slots__ = ("name", "value", "group", "distribution")
+    __slots__ = ("distribution", "group", "name", "value")
 
     def __init__(self, name, value, group, distribution=""):
         self.name, self.value, self.group = name, value, group
@@ -89,7 +89,7 @@ def package_folder(package: str):
         spec = importlib.util.find_spec(package)
     except (ImportError, ValueError) as exc:
         return None, f"package '{package}' cannot be imported ({exc})"
-    except Exception as exc:  # noqa: BLE001 -- a parent package's own import failed
+    except Exception as exc:
         return None, f"package '{package}' cannot be imported ({type(exc).__name__}: {exc})"
     if spec is None:
         return None, f"package '{package}' is not installed"
@@ -221,7 +221,7 @@ def registered(group: str) -> list:
     return sorted(_every_entry_point()[group], key=lambda ep: ep.name)
 
 
-@lru_cache(maxsize=None)
+@cache
 def named(group: str, name: str):
     """The object the entry point `name` of `group` names, loaded (a class is
     instantiated); PluginError when there is none, two, or it fails to load."""
@@ -237,7 +237,7 @@ def named(group: str, name: str):
     entry_point = found[0]
     try:
         value = entry_point.load()
-    except Exception as exc:  # noqa: BLE001 -- an outside package's import failed
+    except Exception as exc:
         raise PluginError(f"{group} plug-in '{name}' = {entry_point.value} "
                           f"({distribution_of(entry_point)}) cannot be loaded: "
                           f"{type(exc).__name__}: {exc}") from exc

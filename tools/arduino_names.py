@@ -88,9 +88,7 @@ def file_scope_names(preprocessed: str) -> set:
                 parameters = set()
         elif at_file_scope:
             following = tokens[i + 1] if i + 1 < len(tokens) else ""
-            if token == "extern" and following.startswith('"'):
-                opening = "scope"
-            elif token == "namespace":
+            if (token == "extern" and following.startswith('"')) or token == "namespace":
                 opening = "scope"
             elif token == "enum":
                 opening = "enum"
@@ -145,11 +143,11 @@ def symbol_names(nm_output: str) -> set:
 def board_names(board: str) -> tuple:
     """(everything a sketch built for `board` sees, its macros without parameters),
     from the real toolchain."""
+    from commonlang.platforms.arduino.firmware.avr_toolchain import avr_toolchain
     from commonlang.platforms.arduino.firmware.boards import board_profile
     from commonlang.platforms.arduino.firmware.build_flags import build_flags
     from commonlang.platforms.arduino.firmware.compile_units import include_flags
     from commonlang.platforms.arduino.firmware.core_cache import core_build
-    from commonlang.platforms.arduino.firmware.avr_toolchain import avr_toolchain
 
     profile = board_profile(board)
     tools = avr_toolchain()

@@ -103,7 +103,6 @@ def _single_robot_parser():
 
 
 def _each_robot(fleet, robots, args, console):
-    from commonlang.platform.deployer import DeployUsageError
     from commonlang.diagnostics import CompileError
     from commonlang.fleet.commands import (
         broker_defines,
@@ -111,6 +110,7 @@ def _each_robot(fleet, robots, args, console):
         declared_parameters,
         robot_command,
     )
+    from commonlang.platform.deployer import DeployUsageError
 
     # a missing variable or a target that names no single program stops the run
     # before any robot

@@ -57,8 +57,8 @@ def _command_modules(argv=None):
     words = [a for a in given if not a.startswith("-")]
     if words and words[0] in _CORE_COMMANDS:
         return [importlib.import_module(f"commonlang.cli.{_CORE_COMMANDS[words[0]]}")]
-    if not words and not any(a in ("-h", "--help") or "--help".startswith(a) and
-                             len(a) > 2 for a in given):
+    if not words and not any(a in ("-h", "--help") or ("--help".startswith(a) and
+                             len(a) > 2) for a in given):
         return []       # --version, or no command: argparse needs no command's parser
     from commonlang import plugins
 
@@ -67,7 +67,7 @@ def _command_modules(argv=None):
     for entry_point in plugins.registered(plugins.COMMANDS):
         try:
             modules.append(entry_point.load())
-        except Exception as exc:  # noqa: BLE001 -- an outside package's import failed
+        except Exception as exc:
             print(f"colc: warning: the commands of {entry_point.value} "
                   f"({plugins.distribution_of(entry_point)}) cannot be loaded: "
                   f"{type(exc).__name__}: {exc}", file=sys.stderr)
@@ -109,7 +109,7 @@ def main(argv=None) -> int:
     console = Console(verbose=getattr(args, "verbose", False))
     try:
         return int(args.func(args, console) or EXIT_OK)
-    except BaseException as exc:  # noqa: BLE001 -- exit_status.ending decides
+    except BaseException as exc:
         if isinstance(exc, ModuleNotFoundError):
             # an optional dependency imported without a require() first: the one
             # line naming its extra, as require() would have said

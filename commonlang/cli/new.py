@@ -111,7 +111,7 @@ def _shared_inputs(kinds):
     for kind in kinds:
         try:
             simulation = load_xml(Path(kind.file)).find("simulation")
-        except Exception:  # noqa: BLE001 -- a scenario is a help, not a requirement
+        except Exception:
             simulation = None
         if simulation is None:
             continue            # a kind colc sim cannot run has no say

@@ -12,6 +12,7 @@ commonlang/platform/options.py.
 from __future__ import annotations
 
 from commonlang.cli.main import UsageError
+
 # the conventions shared with the platforms' commands live in the SDK
 from commonlang.platform.options import (  # noqa: F401 -- for the core's commands
     DEFAULT_BAUD,

@@ -106,9 +106,9 @@ def _tolerance(args):
 
 
 def run_sim(args, console):
+    from commonlang.diagnostics import CompileError
     from commonlang.sim.scenario import parse_duration
     from commonlang.sim.simulator import plan, run
-    from commonlang.diagnostics import CompileError
 
     if args.compare and args.target:
         raise UsageError("--compare runs every target of the script; leave out --target")
@@ -320,8 +320,12 @@ def _compare_fleets(args, console, duration_ms):
 def _report(outcomes, console, tolerance=None):
     """Print each comparison's outcome; the exit status (1: a divergence, of the
     values or, beyond the tolerance, of the times)."""
-    from commonlang.sim.compare import (DEFAULT_TOLERANCE, Divergence, ExpectedDivergence,
-                                        TimingDifference)
+    from commonlang.sim.compare import (
+        DEFAULT_TOLERANCE,
+        Divergence,
+        ExpectedDivergence,
+        TimingDifference,
+    )
 
     tolerance = tolerance or DEFAULT_TOLERANCE
 

@@ -18,8 +18,8 @@ from dataclasses import dataclass, field, replace
 from commonlang.diagnostics import CompileError, Severity
 from commonlang.driver import check_source
 from commonlang.editor.incremental import IncrementalParser
-from commonlang.frontend.check_memo import CheckMemo
 from commonlang.frontend import syntax as s
+from commonlang.frontend.check_memo import CheckMemo
 from commonlang.frontend.source import SourceFile
 from commonlang.middle.lowering_warnings import lower_some, methods_without_errors
 

@@ -96,7 +96,7 @@ def place_in_body(before, variable_type=None, callee_params=None, return_type=No
         expected = params[call.argument] if params and call.argument < len(params) else None
         return Place("expression", expected, call)
     if re.search(r"\b(?:if|while)\s*\(\s*\Z", stripped) or \
-            re.search(r"\b(?:if|while)\s*\([^;{}]*\Z", stripped) and stripped[-1] in "(&|!":
+            (re.search(r"\b(?:if|while)\s*\([^;{}]*\Z", stripped) and stripped[-1] in "(&|!"):
         return Place("expression", "boolean")
     if re.search(r"\breturn\s*\Z", stripped):
         return Place("expression", return_type if return_type != "void" else None)

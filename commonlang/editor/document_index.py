@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from commonlang.frontend import syntax as s
+
 _FAR = (10 ** 9, 0)
 
 

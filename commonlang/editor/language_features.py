@@ -15,9 +15,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from commonlang.frontend import syntax as s
 from commonlang.editor import call_context, robot_library
 from commonlang.editor.vocabulary import vocabulary
+from commonlang.frontend import syntax as s
 from commonlang.middle.lower import DEFAULT_TEXT
 
 

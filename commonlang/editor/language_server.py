@@ -39,9 +39,9 @@ from commonlang import __version__, diagnostic_codes
 from commonlang.diagnostics import Severity
 from commonlang.driver import collector_paused
 from commonlang.editor.analysis import DocumentAnalyser
-from commonlang.editor.lsp_support import short_traceback, client_range, guarded, read_lines
 from commonlang.editor.document_index import Abandoned, index_document
 from commonlang.editor.edit_log import EditLog
+from commonlang.editor.lsp_support import client_range, guarded, read_lines, short_traceback
 from commonlang.editor.message_loop import serve_stdio
 
 log = logging.getLogger(__name__)
@@ -123,7 +123,7 @@ class CommonLangServer(LanguageServer):
                 return
             try:
                 self._prepare(uri, state, still_idle)
-            except Exception as exc:  # noqa: BLE001 -- a request will say it again
+            except Exception as exc:
                 log.error("preparing %s failed: %s", uri, short_traceback(exc))
         if not self._vocabulary_read and self.documents and still_idle():
             # completion's keywords come from the grammar (vocabulary.py), read once
@@ -160,7 +160,7 @@ class CommonLangServer(LanguageServer):
             return
         try:
             self.check_document(uri)
-        except Exception as exc:  # noqa: BLE001 -- called from the loop: nothing may escape
+        except Exception as exc:
             state.dirty = False
             log.error("checking %s failed: %s", uri, short_traceback(exc))
 
@@ -185,7 +185,7 @@ class CommonLangServer(LanguageServer):
                 lines, document, "this file nests too deeply for colc to check it "
                                  "(expression or block nesting)")])
             return
-        except Exception as exc:  # noqa: BLE001 -- a compiler bug must not stop the editor
+        except Exception as exc:
             log.error("checking %s failed: %s", uri, short_traceback(exc))
             state.analysis = None
             state.analyser = None
@@ -353,7 +353,7 @@ class CommonLangServer(LanguageServer):
             state.analyser = DocumentAnalyser(document_path(document), self.config_paths)
         try:
             retry = state.analyser.analyse("\n".join(without))
-        except Exception as exc:  # noqa: BLE001 -- only a help for requests
+        except Exception as exc:
             log.error("re-checking %s failed: %s", uri, short_traceback(exc))
             state.analyser = None
             return False
@@ -426,7 +426,7 @@ def _unique_diagnostics(diagnostics):
 def create_server(config_paths=()) -> CommonLangServer:
     """A server with every feature registered (started by `serve`, or by tests):
     the document's life cycle here, the requests in lsp_requests.py."""
-    from commonlang.editor import lsp_requests   # it builds on this module's classes
+    from commonlang.editor import lsp_requests  # it builds on this module's classes
 
     server = CommonLangServer(config_paths)
 

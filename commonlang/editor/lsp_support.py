@@ -22,7 +22,7 @@ def guarded(default):
         def guarded(*args):
             try:
                 return handler(*args)
-            except Exception as exc:  # noqa: BLE001 -- the boundary: nothing may reach pygls' loop
+            except Exception as exc:
                 log.error("%s failed: %s", handler.__name__, short_traceback(exc))
                 return default
         return guarded

@@ -131,7 +131,7 @@ async def _run(server, stdin):
                 handle(server, item)
             except (SystemExit, KeyboardInterrupt, BrokenPipeError):
                 raise
-            except Exception:  # noqa: BLE001 -- one message must not stop the server
+            except Exception:
                 log.exception("handling a message failed")
             # what the handler scheduled (pygls' own replies, exit) runs before the
             # next one

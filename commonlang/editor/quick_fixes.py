@@ -56,7 +56,7 @@ def fixes(analysis, start, end) -> list:
     """The fixes for the document's diagnostics that touch start..end (1-based)."""
     out = []
     for diag in analysis.diagnostics:
-        if diag.file and diag.file != analysis.path or not _overlaps(diag, start, end):
+        if (diag.file and diag.file != analysis.path) or not _overlaps(diag, start, end):
             continue
         suggestions = (diag.get("suggestions") or ()) if diag.col else ()
         for name in suggestions:

@@ -23,10 +23,10 @@ import threading
 import time
 from dataclasses import dataclass
 
-from commonlang.platform.errors import firmware_error
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.bridge import Bridge, BrokerAddress
 from commonlang.messaging.line import escape
+from commonlang.platform.errors import firmware_error
 
 STEP_S = 0.005
 CONNECT_TIMEOUT_S = 10

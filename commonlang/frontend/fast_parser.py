@@ -37,7 +37,7 @@ class Token:
     """One token: its kind ('name', 'keyword', 'number', 'string', 'symbol', 'end'), its
     text and where it starts (named as textX names it, for _TreeBuilder.pos)."""
 
-    __slots__ = ("kind", "text", "_tx_position")
+    __slots__ = ("_tx_position", "kind", "text")
 
     def __init__(self, kind, text, offset):
         self.kind, self.text, self._tx_position = kind, text, offset

@@ -183,7 +183,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
             expected.append(label)
     if {"a literal", "a name"} <= set(expected):
         expected = ["an expression"] + [e for e in expected if e not in _EXPRESSION_STARTERS]
-    if _STATEMENT_STARTERS <= set(expected):
+    if set(expected) >= _STATEMENT_STARTERS:
         expected = ["a statement"] + [e for e in expected if e not in _STATEMENT_STARTERS]
     if "an operator" in expected and "'('" in expected:
         expected.remove("'('")   # a call's '(' after a name is rarely what is missing

@@ -8,7 +8,6 @@ The parser (parser.py) builds these nodes from the textX model; the checker fill
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional, Union
 
 INT, BOOLEAN, STRING, VOID = "int", "boolean", "string", "void"
 
@@ -32,7 +31,7 @@ class Node:
 
 @dataclass(eq=False)
 class Expr(Node):
-    type: Optional[str] = field(default_factory=_unset, init=False)
+    type: str | None = field(default_factory=_unset, init=False)
     # constant_eval's memo of this subtree's value (or why it has none)
     constant: object = field(default_factory=_unset, init=False, repr=False)
 
@@ -89,7 +88,7 @@ class Binary(Expr):
 class VarDecl(Node):
     type: str
     name: str
-    init: Optional[Expr]
+    init: Expr | None
     name_col: int = 0
     symbol: object = field(default_factory=_unset, init=False)
 
@@ -125,7 +124,7 @@ class Block(Node):
 class If(Node):
     condition: Expr
     then: Block
-    otherwise: Optional[Union["If", Block]]
+    otherwise: If | Block | None
 
 
 @dataclass(eq=False)
@@ -136,15 +135,15 @@ class While(Node):
 
 @dataclass(eq=False)
 class For(Node):
-    init: Optional[Node]
-    condition: Optional[Expr]
-    step: Optional[Node]
+    init: Node | None
+    condition: Expr | None
+    step: Node | None
     body: Block
 
 
 @dataclass(eq=False)
 class Return(Node):
-    value: Optional[Expr]
+    value: Expr | None
 
 
 # ----- goals and tasks (commonlang/planning) ------------------------------------
@@ -213,7 +212,7 @@ class Method(Node):
 class GlobalVar(Node):
     type: str
     name: str
-    init: Optional[Expr]
+    init: Expr | None
     name_col: int = 0
     symbol: object = field(default_factory=_unset, init=False)
 

@@ -28,7 +28,7 @@ from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
 from commonlang.messaging import broker_socket
-from commonlang.messaging.line import PREFIX, escape, frame, unescape, unframe  # noqa: F401
+from commonlang.messaging.line import PREFIX, escape, frame, unescape, unframe
 from commonlang.messaging.topics import filter_problem, topic_problem
 
 OUTBOX_LIMIT = 32

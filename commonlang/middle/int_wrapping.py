@@ -17,8 +17,8 @@ not assigned in the body): the condition keeps `i + 1` in range.
 
 from __future__ import annotations
 
-from commonlang.middle import ir
 from commonlang.frontend.expressions import INT32_MAX, INT32_MIN
+from commonlang.middle import ir
 
 _FULL = (INT32_MIN, INT32_MAX)
 _RING = ("+", "-", "*")

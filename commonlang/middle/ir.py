@@ -12,7 +12,6 @@ side effects ordered left to right where the target's compiler would not
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional
 
 # ----- expressions ------------------------------------------------------------
 
@@ -118,7 +117,7 @@ class Evaluate:
 class If:
     condition: object
     then: list
-    otherwise: Optional[list]     # a list holding one If renders as else-if
+    otherwise: list | None     # a list holding one If renders as else-if
     line: int = 0
 
 

@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import dataclasses
 
-from commonlang.middle import ir
 from commonlang.frontend import syntax as s
 from commonlang.frontend.constant_eval import try_evaluate
+from commonlang.frontend.syntax import BOOLEAN, INT, STRING
+from commonlang.middle import ir
 from commonlang.middle.int_wrapping import wrap_function
 from commonlang.middle.operand_order import order_function
 from commonlang.robots.parameters import value_of
-from commonlang.robots.model import Import
-from commonlang.frontend.syntax import BOOLEAN, INT, STRING
 
 DEFAULTS = {INT: 0, BOOLEAN: False, STRING: ""}
 DEFAULT_TEXT = {INT: "0", BOOLEAN: "false", STRING: '""'}
@@ -148,9 +147,7 @@ class Lowering:
     def _scan_calls(self, node):
         """Collect the implemented metamethods a syntax subtree calls, and whether it
         divides by something that may be zero."""
-        if isinstance(node, s.Binary) and node.op in ("/", "%") and _needs_check(node.right):
-            self.may_fault = True
-        elif isinstance(node, s.Assign) and node.op == "/=" and _needs_check(node.value):
+        if (isinstance(node, s.Binary) and node.op in ("/", "%") and _needs_check(node.right)) or (isinstance(node, s.Assign) and node.op == "/=" and _needs_check(node.value)):
             self.may_fault = True
         if isinstance(node, s.Call):
             if isinstance(node.callee, s.MetamethodDecl) and node.name in self.implemented:

@@ -24,6 +24,7 @@ loop condition that needs temporaries is evaluated at the top of every round:
 from __future__ import annotations
 
 from commonlang.middle import ir
+
 _LOGICAL = ("&&", "||")
 
 

@@ -18,9 +18,8 @@ from dataclasses import dataclass, field
 from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
 from commonlang.planning import onboard
+from commonlang.planning.domain import check_fact, check_world, fact_text, ground, script_domain
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals
-from commonlang.planning.domain import check_fact, check_world, fact_text, ground, \
-    script_domain
 from commonlang.planning.solve import solve, unreachable
 
 

@@ -28,7 +28,6 @@ from dataclasses import dataclass
 from commonlang.planning.domain import fact_text
 from commonlang.planning.pddl import domain_text, problem_text
 
-
 OPTIMAL_LIMIT = 150
 
 

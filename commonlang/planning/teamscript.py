@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 
 from commonlang.frontend import syntax as s
 from commonlang.planning.domain import Domain, fact_text
-from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team, topic
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals
+from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team, topic
 
 # what a generated program calls besides the actions, with the signatures the
 # messaging robot files give them (examples/Messages.commonlang)

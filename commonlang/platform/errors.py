@@ -7,6 +7,7 @@ file it is about (a sketch, a .hex image) or none, and carries hints as notes.
 from __future__ import annotations
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
+
 # Wrong use of the command line or of an option (the CLI's exit status 2): a
 # platform's command or deployer raises it with the message to print. It is the
 # exit-status policy's own, which sits below the SDK.

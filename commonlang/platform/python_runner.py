@@ -109,6 +109,7 @@ class FleetLink:
 def install_network(link):
     """Make the stand-in the program's paho.mqtt.client."""
     import types
+
     from commonlang.platform import paho_standin
 
     paho_standin.attach(link)

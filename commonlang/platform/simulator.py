@@ -38,8 +38,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.platform.trace import (DEFAULTED, SKIPPED, Event, arguments_text, end_after,
-                                  fault_event, output_event, value_text)
+from commonlang.platform.trace import (
+    DEFAULTED,
+    SKIPPED,
+    Event,
+    arguments_text,
+    end_after,
+    fault_event,
+    output_event,
+    value_text,
+)
 
 
 class ProgramFailed(CompileError):

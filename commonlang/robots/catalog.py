@@ -18,8 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from commonlang.frontend import syntax as s
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.frontend import syntax as s
 from commonlang.robots.files import AmbiguousRobotName, read_robot_file
 from commonlang.robots.libraries import definitions
 from commonlang.robots.lookup import calls_in

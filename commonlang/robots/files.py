@@ -23,9 +23,20 @@ from pathlib import Path
 from commonlang.diagnostics import Diagnostic, Severity
 from commonlang.resources import data_dir
 from commonlang.robots.libraries import installed_libraries
-from commonlang.robots.model import (Constant, FactDecl, Helper, Import, MetamethodImpl,
-                                     NativeCode, Parameter, ParamRole, RobotConfiguration,
-                                     RobotFileError, RobotKind, Setting)
+from commonlang.robots.model import (
+    Constant,
+    FactDecl,
+    Helper,
+    Import,
+    MetamethodImpl,
+    NativeCode,
+    Parameter,
+    ParamRole,
+    RobotConfiguration,
+    RobotFileError,
+    RobotKind,
+    Setting,
+)
 
 
 class AmbiguousRobotName(Exception):

@@ -10,7 +10,6 @@ compiler messages can point back at the XML line.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional
 
 from commonlang.diagnostics import CompileError
 from commonlang.frontend.syntax import signature_text
@@ -50,7 +49,7 @@ class ParamRole:
     int constant of the configuration), or None for no limit of its own."""
 
     role: str
-    max_length: Optional[str]
+    max_length: str | None
     file: str
     line: int
 
@@ -114,7 +113,7 @@ class MetamethodImpl:
     line: int
     roles: dict = field(default_factory=dict)     # parameter index -> ParamRole
     objects: dict = field(default_factory=dict)   # parameter index -> world object type
-    action: Optional[ActionDecl] = None           # planning: preconditions, effects
+    action: ActionDecl | None = None           # planning: preconditions, effects
 
     @property
     def signature(self):
@@ -159,7 +158,7 @@ class Parameter:
 
     name: str
     type: str                   # int, boolean, string
-    default: Optional[str]
+    default: str | None
     required: bool
     doc: str
     file: str
@@ -173,8 +172,8 @@ class Setting:
 
     name: str
     type: str                   # int, boolean, string, native
-    minimum: Optional[int]
-    maximum: Optional[int]
+    minimum: int | None
+    maximum: int | None
     one_of: tuple               # allowed string values; empty: any
     doc: str
     file: str
@@ -187,15 +186,15 @@ class RobotKind:
     target: str
     file: str
     doc: str = ""
-    extension: Optional[str] = None
-    board: Optional[str] = None
+    extension: str | None = None
+    board: str | None = None
     imports: list = field(default_factory=list)
     parameters: list = field(default_factory=list)
     settings: list = field(default_factory=list)        # of Setting
-    globals: Optional[NativeCode] = None
-    setup: Optional[NativeCode] = None
-    main: Optional[NativeCode] = None
-    fault: Optional[NativeCode] = None     # stops the robot before a fault is reported
+    globals: NativeCode | None = None
+    setup: NativeCode | None = None
+    main: NativeCode | None = None
+    fault: NativeCode | None = None     # stops the robot before a fault is reported
     metamethods: dict = field(default_factory=dict)     # name -> MetamethodImpl
     helpers: list = field(default_factory=list)
     facts: dict = field(default_factory=dict)           # name -> FactDecl (<world>)

@@ -36,14 +36,19 @@ from dataclasses import dataclass, field
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.line import escape
-from commonlang.sim.broker import LinkSettings, VirtualBroker
-from commonlang.sim.fleet_world import (arena_world, initial_inputs, overlaps,
-                                        world_senses, world_takes)
 from commonlang.platform.sim_robot import bind_inputs, load_robot
-from commonlang.sim.scenario import Scenario
-from commonlang.sim.simulator import SimRun, compiled, simulator_of, wheel_events
 from commonlang.platform.simulator import Lockstep, ProgramFailed, Simulator
 from commonlang.platform.trace import Event, string_literal
+from commonlang.sim.broker import LinkSettings, VirtualBroker
+from commonlang.sim.fleet_world import (
+    arena_world,
+    initial_inputs,
+    overlaps,
+    world_senses,
+    world_takes,
+)
+from commonlang.sim.scenario import Scenario
+from commonlang.sim.simulator import SimRun, compiled, simulator_of, wheel_events
 
 MIN_STEP_MS = 1.0
 

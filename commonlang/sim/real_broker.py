@@ -130,7 +130,7 @@ class RealNetwork:
                 break                            # the broker closed the connection
         try:
             client.disconnect()
-        except Exception:                        # noqa: BLE001 -- it may be gone already
+        except Exception:
             pass
         if not answer:
             hint = "" if self.address.tls else " (a TLS port? then use mqtts://)"
@@ -262,7 +262,7 @@ class RealBroker:
             try:
                 connection.client.disconnect()
                 connection.client.loop(0)
-            except Exception:           # noqa: BLE001 -- leaving a broker that went away
+            except Exception:
                 pass
 
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.line import escape
-from commonlang.sim.plot import require_matplotlib, save_figure
 from commonlang.platform.trace import string_literal
+from commonlang.sim.plot import require_matplotlib, save_figure
 
 FORMATS = ("svg", "png")
 MAX_ROWS = 400

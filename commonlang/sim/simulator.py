@@ -18,14 +18,14 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
-from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang import plugins
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.driver import CompileOptions, compile_file
 from commonlang.platform.drive_model import integrate_path
 from commonlang.platform.sim_robot import SimRobot, bind_inputs, load_robot
 from commonlang.platform.simulator import ProgramFailed
-from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
 from commonlang.platform.trace import Event, metamethod_calls
+from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
 
 
 @dataclass

@@ -54,7 +54,7 @@ def run_command(argv: list, emit) -> int:
     console.colour = False
     try:
         status = int(args.func(args, console) or EXIT_OK)
-    except Exception as exc:  # noqa: BLE001 -- exit_status.ending decides, as for colc
+    except Exception as exc:
         end = ending(exc)
         if end is None:
             raise

@@ -36,7 +36,8 @@ from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from commonlang.editor.vocabulary import vocabulary
-from commonlang.studio import analysis, jobs, simulation as simulator
+from commonlang.studio import analysis, jobs
+from commonlang.studio import simulation as simulator
 from commonlang.studio.door import Door
 from commonlang.studio.folder import SCENARIO_SUFFIX, Folder, FolderError
 from commonlang.studio.incoming import RequestError, parse_object, read_body
@@ -218,7 +219,7 @@ def create_app(root, first_file=None, port_of=lambda: 8000, *, token: str,
                     await ws.send_json({"id": asked, "kind": "error", "error": str(exc)})
                 except WebSocketDisconnect:
                     raise
-                except Exception as exc:  # noqa: BLE001 -- a bug must not end the session
+                except Exception as exc:
                     traceback.print_exc()
                     await ws.send_json({"id": asked, "kind": "error",
                                         "error": f"colc studio failed: {type(exc).__name__}: "

@@ -47,7 +47,7 @@ class PythonBackend(Backend):
             return Import(imp.module, names) if names else None
         return imp if imp.bound_name in mentioned else None
 
-    @functools.lru_cache(maxsize=None)
+    @functools.cache
     def runtime_helpers(self):
         helpers = []
         for path in sorted(_RUNTIME.glob("*.py")):

@@ -49,8 +49,7 @@ import sys
 import tempfile
 import time
 
-from commonlang.platform.python_runner import (Output, TimeUp, join_fleet,
-                                               run_program)
+from commonlang.platform.python_runner import Output, TimeUp, join_fleet, run_program
 
 ACCESS_COST_MS = 0.1
 

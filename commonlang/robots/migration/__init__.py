@@ -16,8 +16,7 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.robots.migration.convert import Converter
 from commonlang.robots.migration.document import configuration_text, kind_text
-from commonlang.robots.migration.original import (SourceLines, looks_original, migrate_command,
-                                                  read)
+from commonlang.robots.migration.original import SourceLines, looks_original, migrate_command, read
 
 __all__ = ["Migration", "looks_original", "migrate", "migrate_command"]
 

@@ -12,11 +12,10 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-from commonlang.platform.backend import PythonBackend, PythonWriter
-from commonlang.platform.diagnostics import CompileError
-
 from colc_microbit import dialect, memory
 from colc_microbit.target_data import micropython
+from commonlang.platform.backend import PythonBackend, PythonWriter
+from commonlang.platform.diagnostics import CompileError
 
 
 class MicroPythonWriter(PythonWriter):

@@ -45,7 +45,7 @@ def wheel_speeds(robot, writes) -> dict:
     """{side: [(t_ms, mm_per_s)]} from the driver's writes [(t_ms, address, data)],
     a change only where a motor's duty changed."""
     duties = {side: [] for side in robot.wheels}
-    last = {side: 0.0 for side in robot.wheels}
+    last = dict.fromkeys(robot.wheels, 0.0)
     for t_ms, _address, data in writes:
         change = motor_duty(robot, data)
         if change is None or change[0] not in duties or change[1] == last[change[0]]:

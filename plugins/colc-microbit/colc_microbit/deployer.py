@@ -8,12 +8,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from commonlang.platform.deployer import Deployed, Deployer, DeployUsageError, Option
-from commonlang.platform.errors import firmware_error
-
 from colc_microbit import drives
 from colc_microbit.hex_image import program_hex
 from colc_microbit.qemu_board import firmware_path
+from commonlang.platform.deployer import Deployed, Deployer, DeployUsageError, Option
+from commonlang.platform.errors import firmware_error
 
 HEX_NAME = "micropython.hex"
 

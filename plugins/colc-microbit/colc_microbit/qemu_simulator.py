@@ -14,12 +14,10 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from commonlang.platform.errors import firmware_error
-from commonlang.platform.simulator import (ProgramFailed, finished, input_events,
-                                           program_event)
-
 from colc_microbit import buggy_model
 from colc_microbit.qemu_board import Board
+from commonlang.platform.errors import firmware_error
+from commonlang.platform.simulator import ProgramFailed, finished, input_events, program_event
 
 BOARD = Path(__file__).resolve().parent / "board"
 RECORD = b"\x1e"

@@ -20,10 +20,9 @@ import os
 import sys
 import types
 
-from commonlang.platform.python_runner import Output, TimeUp, join_fleet, run_program
-
 from colc_microbit import microbit_standin
 from colc_microbit.fleet_bridge import FleetBridge
+from commonlang.platform.python_runner import Output, TimeUp, join_fleet, run_program
 
 
 class Clock:

@@ -17,13 +17,12 @@ import sys
 import tempfile
 from pathlib import Path
 
-from commonlang.platform.errors import firmware_error
-from commonlang.platform.drive_model import pwm_speeds
-from commonlang.platform.runner_member import RunnerFleetMember
-from commonlang.platform.simulator import Simulator, finished, input_events, program_event
-
 from colc_microbit import buggy_model
 from colc_microbit.qemu_simulator import CHOICE, board_spec, run_qemu
+from commonlang.platform.drive_model import pwm_speeds
+from commonlang.platform.errors import firmware_error
+from commonlang.platform.runner_member import RunnerFleetMember
+from commonlang.platform.simulator import Simulator, finished, input_events, program_event
 
 STARTUP_S = 30.0
 MIN_SPEED = 1.0

@@ -5,9 +5,8 @@ colc's SshDeployer; a failure is explained in a Pi's terms (ssh_failures.py).
 
 from __future__ import annotations
 
-from commonlang.platform.ssh.deployer import SshDeployer
-
 from colc_raspberrypi.ssh_failures import CAUSES
+from commonlang.platform.ssh.deployer import SshDeployer
 
 
 class RaspberryPiDeployer(SshDeployer):

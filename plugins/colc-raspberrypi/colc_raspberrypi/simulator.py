@@ -17,8 +17,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from commonlang.platform.errors import firmware_error
 from commonlang.platform.drive_model import pwm_speeds
+from commonlang.platform.errors import firmware_error
 from commonlang.platform.runner_member import RunnerFleetMember
 from commonlang.platform.simulator import Simulator, finished, input_events, program_event
 from commonlang.platform.trace import Event

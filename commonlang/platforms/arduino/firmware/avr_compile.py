@@ -18,21 +18,26 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from commonlang.platform.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.platform.errors import firmware_error
+from commonlang.platform.toolchain import run_tool
+from commonlang.platforms.arduino.firmware.avr_toolchain import avr_toolchain
 from commonlang.platforms.arduino.firmware.boards import BoardProfile, board_profile
 from commonlang.platforms.arduino.firmware.build_flags import build_flags
 from commonlang.platforms.arduino.firmware.compile_units import Unit, compile_units, include_flags
 from commonlang.platforms.arduino.firmware.core_cache import core_build
-from commonlang.platform.errors import firmware_error
 from commonlang.platforms.arduino.firmware.gcc_messages import failure_diagnostics
 from commonlang.platforms.arduino.firmware.libraries import (
     header_provider_note,
     library_search_dirs,
     resolve_libraries,
 )
-from commonlang.platforms.arduino.firmware.size_report import check_fits, flash_line, measure, ram_line
+from commonlang.platforms.arduino.firmware.size_report import (
+    check_fits,
+    flash_line,
+    measure,
+    ram_line,
+)
 from commonlang.platforms.arduino.firmware.sketch import Sketch, find_sketch, joined_inos
-from commonlang.platform.toolchain import run_tool
-from commonlang.platforms.arduino.firmware.avr_toolchain import avr_toolchain
 
 _OVERFLOW = re.compile(r"will not fit in region|is not within region|region .* overflowed")
 _MISSING_HEADER = re.compile(r"^([\w./+-]+\.h(?:h|pp)?): No such file or directory")

@@ -11,8 +11,8 @@ from __future__ import annotations
 import shlex
 from dataclasses import dataclass
 
-from commonlang.platforms.arduino.firmware.boards import BoardProfile, board_properties
 from commonlang.platform.errors import firmware_error
+from commonlang.platforms.arduino.firmware.boards import BoardProfile, board_properties
 from commonlang.platforms.arduino.firmware.properties import expand, read_properties
 
 # The IDE version the core is told it is built by (-DARDUINO=...); 1.8.7 is the

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from commonlang.platform.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.platforms.arduino.firmware.build_flags import BuildFlags
-from commonlang.platforms.arduino.firmware.gcc_messages import failure_diagnostics, parse_gcc_output
 from commonlang.platform.toolchain import run_tool
 from commonlang.platforms.arduino.firmware.avr_toolchain import AvrToolchain
+from commonlang.platforms.arduino.firmware.build_flags import BuildFlags
+from commonlang.platforms.arduino.firmware.gcc_messages import failure_diagnostics, parse_gcc_output
 
 _LANGUAGES = {".c": "c", ".cpp": "cpp", ".cc": "cpp", ".cxx": "cpp", ".S": "asm",
               ".ino": "ino"}

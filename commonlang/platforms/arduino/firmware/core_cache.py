@@ -21,6 +21,9 @@ from pathlib import Path
 
 from commonlang.platform.cache import cache_root
 from commonlang.platform.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.platform.errors import firmware_error
+from commonlang.platform.toolchain import run_tool
+from commonlang.platforms.arduino.firmware.avr_toolchain import AvrToolchain
 from commonlang.platforms.arduino.firmware.boards import BoardProfile
 from commonlang.platforms.arduino.firmware.build_flags import BuildFlags
 from commonlang.platforms.arduino.firmware.compile_units import (
@@ -31,10 +34,7 @@ from commonlang.platforms.arduino.firmware.compile_units import (
     language_of,
     object_name,
 )
-from commonlang.platform.errors import firmware_error
 from commonlang.platforms.arduino.firmware.gcc_messages import failure_diagnostics
-from commonlang.platform.toolchain import run_tool
-from commonlang.platforms.arduino.firmware.avr_toolchain import AvrToolchain
 
 CACHE_FORMAT = 1          # bump when the layout of an entry changes
 _ARCHIVE = "core.a"

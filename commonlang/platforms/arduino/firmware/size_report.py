@@ -12,11 +12,11 @@ import re
 from dataclasses import dataclass
 
 from commonlang.platform.diagnostics import Diagnostic, Severity
-from commonlang.platforms.arduino.firmware.boards import BoardProfile
-from commonlang.platforms.arduino.firmware.build_flags import BuildFlags
 from commonlang.platform.errors import firmware_error
 from commonlang.platform.toolchain import run_tool
 from commonlang.platforms.arduino.firmware.avr_toolchain import AvrToolchain
+from commonlang.platforms.arduino.firmware.boards import BoardProfile
+from commonlang.platforms.arduino.firmware.build_flags import BuildFlags
 
 TIPS_URL = "https://support.arduino.cc/hc/en-us/articles/360013825179"
 

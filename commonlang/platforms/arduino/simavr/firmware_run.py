@@ -9,13 +9,21 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from commonlang.platforms.arduino import board_profile, compile_sketch
-from commonlang.platform.errors import firmware_error
 from commonlang.platform.drive_model import PULSE_HOLD_MS, servo_speeds
-from commonlang.platforms.arduino.simavr.pin_map import read_pin_map
+from commonlang.platform.errors import firmware_error
 from commonlang.platform.serial_line import PREFIX, unframe
-from commonlang.platform.trace import (ChannelError, Event, channel_events, decode_channel,
-                                  end_after, output_event, string_literal, value_text)
+from commonlang.platform.trace import (
+    ChannelError,
+    Event,
+    channel_events,
+    decode_channel,
+    end_after,
+    output_event,
+    string_literal,
+    value_text,
+)
+from commonlang.platforms.arduino import board_profile, compile_sketch
+from commonlang.platforms.arduino.simavr.pin_map import read_pin_map
 
 # simavr runs a little over 2x real time here at worst; anything far slower is stuck
 

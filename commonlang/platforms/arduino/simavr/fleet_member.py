@@ -20,15 +20,19 @@ import tempfile
 import time
 from pathlib import Path
 
-from commonlang.platform.errors import firmware_error
-from commonlang.platform.bridge import Bridge, BrokerAddress
 from commonlang.platform import paho_standin
-from commonlang.platforms.arduino.simavr.firmware_run import (_MIN_SPEED, build_firmware, prepare,
-                                                         run_events)
-from commonlang.platforms.arduino.simavr.harness import _parse, harness_command
+from commonlang.platform.bridge import Bridge, BrokerAddress
 from commonlang.platform.drive_model import PULSE_HOLD_MS, servo_speed
+from commonlang.platform.errors import firmware_error
 from commonlang.platform.simulator import FleetMember
 from commonlang.platform.trace import Event, string_literal
+from commonlang.platforms.arduino.simavr.firmware_run import (
+    _MIN_SPEED,
+    build_firmware,
+    prepare,
+    run_events,
+)
+from commonlang.platforms.arduino.simavr.harness import _parse, harness_command
 
 VIRTUAL_BROKER = BrokerAddress("colc-sim-broker", 1883)
 STARTUP_S = 60.0        # a first run builds the core and the harness

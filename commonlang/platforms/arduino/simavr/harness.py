@@ -16,9 +16,9 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from commonlang.platforms.arduino.firmware.core_cache import cache_root
 from commonlang.platform.errors import firmware_error
 from commonlang.platform.toolchain import install_hint
+from commonlang.platforms.arduino.firmware.core_cache import cache_root
 
 HARNESS_SOURCE = Path(__file__).with_name("avr_harness.c")
 SIMAVR_PACKAGES = ("simavr", "libsimavr-dev")

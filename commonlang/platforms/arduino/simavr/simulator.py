@@ -8,13 +8,17 @@ from __future__ import annotations
 
 import tempfile
 
-from commonlang.platforms.arduino.simavr.harness import run_firmware
 from commonlang.platform.simulator import Simulator
 
 # simavr runs a little over 2x real time here at worst; anything far slower is stuck
-from commonlang.platforms.arduino.simavr.firmware_run import (_MIN_SPEED, build_firmware,
-                                                         prepare, run_events)
+from commonlang.platforms.arduino.simavr.firmware_run import (
+    _MIN_SPEED,
+    build_firmware,
+    prepare,
+    run_events,
+)
 from commonlang.platforms.arduino.simavr.fleet_member import ArduinoFleetMember
+from commonlang.platforms.arduino.simavr.harness import run_firmware
 
 
 def run_arduino(output, robot, inputs, duration_ms: float):

@@ -14,12 +14,12 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-from commonlang.platforms.arduino.firmware.boards import BoardProfile, board_profile
 from commonlang.platform.errors import firmware_error
-from commonlang.platforms.arduino.upload.ports import PERMISSION_HINT, choose_port
 from commonlang.platform.toolchain import find_tools, tool_environment
 from commonlang.platforms.arduino.firmware.arduino_tools import tool_dirs
 from commonlang.platforms.arduino.firmware.avr_toolchain import AVR_PACKAGES
+from commonlang.platforms.arduino.firmware.boards import BoardProfile, board_profile
+from commonlang.platforms.arduino.upload.ports import PERMISSION_HINT, choose_port
 
 DEFAULT_TIMEOUT = 120.0
 # avrdude's own default is 10 handshakes of ~6 s each when nothing answers; a board

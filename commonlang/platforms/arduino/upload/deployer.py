@@ -9,7 +9,6 @@ from pathlib import Path
 from commonlang.platform.deployer import Deployed, Deployer, Option
 from commonlang.platform.options import DeprecatedAlias
 
-
 # the core to build with (platform_dir.py; its avr-gcc and avrdude come with it when
 # an Arduino IDE or arduino-cli installed it), and its old spelling for one release
 ARDUINO_CORE_OPTIONS = (

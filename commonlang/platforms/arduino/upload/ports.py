@@ -15,8 +15,12 @@ from dataclasses import dataclass
 import serial.tools.list_ports
 
 from commonlang.platform.diagnostics import CompileError
-from commonlang.platforms.arduino.firmware.boards import board_names, board_profile, usb_board_titles
 from commonlang.platform.errors import firmware_error
+from commonlang.platforms.arduino.firmware.boards import (
+    board_names,
+    board_profile,
+    usb_board_titles,
+)
 from commonlang.platforms.arduino.firmware.platform_dir import find_platform
 
 _ARDUINO_VENDORS = {0x2341: "Arduino", 0x2A03: "Arduino.org"}

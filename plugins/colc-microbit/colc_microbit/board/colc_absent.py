@@ -1,6 +1,7 @@
 # colc sim on the firmware in QEMU (see colc_trace.py): the hooks of calls to
 # metamethods the robot lacks, sent only for a program that makes such calls.
 import builtins
+
 import utime
 from colc_trace import clock
 

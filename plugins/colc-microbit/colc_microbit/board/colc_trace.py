@@ -19,6 +19,7 @@
 #   fault t line
 import builtins
 import gc
+
 import utime
 
 # the program's time is the firmware's since clock[0], less clock[1]: what the
@@ -58,6 +59,7 @@ builtins._colc_hardware = hardware
 # small pieces by now
 gc.collect()
 import colc_part  # noqa: E402
+
 # [if _colc_fault(]
 builtins._colc_fault = lambda line: print("\x1e", "fault", utime.ticks_diff(
     utime.ticks_us(), clock[0]) - clock[1], line, sep="\x1f")
