@@ -22,8 +22,8 @@ class MicroPythonWriter(PythonWriter):
     """Python spelt for MicroPython 1.9 (the Python writer emits no f-strings)."""
 
     def idle(self):
-        # a sleep, not `pass`: loop() is called again at once (LANGUAGE.md §1)
-        return ["# the script has no loop(): after its setup the robot idles (LANGUAGE.md §1)",
+        # a sleep, not `pass`: loop() is called again at once (docs/language.md#loop-and-setup)
+        return ["# the script has no loop(): after its setup the robot idles (docs/language.md#loop-and-setup)",
                 "import utime", "utime.sleep_ms(100)"]
 
     def parameter(self, parameter, value) -> str:

@@ -18,7 +18,7 @@ def service(budget=SERVICE_BUDGET_S):
 def wait_until(deadline):
     """Wait until monotonic() reaches deadline (at once when it has), serving
     the services meanwhile; a step never runs past the deadline's budget, so a
-    wait still ends on time (LANGUAGE.md section 8)."""
+    wait still ends on time (docs/language.md#time)."""
     left = deadline - monotonic()
     if not _services:
         if left > 0:

@@ -62,7 +62,7 @@
         motors(0, 0)
   ]]></main>
 
-  <!-- a fault (LANGUAGE.md §4): stop the wheels before colc reports it -->
+  <!-- a fault (docs/language.md#division-by-zero): stop the wheels before colc reports it -->
   <fault><![CDATA[
     motors(0, 0)
   ]]></fault>
@@ -103,7 +103,7 @@
 
 
     def drive(left, right, ms):
-        # lasts ms from its start (LANGUAGE.md section 8): the deadline is taken
+        # lasts ms from its start (docs/language.md#time): the deadline is taken
         # before the motors start, so their I2C writes are inside the time. No
         # calls of its own: the firmware's 1.8 KB stack ends a script's methods
         # three deep in a loop() when drive calls motors() to write to the driver
