@@ -175,7 +175,7 @@ def _resolved(sweep, compiled) -> dict:
     from commonlang.sweep.goals import goal_calls, resolve
 
     if not any(p.kind == "goal" for p in sweep.properties):
-        return {script: sweep.properties for script in compiled}
+        return dict.fromkeys(compiled, sweep.properties)
     resolved = {script: resolve(sweep.properties, goal_calls(script, sweep.config_paths))
                 for script in compiled}
     problems = []

@@ -68,7 +68,7 @@ class LoopbackCluster:
             client.wait_for_workers(workers, timeout=120)
 
     def _start(self, log, *args):
-        handle = open(self.logs / f"{log}.log", "w")
+        handle = open(self.logs / f"{log}.log", "w")    # noqa: SIM115 -- the process's
         return subprocess.Popen([sys.executable, "-m", "dask", *args], stdout=handle,
                                 stderr=subprocess.STDOUT, start_new_session=True)
 
