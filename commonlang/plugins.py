@@ -55,7 +55,7 @@ class Registration:
     registered it — plain data, so the scan can be kept in a file (`load` imports
     what it names, as importlib.metadata.EntryPoint.load does)."""
 
-    __slots__ = ("name", "value", "group", "distribution")
+    __slots__ = ("distribution", "group", "name", "value")
 
     def __init__(self, name, value, group, distribution=""):
         self.name, self.value, self.group = name, value, group

@@ -14,13 +14,13 @@ from colc_testing import ROOT
 
 HEAVY = ("jinja2", "textx", "lxml")
 
-_LOADED = """
+_LOADED = f"""
 import sys
 from commonlang.cli.main import main
 status = main(sys.argv[1:])
-heavy = sorted({m.split('.')[0] for m in sys.modules} & set(%r))
+heavy = sorted({{m.split('.')[0] for m in sys.modules}} & set({HEAVY!r}))
 print("LOADED", *heavy)
-""" % (HEAVY,)
+"""
 
 
 def loaded(*argv, env=None):

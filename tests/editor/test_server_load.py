@@ -12,7 +12,7 @@ import pytest
 from test_framing import frame, initialized_server
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
-from bench_compiler import script  # noqa: E402
+from bench_compiler import script
 
 TYPED = "counter += 12345678;"
 
