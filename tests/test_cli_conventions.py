@@ -27,7 +27,8 @@ def _subparsers(parser, name="colc"):
 
 def _options():
     """(command, action) for every visible option of every subcommand."""
-    for name, parser in _subparsers(_parser([])):
+    # (--help: a start that names no command loads no command's parser)
+    for name, parser in _subparsers(_parser(["--help"])):
         for action in parser._actions:
             if action.option_strings and action.help is not argparse.SUPPRESS \
                     and "--help" not in action.option_strings:
