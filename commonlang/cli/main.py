@@ -22,8 +22,9 @@ __all__ = ["Console", "UsageError", "main"]
 
 
 # The core's commands and the module of each. A command given on the command line
-# needs only its own module's parser, so a start imports just that one; --help, no
-# command or any other word (a plug-in's, a typo) reads them all.
+# needs only its own module's parser, so a start imports just that one; `--version`
+# and a bare `colc` none; --help, or any other word (a plug-in's, a typo) reads them
+# all.
 _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "sim",
                   "robots": "robots", "doc": "doc", "editor": "editor", "lsp": "lsp",
                   "migrate": "migrate", "fmt": "fmt", "new": "new", "fleet": "fleet",
@@ -52,17 +53,21 @@ def _command_modules(argv=None):
     named command's module when argv names a core command."""
     import importlib
 
-    from commonlang import plugins
-
-    words = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("-")]
+    given = list(sys.argv[1:] if argv is None else argv)
+    words = [a for a in given if not a.startswith("-")]
     if words and words[0] in _CORE_COMMANDS:
         return [importlib.import_module(f"commonlang.cli.{_CORE_COMMANDS[words[0]]}")]
+    if not words and not any(a in ("-h", "--help") or ("--help".startswith(a) and
+                             len(a) > 2) for a in given):
+        return []       # --version, or no command: argparse needs no command's parser
+    from commonlang import plugins
+
     names = list(dict.fromkeys(_CORE_COMMANDS.values()))
     modules = [importlib.import_module(f"commonlang.cli.{name}") for name in names]
     for entry_point in plugins.registered(plugins.COMMANDS):
         try:
             modules.append(entry_point.load())
-        except Exception as exc:  # noqa: BLE001 -- an outside package's import failed
+        except Exception as exc:
             print(f"colc: warning: the commands of {entry_point.value} "
                   f"({plugins.distribution_of(entry_point)}) cannot be loaded: "
                   f"{type(exc).__name__}: {exc}", file=sys.stderr)
@@ -71,8 +76,6 @@ def _command_modules(argv=None):
 
 def _mistyped_command(parser, argv):
     """`colc biuld`: the message with the command meant, or None."""
-    import difflib
-
     words = [a for a in argv if not a.startswith("-")]
     if not words or any(a in ("-h", "--help", "--version") for a in argv[:1]):
         return None
@@ -81,6 +84,8 @@ def _mistyped_command(parser, argv):
     word = words[0]
     if word in commands or argv.index(word) != 0:
         return None
+    import difflib
+
     close = difflib.get_close_matches(word, list(commands), n=1, cutoff=0.6)
     hint = f"; did you mean '{close[0]}'?" if close else \
         f" (commands: {', '.join(sorted(commands))})"
@@ -104,7 +109,7 @@ def main(argv=None) -> int:
     console = Console(verbose=getattr(args, "verbose", False))
     try:
         return int(args.func(args, console) or EXIT_OK)
-    except BaseException as exc:  # noqa: BLE001 -- exit_status.ending decides
+    except BaseException as exc:
         if isinstance(exc, ModuleNotFoundError):
             # an optional dependency imported without a require() first: the one
             # line naming its extra, as require() would have said

@@ -5,16 +5,18 @@ On every open and change it checks the editor's text — saved or not — like
 errors inside robot files go to those files and are summed up at the target pair
 that names them.
 
-Keeping up with typing: the first change after a pause is checked at once, the
-ones that follow it quickly only when the typing pauses (`debounce`), so a burst
-of keystrokes costs one more check, of its last version; a check parses and
-lowers again only what the edit touched (DocumentAnalyser). Requests are answered
-at once from the index of the last version that parsed (document_index.py), its
-places moved by the edits made since (edit_log.py); completion, signature help,
-rename and code actions run a pending check first, as they must see the text as
-it is now. The features themselves are plain functions over the index
-(language_features.py, editing.py, quick_fixes.py, semantic.py, structure.py)
-and the formatter (frontend/formatter.py); lsp_requests.py turns them into LSP.
+Keeping up with typing: the messages are read as they arrive and queued
+(message_loop.py); a change only records the new text, and the documents that
+changed are checked when the queue is empty, each at its newest version, so edits
+that arrive during a check cost one more check, not one each. A check parses,
+checks and lowers again only the members the edit touched (DocumentAnalyser).
+Requests are answered at once from the index of the last version checked that
+parsed (document_index.py), its places moved by the edits made since
+(edit_log.py), without waiting for a check; only rename and code actions, whose
+edits must fit the text as it is now, check a changed document first. The
+features themselves are plain functions over the index (language_features.py,
+editing.py, quick_fixes.py, semantic.py, structure.py) and the formatter
+(frontend/formatter.py); lsp_requests.py turns them into LSP.
 
 A broken document must never stop the server: every handler catches everything at
 its boundary; a failure while checking becomes a diagnostic, a failing request gets
@@ -23,7 +25,7 @@ an empty answer.
 
 from __future__ import annotations
 
-import asyncio
+import gc
 import logging
 import os
 from dataclasses import dataclass, field
@@ -35,10 +37,12 @@ from pygls.uris import from_fs_path, to_fs_path
 
 from commonlang import __version__, diagnostic_codes
 from commonlang.diagnostics import Severity
+from commonlang.driver import collector_paused
 from commonlang.editor.analysis import DocumentAnalyser
-from commonlang.editor.lsp_support import short_traceback, client_range, guarded, read_lines
-from commonlang.editor.document_index import index_document
+from commonlang.editor.document_index import Abandoned, index_document
 from commonlang.editor.edit_log import EditLog
+from commonlang.editor.lsp_support import client_range, guarded, read_lines, short_traceback
+from commonlang.editor.message_loop import serve_stdio
 
 log = logging.getLogger(__name__)
 
@@ -46,6 +50,7 @@ _SEVERITY = {Severity.ERROR: types.DiagnosticSeverity.Error,
              Severity.WARNING: types.DiagnosticSeverity.Warning,
              Severity.NOTE: types.DiagnosticSeverity.Information}
 SOURCE = "colc"
+_FULL_COLLECTION_EVERY = 64       # checks
 
 
 def _code_description(code):
@@ -66,11 +71,10 @@ class DocumentState:
     good: object = None           # (Analysis, DocumentIndex or None) of the last version parsed
     foreign: set = field(default_factory=set)   # other files' URIs it published to
     analyser: object = None       # the DocumentAnalyser that keeps its pieces
-    pending: object = None        # the timer of a check not run yet (asyncio.TimerHandle)
+    dirty: bool = False           # changed since its last check
     checked_version: object = None  # the document version `analysis` is of
     edit_log: EditLog = field(default_factory=EditLog)   # edits since `good`'s text
     retried: object = None        # (version, line) last re-checked without that line
-    last_change: float = float("-inf")   # event-loop time of the last didChange
 
 
 def document_path(document) -> str:
@@ -82,14 +86,14 @@ def document_path(document) -> str:
 class CommonLangServer(LanguageServer):
     """The server object; `create_server` registers its features."""
 
-    def __init__(self, config_paths=(), debounce=None):
+    def __init__(self, config_paths=()):
         super().__init__("colc", __version__)
         self.config_paths = list(config_paths)
-        # seconds of quiet typing before a change is checked: long enough to take a
-        # burst of keystrokes as one change, short enough not to be noticed
-        if debounce is None:
-            debounce = float(os.environ.get("COLC_LSP_DEBOUNCE_MS", "30")) / 1000
-        self.debounce = debounce
+        # True under message_loop, which calls run_idle_checks whenever its queue is
+        # empty; else (a direct call, another loop) a change is checked at once
+        self.queued_checks = False
+        self._checks = 0
+        self._vocabulary_read = False
         self.documents: dict = {}                 # uri -> DocumentState
         # robot file uri -> {document uri: (file, [Diagnostic])}
         self.foreign: dict = {}
@@ -101,54 +105,79 @@ class CommonLangServer(LanguageServer):
     # ----- diagnostics -------------------------------------------------------------
 
     def schedule_check(self, uri):
-        """Check the document once the typing pauses; an earlier pending check of
-        it is dropped (its version is already stale)."""
+        """Check the document once no message is waiting (at once outside the
+        message loop); later changes before then make it one check."""
         state = self.documents.setdefault(uri, DocumentState())
-        if state.pending is not None:
-            state.pending.cancel()
-        try:
-            loop = asyncio.get_running_loop()
-        except RuntimeError:       # not under an event loop (direct calls): check now
-            self.check_document(uri)
-            return
-        # the first change after a pause is checked at once; the ones that follow
-        # it quickly wait for the typing to pause, and only the last is checked
-        now = loop.time()
-        quiet = now - state.last_change > 4 * self.debounce
-        state.last_change = now
-        state.pending = loop.call_later(0 if quiet else self.debounce, self._run_pending, uri)
+        state.dirty = True
+        if not self.queued_checks:
+            self.flush(uri)
 
-    def _run_pending(self, uri):
-        state = self.documents.get(uri)
-        if state is None:
+    def run_idle_checks(self, still_idle=lambda: True):
+        """Check every changed document (the queue of messages is empty); then,
+        while `still_idle()` says no message came meanwhile, prepare what the next
+        request needs, so that it finds it done."""
+        for uri in [u for u, state in self.documents.items() if state.dirty]:
+            self.flush(uri)
+        for uri, state in list(self.documents.items()):
+            if not still_idle():
+                return
+            try:
+                self._prepare(uri, state, still_idle)
+            except Exception as exc:
+                log.error("preparing %s failed: %s", uri, short_traceback(exc))
+        if not self._vocabulary_read and self.documents and still_idle():
+            # completion's keywords come from the grammar (vocabulary.py), read once
+            # with textX: a few hundred ms the first completion need not wait for
+            from commonlang.editor.vocabulary import vocabulary
+
+            vocabulary()
+            self._vocabulary_read = True
+
+    def _prepare(self, uri, state, still_idle):
+        """What the next request would otherwise do first: a text that does not
+        parse tried without the line of its error (completion's scopes), the
+        index of the version to answer from."""
+        if state.dirty:
             return
-        state.pending = None
-        try:
-            self.check_document(uri)
-        except Exception as exc:  # noqa: BLE001 -- a timer callback: nothing may escape
-            log.error("checking %s failed: %s", uri, short_traceback(exc))
+        analysis = state.analysis
+        if analysis is not None and not analysis.parsed and analysis.diagnostics \
+                and analysis.diagnostics[0].line:
+            document = self.workspace.get_text_document(uri)
+            self._retry_without(uri, state, document, document.source.split("\n"),
+                                analysis.diagnostics[0].line - 1)
+            if not still_idle():
+                return
+        if state.good is not None and state.good[1] is None:
+            try:
+                self.good_index(state, stop=lambda: not still_idle())
+            except Abandoned:
+                pass        # a message came: it goes first (a request builds it then)
 
     def flush(self, uri):
-        """Run the document's pending check now (a request wants the current text)."""
+        """Check the document now if it changed since its last check."""
         state = self.documents.get(uri)
-        if state is not None and state.pending is not None:
-            state.pending.cancel()
-            self._run_pending(uri)
+        if state is None or not state.dirty:
+            return
+        try:
+            self.check_document(uri)
+        except Exception as exc:
+            state.dirty = False
+            log.error("checking %s failed: %s", uri, short_traceback(exc))
 
     def check_document(self, uri):
         """Analyse the document's current text and publish its diagnostics."""
         document = self.workspace.get_text_document(uri)
         state = self.documents.setdefault(uri, DocumentState())
-        if state.pending is not None:
-            state.pending.cancel()
-            state.pending = None
+        state.dirty = False
         path = document_path(document)
         lines = document.source.split("\n")
         if state.analyser is None or state.analyser.path != str(path):
             state.analyser = DocumentAnalyser(path, self.config_paths)
         state.checked_version = document.version
         try:
-            analysis = state.analyser.analyse(document.source)
+            with collector_paused():
+                analysis = state.analyser.analyse(document.source)
+            self._settle_collector()
         except RecursionError:
             state.analysis = None
             state.analyser = None       # its pieces may be half moved
@@ -156,7 +185,7 @@ class CommonLangServer(LanguageServer):
                 lines, document, "this file nests too deeply for colc to check it "
                                  "(expression or block nesting)")])
             return
-        except Exception as exc:  # noqa: BLE001 -- a compiler bug must not stop the editor
+        except Exception as exc:
             log.error("checking %s failed: %s", uri, short_traceback(exc))
             state.analysis = None
             state.analyser = None
@@ -180,6 +209,18 @@ class CommonLangServer(LanguageServer):
         # has then seen theirs too
         self._publish_foreign(uri, state, others)
         self._publish(uri, document, lsp)
+
+    def _settle_collector(self):
+        """What a check leaves alive (the document's trees, kept for the next check)
+        is moved out of the cyclic collector's sight: otherwise every collection
+        walks a 10,000-line document's nodes again, and a check after a few edits
+        costs twice what it should. Every so often everything is collected for
+        real, so garbage in cycles is not kept for ever."""
+        self._checks += 1
+        if self._checks % _FULL_COLLECTION_EVERY == 0:
+            gc.unfreeze()
+            gc.collect()
+        gc.freeze()
 
     def _internal(self, lines, document, message):
         return types.Diagnostic(
@@ -245,9 +286,8 @@ class CommonLangServer(LanguageServer):
         state.foreign = now
 
     def forget(self, uri):
+        """A closed document: no diagnostics, in it or in the robot files it used."""
         state = self.documents.pop(uri, None)
-        if state is not None and state.pending is not None:
-            state.pending.cancel()
         self.text_document_publish_diagnostics(types.PublishDiagnosticsParams(
             uri=uri, diagnostics=[]))
         if state is not None:
@@ -257,11 +297,12 @@ class CommonLangServer(LanguageServer):
     # ----- requests ----------------------------------------------------------------
 
     @staticmethod
-    def good_index(state):
-        """The DocumentIndex of `state.good`, built on first use."""
+    def good_index(state, stop=None):
+        """The DocumentIndex of `state.good`, built on first use (given up when
+        `stop()` says so: Abandoned)."""
         analysis, index = state.good
         if index is None:
-            index = index_document(analysis.program, analysis.source)
+            index = index_document(analysis.program, analysis.source, stop)
             state.good = (analysis, index)
         return index
 
@@ -270,15 +311,15 @@ class CommonLangServer(LanguageServer):
 
         The answer comes from the last version that parsed, its places moved by the
         edits since (edit_log.py), so a request during a burst of typing is answered
-        at once. With `fresh` (completion, rename: they must see the current text) a
-        pending check runs first, and a text that does not parse is tried once more
+        at once. With `fresh` (rename: its edits must fit the current text) a changed
+        document is checked first, and a text that does not parse is tried once more
         without the line of its syntax error. None when no version parsed yet, or
         the place is inside what was edited since."""
         state = self.documents.get(uri)
         if state is None:
             return None
-        if fresh:
-            self.flush(uri)
+        if fresh or state.good is None:
+            self.flush(uri)        # (with nothing checked yet there is nothing to use)
         document = self.workspace.get_text_document(uri)
         lines = document.source.split("\n")
         if fresh and state.analysis is not None and not state.analysis.parsed:
@@ -312,7 +353,7 @@ class CommonLangServer(LanguageServer):
             state.analyser = DocumentAnalyser(document_path(document), self.config_paths)
         try:
             retry = state.analyser.analyse("\n".join(without))
-        except Exception as exc:  # noqa: BLE001 -- only a help for requests
+        except Exception as exc:
             log.error("re-checking %s failed: %s", uri, short_traceback(exc))
             state.analyser = None
             return False
@@ -323,15 +364,16 @@ class CommonLangServer(LanguageServer):
         return True
 
     def completion_index(self, uri, position):
-        """Like index_for, but a text that does not parse is tried without the line
-        being typed, so completion sees the scopes of what is there now."""
-        self.flush(uri)
+        """Like index_for, without waiting for a check; but when the last check was
+        of the current text and it does not parse, that text is tried without the
+        line being typed, so completion sees the scopes of what is there now."""
         state = self.documents.get(uri)
-        if state is not None and state.analysis is not None and not state.analysis.parsed:
+        if state is not None and not state.dirty and state.analysis is not None \
+                and not state.analysis.parsed:
             document = self.workspace.get_text_document(uri)
             self._retry_without(uri, state, document, document.source.split("\n"),
                                 position.line)
-        return self.index_for(uri, position, fresh=True)
+        return self.index_for(uri, position)
 
 
 @dataclass
@@ -381,16 +423,18 @@ def _unique_diagnostics(diagnostics):
     return out
 
 
-def create_server(config_paths=(), debounce=None) -> CommonLangServer:
+def create_server(config_paths=()) -> CommonLangServer:
     """A server with every feature registered (started by `serve`, or by tests):
     the document's life cycle here, the requests in lsp_requests.py."""
-    from commonlang.editor import lsp_requests   # it builds on this module's classes
+    from commonlang.editor import lsp_requests  # it builds on this module's classes
 
-    server = CommonLangServer(config_paths, debounce)
+    server = CommonLangServer(config_paths)
 
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     @guarded(None)
     def did_open(params: types.DidOpenTextDocumentParams):
+        # at once: the requests an editor sends right after opening (outline,
+        # semantic tokens) have no earlier version to be answered from
         server.check_document(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
@@ -404,7 +448,7 @@ def create_server(config_paths=(), debounce=None) -> CommonLangServer:
     @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
     @guarded(None)
     def did_save(params: types.DidSaveTextDocumentParams):
-        server.check_document(params.text_document.uri)
+        server.schedule_check(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
     @guarded(None)
@@ -433,4 +477,4 @@ def serve(config_paths=()):
     sys.stdout = sys.stderr
     logging.basicConfig(level=logging.WARNING, stream=sys.stderr,
                         format="colc lsp: %(levelname)s: %(message)s")
-    create_server(config_paths).start_io(stdin, stdout)
+    serve_stdio(create_server(config_paths), stdin, stdout)

@@ -13,14 +13,12 @@ import json
 import re
 
 from commonlang.editor.vocabulary import vocabulary
+from commonlang.frontend import lexicon
 
 SCOPE_NAME = "source.commonlang"
 FILE_EXTENSION = "commonlang"
-# docs/language.md#string-literals: the escapes a string literal may use (and
-# \uXXXX, four hex digits); anything else is an error
-ESCAPES = ('"', "'", "\\", "n", "t", "r", "b", "f")
-# docs/language.md#string-literals: strings in double or single quotes mean the same
-QUOTES = {'"': "double", "'": "single"}
+# the scope name of a string in each of the lexicon's quotes (they mean the same)
+QUOTE_STYLES = {'"': "double", "'": "single"}
 # Words the structure patterns below are written around; the generator refuses a
 # grammar that lost one of them rather than silently highlighting wrongly.
 STRUCTURE_WORDS = ("script", "targets", "meta")
@@ -85,6 +83,44 @@ def _operator_rules(operators):
     return rules
 
 
+_CLASS_ESCAPES = {"\t": r"\t", "\n": r"\n", "\r": r"\r"}
+# what has a meaning inside an Oniguruma class ('&&' intersects two classes)
+_CLASS_SPECIALS = "\\^-[]&"
+
+
+def _class(chars) -> str:
+    """An Oniguruma character class body for `chars`, runs of letters and digits
+    as ranges (a-z)."""
+    codes = sorted(map(ord, chars))
+    out, i = [], 0
+    while i < len(codes):
+        j = i
+        while j + 1 < len(codes) and codes[j + 1] == codes[j] + 1 and chr(codes[j]).isalnum() \
+                and chr(codes[j + 1]).isalnum():
+            j += 1
+        first, last = chr(codes[i]), chr(codes[j])
+        if j - i >= 2:
+            out.append(f"{first}-{last}")
+        else:
+            out.extend(_CLASS_ESCAPES.get(c, "\\" + c if c in _CLASS_SPECIALS else c)
+                       for c in map(chr, codes[i:j + 1]))
+        i = j + 1
+    return "".join(out)
+
+
+def _unexpected():
+    """What colc reports as an unexpected character (frontend/characters.py): one no
+    token starts with, and one that starts only longer symbols standing alone
+    ('&' but not '&&')."""
+    alone = []
+    for ch in sorted(lexicon.FIRST_CHARACTERS):
+        if lexicon.SCANNER.fullmatch(ch).lastgroup == "other":
+            rests = [symbol[1:] for symbol in lexicon.SYMBOLS if symbol.startswith(ch)]
+            alone.append(re.escape(ch) + "(?!" + "|".join(map(re.escape, rests)) + ")")
+    return {"match": "|".join([f"[^{_class(lexicon.FIRST_CHARACTERS)}]", *alone]),
+            "name": "invalid.illegal.character" + _SUFFIX}
+
+
 def grammar() -> dict:
     """The TextMate grammar as a dict (see `grammar_json` for the file text)."""
     v = vocabulary()
@@ -94,28 +130,31 @@ def grammar() -> dict:
                            f"{', '.join(missing)} the TextMate grammar is built around")
     name = r"\b" + v.name_pattern + r"\b"
     types = _words(v.types)
-    escapes = "".join(re.escape(e) for e in ESCAPES)
+    escapes = "".join(re.escape(e) for e in lexicon.ESCAPES)
+    unicode_escape = f"{lexicon.UNICODE_ESCAPE}[0-9A-Fa-f]{{{lexicon.UNICODE_DIGITS}}}"
+    opener, closer = (re.escape(marker) for marker in lexicon.BLOCK_COMMENT)
     repository = {
         "comments": {"patterns": [
             _match("comment.line.double-slash" + _SUFFIX,
-                   ("//", "punctuation.definition.comment" + _SUFFIX), ".*$"),
+                   (re.escape(lexicon.LINE_COMMENT), "punctuation.definition.comment" + _SUFFIX),
+                   ".*$"),
             {"name": "comment.block" + _SUFFIX,
-             "begin": r"/\*", "end": r"\*/",
+             "begin": opener, "end": closer,
              "beginCaptures": {"0": {"name": "punctuation.definition.comment.begin" + _SUFFIX}},
              "endCaptures": {"0": {"name": "punctuation.definition.comment.end" + _SUFFIX}}},
         ]},
         "strings": {"patterns": [{
-            "name": f"string.quoted.{style}" + _SUFFIX,
+            "name": f"string.quoted.{QUOTE_STYLES[quote]}" + _SUFFIX,
             # a string cannot span lines (the grammar excludes \n): end at the line end
             "begin": quote, "end": f"{quote}|$",
             "beginCaptures": {"0": {"name": "punctuation.definition.string.begin" + _SUFFIX}},
             "endCaptures": {"0": {"name": "punctuation.definition.string.end" + _SUFFIX}},
             "patterns": [
-                {"match": rf"\\(?:[{escapes}]|u[0-9A-Fa-f]{{4}})",
+                {"match": rf"\\(?:[{escapes}]|{unicode_escape})",
                  "name": "constant.character.escape" + _SUFFIX},
                 {"match": r"\\.", "name": "invalid.illegal.unknown-escape" + _SUFFIX},
             ],
-        } for quote, style in QUOTES.items()]},
+        } for quote in lexicon.QUOTES]},
         "script-header": {"patterns": [{
             "name": "meta.script.header" + _SUFFIX,
             "begin": r"\bscript\b",
@@ -194,10 +233,12 @@ def grammar() -> dict:
             {"match": r"\)", "name": "punctuation.section.parens.end" + _SUFFIX},
         ]},
         "identifiers": {"match": name, "name": "variable.other" + _SUFFIX},
+        "unexpected": _unexpected(),
     }
     order = ["comments", "strings", "script-header", "declarations", "keywords",
              "goal-words", "types",
-             "booleans", "calls", "numbers", "operators", "punctuation", "identifiers"]
+             "booleans", "calls", "numbers", "operators", "punctuation", "identifiers",
+             "unexpected"]
     return {
         "information_for_contributors": [
             ("Generated by `colc editor textmate` from grammar/commonlang.tx and "

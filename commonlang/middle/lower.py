@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import dataclasses
 
-from commonlang.middle import ir
 from commonlang.frontend import syntax as s
 from commonlang.frontend.constant_eval import try_evaluate
+from commonlang.frontend.syntax import BOOLEAN, INT, STRING
+from commonlang.middle import ir
 from commonlang.middle.int_wrapping import wrap_function
 from commonlang.middle.operand_order import order_function
 from commonlang.robots.parameters import value_of
-from commonlang.robots.model import Import
-from commonlang.frontend.syntax import BOOLEAN, INT, STRING
 
 DEFAULTS = {INT: 0, BOOLEAN: False, STRING: ""}
 DEFAULT_TEXT = {INT: "0", BOOLEAN: "false", STRING: '""'}
@@ -148,9 +147,7 @@ class Lowering:
     def _scan_calls(self, node):
         """Collect the implemented metamethods a syntax subtree calls, and whether it
         divides by something that may be zero."""
-        if isinstance(node, s.Binary) and node.op in ("/", "%") and _needs_check(node.right):
-            self.may_fault = True
-        elif isinstance(node, s.Assign) and node.op == "/=" and _needs_check(node.value):
+        if (isinstance(node, s.Binary) and node.op in ("/", "%") and _needs_check(node.right)) or (isinstance(node, s.Assign) and node.op == "/=" and _needs_check(node.value)):
             self.may_fault = True
         if isinstance(node, s.Call):
             if isinstance(node.callee, s.MetamethodDecl) and node.name in self.implemented:
@@ -180,17 +177,25 @@ class Lowering:
             mentioned |= self.backend.identifiers(impl.body.text)
         self.mentioned = mentioned
         provides = {h.name: {h.name} | self.backend.defined_names(h.code.text)
-                    for h in self.robot.helpers}
+                    for h in self.available_helpers}
         reached = set()
         changed = True
         while changed:
             changed = False
-            for helper in self.robot.helpers:
+            for helper in self.available_helpers:
                 if helper.name not in reached and provides[helper.name] & mentioned:
                     reached.add(helper.name)
                     mentioned |= self.backend.identifiers(helper.code.text)
                     changed = True
-        return [h for h in self.robot.helpers if h.name in reached]
+        return [h for h in self.available_helpers if h.name in reached]
+
+    @property
+    def available_helpers(self):
+        """The robot's helpers, then the back end's runtime helpers (its service
+        layer, docs/runtime.md) that no robot file replaces by name."""
+        own = self.robot.helpers
+        names = {h.name for h in own}
+        return own + [h for h in self.backend.runtime_helpers() if h.name not in names]
 
     def _parameters(self):
         """(Parameter, build-time value or None) for each parameter emitted code uses.
@@ -234,7 +239,7 @@ class Lowering:
         kind, config = self.robot.kind, self.robot.config
         local = set(self.target.reserved)
         local |= {c.name for c in config.constants}
-        local |= {h.name for h in self.robot.helpers}
+        local |= {h.name for h in self.available_helpers}
         local |= set(kind.metamethods)
         for imp in kind.imports:
             local |= set(imp.names) | {imp.bound_name}

@@ -20,8 +20,14 @@
   <assign name="MQTT_PAYLOAD_LIMIT">32</assign>
   <!-- the longest protocol line the board takes, marker and checksum included -->
   <assign name="MQTT_LINE_LIMIT">108</assign>
-  <!-- how long the board waits for the bridge to answer a poll -->
+  <!-- how long a poll waits for the bridge's answer; the time between polls -->
   <assign name="MQTT_ANSWER_MS">50</assign>
+  <assign name="MQTT_POLL_MS">20</assign>
+  <!-- serial output held while the line is busy (Log, the bridge's lines): the
+       largest of the examples (Messages) leaves 1356 of the Uno's 2048 bytes of
+       RAM free; this takes 384 of them (with the core's 64 bytes, 20 log lines
+       of 16 characters at once) and leaves the stack more than 900 -->
+  <assign name="SERIAL_OUT_LIMIT">384</assign>
   <!-- servo calibration: 1500 us stops a wheel, +/-200 us is full speed -->
   <assign name="SERVO_STOP_US">1500</assign>
   <assign name="SERVO_SPEED_US">200</assign>

@@ -59,6 +59,8 @@ const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
+const int32_t MQTT_POLL_MS = 20;
+const int32_t SERIAL_OUT_LIMIT = 384;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -72,7 +74,39 @@ int32_t twice(int32_t x);
 bool positive(int32_t x);
 void stop(int32_t m);
 
-#line 61 "<colc-library>/ArduinoShieldBot.xml"
+#line 64 "<colc-library>/ArduinoShieldBot.xml"
+// colc's service layer (docs/runtime.md): what must go on while the robot
+// drives -- the serial output, the bridge's polls and answers -- is one
+// function that every wait point calls: driveFor's loop (every drive, Idle),
+// waitFor (Delay), StartConnection. It stays a null pointer, and costs
+// nothing, in a program that neither logs nor talks: serialStart() and
+// StartConnection() set it.
+void (*colcServiceStep)() = 0;
+
+inline void colcService() {
+    if (colcServiceStep) {
+        colcServiceStep();
+    }
+}
+#line 92 "EverythingShieldBot1.ino"
+
+#line 80 "<colc-library>/ArduinoShieldBot.xml"
+// Wait ms milliseconds from the call, serving meanwhile; counted down a
+// millisecond at a time from the low 16 bits of micros(), like driveFor.
+void waitFor(int32_t ms) {
+    uint16_t start = micros();
+    while (ms > 0) {
+        if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
+            start += 1000;
+            ms--;
+        } else {
+            colcService();
+        }
+    }
+}
+#line 108 "EverythingShieldBot1.ino"
+
+#line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -141,49 +175,193 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
+        } else {
+            colcService();      // between pulses only: never inside one
         }
     }
 }
-#line 148 "EverythingShieldBot1.ino"
+#line 184 "EverythingShieldBot1.ino"
 
-#line 135 "<colc-library>/ArduinoShieldBot.xml"
+#line 172 "<colc-library>/ArduinoShieldBot.xml"
+// Serial output that never stalls the robot: the core's interrupt-driven
+// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
+// baud) once it is full, so Log and the bridge's lines go into this ring of
+// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
+// buffer frees up. A line that does not fit whole is dropped whole and its
+// bytes counted; the first time the ring has room again one line says how
+// many were lost (reported once: a log that floods the line would
+// otherwise flood it with reports).
+char serialOutRing[SERIAL_OUT_LIMIT];
+uint16_t serialOutHead = 0;     // the oldest byte
+uint16_t serialOutCount = 0;
+uint32_t serialDropped = 0;     // bytes of lines that did not fit
+bool serialDropSaid = false;
+
+void serialMove();
+
+bool serialRoom(uint16_t bytes) {
+    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+}
+
+void serialPut(char c) {
+    uint16_t at = serialOutHead + serialOutCount;
+    if (at >= SERIAL_OUT_LIMIT) {
+        at -= SERIAL_OUT_LIMIT;
+    }
+    serialOutRing[at] = c;
+    serialOutCount++;
+}
+
+void serialPutText(const char *text) {
+    while (*text) {
+        serialPut(*text++);
+    }
+}
+
+// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+void serialPutText(const __FlashStringHelper *text) {
+    const char *at = (const char *)text;
+    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+        serialPut(c);
+    }
+}
+
+
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialMove();
+    }
+    Serial.flush();
+}
+#line 264 "EverythingShieldBot1.ino"
+
+#line 252 "<colc-library>/ArduinoShieldBot.xml"
+// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+// one after the other (no String is built, backends/cpp/printable.py), and a
+// line goes into the ring whole or not at all: when a byte does not fit, the
+// bytes of its line so far are taken back and the rest of the line is skipped.
+// (Nothing drains the ring in the middle of a line, so they are all still there.)
+class SerialRing : public Print {
+public:
+    using Print::write;
+    size_t write(uint8_t c) {
+        if (skipping) {
+            serialDropped++;
+            skipping = c != '\n';
+            return 1;
+        }
+        if (length == 0 && !serialRoom(64)) {
+            serialMove();       // make room before a line: what fits in the core's buffer
+        }
+        if (!serialRoom(1)) {
+            serialOutCount -= length;
+            serialDropped += length + 1;
+            length = 0;
+            skipping = c != '\n';
+            return 1;
+        }
+        serialPut(c);
+        length = c == '\n' ? 0 : length + 1;
+        if (c == '\n') {
+            serialMove();       // a whole line leaves now when the core has room
+        }
+        return 1;
+    }
+    // a number's digits and a string come in one piece: one check for the room
+    size_t write(const uint8_t *bytes, size_t size) {
+        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            for (size_t i = 0; i < size; i++) {
+                write(bytes[i]);
+            }
+            return size;
+        }
+        uint16_t at = serialOutHead + serialOutCount;
+        for (size_t i = 0; i < size; i++, at++) {
+            if (at >= SERIAL_OUT_LIMIT) {
+                at -= SERIAL_OUT_LIMIT;
+            }
+            serialOutRing[at] = bytes[i];
+            length = bytes[i] == '\n' ? 0 : length + 1;
+        }
+        serialOutCount += size;
+        if (length == 0) {
+            serialMove();       // a whole line leaves now when the core has room
+        }
+        return size;
+    }
+private:
+    uint16_t length = 0;        // bytes of the line under way
+    bool skipping = false;      // the rest of a line that did not fit
+};
+SerialRing serialOut;
+#line 325 "EverythingShieldBot1.ino"
+
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
     if (!started) {
         Serial.begin(SERIAL_BAUD);
         started = true;
+        if (!colcServiceStep) {
+            colcServiceStep = serialDrain;
+        }
     }
 }
-#line 159 "EverythingShieldBot1.ino"
+#line 339 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 550 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 165 "EverythingShieldBot1.ino"
+#line 345 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 557 "<colc-library>/ArduinoShieldBot.xml"
-    if (time > 0) {
-        delay(time);
-    }
-#line 174 "EverythingShieldBot1.ino"
+#line 771 "<colc-library>/ArduinoShieldBot.xml"
+    waitFor(time);
+#line 352 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 642 "<colc-library>/ArduinoShieldBot.xml"
+#line 853 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    colcPrintln(Serial, text);
-#line 183 "EverythingShieldBot1.ino"
+    colcPrintln(serialOut, text);
+#line 361 "EverythingShieldBot1.ino"
 }
 
 void setup() {
-#line 40 "<colc-library>/ArduinoShieldBot.xml"
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
@@ -194,7 +372,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 198 "EverythingShieldBot1.ino"
+#line 376 "EverythingShieldBot1.ino"
 }
 
 void loop() {

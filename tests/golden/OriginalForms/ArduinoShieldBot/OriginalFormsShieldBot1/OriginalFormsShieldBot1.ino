@@ -59,6 +59,8 @@ const int32_t MQTT_QUEUE_LIMIT = 4;
 const int32_t MQTT_PAYLOAD_LIMIT = 32;
 const int32_t MQTT_LINE_LIMIT = 108;
 const int32_t MQTT_ANSWER_MS = 50;
+const int32_t MQTT_POLL_MS = 20;
+const int32_t SERIAL_OUT_LIMIT = 384;
 const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
@@ -81,7 +83,39 @@ template <typename ColcText0>
 void Log(const ColcText0 &text);
 int32_t report(int32_t round_, int32_t step);
 
-#line 61 "<colc-library>/ArduinoShieldBot.xml"
+#line 64 "<colc-library>/ArduinoShieldBot.xml"
+// colc's service layer (docs/runtime.md): what must go on while the robot
+// drives -- the serial output, the bridge's polls and answers -- is one
+// function that every wait point calls: driveFor's loop (every drive, Idle),
+// waitFor (Delay), StartConnection. It stays a null pointer, and costs
+// nothing, in a program that neither logs nor talks: serialStart() and
+// StartConnection() set it.
+void (*colcServiceStep)() = 0;
+
+inline void colcService() {
+    if (colcServiceStep) {
+        colcServiceStep();
+    }
+}
+#line 101 "OriginalFormsShieldBot1.ino"
+
+#line 80 "<colc-library>/ArduinoShieldBot.xml"
+// Wait ms milliseconds from the call, serving meanwhile; counted down a
+// millisecond at a time from the low 16 bits of micros(), like driveFor.
+void waitFor(int32_t ms) {
+    uint16_t start = micros();
+    while (ms > 0) {
+        if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
+            start += 1000;
+            ms--;
+        } else {
+            colcService();
+        }
+    }
+}
+#line 117 "OriginalFormsShieldBot1.ino"
+
+#line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -150,30 +184,176 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
+        } else {
+            colcService();      // between pulses only: never inside one
         }
     }
 }
-#line 157 "OriginalFormsShieldBot1.ino"
+#line 193 "OriginalFormsShieldBot1.ino"
 
-#line 135 "<colc-library>/ArduinoShieldBot.xml"
+#line 172 "<colc-library>/ArduinoShieldBot.xml"
+// Serial output that never stalls the robot: the core's interrupt-driven
+// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
+// baud) once it is full, so Log and the bridge's lines go into this ring of
+// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
+// buffer frees up. A line that does not fit whole is dropped whole and its
+// bytes counted; the first time the ring has room again one line says how
+// many were lost (reported once: a log that floods the line would
+// otherwise flood it with reports).
+char serialOutRing[SERIAL_OUT_LIMIT];
+uint16_t serialOutHead = 0;     // the oldest byte
+uint16_t serialOutCount = 0;
+uint32_t serialDropped = 0;     // bytes of lines that did not fit
+bool serialDropSaid = false;
+
+void serialMove();
+
+bool serialRoom(uint16_t bytes) {
+    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+}
+
+void serialPut(char c) {
+    uint16_t at = serialOutHead + serialOutCount;
+    if (at >= SERIAL_OUT_LIMIT) {
+        at -= SERIAL_OUT_LIMIT;
+    }
+    serialOutRing[at] = c;
+    serialOutCount++;
+}
+
+void serialPutText(const char *text) {
+    while (*text) {
+        serialPut(*text++);
+    }
+}
+
+// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+void serialPutText(const __FlashStringHelper *text) {
+    const char *at = (const char *)text;
+    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+        serialPut(c);
+    }
+}
+
+
+// Into the core's buffer, as much as it takes now.
+void serialMove() {
+    int room = Serial.availableForWrite();
+    while (serialOutCount && room-- > 0) {
+        Serial.write(serialOutRing[serialOutHead]);
+        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+    }
+}
+
+// The service's step: the bytes move on, and once after a loss, at the first
+// wait point with room, one line says how many bytes were dropped until then.
+void serialDrain() {
+    serialMove();
+    if (serialDropped && !serialDropSaid && serialRoom(64)) {
+        serialDropSaid = true;
+        char count[11];
+        ultoa(serialDropped, count, 10);
+        serialPutText(F("colc: serial output too fast: dropped "));
+        serialPutText(count);
+        serialPutText(F(" bytes\r\n"));
+    }
+}
+
+// Everything held, out now (before a fault halts the board).
+void serialFlush() {
+    while (serialOutCount) {
+        serialMove();
+    }
+    Serial.flush();
+}
+#line 273 "OriginalFormsShieldBot1.ino"
+
+#line 252 "<colc-library>/ArduinoShieldBot.xml"
+// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+// one after the other (no String is built, backends/cpp/printable.py), and a
+// line goes into the ring whole or not at all: when a byte does not fit, the
+// bytes of its line so far are taken back and the rest of the line is skipped.
+// (Nothing drains the ring in the middle of a line, so they are all still there.)
+class SerialRing : public Print {
+public:
+    using Print::write;
+    size_t write(uint8_t c) {
+        if (skipping) {
+            serialDropped++;
+            skipping = c != '\n';
+            return 1;
+        }
+        if (length == 0 && !serialRoom(64)) {
+            serialMove();       // make room before a line: what fits in the core's buffer
+        }
+        if (!serialRoom(1)) {
+            serialOutCount -= length;
+            serialDropped += length + 1;
+            length = 0;
+            skipping = c != '\n';
+            return 1;
+        }
+        serialPut(c);
+        length = c == '\n' ? 0 : length + 1;
+        if (c == '\n') {
+            serialMove();       // a whole line leaves now when the core has room
+        }
+        return 1;
+    }
+    // a number's digits and a string come in one piece: one check for the room
+    size_t write(const uint8_t *bytes, size_t size) {
+        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            for (size_t i = 0; i < size; i++) {
+                write(bytes[i]);
+            }
+            return size;
+        }
+        uint16_t at = serialOutHead + serialOutCount;
+        for (size_t i = 0; i < size; i++, at++) {
+            if (at >= SERIAL_OUT_LIMIT) {
+                at -= SERIAL_OUT_LIMIT;
+            }
+            serialOutRing[at] = bytes[i];
+            length = bytes[i] == '\n' ? 0 : length + 1;
+        }
+        serialOutCount += size;
+        if (length == 0) {
+            serialMove();       // a whole line leaves now when the core has room
+        }
+        return size;
+    }
+private:
+    uint16_t length = 0;        // bytes of the line under way
+    bool skipping = false;      // the rest of a line that did not fit
+};
+SerialRing serialOut;
+#line 334 "OriginalFormsShieldBot1.ino"
+
+#line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
 void serialStart() {
     static bool started = false;
     if (!started) {
         Serial.begin(SERIAL_BAUD);
         started = true;
+        if (!colcServiceStep) {
+            colcServiceStep = serialDrain;
+        }
     }
 }
-#line 168 "OriginalFormsShieldBot1.ino"
+#line 348 "OriginalFormsShieldBot1.ino"
 
-#line 452 "<colc-library>/ArduinoShieldBot.xml"
+#line 666 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 175 "OriginalFormsShieldBot1.ino"
+#line 355 "OriginalFormsShieldBot1.ino"
 
-#line 459 "<colc-library>/ArduinoShieldBot.xml"
+#line 673 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -184,122 +364,120 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 188 "OriginalFormsShieldBot1.ino"
+#line 368 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 473 "<colc-library>/ArduinoShieldBot.xml"
+#line 687 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 194 "OriginalFormsShieldBot1.ino"
+#line 374 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 478 "<colc-library>/ArduinoShieldBot.xml"
+#line 692 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 201 "OriginalFormsShieldBot1.ino"
+#line 381 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 483 "<colc-library>/ArduinoShieldBot.xml"
+#line 697 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 208 "OriginalFormsShieldBot1.ino"
+#line 388 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 488 "<colc-library>/ArduinoShieldBot.xml"
+#line 702 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 215 "OriginalFormsShieldBot1.ino"
+#line 395 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 499 "<colc-library>/ArduinoShieldBot.xml"
+#line 713 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 223 "OriginalFormsShieldBot1.ino"
+#line 403 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 507 "<colc-library>/ArduinoShieldBot.xml"
+#line 721 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 232 "OriginalFormsShieldBot1.ino"
+#line 412 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 515 "<colc-library>/ArduinoShieldBot.xml"
+#line 729 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 239 "OriginalFormsShieldBot1.ino"
+#line 419 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 520 "<colc-library>/ArduinoShieldBot.xml"
+#line 734 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 246 "OriginalFormsShieldBot1.ino"
+#line 426 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 526 "<colc-library>/ArduinoShieldBot.xml"
+#line 740 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 253 "OriginalFormsShieldBot1.ino"
+#line 433 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 532 "<colc-library>/ArduinoShieldBot.xml"
+#line 746 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 260 "OriginalFormsShieldBot1.ino"
+#line 440 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 538 "<colc-library>/ArduinoShieldBot.xml"
+#line 752 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 267 "OriginalFormsShieldBot1.ino"
+#line 447 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 544 "<colc-library>/ArduinoShieldBot.xml"
+#line 758 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 274 "OriginalFormsShieldBot1.ino"
+#line 454 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 550 "<colc-library>/ArduinoShieldBot.xml"
+#line 764 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 281 "OriginalFormsShieldBot1.ino"
+#line 461 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 557 "<colc-library>/ArduinoShieldBot.xml"
-    if (time > 0) {
-        delay(time);
-    }
-#line 290 "OriginalFormsShieldBot1.ino"
+#line 771 "<colc-library>/ArduinoShieldBot.xml"
+    waitFor(time);
+#line 468 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 642 "<colc-library>/ArduinoShieldBot.xml"
+#line 853 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    colcPrintln(Serial, text);
-#line 299 "OriginalFormsShieldBot1.ino"
+    colcPrintln(serialOut, text);
+#line 477 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
-#line 40 "<colc-library>/ArduinoShieldBot.xml"
+#line 42 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LEFT_WHISKER_PIN, INPUT);
     pinMode(RIGHT_WHISKER_PIN, INPUT);
     pinMode(LEFT_SERVO_PIN, OUTPUT);
@@ -310,7 +488,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 314 "OriginalFormsShieldBot1.ino"
+#line 492 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {
