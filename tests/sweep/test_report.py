@@ -50,6 +50,16 @@ def test_the_same_sweep_gives_the_same_bytes_under_another_hash_seed(swept):
 
 
 def test_the_report_opens_in_chromium_with_its_plots(swept):
+    # in a thread of its own: the studio's browser tests keep a session-wide
+    # Playwright (and its asyncio loop) open in this one, and a second sync
+    # Playwright refuses to start beside a running loop
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(1) as pool:
+        pool.submit(_check_report_in_chromium, swept).result()
+
+
+def _check_report_in_chromium(swept):
     from playwright.sync_api import sync_playwright
 
     out, (_, _, rows), _ = swept
