@@ -21,9 +21,14 @@ from colc_testing import run_colc
 from microbit_testing import HAVE_QEMU, SCENARIOS, agreeing, with_the_microbit
 from test_microbit_library import big_script
 
-pytestmark = pytest.mark.skipif(not HAVE_QEMU, reason="qemu-system-arm and "
-                                "firmware-microbit-micropython are not installed "
-                                "(tests/install-toolchain.sh installs them)")
+
+@pytest.fixture(autouse=True)
+def _need_qemu():
+    # a missing emulator fails, as a missing avr-gcc does: a skip would hide a lost
+    # install step
+    if not HAVE_QEMU:
+        pytest.fail("qemu-system-arm and firmware-microbit-micropython are not installed "
+                    "(tests/install-toolchain.sh installs them)")
 
 LOGS = """\
 script Hello targets (MicrobitMaqueen, Maqueen1) {

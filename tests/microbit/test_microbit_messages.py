@@ -23,8 +23,14 @@ from microbit_testing import EXAMPLES, HAVE_QEMU, TESTS, with_the_microbit
 sys.path.insert(0, str(TESTS / "mqtt"))
 from mqtt_broker import Broker  # noqa: E402
 
-pytestmark = pytest.mark.skipif(not HAVE_QEMU, reason="qemu-system-arm and "
-                                "firmware-microbit-micropython are not installed")
+
+@pytest.fixture(autouse=True)
+def _need_qemu():
+    # a missing emulator fails, as a missing avr-gcc does: a skip would hide a lost
+    # install step
+    if not HAVE_QEMU:
+        pytest.fail("qemu-system-arm and firmware-microbit-micropython are not installed "
+                    "(tests/install-toolchain.sh installs them)")
 
 def messages(folder):
     """A copy of examples/Messages.commonlang whose Follower is the micro:bit."""
