@@ -31,13 +31,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-try:
-    import tomllib
-except ModuleNotFoundError:         # Python 3.10: the same parser as a package
-    import tomli as tomllib
-
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.fleet.toml_places import KeyPlaces, Place
+from commonlang.fleet.toml_places import KeyPlaces, Place, read_toml
 
 _TOP_LEVEL = ("fleet", "broker", "robot")
 _FLEET_KEYS = ("script", "config_path", "defines")
@@ -139,19 +134,7 @@ def load_fleet(path) -> Fleet:
     """Read and check a fleet file; raises CompileError with every problem located."""
     path = Path(path)
     file = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise CompileError([Diagnostic(Severity.ERROR,
-                                       f"cannot read fleet file: {exc.strerror}", file,
-                                       code="E0003")])
-    except UnicodeDecodeError:
-        raise CompileError([Diagnostic(Severity.ERROR, "fleet file is not UTF-8 text", file,
-                                       code="E0005")])
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise CompileError([_syntax_error(str(exc), file, text)])
+    text, data = read_toml(path, "fleet file", "E0901")
     places = KeyPlaces(text)
     problems = []
 
@@ -183,19 +166,6 @@ def load_fleet(path) -> Fleet:
     if problems:
         raise CompileError(sorted(problems, key=lambda d: (d.line, d.col)))
     return Fleet(file, tuple(robots), broker, tuple(config_paths))
-
-
-def _syntax_error(message: str, file: str, text: str) -> Diagnostic:
-    # tomllib: "Expected '=' after a key in a key/value pair (at line 3, column 7)"
-    match = re.search(r"\(at line (\d+), column (\d+)\)", message)
-    if match:
-        return Diagnostic(Severity.ERROR, f"malformed fleet file (TOML): "
-                          f"{message[:match.start()].rstrip()}", file, int(match.group(1)),
-                          int(match.group(2)), code="E0901")
-    lines = text.rstrip("\n").split("\n")
-    what = message.replace("(at end of document)", "at the end of the file").strip()
-    return Diagnostic(Severity.ERROR, f"malformed fleet file (TOML): {what}", file,
-                      len(lines), len(lines[-1]) + 1, code="E0901")
 
 
 def _table(data, key, places, problem) -> dict:

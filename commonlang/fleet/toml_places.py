@@ -5,11 +5,22 @@ line by line, for the plain layout a hand-written configuration file uses: table
 headers (`[broker]`), arrays of tables (`[[robot]]`, counted, so the second robot's
 `port` is ("robot", 1, "port")) and `key = value` lines. A key it cannot place
 falls back to its table's header, then to the top of the file.
+
+read_toml reads such a file (a fleet file, a sweep file) with its errors located.
 """
 
 from __future__ import annotations
 
 import re
+import sys
+from pathlib import Path
+
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
 from dataclasses import dataclass
 
 _PART = r'(?:"[^"]*"|[A-Za-z0-9_-]+)'
@@ -73,3 +84,34 @@ class KeyPlaces:
     def key(self, *path) -> Place:
         """The key itself (for a key that should not be there)."""
         return self._places.get(tuple(path) + ("=",)) or self.value(*path)
+
+
+def read_toml(path: Path, what: str, syntax_code: str) -> tuple[str, dict]:
+    """(text, data) of the TOML file `what` ('fleet file', 'sweep file') at `path`; a
+    CompileError when it cannot be read, is not UTF-8 or is not TOML (`syntax_code`)."""
+    file = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise CompileError([Diagnostic(Severity.ERROR, f"cannot read {what}: {exc.strerror}",
+                                       file, code="E0003")])
+    except UnicodeDecodeError:
+        raise CompileError([Diagnostic(Severity.ERROR, f"{what} is not UTF-8 text", file,
+                                       code="E0005")])
+    try:
+        return text, tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CompileError([_syntax_error(str(exc), file, text, what, syntax_code)])
+
+
+def _syntax_error(message: str, file: str, text: str, what: str, code: str) -> Diagnostic:
+    # tomllib: "Expected '=' after a key in a key/value pair (at line 3, column 7)"
+    match = re.search(r"\(at line (\d+), column (\d+)\)", message)
+    if match:
+        return Diagnostic(Severity.ERROR, f"malformed {what} (TOML): "
+                          f"{message[:match.start()].rstrip()}", file, int(match.group(1)),
+                          int(match.group(2)), code=code)
+    lines = text.rstrip("\n").split("\n")
+    described = message.replace("(at end of document)", "at the end of the file").strip()
+    return Diagnostic(Severity.ERROR, f"malformed {what} (TOML): {described}", file,
+                      len(lines), len(lines[-1]) + 1, code=code)

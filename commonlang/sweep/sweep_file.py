@@ -25,7 +25,6 @@ files report theirs. docs/sweeps.md documents the format.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,7 +34,7 @@ except ModuleNotFoundError:         # Python 3.10: the same parser as a package
     import tomli as tomllib
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.fleet.toml_places import KeyPlaces, Place
+from commonlang.fleet.toml_places import KeyPlaces, Place, read_toml
 from commonlang.sim.scenario import load_scenario, parse_duration, parse_time
 from commonlang.sweep import parameters as params
 from commonlang.sweep import properties as props
@@ -67,19 +66,7 @@ def load_sweep(path) -> Sweep:
     problem located."""
     path = Path(path)
     file = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise CompileError([Diagnostic(Severity.ERROR,
-                                       f"cannot read sweep file: {exc.strerror}", file,
-                                       code="E0003")])
-    except UnicodeDecodeError:
-        raise CompileError([Diagnostic(Severity.ERROR, "sweep file is not UTF-8 text", file,
-                                       code="E0005")])
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise CompileError([_syntax_error(str(exc), file, text)])
+    text, data = read_toml(path, "sweep file", "E1101")
     places = KeyPlaces(text)
     problems = []
 
@@ -121,19 +108,6 @@ def load_sweep(path) -> Sweep:
         raise CompileError(sorted(problems, key=lambda d: (d.line, d.col)))
     return Sweep(file, description, base, base_file, fleet, target, runs, seed,
                  tuple(parameters), tuple(properties), tuple(config_paths))
-
-
-def _syntax_error(message: str, file: str, text: str) -> Diagnostic:
-    # tomllib: "Expected '=' after a key in a key/value pair (at line 3, column 7)"
-    match = re.search(r"\(at line (\d+), column (\d+)\)", message)
-    if match:
-        return Diagnostic(Severity.ERROR, f"malformed sweep file (TOML): "
-                          f"{message[:match.start()].rstrip()}", file, int(match.group(1)),
-                          int(match.group(2)), code="E1101")
-    lines = text.rstrip("\n").split("\n")
-    what = message.replace("(at end of document)", "at the end of the file").strip()
-    return Diagnostic(Severity.ERROR, f"malformed sweep file (TOML): {what}", file,
-                      len(lines), len(lines[-1]) + 1, code="E1101")
 
 
 def _typed(data, key, kind, what, default, places, problem):
