@@ -61,7 +61,7 @@ def foreign_robots() -> tuple[set, set]:
 
     def foreign(entry):
         library = entry.library
-        return library is not None and library.distribution.split(" ")[0] != "colc"
+        return library is not None and not library.shipped
 
     return ({name for name, e in catalog.kinds.items() if foreign(e)},
             {name for name, e in catalog.configurations.items() if foreign(e)})

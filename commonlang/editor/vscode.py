@@ -209,7 +209,7 @@ def _installed_pairs(shipped_only=False):
 def _shipped(entry) -> bool:
     """Whether a catalog entry comes from a robot library colc itself ships."""
     library = entry.library
-    return library is not None and library.distribution.split(" ")[0] == "colc"
+    return library is not None and library.shipped
 
 
 def _choice(options):

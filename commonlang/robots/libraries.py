@@ -31,10 +31,15 @@ ENTRY_POINT_GROUP = ROBOTS
 class RobotLibrary:
     """One installed robot library."""
 
-    name: str               # the entry point's name, e.g. 'colc'
+    name: str               # the entry point's name, e.g. 'ev3dev'
     package: str            # the package it names, e.g. 'commonlang.platforms.ev3dev.robots'
     folder: Path            # where that package's robot files are
     distribution: str       # the distribution that registered it, e.g. 'colc 0.1.0'
+
+    @property
+    def shipped(self) -> bool:
+        """Whether colc itself ships this library (one of its platforms' robots)."""
+        return self.distribution.split(" ")[0] == "colc"
 
     def files(self) -> list:
         """The robot files of the library, by name."""
