@@ -137,16 +137,7 @@ class RunnerFleetMember(FleetMember):
         return self.run_events(self.records, events, stderr)
 
     def stop(self):
-        if self.process is not None and self.process.poll() is None:
-            try:
-                self.process.stdin.close()
-            except OSError:
-                pass
-            try:
-                self.process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
+        stop_child(self.process)
 
     def _read_line(self):
         """The child's next line, or None at its end; a child that lets its virtual
@@ -170,3 +161,18 @@ class RunnerFleetMember(FleetMember):
             self._buffer += chunk
         line, self._buffer = self._buffer.split(b"\n", 1)
         return line
+
+
+def stop_child(process) -> None:
+    """End a fleet member's child process, if it still runs: its stdin closed (it then
+    finishes its run and writes its last records), killed after 10 s."""
+    if process is not None and process.poll() is None:
+        try:
+            process.stdin.close()
+        except OSError:
+            pass
+        try:
+            process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()

@@ -24,6 +24,7 @@ from commonlang.platform import paho_standin
 from commonlang.platform.bridge import Bridge, BrokerAddress
 from commonlang.platform.drive_model import PULSE_HOLD_MS, servo_speed
 from commonlang.platform.errors import firmware_error
+from commonlang.platform.runner_member import stop_child
 from commonlang.platform.simulator import FleetMember
 from commonlang.platform.trace import Event, string_literal
 from commonlang.platforms.arduino.simavr.firmware_run import (
@@ -256,16 +257,7 @@ class ArduinoFleetMember(FleetMember):
         return events[:-1] + self.bridge_events + events[-1:], speeds
 
     def stop(self):
-        if self.process is not None and self.process.poll() is None:
-            try:
-                self.process.stdin.close()
-            except OSError:
-                pass
-            try:
-                self.process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
+        stop_child(self.process)
 
     def _read_line(self):
         while b"\n" not in self._buffer:
