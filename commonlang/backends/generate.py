@@ -29,6 +29,7 @@ def environment(target):
                           keep_trailing_newline=True, trim_blocks=True, lstrip_blocks=True)
         env.filters["native"] = native
         env.filters["docstring"] = docstring
+        env.filters["line_comment"] = line_comment
         _environments[target.name] = env
     return _environments[target.name]
 
@@ -60,12 +61,32 @@ def native(code, depth=0, indent="    ") -> str:
 
 
 def docstring(text, depth=1, width=88, indent="    ") -> str:
-    """A Python docstring, wrapped to `width` columns at `depth` levels."""
+    """A Python docstring of robot-file text, wrapped to `width` columns at `depth`
+    levels. The text is escaped for its place: a backslash or quote in it can neither
+    end the docstring early (three quotes in a <doc> would otherwise run what
+    follows as code) nor swallow its closing quotes, and a control character is written as
+    its escape."""
     import textwrap
 
     pad = indent * depth
-    lines = textwrap.wrap(f'"""{text}"""', width=width - len(pad)) or ['""""""']
+    # a long word stays whole: cut, it could split an escape or the closing quotes
+    lines = textwrap.wrap(f'"""{_docstring_text(str(text))}"""', width=width - len(pad),
+                          break_long_words=False) or ['""""""']
     return "\n".join(pad + line for line in lines)
+
+
+def _docstring_text(text: str) -> str:
+    escaped = text.replace("\\", "\\\\").replace('"', '\\"')
+    return "".join(ch if ch.isprintable() or ch == " " else ch.encode("unicode_escape")
+                   .decode("ascii") for ch in escaped)
+
+
+def line_comment(text) -> str:
+    """Robot-file text for a `//` line comment (C, C++, JavaScript): a backslash at
+    its end would splice the next line of code into the comment, so such a comment
+    is closed by a second `//`; a line break or control character becomes a space."""
+    flat = "".join(ch if ch.isprintable() else " " for ch in str(text)).rstrip()
+    return f"{flat} //" if flat.endswith("\\") else flat
 
 
 def program_name(program) -> str:
