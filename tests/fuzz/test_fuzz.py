@@ -68,9 +68,19 @@ def test_mutated_robot_files_get_a_located_error_or_compile(oracle, random):
 
 def test_the_mutations_reach_errors_and_compiled_programs_on_every_compiler():
     judge = Oracle(avr_every=10)
+
+    def reached(counts):
+        return counts["rejected"] >= 50 and counts["compiled"] >= 15 and \
+            counts["c++ checked"] >= 10 and counts["avr-gcc builds"] >= 1 and \
+            counts["host g++"] >= 1
+
+    # seeded inputs until every compiler has had one, at most 1,000: how many it
+    # takes moves with the corpus (new error fixtures make a HostKind draw rarer)
     try:
-        for seed in range(300):
+        for seed in range(1000):
             judge_input(Seeded(seed), judge, robots=seed % 2 == 1)
+            if seed >= 299 and reached(judge.counts):
+                break
     finally:
         judge.close()
     counts = judge.counts
