@@ -293,7 +293,7 @@ def main():
                 results = each(f"ev3-connect-{rtt}", ev3_connect, rtt)
                 rows.append((f"LongDrive at {rtt} ms RTT: connected",
                              *(r[0] for r in results)))
-                rows.append((f"  TCP connections", *(str(r[1]) for r in results)))
+                rows.append(("  TCP connections", *(str(r[1]) for r in results)))
             side_by_side("EV3: connect time after the first 6 s pass began", rows)
             bursts = each("ev3-burst", ev3_burst, count)
             side_by_side(f"EV3: a fresh message after {count} queued, answered after",

@@ -11,7 +11,12 @@ commonlang/platform/options.py.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from commonlang.cli.main import UsageError
+
+if TYPE_CHECKING:       # the annotation only: the driver loads when a command runs
+    from commonlang.driver import CompileOptions
 
 # the conventions shared with the platforms' commands live in the SDK
 from commonlang.platform.options import (  # noqa: F401 -- for the core's commands

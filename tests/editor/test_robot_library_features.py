@@ -8,7 +8,7 @@ from __future__ import annotations
 import os
 
 import pytest
-from colc_testing import ROOT, SHIPPED_ROBOTS, foreign_robots
+from colc_testing import SHIPPED_ROBOTS, foreign_robots
 from robot_library_testing import library_env, rover_site
 
 __all__ = ["rover_site"]          # the fixture, imported for the tests below

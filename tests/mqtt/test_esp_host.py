@@ -21,7 +21,7 @@ from pathlib import Path
 
 import paho.mqtt.client as mqtt
 import pytest
-from colc_testing import ROOT, run_colc, SHIPPED_ROBOTS
+from colc_testing import run_colc, SHIPPED_ROBOTS
 
 HERE = Path(__file__).resolve().parent
 HOST_ESP = HERE / "host_esp"
