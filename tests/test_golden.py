@@ -9,9 +9,9 @@ import difflib
 import os
 
 import pytest
+from colc_testing import EXAMPLES, FIXTURES, ROBOT_FOLDERS, ROOT
 
 from commonlang.driver import compile_file
-from colc_testing import EXAMPLES, FIXTURES, ROBOT_FOLDERS, ROOT
 
 GOLDEN = ROOT / "tests" / "golden"
 # the examples, and the forms of the original language colc reads as it did
@@ -20,10 +20,21 @@ GOLDEN = ROOT / "tests" / "golden"
 SOURCES = EXAMPLES + [FIXTURES / "compat" / "OriginalForms.commonlang"]
 
 
+def _library_folders() -> list[str]:
+    """Where colc's own robot files are: the checkout's folders and, for an install
+    that is not editable (CI), the installed packages' (longest first)."""
+    from commonlang.robots.libraries import installed_libraries
+
+    libraries, _ = installed_libraries()
+    found = {str(folder) for folder in ROBOT_FOLDERS}
+    found |= {str(lib.folder) for lib in libraries if lib.shipped}
+    return sorted(found, key=len, reverse=True)
+
+
 def normalised(text):
     """#line directives name robot files by absolute path; make them portable."""
-    for folder in ROBOT_FOLDERS:
-        text = text.replace(str(folder), "<colc-library>")
+    for folder in _library_folders():
+        text = text.replace(folder, "<colc-library>")
     return text
 
 

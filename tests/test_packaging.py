@@ -4,6 +4,7 @@ users (and CI) run."""
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 from colc_testing import ROOT
 
@@ -44,7 +45,13 @@ def test_the_shipped_robot_libraries_register_through_their_entry_points():
     assert problems == () and sorted(shipped) == ["arduino", "ev3dev"]
     for name, library in shipped.items():
         assert library.package == f"commonlang.platforms.{name}.robots"
-        assert library.folder == (ROOT / "commonlang" / "platforms" / name / "robots").resolve()
+        # the package's own folder: the checkout's in an editable install, else the
+        # installed copy's
+        import commonlang.platforms
+
+        installed = Path(commonlang.platforms.__file__).resolve().parent / name / "robots"
+        assert library.folder == installed
+        assert (installed / "__init__.py").is_file() and list(installed.glob("*.xml"))
 
 
 def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_path):

@@ -789,7 +789,7 @@
   </metamethod>
 
   <metamethod name="StartConnection">
-    <doc>Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (about once a second while no bridge answers or the bridge has no broker); call it on every loop.</doc>
+    <doc>Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.</doc>
     <body><![CDATA[
       // From now on every wait point serves the bridge too (docs/runtime.md).
       serialStart();
