@@ -42,12 +42,13 @@ The format is documented in docs/simulator.md.
 from __future__ import annotations
 
 import re
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-try:
+if sys.version_info >= (3, 11):
     import tomllib
-except ModuleNotFoundError:         # Python 3.10: the same parser as a package
+else:                               # Python 3.10: the same parser as a package
     import tomli as tomllib
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity

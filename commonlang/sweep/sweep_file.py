@@ -25,12 +25,13 @@ files report theirs. docs/sweeps.md documents the format.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-try:
+if sys.version_info >= (3, 11):
     import tomllib
-except ModuleNotFoundError:         # Python 3.10: the same parser as a package
+else:                               # Python 3.10: the same parser as a package
     import tomli as tomllib
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
