@@ -98,7 +98,7 @@ def package_folder(package: str):
                       "to a package's __init__.py)")
     if spec.origin and spec.origin.endswith("__init__.py"):
         return Path(spec.origin).parent, None
-    return Path(list(spec.submodule_search_locations)[0]), None
+    return Path(next(iter(spec.submodule_search_locations))), None
 
 
 GROUPS = (ROBOTS, TARGETS, BACKENDS, DEPLOYERS, SIMULATORS, COMMANDS)

@@ -1,4 +1,4 @@
-"""Regenerate commonlang/platforms/arduino/targets/arduino/core_names.txt: every name an Arduino sketch sees.
+"""Regenerate the Arduino target's core_names.txt: every name an Arduino sketch sees.
 
 (And core_macros.txt, its macros without parameters: NULL, HIGH, PORTB...)
 
@@ -201,7 +201,8 @@ def main(argv=None):
         return 1 if stale else 0
     for path, text in texts.items():
         path.write_text(text)
-        print(f"{path.relative_to(ROOT)}: {sum(1 for line in text.splitlines() if line[:1] != '#')} names")
+        names = sum(1 for line in text.splitlines() if line[:1] != "#")
+        print(f"{path.relative_to(ROOT)}: {names} names")
     return 0
 
 

@@ -187,6 +187,11 @@ Edit `scenario.toml` to say when the robots' inputs change in the simulator.
 """
 
 
+def _script_name(name: str) -> str:
+    """The script name closest to `name`: a capital first, only letters, digits, '_'."""
+    return name[:1].upper() + re.sub(r"[^A-Za-z0-9_]", "", name[1:])
+
+
 def run_new(args, console):
     from commonlang.emit import write_files
     from commonlang.robots.catalog import read_catalog
@@ -194,8 +199,8 @@ def run_new(args, console):
 
     if not _SCRIPT_NAME.match(args.name):
         raise UsageError(f"'{args.name}' is not a script name: it starts with a capital "
-                         "letter and has letters, digits and '_' (e.g. "
-                         f"'{args.name[:1].upper() + re.sub(r'[^A-Za-z0-9_]', '', args.name[1:])}')")
+                         "letter and has letters, digits and '_' "
+                         f"(e.g. '{_script_name(args.name)}')")
     folder = Path(args.name)
     if folder.exists() and (not folder.is_dir() or any(folder.iterdir())):
         raise UsageError(f"'{folder}' exists already and is not an empty folder")

@@ -8,8 +8,9 @@
 
 Exit status: 0 simulated (and, with --compare, every target agrees, or differs only
 where docs/language.md#missing-metamethods lets it: after a default for a metamethod
-a robot lacks); 1 errors in the input or the targets differ; 2 wrong usage. A fault (division by
-zero) is the program's own behaviour: it ends that run, and is compared like a call. docs/simulator.md describes it all.
+a robot lacks); 1 errors in the input or the targets differ; 2 wrong usage. A fault
+(division by zero) is the program's own behaviour: it ends that run, and is compared like
+a call. docs/simulator.md describes it all.
 """
 
 from __future__ import annotations

@@ -86,7 +86,7 @@ def place_in_body(before, variable_type=None, callee_params=None, return_type=No
     stripped = head.rstrip()
     if not stripped or stripped[-1] in ";{}":
         return Place("statement")
-    if re.search(r"\b(?:%s)\s*\Z" % "|".join(_TYPES), stripped):
+    if re.search(r"\b(?:{})\s*\Z".format("|".join(_TYPES)), stripped):
         return Place("name")                        # `int |`: a new variable's name
     if re.search(r"\belse\s*\Z", stripped):
         return Place("statement")

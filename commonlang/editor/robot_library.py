@@ -86,9 +86,8 @@ def _before(lines, line, col):
 def in_collection(lines, line, col) -> bool:
     """True when (line, col) is inside `metamethodscollection { ... }`."""
     text = _before(lines, line, col)
-    opened = None
-    for opened in _COLLECTION.finditer(text):
-        pass
+    collections = list(_COLLECTION.finditer(text))
+    opened = collections[-1] if collections else None      # the last one opened
     return opened is not None and "}" not in text[opened.end():]
 
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.fleet.toml_places import KeyPlaces, Place, read_toml
+from commonlang.fleet.toml_places import NOWHERE, KeyPlaces, Place, read_toml
 
 _TOP_LEVEL = ("fleet", "broker", "robot")
 _FLEET_KEYS = ("script", "config_path", "defines")
@@ -87,8 +87,8 @@ class FleetRobot:
     remote_dir: str = ""
     console: str = ""           # the command whose output is an SSH robot's console
     defines: dict = field(default_factory=dict)
-    place: Place = Place(0)     # its [[robot]] header
-    target_place: Place = Place(0)
+    place: Place = NOWHERE      # its [[robot]] header
+    target_place: Place = NOWHERE
 
     @property
     def connection(self) -> str:
@@ -118,7 +118,7 @@ class Fleet:
             if not variable:
                 continue
             if variable not in environ:
-                place = self.broker.places.get(key, Place(0))
+                place = self.broker.places.get(key, NOWHERE)
                 problems.append(Diagnostic(
                     Severity.ERROR, f"the environment variable {variable} is not set: "
                     f"it holds the broker's {key[:-4]}", self.file, place.line, place.col,

@@ -43,6 +43,9 @@ class Place:
     length: int = 1
 
 
+NOWHERE = Place(0)      # a value that stands in no file (line 0: no source line shown)
+
+
 class KeyPlaces:
     def __init__(self, text: str):
         self._places: dict[tuple, Place] = {}
@@ -79,7 +82,7 @@ class KeyPlaces:
             if path in self._places:
                 return self._places[path]
             path = path[:-1]
-        return Place(0)
+        return NOWHERE
 
     def key(self, *path) -> Place:
         """The key itself (for a key that should not be there)."""

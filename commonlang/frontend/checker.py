@@ -209,11 +209,11 @@ class Checker:
                                 method.name_col)
                 continue
             self.methods[method.name] = method
-            if method.name in SPECIAL_METHODS:
-                if method.return_type != VOID or method.params:
-                    self.error(method, "E0211", f"'{method.name}' must be declared 'void "
-                                       f"{method.name}()' ({SPECIAL_METHODS[method.name]})",
-                               len(method.name), col=method.name_col)
+            if method.name in SPECIAL_METHODS and (method.return_type != VOID
+                                                   or method.params):
+                self.error(method, "E0211", f"'{method.name}' must be declared 'void "
+                                   f"{method.name}()' ({SPECIAL_METHODS[method.name]})",
+                           len(method.name), col=method.name_col)
         if "loop" not in self.methods and "loop" not in misspelt:
             # docs/language.md#original-forms: the first implementation accepted it
             self.report.warning(f"script '{script.name}' has no 'void loop()' method: after "

@@ -243,10 +243,7 @@ def _syntax_diagnostic(source: SourceFile, exc) -> Diagnostic:
         # not at the start of the next line
         line, col = source.position(len(before))
         length = 1
-    if len(expected) == 1:
-        wanted = expected[0]
-    else:
-        wanted = ", ".join(expected[:-1]) + " or " + expected[-1]
+    wanted = expected[0] if len(expected) == 1 else ", ".join(expected[:-1]) + " or " + expected[-1]
     return Diagnostic(Severity.ERROR, f"expected {wanted}, found {found_text}",
                       source.path, line, col, length, tuple(notes), code="E0101",
                       fields=as_fields({"expected": expected, "found": found_text}))

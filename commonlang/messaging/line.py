@@ -6,8 +6,8 @@ holds (fields escape it), so what stands before the '@' is noise; LL is the leng
 of BODY in bytes and CCCC its CRC-16/CCITT-FALSE, both in upper-case hex. A stray
 byte inserted into a line changes its length and a changed byte its CRC, so either
 is always seen; more damage passes with a chance of 1 in 65536 at most. The board's
-side is the `bridge` helper of commonlang/platforms/arduino/robots/ArduinoShieldBot.xml; the simulator's
-stand-in bridge is in commonlang/platforms/arduino/simavr/avr_harness.c.
+side is the `bridge` helper of commonlang/platforms/arduino/robots/ArduinoShieldBot.xml;
+the simulator's stand-in bridge is in commonlang/platforms/arduino/simavr/avr_harness.c.
 """
 
 from __future__ import annotations

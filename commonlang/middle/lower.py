@@ -96,7 +96,7 @@ class Lowering:
         for symbol in self.script.globals:
             self.names[symbol] = fresh(symbol.name, taken)
             taken.add(self.names[symbol])
-        for name, method in bodies.items():
+        for name in bodies:
             final = name if name in ("loop", "setup") else fresh(name, taken)
             self.method_names[name] = final
             taken.add(final)
@@ -147,7 +147,9 @@ class Lowering:
     def _scan_calls(self, node):
         """Collect the implemented metamethods a syntax subtree calls, and whether it
         divides by something that may be zero."""
-        if (isinstance(node, s.Binary) and node.op in ("/", "%") and _needs_check(node.right)) or (isinstance(node, s.Assign) and node.op == "/=" and _needs_check(node.value)):
+        if (isinstance(node, s.Binary) and node.op in ("/", "%")
+                and _needs_check(node.right)) or \
+                (isinstance(node, s.Assign) and node.op == "/=" and _needs_check(node.value)):
             self.may_fault = True
         if isinstance(node, s.Call):
             if isinstance(node.callee, s.MetamethodDecl) and node.name in self.implemented:
@@ -290,7 +292,8 @@ class Lowering:
 
     def _statement(self, st):
         if isinstance(st, s.VarDecl):
-            init = self._expr(st.init) if st.init is not None else ir.Const(st.type, DEFAULTS[st.type])
+            init = self._expr(st.init) if st.init is not None else \
+                ir.Const(st.type, DEFAULTS[st.type])
             return ir.Declare(self._local_name(st.symbol), st.type, init, st.line)
         if isinstance(st, s.Assign):
             value = self._expr(st.value)

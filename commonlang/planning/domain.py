@@ -202,14 +202,14 @@ def ground(domain, world, observed=(), observed_true=()) -> Grounded:
         for choice in itertools.product(*(by_type.get(k, []) for k in kinds)):
             binding = dict(zip(params, choice))
 
-            def facts(uses):
+            def facts(uses, binding=binding):
                 return frozenset((u.name, tuple(binding[p] for p in u.params)) for u in uses)
-            candidates.append(dict(
-                metamethod=name, args=tuple(choice),
-                numbers=tuple(world.number(o) for o in choice), pre=facts(action.pre),
-                add=facts(action.add), delete=facts(action.delete),
-                fail_add=facts(action.fail_add), fail_delete=facts(action.fail_delete),
-                cost=action.cost, can_fail=action.can_fail, returns=impl.return_type))
+            candidates.append({
+                "metamethod": name, "args": tuple(choice),
+                "numbers": tuple(world.number(o) for o in choice), "pre": facts(action.pre),
+                "add": facts(action.add), "delete": facts(action.delete),
+                "fail_add": facts(action.fail_add), "fail_delete": facts(action.fail_delete),
+                "cost": action.cost, "can_fail": action.can_fail, "returns": impl.return_type})
     # what can ever hold: the initial facts, what an observe statement may find
     # true, and what actions can add from there (ignoring what they make false)
     possible = set(world.initial) | set(observed_true)

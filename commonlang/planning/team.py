@@ -297,7 +297,7 @@ def validate_split(plan, limit=20000) -> str | None:
     before = {j: set() for j in range(n)}
     for robot in {s.robot for s in plan.steps}:
         mine = plan.of(robot)
-        for a, b in zip(mine, mine[1:]):
+        for a, b in itertools.pairwise(mine):
             before[b].add(a)
     for h in plan.handovers:
         before[h.before].add(h.after)

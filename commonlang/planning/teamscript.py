@@ -167,7 +167,7 @@ def robot_members(plans, robot) -> str:
     before its step."""
     lines = [f"    void {PREFIX}connect() {{", "        StartConnection();",
              f'        Subscribe("{topic(plans.script, robot)}");', "    }"]
-    for number, (_, text, plan) in enumerate(plans.goals, 1):
+    for number, (_, _text, plan) in enumerate(plans.goals, 1):
         lines.append(f"    void {PREFIX}achieve_{number}() {{")
         for index in plan.of(robot):
             for h in plan.handovers:
@@ -233,7 +233,7 @@ def expand_team(program, script, plans, statements) -> list:
             setup.generated = True
             mine.methods.insert(0, setup)
         setup.body.statements.insert(0, connect)
-        _replace_achieves(mine, [n for n in statements], numbers, script)
+        _replace_achieves(mine, list(statements), numbers, script)
         scripts.append(mine)
     return scripts
 

@@ -228,5 +228,5 @@ def join_fleet(spec, output):
     link = FleetLink(spec["fleet"]["step_ms"], float(spec["duration_ms"]), output, sys.stdin)
     install_network(link)
     # the robot code's own randomness (MqttLink's backoff) follows the run's seed
-    random.seed("%s/%s" % (spec["fleet"]["seed"], spec["fleet"]["client"]))
+    random.seed("{}/{}".format(spec["fleet"]["seed"], spec["fleet"]["client"]))
     return link

@@ -82,7 +82,8 @@ class RunnerFleetMember(FleetMember):
         # the broker's address comes from the environment, as on a brick (docs/mqtt.md)
         env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", PYTHONHASHSEED="0",
                    COLC_MQTT_HOST=VIRTUAL_BROKER_HOST, COLC_MQTT_PORT="1883")
-        self._stderr = open(Path(self._folder.name) / "stderr.txt", "w+b")
+        # the child's stderr outlives start(): finish() reads and closes it
+        self._stderr = open(Path(self._folder.name) / "stderr.txt", "w+b")  # noqa: SIM115
         self.process = subprocess.Popen(
             [sys.executable, "-m", self.runner_module], stdin=subprocess.PIPE,
             stdout=subprocess.PIPE, stderr=self._stderr, env=env)

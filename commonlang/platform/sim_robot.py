@@ -2,8 +2,8 @@
 robot kind and robot configuration files.
 
 The kind says which inputs a scenario can drive (a digital pin, a mode of an EV3
-sensor port, an echo distance sensor on two pins), under which names (its own, e.g. left_whisker, and
-shared ones, e.g. bumper), and which actuators turn the wheels; pins and ports are
+sensor port, an echo distance sensor on two pins), under which names (its own, e.g.
+left_whisker, and shared ones, e.g. bumper), and which actuators turn the wheels; pins and ports are
 written as the configuration's constants, exactly as the native code uses them. The
 configuration gives the geometry (wheel diameter, track width) and, for servo
 and PWM wheels, the full speed. `bind_inputs` then turns a scenario into the timelines of
@@ -433,4 +433,4 @@ def raw_value(sim_input: SimInput, value) -> int:
         return 1 if value else 0
     if sim_input.type == "colour":
         return COLOUR_CODES.index(value) if isinstance(value, str) else int(value)
-    return int(round(float(value) * 10 ** sim_input.decimals))
+    return round(float(value) * 10 ** sim_input.decimals)

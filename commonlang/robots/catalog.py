@@ -194,7 +194,7 @@ def script_capabilities(program, catalog, known_targets) -> list:
         declared.setdefault(meta.name, meta)
     called = set(called_metamethods(program))
     out = []
-    for name, entry in sorted(catalog.configurations.items()):
+    for _, entry in sorted(catalog.configurations.items()):
         kind_entry = catalog.kinds.get(entry.robot.kind)
         status, lacks, conflicts = {}, [], []
         for meta_name, decl in declared.items():

@@ -300,8 +300,9 @@ def _compare_times(reference, other, names, tolerance):
 
 
 def compare_runs(runs, tolerance: Tolerance = DEFAULT_TOLERANCE) -> list:
-    """[Divergence | ExpectedDivergence | Agreement]: within each script of the file, every run after the
-    first compared with the first (different scripts are different behaviours)."""
+    """[Divergence | ExpectedDivergence | Agreement]: within each script of the file,
+    every run after the first compared with the first (different scripts are different
+    behaviours)."""
     by_script = {}
     for sim_run in runs:
         by_script.setdefault(sim_run.output.script, []).append(sim_run)

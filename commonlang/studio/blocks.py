@@ -20,7 +20,7 @@ world's initial fact is a block of its own that fits only in the world.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from itertools import count
+from itertools import count, pairwise
 
 from commonlang.frontend import syntax as s
 from commonlang.studio.layout import Token, closing_brace, tokens
@@ -202,7 +202,7 @@ class _Converter:
 
     @staticmethod
     def _chain(blocks):
-        for a, b in zip(blocks, blocks[1:]):
+        for a, b in pairwise(blocks):
             a["next"] = {"block": b}
         return blocks[0] if blocks else None
 

@@ -222,7 +222,10 @@ class CppWriter(Writer):
             return f"#define {c.name} {c.value}"
         if c.type == "string":
             return f"const char *const {c.name} = {self.string_literal(c.value)};"
-        value = ("true" if c.value else "false") if c.type == "boolean" else self.int_literal(c.value)
+        if c.type == "boolean":
+            value = "true" if c.value else "false"
+        else:
+            value = self.int_literal(c.value)
         return f"const {self.type(c.type)} {c.name} = {value};"
 
     def parameter(self, parameter, value) -> str:

@@ -23,6 +23,17 @@ _TOP = re.compile(r"^(?:def|class)\s+([A-Za-z_]\w*)|^([A-Za-z_]\w*)\s*(?::[^=\n]
                   re.MULTILINE)
 
 
+@functools.cache
+def _runtime_helpers() -> list[Helper]:
+    """The service layer's pieces (runtime/*.py), read once per process: they are
+    package data, the same for every back end instance."""
+    helpers = []
+    for path in sorted(_RUNTIME.glob("*.py")):
+        code = NativeCode(path.read_text(encoding="utf-8"), str(path), 1)
+        helpers.append(Helper(path.stem, code, 1))
+    return helpers
+
+
 class PythonBackend(Backend):
     name = "python"
     keyword_meaning = "a Python keyword"
@@ -47,13 +58,8 @@ class PythonBackend(Backend):
             return Import(imp.module, names) if names else None
         return imp if imp.bound_name in mentioned else None
 
-    @functools.cache
     def runtime_helpers(self):
-        helpers = []
-        for path in sorted(_RUNTIME.glob("*.py")):
-            code = NativeCode(path.read_text(encoding="utf-8"), str(path), 1)
-            helpers.append(Helper(path.stem, code, 1))
-        return helpers
+        return _runtime_helpers()
 
     def writer(self, target, program, options):
         return PythonWriter(target.types, options.trace)

@@ -138,11 +138,11 @@ class Motor:
 
     def read(self, name):
         if name == "position":
-            return str(int(round(self.position)))
+            return str(round(self.position))
         if name == "speed":
-            return str(int(round(self.speed)))
+            return str(round(self.speed))
         if name == "duty_cycle":
-            return str(int(round(100.0 * self.speed / self.max_speed)))
+            return str(round(100.0 * self.speed / self.max_speed))
         if name == "state":
             return "running" if self.command else ("holding" if self.holding else "")
         return self.attrs.get(name)
@@ -282,11 +282,11 @@ def build_tree(root, motors, motor_specs, sensors):
     """The fake sysfs: tacho-motor/motorN and lego-sensor/sensorN, files mode 0664."""
     paths = {}
     for index, (motor, spec) in enumerate(zip(motors, motor_specs)):
-        folder = os.path.join(root, "tacho-motor", "motor%d" % index)
+        folder = os.path.join(root, "tacho-motor", f"motor{index}")
         _write_files(folder, motor.files(spec["driver"]))
         paths[folder] = motor
     for index, sensor in enumerate(sensors):
-        folder = os.path.join(root, "lego-sensor", "sensor%d" % index)
+        folder = os.path.join(root, "lego-sensor", f"sensor{index}")
         _write_files(folder, sensor.files())
         paths[folder] = sensor
     return paths

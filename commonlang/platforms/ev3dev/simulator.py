@@ -45,7 +45,8 @@ def run_ev3(output, robot, inputs, duration_ms: float):
                 f"the EV3 program {Path(output.path).name} did not reach "
                 f"{duration_ms / 1000:g} s of simulated time within {timeout:g} s",
                 notes=["the virtual clock moves only when the program sleeps, waits for a "
-                       "motor or uses a device: a loop doing none of these never ends"], code="E0713")
+                       "motor or uses a device: a loop doing none of these never ends"],
+                code="E0713")
     records = [json.loads(line) for line in done.stdout.splitlines()
                if line.startswith("[")]
     return run_events(output, robot, records, events, done.stderr)

@@ -311,8 +311,9 @@ class Converter:
                 how = "its value is not copied: build with -D " \
                       f"{setting.name}=... or set COLC_{setting.name}" if setting.secret \
                     else f"default {item.value}, -D {setting.name}=... to change it"
-                (report or work.report).add(f"hard-coded {setting.doc.split(' (')[0]} -> build parameter "
-                                f"{setting.name} ({how})", item.line)
+                what = setting.doc.split(" (")[0]
+                (report or work.report).add(f"hard-coded {what} -> build parameter "
+                                            f"{setting.name} ({how})", item.line)
             if setting.secret:
                 self.secrets.append((item, path))
 
@@ -436,8 +437,8 @@ class Converter:
                            f"is now the constant {item.word}", item.line)
             new.assigns.append((item.word, kind, shown))
         if old.assignments:
-            report.add(f"{len(old.assignments)} assignment{'s' if len(old.assignments) != 1 else ''}"
-                       " -> <assign>s (names kept)")
+            plural = "s" if len(old.assignments) != 1 else ""
+            report.add(f"{len(old.assignments)} assignment{plural} -> <assign>s (names kept)")
         _semicolons(report)
 
     def _unquote_word(self, word, new, work):

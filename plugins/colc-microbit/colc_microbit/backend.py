@@ -23,7 +23,8 @@ class MicroPythonWriter(PythonWriter):
 
     def idle(self):
         # a sleep, not `pass`: loop() is called again at once (docs/language.md#loop-and-setup)
-        return ["# the script has no loop(): after its setup the robot idles (docs/language.md#loop-and-setup)",
+        return ["# the script has no loop(): after its setup the robot idles "
+                "(docs/language.md#loop-and-setup)",
                 "import utime", "utime.sleep_ms(100)"]
 
     def parameter(self, parameter, value) -> str:

@@ -40,7 +40,7 @@ def board_literal(spec: dict) -> str:
     """The spec as the stand-in reads it: a tuple literal, for the fewest bytes of
     the board's heap (see board/colc_trace.py)."""
     def series(table):
-        return {pin: tuple(int(round(n)) for point in points for n in point)
+        return {pin: tuple(round(n) for point in points for n in point)
                 for pin, points in table.items()}
 
     # one table: a pin is a sensor's (its level) or an echo's (the distance)

@@ -3,8 +3,9 @@
 By default the real generated program runs on the real firmware in QEMU
 (qemu_simulator.py). `COLC_MICROBIT_SIMULATOR=python` runs it on CPython over the
 stand-in firmware modules instead (sim_runner.py): many times faster, and what a
-fleet uses (MicrobitFleetMember: its serial line behind colc bridge's stand-in). Both read the same <simulation> elements of the robot kind (pin-input,
-echo-distance-input, pwm-wheel) and the same buggy model (buggy_model.py), and the
+fleet uses (MicrobitFleetMember: its serial line behind colc bridge's stand-in). Both
+read the same <simulation> elements of the robot kind (pin-input, echo-distance-input,
+pwm-wheel) and the same buggy model (buggy_model.py), and the
 tests check that they agree on the examples.
 """
 

@@ -26,8 +26,8 @@ Results go to stdout as JSON arrays, one a line (see commonlang/platform/python_
     ["duty", t_ms, side, share]        a wheel's effective duty changed (-1..1)
 
 In a fleet (`colc sim --fleet`) the spec holds "fleet" and the runner speaks the EV3
-runner's lockstep protocol (commonlang.platform.python_runner.FleetLink: `sync` at every step boundary,
-`go` with what reaches the robot, `mqtt` records from the paho stand-in), so the
+runner's lockstep protocol (commonlang.platform.python_runner.FleetLink: `sync` at every
+step boundary, `go` with what reaches the robot, `mqtt` records from the paho stand-in), so the
 Pi program's own MqttLink talks to the fleet's virtual broker. In an arena, a `go`
 also carries what the sensors see: [t_ms, "pin", pin, pressed] for a bumper and
 [t_ms, "echo", trigger pin, distance_cm] for an HC-SR04.

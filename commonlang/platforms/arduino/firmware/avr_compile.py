@@ -74,7 +74,8 @@ def compile_sketch(sketch_dir, board="uno", arduino_dir=None, libraries=(), cach
     `libraries` are extra library folders, searched before ~/Arduino/libraries and the
     core's own; `cache_dir` overrides the core cache location; `extra_flags` are added
     to every compile (and so to the core cache key); `progress(step, done, total)` hears
-    about the steps that take seconds. Writes X.ino.elf and X.ino.hex next to X.ino. Raises CompileError with gcc's messages (pointing wherever the sketch's
+    about the steps that take seconds. Writes X.ino.elf and X.ino.hex next to X.ino.
+    Raises CompileError with gcc's messages (pointing wherever the sketch's
     `#line` directives point) or when the firmware does not fit the board.
     """
     if isinstance(libraries, (str, os.PathLike)):

@@ -128,7 +128,8 @@ def board_profile(name: str, arduino_dir=None) -> BoardProfile:
     warn = props.get("build.warn_data_percentage")
     return BoardProfile(
         name=name, board_id=board_id, cpu_option=cpu_option, cpu_note=cpu_note,
-        title=props.get("name", board_id), cpu_label=cpu_label, mcu=need("build.mcu"), f_cpu=need("build.f_cpu"),
+        title=props.get("name", board_id), cpu_label=cpu_label, mcu=need("build.mcu"),
+        f_cpu=need("build.f_cpu"),
         build_board=need("build.board"), core=need("build.core"),
         variant=need("build.variant"), flash_max=number("upload.maximum_size"),
         ram_max=number("upload.maximum_data_size"), protocol=need("upload.protocol"),

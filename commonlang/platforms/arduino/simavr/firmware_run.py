@@ -59,12 +59,12 @@ def prepare(output, robot, inputs, duration_ms: float) -> Board:
             previous = value
             # active low: true drives the pin LOW; an idle whisker is pulled up
             level = int(value != sim_input.active_low)
-            schedule.append((int(round(t_ms * cycles_per_ms)), port, bit, level))
+            schedule.append((round(t_ms * cycles_per_ms), port, bit, level))
             if not (t_ms == 0 and value == sim_input.default):
                 events.append(Event(t_ms, "input", sim_input.name,
                                     f"{value_text(value)} ({sim_input.binding()})"))
     return Board(profile, pins, cycles_per_ms, schedule, events,
-                 int(round(duration_ms * cycles_per_ms)))
+                 round(duration_ms * cycles_per_ms))
 
 
 def build_firmware(output, board: Board, folder):

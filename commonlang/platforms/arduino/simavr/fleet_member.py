@@ -140,7 +140,8 @@ class ArduinoFleetMember(FleetMember):
                                  mqtt_module=paho_standin.module_for(self.network))
         finally:
             random.setstate(state)
-        self._stderr = open(Path(self._folder.name) / "stderr.txt", "w+b")
+        # the child's stderr outlives start(): finish() reads and closes it
+        self._stderr = open(Path(self._folder.name) / "stderr.txt", "w+b")  # noqa: SIM115
         profile = self.board.profile
         self.process = subprocess.Popen(
             [str(exe), str(firmware.elf), profile.mcu, str(profile.clock_hz),

@@ -5,7 +5,12 @@ import builtins
 import utime
 from colc_trace import clock
 
-builtins._colc_default = lambda name, v: print("\x1e", "absent", utime.ticks_diff(utime.ticks_us(), clock[0]) - clock[1], name, "default",
+
+def _now():
+    return utime.ticks_diff(utime.ticks_us(), clock[0]) - clock[1]
+
+
+builtins._colc_default = lambda name, v: print("\x1e", "absent", _now(), name, "default",
                                                sep="\x1f") or v
-builtins._colc_skipped = lambda name: print("\x1e", "absent", utime.ticks_diff(utime.ticks_us(), clock[0]) - clock[1], name, "skipped",
+builtins._colc_skipped = lambda name: print("\x1e", "absent", _now(), name, "skipped",
                                             sep="\x1f")
