@@ -130,7 +130,6 @@ _OTHER_LANGUAGES = {
     "robots/migration/secrets.py": "native code of the original robot files",
     "platforms/arduino/simavr/pin_map.py": "the Arduino core's pins_arduino.h",
     "platform/trace.py": "the argument values of a trace line (docs/simulator.md)",
-    "editor/extension_client.py": "the VS Code extension's JavaScript",
 }
 # how a regular expression spells a comment or a string literal
 _SPELLINGS = (r"//[^\n]*", r"/\*", r"\*/", r'"(?:\\.', r"'(?:\\.", r'[^"\\', r"[^'\\")

@@ -94,7 +94,9 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
             # what `colc explain` prints
             "commonlang/explanations/E0201.md",
             # colc sweep's report
-            "commonlang/sweep/report.html.jinja"} <= names
+            "commonlang/sweep/report.html.jinja",
+            # the VS Code extension's JavaScript, copied into its folder
+            "commonlang/editor/extension_src/extension.js"} <= names
     site = tmp_path / "site"
     installed = subprocess.run(pip + ["install", "-q", "--no-deps", "--no-index", "--target",
                                       str(site), str(wheel)],
@@ -116,3 +118,10 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
                                timeout=120)
     assert explained.returncode == 0, explained.stderr
     assert explained.stdout.startswith("# E0201: unknown variable\n")
+    # the extension's folder from the wheel: its JavaScript read from the package data
+    extension = subprocess.run([sys.executable, "-m", "commonlang", "editor", "vscode", "-o",
+                                "vscode"], cwd=tmp_path, env=env, capture_output=True,
+                               text=True, timeout=120)
+    assert extension.returncode == 0, extension.stderr
+    shipped = ROOT / "commonlang" / "editor" / "extension_src" / "extension.js"
+    assert (tmp_path / "vscode" / "src" / "extension.js").read_bytes() == shipped.read_bytes()

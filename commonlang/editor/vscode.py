@@ -20,7 +20,7 @@ import json
 import re
 
 from commonlang import __version__
-from commonlang.editor.extension_client import EXTENSION_JS
+from commonlang.editor.extension_client import extension_js
 from commonlang.editor.textmate import FILE_EXTENSION, SCOPE_NAME, grammar_json
 from commonlang.editor.vocabulary import vocabulary
 from commonlang.frontend import lexicon
@@ -270,10 +270,24 @@ def snippets(shipped_only=False) -> dict:
     }
 
 
+# what each command of the README's table runs
+_COMMAND_RUNS = [
+    ("Build", "`colc build SCRIPT -o build --compile`"),
+    ("Flash to a Robot", "`colc flash SCRIPT --target CONFIG --port PORT` (a picker when the "
+                         "script has several robots)"),
+    ("Simulate (show the plot)", "`colc sim SCRIPT --target CONFIG --scenario FILE --plot "
+                                 "...`, then opens the plot"),
+    ("Serial Monitor", "`colc monitor --port PORT --baud BAUD` in a terminal"),
+    ("Select Arduino Board / Select Serial Port",
+     "pick from `colc boards` / `colc ports`; saved as settings"),
+]
+
+
 def readme(snippet_table) -> str:
     """README.md of the extension (what it does, what it needs, its settings)."""
     rows = "\n".join(f"| `{s['prefix']}` | {s['description']} |"
                      for s in snippet_table.values())
+    commands = "\n".join(f"| CommonLang: {title} | {runs} |" for title, runs in _COMMAND_RUNS)
     return f"""# CommonLang for VS Code
 
 Support for CommonLang robot scripts (`.commonlang`): one robot behaviour,
@@ -299,11 +313,7 @@ editing it.
 
 | command | runs |
 |---|---|
-| CommonLang: Build | `colc build SCRIPT -o build --compile` |
-| CommonLang: Flash to a Robot | `colc flash SCRIPT --target CONFIG --port PORT` (a picker when the script has several robots) |
-| CommonLang: Simulate (show the plot) | `colc sim SCRIPT --target CONFIG --scenario FILE --plot ...`, then opens the plot |
-| CommonLang: Serial Monitor | `colc monitor --port PORT --baud BAUD` in a terminal |
-| CommonLang: Select Arduino Board / Select Serial Port | pick from `colc boards` / `colc ports`; saved as settings |
+{commands}
 
 ## Requirements
 
@@ -367,7 +377,7 @@ def extension_files(shipped_only=False) -> dict:
         CONFIGURATION_PATH: _json(language_configuration()),
         GRAMMAR_PATH: grammar_json(),
         SNIPPETS_PATH: _json(snippet_table),
-        SOURCE_PATH: EXTENSION_JS,
+        SOURCE_PATH: extension_js(),
         "README.md": readme(snippet_table),
         "LICENSE": LICENSE,
         # the package holds the bundle, not its sources or the build tools

@@ -8,6 +8,7 @@ a stand-in script (it cannot be installed here)."""
 from __future__ import annotations
 
 import os
+import sys
 import zipfile
 from pathlib import Path, PurePosixPath
 
@@ -18,6 +19,11 @@ from lxml import etree
 from commonlang import __version__
 from commonlang.editor.vscode import VSCODE_ENGINE, extension_files
 from commonlang.editor.vsix import VSIX_PATH
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
 
 VSX = "{http://schemas.microsoft.com/developer/vsx-schema/2011}"
 CONTENT_TYPES = "{http://schemas.openxmlformats.org/package/2006/content-types}"
@@ -84,8 +90,8 @@ def test_its_bundle_holds_the_language_client_and_the_commands(vsix):
 def test_the_wheel_declares_it_as_package_data():
     from colc_testing import ROOT
 
-    text = (ROOT / "pyproject.toml").read_text()
-    assert '"commonlang.editor" = ["*.vsix"]' in text
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    assert "*.vsix" in config["tool"]["setuptools"]["package-data"]["commonlang.editor"]
 
 
 def test_install_hands_it_to_vs_codes_command_line(tmp_path):
