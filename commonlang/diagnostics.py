@@ -13,6 +13,7 @@ file at once; `CompileError` is raised when a stage cannot go on.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from enum import Enum
 
@@ -41,7 +42,7 @@ class Diagnostic:
     code: str = ""
     fields: tuple[tuple[str, object], ...] = field(default=())
 
-    def get(self, name: str, default=None):
+    def get(self, name: str, default: object = None) -> object:
         """The value of the field `name`, or `default`."""
         for key, value in self.fields:
             if key == name:
@@ -57,11 +58,11 @@ class Diagnostic:
                 parts.append(str(self.col))
         return ":".join(parts)
 
-    def sort_key(self):
+    def sort_key(self) -> tuple[str, int, int]:
         return (self.file, self.line, self.col)
 
 
-def as_fields(fields) -> tuple:
+def as_fields(fields: Mapping[str, object] | None) -> tuple[tuple[str, object], ...]:
     """A dict of fields as Diagnostic.fields: (name, value) pairs, lists made tuples."""
     return tuple((name, tuple(value) if isinstance(value, list) else value)
                  for name, value in (fields or {}).items())
@@ -70,7 +71,7 @@ def as_fields(fields) -> tuple:
 class CompileError(Exception):
     """Raised by a stage that cannot continue; carries every diagnostic so far."""
 
-    def __init__(self, diagnostics):
+    def __init__(self, diagnostics: Iterable[Diagnostic]):
         self.diagnostics = list(diagnostics)
         first = self.diagnostics[0] if self.diagnostics else None
         super().__init__(f"{first.location}: {first.message}" if first else "error")
@@ -79,31 +80,33 @@ class CompileError(Exception):
 class Reporter:
     """Collects diagnostics of one run, in the order they were found."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
 
-    def error(self, message, file="", line=0, col=0, length=1, notes=(), code="",
-              fields=None):
+    def error(self, message: str, file: str = "", line: int = 0, col: int = 0,
+              length: int = 1, notes: Iterable[str] = (), code: str = "",
+              fields: Mapping[str, object] | None = None) -> None:
         self.diagnostics.append(Diagnostic(Severity.ERROR, message, file, line, col, length,
                                            tuple(notes), code, as_fields(fields)))
 
-    def warning(self, message, file="", line=0, col=0, length=1, notes=(), code="",
-                fields=None):
+    def warning(self, message: str, file: str = "", line: int = 0, col: int = 0,
+                length: int = 1, notes: Iterable[str] = (), code: str = "",
+                fields: Mapping[str, object] | None = None) -> None:
         self.diagnostics.append(Diagnostic(Severity.WARNING, message, file, line, col,
                                            length, tuple(notes), code, as_fields(fields)))
 
-    def extend(self, diagnostics):
+    def extend(self, diagnostics: Iterable[Diagnostic]) -> None:
         self.diagnostics.extend(diagnostics)
 
     @property
-    def errors(self):
+    def errors(self) -> list[Diagnostic]:
         return [d for d in self.diagnostics if d.severity is Severity.ERROR]
 
     @property
-    def warnings(self):
+    def warnings(self) -> list[Diagnostic]:
         return [d for d in self.diagnostics if d.severity is Severity.WARNING]
 
-    def raise_if_errors(self):
+    def raise_if_errors(self) -> None:
         if self.errors:
             raise CompileError(self.diagnostics)
 
@@ -113,7 +116,8 @@ _COLOURS = {Severity.ERROR: "\033[1;31m", Severity.WARNING: "\033[1;35m",
 _BOLD, _GREEN, _RESET = "\033[1m", "\033[1;32m", "\033[0m"
 
 
-def render(diag: Diagnostic, source_lines=None, colour=False) -> str:
+def render(diag: Diagnostic, source_lines: list[str] | None = None,
+           colour: bool = False) -> str:
     """Format like gcc, with the code as rustc shows it: `file:line:col:
     error[E0201]: msg`, the source line, a caret.
 
@@ -146,7 +150,7 @@ def render(diag: Diagnostic, source_lines=None, colour=False) -> str:
 _SHOWN = 120     # the most characters of a source line a diagnostic shows
 
 
-def _window(text: str, col: int) -> tuple:
+def _window(text: str, col: int) -> tuple[str, int, int]:
     """(the part of a long line around column `col`, the column within it, the last
     column of source in it): a line of a hundred thousand digits is shown as a
     screenful, with '...' for the rest."""
@@ -159,8 +163,9 @@ def _window(text: str, col: int) -> tuple:
     return shown + after, col - start + len(before), len(shown)
 
 
-def use_colour(stream) -> bool:
+def use_colour(stream: object) -> bool:
     """Colour only on a terminal, and never when NO_COLOR is set (no-color.org)."""
     if os.environ.get("NO_COLOR"):
         return False
-    return hasattr(stream, "isatty") and stream.isatty()
+    isatty = getattr(stream, "isatty", None)
+    return bool(isatty is not None and isatty())

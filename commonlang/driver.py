@@ -15,6 +15,7 @@ import gc
 import os
 import re
 import sys
+from collections.abc import Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -24,13 +25,21 @@ from commonlang import targets
 from commonlang.backends.generate import GenerateOptions, generate
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
-from commonlang.frontend.checker import check
+from commonlang.frontend import syntax
+from commonlang.frontend.checker import CheckedProgram, check
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import read_source
+from commonlang.middle import ir
 from commonlang.middle.lower import lower
 from commonlang.middle.lowering_warnings import warnings_despite_errors
-from commonlang.robots.files import search_path
-from commonlang.robots.lookup import check_parameter_roles, check_signatures, resolve
+from commonlang.robots.files import SearchPath, search_path
+from commonlang.robots.lookup import (
+    RobotFileUse,
+    check_parameter_roles,
+    check_signatures,
+    resolve,
+)
+from commonlang.robots.model import Robot
 from commonlang.robots.names import check_robot_names
 from commonlang.robots.parameters import check_defines
 from commonlang.robots.settings import check_settings
@@ -51,16 +60,17 @@ class CompileOptions:
     name -> -D value; line_directives: see backends/generate.GenerateOptions.
     """
 
-    config_paths: tuple = ()
+    config_paths: tuple[str | Path, ...] = ()
     strict: bool = False
     only: str | None = None
-    leave_out: frozenset = frozenset()
+    leave_out: frozenset[str] = frozenset()
     target_name: str | None = None
     trace: bool = False
-    defines: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    # a read-only view once made (__post_init__); a caller may pass any mapping
+    defines: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
     line_directives: str = "native"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         # callers may pass a list and a dict; keep them unchangeable
         object.__setattr__(self, "config_paths", tuple(self.config_paths))
         object.__setattr__(self, "defines", MappingProxyType(dict(self.defines)))
@@ -73,17 +83,17 @@ class Output:
     script: str
     kind: str
     config: str
-    target: object          # targets.Target
+    target: targets.Target
     path: str               # relative to the output folder, e.g. 'ArduinoShieldBot/X/X.ino'
     text: str
-    program: object         # the ir.Program it was generated from
+    program: ir.Program     # what it was generated from
 
 
 @dataclass
 class CompileResult:
-    outputs: list
-    diagnostics: list       # warnings (errors raise)
-    robot_files: list = field(default_factory=list)   # (what, name, path) read
+    outputs: list[Output]
+    diagnostics: list[Diagnostic]       # warnings (errors raise)
+    robot_files: list[RobotFileUse] = field(default_factory=list)
 
 
 @contextmanager
@@ -143,8 +153,8 @@ def compile_file(path, options: CompileOptions = CompileOptions()) -> CompileRes
             raise CompileError([Diagnostic(
                 Severity.ERROR, "expressions or statements are nested too deeply to compile",
                 str(path), line, col,
-                notes=["split the expression with local variables, or long else-if chains "
-                       "into methods"], code="E0112")]) from None
+                notes=("split the expression with local variables, or long else-if chains "
+                       "into methods",), code="E0112")]) from None
 
 
 def _deepest_position(traceback) -> tuple:
@@ -162,7 +172,7 @@ def _deepest_position(traceback) -> tuple:
         traceback = traceback.tb_next
     for frame in reversed(frames):
         for value in frame.f_locals.values():
-            if isinstance(value, Node) and getattr(value, "line", 0):
+            if isinstance(value, Node) and value.line:
                 return value.line, value.col
             position = getattr(value, "_tx_position", None)
             parser = getattr(getattr(value, "_tx_parser", None), "pos_to_linecol", None)
@@ -184,12 +194,12 @@ def _deepest_position(traceback) -> tuple:
 class FrontEnd:
     """A parsed and checked file with its robots: what every later stage starts from."""
 
-    program: object         # syntax.Program (annotated by the checker)
-    checked: object         # checker.CheckedProgram
-    robots: dict            # (kind, config) -> robots.Robot, for pairs that resolved
-    folders: list           # where robot files were looked up
-    reporter: Reporter      # every diagnostic so far
-    robot_files: list = field(default_factory=list)   # (what, name, path) read
+    program: syntax.Program     # annotated by the checker
+    checked: CheckedProgram
+    robots: dict[tuple[str, str], Robot]    # (kind, config), for pairs that resolved
+    folders: SearchPath         # where robot files were looked up
+    reporter: Reporter          # every diagnostic so far
+    robot_files: list[RobotFileUse] = field(default_factory=list)
 
 
 # the words a goal (`achieve`, `observe`) or a world block starts with: a text
@@ -217,7 +227,7 @@ def check_source(source, config_paths=(), environ=None, parser=parse,
 
         program, _ = planned(program, folders, reporter)
     checked = check(program, reporter, check_memo)
-    used = []
+    used: list[RobotFileUse] = []
     robots = resolve(program, folders, reporter, targets.available(), used)
     check_robot_names(robots, reporter)
     check_settings(robots, reporter)
@@ -244,7 +254,8 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
         reporter.extend(warnings_despite_errors(checked, robots, reporter.diagnostics,
                                                 program.file, os.path.basename(str(path))))
         raise CompileError(_sorted(reporter.diagnostics))
-    outputs, seen = [], {}
+    outputs: list[Output] = []
+    seen: dict[str, str] = {}          # path -> what it was generated for
     display_name = os.path.basename(str(path))
     for checked_script in checked.scripts:
         script = checked_script.script

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from commonlang.frontend import syntax as s
 from commonlang.frontend.constant_eval import ConstantError, NotConstant, evaluate
 from commonlang.frontend.expressions import ARITHMETIC, EQUALITY, LOGICAL, RELATIONAL
-from commonlang.frontend.syntax import BOOLEAN, INT, STRING, VOID
+from commonlang.frontend.syntax import BOOLEAN, INT, STRING, VOID, Symbol
 
 # docs/language.md, Limits: what every target can compile. Python, the EV3's language,
 # is the narrow one: "too many statically nested blocks" past 20 loops, and a
@@ -31,29 +31,18 @@ _BRACKETED = {"/", "%", "==", "!=", "<", ">", "<=", ">="}
 SPECIAL_METHODS = {"loop": "the robot calls it forever", "setup": "it runs once at start"}
 
 
-@dataclass(eq=False)
-class Symbol:
-    """A variable: a script global, a method parameter or a local."""
-
-    name: str
-    type: str
-    role: str                  # 'global', 'param', 'local'
-    line: int
-    col: int
-
-
 @dataclass
 class CheckedScript:
     script: s.Script
-    methods: dict = field(default_factory=dict)      # name -> s.Method
-    globals: list = field(default_factory=list)      # Symbols in order
+    methods: dict[str, s.Method] = field(default_factory=dict)
+    globals: list[Symbol] = field(default_factory=list)      # in order
 
 
 @dataclass
 class CheckedProgram:
     program: s.Program
-    scripts: list
-    metamethods: dict                                # name -> s.MetamethodDecl
+    scripts: list[CheckedScript]
+    metamethods: dict[str, s.MetamethodDecl]
 
 
 def article(type_name):

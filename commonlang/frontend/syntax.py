@@ -7,12 +7,13 @@ The parser (parser.py) builds these nodes from the textX model; the checker fill
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 INT, BOOLEAN, STRING, VOID = "int", "boolean", "string", "void"
 
 
-def _unset():
+def _unset() -> None:
     return None
 
 
@@ -23,6 +24,18 @@ def _unset():
 # which for a 10,000-line script cost 5 MB of peak memory.
 @dataclass(eq=False)
 class Node:
+    line: int
+    col: int
+
+
+@dataclass(eq=False)
+class Symbol:
+    """A variable, as the checker resolves a name to it: a script global, a method
+    parameter or a local (what `symbol` of a reference or declaration is)."""
+
+    name: str
+    type: str
+    role: str                  # 'global', 'param', 'local'
     line: int
     col: int
 
@@ -56,15 +69,15 @@ class StringLiteral(Expr):
 @dataclass(eq=False)
 class VarRef(Expr):
     name: str
-    symbol: object = field(default_factory=_unset, init=False)
+    symbol: Symbol | None = field(default_factory=_unset, init=False)
 
 
 @dataclass(eq=False)
 class Call(Expr):
     name: str
-    args: list
+    args: list[Expr]
     # set by the checker: a Method (user) or a MetamethodDecl (meta)
-    callee: object = field(default_factory=_unset, init=False)
+    callee: Method | MetamethodDecl | None = field(default_factory=_unset, init=False)
 
 
 @dataclass(eq=False)
@@ -90,7 +103,7 @@ class VarDecl(Node):
     name: str
     init: Expr | None
     name_col: int = 0
-    symbol: object = field(default_factory=_unset, init=False)
+    symbol: Symbol | None = field(default_factory=_unset, init=False)
 
 
 @dataclass(eq=False)
@@ -98,14 +111,14 @@ class Assign(Node):
     target: str
     op: str          # '=', '+=', '-=', '*=', '/='
     value: Expr
-    symbol: object = field(default_factory=_unset, init=False)
+    symbol: Symbol | None = field(default_factory=_unset, init=False)
 
 
 @dataclass(eq=False)
 class Increment(Node):
     target: str
     op: str          # '++' or '--'
-    symbol: object = field(default_factory=_unset, init=False)
+    symbol: Symbol | None = field(default_factory=_unset, init=False)
 
 
 @dataclass(eq=False)
@@ -115,7 +128,7 @@ class CallStmt(Node):
 
 @dataclass(eq=False)
 class Block(Node):
-    statements: list
+    statements: list[Node]
     end_line: int = 0
     end_col: int = 0
 
@@ -154,15 +167,15 @@ class Fact(Node):
     the arguments (a fact never spans lines in what the checks point at)."""
 
     name: str
-    args: list                  # object names
-    arg_cols: list = field(default_factory=list)
+    args: list[str]             # object names
+    arg_cols: list[int] = field(default_factory=list)
 
 
 @dataclass(eq=False)
 class Achieve(Node):
     """`achieve fact && fact ...;`: make the conjunction true (a goal)."""
 
-    facts: list
+    facts: list[Fact]
 
 
 @dataclass(eq=False)
@@ -178,16 +191,16 @@ class WorldObjects(Node):
     """`room hall, kitchen;` in a world block."""
 
     type: str
-    names: list
-    name_cols: list = field(default_factory=list)
+    names: list[str]
+    name_cols: list[int] = field(default_factory=list)
 
 
 @dataclass(eq=False)
 class World(Node):
     """`world { objects and initial facts }` in a script."""
 
-    objects: list               # WorldObjects
-    facts: list                 # Fact, true at the start
+    objects: list[WorldObjects]
+    facts: list[Fact]           # true at the start
 
 
 # ----- declarations -----------------------------------------------------------
@@ -196,14 +209,14 @@ class World(Node):
 class Param(Node):
     type: str
     name: str
-    symbol: object = field(default_factory=_unset, init=False)
+    symbol: Symbol | None = field(default_factory=_unset, init=False)
 
 
 @dataclass(eq=False)
 class Method(Node):
     return_type: str
     name: str
-    params: list
+    params: list[Param]
     body: Block
     name_col: int = 0
 
@@ -214,7 +227,7 @@ class GlobalVar(Node):
     name: str
     init: Expr | None
     name_col: int = 0
-    symbol: object = field(default_factory=_unset, init=False)
+    symbol: Symbol | None = field(default_factory=_unset, init=False)
 
 
 @dataclass(eq=False)
@@ -228,45 +241,45 @@ class TargetPair(Node):
 @dataclass(eq=False)
 class Script(Node):
     name: str
-    targets: list
-    globals: list
-    methods: list
+    targets: list[TargetPair]
+    globals: list[GlobalVar]
+    methods: list[Method]
     name_col: int = 0
-    worlds: list = field(default_factory=list)      # World blocks (one is allowed)
+    worlds: list[World] = field(default_factory=list)      # one is allowed
 
 
 @dataclass(eq=False)
 class MetamethodDecl(Node):
     return_type: str
     name: str
-    params: list
+    params: list[Param]
     name_col: int = 0
 
     @property
-    def signature(self):
+    def signature(self) -> str:
         return signature_text(self.return_type, self.name, [p.type for p in self.params])
 
 
 @dataclass(eq=False)
 class Program(Node):
     file: str
-    scripts: list
-    metamethods: list
+    scripts: list[Script]
+    metamethods: list[MetamethodDecl]
 
 
-def generated(node) -> bool:
+def generated(node: object) -> bool:
     """Whether the compiler made this member or statement (goals and tasks,
     commonlang/planning): it is checked and compiled, but an editor shows no
     names of it, as nothing of it is written in the file."""
     return getattr(node, "generated", False)
 
 
-def signature_text(return_type, name, param_types) -> str:
+def signature_text(return_type: str, name: str, param_types: Iterable[str]) -> str:
     """A signature as a person writes it, e.g. `void MoveForward(int)`."""
     return f"{return_type} {name}({', '.join(param_types)})"
 
 
-def expression_end(expr) -> tuple:
+def expression_end(expr: Expr) -> tuple[int, int]:
     """(line, column) just after an expression, as far as the tree tells: a call is
     taken to close right after its last argument (or its name's `()`), and the
     parentheses around a sub-expression are not in the tree."""
@@ -286,7 +299,7 @@ def expression_end(expr) -> tuple:
     return expr.line, expr.col + getattr(expr, "length", 1)
 
 
-def expression_length(expr) -> int:
+def expression_length(expr: Expr) -> int:
     """How many characters to underline for an expression: all of it when it is on
     one line, else its first character."""
     line, col = expression_end(expr)

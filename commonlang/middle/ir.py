@@ -13,13 +13,24 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from commonlang.robots.model import (
+    Constant,
+    Helper,
+    Import,
+    MetamethodImpl,
+    NativeCode,
+    Parameter,
+    RobotConfiguration,
+    RobotKind,
+)
+
 # ----- expressions ------------------------------------------------------------
 
 
 @dataclass
 class Const:
     type: str
-    value: object
+    value: int | bool | str
 
 
 @dataclass
@@ -39,7 +50,7 @@ class Var:
 @dataclass
 class Call:
     name: str
-    args: list
+    args: list[Expression]
     type: str
     meta: bool          # a metamethod (native body) rather than a user method
 
@@ -47,15 +58,15 @@ class Call:
 @dataclass
 class Unary:
     op: str             # '-' or '!'
-    operand: object
+    operand: Expression
     type: str
 
 
 @dataclass
 class Binary:
     op: str             # '+' on strings is concatenation
-    left: object
-    right: object
+    left: Expression
+    right: Expression
     type: str
     # '/' and '%' whose divisor may be 0 (a fault) or -1 (INT32_MIN / -1 wraps): the
     # script line the fault reports; 0 when the divisor is a constant that is neither
@@ -66,7 +77,7 @@ class Binary:
 class Wrap:
     """An int result that may leave 32 bits, wrapped into them (two's complement)."""
 
-    operand: object
+    operand: Expression
     type: str = "int"
 
 
@@ -74,7 +85,7 @@ class Wrap:
 class ToString:
     """An int used where a string is needed (string concatenation)."""
 
-    operand: object
+    operand: Expression
     type: str = "string"
 
 
@@ -85,7 +96,7 @@ class ToString:
 class Declare:
     name: str
     type: str
-    init: object        # always present: a declaration without one gets the default
+    init: Expression    # always present: a declaration without one gets the default
     line: int = 0
 
 
@@ -93,7 +104,7 @@ class Declare:
 class Assign:
     name: str
     op: str             # '=', '+=', '-=', '*=', '/='
-    value: object
+    value: Expression
     type: str
     line: int = 0
     wraps: bool = False  # `+=`/`-=` of a constant: bring the result back into 32 bits
@@ -115,25 +126,25 @@ class Evaluate:
 
 @dataclass
 class If:
-    condition: object
-    then: list
-    otherwise: list | None     # a list holding one If renders as else-if
+    condition: Expression
+    then: list[Statement]
+    otherwise: list[Statement] | None     # a list holding one If renders as else-if
     line: int = 0
 
 
 @dataclass
 class While:
-    condition: object
-    body: list
+    condition: Expression
+    body: list[Statement]
     line: int = 0
 
 
 @dataclass
 class For:
-    init: object
-    condition: object   # None = forever
-    step: object
-    body: list
+    init: Statement | None
+    condition: Expression | None    # None = forever
+    step: Statement | None
+    body: list[Statement]
     line: int = 0
 
 
@@ -164,13 +175,13 @@ class Break:
 
 @dataclass
 class Return:
-    value: object
+    value: Expression | None
     line: int = 0
 
 
 @dataclass
 class Block:
-    body: list
+    body: list[Statement]
     line: int = 0
 
 
@@ -181,10 +192,10 @@ class Block:
 class Function:
     name: str
     return_type: str
-    params: list                # [(name, type)]
-    body: list
+    params: list[tuple[str, str]]       # (name, type)
+    body: list[Statement]
     line: int = 0
-    globals_written: list = field(default_factory=list)
+    globals_written: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -194,16 +205,22 @@ class Program:
     script: str
     source_file: str            # as given on the command line (for the header)
     source_path: str            # absolute, for #line directives
-    kind: object                # robots.RobotKind
-    config: object              # robots.RobotConfiguration
-    imports: list
-    constants: list             # robots.Constant
-    parameters: list            # (robots.Parameter, build-time value or None)
-    helpers: list               # robots.Helper, reachable only, in file order
-    metamethods: list           # robots.MetamethodImpl, reachable only, declaration order
-    globals: list               # Declare
+    kind: RobotKind
+    config: RobotConfiguration
+    imports: list[Import]
+    constants: list[Constant]
+    parameters: list[tuple[Parameter, int | bool | str | None]]  # with its build-time value
+    helpers: list[Helper]               # reachable only, in file order
+    metamethods: list[MetamethodImpl]   # reachable only, in declaration order
+    globals: list[Declare]
     setup: Function             # robot setup code runs first, then this body
     loop: Function
-    functions: list             # the other user methods, in source order
-    runtime: set                # runtime helpers used: 'c_div', 'c_mod', 'fault', 'wrap'
-    fault: object = None        # robots.NativeCode the kind runs on a fault, or None
+    functions: list[Function]   # the other user methods, in source order
+    runtime: set[str]           # runtime helpers used: 'c_div', 'c_mod', 'fault', 'wrap'
+    fault: NativeCode | None = None     # what the kind runs on a fault
+
+
+# what an expression or a statement of a function body is (for the annotations)
+Expression = Const | Var | Call | Unary | Binary | Wrap | ToString
+Statement = (Declare | Assign | Increment | Evaluate | If | While | For | Omitted | Idle
+             | Break | Return | Block)

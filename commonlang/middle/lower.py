@@ -32,17 +32,18 @@ def fresh(name, taken):
     return candidate
 
 
-# fields of syntax nodes that never hold a child: positions, names, spellings, values,
-# and the checker's references (callee, symbol) to nodes elsewhere in the tree
-_NOT_CHILDREN = {"int", "str", "bool", "Optional[str]", "object"}
-_children_of = {}
+# fields of syntax nodes that never hold a child: positions, names, spellings, values;
+# and what the checker fills in (type, symbol, callee: references to nodes elsewhere
+# in the tree, and memos), the fields __init__ does not take
+_NOT_CHILDREN = {"int", "str", "bool", "str | None"}
+_children_of: dict[type, tuple[str, ...]] = {}
 
 
-def _children(cls) -> tuple:
+def _children(cls: type) -> tuple[str, ...]:
     """The fields of a syntax node class that may hold child nodes."""
     if cls not in _children_of:
         _children_of[cls] = tuple(f.name for f in dataclasses.fields(cls)
-                                  if f.type not in _NOT_CHILDREN)
+                                  if f.init and f.type not in _NOT_CHILDREN)
     return _children_of[cls]
 
 

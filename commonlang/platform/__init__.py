@@ -63,7 +63,7 @@ _EXPORTS = {
 __all__ = ["SDK_VERSION", *sorted(_EXPORTS)]
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> object:
     if name not in _EXPORTS:
         raise AttributeError(f"module 'commonlang.platform' has no attribute '{name}'")
     import importlib

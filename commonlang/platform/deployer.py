@@ -20,9 +20,31 @@ the `progress` callable the command passes.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Protocol
 
+from commonlang.diagnostics import Diagnostic
 from commonlang.platform.errors import UsageError
+
+if TYPE_CHECKING:
+    from commonlang.driver import Output
+
+# what a deployer is told as it works: one line at a time, for the user
+Progress = Callable[[str], None]
+# the values of its options, by argparse dest (what the command line gave)
+Settings = Mapping[str, Any]
+
+
+class Firmware(Protocol):
+    """What a deployer's firmware(...) builds (the Arduino's FirmwareResult): its
+    warnings (a compiler's), and a report of it for the user (sizes, say)."""
+
+    @property
+    def warnings(self) -> Sequence[Diagnostic]: ...
+
+    def report(self) -> str: ...
 
 
 class DeployUsageError(UsageError):
@@ -33,15 +55,16 @@ class DeployUsageError(UsageError):
 class Option:
     """One command-line option of a deployer, as argparse.add_argument takes it."""
 
-    flags: tuple
-    settings: dict = field(default_factory=dict)     # help, metavar, default, action...
+    flags: tuple[str, ...]
+    # argparse.add_argument's keywords: help, metavar, default, action...
+    settings: dict[str, Any] = field(default_factory=dict)
     build: bool = False         # also an option of `colc build --compile`
 
     @property
     def dest(self) -> str:
         # the long spelling names it: ("-p", "--port") is `port`
         long = next((f for f in self.flags if f.startswith("--")), self.flags[0])
-        return self.settings.get("dest") or long.lstrip("-").replace("-", "_")
+        return str(self.settings.get("dest") or long.lstrip("-").replace("-", "_"))
 
 
 @dataclass(frozen=True)
@@ -59,10 +82,10 @@ class Deployer:
     name = ""
     #: who it is for, in `colc flash --help` ('Arduino boards', 'ev3dev bricks')
     robots = ""
-    options: tuple = ()
+    options: tuple[Option, ...] = ()
     builds_firmware = False
 
-    def check(self, output, program_path, settings: dict) -> None:
+    def check(self, output: Output, program_path: Path, settings: Settings) -> None:
         """Raise now if deploying `program_path` (not written yet) could not start."""
 
     def board_memory(self, board: str) -> tuple[int, int] | None:
@@ -71,19 +94,21 @@ class Deployer:
         toolchain is not installed). The compiler sizes on-board work with it."""
         return None
 
-    def firmware(self, output, program_path, settings: dict, progress):
+    def firmware(self, output: Output, program_path: Path, settings: Settings,
+                 progress: Progress) -> Firmware | None:
         """Build what goes onto the robot from the written program (a FirmwareResult
         with .report() and .warnings), or None when the program itself goes."""
-        return
+        return None
 
-    def install(self, firmware, built_from, program_path):
+    def install(self, firmware: Firmware, built_from: Path, program_path: Path) -> Firmware:
         """The firmware built (in a scratch folder) from `built_from`, with what it made
         moved next to the written program at `program_path`."""
         return firmware
 
-    def artifacts(self, firmware) -> list:
+    def artifacts(self, firmware: Firmware) -> list[Path]:
         """The files the firmware put next to the program (said after a build)."""
         return []
 
-    def deploy(self, output, program_path, firmware, settings: dict, progress) -> Deployed:
+    def deploy(self, output: Output, program_path: Path, firmware: Firmware | None,
+               settings: Settings, progress: Progress) -> Deployed:
         raise NotImplementedError

@@ -10,7 +10,13 @@ from __future__ import annotations
 
 import bisect
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+
+from commonlang.platform.sim_robot import Wheel
+
+# a wheel's speed changes: [(t_ms, mm_per_s)], each holding until the next
+SpeedChanges = list[tuple[float, float]]
 
 # A continuous-rotation servo keeps turning for a moment after its last pulse and
 # then stops; the Shield-Bot's frames are 20 ms apart, so 30 ms without a pulse
@@ -26,7 +32,8 @@ class Pose:
     heading_deg: float        # 0 = +x, counter-clockwise positive
 
 
-def servo_speeds(pulses, wheel, full_speed_rpm: float, wheel_diameter_mm: float):
+def servo_speeds(pulses: Sequence[tuple[float, float, float]], wheel: Wheel,
+                 full_speed_rpm: float, wheel_diameter_mm: float) -> SpeedChanges:
     """[(t_ms, mm_per_s)] of one servo wheel from its pulses [(start_ms, end_ms, us)].
 
     The speed follows the pulse's offset from stop-us along a quarter sine that
@@ -36,7 +43,8 @@ def servo_speeds(pulses, wheel, full_speed_rpm: float, wheel_diameter_mm: float)
     and a linear curve would turn that into a steady drift. The sign is the wheel's
     `forward`; a speed holds until the next pulse or PULSE_HOLD_MS after this one.
     """
-    changes, current = [], 0.0
+    changes: SpeedChanges = []
+    current = 0.0
     for index, (start, end, width) in enumerate(pulses):
         speed = servo_speed(width, wheel, full_speed_rpm, wheel_diameter_mm)
         if speed != current:
@@ -49,20 +57,23 @@ def servo_speeds(pulses, wheel, full_speed_rpm: float, wheel_diameter_mm: float)
     return changes
 
 
-def servo_speed(width_us, wheel, full_speed_rpm: float, wheel_diameter_mm: float) -> float:
+def servo_speed(width_us: float, wheel: Wheel, full_speed_rpm: float,
+                wheel_diameter_mm: float) -> float:
     """The wheel surface speed (mm/s) one pulse of width_us sets (see servo_speeds)."""
     full_mm_s = full_speed_rpm / 60.0 * math.pi * wheel_diameter_mm
     offset = max(-1.0, min(1.0, (width_us - wheel.stop_us) / float(wheel.full_us)))
     return round(math.sin(offset * math.pi / 2) * full_mm_s * wheel.forward, 1)
 
 
-def motor_speeds(speed_changes, wheel, wheel_diameter_mm: float):
+def motor_speeds(speed_changes: Sequence[tuple[float, float]], wheel: Wheel,
+                 wheel_diameter_mm: float) -> SpeedChanges:
     """[(t_ms, mm_per_s)] of one motor wheel from its speeds [(t_ms, counts_per_s)]."""
     mm_per_count = math.pi * wheel_diameter_mm / wheel.count_per_rot
     return [(t, counts * mm_per_count * wheel.forward) for t, counts in speed_changes]
 
 
-def pwm_speeds(duty_changes, wheel, full_speed_rpm: float, wheel_diameter_mm: float):
+def pwm_speeds(duty_changes: Sequence[tuple[float, float]], wheel: Wheel,
+               full_speed_rpm: float, wheel_diameter_mm: float) -> SpeedChanges:
     """[(t_ms, mm_per_s)] of one PWM wheel from its effective duty cycles
     [(t_ms, -1..1)] (sim_robot.py: enable times forward minus backward)."""
     full_mm_s = full_speed_rpm / 60.0 * math.pi * wheel_diameter_mm
@@ -70,8 +81,10 @@ def pwm_speeds(duty_changes, wheel, full_speed_rpm: float, wheel_diameter_mm: fl
     return [(t, round(duty * full_mm_s * wheel.forward, 1) + 0.0) for t, duty in duty_changes]
 
 
-def integrate_path(left, right, track_width_mm: float, end_ms: float, start=(0.0, 0.0, 90.0),
-                   step_ms: float = 20.0):
+def integrate_path(left: Sequence[tuple[float, float]], right: Sequence[tuple[float, float]],
+                   track_width_mm: float, end_ms: float,
+                   start: tuple[float, float, float] = (0.0, 0.0, 90.0),
+                   step_ms: float = 20.0) -> list[Pose]:
     """The path [Pose] for wheel speed changes `left`/`right` [(t_ms, mm_per_s)].
 
     Poses are given at every speed change and at least every `step_ms`, so a plot of
@@ -98,7 +111,8 @@ def integrate_path(left, right, track_width_mm: float, end_ms: float, start=(0.0
     return poses
 
 
-def advance_pose(x, y, heading, v_left, v_right, track, dt):
+def advance_pose(x: float, y: float, heading: float, v_left: float, v_right: float,
+                 track: float, dt: float) -> tuple[float, float, float]:
     """The pose after dt seconds at constant wheel speeds (heading in radians)."""
     v = (v_left + v_right) / 2.0
     omega = (v_right - v_left) / track
@@ -112,7 +126,7 @@ def advance_pose(x, y, heading, v_left, v_right, track, dt):
     return x, y, new_heading
 
 
-def pose_at(poses, t_ms: float) -> Pose:
+def pose_at(poses: Sequence[Pose], t_ms: float) -> Pose:
     """The pose at t_ms, interpolated between the two poses around it (they are at
     most a step apart, so a straight line between them is close enough)."""
     times = [p.t_ms for p in poses]

@@ -6,6 +6,9 @@ file it is about (a sketch, a .hex image) or none, and carries hints as notes.
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterable
+
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 
 # Wrong use of the command line or of an option (the CLI's exit status 2): a
@@ -16,7 +19,8 @@ from commonlang.exit_status import UsageError
 __all__ = ["UsageError", "firmware_error"]
 
 
-def firmware_error(message, notes=(), file="", line=0, code="E0801") -> CompileError:
+def firmware_error(message: str, notes: Iterable[str] = (), file: str | os.PathLike[str] = "",
+                   line: int = 0, code: str = "E0801") -> CompileError:
     """A CompileError holding one error diagnostic; the caller raises it. `code` is
     the diagnostic code; E0801 (a tool or the board failed) unless a more precise
     one is known, so that a platform plug-in needs to know none."""

@@ -9,6 +9,8 @@ from __future__ import annotations
 import argparse
 import re
 import sys
+from collections.abc import Sequence
+from typing import Any
 
 from commonlang.platform.errors import UsageError
 
@@ -19,14 +21,14 @@ DURATION_UNITS_MS = {"ms": 1.0, "s": 1000.0, "min": 60_000.0}
 _DURATION = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*(ms|s|min)?\s*$")
 
 
-def warn_deprecated(old: str, new: str):
+def warn_deprecated(old: str, new: str) -> None:
     """The one-line warning an old spelling gets for the release it still works."""
     print(f"colc: warning: {old} is deprecated and will be removed in the next release; "
           f"write {new}", file=sys.stderr)
 
 
 def parse_duration(option: str, text: str, legacy_unit: str | None = None,
-                   warn=True) -> float:
+                   warn: bool = True) -> float:
     """Milliseconds from a duration with its unit ('500ms', '10s', '2min'); a
     UsageError naming `option` otherwise. A bare number is refused with the hint,
     since it meant milliseconds to one command and seconds to another; where an
@@ -54,15 +56,20 @@ class DurationAction(argparse.Action):
     """Stores a duration option's value in milliseconds (parse_duration); a refused
     value is a UsageError, which `colc` prints as `colc: error: --duration: ...`."""
 
-    def __init__(self, option_strings, dest, legacy_unit=None, new=None, **kwargs):
+    def __init__(self, option_strings: Sequence[str], dest: str,
+                 legacy_unit: str | None = None, new: str | None = None,
+                 **kwargs: Any) -> None:
         self.legacy_unit, self.new = legacy_unit, new
         super().__init__(option_strings, dest, **kwargs)
 
-    def __call__(self, parser, namespace, values, option_string=None):
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: str | Sequence[Any] | None, option_string: str | None = None) -> None:
+        option = option_string or "/".join(self.option_strings)
+        assert isinstance(values, str)   # nargs is never set: one word
         if self.new:                     # an old spelling of the option
-            warn_deprecated(option_string, self.new)
+            warn_deprecated(option, self.new)
         # (an old spelling warns once, not again for its unit-less number)
-        setattr(namespace, self.dest, parse_duration(option_string, values,
+        setattr(namespace, self.dest, parse_duration(option, values,
                                                      self.legacy_unit, warn=not self.new))
 
 
@@ -70,17 +77,20 @@ class DeprecatedAlias(argparse.Action):
     """An option's old spelling: works as the new one, with a warning, for one
     release. Hidden from --help (docs/cli.md lists the old spellings)."""
 
-    def __init__(self, option_strings, dest, new="", **kwargs):
+    def __init__(self, option_strings: Sequence[str], dest: str, new: str = "",
+                 **kwargs: Any) -> None:
         self.new = new
         super().__init__(option_strings, dest, **kwargs)
 
-    def __call__(self, parser, namespace, values, option_string=None):
-        warn_deprecated(option_string, self.new)
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: str | Sequence[Any] | None, option_string: str | None = None) -> None:
+        warn_deprecated(option_string or "/".join(self.option_strings), self.new)
         setattr(namespace, self.dest, values)
 
 
-def add_duration_option(parser, what="stop after TIME", default="run until Ctrl-C",
-                        legacy_unit=None, old_seconds=False):
+def add_duration_option(parser: argparse.ArgumentParser,
+                        what: str = "stop after TIME", default: str = "run until Ctrl-C",
+                        legacy_unit: str | None = None, old_seconds: bool = False) -> None:
     """--duration TIME, in milliseconds in args.duration (None when not given);
     `old_seconds` also takes the old `--seconds S` for one release."""
     parser.add_argument("--duration", metavar="TIME", action=DurationAction,
@@ -92,14 +102,14 @@ def add_duration_option(parser, what="stop after TIME", default="run until Ctrl-
                             help=argparse.SUPPRESS)
 
 
-def add_port_option(parser):
+def add_port_option(parser: argparse.ArgumentParser) -> None:
     """-p/--port: the serial port of a board, as arduino-cli spells it."""
     parser.add_argument("-p", "--port", default="auto",
                         help="the serial port of the board, or auto: the one connected "
                              "Arduino-like port (default: auto)")
 
 
-def add_baud_option(parser):
+def add_baud_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--baud", type=int, default=DEFAULT_BAUD, metavar="N",
                         help=f"serial speed in baud (default: {DEFAULT_BAUD}, the shipped "
                              f"robots' SERIAL_BAUD)")

@@ -27,8 +27,12 @@ that carries several connections (the fleet's coordinator, where each Arduino
 robot's `colc bridge` runs).
 """
 
+from __future__ import annotations
+
 import enum
 import types
+from collections.abc import Callable
+from typing import Any, Protocol
 
 from commonlang.messaging.topics import topic_matches
 
@@ -39,10 +43,26 @@ MQTT_ERR_SUCCESS = 0
 MQTT_ERR_NO_CONN = 4
 CONNACK_ACCEPTED = 0
 
-_network = None
 
 
-def attach(network):
+class Network(Protocol):
+    """What carries a stand-in's connections (python_runner.FleetLink, or one robot's
+    link at the fleet's coordinator)."""
+
+    def now(self) -> float: ...
+
+    def send(self, op: str, *args: object) -> None: ...
+
+    def due(self) -> list[list[Any]]: ...
+
+
+# a callback a program sets on its Client (on_connect, on_message, ...)
+Callback = Callable[..., object]
+
+_network: Network | None = None
+
+
+def attach(network: Network) -> None:
     """Use `network` for every Client from now on."""
     global _network
     _network = network
@@ -54,7 +74,7 @@ class CallbackAPIVersion(enum.Enum):
 
 
 class MQTTMessage:
-    def __init__(self, topic, payload):
+    def __init__(self, topic: str, payload: bytes) -> None:
         self.topic = topic
         self.payload = payload
         self.qos = 0
@@ -63,17 +83,17 @@ class MQTTMessage:
 
 
 class MQTTMessageInfo:
-    def __init__(self, rc, mid):
+    def __init__(self, rc: int, mid: int | None) -> None:
         self.rc, self.mid = rc, mid
 
-    def is_published(self):
+    def is_published(self) -> bool:
         return self.rc == MQTT_ERR_SUCCESS
 
-    def wait_for_publish(self, timeout=None):
+    def wait_for_publish(self, timeout: float | None = None) -> None:
         pass
 
 
-def module_for(network):
+def module_for(network: Network) -> types.SimpleNamespace:
     """A `paho.mqtt.client` whose Clients all use `network`."""
     client = type("Client", (Client,), {"network": network})
     return types.SimpleNamespace(Client=client, CallbackAPIVersion=CallbackAPIVersion,
@@ -83,11 +103,11 @@ def module_for(network):
                                  MQTT_ERR_NO_CONN=MQTT_ERR_NO_CONN)
 
 
-def topic_matches_sub(sub, topic):
+def topic_matches_sub(sub: str, topic: str) -> bool:
     return topic_matches(sub, topic)
 
 
-def _payload_text(payload):
+def _payload_text(payload: object) -> str:
     """What travels to the coordinator: text; bytes that are not UTF-8 survive the
     trip through JSON as escaped surrogates."""
     if payload is None:
@@ -101,10 +121,10 @@ class Client:
     """One connection of the robot's, carried by the fleet's coordinator."""
 
     IDLE, CONNECTING, CONNECTED = "idle", "connecting", "connected"
-    network = None            # module_for() binds one; else attach()'s
+    network: Network | None = None      # module_for() binds one; else attach()'s
 
-    def __init__(self, callback_api_version=CallbackAPIVersion.VERSION1, client_id="",
-                 *args, **kwargs):
+    def __init__(self, callback_api_version: CallbackAPIVersion | str = CallbackAPIVersion.VERSION1,
+                 client_id: str = "", *args: object, **kwargs: object) -> None:
         if not isinstance(callback_api_version, CallbackAPIVersion):
             # paho 1.x: Client(client_id="", ...) with the id first
             client_id, callback_api_version = callback_api_version or client_id, \
@@ -113,53 +133,64 @@ class Client:
         self.client_id = client_id
         self.userdata = kwargs.get("userdata")
         self.state = self.IDLE
-        self.on_connect = self.on_disconnect = self.on_message = None
+        self.on_connect: Callback | None = None
+        self.on_disconnect: Callback | None = None
+        self.on_message: Callback | None = None
         self._mid = 0
         self._net = self.network or _network
 
-    def username_pw_set(self, username, password=None):
+    def _link(self) -> Network:
+        # connect() makes sure there is one before any other call can need it
+        assert self._net is not None
+        return self._net
+
+    def username_pw_set(self, username: str, password: str | None = None) -> None:
         self.username, self.password = username, password
 
-    def _next_mid(self):
+    def _next_mid(self) -> int:
         self._mid += 1
         return self._mid
 
-    def connect(self, host, port=1883, keepalive=60, *args, **kwargs):
+    def connect(self, host: str, port: int = 1883, keepalive: int = 60, *args: object,
+                **kwargs: object) -> int:
         if self._net is None:
             raise OSError("no fleet network attached to the paho stand-in")
         self._net.send("connect")
         self.state = self.CONNECTING
         return MQTT_ERR_SUCCESS
 
-    def disconnect(self, *args, **kwargs):
+    def disconnect(self, *args: object, **kwargs: object) -> int:
         if self.state != self.IDLE:
-            self._net.send("disconnect")
+            self._link().send("disconnect")
             self.state = self.IDLE
         return MQTT_ERR_SUCCESS
 
-    def subscribe(self, topic, qos=0, *args, **kwargs):
+    def subscribe(self, topic: str, qos: int = 0, *args: object,
+                  **kwargs: object) -> tuple[int, int | None]:
         if self.state != self.CONNECTED:
             return MQTT_ERR_NO_CONN, None
-        self._net.send("subscribe", topic)
+        self._link().send("subscribe", topic)
         return MQTT_ERR_SUCCESS, self._next_mid()
 
-    def unsubscribe(self, topic, *args, **kwargs):
+    def unsubscribe(self, topic: str, *args: object,
+                    **kwargs: object) -> tuple[int, int | None]:
         if self.state != self.CONNECTED:
             return MQTT_ERR_NO_CONN, None
-        self._net.send("unsubscribe", topic)
+        self._link().send("unsubscribe", topic)
         return MQTT_ERR_SUCCESS, self._next_mid()
 
-    def publish(self, topic, payload=None, qos=0, retain=False, *args, **kwargs):
+    def publish(self, topic: str, payload: object = None, qos: int = 0, retain: bool = False,
+                *args: object, **kwargs: object) -> MQTTMessageInfo:
         if self.state != self.CONNECTED:
             return MQTTMessageInfo(MQTT_ERR_NO_CONN, None)
-        self._net.send("publish", topic, _payload_text(payload))
+        self._link().send("publish", topic, _payload_text(payload))
         return MQTTMessageInfo(MQTT_ERR_SUCCESS, self._next_mid())
 
-    def loop(self, timeout=1.0, *args, **kwargs):
+    def loop(self, timeout: float = 1.0, *args: object, **kwargs: object) -> int:
         """Hand over what reached the robot by now, running the callbacks."""
         if self.state == self.IDLE:
             return MQTT_ERR_NO_CONN
-        for delivery in self._net.due():
+        for delivery in self._link().due():
             kind = delivery[0]
             if kind == "connack" and self.state == self.CONNECTING:
                 self.state = self.CONNECTED
@@ -178,7 +209,7 @@ class Client:
                         self.on_disconnect(self, self.userdata, 7)
         return MQTT_ERR_SUCCESS
 
-    def _call(self, callback, flags, reason):
+    def _call(self, callback: Callback | None, flags: dict[str, int], reason: int) -> None:
         if callback is None:
             return
         if self.version == CallbackAPIVersion.VERSION2:

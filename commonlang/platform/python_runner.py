@@ -40,14 +40,27 @@ stand-in, whose traffic goes out as
 This module runs inside the runner's process: it imports nothing of the compiler.
 """
 
+from __future__ import annotations
+
 import json
 import os
 import runpy
 import sys
 import traceback
+from collections.abc import Callable
+from typing import IO, Any, Protocol
 
 # what one printed line costs on the virtual clock, unless the runner says otherwise
 LINE_COST_MS = 0.1
+
+
+class Clock(Protocol):
+    """A runner's virtual clock: simulated milliseconds since the start."""
+
+    @property
+    def now(self) -> float: ...
+
+    def advance(self, ms: float) -> None: ...
 
 
 class TimeUp(BaseException):
@@ -60,16 +73,22 @@ class FleetLink:
     stand-in: the clock stops at each step boundary to exchange traffic with the
     coordinator (see the module's doc)."""
 
-    def __init__(self, step_ms, end_ms, output, commands):
+    def __init__(self, step_ms: float, end_ms: float, output: Output,
+                 commands: IO[str]) -> None:
         self.step = float(step_ms)
         self.end = end_ms
         self.output, self.commands = output, commands
         self.steps = 1                # the next boundary is steps * step
-        self.pending = []             # deliveries [t_ms, kind, ...], by time
-        self.clock = None
-        self.on_inputs = None         # takes the arena's input changes of a `go`
+        self.pending: list[list[Any]] = []    # deliveries [t_ms, kind, ...], by time
+        self.clock: Clock | None = None       # the runner's, once it has made it
+        # takes the arena's input changes of a `go`
+        self.on_inputs: Callable[[list[Any]], None] | None = None
 
-    def reach(self, target, move_to):
+    def _clock(self) -> Clock:
+        assert self.clock is not None, "the runner sets the clock before the program runs"
+        return self.clock
+
+    def reach(self, target: float, move_to: Callable[[float], None]) -> None:
         """Move the clock towards target, stopping at every boundary before the end."""
         while True:
             boundary = self.steps * self.step
@@ -79,7 +98,7 @@ class FleetLink:
             self.sync(boundary)
             self.steps += 1
 
-    def sync(self, boundary):
+    def sync(self, boundary: float) -> None:
         self.output.record("sync", boundary)
         self.output.stream.flush()
         line = self.commands.readline()
@@ -92,21 +111,21 @@ class FleetLink:
         self.pending.sort(key=lambda delivery: delivery[0])
 
     # the paho stand-in's network
-    def now(self):
-        return self.clock.now
+    def now(self) -> float:
+        return self._clock().now
 
-    def send(self, op, *args):
-        self.output.record("mqtt", self.clock.now, op, *args)
+    def send(self, op: str, *args: object) -> None:
+        self.output.record("mqtt", self._clock().now, op, *args)
 
-    def due(self):
+    def due(self) -> list[list[Any]]:
         count = 0
-        while count < len(self.pending) and self.pending[count][0] <= self.clock.now:
+        while count < len(self.pending) and self.pending[count][0] <= self._clock().now:
             count += 1
         due, self.pending = self.pending[:count], self.pending[count:]
         return [delivery[1:] for delivery in due]
 
 
-def install_network(link):
+def install_network(link: FleetLink) -> None:
     """Make the stand-in the program's paho.mqtt.client."""
     import types
 
@@ -115,7 +134,9 @@ def install_network(link):
     paho_standin.attach(link)
     paho, paho_mqtt = types.ModuleType("paho"), types.ModuleType("paho.mqtt")
     paho.__path__, paho_mqtt.__path__ = [], []
-    paho.mqtt, paho_mqtt.client = paho_mqtt, paho_standin
+    # (attributes set on fresh module objects: mypy cannot know them)
+    paho.mqtt = paho_mqtt                   # type: ignore[attr-defined]
+    paho_mqtt.client = paho_standin         # type: ignore[attr-defined]
     sys.modules.update({"paho": paho, "paho.mqtt": paho_mqtt,
                         "paho.mqtt.client": paho_standin})
 
@@ -123,10 +144,10 @@ def install_network(link):
 class Output:
     """Writes the result records to the runner's own stdout."""
 
-    def __init__(self, stream):
+    def __init__(self, stream: IO[str]) -> None:
         self.stream = stream
 
-    def record(self, *fields):
+    def record(self, *fields: object) -> None:
         self.stream.write(json.dumps(fields) + "\n")
 
 
@@ -134,12 +155,13 @@ class ProgramOutput:
     """The program's sys.stdout or sys.stderr (both are the brick's console): each
     complete line becomes a record at its time."""
 
-    def __init__(self, clock, output, stream="stdout", line_cost_ms=LINE_COST_MS):
+    def __init__(self, clock: Clock, output: Output, stream: str = "stdout",
+                 line_cost_ms: float = LINE_COST_MS) -> None:
         self.clock, self.output, self.buffer = clock, output, ""
         self.stream = stream
         self.line_cost_ms = line_cost_ms
 
-    def write(self, text):
+    def write(self, text: str) -> int:
         self.buffer += text
         while "\n" in self.buffer:
             line, self.buffer = self.buffer.split("\n", 1)
@@ -147,49 +169,50 @@ class ProgramOutput:
             self.clock.advance(self.line_cost_ms)
         return len(text)
 
-    def flush(self):
+    def flush(self) -> None:
         pass
 
-    def close_line(self):
+    def close_line(self) -> None:
         """A last line without its newline still counts."""
         if self.buffer:
             self.output.record("line", self.clock.now, self.buffer, self.stream)
             self.buffer = ""
 
-    def isatty(self):
+    def isatty(self) -> bool:
         return False
 
 
-def trace_hooks(clock, output):
+def trace_hooks(clock: Clock, output: Output) -> dict[str, Callable[..., Any]]:
     """The functions a traced program calls to report what it does."""
 
-    def trace(name, *args):
+    def trace(name: str, *args: object) -> None:
         output.record("meta", clock.now, name, list(args))
 
-    def default(name, value):
+    def default(name: str, value: object) -> object:
         output.record("absent", clock.now, name, "default")
         return value
 
-    def skipped(name):
+    def skipped(name: str) -> None:
         output.record("absent", clock.now, name, "skipped")
 
-    def fault(line):
+    def fault(line: int) -> None:
         output.record("fault", clock.now, line)
 
     return {"_colc_trace": trace, "_colc_default": default, "_colc_skipped": skipped,
             "_colc_fault": fault}
 
 
-def _error_location(exc, program):
+def _error_location(exc: BaseException, program: str) -> tuple[str, int]:
     """The innermost frame of the exception that is in the program itself."""
     frames = [f for f in traceback.extract_tb(exc.__traceback__)
               if os.path.abspath(f.filename) == program]
     if frames:
-        return frames[-1].filename, frames[-1].lineno
+        return frames[-1].filename, frames[-1].lineno or 0
     return program, 0
 
 
-def run_program(program, clock, output, line_cost_ms=LINE_COST_MS) -> tuple:
+def run_program(program: str, clock: Clock, output: Output,
+                line_cost_ms: float = LINE_COST_MS) -> tuple[str, str, str, int]:
     """Run the generated program as __main__ with the trace hooks, its console on the
     trace as `line` records, until it ends or the virtual clock reaches the end;
     (reason, message, file, line) for the `end` record: 'time', 'exit' or 'error'
@@ -218,7 +241,7 @@ def run_program(program, clock, output, line_cost_ms=LINE_COST_MS) -> tuple:
     return reason, message, file, line
 
 
-def join_fleet(spec, output):
+def join_fleet(spec: dict[str, Any], output: Output) -> FleetLink | None:
     """In a fleet (the spec says so): the lockstep link to the coordinator, with the
     network in place of paho's; None for a run on its own."""
     if "fleet" not in spec:

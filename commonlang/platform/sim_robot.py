@@ -13,11 +13,51 @@ this robot's own inputs.
 from __future__ import annotations
 
 import re
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Protocol
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity, as_fields
 from commonlang.robots.files import load_xml
+from commonlang.robots.model import RobotConfiguration
+
+if TYPE_CHECKING:
+    from commonlang.middle.ir import Program
+
+# an element of a robot file as lxml reads it (lxml ships no type information)
+XmlElement = Any
+# what an input reads at a time: true/false, a number, a colour (a name or its code)
+InputValue = bool | int | float | str
+# an input's timeline, bound for one robot: ((t_ms, value), ...) from t = 0
+Timeline = tuple[tuple[float, InputValue], ...]
+
+
+class ElementReader(Protocol):
+    """What loading asks of the simulator that will run the robot (a Simulator):
+    its name and the <simulation> elements it reads."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def elements(self) -> frozenset[str]: ...
+
+
+class ScenarioTimeline(Protocol):
+    """One input's changes as a scenario file sets them (sim.scenario.Timeline)."""
+
+    name: str
+    line: int
+    points: Sequence[tuple[float, object]]
+
+
+class ScenarioInputs(Protocol):
+    """What binding reads of a scenario (sim.scenario.Scenario): its file, and the
+    timelines of each [inputs...] section by scope ("" for [inputs])."""
+
+    file: str
+    inputs: Mapping[str, Mapping[str, ScenarioTimeline]]
+    scope_lines: Mapping[str, int]
 
 # ColorSensor.color codes, so a scenario may write colour = "red"
 COLOUR_CODES = ("none", "black", "blue", "green", "yellow", "red", "white", "brown")
@@ -29,8 +69,8 @@ class Shared:
     """A shared input name and, for a number input, what true/false mean."""
 
     name: str
-    when_true: object = None
-    when_false: object = None
+    when_true: InputValue | None = None
+    when_false: InputValue | None = None
 
 
 @dataclass(frozen=True)
@@ -39,8 +79,8 @@ class SimInput:
 
     name: str
     type: str                       # boolean, number, colour
-    default: object
-    shared: tuple                   # Shared
+    default: InputValue
+    shared: tuple[Shared, ...]
     line: int
     # Arduino: the pin and the level that means true
     pin: int | None = None
@@ -99,14 +139,14 @@ class SimRobot:
     config: str
     kind_file: str
     config_file: str
-    inputs: list = field(default_factory=list)          # SimInput
-    wheels: dict = field(default_factory=dict)          # side -> Wheel
+    inputs: list[SimInput] = field(default_factory=list)
+    wheels: dict[str, Wheel] = field(default_factory=dict)      # by side
     wheel_diameter_mm: float = 0.0
     track_width_mm: float = 0.0
     servo_full_rpm: float | None = None
     pwm_full_rpm: float | None = None
 
-    def input_names(self):
+    def input_names(self) -> list[str]:
         """Every name a scenario may use for this robot: own names, then shared ones."""
         names = [i.name for i in self.inputs]
         for sim_input in self.inputs:
@@ -114,7 +154,8 @@ class SimRobot:
         return names
 
 
-def _error(message, file, line=0, notes=()):
+def _error(message: str, file: str, line: int | None = 0,
+           notes: Sequence[str] = ()) -> CompileError:
     # every problem of a robot file's <simulation> section is one kind of problem
     return CompileError([Diagnostic(Severity.ERROR, message, str(file), line or 0,
                                     notes=tuple(notes), code="E0707")])
@@ -123,26 +164,28 @@ def _error(message, file, line=0, notes=()):
 class _Constants:
     """Resolves a <simulation> attribute: a configuration constant or a literal."""
 
-    def __init__(self, config):
+    def __init__(self, config: RobotConfiguration) -> None:
         self.values = {c.name: c.value for c in config.constants}
         self.config = config
 
-    def integer(self, text, element, attribute, file):
+    def integer(self, text: str, element: XmlElement, attribute: str, file: str) -> int:
         if re.fullmatch(r"-?\d+", text):
             return int(text)
-        if text in self.values and isinstance(self.values[text], int) \
-                and not isinstance(self.values[text], bool):
-            return self.values[text]
+        value = self.values.get(text)
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
         raise self._missing(text, "int", element, attribute, file)
 
-    def port(self, text, element, attribute, file):
-        if text in self.values and isinstance(self.values[text], str):
-            return self.values[text]
+    def port(self, text: str, element: XmlElement, attribute: str, file: str) -> str:
+        value = self.values.get(text)
+        if isinstance(value, str):
+            return value
         if _PORT_LITERAL.match(text):
             return text
         raise self._missing(text, "string", element, attribute, file)
 
-    def _missing(self, text, what, element, attribute, file):
+    def _missing(self, text: str, what: str, element: XmlElement, attribute: str,
+                 file: str) -> CompileError:
         return _error(f"<{element.tag} {attribute}=\"{text}\">: robot configuration "
                       f"'{self.config.name}' has no {what} constant '{text}'", file,
                       element.sourceline,
@@ -150,7 +193,7 @@ class _Constants:
                              f"{', '.join(sorted(self.values)) or 'none'}"])
 
 
-def load_robot(program, simulator) -> SimRobot:
+def load_robot(program: Program, simulator: ElementReader) -> SimRobot:
     """The SimRobot of one generated program (ir.Program), as `simulator` (its
     target's, commonlang/platform/simulator.py) will run it: an element it does not read is an
     error. Raises CompileError pointing into the XML files."""
@@ -215,7 +258,8 @@ def load_robot(program, simulator) -> SimRobot:
     return robot
 
 
-def _need_reader(simulator, program, element, file):
+def _need_reader(simulator: ElementReader, program: Program, element: XmlElement,
+                 file: str) -> None:
     if element.tag not in simulator.elements:
         raise _error(f"<{element.tag}> is not read by the simulator '{simulator.name}' of "
                      f"target '{program.kind.target}' (it reads: "
@@ -223,7 +267,7 @@ def _need_reader(simulator, program, element, file):
                      element.sourceline)
 
 
-def _shared(element, value_type, file):
+def _shared(element: XmlElement, value_type: str, file: str) -> tuple[Shared, ...]:
     shared = []
     for item in element.findall("shared"):
         when_true, when_false = item.get("when-true"), item.get("when-false")
@@ -243,7 +287,7 @@ def _shared(element, value_type, file):
     return tuple(shared)
 
 
-def _typed(text, value_type, element, file):
+def _typed(text: str, value_type: str, element: XmlElement, file: str) -> InputValue:
     """A value written in a robot file, as the input type wants it."""
     if value_type == "boolean":
         if text in ("true", "1"):
@@ -263,7 +307,7 @@ def _typed(text, value_type, element, file):
     raise _error(f"'{text}' is not a {value_type} value", file, element.sourceline)
 
 
-def _pin_input(element, constants, file):
+def _pin_input(element: XmlElement, constants: _Constants, file: str) -> SimInput:
     return SimInput(
         name=element.get("name"), type="boolean",
         default=element.get("default", "false") in ("true", "1"),
@@ -272,7 +316,7 @@ def _pin_input(element, constants, file):
         active_low=element.get("active", "low") == "low")
 
 
-def _sensor_input(element, constants, file):
+def _sensor_input(element: XmlElement, constants: _Constants, file: str) -> SimInput:
     value_type = element.get("type", "number")
     return SimInput(
         name=element.get("name"), type=value_type,
@@ -283,7 +327,7 @@ def _sensor_input(element, constants, file):
         decimals=int(element.get("decimals", "0")))
 
 
-def _echo_distance_input(element, constants, file):
+def _echo_distance_input(element: XmlElement, constants: _Constants, file: str) -> SimInput:
     return SimInput(
         name=element.get("name"), type="number",
         default=_typed(element.get("default"), "number", element, file),
@@ -292,14 +336,15 @@ def _echo_distance_input(element, constants, file):
         echo=constants.integer(element.get("echo"), element, "echo", file))
 
 
-def _pwm_wheel(element, constants, file):
-    pins = {}
+def _pwm_wheel(element: XmlElement, constants: _Constants, file: str) -> Wheel:
+    pins: dict[str, int | None] = {}
     for attribute in ("enable", "forward-pin", "backward-pin"):
         text = element.get(attribute)
         pins[attribute] = None if text is None else \
             constants.integer(text, element, attribute, file)
-    channel = element.get("channel")
-    channel = None if channel is None else constants.integer(channel, element, "channel", file)
+    channel_text = element.get("channel")
+    channel = None if channel_text is None else \
+        constants.integer(channel_text, element, "channel", file)
     if all(pin is None for pin in pins.values()) and channel is None:
         raise _error(f"<pwm-wheel side=\"{element.get('side')}\"> names no pin: give its "
                      f"enable, forward-pin and/or backward-pin (or the channel of its "
@@ -309,8 +354,8 @@ def _pwm_wheel(element, constants, file):
                  backward_pin=pins["backward-pin"], channel=channel)
 
 
-def _check_ports(robot):
-    drivers = {}
+def _check_ports(robot: SimRobot) -> None:
+    drivers: dict[str, SimInput] = {}
     for sim_input in robot.inputs:
         if sim_input.port is None:
             continue
@@ -324,7 +369,8 @@ def _check_ports(robot):
 
 # ----- a scenario's inputs, for one robot ------------------------------------------
 
-def bind_inputs(scenario, robot: SimRobot, script_robot_names, script=None) -> dict:
+def bind_inputs(scenario: ScenarioInputs, robot: SimRobot, script_robot_names: Collection[str],
+                script: str | None = None) -> dict[str, Timeline]:
     """{input name: ((t_ms, value), ...)} for every input of `robot`, defaults included.
 
     Per input, the most specific setting wins: [inputs."SCRIPT/CONFIG"], then
@@ -334,14 +380,14 @@ def bind_inputs(scenario, robot: SimRobot, script_robot_names, script=None) -> d
     section that applies to it, is an error; `script_robot_names` are the names of
     the file's targets, the only names an [inputs.NAME] section may have.
     """
-    problems = []
+    problems: list[Diagnostic] = []
     for scope, line in scenario.scope_lines.items():
         if scope and scope not in script_robot_names:
             problems.append(Diagnostic(
                 Severity.ERROR, f"[inputs.{scope}] names no robot kind or configuration "
                 f"of the script (its robots: {', '.join(sorted(script_robot_names))})",
                 scenario.file, line, code="E0703"))
-    own = (f"{script}/{robot.config}", script) if script else ()
+    own: tuple[str, ...] = (f"{script}/{robot.config}", script) if script else ()
     scopes = [s for s in own + (robot.config, robot.kind, "") if s in scenario.inputs]
     known = robot.input_names()
     for scope in scopes:
@@ -356,7 +402,7 @@ def bind_inputs(scenario, robot: SimRobot, script_robot_names, script=None) -> d
                            "an input for some robots only goes under [inputs.KIND] or "
                            "[inputs.CONFIGURATION]"), code="E0704",
                     fields=as_fields({"input": name, "known": known})))
-    bound = {}
+    bound: dict[str, Timeline] = {}
     for sim_input in robot.inputs:
         points = _points_for(sim_input, scenario, scopes, problems)
         bound[sim_input.name] = points
@@ -365,10 +411,11 @@ def bind_inputs(scenario, robot: SimRobot, script_robot_names, script=None) -> d
     return bound
 
 
-def inputs_set_by(scenario, robot: SimRobot, script=None) -> set:
+def inputs_set_by(scenario: ScenarioInputs, robot: SimRobot,
+                  script: str | None = None) -> set[str]:
     """The names of the robot's inputs that a section of the scenario that applies
     to it sets (by their own or a shared name); the arena drives the others."""
-    own = (f"{script}/{robot.config}", script) if script else ()
+    own: tuple[str, ...] = (f"{script}/{robot.config}", script) if script else ()
     tables = [scenario.inputs[s] for s in own + (robot.config, robot.kind, "")
               if s in scenario.inputs]
     return {i.name for i in robot.inputs
@@ -376,7 +423,8 @@ def inputs_set_by(scenario, robot: SimRobot, script=None) -> set:
                    for name in [i.name] + [s.name for s in i.shared])}
 
 
-def _points_for(sim_input, scenario, scopes, problems):
+def _points_for(sim_input: SimInput, scenario: ScenarioInputs, scopes: Sequence[str],
+                problems: list[Diagnostic]) -> Timeline:
     for scope in scopes:
         section = scenario.inputs[scope]
         if sim_input.name in section:
@@ -387,8 +435,9 @@ def _points_for(sim_input, scenario, scopes, problems):
     return ((0.0, sim_input.default),)
 
 
-def _convert(timeline, sim_input, shared, scenario, problems):
-    points = []
+def _convert(timeline: ScenarioTimeline, sim_input: SimInput, shared: Shared | None,
+             scenario: ScenarioInputs, problems: list[Diagnostic]) -> Timeline:
+    points: list[tuple[float, InputValue]] = []
     for t_ms, value in timeline.points:
         converted = _value(value, sim_input, shared)
         if converted is None:
@@ -409,7 +458,7 @@ def _convert(timeline, sim_input, shared, scenario, problems):
     return tuple(points)
 
 
-def _value(value, sim_input, shared):
+def _value(value: object, sim_input: SimInput, shared: Shared | None) -> InputValue | None:
     if shared is not None and shared.when_true is not None:
         if not isinstance(value, bool):
             return None
@@ -427,10 +476,10 @@ def _value(value, sim_input, shared):
     return None
 
 
-def raw_value(sim_input: SimInput, value) -> int:
+def raw_value(sim_input: SimInput, value: InputValue) -> int:
     """The integer an EV3 driver reports in value0 for `value` of this input."""
     if sim_input.type == "boolean":
         return 1 if value else 0
     if sim_input.type == "colour":
         return COLOUR_CODES.index(value) if isinstance(value, str) else int(value)
-    return round(float(value) * 10 ** sim_input.decimals)
+    return round(float(value) * 10.0 ** sim_input.decimals)

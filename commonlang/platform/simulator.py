@@ -35,9 +35,12 @@ robot is not yet simulated in a fleet.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Protocol
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.platform.sim_robot import InputValue, SimInput, SimRobot, Timeline
 from commonlang.platform.trace import (
     DEFAULTED,
     SKIPPED,
@@ -49,12 +52,40 @@ from commonlang.platform.trace import (
     value_text,
 )
 
+if TYPE_CHECKING:
+    from commonlang.driver import Output
+    from commonlang.robots.model import RobotKind
+
+# each wheel's speed changes, by side: {side: [(t_ms, mm_per_s)]}
+Speeds = dict[str, list[tuple[float, float]]]
+# the timelines of a robot's inputs, by input name (sim_robot.bind_inputs)
+Inputs = Mapping[str, Timeline]
+# a record a Python runner wrote (a JSON array): [kind, t_ms, ...]
+RunnerRecord = Sequence[Any]
+# a fleet member's MQTT traffic in one step: [(t_ms, op, args)]
+Traffic = list[tuple[float, str, tuple[Any, ...]]]
+
+
+class Delivery(Protocol):
+    """What the fleet's virtual broker hands a member at t_ms (sim.broker.Delivery):
+    kind 'connack', 'message' (a topic and its payload) or 'disconnect'."""
+
+    @property
+    def t_ms(self) -> float: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def topic(self) -> str: ...
+    @property
+    def payload(self) -> str: ...
+
 
 class ProgramFailed(CompileError):
     """The program itself failed (an exception in a robot file's native code, a
     recursion too deep for Python): the diagnostics, and what it did until then."""
 
-    def __init__(self, diagnostics, events, speeds):
+    def __init__(self, diagnostics: Iterable[Diagnostic], events: list[Event],
+                 speeds: Speeds) -> None:
         super().__init__(diagnostics)
         self.events, self.speeds = events, speeds
 
@@ -63,15 +94,17 @@ class Simulator:
     """Defaults for a simulator; the shipped ones extend it."""
 
     name = ""
-    elements: frozenset = frozenset()
+    elements: frozenset[str] = frozenset()
 
-    def run(self, output, robot, inputs, duration_ms: float):
+    def run(self, output: Output, robot: SimRobot, inputs: Inputs,
+            duration_ms: float) -> tuple[list[Event], Speeds]:
         raise NotImplementedError
 
-    def fleet_member(self, output, robot, inputs, duration_ms: float, lockstep):
+    def fleet_member(self, output: Output, robot: SimRobot, inputs: Inputs,
+                     duration_ms: float, lockstep: Lockstep) -> FleetMember | None:
         return None
 
-    def refusal(self, kind):
+    def refusal(self, kind: RobotKind) -> str | None:
         return None
 
 
@@ -85,7 +118,7 @@ class Lockstep:
     seed: int
 
 
-class FleetMember:
+class FleetMember(Protocol):
     """One robot of a fleet, running in its own process:
 
     start()                  start the program
@@ -108,12 +141,31 @@ class FleetMember:
                              t_ms on, to go with the next go()
     """
 
+    def start(self) -> None: ...
 
-def input_events(robot, inputs, duration_ms: float) -> list:
+    def run_step(self) -> tuple[Traffic, float | None]: ...
+
+    def go(self, deliveries: Sequence[Delivery]) -> None: ...
+
+    def finish(self) -> tuple[list[Event], Speeds]: ...
+
+    def stop(self) -> None: ...
+
+
+class ArenaMember(FleetMember, Protocol):
+    """A fleet member that takes part in a scenario's arena (FleetMember's wheels
+    and sense)."""
+
+    def wheels(self) -> list[tuple[float, str, float]]: ...
+
+    def sense(self, changes: Sequence[tuple[float, SimInput, InputValue]]) -> None: ...
+
+
+def input_events(robot: SimRobot, inputs: Inputs, duration_ms: float) -> list[Event]:
     """The `input` events: when the scenario changes one of the robot's inputs."""
     events = []
     for sim_input in robot.inputs:
-        previous = None
+        previous: object = None
         for t_ms, value in inputs[sim_input.name]:
             if t_ms < duration_ms and value != previous and \
                     not (t_ms == 0 and value == sim_input.default):
@@ -123,7 +175,7 @@ def input_events(robot, inputs, duration_ms: float) -> list:
     return events
 
 
-def program_event(output, record):
+def program_event(output: Output, record: RunnerRecord) -> Event | None:
     """The trace event of a record every Python runner writes the same way (a line the
     program printed, a metamethod call, a call left out, a fault), or None for a
     record of the runner's own devices."""
@@ -140,7 +192,8 @@ def program_event(output, record):
     return None
 
 
-def finished(output, what, end, events, speeds, fault):
+def finished(output: Output, what: str, end: RunnerRecord, events: list[Event],
+             speeds: Speeds, fault: Event | None) -> tuple[list[Event], Speeds]:
     """(events, speeds) of a program a runner child ran, completed by the runner's
     `end` record (kind, t_ms, reason, message, file, line): ProgramFailed when the
     program itself failed, the end after a fault when it faulted. `what` names the

@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+from collections.abc import Iterable, Mapping, Sequence
 
 from commonlang.platform.errors import firmware_error
 
@@ -19,20 +20,23 @@ from commonlang.platform.errors import firmware_error
 DEBIAN_PACKAGES = {"ssh": "openssh-client", "scp": "openssh-client"}
 
 
-def install_hint(packages) -> str:
+def install_hint(packages: Iterable[str]) -> str:
     """The note telling which Debian packages to install."""
-    packages = sorted(set(packages))
-    plural = "s" if len(packages) > 1 else ""
-    return (f"install the Debian package{plural} {', '.join(packages)} "
-            f"(apt-get install {' '.join(packages)})")
+    names = sorted(set(packages))
+    plural = "s" if len(names) > 1 else ""
+    return (f"install the Debian package{plural} {', '.join(names)} "
+            f"(apt-get install {' '.join(names)})")
 
 
-def find_tools(*names, packages=None, first=(), after=()) -> dict[str, str]:
+def find_tools(*names: str, packages: Mapping[str, str] | None = None,
+               first: Iterable[str | os.PathLike[str]] = (),
+               after: Iterable[str | os.PathLike[str]] = ()) -> dict[str, str]:
     """Absolute paths of `names`: in the folders `first` (a platform's own tools, say
     those installed with its core), then on PATH, then in the folders `after`; one
     CompileError naming every missing one and the Debian packages to install
     (`packages`: tool -> package, beyond the SDK's own)."""
-    found, missing = {}, []
+    found: dict[str, str] = {}
+    missing: list[str] = []
     for name in names:
         path = (shutil.which(name, path=os.pathsep.join(map(str, first))) if first else None) \
             or shutil.which(name) \
@@ -57,7 +61,8 @@ def tool_environment() -> dict[str, str]:
     return env
 
 
-def run_tool(argv, timeout=None, cwd=None) -> subprocess.CompletedProcess:
+def run_tool(argv: Sequence[str], timeout: float | None = None,
+             cwd: str | os.PathLike[str] | None = None) -> subprocess.CompletedProcess[str]:
     """Run one tool, capturing its output as text; failing to start it, or it not
     finishing within `timeout` seconds, is a CompileError."""
     try:

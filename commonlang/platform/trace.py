@@ -32,7 +32,15 @@ event it was (`parse_line(event.line()) == event`).
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+
+# a metamethod argument's value as a trace carries it
+Value = int | bool | str
+# the Arduino trace channel as the harness read it: (cycle, byte) per byte
+ChannelBytes = Sequence[tuple[int, int]]
+# one decoded channel record: (t_ms, kind, name, values)
+ChannelRecord = tuple[float, str, str, tuple[Value, ...]]
 
 # what an `absent` event's detail says
 DEFAULTED = "evaluated to its default"
@@ -53,7 +61,7 @@ class Event:
     name: str
     detail: str = ""
 
-    def line(self, unit=False) -> str:
+    def line(self, unit: bool = False) -> str:
         """The event as one trace line; with `unit`, as `colc sim` prints it, the
         time followed by "ms" (a trace file's header says its times are ms)."""
         return f"{self.t_ms:.3f}{' ms' if unit else ''} {self.source} {self.name} " \
@@ -66,7 +74,7 @@ class MetaCall:
 
     t_ms: float
     name: str
-    args: tuple           # int, bool or str values, in parameter order
+    args: tuple[Value, ...]   # in parameter order
     text: str             # the arguments as the trace writes them, for messages
 
     def label(self) -> str:
@@ -92,7 +100,7 @@ def string_literal(text: str) -> str:
     return '"' + "".join(out) + '"'
 
 
-def value_text(value) -> str:
+def value_text(value: Value | float) -> str:
     """A value as trace lines show it: true/false, 450, 12.5, red; strings quoted."""
     if isinstance(value, bool):
         return "true" if value else "false"
@@ -101,7 +109,7 @@ def value_text(value) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
-def arguments_text(args) -> str:
+def arguments_text(args: Iterable[Value]) -> str:
     """A call's argument values as a `meta` event's detail."""
     return " ".join(value_text(v) for v in args)
 
@@ -118,7 +126,7 @@ def parse_line(line: str) -> Event:
     return Event(float(parts[0]), parts[1], parts[2], detail)
 
 
-def format_trace(events) -> str:
+def format_trace(events: Iterable[Event]) -> str:
     """Trace lines for `events`, one per line, with a final newline."""
     return "".join(event.line() + "\n" for event in events)
 
@@ -142,7 +150,7 @@ _ESCAPE = re.compile(r"\\(u[0-9a-fA-F]{4}|.)")
 
 
 def _unescape(body: str) -> str:
-    def one(match):
+    def one(match: re.Match[str]) -> str:
         code = match.group(1)
         if code[0] == "u" and len(code) == 5:
             return chr(int(code[1:], 16))
@@ -153,10 +161,11 @@ def _unescape(body: str) -> str:
     return text.encode("utf-16-le", "surrogatepass").decode("utf-16-le", "surrogatepass")
 
 
-def parse_arguments(text: str) -> tuple:
+def parse_arguments(text: str) -> tuple[Value, ...]:
     """The values of a `meta` event's detail; unparsable text is kept as one string
     so that two differing details still compare unequal."""
-    values, pos = [], 0
+    values: list[Value] = []
+    pos = 0
     while pos < len(text):
         match = _ARGUMENT.match(text, pos)
         if not match:
@@ -173,7 +182,7 @@ def parse_arguments(text: str) -> tuple:
     return tuple(values)
 
 
-def metamethod_calls(events) -> list:
+def metamethod_calls(events: Iterable[Event]) -> list[MetaCall]:
     """The `meta` events of a run as MetaCalls, in order."""
     return [MetaCall(e.t_ms, e.name, parse_arguments(e.detail), e.detail)
             for e in events if e.source == "meta"]
@@ -191,10 +200,11 @@ class ChannelError(ValueError):
     """Bytes on the trace channel that are not records (a firmware bug)."""
 
 
-def decode_channel(data, cycles_per_ms: float):
+def decode_channel(data: ChannelBytes, cycles_per_ms: float) -> list[ChannelRecord]:
     """[(t_ms, kind, name, values)] from the trace channel's [(cycle, byte)]: kind
     is 'meta', 'default', 'skipped' or 'fault' (values: the line)."""
-    records, pos = [], 0
+    records: list[ChannelRecord] = []
+    pos = 0
     while pos < len(data):
         start_cycle, kind_byte = data[pos]
         kind = {ord("M"): "meta", ord("D"): "default", ord("S"): "skipped",
@@ -203,7 +213,7 @@ def decode_channel(data, cycles_per_ms: float):
             raise ChannelError(f"unknown trace record {chr(kind_byte)!r}")
         pos += 1
         name, pos = _token(data, pos)
-        values = []
+        values: list[Value] = []
         while pos < len(data) and data[pos][1] == ord(" "):
             value, pos = _value(data, pos + 1)
             values.append(value)
@@ -215,7 +225,7 @@ def decode_channel(data, cycles_per_ms: float):
     return records
 
 
-def _token(data, pos):
+def _token(data: ChannelBytes, pos: int) -> tuple[str, int]:
     out = bytearray()
     while pos < len(data) and data[pos][1] not in (ord(" "), ord("\n")):
         out.append(data[pos][1])
@@ -223,13 +233,13 @@ def _token(data, pos):
     return out.decode("utf-8", errors="replace"), pos
 
 
-def _bytes(data, pos, count):
+def _bytes(data: ChannelBytes, pos: int, count: int) -> tuple[bytes, int]:
     if pos + count > len(data):
         raise ChannelError("a trace record ends in the middle of an argument")
     return bytes(b for _, b in data[pos:pos + count]), pos + count
 
 
-def _value(data, pos):
+def _value(data: ChannelBytes, pos: int) -> tuple[Value, int]:
     kind, pos = _bytes(data, pos, 1)
     if kind == b"i":
         raw, pos = _bytes(data, pos, 4)
@@ -243,9 +253,11 @@ def _value(data, pos):
     raise ChannelError(f"bad trace argument type {kind!r}")
 
 
-def channel_events(records, source_file: str) -> tuple:
+def channel_events(records: Iterable[ChannelRecord],
+                   source_file: str) -> tuple[list[Event], Event | None]:
     """(events, the `fault` event or None) for decoded channel records."""
-    events, fault = [], None
+    events: list[Event] = []
+    fault: Event | None = None
     for t_ms, kind, name, values in records:
         if kind == "meta":
             events.append(Event(t_ms, "meta", name, arguments_text(values)))
@@ -253,7 +265,7 @@ def channel_events(records, source_file: str) -> tuple:
             events.append(Event(t_ms, "absent", name,
                                 DEFAULTED if kind == "default" else SKIPPED))
         elif kind == "fault" and fault is None:
-            fault = fault_event(t_ms, source_file, values[0])
+            fault = fault_event(t_ms, source_file, int(values[0]))
     return events, fault
 
 
@@ -263,7 +275,7 @@ def fault_event(t_ms: float, source_file: str, line: int) -> Event:
     return Event(t_ms, "fault", "division", fault_message(source_file, line))
 
 
-def end_after(events, reason: str, t_ms: float, detail: str = "") -> Event:
+def end_after(events: Iterable[Event], reason: str, t_ms: float, detail: str = "") -> Event:
     """The `end` event of a run: at t_ms, or after its last event if later (a
     fault's report still goes out after the fault)."""
     last = max((e.t_ms for e in events), default=t_ms)

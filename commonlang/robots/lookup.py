@@ -10,12 +10,17 @@ argument whose <param> has a role (an MQTT topic) is one the robot can use.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from commonlang.diagnostics import CompileError
 from commonlang.frontend import syntax as s
 from commonlang.frontend.constant_eval import ConstantError, NotConstant, evaluate
 from commonlang.messaging.topics import byte_length, filter_problem, topic_problem
 from commonlang.robots.files import AmbiguousRobotName, find, read_configuration, read_kind
 from commonlang.robots.model import Robot, RobotConfiguration, RobotKind
+
+# a robot file a compile read: ('kind' or 'configuration', the name, the file)
+RobotFileUse = tuple[str, str, Path]
 
 
 def resolve(program, folders, reporter, known_targets, used_files=None):

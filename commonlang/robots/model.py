@@ -31,12 +31,12 @@ class NativeCode:
 @dataclass(frozen=True)
 class Import:
     module: str                 # 'Arduino.h', 'time', 'ev3dev2.motor'
-    names: tuple = ()           # Python 'from module import names'
+    names: tuple[str, ...] = ()     # Python 'from module import names'
     alias: str = ""             # Python 'import module as alias'
     line: int = 0               # of the <import> in the kind's file (0: made by colc)
 
     @property
-    def bound_name(self):
+    def bound_name(self) -> str:
         """The name a plain import binds in Python."""
         return self.alias or self.module.split(".")[0]
 
@@ -60,7 +60,7 @@ class FactDecl:
     given types (`placed(item, room)`), or a plain condition (no types)."""
 
     name: str
-    types: tuple
+    types: tuple[str, ...]
     doc: str
     file: str
     line: int
@@ -74,9 +74,9 @@ class FactUse:
     """A fact in an action, over the metamethod's parameter names."""
 
     name: str
-    params: tuple
+    params: tuple[str, ...]
 
-    def __str__(self):
+    def __str__(self) -> str:
         return f"{self.name}({', '.join(self.params)})"
 
 
@@ -84,17 +84,17 @@ class FactUse:
 class ActionDecl:
     """The <action> of a metamethod: preconditions and effects for planning."""
 
-    pre: tuple                  # FactUse
-    add: tuple
-    delete: tuple
-    fail_add: tuple = ()        # what holds instead when a can-fail action failed
-    fail_delete: tuple = ()
+    pre: tuple[FactUse, ...]
+    add: tuple[FactUse, ...]
+    delete: tuple[FactUse, ...]
+    fail_add: tuple[FactUse, ...] = ()  # what holds instead when a can-fail action failed
+    fail_delete: tuple[FactUse, ...] = ()
     cost: int = 1
     can_fail: bool = False
     file: str = ""
     line: int = 0
 
-    def same_as(self, other) -> bool:
+    def same_as(self, other: ActionDecl) -> bool:
         """Whether two kinds declare the same action (where it is written aside)."""
         keys = ("pre", "add", "delete", "fail_add", "fail_delete", "cost", "can_fail")
         return all(getattr(self, k) == getattr(other, k) for k in keys)
@@ -106,27 +106,27 @@ class MetamethodImpl:
 
     name: str
     return_type: str
-    params: list                # [(type, name)]
+    params: list[tuple[str, str]]       # (type, name)
     body: NativeCode
     doc: str
     file: str
     line: int
-    roles: dict = field(default_factory=dict)     # parameter index -> ParamRole
-    objects: dict = field(default_factory=dict)   # parameter index -> world object type
+    roles: dict[int, ParamRole] = field(default_factory=dict)   # by parameter index
+    objects: dict[int, str] = field(default_factory=dict)   # index -> world object type
     action: ActionDecl | None = None           # planning: preconditions, effects
 
     @property
-    def signature(self):
+    def signature(self) -> str:
         return signature_text(self.return_type, self.name, [t for t, _ in self.params])
 
     @property
-    def named_signature(self):
+    def named_signature(self) -> str:
         """The signature with parameter names, e.g. `void MoveForward(int time)`."""
         params = ", ".join(f"{t} {n}" for t, n in self.params)
         return f"{self.return_type} {self.name}({params})"
 
     @property
-    def declaration(self):
+    def declaration(self) -> str:
         """The declaration a script puts in metamethodscollection to call it."""
         return f"meta {self.named_signature};"
 
@@ -146,7 +146,7 @@ class Constant:
 
     name: str
     type: str                   # int, boolean, string, native
-    value: object               # int, bool, str; native: the verbatim expression
+    value: int | bool | str     # native: the verbatim expression
     file: str
     line: int
 
@@ -174,7 +174,7 @@ class Setting:
     type: str                   # int, boolean, string, native
     minimum: int | None
     maximum: int | None
-    one_of: tuple               # allowed string values; empty: any
+    one_of: tuple[str, ...]     # allowed string values; empty: any
     doc: str
     file: str
     line: int
@@ -188,16 +188,16 @@ class RobotKind:
     doc: str = ""
     extension: str | None = None
     board: str | None = None
-    imports: list = field(default_factory=list)
-    parameters: list = field(default_factory=list)
-    settings: list = field(default_factory=list)        # of Setting
+    imports: list[Import] = field(default_factory=list)
+    parameters: list[Parameter] = field(default_factory=list)
+    settings: list[Setting] = field(default_factory=list)
     globals: NativeCode | None = None
     setup: NativeCode | None = None
     main: NativeCode | None = None
     fault: NativeCode | None = None     # stops the robot before a fault is reported
-    metamethods: dict = field(default_factory=dict)     # name -> MetamethodImpl
-    helpers: list = field(default_factory=list)
-    facts: dict = field(default_factory=dict)           # name -> FactDecl (<world>)
+    metamethods: dict[str, MetamethodImpl] = field(default_factory=dict)
+    helpers: list[Helper] = field(default_factory=list)
+    facts: dict[str, FactDecl] = field(default_factory=dict)    # <world>
 
 
 @dataclass
@@ -207,8 +207,8 @@ class RobotConfiguration:
     file: str
     line: int
     doc: str = ""
-    constants: list = field(default_factory=list)
-    helpers: list = field(default_factory=list)
+    constants: list[Constant] = field(default_factory=list)
+    helpers: list[Helper] = field(default_factory=list)
 
 
 @dataclass
@@ -219,5 +219,5 @@ class Robot:
     config: RobotConfiguration
 
     @property
-    def helpers(self):
+    def helpers(self) -> list[Helper]:
         return self.kind.helpers + self.config.helpers

@@ -9,6 +9,9 @@ stored in the robot files, so no address or secret ends up in a committed file.
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
+
+from commonlang.robots.model import Parameter
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -23,7 +26,7 @@ def parse_define(text: str):
     return name, value
 
 
-def convert(kind: str, text: str):
+def convert(kind: str, text: str) -> int | bool | str:
     """A define's text as a value of the parameter's type; ValueError when it is not."""
     if kind == "int":
         try:
@@ -63,7 +66,7 @@ def check_defines(defines: dict, robots, reporter, script_file):
                 break
 
 
-def value_of(parameter, defines: dict):
+def value_of(parameter: Parameter, defines: Mapping[str, str]) -> int | bool | str | None:
     """The build-time value of a parameter (define, else default), or None."""
     if parameter.name in defines:
         return convert(parameter.type, defines[parameter.name])

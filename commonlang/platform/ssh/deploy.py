@@ -17,11 +17,13 @@ from __future__ import annotations
 import posixpath
 import re
 import subprocess
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from commonlang.platform.deployer import Progress
 from commonlang.platform.errors import firmware_error
-from commonlang.platform.ssh.failures import explain, telling_lines
+from commonlang.platform.ssh.failures import Causes, explain, telling_lines
 from commonlang.platform.toolchain import find_tools
 
 DEFAULT_USER = "robot"                 # ev3dev's default account (deployers set theirs)
@@ -53,16 +55,17 @@ class DeployResult:
     exit_status: int | None      # the program's, when it was run
 
 
-def _check(value, pattern, what):
+def _check(value: str, pattern: re.Pattern[str], what: str) -> None:
     if not value or not pattern.match(value) or value.startswith("-"):
         raise firmware_error(f"{what} '{value}' is not usable",
                              notes=[(f"a {what} may use letters, digits and . _ - "
                                     f"{'/ ~ + ' if pattern is _PATH else ''}only")], code="E0806")
 
 
-def deploy_commands(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOTE_DIR,
-                    run=False, ssh="ssh", scp="scp",
-                    connect_timeout=CONNECT_TIMEOUT) -> DeployPlan:
+def deploy_commands(program_path: str | Path, host: str, user: str = DEFAULT_USER,
+                    remote_dir: str = DEFAULT_REMOTE_DIR, run: bool = False,
+                    ssh: str = "ssh", scp: str = "scp",
+                    connect_timeout: float = CONNECT_TIMEOUT) -> DeployPlan:
     """The scp/ssh command lines that copy `program_path` to `user@host:remote_dir`,
     make it executable and, with `run`, start it there."""
     _check(host, _HOST, "host name")
@@ -86,7 +89,8 @@ def deploy_commands(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_RE
     return DeployPlan(copy, chmod, start, remote_path)
 
 
-def _run_captured(argv, timeout, what, host, user, remote_path, causes=None):
+def _run_captured(argv: Sequence[str], timeout: float, what: str, host: str, user: str,
+                  remote_path: str, causes: Causes | None = None) -> None:
     try:
         result = subprocess.run(list(argv), check=False, capture_output=True, text=True,
                                 errors="replace", timeout=timeout)
@@ -104,14 +108,16 @@ def _run_captured(argv, timeout, what, host, user, remote_path, causes=None):
                              notes=[failure.hint] + telling_lines(output, 3), code="E0806")
 
 
-def check_deploy(program_path, host, user=DEFAULT_USER, remote_dir=DEFAULT_REMOTE_DIR):
+def check_deploy(program_path: str | Path, host: str, user: str = DEFAULT_USER,
+                 remote_dir: str = DEFAULT_REMOTE_DIR) -> None:
     """Raise CompileError now if a deployment of `program_path` (which need not exist
     yet) could not even start: an unusable host, user or folder, no ssh/scp."""
     deploy_commands(program_path, host, user, remote_dir)
     find_tools("ssh", "scp")
 
 
-def login_note(host, user=DEFAULT_USER, ssh="ssh", connect_timeout=CONNECT_TIMEOUT):
+def login_note(host: str, user: str = DEFAULT_USER, ssh: str = "ssh",
+               connect_timeout: float = CONNECT_TIMEOUT) -> str | None:
     """What a newcomer should know before scp runs, from one login that may not ask
     anything (BatchMode): None when a key lets `user` in; a note when ssh will ask
     for a password (no key is set up) or to accept an unknown host key. Any other
@@ -135,9 +141,11 @@ def login_note(host, user=DEFAULT_USER, ssh="ssh", connect_timeout=CONNECT_TIMEO
     return None
 
 
-def deploy_program(program_path, host, user=DEFAULT_USER, run=False,
-               remote_dir=DEFAULT_REMOTE_DIR, timeout=DEFAULT_TIMEOUT,
-               connect_timeout=CONNECT_TIMEOUT, causes=None, progress=None) -> DeployResult:
+def deploy_program(program_path: str | Path, host: str, user: str = DEFAULT_USER,
+                   run: bool = False, remote_dir: str = DEFAULT_REMOTE_DIR,
+                   timeout: float = DEFAULT_TIMEOUT, connect_timeout: float = CONNECT_TIMEOUT,
+                   causes: Causes | None = None,
+                   progress: Progress | None = None) -> DeployResult:
     """Copy the program to the robot at `host`, make it executable and, with `run`,
     run it there (its output on this terminal). Raises CompileError on failure, with
     its cause when ssh told it, explained by `causes` (ssh_failures.explain). Before

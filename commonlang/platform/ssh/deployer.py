@@ -6,8 +6,21 @@ robots (a Raspberry Pi: user 'pi')."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from commonlang.platform.deployer import Deployed, Deployer, DeployUsageError, Option
+from commonlang.platform.deployer import (
+    Deployed,
+    Deployer,
+    DeployUsageError,
+    Firmware,
+    Option,
+    Progress,
+    Settings,
+)
+from commonlang.platform.ssh.failures import Causes
+
+if TYPE_CHECKING:
+    from commonlang.driver import Output
 
 # one set of options for every SSH robot: their defaults are each deployer's own
 SSH_OPTIONS = (
@@ -31,13 +44,13 @@ class SshDeployer(Deployer):
     default_remote_dir = "/home/robot"
     # (pattern, cause, hint) that explain ssh's failures for these robots, or None for
     # colc's own (failures.py), which speak of ev3dev bricks
-    failure_causes = None
+    failure_causes: Causes | None = None
 
-    def _where(self, settings):
-        return (settings.get("user") or self.default_user,
-                settings.get("remote_dir") or self.default_remote_dir)
+    def _where(self, settings: Settings) -> tuple[str, str]:
+        return (str(settings.get("user") or self.default_user),
+                str(settings.get("remote_dir") or self.default_remote_dir))
 
-    def check(self, output, program_path, settings):
+    def check(self, output: Output, program_path: Path, settings: Settings) -> None:
         from commonlang.platform.ssh.deploy import check_deploy
 
         if not settings.get("host"):
@@ -47,7 +60,8 @@ class SshDeployer(Deployer):
         # the host, user and folder are usable, and ssh/scp are installed
         check_deploy(program_path, settings["host"], user=user, remote_dir=remote_dir)
 
-    def deploy(self, output, program_path, firmware, settings, progress):
+    def deploy(self, output: Output, program_path: Path, firmware: Firmware | None,
+               settings: Settings, progress: Progress) -> Deployed:
         from commonlang.platform.ssh.deploy import deploy_program
 
         user, remote_dir = self._where(settings)

@@ -11,7 +11,12 @@ from __future__ import annotations
 
 import posixpath
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
+
+# a table of what ssh's messages mean: (pattern, cause, hint), the last two with
+# {host}, {user}, {remote_path}, {remote_dir} filled in
+Causes = Sequence[tuple[str, str, str]]
 
 
 @dataclass(frozen=True)
@@ -67,7 +72,8 @@ _NOISE = re.compile(r"^(\S*scp: Connection closed|lost connection|Warning: Perma
                     re.IGNORECASE)
 
 
-def explain(stderr: str, host: str, user: str, remote_path: str, causes=None):
+def explain(stderr: str, host: str, user: str, remote_path: str,
+            causes: Causes | None = None) -> SshFailure | None:
     """The SshFailure that ssh's (or scp's) error output shows, or None. `causes` is a
     table like this module's own (pattern, cause, hint), for robots whose hints
     differ (a deployer's `failure_causes`)."""
@@ -79,7 +85,7 @@ def explain(stderr: str, host: str, user: str, remote_path: str, causes=None):
     return None
 
 
-def telling_lines(stderr: str, limit=10):
+def telling_lines(stderr: str, limit: int = 10) -> list[str]:
     """The lines of ssh's error output worth showing, the last `limit` of them."""
     lines = [line.strip() for line in stderr.splitlines()]
     return [line for line in lines if line and not _NOISE.match(line)][-limit:]
