@@ -9,11 +9,15 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 from commonlang import __version__
 from commonlang.middle import ir
 
-_environments = {}
+if TYPE_CHECKING:      # (Jinja is loaded on the first render)
+    from jinja2 import Environment
+
+_environments: dict[str, Environment] = {}     # by target name
 
 
 def environment(target):

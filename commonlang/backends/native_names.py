@@ -37,9 +37,10 @@ def identifiers_in(text: str, not_code: str) -> set:
 def defined_names_in(text: str, not_code: str) -> set:
     """Top-level names of brace-structured code: the name before a `(` or `{` at
     depth 0 (a function), before `[ = ; ,` (a variable or array)."""
-    names, depth, previous, initialiser = set(), 0, None, False
+    names: set[str] = set()
+    depth, previous, initialiser = 0, "", False
     for token in _TOKEN.findall(code_only(text, not_code)):
-        is_name = previous is not None and (previous[0].isalpha() or previous[0] == "_")
+        is_name = previous[:1].isalpha() or previous[:1] == "_"
         if token in "{(":
             if depth == 0 and token == "(" and is_name and not initialiser:
                 names.add(previous)          # a function

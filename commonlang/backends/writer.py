@@ -10,6 +10,8 @@ fills in the spellings its language needs; every writer gets the same tree.
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from commonlang.middle import ir
 
 INDENT = "    "
@@ -24,6 +26,8 @@ class Writer:
     UNARY = 90
     # the spelling of `true` and `false`
     TRUE, FALSE = "true", "false"
+    # string_literal's str.translate table, made once per writer class (_escapes)
+    _ESCAPE_TABLE: ClassVar[dict[int, str]]
     # what ends a simple statement (';' in C++)
     TERMINATOR = ""
     # characters with a short escape in string literals (the control characters
@@ -65,7 +69,9 @@ class Writer:
         if const.type == "boolean":
             return self.TRUE if const.value else self.FALSE
         if const.type == "string":
+            assert isinstance(const.value, str)
             return self.string_literal(const.value)
+        assert isinstance(const.value, int)
         return self.int_literal(const.value)
 
     # ----- expressions ----------------------------------------------------------
@@ -114,7 +120,7 @@ class Writer:
 
     def block(self, body, depth) -> list:
         """The lines of the statements of a block, at `depth` levels."""
-        lines = []
+        lines: list[str] = []
         for st in body:
             self._statement(st, depth, lines)
         return lines

@@ -19,6 +19,7 @@ import textwrap
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Reporter
+from commonlang.frontend.syntax import MetamethodDecl
 from commonlang.plugins import ROBOTS as ENTRY_POINT_GROUP
 
 WIDTH = 100
@@ -153,7 +154,7 @@ def matrix(program, catalog) -> list:
     capabilities = script_capabilities(program, catalog, targets.available())
     script_name = Path(program.file).name
     declared = list(dict.fromkeys(m.name for m in program.metamethods))
-    signatures = {}
+    signatures: dict[str, MetamethodDecl] = {}
     for meta in program.metamethods:
         signatures.setdefault(meta.name, meta)
     called = set(called_metamethods(program))

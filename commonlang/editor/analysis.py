@@ -15,13 +15,16 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field, replace
 
-from commonlang.diagnostics import CompileError, Severity
+from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.driver import check_source
 from commonlang.editor.incremental import IncrementalParser
 from commonlang.frontend import syntax as s
 from commonlang.frontend.check_memo import CheckMemo
+from commonlang.frontend.checker import CheckedProgram
 from commonlang.frontend.source import SourceFile
 from commonlang.middle.lowering_warnings import lower_some, methods_without_errors
+from commonlang.robots.files import SearchPath
+from commonlang.robots.model import Robot
 
 
 @dataclass
@@ -30,11 +33,11 @@ class Analysis:
 
     path: str
     source: SourceFile
-    diagnostics: list                     # every error and warning, sorted by position
-    program: object = None                # syntax.Program; None when the text does not parse
-    checked: object = None                # checker.CheckedProgram
-    robots: dict = field(default_factory=dict)   # (kind, config) -> robots.Robot
-    folders: list = field(default_factory=list)  # where robot files were looked up
+    diagnostics: list[Diagnostic]         # every error and warning, sorted by position
+    program: s.Program | None = None      # None when the text does not parse
+    checked: CheckedProgram | None = None
+    robots: dict[tuple[str, str], Robot] = field(default_factory=dict)  # by (kind, config)
+    folders: SearchPath | None = None     # where robot files were looked up
 
     @property
     def parsed(self) -> bool:
@@ -63,9 +66,9 @@ def analyse(path, text, config_paths=(), environ=None) -> Analysis:
 class _Lowered:
     """The lowering diagnostics of one method for one target pair, as of `line`."""
 
-    method: object
+    method: s.Method
     line: int
-    diagnostics: list
+    diagnostics: list[Diagnostic]
 
 
 class DocumentAnalyser:
@@ -104,7 +107,7 @@ class DocumentAnalyser:
             return Analysis(self.path, source, _sorted(exc.diagnostics))
         reporter = front.reporter
         self.lowered_methods = 0
-        self._calls_next = {}
+        self._calls_next: dict[int, tuple[s.Method, frozenset[str]]] = {}
         reporter.extend(self._lowering(front.checked, front.robots, reporter.diagnostics))
         self._calls = self._calls_next
         return Analysis(self.path, source, _sorted(reporter.diagnostics), front.program,

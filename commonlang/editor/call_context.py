@@ -74,8 +74,8 @@ class Place:
     """What may be typed at the cursor."""
 
     kind: str               # 'statement', 'expression', 'name' (a new name: nothing to offer)
-    expected: str = None    # the type an expression must have, when known
-    call: OpenCall = None   # the call whose argument it is
+    expected: str | None = None     # the type an expression must have, when known
+    call: OpenCall | None = None    # the call whose argument it is
 
 
 def place_in_body(before, variable_type=None, callee_params=None, return_type=None):

@@ -122,7 +122,7 @@ def index_document(program, source, stop=None) -> DocumentIndex:
     `stop`, asked between methods, indexing gives up (Abandoned) once it says True:
     the language server indexes ahead while it is idle, and a message that arrives
     must not wait for the rest of a 10,000-line document."""
-    metamethods = {}
+    metamethods: dict[str, s.MetamethodDecl] = {}
     for meta in program.metamethods:
         metamethods.setdefault(meta.name, meta)
     index = DocumentIndex(program, metamethods)
@@ -135,8 +135,9 @@ class _Indexer:
         self.index = index
         self.stop = stop
         self.lines = source.lines
-        self.symbols = {}          # checker Symbol -> Variable
-        self.pending = []          # (line, col, length, name, symbol, script)
+        self.symbols: dict[s.Symbol, Variable] = {}
+        # (line, col, length, name, symbol, script) of each name met before its declaration
+        self.pending: list[tuple[int, int, int, str, s.Symbol | None, s.Script | None]] = []
         self.script = None
 
     def name_col(self, line, col, name):

@@ -25,7 +25,7 @@ from __future__ import annotations
 import dataclasses
 import re
 
-from commonlang.diagnostics import CompileError, Reporter
+from commonlang.diagnostics import CompileError, Diagnostic, Reporter
 from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 from commonlang.frontend.characters import bidi_warnings, is_bidi_warning
@@ -42,10 +42,10 @@ class _Piece:
     """One parsed member text: its nodes at `line` (1-based line of its first
     character), the literal errors found while building them."""
 
-    members: list
-    diagnostics: list
+    members: list[s.Node]
+    diagnostics: list[Diagnostic]
     line: int
-    environment: object = None
+    environment: tuple[object, ...] | None = None   # (_environment's) it was checked in
 
 
 # what the cutter looks at: braces and ';' outside comments and strings
@@ -147,7 +147,10 @@ class IncrementalParser:
             parts.append("\n".join(" " * len(line) for line in text[start:end].split("\n")))
             previous = end
         parts.append(text[previous:])
-        pieces, used, fresh, errors = [], {}, {}, []
+        pieces: list[tuple[_Piece, int, int]] = []     # (piece, its line, its offset)
+        used: dict[str, bool] = {}
+        fresh: dict[str, _Piece] = {}
+        errors: list[Diagnostic] = []
         try:
             skeleton = self._skeleton(source.path, "".join(parts))
         except CompileError as exc:
@@ -162,8 +165,7 @@ class IncrementalParser:
                 try:
                     piece = self._parse_piece(source.path, key, line)
                 except CompileError as exc:
-                    errors += exc.diagnostics
-                    pieces.append((None, line, start))
+                    errors += exc.diagnostics     # (raised below: no piece is kept)
                     continue
                 fresh[key] = piece
             used[key] = True
@@ -181,9 +183,9 @@ class IncrementalParser:
         # a whole parse warns of the text's characters first: each piece warned of its
         # own, among its other diagnostics
         reporter.extend(bidi_warnings(source))
-        globals_ = {id(sc): [] for sc in scripts}
-        methods = {id(sc): [] for sc in scripts}
-        worlds = {id(sc): [] for sc in scripts}
+        globals_: dict[int, list[s.Node]] = {id(sc): [] for sc in scripts}
+        methods: dict[int, list[s.Node]] = {id(sc): [] for sc in scripts}
+        worlds: dict[int, list[s.Node]] = {id(sc): [] for sc in scripts}
         for (piece, line, _), script in zip(pieces, by_script):
             delta = line - piece.line
             clear = piece.environment is not None and piece.environment != environment

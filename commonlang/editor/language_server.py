@@ -34,12 +34,13 @@ from pathlib import Path
 from lsprotocol import types
 from pygls.lsp.server import LanguageServer
 from pygls.uris import from_fs_path, to_fs_path
+from pygls.workspace import PositionCodec
 
 from commonlang import __version__, diagnostic_codes
 from commonlang.diagnostics import Severity
 from commonlang.driver import collector_paused
-from commonlang.editor.analysis import DocumentAnalyser
-from commonlang.editor.document_index import Abandoned, index_document
+from commonlang.editor.analysis import Analysis, DocumentAnalyser
+from commonlang.editor.document_index import Abandoned, DocumentIndex, index_document
 from commonlang.editor.edit_log import EditLog
 from commonlang.editor.lsp_support import client_range, guarded, read_lines, short_traceback
 from commonlang.editor.message_loop import serve_stdio
@@ -67,14 +68,15 @@ def _code_description(code):
 class DocumentState:
     """What the server knows about one open document."""
 
-    analysis: object = None       # the latest Analysis
-    good: object = None           # (Analysis, DocumentIndex or None) of the last version parsed
-    foreign: set = field(default_factory=set)   # other files' URIs it published to
-    analyser: object = None       # the DocumentAnalyser that keeps its pieces
+    analysis: Analysis | None = None    # the latest
+    # of the last version parsed, with its index once made
+    good: tuple[Analysis, DocumentIndex | None] | None = None
+    foreign: set[str] = field(default_factory=set)   # other files' URIs it published to
+    analyser: DocumentAnalyser | None = None     # keeps the pieces of its analyses
     dirty: bool = False           # changed since its last check
-    checked_version: object = None  # the document version `analysis` is of
+    checked_version: int | None = None  # the document version `analysis` is of
     edit_log: EditLog = field(default_factory=EditLog)   # edits since `good`'s text
-    retried: object = None        # (version, line) last re-checked without that line
+    retried: tuple[int | None, int] | None = None   # (version, line) re-checked without it
 
 
 def document_path(document) -> str:
@@ -382,14 +384,14 @@ class View:
     in it (1-based line and column in characters), and how to show its places in
     the current text (`log` is None when the analysis is of the current text)."""
 
-    analysis: object
-    index: object
+    analysis: Analysis
+    index: DocumentIndex
     line: int
     col: int
-    lines: list             # the current text
-    codec: object
-    old_lines: list         # the analysed text
-    log: object = None
+    lines: list[str]        # the current text
+    codec: PositionCodec
+    old_lines: list[str]    # the analysed text
+    log: EditLog | None = None
 
     def range(self, line, col, length):
         """The current client range of a 1-based place of the analysed text, or None."""

@@ -36,7 +36,8 @@ def _search(analysis):
 
 def offers(analysis) -> dict:
     """{metamethod name: [Offer]}: targeted kinds first, then the search path's."""
-    found, seen = {}, set()
+    found: dict[str, list[Offer]] = {}
+    seen: set[str] = set()
 
     def add(kind, source):
         if kind.name in seen:
@@ -59,7 +60,7 @@ def offers(analysis) -> dict:
 def signatures(offered) -> dict:
     """{named signature: [Offer]} of one metamethod's offers, in first-seen order:
     kinds that agree on a signature are one choice."""
-    grouped = {}
+    grouped: dict[str, list[Offer]] = {}
     for offer in offered:
         grouped.setdefault(offer.impl.named_signature, []).append(offer)
     return grouped

@@ -37,7 +37,7 @@ class Symbol:
     name_line: int
     name_col: int
     detail: str = ""
-    children: list = field(default_factory=list)
+    children: list[Symbol] = field(default_factory=list)
 
 
 def _closing(text, offset):
@@ -108,7 +108,7 @@ def folding_ranges(text) -> list:
     line_of = _LineIndex(text)
     for match in _TOKENS.finditer(text):
         token = match.group()
-        if token.startswith(lexicon.BLOCK_COMMENT[0]) and "comment" in match.lastgroup:
+        if token.startswith(lexicon.BLOCK_COMMENT[0]) and "comment" in (match.lastgroup or ""):
             first, last = line_of(match.start()), line_of(match.end() - 1)
             if last > first:
                 out.append(Fold(first, last, True))

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import re
+from typing import Any
 
 from commonlang import __version__
 from commonlang.editor.extension_client import extension_js
@@ -57,7 +58,7 @@ COMMANDS = [
 _NEEDS_SCRIPT = ("commonlang.build", "commonlang.flash", "commonlang.simulate")
 
 # what the commands need; colc's own defaults where it has them
-SETTINGS = {
+SETTINGS: dict[str, dict[str, Any]] = {
     "commonlang.build.output": {
         "type": "string", "default": "build",
         "description": "Folder (next to the script) the programs are written to (colc -o)."},

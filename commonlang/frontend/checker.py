@@ -95,11 +95,11 @@ class Checker:
         self.memo = memo          # check_memo.CheckMemo of the language server, or None
         self.file = program.file
         self.report = reporter
-        self.metamethods = {}
-        self.methods = {}
-        self.method = None
+        self.metamethods: dict[str, s.MetamethodDecl] = {}
+        self.methods: dict[str, s.Method] = {}
+        self.method: s.Method | None = None
         self.loops = 0            # loops around the statement being checked
-        self.depths = {}          # id(expression) -> levels of operators it lowers to
+        self.depths: dict[int, int] = {}  # id(expression) -> operator levels it lowers to
 
     def error(self, node_or_pos, code, message, length=None, notes=(), col=None, line=None,
               fields=None):
@@ -117,7 +117,7 @@ class Checker:
     def run(self) -> CheckedProgram:
         self._declare_metamethods()
         scripts = []
-        seen_scripts = {}
+        seen_scripts: dict[str, s.Script] = {}
         for script in self.program.scripts:
             if script.name in seen_scripts:
                 self.error(script, "E0205", f"script '{script.name}' is defined twice (first "
@@ -382,6 +382,7 @@ class Checker:
                 self._statement(st.step, inner)
             self._block(st.body, inner)
             return st.condition is not None and not self._always_true(st.condition)
+        raise AssertionError(f"not a loop: {st!r}")
 
     def _always_true(self, condition):
         try:

@@ -46,10 +46,11 @@ class Token:
 def tokens(text: str) -> list:
     """The tokens of a text (lexicon.SCANNER's, whitespace and comments left out)
     and an 'end' token; NotAccepted at the first text that is no token."""
-    out = []
+    out: list[Token] = []
     append, keywords, refused = out.append, KEYWORDS, _REFUSED
     # (a scanner object matches where its last match ended: the fastest loop re has)
-    for found in iter(lexicon.SCANNER.scanner(text).match, None):
+    # (Pattern.scanner is CPython's own, undocumented, and so not in typeshed)
+    for found in iter(lexicon.SCANNER.scanner(text).match, None):  # type: ignore[attr-defined]
         kind = found.lastgroup
         if kind == "word":
             word = found.group()
@@ -183,7 +184,9 @@ class FastParser:
             self.next()
             targets.append(self.target_pair())
         self.expect("{")
-        globals_, methods, worlds = [], [], []
+        globals_: list[s.GlobalVar] = []
+        methods: list[s.Method] = []
+        worlds: list[s.World] = []
         while not self.at("}"):
             if self.at_word("world") and self.peek(1).text == "{" and \
                     self.peek(1).kind == "symbol":

@@ -227,7 +227,9 @@ _SKIP = re.compile(f"(?:{SPACE}|{COMMENT})*")
 def skip_space(text: str, start: int) -> int:
     """The offset of the first character from `start` that is neither whitespace
     nor part of a comment."""
-    return _SKIP.match(text, start).end()
+    skipped = _SKIP.match(text, start)
+    assert skipped is not None          # (_SKIP also matches nothing)
+    return skipped.end()
 
 
 def _blank(match):
@@ -243,5 +245,6 @@ def without_noise(text: str) -> str:
 def scan(text: str):
     """Every token of a text as (kind, text, offset), whitespace and comments
     included, so that the pieces put together are the text."""
-    for found in iter(SCANNER.scanner(text).match, None):
+    # (Pattern.scanner is CPython's own, undocumented, and so not in typeshed)
+    for found in iter(SCANNER.scanner(text).match, None):  # type: ignore[attr-defined]
         yield found.lastgroup, found.group(), found.start()

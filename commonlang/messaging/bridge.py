@@ -128,14 +128,16 @@ class Bridge:
         self.serial = None
         self.serial_retry_at = 0.0
         self.pending = b""
-        self.topics = []
-        self.outbox = deque(maxlen=OUTBOX_LIMIT)      # board -> broker, while it is away
-        self.inbox = deque(maxlen=OUTBOX_LIMIT)       # broker -> board, until it polls
+        self.topics: list[str] = []
+        # board -> broker, while it is away: (topic, payload)
+        self.outbox: deque[tuple[str, str]] = deque(maxlen=OUTBOX_LIMIT)
+        # broker -> board, until it polls: (topic, payload)
+        self.inbox: deque[tuple[str, str]] = deque(maxlen=OUTBOX_LIMIT)
         self.fresh = True      # the board must send its subscriptions again ('up')
         # the serial side's state (docs/mqtt.md): the board echoes `epoch` (from the
         # last 'up') and the sequence number of the last message it took in its polls
         self.epoch = random.randint(1, 65535)
-        self.epoch_topics = set()      # what the board subscribed to since that 'up'
+        self.epoch_topics: set[str] = set()  # what the board subscribed to since that 'up'
         self.in_flight = None          # [seq, line, tries]: a message the board has not taken
         self.next_seq = random.randint(1, 255)
         self.broker_up = False
@@ -144,7 +146,7 @@ class Bridge:
         self.failures = 0              # attempts or connections failed in a row
         self.connected_at = 0.0
         self.closing = False
-        self.said = set()
+        self.said: set[str] = set()
         self.mqtt = mqtt
         try:
             self.client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)

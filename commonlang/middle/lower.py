@@ -20,7 +20,7 @@ from commonlang.middle.int_wrapping import wrap_function
 from commonlang.middle.operand_order import order_function
 from commonlang.robots.parameters import value_of
 
-DEFAULTS = {INT: 0, BOOLEAN: False, STRING: ""}
+DEFAULTS: dict[str, int | bool | str] = {INT: 0, BOOLEAN: False, STRING: ""}
 DEFAULT_TEXT = {INT: "0", BOOLEAN: "false", STRING: '""'}
 def fresh(name, taken):
     """`name`, or the first of name_, name_2, name_3, ... not in `taken`."""
@@ -257,7 +257,7 @@ class Lowering:
     # ----- functions and statements ------------------------------------------------
 
     def _function(self, method: s.Method) -> ir.Function:
-        self.visible = [set()]
+        self.visible: list[set[str]] = [set()]
         self.written_globals = []
         params = []
         for param in method.params:
