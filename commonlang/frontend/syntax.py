@@ -12,6 +12,9 @@ from dataclasses import dataclass, field
 
 INT, BOOLEAN, STRING, VOID = "int", "boolean", "string", "void"
 
+# a fact about named world objects, as planning grounds it: (fact name, (object, ...))
+GroundFact = tuple[str, tuple[str, ...]]
+
 
 def _unset() -> None:
     return None
@@ -26,6 +29,9 @@ def _unset() -> None:
 class Node:
     line: int
     col: int
+    # made by the compiler (goals and tasks), not written in the file (see generated());
+    # a class attribute, not a field: only the nodes it makes carry one of their own
+    generated = False
 
 
 @dataclass(eq=False)
@@ -176,6 +182,10 @@ class Achieve(Node):
     """`achieve fact && fact ...;`: make the conjunction true (a goal)."""
 
     facts: list[Fact]
+    # set by planning: the facts grounded (None after an error in one), and the
+    # goal's number once a plan reaches it
+    ground: frozenset[GroundFact] | None = field(default_factory=_unset, init=False)
+    number: int | None = field(default_factory=_unset, init=False)
 
 
 @dataclass(eq=False)
@@ -184,6 +194,8 @@ class Observe(Node):
 
     fact: Fact
     holds: bool
+    # set by planning: the fact grounded (None after an error in it)
+    ground: GroundFact | None = field(default_factory=_unset, init=False)
 
 
 @dataclass(eq=False)
@@ -271,7 +283,7 @@ def generated(node: object) -> bool:
     """Whether the compiler made this member or statement (goals and tasks,
     commonlang/planning): it is checked and compiled, but an editor shows no
     names of it, as nothing of it is written in the file."""
-    return getattr(node, "generated", False)
+    return isinstance(node, Node) and node.generated
 
 
 def signature_text(return_type: str, name: str, param_types: Iterable[str]) -> str:

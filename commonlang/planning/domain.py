@@ -12,7 +12,11 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass, field
 
-GroundFact = tuple          # (fact name, (object name, ...))
+from commonlang.frontend.syntax import GroundFact  # (fact name, (object name, ...))
+from commonlang.robots.model import ActionDecl, FactDecl, MetamethodImpl
+
+# what holds at one moment: a set of ground facts
+State = frozenset[GroundFact]
 
 
 def _a(word) -> str:
@@ -28,21 +32,21 @@ def fact_text(fact: GroundFact) -> str:
 class Domain:
     """What a script's robots know how to do."""
 
-    facts: dict                 # name -> robots.model.FactDecl
-    actions: dict               # metamethod name -> (MetamethodImpl, ActionDecl)
-    kinds: list                 # the robot kinds it came from (names)
+    facts: dict[str, FactDecl]
+    actions: dict[str, tuple[MetamethodImpl, ActionDecl]]   # by metamethod name
+    kinds: list[str]            # the robot kinds it came from
 
 
 @dataclass
 class World:
     """A script's world block, checked."""
 
-    objects: dict               # name -> type, in declaration order
-    initial: frozenset          # GroundFact
+    objects: dict[str, str]     # name -> type, in declaration order
+    initial: State
     line: int = 0
     col: int = 0
 
-    def number(self, name) -> int:
+    def number(self, name: str) -> int:
         """The int an object is passed to a metamethod as (its declaration order)."""
         return list(self.objects).index(name)
 
@@ -53,13 +57,13 @@ class GroundAction:
 
     index: int
     metamethod: str
-    args: tuple                 # object names
-    numbers: tuple              # the ints passed
-    pre: frozenset
-    add: frozenset
-    delete: frozenset
-    fail_add: frozenset = frozenset()
-    fail_delete: frozenset = frozenset()
+    args: tuple[str, ...]       # object names
+    numbers: tuple[int, ...]    # the ints passed
+    pre: State
+    add: State
+    delete: State
+    fail_add: State = frozenset()
+    fail_delete: State = frozenset()
     cost: int = 1
     can_fail: bool = False
     returns: str = "void"
@@ -68,7 +72,7 @@ class GroundAction:
     def text(self) -> str:
         return f"{self.metamethod}({', '.join(self.args)})"
 
-    def apply(self, state: frozenset) -> frozenset:
+    def apply(self, state: State) -> State:
         """The state after a successful call (deletes first, then adds, as PDDL)."""
         return (state - self.delete) | self.add
 
@@ -77,16 +81,19 @@ class GroundAction:
 class Grounded:
     """The domain grounded over a world's objects."""
 
-    actions: list               # GroundAction, those whose static preconditions hold
-    dynamic: list               # GroundFact some action or observe statement changes
-    static: frozenset           # GroundFact that hold and never change
-    observed: set = field(default_factory=set)
+    actions: list[GroundAction]     # those whose static preconditions hold
+    dynamic: list[GroundFact]       # what some action or observe statement changes
+    static: State                   # what holds and never changes
+    observed: set[GroundFact] = field(default_factory=set)
 
 
 def script_domain(script, collection, robots, reporter, file) -> Domain | None:
     """The domain of one script, or None (with errors) when its kinds disagree."""
     declared = {m.name: m for m in collection}
-    facts, actions, kinds, ok = {}, {}, [], True
+    facts: dict[str, FactDecl] = {}
+    actions: dict[str, tuple[MetamethodImpl, ActionDecl]] = {}
+    kinds: list[str] = []
+    ok = True
     for pair in script.targets:
         robot = robots.get((pair.kind, pair.config))
         if robot is None or robot.kind.name in kinds:
@@ -128,7 +135,8 @@ def check_world(script, domain, reporter, file) -> World | None:
                        notes=[f"the first is at line {worlds[0].line}"], code="E0606")
     block = worlds[0]
     types = {t for fact in domain.facts.values() for t in fact.types}
-    objects, folded = {}, {}
+    objects: dict[str, str] = {}
+    folded: dict[str, str] = {}     # an object's name as PDDL folds it -> as written
     for group in block.objects:
         if group.type not in types:
             reporter.error(f"'{group.type}' is not a type of world object the robots of "
@@ -191,7 +199,7 @@ def ground(domain, world, observed=(), observed_true=()) -> Grounded:
     """Every action over every choice of objects of its parameters' types that can
     ever run; facts that no action and no observe statement changes are static
     and decided now, and so are facts that can never hold (false)."""
-    by_type = {}
+    by_type: dict[str, list[str]] = {}
     for name, kind in world.objects.items():
         by_type.setdefault(kind, []).append(name)
     candidates = []

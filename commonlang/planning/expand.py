@@ -18,7 +18,16 @@ from dataclasses import dataclass, field
 from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
 from commonlang.planning import onboard
-from commonlang.planning.domain import check_fact, check_world, fact_text, ground, script_domain
+from commonlang.planning.domain import (
+    Domain,
+    Grounded,
+    World,
+    check_fact,
+    check_world,
+    fact_text,
+    ground,
+    script_domain,
+)
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals
 from commonlang.planning.solve import solve, unreachable
 
@@ -28,14 +37,14 @@ class ScriptPlans:
     """What planning made of one script (`colc plan` prints it)."""
 
     script: str
-    domain: object
-    world: object
-    grounded: object
-    goals: list = field(default_factory=list)      # onboard.GoalCode
-    goal_text: dict = field(default_factory=dict)  # number -> the goal as written
+    domain: Domain
+    world: World
+    grounded: Grounded
+    goals: list[onboard.GoalCode] = field(default_factory=list)
+    goal_text: dict[int, str] = field(default_factory=dict)  # number -> the goal as written
     depth: int = 0
-    ram: tuple = (0, "")
-    board_ram: dict = field(default_factory=dict)  # kind -> (board, bytes) checked
+    ram: tuple[int, str] = (0, "")      # bytes the plans need on the robot, and why
+    board_ram: dict[str, tuple[str, int]] = field(default_factory=dict)  # kind -> (board, bytes)
 
 
 
@@ -229,14 +238,14 @@ def _expand(program, script, plans, statements, robots) -> dict:
     script.globals.extend(generated.globals)
     script.methods.extend(generated.methods)
     names = onboard.fact_names(plans.grounded.dynamic)
-    replacements = {}
+    replacements: dict[s.Node, s.Node] = {}
     for statement in statements:
-        if isinstance(statement, s.Achieve) and getattr(statement, "number", None):
+        if isinstance(statement, s.Achieve) and statement.number:
             line, col = statement.line, statement.col
             call = s.Call(line, col, f"{onboard.PREFIX}achieve_{statement.number}", [])
             replacements[statement] = s.CallStmt(line, col, call)
             replacements[statement].generated = True
-        elif isinstance(statement, s.Observe) and getattr(statement, "ground", None):
+        elif isinstance(statement, s.Observe) and statement.ground:
             line, col = statement.line, statement.col
             value = s.BoolLiteral(line, col, statement.holds)
             replacements[statement] = s.Assign(line, col, names[statement.ground], "=", value)

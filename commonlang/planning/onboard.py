@@ -19,7 +19,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from commonlang.planning.domain import fact_text
+from commonlang.planning.domain import State, fact_text
+from commonlang.planning.solve import Plan
 
 PREFIX = "colc_"
 # how many search nodes one replan may visit, and how often one goal may fail
@@ -32,10 +33,10 @@ class GoalCode:
     """One `achieve` statement and its compile-time plan."""
 
     number: int
-    goal: frozenset             # dynamic GroundFacts to make true
-    plan: object                # solve.Plan
+    goal: State                 # the dynamic ground facts to make true
+    plan: Plan
     line: int
-    written: frozenset = frozenset()    # the goal as written (static facts too)
+    written: State = frozenset()    # the goal as written (static facts too)
 
 
 def fact_names(dynamic) -> dict:

@@ -54,7 +54,7 @@ def problem_text(domain, world, state, goal, name="goal", domain_name="colc",
     """The PDDL problem of reaching `goal` (GroundFacts) from `state`."""
     costs = costs and any(a.cost != 1 for _, a in domain.actions.values())
     out = [f"(define (problem {_name(name)}) (:domain {_name(domain_name)})", "  (:objects"]
-    by_type = {}
+    by_type: dict[str, list[str]] = {}
     for obj, kind in world.objects.items():
         by_type.setdefault(kind, []).append(obj)
     for kind, names in by_type.items():

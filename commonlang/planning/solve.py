@@ -25,7 +25,7 @@ import io
 import logging
 from dataclasses import dataclass
 
-from commonlang.planning.domain import fact_text
+from commonlang.planning.domain import GroundAction, State, fact_text
 from commonlang.planning.pddl import domain_text, problem_text
 
 OPTIMAL_LIMIT = 150
@@ -33,9 +33,9 @@ OPTIMAL_LIMIT = 150
 
 @dataclass
 class Plan:
-    steps: list                 # GroundAction
-    start: frozenset            # the state it starts from
-    end: frozenset              # the state it leaves (all steps succeeded)
+    steps: list[GroundAction]
+    start: State                # the state it starts from
+    end: State                  # the state it leaves (all steps succeeded)
     search: str = ""            # how pyperplan found it
 
     @property

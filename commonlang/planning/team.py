@@ -29,7 +29,7 @@ import itertools
 import logging
 from dataclasses import dataclass, field
 
-from commonlang.planning.domain import GroundAction, fact_text
+from commonlang.planning.domain import Domain, GroundAction, State, fact_text
 
 ROBOT = "robot"
 
@@ -42,7 +42,7 @@ class TeamError(Exception):
 class Member:
     robot: str                  # the robot configuration, a world object of type robot
     kind: str
-    domain: object              # planning.domain.Domain of its kind alone
+    domain: Domain              # of its kind alone
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class HandOver:
     after: int                  # index in the team plan of the step it follows
     receiver: str
     before: int                 # index of the step that waits for it
-    facts: tuple                # what the receiver's step depends on (fact texts)
+    facts: tuple[str, ...]      # what the receiver's step depends on (fact texts)
 
     @property
     def message(self) -> str:
@@ -71,12 +71,12 @@ class HandOver:
 
 @dataclass
 class TeamPlan:
-    members: list
-    steps: list                 # Step, in the planner's order
-    start: frozenset
-    goal: frozenset
-    end: frozenset
-    handovers: list = field(default_factory=list)
+    members: list[Member]
+    steps: list[Step]           # in the planner's order
+    start: State
+    goal: State
+    end: State
+    handovers: list[HandOver] = field(default_factory=list)
     search: str = ""
 
     def of(self, robot) -> list:
@@ -89,7 +89,7 @@ def topic(team: str, robot: str) -> str:
     return f"colc/{team.lower()}/{robot.lower()}"
 
 
-def own_facts(members) -> set:
+def own_facts(members: list[Member]) -> set[str]:
     return {name for m in members for name, f in m.domain.facts.items() if f.of_robot}
 
 
@@ -110,12 +110,12 @@ def check_actions(members):
 def ground_team(members, objects) -> list:
     """Every step any robot could take: (robot, action, objects of its types)."""
     own = own_facts(members)
-    by_type = {}
+    by_type: dict[str, list[str]] = {}
     for name, kind in objects.items():
         if kind != ROBOT:
             by_type.setdefault(kind, []).append(name)
     numbers = {name: i for i, name in enumerate(n for n, k in objects.items() if k != ROBOT)}
-    steps = []
+    steps: list[Step] = []
     for member in members:
         for name in sorted(member.domain.actions):
             impl, action = member.domain.actions[name]
@@ -167,11 +167,11 @@ def domain_text(members, name="team") -> str:
         return "(" + " ".join([_n(use.name)] + robot + ["?" + _n(p) for p in use.params]) + ")"
     for metamethod in sorted(actions):
         impl, action = actions[metamethod]
-        params = " ".join([f"?r - {ROBOT}"] + [f"?{_n(impl.params[i][1])} - {_n(t)}"
-                                                for i, t in sorted(impl.objects.items())])
+        typed = " ".join([f"?r - {ROBOT}"] + [f"?{_n(impl.params[i][1])} - {_n(t)}"
+                                               for i, t in sorted(impl.objects.items())])
         pre = [f"(can-{_n(metamethod)} ?r)"] + [atom(u) for u in action.pre]
         effects = [f"(not {atom(u)})" for u in action.delete] + [atom(u) for u in action.add]
-        out += [f"  (:action {_n(metamethod)}", f"    :parameters ({params})",
+        out += [f"  (:action {_n(metamethod)}", f"    :parameters ({typed})",
                 f"    :precondition (and {' '.join(pre)})",
                 f"    :effect (and {' '.join(effects)}))"]
     out.append(")")
@@ -179,7 +179,7 @@ def domain_text(members, name="team") -> str:
 
 
 def problem_text(members, objects, state, goal, name="team-goal", domain_name="team") -> str:
-    by_type = {}
+    by_type: dict[str, list[str]] = {}
     for obj, kind in objects.items():
         by_type.setdefault(kind, []).append(obj)
     out = [f"(define (problem {_n(name)}) (:domain {_n(domain_name)})", "  (:objects"]
@@ -276,9 +276,9 @@ def _interference(first, second) -> set:
 def handovers(steps) -> list:
     """For each step, the latest interfering earlier step of each other robot (an
     earlier one is waited for through that robot's own order)."""
-    found = []
+    found: list[HandOver] = []
     for j, step in enumerate(steps):
-        latest = {}
+        latest: dict[str, int] = {}
         for i in range(j):
             if steps[i].robot != step.robot and _interference(steps[i], step):
                 latest[steps[i].robot] = i
@@ -294,7 +294,7 @@ def validate_split(plan, limit=20000) -> str | None:
     each hand-over before its waiting step) must run and reach the goal. Checks up
     to `limit` orders; None when all of them do."""
     n = len(plan.steps)
-    before = {j: set() for j in range(n)}
+    before: dict[int, set[int]] = {j: set() for j in range(n)}
     for robot in {s.robot for s in plan.steps}:
         mine = plan.of(robot)
         for a, b in itertools.pairwise(mine):

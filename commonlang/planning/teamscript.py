@@ -9,10 +9,21 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
+from commonlang.frontend.syntax import GroundFact
 from commonlang.planning.domain import Domain, fact_text
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals
-from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team, topic
+from commonlang.planning.team import (
+    ROBOT,
+    Member,
+    TeamError,
+    TeamPlan,
+    own_facts,
+    plan_team,
+    topic,
+)
+from commonlang.robots.model import FactDecl
 
 # what a generated program calls besides the actions, with the signatures the
 # messaging robot files give them (examples/Messages.commonlang)
@@ -28,9 +39,9 @@ MESSAGING = {
 @dataclass
 class TeamPlans:
     script: str
-    members: list
-    objects: dict
-    goals: list = field(default_factory=list)      # (line, goal text, TeamPlan)
+    members: list[Member]
+    objects: dict[str, str]         # name -> type
+    goals: list[tuple[int, str, TeamPlan]] = field(default_factory=list)  # line, text, plan
 
 
 def is_team(script) -> bool:
@@ -80,7 +91,8 @@ def team_members(script, collection, robots, reporter, file) -> list | None:
     return members if ok else None
 
 
-def _check_fact(fact, facts, own, objects, reporter, file):
+def _check_fact(fact: s.Fact, facts: dict[str, FactDecl], own: set[str],
+                objects: dict[str, str], reporter: Reporter, file: str) -> GroundFact | None:
     decl = facts.get(fact.name)
     if decl is None:
         _error(reporter, file, fact, fact.col, len(fact.name), f"unknown fact '{fact.name}'",
@@ -109,16 +121,17 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
     members = team_members(script, program.metamethods, robots, reporter, file)
     if members is None:
         return None
-    facts = {}
+    facts: dict[str, FactDecl] = {}
     for m in members:
         for name, f in m.domain.facts.items():
             facts.setdefault(name, f)
     own = own_facts(members)
     objects = {n: g.type for g in script.worlds[0].objects for n in g.names}
-    initial = {_check_fact(f, facts, own, objects, reporter, file)
+    checked = {_check_fact(f, facts, own, objects, reporter, file)
                for f in script.worlds[0].facts}
-    if None in initial:
+    if None in checked:                     # (reported)
         return None
+    initial = {f for f in checked if f is not None}
     declared = {m.name: m.signature for m in program.metamethods}
     missing = [text for name, text in MESSAGING.items() if name not in declared]
     if missing:
@@ -135,10 +148,10 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
                    "a team script cannot observe facts yet: its plan is made once, at "
                    "compile time", code="E0617")
             return None
-        goal = [_check_fact(f, facts, own, objects, reporter, file) for f in statement.facts]
-        if None in goal:
+        in_goal = [_check_fact(f, facts, own, objects, reporter, file) for f in statement.facts]
+        if None in in_goal:                 # (reported)
             return None
-        goal = frozenset(goal)
+        goal = frozenset(f for f in in_goal if f is not None)
         try:
             plan = plan_team(members, objects, state, goal, name=script.name)
         except TeamError as error:
@@ -203,7 +216,7 @@ def expand_team(program, script, plans, statements) -> list:
     from commonlang.frontend.parser import parse
     from commonlang.frontend.source import SourceFile
 
-    numbers = {}
+    numbers: dict[int, int] = {}        # id(statement) -> its goal's number
     for statement in statements:
         numbers[id(statement)] = len(numbers) + 1
     world = script.worlds[0]
