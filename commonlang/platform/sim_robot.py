@@ -46,18 +46,24 @@ class ElementReader(Protocol):
 class ScenarioTimeline(Protocol):
     """One input's changes as a scenario file sets them (sim.scenario.Timeline)."""
 
-    name: str
-    line: int
-    points: Sequence[tuple[float, object]]
+    @property
+    def name(self) -> str: ...
+    @property
+    def line(self) -> int: ...
+    @property
+    def points(self) -> Sequence[tuple[float, object]]: ...
 
 
 class ScenarioInputs(Protocol):
     """What binding reads of a scenario (sim.scenario.Scenario): its file, and the
     timelines of each [inputs...] section by scope ("" for [inputs])."""
 
-    file: str
-    inputs: Mapping[str, Mapping[str, ScenarioTimeline]]
-    scope_lines: Mapping[str, int]
+    @property
+    def file(self) -> str: ...
+    @property
+    def inputs(self) -> Mapping[str, Mapping[str, ScenarioTimeline]]: ...
+    @property
+    def scope_lines(self) -> Mapping[str, int]: ...
 
 # ColorSensor.color codes, so a scenario may write colour = "red"
 COLOUR_CODES = ("none", "black", "blue", "green", "yellow", "red", "white", "brown")

@@ -21,6 +21,7 @@ _ATOM = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*\((.*)\)\s*\Z", re.S)
 def _fact_use(element) -> FactUse:
     """`name(a, b)` -> FactUse (the schema has checked the shape)."""
     found = _ATOM.match(element.text or "")
+    assert found is not None            # (the schema's pattern is the same)
     args = tuple(a.strip() for a in found.group(2).split(",") if a.strip())
     return FactUse(found.group(1), args)
 
@@ -28,12 +29,12 @@ def _fact_use(element) -> FactUse:
 def read_action(element, impl, path) -> ActionDecl:
     """The <action> of a <metamethod> element."""
     action = element.find("action")
-    uses = {"pre": [], "add": [], "del": []}
+    uses: dict[str, list[tuple[FactUse, int]]] = {"pre": [], "add": [], "del": []}
     for child in action:
         if child.tag in uses:
             uses[child.tag].append((_fact_use(child), child.sourceline))
     failure = action.find("on-failure")
-    fail = {"add": [], "del": []}
+    fail: dict[str, list[tuple[FactUse, int]]] = {"add": [], "del": []}
     if failure is not None:
         for child in failure:
             if child.tag in fail:

@@ -23,7 +23,7 @@ from commonlang.frontend import syntax as s
 from commonlang.robots.files import AmbiguousRobotName, read_robot_file
 from commonlang.robots.libraries import definitions
 from commonlang.robots.lookup import calls_in
-from commonlang.robots.model import RobotKind
+from commonlang.robots.model import MetamethodImpl, RobotKind
 
 _ROBOT_TAGS = ("robot-kind", "robot-configuration")
 
@@ -53,7 +53,7 @@ class Catalog:
 
     def metamethods(self) -> dict:
         """{metamethod name: [(kind Entry, MetamethodImpl)]}, kinds in name order."""
-        found = {}
+        found: dict[str, list[tuple[Entry, MetamethodImpl]]] = {}
         for entry in self.kinds.values():
             for impl in entry.robot.metamethods.values():
                 found.setdefault(impl.name, []).append((entry, impl))
@@ -189,7 +189,7 @@ def called_metamethods(program) -> list:
 def script_capabilities(program, catalog, known_targets) -> list:
     """[Capability] of a checked program for every configuration of the catalog, in
     name order."""
-    declared = {}
+    declared: dict[str, s.MetamethodDecl] = {}
     for meta in program.metamethods:
         declared.setdefault(meta.name, meta)
     called = set(called_metamethods(program))

@@ -19,6 +19,7 @@ import os
 import textwrap
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from commonlang.diagnostics import Diagnostic, Severity
 from commonlang.resources import data_dir
@@ -392,10 +393,11 @@ _READERS = {"robot-kind": ("robot kind", _kind),
             "robot-configuration": ("robot configuration", _configuration)}
 
 
-def _constant(element, path) -> Constant:
+def _constant(element: Any, path: str | Path) -> Constant:
     kind = element.get("type", "int")
     text = element.text or ""
     name = element.get("name")
+    value: int | bool | str
     if kind == "int":
         try:
             value = int(text.strip())

@@ -15,9 +15,9 @@ from __future__ import annotations
 import difflib
 from dataclasses import replace
 
-from commonlang.diagnostics import as_fields
+from commonlang.diagnostics import Diagnostic, as_fields
 from commonlang.frontend.checker import DECLARE_NOTE
-from commonlang.robots.catalog import read_catalog
+from commonlang.robots.catalog import Catalog, read_catalog
 from commonlang.robots.files import SearchPath
 
 # the codes this module completes (diagnostic_codes.py): an unknown metamethod, and a
@@ -55,7 +55,8 @@ def with_declaration_hints(diagnostics, robots, folders) -> list:
     """The diagnostics, each unknown metamethod nothing is close to given the
     declaration the robots implement it with, and a robot name no file has given
     the closest name one has. They are recognised by their code and fields."""
-    out, catalog_cache = [], []
+    out: list[Diagnostic] = []
+    catalog_cache: list[Catalog] = []      # (read on first need, by _catalog)
     for diag in diagnostics:
         if diag.code in (KIND_NOT_FOUND, CONFIGURATION_NOT_FOUND) and \
                 isinstance(folders, SearchPath):

@@ -93,7 +93,7 @@ def refresh():
 
 def definitions(libraries) -> dict:
     """{name: [(library, path), ...]}: which libraries define each robot file name."""
-    found = {}
+    found: dict[str, list[tuple[RobotLibrary, Path]]] = {}
     for library in libraries:
         for path in library.files():
             found.setdefault(path.stem, []).append((library, path))

@@ -46,7 +46,7 @@ def convert(kind: str, text: str) -> int | bool | str:
 
 def check_defines(defines: dict, robots, reporter, script_file):
     """Every define must name a parameter of a robot kind in use and fit its type."""
-    declared = {}
+    declared: dict[str, list[Parameter]] = {}
     for robot in robots.values():
         for parameter in robot.kind.parameters:
             declared.setdefault(parameter.name, []).append(parameter)

@@ -69,24 +69,25 @@ def wiring_svg(config, board: str) -> str:
     a wire from each terminal the configuration uses to the part on it."""
     wires = connections(config)
     height = 70 + ROW_HEIGHT * max(len(wires), 1)
-    svg = ET.Element("svg", xmlns="http://www.w3.org/2000/svg", width=str(WIDTH),
+    # (an empty attrib first: the ** keywords below cannot be taken for it)
+    svg = ET.Element("svg", {}, xmlns="http://www.w3.org/2000/svg", width=str(WIDTH),
                      height=str(height), viewBox=f"0 0 {WIDTH} {height}",
                      **{"font-family": "sans-serif", "font-size": "13"})
     ET.SubElement(svg, "title").text = f"{config.name} ({config.kind}): wiring"
     ET.SubElement(svg, "rect", x="10", y="10", width=str(BOARD_WIDTH),
                   height=str(height - 20), rx="8", fill="#2b6cb0", stroke="#1a365d")
-    ET.SubElement(svg, "text", x=str(10 + BOARD_WIDTH // 2), y="32", fill="white",
+    ET.SubElement(svg, "text", {}, x=str(10 + BOARD_WIDTH // 2), y="32", fill="white",
                   **{"text-anchor": "middle", "font-weight": "bold"}).text = board
-    ET.SubElement(svg, "text", x=str(LABEL_X), y="32", **{"font-weight": "bold"}).text = \
+    ET.SubElement(svg, "text", {}, x=str(LABEL_X), y="32", **{"font-weight": "bold"}).text = \
         f"{config.name} ({config.kind})"
     for row, wire in enumerate(wires):
         y = 60 + ROW_HEIGHT * row
         edge = 10 + BOARD_WIDTH
         ET.SubElement(svg, "rect", x=str(edge - 52), y=str(y - 11), width="44", height="20",
                       rx="3", fill="#1a202c")
-        ET.SubElement(svg, "text", x=str(edge - 30), y=str(y + 4), fill="white",
+        ET.SubElement(svg, "text", {}, x=str(edge - 30), y=str(y + 4), fill="white",
                       **{"text-anchor": "middle"}).text = wire.terminal
-        ET.SubElement(svg, "line", x1=str(edge - 8), y1=str(y), x2=str(LABEL_X - 10),
+        ET.SubElement(svg, "line", {}, x1=str(edge - 8), y1=str(y), x2=str(LABEL_X - 10),
                       y2=str(y), stroke="#c05621", **{"stroke-width": "3"})
         ET.SubElement(svg, "circle", cx=str(LABEL_X - 10), cy=str(y), r="4", fill="#c05621")
         ET.SubElement(svg, "text", x=str(LABEL_X), y=str(y + 4)).text = \

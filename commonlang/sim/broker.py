@@ -36,6 +36,7 @@ from __future__ import annotations
 import heapq
 import random
 from dataclasses import dataclass, field
+from typing import Any
 
 from commonlang.messaging.topics import filter_problem, topic_matches, topic_problem
 
@@ -81,7 +82,7 @@ class Lost:
 @dataclass
 class _Session:
     connected: bool = False
-    filters: list = field(default_factory=list)
+    filters: list[str] = field(default_factory=list)
 
 
 class VirtualBroker:
@@ -90,8 +91,8 @@ class VirtualBroker:
     def __init__(self, links: dict, seed: int = 0):
         self.links = dict(links)                  # client -> LinkSettings
         self.sessions = {name: _Session() for name in self.links}
-        self.lost = []                            # Lost, in the order they happened
-        self._queue = []                          # (t_ms, seq, what, args)
+        self.lost: list[Lost] = []                # in the order they happened
+        self._queue: list[tuple[float, int, str, tuple[Any, ...]]] = []   # t_ms, seq, what, args
         self._seq = 0
         self._random = {}
         for name in self.links:

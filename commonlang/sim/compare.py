@@ -37,6 +37,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from commonlang.platform.trace import DEFAULTED, MetaCall
+from commonlang.sim.simulator import SimRun
 
 FAULT = "fault"          # a fault, compared like a last call (no metamethod is lower-case)
 
@@ -99,8 +100,8 @@ class Divergence:
     other: str
     index: int                      # 0-based position in the compared calls
     reason: str                     # call | missing | time | ended | fault
-    left: tuple                     # the compared calls of the reference run
-    right: tuple                    # ... and of the other
+    left: tuple[MetaCall, ...]      # the compared calls of the reference run
+    right: tuple[MetaCall, ...]     # ... and of the other
     summary: str
 
     def diff(self) -> str:
@@ -111,12 +112,12 @@ class Divergence:
             out.append(f"   #{i + 1:<4} {a.label():<28} {a.t_ms:10.1f} ms | {b.t_ms:.1f} ms")
         last = min(self.index + 1, max(len(self.left), len(self.right)))
         for i in range(self.index, last + 1):
-            a = self.left[i] if i < len(self.left) else None
-            b = self.right[i] if i < len(self.right) else None
-            if a is not None:
-                out.append(f"-  #{i + 1:<4} {a.label():<28} {a.t_ms:10.1f} ms")
-            if b is not None:
-                out.append(f"+  #{i + 1:<4} {b.label():<28} {b.t_ms:10.1f} ms")
+            mine = self.left[i] if i < len(self.left) else None
+            theirs = self.right[i] if i < len(self.right) else None
+            if mine is not None:
+                out.append(f"-  #{i + 1:<4} {mine.label():<28} {mine.t_ms:10.1f} ms")
+            if theirs is not None:
+                out.append(f"+  #{i + 1:<4} {theirs.label():<28} {theirs.t_ms:10.1f} ms")
         return "\n".join(out)
 
 
@@ -303,7 +304,7 @@ def compare_runs(runs, tolerance: Tolerance = DEFAULT_TOLERANCE) -> list:
     """[Divergence | ExpectedDivergence | Agreement]: within each script of the file,
     every run after the first compared with the first (different scripts are different
     behaviours)."""
-    by_script = {}
+    by_script: dict[str, list[SimRun]] = {}
     for sim_run in runs:
         by_script.setdefault(sim_run.output.script, []).append(sim_run)
     outcomes = []

@@ -35,11 +35,13 @@ import time
 from dataclasses import dataclass, field
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
+from commonlang.driver import Output
 from commonlang.messaging.line import escape
-from commonlang.platform.sim_robot import bind_inputs, load_robot
-from commonlang.platform.simulator import Lockstep, ProgramFailed, Simulator
+from commonlang.platform.sim_robot import SimRobot, Timeline, bind_inputs, load_robot
+from commonlang.platform.simulator import FleetMember, Lockstep, ProgramFailed, Simulator, Speeds
 from commonlang.platform.trace import Event, string_literal
-from commonlang.sim.broker import LinkSettings, VirtualBroker
+from commonlang.robots.lookup import RobotFileUse
+from commonlang.sim.broker import Delivery, LinkSettings, Lost, VirtualBroker
 from commonlang.sim.fleet_world import (
     arena_world,
     initial_inputs,
@@ -56,12 +58,12 @@ MIN_STEP_MS = 1.0
 @dataclass
 class FleetRobot:
     name: str                   # 'Follower/EV3_1'
-    output: object
-    robot: object               # SimRobot
-    inputs: dict
-    simulator: object
+    output: Output
+    robot: SimRobot
+    inputs: dict[str, Timeline]
+    simulator: Simulator
     link: LinkSettings
-    start: tuple = (0.0, 0.0, 90.0)     # x_mm, y_mm, heading_deg ([start.NAME])
+    start: tuple[float, float, float] = (0.0, 0.0, 90.0)  # x_mm, y_mm, heading ([start.NAME])
     radius_mm: float | None = None      # its body in an arena (None: from its track)
 
 
@@ -69,21 +71,21 @@ class FleetRobot:
 class FleetPlan:
     scenario: Scenario
     duration_ms: float
-    robots: list                # FleetRobot, in the file's order
+    robots: list[FleetRobot]    # in the file's order
     seed: int
-    warnings: list
-    robot_files: list = field(default_factory=list)
+    warnings: list[Diagnostic]
+    robot_files: list[RobotFileUse] = field(default_factory=list)
 
 
 @dataclass
 class FleetRun:
-    runs: list                  # SimRun per robot, its events with its messages
-    names: list                 # the robots' names, in the same order
+    runs: list[SimRun]          # per robot, its events with its messages
+    names: list[str]            # the robots' names, in the same order
     seed: int
     step_ms: float
     wall_s: float
-    deliveries: list = field(default_factory=list)   # broker.Delivery of each message
-    lost: list = field(default_factory=list)         # broker.Lost
+    deliveries: list[Delivery] = field(default_factory=list)   # of each message
+    lost: list[Lost] = field(default_factory=list)
 
     def merged(self) -> list:
         """(robot name, Event) of every robot, by time; at one time in the fleet's
@@ -187,7 +189,7 @@ def plan_setups(script, scenario_path=None, duration_ms=None, config_paths=(),
     Messages.commonlang's Follower is the Shield-Bot in set-up 1 and the EV3 in
     set-up 2 while the Coordinator is the same EV3 in both."""
     whole = plan_fleet(script, scenario_path, None, duration_ms, config_paths, seed)
-    by_script = {}
+    by_script: dict[str, list[FleetRobot]] = {}
     for fleet_robot in whole.robots:
         by_script.setdefault(fleet_robot.output.script, []).append(fleet_robot)
     count = max(len(robots) for robots in by_script.values())
@@ -240,6 +242,14 @@ def _pair_diagnostic(script, output, message, notes=(), code="E0706"):
                       code=code)
 
 
+def _member(robot: FleetRobot, inputs: dict[str, Timeline], duration_ms: float,
+            lockstep: Lockstep) -> FleetMember:
+    member = robot.simulator.fleet_member(robot.output, robot.robot, inputs, duration_ms,
+                                          lockstep)
+    assert member is not None, "plan_fleet keeps only robots whose simulator has a lockstep"
+    return member
+
+
 def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
     """Run every robot of the plan together; a FleetRun with one SimRun each.
     `network(links, seed)` makes the broker: the virtual one by default, a real one
@@ -249,13 +259,13 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
     step = max(broker.min_delay_ms(), MIN_STEP_MS)
     world = arena_world(plan)                    # None without an [arena]
     inputs = initial_inputs(world, plan)
-    members = {r.name: r.simulator.fleet_member(r.output, r.robot, inputs[r.name],
-                                                plan.duration_ms,
-                                                Lockstep(r.name, step, plan.seed))
+    members = {r.name: _member(r, inputs[r.name], plan.duration_ms,
+                               Lockstep(r.name, step, plan.seed))
                for r in plan.robots}
-    network = {name: [] for name in names}       # send, receive, net, lost events
-    deliveries = []
-    ended = {}
+    # send, receive, net, lost events
+    traffic_events: dict[str, list[Event]] = {name: [] for name in names}
+    deliveries: list[Delivery] = []
+    ended: dict[str, float] = {}        # robot name -> when its run ended
     started = time.perf_counter()
     try:
         for member in members.values():
@@ -266,7 +276,7 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
             for name in live:
                 traffic, ended_at = members[name].run_step()
                 for t_ms, op, args in traffic:
-                    _send(broker, network[name], name, t_ms, op, args)
+                    _send(broker, traffic_events[name], name, t_ms, op, args)
                 if ended_at is not None:
                     ended[name] = ended_at
                     broker.disconnect(name, ended_at)
@@ -275,43 +285,44 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
             boundary = steps * step
             if world is not None:
                 world_senses(world, members, ended, boundary)
-            due = {name: [] for name in names}
+            due: dict[str, list[Delivery]] = {name: [] for name in names}
             for delivery in broker.advance(boundary + step):
                 due[delivery.client].append(delivery)
             for name in names:
                 if name in ended:
                     continue
                 handed = [_at_least(d, boundary) for d in due[name]]
-                network[name].extend(_received(d) for d in handed)
+                traffic_events[name].extend(_received(d) for d in handed)
                 deliveries.extend(d for d in handed if d.kind == "message")
                 members[name].go(handed)
             steps += 1
         for lost in broker.lost:
             if not lost.to:
-                network[lost.sender].append(Event(
+                traffic_events[lost.sender].append(Event(
                     lost.t_ms, "lost", escape(lost.topic, topic=True),
                     f"{string_literal(lost.payload)} on the way to the broker"))
             else:
-                network[lost.to].append(Event(
+                traffic_events[lost.to].append(Event(
                     lost.t_ms, "lost", escape(lost.topic, topic=True),
                     f"{string_literal(lost.payload)} from {lost.sender} on the way "
                     f"from the broker"))
-        results = {}
+        results: dict[str, tuple[list[Event], Speeds, list[Diagnostic]]] = {}
         for name in names:
             try:
-                results[name] = members[name].finish() + ([],)
+                events, speeds = members[name].finish()
+                results[name] = (events, speeds, [])
             except ProgramFailed as exc:
                 results[name] = (exc.events, exc.speeds, exc.diagnostics)
     finally:
         for member in members.values():
             member.stop()
     wall = time.perf_counter() - started
-    runs = []
+    runs: list[SimRun] = []
     for fleet_robot in plan.robots:
         name = fleet_robot.name
         events, speeds, failure = results[name]
         end = events[-1]
-        extra = [e for e in network[name] if e.t_ms < end.t_ms]
+        extra = [e for e in traffic_events[name] if e.t_ms < end.t_ms]
         wheels = [e for e in wheel_events(speeds) if e.t_ms <= end.t_ms]
         if world is not None:
             extra += [e for e in world.bodies[name].events if e.t_ms < end.t_ms]

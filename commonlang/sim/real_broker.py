@@ -29,10 +29,11 @@ from __future__ import annotations
 import os
 import time
 from dataclasses import dataclass
+from typing import Any
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.bridge import BrokerAddress, parse_broker
-from commonlang.sim.broker import Delivery
+from commonlang.sim.broker import Delivery, Lost
 
 STEP_MS = 10.0
 KEEPALIVE_S = 30
@@ -45,8 +46,8 @@ class BrokerUnreachable(CompileError):
 
 @dataclass
 class _Connection:
-    client: object
-    pending: list                # Delivery, oldest first
+    client: Any                  # a paho-mqtt Client
+    pending: list[Delivery]      # oldest first
     connected: bool = False
 
 
@@ -157,10 +158,10 @@ class RealBroker:
     def __init__(self, address: BrokerAddress, clients, mqtt, clock=time.monotonic):
         self.address, self.mqtt, self.clock = address, mqtt, clock
         self.url = address.url
-        self.lost = []                  # a real network's losses cannot be seen
-        self.started = None
+        self.lost: list[Lost] = []      # a real network's losses cannot be seen
+        self.started: float | None = None
         self.lag_ms = 0.0               # the most the simulation fell behind the wall
-        self.behind_at_ms = None        # the robots' time when it fell behind the most
+        self.behind_at_ms: float | None = None  # the robots' time when it fell behind most
         self.behind_steps = 0           # steps that ended more than BEHIND_MS late
         self.steps = 0
         self.connections = {name: self._connection(name) for name in clients}
@@ -243,7 +244,7 @@ class RealBroker:
                     self.lag_ms, self.behind_at_ms = late, robots_at
                 break
             time.sleep(min(0.002, (robots_at - wall_ms) / 1000.0))
-        due = []
+        due: list[Delivery] = []
         for connection in self.connections.values():
             due.extend(Delivery(robots_at, d.client, d.kind, d.topic, d.payload, d.sender,
                                 reason=d.reason) for d in connection.pending)

@@ -45,6 +45,7 @@ import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -52,6 +53,9 @@ else:                               # Python 3.10: the same parser as a package
     import tomli as tomllib
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
+
+if TYPE_CHECKING:       # (loaded only for a scenario with an [arena])
+    from commonlang.sim.world import Arena
 
 DEFAULT_DURATION_MS = 10_000.0
 MAX_DURATION_MS = 3_600_000.0
@@ -68,7 +72,7 @@ class Timeline:
     """One input's values over time: [(t_ms, value)], sorted by time."""
 
     name: str
-    points: tuple
+    points: tuple[tuple[float, object], ...]    # (t_ms, the value as the file gives it)
     line: int                # where the scenario sets it
 
 
@@ -79,16 +83,16 @@ class Scenario:
     duration_ms: float | None = None
     # scope -> {input name: Timeline}; scope "" is [inputs], else a kind or
     # configuration name ([inputs.NAME])
-    inputs: dict = field(default_factory=dict)
-    scope_lines: dict = field(default_factory=dict)      # scope -> line of its header
-    start: tuple = (0.0, 0.0, 90.0)                      # x_mm, y_mm, heading_deg
+    inputs: dict[str, dict[str, Timeline]] = field(default_factory=dict)
+    scope_lines: dict[str, int] = field(default_factory=dict)   # scope -> its header's line
+    start: tuple[float, float, float] = (0.0, 0.0, 90.0)      # x_mm, y_mm, heading_deg
     # scope -> {"latency_ms" | "jitter_ms" | "loss": value}; scope "" is [network]
-    network: dict = field(default_factory=dict)
-    network_lines: dict = field(default_factory=dict)    # scope -> line of its header
+    network: dict[str, dict[str, float]] = field(default_factory=dict)
+    network_lines: dict[str, int] = field(default_factory=dict)  # scope -> its header's line
     # scope -> {"x_mm" | "y_mm" | "heading_deg" | "radius_mm": value}; "" is [start]
-    starts: dict = field(default_factory=dict)
-    start_lines: dict = field(default_factory=dict)      # scope -> line of its header
-    arena: object = None          # world.Arena, when the file has an [arena]
+    starts: dict[str, dict[str, float]] = field(default_factory=dict)
+    start_lines: dict[str, int] = field(default_factory=dict)    # scope -> its header's line
+    arena: Arena | None = None    # when the file has an [arena]
     arena_line: int = 0
 
     def start_of(self, scopes) -> tuple:
@@ -135,8 +139,9 @@ class _KeyLines:
     _KEY = re.compile(r'^\s*("[^"]*"|[A-Za-z0-9_.-]+)\s*=')
 
     def __init__(self, text: str):
-        self.keys, self.tables = {}, {}
-        table = ()
+        self.keys: dict[tuple[str, ...], int] = {}      # key path -> its line
+        self.tables: dict[tuple[str, ...], int] = {}    # table path -> its header's line
+        table: tuple[str, ...] = ()
         for number, line in enumerate(text.splitlines(), start=1):
             header = self._HEADER.match(line)
             if header:

@@ -20,11 +20,12 @@ from dataclasses import dataclass, field
 
 from commonlang import plugins
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.driver import CompileOptions, compile_file
-from commonlang.platform.drive_model import integrate_path
-from commonlang.platform.sim_robot import SimRobot, bind_inputs, load_robot
-from commonlang.platform.simulator import ProgramFailed
-from commonlang.platform.trace import Event, metamethod_calls
+from commonlang.driver import CompileOptions, CompileResult, Output, compile_file
+from commonlang.platform.drive_model import Pose, integrate_path
+from commonlang.platform.sim_robot import SimRobot, Timeline, bind_inputs, load_robot
+from commonlang.platform.simulator import ProgramFailed, Simulator, Speeds
+from commonlang.platform.trace import Event, MetaCall, metamethod_calls
+from commonlang.robots.lookup import RobotFileUse
 from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
 
 
@@ -32,17 +33,17 @@ from commonlang.sim.scenario import DEFAULT_DURATION_MS, Scenario, load_scenario
 class SimRun:
     """One target pair, simulated."""
 
-    output: object              # pipeline.Output
+    output: Output
     robot: SimRobot
-    events: list                # trace.Event, by time
-    speeds: dict                # side -> [(t_ms, mm_per_s)]
+    events: list[Event]         # by time
+    speeds: Speeds
     duration_ms: float
     wall_s: float
-    start: tuple = (0.0, 0.0, 90.0)
+    start: tuple[float, float, float] = (0.0, 0.0, 90.0)
     qualified: bool = False     # the file has several scripts: name the script too
-    failure: list = field(default_factory=list)   # diagnostics: the program failed
-    poses: list | None = None   # its path as a fleet's arena moved it (walls stop it)
-    _calls: list | None = field(default=None, repr=False)
+    failure: list[Diagnostic] = field(default_factory=list)   # the program failed
+    poses: list[Pose] | None = None  # its path as a fleet's arena moved it (walls stop it)
+    _calls: list[MetaCall] | None = field(default=None, repr=False)
 
     @property
     def label(self) -> str:
@@ -52,7 +53,7 @@ class SimRun:
         return f"{prefix}{self.robot.config} ({self.robot.kind})"
 
     @property
-    def calls(self) -> list:
+    def calls(self) -> list[MetaCall]:
         if self._calls is None:
             self._calls = metamethod_calls(self.events)
         return self._calls
@@ -62,11 +63,11 @@ class SimRun:
         return self.events[-1]
 
     @property
-    def implemented(self) -> set:
+    def implemented(self) -> set[str]:
         """The metamethods this robot kind implements."""
         return set(self.output.program.kind.metamethods)
 
-    def path(self):
+    def path(self) -> list[Pose]:
         """The robot's path [Pose] from the differential-drive model."""
         if self.poses is not None:
             return self.poses
@@ -83,9 +84,9 @@ class Plan:
 
     scenario: Scenario
     duration_ms: float
-    targets: list               # (Output, SimRobot, bound inputs, Simulator)
-    warnings: list
-    robot_files: list = field(default_factory=list)    # (what, name, path) read
+    targets: list[tuple[Output, SimRobot, dict[str, Timeline], Simulator]]
+    warnings: list[Diagnostic]
+    robot_files: list[RobotFileUse] = field(default_factory=list)
 
 
 def simulator_of(output):
@@ -107,8 +108,8 @@ class CompiledScript:
 
     script: str
     only: str | None
-    result: object              # driver.CompileResult
-    names: frozenset
+    result: CompileResult
+    names: frozenset[str]
 
 
 def compile_script(script, only=None, config_paths=(), leave_out=frozenset()) -> CompiledScript:

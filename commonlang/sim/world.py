@@ -32,6 +32,7 @@ import math
 from dataclasses import dataclass, field
 
 from commonlang.platform.drive_model import Pose, advance_pose
+from commonlang.platform.sim_robot import InputValue, SimInput
 from commonlang.platform.trace import Event, value_text
 
 SUBSTEP_MS = 5.0            # the longest move integrated in one piece
@@ -49,20 +50,20 @@ class Arena:
     """What stands on the floor: wall segments (x1, y1, x2, y2) and box obstacles
     (x_min, y_min, x_max, y_max), in mm; `names` say what each is in the trace."""
 
-    walls: tuple = ()
-    boxes: tuple = ()
-    wall_names: tuple = ()
-    box_names: tuple = ()
+    walls: tuple[tuple[float, float, float, float], ...] = ()
+    boxes: tuple[tuple[float, float, float, float], ...] = ()
+    wall_names: tuple[str, ...] = ()
+    box_names: tuple[str, ...] = ()
 
 
 @dataclass
 class Sensor:
-    sim_input: object          # sim_robot.SimInput
+    sim_input: SimInput
     role: str                  # bumper | distance | infrared
     low_deg: float = 0.0       # a bumper's sector, relative to the heading
     high_deg: float = 0.0
     angle_deg: float = 0.0     # where a distance or infrared sensor looks
-    value: object = None       # what it last reported
+    value: InputValue | None = None     # what it last reported
 
 
 @dataclass
@@ -73,13 +74,13 @@ class Body:
     heading: float             # radians, 0 = +x, counter-clockwise
     radius: float
     track: float
-    sensors: list
+    sensors: list[Sensor]
     left: float = 0.0          # wheel surface speeds, mm/s
     right: float = 0.0
-    changes: list = field(default_factory=list)     # (t_ms, side, mm/s), by time
-    poses: list = field(default_factory=list)
-    touching: set = field(default_factory=set)     # what it touches now
-    events: list = field(default_factory=list)
+    changes: list[tuple[float, str, float]] = field(default_factory=list)  # (t_ms, side, mm/s)
+    poses: list[Pose] = field(default_factory=list)
+    touching: set[str] = field(default_factory=set)     # what it touches now
+    events: list[Event] = field(default_factory=list)
     start_heading: float = 0.0
 
 
@@ -151,7 +152,7 @@ class World:
     def sense(self, t_ms) -> dict:
         """{robot name: [(t_ms, SimInput, value)]}: the sensors whose reading changed
         since the last call; contacts that began or ended become `world` events."""
-        changes = {}
+        changes: dict[str, list[tuple[float, SimInput, InputValue]]] = {}
         for body in self.bodies.values():
             touching = self._contacts(body)
             for what in sorted(set(touching) - body.touching):

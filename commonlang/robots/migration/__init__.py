@@ -35,7 +35,7 @@ def migrate(paths, output_dir, kind_name=None, target=None) -> Migration:
 
     reporter = Reporter()
     olds, sources, data = [], {}, {}
-    stems = {}
+    stems: dict[str, Path] = {}     # robot name -> the input that is it
     for path in map(Path, paths):
         try:
             raw = path.read_bytes()

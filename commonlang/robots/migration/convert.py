@@ -74,7 +74,7 @@ class _KindWork:
     new: NewKind
     language: str           # cpp or python
     found: list = field(default_factory=list)        # [Found] secrets and settings
-    report: Report = None
+    report: Report | None = None
     ev3_alias: str = ""     # `import ev3dev.ev3 as ALIAS`
 
 
@@ -87,9 +87,9 @@ class Converter:
         self.reporter = reporter
         self.kind_name = kind_name
         self.target = target
-        self.kinds = {}                     # kind name -> _KindWork
-        self.reports = []
-        self.secrets = []                   # [(Found, path)]
+        self.kinds: dict[str, _KindWork] = {}       # by kind name
+        self.reports: list[Report] = []
+        self.secrets: list[tuple[Found, Path]] = []
 
     # ----- helpers ----------------------------------------------------------------
 

@@ -220,7 +220,8 @@ def _kind(root, setup, path, name, where) -> OldKind | None:
 
 
 def _methods(block, where, what) -> list:
-    methods, seen = [], {}
+    methods: list[OldMethod] = []
+    seen: dict[str, int] = {}       # name -> the line it is first defined on
     for element in _children(block):
         name = element.tag
         if name in seen:
@@ -248,7 +249,8 @@ def _methods(block, where, what) -> list:
 
 
 def _assignments(block, where) -> list:
-    out, seen = [], {}
+    out: list[OldAssignment] = []
+    seen: dict[str, int] = {}       # name -> the line it is first defined on
     for element in _children(block):
         word = element.tag
         if element.get("value") is None:
