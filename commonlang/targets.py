@@ -96,7 +96,7 @@ def _semantics(table: dict, file: Path) -> dict:
 def _folders() -> dict:
     """{target name: (folder, package)} over every installed target package; the
     first package (by entry-point name) that has a name wins."""
-    found = {}
+    found: dict[str, tuple[Path, str]] = {}
     for entry_point in plugins.registered(plugins.TARGETS):
         folder, _problem = plugins.package_folder(entry_point.module)
         if folder is None:
@@ -110,7 +110,7 @@ def _folders() -> dict:
 def _names_files(folder: Path, files) -> frozenset:
     """The names listed in a target's name files (one a line, `#` starts a comment
     line): lists too long to keep by hand, generated from the target's own tools."""
-    names = set()
+    names: set[str] = set()
     for name in files:
         with open(folder / name, encoding="utf-8") as handle:
             names.update(line.strip() for line in handle

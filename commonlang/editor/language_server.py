@@ -28,6 +28,7 @@ from __future__ import annotations
 import gc
 import logging
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -37,7 +38,7 @@ from pygls.uris import from_fs_path, to_fs_path
 from pygls.workspace import PositionCodec
 
 from commonlang import __version__, diagnostic_codes
-from commonlang.diagnostics import Severity
+from commonlang.diagnostics import Diagnostic, Severity
 from commonlang.driver import collector_paused
 from commonlang.editor.analysis import Analysis, DocumentAnalyser
 from commonlang.editor.document_index import Abandoned, DocumentIndex, index_document
@@ -88,7 +89,7 @@ def document_path(document) -> str:
 class CommonLangServer(LanguageServer):
     """The server object; `create_server` registers its features."""
 
-    def __init__(self, config_paths=()):
+    def __init__(self, config_paths: Iterable[str] = ()) -> None:
         super().__init__("colc", __version__)
         self.config_paths = list(config_paths)
         # True under message_loop, which calls run_idle_checks whenever its queue is
@@ -96,9 +97,9 @@ class CommonLangServer(LanguageServer):
         self.queued_checks = False
         self._checks = 0
         self._vocabulary_read = False
-        self.documents: dict = {}                 # uri -> DocumentState
+        self.documents: dict[str, DocumentState] = {}     # by uri
         # robot file uri -> {document uri: (file, [Diagnostic])}
-        self.foreign: dict = {}
+        self.foreign: dict[str, dict[str, tuple[str, list[Diagnostic]]]] = {}
 
     # ----- positions -------------------------------------------------------------
 

@@ -23,6 +23,8 @@ import json
 import logging
 import os
 import threading
+from collections.abc import Callable
+from typing import IO, Any, Protocol
 
 from pygls.exceptions import JsonRpcException
 
@@ -111,14 +113,22 @@ class _Counts:
     taken = 0
 
 
-async def _run(server, stdin):
+class _Served(Protocol):
+    """What the loop needs of its server (a CommonLangServer): a pygls LanguageServer
+    that checks documents when it is idle."""
+
+    def run_idle_checks(self, idle: Callable[[], bool]) -> None: ...
+
+
+async def _run(server: _Served, stdin: IO[bytes]) -> None:
     loop = asyncio.get_running_loop()
-    inbox: asyncio.Queue = asyncio.Queue()
+    # each a batch of messages the reader thread framed; None when stdin ended
+    inbox: asyncio.Queue[list[Any] | None] = asyncio.Queue()
     arrived = _Counts()
     threading.Thread(target=_read, args=(stdin, loop, inbox, arrived), daemon=True,
                      name="colc-lsp-reader").start()
 
-    def idle():
+    def idle() -> bool:
         return arrived.read == arrived.taken
 
     while True:

@@ -15,7 +15,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from commonlang.diagnostics import Diagnostic
 from commonlang.fleet.fleet_file import Credentials, Fleet, FleetRobot
+from commonlang.frontend.syntax import Program
 
 SECRET_PARAMETERS = ("MQTT_PASSWORD",)
 
@@ -25,7 +27,7 @@ class RobotCommand:
     """One robot's command: `words` for colc's own parser, and what to show."""
 
     robot: FleetRobot
-    words: tuple
+    words: tuple[str, ...]
 
     def shown(self) -> str:
         """The command line as the user could type it, secrets masked."""
@@ -47,12 +49,13 @@ def check_targets(fleet: Fleet, robots) -> None:
     pair of its script (a CompileError at the fleet file's `target` otherwise). A
     script that does not parse is left for its robot's own build to report, so the
     other robots still go on."""
-    from commonlang.diagnostics import CompileError, Diagnostic, Severity
+    from commonlang.diagnostics import CompileError, Severity
     from commonlang.driver import target_choices
     from commonlang.frontend.parser import parse
     from commonlang.frontend.source import read_source
 
-    problems, programs = [], {}
+    problems: list[Diagnostic] = []
+    programs: dict[Path, Program | None] = {}      # None: it does not parse
     for robot in robots:
         if robot.script not in programs:
             try:

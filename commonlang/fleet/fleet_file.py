@@ -55,7 +55,7 @@ class BrokerSettings:
     port: int
     username_env: str = ""
     password_env: str = ""
-    places: dict = field(default_factory=dict, compare=False)    # key -> Place
+    places: dict[str, Place] = field(default_factory=dict, compare=False)     # by key
     # mqtts:// (docs/mqtt.md, "A broker in the cloud"): the files colc's own tools
     # use here (bridges, the monitor), and where a Python robot finds its authority
     tls: bool = False
@@ -86,7 +86,7 @@ class FleetRobot:
     user: str = ""
     remote_dir: str = ""
     console: str = ""           # the command whose output is an SSH robot's console
-    defines: dict = field(default_factory=dict)
+    defines: dict[str, str] = field(default_factory=dict)
     place: Place = NOWHERE      # its [[robot]] header
     target_place: Place = NOWHERE
 
@@ -102,9 +102,9 @@ class FleetRobot:
 @dataclass(frozen=True)
 class Fleet:
     file: str
-    robots: tuple
+    robots: tuple[FleetRobot, ...]
     broker: BrokerSettings | None = None
-    config_paths: tuple = ()
+    config_paths: tuple[str, ...] = ()
 
     def credentials(self, environ=None) -> Credentials:
         """The broker's user name and password, from the environment variables the
@@ -204,7 +204,7 @@ def _text(table, where, places, problem, pattern=None, what="") -> str:
     return value
 
 
-def _config_paths(settings, folder, places, problem) -> list:
+def _config_paths(settings, folder, places, problem) -> list[str]:
     value = settings.get("config_path", [])
     if isinstance(value, str):
         value = [value]
@@ -290,7 +290,8 @@ def _robots(value, folder, default_script, common_defines, places, problem) -> l
     if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
         problem("'robot' must be [[robot]] tables, one per robot", places.key("robot"))
         return []
-    robots, names = [], {}
+    robots: list[FleetRobot] = []
+    names: dict[str, int] = {}          # robot name -> the line that first names it
     for index, table in enumerate(value):
         where = ("robot", index)
         header = places.value(*where)
@@ -313,7 +314,7 @@ def _robots(value, folder, default_script, common_defines, places, problem) -> l
         if not script_text:
             problem(f"robot '{name or index + 1}' has no script: give script = \"...\" "
                     f"here or in [fleet]", header)
-        elif not script.is_file():
+        elif script is None or not script.is_file():
             at = places.value(*where, "script") if "script" in table else \
                 places.value("fleet", "script")
             problem(f"no script file '{script}'", at)

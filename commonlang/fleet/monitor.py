@@ -37,7 +37,7 @@ class SshConsole:
     """Where an SSH robot's console comes from."""
 
     robot: str
-    argv: tuple
+    argv: tuple[str, ...]
 
 
 def ssh_console(robot, program_name="", default_user="robot",

@@ -139,8 +139,8 @@ def _check_nesting(source: SourceFile):
                 raise CompileError([Diagnostic(
                     Severity.ERROR, f"brackets nested more than {MAX_NESTING} deep",
                     source.path, line, col, 1,
-                    notes=["split the expression or the statement with local variables "
-                           "or methods"], code="E0111")])
+                    notes=("split the expression or the statement with local variables "
+                           "or methods",), code="E0111")])
         elif bracket in _CLOSING:
             depth = max(depth - 1, 0)
 

@@ -60,7 +60,7 @@ def read_source(path: str, what: str = "file") -> SourceFile:
         raise CompileError([Diagnostic(
             Severity.ERROR, f"{what} is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB, "
             "the most colc reads", path,
-            notes=["split the program, or check that this is the file you meant"],
+            notes=("split the program, or check that this is the file you meant",),
             code="E0004")])
     try:
         text = data.decode("utf-8")

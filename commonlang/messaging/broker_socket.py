@@ -64,7 +64,7 @@ class BrokerSocket:
         self.host, self.context = host, context
         family, kind, proto, _, where = socket.getaddrinfo(host, port, 0,
                                                            socket.SOCK_STREAM)[0]
-        self.sock = socket.socket(family, kind, proto)
+        self.sock: socket.socket = socket.socket(family, kind, proto)
         self.sock.setblocking(False)
         code = self.sock.connect_ex(where)
         if code not in (0, errno.EINPROGRESS, errno.EWOULDBLOCK, errno.EALREADY):
@@ -87,8 +87,10 @@ class BrokerSocket:
                                                  do_handshake_on_connect=False)
             self.stage = "tls"
         if self.stage == "tls":
+            sock = self.sock
+            assert isinstance(sock, ssl.SSLSocket)      # (wrapped at the stage before)
             try:
-                self.sock.do_handshake()
+                sock.do_handshake()
             except (ssl.SSLWantReadError, ssl.SSLWantWriteError):
                 return False
             self.stage = "ready"

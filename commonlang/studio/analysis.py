@@ -137,9 +137,10 @@ def view_of_text(path: Path, text: str) -> dict:
     diagnostics, outputs = compiled(path, text)
     front, written = _front(path, text)
     own = str(path)
-    view = {"text": text, "diagnostics": [diagnostic_json(d, own) for d in diagnostics],
-            "generated": _outputs_json(outputs), "robots": _robots(front), "blocks": None,
-            "block_diagnostics": [], "calls": _calls(written)}
+    view: dict[str, object] = {
+        "text": text, "diagnostics": [diagnostic_json(d, own) for d in diagnostics],
+        "generated": _outputs_json(outputs), "robots": _robots(front), "blocks": None,
+        "block_diagnostics": [], "calls": _calls(written)}
     if front is not None:
         blocks = workspace_state(written, text)
         printed = program_text(blocks)

@@ -41,8 +41,8 @@ def _headers(scope) -> dict:
             for k, v in scope.get("headers", [])}
 
 
-def _cookies(header: str) -> dict:
-    out = {}
+def _cookies(header: str) -> dict[str, str]:
+    out: dict[str, str] = {}
     for part in header.split(";"):
         name, _, value = part.strip().partition("=")
         if name:

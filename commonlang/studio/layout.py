@@ -42,9 +42,9 @@ class Token:
         return (self.line, self.col)
 
 
-def tokens(text: str) -> list:
+def tokens(text: str) -> list[Token]:
     """Every token of a text, in order, with positions."""
-    out = []
+    out: list[Token] = []
     line, col = 1, 1
     newlines = 0
     last_code_line = 0          # the line the previous token ended on

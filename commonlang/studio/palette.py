@@ -6,6 +6,7 @@ language server."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from commonlang.robots.catalog import read_catalog
 from commonlang.robots.files import search_path
@@ -53,7 +54,7 @@ def palette(script_path: Path) -> dict:
                       "signature": i.named_signature} for e, i in offers],
             "kinds": [e.name for e, _ in offers],
             "group": group_of(name, impl.return_type)})
-    facts = {}
+    facts: dict[str, dict[str, Any]] = {}      # name -> what the palette shows of it
     for entry in catalog.kinds.values():
         for name, decl in sorted(entry.robot.facts.items()):
             fact = facts.setdefault(name, {"name": name, "types": list(decl.types),

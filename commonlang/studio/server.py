@@ -199,7 +199,7 @@ def create_app(root, first_file=None, port_of=lambda: 8000, *, token: str,
                         result = await asyncio.to_thread(simulation, data)
                         await ws.send_json({"id": asked, "kind": "simulation", **result})
                     elif kind in ("build", "flash"):
-                        queue = asyncio.Queue()
+                        queue: asyncio.Queue[tuple[str, str]] = asyncio.Queue()
 
                         def emit(stream, line, queue=queue):
                             loop.call_soon_threadsafe(queue.put_nowait, (stream, line))

@@ -96,22 +96,24 @@ def simulate(path: Path, text: str, scenario: Path | None, target: str | None,
                 raise Stopping("the studio is stopping")
             script = compile_script(str(copy), target or None, paths, leave_out)
             if fleet:
-                ready = plan_fleet(str(copy), scenario_path, target or None, duration_ms,
-                                   paths, seed, ready=script)
-                runs = run_fleet(ready).runs
+                fleet_plan = plan_fleet(str(copy), scenario_path, target or None, duration_ms,
+                                        paths, seed, ready=script)
+                runs = run_fleet(fleet_plan).runs
+                scene, warnings = fleet_plan.scenario, fleet_plan.warnings
+                planned_ms = fleet_plan.duration_ms
             else:
-                ready = plan(str(copy), scenario_path, target or None, duration_ms, paths,
-                             ready=script)
-                runs = run(ready)
-            scene = ready.scenario
+                single = plan(str(copy), scenario_path, target or None, duration_ms, paths,
+                              ready=script)
+                runs = run(single)
+                scene, warnings, planned_ms = single.scenario, single.warnings, single.duration_ms
         except CompileError as exc:
             return {"ok": False, "skipped": refused,
                     "diagnostics": _own(exc.diagnostics, copy, path)}
         return {"ok": True, "runs": [_run_json(r, scene, fleet, path) for r in runs],
                 "skipped": refused, "arena": _arena_json(scene.arena),
-                "warnings": _own(ready.warnings, copy, path),
+                "warnings": _own(warnings, copy, path),
                 "scenario": scenario.name if scenario else None, "fleet": fleet,
-                "duration_ms": ready.duration_ms}
+                "duration_ms": planned_ms}
 
 
 def _arena_json(arena):

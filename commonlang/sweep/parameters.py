@@ -25,6 +25,7 @@ import hashlib
 import itertools
 import random
 from dataclasses import dataclass
+from typing import Any
 
 from commonlang.sim.scenario import parse_time
 
@@ -38,7 +39,7 @@ OBSTACLE_KEYS = ("x_mm", "y_mm")
 class ParameterError(ValueError):
     """A parameter that cannot be applied to the base scenario; says why."""
 
-    def __init__(self, parameter, message):
+    def __init__(self, parameter: Parameter, message: str):
         super().__init__(message)
         self.parameter = parameter
 
@@ -46,13 +47,14 @@ class ParameterError(ValueError):
 @dataclass(frozen=True)
 class Parameter:
     key: str                 # the dotted scenario key, as the sweep file writes it
-    path: tuple              # its parts: ("start", "Relay_EV3_1/EV3_1", "x_mm")
+    path: tuple[str, ...]    # its parts: ("start", "Relay_EV3_1/EV3_1", "x_mm")
     kind: str                # one of KINDS
-    values: tuple            # grid/choice: the values; else (low, high) or (amplitude,)
+    # grid/choice: the values (as the TOML file gives them); else (low, high) or (amplitude,)
+    values: tuple[Any, ...]
     hold_ms: float = 300.0   # press: how long the input stays pressed
     digits: int = 1          # uniform: decimals kept
     line: int = 0            # where the sweep file declares it
-    at: tuple = (0, 0, 1)    # (line, col, length) of its value there
+    at: tuple[int, int, int] = (0, 0, 1)    # (line, col, length) of its value there
 
     @property
     def drawn(self) -> bool:

@@ -51,7 +51,7 @@ class Property:
     robot: str | None = None  # a configuration, script, kind or Script/Configuration
     within_ms: float | None = None
     line: int = 0             # where the sweep file declares it
-    robot_at: tuple = (0, 0, 1)   # (line, col, length) of its `robot` value
+    robot_at: tuple[int, int, int] = (0, 0, 1)  # (line, col, length) of its `robot` value
     call: str = ""            # a goal's: the call that reaches it (goals.py)
 
     def describe(self) -> str:
@@ -108,7 +108,8 @@ def read_trace(text: str, kinds=None) -> list:
     kinds = kinds or {}
     lines = text.split("\n")
     fleet = lines[0].startswith("# fleet:")
-    out, robot = [], frozenset()
+    out: list[TraceLine] = []
+    robot: frozenset[str] = frozenset()
     for number, line in enumerate(lines, start=1):
         if not line:
             continue

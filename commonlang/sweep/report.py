@@ -18,7 +18,7 @@ from jinja2 import Environment, FileSystemLoader, StrictUndefined
 
 from commonlang.diagnostics import CompileError
 from commonlang.sweep import plots
-from commonlang.sweep.results import pass_rates
+from commonlang.sweep.results import Row, pass_rates
 from commonlang.sweep.runs import outcome_of, sim_runs, simulate
 
 TEMPLATES = Path(__file__).parent
@@ -27,10 +27,11 @@ CONTEXT_LINES = 3           # trace lines shown around each deciding line
 
 @dataclass
 class WorstRun:
-    row: object             # results.Row
+    row: Row
     trace_file: str         # written next to the report
     picture: str            # a data: URL of the path picture, "" when none
-    excerpt: list           # [(line number, text, deciding)]
+    # (line number, text, deciding); (None, "", False) where lines are left out
+    excerpt: list[tuple[int | None, str, bool]]
     reproduced: bool
 
 
@@ -53,8 +54,9 @@ def replay_worst(rows, compiled, properties, folder) -> tuple:
         try:
             text, ready, ran = simulate(spec, compiled[spec.script])
         except CompileError as exc:          # not simulated here either
-            excerpt = [(None, d.message, True) for d in exc.diagnostics]
-            worst.append(WorstRun(row, "", "", excerpt, not row.result.simulated_ms))
+            failed: list[tuple[int | None, str, bool]] = [(None, d.message, True)
+                                                          for d in exc.diagnostics]
+            worst.append(WorstRun(row, "", "", failed, not row.result.simulated_ms))
             continue
         again = outcome_of(spec, text, ran, properties[spec.script], 0.0)
         stem = f"{Path(spec.script).stem}-run-{spec.number:04d}"
@@ -66,7 +68,7 @@ def replay_worst(rows, compiled, properties, folder) -> tuple:
         lines = text.rstrip("\n").split("\n")
         shown = sorted({n for d in deciding for n in
                         range(max(1, d - CONTEXT_LINES), min(len(lines), d + CONTEXT_LINES) + 1)})
-        excerpt = []
+        excerpt: list[tuple[int | None, str, bool]] = []
         for n in shown:
             if excerpt and excerpt[-1][0] != n - 1:
                 excerpt.append((None, "", False))      # lines left out

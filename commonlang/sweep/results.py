@@ -14,11 +14,13 @@ import io
 import json
 from dataclasses import dataclass
 
+from commonlang.sweep.runs import RunResult, RunSpec
+
 
 @dataclass(frozen=True)
 class Row:
-    spec: object                # runs.RunSpec
-    result: object              # runs.RunResult
+    spec: RunSpec
+    result: RunResult
 
 
 def rows(specs, results) -> list:
@@ -81,7 +83,7 @@ def json_text(sweep, table, properties) -> str:
 
 def pass_rates(table, properties, by) -> dict:
     """{(group, property name): (passed, runs)} with group = by(row)."""
-    counts = {}
+    counts: dict[tuple[str, str], tuple[int, int]] = {}   # (group, property): (passed, runs)
     for row in table:
         for prop, outcome in zip(properties, row.result.outcomes):
             passed, total = counts.get((by(row), prop.name), (0, 0))

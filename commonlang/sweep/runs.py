@@ -29,12 +29,12 @@ class RunSpec:
     number: int                 # 1-based, the same for every script of the sweep
     script: str                 # the script's path, as given
     seed: int
-    values: tuple               # ((parameter key, value as the table shows it), ...)
+    values: tuple[tuple[str, str], ...]     # (parameter key, value as the table shows it)
     scenario_file: str          # DIR/scenarios/run-NNNN.toml
     scenario_text: str
     fleet: bool
     target: str | None
-    config_paths: tuple = ()
+    config_paths: tuple[str, ...] = ()
 
     def replay(self) -> str:
         """The command that runs this run alone, with its trace and picture."""
@@ -57,7 +57,7 @@ class RunResult:
 
     number: int
     script: str
-    outcomes: tuple             # properties.Outcome
+    outcomes: tuple[Outcome, ...]
     simulated_ms: float
     wall_s: float
     failure: str = ""           # how the program failed, if it did (a diagnostic)
@@ -117,12 +117,13 @@ def simulate(spec: RunSpec, compiled):
     """(trace text, the planned run, what ran): one run on colc sim's functions."""
     scenario = load_scenario(spec.scenario_file, spec.scenario_text)
     if spec.fleet:
-        from commonlang.sim.fleet import plan_fleet, run_fleet, trace_text
+        from commonlang.sim.fleet import plan_fleet, run_fleet
+        from commonlang.sim.fleet import trace_text as fleet_trace_text
 
-        ready = plan_fleet(spec.script, spec.scenario_file, spec.target, None,
-                           spec.config_paths, spec.seed, ready=compiled, scenario=scenario)
-        fleet = run_fleet(ready)
-        return trace_text(ready, fleet), ready, fleet
+        fleet_plan = plan_fleet(spec.script, spec.scenario_file, spec.target, None,
+                                spec.config_paths, spec.seed, ready=compiled, scenario=scenario)
+        fleet = run_fleet(fleet_plan)
+        return fleet_trace_text(fleet_plan, fleet), fleet_plan, fleet
     from commonlang.sim.simulator import plan, run, trace_text
 
     ready = plan(spec.script, spec.scenario_file, spec.target, None, spec.config_paths,

@@ -28,6 +28,7 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -51,15 +52,15 @@ MAX_RUNS = 100_000
 class Sweep:
     file: str
     description: str
-    base: dict                  # the base scenario, as tomllib reads it
+    base: dict[str, Any]        # the base scenario, as tomllib reads it
     base_file: str              # "" without one
     fleet: bool
     target: str | None
     runs: int
     seed: int
-    parameters: tuple           # parameters.Parameter, in the file's order
-    properties: tuple           # properties.Property, in the file's order
-    config_paths: tuple = ()
+    parameters: tuple[params.Parameter, ...]    # in the file's order
+    properties: tuple[props.Property, ...]      # in the file's order
+    config_paths: tuple[str, ...] = ()
 
 
 def load_sweep(path) -> Sweep:

@@ -5,6 +5,7 @@ speeds. simulator.py uses them for a run alone, fleet_member.py in a fleet."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from commonlang.platform.drive_model import motor_speeds
 from commonlang.platform.errors import firmware_error
@@ -16,7 +17,7 @@ from commonlang.platform.trace import Event
 def runner_spec(program_path, robot, inputs, duration_ms: float) -> dict:
     """The JSON spec runner.py reads: devices from the robot, value0 timelines
     from the scenario's bound `inputs`."""
-    sensors = {}
+    sensors: dict[str | None, dict[str, Any]] = {}     # by port
     for sim_input in robot.inputs:
         sensor = sensors.setdefault(sim_input.port, {"port": sim_input.port,
                                                      "driver": sim_input.driver,

@@ -369,7 +369,8 @@ def install(clock, devices, output, root):
     time.time = lambda: start + clock.now / 1000.0
     time.monotonic = lambda: clock.now / 1000.0
     time.perf_counter = time.monotonic
-    select.poll = lambda: VirtualPoll(clock)
+    # (a stand-in with the register/poll the library's waits call, not a select.poll)
+    select.poll = lambda: VirtualPoll(clock)  # type: ignore[return-value]
 
 
 def main():

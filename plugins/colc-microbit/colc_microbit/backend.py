@@ -48,7 +48,7 @@ class MicroPythonBackend(PythonBackend):
         the target's stand_ins name: a tracing build passes each through the
         simulator's stand-in; `used_constants`: see used_constants."""
         stand_ins = micropython(program.kind.target).stand_ins
-        hardware = []
+        hardware: list[tuple[str, str]] = []       # (name, module.name)
         for imp in program.imports:
             if imp.names:
                 hardware.extend((name, f"{imp.module}.{name}") for name in imp.names

@@ -44,7 +44,7 @@ def motor_duty(robot, data) -> tuple | None:
 def wheel_speeds(robot, writes) -> dict:
     """{side: [(t_ms, mm_per_s)]} from the driver's writes [(t_ms, address, data)],
     a change only where a motor's duty changed."""
-    duties = {side: [] for side in robot.wheels}
+    duties: dict[str, list[tuple[float, float]]] = {side: [] for side in robot.wheels}
     last = dict.fromkeys(robot.wheels, 0.0)
     for t_ms, _address, data in writes:
         change = motor_duty(robot, data)

@@ -32,17 +32,18 @@ def problems(text: str, path: str, micropython, trace: bool = False) -> list:
                 node.func.attr in lacking:
             found.append(Diagnostic(
                 Severity.ERROR, f"the str of {micropython.firmware} has no method "
-                f"'{node.func.attr}'", path, node.func.end_lineno,
-                node.func.end_col_offset - len(node.func.attr) + 1,
+                f"'{node.func.attr}'", path, node.func.end_lineno or 0,
+                (node.func.end_col_offset or 0) - len(node.func.attr) + 1,
                 len(node.func.attr),
                 notes=("its str and bytes have: " + ", ".join(sorted(micropython.str_methods)),
                        "(a method of that name on another object is not told apart: "
                        "rename it)")))
-        names = []
+        if not isinstance(node, (ast.Import, ast.ImportFrom)):
+            continue
         if isinstance(node, ast.Import):
             names = [alias.name for alias in node.names]
-        elif isinstance(node, ast.ImportFrom) and node.module:
-            names = [node.module]
+        else:
+            names = [node.module] if node.module else []
         for name in names:
             if name.split(".")[0] not in modules:
                 found.append(Diagnostic(

@@ -83,11 +83,13 @@ class Board:
         self.process.wait()
         for stream in (self.process.stdin, self.process.stdout):
             try:
-                stream.close()
+                if stream is not None:
+                    stream.close()
             except OSError:
                 pass
 
     def _write(self, data: bytes):
+        assert self.process.stdin is not None           # (stdin=PIPE)
         self.process.stdin.write(data)
         self.process.stdin.flush()
 
@@ -96,6 +98,7 @@ class Board:
         if self.pending:
             data, self.pending = self.pending, b""
             return data
+        assert self.process.stdout is not None          # (stdout=PIPE)
         ready, _, _ = select.select([self.process.stdout], [], [], timeout_s)
         if not ready:
             return b""

@@ -13,6 +13,7 @@ import re
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from colc_microbit import buggy_model
 from colc_microbit.qemu_board import Board
@@ -81,7 +82,8 @@ def run_records(board: Board, text: str, duration_ms: float) -> list:
     """Run the program; its records, in order, the `end` record last."""
     # MicroPython starts again and runs main.py from a fresh heap, as at power-on
     board.restart()
-    records, buffer = [], b""
+    records: list[tuple[Any, ...]] = []
+    buffer = b""
     end_us = duration_ms * 1000.0
     deadline = time.monotonic() + 30.0 + duration_ms / 1000.0 * WALL_S_PER_SIM_S
     while True:

@@ -140,7 +140,7 @@ def board_profile(name: str, arduino_dir=None) -> BoardProfile:
 
 def usb_board_titles(platform: Path) -> dict[tuple[int, int], str]:
     """USB (vid, pid) -> board name, for every board of boards.txt that lists ids."""
-    names = {}
+    names: dict[tuple[int, int], str] = {}
     boards = {key.split(".", 1)[0] for key in _boards_txt(platform)}
     for board_id in sorted(boards):
         board = subtree(_boards_txt(platform), board_id)

@@ -60,6 +60,7 @@ def unit_command(tools: AvrToolchain, flags: BuildFlags, unit: Unit, include_fla
         return [tools.gxx, *flags.for_language("cpp"), *include_flags,
                 "-x", "c++", "-include", "Arduino.h", str(unit.source),
                 "-o", str(unit.object)]
+    assert language is not None             # (units are made of SOURCE_SUFFIXES only)
     compiler = tools.gxx if language == "cpp" else tools.gcc
     return [compiler, *flags.for_language(language), *include_flags,
             str(unit.source), "-o", str(unit.object)]
@@ -90,7 +91,8 @@ def compile_units(tools: AvrToolchain, flags: BuildFlags, units, include_flags,
     workers = min(len(units), os.cpu_count() or 1)
     with ThreadPoolExecutor(max_workers=workers) as pool:
         results = list(pool.map(run, units))
-    warnings, errors = [], []
+    warnings: list[Diagnostic] = []
+    errors: list[Diagnostic] = []
     for unit, result in zip(units, results):
         if result.returncode != 0:
             errors.extend(failure_diagnostics(result.stderr, f"{what} {unit.source}"))

@@ -23,7 +23,8 @@ from commonlang.platform.trace import (
     value_text,
 )
 from commonlang.platforms.arduino import board_profile, compile_sketch
-from commonlang.platforms.arduino.simavr.pin_map import read_pin_map
+from commonlang.platforms.arduino.firmware.boards import BoardProfile
+from commonlang.platforms.arduino.simavr.pin_map import PinMap, read_pin_map
 
 # simavr runs a little over 2x real time here at worst; anything far slower is stuck
 
@@ -37,11 +38,11 @@ class Board:
     """What a run of one sketch needs: the board, its pins, the input schedule
     [(cycle, port, bit, level)] and the `input` events."""
 
-    profile: object
-    pins: object
+    profile: BoardProfile
+    pins: PinMap
     cycles_per_ms: float
-    schedule: list
-    events: list
+    schedule: list[tuple[int, str, int, int]]       # (cycle, port, bit, level)
+    events: list[Event]
     end_cycle: int
 
 
@@ -49,7 +50,8 @@ def prepare(output, robot, inputs, duration_ms: float) -> Board:
     profile = board_profile(output.program.kind.board or "uno")
     pins = read_pin_map(profile.variant_dir)
     cycles_per_ms = profile.clock_hz / 1000.0
-    schedule, events = [], []
+    schedule: list[tuple[int, str, int, int]] = []
+    events: list[Event] = []
     for sim_input in robot.inputs:
         port, bit = pins.port_bit(sim_input.pin, robot.kind_file, sim_input.line)
         previous = None

@@ -29,10 +29,10 @@ _FLAGS = ("-O2", "-std=gnu99", "-w")
 class AvrRun:
     """What one firmware run produced; times are CPU cycles since reset."""
 
-    uart: list              # [(cycle, byte)] sent on UART0
-    trace: list             # [(cycle, byte)] written to the trace channel (GPIOR0)
-    pins: list              # [(cycle, port, bit, level)] changed by the firmware
-    driven: list            # [(cycle, port, bit, level)] driven by the harness
+    uart: list[tuple[int, int]]     # (cycle, byte) sent on UART0
+    trace: list[tuple[int, int]]    # (cycle, byte) written to the trace channel (GPIOR0)
+    pins: list[tuple[int, str, int, int]]   # (cycle, port, bit, level) the firmware set
+    driven: list[tuple[int, str, int, int]]     # ... and the harness drove
     end_cycle: int
     end_reason: str         # time | done | crashed | halted (a fault)
     stderr: str
@@ -44,8 +44,9 @@ def _simavr_prefix() -> Path:
 
 def _compiler() -> str:
     for name in (os.environ.get("CC"), "cc", "gcc"):
-        if name and shutil.which(name):
-            return shutil.which(name)
+        found = shutil.which(name) if name else None
+        if found:
+            return found
     raise firmware_error("no C compiler found to build the simavr harness (tried $CC, cc, "
                          "gcc)", notes=[install_hint(("gcc", *SIMAVR_PACKAGES))], code="E0803")
 
@@ -131,7 +132,10 @@ def run_firmware(elf, mcu: str, clock_hz: int, end_cycle: int, inputs=(), cache_
 
 
 def _parse(stdout: str, stderr: str) -> AvrRun:
-    uart, trace, pins, driven = [], [], [], []
+    uart: list[tuple[int, int]] = []
+    trace: list[tuple[int, int]] = []
+    pins: list[tuple[int, str, int, int]] = []
+    driven: list[tuple[int, str, int, int]] = []
     end_cycle, reason = 0, "time"
     for line in stdout.splitlines():
         parts = line.split()

@@ -17,7 +17,7 @@ _COMMENTS = re.compile(r"/\*.*?\*/|//[^\n]*", re.S)
 class PinMap:
     """pins[n] = (port letter, bit) of Arduino pin n."""
 
-    pins: tuple
+    pins: tuple[tuple[str, int], ...]
 
     def port_bit(self, pin: int, file="", line=0):
         """(port, bit) of Arduino pin `pin`; CompileError (pointing at file:line) if the
