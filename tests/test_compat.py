@@ -258,8 +258,10 @@ def test_the_original_syntax_corpus_uses_every_operator_type_and_form():
         assert any(escape in text for text in literals), escape
     otherwise = {type(o.otherwise).__name__ for o in objects
                  if type(o).__name__ == "IfStatement" and o.otherwise is not None}
+    # the first implementation's `else return value` and `else value++` have no ';'
+    # (its grammar: 'else' ex=Expression); the corpus has `else Idle(1);` too
     assert otherwise == {"IfStatement", "Block", "WhileStatement", "ForStatement",
-                         "NameStatement", "ReturnStatement"}
+                         "NameStatement", "BareReturn"}
     text = "".join(path.read_text(encoding="utf-8") for path in CORPUS)
     assert "//" not in text and "/*" not in text     # comments are an extension
     assert "void setup()" not in text                # and so is setup()

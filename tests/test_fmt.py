@@ -102,3 +102,32 @@ def test_colc_fmt_leaves_a_broken_file_alone(tmp_path):
     assert "Broken.commonlang:1:10: error[E0101]: expected 'targets'" in done.stderr
     assert "no file was changed" in done.stderr
     assert good.read_text() == before and broken.read_text() == "script X {\n"
+
+
+def test_an_else_statement_without_its_semicolon_gets_one_and_the_next_line_stays():
+    # the first implementation's `else Idle(2)` (docs/language.md#statements): the next
+    # statement is not read as a continuation of it
+    text = """script E targets (ArduinoShieldBot, ShieldBot1) {
+    int pick(int x) {
+        if (x > 2) {
+            return 1;
+        } else return x
+    }
+    void loop() {
+        if (Touching()) {
+            Idle(1);
+        } else Idle(pick(2)) // why
+        Idle(3);
+        if (Touching()) { Idle(1); } else Idle(2);
+    }
+}
+metamethodscollection {
+    meta boolean Touching();
+    meta void Idle(int time);
+}
+"""
+    formatted = format_text(text)
+    assert "        } else return x;\n    }\n" in formatted
+    assert "        } else Idle(pick(2)); // why\n        Idle(3);\n" in formatted
+    assert "        } else Idle(2);\n    }\n" in formatted
+    assert format_text(formatted) == formatted

@@ -381,17 +381,44 @@ class FastParser:
 
     def else_branch(self):
         """`else` and any one statement; one that is neither an `if` nor a block is
-        read as that statement in braces (as parser.py does, docs/language.md#statements)."""
+        read as that statement in braces (as parser.py does, docs/language.md#statements).
+        As in the first implementation's grammar, a simple statement or a `return` with
+        a value may leave out its ';' there (the grammar's ElseStatement)."""
         if self.at("if"):
             return self.if_statement()
         if self.at("{"):
             return self.block()
-        statement = self.statement()
-        last = self.toks[self.i - 1]
-        if isinstance(statement, (s.VarDecl, s.Assign, s.Increment, s.CallStmt)):
-            last = self.toks[self.i - 2]            # its ';' is not part of it
+        statement, last = self.else_statement()
         end_line, end_col = self.source.position(last._tx_position + len(last.text) - 1)
         return s.Block(statement.line, statement.col, [statement], end_line, end_col)
+
+    def else_statement(self):
+        """The statement after `else` and its last token (a ';' is not part of a simple
+        statement), with the ';' optional where the grammar's ElseStatement has it so."""
+        token = self.peek()
+        structured = token.kind == "keyword" and token.text in ("while", "for")
+        goal = (token.kind == "name" and token.text in ("achieve", "observe")
+                and (self.peek(1).kind == "name"
+                     or (token.text == "observe" and self.peek(1).text == "!")))
+        if structured or goal:
+            statement = self.statement()
+            return statement, self.toks[self.i - 1]
+        if token.kind == "keyword" and token.text == "return":
+            self.next()
+            if self.at(";"):
+                self.next()
+                line, col = self.pos(token)
+                return s.Return(line, col, None), self.toks[self.i - 1]
+            value = self.expression()
+            if self.at(";"):
+                self.next()
+            line, col = self.pos(token)
+            return s.Return(line, col, value), self.toks[self.i - 1]
+        statement = self.simple_statement()
+        last = self.toks[self.i - 1]
+        if self.at(";"):
+            self.next()
+        return statement, last
 
     def while_statement(self) -> s.While:
         start = self.expect("while")

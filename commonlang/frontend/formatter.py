@@ -53,19 +53,60 @@ class _Token:
     text: str
     newlines_before: int     # newlines in the blank text before it
     unary: bool = False      # a prefix '-' or '!'
+    end: int = -1            # offset of its last character in the text
 
 
 def _tokens(text):
     out, newlines = [], 0
-    for kind, piece, _ in lexicon.scan(text):
+    for kind, piece, offset in lexicon.scan(text):
         if kind == "space":
             newlines += piece.count("\n")
             continue
         if kind == "symbol":
             kind = "punct" if piece in lexicon.PUNCTUATION else "op"
-        out.append(_Token(_CLASSES.get(kind, kind), piece, newlines))
+        out.append(_Token(_CLASSES.get(kind, kind), piece, newlines,
+                          end=offset + len(piece) - 1))
         newlines = 0
     return out, newlines
+
+
+# the statements that end with a ';' (a while or for after `else` ends at its '}')
+_SEMICOLON_STATEMENTS = (s.VarDecl, s.Assign, s.Increment, s.CallStmt, s.Return)
+
+
+def _bare_else_ends(node, found):
+    """(line, col) where each `else` statement written without its ';' may end: the
+    first implementation's form `else Idle(1)` (docs/language.md#statements). Such a
+    statement stands in a Block the parsers make for it, which starts where the
+    statement does (a block in braces starts at its '{')."""
+    if isinstance(node, list):
+        for item in node:
+            _bare_else_ends(item, found)
+    elif isinstance(node, s.Node):
+        if isinstance(node, s.If) and isinstance(node.otherwise, s.Block):
+            block = node.otherwise
+            inner = block.statements[0] if len(block.statements) == 1 else None
+            if isinstance(inner, _SEMICOLON_STATEMENTS) and \
+                    (block.line, block.col) == (inner.line, inner.col):
+                found.add((block.end_line, block.end_col))
+        for key, value in vars(node).items():
+            if key not in _POSITIONS:
+                _bare_else_ends(value, found)
+    return found
+
+
+def _add_else_semicolons(tokens, ends, source):
+    """A ';' after each bare `else` statement that has none, so that the layout (which
+    ends a statement at its ';') and the text read the same."""
+    out = []
+    for i, token in enumerate(tokens):
+        out.append(token)
+        if token.kind != "comment" and token.text != ";" and \
+                source.position(token.end) in ends:
+            after = _next_code(tokens, i)
+            if after is None or after.text != ";":
+                out.append(_Token("punct", ";", 0, end=token.end))
+    tokens[:] = out
 
 
 class _Writer:
@@ -250,6 +291,7 @@ def format_text(text, path="<text>", indent="    ") -> str:
     tokens, _ = _tokens(text)
     if any(t.kind == "other" for t in tokens):
         raise FormatError("the text holds a character colc does not know")
+    _add_else_semicolons(tokens, _bare_else_ends(before, set()), SourceFile(path, text))
     _mark_unary(tokens)
     formatted = _layout(tokens, indent)
     after = _parsed(path, formatted)

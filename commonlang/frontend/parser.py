@@ -533,7 +533,7 @@ class _TreeBuilder:
                          self.expr(obj.condition) if obj.condition is not None else None,
                          self.statement(obj.step) if obj.step is not None else None,
                          self.block(obj.body))
-        if kind == "ReturnStatement":
+        if kind in ("ReturnStatement", "BareReturn"):
             return s.Return(line, col, self.expr(obj.value) if obj.value is not None else None)
         if kind == "Block":
             return self.block(obj)
