@@ -22,6 +22,7 @@ from types import MappingProxyType
 
 from commonlang import targets
 from commonlang.backends.generate import GenerateOptions, generate
+from commonlang.backends.toolchain_check import check_natives, check_program
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
 from commonlang.frontend.checker import check
@@ -244,7 +245,7 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
         reporter.extend(warnings_despite_errors(checked, robots, reporter.diagnostics,
                                                 program.file, os.path.basename(str(path))))
         raise CompileError(_sorted(reporter.diagnostics))
-    outputs, seen = [], {}
+    outputs, seen, natives_seen = [], {}, set()
     display_name = os.path.basename(str(path))
     for checked_script in checked.scripts:
         script = checked_script.script
@@ -264,8 +265,11 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
                 continue
             ir_program = lower(checked, checked_script, robot, target, reporter, display_name,
                                defines)
+            natives_compile = check_natives(ir_program, target, reporter, natives_seen)
             for rel, text in generate(ir_program, target, generating).items():
                 rel = f"{robot.kind.name}/{rel}"
+                if natives_compile:
+                    check_program(text, rel, ir_program, target, reporter)
                 too_long = _too_long_name(rel)
                 if too_long:
                     reporter.error(f"the program of target pair ({pair.kind}, {pair.config}) "

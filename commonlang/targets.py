@@ -49,6 +49,9 @@ class Target:
     keywords: frozenset = frozenset()
     generated: frozenset = frozenset()
     package: str = field(default="", compare=False)   # the package it came from
+    # the oldest version of the target's language its programs must run on ("3.5":
+    # the EV3 brick's Python); "" when the back end's own default holds
+    language_version: str = ""
 
     def output_path(self, program_name: str, extension: str | None = None) -> str:
         """Relative path of a program's file, e.g. 'MyScriptShieldBot1/MyScriptShieldBot1.ino'."""
@@ -154,7 +157,8 @@ def load(name: str) -> Target:
                       types, reserved, bool(data.get("executable")),
                       data.get("deployer"), data.get("simulator"),
                       **_semantics(data.get("semantics", {}), file),
-                      keywords=keywords, generated=generated, package=package)
+                      keywords=keywords, generated=generated, package=package,
+                      language_version=str(data.get("language_version", "")))
     except KeyError as exc:
         raise TargetError(f"{file}: the key {exc.args[0]!r} is missing") from None
     except OSError as exc:

@@ -68,6 +68,18 @@ class Backend:
         literal, trace and string_const."""
         return {}
 
+    def native_problem(self, code, target) -> tuple[int, int, str] | None:
+        """(line, column, message) in the robot file of the first place where native
+        code (a robots.NativeCode) would not compile for `target`, or None. The
+        default checks nothing: a C++ body is checked by avr-gcc (--compile), whose
+        errors #line maps back to the robot file."""
+        return None
+
+    def program_problem(self, text: str, target) -> tuple[int, str] | None:
+        """(line, message) where a generated program would not compile for `target`,
+        or None; the default checks nothing."""
+        return None
+
     def finish(self, text: str, path: str, program, options) -> str:
         """The rendered text, post-processed (C++: #line directives resolved)."""
         return text

@@ -12,6 +12,7 @@ import re
 from pathlib import Path
 
 from commonlang.backends.backend import Backend
+from commonlang.backends.python import compiles
 from commonlang.backends.python.writer import PythonWriter
 from commonlang.robots.model import Helper, Import, NativeCode
 
@@ -57,3 +58,10 @@ class PythonBackend(Backend):
 
     def writer(self, target, program, options):
         return PythonWriter(target.types, options.trace)
+
+    def native_problem(self, code, target):
+        return compiles.native_problem(code.text, compiles.version(target.language_version))
+
+    def program_problem(self, text, target):
+        found = compiles.problem(text, compiles.version(target.language_version))
+        return (found[0], found[2]) if found else None

@@ -250,8 +250,8 @@ class Converter:
             problem = b.python_problem(lines)
             if problem:
                 self.warning(path, problem[0], f"'{method.name}' is not valid Python 3 here "
-                             f"({problem[1]}); it is kept as it was, and will fail when the "
-                             "program starts: edit it in the migrated file")
+                             f"({problem[1]}); it is kept as it was, and `colc build` refuses it "
+                             "(E0418) until it is edited in the migrated file")
         if language == "cpp":
             report.semicolons += len(changes)
         else:
