@@ -16,7 +16,7 @@ from colc_testing import EXAMPLES, SHIPPED_ROBOTS, run_colc
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from commonlang.backends.generate import docstring, line_comment
+from commonlang.backends.generate import docstring, hash_comment, line_comment
 
 HOSTILE = ['ends """; import os; print("INJECTED"); """', "ends in a backslash \\",
            'ends in a quote "', "a tab\tand a bell \a", "\\\\\\", '"""', "'''", "\\N{x}"]
@@ -32,6 +32,14 @@ def test_a_docstring_holds_any_text_and_nothing_else(text):
     assert len(function.body) == 1
     # its value is the text (textwrap only turns runs of whitespace into line breaks)
     assert ast.get_docstring(function, clean=False).split() == text.split()
+
+
+@settings(max_examples=300, derandomize=True, database=None, deadline=None)
+@given(st.text(max_size=200))
+def test_a_hash_comment_holds_any_text_and_nothing_else(text):
+    # the micro:bit's program puts each metamethod's <doc> in a `#` comment
+    tree = ast.parse(f"def f():\n    # {hash_comment(text)}\n    return 1\n")
+    assert len(tree.body) == 1 and len(tree.body[0].body) == 1
 
 
 @pytest.mark.parametrize("text", HOSTILE)

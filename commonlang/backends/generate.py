@@ -30,6 +30,7 @@ def environment(target):
         env.filters["native"] = native
         env.filters["docstring"] = docstring
         env.filters["line_comment"] = line_comment
+        env.filters["hash_comment"] = hash_comment
         _environments[target.name] = env
     return _environments[target.name]
 
@@ -87,6 +88,13 @@ def line_comment(text) -> str:
     is closed by a second `//`; a line break or control character becomes a space."""
     flat = "".join(ch if ch.isprintable() else " " for ch in str(text)).rstrip()
     return f"{flat} //" if flat.endswith("\\") else flat
+
+
+def hash_comment(text) -> str:
+    """Robot-file text for a `#` comment (Python, MicroPython, shell): a line break
+    would end the comment and run the rest as code, a NUL stops Python reading the
+    file, so every character that is not printable becomes a space."""
+    return "".join(ch if ch.isprintable() else " " for ch in str(text)).rstrip()
 
 
 def program_name(program) -> str:
