@@ -313,8 +313,10 @@ BROKEN = {
                   4, 10, "malformed XML"),
     "unknown parsertype": ("<robot>\n  <setup>\n    <parsertype>Java</parsertype>\n"
                            "  </setup>\n</robot>\n", 3, 17, "unknown <parsertype> 'Java'"),
-    "no parsertype": ("<robot>\n  <setup>\n    <extension>.ino</extension>\n  </setup>\n"
-                      "</robot>\n", 2, 3, "has no <parsertype>"),
+    # (the earliest files had no <parsertype>: their <extension> .ino or .py says it)
+    "no parsertype": ("<robot>\n  <setup>\n    <extension>.cpp</extension>\n  </setup>\n"
+                      "</robot>\n", 2, 3, "has no <parsertype> in its <setup> (C or Python), "
+                      "nor an <extension> of .ino or .py"),
     "parameter type": ("<robot>\n  <setup><parsertype>C</parsertype></setup>\n"
                        "  <metamethods>\n    <Go parameter=\"float speed\" return=\"void\">"
                        "go(speed)</Go>\n  </metamethods>\n</robot>\n", 4, 20,
@@ -474,3 +476,66 @@ def test_an_element_the_original_did_not_have_is_left_out_with_a_warning(tmp_pat
     assert status == 0, err
     assert f"{config}:26:2: warning[W1004]: <notes> is not part of an original robot " \
            "configuration file; it is left out" in err
+
+
+# ----- the earliest files, and a folder of several kinds ------------------------------
+
+EARLIEST = MIGRATE / "earliest"
+EARLIEST_FILES = [EARLIEST / name for name in ("EarlyBot.xml", "EarlyBot1(standard).xml",
+                                               "EarlyPy.xml", "EarlyPy1(standard).xml")]
+
+
+def test_the_earliest_files_need_a_script_to_pair_bare_assignments_with_their_kinds(
+        tmp_path, capsys):
+    # two kinds in one run, each configuration only <assignments>: nothing in them says
+    # C or Python, and the kinds' files were given, so the note does not ask for them
+    status, _, err = migrate(capsys, *EARLIEST_FILES, "-o", tmp_path / "robots")
+    assert status == 1
+    assert "cannot tell which robot kind configuration 'EarlyBot1' belongs to: more than " \
+           "one robot kind is in its folder (EarlyBot, EarlyPy)" in err
+    assert "name it: --script SCRIPT.commonlang (its target pairs pair them) or --kind " \
+           "KIND\n" in err
+    assert not (tmp_path / "robots").exists()
+
+
+def test_the_earliest_files_migrate_with_the_script_and_build_for_both_robots(
+        tmp_path, capsys, core_cache):
+    """No <parsertype> (the <extension> says it), helper <methods> in the kind,
+    configurations named Config(standard).xml with a bare <assignments>, Python globals
+    declared "TYPE name" and assigned in setup without `global`."""
+    out = tmp_path / "robots"
+    status, report, err = migrate(capsys, *EARLIEST_FILES, "--script",
+                                  EARLIEST / "Early.commonlang", "-o", out)
+    assert status == 0, err
+    assert sorted(p.name for p in out.iterdir()) == ["EarlyBot.xml", "EarlyBot1.xml",
+                                                     "EarlyPy.xml", "EarlyPy1.xml"]
+    assert "target arduino, board uno" in report and "target python_ev3" in report
+    assert "TouchSensor touch -> touch = None" in report
+    assert "setup: 'global touch' added" in report
+    assert read_robot_file(out / "EarlyBot1.xml").kind == "EarlyBot"
+    assert read_robot_file(out / "EarlyPy1.xml").kind == "EarlyPy"
+    script = shutil.copy(EARLIEST / "Early.commonlang", tmp_path)
+    build(script, tmp_path / "build", CompileOptions(config_paths=[out]))
+    result = compile_sketch(tmp_path / "build/EarlyBot/EarlyEarlyBot1", board="uno",
+                            cache_dir=core_cache)
+    assert result.hex.is_file()
+    brick = FakeBrick(tmp_path / "sys-class")            # a touch sensor on in1
+    with brick.installed():
+        program = load_program(tmp_path / "build/EarlyPy/EarlyEarlyPy1.py", "earliest_ev3")
+        program.setup()
+        assert program.touch is not None            # setup() set the global, not a local
+        assert program.Touching() is False
+        brick.set_value("in1", "value0", 1)
+        assert program.Touching() is True
+
+
+def test_a_folder_of_two_kinds_pairs_configurations_by_their_language(tmp_path, capsys):
+    folder = tmp_path / "src"
+    folder.mkdir()
+    for name in ("ArduinoBot", "Ev3Bot"):
+        for path in originals(f"original/{name}"):
+            shutil.copy(path, folder)
+    status, _, err = migrate(capsys, *sorted(folder.glob("*.xml")), "-o", tmp_path / "robots")
+    assert status == 0, err
+    assert read_robot_file(tmp_path / "robots/ArduinoBot1.xml").kind == "ArduinoBot"
+    assert read_robot_file(tmp_path / "robots/Ev3Bot1.xml").kind == "Ev3Bot"

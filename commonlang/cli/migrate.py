@@ -4,6 +4,10 @@
                                                            configurations
     colc migrate --check src/LegoMindstormsEV3/*.xml       say what would change,
                                                            write nothing
+    colc migrate src/*/*.xml --script Avoid.commonlang -o robots/
+                                                           a folder of several kinds:
+                                                           the script's target pairs
+                                                           pair the configurations
 
 robots/migration/ does the work; this module prints its report and writes its files
 through emit.write_files, all at once and only when every input converted and every
@@ -36,6 +40,10 @@ def register(sub):
     p.add_argument("--kind", metavar="KIND",
                    help="the robot kind of the configurations (default: the kind file in "
                         "their folder)")
+    p.add_argument("--script", metavar="FILE.commonlang", action="append", default=[],
+                   help="a script whose target pairs (Kind, Config) say which kind each "
+                        "configuration belongs to, for a folder holding several kinds "
+                        "(may be given more than once)")
     p.add_argument("--target", choices=["python_ev3", "python_pi"],
                    help="the target of a Python kind (default: from its imports, ev3dev or "
                         "RPi.GPIO)")
@@ -49,7 +57,8 @@ def run_migrate(args, console):
     if args.output is None and not args.check:
         raise UsageError("migrate needs -o DIR (the folder to write to), or --check")
     output = args.output or "."
-    migration = migrate(args.files, output, args.kind, args.target)
+    migration = migrate(args.files, output, args.kind, args.target,
+                        _target_pairs(args.script))
     for line in report_lines(migration, args.check):
         console.info(line)
     console.diagnostics(migration.diagnostics, failed_note=None)
@@ -63,3 +72,18 @@ def run_migrate(args, console):
                  f"{'s' if len(migration.files) != 1 else ''} to {output}; build with "
                  f"--config-path {output}")
     return 0
+
+
+def _target_pairs(scripts) -> dict:
+    """{configuration: kind} of the target pairs of the scripts given with --script;
+    a script that does not parse is its own error (CompileError)."""
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import read_source
+
+    pairs = {}
+    for path in scripts:
+        program = parse(read_source(path, "CommonLang file"))
+        for script in program.scripts:
+            for pair in script.targets:
+                pairs.setdefault(pair.config, pair.kind)
+    return pairs

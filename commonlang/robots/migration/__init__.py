@@ -29,8 +29,9 @@ class Migration:
     kept: list              # [Path] originals that are kept as NAME.xml.orig
 
 
-def migrate(paths, output_dir, kind_name=None, target=None) -> Migration:
-    """Convert original robot files; raises CompileError with every problem found."""
+def migrate(paths, output_dir, kind_name=None, target=None, pairs=None) -> Migration:
+    """Convert original robot files; raises CompileError with every problem found.
+    `pairs` maps a configuration to its kind (the target pairs of scripts)."""
     from commonlang.targets import available
 
     reporter = Reporter()
@@ -55,7 +56,7 @@ def migrate(paths, output_dir, kind_name=None, target=None) -> Migration:
             olds.append(old)
     if reporter.errors:
         raise CompileError(reporter.diagnostics)
-    converter = Converter(olds, sources, reporter, kind_name, target)
+    converter = Converter(olds, sources, reporter, kind_name, target, pairs)
     kinds, configurations = converter.run()
     reporter.raise_if_errors()
     out = Path(output_dir)

@@ -212,3 +212,46 @@ def python_problem(lines):
 
 def native_text(lines) -> str:
     return "\n".join(line.text for line in lines)
+
+
+# What gives a body away as C or as Python (outside strings): a typed declaration,
+# a brace or a ';' ending a line; a ':' ending a line, Python's own words.
+_C_SIGNS = re.compile(r"^\s*(?:int|long|unsigned|bool|boolean|float|double|char|byte|"
+                      r"String)\s+[A-Za-z_]\w*\s*[=;(\[]|[{};]\s*$|&&|\|\||\+\+|--",
+                      re.MULTILINE)
+_PYTHON_SIGNS = re.compile(r":\s*$|\b(?:elif|def|import|None|True|False|global|"
+                           r"not|and|or|pass)\b", re.MULTILINE)
+_STRINGS = re.compile(r'"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\'')
+
+
+def language_of(bodies) -> str | None:
+    """'cpp' or 'python' when the bodies show only one language's signs, else None
+    (no bodies, or signs of both: a configuration of only <assignments> says nothing)."""
+    text = _STRINGS.sub('""', "\n".join(bodies))
+    c, python = bool(_C_SIGNS.search(text)), bool(_PYTHON_SIGNS.search(text))
+    if c != python:
+        return "cpp" if c else "python"
+    return None
+
+
+def declared_python_global(entry_type: str, name: str) -> str | None:
+    """`name = None` for an original Python global declared "TYPE name" (the original
+    wrote that line as it was, which Python refuses), or None for anything else."""
+    if re.fullmatch(r"[A-Za-z_]\w*", entry_type) and re.fullmatch(r"[A-Za-z_]\w*", name):
+        return f"{name} = None"
+    return None
+
+
+def python_global_statements(lines, names) -> tuple[list, list]:
+    """Lines of a Python body with `global NAME` first for each declared global it
+    assigns without saying so (in a function, an assignment alone makes a local:
+    the earliest original files assigned their robot's motors that way in setup),
+    and the names added."""
+    text = "\n".join(line.text for line in lines)
+    said = set(re.findall(r"^\s*global\s+([\w\s,]+)$", text, re.MULTILINE))
+    said = {n.strip() for group in said for n in group.split(",")}
+    assigned = [n for n in names if n not in said and
+                re.search(rf"^\s*{re.escape(n)}\s*=(?!=)", text, re.MULTILINE)]
+    if not assigned or not lines:
+        return lines, []
+    return [Line(lines[0].number, f"global {', '.join(assigned)}"), *lines], assigned

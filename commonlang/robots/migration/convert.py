@@ -81,12 +81,15 @@ class _KindWork:
 class Converter:
     """Converts one batch of original files; problems go to `reporter`."""
 
-    def __init__(self, olds, sources, reporter: Reporter, kind_name=None, target=None):
+    def __init__(self, olds, sources, reporter: Reporter, kind_name=None, target=None,
+                 pairs=None):
         self.olds = olds                    # [OldKind | OldConfig]
         self.sources = sources              # path -> SourceLines
         self.reporter = reporter
         self.kind_name = kind_name
         self.target = target
+        self.pairs = pairs or {}            # configuration -> kind, from scripts (--script)
+        self._python_global_names = []      # the Python kind's declared globals, being read
         self.kinds = {}                     # kind name -> _KindWork
         self.reports = []
         self.secrets = []                   # [(Found, path)]
@@ -214,6 +217,7 @@ class Converter:
 
     def _python_globals(self, old, report):
         imports, lines = [], []
+        self._python_global_names = []
         for entry in old.globals:
             if entry.type == "import":
                 for piece in entry.name.split(","):
@@ -238,6 +242,13 @@ class Converter:
                     lines.append(b.Line(entry.line, f"from {entry.name}"))
                     report.add(f"from {entry.name} -> kept as a line of <globals>", entry.line)
                 continue
+            declared = b.declared_python_global(entry.type, entry.name)
+            if declared:
+                self._python_global_names.append(entry.name)
+                report.add(f"{entry.type} {entry.name} -> {declared} (Python declares a global "
+                           "by assigning it)", entry.line)
+                lines.append(b.Line(entry.line, declared))
+                continue
             lines.append(b.Line(entry.line, f"{entry.type} {entry.name}".strip()))
         return imports, lines
 
@@ -247,6 +258,11 @@ class Converter:
             lines, changes = b.c_statements(lines)
         else:
             lines, changes = b.python_statements(lines)
+            lines, declared = b.python_global_statements(lines, self._python_global_names)
+            if declared:
+                report.add(f"{method.name}: 'global {', '.join(declared)}' added (it assigns "
+                           "the declared global; without it the name would be a local)",
+                           method.line)
             problem = b.python_problem(lines)
             if problem:
                 self.warning(path, problem[0], f"'{method.name}' is not valid Python 3 here "
@@ -322,19 +338,32 @@ class Converter:
         """(kind name, _KindWork or None) of a configuration, or None when unknown."""
         if self.kind_name:
             return self.kind_name, self.kinds.get(self.kind_name)
+        if old.name in self.pairs:
+            # a script's target pair (Kind, Config) says it, as the original compiler read it
+            kind = self.pairs[old.name]
+            return kind, self.kinds.get(kind)
         here = [work for work in self.kinds.values()
                 if work.old.path.parent == old.path.parent]
         if len(here) == 1:
             return here[0].old.name, here[0]
+        if here:
+            # an original project's folder held several kinds: the one whose language
+            # the configuration's helper methods are written in
+            language = b.language_of(method.body for method in old.methods)
+            speaking = [work for work in here if work.language == language]
+            if len(speaking) == 1:
+                return speaking[0].old.name, speaking[0]
         candidates = [w.old.name for w in here] or _kind_files_beside(old.path)
         if len(candidates) == 1:
             return candidates[0], self.kinds.get(candidates[0])
         what = (f"more than one robot kind is in its folder ({', '.join(candidates)})"
                 if candidates else "no original robot kind file (one with <setup>) is in its "
                 "folder")
+        how = "--script SCRIPT.commonlang (its target pairs pair them) or --kind KIND"
         self.error(old.path, old.line, f"cannot tell which robot kind configuration "
                    f"'{old.name}' belongs to: {what}", "<",
-                   notes=["name it: --kind KIND, or give the kind's file in the same run"])
+                   notes=[f"name it: {how}" if here else
+                          f"name it: {how}, or give the kind's file in the same run"])
         return None
 
     def _configuration(self, old: OldConfig):
@@ -544,6 +573,11 @@ def _original_kind_file(path: Path) -> str | None:
     except (OSError, etree.XMLSyntaxError):
         return None
     parsertype = root.find("setup/parsertype") if root.tag == "robot" else None
+    if parsertype is None and root.tag == "robot":
+        # the earliest kind files: <extension> alone (original.py)
+        extension = root.find("setup/extension")
+        return {".ino": "C", ".py": "Python"}.get((extension.text or "").strip()) \
+            if extension is not None else None
     return (parsertype.text or "").strip() if parsertype is not None else None
 
 

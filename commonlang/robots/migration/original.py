@@ -5,7 +5,8 @@ with MQTT and a Raspberry Pi robot (JonasBacker/RobotKommunikasjonCommonlang) ke
 robot as two files in one folder, src/<Kind>/:
 
 - the kind file <Kind>.xml, root <robot> with a <setup> holding <parsertype> (C or
-  Python), <extension> (.ino, .py), <globalvariables> (<e type=".." name=".."/>, each
+  Python; the earliest files had none, their <extension> said it), <extension>
+  (.ino, .py), <globalvariables> (<e type=".." name=".."/>, each
   one line "type name" of the output: `#include <Servo.h>`, `Servo servoLeft;`,
   `import ev3dev.ev3 as ev3`) and <method><setup parameters="" return="void">, then
   <metamethods> with one element per metamethod, named after it, with `parameter`
@@ -14,7 +15,8 @@ robot as two files in one folder, src/<Kind>/:
   the same shape as metamethods) and <assignments> (<Word value=".."/>: every Word
   in the bodies was replaced by its value, textually, before generation).
 
-The earliest configuration files were a bare <assignments> root. Bodies were split
+The earliest configuration files were a bare <assignments> root, named
+<Config>(standard).xml. Bodies were split
 into lines; the C generator ended each line with `;`, the Python one indented each
 line of a block by four spaces. Nothing here interprets a body: that is bodies.py.
 """
@@ -29,6 +31,7 @@ from commonlang.diagnostics import Reporter
 
 PARSERTYPES = ("C", "Python")
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
+_STANDARD = re.compile(r"\(standard\)$")
 
 
 @dataclass
@@ -123,7 +126,9 @@ def read(path: Path, data: bytes, reporter: Reporter):
                     f"is <{root.tag}>, not <robot> (or <assignments>)", root, f"<{root.tag}",
                     code="E1006")
         return None
-    name = path.name.split(".", 1)[0]        # EV3_1.xml.orig is EV3_1 too
+    # EV3_1.xml.orig is EV3_1 too; the earliest configuration files were named
+    # "ShieldBot1(standard).xml", for the configuration ShieldBot1
+    name = _STANDARD.sub("", path.name.split(".", 1)[0])
     if root.tag == "assignments":
         return OldConfig(path, name, root.sourceline, [], _assignments(root, where))
     setup = root.find("setup")
@@ -172,14 +177,26 @@ def _children(element):
     return [child for child in element if isinstance(child.tag, str)]
 
 
+# the earliest kind files (May 2017) had no <parsertype>: <extension> alone said
+# which generator a kind was for
+_BY_EXTENSION = {".ino": "C", ".py": "Python"}
+
+
 def _kind(root, setup, path, name, where) -> OldKind | None:
     parsertype = setup.find("parsertype")
     if parsertype is None:
-        where.error(f"robot kind file '{path.name}' has no <parsertype> in its <setup> (C or "
-                    "Python): cannot tell which target it is for", setup, "<setup")
-        return None
-    kind_type = (parsertype.text or "").strip()
-    if kind_type not in PARSERTYPES:
+        extension_element = setup.find("extension")
+        extension = (extension_element.text or "").strip() \
+            if extension_element is not None else ""
+        if extension not in _BY_EXTENSION:
+            where.error(f"robot kind file '{path.name}' has no <parsertype> in its <setup> (C "
+                        "or Python), nor an <extension> of .ino or .py: cannot tell which "
+                        "target it is for", setup, "<setup")
+            return None
+        kind_type = _BY_EXTENSION[extension]
+    else:
+        kind_type = (parsertype.text or "").strip()
+    if kind_type not in PARSERTYPES and parsertype is not None:
         where.error(f"unknown <parsertype> '{kind_type}': the original compiler had C and "
                     "Python", parsertype, kind_type or "<parsertype")
         return None
