@@ -23,6 +23,7 @@ from types import MappingProxyType
 
 from commonlang import targets
 from commonlang.backends.generate import GenerateOptions, generate
+from commonlang.backends.toolchain_check import check_natives, check_program
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
 from commonlang.frontend import syntax
@@ -256,6 +257,7 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
         raise CompileError(_sorted(reporter.diagnostics))
     outputs: list[Output] = []
     seen: dict[str, str] = {}          # path -> what it was generated for
+    natives_seen: set[tuple[str, int]] = set()  # (file, line) of native code checked
     display_name = os.path.basename(str(path))
     for checked_script in checked.scripts:
         script = checked_script.script
@@ -275,8 +277,11 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
                 continue
             ir_program = lower(checked, checked_script, robot, target, reporter, display_name,
                                defines)
+            natives_compile = check_natives(ir_program, target, reporter, natives_seen)
             for rel, text in generate(ir_program, target, generating).items():
                 rel = f"{robot.kind.name}/{rel}"
+                if natives_compile:
+                    check_program(text, rel, ir_program, target, reporter)
                 too_long = _too_long_name(rel)
                 if too_long:
                     reporter.error(f"the program of target pair ({pair.kind}, {pair.config}) "
