@@ -33,8 +33,8 @@ class Target:
     layout: str             # 'sketch-folder' or 'file'
     template: str
     folder: Path
-    types: dict
-    reserved: frozenset     # every name a user identifier must not take
+    types: dict[str, str]   # CommonLang type -> the language's spelling
+    reserved: frozenset[str]    # every name a user identifier must not take
     executable: bool = False
     deployer: str | None = None     # a colc.deployers plug-in name, e.g. 'avrdude'
     simulator: str | None = None    # a colc.simulators plug-in name, e.g. 'simavr'
@@ -46,8 +46,8 @@ class Target:
     operand_order: str = "left-to-right"
     # the language's keywords, and the names colc's generated code defines (subsets of
     # `reserved`): what even a local name (a metamethod's parameter) cannot be
-    keywords: frozenset = frozenset()
-    generated: frozenset = frozenset()
+    keywords: frozenset[str] = frozenset()
+    generated: frozenset[str] = frozenset()
     package: str = field(default="", compare=False)   # the package it came from
     # the oldest version of the target's language its programs must run on ("3.5":
     # the EV3 brick's Python); "" when the back end's own default holds

@@ -23,11 +23,11 @@ class Backend:
     #: the entry-point name, e.g. 'cpp'
     name = ""
     #: words of the language a user identifier must never be spelt as
-    keywords: frozenset = frozenset()
+    keywords: frozenset[str] = frozenset()
     #: what a name among `keywords` or a target's keyword files is, in a message
     keyword_meaning = "a keyword of the target's language"
     #: CommonLang type -> the language's spelling (a target's [types] may override)
-    types: dict = {}
+    types: dict[str, str] = {}
     #: comments and string literals of the language, as a regular expression: the
     #: words inside define and use no names (native_names.py)
     not_code = r"(?!)"

@@ -26,8 +26,8 @@ class Variable:
     role: str               # 'global', 'parameter', 'local'
     line: int
     col: int                # of the name
-    script: object          # syntax.Script
-    method: object = None   # syntax.Method (None for a global)
+    script: s.Script
+    method: s.Method | None = None      # None for a global
 
 
 @dataclass(frozen=True, eq=False)
@@ -40,15 +40,15 @@ class Occurrence:
     name: str
     kind: str               # 'metamethod', 'method', 'variable', 'robot-kind',
                             # 'robot-configuration', 'script'
-    target: object          # MetamethodDecl, Method, Variable, TargetPair, Script, or None
-    script: object          # the syntax.Script the name is in; None in metamethodscollection
+    target: s.MetamethodDecl | s.Method | Variable | s.TargetPair | s.Script | None
+    script: s.Script | None     # the script the name is in; None in metamethodscollection
     declaration: bool = False
 
 
 @dataclass
 class _Visible:
-    start: tuple
-    end: tuple
+    start: tuple[int, int]      # (line, col)
+    end: tuple[int, int]
     variable: Variable
 
 
@@ -56,12 +56,14 @@ class _Visible:
 class DocumentIndex:
     """Lookups over one parsed document (see `index_document`)."""
 
-    program: object
-    metamethods: dict                                  # name -> MetamethodDecl (first)
-    occurrences: list = field(default_factory=list)
-    method_ranges: list = field(default_factory=list)  # (start, end, Method, Script)
-    _visible: list = field(default_factory=list)
-    _globals: dict = field(default_factory=dict)       # Script -> [Variable]
+    program: s.Program
+    metamethods: dict[str, s.MetamethodDecl]           # by name (the first)
+    occurrences: list[Occurrence] = field(default_factory=list)
+    # (start, end, method, script), each a (line, col)
+    method_ranges: list[tuple[tuple[int, int], tuple[int, int], s.Method, s.Script]] = \
+        field(default_factory=list)
+    _visible: list[_Visible] = field(default_factory=list)
+    _globals: dict[s.Script, list[Variable]] = field(default_factory=dict)
 
     # ----- lookups -------------------------------------------------------------
 

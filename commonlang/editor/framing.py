@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass
+from typing import Any
 
 PARSE_ERROR = -32700          # JSON-RPC 2.0: invalid JSON was received
 INVALID_REQUEST = -32600      # JSON-RPC 2.0: the JSON is not a valid request
@@ -38,7 +39,7 @@ _DECODER = json.JSONDecoder()
 class Message:
     """A well-framed message: its JSON, decoded."""
 
-    body: object
+    body: Any               # what json.loads gives: a dict for any message worth answering
 
 
 @dataclass(frozen=True)
@@ -48,7 +49,7 @@ class Fault:
 
     code: int
     reason: str
-    id: object = None
+    id: int | str | None = None
 
 
 def _request_id(value):

@@ -304,13 +304,13 @@ def completions(index, analysis, line, col, lines=None, where=None) -> list:
 @dataclass(frozen=True)
 class Signature:
     label: str              # e.g. `void MoveForward(int time)`
-    parameters: tuple       # the label of each parameter, e.g. `int time`
+    parameters: tuple[str, ...]     # the label of each parameter, e.g. `int time`
     documentation: str = ""
 
 
 @dataclass(frozen=True)
 class SignatureHelp:
-    signatures: tuple
+    signatures: tuple[Signature, ...]
     active_parameter: int
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from commonlang.diagnostics import Diagnostic
 from commonlang.editor import robot_library
 from commonlang.editor.structure import _closing
 from commonlang.frontend import lexicon
@@ -39,8 +40,8 @@ class Edit:
 @dataclass(frozen=True)
 class Fix:
     title: str
-    diagnostic: object      # the diagnostics.Diagnostic it fixes
-    edits: tuple
+    diagnostic: Diagnostic  # what it fixes
+    edits: tuple[Edit, ...]
     preferred: bool = False
 
 

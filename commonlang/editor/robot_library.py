@@ -17,6 +17,7 @@ from pathlib import Path
 from commonlang.frontend import lexicon
 from commonlang.robots.catalog import read_catalog
 from commonlang.robots.files import SearchPath, search_path
+from commonlang.robots.model import MetamethodImpl
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,7 @@ class Offer:
 
     kind: str
     source: str             # the library's package, or the folder
-    impl: object            # robots.MetamethodImpl
+    impl: MetamethodImpl
 
 
 def _search(analysis):

@@ -39,16 +39,16 @@ _WORDS_IN = re.compile(lexicon.WORD)
 class Vocabulary:
     """Everything an editor needs to know about CommonLang's lexical surface."""
 
-    keywords: tuple          # in grammar order: 'script', 'targets', ...
-    types: tuple             # 'void', 'int', 'boolean', 'string'
-    variable_types: tuple    # the types a variable or parameter may have
-    booleans: tuple          # 'true', 'false'
-    operators: dict          # spelling -> class: logical, comparison, arithmetic, ...
+    keywords: tuple[str, ...]        # in grammar order: 'script', 'targets', ...
+    types: tuple[str, ...]           # 'void', 'int', 'boolean', 'string'
+    variable_types: tuple[str, ...]  # the types a variable or parameter may have
+    booleans: tuple[str, ...]        # 'true', 'false'
+    operators: dict[str, str]        # spelling -> class: logical, comparison, ...
     name_pattern: str        # the grammar's regular expression for names
     integer_pattern: str     # decimal integer literals
     # words the grammar matches that the Name rule still accepts: they start a form
     # only where no name could stand (goals and tasks: world, achieve, observe)
-    contextual: tuple = ()
+    contextual: tuple[str, ...] = ()
 
     @property
     def reserved(self) -> tuple:

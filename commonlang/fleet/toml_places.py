@@ -48,9 +48,9 @@ NOWHERE = Place(0)      # a value that stands in no file (line 0: no source line
 
 class KeyPlaces:
     def __init__(self, text: str):
-        self._places: dict[tuple, Place] = {}
-        counts: dict[tuple, int] = {}
-        table: tuple = ()
+        self._places: dict[tuple[str, ...], Place] = {}     # key path -> where it is
+        counts: dict[tuple[str, ...], int] = {}
+        table: tuple[str, ...] = ()
         for number, line in enumerate(text.splitlines(), start=1):
             header = _HEADER.match(line)
             if header:

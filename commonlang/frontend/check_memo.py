@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from commonlang.diagnostics import Diagnostic
 from commonlang.frontend import syntax as s
 
 
@@ -29,11 +30,11 @@ class _Checked:
     """One method as last checked: under which declarations, at which line, with
     which diagnostics, and the calls in it."""
 
-    method: object
-    environment: tuple
+    method: s.Method
+    environment: tuple[object, ...]     # (environment()'s)
     line: int
-    diagnostics: list
-    calls: list
+    diagnostics: list[Diagnostic]
+    calls: list[s.Call]
 
 
 def environment(program, script) -> tuple:
@@ -46,8 +47,9 @@ def environment(program, script) -> tuple:
                   for m in program.metamethods))
 
 
-def _calls(method) -> list:
-    found, stack = [], [method]
+def _calls(method: s.Method) -> list[s.Call]:
+    found: list[s.Call] = []
+    stack: list[object] = [method]
     while stack:
         node = stack.pop()
         if isinstance(node, s.Call):

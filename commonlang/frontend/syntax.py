@@ -51,8 +51,10 @@ class Symbol:
 @dataclass(eq=False)
 class Expr(Node):
     type: str | None = field(default_factory=_unset, init=False)
-    # constant_eval's memo of this subtree's value (or why it has none)
-    constant: object = field(default_factory=_unset, init=False, repr=False)
+    # constant_eval's memo of this subtree's value, (value,), or why it has none: its
+    # NotConstant or ConstantError
+    constant: tuple[int | bool | str] | Exception | None = \
+        field(default_factory=_unset, init=False, repr=False)
 
 
 @dataclass(eq=False)

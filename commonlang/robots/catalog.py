@@ -17,43 +17,48 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Generic, TypeVar
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.frontend import syntax as s
 from commonlang.robots.files import AmbiguousRobotName, read_robot_file
-from commonlang.robots.libraries import definitions
+from commonlang.robots.libraries import RobotLibrary, definitions
 from commonlang.robots.lookup import calls_in
-from commonlang.robots.model import MetamethodImpl, RobotKind
+from commonlang.robots.model import MetamethodImpl, RobotConfiguration, RobotKind
 
 _ROBOT_TAGS = ("robot-kind", "robot-configuration")
 
 
+# what an entry holds: a robot kind or a robot configuration
+Robot = TypeVar("Robot", RobotKind, RobotConfiguration)
+
+
 @dataclass(frozen=True)
-class Entry:
+class Entry(Generic[Robot]):
     """One robot kind or configuration and where it comes from."""
 
-    robot: object           # robots.RobotKind or robots.RobotConfiguration
+    robot: Robot
     source: str             # the library's package, or the folder
-    library: object = None  # robot_libraries.RobotLibrary; None for a folder
+    library: RobotLibrary | None = None     # None for a folder
 
     @property
-    def name(self):
+    def name(self) -> str:
         return self.robot.name
 
 
 @dataclass
 class Catalog:
-    kinds: dict = field(default_factory=dict)            # name -> Entry (RobotKind)
-    configurations: dict = field(default_factory=dict)   # name -> Entry (RobotConfiguration)
-    libraries: tuple = ()
-    diagnostics: list = field(default_factory=list)      # broken files, duplicate names
+    kinds: dict[str, Entry[RobotKind]] = field(default_factory=dict)          # by name
+    configurations: dict[str, Entry[RobotConfiguration]] = field(default_factory=dict)
+    libraries: tuple[RobotLibrary, ...] = ()
+    diagnostics: list[Diagnostic] = field(default_factory=list)  # broken files, twice a name
 
-    def configurations_of(self, kind_name) -> list:
+    def configurations_of(self, kind_name: str) -> list[Entry[RobotConfiguration]]:
         return [e for e in self.configurations.values() if e.robot.kind == kind_name]
 
     def metamethods(self) -> dict:
         """{metamethod name: [(kind Entry, MetamethodImpl)]}, kinds in name order."""
-        found: dict[str, list[tuple[Entry, MetamethodImpl]]] = {}
+        found: dict[str, list[tuple[Entry[RobotKind], MetamethodImpl]]] = {}
         for entry in self.kinds.values():
             for impl in entry.robot.metamethods.values():
                 found.setdefault(impl.name, []).append((entry, impl))
@@ -161,9 +166,9 @@ class Capability:
 
     configuration: Entry
     kind: Entry | None                  # None: its kind is not in the catalog
-    status: dict                        # declared metamethod name -> OK / MISSING / DIFFERS
-    lacks: list                         # called metamethods it does not implement
-    conflicts: list                     # (declaration, implementation) signatures that differ
+    status: dict[str, str]              # declared metamethod name -> OK / MISSING / DIFFERS
+    lacks: list[str]                    # called metamethods it does not implement
+    conflicts: list[tuple[str, str]]    # (declaration, implementation) signatures that differ
     target_known: bool = True
 
     @property

@@ -24,6 +24,7 @@ from pathlib import Path
 from jinja2 import Environment, FileSystemLoader, StrictUndefined
 
 from commonlang import __version__
+from commonlang.robots.model import Constant
 
 TEMPLATES = Path(__file__).resolve().parent / "doc_templates"
 
@@ -57,7 +58,7 @@ def configuration_page(name) -> str:
 @dataclass(frozen=True)
 class AssignGroup:
     title: str
-    constants: list
+    constants: list[Constant]
 
 
 # An assign's role is read from its name, the convention every shipped robot keeps

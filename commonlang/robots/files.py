@@ -17,13 +17,14 @@ from __future__ import annotations
 import hashlib
 import os
 import textwrap
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from commonlang.diagnostics import Diagnostic, Severity
 from commonlang.resources import data_dir
-from commonlang.robots.libraries import installed_libraries
+from commonlang.robots.libraries import LibraryProblem, RobotLibrary, installed_libraries
 from commonlang.robots.model import (
     Constant,
     FactDecl,
@@ -66,11 +67,11 @@ class SearchPath:
     --config-path, COLC_PATH), then the installed `libraries`. Iterating gives every
     folder in lookup order."""
 
-    folders: tuple
-    libraries: tuple = ()           # robot_libraries.RobotLibrary
-    problems: tuple = ()            # robot_libraries.LibraryProblem
+    folders: tuple[Path, ...]
+    libraries: tuple[RobotLibrary, ...] = ()
+    problems: tuple[LibraryProblem, ...] = ()
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Path]:
         yield from self.folders
         for library in self.libraries:
             if library.folder not in self.folders:

@@ -37,10 +37,11 @@ LOGIC = ("&&", "||", "!&&", "!||")
 class _Sequence:
     """A stack of blocks in the making: what lies between `start` and `end`."""
 
-    start: tuple
-    end: tuple
-    items: list = field(default_factory=list)     # (position, node or comment Token)
-    inner: list = field(default_factory=list)     # the sequences nested in it
+    start: tuple[int, int]      # (line, col)
+    end: tuple[int, int]
+    # (position, node or comment Token)
+    items: list[tuple[tuple[int, int], s.Node | Token]] = field(default_factory=list)
+    inner: list[_Sequence] = field(default_factory=list)     # the sequences nested in it
 
 
 def workspace_state(program: s.Program, text: str) -> dict:

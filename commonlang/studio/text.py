@@ -35,8 +35,9 @@ class Printed:
     """The text of a workspace, where each block is in it and what did not fit."""
 
     text: str
-    spans: dict = field(default_factory=dict)   # block id -> (line, col, end_line, end_col)
-    problems: list = field(default_factory=list)  # (block id, message)
+    # block id -> (line, col, end_line, end_col)
+    spans: dict[str, tuple[int, int, int, int]] = field(default_factory=dict)
+    problems: list[tuple[str | None, str]] = field(default_factory=list)  # (block id, message)
 
     def block_at(self, line, col):
         """The id of the innermost block whose text holds (line, col); with col 0 (a

@@ -68,7 +68,7 @@ class TraceLine:
     """One event line of a trace file: its number, the robot's names, the event."""
 
     number: int
-    robot: frozenset          # the names a property's `robot` may give it
+    robot: frozenset[str]     # the names a property's `robot` may give it
     t_ms: float
     source: str
     name: str

@@ -13,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from commonlang.diagnostics import CompileError, Reporter
-from commonlang.robots.migration.convert import Converter
+from commonlang.diagnostics import CompileError, Diagnostic, Reporter
+from commonlang.robots.migration.convert import Converter, Report
 from commonlang.robots.migration.document import configuration_text, kind_text
 from commonlang.robots.migration.original import SourceLines, looks_original, migrate_command, read
 
@@ -23,10 +23,10 @@ __all__ = ["Migration", "looks_original", "migrate", "migrate_command"]
 
 @dataclass
 class Migration:
-    files: dict             # Path -> text, everything to write
-    reports: list           # [Report], one per input
-    diagnostics: list       # warnings (errors raise)
-    kept: list              # [Path] originals that are kept as NAME.xml.orig
+    files: dict[Path, str]  # everything to write
+    reports: list[Report]   # one per input
+    diagnostics: list[Diagnostic]   # warnings (errors raise)
+    kept: list[Path]        # originals that are kept as NAME.xml.orig
 
 
 def migrate(paths, output_dir, kind_name=None, target=None, pairs=None) -> Migration:

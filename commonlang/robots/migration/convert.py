@@ -22,7 +22,7 @@ from commonlang.robots.migration.document import (
     NewMetamethod,
     NewParameter,
 )
-from commonlang.robots.migration.original import OldConfig, OldKind, SourceLines
+from commonlang.robots.migration.original import OldConfig, OldKind, OldMethod, SourceLines
 from commonlang.robots.migration.secrets import (
     SETTINGS,
     Found,
@@ -61,7 +61,7 @@ class Report:
     source: Path
     output: Path | None = None
     title: str = ""
-    items: list = field(default_factory=list)
+    items: list[str] = field(default_factory=list)
     semicolons: int = 0     # C lines ended with `;`, counted rather than listed
 
     def add(self, text, line=0):
@@ -73,7 +73,7 @@ class _KindWork:
     old: OldKind
     new: NewKind
     language: str           # cpp or python
-    found: list = field(default_factory=list)        # [Found] secrets and settings
+    found: list[Found] = field(default_factory=list)     # secrets and settings
     report: Report | None = None
     ev3_alias: str = ""     # `import ev3dev.ev3 as ALIAS`
 
@@ -391,7 +391,7 @@ class Converter:
                                f"the original CommonLang file {old.path.name}.\nNative code "
                                "is as it was there; see docs/migrate.md.",
                                f"{old.name} (migrated from the original CommonLang)")
-        converted = []
+        converted: list[tuple[OldMethod | None, str]] = []  # None: the made main()
         for method in old.methods:
             if language == "python" and method.name == "main":
                 report.add("main() kept as the helper original_main, which the program "
@@ -406,7 +406,8 @@ class Converter:
                 else:
                     self._found(work, found, old.path, report)
             converted.append((method, text))
-        if language == "python" and not any(m.name == "main" for m, _ in converted):
+        if language == "python" and not any(m is not None and m.name == "main"
+                                            for m, _ in converted):
             converted.append((None, "def main():\n    setup()\n    while True:\n        loop()"))
             report.add("no main(): the helper original_main runs setup() and then loop() "
                        "forever")

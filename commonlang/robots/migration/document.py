@@ -15,7 +15,7 @@ from xml.sax.saxutils import escape, quoteattr
 class NewMetamethod:
     name: str
     returns: str
-    params: list            # [(type, name)] in today's types
+    params: list[tuple[str, str]]   # (type, name) in today's types
     body: str
     doc: str
 
@@ -36,13 +36,14 @@ class NewKind:
     board: str | None
     comment: str
     doc: str
-    imports: list = field(default_factory=list)        # [(module, names, alias)]
-    parameters: dict = field(default_factory=dict)     # name -> NewParameter
+    # (module, names, alias)
+    imports: list[tuple[str, tuple[str, ...], str]] = field(default_factory=list)
+    parameters: dict[str, NewParameter] = field(default_factory=dict)     # by name
     globals: str = ""
     setup: str = ""
     main: str = ""
-    helpers: list = field(default_factory=list)        # [(name, text)]
-    metamethods: list = field(default_factory=list)    # [NewMetamethod]
+    helpers: list[tuple[str, str]] = field(default_factory=list)      # (name, text)
+    metamethods: list[NewMetamethod] = field(default_factory=list)
 
 
 @dataclass
@@ -51,8 +52,8 @@ class NewConfiguration:
     kind: str
     comment: str
     doc: str
-    assigns: list = field(default_factory=list)        # [(name, type, value)]
-    helpers: list = field(default_factory=list)        # [(name, text)]
+    assigns: list[tuple[str, str, str]] = field(default_factory=list)  # (name, type, value)
+    helpers: list[tuple[str, str]] = field(default_factory=list)       # (name, text)
 
 
 def _cdata(text: str, depth: int = 2) -> str:

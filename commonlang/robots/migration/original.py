@@ -39,7 +39,7 @@ class OldMethod:
     """A <setup>, metamethod or helper method of an original file."""
 
     name: str
-    params: list            # [(type, name)] as written; a Python one's type is kept too
+    params: list[tuple[str, str]]   # (type, name) as written; a Python one's type too
     returns: str
     body: str               # the element's text, as written
     line: int               # of the start tag (where the body's first line is, too)
@@ -66,10 +66,10 @@ class OldKind:
     parsertype: str
     extension: str
     line: int
-    globals: list = field(default_factory=list)        # [OldGlobal]
+    globals: list[OldGlobal] = field(default_factory=list)
     setup: OldMethod | None = None
-    metamethods: list = field(default_factory=list)    # [OldMethod]
-    methods: list = field(default_factory=list)        # helpers kept in the kind file
+    metamethods: list[OldMethod] = field(default_factory=list)
+    methods: list[OldMethod] = field(default_factory=list)     # helpers kept in the kind file
 
 
 @dataclass
@@ -77,8 +77,8 @@ class OldConfig:
     path: Path
     name: str
     line: int
-    methods: list = field(default_factory=list)        # [OldMethod]
-    assignments: list = field(default_factory=list)    # [OldAssignment]
+    methods: list[OldMethod] = field(default_factory=list)
+    assignments: list[OldAssignment] = field(default_factory=list)
 
 
 class SourceLines:

@@ -21,11 +21,11 @@ class MicroPython:
     """The firmware a target's programs run on, as its target.toml says."""
 
     firmware: str
-    language_level: tuple          # (3, 4): the Python syntax the firmware parses
-    modules: frozenset             # modules the firmware has
-    stand_ins: frozenset           # what a tracing build hands to the stand-in
-    trace_modules: frozenset       # what a tracing build imports besides (the stand-in)
-    str_methods: frozenset         # the methods the firmware's str and bytes have
+    language_level: tuple[int, int]     # (3, 4): the Python syntax the firmware parses
+    modules: frozenset[str]             # modules the firmware has
+    stand_ins: frozenset[str]           # what a tracing build hands to the stand-in
+    trace_modules: frozenset[str]       # what a tracing build imports besides (the stand-in)
+    str_methods: frozenset[str]         # the methods the firmware's str and bytes have
     ram_bytes: int
     heap_bytes: int
     runtime_bytes: int
