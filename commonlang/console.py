@@ -16,12 +16,12 @@ from commonlang.diagnostics import Severity, render, use_colour
 class Console:
     """Where the CLI writes: diagnostics to stderr with source lines, info to stdout."""
 
-    def __init__(self, verbose=False, out=None, err=None):
+    def __init__(self, verbose=False, out=None, err=None) -> None:
         self.verbose = verbose
         self.out = out or sys.stdout
         self.err = err or sys.stderr
         self.colour = use_colour(self.err)
-        self._lines_cache = {}
+        self._lines_cache: dict[str, list[str] | None] = {}   # None: it cannot be read
 
     def _lines(self, path):
         if path not in self._lines_cache:
@@ -32,7 +32,7 @@ class Console:
                 self._lines_cache[path] = None
         return self._lines_cache[path]
 
-    def diagnostics(self, diagnostics, failed_note="nothing was written"):
+    def diagnostics(self, diagnostics, failed_note="nothing was written") -> None:
         for diag in diagnostics:
             lines = self._lines(diag.file) if diag.file and diag.line else None
             print(render(diag, lines, self.colour), file=self.err)
@@ -45,7 +45,7 @@ class Console:
             print(f"colc: {summary}" + (f"; {failed_note}" if failed_note else ""),
                   file=self.err)
 
-    def ended(self, end, failed_note=None):
+    def ended(self, end, failed_note=None) -> None:
         """Print how a command ended (an exit_status.Ending): its diagnostics with
         their source lines, or its `colc: ...` line."""
         if end.diagnostics:
@@ -53,10 +53,10 @@ class Console:
         if end.message and not end.quiet:
             print(f"colc: {end.message}", file=self.err)
 
-    def info(self, text):
+    def info(self, text) -> None:
         print(text, file=self.out)
 
-    def detail(self, text):
+    def detail(self, text) -> None:
         """Printed only with -v."""
         if self.verbose:
             print(text, file=self.err)

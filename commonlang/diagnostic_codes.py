@@ -37,7 +37,7 @@ _FENCE = re.compile(r"^```([a-z]+) (wrong|right)(?: ([\w.-]+))?\n(.*?)^```$", re
 class UnknownCode(LookupError):
     """A code the registry does not have; the message names the closest ones."""
 
-    def __init__(self, code: str):
+    def __init__(self, code: str) -> None:
         close = difflib.get_close_matches(code.upper(), codes(), n=3, cutoff=0.6)
         hint = f"; did you mean {' or '.join(close)}?" if close else \
             " (colc explain lists every code)"

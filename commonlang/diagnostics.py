@@ -71,7 +71,7 @@ def as_fields(fields: Mapping[str, object] | None) -> tuple[tuple[str, object], 
 class CompileError(Exception):
     """Raised by a stage that cannot continue; carries every diagnostic so far."""
 
-    def __init__(self, diagnostics: Iterable[Diagnostic]):
+    def __init__(self, diagnostics: Iterable[Diagnostic]) -> None:
         self.diagnostics = list(diagnostics)
         first = self.diagnostics[0] if self.diagnostics else None
         super().__init__(f"{first.location}: {first.message}" if first else "error")

@@ -26,7 +26,7 @@ class MissingExtra(Exception):
     one line naming the extra that brings it (platform/extras.py raises it), with
     the diagnostic code of what cannot be done without it, when it has one."""
 
-    def __init__(self, message: str, module: str, code: str = ""):
+    def __init__(self, message: str, module: str, code: str = "") -> None:
         super().__init__(message)
         self.module, self.code = module, code
 

@@ -57,7 +57,7 @@ class Registration:
 
     __slots__ = ("distribution", "group", "name", "value")
 
-    def __init__(self, name, value, group, distribution=""):
+    def __init__(self, name, value, group, distribution="") -> None:
         self.name, self.value, self.group = name, value, group
         self.distribution = distribution
 
@@ -78,7 +78,7 @@ class Registration:
                 value = getattr(value, part)
         return value
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Registration({self.name!r}, {self.value!r}, {self.group!r})"
 
 
@@ -191,7 +191,7 @@ def _read_cache(path, key):
     return None
 
 
-def _write_cache(path, key, found):
+def _write_cache(path, key, found) -> None:
     """This scan first, then the others kept, atomically (a temporary file renamed),
     or not at all (no writable cache)."""
     scans = [{"key": key, "groups": {group: [[ep.name, ep.value, ep.distribution]
@@ -244,7 +244,7 @@ def named(group: str, name: str):
     return value() if isinstance(value, type) else value
 
 
-def refresh():
+def refresh() -> None:
     """Forget loaded plug-ins (after a pip install in a long-lived process)."""
     _every_entry_point.cache_clear()
     named.cache_clear()

@@ -167,7 +167,7 @@ def load(name: str) -> Target:
         raise TargetError(f"{file}: {exc}") from None
 
 
-def refresh():
+def refresh() -> None:
     """Forget what was read (after a pip install in a long-lived process)."""
     _folders.cache_clear()
     load.cache_clear()

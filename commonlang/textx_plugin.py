@@ -41,14 +41,14 @@ def commonlang_language():
     return mm
 
 
-def _build(model, output_path, target=None):
+def _build(model, output_path, target=None) -> None:
     from commonlang.driver import CompileOptions, build
 
     build(model._tx_filename, output_path or "build", CompileOptions(target_name=target))
 
 
 @generator("commonlang", "colc")
-def every_target(metamodel, model, output_path, overwrite, debug, **custom_args):
+def every_target(metamodel, model, output_path, overwrite, debug, **custom_args) -> None:
     "the native program of every target pair of the script (as colc build)"
     _build(model, output_path)
 
@@ -57,7 +57,7 @@ def target_generator(target: str, description: str) -> GeneratorDesc:
     """A textX generator writing the programs of the script's target pairs whose
     robot kind uses `target`."""
 
-    def generate(metamodel, model, output_path, overwrite, debug, **custom_args):
+    def generate(metamodel, model, output_path, overwrite, debug, **custom_args) -> None:
         _build(model, output_path, target)
 
     return GeneratorDesc(language="commonlang", target=target, description=description,

@@ -35,7 +35,7 @@ class Writer:
     ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b",
                "\f": "\\f"}
 
-    def __init__(self, types, trace=False):
+    def __init__(self, types, trace=False) -> None:
         self.types = types
         self.trace = trace       # colc sim: metamethods report their calls
 
@@ -144,7 +144,7 @@ class Writer:
         """Lines after a simple statement (Python: the wrap-around of `x++`)."""
         return []
 
-    def statement_Omitted(self, st, depth, lines):
+    def statement_Omitted(self, st, depth, lines) -> None:
         # a call of a metamethod the robot lacks: nothing runs; the simulator is told
         if self.trace:
             lines.append(INDENT * depth + self.skipped_reported(st) + self.TERMINATOR)
@@ -152,21 +152,21 @@ class Writer:
     def skipped_reported(self, st) -> str:
         raise NotImplementedError
 
-    def statement_Idle(self, st, depth, lines):
+    def statement_Idle(self, st, depth, lines) -> None:
         lines.extend(INDENT * depth + line for line in self.idle())
 
     def idle(self) -> list:
         """The lines of a loop body that only lets time pass (ir.Idle)."""
         raise NotImplementedError
 
-    def statement_Break(self, st, depth, lines):
+    def statement_Break(self, st, depth, lines) -> None:
         lines.append(INDENT * depth + "break" + self.TERMINATOR)
 
-    def statement_Return(self, st, depth, lines):
+    def statement_Return(self, st, depth, lines) -> None:
         value = "" if st.value is None else " " + self.expr(st.value)
         lines.append(INDENT * depth + "return" + value + self.TERMINATOR)
 
-    def statement_If(self, st, depth, lines):
+    def statement_If(self, st, depth, lines) -> None:
         """if / else if ... / else: an else holding only an if continues the chain."""
         pad = INDENT * depth
         lines.append(pad + self.if_header(self.expr(st.condition)))
@@ -184,7 +184,7 @@ class Writer:
             lines.extend(pad + end for end in self.block_end())
             break
 
-    def statement_While(self, st, depth, lines):
+    def statement_While(self, st, depth, lines) -> None:
         pad = INDENT * depth
         lines.append(pad + self.while_header(self.expr(st.condition)))
         lines.extend(self.block(st.body, depth + 1))

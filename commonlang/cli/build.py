@@ -15,7 +15,7 @@ from commonlang.cli.options import (
 from commonlang.diagnostics import CompileError
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("build", help="compile a script into a program for every target",
                        description="Compile a CommonLang script into the native program of "
                                    "each target pair: build/<Kind>/... per pair.")
@@ -31,7 +31,7 @@ def register(sub):
     c.set_defaults(func=run_check, failed_note=None)
 
 
-def add_compile_options(parser):
+def add_compile_options(parser) -> None:
     """--compile and the options the deployers that build firmware read (the board,
     where the Arduino core and libraries are, ...)."""
     parser.add_argument("--compile", action="store_true",
@@ -41,7 +41,7 @@ def add_compile_options(parser):
     add_deployer_options(parser, building_only=True)
 
 
-def _show_robot_files(result, console):
+def _show_robot_files(result, console) -> None:
     for what, name, path in result.robot_files:
         console.detail(f"colc: {what} '{name}': {path}")
 
@@ -124,12 +124,12 @@ def _shown(path):
         return str(path)
 
 
-def run_build(args, console):
+def run_build(args, console) -> int:
     build_programs(args, console, compile_firmware=args.compile)
     return 0
 
 
-def run_check(args, console):
+def run_check(args, console) -> int:
     from commonlang.driver import compile_file
 
     result = compile_file(args.script, compile_options(args))

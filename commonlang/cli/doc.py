@@ -14,7 +14,7 @@ from commonlang.cli.main import UsageError
 from commonlang.diagnostics import CompileError
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("doc", help="write an HTML reference of the installed robot libraries",
                        description="Write a static, searchable HTML reference of every "
                                    "installed robot kind and configuration: metamethods "
@@ -27,7 +27,7 @@ def register(sub):
     p.set_defaults(func=run_doc, failed_note="nothing was written")
 
 
-def run_doc(args, console):
+def run_doc(args, console) -> int:
     from commonlang.emit import write_files
     from commonlang.robots.catalog import read_catalog
     from commonlang.robots.doc import site

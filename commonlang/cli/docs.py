@@ -12,7 +12,7 @@ from __future__ import annotations
 from commonlang.cli.main import UsageError
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("docs", help="say where colc's documentation and examples are",
                        description="Print the folders holding colc's documentation and "
                                    "its examples, and every page with its title; with "
@@ -36,7 +36,7 @@ def _title(path) -> str:
     return ""
 
 
-def run_docs(args, console):
+def run_docs(args, console) -> int:
     from commonlang.resources import data_dir
 
     found = pages()

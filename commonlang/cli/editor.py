@@ -9,7 +9,7 @@ from commonlang.cli.main import UsageError
 from commonlang.emit import write_files
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("editor", help="write editor support (VS Code extension, TextMate "
                                       "grammar)",
                        description="Write editor support generated from colc's own "
@@ -57,7 +57,7 @@ def run_vscode(args, console):
     return 0
 
 
-def _install(args, console):
+def _install(args, console) -> int:
     """`code --install-extension` with the .vsix installed with colc."""
     import subprocess
 
@@ -79,7 +79,7 @@ def _install(args, console):
     return 0
 
 
-def run_textmate(args, console):
+def run_textmate(args, console) -> int:
     from commonlang.editor.textmate import grammar_json
 
     path = Path(args.output)

@@ -4,7 +4,7 @@ mistake and its mend (as `rustc --explain` does); no code lists them all."""
 from __future__ import annotations
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("explain", help="explain a diagnostic code (E0201), or list them",
                        description="Print the explanation of a diagnostic code, the "
                                    "E0201 of `error[E0201]: unknown variable 'cnt'`, "
@@ -14,7 +14,7 @@ def register(sub):
     p.set_defaults(func=run_explain)
 
 
-def run_explain(args, console):
+def run_explain(args, console) -> int:
     from commonlang import diagnostic_codes
     from commonlang.cli.main import UsageError
 

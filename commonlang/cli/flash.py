@@ -11,7 +11,7 @@ from commonlang.cli.main import UsageError
 from commonlang.cli.options import add_deployer_options, add_script_options, deployer_settings
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("flash", help="build one target and upload it to its robot",
                        description="Build one target pair of a script and put it onto its "
                                    "robot with the target's deployer: compile and flash "

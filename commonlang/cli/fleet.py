@@ -26,7 +26,7 @@ from commonlang.cli.options import add_duration_option
 ACTIONS = ("build", "flash", "deploy", "monitor")
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("fleet", help="build, flash, deploy or watch every robot of a "
                                      "fleet file",
                        description="Handle every robot a fleet file (TOML) lists: build "
@@ -47,20 +47,20 @@ def register(sub):
 class RobotConsole:
     """The fleet's console for one robot: every line it says starts with its name."""
 
-    def __init__(self, console, name: str):
+    def __init__(self, console, name: str) -> None:
         self.console, self.name = console, name
         self.verbose = console.verbose
 
-    def info(self, text):
+    def info(self, text) -> None:
         for line in str(text).splitlines() or [""]:
             self.console.info(f"{self.name}: {line}")
         self.console.out.flush()
 
-    def detail(self, text):
+    def detail(self, text) -> None:
         if self.verbose:
             self.console.detail(f"{self.name}: {text}")
 
-    def diagnostics(self, diagnostics, failed_note=None):
+    def diagnostics(self, diagnostics, failed_note=None) -> None:
         # located diagnostics need no prefix: they name their file; what the robot
         # said before goes out first, also when stdout is a pipe
         self.console.out.flush()
@@ -178,7 +178,7 @@ def _summary(action, outcomes, console) -> int:
     return 1 if failed else 0
 
 
-def _monitor(fleet, robots, args, console):
+def _monitor(fleet, robots, args, console) -> int:
     from commonlang.fleet.commands import check_targets
     from commonlang.fleet.monitor import FleetMonitor
 
@@ -186,7 +186,7 @@ def _monitor(fleet, robots, args, console):
     check_targets(fleet, robots)
     width = max([len(robot.name) for robot in robots] + [len("mqtt")])
 
-    def show(source, text):
+    def show(source, text) -> None:
         console.info(f"{source:<{width}} | {text}")
         sys.stdout.flush()
 

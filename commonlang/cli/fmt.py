@@ -7,7 +7,7 @@ from pathlib import Path
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("fmt", help="format .commonlang files (in place, or --check)",
                        description="Format CommonLang files: one statement per line, "
                                    "indentation by block, spaces around operators; "

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("lsp", help="run the language server on stdin/stdout",
                        description="Serve the Language Server Protocol on stdin/stdout "
                                    "for .commonlang files: diagnostics as you type, quick "
@@ -22,7 +22,7 @@ def register(sub):
     p.set_defaults(func=run_lsp)
 
 
-def run_lsp(args, console):
+def run_lsp(args, console) -> int:
     from commonlang.editor.language_server import serve
 
     # console stays unused: stdout carries the protocol

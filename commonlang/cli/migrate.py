@@ -22,7 +22,7 @@ from collections.abc import Iterable
 from commonlang.cli.main import UsageError
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("migrate", help="convert robot files of the original CommonLang to "
                                        "today's format",
                        description="Convert robot kind and robot configuration files of the "
@@ -52,7 +52,7 @@ def register(sub):
     p.set_defaults(func=run_migrate, failed_note="nothing was written")
 
 
-def run_migrate(args, console):
+def run_migrate(args, console) -> int:
     from commonlang.emit import write_files
     from commonlang.robots.migration import migrate, report_lines
 

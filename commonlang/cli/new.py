@@ -19,7 +19,7 @@ from commonlang.cli.main import UsageError
 _SCRIPT_NAME = re.compile(r"[A-Z][A-Za-z0-9_]*\Z")
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("new", help="start a project: a script, a scenario and a README",
                        description="Create the folder NAME with a starter script for the "
                                    "given robots (every metamethod they share declared), "
@@ -86,7 +86,7 @@ def _loop_body(metas):
     plain = [m for m in metas if m.return_type == "void" and not m.params]
     sensors = [m for m in metas if m.return_type == "boolean" and not m.params]
 
-    def call(impl):
+    def call(impl) -> str:
         return f"{impl.name}({', '.join('100' for _ in impl.params)});"
 
     lines = [f"        {call(m)}" for m in plain[:1]]
@@ -163,7 +163,7 @@ def scenario_text(inputs):
     return "\n".join(lines) + "\n"
 
 
-def readme_text(name, pairs):
+def readme_text(name, pairs) -> str:
     first = pairs[0][1].name
     rows = "\n".join(f"| {kind.name} | {config.name} | `{kind.target}` |"
                      for kind, config in pairs)
@@ -192,7 +192,7 @@ def _script_name(name: str) -> str:
     return name[:1].upper() + re.sub(r"[^A-Za-z0-9_]", "", name[1:])
 
 
-def run_new(args, console):
+def run_new(args, console) -> int:
     from commonlang.emit import write_files
     from commonlang.robots.catalog import read_catalog
     from commonlang.robots.files import search_path

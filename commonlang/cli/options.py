@@ -29,20 +29,20 @@ from commonlang.platform.options import (  # noqa: F401 -- for the core's comman
 )
 
 
-def add_config_path_option(parser):
+def add_config_path_option(parser) -> None:
     parser.add_argument("--config-path", action="append", default=[], metavar="DIR",
                         help="also look for robot kind/configuration XML files in DIR "
                              "(after the script's folder; may be repeated)")
 
 
-def add_target_option(parser, default=""):
+def add_target_option(parser, default="") -> None:
     parser.add_argument("--target", metavar="NAME",
                         help="only the target pairs NAME selects: a configuration, a kind, "
                              "a script, or Script/Configuration (e.g. Follower/EV3_1)"
                              + default)
 
 
-def add_script_options(parser):
+def add_script_options(parser) -> None:
     parser.add_argument("script", help="the .commonlang file")
     add_config_path_option(parser)
     parser.add_argument("--strict", action="store_true",
@@ -89,7 +89,7 @@ def _deployers():
     return found
 
 
-def add_deployer_options(parser, building_only=False):
+def add_deployer_options(parser, building_only=False) -> None:
     """Every installed deployer's options (those for building firmware only, for
     `colc build --compile`); an option two deployers share is added once."""
     seen = set()

@@ -15,7 +15,7 @@ from commonlang.cli.options import add_config_path_option
 from commonlang.diagnostics import CompileError
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("plan", help="print the PDDL and the plans of a script's goals",
                        description="Plan every `achieve` of a script as `colc build` "
                                    "does and print the PDDL domain, each goal's PDDL "
@@ -28,7 +28,7 @@ def register(sub):
     p.set_defaults(func=run_plan, failed_note="")
 
 
-def run_plan(args, console):
+def run_plan(args, console) -> int:
     from commonlang.diagnostics import Reporter
     from commonlang.driver import check_source
     from commonlang.emit import write_files
@@ -49,7 +49,7 @@ def run_plan(args, console):
     if not plans:
         console.info(f"colc: {args.script} has no world block and no goals to plan")
         return 0
-    files = {}
+    files: dict[str, str] = {}      # the .pddl files to write: name -> text
     from commonlang.planning.teamscript import TeamPlans
 
     for name, script in plans.items():

@@ -27,7 +27,7 @@ WIDTH = 100
 _CELL = {"ok": "yes", "missing": "-", "differs": "differs"}
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("robots", help="list the installed robot kinds and configurations, "
                                       "or which of them can run a script",
                        description="List every robot kind and robot configuration colc "

@@ -28,7 +28,7 @@ _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
 _FLEET_SHOWN = ("send", "receive", "lost", "world")
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser(
         "sim", help="simulate a script's programs (simavr, python-ev3dev2) on a scenario",
         description="Compile the script with metamethod tracing, run each target's real "
@@ -232,7 +232,7 @@ def _run_fleet(args, console, duration_ms):
     return 0
 
 
-def _fleet_pictures(args, console, ready, fleet):
+def _fleet_pictures(args, console, ready, fleet) -> None:
     """--plot (every robot's path, on the arena) and --sequence (the messages)."""
     title = f"{Path(args.script).name}" + (f" — {Path(args.scenario).name}"
                                             if args.scenario else "")

@@ -21,7 +21,7 @@ from commonlang.cli.main import UsageError
 WORST = 3
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser(
         "sweep", help="run scripts against many scenarios (on Dask) and tabulate "
                       "properties of each run",
@@ -106,7 +106,7 @@ def _compile(scripts, sweep, console):
     return compiled
 
 
-def _sweep(args, console, sweep, folder, compiled):
+def _sweep(args, console, sweep, folder, compiled) -> int:
     """Write the runs' scenarios, run them, write the tables and the report."""
     from commonlang.emit import write_files
     from commonlang.sweep import results
@@ -121,7 +121,7 @@ def _sweep(args, console, sweep, folder, compiled):
     specs = make_runs(sweep, list(compiled), scenarios)
     total = len(specs)
 
-    def finished(result, done, total):
+    def finished(result, done, total) -> None:
         if not args.quiet:
             failed = [f"{p.name} failed at {o.t_ms:.0f} ms" for p, o in
                       zip(sweep.properties, result.outcomes) if not o.passed]
@@ -144,7 +144,7 @@ def _sweep(args, console, sweep, folder, compiled):
         workers = args.workers or os.cpu_count() or 1
         described = []
 
-        def on_cluster(text):
+        def on_cluster(text) -> None:
             described.append(text)
             console.info(f"colc sweep: {total} runs on {text}")
         done = run_on_dask(specs, compiled, properties,
@@ -224,20 +224,21 @@ def _check_plans(sweep, compiled, first, console):
         raise CompileError(problems)
 
 
-def _check_robots(sweep, compiled, problems):
+def _check_robots(sweep, compiled, problems) -> None:
     """A property's `robot` must name a robot of some script."""
     from commonlang.diagnostics import Diagnostic, Severity
 
     names = set().union(*(ready.names for ready in compiled.values()))
     for prop in sweep.properties:
         if prop.robot is not None and prop.robot not in names:
+            line, col, length = prop.robot_at
             problems.append(Diagnostic(
                 Severity.ERROR, f"property '{prop.name}': robot '{prop.robot}' is no robot "
                 f"of the scripts (their names: {', '.join(sorted(names))})", sweep.file,
-                *prop.robot_at, code="E1104"))
+                line, col, length, code="E1104"))
 
 
-def _summary(console, sweep, table, compiled, worst):
+def _summary(console, sweep, table, compiled, worst) -> None:
     from commonlang.sweep.results import pass_rates
 
     per_script = pass_rates(table, sweep.properties, lambda row: row.spec.script)

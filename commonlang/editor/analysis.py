@@ -79,18 +79,20 @@ class DocumentAnalyser:
     are new, and for all of them when the declarations, the robots or the set of
     metamethods the script calls changed."""
 
-    def __init__(self, path, config_paths=(), environ=None):
+    def __init__(self, path, config_paths=(), environ=None) -> None:
         self.path = str(path)
         self.config_paths = list(config_paths)
         self.environ = environ
         self.parser = IncrementalParser()
         self.memo = CheckMemo()
-        self._lowered = {}       # (pair, id(method)) -> _Lowered
-        self._pairs = {}         # pair -> (key, [robot-file diagnostics])
-        self._calls = {}         # id(method) -> (method, names it calls)
+        self._lowered: dict[tuple[object, int], _Lowered] = {}   # (pair, id(method)) -> it
+        # pair -> (key, its robot files' diagnostics)
+        self._pairs: dict[object, tuple[object, list[Diagnostic]]] = {}
+        # id(method) -> (method, names it calls)
+        self._calls: dict[int, tuple[s.Method, frozenset[str]]] = {}
         self.lowered_methods = 0  # methods the last analysis lowered (tests, bench)
 
-    def forget(self):
+    def forget(self) -> None:
         """Drop every cache (a robot file changed)."""
         self.parser = IncrementalParser()
         self.memo = CheckMemo()

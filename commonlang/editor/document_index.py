@@ -133,14 +133,18 @@ def index_document(program, source, stop=None) -> DocumentIndex:
 
 
 class _Indexer:
-    def __init__(self, index: DocumentIndex, source, stop=None):
+    def __init__(self, index: DocumentIndex, source, stop=None) -> None:
         self.index = index
         self.stop = stop
         self.lines = source.lines
         self.symbols: dict[s.Symbol, Variable] = {}
         # (line, col, length, name, symbol, script) of each name met before its declaration
         self.pending: list[tuple[int, int, int, str, s.Symbol | None, s.Script | None]] = []
-        self.script = None
+        self.script: s.Script | None = None    # the script whose members run() indexes
+
+    def _in_script(self) -> s.Script:
+        assert self.script is not None, "methods and statements are only in scripts"
+        return self.script
 
     def name_col(self, line, col, name):
         """Column of `name` at or after `col` on `line` (declarations give the type's)."""
@@ -150,11 +154,11 @@ class _Indexer:
                 return found + 1
         return col
 
-    def add(self, line, col, name, kind, target, declaration=False):
+    def add(self, line, col, name, kind, target, declaration=False) -> None:
         self.index.occurrences.append(Occurrence(line, col, len(name), name, kind, target,
                                                  self.script, declaration))
 
-    def declare(self, variable, symbol, start, end, declaration_line, declaration_col):
+    def declare(self, variable, symbol, start, end, declaration_line, declaration_col) -> None:
         if symbol is not None:
             self.symbols[symbol] = variable
         self.add(declaration_line, declaration_col, variable.name, "variable", variable, True)
@@ -199,32 +203,34 @@ class _Indexer:
             self.index.occurrences.append(Occurrence(line, col, length, name, "variable",
                                                      variable, script))
 
-    def method(self, method):
+    def method(self, method) -> None:
         body = method.body
         end = (body.end_line, body.end_col)
-        self.index.method_ranges.append(((method.line, method.col), end, method, self.script))
+        self.index.method_ranges.append(((method.line, method.col), end, method,
+                                         self._in_script()))
         self.add(method.line, method.name_col or method.col, method.name, "method", method, True)
         for param in method.params:
             col = self.name_col(param.line, param.col + len(param.type), param.name)
             variable = Variable(param.name, param.type, "parameter", param.line, col,
-                                self.script, method)
+                                self._in_script(), method)
             self.declare(variable, param.symbol, (method.line, method.col), end, param.line, col)
         self.statements(body.statements, end, method)
 
     # ----- statements and expressions (iterative where trees can be deep) --------
 
-    def statements(self, statements, scope_end, method):
+    def statements(self, statements, scope_end, method) -> None:
         for st in statements:
             self.statement(st, scope_end, method)
 
-    def statement(self, st, scope_end, method):
+    def statement(self, st, scope_end, method) -> None:
         if s.generated(st):
             return      # what `achieve` / `observe` became: no name of it is in the file
         if isinstance(st, s.VarDecl):
             if st.init is not None:
                 self.expression(st.init)
             col = st.name_col or self.name_col(st.line, st.col, st.name)
-            variable = Variable(st.name, st.type, "local", st.line, col, self.script, method)
+            variable = Variable(st.name, st.type, "local", st.line, col, self._in_script(),
+                                method)
             self.declare(variable, st.symbol, (st.line, col + len(st.name)), scope_end,
                          st.line, col)
         elif isinstance(st, (s.Assign, s.Increment)):
@@ -255,10 +261,10 @@ class _Indexer:
         elif isinstance(st, s.Return) and st.value is not None:
             self.expression(st.value)
 
-    def reference(self, line, col, name, symbol):
+    def reference(self, line, col, name, symbol) -> None:
         self.pending.append((line, col, len(name), name, symbol, self.script))
 
-    def expression(self, expr):
+    def expression(self, expr) -> None:
         stack = [expr]
         while stack:
             node = stack.pop()

@@ -25,15 +25,16 @@ class EditLog:
     """The edits since a version (`mark` starts over; a whole-text change loses the
     thread, and positions are then taken as they are)."""
 
-    def __init__(self):
-        self.edits = []          # (start, old_end, new_end)
+    def __init__(self) -> None:
+        # (start, old_end, new_end), each a (line, character)
+        self.edits: list[tuple[tuple[int, int], tuple[int, int], tuple[int, int]]] = []
         self.known = True
 
-    def mark(self):
+    def mark(self) -> None:
         self.edits = []
         self.known = True
 
-    def record(self, changes):
+    def record(self, changes) -> None:
         """The content changes of one didChange, in order."""
         for change in changes:
             change_range = getattr(change, "range", None)

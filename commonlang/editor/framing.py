@@ -91,7 +91,7 @@ def _cut_short(text, error) -> bool:
 class Framer:
     """Incremental reader of LSP frames."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self._buffer = bytearray()     # (appended to in place: a big body comes in pieces)
         self._body_at = None      # where the body of the frame being read starts
         self._length = None       # its Content-Length (None: none usable)
@@ -160,7 +160,7 @@ class Framer:
         self._length = int(value)
         return None
 
-    def _skip_to_header(self, start):
+    def _skip_to_header(self, start) -> None:
         """Drop everything before the next `Content-Length:` at or after `start`
         (keeping a tail that may be the beginning of one still arriving)."""
         found = _HEADER.search(self._buffer, start)

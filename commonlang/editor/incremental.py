@@ -100,7 +100,7 @@ def _walk(nodes):
                 stack.extend(v for v in value if isinstance(v, s.Node))
 
 
-def _move(members, delta, clear):
+def _move(members, delta, clear) -> None:
     """Shift every node's lines by delta; clear the checker's annotations."""
     for node in _walk(members):
         if delta:
@@ -126,9 +126,10 @@ def _shift(diagnostic, delta, path):
 class IncrementalParser:
     """`parse` for one document that changes a little at a time."""
 
-    def __init__(self):
-        self._pieces = {}        # member text (with its column padding) -> _Piece
-        self._skeletons = {}     # skeleton text -> (Program, [Diagnostic])
+    def __init__(self) -> None:
+        self._pieces: dict[str, _Piece] = {}     # member text (with its column padding) -> it
+        # skeleton text -> (its program, its diagnostics)
+        self._skeletons: dict[str, tuple[s.Program, list[Diagnostic]]] = {}
         self.reparsed = 0        # pieces parsed by the last call (for tests, benches)
         self.environment = None  # the declarations of the last version parsed
 

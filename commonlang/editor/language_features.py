@@ -43,7 +43,7 @@ class CompletionItem:
     sort_text: str = ""
 
 
-def _code(text):
+def _code(text) -> str:
     return f"```commonlang\n{text}\n```"
 
 
@@ -198,7 +198,7 @@ def definition(index, analysis, line, col) -> list:
     return []
 
 
-def _call_snippet(decl):
+def _call_snippet(decl) -> str:
     args = ", ".join(f"${{{i}:{p.name}}}" for i, p in enumerate(decl.params, 1))
     return f"{decl.name}({args})"
 

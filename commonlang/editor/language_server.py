@@ -107,7 +107,7 @@ class CommonLangServer(LanguageServer):
 
     # ----- diagnostics -------------------------------------------------------------
 
-    def schedule_check(self, uri):
+    def schedule_check(self, uri) -> None:
         """Check the document once no message is waiting (at once outside the
         message loop); later changes before then make it one check."""
         state = self.documents.setdefault(uri, DocumentState())
@@ -115,7 +115,7 @@ class CommonLangServer(LanguageServer):
         if not self.queued_checks:
             self.flush(uri)
 
-    def run_idle_checks(self, still_idle=lambda: True):
+    def run_idle_checks(self, still_idle=lambda: True) -> None:
         """Check every changed document (the queue of messages is empty); then,
         while `still_idle()` says no message came meanwhile, prepare what the next
         request needs, so that it finds it done."""
@@ -136,7 +136,7 @@ class CommonLangServer(LanguageServer):
             vocabulary()
             self._vocabulary_read = True
 
-    def _prepare(self, uri, state, still_idle):
+    def _prepare(self, uri, state, still_idle) -> None:
         """What the next request would otherwise do first: a text that does not
         parse tried without the line of its error (completion's scopes), the
         index of the version to answer from."""
@@ -156,7 +156,7 @@ class CommonLangServer(LanguageServer):
             except Abandoned:
                 pass        # a message came: it goes first (a request builds it then)
 
-    def flush(self, uri):
+    def flush(self, uri) -> None:
         """Check the document now if it changed since its last check."""
         state = self.documents.get(uri)
         if state is None or not state.dirty:
@@ -167,7 +167,7 @@ class CommonLangServer(LanguageServer):
             state.dirty = False
             log.error("checking %s failed: %s", uri, short_traceback(exc))
 
-    def check_document(self, uri):
+    def check_document(self, uri) -> None:
         """Analyse the document's current text and publish its diagnostics."""
         document = self.workspace.get_text_document(uri)
         state = self.documents.setdefault(uri, DocumentState())
@@ -200,7 +200,8 @@ class CommonLangServer(LanguageServer):
         if analysis.parsed:
             state.good = (analysis, None)     # indexed when a request needs it
             state.edit_log.mark()
-        own, others = [], {}
+        own: list[Diagnostic] = []
+        others: dict[str, list[Diagnostic]] = {}      # by file
         for diag in analysis.diagnostics:
             if not diag.file or os.path.abspath(diag.file) == os.path.abspath(path):
                 own.append(diag)
@@ -213,7 +214,7 @@ class CommonLangServer(LanguageServer):
         self._publish_foreign(uri, state, others)
         self._publish(uri, document, lsp)
 
-    def _settle_collector(self):
+    def _settle_collector(self) -> None:
         """What a check leaves alive (the document's trees, kept for the next check)
         is moved out of the cyclic collector's sight: otherwise every collection
         walks a 10,000-line document's nodes again, and a check after a few edits
@@ -264,11 +265,11 @@ class CommonLangServer(LanguageServer):
                 source=SOURCE))
         return out
 
-    def _publish(self, uri, document, diagnostics):
+    def _publish(self, uri, document, diagnostics) -> None:
         self.text_document_publish_diagnostics(types.PublishDiagnosticsParams(
             uri=uri, diagnostics=diagnostics, version=document.version))
 
-    def _publish_foreign(self, uri, state, others):
+    def _publish_foreign(self, uri, state, others) -> None:
         """Robot files' own diagnostics, merged over the documents that use them."""
         now = set()
         for file, diags in others.items():
@@ -288,7 +289,7 @@ class CommonLangServer(LanguageServer):
                 uri=foreign_uri, diagnostics=_unique_diagnostics(merged)))
         state.foreign = now
 
-    def forget(self, uri):
+    def forget(self, uri) -> None:
         """A closed document: no diagnostics, in it or in the robot files it used."""
         state = self.documents.pop(uri, None)
         self.text_document_publish_diagnostics(types.PublishDiagnosticsParams(
@@ -344,7 +345,7 @@ class CommonLangServer(LanguageServer):
         return View(analysis, index, server_pos.line + 1, server_pos.character + 1, lines,
                     codec, old_lines, log)
 
-    def _retry_without(self, uri, state, document, lines, row):
+    def _retry_without(self, uri, state, document, lines, row) -> bool:
         """Analyse the text with line `row` blanked; when that parses it becomes the
         version requests are answered from (once per document version)."""
         if state.retried == (document.version, row) or not 0 <= row < len(lines):
@@ -435,14 +436,14 @@ def create_server(config_paths=()) -> CommonLangServer:
 
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     @guarded(None)
-    def did_open(params: types.DidOpenTextDocumentParams):
+    def did_open(params: types.DidOpenTextDocumentParams) -> None:
         # at once: the requests an editor sends right after opening (outline,
         # semantic tokens) have no earlier version to be answered from
         server.check_document(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
     @guarded(None)
-    def did_change(params: types.DidChangeTextDocumentParams):
+    def did_change(params: types.DidChangeTextDocumentParams) -> None:
         uri = params.text_document.uri
         server.documents.setdefault(uri, DocumentState()).edit_log.record(
             params.content_changes)
@@ -450,17 +451,17 @@ def create_server(config_paths=()) -> CommonLangServer:
 
     @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
     @guarded(None)
-    def did_save(params: types.DidSaveTextDocumentParams):
+    def did_save(params: types.DidSaveTextDocumentParams) -> None:
         server.schedule_check(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
     @guarded(None)
-    def did_close(params: types.DidCloseTextDocumentParams):
+    def did_close(params: types.DidCloseTextDocumentParams) -> None:
         server.forget(params.text_document.uri)
 
     @server.feature(types.WORKSPACE_DID_CHANGE_WATCHED_FILES)
     @guarded(None)
-    def watched_files_changed(params: types.DidChangeWatchedFilesParams):
+    def watched_files_changed(params: types.DidChangeWatchedFilesParams) -> None:
         # a robot file changed: every open script may now check differently
         for uri, state in list(server.documents.items()):
             if state.analyser is not None:
@@ -471,7 +472,7 @@ def create_server(config_paths=()) -> CommonLangServer:
     return server
 
 
-def serve(config_paths=()):
+def serve(config_paths=()) -> None:
     """Run the server on stdin/stdout until the client says exit."""
     import sys
 

@@ -43,7 +43,7 @@ def _occurrence(server, params, fresh=False):
     return view, occ
 
 
-def register(server):
+def register(server) -> None:
     """Register every request handler on `server`."""
     @server.feature(types.TEXT_DOCUMENT_HOVER)
     @guarded(None)

@@ -37,27 +37,27 @@ _CHUNK = 64 * 1024
 class _Writer:
     """stdout as pygls writes to it: whole frames, flushed at once."""
 
-    def __init__(self, stdout):
+    def __init__(self, stdout) -> None:
         self._stdout = stdout
 
-    def close(self):
+    def close(self) -> None:
         self._stdout.close()
 
-    def write(self, data: bytes):
+    def write(self, data: bytes) -> None:
         self._stdout.write(data)
         self._stdout.flush()
 
 
-def _send(server, payload: dict):
+def _send(server, payload: dict) -> None:
     body = json.dumps({"jsonrpc": "2.0", **payload}).encode()
     server.protocol.writer.write(b"Content-Length: %d\r\n\r\n" % len(body) + body)
 
 
-def _error(server, request_id, code, message):
+def _error(server, request_id, code, message) -> None:
     _send(server, {"id": request_id, "error": {"code": code, "message": message}})
 
 
-def _read(stdin, loop, inbox, arrived):
+def _read(stdin, loop, inbox, arrived) -> None:
     """The reader thread: the frames of each read from stdin into the loop's queue,
     as one list (so what arrived together is seen together); None at the end."""
     framer = Framer()
@@ -81,7 +81,7 @@ def _read(stdin, loop, inbox, arrived):
         return
 
 
-def handle(server, item):
+def handle(server, item) -> None:
     """Handle one item of the queue: a Message or a Fault of framing.py."""
     if isinstance(item, Fault):
         log.warning("a badly framed message was skipped: %s", item.reason)
@@ -150,7 +150,7 @@ async def _run(server: _Served, stdin: IO[bytes]) -> None:
             server.run_idle_checks(idle)
 
 
-def serve_stdio(server, stdin, stdout):
+def serve_stdio(server, stdin, stdout) -> None:
     """Run `server` (a pygls LanguageServer with run_idle_checks) on stdin/stdout
     until the client says exit or closes stdin."""
     server.protocol.set_writer(_Writer(stdout))

@@ -40,7 +40,7 @@ def offers(analysis) -> dict:
     found: dict[str, list[Offer]] = {}
     seen: set[str] = set()
 
-    def add(kind, source):
+    def add(kind, source) -> None:
         if kind.name in seen:
             return
         seen.add(kind.name)

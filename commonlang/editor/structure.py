@@ -122,7 +122,7 @@ def folding_ranges(text) -> list:
 
 
 class _LineIndex:
-    def __init__(self, text):
+    def __init__(self, text) -> None:
         self.starts = [0] + [m.end() for m in re.finditer("\n", text)]
 
     def __call__(self, offset):

@@ -56,7 +56,7 @@ class Vocabulary:
         return self.keywords + self.types + self.booleans
 
 
-def _terminals(expression, rule, seen, out):
+def _terminals(expression, rule, seen, out) -> None:
     if id(expression) in seen:
         return
     seen.add(id(expression))
@@ -91,7 +91,7 @@ def _unique(items):
     return tuple(dict.fromkeys(items))
 
 
-def _operator_class(symbol):
+def _operator_class(symbol) -> str:
     if symbol in expressions.LOGICAL or symbol == "!":
         return "logical"
     if symbol in expressions.EQUALITY or symbol in expressions.RELATIONAL:

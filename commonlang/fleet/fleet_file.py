@@ -138,7 +138,7 @@ def load_fleet(path) -> Fleet:
     places = KeyPlaces(text)
     problems = []
 
-    def problem(message, place: Place, notes=()):
+    def problem(message, place: Place, notes=()) -> None:
         problems.append(Diagnostic(Severity.ERROR, message, file, place.line, place.col,
                                    place.length, tuple(notes), code="E0902"))
 
@@ -176,10 +176,10 @@ def _table(data, key, places, problem) -> dict:
     return value
 
 
-def _unknown(table, where, known, section, places, problem):
+def _unknown(table, where, known, section, places, problem) -> None:
     for key in table:
         if key not in known:
-            hint = ()
+            hint: tuple[str, ...] = ()
             if key in ("password", "username") and section == "[broker]":
                 hint = (f"name an environment variable instead: {key}_env = "
                         f"\"FLEET_MQTT_{key.upper()}\"",)

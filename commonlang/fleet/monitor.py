@@ -22,6 +22,7 @@ import subprocess
 import threading
 import time
 from dataclasses import dataclass
+from typing import Any
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.bridge import Bridge, BrokerAddress
@@ -64,13 +65,13 @@ def ssh_console(robot, program_name="", default_user="robot",
 
 
 class FleetMonitor:
-    def __init__(self, fleet, robots, credentials, show, consoles=(), mqtt_module=None):
+    def __init__(self, fleet, robots, credentials, show, consoles=(), mqtt_module=None) -> None:
         """`consoles`: SshConsole of the SSH robots; `show(source, text)` prints."""
         self.show = show
-        self.lines = queue.Queue()
-        self.bridges = []
-        self.processes = []
-        self.client = None
+        self.lines: queue.Queue[tuple[str, str]] = queue.Queue()     # (source, text)
+        self.bridges: list[Bridge] = []
+        self.processes: list[tuple[str, subprocess.Popen[bytes]]] = []   # (robot, its ssh)
+        self.client: Any = None     # a paho-mqtt Client, when there is a broker
         broker = fleet.broker
         address = BrokerAddress(broker.host, broker.port, credentials.username,
                                 credentials.password, broker.tls, broker.ca_file,
@@ -83,6 +84,7 @@ class FleetMonitor:
                 "[broker] url = \"mqtt://HOST\" to the fleet file", fleet.file,
                 serial[0].place.line, serial[0].place.col, serial[0].place.length, code="E0905")])
         for robot in serial:
+            assert address is not None      # (refused above otherwise)
             self.bridges.append(Bridge(robot.port, address, baud=robot.baud,
                                        show=self._bridge_line(robot.name),
                                        mqtt_module=mqtt_module))
@@ -96,7 +98,7 @@ class FleetMonitor:
     # ----- sources ------------------------------------------------------------------
 
     def _bridge_line(self, name):
-        def show(line):
+        def show(line) -> None:
             if line.startswith("robot: "):
                 self.show(name, line[len("robot: "):])
             elif line.startswith("colc bridge: "):
@@ -105,11 +107,11 @@ class FleetMonitor:
                 self.show(name, line)
         return show
 
-    def _message(self, topic, payload: bytes):
+    def _message(self, topic, payload: bytes) -> None:
         text = payload.decode("utf-8", "replace")
         self.show("mqtt", f"{escape(topic, topic=True)} {escape(text)}")
 
-    def _start(self, console: SshConsole):
+    def _start(self, console: SshConsole) -> None:
         try:
             process = subprocess.Popen(list(console.argv), stdout=subprocess.PIPE,
                                        stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
@@ -118,7 +120,8 @@ class FleetMonitor:
             return
         self.processes.append((console.robot, process))
 
-        def read():
+        def read() -> None:
+            assert process.stdout is not None       # (stdout=PIPE)
             for raw in process.stdout:
                 self.lines.put((console.robot, raw.decode("utf-8", "replace").rstrip("\r\n")))
             self.lines.put((console.robot, f"[ssh] ended (exit status {process.wait()})"))
@@ -127,7 +130,7 @@ class FleetMonitor:
 
     # ----- running ------------------------------------------------------------------
 
-    def step(self):
+    def step(self) -> None:
         for bridge in self.bridges:
             bridge.step(wait=0)
         if self.client is not None:
@@ -144,7 +147,7 @@ class FleetMonitor:
                 break
             self.show(source, text)
 
-    def run(self, seconds=None):
+    def run(self, seconds=None) -> None:
         """Show everything until `seconds` have passed (forever when None)."""
         if self.client is not None:
             self.show("mqtt", f"[watching every topic on "
@@ -153,7 +156,7 @@ class FleetMonitor:
         while end is None or time.monotonic() < end:
             self.step()
 
-    def close(self):
+    def close(self) -> None:
         for bridge in self.bridges:
             bridge.close()
         for _, process in self.processes:
@@ -171,7 +174,7 @@ class FleetMonitor:
                 pass
         self.step_lines()
 
-    def step_lines(self):
+    def step_lines(self) -> None:
         """What the consoles said before they were stopped."""
         while True:
             try:
@@ -184,7 +187,7 @@ class FleetMonitor:
 class _TrafficClient:
     """An MQTT client on '#' that keeps trying to connect, for the traffic column."""
 
-    def __init__(self, address, on_message, mqtt):
+    def __init__(self, address, on_message, mqtt) -> None:
         self.address, self.mqtt = address, mqtt
         try:
             self.client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
@@ -205,7 +208,7 @@ class _TrafficClient:
         self.said_unreachable = self.said_refused = False
         self.on_note = lambda text: None
 
-    def _connected(self, client, userdata, flags, reason, *rest):
+    def _connected(self, client, userdata, flags, reason, *rest) -> None:
         if int(getattr(reason, "value", reason)) == 0:
             client.subscribe("#")
             self.said_refused = False
@@ -213,7 +216,7 @@ class _TrafficClient:
             self.said_refused = True
             self.on_note(f"[the broker refused the connection: {str(reason).lower()}]")
 
-    def loop(self, wait):
+    def loop(self, wait) -> None:
         now = time.monotonic()
         if not self.connected and now >= self.retry_at:
             try:
@@ -230,7 +233,7 @@ class _TrafficClient:
             self.connected = False
             time.sleep(wait)
 
-    def disconnect(self):
+    def disconnect(self) -> None:
         self.client.disconnect()
 
 

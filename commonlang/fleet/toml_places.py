@@ -47,7 +47,7 @@ NOWHERE = Place(0)      # a value that stands in no file (line 0: no source line
 
 
 class KeyPlaces:
-    def __init__(self, text: str):
+    def __init__(self, text: str) -> None:
         self._places: dict[tuple[str, ...], Place] = {}     # key path -> where it is
         counts: dict[tuple[str, ...], int] = {}
         table: tuple[str, ...] = ()

@@ -67,20 +67,21 @@ def _calls(method: s.Method) -> list[s.Call]:
 class CheckMemo:
     """Kept by the owner of a document between checks; given to `check`."""
 
-    def __init__(self):
-        self._methods = {}          # id(method) -> _Checked
-        self._symbols = {}          # (script, name, type) -> Symbol
-        self._next_methods = {}
-        self._next_symbols = {}
-        self._environments = {}     # script name -> its environment of the last check
+    def __init__(self) -> None:
+        self._methods: dict[int, _Checked] = {}         # by id(method)
+        self._symbols: dict[tuple[str, str, str], s.Symbol] = {}  # by (script, name, type)
+        self._next_methods: dict[int, _Checked] = {}
+        self._next_symbols: dict[tuple[str, str, str], s.Symbol] = {}
+        # script name -> its environment of the last check
+        self._environments: dict[str, tuple[object, ...]] = {}
         self.checked = 0            # methods the last check went through (tests, bench)
         self.reused = 0
 
-    def begin(self):
+    def begin(self) -> None:
         self._next_methods, self._next_symbols = {}, {}
         self.checked = self.reused = 0
 
-    def end(self):
+    def end(self) -> None:
         """Keep only what this version has: memory stays that of one document."""
         self._methods, self._symbols = self._next_methods, self._next_symbols
 
@@ -124,7 +125,7 @@ class CheckMemo:
         self.reused += 1
         return True
 
-    def record(self, method, env, diagnostics):
+    def record(self, method, env, diagnostics) -> None:
         """What checking `method` just gave."""
         self._next_methods[id(method)] = _Checked(method, env, method.line, list(diagnostics),
                                                   _calls(method))

@@ -10,6 +10,7 @@ here too, given the robots the target pairs resolved to.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from commonlang.frontend import syntax as s
@@ -69,9 +70,9 @@ def _did_you_mean(close):
 
 
 class _Scope:
-    def __init__(self, parent=None):
+    def __init__(self, parent=None) -> None:
         self.parent = parent
-        self.names = {}
+        self.names: dict[str, Symbol] = {}
 
     def lookup(self, name):
         scope = self
@@ -90,7 +91,7 @@ class _Scope:
 
 
 class Checker:
-    def __init__(self, program: s.Program, reporter, memo=None):
+    def __init__(self, program: s.Program, reporter, memo=None) -> None:
         self.program = program
         self.memo = memo          # check_memo.CheckMemo of the language server, or None
         self.file = program.file
@@ -99,10 +100,11 @@ class Checker:
         self.methods: dict[str, s.Method] = {}
         self.method: s.Method | None = None
         self.loops = 0            # loops around the statement being checked
-        self.depths: dict[int, int] = {}  # id(expression) -> operator levels it lowers to
+        # id(expression) -> (operator levels it lowers to, levels of brackets among them)
+        self.depths: dict[int, tuple[int, int]] = {}
 
     def error(self, node_or_pos, code, message, length=None, notes=(), col=None, line=None,
-              fields=None):
+              fields=None) -> None:
         """Report `message` (of diagnostic code `code`, with `fields`) at the node."""
         line = line or node_or_pos.line
         col = col or node_or_pos.col
@@ -127,7 +129,7 @@ class Checker:
             scripts.append(self._script(script))
         return CheckedProgram(self.program, scripts, self.metamethods)
 
-    def _declare_metamethods(self):
+    def _declare_metamethods(self) -> None:
         for meta in self.program.metamethods:
             if not meta.name[0].isupper():
                 self.error(meta, "E0208", f"metamethod '{meta.name}' must start with a capital "
@@ -144,7 +146,7 @@ class Checker:
             self._check_params(meta.params)
             self.metamethods[meta.name] = meta
 
-    def _check_params(self, params):
+    def _check_params(self, params) -> None:
         seen = set()
         for param in params:
             if param.name in seen:
@@ -247,21 +249,21 @@ class Checker:
                                 len(method.name), notes, code="W0202", fields=fields)
         return True
 
-    def _naming(self, node, name, what, col):
+    def _naming(self, node, name, what, col) -> None:
         if not name[0].islower():
             self.error(node, "E0210", f"{what} name '{name}' must start with a lower-case letter",
                        len(name), col=col,
                        notes=["metamethods start with a capital letter, user methods and "
                               "variables with a lower-case letter"])
 
-    def _duplicate(self, node, name, first, col):
+    def _duplicate(self, node, name, first, col) -> None:
         self.error(node, "E0204", f"'{name}' is already declared in this scope (first at line "
                                  f"{first.line})", len(name), col=col,
                    fields={"name": name, "first_line": first.line})
 
     # ----- methods and statements ------------------------------------------------
 
-    def _method(self, method: s.Method, global_scope):
+    def _method(self, method: s.Method, global_scope) -> None:
         self.method = method
         scope = _Scope(global_scope)
         for param in method.params:
@@ -384,33 +386,35 @@ class Checker:
             return st.condition is not None and not self._always_true(st.condition)
         raise AssertionError(f"not a loop: {st!r}")
 
-    def _always_true(self, condition):
+    def _always_true(self, condition) -> bool:
         try:
             return evaluate(condition) is True
         except (NotConstant, ConstantError):
             return False
 
-    def _return(self, st, scope):
-        expected = self.method.return_type
+    def _return(self, st, scope) -> None:
+        method = self.method
+        assert method is not None           # (statements are checked inside a method)
+        expected = method.return_type
         if st.value is None:
             if expected != VOID:
-                self.error(st, "E0312", f"'{self.method.name}' must return {article(expected)}",
+                self.error(st, "E0312", f"'{method.name}' must return {article(expected)}",
                            len("return"), fields={"type": expected})
             return
         if expected == VOID:
             self._expr(st.value, scope)
-            self.error(st.value, "E0313", f"'{self.method.name}' is void and cannot return a "
+            self.error(st.value, "E0313", f"'{method.name}' is void and cannot return a "
                                       "value")
             return
-        self._expect(st.value, expected, scope, f"return value of '{self.method.name}'")
+        self._expect(st.value, expected, scope, f"return value of '{method.name}'")
 
-    def _condition(self, expr, scope, keyword):
+    def _condition(self, expr, scope, keyword) -> None:
         actual = self._expr(expr, scope)
         if actual is not None and actual != BOOLEAN:
             self.error(expr, "E0305", f"the condition of '{keyword}' must be a boolean, not "
                                      f"{actual}", fields={"expected": BOOLEAN, "actual": actual})
 
-    def _expect(self, expr, expected, scope, what):
+    def _expect(self, expr, expected, scope, what) -> None:
         actual = self._expr(expr, scope)
         if actual is not None and actual != expected:
             self.error(expr, "E0306", f"the {what} must be {article(expected)}, not {actual}",
@@ -436,9 +440,10 @@ class Checker:
         self._depth(expr)
         return expr.type
 
-    def _depth(self, expr):
+    def _depth(self, expr) -> None:
         """Record how deep `expr` is once lowered (its operands were checked first),
         and report the level that goes past MAX_EXPRESSION_DEPTH, once per chain."""
+        children: Sequence[s.Expr]
         if isinstance(expr, s.Binary):
             children = (expr.left, expr.right)
         elif isinstance(expr, s.Unary):
@@ -540,7 +545,7 @@ class Checker:
             self._check_divisor(expr.right)
         return self._fold_check(expr, result)
 
-    def _check_divisor(self, divisor):
+    def _check_divisor(self, divisor) -> None:
         try:
             if evaluate(divisor) == 0:
                 self.error(divisor, "E0315", "division by zero")

@@ -20,7 +20,7 @@ class NotConstant(Exception):
 class ConstantError(Exception):
     """A constant expression whose value is an error (overflow, division by zero)."""
 
-    def __init__(self, message, node, overflow=True):
+    def __init__(self, message, node, overflow=True) -> None:
         super().__init__(message)
         self.node = node
         self.overflow = overflow   # False: division or remainder by zero

@@ -37,7 +37,7 @@ def fold_precedence(operands, operators, make_binary):
     values = [operands[0]]
     pending = []
 
-    def reduce():
+    def reduce() -> None:
         symbol, token = pending.pop()
         right = values.pop()
         left = values.pop()

@@ -39,7 +39,7 @@ class Token:
 
     __slots__ = ("_tx_position", "kind", "text")
 
-    def __init__(self, kind, text, offset):
+    def __init__(self, kind, text, offset) -> None:
         self.kind, self.text, self._tx_position = kind, text, offset
 
 
@@ -66,7 +66,7 @@ def tokens(text: str) -> list:
 class FastParser:
     """Recursive descent over the tokens of one file, mirroring the grammar's rules."""
 
-    def __init__(self, source, builder):
+    def __init__(self, source, builder) -> None:
         self.source = source
         self.builder = builder          # parser._TreeBuilder: literals and positions
         self.toks = tokens(source.text)

@@ -31,7 +31,7 @@ from commonlang.frontend.source import SourceFile
 class FormatError(Exception):
     """The text cannot be formatted; `diagnostics` says why (a syntax error)."""
 
-    def __init__(self, message, diagnostics=()):
+    def __init__(self, message, diagnostics=()) -> None:
         super().__init__(message)
         self.diagnostics = list(diagnostics)
 
@@ -95,7 +95,7 @@ def _bare_else_ends(node, found):
     return found
 
 
-def _add_else_semicolons(tokens, ends, source):
+def _add_else_semicolons(tokens, ends, source) -> None:
     """A ';' after each bare `else` statement that has none, so that the layout (which
     ends a statement at its ';') and the text read the same."""
     out = []
@@ -112,28 +112,28 @@ def _add_else_semicolons(tokens, ends, source):
 class _Writer:
     """Lines being written: indentation by depth, continuation lines deeper."""
 
-    def __init__(self, indent):
+    def __init__(self, indent) -> None:
         self.indent = indent
-        self.lines = []
+        self.lines: list[str] = []
         self.current = ""
         self.depth = 0
         self.continuation = False
 
     @property
-    def at_line_start(self):
+    def at_line_start(self) -> bool:
         return not self.current
 
-    def newline(self):
+    def newline(self) -> None:
         if self.current.strip():
             self.lines.append(self.current.rstrip())
         self.current = ""
 
-    def blank(self):
+    def blank(self) -> None:
         self.newline()
         if self.lines and self.lines[-1] != "":
             self.lines.append("")
 
-    def write(self, text, space_before):
+    def write(self, text, space_before) -> None:
         if not self.current:
             self.current = self.indent * (self.depth + (1 if self.continuation else 0))
         elif space_before:
@@ -218,7 +218,7 @@ def _next_code(tokens, i):
     return None
 
 
-def _end_line(out, nxt):
+def _end_line(out, nxt) -> None:
     """End the output line, unless a comment follows on the same source line (the
     main loop then writes it at the end of this line first)."""
     if nxt is not None and nxt.kind == "comment" and not nxt.newlines_before:
@@ -226,11 +226,11 @@ def _end_line(out, nxt):
     out.newline()
 
 
-def _mark_unary(tokens):
+def _mark_unary(tokens) -> None:
     """Tell prefix '-' and '!' from binary ones: prefix where no operand ends before.
     A '--' where no variable precedes it is two prefix minuses (`--x` is `-(-x)`:
     there is no decrement inside an expression). Returns the token list."""
-    split = []
+    split: list[_Token] = []
     for token in tokens:
         if token.text == "--" and not (split and split[-1].kind == "word"
                                        and split[-1].text not in _KEYWORDS):

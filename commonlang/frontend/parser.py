@@ -328,7 +328,7 @@ _LOW_SURROGATE = re.compile(r"\\u([dD][c-fC-F][0-9A-Fa-f]{2})")
 class _TreeBuilder:
     """Walks the textX model once and builds syntax.py nodes with positions."""
 
-    def __init__(self, source: SourceFile, reporter: Reporter):
+    def __init__(self, source: SourceFile, reporter: Reporter) -> None:
         self.source = source
         self.reporter = reporter
         self.text = source.text
@@ -342,7 +342,7 @@ class _TreeBuilder:
         found = self.text.find(name, start)
         return self.source.position(found if found >= 0 else start)[1]
 
-    def lexical_warnings(self):
+    def lexical_warnings(self) -> None:
         """Report what the text's characters warn of (characters.py), before the
         warnings of its syntax: both parsers call this first."""
         self.reporter.extend(bidi_warnings(self.source))
@@ -451,7 +451,7 @@ class _TreeBuilder:
     def _commas(listing, what):
         return [(tail._tx_position, getattr(tail, what) is not None) for tail in listing.rest]
 
-    def warn_extra_commas(self, first, commas, what, name, reading):
+    def warn_extra_commas(self, first, commas, what, name, reading) -> None:
         """Warn at each comma that is not needed between two elements.
 
         `first`: the list starts with an element; `commas`: (offset of a comma,
@@ -660,7 +660,7 @@ class _TreeBuilder:
             self._nul(line, at, 6)
         return chr(unit), 6
 
-    def _nul(self, line, col, length):
+    def _nul(self, line, col, length) -> None:
         self.reporter.error("a string cannot hold the character U+0000", self.source.path,
                             line, col, length,
                             notes=["a C++ target's string would end there, so the same "

@@ -16,7 +16,7 @@ class SourceFile:
     text: str
     _line_starts: list[int] = field(default_factory=list, repr=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         starts = [0]
         find = self.text.find
         pos = find("\n")

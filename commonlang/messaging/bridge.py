@@ -25,6 +25,7 @@ import time
 from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 from urllib.parse import unquote, urlsplit
 
 from commonlang.messaging import broker_socket
@@ -109,7 +110,7 @@ class Bridge:
 
     def __init__(self, port, broker: BrokerAddress, baud=115200, show=print,
                  topic_limit=31, payload_limit=32, open_serial=None, clock=time.monotonic,
-                 mqtt_module=None):
+                 mqtt_module=None) -> None:
         # mqtt_module: paho.mqtt.client, or what stands in for it (a fleet
         # simulation's network, sim/paho_standin.py)
         if mqtt_module is None:
@@ -125,7 +126,7 @@ class Bridge:
         self.payload_limit = payload_limit
         self.clock = clock
         self._open_serial = open_serial or self._default_open
-        self.serial = None
+        self.serial: Any = None        # a pyserial Serial while the port is open
         self.serial_retry_at = 0.0
         self.pending = b""
         self.topics: list[str] = []
@@ -160,11 +161,11 @@ class Bridge:
         # a fleet simulation's network opens no socket (paho_standin.py)
         self.simulated = getattr(mqtt, "SIMULATED_NETWORK", False)
         self.tls = None if self.simulated else broker_socket.tls_context(broker)
-        self.opening = None            # the BrokerSocket of the attempt under way
+        self.opening: broker_socket.BrokerSocket | None = None     # the attempt under way
 
     # ----- reporting ------------------------------------------------------------
 
-    def note(self, text, once_key=None):
+    def note(self, text, once_key=None) -> None:
         key = once_key or text
         if key not in self.said:
             self.said.add(key)
@@ -177,7 +178,7 @@ class Bridge:
 
         return serial.serial_for_url(name, baudrate=baud, timeout=0, write_timeout=1)
 
-    def _ensure_serial(self):
+    def _ensure_serial(self) -> None:
         if self.serial is not None or self.clock() < self.serial_retry_at:
             return
         try:
@@ -195,7 +196,7 @@ class Bridge:
         # is answered 'up', and the board sends its subscriptions again
         self.fresh = True
 
-    def _serial_gone(self, exc):
+    def _serial_gone(self, exc) -> None:
         self.note(f"serial port {self.port_name} is gone ({exc}); waiting for it",
                   once_key="serial-gone")
         try:
@@ -205,7 +206,7 @@ class Bridge:
         self.serial = None
         self.serial_retry_at = self.clock() + 1.0
 
-    def _to_board(self, body):
+    def _to_board(self, body) -> None:
         if self.serial is None:
             return
         try:
@@ -219,7 +220,7 @@ class Bridge:
         except (AttributeError, OSError, ValueError):   # a serial line with no descriptor
             return []
 
-    def _read_board(self):
+    def _read_board(self) -> None:
         if self.serial is None:
             return
         try:
@@ -236,7 +237,7 @@ class Bridge:
         if len(self.pending) > 4096:      # no newline for that long: only noise
             self.pending = self.pending[-LINE_LIMIT:]
 
-    def _board_line(self, raw: bytes):
+    def _board_line(self, raw: bytes) -> None:
         """One line from the board: a protocol line starts at its marker, and what
         stands before the marker is noise; a line with neither the marker nor a
         line check at its end is the board's own."""
@@ -275,7 +276,7 @@ class Bridge:
         except ValueError as exc:
             self.note(f"ignored a malformed line from the board ({exc})")
 
-    def _answer_poll(self, epoch, taken, topic_count):
+    def _answer_poll(self, epoch, taken, topic_count) -> None:
         """Answer a poll: the board last saw 'up' `epoch`, last took message number
         `taken` and has `topic_count` subscriptions. One line: 'down', 'up EPOCH'
         (again while the board has not seen this one, or while some of its
@@ -317,7 +318,7 @@ class Bridge:
             return self.in_flight
         return None
 
-    def _subscribe(self, topic):
+    def _subscribe(self, topic) -> None:
         self.epoch_topics.add(topic)       # counted even when ignored: it arrived
         problem = filter_problem(topic)
         if problem:
@@ -329,7 +330,7 @@ class Bridge:
             if self.broker_up:
                 self.client.subscribe(topic)
 
-    def _publish(self, topic, payload):
+    def _publish(self, topic, payload) -> None:
         problem = topic_problem(topic)
         if problem:
             self.note(f"ignored the board's message on {topic!r}: {problem}")
@@ -357,13 +358,13 @@ class Bridge:
         return self.broker_state == CONNECTED
 
     @broker_up.setter
-    def broker_up(self, up):
+    def broker_up(self, up) -> None:
         self.broker_state = CONNECTED if up else WAITING
 
-    def _address(self):
+    def _address(self) -> str:
         return f"{self.broker.host}:{self.broker.port}"
 
-    def _broker_failed(self, why):
+    def _broker_failed(self, why) -> None:
         """End an attempt or a connection, and wait before the next attempt."""
         self.broker_state = WAITING
         wait = min(2.0 ** min(self.failures, 16), MAX_BACKOFF_S) * random.uniform(1.0, 1.1)
@@ -378,7 +379,7 @@ class Bridge:
             self.opening.close()
             self.opening = None
 
-    def _on_connect(self, client, userdata, flags, reason, *rest):
+    def _on_connect(self, client, userdata, flags, reason, *rest) -> None:
         if self.broker_state != CONNECTING:
             return
         if int(getattr(reason, "value", reason)) != 0:
@@ -408,7 +409,7 @@ class Bridge:
                   f"{len(self.topics)} topics, sent {kept} kept messages)")
         self.fresh = True
 
-    def _on_disconnect(self, client, userdata, *rest):
+    def _on_disconnect(self, client, userdata, *rest) -> None:
         # in WAITING this is the end of an attempt that already failed
         if self.closing:
             return
@@ -420,7 +421,7 @@ class Bridge:
             self._broker_failed(f"the broker {self._address()} closed the connection "
                                 f"without answering{hint}")
 
-    def _on_message(self, client, userdata, message):
+    def _on_message(self, client, userdata, message) -> None:
         topic = message.topic
         if not any(self.mqtt.topic_matches_sub(t, topic) for t in self.topics):
             return
@@ -439,7 +440,7 @@ class Bridge:
                       "the oldest ones", once_key="inbox-full")
         self.inbox.append((topic, payload))
 
-    def _ensure_broker(self):
+    def _ensure_broker(self) -> None:
         """Start an attempt when one is due, move its socket on, and give up one
         that got no answer in time (after reading what has arrived: step())."""
         now = self.clock()
@@ -458,7 +459,7 @@ class Bridge:
         elif self.broker_state == CONNECTED and now - self.connected_at >= STEADY_S:
             self.failures = 0
 
-    def _open(self):
+    def _open(self) -> None:
         if self.opening is not None:
             try:
                 if not self.opening.step():
@@ -476,7 +477,7 @@ class Bridge:
         except (OSError, ValueError) as exc:
             self._broker_failed(f"broker {self._address()} unreachable ({exc})")
 
-    def _read_broker(self, wait):
+    def _read_broker(self, wait) -> None:
         """Every packet that has arrived, for up to STEP_BUDGET_S (a burst is
         drained by time, not a packet a step); then writes and keep-alive."""
         client = self.client
@@ -507,7 +508,7 @@ class Bridge:
 
     # ----- running ------------------------------------------------------------------
 
-    def step(self, wait=0.01):
+    def step(self, wait=0.01) -> None:
         """Do one round of work on both sides."""
         self._ensure_serial()
         self._ensure_broker()
@@ -521,13 +522,13 @@ class Bridge:
             self._broker_failed(f"no answer from the broker {self._address()} within "
                                 f"{CONNECT_TIMEOUT_S:g} s")
 
-    def run(self, duration=None):
+    def run(self, duration=None) -> None:
         """Relay until `duration` seconds have passed (forever when None)."""
         end = None if duration is None else self.clock() + duration
         while end is None or self.clock() < end:
             self.step()
 
-    def close(self):
+    def close(self) -> None:
         """Leave the broker (saying so when it was connected) and the serial port."""
         self.closing = True
         if self.broker_up:

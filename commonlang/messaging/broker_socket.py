@@ -60,7 +60,7 @@ class BrokerSocket:
     """One connection attempt, TCP then (for mqtts://) TLS, without blocking but
     for the name lookup of a host name."""
 
-    def __init__(self, host: str, port: int, context: ssl.SSLContext | None):
+    def __init__(self, host: str, port: int, context: ssl.SSLContext | None) -> None:
         self.host, self.context = host, context
         family, kind, proto, _, where = socket.getaddrinfo(host, port, 0,
                                                            socket.SOCK_STREAM)[0]
@@ -96,7 +96,7 @@ class BrokerSocket:
             self.stage = "ready"
         return True
 
-    def close(self):
+    def close(self) -> None:
         try:
             self.sock.close()
         except OSError:
@@ -108,7 +108,7 @@ class BufferedStream:
     time, so a burst costs a system call per 64 KB, not three a packet (paho reads
     a packet's header a byte at a time)."""
 
-    def __init__(self, sock):
+    def __init__(self, sock) -> None:
         self.sock = sock
         self.data = b""
         self.at = 0

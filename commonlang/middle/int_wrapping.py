@@ -50,7 +50,7 @@ def _interval(e):
 class Wrapping:
     """Inserts ir.Wrap where an int can leave 32 bits; `used` says whether any was."""
 
-    def __init__(self, global_names):
+    def __init__(self, global_names) -> None:
         self.global_names = set(global_names)
         self.used = False           # an ir.Wrap was needed (the _wrap helper)
         self.used_check = False     # only in-place checks after += / ++

@@ -52,16 +52,16 @@ class _Taken:
     those of the enclosing blocks. A view, not a union: copying the program's names
     for every local made lowering quadratic in the number of methods."""
 
-    def __init__(self, program_names, scopes):
+    def __init__(self, program_names, scopes) -> None:
         self.program_names, self.scopes = program_names, scopes
 
-    def __contains__(self, name):
+    def __contains__(self, name) -> bool:
         return name in self.program_names or any(name in scope for scope in self.scopes)
 
 
 class Lowering:
     def __init__(self, checked_program, checked_script, robot, target, reporter, source_file,
-                 defines=None):
+                 defines=None) -> None:
         self.defines = defines or {}
         self.program = checked_program.program
         self.metamethod_decls = checked_program.metamethods
@@ -73,12 +73,13 @@ class Lowering:
         self.report = reporter
         self.source_file = source_file
         self.implemented = robot.kind.metamethods
-        self.called_meta = set()
+        self.called_meta: set[str] = set()
         self.may_fault = False     # a division whose divisor may be 0 (or -1) at run time
-        self.runtime = set()
-        self.names = {}          # Symbol or Method -> final name
-        self.method_names = {}   # method name -> final name
-        self.written_globals = None
+        self.runtime: set[str] = set()
+        self.names: dict[s.Symbol | s.Method, str] = {}    # -> its final name
+        self.method_names: dict[str, str] = {}   # method name -> final name
+        self.written_globals: list[str] = []   # by the function being lowered
+        self.visible: list[set[str]] = [set()]  # the names of its enclosing blocks
 
     # ----- program ---------------------------------------------------------------
 
@@ -145,7 +146,7 @@ class Lowering:
         order = [d.name for d in self.program.metamethods]
         return [self.implemented[name] for name in order if name in self.called_meta]
 
-    def _scan_calls(self, node):
+    def _scan_calls(self, node) -> None:
         """Collect the implemented metamethods a syntax subtree calls, and whether it
         divides by something that may be zero."""
         if (isinstance(node, s.Binary) and node.op in ("/", "%")
@@ -257,7 +258,7 @@ class Lowering:
     # ----- functions and statements ------------------------------------------------
 
     def _function(self, method: s.Method) -> ir.Function:
-        self.visible: list[set[str]] = [set()]
+        self.visible = [set()]
         self.written_globals = []
         params = []
         for param in method.params:
@@ -396,7 +397,7 @@ class Lowering:
         return ir.Call(self.method_names[call.name], [self._expr(a) for a in call.args],
                        callee.return_type, False)
 
-    def _warn_missing(self, call, statement, return_type):
+    def _warn_missing(self, call, statement, return_type) -> None:
         pair = f"({self.robot.kind.name}, {self.robot.config.name})"
         if statement:
             effect = "the call is left out of that program"

@@ -32,12 +32,13 @@ class Ordering:
     """Rewrites one function's statements; `temporary(type)` names a fresh local
     (a Temporaries)."""
 
-    def __init__(self, global_names, temporary):
+    def __init__(self, global_names, temporary) -> None:
         self.global_names = set(global_names)
         self.temporary = temporary
         # id(expression) -> (calls, reads globals); an operand is asked about at every
         # level of the chain above it, so the answers are kept (linear, not quadratic)
-        self._facts = {}
+        # id(e) -> (e, (it can act, it reads globals)); e keeps its id from reuse
+        self._facts: dict[int, tuple[object, tuple[bool, bool]]] = {}
 
     def _calls(self, e) -> bool:
         """Whether evaluating e can act on the world, change a global or fault."""
@@ -188,7 +189,7 @@ class Ordering:
 class Temporaries:
     """Names for temporaries: _t1, _t2, ... in the order they are taken."""
 
-    def __init__(self, taken):
+    def __init__(self, taken) -> None:
         self.taken = taken
         self.count = 0
 
@@ -199,7 +200,7 @@ class Temporaries:
             if name not in self.taken:
                 return name
 
-    def release(self, name):
+    def release(self, name) -> None:
         """Give back the name just taken, when it was not needed after all."""
         if name == f"_t{self.count}":
             self.count -= 1

@@ -192,7 +192,7 @@ def _board_memory(target_name, board):
     return deployer.board_memory(board)
 
 
-def _check_memory(script, robots, plans, world, reporter, file):
+def _check_memory(script, robots, plans, world, reporter, file) -> None:
     """The on-board search must fit a board's RAM with room for the rest of the
     program: it may take at most half of it."""
     needed, how = plans.ram

@@ -12,7 +12,7 @@ def goal_statements(script) -> list:
     """Every Achieve and Observe of a script, in the order they stand in the file."""
     found = []
 
-    def walk(node):
+    def walk(node) -> None:
         if isinstance(node, (s.Achieve, s.Observe)):
             found.append(node)
         elif isinstance(node, s.Block):
@@ -30,7 +30,7 @@ def goal_statements(script) -> list:
     return sorted(found, key=lambda n: (n.line, n.col))
 
 
-def place(node, line, col):
+def place(node, line, col) -> None:
     """Put a generated subtree at (line, col): where the script's world block is, the
     place a message about it can point at."""
     stack = [node]
@@ -50,11 +50,11 @@ def place(node, line, col):
                 stack.append(value)
 
 
-def replace_goals(script, replacements):
+def replace_goals(script, replacements) -> None:
     """Put each goal statement's replacement in its place; a goal statement
     without one (planning failed) is dropped, its error already reported."""
 
-    def block(node):
+    def block(node) -> None:
         kept = []
         for statement in node.statements:
             if isinstance(statement, (s.Achieve, s.Observe)):
@@ -65,7 +65,7 @@ def replace_goals(script, replacements):
             kept.append(statement)
         node.statements[:] = kept
 
-    def visit(node):
+    def visit(node) -> None:
         if isinstance(node, s.Block):
             block(node)
         elif isinstance(node, s.If):

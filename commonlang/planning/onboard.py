@@ -62,10 +62,10 @@ def search_depth(goals, grounded) -> int:
 
 
 class _Text:
-    def __init__(self):
-        self.lines = []
+    def __init__(self) -> None:
+        self.lines: list[str] = []
 
-    def __call__(self, indent, text):
+    def __call__(self, indent, text) -> None:
         self.lines.append("    " * indent + text)
 
 
@@ -74,7 +74,7 @@ def _condition(facts, names) -> str:
     return " && ".join(parts) if parts else "true"
 
 
-def _effects(out, indent, action, names, failed=False):
+def _effects(out, indent, action, names, failed=False) -> None:
     deletes = action.fail_delete if failed else action.delete
     adds = action.fail_add if failed else action.add
     for fact in sorted(deletes - adds):
@@ -89,7 +89,7 @@ def _call(action) -> str:
     return f"{action.metamethod}({', '.join(str(n) for n in action.numbers)})"
 
 
-def _step(out, indent, action, names, flag, log):
+def _step(out, indent, action, names, flag, log) -> None:
     """One action run: its call, then its effects (or, if it failed, what failure
     teaches); `flag` is set to whether it succeeded."""
     if action.returns == "boolean":
@@ -196,7 +196,7 @@ def members(grounded, initial, goals, log, depth) -> str:
     return "\n".join(out.lines) + "\n"
 
 
-def _achieve(out, goal, names, log):
+def _achieve(out, goal, names, log) -> None:
     out(1, f"void {PREFIX}achieve_{goal.number}() {{")
     out(2, f"boolean on_plan = !{PREFIX}goal({goal.number});")
     steps = goal.plan.steps

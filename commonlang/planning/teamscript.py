@@ -53,7 +53,7 @@ def is_team(script) -> bool:
                for w in script.worlds[:1] for g in w.objects)
 
 
-def _error(reporter, file, node, col, length, message, notes=(), *, code):
+def _error(reporter, file, node, col, length, message, notes=(), *, code) -> None:
     reporter.error(message, file, node.line, col, length, notes=list(notes), code=code)
 
 
@@ -251,7 +251,7 @@ def expand_team(program, script, plans, statements) -> list:
     return scripts
 
 
-def _replace_achieves(mine, statements, numbers, original):
+def _replace_achieves(mine, statements, numbers, original) -> None:
     """In the copy, each achieve becomes the call of this robot's part of its plan
     (the copy's statements stand where the original's do: found by position)."""
 
@@ -267,6 +267,6 @@ def _replace_achieves(mine, statements, numbers, original):
     replace_goals(mine, replacements)
 
 
-def _place(node, line, col):
+def _place(node, line, col) -> None:
 
     place(node, line, col)

@@ -20,8 +20,8 @@ subscribe and publish before the CONNACK fail with MQTT_ERR_NO_CONN, and a
 disconnect() the program asks for calls no on_disconnect here (MqttLink ignores it
 then anyway).
 
-`attach(network)` names the runner's link: `network.now()` (the virtual ms),
-`network.send(op, *args)` and `network.due()` (the deliveries the clock reached).
+`attach(network)` names the runner's link: `network.send(op, *args)` (at the
+robot's virtual time) and `network.due()` (the deliveries the clock reached).
 `module_for(network)` is the same surface bound to one network, for a process
 that carries several connections (the fleet's coordinator, where each Arduino
 robot's `colc bridge` runs).
@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import enum
 import types
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any, Protocol
 
 from commonlang.messaging.topics import topic_matches
@@ -49,11 +49,9 @@ class Network(Protocol):
     """What carries a stand-in's connections (python_runner.FleetLink, or one robot's
     link at the fleet's coordinator)."""
 
-    def now(self) -> float: ...
-
     def send(self, op: str, *args: object) -> None: ...
 
-    def due(self) -> list[list[Any]]: ...
+    def due(self) -> Sequence[Sequence[Any]]: ...
 
 
 # a callback a program sets on its Client (on_connect, on_message, ...)

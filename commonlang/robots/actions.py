@@ -55,7 +55,7 @@ def check_actions(kind):
     only a boolean metamethod can fail. Raises RobotFileError with every problem."""
     problems = []
 
-    def error(message, line):
+    def error(message, line) -> None:
         problems.append(Diagnostic(Severity.ERROR, message, kind.file, line, code="E0404"))
 
     for impl in kind.metamethods.values():

@@ -133,7 +133,7 @@ def read_catalog(search) -> Catalog:
     return catalog
 
 
-def _original(catalog, path):
+def _original(catalog, path) -> None:
     """An original CommonLang robot file in a folder: a build would stop at it (with
     the migrate command); listing the robots goes on, with that as a warning."""
     from commonlang.robots.files import load_xml
@@ -145,7 +145,7 @@ def _original(catalog, path):
                                    for d in exc.diagnostics)
 
 
-def _add(catalog, path, source, library):
+def _add(catalog, path, source, library) -> None:
     try:
         robot = _read(path)
     except CompileError as exc:

@@ -44,7 +44,7 @@ from commonlang.robots.model import (
 class AmbiguousRobotName(Exception):
     """A robot file name that two or more installed robot libraries define."""
 
-    def __init__(self, name, candidates):
+    def __init__(self, name, candidates) -> None:
         self.name = name
         self.candidates = list(candidates)       # [(RobotLibrary, Path)]
         distributions = ", ".join(library.distribution.split(" ")[0] or library.package

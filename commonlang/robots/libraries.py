@@ -45,7 +45,7 @@ class RobotLibrary:
         """The robot files of the library, by name."""
         return sorted(self.folder.glob("*.xml"))
 
-    def __str__(self):
+    def __str__(self) -> str:
         return f"{self.package} ({self.distribution})" if self.distribution else self.package
 
 
@@ -57,7 +57,7 @@ class LibraryProblem:
     distribution: str
     message: str
 
-    def __str__(self):
+    def __str__(self) -> str:
         source = f" of {self.distribution}" if self.distribution else ""
         return f"robot library entry point '{self.entry_point}'{source}: {self.message}"
 
@@ -85,7 +85,7 @@ def installed_libraries() -> tuple:
     return tuple(libraries), tuple(problems)
 
 
-def refresh():
+def refresh() -> None:
     """Forget what was read, so the next call sees the libraries installed now."""
     installed_libraries.cache_clear()
     plugins.refresh()

@@ -97,11 +97,11 @@ _MISSING, _BROKEN = "missing", "broken"
 class _Loader:
     """Reads each robot file once per run; remembers files that are missing or broken."""
 
-    def __init__(self, folders, reporter, used_files):
+    def __init__(self, folders, reporter, used_files) -> None:
         self.folders = folders
         self.reporter = reporter
         self.used_files = used_files
-        self.cache = {}
+        self.cache: dict[str, object] = {}   # name -> what reading it gave (or _MISSING...)
 
     def get(self, name, reader, what):
         if name in self.cache:
@@ -127,7 +127,7 @@ class _Loader:
         return self.cache[name]
 
 
-def check_signatures(program, robots, reporter):
+def check_signatures(program, robots, reporter) -> None:
     """A kind implementing a declared metamethod must use the declared signature."""
     declared = {m.name: m for m in program.metamethods}
     seen_kinds = set()
@@ -156,14 +156,14 @@ _ROLE_CHECKS = {
 }
 
 
-def check_parameter_roles(program, robots, reporter):
+def check_parameter_roles(program, robots, reporter) -> None:
     """A constant argument of a metamethod whose <param> has a role must suit it on
     every robot its script targets: a valid filter, a topic without wildcards, no
     longer than the robot's max-length. Arguments computed at run time are the
     robot's to check. Each problem is reported once, at the argument."""
     reported = set()
 
-    def report(message, file, line, col=0, length=1, notes=(), *, code):
+    def report(message, file, line, col=0, length=1, notes=(), *, code) -> None:
         key = (file, line, col, message)
         if key not in reported:
             reported.add(key)
@@ -187,7 +187,7 @@ def check_parameter_roles(program, robots, reporter):
                     _check_argument(program.file, call.args[index], role, robot, report)
 
 
-def _check_argument(file, arg, role, robot, report):
+def _check_argument(file, arg, role, robot, report) -> None:
     try:
         value = evaluate(arg)
     except (NotConstant, ConstantError):

@@ -42,7 +42,7 @@ def robot_names(robot) -> list:
     return names
 
 
-def check_robot_names(robots, reporter):
+def check_robot_names(robots, reporter) -> None:
     """Report each robot-file name the target reserves or another top-level name of
     the same robot already takes; each file's problem once, however many pairs use it."""
     reported = set()
@@ -51,7 +51,7 @@ def check_robot_names(robots, reporter):
             target = targets.load(robot.kind.target)
         except targets.TargetError:
             continue            # the build reports it, at the robot kind
-        first = {}
+        first: dict[str, tuple[str, str, int]] = {}    # name -> (what, file, line)
         for meta in robot.kind.metamethods.values():
             names = [param for _type, param in meta.params]
             for param in sorted({n for n in names if names.count(n) > 1}):

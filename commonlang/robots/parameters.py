@@ -44,7 +44,7 @@ def convert(kind: str, text: str) -> int | bool | str:
     return text
 
 
-def check_defines(defines: dict, robots, reporter, script_file):
+def check_defines(defines: dict, robots, reporter, script_file) -> None:
     """Every define must name a parameter of a robot kind in use and fit its type."""
     declared: dict[str, list[Parameter]] = {}
     for robot in robots.values():

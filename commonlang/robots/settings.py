@@ -13,7 +13,7 @@ CommonLang robot file) is not checked: its configurations may assign anything.
 from __future__ import annotations
 
 
-def check_settings(robots, reporter):
+def check_settings(robots, reporter) -> None:
     """Report each configuration constant a kind's <setting> does not allow, and each
     setting a configuration leaves out; each (configuration, setting) once."""
     reported = set()
@@ -64,7 +64,7 @@ def _a(type_name):
     return f"an {type_name}" if type_name[0] in "aeiou" else f"a {type_name}"
 
 
-def _range(low, high):
+def _range(low, high) -> str:
     if low is None:
         return f"the range up to {high}"
     if high is None:

@@ -88,7 +88,7 @@ class _Session:
 class VirtualBroker:
     """The broker and every robot's link to it."""
 
-    def __init__(self, links: dict, seed: int = 0):
+    def __init__(self, links: dict, seed: int = 0) -> None:
         self.links = dict(links)                  # client -> LinkSettings
         self.sessions = {name: _Session() for name in self.links}
         self.lost: list[Lost] = []                # in the order they happened
@@ -102,21 +102,21 @@ class VirtualBroker:
 
     # ----- what the robots send, at their own time ---------------------------------
 
-    def connect(self, client: str, t_ms: float):
+    def connect(self, client: str, t_ms: float) -> None:
         # SYN and SYN-ACK first: the CONNECT leaves one round trip after the attempt
         self._push(t_ms + 3 * self.links[client].latency_ms, "connect", client)
 
-    def subscribe(self, client: str, topic_filter: str, t_ms: float):
+    def subscribe(self, client: str, topic_filter: str, t_ms: float) -> None:
         self._push(t_ms + self.links[client].latency_ms, "subscribe", client, topic_filter)
 
-    def unsubscribe(self, client: str, topic_filter: str, t_ms: float):
+    def unsubscribe(self, client: str, topic_filter: str, t_ms: float) -> None:
         self._push(t_ms + self.links[client].latency_ms, "unsubscribe", client,
                    topic_filter)
 
-    def disconnect(self, client: str, t_ms: float):
+    def disconnect(self, client: str, t_ms: float) -> None:
         self._push(t_ms + self.links[client].latency_ms, "disconnect", client)
 
-    def publish(self, client: str, topic: str, payload: str, t_ms: float):
+    def publish(self, client: str, topic: str, payload: str, t_ms: float) -> None:
         delay = self._hop(client, "up")
         if delay is None:
             self.lost.append(Lost(t_ms, client, topic, payload))
@@ -146,12 +146,12 @@ class VirtualBroker:
 
     # ----- at the broker ------------------------------------------------------------
 
-    def _arrive_connect(self, t_ms, client):
+    def _arrive_connect(self, t_ms, client) -> None:
         session = self.sessions[client]
         session.connected, session.filters = True, []     # a clean session
         self._deliver(t_ms, Delivery(0.0, client, "connack"))
 
-    def _arrive_subscribe(self, t_ms, client, topic_filter):
+    def _arrive_subscribe(self, t_ms, client, topic_filter) -> None:
         session = self.sessions[client]
         if not session.connected:
             return
@@ -161,15 +161,15 @@ class VirtualBroker:
         elif topic_filter not in session.filters:
             session.filters.append(topic_filter)
 
-    def _arrive_unsubscribe(self, t_ms, client, topic_filter):
+    def _arrive_unsubscribe(self, t_ms, client, topic_filter) -> None:
         session = self.sessions[client]
         if topic_filter in session.filters:
             session.filters.remove(topic_filter)
 
-    def _arrive_disconnect(self, t_ms, client):
+    def _arrive_disconnect(self, t_ms, client) -> None:
         self.sessions[client] = _Session()
 
-    def _arrive_publish(self, t_ms, client, topic, payload, sent_ms):
+    def _arrive_publish(self, t_ms, client, topic, payload, sent_ms) -> None:
         if not self.sessions[client].connected:
             return                        # MQTT: nothing before CONNECT counts
         problem = topic_problem(topic)
@@ -188,13 +188,13 @@ class VirtualBroker:
                        Delivery(t_ms + delay, name, "message", topic, payload, client,
                                 sent_ms))
 
-    def _drop(self, t_ms, client, why):
+    def _drop(self, t_ms, client, why) -> None:
         self.sessions[client] = _Session()
         self._deliver(t_ms, Delivery(0.0, client, "disconnect", reason=why))
 
     # ----- links --------------------------------------------------------------------
 
-    def _deliver(self, t_ms, delivery):
+    def _deliver(self, t_ms, delivery) -> None:
         at = t_ms + self.links[delivery.client].latency_ms
         self._push(at, "deliver", Delivery(at, delivery.client, delivery.kind,
                                            reason=delivery.reason))
@@ -208,6 +208,6 @@ class VirtualBroker:
         extra = generator.random() * link.jitter_ms
         return None if lost else link.latency_ms + extra
 
-    def _push(self, t_ms, what, *args):
+    def _push(self, t_ms, what, *args) -> None:
         self._seq += 1
         heapq.heappush(self._queue, (t_ms, self._seq, what, args))

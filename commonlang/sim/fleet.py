@@ -340,7 +340,7 @@ def simulate_fleet(script, scenario_path=None, only=None, duration_ms=None,
                                 seed))
 
 
-def _send(broker, events, name, t_ms, op, args):
+def _send(broker, events, name, t_ms, op, args) -> None:
     """What a robot sent: to the broker, and as its events."""
     if op == "connect":
         broker.connect(name, t_ms)

@@ -66,7 +66,7 @@ def overlaps(plan) -> list:
     return found
 
 
-def world_takes(world, name, member, ended_at):
+def world_takes(world, name, member, ended_at) -> None:
     """After a robot's step: its wheel speed changes into the world."""
     changes = member.wheels() if hasattr(member, "wheels") else None
     if changes:
@@ -75,7 +75,7 @@ def world_takes(world, name, member, ended_at):
         world.stop(name, ended_at)
 
 
-def world_senses(world, members, ended, boundary):
+def world_senses(world, members, ended, boundary) -> None:
     """At a step boundary: move the world there, and hand every running robot what
     its sensors see now, to go with its next step."""
     world.advance(boundary)

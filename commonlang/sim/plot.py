@@ -32,7 +32,7 @@ def require_matplotlib(needed_for="--plot"):
     return pyplot
 
 
-def plot_runs(runs, destination, title="", arena=None, radii=None):
+def plot_runs(runs, destination, title="", arena=None, radii=None) -> None:
     """Draw the path of every SimRun into the PNG `destination` (written atomically),
     on the fleet's arena (world.Arena: walls and obstacles) when given, with each
     robot's body (a disc of radii[i] mm) at its start and end."""
@@ -40,7 +40,7 @@ def plot_runs(runs, destination, title="", arena=None, radii=None):
     figure, axes = pyplot.subplots(figsize=(7, 7), dpi=100)
     if arena is not None:
         _draw_arena(axes, arena)
-    legended = set()                 # marker kinds already in the legend
+    legended: set[str] = set()                 # marker kinds already in the legend
     for index, sim_run in enumerate(runs):
         colour = _COLOURS[index % len(_COLOURS)]
         poses = sim_run.path()
@@ -87,7 +87,7 @@ def save_figure(pyplot, figure, destination, image_format, what):
             os.unlink(temporary)
 
 
-def _draw_arena(axes, arena):
+def _draw_arena(axes, arena) -> None:
     """Walls as thick grey lines, obstacles as hatched grey boxes."""
     from matplotlib.patches import Rectangle
 
@@ -100,12 +100,12 @@ def _draw_arena(axes, arena):
                       ha="center", va="center", color="dimgray")
 
 
-def _mark_inputs(axes, sim_run, poses, colour, labelled):
+def _mark_inputs(axes, sim_run, poses, colour, labelled) -> None:
     """An X where a boolean input turned true (labelled with its names and time, one
     label for inputs that changed together, like a bumper's two whiskers), an x
     where it turned false, a diamond where a number input changed (labelled with
     its value)."""
-    changes = {}
+    changes: dict[tuple[float, str], list[str]] = {}   # (t_ms, state) -> labels
     for event in sim_run.events:
         if event.source != "input" or event.t_ms <= 0:
             continue

@@ -88,7 +88,7 @@ class RealNetwork:
     """What fleet.run_fleet takes as `network`: it builds the broker of a run
     (`network(links, seed)`) and closes its connections afterwards."""
 
-    def __init__(self, address: BrokerAddress, mqtt_module=None, clock=time.monotonic):
+    def __init__(self, address: BrokerAddress, mqtt_module=None, clock=time.monotonic) -> None:
         if mqtt_module is None:
             import paho.mqtt.client as mqtt_module
         self.address, self.mqtt, self.clock = address, mqtt_module, clock
@@ -147,7 +147,7 @@ class RealNetwork:
         self.broker = RealBroker(self.address, list(links), self.mqtt, self.clock)
         return self.broker
 
-    def close(self):
+    def close(self) -> None:
         if self.broker is not None:
             self.broker.close()
 
@@ -155,7 +155,7 @@ class RealNetwork:
 class RealBroker:
     """The virtual broker's surface (connect ... advance, lost), over real MQTT."""
 
-    def __init__(self, address: BrokerAddress, clients, mqtt, clock=time.monotonic):
+    def __init__(self, address: BrokerAddress, clients, mqtt, clock=time.monotonic) -> None:
         self.address, self.mqtt, self.clock = address, mqtt, clock
         self.url = address.url
         self.lost: list[Lost] = []      # a real network's losses cannot be seen
@@ -170,7 +170,7 @@ class RealBroker:
         client = _client(self.mqtt, self.address, f"colc-sim-{os.getpid()}-{name}")
         connection = _Connection(client, [])
 
-        def on_connect(client, userdata, flags, reason, *rest):
+        def on_connect(client, userdata, flags, reason, *rest) -> None:
             code = int(getattr(reason, "value", reason))
             if code == 0:
                 connection.connected = True
@@ -180,13 +180,13 @@ class RealBroker:
                     0.0, name, "disconnect",
                     reason=f"the broker refused the connection: {str(reason).lower()}"))
 
-        def on_disconnect(client, userdata, *rest):
+        def on_disconnect(client, userdata, *rest) -> None:
             if connection.connected:
                 connection.connected = False
                 connection.pending.append(Delivery(0.0, name, "disconnect",
                                                    reason="the broker closed the connection"))
 
-        def on_message(client, userdata, message):
+        def on_message(client, userdata, message) -> None:
             payload = bytes(message.payload).decode("utf-8", "surrogateescape")
             connection.pending.append(Delivery(0.0, name, "message", message.topic,
                                                payload, self.url))
@@ -197,7 +197,7 @@ class RealBroker:
 
     # ----- what a robot sends ---------------------------------------------------------
 
-    def connect(self, client: str, t_ms: float):
+    def connect(self, client: str, t_ms: float) -> None:
         connection = self.connections[client]
         try:
             connection.client.connect(self.address.host, self.address.port, KEEPALIVE_S)
@@ -205,17 +205,17 @@ class RealBroker:
             connection.pending.append(Delivery(0.0, client, "disconnect",
                                                reason=f"cannot reach {self.url}: {exc}"))
 
-    def subscribe(self, client: str, topic_filter: str, t_ms: float):
+    def subscribe(self, client: str, topic_filter: str, t_ms: float) -> None:
         self.connections[client].client.subscribe(topic_filter)
 
-    def unsubscribe(self, client: str, topic_filter: str, t_ms: float):
+    def unsubscribe(self, client: str, topic_filter: str, t_ms: float) -> None:
         self.connections[client].client.unsubscribe(topic_filter)
 
-    def publish(self, client: str, topic: str, payload: str, t_ms: float):
+    def publish(self, client: str, topic: str, payload: str, t_ms: float) -> None:
         self.connections[client].client.publish(
             topic, payload.encode("utf-8", "surrogateescape"))
 
-    def disconnect(self, client: str, t_ms: float):
+    def disconnect(self, client: str, t_ms: float) -> None:
         connection = self.connections[client]
         connection.connected = False
         connection.client.disconnect()
@@ -251,14 +251,14 @@ class RealBroker:
             connection.pending.clear()
         return due
 
-    def _pump(self):
+    def _pump(self) -> None:
         for connection in self.connections.values():
             try:
                 connection.client.loop(0)
             except (OSError, ValueError):
                 pass
 
-    def close(self):
+    def close(self) -> None:
         for connection in self.connections.values():
             try:
                 connection.client.disconnect()

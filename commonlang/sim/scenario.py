@@ -45,7 +45,7 @@ import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeGuard
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -138,7 +138,7 @@ class _KeyLines:
     _HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
     _KEY = re.compile(r'^\s*("[^"]*"|[A-Za-z0-9_.-]+)\s*=')
 
-    def __init__(self, text: str):
+    def __init__(self, text: str) -> None:
         self.keys: dict[tuple[str, ...], int] = {}      # key path -> its line
         self.tables: dict[tuple[str, ...], int] = {}    # table path -> its header's line
         table: tuple[str, ...] = ()
@@ -187,7 +187,7 @@ def load_scenario(path, text=None) -> Scenario:
     scenario = Scenario(str(path))
     problems = []
 
-    def problem(message, *key):
+    def problem(message, *key) -> None:
         problems.append(Diagnostic(Severity.ERROR, message, str(path), lines.of(*key),
                                    code="E0702"))
 
@@ -231,7 +231,7 @@ def _syntax_error(message: str, file: str, text: str) -> Diagnostic:
                       code="E0701")
 
 
-def _read_start(start, scenario, lines, problem):
+def _read_start(start, scenario, lines, problem) -> None:
     if not isinstance(start, dict):
         problem("[start] must be a table with x_mm, y_mm, heading_deg", "start")
         return
@@ -262,7 +262,7 @@ def _read_start(start, scenario, lines, problem):
     scenario.start = tuple(top.get(k, d) for k, d in zip(_START_KEYS, scenario.start))
 
 
-def _read_inputs(inputs, scenario, lines, problem):
+def _read_inputs(inputs, scenario, lines, problem) -> None:
     if not isinstance(inputs, dict):
         problem("'inputs' must be a table: [inputs] with one `name = ...` per input", "inputs")
         return
@@ -288,7 +288,7 @@ def _read_inputs(inputs, scenario, lines, problem):
                 scenario.inputs[""][name] = timeline
 
 
-def _read_network(network, scenario, lines, problem):
+def _read_network(network, scenario, lines, problem) -> None:
     if not isinstance(network, dict):
         problem("[network] must be a table: latency, jitter, loss", "network")
         return
@@ -322,7 +322,7 @@ def _read_network(network, scenario, lines, problem):
         scenario.network_lines[scope] = lines.of(*key)
 
 
-def _read_arena(arena, scenario, lines, problem):
+def _read_arena(arena, scenario, lines, problem) -> None:
     from commonlang.sim.world import Arena
 
     scenario.arena_line = lines.of("arena")
@@ -336,18 +336,20 @@ def _read_arena(arena, scenario, lines, problem):
                     "arena", name)
             ok = False
     size = [arena.get(k) for k in ("width_mm", "height_mm")]
-    walls, wall_names = [], []
+    walls: list[tuple[float, float, float, float]] = []
+    wall_names: list[str] = []
     if any(v is not None for v in size):
-        if not all(_number(v) and v > 0 for v in size):
+        width, height = size
+        if not (_number(width) and width > 0 and _number(height) and height > 0):
             problem("[arena] width_mm and height_mm go together, both numbers above 0 "
                     "(the walls round the floor from (0, 0))", "arena",
                     "width_mm" if "width_mm" in arena else "height_mm")
             ok = False
         else:
-            w, h = float(size[0]), float(size[1])
+            w, h = float(width), float(height)
             walls += [(0.0, 0.0, w, 0.0), (w, 0.0, w, h), (w, h, 0.0, h), (0.0, h, 0.0, 0.0)]
             wall_names += ["edge south", "edge east", "edge north", "edge west"]
-    boxes = []
+    boxes: list[tuple[float, float, float, float]] = []
     for key, out, what in (("walls", walls, "[x1, y1, x2, y2] (a wall from one end to "
                                              "the other)"),
                            ("obstacles", boxes, "[x_min, y_min, x_max, y_max] (a box)")):
@@ -366,7 +368,7 @@ def _read_arena(arena, scenario, lines, problem):
                         f"and y_min < y_max", "arena", key)
                 ok = False
             else:
-                out.append(tuple(float(v) for v in item))
+                out.append((float(item[0]), float(item[1]), float(item[2]), float(item[3])))
     if ok:
         scenario.arena = Arena(tuple(walls), tuple(boxes),
                                tuple(wall_names) + tuple(f"wall {i + 1}" for i in
@@ -374,7 +376,7 @@ def _read_arena(arena, scenario, lines, problem):
                                tuple(f"obstacle {i + 1}" for i in range(len(boxes))))
 
 
-def _number(value):
+def _number(value: object) -> TypeGuard[int | float]:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
@@ -413,7 +415,7 @@ def _timeline(name, value, problem, key, lines):
     return Timeline(name, tuple(points), lines.of(*key))
 
 
-def _check_value(name, value, problem, key):
+def _check_value(name, value, problem, key) -> bool:
     if isinstance(value, (bool, int, float, str)):
         return True
     problem(f"input '{name}': a value is true/false, a number or a text, not "
@@ -421,5 +423,5 @@ def _check_value(name, value, problem, key):
     return False
 
 
-def _ms(value):
+def _ms(value) -> str:
     return f"{value:g} ms"

@@ -45,11 +45,11 @@ def arrows(fleet) -> list:
                                         fleet.names.index(a[3]) if a[3] else -1))
 
 
-def _label(topic, payload):
+def _label(topic, payload) -> str:
     return f"{escape(topic, topic=True)} {string_literal(payload)}"
 
 
-def draw_sequence(fleet, destination, title=""):
+def draw_sequence(fleet, destination, title="") -> None:
     """Write the chart of a FleetRun to `destination` (.svg or .png, atomically).
 
     Time runs down in the order things happened, one row per delivery (a message

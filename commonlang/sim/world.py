@@ -108,7 +108,7 @@ def sensors_of(robot, set_by_scenario) -> list:
 
 
 class World:
-    def __init__(self, arena: Arena, bodies: list):
+    def __init__(self, arena: Arena, bodies: list) -> None:
         self.arena = arena
         self.bodies = {body.name: body for body in bodies}
         self.now = 0.0
@@ -118,18 +118,18 @@ class World:
 
     # ----- what the robots do -------------------------------------------------------
 
-    def wheels(self, name, changes):
+    def wheels(self, name, changes) -> None:
         """Wheel speed changes [(t_ms, side, mm_per_s)] a robot made (by time)."""
         body = self.bodies[name]
         for t_ms, side, speed in changes:
             body.changes.append((max(t_ms, self.now), side, speed))
         body.changes.sort(key=lambda change: change[0])
 
-    def stop(self, name, t_ms):
+    def stop(self, name, t_ms) -> None:
         """The robot's run ended: it stands still from then on."""
         self.wheels(name, [(t_ms, "left", 0.0), (t_ms, "right", 0.0)])
 
-    def advance(self, until_ms):
+    def advance(self, until_ms) -> None:
         """Move every robot to until_ms, in pieces of at most SUBSTEP_MS that end at
         every speed change; robots move in the fleet's order within a piece."""
         while self.now < until_ms:
@@ -210,7 +210,7 @@ class World:
                 touching[name] = math.atan2(py - body.y, px - body.x)
         return touching
 
-    def _move(self, body, dt_s):
+    def _move(self, body, dt_s) -> None:
         if not (body.left or body.right) or dt_s <= 0:
             return
         x, y, heading = advance_pose(body.x, body.y, body.heading, body.left, body.right,

@@ -50,21 +50,21 @@ def workspace_state(program: s.Program, text: str) -> dict:
 
 
 class _Converter:
-    def __init__(self, program, text):
+    def __init__(self, program, text) -> None:
         self.program = program
         self.toks = tokens(text)
         self.at = {t.start: t for t in self.toks}
         self.ids = count(1)
-        self.trailing = {}          # id(node) -> comment text
-        self.sequences = {}         # id(script or block) -> its _Sequence
-        self.collection = None      # the metamethodscollection's _Sequence
+        self.trailing: dict[int, str] = {}          # id(node) -> comment text
+        self.sequences: dict[int, _Sequence] = {}   # id(script or block) -> its sequence
+        self.collection: _Sequence | None = None    # the metamethodscollection's
         self.top = _Sequence((0, 0), FAR)
         self._outline()
         self._place_comments()
 
     # ----- where everything is ------------------------------------------------
 
-    def _outline(self):
+    def _outline(self) -> None:
         top = self.top
         for script in self.program.scripts:
             top.items.append(((script.line, script.col), script))
@@ -112,7 +112,7 @@ class _Converter:
         """{line: [(col, node)]}: what a trailing comment may belong to."""
         found = {}
 
-        def walk(seq):
+        def walk(seq) -> None:
             for position, item in seq.items:
                 if not isinstance(item, s.Program):
                     found.setdefault(position[0], []).append((position[1], item))
@@ -121,7 +121,7 @@ class _Converter:
         walk(self.top)
         return found
 
-    def _place_comments(self):
+    def _place_comments(self) -> None:
         by_line = self._nodes_by_line()
         for token in self.toks:
             if token.kind != "comment":
@@ -142,7 +142,7 @@ class _Converter:
             seq.items.append((token.start, token))
         self._sort(self.top)
 
-    def _sort(self, seq):
+    def _sort(self, seq) -> None:
         seq.items.sort(key=lambda item: item[0])
         for inner in seq.inner:
             self._sort(inner)

@@ -13,7 +13,7 @@ DEFAULT_PORT = 8765
 GRACEFUL_S = 10                 # what uvicorn waits for open connections when stopping
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("studio", help="open CommonLang Studio: blocks, text, generated code "
                                       "and simulation in the browser",
                        description="Serve CommonLang Studio on 127.0.0.1 for the current "
@@ -44,14 +44,14 @@ def _studio_server(config, running):
     import uvicorn
 
     class StudioServer(uvicorn.Server):
-        def handle_exit(self, sig, frame):
+        def handle_exit(self, sig, frame) -> None:
             running.stop()
             super().handle_exit(sig, frame)
 
     return StudioServer(config)
 
 
-def run_studio(args, console):
+def run_studio(args, console) -> int:
     import socket
     import threading
     import webbrowser

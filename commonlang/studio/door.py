@@ -60,7 +60,7 @@ class Door:
     without the token (403, nothing else happens); a first visit with `?token=`
     gets the cookie that lets the page's later requests and its websocket in."""
 
-    def __init__(self, app, port_of, token: str):
+    def __init__(self, app, port_of, token: str) -> None:
         if not token:
             raise ValueError("the studio needs a token")
         self.app = app
@@ -112,7 +112,7 @@ class Door:
         cookie = (f"{cookie_name(self.port_of())}={self.token}; Path=/; HttpOnly; "
                   f"SameSite=Strict").encode("latin-1")
 
-        async def sending(message):
+        async def sending(message) -> None:
             if message["type"] == "http.response.start":
                 message = {**message, "headers": [*message.get("headers", []),
                                                   (b"set-cookie", cookie)]}

@@ -25,7 +25,7 @@ class FolderError(Exception):
 
 
 class Folder:
-    def __init__(self, root):
+    def __init__(self, root) -> None:
         self.root = Path(root).resolve()
 
     def resolve(self, name, suffix=SCRIPT_SUFFIX) -> Path:

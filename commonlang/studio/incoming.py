@@ -22,7 +22,7 @@ MAX_DEPTH = 400
 class RequestError(Exception):
     """A request the studio refuses; `status` is the HTTP status to answer with."""
 
-    def __init__(self, status, message):
+    def __init__(self, status, message) -> None:
         super().__init__(message)
         self.status = status
 

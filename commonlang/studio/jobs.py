@@ -18,7 +18,7 @@ from commonlang.exit_status import EXIT_OK, EXIT_USAGE, ending
 class _Lines:
     """A text stream that hands each complete line to `emit(stream, line)`."""
 
-    def __init__(self, emit, stream):
+    def __init__(self, emit, stream) -> None:
         self.emit, self.stream, self.pending = emit, stream, ""
 
     def write(self, text):
@@ -28,12 +28,12 @@ class _Lines:
             self.emit(self.stream, line)
         return len(text)
 
-    def flush(self):
+    def flush(self) -> None:
         if self.pending:
             self.emit(self.stream, self.pending)
             self.pending = ""
 
-    def isatty(self):
+    def isatty(self) -> bool:
         return False
 
 

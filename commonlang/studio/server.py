@@ -201,7 +201,7 @@ def create_app(root, first_file=None, port_of=lambda: 8000, *, token: str,
                     elif kind in ("build", "flash"):
                         queue: asyncio.Queue[tuple[str, str]] = asyncio.Queue()
 
-                        def emit(stream, line, queue=queue):
+                        def emit(stream, line, queue=queue) -> None:
                             loop.call_soon_threadsafe(queue.put_nowait, (stream, line))
                         job = asyncio.ensure_future(asyncio.to_thread(command, data, emit))
                         while not (job.done() and queue.empty()):

@@ -28,7 +28,7 @@ class Stopping(Exception):
 class Jobs:
     """The studio's running jobs, counted, and the switch that ends them."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.stopping = threading.Event()
         self._running = 0
         self._lock = threading.Lock()
@@ -52,7 +52,7 @@ class Jobs:
         with self._lock:
             return self._running
 
-    def stop(self, on_done=None):
+    def stop(self, on_done=None) -> None:
         """Refuse new jobs and end the running ones' processes, in a thread of its
         own (this is called from a signal handler); `on_done()` once none runs."""
         if self.stopping.is_set():
@@ -61,7 +61,7 @@ class Jobs:
         threading.Thread(target=self._end_all, args=(on_done,), name="colc-studio-stop",
                          daemon=True).start()
 
-    def _end_all(self, on_done):
+    def _end_all(self, on_done) -> None:
         end_children()
         with self._lock:
             while self._running:
@@ -84,7 +84,7 @@ def _in_session(process, session) -> bool:
         return False
 
 
-def end_children(grace_s=GRACE_S):
+def end_children(grace_s=GRACE_S) -> None:
     """Terminate every process below this one in its session (the whole tree,
     gathered first: a child's own children would be orphaned, not ended, by ending
     it first), then kill those still alive after `grace_s`. A browser colc opened

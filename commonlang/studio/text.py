@@ -106,9 +106,9 @@ def _extra(block):
 
 
 class _Printer:
-    def __init__(self, indent):
+    def __init__(self, indent) -> None:
         self.indent = indent
-        self.lines = []
+        self.lines: list[str] = []
         self.depth = 0
         self.out = Printed("")
 
@@ -126,17 +126,17 @@ class _Printer:
         self.lines.extend(rest)
         return start
 
-    def blank(self):
+    def blank(self) -> None:
         if self.lines and self.lines[-1] != "":
             self.lines.append("")
 
-    def span(self, block, start, end=None):
+    def span(self, block, start, end=None) -> None:
         """Record a block's text from `start` to the end of the last line written."""
         if end is None:
             end = (len(self.lines), len(self.lines[-1]))
         self.out.spans[block["id"]] = (start[0], start[1], end[0], end[1])
 
-    def problem(self, block, message):
+    def problem(self, block, message) -> None:
         self.out.problems.append((block.get("id"), message))
 
     # ----- stacks -------------------------------------------------------------
@@ -153,7 +153,7 @@ class _Printer:
         self.out.text = "\n".join(self.lines) + "\n" if self.lines else ""
         return self.out
 
-    def sequence(self, blocks, allowed, where, write):
+    def sequence(self, blocks, allowed, where, write) -> None:
         first = True
         for block in blocks:
             kind = block.get("type")
@@ -173,7 +173,7 @@ class _Printer:
                 continue
             write(block, note or None)
 
-    def body(self, block, name, header, note):
+    def body(self, block, name, header, note) -> None:
         """`header {`, the statements of input `name` one level deeper, `}`."""
         self.line(header + " {", note=note)
         self.depth += 1
@@ -181,7 +181,7 @@ class _Printer:
                       self.statement)
         self.depth -= 1
 
-    def top_block(self, block, note):
+    def top_block(self, block, note) -> None:
         if block["type"] == "cl_script":
             pairs = [f"({_field(t, 'KIND')}, {_field(t, 'CONFIG')})"
                      for t in _chain(_input(block, "TARGETS")) if t.get("type") == "cl_target"]
@@ -205,12 +205,12 @@ class _Printer:
         self.line("}")
         self.span(block, start)
 
-    def meta_decl(self, decl, note):
+    def meta_decl(self, decl, note) -> None:
         at = self.line(f"meta {_field(decl, 'TYPE', 'void')} {_field(decl, 'NAME')}"
                        f"({_field(decl, 'PARAMS')});", note=note)
         self.span(decl, at)
 
-    def member(self, block, note):
+    def member(self, block, note) -> None:
         if block["type"] == "cl_world":
             start = self.line("world {", note=note)
             self.depth += 1
@@ -235,7 +235,7 @@ class _Printer:
         self.line("}")
         self.span(block, start)
 
-    def world_entry(self, block, note):
+    def world_entry(self, block, note) -> None:
         start = (len(self.lines) + 1, len(self.indent * self.depth) + 1)
         if block["type"] == "cl_objects":
             names = _names(_field(block, "NAMES"))
@@ -247,7 +247,7 @@ class _Printer:
             return
         self.simple(block, _fact_text(block), [], ";", note, start)
 
-    def goal(self, block, note, start):
+    def goal(self, block, note, start) -> None:
         """`achieve f && g;` or `observe [!]f;`, with each fact block's span; the
         empty sockets are left out (a fact has no default), the statement too when
         none is filled."""
@@ -259,7 +259,8 @@ class _Printer:
             facts = [_input(block, "FACT")]
             holds = _field(block, "HOLDS", "true").lower() != "false"
             head = "observe " if holds else "observe !"
-        parts = []
+        # text pieces, each a fact's with its (block id, start, end) spans
+        parts: list[str | tuple[str, list[tuple[str, int, int]]]] = []
         for fact in (f for f in facts if f is not None):
             if fact.get("type") != "cl_fact":
                 self.problem(fact, "this block is not a fact; it was left out")
@@ -276,7 +277,7 @@ class _Printer:
 
     # ----- statements -----------------------------------------------------------
 
-    def simple(self, block, head, parts, tail, note, start):
+    def simple(self, block, head, parts, tail, note, start) -> None:
         """One line: `head`, the expressions `parts` written as they come, `tail`."""
         text, spans = head, []
         for part in parts:
@@ -292,7 +293,7 @@ class _Printer:
             self.out.spans[block_id] = (line, col + a, line, col + b - 1)
         self.span(block, start)
 
-    def statement(self, block, note):
+    def statement(self, block, note) -> None:
         start = (len(self.lines) + 1, len(self.indent * self.depth) + 1)
         kind = block["type"]
         if kind in ("cl_var", "cl_assign", "cl_incr", "cl_call_stmt", "cl_return"):
@@ -353,10 +354,10 @@ class _Printer:
         # header_parts records the part's own span when it writes the line
         return [("__start__", block["id"]), head] + parts + [("__end__", block["id"])]
 
-    def header_with_expr(self, head, expr, tail, note):
+    def header_with_expr(self, head, expr, tail, note) -> None:
         self.header_parts([head, expr, tail], note)
 
-    def header_parts(self, parts, note):
+    def header_parts(self, parts, note) -> None:
         """A compound statement's first line, ending in `{`, with its expressions'
         spans."""
         text, spans, opened = "", [], {}
@@ -375,7 +376,7 @@ class _Printer:
         for block_id, a, b in spans:
             self.out.spans[block_id] = (line, col + a, line, col + b - 1)
 
-    def inner(self, block, name):
+    def inner(self, block, name) -> None:
         self.depth += 1
         self.sequence(list(_chain(_input(block, name))), STATEMENTS, "among statements",
                       self.statement)
@@ -474,7 +475,7 @@ def _names(text):
     return [n.strip() for n in text.split(",") if n.strip()]
 
 
-def _fact_text(block):
+def _fact_text(block) -> str:
     return f"{_field(block, 'NAME')}({', '.join(_names(_field(block, 'ARGS')))})"
 
 

@@ -39,7 +39,7 @@ OBSTACLE_KEYS = ("x_mm", "y_mm")
 class ParameterError(ValueError):
     """A parameter that cannot be applied to the base scenario; says why."""
 
-    def __init__(self, parameter: Parameter, message: str):
+    def __init__(self, parameter: Parameter, message: str) -> None:
         super().__init__(message)
         self.parameter = parameter
 

@@ -22,7 +22,7 @@ def scenario_text(scenario: dict, comment: str = "") -> str:
     return "\n".join(lines).lstrip("\n") + "\n"
 
 
-def _table(lines, path, table):
+def _table(lines, path, table) -> None:
     plain = {k: v for k, v in table.items() if not isinstance(v, dict)}
     if path and (plain or not any(isinstance(v, dict) for v in table.values())):
         lines.append("")

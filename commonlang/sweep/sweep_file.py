@@ -72,7 +72,7 @@ def load_sweep(path) -> Sweep:
     places = KeyPlaces(text)
     problems = []
 
-    def problem(message, place: Place, notes=(), code="E1102"):
+    def problem(message, place: Place, notes=(), code="E1102") -> None:
         problems.append(Diagnostic(Severity.ERROR, message, file, place.line, place.col,
                                    place.length, tuple(notes), code=code))
 

@@ -55,7 +55,7 @@ class CppBackend(Backend):
         if options.line_directives == "all":
             source = _c_path(options.source_path)
 
-            def script_line(line):
+            def script_line(line) -> str:
                 """A #line directive pointing at a statement's line in the script."""
                 return f'#line {line} "{source}"'
 

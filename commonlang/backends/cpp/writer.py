@@ -35,7 +35,7 @@ class CppWriter(Writer):
     TERMINATOR = ";"
 
     def __init__(self, types, line_directive=None, trace=False, printable=None,
-                 not_code=r"(?!)"):
+                 not_code=r"(?!)") -> None:
         super().__init__(types, trace)
         # what of native code is comments and literals (CppBackend.not_code)
         self.not_code = not_code
@@ -45,7 +45,7 @@ class CppWriter(Writer):
         # (printable.py): the template adds the join helpers when there are any
         self.printable = printable or {}
 
-    def control_escape(self, code):
+    def control_escape(self, code) -> str:
         return f"\\{code:03o}"   # octal: never swallows the next character
 
     def int_literal(self, value):
@@ -57,7 +57,7 @@ class CppWriter(Writer):
 
     # ----- expressions ------------------------------------------------------------
 
-    def default_reported(self, e):
+    def default_reported(self, e) -> str:
         return f'(colcTraceDefault(F("{e.metamethod}")), {self.literal(e)})'
 
     def expr_Call(self, e):
@@ -73,7 +73,7 @@ class CppWriter(Writer):
         numbers are printed as numbers, and no String is built (printable.py)."""
         pieces = []
 
-        def collect(node):
+        def collect(node) -> None:
             if isinstance(node, ir.Binary) and node.op == "+" and node.type == "string":
                 collect(node.left)
                 collect(node.right)
@@ -82,7 +82,7 @@ class CppWriter(Writer):
             elif isinstance(node, ir.Const) and node.type == "string" and \
                     not isinstance(node, ir.Default):
                 if node.value or not pieces:
-                    pieces.append(f"F({self.string_literal(node.value)})")
+                    pieces.append(f"F({self.string_literal(str(node.value))})")
             else:
                 pieces.append(self.expr(node))
 
@@ -127,10 +127,10 @@ class CppWriter(Writer):
 
     # ----- statements ------------------------------------------------------------
 
-    def simple_Declare(self, st):
+    def simple_Declare(self, st) -> str:
         return f"{self.type(st.type)} {st.name} = {self.expr(st.init)}"
 
-    def simple_Assign(self, st):
+    def simple_Assign(self, st) -> str:
         value = st.value
         if st.op == "+=" and isinstance(value, ir.ToString):
             value = value.operand
@@ -144,7 +144,7 @@ class CppWriter(Writer):
             return f"{st.name} {value.op}= {self.expr(value.right)}"
         return f"{st.name} {st.op} {self.expr(value)}"
 
-    def simple_Increment(self, st):
+    def simple_Increment(self, st) -> str:
         return f"{st.name}{'++' if st.delta > 0 else '--'}"
 
     def before_statement(self, st):
@@ -154,25 +154,25 @@ class CppWriter(Writer):
                 return [directive]
         return []
 
-    def skipped_reported(self, st):
+    def skipped_reported(self, st) -> str:
         return f'colcTraceSkipped(F("{st.metamethod}"))'
 
-    def if_header(self, condition):
+    def if_header(self, condition) -> str:
         return f"if ({condition}) {{"
 
-    def else_if_header(self, condition):
+    def else_if_header(self, condition) -> str:
         return f"}} else if ({condition}) {{"
 
-    def else_header(self):
+    def else_header(self) -> str:
         return "} else {"
 
-    def while_header(self, condition):
+    def while_header(self, condition) -> str:
         return f"while ({condition}) {{"
 
     def block_end(self):
         return ["}"]
 
-    def statement_For(self, st, depth, lines):
+    def statement_For(self, st, depth, lines) -> None:
         pad = INDENT * depth
         init = self.simple(st.init) if st.init is not None else ""
         cond = self.expr(st.condition) if st.condition is not None else ""
@@ -182,7 +182,7 @@ class CppWriter(Writer):
         lines.extend(self.block(st.body, depth + 1))
         lines.append(f"{pad}}}")
 
-    def statement_Block(self, st, depth, lines):
+    def statement_Block(self, st, depth, lines) -> None:
         pad = INDENT * depth
         lines.append(f"{pad}{{")
         lines.extend(self.block(st.body, depth + 1))

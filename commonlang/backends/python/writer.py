@@ -26,12 +26,12 @@ class PythonWriter(Writer):
     UNARY, ATOM = _NEG, _ATOM
     TRUE, FALSE = "True", "False"
 
-    def control_escape(self, code):
+    def control_escape(self, code) -> str:
         return f"\\x{code:02x}"
 
     # ----- expressions ------------------------------------------------------------
 
-    def default_reported(self, e):
+    def default_reported(self, e) -> str:
         return f'_colc_default("{e.metamethod}", {self.literal(e)})'
 
     def expr_ToString(self, e):
@@ -65,13 +65,13 @@ class PythonWriter(Writer):
 
     # ----- statements ------------------------------------------------------------
 
-    def simple_Declare(self, st):
+    def simple_Declare(self, st) -> str:
         return f"{st.name} = {self.expr(st.init)}"
 
-    def simple_Assign(self, st):
+    def simple_Assign(self, st) -> str:
         return f"{st.name} {st.op} {self.expr(st.value)}"
 
-    def simple_Increment(self, st):
+    def simple_Increment(self, st) -> str:
         return f"{st.name} {'+=' if st.delta > 0 else '-='} 1"
 
     def idle(self):
@@ -89,22 +89,22 @@ class PythonWriter(Writer):
     def after_simple(self, st, pad):
         return self._wrap_check(st, pad) if getattr(st, "wraps", False) else []
 
-    def skipped_reported(self, st):
+    def skipped_reported(self, st) -> str:
         return f'_colc_skipped("{st.metamethod}")'
 
-    def if_header(self, condition):
+    def if_header(self, condition) -> str:
         return f"if {condition}:"
 
-    def else_if_header(self, condition):
+    def else_if_header(self, condition) -> str:
         return f"elif {condition}:"
 
-    def else_header(self):
+    def else_header(self) -> str:
         return "else:"
 
-    def while_header(self, condition):
+    def while_header(self, condition) -> str:
         return f"while {condition}:"
 
-    def statement_For(self, st, depth, lines):
+    def statement_For(self, st, depth, lines) -> None:
         # for (init; cond; step) body  ==  init; while cond: body; step
         # (CommonLang has no 'continue', so the step always runs)
         pad = INDENT * depth
@@ -112,14 +112,14 @@ class PythonWriter(Writer):
             lines.append(pad + self.simple(st.init))
         cond = self.expr(st.condition) if st.condition is not None else "True"
         lines.append(f"{pad}while {cond}:")
-        body = []
+        body: list[str] = []
         for inner in st.body:
             self._statement(inner, depth + 1, body)
         if st.step is not None:
             self._statement(st.step, depth + 1, body)
         lines.extend(body or [INDENT * (depth + 1) + "pass"])
 
-    def statement_Block(self, st, depth, lines):
+    def statement_Block(self, st, depth, lines) -> None:
         # Python has no block scope; lowering already made local names unique
         for inner in st.body:
             self._statement(inner, depth, lines)

@@ -57,7 +57,7 @@ ACCESS_COST_MS = 0.1
 class Clock:
     """Simulated milliseconds since the program started."""
 
-    def __init__(self, end_ms, motors, lockstep=None):
+    def __init__(self, end_ms, motors, lockstep=None) -> None:
         self.now = 0.0
         self.end = end_ms
         self.motors = motors
@@ -76,7 +76,7 @@ class Clock:
             raise TimeUp()
         self._move_to(target)
 
-    def _move_to(self, target):
+    def _move_to(self, target) -> None:
         # motors may finish a timed run or reach a position on the way
         while True:
             due = [m.next_change() for m in self.motors]
@@ -103,16 +103,16 @@ class Motor:
 
     RUNNING = ("run-forever", "run-timed", "run-direct", "run-to-abs-pos", "run-to-rel-pos")
 
-    def __init__(self, spec, output):
+    def __init__(self, spec, output) -> None:
         self.port = spec["port"]
         self.max_speed = spec["max_speed"]
         self.count_per_rot = spec["count_per_rot"]
         self.output = output
-        self.clock = None
+        self.clock: Clock | None = None       # the run's, set before the program starts
         self.reset()
         self.reported_speed = 0.0
 
-    def reset(self):
+    def reset(self) -> None:
         self.attrs = {"speed_sp": "0", "duty_cycle_sp": "0", "time_sp": "0",
                       "position_sp": "0", "stop_action": "coast", "polarity": "normal",
                       "ramp_up_sp": "0", "ramp_down_sp": "0"}
@@ -120,7 +120,7 @@ class Motor:
         self.command = None
         self.speed = 0.0          # counts/s, in the motor's own (polarity) sense
         self.started = 0.0
-        self.target = None
+        self.target: float | None = None      # where a run-to command stops
         self.holding = False
 
     def files(self, driver):
@@ -147,7 +147,7 @@ class Motor:
             return "running" if self.command else ("holding" if self.holding else "")
         return self.attrs.get(name)
 
-    def write(self, name, value, now):
+    def write(self, name, value, now) -> None:
         if name == "command":
             self._command(value, now)
         else:
@@ -161,7 +161,7 @@ class Motor:
     def _clamped_speed(self):
         return max(-self.max_speed, min(self.max_speed, self._int("speed_sp")))
 
-    def _command(self, value, now):
+    def _command(self, value, now) -> None:
         self.started = now
         self.holding = False
         if value == "reset":
@@ -177,22 +177,23 @@ class Motor:
             self._set_speed(self._int("duty_cycle_sp") / 100.0 * self.max_speed, now)
         elif value in ("run-to-abs-pos", "run-to-rel-pos"):
             goal = self._int("position_sp")
-            self.target = goal if value == "run-to-abs-pos" else self.position + goal
+            target = goal if value == "run-to-abs-pos" else self.position + goal
+            self.target = target
             self.command = value
             speed = abs(self._clamped_speed())
-            self._set_speed(speed if self.target >= self.position else -speed, now)
+            self._set_speed(speed if target >= self.position else -speed, now)
 
-    def _stop(self, now):
+    def _stop(self, now) -> None:
         self.command = None
         self.target = None
         self.holding = self.attrs.get("stop_action") == "hold"
         self._set_speed(0.0, now)
 
-    def _set_speed(self, speed, now):
+    def _set_speed(self, speed, now) -> None:
         self.speed = float(speed)
         self._report(now)
 
-    def _report(self, now):
+    def _report(self, now) -> None:
         sign = -1.0 if self.attrs.get("polarity") == "inversed" else 1.0
         physical = self.speed * sign
         if physical != self.reported_speed:
@@ -209,14 +210,14 @@ class Motor:
             return self.clock.now + max(0.0, (self.target - self.position) / self.speed * 1000)
         return None
 
-    def advance(self, start, end):
+    def advance(self, start, end) -> None:
         self.position += self.speed * (end - start) / 1000.0
 
-    def settle(self, now):
+    def settle(self, now) -> None:
         if self.command == "run-timed" and now >= self.started + self._int("time_sp"):
             self._stop(now)
-        elif self.command in ("run-to-abs-pos", "run-to-rel-pos") and \
-                (self.speed == 0 or (self.target - self.position) * self.speed <= 1e-6):
+        elif self.command in ("run-to-abs-pos", "run-to-rel-pos") and self.target is not None \
+                and (self.speed == 0 or (self.target - self.position) * self.speed <= 1e-6):
             self.position = float(self.target)
             self._stop(now)
 
@@ -224,7 +225,7 @@ class Motor:
 class Sensor:
     """A lego-sensor: its mode, and value0 of that mode over time."""
 
-    def __init__(self, spec):
+    def __init__(self, spec) -> None:
         self.port = spec["port"]
         self.driver = spec["driver"]
         self.modes = spec["modes"]
@@ -232,7 +233,7 @@ class Sensor:
         self.values = {mode: (entry["decimals"], [p[0] for p in entry["points"]],
                               [p[1] for p in entry["points"]])
                        for mode, entry in spec["values"].items()}
-        self.clock = None
+        self.clock: Clock | None = None       # the run's, set before the program starts
 
     def files(self):
         return {"address": self.port, "driver_name": self.driver, "mode": self.mode,
@@ -253,11 +254,11 @@ class Sensor:
             return str(values[max(index, 0)])
         return None
 
-    def write(self, name, value, now):
+    def write(self, name, value, now) -> None:
         if name == "mode":
             self.mode = value
 
-    def change(self, t_ms, mode, value):
+    def change(self, t_ms, mode, value) -> None:
         """value0 of `mode` is `value` from t_ms on (the fleet's arena)."""
         if mode not in self.values:
             return
@@ -271,7 +272,7 @@ def sensor_changes(sensors):
     """The FleetLink's on_inputs: [t_ms, port, mode, value0] changes to the sensors."""
     by_port = {sensor.port: sensor for sensor in sensors}
 
-    def apply(changes):
+    def apply(changes) -> None:
         for t_ms, port, mode, value in changes:
             if port in by_port:
                 by_port[port].change(t_ms, mode, value)
@@ -292,7 +293,7 @@ def build_tree(root, motors, motor_specs, sensors):
     return paths
 
 
-def _write_files(folder, files):
+def _write_files(folder, files) -> None:
     os.makedirs(folder)
     for name, text in files.items():
         path = os.path.join(folder, name)
@@ -305,13 +306,13 @@ class VirtualPoll:
     """select.poll for the library's motor waits: a poll waits on the virtual clock,
     returning early when a motor's state changes."""
 
-    def __init__(self, clock):
+    def __init__(self, clock) -> None:
         self.clock = clock
 
-    def register(self, *args):
+    def register(self, *args) -> None:
         pass
 
-    def unregister(self, *args):
+    def unregister(self, *args) -> None:
         pass
 
     def poll(self, timeout=None):
@@ -323,7 +324,7 @@ class VirtualPoll:
         return []
 
 
-def install(clock, devices, output, root):
+def install(clock, devices, output, root) -> None:
     """Point python-ev3dev2 at the fake tree and put it and `time` on the clock."""
     os.environ["FAKE_SYS"] = "1"
     import ev3dev2
@@ -370,10 +371,10 @@ def install(clock, devices, output, root):
     time.monotonic = lambda: clock.now / 1000.0
     time.perf_counter = time.monotonic
     # (a stand-in with the register/poll the library's waits call, not a select.poll)
-    select.poll = lambda: VirtualPoll(clock)  # type: ignore[return-value]
+    select.poll = lambda: VirtualPoll(clock)  # type: ignore[misc,assignment,return-value]
 
 
-def main():
+def main() -> None:
     spec = json.loads(sys.stdin.readline())
     # keep the real stdout for the records; the program's fd 1 goes to stderr
     results = os.fdopen(os.dup(1), "w", buffering=1 << 16)

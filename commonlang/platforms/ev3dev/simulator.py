@@ -52,7 +52,7 @@ def run_ev3(output, robot, inputs, duration_ms: float):
     return run_events(output, robot, records, events, done.stderr)
 
 
-def _require_ev3dev2():
+def _require_ev3dev2() -> None:
     """Before the runner's process starts: without the library it would die with a
     traceback of its own (colc[sim] brings it)."""
     from commonlang.platform.extras import require

@@ -106,7 +106,7 @@ def migrate(paths, output_dir, kind_name=None, target=None, pairs=None) -> Migra
     return Migration(files, converter.reports, reporter.diagnostics, kept)
 
 
-def _check(rendered, files, secrets, reporter):
+def _check(rendered, files, secrets, reporter) -> None:
     """Every migrated file passes the schema and loads; no secret is left in any."""
     from lxml import etree
 

@@ -64,7 +64,7 @@ class Report:
     items: list[str] = field(default_factory=list)
     semicolons: int = 0     # C lines ended with `;`, counted rather than listed
 
-    def add(self, text, line=0):
+    def add(self, text, line=0) -> None:
         self.items.append(f"line {line}: {text}" if line else text)
 
 
@@ -82,7 +82,7 @@ class Converter:
     """Converts one batch of original files; problems go to `reporter`."""
 
     def __init__(self, olds, sources, reporter: Reporter, kind_name=None, target=None,
-                 pairs=None):
+                 pairs=None) -> None:
         self.olds = olds                    # [OldKind | OldConfig]
         self.sources = sources              # path -> SourceLines
         self.reporter = reporter
@@ -97,13 +97,13 @@ class Converter:
     # ----- helpers ----------------------------------------------------------------
 
     # E1005 / W1002: what of an original robot file cannot be carried over as it is
-    def error(self, path, line, message, needle="", notes=(), code="E1005"):
+    def error(self, path, line, message, needle="", notes=(), code="E1005") -> None:
         source = self.sources.get(path)
         col = source.column(line, needle) if source and line else 0
         self.reporter.error(message, str(path), line, col, max(1, len(needle)), notes=notes,
                             code=code)
 
-    def warning(self, path, line, message, needle="", notes=(), code="W1002"):
+    def warning(self, path, line, message, needle="", notes=(), code="W1002") -> None:
         source = self.sources.get(path)
         col = source.column(line, needle) if source and line else 0
         self.reporter.warning(message, str(path), line, col, max(1, len(needle)),
@@ -139,7 +139,7 @@ class Converter:
                    notes=["give the target: --target python_ev3 or --target python_pi"])
         return None
 
-    def _kind(self, old: OldKind):
+    def _kind(self, old: OldKind) -> None:
         report = Report(old.path)
         self.reports.append(report)
         if not _CAPITAL.match(old.name):
@@ -287,7 +287,7 @@ class Converter:
             return b.c_function(method.name, method.returns, method.params, lines), found
         return b.python_function(method.name, method.params, lines), found
 
-    def _metamethod(self, work, method):
+    def _metamethod(self, work, method) -> None:
         path = work.old.path
         if not _CAPITAL.match(method.name):
             self.error(path, method.line, f"metamethod '{method.name}' must start with a "
@@ -314,7 +314,7 @@ class Converter:
             ("pass" if work.language == "python" else ""),
             f"{method.name}({signature}) as the original {path.name} defined it"))
 
-    def _found(self, work, found, path, report=None):
+    def _found(self, work, found, path, report=None) -> None:
         """Turn found settings into parameters of the kind, and remember secrets."""
         for item in found:
             setting = SETTINGS[item.setting]
@@ -424,13 +424,13 @@ class Converter:
             taken[name] = True
         return new, old, report
 
-    def _needs_kind(self, old, kind_name, line):
+    def _needs_kind(self, old, kind_name, line) -> None:
         self.error(old.path, line, f"configuration '{old.name}' holds a secret or a network "
                    f"setting, which becomes a build parameter of robot kind '{kind_name}'; "
                    "that kind is not in this run", "",
                    notes=[f"give {kind_name}.xml in the same run"])
 
-    def _assignments(self, old, new, work, language, report):
+    def _assignments(self, old, new, work, language, report) -> None:
         texts = [text for _, text in new.helpers]
         if work:
             texts += [work.new.globals, work.new.setup] + \
@@ -439,6 +439,7 @@ class Converter:
             value = item.value
             if is_secret_word(item.word):
                 setting = setting_for(item.word)
+                assert setting is not None      # (a secret word always names one)
                 if work is None:
                     self._needs_kind(old, new.kind, item.line)
                     continue
@@ -471,7 +472,7 @@ class Converter:
             report.add(f"{len(old.assignments)} assignment{plural} -> <assign>s (names kept)")
         _semicolons(report)
 
-    def _unquote_word(self, word, new, work):
+    def _unquote_word(self, word, new, work) -> None:
         """A string literal that was just an assignment's word becomes its constant."""
         pattern = re.compile(rf"([\"']){re.escape(word)}\1")
         new.helpers = [(name, pattern.sub(word, text)) for name, text in new.helpers]
@@ -485,7 +486,7 @@ class Converter:
 
     # ----- python-ev3dev 1.x -----------------------------------------------------------
 
-    def _ev3dev2(self, work, configurations):
+    def _ev3dev2(self, work, configurations) -> None:
         """`import ev3dev.ev3 as ev3` has no python-ev3dev2 module: bind the names the
         bodies use from where python-ev3dev2 has them, in a class of that name."""
         alias = work.ev3_alias
@@ -501,7 +502,7 @@ class Converter:
                          "has no python-ev3dev2 counterpart colc knows: the lines using it are "
                          "kept, edit them in the migrated files", "<robot", code="W1003")
         work.new.imports = [imp for imp in work.new.imports if imp[0] != "ev3dev.ev3"]
-        by_module = {}
+        by_module: dict[str, list[str]] = {}
         for name in used:
             if name in where:
                 by_module.setdefault(where[name], []).append(name)
@@ -517,7 +518,7 @@ class Converter:
                         f"from python-ev3dev2 ({', '.join(by_module) or 'none used'})")
 
 
-def _semicolons(report):
+def _semicolons(report) -> None:
     if report.semicolons:
         report.add(f"{report.semicolons} C line{'s' if report.semicolons != 1 else ''} ended "
                    "with ';', as the original compiler ended them")
@@ -532,7 +533,7 @@ def _callees_first(converted):
              for name, (_, text) in names.items()}
     order, state = [], {}
 
-    def visit(name, stack):
+    def visit(name, stack) -> None:
         if state.get(name) == "done":
             return
         state[name] = "visiting"

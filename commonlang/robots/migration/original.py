@@ -84,7 +84,7 @@ class OldConfig:
 class SourceLines:
     """The lines of an input file, to point a message at a column."""
 
-    def __init__(self, text: str):
+    def __init__(self, text: str) -> None:
         self.lines = text.split("\n")
 
     def column(self, line: int, needle: str) -> int:
@@ -154,18 +154,18 @@ def read(path: Path, data: bytes, reporter: Reporter):
 class _Where:
     """Reports problems of one input file at the element's line and column."""
 
-    def __init__(self, path, source, reporter):
+    def __init__(self, path, source, reporter) -> None:
         self.path, self.source, self.reporter = path, source, reporter
         self.failed = False
 
     # E1007 / W1004: an original robot file that breaks the original format
-    def error(self, message, element, needle="", notes=(), code="E1007"):
+    def error(self, message, element, needle="", notes=(), code="E1007") -> None:
         self.failed = True
         line = element.sourceline or 0
         self.reporter.error(message, str(self.path), line, self.source.column(line, needle),
                             max(1, len(needle)), notes=notes, code=code)
 
-    def warning(self, message, element, needle="", code="W1004"):
+    def warning(self, message, element, needle="", code="W1004") -> None:
         line = element.sourceline or 0
         self.reporter.warning(message, str(self.path), line,
                               self.source.column(line, needle), max(1, len(needle)),

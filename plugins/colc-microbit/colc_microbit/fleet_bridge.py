@@ -12,11 +12,11 @@ from commonlang.platform.serial_line import escape, frame, unescape, unframe
 class FleetBridge:
     """The bridge between the program's serial line and the fleet's broker."""
 
-    def __init__(self, link, board):
+    def __init__(self, link, board) -> None:
         self.link, self.board = link, board
         self.connected = self.asked = False
         self.epoch = 0
-        self.messages = []          # (number, topic, payload) not yet taken
+        self.messages: list[tuple[int, str, str]] = []     # (number, topic, payload) not yet taken
         self.number = 0
 
     def handle(self, line: str) -> bool:
@@ -35,7 +35,7 @@ class FleetBridge:
                 self.link.send("publish", unescape(topic), unescape(payload))
         return True
 
-    def _poll(self, epoch, taken, topics):
+    def _poll(self, epoch, taken, topics) -> None:
         if not self.asked:
             self.asked = True
             self.link.send("connect")

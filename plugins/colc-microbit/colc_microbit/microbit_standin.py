@@ -33,7 +33,7 @@ def _at(points, now_ms):
 class Board:
     """The scenario the stand-in modules read, the clock they keep, the records."""
 
-    def __init__(self, clock, output, levels, echoes):
+    def __init__(self, clock, output, levels, echoes) -> None:
         self.clock, self.output = clock, output
         self.levels, self.echoes = levels, echoes
         self.uart_in = b""
@@ -48,7 +48,7 @@ class Board:
 
 
 class Pin:
-    def __init__(self, board, number):
+    def __init__(self, board, number) -> None:
         self.board, self.number = board, number
         self.value = 0
 
@@ -56,20 +56,20 @@ class Pin:
         self.board.clock.advance(COSTS_MS["pin"])
         return self.board.level(self.number)
 
-    def write_digital(self, value):
+    def write_digital(self, value) -> None:
         self.board.clock.advance(COSTS_MS["pin"])
         self.value = 1 if value else 0
 
     def read_analog(self):
         return 1023 * self.read_digital()
 
-    def write_analog(self, value):
+    def write_analog(self, value) -> None:
         self.write_digital(value)
 
-    def set_analog_period(self, period):
+    def set_analog_period(self, period) -> None:
         pass
 
-    def set_analog_period_microseconds(self, period):
+    def set_analog_period_microseconds(self, period) -> None:
         pass
 
     def is_touched(self):
@@ -77,7 +77,7 @@ class Pin:
 
 
 class Button:
-    def __init__(self, pin):
+    def __init__(self, pin) -> None:
         self.pin = pin
 
     def is_pressed(self):
@@ -91,13 +91,13 @@ class Button:
 
 
 class I2C:
-    def __init__(self, board):
+    def __init__(self, board) -> None:
         self.board = board
 
-    def init(self, freq=100000, sda=None, scl=None):
+    def init(self, freq=100000, sda=None, scl=None) -> None:
         pass
 
-    def write(self, address, data, repeat=False):
+    def write(self, address, data, repeat=False) -> None:
         board = self.board
         board.output.record("i2c", board.clock.now, address, list(data))
         board.clock.advance(COSTS_MS["i2c"])
@@ -111,22 +111,22 @@ class I2C:
 
 
 class Display:
-    def scroll(self, text, delay=150, wait=True, loop=False, monospace=False):
+    def scroll(self, text, delay=150, wait=True, loop=False, monospace=False) -> None:
         pass
 
-    def show(self, image, delay=400, wait=True, loop=False, clear=False):
+    def show(self, image, delay=400, wait=True, loop=False, clear=False) -> None:
         pass
 
-    def clear(self):
+    def clear(self) -> None:
         pass
 
-    def set_pixel(self, x, y, value):
+    def set_pixel(self, x, y, value) -> None:
         pass
 
-    def on(self):
+    def on(self) -> None:
         pass
 
-    def off(self):
+    def off(self) -> None:
         pass
 
 
@@ -134,10 +134,10 @@ class Uart:
     """The serial line: what the program writes with print() is on its stdout;
     what arrives (from a bridge) is read here."""
 
-    def __init__(self, board):
+    def __init__(self, board) -> None:
         self.board = board
 
-    def init(self, baudrate=9600, bits=8, parity=None, stop=1, tx=None, rx=None):
+    def init(self, baudrate=9600, bits=8, parity=None, stop=1, tx=None, rx=None) -> None:
         pass
 
     def any(self):
@@ -152,7 +152,7 @@ class Uart:
         at = self.board.uart_in.find(b"\n")
         return self.read(at + 1 if at >= 0 else None)
 
-    def write(self, data):
+    def write(self, data) -> None:
         print(data.decode() if isinstance(data, bytes) else data, end="")
 
 
@@ -160,7 +160,7 @@ def modules(board):
     """{name: module} of the firmware's modules on `board`."""
     clock = board.clock
 
-    def sleep_ms(ms):
+    def sleep_ms(ms) -> None:
         clock.advance(max(0, ms))
 
     def ticks_ms():

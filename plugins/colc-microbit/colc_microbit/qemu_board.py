@@ -54,7 +54,7 @@ def need_qemu():
 class Board:
     """One booted micro:bit; `with Board() as board:` stops QEMU at the end."""
 
-    def __init__(self, image: Path | None = None, raw: bool = True):
+    def __init__(self, image: Path | None = None, raw: bool = True) -> None:
         need_qemu()
         image = image or firmware_path()
         self.process = subprocess.Popen(
@@ -74,10 +74,10 @@ class Board:
     def __enter__(self):
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc) -> None:
         self.close()
 
-    def close(self):
+    def close(self) -> None:
         if self.process.poll() is None:
             self.process.kill()
         self.process.wait()
@@ -88,7 +88,7 @@ class Board:
             except OSError:
                 pass
 
-    def _write(self, data: bytes):
+    def _write(self, data: bytes) -> None:
         assert self.process.stdin is not None           # (stdin=PIPE)
         self.process.stdin.write(data)
         self.process.stdin.flush()
@@ -138,7 +138,7 @@ class Board:
                              f"the firmware's serial buffer")
         self._write(command)
 
-    def restart(self):
+    def restart(self) -> None:
         """Restart MicroPython (a soft reset from the friendly REPL: the files
         stay), which runs main.py from a fresh heap as at power-on; read its output
         with read_some. The REPL that follows it is the friendly one (>>>)."""

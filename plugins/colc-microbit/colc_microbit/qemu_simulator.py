@@ -67,7 +67,7 @@ def needed_lines(standin: str, program: str) -> str:
     return "\n".join(kept) + "\n"
 
 
-def load_program(board: Board, text: str, spec: dict):
+def load_program(board: Board, text: str, spec: dict) -> None:
     """The stand-in with the run's spec, and the program as main.py, into the
     firmware's file system."""
     standin = needed_lines((BOARD / "colc_trace.py").read_text(encoding="utf-8"), text)

@@ -29,7 +29,7 @@ class Clock:
     """Simulated milliseconds since the program started; in a fleet it stops at
     every step boundary of the lockstep (python_runner.FleetLink.reach)."""
 
-    def __init__(self, end_ms, lockstep=None):
+    def __init__(self, end_ms, lockstep=None) -> None:
         self.now = 0.0
         self.end = end_ms
         self.over = False
@@ -47,7 +47,7 @@ class Clock:
             self.over = True
             raise TimeUp()
 
-    def _stand_at(self, t_ms):
+    def _stand_at(self, t_ms) -> None:
         self.now = max(self.now, t_ms)
 
 
@@ -55,7 +55,7 @@ def _int_keys(table):
     return {int(key): value for key, value in table.items()}
 
 
-def main():
+def main() -> None:
     spec = json.loads(sys.stdin.readline())
     # keep the real stdout for the records; the program's fd 1 goes to stderr
     results = os.fdopen(os.dup(1), "w", buffering=1 << 16)
@@ -72,7 +72,7 @@ def main():
         bridge = FleetBridge(link, board)
         console = builtins.print
 
-        def serial_print(*args, **kwargs):
+        def serial_print(*args, **kwargs) -> None:
             text = kwargs.get("sep", " ").join(str(a) for a in args)
             if not bridge.handle(text):
                 console(*args, **kwargs)
@@ -81,7 +81,8 @@ def main():
     # the tracing build imports the simulator's colc_trace and hands its hardware
     # to it: here the modules are stand-ins already, and the hooks run_program's
     sys.modules["colc_trace"] = types.ModuleType("colc_trace")
-    builtins._colc_hardware = lambda name, thing: thing
+    # (a hook of the program's, on builtins as the firmware's colc_trace puts it)
+    builtins._colc_hardware = lambda name, thing: thing  # type: ignore[attr-defined]
     reason, message, file, line = run_program(os.path.abspath(spec["program"]), clock,
                                               output,
                                               microbit_standin.COSTS_MS["line"])

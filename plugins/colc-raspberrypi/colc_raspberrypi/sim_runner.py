@@ -38,6 +38,8 @@ import json
 import os
 import sys
 import time
+from collections.abc import Callable
+from typing import Any
 
 from commonlang.platform.python_runner import Output, TimeUp, join_fleet, run_program
 
@@ -49,16 +51,16 @@ SPEED_OF_SOUND_M_S = 343.26
 class Clock:
     """Simulated milliseconds since the program started, with timed events."""
 
-    def __init__(self, end_ms, lockstep=None):
+    def __init__(self, end_ms, lockstep=None) -> None:
         self.lockstep = lockstep      # a FleetLink in a fleet, else None
         self.now = 0.0
         self.end = end_ms
         self.over = False
-        self.events = []
+        self.events: list[tuple[float, int, Callable[[], object]]] = []
         self.dispatching = False
         self.count = 0
 
-    def at(self, t_ms, action):
+    def at(self, t_ms, action) -> None:
         self.count += 1
         heapq.heappush(self.events, (t_ms, self.count, action))
 
@@ -80,7 +82,7 @@ class Clock:
             raise TimeUp()
         self.now = target
 
-    def _run_to(self, limit):
+    def _run_to(self, limit) -> None:
         """Deliver the timed events due by `limit`, then stand at it (or later, when
         a callback's own waits went past it)."""
         while self.events and self.events[0][0] <= limit:
@@ -100,13 +102,13 @@ class Clock:
 class Board:
     """What the scenario and the drive model see of the pins."""
 
-    def __init__(self, spec, clock, output):
+    def __init__(self, spec, clock, output) -> None:
         self.clock, self.output = clock, output
         self.inputs = {i["pin"]: i for i in spec["inputs"]}
         self.echoes = {e["trigger"]: e for e in spec["echoes"]}
         self.wheels = spec["wheels"]
         self.duties = {w["side"]: 0.0 for w in self.wheels}
-        self.pins = {}
+        self.pins: dict[int, Any] = {}      # pin number -> gpiozero's mock pin
 
     def level(self, number):
         """The scenario's level on an input pin now."""
@@ -118,7 +120,7 @@ class Board:
             value = pressed
         return (not value) if entry["active_low"] else bool(value)
 
-    def change(self, changes):
+    def change(self, changes) -> None:
         """The fleet's arena: input pins and echo distances from a time on."""
         for t_ms, what, number, value in changes:
             table = self.inputs if what == "pin" else self.echoes
@@ -129,7 +131,7 @@ class Board:
                     at -= 1
                 points.insert(at, [t_ms, value])
 
-    def changed(self, number, old, new):
+    def changed(self, number, old, new) -> None:
         self.output.record("pin", self.clock.now, number, new)
         if any(number in (w["enable"], w["forward"], w["backward"]) for w in self.wheels):
             self._wheels()
@@ -141,7 +143,7 @@ class Board:
         pin = self.pins.get(number)
         return float(pin._state) if pin is not None and pin.function == "output" else 0.0
 
-    def _wheels(self):
+    def _wheels(self) -> None:
         for wheel in self.wheels:
             enable = 1.0 if wheel["enable"] is None else self._state(wheel["enable"])
             forward = None if wheel["forward"] is None else self._state(wheel["forward"])
@@ -155,7 +157,7 @@ class Board:
                 self.duties[wheel["side"]] = duty
                 self.output.record("duty", self.clock.now, wheel["side"], duty)
 
-    def _echo(self, echo):
+    def _echo(self, echo) -> None:
         distance_cm = echo["points"][0][1]
         for t_ms, value in echo["points"]:
             if t_ms > self.clock.now:
@@ -170,7 +172,7 @@ class Board:
         self.clock.at(fall, pin.drive_low)
 
 
-def install(clock, board):
+def install(clock, board) -> None:
     """Put `time` and gpiozero's mock pins on the clock; gpiozero's default pin
     factory becomes a MockFactory of pins that tell `board` what happens."""
     start = time.time()
@@ -185,7 +187,7 @@ def install(clock, board):
     mock.sleep = time.sleep
 
     class SimPin(mock.MockPWMPin):
-        def __init__(self, factory, info):
+        def __init__(self, factory, info) -> None:
             super().__init__(factory, info)
             self.gpio = int(info.name[len("GPIO"):]) if info.name.startswith("GPIO") else -1
             board.pins[self.gpio] = self
@@ -208,7 +210,7 @@ def install(clock, board):
     Device.pin_factory = mock.MockFactory(pin_class=SimPin)
 
 
-def main():
+def main() -> None:
     # one line: in a fleet, stdin then carries the coordinator's commands
     spec = json.loads(sys.stdin.readline())
     # keep the real stdout for the records; the program's fd 1 goes to stderr

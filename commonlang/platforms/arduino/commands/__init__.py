@@ -4,7 +4,7 @@
 from commonlang.platforms.arduino.commands import boards, bridge, monitor
 
 
-def register(sub):
+def register(sub) -> None:
     """Add the Arduino platform's subcommands."""
     for module in (boards, bridge, monitor):
         module.register(sub)

@@ -7,7 +7,7 @@ every `colc` invocation builds the whole argument parser.
 from __future__ import annotations
 
 
-def register(sub):
+def register(sub) -> None:
     """Add the `ports` and `boards` subcommands to argparse subparsers `sub`."""
     ports = sub.add_parser("ports", help="list serial ports and the Arduino boards on them",
                            description="List serial ports with their USB VID:PID and the "
@@ -22,7 +22,7 @@ def register(sub):
     boards.set_defaults(func=run_boards)
 
 
-def _add_arduino_dir(parser):
+def _add_arduino_dir(parser) -> None:
     from commonlang.platforms.arduino.upload.deployer import ARDUINO_CORE_OPTIONS
 
     for option in ARDUINO_CORE_OPTIONS:          # the same as colc flash's

@@ -8,7 +8,7 @@ from commonlang.platform.errors import UsageError
 from commonlang.platform.options import add_baud_option, add_duration_option, add_port_option
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("bridge", help="relay MQTT between a board's serial port and a broker",
                        description="Relay between a board's serial line (the @mqtt line "
                                    "protocol of the Shield-Bot kind) and an MQTT broker, "
@@ -34,7 +34,7 @@ def register(sub):
     p.set_defaults(func=run_bridge, failed_note=None)
 
 
-def run_bridge(args, console):
+def run_bridge(args, console) -> int:
     from commonlang.platform.bridge import Bridge, BridgeError, parse_broker
 
     try:
@@ -48,7 +48,7 @@ def run_bridge(args, console):
 
         port = choose_port("auto")
 
-    def show(line):
+    def show(line) -> None:
         console.info(line)
         sys.stdout.flush()
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 from commonlang.platform.options import add_baud_option, add_duration_option, add_port_option
 
 
-def register(sub):
+def register(sub) -> None:
     p = sub.add_parser("monitor", help="print what a board sends on its serial port",
                        description="Open a serial port and print what arrives, until "
                                    "Ctrl-C (or --duration).")
@@ -18,7 +18,7 @@ def register(sub):
     p.set_defaults(func=run_monitor, failed_note=None)
 
 
-def run_monitor(args, console):
+def run_monitor(args, console) -> int:
     import sys
     import time
 

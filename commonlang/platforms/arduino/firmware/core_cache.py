@@ -133,7 +133,7 @@ def core_build(profile: BoardProfile, flags: BuildFlags, tools: AvrToolchain,
     return _entry(final, built_now=True)
 
 
-def _remove_abandoned_scratch(root: Path):
+def _remove_abandoned_scratch(root: Path) -> None:
     """Scratch folders of builds that were killed; an hour is far longer than any build."""
     limit = time.time() - 3600
     for path in root.glob(".*"):

@@ -58,7 +58,7 @@ def parse_gcc_output(text: str) -> list[Diagnostic]:
     context: list[tuple[str, str]] = []
     includes: list[str] = []       # the include chain of the next message
 
-    def add(severity, message, file="", line=0, col=0):
+    def add(severity, message, file="", line=0, col=0) -> None:
         # A note explains the message before it, so it needs no context of its own.
         notes = tuple(includes)
         if severity is not Severity.NOTE:

@@ -25,7 +25,7 @@ from commonlang.platform.bridge import Bridge, BrokerAddress
 from commonlang.platform.drive_model import PULSE_HOLD_MS, servo_speed
 from commonlang.platform.errors import firmware_error
 from commonlang.platform.runner_member import stop_child
-from commonlang.platform.simulator import FleetMember
+from commonlang.platform.simulator import Delivery, FleetMember
 from commonlang.platform.trace import Event, string_literal
 from commonlang.platforms.arduino.simavr.firmware_run import (
     _MIN_SPEED,
@@ -42,7 +42,7 @@ STARTUP_S = 60.0        # a first run builds the core and the harness
 class VirtualSerial:
     """The bridge's end of the board's serial line."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.from_board = bytearray()
         self.to_board = bytearray()
         self.held = False          # while the bridge only serves its broker side
@@ -58,7 +58,7 @@ class VirtualSerial:
         self.to_board += data
         return len(data)
 
-    def close(self):
+    def close(self) -> None:
         pass
 
     def take(self) -> bytes:
@@ -70,15 +70,15 @@ class VirtualSerial:
 class BridgeNetwork:
     """The network under the bridge's paho stand-in: traffic at the board's time."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.now_ms = 0.0
-        self.traffic = []
-        self.pending = []          # Delivery, by time
+        self.traffic: list[tuple[float, str, tuple[object, ...]]] = []
+        self.pending: list[Delivery] = []      # by time
 
-    def send(self, op, *args):
+    def send(self, op: str, *args: object) -> None:
         self.traffic.append((self.now_ms, op, args))
 
-    def due(self):
+    def due(self) -> list[tuple[str, ...]]:
         due = [d for d in self.pending if d.t_ms <= self.now_ms]
         self.pending = [d for d in self.pending if d.t_ms > self.now_ms]
         return [(d.kind, d.topic, d.payload) if d.kind == "message" else (d.kind,)
@@ -88,7 +88,7 @@ class BridgeNetwork:
 class _ServoWatch:
     """One servo wheel's pulses as they come, for the arena."""
 
-    def __init__(self, side, wheel):
+    def __init__(self, side, wheel) -> None:
         self.side, self.wheel = side, wheel
         self.rise = None
         self.last_end = None
@@ -104,18 +104,18 @@ class _ServoWatch:
 
 
 class ArduinoFleetMember(FleetMember):
-    def __init__(self, output, robot, inputs, duration_ms, lockstep):
+    def __init__(self, output, robot, inputs, duration_ms, lockstep) -> None:
         self.output, self.robot, self.inputs = output, robot, inputs
         self.duration_ms, self.lockstep = duration_ms, lockstep
-        self.process = None
-        self.lines = []            # the harness's output, for avr._parse at the end
-        self.bridge_events = []
+        self.process: subprocess.Popen[bytes] | None = None
+        self.lines: list[str] = []         # the harness's output, for avr._parse at the end
+        self.bridge_events: list[Event] = []
         self._buffer = b""
-        self._sensed = []          # schedule lines for the next GO (the arena)
+        self._sensed: list[str] = []       # schedule lines for the next GO (the arena)
         self._wheel_lines = 0      # lines wheels() has looked at
         self._synced_ms = 0.0
 
-    def start(self):
+    def start(self) -> None:
         self.board = prepare(self.output, self.robot, self.inputs, self.duration_ms)
         self._folder = tempfile.TemporaryDirectory(prefix="colc-fleet-")
         firmware = build_firmware(self.output, self.board, self._folder.name)
@@ -153,12 +153,13 @@ class ArduinoFleetMember(FleetMember):
         self._deadline = time.monotonic() + STARTUP_S + \
             self.duration_ms / 1000.0 / _MIN_SPEED
 
-    def _bridge_said(self, text):
+    def _bridge_said(self, text) -> None:
         if text.startswith("colc bridge: "):
             self.bridge_events.append(Event(self.network.now_ms, "net", "bridge",
                                             string_literal(text[len("colc bridge: "):])))
 
-    def _command(self, text):
+    def _command(self, text) -> None:
+        assert self.process is not None and self.process.stdin is not None    # (started)
         try:
             self.process.stdin.write(text.encode())
             self.process.stdin.flush()
@@ -186,7 +187,7 @@ class ArduinoFleetMember(FleetMember):
                 if parts[:1] == [b"END"] and len(parts) == 3:
                     return self._traffic(), int(parts[1]) / self.board.cycles_per_ms
 
-    def _to_bridge(self, cycle):
+    def _to_bridge(self, cycle) -> None:
         """A line ended at `cycle`: the bridge first takes in what reached it from the
         broker by then, as a bridge that loops all the time would have, then reads it."""
         self.network.now_ms = cycle / self.board.cycles_per_ms
@@ -199,13 +200,13 @@ class ArduinoFleetMember(FleetMember):
         traffic, self.network.traffic = self.network.traffic, []
         return traffic
 
-    def go(self, deliveries):
+    def go(self, deliveries) -> None:
         self.network.pending.extend(deliveries)
         self.network.pending.sort(key=lambda d: d.t_ms)
         lines, self._sensed = "".join(self._sensed), []
         self._command(lines + "GO\n")
 
-    def sense(self, changes):
+    def sense(self, changes) -> None:
         for t_ms, sim_input, value in changes:
             port, bit = self.board.pins.port_bit(sim_input.pin, self.robot.kind_file)
             # active low: true drives the pin LOW, as in arduino.prepare
@@ -257,7 +258,7 @@ class ArduinoFleetMember(FleetMember):
         events, speeds = run_events(self.output, self.robot, self.board, run)
         return events[:-1] + self.bridge_events + events[-1:], speeds
 
-    def stop(self):
+    def stop(self) -> None:
         stop_child(self.process)
 
     def _read_line(self):

@@ -58,7 +58,7 @@ class AvrdudeDeployer(Deployer):
             return None
         return profile.flash_max, profile.ram_max
 
-    def check(self, output, program_path, settings):
+    def check(self, output, program_path, settings) -> None:
         from commonlang.platforms.arduino import board_profile
 
         # an unknown board fails here, before any program is written
@@ -71,7 +71,7 @@ class AvrdudeDeployer(Deployer):
         board = self.board(output, settings)
         progress(f"colc: compiling {sketch.name} for {board} with avr-gcc")
 
-        def steps(step, done, total):
+        def steps(step, done, total) -> None:
             # the slow steps (the core's first compile, the link) say when they start,
             # and a step of many files when it is through
             if done == 0 or done >= total > 1:
