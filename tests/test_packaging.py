@@ -96,7 +96,9 @@ def test_a_non_editable_install_finds_its_robot_library_and_doc_templates(tmp_pa
             # colc sweep's report
             "commonlang/sweep/report.html.jinja",
             # the VS Code extension's JavaScript, copied into its folder
-            "commonlang/editor/extension_src/extension.js"} <= names
+            "commonlang/editor/extension_src/extension.js",
+            # PEP 561: a plug-in's type checker reads the SDK's types
+            "commonlang/py.typed"} <= names
     site = tmp_path / "site"
     installed = subprocess.run(pip + ["install", "-q", "--no-deps", "--no-index", "--target",
                                       str(site), str(wheel)],

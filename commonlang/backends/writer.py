@@ -10,6 +10,7 @@ fills in the spellings its language needs; every writer gets the same tree.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import ClassVar
 
 from commonlang.middle import ir
@@ -35,11 +36,11 @@ class Writer:
     ESCAPES = {'"': '\\"', "\\": "\\\\", "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b",
                "\f": "\\f"}
 
-    def __init__(self, types, trace=False) -> None:
+    def __init__(self, types: Mapping[str, str], trace: bool = False) -> None:
         self.types = types
         self.trace = trace       # colc sim: metamethods report their calls
 
-    def type(self, name) -> str:
+    def type(self, name: str) -> str:
         return self.types[name]
 
     # ----- literals -------------------------------------------------------------
@@ -51,7 +52,7 @@ class Writer:
     def string_literal(self, value: str) -> str:
         return '"' + value.translate(self._escapes()) + '"'
 
-    def _escapes(self) -> dict:
+    def _escapes(self) -> dict[int, str]:
         """The str.translate table of string_literal (per writer class: the control
         escapes differ), built on first use: a Python loop over the characters took
         seconds for a literal of megabytes."""
@@ -76,56 +77,56 @@ class Writer:
 
     # ----- expressions ----------------------------------------------------------
 
-    def expr(self, e) -> str:
+    def expr(self, e: ir.Expression) -> str:
         return self._expr(e)[0]
 
-    def _expr(self, e):
+    def _expr(self, e: ir.Expression) -> tuple[str, int]:
         """(text, precedence) of an expression."""
         method = getattr(self, f"expr_{type(e).__name__}", None)
         if method is None:
             raise AssertionError(f"unknown IR expression {e!r}")
         return method(e)
 
-    def expr_Const(self, e):
+    def expr_Const(self, e: ir.Const) -> tuple[str, int]:
         text = self.literal(e)
         return text, (self.UNARY if text.startswith("-") else self.ATOM)
 
-    def expr_Default(self, e):
+    def expr_Default(self, e: ir.Default) -> tuple[str, int]:
         """A default value standing in for a metamethod the robot lacks; the
         simulator hears of it through `default_reported`."""
         if self.trace:
             return self.default_reported(e), self.ATOM
         return self.expr_Const(e)
 
-    def default_reported(self, e) -> str:
+    def default_reported(self, e: ir.Default) -> str:
         raise NotImplementedError
 
-    def expr_Var(self, e):
+    def expr_Var(self, e: ir.Var) -> tuple[str, int]:
         return e.name, self.ATOM
 
-    def expr_Call(self, e):
+    def expr_Call(self, e: ir.Call) -> tuple[str, int]:
         return f"{e.name}({', '.join(self.expr(a) for a in e.args)})", self.ATOM
 
     # ----- statements -----------------------------------------------------------
 
-    def simple(self, st) -> str:
+    def simple(self, st: ir.Statement) -> str:
         """A statement that can also stand in a for header (no terminator)."""
         method = getattr(self, f"simple_{type(st).__name__}", None)
         if method is None:
             raise AssertionError(f"not a simple statement: {st!r}")
         return method(st)
 
-    def simple_Evaluate(self, st) -> str:
+    def simple_Evaluate(self, st: ir.Evaluate) -> str:
         return self.expr(st.call)
 
-    def block(self, body, depth) -> list:
+    def block(self, body: list[ir.Statement], depth: int) -> list[str]:
         """The lines of the statements of a block, at `depth` levels."""
         lines: list[str] = []
         for st in body:
             self._statement(st, depth, lines)
         return lines
 
-    def _statement(self, st, depth, lines):
+    def _statement(self, st: ir.Statement, depth: int, lines: list[str]) -> None:
         lines.extend(self.before_statement(st))
         method = getattr(self, f"statement_{type(st).__name__}", None)
         if method is not None:
@@ -136,37 +137,37 @@ class Writer:
         else:
             raise AssertionError(f"unknown IR statement {st!r}")
 
-    def before_statement(self, st) -> list:
+    def before_statement(self, st: ir.Statement) -> list[str]:
         """Lines before a statement (C++: a #line directive)."""
         return []
 
-    def after_simple(self, st, pad) -> list:
+    def after_simple(self, st: ir.Statement, pad: str) -> list[str]:
         """Lines after a simple statement (Python: the wrap-around of `x++`)."""
         return []
 
-    def statement_Omitted(self, st, depth, lines) -> None:
+    def statement_Omitted(self, st: ir.Omitted, depth: int, lines: list[str]) -> None:
         # a call of a metamethod the robot lacks: nothing runs; the simulator is told
         if self.trace:
             lines.append(INDENT * depth + self.skipped_reported(st) + self.TERMINATOR)
 
-    def skipped_reported(self, st) -> str:
+    def skipped_reported(self, st: ir.Omitted) -> str:
         raise NotImplementedError
 
-    def statement_Idle(self, st, depth, lines) -> None:
+    def statement_Idle(self, st: ir.Idle, depth: int, lines: list[str]) -> None:
         lines.extend(INDENT * depth + line for line in self.idle())
 
-    def idle(self) -> list:
+    def idle(self) -> list[str]:
         """The lines of a loop body that only lets time pass (ir.Idle)."""
         raise NotImplementedError
 
-    def statement_Break(self, st, depth, lines) -> None:
+    def statement_Break(self, st: ir.Break, depth: int, lines: list[str]) -> None:
         lines.append(INDENT * depth + "break" + self.TERMINATOR)
 
-    def statement_Return(self, st, depth, lines) -> None:
+    def statement_Return(self, st: ir.Return, depth: int, lines: list[str]) -> None:
         value = "" if st.value is None else " " + self.expr(st.value)
         lines.append(INDENT * depth + "return" + value + self.TERMINATOR)
 
-    def statement_If(self, st, depth, lines) -> None:
+    def statement_If(self, st: ir.If, depth: int, lines: list[str]) -> None:
         """if / else if ... / else: an else holding only an if continues the chain."""
         pad = INDENT * depth
         lines.append(pad + self.if_header(self.expr(st.condition)))
@@ -184,24 +185,24 @@ class Writer:
             lines.extend(pad + end for end in self.block_end())
             break
 
-    def statement_While(self, st, depth, lines) -> None:
+    def statement_While(self, st: ir.While, depth: int, lines: list[str]) -> None:
         pad = INDENT * depth
         lines.append(pad + self.while_header(self.expr(st.condition)))
         lines.extend(self.block(st.body, depth + 1))
         lines.extend(pad + end for end in self.block_end())
 
-    def if_header(self, condition) -> str:
+    def if_header(self, condition: str) -> str:
         raise NotImplementedError
 
-    def else_if_header(self, condition) -> str:
+    def else_if_header(self, condition: str) -> str:
         raise NotImplementedError
 
     def else_header(self) -> str:
         raise NotImplementedError
 
-    def while_header(self, condition) -> str:
+    def while_header(self, condition: str) -> str:
         raise NotImplementedError
 
-    def block_end(self) -> list:
+    def block_end(self) -> list[str]:
         """The lines that close a block (none where indentation does)."""
         return []

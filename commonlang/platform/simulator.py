@@ -40,7 +40,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.platform.sim_robot import InputValue, SimInput, SimRobot, Timeline
+from commonlang.platform.sim_robot import SimRobot, Timeline
 from commonlang.platform.trace import (
     DEFAULTED,
     SKIPPED,
@@ -150,15 +150,6 @@ class FleetMember(Protocol):
     def finish(self) -> tuple[list[Event], Speeds]: ...
 
     def stop(self) -> None: ...
-
-
-class ArenaMember(FleetMember, Protocol):
-    """A fleet member that takes part in a scenario's arena (FleetMember's wheels
-    and sense)."""
-
-    def wheels(self) -> list[tuple[float, str, float]]: ...
-
-    def sense(self, changes: Sequence[tuple[float, SimInput, InputValue]]) -> None: ...
 
 
 def input_events(robot: SimRobot, inputs: Inputs, duration_ms: float) -> list[Event]:

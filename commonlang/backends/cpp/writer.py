@@ -9,10 +9,12 @@ comparison whose left side is a literal or an int starts with `String(...)`, sin
 from __future__ import annotations
 
 import dataclasses
+from typing import TypeGuard
 
 from commonlang.backends.cpp.printable import printing_body
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
+from commonlang.robots.model import Constant, MetamethodImpl, Parameter
 
 _PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4, ">=": 4,
                "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
@@ -21,7 +23,7 @@ _UNARY, _ATOM = 7, 8
 _CHECKED = {"/": "colcDiv", "%": "colcMod"}
 
 
-def _updates(name, value) -> bool:
+def _updates(value: ir.Expression, name: str) -> TypeGuard[ir.Binary]:
     """Whether `value` is `name OP e` for an int OP that C++ can spell `name OP= e`."""
     return isinstance(value, ir.Binary) and value.type == "int" and not value.line and \
         value.op in ("+", "-", "*", "/") and isinstance(value.left, ir.Var) and \
@@ -45,10 +47,10 @@ class CppWriter(Writer):
         # (printable.py): the template adds the join helpers when there are any
         self.printable = printable or {}
 
-    def control_escape(self, code) -> str:
+    def control_escape(self, code: int) -> str:
         return f"\\{code:03o}"   # octal: never swallows the next character
 
-    def int_literal(self, value):
+    def int_literal(self, value: int) -> str:
         if value == -(2 ** 31):
             # (2147483648 alone does not fit; `-2147483647L - 1` would be 64 bits where a
             # long is, and take the arithmetic around it out of 32 bits with it)
@@ -57,10 +59,10 @@ class CppWriter(Writer):
 
     # ----- expressions ------------------------------------------------------------
 
-    def default_reported(self, e) -> str:
+    def default_reported(self, e: ir.Default) -> str:
         return f'(colcTraceDefault(F("{e.metamethod}")), {self.literal(e)})'
 
-    def expr_Call(self, e):
+    def expr_Call(self, e: ir.Call) -> tuple[str, int]:
         joined = self.printable.get(e.name)
         if not joined:
             return super().expr_Call(e)
@@ -68,7 +70,7 @@ class CppWriter(Writer):
                 for i, a in enumerate(e.args)]
         return f"{e.name}({', '.join(args)})", _ATOM
 
-    def printable_text(self, e) -> str:
+    def printable_text(self, e: ir.Expression) -> str:
         """A string argument as its pieces, printed in turn: literals stay in flash,
         numbers are printed as numbers, and no String is built (printable.py)."""
         pieces = []
@@ -92,19 +94,19 @@ class CppWriter(Writer):
             text = f"colcJoin({piece}, {text})"
         return text
 
-    def expr_ToString(self, e):
+    def expr_ToString(self, e: ir.ToString) -> tuple[str, int]:
         return f"String({self.expr(e.operand)})", _ATOM
 
-    def expr_Wrap(self, e):
+    def expr_Wrap(self, e: ir.Wrap) -> tuple[str, int]:
         return self._expr(e.operand)     # the sketch's ints wrap already (-fwrapv)
 
-    def expr_Unary(self, e):
+    def expr_Unary(self, e: ir.Unary) -> tuple[str, int]:
         text, prec = self._expr(e.operand)
         if prec < _UNARY or (e.op == "-" and text.startswith("-")):
             text = f"({text})"
         return f"{e.op}{text}", _UNARY
 
-    def expr_Binary(self, e):
+    def expr_Binary(self, e: ir.Binary) -> tuple[str, int]:
         if e.line and e.op in _CHECKED:
             args = f"{self.expr(e.left)}, {self.expr(e.right)}, {e.line}"
             return f"{_CHECKED[e.op]}({args})", _ATOM
@@ -127,10 +129,10 @@ class CppWriter(Writer):
 
     # ----- statements ------------------------------------------------------------
 
-    def simple_Declare(self, st) -> str:
+    def simple_Declare(self, st: ir.Declare) -> str:
         return f"{self.type(st.type)} {st.name} = {self.expr(st.init)}"
 
-    def simple_Assign(self, st) -> str:
+    def simple_Assign(self, st: ir.Assign) -> str:
         value = st.value
         if st.op == "+=" and isinstance(value, ir.ToString):
             value = value.operand
@@ -139,40 +141,40 @@ class CppWriter(Writer):
             # the core's String::concat reads its argument after moving its own
             # buffer: `s += s` reads freed memory (found by tests/differential)
             return f"{st.name} = {st.name} + {st.name}"
-        if st.op == "=" and _updates(st.name, value):
+        if st.op == "=" and _updates(value, st.name):
             # x = x / 2 (lowered from x /= 2) reads better as written
             return f"{st.name} {value.op}= {self.expr(value.right)}"
         return f"{st.name} {st.op} {self.expr(value)}"
 
-    def simple_Increment(self, st) -> str:
+    def simple_Increment(self, st: ir.Increment) -> str:
         return f"{st.name}{'++' if st.delta > 0 else '--'}"
 
-    def before_statement(self, st):
-        if self.line_directive is not None and getattr(st, "line", 0):
+    def before_statement(self, st: ir.Statement) -> list[str]:
+        if self.line_directive is not None and st.line:
             directive = self.line_directive(st.line)
             if directive:
                 return [directive]
         return []
 
-    def skipped_reported(self, st) -> str:
+    def skipped_reported(self, st: ir.Omitted) -> str:
         return f'colcTraceSkipped(F("{st.metamethod}"))'
 
-    def if_header(self, condition) -> str:
+    def if_header(self, condition: str) -> str:
         return f"if ({condition}) {{"
 
-    def else_if_header(self, condition) -> str:
+    def else_if_header(self, condition: str) -> str:
         return f"}} else if ({condition}) {{"
 
     def else_header(self) -> str:
         return "} else {"
 
-    def while_header(self, condition) -> str:
+    def while_header(self, condition: str) -> str:
         return f"while ({condition}) {{"
 
-    def block_end(self):
+    def block_end(self) -> list[str]:
         return ["}"]
 
-    def statement_For(self, st, depth, lines) -> None:
+    def statement_For(self, st: ir.For, depth: int, lines: list[str]) -> None:
         pad = INDENT * depth
         init = self.simple(st.init) if st.init is not None else ""
         cond = self.expr(st.condition) if st.condition is not None else ""
@@ -182,7 +184,7 @@ class CppWriter(Writer):
         lines.extend(self.block(st.body, depth + 1))
         lines.append(f"{pad}}}")
 
-    def statement_Block(self, st, depth, lines) -> None:
+    def statement_Block(self, st: ir.Block, depth: int, lines: list[str]) -> None:
         pad = INDENT * depth
         lines.append(f"{pad}{{")
         lines.extend(self.block(st.body, depth + 1))
@@ -190,11 +192,11 @@ class CppWriter(Writer):
 
     # ----- declarations -------------------------------------------------------------
 
-    def signature(self, name, return_type, params) -> str:
+    def signature(self, name: str, return_type: str, params: list[tuple[str, str]]) -> str:
         args = ", ".join(f"{self.type(t)} {n}" for n, t in params)
         return f"{self.type(return_type)} {name}({args})"
 
-    def metamethod_signature(self, impl) -> str:
+    def metamethod_signature(self, impl: MetamethodImpl) -> str:
         """A metamethod's C++ signature; one that only prints a string parameter is a
         template over its type (a piece or a ColcJoin of pieces: printable.py)."""
         joined = self.printable.get(impl.name, ())
@@ -216,27 +218,28 @@ class CppWriter(Writer):
         return dataclasses.replace(impl.body, text=printing_body(impl.body.text, names,
                                                                  self.not_code))
 
-    def constant(self, c) -> str:
+    def constant(self, c: Constant) -> str:
         """A robot configuration <assign> as a C++ constant."""
         if c.type == "native":
             return f"#define {c.name} {c.value}"
         if c.type == "string":
-            return f"const char *const {c.name} = {self.string_literal(c.value)};"
+            return f"const char *const {c.name} = {self.string_literal(str(c.value))};"
         if c.type == "boolean":
             value = "true" if c.value else "false"
         else:
-            value = self.int_literal(c.value)
+            value = self.int_literal(int(c.value))
         return f"const {self.type(c.type)} {c.name} = {value};"
 
-    def parameter(self, parameter, value) -> str:
+    def parameter(self, parameter: Parameter, value: int | bool | str | None) -> str:
         """A build parameter as a constant (value None: the type's default)."""
         if parameter.type == "string":
-            return f"const char *const {parameter.name} = {self.string_literal(value or '')};"
+            return (f"const char *const {parameter.name} = "
+                    f"{self.string_literal(str(value or ''))};")
         if parameter.type == "boolean":
             return f"const bool {parameter.name} = {'true' if value else 'false'};"
-        return f"const {self.type('int')} {parameter.name} = {self.int_literal(value or 0)};"
+        return f"const {self.type('int')} {parameter.name} = {self.int_literal(int(value or 0))};"
 
-    def trace_call(self, impl) -> str:
+    def trace_call(self, impl: MetamethodImpl) -> str:
         """Lines that report a metamethod call on the trace channel (for `colc sim`):
         `M<Name>`, then a space and each argument in binary, then a newline
         (sim/trace.py reads it)."""
@@ -249,7 +252,7 @@ class CppWriter(Writer):
         lines.append(f"{pad}colcTrace.write('\\n');")
         return "\n".join(lines)
 
-    def idle(self):
+    def idle(self) -> list[str]:
         # the Arduino core calls loop() again and again: an empty one idles
         return ["// the script has no loop(): after its setup the robot idles "
                 "(docs/language.md#loop-and-setup)"]

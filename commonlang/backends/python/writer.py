@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
+from commonlang.robots.model import Constant, MetamethodImpl, Parameter
 
 _OR, _AND, _NOT, _COMPARE, _ADD, _MUL, _NEG, _ATOM = 1, 2, 3, 4, 5, 6, 7, 8
 _BINARY = {"||": ("or", _OR), "&&": ("and", _AND),
@@ -26,21 +27,21 @@ class PythonWriter(Writer):
     UNARY, ATOM = _NEG, _ATOM
     TRUE, FALSE = "True", "False"
 
-    def control_escape(self, code) -> str:
+    def control_escape(self, code: int) -> str:
         return f"\\x{code:02x}"
 
     # ----- expressions ------------------------------------------------------------
 
-    def default_reported(self, e) -> str:
+    def default_reported(self, e: ir.Default) -> str:
         return f'_colc_default("{e.metamethod}", {self.literal(e)})'
 
-    def expr_ToString(self, e):
+    def expr_ToString(self, e: ir.ToString) -> tuple[str, int]:
         return f"str({self.expr(e.operand)})", _ATOM
 
-    def expr_Wrap(self, e):
+    def expr_Wrap(self, e: ir.Wrap) -> tuple[str, int]:
         return f"_wrap({self.expr(e.operand)})", _ATOM
 
-    def expr_Unary(self, e):
+    def expr_Unary(self, e: ir.Unary) -> tuple[str, int]:
         text, prec = self._expr(e.operand)
         if e.op == "!":
             return (f"not {text}" if prec >= _NOT else f"not ({text})"), _NOT
@@ -48,7 +49,7 @@ class PythonWriter(Writer):
             text = f"({text})"
         return f"-{text}", _NEG
 
-    def expr_Binary(self, e):
+    def expr_Binary(self, e: ir.Binary) -> tuple[str, int]:
         if e.op in RUNTIME_FUNCTIONS:
             args = f"{self.expr(e.left)}, {self.expr(e.right)}"
             if e.line:
@@ -65,16 +66,16 @@ class PythonWriter(Writer):
 
     # ----- statements ------------------------------------------------------------
 
-    def simple_Declare(self, st) -> str:
+    def simple_Declare(self, st: ir.Declare) -> str:
         return f"{st.name} = {self.expr(st.init)}"
 
-    def simple_Assign(self, st) -> str:
+    def simple_Assign(self, st: ir.Assign) -> str:
         return f"{st.name} {st.op} {self.expr(st.value)}"
 
-    def simple_Increment(self, st) -> str:
+    def simple_Increment(self, st: ir.Increment) -> str:
         return f"{st.name} {'+=' if st.delta > 0 else '-='} 1"
 
-    def idle(self):
+    def idle(self) -> list[str]:
         # a sleep, not `pass`: loop() is called again at once, and a busy loop would
         # hold the brick's processor (and colc sim's virtual clock, which moves only
         # when the program waits); imported here, where no script name can shadow it
@@ -82,29 +83,30 @@ class PythonWriter(Writer):
                 "(docs/language.md#loop-and-setup)",
                 "import time", "time.sleep(0.1)"]
 
-    def block(self, body, depth) -> list:
+    def block(self, body: list[ir.Statement], depth: int) -> list[str]:
         """The lines of an indented block; `pass` when it would be empty."""
         return super().block(body, depth) or [INDENT * depth + "pass"]
 
-    def after_simple(self, st, pad):
-        return self._wrap_check(st, pad) if getattr(st, "wraps", False) else []
+    def after_simple(self, st: ir.Statement, pad: str) -> list[str]:
+        wraps = isinstance(st, (ir.Increment, ir.Assign)) and st.wraps
+        return self._wrap_check(st, pad) if wraps else []
 
-    def skipped_reported(self, st) -> str:
+    def skipped_reported(self, st: ir.Omitted) -> str:
         return f'_colc_skipped("{st.metamethod}")'
 
-    def if_header(self, condition) -> str:
+    def if_header(self, condition: str) -> str:
         return f"if {condition}:"
 
-    def else_if_header(self, condition) -> str:
+    def else_if_header(self, condition: str) -> str:
         return f"elif {condition}:"
 
     def else_header(self) -> str:
         return "else:"
 
-    def while_header(self, condition) -> str:
+    def while_header(self, condition: str) -> str:
         return f"while {condition}:"
 
-    def statement_For(self, st, depth, lines) -> None:
+    def statement_For(self, st: ir.For, depth: int, lines: list[str]) -> None:
         # for (init; cond; step) body  ==  init; while cond: body; step
         # (CommonLang has no 'continue', so the step always runs)
         pad = INDENT * depth
@@ -119,18 +121,21 @@ class PythonWriter(Writer):
             self._statement(st.step, depth + 1, body)
         lines.extend(body or [INDENT * (depth + 1) + "pass"])
 
-    def statement_Block(self, st, depth, lines) -> None:
+    def statement_Block(self, st: ir.Block, depth: int, lines: list[str]) -> None:
         # Python has no block scope; lowering already made local names unique
         for inner in st.body:
             self._statement(inner, depth, lines)
 
-    def _wrap_check(self, st, pad) -> list:
+    def _wrap_check(self, st: ir.Statement, pad: str) -> list[str]:
         """After `x++` or `x += 5`: the one bound the update can cross, and back into
         32 bits (two's complement) if it did."""
+        assert isinstance(st, (ir.Increment, ir.Assign))     # (the statements that wrap)
         if isinstance(st, ir.Increment):
             up = st.delta > 0
             fix = f"{st.name} = {'-0x80000000' if up else '0x7FFFFFFF'}"
         else:
+            # a `+=`/`-=` wraps only by a constant (lowering marks no other)
+            assert isinstance(st.value, ir.Const) and isinstance(st.value.value, int)
             up = (st.value.value >= 0) == (st.op == "+=")
             fix = f"{st.name} {'-=' if up else '+='} 0x100000000"
         test = f"{st.name} > 0x7FFFFFFF" if up else f"{st.name} < -0x80000000"
@@ -138,13 +143,13 @@ class PythonWriter(Writer):
 
     # ----- declarations -------------------------------------------------------------
 
-    def constant(self, c) -> str:
+    def constant(self, c: Constant) -> str:
         """A robot configuration <assign> as a module constant."""
         if c.type == "native":
             return f"{c.name} = {c.value}"
         return f"{c.name} = {self.literal(ir.Const(c.type, c.value))}"
 
-    def parameter(self, parameter, value) -> str:
+    def parameter(self, parameter: Parameter, value: int | bool | str | None) -> str:
         """A build parameter, read from COLC_<NAME> at run time, else the build value."""
         env = f"COLC_{parameter.name}"
         if parameter.type == "int":
@@ -153,9 +158,10 @@ class PythonWriter(Writer):
             default = "true" if value else "false"
             return (f'{parameter.name} = os.environ.get("{env}", "{default}").lower() in '
                     f'("1", "true", "yes")')
-        return f'{parameter.name} = os.environ.get("{env}", {self.string_literal(value or "")})'
+        return (f'{parameter.name} = os.environ.get("{env}", '
+                f'{self.string_literal(str(value or ""))})')
 
-    def trace_call(self, impl) -> str:
+    def trace_call(self, impl: MetamethodImpl) -> str:
         """A line that reports a metamethod call with its argument values to the
         simulator, which runs the program with `_colc_trace` defined
         (commonlang/platforms/ev3dev/runner.py): no printed text, so nothing the program prints can
@@ -163,7 +169,7 @@ class PythonWriter(Writer):
         args = "".join(f", {name}" for _, name in impl.params)
         return f'{INDENT}_colc_trace("{impl.name}"{args})'
 
-    def function(self, fn: ir.Function, prologue=None) -> str:
+    def function(self, fn: ir.Function, prologue: str | None = None) -> str:
         """A def; `prologue` is native code (already indented) run before the body."""
         lines = [f"def {fn.name}({', '.join(n for n, _ in fn.params)}):"]
         if fn.globals_written:
