@@ -15,7 +15,7 @@ import gc
 import os
 import re
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -27,9 +27,10 @@ from commonlang.backends.toolchain_check import check_natives, check_program
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.emit import write_files
 from commonlang.frontend import syntax
+from commonlang.frontend.check_memo import CheckMemo
 from commonlang.frontend.checker import CheckedProgram, check
 from commonlang.frontend.parser import parse
-from commonlang.frontend.source import read_source
+from commonlang.frontend.source import SourceFile, read_source
 from commonlang.middle import ir
 from commonlang.middle.lower import lower
 from commonlang.middle.lowering_warnings import warnings_despite_errors
@@ -98,7 +99,7 @@ class CompileResult:
 
 
 @contextmanager
-def collector_paused():
+def collector_paused() -> Iterator[None]:
     """Pause CPython's cyclic GC while compiling.
 
     A compile builds hundreds of thousands of small objects that all stay alive
@@ -115,7 +116,7 @@ def collector_paused():
 
 
 @contextmanager
-def deep_recursion(limit=20000):
+def deep_recursion(limit: int = 20000) -> Iterator[None]:
     """Let the recursive stages handle deeply nested expressions (e.g. a sum of a
     few thousand terms); a RecursionError beyond this is reported as an error."""
     previous = sys.getrecursionlimit()
@@ -126,7 +127,7 @@ def deep_recursion(limit=20000):
         sys.setrecursionlimit(previous)
 
 
-def target_choices(program) -> list:
+def target_choices(program: syntax.Program) -> list[str]:
     """How to name each target pair with --target: its configuration, or
     Script/Configuration when several scripts target that configuration."""
     pairs = [(s.name, p.config) for s in program.scripts for p in s.targets]
@@ -144,7 +145,8 @@ def _sorted(diagnostics):
     return sorted(diagnostics, key=lambda d: (d.file, d.line, d.col))
 
 
-def compile_file(path, options: CompileOptions = CompileOptions()) -> CompileResult:
+def compile_file(path: str | Path,
+                 options: CompileOptions = CompileOptions()) -> CompileResult:
     """Compile one file in memory; raises CompileError with every diagnostic."""
     with collector_paused(), deep_recursion():
         try:
@@ -208,8 +210,10 @@ class FrontEnd:
 _MAY_PLAN = re.compile(r"\b(?:achieve|observe|world)\b")
 
 
-def check_source(source, config_paths=(), environ=None, parser=parse,
-                 check_memo=None) -> FrontEnd:
+def check_source(source: SourceFile, config_paths: Iterable[str | Path] = (),
+                 environ: Mapping[str, str] | None = None,
+                 parser: Callable[[SourceFile, Reporter], syntax.Program] = parse,
+                 check_memo: CheckMemo | None = None) -> FrontEnd:
     """Parse, check and resolve the robots of a file's text (which may be unsaved
     editor text: robot files are looked up next to `source.path`).
 
@@ -242,7 +246,7 @@ def check_source(source, config_paths=(), environ=None, parser=parse,
     return FrontEnd(program, checked, robots, folders, reporter, used)
 
 
-def _compile_file(path, options: CompileOptions) -> CompileResult:
+def _compile_file(path: str | Path, options: CompileOptions) -> CompileResult:
     source = read_source(str(path), "CommonLang file")
     front = check_source(source, options.config_paths)
     program, checked, robots, reporter = front.program, front.checked, front.robots, \
@@ -331,14 +335,15 @@ def _too_long_name(rel):
     return next((part for part in rel.split("/") if len(part.encode()) > _NAME_BYTES), None)
 
 
-def build(path, output_dir="build", options: CompileOptions = CompileOptions()) -> CompileResult:
+def build(path: str | Path, output_dir: str | Path = "build",
+          options: CompileOptions = CompileOptions()) -> CompileResult:
     """Compile and write every program under output_dir (all or nothing)."""
     result = compile_file(path, options)
     write_outputs(result, output_dir)
     return result
 
 
-def write_outputs(result: CompileResult, output_dir="build"):
+def write_outputs(result: CompileResult, output_dir: str | Path = "build") -> None:
     """The emit step: write a compile's programs under output_dir (all or nothing)."""
     out = Path(output_dir)
     if out.exists() and not out.is_dir():

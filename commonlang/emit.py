@@ -9,18 +9,20 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Collection, Mapping
 from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 
 
-def _fail(path, exc):
+def _fail(path: Path, exc: OSError) -> CompileError:
     reason = exc.strerror or str(exc)
     return CompileError([Diagnostic(Severity.ERROR, f"cannot write output '{path}': {reason}",
                                     str(path), code="E0006")])
 
 
-def write_files(files, executable=()):
+def write_files(files: Mapping[Path, str],
+                executable: Collection[Path] = ()) -> None:
     """Write {Path: text}; paths in `executable` get mode 0755."""
     staged = []
     try:

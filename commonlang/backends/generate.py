@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 
 from commonlang import __version__
 from commonlang.middle import ir
+from commonlang.robots.model import NativeCode
+from commonlang.targets import Target
 
 if TYPE_CHECKING:      # (Jinja is loaded on the first render)
     from jinja2 import Environment
@@ -20,7 +22,7 @@ if TYPE_CHECKING:      # (Jinja is loaded on the first render)
 _environments: dict[str, Environment] = {}     # by target name
 
 
-def environment(target):
+def environment(target: Target) -> Environment:
     """The Jinja environment of a target's template folder (one per target).
     Jinja is imported here, when a template is first rendered: a command that
     renders none (check, --version, the language server) never loads it."""
@@ -56,7 +58,7 @@ def _bytecode_cache():
     return FileSystemBytecodeCache(str(folder)) if os.access(folder, os.W_OK) else None
 
 
-def native(code, depth=0, indent="    ") -> str:
+def native(code: NativeCode | None, depth: int = 0, indent: str = "    ") -> str:
     """Native code from a robot file, re-indented to `depth` levels (already dedented)."""
     if code is None:
         return ""
@@ -65,7 +67,7 @@ def native(code, depth=0, indent="    ") -> str:
     return "\n".join((pad + line) if line.strip() else "" for line in text.split("\n"))
 
 
-def docstring(text, depth=1, width=88, indent="    ") -> str:
+def docstring(text: str, depth: int = 1, width: int = 88, indent: str = "    ") -> str:
     """A Python docstring of robot-file text, wrapped to `width` columns at `depth`
     levels. The text is escaped for its place: a backslash or quote in it can neither
     end the docstring early (three quotes in a <doc> would otherwise run what
@@ -86,7 +88,7 @@ def _docstring_text(text: str) -> str:
                    .decode("ascii") for ch in escaped)
 
 
-def line_comment(text) -> str:
+def line_comment(text: str) -> str:
     """Robot-file text for a `//` line comment (C, C++, JavaScript): a backslash at
     its end would splice the next line of code into the comment, so such a comment
     is closed by a second `//`; a line break or control character becomes a space."""
@@ -94,18 +96,18 @@ def line_comment(text) -> str:
     return f"{flat} //" if flat.endswith("\\") else flat
 
 
-def hash_comment(text) -> str:
+def hash_comment(text: str) -> str:
     """Robot-file text for a `#` comment (Python, MicroPython, shell): a line break
     would end the comment and run the rest as code, a NUL stops Python reading the
     file, so every character that is not printable becomes a space."""
     return "".join(ch if ch.isprintable() else " " for ch in str(text)).rstrip()
 
 
-def program_name(program) -> str:
+def program_name(program: ir.Program) -> str:
     return f"{program.script}{program.config.name}"
 
 
-def header(program) -> str:
+def header(program: ir.Program) -> str:
     return (f"generated from {program.source_file} by colc {__version__} for "
             f"({program.kind.name}, {program.config.name}) -- do not edit")
 
@@ -125,7 +127,8 @@ class GenerateOptions:
     source_path: str = ""
 
 
-def generate(program, target, options: GenerateOptions = GenerateOptions()) -> dict:
+def generate(program: ir.Program, target: Target,
+             options: GenerateOptions = GenerateOptions()) -> dict[str, str]:
     """Render one program with its target's back end; {relative output path: text}."""
     backend = target.backend_plugin()
     options = replace(options, source_path=options.source_path or program.source_path)

@@ -49,7 +49,7 @@ def run_plan(args, console) -> int:
     if not plans:
         console.info(f"colc: {args.script} has no world block and no goals to plan")
         return 0
-    files: dict[str, str] = {}      # the .pddl files to write: name -> text
+    files: dict[Path, str] = {}     # the .pddl files to write: path -> text
     from commonlang.planning.teamscript import TeamPlans
 
     for name, script in plans.items():
