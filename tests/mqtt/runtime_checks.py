@@ -172,3 +172,52 @@ def tls_connects_and_names_what_is_wrong(robot, folder, env=None):
     finally:
         for broker in (tls, plain, wrong_name):
             broker.stop()
+
+
+# A stand-in for a slow DNS server (the tests cannot make this machine's resolver
+# slow): in the robot's process, getaddrinfo of slow-broker.test answers 127.0.0.1
+# after 3 s, and of unknown-broker.test says the name is unknown. A lookup of an
+# address (AI_NUMERICHOST) is the real one.
+SLOW_RESOLVER = """\
+import socket, time
+_real, _sleep = socket.getaddrinfo, time.sleep
+def getaddrinfo(host, port, family=0, type=0, proto=0, flags=0):
+    if not flags & socket.AI_NUMERICHOST:
+        if host == "slow-broker.test":
+            _sleep(3.0)
+            host = "127.0.0.1"
+        elif host == "unknown-broker.test":
+            raise socket.gaierror(socket.EAI_NONAME, "Name or service not known")
+    return _real(host, port, family, type, proto, flags)
+socket.getaddrinfo = getaddrinfo
+"""
+
+
+def slow_name_lookup_keeps_the_motors_going(robot, broker, folder, env=None):
+    """A broker host name whose lookup takes 3 s: the robot drives on (no gap
+    between motor commands over 50 ms) and connects once the name is known; an
+    unknown name is said so."""
+    import os
+
+    program = build("ShortSteps", robot, folder, env)
+    resolver = folder / "resolver"
+    resolver.mkdir()
+    (resolver / "sitecustomize.py").write_text(SLOW_RESOLVER)
+    path = os.pathsep.join(p for p in (str(resolver), os.environ.get("PYTHONPATH")) if p)
+    slow = dict(mqtt_env(broker.port), COLC_MQTT_HOST="slow-broker.test", PYTHONPATH=path)
+    handle = start(robot, program, folder / "run", slow, seconds=9)
+    try:
+        connected = handle.wait_for(r"connected to slow-broker\.test:\d+", seconds=8)
+        time.sleep(0.5)
+    finally:
+        handle.stop()
+    assert connected is not None, handle.tail()
+    assert connected - handle.started_at >= 3.0        # the lookup did take its time
+    times = motor_times(handle)
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    assert len(times) > 50 and max(gaps) <= 0.050, (max(gaps), handle.tail())
+    unknown = dict(slow, COLC_MQTT_HOST="unknown-broker.test")
+    seen = run_until(robot, program, folder / "unknown", unknown,
+                     r"the broker's name unknown-broker\.test cannot be looked up")
+    assert seen.count(r"Name or service not known") >= 1, seen.tail()
+    return max(gaps)

@@ -1,7 +1,7 @@
 """The Python service layer on the EV3 (docs/runtime.md), in real time against a
 real mosquitto, through the tests' latency proxy and black hole on loopback:
-a 6 s pass connects during that pass, a silent broker host never stalls the
-motors, a burst does not bury a fresh message. (The Pi: tests/raspberrypi/
+a 6 s pass connects during that pass, a silent broker host and a slow name
+lookup never stall the motors, a burst does not bury a fresh message. (The Pi: tests/raspberrypi/
 test_pi_runtime.py, the same checks.)"""
 
 from __future__ import annotations
@@ -17,6 +17,10 @@ def test_a_six_second_pass_connects_during_its_first_pass(broker, tmp_path, rtt_
 
 def test_a_silent_broker_host_never_stalls_the_motors(tmp_path):
     runtime_checks.silent_host_keeps_the_motors_going("ev3", tmp_path)
+
+
+def test_a_slow_name_lookup_never_stalls_the_motors(broker, tmp_path):
+    runtime_checks.slow_name_lookup_keeps_the_motors_going("ev3", broker, tmp_path)
 
 
 def test_a_fresh_message_after_a_burst_of_ten_thousand(broker, tmp_path):

@@ -33,6 +33,10 @@ def test_a_silent_broker_host_never_stalls_the_motors(pi_env, tmp_path):
     runtime_checks.silent_host_keeps_the_motors_going("pi", tmp_path, pi_env)
 
 
+def test_a_slow_name_lookup_never_stalls_the_motors(pi_env, broker, tmp_path):
+    runtime_checks.slow_name_lookup_keeps_the_motors_going("pi", broker, tmp_path, pi_env)
+
+
 def test_a_fresh_message_after_a_burst_of_ten_thousand(pi_env, broker, tmp_path):
     runtime_checks.burst_then_fresh("pi", broker, tmp_path, pi_env)
 

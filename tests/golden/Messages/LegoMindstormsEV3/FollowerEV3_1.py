@@ -97,16 +97,68 @@ def turn_time(degrees):
 # as mqtt, and declares the MQTT_* parameters and settings of docs/mqtt.md.
 
 
+class MqttNameLookup(object):
+    """A broker's host name looked up on a thread of its own: getaddrinfo can wait
+    seconds for a DNS server that does not answer, and nothing may hold up the
+    robot's loop. There is one lookup at a time: an attempt that timed out leaves
+    its lookup running, and the next attempt of the same host takes its answer
+    instead of starting another thread."""
+
+    running = None          # the lookup in flight, if any
+
+    def __init__(self, host, port):
+        import threading
+
+        self.host, self.port, self.answer, self.problem = host, port, None, None
+        self.thread = threading.Thread(target=self.look_up)
+        self.thread.daemon = True       # a robot that stops does not wait for DNS
+        self.thread.start()
+
+    def look_up(self):
+        try:
+            self.answer = socket.getaddrinfo(self.host, self.port, 0, socket.SOCK_STREAM)[0]
+        except (OSError, UnicodeError) as exc:
+            self.problem = exc
+
+    @classmethod
+    def of(cls, host, port):
+        running = cls.running
+        if running is None or (running.host, running.port) != (host, port) or \
+                not running.thread.is_alive() and running.problem is not None:
+            cls.running = running = cls(host, port)
+        return running
+
+    def address(self):
+        """(family, type, proto, canonname, sockaddr) once known, else None; raises
+        what the lookup raised."""
+        if self.thread.is_alive():
+            return None
+        if MqttNameLookup.running is self:
+            MqttNameLookup.running = None
+        if self.problem is not None:
+            raise OSError("the broker's name %s cannot be looked up: %s"
+                          % (self.host, self.problem))
+        return self.answer
+
+
 class MqttConnection(object):
-    """One connection attempt's socket, opened without blocking: TCP first, then
-    the TLS handshake when the broker URL is mqtts://. step() says whether it is
-    ready; it raises OSError (or ssl.SSLError) naming what failed."""
+    """One connection attempt's socket, opened without blocking: the name lookup
+    (on its own thread, unless the host is an address), TCP, then the TLS handshake
+    when the broker URL is mqtts://. step() says whether it is ready; it raises
+    OSError (or ssl.SSLError) naming what failed."""
 
     def __init__(self, host, port, tls):
-        self.host, self.tls = host, tls
-        # the one call that may block: a name lookup (an address does not)
-        family, kind, proto, _, address = socket.getaddrinfo(
-            host, port, 0, socket.SOCK_STREAM)[0]
+        self.host, self.tls, self.sock, self.lookup = host, tls, None, None
+        try:
+            # an address is no lookup: getaddrinfo answers at once
+            self.connect(socket.getaddrinfo(host, port, 0, socket.SOCK_STREAM, 0,
+                                            socket.AI_NUMERICHOST)[0])
+        except socket.gaierror:
+            self.lookup = MqttNameLookup.of(host, port)
+            self.stage = "lookup"
+
+    def connect(self, found):
+        family, kind, proto, _, address = found
         self.sock = socket.socket(family, kind, proto)
         self.sock.setblocking(False)
         code = self.sock.connect_ex(address)
@@ -116,6 +168,11 @@ class MqttConnection(object):
         self.stage = "tcp"
 
     def step(self):
+        if self.stage == "lookup":
+            found = self.lookup.address()
+            if found is None:
+                return False
+            self.connect(found)
         if self.stage == "tcp":
             if not select.select([], [self.sock], [], 0)[1]:
                 return False
@@ -137,6 +194,8 @@ class MqttConnection(object):
         return True
 
     def close(self):
+        if self.sock is None:
+            return
         try:
             self.sock.close()
         except OSError:
@@ -338,8 +397,12 @@ class MqttLink(object):
         if self.state in (self.CONNECTING, self.CONNECTED):
             self.pump(now + budget)
         if self.state in (self.OPENING, self.CONNECTING) and perf_counter() >= self.deadline:
-            self.fail("no answer from the broker %s within %d s"
-                      % (self.broker(), MQTT_CONNECT_TIMEOUT_S))
+            if self.connection is not None and self.connection.stage == "lookup":
+                self.fail("the broker's name %s was not looked up within %d s (DNS)"
+                          % (self.host, MQTT_CONNECT_TIMEOUT_S))
+            else:
+                self.fail("no answer from the broker %s within %d s"
+                          % (self.broker(), MQTT_CONNECT_TIMEOUT_S))
         elif self.state == self.CONNECTED and now - self.connected_at >= self.STEADY_S:
             self.failures = 0
 
