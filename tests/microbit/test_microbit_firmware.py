@@ -68,33 +68,21 @@ def boot(image, until, timeout_s=30.0) -> str:
     return said.decode("utf-8", "replace").replace("\r\n", "\n")
 
 
-def run_for(image, seconds) -> str:
-    """What the firmware image says on its UART in `seconds` of wall-clock time."""
-    qemu = subprocess.Popen(["qemu-system-arm", "-M", "microbit", "-device",
-                             f"loader,file={image}", "-nographic", "-serial", "stdio",
-                             "-monitor", "none", "-icount", "shift=6,sleep=off"],
-                            stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT)
-    said, deadline = b"", time.monotonic() + seconds
-    try:
-        while time.monotonic() < deadline:
-            ready, _, _ = select.select([qemu.stdout], [], [], 0.2)
-            if ready:
-                said += os.read(qemu.stdout.fileno(), 4096)
-    finally:
-        qemu.kill()
-        qemu.wait()
-    return said.decode("utf-8", "replace")
-
-
-def test_myscript_on_the_firmware_agrees_with_the_ev3_and_the_shieldbot(microbit_env,
-                                                                          tmp_path):
-    script = with_the_microbit("MyScript", tmp_path)
-    done = run_colc("sim", script, "--compare", "--scenario", SCENARIOS / "whisker.toml",
+@pytest.mark.parametrize("example, scenario, seconds", [("MyScript", "whisker", 5),
+                                                        ("Patrol", "obstacle", 6),
+                                                        ("BumpCounter", "bumps", 5)])
+def test_the_examples_on_the_firmware_agree_with_the_ev3_and_the_shieldbot(
+        microbit_env, tmp_path, example, scenario, seconds):
+    # the tracing builds of Patrol and BumpCounter load in pieces (program_pieces.py):
+    # as one main.py the firmware's compiler ran out of heap before their first line
+    script = with_the_microbit(example, tmp_path)
+    done = run_colc("sim", script, "--compare", "--scenario", SCENARIOS / f"{scenario}.toml",
                     env=microbit_env, timeout=240)
     assert done.returncode == 0, done.stdout + done.stderr
-    assert "colc sim: Maqueen1 (MicrobitMaqueen): 5.000 s simulated" in done.stdout
-    assert len(agreeing(done.stdout)) == 1        # with the first target, the EV3
+    summary = f"colc sim: Maqueen1 (MicrobitMaqueen): {seconds}.000 s simulated"
+    assert summary in done.stdout
+    assert done.stdout.split(summary)[1].split("\n")[0].endswith("ended by time")
+    assert len(agreeing(done.stdout)) == 1        # with the first target
     assert " differ " not in done.stdout
 
 
@@ -194,21 +182,23 @@ def write_hex(env, program, image):
 
 
 def test_a_tracing_build_too_big_for_the_stand_in_says_what_to_do(microbit_env, tmp_path):
-    # Patrol's program fits the micro:bit (colc flash's .hex runs it), but its
-    # tracing build and the stand-in together do not: the run says so, located
-    script = with_the_microbit("Patrol", tmp_path)
+    # a program that fits the micro:bit (colc flash's .hex runs it) but whose tracing
+    # build and the stand-in together do not: a setup of 90 logs is one function,
+    # one piece too big for what the stand-in leaves of the heap; the run says so
+    script = tmp_path / "Big.commonlang"
+    script.write_text(big_script(90))
     done = run_colc("sim", script, "--target", "Maqueen1", "--duration", "1s",
                     env=microbit_env, timeout=120)
     assert done.returncode == 1
-    assert re.search(r"PatrolMaqueen1\.py:\d+: error(\[E\d+\])?: the micro:bit program "
+    assert re.search(r"BigMaqueen1\.py:\d+: error(\[E\d+\])?: the micro:bit program "
                      r"stopped at 0 ms of simulated time: MemoryError", done.stderr), done.stderr
     assert "note: run it on CPython instead: COLC_MICROBIT_SIMULATOR=python colc sim" \
         in done.stderr
     assert "Traceback" not in done.stderr
-    image = tmp_path / "patrol.hex"
+    image = tmp_path / "big.hex"
     done = run_colc("flash", script, "--target", "Maqueen1", "--drive", image, cwd=tmp_path,
                     env=microbit_env)
     assert done.returncode == 0, done.stderr
-    # on the firmware, the program alone patrols: three seconds without a traceback
-    said = run_for(image, 3.0)
-    assert "Traceback" not in said and "Error" not in said, said
+    # on the firmware, the program alone runs: its last start-up line, no error
+    said = boot(image, r"line 89 of a long start-up\n")
+    assert "line 89 of" in said and "Error" not in said, said

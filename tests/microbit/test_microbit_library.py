@@ -167,3 +167,25 @@ def test_a_str_method_the_firmware_lacks_is_refused_where_it_is(microbit_env, tm
     assert f"MicrobitMaqueen.xml:{line}:{column}: error: the str of MicroPython 1.9.2 for " \
            f"the BBC micro:bit v1 (nRF51822) has no method 'partition'" in done.stderr, \
         done.stderr
+
+
+def test_a_program_in_pieces_keeps_its_line_numbers_and_its_run_in_main(microbit_site,
+                                                                         monkeypatch):
+    # colc sim loads a tracing build's definitions piece by piece (program_pieces.py)
+    monkeypatch.syspath_prepend(str(microbit_site))
+    from colc_microbit.program_pieces import split
+
+    program = "\n".join(["# a comment", "import colc_trace", "X = 1"] +
+                        [f"def f{n}():\n    return X + {n}\n" for n in range(40)] +
+                        ['_colc_hardware("start", None)', "print(f39())", "1 / 0", ""])
+    pieces, main = split(program, limit=200)
+    assert len(pieces) > 5
+    lines = program.split("\n")
+    for piece in pieces:                 # every line stands where it stood
+        for number, line in enumerate(piece.split("\n"), 1):
+            assert not line or lines[number - 1] == line
+    main_lines = main.split("\n")
+    run = lines.index('_colc_hardware("start", None)')
+    assert main_lines[run:] == lines[run:]
+    assert main_lines[0] == "import colc_trace"          # the stand-in at main's level
+    assert "exec(" in main and "exec(" not in "\n".join(main_lines[run:])

@@ -14,7 +14,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from colc_microbit import buggy_model
+from colc_microbit import buggy_model, program_pieces
 from colc_microbit.qemu_board import Board
 from commonlang.platform.errors import firmware_error
 from commonlang.platform.simulator import ProgramFailed, finished, input_events, program_event
@@ -26,7 +26,10 @@ CHOICE = "COLC_MICROBIT_SIMULATOR"         # simulator.py reads it
 # wall seconds a simulated second may take at most (a loop that never sleeps runs
 # on without end; QEMU's instruction clock runs several times faster than that)
 WALL_S_PER_SIM_S = 4.0
-_TRACEBACK_LINE = re.compile(r'File "__main__", line (\d+)')
+# a line of the program: in main.py, or in one of its pieces (program_pieces.py),
+# whose lines are numbered as the program's
+_PIN_CONSTANT = re.compile(r"^[A-Z][A-Z0-9_]*_PIN = (\d+)$", re.MULTILINE)
+_TRACEBACK_LINE = re.compile(r'File "(?:__main__|<string>)", line (\d+)')
 
 
 def board_spec(robot, inputs, duration_ms: float) -> dict:
@@ -36,16 +39,18 @@ def board_spec(robot, inputs, duration_ms: float) -> dict:
             "echoes": buggy_model.echo_distances(robot, inputs)}
 
 
-def board_literal(spec: dict) -> str:
+def board_literal(spec: dict, program: str = "") -> str:
     """The spec as the stand-in reads it: a tuple literal, for the fewest bytes of
-    the board's heap (see board/colc_trace.py)."""
+    the board's heap (see board/colc_trace.py), with the pins the program's
+    configuration names (its X_PIN constants), which the stand-in looks up ahead."""
     def series(table):
         return {pin: tuple(int(round(n)) for point in points for n in point)
                 for pin, points in table.items()}
 
+    pins = tuple(sorted({int(n) for n in _PIN_CONSTANT.findall(program)}))
     # one table: a pin is a sensor's (its level) or an echo's (the distance)
     return repr((int(spec["duration_ms"] * 1000),
-                 {**series(spec["levels"]), **series(spec["echoes"])}))
+                 {**series(spec["levels"]), **series(spec["echoes"])}, pins))
 
 
 # the stand-in's other parts, each sent only to a program that needs it
@@ -67,14 +72,17 @@ def needed_lines(standin: str, program: str) -> str:
 
 
 def load_program(board: Board, text: str, spec: dict):
-    """The stand-in with the run's spec, and the program as main.py, into the
-    firmware's file system."""
+    """The stand-in with the run's spec, and the program (its definitions in
+    pieces, program_pieces.py, and main.py), into the firmware's file system."""
     standin = needed_lines((BOARD / "colc_trace.py").read_text(encoding="utf-8"), text)
-    board.put("colc_trace.py", f"SPEC = {board_literal(spec)}\n{standin}")
+    board.put("colc_trace.py", f"SPEC = {board_literal(spec, text)}\n{standin}")
     for part, needs in PARTS.items():
         if any(word in text for word in needs):
             board.put(part, needed_lines((BOARD / part).read_text(encoding="utf-8"), text))
-    board.put("main.py", text)
+    pieces, main = program_pieces.split(text)
+    for number, piece in enumerate(pieces):
+        board.put(program_pieces.piece_name(number), piece)
+    board.put("main.py", main)
 
 
 def run_records(board: Board, text: str, duration_ms: float) -> list:

@@ -20,11 +20,7 @@ class Part:
     n = 0
 
     def __getattr__(self, name):
-        # robot code looks each pin up once: the stack would not take this often
-        if name[:3] == "pin" and int(name[3:]) in SPEC[1]:
-            part = Part()
-            part.n = int(name[3:])
-            return part
+        # (the scenario's pins are attributes of their own: colc_trace.hardware)
         return getattr(microbit, name)
 
     def read_digital(self):
@@ -41,6 +37,13 @@ class Part:
         writes.append((utime.ticks_diff(start, clock[0]) - clock[1], a, d))
         clock[1] += utime.ticks_diff(utime.ticks_us(), start)
         microbit.i2c.write(a, d, r)
+
+
+def pin(n):
+    # a sensor pin the scenario drives
+    part = Part()
+    part.n = n
+    return part
 
 
 def pulse(pin, value, timeout):

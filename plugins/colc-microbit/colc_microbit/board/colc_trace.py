@@ -20,6 +20,7 @@
 import builtins
 import gc
 
+import microbit
 import utime
 
 # the program's time is the firmware's since clock[0], less clock[1]: what the
@@ -46,6 +47,12 @@ def hardware(name, real):
         real = colc_part.Part()
         real.i2c = colc_part.Part()
         real.i2c.n = -1
+        # the configuration's pins looked up now (the scenario's are the
+        # stand-in's): a lookup through Part.__getattr__ would be a call more at
+        # the program's deepest, where the firmware's stack ends
+        for n in SPEC[2]:
+            setattr(real, "pin%d" % n, colc_part.pin(n) if n in SPEC[1] else
+                    getattr(microbit, "pin%d" % n))
     elif name == "machine.time_pulse_us":
         real = colc_part.pulse
     return real
