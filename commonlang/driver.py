@@ -265,11 +265,11 @@ def _compile_file(path, options: CompileOptions) -> CompileResult:
                 continue
             ir_program = lower(checked, checked_script, robot, target, reporter, display_name,
                                defines)
-            natives_compile = check_natives(ir_program, target, reporter, natives_seen)
+            if not check_natives(ir_program, target, reporter, natives_seen):
+                continue        # (said at the robot file; its back end would say it again)
             for rel, text in generate(ir_program, target, generating).items():
                 rel = f"{robot.kind.name}/{rel}"
-                if natives_compile:
-                    check_program(text, rel, ir_program, target, reporter)
+                check_program(text, rel, ir_program, target, reporter)
                 too_long = _too_long_name(rel)
                 if too_long:
                     reporter.error(f"the program of target pair ({pair.kind}, {pair.config}) "

@@ -19,7 +19,8 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity, render
 from commonlang.driver import compile_file
 
 ROOT = Path(__file__).resolve().parent.parent
-SOURCES = [ROOT / "commonlang"]
+# colc and the plug-ins it ships (plugins/): codes are one registry for both
+SOURCES = [ROOT / "commonlang", ROOT / "plugins"]
 _CODE_LITERAL = re.compile(r"""["']([EW]\d{4})["']""")
 
 
@@ -73,10 +74,12 @@ def test_every_code_the_compiler_emits_is_explained_and_every_explanation_is_use
 
 
 def test_every_diagnostic_the_source_makes_is_given_a_code():
-    """Every Diagnostic(...) and reporter.error/warning(...) of the package passes a
-    code (a note explains the message before it and needs none)."""
+    """Every Diagnostic(...) and reporter.error/warning(...) of the package and of the
+    shipped plug-ins passes a code (a note explains the message before it and needs
+    none)."""
     missing = []
-    for path in sorted((ROOT / "commonlang").rglob("*.py")):
+    sources = [*(ROOT / "commonlang").rglob("*.py"), *(ROOT / "plugins").rglob("*.py")]
+    for path in sorted(p for p in sources if "build" not in p.parts):
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             if not isinstance(node, ast.Call):
                 continue

@@ -79,7 +79,8 @@ def test_an_fstring_in_robot_code_is_refused_where_it_is(microbit_env, tmp_path)
     assert done.returncode == 1
     # at the robot file's line, which the program's line came from
     line = next(n for n, text in enumerate(kind.splitlines(), 1) if 'print(f"' in text)
-    match = re.search(rf"^\S*MicrobitMaqueen\.xml:{line}:\d+: error: MicroPython 1\.9\.2 .* "
+    match = re.search(rf"^\S*MicrobitMaqueen\.xml:{line}:\d+: error\[E0418\]: "
+                      r"MicroPython 1\.9\.2 .* "
                       r"cannot run this: Format strings are only supported in Python 3\.6",
                       done.stderr, re.MULTILINE)
     assert match, done.stderr
@@ -96,7 +97,7 @@ def test_a_module_the_firmware_lacks_is_refused(microbit_env, tmp_path):
     done = run_colc("build", tmp_path / "Drive.commonlang", "-o", tmp_path / "out",
                     env=microbit_env)
     assert done.returncode == 1
-    assert re.search(r"DriveMaqueen1\.py:\d+:1: error: the module 'time' is not part of "
+    assert re.search(r"DriveMaqueen1\.py:\d+:1: error\[E0419\]: the module 'time' is not part of "
                      r"MicroPython 1\.9\.2", done.stderr), done.stderr
     assert "note: the firmware has: antigravity, array" in done.stderr
 
@@ -115,7 +116,8 @@ def test_a_program_too_big_for_the_ram_is_refused_with_the_figures(microbit_env,
     done = run_colc("build", tmp_path / "Big.commonlang", "-o", tmp_path / "out",
                     env=microbit_env)
     assert done.returncode == 1
-    match = re.search(r"BigMaqueen1\.py: error: the program needs about (\d+) bytes of RAM "
+    match = re.search(r"BigMaqueen1\.py: error\[E0808\]: the program needs about (\d+) bytes "
+                      r"of RAM "
                       r"to load \((\d+) tokens\), and MicroPython 1\.9\.2 for the BBC micro:bit "
                       r"v1 \(nRF51822\) has 9280 bytes free for it \(10048 bytes of heap in 16 "
                       r"KB of RAM, less 768 the firmware takes before main\.py\)", done.stderr)
@@ -136,7 +138,8 @@ def test_the_examples_build_for_the_microbit_but_delivery_is_too_big(microbit_en
     done = run_colc("build", with_the_microbit("Delivery", tmp_path), "-o", tmp_path / "out",
                     env=microbit_env)
     assert done.returncode == 1
-    assert re.search(r"DeliveryMaqueen1\.py: error: the program needs about \d{5} bytes of "
+    assert re.search(r"DeliveryMaqueen1\.py: error\[E0808\]: "
+                     r"the program needs about \d{5} bytes of "
                      r"RAM to load", done.stderr), done.stderr
 
 
@@ -164,7 +167,7 @@ def test_a_str_method_the_firmware_lacks_is_refused_where_it_is(microbit_env, tm
     assert done.returncode == 1
     line = next(n for n, text in enumerate(kind.splitlines(), 1) if "partition" in text)
     column = kind.splitlines()[line - 1].index("partition") + 1
-    assert f"MicrobitMaqueen.xml:{line}:{column}: error: the str of MicroPython 1.9.2 for " \
+    assert f"MicrobitMaqueen.xml:{line}:{column}: error[E0419]: the str of MicroPython 1.9.2 for " \
            f"the BBC micro:bit v1 (nRF51822) has no method 'partition'" in done.stderr, \
         done.stderr
 

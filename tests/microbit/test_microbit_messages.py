@@ -50,7 +50,8 @@ def test_messages_on_the_microbit_is_refused_for_its_size(microbit_env, tmp_path
     done = run_colc("build", path, "-o", tmp_path / "out", "-D", "MQTT_HOST=broker.local",
                     "--target", "Maqueen1", env=microbit_env)
     assert done.returncode == 1
-    assert re.search(rf"{script}Maqueen1\.py: error: the program needs about \d{{4,5}} bytes "
+    assert re.search(rf"{script}Maqueen1\.py: error\[E0808\]: "
+                     rf"the program needs about \d{{4,5}} bytes "
                      r"of RAM to load", done.stderr), done.stderr
 
 

@@ -32,11 +32,11 @@ class MicrobitDeployer(Deployer):
             if path.suffix.lower() == ".hex":
                 if not path.parent.is_dir():
                     raise firmware_error(f"cannot write {path}: the folder {path.parent} "
-                                         f"does not exist")
+                                         f"does not exist", code="E0804")
                 return path
             if not path.is_dir():
                 raise firmware_error(f"{path} is neither a folder (the micro:bit's drive) "
-                                     f"nor a .hex file to write")
+                                     f"nor a .hex file to write", code="E0804")
             return path / HEX_NAME
         found = drives.microbit_drives()
         if not found:
@@ -55,12 +55,13 @@ class MicrobitDeployer(Deployer):
             raise firmware_error(f"the micro:bit's MicroPython firmware is not at "
                                  f"{firmware_path()}",
                                  notes=["sudo apt install firmware-microbit-micropython, or "
-                                        "set COLC_MICROBIT_FIRMWARE to a v1 firmware .hex"])
+                                        "set COLC_MICROBIT_FIRMWARE to a v1 firmware .hex"],
+                                 code="E0803")
         destination = self._destination(output, settings)
         if not drives.writable(destination.parent):
             raise firmware_error(f"cannot write to {destination.parent}: no permission",
                                  notes=["a micro:bit drive is writable by the user who "
-                                        "mounted it"])
+                                        "mounted it"], code="E0805")
 
     def deploy(self, output, program_path, firmware, settings, progress):
         destination = self._destination(output, settings)
@@ -72,6 +73,6 @@ class MicrobitDeployer(Deployer):
             raise firmware_error(f"writing {destination} failed: {exc.strerror}",
                                  notes=["the micro:bit's drive goes away while it flashes: "
                                         "wait for its light to stop blinking and try "
-                                        "again"]) from None
+                                        "again"], code="E0805") from None
         return Deployed(f"colc: wrote {destination} (the micro:bit flashes it and runs "
                         f"the program)")

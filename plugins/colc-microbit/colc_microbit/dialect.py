@@ -24,7 +24,7 @@ def problems(text: str, path: str, micropython, trace: bool = False) -> list:
         return [Diagnostic(Severity.ERROR, f"{micropython.firmware} cannot run this: "
                            f"{exc.msg}", path, exc.lineno or 0, exc.offset or 0,
                            notes=(f"the firmware parses the Python {level} language "
-                                  f"(the target's language_level)",))]
+                                  f"(the target's language_level)",), code="E0418")]
     found = []
     lacking = set(dir(str)) - micropython.str_methods - {n for n in dir(str) if n[:1] == "_"}
     for node in ast.walk(tree):
@@ -37,7 +37,7 @@ def problems(text: str, path: str, micropython, trace: bool = False) -> list:
                 len(node.func.attr),
                 notes=("its str and bytes have: " + ", ".join(sorted(micropython.str_methods)),
                        "(a method of that name on another object is not told apart: "
-                       "rename it)")))
+                       "rename it)"), code="E0419"))
         names = []
         if isinstance(node, ast.Import):
             names = [alias.name for alias in node.names]
@@ -48,5 +48,6 @@ def problems(text: str, path: str, micropython, trace: bool = False) -> list:
                 found.append(Diagnostic(
                     Severity.ERROR, f"the module '{name}' is not part of "
                     f"{micropython.firmware}", path, node.lineno, node.col_offset + 1,
-                    notes=("the firmware has: " + ", ".join(sorted(micropython.modules)),)))
+                    notes=("the firmware has: " + ", ".join(sorted(micropython.modules)),),
+                    code="E0419"))
     return found

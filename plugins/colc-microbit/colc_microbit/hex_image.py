@@ -71,7 +71,7 @@ def file_system(name: str, content: bytes, start: int) -> bytes:
     image[1] = len(pieces[-1])             # where the file ends in its last chunk
     if start + len(image) > FS_END:
         raise firmware_error(f"the program does not fit the micro:bit's file system "
-                             f"({len(content)} bytes; {FS_END - start - CHUNK} at most)")
+                             f"({len(content)} bytes; {FS_END - start - CHUNK} at most)", code="E0808")
     return bytes(image)
 
 

@@ -63,4 +63,4 @@ def problems(text: str, path: str, micropython) -> list:
         notes=("the micro:bit compiles the program in its RAM: it would stop with "
                "MemoryError before its first line",
                "make the script smaller, or call fewer metamethods (each one brings "
-               "its robot code)"))]
+               "its robot code)"), code="E0808")]

@@ -44,11 +44,12 @@ def need_qemu():
     if shutil.which(QEMU) is None:
         raise firmware_error(f"{QEMU} is not installed: colc sim runs micro:bit programs "
                              "on the real firmware in QEMU",
-                             notes=[install_hint("qemu-system-arm")])
+                             notes=[install_hint("qemu-system-arm")], code="E0803")
     if not firmware_path().is_file():
         raise firmware_error(f"the micro:bit's MicroPython firmware is not at "
                              f"{firmware_path()}",
-                             notes=[install_hint("firmware-microbit-micropython")])
+                             notes=[install_hint("firmware-microbit-micropython")],
+                             code="E0803")
 
 
 class Board:
@@ -101,7 +102,7 @@ class Board:
             return b""
         data = os.read(self.process.stdout.fileno(), 65536)
         if not data:
-            raise firmware_error("QEMU stopped: the micro:bit's emulator ended")
+            raise firmware_error("QEMU stopped: the micro:bit's emulator ended", code="E0713")
         return data
 
     def read_until(self, marker: bytes, timeout_s: float) -> bytes:
@@ -113,7 +114,7 @@ class Board:
             if left <= 0:
                 raise firmware_error(f"the micro:bit in QEMU did not answer within "
                                      f"{timeout_s:g} s", notes=[got[-300:].decode(
-                                         "utf-8", "replace")])
+                                         "utf-8", "replace")], code="E0713")
             got += self.read_some(min(left, 0.5))
         at = got.index(marker) + len(marker)
         self.pending = got[at:] + self.pending
@@ -159,4 +160,4 @@ class Board:
         out += self.execute("_f.close()\ndel _f,_w")
         if out.strip():
             raise firmware_error(f"writing {name} to the micro:bit in QEMU failed",
-                                 notes=out.strip().splitlines()[-3:])
+                                 notes=out.strip().splitlines()[-3:], code="E0713")

@@ -97,7 +97,8 @@ def run_records(board: Board, text: str, duration_ms: float) -> list:
             raise firmware_error(f"{WHAT} did not reach {duration_ms / 1000:g} s of "
                                  f"simulated time in QEMU within the wall-clock limit",
                                  notes=["a loop that never waits keeps the "
-                                        "firmware's clock from reaching the end"])
+                                        "firmware's clock from reaching the end"],
+                                 code="E0708")
         buffer += board.read_some(0.5)
         while b"\n" in buffer:
             line, buffer = buffer.split(b"\n", 1)

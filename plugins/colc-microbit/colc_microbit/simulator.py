@@ -33,7 +33,7 @@ def chosen() -> str:
     """'qemu' (the default) or 'python', from the environment."""
     choice = os.environ.get(CHOICE, "qemu")
     if choice not in ("qemu", "python"):
-        raise firmware_error(f"{CHOICE}={choice!r} is not one of qemu, python")
+        raise firmware_error(f"{CHOICE}={choice!r} is not one of qemu, python", code="E0713")
     return choice
 
 
@@ -55,7 +55,7 @@ def run_python(output, robot, inputs, duration_ms: float):
                                  f"{duration_ms / 1000:g} s of simulated time within "
                                  f"{timeout:g} s",
                                  notes=["the virtual clock moves only when the program "
-                                        "waits or uses the hardware"]) from None
+                                        "waits or uses the hardware"], code="E0708") from None
     records = [json.loads(line) for line in done.stdout.splitlines() if line.startswith("[")]
     return run_records(output, robot, records, events, done.stderr)
 
@@ -64,7 +64,7 @@ def run_records(output, robot, records, events, stderr=""):
     """(events, speeds) from the CPython runner's records, after `events`."""
     if not records or records[-1][0] != "end":
         raise firmware_error(f"the CPython simulation of {Path(output.path).name} failed",
-                             notes=stderr.strip().splitlines()[-6:])
+                             notes=stderr.strip().splitlines()[-6:], code="E0713")
     writes, fault = [], None
     for record in records[:-1]:
         if record[0] == "i2c":
