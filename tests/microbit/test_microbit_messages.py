@@ -4,9 +4,11 @@ Shield-Bot's line protocol on its UART, which QEMU puts on a pseudo-terminal for
 the bridge. QEMU runs in real time here (no -icount): the bridge answers a poll
 within the program's 50 ms on the host's clock.
 
-examples/Messages.commonlang does not fit a micro:bit v1: its Coordinator and its
-Follower need some 10 and 12 KB to load, which `colc build` refuses with the
-figures; the ping-pong here is the messaging four in a program that fits."""
+examples/Messages.commonlang runs on a micro:bit v1: its programs load in pieces
+(colc_microbit/program_pieces.py; as one main.py its Coordinator and Follower
+needed some 10 and 12 KB to compile, more than the heap has). The Follower here is
+the .hex `colc flash` writes, answering a coordinator played by a paho client;
+the ping-pong is the messaging four in the smallest program."""
 
 from __future__ import annotations
 
@@ -44,15 +46,13 @@ def messages(folder):
 
 
 @pytest.mark.parametrize("script", ["Coordinator", "Follower"])
-def test_messages_on_the_microbit_is_refused_for_its_size(microbit_env, tmp_path, script):
+def test_messages_builds_for_the_microbit(microbit_env, tmp_path, script):
     path = messages(tmp_path) if script == "Follower" else with_the_microbit("Messages",
                                                                              tmp_path)
     done = run_colc("build", path, "-o", tmp_path / "out", "-D", "MQTT_HOST=broker.local",
                     "--target", "Maqueen1", env=microbit_env)
-    assert done.returncode == 1
-    assert re.search(rf"{script}Maqueen1\.py: error\[E0808\]: "
-                     rf"the program needs about \d{{4,5}} bytes "
-                     r"of RAM to load", done.stderr), done.stderr
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "out" / "MicrobitMaqueen" / f"{script}Maqueen1.py").is_file()
 
 
 PONG = """\
@@ -81,38 +81,32 @@ metamethodscollection {
 """
 
 
-def test_pong_answers_through_the_bridge_and_mosquitto(microbit_env, tmp_path):
-    (tmp_path / "Pong.commonlang").write_text(PONG)
-    image = tmp_path / "pong.hex"
-    done = run_colc("flash", tmp_path / "Pong.commonlang", "--target", "Maqueen1",
-                    "--drive", image, cwd=tmp_path, env=microbit_env)
-    assert done.returncode == 0, done.stderr
-    broker = Broker(tmp_path).start()
+def run_on_the_bridge(image, folder, topics, talk, seconds=40):
+    """The .hex in QEMU (in real time, its UART on a pty) behind the real `colc
+    bridge` and a real mosquitto; `talk(client, answers)` plays the rest of the
+    fleet with a paho client subscribed to `topics` until it returns. (answers,
+    the bridge's output)."""
+    broker = Broker(folder).start()
     qemu = subprocess.Popen(["qemu-system-arm", "-M", "microbit", "-device",
                              f"loader,file={image}", "-nographic", "-serial", "pty",
                              "-monitor", "none"], stdin=subprocess.DEVNULL,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    bridge = None
-    answers = []
+    bridge, output, answers = None, "", []
     try:
         said = qemu.stdout.readline()
         pty = re.search(r"(/dev/pts/\d+)", said)
         assert pty, said
         bridge = subprocess.Popen([colc_command(), "bridge", "--port", pty.group(1),
                                    "--broker", f"mqtt://127.0.0.1:{broker.port}",
-                                   "--duration", "40"],
+                                   "--duration", str(seconds)],
                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
         client.on_message = lambda c, u, message: answers.append(message.payload.decode())
         client.connect("127.0.0.1", broker.port)
-        client.subscribe("pong/answer")
+        for topic in topics:
+            client.subscribe(topic)
         client.loop_start()
-        # a ping a second until two pongs came back (one sent before the board
-        # subscribed is lost, as MQTT loses it)
-        deadline = time.monotonic() + 40
-        while len(answers) < 2 and time.monotonic() < deadline:
-            client.publish("pong/ask", "ping")
-            time.sleep(1.0)
+        talk(client, answers, time.monotonic() + seconds)
         client.loop_stop()
         client.disconnect()
     finally:
@@ -122,6 +116,52 @@ def test_pong_answers_through_the_bridge_and_mosquitto(microbit_env, tmp_path):
         qemu.kill()
         qemu.wait()
         broker.stop()
+    return answers, output
+
+
+def until(client, answers, deadline, topic, message, count):
+    """Publish the message a second until `count` answers came (one sent before the
+    board subscribed is lost, as MQTT loses it)."""
+    while len(answers) < count and time.monotonic() < deadline:
+        client.publish(topic, message)
+        time.sleep(1.0)
+
+
+def test_pong_answers_through_the_bridge_and_mosquitto(microbit_env, tmp_path):
+    (tmp_path / "Pong.commonlang").write_text(PONG)
+    image = tmp_path / "pong.hex"
+    done = run_colc("flash", tmp_path / "Pong.commonlang", "--target", "Maqueen1",
+                    "--drive", image, cwd=tmp_path, env=microbit_env)
+    assert done.returncode == 0, done.stderr
+    answers, output = run_on_the_bridge(
+        image, tmp_path, ["pong/answer"],
+        lambda client, answers, deadline: until(client, answers, deadline, "pong/ask",
+                                                "ping", 2))
     # counted on the board: each ping taken once, its answer published once
     assert answers[:2] == ["pong 1", "pong 2"], (answers, output)
+    assert "Traceback" not in output
+
+
+def test_the_messages_follower_obeys_through_the_bridge_and_mosquitto(microbit_env, tmp_path):
+    script = messages(tmp_path)
+    image = tmp_path / "follower.hex"
+    done = run_colc("flash", script, "--target", "Maqueen1", "--drive", image, cwd=tmp_path,
+                    env=microbit_env)
+    assert done.returncode == 0, done.stderr
+
+    counted = {}
+
+    def coordinate(client, answers, deadline):
+        until(client, answers, deadline, "fleet/follower", "go", 1)
+        # after "go" it drove for 500 ms and said done (a second "go" may have been
+        # on its way: it obeys that too); once it is quiet, the turn
+        time.sleep(2.0)
+        counted["before"] = len(answers)
+        client.publish("fleet/follower", "TurnRight")
+        while len(answers) == counted["before"] and time.monotonic() < deadline:
+            time.sleep(0.1)
+
+    answers, output = run_on_the_bridge(image, tmp_path, ["fleet/coordinator"], coordinate)
+    assert counted["before"] >= 1 and len(answers) == counted["before"] + 1, (answers, output)
+    assert set(answers) == {"done"}
     assert "Traceback" not in output

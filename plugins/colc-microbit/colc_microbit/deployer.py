@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from colc_microbit import drives
+from colc_microbit import drives, memory, program_pieces
 from colc_microbit.hex_image import program_hex
 from colc_microbit.qemu_board import firmware_path
 from commonlang.platform.deployer import Deployed, Deployer, DeployUsageError, Option
@@ -66,7 +66,9 @@ class MicrobitDeployer(Deployer):
     def deploy(self, output, program_path, firmware, settings, progress):
         destination = self._destination(output, settings)
         progress(f"colc: writing the firmware with {Path(program_path).name} to {destination}")
-        text = program_hex(firmware_path(), Path(program_path).read_text(encoding="utf-8"))
+        program = Path(program_path).read_text(encoding="utf-8")
+        text = program_hex(firmware_path(), program_pieces.files(
+            program, memory.loads_in_pieces(program)))
         try:
             destination.write_text(text, encoding="ascii")
         except OSError as exc:

@@ -1,5 +1,6 @@
 """The .hex a micro:bit v1 takes on its USB drive: the MicroPython firmware with
-the program in the firmware's file system as main.py, which it runs at start.
+the program in the firmware's file system: main.py, which it runs at start, and the
+pieces main.py loads (program_pieces.py).
 
 The format follows MicroPython for the micro:bit (v1.0.1, source/microbit/
 filesystem.c), which the Debian firmware is built from: the file system is the
@@ -56,23 +57,29 @@ def code_end(path: Path) -> int:
     return max(address + len(data) for address, data in records(path) if address < 0x100000)
 
 
-def file_system(name: str, content: bytes, start: int) -> bytes:
-    """The file system image (from `start`) holding one file."""
-    head = bytes([FILE_START, 0, len(name)]) + name.encode()
-    room = CHUNK - 2                       # a chunk's data, between its two links
-    data = head[1:] + content              # the first chunk's marker is its head link
-    pieces = [data[at:at + room] for at in range(0, len(data), room)] or [b""]
+def file_system(files: list[tuple[str, bytes]], start: int) -> bytes:
+    """The file system image (from `start`) holding the files, one after another,
+    their chunks numbered on from the file before."""
     chunks = []
-    for index, piece in enumerate(pieces, 1):
-        link_back = FILE_START if index == 1 else index - 1
-        link_on = index + 1 if index < len(pieces) else NO_CHUNK
-        chunks.append(bytes([link_back]) + piece.ljust(room, b"\xff") + bytes([link_on]))
-    image = bytearray(b"".join(chunks))
-    image[1] = len(pieces[-1])             # where the file ends in its last chunk
-    if start + len(image) > FS_END:
+    for name, content in files:
+        head = bytes([FILE_START, 0, len(name)]) + name.encode()
+        room = CHUNK - 2                   # a chunk's data, between its two links
+        data = head[1:] + content          # the first chunk's marker is its head link
+        pieces = [data[at:at + room] for at in range(0, len(data), room)] or [b""]
+        first = len(chunks) + 1
+        for index, piece in enumerate(pieces, first):
+            link_back = FILE_START if index == first else index - 1
+            link_on = index + 1 if index < first + len(pieces) - 1 else NO_CHUNK
+            chunk = bytearray([link_back]) + piece.ljust(room, b"\xff") + bytes([link_on])
+            chunks.append(chunk)
+        chunks[first - 1][1] = len(pieces[-1])   # where the file ends in its last chunk
+    image = b"".join(chunks)
+    size = sum(len(content) for _, content in files)
+    if start + len(image) > FS_END or len(chunks) >= NO_CHUNK - 1:
         raise firmware_error(f"the program does not fit the micro:bit's file system "
-                             f"({len(content)} bytes; {FS_END - start - CHUNK} at most)", code="E0808")
-    return bytes(image)
+                             f"({size} bytes in {len(files)} files; "
+                             f"{FS_END - start - CHUNK} at most)", code="E0808")
+    return image
 
 
 def hex_records(address: int, data: bytes) -> list:
@@ -92,13 +99,16 @@ def _record(address: int, kind: int, data: bytes) -> str:
     return ":" + (raw + bytes([(-sum(raw)) & 0xFF])).hex().upper()
 
 
-def program_hex(firmware: Path, program: str) -> str:
-    """The firmware's hex with `program` as main.py in its file system."""
+def program_hex(firmware: Path, program: str | dict[str, str]) -> str:
+    """The firmware's hex with `program` as main.py in its file system, or with
+    each file of a {name: text} (main.py among them: what the firmware runs)."""
+    files = program if isinstance(program, dict) else {ENTRY: program}
     start = (code_end(firmware) + PAGE - 1) // PAGE * PAGE
-    content = program.replace("\r\n", "\n").encode("utf-8")
+    contents = [(name, text.replace("\r\n", "\n").encode("utf-8"))
+                for name, text in files.items()]
     lines = [line.strip() for line in firmware.read_text(encoding="ascii").splitlines()
              if line.strip()]
     end = lines.index(":00000001FF") if ":00000001FF" in lines else len(lines)
-    added = hex_records(start, file_system(ENTRY, content, start)) + \
+    added = hex_records(start, file_system(contents, start)) + \
         hex_records(FS_END, SCRATCH_MARK)
     return "\n".join(lines[:end] + added + [":00000001FF"]) + "\n"

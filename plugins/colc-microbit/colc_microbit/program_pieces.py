@@ -1,14 +1,16 @@
-"""A tracing build loaded onto the firmware in pieces, for `colc sim` in QEMU.
+"""A program loaded onto the firmware in pieces: by `colc sim` in QEMU (the tracing
+build, always) and by `colc flash` (a program too big to compile as one main.py,
+memory.py decides).
 
 MicroPython compiles a whole module before it runs a line of it, and on the
-nRF51's 10 KB heap the compiler's working memory for a whole tracing build (the
-program and the simulator's stand-in beside it) is more than there is: Patrol's
-stopped with a MemoryError before its first line, though the program alone fits
-(colc flash's .hex runs it). So the simulator loads the definitions as a person
-pasting them at the REPL would: each piece a file of its own, compiled and run
-by `exec` into the one global namespace, the compiler's memory freed between
-pieces. What the program defines and does is the same; only the compiler's peak
-is a piece's instead of the program's.
+nRF51's 10 KB heap the compiler's working memory for a whole program can be more
+than there is: Messages' Follower needed some 12 KB, and the tracing builds of
+Patrol and BumpCounter, with the simulator's stand-in beside them, stopped with a
+MemoryError before their first line. So the definitions go as a person pasting
+them at the REPL would: each piece a file of its own, compiled and run by `exec`
+into the one global namespace, the compiler's memory freed between pieces. What
+the program defines and does is the same; only the compiler's peak is a piece's
+instead of the program's.
 
 Each piece starts with as many blank lines as the program has before it, and the
 program's run (from the trace's start on) stays in main.py at its own line, so a
@@ -26,6 +28,8 @@ import ast
 PIECE_BYTES = 600
 # where a tracing build's run begins (the trace's clock starts there)
 RUN_STARTS = '_colc_hardware("start"'
+_DEFINITIONS = (ast.FunctionDef, ast.ClassDef, ast.Assign, ast.AugAssign, ast.Import,
+                ast.ImportFrom)
 
 
 def split(text: str, limit: int = PIECE_BYTES) -> tuple[list[str], str]:
@@ -36,7 +40,11 @@ def split(text: str, limit: int = PIECE_BYTES) -> tuple[list[str], str]:
     body = ast.parse(text).body
     starts = [_first_line(node) for node in body] + [len(lines) + 1]
     run = next((i for i, node in enumerate(body)
-                if ast.get_source_segment(text, node).startswith(RUN_STARTS)), len(body))
+                if ast.get_source_segment(text, node).startswith(RUN_STARTS)), None)
+    if run is None:
+        # a program without the trace: its run is what follows its last definition
+        run = max((i + 1 for i, node in enumerate(body) if isinstance(node, _DEFINITIONS)),
+                  default=0)
     pieces, current, first, size = [], [], 0, 0
     for index in range(run):
         statement = "\n".join(lines[starts[index] - 1:starts[index + 1] - 1])
@@ -59,6 +67,15 @@ def split(text: str, limit: int = PIECE_BYTES) -> tuple[list[str], str]:
 
 def piece_name(number: int) -> str:
     return f"colc_piece{number}.py"
+
+
+def files(text: str, pieces: bool = True) -> dict[str, str]:
+    """{file name: text} of a program on the board: its pieces and the main.py that
+    loads them, or (pieces=False) the program as main.py."""
+    if not pieces:
+        return {"main.py": text}
+    found, main = split(text)
+    return {**{piece_name(n): piece for n, piece in enumerate(found)}, "main.py": main}
 
 
 def _loader(count: int, traced: bool) -> list[str]:
