@@ -109,3 +109,55 @@ def test_a_microbit_in_a_fleet_talks_through_the_bridge_to_an_ev3(microbit_env, 
                 if line.endswith('Pong/Maqueen1 send pong/answer "pong 1"')]
     assert heard and answered and float(answered[0].split()[0]) > float(heard[0].split()[0])
     assert any(line.endswith('Pinger/EV3_1 out text "got pong 1"') for line in lines)
+
+
+RADIO = """\
+script Caller targets (MicrobitMaqueen, Maqueen1) {
+    void loop() {
+        RadioSend("ping");
+        Delay(200);
+        if (RadioReceived("pong")) {
+            Log("got pong");
+        }
+        if (RadioReceived("ping")) {
+            Log("heard myself");
+        }
+        Delay(300);
+    }
+}
+
+script Answerer targets (MicrobitMaqueen, Maqueen1) {
+    void loop() {
+        if (RadioReceived("ping")) {
+            Log("heard ping");
+            RadioSend("pong");
+        }
+        Delay(20);
+    }
+}
+
+metamethodscollection {
+    meta void RadioSend(string message);
+    meta boolean RadioReceived(string message);
+    meta void Delay(int time);
+    meta void Log(string text);
+}
+"""
+
+
+def test_micro_bits_in_a_fleet_hear_each_others_radio_and_not_their_own(microbit_env,
+                                                                          tmp_path):
+    (tmp_path / "Radio.commonlang").write_text(RADIO)
+    trace = tmp_path / "fleet.trace"
+    done = run_colc("sim", tmp_path / "Radio.commonlang", "--fleet", "--duration", "3s",
+                    "-q", "--trace", trace, env=microbit_env, timeout=180)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr
+    lines = trace.read_text().splitlines()
+    heard = [float(line.split()[0]) for line in lines
+             if line.endswith('Answerer/Maqueen1 out text "heard ping"')]
+    got = [float(line.split()[0]) for line in lines
+           if line.endswith('Caller/Maqueen1 out text "got pong"')]
+    # a ping every 500 ms, each answered within the 200 ms the caller waits
+    assert len(heard) >= 4 and len(got) >= 4, "\n".join(lines[-30:])
+    assert got[0] > heard[0]
+    assert not any("heard myself" in line for line in lines)

@@ -18,6 +18,7 @@ class FleetBridge:
         self.epoch = 0
         self.messages = []          # (number, topic, payload) not yet taken
         self.number = 0
+        self.radio = None           # the micro:bit's radio in the fleet (FleetRadio)
 
     def handle(self, line: str) -> bool:
         """True when `line` (printed by the program) was a protocol line."""
@@ -35,18 +36,32 @@ class FleetBridge:
                 self.link.send("publish", unescape(topic), unescape(payload))
         return True
 
-    def _poll(self, epoch, taken, topics):
+    def connect(self):
+        """Ask the fleet's broker for the connection once (the program's first poll,
+        or the radio's first use)."""
         if not self.asked:
             self.asked = True
             self.link.send("connect")
+
+    def pump(self):
+        """What the network delivered by now: the bridge's messages, and radio
+        messages for the radio (FleetRadio)."""
         for delivery in self.link.due():
             if delivery[0] == "connack":
                 self.connected, self.epoch = True, self.epoch + 1
+                if self.radio is not None:
+                    self.radio.linked()
             elif delivery[0] == "message":
+                if self.radio is not None and self.radio.takes(delivery[1], delivery[2]):
+                    continue
                 self.number = self.number % 255 + 1
                 self.messages.append((self.number, delivery[1], delivery[2]))
             elif delivery[0] == "disconnect":
                 self.connected = False
+
+    def _poll(self, epoch, taken, topics):
+        self.connect()
+        self.pump()
         self.messages = [m for m in self.messages if m[0] != taken]
         if not self.connected:
             answer = "down"
@@ -58,3 +73,69 @@ class FleetBridge:
         else:
             answer = "idle"
         self.board.uart_in += frame(answer)
+
+
+# radio traffic among the fleet's micro:bits: MQTT on topics no user topic filter
+# matches ('#' and '+' never match a topic that starts with '$')
+RADIO_TOPIC = "$radio"
+
+
+class FleetRadio:
+    """The micro:bit's radio in `colc sim --fleet`: what one micro:bit sends in its
+    group, every other micro:bit of the fleet in that group receives, after the
+    fleet network's latency and loss of the sender's and the receiver's links (the
+    real radio's range and interference are not modelled). It goes through the
+    fleet's virtual broker on the sender's own topic, RADIO_TOPIC/GROUP/SENDER, so
+    that a micro:bit does not hear itself (the trace shows the broker's copy to the
+    sender all the same). A message sent before the robot's link to the fleet is up
+    (some 20 simulated milliseconds after its first use of the radio) is kept, and
+    sent at its next use of the radio once the link is up."""
+
+    def __init__(self, bridge, client):
+        self.bridge, self.client = bridge, client
+        self.group, self.inbox, self.waiting = 0, [], []
+        self.listening = False
+        bridge.radio = self
+
+    def config(self, group=None, **settings):
+        if group is not None:
+            self.group = int(group)
+
+    def on(self):
+        self.bridge.connect()
+        self.bridge.pump()
+        if self.bridge.connected:
+            self.linked()
+
+    def linked(self):
+        if not self.listening:
+            self.listening = True
+            self.bridge.link.send("subscribe", f"{RADIO_TOPIC}/{self.group}/#")
+        for message in self.waiting:
+            self._publish(message)
+        self.waiting = []
+
+    def send(self, message):
+        self.on()
+        if self.bridge.connected:
+            self._publish(message)
+        else:
+            self.waiting.append(message)
+
+    def receive(self):
+        self.bridge.pump()
+        return self.inbox.pop(0) if self.inbox else None
+
+    def takes(self, topic, payload) -> bool:
+        """Whether a delivery is radio traffic (kept for receive() when another
+        micro:bit of the group sent it)."""
+        if not topic.startswith(RADIO_TOPIC + "/"):
+            return False
+        _, group, sender = topic.split("/", 2)
+        if int(group) == self.group and sender != self.client:
+            self.inbox.append(payload)
+        return True
+
+    def _publish(self, message):
+        self.bridge.link.send("publish", f"{RADIO_TOPIC}/{self.group}/{self.client}",
+                              str(message))

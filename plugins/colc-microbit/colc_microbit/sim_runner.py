@@ -10,8 +10,9 @@ Python runner writes them (commonlang/platform/python_runner.py), plus
     ["i2c", t_ms, address, [bytes]]     a write to an I2C device (the motor driver)
 
 In a fleet (`colc sim --fleet`) the spec holds "fleet": the runner speaks the
-lockstep protocol of python_runner.FleetLink, and the program's serial line goes
-to colc bridge's stand-in (fleet_bridge.py) on the fleet's virtual broker.
+lockstep protocol of python_runner.FleetLink, the program's serial line goes
+to colc bridge's stand-in (fleet_bridge.py) on the fleet's virtual broker, and its
+radio reaches the fleet's other micro:bits (fleet_bridge.FleetRadio).
 """
 
 import builtins
@@ -21,7 +22,7 @@ import sys
 import types
 
 from colc_microbit import microbit_standin
-from colc_microbit.fleet_bridge import FleetBridge
+from colc_microbit.fleet_bridge import FleetBridge, FleetRadio
 from commonlang.platform.python_runner import Output, TimeUp, join_fleet, run_program
 
 
@@ -70,6 +71,11 @@ def main():
         # in a fleet: colc bridge on the program's serial line, to the fleet's broker
         link.clock = clock
         bridge = FleetBridge(link, board)
+        # its radio reaches the fleet's other micro:bits (fleet_bridge.FleetRadio)
+        radio = FleetRadio(bridge, spec["fleet"]["client"])
+        module = sys.modules["radio"]
+        module.config, module.on = radio.config, radio.on
+        module.send, module.receive = radio.send, radio.receive
         console = builtins.print
 
         def serial_print(*args, **kwargs):
