@@ -14,7 +14,14 @@ back end may extend it too or provide the same attributes itself.
 
 from __future__ import annotations
 
+from typing import Any
+
+from commonlang.backends.generate import GenerateOptions
 from commonlang.backends.native_names import defined_names_in, identifiers_in
+from commonlang.backends.writer import Writer
+from commonlang.middle import ir
+from commonlang.robots.model import Helper, Import, NativeCode
+from commonlang.targets import Target
 
 
 class Backend:
@@ -37,20 +44,20 @@ class Backend:
 
     # ----- what lowering asks ------------------------------------------------------
 
-    def identifiers(self, native_text: str) -> set:
+    def identifiers(self, native_text: str) -> set[str]:
         """Every identifier native code may use or define (a safe over-estimate)."""
         return identifiers_in(native_text, self.not_code)
 
-    def defined_names(self, native_text: str) -> set:
+    def defined_names(self, native_text: str) -> set[str]:
         """The top-level names a helper's native code defines."""
         return defined_names_in(native_text, self.not_code)
 
-    def used_import(self, imp, mentioned: set):
+    def used_import(self, imp: Import, mentioned: set[str]) -> Import | None:
         """The import as the program needs it given the names its native code
         mentions, or None when it is not needed. Default: kept whole."""
         return imp
 
-    def runtime_helpers(self) -> list:
+    def runtime_helpers(self) -> list[Helper]:
         """Helpers (robots.model.Helper) the language gives every robot of it, such
         as a service layer (docs/runtime.md): emitted, like a robot's own, when
         native code mentions them; a robot's helper of the same name wins."""
@@ -58,32 +65,34 @@ class Backend:
 
     # ----- what generation asks ----------------------------------------------------
 
-    def writer(self, target, program, options):
+    def writer(self, target: Target, program: ir.Program, options: GenerateOptions) -> Writer:
         """The language writer for one program (an ir.Program; options:
         generate.GenerateOptions)."""
         raise NotImplementedError
 
-    def template_names(self, program, writer, options) -> dict:
+    def template_names(self, program: ir.Program, writer: Writer,
+                       options: GenerateOptions) -> dict[str, Any]:
         """Names the target's template may use besides p, target, header, writer,
         literal, trace and string_const."""
         return {}
 
-    def native_problem(self, code, target) -> tuple[int, int, str] | None:
+    def native_problem(self, code: NativeCode, target: Target) -> tuple[int, int, str] | None:
         """(line, column, message) in the robot file of the first place where native
         code (a robots.NativeCode) would not compile for `target`, or None. The
         default checks nothing: a C++ body is checked by avr-gcc (--compile), whose
         errors #line maps back to the robot file."""
         return None
 
-    def program_problem(self, text: str, target) -> tuple[int, str] | None:
+    def program_problem(self, text: str, target: Target) -> tuple[int, str] | None:
         """(line, message) where a generated program would not compile for `target`,
         or None; the default checks nothing."""
         return None
 
-    def finish(self, text: str, path: str, program, options) -> str:
+    def finish(self, text: str, path: str, program: ir.Program,
+               options: GenerateOptions) -> str:
         """The rendered text, post-processed (C++: #line directives resolved)."""
         return text
 
-    def output_path(self, target, program_name: str, extension: str) -> str:
+    def output_path(self, target: Target, program_name: str, extension: str | None) -> str:
         """Where the program goes, relative to its kind's output folder."""
         return target.output_path(program_name, extension)

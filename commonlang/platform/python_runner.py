@@ -134,9 +134,7 @@ def install_network(link: FleetLink) -> None:
     paho_standin.attach(link)
     paho, paho_mqtt = types.ModuleType("paho"), types.ModuleType("paho.mqtt")
     paho.__path__, paho_mqtt.__path__ = [], []
-    # (attributes set on fresh module objects: mypy cannot know them)
-    paho.mqtt = paho_mqtt                   # type: ignore[attr-defined]
-    paho_mqtt.client = paho_standin         # type: ignore[attr-defined]
+    vars(paho)["mqtt"], vars(paho_mqtt)["client"] = paho_mqtt, paho_standin
     sys.modules.update({"paho": paho, "paho.mqtt": paho_mqtt,
                         "paho.mqtt.client": paho_standin})
 
