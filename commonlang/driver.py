@@ -48,7 +48,9 @@ class CompileOptions:
     the robots a simulator can run); target_name: keep
     the pairs whose kind uses that target (e.g. 'arduino'); trace: instrument every
     metamethod to report its calls (for the simulator); defines: build parameter
-    name -> -D value; line_directives: see backends/generate.GenerateOptions.
+    name -> -D value; line_directives: see backends/generate.GenerateOptions;
+    plan_timeout_s: how long each goal may take to plan (None: planning's default,
+    commonlang/planning/solve.py).
     """
 
     config_paths: tuple = ()
@@ -59,6 +61,7 @@ class CompileOptions:
     trace: bool = False
     defines: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     line_directives: str = "native"
+    plan_timeout_s: float | None = None
 
     def __post_init__(self):
         # callers may pass a list and a dict; keep them unchangeable
@@ -84,6 +87,7 @@ class CompileResult:
     outputs: list
     diagnostics: list       # warnings (errors raise)
     robot_files: list = field(default_factory=list)   # (what, name, path) read
+    plans: dict = field(default_factory=dict)         # script -> what its goals planned
 
 
 @contextmanager
@@ -190,6 +194,7 @@ class FrontEnd:
     folders: list           # where robot files were looked up
     reporter: Reporter      # every diagnostic so far
     robot_files: list = field(default_factory=list)   # (what, name, path) read
+    plans: dict = field(default_factory=dict)         # script -> what its goals planned
 
 
 # the words a goal (`achieve`, `observe`) or a world block starts with: a text
@@ -198,24 +203,27 @@ _MAY_PLAN = re.compile(r"\b(?:achieve|observe|world)\b")
 
 
 def check_source(source, config_paths=(), environ=None, parser=parse,
-                 check_memo=None) -> FrontEnd:
+                 check_memo=None, plan_timeout_s=None) -> FrontEnd:
     """Parse, check and resolve the robots of a file's text (which may be unsaved
     editor text: robot files are looked up next to `source.path`).
 
     A syntax error raises CompileError; every other problem is in `.reporter`.
     `parser` is `parse` or one that gives the same tree faster for a text that
     changed a little (the language server's), and `check_memo` what checking its
-    unchanged methods gave last time (frontend/check_memo.py).
+    unchanged methods gave last time (frontend/check_memo.py); each goal may take
+    `plan_timeout_s` seconds to plan (None: planning's default).
     """
     reporter = Reporter()
     program = parser(source, reporter)
     folders = search_path(source.path, config_paths, environ)
     # goals and tasks: planned now, so that the checks see what they become (the
     # planner is loaded only for a text that may hold some)
+    plans = {}
     if _MAY_PLAN.search(source.text):
         from commonlang.planning.expand import planned
 
-        program, _ = planned(program, folders, reporter)
+        timeout = {} if plan_timeout_s is None else {"plan_timeout_s": plan_timeout_s}
+        program, plans = planned(program, folders, reporter, **timeout)
     checked = check(program, reporter, check_memo)
     used = []
     robots = resolve(program, folders, reporter, targets.available(), used)
@@ -228,12 +236,12 @@ def check_source(source, config_paths=(), environ=None, parser=parse,
 
         reporter.diagnostics[:] = with_declaration_hints(reporter.diagnostics, robots,
                                                          folders)
-    return FrontEnd(program, checked, robots, folders, reporter, used)
+    return FrontEnd(program, checked, robots, folders, reporter, used, plans)
 
 
 def _compile_file(path, options: CompileOptions) -> CompileResult:
     source = read_source(str(path), "CommonLang file")
-    front = check_source(source, options.config_paths)
+    front = check_source(source, options.config_paths, plan_timeout_s=options.plan_timeout_s)
     program, checked, robots, reporter = front.program, front.checked, front.robots, \
         front.reporter
     only, target_name, defines = options.only, options.target_name, dict(options.defines)

@@ -35,6 +35,20 @@ def add_config_path_option(parser):
                              "(after the script's folder; may be repeated)")
 
 
+def add_plan_timeout_option(parser):
+    """--plan-timeout TIME: how long each `achieve` may take to plan, in
+    milliseconds in args.plan_timeout (None: planning's default, 10 s)."""
+    parser.add_argument("--plan-timeout", metavar="TIME", action=DurationAction,
+                        help="how long planning one goal (`achieve`) may take, e.g. 500ms, "
+                             "10s or 2min (default: 10s)")
+
+
+def plan_timeout_s(args) -> float | None:
+    """The --plan-timeout of `args` in seconds, None when not given."""
+    ms = getattr(args, "plan_timeout", None)
+    return None if ms is None else ms / 1000
+
+
 def add_target_option(parser, default=""):
     parser.add_argument("--target", metavar="NAME",
                         help="only the target pairs NAME selects: a configuration, a kind, "
@@ -53,6 +67,7 @@ def add_script_options(parser):
                              "(Python programs also read COLC_NAME from the environment)")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="say which robot files are used and what is written")
+    add_plan_timeout_option(parser)
 
 
 def defines(args) -> dict:
@@ -74,7 +89,8 @@ def compile_options(args, **fields) -> CompileOptions:
     from commonlang.driver import CompileOptions
 
     return CompileOptions(config_paths=tuple(args.config_path), strict=args.strict,
-                          only=args.target, defines=defines(args), **fields)
+                          only=args.target, defines=defines(args),
+                          plan_timeout_s=plan_timeout_s(args), **fields)
 
 
 def _deployers():

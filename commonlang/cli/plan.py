@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from commonlang.cli.options import add_config_path_option
+from commonlang.cli.options import add_config_path_option, add_plan_timeout_option, plan_timeout_s
 from commonlang.diagnostics import CompileError
 
 
@@ -23,29 +23,25 @@ def register(sub):
                                    "on the robot needs.")
     p.add_argument("script", help="the .commonlang file")
     add_config_path_option(p)
+    add_plan_timeout_option(p)
     p.add_argument("-o", "--output", metavar="DIR",
                    help="also write SCRIPT-domain.pddl and SCRIPT-goalN.pddl into DIR")
     p.set_defaults(func=run_plan, failed_note="")
 
 
 def run_plan(args, console):
-    from commonlang.diagnostics import Reporter
     from commonlang.driver import check_source
     from commonlang.emit import write_files
-    from commonlang.frontend.parser import parse
     from commonlang.frontend.source import read_source
-    from commonlang.planning.expand import planned
-    from commonlang.robots.files import search_path
 
     source = read_source(args.script, "CommonLang file")
-    front = check_source(source, args.config_path)
+    front = check_source(source, args.config_path, plan_timeout_s=plan_timeout_s(args))
     if front.reporter.errors:
         raise CompileError(sorted(front.reporter.diagnostics,
                                   key=lambda d: (d.file, d.line, d.col)))
     console.diagnostics(front.reporter.diagnostics, failed_note=None)
-    reporter = Reporter()
-    _, plans = planned(parse(source, reporter), search_path(source.path, args.config_path),
-                       reporter)
+    # (what the front end planned: the goals are planned once)
+    plans = front.plans
     if not plans:
         console.info(f"colc: {args.script} has no world block and no goals to plan")
         return 0
@@ -103,11 +99,19 @@ def team_text(plans, files, folder, name):
 
 def script_text(plans, files, folder, name):
     """The lines `colc plan` prints for one script; fills `files` with the PDDL."""
-    from commonlang.planning.pddl import domain_text, problem_text
+    from commonlang.planning.pddl import domain_text, has_costs, problem_text
 
     domain = domain_text(plans.domain, name=name)
     files[folder / f"{name}-domain.pddl"] = domain
+    # planners without action costs (pyperplan) refuse :action-costs: a copy for them
+    unit = f"{name}-unitcost"
+    if has_costs(plans.domain):
+        files[folder / f"{unit}-domain.pddl"] = domain_text(plans.domain, name=name,
+                                                            costs=False)
     yield f";; script {name}: the domain (robot kinds {', '.join(plans.domain.kinds)})"
+    if has_costs(plans.domain):
+        yield (f";; (with action costs, as Fast Downward reads them; for a planner without "
+               f"them, such as pyperplan, -o also writes {unit}-*.pddl)")
     yield domain.rstrip("\n")
     for goal in plans.goals:
         plan = goal.plan
@@ -115,6 +119,10 @@ def script_text(plans, files, folder, name):
                                goal.written, name=f"{name}-goal{goal.number}",
                                domain_name=name)
         files[folder / f"{name}-goal{goal.number}.pddl"] = problem
+        if has_costs(plans.domain):
+            files[folder / f"{unit}-goal{goal.number}.pddl"] = problem_text(
+                plans.domain, plans.world, plan.start, goal.written,
+                name=f"{name}-goal{goal.number}", domain_name=name, costs=False)
         yield ""
         yield f";; goal {goal.number} (line {goal.line}): achieve " \
               f"{plans.goal_text[goal.number]}"

@@ -18,7 +18,13 @@ from collections import Counter
 from pathlib import Path
 
 from commonlang.cli.main import UsageError
-from commonlang.cli.options import add_config_path_option, add_duration_option, add_target_option
+from commonlang.cli.options import (
+    add_config_path_option,
+    add_duration_option,
+    add_plan_timeout_option,
+    add_target_option,
+    plan_timeout_s,
+)
 
 # what a run prints to stdout; --trace FILE gets every source
 _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
@@ -48,6 +54,7 @@ def register(sub):
                    help="draw the robots' paths with the scenario's events (needs "
                         "matplotlib: pip install 'colc[sim]')")
     add_config_path_option(p)
+    add_plan_timeout_option(p)
     p.add_argument("-q", "--quiet", action="store_true",
                    help="print only the summary lines, not the events")
     p.add_argument("--show-protocol", action="store_true",
@@ -105,6 +112,14 @@ def _tolerance(args):
     return Tolerance(ms)
 
 
+def _compiled(args, only):
+    """The traced compile of the pairs `only` selects, planned within --plan-timeout."""
+    from commonlang.sim.simulator import compile_script
+
+    return compile_script(args.script, only, tuple(args.config_path),
+                          plan_timeout_s=plan_timeout_s(args))
+
+
 def run_sim(args, console):
     from commonlang.diagnostics import CompileError
     from commonlang.sim.scenario import parse_duration
@@ -135,7 +150,8 @@ def run_sim(args, console):
         from commonlang.sim.plot import require_matplotlib
 
         require_matplotlib()               # before minutes of simulation, not after
-    ready = plan(args.script, args.scenario, args.target, duration_ms, args.config_path)
+    ready = plan(args.script, args.scenario, args.target, duration_ms, args.config_path,
+                 _compiled(args, args.target))
     for what, name, path in ready.robot_files:
         console.detail(f"colc: {what} '{name}': {path}")
     console.diagnostics(ready.warnings)
@@ -190,7 +206,7 @@ def _run_fleet(args, console, duration_ms):
     if args.compare:
         return _compare_fleets(args, console, duration_ms)
     ready = plan_fleet(args.script, args.scenario, args.target, duration_ms,
-                       args.config_path, args.seed)
+                       args.config_path, args.seed, _compiled(args, args.target))
     for what, name, path in ready.robot_files:
         console.detail(f"colc: {what} '{name}': {path}")
     console.diagnostics(ready.warnings)
@@ -277,14 +293,15 @@ def _compare_fleets(args, console, duration_ms):
             raise UsageError(f"{option} draws one fleet run, and --fleet --compare makes "
                              f"several: run the fleet without --compare for them")
     if args.against:
+        compiled = _compiled(args, args.target)
         setups = [plan_fleet(args.script, scenario, args.target, duration_ms,
-                             args.config_path, args.seed)
+                             args.config_path, args.seed, compiled)
                   for scenario in (args.scenario, args.against)]
         scenarios = [f" under {Path(args.scenario).name if args.scenario else 'no scenario'}",
                      f" under {Path(args.against).name}"]
     else:
         setups = plan_setups(args.script, args.scenario, duration_ms, args.config_path,
-                             args.seed)
+                             args.seed, _compiled(args, None))
         scenarios = [""] * len(setups)
     fleets = []
     for number, ready in enumerate(setups, start=1):

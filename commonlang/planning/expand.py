@@ -20,7 +20,7 @@ from commonlang.frontend import syntax as s
 from commonlang.planning import onboard
 from commonlang.planning.domain import check_fact, check_world, fact_text, ground, script_domain
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals
-from commonlang.planning.solve import solve, unreachable
+from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanTimeout, Unreachable, solve
 
 
 @dataclass
@@ -43,22 +43,24 @@ def uses_goals(program) -> bool:
     return any(script.worlds or goal_statements(script) for script in program.scripts)
 
 
-def planned(program, folders, reporter):
+def planned(program, folders, reporter, plan_timeout_s=DEFAULT_TIMEOUT_S):
     """(the program with its goals expanded, script name -> ScriptPlans). A program
     that plans is copied first: the language server keeps the parsed tree to
-    reuse its unchanged parts."""
+    reuse its unchanged parts. Each goal may take `plan_timeout_s` to plan."""
     if not uses_goals(program):
         return program, {}
     import copy
 
     program = copy.deepcopy(program)
-    return program, expand_goals(program, folders, reporter)
+    return program, expand_goals(program, folders, reporter, plan_timeout_s=plan_timeout_s)
 
 
-def expand_goals(program, folders, reporter, robots=None) -> dict:
+def expand_goals(program, folders, reporter, robots=None,
+                 plan_timeout_s=DEFAULT_TIMEOUT_S) -> dict:
     """Plan and expand every script of `program` in place; returns script name ->
     ScriptPlans (a TeamPlans for a team) for the scripts that plan; a team script
-    is replaced by one script per robot. Problems go to `reporter`."""
+    is replaced by one script per robot. Problems go to `reporter`; each goal may
+    take `plan_timeout_s` seconds to plan."""
     if not uses_goals(program):
         return {}
     if robots is None:
@@ -76,14 +78,14 @@ def expand_goals(program, folders, reporter, robots=None) -> dict:
             continue
         before = len(reporter.errors)
         if is_team(script):
-            team = _plan_team(program, script, statements, robots, reporter)
+            team = _plan_team(program, script, statements, robots, reporter, plan_timeout_s)
             if team is not None and len(reporter.errors) == before:
                 plans[script.name] = team
                 teams[script.name] = expand_team(program, script, team, statements)
             else:
                 replace_goals(script, {})
             continue
-        result = _plan_script(program, script, statements, robots, reporter)
+        result = _plan_script(program, script, statements, robots, reporter, plan_timeout_s)
         replacements = {}
         if result is not None and len(reporter.errors) == before:
             plans[script.name] = result
@@ -96,15 +98,25 @@ def expand_goals(program, folders, reporter, robots=None) -> dict:
     return plans
 
 
-def _plan_team(program, script, statements, robots, reporter):
+def _plan_team(program, script, statements, robots, reporter, seconds):
     from commonlang.planning.teamscript import plan_team_script
 
     if any((p.kind, p.config) not in robots for p in script.targets):
         return None     # reported by the robot checks
-    return plan_team_script(program, script, statements, robots, reporter)
+    return plan_team_script(program, script, statements, robots, reporter, seconds)
 
 
-def _plan_script(program, script, statements, robots, reporter):
+def timeout_error(reporter, file, statement, seconds, tried):
+    """The located error of a goal whose planning hit --plan-timeout."""
+    reporter.error(f"planning this goal took longer than {seconds:g} s, the planning time "
+                   "limit", file, statement.line, statement.col, len("achieve"),
+                   notes=[f"{tried}", "give it more time with --plan-timeout (e.g. "
+                          f"--plan-timeout {max(2 * seconds, 30):g}s), or make the problem "
+                          "smaller: fewer world objects, or a goal in steps (one `achieve` "
+                          "for each part)"], code="E0630")
+
+
+def _plan_script(program, script, statements, robots, reporter, seconds):
     file = program.file
     if not script.worlds:
         first = statements[0]
@@ -140,15 +152,17 @@ def _plan_script(program, script, statements, robots, reporter):
             continue
         goal = statement.ground
         number = len(plans.goals) + 1
-        plan = solve(domain, world, grounded, state, goal)
+        try:
+            plan = solve(domain, world, grounded, state, goal, seconds)
+        except PlanTimeout as stopped:
+            timeout_error(reporter, file, statement, seconds, str(stopped))
+            continue
+        except Unreachable as proven:
+            plan, why = None, proven.why()
+        else:
+            why = (f"no sequence of actions makes "
+                   f"{', '.join(fact_text(f) for f in sorted(goal))} true together")
         if plan is None:
-            missing = unreachable(grounded, state, goal)
-            if missing:
-                why = (f"no action can make {', '.join(fact_text(f) for f in missing)} "
-                       "true")
-            else:
-                why = (f"no sequence of actions makes "
-                       f"{', '.join(fact_text(f) for f in sorted(goal))} true together")
             reporter.error(f"this goal cannot be reached: {why}", file, statement.line,
                            statement.col, len("achieve"),
                            notes=[f"planned from: {_state_text(state)}"], code="E0602")

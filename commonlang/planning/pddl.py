@@ -1,9 +1,9 @@
 """PDDL text of a script's domain and of one goal's problem (`colc plan` prints it;
 any PDDL planner can read it).
 
-Costs are written with the :action-costs requirement, as planners of the IPC read
-them; the copy given to pyperplan, which plans STRIPS with unit costs, leaves them
-out (commonlang/planning/solve.py).
+Costs are written with the :action-costs requirement, as planners of the IPC (Fast
+Downward) read them; the copy given to pyperplan, which plans STRIPS with unit
+costs and refuses :functions, leaves them out (commonlang/planning/engines.py).
 """
 
 from __future__ import annotations
@@ -18,9 +18,14 @@ def _atom(name, args, variables=False) -> str:
     return "(" + " ".join(parts) + ")"
 
 
+def has_costs(domain) -> bool:
+    """Whether any action costs other than 1 (else the PDDL is written without costs)."""
+    return any(a.cost != 1 for _, a in domain.actions.values())
+
+
 def domain_text(domain, name="colc", costs=True) -> str:
     """The PDDL domain: types, one predicate per fact, one action per metamethod."""
-    costs = costs and any(a.cost != 1 for _, a in domain.actions.values())
+    costs = costs and has_costs(domain)
     types = sorted({t for f in domain.facts.values() for t in f.types} |
                    {t for impl, _ in domain.actions.values() for t in impl.objects.values()})
     requirements = ":strips :typing" + (" :action-costs" if costs else "")
@@ -52,7 +57,7 @@ def domain_text(domain, name="colc", costs=True) -> str:
 def problem_text(domain, world, state, goal, name="goal", domain_name="colc",
                  costs=True) -> str:
     """The PDDL problem of reaching `goal` (GroundFacts) from `state`."""
-    costs = costs and any(a.cost != 1 for _, a in domain.actions.values())
+    costs = costs and has_costs(domain)
     out = [f"(define (problem {_name(name)}) (:domain {_name(domain_name)})", "  (:objects"]
     by_type = {}
     for obj, kind in world.objects.items():

@@ -1,34 +1,41 @@
-"""Planning a goal with pyperplan, and checking the plan it gives.
+"""Planning one goal: reachability first, then an engine, then colc's own check of
+the plan it gives.
 
-Why pyperplan (PyPI `pyperplan`, GPL-3, pure Python, no dependencies): it reads
-the very PDDL text `colc plan` prints, so what is solved is what a person sees and
-can hand to any other planner; it grounds and searches in-process in milliseconds
-for an errand, installs everywhere Python does (CI included), and is small
-enough to keep `colc build` fast. unified-planning would add a large framework
-and an engine plug-in on top of the same search for no gain here.
+    goal --reachability (delete relaxation, exclusive facts)--> Unreachable, or
+    PDDL --engines (Fast Downward, else pyperplan; a time limit)--> plan
+    plan --validate (our own simulation of the effects)--> Plan
 
-pyperplan plans STRIPS with unit costs. Up to OPTIMAL_LIMIT grounded operators
-its A* with the LM-cut heuristic (which never overestimates) gives a plan with the
-fewest steps; above that, A* with LM-cut grows too slow for a compile (seconds at
-20 objects, minutes at 50), and greedy best-first search with the FF heuristic
-finds a plan in a fraction of that, not always the shortest. Action costs are
-written into the printed PDDL for cost-aware planners and summed for each plan.
-
-Every plan is validated independently of the planner, by applying its steps to
-the state with colc's own reading of the robot files (validate()).
+The engines and why they were chosen are in engines.py. Every plan is validated
+independently of the planner, by applying its steps to the state with colc's own
+reading of the robot files (validate()).
 """
 
 from __future__ import annotations
 
-import contextlib
-import io
-import logging
 from dataclasses import dataclass
 
+from commonlang.planning import engines, reachability
 from commonlang.planning.domain import fact_text
+from commonlang.planning.engines import PlanTimeout  # noqa: F401 -- raised through solve()
 from commonlang.planning.pddl import domain_text, problem_text
 
-OPTIMAL_LIMIT = 150
+# how long one goal may take to plan unless --plan-timeout says otherwise
+DEFAULT_TIMEOUT_S = 10.0
+
+
+class Unreachable(Exception):
+    """A goal proven out of reach before any search: the facts no action can make
+    true, or the pairs of goal facts that can never hold together."""
+
+    def __init__(self, missing=(), exclusive=()):
+        self.missing, self.exclusive = list(missing), list(exclusive)
+        super().__init__(self.why())
+
+    def why(self) -> str:
+        if self.missing:
+            return f"no action can make {', '.join(fact_text(f) for f in self.missing)} true"
+        return "; ".join(f"{fact_text(a)} and {fact_text(b)} can never hold together"
+                         for a, b in self.exclusive)
 
 
 @dataclass
@@ -36,58 +43,55 @@ class Plan:
     steps: list                 # GroundAction
     start: frozenset            # the state it starts from
     end: frozenset              # the state it leaves (all steps succeeded)
-    search: str = ""            # how pyperplan found it
+    search: str = ""            # how the engine found it
+    optimal: bool = True        # proven to cost the least
+    lower_bound: int | None = None      # when not: what the optimal cost is at least
 
     @property
     def cost(self) -> int:
         return sum(step.cost for step in self.steps)
 
 
-def _pyperplan_task(domain, world, state, goal):
-    from pyperplan import grounding
-    from pyperplan.pddl.parser import Parser
-
-    parser = Parser(None)
-    parser.domInput = domain_text(domain, costs=False)
-    parser.probInput = problem_text(domain, world, state, goal, costs=False)
-    parsed = parser.parse_domain(read_from_file=False)
-    problem = parser.parse_problem(parsed, read_from_file=False)
-    return grounding.ground(problem)
+def check_reachable(grounded, state, goal):
+    """Raises Unreachable when the goal is proven out of reach from `state`."""
+    missing = reachability.unreachable(grounded.actions, state, goal)
+    if missing:
+        raise Unreachable(missing=missing)
+    exclusive = reachability.exclusive_pairs(grounded.actions, state, goal - state)
+    if exclusive:
+        raise Unreachable(exclusive=exclusive)
 
 
-def solve(domain, world, grounded, state, goal):
-    """A validated Plan from `state` to `goal` (GroundFacts), or None when there is
-    none. Raises AssertionError if the planner's plan does not validate."""
-    from pyperplan.heuristics.lm_cut import LmCutHeuristic
-    from pyperplan.heuristics.relaxation import hFFHeuristic
-    from pyperplan.search.a_star import astar_search, greedy_best_first_search
-
+def solve(domain, world, grounded, state, goal, seconds=DEFAULT_TIMEOUT_S, use=None):
+    """A validated Plan from `state` to `goal` (GroundFacts), or None when the engine
+    proves there is none. Raises Unreachable (proven before searching), PlanTimeout
+    after `seconds`, and AssertionError if the engine's plan does not validate."""
     if goal <= state:
         return Plan([], state, state, "none: the goal holds")
-    # pyperplan logs through the root logger and prints nothing else we want
-    logger = logging.getLogger()
-    level = logger.level
-    logger.setLevel(logging.WARNING)
-    try:
-        with contextlib.redirect_stdout(io.StringIO()):
-            task = _pyperplan_task(domain, world, state, goal)
-            if len(task.operators) <= OPTIMAL_LIMIT:
-                search = "A* with LM-cut: fewest steps"
-                found = astar_search(task, LmCutHeuristic(task))
-            else:
-                search = (f"greedy best-first with hFF ({len(task.operators)} operators, "
-                          f"over {OPTIMAL_LIMIT})")
-                found = greedy_best_first_search(task, hFFHeuristic(task))
-    finally:
-        logger.setLevel(level)
-    if found is None:
+    check_reachable(grounded, state, goal)
+    chosen = use or engines.engine()
+    costs = chosen.honours_costs
+    found = engines.solve_pddl(domain_text(domain, costs=costs),
+                               problem_text(domain, world, state, goal, costs=costs),
+                               seconds, chosen)
+    if found == engines.UNSOLVABLE:
         return None
+    search = found.search
+    optimal = found.optimal
+    if not costs and len({a.cost for a in grounded.actions}) > 1:
+        # fewest steps is not cheapest when steps cost differently
+        optimal = False
+        search += (" (pyperplan reads no action costs: install Fast Downward, "
+                   "pip install 'colc[planning]', to plan by cost)")
     by_name = {_operator_name(a): a for a in grounded.actions}
-    steps = [by_name[op.name] for op in found]
-    plan = Plan(steps, state, _end(steps, state), search)
+    unknown = [name for name in found.steps if name not in by_name]
+    if unknown:
+        raise AssertionError(f"{chosen.name}'s plan has steps colc did not ground: {unknown}")
+    steps = [by_name[name] for name in found.steps]
+    plan = Plan(steps, state, _end(steps, state), search, optimal, found.lower_bound)
     problem = validate(plan, goal)
     if problem:
-        raise AssertionError(f"pyperplan's plan does not validate: {problem}")
+        raise AssertionError(f"{chosen.name}'s plan does not validate: {problem}")
     return plan
 
 
@@ -120,12 +124,4 @@ def validate(plan, goal) -> str | None:
 def unreachable(grounded, state, goal) -> list:
     """The goal facts no sequence of actions can make true even if nothing were ever
     made false (the delete relaxation): the facts to name when a goal fails."""
-    reached = set(state)
-    grew = True
-    while grew:
-        grew = False
-        for action in grounded.actions:
-            if action.pre <= reached and not action.add <= reached:
-                reached |= action.add
-                grew = True
-    return sorted(goal - reached)
+    return reachability.unreachable(grounded.actions, state, goal)

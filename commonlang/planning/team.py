@@ -23,10 +23,7 @@ every hand-over reaches the goal.
 
 from __future__ import annotations
 
-import contextlib
-import io
 import itertools
-import logging
 from dataclasses import dataclass, field
 
 from commonlang.planning.domain import GroundAction, fact_text
@@ -196,52 +193,38 @@ def problem_text(members, objects, state, goal, name="team-goal", domain_name="t
     return "\n".join(out) + "\n"
 
 
-def plan_team(members, objects, state, goal, name="team") -> TeamPlan | None:
+def plan_team(members, objects, state, goal, name="team", seconds=None) -> TeamPlan | None:
     """The validated team plan from `state` to `goal`, split, with its hand-overs;
-    None when no plan reaches the goal."""
-    from pyperplan import grounding
-    from pyperplan.heuristics.lm_cut import LmCutHeuristic
-    from pyperplan.heuristics.relaxation import hFFHeuristic
-    from pyperplan.pddl.parser import Parser
-    from pyperplan.search.a_star import astar_search, greedy_best_first_search
-
-    from commonlang.planning.solve import OPTIMAL_LIMIT
+    None when no plan reaches the goal. Raises solve.Unreachable when that is
+    proven before searching, engines.PlanTimeout after `seconds`."""
+    from commonlang.planning import engines, reachability
+    from commonlang.planning.solve import DEFAULT_TIMEOUT_S, Unreachable
 
     candidates = ground_team(members, objects)
-    logger = logging.getLogger()
-    level = logger.level
-    logger.setLevel(logging.WARNING)
-    try:
-        with contextlib.redirect_stdout(io.StringIO()):
-            parser = Parser(None)
-            parser.domInput = domain_text(members, name)
-            parser.probInput = problem_text(members, objects, state, goal,
-                                            f"{name}-goal", name)
-            task = grounding.ground(parser.parse_problem(
-                parser.parse_domain(read_from_file=False), read_from_file=False))
-            if len(task.operators) <= OPTIMAL_LIMIT:
-                search = "A* with LM-cut: fewest steps"
-                found = astar_search(task, LmCutHeuristic(task))
-            else:
-                search = f"greedy best-first with hFF ({len(task.operators)} operators)"
-                found = greedy_best_first_search(task, hFFHeuristic(task))
-    finally:
-        logger.setLevel(level)
-    if found is None:
+    actions = [s.action for s in candidates]
+    missing = reachability.unreachable(actions, state, goal)
+    if missing:
+        raise Unreachable(missing=missing)
+    found = engines.solve_pddl(domain_text(members, name),
+                               problem_text(members, objects, state, goal, f"{name}-goal",
+                                            name),
+                               DEFAULT_TIMEOUT_S if seconds is None else seconds)
+    if found == engines.UNSOLVABLE:
         return None
+    search = found.search
     by_name = {"(" + " ".join(_n(x) for x in (s.action.metamethod, s.robot, *s.action.args))
                + ")": s for s in candidates}
-    unknown = [op.name for op in found if op.name not in by_name]
+    unknown = [op for op in found.steps if op not in by_name]
     if unknown:
-        raise AssertionError(f"pyperplan's team plan has steps colc did not ground: {unknown}")
-    steps = [by_name[op.name] for op in found]
+        raise AssertionError(f"the engine's team plan has steps colc did not ground: {unknown}")
+    steps = [by_name[op] for op in found.steps]
     end = state
     for step in steps:
         end = step.action.apply(end)
     plan = TeamPlan(members, steps, state, goal, end, search=search)
     problem = validate(plan)
     if problem:
-        raise AssertionError(f"pyperplan's team plan does not validate: {problem}")
+        raise AssertionError(f"the engine's team plan does not validate: {problem}")
     plan.handovers = handovers(steps)
     problem = validate_split(plan)
     if problem:

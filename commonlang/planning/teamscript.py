@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from commonlang.frontend import syntax as s
 from commonlang.planning.domain import Domain, fact_text
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals
+from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanTimeout, Unreachable
 from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team, topic
 
 # what a generated program calls besides the actions, with the signatures the
@@ -104,7 +105,8 @@ def _check_fact(fact, facts, own, objects, reporter, file):
     return (fact.name, tuple(fact.args))
 
 
-def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans | None:
+def plan_team_script(program, script, statements, robots, reporter,
+                     seconds=None) -> TeamPlans | None:
     file = program.file
     members = team_members(script, program.metamethods, robots, reporter, file)
     if members is None:
@@ -139,15 +141,23 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
         if None in goal:
             return None
         goal = frozenset(goal)
+        why = ("no sequence of its robots' actions makes "
+               f"{', '.join(fact_text(f) for f in sorted(goal))} true")
         try:
-            plan = plan_team(members, objects, state, goal, name=script.name)
+            plan = plan_team(members, objects, state, goal, name=script.name, seconds=seconds)
         except TeamError as error:
             _error(reporter, file, script, script.col, len("script"), str(error), code="E0618")
             return None
+        except PlanTimeout as stopped:
+            from commonlang.planning.expand import timeout_error
+
+            timeout_error(reporter, file, statement, seconds or DEFAULT_TIMEOUT_S, str(stopped))
+            return None
+        except Unreachable as proven:
+            plan, why = None, proven.why()
         if plan is None:
             _error(reporter, file, statement, statement.col, len("achieve"),
-                   "this goal cannot be reached by the team: no sequence of its robots' "
-                   f"actions makes {', '.join(fact_text(f) for f in sorted(goal))} true",
+                   f"this goal cannot be reached by the team: {why}",
                    [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"],
                    code="E0602")
             return None

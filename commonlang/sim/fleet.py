@@ -181,12 +181,12 @@ def _output_of(ready, name):
 
 
 def plan_setups(script, scenario_path=None, duration_ms=None, config_paths=(),
-                seed=0) -> list:
+                seed=0, ready=None) -> list:
     """The fleet plans of a file's set-ups, for --compare: set-up N gives every
     script its N-th target pair (a script with fewer keeps its last), so
     Messages.commonlang's Follower is the Shield-Bot in set-up 1 and the EV3 in
-    set-up 2 while the Coordinator is the same EV3 in both."""
-    whole = plan_fleet(script, scenario_path, None, duration_ms, config_paths, seed)
+    set-up 2 while the Coordinator is the same EV3 in both. `ready` as for plan_fleet."""
+    whole = plan_fleet(script, scenario_path, None, duration_ms, config_paths, seed, ready)
     by_script = {}
     for fleet_robot in whole.robots:
         by_script.setdefault(fleet_robot.output.script, []).append(fleet_robot)

@@ -111,15 +111,18 @@ class CompiledScript:
     names: frozenset
 
 
-def compile_script(script, only=None, config_paths=(), leave_out=frozenset()) -> CompiledScript:
+def compile_script(script, only=None, config_paths=(), leave_out=frozenset(),
+                   plan_timeout_s=None) -> CompiledScript:
     """The traced compile every simulation of `script` starts from; CompileError
     (also for a pair whose simulator refuses its robot kind) before anything runs.
-    `leave_out`: Script/Configuration names of pairs not to compile (nor run)."""
-    refused, names = refusals(script, only, config_paths, leave_out)
+    `leave_out`: Script/Configuration names of pairs not to compile (nor run);
+    `plan_timeout_s`: how long each goal may take to plan (None: the default)."""
+    refused, names = refusals(script, only, config_paths, leave_out, plan_timeout_s)
     if refused:
         raise CompileError(refused)
     result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
-                                                 leave_out=frozenset(leave_out), trace=True))
+                                                 leave_out=frozenset(leave_out), trace=True,
+                                                 plan_timeout_s=plan_timeout_s))
     names |= {name for o in result.outputs
               for name in (o.kind, o.config, o.script, f"{o.script}/{o.config}")}
     return CompiledScript(str(script), only, result, frozenset(names))
@@ -140,7 +143,7 @@ def compiled(script, scenario_path, only, duration_ms, config_paths, ready=None,
     return ready.result, scenario, duration_ms, set(ready.names)
 
 
-def refusals(script, only, config_paths, leave_out=frozenset()):
+def refusals(script, only, config_paths, leave_out=frozenset(), plan_timeout_s=None):
     """(a diagnostic at each target pair, of those `only` selects, whose simulator
     refuses its robot kind (Simulator.refusal), every name a scenario section may
     give a robot of the file), from the front end alone: a program colc sim cannot
@@ -150,7 +153,8 @@ def refusals(script, only, config_paths, leave_out=frozenset()):
     from commonlang.frontend.source import read_source
 
     try:
-        front = check_source(read_source(str(script), "CommonLang file"), config_paths)
+        front = check_source(read_source(str(script), "CommonLang file"), config_paths,
+                             plan_timeout_s=plan_timeout_s)
     except CompileError:
         return [], set()            # the compile reports it, with everything else
     problems, names = [], set()

@@ -16,12 +16,15 @@ from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile, read_source
 from commonlang.planning import onboard
 from commonlang.planning.expand import planned
-from commonlang.planning.solve import Plan, solve, validate
+from commonlang.planning.engines import FastDownward, Pyperplan
+from commonlang.planning.solve import Plan, Unreachable, solve, validate
 from commonlang.robots.files import RobotFileError, read_kind, search_path
 
 DELIVERY = ROOT / "examples" / "Delivery.commonlang"
 GOALS = ROOT / "tests" / "fixtures" / "goals"
 LIBRARY = SHIPPED_ROBOTS
+# both engines colc names, each really run (Fast Downward from the test extra's wheel)
+ENGINES = [FastDownward.find(), Pyperplan()]
 
 
 def plans_of(path, config_paths=()):
@@ -58,12 +61,25 @@ def test_validation_catches_a_plan_whose_steps_cannot_run():
     assert validate(short, goal.written) == "the goal's placed(cup, office) do not hold"
 
 
-def test_pyperplan_finds_no_plan_for_a_goal_out_of_reach():
+def test_a_goal_out_of_reach_is_proven_so_before_any_search():
     delivery = plans_of(DELIVERY)["Delivery"]
     no_way = delivery.world.initial - {("path", ("hall", "kitchen")),
                                        ("path", ("hall", "lab"))}
     goal = frozenset({("placed", ("cup", "office"))})
-    assert solve(delivery.domain, delivery.world, delivery.grounded, no_way, goal) is None
+    with pytest.raises(Unreachable, match=r"^no action can make placed\(cup, office\) true$"):
+        solve(delivery.domain, delivery.world, delivery.grounded, no_way, goal)
+
+
+@pytest.mark.parametrize("engine", ENGINES, ids=lambda e: e.name)
+def test_each_engine_proves_no_plan_where_the_relaxation_cannot(engine):
+    """One way into the kitchen and none back: relaxed (nothing made false) the robot
+    stays in the hall too, so only a search sees that the cup cannot be brought out."""
+    delivery = plans_of(DELIVERY)["Delivery"]
+    one_way = delivery.world.initial - {("path", ("kitchen", "hall")),
+                                        ("path", ("kitchen", "office"))}
+    goal = frozenset({("placed", ("cup", "hall"))})
+    assert solve(delivery.domain, delivery.world, delivery.grounded, one_way, goal,
+                 use=engine) is None
 
 
 def test_colc_plan_prints_the_pddl_and_the_validated_plans(tmp_path):
@@ -74,12 +90,15 @@ def test_colc_plan_prints_the_pddl_and_the_validated_plans(tmp_path):
     assert "(:requirements :strips :typing :action-costs)" in out
     assert "(:action goto\n    :parameters (?origin - room ?destination - room)" in out
     assert ";; goal 1 (line 30): achieve placed(cup, office)" in out
-    assert ";; plan (validated: 4 step(s), cost 6; search: A* with LM-cut: fewest steps)\n" \
+    assert ";; plan (validated: 4 step(s), cost 6; search: Fast Downward A* with LM-cut: " \
+           "optimal by cost)\n" \
            "(goto hall kitchen)\n(pickup cup kitchen)\n(goto kitchen office)\n" \
            "(putdown cup office)\n" in out
     assert re.search(r";; RAM it needs on an 8-bit board: about \d+ bytes", out)
     written = sorted(p.name for p in tmp_path.iterdir())
-    assert written == ["Delivery-domain.pddl", "Delivery-goal1.pddl", "Delivery-goal2.pddl"]
+    assert written == ["Delivery-domain.pddl", "Delivery-goal1.pddl", "Delivery-goal2.pddl",
+                       "Delivery-unitcost-domain.pddl", "Delivery-unitcost-goal1.pddl",
+                       "Delivery-unitcost-goal2.pddl"]
     assert (tmp_path / "Delivery-domain.pddl").read_text() in out
 
 

@@ -1,0 +1,240 @@
+"""The planners behind `achieve`, behind one interface: Fast Downward (the
+`up-fast-downward` wheel's own driver, `pip install 'colc[planning]'`) when it is
+installed, pyperplan (a core dependency) otherwise.
+
+Each engine runs as a separate process on PDDL files, as its own command line
+does, for three reasons measured or seen here:
+- a time limit that always holds: the process is ended at the deadline, where a
+  search inside colc's process could only be asked to stop;
+- the same plan under any PYTHONHASHSEED: both planners are (partly) Python, and
+  pyperplan's grounding and tie-breaking follow set order, so the child gets a
+  fixed seed (in-process, a 20-object errand gave 4 different plans for 5 seeds);
+- what colc solves is the very PDDL `colc plan -o` writes.
+
+Each goal is searched twice at most: first for a plan that is optimal by cost
+(A* with the LM-cut heuristic, which never overestimates), with half of the time
+limit; when that does not finish, for a good plan fast (Fast Downward's
+lama-first; pyperplan's greedy best-first search with hFF) in the rest, reported
+as not proven optimal with the lower bound the interrupted A* had proven.
+
+Measured on the errands of bench/bench_planning.py (100 objects, about 400
+grounded actions): Fast Downward's A* LM-cut in about 0.1-0.3 s, pyperplan's
+A* LM-cut over a minute, its greedy search seconds; so Fast Downward is the
+engine, pyperplan the fallback that always installs. pyperplan plans with unit
+costs: its plans have the fewest steps, not the lowest cost, which the result
+says (`honours_costs`).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+
+class PlanTimeout(Exception):
+    """The engine did not finish within the time limit; the message says what it tried."""
+
+
+class EngineFailure(Exception):
+    """The engine stopped with an error of its own (its output is in the message)."""
+
+
+@dataclass(frozen=True)
+class Found:
+    """A plan an engine found: operator names as PDDL writes them, `(goto hall kitchen)`."""
+
+    steps: tuple
+    optimal: bool               # proven optimal for the costs the engine read
+    lower_bound: int | None     # a proven lower bound on the optimal cost, if not optimal
+    search: str                 # how it was found, for `colc plan`
+
+
+# an engine run's outcomes besides a plan
+UNSOLVABLE = "unsolvable"       # the search proved there is no plan
+_OUT_OF_TIME = "out of time"
+
+
+def _run(command, folder, seconds):
+    """(exit status, stdout) of `command` in `folder`, ended (with its children,
+    the engine's own processes) after `seconds`; (None, output so far) then."""
+    env = dict(os.environ, PYTHONHASHSEED="0")
+    with subprocess.Popen(command, cwd=folder, env=env, stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True,
+                          start_new_session=True) as child:
+        try:
+            out, _ = child.communicate(timeout=max(seconds, 0.001))
+            return child.returncode, out
+        except subprocess.TimeoutExpired:
+            try:
+                os.killpg(child.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            out, _ = child.communicate()
+            return None, out
+
+
+class FastDownward:
+    """Fast Downward's driver (fast-downward.py) from the up-fast-downward wheel."""
+
+    name = "Fast Downward"
+    honours_costs = True
+
+    def __init__(self, driver: Path):
+        self.driver = driver
+
+    @classmethod
+    def find(cls):
+        spec = importlib.util.find_spec("up_fast_downward")
+        if spec is None or not spec.origin:
+            return None
+        driver = Path(spec.origin).parent / "downward" / "fast-downward.py"
+        binary = driver.parent / "builds" / "release" / "bin" / "downward"
+        if not driver.is_file() or not (binary.is_file() or binary.with_suffix(".exe").is_file()):
+            return None
+        return cls(driver)
+
+    def command(self, *args) -> list:
+        return [sys.executable, str(self.driver), "--log-level", "warning", *args]
+
+    def solve(self, domain_pddl, problem_pddl, seconds) -> Found | str:
+        deadline = time.monotonic() + seconds
+        with tempfile.TemporaryDirectory(prefix="colc-plan-") as folder:
+            Path(folder, "domain.pddl").write_text(domain_pddl)
+            Path(folder, "problem.pddl").write_text(problem_pddl)
+            status, out = _run(self.command("--sas-file", "task.sas", "--translate",
+                                            "domain.pddl", "problem.pddl"), folder, seconds)
+            if status is None:
+                raise PlanTimeout("Fast Downward's translator did not finish")
+            if status == 10:                # the translator proved it unsolvable
+                return UNSOLVABLE
+            if status != 0:
+                raise EngineFailure(f"Fast Downward's translator stopped ({status}):\n{out}")
+            # A* with LM-cut, optimal by cost, for half of what is left
+            share = (deadline - time.monotonic()) / 2
+            status, out = self._search(folder, f"astar(lmcut(), max_time={share:.3f})",
+                                       share + 1.0)
+            if isinstance(status, Found) or status == UNSOLVABLE:
+                return _named(status, "Fast Downward A* with LM-cut: optimal by cost")
+            bound = _lower_bound(out)
+            status, _ = self._search(folder, None, deadline - time.monotonic())
+            if status == _OUT_OF_TIME:
+                raise PlanTimeout("Fast Downward's A* with LM-cut ran out of its half of "
+                                  "the time, then lama-first out of the rest")
+            if status == UNSOLVABLE:
+                return UNSOLVABLE
+            return Found(status.steps, False, bound,
+                         "Fast Downward lama-first after A* with LM-cut ran out of time: "
+                         "not proven optimal" +
+                         (f", the optimal cost is at least {bound}" if bound is not None
+                          else ""))
+
+    def _search(self, folder, search, seconds):
+        """(Found, UNSOLVABLE or _OUT_OF_TIME, the engine's output); `search` is a
+        search option of Fast Downward, None for the lama-first alias."""
+        plan = Path(folder, "plan")
+        plan.unlink(missing_ok=True)
+        config = ["--alias", "lama-first"] if search is None else []
+        tail = [] if search is None else ["--search", search]
+        status, out = _run(self.command("--plan-file", "plan", *config, "task.sas", *tail),
+                           folder, seconds)
+        if status is None or status in (12, 23, 24):    # stopped, or its max_time
+            return _OUT_OF_TIME, out
+        if status in (11, 13):
+            return UNSOLVABLE, out
+        if status not in (0, 1, 2, 3) or not plan.is_file():
+            raise EngineFailure(f"Fast Downward's search stopped ({status}):\n{out}")
+        return Found(_plan_steps(plan.read_text()), True, None, ""), out
+
+
+class Pyperplan:
+    """pyperplan's own command line (`python -m pyperplan`), which plans with unit costs."""
+
+    name = "pyperplan"
+    honours_costs = False
+
+    def solve(self, domain_pddl, problem_pddl, seconds) -> Found | str:
+        deadline = time.monotonic() + seconds
+        with tempfile.TemporaryDirectory(prefix="colc-plan-") as folder:
+            Path(folder, "domain.pddl").write_text(domain_pddl)
+            Path(folder, "problem.pddl").write_text(problem_pddl)
+            found = self._search(folder, "astar", "lmcut", seconds / 2)
+            if found is not _OUT_OF_TIME:
+                return _named(found, "pyperplan A* with LM-cut: fewest steps")
+            found = self._search(folder, "gbf", "hff", deadline - time.monotonic())
+            if found is _OUT_OF_TIME:
+                raise PlanTimeout("pyperplan's A* with LM-cut ran out of its half of the "
+                                  "time, then its greedy best-first search out of the rest")
+            return _named(found, "pyperplan greedy best-first with hFF after A* ran out of "
+                                 "time: not proven optimal")
+
+    @staticmethod
+    def _search(folder, search, heuristic, seconds):
+        solution = Path(folder, "problem.pddl.soln")
+        solution.unlink(missing_ok=True)
+        status, out = _run([sys.executable, "-m", "pyperplan", "-l", "warning", "-s", search,
+                            "-H", heuristic, "domain.pddl", "problem.pddl"], folder, seconds)
+        if status is None:
+            return _OUT_OF_TIME
+        if status != 0:
+            raise EngineFailure(f"pyperplan stopped ({status}):\n{out}")
+        if not solution.is_file():      # both searches are complete: there is none
+            return UNSOLVABLE
+        return Found(_plan_steps(solution.read_text()), True, None, "")
+
+
+def _named(found, search):
+    if isinstance(found, Found):
+        return Found(found.steps, found.optimal, found.lower_bound, search)
+    return found
+
+
+def _plan_steps(text) -> tuple:
+    """The steps of a plan file: one `(operator args)` a line, `;` comments."""
+    return tuple(line.strip().lower() for line in text.splitlines()
+                 if line.strip().startswith("("))
+
+
+def _lower_bound(output) -> int | None:
+    """The highest f-value Fast Downward's A* reported: every node it expands has
+    an f-value no higher than the optimal cost, as its heuristic never overestimates."""
+    values = [int(v) for v in re.findall(r"\bf = (\d+)", output)]
+    return max(values) if values else None
+
+
+_ENGINE = []
+
+
+def engine():
+    """The engine colc plans with: Fast Downward when installed, else pyperplan."""
+    if not _ENGINE:
+        _ENGINE.append(FastDownward.find() or Pyperplan())
+    return _ENGINE[0]
+
+
+# a plan is a function of the PDDL: a language server or `colc plan` that plans
+# the same text again gets the same plan without running an engine
+_MEMO: dict = {}
+_MEMO_SIZE = 256
+
+
+def solve_pddl(domain_pddl, problem_pddl, seconds, use=None) -> Found | str:
+    """A Found plan, or UNSOLVABLE; raises PlanTimeout after `seconds`."""
+    chosen = use or engine()
+    key = (chosen.name, domain_pddl, problem_pddl)
+    if key in _MEMO:
+        return _MEMO[key]
+    result = chosen.solve(domain_pddl, problem_pddl, seconds)
+    # (a plan not proven optimal may be bettered with more time: not kept)
+    if result == UNSOLVABLE or result.optimal:
+        if len(_MEMO) >= _MEMO_SIZE:
+            _MEMO.pop(next(iter(_MEMO)))
+        _MEMO[key] = result
+    return result
