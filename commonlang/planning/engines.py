@@ -57,6 +57,12 @@ class Found:
     search: str                 # how it was found, for `colc plan`
 
 
+# the part of the time limit a search for a cheaper plan than the first may take
+# (1 s of the default 10 s: a build is not spent proving what is already good)
+OPTIMAL_SHARE = 0.1
+LAMA = "Fast Downward lama-first"
+OPTIMAL = "Fast Downward A* with LM-cut: optimal by cost"
+
 # an engine run's outcomes besides a plan
 UNSOLVABLE = "unsolvable"       # the search proved there is no plan
 _OUT_OF_TIME = "out of time"
@@ -117,24 +123,32 @@ class FastDownward:
                 return UNSOLVABLE
             if status != 0:
                 raise EngineFailure(f"Fast Downward's translator stopped ({status}):\n{out}")
-            # A* with LM-cut, optimal by cost, for half of what is left
-            share = (deadline - time.monotonic()) / 2
-            status, out = self._search(folder, f"astar(lmcut(), max_time={share:.3f})",
-                                       share + 1.0)
-            if isinstance(status, Found) or status == UNSOLVABLE:
-                return _named(status, "Fast Downward A* with LM-cut: optimal by cost")
-            bound = _lower_bound(out)
-            status, _ = self._search(folder, None, deadline - time.monotonic())
-            if status == _OUT_OF_TIME:
-                raise PlanTimeout("Fast Downward's A* with LM-cut ran out of its half of "
-                                  "the time, then lama-first out of the rest")
-            if status == UNSOLVABLE:
+            first, _ = self._search(folder, None, deadline - time.monotonic())
+            if first == _OUT_OF_TIME:
+                raise PlanTimeout("Fast Downward's lama-first found no plan in that time")
+            if first == UNSOLVABLE:
                 return UNSOLVABLE
-            return Found(status.steps, False, bound,
-                         "Fast Downward lama-first after A* with LM-cut ran out of time: "
-                         "not proven optimal" +
-                         (f", the optimal cost is at least {bound}" if bound is not None
-                          else ""))
+            cost = _plan_cost(Path(folder, "plan").read_text())
+            # a cheaper plan, or the proof there is none, with A* and LM-cut
+            share = min(seconds * OPTIMAL_SHARE, deadline - time.monotonic())
+            if cost is None or share <= 0.05:
+                return Found(first.steps, False, None, LAMA + ": not proven optimal")
+            better, out = self._search(folder, f"astar(lmcut(), bound={cost}, "
+                                               f"max_time={share:.3f})", share + 1.0)
+            if isinstance(better, Found):
+                return Found(better.steps, True, None, OPTIMAL)
+            if better == UNSOLVABLE:        # none cheaper than lama-first's
+                return Found(first.steps, True, None, f"{LAMA}, proven optimal by A* with "
+                                                      "LM-cut")
+            bound = _lower_bound(out)
+            if bound is not None and bound >= cost:
+                # it took out a node of f-value `cost` before any plan: none is cheaper
+                return Found(first.steps, True, None, f"{LAMA}, proven optimal by A* with "
+                                                      "LM-cut")
+            return Found(first.steps, False, bound,
+                         f"{LAMA}: not proven optimal (A* with LM-cut ran out of its "
+                         f"{share:.1f} s" + (f"; the optimal cost is at least {bound}"
+                                            if bound is not None else "") + ")")
 
     def _search(self, folder, search, seconds):
         """(Found, UNSOLVABLE or _OUT_OF_TIME, the engine's output); `search` is a
@@ -147,7 +161,7 @@ class FastDownward:
                            folder, seconds)
         if status is None or status in (12, 23, 24):    # stopped, or its max_time
             return _OUT_OF_TIME, out
-        if status in (11, 13):
+        if status in (11, 13):          # (13: none within the bound)
             return UNSOLVABLE, out
         if status not in (0, 1, 2, 3) or not plan.is_file():
             raise EngineFailure(f"Fast Downward's search stopped ({status}):\n{out}")
@@ -165,15 +179,20 @@ class Pyperplan:
         with tempfile.TemporaryDirectory(prefix="colc-plan-") as folder:
             Path(folder, "domain.pddl").write_text(domain_pddl)
             Path(folder, "problem.pddl").write_text(problem_pddl)
-            found = self._search(folder, "astar", "lmcut", seconds / 2)
-            if found is not _OUT_OF_TIME:
-                return _named(found, "pyperplan A* with LM-cut: fewest steps")
-            found = self._search(folder, "gbf", "hff", deadline - time.monotonic())
-            if found is _OUT_OF_TIME:
-                raise PlanTimeout("pyperplan's A* with LM-cut ran out of its half of the "
-                                  "time, then its greedy best-first search out of the rest")
-            return _named(found, "pyperplan greedy best-first with hFF after A* ran out of "
-                                 "time: not proven optimal")
+            first = self._search(folder, "gbf", "hff", seconds)
+            if first is _OUT_OF_TIME:
+                raise PlanTimeout("pyperplan's greedy best-first search found no plan in "
+                                  "that time")
+            if first is UNSOLVABLE:     # its search is complete: there is none
+                return UNSOLVABLE
+            share = min(seconds * OPTIMAL_SHARE, deadline - time.monotonic())
+            fewest = self._search(folder, "astar", "lmcut", share) if share > 0.05 \
+                else _OUT_OF_TIME
+            if isinstance(fewest, Found):
+                return Found(fewest.steps, True, None, "pyperplan A* with LM-cut: fewest steps")
+            return Found(first.steps, False, None,
+                         "pyperplan greedy best-first with hFF: not proven optimal (A* with "
+                         f"LM-cut ran out of its {share:.1f} s)")
 
     @staticmethod
     def _search(folder, search, heuristic, seconds):
@@ -202,9 +221,17 @@ def _plan_steps(text) -> tuple:
                  if line.strip().startswith("("))
 
 
+def _plan_cost(text) -> int | None:
+    """The cost Fast Downward writes under a plan: `; cost = 6 (general cost)`."""
+    found = re.search(r"; cost = (\d+)", text)
+    return int(found.group(1)) if found else None
+
+
 def _lower_bound(output) -> int | None:
-    """The highest f-value Fast Downward's A* reported: every node it expands has
-    an f-value no higher than the optimal cost, as its heuristic never overestimates."""
+    """The highest f-value Fast Downward's A* reported. Until A* has found a plan of
+    the optimal cost c, a node of the optimal plan waits with an f-value of at most c
+    (LM-cut never overestimates), so every node it takes out has f <= c: the highest
+    f it reports is a lower bound of c; one at the bound proves no cheaper plan."""
     values = [int(v) for v in re.findall(r"\bf = (\d+)", output)]
     return max(values) if values else None
 

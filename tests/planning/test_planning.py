@@ -90,8 +90,8 @@ def test_colc_plan_prints_the_pddl_and_the_validated_plans(tmp_path):
     assert "(:requirements :strips :typing :action-costs)" in out
     assert "(:action goto\n    :parameters (?origin - room ?destination - room)" in out
     assert ";; goal 1 (line 30): achieve placed(cup, office)" in out
-    assert ";; plan (validated: 4 step(s), cost 6; search: Fast Downward A* with LM-cut: " \
-           "optimal by cost)\n" \
+    assert ";; plan (validated: 4 step(s), cost 6; search: Fast Downward lama-first, proven " \
+           "optimal by A* with LM-cut)\n" \
            "(goto hall kitchen)\n(pickup cup kitchen)\n(goto kitchen office)\n" \
            "(putdown cup office)\n" in out
     assert re.search(r";; RAM it needs on an 8-bit board: about \d+ bytes", out)
