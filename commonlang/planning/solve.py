@@ -57,7 +57,7 @@ def check_reachable(grounded, state, goal):
     missing = reachability.unreachable(grounded.actions, state, goal)
     if missing:
         raise Unreachable(missing=missing)
-    exclusive = reachability.exclusive_pairs(grounded.actions, state, goal - state)
+    exclusive = reachability.exclusive_pairs(grounded.actions, state, goal)
     if exclusive:
         raise Unreachable(exclusive=exclusive)
 
