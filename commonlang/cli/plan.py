@@ -1,7 +1,8 @@
 """`colc plan FILE`: the PDDL domain and problems of a script's goals, and their plans.
 
 The same planning `colc build` does (commonlang/planning): each goal planned by
-pyperplan from the state the goals before it leave, each plan validated. The PDDL
+Fast Downward or pyperplan (planning/engines.py) from the state the goals before
+it leave, each plan validated. The PDDL
 is what any other PDDL planner reads; `-o DIR` writes it as files as well. A
 team script (commonlang/planning/team.py) prints its team plan, each robot's part
 and the hand-over messages between them.
@@ -46,7 +47,10 @@ def run_plan(args, console):
         console.info(f"colc: {args.script} has no world block and no goals to plan")
         return 0
     files = {}
+    from commonlang.planning.engines import describe
     from commonlang.planning.teamscript import TeamPlans
+
+    console.info(f";; planner: {describe()}")
 
     for name, script in plans.items():
         text = team_text if isinstance(script, TeamPlans) else script_text

@@ -246,6 +246,15 @@ def engine():
     return _ENGINE[0]
 
 
+def describe(chosen=None) -> str:
+    """One line on the engine colc plans with, for `colc plan`."""
+    chosen = chosen or engine()
+    if isinstance(chosen, FastDownward):
+        return "Fast Downward (the up-fast-downward wheel's driver)"
+    return ("pyperplan; Fast Downward is not installed (pip install 'colc[planning]' "
+            "plans by cost, and faster)")
+
+
 # a plan is a function of the PDDL: a language server or `colc plan` that plans
 # the same text again gets the same plan without running an engine
 _MEMO: dict = {}

@@ -19,7 +19,7 @@ from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
 from commonlang.planning import onboard
 from commonlang.planning.domain import check_fact, check_world, fact_text, ground, script_domain
-from commonlang.planning.goal_statements import goal_statements, place, replace_goals
+from commonlang.planning.goal_statements import goal_statements, place, replace_goals, timeout_error
 from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanTimeout, Unreachable, solve
 
 
@@ -104,16 +104,6 @@ def _plan_team(program, script, statements, robots, reporter, seconds):
     if any((p.kind, p.config) not in robots for p in script.targets):
         return None     # reported by the robot checks
     return plan_team_script(program, script, statements, robots, reporter, seconds)
-
-
-def timeout_error(reporter, file, statement, seconds, tried):
-    """The located error of a goal whose planning hit --plan-timeout."""
-    reporter.error(f"planning this goal took longer than {seconds:g} s, the planning time "
-                   "limit", file, statement.line, statement.col, len("achieve"),
-                   notes=[f"{tried}", "give it more time with --plan-timeout (e.g. "
-                          f"--plan-timeout {max(2 * seconds, 30):g}s), or make the problem "
-                          "smaller: fewer world objects, or a goal in steps (one `achieve` "
-                          "for each part)"], code="E0630")
 
 
 def _plan_script(program, script, statements, robots, reporter, seconds):

@@ -1,7 +1,7 @@
 """Goal statements in a script's syntax tree: finding every `achieve` and `observe`,
 putting what planning made of each in its place, and placing generated subtrees at
-a position of the script. Shared by the planning of one robot (expand.py) and of a
-team (teamscript.py)."""
+a position of the script, and the error of a goal whose planning ran out of time.
+Shared by the planning of one robot (expand.py) and of a team (teamscript.py)."""
 
 from __future__ import annotations
 
@@ -77,3 +77,14 @@ def replace_goals(script, replacements):
 
     for method in script.methods:
         block(method.body)
+
+
+def timeout_error(reporter, file, statement, seconds, tried):
+    """The located error of a goal whose planning hit --plan-timeout."""
+    reporter.error(f"planning this goal took longer than {seconds:g} s, the planning time "
+                   "limit", file, statement.line, statement.col, len("achieve"),
+                   notes=[f"{tried}", "give it more time with --plan-timeout (e.g. "
+                          f"--plan-timeout {max(2 * seconds, 30):g}s), or make the problem "
+                          "smaller: fewer world objects, or a goal in steps (one `achieve` "
+                          "for each part) (docs/language.md#planning-time-limit)"],
+                   code="E0630")

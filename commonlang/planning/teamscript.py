@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from commonlang.frontend import syntax as s
 from commonlang.planning.domain import Domain, fact_text
-from commonlang.planning.goal_statements import goal_statements, place, replace_goals
+from commonlang.planning.goal_statements import goal_statements, place, replace_goals, timeout_error
 from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanTimeout, Unreachable
 from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team, topic
 
@@ -149,8 +149,6 @@ def plan_team_script(program, script, statements, robots, reporter,
             _error(reporter, file, script, script.col, len("script"), str(error), code="E0618")
             return None
         except PlanTimeout as stopped:
-            from commonlang.planning.expand import timeout_error
-
             timeout_error(reporter, file, statement, seconds or DEFAULT_TIMEOUT_S, str(stopped))
             return None
         except Unreachable as proven:

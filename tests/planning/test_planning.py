@@ -8,15 +8,15 @@ import re
 import shutil
 
 import pytest
-from colc_testing import ROOT, run_colc, SHIPPED_ROBOTS
+from colc_testing import ROOT, SHIPPED_ROBOTS, run_colc
 
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.driver import CompileOptions, compile_file
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile, read_source
 from commonlang.planning import onboard
-from commonlang.planning.expand import planned
 from commonlang.planning.engines import FastDownward, Pyperplan
+from commonlang.planning.expand import planned
 from commonlang.planning.solve import Plan, Unreachable, solve, validate
 from commonlang.robots.files import RobotFileError, read_kind, search_path
 
