@@ -3,13 +3,20 @@ figure beside a reference from the same run (compare within a run only).
 
     python bench/bench_planning.py [--repeat N] [--no-firmware]
 
-- planning time (pyperplan for every goal of the script: A* with LM-cut up to
-  150 grounded operators, greedy best-first with hFF above; and generating the
-  on-board code) of errands over 5, 20 and 50 world objects, beside the time colc takes to compile a
-  script of the same shape without goals (parse, check, lower, generate: the rest
-  of `colc build`), medians of N runs;
+- planning time (every goal of the script through colc's engine, Fast Downward
+  or pyperplan, commonlang/planning/engines.py, and the on-board code it becomes)
+  of errands over 5, 20, 50 and 100 world objects, with the plans' cost, beside the
+  time colc takes to compile a script of the same shape without goals (parse,
+  check, lower, generate: the rest of `colc build`), medians of N runs; the
+  engines' share of it;
 - for each errand: the grounded domain's size, the on-board search's RAM estimate,
   and whether it fits an Uno;
+- the engines' own command lines (Fast Downward lama-first and A* LM-cut,
+  pyperplan greedy hFF and A* LM-cut) on the same PDDL, time and plan cost beside
+  colc's, for the errands and a building where costs matter (a lift at cost 10,
+  stairs at 2 a floor);
+- an unreachable goal among 20 items: colc's located error beside pyperplan's
+  search on the same PDDL;
 - the Delivery example's firmware (avr-gcc, `colc build --compile`): flash and RAM
   with goals and on-board replanning, beside the same errand written as its plain
   metamethod calls (what the plans are, without replanning);
@@ -20,6 +27,7 @@ figure beside a reference from the same run (compare within a run only).
 from __future__ import annotations
 
 import argparse
+import itertools
 import os
 import re
 import statistics
@@ -32,13 +40,17 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from commonlang import targets  # noqa: E402
 from commonlang.diagnostics import Reporter  # noqa: E402
 from commonlang.driver import compile_file  # noqa: E402
 from commonlang.frontend.parser import parse  # noqa: E402
 from commonlang.frontend.source import SourceFile  # noqa: E402
+from commonlang.planning import engines  # noqa: E402
 from commonlang.planning.expand import planned  # noqa: E402
+from commonlang.planning.solve import solve  # noqa: E402
 from commonlang.robots.files import search_path  # noqa: E402
 
+SIZES = (5, 20, 50, 100)
 METAS = """metamethodscollection {
     meta boolean GoTo(int origin, int destination);
     meta void PickUp(int item, int room);
@@ -88,12 +100,16 @@ def median_time(action, repeat):
 
 
 def planning_figures(repeat):
-    print("planning time (pyperplan, every goal, and the on-board code it becomes) beside "
-          "the rest of a compile")
+    """colc's planning of every goal of an errand (reachability, the engine, colc's
+    check of each plan, and the on-board code it becomes), beside the rest of a
+    compile of the same script without goals."""
+    print(f"colc's planning (engine: {engines.describe()}; every goal, and the on-board "
+          "code it becomes) beside the rest of a compile")
     print(f"{'objects':>8} {'goals':>5} {'actions':>8} {'facts':>6} {'steps':>6} "
-          f"{'planning':>10} {'reference':>10}  RAM estimate (Uno: 2048 B, search may take half)")
+          f"{'cost':>5} {'planning':>10} {'engines':>9} {'reference':>10}  "
+          "RAM estimate (Uno: 2048 B, search may take half)")
     folder = Path(tempfile.mkdtemp(prefix="colc-bench-planning-"))
-    for objects in (5, 20, 50):
+    for objects in SIZES:
         text = errand(objects)
         path = folder / f"Errand{objects}.commonlang"
         path.write_text(text)
@@ -103,25 +119,224 @@ def planning_figures(repeat):
         folders = search_path(str(path))
         result = {}
 
-        def plan_once():
+        def plan_once(source=source, folders=folders, result=result):
+            engines._MEMO.clear()          # each run plans, as a fresh build does
             reporter = Reporter()
             _, plans = planned(parse(source, reporter), folders, reporter)
             result["plans"], result["errors"] = plans, reporter.errors
 
         planning = median_time(plan_once, repeat)
-        reference = median_time(lambda: compile_file(reference_path), repeat)
+        reference = median_time(lambda p=reference_path: compile_file(p), repeat)
         plans = result["plans"].get(f"Errand{objects}")
         if plans is None:
             print(f"{objects:>8}  planning failed: {result['errors'][:1]}")
             continue
+        solving = median_time(lambda plans=plans: _solve_again(plans), repeat)
         steps = sum(len(g.plan.steps) for g in plans.goals)
+        cost = sum(g.plan.cost for g in plans.goals)
         needed, _ = plans.ram
         fits = "fits" if needed <= 1024 else "too big: colc build refuses it for an Uno"
         print(f"{objects:>8} {len(plans.goals):>5} {len(plans.grounded.actions):>8} "
-              f"{len(plans.grounded.dynamic):>6} {steps:>6} {planning * 1000:>8.1f}ms "
-              f"{reference * 1000:>8.1f}ms  {needed} B ({fits})")
-    print("  (reference: compile_file of the same script with Idle(1) for each goal and "
-          "no world)")
+              f"{len(plans.grounded.dynamic):>6} {steps:>6} {cost:>5} "
+              f"{planning * 1000:>8.0f}ms {solving * 1000:>7.0f}ms {reference * 1000:>8.0f}ms"
+              f"  {needed} B ({fits})")
+        proven = [g.plan.search for g in plans.goals if not g.plan.optimal]
+        if proven:
+            print(f"{'':>8}   not proven optimal: {len(proven)} of {len(plans.goals)} goals "
+                  f"({proven[0]})")
+    print("  (planning: the whole goal stage of the front end, medians of runs; engines: "
+          "the goals' reachability tests, engine runs and plan checks alone, the rest is "
+          "writing and parsing the on-board code; reference: compile_file of the same "
+          "script with Idle(1) for each goal and no world)")
+
+
+def _solve_again(plans):
+    engines._MEMO.clear()
+    for goal in plans.goals:
+        solve(plans.domain, plans.world, plans.grounded, goal.plan.start, goal.written)
+
+
+def engine_figures():
+    """The engines' own command lines on the PDDL `colc plan -o` writes, each
+    goal of the errands and of a building where costs matter (the lift at cost
+    10 against stairs at 2 a floor), beside colc's plans."""
+    print()
+    print("the engines' own command lines on the same PDDL: seconds and plan cost, summed "
+          f"over the goals (each run stopped after {ENGINE_CAP_S:g} s: '>')")
+    columns = [("colc", None), ("FD lama-first", ("fd", "lama-first")),
+               ("FD A* LM-cut", ("fd", "seq-opt-lmcut")),
+               ("pyperplan gbf hFF", ("pyperplan", "gbf hff")),
+               ("pyperplan A* LM-cut", ("pyperplan", "astar lmcut"))]
+    print(f"{'world':<14}" + "".join(f"{name:>22}" for name, _ in columns))
+    folder = Path(tempfile.mkdtemp(prefix="colc-bench-engines-"))
+    worlds = [(f"errand {n}", errand(n), None) for n in SIZES]
+    worlds += [(f"building {floors}x", building(floors), building_kinds) for floors in (6, 12)]
+    for label, text, kinds in worlds:
+        here = folder / label.replace(" ", "_")
+        here.mkdir()
+        if kinds:
+            kinds(here)
+        path = here / "World.commonlang"
+        path.write_text(text)
+        engines._MEMO.clear()
+        start = time.perf_counter()
+        reporter = Reporter()
+        _, plans = planned(parse(SourceFile(str(path), text), reporter), search_path(str(path)),
+                           reporter)
+        colc_time = time.perf_counter() - start
+        (script,) = plans.values()
+        cells = [f"{colc_time:7.2f}s {sum(g.plan.cost for g in script.goals):>5}"
+                 f"{'' if all(g.plan.optimal for g in script.goals) else '~'}"]
+        for _, (engine, config) in columns[1:]:
+            total, cost, stopped = 0.0, 0, False
+            for goal in script.goals:
+                seconds, steps = _run_engine(engine, config, script, goal, here)
+                total += seconds
+                if steps is None:
+                    stopped = True
+                    break
+                cost += _cost(script, steps)
+            cells.append(f"{'>' if stopped else ' '}{total:6.2f}s {'-' if stopped else cost:>5}"
+                         " ")
+        print(f"{label:<14}" + "".join(f"{c:>22}" for c in cells))
+    print("  (colc: its whole goal stage, '~' where a plan is not proven optimal; FD: the "
+          "up-fast-downward wheel's driver, translation included; pyperplan reads no costs: "
+          "its plans are costed with the robot files' costs here)")
+
+
+ENGINE_CAP_S = 60.0
+
+
+def _run_engine(engine, config, script, goal, folder):
+    """(seconds, the plan's steps or None when stopped) of one engine run on the
+    goal's PDDL, as colc plan -o writes it."""
+    from commonlang.planning.pddl import domain_text, problem_text
+
+    costs = engine == "fd"
+    (folder / "d.pddl").write_text(domain_text(script.domain, costs=costs))
+    (folder / "p.pddl").write_text(problem_text(script.domain, script.world, goal.plan.start,
+                                                goal.written, costs=costs))
+    if engine == "fd":
+        command = engines.FastDownward.find().command("--plan-file", "plan", "--alias", config,
+                                                      "d.pddl", "p.pddl")
+        plan = folder / "plan"
+    else:
+        search, heuristic = config.split()
+        command = [sys.executable, "-m", "pyperplan", "-s", search, "-H", heuristic,
+                   "d.pddl", "p.pddl"]
+        plan = folder / "p.pddl.soln"
+    plan.unlink(missing_ok=True)
+    start = time.perf_counter()
+    status, _ = engines._run(command, folder, ENGINE_CAP_S)
+    seconds = time.perf_counter() - start
+    if status is None or not plan.is_file():
+        return seconds, None
+    return seconds, [s for s in plan.read_text().splitlines() if s.startswith("(")]
+
+
+def _cost(script, steps) -> int:
+    by_name = {"(" + " ".join([a.metamethod.lower(), *(x.lower() for x in a.args)]) + ")": a
+               for a in script.grounded.actions}
+    return sum(by_name[s].cost for s in steps)
+
+
+TAKE_LIFT = """  <metamethod name="TakeLift">
+    <doc>Ride the lift from room origin to room destination.</doc>
+    <param name="origin" type="int" object="room"/>
+    <param name="destination" type="int" object="room"/>
+    <action cost="10">
+      <pre>at(origin)</pre>
+      <pre>lift(origin, destination)</pre>
+      <add>at(destination)</add>
+      <del>at(origin)</del>
+    </action>
+    <body><![CDATA[
+      wait_until(monotonic() + 1.0)
+    ]]></body>
+  </metamethod>
+
+"""
+
+
+def building_kinds(folder):
+    """An EV3 kind with a lift (cost 10) beside its GoTo (cost 2), into `folder`."""
+    library = ROOT / "commonlang" / "platforms" / "ev3dev" / "robots"
+    kind = (library / "LegoMindstormsEV3.xml").read_text()
+    kind = kind.replace('name="LegoMindstormsEV3"', 'name="LiftEV3"')
+    kind = kind.replace("  <!-- Goals and tasks", TAKE_LIFT + "  <!-- Goals and tasks", 1)
+    kind = kind.replace("  <world>\n", '  <world>\n    <fact name="lift" args="room room">'
+                        "<doc>a lift runs between the rooms</doc></fact>\n", 1)
+    (folder / "LiftEV3.xml").write_text(kind)
+    config = (library / "EV3_1.xml").read_text()
+    (folder / "LiftEV3_1.xml").write_text(config.replace(
+        'name="EV3_1" kind="LegoMindstormsEV3"', 'name="LiftEV3_1" kind="LiftEV3"'))
+
+
+def building(floors) -> str:
+    """A house of `floors` floors, a landing on each, stairs between neighbouring
+    landings (GoTo, cost 2) and a lift between any two (cost 10); an item on the
+    ground floor to each of three floors: the lift pays from five floors up."""
+    rooms = [f"f{i}" for i in range(floors)]
+    lines = ["script Building targets (LiftEV3, LiftEV3_1) {", "    world {",
+             f"        room {', '.join(rooms)};", "        item a, b, c;"]
+    for a, b in itertools.pairwise(rooms):
+        lines += [f"        path({a}, {b});", f"        path({b}, {a});"]
+    lines += [f"        lift({a}, {b});" for a in rooms for b in rooms if a != b]
+    lines += ["        at(f0);", "        free();", "        placed(a, f0);",
+              "        placed(b, f0);", "        placed(c, f0);", "    }", "    void loop() {"]
+    targets = [floors - 1, 2, floors // 2]
+    lines += [f"        achieve placed({it}, f{to});" for it, to in zip("abc", targets)]
+    lines += ["        Idle(100);", "    }", "}", ""]
+    return "\n".join(lines) + METAS.replace("    meta void Idle",
+                                            "    meta void TakeLift(int origin, int destination);\n"
+                                            "    meta void Idle")
+
+
+def unreachable_figures():
+    """Goals out of reach among 20 items: colc's located error beside the engines'
+    own command lines on the same PDDL (a search like colc's before)."""
+    from commonlang.planning.domain import check_world, script_domain
+    from commonlang.planning.pddl import domain_text, problem_text
+    from commonlang.robots.lookup import resolve
+
+    print()
+    print("goals out of reach among 20 items: colc's located error beside the engines on "
+          f"the same PDDL (stopped after {ENGINE_CAP_S:g} s: '>')")
+    folder = Path(tempfile.mkdtemp(prefix="colc-bench-unreachable-"))
+    cases = [("no way into the attic", "placed(i0, attic)", {("placed", ("i0", "attic"))}),
+             ("two items in one hand", "carrying(i0) && carrying(i1)",
+              {("carrying", ("i0",)), ("carrying", ("i1",))})]
+    for label, goal_text, goal in cases:
+        text = errand(20).replace("room r0,", "room attic, r0,", 1)
+        text = re.sub(r"(        achieve [^;]*;\n)+", f"        achieve {goal_text};\n", text)
+        path = folder / "Unreachable.commonlang"
+        path.write_text(text)
+        engines._MEMO.clear()
+        start = time.perf_counter()
+        reporter = Reporter()
+        planned(parse(SourceFile(str(path), text), reporter), search_path(str(path)), reporter)
+        colc_time = time.perf_counter() - start
+        message = next((e.message for e in reporter.errors if e.code == "E0602"), "no error")
+        print(f"  {label}: colc {colc_time * 1000:.0f} ms: {message}")
+        program = parse(SourceFile(str(path), text))
+        robots = resolve(program, search_path(str(path)), Reporter(), targets.available())
+        script = program.scripts[0]
+        domain = script_domain(script, program.metamethods, robots, Reporter(), str(path))
+        world = check_world(script, domain, Reporter(), str(path))
+        for costs, name in ((True, "fd"), (False, "pyperplan")):
+            (folder / "d.pddl").write_text(domain_text(domain, costs=costs))
+            (folder / "p.pddl").write_text(problem_text(domain, world, world.initial,
+                                                        frozenset(goal), costs=costs))
+            command = (engines.FastDownward.find().command("--alias", "lama-first", "d.pddl",
+                                                           "p.pddl") if name == "fd" else
+                       [sys.executable, "-m", "pyperplan", "-s", "gbf", "-H", "hff", "d.pddl",
+                        "p.pddl"])
+            start = time.perf_counter()
+            status, _ = engines._run(command, folder, ENGINE_CAP_S)
+            seconds = time.perf_counter() - start
+            said = ">" if status is None else " "
+            print(f"    reference: {'FD lama-first' if name == 'fd' else 'pyperplan gbf hFF'} "
+                  f"on the same PDDL: {said}{seconds:.2f} s (exit status {status})")
 
 
 def _colc(*args):
@@ -198,8 +413,13 @@ def main():
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--no-firmware", action="store_true",
                         help="skip avr-gcc and simavr (planning figures only)")
+    parser.add_argument("--no-engines", action="store_true",
+                        help="skip the engines' own command lines (minutes at 100 objects)")
     args = parser.parse_args()
     planning_figures(args.repeat)
+    if not args.no_engines:
+        engine_figures()
+        unreachable_figures()
     if not args.no_firmware:
         firmware_figures()
         replanning_latency()

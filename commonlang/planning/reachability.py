@@ -11,8 +11,9 @@ instead of a search through every state there is (which took minutes on a
   in the start state and every action keeps it so (it makes one true only while
   making one it needs false, as `GoTo` moves `at` from room to room). Two goal
   facts of one such family exclude each other, each reachable alone. The
-  families are those of one fact with some of its places fixed (`at(*)`,
-  `placed(cup, *)`), checked on the grounded actions.
+  families are one fact, or two, with some of their places fixed (`at(*)`;
+  `free()` and `carrying(*)`; `placed(cup, *)` and `carrying(cup)`), checked on
+  the grounded actions: a few dozen candidates, each one pass over the actions.
 """
 
 from __future__ import annotations
@@ -53,53 +54,76 @@ def unreachable(actions, state, goal) -> list:
     return sorted(f for f in goal if f not in reached)
 
 
-def _family(fact, fixed):
-    """The family `fact` is in when the places `fixed` are held: (name, fixed values)."""
-    return fact[0], fixed, tuple(fact[1][i] for i in fixed)
+def _specs(facts) -> list:
+    """Every (fact name, places held fixed) the facts allow: `at` with none fixed,
+    `placed` with its item fixed, ..."""
+    arity = {}
+    for fact in facts:
+        arity.setdefault(fact[0], len(fact[1]))
+    return [(name, fixed) for name in sorted(arity)
+            for size in range(arity[name] + 1)
+            for fixed in itertools.combinations(range(arity[name]), size)]
 
 
-def _keeps_at_most_one(actions, state, name, fixed) -> bool:
-    """Whether at most one fact of each family (name, places `fixed`) holds in every
-    state reachable from `state`: it does in `state`, and each action that makes one
-    true needs, and makes false, one of the same family (or needs it already true)."""
+def _families(specs) -> list:
+    """Candidate families: one spec, or two of different facts holding as many
+    places fixed (`free()` with `carrying(*)`, `placed(item, *)` with
+    `carrying(item)`)."""
+    found = [(spec,) for spec in specs]
+    found += [(a, b) for a, b in itertools.combinations(specs, 2)
+              if a[0] != b[0] and len(a[1]) == len(b[1])]
+    return found
+
+
+def _key(family, fact):
+    """Which instance of `family` the fact is in (the values of its fixed places),
+    or None when it is not in the family."""
+    for name, fixed in family:
+        if fact[0] == name:
+            return tuple(fact[1][i] for i in fixed)
+    return None
+
+
+def _keeps_at_most_one(actions, state, family) -> bool:
+    """Whether at most one fact of each instance of `family` holds in every state
+    reachable from `state`: it does in `state`, and each action that makes one
+    true needs, and makes false, one of the same instance."""
     counts = {}
     for fact in state:
-        if fact[0] == name:
-            key = _family(fact, fixed)
+        key = _key(family, fact)
+        if key is not None:
             counts[key] = counts.get(key, 0) + 1
             if counts[key] > 1:
                 return False
     for action in actions:
         added = {}
         for fact in action.add:
-            if fact[0] == name and fact not in action.pre:
-                added.setdefault(_family(fact, fixed), []).append(fact)
-        for key, facts in added.items():
-            if len(facts) > 1:
+            key = _key(family, fact)
+            if key is not None and fact not in action.pre:
+                added[key] = added.get(key, 0) + 1
+        for key, count in added.items():
+            if count > 1:
                 return False
-            swapped = any(f[0] == name and _family(f, fixed) == key and f in action.delete
-                          and f not in action.add for f in action.pre)
-            if not swapped:
+            if not any(_key(family, f) == key and f in action.delete and f not in action.add
+                       for f in action.pre):
                 return False
     return True
 
 
 def exclusive_pairs(actions, state, goal) -> list:
-    """Pairs of goal facts that can never hold together (sorted), each pair found
-    in a family that keeps at most one of its facts true."""
-    names = sorted({f[0] for f in goal})
-    found = []
-    for name in names:
-        mine = sorted(f for f in goal if f[0] == name)
-        if len(mine) < 2:
-            continue
-        arity = len(mine[0][1])
-        for size in range(arity):
-            for fixed in itertools.combinations(range(arity), size):
-                same = {}
-                for fact in mine:
-                    same.setdefault(_family(fact, fixed), []).append(fact)
-                groups = [g for g in same.values() if len(g) > 1]
-                if groups and _keeps_at_most_one(actions, state, name, fixed):
-                    found += [(a, b) for g in groups for a, b in itertools.combinations(g, 2)]
-    return sorted(set(found))
+    """Pairs of goal facts that can never hold together (sorted): both in one
+    instance of a family that keeps at most one of its facts true."""
+    facts = set(state) | set(goal)
+    for action in actions:
+        facts |= action.pre | action.add | action.delete
+    found = set()
+    for family in _families(_specs(facts)):
+        same = {}
+        for fact in goal:
+            key = _key(family, fact)
+            if key is not None:
+                same.setdefault(key, []).append(fact)
+        groups = [sorted(g) for g in same.values() if len(g) > 1]
+        if groups and _keeps_at_most_one(actions, state, family):
+            found.update(pair for g in groups for pair in itertools.combinations(g, 2))
+    return sorted(found)

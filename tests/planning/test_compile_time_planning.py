@@ -91,16 +91,33 @@ def test_an_unreachable_goal_among_20_items_is_a_located_error(tmp_path):
     assert not out.exists()
 
 
-def test_goal_facts_that_exclude_each_other_are_named(tmp_path):
-    """Each is reachable alone; `at` keeps one room true at a time."""
-    text = errand(5, goals=["at(r0) && at(r2)"])
+@pytest.mark.parametrize("goal, why", [
+    # `at` keeps one room true at a time
+    ("at(r0) && at(r2)", "at(r0) and at(r2) can never hold together"),
+    # one hand: `free()` and `carrying(*)`, one of them true at a time
+    ("carrying(i0) && carrying(i1)", "carrying(i0) and carrying(i1) can never hold together"),
+    # an item is in one place: `placed(i0, *)` and `carrying(i0)`
+    ("placed(i0, r2) && carrying(i0)", "carrying(i0) and placed(i0, r2) can never hold "
+                                        "together")])
+def test_goal_facts_that_exclude_each_other_are_named(tmp_path, goal, why):
+    """Each is reachable alone (a search would try every state of the world)."""
+    text = errand(5, goals=[goal])
     script = tmp_path / "Two.commonlang"
     script.write_text(text)
     done = run_colc("check", script)
     assert done.returncode == 1
-    line, col = line_of(text, "achieve at(r0)")
+    line, col = line_of(text, f"achieve {goal}")
     assert f"Two.commonlang:{line}:{col}: error[E0602]: this goal cannot be reached: " \
-           "at(r0) and at(r2) can never hold together\n" in done.stderr
+           f"{why}\n" in done.stderr
+
+
+def test_facts_that_can_hold_together_are_not_called_exclusive(tmp_path):
+    """The family check can fail: two items placed, the robot somewhere else."""
+    text = errand(5, goals=["placed(i0, r2) && placed(i1, r1) && at(r0)"])
+    script = tmp_path / "Fine.commonlang"
+    script.write_text(text)
+    done = run_colc("check", script)
+    assert done.returncode == 0, done.stderr
 
 
 # ----- costs --------------------------------------------------------------------------
