@@ -11,18 +11,25 @@ does, for three reasons measured or seen here:
   fixed seed (in-process, a 20-object errand gave 4 different plans for 5 seeds);
 - what colc solves is the very PDDL `colc plan -o` writes.
 
-Each goal is searched twice at most: first for a plan that is optimal by cost
-(A* with the LM-cut heuristic, which never overestimates), with half of the time
-limit; when that does not finish, for a good plan fast (Fast Downward's
-lama-first; pyperplan's greedy best-first search with hFF) in the rest, reported
-as not proven optimal with the lower bound the interrupted A* had proven.
+Each goal is searched twice at most: first for a good plan fast (Fast
+Downward's lama-first; pyperplan's greedy best-first search with hFF), then,
+for a tenth of the time limit, for a cheaper one with A* and the LM-cut
+heuristic, which never overestimates (Fast Downward's A* only looks below the
+first plan's cost). When A* finishes, the plan is optimal by cost; when it does
+not, the first plan stands, reported as not proven optimal with the lower bound
+A* had proven. A* first (it was, with half the limit) spent 5 s of every goal of
+a 50-object errand proving what lama-first had found in 0.3 s.
 
-Measured on the errands of bench/bench_planning.py (100 objects, about 400
-grounded actions): Fast Downward's A* LM-cut in about 0.1-0.3 s, pyperplan's
-A* LM-cut over a minute, its greedy search seconds; so Fast Downward is the
-engine, pyperplan the fallback that always installs. pyperplan plans with unit
-costs: its plans have the fewest steps, not the lowest cost, which the result
-says (`honours_costs`).
+Why Fast Downward, and its own driver: measured with bench/bench_planning.py on
+the same PDDL (errands of 5-100 objects, 3 goals), lama-first planned the 100
+objects in 4.3 s against pyperplan's greedy search's 15 s for plans of the same
+cost, and A* with LM-cut proved the 50-object plans optimal in 73 s where
+pyperplan's did not finish in 60 s; in a building with a lift (cost 10) and
+stairs (2 a floor), only Fast Downward's A* found the cheapest plans (cost 40
+against 56-58). Through unified-planning the same solve took 2.6-3.6 s more, to
+import it. pyperplan stays the fallback that always installs: pure Python, no
+binary, but it reads no action costs (`honours_costs`), so its plans have the
+fewest steps, not the lowest cost, which solve() says.
 """
 
 from __future__ import annotations
@@ -80,7 +87,10 @@ def _run(command, folder, seconds):
             return child.returncode, out
         except subprocess.TimeoutExpired:
             try:
-                os.killpg(child.pid, signal.SIGKILL)
+                if hasattr(os, "killpg"):
+                    os.killpg(child.pid, signal.SIGKILL)    # the driver and its search
+                else:
+                    child.kill()
             except ProcessLookupError:
                 pass
             out, _ = child.communicate()
