@@ -68,20 +68,29 @@ class Found:
 # (1 s of the default 10 s: a build is not spent proving what is already good)
 OPTIMAL_SHARE = 0.1
 LAMA = "Fast Downward lama-first"
+# Fast Downward's lama-first configuration (its driver's alias of that name): greedy
+# search on the FF and landmark heuristics with preferred operators, costs ignored
+LAMA_FIRST = ("let(hlm, eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps("
+              "lm_rhw()), pref=false), cost_type=one), let(hff, eval_modify_costs(ff(), "
+              "cost_type=one), lazy_greedy([hff, hlm], preferred=[hff, hlm], cost_type=one, "
+              "reopen_closed=false)))")
 OPTIMAL = "Fast Downward A* with LM-cut: optimal by cost"
 
 # an engine run's outcomes besides a plan
 UNSOLVABLE = "unsolvable"       # the search proved there is no plan
 _OUT_OF_TIME = "out of time"
+_INCOMPLETE = "stopped without a proof"
 
 
-def _run(command, folder, seconds):
+def _run(command, folder, seconds, stdin=None, env=()):
     """(exit status, stdout) of `command` in `folder`, ended (with its children,
-    the engine's own processes) after `seconds`; (None, output so far) then."""
-    env = dict(os.environ, PYTHONHASHSEED="0")
-    with subprocess.Popen(command, cwd=folder, env=env, stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, text=True,
-                          start_new_session=True) as child:
+    the engine's own processes) after `seconds`; (None, output so far) then.
+    `stdin`: a file in `folder` to read from; `env`: more environment variables."""
+    env = dict(os.environ, PYTHONHASHSEED="0", **dict(env))
+    with open(Path(folder, stdin) if stdin else os.devnull) as given, \
+            subprocess.Popen(command, cwd=folder, env=env, stdin=given,
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                             start_new_session=True) as child:
         try:
             out, _ = child.communicate(timeout=max(seconds, 0.001))
             return child.returncode, out
@@ -98,13 +107,18 @@ def _run(command, folder, seconds):
 
 
 class FastDownward:
-    """Fast Downward's driver (fast-downward.py) from the up-fast-downward wheel."""
+    """Fast Downward from the up-fast-downward wheel: its translator and its search
+    binary, run as its driver (fast-downward.py) runs them. colc starts them itself:
+    the driver is one more Python start for each, 0.3-0.4 s of every goal here."""
 
     name = "Fast Downward"
     honours_costs = True
 
     def __init__(self, driver: Path):
         self.driver = driver
+        self.bin = driver.parent / "builds" / "release" / "bin"
+        self.binary = next(p for p in (self.bin / "downward", self.bin / "downward.exe")
+                           if p.is_file())
 
     @classmethod
     def find(cls):
@@ -118,6 +132,7 @@ class FastDownward:
         return cls(driver)
 
     def command(self, *args) -> list:
+        """The driver's command line (what a person runs on colc plan -o's files)."""
         return [sys.executable, str(self.driver), "--log-level", "warning", *args]
 
     def solve(self, domain_pddl, problem_pddl, seconds) -> Found | str:
@@ -125,16 +140,26 @@ class FastDownward:
         with tempfile.TemporaryDirectory(prefix="colc-plan-") as folder:
             Path(folder, "domain.pddl").write_text(domain_pddl)
             Path(folder, "problem.pddl").write_text(problem_pddl)
-            status, out = _run(self.command("--sas-file", "task.sas", "--translate",
-                                            "domain.pddl", "problem.pddl"), folder, seconds)
+            # the translator's package is in the bin folder, as the driver finds it
+            path = os.pathsep.join(filter(None, [str(self.bin), os.environ.get("PYTHONPATH")]))
+            status, out = _run([sys.executable, "-m", "fast_downward.translate", "domain.pddl",
+                                "problem.pddl", "--sas-file", "task.sas"], folder, seconds,
+                               env={"PYTHONPATH": path})
             if status is None:
                 raise PlanTimeout("Fast Downward's translator did not finish")
             if status == 10:                # the translator proved it unsolvable
                 return UNSOLVABLE
             if status != 0:
                 raise EngineFailure(f"Fast Downward's translator stopped ({status}):\n{out}")
+            if "Generating unsolvable task" in out:     # e.g. the goal violates a mutex
+                return UNSOLVABLE
             first, _ = self._search(folder, None, deadline - time.monotonic())
-            if first == _OUT_OF_TIME:
+            if first == _INCOMPLETE:
+                # lama-first gave up without a proof: A*, which is complete, decides
+                first, _ = self._search(folder, "astar(lmcut())", deadline - time.monotonic())
+                if isinstance(first, Found):
+                    return Found(first.steps, True, None, OPTIMAL)
+            if first in (_OUT_OF_TIME, _INCOMPLETE):
                 raise PlanTimeout("Fast Downward's lama-first found no plan in that time")
             if first == UNSOLVABLE:
                 return UNSOLVABLE
@@ -144,7 +169,10 @@ class FastDownward:
             if cost is None or share <= 0.05:
                 return Found(first.steps, False, None, LAMA + ": not proven optimal")
             better, out = self._search(folder, f"astar(lmcut(), bound={cost}, "
-                                               f"max_time={share:.3f})", share + 1.0)
+                                               f"max_time={share:.3f})",
+                                       min(share + 1.0, deadline - time.monotonic()))
+            if better == _OUT_OF_TIME:
+                better = _INCOMPLETE            # (the process was ended: same as max_time)
             if isinstance(better, Found):
                 return Found(better.steps, True, None, OPTIMAL)
             if better == UNSOLVABLE:        # none cheaper than lama-first's
@@ -162,15 +190,15 @@ class FastDownward:
 
     def _search(self, folder, search, seconds):
         """(Found, UNSOLVABLE or _OUT_OF_TIME, the engine's output); `search` is a
-        search option of Fast Downward, None for the lama-first alias."""
+        search option of Fast Downward, None for lama-first."""
         plan = Path(folder, "plan")
         plan.unlink(missing_ok=True)
-        config = ["--alias", "lama-first"] if search is None else []
-        tail = [] if search is None else ["--search", search]
-        status, out = _run(self.command("--plan-file", "plan", *config, "task.sas", *tail),
-                           folder, seconds)
-        if status is None or status in (12, 23, 24):    # stopped, or its max_time
+        status, out = _run([str(self.binary), "--search", search or LAMA_FIRST,
+                            "--internal-plan-file", "plan"], folder, seconds, stdin="task.sas")
+        if status is None or status in (23, 24):
             return _OUT_OF_TIME, out
+        if status == 12:                # gave up: its max_time, or an incomplete search
+            return _INCOMPLETE, out
         if status in (11, 13):          # (13: none within the bound)
             return UNSOLVABLE, out
         if status not in (0, 1, 2, 3) or not plan.is_file():
