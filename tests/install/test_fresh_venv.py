@@ -116,6 +116,22 @@ def test_the_commands_that_need_no_extra_run(fresh, installed, tmp_path):
         (tmp_path / "Starter" / "scenario.toml").read_text()
 
 
+def test_without_the_planning_extra_goals_are_planned_by_pyperplan(fresh, installed,
+                                                                   tmp_path):
+    """Fast Downward is an extra: without it colc plans with pyperplan, and says so."""
+    delivery = installed["examples"] / "Delivery.commonlang"
+    done = fresh.colc_run("plan", delivery)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith(";; planner: pyperplan; Fast Downward is not installed "
+                                  "(pip install 'colc[planning]' plans by cost, and faster)\n")
+    assert ";; plan (validated: 4 step(s), cost 6; search: pyperplan " in done.stdout
+    assert "(goto hall kitchen)\n(pickup cup kitchen)\n(goto kitchen office)\n" \
+           "(putdown cup office)\n" in done.stdout
+    built = fresh.colc_run("build", delivery, "-o", tmp_path / "out")
+    assert built.returncode == 0, built.stderr
+    assert (tmp_path / "out" / "LegoMindstormsEV3" / "DeliveryEV3_1.py").is_file()
+
+
 def test_without_the_sim_extra_the_ev3_simulation_names_it(fresh, installed):
     done = fresh.colc_run("sim", installed["examples"] / "MyScript.commonlang",
                           "--target", "EV3_1")
