@@ -88,7 +88,6 @@ class CompileResult:
     outputs: list
     diagnostics: list       # warnings (errors raise)
     robot_files: list = field(default_factory=list)   # (what, name, path) read
-    plans: dict = field(default_factory=dict)         # script -> what its goals planned
 
 
 @contextmanager

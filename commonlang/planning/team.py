@@ -203,8 +203,9 @@ def plan_team(members, objects, state, goal, name="team", seconds=None) -> TeamP
     candidates = ground_team(members, objects)
     actions = [s.action for s in candidates]
     missing = reachability.unreachable(actions, state, goal)
-    if missing:
-        raise Unreachable(missing=missing)
+    exclusive = [] if missing else reachability.exclusive_pairs(actions, state, goal)
+    if missing or exclusive:
+        raise Unreachable(missing, exclusive)
     found = engines.solve_pddl(domain_text(members, name),
                                problem_text(members, objects, state, goal, f"{name}-goal",
                                             name),
