@@ -36,11 +36,13 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import queue
 import re
 import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -80,30 +82,60 @@ OPTIMAL = "Fast Downward A* with LM-cut: optimal by cost"
 UNSOLVABLE = "unsolvable"       # the search proved there is no plan
 _OUT_OF_TIME = "out of time"
 _INCOMPLETE = "stopped without a proof"
+STOPPED = "stopped: enough"     # _run's status of a run ended once it had said enough
 
 
-def _run(command, folder, seconds, stdin=None, env=()):
+def _run(command, folder, seconds, stdin=None, env=(), enough=None):
     """(exit status, stdout) of `command` in `folder`, ended (with its children,
-    the engine's own processes) after `seconds`; (None, output so far) then.
-    `stdin`: a file in `folder` to read from; `env`: more environment variables."""
+    the engine's own processes) after `seconds`: (None, output so far) then.
+    `stdin`: a file in `folder` to read from; `env`: more environment variables;
+    `enough(line)`: true for a line after which the rest is not needed, the run
+    then ended early: (STOPPED, output so far)."""
     env = dict(os.environ, PYTHONHASHSEED="0", **dict(env))
+    deadline = time.monotonic() + max(seconds, 0.001)
+    lines = queue.Queue()
     with open(Path(folder, stdin) if stdin else os.devnull) as given, \
             subprocess.Popen(command, cwd=folder, env=env, stdin=given,
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                              start_new_session=True) as child:
-        try:
-            out, _ = child.communicate(timeout=max(seconds, 0.001))
-            return child.returncode, out
-        except subprocess.TimeoutExpired:
+        # (a thread reads, so that waiting for a line can end at the deadline)
+        reader = threading.Thread(target=_read_lines, args=(child.stdout, lines), daemon=True)
+        reader.start()
+        out, status = [], None
+        while True:
             try:
-                if hasattr(os, "killpg"):
-                    os.killpg(child.pid, signal.SIGKILL)    # the driver and its search
-                else:
-                    child.kill()
-            except ProcessLookupError:
-                pass
-            out, _ = child.communicate()
-            return None, out
+                line = lines.get(timeout=max(deadline - time.monotonic(), 0.001))
+            except queue.Empty:
+                break                               # out of time
+            if line is None:                        # the output ended: so did the run
+                status = child.wait()
+                break
+            out.append(line)
+            if enough is not None and enough(line):
+                status = STOPPED
+                break
+        if status is None or status == STOPPED:
+            _end(child)
+        reader.join(timeout=5)
+        return status, "".join(out)
+
+
+def _read_lines(stream, lines):
+    for line in stream:
+        lines.put(line)
+    lines.put(None)
+
+
+def _end(child):
+    """End the child and the processes it started (a driver and its search)."""
+    try:
+        if hasattr(os, "killpg"):
+            os.killpg(child.pid, signal.SIGKILL)
+        else:
+            child.kill()
+    except ProcessLookupError:
+        pass
+    child.wait()
 
 
 class FastDownward:
@@ -168,9 +200,11 @@ class FastDownward:
             share = min(seconds * OPTIMAL_SHARE, deadline - time.monotonic())
             if cost is None or share <= 0.05:
                 return Found(first.steps, False, None, LAMA + ": not proven optimal")
+            # (A* prunes by g only: once its f reaches the bound, the proof is done)
             better, out = self._search(folder, f"astar(lmcut(), bound={cost}, "
                                                f"max_time={share:.3f})",
-                                       min(share + 1.0, deadline - time.monotonic()))
+                                       min(share + 1.0, deadline - time.monotonic()),
+                                       enough=lambda line: _f_value(line) >= cost)
             if better == _OUT_OF_TIME:
                 better = _INCOMPLETE            # (the process was ended: same as max_time)
             if isinstance(better, Found):
@@ -188,13 +222,16 @@ class FastDownward:
                          f"{share:.1f} s" + (f"; the optimal cost is at least {bound}"
                                             if bound is not None else "") + ")")
 
-    def _search(self, folder, search, seconds):
-        """(Found, UNSOLVABLE or _OUT_OF_TIME, the engine's output); `search` is a
-        search option of Fast Downward, None for lama-first."""
+    def _search(self, folder, search, seconds, enough=None):
+        """(Found, UNSOLVABLE, _OUT_OF_TIME or _INCOMPLETE; the engine's output);
+        `search` is a search option of Fast Downward, None for lama-first."""
         plan = Path(folder, "plan")
         plan.unlink(missing_ok=True)
         status, out = _run([str(self.binary), "--search", search or LAMA_FIRST,
-                            "--internal-plan-file", "plan"], folder, seconds, stdin="task.sas")
+                            "--internal-plan-file", "plan"], folder, seconds, stdin="task.sas",
+                           enough=enough)
+        if status == STOPPED:
+            return _INCOMPLETE, out
         if status is None or status in (23, 24):
             return _OUT_OF_TIME, out
         if status == 12:                # gave up: its max_time, or an incomplete search
@@ -263,6 +300,12 @@ def _plan_cost(text) -> int | None:
     """The cost Fast Downward writes under a plan: `; cost = 6 (general cost)`."""
     found = re.search(r"; cost = (\d+)", text)
     return int(found.group(1)) if found else None
+
+
+def _f_value(line) -> int:
+    """The f-value of a line of Fast Downward's A* (`f = 36, 7321 evaluated, ...`), or -1."""
+    found = re.search(r"\bf = (\d+)", line)
+    return int(found.group(1)) if found else -1
 
 
 def _lower_bound(output) -> int | None:
