@@ -21,12 +21,12 @@ A* had proven. A* first (it was, with half the limit) spent 5 s of every goal of
 a 50-object errand proving what lama-first had found in 0.3 s.
 
 Why Fast Downward, and its own driver: measured with bench/bench_planning.py on
-the same PDDL (errands of 5-100 objects, 3 goals), lama-first planned the 100
-objects in 4.3 s against pyperplan's greedy search's 15 s for plans of the same
-cost, and A* with LM-cut proved the 50-object plans optimal in 73 s where
-pyperplan's did not finish in 60 s; in a building with a lift (cost 10) and
-stairs (2 a floor), only Fast Downward's A* found the cheapest plans (cost 40
-against 56-58). Through unified-planning the same solve took 2.6-3.6 s more, to
+the same PDDL (errands of 5-100 objects, 3 goals; two runs on a shared
+machine), lama-first planned the 100 objects in 3.2-4.3 s against pyperplan's
+greedy search's 15-21 s, for plans of the same cost, and A* with LM-cut proved
+the 50-object plans optimal in 73 s where pyperplan's did not finish in 60 s; in
+a building with a lift (cost 10) and stairs (2 a floor), only Fast Downward's A*
+found the cheapest plans (cost 40 and 44 against 56-58). Through unified-planning the same solve took 2.6-3.6 s more, to
 import it. pyperplan stays the fallback that always installs: pure Python, no
 binary, but it reads no action costs (`honours_costs`), so its plans have the
 fewest steps, not the lowest cost, which solve() says.
