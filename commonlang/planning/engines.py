@@ -26,10 +26,11 @@ machine), lama-first planned the 100 objects in 3.2-4.3 s against pyperplan's
 greedy search's 15-21 s, for plans of the same cost, and A* with LM-cut proved
 the 50-object plans optimal in 73 s where pyperplan's did not finish in 60 s; in
 a building with a lift (cost 10) and stairs (2 a floor), only Fast Downward's A*
-found the cheapest plans (cost 40 and 44 against 56-58). Through unified-planning the same solve took 2.6-3.6 s more, to
-import it. pyperplan stays the fallback that always installs: pure Python, no
-binary, but it reads no action costs (`honours_costs`), so its plans have the
-fewest steps, not the lowest cost, which solve() says.
+found the cheapest plans (cost 40 and 44 against 56-58). Through
+unified-planning the same solve took 2.6-3.6 s more, to import it. pyperplan
+stays the fallback that always installs: pure Python, no binary, but it reads no
+action costs (`honours_costs`), so its plans have the fewest steps, not the
+lowest cost, which solve() says.
 """
 
 from __future__ import annotations
@@ -48,11 +49,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 
-class PlanTimeout(Exception):
+class PlanningStopped(Exception):
+    """The engine gave no answer for the goal: out of time, or failed."""
+
+
+class PlanTimeout(PlanningStopped):
     """The engine did not finish within the time limit; the message says what it tried."""
 
 
-class EngineFailure(Exception):
+class EngineFailure(PlanningStopped):
     """The engine stopped with an error of its own (its output is in the message)."""
 
 

@@ -19,8 +19,8 @@ from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
 from commonlang.planning import onboard
 from commonlang.planning.domain import check_fact, check_world, fact_text, ground, script_domain
-from commonlang.planning.goal_statements import goal_statements, place, replace_goals, timeout_error
-from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanTimeout, Unreachable, solve
+from commonlang.planning.goal_statements import goal_statements, place, replace_goals, stopped_error
+from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanningStopped, Unreachable, solve
 
 
 @dataclass
@@ -144,8 +144,8 @@ def _plan_script(program, script, statements, robots, reporter, seconds):
         number = len(plans.goals) + 1
         try:
             plan = solve(domain, world, grounded, state, goal, seconds)
-        except PlanTimeout as stopped:
-            timeout_error(reporter, file, statement, seconds, str(stopped))
+        except PlanningStopped as stopped:
+            stopped_error(reporter, file, statement, seconds, stopped)
             continue
         except Unreachable as proven:
             plan, why = None, proven.why()

@@ -79,8 +79,22 @@ def replace_goals(script, replacements):
         block(method.body)
 
 
-def timeout_error(reporter, file, statement, seconds, tried):
-    """The located error of a goal whose planning hit --plan-timeout."""
+def stopped_error(reporter, file, statement, seconds, stopped):
+    """The located error of a goal the planner gave no answer for: it hit
+    --plan-timeout (engines.PlanTimeout), or failed (engines.EngineFailure)."""
+    from commonlang.planning.engines import PlanTimeout
+
+    if not isinstance(stopped, PlanTimeout):
+        output = str(stopped).strip().splitlines()
+        reporter.error("the planner stopped with an error of its own while planning this "
+                       f"goal: {output[0] if output else 'no message'}", file, statement.line,
+                       statement.col, len("achieve"),
+                       notes=["its last words: " + " / ".join(output[-3:]) if output else
+                              "it printed nothing", "colc wrote a PDDL the planner refused, or "
+                              "the planner is broken: `colc plan FILE -o DIR` writes the PDDL "
+                              "to try it with; please report it"], code="E0631")
+        return
+    tried = str(stopped)
     reporter.error(f"planning this goal took longer than {seconds:g} s, the planning time "
                    "limit", file, statement.line, statement.col, len("achieve"),
                    notes=[f"{tried}", "give it more time with --plan-timeout (e.g. "

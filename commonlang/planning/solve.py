@@ -16,7 +16,11 @@ from dataclasses import dataclass
 
 from commonlang.planning import engines, reachability
 from commonlang.planning.domain import fact_text
-from commonlang.planning.engines import PlanTimeout  # noqa: F401 -- raised through solve()
+from commonlang.planning.engines import (  # noqa: F401 -- raised through solve()
+    EngineFailure,
+    PlanningStopped,
+    PlanTimeout,
+)
 from commonlang.planning.pddl import domain_text, problem_text
 
 # how long one goal may take to plan unless --plan-timeout says otherwise
@@ -65,7 +69,8 @@ def check_reachable(grounded, state, goal):
 def solve(domain, world, grounded, state, goal, seconds=DEFAULT_TIMEOUT_S, use=None):
     """A validated Plan from `state` to `goal` (GroundFacts), or None when the engine
     proves there is none. Raises Unreachable (proven before searching), PlanTimeout
-    after `seconds`, and AssertionError if the engine's plan does not validate."""
+    after `seconds`, EngineFailure when the engine fails, and AssertionError if the
+    engine's plan does not validate."""
     if goal <= state:
         return Plan([], state, state, "none: the goal holds")
     check_reachable(grounded, state, goal)

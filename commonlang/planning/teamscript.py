@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 
 from commonlang.frontend import syntax as s
 from commonlang.planning.domain import Domain, fact_text
-from commonlang.planning.goal_statements import goal_statements, place, replace_goals, timeout_error
-from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanTimeout, Unreachable
+from commonlang.planning.goal_statements import goal_statements, place, replace_goals, stopped_error
+from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanningStopped, Unreachable
 from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team, topic
 
 # what a generated program calls besides the actions, with the signatures the
@@ -148,8 +148,8 @@ def plan_team_script(program, script, statements, robots, reporter,
         except TeamError as error:
             _error(reporter, file, script, script.col, len("script"), str(error), code="E0618")
             return None
-        except PlanTimeout as stopped:
-            timeout_error(reporter, file, statement, seconds or DEFAULT_TIMEOUT_S, str(stopped))
+        except PlanningStopped as stopped:
+            stopped_error(reporter, file, statement, seconds or DEFAULT_TIMEOUT_S, stopped)
             return None
         except Unreachable as proven:
             plan, why = None, proven.why()

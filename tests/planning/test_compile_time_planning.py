@@ -234,6 +234,30 @@ def test_the_plan_timeout_takes_a_unit():
     assert "--plan-timeout: '10' has no unit" in done.stderr
 
 
+def test_a_planner_that_fails_is_a_located_error_not_a_traceback(tmp_path, monkeypatch):
+    """A Fast Downward whose search binary fails (here a stand-in that says why and
+    exits with the search's critical-error status, 32)."""
+    from commonlang.planning import engines
+
+    bin_folder = tmp_path / "downward" / "builds" / "release" / "bin"
+    bin_folder.mkdir(parents=True)
+    (tmp_path / "downward" / "fast-downward.py").write_text("")
+    fake = bin_folder / "downward"
+    fake.write_text("#!/bin/sh\necho 'Illegal instruction: this build needs AVX-512'\nexit 32\n")
+    fake.chmod(0o755)
+    monkeypatch.setattr(engines, "_ENGINE", [engines.FastDownward(tmp_path / "downward" /
+                                                                  "fast-downward.py")])
+    monkeypatch.setattr(engines, "_MEMO", {})
+    source = read_source(str(DELIVERY), "CommonLang file")
+    reporter = Reporter()
+    planned(parse(source), search_path(source.path), reporter)
+    first = reporter.errors[0]
+    assert (first.code, first.line, first.col) == ("E0631", 30, 9)
+    assert first.message == ("the planner stopped with an error of its own while planning "
+                             "this goal: Fast Downward's search stopped (32):")
+    assert "Illegal instruction: this build needs AVX-512" in first.notes[0]
+
+
 # ----- the PDDL, read by the engines colc names ------------------------------------------
 
 def _fast_downward(domain, problem, folder):
