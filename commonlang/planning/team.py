@@ -213,6 +213,9 @@ def plan_team(members, objects, state, goal, name="team", seconds=None) -> TeamP
     if found == engines.UNSOLVABLE:
         return None
     search = found.search
+    if any(s.action.cost != 1 for s in candidates):
+        # (its PDDL has no :action-costs yet: "optimal" counts steps)
+        search += "; a team plans by steps, not by the actions' costs"
     by_name = {"(" + " ".join(_n(x) for x in (s.action.metamethod, s.robot, *s.action.args))
                + ")": s for s in candidates}
     unknown = [op for op in found.steps if op not in by_name]
