@@ -289,12 +289,6 @@ class Pyperplan:
         return Found(_plan_steps(solution.read_text()), True, None, "")
 
 
-def _named(found, search):
-    if isinstance(found, Found):
-        return Found(found.steps, found.optimal, found.lower_bound, search)
-    return found
-
-
 def _plan_steps(text) -> tuple:
     """The steps of a plan file: one `(operator args)` a line, `;` comments."""
     return tuple(line.strip().lower() for line in text.splitlines()
