@@ -202,3 +202,12 @@ def test_a_tracing_build_too_big_for_the_stand_in_says_what_to_do(microbit_env, 
     # on the firmware, the program alone runs: its last start-up line, no error
     said = boot(image, r"line 89 of a long start-up\n")
     assert "line 89 of" in said and "Error" not in said, said
+
+
+def test_flash_takes_a_drive_or_a_serial_port_not_both(microbit_env, tmp_path):
+    script = with_the_microbit("MyScript", tmp_path)
+    done = run_colc("flash", script, "--target", "Maqueen1", "--drive", tmp_path / "x.hex",
+                    "--serial", "/dev/ttyACM0", cwd=tmp_path, env=microbit_env)
+    assert done.returncode == 2
+    assert "give --drive or --serial, not both" in done.stderr
+    assert not (tmp_path / "x.hex").exists()

@@ -22,6 +22,7 @@ import pytest
 from colc_testing import colc_command, run_colc
 from microbit_testing import EXAMPLES, HAVE_QEMU, TESTS, with_the_microbit
 
+FIRMWARE = "/usr/share/firmware-microbit-micropython/firmware.hex"
 sys.path.insert(0, str(TESTS / "mqtt"))
 from mqtt_broker import Broker  # noqa: E402
 
@@ -165,3 +166,36 @@ def test_the_messages_follower_obeys_through_the_bridge_and_mosquitto(microbit_e
     assert counted["before"] >= 1 and len(answers) == counted["before"] + 1, (answers, output)
     assert set(answers) == {"done"}
     assert "Traceback" not in output
+
+
+
+def test_flash_over_serial_copies_the_pieces_onto_running_micropython(microbit_env,
+                                                                       tmp_path):
+    # the firmware alone (nothing of colc's) in QEMU, its UART on a pty: `colc flash
+    # --serial` copies the Follower (loaded in pieces) with microfs and starts it,
+    # and it speaks the bridge's protocol on that line
+    import serial
+
+    script = messages(tmp_path)
+    qemu = subprocess.Popen(["qemu-system-arm", "-M", "microbit", "-device",
+                             f"loader,file={FIRMWARE}", "-nographic", "-serial", "pty",
+                             "-monitor", "none"], stdin=subprocess.DEVNULL,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        pty = re.search(r"(/dev/pts/\d+)", qemu.stdout.readline())
+        assert pty
+        done = run_colc("flash", script, "--target", "Maqueen1", "--serial", pty.group(1),
+                        cwd=tmp_path, env=microbit_env, timeout=300)
+        assert done.returncode == 0, done.stdout + done.stderr
+        assert re.search(r"copied FollowerMaqueen1\.py \((\d+) files\) to the micro:bit",
+                         done.stdout + done.stderr), done.stdout + done.stderr
+        assert "colc_piece0.py" in done.stdout + done.stderr
+        line = serial.Serial(pty.group(1), 115200, timeout=0.5)
+        said, deadline = b"", time.monotonic() + 20
+        while b"@mqtt poll" not in said and time.monotonic() < deadline:
+            said += line.read(256)
+        line.close()
+    finally:
+        qemu.kill()
+        qemu.wait()
+    assert b"@mqtt poll" in said and b"Error" not in said, said[-400:]

@@ -1,14 +1,16 @@
 """`colc flash X --target Maqueen1 [--drive PATH]`: the program into the firmware's
 .hex (hex_image.py), copied onto the micro:bit's USB drive (found by itself,
-drives.py) or written to a path; the micro:bit flashes itself and runs it. Every
-check happens before anything is written, and a failure says what to do.
+drives.py) or written to a path; the micro:bit flashes itself and runs it. With
+`--serial PORT` the program is copied instead onto a micro:bit that runs
+MicroPython already (serial_copy.py). Every check happens before anything is
+written, and a failure says what to do.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from colc_microbit import drives, memory, program_pieces
+from colc_microbit import drives, memory, program_pieces, serial_copy
 from colc_microbit.hex_image import program_hex
 from colc_microbit.qemu_board import firmware_path
 from commonlang.platform.deployer import Deployed, Deployer, DeployUsageError, Option
@@ -23,7 +25,12 @@ class MicrobitDeployer(Deployer):
     options = (Option(("--drive",), {"metavar": "PATH",
                                      "help": "micro:bit: its USB drive, or a .hex file to "
                                              "write (default: the one MICROBIT drive "
-                                             "mounted)"}),)
+                                             "mounted)"}),
+               Option(("--serial",), {"metavar": "PORT",
+                                      "help": "micro:bit: copy the program over this "
+                                              "serial port onto a micro:bit that runs "
+                                              "MicroPython already, instead of writing "
+                                              "the .hex to its drive"}))
 
     def _destination(self, output, settings) -> Path:
         given = settings.get("drive")
@@ -51,6 +58,10 @@ class MicrobitDeployer(Deployer):
         return found[0] / HEX_NAME
 
     def check(self, output, program_path, settings):
+        if settings.get("serial"):
+            if settings.get("drive"):
+                raise DeployUsageError("give --drive or --serial, not both")
+            return              # the port is opened when the program is written
         if not firmware_path().is_file():
             raise firmware_error(f"the micro:bit's MicroPython firmware is not at "
                                  f"{firmware_path()}",
@@ -64,6 +75,12 @@ class MicrobitDeployer(Deployer):
                                         "mounted it"], code="E0805")
 
     def deploy(self, output, program_path, firmware, settings, progress):
+        if settings.get("serial"):
+            program = Path(program_path).read_text(encoding="utf-8")
+            count = serial_copy.copy(program, settings["serial"], progress)
+            return Deployed(f"colc: copied {Path(program_path).name} ({count} file"
+                            f"{'s' if count != 1 else ''}) to the micro:bit on "
+                            f"{settings['serial']} and started it")
         destination = self._destination(output, settings)
         progress(f"colc: writing the firmware with {Path(program_path).name} to {destination}")
         program = Path(program_path).read_text(encoding="utf-8")
