@@ -325,7 +325,7 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
             kind.parameters.append(Parameter(
                 element.get("name"), element.get("type", "string"), element.get("default"),
                 element.get("required", "false") in ("true", "1"), _doc(element), str(path),
-                element.sourceline))
+                element.sourceline, element.get("embed", "")))
         elif tag == "setting":
             kind.settings.append(Setting(
                 element.get("name"), element.get("type", "int"),

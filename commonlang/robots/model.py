@@ -163,6 +163,9 @@ class Parameter:
     doc: str
     file: str
     line: int
+    # certificates or private-key: the value names a PEM file whose text the
+    # program holds (pem_files.py); "" for an ordinary value
+    embed: str = ""
 
 
 @dataclass(frozen=True)

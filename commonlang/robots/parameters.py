@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import re
 
+from commonlang.robots.pem_files import PemProblem, read_pem
+
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
 
 
@@ -61,11 +63,34 @@ def check_defines(defines: dict, robots, reporter, script_file):
                 reporter.error(f"-D {name}={text}: {exc} (parameter '{name}' is "
                                f"{parameter.type})", script_file, code="E0509")
                 break
+        embedded = next((p.embed for p in declared[name] if p.embed), "")
+        if embedded and text:
+            _check_embedded(name, text, embedded, reporter, script_file)
+
+
+def _check_embedded(name, path, embed, reporter, script_file):
+    """The PEM file a parameter names can be read and is what it wants (E0511,
+    E0512). A key's lines are never shown: the message says where, the source
+    line is not printed."""
+    try:
+        read_pem(path, embed)
+    except OSError as exc:
+        reporter.error(f"-D {name}={path}: cannot read the file ({exc.strerror or exc})",
+                       script_file, code="E0511", fields={"name": name})
+    except PemProblem as problem:
+        secret = embed == "private-key"
+        reporter.error(f"-D {name}={path}: {problem}", path,
+                       0 if secret else problem.line, 0 if secret else problem.col,
+                       code="E0512", fields={"name": name})
 
 
 def value_of(parameter, defines: dict):
-    """The build-time value of a parameter (define, else default), or None."""
+    """The build-time value of a parameter (define, else default), or None; for a
+    parameter that embeds a file (embed=...), the file's PEM text (check_defines
+    has checked it)."""
     if parameter.name in defines:
+        if parameter.embed and defines[parameter.name]:
+            return read_pem(defines[parameter.name], parameter.embed)
         return convert(parameter.type, defines[parameter.name])
     if parameter.default is not None:
         return convert(parameter.type, parameter.default)
