@@ -15,13 +15,22 @@
   <doc>Shield-Bot on an ESP8266 WiFi board: two continuous-rotation servos, two whiskers, an LED, MQTT over WiFi</doc>
   <!-- names: what the kind uses from each header; a sketch that uses none of them
        (a script without messaging) does not include it -->
-  <import names="WiFi, WiFiClient, WL_CONNECTED">ESP8266WiFi.h</import>
+  <import names="WiFi, WiFiClient, WL_CONNECTED, BearSSL, IPAddress">ESP8266WiFi.h</import>
+  <import names="time_t">time.h</import>
   <import names="PubSubClient">PubSubClient.h</import>
 
   <parameter name="WIFI_SSID" required="true"><doc>name of the WiFi network to join</doc></parameter>
   <parameter name="WIFI_PASSWORD"><doc>WiFi passphrase (empty: an open network)</doc></parameter>
-  <parameter name="MQTT_HOST" required="true"><doc>MQTT broker host name or address (an address saves a DNS lookup)</doc></parameter>
+  <parameter name="MQTT_HOST" required="true"><doc>MQTT broker host name or address (an address saves a DNS lookup), or a URL mqtt://host[:port] or mqtts://host[:port] (TLS, port 8883 unless given)</doc></parameter>
   <parameter name="MQTT_PORT" type="int" default="1883"><doc>MQTT broker port</doc></parameter>
+  <parameter name="MQTT_TLS" type="boolean" default="false"><doc>TLS to the broker (also: MQTT_HOST=mqtts://host)</doc></parameter>
+  <!-- the board has no file system: colc reads these files when it builds and the
+       sketch holds their PEM text (docs/wifi-robots.md, "A broker in the cloud") -->
+  <parameter name="MQTT_CA_FILE" embed="certificates"><doc>the certificate authorities to trust, a PEM file read at build time (the board has none of its own)</doc></parameter>
+  <parameter name="MQTT_CERT_FILE" embed="certificates"><doc>the robot's client certificate, a PEM file read at build time (empty: none)</doc></parameter>
+  <parameter name="MQTT_KEY_FILE" embed="private-key"><doc>the client certificate's private key, an unencrypted PEM file read at build time</doc></parameter>
+  <parameter name="MQTT_TLS_INSECURE" type="boolean" default="false"><doc>skip every check of the broker's certificate (self-signed test brokers only)</doc></parameter>
+  <parameter name="NTP_SERVER" default="pool.ntp.org"><doc>where the robot sets its clock from, which it needs to check certificate dates (TLS only)</doc></parameter>
   <parameter name="MQTT_CLIENT_ID" default="colc-robot"><doc>MQTT client id; give every robot its own, the broker drops a client when another connects with its id</doc></parameter>
   <parameter name="MQTT_USERNAME"><doc>MQTT user name (empty: anonymous)</doc></parameter>
   <parameter name="MQTT_PASSWORD"><doc>MQTT password</doc></parameter>
@@ -167,7 +176,42 @@
     // ignored with one note: an invalid filter in Subscribe, a wildcard in
     // Publish, an empty or over-long topic, a control character, bytes that are
     // not UTF-8. Every buffer has a fixed size: nothing grows while the robot runs.
+    //
+    // TLS (MQTT_HOST=mqtts://..., or MQTT_TLS): BearSSL's WiFiClientSecure carries
+    // the connection, trusting the authorities of MQTT_CA_FILE and showing the
+    // client certificate of MQTT_CERT_FILE / MQTT_KEY_FILE, whose PEM text colc
+    // put into the sketch (the board has no file system). Certificates have dates,
+    // so the robot first sets its clock from NTP_SERVER; until it is set, attempts
+    // wait (without blocking: configTime() only starts SNTP). The handshake is made
+    // before PubSubClient's connect(), which then finds the connection open, so
+    // that what went wrong is BearSSL's own error: not trusted, another host name,
+    // expired, or no TLS answer at all. MQTT_TLS_INSECURE checks nothing.
     void mqttArrived(char *topic, uint8_t *payload, unsigned int length);
+
+    // A WiFiClient that notices a broker closing the connection before it said a
+    // word: PubSubClient's connect() asks available() while it waits for the
+    // CONNACK, and a TLS port closes on a plain CONNECT without one, which the
+    // library itself reports as a timeout.
+    class WatchedClient : public WiFiClient {
+    public:
+        int available() override {
+            int n = WiFiClient::available();
+            if (n > 0) {
+                answered = true;
+            } else if (!answered && !WiFiClient::connected()) {
+                closedUnanswered = true;
+            }
+            return n;
+        }
+        void watch() {
+            answered = false;
+            closedUnanswered = false;
+        }
+        bool closedUnanswered = false;
+
+    private:
+        bool answered = false;
+    };
 
     class MqttLink {
     public:
@@ -192,8 +236,8 @@
                 int state = client.state();
                 uint32_t wait = waitBeforeRetry();
                 serialStart();
-                Serial.printf("colc: MQTT: lost the broker %s:%d (state %d); retrying in %lu.%lu s\r\n",
-                              MQTT_HOST, (int)MQTT_PORT, state,
+                Serial.printf("colc: MQTT: lost the broker %s:%u (state %d); retrying in %lu.%lu s\r\n",
+                              host, (unsigned)port, state,
                               (unsigned long)(wait / 1000), (unsigned long)(wait % 1000 / 100));
             }
             if (up && (uint32_t)(millis() - connectedAt) >= STEADY_MS) {
@@ -318,7 +362,11 @@
             WiFi.mode(WIFI_STA);
             WiFi.begin(WIFI_SSID, WIFI_PASSWORD[0] != '\0' ? WIFI_PASSWORD : NULL);
             net.setTimeout(MQTT_CONNECT_TIMEOUT_MS);
-            client.setServer(MQTT_HOST, MQTT_PORT);
+            brokerFrom(MQTT_HOST);
+            client.setServer(host, port);
+            if (tls) {
+                startTls();
+            }
             client.setCallback(mqttArrived);
             client.setBufferSize(MQTT_PAYLOAD_LIMIT + MQTT_TOPIC_LIMIT + 16);
             client.setKeepAlive(MQTT_KEEPALIVE_S);
@@ -327,24 +375,43 @@
         }
 
         void connect() {
+            serialStart();
+            if (tls && !tlsReady()) {
+                return;     // no clock yet, or nothing to trust: said once, asked again later
+            }
+            if (tls && !secure.connected()) {
+                secure.stop();      // the last attempt's state goes, and with it its error
+                // BearSSL checks a name against the certificate's DNS names only: a
+                // broker given by its address gets its chain checked, not its name
+                IPAddress address;
+                bool open = address.fromString(host) ? secure.connect(address, port)
+                                                     : secure.connect(host, port);
+                if (!open) {
+                    tlsFailed();
+                    return;
+                }
+            }
+            net.watch();
             bool ok = MQTT_USERNAME[0] != '\0'
                 ? client.connect(MQTT_CLIENT_ID, MQTT_USERNAME,
                                  MQTT_PASSWORD[0] != '\0' ? MQTT_PASSWORD : NULL)
                 : client.connect(MQTT_CLIENT_ID);
-            serialStart();
             if (!ok) {
                 int state = client.state();
                 uint32_t wait = waitBeforeRetry();
                 unsigned long s = wait / 1000, tenths = wait % 1000 / 100;
                 if (state >= MQTT_CONNECT_BAD_PROTOCOL && state <= MQTT_CONNECT_UNAUTHORIZED) {
-                    Serial.printf("colc: MQTT: the broker %s:%d refused the connection: %s (state %d); retrying in %lu.%lu s\r\n",
-                                  MQTT_HOST, (int)MQTT_PORT, refusal(state), state, s, tenths);
+                    Serial.printf("colc: MQTT: the broker %s:%u refused the connection: %s (state %d); retrying in %lu.%lu s\r\n",
+                                  host, (unsigned)port, refusal(state), state, s, tenths);
+                } else if (state == MQTT_CONNECTION_TIMEOUT && !tls && net.closedUnanswered) {
+                    Serial.printf("colc: MQTT: the broker %s:%u closed the connection without answering: is it a TLS port (mqtts://, usually 8883)? (state %d); retrying in %lu.%lu s\r\n",
+                                  host, (unsigned)port, state, s, tenths);
                 } else if (state == MQTT_CONNECTION_TIMEOUT) {
-                    Serial.printf("colc: MQTT: no answer from the broker %s:%d in time (state %d); retrying in %lu.%lu s\r\n",
-                                  MQTT_HOST, (int)MQTT_PORT, state, s, tenths);
+                    Serial.printf("colc: MQTT: no answer from the broker %s:%u in time (state %d); retrying in %lu.%lu s\r\n",
+                                  host, (unsigned)port, state, s, tenths);
                 } else {
-                    Serial.printf("colc: MQTT: cannot reach the broker %s:%d (state %d); retrying in %lu.%lu s\r\n",
-                                  MQTT_HOST, (int)MQTT_PORT, state, s, tenths);
+                    Serial.printf("colc: MQTT: cannot reach the broker %s:%u (state %d); retrying in %lu.%lu s\r\n",
+                                  host, (unsigned)port, state, s, tenths);
                 }
                 return;
             }
@@ -353,14 +420,149 @@
             for (uint16_t i = 0; i < topicCount; i++) {
                 client.subscribe(topics[i]);
             }
-            Serial.printf("colc: MQTT: connected to %s:%d as %s, subscribed to %u topics, sending %u kept messages\r\n",
-                          MQTT_HOST, (int)MQTT_PORT, MQTT_CLIENT_ID, (unsigned)topicCount, (unsigned)outgoing);
+            Serial.printf("colc: MQTT: connected to %s:%u%s as %s, subscribed to %u topics, sending %u kept messages\r\n",
+                          host, (unsigned)port, tls ? " (TLS)" : "", MQTT_CLIENT_ID, (unsigned)topicCount, (unsigned)outgoing);
             uint16_t sent = 0;
             while (sent < outgoing && client.publish(outbox[sent].topic, outbox[sent].message)) {
                 sent++;
             }
             memmove(&outbox[0], &outbox[sent], (outgoing - sent) * sizeof outbox[0]);
             outgoing -= sent;
+        }
+
+        // host, port and whether TLS from MQTT_HOST: a host name or address (then
+        // MQTT_PORT, and MQTT_TLS), or mqtt://host[:port] or mqtts://host[:port]
+        // (port 8883 unless given, or MQTT_PORT when that is not 1883), as the
+        // Python robots read it; [v6 address] brackets are taken off.
+        void brokerFrom(const char *url) {
+            tls = MQTT_TLS;
+            port = MQTT_PORT;
+            if (strncmp(url, "mqtts://", 8) == 0) {
+                url += 8;
+                tls = true;
+                port = MQTT_PORT == 1883 ? 8883 : MQTT_PORT;
+            } else if (strncmp(url, "mqtt://", 7) == 0) {
+                url += 7;
+                tls = false;
+            }
+            size_t length = strnlen(url, sizeof host - 1);
+            while (length > 0 && url[length - 1] == '/') {
+                length--;
+            }
+            const char *colon = NULL;
+            for (size_t i = 0; i < length; i++) {
+                if (url[i] == ':') {
+                    colon = url + i;
+                }
+            }
+            bool number = colon != NULL && colon + 1 < url + length;
+            for (const char *p = colon ? colon + 1 : url; number && p < url + length; p++) {
+                number = *p >= '0' && *p <= '9';
+            }
+            if (number) {
+                port = (uint16_t)strtoul(colon + 1, NULL, 10);
+                length = colon - url;
+            }
+            if (length >= 2 && url[0] == '[' && url[length - 1] == ']') {
+                url++;
+                length -= 2;
+            }
+            memcpy(host, url, length);
+            host[length] = '\0';
+        }
+
+        // What to trust and what to show, once: BearSSL parses the PEM text into
+        // its own form (on the heap) when the lists are made.
+        void startTls() {
+            client.setClient(secure);
+            secure.setTimeout(MQTT_CONNECT_TIMEOUT_MS);
+            serialStart();
+            if (MQTT_TLS_INSECURE) {
+                secure.setInsecure();
+                Serial.printf("colc: MQTT: TLS without checking the broker's certificate (MQTT_TLS_INSECURE)\r\n");
+            } else if (MQTT_CA_FILE[0] != '\0') {
+                static BearSSL::X509List anchors(MQTT_CA_FILE);
+                secure.setTrustAnchors(&anchors);
+                configTime(0, 0, NTP_SERVER);    // starts SNTP and returns
+            }
+            if (MQTT_CERT_FILE[0] != '\0' && MQTT_KEY_FILE[0] != '\0') {
+                static BearSSL::X509List chain(MQTT_CERT_FILE);
+                static BearSSL::PrivateKey key(MQTT_KEY_FILE);
+                if (key.isEC()) {
+                    // signing only: the CA's key type matters for static ECDH alone
+                    secure.setClientECCert(&chain, &key, BR_KEYTYPE_SIGN, BR_KEYTYPE_EC);
+                } else {
+                    secure.setClientRSACert(&chain, &key);
+                }
+            } else if (MQTT_CERT_FILE[0] != '\0' || MQTT_KEY_FILE[0] != '\0') {
+                Serial.printf("colc: MQTT: MQTT_CERT_FILE and MQTT_KEY_FILE go together; no client certificate is shown\r\n");
+            }
+        }
+
+        // Whether a TLS attempt can be made now: something to trust (or the
+        // insecure flag), and a clock that knows the date (a certificate's dates
+        // cannot be checked in 1970).
+        bool tlsReady() {
+            if (MQTT_TLS_INSECURE) {
+                return true;
+            }
+            if (MQTT_CA_FILE[0] == '\0') {
+                if (!saidTls) {
+                    Serial.printf("colc: MQTT: TLS needs MQTT_CA_FILE (the board has no authorities of its own) or MQTT_TLS_INSECURE=true; not connecting\r\n");
+                    saidTls = true;
+                }
+                return false;
+            }
+            time_t now = time(NULL);
+            if (now < CLOCK_SET) {
+                if (!saidTls) {
+                    Serial.printf("colc: MQTT: waiting for the clock (NTP from %s) to check the broker's certificate\r\n",
+                                  NTP_SERVER);
+                    saidTls = true;
+                }
+                return false;
+            }
+            secure.setX509Time(now);
+            return true;
+        }
+
+        // A TLS connection that did not come up, said by BearSSL's error: the
+        // certificate's problem, or none at all (the handshake ended, or the TCP
+        // connection never opened: a plain connection, closed at once, tells which).
+        void tlsFailed() {
+            char why[80];
+            int error = secure.getLastSSLError(why, sizeof why);
+            uint32_t wait = waitBeforeRetry();
+            unsigned long s = wait / 1000, tenths = wait % 1000 / 100;
+            if (strncmp(why, "SSL received fatal alert", 24) == 0) {
+                // the broker ended the handshake (error is then the alert's number)
+                Serial.printf("colc: MQTT: the broker %s:%u refused the TLS handshake (alert %d: %s): does it want a client certificate (MQTT_CERT_FILE, MQTT_KEY_FILE)?; retrying in %lu.%lu s\r\n",
+                              host, (unsigned)port, error, why, s, tenths);
+            } else if (error == BR_ERR_X509_BAD_SERVER_NAME) {
+                Serial.printf("colc: MQTT: the certificate of the broker %s:%u is not for that host name (BearSSL error %d: %s); retrying in %lu.%lu s\r\n",
+                              host, (unsigned)port, error, why, s, tenths);
+            } else if (error == BR_ERR_X509_EXPIRED) {
+                Serial.printf("colc: MQTT: the certificate of the broker %s:%u has expired or is not valid yet (BearSSL error %d; the robot's clock says %lu); retrying in %lu.%lu s\r\n",
+                              host, (unsigned)port, error, (unsigned long)time(NULL), s, tenths);
+            } else if (error >= BR_ERR_X509_OK && error <= BR_ERR_X509_NOT_TRUSTED) {
+                Serial.printf("colc: MQTT: the certificate of the broker %s:%u is not trusted (BearSSL error %d: %s; MQTT_CA_FILE names the authority that signed it); retrying in %lu.%lu s\r\n",
+                              host, (unsigned)port, error, why, s, tenths);
+            } else if (error == BR_ERR_OK || error == BR_ERR_IO || error == BR_ERR_UNSUPPORTED_VERSION ||
+                       error == BR_ERR_BAD_VERSION || error == BR_ERR_BAD_LENGTH || error == BR_ERR_UNKNOWN_TYPE) {
+                WiFiClient probe;
+                probe.setTimeout(MQTT_CONNECT_TIMEOUT_MS);
+                if (error == BR_ERR_OK && !probe.connect(host, port)) {
+                    Serial.printf("colc: MQTT: cannot reach the broker %s:%u (state %d); retrying in %lu.%lu s\r\n",
+                                  host, (unsigned)port, MQTT_CONNECT_FAILED, s, tenths);
+                } else {
+                    Serial.printf("colc: MQTT: the broker %s:%u did not answer the TLS handshake: is it a plain MQTT port (mqtt://, usually 1883)?; retrying in %lu.%lu s\r\n",
+                                  host, (unsigned)port, s, tenths);
+                }
+                probe.stop();
+            } else {
+                Serial.printf("colc: MQTT: TLS with the broker %s:%u failed (BearSSL error %d: %s); retrying in %lu.%lu s\r\n",
+                              host, (unsigned)port, error, why, s, tenths);
+            }
         }
 
         // The wait before the next attempt, from now: MQTT_RETRY_MS doubled for
@@ -577,8 +779,14 @@
             return at == textLength;
         }
 
-        WiFiClient net;
+        WatchedClient net;
+        BearSSL::WiFiClientSecure secure;
         PubSubClient client;
+        char host[254];                // from MQTT_HOST (brokerFrom)
+        uint16_t port = 1883;
+        bool tls = false;
+        bool saidTls = false;
+        static const time_t CLOCK_SET = 1700000000;   // November 2023: the clock was set
         bool started = false;
         bool up = false;
         bool saidNoWifi = false;
