@@ -49,14 +49,17 @@ def make_certificate(folder: Path, authority: Path, name: str, alt_names: str) -
 
 
 class Broker:
-    """`tls=(certificate, key)` makes its listener a TLS one (mqtts)."""
+    """`tls=(certificate, key)` makes its listener a TLS one (mqtts); with
+    `client_ca` (an authority's certificate) it takes only clients that show a
+    certificate that authority signed."""
 
     def __init__(self, folder: Path, port: int | None = None, users: dict | None = None,
-                 tls=None):
+                 tls=None, client_ca=None):
         self.folder = Path(folder)
         self.port = port or free_port()
         self.users = users
         self.tls = tls
+        self.client_ca = client_ca
         self.process = None
         self.conf = self.folder / "mosquitto.conf"
         self.log = self.folder / "mosquitto.log"
@@ -80,6 +83,8 @@ class Broker:
         listener = f"listener {self.port} 127.0.0.1\n"
         if self.tls is not None:
             listener += f"certfile {self.tls[0]}\nkeyfile {self.tls[1]}\n"
+            if self.client_ca is not None:
+                listener += f"cafile {self.client_ca}\nrequire_certificate true\n"
             if os.geteuid() == 0 and "user root" not in access:
                 access += "user root\n"     # the files are in pytest's private folders
         self.conf.write_text(f"{listener}{access}persistence false\n")

@@ -31,6 +31,7 @@ import time
 from pathlib import Path
 
 import paho.mqtt.client as mqtt
+from host_esp_sources import LIBRARIES, SOURCES
 from mqtt_broker import free_port
 
 HERE = Path(__file__).resolve().parent
@@ -198,7 +199,7 @@ class EspRuntime:
             return self.builds[key]
         if self.stand_in is None:
             objects = []
-            for source in ("main.cpp", "PubSubClient.cpp"):
+            for source in SOURCES:
                 objects.append(self.folder / f"{source}.o")
                 self._compile(["-c", HOST_ESP / source, "-o", objects[-1]])
             self.stand_in = objects
@@ -213,7 +214,7 @@ class EspRuntime:
             raise RuntimeError(f"colc build failed:\n{result.stderr}")
         sketch = next(out.glob("ESP8266ShieldBot/*/*.ino"))
         self._compile(["-x", "c++", "-include", "Arduino.h", "-c", sketch, "-o", out / "sketch.o"])
-        self._compile([out / "sketch.o", *self.stand_in, "-lmosquitto", "-o", out / "robot"])
+        self._compile([out / "sketch.o", *self.stand_in, *LIBRARIES, "-o", out / "robot"])
         self.builds[key] = out / "robot"
         return self.builds[key]
 

@@ -22,6 +22,7 @@ from pathlib import Path
 import paho.mqtt.client as mqtt
 import pytest
 from colc_testing import run_colc, SHIPPED_ROBOTS
+from host_esp_sources import LIBRARIES, SOURCES
 
 HERE = Path(__file__).resolve().parent
 HOST_ESP = HERE / "host_esp"
@@ -49,7 +50,7 @@ def stand_in(tmp_path_factory):
     """The stand-in's own sources, compiled once for the module."""
     folder = tmp_path_factory.mktemp("host_esp")
     objects = []
-    for source in ("main.cpp", "PubSubClient.cpp"):
+    for source in SOURCES:
         obj = folder / f"{source}.o"
         compile_or_fail(["-c", str(HOST_ESP / source), "-o", str(obj)])
         objects.append(str(obj))
@@ -72,7 +73,7 @@ def robot_program(tmp_path, stand_in, script, defines):
     sketch = next(out.glob("ESP8266ShieldBot/*/*.ino"))
     obj, program = tmp_path / "sketch.o", tmp_path / "robot"
     compile_or_fail(["-x", "c++", "-include", "Arduino.h", "-c", str(sketch), "-o", str(obj)])
-    compile_or_fail([str(obj), *stand_in, "-lmosquitto", "-o", str(program)])
+    compile_or_fail([str(obj), *stand_in, *LIBRARIES, "-o", str(program)])
     return program
 
 
@@ -174,9 +175,11 @@ def robots():
 class Fleet:
     """A paho-mqtt 2.x client: publishes commands, records robot/status."""
 
-    def __init__(self, port):
+    def __init__(self, port, ca_file=None):
         self.received = []
         self.client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
+        if ca_file is not None:
+            self.client.tls_set(ca_certs=str(ca_file))
         ready = threading.Event()
         self.client.on_subscribe = lambda *args: ready.set()
         self.client.on_message = lambda c, u, m: self.received.append(m.payload)
@@ -222,8 +225,8 @@ def until_or_none(condition, seconds):
 def fleets():
     opened = []
 
-    def open_fleet(port):
-        opened.append(Fleet(port))
+    def open_fleet(port, ca_file=None):
+        opened.append(Fleet(port, ca_file))
         return opened[-1]
 
     yield open_fleet
@@ -264,10 +267,13 @@ def test_the_shipped_robot_files_hold_no_address_and_no_secret():
     kind = ET.parse(KIND_FILE).getroot()
     parameters = {p.get("name"): p for p in kind.iter("parameter")}
     assert set(parameters) == {"WIFI_SSID", "WIFI_PASSWORD", "MQTT_HOST", "MQTT_PORT",
-                               "MQTT_CLIENT_ID", "MQTT_USERNAME", "MQTT_PASSWORD"}
+                               "MQTT_CLIENT_ID", "MQTT_USERNAME", "MQTT_PASSWORD", "MQTT_TLS",
+                               "MQTT_CA_FILE", "MQTT_CERT_FILE", "MQTT_KEY_FILE",
+                               "MQTT_TLS_INSECURE", "NTP_SERVER"}
     for name in ("WIFI_SSID", "MQTT_HOST"):
         assert parameters[name].get("required") == "true" and parameters[name].get("default") is None
-    for name in ("WIFI_PASSWORD", "MQTT_USERNAME", "MQTT_PASSWORD"):
+    for name in ("WIFI_PASSWORD", "MQTT_USERNAME", "MQTT_PASSWORD", "MQTT_CA_FILE",
+                 "MQTT_CERT_FILE", "MQTT_KEY_FILE"):
         assert parameters[name].get("default") is None
     assert parameters["MQTT_PORT"].get("type") == "int"
     configuration = ET.parse(SHIPPED_ROBOTS / "ShieldBotWiFi1.xml").getroot()
@@ -434,3 +440,227 @@ def test_without_messaging_it_needs_no_parameters_and_drives_like_a_shield_bot(
     frames = pressed.frames()
     cycles = len(frames) // 21                 # the robot stops between two loops
     assert cycles > 2 and frames == (back + pivot) * cycles
+
+
+# ----- TLS -------------------------------------------------------------------------------
+# A TLS mosquitto on loopback with a certificate authority the test makes with openssl;
+# the sketch's BearSSL::WiFiClientSecure is the stand-in's (OpenSSL for the handshake,
+# libmosquitto's TLS for the connection). The robot connects by name (localhost):
+# BearSSL checks a certificate's DNS names, never an address.
+
+class TlsWorld:
+    """Authorities (trusted, stranger), and brokers: TLS with a certificate the
+    trusted authority signed for localhost, TLS for another host name, plain, TLS
+    wanting a client certificate, and TLS with a self-signed certificate."""
+
+    def __init__(self, folder):
+        from mqtt_broker import Broker, make_authority, make_certificate
+
+        self.pki = folder / "pki"
+        self.trusted = make_authority(self.pki, "trusted")
+        self.stranger = make_authority(self.pki, "stranger")
+        server = make_certificate(self.pki, self.trusted, "server", "IP:127.0.0.1,DNS:localhost")
+        elsewhere = make_certificate(self.pki, self.trusted, "elsewhere", "DNS:elsewhere.example")
+        self.robot_cert, self.robot_key = make_certificate(self.pki, self.trusted, "robot",
+                                                           "DNS:robot.example")
+        # a broker's certificate signed by its own key, as test brokers have
+        subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout",
+                        "self-signed.key", "-out", "self-signed.crt", "-days", "2", "-subj",
+                        "/CN=localhost", "-addext", "subjectAltName=IP:127.0.0.1,DNS:localhost"],
+                       cwd=self.pki, check=True, capture_output=True)
+        self.self_signed = self.pki / "self-signed.crt"
+        os.chmod(self.self_signed.with_suffix(".key"), 0o644)
+        self.brokers = {}
+        for name, tls, client_ca in (("tls", server, None), ("elsewhere", elsewhere, None),
+                                     ("plain", None, None), ("mutual", server, self.trusted),
+                                     ("self-signed", (self.self_signed,
+                                                      self.self_signed.with_suffix(".key")),
+                                      None)):
+            (folder / name).mkdir()
+            self.brokers[name] = Broker(folder / name, tls=tls, client_ca=client_ca).start()
+
+    def port(self, name):
+        return self.brokers[name].port
+
+    def stop(self):
+        for broker in self.brokers.values():
+            broker.stop()
+
+
+@pytest.fixture
+def tls_world(tmp_path):
+    world = TlsWorld(tmp_path / "world")
+    yield world
+    world.stop()
+
+
+def tls_follower(folder, stand_in, host, **defines):
+    folder.mkdir()
+    return robot_program(folder, stand_in, FOLLOWER,
+                         {"WIFI_SSID": "test", "MQTT_HOST": host, **defines})
+
+
+def said_until(robot, pattern, seconds=8.0):
+    """The first Serial line matching pattern, waited for."""
+    found = []
+
+    def seen():
+        found[:] = [line for line in list(robot.out) if re.search(pattern, line)]
+        return bool(found)
+
+    until(seen, seconds, f"a line matching {pattern!r} (said: {list(robot.out)[-5:]})")
+    return found[0]
+
+
+def test_tls_with_the_trusted_authority_connects_publishes_and_receives(
+        tmp_path, tls_world, stand_in, robots, fleets):
+    port = tls_world.port("tls")
+    program = tls_follower(tmp_path / "good", stand_in, f"mqtts://localhost:{port}",
+                           MQTT_CA_FILE=tls_world.trusted)
+    fleet = fleets(port, tls_world.trusted)
+    robot = robots(program, tmp_path / "good")
+    fleet.wait_for(b"hello 10")                  # kept while connecting, sent over TLS
+    fleet.handshake()
+    fleet.publish(b"TurnRight")
+    fleet.wait_for(b"done")
+    robot.stop()
+    assert turns(robot.frames()) == [TURN_RIGHT_90]
+    assert robot.said(f"colc: MQTT: connected to localhost:{port} (TLS) as colc-robot, "
+                      "subscribed to 2 topics") == 1
+    assert not any("retrying" in line for line in robot.out)
+    # the broker did TLS with it: mosquitto logs a plain client on a TLS port otherwise
+    assert "New client connected" in tls_world.brokers["tls"].log.read_text()
+    assert any('configTime("pool.ntp.org")' in line for line in robot.err)
+
+
+def test_tls_names_a_stranger_authority_another_host_name_and_a_plain_port(
+        tmp_path, tls_world, stand_in, robots):
+    cases = [
+        ("stranger", f"mqtts://localhost:{tls_world.port('tls')}", tls_world.stranger,
+         rf"the certificate of the broker localhost:{tls_world.port('tls')} is not trusted "
+         r"\(BearSSL error 62: Chain could not be linked to a trust anchor\.; MQTT_CA_FILE "
+         r"names the authority that signed it\); retrying in 1\.[01] s"),
+        ("name", f"mqtts://localhost:{tls_world.port('elsewhere')}", tls_world.trusted,
+         rf"the certificate of the broker localhost:{tls_world.port('elsewhere')} is not for "
+         r"that host name \(BearSSL error 56: Expected server name was not found in the "
+         r"chain\.\); retrying in 1\.[01] s"),
+        ("to-plain", f"mqtts://localhost:{tls_world.port('plain')}", tls_world.trusted,
+         rf"the broker localhost:{tls_world.port('plain')} did not answer the TLS handshake: "
+         r"is it a plain MQTT port \(mqtt://, usually 1883\)\?; retrying in 1\.[01] s"),
+        ("to-tls", f"mqtt://localhost:{tls_world.port('tls')}", "",
+         rf"the broker localhost:{tls_world.port('tls')} closed the connection without "
+         r"answering: is it a TLS port \(mqtts://, usually 8883\)\? \(state -4\); "
+         r"retrying in 1\.[01] s"),
+    ]
+    for name, host, ca_file, pattern in cases:
+        program = tls_follower(tmp_path / name, stand_in, host, MQTT_CA_FILE=ca_file)
+        robot = robots(program, tmp_path / name)
+        said_until(robot, pattern)
+        # and it goes on trying, with the usual backoff, saying the same again
+        said_until(robot, pattern.replace(r"1\.[01] s", r"2\.[01] s"))
+        robot.stop()
+        assert not any("connected to" in line for line in robot.out), name
+
+
+def test_tls_broker_given_by_address_has_its_chain_checked_not_its_name(
+        tmp_path, tls_world, stand_in, robots):
+    # BearSSL matches DNS names only: given an address, the robot checks no name
+    # (a certificate for elsewhere.example passes), but still the authority
+    port = tls_world.port("elsewhere")
+    good = robots(tls_follower(tmp_path / "address", stand_in, f"mqtts://127.0.0.1:{port}",
+                               MQTT_CA_FILE=tls_world.trusted), tmp_path / "address")
+    said_until(good, rf"connected to 127\.0\.0\.1:{port} \(TLS\)")
+    good.stop()
+    stranger = robots(tls_follower(tmp_path / "stranger", stand_in, f"mqtts://127.0.0.1:{port}",
+                                   MQTT_CA_FILE=tls_world.stranger), tmp_path / "stranger")
+    said_until(stranger, r"is not trusted \(BearSSL error 62")
+    stranger.stop()
+
+
+def test_tls_client_certificate_is_shown_when_the_broker_wants_one(
+        tmp_path, tls_world, stand_in, robots, fleets):
+    port = tls_world.port("mutual")
+    program = tls_follower(tmp_path / "with", stand_in, f"mqtts://localhost:{port}",
+                           MQTT_CA_FILE=tls_world.trusted, MQTT_CERT_FILE=tls_world.robot_cert,
+                           MQTT_KEY_FILE=tls_world.robot_key)
+    # the key's text is in the sketch (the board has no file system), never in colc's output
+    key_line = tls_world.robot_key.read_text().splitlines()[1]
+    sketch = next((tmp_path / "with" / "build").glob("*/*/*.ino")).read_text()
+    assert key_line in sketch
+    robot = robots(program, tmp_path / "with")
+    said_until(robot, rf"connected to localhost:{port} \(TLS\)")
+    robot.stop()
+    without = robots(tls_follower(tmp_path / "without", stand_in, f"mqtts://localhost:{port}",
+                                  MQTT_CA_FILE=tls_world.trusted), tmp_path / "without")
+    said_until(without, rf"the broker localhost:{port} refused the TLS handshake \(alert \d+: "
+                        r"SSL received fatal alert - [^)]*\): does it want a client certificate")
+    without.stop()
+
+
+def test_tls_insecure_connects_to_a_self_signed_broker_and_says_once_it_checks_nothing(
+        tmp_path, tls_world, stand_in, robots, fleets):
+    port = tls_world.port("self-signed")
+    robot = robots(tls_follower(tmp_path / "insecure", stand_in, f"mqtts://localhost:{port}",
+                                MQTT_TLS_INSECURE="true"), tmp_path / "insecure")
+    fleet = fleets(port, tls_world.self_signed)
+    fleet.handshake()
+    tls_world.brokers["self-signed"].restart()      # a second connection: still one note
+    until(lambda: robot.said("colc: MQTT: connected to") == 2, 10, "reconnected")
+    robot.stop()
+    assert robot.said("colc: MQTT: TLS without checking the broker's certificate "
+                      "(MQTT_TLS_INSECURE)") == 1
+    assert not any("configTime" in line for line in robot.err)    # no dates to check
+    # without the flag the same broker is a stranger
+    checked = robots(tls_follower(tmp_path / "checked", stand_in, f"mqtts://localhost:{port}",
+                                  MQTT_CA_FILE=tls_world.trusted), tmp_path / "checked")
+    said_until(checked, r"is not trusted \(BearSSL error 62")
+    checked.stop()
+
+
+def test_tls_without_an_authority_says_so_and_never_connects(tmp_path, tls_world, stand_in,
+                                                             robots):
+    port = tls_world.port("tls")
+    robot = robots(tls_follower(tmp_path / "none", stand_in, f"localhost:{port}",
+                                MQTT_TLS="true"), tmp_path / "none")
+    said_until(robot, r"TLS needs MQTT_CA_FILE \(the board has no authorities of its own\) "
+                      r"or MQTT_TLS_INSECURE=true; not connecting")
+    time.sleep(0.5)
+    robot.stop()
+    assert robot.said("TLS needs MQTT_CA_FILE") == 1
+    assert not any("PubSubClient.connect" in line or "WiFiClientSecure.connect" in line
+                   for line in robot.err)
+
+
+def test_tls_files_are_checked_when_building_and_a_key_is_never_shown(tmp_path, tls_world):
+    base = {"WIFI_SSID": "test", "MQTT_HOST": "mqtts://localhost"}
+    result, out = build(tmp_path / "missing", FOLLOWER,
+                        {**base, "MQTT_CA_FILE": tmp_path / "nowhere.pem"})
+    assert result.returncode == 1 and not out.exists()
+    assert re.search(r"WiFiFollower\.commonlang: error\[E0511\]: -D MQTT_CA_FILE=\S+nowhere\.pem: "
+                     r"cannot read the file \(No such file or directory\)", result.stderr)
+    # a key where a certificate belongs: located at its BEGIN line, never embedded
+    result, out = build(tmp_path / "key-as-ca", FOLLOWER,
+                        {**base, "MQTT_CA_FILE": tls_world.robot_key})
+    assert result.returncode == 1 and not out.exists()
+    assert re.search(r"robot\.key:1:1: error\[E0512\]: -D MQTT_CA_FILE=\S+: it holds a "
+                     r"'PRIVATE KEY' block: only certificates go here", result.stderr)
+    # a damaged key: its line is named, not shown
+    damaged = tmp_path / "damaged.key"
+    lines = tls_world.robot_key.read_text().splitlines()
+    lines[3] = lines[3][:10] + "!" + lines[3][11:]
+    damaged.write_text("\n".join(lines) + "\n")
+    result, out = build(tmp_path / "damaged", FOLLOWER,
+                        {**base, "MQTT_CA_FILE": tls_world.trusted,
+                         "MQTT_CERT_FILE": tls_world.robot_cert, "MQTT_KEY_FILE": damaged})
+    assert result.returncode == 1 and not out.exists()
+    assert re.search(r"damaged\.key: error\[E0512\]: -D MQTT_KEY_FILE=\S+: line 4 of the "
+                     r"'PRIVATE KEY' block is not base64", result.stderr)
+    for line in lines[1:-1]:
+        assert line[:20] not in result.stderr
+    # a DER certificate
+    der = tmp_path / "trusted.der"
+    subprocess.run(["openssl", "x509", "-in", tls_world.trusted, "-outform", "der", "-out", der],
+                   check=True)
+    result, out = build(tmp_path / "der", FOLLOWER, {**base, "MQTT_CA_FILE": der})
+    assert result.returncode == 1 and "error[E0512]" in result.stderr
+    assert "it is not a PEM file" in result.stderr

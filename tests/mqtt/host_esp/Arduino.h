@@ -29,6 +29,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <string>
 
 typedef bool boolean;
@@ -58,6 +59,11 @@ void yield();
 long random(long howbig);
 long random(long howsmall, long howbig);
 void randomSeed(unsigned long seed);
+
+// SNTP: the host's clock is set already, so time() (the C library's) is right from
+// the start; configTime() only notes its call on stderr.
+void configTime(int timezone_sec, int daylightOffset_sec, const char *server1,
+                const char *server2 = nullptr, const char *server3 = nullptr);
 
 class String {
 public:

@@ -6,10 +6,12 @@
 // only when set), COLC_HOST_WIFI_JOIN_MS milliseconds later on the sketch's
 // clock (default 0; status() is WL_DISCONNECTED until then, as on the board);
 // otherwise status() stays WL_NO_SSID_AVAIL or WL_WRONG_PASSWORD, as the real
-// library reports. Every begin() is noted on stderr. WiFiClient carries no traffic: the stand-in PubSubClient talks to the
-// broker through libmosquitto and only keeps the client's timeout.
+// library reports. Every begin() is noted on stderr. WiFiClient carries no
+// traffic (see below); BearSSL::WiFiClientSecure is in WiFiClientSecureBearSSL.h.
 #ifndef COLC_HOST_ESP_WIFI_STAND_IN_H
 #define COLC_HOST_ESP_WIFI_STAND_IN_H
+
+#include <arpa/inet.h>
 
 #include "Arduino.h"
 
@@ -64,18 +66,67 @@ private:
 
 extern ESP8266WiFiClass WiFi;
 
+// An address in text form, as the core's IPAddress::fromString takes it (IPv4 only).
+class IPAddress {
+public:
+    bool fromString(const char *address) {
+        struct in_addr parsed;
+        if (inet_pton(AF_INET, address, &parsed) != 1) {
+            return false;
+        }
+        inet_ntop(AF_INET, &parsed, text_, sizeof text_);
+        return true;
+    }
+    const char *text() const { return text_; }
+
+private:
+    char text_[INET_ADDRSTRLEN] = "0.0.0.0";
+};
+
+struct HostTls;     // WiFiClientSecureBearSSL.h: what a secure client asks of the broker
+
 class Client {
 public:
     virtual ~Client() {}
+    virtual int connect(IPAddress address, uint16_t port) = 0;
+    virtual int connect(const char *host, uint16_t port) = 0;
+    virtual int available() = 0;
+    virtual uint8_t connected() = 0;
+    virtual void stop() = 0;
+    // stand-in only: the TLS settings (nullptr: plain), and the connection's
+    // state as the stand-in PubSubClient's libmosquitto connection has it
+    virtual const HostTls *host_tls() const { return nullptr; }
+    virtual void host_open(bool) {}
 };
 
+// Carries no traffic: the stand-in PubSubClient's libmosquitto connection does.
+// What a sketch can ask of it follows that connection: PubSubClient marks it open
+// when the TCP connection is up and closed when the broker closes it, and
+// available() is 0 (libmosquitto reads what arrives), so a sketch that watches
+// available() and connected() while PubSubClient waits for the CONNACK sees a
+// connection that the broker closed without a word, as on the board.
 class WiFiClient : public Client {
 public:
     void setTimeout(unsigned long ms) { timeout_ms_ = ms; }
     unsigned long getTimeout() const { return timeout_ms_; }
+    int available() override { return 0; }
+    uint8_t connected() override { return open_; }
+    // a plain client connects for real only to tell whether the port is open
+    int connect(const char *host, uint16_t port) override;
+    int connect(IPAddress address, uint16_t port) override { return connect(address.text(), port); }
+    void stop() override;
+    void host_open(bool open) override { open_ = open; }
 
-private:
+protected:
+    bool open_ = false;
+    int fd_ = -1;                  // a connection of connect() (not PubSubClient's)
     unsigned long timeout_ms_ = 1000;
 };
+
+// stand-in only: a TCP connection to host:port within timeout_ms (every address
+// of the name in turn), or -1
+int host_tcp_connect(const char *host, uint16_t port, unsigned long timeout_ms);
+
+#include "WiFiClientSecureBearSSL.h"
 
 #endif

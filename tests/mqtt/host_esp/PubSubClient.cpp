@@ -4,7 +4,85 @@
 #include "PubSubClient.h"
 
 #include <mosquitto.h>
+#include <stdlib.h>
 #include <string.h>
+#include <errno.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <string>
+#include <vector>
+
+// libmosquitto takes certificates and keys as files: the PEM texts the sketch
+// holds are written once to a private folder of the process, removed at exit.
+static std::string tls_folder;
+
+static void remove_tls_folder() {
+    for (const char *name : {"ca.pem", "cert.pem", "key.pem"}) {
+        unlink((tls_folder + "/" + name).c_str());
+    }
+    rmdir(tls_folder.c_str());
+}
+
+static const char *tls_file(const char *name, const std::string &pem) {
+    if (pem.empty()) {
+        return nullptr;
+    }
+    if (tls_folder.empty()) {
+        const char *tmp = getenv("TMPDIR");
+        std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/colc-host-tls-XXXXXX";
+        std::vector<char> buffer(pattern.begin(), pattern.end());
+        buffer.push_back('\0');
+        if (mkdtemp(buffer.data()) == nullptr) {
+            return nullptr;
+        }
+        tls_folder = buffer.data();
+        atexit(remove_tls_folder);
+    }
+    static std::string paths[3];
+    std::string &path = paths[name[0] == 'c' ? (name[1] == 'a' ? 0 : 1) : 2];
+    path = tls_folder + "/" + name;
+    FILE *out = fopen(path.c_str(), "w");
+    if (out == nullptr) {
+        return nullptr;
+    }
+    fchmod(fileno(out), 0600);
+    fwrite(pem.data(), 1, pem.size(), out);
+    fclose(out);
+    return path.c_str();
+}
+
+// The TLS settings of the sketch's WiFiClientSecure, as libmosquitto takes them:
+// the authorities, the client certificate and key, and for setInsecure() no
+// check of the chain (cert_reqs 0, SSL_VERIFY_NONE) nor of the name; a broker
+// reached by its address has no name checked, as BearSSL is given none then.
+static bool apply_tls(struct mosquitto *mosq, const HostTls &tls) {
+    const char *ca = tls_file("ca.pem", tls.anchors);
+    const char *cert = tls.key.empty() ? nullptr : tls_file("cert.pem", tls.chain);
+    const char *key = cert == nullptr ? nullptr : tls_file("key.pem", tls.key);
+    int rc = mosquitto_tls_set(mosq, ca, ca == nullptr ? "/etc/ssl/certs" : nullptr, cert, key,
+                               nullptr);
+    if (rc == MOSQ_ERR_SUCCESS) {
+        rc = mosquitto_tls_opts_set(mosq, tls.insecure ? 0 : 1, "tlsv1.2", nullptr);
+    }
+    if (rc == MOSQ_ERR_SUCCESS) {
+        rc = mosquitto_tls_insecure_set(mosq, tls.insecure || !tls.check_name);
+    }
+    if (rc != MOSQ_ERR_SUCCESS) {
+        fprintf(stderr, "stand-in: libmosquitto refused the TLS settings: %s\n",
+                mosquitto_strerror(rc));
+    }
+    return rc == MOSQ_ERR_SUCCESS;
+}
+
+// Whether libmosquitto's socket is connected (the TCP connection is up).
+static bool tcp_up(struct mosquitto *mosq) {
+    int fd = mosquitto_socket(mosq);
+    struct sockaddr_storage peer;
+    socklen_t length = sizeof peer;
+    return fd >= 0 && getpeername(fd, (struct sockaddr *)&peer, &length) == 0;
+}
 
 static void note_connect(const char *id, const char *host, uint16_t port, const char *user,
                          int state) {
@@ -76,8 +154,17 @@ boolean PubSubClient::connect(const char *id, const char *user, const char *pass
     }
     drop();
     state_ = MQTT_CONNECT_FAILED;
+    // the real library connects the client unless it is connected already (a
+    // sketch may make the TLS handshake first); the stand-in's plain client only
+    // follows libmosquitto's connection, a secure one makes the handshake
+    const HostTls *tls = client_ != nullptr ? client_->host_tls() : nullptr;
+    if (tls != nullptr && !client_->connected() && (domain_ == nullptr ||
+                                                    !client_->connect(domain_, port_))) {
+        note_connect(id, domain_, port_, user, state_);
+        return false;
+    }
     mosq_ = mosquitto_new(id, true, this);     // clean session, as the real library asks
-    if (mosq_ == nullptr || domain_ == nullptr) {
+    if (mosq_ == nullptr || domain_ == nullptr || (tls != nullptr && !apply_tls(mosq_, *tls))) {
         drop();
         note_connect(id, domain_, port_, user, state_);
         return false;
@@ -92,20 +179,48 @@ boolean PubSubClient::connect(const char *id, const char *user, const char *pass
     broker_closing_ = false;
     int rc = mosquitto_connect_async(mosq_, domain_, port_, keep_alive_);
     uint32_t start = millis();
+    bool opened = false;        // the TCP connection came up (what the client sees)
     while (rc == MOSQ_ERR_SUCCESS && !connack_) {
         if (millis() - start >= socket_timeout_ * 1000UL) {
             state_ = MQTT_CONNECTION_TIMEOUT;
             break;
         }
         rc = mosquitto_loop(mosq_, 10, 1);
+        // the connection was up if it is, or if it ended by the broker's close (an
+        // end of file or a reset; a refused connect is an error of its own)
+        if (!opened && (rc == MOSQ_ERR_SUCCESS ? tcp_up(mosq_) : rc == MOSQ_ERR_CONN_LOST ||
+                                                   (rc == MOSQ_ERR_ERRNO && errno == ECONNRESET))) {
+            opened = true;
+            if (client_ != nullptr) {
+                client_->host_open(true);
+            }
+        }
+    }
+    if (rc != MOSQ_ERR_SUCCESS && opened && !connack_ && client_ != nullptr) {
+        // The broker closed the connection without a CONNACK. The real library does
+        // not look: it waits for a byte until the socket timeout, asking available().
+        client_->host_open(false);
+        while (client_->available() == 0) {
+            if (millis() - start >= socket_timeout_ * 1000UL) {
+                state_ = MQTT_CONNECTION_TIMEOUT;
+                break;
+            }
+            delay(1);
+        }
     }
     if (connack_ && connack_code_ == 0) {
         state_ = MQTT_CONNECTED;
+        if (client_ != nullptr) {
+            client_->host_open(true);
+        }
     } else {
         if (connack_) {
             state_ = connack_code_;        // the broker's CONNACK return code, 1..5
         }
         drop();
+        if (client_ != nullptr) {
+            client_->stop();               // as the real library does
+        }
     }
     note_connect(id, domain_, port_, user, state_);
     return state_ == MQTT_CONNECTED;
@@ -117,6 +232,9 @@ void PubSubClient::disconnect() {
         mosquitto_loop(mosq_, 0, 1);
     }
     drop();
+    if (client_ != nullptr) {
+        client_->stop();
+    }
     state_ = MQTT_DISCONNECTED;
 }
 
@@ -187,6 +305,9 @@ boolean PubSubClient::loop() {
         || state_ != MQTT_CONNECTED) {
         state_ = MQTT_CONNECTION_LOST;
         drop();
+        if (client_ != nullptr) {
+            client_->stop();               // as the real library's connected() does
+        }
         fprintf(stderr, "stand-in: t=%lu ms PubSubClient lost the connection\n",
                 (unsigned long)millis());
         return false;

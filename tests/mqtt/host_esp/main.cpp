@@ -74,6 +74,11 @@ void delayMicroseconds(unsigned int us) {
 
 void yield() {}
 
+void configTime(int, int, const char *server1, const char *, const char *) {
+    fprintf(stderr, "stand-in: configTime(\"%s\") at t=%lu ms\n", server1 ? server1 : "",
+            (unsigned long)millis());
+}
+
 static unsigned int random_state;
 
 void randomSeed(unsigned long seed) {
