@@ -10,7 +10,7 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends \
     gcc-avr avr-libc binutils-avr arduino-core-avr simavr libsimavr-dev avrdude \
-    mosquitto mosquitto-clients libmosquitto-dev g++ openssh-client openssh-server \
+    mosquitto mosquitto-clients libmosquitto-dev libssl-dev openssl g++ openssh-client openssh-server \
     chromium qemu-system-arm firmware-microbit-micropython >/dev/null
 # node and npm for the editor's and the studio's npm tests (TextMate tokenizing, the
 # VS Code package, the studio's bundle): these machines come with Node.js 20; a
