@@ -132,11 +132,11 @@ def _each_robot(fleet, robots, args, console):
         robot_console = RobotConsole(console, robot.name)
         started = time.monotonic()
         try:
-            if robot.script not in declared_by_script:
-                declared_by_script[robot.script] = declared_parameters(robot.script,
-                                                                       fleet.config_paths)
+            if (robot.script, robot.target) not in declared_by_script:
+                declared_by_script[robot.script, robot.target] = declared_parameters(
+                    robot.script, fleet.config_paths, robot.target)
             defines = broker_defines(fleet, robot, credentials,
-                                     declared_by_script[robot.script])
+                                     declared_by_script[robot.script, robot.target])
             command = robot_command(args.action, fleet, robot, Path(args.output), defines)
             robot_console.detail(command.shown())
             try:
@@ -216,7 +216,8 @@ def _ssh_consoles(fleet, robots, credentials) -> list:
             consoles.append(ssh_console(robot))
             continue
         defines = broker_defines(fleet, robot, credentials,
-                                 declared_parameters(robot.script, fleet.config_paths))
+                                 declared_parameters(robot.script, fleet.config_paths,
+                                                     robot.target))
         result = compile_file(robot.script, CompileOptions(
             config_paths=tuple(fleet.config_paths), only=robot.target, defines=defines))
         for output in result.outputs:

@@ -80,25 +80,42 @@ def check_targets(fleet: Fleet, robots) -> None:
         raise CompileError(problems)
 
 
-def declared_parameters(script, config_paths=()) -> set:
-    """The build parameter names of every robot kind the script's targets use."""
+def declared_parameters(script, config_paths=(), target=None) -> dict:
+    """{name: Parameter} of the build parameters of every robot kind the script's
+    targets use, or only those `target` selects (as --target does)."""
     from commonlang.driver import check_source
     from commonlang.frontend.source import read_source
 
     front = check_source(read_source(str(script), "CommonLang file"), tuple(config_paths))
-    return {parameter.name for robot in front.robots.values()
-            for parameter in robot.kind.parameters}
+    declared = {}
+    for checked in front.checked.scripts:
+        for pair in checked.script.targets:
+            names = (pair.kind, pair.config, checked.script.name,
+                     f"{checked.script.name}/{pair.config}")
+            if target is not None and target not in names:
+                continue
+            robot = front.robots.get((pair.kind, pair.config))
+            for parameter in robot.kind.parameters if robot is not None else ():
+                declared.setdefault(parameter.name, parameter)
+    return declared
 
 
 def broker_defines(fleet: Fleet, robot: FleetRobot, credentials: Credentials,
-                   declared: set) -> dict:
-    """{parameter: value} for one robot: from the broker, then its own defines."""
+                   declared) -> dict:
+    """{parameter: value} for one robot: from the broker, then its own defines.
+    `declared` holds the names of its kinds' parameters (a {name: Parameter} tells
+    too which of them embed a file)."""
     values = {"MQTT_CLIENT_ID": robot.name}
     if fleet.broker is not None:
         values.update(MQTT_HOST=fleet.broker.host, MQTT_PORT=str(fleet.broker.port))
         if fleet.broker.tls:
-            # the robot's own path to its authority: the fleet file's is the host's
-            values.update(MQTT_TLS="true", MQTT_CA_FILE=fleet.broker.robot_ca_file,
+            # the robot's own path to its authority: the fleet file's is the host's;
+            # a board without a file system (embed) gets the host's file built in
+            ca_parameter = declared.get("MQTT_CA_FILE") if isinstance(declared, dict) else None
+            embedded = bool(getattr(ca_parameter, "embed", ""))
+            values.update(MQTT_TLS="true",
+                          MQTT_CA_FILE=fleet.broker.ca_file if embedded
+                          else fleet.broker.robot_ca_file,
                           MQTT_TLS_INSECURE="true" if fleet.broker.insecure else "false")
         if credentials.username:
             values["MQTT_USERNAME"] = credentials.username

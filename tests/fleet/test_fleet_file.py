@@ -194,3 +194,34 @@ def test_a_tls_broker_in_a_fleet_file(tmp_path):
     with pytest.raises(CompileError) as caught:
         load_fleet(path)
     assert "is for TLS: use mqtts://" in caught.value.diagnostics[0].message
+
+
+def test_a_tls_fleet_gives_a_wifi_shield_bot_the_hosts_authority_built_in(tmp_path):
+    """The ESP8266 has no file system: its MQTT_CA_FILE is read when it is built
+    (embed), so the fleet passes the fleet file's authority, not robot_ca_file; an
+    EV3 of the same script still gets the path on the robot."""
+    from commonlang.fleet.commands import broker_defines, declared_parameters
+    from commonlang.fleet.fleet_file import Credentials
+
+    script = tmp_path / "Mixed.commonlang"
+    script.write_text((ROOT / "tests" / "mqtt" / "fixtures" / "WiFiFollower.commonlang")
+                      .read_text().replace("(ESP8266ShieldBot, ShieldBotWiFi1)",
+                                           "(ESP8266ShieldBot, ShieldBotWiFi1), "
+                                           "(LegoMindstormsEV3, EV3_1)", 1))
+    assert "(LegoMindstormsEV3, EV3_1)" in script.read_text()
+    (tmp_path / "ca.crt").write_text("-----BEGIN CERTIFICATE-----\n")
+    path = tmp_path / "fleet.toml"
+    path.write_text('[fleet]\nscript = "Mixed.commonlang"\n\n[broker]\n'
+                    'url = "mqtts://broker.example.org"\nca_file = "ca.crt"\n'
+                    'robot_ca_file = "/home/robot/ca.crt"\n\n'
+                    '[[robot]]\nname = "wifi"\ntarget = "ShieldBotWiFi1"\nport = "/dev/ttyUSB0"\n\n'
+                    '[[robot]]\nname = "ev3"\ntarget = "EV3_1"\nhost = "ev3.local"\n')
+    fleet = load_fleet(path)
+    wifi, ev3 = fleet.robots
+    wifi_defines = broker_defines(fleet, wifi, Credentials(),
+                                  declared_parameters(script, (), wifi.target))
+    ev3_defines = broker_defines(fleet, ev3, Credentials(),
+                                 declared_parameters(script, (), ev3.target))
+    assert wifi_defines["MQTT_CA_FILE"] == str(tmp_path / "ca.crt")
+    assert ev3_defines["MQTT_CA_FILE"] == "/home/robot/ca.crt"
+    assert "WIFI_SSID" not in declared_parameters(script, (), ev3.target)
