@@ -664,3 +664,26 @@ def test_tls_files_are_checked_when_building_and_a_key_is_never_shown(tmp_path, 
     result, out = build(tmp_path / "der", FOLLOWER, {**base, "MQTT_CA_FILE": der})
     assert result.returncode == 1 and "error[E0512]" in result.stderr
     assert "it is not a PEM file" in result.stderr
+
+
+def test_tls_waits_for_the_clock_before_checking_certificate_dates(tmp_path, tls_world,
+                                                                   stand_in, robots):
+    # COLC_HOST_NTP_MS: the stand-in's clock reads 1970 until 1.5 s after configTime()
+    port = tls_world.port("tls")
+    robot = robots(tls_follower(tmp_path / "ntp", stand_in, f"mqtts://localhost:{port}",
+                                MQTT_CA_FILE=tls_world.trusted, NTP_SERVER="ntp.example.org"),
+                   tmp_path / "ntp", {"COLC_HOST_NTP_MS": "1500"})
+    said_until(robot, rf"connected to localhost:{port} \(TLS\)")
+    robot.stop()
+    assert robot.said("colc: MQTT: waiting for the clock (NTP from ntp.example.org) to check "
+                      "the broker's certificate") == 1
+    asked = [int(m.group(1)) for line in robot.err
+             if (m := re.search(r'configTime\("ntp\.example\.org"\) at t=(\d+) ms', line))]
+    attempts = [int(m.group(1)) for line in robot.err
+                if (m := re.search(r"t=(\d+) ms WiFiClientSecure\.connect", line))]
+    assert len(asked) == 1 and attempts
+    assert attempts[0] >= asked[0] + 1500        # no handshake before the clock was set
+    assert not any("retrying" in line for line in robot.out)   # waiting is not failing
+    # meanwhile the loop ran: the servo frames went on every 20 ms
+    rises = [t for t in robot.rises(LEFT_SERVO) if t < attempts[0]]
+    assert len(rises) > 50 and max(b - a for a, b in pairwise(rises)) < 500

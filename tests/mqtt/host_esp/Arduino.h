@@ -60,10 +60,15 @@ long random(long howbig);
 long random(long howsmall, long howbig);
 void randomSeed(unsigned long seed);
 
-// SNTP: the host's clock is set already, so time() (the C library's) is right from
-// the start; configTime() only notes its call on stderr.
+// SNTP: configTime() notes its call on stderr, and the sketch's time() is the
+// host's clock, which is set. With COLC_HOST_NTP_MS=N it is the board's before SNTP
+// has answered instead: seconds since 1970 counted from the start, until N ms
+// after configTime() (never, without a call). The macro puts host_time() in the
+// sketch's place of the C library's time().
 void configTime(int timezone_sec, int daylightOffset_sec, const char *server1,
                 const char *server2 = nullptr, const char *server3 = nullptr);
+time_t host_time(time_t *out);
+#define time(out) host_time(out)
 
 class String {
 public:

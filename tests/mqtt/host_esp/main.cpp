@@ -74,9 +74,26 @@ void delayMicroseconds(unsigned int us) {
 
 void yield() {}
 
+static bool ntp_asked;
+static uint32_t ntp_asked_at;
+
 void configTime(int, int, const char *server1, const char *, const char *) {
+    ntp_asked = true;
+    ntp_asked_at = millis();
     fprintf(stderr, "stand-in: configTime(\"%s\") at t=%lu ms\n", server1 ? server1 : "",
-            (unsigned long)millis());
+            (unsigned long)ntp_asked_at);
+}
+
+time_t host_time(time_t *out) {
+    const char *wait = getenv("COLC_HOST_NTP_MS");
+    time_t now = (time)(nullptr);       // the C library's (no macro)
+    if (wait != nullptr && (!ntp_asked || millis() - ntp_asked_at < strtoul(wait, NULL, 10))) {
+        now = (time_t)(millis() / 1000);      // an unset clock: 1970
+    }
+    if (out != nullptr) {
+        *out = now;
+    }
+    return now;
 }
 
 static unsigned int random_state;
