@@ -65,7 +65,7 @@ class EngineFailure(PlanningStopped):
 class Found:
     """A plan an engine found: operator names as PDDL writes them, `(goto hall kitchen)`."""
 
-    steps: tuple
+    steps: tuple[str, ...]
     optimal: bool               # proven optimal for the costs the engine read
     lower_bound: int | None     # a proven lower bound on the optimal cost, if not optimal
     search: str                 # how it was found, for `colc plan`
@@ -289,7 +289,7 @@ class Pyperplan:
         return Found(_plan_steps(solution.read_text()), True, None, "")
 
 
-def _plan_steps(text) -> tuple:
+def _plan_steps(text: str) -> tuple[str, ...]:
     """The steps of a plan file: one `(operator args)` a line, `;` comments."""
     return tuple(line.strip().lower() for line in text.splitlines()
                  if line.strip().startswith("("))

@@ -62,7 +62,7 @@ def read_pem(path: str, embed: str) -> str:
 class _Block:
     label: str
     line: int               # of its BEGIN line
-    lines: list             # BEGIN .. END
+    lines: list[str]        # BEGIN .. END
 
 
 def _blocks(lines) -> list:
