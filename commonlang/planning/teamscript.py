@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 from commonlang.frontend import syntax as s
 from commonlang.planning.domain import Domain, fact_text
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals
-from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team, topic
+from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team
+from commonlang.planning.teamprogram import PREFIX, robot_members
 
 # what a generated program calls besides the actions, with the signatures the
 # messaging robot files give them (examples/Messages.commonlang)
@@ -157,43 +158,6 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
     return plans
 
 
-PREFIX = "colc_team_"
-
-
-def robot_members(plans, robot) -> str:
-    """The generated members of one robot's script: connecting to the broker on
-    its team topic, and one method per goal with the robot's steps of its plan,
-    each hand-over it sends published after its step, each it waits for received
-    before its step."""
-    lines = [f"    void {PREFIX}connect() {{", "        StartConnection();",
-             f'        Subscribe("{topic(plans.script, robot)}");', "    }"]
-    for number, (_, text, plan) in enumerate(plans.goals, 1):
-        lines.append(f"    void {PREFIX}achieve_{number}() {{")
-        for index in plan.of(robot):
-            for h in plan.handovers:
-                if h.before == index:
-                    # wait for the sender's step (what this step depends on)
-                    lines += [f'        while (!ReceivedMessage("g{number}{h.message}")) {{',
-                              "            Delay(20);", "            StartConnection();",
-                              "        }",
-                              f'        Publish("{topic(plans.script, h.sender)}", '
-                              f'"g{number}{h.message}ok");']
-            step = plan.steps[index].action
-            lines.append(f"        {step.metamethod}({', '.join(map(str, step.numbers))});")
-            for h in plan.handovers:
-                if h.after == index:
-                    # sent again until the receiver confirms it: a robot's link to
-                    # the broker may not be up yet (a Shield-Bot's bridge connects
-                    # when the board first talks to it), and the broker keeps nothing
-                    lines += [f'        while (!ReceivedMessage("g{number}{h.message}ok")) {{',
-                              f'            Publish("{topic(plans.script, h.receiver)}", '
-                              f'"g{number}{h.message}");',
-                              "            Delay(200);", "            StartConnection();",
-                              "        }"]
-        lines.append("    }")
-    return "\n".join(lines) + "\n"
-
-
 def expand_team(program, script, plans, statements) -> list:
     """The scripts a team script becomes, one per robot: the team script's own
     variables and methods, its `achieve`s calling that robot's part of each
@@ -207,6 +171,7 @@ def expand_team(program, script, plans, statements) -> list:
     for statement in statements:
         numbers[id(statement)] = len(numbers) + 1
     world = script.worlds[0]
+    declared = {m.name for m in program.metamethods}
     scripts = []
     for member in plans.members:
         mine = copy.deepcopy(script)
@@ -214,25 +179,20 @@ def expand_team(program, script, plans, statements) -> list:
         mine.name_in_source = script.name      # what the editor finds in the file
         mine.targets = [p for p in mine.targets if p.config == member.robot]
         mine.worlds = []
-        body = (f"script P targets (A, B) {{\n{robot_members(plans, member.robot)}}}\n"
-                "metamethodscollection {\n}\n")
+        members = robot_members(plans, member.robot, logs="Log" in declared)
+        body = f"script P targets (A, B) {{\n{members}}}\nmetamethodscollection {{\n}}\n"
         generated = parse(SourceFile(program.file, body)).scripts[0]
-        for node in generated.methods:
+        for node in generated.globals + generated.methods:
             _place(node, world.line, world.col)
             node.generated = True
+        mine.globals.extend(generated.globals)
         mine.methods.extend(generated.methods)
-        connect = s.CallStmt(world.line, world.col,
-                             s.Call(world.line, world.col, f"{PREFIX}connect", []))
-        connect.generated = True
-        setup = next((m for m in mine.methods if m.name == "setup"), None)
-        if setup is None:
-            setup = parse(SourceFile(program.file, "script P targets (A, B) {\n"
-                                     "    void setup() {\n    }\n}\n"
-                                     "metamethodscollection {\n}\n")).scripts[0].methods[0]
-            _place(setup, world.line, world.col)
-            setup.generated = True
-            mine.methods.insert(0, setup)
-        setup.body.statements.insert(0, connect)
+        _method(mine, program.file, "setup", world).body.statements.insert(
+            0, _call(f"{PREFIX}connect", world))
+        # every loop() pass answers the hand-overs that arrive after this robot's
+        # part is done (a copy whose acknowledgement was lost)
+        _method(mine, program.file, "loop", world).body.statements.insert(
+            0, _call(f"{PREFIX}serve", world))
         _replace_achieves(mine, [n for n in statements], numbers, script)
         scripts.append(mine)
     return scripts
@@ -252,6 +212,27 @@ def _replace_achieves(mine, statements, numbers, original):
         replacements[statement].generated = True
 
     replace_goals(mine, replacements)
+
+
+def _call(name, world):
+    call = s.CallStmt(world.line, world.col, s.Call(world.line, world.col, name, []))
+    call.generated = True
+    return call
+
+
+def _method(script, file, name, world):
+    """The script's `name()` (setup or loop), an empty generated one if it has none."""
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import SourceFile
+
+    found = next((m for m in script.methods if m.name == name), None)
+    if found is None:
+        found = parse(SourceFile(file, f"script P targets (A, B) {{\n    void {name}() {{\n"
+                                 "    }\n}\nmetamethodscollection {\n}\n")).scripts[0].methods[0]
+        _place(found, world.line, world.col)
+        found.generated = True
+        script.methods.insert(0 if name == "setup" else len(script.methods), found)
+    return found
 
 
 def _place(node, line, col):
