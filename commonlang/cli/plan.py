@@ -83,6 +83,7 @@ def team_text(plans, files, folder, name):
         yield (f";; team plan (validated: {len(plan.steps)} step(s); split validated: "
                f"every order the robots' programs allow reaches the goal; search: "
                f"{plan.search})")
+        yield ";; " + check_text(plans.checks[number - 1])
         for step in plan.steps:
             action = step.action
             yield "(" + " ".join(x.lower() for x in (action.metamethod, step.robot,
@@ -91,14 +92,26 @@ def team_text(plans, files, folder, name):
             mine = [plan.steps[i].action.text for i in plan.of(member.robot)]
             yield f";; {member.robot} runs: {', '.join(mine) or 'nothing'}"
         for h in plan.handovers:
-            yield (f";; hand-over {h.number}: {h.sender} publishes \"g{number}{h.message}\" "
-                   f"on {team.topic(name, h.receiver)} after "
-                   f"{plan.steps[h.after].action.text}; {h.receiver} waits for it with "
-                   f"ReceivedMessage before {plan.steps[h.before].action.text} "
+            yield (f";; hand-over {h.number}: {h.sender} publishes \"g{number}{h.message}#N\" "
+                   f"(N: the goal's run) on {team.topic(name, h.receiver)} after "
+                   f"{plan.steps[h.after].action.text}, again until {h.receiver} "
+                   f"acknowledges it; {h.receiver} waits for it before "
+                   f"{plan.steps[h.before].action.text} "
                    f"(it depends on {', '.join(h.facts)})")
     yield ""
     yield (f";; colc build writes each robot its own program: script "
            f"{', '.join(name + '_' + m.robot for m in plans.members)}")
+
+
+def check_text(check) -> str:
+    """What the model check of a team's split found, for `colc plan`."""
+    from commonlang.planning.teamcheck import MAX_LOSS
+
+    if not check.checked:
+        return f"hand-overs not model-checked: {check.why}"
+    return (f"model-checked with SPIN: no deadlock, the goal reached and every robot done in "
+            f"every weakly fair run with up to {MAX_LOSS} messages lost "
+            f"({check.states} states, {check.facts} facts)")
 
 
 def script_text(plans, files, folder, name):

@@ -13,6 +13,7 @@ from commonlang.frontend import syntax as s
 from commonlang.planning.domain import Domain, fact_text
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals
 from commonlang.planning.team import ROBOT, Member, TeamError, own_facts, plan_team
+from commonlang.planning.teamcheck import model_check
 from commonlang.planning.teamprogram import PREFIX, robot_members
 
 # what a generated program calls besides the actions, with the signatures the
@@ -32,6 +33,7 @@ class TeamPlans:
     members: list
     objects: dict
     goals: list = field(default_factory=list)      # (line, goal text, TeamPlan)
+    checks: list = field(default_factory=list)     # teamcheck.ModelCheck per goal
 
 
 def is_team(script) -> bool:
@@ -152,8 +154,12 @@ def plan_team_script(program, script, statements, robots, reporter) -> TeamPlans
                    [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"],
                    code="E0602")
             return None
+        check = model_check(plan, len(plans.goals) + 1, statement, reporter, file)
+        if not check.holds:
+            return None
         plans.goals.append((statement.line, " && ".join(fact_text(f) for f in sorted(goal)),
                             plan))
+        plans.checks.append(check)
         state = plan.end
     return plans
 

@@ -1,0 +1,62 @@
+"""The model check of a team's split at compile time: each goal's team plan as a
+Promela model (promela.py, the protocol the generated programs run) checked by
+SPIN (spin.py). A refuted split is an error at its `achieve`, with SPIN's
+counterexample as a message sequence in the notes; without spin installed the
+split is built unchecked, with one warning that says so.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from commonlang.planning import promela, spin
+from commonlang.resources import cache_root
+
+MAX_LOSS = 2                    # messages the liveness check lets the network lose
+TRACE_LINES = 40                # the counterexample's lines shown at most
+
+
+@dataclass(frozen=True)
+class ModelCheck:
+    """What `colc plan` reports of one goal's check."""
+
+    checked: bool
+    holds: bool
+    states: int
+    facts: int
+    why: str = ""               # why it was not checked
+
+
+def model_check(plan, goal, statement, reporter, file) -> ModelCheck:
+    """Check goal `goal`'s split; report a refutation (E0650) or a missing checker
+    (W0650) at `statement`."""
+    model = promela.model(plan, goal, "current", MAX_LOSS)
+    try:
+        result = spin.check(model.text, cache_root() / "spin")
+    except spin.SpinMissing as missing:
+        reporter.warning(f"the team's hand-overs were not model-checked: {missing}",
+                         file, statement.line, statement.col, len("achieve"),
+                         notes=["install it (Debian: apt-get install spin); see "
+                                "docs/language.md#teams"], code="W0650")
+        return ModelCheck(False, True, 0, len(model.facts), str(missing))
+    refutation = result.refutation
+    if refutation is not None:
+        trace = list(refutation.trace)
+        if len(trace) > TRACE_LINES:
+            trace = trace[:TRACE_LINES // 2] + ["..."] + trace[-TRACE_LINES // 2:]
+        reporter.error("SPIN refutes this goal's team split: "
+                       f"{_meaning(refutation)} ({refutation.problem})",
+                       file, statement.line, statement.col, len("achieve"),
+                       notes=["the counterexample, SPIN's run of the robots' programs:\n"
+                              + "\n".join(f"  {line}" for line in trace),
+                              "see docs/language.md#teams"], code="E0650")
+    return ModelCheck(True, refutation is None, result.states, len(model.facts))
+
+
+def _meaning(refutation) -> str:
+    if "assertion" in refutation.problem:
+        return "a robot can reach a step whose preconditions do not hold"
+    trace = refutation.trace
+    if trace and trace[-1] == spin.STOPPED:
+        return "the robots can stop for good before the goal is reached (a deadlock)"
+    return "the robots can go on for ever without reaching the goal"
