@@ -40,6 +40,7 @@ from commonlang.platform.sim_robot import bind_inputs, load_robot
 from commonlang.platform.simulator import Lockstep, ProgramFailed, Simulator
 from commonlang.platform.trace import Event, string_literal
 from commonlang.sim.broker import LinkSettings, VirtualBroker
+from commonlang.sim.handover_trace import HandOverTrace
 from commonlang.sim.fleet_world import (
     arena_world,
     initial_inputs,
@@ -254,6 +255,7 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
                                                 Lockstep(r.name, step, plan.seed))
                for r in plan.robots}
     network = {name: [] for name in names}       # send, receive, net, lost events
+    handovers = HandOverTrace()                  # what team hand-over messages mean
     deliveries = []
     ended = {}
     started = time.perf_counter()
@@ -267,6 +269,8 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
                 traffic, ended_at = members[name].run_step()
                 for t_ms, op, args in traffic:
                     _send(broker, network[name], name, t_ms, op, args)
+                    if op == "publish":
+                        handovers.sent(name, t_ms, args[0], args[1])
                 if ended_at is not None:
                     ended[name] = ended_at
                     broker.disconnect(name, ended_at)
@@ -283,6 +287,9 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
                     continue
                 handed = [_at_least(d, boundary) for d in due[name]]
                 network[name].extend(_received(d) for d in handed)
+                for d in handed:
+                    if d.kind == "message":
+                        handovers.received(name, d.t_ms, d.sender, d.payload)
                 deliveries.extend(d for d in handed if d.kind == "message")
                 members[name].go(handed)
             steps += 1
@@ -296,6 +303,8 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
                     lost.t_ms, "lost", escape(lost.topic, topic=True),
                     f"{string_literal(lost.payload)} from {lost.sender} on the way "
                     f"from the broker"))
+        for name, events in handovers.events.items():
+            network[name].extend(events)
         results = {}
         for name in names:
             try:
