@@ -111,8 +111,11 @@ def test_colc_plan_prints_the_team_plan_and_its_hand_over(tmp_path):
     assert "(:action pickup\n    :parameters (?r - robot ?item - item ?room - room)" in out
     assert "split validated" in out
     assert "(putdown shieldbot1 cup kitchen)" in out
-    assert ('hand-over 1: ShieldBot1 publishes "g1handover1" on colc/relay/ev3_1 after '
-            "PutDown(cup, kitchen); EV3_1 waits for it") in out
+    assert ('hand-over 1: ShieldBot1 publishes "g1handover1#N" (N: the goal\'s run) on '
+            "colc/relay/ev3_1 after PutDown(cup, kitchen), again until EV3_1 acknowledges "
+            "it; EV3_1 waits for it before PickUp(cup, kitchen)") in out
+    assert ";; model-checked with SPIN: no deadlock, the goal reached and every robot " \
+           "done in every weakly fair run with up to 2 messages lost (" in out
     assert (tmp_path / "Relay-domain.pddl").is_file()
     assert (tmp_path / "Relay-goal1.pddl").is_file()
 
@@ -125,14 +128,24 @@ def test_colc_build_writes_each_robot_its_part_and_the_ev3_program_compiles(tmp_
         "Relay_ShieldBot1ShieldBot1.ino"
     py_compile.compile(str(ev3), doraise=True)
     python, sketch = ev3.read_text(), ino.read_text()
-    # the EV3 waits for the hand-over, confirms it, then takes the cup on
-    wait = python.index('while not ReceivedMessage("g1handover1")')
+    # the EV3 serves (acknowledging every copy) until the hand-over is there, then
+    # takes the cup on
+    wait = python.index("while not colc_team_got_1_1 and not colc_team_failed_1:")
     assert wait < python.index("PickUp(3, 1)")
-    assert 'Publish("colc/relay/shieldbot1", "g1handover1ok")' in python
+    assert ('while ReceivedMessage("g1handover1#" + str(colc_team_round_1)):\n'
+            "        colc_team_got_1_1 = True\n"
+            '        Publish("colc/relay/shieldbot1", "g1handover1#" + '
+            'str(colc_team_round_1) + "ok")') in python
     assert "PickUp(3, 0)" not in python          # the Shield-Bot's step
-    # the Shield-Bot publishes after leaving the cup, until the EV3 confirms
-    assert sketch.index("PutDown(3, 1)") < sketch.index('"colc/relay/ev3_1"')
+    # the Shield-Bot publishes after leaving the cup and goes on; its service resends
+    # until the EV3 acknowledges, and its goal ends when that has come
+    put = sketch.index("PutDown(3, 1)")
+    assert put < sketch.index("colc_team_sent_1_1 = 1;", put) < \
+        sketch.index('"colc/relay/ev3_1"', put)
     assert "PickUp(3, 1)" not in sketch
+    # a failed GoTo is a team failure: nothing after it is put down or handed over
+    assert 'if not GoTo(1, 2):\n        colc_team_fail_1("GoTo(kitchen, office)")\n' \
+           "        return\n" in python
 
 
 def test_a_team_without_the_messaging_metamethods_is_a_located_error():

@@ -1,0 +1,120 @@
+"""The team split model-checked by the real SPIN (commonlang/planning/promela.py,
+spin.py, teamcheck.py): the protocol the robots run has no deadlock and finishes
+on the Relay and on crossing hand-overs; the protocol before issue 23 is refuted
+(so the check can fail), and a refuted split is an error at its achieve with the
+counterexample; without spin a team builds with one warning."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+from colc_testing import ROOT, run_colc
+
+from commonlang import targets
+from commonlang.diagnostics import Reporter
+from commonlang.frontend.parser import parse
+from commonlang.frontend.source import read_source
+from commonlang.planning import promela, spin, teamcheck
+from commonlang.planning.expand import goal_statements
+from commonlang.planning.teamscript import plan_team_script
+from commonlang.robots.files import search_path
+from commonlang.robots.lookup import resolve
+
+RELAY = ROOT / "examples" / "Relay.commonlang"
+CROSSING = ROOT / "tests" / "sim" / "fixtures" / "Crossing.commonlang"
+
+pytestmark = pytest.mark.skipif(not spin.available(), reason="needs spin and gcc "
+                                "(tests/install-toolchain.sh)")
+
+
+def team(path):
+    source = read_source(str(path), "CommonLang file")
+    program = parse(source)
+    robots = resolve(program, search_path(source.path, ()), Reporter(), targets.available())
+    script = program.scripts[0]
+    reporter = Reporter()
+    plans = plan_team_script(program, script, goal_statements(script), robots, reporter)
+    return plans, reporter
+
+
+def plan_of(path):
+    plans, _ = team(path)
+    (_, _, plan), = plans.goals
+    return plan
+
+
+@pytest.mark.parametrize("path", [RELAY, CROSSING], ids=["relay", "crossing"])
+def test_the_protocol_the_robots_run_cannot_deadlock_and_finishes(path):
+    result = spin.check(promela.model(plan_of(path), protocol="current").text)
+    assert result.holds, result.refutation
+    assert result.states > 100          # a real search, not an empty model
+
+
+def test_spin_finds_the_crossing_deadlock_of_the_old_protocol():
+    """Before issue 23 each robot republished its hand-over until confirmed before
+    it would wait for (and answer) the other's: both resend for ever."""
+    result = spin.check(promela.model(plan_of(CROSSING), protocol="answer-once").text)
+    refutation = result.refutation
+    assert refutation is not None and "acceptance cycle" in refutation.problem
+    cycle = refutation.trace[refutation.trace.index("then, over and over:") + 1:]
+    # in the cycle both keep sending their hand-over, and neither takes a step
+    assert any(line.startswith("ShieldBot1 -> EV3_1: g1handover") for line in cycle)
+    assert any(line.startswith("EV3_1 -> ShieldBot1: g1handover") for line in cycle)
+    assert not any("->" not in line for line in cycle), cycle
+
+
+def test_spin_finds_the_lost_ok_of_the_old_protocol():
+    """The old receiver answered once: its ok lost, the Shield-Bot resends for ever."""
+    trace = spin.check(promela.model(plan_of(RELAY), protocol="answer-once").text
+                       ).refutation.trace
+    lost = trace.index("EV3_1 -> ShieldBot1: g1handover1ok (lost)")
+    assert trace.index("EV3_1 takes g1handover1") < lost < trace.index("then, over and over:")
+
+
+def test_spin_finds_a_step_that_cannot_run():
+    """Without its hand-over the EV3 may reach for the cup before it is there: the
+    model's precondition assertion fails."""
+    plan = plan_of(RELAY)
+    plan.handovers = []
+    refutation = spin.check(promela.model(plan).text).refutation
+    assert "assertion violated" in refutation.problem
+    assert refutation.trace[-1] == "EV3_1 PickUp(cup, kitchen)"
+
+
+def test_a_refuted_split_is_an_error_at_its_achieve_with_the_counterexample(monkeypatch):
+    monkeypatch.setattr(teamcheck, "PROTOCOL", "answer-once")
+    plans, reporter = team(CROSSING)
+    assert plans is None
+    (error,) = reporter.errors
+    assert error.code == "E0650"
+    assert error.message.startswith("SPIN refutes this goal's team split: the robots can go "
+                                    "on for ever without reaching the goal (acceptance cycle")
+    text = CROSSING.read_text()
+    line = next(i for i, t in enumerate(text.splitlines(), 1) if "achieve" in t and "(" in t)
+    assert (error.line, error.col) == (line, text.splitlines()[line - 1].index("achieve") + 1)
+    counterexample = error.notes[0].splitlines()
+    assert counterexample[0] == "the counterexample, SPIN's run of the robots' programs:"
+    assert "  ShieldBot1 PutDown(cup, kitchen)" in counterexample
+    assert "  then, over and over:" in counterexample
+    assert error.notes[1] == "see docs/language.md#teams"
+
+
+def test_colc_build_without_spin_warns_once_and_builds(tmp_path):
+    empty = tmp_path / "bin"
+    empty.mkdir()
+    done = run_colc("build", RELAY, "-o", tmp_path / "out", env={"PATH": str(empty)})
+    assert done.returncode == 0, done.stderr
+    (warning,) = [line for line in done.stderr.splitlines() if "warning[" in line]
+    assert warning.endswith("warning[W0650]: the team's hand-overs were not model-checked: "
+                            "spin (and gcc) are needed to model-check a team's hand-overs")
+    assert "Traceback" not in done.stderr
+    assert (tmp_path / "out" / "LegoMindstormsEV3" / "Relay_EV3_1EV3_1.py").is_file()
+
+
+def test_a_checked_model_is_kept_and_not_checked_again(tmp_path, monkeypatch):
+    text = promela.model(plan_of(RELAY)).text
+    first = spin.check(text, tmp_path)
+    monkeypatch.setattr(spin, "_verify", lambda text: pytest.fail("checked again"))
+    assert spin.check(text, tmp_path) == first
+    assert shutil.which("spin")
