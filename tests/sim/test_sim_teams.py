@@ -1,13 +1,14 @@
-"""Teams in a simulated fleet: the Relay's two programs (the Shield-Bot's firmware in
-simavr behind its bridge, the EV3's program on python-ev3dev2) on the virtual
-broker: the hand-over message is in the merged trace, the EV3 takes the cup only
-after it, and both robots do their whole part of the plan."""
+"""Teams in a simulated fleet, the real generated programs (the Shield-Bot's firmware
+in simavr behind its bridge, the EV3's program on python-ev3dev2) on the virtual
+broker: the Relay's hand-over, crossing hand-overs that deadlocked before issue 23,
+the Relay at 50 % message loss, and a failed step in a team."""
 
 from __future__ import annotations
 
-from colc_testing import ROOT, run_colc
+import random
 
-RELAY = ROOT / "examples" / "Relay.commonlang"
+from colc_testing import run_colc
+from team_testing import CROSSING, RELAY, relay_completed, run_team, scenario
 
 
 def test_the_relay_hands_the_cup_on_through_the_broker(tmp_path):
@@ -22,14 +23,85 @@ def test_the_relay_hands_the_cup_on_through_the_broker(tmp_path):
         return next(float(t) for t, who, what in events
                     if who.startswith(robot) and what.startswith(text))
     put = first("Relay_ShieldBot1", "meta PutDown 3 1")
-    received = first("Relay_EV3_1", 'receive colc/relay/ev3_1 "g1handover1" from '
+    received = first("Relay_EV3_1", 'receive colc/relay/ev3_1 "g1handover1#1" from '
                                     "Relay_ShieldBot1")
     take = first("Relay_EV3_1", "meta PickUp 3 1")
-    confirmed = first("Relay_ShieldBot1", 'receive colc/relay/shieldbot1 "g1handover1ok"')
+    confirmed = first("Relay_ShieldBot1", 'receive colc/relay/shieldbot1 "g1handover1#1ok"')
     assert put < received < take < confirmed
+    # what the messages mean, in the trace
+    assert first("Relay_ShieldBot1", "team handover g1handover1#1 sent on colc/relay/ev3_1") \
+        < first("Relay_EV3_1", "team handover g1handover1#1 received from "
+                               "Relay_ShieldBot1/ShieldBot1") \
+        < first("Relay_ShieldBot1", "team handover g1handover1#1 acknowledged by "
+                                    "Relay_EV3_1/EV3_1")
     # the EV3 drove to the kitchen meanwhile: its own ways need no hand-over
     assert first("Relay_EV3_1", "meta GoTo 2 1") < put
     # both robots did their whole part: the cup ends in the office
     assert take < first("Relay_EV3_1", "meta GoTo 1 2") < first("Relay_EV3_1",
                                                               "meta PutDown 3 2")
     assert first("Relay_ShieldBot1", "meta Idle") > confirmed
+
+
+def test_crossing_hand_overs_deliver_both_items(tmp_path):
+    """Each robot hands an item to the other and waits for the other's: under the
+    old protocol both republished for ever; now each answers the other while it
+    waits, and both items arrive, at 30 % loss too."""
+    calm, lossy = (scenario(tmp_path, f'description = "crossing"\nduration = "12s"\n'
+                                      f'[network]\nloss = {loss}\n') for loss in (0.0, 0.3))
+    for path in (calm, lossy):
+        (run,) = run_team(CROSSING, path, seeds=(1,))
+        # hall 0, kitchen 1, office 2, cup 3, book 4 (the world's objects but robots)
+        assert run.calls("ShieldBot1")[-1] == "PutDown 4 0", run.calls("ShieldBot1")
+        assert run.calls("EV3_1")[-1] == "PutDown 3 2", run.calls("EV3_1")
+        for robot, mate in (("ShieldBot1", "EV3_1"), ("EV3_1", "ShieldBot1")):
+            # each waited for the other's item and took it only once it was there
+            got = run.first(robot, "team", "handover g1handover")
+            sent = [line for _, line in run.lines(robot, "team") if " sent on " in line]
+            received = [line for _, line in run.lines(robot, "team")
+                        if " received from " in line]
+            assert len(sent) == 1 and len(received) == 1, run.lines(robot, "team")
+            assert any(" acknowledged by " in line for _, line in run.lines(robot, "team"))
+            assert got is not None
+
+
+# The Relay at 50 % loss on every hop (a message gets through one time in four):
+# CI runs a seeded slice of the 20 seeds; bench/bench_teams.py runs all 20.
+SEEDS = sorted(random.Random(23).sample(range(20), 4))
+
+
+def test_the_relay_hand_over_completes_at_half_the_messages_lost(tmp_path):
+    path = scenario(tmp_path, 'description = "half lost"\nduration = "20s"\n'
+                              "[network]\nloss = 0.5\n")
+    runs = run_team(RELAY, path, seeds=SEEDS)
+    for seed, run in zip(SEEDS, runs):
+        assert relay_completed(run) is not None, (seed, run.lines("ShieldBot1", "team"))
+        # the cup was taken once, after the hand-over reached the EV3
+        assert run.calls("EV3_1").count("PickUp 3 1") == 1
+    # the network did lose messages, hand-overs and acknowledgements among them
+    lost = [line for run in runs for robot in ("ShieldBot1", "EV3_1")
+            for _, line in run.lines(robot, "lost")]
+    assert any('"g1handover1#1"' in line for line in lost)
+    assert any('"g1handover1#1ok"' in line for line in lost)
+
+
+def test_a_failed_step_in_a_team_is_reported_and_nothing_is_handed_over(tmp_path):
+    """The Shield-Bot bumps on its way to the kitchen: its GoTo returns false. It
+    says so, puts nothing down and hands nothing over; it tells the EV3, which stops
+    before taking a cup that is not there and says why."""
+    path = scenario(tmp_path, 'description = "a bump"\nduration = "6s"\n'
+                              "[inputs.ShieldBot1]\n"
+                              'bumper = [[0, false], ["600ms", true], ["900ms", false]]\n')
+    (run,) = run_team(RELAY, path)
+    assert run.calls("ShieldBot1") == ["PickUp 3 0", "GoTo 0 1"]
+    assert run.first("ShieldBot1", "meta", 'Log "colc team: GoTo(hall, kitchen) failed; '
+                                          'goal 1 given up, telling EV3_1"') is not None
+    assert not any("handover" in line for _, line in run.lines("ShieldBot1", "team"))
+    heard = run.first("EV3_1", "team", "failure g1fail:ShieldBot1#1 heard from "
+                                       "Relay_ShieldBot1/ShieldBot1: the team stops")
+    stopped = run.first("EV3_1", "meta", 'Log "colc team: ShieldBot1 failed a step; goal 1 '
+                                         'stopped"')
+    assert heard is not None and stopped is not None and heard <= stopped
+    # the EV3 had driven to the kitchen on its own, and took nothing there
+    assert run.calls("EV3_1") == ["GoTo 2 1"]
+    assert run.first("ShieldBot1", "team", "failure g1fail:ShieldBot1#1 acknowledged by") \
+        is not None
