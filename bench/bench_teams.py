@@ -1,0 +1,101 @@
+"""Teams: what the model check of a split costs, and the Relay at 50 % loss over
+all 20 seeds (tests/sim/test_sim_teams.py runs a slice of 4), each figure beside
+a reference from the same run.
+
+    python bench/bench_teams.py [--seeds 20]
+
+- SPIN on the Relay and on crossing hand-overs (tests/sim/fixtures/Crossing): the
+  states the search stored and its wall time (spin -a, gcc, pan; no cache), beside
+  the old protocol's model of the same split, which SPIN refutes, and beside
+  planning the team without the check;
+- the Relay at 50 % loss on every hop, one run per seed in one process: how many
+  seeds complete the hand-over, the simulated time it took (median, worst), the
+  copies sent, beside the same run with no loss.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests" / "sim"))
+
+from team_testing import CROSSING, RELAY, relay_completed, run_team, scenario  # noqa: E402
+
+from commonlang import targets  # noqa: E402
+from commonlang.diagnostics import Reporter  # noqa: E402
+from commonlang.frontend.parser import parse  # noqa: E402
+from commonlang.frontend.source import read_source  # noqa: E402
+from commonlang.planning import promela, spin  # noqa: E402
+from commonlang.planning.goal_statements import goal_statements  # noqa: E402
+from commonlang.planning.team import plan_team  # noqa: E402
+from commonlang.planning.teamscript import plan_team_script  # noqa: E402
+from commonlang.robots.files import search_path  # noqa: E402
+from commonlang.robots.lookup import resolve  # noqa: E402
+
+
+def team_plan(path):
+    source = read_source(str(path), "CommonLang file")
+    program = parse(source)
+    robots = resolve(program, search_path(source.path, ()), Reporter(), targets.available())
+    script = program.scripts[0]
+    plans = plan_team_script(program, script, goal_statements(script), robots, Reporter())
+    (_, _, plan), = plans.goals
+    return plans, plan
+
+
+def model_checks():
+    print("SPIN, no cache (states stored; wall time of spin -a, gcc -O0, pan -a -f)")
+    print(f"  {'team':10} {'protocol':12} {'verdict':9} {'states':>8} {'check':>7} "
+          f"{'planning alone':>15}")
+    for name, path in (("Relay", RELAY), ("Crossing", CROSSING)):
+        plans, plan = team_plan(path)
+        started = time.perf_counter()
+        plan_team(plans.members, plans.objects, plan.start, plan.goal, name=name)
+        planning = time.perf_counter() - started
+        for protocol in promela.PROTOCOLS:
+            text = promela.model(plan, protocol=protocol).text
+            started = time.perf_counter()
+            result = spin.check(text)
+            wall = time.perf_counter() - started
+            verdict = "holds" if result.holds else "refuted"
+            print(f"  {name:10} {protocol:12} {verdict:9} {result.states:>8} "
+                  f"{wall:>6.2f}s {planning:>14.2f}s")
+
+
+def relay_at_loss(seeds):
+    with tempfile.TemporaryDirectory() as folder:
+        print(f"\nthe Relay, 40 s simulated, one process ({len(seeds)} seeds)")
+        for loss in (0.0, 0.5):
+            path = scenario(Path(folder), 'description = "bench"\nduration = "40s"\n'
+                                          f"[network]\nloss = {loss}\n")
+            started = time.perf_counter()
+            runs = run_team(RELAY, path, seeds=seeds if loss else seeds[:1])
+            wall = time.perf_counter() - started
+            done = [relay_completed(r) for r in runs]
+            times = [t for t in done if t is not None]
+            copies = [sum(1 for _, line in r.lines("ShieldBot1", "team")
+                          if line.startswith("handover g1handover1#1 ")
+                          and ("sent on" in line or "retransmitted" in line)) for r in runs]
+            print(f"  loss {loss:.0%}: completed {len(times)}/{len(runs)}; done at "
+                  f"median {statistics.median(times) / 1000:.2f}s, worst "
+                  f"{max(times) / 1000:.2f}s simulated; hand-over copies median "
+                  f"{statistics.median(copies)}, most {max(copies)}; {wall:.1f}s wall")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--seeds", type=int, default=20)
+    args = parser.parse_args()
+    model_checks()
+    relay_at_loss(list(range(args.seeds)))
+
+
+if __name__ == "__main__":
+    main()
