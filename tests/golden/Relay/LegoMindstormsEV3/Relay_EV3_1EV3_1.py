@@ -49,6 +49,11 @@ touched = False
 distance_cm = 255
 
 
+def _wrap(n):
+    # CommonLang ints are 32-bit two's complement on every robot: wrap around
+    return ((n + 0x80000000) & 0xFFFFFFFF) - 0x80000000
+
+
 def tank():
     global _tank
     if _tank is None:
@@ -621,6 +626,11 @@ def Idle(time):
         wait_until(end)
 
 
+def Log(text):
+    """Print a line of text on the brick's console (stdout)."""
+    print(text)
+
+
 def StartConnection():
     """Connect to the MQTT broker when not connected (subscribing again to every topic)
     and handle network traffic; call it on every loop."""
@@ -652,6 +662,12 @@ def Delay(time):
 
 # Script Relay_EV3_1
 errands = 0
+colc_team_tick = 0
+colc_team_round_1 = 0
+colc_team_failed_1 = False
+colc_team_failed_by_1 = ""
+colc_team_got_1_1 = False
+colc_team_told_1_ShieldBot1 = 0
 
 
 def setup():
@@ -660,6 +676,7 @@ def setup():
 
 def loop():
     global errands
+    colc_team_serve()
     if errands == 0:
         colc_team_achieve_1()
         errands += 1
@@ -673,15 +690,85 @@ def colc_team_connect():
     Subscribe("colc/relay/ev3_1")
 
 
+def colc_team_serve():
+    global colc_team_failed_1, colc_team_failed_by_1, colc_team_got_1_1, colc_team_tick
+    global colc_team_told_1_ShieldBot1
+    StartConnection()
+    colc_team_tick = _wrap(colc_team_tick + 1)
+    again = colc_team_tick >= 10
+    if again:
+        colc_team_tick = 0
+    while ReceivedMessage("g1handover1#" + str(colc_team_round_1)):
+        colc_team_got_1_1 = True
+        Publish("colc/relay/shieldbot1", "g1handover1#" + str(colc_team_round_1) + "ok")
+    while ReceivedMessage("g1handover1#" + str(_wrap(colc_team_round_1 - 1))):
+        Publish("colc/relay/shieldbot1", "g1handover1#" + str(_wrap(colc_team_round_1 - 1)) + "ok")
+    while ReceivedMessage("g1fail:ShieldBot1#" + str(colc_team_round_1)):
+        colc_team_failed_1 = True
+        colc_team_failed_by_1 = "ShieldBot1"
+        Publish("colc/relay/shieldbot1", "g1fail:ShieldBot1#" + str(colc_team_round_1) + "ok")
+    while ReceivedMessage("g1fail:ShieldBot1#" + str(_wrap(colc_team_round_1 - 1))):
+        Publish("colc/relay/shieldbot1", "g1fail:ShieldBot1#" + str(_wrap(colc_team_round_1 - 1)) + "ok")
+    while ReceivedMessage("g1fail:EV3_1#" + str(colc_team_round_1) + "ok"):
+        colc_team_told_1_ShieldBot1 = 2
+    if again and colc_team_told_1_ShieldBot1 == 1:
+        Publish("colc/relay/shieldbot1", "g1fail:EV3_1#" + str(colc_team_round_1))
+
+
 def colc_team_achieve_1():
-    GoTo(2, 1)
-    while not ReceivedMessage("g1handover1"):
+    global colc_team_failed_1, colc_team_got_1_1, colc_team_round_1, colc_team_told_1_ShieldBot1
+    colc_team_round_1 = _wrap(colc_team_round_1 + 1)
+    colc_team_failed_1 = False
+    colc_team_got_1_1 = False
+    colc_team_told_1_ShieldBot1 = 0
+    colc_team_serve()
+    if colc_team_failed_1:
+        colc_team_stop_1()
+        return
+    if not GoTo(2, 1):
+        colc_team_fail_1("GoTo(office, kitchen)")
+        return
+    colc_team_serve()
+    while not colc_team_got_1_1 and not colc_team_failed_1:
         Delay(20)
-        StartConnection()
-    Publish("colc/relay/shieldbot1", "g1handover1ok")
+        colc_team_serve()
+    if colc_team_failed_1:
+        colc_team_stop_1()
+        return
     PickUp(3, 1)
-    GoTo(1, 2)
+    colc_team_serve()
+    if colc_team_failed_1:
+        colc_team_stop_1()
+        return
+    if not GoTo(1, 2):
+        colc_team_fail_1("GoTo(kitchen, office)")
+        return
+    colc_team_serve()
+    if colc_team_failed_1:
+        colc_team_stop_1()
+        return
     PutDown(3, 2)
+    colc_team_finish_1()
+
+
+def colc_team_finish_1():
+    while colc_team_told_1_ShieldBot1 == 1:
+        Delay(20)
+        colc_team_serve()
+
+
+def colc_team_fail_1(step):
+    global colc_team_failed_1, colc_team_told_1_ShieldBot1
+    colc_team_failed_1 = True
+    Log("colc team: " + step + " failed; goal 1 given up, telling ShieldBot1")
+    colc_team_told_1_ShieldBot1 = 1
+    Publish("colc/relay/shieldbot1", "g1fail:EV3_1#" + str(colc_team_round_1))
+    colc_team_finish_1()
+
+
+def colc_team_stop_1():
+    Log("colc team: " + colc_team_failed_by_1 + " failed a step; goal 1 stopped")
+    colc_team_finish_1()
 
 
 def main():

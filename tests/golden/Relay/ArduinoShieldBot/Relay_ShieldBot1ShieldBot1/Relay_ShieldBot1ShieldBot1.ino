@@ -7,6 +7,40 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
+// A string argument made of pieces (literals in flash, numbers, strings), printed
+// piece by piece: building an Arduino String would need the heap. A metamethod that
+// only prints its string parameter takes the pieces (a ColcJoin of them, or one
+// alone) and prints them with colcPrint/colcPrintln, each with the output's own
+// print(), so no virtual call stands between them. The pieces live until the call
+// they are passed to returns.
+template <typename A, typename B>
+struct ColcJoin {
+    const A &a;
+    const B &b;
+};
+
+template <typename A, typename B>
+ColcJoin<A, B> colcJoin(const A &a, const B &b) {
+    return ColcJoin<A, B>{a, b};
+}
+
+template <typename Out, typename A>
+size_t colcPrint(Out &out, const A &piece) {
+    return out.print(piece);
+}
+
+template <typename Out, typename A, typename B>
+size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
+    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
+    return printed + colcPrint(out, text.b);
+}
+
+template <typename Out, typename A>
+size_t colcPrintln(Out &out, const A &text) {
+    size_t printed = colcPrint(out, text);
+    return printed + out.println();
+}
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -35,13 +69,19 @@ bool GoTo(int32_t origin, int32_t destination);
 void PickUp(int32_t item, int32_t room);
 void PutDown(int32_t item, int32_t room);
 void Idle(int32_t time);
+template <typename ColcText0>
+void Log(const ColcText0 &text);
 void StartConnection();
 void Subscribe(String topic);
 void Publish(String topic, String message);
 bool ReceivedMessage(String message);
 void Delay(int32_t time);
 void colc_team_connect();
+void colc_team_serve();
 void colc_team_achieve_1();
+void colc_team_finish_1();
+void colc_team_fail_1(String step);
+void colc_team_stop_1();
 
 #line 64 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
@@ -57,7 +97,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 61 "Relay_ShieldBot1ShieldBot1.ino"
+#line 101 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 80 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -73,7 +113,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 77 "Relay_ShieldBot1ShieldBot1.ino"
+#line 117 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -149,7 +189,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 153 "Relay_ShieldBot1ShieldBot1.ino"
+#line 193 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 172 "<colc-library>/ArduinoShieldBot.xml"
 // Serial output that never stalls the robot: the core's interrupt-driven
@@ -229,7 +269,68 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 233 "Relay_ShieldBot1ShieldBot1.ino"
+#line 273 "Relay_ShieldBot1ShieldBot1.ino"
+
+#line 252 "<colc-library>/ArduinoShieldBot.xml"
+// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+// one after the other (no String is built, backends/cpp/printable.py), and a
+// line goes into the ring whole or not at all: when a byte does not fit, the
+// bytes of its line so far are taken back and the rest of the line is skipped.
+// (Nothing drains the ring in the middle of a line, so they are all still there.)
+class SerialRing : public Print {
+public:
+    using Print::write;
+    size_t write(uint8_t c) {
+        if (skipping) {
+            serialDropped++;
+            skipping = c != '\n';
+            return 1;
+        }
+        if (length == 0 && !serialRoom(64)) {
+            serialMove();       // make room before a line: what fits in the core's buffer
+        }
+        if (!serialRoom(1)) {
+            serialOutCount -= length;
+            serialDropped += length + 1;
+            length = 0;
+            skipping = c != '\n';
+            return 1;
+        }
+        serialPut(c);
+        length = c == '\n' ? 0 : length + 1;
+        if (c == '\n') {
+            serialMove();       // a whole line leaves now when the core has room
+        }
+        return 1;
+    }
+    // a number's digits and a string come in one piece: one check for the room
+    size_t write(const uint8_t *bytes, size_t size) {
+        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            for (size_t i = 0; i < size; i++) {
+                write(bytes[i]);
+            }
+            return size;
+        }
+        uint16_t at = serialOutHead + serialOutCount;
+        for (size_t i = 0; i < size; i++, at++) {
+            if (at >= SERIAL_OUT_LIMIT) {
+                at -= SERIAL_OUT_LIMIT;
+            }
+            serialOutRing[at] = bytes[i];
+            length = bytes[i] == '\n' ? 0 : length + 1;
+        }
+        serialOutCount += size;
+        if (length == 0) {
+            serialMove();       // a whole line leaves now when the core has room
+        }
+        return size;
+    }
+private:
+    uint16_t length = 0;        // bytes of the line under way
+    bool skipping = false;      // the rest of a line that did not fit
+};
+SerialRing serialOut;
+#line 334 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -243,7 +344,7 @@ void serialStart() {
         }
     }
 }
-#line 247 "Relay_ShieldBot1ShieldBot1.ino"
+#line 348 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 327 "<colc-library>/ArduinoShieldBot.xml"
 // Messaging through `colc bridge`, which relays between this serial line and an
@@ -582,14 +683,14 @@ void bridgeService() {
     }
     serialDrain();
 }
-#line 586 "Relay_ShieldBot1ShieldBot1.ino"
+#line 687 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 666 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 593 "Relay_ShieldBot1ShieldBot1.ino"
+#line 694 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
@@ -607,7 +708,7 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 611 "Relay_ShieldBot1ShieldBot1.ino"
+#line 712 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
@@ -617,7 +718,7 @@ void PickUp(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 621 "Relay_ShieldBot1ShieldBot1.ino"
+#line 722 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
@@ -626,14 +727,23 @@ void PutDown(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 630 "Relay_ShieldBot1ShieldBot1.ino"
+#line 731 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 764 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 637 "Relay_ShieldBot1ShieldBot1.ino"
+#line 738 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Send a line of text over the USB serial port (SERIAL_BAUD baud).
+template <typename ColcText0>
+void Log(const ColcText0 &text) {
+#line 853 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    colcPrintln(serialOut, text);
+#line 747 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
@@ -643,7 +753,7 @@ void StartConnection() {
     serialStart();
     colcServiceStep = bridgeService;
     bridgeService();
-#line 647 "Relay_ShieldBot1ShieldBot1.ino"
+#line 757 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
@@ -665,7 +775,7 @@ void Subscribe(String topic) {
     if (bridgeUp) {
         bridgeSend("sub", topic.c_str(), 0);
     }
-#line 669 "Relay_ShieldBot1ShieldBot1.ino"
+#line 779 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
@@ -673,7 +783,7 @@ void Publish(String topic, String message) {
 #line 829 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend("pub", topic.c_str(), message.c_str());
-#line 677 "Relay_ShieldBot1ShieldBot1.ino"
+#line 787 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
@@ -687,18 +797,24 @@ bool ReceivedMessage(String message) {
         }
     }
     return false;
-#line 691 "Relay_ShieldBot1ShieldBot1.ino"
+#line 801 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
 #line 771 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 698 "Relay_ShieldBot1ShieldBot1.ino"
+#line 808 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
 int32_t errands = 0;
+int32_t colc_team_tick = 0;
+int32_t colc_team_round_1 = 0;
+bool colc_team_failed_1 = false;
+String colc_team_failed_by_1 = "";
+int32_t colc_team_sent_1_1 = 0;
+int32_t colc_team_told_1_EV3_1 = 0;
 
 void setup() {
 #line 42 "<colc-library>/ArduinoShieldBot.xml"
@@ -712,11 +828,12 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 716 "Relay_ShieldBot1ShieldBot1.ino"
+#line 832 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
 void loop() {
+    colc_team_serve();
     if (errands == 0) {
         colc_team_achieve_1();
         errands++;
@@ -729,13 +846,82 @@ void colc_team_connect() {
     Subscribe("colc/relay/shieldbot1");
 }
 
-void colc_team_achieve_1() {
-    PickUp(3, 0);
-    GoTo(0, 1);
-    PutDown(3, 1);
-    while (!ReceivedMessage("g1handover1ok")) {
-        Publish("colc/relay/ev3_1", "g1handover1");
-        Delay(200);
-        StartConnection();
+void colc_team_serve() {
+    StartConnection();
+    colc_team_tick += 1;
+    bool again = colc_team_tick >= 10;
+    if (again) {
+        colc_team_tick = 0;
     }
+    while (ReceivedMessage(String("g1handover1#") + colc_team_round_1 + "ok")) {
+        colc_team_sent_1_1 = 2;
+    }
+    if (again && colc_team_sent_1_1 == 1) {
+        Publish("colc/relay/ev3_1", String("g1handover1#") + colc_team_round_1);
+    }
+    while (ReceivedMessage(String("g1fail:EV3_1#") + colc_team_round_1)) {
+        colc_team_failed_1 = true;
+        colc_team_failed_by_1 = "EV3_1";
+        Publish("colc/relay/ev3_1", String("g1fail:EV3_1#") + colc_team_round_1 + "ok");
+    }
+    while (ReceivedMessage(String("g1fail:EV3_1#") + (colc_team_round_1 - 1))) {
+        Publish("colc/relay/ev3_1", String("g1fail:EV3_1#") + (colc_team_round_1 - 1) + "ok");
+    }
+    while (ReceivedMessage(String("g1fail:ShieldBot1#") + colc_team_round_1 + "ok")) {
+        colc_team_told_1_EV3_1 = 2;
+    }
+    if (again && colc_team_told_1_EV3_1 == 1) {
+        Publish("colc/relay/ev3_1", String("g1fail:ShieldBot1#") + colc_team_round_1);
+    }
+}
+
+void colc_team_achieve_1() {
+    colc_team_round_1 += 1;
+    colc_team_failed_1 = false;
+    colc_team_sent_1_1 = 0;
+    colc_team_told_1_EV3_1 = 0;
+    colc_team_serve();
+    if (colc_team_failed_1) {
+        colc_team_stop_1();
+        return;
+    }
+    PickUp(3, 0);
+    colc_team_serve();
+    if (colc_team_failed_1) {
+        colc_team_stop_1();
+        return;
+    }
+    if (!GoTo(0, 1)) {
+        colc_team_fail_1("GoTo(hall, kitchen)");
+        return;
+    }
+    colc_team_serve();
+    if (colc_team_failed_1) {
+        colc_team_stop_1();
+        return;
+    }
+    PutDown(3, 1);
+    colc_team_sent_1_1 = 1;
+    Publish("colc/relay/ev3_1", String("g1handover1#") + colc_team_round_1);
+    colc_team_finish_1();
+}
+
+void colc_team_finish_1() {
+    while (colc_team_sent_1_1 == 1 || colc_team_told_1_EV3_1 == 1) {
+        Delay(20);
+        colc_team_serve();
+    }
+}
+
+void colc_team_fail_1(String step) {
+    colc_team_failed_1 = true;
+    Log(colcJoin(F("colc team: "), colcJoin(step, F(" failed; goal 1 given up, telling EV3_1"))));
+    colc_team_told_1_EV3_1 = 1;
+    Publish("colc/relay/ev3_1", String("g1fail:ShieldBot1#") + colc_team_round_1);
+    colc_team_finish_1();
+}
+
+void colc_team_stop_1() {
+    Log(colcJoin(F("colc team: "), colcJoin(colc_team_failed_by_1, F(" failed a step; goal 1 stopped"))));
+    colc_team_finish_1();
 }
