@@ -105,13 +105,13 @@ def team_text(plans, files, folder, name):
 
 def check_text(check) -> str:
     """What the model check of a team's split found, for `colc plan`."""
-    from commonlang.planning.teamcheck import MAX_LOSS
+    from commonlang.planning.teamcheck import MAX_FAILURES, MAX_LOSS
 
     if not check.checked:
         return f"hand-overs not model-checked: {check.why}"
-    return (f"model-checked with SPIN: no deadlock, the goal reached and every robot done in "
-            f"every weakly fair run with up to {MAX_LOSS} messages lost "
-            f"({check.states} states, {check.facts} facts)")
+    return (f"model-checked with SPIN: no deadlock, every robot done in every weakly fair "
+            f"run with up to {MAX_LOSS} messages lost and {MAX_FAILURES} failed step, the "
+            f"goal reached where none failed ({check.states} states, {check.facts} facts)")
 
 
 def script_text(plans, files, folder, name):

@@ -18,9 +18,9 @@ The protocol, for one run of a goal (its *round*, counted by each robot):
   pass: a robot waiting for one hand-over keeps answering and resending all the
   others, which is why crossing hand-overs cannot deadlock;
 - a step that fails (a boolean action returning false) is a *team failure*: the
-  robot publishes `gGfail:ROBOT#R` to each team mate, reliably as a hand-over
-  is, and takes no further step of that goal; a mate that hears it stops at its
-  next step and reports it.
+  robot publishes `gGfail:ROBOT:MATE#R` to each team mate, reliably as a
+  hand-over is (each mate acknowledges its own), and takes no further step of
+  that goal; a mate that hears it stops before its next step and reports it.
 """
 
 from __future__ import annotations
@@ -32,7 +32,8 @@ RETRANSMIT_TICKS = 10          # service ticks of WAIT_MS between two copies: 20
 WAIT_MS = 20
 ACK = "ok"
 
-_PAYLOAD = re.compile(r"g(\d+)(handover\d+|fail:[A-Za-z_]\w*)#(-?\d+)(ok)?")
+_NAME = r"[A-Za-z_]\w*"
+_PAYLOAD = re.compile(rf"g(\d+)(handover\d+|fail:{_NAME}:{_NAME})#(-?\d+)(ok)?")
 
 
 def handover_name(goal: int, handover) -> str:
@@ -40,9 +41,9 @@ def handover_name(goal: int, handover) -> str:
     return f"g{goal}{handover.message}"
 
 
-def failure_name(goal: int, robot: str) -> str:
-    """The failure message of `robot` in goal `goal`, without its round."""
-    return f"g{goal}fail:{robot}"
+def failure_name(goal: int, robot: str, mate: str) -> str:
+    """The failure message `robot` sends `mate` in goal `goal`, without its round."""
+    return f"g{goal}fail:{robot}:{mate}"
 
 
 @dataclass(frozen=True)
@@ -50,7 +51,7 @@ class Payload:
     """A protocol message read back from its text (for the trace)."""
 
     goal: int
-    what: str                   # 'handover1' or 'fail:ShieldBot1'
+    what: str                   # 'handover1' or 'fail:ShieldBot1:EV3_1'
     round: int
     ack: bool
 

@@ -20,7 +20,11 @@ may lose any message.
   protocol before issue 23, kept to show the checker refutes it: the sender
   republishes until its ok before doing anything else, the receiver
   acknowledges once.
-- **Property.** `ltl finished { <> (goal && every robot done) }`, checked for
+- **Failures.** Up to MAX_FAILURES steps that can fail (a boolean action such
+  as GoTo) fail: the robot tells each mate (a failure message, resent until
+  acknowledged) and takes no further step; a mate stops before its next step.
+- **Property.** `ltl finished { <> ((goal || a step failed) && every robot
+  done) }`, checked for
   acceptance cycles under weak fairness (`pan -a -f`, spin.py): a violated
   precondition, a run that blocks before it is done (a deadlock; blocking in
   the idle service after it is done is a valid end, label `end_idle`) and a
@@ -37,7 +41,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from commonlang.planning.domain import fact_text
-from commonlang.planning.handover import handover_name, part, received, sent
+from commonlang.planning.handover import can_fail, handover_name, part, received, sent
 
 MAILBOX = 2
 PROTOCOLS = ("current", "answer-once")
@@ -51,11 +55,16 @@ class Model:
 
 
 class _Writer:
-    def __init__(self, plan, goal, protocol, max_loss):
+    def __init__(self, plan, goal, protocol, max_loss, max_failures):
         if protocol not in PROTOCOLS:
             raise ValueError(f"no protocol {protocol!r}; one of {PROTOCOLS}")
         self.plan, self.goal, self.protocol, self.max_loss = plan, goal, protocol, max_loss
         self.robots = [m.robot for m in plan.members]
+        # the old protocol ignored a failed step: its model has none
+        self.max_failures = max_failures if protocol == "current" else 0
+        self.failing = [r for r in self.robots
+                        if any(can_fail(plan, s) for s in part(plan, r))] \
+            if self.max_failures else []
         touched = set(plan.goal)
         for step in plan.steps:
             touched |= step.action.pre | step.action.add | step.action.delete
@@ -64,18 +73,34 @@ class _Writer:
     def msg(self, handover, ack=False):
         return f"h{handover.number}" + ("ok" if ack else "")
 
+    def fail_msg(self, robot, mate, ack=False):
+        """The failure `robot` tells `mate`, or mate's acknowledgement of it."""
+        return f"f{self.robots.index(robot)}to{self.robots.index(mate)}" + ("ok" if ack else "")
+
+    def mates(self, robot):
+        return [r for r in self.robots if r != robot]
+
+    def failures_in(self, robot):
+        """(failing robot, mate) of the failures `robot` may be told."""
+        return [(r, robot) for r in self.failing if r != robot]
+
     # --- the parts every model has -------------------------------------------
     def header(self):
         names = [self.msg(h, ack) for h in self.plan.handovers for ack in (False, True)]
+        names += [self.fail_msg(r, m, ack) for r in self.failing for m in self.mates(r)
+                  for ack in (False, True)]
         out = [f"/* colc: goal {self.goal} of the team {', '.join(self.robots)}, "
                f"protocol {self.protocol} */",
-               f"#define MAX_LOSS {self.max_loss}"]
+               f"#define MAX_LOSS {self.max_loss}",
+               f"#define MAX_FAILURES {self.max_failures}"]
         if names:
             out.append(f"mtype = {{ {', '.join(names)} }};")
         else:
             out.append("mtype = { none };")
         out += [f"chan to_{r} = [{MAILBOX}] of {{ mtype }};" for r in self.robots]
         out.append("byte lost = 0;")
+        out.append("byte failures = 0;")
+        out += [f"bool failed_{r} = false;   /* a step of {r} failed */" for r in self.failing]
         out += [f"bool done_{r} = false;" for r in self.robots]
         out += [f"bool {name} = {'true' if fact in self.plan.start else 'false'};"
                 f"   /* {fact_text(fact)} */" for fact, name in self.facts.items()]
@@ -109,9 +134,12 @@ class _Writer:
                 f"{pad}}}"]
 
     def ltl(self):
-        goal = [self.facts[f] for f in sorted(self.plan.goal)]
+        """Every robot done, with the goal reached unless a step failed."""
+        goal = " && ".join(self.facts[f] for f in sorted(self.plan.goal)) or "true"
+        if self.failing:
+            goal = f"(({goal}) || {' || '.join(f'failed_{r}' for r in self.failing)})"
         done = [f"done_{r}" for r in self.robots]
-        return [f"ltl finished {{ <> ({' && '.join(goal + done)}) }}"]
+        return [f"ltl finished {{ <> ({' && '.join([goal] + done)}) }}"]
 
     def text(self):
         out = self.header()
@@ -128,44 +156,79 @@ class _Writer:
         out = [f"    bool {v} = false;" for v in got.values()]
         out += [f"    byte sent{h.number} = 0;   /* 1 outstanding, 2 acknowledged */"
                 for h in mine]
+        out.append("    bool failed = false;   /* its own step or a mate's failed */")
+        if robot in self.failing:
+            out += [f"    byte told{self.robots.index(m)} = 0;" for m in self.mates(robot)]
         for stage in part(self.plan, robot):
             out += self.serve(robot, blocking=False)
             for h in stage.waits:
-                out += ["    do", f"    :: got{h.number} -> break",
-                        f"    :: !got{h.number} && {self.busy(robot)} ->"]
+                out += ["    do", f"    :: got{h.number} || failed -> break",
+                        f"    :: !got{h.number} && !failed && {self.busy(robot)} ->"]
                 out += self.serve(robot, blocking=True, indent=8)
                 out.append("    od;")
+            # a mate's failure stops the robot before its next step
+            out += ["    if", "    :: failed -> goto finish", "    :: else -> skip", "    fi;"]
+            if robot in self.failing and can_fail(self.plan, stage):
+                out += self.failure(robot, stage)
             out += self.step(robot, stage.step)
             for h in stage.sends:
                 out.append(f"    sent{h.number} = 1;")
                 out += self.send(robot, h.receiver, self.msg(h),
                                  handover_name(self.goal, h), 4)
-        if mine:
-            outstanding = " || ".join(f"sent{h.number} == 1" for h in mine)
-            out += ["    do", f"    :: !({outstanding}) -> break",
+        outstanding = self.outstanding(robot)
+        out.append("finish:")
+        if outstanding != "false":
+            out += ["    do", f"    :: !{outstanding} -> break",
                     f"    :: {outstanding} ->"]
             out += self.serve(robot, blocking=True, indent=8)
             out.append("    od;")
         out.append(f"    done_{robot} = true;")
         # the loop() passes: answering what still comes, for ever
-        if got:
+        if self.busy(robot, resend=False) != "(false)":
             out += ["end_idle:", "    do", f"    :: {self.busy(robot, resend=False)} ->"]
             out += self.serve(robot, blocking=True, indent=8)
             out.append("    od")
         return out
 
+    def failure(self, robot, stage):
+        """The step may fail (within MAX_FAILURES): the robot tells every mate and
+        takes no further step."""
+        action = self.plan.steps[stage.step].action
+        out = ["    if", "    :: failures < MAX_FAILURES ->",
+               "        atomic {",
+               f'            printf("MSC: {robot} {action.text} fails\\n");',
+               f"            failures++; failed = true; failed_{robot} = true",
+               "        };"]
+        for mate in self.mates(robot):
+            out.append(f"        told{self.robots.index(mate)} = 1;")
+            out += self.send(robot, mate, self.fail_msg(robot, mate),
+                             f"{robot} failed", 8)
+        return out + ["        goto finish", "    :: true -> skip", "    fi;"]
+
+    def outstanding(self, robot):
+        """What the robot sent and waits to be acknowledged, as a condition."""
+        parts = [f"sent{h.number} == 1" for h in sent(self.plan, robot)]
+        if robot in self.failing:
+            parts += [f"told{self.robots.index(m)} == 1" for m in self.mates(robot)]
+        return "(" + " || ".join(parts) + ")" if parts else "false"
+
     def busy(self, robot, resend=True):
         """Something for the service to do: a message in the mailbox, or (with
-        resend) a hand-over of its own outstanding."""
+        resend) something of its own outstanding."""
         polls = [f"to_{robot}??[{self.msg(h)}]" for h in received(self.plan, robot)]
         polls += [f"to_{robot}??[{self.msg(h, True)}]" for h in sent(self.plan, robot)]
-        if resend:
-            polls += [f"sent{h.number} == 1" for h in sent(self.plan, robot)]
+        polls += [f"to_{robot}??[{self.fail_msg(r, m)}]" for r, m in self.failures_in(robot)]
+        if robot in self.failing:
+            polls += [f"to_{robot}??[{self.fail_msg(robot, m, True)}]"
+                      for m in self.mates(robot)]
+        if resend and self.outstanding(robot) != "false":
+            polls.append(self.outstanding(robot))
         return "(" + (" || ".join(polls) or "false") + ")"
 
     def serve(self, robot, blocking, indent=4):
         """colc_team_serve(): drain the mailbox, acknowledging every copy of a
-        hand-over and noting acknowledgements; then resend what is outstanding."""
+        hand-over or failure and noting acknowledgements; then resend what is
+        outstanding."""
         pad = " " * indent
         branches = []
         for h in received(self.plan, robot):
@@ -175,6 +238,15 @@ class _Writer:
         for h in sent(self.plan, robot):
             branches.append([f"{pad}:: to_{robot}??{self.msg(h, True)} -> "
                              f"sent{h.number} = 2"])
+        for failing, _ in self.failures_in(robot):
+            branches.append([f"{pad}:: to_{robot}??{self.fail_msg(failing, robot)} -> "
+                             "failed = true;"] +
+                            self.send(robot, failing, self.fail_msg(failing, robot, True),
+                                      f"{failing}'s failure ok", indent + 4))
+        if robot in self.failing:
+            for mate in self.mates(robot):
+                branches.append([f"{pad}:: to_{robot}??{self.fail_msg(robot, mate, True)} -> "
+                                 f"told{self.robots.index(mate)} = 2"])
         out = []
         if branches:
             # (not `else`: SPIN refuses it beside a receive)
@@ -187,6 +259,12 @@ class _Writer:
             out += self.send(robot, h.receiver, self.msg(h),
                              handover_name(self.goal, h) + " (again)", indent + 4)
             out += [f"{pad}:: else -> skip", f"{pad}fi;"]
+        if robot in self.failing:
+            for mate in self.mates(robot):
+                out += [f"{pad}if", f"{pad}:: told{self.robots.index(mate)} == 1 ->"]
+                out += self.send(robot, mate, self.fail_msg(robot, mate),
+                                 f"{robot} failed (again)", indent + 4)
+                out += [f"{pad}:: else -> skip", f"{pad}fi;"]
         return out or [f"{pad}skip;"]
 
     # --- the protocol before issue 23 -----------------------------------------
@@ -211,7 +289,8 @@ class _Writer:
         return out
 
 
-def model(plan, goal=1, protocol="current", max_loss=2) -> Model:
-    """The Promela model of goal number `goal`'s team plan under `protocol`."""
-    writer = _Writer(plan, goal, protocol, max_loss)
+def model(plan, goal=1, protocol="current", max_loss=2, max_failures=1) -> Model:
+    """The Promela model of goal number `goal`'s team plan under `protocol`, in
+    which up to `max_failures` steps that can fail do."""
+    writer = _Writer(plan, goal, protocol, max_loss, max_failures)
     return Model(writer.text(), writer.facts, writer.robots)

@@ -18,6 +18,7 @@ bounded by the model's size (MAX_LOSS, the mailboxes) and by `-m` depth and
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -152,9 +153,13 @@ def _loaded(entries) -> Result:
                          tuple(e["trace"])) for e in entries])
 
 
+@functools.cache
+def _version() -> str:
+    return _run(["spin", "-V"], None)[0]
+
+
 def fingerprint(text: str) -> str:
     """What identifies a model's result: its text, the verifier's options and the
     SPIN that checked it."""
-    version, _ = _run(["spin", "-V"], None)
-    key = f"{version}\n{DEPTH} {MEMORY_MB} -a -f\n{text}"
+    key = f"{_version()}\n{DEPTH} {MEMORY_MB} -a -f\n{text}"
     return hashlib.sha256(key.encode()).hexdigest()[:24]

@@ -13,6 +13,7 @@ from commonlang.planning import promela, spin
 from commonlang.resources import cache_root
 
 MAX_LOSS = 2                    # messages the liveness check lets the network lose
+MAX_FAILURES = 1                # steps that can fail (a GoTo that bumps) and do
 PROTOCOL = "current"          # promela.PROTOCOLS; "answer-once" only in tests
 TRACE_LINES = 40                # the counterexample's lines shown at most
 
@@ -31,7 +32,7 @@ class ModelCheck:
 def model_check(plan, goal, statement, reporter, file) -> ModelCheck:
     """Check goal `goal`'s split; report a refutation (E0650) or a missing checker
     (W0650) at `statement`."""
-    model = promela.model(plan, goal, PROTOCOL, MAX_LOSS)
+    model = promela.model(plan, goal, PROTOCOL, MAX_LOSS, MAX_FAILURES)
     try:
         result = spin.check(model.text, cache_root() / "spin")
     except spin.SpinMissing as missing:

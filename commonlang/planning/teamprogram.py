@@ -97,10 +97,10 @@ class RobotProgram:
                                          f"{PREFIX}sent_{goal}_{h.number}")
             for mate in self.mates:
                 out += self._acknowledge(
-                    failure_name(goal, mate), goal, mate,
+                    failure_name(goal, mate, self.robot), goal, mate,
                     f"{PREFIX}failed_{goal} = true;",
                     f'{PREFIX}failed_by_{goal} = "{mate}";')
-                out += self._outstanding(failure_name(goal, self.robot), goal, mate,
+                out += self._outstanding(failure_name(goal, self.robot, mate), goal, mate,
                                          f"{PREFIX}told_{goal}_{mate}")
         return out + ["    }"]
 
@@ -174,7 +174,7 @@ class RobotProgram:
         for mate in self.mates:
             out += [f"        {PREFIX}told_{goal}_{mate} = 1;",
                     f"        Publish({self.to(mate)}, "
-                    f"{self.message(failure_name(goal, self.robot), goal)});"]
+                    f"{self.message(failure_name(goal, self.robot, mate), goal)});"]
         return out + [f"        {PREFIX}finish_{goal}();", "    }"]
 
     def stop(self, goal):

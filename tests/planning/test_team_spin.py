@@ -82,6 +82,24 @@ def test_spin_finds_a_step_that_cannot_run():
     assert refutation.trace[-1] == "EV3_1 PickUp(cup, kitchen)"
 
 
+def test_spin_finds_a_failure_the_mates_are_not_told_of(monkeypatch):
+    """The model lets one step that can fail (a GoTo) fail: the robot takes no
+    further step and tells its mates. Were it not to tell them, the EV3 would wait
+    for the cup for good: a deadlock."""
+    def silent(self, robot, stage):
+        return ["    if", f"    :: failures < MAX_FAILURES -> failures++; failed = true; "
+                f'failed_{robot} = true; printf("MSC: {robot} fails\\n"); goto finish',
+                "    :: true -> skip", "    fi;"]
+    plan = plan_of(RELAY)
+    assert "ShieldBot1 GoTo(hall, kitchen) fails" in promela.model(plan).text
+    monkeypatch.setattr(promela._Writer, "failure", silent)
+    refutation = spin.check(promela.model(plan).text).refutation
+    assert refutation.trace[-1] == spin.STOPPED
+    assert teamcheck._meaning(refutation) == ("the robots can stop for good before the goal "
+                                              "is reached (a deadlock)")
+    assert any(line.endswith(" fails") for line in refutation.trace)
+
+
 def test_a_refuted_split_is_an_error_at_its_achieve_with_the_counterexample(monkeypatch):
     monkeypatch.setattr(teamcheck, "PROTOCOL", "answer-once")
     plans, reporter = team(CROSSING)

@@ -96,12 +96,12 @@ def test_a_failed_step_in_a_team_is_reported_and_nothing_is_handed_over(tmp_path
     assert run.first("ShieldBot1", "meta", 'Log "colc team: GoTo(hall, kitchen) failed; '
                                           'goal 1 given up, telling EV3_1"') is not None
     assert not any("handover" in line for _, line in run.lines("ShieldBot1", "team"))
-    heard = run.first("EV3_1", "team", "failure g1fail:ShieldBot1#1 heard from "
+    heard = run.first("EV3_1", "team", "failure g1fail:ShieldBot1:EV3_1#1 heard from "
                                        "Relay_ShieldBot1/ShieldBot1: the team stops")
     stopped = run.first("EV3_1", "meta", 'Log "colc team: ShieldBot1 failed a step; goal 1 '
                                          'stopped"')
     assert heard is not None and stopped is not None and heard <= stopped
     # the EV3 had driven to the kitchen on its own, and took nothing there
     assert run.calls("EV3_1") == ["GoTo 2 1"]
-    assert run.first("ShieldBot1", "team", "failure g1fail:ShieldBot1#1 acknowledged by") \
+    assert run.first("ShieldBot1", "team", "failure g1fail:ShieldBot1:EV3_1#1 acknowledged by") \
         is not None

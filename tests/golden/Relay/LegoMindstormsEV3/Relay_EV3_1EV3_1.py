@@ -703,16 +703,16 @@ def colc_team_serve():
         Publish("colc/relay/shieldbot1", "g1handover1#" + str(colc_team_round_1) + "ok")
     while ReceivedMessage("g1handover1#" + str(_wrap(colc_team_round_1 - 1))):
         Publish("colc/relay/shieldbot1", "g1handover1#" + str(_wrap(colc_team_round_1 - 1)) + "ok")
-    while ReceivedMessage("g1fail:ShieldBot1#" + str(colc_team_round_1)):
+    while ReceivedMessage("g1fail:ShieldBot1:EV3_1#" + str(colc_team_round_1)):
         colc_team_failed_1 = True
         colc_team_failed_by_1 = "ShieldBot1"
-        Publish("colc/relay/shieldbot1", "g1fail:ShieldBot1#" + str(colc_team_round_1) + "ok")
-    while ReceivedMessage("g1fail:ShieldBot1#" + str(_wrap(colc_team_round_1 - 1))):
-        Publish("colc/relay/shieldbot1", "g1fail:ShieldBot1#" + str(_wrap(colc_team_round_1 - 1)) + "ok")
-    while ReceivedMessage("g1fail:EV3_1#" + str(colc_team_round_1) + "ok"):
+        Publish("colc/relay/shieldbot1", "g1fail:ShieldBot1:EV3_1#" + str(colc_team_round_1) + "ok")
+    while ReceivedMessage("g1fail:ShieldBot1:EV3_1#" + str(_wrap(colc_team_round_1 - 1))):
+        Publish("colc/relay/shieldbot1", "g1fail:ShieldBot1:EV3_1#" + str(_wrap(colc_team_round_1 - 1)) + "ok")
+    while ReceivedMessage("g1fail:EV3_1:ShieldBot1#" + str(colc_team_round_1) + "ok"):
         colc_team_told_1_ShieldBot1 = 2
     if again and colc_team_told_1_ShieldBot1 == 1:
-        Publish("colc/relay/shieldbot1", "g1fail:EV3_1#" + str(colc_team_round_1))
+        Publish("colc/relay/shieldbot1", "g1fail:EV3_1:ShieldBot1#" + str(colc_team_round_1))
 
 
 def colc_team_achieve_1():
@@ -762,7 +762,7 @@ def colc_team_fail_1(step):
     colc_team_failed_1 = True
     Log("colc team: " + step + " failed; goal 1 given up, telling ShieldBot1")
     colc_team_told_1_ShieldBot1 = 1
-    Publish("colc/relay/shieldbot1", "g1fail:EV3_1#" + str(colc_team_round_1))
+    Publish("colc/relay/shieldbot1", "g1fail:EV3_1:ShieldBot1#" + str(colc_team_round_1))
     colc_team_finish_1()
 
 

@@ -859,19 +859,19 @@ void colc_team_serve() {
     if (again && colc_team_sent_1_1 == 1) {
         Publish("colc/relay/ev3_1", String("g1handover1#") + colc_team_round_1);
     }
-    while (ReceivedMessage(String("g1fail:EV3_1#") + colc_team_round_1)) {
+    while (ReceivedMessage(String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1)) {
         colc_team_failed_1 = true;
         colc_team_failed_by_1 = "EV3_1";
-        Publish("colc/relay/ev3_1", String("g1fail:EV3_1#") + colc_team_round_1 + "ok");
+        Publish("colc/relay/ev3_1", String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1 + "ok");
     }
-    while (ReceivedMessage(String("g1fail:EV3_1#") + (colc_team_round_1 - 1))) {
-        Publish("colc/relay/ev3_1", String("g1fail:EV3_1#") + (colc_team_round_1 - 1) + "ok");
+    while (ReceivedMessage(String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1))) {
+        Publish("colc/relay/ev3_1", String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1) + "ok");
     }
-    while (ReceivedMessage(String("g1fail:ShieldBot1#") + colc_team_round_1 + "ok")) {
+    while (ReceivedMessage(String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1 + "ok")) {
         colc_team_told_1_EV3_1 = 2;
     }
     if (again && colc_team_told_1_EV3_1 == 1) {
-        Publish("colc/relay/ev3_1", String("g1fail:ShieldBot1#") + colc_team_round_1);
+        Publish("colc/relay/ev3_1", String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1);
     }
 }
 
@@ -917,7 +917,7 @@ void colc_team_fail_1(String step) {
     colc_team_failed_1 = true;
     Log(colcJoin(F("colc team: "), colcJoin(step, F(" failed; goal 1 given up, telling EV3_1"))));
     colc_team_told_1_EV3_1 = 1;
-    Publish("colc/relay/ev3_1", String("g1fail:ShieldBot1#") + colc_team_round_1);
+    Publish("colc/relay/ev3_1", String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1);
     colc_team_finish_1();
 }
 
