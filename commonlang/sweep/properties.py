@@ -17,7 +17,7 @@ Kinds (each names what a trace line must show):
     sent = "PAYLOAD"                a message with this payload published
     received = "PAYLOAD"            ... delivered to the robot
     acknowledged = "PAYLOAD"        the robot that sent PAYLOAD received its answer:
-                                    a team hand-over's "PAYLOADok" (planning/teamscript.py)
+                                    a team hand-over's "PAYLOADok" (planning/handover.py)
     no_contact = "wall"             never in contact with: wall (the floor's edges
                                     and the arena's walls), obstacle, robot, anything
 
