@@ -50,6 +50,7 @@ class Check:
     states: int
     problem: str = ""           # what pan reported, for a refutation
     trace: tuple = ()           # the counterexample's MSC lines
+    incomplete: str = ""        # why the search did not cover every state, if it did not
 
 
 @dataclass
@@ -63,6 +64,10 @@ class Result:
     @property
     def refutation(self) -> Check | None:
         return next((c for c in self.checks if c.errors), None)
+
+    @property
+    def incomplete(self) -> str:
+        return next((c.incomplete for c in self.checks if c.incomplete), "")
 
     @property
     def states(self) -> int:
@@ -137,20 +142,31 @@ def _verify(text: str) -> Check:
                                "pan.c"], folder)
         if status:
             raise AssertionError(f"gcc did not compile SPIN's verifier: {output}")
-        output, _ = _run(["./pan", f"-m{DEPTH}", "-a", "-f"], folder)
+        try:
+            output, _ = _run(["./pan", f"-m{DEPTH}", "-a", "-f"], folder)
+        except subprocess.TimeoutExpired:
+            return Check("liveness", 0, 0, incomplete=f"the search took over {TIMEOUT_S} s")
         found, states = _ERRORS.search(output), _STATES.search(output)
         errors = int(found[1]) if found else 1
         stored = int(states[1]) if states else 0
         if not errors:
-            return Check("liveness", 0, stored)
+            return Check("liveness", 0, stored, incomplete=_incomplete(output))
         trail = Path(folder, "model.pml.trail")
         trace = _replay(folder) if trail.exists() else ()
         return Check("liveness", errors, stored, _problem(output), trace)
 
 
+def _incomplete(output: str) -> str:
+    if "max search depth too small" in output:
+        return f"the search reached its depth limit ({DEPTH} steps)"
+    if "out of memory" in output:
+        return f"the search ran out of its {MEMORY_MB} MB"
+    return ""
+
+
 def _loaded(entries) -> Result:
     return Result([Check(e["name"], e["errors"], e["states"], e["problem"],
-                         tuple(e["trace"])) for e in entries])
+                         tuple(e["trace"]), e["incomplete"]) for e in entries])
 
 
 @functools.cache

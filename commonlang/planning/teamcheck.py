@@ -42,6 +42,12 @@ def model_check(plan, goal, statement, reporter, file) -> ModelCheck:
                                 "docs/language.md#teams"], code="W0650")
         return ModelCheck(False, True, 0, len(model.facts), str(missing))
     refutation = result.refutation
+    if result.incomplete:
+        reporter.warning("the team's hand-overs were model-checked only in part: "
+                         f"{result.incomplete} after {result.states} states",
+                         file, statement.line, statement.col, len("achieve"),
+                         notes=["a goal with fewer steps or hand-overs makes a smaller model; "
+                                "see docs/language.md#teams"], code="W0651")
     if refutation is not None:
         trace = list(refutation.trace)
         if len(trace) > TRACE_LINES:

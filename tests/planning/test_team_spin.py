@@ -136,3 +136,15 @@ def test_a_checked_model_is_kept_and_not_checked_again(tmp_path, monkeypatch):
     monkeypatch.setattr(spin, "_verify", lambda text: pytest.fail("checked again"))
     assert spin.check(text, tmp_path) == first
     assert shutil.which("spin")
+
+
+def test_a_search_cut_short_is_a_warning_not_a_proof(monkeypatch, tmp_path):
+    """pan stops at its depth limit: no error found, but the split is not proven."""
+    monkeypatch.setattr(spin, "DEPTH", 20)
+    monkeypatch.setattr(teamcheck, "cache_root", lambda: tmp_path)
+    plans, reporter = team(RELAY)
+    assert plans is not None and not reporter.errors
+    (warning,) = reporter.warnings
+    assert warning.code == "W0651"
+    assert warning.message.startswith("the team's hand-overs were model-checked only in "
+                                      "part: the search reached its depth limit (20 steps)")
