@@ -10,13 +10,21 @@ a reference from the same run.
   planning the team without the check;
 - the Relay at 50 % loss on every hop, one run per seed in one process: how many
   seeds complete the hand-over, the simulated time it took (median, worst), the
-  copies sent, beside the same run with no loss.
+  copies sent, beside the same run with no loss;
+- the Shield-Bot's part of the Relay on the Uno (avr-gcc): flash and RAM beside
+  the same script built by a reference commit (--reference, default the commit
+  before the protocol, whose sender waited for one ok), from `git archive`.
+
+    python bench/bench_teams.py [--seeds 20] [--reference REV] [--no-firmware]
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import re
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -89,12 +97,47 @@ def relay_at_loss(seeds):
                   f"{statistics.median(copies)}, most {max(copies)}; {wall:.1f}s wall")
 
 
+_SIZE = re.compile(r"Sketch uses (\d+) bytes.*?Global variables use (\d+) bytes", re.S)
+
+
+def firmware_size(tree: Path, out: Path):
+    """(flash, RAM) bytes of the Relay's Shield-Bot program built by the colc in
+    `tree` (its own examples/Relay.commonlang)."""
+    done = subprocess.run([sys.executable, "-m", "commonlang", "build",
+                           "examples/Relay.commonlang", "-o", str(out), "--compile",
+                           "--target", "ShieldBot1"], cwd=tree, capture_output=True, text=True,
+                          env={**os.environ, "PYTHONPATH": str(tree)})
+    found = _SIZE.search(done.stdout + done.stderr)
+    if found is None:
+        raise SystemExit(f"the build in {tree} failed:\n{done.stderr}")
+    return int(found[1]), int(found[2])
+
+
+def firmware(reference: str):
+    with tempfile.TemporaryDirectory() as folder:
+        old = Path(folder, "reference")
+        old.mkdir()
+        archive = subprocess.run(["git", "archive", reference], cwd=ROOT, capture_output=True,
+                                 check=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(old)], input=archive, check=True)
+        new_flash, new_ram = firmware_size(ROOT, Path(folder, "new"))
+        old_flash, old_ram = firmware_size(old, Path(folder, "old"))
+    print(f"\nthe Relay's Shield-Bot program on the Uno (avr-gcc), beside {reference}")
+    print(f"  flash {new_flash} bytes ({old_flash} before), RAM {new_ram} bytes "
+          f"({old_ram} before) of 2048")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--reference", default="fd3add7")
+    parser.add_argument("--no-firmware", action="store_true")
     args = parser.parse_args()
     model_checks()
-    relay_at_loss(list(range(args.seeds)))
+    if not args.no_firmware:
+        firmware(args.reference)
+    if args.seeds:
+        relay_at_loss(list(range(args.seeds)))
 
 
 if __name__ == "__main__":

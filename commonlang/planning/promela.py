@@ -9,9 +9,14 @@ may lose any message.
 - **Network.** A message goes into the receiver's mailbox (a channel of
   MAILBOX messages; a robot takes any message of it, as ReceivedMessage takes
   any matching one from its queue) or is lost: at any send while the run has
-  lost fewer than MAX_LOSS, and always when the mailbox is full (the robot's
-  queue drops it). Loss is bounded for the liveness check only: with unbounded
-  loss "the network loses everything" is a run no protocol finishes.
+  lost fewer than MAX_LOSS, and always when the mailbox is full. Loss is
+  bounded: with unbounded loss "the network loses everything" is a run no
+  protocol finishes. The mailbox is an abstraction of the robots' queues (4
+  messages on the Uno, 32 on the EV3, each dropping its oldest when full, served
+  every 20 ms against a copy every 200 ms): the model has no time, and with a
+  mailbox of 1 SPIN finds a livelock in which each robot's one slot always
+  holds the other's resent copy when an acknowledgement comes, which those
+  rates rule out; 2 is the smallest mailbox without one.
 - **Protocols.** `current`: the protocol of handover.py, as teamprogram.py
   writes it: the service drains the mailbox (acknowledging every hand-over
   copy), then resends what is outstanding; a wait serves until its hand-over

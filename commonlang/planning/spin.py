@@ -31,7 +31,7 @@ from pathlib import Path
 
 DEPTH = 100_000
 MEMORY_MB = 512
-TIMEOUT_S = 120
+TIMEOUT_S = 60                  # a search that takes longer is W0651, not a proof
 STOPPED = "then nothing more happens: every robot waits for good"
 _STATES = re.compile(r"(\d+) states, stored")
 _ERRORS = re.compile(r"errors: (\d+)")

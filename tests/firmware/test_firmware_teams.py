@@ -21,4 +21,4 @@ def test_the_shieldbots_part_of_the_relay_builds(tmp_path, core_cache):
     sketch = tmp_path / "ArduinoShieldBot" / "Relay_ShieldBot1ShieldBot1"
     assert (sketch / "Relay_ShieldBot1ShieldBot1.ino.hex").is_file()
     ino = (sketch / "Relay_ShieldBot1ShieldBot1.ino").read_text()
-    assert '"colc/relay/shieldbot1"' in ino and '"g1handover1"' in ino
+    assert '"colc/relay/shieldbot1"' in ino and '"g1handover1#"' in ino
