@@ -83,7 +83,9 @@ def team_text(plans, files, folder, name):
         yield (f";; team plan (validated: {len(plan.steps)} step(s); split validated: "
                f"every order the robots' programs allow reaches the goal; search: "
                f"{plan.search})")
-        yield ";; " + check_text(plans.checks[number - 1])
+        check = plans.checks[number - 1]
+        files[folder / f"{name}-goal{number}.pml"] = check.model
+        yield ";; " + check_text(check)
         for step in plan.steps:
             action = step.action
             yield "(" + " ".join(x.lower() for x in (action.metamethod, step.robot,

@@ -27,6 +27,7 @@ class ModelCheck:
     states: int
     facts: int
     why: str = ""               # why it was not checked
+    model: str = ""             # the Promela model (colc plan -o writes it)
 
 
 def model_check(plan, goal, statement, reporter, file) -> ModelCheck:
@@ -40,7 +41,7 @@ def model_check(plan, goal, statement, reporter, file) -> ModelCheck:
                          file, statement.line, statement.col, len("achieve"),
                          notes=["install it (Debian: apt-get install spin); see "
                                 "docs/language.md#teams"], code="W0650")
-        return ModelCheck(False, True, 0, len(model.facts), str(missing))
+        return ModelCheck(False, True, 0, len(model.facts), str(missing), model.text)
     refutation = result.refutation
     if result.incomplete:
         reporter.warning("the team's hand-overs were model-checked only in part: "
@@ -58,7 +59,8 @@ def model_check(plan, goal, statement, reporter, file) -> ModelCheck:
                        notes=["the counterexample, SPIN's run of the robots' programs:\n"
                               + "\n".join(f"  {line}" for line in trace),
                               "see docs/language.md#teams"], code="E0650")
-    return ModelCheck(True, refutation is None, result.states, len(model.facts))
+    return ModelCheck(True, refutation is None, result.states, len(model.facts),
+                      model=model.text)
 
 
 def _meaning(refutation) -> str:

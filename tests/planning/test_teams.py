@@ -119,6 +119,8 @@ def test_colc_plan_prints_the_team_plan_and_its_hand_over(tmp_path):
            "none failed (" in out
     assert (tmp_path / "Relay-domain.pddl").is_file()
     assert (tmp_path / "Relay-goal1.pddl").is_file()
+    # the model SPIN checked, for anyone to check again: spin -a Relay-goal1.pml
+    assert "active proctype EV3_1()" in (tmp_path / "Relay-goal1.pml").read_text()
 
 
 def test_colc_build_writes_each_robot_its_part_and_the_ev3_program_compiles(tmp_path):
