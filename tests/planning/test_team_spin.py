@@ -148,3 +148,40 @@ def test_a_search_cut_short_is_a_warning_not_a_proof(monkeypatch, tmp_path):
     assert warning.code == "W0651"
     assert warning.message.startswith("the team's hand-overs were model-checked only in "
                                       "part: the search reached its depth limit (20 steps)")
+
+
+def _code_order(text):
+    """What one goal method of a robot's CommonLang does, in order: its steps (by
+    metamethod), the hand-overs it waits for and the ones it sends."""
+    import re
+
+    body = text[text.index("void colc_team_achieve_1()"):text.index("void colc_team_finish_1()")]
+    found = re.findall(r"while \(!colc_team_got_1_(\d+)|colc_team_sent_1_(\d+) = 1;|"
+                       r"^\s+(?:if \(!)?(GoTo|PickUp|PutDown)\(", body, re.M)
+    return [f"wait {w}" if w else f"send {s}" if s else m for w, s, m in found]
+
+
+def _model_order(text, robot):
+    import re
+
+    body = text[text.index(f"active proctype {robot}()"):]
+    body = body[:body.index("finish:")]
+    found = re.findall(r":: got(\d+) \|\| failed -> break|^\s+sent(\d+) = 1;|"
+                       rf'printf\("MSC: {robot} (GoTo|PickUp|PutDown)\(.*\)\\n"\)', body, re.M)
+    return [f"wait {w}" if w else f"send {s}" if s else m for w, s, m in found]
+
+
+@pytest.mark.parametrize("path", [RELAY, CROSSING], ids=["relay", "crossing"])
+def test_the_model_does_what_each_robots_program_does(path):
+    """The model SPIN checks and the CommonLang each robot runs wait, step and send
+    in the same order (both are written from handover.part)."""
+    from commonlang.planning.teamprogram import robot_members
+
+    plans, _ = team(path)
+    (_, _, plan), = plans.goals
+    text = promela.model(plan).text
+    for member in plans.members:
+        code = _code_order(robot_members(plans, member.robot))
+        assert code == _model_order(text, member.robot), member.robot
+        assert any(x.startswith("send") for x in code) or \
+            any(x.startswith("wait") for x in code)
