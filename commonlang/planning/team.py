@@ -234,7 +234,8 @@ def plan_team(members, objects, state, goal, name="team") -> TeamPlan | None:
     unknown = [op.name for op in found if op.name not in by_name]
     if unknown:
         raise AssertionError(f"pyperplan's team plan has steps colc did not ground: {unknown}")
-    steps = [by_name[op.name] for op in found]
+    steps = canonical_order([by_name[op.name] for op in found],
+                            [m.robot for m in members])
     end = state
     for step in steps:
         end = step.action.apply(end)
@@ -247,6 +248,25 @@ def plan_team(members, objects, state, goal, name="team") -> TeamPlan | None:
     if problem:
         raise AssertionError(f"the team plan's split does not validate: {problem}")
     return plan
+
+
+def canonical_order(steps, robots) -> list:
+    """The same steps in one order that does not depend on how the search met
+    them: each robot's steps keep their order, so does every pair of steps of two
+    robots that interfere (the orders a split allows), and among the steps free to
+    go next the first robot's goes first. pyperplan interleaves independent steps
+    of two robots differently from one hash seed to the next, and the hand-overs
+    are numbered in plan order."""
+    after = {j: {i for i in range(j) if steps[i].robot == steps[j].robot
+                 or _interference(steps[i], steps[j])} for j in range(len(steps))}
+    rank = {robot: n for n, robot in enumerate(robots)}
+    placed, order = set(), []
+    while len(order) < len(steps):
+        ready = [j for j in range(len(steps)) if j not in placed and after[j] <= placed]
+        first = min(ready, key=lambda j: (rank[steps[j].robot], j))
+        placed.add(first)
+        order.append(steps[first])
+    return order
 
 
 def validate(plan) -> str | None:

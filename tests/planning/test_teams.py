@@ -158,3 +158,17 @@ def test_a_team_without_the_messaging_metamethods_is_a_located_error():
     assert error.message == ("team script 'Relay' needs the messaging metamethods for its "
                              "hand-overs")
     assert "meta void Subscribe(string topic);" in error.notes[0]
+
+
+def test_a_team_plan_is_the_same_under_any_hash_seed():
+    """pyperplan interleaves two robots' independent steps differently from one
+    hash seed to the next; the plan colc keeps (and the hand-overs' numbers) is one
+    canonical order of them. Crossing hand-overs showed two orders before."""
+    crossing = ROOT / "tests" / "sim" / "fixtures" / "Crossing.commonlang"
+    outputs = set()
+    for seed in ("1", "2", "3", "4"):
+        done = run_colc("plan", crossing, env={"PYTHONHASHSEED": seed})
+        assert done.returncode == 0, done.stderr
+        outputs.add(done.stdout)
+    (out,) = outputs
+    assert ';; hand-over 1: ShieldBot1 publishes "g1handover1#N"' in out
