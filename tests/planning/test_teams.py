@@ -171,4 +171,5 @@ def test_a_team_plan_is_the_same_under_any_hash_seed():
         assert done.returncode == 0, done.stderr
         outputs.add(done.stdout)
     (out,) = outputs
-    assert ';; hand-over 1: ShieldBot1 publishes "g1handover1#N"' in out
+    assert ';; hand-over 1: EV3_1 publishes "g1handover1#N"' in out
+    assert ';; hand-over 2: ShieldBot1 publishes "g1handover2#N"' in out
