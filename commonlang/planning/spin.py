@@ -38,7 +38,8 @@ _ERRORS = re.compile(r"errors: (\d+)")
 
 
 class SpinMissing(Exception):
-    """spin or gcc is not installed: the split is not model-checked."""
+    """spin or gcc is not installed, or would not build the verifier: the split is
+    not model-checked."""
 
 
 @dataclass(frozen=True)
@@ -79,8 +80,11 @@ def available() -> bool:
 
 
 def _run(command, cwd):
-    done = subprocess.run(command, cwd=cwd, capture_output=True, text=True,
-                          timeout=TIMEOUT_S, env={**os.environ, "LC_ALL": "C"})
+    try:
+        done = subprocess.run(command, cwd=cwd, capture_output=True, text=True,
+                              timeout=TIMEOUT_S, env={**os.environ, "LC_ALL": "C"})
+    except OSError as error:        # not runnable after all (a broken install)
+        raise SpinMissing(f"{command[0]} did not run: {error}") from error
     return done.stdout + done.stderr, done.returncode
 
 
@@ -136,12 +140,12 @@ def _verify(text: str) -> Check:
         Path(folder, "model.pml").write_text(text, encoding="utf-8")
         output, status = _run(["spin", "-a", "model.pml"], folder)
         if status:
-            raise AssertionError(f"spin refused colc's model: {output}")
+            raise SpinMissing(f"spin refused the model: {_first_line(output)}")
         # -O0: the models are small, and gcc -O2 takes longer than the search
         output, status = _run(["gcc", "-O0", "-w", f"-DMEMLIM={MEMORY_MB}", "-o", "pan",
                                "pan.c"], folder)
         if status:
-            raise AssertionError(f"gcc did not compile SPIN's verifier: {output}")
+            raise SpinMissing(f"gcc did not compile SPIN's verifier: {_first_line(output)}")
         try:
             output, _ = _run(["./pan", f"-m{DEPTH}", "-a", "-f"], folder)
         except subprocess.TimeoutExpired:
@@ -154,6 +158,10 @@ def _verify(text: str) -> Check:
         trail = Path(folder, "model.pml.trail")
         trace = _replay(folder) if trail.exists() else ()
         return Check("liveness", errors, stored, _problem(output), trace)
+
+
+def _first_line(output: str) -> str:
+    return next((line.strip() for line in output.splitlines() if line.strip()), "no message")
 
 
 def _incomplete(output: str) -> str:

@@ -185,3 +185,21 @@ def test_the_model_does_what_each_robots_program_does(path):
         assert code == _model_order(text, member.robot), member.robot
         assert any(x.startswith("send") for x in code) or \
             any(x.startswith("wait") for x in code)
+
+
+def test_a_verifier_gcc_will_not_build_is_a_warning_not_a_traceback(monkeypatch, tmp_path):
+    """A gcc that fails (here one that refuses everything: spin preprocesses its
+    models with gcc, so spin fails first) leaves the split unchecked, with the
+    reason, as a missing spin does."""
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    (fake / "gcc").write_text("#!/bin/sh\necho 'gcc: fatal error: no space left' >&2\nexit 1\n")
+    (fake / "gcc").chmod(0o755)
+    monkeypatch.setenv("PATH", f"{fake}:/usr/bin:/bin")
+    monkeypatch.setattr(teamcheck, "cache_root", lambda: tmp_path / "cache")
+    plans, reporter = team(RELAY)
+    assert plans is not None and not reporter.errors
+    (warning,) = reporter.warnings
+    assert warning.code == "W0650"
+    assert warning.message.startswith("the team's hand-overs were not model-checked: spin "
+                                      "refused the model: spin: preprocessing failed")
