@@ -85,8 +85,8 @@ class RobotProgram:
     def serve(self):
         out = [f"    void {PREFIX}serve() {{", "        StartConnection();",
                f"        {PREFIX}tick = {PREFIX}tick + 1;",
-               f"        boolean again = {PREFIX}tick >= {RETRANSMIT_TICKS};",
-               "        if (again) {", f"            {PREFIX}tick = 0;", "        }"]
+               f"        boolean {PREFIX}again = {PREFIX}tick >= {RETRANSMIT_TICKS};",
+               f"        if ({PREFIX}again) {{", f"            {PREFIX}tick = 0;", "        }"]
         for goal, (_, _, plan) in enumerate(self.plans.goals, 1):
             for h in received(plan, self.robot):
                 name = handover_name(goal, h)
@@ -119,7 +119,7 @@ class RobotProgram:
     def _outstanding(self, name, goal, receiver, state):
         return [f"        while (ReceivedMessage({self.message(name, goal, ack=True)})) {{",
                 f"            {state} = 2;", "        }",
-                f"        if (again && {state} == 1) {{",
+                f"        if ({PREFIX}again && {state} == 1) {{",
                 f"            Publish({self.to(receiver)}, {self.message(name, goal)});",
                 "        }"]
 
@@ -166,10 +166,11 @@ class RobotProgram:
         return out + ["    }"]
 
     def fail(self, goal):
-        out = [f"    void {PREFIX}fail_{goal}(string step) {{",
+        # (generated names only: a script's own variable may be called anything else)
+        out = [f"    void {PREFIX}fail_{goal}(string {PREFIX}step) {{",
                f"        {PREFIX}failed_{goal} = true;"]
         if self.logs:
-            out.append(f'        Log("colc team: " + step + " failed; goal {goal} given up, '
+            out.append(f'        Log("colc team: " + {PREFIX}step + " failed; goal {goal} given up, '
                        f'telling {", ".join(self.mates) or "no one"}");')
         for mate in self.mates:
             out += [f"        {PREFIX}told_{goal}_{mate} = 1;",

@@ -758,8 +758,8 @@ def colc_team_serve():
     global colc_team_told_1_ShieldBot1
     StartConnection()
     colc_team_tick = _wrap(colc_team_tick + 1)
-    again = colc_team_tick >= 10
-    if again:
+    colc_team_again = colc_team_tick >= 10
+    if colc_team_again:
         colc_team_tick = 0
     while ReceivedMessage("g1handover1#" + str(colc_team_round_1)):
         colc_team_got_1_1 = True
@@ -774,7 +774,7 @@ def colc_team_serve():
         Publish("colc/relay/shieldbot1", "g1fail:ShieldBot1:EV3_1#" + str(_wrap(colc_team_round_1 - 1)) + "ok")
     while ReceivedMessage("g1fail:EV3_1:ShieldBot1#" + str(colc_team_round_1) + "ok"):
         colc_team_told_1_ShieldBot1 = 2
-    if again and colc_team_told_1_ShieldBot1 == 1:
+    if colc_team_again and colc_team_told_1_ShieldBot1 == 1:
         Publish("colc/relay/shieldbot1", "g1fail:EV3_1:ShieldBot1#" + str(colc_team_round_1))
 
 
@@ -820,10 +820,10 @@ def colc_team_finish_1():
         colc_team_serve()
 
 
-def colc_team_fail_1(step):
+def colc_team_fail_1(colc_team_step):
     global colc_team_failed_1, colc_team_told_1_ShieldBot1
     colc_team_failed_1 = True
-    Log("colc team: " + step + " failed; goal 1 given up, telling ShieldBot1")
+    Log("colc team: " + colc_team_step + " failed; goal 1 given up, telling ShieldBot1")
     colc_team_told_1_ShieldBot1 = 1
     Publish("colc/relay/shieldbot1", "g1fail:EV3_1:ShieldBot1#" + str(colc_team_round_1))
     colc_team_finish_1()

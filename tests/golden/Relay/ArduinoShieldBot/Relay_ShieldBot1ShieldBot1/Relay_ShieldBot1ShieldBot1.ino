@@ -80,7 +80,7 @@ void colc_team_connect();
 void colc_team_serve();
 void colc_team_achieve_1();
 void colc_team_finish_1();
-void colc_team_fail_1(String step);
+void colc_team_fail_1(String colc_team_step);
 void colc_team_stop_1();
 
 #line 64 "<colc-library>/ArduinoShieldBot.xml"
@@ -849,14 +849,14 @@ void colc_team_connect() {
 void colc_team_serve() {
     StartConnection();
     colc_team_tick += 1;
-    bool again = colc_team_tick >= 10;
-    if (again) {
+    bool colc_team_again = colc_team_tick >= 10;
+    if (colc_team_again) {
         colc_team_tick = 0;
     }
     while (ReceivedMessage(String("g1handover1#") + colc_team_round_1 + "ok")) {
         colc_team_sent_1_1 = 2;
     }
-    if (again && colc_team_sent_1_1 == 1) {
+    if (colc_team_again && colc_team_sent_1_1 == 1) {
         Publish("colc/relay/ev3_1", String("g1handover1#") + colc_team_round_1);
     }
     while (ReceivedMessage(String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1)) {
@@ -870,7 +870,7 @@ void colc_team_serve() {
     while (ReceivedMessage(String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1 + "ok")) {
         colc_team_told_1_EV3_1 = 2;
     }
-    if (again && colc_team_told_1_EV3_1 == 1) {
+    if (colc_team_again && colc_team_told_1_EV3_1 == 1) {
         Publish("colc/relay/ev3_1", String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1);
     }
 }
@@ -913,9 +913,9 @@ void colc_team_finish_1() {
     }
 }
 
-void colc_team_fail_1(String step) {
+void colc_team_fail_1(String colc_team_step) {
     colc_team_failed_1 = true;
-    Log(colcJoin(F("colc team: "), colcJoin(step, F(" failed; goal 1 given up, telling EV3_1"))));
+    Log(colcJoin(F("colc team: "), colcJoin(colc_team_step, F(" failed; goal 1 given up, telling EV3_1"))));
     colc_team_told_1_EV3_1 = 1;
     Publish("colc/relay/ev3_1", String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1);
     colc_team_finish_1();
