@@ -22,9 +22,10 @@ from commonlang.cli.options import add_config_path_option, add_duration_option, 
 
 # what a run prints to stdout; --trace FILE gets every source
 _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
-# and in a fleet's merged trace (`world`: contacts in an arena; `net`, the
-# connections, with --show-protocol)
-_FLEET_SHOWN = ("send", "receive", "lost", "world")
+# and in a fleet's merged trace (`world`: contacts in an arena; `team`: what a
+# team's hand-over messages mean, sim/handover_trace.py; `net`, the connections,
+# with --show-protocol)
+_FLEET_SHOWN = ("send", "receive", "lost", "world", "team")
 
 
 def register(sub):

@@ -16,6 +16,9 @@ def test_the_relay_hands_the_cup_on_through_the_broker(tmp_path):
     done = run_colc("sim", RELAY, "--fleet", "--duration", "5s", "--trace", trace,
                     timeout=300)
     assert done.returncode == 0, done.stderr
+    # colc sim prints what the hand-over messages mean with the rest
+    assert " Relay_EV3_1/EV3_1 team handover g1handover1#1 received from " \
+        "Relay_ShieldBot1/ShieldBot1\n" in done.stdout
     events = [line.split(" ", 2) for line in trace.read_text().splitlines()
               if not line.startswith("#")]
 
