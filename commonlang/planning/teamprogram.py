@@ -170,8 +170,9 @@ class RobotProgram:
         out = [f"    void {PREFIX}fail_{goal}(string {PREFIX}step) {{",
                f"        {PREFIX}failed_{goal} = true;"]
         if self.logs:
-            out.append(f'        Log("colc team: " + {PREFIX}step + " failed; goal {goal} given up, '
-                       f'telling {", ".join(self.mates) or "no one"}");')
+            told = ", ".join(self.mates) or "no one"
+            out.append(f'        Log("colc team: " + {PREFIX}step + " failed; goal {goal} '
+                       f'given up, telling {told}");')
         for mate in self.mates:
             out += [f"        {PREFIX}told_{goal}_{mate} = 1;",
                     f"        Publish({self.to(mate)}, "

@@ -3,9 +3,14 @@
 saying what it means there, so a run's hand-overs can be read without counting
 copies by hand:
 
-    2166.785 Relay_EV3_1/EV3_1 team handover g1handover1#1 received from Relay_ShieldBot1/ShieldBot1
-    3436.041 Relay_EV3_1/EV3_1 team handover g1handover1#1 duplicate from Relay_ShieldBot1/ShieldBot1 (copy 2)
-    4591.600 Relay_ShieldBot1/ShieldBot1 team handover g1handover1#1 acknowledged by Relay_EV3_1/EV3_1
+    2166.785 Relay_EV3_1/EV3_1 team handover g1handover1#1 received from
+             Relay_ShieldBot1/ShieldBot1
+    3436.041 Relay_EV3_1/EV3_1 team handover g1handover1#1 duplicate from
+             Relay_ShieldBot1/ShieldBot1 (copy 2)
+    4591.600 Relay_ShieldBot1/ShieldBot1 team handover g1handover1#1 acknowledged by
+             Relay_EV3_1/EV3_1
+
+(one line each in the trace).
 
 A sender's copies after its first are `retransmitted`, a receiver's answers
 after its first `re-acknowledged`; a failure message is a `team failure` event.

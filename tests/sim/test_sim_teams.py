@@ -56,15 +56,20 @@ def test_crossing_hand_overs_deliver_both_items(tmp_path):
         # hall 0, kitchen 1, office 2, cup 3, book 4 (the world's objects but robots)
         assert run.calls("ShieldBot1")[-1] == "PutDown 4 0", run.calls("ShieldBot1")
         assert run.calls("EV3_1")[-1] == "PutDown 3 2", run.calls("EV3_1")
-        for robot, mate in (("ShieldBot1", "EV3_1"), ("EV3_1", "ShieldBot1")):
-            # each waited for the other's item and took it only once it was there
-            got = run.first(robot, "team", "handover g1handover")
-            sent = [line for _, line in run.lines(robot, "team") if " sent on " in line]
-            received = [line for _, line in run.lines(robot, "team")
-                        if " received from " in line]
-            assert len(sent) == 1 and len(received) == 1, run.lines(robot, "team")
-            assert any(" acknowledged by " in line for _, line in run.lines(robot, "team"))
-            assert got is not None
+        for robot, mate, take in (("ShieldBot1", "EV3_1", "PickUp 4 1"),
+                                  ("EV3_1", "ShieldBot1", "PickUp 3 1")):
+            team = [line for _, line in run.lines(robot, "team")]
+            # one hand-over each way: sent once, received once from the mate (later
+            # copies are retransmissions and duplicates), acknowledged
+            assert sum(" sent on " in line for line in team) == 1, team
+            received = [line for line in team if " received from " in line]
+            assert received == [received[0]] and \
+                received[0].endswith(f" received from Crossing_{mate}/{mate}"), team
+            assert any(line.endswith(f" acknowledged by Crossing_{mate}/{mate}")
+                       for line in team), team
+            # and the robot took the mate's item only once it had the hand-over
+            got = run.first(robot, "team", received[0])
+            assert got < run.first(robot, "meta", take)
 
 
 # The Relay at 50 % loss on every hop (a message gets through one time in four):
