@@ -16,6 +16,7 @@ MAX_LOSS = 2                    # messages the liveness check lets the network l
 MAX_FAILURES = 1                # steps that can fail (a GoTo that bumps) and do
 PROTOCOL = "current"          # promela.PROTOCOLS; "answer-once" only in tests
 TRACE_LINES = 40                # the counterexample's lines shown at most
+NOTE_INDENT = " " * 16          # its lines under the note's text ("      = note: ")
 
 
 @dataclass(frozen=True)
@@ -56,8 +57,8 @@ def model_check(plan, goal, statement, reporter, file) -> ModelCheck:
         reporter.error("SPIN refutes this goal's team split: "
                        f"{_meaning(refutation)} ({refutation.problem})",
                        file, statement.line, statement.col, len("achieve"),
-                       notes=["the counterexample, SPIN's run of the robots' programs:\n"
-                              + "\n".join(f"  {line}" for line in trace),
+                       notes=["the counterexample, SPIN's run of the robots' programs:"
+                              + "".join(f"\n{NOTE_INDENT}{line}" for line in trace),
                               "see docs/language.md#teams"], code="E0650")
     return ModelCheck(True, refutation is None, result.states, len(model.facts),
                       model=model.text)

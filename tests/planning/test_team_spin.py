@@ -113,8 +113,8 @@ def test_a_refuted_split_is_an_error_at_its_achieve_with_the_counterexample(monk
     assert (error.line, error.col) == (line, text.splitlines()[line - 1].index("achieve") + 1)
     counterexample = error.notes[0].splitlines()
     assert counterexample[0] == "the counterexample, SPIN's run of the robots' programs:"
-    assert "  ShieldBot1 PutDown(cup, kitchen)" in counterexample
-    assert "  then, over and over:" in counterexample
+    assert " " * 16 + "ShieldBot1 PutDown(cup, kitchen)" in counterexample
+    assert " " * 16 + "then, over and over:" in counterexample
     assert error.notes[1] == "see docs/language.md#teams"
 
 
