@@ -188,6 +188,22 @@ class Function:
 
 
 @dataclass
+class GoalRuntime(Function):
+    """A function the back end writes itself: the robot's goals (docs/language.md
+    §14). `part` 'achieve' runs goal N's plan, watches it and replans (returns
+    whether the goal holds); 'observe' sets what the robot believes of fact N. The
+    first one a writer meets also brings the tables and the search they share.
+    `tables` is a planning.goal_tables.GoalTables (the same for every target of a
+    script); `act` and `say` are the final names of the generated functions that
+    call an action's metamethod and Log."""
+
+    tables: object = None
+    part: str = "achieve"
+    act: str = ""
+    say: str = ""
+
+
+@dataclass
 class Program:
     """One script for one target pair."""
 

@@ -107,8 +107,15 @@ class Lowering:
         self.script_globals = {self.names[g.symbol] for g in self.script.script.globals
                                if g.symbol is not None}
         self.temporaries_avoid = self.local_taken | self.global_names
+        # goals (planning/onboard.py): the back end writes these members itself
+        hooks = getattr(script, "goal_hooks", None)
+        parts = dict(hooks.parts) if hooks is not None else {}
         for name, method in bodies.items():
-            functions[name] = self._semantics(self._function(method))
+            function = self._function(method)
+            if name in parts:
+                functions[name] = self._goal_runtime(function, hooks, parts[name])
+            else:
+                functions[name] = self._semantics(function)
         globals_ = [ir.Declare(self.names[g.symbol], g.type,
                                self._expr(g.init) if g.init is not None
                                else ir.Const(g.type, DEFAULTS[g.type]), g.line)
@@ -125,6 +132,13 @@ class Lowering:
             parameters=self._parameters(), helpers=helpers,
             metamethods=metamethods, globals=globals_, setup=setup, loop=loop,
             functions=list(functions.values()), runtime=self.runtime, fault=self.fault)
+
+    def _goal_runtime(self, function, hooks, part):
+        """A generated goal member as the ir.GoalRuntime its back end writes."""
+        say = self.method_names.get(hooks.say, "") if hooks.tables.log else ""
+        return ir.GoalRuntime(function.name, function.return_type, function.params, [],
+                              function.line, [], tables=hooks.tables, part=part,
+                              act=self.method_names[hooks.act], say=say)
 
     def _semantics(self, function):
         """What the target's own semantics leave to lowering

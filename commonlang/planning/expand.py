@@ -20,6 +20,7 @@ from commonlang.frontend import syntax as s
 from commonlang.planning import onboard
 from commonlang.planning.domain import check_fact, check_world, fact_text, ground, script_domain
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals
+from commonlang.planning.goal_tables import flash_needed, goal_tables, ram_needed
 from commonlang.planning.solve import solve, unreachable
 
 
@@ -33,9 +34,12 @@ class ScriptPlans:
     grounded: object
     goals: list = field(default_factory=list)      # onboard.GoalCode
     goal_text: dict = field(default_factory=dict)  # number -> the goal as written
+    tables: object = None                          # goal_tables.GoalTables
     depth: int = 0
+    flash: tuple = (0, "")
     ram: tuple = (0, "")
     board_ram: dict = field(default_factory=dict)  # kind -> (board, bytes) checked
+    board_flash: dict = field(default_factory=dict)  # kind -> (board, bytes) checked
 
 
 
@@ -158,8 +162,12 @@ def _plan_script(program, script, statements, robots, reporter):
         plans.goal_text[number] = " && ".join(fact_text(f) for f in sorted(goal))
         statement.number = number
         state = plan.end
-    plans.depth = onboard.search_depth(plans.goals, grounded)
-    plans.ram = onboard.ram_needed(grounded, plans.depth)
+    forget = {name: action.forget_ms for name, (_, action) in domain.actions.items()}
+    plans.tables = goal_tables(grounded, world.initial, plans.goals, list(world.objects),
+                               _log_available(program, robots, script), forget)
+    plans.depth = plans.tables.depth
+    plans.flash = flash_needed(plans.tables)
+    plans.ram = ram_needed(plans.tables)
     _check_memory(script, robots, plans, world, reporter, file)
     return plans
 
@@ -184,9 +192,8 @@ def _board_memory(target_name, board):
 
 
 def _check_memory(script, robots, plans, world, reporter, file):
-    """The on-board search must fit a board's RAM with room for the rest of the
-    program: it may take at most half of it."""
-    needed, how = plans.ram
+    """The robot's goal tables and search must fit a board's flash and RAM with room
+    for the rest of the program: they may take at most half of each."""
     for pair in script.targets:
         robot = robots[(pair.kind, pair.config)]
         board = robot.kind.board
@@ -195,14 +202,21 @@ def _check_memory(script, robots, plans, world, reporter, file):
         memory = _board_memory(robot.kind.target, board)
         if memory is None:      # the deployer cannot size it (e.g. no core installed)
             continue
-        ram = memory[1]
+        flash, ram = memory
         plans.board_ram[robot.kind.name] = (board, ram)
-        if needed > ram // 2:
-            reporter.error(f"replanning on the robot needs about {needed} bytes of RAM, "
-                           f"more than half of the {ram} bytes of board '{board}' "
-                           f"({robot.kind.name})", file, world.line, world.col,
-                           len("world"), notes=[how, "declare fewer objects, or facts "
-                                                "that change, in the world block"], code="E0603")
+        plans.board_flash[robot.kind.name] = (board, flash)
+        for what, (needed, how), size in (("flash", plans.flash, flash),
+                                          ("RAM", plans.ram, ram)):
+            if not size or needed <= size // 2:
+                continue
+            reporter.error(f"the goals' tables and replanning on the robot need about "
+                           f"{needed} bytes of {what}, more than half of the {size} bytes "
+                           f"of board '{board}' ({robot.kind.name})", file, world.line,
+                           world.col, len("world"),
+                           notes=[how, "declare fewer objects or fewer goals, or build for "
+                                  "a bigger board (e.g. <board>mega2560</board> in the "
+                                  "robot kind, or -b mega2560)",
+                                  "docs/language.md#14-goals-and-tasks"], code="E0603")
 
 
 def _log_available(program, robots, script) -> bool:
@@ -214,32 +228,34 @@ def _log_available(program, robots, script) -> bool:
 
 
 def _expand(program, script, plans, statements, robots) -> dict:
-    """Add the generated members to the script; returns statement -> replacement."""
+    """Add the generated members to the script and hand it the goal tables (each
+    back end writes the replanning from them); returns statement -> replacement."""
     from commonlang.frontend.parser import parse
     from commonlang.frontend.source import SourceFile
 
-    text = onboard.members(plans.grounded, plans.world.initial, plans.goals,
-                           _log_available(program, robots, script), plans.depth)
-    body = "script Plans targets (A, B) {\n" + text + "}\nmetamethodscollection {\n}\n"
+    body = ("script Plans targets (A, B) {\n" + onboard.members(plans.tables) +
+            "}\nmetamethodscollection {\n}\n")
     generated = parse(SourceFile(program.file, body)).scripts[0]
     world = script.worlds[0]
-    for node in generated.globals + generated.methods:
+    for node in generated.methods:
         place(node, world.line, world.col)
         node.generated = True
-    script.globals.extend(generated.globals)
     script.methods.extend(generated.methods)
-    names = onboard.fact_names(plans.grounded.dynamic)
+    script.goal_hooks = onboard.GoalHooks(plans.tables)
+    fact_number = {fact: i for i, fact in enumerate(plans.grounded.dynamic)}
     replacements = {}
     for statement in statements:
+        line, col = statement.line, statement.col
         if isinstance(statement, s.Achieve) and getattr(statement, "number", None):
-            line, col = statement.line, statement.col
-            call = s.Call(line, col, f"{onboard.PREFIX}achieve_{statement.number}", [])
-            replacements[statement] = s.CallStmt(line, col, call)
-            replacements[statement].generated = True
-        elif isinstance(statement, s.Observe) and getattr(statement, "ground", None):
-            line, col = statement.line, statement.col
-            value = s.BoolLiteral(line, col, statement.holds)
-            replacements[statement] = s.Assign(line, col, names[statement.ground], "=", value)
-            replacements[statement].generated = True
+            call = s.Call(line, col, onboard.ACHIEVE, [s.IntLiteral(line, col,
+                                                                    statement.number)])
+        elif isinstance(statement, s.Observe) and \
+                getattr(statement, "ground", None) in fact_number:
+            call = s.Call(line, col, onboard.OBSERVE,
+                          [s.IntLiteral(line, col, fact_number[statement.ground]),
+                           s.BoolLiteral(line, col, statement.holds)])
+        else:
+            continue
+        replacements[statement] = s.CallStmt(line, col, call)
+        replacements[statement].generated = True
     return replacements
-

@@ -25,6 +25,17 @@ def _fact_use(element) -> FactUse:
     return FactUse(found.group(1), args)
 
 
+_UNIT_MS = {"ms": 1, "s": 1000, "min": 60000}
+
+
+def _milliseconds(text) -> int:
+    """A forget-after duration (the schema has checked its shape) in ms; 0 without."""
+    if not text:
+        return 0
+    found = re.fullmatch(r"(\d+)(ms|s|min)", text)
+    return int(found.group(1)) * _UNIT_MS[found.group(2)]
+
+
 def read_action(element, impl, path) -> ActionDecl:
     """The <action> of a <metamethod> element."""
     action = element.find("action")
@@ -42,7 +53,8 @@ def read_action(element, impl, path) -> ActionDecl:
                       tuple(u for u, _ in uses["del"]), tuple(u for u, _ in fail["add"]),
                       tuple(u for u, _ in fail["del"]), int(action.get("cost", "1")),
                       action.get("can-fail", "false") in ("true", "1"), str(path),
-                      action.sourceline)
+                      action.sourceline,
+                      _milliseconds(failure.get("forget-after")) if failure is not None else 0)
     # where each fact is written, for the checks
     object.__setattr__(decl, "_lines", {id(u): line for group in (uses, fail)
                                         for pairs in group.values() for u, line in pairs})

@@ -93,10 +93,12 @@ class ActionDecl:
     can_fail: bool = False
     file: str = ""
     line: int = 0
+    forget_ms: int = 0          # what a failure taught expires after this (0: never)
 
     def same_as(self, other) -> bool:
         """Whether two kinds declare the same action (where it is written aside)."""
-        keys = ("pre", "add", "delete", "fail_add", "fail_delete", "cost", "can_fail")
+        keys = ("pre", "add", "delete", "fail_add", "fail_delete", "cost", "can_fail",
+                "forget_ms")
         return all(getattr(self, k) == getattr(other, k) for k in keys)
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from commonlang.backends.cpp import goal_runtime
 from commonlang.backends.cpp.printable import printing_body
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
@@ -44,6 +45,8 @@ class CppWriter(Writer):
         # metamethod -> indexes of the string parameters it takes as Printable
         # (printable.py): the template adds the join helpers when there are any
         self.printable = printable or {}
+        # the goal tables and search come with the first goal member written
+        self.goal_runtime_written = False
 
     def control_escape(self, code):
         return f"\\{code:03o}"   # octal: never swallows the next character
@@ -252,6 +255,9 @@ class CppWriter(Writer):
                 "(docs/language.md#loop-and-setup)"]
 
     def function(self, fn: ir.Function) -> str:
+        if isinstance(fn, ir.GoalRuntime):
+            first, self.goal_runtime_written = not self.goal_runtime_written, True
+            return goal_runtime.function_text(fn, first)
         lines = [f"{self.signature(fn.name, fn.return_type, fn.params)} {{"]
         lines.extend(self.block(fn.body, 1))
         lines.append("}")

@@ -9,6 +9,7 @@ since Python's `//` and `%` round toward minus infinity.
 
 from __future__ import annotations
 
+from commonlang.backends.python import goal_runtime
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
 
@@ -165,6 +166,10 @@ class PythonWriter(Writer):
 
     def function(self, fn: ir.Function, prologue=None) -> str:
         """A def; `prologue` is native code (already indented) run before the body."""
+        if isinstance(fn, ir.GoalRuntime):
+            first = not getattr(self, "goal_runtime_written", False)
+            self.goal_runtime_written = True
+            return goal_runtime.function_text(fn, first)
         lines = [f"def {fn.name}({', '.join(n for n, _ in fn.params)}):"]
         if fn.globals_written:
             # one `global` statement per line of at most about 100 characters, so a

@@ -1,0 +1,176 @@
+"""The grounded domain and the compile-time plans of a script as tables: what each
+back end writes its on-board replanning from (C++: bit sets and tables in flash,
+Python: ints as bit sets), so that every robot runs the same algorithm on the same
+data and chooses the same plan.
+
+Facts are numbered in the order of `Grounded.dynamic` (static facts are decided at
+compile time and left out); actions in the order of `Grounded.actions`. Each goal
+carries its plan and, for each position j of the plan, what must hold for the rest
+of the plan (steps j..n) to reach the goal: its regression, `need[j]`. Execution
+monitoring is a test of those sets against what the robot believes, and a replan
+is a search for the shortest way to any of them (on_board_search below).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from commonlang.planning.domain import fact_text
+
+# how often one goal may fail before the robot gives it up
+FAILURE_LIMIT = 8
+# learnt facts the robot remembers at once (with the time each expires)
+LEARNT_SLOTS = 8
+
+
+@dataclass(frozen=True)
+class TableAction:
+    metamethod: int             # index into GoalTables.metamethods
+    args: tuple                 # the object numbers passed
+    text: str                   # GoTo(hall, kitchen)
+    pre: tuple                  # fact numbers (dynamic facts only), ascending
+    add: tuple
+    delete: tuple               # what it makes false and does not make true again
+    fail_add: tuple = ()
+    fail_delete: tuple = ()
+    can_fail: bool = False
+    forget_ms: int = 0          # learnt facts expire after this long (0: never)
+
+
+@dataclass(frozen=True)
+class TableGoal:
+    number: int
+    facts: tuple                # fact numbers to make true
+    plan: tuple                 # action numbers, the compile-time plan
+    need: tuple                 # per position 0..len(plan): fact numbers (regression)
+
+
+@dataclass(frozen=True)
+class GoalTables:
+    """What a back end needs to write the robot's replanning."""
+
+    facts: tuple                # fact texts, `placed(cup, office)`
+    initial: tuple              # fact numbers that hold at the start
+    objects: tuple              # object names, by number
+    metamethods: tuple          # (name, arity, returns a boolean)
+    actions: tuple              # TableAction
+    goals: tuple                # TableGoal
+    depth: int                  # the longest replan (bridge) the search looks for
+    nodes: int                  # the most search nodes one replan may visit
+    log: bool                   # the robots have Log(string): the runtime reports
+
+    @property
+    def arity(self) -> int:
+        return max((a for _, a, _ in self.metamethods), default=0)
+
+    @property
+    def longest_plan(self) -> int:
+        return max((len(g.plan) for g in self.goals), default=0)
+
+    @property
+    def fact_bytes(self) -> int:
+        return max(1, (len(self.facts) + 7) // 8)
+
+
+def search_limits(actions, goals) -> tuple:
+    """(depth, nodes) of the on-board search, from the domain: a detour as long as
+    the longest compile-time plan (at least four steps: round a blocked way on a
+    grid), never more steps than there are actions; and every action tried at every
+    depth of such a detour eight times over."""
+    longest = max((len(g.plan) for g in goals), default=0)
+    depth = max(1, min(max(4, longest), len(actions)))
+    return depth, max(1000, 8 * len(actions) * depth)
+
+
+def regression(plan, goal, actions) -> tuple:
+    """need[j] for j = 0..len(plan): the facts that must hold before step j so that
+    steps j.. reach the goal (STRIPS regression; sound because every precondition is
+    positive and the plan was validated)."""
+    need = [frozenset(goal)]
+    for index in reversed(plan):
+        action = actions[index]
+        need.append(frozenset(action.pre) | (need[-1] - set(action.add)))
+    return tuple(tuple(sorted(n)) for n in reversed(need))
+
+
+def goal_tables(grounded, initial, goals, objects, log, forget=None) -> GoalTables:
+    """The tables of a script's planned goals (expand.ScriptPlans' grounded domain
+    and onboard.GoalCode list); `forget`: metamethod -> ms its learnt facts last."""
+    forget = forget or {}
+    number = {fact: i for i, fact in enumerate(grounded.dynamic)}
+    names = sorted({a.metamethod for a in grounded.actions})
+    meta_index = {name: i for i, name in enumerate(names)}
+    arity, returns = {}, {}
+    for a in grounded.actions:
+        arity[a.metamethod] = len(a.numbers)
+        returns[a.metamethod] = a.returns == "boolean"
+
+    def facts(group):
+        return tuple(sorted(number[f] for f in group if f in number))
+
+    actions = []
+    for a in grounded.actions:
+        actions.append(TableAction(
+            meta_index[a.metamethod], tuple(a.numbers), a.text, facts(a.pre), facts(a.add),
+            facts(a.delete - a.add), facts(a.fail_add),
+            facts(a.fail_delete - a.fail_add), a.can_fail, forget.get(a.metamethod, 0)))
+    position = {a.index: i for i, a in enumerate(grounded.actions)}
+    table_goals = []
+    for goal in goals:
+        plan = tuple(position[step.index] for step in goal.plan.steps)
+        wanted = facts(goal.goal)
+        table_goals.append(TableGoal(goal.number, wanted, plan,
+                                     regression(plan, wanted, actions)))
+    depth, nodes = search_limits(actions, table_goals)
+    return GoalTables(
+        tuple(fact_text(f) for f in grounded.dynamic), facts(initial), tuple(objects),
+        tuple((n, arity[n], returns[n]) for n in names), tuple(actions), tuple(table_goals),
+        depth, nodes, log)
+
+
+# ----- what the tables cost on the robot -------------------------------------------
+
+# the search and the executor as avr-gcc -Os compiles them (measured on the Uno with
+# bench/bench_planning.py: the code without tables), and the log text on top
+_CODE_FLASH = 2600
+_LOG_FLASH = 900
+
+
+def _fact_width(tables) -> int:
+    return 1 if len(tables.facts) < 256 else 2
+
+
+def flash_needed(tables) -> tuple:
+    """(bytes, how they add up) of flash the goal tables and the search take on an
+    AVR (an upper estimate)."""
+    width = _fact_width(tables)
+    lists = sum(len(a.pre) + len(a.add) + len(a.delete) + len(a.fail_add) +
+                len(a.fail_delete) + 5 for a in tables.actions) * width
+    calls = len(tables.actions) * (1 + tables.arity) + len(tables.actions) * 2
+    goals = sum(len(g.facts) + 2 * len(g.plan) + sum(len(n) + 1 for n in g.need) +
+                8 for g in tables.goals) * width
+    names = 0
+    if tables.log:
+        names = sum(len(o) + 1 for o in tables.objects) + \
+            sum(len(n) + 1 for n, _, _ in tables.metamethods) + _LOG_FLASH
+    total = lists + calls + goals + names + _CODE_FLASH
+    return total, (f"{len(tables.actions)} actions x their fact lists and calls: "
+                   f"{lists + calls} B, {len(tables.goals)} goal(s) with plans and "
+                   f"regressions: {goals} B, names and log text: {names} B, the search's "
+                   f"code: {_CODE_FLASH} B")
+
+
+def ram_needed(tables) -> tuple:
+    """(bytes, how they add up) of RAM the robot's replanning takes on an AVR: the
+    believed state, one state per search level, the search's and the detour's action
+    numbers, the learnt facts with their expiry times."""
+    state = tables.fact_bytes
+    levels = (tables.depth + 1) * state
+    numbers = tables.depth * 2 * 2
+    learnt = LEARNT_SLOTS * (2 + 4)
+    frames = 48             # the executor's and the search's own frames
+    total = state * 2 + levels + numbers + learnt + frames
+    return total, (f"{len(tables.facts)} facts in {state} B, x2 for the state and a "
+                   f"scratch copy, {tables.depth + 1} search levels x {state} B, "
+                   f"{numbers} B of action numbers, {learnt} B of learnt facts, "
+                   f"{frames} B of stack")
