@@ -123,13 +123,15 @@ def script_text(plans, files, folder, name):
               f"search: {plan.search})"
         for step in plan.steps:
             yield f"({' '.join([step.metamethod.lower(), *(a.lower() for a in step.args)])})"
-    needed, how = plans.ram
+    tables = plans.tables
     yield ""
-    yield (f";; replanning on the robot: {len(plans.grounded.actions)} grounded actions over "
-           f"{len(plans.grounded.dynamic)} facts that change, plans of up to {plans.depth} "
-           f"steps")
-    board = "; ".join(f"{kind}: board {b} has {ram} bytes" for kind, (b, ram) in
-                      sorted(plans.board_ram.items()))
-    yield f";; RAM it needs on an 8-bit board: about {needed} bytes ({how})" + \
-          (f"; {board}" if board else "")
-
+    yield (f";; replanning on the robot: {len(tables.actions)} grounded actions over "
+           f"{len(tables.facts)} facts that change ({tables.fact_bytes} B as bits); a detour "
+           f"of up to {tables.depth} steps, at most {tables.nodes} search nodes (from the "
+           f"domain: the longest plan, the actions)")
+    for what, (needed, how), boards in (("flash", plans.flash, plans.board_flash),
+                                        ("RAM", plans.ram, plans.board_ram)):
+        board = "; ".join(f"{kind}: board {b} has {size} bytes" for kind, (b, size) in
+                          sorted(boards.items()))
+        yield (f";; {what} it needs on an 8-bit board: about {needed} bytes ({how})" +
+               (f"; {board}" if board else ""))

@@ -35,6 +35,7 @@ class TableAction:
     fail_delete: tuple = ()
     can_fail: bool = False
     forget_ms: int = 0          # learnt facts expire after this long (0: never)
+    key: int = -1               # the precondition the search tests first (-1: none)
 
 
 @dataclass(frozen=True)
@@ -56,6 +57,7 @@ class GoalTables:
     actions: tuple              # TableAction
     goals: tuple                # TableGoal
     depth: int                  # the longest replan (bridge) the search looks for
+    plan_max: int               # the longest plan the robot keeps (a repair + detour)
     nodes: int                  # the most search nodes one replan may visit
     log: bool                   # the robots have Log(string): the runtime reports
 
@@ -75,11 +77,42 @@ class GoalTables:
 def search_limits(actions, goals) -> tuple:
     """(depth, nodes) of the on-board search, from the domain: a detour as long as
     the longest compile-time plan (at least four steps: round a blocked way on a
-    grid), never more steps than there are actions; and every action tried at every
-    depth of such a detour eight times over."""
+    grid), never more steps than there are actions; and as many nodes as every
+    action tried eight times at each depth of such a detour. (The Uno visits about
+    3,000 nodes a second of a 20-object grid: bench/bench_planning.py.)"""
     longest = max((len(g.plan) for g in goals), default=0)
     depth = max(1, min(max(4, longest), len(actions)))
     return depth, max(1000, 8 * len(actions) * depth)
+
+
+def _keys(grounded, goals, number) -> dict:
+    """GroundAction index -> the fact number the search tests first: of its
+    preconditions the one true in the fewest states along the compile-time plans
+    (`at(room)` rather than `path(a, b)`), then in the fewest actions' preconditions,
+    then the lowest number; -1 without a precondition that changes."""
+    states = [frozenset(grounded_state) for grounded_state in _plan_states(goals)]
+    uses = {}
+    for a in grounded.actions:
+        for fact in a.pre:
+            uses[fact] = uses.get(fact, 0) + 1
+    keys = {}
+    for a in grounded.actions:
+        dynamic = [f for f in a.pre if f in number]
+        if not dynamic:
+            keys[a.index] = -1
+            continue
+        best = min(dynamic, key=lambda f: (sum(f in s for s in states), uses[f], number[f]))
+        keys[a.index] = number[best]
+    return keys
+
+
+def _plan_states(goals):
+    for goal in goals:
+        state = goal.plan.start
+        yield state
+        for step in goal.plan.steps:
+            state = step.apply(state)
+            yield state
 
 
 def regression(plan, goal, actions) -> tuple:
@@ -108,13 +141,24 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None) -> GoalTabl
     def facts(group):
         return tuple(sorted(number[f] for f in group if f in number))
 
+    # the table's order: by the fact the search tests first (so that the C++ search
+    # skips a group of actions at once), then as grounded; the search tries actions
+    # in this order on every robot
+    keys = _keys(grounded, goals, number)
+    ordered = sorted(grounded.actions, key=lambda a: (keys[a.index] < 0, keys[a.index],
+                                                      a.index))
     actions = []
-    for a in grounded.actions:
+    for a in ordered:
+        pre = facts(a.pre)
+        key = keys[a.index]
+        # the key first: the C++ search tests it and can stop there
+        pre = ((key,) + tuple(f for f in pre if f != key)) if key >= 0 else pre
         actions.append(TableAction(
-            meta_index[a.metamethod], tuple(a.numbers), a.text, facts(a.pre), facts(a.add),
+            meta_index[a.metamethod], tuple(a.numbers), a.text, pre, facts(a.add),
             facts(a.delete - a.add), facts(a.fail_add),
-            facts(a.fail_delete - a.fail_add), a.can_fail, forget.get(a.metamethod, 0)))
-    position = {a.index: i for i, a in enumerate(grounded.actions)}
+            facts(a.fail_delete - a.fail_add), a.can_fail, forget.get(a.metamethod, 0),
+            key))
+    position = {a.index: i for i, a in enumerate(ordered)}
     table_goals = []
     for goal in goals:
         plan = tuple(position[step.index] for step in goal.plan.steps)
@@ -125,15 +169,15 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None) -> GoalTabl
     return GoalTables(
         tuple(fact_text(f) for f in grounded.dynamic), facts(initial), tuple(objects),
         tuple((n, arity[n], returns[n]) for n in names), tuple(actions), tuple(table_goals),
-        depth, nodes, log)
+        depth, max((len(g.plan) for g in table_goals), default=0) + depth, nodes, log)
 
 
 # ----- what the tables cost on the robot -------------------------------------------
 
 # the search and the executor as avr-gcc -Os compiles them (measured on the Uno with
 # bench/bench_planning.py: the code without tables), and the log text on top
-_CODE_FLASH = 2600
-_LOG_FLASH = 900
+_CODE_FLASH = 3600
+_LOG_FLASH = 1800
 
 
 def _fact_width(tables) -> int:
@@ -166,7 +210,7 @@ def ram_needed(tables) -> tuple:
     numbers, the learnt facts with their expiry times."""
     state = tables.fact_bytes
     levels = (tables.depth + 1) * state
-    numbers = tables.depth * 2 * 2
+    numbers = tables.depth * 2 + tables.plan_max * 2
     learnt = LEARNT_SLOTS * (2 + 4)
     frames = 48             # the executor's and the search's own frames
     total = state * 2 + levels + numbers + learnt + frames

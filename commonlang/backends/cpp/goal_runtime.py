@@ -40,6 +40,15 @@ def _array(kind, name, values, progmem=True) -> list:
     return lines
 
 
+def _group_ends(actions) -> list:
+    ends, end = [0] * len(actions), len(actions)
+    for i in range(len(actions) - 1, -1, -1):
+        if actions[i].key < 0 or i + 1 == len(actions) or actions[i + 1].key != actions[i].key:
+            end = i + 1
+        ends[i] = end
+    return ends
+
+
 def _names(tables) -> tuple:
     """(chars, offsets): object names, then metamethod names, NUL-terminated."""
     chars, offsets = [], []
@@ -93,6 +102,7 @@ def shared(tables, act, say) -> str:
         f"const uint16_t COLC_ACTIONS = {len(tables.actions)};",
         f"const uint8_t COLC_ARITY = {tables.arity};",
         f"const uint8_t COLC_DEPTH = {tables.depth};",
+        f"const uint8_t COLC_PLAN_MAX = {tables.plan_max};",
         f"const uint32_t COLC_NODES = {tables.nodes};",
         f"const uint8_t COLC_FAILURES = {FAILURE_LIMIT};",
         f"const uint8_t COLC_LEARNT = {LEARNT_SLOTS};",
@@ -100,6 +110,9 @@ def shared(tables, act, say) -> str:
         "// true and false, each list as its length and its fact numbers",
         *_array("ColcFact", "colcActionFacts", facts),
         *_array("uint16_t", "colcActionAt", at),
+        "// per action: where the actions tested first by the same fact end (the tables",
+        "// are in that order: when it does not hold, none of them can run)",
+        *_array("uint16_t", "colcGroupEnd", _group_ends(tables.actions)),
         "// per action: its metamethod and the objects it passes",
         *_array(objects_t, "colcActionCall", calls),
         "// per metamethod: how long what its failure taught is believed (ms, 0: always)",
@@ -132,10 +145,13 @@ _CODE = r"""
 // the search: one state per level, the action to try next at each level, the path
 uint8_t colcLevels[COLC_DEPTH + 1][COLC_FACT_BYTES];
 uint16_t colcTried[COLC_DEPTH];
-uint16_t colcDetour[COLC_DEPTH];
+// the plan being run when it is not the compile-time one: the steps of that plan
+// that can still run, then a detour back onto it at position colcRejoinAt
+uint16_t colcDetour[COLC_PLAN_MAX];
 uint8_t colcDetourLength = 0;
 uint8_t colcDetourAt = 0;
 int16_t colcRejoinAt = -1;
+int16_t colcNext = 0;       // the compile-time plan's next step otherwise
 uint32_t colcVisited = 0;
 // what failures taught, and when it is forgotten
 ColcFact colcLearntFact[COLC_LEARNT];
@@ -190,6 +206,23 @@ static void colcSkip(uint16_t &at) {
 static bool colcApplicable(const uint8_t *state, uint16_t action) {
     uint16_t at = pgm_read_word(&colcActionAt[action]);
     return colcAllHold(state, colcActionFacts, at);
+}
+
+// the first action from `action` on that can run in `state` (COLC_ACTIONS: none)
+static uint16_t colcNextApplicable(const uint8_t *state, uint16_t action) {
+    while (action < COLC_ACTIONS) {
+        uint16_t at = pgm_read_word(&colcActionAt[action]);
+        ColcFact count = @READ_FACT@(&colcActionFacts[at]);
+        if (count && !colcHolds(state, @READ_FACT@(&colcActionFacts[at + 1]))) {
+            action = pgm_read_word(&colcGroupEnd[action]);
+            continue;
+        }
+        if (colcAllHold(state, colcActionFacts, at)) {
+            return action;
+        }
+        action++;
+    }
+    return action;
 }
 
 // what a successful call makes true and false, or (failed) what its failure taught
@@ -252,20 +285,23 @@ static bool colcOnPath(const uint8_t *state, uint8_t depth) {
     return false;
 }
 
-// iterative deepening from what the robot believes to any need of the goal's plan:
-// the shortest detour (in colcDetour), none, or a limit reached
-static uint8_t colcSearch(uint8_t goal) {
+// iterative deepening from colcLevels[0] to any need of the goal's plan: the
+// shortest detour, written after the `kept` steps of colcDetour; none; or a limit
+static uint8_t colcSearch(uint8_t goal, uint8_t kept) {
     colcVisited = 0;
-    for (uint8_t limit = 1; limit <= COLC_DEPTH; limit++) {
+    int16_t j = colcRejoin(colcLevels[0], goal);
+    if (j >= 0) {
+        colcDetourLength = kept;
+        colcRejoinAt = j;
+        return COLC_FOUND;
+    }
+    uint8_t deepest = COLC_PLAN_MAX - kept < COLC_DEPTH ? COLC_PLAN_MAX - kept : COLC_DEPTH;
+    for (uint8_t limit = 1; limit <= deepest; limit++) {
         bool cut = false;
         int16_t depth = 0;
-        memcpy(colcLevels[0], colcBelief, COLC_FACT_BYTES);
         colcTried[0] = 0;
         while (depth >= 0) {
-            uint16_t action = colcTried[depth];
-            while (action < COLC_ACTIONS && !colcApplicable(colcLevels[depth], action)) {
-                action++;
-            }
+            uint16_t action = colcNextApplicable(colcLevels[depth], colcTried[depth]);
             if (action == COLC_ACTIONS) {
                 depth--;
                 continue;
@@ -280,11 +316,10 @@ static uint8_t colcSearch(uint8_t goal) {
             if (++colcVisited > COLC_NODES) {
                 return COLC_LIMIT;
             }
-            colcDetour[depth] = action;
-            int16_t j = colcRejoin(child, goal);
+            colcDetour[kept + depth] = action;
+            j = colcRejoin(child, goal);
             if (j >= 0) {
-                colcDetourLength = depth + 1;
-                colcDetourAt = 0;
+                colcDetourLength = kept + depth + 1;
                 colcRejoinAt = j;
                 return COLC_FOUND;
             }
@@ -300,6 +335,48 @@ static uint8_t colcSearch(uint8_t goal) {
         }
     }
     return COLC_LIMIT;
+}
+
+// the steps of the plan being run that can still run, moved to the start of
+// colcDetour, and in colcLevels[0] the state they lead to; returns how many
+static uint8_t colcRunnable(uint8_t goal, uint16_t steps) {
+    uint8_t *state = colcLevels[0];
+    memcpy(state, colcBelief, COLC_FACT_BYTES);
+    uint8_t kept = 0;
+    int16_t from = colcNext;
+    if (colcDetourAt < colcDetourLength) {
+        for (uint8_t k = colcDetourAt; k < colcDetourLength; k++) {
+            uint16_t action = colcDetour[k];
+            if (!colcApplicable(state, action)) {
+                return kept;
+            }
+            colcApply(state, action, false);
+            colcDetour[kept++] = action;
+        }
+        from = colcRejoinAt;
+    }
+    for (int16_t j = from; j < (int16_t)steps && kept < COLC_PLAN_MAX; j++) {
+        uint16_t action = colcPlanStep(goal, j);
+        if (!colcApplicable(state, action)) {
+            return kept;
+        }
+        colcApply(state, action, false);
+        colcDetour[kept++] = action;
+    }
+    return kept;
+}
+
+// a new plan: the steps that can still run and a detour from where they lead back
+// onto the compile-time plan, else a detour from where the robot is
+static uint8_t colcReplan(uint8_t goal, uint16_t steps) {
+    uint8_t kept = colcRunnable(goal, steps);
+    uint8_t outcome = colcSearch(goal, kept);
+    if (outcome != COLC_FOUND && kept) {
+        memcpy(colcLevels[0], colcBelief, COLC_FACT_BYTES);
+        outcome = colcSearch(goal, 0);
+    }
+    colcDetourAt = 0;
+    return outcome;
 }
 
 static void colcForgetExpired() {
@@ -392,6 +469,7 @@ static bool colcAchieve(uint8_t goal) {
     uint16_t steps = pgm_read_word(&colcPlanAt[goal + 1]) - pgm_read_word(&colcPlanAt[goal]);
     colcDetourLength = 0;
     colcDetourAt = 0;
+    colcNext = 0;
     if (colcRejoin(colcBelief, goal) < (int16_t)steps) {
         colcSayPlan(goal, steps);
     }
@@ -409,8 +487,9 @@ static bool colcAchieve(uint8_t goal) {
             colcDetourLength = 0;
             colcDetourAt = 0;
             action = colcPlanStep(goal, j);
+            colcNext = j + 1;
         } else {
-            uint8_t outcome = colcSearch(goal);
+            uint8_t outcome = colcReplan(goal, steps);
             if (outcome != COLC_FOUND) {
                 colcSayGivenUp(goal, outcome);
                 return false;

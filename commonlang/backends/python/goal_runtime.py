@@ -42,7 +42,8 @@ def shared(tables, act, say) -> str:
     ]
     if uses_time:
         out.append("import time as _colc_time")
-    out += [f"_COLC_DEPTH = {tables.depth}", f"_COLC_NODES = {tables.nodes}",
+    out += [f"_COLC_DEPTH = {tables.depth}", f"_COLC_PLAN_MAX = {tables.plan_max}",
+            f"_COLC_NODES = {tables.nodes}",
             f"_COLC_FAILURES = {FAILURE_LIMIT}", f"_COLC_LEARNT = {LEARNT_SLOTS}"]
     out += _rows("_colc_pre", [hex(_mask(a.pre)) for a in actions], 6)
     out += _rows("_colc_add", [hex(_mask(a.add)) for a in actions], 6)
@@ -69,6 +70,8 @@ def shared(tables, act, say) -> str:
     out.append("_colc_learnt = []")
     out.append("# the detour being run: its actions, where in it, the plan position after")
     out.append("_colc_detour = [[], 0, -1]")
+    out.append("# the compile-time plan's next step otherwise")
+    out.append("_colc_next = [0]")
     code = _CODE.replace("@CALL@", f"{act}(*_colc_call[action])")
     now = "_colc_time.monotonic()" if uses_time else "0.0"
     code = code.replace("@NOW@", now)
@@ -103,14 +106,17 @@ def _colc_detour_holds(goal):
     return state & need == need
 
 
-def _colc_search(goal):
-    # iterative deepening from the belief to any need of the goal's plan: (0, the
+def _colc_search(goal, start, kept):
+    # iterative deepening from start to any need of the goal's plan: (0, kept + the
     # shortest detour, the plan position after it), (1,) nothing, (2,) a limit
+    j = _colc_rejoin(start, goal)
+    if j >= 0:
+        return (0, kept, j)
     visited = 0
     count = len(_colc_pre)
-    for limit in range(1, _COLC_DEPTH + 1):
+    for limit in range(1, min(_COLC_DEPTH, _COLC_PLAN_MAX - len(kept)) + 1):
         cut = False
-        levels = [_colc_belief]
+        levels = [start]
         tried = [0]
         path = []
         while levels:
@@ -134,7 +140,7 @@ def _colc_search(goal):
                 return (2,)
             j = _colc_rejoin(child, goal)
             if j >= 0:
-                return (0, path + [action], j)
+                return (0, kept + path + [action], j)
             if depth + 1 < limit:
                 levels.append(child)
                 tried.append(0)
@@ -144,6 +150,34 @@ def _colc_search(goal):
         if not cut:
             return (1,)
     return (2,)
+
+
+def _colc_runnable(goal):
+    # the steps of the plan being run that can still run, and the state they lead to
+    state = _colc_belief
+    kept = []
+    actions, at, rejoin = _colc_detour
+    plan = _colc_plans[goal]
+    rest = plan[_colc_next[0]:]
+    if at < len(actions):
+        rest = actions[at:] + list(plan[rejoin:])
+    for action in rest:
+        pre = _colc_pre[action]
+        if len(kept) >= _COLC_PLAN_MAX or state & pre != pre:
+            break
+        state = (state & ~_colc_del[action]) | _colc_add[action]
+        kept.append(action)
+    return state, kept
+
+
+def _colc_replan(goal):
+    # the steps that can still run and a detour from where they lead back onto the
+    # compile-time plan, else a detour from where the robot is
+    state, kept = _colc_runnable(goal)
+    found = _colc_search(goal, state, kept)
+    if found[0] != 0 and kept:
+        found = _colc_search(goal, _colc_belief, [])
+    return found
 
 
 def _colc_forget_expired():
@@ -210,6 +244,7 @@ def _colc_achieve(goal):
     steps = len(plan)
     detour = _colc_detour
     detour[0], detour[1], detour[2] = [], 0, -1
+    _colc_next[0] = 0
     if _colc_rejoin(_colc_belief, goal) < steps:
         _colc_say_plan(goal, plan)
     failures = 0
@@ -224,8 +259,9 @@ def _colc_achieve(goal):
         elif j >= 0:
             detour[0], detour[1], detour[2] = [], 0, -1
             action = plan[j]
+            _colc_next[0] = j + 1
         else:
-            found = _colc_search(goal)
+            found = _colc_replan(goal)
             if found[0] != 0:
                 _colc_say_given_up(goal, found[0])
                 return False
