@@ -81,7 +81,8 @@ def search_limits(actions, goals) -> tuple:
     action tried eight times at each depth of such a detour. (The Uno visits about
     3,000 nodes a second of a 20-object grid: bench/bench_planning.py.)"""
     longest = max((len(g.plan) for g in goals), default=0)
-    depth = max(1, min(max(4, longest), len(actions)))
+    # (at most 127: the robot keeps a detour and the plan after it in at most 255 steps)
+    depth = max(1, min(max(4, longest), len(actions), 127))
     return depth, max(1000, 8 * len(actions) * depth)
 
 
@@ -169,7 +170,8 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None) -> GoalTabl
     return GoalTables(
         tuple(fact_text(f) for f in grounded.dynamic), facts(initial), tuple(objects),
         tuple((n, arity[n], returns[n]) for n in names), tuple(actions), tuple(table_goals),
-        depth, max((len(g.plan) for g in table_goals), default=0) + depth, nodes, log)
+        depth, min(255, max((len(g.plan) for g in table_goals), default=0) + depth), nodes,
+        log)
 
 
 # ----- what the tables cost on the robot -------------------------------------------

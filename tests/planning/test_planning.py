@@ -14,7 +14,7 @@ from commonlang.diagnostics import CompileError, Reporter
 from commonlang.driver import CompileOptions, compile_file
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile, read_source
-from commonlang.planning import onboard
+from commonlang.planning import expand, goal_tables
 from commonlang.planning.expand import planned
 from commonlang.planning.solve import Plan, solve, validate
 from commonlang.robots.files import RobotFileError, read_kind, search_path
@@ -22,6 +22,31 @@ from commonlang.robots.files import RobotFileError, read_kind, search_path
 DELIVERY = ROOT / "examples" / "Delivery.commonlang"
 GOALS = ROOT / "tests" / "fixtures" / "goals"
 LIBRARY = SHIPPED_ROBOTS
+
+
+def grid_script(side, items, name="Big") -> str:
+    """A script over a side x side grid of rooms, ways both ways between neighbours,
+    and `items` items in the first rooms, the first brought to the far corner."""
+    rooms = [f"r{r}_{c}" for r in range(side) for c in range(side)]
+    things = [f"i{k}" for k in range(items)]
+    lines = [f"script {name} targets (ArduinoShieldBot, ShieldBot1) {{", "    world {",
+             f"        room {', '.join(rooms)};", f"        item {', '.join(things)};"]
+    for r in range(side):
+        for c in range(side):
+            for dr, dc in ((0, 1), (1, 0)):
+                if r + dr < side and c + dc < side:
+                    a, b = f"r{r}_{c}", f"r{r + dr}_{c + dc}"
+                    lines += [f"        path({a}, {b});", f"        path({b}, {a});"]
+    lines += ["        at(r0_0);", "        free();"]
+    lines += [f"        placed({it}, {rooms[k % len(rooms)]});" for k, it in enumerate(things)]
+    lines += ["    }", "    void loop() {",
+              f"        achieve placed(i0, r{side - 1}_{side - 1});", "        Idle(100);",
+              "    }", "}", "metamethodscollection {",
+              "    meta boolean GoTo(int origin, int destination);",
+              "    meta void PickUp(int item, int room);",
+              "    meta void PutDown(int item, int room);", "    meta void Idle(int time);",
+              "    meta void Log(string text);", "}"]
+    return "\n".join(lines) + "\n"
 
 
 def plans_of(path, config_paths=()):
@@ -122,34 +147,86 @@ def test_goal_words_stay_names_in_scripts_that_use_them():
     assert "colc_" not in python
 
 
-def test_achieve_becomes_calls_and_observe_an_assignment():
+def test_achieve_and_observe_become_calls_of_the_back_ends_goal_runtime():
     outputs = compile_file(GOALS / "Sensed.commonlang").outputs
     python = next(o.text for o in outputs if o.target.name == "python_ev3")
-    assert "colc_path_dock_bench = False\n    else:\n        colc_path_dock_bench = True\n" \
-           "    colc_achieve_1()" in python
-    # the compile-time plan, as ordinary calls with the objects' numbers
-    assert "on_plan = GoTo(0, 2)" in python and "PickUp(3, 2)" in python
-    # an observed fact can change, so the search and the guards read it
-    assert "on_plan = colc_at_dock and colc_path_dock_bench" in python
-    assert "if colc_at_dock and colc_path_dock_bench:" in python
+    sketch = next(o.text for o in outputs if o.target.name == "arduino")
+    plans = plans_of(GOALS / "Sensed.commonlang")["Sensed"]
+    fact = plans.tables.facts.index("path(dock, bench)")
+    assert f"colc_observe({fact}, False)\n    else:\n        colc_observe({fact}, True)\n" \
+           "    colc_achieve(1)" in python
+    assert f"colc_observe({fact}, false);" in sketch and "colc_achieve(1);" in sketch
+    # the replanning is each language's own: int bit sets in Python, tables in flash
+    # and a search without recursion in C++ (no CommonLang search is generated)
+    assert "def _colc_search(goal, start, kept):" in python
+    assert "const uint16_t colcPlanSteps[" in sketch and "PROGMEM" in sketch
+    assert "static uint8_t colcSearch(uint8_t goal, uint8_t kept)" in sketch
+    assert "colcSearch(" not in sketch[sketch.index("static uint8_t colcSearch"):].split(
+        "\n}\n")[0].split("{", 1)[1]
+    # the compile-time plan is in the tables, in the order the planner gave
+    first = plans.tables.goals[0].plan
+    assert [plans.tables.actions[a].text for a in first][:2] == ["GoTo(dock, bench)",
+                                                                  "PickUp(box, bench)"]
 
 
-def test_a_search_too_big_for_the_board_is_an_error_that_says_what_it_needs(monkeypatch):
-    monkeypatch.setattr(onboard, "ram_needed", lambda grounded, depth: (1500, "how it adds up"))
+def test_too_big_for_the_board_is_a_located_error_that_says_what_to_change(monkeypatch):
+    monkeypatch.setattr(expand, "ram_needed", lambda tables: (1500, "how it adds up"))
     with pytest.raises(CompileError) as raised:
         compile_file(DELIVERY)
     (error,) = raised.value.diagnostics
-    assert (error.line, error.col) == (8, 5)             # the world block
-    assert error.message == ("replanning on the robot needs about 1500 bytes of RAM, more "
-                             "than half of the 2048 bytes of board 'uno' (ArduinoShieldBot)")
+    assert (error.line, error.col, error.code) == (8, 5, "E0603")   # the world block
+    assert error.message == ("the goals' tables and replanning on the robot need about "
+                             "1500 bytes of RAM, more than half of the 2048 bytes of board "
+                             "'uno' (ArduinoShieldBot)")
     assert error.notes[0] == "how it adds up"
+    assert "fewer objects or fewer goals, or build for a bigger board" in error.notes[1]
 
 
-def test_the_estimate_counts_facts_and_search_levels():
+def test_a_program_over_the_unos_flash_is_refused_before_anything_is_written(tmp_path):
+    """A grid of 7 x 7 rooms and 12 items: its tables alone would take most of an
+    Uno's flash, and the build says so at the world block, writing nothing."""
+    script = tmp_path / "Big.commonlang"
+    script.write_text(grid_script(7, 12))
+    result = run_colc("build", script, "-o", tmp_path / "out")
+    assert result.returncode == 1, result.stdout
+    assert re.search(r"Big\.commonlang:2:5: error\[E0603\]: the goals' tables and "
+                     r"replanning on the robot need about \d+ bytes of flash, more than half "
+                     r"of the 32256 bytes of board 'uno' \(ArduinoShieldBot\)",
+                     result.stderr), result.stderr
+    assert "    2 |     world {\n      |     ^~~~~" in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_estimate_counts_tables_levels_and_learnt_facts():
     delivery = plans_of(DELIVERY)["Delivery"]
-    needed, how = onboard.ram_needed(delivery.grounded, delivery.depth)
-    assert needed == len(delivery.grounded.dynamic) + 8 + (delivery.depth + 2) * 31
-    assert how.startswith(f"{len(delivery.grounded.dynamic)} fact(s) x 1 byte")
+    tables = delivery.tables
+    needed, how = goal_tables.ram_needed(tables)
+    assert needed == (2 * tables.fact_bytes + (tables.depth + 1) * tables.fact_bytes +
+                      2 * tables.depth + 2 * tables.plan_max +
+                      goal_tables.LEARNT_SLOTS * 6 + 48)
+    assert how.startswith(f"{len(tables.facts)} facts in {tables.fact_bytes} B")
+    flash, _ = goal_tables.flash_needed(tables)
+    assert flash > goal_tables._CODE_FLASH
+
+
+def test_search_limits_come_from_the_domain():
+    delivery = plans_of(DELIVERY)["Delivery"]
+    tables = delivery.tables
+    longest = max(len(g.plan) for g in tables.goals)
+    assert tables.depth == max(4, longest)
+    assert tables.nodes == max(1000, 8 * len(tables.actions) * tables.depth)
+    assert tables.plan_max == longest + tables.depth
+
+
+def test_the_regression_of_a_plan_is_what_its_rest_needs():
+    delivery = plans_of(DELIVERY)["Delivery"]
+    tables = delivery.tables
+    goal = tables.goals[0]
+    names = tables.facts
+    assert [names[f] for f in goal.need[-1]] == ["placed(cup, office)"]
+    # before the first step: at the hall, a way to the kitchen, the cup there, free
+    assert {names[f] for f in goal.need[0]} >= {"at(hall)", "path(hall, kitchen)",
+                                                  "placed(cup, kitchen)", "free()"}
 
 
 # ----- robot files ------------------------------------------------------------------
@@ -212,8 +289,8 @@ def test_a_generated_member_is_placed_at_the_world_block():
     program, _ = planned(parse(source), search_path(source.path), Reporter())
     script = program.scripts[0]
     generated = [m for m in script.methods if getattr(m, "generated", False)]
-    assert {m.name for m in generated} >= {"colc_goal", "colc_do", "colc_search",
-                                            "colc_reach", "colc_achieve_1", "colc_achieve_2"}
+    assert {m.name for m in generated} == {"colc_achieve", "colc_observe", "colc_act",
+                                            "colc_say"}
     assert {(m.line, m.col) for m in generated} == {(8, 5)}
     # the parsed tree itself is left as it was (the language server reuses it)
     original = parse(SourceFile(str(DELIVERY), DELIVERY.read_text()))

@@ -96,3 +96,91 @@ def test_a_fact_a_sensor_changes_makes_the_robot_replan(tmp_path, config):
     # dock 0, shelf 1, bench 2; the box is 3
     assert calls == ["GoTo 0 1", "GoTo 1 2", "PickUp 3 2", "GoTo 2 1", "PutDown 3 1",
                      "GoTo 1 0"]
+
+
+def test_delivery_replans_its_second_goal_at_once_and_drives_four_legs(example_runs):
+    """The way from the hall to the kitchen is known blocked when the second goal
+    starts, and its compile-time plan takes it: the robot checks the whole plan,
+    replans before it moves, and drives 4 legs (office, lab, office, kitchen, hall)
+    where following the stale plan to the blocked way took 6."""
+    for config in TARGETS:
+        sim_run = example_runs("Delivery")[config]
+        out = [printed_text(e) for e in sim_run.events if e.source == "out"]
+        second = next(i for i, line in enumerate(out) if line.startswith("colc plan 2:"))
+        replan = out.index("colc replan 2: 6 step(s), next GoTo(office, lab)")
+        assert replan > second
+        calls = [c.label() for c in sim_run.calls if c.name in ACTIONS]
+        # the first goal: the failed leg, three round by the lab, and back to the office
+        goal2 = calls[7:]
+        assert goal2 == ["GoTo 2 3", "PickUp 5 3", "GoTo 3 2", "GoTo 2 1", "PutDown 5 1",
+                         "GoTo 1 0"], (config, goal2)
+        assert sum(call.startswith("GoTo") for call in goal2) == 4
+
+
+GRID = ROOT / "tests" / "fixtures" / "goals" / "Grid.commonlang"
+
+
+def test_a_20_object_grid_replans_after_a_failure_the_same_on_both_robots(tmp_path):
+    """tests/fixtures/goals/Grid.commonlang: 16 rooms and 4 items. A bump 400 ms into
+    the second leg blocks a way; each robot keeps the steps that can still run, finds
+    a detour back onto its plan, and reaches both goals: the same calls in simavr
+    and on python-ev3dev2, each of which could run where it ran."""
+    from commonlang.sim.simulator import simulate
+
+    scenario = tmp_path / "grid.toml"
+    scenario.write_text('description = "a bump in the second leg"\nduration = "40s"\n\n'
+                        '[inputs]\nbumper = [[0, false], ["1400ms", true], ["1700ms", false]]\n')
+    runs = {r.label.split(" (")[0]: r for r in simulate(GRID, scenario)}
+    sequences = {}
+    for config in TARGETS:
+        sim_run = runs[config]
+        out = [printed_text(e) for e in sim_run.events if e.source == "out"]
+        assert "grid done" in out, (config, out)
+        failed = next(i for i, line in enumerate(out) if line.startswith("colc failed: GoTo"))
+        assert out[failed + 1].startswith("colc replan 1: "), out[failed:failed + 2]
+        assert not any("cannot be reached" in line or "search limit" in line for line in out)
+        sequences[config] = [c.label() for c in sim_run.calls if c.name in ACTIONS]
+    assert sequences["ShieldBot1"] == sequences["EV3_1"]
+    # replayed over the tables: every step could run where it ran; the one that
+    # failed is the one the bump hit; at the end both goals hold
+    source = read_source(str(GRID), "CommonLang file")
+    _, plans = planned(parse(source), search_path(source.path), Reporter())
+    tables = plans["Grid"].tables
+    by_call = {(tables.metamethods[a.metamethod][0], a.args): a for a in tables.actions}
+    state = set(tables.initial)
+    calls = [c for c in runs["EV3_1"].calls if c.name in ACTIONS]
+    for number, call in enumerate(calls):
+        action = by_call[(call.name, tuple(int(x) for x in call.args))]
+        assert set(action.pre) <= state, (number, action.text)
+        bumped = number == 1
+        state -= set(action.fail_delete if bumped else action.delete)
+        state |= set(action.fail_add if bumped else action.add)
+    assert {tables.facts.index("placed(cup, r33)"), tables.facts.index("placed(book, r03)"),
+            tables.facts.index("at(r00)")} <= state
+
+
+@pytest.mark.parametrize("config", TARGETS)
+def test_a_way_blocked_once_is_tried_again_after_the_declared_time(tmp_path, config):
+    """tests/fixtures/goals/Forget.commonlang: the bump teaches that the way from the
+    hall to the kitchen is blocked, for the 20 s the shipped GoTo declares
+    (forget-after): until then the robot goes round by the lab, after that it takes
+    the way again (virtual time in the simulator)."""
+    from commonlang.sim.simulator import simulate
+
+    scenario = tmp_path / "once.toml"
+    scenario.write_text('description = "one bump"\nduration = "35s"\n\n'
+                        '[inputs]\nbumper = [[0, false], ["400ms", true], ["700ms", false]]\n')
+    (sim_run,) = simulate(ROOT / "tests" / "fixtures" / "goals" / "Forget.commonlang",
+                          scenario, only=config)
+    # when the robot said it (its Log call; the serial line prints it a little later)
+    logs = [(c.t_ms, c.args[0]) for c in sim_run.calls if c.name == "Log"]
+    failed = next(t for t, line in logs if line == "colc failed: GoTo(hall, kitchen)")
+    forgot = next(t for t, line in logs
+                  if line == "colc forgets what the failure of GoTo(hall, kitchen) taught")
+    assert forgot - failed >= 20000
+    direct = [c.t_ms for c in sim_run.calls if c.label() == "GoTo 0 1"]
+    # the failed try, none while the bump is believed, and again once it is forgotten
+    assert direct[0] < failed
+    assert all(t > forgot for t in direct[1:]) and len(direct) >= 2, direct
+    round_by_lab = [c.t_ms for c in sim_run.calls if c.label() == "GoTo 0 2"]
+    assert round_by_lab and all(failed < t < forgot for t in round_by_lab)

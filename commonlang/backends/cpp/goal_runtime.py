@@ -153,6 +153,9 @@ uint8_t colcDetourAt = 0;
 int16_t colcRejoinAt = -1;
 int16_t colcNext = 0;       // the compile-time plan's next step otherwise
 uint32_t colcVisited = 0;
+uint16_t colcPath[COLC_DEPTH];      // the way the search found
+uint8_t colcPathLength = 0;
+int16_t colcFoundAt = -1;
 // what failures taught, and when it is forgotten
 ColcFact colcLearntFact[COLC_LEARNT];
 uint16_t colcLearntAction[COLC_LEARNT];
@@ -285,17 +288,16 @@ static bool colcOnPath(const uint8_t *state, uint8_t depth) {
     return false;
 }
 
-// iterative deepening from colcLevels[0] to any need of the goal's plan: the
-// shortest detour, written after the `kept` steps of colcDetour; none; or a limit
-static uint8_t colcSearch(uint8_t goal, uint8_t kept) {
+// iterative deepening from colcLevels[0] to any need of the goal's plan, at most
+// `deepest` steps and `budget` nodes: the shortest way (colcPath, colcPathLength,
+// the plan position it leads to in colcFoundAt); none; or a limit reached
+static uint8_t colcSearch(uint8_t goal, uint8_t deepest, uint32_t budget) {
     colcVisited = 0;
-    int16_t j = colcRejoin(colcLevels[0], goal);
-    if (j >= 0) {
-        colcDetourLength = kept;
-        colcRejoinAt = j;
+    colcPathLength = 0;
+    colcFoundAt = colcRejoin(colcLevels[0], goal);
+    if (colcFoundAt >= 0) {
         return COLC_FOUND;
     }
-    uint8_t deepest = COLC_PLAN_MAX - kept < COLC_DEPTH ? COLC_PLAN_MAX - kept : COLC_DEPTH;
     for (uint8_t limit = 1; limit <= deepest; limit++) {
         bool cut = false;
         int16_t depth = 0;
@@ -313,14 +315,13 @@ static uint8_t colcSearch(uint8_t goal, uint8_t kept) {
             if (colcOnPath(child, depth)) {
                 continue;
             }
-            if (++colcVisited > COLC_NODES) {
+            if (++colcVisited > budget) {
                 return COLC_LIMIT;
             }
-            colcDetour[kept + depth] = action;
-            j = colcRejoin(child, goal);
-            if (j >= 0) {
-                colcDetourLength = kept + depth + 1;
-                colcRejoinAt = j;
+            colcPath[depth] = action;
+            colcFoundAt = colcRejoin(child, goal);
+            if (colcFoundAt >= 0) {
+                colcPathLength = depth + 1;
                 return COLC_FOUND;
             }
             if (depth + 1 < limit) {
@@ -366,14 +367,36 @@ static uint8_t colcRunnable(uint8_t goal, uint16_t steps) {
     return kept;
 }
 
-// a new plan: the steps that can still run and a detour from where they lead back
-// onto the compile-time plan, else a detour from where the robot is
+// a new plan: the steps that can still run and a way from where they lead back onto
+// the compile-time plan (a repair); or a way from where the robot is, if one is
+// shorter (looked for with an eighth of the nodes when there is a repair)
 static uint8_t colcReplan(uint8_t goal, uint16_t steps) {
     uint8_t kept = colcRunnable(goal, steps);
-    uint8_t outcome = colcSearch(goal, kept);
-    if (outcome != COLC_FOUND && kept) {
+    uint8_t deepest = COLC_PLAN_MAX - kept < COLC_DEPTH ? COLC_PLAN_MAX - kept : COLC_DEPTH;
+    uint8_t outcome = colcSearch(goal, deepest, COLC_NODES);
+    uint16_t length = 0xFFFF;
+    if (outcome == COLC_FOUND) {
+        memcpy(&colcDetour[kept], colcPath, colcPathLength * sizeof(uint16_t));
+        colcDetourLength = kept + colcPathLength;
+        colcRejoinAt = colcFoundAt;
+        length = colcDetourLength + steps - colcRejoinAt;
+    }
+    if (kept) {
         memcpy(colcLevels[0], colcBelief, COLC_FACT_BYTES);
-        outcome = colcSearch(goal, 0);
+        deepest = COLC_DEPTH;
+        if (outcome == COLC_FOUND && length - 1 < deepest) {
+            deepest = length - 1;
+        }
+        uint8_t direct = colcSearch(goal, deepest, outcome == COLC_FOUND ? COLC_NODES / 8
+                                                                        : COLC_NODES);
+        if (direct == COLC_FOUND && colcPathLength + steps - colcFoundAt < length) {
+            memcpy(colcDetour, colcPath, colcPathLength * sizeof(uint16_t));
+            colcDetourLength = colcPathLength;
+            colcRejoinAt = colcFoundAt;
+            outcome = COLC_FOUND;
+        } else if (outcome != COLC_FOUND) {
+            outcome = direct;
+        }
     }
     colcDetourAt = 0;
     return outcome;

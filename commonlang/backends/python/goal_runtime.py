@@ -41,7 +41,14 @@ def shared(tables, act, say) -> str:
         "# a detour when a plan fails (commonlang/backends/cpp/goal_runtime.py says how)",
     ]
     if uses_time:
-        out.append("import time as _colc_time")
+        out += ["", "",
+                "def _colc_now():",
+                "    # seconds; imported here, where no script name can shadow it (MicroPython's",
+                "    # time has ticks_ms() instead of monotonic())",
+                "    import time",
+                "    if hasattr(time, \"monotonic\"):",
+                "        return time.monotonic()",
+                "    return time.ticks_ms() / 1000.0", "", ""]
     out += [f"_COLC_DEPTH = {tables.depth}", f"_COLC_PLAN_MAX = {tables.plan_max}",
             f"_COLC_NODES = {tables.nodes}",
             f"_COLC_FAILURES = {FAILURE_LIMIT}", f"_COLC_LEARNT = {LEARNT_SLOTS}"]
@@ -73,7 +80,7 @@ def shared(tables, act, say) -> str:
     out.append("# the compile-time plan's next step otherwise")
     out.append("_colc_next = [0]")
     code = _CODE.replace("@CALL@", f"{act}(*_colc_call[action])")
-    now = "_colc_time.monotonic()" if uses_time else "0.0"
+    now = "_colc_now()" if uses_time else "0.0"
     code = code.replace("@NOW@", now)
     out.append(code)
     out.append(_LOG_CODE.replace("@SAY@", say) if say else _NO_LOG_CODE)
@@ -106,15 +113,16 @@ def _colc_detour_holds(goal):
     return state & need == need
 
 
-def _colc_search(goal, start, kept):
-    # iterative deepening from start to any need of the goal's plan: (0, kept + the
-    # shortest detour, the plan position after it), (1,) nothing, (2,) a limit
+def _colc_search(goal, start, deepest, budget):
+    # iterative deepening from start to any need of the goal's plan, at most deepest
+    # steps and budget nodes: (0, the shortest way, the plan position it leads to),
+    # (1,) nothing, (2,) a limit
     j = _colc_rejoin(start, goal)
     if j >= 0:
-        return (0, kept, j)
+        return (0, [], j)
     visited = 0
     count = len(_colc_pre)
-    for limit in range(1, min(_COLC_DEPTH, _COLC_PLAN_MAX - len(kept)) + 1):
+    for limit in range(1, deepest + 1):
         cut = False
         levels = [start]
         tried = [0]
@@ -136,11 +144,11 @@ def _colc_search(goal, start, kept):
             if child in levels:
                 continue
             visited += 1
-            if visited > _COLC_NODES:
+            if visited > budget:
                 return (2,)
             j = _colc_rejoin(child, goal)
             if j >= 0:
-                return (0, kept + path + [action], j)
+                return (0, path + [action], j)
             if depth + 1 < limit:
                 levels.append(child)
                 tried.append(0)
@@ -171,12 +179,26 @@ def _colc_runnable(goal):
 
 
 def _colc_replan(goal):
-    # the steps that can still run and a detour from where they lead back onto the
-    # compile-time plan, else a detour from where the robot is
+    # the steps that can still run and a way from where they lead back onto the
+    # compile-time plan (a repair); or a way from where the robot is, if one is
+    # shorter (looked for with an eighth of the nodes when there is a repair)
+    steps = len(_colc_plans[goal])
     state, kept = _colc_runnable(goal)
-    found = _colc_search(goal, state, kept)
-    if found[0] != 0 and kept:
-        found = _colc_search(goal, _colc_belief, [])
+    found = _colc_search(goal, state, min(_COLC_DEPTH, _COLC_PLAN_MAX - len(kept)), _COLC_NODES)
+    length = 0xFFFF
+    if found[0] == 0:
+        found = (0, kept + found[1], found[2])
+        length = len(found[1]) + steps - found[2]
+    if kept:
+        deepest = _COLC_DEPTH
+        if found[0] == 0 and length - 1 < deepest:
+            deepest = length - 1
+        direct = _colc_search(goal, _colc_belief, deepest,
+                              _COLC_NODES // 8 if found[0] == 0 else _COLC_NODES)
+        if direct[0] == 0 and len(direct[1]) + steps - direct[2] < length:
+            found = direct
+        elif found[0] != 0:
+            found = direct
     return found
 
 

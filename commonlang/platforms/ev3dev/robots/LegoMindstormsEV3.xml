@@ -279,8 +279,9 @@
       <pre>path(origin, destination)</pre>
       <add>at(destination)</add>
       <del>at(origin)</del>
-      <!-- a blocked way stays blocked: the robot plans around it -->
-      <on-failure><del>path(origin, destination)</del></on-failure>
+      <!-- a blocked way is believed blocked for 20 s: the robot plans around it,
+           then tries it again -->
+      <on-failure forget-after="20s"><del>path(origin, destination)</del></on-failure>
     </action>
     <body><![CDATA[
       # a second forward, looking at the touch sensor every 20 ms: a bump means

@@ -401,7 +401,7 @@
       <pre>path(origin, destination)</pre>
       <add>at(destination)</add>
       <del>at(origin)</del>
-      <on-failure><del>path(origin, destination)</del></on-failure>
+      <on-failure forget-after="20s"><del>path(origin, destination)</del></on-failure>
     </action>
     <body><![CDATA[
       # a second forward, looking at the bumper every 20 ms: a bump means the way
