@@ -176,9 +176,10 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None) -> GoalTabl
 
 # ----- what the tables cost on the robot -------------------------------------------
 
-# the search and the executor as avr-gcc -Os compiles them (measured on the Uno with
-# bench/bench_planning.py: the code without tables), and the log text on top
-_CODE_FLASH = 3600
+# the search and the executor as avr-gcc -Os compiles them, and the log's code and
+# text on top (Arduino's String among it): rounded up from what bench/bench_planning.py
+# measures on the Uno (a 20-object grid's goals take 9.6 KB with their tables)
+_CODE_FLASH = 4200
 _LOG_FLASH = 1800
 
 
@@ -192,7 +193,8 @@ def flash_needed(tables) -> tuple:
     width = _fact_width(tables)
     lists = sum(len(a.pre) + len(a.add) + len(a.delete) + len(a.fail_add) +
                 len(a.fail_delete) + 5 for a in tables.actions) * width
-    calls = len(tables.actions) * (1 + tables.arity) + len(tables.actions) * 2
+    # the calls, and two words per action: where its lists start, where its group ends
+    calls = len(tables.actions) * (1 + tables.arity) + len(tables.actions) * 4
     goals = sum(len(g.facts) + 2 * len(g.plan) + sum(len(n) + 1 for n in g.need) +
                 8 for g in tables.goals) * width
     names = 0
@@ -212,9 +214,10 @@ def ram_needed(tables) -> tuple:
     numbers, the learnt facts with their expiry times."""
     state = tables.fact_bytes
     levels = (tables.depth + 1) * state
-    numbers = tables.depth * 2 + tables.plan_max * 2
-    learnt = LEARNT_SLOTS * (2 + 4)
-    frames = 48             # the executor's and the search's own frames
+    numbers = tables.depth * 4 + tables.plan_max * 2
+    learnt = LEARNT_SLOTS * (2 + 2 + 4)
+    # the executor's and the search's own frames, and the log line being built
+    frames = 160
     total = state * 2 + levels + numbers + learnt + frames
     return total, (f"{len(tables.facts)} facts in {state} B, x2 for the state and a "
                    f"scratch copy, {tables.depth + 1} search levels x {state} B, "

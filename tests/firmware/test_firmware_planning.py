@@ -1,7 +1,7 @@
-"""Goals and tasks on the Arduino: the Delivery example's sketch, with its plans and
-its on-board replanning search, builds with the real avr-gcc and Arduino core, and
-what the compiler estimates for the search plus the globals avr-size counts fits
-the Uno's RAM."""
+"""Goals and tasks on the Arduino: the Delivery example's sketch, with its tables in
+flash and its search, builds with the real avr-gcc and Arduino core, and what the
+compiler estimates for the search plus the globals avr-size counts fits the Uno's
+RAM; a 20-object grid fits the Uno with room for the script."""
 
 from __future__ import annotations
 
@@ -24,9 +24,10 @@ def test_delivery_firmware_builds_and_its_replanning_fits_the_uno(tmp_path, core
     sketch = tmp_path / "ArduinoShieldBot" / "DeliveryShieldBot1"
     assert (sketch / "DeliveryShieldBot1.ino.hex").is_file()
     ino = (sketch / "DeliveryShieldBot1.ino").read_text()
-    # the compile-time plan is ordinary metamethod calls in the sketch
-    assert "on_plan = GoTo(0, 1);" in ino and "PickUp(4, 1);" in ino
-    assert "bool colc_search(int32_t goal, int32_t depth)" in ino
+    # the plans and actions are tables in flash; the search is the back end's own C++
+    assert "const uint16_t colcPlanSteps[10] PROGMEM = {" in ino
+    assert "static uint8_t colcSearch(uint8_t goal, uint8_t deepest, uint32_t budget)" in ino
+    assert "colc_achieve(1);" in ino and "return GoTo(a0, a1);" in ino
     flash = int(re.search(r"Sketch uses (\d+) bytes", result.stdout).group(1))
     ram = int(re.search(r"Global variables use (\d+) bytes", result.stdout).group(1))
     assert flash < 32256
@@ -35,3 +36,24 @@ def test_delivery_firmware_builds_and_its_replanning_fits_the_uno(tmp_path, core
                            plan.stdout).group(1))
     # globals (which count the fact booleans already) and the search's stack
     assert ram + needed < 2048, (ram, needed)
+
+
+GRID = ROOT / "tests" / "fixtures" / "goals" / "Grid.commonlang"
+
+
+def test_a_20_object_grid_fits_the_uno_with_room_for_the_script(tmp_path, core_cache):
+    """16 rooms and 4 items, two goals: at most half the Uno's flash and RAM, as the
+    compiler's estimate promises (colc plan), which must not be below what avr-size
+    counts for the goals' globals."""
+    result = run_colc("build", GRID, "-o", tmp_path, "--compile", "--target", "ShieldBot1",
+                      env={"XDG_CACHE_HOME": str(core_cache.parent)})
+    assert result.returncode == 0, result.stderr
+    flash = int(re.search(r"Sketch uses (\d+) bytes", result.stdout).group(1))
+    ram = int(re.search(r"Global variables use (\d+) bytes", result.stdout).group(1))
+    assert flash < 32256 // 2 and ram < 2048 * 2 // 3, (flash, ram)
+    plan = run_colc("plan", GRID).stdout
+    flash_estimate = int(re.search(r"flash it needs on an 8-bit board: about (\d+) bytes",
+                                   plan).group(1))
+    assert flash_estimate <= 32256 // 2
+    assert ram + int(re.search(r"RAM it needs on an 8-bit board: about (\d+) bytes",
+                               plan).group(1)) < 2048

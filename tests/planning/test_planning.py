@@ -158,11 +158,11 @@ def test_achieve_and_observe_become_calls_of_the_back_ends_goal_runtime():
     assert f"colc_observe({fact}, false);" in sketch and "colc_achieve(1);" in sketch
     # the replanning is each language's own: int bit sets in Python, tables in flash
     # and a search without recursion in C++ (no CommonLang search is generated)
-    assert "def _colc_search(goal, start, kept):" in python
+    assert "def _colc_search(goal, start, deepest, budget):" in python
     assert "const uint16_t colcPlanSteps[" in sketch and "PROGMEM" in sketch
-    assert "static uint8_t colcSearch(uint8_t goal, uint8_t kept)" in sketch
-    assert "colcSearch(" not in sketch[sketch.index("static uint8_t colcSearch"):].split(
-        "\n}\n")[0].split("{", 1)[1]
+    header = "static uint8_t colcSearch(uint8_t goal, uint8_t deepest, uint32_t budget) {"
+    body = sketch[sketch.index(header) + len(header):].split("\n}\n")[0]
+    assert "colcSearch(" not in body        # no recursion: its stack is colcLevels
     # the compile-time plan is in the tables, in the order the planner gave
     first = plans.tables.goals[0].plan
     assert [plans.tables.actions[a].text for a in first][:2] == ["GoTo(dock, bench)",
@@ -202,8 +202,8 @@ def test_the_estimate_counts_tables_levels_and_learnt_facts():
     tables = delivery.tables
     needed, how = goal_tables.ram_needed(tables)
     assert needed == (2 * tables.fact_bytes + (tables.depth + 1) * tables.fact_bytes +
-                      2 * tables.depth + 2 * tables.plan_max +
-                      goal_tables.LEARNT_SLOTS * 6 + 48)
+                      4 * tables.depth + 2 * tables.plan_max +
+                      goal_tables.LEARNT_SLOTS * 8 + 160)
     assert how.startswith(f"{len(tables.facts)} facts in {tables.fact_bytes} B")
     flash, _ = goal_tables.flash_needed(tables)
     assert flash > goal_tables._CODE_FLASH

@@ -184,3 +184,21 @@ def test_a_way_blocked_once_is_tried_again_after_the_declared_time(tmp_path, con
     assert all(t > forgot for t in direct[1:]) and len(direct) >= 2, direct
     round_by_lab = [c.t_ms for c in sim_run.calls if c.label() == "GoTo 0 2"]
     assert round_by_lab and all(failed < t < forgot for t in round_by_lab)
+
+
+@pytest.mark.parametrize("config", TARGETS)
+def test_a_search_that_stops_at_its_limit_says_so(tmp_path, config):
+    """tests/fixtures/goals/Ring.commonlang: the way round is longer than the search
+    looks, so the robot reports the limit it reached (a line of its own), not that the
+    goal cannot be reached, and the script goes on."""
+    from commonlang.sim.simulator import simulate
+
+    scenario = tmp_path / "ring.toml"
+    scenario.write_text('description = "a bump on the one leg"\nduration = "3s"\n\n'
+                        '[inputs]\nbumper = [[0, false], ["400ms", true], ["700ms", false]]\n')
+    (sim_run,) = simulate(ROOT / "tests" / "fixtures" / "goals" / "Ring.commonlang",
+                          scenario, only=config)
+    said = [c.args[0] for c in sim_run.calls if c.name == "Log"]
+    assert said == ["colc plan 1: GoTo(r0, r1)", "colc failed: GoTo(r0, r1)",
+                    "colc: goal 1: search limit reached (4 steps, 1000 nodes), given up",
+                    "ring done"]
