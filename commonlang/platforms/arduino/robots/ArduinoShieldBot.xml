@@ -865,8 +865,7 @@
       <pre>path(origin, destination)</pre>
       <add>at(destination)</add>
       <del>at(origin)</del>
-      <!-- a blocked way is believed blocked for 20 s: the robot plans around it,
-           then tries it again -->
+      <!-- a blocked way is believed blocked for 20 s: planned around, then tried again -->
       <on-failure forget-after="20s"><del>path(origin, destination)</del></on-failure>
     </action>
     <body><![CDATA[

@@ -27,11 +27,6 @@ touched = False
 distance_cm = 255
 
 
-def _wrap(n):
-    # CommonLang ints are 32-bit two's complement on every robot: wrap around
-    return ((n + 0x80000000) & 0xFFFFFFFF) - 0x80000000
-
-
 def tank():
     global _tank
     if _tank is None:
@@ -155,31 +150,6 @@ def Log(text):
 
 # Script Delivery
 errands = 0
-colc_at_hall = True
-colc_at_kitchen = False
-colc_at_lab = False
-colc_at_office = False
-colc_carrying_book = False
-colc_carrying_cup = False
-colc_free = True
-colc_path_hall_kitchen = True
-colc_path_hall_lab = True
-colc_path_kitchen_hall = True
-colc_path_kitchen_office = True
-colc_path_lab_hall = True
-colc_path_lab_office = True
-colc_path_office_kitchen = True
-colc_path_office_lab = True
-colc_placed_book_hall = False
-colc_placed_book_kitchen = False
-colc_placed_book_lab = True
-colc_placed_book_office = False
-colc_placed_cup_hall = False
-colc_placed_cup_kitchen = True
-colc_placed_cup_lab = False
-colc_placed_cup_office = False
-colc_next = 0
-colc_budget = 0
 
 
 def setup():
@@ -198,746 +168,374 @@ def loop():
 
 
 def errand():
-    colc_achieve_1()
-    colc_achieve_2()
+    colc_achieve(1)
+    colc_achieve(2)
 
 
-def colc_goal(goal):
-    if goal == 1:
-        return colc_placed_cup_office
-    if goal == 2:
-        return colc_at_hall and colc_placed_book_kitchen
-    return False
+# Goals (docs/language.md §14): what the robot believes of the world's facts that
+# change, one bit each of an int; per action the masks of its preconditions and
+# effects; the compile-time plans and what the rest of each needs; the search for
+# a detour when a plan fails (commonlang/backends/cpp/goal_runtime.py says how)
 
 
-def colc_do(action, note):
-    global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_carrying_book
-    global colc_carrying_cup, colc_free, colc_path_hall_kitchen, colc_path_hall_lab
-    global colc_path_kitchen_hall, colc_path_kitchen_office, colc_path_lab_hall
-    global colc_path_lab_office, colc_path_office_kitchen, colc_path_office_lab
-    global colc_placed_book_hall, colc_placed_book_kitchen, colc_placed_book_lab
-    global colc_placed_book_office, colc_placed_cup_hall, colc_placed_cup_kitchen
-    global colc_placed_cup_lab, colc_placed_cup_office
-    done = False
-    if action == 0:
-        if not (colc_at_hall and colc_path_hall_kitchen):
-            return False
-        Log(note + "GoTo(hall, kitchen)")
-        done = GoTo(0, 1)
-        if done:
-            colc_at_hall = False
-            colc_at_kitchen = True
-        else:
-            Log("colc failed: GoTo(hall, kitchen)")
-            colc_path_hall_kitchen = False
-        return done
-    if action == 1:
-        if not (colc_at_hall and colc_path_hall_lab):
-            return False
-        Log(note + "GoTo(hall, lab)")
-        done = GoTo(0, 3)
-        if done:
-            colc_at_hall = False
-            colc_at_lab = True
-        else:
-            Log("colc failed: GoTo(hall, lab)")
-            colc_path_hall_lab = False
-        return done
-    if action == 2:
-        if not (colc_at_kitchen and colc_path_kitchen_hall):
-            return False
-        Log(note + "GoTo(kitchen, hall)")
-        done = GoTo(1, 0)
-        if done:
-            colc_at_kitchen = False
-            colc_at_hall = True
-        else:
-            Log("colc failed: GoTo(kitchen, hall)")
-            colc_path_kitchen_hall = False
-        return done
-    if action == 3:
-        if not (colc_at_kitchen and colc_path_kitchen_office):
-            return False
-        Log(note + "GoTo(kitchen, office)")
-        done = GoTo(1, 2)
-        if done:
-            colc_at_kitchen = False
-            colc_at_office = True
-        else:
-            Log("colc failed: GoTo(kitchen, office)")
-            colc_path_kitchen_office = False
-        return done
-    if action == 4:
-        if not (colc_at_office and colc_path_office_kitchen):
-            return False
-        Log(note + "GoTo(office, kitchen)")
-        done = GoTo(2, 1)
-        if done:
-            colc_at_office = False
-            colc_at_kitchen = True
-        else:
-            Log("colc failed: GoTo(office, kitchen)")
-            colc_path_office_kitchen = False
-        return done
-    if action == 5:
-        if not (colc_at_office and colc_path_office_lab):
-            return False
-        Log(note + "GoTo(office, lab)")
-        done = GoTo(2, 3)
-        if done:
-            colc_at_office = False
-            colc_at_lab = True
-        else:
-            Log("colc failed: GoTo(office, lab)")
-            colc_path_office_lab = False
-        return done
-    if action == 6:
-        if not (colc_at_lab and colc_path_lab_hall):
-            return False
-        Log(note + "GoTo(lab, hall)")
-        done = GoTo(3, 0)
-        if done:
-            colc_at_lab = False
-            colc_at_hall = True
-        else:
-            Log("colc failed: GoTo(lab, hall)")
-            colc_path_lab_hall = False
-        return done
-    if action == 7:
-        if not (colc_at_lab and colc_path_lab_office):
-            return False
-        Log(note + "GoTo(lab, office)")
-        done = GoTo(3, 2)
-        if done:
-            colc_at_lab = False
-            colc_at_office = True
-        else:
-            Log("colc failed: GoTo(lab, office)")
-            colc_path_lab_office = False
-        return done
-    if action == 8:
-        if not (colc_at_hall and colc_free and colc_placed_cup_hall):
-            return False
-        Log(note + "PickUp(cup, hall)")
-        PickUp(4, 0)
-        colc_free = False
-        colc_placed_cup_hall = False
-        colc_carrying_cup = True
-        done = True
-        return done
-    if action == 9:
-        if not (colc_at_kitchen and colc_free and colc_placed_cup_kitchen):
-            return False
-        Log(note + "PickUp(cup, kitchen)")
-        PickUp(4, 1)
-        colc_free = False
-        colc_placed_cup_kitchen = False
-        colc_carrying_cup = True
-        done = True
-        return done
-    if action == 10:
-        if not (colc_at_office and colc_free and colc_placed_cup_office):
-            return False
-        Log(note + "PickUp(cup, office)")
-        PickUp(4, 2)
-        colc_free = False
-        colc_placed_cup_office = False
-        colc_carrying_cup = True
-        done = True
-        return done
-    if action == 11:
-        if not (colc_at_lab and colc_free and colc_placed_cup_lab):
-            return False
-        Log(note + "PickUp(cup, lab)")
-        PickUp(4, 3)
-        colc_free = False
-        colc_placed_cup_lab = False
-        colc_carrying_cup = True
-        done = True
-        return done
-    if action == 12:
-        if not (colc_at_hall and colc_free and colc_placed_book_hall):
-            return False
-        Log(note + "PickUp(book, hall)")
-        PickUp(5, 0)
-        colc_free = False
-        colc_placed_book_hall = False
-        colc_carrying_book = True
-        done = True
-        return done
-    if action == 13:
-        if not (colc_at_kitchen and colc_free and colc_placed_book_kitchen):
-            return False
-        Log(note + "PickUp(book, kitchen)")
-        PickUp(5, 1)
-        colc_free = False
-        colc_placed_book_kitchen = False
-        colc_carrying_book = True
-        done = True
-        return done
-    if action == 14:
-        if not (colc_at_office and colc_free and colc_placed_book_office):
-            return False
-        Log(note + "PickUp(book, office)")
-        PickUp(5, 2)
-        colc_free = False
-        colc_placed_book_office = False
-        colc_carrying_book = True
-        done = True
-        return done
-    if action == 15:
-        if not (colc_at_lab and colc_free and colc_placed_book_lab):
-            return False
-        Log(note + "PickUp(book, lab)")
-        PickUp(5, 3)
-        colc_free = False
-        colc_placed_book_lab = False
-        colc_carrying_book = True
-        done = True
-        return done
-    if action == 16:
-        if not (colc_at_hall and colc_carrying_cup):
-            return False
-        Log(note + "PutDown(cup, hall)")
-        PutDown(4, 0)
-        colc_carrying_cup = False
-        colc_free = True
-        colc_placed_cup_hall = True
-        done = True
-        return done
-    if action == 17:
-        if not (colc_at_kitchen and colc_carrying_cup):
-            return False
-        Log(note + "PutDown(cup, kitchen)")
-        PutDown(4, 1)
-        colc_carrying_cup = False
-        colc_free = True
-        colc_placed_cup_kitchen = True
-        done = True
-        return done
-    if action == 18:
-        if not (colc_at_office and colc_carrying_cup):
-            return False
-        Log(note + "PutDown(cup, office)")
-        PutDown(4, 2)
-        colc_carrying_cup = False
-        colc_free = True
-        colc_placed_cup_office = True
-        done = True
-        return done
-    if action == 19:
-        if not (colc_at_lab and colc_carrying_cup):
-            return False
-        Log(note + "PutDown(cup, lab)")
-        PutDown(4, 3)
-        colc_carrying_cup = False
-        colc_free = True
-        colc_placed_cup_lab = True
-        done = True
-        return done
-    if action == 20:
-        if not (colc_at_hall and colc_carrying_book):
-            return False
-        Log(note + "PutDown(book, hall)")
-        PutDown(5, 0)
-        colc_carrying_book = False
-        colc_free = True
-        colc_placed_book_hall = True
-        done = True
-        return done
-    if action == 21:
-        if not (colc_at_kitchen and colc_carrying_book):
-            return False
-        Log(note + "PutDown(book, kitchen)")
-        PutDown(5, 1)
-        colc_carrying_book = False
-        colc_free = True
-        colc_placed_book_kitchen = True
-        done = True
-        return done
-    if action == 22:
-        if not (colc_at_office and colc_carrying_book):
-            return False
-        Log(note + "PutDown(book, office)")
-        PutDown(5, 2)
-        colc_carrying_book = False
-        colc_free = True
-        colc_placed_book_office = True
-        done = True
-        return done
-    if action == 23:
-        if not (colc_at_lab and colc_carrying_book):
-            return False
-        Log(note + "PutDown(book, lab)")
-        PutDown(5, 3)
-        colc_carrying_book = False
-        colc_free = True
-        colc_placed_book_lab = True
-        done = True
-        return done
-    return False
+def _colc_now():
+    # seconds; imported here, where no script name can shadow it (MicroPython's
+    # time has ticks_ms() instead of monotonic())
+    import time
+    if hasattr(time, "monotonic"):
+        return time.monotonic()
+    return time.ticks_ms() / 1000.0
 
 
-def colc_search(goal, depth):
-    global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_budget
-    global colc_carrying_book, colc_carrying_cup, colc_free, colc_next, colc_placed_book_hall
-    global colc_placed_book_kitchen, colc_placed_book_lab, colc_placed_book_office
-    global colc_placed_cup_hall, colc_placed_cup_kitchen, colc_placed_cup_lab
-    global colc_placed_cup_office
-    if colc_goal(goal):
-        return True
-    colc_budget -= 1
-    if colc_budget < -0x80000000:
-        colc_budget = 0x7FFFFFFF
-    if depth == 0 or colc_budget < 0:
-        return False
-    if colc_at_hall and colc_path_hall_kitchen:
-        was0 = colc_at_hall
-        was1 = colc_at_kitchen
-        colc_at_hall = False
-        colc_at_kitchen = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_at_hall = was0
-        colc_at_kitchen = was1
-        if found:
-            colc_next = 0
-            return True
-    if colc_at_hall and colc_path_hall_lab:
-        was0 = colc_at_hall
-        was1 = colc_at_lab
-        colc_at_hall = False
-        colc_at_lab = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_at_hall = was0
-        colc_at_lab = was1
-        if found:
-            colc_next = 1
-            return True
-    if colc_at_kitchen and colc_path_kitchen_hall:
-        was0 = colc_at_hall
-        was1 = colc_at_kitchen
-        colc_at_kitchen = False
-        colc_at_hall = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_at_hall = was0
-        colc_at_kitchen = was1
-        if found:
-            colc_next = 2
-            return True
-    if colc_at_kitchen and colc_path_kitchen_office:
-        was0 = colc_at_kitchen
-        was1 = colc_at_office
-        colc_at_kitchen = False
-        colc_at_office = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_at_kitchen = was0
-        colc_at_office = was1
-        if found:
-            colc_next = 3
-            return True
-    if colc_at_office and colc_path_office_kitchen:
-        was0 = colc_at_kitchen
-        was1 = colc_at_office
-        colc_at_office = False
-        colc_at_kitchen = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_at_kitchen = was0
-        colc_at_office = was1
-        if found:
-            colc_next = 4
-            return True
-    if colc_at_office and colc_path_office_lab:
-        was0 = colc_at_lab
-        was1 = colc_at_office
-        colc_at_office = False
-        colc_at_lab = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_at_lab = was0
-        colc_at_office = was1
-        if found:
-            colc_next = 5
-            return True
-    if colc_at_lab and colc_path_lab_hall:
-        was0 = colc_at_hall
-        was1 = colc_at_lab
-        colc_at_lab = False
-        colc_at_hall = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_at_hall = was0
-        colc_at_lab = was1
-        if found:
-            colc_next = 6
-            return True
-    if colc_at_lab and colc_path_lab_office:
-        was0 = colc_at_lab
-        was1 = colc_at_office
-        colc_at_lab = False
-        colc_at_office = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_at_lab = was0
-        colc_at_office = was1
-        if found:
-            colc_next = 7
-            return True
-    if colc_at_hall and colc_free and colc_placed_cup_hall:
-        was0 = colc_carrying_cup
-        was1 = colc_free
-        was2 = colc_placed_cup_hall
-        colc_free = False
-        colc_placed_cup_hall = False
-        colc_carrying_cup = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_cup = was0
-        colc_free = was1
-        colc_placed_cup_hall = was2
-        if found:
-            colc_next = 8
-            return True
-    if colc_at_kitchen and colc_free and colc_placed_cup_kitchen:
-        was0 = colc_carrying_cup
-        was1 = colc_free
-        was2 = colc_placed_cup_kitchen
-        colc_free = False
-        colc_placed_cup_kitchen = False
-        colc_carrying_cup = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_cup = was0
-        colc_free = was1
-        colc_placed_cup_kitchen = was2
-        if found:
-            colc_next = 9
-            return True
-    if colc_at_office and colc_free and colc_placed_cup_office:
-        was0 = colc_carrying_cup
-        was1 = colc_free
-        was2 = colc_placed_cup_office
-        colc_free = False
-        colc_placed_cup_office = False
-        colc_carrying_cup = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_cup = was0
-        colc_free = was1
-        colc_placed_cup_office = was2
-        if found:
-            colc_next = 10
-            return True
-    if colc_at_lab and colc_free and colc_placed_cup_lab:
-        was0 = colc_carrying_cup
-        was1 = colc_free
-        was2 = colc_placed_cup_lab
-        colc_free = False
-        colc_placed_cup_lab = False
-        colc_carrying_cup = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_cup = was0
-        colc_free = was1
-        colc_placed_cup_lab = was2
-        if found:
-            colc_next = 11
-            return True
-    if colc_at_hall and colc_free and colc_placed_book_hall:
-        was0 = colc_carrying_book
-        was1 = colc_free
-        was2 = colc_placed_book_hall
-        colc_free = False
-        colc_placed_book_hall = False
-        colc_carrying_book = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_book = was0
-        colc_free = was1
-        colc_placed_book_hall = was2
-        if found:
-            colc_next = 12
-            return True
-    if colc_at_kitchen and colc_free and colc_placed_book_kitchen:
-        was0 = colc_carrying_book
-        was1 = colc_free
-        was2 = colc_placed_book_kitchen
-        colc_free = False
-        colc_placed_book_kitchen = False
-        colc_carrying_book = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_book = was0
-        colc_free = was1
-        colc_placed_book_kitchen = was2
-        if found:
-            colc_next = 13
-            return True
-    if colc_at_office and colc_free and colc_placed_book_office:
-        was0 = colc_carrying_book
-        was1 = colc_free
-        was2 = colc_placed_book_office
-        colc_free = False
-        colc_placed_book_office = False
-        colc_carrying_book = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_book = was0
-        colc_free = was1
-        colc_placed_book_office = was2
-        if found:
-            colc_next = 14
-            return True
-    if colc_at_lab and colc_free and colc_placed_book_lab:
-        was0 = colc_carrying_book
-        was1 = colc_free
-        was2 = colc_placed_book_lab
-        colc_free = False
-        colc_placed_book_lab = False
-        colc_carrying_book = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_book = was0
-        colc_free = was1
-        colc_placed_book_lab = was2
-        if found:
-            colc_next = 15
-            return True
-    if colc_at_hall and colc_carrying_cup:
-        was0 = colc_carrying_cup
-        was1 = colc_free
-        was2 = colc_placed_cup_hall
-        colc_carrying_cup = False
-        colc_free = True
-        colc_placed_cup_hall = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_cup = was0
-        colc_free = was1
-        colc_placed_cup_hall = was2
-        if found:
-            colc_next = 16
-            return True
-    if colc_at_kitchen and colc_carrying_cup:
-        was0 = colc_carrying_cup
-        was1 = colc_free
-        was2 = colc_placed_cup_kitchen
-        colc_carrying_cup = False
-        colc_free = True
-        colc_placed_cup_kitchen = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_cup = was0
-        colc_free = was1
-        colc_placed_cup_kitchen = was2
-        if found:
-            colc_next = 17
-            return True
-    if colc_at_office and colc_carrying_cup:
-        was0 = colc_carrying_cup
-        was1 = colc_free
-        was2 = colc_placed_cup_office
-        colc_carrying_cup = False
-        colc_free = True
-        colc_placed_cup_office = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_cup = was0
-        colc_free = was1
-        colc_placed_cup_office = was2
-        if found:
-            colc_next = 18
-            return True
-    if colc_at_lab and colc_carrying_cup:
-        was0 = colc_carrying_cup
-        was1 = colc_free
-        was2 = colc_placed_cup_lab
-        colc_carrying_cup = False
-        colc_free = True
-        colc_placed_cup_lab = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_cup = was0
-        colc_free = was1
-        colc_placed_cup_lab = was2
-        if found:
-            colc_next = 19
-            return True
-    if colc_at_hall and colc_carrying_book:
-        was0 = colc_carrying_book
-        was1 = colc_free
-        was2 = colc_placed_book_hall
-        colc_carrying_book = False
-        colc_free = True
-        colc_placed_book_hall = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_book = was0
-        colc_free = was1
-        colc_placed_book_hall = was2
-        if found:
-            colc_next = 20
-            return True
-    if colc_at_kitchen and colc_carrying_book:
-        was0 = colc_carrying_book
-        was1 = colc_free
-        was2 = colc_placed_book_kitchen
-        colc_carrying_book = False
-        colc_free = True
-        colc_placed_book_kitchen = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_book = was0
-        colc_free = was1
-        colc_placed_book_kitchen = was2
-        if found:
-            colc_next = 21
-            return True
-    if colc_at_office and colc_carrying_book:
-        was0 = colc_carrying_book
-        was1 = colc_free
-        was2 = colc_placed_book_office
-        colc_carrying_book = False
-        colc_free = True
-        colc_placed_book_office = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_book = was0
-        colc_free = was1
-        colc_placed_book_office = was2
-        if found:
-            colc_next = 22
-            return True
-    if colc_at_lab and colc_carrying_book:
-        was0 = colc_carrying_book
-        was1 = colc_free
-        was2 = colc_placed_book_lab
-        colc_carrying_book = False
-        colc_free = True
-        colc_placed_book_lab = True
-        found = colc_search(goal, _wrap(depth - 1))
-        colc_carrying_book = was0
-        colc_free = was1
-        colc_placed_book_lab = was2
-        if found:
-            colc_next = 23
-            return True
-    return False
+_COLC_DEPTH = 6
+_COLC_PLAN_MAX = 12
+_COLC_NODES = 1152
+_COLC_FAILURES = 8
+_COLC_LEARNT = 8
+_colc_pre = (
+    0x81, 0x101, 0x202, 0x402, 0x804, 0x1004,
+    0x20044, 0x14, 0x2008, 0x4008, 0x400048, 0x11,
+    0x12, 0x18, 0x21, 0x22, 0x28, 0x24,
+    0x8041, 0x10042, 0x40048, 0x80041, 0x100042, 0x200044,
+)
+_colc_add = (
+    0x2, 0x4, 0x1, 0x8, 0x1, 0x8,
+    0x10, 0x20040, 0x2, 0x4, 0x20, 0x8040,
+    0x10040, 0x40040, 0x80040, 0x100040, 0x400040, 0x200040,
+    0x10, 0x10, 0x10, 0x20, 0x20, 0x20,
+)
+_colc_del = (
+    0x1, 0x1, 0x2, 0x2, 0x4, 0x4,
+    0x20040, 0x10, 0x8, 0x8, 0x400040, 0x10,
+    0x10, 0x10, 0x20, 0x20, 0x20, 0x20,
+    0x8040, 0x10040, 0x40040, 0x80040, 0x100040, 0x200040,
+)
+_colc_fail_add = (
+    0x0, 0x0, 0x0, 0x0, 0x0, 0x0,
+    0x0, 0x0, 0x0, 0x0, 0x0, 0x0,
+    0x0, 0x0, 0x0, 0x0, 0x0, 0x0,
+    0x0, 0x0, 0x0, 0x0, 0x0, 0x0,
+)
+_colc_fail_del = (
+    0x80, 0x100, 0x200, 0x400, 0x800, 0x1000,
+    0x0, 0x0, 0x2000, 0x4000, 0x0, 0x0,
+    0x0, 0x0, 0x0, 0x0, 0x0, 0x0,
+    0x0, 0x0, 0x0, 0x0, 0x0, 0x0,
+)
+_colc_fail_facts = (
+    (7,), (8,), (9,), (10,), (11,), (12,), (), (),
+    (13,), (14,), (), (), (), (), (), (),
+    (), (), (), (), (), (), (), (),
+)
+_colc_call = (
+    (0, 0, 1), (0, 0, 3), (0, 1, 0), (0, 1, 2), (0, 3, 0), (0, 3, 2), (1, 5, 3), (2, 5, 3),
+    (0, 2, 1), (0, 2, 3), (1, 4, 2), (2, 5, 0), (2, 5, 1), (2, 5, 2), (2, 4, 0), (2, 4, 1),
+    (2, 4, 2), (2, 4, 3), (1, 5, 0), (1, 5, 1), (1, 5, 2), (1, 4, 0), (1, 4, 1), (1, 4, 3),
+)
+_colc_arity = (
+    2, 2, 2,
+)
+_colc_forget_ms = (
+    20000, 0, 0,
+)
+_colc_plans = (
+    (0, 22, 3, 16), (9, 6, 4, 0, 12, 2),
+)
+_colc_needs = (
+    (0x1004c1, 0x100442, 0x422, 0x28, 0x400000,), (0x24ac8, 0x20ac4, 0xa94, 0x291, 0x212, 0x10202, 0x10001,),
+)
+_colc_names = (
+    'hall', 'kitchen', 'office', 'lab', 'cup', 'book',
+)
+_colc_metamethods = (
+    'GoTo', 'PickUp', 'PutDown',
+)
+_colc_belief = 0x127fc1
+# what failures taught: [fact, held before, forgotten at (s), action]
+_colc_learnt = []
+# the detour being run: its actions, where in it, the plan position after
+_colc_detour = [[], 0, -1]
+# the compile-time plan's next step otherwise
+_colc_next = [0]
 
 
-def colc_reach(goal):
-    global colc_budget
-    failures = 0
-    while not colc_goal(goal) and failures < 8:
-        depth = 0
-        found = False
-        colc_budget = 20000
-        while not found and depth < 10 and colc_budget > 0:
-            depth += 1
-            if depth > 0x7FFFFFFF:
-                depth = -0x80000000
-            found = colc_search(goal, depth)
-        if not found:
-            Log("colc: goal " + str(goal) + " cannot be reached from here")
+def _colc_rejoin(state, goal):
+    # the largest j whose need holds in state (len(plan): the goal holds), or -1
+    best = -1
+    j = 0
+    for need in _colc_needs[goal]:
+        if state & need == need:
+            best = j
+        j += 1
+    return best
+
+
+def _colc_detour_holds(goal):
+    # whether the rest of the detour can run from the belief and leads onto the plan
+    state = _colc_belief
+    actions, at, rejoin = _colc_detour
+    for action in actions[at:]:
+        pre = _colc_pre[action]
+        if state & pre != pre:
+            return False
+        state = (state & ~_colc_del[action]) | _colc_add[action]
+    need = _colc_needs[goal][rejoin]
+    return state & need == need
+
+
+def _colc_search(goal, start, deepest, budget):
+    # iterative deepening from start to any need of the goal's plan, at most deepest
+    # steps and budget nodes: (0, the shortest way, the plan position it leads to),
+    # (1,) nothing, (2,) a limit
+    j = _colc_rejoin(start, goal)
+    if j >= 0:
+        return (0, [], j)
+    visited = 0
+    count = len(_colc_pre)
+    for limit in range(1, deepest + 1):
+        cut = False
+        levels = [start]
+        tried = [0]
+        path = []
+        while levels:
+            depth = len(levels) - 1
+            state = levels[depth]
+            action = tried[depth]
+            while action < count and state & _colc_pre[action] != _colc_pre[action]:
+                action += 1
+            if action == count:
+                levels.pop()
+                tried.pop()
+                if path:
+                    path.pop()
+                continue
+            tried[depth] = action + 1
+            child = (state & ~_colc_del[action]) | _colc_add[action]
+            if child in levels:
+                continue
+            visited += 1
+            if visited > budget:
+                return (2,)
+            j = _colc_rejoin(child, goal)
+            if j >= 0:
+                return (0, path + [action], j)
+            if depth + 1 < limit:
+                levels.append(child)
+                tried.append(0)
+                path.append(action)
+            else:
+                cut = True
+        if not cut:
+            return (1,)
+    return (2,)
+
+
+def _colc_runnable(goal):
+    # the steps of the plan being run that can still run, and the state they lead to
+    state = _colc_belief
+    kept = []
+    actions, at, rejoin = _colc_detour
+    plan = _colc_plans[goal]
+    rest = plan[_colc_next[0]:]
+    if at < len(actions):
+        rest = actions[at:] + list(plan[rejoin:])
+    for action in rest:
+        pre = _colc_pre[action]
+        if len(kept) >= _COLC_PLAN_MAX or state & pre != pre:
+            break
+        state = (state & ~_colc_del[action]) | _colc_add[action]
+        kept.append(action)
+    return state, kept
+
+
+def _colc_replan(goal):
+    # the steps that can still run and a way from where they lead back onto the
+    # compile-time plan (a repair); or a way from where the robot is, if one is
+    # shorter (looked for with an eighth of the nodes when there is a repair)
+    steps = len(_colc_plans[goal])
+    state, kept = _colc_runnable(goal)
+    found = _colc_search(goal, state, min(_COLC_DEPTH, _COLC_PLAN_MAX - len(kept)), _COLC_NODES)
+    length = 0xFFFF
+    if found[0] == 0:
+        found = (0, kept + found[1], found[2])
+        length = len(found[1]) + steps - found[2]
+    if kept:
+        deepest = _COLC_DEPTH
+        if found[0] == 0 and length - 1 < deepest:
+            deepest = length - 1
+        direct = _colc_search(goal, _colc_belief, deepest,
+                              _COLC_NODES // 8 if found[0] == 0 else _COLC_NODES)
+        if direct[0] == 0 and len(direct[1]) + steps - direct[2] < length:
+            found = direct
+        elif found[0] != 0:
+            found = direct
+    return found
+
+
+def _colc_forget_expired():
+    global _colc_belief
+    now = _colc_now()
+    for slot in list(_colc_learnt):
+        if now >= slot[2]:
+            if slot[1]:
+                _colc_belief |= 1 << slot[0]
+            else:
+                _colc_belief &= ~(1 << slot[0])
+            _colc_learnt.remove(slot)
+            _colc_say_forgot(slot[3])
+
+
+def _colc_learn(fact, action, forget_ms):
+    # believed until forget_ms have passed, then as before: its own slot if it is
+    # learnt again, else a free one, else the one due first
+    until = _colc_now() + forget_ms / 1000.0
+    for slot in _colc_learnt:
+        if slot[0] == fact:
+            slot[2] = until
+            slot[3] = action
             return
-        if not colc_do(colc_next, "colc replan " + str(goal) + ": " + str(depth) + " step(s), next "):
+    if len(_colc_learnt) >= _COLC_LEARNT:
+        first = _colc_learnt[0]
+        for slot in _colc_learnt:
+            if slot[2] < first[2]:
+                first = slot
+        _colc_learnt.remove(first)
+    _colc_learnt.append([fact, bool(_colc_belief >> fact & 1), until, action])
+
+
+def _colc_run(action):
+    # one step: the metamethod's call, then its effects or what its failure taught
+    global _colc_belief
+    if colc_act(*_colc_call[action]):
+        _colc_belief = (_colc_belief & ~_colc_del[action]) | _colc_add[action]
+        return True
+    _colc_say_failed(action)
+    forget_ms = _colc_forget_ms[_colc_call[action][0]]
+    if forget_ms:
+        for fact in _colc_fail_facts[action]:
+            _colc_learn(fact, action, forget_ms)
+    _colc_belief = (_colc_belief & ~_colc_fail_del[action]) | _colc_fail_add[action]
+    return False
+
+
+def _colc_observe(fact, holds):
+    global _colc_belief
+    if holds:
+        _colc_belief |= 1 << fact
+    else:
+        _colc_belief &= ~(1 << fact)
+    for slot in list(_colc_learnt):
+        if slot[0] == fact:
+            _colc_learnt.remove(slot)     # seen: no longer a guess to forget
+
+
+def _colc_achieve(goal):
+    # run goal (from 1) until it holds; False when it was given up
+    goal -= 1
+    plan = _colc_plans[goal]
+    steps = len(plan)
+    detour = _colc_detour
+    detour[0], detour[1], detour[2] = [], 0, -1
+    _colc_next[0] = 0
+    if _colc_rejoin(_colc_belief, goal) < steps:
+        _colc_say_plan(goal, plan)
+    failures = 0
+    while True:
+        _colc_forget_expired()
+        j = _colc_rejoin(_colc_belief, goal)
+        if j == steps:
+            return True
+        if detour[1] < len(detour[0]) and j < detour[2] and _colc_detour_holds(goal):
+            action = detour[0][detour[1]]
+            detour[1] += 1
+        elif j >= 0:
+            detour[0], detour[1], detour[2] = [], 0, -1
+            action = plan[j]
+            _colc_next[0] = j + 1
+        else:
+            found = _colc_replan(goal)
+            if found[0] != 0:
+                _colc_say_given_up(goal, found[0])
+                return False
+            detour[0], detour[1], detour[2] = found[1], 1, found[2]
+            _colc_say_replan(goal, len(found[1]) + steps - found[2], found[1][0])
+            action = found[1][0]
+        if not _colc_run(action):
             failures += 1
-            if failures > 0x7FFFFFFF:
-                failures = -0x80000000
+            if failures > _COLC_FAILURES:
+                _colc_say_given_up(goal, 3)
+                return False
 
 
-def colc_achieve_1():
-    global colc_at_hall, colc_at_kitchen, colc_at_office, colc_carrying_cup, colc_free
-    global colc_path_hall_kitchen, colc_path_kitchen_office, colc_placed_cup_kitchen
-    global colc_placed_cup_office
-    on_plan = not colc_goal(1)
-    if on_plan:
-        Log("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)")
-    if on_plan:
-        on_plan = colc_at_hall and colc_path_hall_kitchen
-        if on_plan:
-            on_plan = GoTo(0, 1)
-            if on_plan:
-                colc_at_hall = False
-                colc_at_kitchen = True
-            else:
-                Log("colc failed: GoTo(hall, kitchen)")
-                colc_path_hall_kitchen = False
-    if on_plan:
-        on_plan = colc_at_kitchen and colc_free and colc_placed_cup_kitchen
-        if on_plan:
-            PickUp(4, 1)
-            colc_free = False
-            colc_placed_cup_kitchen = False
-            colc_carrying_cup = True
-            on_plan = True
-    if on_plan:
-        on_plan = colc_at_kitchen and colc_path_kitchen_office
-        if on_plan:
-            on_plan = GoTo(1, 2)
-            if on_plan:
-                colc_at_kitchen = False
-                colc_at_office = True
-            else:
-                Log("colc failed: GoTo(kitchen, office)")
-                colc_path_kitchen_office = False
-    if on_plan:
-        on_plan = colc_at_office and colc_carrying_cup
-        if on_plan:
-            PutDown(4, 2)
-            colc_carrying_cup = False
-            colc_free = True
-            colc_placed_cup_office = True
-            on_plan = True
-    colc_reach(1)
+
+def _colc_action_text(action):
+    call = _colc_call[action]
+    objects = call[1:1 + _colc_arity[call[0]]]
+    return _colc_metamethods[call[0]] + "(" + ", ".join(_colc_names[n] for n in objects) + ")"
 
 
-def colc_achieve_2():
-    global colc_at_hall, colc_at_kitchen, colc_at_lab, colc_at_office, colc_carrying_book, colc_free
-    global colc_path_hall_kitchen, colc_path_kitchen_hall, colc_path_lab_hall, colc_path_office_lab
-    global colc_placed_book_kitchen, colc_placed_book_lab
-    on_plan = not colc_goal(2)
-    if on_plan:
-        Log("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),")
-        Log("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)")
-    if on_plan:
-        on_plan = colc_at_office and colc_path_office_lab
-        if on_plan:
-            on_plan = GoTo(2, 3)
-            if on_plan:
-                colc_at_office = False
-                colc_at_lab = True
-            else:
-                Log("colc failed: GoTo(office, lab)")
-                colc_path_office_lab = False
-    if on_plan:
-        on_plan = colc_at_lab and colc_free and colc_placed_book_lab
-        if on_plan:
-            PickUp(5, 3)
-            colc_free = False
-            colc_placed_book_lab = False
-            colc_carrying_book = True
-            on_plan = True
-    if on_plan:
-        on_plan = colc_at_lab and colc_path_lab_hall
-        if on_plan:
-            on_plan = GoTo(3, 0)
-            if on_plan:
-                colc_at_lab = False
-                colc_at_hall = True
-            else:
-                Log("colc failed: GoTo(lab, hall)")
-                colc_path_lab_hall = False
-    if on_plan:
-        on_plan = colc_at_hall and colc_path_hall_kitchen
-        if on_plan:
-            on_plan = GoTo(0, 1)
-            if on_plan:
-                colc_at_hall = False
-                colc_at_kitchen = True
-            else:
-                Log("colc failed: GoTo(hall, kitchen)")
-                colc_path_hall_kitchen = False
-    if on_plan:
-        on_plan = colc_at_kitchen and colc_carrying_book
-        if on_plan:
-            PutDown(5, 1)
-            colc_carrying_book = False
-            colc_free = True
-            colc_placed_book_kitchen = True
-            on_plan = True
-    if on_plan:
-        on_plan = colc_at_kitchen and colc_path_kitchen_hall
-        if on_plan:
-            on_plan = GoTo(1, 0)
-            if on_plan:
-                colc_at_kitchen = False
-                colc_at_hall = True
-            else:
-                Log("colc failed: GoTo(kitchen, hall)")
-                colc_path_kitchen_hall = False
-    colc_reach(2)
+def _colc_say_plan(goal, plan):
+    # about 90 characters a line, as the C++ back end's log
+    line = "colc plan " + str(goal + 1) + ":"
+    first = True
+    for k, action in enumerate(plan):
+        if not first and len(line) > 90:
+            colc_say(line)
+            line = "colc plan " + str(goal + 1) + " continued:"
+            first = True
+        line += " " + _colc_action_text(action) + ("," if k + 1 < len(plan) else "")
+        first = False
+    colc_say(line)
+
+
+def _colc_say_failed(action):
+    colc_say("colc failed: " + _colc_action_text(action))
+
+
+def _colc_say_forgot(action):
+    colc_say("colc forgets what the failure of " + _colc_action_text(action) + " taught")
+
+
+def _colc_say_replan(goal, steps, next_action):
+    colc_say("colc replan " + str(goal + 1) + ": " + str(steps) + " step(s), next " +
+          _colc_action_text(next_action))
+
+
+def _colc_say_given_up(goal, why):
+    line = "colc: goal " + str(goal + 1)
+    if why == 1:
+        line += " cannot be reached from here"
+    elif why == 2:
+        line += (": search limit reached (" + str(_COLC_DEPTH) + " steps, " +
+                 str(_COLC_NODES) + " nodes), given up")
+    else:
+        line += " given up after " + str(_COLC_FAILURES + 1) + " failures"
+    colc_say(line)
+
+
+
+def colc_achieve(goal):
+    return _colc_achieve(goal)
+
+
+def colc_observe(fact, holds):
+    _colc_observe(fact, holds)
+
+
+def colc_act(metamethod, a0, a1):
+    if metamethod == 0:
+        return GoTo(a0, a1)
+    if metamethod == 1:
+        PickUp(a0, a1)
+        return True
+    if metamethod == 2:
+        PutDown(a0, a1)
+        return True
+    return False
+
+
+def colc_say(text):
+    Log(text)
 
 
 def main():

@@ -72,12 +72,10 @@ void Idle(int32_t time);
 template <typename ColcText0>
 void Log(const ColcText0 &text);
 void errand();
-bool colc_goal(int32_t goal);
-bool colc_do(int32_t action, String note);
-bool colc_search(int32_t goal, int32_t depth);
-void colc_reach(int32_t goal);
-void colc_achieve_1();
-void colc_achieve_2();
+bool colc_achieve(int32_t goal);
+void colc_observe(int32_t fact, bool holds);
+bool colc_act(int32_t metamethod, int32_t a0, int32_t a1);
+void colc_say(String text);
 
 #line 64 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
@@ -93,7 +91,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 97 "DeliveryShieldBot1.ino"
+#line 95 "DeliveryShieldBot1.ino"
 
 #line 96 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -169,7 +167,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 173 "DeliveryShieldBot1.ino"
+#line 171 "DeliveryShieldBot1.ino"
 
 #line 172 "<colc-library>/ArduinoShieldBot.xml"
 // Serial output that never stalls the robot: the core's interrupt-driven
@@ -249,7 +247,7 @@ void serialFlush() {
     }
     Serial.flush();
 }
-#line 253 "DeliveryShieldBot1.ino"
+#line 251 "DeliveryShieldBot1.ino"
 
 #line 252 "<colc-library>/ArduinoShieldBot.xml"
 // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
@@ -310,7 +308,7 @@ private:
     bool skipping = false;      // the rest of a line that did not fit
 };
 SerialRing serialOut;
-#line 314 "DeliveryShieldBot1.ino"
+#line 312 "DeliveryShieldBot1.ino"
 
 #line 313 "<colc-library>/ArduinoShieldBot.xml"
 // Serial costs flash and RAM, so it starts only in programs that use it.
@@ -324,14 +322,14 @@ void serialStart() {
         }
     }
 }
-#line 328 "DeliveryShieldBot1.ino"
+#line 326 "DeliveryShieldBot1.ino"
 
 #line 666 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 335 "DeliveryShieldBot1.ino"
+#line 333 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
@@ -349,7 +347,7 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 353 "DeliveryShieldBot1.ino"
+#line 351 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
@@ -359,7 +357,7 @@ void PickUp(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 363 "DeliveryShieldBot1.ino"
+#line 361 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
@@ -368,14 +366,14 @@ void PutDown(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 372 "DeliveryShieldBot1.ino"
+#line 370 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 764 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 379 "DeliveryShieldBot1.ino"
+#line 377 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
@@ -384,36 +382,11 @@ void Log(const ColcText0 &text) {
 #line 853 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 388 "DeliveryShieldBot1.ino"
+#line 386 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
 int32_t errands = 0;
-bool colc_at_hall = true;
-bool colc_at_kitchen = false;
-bool colc_at_lab = false;
-bool colc_at_office = false;
-bool colc_carrying_book = false;
-bool colc_carrying_cup = false;
-bool colc_free = true;
-bool colc_path_hall_kitchen = true;
-bool colc_path_hall_lab = true;
-bool colc_path_kitchen_hall = true;
-bool colc_path_kitchen_office = true;
-bool colc_path_lab_hall = true;
-bool colc_path_lab_office = true;
-bool colc_path_office_kitchen = true;
-bool colc_path_office_lab = true;
-bool colc_placed_book_hall = false;
-bool colc_placed_book_kitchen = false;
-bool colc_placed_book_lab = true;
-bool colc_placed_book_office = false;
-bool colc_placed_cup_hall = false;
-bool colc_placed_cup_kitchen = true;
-bool colc_placed_cup_lab = false;
-bool colc_placed_cup_office = false;
-int32_t colc_next = 0;
-int32_t colc_budget = 0;
 
 void setup() {
 #line 42 "<colc-library>/ArduinoShieldBot.xml"
@@ -427,7 +400,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 431 "DeliveryShieldBot1.ino"
+#line 404 "DeliveryShieldBot1.ino"
 }
 
 void loop() {
@@ -440,859 +413,605 @@ void loop() {
 }
 
 void errand() {
-    colc_achieve_1();
-    colc_achieve_2();
+    colc_achieve(1);
+    colc_achieve(2);
 }
 
-bool colc_goal(int32_t goal) {
-    if (goal == 1) {
-        return colc_placed_cup_office;
+// Goals (docs/language.md §14): what the robot believes of the world's facts
+// that change, one bit each; the grounded actions and the compile-time plans as
+// tables in flash; a search without recursion for a detour when a plan fails
+// (commonlang/backends/cpp/goal_runtime.py says how it works)
+typedef uint8_t ColcFact;
+const uint8_t COLC_FACT_BYTES = 3;
+const uint16_t COLC_ACTIONS = 24;
+const uint8_t COLC_ARITY = 2;
+const uint8_t COLC_DEPTH = 6;
+const uint8_t COLC_PLAN_MAX = 12;
+const uint32_t COLC_NODES = 1152;
+const uint8_t COLC_FAILURES = 8;
+const uint8_t COLC_LEARNT = 8;
+// per action: its preconditions, what it makes true, false, and on failure
+// true and false, each list as its length and its fact numbers
+const ColcFact colcActionFacts[248] PROGMEM = {
+    2, 0, 7, 1, 1, 1, 0, 0, 1, 7, 2, 0, 8, 1, 2, 1,
+    0, 0, 1, 8, 2, 1, 9, 1, 0, 1, 1, 0, 1, 9, 2, 1,
+    10, 1, 3, 1, 1, 0, 1, 10, 2, 2, 11, 1, 0, 1, 2, 0,
+    1, 11, 2, 2, 12, 1, 3, 1, 2, 0, 1, 12, 3, 2, 6, 17,
+    1, 4, 2, 6, 17, 0, 0, 2, 2, 4, 2, 6, 17, 1, 4, 0,
+    0, 2, 3, 13, 1, 1, 1, 3, 0, 1, 13, 2, 3, 14, 1, 2,
+    1, 3, 0, 1, 14, 3, 3, 6, 22, 1, 5, 2, 6, 22, 0, 0,
+    2, 4, 0, 2, 6, 15, 1, 4, 0, 0, 2, 4, 1, 2, 6, 16,
+    1, 4, 0, 0, 2, 4, 3, 2, 6, 18, 1, 4, 0, 0, 2, 5,
+    0, 2, 6, 19, 1, 5, 0, 0, 2, 5, 1, 2, 6, 20, 1, 5,
+    0, 0, 2, 5, 3, 2, 6, 22, 1, 5, 0, 0, 2, 5, 2, 2,
+    6, 21, 1, 5, 0, 0, 3, 15, 0, 6, 1, 4, 2, 6, 15, 0,
+    0, 3, 16, 1, 6, 1, 4, 2, 6, 16, 0, 0, 3, 18, 3, 6,
+    1, 4, 2, 6, 18, 0, 0, 3, 19, 0, 6, 1, 5, 2, 6, 19,
+    0, 0, 3, 20, 1, 6, 1, 5, 2, 6, 20, 0, 0, 3, 21, 2,
+    6, 1, 5, 2, 6, 21, 0, 0,
+};
+const uint16_t colcActionAt[24] PROGMEM = {
+    0, 10, 20, 30, 40, 50, 60, 71, 81, 91, 101, 112, 122, 132, 142, 152,
+    162, 172, 182, 193, 204, 215, 226, 237,
+};
+// per action: where the actions tested first by the same fact end (the tables
+// are in that order: when it does not hold, none of them can run)
+const uint16_t colcGroupEnd[24] PROGMEM = {
+    2, 2, 4, 4, 8, 8, 8, 8, 11, 11, 11, 14, 14, 14, 18, 18,
+    18, 18, 19, 20, 21, 22, 23, 24,
+};
+// per action: its metamethod and the objects it passes
+const uint8_t colcActionCall[72] PROGMEM = {
+    0, 0, 1, 0, 0, 3, 0, 1, 0, 0, 1, 2, 0, 3, 0, 0,
+    3, 2, 1, 5, 3, 2, 5, 3, 0, 2, 1, 0, 2, 3, 1, 4,
+    2, 2, 5, 0, 2, 5, 1, 2, 5, 2, 2, 4, 0, 2, 4, 1,
+    2, 4, 2, 2, 4, 3, 1, 5, 0, 1, 5, 1, 1, 5, 2, 1,
+    4, 0, 1, 4, 1, 1, 4, 3,
+};
+// per metamethod: how long what its failure taught is believed (ms, 0: always)
+const uint32_t colcForgetMs[3] PROGMEM = {
+    20000, 0, 0,
+};
+// the goals' plans (action numbers), and per plan position what the rest needs
+const uint16_t colcPlanAt[3] PROGMEM = {
+    0, 4, 10,
+};
+const uint16_t colcPlanSteps[10] PROGMEM = {
+    0, 22, 3, 16, 9, 6, 4, 0, 12, 2,
+};
+const uint16_t colcNeedAt[2] PROGMEM = {
+    0, 20,
+};
+const ColcFact colcNeeds[57] PROGMEM = {
+    5, 0, 6, 7, 10, 20, 4, 1, 6, 10, 20, 3, 1, 5, 10, 2,
+    3, 5, 1, 22, 7, 3, 6, 7, 9, 11, 14, 17, 6, 2, 6, 7,
+    9, 11, 17, 5, 2, 4, 7, 9, 11, 4, 0, 4, 7, 9, 3, 1,
+    4, 9, 3, 1, 9, 16, 2, 0, 16,
+};
+// object names, then metamethod names, for the log
+const char colcNames[53] PROGMEM = {
+    104, 97, 108, 108, 0, 107, 105, 116, 99, 104, 101, 110, 0, 111, 102, 102,
+    105, 99, 101, 0, 108, 97, 98, 0, 99, 117, 112, 0, 98, 111, 111, 107,
+    0, 71, 111, 84, 111, 0, 80, 105, 99, 107, 85, 112, 0, 80, 117, 116,
+    68, 111, 119, 110, 0,
+};
+const uint16_t colcNameAt[9] PROGMEM = {
+    0, 5, 13, 20, 24, 28, 33, 38, 45,
+};
+const uint8_t colcInitial[3] PROGMEM = {
+    193, 127, 18,
+};
+uint8_t colcBelief[COLC_FACT_BYTES];
+bool colcBeliefReady = false;
+
+static void colcSayPlan(uint8_t goal, uint16_t steps);
+static void colcSayFailed(uint16_t action);
+static void colcSayForgot(uint16_t action);
+static void colcSayReplan(uint8_t goal, uint16_t steps, uint16_t next);
+static void colcSayGivenUp(uint8_t goal, uint8_t why);
+
+// the search: one state per level, the action to try next at each level, the path
+uint8_t colcLevels[COLC_DEPTH + 1][COLC_FACT_BYTES];
+uint16_t colcTried[COLC_DEPTH];
+// the plan being run when it is not the compile-time one: the steps of that plan
+// that can still run, then a detour back onto it at position colcRejoinAt
+uint16_t colcDetour[COLC_PLAN_MAX];
+uint8_t colcDetourLength = 0;
+uint8_t colcDetourAt = 0;
+int16_t colcRejoinAt = -1;
+int16_t colcNext = 0;       // the compile-time plan's next step otherwise
+uint32_t colcVisited = 0;
+uint16_t colcPath[COLC_DEPTH];      // the way the search found
+uint8_t colcPathLength = 0;
+int16_t colcFoundAt = -1;
+// what failures taught, and when it is forgotten
+ColcFact colcLearntFact[COLC_LEARNT];
+uint16_t colcLearntAction[COLC_LEARNT];
+uint32_t colcLearntUntil[COLC_LEARNT];
+uint8_t colcLearntHeld[COLC_LEARNT];    // 0: slot free, 1: it held before, 2: it did not
+const uint8_t COLC_FOUND = 0, COLC_NONE = 1, COLC_LIMIT = 2;
+
+static void colcStart() {
+    if (!colcBeliefReady) {
+        memcpy_P(colcBelief, colcInitial, COLC_FACT_BYTES);
+        colcBeliefReady = true;
     }
-    if (goal == 2) {
-        return colc_at_hall && colc_placed_book_kitchen;
+}
+
+static bool colcHolds(const uint8_t *state, ColcFact fact) {
+    return state[fact >> 3] & (1 << (fact & 7));
+}
+
+static void colcSet(uint8_t *state, ColcFact fact, bool holds) {
+    if (holds) {
+        state[fact >> 3] |= 1 << (fact & 7);
+    } else {
+        state[fact >> 3] &= ~(1 << (fact & 7));
+    }
+}
+
+// whether every fact of the list at `at` in `list` holds; `at` moves past the list
+static bool colcAllHold(const uint8_t *state, const ColcFact *list, uint16_t &at) {
+    ColcFact count = pgm_read_byte(&list[at]);
+    uint16_t end = at + 1 + count;
+    bool all = true;
+    for (uint16_t i = at + 1; i < end && all; i++) {
+        all = colcHolds(state, pgm_read_byte(&list[i]));
+    }
+    at = end;
+    return all;
+}
+
+static void colcSetAll(uint8_t *state, uint16_t &at, bool holds) {
+    ColcFact count = pgm_read_byte(&colcActionFacts[at]);
+    for (uint16_t i = at + 1; i <= at + count; i++) {
+        colcSet(state, pgm_read_byte(&colcActionFacts[i]), holds);
+    }
+    at += 1 + count;
+}
+
+static void colcSkip(uint16_t &at) {
+    at += 1 + pgm_read_byte(&colcActionFacts[at]);
+}
+
+static bool colcApplicable(const uint8_t *state, uint16_t action) {
+    uint16_t at = pgm_read_word(&colcActionAt[action]);
+    return colcAllHold(state, colcActionFacts, at);
+}
+
+// the first action from `action` on that can run in `state` (COLC_ACTIONS: none)
+static uint16_t colcNextApplicable(const uint8_t *state, uint16_t action) {
+    while (action < COLC_ACTIONS) {
+        uint16_t at = pgm_read_word(&colcActionAt[action]);
+        ColcFact count = pgm_read_byte(&colcActionFacts[at]);
+        if (count && !colcHolds(state, pgm_read_byte(&colcActionFacts[at + 1]))) {
+            action = pgm_read_word(&colcGroupEnd[action]);
+            continue;
+        }
+        if (colcAllHold(state, colcActionFacts, at)) {
+            return action;
+        }
+        action++;
+    }
+    return action;
+}
+
+// what a successful call makes true and false, or (failed) what its failure taught
+static void colcApply(uint8_t *state, uint16_t action, bool failed) {
+    uint16_t at = pgm_read_word(&colcActionAt[action]);
+    colcSkip(at);
+    if (failed) {
+        colcSkip(at);
+        colcSkip(at);
+    }
+    colcSetAll(state, at, true);
+    colcSetAll(state, at, false);
+}
+
+// the largest j whose need holds in `state` (j = plan length: the goal holds), or -1
+static int16_t colcRejoin(const uint8_t *state, uint8_t goal) {
+    uint16_t at = pgm_read_word(&colcNeedAt[goal]);
+    uint16_t steps = pgm_read_word(&colcPlanAt[goal + 1]) - pgm_read_word(&colcPlanAt[goal]);
+    int16_t best = -1;
+    for (uint16_t j = 0; j <= steps; j++) {
+        if (colcAllHold(state, colcNeeds, at)) {
+            best = j;
+        }
+    }
+    return best;
+}
+
+static bool colcNeedHolds(const uint8_t *state, uint8_t goal, int16_t j) {
+    uint16_t at = pgm_read_word(&colcNeedAt[goal]);
+    for (int16_t k = 0; k < j; k++) {
+        at += 1 + pgm_read_byte(&colcNeeds[at]);
+    }
+    return colcAllHold(state, colcNeeds, at);
+}
+
+static uint16_t colcPlanStep(uint8_t goal, int16_t j) {
+    return pgm_read_word(&colcPlanSteps[pgm_read_word(&colcPlanAt[goal]) + j]);
+}
+
+// whether the rest of the detour can run from what the robot believes and leads
+// back onto the plan
+static bool colcDetourHolds(uint8_t goal) {
+    uint8_t *state = colcLevels[0];
+    memcpy(state, colcBelief, COLC_FACT_BYTES);
+    for (uint8_t k = colcDetourAt; k < colcDetourLength; k++) {
+        if (!colcApplicable(state, colcDetour[k])) {
+            return false;
+        }
+        colcApply(state, colcDetour[k], false);
+    }
+    return colcNeedHolds(state, goal, colcRejoinAt);
+}
+
+static bool colcOnPath(const uint8_t *state, uint8_t depth) {
+    for (uint8_t level = 0; level <= depth; level++) {
+        if (memcmp(state, colcLevels[level], COLC_FACT_BYTES) == 0) {
+            return true;
+        }
     }
     return false;
 }
 
-bool colc_do(int32_t action, String note) {
-    bool done = false;
-    if (action == 0) {
-        if (!(colc_at_hall && colc_path_hall_kitchen)) {
-            return false;
-        }
-        Log(colcJoin(note, F("GoTo(hall, kitchen)")));
-        done = GoTo(0, 1);
-        if (done) {
-            colc_at_hall = false;
-            colc_at_kitchen = true;
-        } else {
-            Log(F("colc failed: GoTo(hall, kitchen)"));
-            colc_path_hall_kitchen = false;
-        }
-        return done;
+// iterative deepening from colcLevels[0] to any need of the goal's plan, at most
+// `deepest` steps and `budget` nodes: the shortest way (colcPath, colcPathLength,
+// the plan position it leads to in colcFoundAt); none; or a limit reached
+static uint8_t colcSearch(uint8_t goal, uint8_t deepest, uint32_t budget) {
+    colcVisited = 0;
+    colcPathLength = 0;
+    colcFoundAt = colcRejoin(colcLevels[0], goal);
+    if (colcFoundAt >= 0) {
+        return COLC_FOUND;
     }
-    if (action == 1) {
-        if (!(colc_at_hall && colc_path_hall_lab)) {
-            return false;
+    for (uint8_t limit = 1; limit <= deepest; limit++) {
+        bool cut = false;
+        int16_t depth = 0;
+        colcTried[0] = 0;
+        while (depth >= 0) {
+            uint16_t action = colcNextApplicable(colcLevels[depth], colcTried[depth]);
+            if (action == COLC_ACTIONS) {
+                depth--;
+                continue;
+            }
+            colcTried[depth] = action + 1;
+            uint8_t *child = colcLevels[depth + 1];
+            memcpy(child, colcLevels[depth], COLC_FACT_BYTES);
+            colcApply(child, action, false);
+            if (colcOnPath(child, depth)) {
+                continue;
+            }
+            if (++colcVisited > budget) {
+                return COLC_LIMIT;
+            }
+            colcPath[depth] = action;
+            colcFoundAt = colcRejoin(child, goal);
+            if (colcFoundAt >= 0) {
+                colcPathLength = depth + 1;
+                return COLC_FOUND;
+            }
+            if (depth + 1 < limit) {
+                depth++;
+                colcTried[depth] = 0;
+            } else {
+                cut = true;
+            }
         }
-        Log(colcJoin(note, F("GoTo(hall, lab)")));
-        done = GoTo(0, 3);
-        if (done) {
-            colc_at_hall = false;
-            colc_at_lab = true;
-        } else {
-            Log(F("colc failed: GoTo(hall, lab)"));
-            colc_path_hall_lab = false;
+        if (!cut) {
+            return COLC_NONE;
         }
-        return done;
     }
-    if (action == 2) {
-        if (!(colc_at_kitchen && colc_path_kitchen_hall)) {
-            return false;
-        }
-        Log(colcJoin(note, F("GoTo(kitchen, hall)")));
-        done = GoTo(1, 0);
-        if (done) {
-            colc_at_kitchen = false;
-            colc_at_hall = true;
-        } else {
-            Log(F("colc failed: GoTo(kitchen, hall)"));
-            colc_path_kitchen_hall = false;
-        }
-        return done;
-    }
-    if (action == 3) {
-        if (!(colc_at_kitchen && colc_path_kitchen_office)) {
-            return false;
-        }
-        Log(colcJoin(note, F("GoTo(kitchen, office)")));
-        done = GoTo(1, 2);
-        if (done) {
-            colc_at_kitchen = false;
-            colc_at_office = true;
-        } else {
-            Log(F("colc failed: GoTo(kitchen, office)"));
-            colc_path_kitchen_office = false;
-        }
-        return done;
-    }
-    if (action == 4) {
-        if (!(colc_at_office && colc_path_office_kitchen)) {
-            return false;
-        }
-        Log(colcJoin(note, F("GoTo(office, kitchen)")));
-        done = GoTo(2, 1);
-        if (done) {
-            colc_at_office = false;
-            colc_at_kitchen = true;
-        } else {
-            Log(F("colc failed: GoTo(office, kitchen)"));
-            colc_path_office_kitchen = false;
-        }
-        return done;
-    }
-    if (action == 5) {
-        if (!(colc_at_office && colc_path_office_lab)) {
-            return false;
-        }
-        Log(colcJoin(note, F("GoTo(office, lab)")));
-        done = GoTo(2, 3);
-        if (done) {
-            colc_at_office = false;
-            colc_at_lab = true;
-        } else {
-            Log(F("colc failed: GoTo(office, lab)"));
-            colc_path_office_lab = false;
-        }
-        return done;
-    }
-    if (action == 6) {
-        if (!(colc_at_lab && colc_path_lab_hall)) {
-            return false;
-        }
-        Log(colcJoin(note, F("GoTo(lab, hall)")));
-        done = GoTo(3, 0);
-        if (done) {
-            colc_at_lab = false;
-            colc_at_hall = true;
-        } else {
-            Log(F("colc failed: GoTo(lab, hall)"));
-            colc_path_lab_hall = false;
-        }
-        return done;
-    }
-    if (action == 7) {
-        if (!(colc_at_lab && colc_path_lab_office)) {
-            return false;
-        }
-        Log(colcJoin(note, F("GoTo(lab, office)")));
-        done = GoTo(3, 2);
-        if (done) {
-            colc_at_lab = false;
-            colc_at_office = true;
-        } else {
-            Log(F("colc failed: GoTo(lab, office)"));
-            colc_path_lab_office = false;
-        }
-        return done;
-    }
-    if (action == 8) {
-        if (!(colc_at_hall && colc_free && colc_placed_cup_hall)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PickUp(cup, hall)")));
-        PickUp(4, 0);
-        colc_free = false;
-        colc_placed_cup_hall = false;
-        colc_carrying_cup = true;
-        done = true;
-        return done;
-    }
-    if (action == 9) {
-        if (!(colc_at_kitchen && colc_free && colc_placed_cup_kitchen)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PickUp(cup, kitchen)")));
-        PickUp(4, 1);
-        colc_free = false;
-        colc_placed_cup_kitchen = false;
-        colc_carrying_cup = true;
-        done = true;
-        return done;
-    }
-    if (action == 10) {
-        if (!(colc_at_office && colc_free && colc_placed_cup_office)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PickUp(cup, office)")));
-        PickUp(4, 2);
-        colc_free = false;
-        colc_placed_cup_office = false;
-        colc_carrying_cup = true;
-        done = true;
-        return done;
-    }
-    if (action == 11) {
-        if (!(colc_at_lab && colc_free && colc_placed_cup_lab)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PickUp(cup, lab)")));
-        PickUp(4, 3);
-        colc_free = false;
-        colc_placed_cup_lab = false;
-        colc_carrying_cup = true;
-        done = true;
-        return done;
-    }
-    if (action == 12) {
-        if (!(colc_at_hall && colc_free && colc_placed_book_hall)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PickUp(book, hall)")));
-        PickUp(5, 0);
-        colc_free = false;
-        colc_placed_book_hall = false;
-        colc_carrying_book = true;
-        done = true;
-        return done;
-    }
-    if (action == 13) {
-        if (!(colc_at_kitchen && colc_free && colc_placed_book_kitchen)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PickUp(book, kitchen)")));
-        PickUp(5, 1);
-        colc_free = false;
-        colc_placed_book_kitchen = false;
-        colc_carrying_book = true;
-        done = true;
-        return done;
-    }
-    if (action == 14) {
-        if (!(colc_at_office && colc_free && colc_placed_book_office)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PickUp(book, office)")));
-        PickUp(5, 2);
-        colc_free = false;
-        colc_placed_book_office = false;
-        colc_carrying_book = true;
-        done = true;
-        return done;
-    }
-    if (action == 15) {
-        if (!(colc_at_lab && colc_free && colc_placed_book_lab)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PickUp(book, lab)")));
-        PickUp(5, 3);
-        colc_free = false;
-        colc_placed_book_lab = false;
-        colc_carrying_book = true;
-        done = true;
-        return done;
-    }
-    if (action == 16) {
-        if (!(colc_at_hall && colc_carrying_cup)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PutDown(cup, hall)")));
-        PutDown(4, 0);
-        colc_carrying_cup = false;
-        colc_free = true;
-        colc_placed_cup_hall = true;
-        done = true;
-        return done;
-    }
-    if (action == 17) {
-        if (!(colc_at_kitchen && colc_carrying_cup)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PutDown(cup, kitchen)")));
-        PutDown(4, 1);
-        colc_carrying_cup = false;
-        colc_free = true;
-        colc_placed_cup_kitchen = true;
-        done = true;
-        return done;
-    }
-    if (action == 18) {
-        if (!(colc_at_office && colc_carrying_cup)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PutDown(cup, office)")));
-        PutDown(4, 2);
-        colc_carrying_cup = false;
-        colc_free = true;
-        colc_placed_cup_office = true;
-        done = true;
-        return done;
-    }
-    if (action == 19) {
-        if (!(colc_at_lab && colc_carrying_cup)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PutDown(cup, lab)")));
-        PutDown(4, 3);
-        colc_carrying_cup = false;
-        colc_free = true;
-        colc_placed_cup_lab = true;
-        done = true;
-        return done;
-    }
-    if (action == 20) {
-        if (!(colc_at_hall && colc_carrying_book)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PutDown(book, hall)")));
-        PutDown(5, 0);
-        colc_carrying_book = false;
-        colc_free = true;
-        colc_placed_book_hall = true;
-        done = true;
-        return done;
-    }
-    if (action == 21) {
-        if (!(colc_at_kitchen && colc_carrying_book)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PutDown(book, kitchen)")));
-        PutDown(5, 1);
-        colc_carrying_book = false;
-        colc_free = true;
-        colc_placed_book_kitchen = true;
-        done = true;
-        return done;
-    }
-    if (action == 22) {
-        if (!(colc_at_office && colc_carrying_book)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PutDown(book, office)")));
-        PutDown(5, 2);
-        colc_carrying_book = false;
-        colc_free = true;
-        colc_placed_book_office = true;
-        done = true;
-        return done;
-    }
-    if (action == 23) {
-        if (!(colc_at_lab && colc_carrying_book)) {
-            return false;
-        }
-        Log(colcJoin(note, F("PutDown(book, lab)")));
-        PutDown(5, 3);
-        colc_carrying_book = false;
-        colc_free = true;
-        colc_placed_book_lab = true;
-        done = true;
-        return done;
-    }
-    return false;
+    return COLC_LIMIT;
 }
 
-bool colc_search(int32_t goal, int32_t depth) {
-    if (colc_goal(goal)) {
+// the steps of the plan being run that can still run, moved to the start of
+// colcDetour, and in colcLevels[0] the state they lead to; returns how many
+static uint8_t colcRunnable(uint8_t goal, uint16_t steps) {
+    uint8_t *state = colcLevels[0];
+    memcpy(state, colcBelief, COLC_FACT_BYTES);
+    uint8_t kept = 0;
+    int16_t from = colcNext;
+    if (colcDetourAt < colcDetourLength) {
+        for (uint8_t k = colcDetourAt; k < colcDetourLength; k++) {
+            uint16_t action = colcDetour[k];
+            if (!colcApplicable(state, action)) {
+                return kept;
+            }
+            colcApply(state, action, false);
+            colcDetour[kept++] = action;
+        }
+        from = colcRejoinAt;
+    }
+    for (int16_t j = from; j < (int16_t)steps && kept < COLC_PLAN_MAX; j++) {
+        uint16_t action = colcPlanStep(goal, j);
+        if (!colcApplicable(state, action)) {
+            return kept;
+        }
+        colcApply(state, action, false);
+        colcDetour[kept++] = action;
+    }
+    return kept;
+}
+
+// a new plan: the steps that can still run and a way from where they lead back onto
+// the compile-time plan (a repair); or a way from where the robot is, if one is
+// shorter (looked for with an eighth of the nodes when there is a repair)
+static uint8_t colcReplan(uint8_t goal, uint16_t steps) {
+    uint8_t kept = colcRunnable(goal, steps);
+    uint8_t deepest = COLC_PLAN_MAX - kept < COLC_DEPTH ? COLC_PLAN_MAX - kept : COLC_DEPTH;
+    uint8_t outcome = colcSearch(goal, deepest, COLC_NODES);
+    uint16_t length = 0xFFFF;
+    if (outcome == COLC_FOUND) {
+        memcpy(&colcDetour[kept], colcPath, colcPathLength * sizeof(uint16_t));
+        colcDetourLength = kept + colcPathLength;
+        colcRejoinAt = colcFoundAt;
+        length = colcDetourLength + steps - colcRejoinAt;
+    }
+    if (kept) {
+        memcpy(colcLevels[0], colcBelief, COLC_FACT_BYTES);
+        deepest = COLC_DEPTH;
+        if (outcome == COLC_FOUND && length - 1 < deepest) {
+            deepest = length - 1;
+        }
+        uint8_t direct = colcSearch(goal, deepest, outcome == COLC_FOUND ? COLC_NODES / 8
+                                                                        : COLC_NODES);
+        if (direct == COLC_FOUND && colcPathLength + steps - colcFoundAt < length) {
+            memcpy(colcDetour, colcPath, colcPathLength * sizeof(uint16_t));
+            colcDetourLength = colcPathLength;
+            colcRejoinAt = colcFoundAt;
+            outcome = COLC_FOUND;
+        } else if (outcome != COLC_FOUND) {
+            outcome = direct;
+        }
+    }
+    colcDetourAt = 0;
+    return outcome;
+}
+
+static void colcForgetExpired() {
+    for (uint8_t slot = 0; slot < COLC_LEARNT; slot++) {
+        if (colcLearntHeld[slot] && (int32_t)(millis() - colcLearntUntil[slot]) >= 0) {
+            colcSet(colcBelief, colcLearntFact[slot], colcLearntHeld[slot] == 1);
+            colcLearntHeld[slot] = 0;
+            colcSayForgot(colcLearntAction[slot]);
+        }
+    }
+}
+
+// a fact a failure changed, believed until forgetMs have passed, then as before:
+// its own slot if it is learnt again, else a free one, else the one due first
+static void colcLearn(ColcFact fact, uint16_t action, uint32_t forgetMs) {
+    uint8_t slot = COLC_LEARNT;
+    for (uint8_t s = 0; s < COLC_LEARNT && slot == COLC_LEARNT; s++) {
+        if (colcLearntHeld[s] && colcLearntFact[s] == fact) {
+            slot = s;
+        }
+    }
+    if (slot == COLC_LEARNT) {
+        slot = 0;
+        for (uint8_t s = 0; s < COLC_LEARNT; s++) {
+            if (!colcLearntHeld[s]) {
+                slot = s;
+                break;
+            }
+            if ((int32_t)(colcLearntUntil[s] - colcLearntUntil[slot]) < 0) {
+                slot = s;
+            }
+        }
+        colcLearntHeld[slot] = colcHolds(colcBelief, fact) ? 1 : 2;
+    }
+    colcLearntFact[slot] = fact;
+    colcLearntAction[slot] = action;
+    colcLearntUntil[slot] = millis() + forgetMs;
+}
+
+static void colcLearnAll(uint16_t at, uint16_t action, uint32_t forgetMs) {
+    ColcFact count = pgm_read_byte(&colcActionFacts[at]);
+    for (uint16_t i = at + 1; i <= at + count; i++) {
+        colcLearn(pgm_read_byte(&colcActionFacts[i]), action, forgetMs);
+    }
+}
+
+// one step: the metamethod's call, then its effects or what its failure taught
+static bool colcRun(uint16_t action) {
+    const uint16_t at = action * (1 + COLC_ARITY);
+    int32_t args[COLC_ARITY + 1];
+    for (uint8_t i = 0; i < COLC_ARITY; i++) {
+        args[i] = pgm_read_byte(&colcActionCall[at + 1 + i]);
+    }
+    uint8_t metamethod = pgm_read_byte(&colcActionCall[at]);
+    bool done = colc_act(metamethod, args[0], args[1]);
+    if (done) {
+        colcApply(colcBelief, action, false);
         return true;
     }
-    colc_budget--;
-    if (depth == 0 || colc_budget < 0) {
-        return false;
+    colcSayFailed(action);
+    uint32_t forgetMs = pgm_read_dword(&colcForgetMs[metamethod]);
+    if (forgetMs) {
+        uint16_t facts = pgm_read_word(&colcActionAt[action]);
+        colcSkip(facts);
+        colcSkip(facts);
+        colcSkip(facts);
+        colcLearnAll(facts, action, forgetMs);
+        colcSkip(facts);
+        colcLearnAll(facts, action, forgetMs);
     }
-    if (colc_at_hall && colc_path_hall_kitchen) {
-        bool was0 = colc_at_hall;
-        bool was1 = colc_at_kitchen;
-        colc_at_hall = false;
-        colc_at_kitchen = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_at_hall = was0;
-        colc_at_kitchen = was1;
-        if (found) {
-            colc_next = 0;
-            return true;
+    colcApply(colcBelief, action, true);
+    return false;
+}
+
+// colc_observe: a sensor found that a fact holds or not
+static void colcObserve(ColcFact fact, bool holds) {
+    colcStart();
+    colcSet(colcBelief, fact, holds);
+    for (uint8_t slot = 0; slot < COLC_LEARNT; slot++) {
+        if (colcLearntHeld[slot] && colcLearntFact[slot] == fact) {
+            colcLearntHeld[slot] = 0;     // seen: no longer a guess to forget
         }
     }
-    if (colc_at_hall && colc_path_hall_lab) {
-        bool was0 = colc_at_hall;
-        bool was1 = colc_at_lab;
-        colc_at_hall = false;
-        colc_at_lab = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_at_hall = was0;
-        colc_at_lab = was1;
-        if (found) {
-            colc_next = 1;
+}
+
+// colc_achieve: run goal (from 1) until it holds; false when it was given up
+static bool colcAchieve(uint8_t goal) {
+    colcStart();
+    goal--;
+    uint16_t steps = pgm_read_word(&colcPlanAt[goal + 1]) - pgm_read_word(&colcPlanAt[goal]);
+    colcDetourLength = 0;
+    colcDetourAt = 0;
+    colcNext = 0;
+    if (colcRejoin(colcBelief, goal) < (int16_t)steps) {
+        colcSayPlan(goal, steps);
+    }
+    uint8_t failures = 0;
+    while (true) {
+        colcForgetExpired();
+        int16_t j = colcRejoin(colcBelief, goal);
+        if (j == (int16_t)steps) {
             return true;
+        }
+        uint16_t action;
+        if (colcDetourAt < colcDetourLength && j < colcRejoinAt && colcDetourHolds(goal)) {
+            action = colcDetour[colcDetourAt++];
+        } else if (j >= 0) {
+            colcDetourLength = 0;
+            colcDetourAt = 0;
+            action = colcPlanStep(goal, j);
+            colcNext = j + 1;
+        } else {
+            uint8_t outcome = colcReplan(goal, steps);
+            if (outcome != COLC_FOUND) {
+                colcSayGivenUp(goal, outcome);
+                return false;
+            }
+            colcSayReplan(goal, colcDetourLength + steps - colcRejoinAt, colcDetour[0]);
+            action = colcDetour[colcDetourAt++];
+        }
+        if (!colcRun(action) && ++failures > COLC_FAILURES) {
+            colcSayGivenUp(goal, COLC_LIMIT + 1);
+            return false;
         }
     }
-    if (colc_at_kitchen && colc_path_kitchen_hall) {
-        bool was0 = colc_at_hall;
-        bool was1 = colc_at_kitchen;
-        colc_at_kitchen = false;
-        colc_at_hall = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_at_hall = was0;
-        colc_at_kitchen = was1;
-        if (found) {
-            colc_next = 2;
-            return true;
+}
+
+
+// the log (Log): names from flash, a line at a time
+const uint8_t COLC_LINE = 90;
+const uint8_t colcArity[3] = {2, 2, 2};
+static void colcName(String &line, uint16_t number) {
+    for (uint16_t at = pgm_read_word(&colcNameAt[number]); ; at++) {
+        char c = pgm_read_byte(&colcNames[at]);
+        if (!c) {
+            break;
         }
+        line += c;
     }
-    if (colc_at_kitchen && colc_path_kitchen_office) {
-        bool was0 = colc_at_kitchen;
-        bool was1 = colc_at_office;
-        colc_at_kitchen = false;
-        colc_at_office = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_at_kitchen = was0;
-        colc_at_office = was1;
-        if (found) {
-            colc_next = 3;
-            return true;
+}
+
+static void colcActionText(String &line, uint16_t action) {
+    const uint16_t at = action * (1 + COLC_ARITY);
+    colcName(line, 6 + pgm_read_byte(&colcActionCall[at]));
+    line += '(';
+    uint8_t metamethod = pgm_read_byte(&colcActionCall[at]);
+    for (uint8_t i = 0; i < colcArity[metamethod]; i++) {
+        if (i) {
+            line += F(", ");
         }
+        colcName(line, pgm_read_byte(&colcActionCall[at + 1 + i]));
     }
-    if (colc_at_office && colc_path_office_kitchen) {
-        bool was0 = colc_at_kitchen;
-        bool was1 = colc_at_office;
-        colc_at_office = false;
-        colc_at_kitchen = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_at_kitchen = was0;
-        colc_at_office = was1;
-        if (found) {
-            colc_next = 4;
-            return true;
+    line += ')';
+}
+
+static void colcSayPlan(uint8_t goal, uint16_t steps) {
+    String line = F("colc plan ");
+    line += goal + 1;
+    line += ':';
+    bool first = true;
+    for (uint16_t j = 0; j < steps; j++) {
+        if (!first && line.length() > COLC_LINE) {
+            colc_say(line);
+            line = F("colc plan ");
+            line += goal + 1;
+            line += F(" continued:");
+            first = true;
         }
+        line += ' ';
+        colcActionText(line, colcPlanStep(goal, j));
+        if (j + 1 < steps) {
+            line += ',';
+        }
+        first = false;
     }
-    if (colc_at_office && colc_path_office_lab) {
-        bool was0 = colc_at_lab;
-        bool was1 = colc_at_office;
-        colc_at_office = false;
-        colc_at_lab = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_at_lab = was0;
-        colc_at_office = was1;
-        if (found) {
-            colc_next = 5;
-            return true;
-        }
+    colc_say(line);
+}
+
+static void colcSayFailed(uint16_t action) {
+    String line = F("colc failed: ");
+    colcActionText(line, action);
+    colc_say(line);
+}
+
+static void colcSayForgot(uint16_t action) {
+    String line = F("colc forgets what the failure of ");
+    colcActionText(line, action);
+    line += F(" taught");
+    colc_say(line);
+}
+
+static void colcSayReplan(uint8_t goal, uint16_t steps, uint16_t next) {
+    String line = F("colc replan ");
+    line += goal + 1;
+    line += F(": ");
+    line += steps;
+    line += F(" step(s), next ");
+    colcActionText(line, next);
+    colc_say(line);
+}
+
+static void colcSayGivenUp(uint8_t goal, uint8_t why) {
+    String line = F("colc: goal ");
+    line += goal + 1;
+    if (why == COLC_NONE) {
+        line += F(" cannot be reached from here");
+    } else if (why == COLC_LIMIT) {
+        line += F(": search limit reached (");
+        line += COLC_DEPTH;
+        line += F(" steps, ");
+        line += COLC_NODES;
+        line += F(" nodes), given up");
+    } else {
+        line += F(" given up after ");
+        line += COLC_FAILURES + 1;
+        line += F(" failures");
     }
-    if (colc_at_lab && colc_path_lab_hall) {
-        bool was0 = colc_at_hall;
-        bool was1 = colc_at_lab;
-        colc_at_lab = false;
-        colc_at_hall = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_at_hall = was0;
-        colc_at_lab = was1;
-        if (found) {
-            colc_next = 6;
-            return true;
-        }
+    colc_say(line);
+}
+
+
+bool colc_achieve(int32_t goal) {
+    return colcAchieve(goal);
+}
+
+void colc_observe(int32_t fact, bool holds) {
+    colcObserve(fact, holds);
+}
+
+bool colc_act(int32_t metamethod, int32_t a0, int32_t a1) {
+    if (metamethod == 0) {
+        return GoTo(a0, a1);
     }
-    if (colc_at_lab && colc_path_lab_office) {
-        bool was0 = colc_at_lab;
-        bool was1 = colc_at_office;
-        colc_at_lab = false;
-        colc_at_office = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_at_lab = was0;
-        colc_at_office = was1;
-        if (found) {
-            colc_next = 7;
-            return true;
-        }
+    if (metamethod == 1) {
+        PickUp(a0, a1);
+        return true;
     }
-    if (colc_at_hall && colc_free && colc_placed_cup_hall) {
-        bool was0 = colc_carrying_cup;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_cup_hall;
-        colc_free = false;
-        colc_placed_cup_hall = false;
-        colc_carrying_cup = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_cup = was0;
-        colc_free = was1;
-        colc_placed_cup_hall = was2;
-        if (found) {
-            colc_next = 8;
-            return true;
-        }
-    }
-    if (colc_at_kitchen && colc_free && colc_placed_cup_kitchen) {
-        bool was0 = colc_carrying_cup;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_cup_kitchen;
-        colc_free = false;
-        colc_placed_cup_kitchen = false;
-        colc_carrying_cup = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_cup = was0;
-        colc_free = was1;
-        colc_placed_cup_kitchen = was2;
-        if (found) {
-            colc_next = 9;
-            return true;
-        }
-    }
-    if (colc_at_office && colc_free && colc_placed_cup_office) {
-        bool was0 = colc_carrying_cup;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_cup_office;
-        colc_free = false;
-        colc_placed_cup_office = false;
-        colc_carrying_cup = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_cup = was0;
-        colc_free = was1;
-        colc_placed_cup_office = was2;
-        if (found) {
-            colc_next = 10;
-            return true;
-        }
-    }
-    if (colc_at_lab && colc_free && colc_placed_cup_lab) {
-        bool was0 = colc_carrying_cup;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_cup_lab;
-        colc_free = false;
-        colc_placed_cup_lab = false;
-        colc_carrying_cup = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_cup = was0;
-        colc_free = was1;
-        colc_placed_cup_lab = was2;
-        if (found) {
-            colc_next = 11;
-            return true;
-        }
-    }
-    if (colc_at_hall && colc_free && colc_placed_book_hall) {
-        bool was0 = colc_carrying_book;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_book_hall;
-        colc_free = false;
-        colc_placed_book_hall = false;
-        colc_carrying_book = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_book = was0;
-        colc_free = was1;
-        colc_placed_book_hall = was2;
-        if (found) {
-            colc_next = 12;
-            return true;
-        }
-    }
-    if (colc_at_kitchen && colc_free && colc_placed_book_kitchen) {
-        bool was0 = colc_carrying_book;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_book_kitchen;
-        colc_free = false;
-        colc_placed_book_kitchen = false;
-        colc_carrying_book = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_book = was0;
-        colc_free = was1;
-        colc_placed_book_kitchen = was2;
-        if (found) {
-            colc_next = 13;
-            return true;
-        }
-    }
-    if (colc_at_office && colc_free && colc_placed_book_office) {
-        bool was0 = colc_carrying_book;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_book_office;
-        colc_free = false;
-        colc_placed_book_office = false;
-        colc_carrying_book = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_book = was0;
-        colc_free = was1;
-        colc_placed_book_office = was2;
-        if (found) {
-            colc_next = 14;
-            return true;
-        }
-    }
-    if (colc_at_lab && colc_free && colc_placed_book_lab) {
-        bool was0 = colc_carrying_book;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_book_lab;
-        colc_free = false;
-        colc_placed_book_lab = false;
-        colc_carrying_book = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_book = was0;
-        colc_free = was1;
-        colc_placed_book_lab = was2;
-        if (found) {
-            colc_next = 15;
-            return true;
-        }
-    }
-    if (colc_at_hall && colc_carrying_cup) {
-        bool was0 = colc_carrying_cup;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_cup_hall;
-        colc_carrying_cup = false;
-        colc_free = true;
-        colc_placed_cup_hall = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_cup = was0;
-        colc_free = was1;
-        colc_placed_cup_hall = was2;
-        if (found) {
-            colc_next = 16;
-            return true;
-        }
-    }
-    if (colc_at_kitchen && colc_carrying_cup) {
-        bool was0 = colc_carrying_cup;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_cup_kitchen;
-        colc_carrying_cup = false;
-        colc_free = true;
-        colc_placed_cup_kitchen = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_cup = was0;
-        colc_free = was1;
-        colc_placed_cup_kitchen = was2;
-        if (found) {
-            colc_next = 17;
-            return true;
-        }
-    }
-    if (colc_at_office && colc_carrying_cup) {
-        bool was0 = colc_carrying_cup;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_cup_office;
-        colc_carrying_cup = false;
-        colc_free = true;
-        colc_placed_cup_office = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_cup = was0;
-        colc_free = was1;
-        colc_placed_cup_office = was2;
-        if (found) {
-            colc_next = 18;
-            return true;
-        }
-    }
-    if (colc_at_lab && colc_carrying_cup) {
-        bool was0 = colc_carrying_cup;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_cup_lab;
-        colc_carrying_cup = false;
-        colc_free = true;
-        colc_placed_cup_lab = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_cup = was0;
-        colc_free = was1;
-        colc_placed_cup_lab = was2;
-        if (found) {
-            colc_next = 19;
-            return true;
-        }
-    }
-    if (colc_at_hall && colc_carrying_book) {
-        bool was0 = colc_carrying_book;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_book_hall;
-        colc_carrying_book = false;
-        colc_free = true;
-        colc_placed_book_hall = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_book = was0;
-        colc_free = was1;
-        colc_placed_book_hall = was2;
-        if (found) {
-            colc_next = 20;
-            return true;
-        }
-    }
-    if (colc_at_kitchen && colc_carrying_book) {
-        bool was0 = colc_carrying_book;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_book_kitchen;
-        colc_carrying_book = false;
-        colc_free = true;
-        colc_placed_book_kitchen = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_book = was0;
-        colc_free = was1;
-        colc_placed_book_kitchen = was2;
-        if (found) {
-            colc_next = 21;
-            return true;
-        }
-    }
-    if (colc_at_office && colc_carrying_book) {
-        bool was0 = colc_carrying_book;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_book_office;
-        colc_carrying_book = false;
-        colc_free = true;
-        colc_placed_book_office = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_book = was0;
-        colc_free = was1;
-        colc_placed_book_office = was2;
-        if (found) {
-            colc_next = 22;
-            return true;
-        }
-    }
-    if (colc_at_lab && colc_carrying_book) {
-        bool was0 = colc_carrying_book;
-        bool was1 = colc_free;
-        bool was2 = colc_placed_book_lab;
-        colc_carrying_book = false;
-        colc_free = true;
-        colc_placed_book_lab = true;
-        bool found = colc_search(goal, depth - 1);
-        colc_carrying_book = was0;
-        colc_free = was1;
-        colc_placed_book_lab = was2;
-        if (found) {
-            colc_next = 23;
-            return true;
-        }
+    if (metamethod == 2) {
+        PutDown(a0, a1);
+        return true;
     }
     return false;
 }
 
-void colc_reach(int32_t goal) {
-    int32_t failures = 0;
-    while (!colc_goal(goal) && failures < 8) {
-        int32_t depth = 0;
-        bool found = false;
-        colc_budget = 20000;
-        while (!found && depth < 10 && colc_budget > 0) {
-            depth++;
-            found = colc_search(goal, depth);
-        }
-        if (!found) {
-            Log(colcJoin(F("colc: goal "), colcJoin(goal, F(" cannot be reached from here"))));
-            return;
-        }
-        if (!colc_do(colc_next, String("colc replan ") + goal + ": " + depth + " step(s), next ")) {
-            failures++;
-        }
-    }
-}
-
-void colc_achieve_1() {
-    bool on_plan = !colc_goal(1);
-    if (on_plan) {
-        Log(F("colc plan 1: GoTo(hall, kitchen), PickUp(cup, kitchen), GoTo(kitchen, office), PutDown(cup, office)"));
-    }
-    if (on_plan) {
-        on_plan = colc_at_hall && colc_path_hall_kitchen;
-        if (on_plan) {
-            on_plan = GoTo(0, 1);
-            if (on_plan) {
-                colc_at_hall = false;
-                colc_at_kitchen = true;
-            } else {
-                Log(F("colc failed: GoTo(hall, kitchen)"));
-                colc_path_hall_kitchen = false;
-            }
-        }
-    }
-    if (on_plan) {
-        on_plan = colc_at_kitchen && colc_free && colc_placed_cup_kitchen;
-        if (on_plan) {
-            PickUp(4, 1);
-            colc_free = false;
-            colc_placed_cup_kitchen = false;
-            colc_carrying_cup = true;
-            on_plan = true;
-        }
-    }
-    if (on_plan) {
-        on_plan = colc_at_kitchen && colc_path_kitchen_office;
-        if (on_plan) {
-            on_plan = GoTo(1, 2);
-            if (on_plan) {
-                colc_at_kitchen = false;
-                colc_at_office = true;
-            } else {
-                Log(F("colc failed: GoTo(kitchen, office)"));
-                colc_path_kitchen_office = false;
-            }
-        }
-    }
-    if (on_plan) {
-        on_plan = colc_at_office && colc_carrying_cup;
-        if (on_plan) {
-            PutDown(4, 2);
-            colc_carrying_cup = false;
-            colc_free = true;
-            colc_placed_cup_office = true;
-            on_plan = true;
-        }
-    }
-    colc_reach(1);
-}
-
-void colc_achieve_2() {
-    bool on_plan = !colc_goal(2);
-    if (on_plan) {
-        Log(F("colc plan 2: GoTo(office, lab), PickUp(book, lab), GoTo(lab, hall), GoTo(hall, kitchen),"));
-        Log(F("colc plan 2 continued: PutDown(book, kitchen), GoTo(kitchen, hall)"));
-    }
-    if (on_plan) {
-        on_plan = colc_at_office && colc_path_office_lab;
-        if (on_plan) {
-            on_plan = GoTo(2, 3);
-            if (on_plan) {
-                colc_at_office = false;
-                colc_at_lab = true;
-            } else {
-                Log(F("colc failed: GoTo(office, lab)"));
-                colc_path_office_lab = false;
-            }
-        }
-    }
-    if (on_plan) {
-        on_plan = colc_at_lab && colc_free && colc_placed_book_lab;
-        if (on_plan) {
-            PickUp(5, 3);
-            colc_free = false;
-            colc_placed_book_lab = false;
-            colc_carrying_book = true;
-            on_plan = true;
-        }
-    }
-    if (on_plan) {
-        on_plan = colc_at_lab && colc_path_lab_hall;
-        if (on_plan) {
-            on_plan = GoTo(3, 0);
-            if (on_plan) {
-                colc_at_lab = false;
-                colc_at_hall = true;
-            } else {
-                Log(F("colc failed: GoTo(lab, hall)"));
-                colc_path_lab_hall = false;
-            }
-        }
-    }
-    if (on_plan) {
-        on_plan = colc_at_hall && colc_path_hall_kitchen;
-        if (on_plan) {
-            on_plan = GoTo(0, 1);
-            if (on_plan) {
-                colc_at_hall = false;
-                colc_at_kitchen = true;
-            } else {
-                Log(F("colc failed: GoTo(hall, kitchen)"));
-                colc_path_hall_kitchen = false;
-            }
-        }
-    }
-    if (on_plan) {
-        on_plan = colc_at_kitchen && colc_carrying_book;
-        if (on_plan) {
-            PutDown(5, 1);
-            colc_carrying_book = false;
-            colc_free = true;
-            colc_placed_book_kitchen = true;
-            on_plan = true;
-        }
-    }
-    if (on_plan) {
-        on_plan = colc_at_kitchen && colc_path_kitchen_hall;
-        if (on_plan) {
-            on_plan = GoTo(1, 0);
-            if (on_plan) {
-                colc_at_kitchen = false;
-                colc_at_hall = true;
-            } else {
-                Log(F("colc failed: GoTo(kitchen, hall)"));
-                colc_path_kitchen_hall = false;
-            }
-        }
-    }
-    colc_reach(2);
+void colc_say(String text) {
+    Log(text);
 }
