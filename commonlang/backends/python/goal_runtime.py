@@ -43,12 +43,13 @@ def shared(tables, act, say) -> str:
     if uses_time:
         out += ["", "",
                 "def _colc_now():",
-                "    # seconds; imported here, where no script name can shadow it (MicroPython's",
-                "    # time has ticks_ms() instead of monotonic())",
-                "    import time",
-                "    if hasattr(time, \"monotonic\"):",
-                "        return time.monotonic()",
-                "    return time.ticks_ms() / 1000.0", "", ""]
+                "    # seconds, from the platform's clock: time.monotonic() (CPython, and",
+                "    # the simulator's virtual clock), else MicroPython's utime.ticks_ms();",
+                "    # looked up when called, where no script name can shadow them",
+                "    try:",
+                "        return __import__(\"time\").monotonic()",
+                "    except (ImportError, AttributeError):",
+                "        return __import__(\"utime\").ticks_ms() / 1000.0", "", ""]
     out += [f"_COLC_DEPTH = {tables.depth}", f"_COLC_PLAN_MAX = {tables.plan_max}",
             f"_COLC_NODES = {tables.nodes}",
             f"_COLC_FAILURES = {FAILURE_LIMIT}", f"_COLC_LEARNT = {LEARNT_SLOTS}"]

@@ -179,12 +179,13 @@ def errand():
 
 
 def _colc_now():
-    # seconds; imported here, where no script name can shadow it (MicroPython's
-    # time has ticks_ms() instead of monotonic())
-    import time
-    if hasattr(time, "monotonic"):
-        return time.monotonic()
-    return time.ticks_ms() / 1000.0
+    # seconds, from the platform's clock: time.monotonic() (CPython, and
+    # the simulator's virtual clock), else MicroPython's utime.ticks_ms();
+    # looked up when called, where no script name can shadow them
+    try:
+        return __import__("time").monotonic()
+    except (ImportError, AttributeError):
+        return __import__("utime").ticks_ms() / 1000.0
 
 
 _COLC_DEPTH = 6
