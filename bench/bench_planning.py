@@ -14,7 +14,15 @@ figure beside a reference from the same run (compare within a run only).
   with goals and on-board replanning, beside the same errand written as its plain
   metamethod calls (what the plans are, without replanning);
 - how long the Uno takes to replan after the injected failure of the Delivery
-  scenario (simavr), beside the failed GoTo's own duration.
+  scenario (simavr), beside the failed GoTo's own duration;
+- on-board replanning for 5 and 20 world objects (a 3-room errand and the 4 x 4
+  grid of tests/fixtures/goals/Grid.commonlang), on the Uno (avr-size's flash and
+  RAM, the replan after a bump in simavr, cycle-counted) and the EV3 (program
+  size; the search's time in CPython on this machine, for the same tables), beside
+  the same scripts built by a reference checkout (default: `main`, checked out in a
+  temporary git worktree), whose replanning was generated CommonLang.
+
+    python bench/bench_planning.py --onboard-only [--reference REF]
 """
 
 from __future__ import annotations
@@ -193,16 +201,188 @@ def replanning_latency():
     print("  (both include the serial line's time for the log lines, 115200 baud)")
 
 
+# ----- on-board replanning: this checkout beside a reference ---------------------
+
+SMALL = """script Small targets (ArduinoShieldBot, ShieldBot1), (LegoMindstormsEV3, EV3_1) {
+    world {
+        room hall, kitchen, lab;
+        item cup, book;
+        path(hall, kitchen);
+        path(kitchen, hall);
+        path(hall, lab);
+        path(lab, hall);
+        path(lab, kitchen);
+        path(kitchen, lab);
+        at(hall);
+        free();
+        placed(cup, kitchen);
+        placed(book, lab);
+    }
+
+    int rounds = 0;
+
+    void loop() {
+        if (rounds == 0) {
+            achieve placed(cup, lab);
+            rounds++;
+            Log("done");
+        }
+        Idle(500);
+    }
+}
+""" + METAS
+
+# a bump in the first leg (5 objects) or the second (the grid)
+BUMPS = {"Small": ("400ms", "700ms"), "Grid": ("1400ms", "1700ms")}
+
+
+def _reference_checkout(ref):
+    """A temporary git worktree of `ref` (removed by the caller), or None."""
+    folder = Path(tempfile.mkdtemp(prefix="colc-bench-reference-")) / "tree"
+    done = subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(folder),
+                           ref], capture_output=True, text=True)
+    if done.returncode != 0:
+        print(f"  reference {ref}: git worktree failed: {done.stderr.strip()}")
+        return None
+    return folder
+
+
+# colc from a given checkout, even where another one is pip-installed editable (its
+# finder on sys.meta_path would win over PYTHONPATH)
+_RUN_FROM = """import sys
+sys.path.insert(0, sys.argv.pop(1))
+sys.meta_path[:] = [f for f in sys.meta_path if "Editable" not in type(f).__name__]
+sys.argv[0] = "colc"
+from commonlang.cli.main import main
+sys.exit(main())
+"""
+
+
+def _colc_in(tree, *args):
+    env = dict(os.environ, PYTHONHASHSEED="0")
+    env.pop("PYTHONPATH", None)
+    return subprocess.run([sys.executable, "-c", _RUN_FROM, str(tree), *map(str, args)],
+                          capture_output=True, text=True, env=env, timeout=1200)
+
+
+def _scripts(folder):
+    small = folder / "Small.commonlang"
+    small.write_text(SMALL)
+    grid = folder / "Grid.commonlang"
+    grid.write_text((ROOT / "tests" / "fixtures" / "goals" / "Grid.commonlang").read_text())
+    return {"Small": (5, small), "Grid": (20, grid)}
+
+
+def _uno_figures(tree, name, script, folder):
+    """(flash, RAM, replan ms or a reason) of one script built by checkout `tree`."""
+    built = _colc_in(tree, "build", script, "-o", folder / f"{name}-uno", "--compile",
+                     "--target", "ShieldBot1")
+    text = built.stdout + built.stderr
+    flash = re.search(r"(?:Sketch uses|uses) (\d+) bytes \((\d+)%\) of program storage", text)
+    ram = re.search(r"Global variables use (\d+) bytes", text)
+    sizes = (f"{flash.group(1)} B ({flash.group(2)}%)" if flash else "?",
+             f"{ram.group(1)} B" if ram else "?")
+    if built.returncode != 0:
+        return (*sizes, "does not build: " + (text.strip().splitlines() or ["?"])[-1][:60])
+    start, end = BUMPS[name]
+    scenario = folder / f"{name}.toml"
+    scenario.write_text(f'description = "a bump"\nduration = "40s"\n\n[inputs]\n'
+                        f'bumper = [[0, false], ["{start}", true], ["{end}", false]]\n')
+    run = _colc_in(tree, "sim", script, "--target", "ShieldBot1", "--scenario", scenario)
+    logs = re.findall(r"^\s*([0-9.]+) ms meta Log \"(.*)\"$", run.stdout, re.MULTILINE)
+    failed = next((float(t) for t, line in logs if line.startswith("colc failed")), None)
+    replan = next((float(t) for t, line in logs if line.startswith("colc replan")), None)
+    if failed is None or replan is None:
+        return (*sizes, "no replan in the trace")
+    return (*sizes, f"{replan - failed:.1f} ms")
+
+
+def _ev3_figures(tree, name, script, folder):
+    built = _colc_in(tree, "build", script, "-o", folder / f"{name}-ev3", "--target", "EV3_1")
+    if built.returncode != 0:
+        return ("does not build",)
+    program = next((folder / f"{name}-ev3").rglob("*.py"))
+    return (f"{len(program.read_bytes())} B",)
+
+
+def _python_search_ms(script):
+    """The EV3 program's own replanning (this checkout's Python back end) on the host:
+    the grid's tables, the robot bumped on its plan's second leg, median of 5."""
+    from commonlang.backends.python.goal_runtime import shared
+
+    source = SourceFile(str(script), script.read_text())
+    reporter = Reporter()
+    _, plans = planned(parse(source, reporter), search_path(str(script)), reporter)
+    tables = next(iter(plans.values())).tables
+    names = {}
+    exec(shared(tables, "colc_act", "colc_say"), names)       # noqa: S102 (our own code)
+    goal = tables.goals[0]
+    second = tables.actions[goal.plan[1]] if len(goal.plan) > 1 else tables.actions[goal.plan[0]]
+    state = names["_colc_belief"]
+    first = tables.actions[goal.plan[0]]
+    if len(goal.plan) > 1:
+        for fact in first.delete:
+            state &= ~(1 << fact)
+        for fact in first.add:
+            state |= 1 << fact
+    for fact in second.fail_delete:
+        state &= ~(1 << fact)
+    times = []
+    for _ in range(5):
+        names["_colc_belief"] = state
+        names["_colc_next"][0] = 1 if len(goal.plan) > 1 else 0
+        names["_colc_detour"][:] = [[], 0, -1]
+        begin = time.perf_counter()
+        found = names["_colc_replan"](0)
+        times.append(time.perf_counter() - begin)
+    assert found[0] == 0, found
+    return statistics.median(times) * 1000
+
+
+def onboard_figures(reference):
+    print()
+    print(f"on-board replanning: this checkout beside {reference} (its replanning was "
+          "generated CommonLang), the same scripts, PYTHONHASHSEED=0")
+    tree = _reference_checkout(reference)
+    folder = Path(tempfile.mkdtemp(prefix="colc-bench-onboard-"))
+    try:
+        print(f"  {'objects':>7}  {'build':<10} {'Uno flash':>14} {'Uno RAM':>9} "
+              f"{'Uno replan (simavr)':<40} {'EV3 program':>12}")
+        for name, (objects, script) in _scripts(folder).items():
+            for label, checkout in (("this", ROOT), (reference, tree)):
+                if checkout is None:
+                    continue
+                flash, ram, replan = _uno_figures(checkout, name, script,
+                                                  folder / label.replace("/", "_"))
+                (ev3,) = _ev3_figures(checkout, name, script, folder / label.replace("/", "_"))
+                print(f"  {objects:>7}  {label:<10} {flash:>14} {ram:>9} {replan:<40} {ev3:>12}")
+            print(f"  {objects:>7}  EV3 search (this checkout's Python, CPython on this "
+                  f"host): {_python_search_ms(script):.2f} ms")
+        print("  (Uno replan: from the failure's log call to the replan's, on simavr's cycle "
+              "clock; it includes building the first log line)")
+    finally:
+        if tree is not None:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)],
+                           capture_output=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--no-firmware", action="store_true",
                         help="skip avr-gcc and simavr (planning figures only)")
+    parser.add_argument("--onboard-only", action="store_true",
+                        help="only the on-board replanning figures")
+    parser.add_argument("--reference", default="main",
+                        help="the git revision to compare on-board replanning with")
     args = parser.parse_args()
-    planning_figures(args.repeat)
+    if not args.onboard_only:
+        planning_figures(args.repeat)
     if not args.no_firmware:
-        firmware_figures()
-        replanning_latency()
+        if not args.onboard_only:
+            firmware_figures()
+            replanning_latency()
+        onboard_figures(args.reference)
 
 
 if __name__ == "__main__":
