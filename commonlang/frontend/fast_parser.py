@@ -460,11 +460,50 @@ class FastParser:
             return self.builder._literal(token.text, line, col)
         if token.kind != "name":
             raise NotAccepted(token._tx_position)
+        if token.text == "achieve":
+            # grammar: AchieveExpression, tried before Reference: the word with at
+            # least one fact after it (else `achieve` is a name)
+            facts = self.facts_joined()
+            if facts:
+                return s.AchieveExpr(line, col, facts)
         if self.at("("):
             self.i += 1
             arguments = self.arguments(token.text)
             return s.Call(line, col, token.text, arguments)
         return s.VarRef(line, col, token.text)
+
+    def facts_joined(self) -> list:
+        """Fact['&&'] as PEG reads it: facts while `&& fact` follows; a `&&` with no
+        fact after it is left for the expression."""
+        facts = []
+        while True:
+            mark = self.i
+            if facts:
+                if not self.at("&&"):
+                    return facts
+                self.i += 1
+            fact = self.maybe_fact()
+            if fact is None:
+                self.i = mark
+                return facts
+            facts.append(fact)
+
+    def maybe_fact(self):
+        """A Fact at the next token, or None (nothing consumed)."""
+        def symbol(ahead, text):
+            token = self.peek(ahead)
+            return token.kind == "symbol" and token.text == text
+
+        if self.peek().kind != "name" or not symbol(1, "("):
+            return None
+        ahead = 2
+        if self.peek(ahead).kind == "name":
+            ahead += 1
+            while symbol(ahead, ",") and self.peek(ahead + 1).kind == "name":
+                ahead += 2
+        if not symbol(ahead, ")"):
+            return None
+        return self.fact()
 
 
 def parse_fast(source, builder) -> s.Program:

@@ -552,6 +552,8 @@ class _TreeBuilder:
         line, col = self.pos(obj)
         if kind == "Literal":
             return self._literal(obj.value, line, col)
+        if kind == "AchieveExpression":
+            return s.AchieveExpr(line, col, [self.fact(f) for f in obj.facts])
         if kind == "Reference":
             if obj.call:
                 return s.Call(line, col, obj.name, self.arguments(obj.call, obj.name))

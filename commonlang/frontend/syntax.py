@@ -166,6 +166,14 @@ class Achieve(Node):
 
 
 @dataclass(eq=False)
+class AchieveExpr(Expr):
+    """`achieve fact && fact ...` as a boolean expression, `if (!achieve f(a)) ...`:
+    make the conjunction true; true when it holds, false when the robot gave it up."""
+
+    facts: list
+
+
+@dataclass(eq=False)
 class Observe(Node):
     """`observe fact;` / `observe !fact;`: a sensor found the fact true / false."""
 

@@ -24,6 +24,10 @@ from commonlang.planning.goal_tables import flash_needed, goal_tables, ram_neede
 from commonlang.planning.solve import solve, unreachable
 
 
+# `achieve` as a statement and as a condition (`if (!achieve f(a)) ...`)
+_ACHIEVES = (s.Achieve, s.AchieveExpr)
+
+
 @dataclass
 class ScriptPlans:
     """What planning made of one script (`colc plan` prints it)."""
@@ -80,6 +84,15 @@ def expand_goals(program, folders, reporter, robots=None) -> dict:
             continue
         before = len(reporter.errors)
         if is_team(script):
+            conditions = [n for n in statements if isinstance(n, s.AchieveExpr)]
+            for condition in conditions:
+                reporter.error("a team script cannot use `achieve` as a condition yet: "
+                               "write it as a statement", program.file, condition.line,
+                               condition.col, len("achieve"),
+                               notes=["docs/language.md#14-goals-and-tasks"], code="E0619")
+            if conditions:
+                replace_goals(script, {})
+                continue
             team = _plan_team(program, script, statements, robots, reporter)
             if team is not None and len(reporter.errors) == before:
                 plans[script.name] = team
@@ -112,7 +125,7 @@ def _plan_script(program, script, statements, robots, reporter):
     file = program.file
     if not script.worlds:
         first = statements[0]
-        reporter.error(f"'{'achieve' if isinstance(first, s.Achieve) else 'observe'}' needs "
+        reporter.error(f"'{'achieve' if isinstance(first, _ACHIEVES) else 'observe'}' needs "
                        f"a world block in script '{script.name}'", file, first.line,
                        first.col, 7, notes=["declare the objects and the facts that hold "
                                             "at the start: world { room hall; at(hall); }"],
@@ -140,7 +153,7 @@ def _plan_script(program, script, statements, robots, reporter):
     plans = ScriptPlans(script.name, domain, world, grounded)
     state = world.initial
     for statement in statements:
-        if not isinstance(statement, s.Achieve) or statement.ground is None:
+        if not isinstance(statement, _ACHIEVES) or statement.ground is None:
             continue
         goal = statement.ground
         number = len(plans.goals) + 1
@@ -246,9 +259,13 @@ def _expand(program, script, plans, statements, robots) -> dict:
     replacements = {}
     for statement in statements:
         line, col = statement.line, statement.col
-        if isinstance(statement, s.Achieve) and getattr(statement, "number", None):
+        if isinstance(statement, _ACHIEVES) and getattr(statement, "number", None):
             call = s.Call(line, col, onboard.ACHIEVE, [s.IntLiteral(line, col,
                                                                     statement.number)])
+            if isinstance(statement, s.AchieveExpr):
+                # a condition: the call's value, whether the goal holds
+                replacements[statement] = call
+                continue
         elif isinstance(statement, s.Observe) and \
                 getattr(statement, "ground", None) in fact_number:
             call = s.Call(line, col, onboard.OBSERVE,

@@ -9,24 +9,19 @@ from commonlang.frontend import syntax as s
 
 
 def goal_statements(script) -> list:
-    """Every Achieve and Observe of a script, in the order they stand in the file."""
+    """Every Achieve, AchieveExpr (achieve as a condition) and Observe of a script, in
+    the order they stand in the file."""
     found = []
-
-    def walk(node):
-        if isinstance(node, (s.Achieve, s.Observe)):
+    stack = [m.body for m in script.methods]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, list):
+            stack.extend(node)
+        elif isinstance(node, (s.Achieve, s.AchieveExpr, s.Observe)):
             found.append(node)
-        elif isinstance(node, s.Block):
-            for statement in node.statements:
-                walk(statement)
-        elif isinstance(node, s.If):
-            walk(node.then)
-            if node.otherwise is not None:
-                walk(node.otherwise)
-        elif isinstance(node, (s.While, s.For)):
-            walk(node.body)
-
-    for method in script.methods:
-        walk(method.body)
+        elif isinstance(node, s.Node):
+            stack.extend(value for value in vars(node).values()
+                         if isinstance(value, (list, s.Node)))
     return sorted(found, key=lambda n: (n.line, n.col))
 
 
@@ -51,8 +46,27 @@ def place(node, line, col):
 
 
 def replace_goals(script, replacements):
-    """Put each goal statement's replacement in its place; a goal statement
-    without one (planning failed) is dropped, its error already reported."""
+    """Put each goal's replacement in its place; a goal statement without one
+    (planning failed) is dropped, an `achieve` condition without one becomes
+    `false`, its error already reported."""
+
+    def expression(node):
+        if isinstance(node, s.AchieveExpr):
+            return replacements.get(node) or s.BoolLiteral(node.line, node.col, False)
+        if isinstance(node, s.Node):
+            inside(node)
+        return node
+
+    def inside(node):
+        for name, value in vars(node).items():
+            if isinstance(value, s.AchieveExpr):
+                setattr(node, name, expression(value))
+            elif isinstance(value, list):
+                value[:] = [expression(v) for v in value]
+            elif isinstance(value, s.Node) and not isinstance(value, s.Block):
+                inside(value)
+            elif isinstance(value, s.Block):
+                block(value)
 
     def block(node):
         kept = []
@@ -61,19 +75,9 @@ def replace_goals(script, replacements):
                 if statement in replacements:
                     kept.append(replacements[statement])
                 continue
-            visit(statement)
+            inside(statement)
             kept.append(statement)
         node.statements[:] = kept
-
-    def visit(node):
-        if isinstance(node, s.Block):
-            block(node)
-        elif isinstance(node, s.If):
-            block(node.then)
-            if node.otherwise is not None:
-                visit(node.otherwise)
-        elif isinstance(node, (s.While, s.For)):
-            block(node.body)
 
     for method in script.methods:
         block(method.body)

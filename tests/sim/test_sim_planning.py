@@ -190,7 +190,8 @@ def test_a_way_blocked_once_is_tried_again_after_the_declared_time(tmp_path, con
 def test_a_search_that_stops_at_its_limit_says_so(tmp_path, config):
     """tests/fixtures/goals/Ring.commonlang: the way round is longer than the search
     looks, so the robot reports the limit it reached (a line of its own), not that the
-    goal cannot be reached, and the script goes on."""
+    goal cannot be reached; `if (!achieve at(r1))` is then true, and the script
+    says so."""
     from commonlang.sim.simulator import simulate
 
     scenario = tmp_path / "ring.toml"
@@ -201,4 +202,4 @@ def test_a_search_that_stops_at_its_limit_says_so(tmp_path, config):
     said = [c.args[0] for c in sim_run.calls if c.name == "Log"]
     assert said == ["colc plan 1: GoTo(r0, r1)", "colc failed: GoTo(r0, r1)",
                     "colc: goal 1: search limit reached (4 steps, 1000 nodes), given up",
-                    "ring done"]
+                    "ring given up"]
