@@ -514,6 +514,10 @@ class Checker:
             return self._fold_check(expr, wanted)
         if isinstance(expr, s.Binary):
             return self._binary(expr, scope)
+        if isinstance(expr, s.AchieveExpr):
+            # as the statement: left only where planning did not run (its facts are
+            # planning's to check); whether the goal holds
+            return BOOLEAN
         raise AssertionError(f"unknown expression {expr!r}")
 
     def _binary(self, expr, scope):

@@ -22,7 +22,7 @@ from commonlang.frontend.checker import check
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import SourceFile
 from commonlang.frontend.syntax import Call, Node
-from commonlang.studio.blocks import workspace_state
+from commonlang.studio.blocks import NoBlock, workspace_state
 from commonlang.studio.text import program_text
 
 # a compile pauses the garbage collector and raises the recursion limit for the
@@ -141,7 +141,10 @@ def view_of_text(path: Path, text: str) -> dict:
             "generated": _outputs_json(outputs), "robots": _robots(front), "blocks": None,
             "block_diagnostics": [], "calls": _calls(written)}
     if front is not None:
-        blocks = workspace_state(written, text)
+        try:
+            blocks = workspace_state(written, text)
+        except NoBlock:
+            return view         # shown as text only: the blocks stay as they were
         printed = program_text(blocks)
         # the blocks' own text: the same as the user's when it is formatted, else
         # checked again so each diagnostic finds its block
@@ -166,4 +169,7 @@ def view_of_blocks(path: Path, blocks: dict) -> dict:
 def blocks_of_text(path: Path, text: str):
     """The workspace of a text, or None when it does not parse (for the round trip)."""
     written = _front(path, text)[1]
-    return workspace_state(written, text) if written is not None else None
+    try:
+        return workspace_state(written, text) if written is not None else None
+    except NoBlock:
+        return None

@@ -43,6 +43,11 @@ class _Sequence:
     inner: list = field(default_factory=list)     # the sequences nested in it
 
 
+class NoBlock(Exception):
+    """The program holds a form no block shows yet (`achieve` as a condition): the
+    page keeps it as text."""
+
+
 def workspace_state(program: s.Program, text: str) -> dict:
     """Blockly's workspace JSON for a parsed (and preferably checked) program."""
     return _Converter(program, text).state()
@@ -334,6 +339,8 @@ class _Converter:
             kind = ("cl_arith" if e.op in ARITHMETIC else "cl_compare" if e.op in COMPARISON
                     else "cl_equal" if e.op in EQUALITY else "cl_logic")
             return self._new(kind, fields={"OP": e.op}, inputs=inputs)
+        if isinstance(e, s.AchieveExpr):
+            raise NoBlock(f"line {e.line}: `achieve` as a condition has no block yet")
         raise AssertionError(f"no block for {type(e).__name__}")
 
 
