@@ -203,3 +203,26 @@ def test_a_search_that_stops_at_its_limit_says_so(tmp_path, config):
     assert said == ["colc plan 1: GoTo(r0, r1)", "colc failed: GoTo(r0, r1)",
                     "colc: goal 1: search limit reached (4 steps, 1000 nodes), given up",
                     "ring given up"]
+
+
+def test_achieve_as_a_condition_is_true_when_the_goal_holds_on_both_robots(tmp_path):
+    """tests/fixtures/goals/AchieveCondition.commonlang: goals in an if, in a
+    declaration, in a method's return and in a while condition; nothing in the way,
+    so each is true, and both robots make the same calls."""
+    from commonlang.sim.simulator import simulate
+
+    scenario = tmp_path / "calm.toml"
+    scenario.write_text('description = "nothing in the way"\nduration = "7s"\n')
+    runs = {r.label.split(" (")[0]: r
+            for r in simulate(ROOT / "tests" / "fixtures" / "goals" /
+                              "AchieveCondition.commonlang", scenario)}
+    calls = {}
+    for config in TARGETS:
+        said = [c.args[0] for c in runs[config].calls if c.name == "Log"]
+        assert "in the kitchen" in said, (config, said)
+        assert not any("given up" in line or "cannot" in line for line in said)
+        calls[config] = [c.label() for c in runs[config].calls if c.name in ACTIONS]
+    # kitchen (goal 2), hall (3), the cup fetched and back (1), kitchen (4)
+    assert calls["EV3_1"][:6] == ["GoTo 0 1", "GoTo 1 0", "PickUp 2 0", "GoTo 0 1",
+                                  "PutDown 2 1", "GoTo 1 0"], calls["EV3_1"]
+    assert calls["ShieldBot1"] == calls["EV3_1"]
