@@ -75,17 +75,38 @@ def test_every_program_of_the_tests_keeps_its_meaning_and_its_comments():
     """Beyond the examples: the text of a program's blocks is the same program
     (the syntax tree without positions), with the same comments in the same order,
     and converting it again changes nothing."""
+    from commonlang.studio.blocks import NoBlock
+
     programs = parsed_programs()
     assert len(programs) > 30
+    as_text = []
     for path in programs:
         text = path.read_text(encoding="utf-8")
-        blocks = blocks_of(text, str(path))
+        try:
+            blocks = blocks_of(text, str(path))
+        except NoBlock:
+            # `achieve` as a condition has no block yet: the studio shows such a
+            # program as text only (test_achieve_as_a_condition_stays_text)
+            as_text.append(path.name)
+            continue
         printed = program_text(blocks).text
         assert _shape(parse(SourceFile("a", printed), Reporter())) == \
             _shape(parse(SourceFile("a", text), Reporter())), path
         assert [t.text for t in tokens(printed) if t.kind == "comment"] == \
             [t.text for t in tokens(text) if t.kind == "comment"], path
         assert program_text(blocks_of(printed)).text == printed, path
+    assert sorted(as_text) == ["AchieveCondition.commonlang", "Ring.commonlang"]
+
+
+def test_achieve_as_a_condition_stays_text():
+    """The studio has no block for `achieve` as a condition yet: a program with one
+    is shown as text, with its diagnostics and generated code, and no blocks."""
+    from commonlang.studio.analysis import view_of_text
+
+    path = ROOT / "tests" / "fixtures" / "goals" / "Ring.commonlang"
+    view = view_of_text(path, path.read_text(encoding="utf-8"))
+    assert view["blocks"] is None and view["diagnostics"] == []
+    assert len(view["generated"]) == 2
 
 
 def test_member_order_comments_and_blank_lines_survive():
