@@ -139,6 +139,9 @@ def test_a_20_object_grid_replans_after_a_failure_the_same_on_both_robots(tmp_pa
         failed = next(i for i, line in enumerate(out) if line.startswith("colc failed: GoTo"))
         assert out[failed + 1].startswith("colc replan 1: "), out[failed:failed + 2]
         assert not any("cannot be reached" in line or "search limit" in line for line in out)
+        # the program never started again (a reset, as a recursive search's stack
+        # overflow gave on the Uno, would log the first plan a second time)
+        assert sum(line.startswith("colc plan 1:") for line in out) == 1, out
         sequences[config] = [c.label() for c in sim_run.calls if c.name in ACTIONS]
     assert sequences["ShieldBot1"] == sequences["EV3_1"]
     # replayed over the tables: every step could run where it ran; the one that
