@@ -1,11 +1,16 @@
-"""Goals and tasks: `achieve` statements planned at compile time, replanned on the robot.
+"""Goals and tasks: `achieve` planned at compile time, replanned on the robot.
 
     world block + robot kinds' <world>/<action>  --domain-->  grounded domain
     grounded domain + goal  --pddl--> PDDL text --solve (pyperplan)--> plan
     plan --validate (our own simulation of the effects)--> checked plan
-    checked plans + grounded domain --onboard--> CommonLang members (the plan as
-    ordinary metamethod calls, a bounded search for replanning) --expand--> tree
+    checked plans + grounded domain --goal_tables--> tables (facts as bit numbers,
+    actions' preconditions and effects, plans and their regressions)
+    tables --onboard/expand--> the tree: `achieve`/`observe` become calls of goal
+    members; lowering hands the tables to the back end (ir.GoalRuntime), which
+    writes the robot's monitoring and search in its own language
+    (backends/cpp/goal_runtime.py, backends/python/goal_runtime.py)
 
-The expansion runs in the front end before the checks, so what it adds is checked,
-lowered and generated like any user method, for every target.
+The expansion runs in the front end before the checks, so the calls it adds and
+the small members through which the back end reaches the action metamethods are
+checked, lowered and traced like any user code, for every target.
 """
