@@ -99,7 +99,7 @@ def planning_figures(repeat):
     print("planning time (pyperplan, every goal, and the on-board code it becomes) beside "
           "the rest of a compile")
     print(f"{'objects':>8} {'goals':>5} {'actions':>8} {'facts':>6} {'steps':>6} "
-          f"{'planning':>10} {'reference':>10}  RAM estimate (Uno: 2048 B, search may take half)")
+          f"{'planning':>10} {'reference':>10}  RAM estimate (Uno: 2048 B; the tables and search may take half of its RAM and of its flash)")
     folder = Path(tempfile.mkdtemp(prefix="colc-bench-planning-"))
     for objects in (5, 20, 50):
         text = errand(objects)

@@ -177,10 +177,12 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None) -> GoalTabl
 # ----- what the tables cost on the robot -------------------------------------------
 
 # the search and the executor as avr-gcc -Os compiles them, and the log's code and
-# text on top (Arduino's String among it): rounded up from what bench/bench_planning.py
-# measures on the Uno (a 20-object grid's goals take 9.6 KB with their tables)
-_CODE_FLASH = 4200
-_LOG_FLASH = 1800
+# text on top (Arduino's String among it), rounded up from what avr-size gives on the
+# Uno for tests/fixtures/goals/Grid.commonlang against the same errand as plain
+# calls: 6.4 KB for the goals with their tables, 3.4 KB more with Log
+
+_CODE_FLASH = 3400
+_LOG_FLASH = 3400
 
 
 def _fact_width(tables) -> int:

@@ -55,5 +55,34 @@ def test_a_20_object_grid_fits_the_uno_with_room_for_the_script(tmp_path, core_c
     flash_estimate = int(re.search(r"flash it needs on an 8-bit board: about (\d+) bytes",
                                    plan).group(1))
     assert flash_estimate <= 32256 // 2
+    # the estimate is not below what the goals take: the same errand as its plans'
+    # plain calls, without the world and the replanning
+    plain = tmp_path / "plain" / "Grid.commonlang"
+    plain.parent.mkdir()
+    plain.write_text(_as_plain_calls(GRID))
+    reference = run_colc("build", plain, "-o", tmp_path / "plain-out", "--compile",
+                         "--target", "ShieldBot1",
+                         env={"XDG_CACHE_HOME": str(core_cache.parent)})
+    assert reference.returncode == 0, reference.stderr
+    plain_flash = int(re.search(r"Sketch uses (\d+) bytes", reference.stdout).group(1))
+    assert flash - plain_flash <= flash_estimate, (flash, plain_flash, flash_estimate)
     assert ram + int(re.search(r"RAM it needs on an 8-bit board: about (\d+) bytes",
                                plan).group(1)) < 2048
+
+
+def _as_plain_calls(path) -> str:
+    """The script with each `achieve` replaced by its compile-time plan's calls."""
+    from commonlang.diagnostics import Reporter
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import read_source
+    from commonlang.planning.expand import planned
+    from commonlang.robots.files import search_path
+
+    source = read_source(str(path), "CommonLang file")
+    _, plans = planned(parse(source), search_path(source.path), Reporter())
+    text = re.sub(r"    world \{.*?\n    \}\n", "", path.read_text(), flags=re.S)
+    for goal in next(iter(plans.values())).goals:
+        calls = " ".join(f"{s.metamethod}({', '.join(map(str, s.numbers))});"
+                         for s in goal.plan.steps)
+        text = re.sub(r"achieve [^;]*;", lambda _: calls, text, count=1)
+    return text
