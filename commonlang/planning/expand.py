@@ -226,9 +226,9 @@ def _check_memory(script, robots, plans, world, reporter, file):
                            f"{needed} bytes of {what}, more than half of the {size} bytes "
                            f"of board '{board}' ({robot.kind.name})", file, world.line,
                            world.col, len("world"),
-                           notes=[how, "declare fewer objects or fewer goals, or build for "
-                                  "a bigger board (e.g. <board>mega2560</board> in the "
-                                  "robot kind, or -b mega2560)",
+                           notes=[how, "declare fewer objects or fewer goals, or target a "
+                                  "robot kind on a bigger board (its board=\"mega2560\", "
+                                  "say)",
                                   "docs/language.md#14-goals-and-tasks"], code="E0603")
 
 

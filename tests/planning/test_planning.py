@@ -179,7 +179,8 @@ def test_too_big_for_the_board_is_a_located_error_that_says_what_to_change(monke
                              "1500 bytes of RAM, more than half of the 2048 bytes of board "
                              "'uno' (ArduinoShieldBot)")
     assert error.notes[0] == "how it adds up"
-    assert "fewer objects or fewer goals, or build for a bigger board" in error.notes[1]
+    assert "fewer objects or fewer goals, or target a robot kind on a bigger board" \
+        in error.notes[1]
 
 
 def test_a_program_over_the_unos_flash_is_refused_before_anything_is_written(tmp_path):
