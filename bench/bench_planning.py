@@ -315,7 +315,7 @@ def _python_search_ms(script):
     _, plans = planned(parse(source, reporter), search_path(str(script)), reporter)
     tables = next(iter(plans.values())).tables
     names = {}
-    exec(shared(tables, "colc_act", "colc_say"), names)       # noqa: S102 (our own code)
+    exec(shared(tables, "colc_act", "colc_say"), names)       # our own generated code
     goal = tables.goals[0]
     second = tables.actions[goal.plan[1]] if len(goal.plan) > 1 else tables.actions[goal.plan[0]]
     state = names["_colc_belief"]

@@ -23,7 +23,6 @@ from commonlang.planning.goal_statements import goal_statements, place, replace_
 from commonlang.planning.goal_tables import flash_needed, goal_tables, ram_needed
 from commonlang.planning.solve import solve, unreachable
 
-
 # `achieve` as a statement and as a condition (`if (!achieve f(a)) ...`)
 _ACHIEVES = (s.Achieve, s.AchieveExpr)
 

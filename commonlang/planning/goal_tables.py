@@ -174,6 +174,21 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None) -> GoalTabl
         log)
 
 
+def fact_legend(facts, comment="//") -> list:
+    """Comment lines naming each fact number, a few a line, for a back end's tables
+    (`comment`: its line comment)."""
+    lines, line = [f"{comment} the facts that change, by number:"], comment
+    for number, text in enumerate(facts):
+        item = f" {number} {text}"
+        if len(line) + len(item) > 90 and line != comment:
+            lines.append(line)
+            line = comment
+        line += item + ("," if number + 1 < len(facts) else "")
+    if line != comment:
+        lines.append(line)
+    return lines
+
+
 # ----- what the tables cost on the robot -------------------------------------------
 
 # the search and the executor as avr-gcc -Os compiles them, and the log's code and

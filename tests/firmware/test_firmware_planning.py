@@ -84,5 +84,5 @@ def _as_plain_calls(path) -> str:
     for goal in next(iter(plans.values())).goals:
         calls = " ".join(f"{s.metamethod}({', '.join(map(str, s.numbers))});"
                          for s in goal.plan.steps)
-        text = re.sub(r"achieve [^;]*;", lambda _: calls, text, count=1)
+        text = re.sub(r"achieve [^;]*;", lambda _, calls=calls: calls, text, count=1)
     return text

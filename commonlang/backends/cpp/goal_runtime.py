@@ -23,7 +23,7 @@ for step, so both choose the same plan):
 
 from __future__ import annotations
 
-from commonlang.planning.goal_tables import FAILURE_LIMIT, LEARNT_SLOTS
+from commonlang.planning.goal_tables import FAILURE_LIMIT, LEARNT_SLOTS, fact_legend
 
 _PER_LINE = 16
 
@@ -64,13 +64,16 @@ def shared(tables, act, say) -> str:
     wide_facts = len(tables.facts) >= 256
     fact_t = "uint16_t" if wide_facts else "uint8_t"
     read_fact = "pgm_read_word" if wide_facts else "pgm_read_byte"
-    facts, at = [], []
+    facts, at, per_action = [], [], []
     for action in tables.actions:
         at.append(len(facts))
+        mine = []
         for group in (action.pre, action.add, action.delete, action.fail_add,
                       action.fail_delete):
-            facts.append(len(group))
-            facts.extend(group)
+            mine.append(len(group))
+            mine.extend(group)
+        facts.extend(mine)
+        per_action.append((mine, action.text))
     calls = []
     for action in tables.actions:
         args = list(action.args) + [0] * (tables.arity - len(action.args))
@@ -106,9 +109,13 @@ def shared(tables, act, say) -> str:
         f"const uint32_t COLC_NODES = {tables.nodes};",
         f"const uint8_t COLC_FAILURES = {FAILURE_LIMIT};",
         f"const uint8_t COLC_LEARNT = {LEARNT_SLOTS};",
+        *fact_legend(tables.facts),
         "// per action: its preconditions, what it makes true, false, and on failure",
         "// true and false, each list as its length and its fact numbers",
-        *_array("ColcFact", "colcActionFacts", facts),
+        f"const ColcFact colcActionFacts[{max(1, len(facts))}] PROGMEM = {{",
+        *[f"    {', '.join(map(str, mine))},  // {text}" for mine, text in per_action],
+        *(["    0,"] if not facts else []),
+        "};",
         *_array("uint16_t", "colcActionAt", at),
         "// per action: where the actions tested first by the same fact end (the tables",
         "// are in that order: when it does not hold, none of them can run)",
@@ -125,8 +132,11 @@ def shared(tables, act, say) -> str:
     ]
     if say:
         chars, offsets = _names(tables)
-        out += ["// object names, then metamethod names, for the log",
-                *_array("char", "colcNames", chars),
+        names = list(tables.objects) + [n for n, _, _ in tables.metamethods]
+        out += ["// object names, then metamethod names, for the log (each ends in a NUL)",
+                f"const char colcNames[{len(chars)}] PROGMEM =",
+                *[f'    "{name}\\0"' for name in names[:-1]],
+                f'    "{names[-1]}";' if names else '    "";',
                 *_array("uint16_t", "colcNameAt", offsets)]
     out += _array("uint8_t", "colcInitial", belief)
     out.append("uint8_t colcBelief[COLC_FACT_BYTES];")
@@ -656,8 +666,8 @@ def runtime_text(tables, act, say) -> str:
 def function_text(fn, with_runtime: bool) -> str:
     """A goal member (ir.GoalRuntime) in C++; the first also brings the runtime."""
     head = runtime_text(fn.tables, fn.act, fn.say) + "\n\n" if with_runtime else ""
-    (goal_name, _), *rest = fn.params or [("goal", "int")]
     if fn.part == "achieve":
+        goal_name = fn.params[0][0]
         return (f"{head}bool {fn.name}(int32_t {goal_name}) {{\n"
                 f"    return colcAchieve({goal_name});\n}}")
     fact, holds = fn.params[0][0], fn.params[1][0]

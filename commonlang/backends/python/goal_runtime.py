@@ -8,7 +8,7 @@ int methods beyond the operators.
 
 from __future__ import annotations
 
-from commonlang.planning.goal_tables import FAILURE_LIMIT, LEARNT_SLOTS
+from commonlang.planning.goal_tables import FAILURE_LIMIT, LEARNT_SLOTS, fact_legend
 
 
 def _mask(facts) -> int:
@@ -39,6 +39,7 @@ def shared(tables, act, say) -> str:
         "# change, one bit each of an int; per action the masks of its preconditions and",
         "# effects; the compile-time plans and what the rest of each needs; the search for",
         "# a detour when a plan fails (commonlang/backends/cpp/goal_runtime.py says how)",
+        *fact_legend(tables.facts, "#"),
     ]
     if uses_time:
         out += ["", "",
@@ -61,10 +62,13 @@ def shared(tables, act, say) -> str:
     # the facts a failure changes, in order, for what it teaches
     out += _rows("_colc_fail_facts",
                  [repr(tuple(a.fail_add + a.fail_delete)) for a in actions], 8)
-    # the metamethod and its objects, padded to colc_act's parameters
+    # the metamethod and its objects, padded to colc_act's parameters, an action a
+    # line with its text (the masks above are in the same order)
     pad = tables.arity
-    out += _rows("_colc_call", [repr((a.metamethod, *a.args, *[0] * (pad - len(a.args))))
-                                for a in actions], 8)
+    out.append("_colc_call = (")
+    out += [f"    {(a.metamethod, *a.args, *[0] * (pad - len(a.args)))!r},  # {a.text}"
+            for a in actions]
+    out.append(")")
     out += _rows("_colc_arity", [a for _, a, _ in tables.metamethods] or [0], 16)
     out += _rows("_colc_forget_ms", forget)
     out += _rows("_colc_plans", [repr(tuple(g.plan)) for g in tables.goals], 4)

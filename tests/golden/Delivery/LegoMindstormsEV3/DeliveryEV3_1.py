@@ -176,6 +176,14 @@ def errand():
 # change, one bit each of an int; per action the masks of its preconditions and
 # effects; the compile-time plans and what the rest of each needs; the search for
 # a detour when a plan fails (commonlang/backends/cpp/goal_runtime.py says how)
+# the facts that change, by number:
+# 0 at(hall), 1 at(kitchen), 2 at(lab), 3 at(office), 4 carrying(book), 5 carrying(cup),
+# 6 free(), 7 path(hall, kitchen), 8 path(hall, lab), 9 path(kitchen, hall),
+# 10 path(kitchen, office), 11 path(lab, hall), 12 path(lab, office),
+# 13 path(office, kitchen), 14 path(office, lab), 15 placed(book, hall),
+# 16 placed(book, kitchen), 17 placed(book, lab), 18 placed(book, office),
+# 19 placed(cup, hall), 20 placed(cup, kitchen), 21 placed(cup, lab),
+# 22 placed(cup, office)
 
 
 def _colc_now():
@@ -229,9 +237,30 @@ _colc_fail_facts = (
     (), (), (), (), (), (), (), (),
 )
 _colc_call = (
-    (0, 0, 1), (0, 0, 3), (0, 1, 0), (0, 1, 2), (0, 3, 0), (0, 3, 2), (1, 5, 3), (2, 5, 3),
-    (0, 2, 1), (0, 2, 3), (1, 4, 2), (2, 5, 0), (2, 5, 1), (2, 5, 2), (2, 4, 0), (2, 4, 1),
-    (2, 4, 2), (2, 4, 3), (1, 5, 0), (1, 5, 1), (1, 5, 2), (1, 4, 0), (1, 4, 1), (1, 4, 3),
+    (0, 0, 1),  # GoTo(hall, kitchen)
+    (0, 0, 3),  # GoTo(hall, lab)
+    (0, 1, 0),  # GoTo(kitchen, hall)
+    (0, 1, 2),  # GoTo(kitchen, office)
+    (0, 3, 0),  # GoTo(lab, hall)
+    (0, 3, 2),  # GoTo(lab, office)
+    (1, 5, 3),  # PickUp(book, lab)
+    (2, 5, 3),  # PutDown(book, lab)
+    (0, 2, 1),  # GoTo(office, kitchen)
+    (0, 2, 3),  # GoTo(office, lab)
+    (1, 4, 2),  # PickUp(cup, office)
+    (2, 5, 0),  # PutDown(book, hall)
+    (2, 5, 1),  # PutDown(book, kitchen)
+    (2, 5, 2),  # PutDown(book, office)
+    (2, 4, 0),  # PutDown(cup, hall)
+    (2, 4, 1),  # PutDown(cup, kitchen)
+    (2, 4, 2),  # PutDown(cup, office)
+    (2, 4, 3),  # PutDown(cup, lab)
+    (1, 5, 0),  # PickUp(book, hall)
+    (1, 5, 1),  # PickUp(book, kitchen)
+    (1, 5, 2),  # PickUp(book, office)
+    (1, 4, 0),  # PickUp(cup, hall)
+    (1, 4, 1),  # PickUp(cup, kitchen)
+    (1, 4, 3),  # PickUp(cup, lab)
 )
 _colc_arity = (
     2, 2, 2,

@@ -430,25 +430,41 @@ const uint8_t COLC_PLAN_MAX = 12;
 const uint32_t COLC_NODES = 1152;
 const uint8_t COLC_FAILURES = 8;
 const uint8_t COLC_LEARNT = 8;
+// the facts that change, by number:
+// 0 at(hall), 1 at(kitchen), 2 at(lab), 3 at(office), 4 carrying(book), 5 carrying(cup),
+// 6 free(), 7 path(hall, kitchen), 8 path(hall, lab), 9 path(kitchen, hall),
+// 10 path(kitchen, office), 11 path(lab, hall), 12 path(lab, office),
+// 13 path(office, kitchen), 14 path(office, lab), 15 placed(book, hall),
+// 16 placed(book, kitchen), 17 placed(book, lab), 18 placed(book, office),
+// 19 placed(cup, hall), 20 placed(cup, kitchen), 21 placed(cup, lab),
+// 22 placed(cup, office)
 // per action: its preconditions, what it makes true, false, and on failure
 // true and false, each list as its length and its fact numbers
 const ColcFact colcActionFacts[248] PROGMEM = {
-    2, 0, 7, 1, 1, 1, 0, 0, 1, 7, 2, 0, 8, 1, 2, 1,
-    0, 0, 1, 8, 2, 1, 9, 1, 0, 1, 1, 0, 1, 9, 2, 1,
-    10, 1, 3, 1, 1, 0, 1, 10, 2, 2, 11, 1, 0, 1, 2, 0,
-    1, 11, 2, 2, 12, 1, 3, 1, 2, 0, 1, 12, 3, 2, 6, 17,
-    1, 4, 2, 6, 17, 0, 0, 2, 2, 4, 2, 6, 17, 1, 4, 0,
-    0, 2, 3, 13, 1, 1, 1, 3, 0, 1, 13, 2, 3, 14, 1, 2,
-    1, 3, 0, 1, 14, 3, 3, 6, 22, 1, 5, 2, 6, 22, 0, 0,
-    2, 4, 0, 2, 6, 15, 1, 4, 0, 0, 2, 4, 1, 2, 6, 16,
-    1, 4, 0, 0, 2, 4, 3, 2, 6, 18, 1, 4, 0, 0, 2, 5,
-    0, 2, 6, 19, 1, 5, 0, 0, 2, 5, 1, 2, 6, 20, 1, 5,
-    0, 0, 2, 5, 3, 2, 6, 22, 1, 5, 0, 0, 2, 5, 2, 2,
-    6, 21, 1, 5, 0, 0, 3, 15, 0, 6, 1, 4, 2, 6, 15, 0,
-    0, 3, 16, 1, 6, 1, 4, 2, 6, 16, 0, 0, 3, 18, 3, 6,
-    1, 4, 2, 6, 18, 0, 0, 3, 19, 0, 6, 1, 5, 2, 6, 19,
-    0, 0, 3, 20, 1, 6, 1, 5, 2, 6, 20, 0, 0, 3, 21, 2,
-    6, 1, 5, 2, 6, 21, 0, 0,
+    2, 0, 7, 1, 1, 1, 0, 0, 1, 7,  // GoTo(hall, kitchen)
+    2, 0, 8, 1, 2, 1, 0, 0, 1, 8,  // GoTo(hall, lab)
+    2, 1, 9, 1, 0, 1, 1, 0, 1, 9,  // GoTo(kitchen, hall)
+    2, 1, 10, 1, 3, 1, 1, 0, 1, 10,  // GoTo(kitchen, office)
+    2, 2, 11, 1, 0, 1, 2, 0, 1, 11,  // GoTo(lab, hall)
+    2, 2, 12, 1, 3, 1, 2, 0, 1, 12,  // GoTo(lab, office)
+    3, 2, 6, 17, 1, 4, 2, 6, 17, 0, 0,  // PickUp(book, lab)
+    2, 2, 4, 2, 6, 17, 1, 4, 0, 0,  // PutDown(book, lab)
+    2, 3, 13, 1, 1, 1, 3, 0, 1, 13,  // GoTo(office, kitchen)
+    2, 3, 14, 1, 2, 1, 3, 0, 1, 14,  // GoTo(office, lab)
+    3, 3, 6, 22, 1, 5, 2, 6, 22, 0, 0,  // PickUp(cup, office)
+    2, 4, 0, 2, 6, 15, 1, 4, 0, 0,  // PutDown(book, hall)
+    2, 4, 1, 2, 6, 16, 1, 4, 0, 0,  // PutDown(book, kitchen)
+    2, 4, 3, 2, 6, 18, 1, 4, 0, 0,  // PutDown(book, office)
+    2, 5, 0, 2, 6, 19, 1, 5, 0, 0,  // PutDown(cup, hall)
+    2, 5, 1, 2, 6, 20, 1, 5, 0, 0,  // PutDown(cup, kitchen)
+    2, 5, 3, 2, 6, 22, 1, 5, 0, 0,  // PutDown(cup, office)
+    2, 5, 2, 2, 6, 21, 1, 5, 0, 0,  // PutDown(cup, lab)
+    3, 15, 0, 6, 1, 4, 2, 6, 15, 0, 0,  // PickUp(book, hall)
+    3, 16, 1, 6, 1, 4, 2, 6, 16, 0, 0,  // PickUp(book, kitchen)
+    3, 18, 3, 6, 1, 4, 2, 6, 18, 0, 0,  // PickUp(book, office)
+    3, 19, 0, 6, 1, 5, 2, 6, 19, 0, 0,  // PickUp(cup, hall)
+    3, 20, 1, 6, 1, 5, 2, 6, 20, 0, 0,  // PickUp(cup, kitchen)
+    3, 21, 2, 6, 1, 5, 2, 6, 21, 0, 0,  // PickUp(cup, lab)
 };
 const uint16_t colcActionAt[24] PROGMEM = {
     0, 10, 20, 30, 40, 50, 60, 71, 81, 91, 101, 112, 122, 132, 142, 152,
@@ -488,13 +504,17 @@ const ColcFact colcNeeds[57] PROGMEM = {
     9, 11, 17, 5, 2, 4, 7, 9, 11, 4, 0, 4, 7, 9, 3, 1,
     4, 9, 3, 1, 9, 16, 2, 0, 16,
 };
-// object names, then metamethod names, for the log
-const char colcNames[53] PROGMEM = {
-    104, 97, 108, 108, 0, 107, 105, 116, 99, 104, 101, 110, 0, 111, 102, 102,
-    105, 99, 101, 0, 108, 97, 98, 0, 99, 117, 112, 0, 98, 111, 111, 107,
-    0, 71, 111, 84, 111, 0, 80, 105, 99, 107, 85, 112, 0, 80, 117, 116,
-    68, 111, 119, 110, 0,
-};
+// object names, then metamethod names, for the log (each ends in a NUL)
+const char colcNames[53] PROGMEM =
+    "hall\0"
+    "kitchen\0"
+    "office\0"
+    "lab\0"
+    "cup\0"
+    "book\0"
+    "GoTo\0"
+    "PickUp\0"
+    "PutDown";
 const uint16_t colcNameAt[9] PROGMEM = {
     0, 5, 13, 20, 24, 28, 33, 38, 45,
 };
