@@ -11,6 +11,7 @@ import pytest
 from colc_testing import ROOT
 
 from commonlang.diagnostics import Reporter
+from commonlang.driver import compile_file
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import read_source
 from commonlang.planning.expand import planned
@@ -229,3 +230,27 @@ def test_achieve_as_a_condition_is_true_when_the_goal_holds_on_both_robots(tmp_p
     assert calls["EV3_1"][:6] == ["GoTo 0 1", "GoTo 1 0", "PickUp 2 0", "GoTo 0 1",
                                   "PutDown 2 1", "GoTo 1 0"], calls["EV3_1"]
     assert calls["ShieldBot1"] == calls["EV3_1"]
+
+
+@pytest.mark.parametrize("config", TARGETS)
+def test_without_log_the_trace_still_shows_plans_failures_and_given_up_goals(tmp_path,
+                                                                             config):
+    """The Ring fixture without Log: the robot has no console line to say it on, but
+    the build colc sim runs reports the same lines on its trace channel, as calls of
+    `colc_goal` (a program built for the robot has none of it)."""
+    from commonlang.sim.simulator import simulate
+
+    text = (ROOT / "tests" / "fixtures" / "goals" / "Ring.commonlang").read_text()
+    text = text.replace('                Log("ring given up");\n', "            ")
+    text = text.replace("    meta void Log(string text);\n", "")
+    script = tmp_path / "Ring.commonlang"
+    script.write_text(text)
+    scenario = tmp_path / "ring.toml"
+    scenario.write_text('description = "a bump on the one leg"\nduration = "3s"\n\n'
+                        '[inputs]\nbumper = [[0, false], ["400ms", true], ["700ms", false]]\n')
+    (sim_run,) = simulate(script, scenario, only=config)
+    assert [c.args[0] for c in sim_run.calls if c.name == "colc_goal"] == [
+        "colc plan 1: GoTo(r0, r1)", "colc failed: GoTo(r0, r1)",
+        "colc: goal 1: search limit reached (4 steps, 1000 nodes), given up"]
+    built = compile_file(script).outputs
+    assert not any("colc_goal" in o.text for o in built)

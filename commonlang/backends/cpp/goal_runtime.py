@@ -59,8 +59,11 @@ def _names(tables) -> tuple:
     return chars, offsets
 
 
-def shared(tables, act, say) -> str:
-    """The tables, the believed state and the search: once per sketch."""
+def shared(tables, act, say, trace=False) -> str:
+    """The tables, the believed state and the search: once per sketch. With `say`
+    (Log's final name) the robot logs its plans, failures, replans and given-up
+    goals; in a traced build without it they go to the trace channel."""
+    logs = bool(say) or trace
     wide_facts = len(tables.facts) >= 256
     fact_t = "uint16_t" if wide_facts else "uint8_t"
     read_fact = "pgm_read_word" if wide_facts else "pgm_read_byte"
@@ -130,7 +133,7 @@ def shared(tables, act, say) -> str:
         *_array("uint16_t", "colcNeedAt", need_at),
         *_array("ColcFact", "colcNeeds", needs),
     ]
-    if say:
+    if logs:
         chars, offsets = _names(tables)
         names = list(tables.objects) + [n for n, _, _ in tables.metamethods]
         out += ["// object names, then metamethod names, for the log (each ends in a NUL)",
@@ -144,7 +147,9 @@ def shared(tables, act, say) -> str:
     args = "".join(f", args[{i}]" for i in range(tables.arity))
     words = {"@READ_FACT@": read_fact, "@READ_OBJECT@": read_object, "@SAY@": say,
              "@CALL@": f"{act}(metamethod{args})", "@OBJECTS@": str(len(tables.objects))}
-    for code in (_CODE, _LOG_CODE if say else _NO_LOG_CODE):
+    parts = [_CODE, _SAY_LOG if say else _SAY_TRACE, _LOG_CODE] if logs else \
+        [_CODE, _NO_LOG_CODE]
+    for code in parts:
         for word, value in words.items():
             code = code.replace(word, value)
         out.append(code)
@@ -538,6 +543,25 @@ static bool colcAchieve(uint8_t goal) {
 }
 """
 
+_SAY_LOG = r"""
+// a line of the log: Log's
+static void colcSay(const String &line) {
+    @SAY@(line);
+}
+"""
+
+# a traced build (colc sim) of a script without Log: the lines go to the trace
+# channel, as a call of `colc_goal` (the trace's `meta colc_goal "colc replan ..."`)
+_SAY_TRACE = r"""
+// a line of the log, for colc sim's trace only (the robots have no Log)
+static void colcSay(const String &line) {
+    colcTrace.print(F("Mcolc_goal"));
+    colcTrace.write(' ');
+    colcTrace.text(line);
+    colcTrace.write('\n');
+}
+"""
+
 _LOG_CODE = r"""
 // the log (Log): names from flash, a line at a time
 static void colcName(String &line, uint16_t number) {
@@ -571,7 +595,7 @@ static void colcSayPlan(uint8_t goal, uint16_t steps) {
     bool first = true;
     for (uint16_t j = 0; j < steps; j++) {
         if (!first && line.length() > COLC_LINE) {
-            @SAY@(line);
+            colcSay(line);
             line = F("colc plan ");
             line += goal + 1;
             line += F(" continued:");
@@ -584,20 +608,20 @@ static void colcSayPlan(uint8_t goal, uint16_t steps) {
         }
         first = false;
     }
-    @SAY@(line);
+    colcSay(line);
 }
 
 static void colcSayFailed(uint16_t action) {
     String line = F("colc failed: ");
     colcActionText(line, action);
-    @SAY@(line);
+    colcSay(line);
 }
 
 static void colcSayForgot(uint16_t action) {
     String line = F("colc forgets what the failure of ");
     colcActionText(line, action);
     line += F(" taught");
-    @SAY@(line);
+    colcSay(line);
 }
 
 static void colcSayReplan(uint8_t goal, uint16_t steps, uint16_t next) {
@@ -607,7 +631,7 @@ static void colcSayReplan(uint8_t goal, uint16_t steps, uint16_t next) {
     line += steps;
     line += F(" step(s), next ");
     colcActionText(line, next);
-    @SAY@(line);
+    colcSay(line);
 }
 
 static void colcSayGivenUp(uint8_t goal, uint8_t why) {
@@ -626,7 +650,7 @@ static void colcSayGivenUp(uint8_t goal, uint8_t why) {
         line += COLC_FAILURES + 1;
         line += F(" failures");
     }
-    @SAY@(line);
+    colcSay(line);
 }
 """
 
@@ -648,13 +672,13 @@ def _prototypes() -> str:
             "static void colcSayGivenUp(uint8_t goal, uint8_t why);")
 
 
-def runtime_text(tables, act, say) -> str:
+def runtime_text(tables, act, say, trace=False) -> str:
     """Everything the goal members share, ready for the sketch."""
-    text = shared(tables, act, say)
+    text = shared(tables, act, say, trace)
     arity = [a for _, a, _ in tables.metamethods] or [0]
     text = text.replace("// the search: one state", _prototypes() + "\n\n// the search: one state",
                         1)
-    if say:
+    if say or trace:
         text = text.replace("// the log (Log): names from flash, a line at a time",
                             "// the log (Log): names from flash, a line at a time\n"
                             "const uint8_t COLC_LINE = 90;\n"
@@ -663,9 +687,9 @@ def runtime_text(tables, act, say) -> str:
     return text
 
 
-def function_text(fn, with_runtime: bool) -> str:
+def function_text(fn, with_runtime: bool, trace=False) -> str:
     """A goal member (ir.GoalRuntime) in C++; the first also brings the runtime."""
-    head = runtime_text(fn.tables, fn.act, fn.say) + "\n\n" if with_runtime else ""
+    head = runtime_text(fn.tables, fn.act, fn.say, trace) + "\n\n" if with_runtime else ""
     if fn.part == "achieve":
         goal_name = fn.params[0][0]
         return (f"{head}bool {fn.name}(int32_t {goal_name}) {{\n"

@@ -257,7 +257,7 @@ class CppWriter(Writer):
     def function(self, fn: ir.Function) -> str:
         if isinstance(fn, ir.GoalRuntime):
             first, self.goal_runtime_written = not self.goal_runtime_written, True
-            return goal_runtime.function_text(fn, first)
+            return goal_runtime.function_text(fn, first, self.trace)
         lines = [f"{self.signature(fn.name, fn.return_type, fn.params)} {{"]
         lines.extend(self.block(fn.body, 1))
         lines.append("}")

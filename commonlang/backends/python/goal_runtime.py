@@ -28,7 +28,10 @@ def _rows(name, values, per_line=8) -> list:
     return lines
 
 
-def shared(tables, act, say) -> str:
+def shared(tables, act, say, trace=False) -> str:
+    """The tables, the believed state and the search: once per program; the log as
+    the C++ back end's (Log's, else in a traced build the trace's `colc_goal`)."""
+    logs = bool(say) or trace
     actions = tables.actions
     forget = [0] * len(tables.metamethods)
     for action in actions:
@@ -74,7 +77,7 @@ def shared(tables, act, say) -> str:
     out += _rows("_colc_plans", [repr(tuple(g.plan)) for g in tables.goals], 4)
     out += _rows("_colc_needs", ["(" + ", ".join(hex(_mask(n)) for n in g.need) + ",)"
                                  for g in tables.goals], 2)
-    if say:
+    if logs:
         out += _rows("_colc_names", [repr(n) for n in tables.objects], 8)
         out += _rows("_colc_metamethods", [repr(n) for n, _, _ in tables.metamethods], 8)
     out.append(f"_colc_belief = {hex(_mask(tables.initial))}")
@@ -88,7 +91,13 @@ def shared(tables, act, say) -> str:
     now = "_colc_now()" if uses_time else "0.0"
     code = code.replace("@NOW@", now)
     out.append(code)
-    out.append(_LOG_CODE.replace("@SAY@", say) if say else _NO_LOG_CODE)
+    if logs:
+        # a line of the log: Log's, or colc sim's trace only (the robots have no Log)
+        out.append(_LOG_CODE.replace("@SAY@", say or "_colc_goal_line"))
+        if not say:
+            out.append(_TRACE_LINE)
+    else:
+        out.append(_NO_LOG_CODE)
     return "\n".join(out)
 
 
@@ -349,6 +358,12 @@ def _colc_say_given_up(goal, why):
     @SAY@(line)
 '''
 
+_TRACE_LINE = '''
+
+def _colc_goal_line(line):
+    _colc_trace("colc_goal", line)
+'''
+
 _NO_LOG_CODE = '''
 
 def _colc_say_plan(goal, plan):
@@ -372,9 +387,9 @@ def _colc_say_given_up(goal, why):
 '''
 
 
-def function_text(fn, with_runtime: bool) -> str:
+def function_text(fn, with_runtime: bool, trace=False) -> str:
     """A goal member (ir.GoalRuntime) in Python; the first also brings the runtime."""
-    head = shared(fn.tables, fn.act, fn.say) + "\n\n\n" if with_runtime else ""
+    head = shared(fn.tables, fn.act, fn.say, trace) + "\n\n\n" if with_runtime else ""
     names = [n for n, _ in fn.params]
     if fn.part == "achieve":
         return f"{head}def {fn.name}({names[0]}):\n    return _colc_achieve({names[0]})"

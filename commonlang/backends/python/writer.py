@@ -169,7 +169,7 @@ class PythonWriter(Writer):
         if isinstance(fn, ir.GoalRuntime):
             first = not getattr(self, "goal_runtime_written", False)
             self.goal_runtime_written = True
-            return goal_runtime.function_text(fn, first)
+            return goal_runtime.function_text(fn, first, self.trace)
         lines = [f"def {fn.name}({', '.join(n for n, _ in fn.params)}):"]
         if fn.globals_written:
             # one `global` statement per line of at most about 100 characters, so a
