@@ -15,8 +15,8 @@ from commonlang.driver import compile_file
 from commonlang.frontend.parser import parse
 from commonlang.frontend.source import read_source
 from commonlang.planning.expand import planned
-from commonlang.robots.files import search_path
 from commonlang.platform.trace import printed_text
+from commonlang.robots.files import search_path
 
 DELIVERY = ROOT / "examples" / "Delivery.commonlang"
 TARGETS = ("ShieldBot1", "EV3_1")

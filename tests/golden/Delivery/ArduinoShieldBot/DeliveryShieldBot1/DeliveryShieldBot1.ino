@@ -916,6 +916,12 @@ static bool colcAchieve(uint8_t goal) {
 }
 
 
+// a line of the log: Log's
+static void colcSay(const String &line) {
+    colc_say(line);
+}
+
+
 // the log (Log): names from flash, a line at a time
 const uint8_t COLC_LINE = 90;
 const uint8_t colcArity[3] = {2, 2, 2};
@@ -950,7 +956,7 @@ static void colcSayPlan(uint8_t goal, uint16_t steps) {
     bool first = true;
     for (uint16_t j = 0; j < steps; j++) {
         if (!first && line.length() > COLC_LINE) {
-            colc_say(line);
+            colcSay(line);
             line = F("colc plan ");
             line += goal + 1;
             line += F(" continued:");
@@ -963,20 +969,20 @@ static void colcSayPlan(uint8_t goal, uint16_t steps) {
         }
         first = false;
     }
-    colc_say(line);
+    colcSay(line);
 }
 
 static void colcSayFailed(uint16_t action) {
     String line = F("colc failed: ");
     colcActionText(line, action);
-    colc_say(line);
+    colcSay(line);
 }
 
 static void colcSayForgot(uint16_t action) {
     String line = F("colc forgets what the failure of ");
     colcActionText(line, action);
     line += F(" taught");
-    colc_say(line);
+    colcSay(line);
 }
 
 static void colcSayReplan(uint8_t goal, uint16_t steps, uint16_t next) {
@@ -986,7 +992,7 @@ static void colcSayReplan(uint8_t goal, uint16_t steps, uint16_t next) {
     line += steps;
     line += F(" step(s), next ");
     colcActionText(line, next);
-    colc_say(line);
+    colcSay(line);
 }
 
 static void colcSayGivenUp(uint8_t goal, uint8_t why) {
@@ -1005,7 +1011,7 @@ static void colcSayGivenUp(uint8_t goal, uint8_t why) {
         line += COLC_FAILURES + 1;
         line += F(" failures");
     }
-    colc_say(line);
+    colcSay(line);
 }
 
 
