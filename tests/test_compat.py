@@ -210,7 +210,7 @@ CORPUS = [SCRIPT, ORIGINAL_FORMS]
 EXTENSION_RULES = {"GlobalVariable",
                    # goals and tasks (docs/language.md, "Goals and tasks")
                    "World", "WorldObjects", "InitialFact", "Fact", "AchieveStatement",
-                   "ObserveStatement"}
+                   "ObserveStatement", "AchieveExpression"}
 
 
 def _corpus_models():
