@@ -1,7 +1,7 @@
 """Goal statements in a script's syntax tree: finding every `achieve` and `observe`,
 putting what planning made of each in its place, and placing generated subtrees at
-a position of the script. Shared by the planning of one robot (expand.py) and of a
-team (teamscript.py)."""
+a position of the script, and the error of a goal whose planning ran out of time.
+Shared by the planning of one robot (expand.py) and of a team (teamscript.py)."""
 
 from __future__ import annotations
 
@@ -81,3 +81,28 @@ def replace_goals(script, replacements):
 
     for method in script.methods:
         block(method.body)
+
+
+def stopped_error(reporter, file, statement, seconds, stopped):
+    """The located error of a goal the planner gave no answer for: it hit
+    --plan-timeout (engines.PlanTimeout), or failed (engines.EngineFailure)."""
+    from commonlang.planning.engines import PlanTimeout
+
+    if not isinstance(stopped, PlanTimeout):
+        output = str(stopped).strip().splitlines()
+        reporter.error("the planner stopped with an error of its own while planning this "
+                       f"goal: {output[0] if output else 'no message'}", file, statement.line,
+                       statement.col, len("achieve"),
+                       notes=["its last words: " + " / ".join(output[-3:]) if output else
+                              "it printed nothing", "colc wrote a PDDL the planner refused, or "
+                              "the planner is broken: `colc plan FILE -o DIR` writes the PDDL "
+                              "to try it with; please report it"], code="E0631")
+        return
+    tried = str(stopped)
+    reporter.error(f"planning this goal took longer than {seconds:g} s, the planning time "
+                   "limit", file, statement.line, statement.col, len("achieve"),
+                   notes=[f"{tried}", "give it more time with --plan-timeout (e.g. "
+                          f"--plan-timeout {max(2 * seconds, 30):g}s), or make the problem "
+                          "smaller: fewer world objects, or a goal in steps (one `achieve` "
+                          "for each part) (docs/language.md#planning-time-limit)"],
+                   code="E0630")
