@@ -221,13 +221,12 @@ _C_SIGNS = re.compile(r"^\s*(?:int|long|unsigned|bool|boolean|float|double|char|
                       re.MULTILINE)
 _PYTHON_SIGNS = re.compile(r":\s*$|\b(?:elif|def|import|None|True|False|global|"
                            r"not|and|or|pass)\b", re.MULTILINE)
-_STRINGS = re.compile(r'"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\'')
 
 
 def language_of(bodies) -> str | None:
     """'cpp' or 'python' when the bodies show only one language's signs, else None
     (no bodies, or signs of both: a configuration of only <assignments> says nothing)."""
-    text = _STRINGS.sub('""', "\n".join(bodies))
+    text = _without_strings("\n".join(bodies))
     c, python = bool(_C_SIGNS.search(text)), bool(_PYTHON_SIGNS.search(text))
     if c != python:
         return "cpp" if c else "python"
@@ -255,3 +254,24 @@ def python_global_statements(lines, names) -> tuple[list, list]:
     if not assigned or not lines:
         return lines, []
     return [Line(lines[0].number, f"global {', '.join(assigned)}"), *lines], assigned
+
+
+def _without_strings(code: str) -> str:
+    """The text with each string literal's content left out (its quotes stay), read
+    as _python_operators reads quotes: a backslash escapes the next character."""
+    kept, index, quote = [], 0, None
+    while index < len(code):
+        ch = code[index]
+        if quote:
+            if ch == "\\":
+                index += 1
+            elif ch == quote or ch == "\n":
+                quote = None
+                kept.append(ch)
+            index += 1
+            continue
+        if ch in "\"'":
+            quote = ch
+        kept.append(ch)
+        index += 1
+    return "".join(kept)
