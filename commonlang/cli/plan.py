@@ -83,6 +83,9 @@ def team_text(plans, files, folder, name):
         yield (f";; team plan (validated: {len(plan.steps)} step(s); split validated: "
                f"every order the robots' programs allow reaches the goal; search: "
                f"{plan.search})")
+        check = plans.checks[number - 1]
+        files[folder / f"{name}-goal{number}.pml"] = check.model
+        yield ";; " + check_text(check)
         for step in plan.steps:
             action = step.action
             yield "(" + " ".join(x.lower() for x in (action.metamethod, step.robot,
@@ -91,14 +94,26 @@ def team_text(plans, files, folder, name):
             mine = [plan.steps[i].action.text for i in plan.of(member.robot)]
             yield f";; {member.robot} runs: {', '.join(mine) or 'nothing'}"
         for h in plan.handovers:
-            yield (f";; hand-over {h.number}: {h.sender} publishes \"g{number}{h.message}\" "
-                   f"on {team.topic(name, h.receiver)} after "
-                   f"{plan.steps[h.after].action.text}; {h.receiver} waits for it with "
-                   f"ReceivedMessage before {plan.steps[h.before].action.text} "
+            yield (f";; hand-over {h.number}: {h.sender} publishes \"g{number}{h.message}#N\" "
+                   f"(N: the goal's run) on {team.topic(name, h.receiver)} after "
+                   f"{plan.steps[h.after].action.text}, again until {h.receiver} "
+                   f"acknowledges it; {h.receiver} waits for it before "
+                   f"{plan.steps[h.before].action.text} "
                    f"(it depends on {', '.join(h.facts)})")
     yield ""
     yield (f";; colc build writes each robot its own program: script "
            f"{', '.join(name + '_' + m.robot for m in plans.members)}")
+
+
+def check_text(check) -> str:
+    """What the model check of a team's split found, for `colc plan`."""
+    from commonlang.planning.teamcheck import MAX_FAILURES, MAX_LOSS
+
+    if not check.checked:
+        return f"hand-overs not model-checked: {check.why}"
+    return (f"model-checked with SPIN: no deadlock, every robot done in every weakly fair "
+            f"run with up to {MAX_LOSS} messages lost and {MAX_FAILURES} failed step, the "
+            f"goal reached where none failed ({check.states} states, {check.facts} facts)")
 
 
 def script_text(plans, files, folder, name):
@@ -135,13 +150,15 @@ def script_text(plans, files, folder, name):
               f"search: {plan.search})"
         for step in plan.steps:
             yield f"({' '.join([step.metamethod.lower(), *(a.lower() for a in step.args)])})"
-    needed, how = plans.ram
+    tables = plans.tables
     yield ""
-    yield (f";; replanning on the robot: {len(plans.grounded.actions)} grounded actions over "
-           f"{len(plans.grounded.dynamic)} facts that change, plans of up to {plans.depth} "
-           f"steps")
-    board = "; ".join(f"{kind}: board {b} has {ram} bytes" for kind, (b, ram) in
-                      sorted(plans.board_ram.items()))
-    yield f";; RAM it needs on an 8-bit board: about {needed} bytes ({how})" + \
-          (f"; {board}" if board else "")
-
+    yield (f";; replanning on the robot: {len(tables.actions)} grounded actions over "
+           f"{len(tables.facts)} facts that change ({tables.fact_bytes} B as bits); a detour "
+           f"of up to {tables.depth} steps, at most {tables.nodes} search nodes (from the "
+           f"domain: the longest plan, the actions)")
+    for what, (needed, how), boards in (("flash", plans.flash, plans.board_flash),
+                                        ("RAM", plans.ram, plans.board_ram)):
+        board = "; ".join(f"{kind}: board {b} has {size} bytes" for kind, (b, size) in
+                          sorted(boards.items()))
+        yield (f";; {what} it needs on an 8-bit board: about {needed} bytes ({how})" +
+               (f"; {board}" if board else ""))

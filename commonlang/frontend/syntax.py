@@ -191,6 +191,17 @@ class Achieve(Node):
 
 
 @dataclass(eq=False)
+class AchieveExpr(Expr):
+    """`achieve fact && fact ...` as a boolean expression, `if (!achieve f(a)) ...`:
+    make the conjunction true; true when it holds, false when the robot gave it up."""
+
+    facts: list[Fact]
+    # set by planning, as on an Achieve
+    ground: frozenset[GroundFact] | None = field(default_factory=_unset, init=False)
+    number: int | None = field(default_factory=_unset, init=False)
+
+
+@dataclass(eq=False)
 class Observe(Node):
     """`observe fact;` / `observe !fact;`: a sensor found the fact true / false."""
 

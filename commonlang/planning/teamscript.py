@@ -9,21 +9,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
-from commonlang.frontend.syntax import GroundFact
 from commonlang.planning.domain import Domain, fact_text
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals, stopped_error
 from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanningStopped, Unreachable
-from commonlang.planning.team import (
-    ROBOT,
-    Member,
-    TeamError,
-    TeamPlan,
-    own_facts,
-    plan_team,
-    topic,
-)
+from commonlang.planning.team import ROBOT, Member, TeamError, TeamPlan, own_facts, plan_team
+from commonlang.planning.teamcheck import ModelCheck, model_check
+from commonlang.planning.teamprogram import PREFIX, robot_members
 from commonlang.robots.model import FactDecl
 
 # what a generated program calls besides the actions, with the signatures the
@@ -43,6 +35,7 @@ class TeamPlans:
     members: list[Member]
     objects: dict[str, str]         # name -> type
     goals: list[tuple[int, str, TeamPlan]] = field(default_factory=list)  # line, text, plan
+    checks: list[ModelCheck] = field(default_factory=list)     # per goal
 
 
 def is_team(script) -> bool:
@@ -54,7 +47,7 @@ def is_team(script) -> bool:
                for w in script.worlds[:1] for g in w.objects)
 
 
-def _error(reporter, file, node, col, length, message, notes=(), *, code) -> None:
+def _error(reporter, file, node, col, length, message, notes=(), *, code):
     reporter.error(message, file, node.line, col, length, notes=list(notes), code=code)
 
 
@@ -92,8 +85,7 @@ def team_members(script, collection, robots, reporter, file) -> list | None:
     return members if ok else None
 
 
-def _check_fact(fact: s.Fact, facts: dict[str, FactDecl], own: set[str],
-                objects: dict[str, str], reporter: Reporter, file: str) -> GroundFact | None:
+def _check_fact(fact, facts, own, objects, reporter, file):
     decl = facts.get(fact.name)
     if decl is None:
         _error(reporter, file, fact, fact.col, len(fact.name), f"unknown fact '{fact.name}'",
@@ -129,11 +121,10 @@ def plan_team_script(program, script, statements, robots, reporter,
             facts.setdefault(name, f)
     own = own_facts(members)
     objects = {n: g.type for g in script.worlds[0].objects for n in g.names}
-    checked = {_check_fact(f, facts, own, objects, reporter, file)
+    initial = {_check_fact(f, facts, own, objects, reporter, file)
                for f in script.worlds[0].facts}
-    if None in checked:                     # (reported)
+    if None in initial:
         return None
-    initial = {f for f in checked if f is not None}
     declared = {m.name: m.signature for m in program.metamethods}
     missing = [text for name, text in MESSAGING.items() if name not in declared]
     if missing:
@@ -172,47 +163,14 @@ def plan_team_script(program, script, statements, robots, reporter,
                    [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"],
                    code="E0602")
             return None
+        check = model_check(plan, len(plans.goals) + 1, statement, reporter, file)
+        if not check.holds:
+            return None
         plans.goals.append((statement.line, " && ".join(fact_text(f) for f in sorted(goal)),
                             plan))
+        plans.checks.append(check)
         state = plan.end
     return plans
-
-
-PREFIX = "colc_team_"
-
-
-def robot_members(plans, robot) -> str:
-    """The generated members of one robot's script: connecting to the broker on
-    its team topic, and one method per goal with the robot's steps of its plan,
-    each hand-over it sends published after its step, each it waits for received
-    before its step."""
-    lines = [f"    void {PREFIX}connect() {{", "        StartConnection();",
-             f'        Subscribe("{topic(plans.script, robot)}");', "    }"]
-    for number, (_, _text, plan) in enumerate(plans.goals, 1):
-        lines.append(f"    void {PREFIX}achieve_{number}() {{")
-        for index in plan.of(robot):
-            for h in plan.handovers:
-                if h.before == index:
-                    # wait for the sender's step (what this step depends on)
-                    lines += [f'        while (!ReceivedMessage("g{number}{h.message}")) {{',
-                              "            Delay(20);", "            StartConnection();",
-                              "        }",
-                              f'        Publish("{topic(plans.script, h.sender)}", '
-                              f'"g{number}{h.message}ok");']
-            step = plan.steps[index].action
-            lines.append(f"        {step.metamethod}({', '.join(map(str, step.numbers))});")
-            for h in plan.handovers:
-                if h.after == index:
-                    # sent again until the receiver confirms it: a robot's link to
-                    # the broker may not be up yet (a Shield-Bot's bridge connects
-                    # when the board first talks to it), and the broker keeps nothing
-                    lines += [f'        while (!ReceivedMessage("g{number}{h.message}ok")) {{',
-                              f'            Publish("{topic(plans.script, h.receiver)}", '
-                              f'"g{number}{h.message}");',
-                              "            Delay(200);", "            StartConnection();",
-                              "        }"]
-        lines.append("    }")
-    return "\n".join(lines) + "\n"
 
 
 def expand_team(program, script, plans, statements) -> list:
@@ -228,6 +186,7 @@ def expand_team(program, script, plans, statements) -> list:
     for statement in statements:
         numbers[id(statement)] = len(numbers) + 1
     world = script.worlds[0]
+    declared = {m.name for m in program.metamethods}
     scripts = []
     for member in plans.members:
         mine = copy.deepcopy(script)
@@ -235,31 +194,26 @@ def expand_team(program, script, plans, statements) -> list:
         mine.name_in_source = script.name      # what the editor finds in the file
         mine.targets = [p for p in mine.targets if p.config == member.robot]
         mine.worlds = []
-        body = (f"script P targets (A, B) {{\n{robot_members(plans, member.robot)}}}\n"
-                "metamethodscollection {\n}\n")
+        members = robot_members(plans, member.robot, logs="Log" in declared)
+        body = f"script P targets (A, B) {{\n{members}}}\nmetamethodscollection {{\n}}\n"
         generated = parse(SourceFile(program.file, body)).scripts[0]
-        for node in generated.methods:
+        for node in generated.globals + generated.methods:
             _place(node, world.line, world.col)
             node.generated = True
+        mine.globals.extend(generated.globals)
         mine.methods.extend(generated.methods)
-        connect = s.CallStmt(world.line, world.col,
-                             s.Call(world.line, world.col, f"{PREFIX}connect", []))
-        connect.generated = True
-        setup = next((m for m in mine.methods if m.name == "setup"), None)
-        if setup is None:
-            setup = parse(SourceFile(program.file, "script P targets (A, B) {\n"
-                                     "    void setup() {\n    }\n}\n"
-                                     "metamethodscollection {\n}\n")).scripts[0].methods[0]
-            _place(setup, world.line, world.col)
-            setup.generated = True
-            mine.methods.insert(0, setup)
-        setup.body.statements.insert(0, connect)
+        _method(mine, program.file, "setup", world).body.statements.insert(
+            0, _call(f"{PREFIX}connect", world))
+        # every loop() pass answers the hand-overs that arrive after this robot's
+        # part is done (a copy whose acknowledgement was lost)
+        _method(mine, program.file, "loop", world).body.statements.insert(
+            0, _call(f"{PREFIX}serve", world))
         _replace_achieves(mine, list(statements), numbers, script)
         scripts.append(mine)
     return scripts
 
 
-def _replace_achieves(mine, statements, numbers, original) -> None:
+def _replace_achieves(mine, statements, numbers, original):
     """In the copy, each achieve becomes the call of this robot's part of its plan
     (the copy's statements stand where the original's do: found by position)."""
 
@@ -275,6 +229,27 @@ def _replace_achieves(mine, statements, numbers, original) -> None:
     replace_goals(mine, replacements)
 
 
-def _place(node, line, col) -> None:
+def _call(name, world):
+    call = s.CallStmt(world.line, world.col, s.Call(world.line, world.col, name, []))
+    call.generated = True
+    return call
+
+
+def _method(script, file, name, world):
+    """The script's `name()` (setup or loop), an empty generated one if it has none."""
+    from commonlang.frontend.parser import parse
+    from commonlang.frontend.source import SourceFile
+
+    found = next((m for m in script.methods if m.name == name), None)
+    if found is None:
+        found = parse(SourceFile(file, f"script P targets (A, B) {{\n    void {name}() {{\n"
+                                 "    }\n}\nmetamethodscollection {\n}\n")).scripts[0].methods[0]
+        _place(found, world.line, world.col)
+        found.generated = True
+        script.methods.insert(0 if name == "setup" else len(script.methods), found)
+    return found
+
+
+def _place(node, line, col):
 
     place(node, line, col)

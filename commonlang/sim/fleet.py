@@ -49,6 +49,7 @@ from commonlang.sim.fleet_world import (
     world_senses,
     world_takes,
 )
+from commonlang.sim.handover_trace import HandOverTrace
 from commonlang.sim.scenario import Scenario
 from commonlang.sim.simulator import SimRun, compiled, simulator_of, wheel_events
 
@@ -264,6 +265,7 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
                for r in plan.robots}
     # send, receive, net, lost events
     traffic_events: dict[str, list[Event]] = {name: [] for name in names}
+    handovers = HandOverTrace()                  # what team hand-over messages mean
     deliveries: list[Delivery] = []
     ended: dict[str, float] = {}        # robot name -> when its run ended
     started = time.perf_counter()
@@ -277,6 +279,8 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
                 traffic, ended_at = members[name].run_step()
                 for t_ms, op, args in traffic:
                     _send(broker, traffic_events[name], name, t_ms, op, args)
+                    if op == "publish":
+                        handovers.sent(name, t_ms, args[0], args[1])
                 if ended_at is not None:
                     ended[name] = ended_at
                     broker.disconnect(name, ended_at)
@@ -293,6 +297,9 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
                     continue
                 handed = [_at_least(d, boundary) for d in due[name]]
                 traffic_events[name].extend(_received(d) for d in handed)
+                for d in handed:
+                    if d.kind == "message":
+                        handovers.received(name, d.t_ms, d.sender, d.payload)
                 deliveries.extend(d for d in handed if d.kind == "message")
                 members[name].go(handed)
             steps += 1
@@ -306,6 +313,8 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
                     lost.t_ms, "lost", escape(lost.topic, topic=True),
                     f"{string_literal(lost.payload)} from {lost.sender} on the way "
                     f"from the broker"))
+        for name, events in handovers.events.items():
+            traffic_events[name].extend(events)
         results: dict[str, tuple[list[Event], Speeds, list[Diagnostic]]] = {}
         for name in names:
             try:
@@ -340,7 +349,7 @@ def simulate_fleet(script, scenario_path=None, only=None, duration_ms=None,
                                 seed))
 
 
-def _send(broker, events, name, t_ms, op, args) -> None:
+def _send(broker, events, name, t_ms, op, args):
     """What a robot sent: to the broker, and as its events."""
     if op == "connect":
         broker.connect(name, t_ms)

@@ -279,8 +279,8 @@
       <pre>path(origin, destination)</pre>
       <add>at(destination)</add>
       <del>at(origin)</del>
-      <!-- a blocked way stays blocked: the robot plans around it -->
-      <on-failure><del>path(origin, destination)</del></on-failure>
+      <!-- a blocked way is believed blocked for 20 s: planned around, then tried again -->
+      <on-failure forget-after="20s"><del>path(origin, destination)</del></on-failure>
     </action>
     <body><![CDATA[
       # a second forward, looking at the touch sensor every 20 ms: a bump means
