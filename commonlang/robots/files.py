@@ -349,10 +349,12 @@ def _kind(root, path: Path, expected_name: str) -> RobotKind:
                      for index, p in enumerate(element.findall("param")) if p.get("role")}
             objects = {index: p.get("object")
                        for index, p in enumerate(element.findall("param")) if p.get("object")}
+            texts = frozenset(index for index, p in enumerate(element.findall("param"))
+                              if p.get("pass") == "text")
             impl = MetamethodImpl(
                 element.get("name"), element.get("returns", "void"), params,
                 _native(element.find("body"), path), _doc(element), str(path),
-                element.sourceline, roles, objects)
+                element.sourceline, roles, objects, texts=texts)
             if element.find("action") is not None:
                 from commonlang.robots.actions import read_action
 

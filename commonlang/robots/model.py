@@ -114,6 +114,9 @@ class MetamethodImpl:
     roles: dict = field(default_factory=dict)     # parameter index -> ParamRole
     objects: dict = field(default_factory=dict)   # parameter index -> world object type
     action: ActionDecl | None = None           # planning: preconditions, effects
+    # indexes of the string parameters a C++ body takes as C text (pass="text" on
+    # the <param>: a literal's characters in flash, or a RAM text), never a String
+    texts: frozenset = frozenset()
 
     @property
     def signature(self):

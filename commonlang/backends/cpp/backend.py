@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from commonlang.backends.backend import Backend
 from commonlang.backends.cpp.printable import printable_parameters
+from commonlang.backends.cpp.texts import asked_sizes, text_parameters
 from commonlang.backends.cpp.writer import CppWriter
 
 # a marker the template's native blocks end with; finish() turns each into a #line
@@ -64,7 +65,8 @@ class CppBackend(Backend):
         # would count against the robot in `colc sim --compare`
         printable = {} if options.trace else printable_parameters(program.metamethods,
                                                                     self.not_code)
-        return CppWriter(target.types, script_line, options.trace, printable, self.not_code)
+        return CppWriter(target.types, script_line, options.trace, printable, self.not_code,
+                         text_parameters(program.metamethods))
 
     def template_names(self, program, writer, options):
         use_lines = options.line_directives in ("native", "all")
@@ -78,7 +80,7 @@ class CppBackend(Backend):
                 return body
             return f'#line {code.line} "{_c_path(code.file)}"\n{body}\n{_RESTORE}'
 
-        return {"native_block": native_block}
+        return {"native_block": native_block, "asked_sizes": asked_sizes(program)}
 
     def finish(self, text, path, program, options):
         if options.line_directives not in ("native", "all"):

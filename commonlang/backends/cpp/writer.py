@@ -35,7 +35,7 @@ class CppWriter(Writer):
     TERMINATOR = ";"
 
     def __init__(self, types, line_directive=None, trace=False, printable=None,
-                 not_code=r"(?!)"):
+                 not_code=r"(?!)", texts=None):
         super().__init__(types, trace)
         # what of native code is comments and literals (CppBackend.not_code)
         self.not_code = not_code
@@ -44,6 +44,8 @@ class CppWriter(Writer):
         # metamethod -> indexes of the string parameters it takes as Printable
         # (printable.py): the template adds the join helpers when there are any
         self.printable = printable or {}
+        # metamethod -> indexes of the string parameters it takes as C text (texts.py)
+        self.texts = texts or {}
 
     def control_escape(self, code):
         return f"\\{code:03o}"   # octal: never swallows the next character
@@ -61,12 +63,26 @@ class CppWriter(Writer):
         return f'(colcTraceDefault(F("{e.metamethod}")), {self.literal(e)})'
 
     def expr_Call(self, e):
-        joined = self.printable.get(e.name)
-        if not joined:
+        joined = self.printable.get(e.name, ()) if e.meta else ()
+        texts = self.texts.get(e.name, ()) if e.meta else ()
+        if not joined and not texts:
             return super().expr_Call(e)
-        args = [self.printable_text(a) if i in joined else self.expr(a)
+        args = [self.printable_text(a) if i in joined else
+                self.c_text(a) if i in texts else self.expr(a)
                 for i, a in enumerate(e.args)]
         return f"{e.name}({', '.join(args)})", _ATOM
+
+    def c_text(self, e) -> str:
+        """A string argument as C text (texts.py): a literal's characters in flash, a
+        computed string's characters in RAM (its String lives until the call returns)."""
+        if isinstance(e, ir.Const) and e.type == "string" and not isinstance(e, ir.Default):
+            return f"F({self.string_literal(e.value)})"
+        if isinstance(e, ir.Default):
+            return 'F("")'
+        text, prec = self._expr(e)
+        if prec < _ATOM:
+            text = f"({text})"
+        return f"{text}.c_str()"
 
     def printable_text(self, e) -> str:
         """A string argument as its pieces, printed in turn: literals stay in flash,
@@ -198,12 +214,14 @@ class CppWriter(Writer):
         """A metamethod's C++ signature; one that only prints a string parameter is a
         template over its type (a piece or a ColcJoin of pieces: printable.py)."""
         joined = self.printable.get(impl.name, ())
-        args = ", ".join(f"const ColcText{i} &{n}" if i in joined else f"{self.type(t)} {n}"
+        texts = self.texts.get(impl.name, ())
+        args = ", ".join(f"const ColcText{i} &{n}" if i in joined else
+                         f"ColcText{i} {n}" if i in texts else f"{self.type(t)} {n}"
                          for i, (t, n) in enumerate(impl.params))
         signature = f"{self.type(impl.return_type)} {impl.name}({args})"
-        if not joined:
+        if not joined and not texts:
             return signature
-        types = ", ".join(f"typename ColcText{i}" for i in sorted(joined))
+        types = ", ".join(f"typename ColcText{i}" for i in sorted(set(joined) | set(texts)))
         return f"template <{types}>\n{signature}"
 
     def metamethod_body(self, impl):

@@ -177,7 +177,15 @@
     // bytes counted; the first time the ring has room again one line says how
     // many were lost (reported once: a log that floods the line would
     // otherwise flood it with reports).
-    char serialOutRing[SERIAL_OUT_LIMIT];
+    //
+    // Only a program that logs has the ring: one that does not sends only the
+    // bridge's short lines, which the core's buffer holds (docs/runtime.md).
+#ifdef COLC_CALLS_Log
+    const uint16_t SERIAL_RING = SERIAL_OUT_LIMIT;
+#else
+    const uint16_t SERIAL_RING = 0;
+#endif
+    char serialOutRing[SERIAL_RING ? SERIAL_RING : 1];
     uint16_t serialOutHead = 0;     // the oldest byte
     uint16_t serialOutCount = 0;
     uint32_t serialDropped = 0;     // bytes of lines that did not fit
@@ -186,13 +194,21 @@
     void serialMove();
 
     bool serialRoom(uint16_t bytes) {
-        return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+        if (!SERIAL_RING) {
+            return Serial.availableForWrite() >= (int)bytes;
+        }
+        return SERIAL_RING - serialOutCount >= bytes;
     }
 
+    // (without a ring, straight into the core's buffer: it waits only when that is full)
     void serialPut(char c) {
+        if (!SERIAL_RING) {
+            Serial.write(c);
+            return;
+        }
         uint16_t at = serialOutHead + serialOutCount;
-        if (at >= SERIAL_OUT_LIMIT) {
-            at -= SERIAL_OUT_LIMIT;
+        if (at >= SERIAL_RING) {
+            at -= SERIAL_RING;
         }
         serialOutRing[at] = c;
         serialOutCount++;
@@ -218,7 +234,7 @@
         int room = Serial.availableForWrite();
         while (serialOutCount && room-- > 0) {
             Serial.write(serialOutRing[serialOutHead]);
-            if (++serialOutHead == SERIAL_OUT_LIMIT) {
+            if (++serialOutHead == SERIAL_RING) {
                 serialOutHead = 0;
             }
             serialOutCount--;
@@ -282,7 +298,7 @@
         }
         // a number's digits and a string come in one piece: one check for the room
         size_t write(const uint8_t *bytes, size_t size) {
-            if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            if (skipping || size > SERIAL_RING - serialOutCount) {
                 for (size_t i = 0; i < size; i++) {
                     write(bytes[i]);
                 }
@@ -290,8 +306,8 @@
             }
             uint16_t at = serialOutHead + serialOutCount;
             for (size_t i = 0; i < size; i++, at++) {
-                if (at >= SERIAL_OUT_LIMIT) {
-                    at -= SERIAL_OUT_LIMIT;
+                if (at >= SERIAL_RING) {
+                    at -= SERIAL_RING;
                 }
                 serialOutRing[at] = bytes[i];
                 length = bytes[i] == '\n' ? 0 : length + 1;
@@ -334,9 +350,38 @@
     // the CRC-16 of BODY, so a stray byte can neither merge into a line nor
     // change one unnoticed. What is not a protocol line is not for the board; the
     // bridge shows the board's own lines (Log) as its output.
-    char bridgeTopics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
+    //
+    // The tables are as big as the script needs (backends/cpp/texts.py): when
+    // every Subscribe names a literal, the table keeps where each of them is in
+    // flash, one entry per topic the script names; otherwise copies of up to
+    // MQTT_TOPICS topics. When every ReceivedMessage asks for a literal, a queued
+    // payload needs only the longest of them: a longer one can never be taken, and
+    // keeps its place in the queue (so the oldest still goes first) as a slot
+    // marked 0xFF, a byte no UTF-8 text holds.
+#ifdef COLC_TEXTS_Subscribe_topic
+    const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
+                                                                           : MQTT_TOPICS;
+    typedef const __FlashStringHelper *BridgeTopic;
+    inline void bridgeTopicStore(BridgeTopic &slot, BridgeTopic topic) {
+        slot = topic;
+    }
+#else
+    const uint8_t BRIDGE_TOPICS = MQTT_TOPICS;
+    typedef char BridgeTopic[MQTT_TOPIC_LIMIT + 1];
+    template <typename Text>
+    void bridgeTopicStore(char *slot, Text topic) {
+        colcTextCopy(slot, topic);
+    }
+#endif
+#ifdef COLC_LONGEST_ReceivedMessage_message
+    const uint8_t BRIDGE_PAYLOAD_BYTES = COLC_LONGEST_ReceivedMessage_message < MQTT_PAYLOAD_LIMIT
+                                         ? COLC_LONGEST_ReceivedMessage_message : MQTT_PAYLOAD_LIMIT;
+#else
+    const uint8_t BRIDGE_PAYLOAD_BYTES = MQTT_PAYLOAD_LIMIT;
+#endif
+    BridgeTopic bridgeTopics[BRIDGE_TOPICS];
     uint8_t bridgeTopicCount = 0;
-    char bridgeQueue[MQTT_QUEUE_LIMIT][MQTT_PAYLOAD_LIMIT + 1];
+    char bridgeQueue[MQTT_QUEUE_LIMIT][BRIDGE_PAYLOAD_BYTES + 1];
     uint8_t bridgeQueued = 0;
     char bridgeLine[MQTT_LINE_LIMIT + 1];
     uint8_t bridgeLineLength = 0;
@@ -380,6 +425,23 @@
         }
     }
 
+    // '\\', newline, CR and '@' are escaped everywhere, a space also in topics (it ends
+    // the field): the code of c's escape, or 0 when it stands for itself.
+    char bridgeEscape(char c, bool topic) {
+        return c == '\\' ? '\\' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '@' ? 'a'
+             : (c == ' ' && topic) ? 's' : 0;
+    }
+
+    // The bytes a field takes on the line, escapes included.
+    template <typename Text>
+    uint8_t bridgeEscapedLength(Text text, bool topic) {
+        uint8_t length = 0;
+        for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
+            length += bridgeEscape(c, topic) ? 2 : 1;
+        }
+        return length;
+    }
+
     void bridgePutNumber(uint16_t n) {
         char digits[6];
         uint8_t at = sizeof digits - 1;
@@ -392,12 +454,10 @@
         bridgePutText(digits + at);
     }
 
-    // '\\', newline, CR and '@' are escaped everywhere, a space also in topics (it ends the field).
-    void bridgePutEscaped(const char *text, bool topic) {
-        for (; *text; text++) {
-            char c = *text;
-            char code = c == '\\' ? '\\' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '@' ? 'a'
-                      : (c == ' ' && topic) ? 's' : 0;
+    template <typename Text>
+    void bridgePutEscaped(Text text, bool topic) {
+        for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
+            char code = bridgeEscape(c, topic);
             if (code) {
                 bridgePut('\\');
                 bridgePut(code);
@@ -407,12 +467,17 @@
         }
     }
 
-    // A line goes into the serial ring whole (the longest the protocol makes is
-    // MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
-    // The protocol makes good a lost poll or sub line; a lost pub is lost.
-    bool bridgeBegin(const char *verb) {
-        if (!serialRoom(MQTT_LINE_LIMIT + 1)) {
-            serialDropped += MQTT_LINE_LIMIT + 1;
+    // A line of `body` bytes goes out whole or not at all: false when there is no
+    // room for it. The protocol makes good a lost poll or sub line; a lost pub is
+    // lost, so without a ring (a program that does not log) a pub line waits for
+    // room in the core's buffer instead (`wait`: at most the line's bytes, 87 us
+    // each).
+    bool bridgeBegin(const char *verb, uint8_t body, bool wait) {
+        uint8_t bytes = 6 + body + 9;      // "@mqtt " BODY " *LLCCCC\n"
+        if (!serialRoom(bytes) && !(wait && !SERIAL_RING)) {
+            if (SERIAL_RING) {
+                serialDropped += bytes;
+            }
             return false;
         }
         serialPutText(F("@mqtt "));
@@ -429,14 +494,17 @@
         serialPut('\n');
     }
 
-    void bridgeSend(const char *verb, const char *topic, const char *payload) {
-        if (!bridgeBegin(verb)) {
+    template <typename Topic, typename Payload>
+    void bridgeSend(const char *verb, Topic topic, Payload payload) {
+        uint8_t body = 3 + 1 + bridgeEscapedLength(topic, true);
+        if (payload) {
+            body += 1 + bridgeEscapedLength(payload, false);
+        }
+        if (!bridgeBegin(verb, body, payload != 0)) {
             return;
         }
-        if (topic) {
-            bridgePut(' ');
-            bridgePutEscaped(topic, true);
-        }
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
         if (payload) {
             bridgePut(' ');
             bridgePutEscaped(payload, false);
@@ -472,22 +540,21 @@
     }
 
     // MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
-    bool bridgeMatches(const char *filter, const char *topic) {
-        while (*filter) {
-            if (*filter == '#') {
+    template <typename Filter>
+    bool bridgeMatches(Filter filter, const char *topic) {
+        for (uint16_t at = 0; char f = colcTextAt(filter, at); at++) {
+            if (f == '#') {
                 return true;
             }
-            if (*filter == '+') {
+            if (f == '+') {
                 while (*topic && *topic != '/') {
                     topic++;
                 }
-                filter++;
                 continue;
             }
-            if (*filter != *topic) {
-                return filter[0] == '/' && filter[1] == '#' && !*topic;
+            if (f != *topic) {
+                return f == '/' && colcTextAt(filter, at + 1) == '#' && !*topic;
             }
-            filter++;
             topic++;
         }
         return !*topic;
@@ -504,19 +571,26 @@
     }
 
     void bridgeEnqueue(const char *payload) {
-        if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
+        size_t length = strlen(payload);
+        if (length > MQTT_PAYLOAD_LIMIT) {
             return;
         }
         if (bridgeQueued == MQTT_QUEUE_LIMIT) {  // full: the oldest message goes
             memmove(bridgeQueue[0], bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
             bridgeQueued--;
         }
-        strcpy(bridgeQueue[bridgeQueued++], payload);
+        char *slot = bridgeQueue[bridgeQueued++];
+        if (length > BRIDGE_PAYLOAD_BYTES) {
+            slot[0] = (char)0xFF;           // no ReceivedMessage asks for it
+            slot[1] = '\0';
+        } else {
+            strcpy(slot, payload);
+        }
     }
 
     void bridgeSubscribeAll() {
         for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-            bridgeSend("sub", bridgeTopics[i], 0);
+            bridgeSend("sub", bridgeTopics[i], (const char *)0);
         }
     }
 
@@ -624,7 +698,7 @@
     // Ask the bridge for its state and one message; the answer is read by a
     // later step of the service, so the robot never waits for it.
     void bridgePoll() {
-        if (!bridgeBegin("poll")) {
+        if (!bridgeBegin("poll", 4 + 3 * 6, false)) {     // (the longest a poll is)
             return;
         }
         bridgePutNumber(bridgeEpoch);
@@ -800,43 +874,43 @@
 
   <metamethod name="Subscribe">
     <doc>Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).</doc>
-    <param name="topic" type="string" role="mqtt-filter" max-length="MQTT_TOPIC_LIMIT"/>
+    <param name="topic" type="string" role="mqtt-filter" max-length="MQTT_TOPIC_LIMIT" pass="text"/>
     <body><![CDATA[
       serialStart();
-      if (topic.length() > MQTT_TOPIC_LIMIT) {
+      if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
           return;
       }
       for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-          if (topic == bridgeTopics[i]) {
+          if (colcTextEquals(topic, bridgeTopics[i])) {
               return;
           }
       }
-      if (bridgeTopicCount == MQTT_TOPICS) {
+      if (bridgeTopicCount == BRIDGE_TOPICS) {
           return;
       }
-      strcpy(bridgeTopics[bridgeTopicCount++], topic.c_str());
+      bridgeTopicStore(bridgeTopics[bridgeTopicCount++], topic);
       if (bridgeUp) {
-          bridgeSend("sub", topic.c_str(), 0);
+          bridgeSend("sub", topic, (const char *)0);
       }
     ]]></body>
   </metamethod>
 
   <metamethod name="Publish">
     <doc>Publish message on topic through colc bridge (which keeps it while the broker is away).</doc>
-    <param name="topic" type="string" role="mqtt-topic"/>
-    <param name="message" type="string"/>
+    <param name="topic" type="string" role="mqtt-topic" pass="text"/>
+    <param name="message" type="string" pass="text"/>
     <body><![CDATA[
       serialStart();
-      bridgeSend("pub", topic.c_str(), message.c_str());
+      bridgeSend("pub", topic, message);
     ]]></body>
   </metamethod>
 
   <metamethod name="ReceivedMessage" returns="boolean">
     <doc>True when message has arrived on a subscribed topic; takes exactly one such message from the queue.</doc>
-    <param name="message" type="string"/>
+    <param name="message" type="string" pass="text"/>
     <body><![CDATA[
       for (uint8_t i = 0; i < bridgeQueued; i++) {
-          if (message == bridgeQueue[i]) {
+          if (colcTextEquals(message, bridgeQueue[i])) {
               memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
               bridgeQueued--;
               return true;

@@ -1,0 +1,92 @@
+"""String parameters as C text, and what a script passes to them.
+
+A metamethod's string parameter declared `pass="text"` in its robot file is taken
+as C text: a template parameter that is either a literal's characters in flash
+(`F("go")`, `const __FlashStringHelper *`) or a computed string's characters in
+RAM (`s.c_str()`, `const char *`; the String lives until the call returns). The
+body reads it with the colcText helpers of sketch.ino.jinja. So a script that
+only passes literals builds no Arduino String at all, and keeps its texts out of
+the Uno's 2 KB of RAM -- `String` parameters cost the MQTT example 1.8 KB of
+flash (malloc, realloc, free and the class) over the same program by hand.
+
+And a helper may ask what the script uses, to size its tables by it: a helper
+that mentions `COLC_CALLS_<Metamethod>` gets that macro defined when the program
+calls the metamethod; one that mentions `COLC_TEXTS_<Metamethod>_<param>` gets
+the number of distinct texts passed to that parameter and
+`COLC_LONGEST_<Metamethod>_<param>` the bytes of the longest, both only when
+every argument is a literal (a text computed at run time leaves them undefined:
+the helper then sizes for the configuration's limit).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import fields, is_dataclass
+
+from commonlang.middle import ir
+
+_ASKED = re.compile(r"\bCOLC_(CALLS|TEXTS|LONGEST)_(\w+)")
+
+
+def text_parameters(metamethods) -> dict:
+    """{metamethod name: frozenset of the indexes of its C text parameters}."""
+    return {impl.name: impl.texts for impl in metamethods if impl.texts}
+
+
+def _calls(node, found):
+    """Every ir.Call below `node` into `found`, in program order."""
+    if isinstance(node, ir.Call):
+        found.append(node)
+    if isinstance(node, list):
+        for item in node:
+            _calls(item, found)
+    elif is_dataclass(node) and not isinstance(node, type):
+        for f in fields(node):
+            value = getattr(node, f.name)
+            if isinstance(value, (list, ir.Call)) or (is_dataclass(value) and
+                                                      not isinstance(value, type)):
+                _calls(value, found)
+
+
+def program_calls(program) -> list:
+    """Every call of the program's code (globals, setup, loop, user methods)."""
+    found = []
+    for part in [program.globals, program.setup, program.loop, *program.functions]:
+        _calls(part, found)
+    return found
+
+
+def _literal(arg):
+    """The text of a literal argument, or None for one computed at run time."""
+    if isinstance(arg, ir.Const) and arg.type == "string":
+        return arg.value
+    return None
+
+
+def asked_sizes(program) -> list:
+    """[(macro, value)]: what the program's helpers ask about the script (above),
+    sorted by name so that the sketch is the same on every run."""
+    asked = set()
+    for helper in program.helpers:
+        # (preprocessor lines count: `#ifdef COLC_CALLS_Log` is how a helper asks)
+        asked |= {m.group(0) for m in _ASKED.finditer(helper.code.text or "")}
+    if not asked:
+        return []
+    calls = program_calls(program)
+    called = {c.name for c in calls if c.meta}
+    defined = []
+    for impl in program.metamethods:
+        if f"COLC_CALLS_{impl.name}" in asked and impl.name in called:
+            defined.append((f"COLC_CALLS_{impl.name}", 1))
+        for index, (kind, name) in enumerate(impl.params):
+            texts_macro = f"COLC_TEXTS_{impl.name}_{name}"
+            longest_macro = f"COLC_LONGEST_{impl.name}_{name}"
+            if kind != "string" or not {texts_macro, longest_macro} & asked:
+                continue
+            args = [_literal(c.args[index]) for c in calls if c.meta and c.name == impl.name]
+            if not args or None in args:
+                continue
+            texts = {text.encode("utf-8") for text in args}
+            defined.append((texts_macro, len(texts)))
+            defined.append((longest_macro, max(len(text) for text in texts)))
+    return sorted(defined)
