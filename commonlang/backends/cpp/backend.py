@@ -80,7 +80,11 @@ class CppBackend(Backend):
                 return body
             return f'#line {code.line} "{_c_path(code.file)}"\n{body}\n{_RESTORE}'
 
-        return {"native_block": native_block, "asked_sizes": asked_sizes(program)}
+        # the C text helpers, for metamethods that take C text and helpers that read it
+        c_texts = bool(writer.texts) or any("colcText" in (h.code.text or "")
+                                            for h in program.helpers)
+        return {"native_block": native_block, "asked_sizes": asked_sizes(program, writer.string_literal),
+                "c_texts": c_texts}
 
     def finish(self, text, path, program, options):
         if options.line_directives not in ("native", "all"):

@@ -25,7 +25,7 @@ from dataclasses import fields, is_dataclass
 
 from commonlang.middle import ir
 
-_ASKED = re.compile(r"\bCOLC_(CALLS|TEXTS|LONGEST)_(\w+)")
+_ASKED = re.compile(r"\bCOLC_(CALLS|TEXTS|LONGEST|LIST)_(\w+)")
 
 
 def text_parameters(metamethods) -> dict:
@@ -63,9 +63,10 @@ def _literal(arg):
     return None
 
 
-def asked_sizes(program) -> list:
+def asked_sizes(program, spell) -> list:
     """[(macro, value)]: what the program's helpers ask about the script (above),
-    sorted by name so that the sketch is the same on every run."""
+    sorted by name so that the sketch is the same on every run; `spell` writes a
+    string literal."""
     asked = set()
     for helper in program.helpers:
         # (preprocessor lines count: `#ifdef COLC_CALLS_Log` is how a helper asks)
@@ -79,14 +80,18 @@ def asked_sizes(program) -> list:
         if f"COLC_CALLS_{impl.name}" in asked and impl.name in called:
             defined.append((f"COLC_CALLS_{impl.name}", 1))
         for index, (kind, name) in enumerate(impl.params):
-            texts_macro = f"COLC_TEXTS_{impl.name}_{name}"
-            longest_macro = f"COLC_LONGEST_{impl.name}_{name}"
-            if kind != "string" or not {texts_macro, longest_macro} & asked:
+            macros = {f"COLC_{what}_{impl.name}_{name}" for what in ("TEXTS", "LONGEST", "LIST")}
+            if kind != "string" or not macros & asked:
                 continue
             args = [_literal(c.args[index]) for c in calls if c.meta and c.name == impl.name]
             if not args or None in args:
                 continue
-            texts = {text.encode("utf-8") for text in args}
-            defined.append((texts_macro, len(texts)))
-            defined.append((longest_macro, max(len(text) for text in texts)))
+            texts = list(dict.fromkeys(args))          # distinct, in program order
+            values = {"TEXTS": len(texts),
+                      "LONGEST": max(len(text.encode("utf-8")) for text in texts),
+                      # each text and its '\0', one after the other
+                      "LIST": " ".join(spell(text + "\0") for text in texts)}
+            defined.extend((f"COLC_{what}_{impl.name}_{name}", value)
+                           for what, value in values.items()
+                           if f"COLC_{what}_{impl.name}_{name}" in asked)
     return sorted(defined)

@@ -244,6 +244,9 @@
     // The service's step: the bytes move on, and once after a loss, at the first
     // wait point with room, one line says how many bytes were dropped until then.
     void serialDrain() {
+        if (!SERIAL_RING) {
+            return;                 // nothing held, nothing dropped
+        }
         serialMove();
         if (serialDropped && !serialDropSaid && serialRoom(64)) {
             serialDropSaid = true;
@@ -355,9 +358,10 @@
     // every Subscribe names a literal, the table keeps where each of them is in
     // flash, one entry per topic the script names; otherwise copies of up to
     // MQTT_TOPICS topics. When every ReceivedMessage asks for a literal, a queued
-    // payload needs only the longest of them: a longer one can never be taken, and
-    // keeps its place in the queue (so the oldest still goes first) as a slot
-    // marked 0xFF, a byte no UTF-8 text holds.
+    // message is kept as the number of the literal it is (1, 2, ... in the order
+    // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
+    // ReceivedMessage takes but which keeps its place in the queue (so the oldest
+    // still goes first when it is full).
 #ifdef COLC_TEXTS_Subscribe_topic
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
@@ -373,15 +377,14 @@
         colcTextCopy(slot, topic);
     }
 #endif
-#ifdef COLC_LONGEST_ReceivedMessage_message
-    const uint8_t BRIDGE_PAYLOAD_BYTES = COLC_LONGEST_ReceivedMessage_message < MQTT_PAYLOAD_LIMIT
-                                         ? COLC_LONGEST_ReceivedMessage_message : MQTT_PAYLOAD_LIMIT;
+#ifdef COLC_LIST_ReceivedMessage_message
+    typedef uint8_t BridgeMessage;
 #else
-    const uint8_t BRIDGE_PAYLOAD_BYTES = MQTT_PAYLOAD_LIMIT;
+    typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
     BridgeTopic bridgeTopics[BRIDGE_TOPICS];
     uint8_t bridgeTopicCount = 0;
-    char bridgeQueue[MQTT_QUEUE_LIMIT][BRIDGE_PAYLOAD_BYTES + 1];
+    BridgeMessage bridgeQueue[MQTT_QUEUE_LIMIT];
     uint8_t bridgeQueued = 0;
     char bridgeLine[MQTT_LINE_LIMIT + 1];
     uint8_t bridgeLineLength = 0;
@@ -415,13 +418,15 @@
 
     void bridgePutHex(uint16_t value, int8_t digits) {
         for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
-            serialPut("0123456789ABCDEF"[(value >> shift) & 0xF]);
+            uint8_t digit = (value >> shift) & 0xF;
+            serialPut(digit < 10 ? '0' + digit : 'A' - 10 + digit);
         }
     }
 
-    void bridgePutText(const char *text) {
-        while (*text) {
-            bridgePut(*text++);
+    template <typename Text>
+    void bridgePutText(Text text) {
+        for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
+            bridgePut(c);
         }
     }
 
@@ -430,16 +435,6 @@
     char bridgeEscape(char c, bool topic) {
         return c == '\\' ? '\\' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '@' ? 'a'
              : (c == ' ' && topic) ? 's' : 0;
-    }
-
-    // The bytes a field takes on the line, escapes included.
-    template <typename Text>
-    uint8_t bridgeEscapedLength(Text text, bool topic) {
-        uint8_t length = 0;
-        for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
-            length += bridgeEscape(c, topic) ? 2 : 1;
-        }
-        return length;
     }
 
     void bridgePutNumber(uint16_t n) {
@@ -467,16 +462,20 @@
         }
     }
 
-    // A line of `body` bytes goes out whole or not at all: false when there is no
-    // room for it. The protocol makes good a lost poll or sub line; a lost pub is
-    // lost, so without a ring (a program that does not log) a pub line waits for
-    // room in the core's buffer instead (`wait`: at most the line's bytes, 87 us
-    // each).
-    bool bridgeBegin(const char *verb, uint8_t body, bool wait) {
-        uint8_t bytes = 6 + body + 9;      // "@mqtt " BODY " *LLCCCC\n"
-        if (!serialRoom(bytes) && !(wait && !SERIAL_RING)) {
+    // A line goes out whole or not at all: false when there is no room for it.
+    // With the ring (a program that logs) every line needs room for the longest
+    // the protocol makes, MQTT_LINE_LIMIT + 1 bytes, and one that does not fit is
+    // dropped and counted: the protocol makes good a lost poll or sub line, a lost
+    // pub is lost. Without it the lines go straight into the core's 64-byte
+    // buffer: a poll only when it fits (`poll`: it is sent again at a later step),
+    // a sub or pub line at once, waiting while the buffer is full (at most its own
+    // bytes, 87 us each; the buffer holds at most a poll before it).
+    const uint8_t BRIDGE_POLL_BYTES = 6 + 4 + 3 * 6 + 9;   // the longest poll line
+    bool bridgeBegin(const __FlashStringHelper *verb, bool poll) {
+        if (SERIAL_RING ? !serialRoom(MQTT_LINE_LIMIT + 1)
+                        : poll && !serialRoom(BRIDGE_POLL_BYTES)) {
             if (SERIAL_RING) {
-                serialDropped += bytes;
+                serialDropped += MQTT_LINE_LIMIT + 1;
             }
             return false;
         }
@@ -495,12 +494,8 @@
     }
 
     template <typename Topic, typename Payload>
-    void bridgeSend(const char *verb, Topic topic, Payload payload) {
-        uint8_t body = 3 + 1 + bridgeEscapedLength(topic, true);
-        if (payload) {
-            body += 1 + bridgeEscapedLength(payload, false);
-        }
-        if (!bridgeBegin(verb, body, payload != 0)) {
+    void bridgeSend(const __FlashStringHelper *verb, Topic topic, Payload payload) {
+        if (!bridgeBegin(verb, false)) {
             return;
         }
         bridgePut(' ');
@@ -570,33 +565,74 @@
         return false;
     }
 
+#ifdef COLC_LIST_ReceivedMessage_message
+    const char bridgeWanted[] PROGMEM = COLC_LIST_ReceivedMessage_message;
+
+    // The number of the literal a text is, 0 for none.
+    template <typename Text>
+    uint8_t bridgeCode(Text text) {
+        const char *wanted = bridgeWanted;
+        for (uint8_t code = 1; code <= COLC_TEXTS_ReceivedMessage_message; code++) {
+            if (colcTextEquals(text, (const __FlashStringHelper *)wanted)) {
+                return code;
+            }
+            wanted += strlen_P(wanted) + 1;
+        }
+        return 0;
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot = bridgeCode(payload);
+    }
+
+    template <typename Text>
+    inline bool bridgeIs(BridgeMessage slot, Text message) {
+        return slot == bridgeCode(message);
+    }
+#else
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        strcpy(slot, payload);
+    }
+
+    template <typename Text>
+    inline bool bridgeIs(const BridgeMessage &slot, Text message) {
+        return colcTextEquals(message, slot);
+    }
+#endif
+
     void bridgeEnqueue(const char *payload) {
-        size_t length = strlen(payload);
-        if (length > MQTT_PAYLOAD_LIMIT) {
+        if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
             return;
         }
         if (bridgeQueued == MQTT_QUEUE_LIMIT) {  // full: the oldest message goes
-            memmove(bridgeQueue[0], bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
+            memmove(&bridgeQueue[0], &bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
             bridgeQueued--;
         }
-        char *slot = bridgeQueue[bridgeQueued++];
-        if (length > BRIDGE_PAYLOAD_BYTES) {
-            slot[0] = (char)0xFF;           // no ReceivedMessage asks for it
-            slot[1] = '\0';
-        } else {
-            strcpy(slot, payload);
+        bridgeKeep(bridgeQueue[bridgeQueued++], payload);
+    }
+
+    // Takes the oldest message that is `message`: true when there was one.
+    template <typename Text>
+    bool bridgeTake(Text message) {
+        for (uint8_t i = 0; i < bridgeQueued; i++) {
+            if (bridgeIs(bridgeQueue[i], message)) {
+                memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+                bridgeQueued--;
+                return true;
+            }
         }
+        return false;
     }
 
     void bridgeSubscribeAll() {
         for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-            bridgeSend("sub", bridgeTopics[i], (const char *)0);
+            bridgeSend(F("sub"), bridgeTopics[i], (const char *)0);
         }
     }
 
     // The BODY of a received line ("@mqtt BODY *LLCCCC"), or 0 when its check fails.
     char *bridgeBody(char *line, uint8_t length) {
-        if (length < 6 + 1 + 8 || strncmp(line, "@mqtt ", 6) != 0 || line[length - 8] != ' ' ||
+        if (length < 6 + 1 + 8 || strncmp_P(line, PSTR("@mqtt "), 6) != 0 || line[length - 8] != ' ' ||
             line[length - 7] != '*') {
             return 0;
         }
@@ -635,17 +671,17 @@
         bridgeAnswering = true;
         bridgeMissed = 0;
         bridgeWaiting = false;
-        bridgeMore = strncmp(body, "msg ", 4) == 0;
-        if (strncmp(body, "up ", 3) == 0) {
+        bridgeMore = strncmp_P(body, PSTR("msg "), 4) == 0;
+        if (strncmp_P(body, PSTR("up "), 3) == 0) {
             bridgeUp = true;
             bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
             bridgeTaken = 0;
             bridgeSubscribeAll();
-        } else if (strcmp(body, "idle") == 0) {
+        } else if (strcmp_P(body, PSTR("idle")) == 0) {
             bridgeUp = true;
-        } else if (strcmp(body, "down") == 0) {
+        } else if (strcmp_P(body, PSTR("down")) == 0) {
             bridgeUp = false;
-        } else if (strncmp(body, "msg ", 4) == 0) {
+        } else if (bridgeMore) {
             bridgeUp = true;
             char *topic;
             uint8_t number = (uint8_t)strtoul(body + 4, &topic, 10);
@@ -698,7 +734,7 @@
     // Ask the bridge for its state and one message; the answer is read by a
     // later step of the service, so the robot never waits for it.
     void bridgePoll() {
-        if (!bridgeBegin("poll", 4 + 3 * 6, false)) {     // (the longest a poll is)
+        if (!bridgeBegin(F("poll"), true)) {
             return;
         }
         bridgePutNumber(bridgeEpoch);
@@ -890,7 +926,7 @@
       }
       bridgeTopicStore(bridgeTopics[bridgeTopicCount++], topic);
       if (bridgeUp) {
-          bridgeSend("sub", topic, (const char *)0);
+          bridgeSend(F("sub"), topic, (const char *)0);
       }
     ]]></body>
   </metamethod>
@@ -901,7 +937,7 @@
     <param name="message" type="string" pass="text"/>
     <body><![CDATA[
       serialStart();
-      bridgeSend("pub", topic, message);
+      bridgeSend(F("pub"), topic, message);
     ]]></body>
   </metamethod>
 
@@ -909,14 +945,7 @@
     <doc>True when message has arrived on a subscribed topic; takes exactly one such message from the queue.</doc>
     <param name="message" type="string" pass="text"/>
     <body><![CDATA[
-      for (uint8_t i = 0; i < bridgeQueued; i++) {
-          if (colcTextEquals(message, bridgeQueue[i])) {
-              memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
-              bridgeQueued--;
-              return true;
-          }
-      }
-      return false;
+      return bridgeTake(message);
     ]]></body>
   </metamethod>
 
