@@ -35,11 +35,14 @@ from commonlang.platforms.arduino import board_names, compile_sketch  # noqa: E4
 
 HANDWRITTEN = HERE / "handwritten"
 # generated sketch -> the hand-written sketch with the same behaviour, the exact
-# durations of docs/language.md#time included (tests/sim/test_handwritten_twins.py runs each pair in simavr);
+# durations of docs/language.md#time included (tests/sim/test_handwritten_twins.py runs each pair in simavr,
+# test_handwritten_twins_bridge.py the messaging ones in a simulated fleet behind the bridge);
 # WhiskerAvoid, WhiskerCounter and WhiskerHelper are older references of other shapes
 DEFAULT_PAIRS = [("MyScriptShieldBot1", "MyScriptByHand"),
                  ("BumpCounterShieldBot1", "BumpCounterByHand"),
-                 ("PatrolShieldBot1", "PatrolByHand")]
+                 ("PatrolShieldBot1", "PatrolByHand"),
+                 ("FollowerShieldBot1", "MessagesByHand"),
+                 ("Relay_ShieldBot1ShieldBot1", "RelayByHand")]
 
 
 def build_examples(out: Path) -> Path:

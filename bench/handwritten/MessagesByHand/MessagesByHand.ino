@@ -38,6 +38,7 @@ uint8_t missed;
 uint16_t epoch;
 uint8_t taken;
 uint16_t polledAt;                  // low 16 bits of millis(): polls are < 65 s apart
+uint16_t waitedAt;                  // when a wait last served
 
 uint16_t crcAdd(uint16_t crc, char c) {
   crc ^= (uint16_t)(uint8_t)c << 8;
@@ -241,10 +242,16 @@ void read() {
 
 // What must go on while the robot drives or waits: the bridge's answers, and the
 // next poll when it is due (at once after a message, every 20 ms while the bridge
-// answers, about once a second while it does not).
-void service() {
+// answers, about once a second while it does not). Outside a wait a poll (0.4 ms
+// of work) is left to the next wait when one served lately, so that it never
+// makes a pass of loop() longer.
+void service(bool inWait) {
   read();
-  uint16_t since = (uint16_t)millis() - polledAt;
+  uint16_t now = millis();
+  uint16_t since = now - polledAt;
+  if (inWait) {
+    waitedAt = now;
+  }
   if (waiting && since >= ANSWER_MS) {
     waiting = false;
     if (missed < 3 && ++missed == 3) {
@@ -252,7 +259,8 @@ void service() {
       up = false;
     }
   }
-  if (!waiting && ((answering && (more || since >= POLL_MS)) || since >= 1000)) {
+  if ((inWait || (uint16_t)(now - waitedAt) >= POLL_MS) && !waiting &&
+      ((answering && (more || since >= POLL_MS)) || since >= 1000)) {
     more = false;
     poll();
   }
@@ -298,16 +306,18 @@ void drive(uint16_t leftUs, uint16_t rightUs, uint32_t ms) {
     if (elapsed >= next && total - elapsed >= pair) {
       pulses(leftUs, rightUs);
       next += 20000;
-    } else {
-      service();
+    } else if (total - elapsed > 1000) {
+      service(true);                // not in the last millisecond: it ends on time
     }
   }
 }
 
 void wait(uint16_t ms) {
-  uint32_t start = micros();
-  while (micros() - start < ms * 1000UL) {
-    service();
+  uint32_t start = micros(), total = ms * 1000UL, elapsed;
+  while ((elapsed = micros() - start) < total) {
+    if (total - elapsed > 1000) {
+      service(true);
+    }
   }
 }
 
@@ -316,12 +326,12 @@ void setup() {
   pinMode(RIGHT_SERVO, OUTPUT);
   pinMode(LED, OUTPUT);
   Serial.begin(115200);
-  service();
+  service(false);
   subscribed = true;                // sent with the bridge's first "up"
 }
 
 void loop() {
-  service();
+  service(false);
   if (received(GO)) {
     drive(1700, 1300, 500);
     digitalWrite(LED, HIGH);

@@ -78,14 +78,17 @@
 
   <helper name="waitFor"><![CDATA[
     // Wait ms milliseconds from the call, serving meanwhile; counted down a
-    // millisecond at a time from the low 16 bits of micros(), like driveFor.
+    // millisecond at a time from the low 16 bits of micros(), like driveFor. The
+    // last millisecond is not served, so that a step (tens of microseconds) never
+    // runs past the end: a loop of short waits keeps its time instead of falling
+    // behind by a step a pass (docs/runtime.md).
     void waitFor(int32_t ms) {
         uint16_t start = micros();
         while (ms > 0) {
             if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
                 start += 1000;
                 ms--;
-            } else {
+            } else if (ms > 1) {
                 colcService();
             }
         }
@@ -161,8 +164,8 @@
             if ((!same || (TIFR1 & _BV(TOV1))) &&
                 (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
                 servoPulses(left, right, same);
-            } else {
-                colcService();      // between pulses only: never inside one
+            } else if (ms > 1) {
+                colcService();      // between pulses only, and not in the last millisecond
             }
         }
     }
@@ -395,7 +398,8 @@
     uint8_t bridgeMissed = 0;       // polls in a row without an answer
     uint16_t bridgeEpoch = 0;       // of the bridge's last "up"; every poll echoes it
     uint8_t bridgeTaken = 0;        // number of the last message taken; polls echo it
-    uint32_t bridgePolledAt = 0;
+    uint16_t bridgePolledAt = 0;    // low 16 bits of millis(): polls are at most a second apart
+    uint16_t bridgeWaitedAt = 0;    // when a wait point last served
     bool bridgeWaiting = false;     // a poll is out and its answer not yet read
     bool bridgeMore = false;        // the last answer was a message: more may wait
     uint16_t bridgeCrc;             // of the line being sent
@@ -750,11 +754,21 @@
     // a message (more may wait), every MQTT_POLL_MS while the bridge answers (with
     // a broker or waiting for one: its `up` then reaches the board within a poll),
     // about once a second while no bridge answers.
-    void bridgeService() {
+    //
+    // A poll is about 0.4 ms of work (its digits, its CRC). In a wait point that
+    // is part of the wait; StartConnection(), outside any wait, leaves it to the
+    // next wait point when one served within MQTT_POLL_MS, so that a pass of
+    // loop() is not made longer by a poll now and then (which would shift every
+    // pass after it: docs/language.md#time). A loop without waits still polls.
+    void bridgeStep(bool inWait) {
         serialDrain();
         while (bridgeRead()) {
         }
-        uint32_t since = millis() - bridgePolledAt;
+        uint16_t now = millis();
+        uint16_t since = now - bridgePolledAt;
+        if (inWait) {
+            bridgeWaitedAt = now;
+        }
         if (bridgeWaiting && since >= MQTT_ANSWER_MS) {
             bridgeWaiting = false;
             // one lost answer is noise; three in a row, no bridge listening
@@ -763,12 +777,18 @@
                 bridgeUp = false;
             }
         }
-        if (!bridgeWaiting && ((bridgeAnswering && (bridgeMore || since >= MQTT_POLL_MS))
-                               || since >= 1000)) {
+        bool mayPoll = inWait || (uint16_t)(now - bridgeWaitedAt) >= MQTT_POLL_MS;
+        if (mayPoll && !bridgeWaiting &&
+            ((bridgeAnswering && (bridgeMore || since >= MQTT_POLL_MS)) || since >= 1000)) {
             bridgeMore = false;
             bridgePoll();
         }
         serialDrain();
+    }
+
+    // The wait points' step (colcServiceStep).
+    void bridgeService() {
+        bridgeStep(true);
     }
   ]]></helper>
 
@@ -904,7 +924,7 @@
       // From now on every wait point serves the bridge too (docs/runtime.md).
       serialStart();
       colcServiceStep = bridgeService;
-      bridgeService();
+      bridgeStep(false);
     ]]></body>
   </metamethod>
 
