@@ -157,15 +157,18 @@ def test_the_twin_speaks_the_protocol_like_the_generated_program(pair):
     ours, theirs = _said(generated, "mqtt"), _said(twin, "mqtt")
     verbs = [what.split()[0] for _, what in ours]
     assert "sub" in verbs and "pub" in verbs and verbs.count("poll") > 50, verbs
-    # the same lines in the same order, each subscription and publication within
-    # 2 ms; a poll within one poll interval, since when exactly it goes is the
-    # service layer's business (the first step after it is due, and not in a
-    # wait's last millisecond: docs/runtime.md)
-    assert [what for _, what in ours] == [what for _, what in theirs], example
-    lines = [(a, b) for a, b in zip(ours, theirs) if not a[1].startswith("poll ")]
-    assert _apart([a for a, _ in lines], [b for _, b in lines]) == [], example
-    polls = [(a, b) for a, b in zip(ours, theirs) if a[1].startswith("poll ")]
-    assert max(abs(a[0] - b[0]) for a, b in polls) < POLL_MS, example
+    # the same subscriptions and publications, each within 2 ms; the same polls
+    # (what each says), each within one poll interval, since when exactly one
+    # goes is the service layer's business (the first step after it is due, not
+    # in a wait's last millisecond: docs/runtime.md), and so is whether it goes
+    # just before or just after a publication
+    def lines(said, polls):
+        return [(t, what) for t, what in said if what.startswith("poll ") == polls]
+
+    assert _apart(lines(ours, False), lines(theirs, False)) == [], example
+    our_polls, their_polls = lines(ours, True), lines(theirs, True)
+    assert [w for _, w in our_polls] == [w for _, w in their_polls], example
+    assert max(abs(a[0] - b[0]) for a, b in zip(our_polls, their_polls)) < POLL_MS, example
 
 
 def test_the_twin_publishes_what_the_generated_program_publishes(pair):

@@ -62,11 +62,15 @@ class CppBackend(Backend):
 
         # a traced build (colc sim) keeps Strings: the trace records a string's bytes
         # once, where pieces would be formatted again for the trace, and that time
-        # would count against the robot in `colc sim --compare`
-        printable = {} if options.trace else printable_parameters(program.metamethods,
-                                                                    self.not_code)
-        return CppWriter(target.types, script_line, options.trace, printable, self.not_code,
-                         text_parameters(program.metamethods))
+        # would count against the robot in `colc sim --compare`; a parameter that is
+        # only printed is then taken by reference (no copy of the String per call)
+        printable = printable_parameters(program.metamethods, self.not_code)
+        writer = CppWriter(target.types, script_line, options.trace,
+                           {} if options.trace else printable, self.not_code,
+                           text_parameters(program.metamethods))
+        if options.trace:
+            writer.by_reference = printable
+        return writer
 
     def template_names(self, program, writer, options):
         use_lines = options.line_directives in ("native", "all")

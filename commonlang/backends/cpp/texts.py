@@ -9,13 +9,13 @@ only passes literals builds no Arduino String at all, and keeps its texts out of
 the Uno's 2 KB of RAM -- `String` parameters cost the MQTT example 1.8 KB of
 flash (malloc, realloc, free and the class) over the same program by hand.
 
-And a helper may ask what the script uses, to size its tables by it: a helper
-that mentions `COLC_CALLS_<Metamethod>` gets that macro defined when the program
-calls the metamethod; one that mentions `COLC_TEXTS_<Metamethod>_<param>` gets
-the number of distinct texts passed to that parameter and
-`COLC_LONGEST_<Metamethod>_<param>` the bytes of the longest, both only when
-every argument is a literal (a text computed at run time leaves them undefined:
-the helper then sizes for the configuration's limit).
+And a helper may ask what the script passes, to size its tables by it: a helper
+that mentions `COLC_TEXTS_<Metamethod>_<param>` gets the number of distinct texts
+passed to that parameter defined, `COLC_LONGEST_<Metamethod>_<param>` the bytes
+of the longest and `COLC_LIST_<Metamethod>_<param>` all of them, each followed by
+its '\0', as one string literal -- only when every argument is a literal (a text
+computed at run time leaves them undefined: the helper then sizes for the
+configuration's limit).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from dataclasses import fields, is_dataclass
 
 from commonlang.middle import ir
 
-_ASKED = re.compile(r"\bCOLC_(CALLS|TEXTS|LONGEST|LIST)_(\w+)")
+_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST)_(\w+)")
 
 
 def text_parameters(metamethods) -> dict:
@@ -69,16 +69,13 @@ def asked_sizes(program, spell) -> list:
     string literal."""
     asked = set()
     for helper in program.helpers:
-        # (preprocessor lines count: `#ifdef COLC_CALLS_Log` is how a helper asks)
+        # (preprocessor lines count: `#ifdef COLC_LIST_Subscribe_topic` is how a helper asks)
         asked |= {m.group(0) for m in _ASKED.finditer(helper.code.text or "")}
     if not asked:
         return []
     calls = program_calls(program)
-    called = {c.name for c in calls if c.meta}
     defined = []
     for impl in program.metamethods:
-        if f"COLC_CALLS_{impl.name}" in asked and impl.name in called:
-            defined.append((f"COLC_CALLS_{impl.name}", 1))
         for index, (kind, name) in enumerate(impl.params):
             macros = {f"COLC_{what}_{impl.name}_{name}" for what in ("TEXTS", "LONGEST", "LIST")}
             if kind != "string" or not macros & asked:

@@ -46,6 +46,9 @@ class CppWriter(Writer):
         self.printable = printable or {}
         # metamethod -> indexes of the string parameters it takes as C text (texts.py)
         self.texts = texts or {}
+        # metamethod -> indexes of the String parameters it takes by const reference
+        # (a traced build's printable parameters: only printed, never changed)
+        self.by_reference = {}
 
     def control_escape(self, code):
         return f"\\{code:03o}"   # octal: never swallows the next character
@@ -215,8 +218,11 @@ class CppWriter(Writer):
         template over its type (a piece or a ColcJoin of pieces: printable.py)."""
         joined = self.printable.get(impl.name, ())
         texts = self.texts.get(impl.name, ())
+        by_reference = self.by_reference.get(impl.name, ())
         args = ", ".join(f"const ColcText{i} &{n}" if i in joined else
-                         f"ColcText{i} {n}" if i in texts else f"{self.type(t)} {n}"
+                         f"ColcText{i} {n}" if i in texts else
+                         f"const {self.type(t)} &{n}" if i in by_reference else
+                         f"{self.type(t)} {n}"
                          for i, (t, n) in enumerate(impl.params))
         signature = f"{self.type(impl.return_type)} {impl.name}({args})"
         if not joined and not texts:

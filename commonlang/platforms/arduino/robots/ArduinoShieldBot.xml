@@ -172,49 +172,130 @@
   ]]></helper>
 
   <helper name="serialRing"><![CDATA[
-    // Serial output that never stalls the robot: the core's interrupt-driven
-    // buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
-    // baud) once it is full, so Log and the bridge's lines go into this ring of
-    // SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
-    // buffer frees up. A line that does not fit whole is dropped whole and its
-    // bytes counted; the first time the ring has room again one line says how
-    // many were lost (reported once: a log that floods the line would
-    // otherwise flood it with reports).
-    //
-    // Only a program that logs has the ring: one that does not sends only the
-    // bridge's short lines, which the core's buffer holds (docs/runtime.md).
-#ifdef COLC_CALLS_Log
-    const uint16_t SERIAL_RING = SERIAL_OUT_LIMIT;
-#else
-    const uint16_t SERIAL_RING = 0;
-#endif
-    char serialOutRing[SERIAL_RING ? SERIAL_RING : 1];
-    uint16_t serialOutHead = 0;     // the oldest byte
-    uint16_t serialOutCount = 0;
-    uint32_t serialDropped = 0;     // bytes of lines that did not fit
+    // Serial output that never stalls the robot, interrupt-driven: Log and the
+    // bridge's lines are copied into this ring, and the UART's "data register
+    // empty" interrupt sends them from it a byte at a time (87 us a byte at
+    // 115200 baud) while the program goes on. So printing costs the program the
+    // copying only. The ring takes no global RAM: it lies in the RAM the program
+    // leaves free, below the SERIAL_STACK_KEEP bytes kept for the stack, and is
+    // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
+    // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
+    // one by one, waiting). A program with a heap (Strings) has the heap's end
+    // set below the ring. A line goes out whole or not at all: the interrupt
+    // sends only whole lines, and a line that does not fit is dropped whole and
+    // its bytes counted; the first time the ring has room again one line says how
+    // many were lost (reported once: a log that floods the line would otherwise
+    // flood it with reports). colc's own UART code replaces the core's Serial,
+    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
+    // flash (docs/runtime.md).
+#define COLC_SERIAL_RING
+    const uint16_t SERIAL_STACK_KEEP = 768;
+    char *serialOutRing = 0;
+    uint16_t serialOutSize = 0;
+    volatile uint16_t serialOutHead = 0;    // the oldest byte
+    volatile uint16_t serialOutCount = 0;   // bytes in the ring
+    volatile uint16_t serialOutReady = 0;   // of them, the whole lines the interrupt may send
+    uint32_t serialDropped = 0;             // bytes of lines that did not fit
     bool serialDropSaid = false;
 
-    void serialMove();
+    extern char __heap_start;                               // where the globals end
+    extern char *__malloc_heap_end __attribute__((weak));   // there only with a heap
 
-    bool serialRoom(uint16_t bytes) {
-        if (!SERIAL_RING) {
-            return Serial.availableForWrite() >= (int)bytes;
-        }
-        return SERIAL_RING - serialOutCount >= bytes;
-    }
-
-    // (without a ring, straight into the core's buffer: it waits only when that is full)
-    void serialPut(char c) {
-        if (!SERIAL_RING) {
-            Serial.write(c);
+    // Where the ring goes: below the stack's share, above the globals.
+    void serialRingPlace() {
+        char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
+        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
+        if (serialOutSize < 16) {
+            serialOutSize = 0;
             return;
         }
+        serialOutRing = top - serialOutSize;
+        if (&__malloc_heap_end) {
+            __malloc_heap_end = serialOutRing;
+        }
+    }
+
+    ISR(USART_UDRE_vect) {
+        UDR0 = serialOutRing[serialOutHead];
+        if (++serialOutHead == serialOutSize) {
+            serialOutHead = 0;
+        }
+        serialOutCount--;
+        if (--serialOutReady == 0) {
+            UCSR0B &= ~_BV(UDRIE0);
+        }
+    }
+
+    uint16_t serialHeld() {
+        uint8_t sreg = SREG;
+        cli();
+        uint16_t count = serialOutCount;
+        SREG = sreg;
+        return count;
+    }
+
+    bool serialRoom(uint16_t bytes) {
+        return serialOutSize - serialHeld() >= bytes;
+    }
+
+    // One byte in; a newline hands the line to the interrupt. (Without a ring the
+    // byte goes out at once, waiting for the UART.)
+    void serialPut(char c) {
+        if (!serialOutSize) {
+            while (!(UCSR0A & _BV(UDRE0))) {
+            }
+            UDR0 = c;
+            return;
+        }
+        uint8_t sreg = SREG;
+        cli();
         uint16_t at = serialOutHead + serialOutCount;
-        if (at >= SERIAL_RING) {
-            at -= SERIAL_RING;
+        if (at >= serialOutSize) {
+            at -= serialOutSize;
         }
         serialOutRing[at] = c;
         serialOutCount++;
+        if (c == '\n') {
+            serialOutReady = serialOutCount;
+            UCSR0B |= _BV(UDRIE0);
+        }
+        SREG = sreg;
+    }
+
+    // Bytes the ring has room for, in one copy; the whole lines among them are
+    // handed to the interrupt.
+    void serialPutBytes(const char *bytes, uint16_t size) {
+        uint8_t sreg = SREG;
+        cli();
+        uint16_t at = serialOutHead + serialOutCount;     // (the interrupt moves both)
+        SREG = sreg;
+        uint16_t lines = 0;             // bytes up to the last newline
+        for (uint16_t i = 0; i < size; i++, at++) {
+            if (at >= serialOutSize) {
+                at -= serialOutSize;
+            }
+            serialOutRing[at] = bytes[i];
+            if (bytes[i] == '\n') {
+                lines = i + 1;
+            }
+        }
+        cli();
+        uint16_t before = serialOutCount;
+        serialOutCount += size;
+        if (lines) {
+            serialOutReady = before + lines;
+            UCSR0B |= _BV(UDRIE0);
+        }
+        SREG = sreg;
+    }
+
+    // The unsent bytes of the line under way taken back (it did not fit).
+    void serialTakeBack(uint16_t bytes) {
+        uint8_t sreg = SREG;
+        cli();
+        serialOutCount -= bytes;
+        SREG = sreg;
     }
 
     void serialPutText(const char *text) {
@@ -231,26 +312,9 @@
         }
     }
 
-
-    // Into the core's buffer, as much as it takes now.
-    void serialMove() {
-        int room = Serial.availableForWrite();
-        while (serialOutCount && room-- > 0) {
-            Serial.write(serialOutRing[serialOutHead]);
-            if (++serialOutHead == SERIAL_RING) {
-                serialOutHead = 0;
-            }
-            serialOutCount--;
-        }
-    }
-
-    // The service's step: the bytes move on, and once after a loss, at the first
-    // wait point with room, one line says how many bytes were dropped until then.
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then.
     void serialDrain() {
-        if (!SERIAL_RING) {
-            return;                 // nothing held, nothing dropped
-        }
-        serialMove();
         if (serialDropped && !serialDropSaid && serialRoom(64)) {
             serialDropSaid = true;
             char count[11];
@@ -263,10 +327,14 @@
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
-        while (serialOutCount) {
-            serialMove();
+        serialOutReady = serialHeld();      // a line cut short goes too
+        if (serialOutReady) {
+            UCSR0B |= _BV(UDRIE0);
         }
-        Serial.flush();
+        while (serialHeld()) {
+        }
+        while (!(UCSR0A & _BV(UDRE0))) {
+        }
     }
   ]]></helper>
 
@@ -274,8 +342,10 @@
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
-    // bytes of its line so far are taken back and the rest of the line is skipped.
-    // (Nothing drains the ring in the middle of a line, so they are all still there.)
+    // bytes of its line so far are taken back (the interrupt sends only whole
+    // lines, so they are all still there) and the rest of the line is skipped.
+    // A fault prints its report with it too (COLC_FAULT_OUT).
+#define COLC_FAULT_OUT serialOut
     class SerialRing : public Print {
     public:
         using Print::write;
@@ -285,11 +355,8 @@
                 skipping = c != '\n';
                 return 1;
             }
-            if (length == 0 && !serialRoom(64)) {
-                serialMove();       // make room before a line: what fits in the core's buffer
-            }
-            if (!serialRoom(1)) {
-                serialOutCount -= length;
+            if (serialOutSize && !serialRoom(1)) {
+                serialTakeBack(length);
                 serialDropped += length + 1;
                 length = 0;
                 skipping = c != '\n';
@@ -297,32 +364,25 @@
             }
             serialPut(c);
             length = c == '\n' ? 0 : length + 1;
-            if (c == '\n') {
-                serialMove();       // a whole line leaves now when the core has room
-            }
             return 1;
         }
-        // a number's digits and a string come in one piece: one check for the room
+        // a number's digits and a string come in one piece: one check for the room,
+        // one copy
         size_t write(const uint8_t *bytes, size_t size) {
-            if (skipping || size > SERIAL_RING - serialOutCount) {
+            if (skipping || !serialOutSize || !serialRoom(size)) {
                 for (size_t i = 0; i < size; i++) {
                     write(bytes[i]);
                 }
                 return size;
             }
-            uint16_t at = serialOutHead + serialOutCount;
-            for (size_t i = 0; i < size; i++, at++) {
-                if (at >= SERIAL_RING) {
-                    at -= SERIAL_RING;
-                }
-                serialOutRing[at] = bytes[i];
+            serialPutBytes((const char *)bytes, size);
+            for (size_t i = 0; i < size; i++) {
                 length = bytes[i] == '\n' ? 0 : length + 1;
             }
-            serialOutCount += size;
-            if (length == 0) {
-                serialMove();       // a whole line leaves now when the core has room
-            }
             return size;
+        }
+        void flush() {
+            serialFlush();
         }
     private:
         uint16_t length = 0;        // bytes of the line under way
@@ -332,12 +392,23 @@
   ]]></helper>
 
   <helper name="serialStart"><![CDATA[
-    // Serial costs flash and RAM, so it starts only in programs that use it.
+    // The serial line costs flash and RAM, so it starts only in programs that use
+    // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
+    // the Arduino core's Serial.begin() computes it, double speed where it can).
     void serialStart() {
         static bool started = false;
         if (!started) {
-            Serial.begin(SERIAL_BAUD);
             started = true;
+            serialRingPlace();
+            uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
+            bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
+            if (!doubled) {
+                divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
+            }
+            UCSR0A = doubled ? _BV(U2X0) : 0;
+            UBRR0 = divisor;
+            UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+            UCSR0B |= _BV(TXEN0);
             if (!colcServiceStep) {
                 colcServiceStep = serialDrain;
             }
@@ -403,6 +474,20 @@
     bool bridgeWaiting = false;     // a poll is out and its answer not yet read
     bool bridgeMore = false;        // the last answer was a message: more may wait
     uint16_t bridgeCrc;             // of the line being sent
+    // What the bridge sent, as it arrives (the UART's "receive complete"
+    // interrupt); the service steps read it. One answer line is on its way at a
+    // time, and steps come at least every few milliseconds (23 bytes' time).
+    char bridgeIn[64];
+    uint8_t bridgeInHead = 0;
+    volatile uint8_t bridgeInCount = 0;
+
+    ISR(USART_RX_vect) {
+        char c = UDR0;
+        if (bridgeInCount < sizeof bridgeIn) {
+            bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = c;
+            bridgeInCount++;
+        }
+    }
     uint8_t bridgeSent;             // bytes of its BODY so far
 
     // CRC-16/CCITT-FALSE: polynomial 0x1021, starting from 0xFFFF.
@@ -466,21 +551,12 @@
         }
     }
 
-    // A line goes out whole or not at all: false when there is no room for it.
-    // With the ring (a program that logs) every line needs room for the longest
-    // the protocol makes, MQTT_LINE_LIMIT + 1 bytes, and one that does not fit is
-    // dropped and counted: the protocol makes good a lost poll or sub line, a lost
-    // pub is lost. Without it the lines go straight into the core's 64-byte
-    // buffer: a poll only when it fits (`poll`: it is sent again at a later step),
-    // a sub or pub line at once, waiting while the buffer is full (at most its own
-    // bytes, 87 us each; the buffer holds at most a poll before it).
-    const uint8_t BRIDGE_POLL_BYTES = 6 + 4 + 3 * 6 + 9;   // the longest poll line
-    bool bridgeBegin(const __FlashStringHelper *verb, bool poll) {
-        if (SERIAL_RING ? !serialRoom(MQTT_LINE_LIMIT + 1)
-                        : poll && !serialRoom(BRIDGE_POLL_BYTES)) {
-            if (SERIAL_RING) {
-                serialDropped += MQTT_LINE_LIMIT + 1;
-            }
+    // A line goes into the serial ring whole (the longest the protocol makes is
+    // MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
+    // The protocol makes good a lost poll or sub line; a lost pub is lost.
+    bool bridgeBegin(const __FlashStringHelper *verb) {
+        if (serialOutSize && !serialRoom(MQTT_LINE_LIMIT + 1)) {
+            serialDropped += MQTT_LINE_LIMIT + 1;
             return false;
         }
         serialPutText(F("@mqtt "));
@@ -499,7 +575,7 @@
 
     template <typename Topic, typename Payload>
     void bridgeSend(const __FlashStringHelper *verb, Topic topic, Payload payload) {
-        if (!bridgeBegin(verb, false)) {
+        if (!bridgeBegin(verb)) {
             return;
         }
         bridgePut(' ');
@@ -708,8 +784,12 @@
     // Read what has arrived; true once a whole line was handled. A line starts at
     // an '@': what came before it was noise.
     bool bridgeRead() {
-        while (Serial.available() > 0) {
-            char c = Serial.read();
+        while (bridgeInCount) {
+            char c = bridgeIn[bridgeInHead];
+            bridgeInHead = (bridgeInHead + 1) % sizeof bridgeIn;
+            cli();
+            bridgeInCount--;
+            sei();
             if (c == '@') {
                 bridgeInLine = true;
                 bridgeOverflow = false;
@@ -738,7 +818,7 @@
     // Ask the bridge for its state and one message; the answer is read by a
     // later step of the service, so the robot never waits for it.
     void bridgePoll() {
-        if (!bridgeBegin(F("poll"), true)) {
+        if (!bridgeBegin(F("poll"))) {
             return;
         }
         bridgePutNumber(bridgeEpoch);
@@ -923,6 +1003,7 @@
     <body><![CDATA[
       // From now on every wait point serves the bridge too (docs/runtime.md).
       serialStart();
+      UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
       colcServiceStep = bridgeService;
       bridgeStep(false);
     ]]></body>
