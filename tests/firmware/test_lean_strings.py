@@ -43,8 +43,10 @@ def test_any_other_use_keeps_the_string():
 
 
 def _symbols(elf):
-    done = subprocess.run(["avr-nm", "-C", str(elf)], capture_output=True, text=True,
-                          check=True)
+    """The symbols the image defines (a weak reference it does not resolve, such as
+    the serial ring's to __malloc_heap_end, links nothing)."""
+    done = subprocess.run(["avr-nm", "-C", "--defined-only", str(elf)], capture_output=True,
+                          text=True, check=True)
     return done.stdout
 
 

@@ -1,6 +1,6 @@
 """Serial output that does not stall the Shield-Bot (docs/runtime.md): a script
 that logs 20 lines at start-up passes `colc sim --compare` with the default
-tolerance, its first drive starting within 5 ms on the EV3 and the Shield-Bot
+tolerance, its first drive starting within 2 ms on the EV3 and the Shield-Bot
 (the firmware in simavr); a flood of output is dropped whole lines at a time,
 counted, and said once."""
 
@@ -40,14 +40,17 @@ def test_twenty_lines_at_start_up_pass_compare(tmp_path):
         printed = [detail for _, source, _, detail in events if source == "out"]
         assert len(printed) == 20 and "start-up line 20" in printed[-1], (label, printed)
     assert len(firsts) == 2
-    # No serial stall is left (today's firmware started driving after 12 ms, 87 us
-    # a character once the core's 64-byte buffer was full, and went on falling
-    # behind); what is left is each robot's computation: the EV3 charges 0.1 ms a
-    # printed line, the Uno prints "start-up line " and the number's digits into
-    # its ring (about 0.2 ms a line) and hands each whole line to the core's
-    # buffer while that has room, so that a line leaves at once (about 2 ms for
-    # the first 64 bytes): 4.5 ms in all.
-    assert max(firsts.values()) - min(firsts.values()) <= 5.0, firsts
+    # No serial stall is left (the firmware before the service layer started
+    # driving after 12 ms, 87 us a character once the core's 64-byte buffer was
+    # full, and went on falling behind). What is left is each robot's computation:
+    # the EV3's runner charges 0.1 ms a printed line (python_runner.LINE_COST_MS),
+    # 2.0 ms for the 20; the Uno builds each line (in a traced build, as colc sim
+    # runs it, an Arduino String: "start-up line " and the number's digits),
+    # copies it into its serial ring in one piece and leaves the sending to the
+    # UART's interrupt (docs/runtime.md), about 0.18 ms a line with the trace's
+    # own bytes: 3.7 ms. So the first drives are 1.7 ms apart, within the 2 ms of
+    # docs/language.md#time.
+    assert max(firsts.values()) - min(firsts.values()) <= 2.0, firsts
 
 
 def test_a_flood_of_output_is_dropped_counted_and_said_once(tmp_path):

@@ -171,6 +171,19 @@
     }
   ]]></helper>
 
+  <helper name="serialIn"><![CDATA[
+    // What the bridge sends, as it arrives: the UART's "receive complete"
+    // interrupt (in serialRing, which has the serial line's interrupts) puts each
+    // byte here, and the bridge's service steps read it. One answer line is on
+    // its way at a time, and steps come at least every few milliseconds (23
+    // bytes' time). (The interrupt's code is a macro so that only the programs
+    // that talk have the ring and the interrupt.)
+    char bridgeIn[64];
+    uint8_t bridgeInHead = 0;
+    volatile uint8_t bridgeInCount = 0;
+#define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
+  ]]></helper>
+
   <helper name="serialRing"><![CDATA[
     // Serial output that never stalls the robot, interrupt-driven: Log and the
     // bridge's lines are copied into this ring, and the UART's "data register
@@ -191,15 +204,16 @@
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
-    uint16_t serialOutSize = 0;
-    volatile uint16_t serialOutHead = 0;    // the oldest byte
-    volatile uint16_t serialOutCount = 0;   // bytes in the ring
-    volatile uint16_t serialOutReady = 0;   // of them, the whole lines the interrupt may send
+    uint16_t serialOutSize = 0;             // 0: no ring
+    volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
+    uint16_t serialOutTail = 0;             // where the next byte goes
+    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
     uint32_t serialDropped = 0;             // bytes of lines that did not fit
     bool serialDropSaid = false;
 
-    extern char __heap_start;                               // where the globals end
-    extern char *__malloc_heap_end __attribute__((weak));   // there only with a heap
+    extern char __heap_start;               // where the globals end
+#pragma weak __malloc_heap_end
+    extern char *__malloc_heap_end;         // weak: there only in a program with a heap
 
     // Where the ring goes: below the stack's share, above the globals.
     void serialRingPlace() {
@@ -216,86 +230,77 @@
         }
     }
 
+#ifdef COLC_SERIAL_RECEIVED
+    ISR(USART_RX_vect) {
+        COLC_SERIAL_RECEIVED(UDR0);
+    }
+#endif
+
     ISR(USART_UDRE_vect) {
-        UDR0 = serialOutRing[serialOutHead];
-        if (++serialOutHead == serialOutSize) {
-            serialOutHead = 0;
+        uint16_t head = serialOutHead;
+        UDR0 = serialOutRing[head];
+        if (++head == serialOutSize) {
+            head = 0;
         }
-        serialOutCount--;
-        if (--serialOutReady == 0) {
-            UCSR0B &= ~_BV(UDRIE0);
+        serialOutHead = head;
+        if (head == serialOutLines) {
+            UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
+    // Bytes in the ring, sent or not yet (the interrupt moves the head).
     uint16_t serialHeld() {
-        uint8_t sreg = SREG;
         cli();
-        uint16_t count = serialOutCount;
-        SREG = sreg;
-        return count;
+        uint16_t head = serialOutHead;
+        sei();
+        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
     }
 
     bool serialRoom(uint16_t bytes) {
-        return serialOutSize - serialHeld() >= bytes;
+        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // One byte in; a newline hands the line to the interrupt. (Without a ring the
-    // byte goes out at once, waiting for the UART.)
-    void serialPut(char c) {
+    // The lines so far are handed to the interrupt.
+    void serialSend() {
+        cli();
+        serialOutLines = serialOutTail;
+        UCSR0B |= _BV(UDRIE0);
+        sei();
+    }
+
+    // One byte in, when there is room (false when not); a newline sends its line.
+    // (Without a ring the byte goes out at once, waiting for the UART.)
+    bool serialAdd(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return;
+            return true;
         }
-        uint8_t sreg = SREG;
+        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
         cli();
-        uint16_t at = serialOutHead + serialOutCount;
-        if (at >= serialOutSize) {
-            at -= serialOutSize;
+        bool full = next == serialOutHead;
+        sei();
+        if (full) {
+            return false;
         }
-        serialOutRing[at] = c;
-        serialOutCount++;
+        serialOutRing[serialOutTail] = c;
+        serialOutTail = next;
         if (c == '\n') {
-            serialOutReady = serialOutCount;
-            UCSR0B |= _BV(UDRIE0);
+            serialSend();
         }
-        SREG = sreg;
+        return true;
     }
 
-    // Bytes the ring has room for, in one copy; the whole lines among them are
-    // handed to the interrupt.
-    void serialPutBytes(const char *bytes, uint16_t size) {
-        uint8_t sreg = SREG;
-        cli();
-        uint16_t at = serialOutHead + serialOutCount;     // (the interrupt moves both)
-        SREG = sreg;
-        uint16_t lines = 0;             // bytes up to the last newline
-        for (uint16_t i = 0; i < size; i++, at++) {
-            if (at >= serialOutSize) {
-                at -= serialOutSize;
-            }
-            serialOutRing[at] = bytes[i];
-            if (bytes[i] == '\n') {
-                lines = i + 1;
-            }
-        }
-        cli();
-        uint16_t before = serialOutCount;
-        serialOutCount += size;
-        if (lines) {
-            serialOutReady = before + lines;
-            UCSR0B |= _BV(UDRIE0);
-        }
-        SREG = sreg;
+    // (the bridge checks its line's room first)
+    void serialPut(char c) {
+        serialAdd(c);
     }
 
-    // The unsent bytes of the line under way taken back (it did not fit).
+    // The bytes of the line under way taken back (it did not fit; none was sent).
     void serialTakeBack(uint16_t bytes) {
-        uint8_t sreg = SREG;
-        cli();
-        serialOutCount -= bytes;
-        SREG = sreg;
+        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
+                                               : serialOutTail + serialOutSize - bytes;
     }
 
     void serialPutText(const char *text) {
@@ -317,21 +322,24 @@
     void serialDrain() {
         if (serialDropped && !serialDropSaid && serialRoom(64)) {
             serialDropSaid = true;
-            char count[11];
-            ultoa(serialDropped, count, 10);
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
             serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(count);
+            serialPutText(digits + at);
             serialPutText(F(" bytes\r\n"));
         }
     }
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
-        serialOutReady = serialHeld();      // a line cut short goes too
-        if (serialOutReady) {
-            UCSR0B |= _BV(UDRIE0);
-        }
-        while (serialHeld()) {
+        if (serialOutSize) {
+            serialSend();                   // a line cut short goes too
+            while (serialHeld()) {
+            }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
         }
@@ -353,31 +361,36 @@
             if (skipping) {
                 serialDropped++;
                 skipping = c != '\n';
-                return 1;
-            }
-            if (serialOutSize && !serialRoom(1)) {
+            } else if (serialAdd(c)) {
+                length = c == '\n' ? 0 : length + 1;
+            } else {
                 serialTakeBack(length);
                 serialDropped += length + 1;
                 length = 0;
                 skipping = c != '\n';
-                return 1;
             }
-            serialPut(c);
-            length = c == '\n' ? 0 : length + 1;
             return 1;
         }
-        // a number's digits and a string come in one piece: one check for the room,
-        // one copy
+        // A number's digits, a string: when they fit, one check for the room and
+        // one copy (printing costs the program the copying only).
         size_t write(const uint8_t *bytes, size_t size) {
             if (skipping || !serialOutSize || !serialRoom(size)) {
                 for (size_t i = 0; i < size; i++) {
-                    write(bytes[i]);
+                    SerialRing::write(bytes[i]);
                 }
                 return size;
             }
-            serialPutBytes((const char *)bytes, size);
+            bool line = false;
             for (size_t i = 0; i < size; i++) {
+                serialOutRing[serialOutTail] = bytes[i];
+                if (++serialOutTail == serialOutSize) {
+                    serialOutTail = 0;
+                }
+                line |= bytes[i] == '\n';
                 length = bytes[i] == '\n' ? 0 : length + 1;
+            }
+            if (line) {
+                serialSend();
             }
             return size;
         }
@@ -474,20 +487,7 @@
     bool bridgeWaiting = false;     // a poll is out and its answer not yet read
     bool bridgeMore = false;        // the last answer was a message: more may wait
     uint16_t bridgeCrc;             // of the line being sent
-    // What the bridge sent, as it arrives (the UART's "receive complete"
-    // interrupt); the service steps read it. One answer line is on its way at a
-    // time, and steps come at least every few milliseconds (23 bytes' time).
-    char bridgeIn[64];
-    uint8_t bridgeInHead = 0;
-    volatile uint8_t bridgeInCount = 0;
 
-    ISR(USART_RX_vect) {
-        char c = UDR0;
-        if (bridgeInCount < sizeof bridgeIn) {
-            bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = c;
-            bridgeInCount++;
-        }
-    }
     uint8_t bridgeSent;             // bytes of its BODY so far
 
     // CRC-16/CCITT-FALSE: polynomial 0x1021, starting from 0xFFFF.

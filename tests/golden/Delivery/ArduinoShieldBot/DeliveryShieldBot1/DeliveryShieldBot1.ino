@@ -95,7 +95,7 @@ inline void colcService() {
 }
 #line 97 "DeliveryShieldBot1.ino"
 
-#line 96 "<colc-library>/ArduinoShieldBot.xml"
+#line 99 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -164,178 +164,275 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
-        } else {
-            colcService();      // between pulses only: never inside one
+        } else if (ms > 1) {
+            colcService();      // between pulses only, and not in the last millisecond
         }
     }
 }
 #line 173 "DeliveryShieldBot1.ino"
 
-#line 172 "<colc-library>/ArduinoShieldBot.xml"
-// Serial output that never stalls the robot: the core's interrupt-driven
-// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
-// baud) once it is full, so Log and the bridge's lines go into this ring of
-// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
-// buffer frees up. A line that does not fit whole is dropped whole and its
-// bytes counted; the first time the ring has room again one line says how
-// many were lost (reported once: a log that floods the line would
-// otherwise flood it with reports).
-char serialOutRing[SERIAL_OUT_LIMIT];
-uint16_t serialOutHead = 0;     // the oldest byte
-uint16_t serialOutCount = 0;
-uint32_t serialDropped = 0;     // bytes of lines that did not fit
-bool serialDropSaid = false;
+#line 188 "<colc-library>/ArduinoShieldBot.xml"
+    // Serial output that never stalls the robot, interrupt-driven: Log and the
+    // bridge's lines are copied into this ring, and the UART's "data register
+    // empty" interrupt sends them from it a byte at a time (87 us a byte at
+    // 115200 baud) while the program goes on. So printing costs the program the
+    // copying only. The ring takes no global RAM: it lies in the RAM the program
+    // leaves free, below the SERIAL_STACK_KEEP bytes kept for the stack, and is
+    // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
+    // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
+    // one by one, waiting). A program with a heap (Strings) has the heap's end
+    // set below the ring. A line goes out whole or not at all: the interrupt
+    // sends only whole lines, and a line that does not fit is dropped whole and
+    // its bytes counted; the first time the ring has room again one line says how
+    // many were lost (reported once: a log that floods the line would otherwise
+    // flood it with reports). colc's own UART code replaces the core's Serial,
+    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
+    // flash (docs/runtime.md).
+#define COLC_SERIAL_RING
+    const uint16_t SERIAL_STACK_KEEP = 768;
+    char *serialOutRing = 0;
+    uint16_t serialOutSize = 0;
+    volatile uint16_t serialOutHead = 0;    // the oldest byte
+    volatile uint16_t serialOutCount = 0;   // bytes in the ring
+    volatile uint16_t serialOutReady = 0;   // of them, the whole lines the interrupt may send
+    uint32_t serialDropped = 0;             // bytes of lines that did not fit
+    bool serialDropSaid = false;
 
-void serialMove();
+    extern char __heap_start;                               // where the globals end
+#pragma weak __malloc_heap_end
+    extern char *__malloc_heap_end;         // weak: there only in a program with a heap
 
-bool serialRoom(uint16_t bytes) {
-    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
-}
-
-void serialPut(char c) {
-    uint16_t at = serialOutHead + serialOutCount;
-    if (at >= SERIAL_OUT_LIMIT) {
-        at -= SERIAL_OUT_LIMIT;
+    // Where the ring goes: below the stack's share, above the globals.
+    void serialRingPlace() {
+        char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
+        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
+        if (serialOutSize < 16) {
+            serialOutSize = 0;
+            return;
+        }
+        serialOutRing = top - serialOutSize;
+        if (&__malloc_heap_end) {
+            __malloc_heap_end = serialOutRing;
+        }
     }
-    serialOutRing[at] = c;
-    serialOutCount++;
-}
 
-void serialPutText(const char *text) {
-    while (*text) {
-        serialPut(*text++);
+#ifdef COLC_SERIAL_RECEIVED
+    ISR(USART_RX_vect) {
+        COLC_SERIAL_RECEIVED(UDR0);
     }
-}
+#endif
 
-// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
-void serialPutText(const __FlashStringHelper *text) {
-    const char *at = (const char *)text;
-    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
-        serialPut(c);
-    }
-}
-
-
-// Into the core's buffer, as much as it takes now.
-void serialMove() {
-    int room = Serial.availableForWrite();
-    while (serialOutCount && room-- > 0) {
-        Serial.write(serialOutRing[serialOutHead]);
-        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+    ISR(USART_UDRE_vect) {
+        UDR0 = serialOutRing[serialOutHead];
+        if (++serialOutHead == serialOutSize) {
             serialOutHead = 0;
         }
         serialOutCount--;
-    }
-}
-
-// The service's step: the bytes move on, and once after a loss, at the first
-// wait point with room, one line says how many bytes were dropped until then.
-void serialDrain() {
-    serialMove();
-    if (serialDropped && !serialDropSaid && serialRoom(64)) {
-        serialDropSaid = true;
-        char count[11];
-        ultoa(serialDropped, count, 10);
-        serialPutText(F("colc: serial output too fast: dropped "));
-        serialPutText(count);
-        serialPutText(F(" bytes\r\n"));
-    }
-}
-
-// Everything held, out now (before a fault halts the board).
-void serialFlush() {
-    while (serialOutCount) {
-        serialMove();
-    }
-    Serial.flush();
-}
-#line 253 "DeliveryShieldBot1.ino"
-
-#line 252 "<colc-library>/ArduinoShieldBot.xml"
-// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
-// one after the other (no String is built, backends/cpp/printable.py), and a
-// line goes into the ring whole or not at all: when a byte does not fit, the
-// bytes of its line so far are taken back and the rest of the line is skipped.
-// (Nothing drains the ring in the middle of a line, so they are all still there.)
-class SerialRing : public Print {
-public:
-    using Print::write;
-    size_t write(uint8_t c) {
-        if (skipping) {
-            serialDropped++;
-            skipping = c != '\n';
-            return 1;
+        if (--serialOutReady == 0) {
+            UCSR0B &= ~_BV(UDRIE0);
         }
-        if (length == 0 && !serialRoom(64)) {
-            serialMove();       // make room before a line: what fits in the core's buffer
+    }
+
+    uint16_t serialHeld() {
+        uint8_t sreg = SREG;
+        cli();
+        uint16_t count = serialOutCount;
+        SREG = sreg;
+        return count;
+    }
+
+    bool serialRoom(uint16_t bytes) {
+        return serialOutSize - serialHeld() >= bytes;
+    }
+
+    // One byte in; a newline hands the line to the interrupt. (Without a ring the
+    // byte goes out at once, waiting for the UART.)
+    void serialPut(char c) {
+        if (!serialOutSize) {
+            while (!(UCSR0A & _BV(UDRE0))) {
+            }
+            UDR0 = c;
+            return;
         }
-        if (!serialRoom(1)) {
-            serialOutCount -= length;
-            serialDropped += length + 1;
-            length = 0;
-            skipping = c != '\n';
-            return 1;
+        uint8_t sreg = SREG;
+        cli();
+        uint16_t at = serialOutHead + serialOutCount;
+        if (at >= serialOutSize) {
+            at -= serialOutSize;
         }
-        serialPut(c);
-        length = c == '\n' ? 0 : length + 1;
+        serialOutRing[at] = c;
+        serialOutCount++;
         if (c == '\n') {
-            serialMove();       // a whole line leaves now when the core has room
+            serialOutReady = serialOutCount;
+            UCSR0B |= _BV(UDRIE0);
         }
-        return 1;
+        SREG = sreg;
     }
-    // a number's digits and a string come in one piece: one check for the room
-    size_t write(const uint8_t *bytes, size_t size) {
-        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+
+    // Bytes the ring has room for, in one copy; the whole lines among them are
+    // handed to the interrupt.
+    void serialPutBytes(const char *bytes, uint16_t size) {
+        uint8_t sreg = SREG;
+        cli();
+        uint16_t at = serialOutHead + serialOutCount;     // (the interrupt moves both)
+        SREG = sreg;
+        uint16_t lines = 0;             // bytes up to the last newline
+        for (uint16_t i = 0; i < size; i++, at++) {
+            if (at >= serialOutSize) {
+                at -= serialOutSize;
+            }
+            serialOutRing[at] = bytes[i];
+            if (bytes[i] == '\n') {
+                lines = i + 1;
+            }
+        }
+        cli();
+        uint16_t before = serialOutCount;
+        serialOutCount += size;
+        if (lines) {
+            serialOutReady = before + lines;
+            UCSR0B |= _BV(UDRIE0);
+        }
+        SREG = sreg;
+    }
+
+    // The unsent bytes of the line under way taken back (it did not fit).
+    void serialTakeBack(uint16_t bytes) {
+        uint8_t sreg = SREG;
+        cli();
+        serialOutCount -= bytes;
+        SREG = sreg;
+    }
+
+    void serialPutText(const char *text) {
+        while (*text) {
+            serialPut(*text++);
+        }
+    }
+
+    // Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+    void serialPutText(const __FlashStringHelper *text) {
+        const char *at = (const char *)text;
+        for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+            serialPut(c);
+        }
+    }
+
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then.
+    void serialDrain() {
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+            char count[11];
+            ultoa(serialDropped, count, 10);
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(count);
+            serialPutText(F(" bytes\r\n"));
+        }
+    }
+
+    // Everything held, out now (before a fault halts the board).
+    void serialFlush() {
+        serialOutReady = serialHeld();      // a line cut short goes too
+        if (serialOutReady) {
+            UCSR0B |= _BV(UDRIE0);
+        }
+        while (serialHeld()) {
+        }
+        while (!(UCSR0A & _BV(UDRE0))) {
+        }
+    }
+#line 347 "DeliveryShieldBot1.ino"
+
+#line 362 "<colc-library>/ArduinoShieldBot.xml"
+    // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+    // one after the other (no String is built, backends/cpp/printable.py), and a
+    // line goes into the ring whole or not at all: when a byte does not fit, the
+    // bytes of its line so far are taken back (the interrupt sends only whole
+    // lines, so they are all still there) and the rest of the line is skipped.
+    // A fault prints its report with it too (COLC_FAULT_OUT).
+#define COLC_FAULT_OUT serialOut
+    class SerialRing : public Print {
+    public:
+        using Print::write;
+        size_t write(uint8_t c) {
+            if (skipping) {
+                serialDropped++;
+                skipping = c != '\n';
+                return 1;
+            }
+            if (serialOutSize && !serialRoom(1)) {
+                serialTakeBack(length);
+                serialDropped += length + 1;
+                length = 0;
+                skipping = c != '\n';
+                return 1;
+            }
+            serialPut(c);
+            length = c == '\n' ? 0 : length + 1;
+            return 1;
+        }
+        // a number's digits and a string come in one piece: one check for the room,
+        // one copy
+        size_t write(const uint8_t *bytes, size_t size) {
+            if (skipping || !serialOutSize || !serialRoom(size)) {
+                for (size_t i = 0; i < size; i++) {
+                    write(bytes[i]);
+                }
+                return size;
+            }
+            serialPutBytes((const char *)bytes, size);
             for (size_t i = 0; i < size; i++) {
-                write(bytes[i]);
+                length = bytes[i] == '\n' ? 0 : length + 1;
             }
             return size;
         }
-        uint16_t at = serialOutHead + serialOutCount;
-        for (size_t i = 0; i < size; i++, at++) {
-            if (at >= SERIAL_OUT_LIMIT) {
-                at -= SERIAL_OUT_LIMIT;
-            }
-            serialOutRing[at] = bytes[i];
-            length = bytes[i] == '\n' ? 0 : length + 1;
+        void flush() {
+            serialFlush();
         }
-        serialOutCount += size;
-        if (length == 0) {
-            serialMove();       // a whole line leaves now when the core has room
-        }
-        return size;
-    }
-private:
-    uint16_t length = 0;        // bytes of the line under way
-    bool skipping = false;      // the rest of a line that did not fit
-};
-SerialRing serialOut;
-#line 314 "DeliveryShieldBot1.ino"
+    private:
+        uint16_t length = 0;        // bytes of the line under way
+        bool skipping = false;      // the rest of a line that did not fit
+    };
+    SerialRing serialOut;
+#line 400 "DeliveryShieldBot1.ino"
 
-#line 313 "<colc-library>/ArduinoShieldBot.xml"
-// Serial costs flash and RAM, so it starts only in programs that use it.
+#line 415 "<colc-library>/ArduinoShieldBot.xml"
+// The serial line costs flash and RAM, so it starts only in programs that use
+// it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
+// the Arduino core's Serial.begin() computes it, double speed where it can).
 void serialStart() {
     static bool started = false;
     if (!started) {
-        Serial.begin(SERIAL_BAUD);
         started = true;
+        serialRingPlace();
+        uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
+        bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
+        if (!doubled) {
+            divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
+        }
+        UCSR0A = doubled ? _BV(U2X0) : 0;
+        UBRR0 = divisor;
+        UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+        UCSR0B |= _BV(TXEN0);
         if (!colcServiceStep) {
             colcServiceStep = serialDrain;
         }
     }
 }
-#line 328 "DeliveryShieldBot1.ino"
+#line 425 "DeliveryShieldBot1.ino"
 
-#line 666 "<colc-library>/ArduinoShieldBot.xml"
+#line 883 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 335 "DeliveryShieldBot1.ino"
+#line 432 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 872 "<colc-library>/ArduinoShieldBot.xml"
+#line 1083 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -349,42 +446,42 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 353 "DeliveryShieldBot1.ino"
+#line 450 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 901 "<colc-library>/ArduinoShieldBot.xml"
+#line 1112 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 363 "DeliveryShieldBot1.ino"
+#line 460 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 920 "<colc-library>/ArduinoShieldBot.xml"
+#line 1131 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 372 "DeliveryShieldBot1.ino"
+#line 469 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 764 "<colc-library>/ArduinoShieldBot.xml"
+#line 981 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 379 "DeliveryShieldBot1.ino"
+#line 476 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 853 "<colc-library>/ArduinoShieldBot.xml"
+#line 1064 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 388 "DeliveryShieldBot1.ino"
+#line 485 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -427,7 +524,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 431 "DeliveryShieldBot1.ino"
+#line 528 "DeliveryShieldBot1.ino"
 }
 
 void loop() {

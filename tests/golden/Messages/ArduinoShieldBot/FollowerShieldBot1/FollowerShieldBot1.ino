@@ -7,6 +7,48 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
+// A string argument as C text (backends/cpp/texts.py): a literal's characters stay
+// in flash (F("...")), a computed string's are read from RAM; a metamethod that
+// takes C text reads it only through these, so both work and no String is built.
+inline char colcTextAt(const __FlashStringHelper *text, uint16_t at) {
+    return pgm_read_byte((const char *)text + at);
+}
+
+inline char colcTextAt(const char *text, uint16_t at) {
+    return text[at];
+}
+
+template <typename Text>
+uint16_t colcTextLength(Text text) {
+    uint16_t length = 0;
+    while (colcTextAt(text, length)) {
+        length++;
+    }
+    return length;
+}
+
+template <typename A, typename B>
+bool colcTextEquals(A a, B b) {
+    for (uint16_t at = 0;; at++) {
+        char c = colcTextAt(a, at);
+        if (c != colcTextAt(b, at)) {
+            return false;
+        }
+        if (!c) {
+            return true;
+        }
+    }
+}
+
+// into `to`, which has room for it and its '\0'
+template <typename Text>
+void colcTextCopy(char *to, Text text) {
+    uint16_t at = 0;
+    while ((to[at] = colcTextAt(text, at))) {
+        at++;
+    }
+}
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -31,10 +73,18 @@ const int32_t SERVO_STOP_US = 1500;
 const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
 
+// What the script passes to its metamethods, for the robot's tables (backends/cpp/texts.py)
+#define COLC_LIST_ReceivedMessage_message "go\000" "TurnRight\000"
+#define COLC_TEXTS_ReceivedMessage_message 2
+#define COLC_TEXTS_Subscribe_topic 1
+
 void StartConnection();
-void Subscribe(String topic);
-void Publish(String topic, String message);
-bool ReceivedMessage(String message);
+template <typename ColcText0>
+void Subscribe(ColcText0 topic);
+template <typename ColcText0, typename ColcText1>
+void Publish(ColcText0 topic, ColcText1 message);
+template <typename ColcText0>
+bool ReceivedMessage(ColcText0 message);
 void MoveForward(int32_t time);
 void TurnRight(int32_t degrees);
 void Delay(int32_t time);
@@ -55,25 +105,28 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 59 "FollowerShieldBot1.ino"
+#line 109 "FollowerShieldBot1.ino"
 
 #line 80 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
-// millisecond at a time from the low 16 bits of micros(), like driveFor.
+// millisecond at a time from the low 16 bits of micros(), like driveFor. The
+// last millisecond is not served, so that a step (tens of microseconds) never
+// runs past the end: a loop of short waits keeps its time instead of falling
+// behind by a step a pass (docs/runtime.md).
 void waitFor(int32_t ms) {
     uint16_t start = micros();
     while (ms > 0) {
         if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
             start += 1000;
             ms--;
-        } else {
+        } else if (ms > 1) {
             colcService();
         }
     }
 }
-#line 75 "FollowerShieldBot1.ino"
+#line 128 "FollowerShieldBot1.ino"
 
-#line 96 "<colc-library>/ArduinoShieldBot.xml"
+#line 99 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -142,535 +195,754 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
-        } else {
-            colcService();      // between pulses only: never inside one
+        } else if (ms > 1) {
+            colcService();      // between pulses only, and not in the last millisecond
         }
     }
 }
-#line 151 "FollowerShieldBot1.ino"
+#line 204 "FollowerShieldBot1.ino"
 
-#line 172 "<colc-library>/ArduinoShieldBot.xml"
-// Serial output that never stalls the robot: the core's interrupt-driven
-// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
-// baud) once it is full, so Log and the bridge's lines go into this ring of
-// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
-// buffer frees up. A line that does not fit whole is dropped whole and its
-// bytes counted; the first time the ring has room again one line says how
-// many were lost (reported once: a log that floods the line would
-// otherwise flood it with reports).
-char serialOutRing[SERIAL_OUT_LIMIT];
-uint16_t serialOutHead = 0;     // the oldest byte
-uint16_t serialOutCount = 0;
-uint32_t serialDropped = 0;     // bytes of lines that did not fit
-bool serialDropSaid = false;
+#line 175 "<colc-library>/ArduinoShieldBot.xml"
+    // What the bridge sends, as it arrives: the UART's "receive complete"
+    // interrupt (in serialRing, which has the serial line's interrupts) puts each
+    // byte here, and the bridge's service steps read it. One answer line is on
+    // its way at a time, and steps come at least every few milliseconds (23
+    // bytes' time). (The interrupt's code is a macro so that only the programs
+    // that talk have the ring and the interrupt.)
+    char bridgeIn[64];
+    uint8_t bridgeInHead = 0;
+    volatile uint8_t bridgeInCount = 0;
+#define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
+#line 217 "FollowerShieldBot1.ino"
 
-void serialMove();
+#line 188 "<colc-library>/ArduinoShieldBot.xml"
+    // Serial output that never stalls the robot, interrupt-driven: Log and the
+    // bridge's lines are copied into this ring, and the UART's "data register
+    // empty" interrupt sends them from it a byte at a time (87 us a byte at
+    // 115200 baud) while the program goes on. So printing costs the program the
+    // copying only. The ring takes no global RAM: it lies in the RAM the program
+    // leaves free, below the SERIAL_STACK_KEEP bytes kept for the stack, and is
+    // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
+    // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
+    // one by one, waiting). A program with a heap (Strings) has the heap's end
+    // set below the ring. A line goes out whole or not at all: the interrupt
+    // sends only whole lines, and a line that does not fit is dropped whole and
+    // its bytes counted; the first time the ring has room again one line says how
+    // many were lost (reported once: a log that floods the line would otherwise
+    // flood it with reports). colc's own UART code replaces the core's Serial,
+    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
+    // flash (docs/runtime.md).
+#define COLC_SERIAL_RING
+    const uint16_t SERIAL_STACK_KEEP = 768;
+    char *serialOutRing = 0;
+    uint16_t serialOutSize = 0;
+    volatile uint16_t serialOutHead = 0;    // the oldest byte
+    volatile uint16_t serialOutCount = 0;   // bytes in the ring
+    volatile uint16_t serialOutReady = 0;   // of them, the whole lines the interrupt may send
+    uint32_t serialDropped = 0;             // bytes of lines that did not fit
+    bool serialDropSaid = false;
 
-bool serialRoom(uint16_t bytes) {
-    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
-}
+    extern char __heap_start;                               // where the globals end
+#pragma weak __malloc_heap_end
+    extern char *__malloc_heap_end;         // weak: there only in a program with a heap
 
-void serialPut(char c) {
-    uint16_t at = serialOutHead + serialOutCount;
-    if (at >= SERIAL_OUT_LIMIT) {
-        at -= SERIAL_OUT_LIMIT;
+    // Where the ring goes: below the stack's share, above the globals.
+    void serialRingPlace() {
+        char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
+        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
+        if (serialOutSize < 16) {
+            serialOutSize = 0;
+            return;
+        }
+        serialOutRing = top - serialOutSize;
+        if (&__malloc_heap_end) {
+            __malloc_heap_end = serialOutRing;
+        }
     }
-    serialOutRing[at] = c;
-    serialOutCount++;
-}
 
-void serialPutText(const char *text) {
-    while (*text) {
-        serialPut(*text++);
+#ifdef COLC_SERIAL_RECEIVED
+    ISR(USART_RX_vect) {
+        COLC_SERIAL_RECEIVED(UDR0);
     }
-}
+#endif
 
-// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
-void serialPutText(const __FlashStringHelper *text) {
-    const char *at = (const char *)text;
-    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
-        serialPut(c);
-    }
-}
-
-
-// Into the core's buffer, as much as it takes now.
-void serialMove() {
-    int room = Serial.availableForWrite();
-    while (serialOutCount && room-- > 0) {
-        Serial.write(serialOutRing[serialOutHead]);
-        if (++serialOutHead == SERIAL_OUT_LIMIT) {
+    ISR(USART_UDRE_vect) {
+        UDR0 = serialOutRing[serialOutHead];
+        if (++serialOutHead == serialOutSize) {
             serialOutHead = 0;
         }
         serialOutCount--;
+        if (--serialOutReady == 0) {
+            UCSR0B &= ~_BV(UDRIE0);
+        }
     }
-}
 
-// The service's step: the bytes move on, and once after a loss, at the first
-// wait point with room, one line says how many bytes were dropped until then.
-void serialDrain() {
-    serialMove();
-    if (serialDropped && !serialDropSaid && serialRoom(64)) {
-        serialDropSaid = true;
-        char count[11];
-        ultoa(serialDropped, count, 10);
-        serialPutText(F("colc: serial output too fast: dropped "));
-        serialPutText(count);
-        serialPutText(F(" bytes\r\n"));
+    uint16_t serialHeld() {
+        uint8_t sreg = SREG;
+        cli();
+        uint16_t count = serialOutCount;
+        SREG = sreg;
+        return count;
     }
-}
 
-// Everything held, out now (before a fault halts the board).
-void serialFlush() {
-    while (serialOutCount) {
-        serialMove();
+    bool serialRoom(uint16_t bytes) {
+        return serialOutSize - serialHeld() >= bytes;
     }
-    Serial.flush();
-}
-#line 231 "FollowerShieldBot1.ino"
 
-#line 313 "<colc-library>/ArduinoShieldBot.xml"
-// Serial costs flash and RAM, so it starts only in programs that use it.
+    // One byte in; a newline hands the line to the interrupt. (Without a ring the
+    // byte goes out at once, waiting for the UART.)
+    void serialPut(char c) {
+        if (!serialOutSize) {
+            while (!(UCSR0A & _BV(UDRE0))) {
+            }
+            UDR0 = c;
+            return;
+        }
+        uint8_t sreg = SREG;
+        cli();
+        uint16_t at = serialOutHead + serialOutCount;
+        if (at >= serialOutSize) {
+            at -= serialOutSize;
+        }
+        serialOutRing[at] = c;
+        serialOutCount++;
+        if (c == '\n') {
+            serialOutReady = serialOutCount;
+            UCSR0B |= _BV(UDRIE0);
+        }
+        SREG = sreg;
+    }
+
+    // Bytes the ring has room for, in one copy; the whole lines among them are
+    // handed to the interrupt.
+    void serialPutBytes(const char *bytes, uint16_t size) {
+        uint8_t sreg = SREG;
+        cli();
+        uint16_t at = serialOutHead + serialOutCount;     // (the interrupt moves both)
+        SREG = sreg;
+        uint16_t lines = 0;             // bytes up to the last newline
+        for (uint16_t i = 0; i < size; i++, at++) {
+            if (at >= serialOutSize) {
+                at -= serialOutSize;
+            }
+            serialOutRing[at] = bytes[i];
+            if (bytes[i] == '\n') {
+                lines = i + 1;
+            }
+        }
+        cli();
+        uint16_t before = serialOutCount;
+        serialOutCount += size;
+        if (lines) {
+            serialOutReady = before + lines;
+            UCSR0B |= _BV(UDRIE0);
+        }
+        SREG = sreg;
+    }
+
+    // The unsent bytes of the line under way taken back (it did not fit).
+    void serialTakeBack(uint16_t bytes) {
+        uint8_t sreg = SREG;
+        cli();
+        serialOutCount -= bytes;
+        SREG = sreg;
+    }
+
+    void serialPutText(const char *text) {
+        while (*text) {
+            serialPut(*text++);
+        }
+    }
+
+    // Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+    void serialPutText(const __FlashStringHelper *text) {
+        const char *at = (const char *)text;
+        for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+            serialPut(c);
+        }
+    }
+
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then.
+    void serialDrain() {
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+            char count[11];
+            ultoa(serialDropped, count, 10);
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(count);
+            serialPutText(F(" bytes\r\n"));
+        }
+    }
+
+    // Everything held, out now (before a fault halts the board).
+    void serialFlush() {
+        serialOutReady = serialHeld();      // a line cut short goes too
+        if (serialOutReady) {
+            UCSR0B |= _BV(UDRIE0);
+        }
+        while (serialHeld()) {
+        }
+        while (!(UCSR0A & _BV(UDRE0))) {
+        }
+    }
+#line 391 "FollowerShieldBot1.ino"
+
+#line 415 "<colc-library>/ArduinoShieldBot.xml"
+// The serial line costs flash and RAM, so it starts only in programs that use
+// it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
+// the Arduino core's Serial.begin() computes it, double speed where it can).
 void serialStart() {
     static bool started = false;
     if (!started) {
-        Serial.begin(SERIAL_BAUD);
         started = true;
+        serialRingPlace();
+        uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
+        bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
+        if (!doubled) {
+            divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
+        }
+        UCSR0A = doubled ? _BV(U2X0) : 0;
+        UBRR0 = divisor;
+        UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+        UCSR0B |= _BV(TXEN0);
         if (!colcServiceStep) {
             colcServiceStep = serialDrain;
         }
     }
 }
-#line 245 "FollowerShieldBot1.ino"
+#line 416 "FollowerShieldBot1.ino"
 
-#line 327 "<colc-library>/ArduinoShieldBot.xml"
-// Messaging through `colc bridge`, which relays between this serial line and an
-// MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
-// one message at a time ("poll") and reads the answer at once, so no more than
-// one line is ever in flight: the Uno's serial input buffer holds only 64
-// bytes while a metamethod like MoveForward blocks. Buffers are fixed: the Uno
-// has 2 KB of RAM. Every protocol line is "@mqtt BODY *LLCCCC": it starts at
-// the '@' (which no field holds: it is escaped) and ends with the length and
-// the CRC-16 of BODY, so a stray byte can neither merge into a line nor
-// change one unnoticed. What is not a protocol line is not for the board; the
-// bridge shows the board's own lines (Log) as its output.
-char bridgeTopics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
-uint8_t bridgeTopicCount = 0;
-char bridgeQueue[MQTT_QUEUE_LIMIT][MQTT_PAYLOAD_LIMIT + 1];
-uint8_t bridgeQueued = 0;
-char bridgeLine[MQTT_LINE_LIMIT + 1];
-uint8_t bridgeLineLength = 0;
-bool bridgeInLine = false;      // between an '@' and the end of its line
-bool bridgeOverflow = false;
-bool bridgeUp = false;          // the bridge answers and has a broker
-bool bridgeAnswering = false;   // the bridge answered one of the last polls
-uint8_t bridgeMissed = 0;       // polls in a row without an answer
-uint16_t bridgeEpoch = 0;       // of the bridge's last "up"; every poll echoes it
-uint8_t bridgeTaken = 0;        // number of the last message taken; polls echo it
-uint32_t bridgePolledAt = 0;
-bool bridgeWaiting = false;     // a poll is out and its answer not yet read
-bool bridgeMore = false;        // the last answer was a message: more may wait
-uint16_t bridgeCrc;             // of the line being sent
-uint8_t bridgeSent;             // bytes of its BODY so far
-
-// CRC-16/CCITT-FALSE: polynomial 0x1021, starting from 0xFFFF.
-uint16_t bridgeCrcAdd(uint16_t crc, char c) {
-    crc ^= (uint16_t)(uint8_t)c << 8;
-    for (uint8_t bit = 0; bit < 8; bit++) {
-        crc = (crc & 0x8000) ? (uint16_t)((crc << 1) ^ 0x1021) : (uint16_t)(crc << 1);
+#line 440 "<colc-library>/ArduinoShieldBot.xml"
+    // Messaging through `colc bridge`, which relays between this serial line and an
+    // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
+    // one message at a time ("poll") and reads the answer at once, so no more than
+    // one line is ever in flight: the Uno's serial input buffer holds only 64
+    // bytes while a metamethod like MoveForward blocks. Buffers are fixed: the Uno
+    // has 2 KB of RAM. Every protocol line is "@mqtt BODY *LLCCCC": it starts at
+    // the '@' (which no field holds: it is escaped) and ends with the length and
+    // the CRC-16 of BODY, so a stray byte can neither merge into a line nor
+    // change one unnoticed. What is not a protocol line is not for the board; the
+    // bridge shows the board's own lines (Log) as its output.
+    //
+    // The tables are as big as the script needs (backends/cpp/texts.py): when
+    // every Subscribe names a literal, the table keeps where each of them is in
+    // flash, one entry per topic the script names; otherwise copies of up to
+    // MQTT_TOPICS topics. When every ReceivedMessage asks for a literal, a queued
+    // message is kept as the number of the literal it is (1, 2, ... in the order
+    // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
+    // ReceivedMessage takes but which keeps its place in the queue (so the oldest
+    // still goes first when it is full).
+#ifdef COLC_TEXTS_Subscribe_topic
+    const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
+                                                                           : MQTT_TOPICS;
+    typedef const __FlashStringHelper *BridgeTopic;
+    inline void bridgeTopicStore(BridgeTopic &slot, BridgeTopic topic) {
+        slot = topic;
     }
-    return crc;
-}
-
-void bridgePut(char c) {
-    bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
-    bridgeSent++;
-    serialPut(c);
-}
-
-void bridgePutHex(uint16_t value, int8_t digits) {
-    for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
-        serialPut("0123456789ABCDEF"[(value >> shift) & 0xF]);
+#else
+    const uint8_t BRIDGE_TOPICS = MQTT_TOPICS;
+    typedef char BridgeTopic[MQTT_TOPIC_LIMIT + 1];
+    template <typename Text>
+    void bridgeTopicStore(char *slot, Text topic) {
+        colcTextCopy(slot, topic);
     }
-}
+#endif
+#ifdef COLC_LIST_ReceivedMessage_message
+    typedef uint8_t BridgeMessage;
+#else
+    typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
+#endif
+    BridgeTopic bridgeTopics[BRIDGE_TOPICS];
+    uint8_t bridgeTopicCount = 0;
+    BridgeMessage bridgeQueue[MQTT_QUEUE_LIMIT];
+    uint8_t bridgeQueued = 0;
+    char bridgeLine[MQTT_LINE_LIMIT + 1];
+    uint8_t bridgeLineLength = 0;
+    bool bridgeInLine = false;      // between an '@' and the end of its line
+    bool bridgeOverflow = false;
+    bool bridgeUp = false;          // the bridge answers and has a broker
+    bool bridgeAnswering = false;   // the bridge answered one of the last polls
+    uint8_t bridgeMissed = 0;       // polls in a row without an answer
+    uint16_t bridgeEpoch = 0;       // of the bridge's last "up"; every poll echoes it
+    uint8_t bridgeTaken = 0;        // number of the last message taken; polls echo it
+    uint16_t bridgePolledAt = 0;    // low 16 bits of millis(): polls are at most a second apart
+    uint16_t bridgeWaitedAt = 0;    // when a wait point last served
+    bool bridgeWaiting = false;     // a poll is out and its answer not yet read
+    bool bridgeMore = false;        // the last answer was a message: more may wait
+    uint16_t bridgeCrc;             // of the line being sent
 
-void bridgePutText(const char *text) {
-    while (*text) {
-        bridgePut(*text++);
+    uint8_t bridgeSent;             // bytes of its BODY so far
+
+    // CRC-16/CCITT-FALSE: polynomial 0x1021, starting from 0xFFFF.
+    uint16_t bridgeCrcAdd(uint16_t crc, char c) {
+        crc ^= (uint16_t)(uint8_t)c << 8;
+        for (uint8_t bit = 0; bit < 8; bit++) {
+            crc = (crc & 0x8000) ? (uint16_t)((crc << 1) ^ 0x1021) : (uint16_t)(crc << 1);
+        }
+        return crc;
     }
-}
 
-void bridgePutNumber(uint16_t n) {
-    char digits[6];
-    uint8_t at = sizeof digits - 1;
-    digits[at] = '\0';
-    do {
-        digits[--at] = (char)('0' + n % 10);
-        n /= 10;
-    } while (n);
-    bridgePut(' ');
-    bridgePutText(digits + at);
-}
+    void bridgePut(char c) {
+        bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
+        bridgeSent++;
+        serialPut(c);
+    }
 
-// '\\', newline, CR and '@' are escaped everywhere, a space also in topics (it ends the field).
-void bridgePutEscaped(const char *text, bool topic) {
-    for (; *text; text++) {
-        char c = *text;
-        char code = c == '\\' ? '\\' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '@' ? 'a'
-                  : (c == ' ' && topic) ? 's' : 0;
-        if (code) {
-            bridgePut('\\');
-            bridgePut(code);
-        } else {
+    void bridgePutHex(uint16_t value, int8_t digits) {
+        for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
+            uint8_t digit = (value >> shift) & 0xF;
+            serialPut(digit < 10 ? '0' + digit : 'A' - 10 + digit);
+        }
+    }
+
+    template <typename Text>
+    void bridgePutText(Text text) {
+        for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
             bridgePut(c);
         }
     }
-}
 
-// A line goes into the serial ring whole (the longest the protocol makes is
-// MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
-// The protocol makes good a lost poll or sub line; a lost pub is lost.
-bool bridgeBegin(const char *verb) {
-    if (!serialRoom(MQTT_LINE_LIMIT + 1)) {
-        serialDropped += MQTT_LINE_LIMIT + 1;
-        return false;
+    // '\\', newline, CR and '@' are escaped everywhere, a space also in topics (it ends
+    // the field): the code of c's escape, or 0 when it stands for itself.
+    char bridgeEscape(char c, bool topic) {
+        return c == '\\' ? '\\' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '@' ? 'a'
+             : (c == ' ' && topic) ? 's' : 0;
     }
-    serialPutText(F("@mqtt "));
-    bridgeCrc = 0xFFFF;
-    bridgeSent = 0;
-    bridgePutText(verb);
-    return true;
-}
 
-void bridgeEnd() {
-    serialPutText(F(" *"));
-    bridgePutHex(bridgeSent, 2);
-    bridgePutHex(bridgeCrc, 4);
-    serialPut('\n');
-}
-
-void bridgeSend(const char *verb, const char *topic, const char *payload) {
-    if (!bridgeBegin(verb)) {
-        return;
-    }
-    if (topic) {
+    void bridgePutNumber(uint16_t n) {
+        char digits[6];
+        uint8_t at = sizeof digits - 1;
+        digits[at] = '\0';
+        do {
+            digits[--at] = (char)('0' + n % 10);
+            n /= 10;
+        } while (n);
         bridgePut(' ');
-        bridgePutEscaped(topic, true);
+        bridgePutText(digits + at);
     }
-    if (payload) {
-        bridgePut(' ');
-        bridgePutEscaped(payload, false);
-    }
-    bridgeEnd();
-}
 
-// Undo the escapes in place; false for a malformed field.
-bool bridgeUnescape(char *text) {
-    char *out = text;
-    for (char *in = text; *in; in++) {
-        if (*in != '\\') {
-            *out++ = *in;
-            continue;
+    template <typename Text>
+    void bridgePutEscaped(Text text, bool topic) {
+        for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
+            char code = bridgeEscape(c, topic);
+            if (code) {
+                bridgePut('\\');
+                bridgePut(code);
+            } else {
+                bridgePut(c);
+            }
         }
-        in++;
-        if (*in == '\\') {
-            *out++ = '\\';
-        } else if (*in == 'n') {
-            *out++ = '\n';
-        } else if (*in == 'r') {
-            *out++ = '\r';
-        } else if (*in == 's') {
-            *out++ = ' ';
-        } else if (*in == 'a') {
-            *out++ = '@';
-        } else {
+    }
+
+    // A line goes into the serial ring whole (the longest the protocol makes is
+    // MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
+    // The protocol makes good a lost poll or sub line; a lost pub is lost.
+    bool bridgeBegin(const __FlashStringHelper *verb) {
+        if (serialOutSize && !serialRoom(MQTT_LINE_LIMIT + 1)) {
+            serialDropped += MQTT_LINE_LIMIT + 1;
             return false;
         }
+        serialPutText(F("@mqtt "));
+        bridgeCrc = 0xFFFF;
+        bridgeSent = 0;
+        bridgePutText(verb);
+        return true;
     }
-    *out = '\0';
-    return true;
-}
 
-// MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
-bool bridgeMatches(const char *filter, const char *topic) {
-    while (*filter) {
-        if (*filter == '#') {
-            return true;
-        }
-        if (*filter == '+') {
-            while (*topic && *topic != '/') {
-                topic++;
-            }
-            filter++;
-            continue;
-        }
-        if (*filter != *topic) {
-            return filter[0] == '/' && filter[1] == '#' && !*topic;
-        }
-        filter++;
-        topic++;
+    void bridgeEnd() {
+        serialPutText(F(" *"));
+        bridgePutHex(bridgeSent, 2);
+        bridgePutHex(bridgeCrc, 4);
+        serialPut('\n');
     }
-    return !*topic;
-}
 
-// A message for a topic the board did not subscribe to is ignored.
-bool bridgeWants(const char *topic) {
-    for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-        if (bridgeMatches(bridgeTopics[i], topic)) {
-            return true;
-        }
-    }
-    return false;
-}
-
-void bridgeEnqueue(const char *payload) {
-    if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
-        return;
-    }
-    if (bridgeQueued == MQTT_QUEUE_LIMIT) {  // full: the oldest message goes
-        memmove(bridgeQueue[0], bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
-        bridgeQueued--;
-    }
-    strcpy(bridgeQueue[bridgeQueued++], payload);
-}
-
-void bridgeSubscribeAll() {
-    for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-        bridgeSend("sub", bridgeTopics[i], 0);
-    }
-}
-
-// The BODY of a received line ("@mqtt BODY *LLCCCC"), or 0 when its check fails.
-char *bridgeBody(char *line, uint8_t length) {
-    if (length < 6 + 1 + 8 || strncmp(line, "@mqtt ", 6) != 0 || line[length - 8] != ' ' ||
-        line[length - 7] != '*') {
-        return 0;
-    }
-    uint8_t bodyLength = length - 6 - 8;
-    uint16_t crc = 0xFFFF, check = 0;
-    for (uint8_t i = 6; i < length - 8; i++) {
-        crc = bridgeCrcAdd(crc, line[i]);
-    }
-    for (uint8_t i = length - 6; i < length; i++) {
-        char c = line[i];
-        if (c >= '0' && c <= '9') {
-            check = (uint16_t)(check << 4 | (c - '0'));
-        } else if (c >= 'A' && c <= 'F') {
-            check = (uint16_t)(check << 4 | (c - 'A' + 10));
-        } else {
-            return 0;
-        }
-        if (i == length - 5) {       // the two digits of the length
-            if (check != bodyLength) {
-                return 0;
-            }
-            check = 0;
-        }
-    }
-    if (crc != check) {
-        return 0;
-    }
-    line[length - 8] = '\0';
-    return line + 6;
-}
-
-// One answer of the bridge: "up EPOCH" (fresh: send the subscriptions again),
-// "idle", "down" (no broker) or "msg NUMBER TOPIC PAYLOAD" (sent again until a
-// poll says it was taken, so a repeated NUMBER is a message the board has).
-void bridgeHandle(char *body) {
-    bridgeAnswering = true;
-    bridgeMissed = 0;
-    bridgeWaiting = false;
-    bridgeMore = strncmp(body, "msg ", 4) == 0;
-    if (strncmp(body, "up ", 3) == 0) {
-        bridgeUp = true;
-        bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
-        bridgeTaken = 0;
-        bridgeSubscribeAll();
-    } else if (strcmp(body, "idle") == 0) {
-        bridgeUp = true;
-    } else if (strcmp(body, "down") == 0) {
-        bridgeUp = false;
-    } else if (strncmp(body, "msg ", 4) == 0) {
-        bridgeUp = true;
-        char *topic;
-        uint8_t number = (uint8_t)strtoul(body + 4, &topic, 10);
-        if (number == bridgeTaken || *topic != ' ') {
+    template <typename Topic, typename Payload>
+    void bridgeSend(const __FlashStringHelper *verb, Topic topic, Payload payload) {
+        if (!bridgeBegin(verb)) {
             return;
         }
-        bridgeTaken = number;
-        topic++;
-        char *payload = strchr(topic, ' ');
-        if (!payload) {
-            return;
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
+        if (payload) {
+            bridgePut(' ');
+            bridgePutEscaped(payload, false);
         }
-        *payload++ = '\0';
-        if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
-            bridgeEnqueue(payload);
-        }
+        bridgeEnd();
     }
-}
 
-// Read what has arrived; true once a whole line was handled. A line starts at
-// an '@': what came before it was noise.
-bool bridgeRead() {
-    while (Serial.available() > 0) {
-        char c = Serial.read();
-        if (c == '@') {
-            bridgeInLine = true;
-            bridgeOverflow = false;
-            bridgeLineLength = 0;
+    // Undo the escapes in place; false for a malformed field.
+    bool bridgeUnescape(char *text) {
+        char *out = text;
+        for (char *in = text; *in; in++) {
+            if (*in != '\\') {
+                *out++ = *in;
+                continue;
+            }
+            in++;
+            if (*in == '\\') {
+                *out++ = '\\';
+            } else if (*in == 'n') {
+                *out++ = '\n';
+            } else if (*in == 'r') {
+                *out++ = '\r';
+            } else if (*in == 's') {
+                *out++ = ' ';
+            } else if (*in == 'a') {
+                *out++ = '@';
+            } else {
+                return false;
+            }
         }
-        if (!bridgeInLine || c == '\r') {
-            continue;
-        }
-        if (c == '\n') {
-            bridgeInLine = false;
-            bridgeLine[bridgeLineLength] = '\0';
-            char *body = bridgeOverflow ? 0 : bridgeBody(bridgeLine, bridgeLineLength);
-            if (body) {
-                bridgeHandle(body);
+        *out = '\0';
+        return true;
+    }
+
+    // MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
+    template <typename Filter>
+    bool bridgeMatches(Filter filter, const char *topic) {
+        for (uint16_t at = 0; char f = colcTextAt(filter, at); at++) {
+            if (f == '#') {
                 return true;
             }
-        } else if (bridgeLineLength < MQTT_LINE_LIMIT) {
-            bridgeLine[bridgeLineLength++] = c;
-        } else {
-            bridgeOverflow = true;  // too long for the board: the line is dropped
+            if (f == '+') {
+                while (*topic && *topic != '/') {
+                    topic++;
+                }
+                continue;
+            }
+            if (f != *topic) {
+                return f == '/' && colcTextAt(filter, at + 1) == '#' && !*topic;
+            }
+            topic++;
+        }
+        return !*topic;
+    }
+
+    // A message for a topic the board did not subscribe to is ignored.
+    bool bridgeWants(const char *topic) {
+        for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+            if (bridgeMatches(bridgeTopics[i], topic)) {
+                return true;
+            }
+        }
+        return false;
+    }
+
+#ifdef COLC_LIST_ReceivedMessage_message
+    const char bridgeWanted[] PROGMEM = COLC_LIST_ReceivedMessage_message;
+
+    // The number of the literal a text is, 0 for none.
+    template <typename Text>
+    uint8_t bridgeCode(Text text) {
+        const char *wanted = bridgeWanted;
+        for (uint8_t code = 1; code <= COLC_TEXTS_ReceivedMessage_message; code++) {
+            if (colcTextEquals(text, (const __FlashStringHelper *)wanted)) {
+                return code;
+            }
+            wanted += strlen_P(wanted) + 1;
+        }
+        return 0;
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot = bridgeCode(payload);
+    }
+
+    template <typename Text>
+    inline bool bridgeIs(BridgeMessage slot, Text message) {
+        return slot == bridgeCode(message);
+    }
+#else
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        strcpy(slot, payload);
+    }
+
+    template <typename Text>
+    inline bool bridgeIs(const BridgeMessage &slot, Text message) {
+        return colcTextEquals(message, slot);
+    }
+#endif
+
+    void bridgeEnqueue(const char *payload) {
+        if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
+            return;
+        }
+        if (bridgeQueued == MQTT_QUEUE_LIMIT) {  // full: the oldest message goes
+            memmove(&bridgeQueue[0], &bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
+            bridgeQueued--;
+        }
+        bridgeKeep(bridgeQueue[bridgeQueued++], payload);
+    }
+
+    // Takes the oldest message that is `message`: true when there was one.
+    template <typename Text>
+    bool bridgeTake(Text message) {
+        for (uint8_t i = 0; i < bridgeQueued; i++) {
+            if (bridgeIs(bridgeQueue[i], message)) {
+                memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+                bridgeQueued--;
+                return true;
+            }
+        }
+        return false;
+    }
+
+    void bridgeSubscribeAll() {
+        for (uint8_t i = 0; i < bridgeTopicCount; i++) {
+            bridgeSend(F("sub"), bridgeTopics[i], (const char *)0);
         }
     }
-    return false;
-}
 
-// Ask the bridge for its state and one message; the answer is read by a
-// later step of the service, so the robot never waits for it.
-void bridgePoll() {
-    if (!bridgeBegin("poll")) {
-        return;
+    // The BODY of a received line ("@mqtt BODY *LLCCCC"), or 0 when its check fails.
+    char *bridgeBody(char *line, uint8_t length) {
+        if (length < 6 + 1 + 8 || strncmp_P(line, PSTR("@mqtt "), 6) != 0 || line[length - 8] != ' ' ||
+            line[length - 7] != '*') {
+            return 0;
+        }
+        uint8_t bodyLength = length - 6 - 8;
+        uint16_t crc = 0xFFFF, check = 0;
+        for (uint8_t i = 6; i < length - 8; i++) {
+            crc = bridgeCrcAdd(crc, line[i]);
+        }
+        for (uint8_t i = length - 6; i < length; i++) {
+            char c = line[i];
+            if (c >= '0' && c <= '9') {
+                check = (uint16_t)(check << 4 | (c - '0'));
+            } else if (c >= 'A' && c <= 'F') {
+                check = (uint16_t)(check << 4 | (c - 'A' + 10));
+            } else {
+                return 0;
+            }
+            if (i == length - 5) {       // the two digits of the length
+                if (check != bodyLength) {
+                    return 0;
+                }
+                check = 0;
+            }
+        }
+        if (crc != check) {
+            return 0;
+        }
+        line[length - 8] = '\0';
+        return line + 6;
     }
-    bridgePutNumber(bridgeEpoch);
-    bridgePutNumber(bridgeTaken);
-    bridgePutNumber(bridgeTopicCount);
-    bridgeEnd();
-    bridgePolledAt = millis();
-    bridgeWaiting = true;
-}
 
-// One step of the bridge's service: what has arrived, a poll that got no
-// answer in MQTT_ANSWER_MS, and the next poll when it is due -- at once after
-// a message (more may wait), every MQTT_POLL_MS while the bridge answers (with
-// a broker or waiting for one: its `up` then reaches the board within a poll),
-// about once a second while no bridge answers.
-void bridgeService() {
-    serialDrain();
-    while (bridgeRead()) {
-    }
-    uint32_t since = millis() - bridgePolledAt;
-    if (bridgeWaiting && since >= MQTT_ANSWER_MS) {
+    // One answer of the bridge: "up EPOCH" (fresh: send the subscriptions again),
+    // "idle", "down" (no broker) or "msg NUMBER TOPIC PAYLOAD" (sent again until a
+    // poll says it was taken, so a repeated NUMBER is a message the board has).
+    void bridgeHandle(char *body) {
+        bridgeAnswering = true;
+        bridgeMissed = 0;
         bridgeWaiting = false;
-        // one lost answer is noise; three in a row, no bridge listening
-        if (bridgeMissed < 3 && ++bridgeMissed == 3) {
-            bridgeAnswering = false;
+        bridgeMore = strncmp_P(body, PSTR("msg "), 4) == 0;
+        if (strncmp_P(body, PSTR("up "), 3) == 0) {
+            bridgeUp = true;
+            bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
+            bridgeTaken = 0;
+            bridgeSubscribeAll();
+        } else if (strcmp_P(body, PSTR("idle")) == 0) {
+            bridgeUp = true;
+        } else if (strcmp_P(body, PSTR("down")) == 0) {
             bridgeUp = false;
+        } else if (bridgeMore) {
+            bridgeUp = true;
+            char *topic;
+            uint8_t number = (uint8_t)strtoul(body + 4, &topic, 10);
+            if (number == bridgeTaken || *topic != ' ') {
+                return;
+            }
+            bridgeTaken = number;
+            topic++;
+            char *payload = strchr(topic, ' ');
+            if (!payload) {
+                return;
+            }
+            *payload++ = '\0';
+            if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
+                bridgeEnqueue(payload);
+            }
         }
     }
-    if (!bridgeWaiting && ((bridgeAnswering && (bridgeMore || since >= MQTT_POLL_MS))
-                           || since >= 1000)) {
-        bridgeMore = false;
-        bridgePoll();
+
+    // Read what has arrived; true once a whole line was handled. A line starts at
+    // an '@': what came before it was noise.
+    bool bridgeRead() {
+        while (bridgeInCount) {
+            char c = bridgeIn[bridgeInHead];
+            bridgeInHead = (bridgeInHead + 1) % sizeof bridgeIn;
+            cli();
+            bridgeInCount--;
+            sei();
+            if (c == '@') {
+                bridgeInLine = true;
+                bridgeOverflow = false;
+                bridgeLineLength = 0;
+            }
+            if (!bridgeInLine || c == '\r') {
+                continue;
+            }
+            if (c == '\n') {
+                bridgeInLine = false;
+                bridgeLine[bridgeLineLength] = '\0';
+                char *body = bridgeOverflow ? 0 : bridgeBody(bridgeLine, bridgeLineLength);
+                if (body) {
+                    bridgeHandle(body);
+                    return true;
+                }
+            } else if (bridgeLineLength < MQTT_LINE_LIMIT) {
+                bridgeLine[bridgeLineLength++] = c;
+            } else {
+                bridgeOverflow = true;  // too long for the board: the line is dropped
+            }
+        }
+        return false;
     }
-    serialDrain();
-}
-#line 584 "FollowerShieldBot1.ino"
+
+    // Ask the bridge for its state and one message; the answer is read by a
+    // later step of the service, so the robot never waits for it.
+    void bridgePoll() {
+        if (!bridgeBegin(F("poll"))) {
+            return;
+        }
+        bridgePutNumber(bridgeEpoch);
+        bridgePutNumber(bridgeTaken);
+        bridgePutNumber(bridgeTopicCount);
+        bridgeEnd();
+        bridgePolledAt = millis();
+        bridgeWaiting = true;
+    }
+
+    // One step of the bridge's service: what has arrived, a poll that got no
+    // answer in MQTT_ANSWER_MS, and the next poll when it is due -- at once after
+    // a message (more may wait), every MQTT_POLL_MS while the bridge answers (with
+    // a broker or waiting for one: its `up` then reaches the board within a poll),
+    // about once a second while no bridge answers.
+    //
+    // A poll is about 0.4 ms of work (its digits, its CRC). In a wait point that
+    // is part of the wait; StartConnection(), outside any wait, leaves it to the
+    // next wait point when one served within MQTT_POLL_MS, so that a pass of
+    // loop() is not made longer by a poll now and then (which would shift every
+    // pass after it: docs/language.md#time). A loop without waits still polls.
+    void bridgeStep(bool inWait) {
+        serialDrain();
+        while (bridgeRead()) {
+        }
+        uint16_t now = millis();
+        uint16_t since = now - bridgePolledAt;
+        if (inWait) {
+            bridgeWaitedAt = now;
+        }
+        if (bridgeWaiting && since >= MQTT_ANSWER_MS) {
+            bridgeWaiting = false;
+            // one lost answer is noise; three in a row, no bridge listening
+            if (bridgeMissed < 3 && ++bridgeMissed == 3) {
+                bridgeAnswering = false;
+                bridgeUp = false;
+            }
+        }
+        bool mayPoll = inWait || (uint16_t)(now - bridgeWaitedAt) >= MQTT_POLL_MS;
+        if (mayPoll && !bridgeWaiting &&
+            ((bridgeAnswering && (bridgeMore || since >= MQTT_POLL_MS)) || since >= 1000)) {
+            bridgeMore = false;
+            bridgePoll();
+        }
+        serialDrain();
+    }
+
+    // The wait points' step (colcServiceStep).
+    void bridgeService() {
+        bridgeStep(true);
+    }
+#line 859 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 794 "<colc-library>/ArduinoShieldBot.xml"
+#line 1011 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
+    UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
-    bridgeService();
-#line 593 "FollowerShieldBot1.ino"
+    bridgeStep(false);
+#line 869 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
-void Subscribe(String topic) {
-#line 805 "<colc-library>/ArduinoShieldBot.xml"
+template <typename ColcText0>
+void Subscribe(ColcText0 topic) {
+#line 1023 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    if (topic.length() > MQTT_TOPIC_LIMIT) {
+    if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
     }
     for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-        if (topic == bridgeTopics[i]) {
+        if (colcTextEquals(topic, bridgeTopics[i])) {
             return;
         }
     }
-    if (bridgeTopicCount == MQTT_TOPICS) {
+    if (bridgeTopicCount == BRIDGE_TOPICS) {
         return;
     }
-    strcpy(bridgeTopics[bridgeTopicCount++], topic.c_str());
+    bridgeTopicStore(bridgeTopics[bridgeTopicCount++], topic);
     if (bridgeUp) {
-        bridgeSend("sub", topic.c_str(), 0);
+        bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 615 "FollowerShieldBot1.ino"
+#line 892 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
-void Publish(String topic, String message) {
-#line 829 "<colc-library>/ArduinoShieldBot.xml"
+template <typename ColcText0, typename ColcText1>
+void Publish(ColcText0 topic, ColcText1 message) {
+#line 1047 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    bridgeSend("pub", topic.c_str(), message.c_str());
-#line 623 "FollowerShieldBot1.ino"
+    bridgeSend(F("pub"), topic, message);
+#line 901 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
-bool ReceivedMessage(String message) {
-#line 838 "<colc-library>/ArduinoShieldBot.xml"
-    for (uint8_t i = 0; i < bridgeQueued; i++) {
-        if (message == bridgeQueue[i]) {
-            memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
-            bridgeQueued--;
-            return true;
-        }
-    }
-    return false;
-#line 637 "FollowerShieldBot1.ino"
+template <typename ColcText0>
+bool ReceivedMessage(ColcText0 message) {
+#line 1056 "<colc-library>/ArduinoShieldBot.xml"
+    return bridgeTake(message);
+#line 909 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 740 "<colc-library>/ArduinoShieldBot.xml"
+#line 957 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 644 "FollowerShieldBot1.ino"
+#line 916 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 758 "<colc-library>/ArduinoShieldBot.xml"
+#line 975 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 651 "FollowerShieldBot1.ino"
+#line 923 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 771 "<colc-library>/ArduinoShieldBot.xml"
+#line 988 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 658 "FollowerShieldBot1.ino"
+#line 930 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 778 "<colc-library>/ArduinoShieldBot.xml"
+#line 995 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 666 "FollowerShieldBot1.ino"
+#line 938 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 786 "<colc-library>/ArduinoShieldBot.xml"
+#line 1003 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 674 "FollowerShieldBot1.ino"
+#line 946 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -685,22 +957,22 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 689 "FollowerShieldBot1.ino"
+#line 961 "FollowerShieldBot1.ino"
     StartConnection();
-    Subscribe("fleet/follower");
+    Subscribe(F("fleet/follower"));
 }
 
 void loop() {
     StartConnection();
-    if (ReceivedMessage("go")) {
+    if (ReceivedMessage(F("go"))) {
         MoveForward(500);
         LightOn();
-        Publish("fleet/coordinator", "done");
+        Publish(F("fleet/coordinator"), F("done"));
     }
-    if (ReceivedMessage("TurnRight")) {
+    if (ReceivedMessage(F("TurnRight"))) {
         TurnRight(90);
         LightOff();
-        Publish("fleet/coordinator", "done");
+        Publish(F("fleet/coordinator"), F("done"));
     }
     Delay(20);
 }

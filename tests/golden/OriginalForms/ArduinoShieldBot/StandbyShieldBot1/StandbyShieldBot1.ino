@@ -50,7 +50,7 @@ inline void colcService() {
 }
 #line 52 "StandbyShieldBot1.ino"
 
-#line 96 "<colc-library>/ArduinoShieldBot.xml"
+#line 99 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -119,8 +119,8 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
-        } else {
-            colcService();      // between pulses only: never inside one
+        } else if (ms > 1) {
+            colcService();      // between pulses only, and not in the last millisecond
         }
     }
 }
@@ -128,7 +128,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 764 "<colc-library>/ArduinoShieldBot.xml"
+#line 981 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 134 "StandbyShieldBot1.ino"
 }
