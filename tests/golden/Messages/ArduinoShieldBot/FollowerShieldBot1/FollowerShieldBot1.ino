@@ -235,14 +235,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
-    uint16_t serialOutSize = 0;
-    volatile uint16_t serialOutHead = 0;    // the oldest byte
-    volatile uint16_t serialOutCount = 0;   // bytes in the ring
-    volatile uint16_t serialOutReady = 0;   // of them, the whole lines the interrupt may send
+    uint16_t serialOutSize = 0;             // 0: no ring
+    volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
+    uint16_t serialOutTail = 0;             // where the next byte goes
+    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
     uint32_t serialDropped = 0;             // bytes of lines that did not fit
     bool serialDropSaid = false;
 
-    extern char __heap_start;                               // where the globals end
+    extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
 
@@ -268,85 +268,70 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
 
     ISR(USART_UDRE_vect) {
-        UDR0 = serialOutRing[serialOutHead];
-        if (++serialOutHead == serialOutSize) {
-            serialOutHead = 0;
+        uint16_t head = serialOutHead;
+        UDR0 = serialOutRing[head];
+        if (++head == serialOutSize) {
+            head = 0;
         }
-        serialOutCount--;
-        if (--serialOutReady == 0) {
-            UCSR0B &= ~_BV(UDRIE0);
+        serialOutHead = head;
+        if (head == serialOutLines) {
+            UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
+    // Bytes in the ring, sent or not yet (the interrupt moves the head).
     uint16_t serialHeld() {
-        uint8_t sreg = SREG;
         cli();
-        uint16_t count = serialOutCount;
-        SREG = sreg;
-        return count;
+        uint16_t head = serialOutHead;
+        sei();
+        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
     }
 
     bool serialRoom(uint16_t bytes) {
-        return serialOutSize - serialHeld() >= bytes;
+        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // One byte in; a newline hands the line to the interrupt. (Without a ring the
-    // byte goes out at once, waiting for the UART.)
-    void serialPut(char c) {
+    // The lines so far are handed to the interrupt.
+    void serialSend() {
+        cli();
+        serialOutLines = serialOutTail;
+        UCSR0B |= _BV(UDRIE0);
+        sei();
+    }
+
+    // One byte in, when there is room (false when not); a newline sends its line.
+    // (Without a ring the byte goes out at once, waiting for the UART.)
+    bool serialAdd(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return;
+            return true;
         }
-        uint8_t sreg = SREG;
+        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
         cli();
-        uint16_t at = serialOutHead + serialOutCount;
-        if (at >= serialOutSize) {
-            at -= serialOutSize;
+        bool full = next == serialOutHead;
+        sei();
+        if (full) {
+            return false;
         }
-        serialOutRing[at] = c;
-        serialOutCount++;
+        serialOutRing[serialOutTail] = c;
+        serialOutTail = next;
         if (c == '\n') {
-            serialOutReady = serialOutCount;
-            UCSR0B |= _BV(UDRIE0);
+            serialSend();
         }
-        SREG = sreg;
+        return true;
     }
 
-    // Bytes the ring has room for, in one copy; the whole lines among them are
-    // handed to the interrupt.
-    void serialPutBytes(const char *bytes, uint16_t size) {
-        uint8_t sreg = SREG;
-        cli();
-        uint16_t at = serialOutHead + serialOutCount;     // (the interrupt moves both)
-        SREG = sreg;
-        uint16_t lines = 0;             // bytes up to the last newline
-        for (uint16_t i = 0; i < size; i++, at++) {
-            if (at >= serialOutSize) {
-                at -= serialOutSize;
-            }
-            serialOutRing[at] = bytes[i];
-            if (bytes[i] == '\n') {
-                lines = i + 1;
-            }
-        }
-        cli();
-        uint16_t before = serialOutCount;
-        serialOutCount += size;
-        if (lines) {
-            serialOutReady = before + lines;
-            UCSR0B |= _BV(UDRIE0);
-        }
-        SREG = sreg;
+    // (the bridge checks its line's room first)
+    void serialPut(char c) {
+        serialAdd(c);
     }
 
-    // The unsent bytes of the line under way taken back (it did not fit).
+    // The bytes of the line under way taken back (it did not fit; none was sent).
     void serialTakeBack(uint16_t bytes) {
-        uint8_t sreg = SREG;
-        cli();
-        serialOutCount -= bytes;
-        SREG = sreg;
+        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
+                                               : serialOutTail + serialOutSize - bytes;
     }
 
     void serialPutText(const char *text) {
@@ -368,28 +353,31 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         if (serialDropped && !serialDropSaid && serialRoom(64)) {
             serialDropSaid = true;
-            char count[11];
-            ultoa(serialDropped, count, 10);
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
             serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(count);
+            serialPutText(digits + at);
             serialPutText(F(" bytes\r\n"));
         }
     }
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
-        serialOutReady = serialHeld();      // a line cut short goes too
-        if (serialOutReady) {
-            UCSR0B |= _BV(UDRIE0);
-        }
-        while (serialHeld()) {
+        if (serialOutSize) {
+            serialSend();                   // a line cut short goes too
+            while (serialHeld()) {
+            }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 391 "FollowerShieldBot1.ino"
+#line 379 "FollowerShieldBot1.ino"
 
-#line 415 "<colc-library>/ArduinoShieldBot.xml"
+#line 408 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -412,9 +400,9 @@ void serialStart() {
         }
     }
 }
-#line 416 "FollowerShieldBot1.ino"
+#line 404 "FollowerShieldBot1.ino"
 
-#line 440 "<colc-library>/ArduinoShieldBot.xml"
+#line 433 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -855,23 +843,23 @@ void serialStart() {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 859 "FollowerShieldBot1.ino"
+#line 847 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1011 "<colc-library>/ArduinoShieldBot.xml"
+#line 1004 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 869 "FollowerShieldBot1.ino"
+#line 857 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1023 "<colc-library>/ArduinoShieldBot.xml"
+#line 1016 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -888,61 +876,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 892 "FollowerShieldBot1.ino"
+#line 880 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1047 "<colc-library>/ArduinoShieldBot.xml"
+#line 1040 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 901 "FollowerShieldBot1.ino"
+#line 889 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1056 "<colc-library>/ArduinoShieldBot.xml"
+#line 1049 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 909 "FollowerShieldBot1.ino"
+#line 897 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 957 "<colc-library>/ArduinoShieldBot.xml"
+#line 950 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 916 "FollowerShieldBot1.ino"
+#line 904 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 975 "<colc-library>/ArduinoShieldBot.xml"
+#line 968 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 923 "FollowerShieldBot1.ino"
+#line 911 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 988 "<colc-library>/ArduinoShieldBot.xml"
+#line 981 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 930 "FollowerShieldBot1.ino"
+#line 918 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 995 "<colc-library>/ArduinoShieldBot.xml"
+#line 988 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 938 "FollowerShieldBot1.ino"
+#line 926 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1003 "<colc-library>/ArduinoShieldBot.xml"
+#line 996 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 946 "FollowerShieldBot1.ino"
+#line 934 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -957,7 +945,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 961 "FollowerShieldBot1.ino"
+#line 949 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

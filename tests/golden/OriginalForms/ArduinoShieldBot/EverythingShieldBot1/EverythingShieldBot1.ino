@@ -205,14 +205,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
-    uint16_t serialOutSize = 0;
-    volatile uint16_t serialOutHead = 0;    // the oldest byte
-    volatile uint16_t serialOutCount = 0;   // bytes in the ring
-    volatile uint16_t serialOutReady = 0;   // of them, the whole lines the interrupt may send
+    uint16_t serialOutSize = 0;             // 0: no ring
+    volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
+    uint16_t serialOutTail = 0;             // where the next byte goes
+    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
     uint32_t serialDropped = 0;             // bytes of lines that did not fit
     bool serialDropSaid = false;
 
-    extern char __heap_start;                               // where the globals end
+    extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
 
@@ -238,85 +238,70 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
 
     ISR(USART_UDRE_vect) {
-        UDR0 = serialOutRing[serialOutHead];
-        if (++serialOutHead == serialOutSize) {
-            serialOutHead = 0;
+        uint16_t head = serialOutHead;
+        UDR0 = serialOutRing[head];
+        if (++head == serialOutSize) {
+            head = 0;
         }
-        serialOutCount--;
-        if (--serialOutReady == 0) {
-            UCSR0B &= ~_BV(UDRIE0);
+        serialOutHead = head;
+        if (head == serialOutLines) {
+            UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
+    // Bytes in the ring, sent or not yet (the interrupt moves the head).
     uint16_t serialHeld() {
-        uint8_t sreg = SREG;
         cli();
-        uint16_t count = serialOutCount;
-        SREG = sreg;
-        return count;
+        uint16_t head = serialOutHead;
+        sei();
+        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
     }
 
     bool serialRoom(uint16_t bytes) {
-        return serialOutSize - serialHeld() >= bytes;
+        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // One byte in; a newline hands the line to the interrupt. (Without a ring the
-    // byte goes out at once, waiting for the UART.)
-    void serialPut(char c) {
+    // The lines so far are handed to the interrupt.
+    void serialSend() {
+        cli();
+        serialOutLines = serialOutTail;
+        UCSR0B |= _BV(UDRIE0);
+        sei();
+    }
+
+    // One byte in, when there is room (false when not); a newline sends its line.
+    // (Without a ring the byte goes out at once, waiting for the UART.)
+    bool serialAdd(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return;
+            return true;
         }
-        uint8_t sreg = SREG;
+        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
         cli();
-        uint16_t at = serialOutHead + serialOutCount;
-        if (at >= serialOutSize) {
-            at -= serialOutSize;
+        bool full = next == serialOutHead;
+        sei();
+        if (full) {
+            return false;
         }
-        serialOutRing[at] = c;
-        serialOutCount++;
+        serialOutRing[serialOutTail] = c;
+        serialOutTail = next;
         if (c == '\n') {
-            serialOutReady = serialOutCount;
-            UCSR0B |= _BV(UDRIE0);
+            serialSend();
         }
-        SREG = sreg;
+        return true;
     }
 
-    // Bytes the ring has room for, in one copy; the whole lines among them are
-    // handed to the interrupt.
-    void serialPutBytes(const char *bytes, uint16_t size) {
-        uint8_t sreg = SREG;
-        cli();
-        uint16_t at = serialOutHead + serialOutCount;     // (the interrupt moves both)
-        SREG = sreg;
-        uint16_t lines = 0;             // bytes up to the last newline
-        for (uint16_t i = 0; i < size; i++, at++) {
-            if (at >= serialOutSize) {
-                at -= serialOutSize;
-            }
-            serialOutRing[at] = bytes[i];
-            if (bytes[i] == '\n') {
-                lines = i + 1;
-            }
-        }
-        cli();
-        uint16_t before = serialOutCount;
-        serialOutCount += size;
-        if (lines) {
-            serialOutReady = before + lines;
-            UCSR0B |= _BV(UDRIE0);
-        }
-        SREG = sreg;
+    // (the bridge checks its line's room first)
+    void serialPut(char c) {
+        serialAdd(c);
     }
 
-    // The unsent bytes of the line under way taken back (it did not fit).
+    // The bytes of the line under way taken back (it did not fit; none was sent).
     void serialTakeBack(uint16_t bytes) {
-        uint8_t sreg = SREG;
-        cli();
-        serialOutCount -= bytes;
-        SREG = sreg;
+        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
+                                               : serialOutTail + serialOutSize - bytes;
     }
 
     void serialPutText(const char *text) {
@@ -338,28 +323,31 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         if (serialDropped && !serialDropSaid && serialRoom(64)) {
             serialDropSaid = true;
-            char count[11];
-            ultoa(serialDropped, count, 10);
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
             serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(count);
+            serialPutText(digits + at);
             serialPutText(F(" bytes\r\n"));
         }
     }
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
-        serialOutReady = serialHeld();      // a line cut short goes too
-        if (serialOutReady) {
-            UCSR0B |= _BV(UDRIE0);
-        }
-        while (serialHeld()) {
+        if (serialOutSize) {
+            serialSend();                   // a line cut short goes too
+            while (serialHeld()) {
+            }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 361 "EverythingShieldBot1.ino"
+#line 349 "EverythingShieldBot1.ino"
 
-#line 362 "<colc-library>/ArduinoShieldBot.xml"
+#line 350 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -374,31 +362,36 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             if (skipping) {
                 serialDropped++;
                 skipping = c != '\n';
-                return 1;
-            }
-            if (serialOutSize && !serialRoom(1)) {
+            } else if (serialAdd(c)) {
+                length = c == '\n' ? 0 : length + 1;
+            } else {
                 serialTakeBack(length);
                 serialDropped += length + 1;
                 length = 0;
                 skipping = c != '\n';
-                return 1;
             }
-            serialPut(c);
-            length = c == '\n' ? 0 : length + 1;
             return 1;
         }
-        // a number's digits and a string come in one piece: one check for the room,
-        // one copy
+        // A number's digits, a string: when they fit, one check for the room and
+        // one copy (printing costs the program the copying only).
         size_t write(const uint8_t *bytes, size_t size) {
             if (skipping || !serialOutSize || !serialRoom(size)) {
                 for (size_t i = 0; i < size; i++) {
-                    write(bytes[i]);
+                    SerialRing::write(bytes[i]);
                 }
                 return size;
             }
-            serialPutBytes((const char *)bytes, size);
+            bool line = false;
             for (size_t i = 0; i < size; i++) {
+                serialOutRing[serialOutTail] = bytes[i];
+                if (++serialOutTail == serialOutSize) {
+                    serialOutTail = 0;
+                }
+                line |= bytes[i] == '\n';
                 length = bytes[i] == '\n' ? 0 : length + 1;
+            }
+            if (line) {
+                serialSend();
             }
             return size;
         }
@@ -410,9 +403,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 414 "EverythingShieldBot1.ino"
+#line 407 "EverythingShieldBot1.ino"
 
-#line 415 "<colc-library>/ArduinoShieldBot.xml"
+#line 408 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -435,29 +428,29 @@ void serialStart() {
         }
     }
 }
-#line 439 "EverythingShieldBot1.ino"
+#line 432 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 981 "<colc-library>/ArduinoShieldBot.xml"
+#line 974 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 445 "EverythingShieldBot1.ino"
+#line 438 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 988 "<colc-library>/ArduinoShieldBot.xml"
+#line 981 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 452 "EverythingShieldBot1.ino"
+#line 445 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1064 "<colc-library>/ArduinoShieldBot.xml"
+#line 1057 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 461 "EverythingShieldBot1.ino"
+#line 454 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -472,7 +465,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 476 "EverythingShieldBot1.ino"
+#line 469 "EverythingShieldBot1.ino"
 }
 
 void loop() {

@@ -214,14 +214,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
-    uint16_t serialOutSize = 0;
-    volatile uint16_t serialOutHead = 0;    // the oldest byte
-    volatile uint16_t serialOutCount = 0;   // bytes in the ring
-    volatile uint16_t serialOutReady = 0;   // of them, the whole lines the interrupt may send
+    uint16_t serialOutSize = 0;             // 0: no ring
+    volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
+    uint16_t serialOutTail = 0;             // where the next byte goes
+    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
     uint32_t serialDropped = 0;             // bytes of lines that did not fit
     bool serialDropSaid = false;
 
-    extern char __heap_start;                               // where the globals end
+    extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
 
@@ -247,85 +247,70 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
 
     ISR(USART_UDRE_vect) {
-        UDR0 = serialOutRing[serialOutHead];
-        if (++serialOutHead == serialOutSize) {
-            serialOutHead = 0;
+        uint16_t head = serialOutHead;
+        UDR0 = serialOutRing[head];
+        if (++head == serialOutSize) {
+            head = 0;
         }
-        serialOutCount--;
-        if (--serialOutReady == 0) {
-            UCSR0B &= ~_BV(UDRIE0);
+        serialOutHead = head;
+        if (head == serialOutLines) {
+            UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
+    // Bytes in the ring, sent or not yet (the interrupt moves the head).
     uint16_t serialHeld() {
-        uint8_t sreg = SREG;
         cli();
-        uint16_t count = serialOutCount;
-        SREG = sreg;
-        return count;
+        uint16_t head = serialOutHead;
+        sei();
+        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
     }
 
     bool serialRoom(uint16_t bytes) {
-        return serialOutSize - serialHeld() >= bytes;
+        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // One byte in; a newline hands the line to the interrupt. (Without a ring the
-    // byte goes out at once, waiting for the UART.)
-    void serialPut(char c) {
+    // The lines so far are handed to the interrupt.
+    void serialSend() {
+        cli();
+        serialOutLines = serialOutTail;
+        UCSR0B |= _BV(UDRIE0);
+        sei();
+    }
+
+    // One byte in, when there is room (false when not); a newline sends its line.
+    // (Without a ring the byte goes out at once, waiting for the UART.)
+    bool serialAdd(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return;
+            return true;
         }
-        uint8_t sreg = SREG;
+        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
         cli();
-        uint16_t at = serialOutHead + serialOutCount;
-        if (at >= serialOutSize) {
-            at -= serialOutSize;
+        bool full = next == serialOutHead;
+        sei();
+        if (full) {
+            return false;
         }
-        serialOutRing[at] = c;
-        serialOutCount++;
+        serialOutRing[serialOutTail] = c;
+        serialOutTail = next;
         if (c == '\n') {
-            serialOutReady = serialOutCount;
-            UCSR0B |= _BV(UDRIE0);
+            serialSend();
         }
-        SREG = sreg;
+        return true;
     }
 
-    // Bytes the ring has room for, in one copy; the whole lines among them are
-    // handed to the interrupt.
-    void serialPutBytes(const char *bytes, uint16_t size) {
-        uint8_t sreg = SREG;
-        cli();
-        uint16_t at = serialOutHead + serialOutCount;     // (the interrupt moves both)
-        SREG = sreg;
-        uint16_t lines = 0;             // bytes up to the last newline
-        for (uint16_t i = 0; i < size; i++, at++) {
-            if (at >= serialOutSize) {
-                at -= serialOutSize;
-            }
-            serialOutRing[at] = bytes[i];
-            if (bytes[i] == '\n') {
-                lines = i + 1;
-            }
-        }
-        cli();
-        uint16_t before = serialOutCount;
-        serialOutCount += size;
-        if (lines) {
-            serialOutReady = before + lines;
-            UCSR0B |= _BV(UDRIE0);
-        }
-        SREG = sreg;
+    // (the bridge checks its line's room first)
+    void serialPut(char c) {
+        serialAdd(c);
     }
 
-    // The unsent bytes of the line under way taken back (it did not fit).
+    // The bytes of the line under way taken back (it did not fit; none was sent).
     void serialTakeBack(uint16_t bytes) {
-        uint8_t sreg = SREG;
-        cli();
-        serialOutCount -= bytes;
-        SREG = sreg;
+        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
+                                               : serialOutTail + serialOutSize - bytes;
     }
 
     void serialPutText(const char *text) {
@@ -347,28 +332,31 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         if (serialDropped && !serialDropSaid && serialRoom(64)) {
             serialDropSaid = true;
-            char count[11];
-            ultoa(serialDropped, count, 10);
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
             serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(count);
+            serialPutText(digits + at);
             serialPutText(F(" bytes\r\n"));
         }
     }
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
-        serialOutReady = serialHeld();      // a line cut short goes too
-        if (serialOutReady) {
-            UCSR0B |= _BV(UDRIE0);
-        }
-        while (serialHeld()) {
+        if (serialOutSize) {
+            serialSend();                   // a line cut short goes too
+            while (serialHeld()) {
+            }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 370 "OriginalFormsShieldBot1.ino"
+#line 358 "OriginalFormsShieldBot1.ino"
 
-#line 362 "<colc-library>/ArduinoShieldBot.xml"
+#line 350 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -383,31 +371,36 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             if (skipping) {
                 serialDropped++;
                 skipping = c != '\n';
-                return 1;
-            }
-            if (serialOutSize && !serialRoom(1)) {
+            } else if (serialAdd(c)) {
+                length = c == '\n' ? 0 : length + 1;
+            } else {
                 serialTakeBack(length);
                 serialDropped += length + 1;
                 length = 0;
                 skipping = c != '\n';
-                return 1;
             }
-            serialPut(c);
-            length = c == '\n' ? 0 : length + 1;
             return 1;
         }
-        // a number's digits and a string come in one piece: one check for the room,
-        // one copy
+        // A number's digits, a string: when they fit, one check for the room and
+        // one copy (printing costs the program the copying only).
         size_t write(const uint8_t *bytes, size_t size) {
             if (skipping || !serialOutSize || !serialRoom(size)) {
                 for (size_t i = 0; i < size; i++) {
-                    write(bytes[i]);
+                    SerialRing::write(bytes[i]);
                 }
                 return size;
             }
-            serialPutBytes((const char *)bytes, size);
+            bool line = false;
             for (size_t i = 0; i < size; i++) {
+                serialOutRing[serialOutTail] = bytes[i];
+                if (++serialOutTail == serialOutSize) {
+                    serialOutTail = 0;
+                }
+                line |= bytes[i] == '\n';
                 length = bytes[i] == '\n' ? 0 : length + 1;
+            }
+            if (line) {
+                serialSend();
             }
             return size;
         }
@@ -419,9 +412,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 423 "OriginalFormsShieldBot1.ino"
+#line 416 "OriginalFormsShieldBot1.ino"
 
-#line 415 "<colc-library>/ArduinoShieldBot.xml"
+#line 408 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -444,16 +437,16 @@ void serialStart() {
         }
     }
 }
-#line 448 "OriginalFormsShieldBot1.ino"
+#line 441 "OriginalFormsShieldBot1.ino"
 
-#line 883 "<colc-library>/ArduinoShieldBot.xml"
+#line 876 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 455 "OriginalFormsShieldBot1.ino"
+#line 448 "OriginalFormsShieldBot1.ino"
 
-#line 890 "<colc-library>/ArduinoShieldBot.xml"
+#line 883 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -464,116 +457,116 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 468 "OriginalFormsShieldBot1.ino"
+#line 461 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 904 "<colc-library>/ArduinoShieldBot.xml"
+#line 897 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 474 "OriginalFormsShieldBot1.ino"
+#line 467 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 909 "<colc-library>/ArduinoShieldBot.xml"
+#line 902 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 481 "OriginalFormsShieldBot1.ino"
+#line 474 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 914 "<colc-library>/ArduinoShieldBot.xml"
+#line 907 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 488 "OriginalFormsShieldBot1.ino"
+#line 481 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 919 "<colc-library>/ArduinoShieldBot.xml"
+#line 912 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 495 "OriginalFormsShieldBot1.ino"
+#line 488 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 930 "<colc-library>/ArduinoShieldBot.xml"
+#line 923 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 503 "OriginalFormsShieldBot1.ino"
+#line 496 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 938 "<colc-library>/ArduinoShieldBot.xml"
+#line 931 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 512 "OriginalFormsShieldBot1.ino"
+#line 505 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 946 "<colc-library>/ArduinoShieldBot.xml"
+#line 939 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 519 "OriginalFormsShieldBot1.ino"
+#line 512 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 951 "<colc-library>/ArduinoShieldBot.xml"
+#line 944 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 526 "OriginalFormsShieldBot1.ino"
+#line 519 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 957 "<colc-library>/ArduinoShieldBot.xml"
+#line 950 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 533 "OriginalFormsShieldBot1.ino"
+#line 526 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 963 "<colc-library>/ArduinoShieldBot.xml"
+#line 956 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 540 "OriginalFormsShieldBot1.ino"
+#line 533 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 969 "<colc-library>/ArduinoShieldBot.xml"
+#line 962 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 547 "OriginalFormsShieldBot1.ino"
+#line 540 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 975 "<colc-library>/ArduinoShieldBot.xml"
+#line 968 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 554 "OriginalFormsShieldBot1.ino"
+#line 547 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 981 "<colc-library>/ArduinoShieldBot.xml"
+#line 974 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 561 "OriginalFormsShieldBot1.ino"
+#line 554 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 988 "<colc-library>/ArduinoShieldBot.xml"
+#line 981 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 568 "OriginalFormsShieldBot1.ino"
+#line 561 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1064 "<colc-library>/ArduinoShieldBot.xml"
+#line 1057 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 577 "OriginalFormsShieldBot1.ino"
+#line 570 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -588,7 +581,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 592 "OriginalFormsShieldBot1.ino"
+#line 585 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {

@@ -237,14 +237,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
-    uint16_t serialOutSize = 0;
-    volatile uint16_t serialOutHead = 0;    // the oldest byte
-    volatile uint16_t serialOutCount = 0;   // bytes in the ring
-    volatile uint16_t serialOutReady = 0;   // of them, the whole lines the interrupt may send
+    uint16_t serialOutSize = 0;             // 0: no ring
+    volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
+    uint16_t serialOutTail = 0;             // where the next byte goes
+    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
     uint32_t serialDropped = 0;             // bytes of lines that did not fit
     bool serialDropSaid = false;
 
-    extern char __heap_start;                               // where the globals end
+    extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
 
@@ -270,85 +270,70 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
 
     ISR(USART_UDRE_vect) {
-        UDR0 = serialOutRing[serialOutHead];
-        if (++serialOutHead == serialOutSize) {
-            serialOutHead = 0;
+        uint16_t head = serialOutHead;
+        UDR0 = serialOutRing[head];
+        if (++head == serialOutSize) {
+            head = 0;
         }
-        serialOutCount--;
-        if (--serialOutReady == 0) {
-            UCSR0B &= ~_BV(UDRIE0);
+        serialOutHead = head;
+        if (head == serialOutLines) {
+            UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
+    // Bytes in the ring, sent or not yet (the interrupt moves the head).
     uint16_t serialHeld() {
-        uint8_t sreg = SREG;
         cli();
-        uint16_t count = serialOutCount;
-        SREG = sreg;
-        return count;
+        uint16_t head = serialOutHead;
+        sei();
+        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
     }
 
     bool serialRoom(uint16_t bytes) {
-        return serialOutSize - serialHeld() >= bytes;
+        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // One byte in; a newline hands the line to the interrupt. (Without a ring the
-    // byte goes out at once, waiting for the UART.)
-    void serialPut(char c) {
+    // The lines so far are handed to the interrupt.
+    void serialSend() {
+        cli();
+        serialOutLines = serialOutTail;
+        UCSR0B |= _BV(UDRIE0);
+        sei();
+    }
+
+    // One byte in, when there is room (false when not); a newline sends its line.
+    // (Without a ring the byte goes out at once, waiting for the UART.)
+    bool serialAdd(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return;
+            return true;
         }
-        uint8_t sreg = SREG;
+        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
         cli();
-        uint16_t at = serialOutHead + serialOutCount;
-        if (at >= serialOutSize) {
-            at -= serialOutSize;
+        bool full = next == serialOutHead;
+        sei();
+        if (full) {
+            return false;
         }
-        serialOutRing[at] = c;
-        serialOutCount++;
+        serialOutRing[serialOutTail] = c;
+        serialOutTail = next;
         if (c == '\n') {
-            serialOutReady = serialOutCount;
-            UCSR0B |= _BV(UDRIE0);
+            serialSend();
         }
-        SREG = sreg;
+        return true;
     }
 
-    // Bytes the ring has room for, in one copy; the whole lines among them are
-    // handed to the interrupt.
-    void serialPutBytes(const char *bytes, uint16_t size) {
-        uint8_t sreg = SREG;
-        cli();
-        uint16_t at = serialOutHead + serialOutCount;     // (the interrupt moves both)
-        SREG = sreg;
-        uint16_t lines = 0;             // bytes up to the last newline
-        for (uint16_t i = 0; i < size; i++, at++) {
-            if (at >= serialOutSize) {
-                at -= serialOutSize;
-            }
-            serialOutRing[at] = bytes[i];
-            if (bytes[i] == '\n') {
-                lines = i + 1;
-            }
-        }
-        cli();
-        uint16_t before = serialOutCount;
-        serialOutCount += size;
-        if (lines) {
-            serialOutReady = before + lines;
-            UCSR0B |= _BV(UDRIE0);
-        }
-        SREG = sreg;
+    // (the bridge checks its line's room first)
+    void serialPut(char c) {
+        serialAdd(c);
     }
 
-    // The unsent bytes of the line under way taken back (it did not fit).
+    // The bytes of the line under way taken back (it did not fit; none was sent).
     void serialTakeBack(uint16_t bytes) {
-        uint8_t sreg = SREG;
-        cli();
-        serialOutCount -= bytes;
-        SREG = sreg;
+        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
+                                               : serialOutTail + serialOutSize - bytes;
     }
 
     void serialPutText(const char *text) {
@@ -370,28 +355,31 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         if (serialDropped && !serialDropSaid && serialRoom(64)) {
             serialDropSaid = true;
-            char count[11];
-            ultoa(serialDropped, count, 10);
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
             serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(count);
+            serialPutText(digits + at);
             serialPutText(F(" bytes\r\n"));
         }
     }
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
-        serialOutReady = serialHeld();      // a line cut short goes too
-        if (serialOutReady) {
-            UCSR0B |= _BV(UDRIE0);
-        }
-        while (serialHeld()) {
+        if (serialOutSize) {
+            serialSend();                   // a line cut short goes too
+            while (serialHeld()) {
+            }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 393 "Relay_ShieldBot1ShieldBot1.ino"
+#line 381 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 415 "<colc-library>/ArduinoShieldBot.xml"
+#line 408 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -414,9 +402,9 @@ void serialStart() {
         }
     }
 }
-#line 418 "Relay_ShieldBot1ShieldBot1.ino"
+#line 406 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 440 "<colc-library>/ArduinoShieldBot.xml"
+#line 433 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -857,18 +845,18 @@ void serialStart() {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 861 "Relay_ShieldBot1ShieldBot1.ino"
+#line 849 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 883 "<colc-library>/ArduinoShieldBot.xml"
+#line 876 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 868 "Relay_ShieldBot1ShieldBot1.ino"
+#line 856 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1083 "<colc-library>/ArduinoShieldBot.xml"
+#line 1076 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -882,50 +870,50 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 886 "Relay_ShieldBot1ShieldBot1.ino"
+#line 874 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1112 "<colc-library>/ArduinoShieldBot.xml"
+#line 1105 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 896 "Relay_ShieldBot1ShieldBot1.ino"
+#line 884 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1131 "<colc-library>/ArduinoShieldBot.xml"
+#line 1124 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 905 "Relay_ShieldBot1ShieldBot1.ino"
+#line 893 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 981 "<colc-library>/ArduinoShieldBot.xml"
+#line 974 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 912 "Relay_ShieldBot1ShieldBot1.ino"
+#line 900 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1011 "<colc-library>/ArduinoShieldBot.xml"
+#line 1004 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 923 "Relay_ShieldBot1ShieldBot1.ino"
+#line 911 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1023 "<colc-library>/ArduinoShieldBot.xml"
+#line 1016 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -942,31 +930,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 946 "Relay_ShieldBot1ShieldBot1.ino"
+#line 934 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1047 "<colc-library>/ArduinoShieldBot.xml"
+#line 1040 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 955 "Relay_ShieldBot1ShieldBot1.ino"
+#line 943 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1056 "<colc-library>/ArduinoShieldBot.xml"
+#line 1049 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 963 "Relay_ShieldBot1ShieldBot1.ino"
+#line 951 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 988 "<colc-library>/ArduinoShieldBot.xml"
+#line 981 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 970 "Relay_ShieldBot1ShieldBot1.ino"
+#line 958 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -984,7 +972,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 988 "Relay_ShieldBot1ShieldBot1.ino"
+#line 976 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
