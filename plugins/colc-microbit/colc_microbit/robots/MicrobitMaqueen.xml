@@ -98,6 +98,14 @@
             pass
   ]]></helper>
 
+  <helper name="turn_time"><![CDATA[
+    def turn_time(degrees):
+        # docs/language.md#integers-wrap: the product of two ints wraps to 32 bits
+        # here as on the Shield-Bot (whose C++ ints do), so a turn by a huge angle
+        # lasts as long, or does nothing, on every robot
+        return (degrees * TURN_MS_PER_DEGREE + 0x80000000) % 0x100000000 - 0x80000000
+  ]]></helper>
+
   <helper name="drive"><![CDATA[
     _stop = [0]
 
@@ -220,13 +228,13 @@
   <metamethod name="TurnLeft">
     <doc>Pivot left (counter-clockwise) on the spot by about degrees degrees.</doc>
     <param name="degrees" type="int"/>
-    <body>drive(-DRIVE_SPEED, DRIVE_SPEED, degrees * TURN_MS_PER_DEGREE)</body>
+    <body>drive(-DRIVE_SPEED, DRIVE_SPEED, turn_time(degrees))</body>
   </metamethod>
 
   <metamethod name="TurnRight">
     <doc>Pivot right (clockwise) on the spot by about degrees degrees.</doc>
     <param name="degrees" type="int"/>
-    <body>drive(DRIVE_SPEED, -DRIVE_SPEED, degrees * TURN_MS_PER_DEGREE)</body>
+    <body>drive(DRIVE_SPEED, -DRIVE_SPEED, turn_time(degrees))</body>
   </metamethod>
 
   <metamethod name="Idle">
