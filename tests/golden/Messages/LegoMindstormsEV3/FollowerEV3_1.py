@@ -85,7 +85,10 @@ def drive(left_percent, right_percent, ms):
 
 
 def turn_time(degrees):
-    return degrees * TURN_MS_PER_DEGREE
+    # docs/language.md#integers-wrap: the product of two ints wraps to 32 bits
+    # here as on the Shield-Bot (whose C++ ints do), so a turn by a huge angle
+    # lasts as long, or does nothing, on every robot
+    return (degrees * TURN_MS_PER_DEGREE + 0x80000000) % 0x100000000 - 0x80000000
 
 
 # colc's MQTT service (docs/runtime.md, docs/mqtt.md): the link to the broker,
