@@ -464,6 +464,32 @@
         colcTextCopy(slot, topic);
     }
 #endif
+    // And when every topic and payload is a literal, colc knows at compile time
+    // whether any has a character to escape or a filter a wildcard: without, the
+    // board neither escapes nor matches wildcards.
+    constexpr bool bridgeIsOneOf(char c, const char *of) {
+        return *of && (c == *of || bridgeIsOneOf(c, of + 1));
+    }
+
+    constexpr bool bridgeHolds(const char *text, unsigned size, const char *of) {
+        return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
+    }
+
+#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
+    defined(COLC_LIST_Publish_message)
+    constexpr bool BRIDGE_ESCAPES =
+        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+#else
+    const bool BRIDGE_ESCAPES = true;
+#endif
+#ifdef COLC_LIST_Subscribe_topic
+    constexpr bool BRIDGE_WILDCARDS =
+        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "+#");
+#else
+    const bool BRIDGE_WILDCARDS = true;
+#endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
 #else
@@ -541,7 +567,7 @@
     template <typename Text>
     void bridgePutEscaped(Text text, bool topic) {
         for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
-            char code = bridgeEscape(c, topic);
+            char code = BRIDGE_ESCAPES ? bridgeEscape(c, topic) : 0;
             if (code) {
                 bridgePut('\\');
                 bridgePut(code);
@@ -617,6 +643,9 @@
     // MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
     template <typename Filter>
     bool bridgeMatches(Filter filter, const char *topic) {
+        if (!BRIDGE_WILDCARDS) {
+            return colcTextEquals(filter, topic);
+        }
         for (uint16_t at = 0; char f = colcTextAt(filter, at); at++) {
             if (f == '#') {
                 return true;
@@ -665,13 +694,23 @@
         slot = bridgeCode(payload);
     }
 
+    // What a message is kept as in the queue.
     template <typename Text>
-    inline bool bridgeIs(BridgeMessage slot, Text message) {
-        return slot == bridgeCode(message);
+    inline uint8_t bridgeKept(Text message) {
+        return bridgeCode(message);
+    }
+
+    inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
+        return slot == kept;
     }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
         strcpy(slot, payload);
+    }
+
+    template <typename Text>
+    inline Text bridgeKept(Text message) {
+        return message;
     }
 
     template <typename Text>
@@ -694,8 +733,12 @@
     // Takes the oldest message that is `message`: true when there was one.
     template <typename Text>
     bool bridgeTake(Text message) {
+        if (!bridgeQueued) {
+            return false;
+        }
+        auto kept = bridgeKept(message);
         for (uint8_t i = 0; i < bridgeQueued; i++) {
-            if (bridgeIs(bridgeQueue[i], message)) {
+            if (bridgeIs(bridgeQueue[i], kept)) {
                 memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
                 bridgeQueued--;
                 return true;

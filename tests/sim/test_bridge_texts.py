@@ -1,0 +1,96 @@
+"""The Shield-Bot's messaging metamethods take C text (docs/robots.md, "String
+parameters as C text"): literals from flash, computed strings from RAM, and the
+bridge's tables sized by the script's literals when it passes only literals. This
+runs both -- topics, filters and payloads computed at run time, and the same as
+literals, with a space, an '@' and a wildcard to escape and match -- in a
+simulated fleet (the firmware in simavr behind the real bridge logic, an EV3 on the
+virtual broker), and checks what arrives on each side."""
+
+from __future__ import annotations
+
+import pytest
+
+from commonlang.sim.fleet import simulate_fleet
+
+SCRIPT = """script Board targets (ArduinoShieldBot, ShieldBot1) {
+    int n = 2;
+
+    void setup() {
+        StartConnection();
+        Subscribe("to board " + n);
+        Subscribe("all/" + "#");
+    }
+
+    void loop() {
+        StartConnection();
+        if (ReceivedMessage("go " + n)) {
+            Publish("from board " + n, "got @ " + n);
+        }
+        if (ReceivedMessage("all" + "!")) {
+            Publish("from board " + n, "all " + n);
+        }
+        Delay(20);
+    }
+}
+
+script Commander targets (LegoMindstormsEV3, EV3_1) {
+    int round = 0;
+
+    void setup() {
+        StartConnection();
+        Subscribe("from board 2");
+    }
+
+    void loop() {
+        StartConnection();
+        Delay(100);
+        round++;
+        if (round == 15) {
+            Publish("to board 2", "go 3");
+            Publish("to board 2", "go 2");
+        }
+        if (round == 20) {
+            Publish("all/robots", "all!");
+        }
+    }
+}
+
+metamethodscollection {
+    meta void StartConnection();
+    meta void Subscribe(string topic);
+    meta void Publish(string topic, string message);
+    meta boolean ReceivedMessage(string message);
+    meta void Delay(int time);
+}
+"""
+
+
+# the same with literals only: the tables sized by them, and escaping and wildcard
+# matching kept because these literals need them (a space, an '@', a '#')
+LITERAL = SCRIPT.replace('"to board " + n', '"to board 2"').replace('"all/" + "#"', '"all/#"') \
+    .replace('"go " + n', '"go 2"').replace('"all" + "!"', '"all!"') \
+    .replace('"from board " + n, "got @ " + n', '"from board 2", "got @ 2"') \
+    .replace('"from board " + n, "all " + n', '"from board 2", "all 2"')
+
+
+@pytest.mark.parametrize("text", [SCRIPT, LITERAL], ids=["computed", "literal"])
+def test_topics_and_payloads_go_through_the_bridge(tmp_path, text):
+    assert text == SCRIPT or "+" not in text.split("script Commander")[0]
+    script = tmp_path / "Texts.commonlang"
+    script.write_text(text, encoding="utf-8")
+    scenario = tmp_path / "texts.toml"
+    scenario.write_text('description = "computed texts"\nduration = "3s"\n'
+                        '[network]\nlatency = "5ms"\n', encoding="utf-8")
+    fleet = simulate_fleet(script, scenario)
+    board = fleet.runs[fleet.names.index("Board/ShieldBot1")]
+    commander = fleet.runs[fleet.names.index("Commander/EV3_1")]
+    subscribed = [e.detail for e in board.events if e.source == "mqtt" and e.name == "sub"]
+    assert subscribed[:2] == ['"to\\\\sboard\\\\s2"', '"all/#"'], subscribed
+    sent = [(e.name, e.detail) for e in board.events if e.source == "send"]
+    # "go 3" is not for it; "go 2" and, through the wildcard, "all!" are (a trace
+    # spells a topic's spaces \\s)
+    topic = "from\\sboard\\s2"
+    assert sent == [(topic, '"got @ 2"'), (topic, '"all 2"')], sent
+    heard = [(e.name, e.detail.split(" from ")[0]) for e in commander.events
+             if e.source == "receive"]
+    assert heard == sent, heard
