@@ -45,6 +45,9 @@ script Commander targets (LegoMindstormsEV3, EV3_1) {
         StartConnection();
         Delay(100);
         round++;
+        if (round == 12) {
+            Publish("to board 2", "go 2 and a payload over the board's limit");
+        }
         if (round == 15) {
             Publish("to board 2", "go 3");
             Publish("to board 2", "go 2");
@@ -87,10 +90,14 @@ def test_topics_and_payloads_go_through_the_bridge(tmp_path, text):
     subscribed = [e.detail for e in board.events if e.source == "mqtt" and e.name == "sub"]
     assert subscribed[:2] == ['"to\\\\sboard\\\\s2"', '"all/#"'], subscribed
     sent = [(e.name, e.detail) for e in board.events if e.source == "send"]
-    # "go 3" is not for it; "go 2" and, through the wildcard, "all!" are (a trace
+    # "go 3" is not for it (nor the long one); "go 2" and, through the wildcard, "all!" are (a trace
     # spells a topic's spaces \\s)
     topic = "from\\sboard\\s2"
     assert sent == [(topic, '"got @ 2"'), (topic, '"all 2"')], sent
+    # a payload over the board's limit (32 bytes) is not for it: the bridge drops
+    # it and says so (docs/mqtt.md), and the board never sees it
+    said = [e.detail for e in board.events if e.source == "net" and e.name == "bridge"]
+    assert any("longer than the board takes" in text for text in said), said
     heard = [(e.name, e.detail.split(" from ")[0]) for e in commander.events
              if e.source == "receive"]
     assert heard == sent, heard
