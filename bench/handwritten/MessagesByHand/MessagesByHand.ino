@@ -178,6 +178,15 @@ void enqueue(const char *payload) {
                     : strcmp_P(payload, PSTR("TurnRight")) == 0 ? TURN_RIGHT : OTHER;
 }
 
+// The decimal number at `at`, which is left after its digits.
+uint16_t number(char *&at) {
+  uint16_t n = 0;
+  while (*at >= '0' && *at <= '9') {
+    n = n * 10 + (*at++ - '0');
+  }
+  return n;
+}
+
 void handle(char *text) {
   answering = true;
   missed = 0;
@@ -185,7 +194,8 @@ void handle(char *text) {
   more = strncmp_P(text, PSTR("msg "), 4) == 0;
   if (strncmp_P(text, PSTR("up "), 3) == 0) {
     up = true;
-    epoch = strtoul(text + 3, 0, 10);
+    char *at = text + 3;
+    epoch = number(at);
     taken = 0;
     if (subscribed) {
       send(PSTR("sub"), TOPIC, 0);
@@ -196,12 +206,12 @@ void handle(char *text) {
     up = false;
   } else if (more) {
     up = true;
-    char *topic;
-    uint8_t number = strtoul(text + 4, &topic, 10);
-    if (number == taken || *topic != ' ') {
+    char *topic = text + 4;
+    uint8_t n = number(topic);
+    if (n == taken || *topic != ' ') {
       return;
     }
-    taken = number;
+    taken = n;
     char *payload = strchr(++topic, ' ');
     if (!payload) {
       return;

@@ -787,6 +787,17 @@
         return line + 6;
     }
 
+    // The decimal number at `at`, which is left after its digits (the bridge's
+    // numbers are plain digits: strtoul, 500 bytes of flash, is not needed; a
+    // number over 65535 keeps its low 16 bits, as strtoul's cast did).
+    uint16_t bridgeNumber(char *&at) {
+        uint16_t n = 0;
+        while (*at >= '0' && *at <= '9') {
+            n = n * 10 + (*at++ - '0');
+        }
+        return n;
+    }
+
     // One answer of the bridge: "up EPOCH" (fresh: send the subscriptions again),
     // "idle", "down" (no broker) or "msg NUMBER TOPIC PAYLOAD" (sent again until a
     // poll says it was taken, so a repeated NUMBER is a message the board has).
@@ -797,7 +808,8 @@
         bridgeMore = strncmp_P(body, PSTR("msg "), 4) == 0;
         if (strncmp_P(body, PSTR("up "), 3) == 0) {
             bridgeUp = true;
-            bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
+            char *at = body + 3;
+            bridgeEpoch = bridgeNumber(at);
             bridgeTaken = 0;
             bridgeSubscribeAll();
         } else if (strcmp_P(body, PSTR("idle")) == 0) {
@@ -806,8 +818,8 @@
             bridgeUp = false;
         } else if (bridgeMore) {
             bridgeUp = true;
-            char *topic;
-            uint8_t number = (uint8_t)strtoul(body + 4, &topic, 10);
+            char *topic = body + 4;
+            uint8_t number = (uint8_t)bridgeNumber(topic);
             if (number == bridgeTaken || *topic != ' ') {
                 return;
             }

@@ -74,7 +74,10 @@ const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
 
 // What the script passes to its metamethods, for the robot's tables (backends/cpp/texts.py)
+#define COLC_LIST_Publish_message "done\000"
+#define COLC_LIST_Publish_topic "fleet/coordinator\000"
 #define COLC_LIST_ReceivedMessage_message "go\000" "TurnRight\000"
+#define COLC_LIST_Subscribe_topic "fleet/follower\000"
 #define COLC_TEXTS_ReceivedMessage_message 2
 #define COLC_TEXTS_Subscribe_topic 1
 
@@ -105,7 +108,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 109 "FollowerShieldBot1.ino"
+#line 112 "FollowerShieldBot1.ino"
 
 #line 80 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -124,7 +127,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 128 "FollowerShieldBot1.ino"
+#line 131 "FollowerShieldBot1.ino"
 
 #line 99 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -200,7 +203,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 204 "FollowerShieldBot1.ino"
+#line 207 "FollowerShieldBot1.ino"
 
 #line 175 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -213,7 +216,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 217 "FollowerShieldBot1.ino"
+#line 220 "FollowerShieldBot1.ino"
 
 #line 188 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -375,7 +378,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 379 "FollowerShieldBot1.ino"
+#line 382 "FollowerShieldBot1.ino"
 
 #line 408 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
@@ -400,7 +403,7 @@ void serialStart() {
         }
     }
 }
-#line 404 "FollowerShieldBot1.ino"
+#line 407 "FollowerShieldBot1.ino"
 
 #line 433 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -436,6 +439,32 @@ void serialStart() {
     void bridgeTopicStore(char *slot, Text topic) {
         colcTextCopy(slot, topic);
     }
+#endif
+    // And when every topic and payload is a literal, colc knows at compile time
+    // whether any has a character to escape or a filter a wildcard: without, the
+    // board neither escapes nor matches wildcards.
+    constexpr bool bridgeIsOneOf(char c, const char *of) {
+        return *of && (c == *of || bridgeIsOneOf(c, of + 1));
+    }
+
+    constexpr bool bridgeHolds(const char *text, unsigned size, const char *of) {
+        return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
+    }
+
+#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
+    defined(COLC_LIST_Publish_message)
+    constexpr bool BRIDGE_ESCAPES =
+        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+#else
+    const bool BRIDGE_ESCAPES = true;
+#endif
+#ifdef COLC_LIST_Subscribe_topic
+    constexpr bool BRIDGE_WILDCARDS =
+        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "+#");
+#else
+    const bool BRIDGE_WILDCARDS = true;
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
@@ -514,7 +543,7 @@ void serialStart() {
     template <typename Text>
     void bridgePutEscaped(Text text, bool topic) {
         for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
-            char code = bridgeEscape(c, topic);
+            char code = BRIDGE_ESCAPES ? bridgeEscape(c, topic) : 0;
             if (code) {
                 bridgePut('\\');
                 bridgePut(code);
@@ -590,6 +619,9 @@ void serialStart() {
     // MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
     template <typename Filter>
     bool bridgeMatches(Filter filter, const char *topic) {
+        if (!BRIDGE_WILDCARDS) {
+            return colcTextEquals(filter, topic);
+        }
         for (uint16_t at = 0; char f = colcTextAt(filter, at); at++) {
             if (f == '#') {
                 return true;
@@ -638,13 +670,23 @@ void serialStart() {
         slot = bridgeCode(payload);
     }
 
+    // What a message is kept as in the queue.
     template <typename Text>
-    inline bool bridgeIs(BridgeMessage slot, Text message) {
-        return slot == bridgeCode(message);
+    inline uint8_t bridgeKept(Text message) {
+        return bridgeCode(message);
+    }
+
+    inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
+        return slot == kept;
     }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
         strcpy(slot, payload);
+    }
+
+    template <typename Text>
+    inline Text bridgeKept(Text message) {
+        return message;
     }
 
     template <typename Text>
@@ -667,8 +709,12 @@ void serialStart() {
     // Takes the oldest message that is `message`: true when there was one.
     template <typename Text>
     bool bridgeTake(Text message) {
+        if (!bridgeQueued) {
+            return false;
+        }
+        auto kept = bridgeKept(message);
         for (uint8_t i = 0; i < bridgeQueued; i++) {
-            if (bridgeIs(bridgeQueue[i], message)) {
+            if (bridgeIs(bridgeQueue[i], kept)) {
                 memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
                 bridgeQueued--;
                 return true;
@@ -717,6 +763,17 @@ void serialStart() {
         return line + 6;
     }
 
+    // The decimal number at `at`, which is left after its digits (the bridge's
+    // numbers are plain digits: strtoul, 500 bytes of flash, is not needed; a
+    // number over 65535 keeps its low 16 bits, as strtoul's cast did).
+    uint16_t bridgeNumber(char *&at) {
+        uint16_t n = 0;
+        while (*at >= '0' && *at <= '9') {
+            n = n * 10 + (*at++ - '0');
+        }
+        return n;
+    }
+
     // One answer of the bridge: "up EPOCH" (fresh: send the subscriptions again),
     // "idle", "down" (no broker) or "msg NUMBER TOPIC PAYLOAD" (sent again until a
     // poll says it was taken, so a repeated NUMBER is a message the board has).
@@ -727,7 +784,8 @@ void serialStart() {
         bridgeMore = strncmp_P(body, PSTR("msg "), 4) == 0;
         if (strncmp_P(body, PSTR("up "), 3) == 0) {
             bridgeUp = true;
-            bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
+            char *at = body + 3;
+            bridgeEpoch = bridgeNumber(at);
             bridgeTaken = 0;
             bridgeSubscribeAll();
         } else if (strcmp_P(body, PSTR("idle")) == 0) {
@@ -736,8 +794,8 @@ void serialStart() {
             bridgeUp = false;
         } else if (bridgeMore) {
             bridgeUp = true;
-            char *topic;
-            uint8_t number = (uint8_t)strtoul(body + 4, &topic, 10);
+            char *topic = body + 4;
+            uint8_t number = (uint8_t)bridgeNumber(topic);
             if (number == bridgeTaken || *topic != ' ') {
                 return;
             }
@@ -843,23 +901,23 @@ void serialStart() {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 847 "FollowerShieldBot1.ino"
+#line 905 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1004 "<colc-library>/ArduinoShieldBot.xml"
+#line 1059 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 857 "FollowerShieldBot1.ino"
+#line 915 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1016 "<colc-library>/ArduinoShieldBot.xml"
+#line 1071 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -876,61 +934,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 880 "FollowerShieldBot1.ino"
+#line 938 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1040 "<colc-library>/ArduinoShieldBot.xml"
+#line 1095 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 889 "FollowerShieldBot1.ino"
+#line 947 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1049 "<colc-library>/ArduinoShieldBot.xml"
+#line 1104 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 897 "FollowerShieldBot1.ino"
+#line 955 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 950 "<colc-library>/ArduinoShieldBot.xml"
+#line 1005 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 904 "FollowerShieldBot1.ino"
+#line 962 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 968 "<colc-library>/ArduinoShieldBot.xml"
+#line 1023 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 911 "FollowerShieldBot1.ino"
+#line 969 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 981 "<colc-library>/ArduinoShieldBot.xml"
+#line 1036 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 918 "FollowerShieldBot1.ino"
+#line 976 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 988 "<colc-library>/ArduinoShieldBot.xml"
+#line 1043 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 926 "FollowerShieldBot1.ino"
+#line 984 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 996 "<colc-library>/ArduinoShieldBot.xml"
+#line 1051 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 934 "FollowerShieldBot1.ino"
+#line 992 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -945,7 +1003,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 949 "FollowerShieldBot1.ino"
+#line 1007 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

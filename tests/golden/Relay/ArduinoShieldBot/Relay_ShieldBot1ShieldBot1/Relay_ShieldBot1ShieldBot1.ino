@@ -74,7 +74,10 @@ const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
 
 // What the script passes to its metamethods, for the robot's tables (backends/cpp/texts.py)
+#define COLC_LIST_Publish_message "g1handover1\000"
+#define COLC_LIST_Publish_topic "colc/relay/ev3_1\000"
 #define COLC_LIST_ReceivedMessage_message "g1handover1ok\000"
+#define COLC_LIST_Subscribe_topic "colc/relay/shieldbot1\000"
 #define COLC_TEXTS_ReceivedMessage_message 1
 #define COLC_TEXTS_Subscribe_topic 1
 
@@ -107,7 +110,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 111 "Relay_ShieldBot1ShieldBot1.ino"
+#line 114 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 80 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -126,7 +129,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 130 "Relay_ShieldBot1ShieldBot1.ino"
+#line 133 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 99 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -202,7 +205,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 206 "Relay_ShieldBot1ShieldBot1.ino"
+#line 209 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 175 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -215,7 +218,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 219 "Relay_ShieldBot1ShieldBot1.ino"
+#line 222 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 188 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -377,7 +380,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 381 "Relay_ShieldBot1ShieldBot1.ino"
+#line 384 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 408 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
@@ -402,7 +405,7 @@ void serialStart() {
         }
     }
 }
-#line 406 "Relay_ShieldBot1ShieldBot1.ino"
+#line 409 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 433 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -438,6 +441,32 @@ void serialStart() {
     void bridgeTopicStore(char *slot, Text topic) {
         colcTextCopy(slot, topic);
     }
+#endif
+    // And when every topic and payload is a literal, colc knows at compile time
+    // whether any has a character to escape or a filter a wildcard: without, the
+    // board neither escapes nor matches wildcards.
+    constexpr bool bridgeIsOneOf(char c, const char *of) {
+        return *of && (c == *of || bridgeIsOneOf(c, of + 1));
+    }
+
+    constexpr bool bridgeHolds(const char *text, unsigned size, const char *of) {
+        return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
+    }
+
+#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
+    defined(COLC_LIST_Publish_message)
+    constexpr bool BRIDGE_ESCAPES =
+        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+#else
+    const bool BRIDGE_ESCAPES = true;
+#endif
+#ifdef COLC_LIST_Subscribe_topic
+    constexpr bool BRIDGE_WILDCARDS =
+        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "+#");
+#else
+    const bool BRIDGE_WILDCARDS = true;
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
@@ -516,7 +545,7 @@ void serialStart() {
     template <typename Text>
     void bridgePutEscaped(Text text, bool topic) {
         for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
-            char code = bridgeEscape(c, topic);
+            char code = BRIDGE_ESCAPES ? bridgeEscape(c, topic) : 0;
             if (code) {
                 bridgePut('\\');
                 bridgePut(code);
@@ -592,6 +621,9 @@ void serialStart() {
     // MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
     template <typename Filter>
     bool bridgeMatches(Filter filter, const char *topic) {
+        if (!BRIDGE_WILDCARDS) {
+            return colcTextEquals(filter, topic);
+        }
         for (uint16_t at = 0; char f = colcTextAt(filter, at); at++) {
             if (f == '#') {
                 return true;
@@ -640,13 +672,23 @@ void serialStart() {
         slot = bridgeCode(payload);
     }
 
+    // What a message is kept as in the queue.
     template <typename Text>
-    inline bool bridgeIs(BridgeMessage slot, Text message) {
-        return slot == bridgeCode(message);
+    inline uint8_t bridgeKept(Text message) {
+        return bridgeCode(message);
+    }
+
+    inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
+        return slot == kept;
     }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
         strcpy(slot, payload);
+    }
+
+    template <typename Text>
+    inline Text bridgeKept(Text message) {
+        return message;
     }
 
     template <typename Text>
@@ -669,8 +711,12 @@ void serialStart() {
     // Takes the oldest message that is `message`: true when there was one.
     template <typename Text>
     bool bridgeTake(Text message) {
+        if (!bridgeQueued) {
+            return false;
+        }
+        auto kept = bridgeKept(message);
         for (uint8_t i = 0; i < bridgeQueued; i++) {
-            if (bridgeIs(bridgeQueue[i], message)) {
+            if (bridgeIs(bridgeQueue[i], kept)) {
                 memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
                 bridgeQueued--;
                 return true;
@@ -719,6 +765,17 @@ void serialStart() {
         return line + 6;
     }
 
+    // The decimal number at `at`, which is left after its digits (the bridge's
+    // numbers are plain digits: strtoul, 500 bytes of flash, is not needed; a
+    // number over 65535 keeps its low 16 bits, as strtoul's cast did).
+    uint16_t bridgeNumber(char *&at) {
+        uint16_t n = 0;
+        while (*at >= '0' && *at <= '9') {
+            n = n * 10 + (*at++ - '0');
+        }
+        return n;
+    }
+
     // One answer of the bridge: "up EPOCH" (fresh: send the subscriptions again),
     // "idle", "down" (no broker) or "msg NUMBER TOPIC PAYLOAD" (sent again until a
     // poll says it was taken, so a repeated NUMBER is a message the board has).
@@ -729,7 +786,8 @@ void serialStart() {
         bridgeMore = strncmp_P(body, PSTR("msg "), 4) == 0;
         if (strncmp_P(body, PSTR("up "), 3) == 0) {
             bridgeUp = true;
-            bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
+            char *at = body + 3;
+            bridgeEpoch = bridgeNumber(at);
             bridgeTaken = 0;
             bridgeSubscribeAll();
         } else if (strcmp_P(body, PSTR("idle")) == 0) {
@@ -738,8 +796,8 @@ void serialStart() {
             bridgeUp = false;
         } else if (bridgeMore) {
             bridgeUp = true;
-            char *topic;
-            uint8_t number = (uint8_t)strtoul(body + 4, &topic, 10);
+            char *topic = body + 4;
+            uint8_t number = (uint8_t)bridgeNumber(topic);
             if (number == bridgeTaken || *topic != ' ') {
                 return;
             }
@@ -845,18 +903,18 @@ void serialStart() {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 849 "Relay_ShieldBot1ShieldBot1.ino"
+#line 907 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 876 "<colc-library>/ArduinoShieldBot.xml"
+#line 931 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 856 "Relay_ShieldBot1ShieldBot1.ino"
+#line 914 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1076 "<colc-library>/ArduinoShieldBot.xml"
+#line 1131 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -870,50 +928,50 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 874 "Relay_ShieldBot1ShieldBot1.ino"
+#line 932 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1105 "<colc-library>/ArduinoShieldBot.xml"
+#line 1160 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 884 "Relay_ShieldBot1ShieldBot1.ino"
+#line 942 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1124 "<colc-library>/ArduinoShieldBot.xml"
+#line 1179 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 893 "Relay_ShieldBot1ShieldBot1.ino"
+#line 951 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 974 "<colc-library>/ArduinoShieldBot.xml"
+#line 1029 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 900 "Relay_ShieldBot1ShieldBot1.ino"
+#line 958 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1004 "<colc-library>/ArduinoShieldBot.xml"
+#line 1059 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 911 "Relay_ShieldBot1ShieldBot1.ino"
+#line 969 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1016 "<colc-library>/ArduinoShieldBot.xml"
+#line 1071 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -930,31 +988,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 934 "Relay_ShieldBot1ShieldBot1.ino"
+#line 992 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1040 "<colc-library>/ArduinoShieldBot.xml"
+#line 1095 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 943 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1001 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1049 "<colc-library>/ArduinoShieldBot.xml"
+#line 1104 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 951 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1009 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 981 "<colc-library>/ArduinoShieldBot.xml"
+#line 1036 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 958 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1016 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -972,7 +1030,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 976 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1034 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
