@@ -57,7 +57,8 @@
     digitalWrite(LEFT_SERVO_PIN, LOW);    // no more pulses: the servos stop
     digitalWrite(RIGHT_SERVO_PIN, LOW);
     serialStart();
-    serialFlush();                        // what was logged before comes first
+    serialOut.flush();                    // what was logged before comes first; the
+                                          // report then goes the same way (COLC_FAULT_OUT)
   ]]></fault>
 
   <helper name="colcService"><![CDATA[

@@ -78,7 +78,7 @@ void LightOff();
 template <typename ColcText0>
 void Log(const ColcText0 &text);
 
-#line 64 "<colc-library>/ArduinoShieldBot.xml"
+#line 65 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
 // drives -- the serial output, the bridge's polls and answers -- is one
 // function that every wait point calls: driveFor's loop (every drive, Idle),
@@ -94,7 +94,7 @@ inline void colcService() {
 }
 #line 96 "BumpCounterShieldBot1.ino"
 
-#line 80 "<colc-library>/ArduinoShieldBot.xml"
+#line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
 // millisecond at a time from the low 16 bits of micros(), like driveFor. The
 // last millisecond is not served, so that a step (tens of microseconds) never
@@ -113,7 +113,7 @@ void waitFor(int32_t ms) {
 }
 #line 115 "BumpCounterShieldBot1.ino"
 
-#line 99 "<colc-library>/ArduinoShieldBot.xml"
+#line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -189,7 +189,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 191 "BumpCounterShieldBot1.ino"
 
-#line 188 "<colc-library>/ArduinoShieldBot.xml"
+#line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
     // bridge's lines are copied into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
@@ -351,7 +351,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 353 "BumpCounterShieldBot1.ino"
 
-#line 350 "<colc-library>/ArduinoShieldBot.xml"
+#line 351 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -409,7 +409,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     SerialRing serialOut;
 #line 411 "BumpCounterShieldBot1.ino"
 
-#line 408 "<colc-library>/ArduinoShieldBot.xml"
+#line 409 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -434,7 +434,7 @@ void serialStart() {
 }
 #line 436 "BumpCounterShieldBot1.ino"
 
-#line 931 "<colc-library>/ArduinoShieldBot.xml"
+#line 932 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -443,63 +443,63 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 952 "<colc-library>/ArduinoShieldBot.xml"
+#line 953 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 449 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 957 "<colc-library>/ArduinoShieldBot.xml"
+#line 958 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 456 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1005 "<colc-library>/ArduinoShieldBot.xml"
+#line 1006 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 463 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1011 "<colc-library>/ArduinoShieldBot.xml"
+#line 1012 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 470 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1017 "<colc-library>/ArduinoShieldBot.xml"
+#line 1018 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 477 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1023 "<colc-library>/ArduinoShieldBot.xml"
+#line 1024 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 484 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1029 "<colc-library>/ArduinoShieldBot.xml"
+#line 1030 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 491 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1036 "<colc-library>/ArduinoShieldBot.xml"
+#line 1037 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 498 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1043 "<colc-library>/ArduinoShieldBot.xml"
+#line 1044 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
 #line 506 "BumpCounterShieldBot1.ino"
@@ -507,7 +507,7 @@ void LightOn() {
 
 // Switch the LED off.
 void LightOff() {
-#line 1051 "<colc-library>/ArduinoShieldBot.xml"
+#line 1052 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
 #line 514 "BumpCounterShieldBot1.ino"
@@ -516,7 +516,7 @@ void LightOff() {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1112 "<colc-library>/ArduinoShieldBot.xml"
+#line 1113 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 523 "BumpCounterShieldBot1.ino"

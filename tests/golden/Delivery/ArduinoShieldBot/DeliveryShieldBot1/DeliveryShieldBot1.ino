@@ -79,7 +79,7 @@ void colc_reach(int32_t goal);
 void colc_achieve_1();
 void colc_achieve_2();
 
-#line 64 "<colc-library>/ArduinoShieldBot.xml"
+#line 65 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
 // drives -- the serial output, the bridge's polls and answers -- is one
 // function that every wait point calls: driveFor's loop (every drive, Idle),
@@ -95,7 +95,7 @@ inline void colcService() {
 }
 #line 97 "DeliveryShieldBot1.ino"
 
-#line 99 "<colc-library>/ArduinoShieldBot.xml"
+#line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -171,7 +171,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 173 "DeliveryShieldBot1.ino"
 
-#line 188 "<colc-library>/ArduinoShieldBot.xml"
+#line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
     // bridge's lines are copied into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
@@ -333,7 +333,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 335 "DeliveryShieldBot1.ino"
 
-#line 350 "<colc-library>/ArduinoShieldBot.xml"
+#line 351 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -391,7 +391,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     SerialRing serialOut;
 #line 393 "DeliveryShieldBot1.ino"
 
-#line 408 "<colc-library>/ArduinoShieldBot.xml"
+#line 409 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -416,7 +416,7 @@ void serialStart() {
 }
 #line 418 "DeliveryShieldBot1.ino"
 
-#line 931 "<colc-library>/ArduinoShieldBot.xml"
+#line 932 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -425,7 +425,7 @@ bool pressed(uint8_t pin) {
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1131 "<colc-library>/ArduinoShieldBot.xml"
+#line 1132 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -444,7 +444,7 @@ bool GoTo(int32_t origin, int32_t destination) {
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1160 "<colc-library>/ArduinoShieldBot.xml"
+#line 1161 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
@@ -454,7 +454,7 @@ void PickUp(int32_t item, int32_t room) {
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1179 "<colc-library>/ArduinoShieldBot.xml"
+#line 1180 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
@@ -463,7 +463,7 @@ void PutDown(int32_t item, int32_t room) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1029 "<colc-library>/ArduinoShieldBot.xml"
+#line 1030 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 469 "DeliveryShieldBot1.ino"
 }
@@ -471,7 +471,7 @@ void Idle(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1112 "<colc-library>/ArduinoShieldBot.xml"
+#line 1113 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 478 "DeliveryShieldBot1.ino"

@@ -74,7 +74,7 @@ int32_t twice(int32_t x);
 bool positive(int32_t x);
 void stop(int32_t m);
 
-#line 64 "<colc-library>/ArduinoShieldBot.xml"
+#line 65 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
 // drives -- the serial output, the bridge's polls and answers -- is one
 // function that every wait point calls: driveFor's loop (every drive, Idle),
@@ -90,7 +90,7 @@ inline void colcService() {
 }
 #line 92 "EverythingShieldBot1.ino"
 
-#line 80 "<colc-library>/ArduinoShieldBot.xml"
+#line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
 // millisecond at a time from the low 16 bits of micros(), like driveFor. The
 // last millisecond is not served, so that a step (tens of microseconds) never
@@ -109,7 +109,7 @@ void waitFor(int32_t ms) {
 }
 #line 111 "EverythingShieldBot1.ino"
 
-#line 99 "<colc-library>/ArduinoShieldBot.xml"
+#line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -185,7 +185,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 187 "EverythingShieldBot1.ino"
 
-#line 188 "<colc-library>/ArduinoShieldBot.xml"
+#line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
     // bridge's lines are copied into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
@@ -347,7 +347,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 349 "EverythingShieldBot1.ino"
 
-#line 350 "<colc-library>/ArduinoShieldBot.xml"
+#line 351 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -405,7 +405,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     SerialRing serialOut;
 #line 407 "EverythingShieldBot1.ino"
 
-#line 408 "<colc-library>/ArduinoShieldBot.xml"
+#line 409 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -432,14 +432,14 @@ void serialStart() {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1029 "<colc-library>/ArduinoShieldBot.xml"
+#line 1030 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 438 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1036 "<colc-library>/ArduinoShieldBot.xml"
+#line 1037 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 445 "EverythingShieldBot1.ino"
 }
@@ -447,7 +447,7 @@ void Delay(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1112 "<colc-library>/ArduinoShieldBot.xml"
+#line 1113 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 454 "EverythingShieldBot1.ino"

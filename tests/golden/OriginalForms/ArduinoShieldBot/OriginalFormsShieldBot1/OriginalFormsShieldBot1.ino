@@ -83,7 +83,7 @@ template <typename ColcText0>
 void Log(const ColcText0 &text);
 int32_t report(int32_t round_, int32_t step);
 
-#line 64 "<colc-library>/ArduinoShieldBot.xml"
+#line 65 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
 // drives -- the serial output, the bridge's polls and answers -- is one
 // function that every wait point calls: driveFor's loop (every drive, Idle),
@@ -99,7 +99,7 @@ inline void colcService() {
 }
 #line 101 "OriginalFormsShieldBot1.ino"
 
-#line 80 "<colc-library>/ArduinoShieldBot.xml"
+#line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
 // millisecond at a time from the low 16 bits of micros(), like driveFor. The
 // last millisecond is not served, so that a step (tens of microseconds) never
@@ -118,7 +118,7 @@ void waitFor(int32_t ms) {
 }
 #line 120 "OriginalFormsShieldBot1.ino"
 
-#line 99 "<colc-library>/ArduinoShieldBot.xml"
+#line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -194,7 +194,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 196 "OriginalFormsShieldBot1.ino"
 
-#line 188 "<colc-library>/ArduinoShieldBot.xml"
+#line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
     // bridge's lines are copied into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
@@ -356,7 +356,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 358 "OriginalFormsShieldBot1.ino"
 
-#line 350 "<colc-library>/ArduinoShieldBot.xml"
+#line 351 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -414,7 +414,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     SerialRing serialOut;
 #line 416 "OriginalFormsShieldBot1.ino"
 
-#line 408 "<colc-library>/ArduinoShieldBot.xml"
+#line 409 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -439,14 +439,14 @@ void serialStart() {
 }
 #line 441 "OriginalFormsShieldBot1.ino"
 
-#line 931 "<colc-library>/ArduinoShieldBot.xml"
+#line 932 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
 #line 448 "OriginalFormsShieldBot1.ino"
 
-#line 938 "<colc-library>/ArduinoShieldBot.xml"
+#line 939 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -461,35 +461,35 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 952 "<colc-library>/ArduinoShieldBot.xml"
+#line 953 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 467 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 957 "<colc-library>/ArduinoShieldBot.xml"
+#line 958 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 474 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 962 "<colc-library>/ArduinoShieldBot.xml"
+#line 963 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
 #line 481 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 967 "<colc-library>/ArduinoShieldBot.xml"
+#line 968 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
 #line 488 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 978 "<colc-library>/ArduinoShieldBot.xml"
+#line 979 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 496 "OriginalFormsShieldBot1.ino"
@@ -497,7 +497,7 @@ bool Seeing() {
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 986 "<colc-library>/ArduinoShieldBot.xml"
+#line 987 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
@@ -506,56 +506,56 @@ bool SeeingBoth() {
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 994 "<colc-library>/ArduinoShieldBot.xml"
+#line 995 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
 #line 512 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 999 "<colc-library>/ArduinoShieldBot.xml"
+#line 1000 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 519 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1005 "<colc-library>/ArduinoShieldBot.xml"
+#line 1006 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 526 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1011 "<colc-library>/ArduinoShieldBot.xml"
+#line 1012 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 533 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1017 "<colc-library>/ArduinoShieldBot.xml"
+#line 1018 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 540 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1023 "<colc-library>/ArduinoShieldBot.xml"
+#line 1024 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 547 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1029 "<colc-library>/ArduinoShieldBot.xml"
+#line 1030 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 554 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1036 "<colc-library>/ArduinoShieldBot.xml"
+#line 1037 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 561 "OriginalFormsShieldBot1.ino"
 }
@@ -563,7 +563,7 @@ void Delay(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1112 "<colc-library>/ArduinoShieldBot.xml"
+#line 1113 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 570 "OriginalFormsShieldBot1.ino"

@@ -41,7 +41,7 @@ void TurnRight(int32_t degrees);
 bool zigzag(int32_t legs, int32_t legTime);
 int32_t turnFor(int32_t leg);
 
-#line 64 "<colc-library>/ArduinoShieldBot.xml"
+#line 65 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
 // drives -- the serial output, the bridge's polls and answers -- is one
 // function that every wait point calls: driveFor's loop (every drive, Idle),
@@ -57,7 +57,7 @@ inline void colcService() {
 }
 #line 59 "PatrolShieldBot1.ino"
 
-#line 99 "<colc-library>/ArduinoShieldBot.xml"
+#line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -133,14 +133,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 135 "PatrolShieldBot1.ino"
 
-#line 931 "<colc-library>/ArduinoShieldBot.xml"
+#line 932 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
 #line 142 "PatrolShieldBot1.ino"
 
-#line 938 "<colc-library>/ArduinoShieldBot.xml"
+#line 939 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -155,21 +155,21 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 952 "<colc-library>/ArduinoShieldBot.xml"
+#line 953 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 161 "PatrolShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 957 "<colc-library>/ArduinoShieldBot.xml"
+#line 958 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 168 "PatrolShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 978 "<colc-library>/ArduinoShieldBot.xml"
+#line 979 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 176 "PatrolShieldBot1.ino"
@@ -177,28 +177,28 @@ bool Seeing() {
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1005 "<colc-library>/ArduinoShieldBot.xml"
+#line 1006 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 183 "PatrolShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1011 "<colc-library>/ArduinoShieldBot.xml"
+#line 1012 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 190 "PatrolShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1017 "<colc-library>/ArduinoShieldBot.xml"
+#line 1018 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 197 "PatrolShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1023 "<colc-library>/ArduinoShieldBot.xml"
+#line 1024 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 204 "PatrolShieldBot1.ino"
 }

@@ -96,7 +96,7 @@ void Delay(int32_t time);
 void colc_team_connect();
 void colc_team_achieve_1();
 
-#line 64 "<colc-library>/ArduinoShieldBot.xml"
+#line 65 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
 // drives -- the serial output, the bridge's polls and answers -- is one
 // function that every wait point calls: driveFor's loop (every drive, Idle),
@@ -112,7 +112,7 @@ inline void colcService() {
 }
 #line 114 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 80 "<colc-library>/ArduinoShieldBot.xml"
+#line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
 // millisecond at a time from the low 16 bits of micros(), like driveFor. The
 // last millisecond is not served, so that a step (tens of microseconds) never
@@ -131,7 +131,7 @@ void waitFor(int32_t ms) {
 }
 #line 133 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 99 "<colc-library>/ArduinoShieldBot.xml"
+#line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -207,7 +207,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 209 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 175 "<colc-library>/ArduinoShieldBot.xml"
+#line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
     // interrupt (in serialRing, which has the serial line's interrupts) puts each
     // byte here, and the bridge's service steps read it. One answer line is on
@@ -220,7 +220,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
 #line 222 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 188 "<colc-library>/ArduinoShieldBot.xml"
+#line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
     // bridge's lines are copied into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
@@ -382,7 +382,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 384 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 408 "<colc-library>/ArduinoShieldBot.xml"
+#line 409 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -407,7 +407,7 @@ void serialStart() {
 }
 #line 409 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 433 "<colc-library>/ArduinoShieldBot.xml"
+#line 434 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -905,7 +905,7 @@ void serialStart() {
     }
 #line 907 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 931 "<colc-library>/ArduinoShieldBot.xml"
+#line 932 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -914,7 +914,7 @@ bool pressed(uint8_t pin) {
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1131 "<colc-library>/ArduinoShieldBot.xml"
+#line 1132 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -933,7 +933,7 @@ bool GoTo(int32_t origin, int32_t destination) {
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1160 "<colc-library>/ArduinoShieldBot.xml"
+#line 1161 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
@@ -943,7 +943,7 @@ void PickUp(int32_t item, int32_t room) {
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1179 "<colc-library>/ArduinoShieldBot.xml"
+#line 1180 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
@@ -952,14 +952,14 @@ void PutDown(int32_t item, int32_t room) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1029 "<colc-library>/ArduinoShieldBot.xml"
+#line 1030 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 958 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1059 "<colc-library>/ArduinoShieldBot.xml"
+#line 1060 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
@@ -971,7 +971,7 @@ void StartConnection() {
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1071 "<colc-library>/ArduinoShieldBot.xml"
+#line 1072 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -994,7 +994,7 @@ void Subscribe(ColcText0 topic) {
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1095 "<colc-library>/ArduinoShieldBot.xml"
+#line 1096 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
 #line 1001 "Relay_ShieldBot1ShieldBot1.ino"
@@ -1003,14 +1003,14 @@ void Publish(ColcText0 topic, ColcText1 message) {
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1104 "<colc-library>/ArduinoShieldBot.xml"
+#line 1105 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
 #line 1009 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1036 "<colc-library>/ArduinoShieldBot.xml"
+#line 1037 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 1016 "Relay_ShieldBot1ShieldBot1.ino"
 }
