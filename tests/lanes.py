@@ -28,6 +28,8 @@ LANES = {
         "sim/test_sim_examples.py", "sim/test_timing.py", "sim/test_fleet.py",
         "sim/test_fleet_cli.py", "sim/test_fleet_world.py", "sim/test_sim_cli.py",
         "sim/test_sim_planning.py", "sim/test_sim_teams.py",
+        "sim/test_handwritten_twins_bridge.py", "sim/test_bridge_texts.py",
+        "sim/test_robot_arithmetic.py",
         "raspberrypi/test_pi_fleet.py", "raspberrypi/test_pi_same_behaviour.py",
         "microbit/test_microbit_firmware.py", "microbit/test_microbit_messages.py",
         "microbit/test_microbit_sim.py",

@@ -265,11 +265,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // The lines so far are handed to the interrupt.
+    // The lines so far are handed to the interrupt (which, started on an empty
+    // ring, would send it all around).
     void serialSend() {
         cli();
         serialOutLines = serialOutTail;
-        UCSR0B |= _BV(UDRIE0);
+        if (serialOutHead != serialOutTail) {
+            UCSR0B |= _BV(UDRIE0);
+        }
         sei();
     }
 
@@ -349,9 +352,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 353 "BumpCounterShieldBot1.ino"
+#line 356 "BumpCounterShieldBot1.ino"
 
-#line 351 "<colc-library>/ArduinoShieldBot.xml"
+#line 354 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -407,9 +410,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 411 "BumpCounterShieldBot1.ino"
+#line 414 "BumpCounterShieldBot1.ino"
 
-#line 409 "<colc-library>/ArduinoShieldBot.xml"
+#line 412 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -432,94 +435,94 @@ void serialStart() {
         }
     }
 }
-#line 436 "BumpCounterShieldBot1.ino"
+#line 439 "BumpCounterShieldBot1.ino"
 
-#line 932 "<colc-library>/ArduinoShieldBot.xml"
+#line 935 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 443 "BumpCounterShieldBot1.ino"
+#line 446 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 953 "<colc-library>/ArduinoShieldBot.xml"
+#line 956 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 449 "BumpCounterShieldBot1.ino"
+#line 452 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 958 "<colc-library>/ArduinoShieldBot.xml"
+#line 961 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 456 "BumpCounterShieldBot1.ino"
+#line 459 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1006 "<colc-library>/ArduinoShieldBot.xml"
+#line 1009 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 463 "BumpCounterShieldBot1.ino"
+#line 466 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1012 "<colc-library>/ArduinoShieldBot.xml"
+#line 1015 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 470 "BumpCounterShieldBot1.ino"
+#line 473 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1018 "<colc-library>/ArduinoShieldBot.xml"
+#line 1021 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 477 "BumpCounterShieldBot1.ino"
+#line 480 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1024 "<colc-library>/ArduinoShieldBot.xml"
+#line 1027 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 484 "BumpCounterShieldBot1.ino"
+#line 487 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1030 "<colc-library>/ArduinoShieldBot.xml"
+#line 1033 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 491 "BumpCounterShieldBot1.ino"
+#line 494 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1037 "<colc-library>/ArduinoShieldBot.xml"
+#line 1040 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 498 "BumpCounterShieldBot1.ino"
+#line 501 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1044 "<colc-library>/ArduinoShieldBot.xml"
+#line 1047 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 506 "BumpCounterShieldBot1.ino"
+#line 509 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1052 "<colc-library>/ArduinoShieldBot.xml"
+#line 1055 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 514 "BumpCounterShieldBot1.ino"
+#line 517 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1113 "<colc-library>/ArduinoShieldBot.xml"
+#line 1116 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 523 "BumpCounterShieldBot1.ino"
+#line 526 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -538,7 +541,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 542 "BumpCounterShieldBot1.ino"
+#line 545 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

@@ -247,11 +247,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // The lines so far are handed to the interrupt.
+    // The lines so far are handed to the interrupt (which, started on an empty
+    // ring, would send it all around).
     void serialSend() {
         cli();
         serialOutLines = serialOutTail;
-        UCSR0B |= _BV(UDRIE0);
+        if (serialOutHead != serialOutTail) {
+            UCSR0B |= _BV(UDRIE0);
+        }
         sei();
     }
 
@@ -331,9 +334,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 335 "DeliveryShieldBot1.ino"
+#line 338 "DeliveryShieldBot1.ino"
 
-#line 351 "<colc-library>/ArduinoShieldBot.xml"
+#line 354 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -389,9 +392,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 393 "DeliveryShieldBot1.ino"
+#line 396 "DeliveryShieldBot1.ino"
 
-#line 409 "<colc-library>/ArduinoShieldBot.xml"
+#line 412 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -414,18 +417,18 @@ void serialStart() {
         }
     }
 }
-#line 418 "DeliveryShieldBot1.ino"
+#line 421 "DeliveryShieldBot1.ino"
 
-#line 932 "<colc-library>/ArduinoShieldBot.xml"
+#line 935 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 425 "DeliveryShieldBot1.ino"
+#line 428 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1132 "<colc-library>/ArduinoShieldBot.xml"
+#line 1135 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -439,42 +442,42 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 443 "DeliveryShieldBot1.ino"
+#line 446 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1161 "<colc-library>/ArduinoShieldBot.xml"
+#line 1164 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 453 "DeliveryShieldBot1.ino"
+#line 456 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1180 "<colc-library>/ArduinoShieldBot.xml"
+#line 1183 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 462 "DeliveryShieldBot1.ino"
+#line 465 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1030 "<colc-library>/ArduinoShieldBot.xml"
+#line 1033 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 469 "DeliveryShieldBot1.ino"
+#line 472 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1113 "<colc-library>/ArduinoShieldBot.xml"
+#line 1116 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 478 "DeliveryShieldBot1.ino"
+#line 481 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -517,7 +520,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 521 "DeliveryShieldBot1.ino"
+#line 524 "DeliveryShieldBot1.ino"
 }
 
 void loop() {

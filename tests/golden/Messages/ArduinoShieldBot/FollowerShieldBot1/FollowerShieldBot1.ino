@@ -294,11 +294,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // The lines so far are handed to the interrupt.
+    // The lines so far are handed to the interrupt (which, started on an empty
+    // ring, would send it all around).
     void serialSend() {
         cli();
         serialOutLines = serialOutTail;
-        UCSR0B |= _BV(UDRIE0);
+        if (serialOutHead != serialOutTail) {
+            UCSR0B |= _BV(UDRIE0);
+        }
         sei();
     }
 
@@ -378,9 +381,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 382 "FollowerShieldBot1.ino"
+#line 385 "FollowerShieldBot1.ino"
 
-#line 409 "<colc-library>/ArduinoShieldBot.xml"
+#line 412 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -403,9 +406,9 @@ void serialStart() {
         }
     }
 }
-#line 407 "FollowerShieldBot1.ino"
+#line 410 "FollowerShieldBot1.ino"
 
-#line 434 "<colc-library>/ArduinoShieldBot.xml"
+#line 437 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -901,23 +904,23 @@ void serialStart() {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 905 "FollowerShieldBot1.ino"
+#line 908 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1060 "<colc-library>/ArduinoShieldBot.xml"
+#line 1063 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 915 "FollowerShieldBot1.ino"
+#line 918 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1072 "<colc-library>/ArduinoShieldBot.xml"
+#line 1075 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -934,61 +937,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 938 "FollowerShieldBot1.ino"
+#line 941 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1096 "<colc-library>/ArduinoShieldBot.xml"
+#line 1099 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 947 "FollowerShieldBot1.ino"
+#line 950 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1105 "<colc-library>/ArduinoShieldBot.xml"
+#line 1108 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 955 "FollowerShieldBot1.ino"
+#line 958 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1006 "<colc-library>/ArduinoShieldBot.xml"
+#line 1009 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 962 "FollowerShieldBot1.ino"
+#line 965 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1024 "<colc-library>/ArduinoShieldBot.xml"
+#line 1027 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 969 "FollowerShieldBot1.ino"
+#line 972 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1037 "<colc-library>/ArduinoShieldBot.xml"
+#line 1040 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 976 "FollowerShieldBot1.ino"
+#line 979 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1044 "<colc-library>/ArduinoShieldBot.xml"
+#line 1047 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 984 "FollowerShieldBot1.ino"
+#line 987 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1052 "<colc-library>/ArduinoShieldBot.xml"
+#line 1055 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 992 "FollowerShieldBot1.ino"
+#line 995 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1003,7 +1006,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1007 "FollowerShieldBot1.ino"
+#line 1010 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

@@ -261,11 +261,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // The lines so far are handed to the interrupt.
+    // The lines so far are handed to the interrupt (which, started on an empty
+    // ring, would send it all around).
     void serialSend() {
         cli();
         serialOutLines = serialOutTail;
-        UCSR0B |= _BV(UDRIE0);
+        if (serialOutHead != serialOutTail) {
+            UCSR0B |= _BV(UDRIE0);
+        }
         sei();
     }
 
@@ -345,9 +348,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 349 "EverythingShieldBot1.ino"
+#line 352 "EverythingShieldBot1.ino"
 
-#line 351 "<colc-library>/ArduinoShieldBot.xml"
+#line 354 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -403,9 +406,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 407 "EverythingShieldBot1.ino"
+#line 410 "EverythingShieldBot1.ino"
 
-#line 409 "<colc-library>/ArduinoShieldBot.xml"
+#line 412 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -428,29 +431,29 @@ void serialStart() {
         }
     }
 }
-#line 432 "EverythingShieldBot1.ino"
+#line 435 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1030 "<colc-library>/ArduinoShieldBot.xml"
+#line 1033 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 438 "EverythingShieldBot1.ino"
+#line 441 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1037 "<colc-library>/ArduinoShieldBot.xml"
+#line 1040 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 445 "EverythingShieldBot1.ino"
+#line 448 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1113 "<colc-library>/ArduinoShieldBot.xml"
+#line 1116 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 454 "EverythingShieldBot1.ino"
+#line 457 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -465,7 +468,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 469 "EverythingShieldBot1.ino"
+#line 472 "EverythingShieldBot1.ino"
 }
 
 void loop() {

@@ -270,11 +270,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
     }
 
-    // The lines so far are handed to the interrupt.
+    // The lines so far are handed to the interrupt (which, started on an empty
+    // ring, would send it all around).
     void serialSend() {
         cli();
         serialOutLines = serialOutTail;
-        UCSR0B |= _BV(UDRIE0);
+        if (serialOutHead != serialOutTail) {
+            UCSR0B |= _BV(UDRIE0);
+        }
         sei();
     }
 
@@ -354,9 +357,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 358 "OriginalFormsShieldBot1.ino"
+#line 361 "OriginalFormsShieldBot1.ino"
 
-#line 351 "<colc-library>/ArduinoShieldBot.xml"
+#line 354 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -412,9 +415,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 416 "OriginalFormsShieldBot1.ino"
+#line 419 "OriginalFormsShieldBot1.ino"
 
-#line 409 "<colc-library>/ArduinoShieldBot.xml"
+#line 412 "<colc-library>/ArduinoShieldBot.xml"
 // The serial line costs flash and RAM, so it starts only in programs that use
 // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
 // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -437,16 +440,16 @@ void serialStart() {
         }
     }
 }
-#line 441 "OriginalFormsShieldBot1.ino"
+#line 444 "OriginalFormsShieldBot1.ino"
 
-#line 932 "<colc-library>/ArduinoShieldBot.xml"
+#line 935 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 448 "OriginalFormsShieldBot1.ino"
+#line 451 "OriginalFormsShieldBot1.ino"
 
-#line 939 "<colc-library>/ArduinoShieldBot.xml"
+#line 942 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -457,116 +460,116 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 461 "OriginalFormsShieldBot1.ino"
+#line 464 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 953 "<colc-library>/ArduinoShieldBot.xml"
+#line 956 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 467 "OriginalFormsShieldBot1.ino"
+#line 470 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 958 "<colc-library>/ArduinoShieldBot.xml"
+#line 961 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 474 "OriginalFormsShieldBot1.ino"
+#line 477 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 963 "<colc-library>/ArduinoShieldBot.xml"
+#line 966 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 481 "OriginalFormsShieldBot1.ino"
+#line 484 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 968 "<colc-library>/ArduinoShieldBot.xml"
+#line 971 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 488 "OriginalFormsShieldBot1.ino"
+#line 491 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 979 "<colc-library>/ArduinoShieldBot.xml"
+#line 982 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 496 "OriginalFormsShieldBot1.ino"
+#line 499 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 987 "<colc-library>/ArduinoShieldBot.xml"
+#line 990 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 505 "OriginalFormsShieldBot1.ino"
+#line 508 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 995 "<colc-library>/ArduinoShieldBot.xml"
+#line 998 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 512 "OriginalFormsShieldBot1.ino"
+#line 515 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 1000 "<colc-library>/ArduinoShieldBot.xml"
+#line 1003 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 519 "OriginalFormsShieldBot1.ino"
+#line 522 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1006 "<colc-library>/ArduinoShieldBot.xml"
+#line 1009 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 526 "OriginalFormsShieldBot1.ino"
+#line 529 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1012 "<colc-library>/ArduinoShieldBot.xml"
+#line 1015 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 533 "OriginalFormsShieldBot1.ino"
+#line 536 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1018 "<colc-library>/ArduinoShieldBot.xml"
+#line 1021 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 540 "OriginalFormsShieldBot1.ino"
+#line 543 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1024 "<colc-library>/ArduinoShieldBot.xml"
+#line 1027 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 547 "OriginalFormsShieldBot1.ino"
+#line 550 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1030 "<colc-library>/ArduinoShieldBot.xml"
+#line 1033 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 554 "OriginalFormsShieldBot1.ino"
+#line 557 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1037 "<colc-library>/ArduinoShieldBot.xml"
+#line 1040 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 561 "OriginalFormsShieldBot1.ino"
+#line 564 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1113 "<colc-library>/ArduinoShieldBot.xml"
+#line 1116 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 570 "OriginalFormsShieldBot1.ino"
+#line 573 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -581,7 +584,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 585 "OriginalFormsShieldBot1.ino"
+#line 588 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {
