@@ -321,22 +321,7 @@
         }
     }
 
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then.
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-        }
-    }
+    void serialDrain();             // (serialStart's helper has it)
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
@@ -409,6 +394,30 @@
   ]]></helper>
 
   <helper name="serialStart"><![CDATA[
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then. (In a program that
+    // logs, through Log's printer: its number printing is there already.)
+    void serialDrain() {
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+#ifdef COLC_FAULT_OUT
+            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
+            COLC_FAULT_OUT.print(serialDropped);
+            COLC_FAULT_OUT.print(F(" bytes\r\n"));
+#else
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(digits + at);
+            serialPutText(F(" bytes\r\n"));
+#endif
+        }
+    }
+
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).

@@ -325,22 +325,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then.
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-        }
-    }
+    void serialDrain();             // (serialStart's helper has it)
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
@@ -352,9 +337,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 356 "BumpCounterShieldBot1.ino"
+#line 341 "BumpCounterShieldBot1.ino"
 
-#line 354 "<colc-library>/ArduinoShieldBot.xml"
+#line 339 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -410,119 +395,143 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 414 "BumpCounterShieldBot1.ino"
+#line 399 "BumpCounterShieldBot1.ino"
 
-#line 412 "<colc-library>/ArduinoShieldBot.xml"
-// The serial line costs flash and RAM, so it starts only in programs that use
-// it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
-// the Arduino core's Serial.begin() computes it, double speed where it can).
-void serialStart() {
-    static bool started = false;
-    if (!started) {
-        started = true;
-        serialRingPlace();
-        uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
-        bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
-        if (!doubled) {
-            divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
-        }
-        UCSR0A = doubled ? _BV(U2X0) : 0;
-        UBRR0 = divisor;
-        UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
-        UCSR0B |= _BV(TXEN0);
-        if (!colcServiceStep) {
-            colcServiceStep = serialDrain;
+#line 397 "<colc-library>/ArduinoShieldBot.xml"
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then. (In a program that
+    // logs, through Log's printer: its number printing is there already.)
+    void serialDrain() {
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+#ifdef COLC_FAULT_OUT
+            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
+            COLC_FAULT_OUT.print(serialDropped);
+            COLC_FAULT_OUT.print(F(" bytes\r\n"));
+#else
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(digits + at);
+            serialPutText(F(" bytes\r\n"));
+#endif
         }
     }
-}
-#line 439 "BumpCounterShieldBot1.ino"
 
-#line 935 "<colc-library>/ArduinoShieldBot.xml"
+    // The serial line costs flash and RAM, so it starts only in programs that use
+    // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
+    // the Arduino core's Serial.begin() computes it, double speed where it can).
+    void serialStart() {
+        static bool started = false;
+        if (!started) {
+            started = true;
+            serialRingPlace();
+            uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
+            bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
+            if (!doubled) {
+                divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
+            }
+            UCSR0A = doubled ? _BV(U2X0) : 0;
+            UBRR0 = divisor;
+            UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+            UCSR0B |= _BV(TXEN0);
+            if (!colcServiceStep) {
+                colcServiceStep = serialDrain;
+            }
+        }
+    }
+#line 448 "BumpCounterShieldBot1.ino"
+
+#line 944 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 446 "BumpCounterShieldBot1.ino"
+#line 455 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 956 "<colc-library>/ArduinoShieldBot.xml"
+#line 965 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 452 "BumpCounterShieldBot1.ino"
+#line 461 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 961 "<colc-library>/ArduinoShieldBot.xml"
+#line 970 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 459 "BumpCounterShieldBot1.ino"
+#line 468 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1009 "<colc-library>/ArduinoShieldBot.xml"
+#line 1018 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 466 "BumpCounterShieldBot1.ino"
+#line 475 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1015 "<colc-library>/ArduinoShieldBot.xml"
+#line 1024 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 473 "BumpCounterShieldBot1.ino"
+#line 482 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1021 "<colc-library>/ArduinoShieldBot.xml"
+#line 1030 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 480 "BumpCounterShieldBot1.ino"
+#line 489 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1027 "<colc-library>/ArduinoShieldBot.xml"
+#line 1036 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 487 "BumpCounterShieldBot1.ino"
+#line 496 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1033 "<colc-library>/ArduinoShieldBot.xml"
+#line 1042 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 494 "BumpCounterShieldBot1.ino"
+#line 503 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1040 "<colc-library>/ArduinoShieldBot.xml"
+#line 1049 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 501 "BumpCounterShieldBot1.ino"
+#line 510 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1047 "<colc-library>/ArduinoShieldBot.xml"
+#line 1056 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 509 "BumpCounterShieldBot1.ino"
+#line 518 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1055 "<colc-library>/ArduinoShieldBot.xml"
+#line 1064 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 517 "BumpCounterShieldBot1.ino"
+#line 526 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1116 "<colc-library>/ArduinoShieldBot.xml"
+#line 1125 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 526 "BumpCounterShieldBot1.ino"
+#line 535 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -541,7 +550,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 545 "BumpCounterShieldBot1.ino"
+#line 554 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

@@ -307,22 +307,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then.
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-        }
-    }
+    void serialDrain();             // (serialStart's helper has it)
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
@@ -334,9 +319,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 338 "DeliveryShieldBot1.ino"
+#line 323 "DeliveryShieldBot1.ino"
 
-#line 354 "<colc-library>/ArduinoShieldBot.xml"
+#line 339 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -392,43 +377,67 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 396 "DeliveryShieldBot1.ino"
+#line 381 "DeliveryShieldBot1.ino"
 
-#line 412 "<colc-library>/ArduinoShieldBot.xml"
-// The serial line costs flash and RAM, so it starts only in programs that use
-// it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
-// the Arduino core's Serial.begin() computes it, double speed where it can).
-void serialStart() {
-    static bool started = false;
-    if (!started) {
-        started = true;
-        serialRingPlace();
-        uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
-        bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
-        if (!doubled) {
-            divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
-        }
-        UCSR0A = doubled ? _BV(U2X0) : 0;
-        UBRR0 = divisor;
-        UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
-        UCSR0B |= _BV(TXEN0);
-        if (!colcServiceStep) {
-            colcServiceStep = serialDrain;
+#line 397 "<colc-library>/ArduinoShieldBot.xml"
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then. (In a program that
+    // logs, through Log's printer: its number printing is there already.)
+    void serialDrain() {
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+#ifdef COLC_FAULT_OUT
+            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
+            COLC_FAULT_OUT.print(serialDropped);
+            COLC_FAULT_OUT.print(F(" bytes\r\n"));
+#else
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(digits + at);
+            serialPutText(F(" bytes\r\n"));
+#endif
         }
     }
-}
-#line 421 "DeliveryShieldBot1.ino"
 
-#line 935 "<colc-library>/ArduinoShieldBot.xml"
+    // The serial line costs flash and RAM, so it starts only in programs that use
+    // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
+    // the Arduino core's Serial.begin() computes it, double speed where it can).
+    void serialStart() {
+        static bool started = false;
+        if (!started) {
+            started = true;
+            serialRingPlace();
+            uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
+            bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
+            if (!doubled) {
+                divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
+            }
+            UCSR0A = doubled ? _BV(U2X0) : 0;
+            UBRR0 = divisor;
+            UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+            UCSR0B |= _BV(TXEN0);
+            if (!colcServiceStep) {
+                colcServiceStep = serialDrain;
+            }
+        }
+    }
+#line 430 "DeliveryShieldBot1.ino"
+
+#line 944 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 428 "DeliveryShieldBot1.ino"
+#line 437 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1135 "<colc-library>/ArduinoShieldBot.xml"
+#line 1144 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -442,42 +451,42 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 446 "DeliveryShieldBot1.ino"
+#line 455 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1164 "<colc-library>/ArduinoShieldBot.xml"
+#line 1173 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 456 "DeliveryShieldBot1.ino"
+#line 465 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1183 "<colc-library>/ArduinoShieldBot.xml"
+#line 1192 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 465 "DeliveryShieldBot1.ino"
+#line 474 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1033 "<colc-library>/ArduinoShieldBot.xml"
+#line 1042 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 472 "DeliveryShieldBot1.ino"
+#line 481 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1116 "<colc-library>/ArduinoShieldBot.xml"
+#line 1125 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 481 "DeliveryShieldBot1.ino"
+#line 490 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -520,7 +529,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 524 "DeliveryShieldBot1.ino"
+#line 533 "DeliveryShieldBot1.ino"
 }
 
 void loop() {

@@ -354,22 +354,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then.
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-        }
-    }
+    void serialDrain();             // (serialStart's helper has it)
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
@@ -381,34 +366,58 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 385 "FollowerShieldBot1.ino"
+#line 370 "FollowerShieldBot1.ino"
 
-#line 412 "<colc-library>/ArduinoShieldBot.xml"
-// The serial line costs flash and RAM, so it starts only in programs that use
-// it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
-// the Arduino core's Serial.begin() computes it, double speed where it can).
-void serialStart() {
-    static bool started = false;
-    if (!started) {
-        started = true;
-        serialRingPlace();
-        uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
-        bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
-        if (!doubled) {
-            divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
-        }
-        UCSR0A = doubled ? _BV(U2X0) : 0;
-        UBRR0 = divisor;
-        UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
-        UCSR0B |= _BV(TXEN0);
-        if (!colcServiceStep) {
-            colcServiceStep = serialDrain;
+#line 397 "<colc-library>/ArduinoShieldBot.xml"
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then. (In a program that
+    // logs, through Log's printer: its number printing is there already.)
+    void serialDrain() {
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+#ifdef COLC_FAULT_OUT
+            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
+            COLC_FAULT_OUT.print(serialDropped);
+            COLC_FAULT_OUT.print(F(" bytes\r\n"));
+#else
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(digits + at);
+            serialPutText(F(" bytes\r\n"));
+#endif
         }
     }
-}
-#line 410 "FollowerShieldBot1.ino"
 
-#line 437 "<colc-library>/ArduinoShieldBot.xml"
+    // The serial line costs flash and RAM, so it starts only in programs that use
+    // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
+    // the Arduino core's Serial.begin() computes it, double speed where it can).
+    void serialStart() {
+        static bool started = false;
+        if (!started) {
+            started = true;
+            serialRingPlace();
+            uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
+            bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
+            if (!doubled) {
+                divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
+            }
+            UCSR0A = doubled ? _BV(U2X0) : 0;
+            UBRR0 = divisor;
+            UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+            UCSR0B |= _BV(TXEN0);
+            if (!colcServiceStep) {
+                colcServiceStep = serialDrain;
+            }
+        }
+    }
+#line 419 "FollowerShieldBot1.ino"
+
+#line 446 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -904,23 +913,23 @@ void serialStart() {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 908 "FollowerShieldBot1.ino"
+#line 917 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1063 "<colc-library>/ArduinoShieldBot.xml"
+#line 1072 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 918 "FollowerShieldBot1.ino"
+#line 927 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1075 "<colc-library>/ArduinoShieldBot.xml"
+#line 1084 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -937,61 +946,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 941 "FollowerShieldBot1.ino"
+#line 950 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1099 "<colc-library>/ArduinoShieldBot.xml"
+#line 1108 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 950 "FollowerShieldBot1.ino"
+#line 959 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1108 "<colc-library>/ArduinoShieldBot.xml"
+#line 1117 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 958 "FollowerShieldBot1.ino"
+#line 967 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1009 "<colc-library>/ArduinoShieldBot.xml"
+#line 1018 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 965 "FollowerShieldBot1.ino"
+#line 974 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1027 "<colc-library>/ArduinoShieldBot.xml"
+#line 1036 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 972 "FollowerShieldBot1.ino"
+#line 981 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1040 "<colc-library>/ArduinoShieldBot.xml"
+#line 1049 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 979 "FollowerShieldBot1.ino"
+#line 988 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1047 "<colc-library>/ArduinoShieldBot.xml"
+#line 1056 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 987 "FollowerShieldBot1.ino"
+#line 996 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1055 "<colc-library>/ArduinoShieldBot.xml"
+#line 1064 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 995 "FollowerShieldBot1.ino"
+#line 1004 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1006,7 +1015,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1010 "FollowerShieldBot1.ino"
+#line 1019 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

@@ -321,22 +321,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then.
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-        }
-    }
+    void serialDrain();             // (serialStart's helper has it)
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
@@ -348,9 +333,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 352 "EverythingShieldBot1.ino"
+#line 337 "EverythingShieldBot1.ino"
 
-#line 354 "<colc-library>/ArduinoShieldBot.xml"
+#line 339 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
@@ -406,54 +391,78 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 410 "EverythingShieldBot1.ino"
+#line 395 "EverythingShieldBot1.ino"
 
-#line 412 "<colc-library>/ArduinoShieldBot.xml"
-// The serial line costs flash and RAM, so it starts only in programs that use
-// it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
-// the Arduino core's Serial.begin() computes it, double speed where it can).
-void serialStart() {
-    static bool started = false;
-    if (!started) {
-        started = true;
-        serialRingPlace();
-        uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
-        bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
-        if (!doubled) {
-            divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
-        }
-        UCSR0A = doubled ? _BV(U2X0) : 0;
-        UBRR0 = divisor;
-        UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
-        UCSR0B |= _BV(TXEN0);
-        if (!colcServiceStep) {
-            colcServiceStep = serialDrain;
+#line 397 "<colc-library>/ArduinoShieldBot.xml"
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then. (In a program that
+    // logs, through Log's printer: its number printing is there already.)
+    void serialDrain() {
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+#ifdef COLC_FAULT_OUT
+            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
+            COLC_FAULT_OUT.print(serialDropped);
+            COLC_FAULT_OUT.print(F(" bytes\r\n"));
+#else
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(digits + at);
+            serialPutText(F(" bytes\r\n"));
+#endif
         }
     }
-}
-#line 435 "EverythingShieldBot1.ino"
+
+    // The serial line costs flash and RAM, so it starts only in programs that use
+    // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
+    // the Arduino core's Serial.begin() computes it, double speed where it can).
+    void serialStart() {
+        static bool started = false;
+        if (!started) {
+            started = true;
+            serialRingPlace();
+            uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
+            bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
+            if (!doubled) {
+                divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
+            }
+            UCSR0A = doubled ? _BV(U2X0) : 0;
+            UBRR0 = divisor;
+            UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+            UCSR0B |= _BV(TXEN0);
+            if (!colcServiceStep) {
+                colcServiceStep = serialDrain;
+            }
+        }
+    }
+#line 444 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1033 "<colc-library>/ArduinoShieldBot.xml"
+#line 1042 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 441 "EverythingShieldBot1.ino"
+#line 450 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1040 "<colc-library>/ArduinoShieldBot.xml"
+#line 1049 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 448 "EverythingShieldBot1.ino"
+#line 457 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1116 "<colc-library>/ArduinoShieldBot.xml"
+#line 1125 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 457 "EverythingShieldBot1.ino"
+#line 466 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -468,7 +477,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 472 "EverythingShieldBot1.ino"
+#line 481 "EverythingShieldBot1.ino"
 }
 
 void loop() {
