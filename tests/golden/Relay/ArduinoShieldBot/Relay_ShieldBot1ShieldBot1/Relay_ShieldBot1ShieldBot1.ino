@@ -7,6 +7,40 @@
 #pragma GCC optimize ("wrapv")
 #endif
 
+// A string argument made of pieces (literals in flash, numbers, strings), printed
+// piece by piece: building an Arduino String would need the heap. A metamethod that
+// only prints its string parameter takes the pieces (a ColcJoin of them, or one
+// alone) and prints them with colcPrint/colcPrintln, each with the output's own
+// print(), so no virtual call stands between them. The pieces live until the call
+// they are passed to returns.
+template <typename A, typename B>
+struct ColcJoin {
+    const A &a;
+    const B &b;
+};
+
+template <typename A, typename B>
+ColcJoin<A, B> colcJoin(const A &a, const B &b) {
+    return ColcJoin<A, B>{a, b};
+}
+
+template <typename Out, typename A>
+size_t colcPrint(Out &out, const A &piece) {
+    return out.print(piece);
+}
+
+template <typename Out, typename A, typename B>
+size_t colcPrint(Out &out, const ColcJoin<A, B> &text) {
+    size_t printed = colcPrint(out, text.a);       // (the order of + is C++'s choice)
+    return printed + colcPrint(out, text.b);
+}
+
+template <typename Out, typename A>
+size_t colcPrintln(Out &out, const A &text) {
+    size_t printed = colcPrint(out, text);
+    return printed + out.println();
+}
+
 // A string argument as C text (backends/cpp/texts.py): a literal's characters stay
 // in flash (F("...")), a computed string's are read from RAM; a metamethod that
 // takes C text reads it only through these, so both work and no String is built.
@@ -74,17 +108,16 @@ const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
 
 // What the script passes to its metamethods, for the robot's tables (backends/cpp/texts.py)
-#define COLC_LIST_Publish_message "g1handover1\000"
 #define COLC_LIST_Publish_topic "colc/relay/ev3_1\000"
-#define COLC_LIST_ReceivedMessage_message "g1handover1ok\000"
 #define COLC_LIST_Subscribe_topic "colc/relay/shieldbot1\000"
-#define COLC_TEXTS_ReceivedMessage_message 1
 #define COLC_TEXTS_Subscribe_topic 1
 
 bool GoTo(int32_t origin, int32_t destination);
 void PickUp(int32_t item, int32_t room);
 void PutDown(int32_t item, int32_t room);
 void Idle(int32_t time);
+template <typename ColcText0>
+void Log(const ColcText0 &text);
 void StartConnection();
 template <typename ColcText0>
 void Subscribe(ColcText0 topic);
@@ -94,7 +127,11 @@ template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message);
 void Delay(int32_t time);
 void colc_team_connect();
+void colc_team_serve();
 void colc_team_achieve_1();
+void colc_team_finish_1();
+void colc_team_fail_1(String colc_team_step);
+void colc_team_stop_1();
 
 #line 65 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
@@ -110,7 +147,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 114 "Relay_ShieldBot1ShieldBot1.ino"
+#line 151 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -129,7 +166,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 133 "Relay_ShieldBot1ShieldBot1.ino"
+#line 170 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -205,7 +242,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 209 "Relay_ShieldBot1ShieldBot1.ino"
+#line 246 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -218,7 +255,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 222 "Relay_ShieldBot1ShieldBot1.ino"
+#line 259 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -368,7 +405,65 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 372 "Relay_ShieldBot1ShieldBot1.ino"
+#line 409 "Relay_ShieldBot1ShieldBot1.ino"
+
+#line 339 "<colc-library>/ArduinoShieldBot.xml"
+    // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+    // one after the other (no String is built, backends/cpp/printable.py), and a
+    // line goes into the ring whole or not at all: when a byte does not fit, the
+    // bytes of its line so far are taken back (the interrupt sends only whole
+    // lines, so they are all still there) and the rest of the line is skipped.
+    // A fault prints its report with it too (COLC_FAULT_OUT).
+#define COLC_FAULT_OUT serialOut
+    class SerialRing : public Print {
+    public:
+        using Print::write;
+        size_t write(uint8_t c) {
+            if (skipping) {
+                serialDropped++;
+                skipping = c != '\n';
+            } else if (serialAdd(c)) {
+                length = c == '\n' ? 0 : length + 1;
+            } else {
+                serialTakeBack(length);
+                serialDropped += length + 1;
+                length = 0;
+                skipping = c != '\n';
+            }
+            return 1;
+        }
+        // A number's digits, a string: when they fit, one check for the room and
+        // one copy (printing costs the program the copying only).
+        size_t write(const uint8_t *bytes, size_t size) {
+            if (skipping || !serialOutSize || !serialRoom(size)) {
+                for (size_t i = 0; i < size; i++) {
+                    SerialRing::write(bytes[i]);
+                }
+                return size;
+            }
+            bool line = false;
+            for (size_t i = 0; i < size; i++) {
+                serialOutRing[serialOutTail] = bytes[i];
+                if (++serialOutTail == serialOutSize) {
+                    serialOutTail = 0;
+                }
+                line |= bytes[i] == '\n';
+                length = bytes[i] == '\n' ? 0 : length + 1;
+            }
+            if (line) {
+                serialSend();
+            }
+            return size;
+        }
+        void flush() {
+            serialFlush();
+        }
+    private:
+        uint16_t length = 0;        // bytes of the line under way
+        bool skipping = false;      // the rest of a line that did not fit
+    };
+    SerialRing serialOut;
+#line 467 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 397 "<colc-library>/ArduinoShieldBot.xml"
     // The service's step: once after a loss, at the first wait point with room,
@@ -417,7 +512,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             }
         }
     }
-#line 421 "Relay_ShieldBot1ShieldBot1.ino"
+#line 516 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 446 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -915,14 +1010,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 919 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1014 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 944 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 926 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1021 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
@@ -940,7 +1035,7 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 944 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1039 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
@@ -950,7 +1045,7 @@ void PickUp(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 954 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1049 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
@@ -959,14 +1054,23 @@ void PutDown(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 963 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1058 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 1042 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 970 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1065 "Relay_ShieldBot1ShieldBot1.ino"
+}
+
+// Send a line of text over the USB serial port (SERIAL_BAUD baud).
+template <typename ColcText0>
+void Log(const ColcText0 &text) {
+#line 1125 "<colc-library>/ArduinoShieldBot.xml"
+    serialStart();
+    colcPrintln(serialOut, text);
+#line 1074 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
@@ -977,7 +1081,7 @@ void StartConnection() {
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 981 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1085 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
@@ -1000,7 +1104,7 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1004 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1108 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
@@ -1009,7 +1113,7 @@ void Publish(ColcText0 topic, ColcText1 message) {
 #line 1108 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1013 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1117 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
@@ -1017,18 +1121,24 @@ template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
 #line 1117 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1021 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1125 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
 #line 1049 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1028 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1132 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
 int32_t errands = 0;
+int32_t colc_team_tick = 0;
+int32_t colc_team_round_1 = 0;
+bool colc_team_failed_1 = false;
+String colc_team_failed_by_1 = "";
+int32_t colc_team_sent_1_1 = 0;
+int32_t colc_team_told_1_EV3_1 = 0;
 
 void setup() {
 #line 42 "<colc-library>/ArduinoShieldBot.xml"
@@ -1042,11 +1152,12 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1046 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1156 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
 void loop() {
+    colc_team_serve();
     if (errands == 0) {
         colc_team_achieve_1();
         errands++;
@@ -1059,13 +1170,82 @@ void colc_team_connect() {
     Subscribe(F("colc/relay/shieldbot1"));
 }
 
-void colc_team_achieve_1() {
-    PickUp(3, 0);
-    GoTo(0, 1);
-    PutDown(3, 1);
-    while (!ReceivedMessage(F("g1handover1ok"))) {
-        Publish(F("colc/relay/ev3_1"), F("g1handover1"));
-        Delay(200);
-        StartConnection();
+void colc_team_serve() {
+    StartConnection();
+    colc_team_tick += 1;
+    bool colc_team_again = colc_team_tick >= 10;
+    if (colc_team_again) {
+        colc_team_tick = 0;
     }
+    while (ReceivedMessage((String("g1handover1#") + colc_team_round_1 + "ok").c_str())) {
+        colc_team_sent_1_1 = 2;
+    }
+    if (colc_team_again && colc_team_sent_1_1 == 1) {
+        Publish(F("colc/relay/ev3_1"), (String("g1handover1#") + colc_team_round_1).c_str());
+    }
+    while (ReceivedMessage((String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1).c_str())) {
+        colc_team_failed_1 = true;
+        colc_team_failed_by_1 = "EV3_1";
+        Publish(F("colc/relay/ev3_1"), (String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1 + "ok").c_str());
+    }
+    while (ReceivedMessage((String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1)).c_str())) {
+        Publish(F("colc/relay/ev3_1"), (String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1) + "ok").c_str());
+    }
+    while (ReceivedMessage((String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1 + "ok").c_str())) {
+        colc_team_told_1_EV3_1 = 2;
+    }
+    if (colc_team_again && colc_team_told_1_EV3_1 == 1) {
+        Publish(F("colc/relay/ev3_1"), (String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1).c_str());
+    }
+}
+
+void colc_team_achieve_1() {
+    colc_team_round_1 += 1;
+    colc_team_failed_1 = false;
+    colc_team_sent_1_1 = 0;
+    colc_team_told_1_EV3_1 = 0;
+    colc_team_serve();
+    if (colc_team_failed_1) {
+        colc_team_stop_1();
+        return;
+    }
+    PickUp(3, 0);
+    colc_team_serve();
+    if (colc_team_failed_1) {
+        colc_team_stop_1();
+        return;
+    }
+    if (!GoTo(0, 1)) {
+        colc_team_fail_1("GoTo(hall, kitchen)");
+        return;
+    }
+    colc_team_serve();
+    if (colc_team_failed_1) {
+        colc_team_stop_1();
+        return;
+    }
+    PutDown(3, 1);
+    colc_team_sent_1_1 = 1;
+    Publish(F("colc/relay/ev3_1"), (String("g1handover1#") + colc_team_round_1).c_str());
+    colc_team_finish_1();
+}
+
+void colc_team_finish_1() {
+    while (colc_team_sent_1_1 == 1 || colc_team_told_1_EV3_1 == 1) {
+        Delay(20);
+        colc_team_serve();
+    }
+}
+
+void colc_team_fail_1(String colc_team_step) {
+    colc_team_failed_1 = true;
+    Log(colcJoin(F("colc team: "), colcJoin(colc_team_step, F(" failed; goal 1 given up, telling EV3_1"))));
+    colc_team_told_1_EV3_1 = 1;
+    Publish(F("colc/relay/ev3_1"), (String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1).c_str());
+    colc_team_finish_1();
+}
+
+void colc_team_stop_1() {
+    Log(colcJoin(F("colc team: "), colcJoin(colc_team_failed_by_1, F(" failed a step; goal 1 stopped"))));
+    colc_team_finish_1();
 }
