@@ -1,13 +1,16 @@
-// examples/Relay.commonlang's part for the Shield-Bot (the team plan colc makes for
-// it: Relay_ShieldBot1) written by hand, as the size reference of its generated
+// examples/Relay.commonlang's part for the Shield-Bot (the team program colc makes
+// for it: Relay_ShieldBot1) written by hand, as the size reference of its generated
 // sketch: pick the cup up in the hall (LED on, 200 ms), drive to the kitchen (a
-// second forward, backing off 280 ms if a whisker touches on the way), put the cup
-// down (LED off, 200 ms), then tell the EV3 "g1handover1" every 200 ms until it
-// answers "g1handover1ok"; stand still from then on. Messages come and go through
-// `colc bridge` on the serial line, in its protocol (docs/mqtt.md, "Line protocol"):
-// the board polls every 20 ms while the bridge answers, also while it drives, and
-// never waits for an answer. Every movement lasts exactly its time, as the script's
-// do (docs/language.md#time).
+// second forward in 20 ms legs, backing off 280 ms if a whisker touches on the way),
+// put the cup down (LED off, 200 ms), and hand it over to the EV3 with the team's
+// protocol: "g1handover1#R" (R the goal's round) until the EV3 answers
+// "g1handover1#Rok", sent again every tenth look; a failure on either side is told
+// ("g1fail:FROM:TO#R") and acknowledged ("...ok") the same way, and a failed step is
+// logged. Look for messages at every step and every 20 ms while waiting; stand still
+// from then on. Messages come and go through `colc bridge` on the serial line, in its
+// protocol (docs/mqtt.md, "Line protocol"): the board polls every 20 ms while the
+// bridge answers, also while it drives, and never waits for an answer. Every
+// movement lasts exactly its time, as the script's do (docs/language.md#time).
 
 const uint8_t LEFT_SERVO = 13;
 const uint8_t RIGHT_SERVO = 12;
@@ -27,14 +30,19 @@ const uint8_t POLL_BYTES = 37;      // the longest poll line
 const char TOPIC[] PROGMEM = "colc/relay/shieldbot1";
 const char EV3_TOPIC[] PROGMEM = "colc/relay/ev3_1";
 
-// What the queue holds: the answer this robot waits for, and any other payload
-// (which keeps its place: when the queue is full the oldest message goes).
-enum Payload : uint8_t { OTHER, HANDED_OVER };
+// What the queue holds: the team's messages for this robot, each with its round,
+// and any other payload as OTHER (which keeps its place: when the queue is full the
+// oldest message goes).
+enum Payload : uint8_t { OTHER, HANDED_OVER, EV3_FAILED, FAILURE_HEARD };
+struct Message {
+  Payload what;
+  int32_t round;
+};
 
 char line[LINE_LIMIT + 1];
 uint8_t lineLength;
 bool inLine, overflow;
-uint8_t queue[QUEUE_LIMIT];
+Message queue[QUEUE_LIMIT];
 uint8_t queued;
 bool subscribed, up, answering, waiting, more;
 uint8_t missed;
@@ -93,6 +101,24 @@ void end() {
     Serial.write(pgm_read_byte(hex + ((crc >> shift) & 15)));
   }
   Serial.write('\n');
+}
+
+// A team message to the EV3: PREFIX then the round, "ok" for an answer.
+void tell(const char *prefix, int32_t round, bool ok) {
+  begin(PSTR("pub"));
+  put(' ');
+  putFlash(EV3_TOPIC);
+  put(' ');
+  putFlash(prefix);
+  char digits[12];
+  ltoa(round, digits, 10);
+  for (char *d = digits; *d; d++) {
+    put(*d);
+  }
+  if (ok) {
+    putFlash(PSTR("ok"));
+  }
+  end();
 }
 
 // (the topics and payloads of this robot have nothing to escape)
@@ -170,14 +196,46 @@ bool unescape(char *text) {
   return true;
 }
 
+// A team message: PREFIX#ROUND, then "ok" for an answer.
+Message parse(const char *payload) {
+  static const char HANDOVER[] PROGMEM = "g1handover1#";
+  static const char FROM_EV3[] PROGMEM = "g1fail:EV3_1:ShieldBot1#";
+  static const char TO_EV3[] PROGMEM = "g1fail:ShieldBot1:EV3_1#";
+  const char *const prefixes[] = {HANDOVER, FROM_EV3, TO_EV3};
+  const Payload kinds[] = {HANDED_OVER, EV3_FAILED, FAILURE_HEARD};
+  for (uint8_t i = 0; i < 3; i++) {
+    size_t length = strlen_P(prefixes[i]);
+    if (strncmp_P(payload, prefixes[i], length) != 0) {
+      continue;
+    }
+    const char *at = payload + length;
+    bool negative = *at == '-';
+    at += negative;
+    if (*at < '0' || *at > '9') {
+      break;
+    }
+    int32_t round = 0;
+    while (*at >= '0' && *at <= '9') {
+      round = round * 10 + (*at++ - '0');
+    }
+    bool ok = strcmp_P(at, PSTR("ok")) == 0;
+    // the answers this robot waits for end in "ok", the EV3's failure does not
+    if ((kinds[i] == EV3_FAILED) == ok || (!ok && *at)) {
+      break;
+    }
+    return {kinds[i], negative ? -round : round};
+  }
+  return {OTHER, 0};
+}
+
 void enqueue(const char *payload) {
   if (strlen(payload) > PAYLOAD_LIMIT) {
     return;
   }
   if (queued == QUEUE_LIMIT) {
-    memmove(queue, queue + 1, --queued);
+    memmove(queue, queue + 1, --queued * sizeof queue[0]);
   }
-  queue[queued++] = strcmp_P(payload, PSTR("g1handover1ok")) == 0 ? HANDED_OVER : OTHER;
+  queue[queued++] = parse(payload);
 }
 
 // The decimal number at `at`, which is left after its digits.
@@ -278,10 +336,10 @@ void service(bool inWait) {
   }
 }
 
-bool received(Payload payload) {
+bool received(Payload what, int32_t round) {
   for (uint8_t i = 0; i < queued; i++) {
-    if (queue[i] == payload) {
-      memmove(queue + i, queue + i + 1, --queued - i);
+    if (queue[i].what == what && queue[i].round == round) {
+      memmove(queue + i, queue + i + 1, (--queued - i) * sizeof queue[0]);
       return true;
     }
   }
@@ -352,7 +410,86 @@ bool goTo() {
   return true;
 }
 
-bool handedOver;
+const char HANDOVER[] PROGMEM = "g1handover1#";
+const char FROM_EV3[] PROGMEM = "g1fail:EV3_1:ShieldBot1#";
+const char TO_EV3[] PROGMEM = "g1fail:ShieldBot1:EV3_1#";
+
+bool done;                        // the errand is run once
+uint8_t tick;                     // looks since the last repeat
+int32_t goalRound;
+bool failed, ev3Failed;
+uint8_t handing, telling;         // 0 not yet, 1 sent and waiting, 2 answered
+
+// A look at the team's messages: answers, the EV3's failure, and every tenth look
+// a repeat of what is not answered yet.
+void serve() {
+  service(false);
+  bool again = ++tick >= 10;
+  if (again) {
+    tick = 0;
+  }
+  while (received(HANDED_OVER, goalRound)) {
+    handing = 2;
+  }
+  if (again && handing == 1) {
+    tell(HANDOVER, goalRound, false);
+  }
+  while (received(EV3_FAILED, goalRound)) {
+    failed = ev3Failed = true;
+    tell(FROM_EV3, goalRound, true);
+  }
+  while (received(EV3_FAILED, goalRound - 1)) {
+    tell(FROM_EV3, goalRound - 1, true);
+  }
+  while (received(FAILURE_HEARD, goalRound)) {
+    telling = 2;
+  }
+  if (again && telling == 1) {
+    tell(TO_EV3, goalRound, false);
+  }
+}
+
+void finish() {
+  while (handing == 1 || telling == 1) {
+    wait(20);
+    serve();
+  }
+}
+
+void errand() {
+  goalRound++;
+  failed = false;
+  handing = telling = 0;
+  serve();
+  if (!failed) {
+    digitalWrite(LED, HIGH);          // the cup picked up in the hall
+    drive(1500, 1500, 200);
+    serve();
+  }
+  if (!failed) {
+    if (!goTo()) {                    // to the kitchen
+      failed = true;
+      Serial.println(F("colc team: GoTo(hall, kitchen) failed; goal 1 given up, telling EV3_1"));
+      telling = 1;
+      tell(TO_EV3, goalRound, false);
+      finish();
+      return;
+    }
+    serve();
+  }
+  if (failed) {
+    Serial.print(F("colc team: "));
+    Serial.print(ev3Failed ? F("EV3_1") : F(""));
+    Serial.println(F(" failed a step; goal 1 stopped"));
+    finish();
+    return;
+  }
+  digitalWrite(LED, LOW);             // the cup put down
+  drive(1500, 1500, 200);
+  handing = 1;
+  tell(HANDOVER, goalRound, false);
+  finish();
+}
 
 void setup() {
   pinMode(LEFT_WHISKER, INPUT);
@@ -366,18 +503,10 @@ void setup() {
 }
 
 void loop() {
-  if (!handedOver) {
-    digitalWrite(LED, HIGH);          // the cup picked up in the hall
-    drive(1500, 1500, 200);
-    goTo();                           // to the kitchen
-    digitalWrite(LED, LOW);           // the cup put down
-    drive(1500, 1500, 200);
-    while (!received(HANDED_OVER)) {
-      send(PSTR("pub"), EV3_TOPIC, PSTR("g1handover1"));
-      wait(200);
-      service(false);
-    }
-    handedOver = true;
+  serve();
+  if (!done) {
+    errand();
+    done = true;
   }
   drive(1500, 1500, 1000);
 }
