@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from commonlang.backends.cpp import goal_runtime
 from commonlang.backends.cpp.printable import printing_body
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
@@ -49,6 +50,8 @@ class CppWriter(Writer):
         # metamethod -> indexes of the String parameters it takes by const reference
         # (a traced build's printable parameters: only printed, never changed)
         self.by_reference = {}
+        # the goal tables and search come with the first goal member written
+        self.goal_runtime_written = False
 
     def control_escape(self, code):
         return f"\\{code:03o}"   # octal: never swallows the next character
@@ -276,6 +279,9 @@ class CppWriter(Writer):
                 "(docs/language.md#loop-and-setup)"]
 
     def function(self, fn: ir.Function) -> str:
+        if isinstance(fn, ir.GoalRuntime):
+            first, self.goal_runtime_written = not self.goal_runtime_written, True
+            return goal_runtime.function_text(fn, first, self.trace)
         lines = [f"{self.signature(fn.name, fn.return_type, fn.params)} {{"]
         lines.extend(self.block(fn.body, 1))
         lines.append("}")
