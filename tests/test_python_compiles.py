@@ -82,7 +82,10 @@ def test_a_generated_program_that_does_not_parse_is_reported_as_colc_s_bug():
     from commonlang.backends.python.backend import PythonBackend
     from commonlang.targets import load
 
-    target = load("python_ev3")
-    assert PythonBackend().program_problem("def f():\n    return f'{1}'\n", target) == \
-        (2, "Format strings are only supported in Python 3.6 and greater")
-    assert PythonBackend().program_problem("def f():\n    return 1\n", target) is None
+    target, backend = load("python_ev3"), PythonBackend()
+    program = "def f():\n    return 1\n\n\ndef g(:\n    pass\n"
+    assert backend.program_problem(program, target) == (5, "invalid syntax")
+    assert backend.program_problem("def f():\n    return 1\n", target) is None
+    # a string holding the generator's group separator: a cut there is no error
+    text = 'X = """a\n\n\ndef not_code(:\n"""\n\n\ndef f():\n    return X\n'
+    assert backend.program_problem(text, target) is None

@@ -63,5 +63,7 @@ class PythonBackend(Backend):
         return compiles.native_problem(code.text, compiles.version(target.language_version))
 
     def program_problem(self, text, target):
-        found = compiles.problem(text, compiles.version(target.language_version))
+        # the robot code in it was parsed for the target's Python already
+        # (native_problem); colc's own code is written for the oldest (tests: vermin)
+        found = compiles.program_problem(text)
         return (found[0], found[2]) if found else None

@@ -39,6 +39,23 @@ def problem(text: str, feature: tuple[int, int] | None) -> tuple[int, int, str] 
     return None
 
 
+def program_problem(text: str) -> tuple[int, int, str] | None:
+    """The first syntax error of a whole generated program, or None. compile() to
+    code, not a tree of Python objects (ast.parse of a 10,000-line program doubled a
+    build's peak memory), and a top-level statement at a time: each group of them
+    between two of the generator's double blank lines is compiled on its own, so
+    that the compiler's memory is a group's. Should a cut fall inside a string, the
+    group fails; then the whole program decides."""
+    line = 1
+    for group in text.split("\n\n\n"):
+        try:
+            compile("\n" * (line - 1) + group, "<program>", "exec", dont_inherit=True)
+        except SyntaxError:
+            return problem(text, None)
+        line += group.count("\n") + 3
+    return None
+
+
 def native_problem(text: str, feature: tuple[int, int] | None) -> tuple[int, int, str] | None:
     """The first syntax error of native code from a robot file, or None. A piece
     is either module code (globals, a helper's whole function) or a function's body
