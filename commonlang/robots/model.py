@@ -116,6 +116,9 @@ class MetamethodImpl:
     roles: dict[int, ParamRole] = field(default_factory=dict)   # by parameter index
     objects: dict[int, str] = field(default_factory=dict)   # index -> world object type
     action: ActionDecl | None = None           # planning: preconditions, effects
+    # indexes of the string parameters a C++ body takes as C text (pass="text" on
+    # the <param>: a literal's characters in flash, or a RAM text), never a String
+    texts: frozenset = frozenset()
 
     @property
     def signature(self) -> str:

@@ -38,7 +38,7 @@ class CppWriter(Writer):
     TERMINATOR = ";"
 
     def __init__(self, types, line_directive=None, trace=False, printable=None,
-                 not_code=r"(?!)") -> None:
+                 not_code=r"(?!)", texts=None):
         super().__init__(types, trace)
         # what of native code is comments and literals (CppBackend.not_code)
         self.not_code = not_code
@@ -47,10 +47,15 @@ class CppWriter(Writer):
         # metamethod -> indexes of the string parameters it takes as Printable
         # (printable.py): the template adds the join helpers when there are any
         self.printable = printable or {}
+        # metamethod -> indexes of the string parameters it takes as C text (texts.py)
+        self.texts = texts or {}
+        # metamethod -> indexes of the String parameters it takes by const reference
+        # (a traced build's printable parameters: only printed, never changed)
+        self.by_reference = {}
         # the goal tables and search come with the first goal member written
         self.goal_runtime_written = False
 
-    def control_escape(self, code: int) -> str:
+    def control_escape(self, code):
         return f"\\{code:03o}"   # octal: never swallows the next character
 
     def int_literal(self, value: int) -> str:
@@ -62,23 +67,37 @@ class CppWriter(Writer):
 
     # ----- expressions ------------------------------------------------------------
 
-    def default_reported(self, e: ir.Default) -> str:
+    def default_reported(self, e):
         return f'(colcTraceDefault(F("{e.metamethod}")), {self.literal(e)})'
 
     def expr_Call(self, e: ir.Call) -> tuple[str, int]:
-        joined = self.printable.get(e.name)
-        if not joined:
+        joined = self.printable.get(e.name, ()) if e.meta else ()
+        texts = self.texts.get(e.name, ()) if e.meta else ()
+        if not joined and not texts:
             return super().expr_Call(e)
-        args = [self.printable_text(a) if i in joined else self.expr(a)
+        args = [self.printable_text(a) if i in joined else
+                self.c_text(a) if i in texts else self.expr(a)
                 for i, a in enumerate(e.args)]
         return f"{e.name}({', '.join(args)})", _ATOM
+
+    def c_text(self, e) -> str:
+        """A string argument as C text (texts.py): a literal's characters in flash, a
+        computed string's characters in RAM (its String lives until the call returns)."""
+        if isinstance(e, ir.Const) and e.type == "string" and not isinstance(e, ir.Default):
+            return f"F({self.string_literal(str(e.value))})"
+        if isinstance(e, ir.Default):
+            return 'F("")'
+        text, prec = self._expr(e)
+        if prec < _ATOM:
+            text = f"({text})"
+        return f"{text}.c_str()"
 
     def printable_text(self, e: ir.Expression) -> str:
         """A string argument as its pieces, printed in turn: literals stay in flash,
         numbers are printed as numbers, and no String is built (printable.py)."""
         pieces = []
 
-        def collect(node) -> None:
+        def collect(node):
             if isinstance(node, ir.Binary) and node.op == "+" and node.type == "string":
                 collect(node.left)
                 collect(node.right)
@@ -87,7 +106,7 @@ class CppWriter(Writer):
             elif isinstance(node, ir.Const) and node.type == "string" and \
                     not isinstance(node, ir.Default):
                 if node.value or not pieces:
-                    pieces.append(f"F({self.string_literal(str(node.value))})")
+                    pieces.append(f"F({self.string_literal(node.value)})")
             else:
                 pieces.append(self.expr(node))
 
@@ -159,19 +178,19 @@ class CppWriter(Writer):
                 return [directive]
         return []
 
-    def skipped_reported(self, st: ir.Omitted) -> str:
+    def skipped_reported(self, st):
         return f'colcTraceSkipped(F("{st.metamethod}"))'
 
-    def if_header(self, condition: str) -> str:
+    def if_header(self, condition):
         return f"if ({condition}) {{"
 
-    def else_if_header(self, condition: str) -> str:
+    def else_if_header(self, condition):
         return f"}} else if ({condition}) {{"
 
-    def else_header(self) -> str:
+    def else_header(self):
         return "} else {"
 
-    def while_header(self, condition: str) -> str:
+    def while_header(self, condition):
         return f"while ({condition}) {{"
 
     def block_end(self) -> list[str]:
@@ -203,12 +222,17 @@ class CppWriter(Writer):
         """A metamethod's C++ signature; one that only prints a string parameter is a
         template over its type (a piece or a ColcJoin of pieces: printable.py)."""
         joined = self.printable.get(impl.name, ())
-        args = ", ".join(f"const ColcText{i} &{n}" if i in joined else f"{self.type(t)} {n}"
+        texts = self.texts.get(impl.name, ())
+        by_reference = self.by_reference.get(impl.name, ())
+        args = ", ".join(f"const ColcText{i} &{n}" if i in joined else
+                         f"ColcText{i} {n}" if i in texts else
+                         f"const {self.type(t)} &{n}" if i in by_reference else
+                         f"{self.type(t)} {n}"
                          for i, (t, n) in enumerate(impl.params))
         signature = f"{self.type(impl.return_type)} {impl.name}({args})"
-        if not joined:
+        if not joined and not texts:
             return signature
-        types = ", ".join(f"typename ColcText{i}" for i in sorted(joined))
+        types = ", ".join(f"typename ColcText{i}" for i in sorted(set(joined) | set(texts)))
         return f"template <{types}>\n{signature}"
 
     def metamethod_body(self, impl):

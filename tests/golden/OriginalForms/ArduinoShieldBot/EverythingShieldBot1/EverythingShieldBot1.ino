@@ -74,7 +74,7 @@ int32_t twice(int32_t x);
 bool positive(int32_t x);
 void stop(int32_t m);
 
-#line 64 "<colc-library>/ArduinoShieldBot.xml"
+#line 65 "<colc-library>/ArduinoShieldBot.xml"
 // colc's service layer (docs/runtime.md): what must go on while the robot
 // drives -- the serial output, the bridge's polls and answers -- is one
 // function that every wait point calls: driveFor's loop (every drive, Idle),
@@ -90,23 +90,26 @@ inline void colcService() {
 }
 #line 92 "EverythingShieldBot1.ino"
 
-#line 80 "<colc-library>/ArduinoShieldBot.xml"
+#line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
-// millisecond at a time from the low 16 bits of micros(), like driveFor.
+// millisecond at a time from the low 16 bits of micros(), like driveFor. The
+// last millisecond is not served, so that a step (tens of microseconds) never
+// runs past the end: a loop of short waits keeps its time instead of falling
+// behind by a step a pass (docs/runtime.md).
 void waitFor(int32_t ms) {
     uint16_t start = micros();
     while (ms > 0) {
         if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
             start += 1000;
             ms--;
-        } else {
+        } else if (ms > 1) {
             colcService();
         }
     }
 }
-#line 108 "EverythingShieldBot1.ino"
+#line 111 "EverythingShieldBot1.ino"
 
-#line 96 "<colc-library>/ArduinoShieldBot.xml"
+#line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
 // it count 20 ms frames over and over (4 us a tick on the Uno), so TCNT1 is the
 // time into the frame and TOV1 says a frame has ended since the last pulse pair.
@@ -175,189 +178,291 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         if ((!same || (TIFR1 & _BV(TOV1))) &&
             (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
             servoPulses(left, right, same);
-        } else {
-            colcService();      // between pulses only: never inside one
+        } else if (ms > 1) {
+            colcService();      // between pulses only, and not in the last millisecond
         }
     }
 }
-#line 184 "EverythingShieldBot1.ino"
+#line 187 "EverythingShieldBot1.ino"
 
-#line 172 "<colc-library>/ArduinoShieldBot.xml"
-// Serial output that never stalls the robot: the core's interrupt-driven
-// buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
-// baud) once it is full, so Log and the bridge's lines go into this ring of
-// SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
-// buffer frees up. A line that does not fit whole is dropped whole and its
-// bytes counted; the first time the ring has room again one line says how
-// many were lost (reported once: a log that floods the line would
-// otherwise flood it with reports).
-char serialOutRing[SERIAL_OUT_LIMIT];
-uint16_t serialOutHead = 0;     // the oldest byte
-uint16_t serialOutCount = 0;
-uint32_t serialDropped = 0;     // bytes of lines that did not fit
-bool serialDropSaid = false;
+#line 189 "<colc-library>/ArduinoShieldBot.xml"
+    // Serial output that never stalls the robot, interrupt-driven: Log and the
+    // bridge's lines are copied into this ring, and the UART's "data register
+    // empty" interrupt sends them from it a byte at a time (87 us a byte at
+    // 115200 baud) while the program goes on. So printing costs the program the
+    // copying only. The ring takes no global RAM: it lies in the RAM the program
+    // leaves free, below the SERIAL_STACK_KEEP bytes kept for the stack, and is
+    // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
+    // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
+    // one by one, waiting). A program with a heap (Strings) has the heap's end
+    // set below the ring. A line goes out whole or not at all: the interrupt
+    // sends only whole lines, and a line that does not fit is dropped whole and
+    // its bytes counted; the first time the ring has room again one line says how
+    // many were lost (reported once: a log that floods the line would otherwise
+    // flood it with reports). colc's own UART code replaces the core's Serial,
+    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
+    // flash (docs/runtime.md).
+#define COLC_SERIAL_RING
+    const uint16_t SERIAL_STACK_KEEP = 768;
+    char *serialOutRing = 0;
+    uint16_t serialOutSize = 0;             // 0: no ring
+    volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
+    uint16_t serialOutTail = 0;             // where the next byte goes
+    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
+    uint32_t serialDropped = 0;             // bytes of lines that did not fit
+    bool serialDropSaid = false;
 
-void serialMove();
+    extern char __heap_start;               // where the globals end
+#pragma weak __malloc_heap_end
+    extern char *__malloc_heap_end;         // weak: there only in a program with a heap
 
-bool serialRoom(uint16_t bytes) {
-    return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
-}
-
-void serialPut(char c) {
-    uint16_t at = serialOutHead + serialOutCount;
-    if (at >= SERIAL_OUT_LIMIT) {
-        at -= SERIAL_OUT_LIMIT;
-    }
-    serialOutRing[at] = c;
-    serialOutCount++;
-}
-
-void serialPutText(const char *text) {
-    while (*text) {
-        serialPut(*text++);
-    }
-}
-
-// Text kept in flash (F("...")): the Uno's RAM is the scarcer.
-void serialPutText(const __FlashStringHelper *text) {
-    const char *at = (const char *)text;
-    for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
-        serialPut(c);
-    }
-}
-
-
-// Into the core's buffer, as much as it takes now.
-void serialMove() {
-    int room = Serial.availableForWrite();
-    while (serialOutCount && room-- > 0) {
-        Serial.write(serialOutRing[serialOutHead]);
-        if (++serialOutHead == SERIAL_OUT_LIMIT) {
-            serialOutHead = 0;
+    // Where the ring goes: below the stack's share, above the globals.
+    void serialRingPlace() {
+        char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
+        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
+        if (serialOutSize < 16) {
+            serialOutSize = 0;
+            return;
         }
-        serialOutCount--;
-    }
-}
-
-// The service's step: the bytes move on, and once after a loss, at the first
-// wait point with room, one line says how many bytes were dropped until then.
-void serialDrain() {
-    serialMove();
-    if (serialDropped && !serialDropSaid && serialRoom(64)) {
-        serialDropSaid = true;
-        char count[11];
-        ultoa(serialDropped, count, 10);
-        serialPutText(F("colc: serial output too fast: dropped "));
-        serialPutText(count);
-        serialPutText(F(" bytes\r\n"));
-    }
-}
-
-// Everything held, out now (before a fault halts the board).
-void serialFlush() {
-    while (serialOutCount) {
-        serialMove();
-    }
-    Serial.flush();
-}
-#line 264 "EverythingShieldBot1.ino"
-
-#line 252 "<colc-library>/ArduinoShieldBot.xml"
-// Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
-// one after the other (no String is built, backends/cpp/printable.py), and a
-// line goes into the ring whole or not at all: when a byte does not fit, the
-// bytes of its line so far are taken back and the rest of the line is skipped.
-// (Nothing drains the ring in the middle of a line, so they are all still there.)
-class SerialRing : public Print {
-public:
-    using Print::write;
-    size_t write(uint8_t c) {
-        if (skipping) {
-            serialDropped++;
-            skipping = c != '\n';
-            return 1;
+        serialOutRing = top - serialOutSize;
+        if (&__malloc_heap_end) {
+            __malloc_heap_end = serialOutRing;
         }
-        if (length == 0 && !serialRoom(64)) {
-            serialMove();       // make room before a line: what fits in the core's buffer
+    }
+
+#ifdef COLC_SERIAL_RECEIVED
+    ISR(USART_RX_vect) {
+        COLC_SERIAL_RECEIVED(UDR0);
+    }
+#endif
+
+    ISR(USART_UDRE_vect) {
+        uint16_t head = serialOutHead;
+        UDR0 = serialOutRing[head];
+        if (++head == serialOutSize) {
+            head = 0;
         }
-        if (!serialRoom(1)) {
-            serialOutCount -= length;
-            serialDropped += length + 1;
-            length = 0;
-            skipping = c != '\n';
-            return 1;
+        serialOutHead = head;
+        if (head == serialOutLines) {
+            UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
-        serialPut(c);
-        length = c == '\n' ? 0 : length + 1;
+    }
+
+    // Bytes in the ring, sent or not yet (the interrupt moves the head).
+    uint16_t serialHeld() {
+        cli();
+        uint16_t head = serialOutHead;
+        sei();
+        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
+    }
+
+    bool serialRoom(uint16_t bytes) {
+        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
+    }
+
+    // The lines so far are handed to the interrupt (which, started on an empty
+    // ring, would send it all around).
+    void serialSend() {
+        cli();
+        serialOutLines = serialOutTail;
+        if (serialOutHead != serialOutTail) {
+            UCSR0B |= _BV(UDRIE0);
+        }
+        sei();
+    }
+
+    // One byte in, when there is room (false when not); a newline sends its line.
+    // (Without a ring the byte goes out at once, waiting for the UART.)
+    bool serialAdd(char c) {
+        if (!serialOutSize) {
+            while (!(UCSR0A & _BV(UDRE0))) {
+            }
+            UDR0 = c;
+            return true;
+        }
+        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
+        cli();
+        bool full = next == serialOutHead;
+        sei();
+        if (full) {
+            return false;
+        }
+        serialOutRing[serialOutTail] = c;
+        serialOutTail = next;
         if (c == '\n') {
-            serialMove();       // a whole line leaves now when the core has room
+            serialSend();
         }
-        return 1;
+        return true;
     }
-    // a number's digits and a string come in one piece: one check for the room
-    size_t write(const uint8_t *bytes, size_t size) {
-        if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+
+    // (the bridge checks its line's room first)
+    void serialPut(char c) {
+        serialAdd(c);
+    }
+
+    // The bytes of the line under way taken back (it did not fit; none was sent).
+    void serialTakeBack(uint16_t bytes) {
+        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
+                                               : serialOutTail + serialOutSize - bytes;
+    }
+
+    void serialPutText(const char *text) {
+        while (*text) {
+            serialPut(*text++);
+        }
+    }
+
+    // Text kept in flash (F("...")): the Uno's RAM is the scarcer.
+    void serialPutText(const __FlashStringHelper *text) {
+        const char *at = (const char *)text;
+        for (char c = pgm_read_byte(at); c; c = pgm_read_byte(++at)) {
+            serialPut(c);
+        }
+    }
+
+    void serialDrain();             // (serialStart's helper has it)
+
+    // Everything held, out now (before a fault halts the board).
+    void serialFlush() {
+        if (serialOutSize) {
+            serialSend();                   // a line cut short goes too
+            while (serialHeld()) {
+            }
+        }
+        while (!(UCSR0A & _BV(UDRE0))) {
+        }
+    }
+#line 337 "EverythingShieldBot1.ino"
+
+#line 339 "<colc-library>/ArduinoShieldBot.xml"
+    // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
+    // one after the other (no String is built, backends/cpp/printable.py), and a
+    // line goes into the ring whole or not at all: when a byte does not fit, the
+    // bytes of its line so far are taken back (the interrupt sends only whole
+    // lines, so they are all still there) and the rest of the line is skipped.
+    // A fault prints its report with it too (COLC_FAULT_OUT).
+#define COLC_FAULT_OUT serialOut
+    class SerialRing : public Print {
+    public:
+        using Print::write;
+        size_t write(uint8_t c) {
+            if (skipping) {
+                serialDropped++;
+                skipping = c != '\n';
+            } else if (serialAdd(c)) {
+                length = c == '\n' ? 0 : length + 1;
+            } else {
+                serialTakeBack(length);
+                serialDropped += length + 1;
+                length = 0;
+                skipping = c != '\n';
+            }
+            return 1;
+        }
+        // A number's digits, a string: when they fit, one check for the room and
+        // one copy (printing costs the program the copying only).
+        size_t write(const uint8_t *bytes, size_t size) {
+            if (skipping || !serialOutSize || !serialRoom(size)) {
+                for (size_t i = 0; i < size; i++) {
+                    SerialRing::write(bytes[i]);
+                }
+                return size;
+            }
+            bool line = false;
             for (size_t i = 0; i < size; i++) {
-                write(bytes[i]);
+                serialOutRing[serialOutTail] = bytes[i];
+                if (++serialOutTail == serialOutSize) {
+                    serialOutTail = 0;
+                }
+                line |= bytes[i] == '\n';
+                length = bytes[i] == '\n' ? 0 : length + 1;
+            }
+            if (line) {
+                serialSend();
             }
             return size;
         }
-        uint16_t at = serialOutHead + serialOutCount;
-        for (size_t i = 0; i < size; i++, at++) {
-            if (at >= SERIAL_OUT_LIMIT) {
-                at -= SERIAL_OUT_LIMIT;
-            }
-            serialOutRing[at] = bytes[i];
-            length = bytes[i] == '\n' ? 0 : length + 1;
+        void flush() {
+            serialFlush();
         }
-        serialOutCount += size;
-        if (length == 0) {
-            serialMove();       // a whole line leaves now when the core has room
-        }
-        return size;
-    }
-private:
-    uint16_t length = 0;        // bytes of the line under way
-    bool skipping = false;      // the rest of a line that did not fit
-};
-SerialRing serialOut;
-#line 325 "EverythingShieldBot1.ino"
+    private:
+        uint16_t length = 0;        // bytes of the line under way
+        bool skipping = false;      // the rest of a line that did not fit
+    };
+    SerialRing serialOut;
+#line 395 "EverythingShieldBot1.ino"
 
-#line 313 "<colc-library>/ArduinoShieldBot.xml"
-// Serial costs flash and RAM, so it starts only in programs that use it.
-void serialStart() {
-    static bool started = false;
-    if (!started) {
-        Serial.begin(SERIAL_BAUD);
-        started = true;
-        if (!colcServiceStep) {
-            colcServiceStep = serialDrain;
+#line 397 "<colc-library>/ArduinoShieldBot.xml"
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then. (In a program that
+    // logs, through Log's printer: its number printing is there already.)
+    void serialDrain() {
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+#ifdef COLC_FAULT_OUT
+            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
+            COLC_FAULT_OUT.print(serialDropped);
+            COLC_FAULT_OUT.print(F(" bytes\r\n"));
+#else
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(digits + at);
+            serialPutText(F(" bytes\r\n"));
+#endif
         }
     }
-}
-#line 339 "EverythingShieldBot1.ino"
+
+    // The serial line costs flash and RAM, so it starts only in programs that use
+    // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
+    // the Arduino core's Serial.begin() computes it, double speed where it can).
+    void serialStart() {
+        static bool started = false;
+        if (!started) {
+            started = true;
+            serialRingPlace();
+            uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
+            bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
+            if (!doubled) {
+                divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
+            }
+            UCSR0A = doubled ? _BV(U2X0) : 0;
+            UBRR0 = divisor;
+            UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+            UCSR0B |= _BV(TXEN0);
+            if (!colcServiceStep) {
+                colcServiceStep = serialDrain;
+            }
+        }
+    }
+#line 444 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 764 "<colc-library>/ArduinoShieldBot.xml"
+#line 1042 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 345 "EverythingShieldBot1.ino"
+#line 450 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 771 "<colc-library>/ArduinoShieldBot.xml"
+#line 1049 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 352 "EverythingShieldBot1.ino"
+#line 457 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 853 "<colc-library>/ArduinoShieldBot.xml"
+#line 1125 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 361 "EverythingShieldBot1.ino"
+#line 466 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -372,7 +477,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 376 "EverythingShieldBot1.ino"
+#line 481 "EverythingShieldBot1.ino"
 }
 
 void loop() {
