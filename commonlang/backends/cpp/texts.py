@@ -84,10 +84,11 @@ def asked_sizes(program, spell) -> list:
             if not args or None in args:
                 continue
             texts = list(dict.fromkeys(args))          # distinct, in program order
-            values: dict[str, int | str] = {"TEXTS": len(texts),
-                      "LONGEST": max(len(text.encode("utf-8")) for text in texts),
-                      # each text and its '\0', one after the other
-                      "LIST": " ".join(spell(text + "\0") for text in texts)}
+            values: dict[str, int | str] = {
+                "TEXTS": len(texts),
+                "LONGEST": max(len(text.encode("utf-8")) for text in texts),
+                # each text and its '\0', one after the other
+                "LIST": " ".join(spell(text + "\0") for text in texts)}
             defined.extend((f"COLC_{what}_{impl.name}_{name}", value)
                            for what, value in values.items()
                            if f"COLC_{what}_{impl.name}_{name}" in asked)
