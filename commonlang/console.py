@@ -32,6 +32,11 @@ class Console:
                 self._lines_cache[path] = None
         return self._lines_cache[path]
 
+    def source(self, path, text):
+        """Show `text` as the lines of `path` under a diagnostic that points into it
+        (a text given on the command line: `colc goal send`'s goal)."""
+        self._lines_cache[path] = text.split("\n")
+
     def diagnostics(self, diagnostics, failed_note="nothing was written"):
         for diag in diagnostics:
             lines = self._lines(diag.file) if diag.file and diag.line else None

@@ -29,7 +29,7 @@ _CORE_COMMANDS = {"build": "build", "check": "build", "flash": "flash", "sim": "
                   "robots": "robots", "doc": "doc", "editor": "editor", "lsp": "lsp",
                   "migrate": "migrate", "fmt": "fmt", "new": "new", "fleet": "fleet",
                   "plan": "plan", "explain": "explain", "sweep": "sweep",
-                  "docs": "docs"}
+                  "docs": "docs", "goal": "goal"}
 
 
 def _parser(argv=None):

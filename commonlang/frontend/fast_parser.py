@@ -205,9 +205,21 @@ class FastParser:
     def world(self) -> s.World:
         start = self.next()
         self.expect("{")
-        objects, facts = [], []
+        objects, facts, topics = [], [], []
         while not self.at("}"):
-            if self.peek(1).kind == "name":
+            if self.at_word("goals") and self.peek(1).text == "from" and \
+                    self.peek(2).kind in ("number", "string", "keyword") and \
+                    (self.peek(2).kind != "keyword" or self.peek(2).text in ("true", "false")):
+                # grammar: GoalTopic (tried first, as in the grammar)
+                goals = self.next()
+                self.next()
+                literal = self.next()
+                self.expect(";")
+                line, col = self.pos(goals)
+                tline, tcol = self.pos(literal)
+                topics.append(s.GoalTopic(line, col,
+                                          self.builder._literal(literal.text, tline, tcol)))
+            elif self.peek(1).kind == "name":
                 kind = self.name()
                 names = [self.name()]
                 while self.at(","):
@@ -222,7 +234,7 @@ class FastParser:
                 self.expect(";")
         self.next()
         line, col = self.pos(start)
-        return s.World(line, col, objects, facts)
+        return s.World(line, col, objects, facts, topics)
 
     # grammar: Fact
     def fact(self) -> s.Fact:

@@ -386,15 +386,20 @@ class _TreeBuilder:
 
     def world(self, obj) -> s.World:
         line, col = self.pos(obj)
-        objects, facts = [], []
+        objects, facts, topics = [], [], []
         for entry in obj.entries:
-            if entry.__class__.__name__ == "WorldObjects":
+            if entry.__class__.__name__ == "GoalTopic":
+                eline, ecol = self.pos(entry)
+                tline, tcol = self.pos(entry.topic)
+                topics.append(s.GoalTopic(eline, ecol,
+                                          self._literal(entry.topic.value, tline, tcol)))
+            elif entry.__class__.__name__ == "WorldObjects":
                 eline, ecol = self.pos(entry)
                 cols = self.word_cols(entry._tx_position + len(entry.type), entry.names)
                 objects.append(s.WorldObjects(eline, ecol, entry.type, list(entry.names), cols))
             else:
                 facts.append(self.fact(entry.fact))
-        return s.World(line, col, objects, facts)
+        return s.World(line, col, objects, facts, topics)
 
     def fact(self, obj) -> s.Fact:
         line, col = self.pos(obj)

@@ -196,6 +196,15 @@ class World(Node):
 
     objects: list               # WorldObjects
     facts: list                 # Fact, true at the start
+    goal_topics: list = field(default_factory=list)     # GoalTopic
+
+
+@dataclass(eq=False)
+class GoalTopic(Node):
+    """`goals from "robots/ev3/goals";` in a world block: where goals arrive at run
+    time; `topic` is a StringLiteral (its position is the string's)."""
+
+    topic: object
 
 
 # ----- declarations -----------------------------------------------------------

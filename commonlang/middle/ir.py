@@ -201,6 +201,10 @@ class GoalRuntime(Function):
     part: str = "achieve"
     act: str = ""
     say: str = ""
+    # part 'serve' (goals at run time): the names of the members that subscribe and
+    # publish an answer (planning/goal_requests.py)
+    listen: str = ""
+    answer: str = ""
 
 
 @dataclass

@@ -136,9 +136,12 @@ class Lowering:
     def _goal_runtime(self, function, hooks, part):
         """A generated goal member as the ir.GoalRuntime its back end writes."""
         say = self.method_names.get(hooks.say, "") if hooks.tables.log else ""
+        requests = hooks.tables.requests is not None
         return ir.GoalRuntime(function.name, function.return_type, function.params, [],
                               function.line, [], tables=hooks.tables, part=part,
-                              act=self.method_names[hooks.act], say=say)
+                              act=self.method_names[hooks.act], say=say,
+                              listen=self.method_names[hooks.listen] if requests else "",
+                              answer=self.method_names[hooks.answer] if requests else "")
 
     def _semantics(self, function):
         """What the target's own semantics leave to lowering

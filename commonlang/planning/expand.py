@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
-from commonlang.planning import onboard
+from commonlang.planning import goal_requests, onboard
 from commonlang.planning.domain import check_fact, check_world, fact_text, ground, script_domain
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals, stopped_error
 from commonlang.planning.goal_tables import flash_needed, goal_tables, ram_needed
@@ -94,6 +94,11 @@ def expand_goals(program, folders, reporter, robots=None,
             if conditions:
                 replace_goals(script, {})
                 continue
+            for world in script.worlds[:1]:
+                for place in world.goal_topics:
+                    reporter.error("a team takes no goals at run time yet", program.file,
+                                   place.line, place.col, len("goals"),
+                                   notes=[goal_requests.NOTE], code="E0662")
             team = _plan_team(program, script, statements, robots, reporter, plan_timeout_s)
             if team is not None and len(reporter.errors) == before:
                 plans[script.name] = team
@@ -138,6 +143,10 @@ def _plan_script(program, script, statements, robots, reporter, seconds):
     if domain is None:
         return None
     world = check_world(script, domain, reporter, file)
+    topic = goal_requests.goal_topic(script, reporter, file)
+    if topic is False or (topic is not None and not goal_requests.check_script(
+            script, program, robots, reporter, file)):
+        topic = None        # reported; planning goes on to report the rest
     observed, observed_true = set(), set()
     for statement in statements:
         if isinstance(statement, s.Observe):
@@ -179,8 +188,10 @@ def _plan_script(program, script, statements, robots, reporter, seconds):
         statement.number = number
         state = plan.end
     forget = {name: action.forget_ms for name, (_, action) in domain.actions.items()}
+    requests = None if topic is None else \
+        goal_requests.requests_of(topic, domain, world, grounded)
     plans.tables = goal_tables(grounded, world.initial, plans.goals, list(world.objects),
-                               _log_available(program, robots, script), forget)
+                               _log_available(program, robots, script), forget, requests)
     plans.depth = plans.tables.depth
     plans.flash = flash_needed(plans.tables)
     plans.ram = ram_needed(plans.tables)
@@ -249,7 +260,9 @@ def _expand(program, script, plans, statements, robots) -> dict:
     from commonlang.frontend.parser import parse
     from commonlang.frontend.source import SourceFile
 
-    body = ("script Plans targets (A, B) {\n" + onboard.members(plans.tables) +
+    requests = plans.tables.requests
+    extra = goal_requests.members(requests) if requests is not None else ""
+    body = ("script Plans targets (A, B) {\n" + onboard.members(plans.tables) + extra +
             "}\nmetamethodscollection {\n}\n")
     generated = parse(SourceFile(program.file, body)).scripts[0]
     world = script.worlds[0]
@@ -258,6 +271,10 @@ def _expand(program, script, plans, statements, robots) -> dict:
         node.generated = True
     script.methods.extend(generated.methods)
     script.goal_hooks = onboard.GoalHooks(plans.tables)
+    if requests is not None:
+        script.goal_hooks = onboard.GoalHooks(
+            plans.tables, onboard.GoalHooks.parts + ((goal_requests.SERVE, "serve"),))
+        goal_requests.serve_in_loop(script)
     fact_number = {fact: i for i, fact in enumerate(plans.grounded.dynamic)}
     replacements = {}
     for statement in statements:

@@ -60,6 +60,9 @@ class GoalTables:
     plan_max: int               # the longest plan the robot keeps (a repair + detour)
     nodes: int                  # the most search nodes one replan may visit
     log: bool                   # the robots have Log(string): the runtime reports
+    # goals at run time (goal_requests.GoalRequests), or None: the programs keep one
+    # more goal, planned whole on board from the robot's state
+    requests: object = None
 
     @property
     def arity(self) -> int:
@@ -74,13 +77,17 @@ class GoalTables:
         return max(1, (len(self.facts) + 7) // 8)
 
 
-def search_limits(actions, goals) -> tuple:
+def search_limits(actions, goals, requests=False) -> tuple:
     """(depth, nodes) of the on-board search, from the domain: a detour as long as
     the longest compile-time plan (at least four steps: round a blocked way on a
     grid), never more steps than there are actions; and as many nodes as every
     action tried eight times at each depth of such a detour. (The Uno visits about
     3,000 nodes a second of a 20-object grid: bench/bench_planning.py.)"""
     longest = max((len(g.plan) for g in goals), default=0)
+    if requests:
+        # a received goal has no plan to return to: the search finds all of it, so it
+        # may look as deep as there are actions (up to 16, the old fixed depth)
+        longest = max(longest, min(len(actions), 16))
     # (at most 127: the robot keeps a detour and the plan after it in at most 255 steps)
     depth = max(1, min(max(4, longest), len(actions), 127))
     return depth, max(1000, 8 * len(actions) * depth)
@@ -127,9 +134,11 @@ def regression(plan, goal, actions) -> tuple:
     return tuple(tuple(sorted(n)) for n in reversed(need))
 
 
-def goal_tables(grounded, initial, goals, objects, log, forget=None) -> GoalTables:
+def goal_tables(grounded, initial, goals, objects, log, forget=None,
+                requests=None) -> GoalTables:
     """The tables of a script's planned goals (expand.ScriptPlans' grounded domain
-    and onboard.GoalCode list); `forget`: metamethod -> ms its learnt facts last."""
+    and onboard.GoalCode list); `forget`: metamethod -> ms its learnt facts last;
+    `requests`: goal_requests.GoalRequests when it takes goals at run time."""
     forget = forget or {}
     number = {fact: i for i, fact in enumerate(grounded.dynamic)}
     names = sorted({a.metamethod for a in grounded.actions})
@@ -166,12 +175,12 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None) -> GoalTabl
         wanted = facts(goal.goal)
         table_goals.append(TableGoal(goal.number, wanted, plan,
                                      regression(plan, wanted, actions)))
-    depth, nodes = search_limits(actions, table_goals)
+    depth, nodes = search_limits(actions, table_goals, requests is not None)
     return GoalTables(
         tuple(fact_text(f) for f in grounded.dynamic), facts(initial), tuple(objects),
         tuple((n, arity[n], returns[n]) for n in names), tuple(actions), tuple(table_goals),
         depth, min(255, max((len(g.plan) for g in table_goals), default=0) + depth), nodes,
-        log)
+        log, requests)
 
 
 def fact_legend(facts, comment="//") -> list:

@@ -36,6 +36,8 @@ class GoalHooks:
     parts: tuple = ((ACHIEVE, "achieve"), (OBSERVE, "observe"))
     act: str = ACT
     say: str = SAY
+    listen: str = "colc_goal_listen"     # goal_requests.py's members, when it has them
+    answer: str = "colc_goal_answer"
 
 
 @dataclass

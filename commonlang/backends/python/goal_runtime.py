@@ -391,6 +391,10 @@ def function_text(fn, with_runtime: bool, trace=False) -> str:
     """A goal member (ir.GoalRuntime) in Python; the first also brings the runtime."""
     head = shared(fn.tables, fn.act, fn.say, trace) + "\n\n\n" if with_runtime else ""
     names = [n for n, _ in fn.params]
+    if fn.part == "serve":
+        from commonlang.backends.python.goal_requests import serve_text
+
+        return head + serve_text(fn, fn.say or ("_colc_goal_line" if trace else ""))
     if fn.part == "achieve":
         return f"{head}def {fn.name}({names[0]}):\n    return _colc_achieve({names[0]})"
     return (f"{head}def {fn.name}({names[0]}, {names[1]}):\n"

@@ -1,0 +1,189 @@
+"""Goals at run time (docs/language.md#goals-at-run-time): a script whose world block
+says `goals from "TOPIC";` takes goals as MQTT messages on TOPIC while it runs,
+checks them against its world, plans them on board with the executor of its own
+goals, and answers on TOPIC/answers.
+
+The message formats, shared by the robots' programs and `colc goal send`:
+
+    goal ID: placed(cup, office) && at(hall)      a request (ID: letters, digits, - _ .)
+    achieved ID                                   the goal holds
+    given up ID: why                              no way found, a search limit, failures
+    error ID: what is wrong                       the request does not fit the world
+
+This module holds the compile-time side: the checks of the `goals from` line, what
+the back end needs to read a request on the robot (GoalRequests, beside the goal
+tables), and the CommonLang members through which the back end's code reaches the
+script's MQTT metamethods.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from commonlang.frontend import syntax as s
+from commonlang.messaging.topics import topic_problem
+
+SERVE = "colc_goal_serve"
+LISTEN = "colc_goal_listen"
+ANSWER = "colc_goal_answer"
+ANSWERS = "/answers"
+NOTE = "docs/language.md#goals-at-run-time"
+# the metamethods the members call
+NEEDED = {
+    "StartConnection": "meta void StartConnection();",
+    "Subscribe": "meta void Subscribe(string topic);",
+    "Publish": "meta void Publish(string topic, string message);",
+}
+# what an `achieve` gives up with (the executor's reason numbers), as an answer says
+GIVEN_UP = {1: "cannot be reached from here", 2: "search limit reached",
+            3: "failed too often"}
+
+
+@dataclass(frozen=True)
+class GoalRequests:
+    """What a robot needs to read a goal it receives: the topic, the facts its kinds
+    know (name -> object types), the world's objects (name -> type), the facts that
+    hold for good (static), and by elimination those that never hold."""
+
+    topic: str
+    facts: tuple                # (name, (type, ...)), by name
+    objects: tuple              # (name, type), in the world block's order
+    holding: tuple              # texts of the static facts that hold
+
+    @property
+    def answers(self) -> str:
+        return self.topic + ANSWERS
+
+
+def goal_topic(script, reporter, file):
+    """The script's `goals from` topic (a str), None when it has none, or False after
+    an error (reported at the line)."""
+    topics = [t for world in script.worlds[:1] for t in world.goal_topics]
+    if not topics:
+        return None
+    for extra in topics[1:]:
+        reporter.error("a world block takes goals from one topic only", file, extra.line,
+                       extra.col, len("goals"),
+                       notes=[f"the first is at line {topics[0].line}", NOTE], code="E0663")
+    literal = topics[0].topic
+    if not isinstance(literal, s.StringLiteral):
+        reporter.error("the topic goals come from must be a string", file, literal.line,
+                       literal.col, 1, notes=['goals from "robots/ev3/goals";', NOTE],
+                       code="E0660")
+        return False
+    problem = topic_problem(literal.value) or topic_problem(literal.value + ANSWERS)
+    if problem:
+        reporter.error(f"goals cannot come from topic {literal.value!r}: {problem}", file,
+                       literal.line, literal.col, literal.length,
+                       notes=["the robot subscribes to it and answers on TOPIC/answers, "
+                              "so it is a plain topic (no wildcards)", NOTE], code="E0660")
+        return False
+    return literal.value if len(topics) == 1 else False
+
+
+def check_script(script, program, robots, reporter, file) -> bool:
+    """Whether a script with `goals from` can take goals: it declares the MQTT
+    metamethods the answers go through, has a loop() (where goals are served), and
+    every robot kind runs the Python back end's MQTT link."""
+    place = script.worlds[0].goal_topics[0]
+    ok = True
+    declared = {m.name for m in program.metamethods}
+    missing = [name for name in NEEDED if name not in declared]
+    if missing:
+        reporter.error(f"goals at run time need the MQTT metamethods {', '.join(missing)}",
+                       file, place.line, place.col, len("goals"),
+                       notes=["declare them in the metamethodscollection: " +
+                              " ".join(NEEDED[n] for n in missing), NOTE], code="E0661")
+        ok = False
+    if not any(m.name == "loop" for m in script.methods):
+        reporter.error(f"script '{script.name}' takes goals at the start of every loop() "
+                       "pass but has no loop()", file, place.line, place.col, len("goals"),
+                       notes=["void loop() { StartConnection(); Idle(100); }", NOTE],
+                       code="E0661")
+        ok = False
+    for pair in script.targets:
+        robot = robots.get((pair.kind, pair.config))
+        if robot is None:
+            continue
+        subscribe = robot.kind.metamethods.get("Subscribe")
+        body = getattr(getattr(subscribe, "body", None), "text", "") or str(
+            getattr(subscribe, "body", ""))
+        if "mqtt_link()" not in body:
+            reporter.error(f"robot kind '{robot.kind.name}' cannot take goals at run time "
+                           "yet: only the Python back end's MQTT link reads them (the EV3, "
+                           "the Raspberry Pi)", file, place.line, place.col, len("goals"),
+                           notes=[NOTE], code="E0662")
+            ok = False
+    return ok
+
+
+def requests_of(topic, domain, world, grounded) -> GoalRequests:
+    """The GoalRequests of a checked script."""
+    from commonlang.planning.domain import fact_text
+
+    facts = tuple(sorted((name, tuple(fact.types)) for name, fact in domain.facts.items()))
+    return GoalRequests(topic, facts, tuple(world.objects.items()),
+                        tuple(sorted(fact_text(f) for f in grounded.static)))
+
+
+def members(requests) -> str:
+    """The CommonLang members of a script that takes goals: the service (its body
+    written by the back end), and the MQTT calls it makes through the language."""
+    def quoted(text):
+        return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+    return "\n".join([
+        f"    void {SERVE}() {{",
+        "    }",
+        f"    void {LISTEN}() {{",
+        "        StartConnection();",
+        f"        Subscribe({quoted(requests.topic)});",
+        "    }",
+        f"    void {ANSWER}(string text) {{",
+        f"        Publish({quoted(requests.answers)}, text);",
+        "    }",
+    ]) + "\n"
+
+
+def serve_in_loop(script):
+    """Put a call of the service first in the script's loop(): goals are taken at the
+    start of every pass, where no goal of the script's own is running."""
+    loop = next(m for m in script.methods if m.name == "loop")
+    line, col = loop.line, loop.col
+    call = s.CallStmt(line, col, s.Call(line, col, SERVE, []))
+    call.generated = True
+    loop.body.statements.insert(0, call)
+
+
+# ----- a goal's text, as `colc goal send` reads it before sending -------------------
+
+_FACT = None
+
+
+def read_goal(text, reporter, file="goal") -> list:
+    """The facts of a goal's text (`placed(cup, office) && at(hall)`) as syntax.Fact
+    nodes on line 1 of `file`, with the columns of their names and objects; a part
+    that is not a fact is error E0664 at it (and the list is then incomplete)."""
+    import re
+
+    global _FACT
+    if _FACT is None:
+        _FACT = re.compile(r"\s*([A-Za-z_]\w*)\s*\(\s*((?:[A-Za-z_]\w*\s*(?:,\s*[A-Za-z_]\w*\s*)*)?)"
+                           r"\)\s*$")
+    facts, start = [], 0
+    for part in text.split("&&"):
+        match = _FACT.match(part)
+        if match is None:
+            col = start + len(part) - len(part.lstrip()) + 1
+            reporter.error(f"{part.strip()!r} is not a fact" if part.strip() else
+                           "a fact is missing here", file, 1, col, max(1, len(part.strip())),
+                           notes=["a goal is facts joined by &&: placed(cup, office) && "
+                                  "at(hall)", NOTE], code="E0664")
+        else:
+            args, cols = [], []
+            for word in re.finditer(r"[A-Za-z_]\w*", match.group(2)):
+                args.append(word.group())
+                cols.append(start + match.start(2) + word.start() + 1)
+            facts.append(s.Fact(1, start + match.start(1) + 1, match.group(1), args, cols))
+        start += len(part) + 2
+    return facts
