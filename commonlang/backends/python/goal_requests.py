@@ -38,6 +38,7 @@ def serve_text(fn, say_line) -> str:
     out.append("_COLC_REQUEST = len(_colc_plans)")
     out.append("# why the executor gave the last goal up (its reason number)")
     out.append("_colc_why = [0]")
+    out.append("_colc_listening = []")
     say = say_line or "_colc_request_quiet"
     code = _CODE.replace("@LISTEN@", fn.listen).replace("@ANSWER@", fn.answer)
     code = code.replace("@SAY@", say).replace("@NAME@", fn.name)
@@ -104,7 +105,10 @@ def _colc_request_read(text):
 def @NAME@():
     # at the start of a loop() pass: one goal message from the queue, if there is one
     global _colc_needs
-    @LISTEN@()
+    if not _colc_listening:
+        # once: the link subscribes again by itself after a reconnection
+        _colc_listening.append(True)
+        @LISTEN@()
     queue = mqtt_link().queue
     text = None
     for message in queue:
