@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from commonlang.backends.backend import Backend
 from commonlang.backends.cpp.printable import printable_parameters
+from commonlang.backends.cpp.texts import asked_sizes, text_parameters
 from commonlang.backends.cpp.writer import CppWriter
 
 # a marker the template's native blocks end with; finish() turns each into a #line
@@ -61,10 +62,15 @@ class CppBackend(Backend):
 
         # a traced build (colc sim) keeps Strings: the trace records a string's bytes
         # once, where pieces would be formatted again for the trace, and that time
-        # would count against the robot in `colc sim --compare`
-        printable = {} if options.trace else printable_parameters(program.metamethods,
-                                                                    self.not_code)
-        return CppWriter(target.types, script_line, options.trace, printable, self.not_code)
+        # would count against the robot in `colc sim --compare`; a parameter that is
+        # only printed is then taken by reference (no copy of the String per call)
+        printable = printable_parameters(program.metamethods, self.not_code)
+        writer = CppWriter(target.types, script_line, options.trace,
+                           {} if options.trace else printable, self.not_code,
+                           text_parameters(program.metamethods))
+        if options.trace:
+            writer.by_reference = printable
+        return writer
 
     def template_names(self, program, writer, options):
         use_lines = options.line_directives in ("native", "all")
@@ -78,7 +84,11 @@ class CppBackend(Backend):
                 return body
             return f'#line {code.line} "{_c_path(code.file)}"\n{body}\n{_RESTORE}'
 
-        return {"native_block": native_block}
+        # the C text helpers, for metamethods that take C text and helpers that read it
+        c_texts = bool(writer.texts) or any("colcText" in (h.code.text or "")
+                                            for h in program.helpers)
+        return {"native_block": native_block, "asked_sizes": asked_sizes(program, writer.string_literal),
+                "c_texts": c_texts}
 
     def finish(self, text, path, program, options):
         if options.line_directives not in ("native", "all"):

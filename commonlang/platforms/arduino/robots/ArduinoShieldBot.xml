@@ -57,7 +57,8 @@
     digitalWrite(LEFT_SERVO_PIN, LOW);    // no more pulses: the servos stop
     digitalWrite(RIGHT_SERVO_PIN, LOW);
     serialStart();
-    serialFlush();                        // what was logged before comes first
+    serialOut.flush();                    // what was logged before comes first; the
+                                          // report then goes the same way (COLC_FAULT_OUT)
   ]]></fault>
 
   <helper name="colcService"><![CDATA[
@@ -78,14 +79,17 @@
 
   <helper name="waitFor"><![CDATA[
     // Wait ms milliseconds from the call, serving meanwhile; counted down a
-    // millisecond at a time from the low 16 bits of micros(), like driveFor.
+    // millisecond at a time from the low 16 bits of micros(), like driveFor. The
+    // last millisecond is not served, so that a step (tens of microseconds) never
+    // runs past the end: a loop of short waits keeps its time instead of falling
+    // behind by a step a pass (docs/runtime.md).
     void waitFor(int32_t ms) {
         uint16_t start = micros();
         while (ms > 0) {
             if ((uint16_t)((uint16_t)micros() - start) >= 1000) {
                 start += 1000;
                 ms--;
-            } else {
+            } else if (ms > 1) {
                 colcService();
             }
         }
@@ -161,41 +165,146 @@
             if ((!same || (TIFR1 & _BV(TOV1))) &&
                 (ms > 65 || (uint16_t)ms * 1000u - done >= pairUs)) {
                 servoPulses(left, right, same);
-            } else {
-                colcService();      // between pulses only: never inside one
+            } else if (ms > 1) {
+                colcService();      // between pulses only, and not in the last millisecond
             }
         }
     }
   ]]></helper>
 
+  <helper name="serialIn"><![CDATA[
+    // What the bridge sends, as it arrives: the UART's "receive complete"
+    // interrupt (in serialRing, which has the serial line's interrupts) puts each
+    // byte here, and the bridge's service steps read it. One answer line is on
+    // its way at a time, and steps come at least every few milliseconds (23
+    // bytes' time). (The interrupt's code is a macro so that only the programs
+    // that talk have the ring and the interrupt.)
+    char bridgeIn[64];
+    uint8_t bridgeInHead = 0;
+    volatile uint8_t bridgeInCount = 0;
+#define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
+  ]]></helper>
+
   <helper name="serialRing"><![CDATA[
-    // Serial output that never stalls the robot: the core's interrupt-driven
-    // buffer holds 64 bytes and Serial.write() waits (87 us a byte at 115200
-    // baud) once it is full, so Log and the bridge's lines go into this ring of
-    // SERIAL_OUT_LIMIT bytes first, and the service moves them on as the core's
-    // buffer frees up. A line that does not fit whole is dropped whole and its
-    // bytes counted; the first time the ring has room again one line says how
-    // many were lost (reported once: a log that floods the line would
-    // otherwise flood it with reports).
-    char serialOutRing[SERIAL_OUT_LIMIT];
-    uint16_t serialOutHead = 0;     // the oldest byte
-    uint16_t serialOutCount = 0;
-    uint32_t serialDropped = 0;     // bytes of lines that did not fit
+    // Serial output that never stalls the robot, interrupt-driven: Log and the
+    // bridge's lines are copied into this ring, and the UART's "data register
+    // empty" interrupt sends them from it a byte at a time (87 us a byte at
+    // 115200 baud) while the program goes on. So printing costs the program the
+    // copying only. The ring takes no global RAM: it lies in the RAM the program
+    // leaves free, below the SERIAL_STACK_KEEP bytes kept for the stack, and is
+    // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
+    // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
+    // one by one, waiting). A program with a heap (Strings) has the heap's end
+    // set below the ring. A line goes out whole or not at all: the interrupt
+    // sends only whole lines, and a line that does not fit is dropped whole and
+    // its bytes counted; the first time the ring has room again one line says how
+    // many were lost (reported once: a log that floods the line would otherwise
+    // flood it with reports). colc's own UART code replaces the core's Serial,
+    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
+    // flash (docs/runtime.md).
+#define COLC_SERIAL_RING
+    const uint16_t SERIAL_STACK_KEEP = 768;
+    char *serialOutRing = 0;
+    uint16_t serialOutSize = 0;             // 0: no ring
+    volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
+    uint16_t serialOutTail = 0;             // where the next byte goes
+    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
+    uint32_t serialDropped = 0;             // bytes of lines that did not fit
     bool serialDropSaid = false;
 
-    void serialMove();
+    extern char __heap_start;               // where the globals end
+#pragma weak __malloc_heap_end
+    extern char *__malloc_heap_end;         // weak: there only in a program with a heap
 
-    bool serialRoom(uint16_t bytes) {
-        return SERIAL_OUT_LIMIT - serialOutCount >= bytes;
+    // Where the ring goes: below the stack's share, above the globals.
+    void serialRingPlace() {
+        char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
+        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
+        if (serialOutSize < 16) {
+            serialOutSize = 0;
+            return;
+        }
+        serialOutRing = top - serialOutSize;
+        if (&__malloc_heap_end) {
+            __malloc_heap_end = serialOutRing;
+        }
     }
 
-    void serialPut(char c) {
-        uint16_t at = serialOutHead + serialOutCount;
-        if (at >= SERIAL_OUT_LIMIT) {
-            at -= SERIAL_OUT_LIMIT;
+#ifdef COLC_SERIAL_RECEIVED
+    ISR(USART_RX_vect) {
+        COLC_SERIAL_RECEIVED(UDR0);
+    }
+#endif
+
+    ISR(USART_UDRE_vect) {
+        uint16_t head = serialOutHead;
+        UDR0 = serialOutRing[head];
+        if (++head == serialOutSize) {
+            head = 0;
         }
-        serialOutRing[at] = c;
-        serialOutCount++;
+        serialOutHead = head;
+        if (head == serialOutLines) {
+            UCSR0B &= ~_BV(UDRIE0);         // sent all there is
+        }
+    }
+
+    // Bytes in the ring, sent or not yet (the interrupt moves the head).
+    uint16_t serialHeld() {
+        cli();
+        uint16_t head = serialOutHead;
+        sei();
+        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
+    }
+
+    bool serialRoom(uint16_t bytes) {
+        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
+    }
+
+    // The lines so far are handed to the interrupt (which, started on an empty
+    // ring, would send it all around).
+    void serialSend() {
+        cli();
+        serialOutLines = serialOutTail;
+        if (serialOutHead != serialOutTail) {
+            UCSR0B |= _BV(UDRIE0);
+        }
+        sei();
+    }
+
+    // One byte in, when there is room (false when not); a newline sends its line.
+    // (Without a ring the byte goes out at once, waiting for the UART.)
+    bool serialAdd(char c) {
+        if (!serialOutSize) {
+            while (!(UCSR0A & _BV(UDRE0))) {
+            }
+            UDR0 = c;
+            return true;
+        }
+        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
+        cli();
+        bool full = next == serialOutHead;
+        sei();
+        if (full) {
+            return false;
+        }
+        serialOutRing[serialOutTail] = c;
+        serialOutTail = next;
+        if (c == '\n') {
+            serialSend();
+        }
+        return true;
+    }
+
+    // (the bridge checks its line's room first)
+    void serialPut(char c) {
+        serialAdd(c);
+    }
+
+    // The bytes of the line under way taken back (it did not fit; none was sent).
+    void serialTakeBack(uint16_t bytes) {
+        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
+                                               : serialOutTail + serialOutSize - bytes;
     }
 
     void serialPutText(const char *text) {
@@ -212,39 +321,17 @@
         }
     }
 
-
-    // Into the core's buffer, as much as it takes now.
-    void serialMove() {
-        int room = Serial.availableForWrite();
-        while (serialOutCount && room-- > 0) {
-            Serial.write(serialOutRing[serialOutHead]);
-            if (++serialOutHead == SERIAL_OUT_LIMIT) {
-                serialOutHead = 0;
-            }
-            serialOutCount--;
-        }
-    }
-
-    // The service's step: the bytes move on, and once after a loss, at the first
-    // wait point with room, one line says how many bytes were dropped until then.
-    void serialDrain() {
-        serialMove();
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-            char count[11];
-            ultoa(serialDropped, count, 10);
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(count);
-            serialPutText(F(" bytes\r\n"));
-        }
-    }
+    void serialDrain();             // (serialStart's helper has it)
 
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
-        while (serialOutCount) {
-            serialMove();
+        if (serialOutSize) {
+            serialSend();                   // a line cut short goes too
+            while (serialHeld()) {
+            }
         }
-        Serial.flush();
+        while (!(UCSR0A & _BV(UDRE0))) {
+        }
     }
   ]]></helper>
 
@@ -252,8 +339,10 @@
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py), and a
     // line goes into the ring whole or not at all: when a byte does not fit, the
-    // bytes of its line so far are taken back and the rest of the line is skipped.
-    // (Nothing drains the ring in the middle of a line, so they are all still there.)
+    // bytes of its line so far are taken back (the interrupt sends only whole
+    // lines, so they are all still there) and the rest of the line is skipped.
+    // A fault prints its report with it too (COLC_FAULT_OUT).
+#define COLC_FAULT_OUT serialOut
     class SerialRing : public Print {
     public:
         using Print::write;
@@ -261,46 +350,41 @@
             if (skipping) {
                 serialDropped++;
                 skipping = c != '\n';
-                return 1;
-            }
-            if (length == 0 && !serialRoom(64)) {
-                serialMove();       // make room before a line: what fits in the core's buffer
-            }
-            if (!serialRoom(1)) {
-                serialOutCount -= length;
+            } else if (serialAdd(c)) {
+                length = c == '\n' ? 0 : length + 1;
+            } else {
+                serialTakeBack(length);
                 serialDropped += length + 1;
                 length = 0;
                 skipping = c != '\n';
-                return 1;
-            }
-            serialPut(c);
-            length = c == '\n' ? 0 : length + 1;
-            if (c == '\n') {
-                serialMove();       // a whole line leaves now when the core has room
             }
             return 1;
         }
-        // a number's digits and a string come in one piece: one check for the room
+        // A number's digits, a string: when they fit, one check for the room and
+        // one copy (printing costs the program the copying only).
         size_t write(const uint8_t *bytes, size_t size) {
-            if (skipping || size > SERIAL_OUT_LIMIT - serialOutCount) {
+            if (skipping || !serialOutSize || !serialRoom(size)) {
                 for (size_t i = 0; i < size; i++) {
-                    write(bytes[i]);
+                    SerialRing::write(bytes[i]);
                 }
                 return size;
             }
-            uint16_t at = serialOutHead + serialOutCount;
-            for (size_t i = 0; i < size; i++, at++) {
-                if (at >= SERIAL_OUT_LIMIT) {
-                    at -= SERIAL_OUT_LIMIT;
+            bool line = false;
+            for (size_t i = 0; i < size; i++) {
+                serialOutRing[serialOutTail] = bytes[i];
+                if (++serialOutTail == serialOutSize) {
+                    serialOutTail = 0;
                 }
-                serialOutRing[at] = bytes[i];
+                line |= bytes[i] == '\n';
                 length = bytes[i] == '\n' ? 0 : length + 1;
             }
-            serialOutCount += size;
-            if (length == 0) {
-                serialMove();       // a whole line leaves now when the core has room
+            if (line) {
+                serialSend();
             }
             return size;
+        }
+        void flush() {
+            serialFlush();
         }
     private:
         uint16_t length = 0;        // bytes of the line under way
@@ -310,12 +394,47 @@
   ]]></helper>
 
   <helper name="serialStart"><![CDATA[
-    // Serial costs flash and RAM, so it starts only in programs that use it.
+    // The service's step: once after a loss, at the first wait point with room,
+    // one line says how many bytes were dropped until then. (In a program that
+    // logs, through Log's printer: its number printing is there already.)
+    void serialDrain() {
+        if (serialDropped && !serialDropSaid && serialRoom(64)) {
+            serialDropSaid = true;
+#ifdef COLC_FAULT_OUT
+            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
+            COLC_FAULT_OUT.print(serialDropped);
+            COLC_FAULT_OUT.print(F(" bytes\r\n"));
+#else
+            char digits[11];
+            uint8_t at = sizeof digits - 1;
+            digits[at] = '\0';
+            for (uint32_t n = serialDropped; n; n /= 10) {
+                digits[--at] = '0' + n % 10;
+            }
+            serialPutText(F("colc: serial output too fast: dropped "));
+            serialPutText(digits + at);
+            serialPutText(F(" bytes\r\n"));
+#endif
+        }
+    }
+
+    // The serial line costs flash and RAM, so it starts only in programs that use
+    // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
+    // the Arduino core's Serial.begin() computes it, double speed where it can).
     void serialStart() {
         static bool started = false;
         if (!started) {
-            Serial.begin(SERIAL_BAUD);
             started = true;
+            serialRingPlace();
+            uint16_t divisor = (F_CPU / 4 / SERIAL_BAUD - 1) / 2;
+            bool doubled = !((F_CPU == 16000000UL && SERIAL_BAUD == 57600) || divisor > 4095);
+            if (!doubled) {
+                divisor = (F_CPU / 8 / SERIAL_BAUD - 1) / 2;
+            }
+            UCSR0A = doubled ? _BV(U2X0) : 0;
+            UBRR0 = divisor;
+            UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+            UCSR0B |= _BV(TXEN0);
             if (!colcServiceStep) {
                 colcServiceStep = serialDrain;
             }
@@ -334,9 +453,64 @@
     // the CRC-16 of BODY, so a stray byte can neither merge into a line nor
     // change one unnoticed. What is not a protocol line is not for the board; the
     // bridge shows the board's own lines (Log) as its output.
-    char bridgeTopics[MQTT_TOPICS][MQTT_TOPIC_LIMIT + 1];
+    //
+    // The tables are as big as the script needs (backends/cpp/texts.py): when
+    // every Subscribe names a literal, the table keeps where each of them is in
+    // flash, one entry per topic the script names; otherwise copies of up to
+    // MQTT_TOPICS topics. When every ReceivedMessage asks for a literal, a queued
+    // message is kept as the number of the literal it is (1, 2, ... in the order
+    // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
+    // ReceivedMessage takes but which keeps its place in the queue (so the oldest
+    // still goes first when it is full).
+#ifdef COLC_TEXTS_Subscribe_topic
+    const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
+                                                                           : MQTT_TOPICS;
+    typedef const __FlashStringHelper *BridgeTopic;
+    inline void bridgeTopicStore(BridgeTopic &slot, BridgeTopic topic) {
+        slot = topic;
+    }
+#else
+    const uint8_t BRIDGE_TOPICS = MQTT_TOPICS;
+    typedef char BridgeTopic[MQTT_TOPIC_LIMIT + 1];
+    template <typename Text>
+    void bridgeTopicStore(char *slot, Text topic) {
+        colcTextCopy(slot, topic);
+    }
+#endif
+    // And when every topic and payload is a literal, colc knows at compile time
+    // whether any has a character to escape or a filter a wildcard: without, the
+    // board neither escapes nor matches wildcards.
+    constexpr bool bridgeIsOneOf(char c, const char *of) {
+        return *of && (c == *of || bridgeIsOneOf(c, of + 1));
+    }
+
+    constexpr bool bridgeHolds(const char *text, unsigned size, const char *of) {
+        return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
+    }
+
+#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
+    defined(COLC_LIST_Publish_message)
+    constexpr bool BRIDGE_ESCAPES =
+        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+#else
+    const bool BRIDGE_ESCAPES = true;
+#endif
+#ifdef COLC_LIST_Subscribe_topic
+    constexpr bool BRIDGE_WILDCARDS =
+        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "+#");
+#else
+    const bool BRIDGE_WILDCARDS = true;
+#endif
+#ifdef COLC_LIST_ReceivedMessage_message
+    typedef uint8_t BridgeMessage;
+#else
+    typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
+#endif
+    BridgeTopic bridgeTopics[BRIDGE_TOPICS];
     uint8_t bridgeTopicCount = 0;
-    char bridgeQueue[MQTT_QUEUE_LIMIT][MQTT_PAYLOAD_LIMIT + 1];
+    BridgeMessage bridgeQueue[MQTT_QUEUE_LIMIT];
     uint8_t bridgeQueued = 0;
     char bridgeLine[MQTT_LINE_LIMIT + 1];
     uint8_t bridgeLineLength = 0;
@@ -347,10 +521,12 @@
     uint8_t bridgeMissed = 0;       // polls in a row without an answer
     uint16_t bridgeEpoch = 0;       // of the bridge's last "up"; every poll echoes it
     uint8_t bridgeTaken = 0;        // number of the last message taken; polls echo it
-    uint32_t bridgePolledAt = 0;
+    uint16_t bridgePolledAt = 0;    // low 16 bits of millis(): polls are at most a second apart
+    uint16_t bridgeWaitedAt = 0;    // when a wait point last served
     bool bridgeWaiting = false;     // a poll is out and its answer not yet read
     bool bridgeMore = false;        // the last answer was a message: more may wait
     uint16_t bridgeCrc;             // of the line being sent
+
     uint8_t bridgeSent;             // bytes of its BODY so far
 
     // CRC-16/CCITT-FALSE: polynomial 0x1021, starting from 0xFFFF.
@@ -370,14 +546,23 @@
 
     void bridgePutHex(uint16_t value, int8_t digits) {
         for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
-            serialPut("0123456789ABCDEF"[(value >> shift) & 0xF]);
+            uint8_t digit = (value >> shift) & 0xF;
+            serialPut(digit < 10 ? '0' + digit : 'A' - 10 + digit);
         }
     }
 
-    void bridgePutText(const char *text) {
-        while (*text) {
-            bridgePut(*text++);
+    template <typename Text>
+    void bridgePutText(Text text) {
+        for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
+            bridgePut(c);
         }
+    }
+
+    // '\\', newline, CR and '@' are escaped everywhere, a space also in topics (it ends
+    // the field): the code of c's escape, or 0 when it stands for itself.
+    char bridgeEscape(char c, bool topic) {
+        return c == '\\' ? '\\' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '@' ? 'a'
+             : (c == ' ' && topic) ? 's' : 0;
     }
 
     void bridgePutNumber(uint16_t n) {
@@ -392,12 +577,10 @@
         bridgePutText(digits + at);
     }
 
-    // '\\', newline, CR and '@' are escaped everywhere, a space also in topics (it ends the field).
-    void bridgePutEscaped(const char *text, bool topic) {
-        for (; *text; text++) {
-            char c = *text;
-            char code = c == '\\' ? '\\' : c == '\n' ? 'n' : c == '\r' ? 'r' : c == '@' ? 'a'
-                      : (c == ' ' && topic) ? 's' : 0;
+    template <typename Text>
+    void bridgePutEscaped(Text text, bool topic) {
+        for (uint16_t at = 0; char c = colcTextAt(text, at); at++) {
+            char code = BRIDGE_ESCAPES ? bridgeEscape(c, topic) : 0;
             if (code) {
                 bridgePut('\\');
                 bridgePut(code);
@@ -410,8 +593,8 @@
     // A line goes into the serial ring whole (the longest the protocol makes is
     // MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
     // The protocol makes good a lost poll or sub line; a lost pub is lost.
-    bool bridgeBegin(const char *verb) {
-        if (!serialRoom(MQTT_LINE_LIMIT + 1)) {
+    bool bridgeBegin(const __FlashStringHelper *verb) {
+        if (serialOutSize && !serialRoom(MQTT_LINE_LIMIT + 1)) {
             serialDropped += MQTT_LINE_LIMIT + 1;
             return false;
         }
@@ -429,14 +612,13 @@
         serialPut('\n');
     }
 
-    void bridgeSend(const char *verb, const char *topic, const char *payload) {
+    template <typename Topic, typename Payload>
+    void bridgeSend(const __FlashStringHelper *verb, Topic topic, Payload payload) {
         if (!bridgeBegin(verb)) {
             return;
         }
-        if (topic) {
-            bridgePut(' ');
-            bridgePutEscaped(topic, true);
-        }
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
         if (payload) {
             bridgePut(' ');
             bridgePutEscaped(payload, false);
@@ -472,22 +654,24 @@
     }
 
     // MQTT topic matching: '+' is one level, '#' the rest ("a/#" also matches "a").
-    bool bridgeMatches(const char *filter, const char *topic) {
-        while (*filter) {
-            if (*filter == '#') {
+    template <typename Filter>
+    bool bridgeMatches(Filter filter, const char *topic) {
+        if (!BRIDGE_WILDCARDS) {
+            return colcTextEquals(filter, topic);
+        }
+        for (uint16_t at = 0; char f = colcTextAt(filter, at); at++) {
+            if (f == '#') {
                 return true;
             }
-            if (*filter == '+') {
+            if (f == '+') {
                 while (*topic && *topic != '/') {
                     topic++;
                 }
-                filter++;
                 continue;
             }
-            if (*filter != *topic) {
-                return filter[0] == '/' && filter[1] == '#' && !*topic;
+            if (f != *topic) {
+                return f == '/' && colcTextAt(filter, at + 1) == '#' && !*topic;
             }
-            filter++;
             topic++;
         }
         return !*topic;
@@ -503,26 +687,88 @@
         return false;
     }
 
+#ifdef COLC_LIST_ReceivedMessage_message
+    const char bridgeWanted[] PROGMEM = COLC_LIST_ReceivedMessage_message;
+
+    // The number of the literal a text is, 0 for none.
+    template <typename Text>
+    uint8_t bridgeCode(Text text) {
+        const char *wanted = bridgeWanted;
+        for (uint8_t code = 1; code <= COLC_TEXTS_ReceivedMessage_message; code++) {
+            if (colcTextEquals(text, (const __FlashStringHelper *)wanted)) {
+                return code;
+            }
+            wanted += strlen_P(wanted) + 1;
+        }
+        return 0;
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot = bridgeCode(payload);
+    }
+
+    // What a message is kept as in the queue.
+    template <typename Text>
+    inline uint8_t bridgeKept(Text message) {
+        return bridgeCode(message);
+    }
+
+    inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
+        return slot == kept;
+    }
+#else
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        strcpy(slot, payload);
+    }
+
+    template <typename Text>
+    inline Text bridgeKept(Text message) {
+        return message;
+    }
+
+    template <typename Text>
+    inline bool bridgeIs(const BridgeMessage &slot, Text message) {
+        return colcTextEquals(message, slot);
+    }
+#endif
+
     void bridgeEnqueue(const char *payload) {
         if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
             return;
         }
         if (bridgeQueued == MQTT_QUEUE_LIMIT) {  // full: the oldest message goes
-            memmove(bridgeQueue[0], bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
+            memmove(&bridgeQueue[0], &bridgeQueue[1], sizeof bridgeQueue - sizeof bridgeQueue[0]);
             bridgeQueued--;
         }
-        strcpy(bridgeQueue[bridgeQueued++], payload);
+        bridgeKeep(bridgeQueue[bridgeQueued++], payload);
+    }
+
+    // Takes the oldest message that is `message`: true when there was one.
+    template <typename Text>
+    bool bridgeTake(Text message) {
+        if (!bridgeQueued) {
+            return false;
+        }
+        auto kept = bridgeKept(message);
+        for (uint8_t i = 0; i < bridgeQueued; i++) {
+            if (bridgeIs(bridgeQueue[i], kept)) {
+                memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+                bridgeQueued--;
+                return true;
+            }
+        }
+        return false;
     }
 
     void bridgeSubscribeAll() {
         for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-            bridgeSend("sub", bridgeTopics[i], 0);
+            bridgeSend(F("sub"), bridgeTopics[i], (const char *)0);
         }
     }
 
     // The BODY of a received line ("@mqtt BODY *LLCCCC"), or 0 when its check fails.
     char *bridgeBody(char *line, uint8_t length) {
-        if (length < 6 + 1 + 8 || strncmp(line, "@mqtt ", 6) != 0 || line[length - 8] != ' ' ||
+        if (length < 6 + 1 + 8 || strncmp_P(line, PSTR("@mqtt "), 6) != 0 || line[length - 8] != ' ' ||
             line[length - 7] != '*') {
             return 0;
         }
@@ -554,6 +800,17 @@
         return line + 6;
     }
 
+    // The decimal number at `at`, which is left after its digits (the bridge's
+    // numbers are plain digits: strtoul, 500 bytes of flash, is not needed; a
+    // number over 65535 keeps its low 16 bits, as strtoul's cast did).
+    uint16_t bridgeNumber(char *&at) {
+        uint16_t n = 0;
+        while (*at >= '0' && *at <= '9') {
+            n = n * 10 + (*at++ - '0');
+        }
+        return n;
+    }
+
     // One answer of the bridge: "up EPOCH" (fresh: send the subscriptions again),
     // "idle", "down" (no broker) or "msg NUMBER TOPIC PAYLOAD" (sent again until a
     // poll says it was taken, so a repeated NUMBER is a message the board has).
@@ -561,20 +818,21 @@
         bridgeAnswering = true;
         bridgeMissed = 0;
         bridgeWaiting = false;
-        bridgeMore = strncmp(body, "msg ", 4) == 0;
-        if (strncmp(body, "up ", 3) == 0) {
+        bridgeMore = strncmp_P(body, PSTR("msg "), 4) == 0;
+        if (strncmp_P(body, PSTR("up "), 3) == 0) {
             bridgeUp = true;
-            bridgeEpoch = (uint16_t)strtoul(body + 3, 0, 10);
+            char *at = body + 3;
+            bridgeEpoch = bridgeNumber(at);
             bridgeTaken = 0;
             bridgeSubscribeAll();
-        } else if (strcmp(body, "idle") == 0) {
+        } else if (strcmp_P(body, PSTR("idle")) == 0) {
             bridgeUp = true;
-        } else if (strcmp(body, "down") == 0) {
+        } else if (strcmp_P(body, PSTR("down")) == 0) {
             bridgeUp = false;
-        } else if (strncmp(body, "msg ", 4) == 0) {
+        } else if (bridgeMore) {
             bridgeUp = true;
-            char *topic;
-            uint8_t number = (uint8_t)strtoul(body + 4, &topic, 10);
+            char *topic = body + 4;
+            uint8_t number = (uint8_t)bridgeNumber(topic);
             if (number == bridgeTaken || *topic != ' ') {
                 return;
             }
@@ -594,8 +852,12 @@
     // Read what has arrived; true once a whole line was handled. A line starts at
     // an '@': what came before it was noise.
     bool bridgeRead() {
-        while (Serial.available() > 0) {
-            char c = Serial.read();
+        while (bridgeInCount) {
+            char c = bridgeIn[bridgeInHead];
+            bridgeInHead = (bridgeInHead + 1) % sizeof bridgeIn;
+            cli();
+            bridgeInCount--;
+            sei();
             if (c == '@') {
                 bridgeInLine = true;
                 bridgeOverflow = false;
@@ -624,7 +886,7 @@
     // Ask the bridge for its state and one message; the answer is read by a
     // later step of the service, so the robot never waits for it.
     void bridgePoll() {
-        if (!bridgeBegin("poll")) {
+        if (!bridgeBegin(F("poll"))) {
             return;
         }
         bridgePutNumber(bridgeEpoch);
@@ -640,11 +902,21 @@
     // a message (more may wait), every MQTT_POLL_MS while the bridge answers (with
     // a broker or waiting for one: its `up` then reaches the board within a poll),
     // about once a second while no bridge answers.
-    void bridgeService() {
+    //
+    // A poll is about 0.4 ms of work (its digits, its CRC). In a wait point that
+    // is part of the wait; StartConnection(), outside any wait, leaves it to the
+    // next wait point when one served within MQTT_POLL_MS, so that a pass of
+    // loop() is not made longer by a poll now and then (which would shift every
+    // pass after it: docs/language.md#time). A loop without waits still polls.
+    void bridgeStep(bool inWait) {
         serialDrain();
         while (bridgeRead()) {
         }
-        uint32_t since = millis() - bridgePolledAt;
+        uint16_t now = millis();
+        uint16_t since = now - bridgePolledAt;
+        if (inWait) {
+            bridgeWaitedAt = now;
+        }
         if (bridgeWaiting && since >= MQTT_ANSWER_MS) {
             bridgeWaiting = false;
             // one lost answer is noise; three in a row, no bridge listening
@@ -653,12 +925,18 @@
                 bridgeUp = false;
             }
         }
-        if (!bridgeWaiting && ((bridgeAnswering && (bridgeMore || since >= MQTT_POLL_MS))
-                               || since >= 1000)) {
+        bool mayPoll = inWait || (uint16_t)(now - bridgeWaitedAt) >= MQTT_POLL_MS;
+        if (mayPoll && !bridgeWaiting &&
+            ((bridgeAnswering && (bridgeMore || since >= MQTT_POLL_MS)) || since >= 1000)) {
             bridgeMore = false;
             bridgePoll();
         }
         serialDrain();
+    }
+
+    // The wait points' step (colcServiceStep).
+    void bridgeService() {
+        bridgeStep(true);
     }
   ]]></helper>
 
@@ -793,56 +1071,50 @@
     <body><![CDATA[
       // From now on every wait point serves the bridge too (docs/runtime.md).
       serialStart();
+      UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
       colcServiceStep = bridgeService;
-      bridgeService();
+      bridgeStep(false);
     ]]></body>
   </metamethod>
 
   <metamethod name="Subscribe">
     <doc>Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).</doc>
-    <param name="topic" type="string" role="mqtt-filter" max-length="MQTT_TOPIC_LIMIT"/>
+    <param name="topic" type="string" role="mqtt-filter" max-length="MQTT_TOPIC_LIMIT" pass="text"/>
     <body><![CDATA[
       serialStart();
-      if (topic.length() > MQTT_TOPIC_LIMIT) {
+      if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
           return;
       }
       for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-          if (topic == bridgeTopics[i]) {
+          if (colcTextEquals(topic, bridgeTopics[i])) {
               return;
           }
       }
-      if (bridgeTopicCount == MQTT_TOPICS) {
+      if (bridgeTopicCount == BRIDGE_TOPICS) {
           return;
       }
-      strcpy(bridgeTopics[bridgeTopicCount++], topic.c_str());
+      bridgeTopicStore(bridgeTopics[bridgeTopicCount++], topic);
       if (bridgeUp) {
-          bridgeSend("sub", topic.c_str(), 0);
+          bridgeSend(F("sub"), topic, (const char *)0);
       }
     ]]></body>
   </metamethod>
 
   <metamethod name="Publish">
     <doc>Publish message on topic through colc bridge (which keeps it while the broker is away).</doc>
-    <param name="topic" type="string" role="mqtt-topic"/>
-    <param name="message" type="string"/>
+    <param name="topic" type="string" role="mqtt-topic" pass="text"/>
+    <param name="message" type="string" pass="text"/>
     <body><![CDATA[
       serialStart();
-      bridgeSend("pub", topic.c_str(), message.c_str());
+      bridgeSend(F("pub"), topic, message);
     ]]></body>
   </metamethod>
 
   <metamethod name="ReceivedMessage" returns="boolean">
     <doc>True when message has arrived on a subscribed topic; takes exactly one such message from the queue.</doc>
-    <param name="message" type="string"/>
+    <param name="message" type="string" pass="text"/>
     <body><![CDATA[
-      for (uint8_t i = 0; i < bridgeQueued; i++) {
-          if (message == bridgeQueue[i]) {
-              memmove(bridgeQueue[i], bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
-              bridgeQueued--;
-              return true;
-          }
-      }
-      return false;
+      return bridgeTake(message);
     ]]></body>
   </metamethod>
 
