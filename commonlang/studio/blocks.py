@@ -44,8 +44,8 @@ class _Sequence:
 
 
 class NoBlock(Exception):
-    """The program holds a form no block shows yet (`achieve` as a condition): the
-    page keeps it as text."""
+    """The program holds a form no block shows yet (`achieve` as a condition, a
+    world's `goals from`): the page keeps it as text."""
 
 
 def workspace_state(program: s.Program, text: str) -> dict:
@@ -96,6 +96,9 @@ class _Converter:
     def _world(self, world: s.World) -> _Sequence:
         """The world block's entries, objects and facts in the text's order (the
         syntax tree keeps them apart), with the comments between them."""
+        if world.goal_topics:
+            first = world.goal_topics[0]
+            raise NoBlock(f"line {first.line}: `goals from` has no block yet")
         brace = closing_brace(self.toks, (world.line, world.col))
         entries = sorted(world.objects + world.facts, key=lambda e: (e.line, e.col))
         seq = _Sequence((world.line, world.col), brace.start if brace else FAR,

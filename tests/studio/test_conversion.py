@@ -85,8 +85,9 @@ def test_every_program_of_the_tests_keeps_its_meaning_and_its_comments():
         try:
             blocks = blocks_of(text, str(path))
         except NoBlock:
-            # `achieve` as a condition has no block yet: the studio shows such a
-            # program as text only (test_achieve_as_a_condition_stays_text)
+            # `achieve` as a condition and `goals from` have no block yet: the
+            # studio shows such a program as text only
+            # (test_achieve_as_a_condition_stays_text)
             as_text.append(path.name)
             continue
         printed = program_text(blocks).text
@@ -95,7 +96,8 @@ def test_every_program_of_the_tests_keeps_its_meaning_and_its_comments():
         assert [t.text for t in tokens(printed) if t.kind == "comment"] == \
             [t.text for t in tokens(text) if t.kind == "comment"], path
         assert program_text(blocks_of(printed)).text == printed, path
-    assert sorted(as_text) == ["AchieveCondition.commonlang", "Ring.commonlang"]
+    assert sorted(as_text) == ["AchieveCondition.commonlang", "Requests.commonlang",
+                               "Ring.commonlang"]
 
 
 def test_achieve_as_a_condition_stays_text():
