@@ -202,7 +202,10 @@ def grammar() -> dict:
         # (a name may be spelt like them anywhere else)
         "goal-words": {"patterns": [
             {"match": r"\bworld\b(?=\s*\{)", "name": "keyword.control" + _SUFFIX},
-            {"match": _words(tuple(w for w in v.contextual if w != "world")) +
+            # (`goals from "TOPIC";` is not marked yet: a new rule means a new
+            # shipped package, tools/build_vsix.py)
+            {"match": _words(tuple(w for w in v.contextual
+                                   if w not in ("world", "goals", "from"))) +
              r"(?=\s*!?\s*[A-Za-z_])", "name": "keyword.control" + _SUFFIX},
         ]} if v.contextual else {"patterns": []},
         "types": {"match": types, "name": "storage.type" + _SUFFIX},

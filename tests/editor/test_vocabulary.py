@@ -58,7 +58,7 @@ def test_generated_keywords_are_the_grammar_keywords():
     expected = words - TYPES - LITERALS
     tm = grammar()["repository"]
     # goals and tasks: words the grammar matches but the Name rule accepts
-    contextual = {"world", "achieve", "observe"}
+    contextual = {"world", "goals", "from", "achieve", "observe"}
     assert set(vocabulary().contextual) == contextual
     assert set(_alternatives(tm["keywords"]["match"])) == expected - contextual
     assert set(_alternatives(tm["types"]["match"])) == TYPES
