@@ -156,6 +156,9 @@ def script_text(plans, files, folder, name):
            f"{len(tables.facts)} facts that change ({tables.fact_bytes} B as bits); a detour "
            f"of up to {tables.depth} steps, at most {tables.nodes} search nodes (from the "
            f"domain: the longest plan, the actions)")
+    if tables.requests is not None:
+        yield (f";; goals at run time: taken from {tables.requests.topic}, answered on "
+               f"{tables.requests.answers}; each planned whole on board within those limits")
     for what, (needed, how), boards in (("flash", plans.flash, plans.board_flash),
                                         ("RAM", plans.ram, plans.board_ram)):
         board = "; ".join(f"{kind}: board {b} has {size} bytes" for kind, (b, size) in

@@ -78,10 +78,16 @@ def test_goals_sent_at_run_time_are_planned_on_board_and_answered(tmp_path, brok
                         "--id", "u2", "--wait", "20s", timeout=40)
         assert both.stdout.splitlines()[-1] == "given up u2: cannot be reached from here"
         assert both.returncode == 1
-        # and the robot still works: the cup back to the kitchen
+        assert watcher.next(GOALS + "/answers") == "given up u2: cannot be reached from here"
+        # a request over the EV3's payload limit (1024 bytes) is never read
+        too_long = "goal big: " + " && ".join(["at(hall)"] * 120)
+        assert len(too_long) > 1024
+        watcher.client.publish(GOALS, too_long)
+        # and the robot still works: the cup back to the kitchen, the next answer
         back = run_colc("goal", "send", SCRIPT, "placed(cup, kitchen)", "--broker", url,
                         "--id", "r2", "--wait", "20s", timeout=40)
         assert back.stdout.splitlines()[-1] == "achieved r2", back.stdout + back.stderr
+        assert watcher.next(GOALS + "/answers") == "achieved r2"
     finally:
         out, err = sim.communicate(timeout=120)
         watcher.close()
@@ -95,6 +101,9 @@ def test_goals_sent_at_run_time_are_planned_on_board_and_answered(tmp_path, brok
              line.split(" meta ")[1].split()[0] in ("GoTo", "PickUp", "PutDown")]
     assert calls[:6] == ["GoTo 0 1", "PickUp 4 1", "GoTo 1 2", "PutDown 4 2", "GoTo 2 1",
                          "GoTo 1 0"]
+    assert any(f"{robot} out stderr" in line and
+               f"ignored a message of {len(too_long)} bytes on {GOALS} (limit 1024)" in line
+               for line in lines)
     said = [line for line in lines if f"{robot} meta Log " in line]
     assert any('"colc goal received: goal r1: placed(cup, office) && at(hall)"' in line
                for line in said)
