@@ -1,0 +1,93 @@
+"""`goals from "TOPIC";` at compile time (docs/language.md#goals-at-run-time): each
+problem of the line is a located error, and the search limits of a script that takes
+goals are those of a whole plan."""
+
+from __future__ import annotations
+
+import pytest
+
+from commonlang.diagnostics import CompileError
+from commonlang.driver import compile_file
+
+WORLD = """    world {
+        %s
+        room hall, kitchen;
+        item cup;
+        path(hall, kitchen);
+        at(hall);
+        free();
+        placed(cup, hall);
+    }
+"""
+
+MQTT = """    meta void StartConnection();
+    meta void Subscribe(string topic);
+    meta void Publish(string topic, string message);
+"""
+
+
+def _program(line, kind="(LegoMindstormsEV3, EV3_1)", mqtt=MQTT, loop=True):
+    return ("script Errand targets %s {\n" % kind + WORLD % line +
+            ("\n    void loop() {\n        Idle(100);\n    }\n" if loop else "") +
+            "}\n\nmetamethodscollection {\n"
+            "    meta boolean GoTo(int origin, int destination);\n"
+            "    meta void PickUp(int item, int room);\n"
+            "    meta void PutDown(int item, int room);\n"
+            "    meta void Idle(int time);\n" + mqtt + "}\n")
+
+
+def _errors(tmp_path, text):
+    path = tmp_path / "Errand.commonlang"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(CompileError) as raised:
+        compile_file(path)
+    return [(d.code, d.line, d.col, d.message) for d in raised.value.diagnostics
+            if d.code.startswith("E")]
+
+
+@pytest.mark.parametrize("line, expected", [
+    ('goals from "robots/+/goals";',
+     ("E0660", 3, 20, "goals cannot come from topic 'robots/+/goals': it holds the wildcard '+' "
+                      "(wildcards are for subscriptions only)")),
+    ('goals from "";', ("E0660", 3, 20, "goals cannot come from topic '': it is empty")),
+    ("goals from 7;", ("E0660", 3, 20, "the topic goals come from must be a string")),
+])
+def test_a_topic_that_is_not_a_plain_topic_is_an_error_at_it(tmp_path, line, expected):
+    assert _errors(tmp_path, _program(line)) == [expected]
+
+
+def test_two_topics(tmp_path):
+    line = 'goals from "a/goals";\n        goals from "b/goals";'
+    assert _errors(tmp_path, _program(line)) == [
+        ("E0663", 4, 9, "a world block takes goals from one topic only")]
+
+
+def test_the_mqtt_metamethods_and_a_loop_are_needed(tmp_path):
+    got = _errors(tmp_path, _program('goals from "a/goals";', mqtt="", loop=False))
+    assert got == [
+        ("E0661", 3, 9, "goals at run time need the MQTT metamethods StartConnection, "
+                        "Subscribe, Publish"),
+        ("E0661", 3, 9, "script 'Errand' takes goals at the start of every loop() pass but "
+                        "has no loop()"),
+    ]
+
+
+def test_the_shield_bot_refuses_for_now(tmp_path):
+    got = _errors(tmp_path, _program('goals from "a/goals";',
+                                     kind="(ArduinoShieldBot, ShieldBot1)"))
+    assert got == [("E0662", 3, 9, "robot kind 'ArduinoShieldBot' cannot take goals at run "
+                                   "time yet: only the Python back end's MQTT link reads "
+                                   "them (the EV3, the Raspberry Pi)")]
+
+
+def test_a_script_that_takes_goals_searches_as_deep_as_a_whole_plan(tmp_path):
+    from commonlang.driver import check_source
+    from commonlang.frontend.source import read_source
+
+    path = tmp_path / "Errand.commonlang"
+    path.write_text(_program('goals from "a/goals";'), encoding="utf-8")
+    tables = check_source(read_source(str(path), "CommonLang file")).plans["Errand"].tables
+    # 5 actions here (one way, the cup picked up or put down in either room): the
+    # search may take all of them, where a script's own goals would give it 4
+    assert tables.requests.topic == "a/goals"
+    assert tables.depth == len(tables.actions) == 5
