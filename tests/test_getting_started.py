@@ -79,5 +79,10 @@ def test_relative_links_lead_to_a_page_and_heading(page):
         linked = (page.parent / path) if path else page
         assert linked.exists(), f"{page.name}: {target}"
         if anchor and linked.suffix == ".md":
-            headings = re.findall(r"^#+ (.+)$", linked.read_text(encoding="utf-8"), re.M)
-            assert anchor in {_anchor(h) for h in headings}, f"{page.name}: {target}"
+            linked_text = linked.read_text(encoding="utf-8")
+            headings = re.findall(r"^#+ (.+)$", linked_text, re.M)
+            # an anchor the page sets itself, <a id="..."></a>, is a target as well
+            # (docs/language.md#planning-time-limit)
+            explicit = set(re.findall(r'<a id="([^"]+)"></a>', linked_text))
+            assert anchor in {_anchor(h) for h in headings} | explicit, \
+                f"{page.name}: {target}"
