@@ -226,6 +226,15 @@ class World(Node):
 
     objects: list[WorldObjects]
     facts: list[Fact]           # true at the start
+    goal_topics: list[GoalTopic] = field(default_factory=list)
+
+
+@dataclass(eq=False)
+class GoalTopic(Node):
+    """`goals from "robots/ev3/goals";` in a world block: where goals arrive at run
+    time; `topic` is a StringLiteral (its position is the string's)."""
+
+    topic: StringLiteral
 
 
 # ----- declarations -----------------------------------------------------------
