@@ -210,7 +210,9 @@ CORPUS = [SCRIPT, ORIGINAL_FORMS]
 EXTENSION_RULES = {"GlobalVariable",
                    # goals and tasks (docs/language.md, "Goals and tasks")
                    "World", "WorldObjects", "InitialFact", "Fact", "AchieveStatement",
-                   "ObserveStatement", "AchieveExpression"}
+                   "ObserveStatement", "AchieveExpression",
+                   # goals at run time (docs/language.md#goals-at-run-time)
+                   "GoalTopic"}
 
 
 def _corpus_models():

@@ -5,6 +5,7 @@ compiles to the very same programs, byte for byte, for every target pair."""
 
 from __future__ import annotations
 
+import os
 import shutil
 
 import pytest
@@ -24,8 +25,11 @@ def programs(path, config_paths):
     try:
         result = compile_file(path, CompileOptions(config_paths=config_paths))
     except CompileError as exc:
-        # (messages name the folders searched, which differ: places must not)
-        return "errors", [(d.line, d.col, d.severity) for d in exc.diagnostics]
+        # messages name the folders searched, and diagnostics come in the order of
+        # their files' paths: both differ between the copy and the original; the
+        # places (file name, line, column, severity) must not
+        return "errors", sorted((os.path.basename(d.file), d.line, d.col, d.severity.value)
+                                for d in exc.diagnostics)
     return "ok", {o.path: o.text for o in result.outputs}
 
 

@@ -22,6 +22,10 @@ _BINARY = {"||": ("or", _OR), "&&": ("and", _AND),
 RUNTIME_FUNCTIONS = {"/": "_c_div", "%": "_c_mod"}
 
 
+# the longest line a call statement takes before its arguments go on lines of their own
+LINE_LIMIT = 120
+
+
 class PythonWriter(Writer):
     """Turns IR functions and statements into Python lines."""
 
@@ -91,6 +95,19 @@ class PythonWriter(Writer):
     def after_simple(self, st: ir.Statement, pad: str) -> list[str]:
         wraps = isinstance(st, (ir.Increment, ir.Assign)) and st.wraps
         return self._wrap_check(st, pad) if wraps else []
+
+    def statement_Evaluate(self, st: ir.Evaluate, depth: int, lines: list[str]) -> None:
+        # a call too long for one line (a team's hand-over texts with long robot names)
+        # puts each argument on a line of its own, as a person would
+        pad = INDENT * depth
+        text = pad + self.expr(st.call)
+        if len(text) <= LINE_LIMIT or not st.call.args:
+            lines.append(text)
+            return
+        lines.append(f"{pad}{st.call.name}(")
+        arguments = [self.expr(argument) for argument in st.call.args]
+        lines.extend(f"{pad}{INDENT}{argument}," for argument in arguments[:-1])
+        lines.append(f"{pad}{INDENT}{arguments[-1]})")
 
     def skipped_reported(self, st: ir.Omitted) -> str:
         return f'_colc_skipped("{st.metamethod}")'
