@@ -198,7 +198,9 @@ def _plan_script(program, script, statements, robots, reporter, seconds):
         state = plan.end
     forget = {name: action.forget_ms for name, (_, action) in domain.actions.items()}
     requests = None if topic is None else \
-        goal_requests.requests_of(topic, domain, world, grounded)
+        goal_requests.requests_of(topic, domain, world, grounded, script, robots)
+    if requests is not None:
+        goal_requests.check_payloads(requests, script, robots, reporter, file)
     plans.tables = goal_tables(grounded, world.initial, plans.goals, list(world.objects),
                                _log_available(program, robots, script), forget, requests)
     plans.depth = plans.tables.depth

@@ -7,8 +7,14 @@ The message formats, shared by the robots' programs and `colc goal send`:
 
     goal ID: placed(cup, office) && at(hall)      a request (ID: letters, digits, - _ .)
     achieved ID                                   the goal holds
-    given up ID: why                              no way found, a search limit, failures
+    given up ID: why                              unreachable, search limit, failures,
+                                                  never holds FACT
     error ID: what is wrong                       the request does not fit the world
+
+The answers are short, the same on every robot, so that they fit the Shield-Bot's
+32-byte payloads (backends/cpp/goal_requests.py): an answer with an id of up to
+ID_LIMIT(payload limit) characters is whole; one that repeats a longer part of the
+request is cut at the robot's payload limit.
 
 This module holds the compile-time side: the checks of the `goals from` line, what
 the back end needs to read a request on the robot (GoalRequests, beside the goal
@@ -35,8 +41,16 @@ NEEDED = {
     "Publish": "meta void Publish(string topic, string message);",
 }
 # what an `achieve` gives up with (the executor's reason numbers), as an answer says
-GIVEN_UP = {1: "cannot be reached from here", 2: "search limit reached",
-            3: "failed too often"}
+GIVEN_UP = {1: "unreachable", 2: "search limit", 3: "failures"}
+# the characters an id may have (ASCII only: the same test on every robot)
+ID_CHARACTERS = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_."
+# the longest answer but for its id: "given up ID: search limit"
+_LONGEST_ANSWER = len("given up : ") + max(len(why) for why in GIVEN_UP.values())
+
+
+def id_limit(payload_limit: int) -> int:
+    """The longest id whose every answer fits a payload of `payload_limit` bytes."""
+    return payload_limit - _LONGEST_ANSWER
 
 
 @dataclass(frozen=True)
@@ -49,10 +63,22 @@ class GoalRequests:
     facts: tuple                # (name, (type, ...)), by name
     objects: tuple              # (name, type), in the world block's order
     holding: tuple              # texts of the static facts that hold
+    # the same as (name, (object, ...)): the facts that change in the goal tables'
+    # order (their bit numbers), and the static facts that hold
+    dynamic: tuple = ()
+    holding_facts: tuple = ()
+    # the longest answer every robot of the script can send (the smallest payload
+    # limit): all of them cut answers there and take ids as long as it allows, so
+    # that they answer alike
+    answer_limit: int = 1024
 
     @property
     def answers(self) -> str:
         return self.topic + ANSWERS
+
+    @property
+    def id_limit(self) -> int:
+        return max(0, id_limit(self.answer_limit))
 
 
 def goal_topic(script, reporter, file):
@@ -105,25 +131,83 @@ def check_script(script, program, robots, reporter, file) -> bool:
         robot = robots.get((pair.kind, pair.config))
         if robot is None:
             continue
-        subscribe = robot.kind.metamethods.get("Subscribe")
-        body = getattr(getattr(subscribe, "body", None), "text", "") or str(
-            getattr(subscribe, "body", ""))
-        if "mqtt_link()" not in body:
+        if not takes_goals(robot):
             reporter.error(f"robot kind '{robot.kind.name}' cannot take goals at run time "
-                           "yet: only the Python back end's MQTT link reads them (the EV3, "
-                           "the Raspberry Pi)", file, place.line, place.col, len("goals"),
+                           "yet: the MQTT links that read them are the Python back end's "
+                           "(the EV3, the Raspberry Pi) and the Uno's colc bridge (the "
+                           "Shield-Bot)", file, place.line, place.col, len("goals"),
                            notes=[NOTE], code="E0662")
             ok = False
     return ok
 
 
-def requests_of(topic, domain, world, grounded) -> GoalRequests:
+def takes_goals(robot) -> bool:
+    """Whether a robot's MQTT link hands goal requests to the goal service: the
+    Python back end's link (its queue holds whole payloads), or a C++ robot kind
+    whose link has the hook for them (colcGoalOffered, backends/cpp/goal_requests.py)."""
+    subscribe = robot.kind.metamethods.get("Subscribe")
+    body = getattr(getattr(subscribe, "body", None), "text", "") or str(
+        getattr(subscribe, "body", ""))
+    return "mqtt_link()" in body or any("colcGoalOffered" in (h.code.text or "")
+                                        for h in robot.helpers)
+
+
+# what the Python back end's MQTT link takes when its configuration says nothing
+PYTHON_PAYLOAD_LIMIT = 1024
+
+
+def payload_limit(robot):
+    """The robot configuration's MQTT_PAYLOAD_LIMIT, or None when it sets none (the
+    Python links then take PYTHON_PAYLOAD_LIMIT bytes)."""
+    for constant in robot.config.constants:
+        if constant.name == "MQTT_PAYLOAD_LIMIT" and isinstance(constant.value, int):
+            return constant.value
+    return None
+
+
+def check_payloads(requests, script, robots, reporter, file) -> None:
+    """Requests and answers must fit the payload limit of every robot that takes
+    them: an id of at least a few characters, and a request for any one fact of the
+    world with a one-character id (a world whose names are too long for the
+    Shield-Bot's 32 bytes is an error at `goals from`)."""
+    place = script.worlds[0].goal_topics[0]
+    longest = max((f"goal x: {name}({', '.join(args)})" for name, args in requests.dynamic),
+                  key=len, default="")
+    for pair in script.targets:
+        robot = robots.get((pair.kind, pair.config))
+        limit = None if robot is None else payload_limit(robot)
+        if limit is None:
+            continue
+        if id_limit(limit) < 2:
+            reporter.error(f"robot '{pair.config}' cannot answer goals: its payload limit "
+                           f"MQTT_PAYLOAD_LIMIT of {limit} bytes leaves no room for an id "
+                           f"(answers take {_LONGEST_ANSWER} bytes and the id)", file,
+                           place.line, place.col, len("goals"),
+                           notes=[f"give it MQTT_PAYLOAD_LIMIT {_LONGEST_ANSWER + 8} or "
+                                  "more", NOTE], code="E0665")
+        elif len(longest.encode()) > limit:
+            reporter.error(f"a goal request for one fact of this world takes up to "
+                           f"{len(longest.encode())} bytes ('{longest}'), more than the "
+                           f"{limit}-byte payload limit of robot '{pair.config}'", file,
+                           place.line, place.col, len("goals"),
+                           notes=["give the world's objects shorter names, or the robot a "
+                                  "higher MQTT_PAYLOAD_LIMIT (the Uno takes up to 64)",
+                                  NOTE], code="E0665")
+
+
+def requests_of(topic, domain, world, grounded, script, robots) -> GoalRequests:
     """The GoalRequests of a checked script."""
     from commonlang.planning.domain import fact_text
 
     facts = tuple(sorted((name, tuple(fact.types)) for name, fact in domain.facts.items()))
+    holding = sorted(grounded.static, key=fact_text)
+    limits = [payload_limit(robots[(p.kind, p.config)]) or PYTHON_PAYLOAD_LIMIT
+              for p in script.targets if (p.kind, p.config) in robots]
     return GoalRequests(topic, facts, tuple(world.objects.items()),
-                        tuple(sorted(fact_text(f) for f in grounded.static)))
+                        tuple(fact_text(f) for f in holding),
+                        tuple((name, tuple(args)) for name, args in grounded.dynamic),
+                        tuple((name, tuple(args)) for name, args in holding),
+                        min(limits, default=PYTHON_PAYLOAD_LIMIT))
 
 
 def members(requests) -> str:

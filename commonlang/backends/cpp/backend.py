@@ -8,6 +8,7 @@ itself, at the script's statements), and includes that stay whole.
 from __future__ import annotations
 
 from commonlang.backends.backend import Backend
+from commonlang.backends.cpp import goal_requests
 from commonlang.backends.cpp.printable import printable_parameters
 from commonlang.backends.cpp.texts import asked_sizes, text_parameters
 from commonlang.backends.cpp.writer import CppWriter
@@ -87,8 +88,9 @@ class CppBackend(Backend):
         # the C text helpers, for metamethods that take C text and helpers that read it
         c_texts = bool(writer.texts) or any("colcText" in (h.code.text or "")
                                             for h in program.helpers)
-        return {"native_block": native_block,
-                "asked_sizes": asked_sizes(program, writer.string_literal), "c_texts": c_texts}
+        sizes = sorted(asked_sizes(program, writer.string_literal) +
+                       goal_requests.defines(program, writer.string_literal))
+        return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts}
 
     def finish(self, text, path, program, options):
         if options.line_directives not in ("native", "all"):

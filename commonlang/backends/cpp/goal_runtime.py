@@ -23,6 +23,7 @@ for step, so both choose the same plan):
 
 from __future__ import annotations
 
+from commonlang.backends.cpp import goal_requests
 from commonlang.planning.goal_tables import FAILURE_LIMIT, LEARNT_SLOTS, fact_legend
 
 _PER_LINE = 16
@@ -96,6 +97,11 @@ def shared(tables, act, say, trace=False) -> str:
             needs.append(len(need))
             needs.extend(need)
     plan_at.append(len(steps))
+    if tables.requests is not None:
+        # the received goal: no plan, one need whose facts are in RAM (goal_requests.py)
+        plan_at.append(len(steps))
+        need_at.append(len(needs))
+        needs.append(0)
     belief = [0] * tables.fact_bytes
     for fact in tables.initial:
         belief[fact >> 3] |= 1 << (fact & 7)
@@ -684,6 +690,8 @@ def runtime_text(tables, act, say, trace=False) -> str:
     arity = [a for _, a, _ in tables.metamethods] or [0]
     text = text.replace("// the search: one state", _prototypes() + "\n\n// the search: one state",
                         1)
+    if tables.requests is not None:
+        text = _with_requests(text, tables)
     if say or trace:
         text = text.replace("// the log (Log): names from flash, a line at a time",
                             "// the log (Log): names from flash, a line at a time\n"
@@ -693,9 +701,30 @@ def runtime_text(tables, act, say, trace=False) -> str:
     return text
 
 
+def _with_requests(text, tables) -> str:
+    """The runtime of a script that takes goals at run time: the received goal's need
+    set tested where a plan's need is, and the reason a goal is given up kept for
+    the answer."""
+    parts = goal_requests.runtime_parts(tables)
+    for head, part in (("static int16_t colcRejoin(const uint8_t *state, uint8_t goal) {\n",
+                        "rejoin"),
+                       ("static bool colcNeedHolds(const uint8_t *state, uint8_t goal, "
+                        "int16_t j) {\n", "need")):
+        assert head in text
+        text = text.replace(head, head + parts[part], 1)
+    text = text.replace("// the largest j whose need holds", parts["globals"] +
+                        "\n// the largest j whose need holds", 1)
+    for why, indent in (("outcome", 16), ("COLC_LIMIT + 1", 12)):
+        call = f"colcSayGivenUp(goal, {why});"
+        text = text.replace(call, f"colcGoalWhy = {why};\n{' ' * indent}{call}", 1)
+    return text
+
+
 def function_text(fn, with_runtime: bool, trace=False) -> str:
     """A goal member (ir.GoalRuntime) in C++; the first also brings the runtime."""
     head = runtime_text(fn.tables, fn.act, fn.say, trace) + "\n\n" if with_runtime else ""
+    if fn.part == "serve":
+        return head + goal_requests.serve_text(fn, trace)
     if fn.part == "achieve":
         goal_name = fn.params[0][0]
         return (f"{head}bool {fn.name}(int32_t {goal_name}) {{\n"

@@ -10,7 +10,7 @@ Python 3.5 and MicroPython: no f-strings.
 
 from __future__ import annotations
 
-from commonlang.planning.goal_requests import GIVEN_UP
+from commonlang.planning.goal_requests import GIVEN_UP, ID_CHARACTERS
 
 
 def _rows(name, pairs) -> list:
@@ -32,6 +32,9 @@ def serve_text(fn, say_line) -> str:
     out += _rows("_COLC_REQUEST_BITS", bits)
     out.append(f"_COLC_REQUEST_HOLDING = {tuple(requests.holding)!r}")
     out.append(f"_COLC_REQUEST_WHY = {dict(sorted(GIVEN_UP.items()))!r}")
+    out.append(f"_COLC_REQUEST_ID_CHARACTERS = {ID_CHARACTERS!r}")
+    out.append(f"_COLC_REQUEST_ID_LIMIT = {requests.id_limit}")
+    out.append(f"_COLC_REQUEST_ANSWER_LIMIT = {requests.answer_limit}")
     out.append("_colc_plans = _colc_plans + ((),)")
     out.append("_colc_needs = _colc_needs + ((0,),)")
     out.append("# the request's goal number (from 1), as _colc_achieve takes it")
@@ -60,45 +63,46 @@ def _colc_say_given_up(goal, why):
 
 
 def _colc_request_read(text):
-    # (id, need mask, the facts that never hold, what is wrong or None)
+    # (id, need mask, the first fact that never holds or None, what is wrong or None),
+    # with the texts and in the order of the C++ reader (backends/cpp/goal_requests.py)
     head, colon, body = text.partition(":")
     ident = head[len("goal"):].strip()
     if not colon or not ident:
-        return ("?", 0, [], "not a goal: write 'goal ID: fact(object, ...) && ...'")
+        return ("?", 0, None, "not a goal")
     for ch in ident:
-        if not (ch.isalnum() or ch in "-_."):
-            return ("?", 0, [], "the id " + repr(ident) + " is not letters, digits, - _ .")
+        if ch not in _COLC_REQUEST_ID_CHARACTERS:
+            return ("?", 0, None, "bad id")
+    if len(ident) > _COLC_REQUEST_ID_LIMIT:
+        return ("?", 0, None, "id too long")
     mask = 0
-    never = []
+    never = None
     for part in body.split("&&"):
         part = part.strip()
         name, paren, rest = part.partition("(")
         name = name.strip()
         if not part:
-            return (ident, 0, [], "a fact is missing (around '&&')")
+            return (ident, 0, None, "missing fact")
         if not paren or not rest.endswith(")"):
-            return (ident, 0, [], repr(part) + " is not a fact: write name(object, ...)")
+            return (ident, 0, None, "not a fact: " + part)
         args = [a.strip() for a in rest[:-1].split(",")]
         if args == [""]:
             args = []
         if name not in _COLC_REQUEST_FACTS:
-            return (ident, 0, [], "unknown fact " + repr(name) + " (the robot knows " +
-                    ", ".join(sorted(_COLC_REQUEST_FACTS)) + ")")
+            return (ident, 0, None, "unknown fact " + name)
         types = _COLC_REQUEST_FACTS[name]
         if len(args) != len(types):
-            return (ident, 0, [], "fact " + repr(name) + " takes " + str(len(types)) +
-                    " object(s), not " + str(len(args)))
+            return (ident, 0, None, name + " takes " + str(len(types)) +
+                    (" object" if len(types) == 1 else " objects"))
         for arg, wanted in zip(args, types):
             if arg not in _COLC_REQUEST_OBJECTS:
-                return (ident, 0, [], "unknown world object " + repr(arg))
+                return (ident, 0, None, "unknown object " + arg)
             if _COLC_REQUEST_OBJECTS[arg] != wanted:
-                return (ident, 0, [], repr(arg) + " is a " + _COLC_REQUEST_OBJECTS[arg] +
-                        ", but fact " + repr(name) + " wants a " + wanted + " there")
+                return (ident, 0, None, arg + " is not a " + wanted)
         fact = name + "(" + ", ".join(args) + ")"
         if fact in _COLC_REQUEST_BITS:
             mask |= 1 << _COLC_REQUEST_BITS[fact]
-        elif fact not in _COLC_REQUEST_HOLDING:
-            never.append(fact)
+        elif fact not in _COLC_REQUEST_HOLDING and never is None:
+            never = fact
     return (ident, mask, never, None)
 
 
@@ -122,11 +126,11 @@ def @NAME@():
     try:
         ident, mask, never, wrong = _colc_request_read(text)
     except Exception as error:      # nothing in a message may stop the robot
-        ident, mask, never, wrong = "?", 0, [], "unreadable (" + str(error) + ")"
+        ident, mask, never, wrong = "?", 0, None, "unreadable"
     if wrong is not None:
         answer = "error " + ident + ": " + wrong
-    elif never:
-        answer = "given up " + ident + ": " + ", ".join(never) + " never holds in this world"
+    elif never is not None:
+        answer = "given up " + ident + ": never holds " + never
     else:
         _colc_needs = _colc_needs[:-1] + ((mask,),)
         _colc_why[0] = 0
@@ -134,6 +138,9 @@ def @NAME@():
             answer = "achieved " + ident
         else:
             answer = "given up " + ident + ": " + _COLC_REQUEST_WHY.get(_colc_why[0], "")
+    # (the answers' fixed parts fit any id up to the limit; what a request repeats is
+    # cut where the script's smallest payload limit cuts it on every robot)
+    answer = answer[:_COLC_REQUEST_ANSWER_LIMIT]
     @SAY@("colc goal answered: " + answer)
     @ANSWER@(answer)
 '''
