@@ -93,8 +93,13 @@ def run_send(args, console):
         check_fact(fact, plans.domain, plans.world, reporter, where)
     if reporter.errors:
         raise CompileError(reporter.diagnostics)
+    if len(ident) > requests.id_limit:
+        raise UsageError(f"--id {ident!r}: the script's robots take ids of up to "
+                         f"{requests.id_limit} characters (so that every answer fits "
+                         f"{requests.answer_limit} bytes)")
     text = " && ".join(f"{f.name}({', '.join(f.args)})" for f in facts)
     message = f"goal {ident}: {text}"
+    _check_length(message, facts, ident, requests, where)
     from commonlang.messaging.goal_client import GoalClient, GoalClientError
 
     try:
@@ -114,3 +119,28 @@ def run_send(args, console):
         return 1
     console.info(answer)
     return 0 if answer.startswith("achieved ") else 1
+
+
+def _check_length(message, facts, ident, requests, where) -> None:
+    """A request longer than the script's smallest payload limit would never reach
+    the robot whose limit it is (the Shield-Bot's bridge drops it): a located error
+    at the first fact that does not fit."""
+    size = len(message.encode())
+    if size <= requests.answer_limit:
+        return
+    end = len(f"goal {ident}: ".encode())
+    crossing = facts[-1]
+    for fact in facts:
+        end += len(f"{fact.name}({', '.join(fact.args)})".encode())
+        if end > requests.answer_limit:
+            crossing = fact
+            break
+        end += len(" && ")
+    reporter = Reporter()
+    reporter.error(f"the request 'goal {ident}: ...' takes {size} bytes, more than the "
+                   f"{requests.answer_limit} bytes a goal may take on the script's robots "
+                   "(their smallest MQTT_PAYLOAD_LIMIT)", where, 1, crossing.col,
+                   len(crossing.name),
+                   notes=["send fewer facts at a time, or a shorter --id",
+                          "docs/language.md#goals-at-run-time"], code="E0665")
+    raise CompileError(reporter.diagnostics)

@@ -60,13 +60,11 @@ def test_goals_sent_at_run_time_are_planned_on_board_and_answered(tmp_path, brok
         assert watcher.next(GOALS + "/answers") == "achieved r1"
         # goals colc goal send would refuse, from another client: answered, not fatal
         watcher.client.publish(GOALS, "goal b1: flying(cup)")
-        assert watcher.next(GOALS + "/answers").startswith(
-            "error b1: unknown fact 'flying' (the robot knows at, carrying, free, ")
+        assert watcher.next(GOALS + "/answers") == "error b1: unknown fact flying"
         watcher.client.publish(GOALS, "goal b2: placed(cup, garden)")
-        assert watcher.next(GOALS + "/answers") == "error b2: unknown world object 'garden'"
+        assert watcher.next(GOALS + "/answers") == "error b2: unknown object garden"
         watcher.client.publish(GOALS, "goal b3: placed(hall, cup)")
-        assert watcher.next(GOALS + "/answers") == \
-            "error b3: 'hall' is a room, but fact 'placed' wants a item there"
+        assert watcher.next(GOALS + "/answers") == "error b3: hall is not a item"
         # no way leads to the attic
         lost = run_colc("goal", "send", SCRIPT, "placed(cup, attic)", "--broker", url,
                         "--id", "u1", "--wait", "20s", timeout=40)
@@ -76,9 +74,9 @@ def test_goals_sent_at_run_time_are_planned_on_board_and_answered(tmp_path, brok
         # two facts no run of actions makes true together: the search finds no way
         both = run_colc("goal", "send", SCRIPT, "at(hall) && at(kitchen)", "--broker", url,
                         "--id", "u2", "--wait", "20s", timeout=40)
-        assert both.stdout.splitlines()[-1] == "given up u2: cannot be reached from here"
+        assert both.stdout.splitlines()[-1] == "given up u2: unreachable"
         assert both.returncode == 1
-        assert watcher.next(GOALS + "/answers") == "given up u2: cannot be reached from here"
+        assert watcher.next(GOALS + "/answers") == "given up u2: unreachable"
         # a request over the EV3's payload limit (1024 bytes) is never read
         too_long = "goal big: " + " && ".join(["at(hall)"] * 120)
         assert len(too_long) > 1024
@@ -107,7 +105,7 @@ def test_goals_sent_at_run_time_are_planned_on_board_and_answered(tmp_path, brok
     said = [line for line in lines if f"{robot} meta Log " in line]
     assert any('"colc goal received: goal r1: placed(cup, office) && at(hall)"' in line
                for line in said)
-    for answer in ("achieved r1", "error b2: unknown world object 'garden'", "achieved r2"):
+    for answer in ("achieved r1", "error b2: unknown object garden", "achieved r2"):
         assert any(f'"colc goal answered: {answer}"' in line for line in said), answer
         assert any(f'{robot} send {GOALS}/answers "{answer}"' in line for line in lines)
 

@@ -123,6 +123,11 @@ def @NAME@():
         return
     queue.remove(text)
     @SAY@("colc goal received: " + text)
+    if len(text.encode("utf-8")) > _COLC_REQUEST_ANSWER_LIMIT:
+        # longer than the script's smallest payload limit: a Shield-Bot of the script
+        # never gets it (its bridge drops it), so no robot of the script takes it
+        @SAY@("colc goal ignored: longer than " + str(_COLC_REQUEST_ANSWER_LIMIT) + " bytes")
+        return
     try:
         ident, mask, never, wrong = _colc_request_read(text)
     except Exception as error:      # nothing in a message may stop the robot
