@@ -20,8 +20,11 @@ while one runs are served one after the other, in the order they came.
 
 from __future__ import annotations
 
+from typing import cast
+
 from commonlang.middle import ir
-from commonlang.planning.goal_requests import GIVEN_UP, ID_CHARACTERS
+from commonlang.planning.goal_requests import GIVEN_UP, ID_CHARACTERS, GoalRequests
+from commonlang.planning.goal_tables import GoalTables
 
 _PER_LINE = 16
 
@@ -44,7 +47,8 @@ def defines(program, spell) -> list:
     robot kind's link hands requests from, when the program takes goals."""
     for fn in program.functions:
         if isinstance(fn, ir.GoalRuntime) and fn.part == "serve":
-            return [("COLC_GOAL_TOPIC", spell(fn.tables.requests.topic))]
+            requests = cast(GoalRequests, cast(GoalTables, fn.tables).requests)
+            return [("COLC_GOAL_TOPIC", spell(requests.topic))]
     return []
 
 
@@ -181,7 +185,8 @@ bool colcGoalOffered(const char *payload) {
         return true;
     }
     if (colcGoalQueued == MQTT_QUEUE_LIMIT) {
-        memmove(colcGoalRequests[0], colcGoalRequests[1], sizeof colcGoalRequests[0] * (MQTT_QUEUE_LIMIT - 1));
+        memmove(colcGoalRequests[0], colcGoalRequests[1],
+                sizeof colcGoalRequests[0] * (MQTT_QUEUE_LIMIT - 1));
         colcGoalQueued--;
     }
     strcpy(colcGoalRequests[colcGoalQueued++], payload);
@@ -393,7 +398,8 @@ static bool colcGoalReadRequest(ColcGoalAnswer &answer) {
                 colcGoalError(answer, colcGoalId, F(""));
                 answer.add(arg, argEnd);
                 answer.add(F(" is not a "));
-                answer.add((const __FlashStringHelper *)colcGoalName(COLC_GOAL_FACTS + COLC_GOAL_OBJECTS + type));
+                uint16_t typeName = COLC_GOAL_FACTS + COLC_GOAL_OBJECTS + type;
+                answer.add((const __FlashStringHelper *)colcGoalName(typeName));
                 return false;
             }
             wanted[1 + i] = object - COLC_GOAL_FACTS;

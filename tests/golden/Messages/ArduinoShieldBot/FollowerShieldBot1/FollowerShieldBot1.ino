@@ -707,6 +707,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #endif
 
+#ifdef COLC_GOAL_TOPIC
+    bool colcGoalOffered(const char *payload);      // the goal service's (backends/cpp/goal_requests.py)
+#endif
+
     void bridgeEnqueue(const char *payload) {
         if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
             return;
@@ -819,6 +823,12 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             }
             *payload++ = '\0';
             if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
+#ifdef COLC_GOAL_TOPIC
+                // goals at run time: a request goes to the goal service's queue
+                if (colcTextEquals(F(COLC_GOAL_TOPIC), topic) && colcGoalOffered(payload)) {
+                    return;
+                }
+#endif
                 bridgeEnqueue(payload);
             }
         }
@@ -913,23 +923,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 917 "FollowerShieldBot1.ino"
+#line 927 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1072 "<colc-library>/ArduinoShieldBot.xml"
+#line 1082 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 927 "FollowerShieldBot1.ino"
+#line 937 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1084 "<colc-library>/ArduinoShieldBot.xml"
+#line 1094 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -946,61 +956,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 950 "FollowerShieldBot1.ino"
+#line 960 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1108 "<colc-library>/ArduinoShieldBot.xml"
+#line 1118 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 959 "FollowerShieldBot1.ino"
+#line 969 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1117 "<colc-library>/ArduinoShieldBot.xml"
+#line 1127 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 967 "FollowerShieldBot1.ino"
+#line 977 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1018 "<colc-library>/ArduinoShieldBot.xml"
+#line 1028 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 974 "FollowerShieldBot1.ino"
+#line 984 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1036 "<colc-library>/ArduinoShieldBot.xml"
+#line 1046 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 981 "FollowerShieldBot1.ino"
+#line 991 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1049 "<colc-library>/ArduinoShieldBot.xml"
+#line 1059 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 988 "FollowerShieldBot1.ino"
+#line 998 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1056 "<colc-library>/ArduinoShieldBot.xml"
+#line 1066 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 996 "FollowerShieldBot1.ino"
+#line 1006 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1064 "<colc-library>/ArduinoShieldBot.xml"
+#line 1074 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1004 "FollowerShieldBot1.ino"
+#line 1014 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1015,7 +1025,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1019 "FollowerShieldBot1.ino"
+#line 1029 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

@@ -804,6 +804,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #endif
 
+#ifdef COLC_GOAL_TOPIC
+    bool colcGoalOffered(const char *payload);      // the goal service's (backends/cpp/goal_requests.py)
+#endif
+
     void bridgeEnqueue(const char *payload) {
         if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
             return;
@@ -916,6 +920,12 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             }
             *payload++ = '\0';
             if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
+#ifdef COLC_GOAL_TOPIC
+                // goals at run time: a request goes to the goal service's queue
+                if (colcTextEquals(F(COLC_GOAL_TOPIC), topic) && colcGoalOffered(payload)) {
+                    return;
+                }
+#endif
                 bridgeEnqueue(payload);
             }
         }
@@ -1010,18 +1020,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1014 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1024 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 944 "<colc-library>/ArduinoShieldBot.xml"
+#line 954 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1021 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1031 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1144 "<colc-library>/ArduinoShieldBot.xml"
+#line 1154 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1035,59 +1045,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1039 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1049 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1173 "<colc-library>/ArduinoShieldBot.xml"
+#line 1183 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1049 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1059 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1192 "<colc-library>/ArduinoShieldBot.xml"
+#line 1202 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1058 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1068 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1042 "<colc-library>/ArduinoShieldBot.xml"
+#line 1052 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1065 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1075 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1125 "<colc-library>/ArduinoShieldBot.xml"
+#line 1135 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1074 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1084 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1072 "<colc-library>/ArduinoShieldBot.xml"
+#line 1082 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1085 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1095 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1084 "<colc-library>/ArduinoShieldBot.xml"
+#line 1094 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1104,31 +1114,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1108 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1118 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1108 "<colc-library>/ArduinoShieldBot.xml"
+#line 1118 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1117 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1127 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1117 "<colc-library>/ArduinoShieldBot.xml"
+#line 1127 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1125 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1135 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1049 "<colc-library>/ArduinoShieldBot.xml"
+#line 1059 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1132 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1142 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1152,7 +1162,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1156 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1166 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
