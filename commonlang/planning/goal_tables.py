@@ -208,6 +208,14 @@ def fact_legend(facts, comment="//") -> list:
 
 _CODE_FLASH = 3400
 _LOG_FLASH = 3400
+# goals at run time on the Uno (backends/cpp/goal_requests.py): the request reader,
+# the service, the link's hook and the Subscribe and answer they bring, from
+# avr-size of tests/fixtures/goals/Requests.commonlang on the Shield-Bot against
+# the same script with one compile-time `achieve` instead (15018 - 11528 bytes, of
+# which about 250 are its name tables), rounded up
+_REQUEST_FLASH = 3300
+# the queue of requests the Uno keeps (MQTT_QUEUE_LIMIT of its configurations)
+_REQUEST_QUEUE = 4
 
 
 def _fact_width(tables) -> int:
@@ -228,11 +236,29 @@ def flash_needed(tables) -> tuple:
     if tables.log:
         names = sum(len(o) + 1 for o in tables.objects) + \
             sum(len(n) + 1 for n, _, _ in tables.metamethods) + _LOG_FLASH
-    total = lists + calls + goals + names + _CODE_FLASH
+    requests = _request_flash(tables)
+    total = lists + calls + goals + names + _CODE_FLASH + requests
     return total, (f"{len(tables.actions)} actions x their fact lists and calls: "
                    f"{lists + calls} B, {len(tables.goals)} goal(s) with plans and "
                    f"regressions: {goals} B, names and log text: {names} B, the search's "
-                   f"code: {_CODE_FLASH} B")
+                   f"code: {_CODE_FLASH} B" +
+                   (f", the goal request reader with its name tables: {requests} B"
+                    if requests else ""))
+
+
+def _request_flash(tables) -> int:
+    """Flash of the goal request reader and its tables (0 without `goals from`)."""
+    requests = tables.requests
+    if requests is None:
+        return 0
+    width = 1 if len(requests.facts) + len(requests.objects) * 2 < 256 else 2
+    arity = max((len(ts) for _, ts in requests.facts), default=0)
+    names = sum(len(n) + 1 for n, _ in requests.facts) + \
+        sum(len(n) + 1 for n, _ in requests.objects) + \
+        sum(len(t) + 1 for t in {t for _, t in requests.objects})
+    per_fact = sum(3 + len(ts) * width for _, ts in requests.facts)
+    rows = (len(requests.dynamic) + len(requests.holding_facts)) * (1 + arity) * width
+    return _REQUEST_FLASH + names + per_fact + len(requests.objects) * width + rows
 
 
 def ram_needed(tables) -> tuple:
@@ -245,8 +271,14 @@ def ram_needed(tables) -> tuple:
     learnt = LEARNT_SLOTS * (2 + 2 + 4)
     # the executor's and the search's own frames, and the log line being built
     frames = 160
-    total = state * 2 + levels + numbers + learnt + frames
+    requests = 0
+    if tables.requests is not None:
+        # the queue of requests, the id, the need set and the answer being built
+        size = min(tables.requests.answer_limit, 64) + 1
+        requests = _REQUEST_QUEUE * size + tables.requests.id_limit + 1 + state + size
+    total = state * 2 + levels + numbers + learnt + frames + requests
     return total, (f"{len(tables.facts)} facts in {state} B, x2 for the state and a "
                    f"scratch copy, {tables.depth + 1} search levels x {state} B, "
                    f"{numbers} B of action numbers, {learnt} B of learnt facts, "
-                   f"{frames} B of stack")
+                   f"{frames} B of stack" +
+                   (f", {requests} B for goal requests" if requests else ""))
