@@ -72,12 +72,35 @@ def test_the_mqtt_metamethods_and_a_loop_are_needed(tmp_path):
     ]
 
 
-def test_the_shield_bot_refuses_for_now(tmp_path):
+def test_the_wifi_shield_bot_refuses_for_now(tmp_path):
     got = _errors(tmp_path, _program('goals from "a/goals";',
-                                     kind="(ArduinoShieldBot, ShieldBot1)"))
-    assert got == [("E0662", 3, 9, "robot kind 'ArduinoShieldBot' cannot take goals at run "
-                                   "time yet: only the Python back end's MQTT link reads "
-                                   "them (the EV3, the Raspberry Pi)")]
+                                     kind="(ESP8266ShieldBot, ShieldBotWiFi1)"))
+    # (it has no transport actions either: those errors come after)
+    assert got[:1] == [("E0662", 3, 9, "robot kind 'ESP8266ShieldBot' cannot take goals at run "
+                                   "time yet: the MQTT links that read them are the Python "
+                                   "back end's (the EV3, the Raspberry Pi) and the Uno's "
+                                   "colc bridge (the Shield-Bot)")]
+
+
+def test_the_shield_bot_takes_goals(tmp_path):
+    path = tmp_path / "Errand.commonlang"
+    path.write_text(_program('goals from "a/goals";', kind="(ArduinoShieldBot, ShieldBot1)"),
+                    encoding="utf-8")
+    sketch = next(o.text for o in compile_file(path).outputs if o.path.endswith(".ino"))
+    assert '#define COLC_GOAL_TOPIC "a/goals"' in sketch
+    assert "bool colcGoalOffered(const char *payload) {" in sketch
+    # ids as long as the 32-byte answers allow: "given up ID: search limit"
+    assert "const uint16_t COLC_GOAL_ID_LIMIT = 9;" in sketch
+
+
+def test_a_world_whose_facts_cannot_be_requested_in_32_bytes(tmp_path):
+    text = _program('goals from "a/goals";', kind="(ArduinoShieldBot, ShieldBot1)")
+    text = text.replace("item cup;", "item saucepan;").replace("(cup,", "(saucepan,")
+    text = text.replace("kitchen", "dining_room")
+    assert _errors(tmp_path, text) == [
+        ("E0665", 3, 9, "a goal request for one fact of this world takes up to 37 bytes "
+                        "('goal x: placed(saucepan, dining_room)'), more than the 32-byte "
+                        "payload limit of robot 'ShieldBot1'")]
 
 
 def test_a_script_that_takes_goals_searches_as_deep_as_a_whole_plan(tmp_path):
