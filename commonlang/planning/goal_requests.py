@@ -136,7 +136,9 @@ def check_script(script, program, robots, reporter, file) -> bool:
                            "yet: the MQTT links that read them are the Python back end's "
                            "(the EV3, the Raspberry Pi) and the Uno's colc bridge (the "
                            "Shield-Bot)", file, place.line, place.col, len("goals"),
-                           notes=[NOTE], code="E0662")
+                           notes=["`colc explain E0662` says why the others do not, with "
+                                  "the figures", NOTE],
+                           code="E0662")
             ok = False
     return ok
 
