@@ -210,12 +210,15 @@ _CODE_FLASH = 3400
 _LOG_FLASH = 3400
 # goals at run time on the Uno (backends/cpp/goal_requests.py): the request reader,
 # the service, the link's hook and the Subscribe and answer they bring, from
-# avr-size of tests/fixtures/goals/Requests.commonlang on the Shield-Bot against
-# the same script with one compile-time `achieve` instead (15018 - 11528 bytes, of
-# which about 250 are its name tables), rounded up
-_REQUEST_FLASH = 3300
-# the queue of requests the Uno keeps (MQTT_QUEUE_LIMIT of its configurations)
+# avr-size of tests/fixtures/goals/TwoRequests.commonlang on ShieldBot1 against the
+# same script with one compile-time `achieve` instead (15018 - 11528 bytes, of
+# which 131 are its name tables), rounded up (tests/firmware/test_firmware_planning.py)
+_REQUEST_FLASH = 3400
+# the queues the Uno keeps (MQTT_QUEUE_LIMIT of its configurations): the requests',
+# and the link's message queue, which only a program that subscribes has; and the
+# service's small globals (the flags, the counts, the topic entry)
 _REQUEST_QUEUE = 4
+_REQUEST_GLOBALS = 32
 
 
 def _fact_width(tables) -> int:
@@ -273,9 +276,10 @@ def ram_needed(tables) -> tuple:
     frames = 160
     requests = 0
     if tables.requests is not None:
-        # the queue of requests, the id, the need set and the answer being built
+        # the two queues, the id, the need set and the answer being built
         size = min(tables.requests.answer_limit, 64) + 1
-        requests = _REQUEST_QUEUE * size + tables.requests.id_limit + 1 + state + size
+        requests = 2 * _REQUEST_QUEUE * size + min(tables.requests.id_limit, 64) + 1 + \
+            state + size + _REQUEST_GLOBALS
     total = state * 2 + levels + numbers + learnt + frames + requests
     return total, (f"{len(tables.facts)} facts in {state} B, x2 for the state and a "
                    f"scratch copy, {tables.depth + 1} search levels x {state} B, "

@@ -1,7 +1,8 @@
 """Goals and tasks on the Arduino: the Delivery example's sketch, with its tables in
 flash and its search, builds with the real avr-gcc and Arduino core, and what the
 compiler estimates for the search plus the globals avr-size counts fits the Uno's
-RAM; a 20-object grid fits the Uno with room for the script."""
+RAM; a 20-object grid fits the Uno with room for the script; the estimate of what
+goals at run time add (the request reader) is not below what avr-size counts."""
 
 from __future__ import annotations
 
@@ -68,6 +69,41 @@ def test_a_20_object_grid_fits_the_uno_with_room_for_the_script(tmp_path, core_c
     assert flash - plain_flash <= flash_estimate, (flash, plain_flash, flash_estimate)
     assert ram + int(re.search(r"RAM it needs on an 8-bit board: about (\d+) bytes",
                                plan).group(1)) < 2048
+
+
+REQUESTS = ROOT / "tests" / "fixtures" / "goals" / "TwoRequests.commonlang"
+
+
+def test_the_estimate_of_the_request_reader_is_not_below_what_it_takes(tmp_path, core_cache):
+    """The Shield-Bot's program that takes goals at run time against the same script
+    with one compile-time goal instead: the flash and globals the difference takes
+    are within what colc plan adds for the reader (E0603 counts it)."""
+    env = {"XDG_CACHE_HOME": str(core_cache.parent)}
+    taking = run_colc("build", REQUESTS, "-o", tmp_path / "taking", "--compile",
+                      "--target", "ShieldBot1", env=env)
+    assert taking.returncode == 0, taking.stderr
+    plain = tmp_path / "plain" / "TwoRequests.commonlang"
+    plain.parent.mkdir()
+    text = REQUESTS.read_text().replace('        goals from "robots/errand/goals";\n', "")
+    plain.write_text(text.replace("    void loop() {\n",
+                                  "    void loop() {\n        achieve placed(cup, office);\n"))
+    reference = run_colc("build", plain, "-o", tmp_path / "plain-out", "--compile",
+                         "--target", "ShieldBot1", env=env)
+    assert reference.returncode == 0, reference.stderr
+
+    def sizes(output):
+        return (int(re.search(r"Sketch uses (\d+) bytes", output).group(1)),
+                int(re.search(r"Global variables use (\d+) bytes", output).group(1)))
+
+    (flash, ram), (plain_flash, plain_ram) = sizes(taking.stdout), sizes(reference.stdout)
+    plan = run_colc("plan", REQUESTS).stdout
+    reader = int(re.search(r"the goal request reader with its name tables: (\d+) B",
+                           plan).group(1))
+    reader_ram = int(re.search(r"(\d+) B for goal requests", plan).group(1))
+    assert 0 < flash - plain_flash <= reader, (flash, plain_flash, reader)
+    assert 0 < ram - plain_ram <= reader_ram, (ram, plain_ram, reader_ram)
+    # and not far above it either: an estimate, not a guess
+    assert reader - (flash - plain_flash) < 400 and reader_ram - (ram - plain_ram) < 120
 
 
 def _as_plain_calls(path) -> str:
