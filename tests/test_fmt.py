@@ -12,10 +12,10 @@ import pytest
 from colc_testing import ROOT, run_colc
 
 from commonlang.diagnostics import CompileError
-from commonlang.frontend.parser import parse
-from commonlang.frontend.source import SourceFile
 from commonlang.driver import CompileOptions, compile_file
 from commonlang.frontend.formatter import FormatError, format_text
+from commonlang.frontend.parser import parse
+from commonlang.frontend.source import SourceFile
 
 SCRIPTS = sorted(p for p in ROOT.glob("**/*.commonlang")
                  if ".git" not in p.parts and "node_modules" not in p.parts)

@@ -14,24 +14,13 @@ from __future__ import annotations
 from commonlang.robots.model import NativeCode
 
 
-def natives(program) -> list[NativeCode]:
-    """The native code of one program (an ir.Program), in the order it is written:
-    the kind's globals, setup and main, the helpers and metamethods it uses, the
-    fault handler."""
-    found = [program.kind.globals, program.kind.setup, program.kind.main]
-    found += [helper.code for helper in program.helpers]
-    found += [metamethod.body for metamethod in program.metamethods]
-    found.append(program.fault)
-    return [code for code in found if isinstance(code, NativeCode) and code.text.strip()]
-
-
 def check_natives(program, target, reporter, seen: set) -> bool:
     """Report each piece of native code the target cannot compile, once per place
     (`seen`: (file, line) already reported, shared across the programs of a build);
     whether all of it compiles."""
     backend = target.backend_plugin()
     compiles = True
-    for code in natives(program):
+    for code in program.natives():
         found = backend.native_problem(code, target)
         if found is None:
             continue

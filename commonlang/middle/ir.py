@@ -239,6 +239,16 @@ class Program:
     runtime: set[str]           # runtime helpers used: 'c_div', 'c_mod', 'fault', 'wrap'
     fault: NativeCode | None = None     # what the kind runs on a fault
 
+    def natives(self) -> list[NativeCode]:
+        """The robot files' code this program holds, in the order it is written: the
+        kind's globals, setup and main, the helpers and metamethods it uses, the fault
+        handler (empty pieces left out). Back ends check and locate by it."""
+        found = [self.kind.globals, self.kind.setup, self.kind.main]
+        found += [helper.code for helper in self.helpers]
+        found += [metamethod.body for metamethod in self.metamethods]
+        found.append(self.fault)
+        return [code for code in found if isinstance(code, NativeCode) and code.text.strip()]
+
 
 # what an expression or a statement of a function body is (for the annotations)
 Expression = Const | Var | Call | Unary | Binary | Wrap | ToString

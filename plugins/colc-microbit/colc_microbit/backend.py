@@ -80,14 +80,6 @@ class MicroPythonBackend(PythonBackend):
         return text
 
 
-def native_code(program) -> list:
-    """Every piece of robot file code the program holds."""
-    kind = program.kind
-    return [code for code in (kind.globals, kind.setup, kind.main, program.fault,
-                              *(h.code for h in program.helpers),
-                              *(m.body for m in program.metamethods)) if code is not None]
-
-
 def located(diagnostic, text, program):
     """The diagnostic at the robot file's line when the program's line comes from
     exactly one piece of robot code (native bodies are copied verbatim, re-indented),
@@ -97,7 +89,7 @@ def located(diagnostic, text, program):
         return diagnostic
     wanted = lines[diagnostic.line - 1]
     found = []
-    for code in native_code(program):
+    for code in program.natives():
         for offset, line in enumerate(code.text.splitlines()):
             if line.strip() and line.strip() == wanted.strip():
                 indent = len(line) - len(line.lstrip()) - (len(wanted) - len(wanted.lstrip()))
