@@ -197,14 +197,31 @@ bool colcGoalOffered(const char *payload) {
 struct ColcGoalAnswer {
     char text[COLC_GOAL_ANSWER_LIMIT + 1];
     uint8_t length = 0;
+    bool cut = false;
 
     ColcGoalAnswer() {
         text[0] = '\0';
     }
 
     void add(char c) {
+        if (cut) {
+            return;
+        }
         if (length < COLC_GOAL_ANSWER_LIMIT) {
             text[length++] = c;
+        } else {
+            // the first byte that does not fit: a character cut short goes whole
+            // (the answer stays UTF-8, as Python's cut keeps it)
+            cut = true;
+            uint8_t tail = 0;
+            while (tail < length && tail < 3 && (text[length - 1 - tail] & 0xC0) == 0x80) {
+                tail++;
+            }
+            uint8_t lead = tail < length ? (uint8_t)text[length - 1 - tail] : 0;
+            uint8_t size = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
+            if (size > tail + 1) {
+                length -= tail + 1;
+            }
         }
         text[length] = '\0';
     }
@@ -425,7 +442,7 @@ static bool colcGoalReadRequest(ColcGoalAnswer &answer) {
     return true;
 }
 
-// at the start of a loop() pass: the request in the slot, if there is one
+// at the start of a loop() pass: the oldest request, if there is one
 void @NAME@() {
     static bool listening = false;
     if (!listening) {

@@ -144,8 +144,9 @@ def @NAME@():
         else:
             answer = "given up " + ident + ": " + _COLC_REQUEST_WHY.get(_colc_why[0], "")
     # (the answers' fixed parts fit any id up to the limit; what a request repeats is
-    # cut where the script's smallest payload limit cuts it on every robot)
-    answer = answer[:_COLC_REQUEST_ANSWER_LIMIT]
+    # cut where the script's smallest payload limit cuts it on every robot, in bytes,
+    # a character cut short left out whole)
+    answer = answer.encode("utf-8")[:_COLC_REQUEST_ANSWER_LIMIT].decode("utf-8", "ignore")
     @SAY@("colc goal answered: " + answer)
     @ANSWER@(answer)
 '''
