@@ -11,7 +11,6 @@ import queue
 import subprocess
 
 import paho.mqtt.client as mqtt
-
 from colc_testing import ROOT, colc_command, run_colc
 
 SCRIPT = ROOT / "tests" / "fixtures" / "goals" / "TwoRequests.commonlang"

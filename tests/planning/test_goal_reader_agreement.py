@@ -14,7 +14,6 @@ import shutil
 import subprocess
 
 import pytest
-
 from colc_testing import ROOT
 
 from commonlang.driver import compile_file

@@ -20,7 +20,7 @@ from pi_testing import TESTS
 
 sys.path.insert(0, str(TESTS / "mqtt"))
 
-from mqtt_broker import Broker  # noqa: E402
+from mqtt_broker import Broker
 
 # the program under the real gpiozero on PWM-capable mock pins; Ctrl-C (SIGINT) ends
 # it as on a Pi, and the pins' history is printed last
