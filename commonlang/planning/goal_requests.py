@@ -13,8 +13,8 @@ The message formats, shared by the robots' programs and `colc goal send`:
 
 The answers are short, the same on every robot, so that they fit the Shield-Bot's
 32-byte payloads (backends/cpp/goal_requests.py): an answer with an id of up to
-ID_LIMIT(payload limit) characters is whole; one that repeats a longer part of the
-request is cut at the robot's payload limit.
+id_limit(payload limit) characters is whole; one that repeats a longer part of the
+request is cut at the script's smallest payload limit, on every robot alike.
 
 This module holds the compile-time side: the checks of the `goals from` line, what
 the back end needs to read a request on the robot (GoalRequests, beside the goal
@@ -44,6 +44,8 @@ NEEDED = {
 GIVEN_UP = {1: "unreachable", 2: "search limit", 3: "failures"}
 # the characters an id may have (ASCII only: the same test on every robot)
 ID_CHARACTERS = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_."
+# what the Python back end's MQTT link takes when its configuration says nothing
+PYTHON_PAYLOAD_LIMIT = 1024
 # the longest answer but for its id: "given up ID: search limit"
 _LONGEST_ANSWER = len("given up : ") + max(len(why) for why in GIVEN_UP.values())
 
@@ -70,7 +72,7 @@ class GoalRequests:
     # the longest answer every robot of the script can send (the smallest payload
     # limit): all of them cut answers there and take ids as long as it allows, so
     # that they answer alike
-    answer_limit: int = 1024
+    answer_limit: int = PYTHON_PAYLOAD_LIMIT
 
     @property
     def answers(self) -> str:
@@ -154,10 +156,6 @@ def takes_goals(robot) -> bool:
                                         for h in robot.helpers)
 
 
-# what the Python back end's MQTT link takes when its configuration says nothing
-PYTHON_PAYLOAD_LIMIT = 1024
-
-
 def payload_limit(robot):
     """The robot configuration's MQTT_PAYLOAD_LIMIT, or None when it sets none (the
     Python links then take PYTHON_PAYLOAD_LIMIT bytes)."""
@@ -174,7 +172,7 @@ def check_payloads(requests, script, robots, reporter, file) -> None:
     Shield-Bot's 32 bytes is an error at `goals from`)."""
     place = script.worlds[0].goal_topics[0]
     longest = max((f"goal x: {name}({', '.join(args)})" for name, args in requests.dynamic),
-                  key=len, default="")
+                  key=lambda text: len(text.encode()), default="")
     for pair in script.targets:
         robot = robots.get((pair.kind, pair.config))
         limit = None if robot is None else payload_limit(robot)
