@@ -13,6 +13,8 @@ import subprocess
 import paho.mqtt.client as mqtt
 from colc_testing import ROOT, colc_command, run_colc
 
+from commonlang.platform.trace import string_literal
+
 SCRIPT = ROOT / "tests" / "fixtures" / "goals" / "TwoRequests.commonlang"
 GOALS = "robots/errand/goals"
 ANSWERS = GOALS + "/answers"
@@ -61,6 +63,8 @@ BAD = [
     ("goal b8!: at(hall)", "error ?: bad id"),
     ("goal abcdefghij: at(hall)", "error ?: id too long"),
     ("goal", "error ?: not a goal"),
+    # what the bridge's line protocol escapes, there and back
+    ("goal b9: at(h@ll\\)", "error b9: unknown object h@ll\\"),
     # a fact no action makes true: the answer is cut at 32 bytes on every robot
     ("goal u1: path(hall, office)", "given up u1: never holds path(ha"),
     ("goal u2: at(hall) && at(kitchen)", "given up u2: unreachable"),
@@ -71,9 +75,11 @@ def test_the_shieldbot_and_the_ev3_take_the_same_goals_alike(tmp_path, broker):
     url = f"mqtt://127.0.0.1:{broker.port}"
     watcher = Watcher(broker.port)
     trace = tmp_path / "fleet.trace"
+    # (its output to a file: a pipe nobody reads could fill and stop it)
+    said = (tmp_path / "sim.out").open("w")
     sim = subprocess.Popen([colc_command(), "sim", str(SCRIPT), "--fleet", "--broker", url,
                             "--duration", "40s", "--trace", str(trace)],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                           stdout=said, stderr=subprocess.STDOUT, text=True)
     try:
         # each robot publishes its hello after its subscriptions reached the broker
         assert [watcher.next("robots/errand/hello", 90) for _ in ROBOTS] == ["ready"] * 2
@@ -97,9 +103,10 @@ def test_the_shieldbot_and_the_ev3_take_the_same_goals_alike(tmp_path, broker):
         assert back.stdout.splitlines()[-1] == "achieved r2", back.stdout + back.stderr
         assert watcher.both() == ["achieved r2"] * 2
     finally:
-        out, err = sim.communicate(timeout=180)
+        sim.wait(timeout=180)
+        said.close()
         watcher.close()
-    assert sim.returncode == 0, out + err
+    assert sim.returncode == 0, (tmp_path / "sim.out").read_text()[-5000:]
     lines = trace.read_text().splitlines()
     plans = {}
     for robot in ROBOTS:
@@ -110,9 +117,9 @@ def test_the_shieldbot_and_the_ev3_take_the_same_goals_alike(tmp_path, broker):
                         line.split(" meta ")[1].split()[0] in ("GoTo", "PickUp", "PutDown")]
         answered = [line.split(f" send {ANSWERS} ")[1] for line in lines
                     if f"{robot} send {ANSWERS} " in line]
-        assert answered == [f'"{a}"' for a in ["achieved r1", *[a for _, a in BAD],
-                                               *[f"error q{n}: unknown fact flying"
-                                                 for n in range(3)], "achieved r2"]], robot
+        expected = ["achieved r1", *[a for _, a in BAD],
+                    *[f"error q{n}: unknown fact flying" for n in range(3)], "achieved r2"]
+        assert answered == [string_literal(a) for a in expected], robot
     # the plans each made on board, driven in the same order: the cup from the
     # kitchen to the office, then back to the kitchen
     assert plans["Errand/ShieldBot1"] == plans["Errand/EV3_1"] == [
