@@ -5,6 +5,7 @@ goals are those of a whole plan."""
 from __future__ import annotations
 
 import pytest
+from colc_testing import ROOT
 
 from commonlang.diagnostics import CompileError
 from commonlang.driver import compile_file
@@ -101,6 +102,20 @@ def test_a_world_whose_facts_cannot_be_requested_in_32_bytes(tmp_path):
         ("E0665", 3, 9, "a goal request for one fact of this world takes up to 37 bytes "
                         "('goal x: placed(saucepan, dining_room)'), more than the 32-byte "
                         "payload limit of robot 'ShieldBot1'")]
+
+
+def test_a_payload_limit_that_leaves_no_room_for_an_id(tmp_path):
+    shipped = (ROOT / "commonlang" / "platforms" / "arduino" / "robots" /
+               "ShieldBot1.xml").read_text()
+    (tmp_path / "ShieldBotTiny.xml").write_text(
+        shipped.replace('name="ShieldBot1"', 'name="ShieldBotTiny"').replace(
+            '<assign name="MQTT_PAYLOAD_LIMIT">32</assign>',
+            '<assign name="MQTT_PAYLOAD_LIMIT">24</assign>'))
+    got = _errors(tmp_path, _program('goals from "a/goals";',
+                                     kind="(ArduinoShieldBot, ShieldBotTiny)"))
+    assert got == [("E0665", 3, 9, "robot 'ShieldBotTiny' cannot answer goals: its payload "
+                                   "limit MQTT_PAYLOAD_LIMIT of 24 bytes leaves no room for "
+                                   "an id (answers take 23 bytes and the id)")]
 
 
 def test_a_script_that_takes_goals_searches_as_deep_as_a_whole_plan(tmp_path):
