@@ -1,7 +1,7 @@
 """Goals at run time in C++ (docs/language.md#goals-at-run-time), for the Uno behind
 colc bridge: the robot kind's MQTT link hands a payload on the goal topic that
-starts with `goal` to colcGoalOffered(), which queues it; the
-service, first in every loop() pass, reads it against the world's names (tables in
+starts with `goal` to colcGoalOffered(), which queues it; the service, first in
+every loop() pass, reads it against the world's names (tables in
 flash), makes the facts it names the need set of one more goal whose plan is empty
 (goal_runtime.py's need-set branch), runs it with the executor of the script's own
 goals and publishes the answer.
@@ -9,9 +9,10 @@ goals and publishes the answer.
 The reader takes the request exactly as the Python back end's does
 (python/goal_requests.py): the same checks in the same order, the same texts, so
 the same request gets the same answer on every robot. An answer is built in a
-buffer of the script's smallest payload limit and cut there: its fixed parts fit any id the
-reader takes (planning/goal_requests.py id_limit), a part of the request it repeats
-may be cut. Nothing a payload holds can overrun a buffer: every copy is bounded.
+buffer of the script's smallest payload limit and cut there: its fixed parts fit
+any id the reader takes (planning/goal_requests.py id_limit), a part of the
+request it repeats may be cut. Nothing a payload holds can overrun a buffer:
+every copy is bounded.
 
 Requests wait in a queue of their own, as long as the link's (MQTT_QUEUE_LIMIT;
 when it is full the oldest goes, as in the link's queue), so that goals sent
@@ -52,8 +53,9 @@ def defines(program, spell) -> list:
     return []
 
 
-def _tables(requests) -> tuple:
-    """(the C lines of the request tables, the name index type's width in bytes)."""
+def _tables(requests) -> list:
+    """The C lines of the request tables (a name's number is a byte while there are
+    fewer than 256 names)."""
     facts = [name for name, _ in requests.facts]
     objects = [name for name, _ in requests.objects]
     types = sorted({t for _, ts in requests.facts for t in ts} |
@@ -108,7 +110,7 @@ def _tables(requests) -> tuple:
         " ".join(_c_string(GIVEN_UP[n]) + ' "\\0"' for n in sorted(GIVEN_UP)) + ";",
         f"const uint8_t COLC_GOAL_WHYS = {len(GIVEN_UP)};",
     ]
-    return out, 2 if wide else 1
+    return out
 
 
 def runtime_parts(tables) -> dict:
@@ -142,7 +144,7 @@ def serve_text(fn, trace=False) -> str:
     """The service function `fn` (an ir.GoalRuntime of part 'serve'), with the
     request tables and the reader; `trace`: a traced build (its log lines go to the
     trace when the robots have no Log)."""
-    lines, _ = _tables(fn.tables.requests)
+    lines = _tables(fn.tables.requests)
     logs = bool(fn.say) or trace
     code = _CODE.replace("@NAME@", fn.name).replace("@LISTEN@", fn.listen)
     code = code.replace("@ANSWER@", fn.answer)
