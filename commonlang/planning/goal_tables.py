@@ -211,9 +211,9 @@ _LOG_FLASH = 3400
 # goals at run time on the Uno (backends/cpp/goal_requests.py): the request reader,
 # the service, the link's hook and the Subscribe and answer they bring, from
 # avr-size of tests/fixtures/goals/TwoRequests.commonlang on ShieldBot1 against the
-# same script with one compile-time `achieve` instead (15018 - 11528 bytes, of
+# same script with one compile-time `achieve` instead (15172 - 11528 bytes, of
 # which 131 are its name tables), rounded up (tests/firmware/test_firmware_planning.py)
-_REQUEST_FLASH = 3400
+_REQUEST_FLASH = 3600
 # the queues the Uno keeps (MQTT_QUEUE_LIMIT of its configurations): the requests',
 # and the link's message queue, which only a program that subscribes has; and the
 # service's small globals (the flags, the counts, the topic entry)
