@@ -187,7 +187,7 @@
 
   <helper name="serialRing"><![CDATA[
     // Serial output that never stalls the robot, interrupt-driven: Log and the
-    // bridge's lines are copied into this ring, and the UART's "data register
+    // bridge write their lines into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
     // 115200 baud) while the program goes on. So printing costs the program the
     // copying only. The ring takes no global RAM: it lies in the RAM the program
@@ -195,22 +195,21 @@
     // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
-    // set below the ring. A line goes out whole or not at all: the interrupt
-    // sends only whole lines, and a line that does not fit is dropped whole and
-    // its bytes counted; the first time the ring has room again one line says how
-    // many were lost (reported once: a log that floods the line would otherwise
-    // flood it with reports). colc's own UART code replaces the core's Serial,
-    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
-    // flash (docs/runtime.md).
+    // set below the ring. A line goes out whole or not at all: it is written past
+    // the end of the lines handed to the interrupt, and handed over at its
+    // newline; a line that does not fit is dropped whole and its bytes counted;
+    // the first time the ring has room again one line says how many were lost
+    // (reported once: a log that floods the line would otherwise flood it with
+    // reports). colc's own UART code replaces the core's Serial, whose two
+    // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
+    // (docs/runtime.md).
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
     uint16_t serialOutSize = 0;             // 0: no ring
     volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
-    uint16_t serialOutTail = 0;             // where the next byte goes
-    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
-    uint32_t serialDropped = 0;             // bytes of lines that did not fit
-    bool serialDropSaid = false;
+    volatile uint16_t serialOutTail = 0;    // the end of the whole lines: the interrupt stops there
+    uint16_t serialLineLength = 0;          // bytes of the line under way, past the tail
 
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
@@ -244,67 +243,51 @@
             head = 0;
         }
         serialOutHead = head;
-        if (head == serialOutLines) {
+        if (head == serialOutTail) {
             UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
-    // Bytes in the ring, sent or not yet (the interrupt moves the head).
-    uint16_t serialHeld() {
+    // The bytes a line can take now: all but those not yet sent (the interrupt
+    // moves the head) and the one place that stays empty.
+    uint16_t serialFree() {
         cli();
         uint16_t head = serialOutHead;
         sei();
-        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
+        uint16_t tail = serialOutTail;
+        return (head > tail ? head - tail : head + serialOutSize - tail) - 1;
     }
 
-    bool serialRoom(uint16_t bytes) {
-        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
-    }
-
-    // The lines so far are handed to the interrupt (which, started on an empty
-    // ring, would send it all around).
-    void serialSend() {
+    // The line under way handed to the interrupt.
+    void serialLineEnd() {
+        uint16_t tail = serialOutTail + serialLineLength;
+        if (tail >= serialOutSize) {
+            tail -= serialOutSize;
+        }
+        serialLineLength = 0;
         cli();
-        serialOutLines = serialOutTail;
-        if (serialOutHead != serialOutTail) {
-            UCSR0B |= _BV(UDRIE0);
+        serialOutTail = tail;
+        if (tail != serialOutHead) {
+            UCSR0B |= _BV(UDRIE0);          // (started on an empty ring it would send it all around)
         }
         sei();
     }
 
-    // One byte in, when there is room (false when not); a newline sends its line.
-    // (Without a ring the byte goes out at once, waiting for the UART.)
-    bool serialAdd(char c) {
+    // One byte of the line under way, which the caller has made sure has room
+    // (serialFree()); its newline hands the line over. (Without a ring the byte
+    // goes out at once, waiting for the UART.)
+    void serialPut(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return true;
+            return;
         }
-        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
-        cli();
-        bool full = next == serialOutHead;
-        sei();
-        if (full) {
-            return false;
-        }
-        serialOutRing[serialOutTail] = c;
-        serialOutTail = next;
+        uint16_t at = serialOutTail + serialLineLength++;
+        serialOutRing[at >= serialOutSize ? at - serialOutSize : at] = c;
         if (c == '\n') {
-            serialSend();
+            serialLineEnd();
         }
-        return true;
-    }
-
-    // (the bridge checks its line's room first)
-    void serialPut(char c) {
-        serialAdd(c);
-    }
-
-    // The bytes of the line under way taken back (it did not fit; none was sent).
-    void serialTakeBack(uint16_t bytes) {
-        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
-                                               : serialOutTail + serialOutSize - bytes;
     }
 
     void serialPutText(const char *text) {
@@ -321,13 +304,11 @@
         }
     }
 
-    void serialDrain();             // (serialStart's helper has it)
-
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
         if (serialOutSize) {
-            serialSend();                   // a line cut short goes too
-            while (serialHeld()) {
+            serialLineEnd();                // a line cut short goes too
+            while (serialFree() != serialOutSize - 1) {
             }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
@@ -337,87 +318,138 @@
 
   <helper name="serialOut"><![CDATA[
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
-    // one after the other (no String is built, backends/cpp/printable.py), and a
-    // line goes into the ring whole or not at all: when a byte does not fit, the
-    // bytes of its line so far are taken back (the interrupt sends only whole
-    // lines, so they are all still there) and the rest of the line is skipped.
-    // A fault prints its report with it too (COLC_FAULT_OUT).
+    // one after the other (no String is built, backends/cpp/printable.py) into the
+    // line under way, which goes into the ring whole or not at all: when a byte
+    // does not fit, the line so far is taken back (none of it was handed over)
+    // and the rest of it only counted. The room is looked up again only when the
+    // room last seen is used up. A fault prints its report with it too
+    // (COLC_FAULT_OUT). Once after a loss, at the first wait point with room, one
+    // line says how many bytes were dropped until then (drain(), the service's
+    // step). (The bridge's lines are the protocol's: it checks their room itself
+    // and makes good those it could not send, docs/runtime.md.)
+    //
+    // It prints texts and numbers itself, as the core's Print does (decimal,
+    // CR LF after a line), without being a Print: a Print's virtual write(), its
+    // table and constructor cost about 150 bytes of flash in every program that
+    // logs. Any other piece (a String, a double) goes through a Print made for
+    // it (serialPrinter()), so only a program that prints one pays for that.
 #define COLC_FAULT_OUT serialOut
-    class SerialRing : public Print {
+    class SerialRing {
     public:
-        using Print::write;
         size_t write(uint8_t c) {
-            if (skipping) {
-                serialDropped++;
-                skipping = c != '\n';
-            } else if (serialAdd(c)) {
-                length = c == '\n' ? 0 : length + 1;
-            } else {
-                serialTakeBack(length);
-                serialDropped += length + 1;
-                length = 0;
-                skipping = c != '\n';
+            if (!lost) {
+                if (serialLineLength == room) {
+                    room = serialFree();        // (without a ring, 0xFFFF: no byte is lost)
+                }
+                lost = serialLineLength >= room;
+            }
+            if (!lost) {
+                serialPut(c);
+            } else if (serialLineLength++, c == '\n') {
+                dropped += serialLineLength;
+                serialLineLength = 0;
+                lost = false;
+            }
+            if (c == '\n') {
+                room = 0;               // (other lines may come before the next)
             }
             return 1;
         }
-        // A number's digits, a string: when they fit, one check for the room and
-        // one copy (printing costs the program the copying only).
-        size_t write(const uint8_t *bytes, size_t size) {
-            if (skipping || !serialOutSize || !serialRoom(size)) {
-                for (size_t i = 0; i < size; i++) {
-                    SerialRing::write(bytes[i]);
-                }
-                return size;
+        size_t print(const __FlashStringHelper *text) {
+            size_t printed = 0;
+            for (const char *at = (const char *)text; char c = pgm_read_byte(at); at++) {
+                printed += write(c);
             }
-            bool line = false;
-            for (size_t i = 0; i < size; i++) {
-                serialOutRing[serialOutTail] = bytes[i];
-                if (++serialOutTail == serialOutSize) {
-                    serialOutTail = 0;
-                }
-                line |= bytes[i] == '\n';
-                length = bytes[i] == '\n' ? 0 : length + 1;
+            return printed;
+        }
+        size_t print(const char *text) {
+            size_t printed = 0;
+            while (*text) {
+                printed += write(*text++);
             }
-            if (line) {
-                serialSend();
+            return printed;
+        }
+        size_t print(char c) {
+            return write(c);
+        }
+        size_t print(unsigned long n) {
+            char digits[11];
+            char *at = digits + sizeof digits - 1;
+            *at = '\0';
+            do {
+                *--at = (char)('0' + n % 10);
+                n /= 10;
+            } while (n);
+            return print(at);
+        }
+        size_t print(long n) {
+            if (n >= 0) {
+                return print((unsigned long)n);
             }
-            return size;
+            write('-');
+            return 1 + print(0UL - (unsigned long)n);
+        }
+        size_t print(int n) {
+            return print((long)n);
+        }
+        size_t print(unsigned int n) {
+            return print((unsigned long)n);
+        }
+        size_t print(unsigned char n) {
+            return print((unsigned long)n);
+        }
+        template <typename Other>
+        size_t print(const Other &other);       // (below: through a Print)
+        size_t println() {
+            write('\r');
+            return 1 + write('\n');
+        }
+        template <typename Piece>
+        size_t println(const Piece &piece) {
+            size_t printed = print(piece);
+            return printed + println();
         }
         void flush() {
             serialFlush();
         }
+        void drain() {
+            if (dropped && !dropSaid && serialFree() >= 64) {
+                dropSaid = true;
+                print(F("colc: serial output too fast: dropped "));
+                print(dropped);
+                print(F(" bytes\r\n"));
+            }
+        }
     private:
-        uint16_t length = 0;        // bytes of the line under way
-        bool skipping = false;      // the rest of a line that did not fit
+        uint16_t room = 0;          // for the line under way, when last looked at
+        bool lost = false;          // the line under way did not fit: only counted
+        uint32_t dropped = 0;       // bytes of the lines that did not fit
+        bool dropSaid = false;
     };
     SerialRing serialOut;
+
+    // The core's Print for the pieces SerialRing does not print itself.
+    class SerialPrinter : public Print {
+    public:
+        using Print::write;
+        size_t write(uint8_t c) {
+            return serialOut.write(c);
+        }
+    };
+
+    template <typename Other>
+    size_t SerialRing::print(const Other &other) {
+        SerialPrinter printer;
+        return printer.print(other);
+    }
+
+#define COLC_SERIAL_DRAIN serialDrain
+    void serialDrain() {
+        serialOut.drain();
+    }
   ]]></helper>
 
   <helper name="serialStart"><![CDATA[
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then. (In a program that
-    // logs, through Log's printer: its number printing is there already.)
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-#ifdef COLC_FAULT_OUT
-            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
-            COLC_FAULT_OUT.print(serialDropped);
-            COLC_FAULT_OUT.print(F(" bytes\r\n"));
-#else
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-#endif
-        }
-    }
-
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -435,9 +467,11 @@
             UBRR0 = divisor;
             UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
             UCSR0B |= _BV(TXEN0);
+#ifdef COLC_SERIAL_DRAIN
             if (!colcServiceStep) {
-                colcServiceStep = serialDrain;
+                colcServiceStep = COLC_SERIAL_DRAIN;
             }
+#endif
         }
     }
   ]]></helper>
@@ -538,10 +572,20 @@
         return crc;
     }
 
+    bool bridgeLost;                // a line longer than its room (a long computed topic)
+
+    // A byte of BODY. bridgeBegin() made sure of room for the longest line the
+    // protocol makes; a longer one (a computed topic or payload can make it) takes
+    // more only while the ring has it, and is otherwise dropped whole by bridgeEnd().
     void bridgePut(char c) {
         bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
-        bridgeSent++;
-        serialPut(c);
+        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && serialOutSize &&
+            serialFree() < serialLineLength + 1 + 9) {      // c and " *LLCCCC\n"
+            bridgeLost = true;
+        }
+        if (!bridgeLost) {
+            serialPut(c);
+        }
     }
 
     void bridgePutHex(uint16_t value, int8_t digits) {
@@ -594,18 +638,22 @@
     // MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
     // The protocol makes good a lost poll or sub line; a lost pub is lost.
     bool bridgeBegin(const __FlashStringHelper *verb) {
-        if (serialOutSize && !serialRoom(MQTT_LINE_LIMIT + 1)) {
-            serialDropped += MQTT_LINE_LIMIT + 1;
+        if (serialOutSize && serialFree() < MQTT_LINE_LIMIT + 1) {
             return false;
         }
         serialPutText(F("@mqtt "));
         bridgeCrc = 0xFFFF;
         bridgeSent = 0;
+        bridgeLost = false;
         bridgePutText(verb);
         return true;
     }
 
     void bridgeEnd() {
+        if (bridgeLost) {               // taken back: none of it was handed over
+            serialLineLength = 0;
+            return;
+        }
         serialPutText(F(" *"));
         bridgePutHex(bridgeSent, 2);
         bridgePutHex(bridgeCrc, 4);
@@ -909,7 +957,9 @@
     // loop() is not made longer by a poll now and then (which would shift every
     // pass after it: docs/language.md#time). A loop without waits still polls.
     void bridgeStep(bool inWait) {
-        serialDrain();
+#ifdef COLC_SERIAL_DRAIN
+        COLC_SERIAL_DRAIN();            // Log's lost lines said, in a program that logs
+#endif
         while (bridgeRead()) {
         }
         uint16_t now = millis();
@@ -931,7 +981,6 @@
             bridgeMore = false;
             bridgePoll();
         }
-        serialDrain();
     }
 
     // The wait points' step (colcServiceStep).
