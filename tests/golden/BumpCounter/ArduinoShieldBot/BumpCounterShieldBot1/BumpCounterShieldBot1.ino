@@ -191,7 +191,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
-    // bridge's lines are copied into this ring, and the UART's "data register
+    // bridge write their lines into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
     // 115200 baud) while the program goes on. So printing costs the program the
     // copying only. The ring takes no global RAM: it lies in the RAM the program
@@ -199,22 +199,21 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
-    // set below the ring. A line goes out whole or not at all: the interrupt
-    // sends only whole lines, and a line that does not fit is dropped whole and
-    // its bytes counted; the first time the ring has room again one line says how
-    // many were lost (reported once: a log that floods the line would otherwise
-    // flood it with reports). colc's own UART code replaces the core's Serial,
-    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
-    // flash (docs/runtime.md).
+    // set below the ring. A line goes out whole or not at all: it is written past
+    // the end of the lines handed to the interrupt, and handed over at its
+    // newline; a line that does not fit is dropped whole and its bytes counted;
+    // the first time the ring has room again one line says how many were lost
+    // (reported once: a log that floods the line would otherwise flood it with
+    // reports). colc's own UART code replaces the core's Serial, whose two
+    // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
+    // (docs/runtime.md).
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
     uint16_t serialOutSize = 0;             // 0: no ring
     volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
-    uint16_t serialOutTail = 0;             // where the next byte goes
-    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
-    uint32_t serialDropped = 0;             // bytes of lines that did not fit
-    bool serialDropSaid = false;
+    volatile uint16_t serialOutTail = 0;    // the end of the whole lines: the interrupt stops there
+    uint16_t serialLineLength = 0;          // bytes of the line under way, past the tail
 
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
@@ -248,67 +247,51 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             head = 0;
         }
         serialOutHead = head;
-        if (head == serialOutLines) {
+        if (head == serialOutTail) {
             UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
-    // Bytes in the ring, sent or not yet (the interrupt moves the head).
-    uint16_t serialHeld() {
+    // The bytes a line can take now: all but those not yet sent (the interrupt
+    // moves the head) and the one place that stays empty.
+    uint16_t serialFree() {
         cli();
         uint16_t head = serialOutHead;
         sei();
-        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
+        uint16_t tail = serialOutTail;
+        return (head > tail ? head - tail : head + serialOutSize - tail) - 1;
     }
 
-    bool serialRoom(uint16_t bytes) {
-        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
-    }
-
-    // The lines so far are handed to the interrupt (which, started on an empty
-    // ring, would send it all around).
-    void serialSend() {
+    // The line under way handed to the interrupt.
+    void serialLineEnd() {
+        uint16_t tail = serialOutTail + serialLineLength;
+        if (tail >= serialOutSize) {
+            tail -= serialOutSize;
+        }
+        serialLineLength = 0;
         cli();
-        serialOutLines = serialOutTail;
-        if (serialOutHead != serialOutTail) {
-            UCSR0B |= _BV(UDRIE0);
+        serialOutTail = tail;
+        if (tail != serialOutHead) {
+            UCSR0B |= _BV(UDRIE0);          // (started on an empty ring it would send it all around)
         }
         sei();
     }
 
-    // One byte in, when there is room (false when not); a newline sends its line.
-    // (Without a ring the byte goes out at once, waiting for the UART.)
-    bool serialAdd(char c) {
+    // One byte of the line under way, which the caller has made sure has room
+    // (serialFree()); its newline hands the line over. (Without a ring the byte
+    // goes out at once, waiting for the UART.)
+    void serialPut(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return true;
+            return;
         }
-        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
-        cli();
-        bool full = next == serialOutHead;
-        sei();
-        if (full) {
-            return false;
-        }
-        serialOutRing[serialOutTail] = c;
-        serialOutTail = next;
+        uint16_t at = serialOutTail + serialLineLength++;
+        serialOutRing[at >= serialOutSize ? at - serialOutSize : at] = c;
         if (c == '\n') {
-            serialSend();
+            serialLineEnd();
         }
-        return true;
-    }
-
-    // (the bridge checks its line's room first)
-    void serialPut(char c) {
-        serialAdd(c);
-    }
-
-    // The bytes of the line under way taken back (it did not fit; none was sent).
-    void serialTakeBack(uint16_t bytes) {
-        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
-                                               : serialOutTail + serialOutSize - bytes;
     }
 
     void serialPutText(const char *text) {
@@ -325,103 +308,152 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void serialDrain();             // (serialStart's helper has it)
-
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
         if (serialOutSize) {
-            serialSend();                   // a line cut short goes too
-            while (serialHeld()) {
+            serialLineEnd();                // a line cut short goes too
+            while (serialFree() != serialOutSize - 1) {
             }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 341 "BumpCounterShieldBot1.ino"
+#line 322 "BumpCounterShieldBot1.ino"
 
-#line 339 "<colc-library>/ArduinoShieldBot.xml"
+#line 320 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
-    // one after the other (no String is built, backends/cpp/printable.py), and a
-    // line goes into the ring whole or not at all: when a byte does not fit, the
-    // bytes of its line so far are taken back (the interrupt sends only whole
-    // lines, so they are all still there) and the rest of the line is skipped.
-    // A fault prints its report with it too (COLC_FAULT_OUT).
+    // one after the other (no String is built, backends/cpp/printable.py) into the
+    // line under way, which goes into the ring whole or not at all: when a byte
+    // does not fit, the line so far is taken back (none of it was handed over)
+    // and the rest of it only counted. The room is looked up again only when the
+    // room last seen is used up. A fault prints its report with it too
+    // (COLC_FAULT_OUT). Once after a loss, at the first wait point with room, one
+    // line says how many bytes were dropped until then (drain(), the service's
+    // step). (The bridge's lines are the protocol's: it checks their room itself
+    // and makes good those it could not send, docs/runtime.md.)
+    //
+    // It prints texts and numbers itself, as the core's Print does (decimal,
+    // CR LF after a line), without being a Print: a Print's virtual write(), its
+    // table and constructor cost about 150 bytes of flash in every program that
+    // logs. Any other piece (a String, a double) goes through a Print made for
+    // it (serialPrinter()), so only a program that prints one pays for that.
 #define COLC_FAULT_OUT serialOut
-    class SerialRing : public Print {
+    class SerialRing {
     public:
-        using Print::write;
         size_t write(uint8_t c) {
-            if (skipping) {
-                serialDropped++;
-                skipping = c != '\n';
-            } else if (serialAdd(c)) {
-                length = c == '\n' ? 0 : length + 1;
-            } else {
-                serialTakeBack(length);
-                serialDropped += length + 1;
-                length = 0;
-                skipping = c != '\n';
+            if (!lost) {
+                if (serialLineLength == room) {
+                    room = serialFree();        // (without a ring, 0xFFFF: no byte is lost)
+                }
+                lost = serialLineLength >= room;
+            }
+            if (!lost) {
+                serialPut(c);
+            } else if (serialLineLength++, c == '\n') {
+                dropped += serialLineLength;
+                serialLineLength = 0;
+                lost = false;
+            }
+            if (c == '\n') {
+                room = 0;               // (other lines may come before the next)
             }
             return 1;
         }
-        // A number's digits, a string: when they fit, one check for the room and
-        // one copy (printing costs the program the copying only).
-        size_t write(const uint8_t *bytes, size_t size) {
-            if (skipping || !serialOutSize || !serialRoom(size)) {
-                for (size_t i = 0; i < size; i++) {
-                    SerialRing::write(bytes[i]);
-                }
-                return size;
+        size_t print(const __FlashStringHelper *text) {
+            size_t printed = 0;
+            for (const char *at = (const char *)text; char c = pgm_read_byte(at); at++) {
+                printed += write(c);
             }
-            bool line = false;
-            for (size_t i = 0; i < size; i++) {
-                serialOutRing[serialOutTail] = bytes[i];
-                if (++serialOutTail == serialOutSize) {
-                    serialOutTail = 0;
-                }
-                line |= bytes[i] == '\n';
-                length = bytes[i] == '\n' ? 0 : length + 1;
+            return printed;
+        }
+        size_t print(const char *text) {
+            size_t printed = 0;
+            while (*text) {
+                printed += write(*text++);
             }
-            if (line) {
-                serialSend();
+            return printed;
+        }
+        size_t print(char c) {
+            return write(c);
+        }
+        size_t print(unsigned long n) {
+            char digits[11];
+            char *at = digits + sizeof digits - 1;
+            *at = '\0';
+            do {
+                *--at = (char)('0' + n % 10);
+                n /= 10;
+            } while (n);
+            return print(at);
+        }
+        size_t print(long n) {
+            if (n >= 0) {
+                return print((unsigned long)n);
             }
-            return size;
+            write('-');
+            return 1 + print(0UL - (unsigned long)n);
+        }
+        size_t print(int n) {
+            return print((long)n);
+        }
+        size_t print(unsigned int n) {
+            return print((unsigned long)n);
+        }
+        size_t print(unsigned char n) {
+            return print((unsigned long)n);
+        }
+        template <typename Other>
+        size_t print(const Other &other);       // (below: through a Print)
+        size_t println() {
+            write('\r');
+            return 1 + write('\n');
+        }
+        template <typename Piece>
+        size_t println(const Piece &piece) {
+            size_t printed = print(piece);
+            return printed + println();
         }
         void flush() {
             serialFlush();
         }
+        void drain() {
+            if (dropped && !dropSaid && serialFree() >= 64) {
+                dropSaid = true;
+                print(F("colc: serial output too fast: dropped "));
+                print(dropped);
+                print(F(" bytes\r\n"));
+            }
+        }
     private:
-        uint16_t length = 0;        // bytes of the line under way
-        bool skipping = false;      // the rest of a line that did not fit
+        uint16_t room = 0;          // for the line under way, when last looked at
+        bool lost = false;          // the line under way did not fit: only counted
+        uint32_t dropped = 0;       // bytes of the lines that did not fit
+        bool dropSaid = false;
     };
     SerialRing serialOut;
-#line 399 "BumpCounterShieldBot1.ino"
 
-#line 397 "<colc-library>/ArduinoShieldBot.xml"
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then. (In a program that
-    // logs, through Log's printer: its number printing is there already.)
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-#ifdef COLC_FAULT_OUT
-            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
-            COLC_FAULT_OUT.print(serialDropped);
-            COLC_FAULT_OUT.print(F(" bytes\r\n"));
-#else
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-#endif
+    // The core's Print for the pieces SerialRing does not print itself.
+    class SerialPrinter : public Print {
+    public:
+        using Print::write;
+        size_t write(uint8_t c) {
+            return serialOut.write(c);
         }
+    };
+
+    template <typename Other>
+    size_t SerialRing::print(const Other &other) {
+        SerialPrinter printer;
+        return printer.print(other);
     }
 
+#define COLC_SERIAL_DRAIN serialDrain
+    void serialDrain() {
+        serialOut.drain();
+    }
+#line 455 "BumpCounterShieldBot1.ino"
+
+#line 453 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -439,99 +471,101 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             UBRR0 = divisor;
             UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
             UCSR0B |= _BV(TXEN0);
+#ifdef COLC_SERIAL_DRAIN
             if (!colcServiceStep) {
-                colcServiceStep = serialDrain;
+                colcServiceStep = COLC_SERIAL_DRAIN;
             }
+#endif
         }
     }
-#line 448 "BumpCounterShieldBot1.ino"
+#line 482 "BumpCounterShieldBot1.ino"
 
-#line 944 "<colc-library>/ArduinoShieldBot.xml"
+#line 993 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 455 "BumpCounterShieldBot1.ino"
+#line 489 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 965 "<colc-library>/ArduinoShieldBot.xml"
+#line 1014 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 461 "BumpCounterShieldBot1.ino"
+#line 495 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 970 "<colc-library>/ArduinoShieldBot.xml"
+#line 1019 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 468 "BumpCounterShieldBot1.ino"
+#line 502 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1018 "<colc-library>/ArduinoShieldBot.xml"
+#line 1067 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 475 "BumpCounterShieldBot1.ino"
+#line 509 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1024 "<colc-library>/ArduinoShieldBot.xml"
+#line 1073 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 482 "BumpCounterShieldBot1.ino"
+#line 516 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1030 "<colc-library>/ArduinoShieldBot.xml"
+#line 1079 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 489 "BumpCounterShieldBot1.ino"
+#line 523 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1036 "<colc-library>/ArduinoShieldBot.xml"
+#line 1085 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 496 "BumpCounterShieldBot1.ino"
+#line 530 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1042 "<colc-library>/ArduinoShieldBot.xml"
+#line 1091 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 503 "BumpCounterShieldBot1.ino"
+#line 537 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1049 "<colc-library>/ArduinoShieldBot.xml"
+#line 1098 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 510 "BumpCounterShieldBot1.ino"
+#line 544 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1056 "<colc-library>/ArduinoShieldBot.xml"
+#line 1105 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 518 "BumpCounterShieldBot1.ino"
+#line 552 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1064 "<colc-library>/ArduinoShieldBot.xml"
+#line 1113 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 526 "BumpCounterShieldBot1.ino"
+#line 560 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1125 "<colc-library>/ArduinoShieldBot.xml"
+#line 1174 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 535 "BumpCounterShieldBot1.ino"
+#line 569 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -550,7 +584,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 554 "BumpCounterShieldBot1.ino"
+#line 588 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

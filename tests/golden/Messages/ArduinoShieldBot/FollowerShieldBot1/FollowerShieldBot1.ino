@@ -220,7 +220,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
-    // bridge's lines are copied into this ring, and the UART's "data register
+    // bridge write their lines into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
     // 115200 baud) while the program goes on. So printing costs the program the
     // copying only. The ring takes no global RAM: it lies in the RAM the program
@@ -228,22 +228,21 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
-    // set below the ring. A line goes out whole or not at all: the interrupt
-    // sends only whole lines, and a line that does not fit is dropped whole and
-    // its bytes counted; the first time the ring has room again one line says how
-    // many were lost (reported once: a log that floods the line would otherwise
-    // flood it with reports). colc's own UART code replaces the core's Serial,
-    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
-    // flash (docs/runtime.md).
+    // set below the ring. A line goes out whole or not at all: it is written past
+    // the end of the lines handed to the interrupt, and handed over at its
+    // newline; a line that does not fit is dropped whole and its bytes counted;
+    // the first time the ring has room again one line says how many were lost
+    // (reported once: a log that floods the line would otherwise flood it with
+    // reports). colc's own UART code replaces the core's Serial, whose two
+    // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
+    // (docs/runtime.md).
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
     uint16_t serialOutSize = 0;             // 0: no ring
     volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
-    uint16_t serialOutTail = 0;             // where the next byte goes
-    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
-    uint32_t serialDropped = 0;             // bytes of lines that did not fit
-    bool serialDropSaid = false;
+    volatile uint16_t serialOutTail = 0;    // the end of the whole lines: the interrupt stops there
+    uint16_t serialLineLength = 0;          // bytes of the line under way, past the tail
 
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
@@ -277,67 +276,51 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             head = 0;
         }
         serialOutHead = head;
-        if (head == serialOutLines) {
+        if (head == serialOutTail) {
             UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
-    // Bytes in the ring, sent or not yet (the interrupt moves the head).
-    uint16_t serialHeld() {
+    // The bytes a line can take now: all but those not yet sent (the interrupt
+    // moves the head) and the one place that stays empty.
+    uint16_t serialFree() {
         cli();
         uint16_t head = serialOutHead;
         sei();
-        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
+        uint16_t tail = serialOutTail;
+        return (head > tail ? head - tail : head + serialOutSize - tail) - 1;
     }
 
-    bool serialRoom(uint16_t bytes) {
-        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
-    }
-
-    // The lines so far are handed to the interrupt (which, started on an empty
-    // ring, would send it all around).
-    void serialSend() {
+    // The line under way handed to the interrupt.
+    void serialLineEnd() {
+        uint16_t tail = serialOutTail + serialLineLength;
+        if (tail >= serialOutSize) {
+            tail -= serialOutSize;
+        }
+        serialLineLength = 0;
         cli();
-        serialOutLines = serialOutTail;
-        if (serialOutHead != serialOutTail) {
-            UCSR0B |= _BV(UDRIE0);
+        serialOutTail = tail;
+        if (tail != serialOutHead) {
+            UCSR0B |= _BV(UDRIE0);          // (started on an empty ring it would send it all around)
         }
         sei();
     }
 
-    // One byte in, when there is room (false when not); a newline sends its line.
-    // (Without a ring the byte goes out at once, waiting for the UART.)
-    bool serialAdd(char c) {
+    // One byte of the line under way, which the caller has made sure has room
+    // (serialFree()); its newline hands the line over. (Without a ring the byte
+    // goes out at once, waiting for the UART.)
+    void serialPut(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return true;
+            return;
         }
-        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
-        cli();
-        bool full = next == serialOutHead;
-        sei();
-        if (full) {
-            return false;
-        }
-        serialOutRing[serialOutTail] = c;
-        serialOutTail = next;
+        uint16_t at = serialOutTail + serialLineLength++;
+        serialOutRing[at >= serialOutSize ? at - serialOutSize : at] = c;
         if (c == '\n') {
-            serialSend();
+            serialLineEnd();
         }
-        return true;
-    }
-
-    // (the bridge checks its line's room first)
-    void serialPut(char c) {
-        serialAdd(c);
-    }
-
-    // The bytes of the line under way taken back (it did not fit; none was sent).
-    void serialTakeBack(uint16_t bytes) {
-        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
-                                               : serialOutTail + serialOutSize - bytes;
     }
 
     void serialPutText(const char *text) {
@@ -354,45 +337,19 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void serialDrain();             // (serialStart's helper has it)
-
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
         if (serialOutSize) {
-            serialSend();                   // a line cut short goes too
-            while (serialHeld()) {
+            serialLineEnd();                // a line cut short goes too
+            while (serialFree() != serialOutSize - 1) {
             }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 370 "FollowerShieldBot1.ino"
+#line 351 "FollowerShieldBot1.ino"
 
-#line 397 "<colc-library>/ArduinoShieldBot.xml"
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then. (In a program that
-    // logs, through Log's printer: its number printing is there already.)
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-#ifdef COLC_FAULT_OUT
-            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
-            COLC_FAULT_OUT.print(serialDropped);
-            COLC_FAULT_OUT.print(F(" bytes\r\n"));
-#else
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-#endif
-        }
-    }
-
+#line 453 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -410,14 +367,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             UBRR0 = divisor;
             UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
             UCSR0B |= _BV(TXEN0);
+#ifdef COLC_SERIAL_DRAIN
             if (!colcServiceStep) {
-                colcServiceStep = serialDrain;
+                colcServiceStep = COLC_SERIAL_DRAIN;
             }
+#endif
         }
     }
-#line 419 "FollowerShieldBot1.ino"
+#line 378 "FollowerShieldBot1.ino"
 
-#line 446 "<colc-library>/ArduinoShieldBot.xml"
+#line 480 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -513,10 +472,20 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return crc;
     }
 
+    bool bridgeLost;                // a line longer than its room (a long computed topic)
+
+    // A byte of BODY. bridgeBegin() made sure of room for the longest line the
+    // protocol makes; a longer one (a computed topic or payload can make it) takes
+    // more only while the ring has it, and is otherwise dropped whole by bridgeEnd().
     void bridgePut(char c) {
         bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
-        bridgeSent++;
-        serialPut(c);
+        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && serialOutSize &&
+            serialFree() < serialLineLength + 1 + 9) {      // c and " *LLCCCC\n"
+            bridgeLost = true;
+        }
+        if (!bridgeLost) {
+            serialPut(c);
+        }
     }
 
     void bridgePutHex(uint16_t value, int8_t digits) {
@@ -569,18 +538,22 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
     // The protocol makes good a lost poll or sub line; a lost pub is lost.
     bool bridgeBegin(const __FlashStringHelper *verb) {
-        if (serialOutSize && !serialRoom(MQTT_LINE_LIMIT + 1)) {
-            serialDropped += MQTT_LINE_LIMIT + 1;
+        if (serialOutSize && serialFree() < MQTT_LINE_LIMIT + 1) {
             return false;
         }
         serialPutText(F("@mqtt "));
         bridgeCrc = 0xFFFF;
         bridgeSent = 0;
+        bridgeLost = false;
         bridgePutText(verb);
         return true;
     }
 
     void bridgeEnd() {
+        if (bridgeLost) {               // taken back: none of it was handed over
+            serialLineLength = 0;
+            return;
+        }
         serialPutText(F(" *"));
         bridgePutHex(bridgeSent, 2);
         bridgePutHex(bridgeCrc, 4);
@@ -884,7 +857,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // loop() is not made longer by a poll now and then (which would shift every
     // pass after it: docs/language.md#time). A loop without waits still polls.
     void bridgeStep(bool inWait) {
-        serialDrain();
+#ifdef COLC_SERIAL_DRAIN
+        COLC_SERIAL_DRAIN();            // Log's lost lines said, in a program that logs
+#endif
         while (bridgeRead()) {
         }
         uint16_t now = millis();
@@ -906,30 +881,29 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             bridgeMore = false;
             bridgePoll();
         }
-        serialDrain();
     }
 
     // The wait points' step (colcServiceStep).
     void bridgeService() {
         bridgeStep(true);
     }
-#line 917 "FollowerShieldBot1.ino"
+#line 891 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1072 "<colc-library>/ArduinoShieldBot.xml"
+#line 1121 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 927 "FollowerShieldBot1.ino"
+#line 901 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1084 "<colc-library>/ArduinoShieldBot.xml"
+#line 1133 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -946,61 +920,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 950 "FollowerShieldBot1.ino"
+#line 924 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1108 "<colc-library>/ArduinoShieldBot.xml"
+#line 1157 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 959 "FollowerShieldBot1.ino"
+#line 933 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1117 "<colc-library>/ArduinoShieldBot.xml"
+#line 1166 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 967 "FollowerShieldBot1.ino"
+#line 941 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1018 "<colc-library>/ArduinoShieldBot.xml"
+#line 1067 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 974 "FollowerShieldBot1.ino"
+#line 948 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1036 "<colc-library>/ArduinoShieldBot.xml"
+#line 1085 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 981 "FollowerShieldBot1.ino"
+#line 955 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1049 "<colc-library>/ArduinoShieldBot.xml"
+#line 1098 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 988 "FollowerShieldBot1.ino"
+#line 962 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1056 "<colc-library>/ArduinoShieldBot.xml"
+#line 1105 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 996 "FollowerShieldBot1.ino"
+#line 970 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1064 "<colc-library>/ArduinoShieldBot.xml"
+#line 1113 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1004 "FollowerShieldBot1.ino"
+#line 978 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1015,7 +989,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1019 "FollowerShieldBot1.ino"
+#line 993 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }
