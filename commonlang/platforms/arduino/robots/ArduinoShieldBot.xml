@@ -196,11 +196,11 @@
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
     // set below the ring. A line goes out whole or not at all: it is written past
-    // the end of the lines handed to the interrupt, and handed over at its
-    // newline; a line that does not fit is dropped whole and its bytes counted;
-    // the first time the ring has room again one line says how many were lost
-    // (reported once: a log that floods the line would otherwise flood it with
-    // reports). colc's own UART code replaces the core's Serial, whose two
+    // the end of the lines handed to the interrupt (whose end only moves at a
+    // newline, so no byte needs the interrupts held off) and handed over at its
+    // newline; a writer looks for room first (serialFree()), and one that finds
+    // none drops the line whole (Log's printer counts it, serialOut) or does not
+    // make it (the bridge). colc's own UART code replaces the core's Serial, whose two
     // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
     // (docs/runtime.md).
 #define COLC_SERIAL_RING
@@ -287,12 +287,6 @@
         serialOutRing[at >= serialOutSize ? at - serialOutSize : at] = c;
         if (c == '\n') {
             serialLineEnd();
-        }
-    }
-
-    void serialPutText(const char *text) {
-        while (*text) {
-            serialPut(*text++);
         }
     }
 

@@ -200,11 +200,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
     // set below the ring. A line goes out whole or not at all: it is written past
-    // the end of the lines handed to the interrupt, and handed over at its
-    // newline; a line that does not fit is dropped whole and its bytes counted;
-    // the first time the ring has room again one line says how many were lost
-    // (reported once: a log that floods the line would otherwise flood it with
-    // reports). colc's own UART code replaces the core's Serial, whose two
+    // the end of the lines handed to the interrupt (whose end only moves at a
+    // newline, so no byte needs the interrupts held off) and handed over at its
+    // newline; a writer looks for room first (serialFree()), and one that finds
+    // none drops the line whole (Log's printer counts it, serialOut) or does not
+    // make it (the bridge). colc's own UART code replaces the core's Serial, whose two
     // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
     // (docs/runtime.md).
 #define COLC_SERIAL_RING
@@ -294,12 +294,6 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void serialPutText(const char *text) {
-        while (*text) {
-            serialPut(*text++);
-        }
-    }
-
     // Text kept in flash (F("...")): the Uno's RAM is the scarcer.
     void serialPutText(const __FlashStringHelper *text) {
         const char *at = (const char *)text;
@@ -318,9 +312,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 322 "BumpCounterShieldBot1.ino"
+#line 316 "BumpCounterShieldBot1.ino"
 
-#line 320 "<colc-library>/ArduinoShieldBot.xml"
+#line 314 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py) into the
     // line under way, which goes into the ring whole or not at all: when a byte
@@ -451,9 +445,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 455 "BumpCounterShieldBot1.ino"
+#line 449 "BumpCounterShieldBot1.ino"
 
-#line 453 "<colc-library>/ArduinoShieldBot.xml"
+#line 447 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -478,94 +472,94 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 482 "BumpCounterShieldBot1.ino"
+#line 476 "BumpCounterShieldBot1.ino"
 
-#line 993 "<colc-library>/ArduinoShieldBot.xml"
+#line 987 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 489 "BumpCounterShieldBot1.ino"
+#line 483 "BumpCounterShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 1014 "<colc-library>/ArduinoShieldBot.xml"
+#line 1008 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 495 "BumpCounterShieldBot1.ino"
+#line 489 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 1019 "<colc-library>/ArduinoShieldBot.xml"
+#line 1013 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 502 "BumpCounterShieldBot1.ino"
+#line 496 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1067 "<colc-library>/ArduinoShieldBot.xml"
+#line 1061 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 509 "BumpCounterShieldBot1.ino"
+#line 503 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1073 "<colc-library>/ArduinoShieldBot.xml"
+#line 1067 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 516 "BumpCounterShieldBot1.ino"
+#line 510 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1079 "<colc-library>/ArduinoShieldBot.xml"
+#line 1073 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 523 "BumpCounterShieldBot1.ino"
+#line 517 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1085 "<colc-library>/ArduinoShieldBot.xml"
+#line 1079 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 530 "BumpCounterShieldBot1.ino"
+#line 524 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1091 "<colc-library>/ArduinoShieldBot.xml"
+#line 1085 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 537 "BumpCounterShieldBot1.ino"
+#line 531 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1098 "<colc-library>/ArduinoShieldBot.xml"
+#line 1092 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 544 "BumpCounterShieldBot1.ino"
+#line 538 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1105 "<colc-library>/ArduinoShieldBot.xml"
+#line 1099 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 552 "BumpCounterShieldBot1.ino"
+#line 546 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1113 "<colc-library>/ArduinoShieldBot.xml"
+#line 1107 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 560 "BumpCounterShieldBot1.ino"
+#line 554 "BumpCounterShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1174 "<colc-library>/ArduinoShieldBot.xml"
+#line 1168 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 569 "BumpCounterShieldBot1.ino"
+#line 563 "BumpCounterShieldBot1.ino"
 }
 
 // Script BumpCounter
@@ -584,7 +578,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 588 "BumpCounterShieldBot1.ino"
+#line 582 "BumpCounterShieldBot1.ino"
     LightOn();
     Delay(200);
     LightOff();

@@ -229,11 +229,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
     // set below the ring. A line goes out whole or not at all: it is written past
-    // the end of the lines handed to the interrupt, and handed over at its
-    // newline; a line that does not fit is dropped whole and its bytes counted;
-    // the first time the ring has room again one line says how many were lost
-    // (reported once: a log that floods the line would otherwise flood it with
-    // reports). colc's own UART code replaces the core's Serial, whose two
+    // the end of the lines handed to the interrupt (whose end only moves at a
+    // newline, so no byte needs the interrupts held off) and handed over at its
+    // newline; a writer looks for room first (serialFree()), and one that finds
+    // none drops the line whole (Log's printer counts it, serialOut) or does not
+    // make it (the bridge). colc's own UART code replaces the core's Serial, whose two
     // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
     // (docs/runtime.md).
 #define COLC_SERIAL_RING
@@ -323,12 +323,6 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void serialPutText(const char *text) {
-        while (*text) {
-            serialPut(*text++);
-        }
-    }
-
     // Text kept in flash (F("...")): the Uno's RAM is the scarcer.
     void serialPutText(const __FlashStringHelper *text) {
         const char *at = (const char *)text;
@@ -347,9 +341,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 351 "FollowerShieldBot1.ino"
+#line 345 "FollowerShieldBot1.ino"
 
-#line 453 "<colc-library>/ArduinoShieldBot.xml"
+#line 447 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -374,9 +368,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 378 "FollowerShieldBot1.ino"
+#line 372 "FollowerShieldBot1.ino"
 
-#line 480 "<colc-library>/ArduinoShieldBot.xml"
+#line 474 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -887,23 +881,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 891 "FollowerShieldBot1.ino"
+#line 885 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1121 "<colc-library>/ArduinoShieldBot.xml"
+#line 1115 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 901 "FollowerShieldBot1.ino"
+#line 895 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1133 "<colc-library>/ArduinoShieldBot.xml"
+#line 1127 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -920,61 +914,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 924 "FollowerShieldBot1.ino"
+#line 918 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1157 "<colc-library>/ArduinoShieldBot.xml"
+#line 1151 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 933 "FollowerShieldBot1.ino"
+#line 927 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1166 "<colc-library>/ArduinoShieldBot.xml"
+#line 1160 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 941 "FollowerShieldBot1.ino"
+#line 935 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1067 "<colc-library>/ArduinoShieldBot.xml"
+#line 1061 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 948 "FollowerShieldBot1.ino"
+#line 942 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1085 "<colc-library>/ArduinoShieldBot.xml"
+#line 1079 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 955 "FollowerShieldBot1.ino"
+#line 949 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1098 "<colc-library>/ArduinoShieldBot.xml"
+#line 1092 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 962 "FollowerShieldBot1.ino"
+#line 956 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1105 "<colc-library>/ArduinoShieldBot.xml"
+#line 1099 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 970 "FollowerShieldBot1.ino"
+#line 964 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1113 "<colc-library>/ArduinoShieldBot.xml"
+#line 1107 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 978 "FollowerShieldBot1.ino"
+#line 972 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -989,7 +983,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 993 "FollowerShieldBot1.ino"
+#line 987 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

@@ -196,11 +196,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
     // set below the ring. A line goes out whole or not at all: it is written past
-    // the end of the lines handed to the interrupt, and handed over at its
-    // newline; a line that does not fit is dropped whole and its bytes counted;
-    // the first time the ring has room again one line says how many were lost
-    // (reported once: a log that floods the line would otherwise flood it with
-    // reports). colc's own UART code replaces the core's Serial, whose two
+    // the end of the lines handed to the interrupt (whose end only moves at a
+    // newline, so no byte needs the interrupts held off) and handed over at its
+    // newline; a writer looks for room first (serialFree()), and one that finds
+    // none drops the line whole (Log's printer counts it, serialOut) or does not
+    // make it (the bridge). colc's own UART code replaces the core's Serial, whose two
     // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
     // (docs/runtime.md).
 #define COLC_SERIAL_RING
@@ -290,12 +290,6 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void serialPutText(const char *text) {
-        while (*text) {
-            serialPut(*text++);
-        }
-    }
-
     // Text kept in flash (F("...")): the Uno's RAM is the scarcer.
     void serialPutText(const __FlashStringHelper *text) {
         const char *at = (const char *)text;
@@ -314,9 +308,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 318 "EverythingShieldBot1.ino"
+#line 312 "EverythingShieldBot1.ino"
 
-#line 320 "<colc-library>/ArduinoShieldBot.xml"
+#line 314 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py) into the
     // line under way, which goes into the ring whole or not at all: when a byte
@@ -447,9 +441,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 451 "EverythingShieldBot1.ino"
+#line 445 "EverythingShieldBot1.ino"
 
-#line 453 "<colc-library>/ArduinoShieldBot.xml"
+#line 447 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -474,29 +468,29 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 478 "EverythingShieldBot1.ino"
+#line 472 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1091 "<colc-library>/ArduinoShieldBot.xml"
+#line 1085 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 484 "EverythingShieldBot1.ino"
+#line 478 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1098 "<colc-library>/ArduinoShieldBot.xml"
+#line 1092 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 491 "EverythingShieldBot1.ino"
+#line 485 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1174 "<colc-library>/ArduinoShieldBot.xml"
+#line 1168 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 500 "EverythingShieldBot1.ino"
+#line 494 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -511,7 +505,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 515 "EverythingShieldBot1.ino"
+#line 509 "EverythingShieldBot1.ino"
 }
 
 void loop() {

@@ -205,11 +205,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
     // set below the ring. A line goes out whole or not at all: it is written past
-    // the end of the lines handed to the interrupt, and handed over at its
-    // newline; a line that does not fit is dropped whole and its bytes counted;
-    // the first time the ring has room again one line says how many were lost
-    // (reported once: a log that floods the line would otherwise flood it with
-    // reports). colc's own UART code replaces the core's Serial, whose two
+    // the end of the lines handed to the interrupt (whose end only moves at a
+    // newline, so no byte needs the interrupts held off) and handed over at its
+    // newline; a writer looks for room first (serialFree()), and one that finds
+    // none drops the line whole (Log's printer counts it, serialOut) or does not
+    // make it (the bridge). colc's own UART code replaces the core's Serial, whose two
     // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
     // (docs/runtime.md).
 #define COLC_SERIAL_RING
@@ -299,12 +299,6 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void serialPutText(const char *text) {
-        while (*text) {
-            serialPut(*text++);
-        }
-    }
-
     // Text kept in flash (F("...")): the Uno's RAM is the scarcer.
     void serialPutText(const __FlashStringHelper *text) {
         const char *at = (const char *)text;
@@ -323,9 +317,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 327 "OriginalFormsShieldBot1.ino"
+#line 321 "OriginalFormsShieldBot1.ino"
 
-#line 320 "<colc-library>/ArduinoShieldBot.xml"
+#line 314 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py) into the
     // line under way, which goes into the ring whole or not at all: when a byte
@@ -456,9 +450,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 460 "OriginalFormsShieldBot1.ino"
+#line 454 "OriginalFormsShieldBot1.ino"
 
-#line 453 "<colc-library>/ArduinoShieldBot.xml"
+#line 447 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -483,16 +477,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 487 "OriginalFormsShieldBot1.ino"
+#line 481 "OriginalFormsShieldBot1.ino"
 
-#line 993 "<colc-library>/ArduinoShieldBot.xml"
+#line 987 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 494 "OriginalFormsShieldBot1.ino"
+#line 488 "OriginalFormsShieldBot1.ino"
 
-#line 1000 "<colc-library>/ArduinoShieldBot.xml"
+#line 994 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -503,116 +497,116 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 507 "OriginalFormsShieldBot1.ino"
+#line 501 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 1014 "<colc-library>/ArduinoShieldBot.xml"
+#line 1008 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 513 "OriginalFormsShieldBot1.ino"
+#line 507 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 1019 "<colc-library>/ArduinoShieldBot.xml"
+#line 1013 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 520 "OriginalFormsShieldBot1.ino"
+#line 514 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 1024 "<colc-library>/ArduinoShieldBot.xml"
+#line 1018 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 527 "OriginalFormsShieldBot1.ino"
+#line 521 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 1029 "<colc-library>/ArduinoShieldBot.xml"
+#line 1023 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 534 "OriginalFormsShieldBot1.ino"
+#line 528 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 1040 "<colc-library>/ArduinoShieldBot.xml"
+#line 1034 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 542 "OriginalFormsShieldBot1.ino"
+#line 536 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 1048 "<colc-library>/ArduinoShieldBot.xml"
+#line 1042 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 551 "OriginalFormsShieldBot1.ino"
+#line 545 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 1056 "<colc-library>/ArduinoShieldBot.xml"
+#line 1050 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 558 "OriginalFormsShieldBot1.ino"
+#line 552 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 1061 "<colc-library>/ArduinoShieldBot.xml"
+#line 1055 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 565 "OriginalFormsShieldBot1.ino"
+#line 559 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1067 "<colc-library>/ArduinoShieldBot.xml"
+#line 1061 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 572 "OriginalFormsShieldBot1.ino"
+#line 566 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1073 "<colc-library>/ArduinoShieldBot.xml"
+#line 1067 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 579 "OriginalFormsShieldBot1.ino"
+#line 573 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1079 "<colc-library>/ArduinoShieldBot.xml"
+#line 1073 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 586 "OriginalFormsShieldBot1.ino"
+#line 580 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1085 "<colc-library>/ArduinoShieldBot.xml"
+#line 1079 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 593 "OriginalFormsShieldBot1.ino"
+#line 587 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1091 "<colc-library>/ArduinoShieldBot.xml"
+#line 1085 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 600 "OriginalFormsShieldBot1.ino"
+#line 594 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1098 "<colc-library>/ArduinoShieldBot.xml"
+#line 1092 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 607 "OriginalFormsShieldBot1.ino"
+#line 601 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1174 "<colc-library>/ArduinoShieldBot.xml"
+#line 1168 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 616 "OriginalFormsShieldBot1.ino"
+#line 610 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -627,7 +621,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 631 "OriginalFormsShieldBot1.ino"
+#line 625 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {

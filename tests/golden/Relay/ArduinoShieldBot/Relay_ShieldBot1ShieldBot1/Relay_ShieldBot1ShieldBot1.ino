@@ -268,11 +268,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
     // set below the ring. A line goes out whole or not at all: it is written past
-    // the end of the lines handed to the interrupt, and handed over at its
-    // newline; a line that does not fit is dropped whole and its bytes counted;
-    // the first time the ring has room again one line says how many were lost
-    // (reported once: a log that floods the line would otherwise flood it with
-    // reports). colc's own UART code replaces the core's Serial, whose two
+    // the end of the lines handed to the interrupt (whose end only moves at a
+    // newline, so no byte needs the interrupts held off) and handed over at its
+    // newline; a writer looks for room first (serialFree()), and one that finds
+    // none drops the line whole (Log's printer counts it, serialOut) or does not
+    // make it (the bridge). colc's own UART code replaces the core's Serial, whose two
     // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
     // (docs/runtime.md).
 #define COLC_SERIAL_RING
@@ -362,12 +362,6 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void serialPutText(const char *text) {
-        while (*text) {
-            serialPut(*text++);
-        }
-    }
-
     // Text kept in flash (F("...")): the Uno's RAM is the scarcer.
     void serialPutText(const __FlashStringHelper *text) {
         const char *at = (const char *)text;
@@ -386,9 +380,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 390 "Relay_ShieldBot1ShieldBot1.ino"
+#line 384 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 320 "<colc-library>/ArduinoShieldBot.xml"
+#line 314 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py) into the
     // line under way, which goes into the ring whole or not at all: when a byte
@@ -519,9 +513,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 523 "Relay_ShieldBot1ShieldBot1.ino"
+#line 517 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 453 "<colc-library>/ArduinoShieldBot.xml"
+#line 447 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -546,9 +540,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 550 "Relay_ShieldBot1ShieldBot1.ino"
+#line 544 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 480 "<colc-library>/ArduinoShieldBot.xml"
+#line 474 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -1059,18 +1053,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1063 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1057 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 993 "<colc-library>/ArduinoShieldBot.xml"
+#line 987 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1070 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1064 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1193 "<colc-library>/ArduinoShieldBot.xml"
+#line 1187 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1084,59 +1078,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1088 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1082 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1222 "<colc-library>/ArduinoShieldBot.xml"
+#line 1216 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1098 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1092 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1241 "<colc-library>/ArduinoShieldBot.xml"
+#line 1235 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1107 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1101 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1091 "<colc-library>/ArduinoShieldBot.xml"
+#line 1085 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1114 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1108 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1174 "<colc-library>/ArduinoShieldBot.xml"
+#line 1168 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1123 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1117 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1121 "<colc-library>/ArduinoShieldBot.xml"
+#line 1115 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1134 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1128 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1133 "<colc-library>/ArduinoShieldBot.xml"
+#line 1127 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1153,31 +1147,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1157 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1151 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1157 "<colc-library>/ArduinoShieldBot.xml"
+#line 1151 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1166 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1160 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1166 "<colc-library>/ArduinoShieldBot.xml"
+#line 1160 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1174 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1168 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1098 "<colc-library>/ArduinoShieldBot.xml"
+#line 1092 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1181 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1175 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1201,7 +1195,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1205 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1199 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
