@@ -374,7 +374,7 @@
                 *--at = (char)('0' + n % 10);
                 n /= 10;
             } while (n);
-            return print(at);
+            return print((const char *)at);     // (a char * would pick the template below)
         }
         size_t print(long n) {
             if (n >= 0) {

@@ -374,7 +374,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
                 *--at = (char)('0' + n % 10);
                 n /= 10;
             } while (n);
-            return print(at);
+            return print((const char *)at);     // (a char * would pick the template below)
         }
         size_t print(long n) {
             if (n >= 0) {
