@@ -516,14 +516,30 @@
         return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
     }
 
+    // The bytes of the longest text of a list once escaped (each of `of` takes two).
+    constexpr unsigned bridgeLongest(const char *text, unsigned size, const char *of,
+                                     unsigned run = 0, unsigned most = 0) {
+        return !size ? most
+             : !*text ? bridgeLongest(text + 1, size - 1, of, 0, run > most ? run : most)
+             : bridgeLongest(text + 1, size - 1, of, run + 1 + bridgeIsOneOf(*text, of), most);
+    }
+
 #if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
     defined(COLC_LIST_Publish_message)
     constexpr bool BRIDGE_ESCAPES =
         bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
         bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
         bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+    // whether a "sub TOPIC" or "pub TOPIC PAYLOAD" BODY can be longer than the
+    // room bridgeBegin() looks for (a poll's is 22 bytes at the most)
+    constexpr bool BRIDGE_LONG_LINES =
+        3 + 1 + bridgeLongest(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic,
+                              sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
+        1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
+        MQTT_LINE_LIMIT - 14;
 #else
     const bool BRIDGE_ESCAPES = true;
+    const bool BRIDGE_LONG_LINES = true;
 #endif
 #ifdef COLC_LIST_Subscribe_topic
     constexpr bool BRIDGE_WILDCARDS =
@@ -573,7 +589,7 @@
     // more only while the ring has it, and is otherwise dropped whole by bridgeEnd().
     void bridgePut(char c) {
         bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
-        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && serialOutSize &&
+        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && BRIDGE_LONG_LINES && serialOutSize &&
             serialFree() < serialLineLength + 1 + 9) {      // c and " *LLCCCC\n"
             bridgeLost = true;
         }

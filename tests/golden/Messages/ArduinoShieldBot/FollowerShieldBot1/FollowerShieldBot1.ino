@@ -416,14 +416,30 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
     }
 
+    // The bytes of the longest text of a list once escaped (each of `of` takes two).
+    constexpr unsigned bridgeLongest(const char *text, unsigned size, const char *of,
+                                     unsigned run = 0, unsigned most = 0) {
+        return !size ? most
+             : !*text ? bridgeLongest(text + 1, size - 1, of, 0, run > most ? run : most)
+             : bridgeLongest(text + 1, size - 1, of, run + 1 + bridgeIsOneOf(*text, of), most);
+    }
+
 #if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
     defined(COLC_LIST_Publish_message)
     constexpr bool BRIDGE_ESCAPES =
         bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
         bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
         bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+    // whether a "sub TOPIC" or "pub TOPIC PAYLOAD" BODY can be longer than the
+    // room bridgeBegin() looks for (a poll's is 22 bytes at the most)
+    constexpr bool BRIDGE_LONG_LINES =
+        3 + 1 + bridgeLongest(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic,
+                              sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
+        1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
+        MQTT_LINE_LIMIT - 14;
 #else
     const bool BRIDGE_ESCAPES = true;
+    const bool BRIDGE_LONG_LINES = true;
 #endif
 #ifdef COLC_LIST_Subscribe_topic
     constexpr bool BRIDGE_WILDCARDS =
@@ -473,7 +489,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // more only while the ring has it, and is otherwise dropped whole by bridgeEnd().
     void bridgePut(char c) {
         bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
-        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && serialOutSize &&
+        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && BRIDGE_LONG_LINES && serialOutSize &&
             serialFree() < serialLineLength + 1 + 9) {      // c and " *LLCCCC\n"
             bridgeLost = true;
         }
@@ -881,23 +897,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 885 "FollowerShieldBot1.ino"
+#line 901 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1115 "<colc-library>/ArduinoShieldBot.xml"
+#line 1131 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 895 "FollowerShieldBot1.ino"
+#line 911 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1127 "<colc-library>/ArduinoShieldBot.xml"
+#line 1143 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -914,61 +930,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 918 "FollowerShieldBot1.ino"
+#line 934 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1151 "<colc-library>/ArduinoShieldBot.xml"
+#line 1167 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 927 "FollowerShieldBot1.ino"
+#line 943 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1160 "<colc-library>/ArduinoShieldBot.xml"
+#line 1176 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 935 "FollowerShieldBot1.ino"
+#line 951 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1061 "<colc-library>/ArduinoShieldBot.xml"
+#line 1077 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 942 "FollowerShieldBot1.ino"
+#line 958 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1079 "<colc-library>/ArduinoShieldBot.xml"
+#line 1095 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 949 "FollowerShieldBot1.ino"
+#line 965 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1092 "<colc-library>/ArduinoShieldBot.xml"
+#line 1108 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 956 "FollowerShieldBot1.ino"
+#line 972 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1099 "<colc-library>/ArduinoShieldBot.xml"
+#line 1115 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 964 "FollowerShieldBot1.ino"
+#line 980 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1107 "<colc-library>/ArduinoShieldBot.xml"
+#line 1123 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 972 "FollowerShieldBot1.ino"
+#line 988 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -983,7 +999,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 987 "FollowerShieldBot1.ino"
+#line 1003 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

@@ -588,14 +588,30 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
     }
 
+    // The bytes of the longest text of a list once escaped (each of `of` takes two).
+    constexpr unsigned bridgeLongest(const char *text, unsigned size, const char *of,
+                                     unsigned run = 0, unsigned most = 0) {
+        return !size ? most
+             : !*text ? bridgeLongest(text + 1, size - 1, of, 0, run > most ? run : most)
+             : bridgeLongest(text + 1, size - 1, of, run + 1 + bridgeIsOneOf(*text, of), most);
+    }
+
 #if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
     defined(COLC_LIST_Publish_message)
     constexpr bool BRIDGE_ESCAPES =
         bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
         bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
         bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+    // whether a "sub TOPIC" or "pub TOPIC PAYLOAD" BODY can be longer than the
+    // room bridgeBegin() looks for (a poll's is 22 bytes at the most)
+    constexpr bool BRIDGE_LONG_LINES =
+        3 + 1 + bridgeLongest(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic,
+                              sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
+        1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
+        MQTT_LINE_LIMIT - 14;
 #else
     const bool BRIDGE_ESCAPES = true;
+    const bool BRIDGE_LONG_LINES = true;
 #endif
 #ifdef COLC_LIST_Subscribe_topic
     constexpr bool BRIDGE_WILDCARDS =
@@ -645,7 +661,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // more only while the ring has it, and is otherwise dropped whole by bridgeEnd().
     void bridgePut(char c) {
         bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
-        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && serialOutSize &&
+        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && BRIDGE_LONG_LINES && serialOutSize &&
             serialFree() < serialLineLength + 1 + 9) {      // c and " *LLCCCC\n"
             bridgeLost = true;
         }
@@ -1053,18 +1069,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1057 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1073 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 987 "<colc-library>/ArduinoShieldBot.xml"
+#line 1003 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1064 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1080 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1187 "<colc-library>/ArduinoShieldBot.xml"
+#line 1203 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1078,59 +1094,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1082 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1098 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1216 "<colc-library>/ArduinoShieldBot.xml"
+#line 1232 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1092 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1108 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1235 "<colc-library>/ArduinoShieldBot.xml"
+#line 1251 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1101 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1117 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1085 "<colc-library>/ArduinoShieldBot.xml"
+#line 1101 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1108 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1124 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1168 "<colc-library>/ArduinoShieldBot.xml"
+#line 1184 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1117 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1133 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1115 "<colc-library>/ArduinoShieldBot.xml"
+#line 1131 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1128 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1144 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1127 "<colc-library>/ArduinoShieldBot.xml"
+#line 1143 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1147,31 +1163,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1151 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1167 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1151 "<colc-library>/ArduinoShieldBot.xml"
+#line 1167 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1160 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1176 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1160 "<colc-library>/ArduinoShieldBot.xml"
+#line 1176 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1168 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1184 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1092 "<colc-library>/ArduinoShieldBot.xml"
+#line 1108 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1175 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1191 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1195,7 +1211,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1199 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1215 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
