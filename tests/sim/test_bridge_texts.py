@@ -101,3 +101,73 @@ def test_topics_and_payloads_go_through_the_bridge(tmp_path, text):
     heard = [(e.name, e.detail.split(" from ")[0]) for e in commander.events
              if e.source == "receive"]
     assert heard == sent, heard
+
+
+LONG = """script Board targets (ArduinoShieldBot, ShieldBot1) {
+    string topic = "long/";
+    int i = 0;
+
+    void setup() {
+        StartConnection();
+        while (i < 120) {
+            topic = topic + "t";
+            i++;
+        }
+        i = 0;
+        while (i < 8) {
+            Publish(topic, "m" + i);
+            i++;
+        }
+    }
+
+    void loop() {
+        StartConnection();
+        Delay(20);
+    }
+}
+
+script Listener targets (LegoMindstormsEV3, EV3_1) {
+    void setup() {
+        StartConnection();
+        Subscribe("long/#");
+    }
+
+    void loop() {
+        StartConnection();
+        Delay(20);
+    }
+}
+
+metamethodscollection {
+    meta void StartConnection();
+    meta void Subscribe(string topic);
+    meta void Publish(string topic, string message);
+    meta void Delay(int time);
+}
+"""
+
+
+def test_a_computed_topic_longer_than_the_checked_room_goes_whole_or_not_at_all(tmp_path):
+    """Pub lines of 147 bytes, more than the room bridgeBegin() looks for (109),
+    eight in a row in setup(): those the ring has room for go out whole, the
+    others are taken back whole. (Written on without looking, one of them ran
+    over the lines not yet sent: the bridge saw a damaged line and lost three
+    messages.)"""
+    script = tmp_path / "Long.commonlang"
+    script.write_text(LONG, encoding="utf-8")
+    scenario = tmp_path / "long.toml"
+    scenario.write_text('description = "long topics"\nduration = "2s"\n'
+                        '[network]\nlatency = "5ms"\n', encoding="utf-8")
+    fleet = simulate_fleet(script, scenario)
+    board = fleet.runs[fleet.names.index("Board/ShieldBot1")]
+    listener = fleet.runs[fleet.names.index("Listener/EV3_1")]
+    said = [e.detail for e in board.events if e.source == "net" and e.name == "bridge"]
+    assert not any("damaged" in text for text in said), said
+    heard = [(e.name, e.detail.split(" from ")[0]) for e in listener.events
+             if e.source == "receive"]
+    topic = "long/" + "t" * 120
+    assert heard and all(name == topic for name, _ in heard), heard
+    numbers = [int(detail.strip('"m')) for _, detail in heard]
+    # the first lines fit the ring (384 bytes); then the row finds it full
+    assert 2 <= len(numbers) < 8 and numbers[:2] == [0, 1] and numbers == sorted(set(numbers)), \
+        numbers
