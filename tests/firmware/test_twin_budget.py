@@ -12,10 +12,10 @@ from __future__ import annotations
 import subprocess
 
 import pytest
+from colc_testing import ROOT
 
 from commonlang.driver import CompileOptions, build
 from commonlang.platforms.arduino import compile_sketch
-from colc_testing import ROOT
 
 BUDGET = 1.05
 # example -> (its ShieldBot1 sketch, its twin)
