@@ -398,7 +398,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // CR LF after a line), without being a Print: a Print's virtual write(), its
     // table and constructor cost about 150 bytes of flash in every program that
     // logs. Any other piece (a String, a double) goes through a Print made for
-    // it (serialPrinter()), so only a program that prints one pays for that.
+    // it (SerialPrinter), so only a program that prints one pays for that.
 #define COLC_FAULT_OUT serialOut
     class SerialRing {
     public:
