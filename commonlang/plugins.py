@@ -23,6 +23,10 @@ import re
 import sys
 from functools import cache, lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import importlib.metadata
 
 ROBOTS = "colc.robots"
 TARGETS = "colc.targets"
@@ -36,7 +40,7 @@ class PluginError(Exception):
     """A plug-in that is named but cannot be used; the message says which and why."""
 
 
-def distribution_of(entry_point) -> str:
+def distribution_of(entry_point: Registration | importlib.metadata.EntryPoint) -> str:
     """'colc 0.1.0': the distribution that registered an entry point, or ''."""
     if isinstance(entry_point, Registration):
         return entry_point.distribution
@@ -67,11 +71,11 @@ class Registration:
         return match.group("module") if match else self.value
 
     @property
-    def attr(self):
+    def attr(self) -> str | None:
         match = _VALUE.match(self.value)
         return match.group("attr") if match else None
 
-    def load(self):
+    def load(self) -> Any:   # what a plug-in registered: a module, class or object
         value = importlib.import_module(self.module)
         for part in (self.attr or "").split("."):
             if part:
@@ -82,7 +86,7 @@ class Registration:
         return f"Registration({self.name!r}, {self.value!r}, {self.group!r})"
 
 
-def package_folder(package: str):
+def package_folder(package: str) -> tuple[Path, None] | tuple[None, str]:
     """(folder, None) of an importable package, or (None, the reason there is none).
     Only find_spec: the package's parents are imported, its own code is not run."""
     try:
@@ -222,7 +226,7 @@ def registered(group: str) -> list:
 
 
 @cache
-def named(group: str, name: str):
+def named(group: str, name: str) -> Any:   # the group says what it is; plug-ins vary
     """The object the entry point `name` of `group` names, loaded (a class is
     instantiated); PluginError when there is none, two, or it fails to load."""
     every = _every_entry_point()[group]

@@ -23,7 +23,7 @@ def data_dir(name: str) -> Path:
     return _PACKAGE.parent / name
 
 
-def cache_root(cache_dir=None) -> Path:
+def cache_root(cache_dir: str | Path | None = None) -> Path:
     """colc's cache folder: `cache_dir`, else $XDG_CACHE_HOME/colc, else ~/.cache/colc.
     What is kept there (built Arduino cores, the simulator's harness, compiled
     templates) is keyed by everything it was made from, so a stale entry is never

@@ -15,6 +15,7 @@ import sys
 from dataclasses import dataclass, field
 from functools import cache, lru_cache
 from pathlib import Path
+from typing import Any
 
 from commonlang import plugins
 
@@ -60,15 +61,16 @@ class Target:
             return f"{program_name}/{filename}"
         return filename
 
-    def backend_plugin(self):
+    # Any: the plug-in protocols live in backends/ and platform/, layers above this one
+    def backend_plugin(self) -> Any:
         """The Backend object this target names."""
         return plugins.named(plugins.BACKENDS, self.backend)
 
-    def deployer_plugin(self):
+    def deployer_plugin(self) -> Any:
         """The Deployer object this target names, or None."""
         return plugins.named(plugins.DEPLOYERS, self.deployer) if self.deployer else None
 
-    def simulator_plugin(self):
+    def simulator_plugin(self) -> Any:
         """The Simulator object this target names, or None."""
         return plugins.named(plugins.SIMULATORS, self.simulator) if self.simulator else None
 

@@ -9,8 +9,14 @@ in targets/__init__.py), and `colc` builds every target pair at once.
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 from textx import GeneratorDesc, generator, language
 from textx.exceptions import TextXSemanticError
+
+if TYPE_CHECKING:
+    from textx.metamodel import TextXMetaModel
 
 
 def _check_processor(model, metamodel):
@@ -30,7 +36,7 @@ def _check_processor(model, metamodel):
 
 
 @language("commonlang", "*.commonlang")
-def commonlang_language():
+def commonlang_language() -> TextXMetaModel:
     "CommonLang (CoL): one robot behaviour compiled for every robot of a fleet"
     from textx import metamodel_from_file
 
@@ -48,7 +54,8 @@ def _build(model, output_path, target=None) -> None:
 
 
 @generator("commonlang", "colc")
-def every_target(metamodel, model, output_path, overwrite, debug, **custom_args) -> None:
+def every_target(metamodel: TextXMetaModel, model: object, output_path: str | Path | None,
+                 overwrite: bool, debug: bool, **custom_args: object) -> None:
     "the native program of every target pair of the script (as colc build)"
     _build(model, output_path)
 

@@ -74,7 +74,7 @@ def installed_libraries() -> tuple:
         folder, problem = package_folder(package)
         if folder is None:
             problems.append(LibraryProblem(f"{entry_point.name} = {entry_point.value}",
-                                           distribution, problem))
+                                           distribution, problem or ""))
             continue
         folder = folder.resolve()
         if folder in folders:
