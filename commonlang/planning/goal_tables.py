@@ -14,9 +14,13 @@ is a search for the shortest way to any of them (on_board_search below).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.frontend.syntax import GroundFact
 from commonlang.planning.domain import fact_text
+
+if TYPE_CHECKING:
+    from commonlang.planning.goal_requests import GoalRequests
 
 # how often one goal may fail before the robot gives it up
 FAILURE_LIMIT = 8
@@ -63,7 +67,7 @@ class GoalTables:
     log: bool                   # the robots have Log(string): the runtime reports
     # goals at run time (goal_requests.GoalRequests), or None: the programs keep one
     # more goal, planned whole on board from the robot's state
-    requests: object = None
+    requests: GoalRequests | None = None
 
     @property
     def arity(self) -> int:

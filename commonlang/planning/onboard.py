@@ -17,8 +17,12 @@ other call.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.planning.domain import fact_text
+
+if TYPE_CHECKING:
+    from commonlang.planning.solve import Plan
 
 PREFIX = "colc_"
 ACHIEVE = PREFIX + "achieve"
@@ -46,7 +50,7 @@ class GoalCode:
 
     number: int
     goal: frozenset             # dynamic GroundFacts to make true
-    plan: object                # solve.Plan
+    plan: Plan
     line: int
     written: frozenset = frozenset()    # the goal as written (static facts too)
 
