@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.cli.options import (
     add_deployer_options,
@@ -14,8 +17,14 @@ from commonlang.cli.options import (
 )
 from commonlang.diagnostics import CompileError
 
+if TYPE_CHECKING:
+    from commonlang.console import CommandConsole
+    from commonlang.driver import CompileResult
+    from commonlang.platform.deployer import Firmware
+    from commonlang.platform.options import Subcommands
 
-def register(sub) -> None:
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("build", help="compile a script into a program for every target",
                        description="Compile a CommonLang script into the native program of "
                                    "each target pair: build/<Kind>/... per pair.")
@@ -31,7 +40,7 @@ def register(sub) -> None:
     c.set_defaults(func=run_check, failed_note=None)
 
 
-def add_compile_options(parser) -> None:
+def add_compile_options(parser: argparse.ArgumentParser) -> None:
     """--compile and the options the deployers that build firmware read (the board,
     where the Arduino core and libraries are, ...)."""
     parser.add_argument("--compile", action="store_true",
@@ -46,7 +55,10 @@ def _show_robot_files(result, console) -> None:
         console.detail(f"colc: {what} '{name}': {path}")
 
 
-def build_programs(args, console, compile_firmware=False, before_writing=None):
+def build_programs(args: argparse.Namespace, console: CommandConsole,
+                   compile_firmware: bool = False,
+                   before_writing: Callable[[CompileResult], None] | None = None,
+                   ) -> tuple[CompileResult, dict[str, Firmware]]:
     """Run `colc build` for args; returns (CompileResult, {output path: firmware}).
 
     Every check that can fail runs before any file is written: the compile, each
@@ -75,8 +87,8 @@ def build_programs(args, console, compile_firmware=False, before_writing=None):
     if before_writing is not None:
         before_writing(result)
     firmware = {}
-    with tempfile.TemporaryDirectory(prefix="colc-firmware-") as scratch:
-        scratch = Path(scratch)
+    with tempfile.TemporaryDirectory(prefix="colc-firmware-") as scratch_name:
+        scratch = Path(scratch_name)
         built = _firmware(result, building, scratch, out, console) if building else {}
         write_outputs(result, args.output)
         for output in result.outputs:
@@ -124,12 +136,12 @@ def _shown(path):
         return str(path)
 
 
-def run_build(args, console) -> int:
+def run_build(args: argparse.Namespace, console: CommandConsole) -> int:
     build_programs(args, console, compile_firmware=args.compile)
     return 0
 
 
-def run_check(args, console) -> int:
+def run_check(args: argparse.Namespace, console: CommandConsole) -> int:
     from commonlang.driver import compile_file
 
     result = compile_file(args.script, compile_options(args))

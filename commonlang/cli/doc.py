@@ -8,13 +8,19 @@ one name. Open site/index.html in a browser; no server is needed.
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.cli.main import UsageError
 from commonlang.diagnostics import CompileError
 
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
 
-def register(sub) -> None:
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("doc", help="write an HTML reference of the installed robot libraries",
                        description="Write a static, searchable HTML reference of every "
                                    "installed robot kind and configuration: metamethods "
@@ -27,7 +33,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_doc, failed_note="nothing was written")
 
 
-def run_doc(args, console) -> int:
+def run_doc(args: argparse.Namespace, console: Console) -> int:
     from commonlang.emit import write_files
     from commonlang.robots.catalog import read_catalog
     from commonlang.robots.doc import site

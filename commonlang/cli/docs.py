@@ -9,10 +9,19 @@ page's path, for `less $(colc docs troubleshooting)`.
 
 from __future__ import annotations
 
+import argparse
+from typing import TYPE_CHECKING
+
 from commonlang.cli.main import UsageError
 
+if TYPE_CHECKING:
+    from pathlib import Path
 
-def register(sub) -> None:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
+
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("docs", help="say where colc's documentation and examples are",
                        description="Print the folders holding colc's documentation and "
                                    "its examples, and every page with its title; with "
@@ -22,7 +31,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_docs, failed_note=None)
 
 
-def pages():
+def pages() -> dict[str, Path]:
     """{name without .md: path} of the installed documentation."""
     from commonlang.resources import data_dir
 
@@ -36,7 +45,7 @@ def _title(path) -> str:
     return ""
 
 
-def run_docs(args, console) -> int:
+def run_docs(args: argparse.Namespace, console: Console) -> int:
     from commonlang.resources import data_dir
 
     found = pages()

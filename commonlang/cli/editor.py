@@ -3,13 +3,19 @@ textmate -o FILE`: editor support files, and the packaged VS Code extension."""
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.cli.main import UsageError
 from commonlang.emit import write_files
 
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
 
-def register(sub) -> None:
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("editor", help="write editor support (VS Code extension, TextMate "
                                       "grammar)",
                        description="Write editor support generated from colc's own "
@@ -37,7 +43,7 @@ def register(sub) -> None:
     t.set_defaults(func=run_textmate)
 
 
-def run_vscode(args, console):
+def run_vscode(args: argparse.Namespace, console: Console) -> int:
     from commonlang.editor.vscode import extension_files
 
     if args.install:
@@ -79,7 +85,7 @@ def _install(args, console) -> int:
     return 0
 
 
-def run_textmate(args, console) -> int:
+def run_textmate(args: argparse.Namespace, console: Console) -> int:
     from commonlang.editor.textmate import grammar_json
 
     path = Path(args.output)

@@ -3,8 +3,15 @@ mistake and its mend (as `rustc --explain` does); no code lists them all."""
 
 from __future__ import annotations
 
+import argparse
+from typing import TYPE_CHECKING
 
-def register(sub) -> None:
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
+
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("explain", help="explain a diagnostic code (E0201), or list them",
                        description="Print the explanation of a diagnostic code, the "
                                    "E0201 of `error[E0201]: unknown variable 'cnt'`, "
@@ -14,7 +21,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_explain)
 
 
-def run_explain(args, console) -> int:
+def run_explain(args: argparse.Namespace, console: Console) -> int:
     from commonlang import diagnostic_codes
     from commonlang.cli.main import UsageError
 

@@ -4,14 +4,20 @@ brick, whatever an installed deployer does for its robots)."""
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from commonlang.cli.build import build_programs
 from commonlang.cli.main import UsageError
 from commonlang.cli.options import add_deployer_options, add_script_options, deployer_settings
 
+if TYPE_CHECKING:
+    from commonlang.console import CommandConsole
+    from commonlang.platform.options import Subcommands
 
-def register(sub) -> None:
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("flash", help="build one target and upload it to its robot",
                        description="Build one target pair of a script and put it onto its "
                                    "robot with the target's deployer: compile and flash "
@@ -31,14 +37,14 @@ def _target_choices(script):
     return target_choices(parse(read_source(str(script), "CommonLang file")))
 
 
-def run_flash(args, console):
+def run_flash(args: argparse.Namespace, console: CommandConsole) -> int:
     if args.target is None:
         choices = _target_choices(args.script)
         if len(choices) != 1:
             raise UsageError(f"say which robot to flash with --target (one of: "
                              f"{', '.join(choices)})")
         args.target = choices[0]
-    chosen = {}
+    chosen: dict[str, Any] = {}     # the Deployer and its Settings
 
     def check_before_writing(result):
         """Every check that can fail before anything is written."""

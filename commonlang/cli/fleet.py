@@ -18,15 +18,22 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.cli.main import UsageError
 from commonlang.cli.options import add_duration_option
 
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.diagnostics import Diagnostic
+    from commonlang.platform.options import Subcommands
+
 ACTIONS = ("build", "flash", "deploy", "monitor")
 
 
-def register(sub) -> None:
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("fleet", help="build, flash, deploy or watch every robot of a "
                                      "fleet file",
                        description="Handle every robot a fleet file (TOML) lists: build "
@@ -47,20 +54,21 @@ def register(sub) -> None:
 class RobotConsole:
     """The fleet's console for one robot: every line it says starts with its name."""
 
-    def __init__(self, console, name: str) -> None:
+    def __init__(self, console: Console, name: str) -> None:
         self.console, self.name = console, name
         self.verbose = console.verbose
 
-    def info(self, text) -> None:
+    def info(self, text: object) -> None:
         for line in str(text).splitlines() or [""]:
             self.console.info(f"{self.name}: {line}")
         self.console.out.flush()
 
-    def detail(self, text) -> None:
+    def detail(self, text: object) -> None:
         if self.verbose:
             self.console.detail(f"{self.name}: {text}")
 
-    def diagnostics(self, diagnostics, failed_note=None) -> None:
+    def diagnostics(self, diagnostics: Sequence[Diagnostic],
+                    failed_note: str | None = None) -> None:
         # located diagnostics need no prefix: they name their file; what the robot
         # said before goes out first, also when stdout is a pipe
         self.console.out.flush()
@@ -78,7 +86,7 @@ def _chosen(fleet, names):
     return [known[n] for n in dict.fromkeys(names)]
 
 
-def run_fleet_command(args, console):
+def run_fleet_command(args: argparse.Namespace, console: Console) -> int:
     from commonlang.fleet.fleet_file import load_fleet
 
     fleet = load_fleet(args.fleet_file)

@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
 
-def register(sub) -> None:
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("fmt", help="format .commonlang files (in place, or --check)",
                        description="Format CommonLang files: one statement per line, "
                                    "indentation by block, spaces around operators; "
@@ -22,7 +28,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_fmt, failed_note="no file was changed")
 
 
-def run_fmt(args, console):
+def run_fmt(args: argparse.Namespace, console: Console) -> int:
     from commonlang.emit import write_files
     from commonlang.frontend.formatter import FormatError, format_text
     from commonlang.frontend.source import read_source

@@ -11,14 +11,20 @@ did not answer in time.
 
 from __future__ import annotations
 
+import argparse
 import secrets
+from typing import TYPE_CHECKING
 
 from commonlang.cli.options import add_config_path_option
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.exit_status import UsageError
 
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
 
-def register(sub):
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("goal", help="send a running robot a goal over MQTT",
                        description="Goals at run time: send a robot whose script takes "
                                    "goals (`goals from \"TOPIC\";`) a goal to plan and "
@@ -69,7 +75,7 @@ def _requests(args):
     return plans, plans.tables.requests
 
 
-def run_send(args, console):
+def run_send(args: argparse.Namespace, console: Console) -> int:
     from commonlang.messaging.bridge import BridgeError, parse_broker
     from commonlang.planning.domain import check_fact
     from commonlang.planning.goal_requests import read_goal

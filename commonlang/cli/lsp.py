@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
 
 
-def register(sub) -> None:
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("lsp", help="run the language server on stdin/stdout",
                        description="Serve the Language Server Protocol on stdin/stdout "
                                    "for .commonlang files: diagnostics as you type, quick "
@@ -22,7 +27,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_lsp)
 
 
-def run_lsp(args, console) -> int:
+def run_lsp(args: argparse.Namespace, console: Console) -> int:
     from commonlang.editor.language_server import serve
 
     # console stays unused: stdout carries the protocol

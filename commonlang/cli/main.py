@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Sequence
 
 from commonlang import __version__
 from commonlang.console import Console
@@ -92,7 +93,7 @@ def _mistyped_command(parser, argv):
     return f"unknown command '{word}'{hint}"
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `colc` console script; returns the exit status."""
     parser = _parser(argv)
     mistyped = _mistyped_command(parser, sys.argv[1:] if argv is None else list(argv))

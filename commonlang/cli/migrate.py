@@ -17,12 +17,18 @@ cannot convert (nothing written), 2 wrong usage.
 
 from __future__ import annotations
 
+import argparse
 from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from commonlang.cli.main import UsageError
 
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
 
-def register(sub) -> None:
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("migrate", help="convert robot files of the original CommonLang to "
                                        "today's format",
                        description="Convert robot kind and robot configuration files of the "
@@ -52,7 +58,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_migrate, failed_note="nothing was written")
 
 
-def run_migrate(args, console) -> int:
+def run_migrate(args: argparse.Namespace, console: Console) -> int:
     from commonlang.emit import write_files
     from commonlang.robots.migration import migrate, report_lines
 

@@ -10,16 +10,24 @@ current folder) with its first configuration.
 
 from __future__ import annotations
 
+import argparse
 import difflib
 import re
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.cli.main import UsageError
+
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
+    from commonlang.robots.model import MetamethodImpl, RobotConfiguration, RobotKind
 
 _SCRIPT_NAME = re.compile(r"[A-Z][A-Za-z0-9_]*\Z")
 
 
-def register(sub) -> None:
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("new", help="start a project: a script, a scenario and a README",
                        description="Create the folder NAME with a starter script for the "
                                    "given robots (every metamethod they share declared), "
@@ -68,7 +76,7 @@ def _pairs(args, catalog):
     return pairs
 
 
-def shared_metamethods(kinds) -> list:
+def shared_metamethods(kinds: Sequence[RobotKind]) -> list[MetamethodImpl]:
     """The implementations every kind has with one signature, in the first kind's order."""
     first, *others = kinds
     out = []
@@ -121,7 +129,8 @@ def _shared_inputs(kinds):
     return names or []
 
 
-def script_text(name, pairs, metas):
+def script_text(name: str, pairs: Sequence[tuple[RobotKind, RobotConfiguration]],
+                metas: Sequence[MetamethodImpl]) -> str:
     targets = ", ".join(f"({kind.name}, {config.name})" for kind, config in pairs)
     declarations = [f"    {m.declaration}" for m in metas] or \
         ["    // the robots share no metamethod: declare what they should all do"]
@@ -151,7 +160,7 @@ def _installed_page(name):
     return pages()[name]
 
 
-def scenario_text(inputs):
+def scenario_text(inputs: Sequence[str]) -> str:
     lines = ["# A scenario for `colc sim`: what the robots' inputs do, and when.",
              "# Times are \"450ms\", \"1.5s\"; the format: `colc docs simulator`, at",
              f"# {_installed_page('simulator')}",
@@ -163,7 +172,7 @@ def scenario_text(inputs):
     return "\n".join(lines) + "\n"
 
 
-def readme_text(name, pairs) -> str:
+def readme_text(name: str, pairs: Sequence[tuple[RobotKind, RobotConfiguration]]) -> str:
     first = pairs[0][1].name
     rows = "\n".join(f"| {kind.name} | {config.name} | `{kind.target}` |"
                      for kind, config in pairs)
@@ -192,7 +201,7 @@ def _script_name(name: str) -> str:
     return name[:1].upper() + re.sub(r"[^A-Za-z0-9_]", "", name[1:])
 
 
-def run_new(args, console) -> int:
+def run_new(args: argparse.Namespace, console: Console) -> int:
     from commonlang.emit import write_files
     from commonlang.robots.catalog import read_catalog
     from commonlang.robots.files import search_path

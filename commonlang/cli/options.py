@@ -11,12 +11,14 @@ commonlang/platform/options.py.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import argparse
+from typing import TYPE_CHECKING, Any
 
 from commonlang.cli.main import UsageError
 
 if TYPE_CHECKING:       # the annotation only: the driver loads when a command runs
     from commonlang.driver import CompileOptions
+    from commonlang.platform.deployer import Deployer, Settings
 
 # the conventions shared with the platforms' commands live in the SDK
 from commonlang.platform.options import (  # noqa: F401 -- for the core's commands
@@ -29,13 +31,13 @@ from commonlang.platform.options import (  # noqa: F401 -- for the core's comman
 )
 
 
-def add_config_path_option(parser) -> None:
+def add_config_path_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config-path", action="append", default=[], metavar="DIR",
                         help="also look for robot kind/configuration XML files in DIR "
                              "(after the script's folder; may be repeated)")
 
 
-def add_plan_timeout_option(parser) -> None:
+def add_plan_timeout_option(parser: argparse.ArgumentParser) -> None:
     """--plan-timeout TIME: how long each `achieve` may take to plan, in
     milliseconds in args.plan_timeout (None: planning's default, 10 s)."""
     parser.add_argument("--plan-timeout", metavar="TIME", action=DurationAction,
@@ -43,20 +45,20 @@ def add_plan_timeout_option(parser) -> None:
                              "10s or 2min (default: 10s)")
 
 
-def plan_timeout_s(args) -> float | None:
+def plan_timeout_s(args: argparse.Namespace) -> float | None:
     """The --plan-timeout of `args` in seconds, None when not given."""
     ms = getattr(args, "plan_timeout", None)
     return None if ms is None else ms / 1000
 
 
-def add_target_option(parser, default="") -> None:
+def add_target_option(parser: argparse.ArgumentParser, default: str = "") -> None:
     parser.add_argument("--target", metavar="NAME",
                         help="only the target pairs NAME selects: a configuration, a kind, "
                              "a script, or Script/Configuration (e.g. Follower/EV3_1)"
                              + default)
 
 
-def add_script_options(parser) -> None:
+def add_script_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("script", help="the .commonlang file")
     add_config_path_option(parser)
     parser.add_argument("--strict", action="store_true",
@@ -70,7 +72,7 @@ def add_script_options(parser) -> None:
     add_plan_timeout_option(parser)
 
 
-def defines(args) -> dict:
+def defines(args: argparse.Namespace) -> dict[str, str]:
     from commonlang.robots.parameters import parse_define
 
     out = {}
@@ -83,7 +85,7 @@ def defines(args) -> dict:
     return out
 
 
-def compile_options(args, **fields) -> CompileOptions:
+def compile_options(args: argparse.Namespace, **fields: Any) -> CompileOptions:   # its fields
     """The CompileOptions the script options of `args` ask for, with `fields` on top."""
     # (imported when a command runs: every colc start builds every command's parser)
     from commonlang.driver import CompileOptions
@@ -105,7 +107,8 @@ def _deployers():
     return found
 
 
-def add_deployer_options(parser, building_only=False) -> None:
+def add_deployer_options(parser: argparse.ArgumentParser, building_only: bool = False
+                         ) -> None:
     """Every installed deployer's options (those for building firmware only, for
     `colc build --compile`); an option two deployers share is added once."""
     seen = set()
@@ -118,6 +121,6 @@ def add_deployer_options(parser, building_only=False) -> None:
                                 **{k: v for k, v in option.settings.items() if k != "dest"})
 
 
-def deployer_settings(args, deployer) -> dict:
+def deployer_settings(args: argparse.Namespace, deployer: Deployer) -> Settings:
     """{dest: value} of the options `deployer` reads."""
     return {option.dest: getattr(args, option.dest, None) for option in deployer.options}

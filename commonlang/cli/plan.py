@@ -10,13 +10,23 @@ and the hand-over messages between them.
 
 from __future__ import annotations
 
+import argparse
+from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.cli.options import add_config_path_option, add_plan_timeout_option, plan_timeout_s
 from commonlang.diagnostics import CompileError
 
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.planning.expand import ScriptPlans
+    from commonlang.planning.teamcheck import ModelCheck
+    from commonlang.planning.teamscript import TeamPlans
+    from commonlang.platform.options import Subcommands
 
-def register(sub) -> None:
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("plan", help="print the PDDL and the plans of a script's goals",
                        description="Plan every `achieve` of a script as `colc build` "
                                    "does and print the PDDL domain, each goal's PDDL "
@@ -30,7 +40,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_plan, failed_note="")
 
 
-def run_plan(args, console) -> int:
+def run_plan(args: argparse.Namespace, console: Console) -> int:
     from commonlang.driver import check_source
     from commonlang.emit import write_files
     from commonlang.frontend.source import read_source
@@ -53,8 +63,10 @@ def run_plan(args, console) -> int:
     console.info(f";; planner: {describe()}")
 
     for name, script in plans.items():
-        text = team_text if isinstance(script, TeamPlans) else script_text
-        for line in text(script, files, Path(args.output or "."), name):
+        folder = Path(args.output or ".")
+        lines = team_text(script, files, folder, name) if isinstance(script, TeamPlans) \
+            else script_text(script, files, folder, name)
+        for line in lines:
             console.info(line)
     if args.output:
         write_files(files)
@@ -63,7 +75,8 @@ def run_plan(args, console) -> int:
     return 0
 
 
-def team_text(plans, files, folder, name):
+def team_text(plans: TeamPlans, files: dict[Path, str], folder: Path, name: str
+              ) -> Iterator[str]:
     """The lines `colc plan` prints for a team script; fills `files` with the PDDL."""
     from commonlang.planning import team
 
@@ -105,7 +118,7 @@ def team_text(plans, files, folder, name):
            f"{', '.join(name + '_' + m.robot for m in plans.members)}")
 
 
-def check_text(check) -> str:
+def check_text(check: ModelCheck) -> str:
     """What the model check of a team's split found, for `colc plan`."""
     from commonlang.planning.teamcheck import MAX_FAILURES, MAX_LOSS
 
@@ -116,7 +129,8 @@ def check_text(check) -> str:
             f"goal reached where none failed ({check.states} states, {check.facts} facts)")
 
 
-def script_text(plans, files, folder, name):
+def script_text(plans: ScriptPlans, files: dict[Path, str], folder: Path, name: str
+                ) -> Iterator[str]:
     """The lines `colc plan` prints for one script; fills `files` with the PDDL."""
     from commonlang.planning.pddl import domain_text, has_costs, problem_text
 
@@ -151,6 +165,7 @@ def script_text(plans, files, folder, name):
         for step in plan.steps:
             yield f"({' '.join([step.metamethod.lower(), *(a.lower() for a in step.args)])})"
     tables = plans.tables
+    assert tables is not None      # a script with a world block has its goal tables
     yield ""
     yield (f";; replanning on the robot: {len(tables.actions)} grounded actions over "
            f"{len(tables.facts)} facts that change ({tables.fact_bytes} B as bits); a detour "

@@ -15,19 +15,27 @@ answer, not an error.
 
 from __future__ import annotations
 
+import argparse
 import textwrap
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError, Reporter
 from commonlang.frontend.syntax import MetamethodDecl
 from commonlang.plugins import ROBOTS as ENTRY_POINT_GROUP
+
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.frontend.syntax import Program
+    from commonlang.platform.options import Subcommands
+    from commonlang.robots.catalog import Catalog
 
 WIDTH = 100
 # the catalog's verdicts (robots/catalog.py: OK, MISSING, DIFFERS) as matrix cells
 _CELL = {"ok": "yes", "missing": "-", "differs": "differs"}
 
 
-def register(sub) -> None:
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("robots", help="list the installed robot kinds and configurations, "
                                       "or which of them can run a script",
                        description="List every robot kind and robot configuration colc "
@@ -43,7 +51,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_robots, failed_note=None)
 
 
-def run_robots(args, console):
+def run_robots(args: argparse.Namespace, console: Console) -> int:
     # (imported when the command runs: every colc start builds every command's parser)
     from commonlang.robots.catalog import read_catalog
     from commonlang.robots.files import search_path
@@ -98,7 +106,7 @@ def _target_lines() -> list:
     return lines or ["  none installed"]
 
 
-def listing(catalog) -> list:
+def listing(catalog: Catalog) -> list[str]:
     """The lines of `colc robots`."""
     out = [f"robot libraries (entry point group '{ENTRY_POINT_GROUP}'):"]
     for library in catalog.libraries:
@@ -130,11 +138,11 @@ def listing(catalog) -> list:
         configs = ", ".join(e.name for e in catalog.configurations_of(kind.name)) or "none"
         out.append(f"  configurations: {configs}")
         out.append(f"  file: {kind.file}")
-    for entry in catalog.configurations.values():
-        config = entry.robot
+    for config_entry in catalog.configurations.values():
+        config = config_entry.robot
         missing = "" if config.kind in catalog.kinds else ", a kind colc does not find"
         out += ["", f"robot configuration {config.name}  (of {config.kind}{missing}; from "
-                    f"{entry.source})"]
+                    f"{config_entry.source})"]
         if config.doc:
             out += _wrapped("", config.doc, "  ")
         assigns = ", ".join(f"{c.name} = {c.value}" for c in config.constants)
@@ -144,7 +152,7 @@ def listing(catalog) -> list:
     return out
 
 
-def matrix(program, catalog) -> list:
+def matrix(program: Program, catalog: Catalog) -> list[str]:
     """The lines of `colc robots --script`: one row per declared metamethod, one
     column per robot configuration, then what each robot would do with the script."""
     from commonlang import targets

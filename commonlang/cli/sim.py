@@ -15,8 +15,10 @@ a call. docs/simulator.md describes it all.
 
 from __future__ import annotations
 
+import argparse
 from collections import Counter
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.cli.main import UsageError
 from commonlang.cli.options import (
@@ -27,6 +29,10 @@ from commonlang.cli.options import (
     plan_timeout_s,
 )
 
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
+
 # what a run prints to stdout; --trace FILE gets every source
 _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
 # and in a fleet's merged trace (`world`: contacts in an arena; `team`: what a
@@ -35,7 +41,7 @@ _SHOWN = ("input", "meta", "absent", "out", "fault", "end")
 _FLEET_SHOWN = ("send", "receive", "lost", "world", "team")
 
 
-def register(sub) -> None:
+def register(sub: Subcommands) -> None:
     p = sub.add_parser(
         "sim", help="simulate a script's programs (simavr, python-ev3dev2) on a scenario",
         description="Compile the script with metamethod tracing, run each target's real "
@@ -122,7 +128,7 @@ def _compiled(args, only):
                           plan_timeout_s=plan_timeout_s(args))
 
 
-def run_sim(args, console):
+def run_sim(args: argparse.Namespace, console: Console) -> int:
     from commonlang.diagnostics import CompileError
     from commonlang.sim.scenario import parse_duration
     from commonlang.sim.simulator import plan, run

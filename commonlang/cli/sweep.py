@@ -13,15 +13,21 @@ sweep file, or no script compiles), 2 wrong usage.
 
 from __future__ import annotations
 
+import argparse
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.cli.main import UsageError
+
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
 
 WORST = 3
 
 
-def register(sub) -> None:
+def register(sub: Subcommands) -> None:
     p = sub.add_parser(
         "sweep", help="run scripts against many scenarios (on Dask) and tabulate "
                       "properties of each run",
@@ -63,7 +69,7 @@ def _scripts(words):
     return list(dict.fromkeys(scripts))
 
 
-def run_sweep(args, console):
+def run_sweep(args: argparse.Namespace, console: Console) -> int:
     from commonlang.sweep.sweep_file import load_sweep
 
     if len(args.files) < 2 or not args.files[-1].endswith(".toml"):

@@ -10,9 +10,13 @@ import argparse
 import re
 import sys
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TypeAlias
 
 from commonlang.platform.errors import UsageError
+
+# what a command module's register(sub) is handed: the `colc` parser's table of
+# subcommands, to add its own parser to with sub.add_parser(...)
+Subcommands: TypeAlias = "argparse._SubParsersAction[argparse.ArgumentParser]"
 
 # the shipped robot configurations' SERIAL_BAUD (platforms/arduino/robots/
 # ShieldBot1.xml): what `colc monitor` and `colc bridge` must speak to talk to them
