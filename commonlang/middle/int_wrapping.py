@@ -17,6 +17,8 @@ not assigned in the body): the condition keeps `i + 1` in range.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 from commonlang.frontend.expressions import INT32_MAX, INT32_MIN
 from commonlang.middle import ir
 
@@ -57,7 +59,7 @@ class Wrapping:
 
     # ----- expressions ------------------------------------------------------------
 
-    def expr(self, e, in_chain=False):
+    def expr(self, e: ir.Expression, in_chain: bool = False) -> ir.Expression:
         if isinstance(e, ir.Binary):
             inner = _is_ring(e)
             e = ir.Binary(e.op, self.expr(e.left, inner), self.expr(e.right, inner), e.type,
@@ -79,10 +81,10 @@ class Wrapping:
 
     # ----- statements ------------------------------------------------------------
 
-    def body(self, statements) -> list:
+    def body(self, statements: Iterable[ir.Statement]) -> list[ir.Statement]:
         return [self.statement(st) for st in statements]
 
-    def statement(self, st, bounded=False):
+    def statement(self, st: ir.Statement, bounded: bool = False) -> ir.Statement:
         """`bounded`: st is the step of a loop whose condition keeps it in range."""
         if isinstance(st, ir.Declare):
             return ir.Declare(st.name, st.type, self.expr(st.init), st.line)
@@ -98,7 +100,9 @@ class Wrapping:
         if isinstance(st, ir.Increment):
             return ir.Increment(st.name, st.delta, st.line, wraps=not bounded)
         if isinstance(st, ir.Evaluate):
-            return ir.Evaluate(self.expr(st.call), st.line)
+            call = self.expr(st.call)
+            assert isinstance(call, ir.Call)     # a call's wrapping is inside its arguments
+            return ir.Evaluate(call, st.line)
         if isinstance(st, ir.Return):
             return ir.Return(self.expr(st.value) if st.value is not None else None, st.line)
         if isinstance(st, ir.If):
@@ -162,7 +166,7 @@ def _assigns(node, name) -> bool:
     return False
 
 
-def wrap_function(function: ir.Function, global_names) -> tuple:
+def wrap_function(function: ir.Function, global_names: Iterable[str]) -> tuple[ir.Function, bool]:
     """(the function with its int results wrapped, whether any wrap was needed)."""
     wrapping = Wrapping(global_names)
     body = wrapping.body(function.body)

@@ -11,6 +11,8 @@ and folds constant int arithmetic.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Container
+from typing import TYPE_CHECKING
 
 from commonlang.frontend import syntax as s
 from commonlang.frontend.constant_eval import try_evaluate
@@ -20,9 +22,15 @@ from commonlang.middle.int_wrapping import wrap_function
 from commonlang.middle.operand_order import order_function
 from commonlang.robots.parameters import value_of
 
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.frontend.checker import CheckedProgram, CheckedScript
+    from commonlang.robots.model import Helper, Robot
+    from commonlang.targets import Target
+
 DEFAULTS: dict[str, int | bool | str] = {INT: 0, BOOLEAN: False, STRING: ""}
 DEFAULT_TEXT = {INT: "0", BOOLEAN: "false", STRING: '""'}
-def fresh(name, taken):
+def fresh(name: str, taken: Container[str]) -> str:
     """`name`, or the first of name_, name_2, name_3, ... not in `taken`."""
     if name not in taken:
         return name
@@ -211,7 +219,7 @@ class Lowering:
         return [h for h in self.available_helpers if h.name in reached]
 
     @property
-    def available_helpers(self):
+    def available_helpers(self) -> list[Helper]:
         """The robot's helpers, then the back end's runtime helpers (its service
         layer, docs/runtime.md) that no robot file replaces by name."""
         own = self.robot.helpers
@@ -433,8 +441,9 @@ def _needs_check(divisor) -> bool:
     return try_evaluate(divisor) in (None, -1)
 
 
-def lower(checked_program, checked_script, robot, target, reporter, source_file,
-          defines=None) -> ir.Program:
+def lower(checked_program: CheckedProgram, checked_script: CheckedScript, robot: Robot,
+          target: Target, reporter: Reporter, source_file: str,
+          defines: dict[str, str] | None = None) -> ir.Program:
     """Build the ir.Program of one script for one target pair."""
     return Lowering(checked_program, checked_script, robot, target, reporter, source_file,
                     defines).run()

@@ -12,12 +12,19 @@ cannot trip over a method the checker rejected.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Collection, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING
 
 from commonlang import targets
 from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
 from commonlang.frontend.checker import CheckedScript
 from commonlang.middle.lower import lower
+
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Diagnostic
+    from commonlang.frontend.checker import CheckedProgram
+    from commonlang.robots.model import Robot
 
 
 def _stub(method):
@@ -27,7 +34,8 @@ def _stub(method):
                     method.name_col)
 
 
-def lower_some(checked, checked_script, robot, keep, source_file) -> list:
+def lower_some(checked: CheckedProgram, checked_script: CheckedScript, robot: Robot,
+               keep: Collection[s.Method], source_file: str) -> list[Diagnostic]:
     """Every diagnostic of lowering `checked_script` for `robot` with only the
     methods in `keep` (a set of syntax.Method) lowered; the others are stubs."""
     script = checked_script.script
@@ -55,7 +63,8 @@ def lower_some(checked, checked_script, robot, keep, source_file) -> list:
     return reporter.diagnostics
 
 
-def methods_without_errors(script, diagnostics, path) -> set:
+def methods_without_errors(script: s.Script, diagnostics: Iterable[Diagnostic], path: str
+                           ) -> set[s.Method]:
     """The methods of `script` no error of `path` points into."""
     lines = [d.line for d in diagnostics
              if d.severity.value == "error" and d.file == path and d.line]
@@ -63,7 +72,9 @@ def methods_without_errors(script, diagnostics, path) -> set:
             if not any(m.line <= line <= m.body.end_line for line in lines)}
 
 
-def warnings_despite_errors(checked, robots, diagnostics, path, source_file) -> list:
+def warnings_despite_errors(checked: CheckedProgram, robots: Mapping[tuple[str, str], Robot],
+                            diagnostics: Sequence[Diagnostic], path: str, source_file: str
+                            ) -> list[Diagnostic]:
     """The lowering warnings of every method without an error, for a program the
     checker found errors in (best effort: a method's error may hide its warnings)."""
     out = []

@@ -23,6 +23,8 @@ loop condition that needs temporaries is evaluated at the top of every round:
 
 from __future__ import annotations
 
+from collections.abc import Container, Iterable
+
 from commonlang.middle import ir
 
 _LOGICAL = ("&&", "||")
@@ -70,7 +72,7 @@ class Ordering:
 
     # ----- expressions: (statements to run first, the expression) ---------------------
 
-    def expr(self, e):
+    def expr(self, e: ir.Expression) -> tuple[list[ir.Statement], ir.Expression]:
         if isinstance(e, ir.Binary) and e.op in _LOGICAL:
             return self._short_circuit(e)
         if isinstance(e, ir.Binary):
@@ -125,13 +127,13 @@ class Ordering:
 
     # ----- statements ------------------------------------------------------------
 
-    def body(self, statements) -> list:
+    def body(self, statements: Iterable[ir.Statement]) -> list[ir.Statement]:
         out = []
         for st in statements:
             out += self.statement(st)
         return out
 
-    def statement(self, st) -> list:
+    def statement(self, st: ir.Statement) -> list[ir.Statement]:
         if isinstance(st, ir.Declare):
             before, init = self.expr(st.init)
             return before + [ir.Declare(st.name, st.type, init, st.line)]
@@ -146,6 +148,7 @@ class Ordering:
             return before + [ir.Assign(st.name, st.op, value, st.type, st.line)]
         if isinstance(st, ir.Evaluate):
             before, call = self.expr(st.call)
+            assert isinstance(call, ir.Call)     # ordering a call's arguments keeps the call
             return before + [ir.Evaluate(call, st.line)]
         if isinstance(st, ir.Return):
             if st.value is None:
@@ -200,13 +203,14 @@ class Temporaries:
             if name not in self.taken:
                 return name
 
-    def release(self, name) -> None:
+    def release(self, name: str) -> None:
         """Give back the name just taken, when it was not needed after all."""
         if name == f"_t{self.count}":
             self.count -= 1
 
 
-def order_function(function: ir.Function, global_names, taken) -> ir.Function:
+def order_function(function: ir.Function, global_names: Iterable[str], taken: Container[str]
+                   ) -> ir.Function:
     """The function with every order-sensitive operand evaluated left to right;
     temporaries are named _t1, _t2, ... avoiding the names in `taken`."""
     body = Ordering(global_names, Temporaries(taken)).body(function.body)
