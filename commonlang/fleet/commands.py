@@ -12,6 +12,7 @@ another connects with its id, so every robot gets its own). A robot's own
 
 from __future__ import annotations
 
+from collections.abc import Collection, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -45,7 +46,7 @@ def _quoted(word: str) -> str:
     return shlex.quote(word)
 
 
-def check_targets(fleet: Fleet, robots) -> None:
+def check_targets(fleet: Fleet, robots: Iterable[FleetRobot]) -> None:
     """Before any robot is handled: each robot's `target` names exactly one target
     pair of its script (a CompileError at the fleet file's `target` otherwise). A
     script that does not parse is left for its robot's own build to report, so the
@@ -84,7 +85,8 @@ def check_targets(fleet: Fleet, robots) -> None:
         raise CompileError(problems)
 
 
-def declared_parameters(script, config_paths=(), target=None) -> dict:
+def declared_parameters(script: str | Path, config_paths: Iterable[str | Path] = (),
+                        target: str | None = None) -> dict[str, Parameter]:
     """{name: Parameter} of the build parameters of every robot kind the script's
     targets use, or only those `target` selects (as --target does)."""
     from commonlang.driver import check_source
@@ -105,7 +107,7 @@ def declared_parameters(script, config_paths=(), target=None) -> dict:
 
 
 def broker_defines(fleet: Fleet, robot: FleetRobot, credentials: Credentials,
-                   declared) -> dict:
+                   declared: Collection[str]) -> dict[str, str]:
     """{parameter: value} for one robot: from the broker, then its own defines.
     `declared` holds the names of its kinds' parameters (a {name: Parameter} tells
     too which of them embed a file)."""

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -106,7 +107,7 @@ class Fleet:
     broker: BrokerSettings | None = None
     config_paths: tuple[str, ...] = ()
 
-    def credentials(self, environ=None) -> Credentials:
+    def credentials(self, environ: Mapping[str, str] | None = None) -> Credentials:
         """The broker's user name and password, from the environment variables the
         file names; a CompileError at the file's key when one is not set."""
         environ = os.environ if environ is None else environ
@@ -130,7 +131,7 @@ class Fleet:
         return Credentials(**values)
 
 
-def load_fleet(path) -> Fleet:
+def load_fleet(path: str | Path) -> Fleet:
     """Read and check a fleet file; raises CompileError with every problem located."""
     path = Path(path)
     file = str(path)

@@ -22,12 +22,15 @@ import subprocess
 import threading
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.bridge import Bridge, BrokerAddress
 from commonlang.messaging.line import escape
 from commonlang.platform.errors import firmware_error
+
+if TYPE_CHECKING:
+    from commonlang.fleet.fleet_file import FleetRobot
 
 STEP_S = 0.005
 CONNECT_TIMEOUT_S = 10
@@ -41,8 +44,8 @@ class SshConsole:
     argv: tuple[str, ...]
 
 
-def ssh_console(robot, program_name="", default_user="robot",
-                default_remote_dir="/home/robot") -> SshConsole:
+def ssh_console(robot: FleetRobot, program_name: str = "", default_user: str = "robot",
+                default_remote_dir: str = "/home/robot") -> SshConsole:
     """The ssh command whose output is the robot's console."""
     from commonlang.platform.ssh.deploy import deploy_commands
     from commonlang.platform.toolchain import find_tools
@@ -147,7 +150,7 @@ class FleetMonitor:
                 break
             self.show(source, text)
 
-    def run(self, seconds=None) -> None:
+    def run(self, seconds: float | None = None) -> None:
         """Show everything until `seconds` have passed (forever when None)."""
         if self.client is not None:
             self.show("mqtt", f"[watching every topic on "

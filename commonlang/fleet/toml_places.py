@@ -76,7 +76,7 @@ class KeyPlaces:
                                         Place(number, len(key.group(1)) + 1,
                                               len(key.group(2))))
 
-    def value(self, *path) -> Place:
+    def value(self, *path: str) -> Place:
         """The value of a key (or its nearest enclosing table's header)."""
         while path:
             if path in self._places:
@@ -84,7 +84,7 @@ class KeyPlaces:
             path = path[:-1]
         return NOWHERE
 
-    def key(self, *path) -> Place:
+    def key(self, *path: str) -> Place:
         """The key itself (for a key that should not be there)."""
         return self._places.get(tuple(path) + ("=",)) or self.value(*path)
 
