@@ -13,9 +13,16 @@ from __future__ import annotations
 
 import logging
 import uuid
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.sweep.runs import ATTEMPTS, execute_run, unsimulated
+
+if TYPE_CHECKING:
+    from commonlang.sim.simulator import CompiledScript
+    from commonlang.sweep.properties import Property
+    from commonlang.sweep.runs import RunResult, RunSpec
 
 
 def _held(compiled):
@@ -23,7 +30,10 @@ def _held(compiled):
     return compiled
 
 
-def run_serial(specs, compiled, properties, on_result=None) -> list:
+def run_serial(specs: Sequence[RunSpec], compiled: Mapping[str, CompiledScript],
+               properties: Mapping[str, Sequence[Property]],
+               on_result: Callable[[RunResult, int, int], None] | None = None
+               ) -> list[RunResult]:
     """Every run in this process, one after the other: the reference a cluster's
     results must equal. `properties` is {script: its properties}."""
     results = []
@@ -42,8 +52,11 @@ def run_serial(specs, compiled, properties, on_result=None) -> list:
     return results
 
 
-def run_on_dask(specs, compiled, properties, workers=None, scheduler=None,
-                on_result=None, on_cluster=None) -> list:
+def run_on_dask(specs: Sequence[RunSpec], compiled: Mapping[str, CompiledScript],
+                properties: Mapping[str, Sequence[Property]], workers: int | None = None,
+                scheduler: str | None = None,
+                on_result: Callable[[RunResult, int, int], None] | None = None,
+                on_cluster: Callable[[str], None] | None = None) -> list[RunResult]:
     """Every run on a Dask cluster: a LocalCluster of `workers` processes (one
     thread each: a run is a simulator process of its own to keep busy) or the
     scheduler at `scheduler` (tcp://HOST:PORT). `on_result(result, done, total)`

@@ -12,12 +12,19 @@ call with `called`).
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable, Mapping
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError, Reporter
 
+if TYPE_CHECKING:
+    from pathlib import Path
 
-def goal_calls(script, config_paths=()) -> dict:
+    from commonlang.sweep.properties import Property
+
+
+def goal_calls(script: str, config_paths: Iterable[str | Path] = ()) -> dict[str, tuple[str, str]]:
     """{goal text without spaces: (robot configuration, "Metamethod n m")} of the
     team goals of `script`; {} when it has none (or does not plan)."""
     from commonlang.driver import check_source
@@ -51,7 +58,8 @@ def _key(text: str) -> str:
     return re.sub(r"\s+", "", text)
 
 
-def resolve(properties, calls) -> tuple:
+def resolve(properties: Iterable[Property], calls: Mapping[str, tuple[str, str]]
+            ) -> tuple[Property, ...]:
     """The properties with each goal's call and robot filled in from `calls`
     (goal_calls of one script); a goal the script does not plan keeps no call,
     and so fails (at the run's last line)."""

@@ -24,6 +24,7 @@ import copy
 import hashlib
 import itertools
 import random
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -61,7 +62,7 @@ class Parameter:
         return self.kind != "grid"
 
 
-def check_path(path) -> str | None:
+def check_path(path: tuple[str, ...]) -> str | None:
     """Why a dotted path names no scenario key a parameter can set, or None."""
     head = path[0] if path else ""
     if path == ("duration",):
@@ -80,7 +81,7 @@ def check_path(path) -> str | None:
             "arena.obstacles.N.(x_mm|y_mm)")
 
 
-def check_value(path, value) -> str | None:
+def check_value(path: tuple[str, ...], value: Any) -> str | None:   # a TOML value
     """Why `value` cannot stand at scenario key `path`, or None (the scenario's own
     rules, checked here so that the sweep file's line is the one blamed)."""
     last = path[-1]
@@ -107,7 +108,7 @@ def _number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
-def grid_points(parameters) -> list:
+def grid_points(parameters: Iterable[Parameter]) -> list[tuple[tuple[str, Any], ...]]:
     """Every combination of the grid parameters' values, the first parameter's
     values changing slowest: [((key, value), ...)]; [()] without grids."""
     grids = [p for p in parameters if not p.drawn]
@@ -121,7 +122,8 @@ def run_seed(sweep_seed: int, number: int) -> int:
     return int(digest[:8], 16) % 2**31
 
 
-def draw(parameters, point, seed: int, base: dict) -> tuple:
+def draw(parameters: Iterable[Parameter], point: Iterable[tuple[str, Any]], seed: int,
+         base: dict[str, Any]) -> tuple[tuple[str, Any], ...]:
     """The values of one run: its grid point's, then one draw per other parameter
     in the file's order, from random.Random(seed). ((key, value), ...), the
     values as they go into the scenario (a press is its timeline)."""
@@ -166,7 +168,7 @@ def _noisy(parameter, base, rng):
     return noisy
 
 
-def shown_value(parameter, value):
+def shown_value(parameter: Parameter, value: Any) -> Any:   # TOML values
     """A run's value as its table shows it: a press by its time in ms, a noisy
     timeline by its first value."""
     if parameter.kind == "noise":
@@ -174,7 +176,8 @@ def shown_value(parameter, value):
     return value
 
 
-def apply(base: dict, parameters, values) -> dict:
+def apply(base: dict[str, Any], parameters: Iterable[Parameter],
+          values: Iterable[tuple[str, Any]]) -> dict[str, Any]:
     """A copy of the base scenario (tomllib's dict) with each parameter's value set."""
     scenario = copy.deepcopy(base)
     by_key = dict(values)

@@ -9,9 +9,16 @@ hash salt and no date make the same results give the same bytes.
 from __future__ import annotations
 
 import io
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from commonlang.sim.plot import require_matplotlib
 from commonlang.sweep.results import pass_rates
+
+if TYPE_CHECKING:
+    from commonlang.sweep.parameters import Parameter
+    from commonlang.sweep.properties import Property
+    from commonlang.sweep.results import Row
 
 BINS = 10
 
@@ -32,7 +39,8 @@ def _svg(pyplot, figure) -> str:
     return text[text.index("<svg"):]          # inline: no XML prolog or doctype
 
 
-def scripts_chart(table, properties, scripts) -> str:
+def scripts_chart(table: Sequence[Row], properties: Sequence[Property], scripts: Sequence[str]
+                  ) -> str:
     """Bars: each script's pass rate of each property."""
     pyplot = _pyplot()
     rates = pass_rates(table, properties, lambda row: row.spec.script)
@@ -52,7 +60,8 @@ def scripts_chart(table, properties, scripts) -> str:
     return _svg(pyplot, figure)
 
 
-def parameter_groups(parameter, table):
+def parameter_groups(parameter: Parameter, table: Sequence[Row]
+                     ) -> tuple[list[str], dict[int, str]]:
     """(x labels, {row -> label}): a parameter's values as the x axis."""
     values = [dict(row.spec.values)[parameter.key] for row in table]
     if parameter.kind in ("grid", "choice", "integers") or \
@@ -68,7 +77,8 @@ def parameter_groups(parameter, table):
     return labels, group
 
 
-def parameter_chart(parameter, table, properties) -> str:
+def parameter_chart(parameter: Parameter, table: Sequence[Row],
+                    properties: Sequence[Property]) -> str:
     """Lines: each property's pass rate at each value (or bin) of a parameter."""
     pyplot = _pyplot()
     labels, group = parameter_groups(parameter, table)

@@ -30,6 +30,7 @@ and passes at the robot's last line (or the first past `within`).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from commonlang.platform.trace import string_literal
@@ -100,7 +101,7 @@ def robot_names(name: str) -> frozenset:
     return frozenset(names)
 
 
-def read_trace(text: str, kinds=None) -> list:
+def read_trace(text: str, kinds: Mapping[str, str] | None = None) -> list[TraceLine]:
     """[TraceLine] of a trace file: a fleet's (`# fleet: ...` then `t ROBOT source
     name detail`) or single runs' (`# LABEL: ...` before each run's `t source name
     detail` lines). A fleet's lines do not name a robot's kind: `kinds` {robot
@@ -128,7 +129,7 @@ def read_trace(text: str, kinds=None) -> list:
     return out
 
 
-def check(prop: Property, trace) -> Outcome:
+def check(prop: Property, trace: Sequence[TraceLine]) -> Outcome:
     """The outcome of `prop` on a run's [TraceLine]."""
     mine = [line for line in trace if prop.robot is None or prop.robot in line.robot]
     if not mine:

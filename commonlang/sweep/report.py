@@ -11,8 +11,10 @@ that would be a run that is not reproducible from its seed.
 from __future__ import annotations
 
 import base64
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from jinja2 import Environment, FileSystemLoader, StrictUndefined
 
@@ -20,6 +22,11 @@ from commonlang.diagnostics import CompileError
 from commonlang.sweep import plots
 from commonlang.sweep.results import Row, pass_rates
 from commonlang.sweep.runs import outcome_of, sim_runs, simulate
+
+if TYPE_CHECKING:
+    from commonlang.sim.simulator import CompiledScript
+    from commonlang.sweep.properties import Property
+    from commonlang.sweep.sweep_file import Sweep
 
 TEMPLATES = Path(__file__).parent
 CONTEXT_LINES = 3           # trace lines shown around each deciding line
@@ -44,7 +51,9 @@ def environment() -> Environment:
     return env
 
 
-def replay_worst(rows, compiled, properties, folder) -> tuple:
+def replay_worst(rows: Iterable[Row], compiled: Mapping[str, CompiledScript],
+                 properties: Mapping[str, Sequence[Property]], folder: Path
+                 ) -> tuple[list[WorstRun], dict[Path, str]]:
     """([WorstRun], {path: text} to write): each row run again, its trace and its
     picture (the PNG is written by plot_runs itself, atomically). `properties`
     is {script: its properties}."""
@@ -92,7 +101,9 @@ def _picture(ready, ran, path, title) -> str:
     return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode("ascii")
 
 
-def report_html(sweep, table, properties, scripts, worst, command, cluster) -> str:
+def report_html(sweep: Sweep, table: Sequence[Row], properties: Sequence[Property],
+                scripts: Sequence[str], worst: Sequence[WorstRun], command: str, cluster: str
+                ) -> str:
     """The report's text."""
     overall = pass_rates(table, properties, lambda row: "")
     per_script = pass_rates(table, properties, lambda row: row.spec.script)

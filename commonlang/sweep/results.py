@@ -12,9 +12,15 @@ from __future__ import annotations
 import csv
 import io
 import json
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.sweep.runs import RunResult, RunSpec
+
+if TYPE_CHECKING:
+    from commonlang.sweep.properties import Property
+    from commonlang.sweep.sweep_file import Sweep
 
 
 @dataclass(frozen=True)
@@ -23,7 +29,7 @@ class Row:
     result: RunResult
 
 
-def rows(specs, results) -> list:
+def rows(specs: Iterable[RunSpec], results: Iterable[RunResult]) -> list[Row]:
     """[Row] in the specs' order (a result for every spec, or ValueError)."""
     by_run = {(r.script, r.number): r for r in results}
     missing = [s for s in specs if (s.script, s.number) not in by_run]
@@ -33,14 +39,15 @@ def rows(specs, results) -> list:
     return [Row(spec, by_run[spec.script, spec.number]) for spec in specs]
 
 
-def header(parameter_keys, properties) -> list:
+def header(parameter_keys: Iterable[str], properties: Iterable[Property]) -> list[str]:
     columns = ["run", "script", "seed"] + list(parameter_keys)
     for prop in properties:
         columns += [prop.name, f"{prop.name} t_ms", f"{prop.name} line"]
     return columns + ["passed", "simulated_s", "failure", "wall_s"]
 
 
-def csv_text(table, parameter_keys, properties) -> str:
+def csv_text(table: Iterable[Row], parameter_keys: Sequence[str],
+             properties: Sequence[Property]) -> str:
     """The CSV table: a header, then one line per run."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
@@ -58,7 +65,7 @@ def csv_text(table, parameter_keys, properties) -> str:
     return out.getvalue()
 
 
-def json_text(sweep, table, properties) -> str:
+def json_text(sweep: Sweep, table: Iterable[Row], properties: Sequence[Property]) -> str:
     """The JSON table: the sweep, its properties, and one object per run."""
     runs = []
     for row in table:
@@ -81,7 +88,8 @@ def json_text(sweep, table, properties) -> str:
     return json.dumps(document, indent=1, ensure_ascii=False) + "\n"
 
 
-def pass_rates(table, properties, by) -> dict:
+def pass_rates(table: Iterable[Row], properties: Sequence[Property],
+               by: Callable[[Row], str]) -> dict[tuple[str, str], tuple[int, int]]:
     """{(group, property name): (passed, runs)} with group = by(row)."""
     counts: dict[tuple[str, str], tuple[int, int]] = {}   # (group, property): (passed, runs)
     for row in table:
@@ -91,7 +99,7 @@ def pass_rates(table, properties, by) -> dict:
     return counts
 
 
-def worst(table, count: int) -> list:
+def worst(table: Iterable[Row], count: int) -> list[Row]:
     """The `count` rows with the most failed properties (a failed program first,
     then the earliest failure), in that order; none of those that passed all."""
     failing = [row for row in table if row.result.failed or row.result.failure]

@@ -12,14 +12,22 @@ from __future__ import annotations
 
 import shlex
 import time
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.sim.scenario import load_scenario
 from commonlang.sweep import parameters as params
 from commonlang.sweep.properties import Outcome, check, read_trace
 from commonlang.sweep.scenario_toml import scenario_text
+
+if TYPE_CHECKING:
+    from commonlang.sim.fleet import FleetPlan, FleetRun
+    from commonlang.sim.simulator import CompiledScript, Plan, SimRun
+    from commonlang.sweep.properties import Property
+    from commonlang.sweep.sweep_file import Sweep
 
 
 @dataclass(frozen=True)
@@ -29,7 +37,7 @@ class RunSpec:
     number: int                 # 1-based, the same for every script of the sweep
     script: str                 # the script's path, as given
     seed: int
-    values: tuple[tuple[str, str], ...]     # (parameter key, value as the table shows it)
+    values: tuple[tuple[str, Any], ...]     # (parameter key, value as the table shows it)
     scenario_file: str          # DIR/scenarios/run-NNNN.toml
     scenario_text: str
     fleet: bool
@@ -67,7 +75,11 @@ class RunResult:
         return sum(1 for o in self.outcomes if not o.passed)
 
 
-def scenario_files(sweep, folder) -> list:
+# one run's scenario: (run number, seed, values shown, scenario path, scenario text)
+ScenarioFile = tuple[int, int, tuple[tuple[str, Any], ...], str, str]
+
+
+def scenario_files(sweep: Sweep, folder: Path) -> list[ScenarioFile]:
     """[(run number, seed, values shown, scenario path, scenario text)], the same for
     every script; ParameterError (as a CompileError at the sweep file) when a
     parameter cannot be applied to the base scenario."""
@@ -92,7 +104,8 @@ def scenario_files(sweep, folder) -> list:
     return out
 
 
-def make_runs(sweep, scripts, scenarios) -> list:
+def make_runs(sweep: Sweep, scripts: Iterable[str | Path], scenarios: Sequence[ScenarioFile]
+              ) -> list[RunSpec]:
     """[RunSpec]: every script against every run's scenario, script by script."""
     return [RunSpec(number, str(script), seed, shown, path, text, sweep.fleet,
                     sweep.target, sweep.config_paths)
@@ -100,7 +113,7 @@ def make_runs(sweep, scripts, scenarios) -> list:
             for number, seed, shown, path, text in scenarios]
 
 
-def check_scenarios(scenarios) -> None:
+def check_scenarios(scenarios: Iterable[ScenarioFile]) -> None:
     """Every run's scenario through colc sim's own reader: a parameter value the
     sweep file let through but the scenario refuses is an error before any run."""
     problems = []
@@ -113,7 +126,8 @@ def check_scenarios(scenarios) -> None:
         raise CompileError(problems)
 
 
-def simulate(spec: RunSpec, compiled):
+def simulate(spec: RunSpec, compiled: CompiledScript
+             ) -> tuple[str, Plan | FleetPlan, list[SimRun] | FleetRun]:
     """(trace text, the planned run, what ran): one run on colc sim's functions."""
     scenario = load_scenario(spec.scenario_file, spec.scenario_text)
     if spec.fleet:
@@ -132,12 +146,13 @@ def simulate(spec: RunSpec, compiled):
     return trace_text(ready, runs), ready, runs
 
 
-def sim_runs(ran) -> list:
+def sim_runs(ran: list[SimRun] | FleetRun) -> list[SimRun]:
     """The SimRuns of what simulate() ran (a FleetRun's, or the list itself)."""
     return list(ran.runs) if hasattr(ran, "runs") else list(ran)
 
 
-def execute_run(spec: RunSpec, compiled, properties) -> RunResult:
+def execute_run(spec: RunSpec, compiled: CompiledScript, properties: Sequence[Property]
+                ) -> RunResult:
     """Run one spec and check `properties` on its trace (on a worker, or here)."""
     started = time.perf_counter()
     text, _, ran = simulate(spec, compiled)
@@ -147,7 +162,8 @@ def execute_run(spec: RunSpec, compiled, properties) -> RunResult:
 ATTEMPTS = 3
 
 
-def unsimulated(spec, properties, error: CompileError, attempts: int) -> RunResult:
+def unsimulated(spec: RunSpec, properties: Sequence[Property], error: CompileError,
+                attempts: int) -> RunResult:
     """The row of a run the simulators could not finish (a runner that did not keep
     up with its deadline on a machine busy with other work, a tool that failed)
     `attempts` times: every property failed at no line, and why in `failure`."""
@@ -158,7 +174,8 @@ def unsimulated(spec, properties, error: CompileError, attempts: int) -> RunResu
                      f"not simulated ({attempts} attempts): {why}")
 
 
-def outcome_of(spec, text, ran, properties, wall_s) -> RunResult:
+def outcome_of(spec: RunSpec, text: str, ran: list[SimRun] | FleetRun,
+               properties: Sequence[Property], wall_s: float) -> RunResult:
     runs = sim_runs(ran)
     kinds = dict(zip(ran.names, (r.robot.kind for r in runs))) if hasattr(ran, "names") \
         else {}

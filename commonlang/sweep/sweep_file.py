@@ -63,7 +63,7 @@ class Sweep:
     config_paths: tuple[str, ...] = ()
 
 
-def load_sweep(path) -> Sweep:
+def load_sweep(path: str | Path) -> Sweep:
     """Read and check a sweep file and its base scenario; CompileError with every
     problem located."""
     path = Path(path)
