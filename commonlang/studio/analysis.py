@@ -15,6 +15,7 @@ import tempfile
 import threading
 from dataclasses import fields, replace
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity
 from commonlang.driver import CompileOptions, check_source, compile_file
@@ -24,6 +25,9 @@ from commonlang.frontend.source import SourceFile
 from commonlang.frontend.syntax import Call, Node
 from commonlang.studio.blocks import NoBlock, workspace_state
 from commonlang.studio.text import program_text
+
+if TYPE_CHECKING:
+    from commonlang.driver import Output
 
 # a compile pauses the garbage collector and raises the recursion limit for the
 # whole process: one at a time
@@ -38,7 +42,7 @@ def diagnostic_json(d: Diagnostic, own_file: str) -> dict:
             "code": d.code}
 
 
-def compiled(path: Path, text: str):
+def compiled(path: Path, text: str) -> tuple[list[Diagnostic], list[Output]]:
     """(diagnostics, outputs) of compiling `text` as the file `path`."""
     with _COMPILING, tempfile.TemporaryDirectory(prefix="colc-studio-") as scratch:
         copy = Path(scratch) / path.name
@@ -167,7 +171,7 @@ def view_of_blocks(path: Path, blocks: dict) -> dict:
             "calls": _calls(written)}
 
 
-def blocks_of_text(path: Path, text: str):
+def blocks_of_text(path: Path, text: str) -> dict[str, Any] | None:
     """The workspace of a text, or None when it does not parse (for the round trip)."""
     written = _front(path, text)[1]
     try:

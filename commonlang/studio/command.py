@@ -5,15 +5,20 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.cli.options import DeprecatedAlias
 from commonlang.platform.errors import UsageError
+
+if TYPE_CHECKING:
+    from commonlang.console import Console
+    from commonlang.platform.options import Subcommands
 
 DEFAULT_PORT = 8765
 GRACEFUL_S = 10                 # what uvicorn waits for open connections when stopping
 
 
-def register(sub) -> None:
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("studio", help="open CommonLang Studio: blocks, text, generated code "
                                       "and simulation in the browser",
                        description="Serve CommonLang Studio on 127.0.0.1 for the current "
@@ -51,7 +56,7 @@ def _studio_server(config, running):
     return StudioServer(config)
 
 
-def run_studio(args, console) -> int:
+def run_studio(args: argparse.Namespace, console: Console) -> int:
     import socket
     import threading
     import webbrowser

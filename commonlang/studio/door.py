@@ -19,9 +19,14 @@ from __future__ import annotations
 
 import hmac
 import secrets
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 from urllib.parse import parse_qs
 
 from starlette.responses import PlainTextResponse
+
+if TYPE_CHECKING:
+    from starlette.types import Scope
 
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "[::1]")
 TOKEN_BYTES = 24            # 32 URL-safe characters: Jupyter uses 24 bytes too
@@ -67,11 +72,11 @@ class Door:
         self.port_of = port_of          # the port the server listens on (known once bound)
         self.token = token
 
-    def allowed_hosts(self):
+    def allowed_hosts(self) -> set[str]:
         port = self.port_of()
         return {f"{name}:{port}" for name in LOOPBACK_NAMES}
 
-    def refusal(self, scope, headers):
+    def refusal(self, scope: Scope, headers: Mapping[str, str]) -> tuple[str | None, bool]:
         """Why a request may not come in, or None (and whether it brought the token
         in its address, so its answer sets the cookie)."""
         hosts = self.allowed_hosts()

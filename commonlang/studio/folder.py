@@ -28,7 +28,7 @@ class Folder:
     def __init__(self, root) -> None:
         self.root = Path(root).resolve()
 
-    def resolve(self, name, suffix=SCRIPT_SUFFIX) -> Path:
+    def resolve(self, name: str, suffix: str = SCRIPT_SUFFIX) -> Path:
         """The file a relative name means, checked to lie inside the folder."""
         if not isinstance(name, str) or not name or "\0" in name or "\\" in name:
             raise FolderError("a file name is a non-empty relative path with '/'")
@@ -45,7 +45,7 @@ class Folder:
     def name_of(self, path: Path) -> str:
         return Path(path).resolve().relative_to(self.root).as_posix()
 
-    def listing(self, suffix=SCRIPT_SUFFIX) -> list:
+    def listing(self, suffix: str = SCRIPT_SUFFIX) -> list[str]:
         """The relative names of the folder's files with that suffix, sorted."""
         found = []
         for path in sorted(self.root.rglob(f"*{suffix}")):
@@ -60,7 +60,7 @@ class Folder:
                 found.append(relative.as_posix())
         return found
 
-    def read(self, name, suffix=SCRIPT_SUFFIX) -> str:
+    def read(self, name: str, suffix: str = SCRIPT_SUFFIX) -> str:
         path = self.resolve(name, suffix)
         if not path.is_file():
             raise FileNotFoundError(name)
@@ -68,7 +68,7 @@ class Folder:
             raise FolderError(f"'{name}' is larger than {MAX_FILE_BYTES} bytes")
         return path.read_text(encoding="utf-8", errors="replace")
 
-    def save(self, name, text: str):
+    def save(self, name: str, text: str) -> None:
         if not isinstance(text, str):
             raise FolderError("the text to save is not a string")
         if len(text.encode("utf-8")) > MAX_FILE_BYTES:

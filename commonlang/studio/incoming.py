@@ -12,6 +12,10 @@ compiled), nesting deeper than MAX_DEPTH, and NaN or Infinity.
 from __future__ import annotations
 
 import json
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from starlette.requests import Request
 
 MAX_REQUEST_BYTES = 4_000_000
 # a Blockly workspace nests about three levels per nested statement: 400 is a program
@@ -27,7 +31,7 @@ class RequestError(Exception):
         self.status = status
 
 
-async def read_body(request, limit=MAX_REQUEST_BYTES) -> bytes:
+async def read_body(request: Request, limit: int = MAX_REQUEST_BYTES) -> bytes:
     """The body of a Starlette request, refused (413) as soon as it is too large."""
     declared = request.headers.get("content-length")
     if declared is not None:
@@ -74,7 +78,7 @@ def _check_text(text: str):
                                 f"(\\u{ord(text[exc.start]):04x}), which is not text") from None
 
 
-def parse_object(raw) -> dict:
+def parse_object(raw: bytes | str) -> dict[str, Any]:
     """A JSON object from bytes or text, checked as the module says; RequestError
     (400) with the reason otherwise."""
     try:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+from collections.abc import Callable
 
 from commonlang.console import Console
 from commonlang.exit_status import EXIT_OK, EXIT_USAGE, ending
@@ -37,7 +38,7 @@ class _Lines:
         return False
 
 
-def run_command(argv: list, emit) -> int:
+def run_command(argv: list[str], emit: Callable[[str, str], None]) -> int:
     """Run one colc command (`argv[0]` names its module in commonlang.cli) the way the
     `colc` entry point does; its output goes line by line to emit(stream, line).
     Returns the exit status."""

@@ -38,7 +38,7 @@ class Token:
         return self.kind == "comment" and self.code_before
 
     @property
-    def start(self):
+    def start(self) -> tuple[int, int]:
         return (self.line, self.col)
 
 
@@ -67,7 +67,7 @@ def tokens(text: str) -> list[Token]:
     return out
 
 
-def closing_brace(toks: list, start: tuple):
+def closing_brace(toks: list[Token], start: tuple[int, int]) -> Token | None:
     """The token that closes the first `{` at or after position `start`, or None."""
     depth = 0
     for token in toks:

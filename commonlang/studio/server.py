@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import asyncio
 import traceback
+from collections.abc import Callable
 from pathlib import Path
 
 from starlette.applications import Starlette
@@ -47,8 +48,9 @@ from commonlang.studio.stopping import Jobs, Stopping
 STATIC = Path(__file__).resolve().parent / "static"
 
 
-def create_app(root, first_file=None, port_of=lambda: 8000, *, token: str,
-               running: Jobs | None = None):
+def create_app(root: str | Path, first_file: str | None = None,
+               port_of: Callable[[], int] = lambda: 8000, *, token: str,
+               running: Jobs | None = None) -> Door:
     """The studio app for a folder; `first_file` (a name inside it) opens first.
     Every request needs `token` (door.py); `running` counts the jobs (simulate,
     build, flash) so that stopping the server can end them (stopping.py)."""

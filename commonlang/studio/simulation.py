@@ -16,8 +16,10 @@ from __future__ import annotations
 
 import bisect
 import tempfile
+import threading
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from commonlang.diagnostics import CompileError
 from commonlang.studio.analysis import diagnostic_json
@@ -72,7 +74,7 @@ def _own(diagnostics, copy, path):
 
 def simulate(path: Path, text: str, scenario: Path | None, target: str | None,
              duration_ms: float | None, fleet: bool = False, seed: int = 0,
-             stopping=None) -> dict:
+             stopping: threading.Event | None = None) -> dict[str, Any]:
     """Simulate `text` as the file `path` (like `colc sim`, or `colc sim --fleet`:
     every robot in one virtual time, talking through the virtual broker); the runs
     as the page draws them, or the diagnostics that stopped it. `stopping` (a

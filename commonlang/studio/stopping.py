@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import threading
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 import psutil
@@ -35,7 +36,7 @@ class Jobs:
         self._idle = threading.Condition(self._lock)
 
     @contextmanager
-    def job(self):
+    def job(self) -> Iterator[None]:
         """Run one job (in a worker thread); Stopping once the studio is stopping."""
         with self._lock:
             if self.stopping.is_set():
@@ -52,7 +53,7 @@ class Jobs:
         with self._lock:
             return self._running
 
-    def stop(self, on_done=None) -> None:
+    def stop(self, on_done: Callable[[], None] | None = None) -> None:
         """Refuse new jobs and end the running ones' processes, in a thread of its
         own (this is called from a signal handler); `on_done()` once none runs."""
         if self.stopping.is_set():
@@ -84,7 +85,7 @@ def _in_session(process, session) -> bool:
         return False
 
 
-def end_children(grace_s=GRACE_S) -> None:
+def end_children(grace_s: float = GRACE_S) -> None:
     """Terminate every process below this one in its session (the whole tree,
     gathered first: a child's own children would be orphaned, not ended, by ending
     it first), then kill those still alive after `grace_s`. A browser colc opened

@@ -39,7 +39,7 @@ class Printed:
     spans: dict[str, tuple[int, int, int, int]] = field(default_factory=dict)
     problems: list[tuple[str | None, str]] = field(default_factory=list)  # (block id, message)
 
-    def block_at(self, line, col):
+    def block_at(self, line: int, col: int) -> str | None:
         """The id of the innermost block whose text holds (line, col); with col 0 (a
         diagnostic about a whole line), the widest block that starts on the line and
         ends there soonest. None when no block holds it."""
