@@ -35,8 +35,9 @@ from __future__ import annotations
 
 import heapq
 import random
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 from commonlang.messaging.topics import filter_problem, topic_matches, topic_problem
 
@@ -83,6 +84,31 @@ class Lost:
 class _Session:
     connected: bool = False
     filters: list[str] = field(default_factory=list)
+
+
+class Broker(Protocol):
+    """What a fleet run talks to: the VirtualBroker, or real_broker.RealBroker over
+    real MQTT with the same surface."""
+
+    lost: list[Lost]
+
+    def connect(self, client: str, t_ms: float) -> None: ...
+
+    def subscribe(self, client: str, topic_filter: str, t_ms: float) -> None: ...
+
+    def unsubscribe(self, client: str, topic_filter: str, t_ms: float) -> None: ...
+
+    def disconnect(self, client: str, t_ms: float) -> None: ...
+
+    def publish(self, client: str, topic: str, payload: str, t_ms: float) -> None: ...
+
+    def min_delay_ms(self) -> float: ...
+
+    def advance(self, until_ms: float) -> list[Delivery]: ...
+
+
+# makes a fleet run's broker from each robot's link and the run's seed
+BrokerFactory = Callable[[dict[str, LinkSettings], int], Broker]
 
 
 class VirtualBroker:

@@ -34,6 +34,7 @@ sets the fixed part: steps within MS + 5 %, times within 2 MS + 2 %.
 
 from __future__ import annotations
 
+from collections.abc import Collection, Iterable
 from dataclasses import dataclass
 
 from commonlang.platform.trace import DEFAULTED, MetaCall
@@ -162,7 +163,11 @@ class Agreement:
     fault: bool = False             # both ended by the same fault, compared too
 
 
-def compared_metamethods(runs) -> set:
+# what comparing two runs found (a TimingDifference is a Divergence)
+Comparison = Divergence | ExpectedDivergence | Agreement
+
+
+def compared_metamethods(runs: Iterable[SimRun]) -> set[str]:
     """The metamethods every run's robot kind implements."""
     names = None
     for sim_run in runs:
@@ -191,7 +196,8 @@ def _first_default(runs, until_ms):
     return found
 
 
-def compare_pair(reference, other, names, tolerance: Tolerance = DEFAULT_TOLERANCE):
+def compare_pair(reference: SimRun, other: SimRun, names: Collection[str],
+                 tolerance: Tolerance = DEFAULT_TOLERANCE) -> Comparison:
     """Divergence (TimingDifference when only the times differ),
     ExpectedDivergence or Agreement of two SimRuns over the metamethods `names`."""
     outcome = _compare_values(reference, other, names, tolerance)
@@ -300,7 +306,8 @@ def _compare_times(reference, other, names, tolerance):
     return Agreement(reference.label, other.label, calls - faulted, largest, faulted)
 
 
-def compare_runs(runs, tolerance: Tolerance = DEFAULT_TOLERANCE) -> list:
+def compare_runs(runs: Iterable[SimRun], tolerance: Tolerance = DEFAULT_TOLERANCE
+                 ) -> list[Comparison]:
     """[Divergence | ExpectedDivergence | Agreement]: within each script of the file,
     every run after the first compared with the first (different scripts are different
     behaviours)."""

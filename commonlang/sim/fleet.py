@@ -32,7 +32,10 @@ FleetRun keeps every delivered message and every lost one for the sequence chart
 from __future__ import annotations
 
 import time
+from collections.abc import Container, Iterable
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.driver import Output
@@ -52,6 +55,10 @@ from commonlang.sim.fleet_world import (
 from commonlang.sim.handover_trace import HandOverTrace
 from commonlang.sim.scenario import Scenario
 from commonlang.sim.simulator import SimRun, compiled, simulator_of, wheel_events
+
+if TYPE_CHECKING:
+    from commonlang.sim.broker import BrokerFactory
+    from commonlang.sim.simulator import CompiledScript
 
 MIN_STEP_MS = 1.0
 
@@ -97,7 +104,7 @@ class FleetRun:
         return [(name, event) for *_, name, event in sorted(tagged,
                                                              key=lambda x: x[:3])]
 
-    def lines(self, sources=None, unit=False) -> list:
+    def lines(self, sources: Container[str] | None = None, unit: bool = False) -> list[str]:
         """The merged trace's lines (only the events of `sources`, when given; with
         `unit`, each time followed by "ms", as `colc sim` prints them)."""
         return [fleet_line(name, event, unit) for name, event in self.merged()
@@ -113,17 +120,20 @@ def trace_text(plan: FleetPlan, fleet: FleetRun) -> str:
     return header + "".join(line + "\n" for line in fleet.lines())
 
 
-def fleet_line(name: str, event: Event, unit=False) -> str:
+def fleet_line(name: str, event: Event, unit: bool = False) -> str:
     return f"{event.t_ms:.3f}{' ms' if unit else ''} {name} {event.source} {event.name} " \
            f"{event.detail}".rstrip()
 
 
-def robot_name(output) -> str:
+def robot_name(output: Output) -> str:
     return f"{output.script}/{output.config}"
 
 
-def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
-               seed=0, ready=None, scenario=None) -> FleetPlan:
+def plan_fleet(script: str | Path, scenario_path: str | Path | None = None,
+               only: str | None = None, duration_ms: float | None = None,
+               config_paths: Iterable[str | Path] = (), seed: int = 0,
+               ready: CompiledScript | None = None, scenario: Scenario | None = None
+               ) -> FleetPlan:
     """Compile, read and check everything a fleet run needs; run nothing. `ready`
     (simulator.compile_script) and `scenario` (load_scenario) skip the compile and
     the read."""
@@ -153,9 +163,9 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
         except CompileError as exc:
             problems.extend(d for d in exc.diagnostics if d not in problems)
             continue
-        *start, radius = scenario.start_of(_scopes(output))
+        x_mm, y_mm, heading_deg, radius = scenario.start_of(_scopes(output))
         robots.append(FleetRobot(robot_name(output), output, robot, inputs, simulator,
-                                 _link(scenario, output), tuple(start), radius))
+                                 _link(scenario, output), (x_mm, y_mm, heading_deg), radius))
     for section, lines in (("network", scenario.network_lines),
                            ("start", scenario.start_lines)):
         for scope, line in lines.items():
@@ -168,23 +178,25 @@ def plan_fleet(script, scenario_path=None, only=None, duration_ms=None, config_p
     if not robots:
         raise CompileError([Diagnostic(Severity.ERROR, "colc sim --fleet: no robot to "
                                        "simulate", str(script), code="E0712")])
-    ready = FleetPlan(scenario, duration_ms, robots, seed, list(result.diagnostics),
-                      result.robot_files)
-    for name, what in overlaps(ready):
-        ready.warnings.append(Diagnostic(
+    fleet_plan = FleetPlan(scenario, duration_ms, robots, seed, list(result.diagnostics),
+                           result.robot_files)
+    for name, what in overlaps(fleet_plan):
+        fleet_plan.warnings.append(Diagnostic(
             Severity.WARNING, f"{name} starts inside {what} of the arena: it can only "
             f"drive out of it", scenario.file,
-            next((scenario.start_lines[s] for s in reversed(_scopes(_output_of(ready, name)))
+            next((scenario.start_lines[s]
+                  for s in reversed(_scopes(_output_of(fleet_plan, name)))
                   if s in scenario.start_lines), scenario.arena_line), code="W0702"))
-    return ready
+    return fleet_plan
 
 
 def _output_of(ready, name):
     return next(r.output for r in ready.robots if r.name == name)
 
 
-def plan_setups(script, scenario_path=None, duration_ms=None, config_paths=(),
-                seed=0, ready=None) -> list:
+def plan_setups(script: str | Path, scenario_path: str | Path | None = None,
+                duration_ms: float | None = None, config_paths: Iterable[str | Path] = (),
+                seed: int = 0, ready: CompiledScript | None = None) -> list[FleetPlan]:
     """The fleet plans of a file's set-ups, for --compare: set-up N gives every
     script its N-th target pair (a script with fewer keeps its last), so
     Messages.commonlang's Follower is the Shield-Bot in set-up 1 and the EV3 in
@@ -251,7 +263,7 @@ def _member(robot: FleetRobot, inputs: dict[str, Timeline], duration_ms: float,
     return member
 
 
-def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
+def run_fleet(plan: FleetPlan, network: BrokerFactory | None = None) -> FleetRun:
     """Run every robot of the plan together; a FleetRun with one SimRun each.
     `network(links, seed)` makes the broker: the virtual one by default, a real one
     for --broker (real_broker.RealNetwork)."""
@@ -343,8 +355,9 @@ def run_fleet(plan: FleetPlan, network=None) -> FleetRun:
     return FleetRun(runs, names, plan.seed, step, wall, deliveries, list(broker.lost))
 
 
-def simulate_fleet(script, scenario_path=None, only=None, duration_ms=None,
-                   config_paths=(), seed=0) -> FleetRun:
+def simulate_fleet(script: str | Path, scenario_path: str | Path | None = None,
+                   only: str | None = None, duration_ms: float | None = None,
+                   config_paths: Iterable[str | Path] = (), seed: int = 0) -> FleetRun:
     return run_fleet(plan_fleet(script, scenario_path, only, duration_ms, config_paths,
                                 seed))
 

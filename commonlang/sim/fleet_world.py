@@ -10,17 +10,49 @@ neither stands still at its start and sees only its scenario.
 from __future__ import annotations
 
 import math
+from collections.abc import Container, Mapping, Sequence
+from typing import TYPE_CHECKING, Protocol
 
 from commonlang.platform.sim_robot import inputs_set_by
 from commonlang.sim.world import BODY_SHARE_OF_TRACK, CONTACT_MM, Body, World, sensors_of
 
+if TYPE_CHECKING:
+    from commonlang.driver import Output
+    from commonlang.platform.sim_robot import SimRobot, Timeline
+    from commonlang.platform.simulator import FleetMember
+    from commonlang.sim.scenario import Scenario
 
-def body_radius(fleet_robot) -> float:
+
+class _FleetRobot(Protocol):
+    # what this module reads of sim.fleet's FleetRobot and FleetPlan (fleet.py
+    # imports this module, so it cannot be imported here)
+    @property
+    def name(self) -> str: ...
+    @property
+    def output(self) -> Output: ...
+    @property
+    def robot(self) -> SimRobot: ...
+    @property
+    def inputs(self) -> dict[str, Timeline]: ...
+    @property
+    def start(self) -> tuple[float, float, float]: ...
+    @property
+    def radius_mm(self) -> float | None: ...
+
+
+class _FleetPlan(Protocol):
+    @property
+    def scenario(self) -> Scenario: ...
+    @property
+    def robots(self) -> Sequence[_FleetRobot]: ...
+
+
+def body_radius(fleet_robot: _FleetRobot) -> float:
     """A robot's body in the arena: its [start] radius_mm, else 0.7 of its track."""
     return fleet_robot.radius_mm or BODY_SHARE_OF_TRACK * fleet_robot.robot.track_width_mm
 
 
-def arena_world(plan):
+def arena_world(plan: _FleetPlan) -> World | None:
     """The World of a fleet plan whose scenario has an [arena], else None."""
     arena = plan.scenario.arena
     if arena is None:
@@ -36,7 +68,7 @@ def arena_world(plan):
     return World(arena, bodies)
 
 
-def initial_inputs(world, plan) -> dict:
+def initial_inputs(world: World | None, plan: _FleetPlan) -> dict[str, dict[str, Timeline]]:
     """{robot name: its bound inputs}, where the arena drives an input its reading
     at the start instead of the input's default (before any program runs)."""
     inputs = {r.name: dict(r.inputs) for r in plan.robots}
@@ -51,7 +83,7 @@ def initial_inputs(world, plan) -> dict:
     return inputs
 
 
-def overlaps(plan) -> list:
+def overlaps(plan: _FleetPlan) -> list[tuple[str, str]]:
     """(robot name, what) for each robot whose body starts inside a wall, an
     obstacle or another robot (it can only drive out of it)."""
     world = arena_world(plan)
@@ -66,7 +98,7 @@ def overlaps(plan) -> list:
     return found
 
 
-def world_takes(world, name, member, ended_at) -> None:
+def world_takes(world: World, name: str, member: FleetMember, ended_at: float | None) -> None:
     """After a robot's step: its wheel speed changes into the world."""
     changes = member.wheels() if hasattr(member, "wheels") else None
     if changes:
@@ -75,10 +107,12 @@ def world_takes(world, name, member, ended_at) -> None:
         world.stop(name, ended_at)
 
 
-def world_senses(world, members, ended, boundary) -> None:
+def world_senses(world: World, members: Mapping[str, FleetMember], ended: Container[str],
+                 boundary: float) -> None:
     """At a step boundary: move the world there, and hand every running robot what
     its sensors see now, to go with its next step."""
     world.advance(boundary)
     for name, changes in world.sense(boundary).items():
-        if name not in ended and hasattr(members[name], "sense"):
-            members[name].sense(changes)
+        member = members[name]
+        if name not in ended and hasattr(member, "sense"):
+            member.sense(changes)

@@ -40,7 +40,7 @@ class HandOverTrace:
         self.events.setdefault(robot, []).append(Event(t_ms, "team", name,
                                                        f"{payload.name} {detail}"))
 
-    def sent(self, robot, t_ms, topic, text):
+    def sent(self, robot: str, t_ms: float, topic: str, text: str) -> None:
         payload = read_payload(text)
         if payload is None:
             return
@@ -54,7 +54,7 @@ class HandOverTrace:
             what = f"sent on {topic}" if copy == 1 else f"retransmitted (copy {copy})"
         self._add(robot, t_ms, payload, what)
 
-    def received(self, robot, t_ms, sender, text):
+    def received(self, robot: str, t_ms: float, sender: str, text: str) -> None:
         payload = read_payload(text)
         if payload is None:
             return

@@ -9,15 +9,24 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.platform.drive_model import pose_at
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from commonlang.sim.simulator import SimRun
+    from commonlang.sim.world import Arena
+
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
 
 
-def require_matplotlib(needed_for="--plot"):
+def require_matplotlib(needed_for: str = "--plot") -> ModuleType:   # matplotlib.pyplot
     """The pyplot module, on the file-only Agg backend; MissingExtra when missing."""
     from commonlang.platform.extras import MissingExtra, message
 
@@ -32,7 +41,8 @@ def require_matplotlib(needed_for="--plot"):
     return pyplot
 
 
-def plot_runs(runs, destination, title="", arena=None, radii=None) -> None:
+def plot_runs(runs: Sequence[SimRun], destination: str | Path, title: str = "",
+              arena: Arena | None = None, radii: Sequence[float] | None = None) -> None:
     """Draw the path of every SimRun into the PNG `destination` (written atomically),
     on the fleet's arena (world.Arena: walls and obstacles) when given, with each
     robot's body (a disc of radii[i] mm) at its start and end."""
@@ -65,7 +75,8 @@ def plot_runs(runs, destination, title="", arena=None, radii=None) -> None:
     save_figure(pyplot, figure, destination, "png", "the plot")
 
 
-def save_figure(pyplot, figure, destination, image_format, what):
+def save_figure(pyplot: ModuleType, figure: Figure, destination: str | Path, image_format: str,
+                what: str) -> None:
     """Write a figure to `destination` atomically (a temporary file, then a rename)."""
     destination = Path(destination)
     temporary = None

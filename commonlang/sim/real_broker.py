@@ -28,12 +28,16 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.bridge import BrokerAddress, parse_broker
 from commonlang.sim.broker import Delivery, Lost
+
+if TYPE_CHECKING:
+    from commonlang.sim.fleet import FleetPlan, FleetRun
 
 STEP_MS = 10.0
 KEEPALIVE_S = 30
@@ -56,8 +60,8 @@ class _Connection:
 BEHIND_MS = 2 * STEP_MS
 
 
-def broker_address(url: str, ca_file="", cert_file="", key_file="",
-                   insecure=False) -> BrokerAddress:
+def broker_address(url: str, ca_file: str = "", cert_file: str = "", key_file: str = "",
+                   insecure: bool = False) -> BrokerAddress:
     """The address of --broker URL (and its TLS files); a CompileError saying why
     it is not one."""
     from commonlang.messaging.bridge import BridgeError
@@ -267,7 +271,8 @@ class RealBroker:
                 pass
 
 
-def run_on_real_broker(plan, url: str, progress, tls=("", "", "", False)):
+def run_on_real_broker(plan: FleetPlan, url: str, progress: Callable[[str], None],
+                       tls: tuple[str, str, str, bool] = ("", "", "", False)) -> FleetRun:
     """fleet.run_fleet on the real broker at `url` (tls: its CA file, client
     certificate, key and the insecure flag); says where and how far the
     simulation fell behind the wall clock."""
@@ -288,7 +293,7 @@ def run_on_real_broker(plan, url: str, progress, tls=("", "", "", False)):
     return fleet
 
 
-def pacing_report(broker) -> str:
+def pacing_report(broker: RealBroker | None) -> str:
     """How well the paced run kept up with the wall clock, said plainly: a run that
     fell behind says by how much, when, and for how much of the run."""
     if broker is None or not broker.steps:
@@ -297,6 +302,7 @@ def pacing_report(broker) -> str:
         return (f"colc sim: the simulation kept up with the wall clock within "
                 f"{broker.lag_ms:.0f} ms")
     share = 100.0 * broker.behind_steps / broker.steps
+    assert broker.behind_at_ms is not None      # set when it fell behind
     return (f"colc sim: warning: the simulation fell behind the wall clock, by up to "
             f"{broker.lag_ms:.0f} ms (at {broker.behind_at_ms / 1000:.1f} s of robot "
             f"time), for {share:.0f} % of the run: what the simulated robots sent "

@@ -45,12 +45,14 @@ import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, TypeGuard
+from typing import TYPE_CHECKING, TypeGuard, cast
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:                               # Python 3.10: the same parser as a package
     import tomli as tomllib
+
+from collections.abc import Iterable
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 
@@ -95,16 +97,18 @@ class Scenario:
     arena: Arena | None = None    # when the file has an [arena]
     arena_line: int = 0
 
-    def start_of(self, scopes) -> tuple:
+    def start_of(self, scopes: Iterable[str]) -> tuple[float, float, float, float | None]:
         """(x_mm, y_mm, heading_deg, radius_mm or None) of a robot: per key, the
         most specific of `scopes` (from the most general, "" first) that sets it."""
         values = dict(zip(_START_KEYS, self.start + (None,)))
         for scope in scopes:
             values.update(self.starts.get(scope, {}))
-        return tuple(values[key] for key in _START_KEYS)
+        # x, y and heading always have a value (self.start's); the radius may not
+        return cast("tuple[float, float, float, float | None]",
+                    tuple(values[key] for key in _START_KEYS))
 
 
-def parse_time(value) -> float:
+def parse_time(value: object) -> float:
     """Milliseconds from 450, 450.5, "450ms", "1.5s" or "2min"; ValueError otherwise."""
     if isinstance(value, bool):
         raise ValueError("a time is a number of milliseconds or a text like \"1.5s\"")
@@ -120,7 +124,7 @@ def parse_time(value) -> float:
     raise ValueError("a time is a number of milliseconds or a text like \"1.5s\"")
 
 
-def parse_duration(value) -> float:
+def parse_duration(value: object) -> float:
     """A run length in milliseconds (see parse_time); must be > 0 and at most an hour."""
     ms = parse_time(value)
     if ms <= 0:
@@ -164,7 +168,7 @@ class _KeyLines:
         return 0
 
 
-def load_scenario(path, text=None) -> Scenario:
+def load_scenario(path: str | Path, text: str | None = None) -> Scenario:
     """Read and check a scenario file; raises CompileError with file:line messages.
     `text`, when given, is the file's content, read elsewhere (a sweep's worker
     on another machine gets a run's scenario that way)."""

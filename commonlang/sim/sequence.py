@@ -11,18 +11,22 @@ SVG or PNG, by the file's extension; drawn with matplotlib (`colc[sim]`).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.messaging.line import escape
 from commonlang.platform.trace import string_literal
 from commonlang.sim.plot import require_matplotlib, save_figure
 
+if TYPE_CHECKING:
+    from commonlang.sim.fleet import FleetRun
+
 FORMATS = ("svg", "png")
 MAX_ROWS = 400
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
 
 
-def chart_format(destination) -> str:
+def chart_format(destination: str | Path) -> str:
     """'svg' or 'png' from the file name; CompileError otherwise (before a run)."""
     suffix = Path(destination).suffix.lower().lstrip(".")
     if suffix not in FORMATS:
@@ -32,11 +36,11 @@ def chart_format(destination) -> str:
     return suffix
 
 
-def arrows(fleet) -> list:
+def arrows(fleet: FleetRun) -> list[tuple[float, str, float | None, str, str]]:
     """(sent_ms, sender, arrived_ms or None, receiver or '', label) of every message,
     by the time it left; a lost one has no arrival (receiver '' if lost on its way
     to the broker)."""
-    found = []
+    found: list[tuple[float, str, float | None, str, str]] = []
     for d in fleet.deliveries:
         found.append((d.sent_ms, d.sender, d.t_ms, d.client, _label(d.topic, d.payload)))
     for lost in fleet.lost:
@@ -49,7 +53,7 @@ def _label(topic, payload) -> str:
     return f"{escape(topic, topic=True)} {string_literal(payload)}"
 
 
-def draw_sequence(fleet, destination, title="") -> None:
+def draw_sequence(fleet: FleetRun, destination: str | Path, title: str = "") -> None:
     """Write the chart of a FleetRun to `destination` (.svg or .png, atomically).
 
     Time runs down in the order things happened, one row per delivery (a message

@@ -16,7 +16,9 @@ runs, as CompileError diagnostics.
 from __future__ import annotations
 
 import time
+from collections.abc import Collection, Iterable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from commonlang import plugins
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
@@ -89,7 +91,7 @@ class Plan:
     robot_files: list[RobotFileUse] = field(default_factory=list)
 
 
-def simulator_of(output):
+def simulator_of(output: Output) -> tuple[Simulator, None] | tuple[None, str]:
     """(the Simulator of an output's target, None) or (None, why there is none)."""
     target = output.target
     if not target.simulator:
@@ -112,8 +114,10 @@ class CompiledScript:
     names: frozenset[str]
 
 
-def compile_script(script, only=None, config_paths=(), leave_out=frozenset(),
-                   plan_timeout_s=None) -> CompiledScript:
+def compile_script(script: str | Path, only: str | None = None,
+                   config_paths: Iterable[str | Path] = (),
+                   leave_out: Collection[str] = frozenset(),
+                   plan_timeout_s: float | None = None) -> CompiledScript:
     """The traced compile every simulation of `script` starts from; CompileError
     (also for a pair whose simulator refuses its robot kind) before anything runs.
     `leave_out`: Script/Configuration names of pairs not to compile (nor run);
@@ -121,7 +125,7 @@ def compile_script(script, only=None, config_paths=(), leave_out=frozenset(),
     refused, names = refusals(script, only, config_paths, leave_out, plan_timeout_s)
     if refused:
         raise CompileError(refused)
-    result = compile_file(script, CompileOptions(config_paths=config_paths, only=only,
+    result = compile_file(script, CompileOptions(config_paths=tuple(config_paths), only=only,
                                                  leave_out=frozenset(leave_out), trace=True,
                                                  plan_timeout_s=plan_timeout_s))
     names |= {name for o in result.outputs
@@ -129,8 +133,10 @@ def compile_script(script, only=None, config_paths=(), leave_out=frozenset(),
     return CompiledScript(str(script), only, result, frozenset(names))
 
 
-def compiled(script, scenario_path, only, duration_ms, config_paths, ready=None,
-             scenario=None):
+def compiled(script: str | Path, scenario_path: str | Path | None, only: str | None,
+             duration_ms: float | None, config_paths: Iterable[str | Path],
+             ready: CompiledScript | None = None, scenario: Scenario | None = None
+             ) -> tuple[CompileResult, Scenario, float, set[str]]:
     """What every simulation starts from: (the traced compile of the pairs `only`
     selects, the scenario, the duration, every name a scenario section may give a
     robot of the file -- also those --target leaves out). `ready` is that compile
@@ -144,7 +150,9 @@ def compiled(script, scenario_path, only, duration_ms, config_paths, ready=None,
     return ready.result, scenario, duration_ms, set(ready.names)
 
 
-def refusals(script, only, config_paths, leave_out=frozenset(), plan_timeout_s=None):
+def refusals(script: str | Path, only: str | None, config_paths: Iterable[str | Path],
+             leave_out: Collection[str] = frozenset(), plan_timeout_s: float | None = None
+             ) -> tuple[list[Diagnostic], set[str]]:
     """(a diagnostic at each target pair, of those `only` selects, whose simulator
     refuses its robot kind (Simulator.refusal), every name a scenario section may
     give a robot of the file), from the front end alone: a program colc sim cannot
@@ -185,8 +193,9 @@ def refusals(script, only, config_paths, leave_out=frozenset(), plan_timeout_s=N
     return problems, names
 
 
-def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(),
-         ready=None, scenario=None) -> Plan:
+def plan(script: str | Path, scenario_path: str | Path | None = None, only: str | None = None,
+         duration_ms: float | None = None, config_paths: Iterable[str | Path] = (),
+         ready: CompiledScript | None = None, scenario: Scenario | None = None) -> Plan:
     """Compile, read and check everything a simulation needs; run nothing. `ready`
     (compile_script) and `scenario` (load_scenario) skip the compile and the read."""
     result, scenario, duration_ms, robot_names = compiled(script, scenario_path, only,
@@ -218,7 +227,7 @@ def plan(script, scenario_path=None, only=None, duration_ms=None, config_paths=(
     return Plan(scenario, duration_ms, targets, warnings, result.robot_files)
 
 
-def run(plan_: Plan) -> list:
+def run(plan_: Plan) -> list[SimRun]:
     """Run every planned target; [SimRun] in the script's target order."""
     runs = []
     qualified = len({output.script for output, _, _, _ in plan_.targets}) > 1
@@ -239,12 +248,14 @@ def run(plan_: Plan) -> list:
     return runs
 
 
-def simulate(script, scenario_path=None, only=None, duration_ms=None, config_paths=()):
+def simulate(script: str | Path, scenario_path: str | Path | None = None,
+             only: str | None = None, duration_ms: float | None = None,
+             config_paths: Iterable[str | Path] = ()) -> list[SimRun]:
     """plan() then run(): [SimRun] for every target pair (or those named `only`)."""
     return run(plan(script, scenario_path, only, duration_ms, config_paths))
 
 
-def trace_text(ready: Plan, runs) -> str:
+def trace_text(ready: Plan, runs: Iterable[SimRun]) -> str:
     """What `colc sim --trace FILE` writes for single runs: each run's header line
     (`# LABEL: PROGRAM, SCENARIO, DURATION ms`), then its events."""
     from commonlang.platform.trace import format_trace
@@ -255,6 +266,6 @@ def trace_text(ready: Plan, runs) -> str:
                    for sim_run in runs)
 
 
-def wheel_events(speeds):
+def wheel_events(speeds: Speeds) -> list[Event]:
     return [Event(t, "wheel", side, f"{speed:.1f}mm/s")
             for side, changes in speeds.items() for t, speed in changes]

@@ -29,10 +29,11 @@ become `world` events of the robot's trace (`contact wall 2`, `clear robot X`).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Container, Iterable, Iterator
 from dataclasses import dataclass, field
 
 from commonlang.platform.drive_model import Pose, advance_pose
-from commonlang.platform.sim_robot import InputValue, SimInput
+from commonlang.platform.sim_robot import InputValue, SimInput, SimRobot
 from commonlang.platform.trace import Event, value_text
 
 SUBSTEP_MS = 5.0            # the longest move integrated in one piece
@@ -43,6 +44,11 @@ BUMPER_SECTOR_DEG = 60.0
 WHISKER_SECTOR = {"left": (-5.0, 75.0), "right": (-75.0, 5.0)}
 IR_ANGLE_DEG = {"left": 30.0, "right": -30.0}
 BODY_SHARE_OF_TRACK = 0.7
+
+# the point of a thing nearest to a centre (x, y), and the thing's own radius there
+# (0 but for another robot's disc); called with x and y only (the rest are defaults
+# that bind the thing)
+Closest = Callable[..., tuple[float, float, float]]
 
 
 @dataclass(frozen=True)
@@ -84,7 +90,7 @@ class Body:
     start_heading: float = 0.0
 
 
-def sensors_of(robot, set_by_scenario) -> list:
+def sensors_of(robot: SimRobot, set_by_scenario: Container[str]) -> list[Sensor]:
     """The robot's inputs the world drives (see the module's doc): those the
     scenario leaves alone."""
     sensors = []
@@ -118,18 +124,18 @@ class World:
 
     # ----- what the robots do -------------------------------------------------------
 
-    def wheels(self, name, changes) -> None:
+    def wheels(self, name: str, changes: Iterable[tuple[float, str, float]]) -> None:
         """Wheel speed changes [(t_ms, side, mm_per_s)] a robot made (by time)."""
         body = self.bodies[name]
         for t_ms, side, speed in changes:
             body.changes.append((max(t_ms, self.now), side, speed))
         body.changes.sort(key=lambda change: change[0])
 
-    def stop(self, name, t_ms) -> None:
+    def stop(self, name: str, t_ms: float) -> None:
         """The robot's run ended: it stands still from then on."""
         self.wheels(name, [(t_ms, "left", 0.0), (t_ms, "right", 0.0)])
 
-    def advance(self, until_ms) -> None:
+    def advance(self, until_ms: float) -> None:
         """Move every robot to until_ms, in pieces of at most SUBSTEP_MS that end at
         every speed change; robots move in the fleet's order within a piece."""
         while self.now < until_ms:
@@ -149,7 +155,7 @@ class World:
 
     # ----- what the robots see ------------------------------------------------------
 
-    def sense(self, t_ms) -> dict:
+    def sense(self, t_ms: float) -> dict[str, list[tuple[float, SimInput, InputValue]]]:
         """{robot name: [(t_ms, SimInput, value)]}: the sensors whose reading changed
         since the last call; contacts that began or ended become `world` events."""
         changes: dict[str, list[tuple[float, SimInput, InputValue]]] = {}
@@ -183,7 +189,7 @@ class World:
 
     # ----- geometry -----------------------------------------------------------------
 
-    def obstacles(self, body):
+    def obstacles(self, body: Body) -> Iterator[tuple[str, Closest]]:
         """(name, clearance function of a centre, direction function) of everything
         but `body`."""
         for name, (x1, y1, x2, y2) in zip(self.arena.wall_names, self.arena.walls):
