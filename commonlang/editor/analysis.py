@@ -13,7 +13,9 @@ the edit touched.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.driver import check_source
@@ -48,12 +50,13 @@ def _sorted(diagnostics):
     return sorted(diagnostics, key=lambda d: (d.file, d.line, d.col))
 
 
-def source_for(path, text) -> SourceFile:
+def source_for(path: str | Path, text: str) -> SourceFile:
     """The SourceFile of editor text, with the same newline handling as read_source."""
     return SourceFile(str(path), text.removeprefix("\ufeff").replace("\r\n", "\n"))
 
 
-def analyse(path, text, config_paths=(), environ=None) -> Analysis:
+def analyse(path: str | Path, text: str, config_paths: Iterable[str | Path] = (),
+            environ: Mapping[str, str] | None = None) -> Analysis:
     """Check `text` as if it were the content of the file `path`.
 
     Returns every diagnostic `compile_file` would report for that content (without
@@ -100,7 +103,7 @@ class DocumentAnalyser:
         self._pairs.clear()
         self._calls.clear()
 
-    def analyse(self, text) -> Analysis:
+    def analyse(self, text: str) -> Analysis:
         source = source_for(self.path, text)
         try:
             front = check_source(source, self.config_paths, environ=self.environ,

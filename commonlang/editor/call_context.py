@@ -7,6 +7,7 @@ expression of some type, a member of a script, a top-level block).
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from commonlang.frontend import lexicon
@@ -18,7 +19,7 @@ _CONTROL = ("if", "while", "for")
 _LOOKBACK = 4000          # characters before the cursor worth reading
 
 
-def text_before(lines, line, col):
+def text_before(lines: Sequence[str], line: int, col: int) -> str:
     """The text before (line, col) — at most a few thousand characters of it —
     with comments and strings blanked."""
     if not 0 < line <= len(lines):
@@ -32,12 +33,12 @@ def text_before(lines, line, col):
     return lexicon.without_noise("\n".join(reversed(parts)))
 
 
-def brace_depth(lines, line, col) -> int:
+def brace_depth(lines: Sequence[str], line: int, col: int) -> int:
     """How many braces are open at (line, col): 0 between top-level blocks, 1 in a
     script's (or the collection's) body, 2 or more in a method."""
     if not 0 < line <= len(lines):
         return 0
-    text = "\n".join(lines[:line - 1] + [lines[line - 1][:col - 1]])
+    text = "\n".join([*lines[:line - 1], lines[line - 1][:col - 1]])
     text = lexicon.without_noise(text)
     return max(text.count("{") - text.count("}"), 0)
 
@@ -48,7 +49,7 @@ class OpenCall:
     argument: int           # 0-based index of the argument the cursor is in
 
 
-def open_call(before):
+def open_call(before: str) -> OpenCall | None:
     """The innermost call whose '(' is open before the cursor, or None."""
     depth, commas = 0, 0
     for i in range(len(before) - 1, -1, -1):
@@ -78,7 +79,9 @@ class Place:
     call: OpenCall | None = None    # the call whose argument it is
 
 
-def place_in_body(before, variable_type=None, callee_params=None, return_type=None):
+def place_in_body(before: str, variable_type: Callable[[str], str | None] | None = None,
+                  callee_params: Callable[[str], Sequence[str] | None] | None = None,
+                  return_type: str | None = None) -> Place:
     """The kind of place in a method body. `variable_type(name)`, `callee_params(name)`
     and `return_type` (of the enclosing method) tell the types the text implies."""
     word = _WORD_END.search(before)

@@ -10,9 +10,14 @@ Positions are 1-based (line, column) in characters, like every syntax.py node.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from commonlang.frontend import syntax as s
+
+if TYPE_CHECKING:
+    from commonlang.frontend.source import SourceFile
 
 _FAR = (10 ** 9, 0)
 
@@ -67,7 +72,7 @@ class DocumentIndex:
 
     # ----- lookups -------------------------------------------------------------
 
-    def occurrence_at(self, line, col):
+    def occurrence_at(self, line: int, col: int) -> Occurrence | None:
         """The occurrence under (line, col); a cursor just after a name also counts."""
         after = None
         for occ in self.occurrences:
@@ -79,7 +84,7 @@ class DocumentIndex:
                 after = occ
         return after
 
-    def script_at(self, line, col):
+    def script_at(self, line: int, col: int) -> s.Script | None:
         """The script whose text contains (line, col), or None (e.g. in the collection)."""
         pos = (line, col)
         if self.program.metamethods and pos >= (self.program.metamethods[0].line, 0):
@@ -90,7 +95,7 @@ class DocumentIndex:
                 found = script
         return found
 
-    def method_at(self, line, col):
+    def method_at(self, line: int, col: int) -> s.Method | None:
         """The method whose declaration or body contains (line, col), or None."""
         pos = (line, col)
         for start, end, method, _ in self.method_ranges:
@@ -98,7 +103,7 @@ class DocumentIndex:
                 return method
         return None
 
-    def variables_at(self, line, col) -> list:
+    def variables_at(self, line: int, col: int) -> list[Variable]:
         """The variables visible at (line, col): globals, parameters, locals declared
         before it in enclosing blocks; an inner declaration hides an outer one."""
         script = self.script_at(line, col)
@@ -111,7 +116,7 @@ class DocumentIndex:
                 visible[entry.variable.name] = entry.variable
         return list(visible.values())
 
-    def methods_of(self, script) -> list:
+    def methods_of(self, script: s.Script | None) -> list[s.Method]:
         return [m for m in script.methods if not s.generated(m)] if script is not None else []
 
 
@@ -119,7 +124,8 @@ class Abandoned(Exception):
     """index_document gave up: its `stop()` said so."""
 
 
-def index_document(program, source, stop=None) -> DocumentIndex:
+def index_document(program: s.Program, source: SourceFile,
+                   stop: Callable[[], bool] | None = None) -> DocumentIndex:
     """Index a parsed and checked syntax tree; `source` is its SourceFile. With
     `stop`, asked between methods, indexing gives up (Abandoned) once it says True:
     the language server indexes ahead while it is idle, and a message that arrives

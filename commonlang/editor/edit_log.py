@@ -12,6 +12,12 @@ edits arrive in didChange. A place inside a changed stretch has no counterpart.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from lsprotocol import types
+
 
 def _end_of(start, text):
     """Where inserting `text` at `start` ends."""
@@ -34,7 +40,7 @@ class EditLog:
         self.edits = []
         self.known = True
 
-    def record(self, changes) -> None:
+    def record(self, changes: Iterable[types.TextDocumentContentChangeEvent]) -> None:
         """The content changes of one didChange, in order."""
         for change in changes:
             change_range = getattr(change, "range", None)
@@ -46,7 +52,7 @@ class EditLog:
             old_end = (change_range.end.line, change_range.end.character)
             self.edits.append((start, old_end, _end_of(start, change.text)))
 
-    def back(self, position):
+    def back(self, position: tuple[int, int]) -> tuple[int, int] | None:
         """The place in the marked version of a place of the current text, or None."""
         if not self.known:
             return position
@@ -56,7 +62,7 @@ class EditLog:
                 return None
         return position
 
-    def forward(self, position):
+    def forward(self, position: tuple[int, int]) -> tuple[int, int] | None:
         """The place in the current text of a place of the marked version, or None."""
         if not self.known:
             return position

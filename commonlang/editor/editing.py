@@ -13,16 +13,21 @@ the robots' (the server's rename says so when they exist).
 from __future__ import annotations
 
 import re
+from typing import TYPE_CHECKING
 
 from commonlang.editor.vocabulary import vocabulary
 from commonlang.frontend import lexicon
 from commonlang.frontend.checker import SPECIAL_METHODS
 
+if TYPE_CHECKING:
+    from commonlang.editor.document_index import DocumentIndex, Occurrence
+
 _IDENTIFIER = re.compile(lexicon.WORD + r"\Z")
 RENAMABLE = ("variable", "method", "metamethod")
 
 
-def references(index, occ, include_declaration=True) -> list:
+def references(index: DocumentIndex, occ: Occurrence, include_declaration: bool = True
+               ) -> list[Occurrence]:
     """The occurrences that stand for what `occ` stands for, in text order."""
     if occ.kind == "metamethod":
         same = [o for o in index.occurrences if o.kind == "metamethod" and o.name == occ.name]
@@ -37,7 +42,7 @@ def references(index, occ, include_declaration=True) -> list:
     return sorted(same, key=lambda o: (o.line, o.col))
 
 
-def renamable(occ) -> bool:
+def renamable(occ: Occurrence) -> bool:
     """Whether rename applies to the name: variables, methods and metamethods that
     resolve to a declaration (an unknown name has nothing to keep in step)."""
     if occ.kind not in RENAMABLE:
@@ -47,7 +52,8 @@ def renamable(occ) -> bool:
     return occ.target is not None or occ.kind == "metamethod"
 
 
-def rename_problem(occ, new_name, index=None):
+def rename_problem(occ: Occurrence, new_name: str, index: DocumentIndex | None = None
+                   ) -> str | None:
     """Why `new_name` cannot replace the name of `occ`, or None."""
     if not _IDENTIFIER.match(new_name):
         return f"'{new_name}' is not a name (letters, digits and '_', not first a digit)"

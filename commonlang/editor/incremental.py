@@ -52,10 +52,11 @@ class _Piece:
 _TOKENS = lexicon.code_pattern(r"[{};]")
 
 
-def cut(text):
+def cut(text: str) -> tuple[list[tuple[int, int]], bool]:
     """(members, ok): the (start, end) offsets of every script member, and whether
     the text is balanced enough to cut (else it is parsed whole)."""
-    members, depth = [], 0
+    members: list[tuple[int, int]] = []
+    depth = 0
     start, in_script, boundary, pending = None, False, 0, 0
     for match in _TOKENS.finditer(text):
         token, i, kind = match.group(), match.start(), match.lastgroup

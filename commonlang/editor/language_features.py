@@ -13,12 +13,17 @@ libraries implement.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.editor import call_context, robot_library
 from commonlang.editor.vocabulary import vocabulary
 from commonlang.frontend import syntax as s
 from commonlang.middle.lower import DEFAULT_TEXT
+
+if TYPE_CHECKING:
+    from commonlang.editor.analysis import Analysis
 
 
 @dataclass(frozen=True)
@@ -47,7 +52,7 @@ def _code(text) -> str:
     return f"```commonlang\n{text}\n```"
 
 
-def declared_signature(decl) -> str:
+def declared_signature(decl: s.MetamethodDecl | s.Method) -> str:
     """`meta void MoveForward(int time)` / `int twice(int n)` as written."""
     params = ", ".join(f"{p.type} {p.name}" for p in decl.params)
     if isinstance(decl, s.MetamethodDecl):
@@ -66,7 +71,8 @@ def _pairs_for(program, script):
     return pairs
 
 
-def metamethod_hover(meta, script, analysis) -> str:
+def metamethod_hover(meta: s.MetamethodDecl, script: s.Script | None, analysis: Analysis
+                     ) -> str:
     """Markdown for a metamethod: signature, docs per robot kind, who implements it."""
     parts = [_code(declared_signature(meta))]
     pairs = _pairs_for(analysis.program, script)
@@ -125,7 +131,7 @@ def _pair_hover(occ, analysis) -> str:
            f"`{config.file}`"
 
 
-def library_hover(name, analysis) -> str:
+def library_hover(name: str, analysis: Analysis) -> str:
     """Markdown for a metamethod the script has not declared: what the robot
     libraries implement under that name, and the declaration to add."""
     offered = robot_library.offers(analysis).get(name)
@@ -203,7 +209,8 @@ def _call_snippet(decl) -> str:
     return f"{decl.name}({args})"
 
 
-def declaration_completions(analysis, lines, line, col) -> list:
+def declaration_completions(analysis: Analysis | None, lines: Sequence[str], line: int,
+                            col: int) -> list[CompletionItem]:
     """Inside metamethodscollection: a `meta ...;` declaration for every metamethod
     the robot libraries implement and the text does not declare yet; those of the
     robots the script targets first."""

@@ -28,9 +28,10 @@ from __future__ import annotations
 import gc
 import logging
 import os
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from lsprotocol import types
 from pygls.lsp.server import LanguageServer
@@ -45,6 +46,11 @@ from commonlang.editor.document_index import Abandoned, DocumentIndex, index_doc
 from commonlang.editor.edit_log import EditLog
 from commonlang.editor.lsp_support import client_range, guarded, read_lines, short_traceback
 from commonlang.editor.message_loop import serve_stdio
+
+if TYPE_CHECKING:
+    from pygls.workspace import TextDocument
+
+    from commonlang.editor.document_index import Occurrence
 
 log = logging.getLogger(__name__)
 
@@ -80,7 +86,7 @@ class DocumentState:
     retried: tuple[int | None, int] | None = None   # (version, line) re-checked without it
 
 
-def document_path(document) -> str:
+def document_path(document: TextDocument) -> str:
     """The file a document stands for; unsaved 'untitled:' ones live in the cwd."""
     path = to_fs_path(document.uri) if document.uri.startswith("file:") else None
     return path or os.path.join(os.getcwd(), "untitled.commonlang")
@@ -107,7 +113,7 @@ class CommonLangServer(LanguageServer):
 
     # ----- diagnostics -------------------------------------------------------------
 
-    def schedule_check(self, uri) -> None:
+    def schedule_check(self, uri: str) -> None:
         """Check the document once no message is waiting (at once outside the
         message loop); later changes before then make it one check."""
         state = self.documents.setdefault(uri, DocumentState())
@@ -115,7 +121,7 @@ class CommonLangServer(LanguageServer):
         if not self.queued_checks:
             self.flush(uri)
 
-    def run_idle_checks(self, still_idle=lambda: True) -> None:
+    def run_idle_checks(self, still_idle: Callable[[], bool] = lambda: True) -> None:
         """Check every changed document (the queue of messages is empty); then,
         while `still_idle()` says no message came meanwhile, prepare what the next
         request needs, so that it finds it done."""
@@ -156,7 +162,7 @@ class CommonLangServer(LanguageServer):
             except Abandoned:
                 pass        # a message came: it goes first (a request builds it then)
 
-    def flush(self, uri) -> None:
+    def flush(self, uri: str) -> None:
         """Check the document now if it changed since its last check."""
         state = self.documents.get(uri)
         if state is None or not state.dirty:
@@ -167,7 +173,7 @@ class CommonLangServer(LanguageServer):
             state.dirty = False
             log.error("checking %s failed: %s", uri, short_traceback(exc))
 
-    def check_document(self, uri) -> None:
+    def check_document(self, uri: str) -> None:
         """Analyse the document's current text and publish its diagnostics."""
         document = self.workspace.get_text_document(uri)
         state = self.documents.setdefault(uri, DocumentState())
@@ -289,7 +295,7 @@ class CommonLangServer(LanguageServer):
                 uri=foreign_uri, diagnostics=_unique_diagnostics(merged)))
         state.foreign = now
 
-    def forget(self, uri) -> None:
+    def forget(self, uri: str) -> None:
         """A closed document: no diagnostics, in it or in the robot files it used."""
         state = self.documents.pop(uri, None)
         self.text_document_publish_diagnostics(types.PublishDiagnosticsParams(
@@ -301,16 +307,20 @@ class CommonLangServer(LanguageServer):
     # ----- requests ----------------------------------------------------------------
 
     @staticmethod
-    def good_index(state, stop=None):
+    def good_index(state: DocumentState, stop: Callable[[], bool] | None = None
+                   ) -> DocumentIndex:
         """The DocumentIndex of `state.good`, built on first use (given up when
         `stop()` says so: Abandoned)."""
+        assert state.good is not None           # asked of a state with a good version
         analysis, index = state.good
         if index is None:
+            assert analysis.program is not None     # a good version parsed
             index = index_document(analysis.program, analysis.source, stop)
             state.good = (analysis, index)
         return index
 
-    def index_for(self, uri, position, fresh=False):
+    def index_for(self, uri: str, position: types.Position, fresh: bool = False
+                  ) -> View | None:
         """A View for a request at `position` (client units of the current text).
 
         The answer comes from the last version that parsed, its places moved by the
@@ -336,9 +346,10 @@ class CommonLangServer(LanguageServer):
         log = state.edit_log if state.edit_log.edits or not state.edit_log.known else None
         at = (position.line, position.character)
         if log is not None:
-            at = log.back(at)
-            if at is None:
+            moved = log.back(at)
+            if moved is None:
                 return None
+            at = moved
         codec = document.position_codec
         old_lines = analysis.source.text.split("\n")
         server_pos = codec.position_from_client_units(old_lines, types.Position(*at))
@@ -367,7 +378,7 @@ class CommonLangServer(LanguageServer):
         state.edit_log.mark()
         return True
 
-    def completion_index(self, uri, position):
+    def completion_index(self, uri: str, position: types.Position) -> View | None:
         """Like index_for, without waiting for a check; but when the last check was
         of the current text and it does not parse, that text is tried without the
         line being typed, so completion sees the scopes of what is there now."""
@@ -395,7 +406,7 @@ class View:
     old_lines: list[str]    # the analysed text
     log: EditLog | None = None
 
-    def range(self, line, col, length):
+    def range(self, line: int, col: int, length: int) -> types.Range | None:
         """The current client range of a 1-based place of the analysed text, or None."""
         found = CommonLangServer.client_range(self.old_lines, self.codec, line, col, length)
         if self.log is None:
@@ -406,7 +417,7 @@ class View:
             return None
         return types.Range(start=types.Position(*start), end=types.Position(*end))
 
-    def still_there(self, occ) -> bool:
+    def still_there(self, occ: Occurrence) -> bool:
         """Whether the current text still has the occurrence's name at its place."""
         where = self.range(occ.line, occ.col, occ.length)
         if where is None or where.start.line != where.end.line \
@@ -427,7 +438,7 @@ def _unique_diagnostics(diagnostics):
     return out
 
 
-def create_server(config_paths=()) -> CommonLangServer:
+def create_server(config_paths: Iterable[str] = ()) -> CommonLangServer:
     """A server with every feature registered (started by `serve`, or by tests):
     the document's life cycle here, the requests in lsp_requests.py."""
     from commonlang.editor import lsp_requests  # it builds on this module's classes
@@ -472,7 +483,7 @@ def create_server(config_paths=()) -> CommonLangServer:
     return server
 
 
-def serve(config_paths=()) -> None:
+def serve(config_paths: Iterable[str] = ()) -> None:
     """Run the server on stdin/stdout until the client says exit."""
     import sys
 

@@ -8,14 +8,23 @@ from __future__ import annotations
 import functools
 import logging
 import traceback
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, TypeVar
 
 from lsprotocol import types
+
+if TYPE_CHECKING:
+    from pygls.workspace import PositionCodec
 
 # the server's logger: a handler's failure is logged as the server's
 log = logging.getLogger("commonlang.editor.language_server")
 
 
-def guarded(default):
+# a request handler of lsp_requests.py
+_Handler = TypeVar("_Handler", bound=Callable[..., object])
+
+
+def guarded(default: object) -> Callable[[_Handler], _Handler]:
     """Catch everything a request handler raises: log it, answer `default`."""
     def wrap(handler):
         @functools.wraps(handler)
@@ -29,13 +38,14 @@ def guarded(default):
     return wrap
 
 
-def short_traceback(exc, frames=8) -> str:
+def short_traceback(exc: BaseException, frames: int = 8) -> str:
     """The last few frames only: a RecursionError's full traceback is thousands of
     lines, and stderr is a pipe the client may read slowly."""
     return "".join(traceback.format_exception(exc, limit=-frames)).rstrip()
 
 
-def client_range(lines, codec, line, col, length):
+def client_range(lines: Sequence[str], codec: PositionCodec, line: int, col: int,
+                 length: int) -> types.Range:
     """LSP range of a 1-based (line, col, length) in characters of `lines`."""
     if line <= 0 or line > max(len(lines), 1):
         first = lines[0] if lines else ""
@@ -50,7 +60,7 @@ def client_range(lines, codec, line, col, length):
         end=codec.position_to_client_units(lines, types.Position(*end)))
 
 
-def read_lines(path):
+def read_lines(path: str) -> list[str]:
     try:
         with open(path, encoding="utf-8", errors="replace") as handle:
             return handle.read().split("\n")

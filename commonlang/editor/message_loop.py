@@ -24,11 +24,14 @@ import logging
 import os
 import threading
 from collections.abc import Callable
-from typing import IO, Any, Protocol
+from typing import IO, TYPE_CHECKING, Any, Protocol
 
 from pygls.exceptions import JsonRpcException
 
-from commonlang.editor.framing import INVALID_REQUEST, Fault, Framer
+from commonlang.editor.framing import INVALID_REQUEST, Fault, Framer, Message
+
+if TYPE_CHECKING:
+    from pygls.protocol import JsonRPCProtocol
 
 log = logging.getLogger(__name__)
 _CHUNK = 64 * 1024
@@ -81,7 +84,7 @@ def _read(stdin, loop, inbox, arrived) -> None:
         return
 
 
-def handle(server, item) -> None:
+def handle(server: _Served, item: Message | Fault) -> None:
     """Handle one item of the queue: a Message or a Fault of framing.py."""
     if isinstance(item, Fault):
         log.warning("a badly framed message was skipped: %s", item.reason)
@@ -117,7 +120,14 @@ class _Served(Protocol):
     """What the loop needs of its server (a CommonLangServer): a pygls LanguageServer
     that checks documents when it is idle."""
 
+    queued_checks: bool
+
+    @property
+    def protocol(self) -> JsonRPCProtocol: ...
+
     def run_idle_checks(self, idle: Callable[[], bool]) -> None: ...
+
+    def shutdown(self) -> None: ...
 
 
 async def _run(server: _Served, stdin: IO[bytes]) -> None:
@@ -150,7 +160,7 @@ async def _run(server: _Served, stdin: IO[bytes]) -> None:
             server.run_idle_checks(idle)
 
 
-def serve_stdio(server, stdin, stdout) -> None:
+def serve_stdio(server: _Served, stdin: IO[bytes], stdout: IO[bytes]) -> None:
     """Run `server` (a pygls LanguageServer with run_idle_checks) on stdin/stdout
     until the client says exit or closes stdin."""
     server.protocol.set_writer(_Writer(stdout))

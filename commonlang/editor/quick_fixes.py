@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import Diagnostic
 from commonlang.editor import robot_library
@@ -22,6 +23,9 @@ from commonlang.editor.structure import _closing
 from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 from commonlang.middle.lower import DEFAULT_TEXT
+
+if TYPE_CHECKING:
+    pass
 
 UNKNOWN_METAMETHOD, MISSING_RETURN = "E0202", "E0314"
 

@@ -11,13 +11,18 @@ diagnostics when a script targets it.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.frontend import lexicon
 from commonlang.robots.catalog import read_catalog
 from commonlang.robots.files import SearchPath, search_path
 from commonlang.robots.model import MetamethodImpl
+
+if TYPE_CHECKING:
+    from commonlang.editor.analysis import Analysis
 
 
 @dataclass(frozen=True)
@@ -35,7 +40,7 @@ def _search(analysis):
     return search_path(analysis.path if analysis is not None else None)
 
 
-def offers(analysis) -> dict:
+def offers(analysis: Analysis | None) -> dict[str, list[Offer]]:
     """{metamethod name: [Offer]}: targeted kinds first, then the search path's."""
     found: dict[str, list[Offer]] = {}
     seen: set[str] = set()
@@ -58,7 +63,7 @@ def offers(analysis) -> dict:
     return found
 
 
-def signatures(offered) -> dict:
+def signatures(offered: Iterable[Offer]) -> dict[str, list[Offer]]:
     """{named signature: [Offer]} of one metamethod's offers, in first-seen order:
     kinds that agree on a signature are one choice."""
     grouped: dict[str, list[Offer]] = {}
@@ -67,7 +72,7 @@ def signatures(offered) -> dict:
     return grouped
 
 
-def documentation(offered) -> str:
+def documentation(offered: Iterable[Offer]) -> str:
     """Markdown: each kind's <doc> of a metamethod, with where the kind comes from."""
     return "\n\n".join(f"**{o.kind}** ({o.source}): {o.impl.doc or '(no doc)'}"
                        for o in offered)
@@ -85,7 +90,7 @@ def _before(lines, line, col):
     return lexicon.without_noise(text)
 
 
-def in_collection(lines, line, col) -> bool:
+def in_collection(lines: Sequence[str], line: int, col: int) -> bool:
     """True when (line, col) is inside `metamethodscollection { ... }`."""
     text = _before(lines, line, col)
     collections = list(_COLLECTION.finditer(text))
@@ -93,12 +98,12 @@ def in_collection(lines, line, col) -> bool:
     return opened is not None and "}" not in text[opened.end():]
 
 
-def declared_names(lines) -> set:
+def declared_names(lines: Iterable[str]) -> set[str]:
     """The metamethod names the text declares already."""
     return set(_DECLARED.findall(lexicon.without_noise("\n".join(lines))))
 
 
-def declaration_start(lines, line, col) -> int:
+def declaration_start(lines: Sequence[str], line: int, col: int) -> int:
     """The column where the declaration being typed at (line, col) starts: after the
     last `;` or `{` on the line before the cursor, past blanks."""
     text = lines[line - 1][:col - 1] if 0 < line <= len(lines) else ""

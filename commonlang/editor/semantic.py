@@ -8,7 +8,12 @@ configurations. Standard LSP token types are used, so every theme colours them.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from commonlang.editor.document_index import DocumentIndex
 
 TOKEN_TYPES = ("class", "type", "enumMember", "function", "method", "variable", "parameter")
 MODIFIERS = ("declaration", "defaultLibrary", "readonly")
@@ -26,7 +31,7 @@ class Token:
     modifiers: int          # bit set over MODIFIERS
 
 
-def tokens(index) -> list:
+def tokens(index: DocumentIndex) -> list[Token]:
     """One token per name occurrence of the index, in text order."""
     out = []
     for occ in sorted(index.occurrences, key=lambda o: (o.line, o.col)):
@@ -46,7 +51,7 @@ def tokens(index) -> list:
     return out
 
 
-def encode(places) -> list:
+def encode(places: Iterable[tuple[int, int, int, int, int]]) -> list[int]:
     """LSP's relative encoding of (line, start, length, type, modifiers) tuples
     (0-based, client units), which must be in text order."""
     data, last_line, last_start = [], 0, 0

@@ -15,9 +15,13 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
+
+if TYPE_CHECKING:
+    from commonlang.frontend.source import SourceFile
 
 # comments and strings are skipped (closed or not: the text may be half typed);
 # braces and ';' are what counts
@@ -57,7 +61,7 @@ def _closing(text, offset):
     return max(len(text) - 1, 0)
 
 
-def outline(program, source) -> list:
+def outline(program: s.Program, source: SourceFile) -> list[Symbol]:
     """The symbols of a parsed program, nested as LSP wants them."""
     text = source.text
 
@@ -101,7 +105,7 @@ class Fold:
     comment: bool = False
 
 
-def folding_ranges(text) -> list:
+def folding_ranges(text: str) -> list[Fold]:
     """A fold for every block and block comment that spans lines (the closing
     brace's line stays visible, as editors show folded C-like code)."""
     out, opened = [], []

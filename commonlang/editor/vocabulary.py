@@ -20,9 +20,13 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from functools import cache
+from typing import TYPE_CHECKING
 
 from commonlang.frontend import expressions, lexicon
 from commonlang.frontend.lexicon import ASSIGNMENT_OPERATORS, INCREMENT_OPERATORS
+
+if TYPE_CHECKING:
+    from textx.metamodel import TextXMetaModel
 
 # Rules of grammar/commonlang.tx whose string matches are types, not keywords.
 TYPE_RULES = ("ReturnType", "VariableType")
@@ -72,7 +76,7 @@ def _terminals(expression, rule, seen, out) -> None:
         _terminals(child, rule, seen, out)
 
 
-def grammar_terminals(metamodel=None):
+def grammar_terminals(metamodel: TextXMetaModel | None = None) -> list[tuple[str, str, bool]]:
     """Every terminal of the CommonLang grammar as (rule name, text, is_regex).
 
     A keyword shows up as a regular expression whose text is the word itself: the
@@ -82,7 +86,7 @@ def grammar_terminals(metamodel=None):
         from commonlang.frontend.parser import metamodel as build
 
         metamodel = build()
-    out = []
+    out: list[tuple[str, str, bool]] = []
     _terminals(metamodel.rootcls._tx_peg_rule, "", set(), out)
     return out
 

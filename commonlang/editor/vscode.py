@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Mapping
 from typing import Any
 
 from commonlang import __version__
@@ -220,7 +221,7 @@ def _choice(options):
     return ",".join(escape(o) for o in options)
 
 
-def snippets(shipped_only=False) -> dict:
+def snippets(shipped_only: bool = False) -> dict[str, dict[str, Any]]:
     """snippets/commonlang.json: a script, the collection, loop/setup, control flow."""
     pairs = [f"{kind}, {config}" for kind, config in _installed_pairs(shipped_only)] or \
         ["Kind, Config"]
@@ -284,7 +285,7 @@ _COMMAND_RUNS = [
 ]
 
 
-def readme(snippet_table) -> str:
+def readme(snippet_table: Mapping[str, Mapping[str, Any]]) -> str:
     """README.md of the extension (what it does, what it needs, its settings)."""
     rows = "\n".join(f"| `{s['prefix']}` | {s['description']} |"
                      for s in snippet_table.values())
@@ -368,7 +369,7 @@ SOFTWARE.
 """
 
 
-def extension_files(shipped_only=False) -> dict:
+def extension_files(shipped_only: bool = False) -> dict[str, str]:
     """Every file of the extension folder: {relative path: text}; its snippets offer
     the installed robots, or with `shipped_only` colc's own (the copy kept in the
     repository, which must not depend on what else is installed)."""

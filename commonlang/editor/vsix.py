@@ -31,7 +31,7 @@ def shipped_vsix() -> Path:
     return VSIX_PATH
 
 
-def install_command(code=None) -> list:
+def install_command(code: str | None = None) -> list[str]:
     """The command that installs the shipped package into VS Code: `code` (a name on
     PATH or a path), else the first of CODE_COMMANDS on PATH."""
     vsix = shipped_vsix()
