@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
+from typing import Any
 
 from commonlang.diagnostics import Diagnostic, Severity
 from commonlang.frontend import lexicon
@@ -71,7 +72,8 @@ def _notes(ch: str) -> tuple:
 def unexpected_characters(source: SourceFile) -> list:
     """An error for each run of one character, outside comments and strings, that
     starts no token; [] when there is none."""
-    out, run = [], None
+    out = []
+    run: list[Any] | None = None        # [character, offset, count] of a run
     for kind, text, offset in lexicon.scan(source.text):
         if kind == "other" and run is not None and text == run[0] and offset == run[1] + run[2]:
             run[2] += 1

@@ -19,10 +19,15 @@ symbols up by identity.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import Diagnostic
 from commonlang.frontend import syntax as s
+
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
 
 
 @dataclass
@@ -37,7 +42,7 @@ class _Checked:
     calls: list[s.Call]
 
 
-def environment(program, script) -> tuple:
+def environment(program: s.Program, script: s.Script) -> tuple[object, ...]:
     """What a method of `script` may depend on besides its own text."""
     return (script.name,
             tuple((v.name, v.type) for v in script.globals),
@@ -85,7 +90,7 @@ class CheckMemo:
         """Keep only what this version has: memory stays that of one document."""
         self._methods, self._symbols = self._next_methods, self._next_symbols
 
-    def environment(self, program, script) -> tuple:
+    def environment(self, program: s.Program, script: s.Script) -> tuple[object, ...]:
         """`environment(program, script)`, as the very object of last time when it
         is equal (so 500 methods compare it by identity, not element by element)."""
         env = environment(program, script)
@@ -95,7 +100,8 @@ class CheckMemo:
         self._environments[script.name] = env
         return env
 
-    def global_symbol(self, script, var, make):
+    def global_symbol(self, script: s.Script, var: s.GlobalVar, make: Callable[[], s.Symbol]
+                      ) -> s.Symbol:
         """The Symbol of a global: last version's when it has the same name and type."""
         key = (script.name, var.name, var.type)
         symbol = self._symbols.get(key)
@@ -106,7 +112,8 @@ class CheckMemo:
         self._next_symbols[key] = symbol
         return symbol
 
-    def replay(self, method, env, reporter, resolve) -> bool:
+    def replay(self, method: s.Method, env: tuple[object, ...], reporter: Reporter,
+               resolve: Callable[[str], s.Method | s.MetamethodDecl | None]) -> bool:
         """Report what checking `method` gave last time and relink its calls (with
         `resolve(name)`: the callee now); False when it must be checked again."""
         entry = self._methods.get(id(method))
@@ -125,7 +132,8 @@ class CheckMemo:
         self.reused += 1
         return True
 
-    def record(self, method, env, diagnostics) -> None:
+    def record(self, method: s.Method, env: tuple[object, ...],
+               diagnostics: Iterable[Diagnostic]) -> None:
         """What checking `method` just gave."""
         self._next_methods[id(method)] = _Checked(method, env, method.line, list(diagnostics),
                                                   _calls(method))

@@ -10,13 +10,18 @@ here too, given the robots the target pairs resolved to.
 from __future__ import annotations
 
 import difflib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from commonlang.frontend import syntax as s
 from commonlang.frontend.constant_eval import ConstantError, NotConstant, evaluate
 from commonlang.frontend.expressions import ARITHMETIC, EQUALITY, LOGICAL, RELATIONAL
 from commonlang.frontend.syntax import BOOLEAN, INT, STRING, VOID, Symbol
+
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.frontend.check_memo import CheckMemo
 
 # docs/language.md, Limits: what every target can compile. Python, the EV3's language,
 # is the narrow one: "too many statically nested blocks" past 20 loops, and a
@@ -46,7 +51,7 @@ class CheckedProgram:
     metamethods: dict[str, s.MetamethodDecl]
 
 
-def article(type_name):
+def article(type_name: str) -> str:
     """'an int', 'a string': the type with its indefinite article."""
     return ("an " if type_name[0] in "aeiou" else "a ") + type_name
 
@@ -103,8 +108,9 @@ class Checker:
         # id(expression) -> (operator levels it lowers to, levels of brackets among them)
         self.depths: dict[int, tuple[int, int]] = {}
 
-    def error(self, node_or_pos, code, message, length=None, notes=(), col=None, line=None,
-              fields=None) -> None:
+    def error(self, node_or_pos: s.Node | s.Symbol, code: str, message: str,
+              length: int | None = None, notes: Sequence[str] = (), col: int | None = None,
+              line: int | None = None, fields: Mapping[str, object] | None = None) -> None:
         """Report `message` (of diagnostic code `code`, with `fields`) at the node."""
         line = line or node_or_pos.line
         col = col or node_or_pos.col
@@ -619,7 +625,8 @@ class Checker:
         return return_type
 
 
-def check(program: s.Program, reporter, memo=None) -> CheckedProgram:
+def check(program: s.Program, reporter: Reporter, memo: CheckMemo | None = None
+          ) -> CheckedProgram:
     """Run every check (docs/language.md#diagnostics) that needs only the .commonlang
     file. `memo` (check_memo.CheckMemo) reuses what the methods unchanged since the
     last check of the same document gave."""

@@ -44,7 +44,11 @@ def _int_result(value, node):
     return value
 
 
-def evaluate(expr):
+# the value of a constant expression: an int, a boolean or a string
+Constant = int | bool | str
+
+
+def evaluate(expr: s.Expr) -> Constant:
     """The value of a constant expression, or raise NotConstant / ConstantError.
 
     Each node remembers its answer: the checker asks at every node of a chain like
@@ -140,7 +144,7 @@ def _binary(op, left, right, node):
     raise NotConstant()
 
 
-def try_evaluate(expr):
+def try_evaluate(expr: s.Expr) -> Constant | None:
     """The constant value of expr, or None when it is not constant (or erroneous)."""
     try:
         return evaluate(expr)

@@ -5,6 +5,9 @@ operand/operator lists the grammar produces, and the editor grammar reads the
 operator spellings from here.
 """
 
+from collections.abc import Callable, Sequence
+from typing import TypeVar
+
 # loosest (1) to tightest; every binary operator is left-associative
 BINARY_PRECEDENCE = {
     "||": 1, "!||": 1,
@@ -28,14 +31,21 @@ NEGATED = {"!&&": "&&", "!||": "||"}
 INT32_MIN, INT32_MAX = -(2 ** 31), 2 ** 31 - 1
 
 
-def fold_precedence(operands, operators, make_binary):
+# an operand (a syntax node, or textX's) and the token an operator came from
+_Operand = TypeVar("_Operand")
+_Token = TypeVar("_Token")
+
+
+def fold_precedence(operands: Sequence[_Operand], operators: Sequence[tuple[str, _Token]],
+                    make_binary: Callable[[str, _Token, _Operand, _Operand], _Operand]
+                    ) -> _Operand:
     """Turn `a op b op c ...` into a left-associative tree by precedence.
 
     `operators` are (symbol, token) pairs; `make_binary(symbol, token, left, right)`
     builds a node. Shunting-yard: linear in the length of the chain.
     """
     values = [operands[0]]
-    pending = []
+    pending: list[tuple[str, _Token]] = []
 
     def reduce() -> None:
         symbol, token = pending.pop()

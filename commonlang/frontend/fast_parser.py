@@ -16,6 +16,9 @@ there is one definition of what a literal means.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Container
+from typing import TypeVar
+
 from commonlang.frontend import lexicon
 from commonlang.frontend import syntax as s
 from commonlang.frontend.expressions import BINARY_PRECEDENCE, fold_precedence
@@ -39,11 +42,11 @@ class Token:
 
     __slots__ = ("_tx_position", "kind", "text")
 
-    def __init__(self, kind, text, offset) -> None:
+    def __init__(self, kind: str, text: str, offset: int) -> None:
         self.kind, self.text, self._tx_position = kind, text, offset
 
 
-def tokens(text: str) -> list:
+def tokens(text: str) -> list[Token]:
     """The tokens of a text (lexicon.SCANNER's, whitespace and comments left out)
     and an 'end' token; NotAccepted at the first text that is no token."""
     out: list[Token] = []
@@ -63,6 +66,13 @@ def tokens(text: str) -> list:
     return out
 
 
+# what one element of a comma list is (listed's `item`)
+_Item = TypeVar("_Item")
+# a comma list with an element left out: whether it starts with an element, (offset
+# of each comma, whether an element follows it), (start, end) offsets of each element
+Irregular = tuple[bool, list[tuple[int, bool]], list[tuple[int, int]]]
+
+
 class FastParser:
     """Recursive descent over the tokens of one file, mirroring the grammar's rules."""
 
@@ -74,7 +84,7 @@ class FastParser:
 
     # ----- tokens -------------------------------------------------------------------
 
-    def peek(self, ahead=0) -> Token:
+    def peek(self, ahead: int = 0) -> Token:
         return self.toks[min(self.i + ahead, len(self.toks) - 1)]
 
     def next(self) -> Token:
@@ -82,11 +92,11 @@ class FastParser:
         self.i += 1
         return token
 
-    def at(self, text) -> bool:
+    def at(self, text: str) -> bool:
         token = self.toks[self.i]
         return token.text == text and token.kind in ("symbol", "keyword")
 
-    def expect(self, text) -> Token:
+    def expect(self, text: str) -> Token:
         if not self.at(text):
             raise NotAccepted(self.peek()._tx_position)
         return self.next()
@@ -98,20 +108,20 @@ class FastParser:
         self.i += 1
         return token
 
-    def type_word(self, allowed) -> Token:
+    def type_word(self, allowed: Container[str]) -> Token:
         token = self.toks[self.i]
         if token.kind != "keyword" or token.text not in allowed:
             raise NotAccepted(token._tx_position)
         self.i += 1
         return token
 
-    def pos(self, token):
+    def pos(self, token: Token) -> tuple[int, int]:
         return self.source.position(token._tx_position)
 
-    def col(self, token):
+    def col(self, token: Token) -> int:
         return self.source.position(token._tx_position)[1]
 
-    def listed(self, item):
+    def listed(self, item: Callable[[], _Item]) -> tuple[list[_Item], Irregular | None]:
         """`item? (',' item?)*` and the closing ')' (grammar: ParameterList,
         ArgumentList) -> (items, None) when no element is left out, else (items,
         (whether the list starts with an item, [(offset of a comma, whether an item
@@ -139,7 +149,7 @@ class FastParser:
         self.expect(")")
         return items, None if regular else (first, commas, spans)
 
-    def params(self, declared, name):
+    def params(self, declared: str, name: str) -> list[s.Param]:
         """A parameter list after its '(', warned about as parser.py does."""
         params, irregular = self.listed(self.param)
         if irregular:
@@ -149,7 +159,7 @@ class FastParser:
                 builder.declaration_reading(declared, name, params)))
         return params
 
-    def arguments(self, name):
+    def arguments(self, name: str) -> list[s.Expr]:
         """An argument list after its '(', warned about as parser.py does."""
         args, irregular = self.listed(self.expression)
         if irregular:
@@ -198,7 +208,7 @@ class FastParser:
         return s.Script(line, col, name.text, targets, globals_, methods, self.col(name),
                         worlds)
 
-    def at_word(self, word) -> bool:
+    def at_word(self, word: str) -> bool:
         """The next token is `word` read as a name: the words of goals and tasks
         (world, achieve, observe) are no keywords, only where they start a form."""
         token = self.toks[self.i]
@@ -254,7 +264,7 @@ class FastParser:
         return s.Fact(line, col, name.text, [a.text for a in args], [self.col(a) for a in args])
 
     # grammar: AchieveStatement, ObserveStatement (after SimpleStatement did not match)
-    def goal_statement(self):
+    def goal_statement(self) -> s.Achieve | s.Observe:
         start = self.next()
         line, col = self.pos(start)
         if start.text == "achieve":
@@ -282,7 +292,7 @@ class FastParser:
         return s.TargetPair(line, col, kind.text, config.text, self.col(kind),
                             self.col(config))
 
-    def member(self, globals_, methods):
+    def member(self, globals_: list[s.GlobalVar], methods: list[s.Method]) -> None:
         start = self.type_word(RETURN_TYPES)
         name = self.name()
         line, col = self.pos(start)
@@ -329,7 +339,7 @@ class FastParser:
         end_line, end_col = self.pos(end)
         return s.Block(line, col, statements, end_line, end_col)
 
-    def statement(self):
+    def statement(self) -> s.Node:
         token = self.peek()
         if token.kind == "keyword":
             word = token.text
@@ -358,7 +368,7 @@ class FastParser:
         self.expect(";")
         return simple
 
-    def simple_statement(self):
+    def simple_statement(self) -> s.VarDecl | s.Increment | s.Assign | s.CallStmt:
         token = self.peek()
         line, col = self.pos(token)
         if token.kind == "keyword":
@@ -394,7 +404,7 @@ class FastParser:
         line, col = self.pos(start)
         return s.If(line, col, condition, then, otherwise)
 
-    def else_branch(self):
+    def else_branch(self) -> s.If | s.Block:
         """`else` and any one statement; one that is neither an `if` nor a block is
         read as that statement in braces (as parser.py does, docs/language.md#statements).
         As in the first implementation's grammar, a simple statement or a `return` with
@@ -407,7 +417,7 @@ class FastParser:
         end_line, end_col = self.source.position(last._tx_position + len(last.text) - 1)
         return s.Block(statement.line, statement.col, [statement], end_line, end_col)
 
-    def else_statement(self):
+    def else_statement(self) -> tuple[s.Node, Token]:
         """The statement after `else` and its last token (a ';' is not part of a simple
         statement), with the ';' optional where the grammar's ElseStatement has it so."""
         token = self.peek()
@@ -457,7 +467,7 @@ class FastParser:
 
     # ----- expressions ----------------------------------------------------------------
 
-    def expression(self):
+    def expression(self) -> s.Expr:
         operands = [self.unary()]
         operators = []
         while True:
@@ -471,7 +481,7 @@ class FastParser:
             return operands[0]
         return fold_precedence(operands, operators, self.builder._binary)
 
-    def unary(self):
+    def unary(self) -> s.Expr:
         token = self.toks[self.i]
         if token.kind == "symbol":
             if token.text == "--":
@@ -530,7 +540,7 @@ class FastParser:
                 return facts
             facts.append(fact)
 
-    def maybe_fact(self):
+    def maybe_fact(self) -> s.Fact | None:
         """A Fact at the next token, or None (nothing consumed)."""
         def symbol(ahead, text):
             token = self.peek(ahead)

@@ -284,7 +284,7 @@ def _parsed(path, text):
         raise FormatError("the text does not parse", exc.diagnostics) from None
 
 
-def format_text(text, path="<text>", indent="    ") -> str:
+def format_text(text: str, path: str = "<text>", indent: str = "    ") -> str:
     """The formatted text; FormatError when it does not parse."""
     text = text.removeprefix("\ufeff").replace("\r\n", "\n")
     before = _parsed(path, text)

@@ -16,6 +16,7 @@ tests/test_lexicon.py checks what was read against the metamodel.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from functools import cache
 
 from commonlang.frontend import expressions
@@ -242,7 +243,7 @@ def without_noise(text: str) -> str:
     return _NOISE_PATTERN.sub(_blank, text)
 
 
-def scan(text: str):
+def scan(text: str) -> Iterator[tuple[str, str, int]]:
     """Every token of a text as (kind, text, offset), whitespace and comments
     included, so that the pieces put together are the text."""
     # (Pattern.scanner is CPython's own, undocumented, and so not in typeshed)

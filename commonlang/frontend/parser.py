@@ -10,6 +10,7 @@ from __future__ import annotations
 import gc
 import re
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError, Diagnostic, Reporter, Severity, as_fields
 from commonlang.frontend import lexicon
@@ -19,10 +20,13 @@ from commonlang.frontend.expressions import INT32_MAX, NEGATED, fold_precedence
 from commonlang.frontend.source import SourceFile
 from commonlang.resources import data_dir
 
+if TYPE_CHECKING:
+    from textx.metamodel import TextXMetaModel
+
 _metamodel = None
 
 
-def metamodel():
+def metamodel() -> TextXMetaModel:
     """The textX metamodel of CommonLang (built on first use)."""
     global _metamodel
     if _metamodel is None:
