@@ -11,9 +11,17 @@ Every problem is an error at its line of the robot file.
 from __future__ import annotations
 
 import re
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import Diagnostic, Severity
 from commonlang.robots.model import ActionDecl, FactUse, RobotFileError
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from lxml.etree import _Element
+
+    from commonlang.robots.model import MetamethodImpl, RobotKind
 
 _ATOM = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*\((.*)\)\s*\Z", re.S)
 
@@ -38,7 +46,7 @@ def _milliseconds(text) -> int:
     return int(found.group(1)) * _UNIT_MS[found.group(2)]
 
 
-def read_action(element, impl, path) -> ActionDecl:
+def read_action(element: _Element, impl: MetamethodImpl, path: Path) -> ActionDecl:
     """The <action> of a <metamethod> element."""
     action = element.find("action")
     uses: dict[str, list[tuple[FactUse, int]]] = {"pre": [], "add": [], "del": []}
@@ -63,7 +71,7 @@ def read_action(element, impl, path) -> ActionDecl:
     return decl
 
 
-def check_actions(kind):
+def check_actions(kind: RobotKind) -> None:
     """Every action's facts are declared, over object parameters of the right types;
     only a boolean metamethod can fail. Raises RobotFileError with every problem."""
     problems = []

@@ -15,9 +15,10 @@ metamethods it calls each robot implements, with which signature.
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Generic, TypeVar
+from typing import TYPE_CHECKING, Generic, TypeVar
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.frontend import syntax as s
@@ -25,6 +26,9 @@ from commonlang.robots.files import AmbiguousRobotName, read_robot_file
 from commonlang.robots.libraries import RobotLibrary, definitions
 from commonlang.robots.lookup import calls_in
 from commonlang.robots.model import MetamethodImpl, RobotConfiguration, RobotKind
+
+if TYPE_CHECKING:
+    from commonlang.robots.files import SearchPath
 
 _ROBOT_TAGS = ("robot-kind", "robot-configuration")
 
@@ -65,7 +69,7 @@ class Catalog:
         return dict(sorted(found.items()))
 
     @property
-    def errors(self):
+    def errors(self) -> list[Diagnostic]:
         return [d for d in self.diagnostics if d.severity is Severity.ERROR]
 
 
@@ -96,7 +100,7 @@ def _root_tag(path: Path):
     return None
 
 
-def read_catalog(search) -> Catalog:
+def read_catalog(search: SearchPath) -> Catalog:
     """Read every robot file of a robot_files.SearchPath into a Catalog; problems
     become its diagnostics (never raised)."""
     catalog = Catalog(libraries=tuple(search.libraries))
@@ -183,7 +187,7 @@ class Capability:
         return self.runs and not self.lacks
 
 
-def called_metamethods(program) -> list:
+def called_metamethods(program: s.Program) -> list[str]:
     """The names of the declared metamethods a program's scripts call, in
     declaration order."""
     called = {call.name for script in program.scripts for method in script.methods
@@ -191,7 +195,8 @@ def called_metamethods(program) -> list:
     return [m.name for m in program.metamethods if m.name in called]
 
 
-def script_capabilities(program, catalog, known_targets) -> list:
+def script_capabilities(program: s.Program, catalog: Catalog, known_targets: Collection[str]
+                        ) -> list[Capability]:
     """[Capability] of a checked program for every configuration of the catalog, in
     name order."""
     declared: dict[str, s.MetamethodDecl] = {}

@@ -20,11 +20,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from jinja2 import Environment, FileSystemLoader, StrictUndefined
 
 from commonlang import __version__
 from commonlang.robots.model import Constant
+
+if TYPE_CHECKING:
+    from commonlang.robots.catalog import Catalog
+    from commonlang.robots.model import RobotConfiguration
 
 TEMPLATES = Path(__file__).resolve().parent / "doc_templates"
 
@@ -40,18 +45,18 @@ def environment() -> Environment:
     return env
 
 
-def constant_text(constant) -> str:
+def constant_text(constant: Constant) -> str:
     """An assign's value as its robot file writes it (`true`, not Python's `True`)."""
     if constant.type == "boolean":
         return "true" if constant.value else "false"
     return str(constant.value)
 
 
-def kind_page(name) -> str:
+def kind_page(name: str) -> str:
     return f"kind-{name}.html"
 
 
-def configuration_page(name) -> str:
+def configuration_page(name: str) -> str:
     return f"configuration-{name}.html"
 
 
@@ -63,7 +68,7 @@ class AssignGroup:
 
 # An assign's role is read from its name, the convention every shipped robot keeps
 # (LEFT_WHISKER_PIN, TOUCH_PORT); everything else is calibration and settings.
-def assign_groups(config) -> list:
+def assign_groups(config: RobotConfiguration) -> list[AssignGroup]:
     """A configuration's assigns as pins, ports, and calibration and settings."""
     pins = [c for c in config.constants if c.name.endswith("_PIN") or c.name.endswith("_PINS")]
     ports = [c for c in config.constants if c.name.endswith("_PORT") and c not in pins]
@@ -73,7 +78,7 @@ def assign_groups(config) -> list:
     return [group for group in groups if group.constants]
 
 
-def search_index(catalog) -> list:
+def search_index(catalog: Catalog) -> list[dict[str, str]]:
     """What the search box finds: every kind, configuration, metamethod, parameter
     and assign, with the page (and anchor) it is on."""
     entries = []
@@ -91,8 +96,8 @@ def search_index(catalog) -> list:
         for setting in kind.settings:
             entries.append({"title": setting.name, "what": f"setting of {kind.name}",
                             "text": setting.doc, "url": f"{page}#setting-{setting.name}"})
-    for entry in catalog.configurations.values():
-        config = entry.robot
+    for config_entry in catalog.configurations.values():
+        config = config_entry.robot
         page = configuration_page(config.name)
         entries.append({"title": config.name, "what": f"robot configuration of {config.kind}",
                         "text": config.doc, "url": page})
@@ -103,7 +108,7 @@ def search_index(catalog) -> list:
     return entries
 
 
-def implementation_table(catalog):
+def implementation_table(catalog: Catalog) -> tuple[list[str], list[dict[str, object]]]:
     """(kind names, rows): one row per metamethod name, a cell per kind: the
     implementation or None; `varies` when the kinds disagree on its signature."""
     kinds = list(catalog.kinds)
@@ -128,7 +133,7 @@ def reads_environment(target_name: str) -> bool:
         return False
 
 
-def site(catalog) -> dict:
+def site(catalog: Catalog) -> dict[str, str]:
     """{relative path: HTML text} of the whole reference."""
     env = environment()
     common = {"catalog": catalog, "search_index": search_index(catalog)}
@@ -145,9 +150,9 @@ def site(catalog) -> dict:
             configurations=catalog.configurations_of(entry.name),
             reads_environment=reads_environment(entry.robot.target))
     config_template = env.get_template("configuration.html.jinja")
-    for entry in catalog.configurations.values():
-        pages[configuration_page(entry.name)] = config_template.render(
-            **common, title=f"Robot configuration {entry.name}", entry=entry,
-            config=entry.robot, groups=assign_groups(entry.robot),
-            kind_found=entry.robot.kind in catalog.kinds)
+    for config_entry in catalog.configurations.values():
+        pages[configuration_page(config_entry.name)] = config_template.render(
+            **common, title=f"Robot configuration {config_entry.name}", entry=config_entry,
+            config=config_entry.robot, groups=assign_groups(config_entry.robot),
+            kind_found=config_entry.robot.kind in catalog.kinds)
     return pages

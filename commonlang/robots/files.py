@@ -17,10 +17,10 @@ from __future__ import annotations
 import hashlib
 import os
 import textwrap
-from collections.abc import Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from commonlang.diagnostics import Diagnostic, Severity
 from commonlang.resources import data_dir
@@ -40,6 +40,9 @@ from commonlang.robots.model import (
     Setting,
 )
 
+if TYPE_CHECKING:
+    from lxml.etree import _Element
+
 
 class AmbiguousRobotName(Exception):
     """A robot file name that two or more installed robot libraries define."""
@@ -54,7 +57,7 @@ class AmbiguousRobotName(Exception):
                       "first)"]
         super().__init__(self.describe())
 
-    def describe(self, what="robot kind or configuration") -> str:
+    def describe(self, what: str = "robot kind or configuration") -> str:
         both = " and ".join(f"{library.package} of {library.distribution or '?'} ({path})"
                             for library, path in self.candidates)
         return f"{what} '{self.name}' is defined by more than one installed robot " \
@@ -77,7 +80,7 @@ class SearchPath:
             if library.folder not in self.folders:
                 yield library.folder
 
-    def find(self, name):
+    def find(self, name: str) -> Path | None:
         """The file N.xml that defines `name`, or None; raises AmbiguousRobotName
         when it is in no folder and two installed libraries define it."""
         for folder in self.folders:
@@ -112,7 +115,9 @@ def _is_file(path: Path) -> bool:
         return False
 
 
-def search_path(script_path, config_paths=(), environ=None, libraries=None) -> SearchPath:
+def search_path(script_path: str | Path | None, config_paths: Iterable[str | Path] = (),
+                environ: Mapping[str, str] | None = None,
+                libraries: Iterable[RobotLibrary] | None = None) -> SearchPath:
     """The robot file search path of a script, in lookup order. `libraries` defaults
     to the installed robot libraries (robot_libraries.installed_libraries)."""
     environ = os.environ if environ is None else environ
@@ -129,7 +134,7 @@ def search_path(script_path, config_paths=(), environ=None, libraries=None) -> S
     return SearchPath(tuple(unique), tuple(libraries), tuple(problems))
 
 
-def find(name, folders):
+def find(name: str, folders: SearchPath | Iterable[Path]) -> Path | None:
     """The N.xml that defines `name` in a SearchPath (or the first in a list of
     folders), or None."""
     if isinstance(folders, SearchPath):
@@ -169,7 +174,7 @@ def _cache_marker(data: bytes):
     return Path(base) / "colc" / "validated" / digest
 
 
-def load_xml(path: Path):
+def load_xml(path: Path) -> _Element:
     """Parse and validate one robot file; returns the lxml root element."""
     from lxml import etree
 
@@ -300,7 +305,7 @@ def read_kind(path: Path, expected_name: str) -> RobotKind:
     return _kind(_root(path, "robot-kind", "robot kind", expected_name), path, expected_name)
 
 
-def read_robot_file(path: Path):
+def read_robot_file(path: Path) -> RobotKind | RobotConfiguration:
     """Read any robot file (validated), named after its file: a RobotKind or a
     RobotConfiguration, whichever its root element says."""
     root = load_xml(path)
@@ -392,8 +397,10 @@ def _configuration(root, path: Path, expected_name: str) -> RobotConfiguration:
     return config
 
 
-_READERS = {"robot-kind": ("robot kind", _kind),
-            "robot-configuration": ("robot configuration", _configuration)}
+# root element -> (what it is, its reader)
+_READERS: dict[str, tuple[str, Callable[[_Element, Path, str], RobotKind | RobotConfiguration]]] = {
+    "robot-kind": ("robot kind", _kind),
+    "robot-configuration": ("robot configuration", _configuration)}
 
 
 def _constant(element: Any, path: str | Path) -> Constant:

@@ -13,12 +13,17 @@ English text.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Iterable, Mapping
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import Diagnostic, as_fields
 from commonlang.frontend.checker import DECLARE_NOTE
 from commonlang.robots.catalog import Catalog, read_catalog
 from commonlang.robots.files import SearchPath
+
+if TYPE_CHECKING:
+    from commonlang.robots.model import Robot
 
 # the codes this module completes (diagnostic_codes.py): an unknown metamethod, and a
 # robot kind or configuration no file has
@@ -51,7 +56,9 @@ def _catalog(folders, catalog_cache):
     return catalog_cache[0]
 
 
-def with_declaration_hints(diagnostics, robots, folders) -> list:
+def with_declaration_hints(diagnostics: Iterable[Diagnostic],
+                           robots: Mapping[tuple[str, str], Robot],
+                           folders: SearchPath | None) -> list[Diagnostic]:
     """The diagnostics, each unknown metamethod nothing is close to given the
     declaration the robots implement it with, and a robot name no file has given
     the closest name one has. They are recognised by their code and fields."""

@@ -17,6 +17,7 @@ kept and shown where it matters (a name not found, `colc robots`, `colc doc`).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -91,7 +92,7 @@ def refresh() -> None:
     plugins.refresh()
 
 
-def definitions(libraries) -> dict:
+def definitions(libraries: Iterable[RobotLibrary]) -> dict[str, list[tuple[RobotLibrary, Path]]]:
     """{name: [(library, path), ...]}: which libraries define each robot file name."""
     found: dict[str, list[tuple[RobotLibrary, Path]]] = {}
     for library in libraries:

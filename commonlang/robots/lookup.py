@@ -10,7 +10,9 @@ argument whose <param> has a role (an MQTT topic) is one the robot can use.
 
 from __future__ import annotations
 
+from collections.abc import Collection, Iterable, Iterator, Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError
 from commonlang.frontend import syntax as s
@@ -19,11 +21,17 @@ from commonlang.messaging.topics import byte_length, filter_problem, topic_probl
 from commonlang.robots.files import AmbiguousRobotName, find, read_configuration, read_kind
 from commonlang.robots.model import Robot, RobotConfiguration, RobotKind
 
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.robots.files import SearchPath
+
 # a robot file a compile read: ('kind' or 'configuration', the name, the file)
 RobotFileUse = tuple[str, str, Path]
 
 
-def resolve(program, folders, reporter, known_targets, used_files=None):
+def resolve(program: s.Program, folders: SearchPath | Iterable[Path], reporter: Reporter,
+            known_targets: Collection[str], used_files: list[RobotFileUse] | None = None
+            ) -> dict[tuple[str, str], Robot]:
     """Map (kind, config) -> Robot for every target pair that resolves.
 
     `used_files`, when given, is a list that gets (what, name, path) for every robot
@@ -127,7 +135,8 @@ class _Loader:
         return self.cache[name]
 
 
-def check_signatures(program, robots, reporter) -> None:
+def check_signatures(program: s.Program, robots: Mapping[tuple[str, str], Robot],
+                     reporter: Reporter) -> None:
     """A kind implementing a declared metamethod must use the declared signature."""
     declared = {m.name: m for m in program.metamethods}
     seen_kinds = set()
@@ -156,7 +165,8 @@ _ROLE_CHECKS = {
 }
 
 
-def check_parameter_roles(program, robots, reporter) -> None:
+def check_parameter_roles(program: s.Program, robots: Mapping[tuple[str, str], Robot],
+                          reporter: Reporter) -> None:
     """A constant argument of a metamethod whose <param> has a role must suit it on
     every robot its script targets: a valid filter, a topic without wildcards, no
     longer than the robot's max-length. Arguments computed at run time are the
@@ -234,11 +244,11 @@ def _limit(role, robot, report):
     return None
 
 
-def calls_in(node):
+def calls_in(node: s.Node) -> Iterator[s.Call]:
     """Every call in a statement or expression tree, outermost first."""
     # a loop with a stack, not recursive generators: a 2,000-line script has tens
     # of thousands of nodes, and the language server walks them after every edit
-    stack = [node]
+    stack: list[object] = [node]       # nodes, and lists of them
     while stack:
         item = stack.pop()
         if isinstance(item, list):

@@ -13,10 +13,17 @@ is an error at its line of the robot file instead of a program that does not com
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
+
 from commonlang import targets
 
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.robots.model import Robot
 
-def robot_names(robot) -> list:
+
+def robot_names(robot: Robot) -> list[tuple[str, str, str, int, bool]]:
     """(what, name, file, line, top-level) of every name a robot puts into a program;
     `what` names it for a message, e.g. "parameter 'lambda' of metamethod 'Wait'"."""
     kind, config = robot.kind, robot.config
@@ -42,7 +49,7 @@ def robot_names(robot) -> list:
     return names
 
 
-def check_robot_names(robots, reporter) -> None:
+def check_robot_names(robots: Mapping[tuple[str, str], Robot], reporter: Reporter) -> None:
     """Report each robot-file name the target reserves or another top-level name of
     the same robot already takes; each file's problem once, however many pairs use it."""
     reported = set()

@@ -10,14 +10,19 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from commonlang.robots.model import Parameter
 from commonlang.robots.pem_files import PemProblem, read_pem
 
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.robots.model import Robot
+
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
 
 
-def parse_define(text: str):
+def parse_define(text: str) -> tuple[str, str]:
     """'NAME=VALUE' -> (name, value); ValueError with a message when malformed."""
     name, sep, value = text.partition("=")
     if not sep:
@@ -45,7 +50,8 @@ def convert(kind: str, text: str) -> int | bool | str:
     return text
 
 
-def check_defines(defines: dict, robots, reporter, script_file) -> None:
+def check_defines(defines: Mapping[str, str], robots: Mapping[tuple[str, str], Robot],
+                  reporter: Reporter, script_file: str) -> None:
     """Every define must name a parameter of a robot kind in use and fit its type."""
     declared: dict[str, list[Parameter]] = {}
     for robot in robots.values():

@@ -12,8 +12,15 @@ CommonLang robot file) is not checked: its configurations may assign anything.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
-def check_settings(robots, reporter) -> None:
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.robots.model import Robot
+
+
+def check_settings(robots: Mapping[tuple[str, str], Robot], reporter: Reporter) -> None:
     """Report each configuration constant a kind's <setting> does not allow, and each
     setting a configuration leaves out; each (configuration, setting) once."""
     reported = set()

@@ -12,6 +12,10 @@ from __future__ import annotations
 import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from commonlang.robots.model import RobotConfiguration
 
 # words that stay capitals in a part's name
 _ACRONYMS = {"IR", "LED", "RGB", "US", "USB"}
@@ -31,7 +35,7 @@ class Connection:
     assign: str          # the assign that says so: LEFT_WHISKER_PIN
 
     @property
-    def sort_key(self):
+    def sort_key(self) -> tuple[str, int, str]:
         number = re.search(r"\d+", self.terminal)
         return (self.terminal.rstrip("0123456789") if not number else
                 self.terminal[:number.start()], int(number.group()) if number else 0,
@@ -43,7 +47,7 @@ def _part(name: str) -> str:
     return " ".join(w if w in _ACRONYMS else w.lower() for w in words)
 
 
-def connections(config) -> list:
+def connections(config: RobotConfiguration) -> list[Connection]:
     """Every pin and port a robot configuration assigns, by terminal."""
     found = []
     for constant in config.constants:
@@ -56,7 +60,7 @@ def connections(config) -> list:
     return sorted(found, key=lambda c: c.sort_key)
 
 
-def wiring_table(config) -> str:
+def wiring_table(config: RobotConfiguration) -> str:
     """A Markdown table: part, where it connects, the assign that says so."""
     rows = ["| part | connect to | set by |", "|---|---|---|"]
     for c in connections(config):
@@ -64,7 +68,7 @@ def wiring_table(config) -> str:
     return "\n".join(rows) + "\n"
 
 
-def wiring_svg(config, board: str) -> str:
+def wiring_svg(config: RobotConfiguration, board: str) -> str:
     """A picture of the board (`board`: 'Arduino Uno + BOE Shield', 'EV3 brick') with
     a wire from each terminal the configuration uses to the part on it."""
     wires = connections(config)

@@ -10,6 +10,7 @@ files and a report; only the CLI writes, through emit.write_files (all or nothin
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,7 +30,8 @@ class Migration:
     kept: list[Path]        # originals that are kept as NAME.xml.orig
 
 
-def migrate(paths, output_dir, kind_name=None, target=None, pairs=None) -> Migration:
+def migrate(paths: Iterable[str | Path], output_dir: str | Path, kind_name: str | None = None,
+            target: str | None = None, pairs: Mapping[str, str] | None = None) -> Migration:
     """Convert original robot files; raises CompileError with every problem found.
     `pairs` maps a configuration to its kind (the target pairs of scripts)."""
     from commonlang.targets import available

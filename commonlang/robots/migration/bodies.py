@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import ast
 import re
+from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass
 
 INDENT = "    "
@@ -65,7 +66,7 @@ def _width(line):
 
 # ----- C ---------------------------------------------------------------------------
 
-def c_statements(lines) -> tuple:
+def c_statements(lines: Iterable[Line]) -> tuple[list[Line], list[Change]]:
     """C lines with the `;` the original compiler added to each (not after a brace,
     a `;`, a label or a preprocessor line, where it would be wrong or do nothing)."""
     out, changes = [], []
@@ -110,14 +111,15 @@ def c_type(original: str) -> str:
     return _C_TYPES.get(original, original)
 
 
-def c_function(name, returns, params, lines) -> str:
+def c_function(name: str, returns: str, params: Iterable[tuple[str, str]],
+               lines: Iterable[Line]) -> str:
     """A whole C++ function from an original helper method."""
     signature = ", ".join(f"{c_type(t)} {n}" for t, n in params)
     body = "\n".join(INDENT + line.text for line in lines)
     return f"{c_type(returns)} {name}({signature}) {{\n{body}\n}}"
 
 
-def c_prototype(name, returns, params) -> str:
+def c_prototype(name: str, returns: str, params: Iterable[tuple[str, str]]) -> str:
     signature = ", ".join(f"{c_type(t)} {n}" for t, n in params)
     return f"{c_type(returns)} {name}({signature});"
 
@@ -129,7 +131,7 @@ _TOKEN = re.compile(r"&&|\|\||!=|!|\btrue\b|\bfalse\b")
 _PYTHON_SPELLING = {"&&": "and", "||": "or", "true": "True", "false": "False"}
 
 
-def python_statements(lines) -> tuple:
+def python_statements(lines: Iterable[Line]) -> tuple[list[Line], list[Change]]:
     """Python lines as the original compiler turned them out (see the module doc)."""
     out, changes = [], []
     for line in lines:
@@ -190,13 +192,14 @@ def _python_operators(code):
     return "".join(pieces), done
 
 
-def python_function(name, params, lines) -> str:
+def python_function(name: str, params: Iterable[tuple[str, str]], lines: Iterable[Line]
+                    ) -> str:
     """A whole Python function from an original helper method."""
     body = "\n".join(INDENT + line.text for line in lines) or INDENT + "pass"
     return f"def {name}({', '.join(n for _, n in params)}):\n{body}"
 
 
-def python_problem(lines):
+def python_problem(lines: Sequence[Line]) -> tuple[int, str] | None:
     """(line number, message) of the first line Python 3 cannot compile, or None."""
     if not lines:
         return None
@@ -210,7 +213,7 @@ def python_problem(lines):
     return None
 
 
-def native_text(lines) -> str:
+def native_text(lines: Iterable[Line]) -> str:
     return "\n".join(line.text for line in lines)
 
 
@@ -223,7 +226,7 @@ _PYTHON_SIGNS = re.compile(r":\s*$|\b(?:elif|def|import|None|True|False|global|"
                            r"not|and|or|pass)\b", re.MULTILINE)
 
 
-def language_of(bodies) -> str | None:
+def language_of(bodies: Iterable[str]) -> str | None:
     """'cpp' or 'python' when the bodies show only one language's signs, else None
     (no bodies, or signs of both: a configuration of only <assignments> says nothing)."""
     text = _without_strings("\n".join(bodies))
@@ -241,7 +244,8 @@ def declared_python_global(entry_type: str, name: str) -> str | None:
     return None
 
 
-def python_global_statements(lines, names) -> tuple[list, list]:
+def python_global_statements(lines: list[Line], names: Collection[str]
+                             ) -> tuple[list[Line], list[str]]:
     """Lines of a Python body with `global NAME` first for each declared global it
     assigns without saying so (in a function, an assignment alone makes a local:
     the earliest original files assigned their robot's motors that way in setup),

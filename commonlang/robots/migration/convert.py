@@ -11,6 +11,7 @@ what a migration would do before it writes anything.
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -64,7 +65,7 @@ class Report:
     items: list[str] = field(default_factory=list)
     semicolons: int = 0     # C lines ended with `;`, counted rather than listed
 
-    def add(self, text, line=0) -> None:
+    def add(self, text: str, line: int = 0) -> None:
         self.items.append(f"line {line}: {text}" if line else text)
 
 
@@ -97,13 +98,15 @@ class Converter:
     # ----- helpers ----------------------------------------------------------------
 
     # E1005 / W1002: what of an original robot file cannot be carried over as it is
-    def error(self, path, line, message, needle="", notes=(), code="E1005") -> None:
+    def error(self, path: Path, line: int, message: str, needle: str = "",
+              notes: Sequence[str] = (), code: str = "E1005") -> None:
         source = self.sources.get(path)
         col = source.column(line, needle) if source and line else 0
         self.reporter.error(message, str(path), line, col, max(1, len(needle)), notes=notes,
                             code=code)
 
-    def warning(self, path, line, message, needle="", notes=(), code="W1002") -> None:
+    def warning(self, path: Path, line: int, message: str, needle: str = "",
+                notes: Sequence[str] = (), code: str = "W1002") -> None:
         source = self.sources.get(path)
         col = source.column(line, needle) if source and line else 0
         self.reporter.warning(message, str(path), line, col, max(1, len(needle)),

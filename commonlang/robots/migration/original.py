@@ -26,8 +26,12 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import Reporter
+
+if TYPE_CHECKING:
+    from lxml.etree import _Element
 
 PARSERTYPES = ("C", "Python")
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
@@ -98,12 +102,12 @@ class SourceLines:
         return len(text) - len(text.lstrip()) + 1
 
 
-def looks_original(root) -> bool:
+def looks_original(root: _Element) -> bool:
     """Whether a parsed root element is an original CommonLang robot file."""
     return isinstance(root.tag, str) and root.tag in ("robot", "assignments")
 
 
-def read(path: Path, data: bytes, reporter: Reporter):
+def read(path: Path, data: bytes, reporter: Reporter) -> OldKind | OldConfig | None:
     """An OldKind or OldConfig from an input file, or None (errors reported)."""
     from lxml import etree
 

@@ -14,7 +14,12 @@ keep the old value as the parameter's default, so the robot behaves as before.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from commonlang.robots.migration.bodies import Line
 
 _STRING = r'"(?:[^"\\]|\\.)*"|\'(?:[^\'\\]|\\.)*\''
 # `name = "literal"` anywhere on a line (also `const char* name = "..."`, `x.name = ..`)
@@ -93,11 +98,12 @@ def unquote(literal: str) -> str:
     return literal[1:-1]
 
 
-def take_settings(lines, language):
+def take_settings(lines: Iterable[Line], language: str) -> tuple[list[Line], list[Found]]:
     """Replace hard-coded settings in body lines; returns (lines, [Found])."""
     from commonlang.robots.migration.bodies import Line
 
-    out, found = [], []
+    out: list[Line] = []
+    found: list[Found] = []
     for line in lines:
         text = line.text
 
