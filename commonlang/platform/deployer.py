@@ -29,7 +29,9 @@ from commonlang.diagnostics import Diagnostic
 from commonlang.platform.errors import UsageError
 
 if TYPE_CHECKING:
-    from commonlang.driver import Output
+    # the program a deployer and a simulator are handed, named here (explicitly
+    # re-exported) so that a platform's annotations can say it importing only the SDK
+    from commonlang.driver import Output as Output
 
 # what a deployer is told as it works: one line at a time, for the user
 Progress = Callable[[str], None]

@@ -10,9 +10,14 @@ import argparse
 import re
 import sys
 from collections.abc import Sequence
-from typing import Any, TypeAlias
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 from commonlang.platform.errors import UsageError
+
+if TYPE_CHECKING:
+    # what a command's run(args, console) writes through (re-exported for the
+    # platforms' commands, which import only the SDK)
+    from commonlang.console import CommandConsole as CommandConsole
 
 # what a command module's register(sub) is handed: the `colc` parser's table of
 # subcommands, to add its own parser to with sub.add_parser(...)

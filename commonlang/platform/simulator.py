@@ -54,7 +54,9 @@ from commonlang.platform.trace import (
 
 if TYPE_CHECKING:
     from commonlang.driver import Output
-    from commonlang.robots.model import RobotKind
+
+    # (re-exported: what refusal() is asked about, for a platform's annotations)
+    from commonlang.robots.model import RobotKind as RobotKind
 
 # each wheel's speed changes, by side: {side: [(t_ms, mm_per_s)]}
 Speeds = dict[str, list[tuple[float, float]]]

@@ -6,8 +6,14 @@ every `colc` invocation builds the whole argument parser.
 
 from __future__ import annotations
 
+import argparse
+from typing import TYPE_CHECKING
 
-def register(sub) -> None:
+if TYPE_CHECKING:
+    from commonlang.platform.options import CommandConsole, Subcommands
+
+
+def register(sub: Subcommands) -> None:
     """Add the `ports` and `boards` subcommands to argparse subparsers `sub`."""
     ports = sub.add_parser("ports", help="list serial ports and the Arduino boards on them",
                            description="List serial ports with their USB VID:PID and the "
@@ -29,7 +35,7 @@ def _add_arduino_dir(parser) -> None:
         parser.add_argument(*option.flags, **option.settings)
 
 
-def run_ports(args, console) -> int:
+def run_ports(args: argparse.Namespace, console: CommandConsole) -> int:
     """List serial ports; the last line says what `--port auto` would do."""
     from commonlang.platforms.arduino import serial_ports
     from commonlang.platforms.arduino.upload.ports import PERMISSION_HINT, describe, forbidden
@@ -58,7 +64,7 @@ def run_ports(args, console) -> int:
     return 0
 
 
-def run_boards(args, console) -> int:
+def run_boards(args: argparse.Namespace, console: CommandConsole) -> int:
     from commonlang.platforms.arduino import board_names, board_profile
     from commonlang.platforms.arduino.firmware.platform_dir import find_platform
 

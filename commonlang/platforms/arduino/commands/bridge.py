@@ -2,13 +2,18 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
+from typing import TYPE_CHECKING
 
 from commonlang.platform.errors import UsageError
 from commonlang.platform.options import add_baud_option, add_duration_option, add_port_option
 
+if TYPE_CHECKING:
+    from commonlang.platform.options import CommandConsole, Subcommands
 
-def register(sub) -> None:
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("bridge", help="relay MQTT between a board's serial port and a broker",
                        description="Relay between a board's serial line (the @mqtt line "
                                    "protocol of the Shield-Bot kind) and an MQTT broker, "
@@ -34,7 +39,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_bridge, failed_note=None)
 
 
-def run_bridge(args, console) -> int:
+def run_bridge(args: argparse.Namespace, console: CommandConsole) -> int:
     from commonlang.platform.bridge import Bridge, BridgeError, parse_broker
 
     try:

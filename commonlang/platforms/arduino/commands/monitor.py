@@ -5,10 +5,16 @@ The VS Code extension's *Serial monitor* command runs it in a terminal."""
 
 from __future__ import annotations
 
+import argparse
+from typing import TYPE_CHECKING
+
 from commonlang.platform.options import add_baud_option, add_duration_option, add_port_option
 
+if TYPE_CHECKING:
+    from commonlang.platform.options import CommandConsole, Subcommands
 
-def register(sub) -> None:
+
+def register(sub: Subcommands) -> None:
     p = sub.add_parser("monitor", help="print what a board sends on its serial port",
                        description="Open a serial port and print what arrives, until "
                                    "Ctrl-C (or --duration).")
@@ -18,7 +24,7 @@ def register(sub) -> None:
     p.set_defaults(func=run_monitor, failed_note=None)
 
 
-def run_monitor(args, console) -> int:
+def run_monitor(args: argparse.Namespace, console: CommandConsole) -> int:
     import sys
     import time
 

@@ -14,6 +14,7 @@ import os
 import re
 import shutil
 import tempfile
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -67,8 +68,11 @@ class FirmwareResult:
                 + ram_line(self.ram_used, self.ram_max))
 
 
-def compile_sketch(sketch_dir, board="uno", arduino_dir=None, libraries=(), cache_dir=None,
-                   extra_flags=(), progress=None) -> FirmwareResult:
+def compile_sketch(sketch_dir: str | Path, board: str = "uno",
+                   arduino_dir: str | Path | None = None,
+                   libraries: str | Path | Iterable[str | Path] = (),
+                   cache_dir: str | Path | None = None, extra_flags: Iterable[str] = (),
+                   progress: Callable[[str, int, int], None] | None = None) -> FirmwareResult:
     """Build the sketch folder `sketch_dir` (X/X.ino) for `board`.
 
     `libraries` are extra library folders, searched before ~/Arduino/libraries and the

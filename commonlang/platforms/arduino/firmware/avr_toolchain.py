@@ -6,6 +6,7 @@ from __future__ import annotations
 import hashlib
 import os
 from dataclasses import dataclass
+from pathlib import Path
 
 from commonlang.platform.toolchain import find_tools, run_tool
 
@@ -34,7 +35,7 @@ def _fingerprint(path: str) -> str:
     return f"{real}:{stat.st_size}:{stat.st_mtime_ns}"
 
 
-def avr_toolchain(platform=None) -> AvrToolchain:
+def avr_toolchain(platform: Path | None = None) -> AvrToolchain:
     """Find avr-gcc and friends (first those installed with the core `platform` by an
     Arduino IDE or arduino-cli, then on PATH, then in any Arduino data folder:
     arduino_tools.py); a CompileError saying what to install if any is missing."""

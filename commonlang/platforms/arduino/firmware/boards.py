@@ -93,7 +93,7 @@ def _usb_ids(board: dict) -> tuple[tuple[int, int], ...]:
     return tuple(sorted(set(ids)))
 
 
-def board_profile(name: str, arduino_dir=None) -> BoardProfile:
+def board_profile(name: str, arduino_dir: str | Path | None = None) -> BoardProfile:
     """The profile of board `name` (see `board_names()`), read from boards.txt."""
     if name not in _PROFILES:
         import difflib

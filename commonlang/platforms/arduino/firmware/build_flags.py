@@ -9,6 +9,7 @@ themselves are read from the core, so a newer core's flags are used as they are.
 from __future__ import annotations
 
 import shlex
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 from commonlang.platform.errors import firmware_error
@@ -61,7 +62,8 @@ def _split(value: str) -> list[str]:
     return [flag for flag in shlex.split(value) if flag not in _DROPPED]
 
 
-def build_flags(profile: BoardProfile, compiler_major: int, extra_flags=()) -> BuildFlags:
+def build_flags(profile: BoardProfile, compiler_major: int, extra_flags: Iterable[str] = ()
+                ) -> BuildFlags:
     """The flags for `profile` built by avr-gcc `compiler_major`; `extra_flags` (e.g.
     -DNAME=1) go to every compile."""
     platform_txt = profile.platform / "platform.txt"

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import threading
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,12 +47,13 @@ def object_name(source: Path) -> str:
     return source.name + ".o"
 
 
-def include_flags(folders) -> list[str]:
+def include_flags(folders: Iterable[str | Path]) -> list[str]:
     """-I flags for `folders`, in order."""
     return [f"-I{folder}" for folder in folders]
 
 
-def unit_command(tools: AvrToolchain, flags: BuildFlags, unit: Unit, include_flags) -> list[str]:
+def unit_command(tools: AvrToolchain, flags: BuildFlags, unit: Unit,
+                 include_flags: Sequence[str]) -> list[str]:
     """The avr-gcc command line that compiles `unit`; `include_flags` are -I/-iquote."""
     language = language_of(unit.source)
     if language == "ino":
@@ -66,8 +68,9 @@ def unit_command(tools: AvrToolchain, flags: BuildFlags, unit: Unit, include_fla
             str(unit.source), "-o", str(unit.object)]
 
 
-def compile_units(tools: AvrToolchain, flags: BuildFlags, units, include_flags,
-                  what="compiling", progress=None) -> list[Diagnostic]:
+def compile_units(tools: AvrToolchain, flags: BuildFlags, units: Iterable[Unit],
+                  include_flags: Sequence[str], what: str = "compiling",
+                  progress: Callable[[int, int], None] | None = None) -> list[Diagnostic]:
     """Compile every unit; returns the warnings, raises CompileError with all errors.
 
     `progress(done, total)`, when given, is called as units finish (from worker

@@ -16,6 +16,7 @@ import os
 import shutil
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -96,7 +97,8 @@ def _complete(folder: Path) -> bool:
 
 
 def core_build(profile: BoardProfile, flags: BuildFlags, tools: AvrToolchain,
-               cache_dir=None, progress=None) -> BuiltCore:
+               cache_dir: str | Path | None = None,
+               progress: Callable[[str, int, int], None] | None = None) -> BuiltCore:
     """The core for `profile`, from the cache or built into it now; `progress(step,
     done, total)` hears about a build (it takes seconds, once per board and flags)."""
     if not profile.core_dir.is_dir():

@@ -14,6 +14,7 @@ are left to the compiler.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -38,7 +39,8 @@ def sketchbook_libraries() -> Path:
     return Path.home() / "Arduino" / "libraries"
 
 
-def library_search_dirs(given=(), platform: Path | None = None) -> list[Path]:
+def library_search_dirs(given: Iterable[str | Path] = (), platform: Path | None = None
+                        ) -> list[Path]:
     """The folders that hold libraries, highest priority first; missing ones skipped."""
     dirs = [Path(d).expanduser() for d in given]
     dirs.append(sketchbook_libraries())
@@ -108,7 +110,8 @@ def _files_to_scan(library: Library) -> list[Path]:
     return files
 
 
-def resolve_libraries(sources, search_dirs, builtin_dirs) -> list[Library]:
+def resolve_libraries(sources: Iterable[str | Path], search_dirs: Sequence[Path],
+                      builtin_dirs: Iterable[Path]) -> list[Library]:
     """The libraries `sources` need, directly or through each other, in the order found.
 
     `builtin_dirs` are the core and variant folders: a header there is never a library.
@@ -134,7 +137,7 @@ def resolve_libraries(sources, search_dirs, builtin_dirs) -> list[Library]:
     return taken
 
 
-def header_provider_note(search_dirs) -> str:
+def header_provider_note(search_dirs: Sequence[Path]) -> str:
     """What to tell a user whose sketch includes a header no library provides."""
     if not search_dirs:
         return "no library folder exists; pass --libraries DIR"

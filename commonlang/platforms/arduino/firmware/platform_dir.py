@@ -22,7 +22,7 @@ def _is_platform(path: Path) -> bool:
     return (path / "boards.txt").is_file() and (path / "cores" / "arduino").is_dir()
 
 
-def version_key(name: str):
+def version_key(name: str) -> tuple[int, ...]:
     # "1.8.6" sorts after "1.8.10" as text; compare the numbers instead.
     return tuple(int(part) if part.isdigit() else -1 for part in name.split("."))
 
@@ -44,7 +44,7 @@ def _platform_in(folder: Path):
     return _arduino_cli_platform(folder)
 
 
-def arduino_cli_data_dirs():
+def arduino_cli_data_dirs() -> list[Path]:
     """The Arduino data folders (arduino-cli's, and the Arduino IDE 2's, which is the
     same): arduino-cli's own variable first, then each system's default
     (docs/getting-started.md lists them)."""
@@ -57,7 +57,7 @@ def arduino_cli_data_dirs():
     return dirs
 
 
-def find_platform(arduino_dir=None) -> Path:
+def find_platform(arduino_dir: str | Path | None = None) -> Path:
     """The Arduino AVR platform folder to build with; a CompileError if none is found."""
     explicit = [(arduino_dir, "--arduino-core")] if arduino_dir else []
     if not explicit and os.environ.get(ENV_VAR):

@@ -8,13 +8,14 @@ the subset of boards.txt keys under one board id, with one option of each menu m
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 from commonlang.platform.errors import firmware_error
 
 _REFERENCE = re.compile(r"\{([A-Za-z0-9_.\-]+)\}")
 
 
-def read_properties(path) -> dict[str, str]:
+def read_properties(path: str | Path) -> dict[str, str]:
     """Read a properties file into a dict; an unreadable file is a CompileError."""
     try:
         with open(path, encoding="utf-8", errors="replace") as handle:
@@ -43,7 +44,7 @@ def subtree(properties: dict[str, str], prefix: str) -> dict[str, str]:
             if key.startswith(head)}
 
 
-def expand(value: str, properties: dict[str, str], depth=0) -> str:
+def expand(value: str, properties: dict[str, str], depth: int = 0) -> str:
     """Replace `{key}` by its value, recursively; unknown keys become empty, as in
     arduino-cli (platform.txt refers to keys that only some tools define)."""
     if depth > 10:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from pathlib import Path
 
 from commonlang.platform.diagnostics import Diagnostic, Severity
 from commonlang.platform.errors import firmware_error
@@ -40,7 +41,7 @@ def parse_avr_size(text: str, flags: BuildFlags) -> FirmwareSize:
                         _sum(flags.size_regex_eeprom, text))
 
 
-def measure(tools: AvrToolchain, flags: BuildFlags, elf) -> FirmwareSize:
+def measure(tools: AvrToolchain, flags: BuildFlags, elf: str | Path) -> FirmwareSize:
     """Run avr-size on `elf`."""
     result = run_tool([tools.size, "-A", str(elf)], timeout=60)
     if result.returncode != 0:
@@ -62,7 +63,8 @@ def ram_line(used: int, maximum: int) -> str:
             f"Maximum is {maximum} bytes.")
 
 
-def check_fits(size: FirmwareSize, profile: BoardProfile, file="") -> list[Diagnostic]:
+def check_fits(size: FirmwareSize, profile: BoardProfile, file: str | Path = ""
+               ) -> list[Diagnostic]:
     """Raise a CompileError when the firmware is too big for the board; return the
     low-memory warning, if the board defines a threshold and it is passed."""
     board = f"{profile.title} ({profile.name})"

@@ -26,7 +26,7 @@ class Sketch:
         return self.inos[0]
 
 
-def find_sketch(path) -> Sketch:
+def find_sketch(path: str | Path) -> Sketch:
     """The sketch in folder `path` (or whose main .ino is `path`)."""
     path = Path(path).expanduser().resolve()
     if path.suffix == ".ino" and path.is_file():

@@ -6,8 +6,10 @@ fleet."""
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.platform.drive_model import PULSE_HOLD_MS, servo_speeds
 from commonlang.platform.errors import firmware_error
@@ -25,6 +27,10 @@ from commonlang.platform.trace import (
 from commonlang.platforms.arduino import board_profile, compile_sketch
 from commonlang.platforms.arduino.firmware.boards import BoardProfile
 from commonlang.platforms.arduino.simavr.pin_map import PinMap, read_pin_map
+
+if TYPE_CHECKING:
+    from commonlang.platform.deployer import Output
+    from commonlang.platforms.arduino.firmware.avr_compile import FirmwareResult
 
 # simavr runs a little over 2x real time here at worst; anything far slower is stuck
 
@@ -69,7 +75,7 @@ def prepare(output, robot, inputs, duration_ms: float) -> Board:
                  round(duration_ms * cycles_per_ms))
 
 
-def build_firmware(output, board: Board, folder):
+def build_firmware(output: Output, board: Board, folder: str | Path) -> FirmwareResult:
     """The sketch compiled with the real core (cached), in `folder`."""
     sketch_name = Path(output.path).parent.name
     sketch = Path(folder) / sketch_name
@@ -139,7 +145,8 @@ def _line_event(t_ms, raw):
     return output_event(t_ms, raw.decode("utf-8", errors="replace").rstrip("\r"))
 
 
-def servo_pulses(pin_changes, port, bit, cycles_per_ms):
+def servo_pulses(pin_changes: Iterable[tuple[int, str, int, int]], port: str, bit: int,
+                 cycles_per_ms: float) -> list[tuple[float, float, float]]:
     """[(start_ms, end_ms, width_us)] of the HIGH pulses on one pin."""
     pulses, rise = [], None
     for cycle, p, b, level in pin_changes:

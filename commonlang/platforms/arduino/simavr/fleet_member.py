@@ -18,7 +18,9 @@ import select
 import subprocess
 import tempfile
 import time
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.platform import paho_standin
 from commonlang.platform.bridge import Bridge, BrokerAddress
@@ -35,6 +37,9 @@ from commonlang.platforms.arduino.simavr.firmware_run import (
 )
 from commonlang.platforms.arduino.simavr.harness import _parse, harness_command
 
+if TYPE_CHECKING:
+    from commonlang.platform.simulator import Delivery, Traffic
+
 VIRTUAL_BROKER = BrokerAddress("colc-sim-broker", 1883)
 STARTUP_S = 60.0        # a first run builds the core and the harness
 
@@ -47,14 +52,14 @@ class VirtualSerial:
         self.to_board = bytearray()
         self.held = False          # while the bridge only serves its broker side
 
-    def read(self, size=4096):
+    def read(self, size: int = 4096) -> bytes:
         if self.held:
             return b""
         data = bytes(self.from_board[:size])
         del self.from_board[:size]
         return data
 
-    def write(self, data):
+    def write(self, data: bytes) -> int:
         self.to_board += data
         return len(data)
 
@@ -166,7 +171,7 @@ class ArduinoFleetMember(FleetMember):
         except BrokenPipeError:           # it ended: run_step reads why
             pass
 
-    def run_step(self):
+    def run_step(self) -> tuple[Traffic, float | None]:
         while True:
             line = self._read_line()
             if line is None:
@@ -200,7 +205,7 @@ class ArduinoFleetMember(FleetMember):
         traffic, self.network.traffic = self.network.traffic, []
         return traffic
 
-    def go(self, deliveries) -> None:
+    def go(self, deliveries: Sequence[Delivery]) -> None:
         self.network.pending.extend(deliveries)
         self.network.pending.sort(key=lambda d: d.t_ms)
         lines, self._sensed = "".join(self._sensed), []

@@ -61,7 +61,7 @@ def _library_identity(prefix: Path) -> str:
     return ";".join(found)
 
 
-def harness_command(cache_dir=None) -> Path:
+def harness_command(cache_dir: str | Path | None = None) -> Path:
     """The built harness, from colc's cache or compiled now; CompileError naming the
     Debian packages when simavr's headers or library are missing."""
     prefix = _simavr_prefix()

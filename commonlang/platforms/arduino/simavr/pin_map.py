@@ -19,7 +19,7 @@ class PinMap:
 
     pins: tuple[tuple[str, int], ...]
 
-    def port_bit(self, pin: int, file="", line=0):
+    def port_bit(self, pin: int, file: str = "", line: int = 0) -> tuple[str, int]:
         """(port, bit) of Arduino pin `pin`; CompileError (pointing at file:line) if the
         board has no such pin."""
         if 0 <= pin < len(self.pins):
@@ -45,7 +45,7 @@ def _array(text: str, name: str) -> list:
     return [item.strip() for item in body.split(",") if item.strip()]
 
 
-def read_pin_map(variant_dir) -> PinMap:
+def read_pin_map(variant_dir: str | Path) -> PinMap:
     """The pin map of an Arduino variant folder (holding pins_arduino.h)."""
     header = Path(variant_dir) / "pins_arduino.h"
     try:

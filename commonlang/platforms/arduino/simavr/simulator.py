@@ -7,6 +7,7 @@ as trace events, and the servo pulses as wheel speeds.
 from __future__ import annotations
 
 import tempfile
+from typing import TYPE_CHECKING
 
 from commonlang.platform.simulator import Simulator
 
@@ -20,8 +21,15 @@ from commonlang.platforms.arduino.simavr.firmware_run import (
 from commonlang.platforms.arduino.simavr.fleet_member import ArduinoFleetMember
 from commonlang.platforms.arduino.simavr.harness import run_firmware
 
+if TYPE_CHECKING:
+    from commonlang.platform.deployer import Output
+    from commonlang.platform.sim_robot import SimRobot
+    from commonlang.platform.simulator import FleetMember, Inputs, Lockstep, RobotKind, Speeds
+    from commonlang.platform.trace import Event
 
-def run_arduino(output, robot, inputs, duration_ms: float):
+
+def run_arduino(output: Output, robot: SimRobot, inputs: Inputs, duration_ms: float
+                ) -> tuple[list[Event], Speeds]:
     """Run one Arduino program (a pipeline Output, generated with trace=True).
 
     `inputs` is {input name: ((t_ms, value), ...)} from sim_robot.bind_inputs.
@@ -42,10 +50,11 @@ class SimavrSimulator(Simulator):
     name = "simavr"
     elements = frozenset({"pin-input", "servo-wheel"})
 
-    def run(self, output, robot, inputs, duration_ms):
+    def run(self, output: Output, robot: SimRobot, inputs: Inputs,
+            duration_ms: float) -> tuple[list[Event], Speeds]:
         return run_arduino(output, robot, inputs, duration_ms)
 
-    def refusal(self, kind):
+    def refusal(self, kind: RobotKind) -> str | None:
         from commonlang.platforms.arduino.firmware.boards import board_names
 
         board = kind.board or "uno"
@@ -54,5 +63,6 @@ class SimavrSimulator(Simulator):
                     f"kind '{kind.name}' runs on board '{board}'")
         return None
 
-    def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+    def fleet_member(self, output: Output, robot: SimRobot, inputs: Inputs,
+                     duration_ms: float, lockstep: Lockstep) -> FleetMember | None:
         return ArduinoFleetMember(output, robot, inputs, duration_ms, lockstep)

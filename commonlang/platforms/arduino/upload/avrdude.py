@@ -13,6 +13,7 @@ import re
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.platform.errors import firmware_error
 from commonlang.platform.toolchain import find_tools, tool_environment
@@ -20,6 +21,9 @@ from commonlang.platforms.arduino.firmware.arduino_tools import tool_dirs
 from commonlang.platforms.arduino.firmware.avr_toolchain import AVR_PACKAGES
 from commonlang.platforms.arduino.firmware.boards import BoardProfile, board_profile
 from commonlang.platforms.arduino.upload.ports import PERMISSION_HINT, choose_port
+
+if TYPE_CHECKING:
+    from commonlang.platform.diagnostics import CompileError
 
 DEFAULT_TIMEOUT = 120.0
 # avrdude's own default is 10 handshakes of ~6 s each when nothing answers; a board
@@ -41,7 +45,8 @@ class FlashResult:
     output: str
 
 
-def avrdude_command(profile: BoardProfile, hex_path, port, sync_attempts=None,
+def avrdude_command(profile: BoardProfile, hex_path: str | Path, port: str,
+                    sync_attempts: int | None = None,
                     avrdude="avrdude") -> list[str]:
     """The avrdude command line that writes `hex_path` to the board on `port`."""
     hex_path = str(hex_path)
@@ -61,7 +66,8 @@ def avrdude_command(profile: BoardProfile, hex_path, port, sync_attempts=None,
     return argv
 
 
-def flash(hex_path, board="uno", port="auto", timeout=DEFAULT_TIMEOUT,
+def flash(hex_path: str | Path, board: str = "uno", port: str = "auto",
+          timeout: float = DEFAULT_TIMEOUT,
           sync_attempts=DEFAULT_SYNC_ATTEMPTS, arduino_dir=None) -> FlashResult:
     """Write the firmware `hex_path` to a `board` on serial `port` ("auto": the one
     connected Arduino-like port). Raises CompileError with the reason when it fails."""
@@ -101,7 +107,8 @@ def _messages(output: str) -> list[str]:
     return lines
 
 
-def upload_error(output, profile: BoardProfile, port, hex_file, sync_attempts=None):
+def upload_error(output: str, profile: BoardProfile, port: str, hex_file: Path,
+                 sync_attempts: int | None = None) -> CompileError:
     """The CompileError that says why avrdude failed, from its output."""
     messages = _messages(output)
     text = "\n".join(messages)

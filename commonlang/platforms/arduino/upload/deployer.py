@@ -5,9 +5,14 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.platform.deployer import Deployed, Deployer, Option
 from commonlang.platform.options import DeprecatedAlias
+
+if TYPE_CHECKING:
+    from commonlang.platform.deployer import Output, Progress, Settings
+    from commonlang.platforms.arduino.firmware.avr_compile import FirmwareResult
 
 # the core to build with (platform_dir.py; its avr-gcc and avrdude come with it when
 # an Arduino IDE or arduino-cli installed it), and its old spelling for one release
@@ -45,10 +50,10 @@ class AvrdudeDeployer(Deployer):
                                           "auto)"}),
     )
 
-    def board(self, output, settings):
+    def board(self, output: Output, settings: Settings) -> str:
         return settings.get("board") or output.program.kind.board or "uno"
 
-    def board_memory(self, board):
+    def board_memory(self, board: str) -> tuple[int, int] | None:
         from commonlang.platform.diagnostics import CompileError
         from commonlang.platforms.arduino import board_profile
 
@@ -58,13 +63,14 @@ class AvrdudeDeployer(Deployer):
             return None
         return profile.flash_max, profile.ram_max
 
-    def check(self, output, program_path, settings) -> None:
+    def check(self, output: Output, program_path: Path, settings: Settings) -> None:
         from commonlang.platforms.arduino import board_profile
 
         # an unknown board fails here, before any program is written
         board_profile(self.board(output, settings), settings.get("arduino_dir"))
 
-    def firmware(self, output, program_path, settings, progress):
+    def firmware(self, output: Output, program_path: Path, settings: Settings,
+                 progress: Progress) -> FirmwareResult:
         from commonlang.platforms.arduino import compile_sketch
 
         sketch = Path(program_path).parent
@@ -80,7 +86,10 @@ class AvrdudeDeployer(Deployer):
         return compile_sketch(sketch, board=board, arduino_dir=settings.get("arduino_dir"),
                               libraries=settings.get("libraries") or (), progress=steps)
 
-    def install(self, firmware, built_from, program_path):
+    # (install, artifacts and deploy are handed only what firmware() built: a
+    # FirmwareResult, narrower than the protocol's Firmware)
+    def install(self, firmware: FirmwareResult,  # type: ignore[override]
+                built_from: Path, program_path: Path) -> FirmwareResult:
         import dataclasses
 
         sketch = Path(program_path).parent
@@ -88,12 +97,15 @@ class AvrdudeDeployer(Deployer):
                                    elf=_install(firmware.elf, sketch),
                                    hex=_install(firmware.hex, sketch))
 
-    def artifacts(self, firmware):
+    def artifacts(self, firmware: FirmwareResult) -> list[Path]:  # type: ignore[override]
         return [firmware.hex, firmware.elf]
 
-    def deploy(self, output, program_path, firmware, settings, progress):
+    def deploy(self, output: Output, program_path: Path,  # type: ignore[override]
+               firmware: FirmwareResult | None, settings: Settings, progress: Progress
+               ) -> Deployed:
         from commonlang.platforms.arduino import flash
 
+        assert firmware is not None     # this deployer builds firmware before it deploys
         done = flash(firmware.hex, board=firmware.board.name,
                      port=settings.get("port") or "auto",
                      arduino_dir=settings.get("arduino_dir"))

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import serial.tools.list_ports
 
@@ -50,7 +51,7 @@ class SerialPort:
         return is_arduino_like(self.vid, self.pid)
 
 
-def is_arduino_like(vid, pid) -> bool:
+def is_arduino_like(vid: int | None, pid: int | None) -> bool:
     """True for USB ids of Arduino boards and of the USB-serial chips they use."""
     if vid is None:
         return False
@@ -84,7 +85,7 @@ def guess_board(vid, pid, guesses) -> str:
     return ""
 
 
-def serial_ports(arduino_dir=None) -> list[SerialPort]:
+def serial_ports(arduino_dir: str | Path | None = None) -> list[SerialPort]:
     """Every serial port of this machine, Arduino-like or not, sorted by device."""
     guesses = _usb_guesses(arduino_dir)
     ports = []
@@ -116,7 +117,7 @@ def forbidden(device: str) -> bool:
     return os.path.exists(device) and not os.access(device, os.R_OK | os.W_OK)
 
 
-def choose_port(port="auto", arduino_dir=None) -> str:
+def choose_port(port: str = "auto", arduino_dir: str | Path | None = None) -> str:
     """`port` itself, or for "auto" the one connected Arduino-like port."""
     if port and port != "auto":
         return port
