@@ -4,8 +4,9 @@ speeds. simulator.py uses them for a run alone, fleet_member.py in a fleet."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from commonlang.platform.drive_model import motor_speeds
 from commonlang.platform.errors import firmware_error
@@ -13,8 +14,14 @@ from commonlang.platform.sim_robot import raw_value
 from commonlang.platform.simulator import finished, program_event
 from commonlang.platform.trace import Event
 
+if TYPE_CHECKING:
+    from commonlang.platform.deployer import Output
+    from commonlang.platform.sim_robot import SimRobot
+    from commonlang.platform.simulator import Inputs, RunnerRecord, Speeds
 
-def runner_spec(program_path, robot, inputs, duration_ms: float) -> dict:
+
+def runner_spec(program_path: str | Path, robot: SimRobot, inputs: Inputs, duration_ms: float
+                ) -> dict[str, Any]:
     """The JSON spec runner.py reads: devices from the robot, value0 timelines
     from the scenario's bound `inputs`."""
     sensors: dict[str | None, dict[str, Any]] = {}     # by port
@@ -34,14 +41,15 @@ def runner_spec(program_path, robot, inputs, duration_ms: float) -> dict:
             "sensors": list(sensors.values()), "motors": motors}
 
 
-def run_events(output, robot, records, events, stderr=""):
+def run_events(output: Output, robot: SimRobot, records: Sequence[RunnerRecord],
+               events: list[Event], stderr: str = "") -> tuple[list[Event], Speeds]:
     """(events, speeds) from the runner's records, after `events` (its inputs);
     ProgramFailed when the program failed."""
     if not records or records[-1][0] != "end":
         raise firmware_error(f"the EV3 simulation of {Path(output.path).name} failed",
                              notes=stderr.strip().splitlines()[-6:], code="E0713")
     port_side = {w.port: side for side, w in robot.wheels.items()}
-    speed_changes = {side: [] for side in robot.wheels}
+    speed_changes: dict[str, list[tuple[float, float]]] = {side: [] for side in robot.wheels}
     fault = None
     for record in records[:-1]:
         kind, t_ms = record[0], record[1]

@@ -48,6 +48,8 @@ import select
 import sys
 import tempfile
 import time
+from collections.abc import Callable, Iterable
+from typing import Any
 
 from commonlang.platform.python_runner import Output, TimeUp, join_fleet, run_program
 
@@ -64,7 +66,7 @@ class Clock:
         self.over = False
         self.lockstep = lockstep      # a FleetLink in a fleet, else None
 
-    def advance(self, ms):
+    def advance(self, ms: float) -> None:
         if self.over:
             return                    # the program's cleanup after the end costs nothing
         target = self.now + max(0.0, ms)
@@ -93,7 +95,7 @@ class Clock:
             motor.advance(self.now, target)
         self.now = target
 
-    def next_motor_change(self):
+    def next_motor_change(self) -> float | None:
         due = [t for t in (m.next_change() for m in self.motors) if t is not None]
         return min(due) if due else None
 
@@ -123,7 +125,7 @@ class Motor:
         self.target: float | None = None      # where a run-to command stops
         self.holding = False
 
-    def files(self, driver):
+    def files(self, driver: str) -> dict[str, str]:
         return dict(self.attrs, address=self.port, driver_name=driver,
                     count_per_rot=str(self.count_per_rot), max_speed=str(self.max_speed),
                     commands=" ".join(self.RUNNING + ("stop", "reset")),
@@ -136,7 +138,7 @@ class Motor:
         except ValueError:
             return 0
 
-    def read(self, name):
+    def read(self, name: str) -> str | None:
         if name == "position":
             return str(round(self.position))
         if name == "speed":
@@ -147,7 +149,7 @@ class Motor:
             return "running" if self.command else ("holding" if self.holding else "")
         return self.attrs.get(name)
 
-    def write(self, name, value, now) -> None:
+    def write(self, name: str, value: str, now: float) -> None:
         if name == "command":
             self._command(value, now)
         else:
@@ -210,10 +212,10 @@ class Motor:
             return self.clock.now + max(0.0, (self.target - self.position) / self.speed * 1000)
         return None
 
-    def advance(self, start, end) -> None:
+    def advance(self, start: float, end: float) -> None:
         self.position += self.speed * (end - start) / 1000.0
 
-    def settle(self, now) -> None:
+    def settle(self, now: float) -> None:
         if self.command == "run-timed" and now >= self.started + self._int("time_sp"):
             self._stop(now)
         elif self.command in ("run-to-abs-pos", "run-to-rel-pos") and self.target is not None \
@@ -235,7 +237,7 @@ class Sensor:
                        for mode, entry in spec["values"].items()}
         self.clock: Clock | None = None       # the run's, set before the program starts
 
-    def files(self):
+    def files(self) -> dict[str, str]:
         return {"address": self.port, "driver_name": self.driver, "mode": self.mode,
                 "modes": " ".join(self.modes), "num_values": "1", "decimals": "0",
                 "value0": "0", "units": "", "commands": "", "poll_ms": "10",
@@ -254,11 +256,11 @@ class Sensor:
             return str(values[max(index, 0)])
         return None
 
-    def write(self, name, value, now) -> None:
+    def write(self, name: str, value: str, now: float) -> None:
         if name == "mode":
             self.mode = value
 
-    def change(self, t_ms, mode, value) -> None:
+    def change(self, t_ms: float, mode: str, value: int) -> None:
         """value0 of `mode` is `value` from t_ms on (the fleet's arena)."""
         if mode not in self.values:
             return
@@ -268,7 +270,8 @@ class Sensor:
         values.insert(index, value)
 
 
-def sensor_changes(sensors):
+def sensor_changes(sensors: Iterable[Sensor]
+                   ) -> Callable[[Iterable[tuple[float, str, str, int]]], None]:
     """The FleetLink's on_inputs: [t_ms, port, mode, value0] changes to the sensors."""
     by_port = {sensor.port: sensor for sensor in sensors}
 
@@ -279,9 +282,10 @@ def sensor_changes(sensors):
     return apply
 
 
-def build_tree(root, motors, motor_specs, sensors):
+def build_tree(root: str, motors: Iterable[Motor], motor_specs: Iterable[dict[str, Any]],
+               sensors: Iterable[Sensor]) -> dict[str, Motor | Sensor]:
     """The fake sysfs: tacho-motor/motorN and lego-sensor/sensorN, files mode 0664."""
-    paths = {}
+    paths: dict[str, Motor | Sensor] = {}
     for index, (motor, spec) in enumerate(zip(motors, motor_specs)):
         folder = os.path.join(root, "tacho-motor", f"motor{index}")
         _write_files(folder, motor.files(spec["driver"]))
@@ -309,13 +313,13 @@ class VirtualPoll:
     def __init__(self, clock) -> None:
         self.clock = clock
 
-    def register(self, *args) -> None:
+    def register(self, *args: object) -> None:
         pass
 
-    def unregister(self, *args) -> None:
+    def unregister(self, *args: object) -> None:
         pass
 
-    def poll(self, timeout=None):
+    def poll(self, timeout: float | None = None) -> list[tuple[int, int]]:
         wait = 100.0 if timeout is None or timeout < 0 else float(timeout)
         change = self.clock.next_motor_change()
         if change is not None:
@@ -324,7 +328,7 @@ class VirtualPoll:
         return []
 
 
-def install(clock, devices, output, root) -> None:
+def install(clock: Clock, devices: dict[str, Motor | Sensor], output: Output, root: str) -> None:
     """Point python-ev3dev2 at the fake tree and put it and `time` on the clock."""
     os.environ["FAKE_SYS"] = "1"
     import ev3dev2

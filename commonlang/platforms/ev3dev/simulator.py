@@ -12,11 +12,18 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.platform.errors import firmware_error
 from commonlang.platform.simulator import Simulator, input_events
 from commonlang.platforms.ev3dev.fleet_member import Ev3FleetMember
 from commonlang.platforms.ev3dev.records import run_events, runner_spec
+
+if TYPE_CHECKING:
+    from commonlang.platform.deployer import Output
+    from commonlang.platform.sim_robot import SimRobot
+    from commonlang.platform.simulator import FleetMember, Inputs, Lockstep, Speeds
+    from commonlang.platform.trace import Event
 
 # The virtual clock is far faster than this; a program slower than it is spinning
 # without ever sleeping or touching a device (the clock cannot move then).
@@ -24,7 +31,8 @@ MIN_SPEED = 1.0
 STARTUP_S = 30.0
 
 
-def run_ev3(output, robot, inputs, duration_ms: float):
+def run_ev3(output: Output, robot: SimRobot, inputs: Inputs, duration_ms: float
+            ) -> tuple[list[Event], Speeds]:
     """Run one EV3 program (a pipeline Output, generated with trace=True).
 
     Returns (events, wheel speeds {side: [(t_ms, mm_per_s)]}).
@@ -66,10 +74,12 @@ class Ev3devSimulator(Simulator):
     name = "ev3dev-sysfs"
     elements = frozenset({"sensor-input", "motor-wheel"})
 
-    def run(self, output, robot, inputs, duration_ms):
+    def run(self, output: Output, robot: SimRobot, inputs: Inputs,
+            duration_ms: float) -> tuple[list[Event], Speeds]:
         _require_ev3dev2()
         return run_ev3(output, robot, inputs, duration_ms)
 
-    def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+    def fleet_member(self, output: Output, robot: SimRobot, inputs: Inputs,
+                     duration_ms: float, lockstep: Lockstep) -> FleetMember | None:
         _require_ev3dev2()
         return Ev3FleetMember(output, robot, inputs, duration_ms, lockstep)
