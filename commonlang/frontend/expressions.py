@@ -5,6 +5,8 @@ operand/operator lists the grammar produces, and the editor grammar reads the
 operator spellings from here.
 """
 
+from __future__ import annotations
+
 from collections.abc import Callable, Sequence
 from typing import TypeVar
 

@@ -41,6 +41,8 @@ stand-in commonlang/platform/paho_standin.py, whose traffic goes out as
     ["mqtt", t_ms, "connect" | "subscribe" | "unsubscribe" | "publish" | "disconnect", args...]
 """
 
+from __future__ import annotations
+
 import bisect
 import json
 import os

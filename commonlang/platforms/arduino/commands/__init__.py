@@ -1,6 +1,8 @@
 """The Arduino platform's commands, registered under `colc.commands`: `colc boards`,
 `colc ports` (boards.py), `colc monitor` and `colc bridge`."""
 
+from __future__ import annotations
+
 from typing import TYPE_CHECKING
 
 from commonlang.platforms.arduino.commands import boards, bridge, monitor
