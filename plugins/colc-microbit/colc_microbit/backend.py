@@ -11,17 +11,22 @@ from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from colc_microbit import dialect, memory
 from colc_microbit.target_data import micropython
 from commonlang.platform.backend import PythonBackend, PythonWriter
 from commonlang.platform.diagnostics import CompileError
 
+if TYPE_CHECKING:
+    from commonlang.platform.backend import GenerateOptions, Target, Writer, ir
+    from commonlang.platform.diagnostics import Diagnostic
+
 
 class MicroPythonWriter(PythonWriter):
     """Python spelt for MicroPython 1.9 (the Python writer emits no f-strings)."""
 
-    def idle(self):
+    def idle(self) -> list[str]:
         # a sleep, not `pass`: loop() is called again at once (docs/language.md#loop-and-setup)
         return ["# the script has no loop(): after its setup the robot idles "
                 "(docs/language.md#loop-and-setup)",
@@ -40,10 +45,12 @@ class MicroPythonBackend(PythonBackend):
     name = "micropython"
     parameters_at_run_time = False
 
-    def writer(self, target, program, options):
+    def writer(self, target: Target, program: ir.Program, options: GenerateOptions
+               ) -> MicroPythonWriter:
         return MicroPythonWriter(target.types, options.trace)
 
-    def template_names(self, program, writer, options) -> dict:
+    def template_names(self, program: ir.Program, writer: Writer, options: GenerateOptions
+                       ) -> dict[str, Any]:
         """`hardware`: (bound name, module.name) of what the program imports that
         the target's stand_ins name: a tracing build passes each through the
         simulator's stand-in; `used_constants`: see used_constants."""
@@ -57,7 +64,7 @@ class MicroPythonBackend(PythonBackend):
                 hardware.append((imp.bound_name, imp.module))
         return {"hardware": hardware, "used_constants": self.used_constants(program)}
 
-    def used_constants(self, program) -> list:
+    def used_constants(self, program: ir.Program) -> list[ir.Constant]:
         """The configuration's constants the program's robot code names: every
         global costs the micro:bit's heap, the unused ones stay out."""
         kind = program.kind
@@ -69,7 +76,8 @@ class MicroPythonBackend(PythonBackend):
                 mentioned |= self.identifiers(code.text)
         return [c for c in program.constants if c.name in mentioned]
 
-    def finish(self, text, path, program, options):
+    def finish(self, text: str, path: str, program: ir.Program, options: GenerateOptions
+               ) -> str:
         firmware = micropython(program.kind.target)
         found = [located(d, text, program)
                  for d in dialect.problems(text, path, firmware, options.trace)]
@@ -80,7 +88,7 @@ class MicroPythonBackend(PythonBackend):
         return text
 
 
-def located(diagnostic, text, program):
+def located(diagnostic: Diagnostic, text: str, program: ir.Program) -> Diagnostic:
     """The diagnostic at the robot file's line when the program's line comes from
     exactly one piece of robot code (native bodies are copied verbatim, re-indented),
     else as it is (at the generated program's line)."""

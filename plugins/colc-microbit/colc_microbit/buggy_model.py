@@ -10,10 +10,17 @@ forward and 1 backward, speed 0..255; its duty cycle is speed / 255.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
 from commonlang.platform.drive_model import pwm_speeds
 
+if TYPE_CHECKING:
+    from commonlang.platform.sim_robot import SimRobot
+    from commonlang.platform.simulator import Inputs
 
-def pin_levels(robot, inputs) -> dict:
+
+def pin_levels(robot: SimRobot, inputs: Inputs) -> dict[int, list[list[float]]]:
     """{pin: [[t_ms, level]]}: the scenario's boolean inputs as levels on their pins."""
     levels = {}
     for sim_input in robot.inputs:
@@ -25,13 +32,13 @@ def pin_levels(robot, inputs) -> dict:
     return levels
 
 
-def echo_distances(robot, inputs) -> dict:
+def echo_distances(robot: SimRobot, inputs: Inputs) -> dict[int, list[list[float]]]:
     """{echo pin: [[t_ms, cm]]}: what each echo distance sensor's scenario says."""
     return {sim_input.echo: [[t_ms, float(value)] for t_ms, value in inputs[sim_input.name]]
             for sim_input in robot.inputs if sim_input.echo is not None}
 
 
-def motor_duty(robot, data) -> tuple | None:
+def motor_duty(robot: SimRobot, data: Iterable[int]) -> tuple[str, float] | None:
     """(side, duty -1..1) of one write to the driver, or None for another register."""
     data = list(data)
     sides = {wheel.channel: side for side, wheel in robot.wheels.items()}

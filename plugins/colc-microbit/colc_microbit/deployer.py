@@ -9,12 +9,16 @@ written, and a failure says what to do.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from colc_microbit import drives, memory, program_pieces, serial_copy
 from colc_microbit.hex_image import program_hex
 from colc_microbit.qemu_board import firmware_path
 from commonlang.platform.deployer import Deployed, Deployer, DeployUsageError, Option
 from commonlang.platform.errors import firmware_error
+
+if TYPE_CHECKING:
+    from commonlang.platform.deployer import Firmware, Output, Progress, Settings
 
 HEX_NAME = "micropython.hex"
 
@@ -57,7 +61,7 @@ class MicrobitDeployer(Deployer):
                                    f"one with --drive")
         return found[0] / HEX_NAME
 
-    def check(self, output, program_path, settings):
+    def check(self, output: Output, program_path: Path, settings: Settings) -> None:
         if settings.get("serial"):
             if settings.get("drive"):
                 raise DeployUsageError("give --drive or --serial, not both")
@@ -74,7 +78,8 @@ class MicrobitDeployer(Deployer):
                                  notes=["a micro:bit drive is writable by the user who "
                                         "mounted it"], code="E0805")
 
-    def deploy(self, output, program_path, firmware, settings, progress):
+    def deploy(self, output: Output, program_path: Path, firmware: Firmware | None,
+               settings: Settings, progress: Progress) -> Deployed:
         if settings.get("serial"):
             program = Path(program_path).read_text(encoding="utf-8")
             count = serial_copy.copy(program, settings["serial"], progress)

@@ -9,11 +9,16 @@ A robot file's native code is checked in the program it ends up in."""
 from __future__ import annotations
 
 import ast
+from typing import TYPE_CHECKING
 
 from commonlang.platform.diagnostics import Diagnostic, Severity
 
+if TYPE_CHECKING:
+    from colc_microbit.target_data import MicroPython
 
-def problems(text: str, path: str, micropython, trace: bool = False) -> list:
+
+def problems(text: str, path: str, micropython: MicroPython, trace: bool = False
+             ) -> list[Diagnostic]:
     """Error diagnostics for what `text` (a whole program) uses beyond the firmware
     (a tracing build may import the simulator's stand-in too)."""
     modules = micropython.modules | (micropython.trace_modules if trace else frozenset())

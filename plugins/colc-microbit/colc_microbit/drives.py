@@ -5,6 +5,7 @@ from the mounted file systems (Linux: /proc/mounts; macOS: /Volumes)."""
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from pathlib import Path
 
 LABEL = "MICROBIT"
@@ -25,7 +26,7 @@ def mounted() -> list:
     return sorted(volumes.iterdir()) if volumes.is_dir() else []
 
 
-def microbit_drives(points=None) -> list:
+def microbit_drives(points: Iterable[Path] | None = None) -> list[Path]:
     """The mounted micro:bit drives: named MICROBIT, with DETAILS.TXT on them."""
     return [p for p in (mounted() if points is None else points)
             if p.name.upper() == LABEL and (p / MARK).is_file()]

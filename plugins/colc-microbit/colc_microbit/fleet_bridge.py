@@ -43,7 +43,7 @@ class FleetBridge:
             self.asked = True
             self.link.send("connect")
 
-    def pump(self):
+    def pump(self) -> None:
         """What the network delivered by now: the bridge's messages, and radio
         messages for the radio (FleetRadio)."""
         for delivery in self.link.due():
@@ -97,17 +97,17 @@ class FleetRadio:
         self.listening = False
         bridge.radio = self
 
-    def config(self, group=None, **settings):
+    def config(self, group: int | None = None, **settings: object) -> None:
         if group is not None:
             self.group = int(group)
 
-    def on(self):
+    def on(self) -> None:
         self.bridge.connect()
         self.bridge.pump()
         if self.bridge.connected:
             self.linked()
 
-    def linked(self):
+    def linked(self) -> None:
         if not self.listening:
             self.listening = True
             self.bridge.link.send("subscribe", f"{RADIO_TOPIC}/{self.group}/#")
@@ -115,18 +115,18 @@ class FleetRadio:
             self._publish(message)
         self.waiting = []
 
-    def send(self, message):
+    def send(self, message: str) -> None:
         self.on()
         if self.bridge.connected:
             self._publish(message)
         else:
             self.waiting.append(message)
 
-    def receive(self):
+    def receive(self) -> str | None:
         self.bridge.pump()
         return self.inbox.pop(0) if self.inbox else None
 
-    def takes(self, topic, payload) -> bool:
+    def takes(self, topic: str, payload: str) -> bool:
         """Whether a delivery is radio traffic (kept for receive() when another
         micro:bit of the group sent it)."""
         if not topic.startswith(RADIO_TOPIC + "/"):

@@ -21,9 +21,13 @@ from __future__ import annotations
 
 import io
 import tokenize
+from typing import TYPE_CHECKING
 
 from colc_microbit import program_pieces
 from commonlang.platform.diagnostics import Diagnostic, Severity
+
+if TYPE_CHECKING:
+    from colc_microbit.target_data import MicroPython
 
 BYTES_PER_TOKEN = 11.7
 BYTES_PER_STRING_CHARACTER = 1.1      # a string constant's characters stay in the heap
@@ -105,7 +109,7 @@ def estimate(text: str) -> int:
     return min(whole(text), in_pieces(text))
 
 
-def problems(text: str, path: str, micropython) -> list:
+def problems(text: str, path: str, micropython: MicroPython) -> list[Diagnostic]:
     """An error with the figures when the program will not fit, else []."""
     needed = estimate(text)
     free = micropython.heap_bytes - micropython.runtime_bytes

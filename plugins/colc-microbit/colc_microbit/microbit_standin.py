@@ -38,12 +38,12 @@ class Board:
         self.levels, self.echoes = levels, echoes
         self.uart_in = b""
 
-    def level(self, number):
+    def level(self, number: int) -> int:
         if number in self.levels:
             return _at(self.levels[number], self.clock.now)
         return 1 if number in (5, 11) else 0     # the buttons are pulled up
 
-    def distance(self, number):
+    def distance(self, number: int) -> float:
         return _at(self.echoes[number], self.clock.now)
 
 
@@ -52,27 +52,27 @@ class Pin:
         self.board, self.number = board, number
         self.value = 0
 
-    def read_digital(self):
+    def read_digital(self) -> int:
         self.board.clock.advance(COSTS_MS["pin"])
         return self.board.level(self.number)
 
-    def write_digital(self, value) -> None:
+    def write_digital(self, value: int) -> None:
         self.board.clock.advance(COSTS_MS["pin"])
         self.value = 1 if value else 0
 
-    def read_analog(self):
+    def read_analog(self) -> int:
         return 1023 * self.read_digital()
 
-    def write_analog(self, value) -> None:
+    def write_analog(self, value: int) -> None:
         self.write_digital(value)
 
-    def set_analog_period(self, period) -> None:
+    def set_analog_period(self, period: int) -> None:
         pass
 
-    def set_analog_period_microseconds(self, period) -> None:
+    def set_analog_period_microseconds(self, period: int) -> None:
         pass
 
-    def is_touched(self):
+    def is_touched(self) -> bool:
         return self.read_digital() == 0
 
 
@@ -80,13 +80,13 @@ class Button:
     def __init__(self, pin) -> None:
         self.pin = pin
 
-    def is_pressed(self):
+    def is_pressed(self) -> bool:
         return self.pin.read_digital() == 0
 
-    def was_pressed(self):
+    def was_pressed(self) -> bool:
         return self.is_pressed()
 
-    def get_presses(self):
+    def get_presses(self) -> int:
         return int(self.is_pressed())
 
 
@@ -94,33 +94,35 @@ class I2C:
     def __init__(self, board) -> None:
         self.board = board
 
-    def init(self, freq=100000, sda=None, scl=None) -> None:
+    def init(self, freq: int = 100000, sda: object = None, scl: object = None) -> None:
         pass
 
-    def write(self, address, data, repeat=False) -> None:
+    def write(self, address: int, data: bytes, repeat: bool = False) -> None:
         board = self.board
         board.output.record("i2c", board.clock.now, address, list(data))
         board.clock.advance(COSTS_MS["i2c"])
 
-    def read(self, address, count, repeat=False):
+    def read(self, address: int, count: int, repeat: bool = False) -> bytes:
         self.board.clock.advance(COSTS_MS["i2c"])
         return bytes(count)
 
-    def scan(self):
+    def scan(self) -> list[int]:
         return [0x10]
 
 
 class Display:
-    def scroll(self, text, delay=150, wait=True, loop=False, monospace=False) -> None:
+    def scroll(self, text: object, delay: int = 150, wait: bool = True, loop: bool = False,
+               monospace: bool = False) -> None:
         pass
 
-    def show(self, image, delay=400, wait=True, loop=False, clear=False) -> None:
+    def show(self, image: object, delay: int = 400, wait: bool = True, loop: bool = False,
+             clear: bool = False) -> None:
         pass
 
     def clear(self) -> None:
         pass
 
-    def set_pixel(self, x, y, value) -> None:
+    def set_pixel(self, x: int, y: int, value: int) -> None:
         pass
 
     def on(self) -> None:
@@ -137,22 +139,23 @@ class Uart:
     def __init__(self, board) -> None:
         self.board = board
 
-    def init(self, baudrate=9600, bits=8, parity=None, stop=1, tx=None, rx=None) -> None:
+    def init(self, baudrate: int = 9600, bits: int = 8, parity: object = None, stop: int = 1,
+             tx: object = None, rx: object = None) -> None:
         pass
 
-    def any(self):
+    def any(self) -> int:
         return len(self.board.uart_in)
 
-    def read(self, count=None):
+    def read(self, count: int | None = None) -> bytes | None:
         data = self.board.uart_in[:count] if count else self.board.uart_in
         self.board.uart_in = self.board.uart_in[len(data):]
         return data or None
 
-    def readline(self):
+    def readline(self) -> bytes | None:
         at = self.board.uart_in.find(b"\n")
         return self.read(at + 1 if at >= 0 else None)
 
-    def write(self, data) -> None:
+    def write(self, data: bytes | str) -> None:
         print(data.decode() if isinstance(data, bytes) else data, end="")
 
 

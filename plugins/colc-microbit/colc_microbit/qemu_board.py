@@ -39,7 +39,7 @@ def firmware_path() -> Path:
     return Path(os.environ.get("COLC_MICROBIT_FIRMWARE", FIRMWARE))
 
 
-def need_qemu():
+def need_qemu() -> None:
     """Fail with the install step when QEMU or the firmware is missing."""
     if shutil.which(QEMU) is None:
         raise firmware_error(f"{QEMU} is not installed: colc sim runs micro:bit programs "
@@ -148,7 +148,7 @@ class Board:
         self._write(b"\x04")
         self.read_until(b"soft reboot\r\n", BOOT_S)
 
-    def put(self, name: str, text: str):
+    def put(self, name: str, text: str) -> None:
         """Write a file into the firmware's file system, a chunk a command."""
         data = text.encode("utf-8")
         out = self.execute(f"_f=open({name!r},'wb')\n_w=_f.write")

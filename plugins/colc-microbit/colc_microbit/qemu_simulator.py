@@ -11,14 +11,21 @@ from __future__ import annotations
 import ast
 import re
 import time
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from colc_microbit import buggy_model, program_pieces
 from colc_microbit.qemu_board import Board
 from commonlang.platform.errors import firmware_error
 from commonlang.platform.simulator import ProgramFailed, finished, input_events, program_event
+
+if TYPE_CHECKING:
+    from commonlang.platform.deployer import Output
+    from commonlang.platform.sim_robot import SimRobot
+    from commonlang.platform.simulator import Inputs, RunnerRecord, Speeds
+    from commonlang.platform.trace import Event
 
 BOARD = Path(__file__).resolve().parent / "board"
 RECORD = b"\x1e"
@@ -33,7 +40,7 @@ _PIN_CONSTANT = re.compile(r"^[A-Z][A-Z0-9_]*_PIN = (\d+)$", re.MULTILINE)
 _TRACEBACK_LINE = re.compile(r'File "(?:__main__|<string>)", line (\d+)')
 
 
-def board_spec(robot, inputs, duration_ms: float) -> dict:
+def board_spec(robot: SimRobot, inputs: Inputs, duration_ms: float) -> dict[str, Any]:
     """What the stand-in needs: the program, the run's length, the scenario."""
     return {"duration_ms": float(duration_ms),
             "levels": buggy_model.pin_levels(robot, inputs),
@@ -125,7 +132,8 @@ def run_records(board: Board, text: str, duration_ms: float) -> list:
             return records
 
 
-def run_qemu(output, robot, inputs, duration_ms: float):
+def run_qemu(output: Output, robot: SimRobot, inputs: Inputs, duration_ms: float
+             ) -> tuple[list[Event], Speeds]:
     """(events, speeds) of one run on the firmware in QEMU."""
     events = input_events(robot, inputs, duration_ms)
     with Board() as board:
@@ -158,7 +166,8 @@ def _traceback(lines) -> list:
     return lines[:ends[0]] if ends else lines
 
 
-def records_to_events(output, robot, records, events):
+def records_to_events(output: Output, robot: SimRobot, records: Sequence[RunnerRecord],
+                      events: list[Event]) -> tuple[list[Event], Speeds]:
     """Trace events and wheel speeds from the stand-in's records (times in us)."""
     writes, fault = [], None
     for record in records[:-1]:

@@ -11,6 +11,7 @@ board whose drive is not mounted. Old pieces of an earlier program
 from __future__ import annotations
 
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 from colc_microbit import memory, program_pieces
@@ -22,7 +23,7 @@ SOFT_RESET = b"\x04"
 INTERRUPT = b"\x03\x03"
 
 
-def copy(program: str, port: str, progress) -> int:
+def copy(program: str, port: str, progress: Callable[[str], None]) -> int:
     """Copy the program's files (main.py and its pieces) to the micro:bit on `port`
     and start it; the number of files written."""
     import microfs

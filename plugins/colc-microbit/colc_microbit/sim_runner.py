@@ -36,7 +36,7 @@ class Clock:
         self.over = False
         self.lockstep = lockstep
 
-    def advance(self, ms):
+    def advance(self, ms: float) -> None:
         if self.over:
             return                    # the program's cleanup after the end costs nothing
         target = self.now + max(0.0, ms)

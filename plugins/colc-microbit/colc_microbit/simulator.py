@@ -16,7 +16,9 @@ import os
 import subprocess
 import sys
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from colc_microbit import buggy_model
 from colc_microbit.qemu_simulator import CHOICE, board_spec, run_qemu
@@ -24,6 +26,12 @@ from commonlang.platform.drive_model import pwm_speeds
 from commonlang.platform.errors import firmware_error
 from commonlang.platform.runner_member import RunnerFleetMember
 from commonlang.platform.simulator import Simulator, finished, input_events, program_event
+
+if TYPE_CHECKING:
+    from commonlang.platform.deployer import Output
+    from commonlang.platform.sim_robot import InputValue, SimInput, SimRobot
+    from commonlang.platform.simulator import FleetMember, Inputs, Lockstep, RunnerRecord, Speeds
+    from commonlang.platform.trace import Event
 
 STARTUP_S = 30.0
 MIN_SPEED = 1.0
@@ -38,7 +46,8 @@ def chosen() -> str:
     return choice
 
 
-def run_python(output, robot, inputs, duration_ms: float):
+def run_python(output: Output, robot: SimRobot, inputs: Inputs, duration_ms: float
+               ) -> tuple[list[Event], Speeds]:
     """(events, speeds) of one run on CPython over the stand-in modules."""
     events = input_events(robot, inputs, duration_ms)
     with tempfile.TemporaryDirectory(prefix="colc-sim-") as folder:
@@ -61,7 +70,8 @@ def run_python(output, robot, inputs, duration_ms: float):
     return run_records(output, robot, records, events, done.stderr)
 
 
-def run_records(output, robot, records, events, stderr=""):
+def run_records(output: Output, robot: SimRobot, records: Sequence[RunnerRecord],
+                events: list[Event], stderr: str = "") -> tuple[list[Event], Speeds]:
     """(events, speeds) from the CPython runner's records, after `events`."""
     if not records or records[-1][0] != "end":
         raise firmware_error(f"the CPython simulation of {Path(output.path).name} failed",
@@ -89,12 +99,14 @@ class MicrobitSimulator(Simulator):
     name = "microbit"
     elements = frozenset({"pin-input", "echo-distance-input", "pwm-wheel"})
 
-    def run(self, output, robot, inputs, duration_ms):
+    def run(self, output: Output, robot: SimRobot, inputs: Inputs,
+            duration_ms: float) -> tuple[list[Event], Speeds]:
         if chosen() == "python":
             return run_python(output, robot, inputs, duration_ms)
         return run_qemu(output, robot, inputs, duration_ms)
 
-    def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+    def fleet_member(self, output: Output, robot: SimRobot, inputs: Inputs,
+                     duration_ms: float, lockstep: Lockstep) -> FleetMember | None:
         return MicrobitFleetMember(output, robot, inputs, duration_ms, lockstep)
 
 
@@ -108,10 +120,11 @@ class MicrobitFleetMember(RunnerFleetMember):
     startup_s = STARTUP_S
     min_speed = MIN_SPEED
 
-    def runner_spec(self, program):
+    def runner_spec(self, program: Path) -> dict[str, Any]:
         return dict(board_spec(self.robot, self.inputs, self.duration_ms), program=str(program))
 
-    def run_events(self, records, events, stderr):
+    def run_events(self, records: list[RunnerRecord], events: list[Event],
+                   stderr: str) -> tuple[list[Event], Speeds]:
         return run_records(self.output, self.robot, records, events, stderr)
 
     def wheel_change(self, record):
@@ -125,5 +138,5 @@ class MicrobitFleetMember(RunnerFleetMember):
                                      self.robot.pwm_full_rpm, self.robot.wheel_diameter_mm)
         return t_ms, side, speed
 
-    def input_change(self, t_ms, sim_input, value):
+    def input_change(self, t_ms: float, sim_input: SimInput, value: InputValue) -> object:
         return [t_ms, "pin", sim_input.pin, bool(value)]

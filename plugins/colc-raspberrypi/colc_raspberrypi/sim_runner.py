@@ -38,7 +38,7 @@ import json
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 from commonlang.platform.python_runner import Output, TimeUp, join_fleet, run_program
@@ -60,11 +60,11 @@ class Clock:
         self.dispatching = False
         self.count = 0
 
-    def at(self, t_ms, action) -> None:
+    def at(self, t_ms: float, action: Callable[[], None]) -> None:
         self.count += 1
         heapq.heappush(self.events, (t_ms, self.count, action))
 
-    def advance(self, ms):
+    def advance(self, ms: float) -> None:
         if self.over:
             return                    # the program's cleanup after the end costs nothing
         target = self.now + max(0.0, ms)
@@ -95,7 +95,7 @@ class Clock:
                 self.dispatching = False
         self.now = max(self.now, limit)
 
-    def seconds(self):
+    def seconds(self) -> float:
         return self.now / 1000.0
 
 
@@ -110,7 +110,7 @@ class Board:
         self.duties = {w["side"]: 0.0 for w in self.wheels}
         self.pins: dict[int, Any] = {}      # pin number -> gpiozero's mock pin
 
-    def level(self, number):
+    def level(self, number: int) -> bool:
         """The scenario's level on an input pin now."""
         entry = self.inputs[number]
         value = False
@@ -120,7 +120,7 @@ class Board:
             value = pressed
         return (not value) if entry["active_low"] else bool(value)
 
-    def change(self, changes) -> None:
+    def change(self, changes: Iterable[tuple[float, str, int, object]]) -> None:
         """The fleet's arena: input pins and echo distances from a time on."""
         for t_ms, what, number, value in changes:
             table = self.inputs if what == "pin" else self.echoes
@@ -131,7 +131,7 @@ class Board:
                     at -= 1
                 points.insert(at, [t_ms, value])
 
-    def changed(self, number, old, new) -> None:
+    def changed(self, number: int, old: object, new: object) -> None:
         self.output.record("pin", self.clock.now, number, new)
         if any(number in (w["enable"], w["forward"], w["backward"]) for w in self.wheels):
             self._wheels()
@@ -172,7 +172,7 @@ class Board:
         self.clock.at(fall, pin.drive_low)
 
 
-def install(clock, board) -> None:
+def install(clock: Clock, board: Board) -> None:
     """Put `time` and gpiozero's mock pins on the clock; gpiozero's default pin
     factory becomes a MockFactory of pins that tell `board` what happens."""
     start = time.time()

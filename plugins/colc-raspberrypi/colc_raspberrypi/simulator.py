@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from commonlang.platform.drive_model import pwm_speeds
 from commonlang.platform.errors import firmware_error
@@ -23,12 +24,18 @@ from commonlang.platform.runner_member import RunnerFleetMember
 from commonlang.platform.simulator import Simulator, finished, input_events, program_event
 from commonlang.platform.trace import Event
 
+if TYPE_CHECKING:
+    from commonlang.platform.deployer import Output
+    from commonlang.platform.sim_robot import InputValue, SimInput, SimRobot
+    from commonlang.platform.simulator import FleetMember, Inputs, Lockstep, RunnerRecord, Speeds
+
 # the virtual clock is far faster; a program slower than this spins without sleeping
 MIN_SPEED = 1.0
 STARTUP_S = 30.0
 
 
-def runner_spec(program_path, robot, inputs, duration_ms: float) -> dict:
+def runner_spec(program_path: str | Path, robot: SimRobot, inputs: Inputs, duration_ms: float
+                ) -> dict[str, Any]:
     """The JSON spec sim_runner.py reads."""
     pins, echoes = [], []
     for sim_input in robot.inputs:
@@ -60,7 +67,7 @@ def _run_child(output, spec, duration_ms):
                    "a loop doing neither never ends"]) from None
 
 
-def need_gpiozero():
+def need_gpiozero() -> None:
     if importlib.util.find_spec("gpiozero") is None:
         raise firmware_error("colc sim runs Raspberry Pi programs on gpiozero's mock pins, "
                              "and gpiozero is not installed",
@@ -68,7 +75,8 @@ def need_gpiozero():
                                     "gpiozero)"])
 
 
-def run_pi(output, robot, inputs, duration_ms: float):
+def run_pi(output: Output, robot: SimRobot, inputs: Inputs, duration_ms: float
+           ) -> tuple[list[Event], Speeds]:
     """Run one Pi program (a pipeline Output generated with trace=True); returns
     (events, wheel speeds {side: [(t_ms, mm_per_s)]})."""
     need_gpiozero()
@@ -115,10 +123,12 @@ class GpiozeroMockSimulator(Simulator):
     name = "gpiozero-mock"
     elements = frozenset({"pin-input", "echo-distance-input", "pwm-wheel"})
 
-    def run(self, output, robot, inputs, duration_ms):
+    def run(self, output: Output, robot: SimRobot, inputs: Inputs,
+            duration_ms: float) -> tuple[list[Event], Speeds]:
         return run_pi(output, robot, inputs, duration_ms)
 
-    def fleet_member(self, output, robot, inputs, duration_ms, lockstep):
+    def fleet_member(self, output: Output, robot: SimRobot, inputs: Inputs,
+                     duration_ms: float, lockstep: Lockstep) -> FleetMember | None:
         need_gpiozero()
         return PiFleetMember(output, robot, inputs, duration_ms, lockstep)
 
@@ -132,10 +142,11 @@ class PiFleetMember(RunnerFleetMember):
     startup_s = STARTUP_S
     min_speed = MIN_SPEED
 
-    def runner_spec(self, program):
+    def runner_spec(self, program: Path) -> dict[str, Any]:
         return runner_spec(program, self.robot, self.inputs, self.duration_ms)
 
-    def run_events(self, records, events, stderr):
+    def run_events(self, records: list[RunnerRecord], events: list[Event],
+                   stderr: str) -> tuple[list[Event], Speeds]:
         return run_events(self.output, self.robot, records, events, stderr)
 
     def wheel_change(self, record):
@@ -145,7 +156,7 @@ class PiFleetMember(RunnerFleetMember):
                                      self.robot.pwm_full_rpm, self.robot.wheel_diameter_mm)
         return t_ms, record[2], speed
 
-    def input_change(self, t_ms, sim_input, value):
+    def input_change(self, t_ms: float, sim_input: SimInput, value: InputValue) -> object:
         if sim_input.echo is not None:
             return [t_ms, "echo", sim_input.trigger, float(value)]
         return [t_ms, "pin", sim_input.pin, bool(value)]
