@@ -77,8 +77,8 @@ class BrokerAddress:
         return f"{'mqtts' if self.tls else 'mqtt'}://{self.host}:{self.port}"
 
 
-def parse_broker(url: str, ca_file="", cert_file="", key_file="",
-                 insecure=False) -> BrokerAddress:
+def parse_broker(url: str, ca_file: str = "", cert_file: str = "", key_file: str = "",
+                 insecure: bool = False) -> BrokerAddress:
     """mqtt[s]://[user[:password]@]host[:port] -> BrokerAddress; the TLS files
     and flag are for an mqtts:// URL only."""
     parts = urlsplit(url if "://" in url else f"mqtt://{url}")
@@ -165,7 +165,7 @@ class Bridge:
 
     # ----- reporting ------------------------------------------------------------
 
-    def note(self, text, once_key=None) -> None:
+    def note(self, text: str, once_key: str | None = None) -> None:
         key = once_key or text
         if key not in self.said:
             self.said.add(key)
@@ -354,11 +354,11 @@ class Bridge:
     # state is one line.
 
     @property
-    def broker_up(self):
+    def broker_up(self) -> bool:
         return self.broker_state == CONNECTED
 
     @broker_up.setter
-    def broker_up(self, up) -> None:
+    def broker_up(self, up: bool) -> None:
         self.broker_state = CONNECTED if up else WAITING
 
     def _address(self) -> str:
@@ -508,7 +508,7 @@ class Bridge:
 
     # ----- running ------------------------------------------------------------------
 
-    def step(self, wait=0.01) -> None:
+    def step(self, wait: float = 0.01) -> None:
         """Do one round of work on both sides."""
         self._ensure_serial()
         self._ensure_broker()
@@ -522,7 +522,7 @@ class Bridge:
             self._broker_failed(f"no answer from the broker {self._address()} within "
                                 f"{CONNECT_TIMEOUT_S:g} s")
 
-    def run(self, duration=None) -> None:
+    def run(self, duration: float | None = None) -> None:
         """Relay until `duration` seconds have passed (forever when None)."""
         end = None if duration is None else self.clock() + duration
         while end is None or self.clock() < end:

@@ -113,7 +113,7 @@ class BufferedStream:
         self.data = b""
         self.at = 0
 
-    def recv(self, size, flags=0):
+    def recv(self, size: int, flags: int = 0) -> bytes:
         if self.at >= len(self.data):
             data = self.sock.recv(65536)     # BlockingIOError when nothing came
             if not data:

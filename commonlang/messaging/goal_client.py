@@ -65,7 +65,7 @@ class GoalClient:
             self.client.loop_stop()
             self.client = None
 
-    def listen(self, topic):
+    def listen(self, topic: str) -> None:
         """Subscribe to `topic` and wait until the broker confirmed it, so that no
         answer published after the goal can be missed."""
         _, mid = self.client.subscribe(topic)
@@ -78,10 +78,10 @@ class GoalClient:
                 break
         raise GoalClientError(f"the broker did not confirm the subscription to {topic}")
 
-    def publish(self, topic, message):
+    def publish(self, topic: str, message: str) -> None:
         self.client.publish(topic, message).wait_for_publish(self.CONNECT_S)
 
-    def answer(self, ident, seconds):
+    def answer(self, ident: str, seconds: float) -> str | None:
         """The first answer to request `ident` within `seconds`, or None."""
         heads = (f"achieved {ident}", f"given up {ident}:", f"error {ident}:")
         deadline = time.monotonic() + seconds

@@ -38,7 +38,7 @@ def _text_problem(text):
     return None
 
 
-def filter_problem(text: str):
+def filter_problem(text: str) -> str | None:
     """Why `text` is not a valid subscription filter, or None."""
     problem = _text_problem(text)
     if problem:
@@ -52,7 +52,7 @@ def filter_problem(text: str):
     return None
 
 
-def topic_problem(text: str):
+def topic_problem(text: str) -> str | None:
     """Why `text` cannot be published to, or None."""
     problem = _text_problem(text)
     if problem:
