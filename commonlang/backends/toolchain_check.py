@@ -11,10 +11,18 @@ target's oldest Python, since nothing else would look before the robot runs it.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from commonlang.robots.model import NativeCode
 
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.middle import ir
+    from commonlang.targets import Target
 
-def check_natives(program, target, reporter, seen: set) -> bool:
+
+def check_natives(program: ir.Program, target: Target, reporter: Reporter,
+                  seen: set[tuple[str, int]]) -> bool:
     """Report each piece of native code the target cannot compile, once per place
     (`seen`: (file, line) already reported, shared across the programs of a build);
     whether all of it compiles."""
@@ -44,7 +52,8 @@ def check_natives(program, target, reporter, seen: set) -> bool:
     return compiles
 
 
-def check_program(text, rel, program, target, reporter) -> None:
+def check_program(text: str, rel: str, program: ir.Program, target: Target,
+                  reporter: Reporter) -> None:
     """Report a generated program the target would refuse: a colc bug, said so."""
     found = target.backend_plugin().program_problem(text, target)
     if found is None:

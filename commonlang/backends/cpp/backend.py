@@ -7,10 +7,18 @@ itself, at the script's statements), and includes that stay whole.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from commonlang.backends.backend import Backend
 from commonlang.backends.cpp.printable import printable_parameters
 from commonlang.backends.cpp.texts import asked_sizes, text_parameters
 from commonlang.backends.cpp.writer import CppWriter
+
+if TYPE_CHECKING:
+    from commonlang.backends.generate import GenerateOptions
+    from commonlang.middle import ir
+    from commonlang.robots.model import Import
+    from commonlang.targets import Target
 
 # a marker the template's native blocks end with; finish() turns each into a #line
 # naming the generated file again, once the final line numbers are known
@@ -44,14 +52,15 @@ class CppBackend(Backend):
     # string and character literals
     not_code = r'//[^\n]*|/\*.*?\*/|#[^\n]*|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\''
 
-    def used_import(self, imp, mentioned):
+    def used_import(self, imp: Import, mentioned: set[str]) -> Import | None:
         # an #include cannot be trimmed to some names: kept whole when one of the
         # names it declares for the kind is used, always when it lists none
         if imp.names and not set(imp.names) & mentioned:
             return None
         return imp
 
-    def writer(self, target, program, options):
+    def writer(self, target: Target, program: ir.Program, options: GenerateOptions
+               ) -> CppWriter:
         script_line = None
         if options.line_directives == "all":
             source = _c_path(options.source_path)
@@ -90,7 +99,8 @@ class CppBackend(Backend):
         return {"native_block": native_block,
                 "asked_sizes": asked_sizes(program, writer.string_literal), "c_texts": c_texts}
 
-    def finish(self, text, path, program, options):
+    def finish(self, text: str, path: str, program: ir.Program,
+               options: GenerateOptions) -> str:
         if options.line_directives not in ("native", "all"):
             return text
         # after a native body, point the compiler back at the generated file itself

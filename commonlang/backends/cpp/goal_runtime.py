@@ -23,7 +23,12 @@ for step, so both choose the same plan):
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from commonlang.planning.goal_tables import FAILURE_LIMIT, LEARNT_SLOTS, fact_legend
+
+if TYPE_CHECKING:
+    from commonlang.planning.goal_tables import GoalTables
 
 _PER_LINE = 16
 
@@ -60,7 +65,7 @@ def _names(tables) -> tuple:
     return chars, offsets
 
 
-def shared(tables, act, say, trace=False) -> str:
+def shared(tables: GoalTables, act: str, say: str, trace: bool = False) -> str:
     """The tables, the believed state and the search: once per sketch. With `say`
     (Log's final name) the robot logs its plans, failures, replans and given-up
     goals; in a traced build without it they go to the trace channel."""
@@ -678,7 +683,7 @@ def _prototypes() -> str:
             "static void colcSayGivenUp(uint8_t goal, uint8_t why);")
 
 
-def runtime_text(tables, act, say, trace=False) -> str:
+def runtime_text(tables: GoalTables, act: str, say: str, trace: bool = False) -> str:
     """Everything the goal members share, ready for the sketch."""
     text = shared(tables, act, say, trace)
     arity = [a for _, a, _ in tables.metamethods] or [0]

@@ -13,8 +13,13 @@ and 12 of RAM over the same program written by hand.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from commonlang.backends.native_names import code_only
+
+if TYPE_CHECKING:
+    from commonlang.robots.model import MetamethodImpl
 
 
 def _print_call(name: str) -> re.Pattern:
@@ -24,7 +29,8 @@ def _print_call(name: str) -> re.Pattern:
                       rf"({re.escape(name)})\s*\)")
 
 
-def printable_parameters(metamethods, not_code) -> dict:
+def printable_parameters(metamethods: Iterable[MetamethodImpl], not_code: str
+                         ) -> dict[str, frozenset[int]]:
     """{metamethod name: frozenset of parameter indexes} of the string parameters
     whose every use in the body is the whole argument of a print() or println() of
     a named object."""
@@ -44,7 +50,7 @@ def printable_parameters(metamethods, not_code) -> dict:
     return found
 
 
-def printing_body(text: str, names, not_code) -> str:
+def printing_body(text: str, names: Iterable[str], not_code: str) -> str:
     """The body with each `OBJECT.print(name)` / `OBJECT.println(name)` of the
     parameters `names` written `colcPrint(OBJECT, name)` / `colcPrintln(OBJECT,
     name)`; comments and string literals are left as they are."""

@@ -21,14 +21,19 @@ configuration's limit).
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Iterable
 from dataclasses import fields, is_dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.middle import ir
+
+if TYPE_CHECKING:
+    from commonlang.robots.model import MetamethodImpl
 
 _ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST)_(\w+)")
 
 
-def text_parameters(metamethods) -> dict:
+def text_parameters(metamethods: Iterable[MetamethodImpl]) -> dict[str, frozenset[int]]:
     """{metamethod name: frozenset of the indexes of its C text parameters}."""
     return {impl.name: impl.texts for impl in metamethods if impl.texts}
 
@@ -48,7 +53,7 @@ def _calls(node, found):
                 _calls(value, found)
 
 
-def program_calls(program) -> list:
+def program_calls(program: ir.Program) -> list[ir.Call]:
     """Every call of the program's code (globals, setup, loop, user methods)."""
     found: list[ir.Call] = []
     for part in [program.globals, program.setup, program.loop, *program.functions]:
@@ -63,7 +68,7 @@ def _literal(arg):
     return None
 
 
-def asked_sizes(program, spell) -> list:
+def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[str, int | str]]:
     """[(macro, value)]: what the program's helpers ask about the script (above),
     sorted by name so that the sketch is the same on every run; `spell` writes a
     string literal."""

@@ -15,7 +15,7 @@ from commonlang.backends.cpp import goal_runtime
 from commonlang.backends.cpp.printable import printing_body
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
-from commonlang.robots.model import Constant, MetamethodImpl, Parameter
+from commonlang.robots.model import Constant, MetamethodImpl, NativeCode, Parameter
 
 _PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4, ">=": 4,
                "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
@@ -55,7 +55,7 @@ class CppWriter(Writer):
         # the goal tables and search come with the first goal member written
         self.goal_runtime_written = False
 
-    def control_escape(self, code):
+    def control_escape(self, code: int) -> str:
         return f"\\{code:03o}"   # octal: never swallows the next character
 
     def int_literal(self, value: int) -> str:
@@ -67,7 +67,7 @@ class CppWriter(Writer):
 
     # ----- expressions ------------------------------------------------------------
 
-    def default_reported(self, e):
+    def default_reported(self, e: ir.Default) -> str:
         return f'(colcTraceDefault(F("{e.metamethod}")), {self.literal(e)})'
 
     def expr_Call(self, e: ir.Call) -> tuple[str, int]:
@@ -80,7 +80,7 @@ class CppWriter(Writer):
                 for i, a in enumerate(e.args)]
         return f"{e.name}({', '.join(args)})", _ATOM
 
-    def c_text(self, e) -> str:
+    def c_text(self, e: ir.Expression) -> str:
         """A string argument as C text (texts.py): a literal's characters in flash, a
         computed string's characters in RAM (its String lives until the call returns)."""
         if isinstance(e, ir.Const) and e.type == "string" and not isinstance(e, ir.Default):
@@ -178,19 +178,19 @@ class CppWriter(Writer):
                 return [directive]
         return []
 
-    def skipped_reported(self, st):
+    def skipped_reported(self, st: ir.Omitted) -> str:
         return f'colcTraceSkipped(F("{st.metamethod}"))'
 
-    def if_header(self, condition):
+    def if_header(self, condition: str) -> str:
         return f"if ({condition}) {{"
 
-    def else_if_header(self, condition):
+    def else_if_header(self, condition: str) -> str:
         return f"}} else if ({condition}) {{"
 
-    def else_header(self):
+    def else_header(self) -> str:
         return "} else {"
 
-    def while_header(self, condition):
+    def while_header(self, condition: str) -> str:
         return f"while ({condition}) {{"
 
     def block_end(self) -> list[str]:
@@ -235,7 +235,7 @@ class CppWriter(Writer):
         types = ", ".join(f"typename ColcText{i}" for i in sorted(set(joined) | set(texts)))
         return f"template <{types}>\n{signature}"
 
-    def metamethod_body(self, impl):
+    def metamethod_body(self, impl: MetamethodImpl) -> NativeCode:
         """A metamethod's native body, its prints of printable parameters written as
         colcPrint()/colcPrintln() (printable.py)."""
         joined = self.printable.get(impl.name, ())

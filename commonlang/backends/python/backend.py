@@ -10,11 +10,17 @@ from __future__ import annotations
 import functools
 import re
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from commonlang.backends.backend import Backend
 from commonlang.backends.python import compiles
 from commonlang.backends.python.writer import PythonWriter
 from commonlang.robots.model import Helper, Import, NativeCode
+
+if TYPE_CHECKING:
+    from commonlang.backends.generate import GenerateOptions
+    from commonlang.middle import ir
+    from commonlang.targets import Target
 
 # the service layer every Python robot shares (docs/runtime.md): one helper a file
 _RUNTIME = Path(__file__).with_name("runtime")
@@ -49,26 +55,27 @@ class PythonBackend(Backend):
                 r'|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\'')
     parameters_at_run_time = True
 
-    def defined_names(self, native_text):
+    def defined_names(self, native_text: str) -> set[str]:
         # indentation is structure: what starts a line defines a top-level name
         return {m.group(1) or m.group(2) for m in _TOP.finditer(native_text or "")}
 
-    def used_import(self, imp, mentioned):
+    def used_import(self, imp: Import, mentioned: set[str]) -> Import | None:
         if imp.names:
             names = tuple(n for n in imp.names if n in mentioned)
             return Import(imp.module, names) if names else None
         return imp if imp.bound_name in mentioned else None
 
-    def runtime_helpers(self):
+    def runtime_helpers(self) -> list[Helper]:
         return _runtime_helpers()
 
-    def writer(self, target, program, options):
+    def writer(self, target: Target, program: ir.Program, options: GenerateOptions
+               ) -> PythonWriter:
         return PythonWriter(target.types, options.trace)
 
-    def native_problem(self, code, target):
+    def native_problem(self, code: NativeCode, target: Target) -> tuple[int, int, str] | None:
         return compiles.native_problem(code.text, compiles.version(target.language_version))
 
-    def program_problem(self, text, target):
+    def program_problem(self, text: str, target: Target) -> tuple[int, str] | None:
         # the robot code in it was parsed for the target's Python already
         # (native_problem); colc's own code is written for the oldest (tests: vermin)
         found = compiles.program_problem(text)
