@@ -238,7 +238,7 @@ def check_source(source: SourceFile, config_paths: Iterable[str | Path] = (),
     folders = search_path(source.path, config_paths, environ)
     # goals and tasks: planned now, so that the checks see what they become (the
     # planner is loaded only for a text that may hold some)
-    plans = {}
+    plans: dict[str, ScriptPlans | TeamPlans] = {}
     if _MAY_PLAN.search(source.text):
         from commonlang.planning.expand import planned
 

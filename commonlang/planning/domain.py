@@ -11,9 +11,14 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from commonlang.frontend.syntax import GroundFact  # (fact name, (object name, ...))
 from commonlang.robots.model import ActionDecl, FactDecl, MetamethodImpl
+
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.frontend import syntax as s
 
 # what holds at one moment: a set of ground facts
 State = frozenset[GroundFact]
@@ -124,7 +129,7 @@ def script_domain(script, collection, robots, reporter, file) -> Domain | None:
     return Domain(facts, actions, kinds) if ok else None
 
 
-def check_world(script, domain, reporter, file) -> World | None:
+def check_world(script: s.Script, domain: Domain, reporter: Reporter, file: str) -> World | None:
     """The script's world block, checked against the domain's facts."""
     worlds = script.worlds
     if not worlds:
@@ -165,7 +170,8 @@ def check_world(script, domain, reporter, file) -> World | None:
     return world
 
 
-def check_fact(fact, domain, world, reporter, file) -> GroundFact | None:
+def check_fact(fact: s.Fact, domain: Domain, world: World, reporter: Reporter, file: str
+               ) -> GroundFact | None:
     """A fact of the script as a GroundFact, or None after an error."""
     declared = domain.facts.get(fact.name)
     if declared is None:

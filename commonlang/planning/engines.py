@@ -158,7 +158,7 @@ class FastDownward:
                            if p.is_file())
 
     @classmethod
-    def find(cls):
+    def find(cls) -> FastDownward | None:
         spec = importlib.util.find_spec("up_fast_downward")
         if spec is None or not spec.origin:
             return None
@@ -168,11 +168,11 @@ class FastDownward:
             return None
         return cls(driver)
 
-    def command(self, *args) -> list:
+    def command(self, *args: str) -> list[str]:
         """The driver's command line (what a person runs on colc plan -o's files)."""
         return [sys.executable, str(self.driver), "--log-level", "warning", *args]
 
-    def solve(self, domain_pddl, problem_pddl, seconds) -> Found | str:
+    def solve(self, domain_pddl: str, problem_pddl: str, seconds: float) -> Found | str:
         deadline = time.monotonic() + seconds
         with tempfile.TemporaryDirectory(prefix="colc-plan-") as folder:
             Path(folder, "domain.pddl").write_text(domain_pddl)
@@ -254,7 +254,7 @@ class Pyperplan:
     name = "pyperplan"
     honours_costs = False
 
-    def solve(self, domain_pddl, problem_pddl, seconds) -> Found | str:
+    def solve(self, domain_pddl: str, problem_pddl: str, seconds: float) -> Found | str:
         deadline = time.monotonic() + seconds
         with tempfile.TemporaryDirectory(prefix="colc-plan-") as folder:
             Path(folder, "domain.pddl").write_text(domain_pddl)
@@ -319,14 +319,14 @@ def _lower_bound(output) -> int | None:
 _ENGINE: list[FastDownward | Pyperplan] = []      # the one found, once looked for
 
 
-def engine():
+def engine() -> FastDownward | Pyperplan:
     """The engine colc plans with: Fast Downward when installed, else pyperplan."""
     if not _ENGINE:
         _ENGINE.append(FastDownward.find() or Pyperplan())
     return _ENGINE[0]
 
 
-def describe(chosen=None) -> str:
+def describe(chosen: FastDownward | Pyperplan | None = None) -> str:
     """One line on the engine colc plans with, for `colc plan`."""
     chosen = chosen or engine()
     if isinstance(chosen, FastDownward):
@@ -349,7 +349,7 @@ def solve_pddl(domain_pddl, problem_pddl, seconds, use=None) -> Found | str:
         return _MEMO[key]
     result = chosen.solve(domain_pddl, problem_pddl, seconds)
     # (a plan not proven optimal may be bettered with more time: not kept)
-    if result == UNSOLVABLE or result.optimal:
+    if result == UNSOLVABLE or (isinstance(result, Found) and result.optimal):
         if len(_MEMO) >= _MEMO_SIZE:
             _MEMO.pop(next(iter(_MEMO)))
         _MEMO[key] = result

@@ -13,7 +13,9 @@ can make true. Programs without world blocks or goals are left as they are.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import Reporter
 from commonlang.frontend import syntax as s
@@ -31,6 +33,11 @@ from commonlang.planning.domain import (
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals, stopped_error
 from commonlang.planning.goal_tables import GoalTables, flash_needed, goal_tables, ram_needed
 from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanningStopped, Unreachable, solve
+
+if TYPE_CHECKING:
+    from commonlang.planning.teamscript import TeamPlans
+    from commonlang.robots.files import SearchPath
+    from commonlang.robots.model import Robot
 
 # `achieve` as a statement and as a condition (`if (!achieve f(a)) ...`)
 _ACHIEVES = (s.Achieve, s.AchieveExpr)
@@ -55,11 +62,13 @@ class ScriptPlans:
 
 
 
-def uses_goals(program) -> bool:
+def uses_goals(program: s.Program) -> bool:
     return any(script.worlds or goal_statements(script) for script in program.scripts)
 
 
-def planned(program, folders, reporter, plan_timeout_s=DEFAULT_TIMEOUT_S):
+def planned(program: s.Program, folders: SearchPath, reporter: Reporter,
+            plan_timeout_s: float = DEFAULT_TIMEOUT_S
+            ) -> tuple[s.Program, dict[str, ScriptPlans | TeamPlans]]:
     """(the program with its goals expanded, script name -> ScriptPlans). A program
     that plans is copied first: the language server keeps the parsed tree to
     reuse its unchanged parts. Each goal may take `plan_timeout_s` to plan."""
@@ -71,8 +80,9 @@ def planned(program, folders, reporter, plan_timeout_s=DEFAULT_TIMEOUT_S):
     return program, expand_goals(program, folders, reporter, plan_timeout_s=plan_timeout_s)
 
 
-def expand_goals(program, folders, reporter, robots=None,
-                 plan_timeout_s=DEFAULT_TIMEOUT_S) -> dict:
+def expand_goals(program: s.Program, folders: SearchPath, reporter: Reporter,
+                 robots: Mapping[tuple[str, str], Robot] | None = None,
+                 plan_timeout_s: float = DEFAULT_TIMEOUT_S) -> dict[str, ScriptPlans | TeamPlans]:
     """Plan and expand every script of `program` in place; returns script name ->
     ScriptPlans (a TeamPlans for a team) for the scripts that plan; a team script
     is replaced by one script per robot. Problems go to `reporter`; each goal may

@@ -18,10 +18,17 @@ script's MQTT metamethods.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.frontend import syntax as s
 from commonlang.messaging.topics import topic_problem
+
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.planning.domain import Domain, Grounded, World
+    from commonlang.robots.model import Robot
 
 SERVE = "colc_goal_serve"
 LISTEN = "colc_goal_listen"
@@ -55,7 +62,7 @@ class GoalRequests:
         return self.topic + ANSWERS
 
 
-def goal_topic(script, reporter, file):
+def goal_topic(script: s.Script, reporter: Reporter, file: str) -> str | bool | None:
     """The script's `goals from` topic (a str), None when it has none, or False after
     an error (reported at the line)."""
     topics = [t for world in script.worlds[:1] for t in world.goal_topics]
@@ -81,7 +88,8 @@ def goal_topic(script, reporter, file):
     return literal.value if len(topics) == 1 else False
 
 
-def check_script(script, program, robots, reporter, file) -> bool:
+def check_script(script: s.Script, program: s.Program, robots: Mapping[tuple[str, str], Robot],
+                 reporter: Reporter, file: str) -> bool:
     """Whether a script with `goals from` can take goals: it declares the MQTT
     metamethods the answers go through, has a loop() (where goals are served), and
     every robot kind runs the Python back end's MQTT link."""
@@ -117,7 +125,7 @@ def check_script(script, program, robots, reporter, file) -> bool:
     return ok
 
 
-def requests_of(topic, domain, world, grounded) -> GoalRequests:
+def requests_of(topic: str, domain: Domain, world: World, grounded: Grounded) -> GoalRequests:
     """The GoalRequests of a checked script."""
     from commonlang.planning.domain import fact_text
 
@@ -126,7 +134,7 @@ def requests_of(topic, domain, world, grounded) -> GoalRequests:
                         tuple(sorted(fact_text(f) for f in grounded.static)))
 
 
-def members(requests) -> str:
+def members(requests: GoalRequests) -> str:
     """The CommonLang members of a script that takes goals: the service (its body
     written by the back end), and the MQTT calls it makes through the language."""
     def quoted(text):
@@ -145,7 +153,7 @@ def members(requests) -> str:
     ]) + "\n"
 
 
-def serve_in_loop(script):
+def serve_in_loop(script: s.Script) -> None:
     """Put a call of the service first in the script's loop(): goals are taken at the
     start of every pass, where no goal of the script's own is running."""
     loop = next(m for m in script.methods if m.name == "loop")
@@ -160,7 +168,7 @@ def serve_in_loop(script):
 _FACT = None
 
 
-def read_goal(text, reporter, file="goal") -> list:
+def read_goal(text: str, reporter: Reporter, file: str = "goal") -> list[s.Fact]:
     """The facts of a goal's text (`placed(cup, office) && at(hall)`) as syntax.Fact
     nodes on line 1 of `file`, with the columns of their names and objects; a part
     that is not a fact is error E0664 at it (and the list is then incomplete)."""

@@ -5,14 +5,19 @@ Shared by the planning of one robot (expand.py) and of a team (teamscript.py).""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from commonlang.frontend import syntax as s
 
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
 
-def goal_statements(script) -> list:
+
+def goal_statements(script: s.Script) -> list[s.Achieve | s.AchieveExpr | s.Observe]:
     """Every Achieve, AchieveExpr (achieve as a condition) and Observe of a script, in
     the order they stand in the file."""
     found = []
-    stack = [m.body for m in script.methods]
+    stack: list[object] = [m.body for m in script.methods]     # nodes and lists of them
     while stack:
         node = stack.pop()
         if isinstance(node, list):
@@ -83,7 +88,8 @@ def replace_goals(script, replacements):
         block(method.body)
 
 
-def stopped_error(reporter, file, statement, seconds, stopped):
+def stopped_error(reporter: Reporter, file: str, statement: s.Node, seconds: float,
+                  stopped: Exception) -> None:
     """The located error of a goal the planner gave no answer for: it hit
     --plan-timeout (engines.PlanTimeout), or failed (engines.EngineFailure)."""
     from commonlang.planning.engines import PlanTimeout

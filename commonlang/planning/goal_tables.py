@@ -13,6 +13,7 @@ is a search for the shortest way to any of them (on_board_search below).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -82,7 +83,8 @@ class GoalTables:
         return max(1, (len(self.facts) + 7) // 8)
 
 
-def search_limits(actions, goals, requests=False) -> tuple:
+def search_limits(actions: Sequence[TableAction], goals: Sequence[TableGoal],
+                  requests: bool = False) -> tuple[int, int]:
     """(depth, nodes) of the on-board search, from the domain: a detour as long as
     the longest compile-time plan (at least four steps: round a blocked way on a
     grid), never more steps than there are actions; and as many nodes as every
@@ -128,7 +130,8 @@ def _plan_states(goals):
             yield state
 
 
-def regression(plan, goal, actions) -> tuple:
+def regression(plan: Sequence[int], goal: Iterable[int], actions: Sequence[TableAction]
+               ) -> tuple[tuple[int, ...], ...]:
     """need[j] for j = 0..len(plan): the facts that must hold before step j so that
     steps j.. reach the goal (STRIPS regression; sound because every precondition is
     positive and the plan was validated)."""
@@ -188,7 +191,7 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None,
         log, requests)
 
 
-def fact_legend(facts, comment="//") -> list:
+def fact_legend(facts: Sequence[GroundFact], comment: str = "//") -> list[str]:
     """Comment lines naming each fact number, a few a line, for a back end's tables
     (`comment`: its line comment)."""
     lines, line = [f"{comment} the facts that change, by number:"], comment
@@ -218,7 +221,7 @@ def _fact_width(tables) -> int:
     return 1 if len(tables.facts) < 256 else 2
 
 
-def flash_needed(tables) -> tuple:
+def flash_needed(tables: GoalTables) -> tuple[int, str]:
     """(bytes, how they add up) of flash the goal tables and the search take on an
     AVR (an upper estimate)."""
     width = _fact_width(tables)
@@ -239,7 +242,7 @@ def flash_needed(tables) -> tuple:
                    f"code: {_CODE_FLASH} B")
 
 
-def ram_needed(tables) -> tuple:
+def ram_needed(tables: GoalTables) -> tuple[int, str]:
     """(bytes, how they add up) of RAM the robot's replanning takes on an AVR: the
     believed state, one state per search level, the search's and the detour's action
     numbers, the learnt facts with their expiry times."""

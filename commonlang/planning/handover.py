@@ -27,6 +27,10 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from commonlang.planning.team import HandOver, TeamPlan
 
 RETRANSMIT_TICKS = 10          # service ticks of WAIT_MS between two copies: 200 ms
 WAIT_MS = 20
@@ -36,7 +40,7 @@ _NAME = r"[A-Za-z_]\w*"
 _PAYLOAD = re.compile(rf"g(\d+)(handover\d+|fail:{_NAME}:{_NAME})#(-?\d+)(ok)?")
 
 
-def handover_name(goal: int, handover) -> str:
+def handover_name(goal: int, handover: HandOver) -> str:
     """A hand-over's message without its round: `g1handover1`."""
     return f"g{goal}{handover.message}"
 
@@ -82,7 +86,7 @@ class Stage:
     sends: tuple                # HandOver, published after the step
 
 
-def part(plan, robot) -> list:
+def part(plan: TeamPlan, robot: str) -> list[Stage]:
     """The robot's part of a team plan, stage by stage, in its order."""
     return [Stage(index,
                   tuple(h for h in plan.handovers if h.before == index),
@@ -90,17 +94,17 @@ def part(plan, robot) -> list:
             for index in plan.of(robot)]
 
 
-def received(plan, robot) -> list:
+def received(plan: TeamPlan, robot: str) -> list[HandOver]:
     """The hand-overs `robot` receives in a plan."""
     return [h for h in plan.handovers if h.receiver == robot]
 
 
-def sent(plan, robot) -> list:
+def sent(plan: TeamPlan, robot: str) -> list[HandOver]:
     """The hand-overs `robot` sends in a plan."""
     return [h for h in plan.handovers if h.sender == robot]
 
 
-def can_fail(plan, stage) -> bool:
+def can_fail(plan: TeamPlan, stage: Stage) -> bool:
     """Whether the stage's step reports failure (a boolean action that can fail)."""
     action = plan.steps[stage.step].action
     return bool(action.can_fail) and action.returns == "boolean"

@@ -22,6 +22,8 @@ from typing import TYPE_CHECKING
 from commonlang.planning.domain import fact_text
 
 if TYPE_CHECKING:
+    from commonlang.planning.domain import Grounded
+    from commonlang.planning.goal_tables import GoalTables
     from commonlang.planning.solve import Plan
 
 PREFIX = "colc_"
@@ -55,7 +57,7 @@ class GoalCode:
     written: frozenset = frozenset()    # the goal as written (static facts too)
 
 
-def members(tables) -> str:
+def members(tables: GoalTables) -> str:
     """The generated members, as the text of a script body."""
     lines = [f"    boolean {ACHIEVE}(int goal) {{",
              "        return false;",
@@ -79,5 +81,5 @@ def members(tables) -> str:
     return "\n".join(lines) + "\n"
 
 
-def describe_facts(grounded) -> str:
+def describe_facts(grounded: Grounded) -> str:
     return ", ".join(fact_text(f) for f in grounded.dynamic)

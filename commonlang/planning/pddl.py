@@ -8,6 +8,13 @@ costs and refuses :functions, leaves them out (commonlang/planning/engines.py).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from commonlang.frontend.syntax import GroundFact
+    from commonlang.planning.domain import Domain, World
+
 
 def _name(text: str) -> str:
     return text.lower()
@@ -18,12 +25,12 @@ def _atom(name, args, variables=False) -> str:
     return "(" + " ".join(parts) + ")"
 
 
-def has_costs(domain) -> bool:
+def has_costs(domain: Domain) -> bool:
     """Whether any action costs other than 1 (else the PDDL is written without costs)."""
     return any(a.cost != 1 for _, a in domain.actions.values())
 
 
-def domain_text(domain, name="colc", costs=True) -> str:
+def domain_text(domain: Domain, name: str = "colc", costs: bool = True) -> str:
     """The PDDL domain: types, one predicate per fact, one action per metamethod."""
     costs = costs and has_costs(domain)
     types = sorted({t for f in domain.facts.values() for t in f.types} |
@@ -54,8 +61,9 @@ def domain_text(domain, name="colc", costs=True) -> str:
     return "\n".join(out) + "\n"
 
 
-def problem_text(domain, world, state, goal, name="goal", domain_name="colc",
-                 costs=True) -> str:
+def problem_text(domain: Domain, world: World, state: Iterable[GroundFact],
+                 goal: Iterable[GroundFact], name: str = "goal", domain_name: str = "colc",
+                 costs: bool = True) -> str:
     """The PDDL problem of reaching `goal` (GroundFacts) from `state`."""
     costs = costs and has_costs(domain)
     out = [f"(define (problem {_name(name)}) (:domain {_name(domain_name)})", "  (:objects"]

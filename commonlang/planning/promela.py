@@ -44,9 +44,13 @@ sequence (spin.py reads them back).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.planning.domain import fact_text
 from commonlang.planning.handover import can_fail, handover_name, part, received, sent
+
+if TYPE_CHECKING:
+    from commonlang.planning.team import TeamPlan
 
 MAILBOX = 2
 PROTOCOLS = ("current", "answer-once")
@@ -294,7 +298,8 @@ class _Writer:
         return out
 
 
-def model(plan, goal=1, protocol="current", max_loss=2, max_failures=1) -> Model:
+def model(plan: TeamPlan, goal: int = 1, protocol: str = "current", max_loss: int = 2,
+          max_failures: int = 1) -> Model:
     """The Promela model of goal number `goal`'s team plan under `protocol`, in
     which up to `max_failures` steps that can fail do."""
     writer = _Writer(plan, goal, protocol, max_loss, max_failures)

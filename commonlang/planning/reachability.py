@@ -19,14 +19,19 @@ instead of a search through every state there is (which took minutes on a
 from __future__ import annotations
 
 import itertools
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING
 
 from commonlang.frontend.syntax import GroundFact
+
+if TYPE_CHECKING:
+    from commonlang.planning.domain import GroundAction
 
 # a fact name and the places of it held fixed
 Spec = tuple[str, tuple[int, ...]]
 
 
-def reachable(actions, state) -> set:
+def reachable(actions: Sequence[GroundAction], state: Iterable[GroundFact]) -> set[GroundFact]:
     """Every fact the delete relaxation reaches from `state` (GroundActions'
     preconditions and add effects)."""
     reached = set(state)
@@ -53,7 +58,8 @@ def reachable(actions, state) -> set:
     return reached
 
 
-def unreachable(actions, state, goal) -> list:
+def unreachable(actions: Sequence[GroundAction], state: Iterable[GroundFact],
+                goal: Iterable[GroundFact]) -> list[GroundFact]:
     """The goal facts the delete relaxation never reaches, sorted."""
     reached = reachable(actions, state)
     return sorted(f for f in goal if f not in reached)
@@ -115,7 +121,8 @@ def _keeps_at_most_one(actions, state, family) -> bool:
     return True
 
 
-def exclusive_pairs(actions, state, goal) -> list:
+def exclusive_pairs(actions: Sequence[GroundAction], state: Iterable[GroundFact],
+                    goal: Iterable[GroundFact]) -> list[tuple[GroundFact, GroundFact]]:
     """Pairs of goal facts that can never hold together (sorted): both in one
     instance of a family that keeps at most one of its facts true."""
     facts = set(state) | set(goal)

@@ -12,7 +12,9 @@ reading of the robot files (validate()).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.planning import engines, reachability
 from commonlang.planning.domain import GroundAction, State, fact_text
@@ -22,6 +24,10 @@ from commonlang.planning.engines import (  # noqa: F401 -- raised through solve(
     PlanTimeout,
 )
 from commonlang.planning.pddl import domain_text, problem_text
+
+if TYPE_CHECKING:
+    from commonlang.frontend.syntax import GroundFact
+    from commonlang.planning.domain import Grounded
 
 # how long one goal may take to plan unless --plan-timeout says otherwise
 DEFAULT_TIMEOUT_S = 10.0
@@ -56,7 +62,7 @@ class Plan:
         return sum(step.cost for step in self.steps)
 
 
-def check_reachable(grounded, state, goal):
+def check_reachable(grounded: Grounded, state: State, goal: Iterable[GroundFact]) -> None:
     """Raises Unreachable when the goal is proven out of reach from `state`."""
     missing = reachability.unreachable(grounded.actions, state, goal)
     if missing:
@@ -110,7 +116,7 @@ def _end(steps, state):
     return state
 
 
-def validate(plan, goal) -> str | None:
+def validate(plan: Plan, goal: State) -> str | None:
     """None when every step's preconditions hold where it runs and the goal holds
     at the end; else what is wrong."""
     state = plan.start
@@ -126,7 +132,7 @@ def validate(plan, goal) -> str | None:
     return None
 
 
-def unreachable(grounded, state, goal) -> list:
+def unreachable(grounded: Grounded, state: State, goal: State) -> list[GroundFact]:
     """The goal facts no sequence of actions can make true even if nothing were ever
     made false (the delete relaxation): the facts to name when a goal fails."""
     return reachability.unreachable(grounded.actions, state, goal)

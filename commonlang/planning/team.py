@@ -24,6 +24,7 @@ every hand-over reaches the goal.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from commonlang.planning.domain import Domain, GroundAction, State, fact_text
@@ -76,7 +77,7 @@ class TeamPlan:
     handovers: list[HandOver] = field(default_factory=list)
     search: str = ""
 
-    def of(self, robot) -> list:
+    def of(self, robot: str) -> list[int]:
         """Indices of the robot's steps, in order."""
         return [i for i, step in enumerate(self.steps) if step.robot == robot]
 
@@ -175,7 +176,8 @@ def domain_text(members, name="team") -> str:
     return "\n".join(out) + "\n"
 
 
-def problem_text(members, objects, state, goal, name="team-goal", domain_name="team") -> str:
+def problem_text(members: Iterable[Member], objects: Mapping[str, str], state: State,
+                 goal: State, name: str = "team-goal", domain_name: str = "team") -> str:
     by_type: dict[str, list[str]] = {}
     for obj, kind in objects.items():
         by_type.setdefault(kind, []).append(obj)
@@ -193,7 +195,8 @@ def problem_text(members, objects, state, goal, name="team-goal", domain_name="t
     return "\n".join(out) + "\n"
 
 
-def plan_team(members, objects, state, goal, name="team", seconds=None) -> TeamPlan | None:
+def plan_team(members: list[Member], objects: Mapping[str, str], state: State, goal: State,
+              name: str = "team", seconds: float | None = None) -> TeamPlan | None:
     """The validated team plan from `state` to `goal`, split, with its hand-overs;
     None when no plan reaches the goal. Raises solve.Unreachable when that is
     proven before searching, engines.PlanTimeout after `seconds`."""
@@ -257,7 +260,7 @@ def canonical_order(steps, robots) -> list:
     return order
 
 
-def validate(plan) -> str | None:
+def validate(plan: TeamPlan) -> str | None:
     """The plan in its own order: every step's preconditions hold, then the goal."""
     return _run(plan.start, [plan.steps[i] for i in range(len(plan.steps))], plan.goal)
 
@@ -281,7 +284,7 @@ def _interference(first, second) -> set:
     return (made & (b.pre | b.add | b.delete)) | (a.pre & (b.add | b.delete))
 
 
-def handovers(steps) -> list:
+def handovers(steps: Sequence[Step]) -> list[HandOver]:
     """For each step, the latest interfering earlier step of each other robot (an
     earlier one is waited for through that robot's own order)."""
     found: list[HandOver] = []
@@ -297,7 +300,7 @@ def handovers(steps) -> list:
     return found
 
 
-def validate_split(plan, limit=20000) -> str | None:
+def validate_split(plan: TeamPlan, limit: int = 20000) -> str | None:
     """Every order of the steps the split programs allow (each robot's own order,
     each hand-over before its waiting step) must run and reach the goal. Checks up
     to `limit` orders; None when all of them do."""

@@ -8,9 +8,15 @@ split is built unchecked, with one warning that says so.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.planning import promela, spin
 from commonlang.resources import cache_root
+
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.frontend import syntax as s
+    from commonlang.planning.team import TeamPlan
 
 MAX_LOSS = 2                    # messages the liveness check lets the network lose
 MAX_FAILURES = 1                # steps that can fail (a GoTo that bumps) and do
@@ -31,7 +37,8 @@ class ModelCheck:
     model: str = ""             # the Promela model (colc plan -o writes it)
 
 
-def model_check(plan, goal, statement, reporter, file) -> ModelCheck:
+def model_check(plan: TeamPlan, goal: int, statement: s.Node, reporter: Reporter, file: str
+                ) -> ModelCheck:
     """Check goal `goal`'s split; report a refutation (E0650) or a missing checker
     (W0650) at `statement`."""
     model = promela.model(plan, goal, PROTOCOL, MAX_LOSS, MAX_FAILURES)

@@ -14,6 +14,8 @@ handover.py (the Promela model of promela.py is written from the same).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from commonlang.planning.handover import (
     ACK,
     RETRANSMIT_TICKS,
@@ -26,6 +28,9 @@ from commonlang.planning.handover import (
     sent,
 )
 from commonlang.planning.team import topic
+
+if TYPE_CHECKING:
+    from commonlang.planning.team import TeamPlan
 
 PREFIX = "colc_team_"
 
@@ -44,16 +49,16 @@ class RobotProgram:
         self.mates = [m.robot for m in plans.members if m.robot != robot]
 
     # --- names -------------------------------------------------------------
-    def round(self, goal, back=0):
+    def round(self, goal: int, back: int = 0) -> str:
         name = f"{PREFIX}round_{goal}"
         return f"({name} - 1)" if back else name
 
-    def message(self, name, goal, back=0, ack=False):
+    def message(self, name: str, goal: int, back: int = 0, ack: bool = False) -> str:
         """A protocol message of this round (or the one before) as an expression."""
         text = f"{_str(name + '#')} + {self.round(goal, back)}"
         return text + (f" + {_str(ACK)}" if ack else "")
 
-    def to(self, robot):
+    def to(self, robot: str) -> str:
         return _str(topic(self.plans.script, robot))
 
     # --- the text ----------------------------------------------------------
@@ -64,7 +69,7 @@ class RobotProgram:
                 self.fail(goal) + self.stop(goal)
         return "\n".join(lines) + "\n"
 
-    def variables(self):
+    def variables(self) -> list[str]:
         out = [f"    int {PREFIX}tick = 0;"]
         for goal, (_, _, plan) in enumerate(self.plans.goals, 1):
             out += [f"    int {PREFIX}round_{goal} = 0;",
@@ -78,11 +83,11 @@ class RobotProgram:
             out += [f"    int {PREFIX}told_{goal}_{mate} = 0;" for mate in self.mates]
         return out
 
-    def connect(self):
+    def connect(self) -> list[str]:
         return [f"    void {PREFIX}connect() {{", "        StartConnection();",
                 f"        Subscribe({self.to(self.robot)});", "    }"]
 
-    def serve(self):
+    def serve(self) -> list[str]:
         out = [f"    void {PREFIX}serve() {{", "        StartConnection();",
                f"        {PREFIX}tick = {PREFIX}tick + 1;",
                f"        boolean {PREFIX}again = {PREFIX}tick >= {RETRANSMIT_TICKS};",
@@ -123,7 +128,7 @@ class RobotProgram:
                 f"            Publish({self.to(receiver)}, {self.message(name, goal)});",
                 "        }"]
 
-    def achieve(self, goal, plan):
+    def achieve(self, goal: int, plan: TeamPlan) -> list[str]:
         failed = f"{PREFIX}failed_{goal}"
         out = [f"    void {PREFIX}achieve_{goal}() {{",
                f"        {self.round(goal)} = {self.round(goal)} + 1;",
@@ -155,7 +160,7 @@ class RobotProgram:
                         f"{self.message(handover_name(goal, h), goal)});"]
         return out + [f"        {PREFIX}finish_{goal}();", "    }"]
 
-    def finish(self, goal, plan):
+    def finish(self, goal: int, plan: TeamPlan) -> list[str]:
         outstanding = [f"{PREFIX}sent_{goal}_{h.number} == 1" for h in sent(plan, self.robot)]
         outstanding += [f"{PREFIX}told_{goal}_{mate} == 1" for mate in self.mates]
         out = [f"    void {PREFIX}finish_{goal}() {{"]
@@ -165,7 +170,7 @@ class RobotProgram:
                     "        }"]
         return out + ["    }"]
 
-    def fail(self, goal):
+    def fail(self, goal: int) -> list[str]:
         # (generated names only: a script's own variable may be called anything else)
         out = [f"    void {PREFIX}fail_{goal}(string {PREFIX}step) {{",
                f"        {PREFIX}failed_{goal} = true;"]
@@ -179,7 +184,7 @@ class RobotProgram:
                     f"{self.message(failure_name(goal, self.robot, mate), goal)});"]
         return out + [f"        {PREFIX}finish_{goal}();", "    }"]
 
-    def stop(self, goal):
+    def stop(self, goal: int) -> list[str]:
         out = [f"    void {PREFIX}stop_{goal}() {{"]
         if self.logs:
             out.append(f'        Log("colc team: " + {PREFIX}failed_by_{goal} + " failed a '

@@ -7,7 +7,9 @@ builds each of them like any script.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from commonlang.frontend import syntax as s
 from commonlang.planning.domain import Domain, fact_text
@@ -17,6 +19,10 @@ from commonlang.planning.team import ROBOT, Member, TeamError, TeamPlan, own_fac
 from commonlang.planning.teamcheck import ModelCheck, model_check
 from commonlang.planning.teamprogram import PREFIX, robot_members
 from commonlang.robots.model import FactDecl
+
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.robots.model import Robot
 
 # what a generated program calls besides the actions, with the signatures the
 # messaging robot files give them (examples/Messages.commonlang)
@@ -38,7 +44,7 @@ class TeamPlans:
     checks: list[ModelCheck] = field(default_factory=list)     # per goal
 
 
-def is_team(script) -> bool:
+def is_team(script: s.Script) -> bool:
     """A world block with `robot` objects naming robots the script targets (a
     `robot` object naming none of them is the error of an unknown object type, as
     in a script without a team)."""
@@ -51,7 +57,9 @@ def _error(reporter, file, node, col, length, message, notes=(), *, code):
     reporter.error(message, file, node.line, col, length, notes=list(notes), code=code)
 
 
-def team_members(script, collection, robots, reporter, file) -> list | None:
+def team_members(script: s.Script, collection: Iterable[s.MetamethodDecl],
+                 robots: Mapping[tuple[str, str], Robot], reporter: Reporter, file: str
+                 ) -> list[Member] | None:
     """One Member per target pair named by a `robot` object of the world block."""
     declared = {m.name for m in collection}
     names = [n for g in script.worlds[0].objects if g.type == ROBOT for n in g.names]
@@ -109,8 +117,10 @@ def _check_fact(fact, facts, own, objects, reporter, file):
     return (fact.name, tuple(fact.args))
 
 
-def plan_team_script(program, script, statements, robots, reporter,
-                     seconds=None) -> TeamPlans | None:
+def plan_team_script(program: s.Program, script: s.Script,
+                     statements: Sequence[s.Achieve | s.AchieveExpr | s.Observe],
+                     robots: Mapping[tuple[str, str], Robot], reporter: Reporter,
+                     seconds: float | None = None) -> TeamPlans | None:
     file = program.file
     members = team_members(script, program.metamethods, robots, reporter, file)
     if members is None:
