@@ -48,6 +48,8 @@ from commonlang.robots.parameters import check_defines
 from commonlang.robots.settings import check_settings
 
 if TYPE_CHECKING:       # (the planner is loaded only for a text that may plan)
+    from types import TracebackType
+
     from commonlang.planning.expand import ScriptPlans
     from commonlang.planning.teamscript import TeamPlans
 
@@ -144,12 +146,12 @@ def target_choices(program: syntax.Program) -> list[str]:
                    for script, config in pairs})
 
 
-def _target_names(script, pair):
+def _target_names(script: syntax.Script, pair: syntax.TargetPair) -> tuple[str, str, str, str]:
     """The names that select a target pair with --target."""
     return (pair.kind, pair.config, script.name, f"{script.name}/{pair.config}")
 
 
-def _sorted(diagnostics):
+def _sorted(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
     return sorted(diagnostics, key=lambda d: (d.file, d.line, d.col))
 
 
@@ -168,7 +170,7 @@ def compile_file(path: str | Path,
                        "into methods",), code="E0112")]) from None
 
 
-def _deepest_position(traceback) -> tuple:
+def _deepest_position(traceback: TracebackType | None) -> tuple[int, int]:
     """(line, col) of the innermost piece of the file a stage was working on when
     the stack ran out: a syntax node, or the parser's position; (0, 0) if none.
 
@@ -343,7 +345,7 @@ def _compile_file(path: str | Path, options: CompileOptions) -> CompileResult:
 _NAME_BYTES = 240
 
 
-def _too_long_name(rel):
+def _too_long_name(rel: str) -> str | None:
     """The first part of an output path too long to be written, or None."""
     return next((part for part in rel.split("/") if len(part.encode()) > _NAME_BYTES), None)
 

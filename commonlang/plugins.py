@@ -61,7 +61,7 @@ class Registration:
 
     __slots__ = ("distribution", "group", "name", "value")
 
-    def __init__(self, name, value, group, distribution="") -> None:
+    def __init__(self, name: str, value: str, group: str, distribution: str = "") -> None:
         self.name, self.value, self.group = name, value, group
         self.distribution = distribution
 
@@ -158,7 +158,7 @@ def installation_key() -> list:
     return key
 
 
-def _stamp(path):
+def _stamp(path: str) -> list[int] | None:
     try:
         found = os.stat(path)
     except OSError:
@@ -180,7 +180,7 @@ def _cache_file() -> Path:
 _KEPT = 4     # scans per file: `colc` and `python -m commonlang` see different sys.paths
 
 
-def _read_cache(path, key):
+def _read_cache(path: Path, key: object) -> dict[str, list[Registration]] | None:
     """The groups of the kept scan whose key is `key`, or None."""
     try:
         with open(path, encoding="utf-8") as handle:
@@ -195,7 +195,7 @@ def _read_cache(path, key):
     return None
 
 
-def _write_cache(path, key, found) -> None:
+def _write_cache(path: Path, key: object, found: dict[str, list[Registration]]) -> None:
     """This scan first, then the others kept, atomically (a temporary file renamed),
     or not at all (no writable cache)."""
     scans = [{"key": key, "groups": {group: [[ep.name, ep.value, ep.distribution]

@@ -12,6 +12,7 @@ existing language is a new folder and no Python.
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cache, lru_cache
 from pathlib import Path
@@ -112,7 +113,7 @@ def _folders() -> dict:
     return found
 
 
-def _names_files(folder: Path, files) -> frozenset:
+def _names_files(folder: Path, files: Iterable[str]) -> frozenset[str]:
     """The names listed in a target's name files (one a line, `#` starts a comment
     line): lists too long to keep by hand, generated from the target's own tools."""
     names: set[str] = set()

@@ -10,7 +10,7 @@ in targets/__init__.py), and `colc` builds every target pair at once.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from textx import GeneratorDesc, generator, language
 from textx.exceptions import TextXSemanticError
@@ -19,7 +19,7 @@ if TYPE_CHECKING:
     from textx.metamodel import TextXMetaModel
 
 
-def _check_processor(model, metamodel):
+def _check_processor(model: object, metamodel: TextXMetaModel) -> None:
     from commonlang.diagnostics import CompileError
     from commonlang.driver import compile_file
 
@@ -47,7 +47,7 @@ def commonlang_language() -> TextXMetaModel:
     return mm
 
 
-def _build(model, output_path, target=None) -> None:
+def _build(model: Any, output_path: str | Path | None, target: str | None = None) -> None:
     from commonlang.driver import CompileOptions, build
 
     build(model._tx_filename, output_path or "build", CompileOptions(target_name=target))
@@ -64,7 +64,8 @@ def target_generator(target: str, description: str) -> GeneratorDesc:
     """A textX generator writing the programs of the script's target pairs whose
     robot kind uses `target`."""
 
-    def generate(metamodel, model, output_path, overwrite, debug, **custom_args) -> None:
+    def generate(metamodel: TextXMetaModel, model: object, output_path: str | Path | None,
+                 overwrite: bool, debug: bool, **custom_args: object) -> None:
         _build(model, output_path, target)
 
     return GeneratorDesc(language="commonlang", target=target, description=description,

@@ -28,9 +28,10 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Protocol
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.fleet.toml_places import NOWHERE, KeyPlaces, Place, read_toml
@@ -131,6 +132,12 @@ class Fleet:
         return Credentials(**values)
 
 
+class Problem(Protocol):
+    """How the readers below report a problem at its place in the file."""
+
+    def __call__(self, message: str, place: Place, notes: Sequence[str] = ...) -> None: ...
+
+
 def load_fleet(path: str | Path) -> Fleet:
     """Read and check a fleet file; raises CompileError with every problem located."""
     path = Path(path)
@@ -139,7 +146,7 @@ def load_fleet(path: str | Path) -> Fleet:
     places = KeyPlaces(text)
     problems = []
 
-    def problem(message, place: Place, notes=()) -> None:
+    def problem(message: str, place: Place, notes: Sequence[str] = ()) -> None:
         problems.append(Diagnostic(Severity.ERROR, message, file, place.line, place.col,
                                    place.length, tuple(notes), code="E0902"))
 
@@ -169,7 +176,8 @@ def load_fleet(path: str | Path) -> Fleet:
     return Fleet(file, tuple(robots), broker, tuple(config_paths))
 
 
-def _table(data, key, places, problem) -> dict:
+def _table(data: Mapping[str, Any], key: str, places: KeyPlaces, problem: Problem
+           ) -> dict[str, Any]:
     value = data.get(key, {})
     if not isinstance(value, dict):
         problem(f"'{key}' must be a table: [{key}]", places.key(key))
@@ -177,7 +185,8 @@ def _table(data, key, places, problem) -> dict:
     return value
 
 
-def _unknown(table, where, known, section, places, problem) -> None:
+def _unknown(table: Mapping[str, Any], where: tuple[str | int, ...], known: Collection[str],
+             section: str, places: KeyPlaces, problem: Problem) -> None:
     for key in table:
         if key not in known:
             hint: tuple[str, ...] = ()
@@ -191,8 +200,10 @@ def _unknown(table, where, known, section, places, problem) -> None:
             problem(message, places.key(*where, key), hint)
 
 
-def _text(table, where, places, problem, pattern=None, what="") -> str:
+def _text(table: Mapping[str, Any], where: tuple[str | int, ...], places: KeyPlaces,
+          problem: Problem, pattern: re.Pattern[str] | None = None, what: str = "") -> str:
     key = where[-1]
+    assert isinstance(key, str)         # the path ends in the key's name
     if key not in table:
         return ""
     value = table[key]
@@ -205,7 +216,8 @@ def _text(table, where, places, problem, pattern=None, what="") -> str:
     return value
 
 
-def _config_paths(settings, folder, places, problem) -> list[str]:
+def _config_paths(settings: Mapping[str, Any], folder: Path, places: KeyPlaces,
+                  problem: Problem) -> list[str]:
     value = settings.get("config_path", [])
     if isinstance(value, str):
         value = [value]
@@ -216,7 +228,8 @@ def _config_paths(settings, folder, places, problem) -> list[str]:
     return [str(folder / v) for v in value]
 
 
-def _defines(value, where, places, problem) -> dict:
+def _defines(value: object, where: tuple[str | int, ...], places: KeyPlaces, problem: Problem
+             ) -> dict[str, str]:
     """Build parameters (-D NAME=VALUE) as texts."""
     if not isinstance(value, dict):
         problem("'defines' must be a table of NAME = value (build parameters, as -D)",
@@ -241,7 +254,8 @@ def _defines(value, where, places, problem) -> dict:
     return out
 
 
-def _broker(table, places, problem, folder=None) -> BrokerSettings | None:
+def _broker(table: Mapping[str, Any], places: KeyPlaces, problem: Problem,
+            folder: Path | None = None) -> BrokerSettings | None:
     from commonlang.messaging.bridge import BridgeError, parse_broker
 
     _unknown(table, ("broker",), _BROKER_KEYS, "[broker]", places, problem)
@@ -283,7 +297,8 @@ def _broker(table, places, problem, folder=None) -> BrokerSettings | None:
                           address.insecure, robot_ca_file)
 
 
-def _robots(value, folder, default_script, common_defines, places, problem) -> list:
+def _robots(value: object, folder: Path, default_script: str, common_defines: Mapping[str, str],
+            places: KeyPlaces, problem: Problem) -> list[FleetRobot]:
     if value is None:
         problem("a fleet file lists its robots: one [[robot]] table each (name, target, "
                 "and port or host)", Place(1, 1))

@@ -21,7 +21,9 @@ import queue
 import subprocess
 import threading
 import time
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
@@ -30,7 +32,7 @@ from commonlang.messaging.line import escape
 from commonlang.platform.errors import firmware_error
 
 if TYPE_CHECKING:
-    from commonlang.fleet.fleet_file import FleetRobot
+    from commonlang.fleet.fleet_file import Credentials, Fleet, FleetRobot
 
 STEP_S = 0.005
 CONNECT_TIMEOUT_S = 10
@@ -68,7 +70,9 @@ def ssh_console(robot: FleetRobot, program_name: str = "", default_user: str = "
 
 
 class FleetMonitor:
-    def __init__(self, fleet, robots, credentials, show, consoles=(), mqtt_module=None) -> None:
+    def __init__(self, fleet: Fleet, robots: Sequence[FleetRobot], credentials: Credentials,
+                 show: Callable[[str, str], None], consoles: Iterable[SshConsole] = (),
+                 mqtt_module: ModuleType | None = None) -> None:
         """`consoles`: SshConsole of the SSH robots; `show(source, text)` prints."""
         self.show = show
         self.lines: queue.Queue[tuple[str, str]] = queue.Queue()     # (source, text)
@@ -100,8 +104,8 @@ class FleetMonitor:
 
     # ----- sources ------------------------------------------------------------------
 
-    def _bridge_line(self, name):
-        def show(line) -> None:
+    def _bridge_line(self, name: str) -> Callable[[str], None]:
+        def show(line: str) -> None:
             if line.startswith("robot: "):
                 self.show(name, line[len("robot: "):])
             elif line.startswith("colc bridge: "):
@@ -110,7 +114,7 @@ class FleetMonitor:
                 self.show(name, line)
         return show
 
-    def _message(self, topic, payload: bytes) -> None:
+    def _message(self, topic: str, payload: bytes) -> None:
         text = payload.decode("utf-8", "replace")
         self.show("mqtt", f"{escape(topic, topic=True)} {escape(text)}")
 
@@ -190,7 +194,8 @@ class FleetMonitor:
 class _TrafficClient:
     """An MQTT client on '#' that keeps trying to connect, for the traffic column."""
 
-    def __init__(self, address, on_message, mqtt) -> None:
+    def __init__(self, address: BrokerAddress, on_message: Callable[[str, bytes], None],
+                 mqtt: ModuleType) -> None:
         self.address, self.mqtt = address, mqtt
         try:
             self.client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
@@ -211,7 +216,8 @@ class _TrafficClient:
         self.said_unreachable = self.said_refused = False
         self.on_note = lambda text: None
 
-    def _connected(self, client, userdata, flags, reason, *rest) -> None:
+    def _connected(self, client: Any, userdata: object, flags: object, reason: Any,
+                   *rest: object) -> None:
         if int(getattr(reason, "value", reason)) == 0:
             client.subscribe("#")
             self.said_refused = False
@@ -219,7 +225,7 @@ class _TrafficClient:
             self.said_refused = True
             self.on_note(f"[the broker refused the connection: {str(reason).lower()}]")
 
-    def loop(self, wait) -> None:
+    def loop(self, wait: float) -> None:
         now = time.monotonic()
         if not self.connected and now >= self.retry_at:
             try:
@@ -240,7 +246,10 @@ class _TrafficClient:
         self.client.disconnect()
 
 
-def _traffic_client(address, on_message, mqtt_module=None):
+def _traffic_client(address: BrokerAddress, on_message: Callable[[str, bytes], None],
+                    mqtt_module: ModuleType | None = None) -> _TrafficClient:
     if mqtt_module is None:
-        import paho.mqtt.client as mqtt_module
+        import paho.mqtt.client
+
+        mqtt_module = paho.mqtt.client
     return _TrafficClient(address, on_message, mqtt_module)

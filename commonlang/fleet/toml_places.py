@@ -48,9 +48,10 @@ NOWHERE = Place(0)      # a value that stands in no file (line 0: no source line
 
 class KeyPlaces:
     def __init__(self, text: str) -> None:
-        self._places: dict[tuple[str, ...], Place] = {}     # key path -> where it is
+        # key path -> where it is; an array of tables' entries are numbered in it
+        self._places: dict[tuple[str | int, ...], Place] = {}
         counts: dict[tuple[str, ...], int] = {}
-        table: tuple[str, ...] = ()
+        table: tuple[str | int, ...] = ()
         for number, line in enumerate(text.splitlines(), start=1):
             header = _HEADER.match(line)
             if header:
@@ -76,7 +77,7 @@ class KeyPlaces:
                                         Place(number, len(key.group(1)) + 1,
                                               len(key.group(2))))
 
-    def value(self, *path: str) -> Place:
+    def value(self, *path: str | int) -> Place:
         """The value of a key (or its nearest enclosing table's header)."""
         while path:
             if path in self._places:
@@ -84,7 +85,7 @@ class KeyPlaces:
             path = path[:-1]
         return NOWHERE
 
-    def key(self, *path: str) -> Place:
+    def key(self, *path: str | int) -> Place:
         """The key itself (for a key that should not be there)."""
         return self._places.get(tuple(path) + ("=",)) or self.value(*path)
 
