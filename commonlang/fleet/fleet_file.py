@@ -31,10 +31,10 @@ import re
 from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.fleet.toml_places import NOWHERE, KeyPlaces, Place, read_toml
+from commonlang.fleet.toml_places import NOWHERE, KeyPlaces, Place, Problem, read_toml
 
 _TOP_LEVEL = ("fleet", "broker", "robot")
 _FLEET_KEYS = ("script", "config_path", "defines")
@@ -130,12 +130,6 @@ class Fleet:
         if problems:
             raise CompileError(problems)
         return Credentials(**values)
-
-
-class Problem(Protocol):
-    """How the readers below report a problem at its place in the file."""
-
-    def __call__(self, message: str, place: Place, notes: Sequence[str] = ...) -> None: ...
 
 
 def load_fleet(path: str | Path) -> Fleet:

@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import re
 import sys
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Protocol
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 
@@ -44,6 +46,13 @@ class Place:
 
 
 NOWHERE = Place(0)      # a value that stands in no file (line 0: no source line shown)
+
+
+class Problem(Protocol):
+    """How the readers of a TOML file (fleet_file.py, sweep/sweep_file.py) report a
+    problem at its place in the file."""
+
+    def __call__(self, message: str, place: Place, notes: Sequence[str] = ...) -> None: ...
 
 
 class KeyPlaces:

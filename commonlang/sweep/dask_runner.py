@@ -20,12 +20,15 @@ from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.sweep.runs import ATTEMPTS, execute_run, unsimulated
 
 if TYPE_CHECKING:
+    from distributed import Client
+    from distributed import as_completed as AsCompleted
+
     from commonlang.sim.simulator import CompiledScript
     from commonlang.sweep.properties import Property
     from commonlang.sweep.runs import RunResult, RunSpec
 
 
-def _held(compiled):
+def _held(compiled: CompiledScript) -> CompiledScript:
     """A task whose result is the compiled script it was given."""
     return compiled
 
@@ -97,7 +100,10 @@ def run_on_dask(specs: Sequence[RunSpec], compiled: Mapping[str, CompiledScript]
             cluster.close()
 
 
-def _submit_all(client, as_completed, specs, compiled, properties, on_result):
+def _submit_all(client: Client, as_completed: type[AsCompleted], specs: Sequence[RunSpec],
+                compiled: Mapping[str, CompiledScript],
+                properties: Mapping[str, Sequence[Property]],
+                on_result: Callable[[RunResult, int, int], None] | None) -> list[RunResult]:
     sweep = uuid.uuid4().hex[:12]           # keys of this sweep only, on a shared cluster
     held = {script: client.submit(_held, ready, key=f"colc-compiled-{index}-{sweep}",
                                   pure=False)

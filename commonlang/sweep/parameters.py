@@ -104,7 +104,7 @@ def check_value(path: tuple[str, ...], value: Any) -> str | None:   # a TOML val
     return None
 
 
-def _number(value) -> bool:
+def _number(value: object) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
@@ -149,7 +149,7 @@ def draw(parameters: Iterable[Parameter], point: Iterable[tuple[str, Any]], seed
     return tuple(values)
 
 
-def _noisy(parameter, base, rng):
+def _noisy(parameter: Parameter, base: dict[str, Any], rng: random.Random) -> list[list[Any]]:
     """The base scenario's timeline of the input, each number moved by up to
     +-amplitude (whole numbers stay whole)."""
     (amplitude,) = parameter.values
@@ -199,7 +199,7 @@ def apply(base: dict[str, Any], parameters: Iterable[Parameter],
     return scenario
 
 
-def _move_obstacle(scenario, parameter, value):
+def _move_obstacle(scenario: dict[str, Any], parameter: Parameter, value: Any) -> None:
     """arena.obstacles.N.x_mm|y_mm: box N keeps its size, its low corner moves."""
     _, _, number, key = parameter.path
     boxes = scenario.get("arena", {}).get("obstacles", [])
@@ -214,7 +214,7 @@ def _move_obstacle(scenario, parameter, value):
         boxes[index] = [x1, value, x2, value + (y2 - y1)]
 
 
-def _get(table, path):
+def _get(table: Any, path: Iterable[str]) -> Any:    # TOML tables and values
     for part in path:
         if not isinstance(table, dict) or part not in table:
             return None

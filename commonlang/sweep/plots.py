@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import io
 from collections.abc import Sequence
+from types import ModuleType
 from typing import TYPE_CHECKING
 
 from commonlang.sim.plot import require_matplotlib
 from commonlang.sweep.results import pass_rates
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
     from commonlang.sweep.parameters import Parameter
     from commonlang.sweep.properties import Property
     from commonlang.sweep.results import Row
@@ -23,7 +26,7 @@ if TYPE_CHECKING:
 BINS = 10
 
 
-def _pyplot():
+def _pyplot() -> ModuleType:     # matplotlib.pyplot, on the Agg backend
     pyplot = require_matplotlib()
     import matplotlib
 
@@ -31,7 +34,7 @@ def _pyplot():
     return pyplot
 
 
-def _svg(pyplot, figure) -> str:
+def _svg(pyplot: ModuleType, figure: Figure) -> str:
     out = io.StringIO()
     figure.savefig(out, format="svg", bbox_inches="tight", metadata={"Date": None})
     pyplot.close(figure)

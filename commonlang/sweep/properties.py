@@ -30,7 +30,7 @@ and passes at the robot's last line (or the first past `within`).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from commonlang.platform.trace import string_literal
@@ -146,7 +146,7 @@ def check(prop: Property, trace: Sequence[TraceLine]) -> Outcome:
     return Outcome(prop.kind in FORBIDDING, last.t_ms, last.number, last.text)
 
 
-def _matcher(prop, lines):
+def _matcher(prop: Property, lines: Sequence[TraceLine]) -> Callable[[TraceLine], bool]:
     if prop.kind == "goal" and not prop.call:
         return lambda line: False           # a goal this script does not plan
     if prop.kind in ("called", "never_called", "goal"):
@@ -164,7 +164,7 @@ def _matcher(prop, lines):
         answer = string_literal(prop.what + ACK_SUFFIX) + " from "
         senders = set()
 
-        def acknowledged(line):
+        def acknowledged(line: TraceLine) -> bool:
             # the answer counts at a robot that sent the message before
             if line.source == "send" and line.detail == sent:
                 senders.add(line.robot)

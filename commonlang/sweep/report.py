@@ -24,7 +24,8 @@ from commonlang.sweep.results import Row, pass_rates
 from commonlang.sweep.runs import outcome_of, sim_runs, simulate
 
 if TYPE_CHECKING:
-    from commonlang.sim.simulator import CompiledScript
+    from commonlang.sim.fleet import FleetPlan, FleetRun
+    from commonlang.sim.simulator import CompiledScript, Plan, SimRun
     from commonlang.sweep.properties import Property
     from commonlang.sweep.sweep_file import Sweep
 
@@ -87,14 +88,18 @@ def replay_worst(rows: Iterable[Row], compiled: Mapping[str, CompiledScript],
     return worst, files
 
 
-def _picture(ready, ran, path, title) -> str:
+def _picture(ready: Plan | FleetPlan, ran: list[SimRun] | FleetRun, path: Path, title: str
+             ) -> str:
     from commonlang.sim.plot import plot_runs
 
     runs = sim_runs(ran)
     arena = getattr(ready.scenario, "arena", None) if hasattr(ran, "runs") else None
     radii = None
     if arena is not None:
+        from commonlang.sim.fleet import FleetPlan
         from commonlang.sim.fleet_world import body_radius
+
+        assert isinstance(ready, FleetPlan)     # (only a fleet's scenario has an arena)
 
         radii = [body_radius(r) for r in ready.robots]
     plot_runs(runs, path, title, arena, radii)
@@ -115,6 +120,6 @@ def report_html(sweep: Sweep, table: Sequence[Row], properties: Sequence[Propert
         parameter_keys=[p.key for p in sweep.parameters], percent=_percent)
 
 
-def _percent(counts) -> str:
+def _percent(counts: tuple[int, int]) -> str:
     passed, total = counts
     return f"{100.0 * passed / total:.1f} % ({passed}/{total})" if total else "-"

@@ -104,7 +104,7 @@ def worst(table: Iterable[Row], count: int) -> list[Row]:
     then the earliest failure), in that order; none of those that passed all."""
     failing = [row for row in table if row.result.failed or row.result.failure]
 
-    def badness(row):
+    def badness(row: Row) -> tuple[int, int, float, str, int]:
         first = min((o.t_ms for o in row.result.outcomes if not o.passed), default=0.0)
         return (-bool(row.result.failure), -row.result.failed, first, row.spec.script,
                 row.spec.number)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import json
 import math
 import re
+from collections.abc import Mapping
+from typing import Any
 
 _BARE = re.compile(r"^[A-Za-z0-9_-]+$")
 
@@ -22,7 +24,7 @@ def scenario_text(scenario: dict, comment: str = "") -> str:
     return "\n".join(lines).lstrip("\n") + "\n"
 
 
-def _table(lines, path, table) -> None:
+def _table(lines: list[str], path: tuple[str, ...], table: Mapping[str, Any]) -> None:
     plain = {k: v for k, v in table.items() if not isinstance(v, dict)}
     if path and (plain or not any(isinstance(v, dict) for v in table.values())):
         lines.append("")
@@ -38,7 +40,7 @@ def _key(key: str) -> str:
     return key if _BARE.match(key) else json.dumps(key, ensure_ascii=False)
 
 
-def _value(value) -> str:
+def _value(value: object) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, int):

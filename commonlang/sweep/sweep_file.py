@@ -35,8 +35,11 @@ if sys.version_info >= (3, 11):
 else:                               # Python 3.10: the same parser as a package
     import tomli as tomllib
 
+from collections.abc import Mapping, Sequence
+from typing import TypeVar
+
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
-from commonlang.fleet.toml_places import KeyPlaces, Place, read_toml
+from commonlang.fleet.toml_places import KeyPlaces, Place, Problem, read_toml
 from commonlang.sim.scenario import load_scenario, parse_duration, parse_time
 from commonlang.sweep import parameters as params
 from commonlang.sweep import properties as props
@@ -72,7 +75,8 @@ def load_sweep(path: str | Path) -> Sweep:
     places = KeyPlaces(text)
     problems = []
 
-    def problem(message, place: Place, notes=(), code="E1102") -> None:
+    def problem(message: str, place: Place, notes: Sequence[str] = (), code: str = "E1102"
+                ) -> None:
         problems.append(Diagnostic(Severity.ERROR, message, file, place.line, place.col,
                                    place.length, tuple(notes), code=code))
 
@@ -112,7 +116,13 @@ def load_sweep(path: str | Path) -> Sweep:
                  tuple(parameters), tuple(properties), tuple(config_paths))
 
 
-def _typed(data, key, kind, what, default, places, problem):
+# what a key's value must be, and what stands for it when the key is left out
+_Value = TypeVar("_Value")
+_Default = TypeVar("_Default")
+
+
+def _typed(data: Mapping[str, Any], key: str, kind: type[_Value], what: str, default: _Default,
+           places: KeyPlaces, problem: Problem) -> _Value | _Default:
     if key not in data:
         return default
     value = data[key]
@@ -122,7 +132,8 @@ def _typed(data, key, kind, what, default, places, problem):
     return value
 
 
-def _config_paths(data, folder, places, problem):
+def _config_paths(data: Mapping[str, Any], folder: Path, places: KeyPlaces, problem: Problem
+                  ) -> list[str]:
     value = data.get("config_path", [])
     if isinstance(value, str):
         value = [value]
@@ -133,7 +144,8 @@ def _config_paths(data, folder, places, problem):
     return [str(folder / v) for v in value]
 
 
-def _base(data, folder, places, problem):
+def _base(data: Mapping[str, Any], folder: Path, places: KeyPlaces, problem: Problem
+          ) -> tuple[dict[str, Any], str]:
     """The base scenario's dict (checked by colc sim's own reader) and its path."""
     if "scenario" not in data:
         return {}, ""
@@ -154,7 +166,7 @@ def _base(data, folder, places, problem):
         return tomllib.load(handle), str(scenario)
 
 
-def _parameters(table, places, problem):
+def _parameters(table: object, places: KeyPlaces, problem: Problem) -> list[params.Parameter]:
     if not isinstance(table, dict):
         problem("'parameters' must be a table: [parameters]", places.key("parameters"))
         return []
@@ -179,7 +191,8 @@ def _parameters(table, places, problem):
     return out
 
 
-def _parameter(key, path, spec, place, problem):
+def _parameter(key: str, path: tuple[str, ...], spec: Mapping[str, Any], place: Place,
+               problem: Problem) -> params.Parameter | None:
     kinds = [k for k in spec if k in params.KINDS]
     unknown = [k for k in spec if k not in _VALUE_KEYS]
     if unknown:
@@ -248,7 +261,7 @@ def _parameter(key, path, spec, place, problem):
                                 at=(place.line, place.col, place.length))
 
 
-def _properties(items, places, problem):
+def _properties(items: object, places: KeyPlaces, problem: Problem) -> list[props.Property]:
     if not (isinstance(items, list) and all(isinstance(i, dict) for i in items)):
         problem("'property' must be [[property]] tables, one per property",
                 places.key("property"))
