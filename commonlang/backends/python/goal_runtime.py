@@ -8,7 +8,12 @@ int methods beyond the operators.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from commonlang.planning.goal_tables import FAILURE_LIMIT, LEARNT_SLOTS, fact_legend
+
+if TYPE_CHECKING:
+    from commonlang.planning.goal_tables import GoalTables
 
 
 def _mask(facts) -> int:
@@ -28,7 +33,7 @@ def _rows(name, values, per_line=8) -> list:
     return lines
 
 
-def shared(tables, act, say, trace=False) -> str:
+def shared(tables: GoalTables, act: str, say: str, trace: bool = False) -> str:
     """The tables, the believed state and the search: once per program; the log as
     the C++ back end's (Log's, else in a traced build the trace's `colc_goal`)."""
     logs = bool(say) or trace

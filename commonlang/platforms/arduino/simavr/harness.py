@@ -13,6 +13,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -107,8 +108,9 @@ def harness_command(cache_dir: str | Path | None = None) -> Path:
     return exe
 
 
-def run_firmware(elf, mcu: str, clock_hz: int, end_cycle: int, inputs=(), cache_dir=None,
-                 timeout=None) -> AvrRun:
+def run_firmware(elf: str | Path, mcu: str, clock_hz: int, end_cycle: int,
+                 inputs: Iterable[tuple[int, str, int, int]] = (),
+                 cache_dir: str | Path | None = None, timeout: float | None = None) -> AvrRun:
     """Run `elf` in simavr until `end_cycle`, applying `inputs` [(cycle, port, bit,
     level)] at their cycles; CompileError if simavr cannot run it."""
     exe = harness_command(cache_dir)

@@ -47,7 +47,7 @@ class FlashResult:
 
 def avrdude_command(profile: BoardProfile, hex_path: str | Path, port: str,
                     sync_attempts: int | None = None,
-                    avrdude="avrdude") -> list[str]:
+                    avrdude: str = "avrdude") -> list[str]:
     """The avrdude command line that writes `hex_path` to the board on `port`."""
     hex_path = str(hex_path)
     if ":" in hex_path:
@@ -68,7 +68,8 @@ def avrdude_command(profile: BoardProfile, hex_path: str | Path, port: str,
 
 def flash(hex_path: str | Path, board: str = "uno", port: str = "auto",
           timeout: float = DEFAULT_TIMEOUT,
-          sync_attempts=DEFAULT_SYNC_ATTEMPTS, arduino_dir=None) -> FlashResult:
+          sync_attempts: int = DEFAULT_SYNC_ATTEMPTS, arduino_dir: str | Path | None = None
+          ) -> FlashResult:
     """Write the firmware `hex_path` to a `board` on serial `port` ("auto": the one
     connected Arduino-like port). Raises CompileError with the reason when it fails."""
     hex_file = Path(hex_path).expanduser().resolve()
