@@ -5,6 +5,7 @@ Shared by the planning of one robot (expand.py) and of a team (teamscript.py).""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 from commonlang.frontend import syntax as s
@@ -30,10 +31,10 @@ def goal_statements(script: s.Script) -> list[s.Achieve | s.AchieveExpr | s.Obse
     return sorted(found, key=lambda n: (n.line, n.col))
 
 
-def place(node, line, col):
+def place(node: s.Node, line: int, col: int) -> None:
     """Put a generated subtree at (line, col): where the script's world block is, the
     place a message about it can point at."""
-    stack = [node]
+    stack: list[object] = [node]       # nodes and lists of them
     while stack:
         item = stack.pop()
         if isinstance(item, list):
@@ -50,7 +51,7 @@ def place(node, line, col):
                 stack.append(value)
 
 
-def replace_goals(script, replacements):
+def replace_goals(script: s.Script, replacements: Mapping[s.Node, s.Node]) -> None:
     """Put each goal's replacement in its place; a goal statement without one
     (planning failed) is dropped, an `achieve` condition without one becomes
     `false`, its error already reported."""
