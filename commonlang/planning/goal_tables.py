@@ -13,10 +13,15 @@ is a search for the shortest way to any of them (on_board_search below).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.frontend.syntax import GroundFact
 from commonlang.planning.domain import fact_text
+
+if TYPE_CHECKING:
+    from commonlang.planning.goal_requests import GoalRequests
 
 # how often one goal may fail before the robot gives it up
 FAILURE_LIMIT = 8
@@ -63,7 +68,7 @@ class GoalTables:
     log: bool                   # the robots have Log(string): the runtime reports
     # goals at run time (goal_requests.GoalRequests), or None: the programs keep one
     # more goal, planned whole on board from the robot's state
-    requests: object = None
+    requests: GoalRequests | None = None
 
     @property
     def arity(self) -> int:
@@ -78,7 +83,8 @@ class GoalTables:
         return max(1, (len(self.facts) + 7) // 8)
 
 
-def search_limits(actions, goals, requests=False) -> tuple:
+def search_limits(actions: Sequence[TableAction], goals: Sequence[TableGoal],
+                  requests: bool = False) -> tuple[int, int]:
     """(depth, nodes) of the on-board search, from the domain: a detour as long as
     the longest compile-time plan (at least four steps: round a blocked way on a
     grid), never more steps than there are actions; and as many nodes as every
@@ -124,7 +130,8 @@ def _plan_states(goals):
             yield state
 
 
-def regression(plan, goal, actions) -> tuple:
+def regression(plan: Sequence[int], goal: Iterable[int], actions: Sequence[TableAction]
+               ) -> tuple[tuple[int, ...], ...]:
     """need[j] for j = 0..len(plan): the facts that must hold before step j so that
     steps j.. reach the goal (STRIPS regression; sound because every precondition is
     positive and the plan was validated)."""
@@ -184,7 +191,7 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None,
         log, requests)
 
 
-def fact_legend(facts, comment="//") -> list:
+def fact_legend(facts: Sequence[GroundFact], comment: str = "//") -> list[str]:
     """Comment lines naming each fact number, a few a line, for a back end's tables
     (`comment`: its line comment)."""
     lines, line = [f"{comment} the facts that change, by number:"], comment
@@ -225,7 +232,7 @@ def _fact_width(tables) -> int:
     return 1 if len(tables.facts) < 256 else 2
 
 
-def flash_needed(tables) -> tuple:
+def flash_needed(tables: GoalTables) -> tuple[int, str]:
     """(bytes, how they add up) of flash the goal tables and the search take on an
     AVR (an upper estimate)."""
     width = _fact_width(tables)
@@ -264,7 +271,7 @@ def _request_flash(tables) -> int:
     return _REQUEST_FLASH + names + per_fact + len(requests.objects) * width + rows
 
 
-def ram_needed(tables) -> tuple:
+def ram_needed(tables: GoalTables) -> tuple[int, str]:
     """(bytes, how they add up) of RAM the robot's replanning takes on an AVR: the
     believed state, one state per search level, the search's and the detour's action
     numbers, the learnt facts with their expiry times."""

@@ -17,6 +17,7 @@ kept and shown where it matters (a name not found, `colc robots`, `colc doc`).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -74,7 +75,7 @@ def installed_libraries() -> tuple:
         folder, problem = package_folder(package)
         if folder is None:
             problems.append(LibraryProblem(f"{entry_point.name} = {entry_point.value}",
-                                           distribution, problem))
+                                           distribution, problem or ""))
             continue
         folder = folder.resolve()
         if folder in folders:
@@ -91,7 +92,7 @@ def refresh() -> None:
     plugins.refresh()
 
 
-def definitions(libraries) -> dict:
+def definitions(libraries: Iterable[RobotLibrary]) -> dict[str, list[tuple[RobotLibrary, Path]]]:
     """{name: [(library, path), ...]}: which libraries define each robot file name."""
     found: dict[str, list[tuple[RobotLibrary, Path]]] = {}
     for library in libraries:

@@ -13,17 +13,30 @@ from __future__ import annotations
 
 import logging
 import uuid
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING
 
 from commonlang.diagnostics import CompileError, Diagnostic, Severity
 from commonlang.sweep.runs import ATTEMPTS, execute_run, unsimulated
 
+if TYPE_CHECKING:
+    from distributed import Client
+    from distributed import as_completed as AsCompleted
 
-def _held(compiled):
+    from commonlang.sim.simulator import CompiledScript
+    from commonlang.sweep.properties import Property
+    from commonlang.sweep.runs import RunResult, RunSpec
+
+
+def _held(compiled: CompiledScript) -> CompiledScript:
     """A task whose result is the compiled script it was given."""
     return compiled
 
 
-def run_serial(specs, compiled, properties, on_result=None) -> list:
+def run_serial(specs: Sequence[RunSpec], compiled: Mapping[str, CompiledScript],
+               properties: Mapping[str, Sequence[Property]],
+               on_result: Callable[[RunResult, int, int], None] | None = None
+               ) -> list[RunResult]:
     """Every run in this process, one after the other: the reference a cluster's
     results must equal. `properties` is {script: its properties}."""
     results = []
@@ -42,8 +55,11 @@ def run_serial(specs, compiled, properties, on_result=None) -> list:
     return results
 
 
-def run_on_dask(specs, compiled, properties, workers=None, scheduler=None,
-                on_result=None, on_cluster=None) -> list:
+def run_on_dask(specs: Sequence[RunSpec], compiled: Mapping[str, CompiledScript],
+                properties: Mapping[str, Sequence[Property]], workers: int | None = None,
+                scheduler: str | None = None,
+                on_result: Callable[[RunResult, int, int], None] | None = None,
+                on_cluster: Callable[[str], None] | None = None) -> list[RunResult]:
     """Every run on a Dask cluster: a LocalCluster of `workers` processes (one
     thread each: a run is a simulator process of its own to keep busy) or the
     scheduler at `scheduler` (tcp://HOST:PORT). `on_result(result, done, total)`
@@ -84,7 +100,10 @@ def run_on_dask(specs, compiled, properties, workers=None, scheduler=None,
             cluster.close()
 
 
-def _submit_all(client, as_completed, specs, compiled, properties, on_result):
+def _submit_all(client: Client, as_completed: type[AsCompleted], specs: Sequence[RunSpec],
+                compiled: Mapping[str, CompiledScript],
+                properties: Mapping[str, Sequence[Property]],
+                on_result: Callable[[RunResult, int, int], None] | None) -> list[RunResult]:
     sweep = uuid.uuid4().hex[:12]           # keys of this sweep only, on a shared cluster
     held = {script: client.submit(_held, ready, key=f"colc-compiled-{index}-{sweep}",
                                   pure=False)

@@ -21,6 +21,7 @@ while one runs are served one after the other, in the order they came.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import cast
 
 from commonlang.middle import ir
@@ -43,7 +44,7 @@ def _c_string(text) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def defines(program, spell) -> list:
+def defines(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[str, str]]:
     """[(macro, value)] for the sketch's defines: COLC_GOAL_TOPIC, the topic the
     robot kind's link hands requests from, when the program takes goals."""
     for fn in program.functions:
@@ -53,7 +54,7 @@ def defines(program, spell) -> list:
     return []
 
 
-def _tables(requests) -> list:
+def _tables(requests: GoalRequests) -> list[str]:
     """The C lines of the request tables (a name's number is a byte while there are
     fewer than 256 names)."""
     facts = [name for name, _ in requests.facts]
@@ -113,7 +114,7 @@ def _tables(requests) -> list:
     return out
 
 
-def runtime_parts(tables) -> dict:
+def runtime_parts(tables: GoalTables) -> dict[str, str]:
     """What goal_runtime.py's shared runtime takes in when the script takes goals:
     the need set in RAM, and the branches that test it instead of a plan's need."""
     goal = len(tables.goals)
@@ -140,11 +141,11 @@ def runtime_parts(tables) -> dict:
     }
 
 
-def serve_text(fn, trace=False) -> str:
+def serve_text(fn: ir.GoalRuntime, trace: bool = False) -> str:
     """The service function `fn` (an ir.GoalRuntime of part 'serve'), with the
     request tables and the reader; `trace`: a traced build (its log lines go to the
     trace when the robots have no Log)."""
-    lines = _tables(fn.tables.requests)
+    lines = _tables(cast(GoalRequests, cast(GoalTables, fn.tables).requests))
     logs = bool(fn.say) or trace
     code = _CODE.replace("@NAME@", fn.name).replace("@LISTEN@", fn.listen)
     code = code.replace("@ANSWER@", fn.answer)

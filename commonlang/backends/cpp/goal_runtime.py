@@ -23,8 +23,14 @@ for step, so both choose the same plan):
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, cast
+
 from commonlang.backends.cpp import goal_requests
 from commonlang.planning.goal_tables import FAILURE_LIMIT, LEARNT_SLOTS, fact_legend
+
+if TYPE_CHECKING:
+    from commonlang.middle import ir
+    from commonlang.planning.goal_tables import GoalTables
 
 _PER_LINE = 16
 
@@ -61,7 +67,7 @@ def _names(tables) -> tuple:
     return chars, offsets
 
 
-def shared(tables, act, say, trace=False) -> str:
+def shared(tables: GoalTables, act: str, say: str, trace: bool = False) -> str:
     """The tables, the believed state and the search: once per sketch. With `say`
     (Log's final name) the robot logs its plans, failures, replans and given-up
     goals; in a traced build without it they go to the trace channel."""
@@ -684,7 +690,7 @@ def _prototypes() -> str:
             "static void colcSayGivenUp(uint8_t goal, uint8_t why);")
 
 
-def runtime_text(tables, act, say, trace=False) -> str:
+def runtime_text(tables: GoalTables, act: str, say: str, trace: bool = False) -> str:
     """Everything the goal members share, ready for the sketch."""
     text = shared(tables, act, say, trace)
     arity = [a for _, a, _ in tables.metamethods] or [0]
@@ -701,7 +707,7 @@ def runtime_text(tables, act, say, trace=False) -> str:
     return text
 
 
-def _with_requests(text, tables) -> str:
+def _with_requests(text: str, tables: GoalTables) -> str:
     """The runtime of a script that takes goals at run time: the received goal's need
     set tested where a plan's need is, and the reason a goal is given up kept for
     the answer."""
@@ -720,9 +726,10 @@ def _with_requests(text, tables) -> str:
     return text
 
 
-def function_text(fn, with_runtime: bool, trace=False) -> str:
+def function_text(fn: ir.GoalRuntime, with_runtime: bool, trace: bool = False) -> str:
     """A goal member (ir.GoalRuntime) in C++; the first also brings the runtime."""
-    head = runtime_text(fn.tables, fn.act, fn.say, trace) + "\n\n" if with_runtime else ""
+    tables = cast("GoalTables", fn.tables)
+    head = runtime_text(tables, fn.act, fn.say, trace) + "\n\n" if with_runtime else ""
     if fn.part == "serve":
         return head + goal_requests.serve_text(fn, trace)
     if fn.part == "achieve":
