@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from commonlang.editor import call_context, robot_library
+from commonlang.editor.document_index import DocumentIndex, Variable
 from commonlang.editor.vocabulary import vocabulary
 from commonlang.frontend import syntax as s
 from commonlang.middle.lower import DEFAULT_TEXT
@@ -147,29 +148,31 @@ def library_hover(name: str, analysis: Analysis) -> str:
     return "\n\n".join(parts)
 
 
-def hover(index, analysis, line, col):
+def hover(index: DocumentIndex, analysis: Analysis, line: int, col: int) -> str | None:
     """Markdown for the name at (line, col), or None."""
     occ = index.occurrence_at(line, col)
     if occ is not None and occ.kind == "metamethod" and occ.target is None:
         return library_hover(occ.name, analysis)
     if occ is None or occ.target is None:
         return None
-    if occ.kind == "metamethod":
-        return metamethod_hover(occ.target, occ.script, analysis)
-    if occ.kind == "method":
-        return _code(declared_signature(occ.target)) + \
+    target = occ.target
+    if isinstance(target, s.MetamethodDecl):
+        return metamethod_hover(target, occ.script, analysis)
+    if isinstance(target, s.Method):
+        return _code(declared_signature(target)) + \
             f"\n\nmethod of script {occ.script.name if occ.script else '?'}"
     if occ.kind == "variable":
         return _variable_hover(occ.target)
     if occ.kind in ("robot-kind", "robot-configuration"):
         return _pair_hover(occ, analysis)
-    if occ.kind == "script":
-        targets = ", ".join(f"({p.kind}, {p.config})" for p in occ.target.targets)
+    if isinstance(target, s.Script):
+        targets = ", ".join(f"({p.kind}, {p.config})" for p in target.targets)
         return f"script **{occ.name}**, targets {targets}"
     return None
 
 
-def definition(index, analysis, line, col) -> list:
+def definition(index: DocumentIndex, analysis: Analysis, line: int, col: int
+               ) -> list[Location]:
     """Where the name at (line, col) is declared. A metamethod is declared in
     metamethodscollection and implemented in robot kind files: all are returned."""
     occ = index.occurrence_at(line, col)
@@ -181,11 +184,11 @@ def definition(index, analysis, line, col) -> list:
         return []
     path = analysis.path
     target = occ.target
-    if occ.kind == "variable":
+    if isinstance(target, Variable):
         return [Location(path, target.line, target.col, len(target.name))]
-    if occ.kind == "method":
+    if isinstance(target, s.Method):
         return [Location(path, target.line, target.name_col, len(target.name))]
-    if occ.kind == "metamethod":
+    if isinstance(target, s.MetamethodDecl):
         found = [Location(path, target.line, target.name_col, len(target.name))]
         for kind, config in _pairs_for(analysis.program, occ.script):
             robot = analysis.robots.get((kind, config))
@@ -195,7 +198,7 @@ def definition(index, analysis, line, col) -> list:
                 if where not in found:
                     found.append(where)
         return found
-    if occ.kind in ("robot-kind", "robot-configuration"):
+    if isinstance(target, s.TargetPair):
         robot = analysis.robots.get((target.kind, target.config))
         if robot is None:
             return []
@@ -251,7 +254,9 @@ def _params_of(index, analysis, script, name):
     return None
 
 
-def completions(index, analysis, line, col, lines=None, where=None) -> list:
+def completions(index: DocumentIndex | None, analysis: Analysis | None, line: int, col: int,
+                lines: Sequence[str] | None = None, where: tuple[int, int] | None = None
+                ) -> list[CompletionItem]:
     """What may be typed at (line, col) of the current `lines`; `where` is the same
     place in the analysed text (it differs while the text does not parse).
 
@@ -272,7 +277,7 @@ def completions(index, analysis, line, col, lines=None, where=None) -> list:
         return [CompletionItem(w, "keyword") for w in ("script", "metamethodscollection")]
     script = index.script_at(*where) if index is not None else None
     method = index.method_at(*where) if index is not None else None
-    if depth == 1 or method is None:
+    if depth == 1 or method is None or index is None or analysis is None:
         return [CompletionItem(w, "type") for w in v.types]
     before = call_context.text_before(lines or [], line, col)
     visible = index.variables_at(*where)
@@ -321,7 +326,8 @@ class SignatureHelp:
     active_parameter: int
 
 
-def signature_help(index, analysis, lines, line, col):
+def signature_help(index: DocumentIndex | None, analysis: Analysis | None, lines: Sequence[str],
+                   line: int, col: int) -> SignatureHelp | None:
     """The signature of the call whose argument list the cursor is in, or None."""
     call = call_context.open_call(call_context.text_before(lines, line, col))
     if call is None:
@@ -330,7 +336,8 @@ def signature_help(index, analysis, lines, line, col):
     for decl, kind in _callables(index, script) if index is not None else ():
         if decl.name == call.name:
             params = tuple(f"{p.type} {p.name}" for p in decl.params)
-            doc = metamethod_hover(decl, script, analysis) if kind == "metamethod" else ""
+            doc = metamethod_hover(decl, script, analysis) \
+                if kind == "metamethod" and analysis is not None else ""
             label = f"{decl.return_type} {decl.name}({', '.join(params)})"
             return SignatureHelp((Signature(label, params, doc),), call.argument)
     offered = robot_library.offers(analysis).get(call.name) if analysis is not None else None

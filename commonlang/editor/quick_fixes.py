@@ -25,7 +25,7 @@ from commonlang.frontend import syntax as s
 from commonlang.middle.lower import DEFAULT_TEXT
 
 if TYPE_CHECKING:
-    pass
+    from commonlang.editor.analysis import Analysis
 
 UNKNOWN_METAMETHOD, MISSING_RETURN = "E0202", "E0314"
 
@@ -57,14 +57,14 @@ def _overlaps(diag, start, end):
     return first <= end and start <= last
 
 
-def fixes(analysis, start, end) -> list:
+def fixes(analysis: Analysis, start: tuple[int, int], end: tuple[int, int]) -> list[Fix]:
     """The fixes for the document's diagnostics that touch start..end (1-based)."""
     out = []
     for diag in analysis.diagnostics:
         if (diag.file and diag.file != analysis.path) or not _overlaps(diag, start, end):
             continue
-        suggestions = (diag.get("suggestions") or ()) if diag.col else ()
-        for name in suggestions:
+        suggestions = diag.get("suggestions") if diag.col else None
+        for name in suggestions if isinstance(suggestions, (list, tuple)) else ():
             out.append(Fix(f"Change to '{name}'", diag, (Edit(
                 diag.line, diag.col, diag.line, diag.col + diag.length, name),),
                 preferred=True))

@@ -12,7 +12,7 @@ import sys
 from colc_testing import ROOT
 
 # per cent of the public functions of commonlang/ and plugins/ that are fully annotated
-FLOOR = 96.4
+FLOOR = 96.8
 
 _spec = importlib.util.spec_from_file_location(
     "annotation_coverage", ROOT / "tools" / "annotation_coverage.py")
