@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -35,6 +36,12 @@ SHIPPED_ROBOTS = _ShippedRobots()
 
 
 def colc_command():
+    """The colc console script of the interpreter running the tests (a venv's own),
+    else the first on PATH: a PATH that finds another installation's colc first
+    (a pyenv shim, say) would test that one instead."""
+    beside = Path(sys.executable).parent / "colc"
+    if beside.is_file():
+        return str(beside)
     exe = shutil.which("colc")
     if exe is None:
         pytest.fail("the colc command is not installed (pip install .)")

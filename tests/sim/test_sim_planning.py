@@ -209,6 +209,25 @@ def test_a_search_that_stops_at_its_limit_says_so(tmp_path, config):
                     "ring given up"]
 
 
+def test_a_plan_line_is_logged_whole_where_the_globals_leave_little_ram(tmp_path):
+    """tests/fixtures/goals/PlanLines.commonlang: goals at run time fill the Uno's
+    globals (~700 B) and a start-up goal logs its ~100-character plan line, built in
+    the heap. The serial ring lies in the free RAM too: both robots log the same
+    lines (the ring once took all of it and the Shield-Bot logged "")."""
+    from commonlang.sim.simulator import simulate
+
+    scenario = tmp_path / "calm.toml"
+    scenario.write_text('description = "nothing in the way"\nduration = "3s"\n')
+    runs = {r.label.split(" (")[0]: r
+            for r in simulate(ROOT / "tests" / "fixtures" / "goals" / "PlanLines.commonlang",
+                              scenario)}
+    said = {config: [c.args[0] for c in runs[config].calls if c.name == "Log"]
+            for config in TARGETS}
+    assert said["EV3_1"][:2] == ["start", "colc plan 1: GoTo(hall, kitchen), PickUp(cup, "
+                                 "kitchen), GoTo(kitchen, office), PutDown(cup, office)"]
+    assert said["ShieldBot1"] == said["EV3_1"]
+
+
 def test_achieve_as_a_condition_is_true_when_the_goal_holds_on_both_robots(tmp_path):
     """tests/fixtures/goals/AchieveCondition.commonlang: goals in an if, in a
     declaration, in a method's return and in a while condition; nothing in the way,

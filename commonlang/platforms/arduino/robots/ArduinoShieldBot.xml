@@ -214,11 +214,24 @@
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
+#pragma weak __brkval
+    extern char *__brkval;                  // the heap's end so far (malloc's)
 
-    // Where the ring goes: below the stack's share, above the globals.
+    // Where the ring goes: below the stack's share, above the globals -- and in a
+    // program with a heap, above what the heap already holds and taking at most
+    // half of the room left, so that Strings still find the RAM they found before
+    // the ring (a goal's plan line is a String of ~100 bytes: a ring that took all
+    // the room made it empty).
     void serialRingPlace() {
         char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
-        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        char *low = &__heap_start;
+        if (&__malloc_heap_end && __brkval > low) {
+            low = __brkval;                 // a String made before the first line
+        }
+        uint16_t room = top > low ? top - low : 0;
+        if (&__malloc_heap_end) {
+            room /= 2;
+        }
         serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
         if (serialOutSize < 16) {
             serialOutSize = 0;
@@ -365,6 +378,33 @@
         }
         size_t print(char c) {
             return write(c);
+        }
+        // A String (every Log text of a traced build, which --compare times): when
+        // it fits and holds no line end, one look for room and a plain copy. A byte
+        // at a time with a look each (or through the Print below, a virtual call a
+        // byte) made a traced build's 20 start-up lines 1.4 ms late. Only programs
+        // that print a String have it.
+        size_t print(const String &text) {
+            uint16_t size = text.length();
+            if (!lost && serialLineLength + size > room) {
+                room = serialFree();
+            }
+            if (!serialOutSize || lost || serialLineLength + size > room ||
+                    memchr(text.c_str(), '\n', size)) {       // (then a byte at a time)
+                return print(text.c_str());
+            }
+            uint16_t at = serialOutTail + serialLineLength;     // (serialPut's place)
+            if (at >= serialOutSize) {
+                at -= serialOutSize;
+            }
+            for (const char *c = text.c_str(); *c; c++) {
+                serialOutRing[at] = *c;
+                if (++at == serialOutSize) {
+                    at = 0;
+                }
+            }
+            serialLineLength += size;
+            return size;
         }
         size_t print(unsigned long n) {
             char digits[11];

@@ -247,11 +247,24 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
+#pragma weak __brkval
+    extern char *__brkval;                  // the heap's end so far (malloc's)
 
-    // Where the ring goes: below the stack's share, above the globals.
+    // Where the ring goes: below the stack's share, above the globals -- and in a
+    // program with a heap, above what the heap already holds and taking at most
+    // half of the room left, so that Strings still find the RAM they found before
+    // the ring (a goal's plan line is a String of ~100 bytes: a ring that took all
+    // the room made it empty).
     void serialRingPlace() {
         char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
-        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        char *low = &__heap_start;
+        if (&__malloc_heap_end && __brkval > low) {
+            low = __brkval;                 // a String made before the first line
+        }
+        uint16_t room = top > low ? top - low : 0;
+        if (&__malloc_heap_end) {
+            room /= 2;
+        }
         serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
         if (serialOutSize < 16) {
             serialOutSize = 0;
@@ -341,9 +354,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 345 "FollowerShieldBot1.ino"
+#line 358 "FollowerShieldBot1.ino"
 
-#line 447 "<colc-library>/ArduinoShieldBot.xml"
+#line 487 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -368,9 +381,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 372 "FollowerShieldBot1.ino"
+#line 385 "FollowerShieldBot1.ino"
 
-#line 474 "<colc-library>/ArduinoShieldBot.xml"
+#line 514 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -907,23 +920,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 911 "FollowerShieldBot1.ino"
+#line 924 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1141 "<colc-library>/ArduinoShieldBot.xml"
+#line 1181 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 921 "FollowerShieldBot1.ino"
+#line 934 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1153 "<colc-library>/ArduinoShieldBot.xml"
+#line 1193 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -940,61 +953,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 944 "FollowerShieldBot1.ino"
+#line 957 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1177 "<colc-library>/ArduinoShieldBot.xml"
+#line 1217 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 953 "FollowerShieldBot1.ino"
+#line 966 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1186 "<colc-library>/ArduinoShieldBot.xml"
+#line 1226 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 961 "FollowerShieldBot1.ino"
+#line 974 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1087 "<colc-library>/ArduinoShieldBot.xml"
+#line 1127 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 968 "FollowerShieldBot1.ino"
+#line 981 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1105 "<colc-library>/ArduinoShieldBot.xml"
+#line 1145 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 975 "FollowerShieldBot1.ino"
+#line 988 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1118 "<colc-library>/ArduinoShieldBot.xml"
+#line 1158 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 982 "FollowerShieldBot1.ino"
+#line 995 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1125 "<colc-library>/ArduinoShieldBot.xml"
+#line 1165 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 990 "FollowerShieldBot1.ino"
+#line 1003 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1133 "<colc-library>/ArduinoShieldBot.xml"
+#line 1173 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 998 "FollowerShieldBot1.ino"
+#line 1011 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1009,7 +1022,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1013 "FollowerShieldBot1.ino"
+#line 1026 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

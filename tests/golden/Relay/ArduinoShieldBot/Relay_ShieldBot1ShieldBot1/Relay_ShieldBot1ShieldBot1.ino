@@ -286,11 +286,24 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
+#pragma weak __brkval
+    extern char *__brkval;                  // the heap's end so far (malloc's)
 
-    // Where the ring goes: below the stack's share, above the globals.
+    // Where the ring goes: below the stack's share, above the globals -- and in a
+    // program with a heap, above what the heap already holds and taking at most
+    // half of the room left, so that Strings still find the RAM they found before
+    // the ring (a goal's plan line is a String of ~100 bytes: a ring that took all
+    // the room made it empty).
     void serialRingPlace() {
         char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
-        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        char *low = &__heap_start;
+        if (&__malloc_heap_end && __brkval > low) {
+            low = __brkval;                 // a String made before the first line
+        }
+        uint16_t room = top > low ? top - low : 0;
+        if (&__malloc_heap_end) {
+            room /= 2;
+        }
         serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
         if (serialOutSize < 16) {
             serialOutSize = 0;
@@ -380,9 +393,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 384 "Relay_ShieldBot1ShieldBot1.ino"
+#line 397 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 314 "<colc-library>/ArduinoShieldBot.xml"
+#line 327 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py) into the
     // line under way, which goes into the ring whole or not at all: when a byte
@@ -437,6 +450,33 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         size_t print(char c) {
             return write(c);
+        }
+        // A String (every Log text of a traced build, which --compare times): when
+        // it fits and holds no line end, one look for room and a plain copy. A byte
+        // at a time with a look each (or through the Print below, a virtual call a
+        // byte) made a traced build's 20 start-up lines 1.4 ms late. Only programs
+        // that print a String have it.
+        size_t print(const String &text) {
+            uint16_t size = text.length();
+            if (!lost && serialLineLength + size > room) {
+                room = serialFree();
+            }
+            if (!serialOutSize || lost || serialLineLength + size > room ||
+                    memchr(text.c_str(), '\n', size)) {       // (then a byte at a time)
+                return print(text.c_str());
+            }
+            uint16_t at = serialOutTail + serialLineLength;     // (serialPut's place)
+            if (at >= serialOutSize) {
+                at -= serialOutSize;
+            }
+            for (const char *c = text.c_str(); *c; c++) {
+                serialOutRing[at] = *c;
+                if (++at == serialOutSize) {
+                    at = 0;
+                }
+            }
+            serialLineLength += size;
+            return size;
         }
         size_t print(unsigned long n) {
             char digits[11];
@@ -513,9 +553,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 517 "Relay_ShieldBot1ShieldBot1.ino"
+#line 557 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 447 "<colc-library>/ArduinoShieldBot.xml"
+#line 487 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -540,9 +580,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 544 "Relay_ShieldBot1ShieldBot1.ino"
+#line 584 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 474 "<colc-library>/ArduinoShieldBot.xml"
+#line 514 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -1079,18 +1119,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1083 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1123 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1013 "<colc-library>/ArduinoShieldBot.xml"
+#line 1053 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1090 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1130 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1213 "<colc-library>/ArduinoShieldBot.xml"
+#line 1253 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1104,59 +1144,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1108 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1148 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1242 "<colc-library>/ArduinoShieldBot.xml"
+#line 1282 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1118 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1158 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1261 "<colc-library>/ArduinoShieldBot.xml"
+#line 1301 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1127 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1167 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1111 "<colc-library>/ArduinoShieldBot.xml"
+#line 1151 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1134 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1174 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1194 "<colc-library>/ArduinoShieldBot.xml"
+#line 1234 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1143 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1183 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1141 "<colc-library>/ArduinoShieldBot.xml"
+#line 1181 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1154 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1194 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1153 "<colc-library>/ArduinoShieldBot.xml"
+#line 1193 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1173,31 +1213,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1177 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1217 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1177 "<colc-library>/ArduinoShieldBot.xml"
+#line 1217 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1186 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1226 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1186 "<colc-library>/ArduinoShieldBot.xml"
+#line 1226 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1194 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1234 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1118 "<colc-library>/ArduinoShieldBot.xml"
+#line 1158 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1201 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1241 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1221,7 +1261,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1225 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1265 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
