@@ -69,7 +69,9 @@ class RobotProgram:
         for goal, (_, _, plan) in enumerate(self.plans.goals, 1):
             out += [f"    int {PREFIX}round_{goal} = 0;",
                     f"    boolean {PREFIX}failed_{goal} = false;",
-                    f'    string {PREFIX}failed_by_{goal} = "";']
+                    # which mate failed (1, 2, ... in the order of self.mates): a
+                    # number, not its name, so that no robot needs a string variable
+                    f"    int {PREFIX}failed_by_{goal} = 0;"]
             out += [f"    boolean {PREFIX}got_{goal}_{h.number} = false;"
                     for h in received(plan, self.robot)]
             # 0: not sent yet, 1: sent and outstanding, 2: acknowledged
@@ -95,11 +97,11 @@ class RobotProgram:
             for h in sent(plan, self.robot):
                 out += self._outstanding(handover_name(goal, h), goal, h.receiver,
                                          f"{PREFIX}sent_{goal}_{h.number}")
-            for mate in self.mates:
+            for number, mate in enumerate(self.mates, 1):
                 out += self._acknowledge(
                     failure_name(goal, mate, self.robot), goal, mate,
                     f"{PREFIX}failed_{goal} = true;",
-                    f'{PREFIX}failed_by_{goal} = "{mate}";')
+                    f"{PREFIX}failed_by_{goal} = {number};")
                 out += self._outstanding(failure_name(goal, self.robot, mate), goal, mate,
                                          f"{PREFIX}told_{goal}_{mate}")
         return out + ["    }"]
@@ -144,9 +146,8 @@ class RobotProgram:
                     "            return;", "        }"]
             call = f"{action.metamethod}({', '.join(map(str, action.numbers))})"
             if can_fail(plan, stage):
-                out += [f"        if (!{call}) {{",
-                        f"            {PREFIX}fail_{goal}({_str(action.text)});",
-                        "            return;", "        }"]
+                out += [f"        if (!{call}) {{", *self.failed_step(goal, action.text),
+                        f"            {PREFIX}fail_{goal}();", "            return;", "        }"]
             else:
                 out.append(f"        {call};")
             for h in stage.sends:
@@ -165,14 +166,17 @@ class RobotProgram:
                     "        }"]
         return out + ["    }"]
 
+    def failed_step(self, goal, step):
+        """What a robot says when its step fails (the literal where it fails: a
+        string parameter would be a String on the Shield-Bot)."""
+        if not self.logs:
+            return []
+        told = ", ".join(self.mates) or "no one"
+        said = f"colc team: {step} failed; goal {goal} given up, telling {told}"
+        return [f"            Log({_str(said)});"]
+
     def fail(self, goal):
-        # (generated names only: a script's own variable may be called anything else)
-        out = [f"    void {PREFIX}fail_{goal}(string {PREFIX}step) {{",
-               f"        {PREFIX}failed_{goal} = true;"]
-        if self.logs:
-            told = ", ".join(self.mates) or "no one"
-            out.append(f'        Log("colc team: " + {PREFIX}step + " failed; goal {goal} '
-                       f'given up, telling {told}");')
+        out = [f"    void {PREFIX}fail_{goal}() {{", f"        {PREFIX}failed_{goal} = true;"]
         for mate in self.mates:
             out += [f"        {PREFIX}told_{goal}_{mate} = 1;",
                     f"        Publish({self.to(mate)}, "
@@ -182,8 +186,10 @@ class RobotProgram:
     def stop(self, goal):
         out = [f"    void {PREFIX}stop_{goal}() {{"]
         if self.logs:
-            out.append(f'        Log("colc team: " + {PREFIX}failed_by_{goal} + " failed a '
-                       f'step; goal {goal} stopped");')
+            for number, mate in enumerate(self.mates, 1):
+                out += [f"        if ({PREFIX}failed_by_{goal} == {number}) {{",
+                        f'            Log("colc team: {mate} failed a step; goal {goal} stopped");',
+                        "        }"]
         return out + [f"        {PREFIX}finish_{goal}();", "    }"]
 
 

@@ -63,6 +63,21 @@ def test_bump_counter_links_no_heap_and_no_string(tmp_path):
         assert absent not in symbols, f"{absent} is linked"
 
 
+def test_relays_team_program_links_no_heap_and_no_string(tmp_path):
+    """The Shield-Bot's part of a team sends and asks for computed hand-over texts
+    ("g1handover1#" + round): each is made on the stack for its call (ColcText), and
+    the queue keeps a received one as its form and round."""
+    (example,) = [e for e in EXAMPLES if e.stem == "Relay"]
+    built = run_colc("build", example, "--compile", "--target", "ShieldBot1", "-o", tmp_path,
+                     timeout=300)
+    assert built.returncode == 0, built.stderr
+    (elf,) = tmp_path.rglob("*.elf")
+    symbols = _symbols(elf)
+    assert "bridgeForm(char const*)" in symbols
+    for absent in ("malloc", "realloc", "String::"):
+        assert absent not in symbols, f"{absent} is linked"
+
+
 def test_a_script_that_stores_a_string_still_gets_one(tmp_path):
     script = tmp_path / "Keep.commonlang"
     script.write_text("script Keep targets (ArduinoShieldBot, ShieldBot1) {\n"

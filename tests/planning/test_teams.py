@@ -146,9 +146,11 @@ def test_colc_build_writes_each_robot_its_part_and_the_ev3_program_compiles(tmp_
     assert put < sketch.index("colc_team_sent_1_1 = 1;", put) < \
         sketch.index('"colc/relay/ev3_1"', put)
     assert "PickUp(3, 1)" not in sketch
-    # a failed GoTo is a team failure: nothing after it is put down or handed over
-    assert 'if not GoTo(1, 2):\n        colc_team_fail_1("GoTo(kitchen, office)")\n' \
-           "        return\n" in python
+    # a failed GoTo is a team failure: said, told the mate, and nothing after it is
+    # put down or handed over (the step's name in the literal: no string parameter,
+    # which would be a String on the Shield-Bot)
+    assert 'if not GoTo(1, 2):\n        Log("colc team: GoTo(kitchen, office) failed; goal 1 ' \
+           'given up, telling ShieldBot1")\n        colc_team_fail_1()\n        return\n' in python
 
 
 def test_a_team_without_the_messaging_metamethods_is_a_located_error():

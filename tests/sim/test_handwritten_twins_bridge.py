@@ -96,19 +96,7 @@ def _run_with(plan, name, text):
     return fleet.runs[fleet.names.index(name)]
 
 
-# Known: the team program colc writes for Relay's Shield-Bot (since the team
-# protocol with rounds) builds an Arduino String for each computed hand-over text
-# at every look at the queue (colc_team_serve: four ReceivedMessage("..." + round)
-# a look, each a malloc, a number's digits and a free), and it hands over 2.8 ms
-# and stands still 3.7 ms later than its twin, which keeps the round as a number
-# (measured; that the Strings are the whole cause is our reading, not measured). Lean computed texts (the
-# pieces of a concatenation passed as C text, as Log's are printed) would close it;
-# strict, so that the day they do this fails and the mark goes.
-RELAY_LAGS = pytest.mark.xfail(strict=True, reason="the generated team program builds "
-                               "a String per computed hand-over text: ~3 ms behind its twin")
-
-
-@pytest.fixture(scope="module", params=["Messages", pytest.param("Relay", marks=RELAY_LAGS)])
+@pytest.fixture(scope="module", params=["Messages", "Relay"])
 def pair(request, tmp_path_factory):
     """(example, generated run, twin run) of the Shield-Bot in its fleet."""
     example = request.param

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from commonlang.backends.backend import Backend
 from commonlang.backends.cpp.printable import printable_parameters
-from commonlang.backends.cpp.texts import asked_sizes, text_parameters
+from commonlang.backends.cpp.texts import asked_sizes, made_texts, text_parameters
 from commonlang.backends.cpp.writer import CppWriter
 
 # a marker the template's native blocks end with; finish() turns each into a #line
@@ -88,7 +88,8 @@ class CppBackend(Backend):
         c_texts = bool(writer.texts) or any("colcText" in (h.code.text or "")
                                             for h in program.helpers)
         return {"native_block": native_block,
-                "asked_sizes": asked_sizes(program, writer.string_literal), "c_texts": c_texts}
+                "asked_sizes": asked_sizes(program, writer.string_literal), "c_texts": c_texts,
+                "made_texts": not options.trace and made_texts(program, writer.texts)}
 
     def finish(self, text, path, program, options):
         if options.line_directives not in ("native", "all"):

@@ -15,7 +15,16 @@ passed to that parameter defined, `COLC_LONGEST_<Metamethod>_<param>` the bytes
 of the longest and `COLC_LIST_<Metamethod>_<param>` all of them, each followed by
 its '\0', as one string literal -- only when every argument is a literal (a text
 computed at run time leaves them undefined: the helper then sizes for the
-configuration's limit).
+configuration's limit). `COLC_FORMS_<Metamethod>_<param>` lists the arguments'
+*forms* when each is a literal or a concatenation of a literal, an int and a
+literal (`"g1handover1#" + round + "ok"`) and one at least is not a literal: each
+distinct form as 'L' and its text, or 'N' and the texts before and after its int,
+each text ended by '\0' -- so that the Shield-Bot keeps a received message as the
+form it has and its int. A form whose int is followed by a digit is none (the
+int's end could not be told).
+
+A computed argument made of literals and ints only is made on the caller's stack
+(made_pieces): no String either.
 """
 
 from __future__ import annotations
@@ -25,7 +34,7 @@ from dataclasses import fields, is_dataclass
 
 from commonlang.middle import ir
 
-_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST)_(\w+)")
+_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS)_(\w+)")
 
 
 def text_parameters(metamethods) -> dict:
@@ -63,6 +72,93 @@ def _literal(arg):
     return None
 
 
+def _pieces(arg, out):
+    """The pieces of a string argument into `out`: its literal texts (a constant int
+    among them), and None for each int computed at run time; False when it has a
+    piece of another kind (a string variable, a call)."""
+    if isinstance(arg, ir.Binary) and arg.op == "+" and arg.type == "string":
+        return _pieces(arg.left, out) and _pieces(arg.right, out)
+    if isinstance(arg, ir.ToString):
+        out.append(str(arg.operand.value) if isinstance(arg.operand, ir.Const) else None)
+        return True
+    if isinstance(arg, ir.Const) and arg.type == "string":
+        out.append(str(arg.value))
+        return True
+    return False
+
+
+# the most characters an int's digits take: "-2147483648"
+INT_DIGITS = 11
+# the longest text made on the caller's stack (ColcText); a longer one is a String
+MADE_LIMIT = 255
+
+
+def made_pieces(arg) -> list | None:
+    """The pieces of a concatenation of literals and ints that is passed as C text
+    made on the caller's stack (ColcText, sketch.ino.jinja): literal texts (a
+    constant int's digits among them, neighbours as one) and the int expressions,
+    in order; None for any other argument, or one longer than MADE_LIMIT."""
+    if not (isinstance(arg, ir.Binary) and arg.op == "+" and arg.type == "string"):
+        return None
+    raw: list[str | None] = []
+    if not _pieces(arg, raw):
+        return None
+    holes = iter(_holes(arg))
+    pieces: list = []
+    for piece in raw:
+        if piece is None:
+            pieces.append(next(holes))
+        elif pieces and isinstance(pieces[-1], str):
+            pieces[-1] += piece
+        else:
+            pieces.append(piece)
+    size = sum(len(p.encode("utf-8")) if isinstance(p, str) else INT_DIGITS for p in pieces)
+    return pieces if size <= MADE_LIMIT else None
+
+
+def _holes(arg):
+    """The int expressions of a concatenation's run-time ints, in order."""
+    if isinstance(arg, ir.Binary) and arg.op == "+" and arg.type == "string":
+        return _holes(arg.left) + _holes(arg.right)
+    if isinstance(arg, ir.ToString) and not isinstance(arg.operand, ir.Const):
+        return [arg.operand]
+    return []
+
+
+def made_texts(program, texts) -> bool:
+    """Whether a call passes a C text parameter (`texts`: text_parameters) a text
+    made on the caller's stack, so that the sketch needs ColcText."""
+    return any(made_pieces(arg) is not None
+               for call in program_calls(program) if call.meta
+               for index, arg in enumerate(call.args) if index in texts.get(call.name, ()))
+
+
+def _form(arg):
+    """("L", text) or ("N", before, after) of an argument (above), or None."""
+    pieces: list[str | None] = []
+    if not _pieces(arg, pieces):
+        return None
+    holes = [i for i, piece in enumerate(pieces) if piece is None]
+    if not holes:
+        return ("L", "".join(p for p in pieces if p is not None))
+    if len(holes) > 1:
+        return None
+    before = "".join(p for p in pieces[:holes[0]] if p is not None)
+    after = "".join(p for p in pieces[holes[0] + 1:] if p is not None)
+    if after and after[0] in "0123456789":
+        return None
+    return ("N", before, after)
+
+
+def _forms(args, spell):
+    """The COLC_FORMS_ literal of a parameter's arguments, or None."""
+    forms = [_form(arg) for arg in args]
+    if not forms or None in forms or all(form[0] == "L" for form in forms):
+        return None                     # (literals only: COLC_LIST says it all)
+    return " ".join(spell(form[0]) + "".join(" " + spell(text + "\0") for text in form[1:])
+                    for form in dict.fromkeys(forms))
+
+
 def asked_sizes(program, spell) -> list:
     """[(macro, value)]: what the program's helpers ask about the script (above),
     sorted by name so that the sketch is the same on every run; `spell` writes a
@@ -77,10 +173,15 @@ def asked_sizes(program, spell) -> list:
     defined: list[tuple[str, int | str]] = []     # (macro, its value)
     for impl in program.metamethods:
         for index, (kind, name) in enumerate(impl.params):
-            macros = {f"COLC_{what}_{impl.name}_{name}" for what in ("TEXTS", "LONGEST", "LIST")}
+            macros = {f"COLC_{what}_{impl.name}_{name}"
+                      for what in ("TEXTS", "LONGEST", "LIST", "FORMS")}
             if kind != "string" or not macros & asked:
                 continue
-            args = [_literal(c.args[index]) for c in calls if c.meta and c.name == impl.name]
+            passed = [c.args[index] for c in calls if c.meta and c.name == impl.name]
+            forms = f"COLC_FORMS_{impl.name}_{name}"
+            if forms in asked and (spelled := _forms(passed, spell)) is not None:
+                defined.append((forms, spelled))
+            args = [_literal(arg) for arg in passed]
             if not args or None in args:
                 continue
             texts = list(dict.fromkeys(args))          # distinct, in program order

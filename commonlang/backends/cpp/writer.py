@@ -13,6 +13,7 @@ from typing import TypeGuard
 
 from commonlang.backends.cpp import goal_runtime
 from commonlang.backends.cpp.printable import printing_body
+from commonlang.backends.cpp.texts import INT_DIGITS, made_pieces
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
 from commonlang.robots.model import Constant, MetamethodImpl, Parameter
@@ -87,10 +88,29 @@ class CppWriter(Writer):
             return f"F({self.string_literal(str(e.value))})"
         if isinstance(e, ir.Default):
             return 'F("")'
+        made = self.made_text(e)
+        if made is not None:
+            return made
         text, prec = self._expr(e)
         if prec < _ATOM:
             text = f"({text})"
         return f"{text}.c_str()"
+
+    def made_text(self, e: ir.Expression) -> str | None:
+        """A concatenation of literals and ints passed as C text, made in a buffer on
+        the caller's stack (ColcText, texts.made_pieces), or None for another text.
+        A traced build passes a String (the trace reads the text as the String it
+        has been)."""
+        pieces = None if self.trace else made_pieces(e)
+        if pieces is None:
+            return None
+        if len(pieces) == 1 and isinstance(pieces[0], str):
+            return f"F({self.string_literal(pieces[0])})"
+        size = sum(len(p.encode("utf-8")) if isinstance(p, str) else INT_DIGITS
+                   for p in pieces)
+        made = ", ".join(f"F({self.string_literal(p)})" if isinstance(p, str) else self.expr(p)
+                         for p in pieces if p != "")
+        return f"ColcText<{size}>({made}).c_str()"
 
     def printable_text(self, e: ir.Expression) -> str:
         """A string argument as its pieces, printed in turn: literals stay in flash,

@@ -461,7 +461,10 @@
     // message is kept as the number of the literal it is (1, 2, ... in the order
     // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
     // ReceivedMessage takes but which keeps its place in the queue (so the oldest
-    // still goes first when it is full).
+    // still goes first when it is full). When each asks for a literal or for a
+    // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
+    // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
+    // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
 #ifdef COLC_TEXTS_Subscribe_topic
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
@@ -505,6 +508,11 @@
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    struct BridgeMessage {
+        uint8_t form;               // 0: none of them
+        int32_t number;
+    };
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -715,6 +723,90 @@
 
     inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
         return slot == kept;
+    }
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    // Each form is 'L' and its literal, or 'N' and the literals before and after
+    // its int, each ended by '\0'; a '\0' ends the list.
+    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+
+    // Whether the text at `at` goes on with the literal at `form` (in flash): `at`
+    // is then after it; `form` is after the literal's '\0' either way.
+    bool bridgeFormText(const char *&at, const char *&form) {
+        bool same = true;
+        for (char c; (c = pgm_read_byte(form++));) {
+            if (same && *at == c) {         // (c is no '\0': never past the text's end)
+                at++;
+            } else {
+                same = false;
+            }
+        }
+        return same;
+    }
+
+    // Whether an int written as the language prints one (no '+', no leading zero,
+    // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
+    // a form and its int give one text back, and two texts are the same exactly
+    // when they are read as the same form and int. (Read, then written again and
+    // compared: whatever is not an int's own writing differs.)
+    bool bridgeFormInt(const char *&at, int32_t &number) {
+        const char *end = at + (*at == '-');
+        uint32_t magnitude = 0;
+        while (*end >= '0' && *end <= '9' && end - at < 11) {
+            magnitude = magnitude * 10 + (*end++ - '0');
+        }
+        number = *at == '-' ? -(int32_t)magnitude : (int32_t)magnitude;
+        char digits[12];
+        ltoa(number, digits, 10);
+        uint8_t length = end - at;
+        if (strncmp(digits, at, length) != 0 || digits[length]) {
+            return false;
+        }
+        at = end;
+        return true;
+    }
+
+    // What a text is read as: the first form it has (texts.py makes sure that no
+    // form's int is followed by a digit, so that each text of a form has one).
+    BridgeMessage bridgeForm(const char *text) {
+        const char *form = bridgeForms;
+        for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
+            const char *at = text;
+            int32_t number = 0;
+            bool fits = bridgeFormText(at, form);
+            if (kind == 'N') {
+                fits = fits && bridgeFormInt(at, number);
+                fits = bridgeFormText(at, form) && fits;
+            }
+            if (fits && !*at) {
+                return {code, number};
+            }
+        }
+        return {0, 0};
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot = bridgeForm(payload);
+    }
+
+    // What the text ReceivedMessage asks for is read as (one longer than any
+    // queued message can be is none of them).
+    inline BridgeMessage bridgeKept(const char *message) {
+        return strlen(message) <= MQTT_PAYLOAD_LIMIT ? bridgeForm(message) : BridgeMessage{0, 0};
+    }
+
+    template <typename Text>
+    BridgeMessage bridgeKept(Text message) {
+        char text[MQTT_PAYLOAD_LIMIT + 2];
+        uint8_t length = 0;
+        while (length <= MQTT_PAYLOAD_LIMIT && (text[length] = colcTextAt(message, length))) {
+            length++;
+        }
+        text[length] = '\0';
+        return bridgeKept((const char *)text);
+    }
+
+    inline bool bridgeIs(const BridgeMessage &slot, const BridgeMessage &kept) {
+        return kept.form && slot.form == kept.form && slot.number == kept.number;
     }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {

@@ -728,7 +728,7 @@ errands = 0
 colc_team_tick = 0
 colc_team_round_1 = 0
 colc_team_failed_1 = False
-colc_team_failed_by_1 = ""
+colc_team_failed_by_1 = 0
 colc_team_got_1_1 = False
 colc_team_told_1_ShieldBot1 = 0
 
@@ -768,7 +768,7 @@ def colc_team_serve():
         Publish("colc/relay/shieldbot1", "g1handover1#" + str(_wrap(colc_team_round_1 - 1)) + "ok")
     while ReceivedMessage("g1fail:ShieldBot1:EV3_1#" + str(colc_team_round_1)):
         colc_team_failed_1 = True
-        colc_team_failed_by_1 = "ShieldBot1"
+        colc_team_failed_by_1 = 1
         Publish("colc/relay/shieldbot1", "g1fail:ShieldBot1:EV3_1#" + str(colc_team_round_1) + "ok")
     while ReceivedMessage("g1fail:ShieldBot1:EV3_1#" + str(_wrap(colc_team_round_1 - 1))):
         Publish("colc/relay/shieldbot1", "g1fail:ShieldBot1:EV3_1#" + str(_wrap(colc_team_round_1 - 1)) + "ok")
@@ -789,7 +789,8 @@ def colc_team_achieve_1():
         colc_team_stop_1()
         return
     if not GoTo(2, 1):
-        colc_team_fail_1("GoTo(office, kitchen)")
+        Log("colc team: GoTo(office, kitchen) failed; goal 1 given up, telling ShieldBot1")
+        colc_team_fail_1()
         return
     colc_team_serve()
     while not colc_team_got_1_1 and not colc_team_failed_1:
@@ -804,7 +805,8 @@ def colc_team_achieve_1():
         colc_team_stop_1()
         return
     if not GoTo(1, 2):
-        colc_team_fail_1("GoTo(kitchen, office)")
+        Log("colc team: GoTo(kitchen, office) failed; goal 1 given up, telling ShieldBot1")
+        colc_team_fail_1()
         return
     colc_team_serve()
     if colc_team_failed_1:
@@ -820,17 +822,17 @@ def colc_team_finish_1():
         colc_team_serve()
 
 
-def colc_team_fail_1(colc_team_step):
+def colc_team_fail_1():
     global colc_team_failed_1, colc_team_told_1_ShieldBot1
     colc_team_failed_1 = True
-    Log("colc team: " + colc_team_step + " failed; goal 1 given up, telling ShieldBot1")
     colc_team_told_1_ShieldBot1 = 1
     Publish("colc/relay/shieldbot1", "g1fail:EV3_1:ShieldBot1#" + str(colc_team_round_1))
     colc_team_finish_1()
 
 
 def colc_team_stop_1():
-    Log("colc team: " + colc_team_failed_by_1 + " failed a step; goal 1 stopped")
+    if colc_team_failed_by_1 == 1:
+        Log("colc team: ShieldBot1 failed a step; goal 1 stopped")
     colc_team_finish_1()
 
 

@@ -436,7 +436,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // message is kept as the number of the literal it is (1, 2, ... in the order
     // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
     // ReceivedMessage takes but which keeps its place in the queue (so the oldest
-    // still goes first when it is full).
+    // still goes first when it is full). When each asks for a literal or for a
+    // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
+    // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
+    // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
 #ifdef COLC_TEXTS_Subscribe_topic
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
@@ -480,6 +483,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    struct BridgeMessage {
+        uint8_t form;               // 0: none of them
+        int32_t number;
+    };
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -690,6 +698,90 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
     inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
         return slot == kept;
+    }
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    // Each form is 'L' and its literal, or 'N' and the literals before and after
+    // its int, each ended by '\0'; a '\0' ends the list.
+    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+
+    // Whether the text at `at` goes on with the literal at `form` (in flash): `at`
+    // is then after it; `form` is after the literal's '\0' either way.
+    bool bridgeFormText(const char *&at, const char *&form) {
+        bool same = true;
+        for (char c; (c = pgm_read_byte(form++));) {
+            if (same && *at == c) {         // (c is no '\0': never past the text's end)
+                at++;
+            } else {
+                same = false;
+            }
+        }
+        return same;
+    }
+
+    // Whether an int written as the language prints one (no '+', no leading zero,
+    // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
+    // a form and its int give one text back, and two texts are the same exactly
+    // when they are read as the same form and int. (Read, then written again and
+    // compared: whatever is not an int's own writing differs.)
+    bool bridgeFormInt(const char *&at, int32_t &number) {
+        const char *end = at + (*at == '-');
+        uint32_t magnitude = 0;
+        while (*end >= '0' && *end <= '9' && end - at < 11) {
+            magnitude = magnitude * 10 + (*end++ - '0');
+        }
+        number = *at == '-' ? -(int32_t)magnitude : (int32_t)magnitude;
+        char digits[12];
+        ltoa(number, digits, 10);
+        uint8_t length = end - at;
+        if (strncmp(digits, at, length) != 0 || digits[length]) {
+            return false;
+        }
+        at = end;
+        return true;
+    }
+
+    // What a text is read as: the first form it has (texts.py makes sure that no
+    // form's int is followed by a digit, so that each text of a form has one).
+    BridgeMessage bridgeForm(const char *text) {
+        const char *form = bridgeForms;
+        for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
+            const char *at = text;
+            int32_t number = 0;
+            bool fits = bridgeFormText(at, form);
+            if (kind == 'N') {
+                fits = fits && bridgeFormInt(at, number);
+                fits = bridgeFormText(at, form) && fits;
+            }
+            if (fits && !*at) {
+                return {code, number};
+            }
+        }
+        return {0, 0};
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot = bridgeForm(payload);
+    }
+
+    // What the text ReceivedMessage asks for is read as (one longer than any
+    // queued message can be is none of them).
+    inline BridgeMessage bridgeKept(const char *message) {
+        return strlen(message) <= MQTT_PAYLOAD_LIMIT ? bridgeForm(message) : BridgeMessage{0, 0};
+    }
+
+    template <typename Text>
+    BridgeMessage bridgeKept(Text message) {
+        char text[MQTT_PAYLOAD_LIMIT + 2];
+        uint8_t length = 0;
+        while (length <= MQTT_PAYLOAD_LIMIT && (text[length] = colcTextAt(message, length))) {
+            length++;
+        }
+        text[length] = '\0';
+        return bridgeKept((const char *)text);
+    }
+
+    inline bool bridgeIs(const BridgeMessage &slot, const BridgeMessage &kept) {
+        return kept.form && slot.form == kept.form && slot.number == kept.number;
     }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
@@ -913,23 +1005,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 917 "FollowerShieldBot1.ino"
+#line 1009 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1072 "<colc-library>/ArduinoShieldBot.xml"
+#line 1164 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 927 "FollowerShieldBot1.ino"
+#line 1019 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1084 "<colc-library>/ArduinoShieldBot.xml"
+#line 1176 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -946,61 +1038,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 950 "FollowerShieldBot1.ino"
+#line 1042 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1108 "<colc-library>/ArduinoShieldBot.xml"
+#line 1200 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 959 "FollowerShieldBot1.ino"
+#line 1051 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1117 "<colc-library>/ArduinoShieldBot.xml"
+#line 1209 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 967 "FollowerShieldBot1.ino"
+#line 1059 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1018 "<colc-library>/ArduinoShieldBot.xml"
+#line 1110 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 974 "FollowerShieldBot1.ino"
+#line 1066 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1036 "<colc-library>/ArduinoShieldBot.xml"
+#line 1128 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 981 "FollowerShieldBot1.ino"
+#line 1073 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1049 "<colc-library>/ArduinoShieldBot.xml"
+#line 1141 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 988 "FollowerShieldBot1.ino"
+#line 1080 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1056 "<colc-library>/ArduinoShieldBot.xml"
+#line 1148 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 996 "FollowerShieldBot1.ino"
+#line 1088 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1064 "<colc-library>/ArduinoShieldBot.xml"
+#line 1156 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1004 "FollowerShieldBot1.ino"
+#line 1096 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1015,7 +1107,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1019 "FollowerShieldBot1.ino"
+#line 1111 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

@@ -83,6 +83,51 @@ void colcTextCopy(char *to, Text text) {
     }
 }
 
+// A computed text of literals and ints passed as C text is made in a buffer on
+// the caller's stack, for the call it is passed to, not in a String (which needs
+// the heap): ColcText<SIZE>(F("g1handover1#"), round).c_str(), SIZE counted by
+// colc (the literals' bytes, 11 for each int; backends/cpp/texts.py). An int's
+// digits are as the language prints an int. (One colcTextMake for each sequence
+// of piece types, shared by all the calls that pass one.)
+char *colcTextPut(char *end, const __FlashStringHelper *piece) {
+    strcpy_P(end, (const char *)piece);
+    return end + strlen(end);
+}
+
+char *colcTextPut(char *end, int32_t n) {
+    ltoa(n, end, 10);
+    return end + strlen(end);
+}
+
+inline void colcTextAdd(char *) {
+}
+
+template <typename Piece, typename... More>
+inline void colcTextAdd(char *end, Piece piece, More... more) {
+    colcTextAdd(colcTextPut(end, piece), more...);
+}
+
+template <typename... Pieces>
+__attribute__((noinline)) void colcTextMake(char *text, Pieces... pieces) {
+    colcTextAdd(text, pieces...);
+}
+
+template <uint8_t Size>
+class ColcText {
+public:
+    template <typename... Pieces>
+    ColcText(Pieces... pieces) {
+        colcTextMake(text, pieces...);
+    }
+
+    const char *c_str() const {
+        return text;
+    }
+
+private:
+    char text[Size + 1];
+};
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -108,6 +153,7 @@ const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
 
 // What the script passes to its metamethods, for the robot's tables (backends/cpp/texts.py)
+#define COLC_FORMS_ReceivedMessage_message "N" "g1handover1#\000" "ok\000" "N" "g1fail:EV3_1:ShieldBot1#\000" "\000" "N" "g1fail:ShieldBot1:EV3_1#\000" "ok\000"
 #define COLC_LIST_Publish_topic "colc/relay/ev3_1\000"
 #define COLC_LIST_Subscribe_topic "colc/relay/shieldbot1\000"
 #define COLC_TEXTS_Subscribe_topic 1
@@ -130,7 +176,7 @@ void colc_team_connect();
 void colc_team_serve();
 void colc_team_achieve_1();
 void colc_team_finish_1();
-void colc_team_fail_1(String colc_team_step);
+void colc_team_fail_1();
 void colc_team_stop_1();
 
 #line 65 "<colc-library>/ArduinoShieldBot.xml"
@@ -147,7 +193,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 151 "Relay_ShieldBot1ShieldBot1.ino"
+#line 197 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -166,7 +212,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 170 "Relay_ShieldBot1ShieldBot1.ino"
+#line 216 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -242,7 +288,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 246 "Relay_ShieldBot1ShieldBot1.ino"
+#line 292 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -255,7 +301,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 259 "Relay_ShieldBot1ShieldBot1.ino"
+#line 305 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -405,7 +451,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 409 "Relay_ShieldBot1ShieldBot1.ino"
+#line 455 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 339 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
@@ -463,7 +509,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 467 "Relay_ShieldBot1ShieldBot1.ino"
+#line 513 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 397 "<colc-library>/ArduinoShieldBot.xml"
     // The service's step: once after a loss, at the first wait point with room,
@@ -512,7 +558,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             }
         }
     }
-#line 516 "Relay_ShieldBot1ShieldBot1.ino"
+#line 562 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 446 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -533,7 +579,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // message is kept as the number of the literal it is (1, 2, ... in the order
     // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
     // ReceivedMessage takes but which keeps its place in the queue (so the oldest
-    // still goes first when it is full).
+    // still goes first when it is full). When each asks for a literal or for a
+    // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
+    // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
+    // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
 #ifdef COLC_TEXTS_Subscribe_topic
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
@@ -577,6 +626,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    struct BridgeMessage {
+        uint8_t form;               // 0: none of them
+        int32_t number;
+    };
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -787,6 +841,90 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
     inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
         return slot == kept;
+    }
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    // Each form is 'L' and its literal, or 'N' and the literals before and after
+    // its int, each ended by '\0'; a '\0' ends the list.
+    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+
+    // Whether the text at `at` goes on with the literal at `form` (in flash): `at`
+    // is then after it; `form` is after the literal's '\0' either way.
+    bool bridgeFormText(const char *&at, const char *&form) {
+        bool same = true;
+        for (char c; (c = pgm_read_byte(form++));) {
+            if (same && *at == c) {         // (c is no '\0': never past the text's end)
+                at++;
+            } else {
+                same = false;
+            }
+        }
+        return same;
+    }
+
+    // Whether an int written as the language prints one (no '+', no leading zero,
+    // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
+    // a form and its int give one text back, and two texts are the same exactly
+    // when they are read as the same form and int. (Read, then written again and
+    // compared: whatever is not an int's own writing differs.)
+    bool bridgeFormInt(const char *&at, int32_t &number) {
+        const char *end = at + (*at == '-');
+        uint32_t magnitude = 0;
+        while (*end >= '0' && *end <= '9' && end - at < 11) {
+            magnitude = magnitude * 10 + (*end++ - '0');
+        }
+        number = *at == '-' ? -(int32_t)magnitude : (int32_t)magnitude;
+        char digits[12];
+        ltoa(number, digits, 10);
+        uint8_t length = end - at;
+        if (strncmp(digits, at, length) != 0 || digits[length]) {
+            return false;
+        }
+        at = end;
+        return true;
+    }
+
+    // What a text is read as: the first form it has (texts.py makes sure that no
+    // form's int is followed by a digit, so that each text of a form has one).
+    BridgeMessage bridgeForm(const char *text) {
+        const char *form = bridgeForms;
+        for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
+            const char *at = text;
+            int32_t number = 0;
+            bool fits = bridgeFormText(at, form);
+            if (kind == 'N') {
+                fits = fits && bridgeFormInt(at, number);
+                fits = bridgeFormText(at, form) && fits;
+            }
+            if (fits && !*at) {
+                return {code, number};
+            }
+        }
+        return {0, 0};
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot = bridgeForm(payload);
+    }
+
+    // What the text ReceivedMessage asks for is read as (one longer than any
+    // queued message can be is none of them).
+    inline BridgeMessage bridgeKept(const char *message) {
+        return strlen(message) <= MQTT_PAYLOAD_LIMIT ? bridgeForm(message) : BridgeMessage{0, 0};
+    }
+
+    template <typename Text>
+    BridgeMessage bridgeKept(Text message) {
+        char text[MQTT_PAYLOAD_LIMIT + 2];
+        uint8_t length = 0;
+        while (length <= MQTT_PAYLOAD_LIMIT && (text[length] = colcTextAt(message, length))) {
+            length++;
+        }
+        text[length] = '\0';
+        return bridgeKept((const char *)text);
+    }
+
+    inline bool bridgeIs(const BridgeMessage &slot, const BridgeMessage &kept) {
+        return kept.form && slot.form == kept.form && slot.number == kept.number;
     }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
@@ -1010,18 +1148,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1014 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1152 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 944 "<colc-library>/ArduinoShieldBot.xml"
+#line 1036 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1021 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1159 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1144 "<colc-library>/ArduinoShieldBot.xml"
+#line 1236 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1035,59 +1173,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1039 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1177 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1173 "<colc-library>/ArduinoShieldBot.xml"
+#line 1265 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1049 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1187 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1192 "<colc-library>/ArduinoShieldBot.xml"
+#line 1284 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1058 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1196 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1042 "<colc-library>/ArduinoShieldBot.xml"
+#line 1134 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1065 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1203 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1125 "<colc-library>/ArduinoShieldBot.xml"
+#line 1217 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1074 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1212 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1072 "<colc-library>/ArduinoShieldBot.xml"
+#line 1164 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1085 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1223 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1084 "<colc-library>/ArduinoShieldBot.xml"
+#line 1176 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1104,31 +1242,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1108 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1246 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1108 "<colc-library>/ArduinoShieldBot.xml"
+#line 1200 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1117 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1255 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1117 "<colc-library>/ArduinoShieldBot.xml"
+#line 1209 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1125 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1263 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1049 "<colc-library>/ArduinoShieldBot.xml"
+#line 1141 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1132 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1270 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1136,7 +1274,7 @@ int32_t errands = 0;
 int32_t colc_team_tick = 0;
 int32_t colc_team_round_1 = 0;
 bool colc_team_failed_1 = false;
-String colc_team_failed_by_1 = "";
+int32_t colc_team_failed_by_1 = 0;
 int32_t colc_team_sent_1_1 = 0;
 int32_t colc_team_told_1_EV3_1 = 0;
 
@@ -1152,7 +1290,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1156 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1294 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
@@ -1177,25 +1315,25 @@ void colc_team_serve() {
     if (colc_team_again) {
         colc_team_tick = 0;
     }
-    while (ReceivedMessage((String("g1handover1#") + colc_team_round_1 + "ok").c_str())) {
+    while (ReceivedMessage(ColcText<25>(F("g1handover1#"), colc_team_round_1, F("ok")).c_str())) {
         colc_team_sent_1_1 = 2;
     }
     if (colc_team_again && colc_team_sent_1_1 == 1) {
-        Publish(F("colc/relay/ev3_1"), (String("g1handover1#") + colc_team_round_1).c_str());
+        Publish(F("colc/relay/ev3_1"), ColcText<23>(F("g1handover1#"), colc_team_round_1).c_str());
     }
-    while (ReceivedMessage((String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1).c_str())) {
+    while (ReceivedMessage(ColcText<35>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1).c_str())) {
         colc_team_failed_1 = true;
-        colc_team_failed_by_1 = "EV3_1";
-        Publish(F("colc/relay/ev3_1"), (String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1 + "ok").c_str());
+        colc_team_failed_by_1 = 1;
+        Publish(F("colc/relay/ev3_1"), ColcText<37>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1, F("ok")).c_str());
     }
-    while (ReceivedMessage((String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1)).c_str())) {
-        Publish(F("colc/relay/ev3_1"), (String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1) + "ok").c_str());
+    while (ReceivedMessage(ColcText<35>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1 - 1).c_str())) {
+        Publish(F("colc/relay/ev3_1"), ColcText<37>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1 - 1, F("ok")).c_str());
     }
-    while (ReceivedMessage((String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1 + "ok").c_str())) {
+    while (ReceivedMessage(ColcText<37>(F("g1fail:ShieldBot1:EV3_1#"), colc_team_round_1, F("ok")).c_str())) {
         colc_team_told_1_EV3_1 = 2;
     }
     if (colc_team_again && colc_team_told_1_EV3_1 == 1) {
-        Publish(F("colc/relay/ev3_1"), (String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1).c_str());
+        Publish(F("colc/relay/ev3_1"), ColcText<35>(F("g1fail:ShieldBot1:EV3_1#"), colc_team_round_1).c_str());
     }
 }
 
@@ -1216,7 +1354,8 @@ void colc_team_achieve_1() {
         return;
     }
     if (!GoTo(0, 1)) {
-        colc_team_fail_1("GoTo(hall, kitchen)");
+        Log(F("colc team: GoTo(hall, kitchen) failed; goal 1 given up, telling EV3_1"));
+        colc_team_fail_1();
         return;
     }
     colc_team_serve();
@@ -1226,7 +1365,7 @@ void colc_team_achieve_1() {
     }
     PutDown(3, 1);
     colc_team_sent_1_1 = 1;
-    Publish(F("colc/relay/ev3_1"), (String("g1handover1#") + colc_team_round_1).c_str());
+    Publish(F("colc/relay/ev3_1"), ColcText<23>(F("g1handover1#"), colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
@@ -1237,15 +1376,16 @@ void colc_team_finish_1() {
     }
 }
 
-void colc_team_fail_1(String colc_team_step) {
+void colc_team_fail_1() {
     colc_team_failed_1 = true;
-    Log(colcJoin(F("colc team: "), colcJoin(colc_team_step, F(" failed; goal 1 given up, telling EV3_1"))));
     colc_team_told_1_EV3_1 = 1;
-    Publish(F("colc/relay/ev3_1"), (String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1).c_str());
+    Publish(F("colc/relay/ev3_1"), ColcText<35>(F("g1fail:ShieldBot1:EV3_1#"), colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
 void colc_team_stop_1() {
-    Log(colcJoin(F("colc team: "), colcJoin(colc_team_failed_by_1, F(" failed a step; goal 1 stopped"))));
+    if (colc_team_failed_by_1 == 1) {
+        Log(F("colc team: EV3_1 failed a step; goal 1 stopped"));
+    }
     colc_team_finish_1();
 }
