@@ -8,6 +8,7 @@ itself, at the script's statements), and includes that stay whole.
 from __future__ import annotations
 
 from commonlang.backends.backend import Backend
+from commonlang.backends.cpp.narrow import byte_globals
 from commonlang.backends.cpp.printable import printable_parameters
 from commonlang.backends.cpp.texts import asked_sizes, made_texts, text_parameters
 from commonlang.backends.cpp.writer import CppWriter
@@ -70,6 +71,7 @@ class CppBackend(Backend):
                            text_parameters(program.metamethods))
         if options.trace:
             writer.by_reference = printable
+        writer.narrow = byte_globals(program)
         return writer
 
     def template_names(self, program, writer, options):

@@ -23,6 +23,10 @@ each text ended by '\0' -- so that the Shield-Bot keeps a received message as th
 form it has and its int. A form whose int is followed by a digit is none (the
 int's end could not be told).
 
+`COLC_PIECES_<Metamethod>_<param>` lists the literal pieces of the arguments (each
+ended by '\0') when each is made of literals and ints only -- what characters the
+texts can hold besides an int's digits and '-'.
+
 A computed argument made of literals and ints only is made on the caller's stack
 (made_pieces): no String either.
 """
@@ -34,7 +38,7 @@ from dataclasses import fields, is_dataclass
 
 from commonlang.middle import ir
 
-_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS)_(\w+)")
+_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS|PIECES)_(\w+)")
 
 
 def text_parameters(metamethods) -> dict:
@@ -159,6 +163,19 @@ def _forms(args, spell):
                     for form in dict.fromkeys(forms))
 
 
+def _literal_pieces(args, spell):
+    """The COLC_PIECES_ literal of a parameter's arguments, or None."""
+    found: list[str] = []
+    for arg in args:
+        pieces: list[str | None] = []
+        if not _pieces(arg, pieces):
+            return None
+        found += [p for p in pieces if p is not None]
+    if not found:
+        return None
+    return " ".join(spell(piece + "\0") for piece in dict.fromkeys(found))
+
+
 def asked_sizes(program, spell) -> list:
     """[(macro, value)]: what the program's helpers ask about the script (above),
     sorted by name so that the sketch is the same on every run; `spell` writes a
@@ -174,13 +191,16 @@ def asked_sizes(program, spell) -> list:
     for impl in program.metamethods:
         for index, (kind, name) in enumerate(impl.params):
             macros = {f"COLC_{what}_{impl.name}_{name}"
-                      for what in ("TEXTS", "LONGEST", "LIST", "FORMS")}
+                      for what in ("TEXTS", "LONGEST", "LIST", "FORMS", "PIECES")}
             if kind != "string" or not macros & asked:
                 continue
             passed = [c.args[index] for c in calls if c.meta and c.name == impl.name]
             forms = f"COLC_FORMS_{impl.name}_{name}"
             if forms in asked and (spelled := _forms(passed, spell)) is not None:
                 defined.append((forms, spelled))
+            pieces = f"COLC_PIECES_{impl.name}_{name}"
+            if pieces in asked and (spelled := _literal_pieces(passed, spell)) is not None:
+                defined.append((pieces, spelled))
             args = [_literal(arg) for arg in passed]
             if not args or None in args:
                 continue

@@ -55,6 +55,8 @@ class CppWriter(Writer):
         self.by_reference = {}
         # the goal tables and search come with the first goal member written
         self.goal_runtime_written = False
+        # script ints kept in a byte (narrow.py): name -> C++ type
+        self.narrow: dict[str, str] = {}
 
     def control_escape(self, code):
         return f"\\{code:03o}"   # octal: never swallows the next character
@@ -172,7 +174,8 @@ class CppWriter(Writer):
     # ----- statements ------------------------------------------------------------
 
     def simple_Declare(self, st: ir.Declare) -> str:
-        return f"{self.type(st.type)} {st.name} = {self.expr(st.init)}"
+        kind = self.narrow.get(st.name) or self.type(st.type)
+        return f"{kind} {st.name} = {self.expr(st.init)}"
 
     def simple_Assign(self, st: ir.Assign) -> str:
         value = st.value

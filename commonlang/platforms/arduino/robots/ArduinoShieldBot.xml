@@ -480,9 +480,10 @@
         colcTextCopy(slot, topic);
     }
 #endif
-    // And when every topic and payload is a literal, colc knows at compile time
-    // whether any has a character to escape or a filter a wildcard: without, the
-    // board neither escapes nor matches wildcards.
+    // And when every topic and payload is made of literals and ints, colc knows at
+    // compile time whether any has a character to escape (an int's digits and '-'
+    // have none), and when every filter is a literal, whether one has a wildcard:
+    // without, the board neither escapes nor matches wildcards.
     constexpr bool bridgeIsOneOf(char c, const char *of) {
         return *of && (c == *of || bridgeIsOneOf(c, of + 1));
     }
@@ -491,12 +492,12 @@
         return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
     }
 
-#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
-    defined(COLC_LIST_Publish_message)
+#if defined(COLC_PIECES_Subscribe_topic) && defined(COLC_PIECES_Publish_topic) && \
+    defined(COLC_PIECES_Publish_message)
     constexpr bool BRIDGE_ESCAPES =
-        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+        bridgeHolds(COLC_PIECES_Subscribe_topic, sizeof COLC_PIECES_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_topic, sizeof COLC_PIECES_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_message, sizeof COLC_PIECES_Publish_message, "\\\n\r@");
 #else
     const bool BRIDGE_ESCAPES = true;
 #endif

@@ -74,10 +74,11 @@ const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
 
 // What the script passes to its metamethods, for the robot's tables (backends/cpp/texts.py)
-#define COLC_LIST_Publish_message "done\000"
-#define COLC_LIST_Publish_topic "fleet/coordinator\000"
 #define COLC_LIST_ReceivedMessage_message "go\000" "TurnRight\000"
 #define COLC_LIST_Subscribe_topic "fleet/follower\000"
+#define COLC_PIECES_Publish_message "done\000"
+#define COLC_PIECES_Publish_topic "fleet/coordinator\000"
+#define COLC_PIECES_Subscribe_topic "fleet/follower\000"
 #define COLC_TEXTS_ReceivedMessage_message 2
 #define COLC_TEXTS_Subscribe_topic 1
 
@@ -108,7 +109,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 112 "FollowerShieldBot1.ino"
+#line 113 "FollowerShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -127,7 +128,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 131 "FollowerShieldBot1.ino"
+#line 132 "FollowerShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -203,7 +204,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 207 "FollowerShieldBot1.ino"
+#line 208 "FollowerShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -216,7 +217,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 220 "FollowerShieldBot1.ino"
+#line 221 "FollowerShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -366,7 +367,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 370 "FollowerShieldBot1.ino"
+#line 371 "FollowerShieldBot1.ino"
 
 #line 397 "<colc-library>/ArduinoShieldBot.xml"
     // The service's step: once after a loss, at the first wait point with room,
@@ -415,7 +416,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             }
         }
     }
-#line 419 "FollowerShieldBot1.ino"
+#line 420 "FollowerShieldBot1.ino"
 
 #line 446 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -455,9 +456,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         colcTextCopy(slot, topic);
     }
 #endif
-    // And when every topic and payload is a literal, colc knows at compile time
-    // whether any has a character to escape or a filter a wildcard: without, the
-    // board neither escapes nor matches wildcards.
+    // And when every topic and payload is made of literals and ints, colc knows at
+    // compile time whether any has a character to escape (an int's digits and '-'
+    // have none), and when every filter is a literal, whether one has a wildcard:
+    // without, the board neither escapes nor matches wildcards.
     constexpr bool bridgeIsOneOf(char c, const char *of) {
         return *of && (c == *of || bridgeIsOneOf(c, of + 1));
     }
@@ -466,12 +468,12 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
     }
 
-#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
-    defined(COLC_LIST_Publish_message)
+#if defined(COLC_PIECES_Subscribe_topic) && defined(COLC_PIECES_Publish_topic) && \
+    defined(COLC_PIECES_Publish_message)
     constexpr bool BRIDGE_ESCAPES =
-        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+        bridgeHolds(COLC_PIECES_Subscribe_topic, sizeof COLC_PIECES_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_topic, sizeof COLC_PIECES_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_message, sizeof COLC_PIECES_Publish_message, "\\\n\r@");
 #else
     const bool BRIDGE_ESCAPES = true;
 #endif
@@ -1005,23 +1007,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1009 "FollowerShieldBot1.ino"
+#line 1011 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1164 "<colc-library>/ArduinoShieldBot.xml"
+#line 1165 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1019 "FollowerShieldBot1.ino"
+#line 1021 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1176 "<colc-library>/ArduinoShieldBot.xml"
+#line 1177 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1038,61 +1040,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1042 "FollowerShieldBot1.ino"
+#line 1044 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1200 "<colc-library>/ArduinoShieldBot.xml"
+#line 1201 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1051 "FollowerShieldBot1.ino"
+#line 1053 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1209 "<colc-library>/ArduinoShieldBot.xml"
+#line 1210 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1059 "FollowerShieldBot1.ino"
+#line 1061 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1110 "<colc-library>/ArduinoShieldBot.xml"
+#line 1111 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1066 "FollowerShieldBot1.ino"
+#line 1068 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1128 "<colc-library>/ArduinoShieldBot.xml"
+#line 1129 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1073 "FollowerShieldBot1.ino"
+#line 1075 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1141 "<colc-library>/ArduinoShieldBot.xml"
+#line 1142 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1080 "FollowerShieldBot1.ino"
+#line 1082 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1148 "<colc-library>/ArduinoShieldBot.xml"
+#line 1149 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1088 "FollowerShieldBot1.ino"
+#line 1090 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1156 "<colc-library>/ArduinoShieldBot.xml"
+#line 1157 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1096 "FollowerShieldBot1.ino"
+#line 1098 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1107,7 +1109,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1111 "FollowerShieldBot1.ino"
+#line 1113 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

@@ -154,8 +154,10 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 
 // What the script passes to its metamethods, for the robot's tables (backends/cpp/texts.py)
 #define COLC_FORMS_ReceivedMessage_message "N" "g1handover1#\000" "ok\000" "N" "g1fail:EV3_1:ShieldBot1#\000" "\000" "N" "g1fail:ShieldBot1:EV3_1#\000" "ok\000"
-#define COLC_LIST_Publish_topic "colc/relay/ev3_1\000"
 #define COLC_LIST_Subscribe_topic "colc/relay/shieldbot1\000"
+#define COLC_PIECES_Publish_message "g1handover1#\000" "g1fail:EV3_1:ShieldBot1#\000" "ok\000" "g1fail:ShieldBot1:EV3_1#\000"
+#define COLC_PIECES_Publish_topic "colc/relay/ev3_1\000"
+#define COLC_PIECES_Subscribe_topic "colc/relay/shieldbot1\000"
 #define COLC_TEXTS_Subscribe_topic 1
 
 bool GoTo(int32_t origin, int32_t destination);
@@ -193,7 +195,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 197 "Relay_ShieldBot1ShieldBot1.ino"
+#line 199 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -212,7 +214,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 216 "Relay_ShieldBot1ShieldBot1.ino"
+#line 218 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -288,7 +290,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 292 "Relay_ShieldBot1ShieldBot1.ino"
+#line 294 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -301,7 +303,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 305 "Relay_ShieldBot1ShieldBot1.ino"
+#line 307 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -451,7 +453,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 455 "Relay_ShieldBot1ShieldBot1.ino"
+#line 457 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 339 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
@@ -509,7 +511,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bool skipping = false;      // the rest of a line that did not fit
     };
     SerialRing serialOut;
-#line 513 "Relay_ShieldBot1ShieldBot1.ino"
+#line 515 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 397 "<colc-library>/ArduinoShieldBot.xml"
     // The service's step: once after a loss, at the first wait point with room,
@@ -558,7 +560,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             }
         }
     }
-#line 562 "Relay_ShieldBot1ShieldBot1.ino"
+#line 564 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 446 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -598,9 +600,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         colcTextCopy(slot, topic);
     }
 #endif
-    // And when every topic and payload is a literal, colc knows at compile time
-    // whether any has a character to escape or a filter a wildcard: without, the
-    // board neither escapes nor matches wildcards.
+    // And when every topic and payload is made of literals and ints, colc knows at
+    // compile time whether any has a character to escape (an int's digits and '-'
+    // have none), and when every filter is a literal, whether one has a wildcard:
+    // without, the board neither escapes nor matches wildcards.
     constexpr bool bridgeIsOneOf(char c, const char *of) {
         return *of && (c == *of || bridgeIsOneOf(c, of + 1));
     }
@@ -609,12 +612,12 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
     }
 
-#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
-    defined(COLC_LIST_Publish_message)
+#if defined(COLC_PIECES_Subscribe_topic) && defined(COLC_PIECES_Publish_topic) && \
+    defined(COLC_PIECES_Publish_message)
     constexpr bool BRIDGE_ESCAPES =
-        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+        bridgeHolds(COLC_PIECES_Subscribe_topic, sizeof COLC_PIECES_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_topic, sizeof COLC_PIECES_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_message, sizeof COLC_PIECES_Publish_message, "\\\n\r@");
 #else
     const bool BRIDGE_ESCAPES = true;
 #endif
@@ -1148,18 +1151,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1152 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1155 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1036 "<colc-library>/ArduinoShieldBot.xml"
+#line 1037 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1159 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1162 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1236 "<colc-library>/ArduinoShieldBot.xml"
+#line 1237 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1173,59 +1176,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1177 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1180 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1265 "<colc-library>/ArduinoShieldBot.xml"
+#line 1266 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1187 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1190 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1284 "<colc-library>/ArduinoShieldBot.xml"
+#line 1285 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1196 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1199 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1134 "<colc-library>/ArduinoShieldBot.xml"
+#line 1135 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1203 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1206 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1217 "<colc-library>/ArduinoShieldBot.xml"
+#line 1218 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1212 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1215 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1164 "<colc-library>/ArduinoShieldBot.xml"
+#line 1165 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1223 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1226 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1176 "<colc-library>/ArduinoShieldBot.xml"
+#line 1177 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1242,31 +1245,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1246 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1249 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1200 "<colc-library>/ArduinoShieldBot.xml"
+#line 1201 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1255 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1258 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1209 "<colc-library>/ArduinoShieldBot.xml"
+#line 1210 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1263 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1266 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1141 "<colc-library>/ArduinoShieldBot.xml"
+#line 1142 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1270 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1273 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1274,9 +1277,9 @@ int32_t errands = 0;
 int32_t colc_team_tick = 0;
 int32_t colc_team_round_1 = 0;
 bool colc_team_failed_1 = false;
-int32_t colc_team_failed_by_1 = 0;
-int32_t colc_team_sent_1_1 = 0;
-int32_t colc_team_told_1_EV3_1 = 0;
+uint8_t colc_team_failed_by_1 = 0;
+uint8_t colc_team_sent_1_1 = 0;
+uint8_t colc_team_told_1_EV3_1 = 0;
 
 void setup() {
 #line 42 "<colc-library>/ArduinoShieldBot.xml"
@@ -1290,7 +1293,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1294 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1297 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
