@@ -730,20 +730,6 @@
     // its int, each ended by '\0'; a '\0' ends the list.
     const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
 
-    // Whether the text at `at` goes on with the literal at `form` (in flash): `at`
-    // is then after it; `form` is after the literal's '\0' either way.
-    bool bridgeFormText(const char *&at, const char *&form) {
-        bool same = true;
-        for (char c; (c = pgm_read_byte(form++));) {
-            if (same && *at == c) {         // (c is no '\0': never past the text's end)
-                at++;
-            } else {
-                same = false;
-            }
-        }
-        return same;
-    }
-
     // Whether an int written as the language prints one (no '+', no leading zero,
     // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
     // a form and its int give one text back, and two texts are the same exactly
@@ -752,47 +738,62 @@
     bool bridgeFormInt(const char *&at, int32_t &number) {
         const char *end = at + (*at == '-');
         uint32_t magnitude = 0;
-        while (*end >= '0' && *end <= '9' && end - at < 11) {
+        while (*end >= '0' && *end <= '9') {
             magnitude = magnitude * 10 + (*end++ - '0');
         }
-        number = *at == '-' ? -(int32_t)magnitude : (int32_t)magnitude;
+        number = *at == '-' ? -magnitude : magnitude;
         char digits[12];
         ltoa(number, digits, 10);
         uint8_t length = end - at;
         if (strncmp(digits, at, length) != 0 || digits[length]) {
-            return false;
+            return false;       // (strncmp stops at the end of the digits)
         }
         at = end;
         return true;
     }
 
-    // What a text is read as: the first form it has (texts.py makes sure that no
-    // form's int is followed by a digit, so that each text of a form has one).
-    BridgeMessage bridgeForm(const char *text) {
+    // The number of the first form a text has, 0 for none; its int in `number`
+    // (texts.py makes sure that no form's int is followed by a digit, so that
+    // each text of a form has one).
+    uint8_t bridgeForm(const char *text, int32_t &number) {
         const char *form = bridgeForms;
         for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
             const char *at = text;
-            int32_t number = 0;
-            bool fits = bridgeFormText(at, form);
-            if (kind == 'N') {
+            bool fits = true;
+            number = 0;
+            // the literal, or the literals before and after the int
+            for (bool before = kind == 'N';; before = false) {
+                for (char c; (c = pgm_read_byte(form++));) {
+                    if (fits && *at == c) {     // (c is no '\0': never past the text's end)
+                        at++;
+                    } else {
+                        fits = false;
+                    }
+                }
+                if (!before) {
+                    break;
+                }
                 fits = fits && bridgeFormInt(at, number);
-                fits = bridgeFormText(at, form) && fits;
             }
             if (fits && !*at) {
-                return {code, number};
+                return code;
             }
         }
-        return {0, 0};
+        return 0;
     }
 
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
-        slot = bridgeForm(payload);
+        slot.form = bridgeForm(payload, slot.number);
     }
 
     // What the text ReceivedMessage asks for is read as (one longer than any
     // queued message can be is none of them).
     inline BridgeMessage bridgeKept(const char *message) {
-        return strlen(message) <= MQTT_PAYLOAD_LIMIT ? bridgeForm(message) : BridgeMessage{0, 0};
+        BridgeMessage read = {0, 0};
+        if (strlen(message) <= MQTT_PAYLOAD_LIMIT) {
+            read.form = bridgeForm(message, read.number);
+        }
+        return read;
     }
 
     template <typename Text>

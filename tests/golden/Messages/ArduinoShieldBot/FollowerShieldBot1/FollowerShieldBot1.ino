@@ -706,20 +706,6 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // its int, each ended by '\0'; a '\0' ends the list.
     const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
 
-    // Whether the text at `at` goes on with the literal at `form` (in flash): `at`
-    // is then after it; `form` is after the literal's '\0' either way.
-    bool bridgeFormText(const char *&at, const char *&form) {
-        bool same = true;
-        for (char c; (c = pgm_read_byte(form++));) {
-            if (same && *at == c) {         // (c is no '\0': never past the text's end)
-                at++;
-            } else {
-                same = false;
-            }
-        }
-        return same;
-    }
-
     // Whether an int written as the language prints one (no '+', no leading zero,
     // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
     // a form and its int give one text back, and two texts are the same exactly
@@ -728,47 +714,62 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     bool bridgeFormInt(const char *&at, int32_t &number) {
         const char *end = at + (*at == '-');
         uint32_t magnitude = 0;
-        while (*end >= '0' && *end <= '9' && end - at < 11) {
+        while (*end >= '0' && *end <= '9') {
             magnitude = magnitude * 10 + (*end++ - '0');
         }
-        number = *at == '-' ? -(int32_t)magnitude : (int32_t)magnitude;
+        number = *at == '-' ? -magnitude : magnitude;
         char digits[12];
         ltoa(number, digits, 10);
         uint8_t length = end - at;
         if (strncmp(digits, at, length) != 0 || digits[length]) {
-            return false;
+            return false;       // (strncmp stops at the end of the digits)
         }
         at = end;
         return true;
     }
 
-    // What a text is read as: the first form it has (texts.py makes sure that no
-    // form's int is followed by a digit, so that each text of a form has one).
-    BridgeMessage bridgeForm(const char *text) {
+    // The number of the first form a text has, 0 for none; its int in `number`
+    // (texts.py makes sure that no form's int is followed by a digit, so that
+    // each text of a form has one).
+    uint8_t bridgeForm(const char *text, int32_t &number) {
         const char *form = bridgeForms;
         for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
             const char *at = text;
-            int32_t number = 0;
-            bool fits = bridgeFormText(at, form);
-            if (kind == 'N') {
+            bool fits = true;
+            number = 0;
+            // the literal, or the literals before and after the int
+            for (bool before = kind == 'N';; before = false) {
+                for (char c; (c = pgm_read_byte(form++));) {
+                    if (fits && *at == c) {     // (c is no '\0': never past the text's end)
+                        at++;
+                    } else {
+                        fits = false;
+                    }
+                }
+                if (!before) {
+                    break;
+                }
                 fits = fits && bridgeFormInt(at, number);
-                fits = bridgeFormText(at, form) && fits;
             }
             if (fits && !*at) {
-                return {code, number};
+                return code;
             }
         }
-        return {0, 0};
+        return 0;
     }
 
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
-        slot = bridgeForm(payload);
+        slot.form = bridgeForm(payload, slot.number);
     }
 
     // What the text ReceivedMessage asks for is read as (one longer than any
     // queued message can be is none of them).
     inline BridgeMessage bridgeKept(const char *message) {
-        return strlen(message) <= MQTT_PAYLOAD_LIMIT ? bridgeForm(message) : BridgeMessage{0, 0};
+        BridgeMessage read = {0, 0};
+        if (strlen(message) <= MQTT_PAYLOAD_LIMIT) {
+            read.form = bridgeForm(message, read.number);
+        }
+        return read;
     }
 
     template <typename Text>
@@ -1007,23 +1008,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1011 "FollowerShieldBot1.ino"
+#line 1012 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1165 "<colc-library>/ArduinoShieldBot.xml"
+#line 1166 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1021 "FollowerShieldBot1.ino"
+#line 1022 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1177 "<colc-library>/ArduinoShieldBot.xml"
+#line 1178 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1040,61 +1041,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1044 "FollowerShieldBot1.ino"
+#line 1045 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1201 "<colc-library>/ArduinoShieldBot.xml"
+#line 1202 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1053 "FollowerShieldBot1.ino"
+#line 1054 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1210 "<colc-library>/ArduinoShieldBot.xml"
+#line 1211 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1061 "FollowerShieldBot1.ino"
+#line 1062 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1111 "<colc-library>/ArduinoShieldBot.xml"
+#line 1112 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1068 "FollowerShieldBot1.ino"
+#line 1069 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1129 "<colc-library>/ArduinoShieldBot.xml"
+#line 1130 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1075 "FollowerShieldBot1.ino"
+#line 1076 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1142 "<colc-library>/ArduinoShieldBot.xml"
+#line 1143 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1082 "FollowerShieldBot1.ino"
+#line 1083 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1149 "<colc-library>/ArduinoShieldBot.xml"
+#line 1150 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1090 "FollowerShieldBot1.ino"
+#line 1091 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1157 "<colc-library>/ArduinoShieldBot.xml"
+#line 1158 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1098 "FollowerShieldBot1.ino"
+#line 1099 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1109,7 +1110,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1113 "FollowerShieldBot1.ino"
+#line 1114 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }
