@@ -77,7 +77,8 @@ def test_a_long_line_is_shown_around_the_caret(tmp_path):
 def test_a_user_errno_is_renamed_for_cores_whose_c_library_makes_it_a_macro(tmp_path):
     # found by bench/fuzz.py on the host stand-in (glibc's errno is a macro)
     path = script(tmp_path, "    void setup() { errno = 1; }\n", globals_="    int errno = 0;\n")
-    assert "int32_t errno_ = 0;" in outputs(path)["arduino"]
+    # (an int only ever set to a byte constant is kept in a byte: backends/cpp/narrow.py)
+    assert "\nuint8_t errno_ = 0;\n" in outputs(path)["arduino"]
 
 
 def test_leading_zeros_do_not_make_a_literal_too_big(tmp_path):

@@ -73,7 +73,7 @@ def test_relays_team_program_links_no_heap_and_no_string(tmp_path):
     assert built.returncode == 0, built.stderr
     (elf,) = tmp_path.rglob("*.elf")
     symbols = _symbols(elf)
-    assert "bridgeForm(char const*)" in symbols
+    assert "bridgeForm(char const*, long&)" in symbols
     for absent in ("malloc", "realloc", "String::"):
         assert absent not in symbols, f"{absent} is linked"
 
