@@ -786,16 +786,15 @@
         slot.form = bridgeForm(payload, slot.number);
     }
 
-    // What the text ReceivedMessage asks for is read as (one longer than any
-    // queued message can be is none of them).
+    // What the text ReceivedMessage asks for is read as. (A reading gives its text
+    // back, so one longer than any queued message is none of theirs.)
     inline BridgeMessage bridgeKept(const char *message) {
-        BridgeMessage read = {0, 0};
-        if (strlen(message) <= MQTT_PAYLOAD_LIMIT) {
-            read.form = bridgeForm(message, read.number);
-        }
+        BridgeMessage read;
+        read.form = bridgeForm(message, read.number);
         return read;
     }
 
+    // (in flash: copied first, and one too long to copy is none of them)
     template <typename Text>
     BridgeMessage bridgeKept(Text message) {
         char text[MQTT_PAYLOAD_LIMIT + 2];

@@ -446,7 +446,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 448 "BumpCounterShieldBot1.ino"
 
-#line 1038 "<colc-library>/ArduinoShieldBot.xml"
+#line 1037 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -455,63 +455,63 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 1059 "<colc-library>/ArduinoShieldBot.xml"
+#line 1058 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 461 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 1064 "<colc-library>/ArduinoShieldBot.xml"
+#line 1063 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 468 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1112 "<colc-library>/ArduinoShieldBot.xml"
+#line 1111 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 475 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1118 "<colc-library>/ArduinoShieldBot.xml"
+#line 1117 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 482 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1124 "<colc-library>/ArduinoShieldBot.xml"
+#line 1123 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 489 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1130 "<colc-library>/ArduinoShieldBot.xml"
+#line 1129 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 496 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1136 "<colc-library>/ArduinoShieldBot.xml"
+#line 1135 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 503 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1143 "<colc-library>/ArduinoShieldBot.xml"
+#line 1142 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 510 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1150 "<colc-library>/ArduinoShieldBot.xml"
+#line 1149 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
 #line 518 "BumpCounterShieldBot1.ino"
@@ -519,7 +519,7 @@ void LightOn() {
 
 // Switch the LED off.
 void LightOff() {
-#line 1158 "<colc-library>/ArduinoShieldBot.xml"
+#line 1157 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
 #line 526 "BumpCounterShieldBot1.ino"
@@ -528,7 +528,7 @@ void LightOff() {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1219 "<colc-library>/ArduinoShieldBot.xml"
+#line 1218 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 535 "BumpCounterShieldBot1.ino"

@@ -426,7 +426,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 428 "DeliveryShieldBot1.ino"
 
-#line 1038 "<colc-library>/ArduinoShieldBot.xml"
+#line 1037 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -435,7 +435,7 @@ bool pressed(uint8_t pin) {
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1238 "<colc-library>/ArduinoShieldBot.xml"
+#line 1237 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -454,7 +454,7 @@ bool GoTo(int32_t origin, int32_t destination) {
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1267 "<colc-library>/ArduinoShieldBot.xml"
+#line 1266 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
@@ -464,7 +464,7 @@ void PickUp(int32_t item, int32_t room) {
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1286 "<colc-library>/ArduinoShieldBot.xml"
+#line 1285 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
@@ -473,7 +473,7 @@ void PutDown(int32_t item, int32_t room) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1136 "<colc-library>/ArduinoShieldBot.xml"
+#line 1135 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 479 "DeliveryShieldBot1.ino"
 }
@@ -481,7 +481,7 @@ void Idle(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1219 "<colc-library>/ArduinoShieldBot.xml"
+#line 1218 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 488 "DeliveryShieldBot1.ino"

@@ -762,16 +762,15 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         slot.form = bridgeForm(payload, slot.number);
     }
 
-    // What the text ReceivedMessage asks for is read as (one longer than any
-    // queued message can be is none of them).
+    // What the text ReceivedMessage asks for is read as. (A reading gives its text
+    // back, so one longer than any queued message is none of theirs.)
     inline BridgeMessage bridgeKept(const char *message) {
-        BridgeMessage read = {0, 0};
-        if (strlen(message) <= MQTT_PAYLOAD_LIMIT) {
-            read.form = bridgeForm(message, read.number);
-        }
+        BridgeMessage read;
+        read.form = bridgeForm(message, read.number);
         return read;
     }
 
+    // (in flash: copied first, and one too long to copy is none of them)
     template <typename Text>
     BridgeMessage bridgeKept(Text message) {
         char text[MQTT_PAYLOAD_LIMIT + 2];
@@ -1008,23 +1007,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1012 "FollowerShieldBot1.ino"
+#line 1011 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1166 "<colc-library>/ArduinoShieldBot.xml"
+#line 1165 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1022 "FollowerShieldBot1.ino"
+#line 1021 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1178 "<colc-library>/ArduinoShieldBot.xml"
+#line 1177 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1041,61 +1040,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1045 "FollowerShieldBot1.ino"
+#line 1044 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1202 "<colc-library>/ArduinoShieldBot.xml"
+#line 1201 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1054 "FollowerShieldBot1.ino"
+#line 1053 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1211 "<colc-library>/ArduinoShieldBot.xml"
+#line 1210 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1062 "FollowerShieldBot1.ino"
+#line 1061 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1112 "<colc-library>/ArduinoShieldBot.xml"
+#line 1111 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1069 "FollowerShieldBot1.ino"
+#line 1068 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1130 "<colc-library>/ArduinoShieldBot.xml"
+#line 1129 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1076 "FollowerShieldBot1.ino"
+#line 1075 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1143 "<colc-library>/ArduinoShieldBot.xml"
+#line 1142 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1083 "FollowerShieldBot1.ino"
+#line 1082 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1150 "<colc-library>/ArduinoShieldBot.xml"
+#line 1149 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1091 "FollowerShieldBot1.ino"
+#line 1090 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1158 "<colc-library>/ArduinoShieldBot.xml"
+#line 1157 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1099 "FollowerShieldBot1.ino"
+#line 1098 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1110,7 +1109,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1114 "FollowerShieldBot1.ino"
+#line 1113 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

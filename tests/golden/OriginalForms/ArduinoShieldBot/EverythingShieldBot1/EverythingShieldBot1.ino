@@ -444,14 +444,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1136 "<colc-library>/ArduinoShieldBot.xml"
+#line 1135 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 450 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1143 "<colc-library>/ArduinoShieldBot.xml"
+#line 1142 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 457 "EverythingShieldBot1.ino"
 }
@@ -459,7 +459,7 @@ void Delay(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1219 "<colc-library>/ArduinoShieldBot.xml"
+#line 1218 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 466 "EverythingShieldBot1.ino"

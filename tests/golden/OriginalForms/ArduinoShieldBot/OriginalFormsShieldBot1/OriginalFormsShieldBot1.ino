@@ -451,14 +451,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 453 "OriginalFormsShieldBot1.ino"
 
-#line 1038 "<colc-library>/ArduinoShieldBot.xml"
+#line 1037 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
 #line 460 "OriginalFormsShieldBot1.ino"
 
-#line 1045 "<colc-library>/ArduinoShieldBot.xml"
+#line 1044 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -473,35 +473,35 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 1059 "<colc-library>/ArduinoShieldBot.xml"
+#line 1058 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 479 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 1064 "<colc-library>/ArduinoShieldBot.xml"
+#line 1063 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 486 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 1069 "<colc-library>/ArduinoShieldBot.xml"
+#line 1068 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
 #line 493 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 1074 "<colc-library>/ArduinoShieldBot.xml"
+#line 1073 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
 #line 500 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 1085 "<colc-library>/ArduinoShieldBot.xml"
+#line 1084 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 508 "OriginalFormsShieldBot1.ino"
@@ -509,7 +509,7 @@ bool Seeing() {
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 1093 "<colc-library>/ArduinoShieldBot.xml"
+#line 1092 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
@@ -518,56 +518,56 @@ bool SeeingBoth() {
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 1101 "<colc-library>/ArduinoShieldBot.xml"
+#line 1100 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
 #line 524 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 1106 "<colc-library>/ArduinoShieldBot.xml"
+#line 1105 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 531 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1112 "<colc-library>/ArduinoShieldBot.xml"
+#line 1111 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 538 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1118 "<colc-library>/ArduinoShieldBot.xml"
+#line 1117 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 545 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1124 "<colc-library>/ArduinoShieldBot.xml"
+#line 1123 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 552 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1130 "<colc-library>/ArduinoShieldBot.xml"
+#line 1129 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 559 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1136 "<colc-library>/ArduinoShieldBot.xml"
+#line 1135 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 566 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1143 "<colc-library>/ArduinoShieldBot.xml"
+#line 1142 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 573 "OriginalFormsShieldBot1.ino"
 }
@@ -575,7 +575,7 @@ void Delay(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1219 "<colc-library>/ArduinoShieldBot.xml"
+#line 1218 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 582 "OriginalFormsShieldBot1.ino"

@@ -906,16 +906,15 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         slot.form = bridgeForm(payload, slot.number);
     }
 
-    // What the text ReceivedMessage asks for is read as (one longer than any
-    // queued message can be is none of them).
+    // What the text ReceivedMessage asks for is read as. (A reading gives its text
+    // back, so one longer than any queued message is none of theirs.)
     inline BridgeMessage bridgeKept(const char *message) {
-        BridgeMessage read = {0, 0};
-        if (strlen(message) <= MQTT_PAYLOAD_LIMIT) {
-            read.form = bridgeForm(message, read.number);
-        }
+        BridgeMessage read;
+        read.form = bridgeForm(message, read.number);
         return read;
     }
 
+    // (in flash: copied first, and one too long to copy is none of them)
     template <typename Text>
     BridgeMessage bridgeKept(Text message) {
         char text[MQTT_PAYLOAD_LIMIT + 2];
@@ -1152,18 +1151,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1156 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1155 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1038 "<colc-library>/ArduinoShieldBot.xml"
+#line 1037 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1163 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1162 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1238 "<colc-library>/ArduinoShieldBot.xml"
+#line 1237 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1177,59 +1176,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1181 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1180 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1267 "<colc-library>/ArduinoShieldBot.xml"
+#line 1266 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1191 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1190 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1286 "<colc-library>/ArduinoShieldBot.xml"
+#line 1285 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1200 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1199 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1136 "<colc-library>/ArduinoShieldBot.xml"
+#line 1135 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1207 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1206 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1219 "<colc-library>/ArduinoShieldBot.xml"
+#line 1218 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1216 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1215 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1166 "<colc-library>/ArduinoShieldBot.xml"
+#line 1165 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1227 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1226 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1178 "<colc-library>/ArduinoShieldBot.xml"
+#line 1177 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1246,31 +1245,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1250 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1249 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1202 "<colc-library>/ArduinoShieldBot.xml"
+#line 1201 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1259 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1258 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1211 "<colc-library>/ArduinoShieldBot.xml"
+#line 1210 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1267 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1266 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1143 "<colc-library>/ArduinoShieldBot.xml"
+#line 1142 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1274 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1273 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1294,7 +1293,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1298 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1297 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
