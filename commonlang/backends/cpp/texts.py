@@ -116,8 +116,12 @@ def made_pieces(arg) -> list | None:
             pieces[-1] += piece
         else:
             pieces.append(piece)
-    size = sum(len(p.encode("utf-8")) if isinstance(p, str) else INT_DIGITS for p in pieces)
-    return pieces if size <= MADE_LIMIT else None
+    return pieces if made_size(pieces) <= MADE_LIMIT else None
+
+
+def made_size(pieces) -> int:
+    """The most bytes a text of these pieces (made_pieces) takes, without its '\0'."""
+    return sum(len(p.encode("utf-8")) if isinstance(p, str) else INT_DIGITS for p in pieces)
 
 
 def _holes(arg):

@@ -13,7 +13,7 @@ from typing import TypeGuard
 
 from commonlang.backends.cpp import goal_runtime
 from commonlang.backends.cpp.printable import printing_body
-from commonlang.backends.cpp.texts import INT_DIGITS, made_pieces
+from commonlang.backends.cpp.texts import made_pieces, made_size
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
 from commonlang.robots.model import Constant, MetamethodImpl, Parameter
@@ -108,11 +108,9 @@ class CppWriter(Writer):
             return None
         if len(pieces) == 1 and isinstance(pieces[0], str):
             return f"F({self.string_literal(pieces[0])})"
-        size = sum(len(p.encode("utf-8")) if isinstance(p, str) else INT_DIGITS
-                   for p in pieces)
         made = ", ".join(f"F({self.string_literal(p)})" if isinstance(p, str) else self.expr(p)
                          for p in pieces if p != "")
-        return f"ColcText<{size}>({made}).c_str()"
+        return f"ColcText<{made_size(pieces)}>({made}).c_str()"
 
     def printable_text(self, e: ir.Expression) -> str:
         """A string argument as its pieces, printed in turn: literals stay in flash,
