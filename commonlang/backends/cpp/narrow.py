@@ -26,14 +26,14 @@ class _Uses:
         self.values: dict[str, set[int]] = {}   # the constants each is set to
         self.other: set[str] = set()            # names used any other way
 
-    def set_to(self, name, value) -> None:
+    def set_to(self, name: str, value: object) -> None:
         if type(value) is ir.Const and isinstance(value.value, int) and \
                 not isinstance(value.value, bool):
             self.values.setdefault(name, set()).add(value.value)
         else:
             self.other.add(name)
 
-    def walk(self, node, compared=False) -> None:
+    def walk(self, node: object, compared: bool = False) -> None:
         if isinstance(node, list):
             for item in node:
                 self.walk(item)
@@ -63,7 +63,7 @@ class _Uses:
                 self.walk(value)
 
 
-def byte_globals(program) -> dict[str, str]:
+def byte_globals(program: ir.Program) -> dict[str, str]:
     """{name: 'uint8_t' or 'int8_t'} of the script's int globals kept in a byte."""
     functions = [program.setup, program.loop, *program.functions]
     if any(isinstance(f, ir.GoalRuntime) for f in functions):

@@ -34,14 +34,19 @@ A computed argument made of literals and ints only is made on the caller's stack
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Iterable
 from dataclasses import fields, is_dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.middle import ir
+
+if TYPE_CHECKING:
+    from commonlang.robots.model import MetamethodImpl
 
 _ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS|PIECES)_(\w+)")
 
 
-def text_parameters(metamethods) -> dict:
+def text_parameters(metamethods: Iterable[MetamethodImpl]) -> dict[str, frozenset[int]]:
     """{metamethod name: frozenset of the indexes of its C text parameters}."""
     return {impl.name: impl.texts for impl in metamethods if impl.texts}
 
@@ -61,7 +66,7 @@ def _calls(node, found):
                 _calls(value, found)
 
 
-def program_calls(program) -> list:
+def program_calls(program: ir.Program) -> list[ir.Call]:
     """Every call of the program's code (globals, setup, loop, user methods)."""
     found: list[ir.Call] = []
     for part in [program.globals, program.setup, program.loop, *program.functions]:
@@ -76,7 +81,7 @@ def _literal(arg):
     return None
 
 
-def _pieces(arg, out):
+def _pieces(arg: ir.Expression, out: list[str | None]) -> bool:
     """The pieces of a string argument into `out`: its literal texts (a constant int
     among them), and None for each int computed at run time; False when it has a
     piece of another kind (a string variable, a call)."""
@@ -97,7 +102,7 @@ INT_DIGITS = 11
 MADE_LIMIT = 255
 
 
-def made_pieces(arg) -> list | None:
+def made_pieces(arg: ir.Expression) -> list[str | ir.Expression] | None:
     """The pieces of a concatenation of literals and ints that is passed as C text
     made on the caller's stack (ColcText, sketch.ino.jinja): literal texts (a
     constant int's digits among them, neighbours as one) and the int expressions,
@@ -108,7 +113,7 @@ def made_pieces(arg) -> list | None:
     if not _pieces(arg, raw):
         return None
     holes = iter(_holes(arg))
-    pieces: list = []
+    pieces: list[str | ir.Expression] = []
     for piece in raw:
         if piece is None:
             pieces.append(next(holes))
@@ -119,12 +124,12 @@ def made_pieces(arg) -> list | None:
     return pieces if made_size(pieces) <= MADE_LIMIT else None
 
 
-def made_size(pieces) -> int:
+def made_size(pieces: list[str | ir.Expression]) -> int:
     """The most bytes a text of these pieces (made_pieces) takes, without its '\0'."""
     return sum(len(p.encode("utf-8")) if isinstance(p, str) else INT_DIGITS for p in pieces)
 
 
-def _holes(arg):
+def _holes(arg: ir.Expression) -> list[ir.Expression]:
     """The int expressions of a concatenation's run-time ints, in order."""
     if isinstance(arg, ir.Binary) and arg.op == "+" and arg.type == "string":
         return _holes(arg.left) + _holes(arg.right)
@@ -133,7 +138,7 @@ def _holes(arg):
     return []
 
 
-def made_texts(program, texts) -> bool:
+def made_texts(program: ir.Program, texts: dict[str, frozenset[int]]) -> bool:
     """Whether a call passes a C text parameter (`texts`: text_parameters) a text
     made on the caller's stack, so that the sketch needs ColcText."""
     return any(made_pieces(arg) is not None
@@ -141,7 +146,7 @@ def made_texts(program, texts) -> bool:
                for index, arg in enumerate(call.args) if index in texts.get(call.name, ()))
 
 
-def _form(arg):
+def _form(arg: ir.Expression) -> tuple[str, ...] | None:
     """("L", text) or ("N", before, after) of an argument (above), or None."""
     pieces: list[str | None] = []
     if not _pieces(arg, pieces):
@@ -158,16 +163,17 @@ def _form(arg):
     return ("N", before, after)
 
 
-def _forms(args, spell):
+def _forms(args: list[ir.Expression], spell: Callable[[str], str]) -> str | None:
     """The COLC_FORMS_ literal of a parameter's arguments, or None."""
-    forms = [_form(arg) for arg in args]
-    if not forms or None in forms or all(form[0] == "L" for form in forms):
+    found = [_form(arg) for arg in args]
+    forms = [form for form in found if form is not None]
+    if not forms or len(forms) < len(found) or all(form[0] == "L" for form in forms):
         return None                     # (literals only: COLC_LIST says it all)
     return " ".join(spell(form[0]) + "".join(" " + spell(text + "\0") for text in form[1:])
                     for form in dict.fromkeys(forms))
 
 
-def _literal_pieces(args, spell):
+def _literal_pieces(args: list[ir.Expression], spell: Callable[[str], str]) -> str | None:
     """The COLC_PIECES_ literal of a parameter's arguments, or None."""
     found: list[str] = []
     for arg in args:
@@ -180,7 +186,7 @@ def _literal_pieces(args, spell):
     return " ".join(spell(piece + "\0") for piece in dict.fromkeys(found))
 
 
-def asked_sizes(program, spell) -> list:
+def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[str, int | str]]:
     """[(macro, value)]: what the program's helpers ask about the script (above),
     sorted by name so that the sketch is the same on every run; `spell` writes a
     string literal."""

@@ -13,6 +13,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -61,7 +62,7 @@ def _library_identity(prefix: Path) -> str:
     return ";".join(found)
 
 
-def harness_command(cache_dir=None) -> Path:
+def harness_command(cache_dir: str | Path | None = None) -> Path:
     """The built harness, from colc's cache or compiled now; CompileError naming the
     Debian packages when simavr's headers or library are missing."""
     prefix = _simavr_prefix()
@@ -107,8 +108,9 @@ def harness_command(cache_dir=None) -> Path:
     return exe
 
 
-def run_firmware(elf, mcu: str, clock_hz: int, end_cycle: int, inputs=(), cache_dir=None,
-                 timeout=None) -> AvrRun:
+def run_firmware(elf: str | Path, mcu: str, clock_hz: int, end_cycle: int,
+                 inputs: Iterable[tuple[int, str, int, int]] = (),
+                 cache_dir: str | Path | None = None, timeout: float | None = None) -> AvrRun:
     """Run `elf` in simavr until `end_cycle`, applying `inputs` [(cycle, port, bit,
     level)] at their cycles; CompileError if simavr cannot run it."""
     exe = harness_command(cache_dir)
