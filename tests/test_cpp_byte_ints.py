@@ -14,7 +14,7 @@ SCRIPT = """script Bytes targets (ArduinoShieldBot, ShieldBot1) {
     int sign = 0;
     int counted = 0;
     int scaled = 0;
-    int printed = 0;
+    int shown = 0;
     int large = 0;
     int shadowed = 0;
 
@@ -30,8 +30,8 @@ SCRIPT = """script Bytes targets (ArduinoShieldBot, ShieldBot1) {
         counted++;
         scaled = 3;
         Log("" + scaled * 100000);
-        printed = 4;
-        Log("printed " + printed);
+        shown = 4;
+        Log("shown " + shown);
         large = 300;
         if (large > 1) {
             large = 1;
@@ -61,7 +61,7 @@ def sketch(tmp_path_factory):
 
 @pytest.mark.parametrize(("name", "kind"), [
     ("state", "uint8_t"), ("sign", "int8_t"), ("counted", "int32_t"), ("scaled", "int32_t"),
-    ("printed", "int32_t"), ("large", "int32_t"),
+    ("shown", "int32_t"), ("large", "int32_t"),
     # (the block's own `shadowed` is another variable, and an int32_t of its own)
     ("shadowed", "uint8_t")])
 def test_only_a_compared_variable_of_byte_constants_is_a_byte(sketch, name, kind):

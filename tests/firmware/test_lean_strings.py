@@ -58,7 +58,7 @@ def test_bump_counter_links_no_heap_and_no_string(tmp_path):
     (elf,) = tmp_path.rglob("*.elf")
     symbols = _symbols(elf)
     # the pieces are printed as they are: the F() text straight from flash
-    assert "Print::print(__FlashStringHelper const*)" in symbols
+    assert "SerialRing::print(__FlashStringHelper const*)" in symbols
     for absent in ("malloc", "realloc", "String::"):
         assert absent not in symbols, f"{absent} is linked"
 

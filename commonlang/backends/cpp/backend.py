@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from commonlang.backends.backend import Backend
+from commonlang.backends.cpp import goal_requests
 from commonlang.backends.cpp.narrow import byte_globals
 from commonlang.backends.cpp.printable import printable_parameters
 from commonlang.backends.cpp.texts import asked_sizes, made_texts, text_parameters
@@ -98,8 +99,9 @@ class CppBackend(Backend):
         # the C text helpers, for metamethods that take C text and helpers that read it
         c_texts = bool(writer.texts) or any("colcText" in (h.code.text or "")
                                             for h in program.helpers)
-        return {"native_block": native_block,
-                "asked_sizes": asked_sizes(program, writer.string_literal), "c_texts": c_texts,
+        sizes = sorted(asked_sizes(program, writer.string_literal) +
+                       goal_requests.defines(program, writer.string_literal))
+        return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts,
                 "made_texts": not options.trace and made_texts(program, writer.texts)}
 
     def finish(self, text: str, path: str, program: ir.Program,

@@ -1008,6 +1008,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #endif
 
+#ifdef COLC_GOAL_TOPIC
+    bool colcGoalOffered(const char *payload);      // the goal service's (backends/cpp/goal_requests.py)
+#endif
+
     void bridgeEnqueue(const char *payload) {
         if (strlen(payload) > MQTT_PAYLOAD_LIMIT) {
             return;
@@ -1120,6 +1124,12 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             }
             *payload++ = '\0';
             if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
+#ifdef COLC_GOAL_TOPIC
+                // goals at run time: a request goes to the goal service's queue
+                if (colcTextEquals(F(COLC_GOAL_TOPIC), topic) && colcGoalOffered(payload)) {
+                    return;
+                }
+#endif
                 bridgeEnqueue(payload);
             }
         }
@@ -1215,18 +1225,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1219 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1229 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1100 "<colc-library>/ArduinoShieldBot.xml"
+#line 1110 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1226 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1236 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1300 "<colc-library>/ArduinoShieldBot.xml"
+#line 1310 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1240,59 +1250,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1244 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1254 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1329 "<colc-library>/ArduinoShieldBot.xml"
+#line 1339 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1254 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1264 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1348 "<colc-library>/ArduinoShieldBot.xml"
+#line 1358 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1263 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1273 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1198 "<colc-library>/ArduinoShieldBot.xml"
+#line 1208 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1270 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1280 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1281 "<colc-library>/ArduinoShieldBot.xml"
+#line 1291 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1279 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1289 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1228 "<colc-library>/ArduinoShieldBot.xml"
+#line 1238 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1290 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1300 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1240 "<colc-library>/ArduinoShieldBot.xml"
+#line 1250 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1309,31 +1319,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1313 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1323 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1264 "<colc-library>/ArduinoShieldBot.xml"
+#line 1274 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1322 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1332 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1273 "<colc-library>/ArduinoShieldBot.xml"
+#line 1283 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1330 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1340 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1205 "<colc-library>/ArduinoShieldBot.xml"
+#line 1215 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1337 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1347 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1357,7 +1367,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1361 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1371 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
