@@ -11,8 +11,9 @@ from typing import TYPE_CHECKING
 
 from commonlang.backends.backend import Backend
 from commonlang.backends.cpp import goal_requests
+from commonlang.backends.cpp.narrow import byte_globals
 from commonlang.backends.cpp.printable import printable_parameters
-from commonlang.backends.cpp.texts import asked_sizes, text_parameters
+from commonlang.backends.cpp.texts import asked_sizes, made_texts, text_parameters
 from commonlang.backends.cpp.writer import CppWriter
 
 if TYPE_CHECKING:
@@ -80,6 +81,7 @@ class CppBackend(Backend):
                            text_parameters(program.metamethods))
         if options.trace:
             writer.by_reference = printable
+        writer.narrow = byte_globals(program)
         return writer
 
     def template_names(self, program, writer, options):
@@ -99,7 +101,8 @@ class CppBackend(Backend):
                                             for h in program.helpers)
         sizes = sorted(asked_sizes(program, writer.string_literal) +
                        goal_requests.defines(program, writer.string_literal))
-        return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts}
+        return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts,
+                "made_texts": not options.trace and made_texts(program, writer.texts)}
 
     def finish(self, text: str, path: str, program: ir.Program,
                options: GenerateOptions) -> str:

@@ -83,6 +83,51 @@ void colcTextCopy(char *to, Text text) {
     }
 }
 
+// A computed text of literals and ints passed as C text is made in a buffer on
+// the caller's stack, for the call it is passed to, not in a String (which needs
+// the heap): ColcText<SIZE>(F("g1handover1#"), round).c_str(), SIZE counted by
+// colc (the literals' bytes, 11 for each int; backends/cpp/texts.py). An int's
+// digits are as the language prints an int. (One colcTextMake for each sequence
+// of piece types, shared by all the calls that pass one.)
+char *colcTextPut(char *end, const __FlashStringHelper *piece) {
+    strcpy_P(end, (const char *)piece);
+    return end + strlen(end);
+}
+
+char *colcTextPut(char *end, int32_t n) {
+    ltoa(n, end, 10);
+    return end + strlen(end);
+}
+
+inline void colcTextAdd(char *) {
+}
+
+template <typename Piece, typename... More>
+inline void colcTextAdd(char *end, Piece piece, More... more) {
+    colcTextAdd(colcTextPut(end, piece), more...);
+}
+
+template <typename... Pieces>
+__attribute__((noinline)) void colcTextMake(char *text, Pieces... pieces) {
+    colcTextAdd(text, pieces...);
+}
+
+template <uint8_t Size>
+class ColcText {
+public:
+    template <typename... Pieces>
+    ColcText(Pieces... pieces) {
+        colcTextMake(text, pieces...);
+    }
+
+    const char *c_str() const {
+        return text;
+    }
+
+private:
+    char text[Size + 1];
+};
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -108,8 +153,12 @@ const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
 
 // What the script passes to its metamethods, for the robot's tables (backends/cpp/texts.py)
+#define COLC_FORMS_ReceivedMessage_message "N" "g1handover1#\000" "ok\000" "N" "g1fail:EV3_1:ShieldBot1#\000" "\000" "N" "g1fail:ShieldBot1:EV3_1#\000" "ok\000"
 #define COLC_LIST_Publish_topic "colc/relay/ev3_1\000"
 #define COLC_LIST_Subscribe_topic "colc/relay/shieldbot1\000"
+#define COLC_PIECES_Publish_message "g1handover1#\000" "g1fail:EV3_1:ShieldBot1#\000" "ok\000" "g1fail:ShieldBot1:EV3_1#\000"
+#define COLC_PIECES_Publish_topic "colc/relay/ev3_1\000"
+#define COLC_PIECES_Subscribe_topic "colc/relay/shieldbot1\000"
 #define COLC_TEXTS_Subscribe_topic 1
 
 bool GoTo(int32_t origin, int32_t destination);
@@ -130,7 +179,7 @@ void colc_team_connect();
 void colc_team_serve();
 void colc_team_achieve_1();
 void colc_team_finish_1();
-void colc_team_fail_1(String colc_team_step);
+void colc_team_fail_1();
 void colc_team_stop_1();
 
 #line 65 "<colc-library>/ArduinoShieldBot.xml"
@@ -147,7 +196,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 151 "Relay_ShieldBot1ShieldBot1.ino"
+#line 200 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -166,7 +215,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 170 "Relay_ShieldBot1ShieldBot1.ino"
+#line 219 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -242,7 +291,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 246 "Relay_ShieldBot1ShieldBot1.ino"
+#line 295 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -255,7 +304,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 259 "Relay_ShieldBot1ShieldBot1.ino"
+#line 308 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -286,24 +335,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
-#pragma weak __brkval
-    extern char *__brkval;                  // the heap's end so far (malloc's)
 
-    // Where the ring goes: below the stack's share, above the globals -- and in a
-    // program with a heap, above what the heap already holds and taking at most
-    // half of the room left, so that Strings still find the RAM they found before
-    // the ring (a goal's plan line is a String of ~100 bytes: a ring that took all
-    // the room made it empty).
+    // Where the ring goes: below the stack's share, above the globals.
     void serialRingPlace() {
         char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
-        char *low = &__heap_start;
-        if (&__malloc_heap_end && __brkval > low) {
-            low = __brkval;                 // a String made before the first line
-        }
-        uint16_t room = top > low ? top - low : 0;
-        if (&__malloc_heap_end) {
-            room /= 2;
-        }
+        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
         serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
         if (serialOutSize < 16) {
             serialOutSize = 0;
@@ -393,9 +429,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 397 "Relay_ShieldBot1ShieldBot1.ino"
+#line 433 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 327 "<colc-library>/ArduinoShieldBot.xml"
+#line 314 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py) into the
     // line under way, which goes into the ring whole or not at all: when a byte
@@ -450,33 +486,6 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         size_t print(char c) {
             return write(c);
-        }
-        // A String (every Log text of a traced build, which --compare times): when
-        // it fits and holds no line end, one look for room and a plain copy. A byte
-        // at a time with a look each (or through the Print below, a virtual call a
-        // byte) made a traced build's 20 start-up lines 1.4 ms late. Only programs
-        // that print a String have it.
-        size_t print(const String &text) {
-            uint16_t size = text.length();
-            if (!lost && serialLineLength + size > room) {
-                room = serialFree();
-            }
-            if (!serialOutSize || lost || serialLineLength + size > room ||
-                    memchr(text.c_str(), '\n', size)) {       // (then a byte at a time)
-                return print(text.c_str());
-            }
-            uint16_t at = serialOutTail + serialLineLength;     // (serialPut's place)
-            if (at >= serialOutSize) {
-                at -= serialOutSize;
-            }
-            for (const char *c = text.c_str(); *c; c++) {
-                serialOutRing[at] = *c;
-                if (++at == serialOutSize) {
-                    at = 0;
-                }
-            }
-            serialLineLength += size;
-            return size;
         }
         size_t print(unsigned long n) {
             char digits[11];
@@ -553,9 +562,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 557 "Relay_ShieldBot1ShieldBot1.ino"
+#line 566 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 487 "<colc-library>/ArduinoShieldBot.xml"
+#line 447 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -580,9 +589,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 584 "Relay_ShieldBot1ShieldBot1.ino"
+#line 593 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 514 "<colc-library>/ArduinoShieldBot.xml"
+#line 474 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -601,7 +610,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // message is kept as the number of the literal it is (1, 2, ... in the order
     // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
     // ReceivedMessage takes but which keeps its place in the queue (so the oldest
-    // still goes first when it is full).
+    // still goes first when it is full). When each asks for a literal or for a
+    // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
+    // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
+    // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
 #ifdef COLC_TEXTS_Subscribe_topic
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
@@ -617,9 +629,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         colcTextCopy(slot, topic);
     }
 #endif
-    // And when every topic and payload is a literal, colc knows at compile time
-    // whether any has a character to escape or a filter a wildcard: without, the
-    // board neither escapes nor matches wildcards.
+    // And when every topic and payload is made of literals and ints, colc knows at
+    // compile time whether any has a character to escape (an int's digits and '-'
+    // have none), and when every filter is a literal, whether one has a wildcard:
+    // without, the board neither escapes nor matches wildcards.
     constexpr bool bridgeIsOneOf(char c, const char *of) {
         return *of && (c == *of || bridgeIsOneOf(c, of + 1));
     }
@@ -636,12 +649,17 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
              : bridgeLongest(text + 1, size - 1, of, run + 1 + bridgeIsOneOf(*text, of), most);
     }
 
+#if defined(COLC_PIECES_Subscribe_topic) && defined(COLC_PIECES_Publish_topic) && \
+    defined(COLC_PIECES_Publish_message)
+    constexpr bool BRIDGE_ESCAPES =
+        bridgeHolds(COLC_PIECES_Subscribe_topic, sizeof COLC_PIECES_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_topic, sizeof COLC_PIECES_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_message, sizeof COLC_PIECES_Publish_message, "\\\n\r@");
+#else
+    const bool BRIDGE_ESCAPES = true;
+#endif
 #if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
     defined(COLC_LIST_Publish_message)
-    constexpr bool BRIDGE_ESCAPES =
-        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
     // whether a "sub TOPIC" or "pub TOPIC PAYLOAD" BODY can be longer than the
     // room bridgeBegin() looks for (a poll's is 22 bytes at the most)
     constexpr bool BRIDGE_LONG_LINES =
@@ -650,7 +668,6 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
         MQTT_LINE_LIMIT - 14;
 #else
-    const bool BRIDGE_ESCAPES = true;
     const bool BRIDGE_LONG_LINES = true;
 #endif
 #ifdef COLC_LIST_Subscribe_topic
@@ -661,6 +678,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    struct BridgeMessage {
+        uint8_t form;               // 0: none of them
+        int32_t number;
+    };
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -885,6 +907,90 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
     inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
         return slot == kept;
+    }
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    // Each form is 'L' and its literal, or 'N' and the literals before and after
+    // its int, each ended by '\0'; a '\0' ends the list.
+    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+
+    // Whether an int written as the language prints one (no '+', no leading zero,
+    // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
+    // a form and its int give one text back, and two texts are the same exactly
+    // when they are read as the same form and int. (Read, then written again and
+    // compared: whatever is not an int's own writing differs.)
+    bool bridgeFormInt(const char *&at, int32_t &number) {
+        const char *end = at + (*at == '-');
+        uint32_t magnitude = 0;
+        while (*end >= '0' && *end <= '9') {
+            magnitude = magnitude * 10 + (*end++ - '0');
+        }
+        number = *at == '-' ? -magnitude : magnitude;
+        char digits[12];
+        ltoa(number, digits, 10);
+        uint8_t length = end - at;
+        if (strncmp(digits, at, length) != 0 || digits[length]) {
+            return false;       // (strncmp stops at the end of the digits)
+        }
+        at = end;
+        return true;
+    }
+
+    // The number of the first form a text has, 0 for none; its int in `number`
+    // (texts.py makes sure that no form's int is followed by a digit, so that
+    // each text of a form has one).
+    uint8_t bridgeForm(const char *text, int32_t &number) {
+        const char *form = bridgeForms;
+        for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
+            const char *at = text;
+            bool fits = true;
+            number = 0;
+            // the literal, or the literals before and after the int
+            for (bool before = kind == 'N';; before = false) {
+                for (char c; (c = pgm_read_byte(form++));) {
+                    if (fits && *at == c) {     // (c is no '\0': never past the text's end)
+                        at++;
+                    } else {
+                        fits = false;
+                    }
+                }
+                if (!before) {
+                    break;
+                }
+                fits = fits && bridgeFormInt(at, number);
+            }
+            if (fits && !*at) {
+                return code;
+            }
+        }
+        return 0;
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot.form = bridgeForm(payload, slot.number);
+    }
+
+    // What the text ReceivedMessage asks for is read as. (A reading gives its text
+    // back, so one longer than any queued message is none of theirs.)
+    inline BridgeMessage bridgeKept(const char *message) {
+        BridgeMessage read;
+        read.form = bridgeForm(message, read.number);
+        return read;
+    }
+
+    // (in flash: copied first, and one too long to copy is none of them)
+    template <typename Text>
+    BridgeMessage bridgeKept(Text message) {
+        char text[MQTT_PAYLOAD_LIMIT + 2];
+        uint8_t length = 0;
+        while (length <= MQTT_PAYLOAD_LIMIT && (text[length] = colcTextAt(message, length))) {
+            length++;
+        }
+        text[length] = '\0';
+        return bridgeKept((const char *)text);
+    }
+
+    inline bool bridgeIs(const BridgeMessage &slot, const BridgeMessage &kept) {
+        return kept.form && slot.form == kept.form && slot.number == kept.number;
     }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
@@ -1119,18 +1225,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1123 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1229 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1053 "<colc-library>/ArduinoShieldBot.xml"
+#line 1110 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1130 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1236 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1253 "<colc-library>/ArduinoShieldBot.xml"
+#line 1310 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1144,59 +1250,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1148 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1254 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1282 "<colc-library>/ArduinoShieldBot.xml"
+#line 1339 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1158 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1264 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1301 "<colc-library>/ArduinoShieldBot.xml"
+#line 1358 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1167 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1273 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1151 "<colc-library>/ArduinoShieldBot.xml"
+#line 1208 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1174 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1280 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1234 "<colc-library>/ArduinoShieldBot.xml"
+#line 1291 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1183 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1289 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1181 "<colc-library>/ArduinoShieldBot.xml"
+#line 1238 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1194 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1300 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1193 "<colc-library>/ArduinoShieldBot.xml"
+#line 1250 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1213,31 +1319,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1217 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1323 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1217 "<colc-library>/ArduinoShieldBot.xml"
+#line 1274 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1226 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1332 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1226 "<colc-library>/ArduinoShieldBot.xml"
+#line 1283 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1234 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1340 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1158 "<colc-library>/ArduinoShieldBot.xml"
+#line 1215 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1241 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1347 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1245,9 +1351,9 @@ int32_t errands = 0;
 int32_t colc_team_tick = 0;
 int32_t colc_team_round_1 = 0;
 bool colc_team_failed_1 = false;
-String colc_team_failed_by_1 = "";
-int32_t colc_team_sent_1_1 = 0;
-int32_t colc_team_told_1_EV3_1 = 0;
+uint8_t colc_team_failed_by_1 = 0;
+uint8_t colc_team_sent_1_1 = 0;
+uint8_t colc_team_told_1_EV3_1 = 0;
 
 void setup() {
 #line 42 "<colc-library>/ArduinoShieldBot.xml"
@@ -1261,7 +1367,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1265 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1371 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
@@ -1286,25 +1392,25 @@ void colc_team_serve() {
     if (colc_team_again) {
         colc_team_tick = 0;
     }
-    while (ReceivedMessage((String("g1handover1#") + colc_team_round_1 + "ok").c_str())) {
+    while (ReceivedMessage(ColcText<25>(F("g1handover1#"), colc_team_round_1, F("ok")).c_str())) {
         colc_team_sent_1_1 = 2;
     }
     if (colc_team_again && colc_team_sent_1_1 == 1) {
-        Publish(F("colc/relay/ev3_1"), (String("g1handover1#") + colc_team_round_1).c_str());
+        Publish(F("colc/relay/ev3_1"), ColcText<23>(F("g1handover1#"), colc_team_round_1).c_str());
     }
-    while (ReceivedMessage((String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1).c_str())) {
+    while (ReceivedMessage(ColcText<35>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1).c_str())) {
         colc_team_failed_1 = true;
-        colc_team_failed_by_1 = "EV3_1";
-        Publish(F("colc/relay/ev3_1"), (String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1 + "ok").c_str());
+        colc_team_failed_by_1 = 1;
+        Publish(F("colc/relay/ev3_1"), ColcText<37>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1, F("ok")).c_str());
     }
-    while (ReceivedMessage((String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1)).c_str())) {
-        Publish(F("colc/relay/ev3_1"), (String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1) + "ok").c_str());
+    while (ReceivedMessage(ColcText<35>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1 - 1).c_str())) {
+        Publish(F("colc/relay/ev3_1"), ColcText<37>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1 - 1, F("ok")).c_str());
     }
-    while (ReceivedMessage((String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1 + "ok").c_str())) {
+    while (ReceivedMessage(ColcText<37>(F("g1fail:ShieldBot1:EV3_1#"), colc_team_round_1, F("ok")).c_str())) {
         colc_team_told_1_EV3_1 = 2;
     }
     if (colc_team_again && colc_team_told_1_EV3_1 == 1) {
-        Publish(F("colc/relay/ev3_1"), (String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1).c_str());
+        Publish(F("colc/relay/ev3_1"), ColcText<35>(F("g1fail:ShieldBot1:EV3_1#"), colc_team_round_1).c_str());
     }
 }
 
@@ -1325,7 +1431,8 @@ void colc_team_achieve_1() {
         return;
     }
     if (!GoTo(0, 1)) {
-        colc_team_fail_1("GoTo(hall, kitchen)");
+        Log(F("colc team: GoTo(hall, kitchen) failed; goal 1 given up, telling EV3_1"));
+        colc_team_fail_1();
         return;
     }
     colc_team_serve();
@@ -1335,7 +1442,7 @@ void colc_team_achieve_1() {
     }
     PutDown(3, 1);
     colc_team_sent_1_1 = 1;
-    Publish(F("colc/relay/ev3_1"), (String("g1handover1#") + colc_team_round_1).c_str());
+    Publish(F("colc/relay/ev3_1"), ColcText<23>(F("g1handover1#"), colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
@@ -1346,15 +1453,16 @@ void colc_team_finish_1() {
     }
 }
 
-void colc_team_fail_1(String colc_team_step) {
+void colc_team_fail_1() {
     colc_team_failed_1 = true;
-    Log(colcJoin(F("colc team: "), colcJoin(colc_team_step, F(" failed; goal 1 given up, telling EV3_1"))));
     colc_team_told_1_EV3_1 = 1;
-    Publish(F("colc/relay/ev3_1"), (String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1).c_str());
+    Publish(F("colc/relay/ev3_1"), ColcText<35>(F("g1fail:ShieldBot1:EV3_1#"), colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
 void colc_team_stop_1() {
-    Log(colcJoin(F("colc team: "), colcJoin(colc_team_failed_by_1, F(" failed a step; goal 1 stopped"))));
+    if (colc_team_failed_by_1 == 1) {
+        Log(F("colc team: EV3_1 failed a step; goal 1 stopped"));
+    }
     colc_team_finish_1();
 }
