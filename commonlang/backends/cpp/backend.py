@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 from commonlang.backends.backend import Backend
 from commonlang.backends.cpp import goal_requests
+from commonlang.backends.cpp.flash_pool import shared_literals
 from commonlang.backends.cpp.narrow import byte_globals
 from commonlang.backends.cpp.printable import printable_parameters
 from commonlang.backends.cpp.texts import asked_sizes, made_texts, text_parameters
@@ -82,6 +83,10 @@ class CppBackend(Backend):
         if options.trace:
             writer.by_reference = printable
         writer.narrow = byte_globals(program)
+        if not options.trace:           # (a traced build passes Strings)
+            shared = shared_literals(program, writer.texts, writer.printable)
+            writer.flash_names = {text: f"colcFlash{number}"
+                                  for number, text in enumerate(shared, 1)}
         return writer
 
     def template_names(self, program, writer, options):
@@ -101,7 +106,10 @@ class CppBackend(Backend):
                                             for h in program.helpers)
         sizes = sorted(asked_sizes(program, writer.string_literal) +
                        goal_requests.defines(program, writer.string_literal))
+        flash_texts = [(name, writer.string_literal(text))
+                       for text, name in writer.flash_names.items()]
         return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts,
+                "flash_texts": flash_texts,
                 "made_texts": not options.trace and made_texts(program, writer.texts)}
 
     def finish(self, text: str, path: str, program: ir.Program,

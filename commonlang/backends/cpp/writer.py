@@ -57,6 +57,17 @@ class CppWriter(Writer):
         self.goal_runtime_written = False
         # script ints kept in a byte (narrow.py): name -> C++ type
         self.narrow: dict[str, str] = {}
+        # literal texts passed at two places or more -> their flash array's name
+        # (flash_pool.py): declared once by the template, named at each place
+        self.flash_names: dict[str, str] = {}
+
+    def flash_text(self, text: str) -> str:
+        """A literal text as a `const __FlashStringHelper *`: its shared flash array
+        when it has one, otherwise its own `F`."""
+        name = self.flash_names.get(text)
+        if name is not None:
+            return f"(const __FlashStringHelper *){name}"
+        return f"F({self.string_literal(text)})"
 
     def control_escape(self, code: int) -> str:
         return f"\\{code:03o}"   # octal: never swallows the next character
@@ -87,7 +98,7 @@ class CppWriter(Writer):
         """A string argument as C text (texts.py): a literal's characters in flash, a
         computed string's characters in RAM (its String lives until the call returns)."""
         if isinstance(e, ir.Const) and e.type == "string" and not isinstance(e, ir.Default):
-            return f"F({self.string_literal(str(e.value))})"
+            return self.flash_text(str(e.value))
         if isinstance(e, ir.Default):
             return 'F("")'
         made = self.made_text(e)
@@ -107,8 +118,8 @@ class CppWriter(Writer):
         if pieces is None:
             return None
         if len(pieces) == 1 and isinstance(pieces[0], str):
-            return f"F({self.string_literal(pieces[0])})"
-        made = ", ".join(f"F({self.string_literal(p)})" if isinstance(p, str) else self.expr(p)
+            return self.flash_text(pieces[0])
+        made = ", ".join(self.flash_text(p) if isinstance(p, str) else self.expr(p)
                          for p in pieces if p != "")
         return f"ColcText<{made_size(pieces)}>({made}).c_str()"
 
@@ -126,7 +137,7 @@ class CppWriter(Writer):
             elif isinstance(node, ir.Const) and node.type == "string" and \
                     not isinstance(node, ir.Default):
                 if node.value or not pieces:
-                    pieces.append(f"F({self.string_literal(node.value)})")
+                    pieces.append(self.flash_text(node.value))
             else:
                 pieces.append(self.expr(node))
 

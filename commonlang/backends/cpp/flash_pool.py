@@ -1,0 +1,57 @@
+"""Literal texts passed more than once, kept once in flash.
+
+A literal the script passes as C text or as printable pieces (texts.py,
+printable.py) is spelled `F("...")`, and every `F` is a flash string of its own:
+the compiler merges no two of them, not even under LTO. A team program passes the
+same topics and message prefixes at every hand-over (Relay's Shield-Bot part
+passed "colc/relay/ev3_1" six times: 85 bytes of copies), so a literal met at two
+places or more is declared once, as a named PROGMEM array before the sketch's
+functions, and each place names it.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from commonlang.backends.cpp.texts import made_pieces, program_calls
+from commonlang.middle import ir
+
+
+def _literals(arg: ir.Expression, printed: bool) -> list[str]:
+    """The literal texts the writer spells `F(...)` for one argument: a literal, the
+    literal pieces of a text made on the stack, or of printed pieces."""
+    if isinstance(arg, ir.Default):
+        return []
+    if isinstance(arg, ir.Const) and arg.type == "string":
+        return [str(arg.value)]
+    if printed:
+        found: list[str] = []
+
+        def collect(node):
+            if isinstance(node, ir.Binary) and node.op == "+" and node.type == "string":
+                collect(node.left)
+                collect(node.right)
+            elif isinstance(node, ir.Const) and node.type == "string" and \
+                    not isinstance(node, ir.Default) and node.value:
+                found.append(str(node.value))
+
+        collect(arg)
+        return found
+    pieces = made_pieces(arg)
+    return [p for p in pieces or () if isinstance(p, str) and p]
+
+
+def shared_literals(program: ir.Program, texts: dict[str, frozenset[int]],
+                    printable: dict[str, frozenset[int]]) -> list[str]:
+    """The literals passed as C text or printed pieces at two places or more, in the
+    order the program first passes them (the same sketch on every run)."""
+    counted: Counter[str] = Counter()
+    for call in program_calls(program):
+        if not call.meta:
+            continue
+        for index, arg in enumerate(call.args):
+            if index in printable.get(call.name, ()):
+                counted.update(_literals(arg, printed=True))
+            elif index in texts.get(call.name, ()):
+                counted.update(_literals(arg, printed=False))
+    return [text for text, count in counted.items() if count > 1 and text]
