@@ -27,6 +27,10 @@ int's end could not be told).
 ended by '\0') when each is made of literals and ints only -- what characters the
 texts can hold besides an int's digits and '-'.
 
+`COLC_MOST_<Metamethod>_<param>` is the most bytes an argument's text can take
+when each is made of literals and ints only (an int as its longest writing) -- so
+that a helper can tell that no line it makes of them is too long for its buffer.
+
 A computed argument made of literals and ints only is made on the caller's stack
 (made_pieces): no String either.
 """
@@ -43,7 +47,7 @@ from commonlang.middle import ir
 if TYPE_CHECKING:
     from commonlang.robots.model import MetamethodImpl
 
-_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS|PIECES)_(\w+)")
+_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS|PIECES|MOST)_(\w+)")
 
 
 def text_parameters(metamethods: Iterable[MetamethodImpl]) -> dict[str, frozenset[int]]:
@@ -186,6 +190,18 @@ def _literal_pieces(args: list[ir.Expression], spell: Callable[[str], str]) -> s
     return " ".join(spell(piece + "\0") for piece in dict.fromkeys(found))
 
 
+def _most_bytes(args: list[ir.Expression]) -> int | None:
+    """The COLC_MOST_ value of a parameter's arguments, or None."""
+    most = None
+    for arg in args:
+        pieces: list[str | None] = []
+        if not _pieces(arg, pieces):
+            return None
+        size = sum(INT_DIGITS if p is None else len(p.encode("utf-8")) for p in pieces)
+        most = size if most is None else max(most, size)
+    return most
+
+
 def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[str, int | str]]:
     """[(macro, value)]: what the program's helpers ask about the script (above),
     sorted by name so that the sketch is the same on every run; `spell` writes a
@@ -201,7 +217,7 @@ def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[
     for impl in program.metamethods:
         for index, (kind, name) in enumerate(impl.params):
             macros = {f"COLC_{what}_{impl.name}_{name}"
-                      for what in ("TEXTS", "LONGEST", "LIST", "FORMS", "PIECES")}
+                      for what in ("TEXTS", "LONGEST", "LIST", "FORMS", "PIECES", "MOST")}
             if kind != "string" or not macros & asked:
                 continue
             passed = [c.args[index] for c in calls if c.meta and c.name == impl.name]
@@ -211,6 +227,9 @@ def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[
             pieces = f"COLC_PIECES_{impl.name}_{name}"
             if pieces in asked and (spelled := _literal_pieces(passed, spell)) is not None:
                 defined.append((pieces, spelled))
+            most = f"COLC_MOST_{impl.name}_{name}"
+            if most in asked and (longest := _most_bytes(passed)) is not None:
+                defined.append((most, longest))
             args = [_literal(arg) for arg in passed]
             if not args or None in args:
                 continue

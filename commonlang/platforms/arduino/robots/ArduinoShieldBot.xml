@@ -408,13 +408,9 @@
         }
         size_t print(unsigned long n) {
             char digits[11];
-            char *at = digits + sizeof digits - 1;
-            *at = '\0';
-            do {
-                *--at = (char)('0' + n % 10);
-                n /= 10;
-            } while (n);
-            return print((const char *)at);     // (a char * would pick the template below)
+            // (avr-libc's ultoa: the ltoa that made texts use is linked already, and
+            // a digit loop here would bring a 32-bit division of its own)
+            return print((const char *)ultoa(n, digits, 10));   // (a char * would pick the template below)
         }
         size_t print(long n) {
             if (n >= 0) {
@@ -586,6 +582,14 @@
                               sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
         1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
         MQTT_LINE_LIMIT - 14;
+#elif defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
+    defined(COLC_MOST_Publish_message)
+    // the same with payloads made of literals and ints (a team's hand-overs): at
+    // most COLC_MOST_ bytes, each escaped into two at the most
+    constexpr bool BRIDGE_LONG_LINES =
+        3 + 1 + bridgeLongest(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic,
+                              sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
+        1 + (BRIDGE_ESCAPES ? 2 : 1) * COLC_MOST_Publish_message > MQTT_LINE_LIMIT - 14;
 #else
     const bool BRIDGE_LONG_LINES = true;
 #endif

@@ -392,13 +392,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         size_t print(unsigned long n) {
             char digits[11];
-            char *at = digits + sizeof digits - 1;
-            *at = '\0';
-            do {
-                *--at = (char)('0' + n % 10);
-                n /= 10;
-            } while (n);
-            return print((const char *)at);     // (a char * would pick the template below)
+            // (avr-libc's ultoa: the ltoa that made texts use is linked already, and
+            // a digit loop here would bring a 32-bit division of its own)
+            return print((const char *)ultoa(n, digits, 10));   // (a char * would pick the template below)
         }
         size_t print(long n) {
             if (n >= 0) {
@@ -465,9 +461,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 469 "DeliveryShieldBot1.ino"
+#line 465 "DeliveryShieldBot1.ino"
 
-#line 487 "<colc-library>/ArduinoShieldBot.xml"
+#line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -492,18 +488,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 496 "DeliveryShieldBot1.ino"
+#line 492 "DeliveryShieldBot1.ino"
 
-#line 1150 "<colc-library>/ArduinoShieldBot.xml"
+#line 1154 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 503 "DeliveryShieldBot1.ino"
+#line 499 "DeliveryShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1350 "<colc-library>/ArduinoShieldBot.xml"
+#line 1354 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -517,42 +513,42 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 521 "DeliveryShieldBot1.ino"
+#line 517 "DeliveryShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1379 "<colc-library>/ArduinoShieldBot.xml"
+#line 1383 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 531 "DeliveryShieldBot1.ino"
+#line 527 "DeliveryShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1398 "<colc-library>/ArduinoShieldBot.xml"
+#line 1402 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 540 "DeliveryShieldBot1.ino"
+#line 536 "DeliveryShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1248 "<colc-library>/ArduinoShieldBot.xml"
+#line 1252 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 547 "DeliveryShieldBot1.ino"
+#line 543 "DeliveryShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1331 "<colc-library>/ArduinoShieldBot.xml"
+#line 1335 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 556 "DeliveryShieldBot1.ino"
+#line 552 "DeliveryShieldBot1.ino"
 }
 
 // Script Delivery
@@ -570,7 +566,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 574 "DeliveryShieldBot1.ino"
+#line 570 "DeliveryShieldBot1.ino"
 }
 
 void loop() {

@@ -78,6 +78,7 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_LIST_Publish_topic "fleet/coordinator\000"
 #define COLC_LIST_ReceivedMessage_message "go\000" "TurnRight\000"
 #define COLC_LIST_Subscribe_topic "fleet/follower\000"
+#define COLC_MOST_Publish_message 4
 #define COLC_PIECES_Publish_message "done\000"
 #define COLC_PIECES_Publish_topic "fleet/coordinator\000"
 #define COLC_PIECES_Subscribe_topic "fleet/follower\000"
@@ -115,7 +116,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 119 "FollowerShieldBot1.ino"
+#line 120 "FollowerShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -134,7 +135,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 138 "FollowerShieldBot1.ino"
+#line 139 "FollowerShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -210,7 +211,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 214 "FollowerShieldBot1.ino"
+#line 215 "FollowerShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -223,7 +224,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 227 "FollowerShieldBot1.ino"
+#line 228 "FollowerShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -361,9 +362,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 365 "FollowerShieldBot1.ino"
+#line 366 "FollowerShieldBot1.ino"
 
-#line 487 "<colc-library>/ArduinoShieldBot.xml"
+#line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -388,9 +389,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 392 "FollowerShieldBot1.ino"
+#line 393 "FollowerShieldBot1.ino"
 
-#line 514 "<colc-library>/ArduinoShieldBot.xml"
+#line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -466,6 +467,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
                               sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
         1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
         MQTT_LINE_LIMIT - 14;
+#elif defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
+    defined(COLC_MOST_Publish_message)
+    // the same with payloads made of literals and ints (a team's hand-overs): at
+    // most COLC_MOST_ bytes, each escaped into two at the most
+    constexpr bool BRIDGE_LONG_LINES =
+        3 + 1 + bridgeLongest(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic,
+                              sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
+        1 + (BRIDGE_ESCAPES ? 2 : 1) * COLC_MOST_Publish_message > MQTT_LINE_LIMIT - 14;
 #else
     const bool BRIDGE_LONG_LINES = true;
 #endif
@@ -1024,23 +1033,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1028 "FollowerShieldBot1.ino"
+#line 1037 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1278 "<colc-library>/ArduinoShieldBot.xml"
+#line 1282 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1038 "FollowerShieldBot1.ino"
+#line 1047 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1290 "<colc-library>/ArduinoShieldBot.xml"
+#line 1294 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1057,61 +1066,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1061 "FollowerShieldBot1.ino"
+#line 1070 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1314 "<colc-library>/ArduinoShieldBot.xml"
+#line 1318 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1070 "FollowerShieldBot1.ino"
+#line 1079 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1323 "<colc-library>/ArduinoShieldBot.xml"
+#line 1327 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1078 "FollowerShieldBot1.ino"
+#line 1087 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1224 "<colc-library>/ArduinoShieldBot.xml"
+#line 1228 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1085 "FollowerShieldBot1.ino"
+#line 1094 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1242 "<colc-library>/ArduinoShieldBot.xml"
+#line 1246 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1092 "FollowerShieldBot1.ino"
+#line 1101 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1255 "<colc-library>/ArduinoShieldBot.xml"
+#line 1259 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1099 "FollowerShieldBot1.ino"
+#line 1108 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1262 "<colc-library>/ArduinoShieldBot.xml"
+#line 1266 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1107 "FollowerShieldBot1.ino"
+#line 1116 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1270 "<colc-library>/ArduinoShieldBot.xml"
+#line 1274 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1115 "FollowerShieldBot1.ino"
+#line 1124 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1126,7 +1135,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1130 "FollowerShieldBot1.ino"
+#line 1139 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

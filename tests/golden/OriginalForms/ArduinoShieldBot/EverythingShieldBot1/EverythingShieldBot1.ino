@@ -408,13 +408,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         size_t print(unsigned long n) {
             char digits[11];
-            char *at = digits + sizeof digits - 1;
-            *at = '\0';
-            do {
-                *--at = (char)('0' + n % 10);
-                n /= 10;
-            } while (n);
-            return print((const char *)at);     // (a char * would pick the template below)
+            // (avr-libc's ultoa: the ltoa that made texts use is linked already, and
+            // a digit loop here would bring a 32-bit division of its own)
+            return print((const char *)ultoa(n, digits, 10));   // (a char * would pick the template below)
         }
         size_t print(long n) {
             if (n >= 0) {
@@ -481,9 +477,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 485 "EverythingShieldBot1.ino"
+#line 481 "EverythingShieldBot1.ino"
 
-#line 487 "<colc-library>/ArduinoShieldBot.xml"
+#line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -508,29 +504,29 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 512 "EverythingShieldBot1.ino"
+#line 508 "EverythingShieldBot1.ino"
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1248 "<colc-library>/ArduinoShieldBot.xml"
+#line 1252 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 518 "EverythingShieldBot1.ino"
+#line 514 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1255 "<colc-library>/ArduinoShieldBot.xml"
+#line 1259 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 525 "EverythingShieldBot1.ino"
+#line 521 "EverythingShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1331 "<colc-library>/ArduinoShieldBot.xml"
+#line 1335 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 534 "EverythingShieldBot1.ino"
+#line 530 "EverythingShieldBot1.ino"
 }
 
 void setup() {
@@ -545,7 +541,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 549 "EverythingShieldBot1.ino"
+#line 545 "EverythingShieldBot1.ino"
 }
 
 void loop() {

@@ -417,13 +417,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         size_t print(unsigned long n) {
             char digits[11];
-            char *at = digits + sizeof digits - 1;
-            *at = '\0';
-            do {
-                *--at = (char)('0' + n % 10);
-                n /= 10;
-            } while (n);
-            return print((const char *)at);     // (a char * would pick the template below)
+            // (avr-libc's ultoa: the ltoa that made texts use is linked already, and
+            // a digit loop here would bring a 32-bit division of its own)
+            return print((const char *)ultoa(n, digits, 10));   // (a char * would pick the template below)
         }
         size_t print(long n) {
             if (n >= 0) {
@@ -490,9 +486,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 494 "OriginalFormsShieldBot1.ino"
+#line 490 "OriginalFormsShieldBot1.ino"
 
-#line 487 "<colc-library>/ArduinoShieldBot.xml"
+#line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -517,16 +513,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 521 "OriginalFormsShieldBot1.ino"
+#line 517 "OriginalFormsShieldBot1.ino"
 
-#line 1150 "<colc-library>/ArduinoShieldBot.xml"
+#line 1154 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 528 "OriginalFormsShieldBot1.ino"
+#line 524 "OriginalFormsShieldBot1.ino"
 
-#line 1157 "<colc-library>/ArduinoShieldBot.xml"
+#line 1161 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -537,116 +533,116 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 541 "OriginalFormsShieldBot1.ino"
+#line 537 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 1171 "<colc-library>/ArduinoShieldBot.xml"
+#line 1175 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 547 "OriginalFormsShieldBot1.ino"
+#line 543 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 1176 "<colc-library>/ArduinoShieldBot.xml"
+#line 1180 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 554 "OriginalFormsShieldBot1.ino"
+#line 550 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 1181 "<colc-library>/ArduinoShieldBot.xml"
+#line 1185 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 561 "OriginalFormsShieldBot1.ino"
+#line 557 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 1186 "<colc-library>/ArduinoShieldBot.xml"
+#line 1190 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 568 "OriginalFormsShieldBot1.ino"
+#line 564 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 1197 "<colc-library>/ArduinoShieldBot.xml"
+#line 1201 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 576 "OriginalFormsShieldBot1.ino"
+#line 572 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 1205 "<colc-library>/ArduinoShieldBot.xml"
+#line 1209 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 585 "OriginalFormsShieldBot1.ino"
+#line 581 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 1213 "<colc-library>/ArduinoShieldBot.xml"
+#line 1217 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 592 "OriginalFormsShieldBot1.ino"
+#line 588 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 1218 "<colc-library>/ArduinoShieldBot.xml"
+#line 1222 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 599 "OriginalFormsShieldBot1.ino"
+#line 595 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1224 "<colc-library>/ArduinoShieldBot.xml"
+#line 1228 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 606 "OriginalFormsShieldBot1.ino"
+#line 602 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1230 "<colc-library>/ArduinoShieldBot.xml"
+#line 1234 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 613 "OriginalFormsShieldBot1.ino"
+#line 609 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1236 "<colc-library>/ArduinoShieldBot.xml"
+#line 1240 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 620 "OriginalFormsShieldBot1.ino"
+#line 616 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1242 "<colc-library>/ArduinoShieldBot.xml"
+#line 1246 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 627 "OriginalFormsShieldBot1.ino"
+#line 623 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1248 "<colc-library>/ArduinoShieldBot.xml"
+#line 1252 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 634 "OriginalFormsShieldBot1.ino"
+#line 630 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1255 "<colc-library>/ArduinoShieldBot.xml"
+#line 1259 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 641 "OriginalFormsShieldBot1.ino"
+#line 637 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1331 "<colc-library>/ArduinoShieldBot.xml"
+#line 1335 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 650 "OriginalFormsShieldBot1.ino"
+#line 646 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -661,7 +657,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 665 "OriginalFormsShieldBot1.ino"
+#line 661 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {

@@ -156,6 +156,7 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_FORMS_ReceivedMessage_message "N" "g1handover1#\000" "ok\000" "N" "g1fail:EV3_1:ShieldBot1#\000" "\000" "N" "g1fail:ShieldBot1:EV3_1#\000" "ok\000"
 #define COLC_LIST_Publish_topic "colc/relay/ev3_1\000"
 #define COLC_LIST_Subscribe_topic "colc/relay/shieldbot1\000"
+#define COLC_MOST_Publish_message 37
 #define COLC_PIECES_Publish_message "g1handover1#\000" "g1fail:EV3_1:ShieldBot1#\000" "ok\000" "g1fail:ShieldBot1:EV3_1#\000"
 #define COLC_PIECES_Publish_topic "colc/relay/ev3_1\000"
 #define COLC_PIECES_Subscribe_topic "colc/relay/shieldbot1\000"
@@ -203,7 +204,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 207 "Relay_ShieldBot1ShieldBot1.ino"
+#line 208 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -222,7 +223,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 226 "Relay_ShieldBot1ShieldBot1.ino"
+#line 227 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -298,7 +299,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 302 "Relay_ShieldBot1ShieldBot1.ino"
+#line 303 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -311,7 +312,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 315 "Relay_ShieldBot1ShieldBot1.ino"
+#line 316 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -449,7 +450,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 453 "Relay_ShieldBot1ShieldBot1.ino"
+#line 454 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 327 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
@@ -536,13 +537,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         size_t print(unsigned long n) {
             char digits[11];
-            char *at = digits + sizeof digits - 1;
-            *at = '\0';
-            do {
-                *--at = (char)('0' + n % 10);
-                n /= 10;
-            } while (n);
-            return print((const char *)at);     // (a char * would pick the template below)
+            // (avr-libc's ultoa: the ltoa that made texts use is linked already, and
+            // a digit loop here would bring a 32-bit division of its own)
+            return print((const char *)ultoa(n, digits, 10));   // (a char * would pick the template below)
         }
         size_t print(long n) {
             if (n >= 0) {
@@ -609,9 +606,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 613 "Relay_ShieldBot1ShieldBot1.ino"
+#line 610 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 487 "<colc-library>/ArduinoShieldBot.xml"
+#line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -636,9 +633,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 640 "Relay_ShieldBot1ShieldBot1.ino"
+#line 637 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 514 "<colc-library>/ArduinoShieldBot.xml"
+#line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -714,6 +711,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
                               sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
         1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
         MQTT_LINE_LIMIT - 14;
+#elif defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
+    defined(COLC_MOST_Publish_message)
+    // the same with payloads made of literals and ints (a team's hand-overs): at
+    // most COLC_MOST_ bytes, each escaped into two at the most
+    constexpr bool BRIDGE_LONG_LINES =
+        3 + 1 + bridgeLongest(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic,
+                              sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
+        1 + (BRIDGE_ESCAPES ? 2 : 1) * COLC_MOST_Publish_message > MQTT_LINE_LIMIT - 14;
 #else
     const bool BRIDGE_LONG_LINES = true;
 #endif
@@ -1272,18 +1277,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1276 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1281 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1150 "<colc-library>/ArduinoShieldBot.xml"
+#line 1154 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1283 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1288 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1350 "<colc-library>/ArduinoShieldBot.xml"
+#line 1354 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1297,59 +1302,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1301 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1306 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1379 "<colc-library>/ArduinoShieldBot.xml"
+#line 1383 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1311 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1316 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1398 "<colc-library>/ArduinoShieldBot.xml"
+#line 1402 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1320 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1325 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1248 "<colc-library>/ArduinoShieldBot.xml"
+#line 1252 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1327 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1332 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1331 "<colc-library>/ArduinoShieldBot.xml"
+#line 1335 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1336 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1341 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1278 "<colc-library>/ArduinoShieldBot.xml"
+#line 1282 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1347 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1352 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1290 "<colc-library>/ArduinoShieldBot.xml"
+#line 1294 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1366,31 +1371,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1370 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1375 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1314 "<colc-library>/ArduinoShieldBot.xml"
+#line 1318 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1379 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1384 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1323 "<colc-library>/ArduinoShieldBot.xml"
+#line 1327 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1387 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1392 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1255 "<colc-library>/ArduinoShieldBot.xml"
+#line 1259 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1394 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1399 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1414,7 +1419,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1418 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1423 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
