@@ -14,7 +14,8 @@ from commonlang.backends.cpp import goal_requests
 from commonlang.backends.cpp.flash_pool import shared_literals
 from commonlang.backends.cpp.narrow import byte_globals
 from commonlang.backends.cpp.printable import printable_parameters
-from commonlang.backends.cpp.texts import asked_sizes, made_texts, text_parameters
+from commonlang.backends.cpp.texts import (asked_sizes, form_parameters, made_texts,
+                                           text_parameters)
 from commonlang.backends.cpp.writer import CppWriter
 
 if TYPE_CHECKING:
@@ -84,8 +85,9 @@ class CppBackend(Backend):
             writer.by_reference = printable
         writer.narrow = byte_globals(program)
         if not options.trace:           # (a traced build passes Strings)
-            shared = shared_literals(program, writer.texts, writer.printable)
-            writer.flash_names = {text: f"colcFlash{number}"
+            writer.forms = form_parameters(program)
+            shared = shared_literals(program, writer.texts, writer.printable, set(writer.forms))
+            writer.flash_names = {text: f"colcLiteral{number}"
                                   for number, text in enumerate(shared, 1)}
         return writer
 
@@ -109,7 +111,7 @@ class CppBackend(Backend):
         flash_texts = [(name, writer.string_literal(text))
                        for text, name in writer.flash_names.items()]
         return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts,
-                "flash_texts": flash_texts,
+                "flash_texts": flash_texts, "c_forms": bool(form_parameters(program)),
                 "made_texts": not options.trace and made_texts(program, writer.texts)}
 
     def finish(self, text: str, path: str, program: ir.Program,

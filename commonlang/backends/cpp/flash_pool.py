@@ -42,14 +42,18 @@ def _literals(arg: ir.Expression, printed: bool) -> list[str]:
 
 
 def shared_literals(program: ir.Program, texts: dict[str, frozenset[int]],
-                    printable: dict[str, frozenset[int]]) -> list[str]:
+                    printable: dict[str, frozenset[int]],
+                    as_forms: set[tuple[str, int]]) -> list[str]:
     """The literals passed as C text or printed pieces at two places or more, in the
-    order the program first passes them (the same sketch on every run)."""
+    order the program first passes them (the same sketch on every run); the
+    parameters `as_forms` take no text (texts.form_parameters)."""
     counted: Counter[str] = Counter()
     for call in program_calls(program):
         if not call.meta:
             continue
         for index, arg in enumerate(call.args):
+            if (call.name, index) in as_forms:
+                continue
             if index in printable.get(call.name, ()):
                 counted.update(_literals(arg, printed=True))
             elif index in texts.get(call.name, ()):

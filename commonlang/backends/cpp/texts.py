@@ -167,14 +167,63 @@ def _form(arg: ir.Expression) -> tuple[str, ...] | None:
     return ("N", before, after)
 
 
-def _forms(args: list[ir.Expression], spell: Callable[[str], str]) -> str | None:
-    """The COLC_FORMS_ literal of a parameter's arguments, or None."""
+def _distinct_forms(args: list[ir.Expression]) -> list[tuple[str, ...]] | None:
+    """The distinct forms of a parameter's arguments in program order (form k + 1
+    is the k-th), or None when they have none (COLC_FORMS_ above)."""
     found = [_form(arg) for arg in args]
     forms = [form for form in found if form is not None]
     if not forms or len(forms) < len(found) or all(form[0] == "L" for form in forms):
         return None                     # (literals only: COLC_LIST says it all)
+    return list(dict.fromkeys(forms))
+
+
+def _forms(args: list[ir.Expression], spell: Callable[[str], str]) -> str | None:
+    """The COLC_FORMS_ literal of a parameter's arguments, or None."""
+    forms = _distinct_forms(args)
+    if forms is None:
+        return None
     return " ".join(spell(form[0]) + "".join(" " + spell(text + "\0") for text in form[1:])
-                    for form in dict.fromkeys(forms))
+                    for form in forms)
+
+
+def form_of(arg: ir.Expression, forms: list[tuple[str, ...]]
+            ) -> tuple[int, ir.Expression | None]:
+    """The number of an argument's form among `forms` (form_parameters) and its
+    int's expression (None for a literal's form)."""
+    form = _form(arg)
+    assert form is not None
+    holes = _holes(arg)
+    return forms.index(form) + 1, holes[0] if holes else None
+
+
+def _asked(program: ir.Program) -> set[str]:
+    """The COLC_ macros the program's helpers mention."""
+    asked = set()
+    for helper in program.helpers:
+        # (preprocessor lines count: `#ifdef COLC_LIST_Subscribe_topic` is how a helper asks)
+        asked |= {m.group(0) for m in _ASKED.finditer(helper.code.text or "")}
+    return asked
+
+
+def form_parameters(program: ir.Program) -> dict[tuple[str, int], list[tuple[str, ...]]]:
+    """{(metamethod, parameter index): its arguments' distinct forms} for the string
+    parameters whose COLC_FORMS_ a helper asks for and has: the C++ writer passes
+    such an argument as its form's number and its int (ColcForm), which is what
+    the robot keeps of a text anyway -- no text to make and read back."""
+    asked = _asked(program)
+    if not any(name.startswith("COLC_FORMS_") for name in asked):
+        return {}
+    calls = program_calls(program)
+    found = {}
+    for impl in program.metamethods:
+        for index, (kind, name) in enumerate(impl.params):
+            if kind != "string" or f"COLC_FORMS_{impl.name}_{name}" not in asked:
+                continue
+            forms = _distinct_forms([c.args[index] for c in calls
+                                     if c.meta and c.name == impl.name])
+            if forms is not None:
+                found[(impl.name, index)] = forms
+    return found
 
 
 def _literal_pieces(args: list[ir.Expression], spell: Callable[[str], str]) -> str | None:
@@ -206,10 +255,7 @@ def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[
     """[(macro, value)]: what the program's helpers ask about the script (above),
     sorted by name so that the sketch is the same on every run; `spell` writes a
     string literal."""
-    asked = set()
-    for helper in program.helpers:
-        # (preprocessor lines count: `#ifdef COLC_LIST_Subscribe_topic` is how a helper asks)
-        asked |= {m.group(0) for m in _ASKED.finditer(helper.code.text or "")}
+    asked = _asked(program)
     if not asked:
         return []
     calls = program_calls(program)

@@ -13,7 +13,7 @@ from typing import TypeGuard
 
 from commonlang.backends.cpp import goal_runtime
 from commonlang.backends.cpp.printable import printing_body
-from commonlang.backends.cpp.texts import made_pieces, made_size
+from commonlang.backends.cpp.texts import form_of, made_pieces, made_size
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
 from commonlang.robots.model import Constant, MetamethodImpl, NativeCode, Parameter
@@ -60,13 +60,16 @@ class CppWriter(Writer):
         # literal texts passed at two places or more -> their flash array's name
         # (flash_pool.py): declared once by the template, named at each place
         self.flash_names: dict[str, str] = {}
+        # (metamethod, parameter index) -> the forms its texts are passed as
+        # (texts.form_parameters): set for a build that makes its texts
+        self.forms: dict[tuple[str, int], list[tuple[str, ...]]] = {}
 
     def flash_text(self, text: str) -> str:
         """A literal text as a `const __FlashStringHelper *`: its shared flash array
         when it has one, otherwise its own `F`."""
         name = self.flash_names.get(text)
         if name is not None:
-            return f"(const __FlashStringHelper *){name}"
+            return f"colcFlash({name})"
         return f"F({self.string_literal(text)})"
 
     def control_escape(self, code: int) -> str:
@@ -90,6 +93,7 @@ class CppWriter(Writer):
         if not joined and not texts:
             return super().expr_Call(e)
         args = [self.printable_text(a) if i in joined else
+                self.form_text(a, self.forms[(e.name, i)]) if (e.name, i) in self.forms else
                 self.c_text(a) if i in texts else self.expr(a)
                 for i, a in enumerate(e.args)]
         return f"{e.name}({', '.join(args)})", _ATOM
@@ -108,6 +112,11 @@ class CppWriter(Writer):
         if prec < _ATOM:
             text = f"({text})"
         return f"{text}.c_str()"
+
+    def form_text(self, e: ir.Expression, forms: list[tuple[str, ...]]) -> str:
+        """A string argument as its form's number and its int (texts.form_parameters)."""
+        number, hole = form_of(e, forms)
+        return f"colcForm({number}, {self.expr(hole) if hole is not None else 0})"
 
     def made_text(self, e: ir.Expression) -> str | None:
         """A concatenation of literals and ints passed as C text, made in a buffer on

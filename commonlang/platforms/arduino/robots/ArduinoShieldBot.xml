@@ -602,10 +602,7 @@
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
 #elif defined(COLC_FORMS_ReceivedMessage_message)
-    struct BridgeMessage {
-        uint8_t form;               // 0: none of them
-        int32_t number;
-    };
+    typedef ColcForm BridgeMessage;
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -898,6 +895,26 @@
         BridgeMessage read;
         read.form = bridgeForm(message, read.number);
         return read;
+    }
+
+    // What colc passes ReceivedMessage when its texts are made at run time is the
+    // form itself (backends/cpp/texts.py, form_parameters), which is what reading
+    // its text would give: taken when a queued message has it. (A text longer than
+    // a queued payload can be has a form and an int that no queued message has: a
+    // reading gives its text back.) The two fields apart, not a struct: half the code.
+    bool bridgeTakeForm(uint8_t form, int32_t number) {
+        for (uint8_t i = 0; i < bridgeQueued; i++) {
+            if (bridgeQueue[i].form == form && bridgeQueue[i].number == number) {
+                memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+                bridgeQueued--;
+                return true;
+            }
+        }
+        return false;
+    }
+
+    inline bool bridgeTake(ColcForm message) {
+        return bridgeTakeForm(message.form, message.number);
     }
 
     // (in flash: copied first, and one too long to copy is none of them)

@@ -86,8 +86,12 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_TEXTS_Subscribe_topic 1
 
 // Texts the script passes at several places, once in flash (backends/cpp/flash_pool.py)
-const char colcFlash1[] PROGMEM = "fleet/coordinator";
-const char colcFlash2[] PROGMEM = "done";
+const char colcLiteral1[] PROGMEM = "fleet/coordinator";
+const char colcLiteral2[] PROGMEM = "done";
+
+inline const __FlashStringHelper *colcFlash(const char *literal) {
+    return (const __FlashStringHelper *)literal;
+}
 
 void StartConnection();
 template <typename ColcText0>
@@ -116,7 +120,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 120 "FollowerShieldBot1.ino"
+#line 124 "FollowerShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -135,7 +139,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 139 "FollowerShieldBot1.ino"
+#line 143 "FollowerShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -211,7 +215,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 215 "FollowerShieldBot1.ino"
+#line 219 "FollowerShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -224,7 +228,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 228 "FollowerShieldBot1.ino"
+#line 232 "FollowerShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -362,7 +366,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 366 "FollowerShieldBot1.ino"
+#line 370 "FollowerShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -389,7 +393,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 393 "FollowerShieldBot1.ino"
+#line 397 "FollowerShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -487,10 +491,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
 #elif defined(COLC_FORMS_ReceivedMessage_message)
-    struct BridgeMessage {
-        uint8_t form;               // 0: none of them
-        int32_t number;
-    };
+    typedef ColcForm BridgeMessage;
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -785,6 +786,26 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return read;
     }
 
+    // What colc passes ReceivedMessage when its texts are made at run time is the
+    // form itself (backends/cpp/texts.py, form_parameters), which is what reading
+    // its text would give: taken when a queued message has it. (A text longer than
+    // a queued payload can be has a form and an int that no queued message has: a
+    // reading gives its text back.) The two fields apart, not a struct: half the code.
+    bool bridgeTakeForm(uint8_t form, int32_t number) {
+        for (uint8_t i = 0; i < bridgeQueued; i++) {
+            if (bridgeQueue[i].form == form && bridgeQueue[i].number == number) {
+                memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+                bridgeQueued--;
+                return true;
+            }
+        }
+        return false;
+    }
+
+    inline bool bridgeTake(ColcForm message) {
+        return bridgeTakeForm(message.form, message.number);
+    }
+
     // (in flash: copied first, and one too long to copy is none of them)
     template <typename Text>
     BridgeMessage bridgeKept(Text message) {
@@ -1033,23 +1054,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1037 "FollowerShieldBot1.ino"
+#line 1058 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1282 "<colc-library>/ArduinoShieldBot.xml"
+#line 1299 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1047 "FollowerShieldBot1.ino"
+#line 1068 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1294 "<colc-library>/ArduinoShieldBot.xml"
+#line 1311 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1066,61 +1087,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1070 "FollowerShieldBot1.ino"
+#line 1091 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1318 "<colc-library>/ArduinoShieldBot.xml"
+#line 1335 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1079 "FollowerShieldBot1.ino"
+#line 1100 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1327 "<colc-library>/ArduinoShieldBot.xml"
+#line 1344 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1087 "FollowerShieldBot1.ino"
+#line 1108 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1228 "<colc-library>/ArduinoShieldBot.xml"
+#line 1245 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1094 "FollowerShieldBot1.ino"
+#line 1115 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1246 "<colc-library>/ArduinoShieldBot.xml"
+#line 1263 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1101 "FollowerShieldBot1.ino"
+#line 1122 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1259 "<colc-library>/ArduinoShieldBot.xml"
+#line 1276 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1108 "FollowerShieldBot1.ino"
+#line 1129 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1266 "<colc-library>/ArduinoShieldBot.xml"
+#line 1283 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1116 "FollowerShieldBot1.ino"
+#line 1137 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1274 "<colc-library>/ArduinoShieldBot.xml"
+#line 1291 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1124 "FollowerShieldBot1.ino"
+#line 1145 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1135,7 +1156,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1139 "FollowerShieldBot1.ino"
+#line 1160 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }
@@ -1145,12 +1166,12 @@ void loop() {
     if (ReceivedMessage(F("go"))) {
         MoveForward(500);
         LightOn();
-        Publish((const __FlashStringHelper *)colcFlash1, (const __FlashStringHelper *)colcFlash2);
+        Publish(colcFlash(colcLiteral1), colcFlash(colcLiteral2));
     }
     if (ReceivedMessage(F("TurnRight"))) {
         TurnRight(90);
         LightOff();
-        Publish((const __FlashStringHelper *)colcFlash1, (const __FlashStringHelper *)colcFlash2);
+        Publish(colcFlash(colcLiteral1), colcFlash(colcLiteral2));
     }
     Delay(20);
 }

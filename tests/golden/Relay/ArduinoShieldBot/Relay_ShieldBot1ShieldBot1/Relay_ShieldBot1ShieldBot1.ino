@@ -83,6 +83,17 @@ void colcTextCopy(char *to, Text text) {
     }
 }
 
+// A text a robot keeps as its form: which of the forms the script passes it is,
+// and its int (backends/cpp/texts.py, COLC_FORMS_); form 0 is none of them.
+struct ColcForm {
+    uint8_t form;
+    int32_t number;
+};
+
+inline ColcForm colcForm(uint8_t form, int32_t number) {
+    return ColcForm{form, number};
+}
+
 // A computed text of literals and ints passed as C text is made in a buffer on
 // the caller's stack, for the call it is passed to, not in a String (which needs
 // the heap): ColcText<SIZE>(F("g1handover1#"), round).c_str(), SIZE counted by
@@ -163,11 +174,15 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_TEXTS_Subscribe_topic 1
 
 // Texts the script passes at several places, once in flash (backends/cpp/flash_pool.py)
-const char colcFlash1[] PROGMEM = "g1handover1#";
-const char colcFlash2[] PROGMEM = "ok";
-const char colcFlash3[] PROGMEM = "colc/relay/ev3_1";
-const char colcFlash4[] PROGMEM = "g1fail:EV3_1:ShieldBot1#";
-const char colcFlash5[] PROGMEM = "g1fail:ShieldBot1:EV3_1#";
+const char colcLiteral1[] PROGMEM = "colc/relay/ev3_1";
+const char colcLiteral2[] PROGMEM = "g1handover1#";
+const char colcLiteral3[] PROGMEM = "g1fail:EV3_1:ShieldBot1#";
+const char colcLiteral4[] PROGMEM = "ok";
+const char colcLiteral5[] PROGMEM = "g1fail:ShieldBot1:EV3_1#";
+
+inline const __FlashStringHelper *colcFlash(const char *literal) {
+    return (const __FlashStringHelper *)literal;
+}
 
 bool GoTo(int32_t origin, int32_t destination);
 void PickUp(int32_t item, int32_t room);
@@ -204,7 +219,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 208 "Relay_ShieldBot1ShieldBot1.ino"
+#line 223 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -223,7 +238,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 227 "Relay_ShieldBot1ShieldBot1.ino"
+#line 242 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -299,7 +314,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 303 "Relay_ShieldBot1ShieldBot1.ino"
+#line 318 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -312,7 +327,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 316 "Relay_ShieldBot1ShieldBot1.ino"
+#line 331 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -450,7 +465,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 454 "Relay_ShieldBot1ShieldBot1.ino"
+#line 469 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 327 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
@@ -606,7 +621,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 610 "Relay_ShieldBot1ShieldBot1.ino"
+#line 625 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -633,7 +648,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 637 "Relay_ShieldBot1ShieldBot1.ino"
+#line 652 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -731,10 +746,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
 #elif defined(COLC_FORMS_ReceivedMessage_message)
-    struct BridgeMessage {
-        uint8_t form;               // 0: none of them
-        int32_t number;
-    };
+    typedef ColcForm BridgeMessage;
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -1029,6 +1041,26 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return read;
     }
 
+    // What colc passes ReceivedMessage when its texts are made at run time is the
+    // form itself (backends/cpp/texts.py, form_parameters), which is what reading
+    // its text would give: taken when a queued message has it. (A text longer than
+    // a queued payload can be has a form and an int that no queued message has: a
+    // reading gives its text back.) The two fields apart, not a struct: half the code.
+    bool bridgeTakeForm(uint8_t form, int32_t number) {
+        for (uint8_t i = 0; i < bridgeQueued; i++) {
+            if (bridgeQueue[i].form == form && bridgeQueue[i].number == number) {
+                memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+                bridgeQueued--;
+                return true;
+            }
+        }
+        return false;
+    }
+
+    inline bool bridgeTake(ColcForm message) {
+        return bridgeTakeForm(message.form, message.number);
+    }
+
     // (in flash: copied first, and one too long to copy is none of them)
     template <typename Text>
     BridgeMessage bridgeKept(Text message) {
@@ -1277,18 +1309,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1281 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1313 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1154 "<colc-library>/ArduinoShieldBot.xml"
+#line 1171 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1288 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1320 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1354 "<colc-library>/ArduinoShieldBot.xml"
+#line 1371 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1302,59 +1334,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1306 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1338 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1383 "<colc-library>/ArduinoShieldBot.xml"
+#line 1400 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1316 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1348 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1402 "<colc-library>/ArduinoShieldBot.xml"
+#line 1419 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1325 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1357 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1252 "<colc-library>/ArduinoShieldBot.xml"
+#line 1269 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1332 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1364 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1335 "<colc-library>/ArduinoShieldBot.xml"
+#line 1352 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1341 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1373 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1282 "<colc-library>/ArduinoShieldBot.xml"
+#line 1299 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1352 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1384 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1294 "<colc-library>/ArduinoShieldBot.xml"
+#line 1311 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1371,31 +1403,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1375 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1407 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1318 "<colc-library>/ArduinoShieldBot.xml"
+#line 1335 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1384 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1416 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1327 "<colc-library>/ArduinoShieldBot.xml"
+#line 1344 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1392 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1424 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1259 "<colc-library>/ArduinoShieldBot.xml"
+#line 1276 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1399 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1431 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1419,7 +1451,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1423 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1455 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
@@ -1444,25 +1476,25 @@ void colc_team_serve() {
     if (colc_team_again) {
         colc_team_tick = 0;
     }
-    while (ReceivedMessage(ColcText<25>((const __FlashStringHelper *)colcFlash1, colc_team_round_1, (const __FlashStringHelper *)colcFlash2).c_str())) {
+    while (ReceivedMessage(colcForm(1, colc_team_round_1))) {
         colc_team_sent_1_1 = 2;
     }
     if (colc_team_again && colc_team_sent_1_1 == 1) {
-        Publish((const __FlashStringHelper *)colcFlash3, ColcText<23>((const __FlashStringHelper *)colcFlash1, colc_team_round_1).c_str());
+        Publish(colcFlash(colcLiteral1), ColcText<23>(colcFlash(colcLiteral2), colc_team_round_1).c_str());
     }
-    while (ReceivedMessage(ColcText<35>((const __FlashStringHelper *)colcFlash4, colc_team_round_1).c_str())) {
+    while (ReceivedMessage(colcForm(2, colc_team_round_1))) {
         colc_team_failed_1 = true;
         colc_team_failed_by_1 = 1;
-        Publish((const __FlashStringHelper *)colcFlash3, ColcText<37>((const __FlashStringHelper *)colcFlash4, colc_team_round_1, (const __FlashStringHelper *)colcFlash2).c_str());
+        Publish(colcFlash(colcLiteral1), ColcText<37>(colcFlash(colcLiteral3), colc_team_round_1, colcFlash(colcLiteral4)).c_str());
     }
-    while (ReceivedMessage(ColcText<35>((const __FlashStringHelper *)colcFlash4, colc_team_round_1 - 1).c_str())) {
-        Publish((const __FlashStringHelper *)colcFlash3, ColcText<37>((const __FlashStringHelper *)colcFlash4, colc_team_round_1 - 1, (const __FlashStringHelper *)colcFlash2).c_str());
+    while (ReceivedMessage(colcForm(2, colc_team_round_1 - 1))) {
+        Publish(colcFlash(colcLiteral1), ColcText<37>(colcFlash(colcLiteral3), colc_team_round_1 - 1, colcFlash(colcLiteral4)).c_str());
     }
-    while (ReceivedMessage(ColcText<37>((const __FlashStringHelper *)colcFlash5, colc_team_round_1, (const __FlashStringHelper *)colcFlash2).c_str())) {
+    while (ReceivedMessage(colcForm(3, colc_team_round_1))) {
         colc_team_told_1_EV3_1 = 2;
     }
     if (colc_team_again && colc_team_told_1_EV3_1 == 1) {
-        Publish((const __FlashStringHelper *)colcFlash3, ColcText<35>((const __FlashStringHelper *)colcFlash5, colc_team_round_1).c_str());
+        Publish(colcFlash(colcLiteral1), ColcText<35>(colcFlash(colcLiteral5), colc_team_round_1).c_str());
     }
 }
 
@@ -1494,7 +1526,7 @@ void colc_team_achieve_1() {
     }
     PutDown(3, 1);
     colc_team_sent_1_1 = 1;
-    Publish((const __FlashStringHelper *)colcFlash3, ColcText<23>((const __FlashStringHelper *)colcFlash1, colc_team_round_1).c_str());
+    Publish(colcFlash(colcLiteral1), ColcText<23>(colcFlash(colcLiteral2), colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
@@ -1508,7 +1540,7 @@ void colc_team_finish_1() {
 void colc_team_fail_1() {
     colc_team_failed_1 = true;
     colc_team_told_1_EV3_1 = 1;
-    Publish((const __FlashStringHelper *)colcFlash3, ColcText<35>((const __FlashStringHelper *)colcFlash5, colc_team_round_1).c_str());
+    Publish(colcFlash(colcLiteral1), ColcText<35>(colcFlash(colcLiteral5), colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
