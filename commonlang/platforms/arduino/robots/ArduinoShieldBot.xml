@@ -903,9 +903,10 @@
     // a queued payload can be has a form and an int that no queued message has: a
     // reading gives its text back.) The two fields apart, not a struct: half the code.
     bool bridgeTakeForm(uint8_t form, int32_t number) {
-        for (uint8_t i = 0; i < bridgeQueued; i++) {
-            if (bridgeQueue[i].form == form && bridgeQueue[i].number == number) {
-                memmove(&bridgeQueue[i], &bridgeQueue[i + 1], (bridgeQueued - i - 1) * sizeof bridgeQueue[0]);
+        BridgeMessage *end = bridgeQueue + bridgeQueued;
+        for (BridgeMessage *slot = bridgeQueue; slot < end; slot++) {
+            if (slot->form == form && slot->number == number) {
+                memmove(slot, slot + 1, (char *)end - (char *)(slot + 1));
                 bridgeQueued--;
                 return true;
             }
