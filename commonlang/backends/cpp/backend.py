@@ -14,8 +14,7 @@ from commonlang.backends.cpp import goal_requests
 from commonlang.backends.cpp.flash_pool import shared_literals
 from commonlang.backends.cpp.narrow import byte_globals
 from commonlang.backends.cpp.printable import printable_parameters
-from commonlang.backends.cpp.texts import (asked_sizes, form_parameters, made_texts,
-                                           text_parameters)
+from commonlang.backends.cpp.texts import asked_sizes, form_parameters, made_texts, text_parameters
 from commonlang.backends.cpp.writer import CppWriter
 
 if TYPE_CHECKING:
