@@ -143,8 +143,9 @@ def test_colc_build_writes_each_robot_its_part_and_the_ev3_program_compiles(tmp_
     # the Shield-Bot publishes after leaving the cup and goes on; its service resends
     # until the EV3 acknowledges, and its goal ends when that has come
     put = sketch.index("PutDown(3, 1)")
-    assert put < sketch.index("colc_team_sent_1_1 = 1;", put) < \
-        sketch.index('"colc/relay/ev3_1"', put)
+    # (the topic is named once at the top, flash_pool.py: the call is what follows)
+    assert put < sketch.index("colc_team_sent_1_1 = 1;", put) < sketch.index("Publish(", put)
+    assert 'PROGMEM = "colc/relay/ev3_1";' in sketch
     assert "PickUp(3, 1)" not in sketch
     # a failed GoTo is a team failure: said, told the mate, and nothing after it is
     # put down or handed over (the step's name in the literal: no string parameter,
