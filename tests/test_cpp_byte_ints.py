@@ -1,7 +1,8 @@
 """Script ints kept in a byte on the Shield-Bot (commonlang/backends/cpp/narrow.py):
-only a variable set to byte-sized constants alone and only compared; any other use
-keeps its 32 bits (in arithmetic a byte would meet the AVR's 16-bit int, and an
-int8_t prints as a character)."""
+only a variable set to byte-sized constants alone and only compared, or a counter
+reset at a byte-sized limit (the team service's repeat count) that never passes
+255; any other use keeps its 32 bits (in arithmetic a byte would meet the AVR's
+16-bit int, and an int8_t prints as a character)."""
 
 from __future__ import annotations
 
@@ -17,8 +18,26 @@ SCRIPT = """script Bytes targets (ArduinoShieldBot, ShieldBot1) {
     int shown = 0;
     int large = 0;
     int shadowed = 0;
+    int tick = 0;
+    int wide = 0;
+    int high = 0;
 
     void loop() {
+        tick = tick + 1;
+        boolean again = tick >= 10;
+        if (again) {
+            tick = 0;
+        }
+        wide = wide + 1;
+        boolean over = wide >= 300;
+        if (over) {
+            wide = 0;
+        }
+        high = high + 1;
+        boolean full = high >= 10;
+        if (full) {
+            high = 255;
+        }
         state = 2;
         if (state == 1) {
             state = 0;
@@ -63,7 +82,10 @@ def sketch(tmp_path_factory):
     ("state", "uint8_t"), ("sign", "int8_t"), ("counted", "int32_t"), ("scaled", "int32_t"),
     ("shown", "int32_t"), ("large", "int32_t"),
     # (the block's own `shadowed` is another variable, and an int32_t of its own)
-    ("shadowed", "uint8_t")])
+    ("shadowed", "uint8_t"),
+    # counted to 10 and reset: a byte; to 300, or reset to 255 (which counts on to
+    # 256): 32 bits
+    ("tick", "uint8_t"), ("wide", "int32_t"), ("high", "int32_t")])
 def test_only_a_compared_variable_of_byte_constants_is_a_byte(sketch, name, kind):
     (declared,) = [line for line in sketch.splitlines()
                    if line.endswith(f" {name} = 0;") and not line.startswith(" ")]

@@ -5,6 +5,11 @@ On an AVR a 32-bit int costs four loads, four stores and a four-byte compare at
 each use: the team program's hand-over states (teamprogram.py) cost Relay's
 Shield-Bot 250 bytes of flash as int32_t.
 
+A counter kept below a byte constant is one too: `tick = tick + 1;` followed at
+once by `boolean again = tick >= K; if (again) { tick = 0; }` (the team service's
+repeat count, teamprogram.py) never holds more than K, or one more than a constant
+it is set to; each such count costs 38 bytes of flash as int32_t.
+
 Only a compared read is safe: in arithmetic a byte meets C++'s 16-bit int on an
 AVR (`state * 1000` would overflow where the script's 32-bit int does not), and an
 int8_t prints as a character.
@@ -25,6 +30,31 @@ class _Uses:
     def __init__(self) -> None:
         self.values: dict[str, set[int]] = {}   # the constants each is set to
         self.other: set[str] = set()            # names used any other way
+        # counters (the docstring): name -> the limits K each count is reset at
+        self.limits: dict[str, set[int]] = {}
+
+    def counted(self, block: list, at: int) -> bool:
+        """Whether block[at] counts a variable that block[at + 1:at + 3] resets at a
+        byte constant (the docstring's counter); its limit recorded."""
+        count = block[at]
+        if not (type(count) is ir.Assign and count.op == "=" and _plus_one(count.value,
+                                                                            count.name)):
+            return False
+        name = count.name
+        if at + 2 >= len(block):
+            return False
+        check, reset = block[at + 1], block[at + 2]
+        if not (type(check) is ir.Declare and type(check.init) is ir.Binary and
+                check.init.op == ">=" and _is_var(check.init.left, name) and
+                _byte(check.init.right)):
+            return False
+        if not (type(reset) is ir.If and _is_var(reset.condition, check.name) and
+                not reset.otherwise and len(reset.then) == 1 and
+                type(reset.then[0]) is ir.Assign and reset.then[0].name == name and
+                reset.then[0].op == "=" and _byte(reset.then[0].value)):
+            return False
+        self.limits.setdefault(name, set()).add(check.init.right.value)
+        return True
 
     def set_to(self, name: str, value: object) -> None:
         if type(value) is ir.Const and isinstance(value.value, int) and \
@@ -35,7 +65,9 @@ class _Uses:
 
     def walk(self, node: object, compared: bool = False) -> None:
         if isinstance(node, list):
-            for item in node:
+            for at, item in enumerate(node):
+                if self.counted(node, at):
+                    continue            # (its read is the counting, its write + 1)
                 self.walk(item)
             return
         if not is_dataclass(node) or isinstance(node, type):
@@ -63,6 +95,21 @@ class _Uses:
                 self.walk(value)
 
 
+def _is_var(node: object, name: str) -> bool:
+    return type(node) is ir.Var and node.name == name
+
+
+def _byte(node: object) -> bool:
+    """Whether `node` is an int constant 0..255."""
+    return type(node) is ir.Const and type(node.value) is int and 0 <= node.value <= 255
+
+
+def _plus_one(node: object, name: str) -> bool:
+    """Whether `node` is `name + 1`."""
+    return type(node) is ir.Binary and node.op == "+" and _is_var(node.left, name) and \
+        type(node.right) is ir.Const and node.right.value == 1 and node.right.type == "int"
+
+
 def byte_globals(program: ir.Program) -> dict[str, str]:
     """{name: 'uint8_t' or 'int8_t'} of the script's int globals kept in a byte."""
     functions = [program.setup, program.loop, *program.functions]
@@ -81,7 +128,12 @@ def byte_globals(program: ir.Program) -> dict[str, str]:
         values = uses.values.get(name, set())
         if name in uses.other or not values:
             continue
-        if all(0 <= v <= 255 for v in values):
+        limits = uses.limits.get(name)
+        if limits is not None:
+            # a count reaches its limit, or one past a constant it is set to
+            if all(0 <= v <= 254 for v in values) and max(limits) <= 255:
+                narrow[name] = "uint8_t"
+        elif all(0 <= v <= 255 for v in values):
             narrow[name] = "uint8_t"
         elif all(-128 <= v <= 127 for v in values):
             narrow[name] = "int8_t"
