@@ -1372,7 +1372,7 @@
       // a second forward in 20 ms slices (the servos' frame), watching the
       // whiskers: a bump means the way is blocked, so back off and report the
       // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
-      for (int32_t driven = 0; driven < 980; driven += 20) {
+      for (uint16_t driven = 0; driven < 980; driven += 20) {
           if (pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN)) {
               driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, 280);
               driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
