@@ -742,24 +742,18 @@
     bool bridgeUnescape(char *text) {
         char *out = text;
         for (char *in = text; *in; in++) {
-            if (*in != '\\') {
-                *out++ = *in;
-                continue;
+            char c = *in;
+            if (c == '\\') {              // (a '\\' at the end meets the '\0': malformed)
+                switch (*++in) {
+                case '\\': break;
+                case 'n': c = '\n'; break;
+                case 'r': c = '\r'; break;
+                case 's': c = ' '; break;
+                case 'a': c = '@'; break;
+                default: return false;
+                }
             }
-            in++;
-            if (*in == '\\') {
-                *out++ = '\\';
-            } else if (*in == 'n') {
-                *out++ = '\n';
-            } else if (*in == 'r') {
-                *out++ = '\r';
-            } else if (*in == 's') {
-                *out++ = ' ';
-            } else if (*in == 'a') {
-                *out++ = '@';
-            } else {
-                return false;
-            }
+            *out++ = c;
         }
         *out = '\0';
         return true;

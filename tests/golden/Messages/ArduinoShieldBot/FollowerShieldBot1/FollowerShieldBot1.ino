@@ -631,24 +631,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     bool bridgeUnescape(char *text) {
         char *out = text;
         for (char *in = text; *in; in++) {
-            if (*in != '\\') {
-                *out++ = *in;
-                continue;
+            char c = *in;
+            if (c == '\\') {              // (a '\\' at the end meets the '\0': malformed)
+                switch (*++in) {
+                case '\\': break;
+                case 'n': c = '\n'; break;
+                case 'r': c = '\r'; break;
+                case 's': c = ' '; break;
+                case 'a': c = '@'; break;
+                default: return false;
+                }
             }
-            in++;
-            if (*in == '\\') {
-                *out++ = '\\';
-            } else if (*in == 'n') {
-                *out++ = '\n';
-            } else if (*in == 'r') {
-                *out++ = '\r';
-            } else if (*in == 's') {
-                *out++ = ' ';
-            } else if (*in == 'a') {
-                *out++ = '@';
-            } else {
-                return false;
-            }
+            *out++ = c;
         }
         *out = '\0';
         return true;
@@ -1055,23 +1049,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1059 "FollowerShieldBot1.ino"
+#line 1053 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1300 "<colc-library>/ArduinoShieldBot.xml"
+#line 1294 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1069 "FollowerShieldBot1.ino"
+#line 1063 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1312 "<colc-library>/ArduinoShieldBot.xml"
+#line 1306 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1088,61 +1082,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1092 "FollowerShieldBot1.ino"
+#line 1086 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1336 "<colc-library>/ArduinoShieldBot.xml"
+#line 1330 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1101 "FollowerShieldBot1.ino"
+#line 1095 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1345 "<colc-library>/ArduinoShieldBot.xml"
+#line 1339 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1109 "FollowerShieldBot1.ino"
+#line 1103 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1246 "<colc-library>/ArduinoShieldBot.xml"
+#line 1240 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1116 "FollowerShieldBot1.ino"
+#line 1110 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1264 "<colc-library>/ArduinoShieldBot.xml"
+#line 1258 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1123 "FollowerShieldBot1.ino"
+#line 1117 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1277 "<colc-library>/ArduinoShieldBot.xml"
+#line 1271 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1130 "FollowerShieldBot1.ino"
+#line 1124 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1284 "<colc-library>/ArduinoShieldBot.xml"
+#line 1278 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1138 "FollowerShieldBot1.ino"
+#line 1132 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1292 "<colc-library>/ArduinoShieldBot.xml"
+#line 1286 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1146 "FollowerShieldBot1.ino"
+#line 1140 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1157,7 +1151,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1161 "FollowerShieldBot1.ino"
+#line 1155 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }
