@@ -66,6 +66,7 @@ def run_plan(args, console) -> int:
 def team_text(plans, files, folder, name):
     """The lines `colc plan` prints for a team script; fills `files` with the PDDL."""
     from commonlang.planning import team
+    from commonlang.planning.teamrepair import describe as describe_repair
 
     domain = team.domain_text(plans.members, name=name)
     files[folder / f"{name}-domain.pddl"] = domain
@@ -93,6 +94,14 @@ def team_text(plans, files, folder, name):
         for member in plans.members:
             mine = [plan.steps[i].action.text for i in plan.of(member.robot)]
             yield f";; {member.robot} runs: {', '.join(mine) or 'nothing'}"
+        for member in plans.members:
+            repairs = plans.repairs.get(member.robot)
+            for repair in (repairs.repairs if repairs else []):
+                if repair.goal == number:
+                    yield (f";; {member.robot} replans its own part on board if "
+                           f"{plan.steps[repair.step].action.text} fails (a repair from "
+                           f"where the plan expects it: {describe_repair(repair)}); its "
+                           "mates are told only if it gives up")
         for h in plan.handovers:
             yield (f";; hand-over {h.number}: {h.sender} publishes \"g{number}{h.message}#N\" "
                    f"(N: the goal's run) on {team.topic(name, h.receiver)} after "

@@ -26,8 +26,14 @@ may lose any message.
   republishes until its ok before doing anything else, the receiver
   acknowledges once.
 - **Failures.** Up to MAX_FAILURES steps that can fail (a boolean action such
-  as GoTo) fail: the robot tells each mate (a failure message, resent until
+  as GoTo) fail. A step its robot can repair (teamrepair.py) is then either
+  repaired, which the model shows as the step's own effects (a repair uses only
+  the robot's private facts and reaches what the rest of its part needs, which
+  for the rest of the run is as good), or given up; any other failed step is
+  given up: the robot tells each mate (a failure message, resent until
   acknowledged) and takes no further step; a mate stops before its next step.
+  `untold` is the current protocol with a robot that gives up without telling
+  its mates, kept to show the checker finds that bug.
 - **Property.** `ltl finished { <> ((goal || a step failed) && every robot
   done) }`, checked for
   acceptance cycles under weak fairness (`pan -a -f`, spin.py): a violated
@@ -49,7 +55,7 @@ from commonlang.planning.domain import fact_text
 from commonlang.planning.handover import can_fail, handover_name, part, received, sent
 
 MAILBOX = 2
-PROTOCOLS = ("current", "answer-once")
+PROTOCOLS = ("current", "answer-once", "untold")
 
 
 @dataclass(frozen=True)
@@ -60,10 +66,11 @@ class Model:
 
 
 class _Writer:
-    def __init__(self, plan, goal, protocol, max_loss, max_failures):
+    def __init__(self, plan, goal, protocol, max_loss, max_failures, repairable=frozenset()):
         if protocol not in PROTOCOLS:
             raise ValueError(f"no protocol {protocol!r}; one of {PROTOCOLS}")
         self.plan, self.goal, self.protocol, self.max_loss = plan, goal, protocol, max_loss
+        self.repairable = frozenset(repairable)     # step indices
         self.robots = [m.robot for m in plan.members]
         # the old protocol ignored a failed step: its model has none
         self.max_failures = max_failures if protocol == "current" else 0
@@ -149,7 +156,8 @@ class _Writer:
     def text(self):
         out = self.header()
         for robot in self.robots:
-            body = self.current(robot) if self.protocol == "current" else self.answer_once(robot)
+            body = self.answer_once(robot) if self.protocol == "answer-once" else \
+            self.current(robot)
             out += ["", f"active proctype {robot}() {{", *body, "}"]
         out += [""] + self.ltl()
         return "\n".join(out) + "\n"
@@ -196,19 +204,28 @@ class _Writer:
         return out
 
     def failure(self, robot, stage):
-        """The step may fail (within MAX_FAILURES): the robot tells every mate and
-        takes no further step."""
+        """The step may fail (within MAX_FAILURES): a step the robot can repair is
+        repaired (the step's effects follow) or given up; given up, the robot
+        tells every mate and takes no further step."""
         action = self.plan.steps[stage.step].action
         out = ["    if", "    :: failures < MAX_FAILURES ->",
-               "        atomic {",
-               f'            printf("MSC: {robot} {action.text} fails\\n");',
-               f"            failures++; failed = true; failed_{robot} = true",
-               "        };"]
-        for mate in self.mates(robot):
-            out.append(f"        told{self.robots.index(mate)} = 1;")
-            out += self.send(robot, mate, self.fail_msg(robot, mate),
-                             f"{robot} failed", 8)
-        return out + ["        goto finish", "    :: true -> skip", "    fi;"]
+               f'        atomic {{ printf("MSC: {robot} {action.text} fails\\n"); '
+               "failures++ };"]
+        give_up = [f"failed = true; failed_{robot} = true;"]
+        if self.protocol != "untold":
+            for mate in self.mates(robot):
+                give_up.append(f"told{self.robots.index(mate)} = 1;")
+                give_up += [line[12:] for line in self.send(
+                    robot, mate, self.fail_msg(robot, mate), f"{robot} failed", 12)]
+        give_up.append("goto finish")
+        if stage.step in self.repairable:
+            out += ["        if",
+                    f'        :: printf("MSC: {robot} replans its own part\\n")',
+                    "        :: true ->", *(f"            {line}" for line in give_up),
+                    "        fi"]
+        else:
+            out += [f"        {line}" for line in give_up]
+        return out + ["    :: true -> skip", "    fi;"]
 
     def outstanding(self, robot):
         """What the robot sent and waits to be acknowledged, as a condition."""
@@ -294,8 +311,10 @@ class _Writer:
         return out
 
 
-def model(plan, goal=1, protocol="current", max_loss=2, max_failures=1) -> Model:
+def model(plan, goal=1, protocol="current", max_loss=2, max_failures=1,
+          repairable=frozenset()) -> Model:
     """The Promela model of goal number `goal`'s team plan under `protocol`, in
-    which up to `max_failures` steps that can fail do."""
-    writer = _Writer(plan, goal, protocol, max_loss, max_failures)
+    which up to `max_failures` steps that can fail do; a step of `repairable`
+    (plan indices) that fails may be repaired by its robot."""
+    writer = _Writer(plan, goal, protocol, max_loss, max_failures, repairable)
     return Model(writer.text(), writer.facts, writer.robots)

@@ -128,6 +128,8 @@ def ground_team(members, objects) -> list:
                 steps.append(Step(member.robot, GroundAction(
                     len(steps), name, tuple(choice), tuple(numbers[o] for o in choice),
                     facts(action.pre), facts(action.add), facts(action.delete),
+                    # what a failure teaches: a robot that repairs its part learns it
+                    facts(action.fail_add), facts(action.fail_delete),
                     cost=action.cost, can_fail=action.can_fail,
                     returns=impl.return_type)))
     return steps

@@ -31,10 +31,11 @@ class ModelCheck:
     model: str = ""             # the Promela model (colc plan -o writes it)
 
 
-def model_check(plan, goal, statement, reporter, file) -> ModelCheck:
+def model_check(plan, goal, statement, reporter, file, repairable=frozenset()) -> ModelCheck:
     """Check goal `goal`'s split; report a refutation (E0650) or a missing checker
-    (W0650) at `statement`."""
-    model = promela.model(plan, goal, PROTOCOL, MAX_LOSS, MAX_FAILURES)
+    (W0650) at `statement`. `repairable`: the steps their robot may replan on board
+    when they fail (teamrepair.py)."""
+    model = promela.model(plan, goal, PROTOCOL, MAX_LOSS, MAX_FAILURES, repairable)
     try:
         result = spin.check(model.text, cache_root() / "spin")
     except spin.SpinMissing as missing:

@@ -10,6 +10,10 @@ handover.py (the Promela model of promela.py is written from the same).
     colc_team_achieve_G()  the robot's steps of goal G, each waiting (serving)
                            for the hand-overs it needs, publishing the ones it owes
     colc_team_finish_G()   serve until everything it sent is acknowledged
+
+A step the robot can repair (teamrepair.py) runs as its on-board goal,
+`colc_achieve(n)`, and is a team failure only when that goal is given up; after
+each plain step the runtime is told (`colc_observe`) the private facts it changed.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from commonlang.planning.handover import (
     received,
     sent,
 )
+from commonlang.planning.onboard import ACHIEVE, OBSERVE
 from commonlang.planning.team import topic
 
 PREFIX = "colc_team_"
@@ -37,10 +42,11 @@ def _str(text: str) -> str:
 class RobotProgram:
     """The generated members of one robot of a team (`text()`)."""
 
-    def __init__(self, plans, robot, logs: bool):
+    def __init__(self, plans, robot, logs: bool, repairs=None):
         self.plans = plans
         self.robot = robot
         self.logs = logs                 # the script declares Log: say what happens
+        self.repairs = repairs           # teamrepair.PartRepairs, or None: none
         self.mates = [m.robot for m in plans.members if m.robot != robot]
 
     # --- names -------------------------------------------------------------
@@ -143,12 +149,21 @@ class RobotProgram:
             out += [f"        if ({failed}) {{", f"            {PREFIX}stop_{goal}();",
                     "            return;", "        }"]
             call = f"{action.metamethod}({', '.join(map(str, action.numbers))})"
-            if can_fail(plan, stage):
+            repair = self.repairs.of(goal, stage.step) if self.repairs else None
+            if repair is not None:
+                # the step as an on-board goal: a failure is replanned around
+                out += [f"        if (!{ACHIEVE}({repair.number})) {{",
+                        f"            {PREFIX}fail_{goal}({_str(action.text)});",
+                        "            return;", "        }"]
+            elif can_fail(plan, stage):
                 out += [f"        if (!{call}) {{",
                         f"            {PREFIX}fail_{goal}({_str(action.text)});",
                         "            return;", "        }"]
             else:
                 out.append(f"        {call};")
+            if repair is None and self.repairs is not None and self.repairs.tables:
+                out += [f"        {OBSERVE}({fact}, {'true' if holds else 'false'});"
+                        for fact, holds in self.repairs.observed(action)]
             for h in stage.sends:
                 out += [f"        {PREFIX}sent_{goal}_{h.number} = 1;",
                         f"        Publish({self.to(h.receiver)}, "
@@ -187,6 +202,7 @@ class RobotProgram:
         return out + [f"        {PREFIX}finish_{goal}();", "    }"]
 
 
-def robot_members(plans, robot, logs=False) -> str:
-    """The generated members of one robot's script, as CommonLang text."""
-    return RobotProgram(plans, robot, logs).text()
+def robot_members(plans, robot, logs=False, repairs=None) -> str:
+    """The generated members of one robot's script, as CommonLang text (`repairs`:
+    its teamrepair.PartRepairs)."""
+    return RobotProgram(plans, robot, logs, repairs).text()

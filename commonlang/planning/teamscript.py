@@ -10,11 +10,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from commonlang.frontend import syntax as s
+from commonlang.planning import onboard
 from commonlang.planning.domain import Domain, fact_text
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals, stopped_error
 from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanningStopped, Unreachable
 from commonlang.planning.team import ROBOT, Member, TeamError, TeamPlan, own_facts, plan_team
 from commonlang.planning.teamcheck import ModelCheck, model_check
+from commonlang.planning.teamrepair import PartRepairs, part_repairs
 from commonlang.planning.teamprogram import PREFIX, robot_members
 from commonlang.robots.model import FactDecl
 
@@ -36,6 +38,8 @@ class TeamPlans:
     objects: dict[str, str]         # name -> type
     goals: list[tuple[int, str, TeamPlan]] = field(default_factory=list)  # line, text, plan
     checks: list[ModelCheck] = field(default_factory=list)     # per goal
+    # robot -> the steps of its part it replans on board when they fail
+    repairs: dict[str, PartRepairs] = field(default_factory=dict)
 
 
 def is_team(script) -> bool:
@@ -163,13 +167,20 @@ def plan_team_script(program, script, statements, robots, reporter,
                    [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"],
                    code="E0602")
             return None
-        check = model_check(plan, len(plans.goals) + 1, statement, reporter, file)
-        if not check.holds:
-            return None
         plans.goals.append((statement.line, " && ".join(fact_text(f) for f in sorted(goal)),
                             plan))
-        plans.checks.append(check)
         state = plan.end
+    # what each robot can repair of its part depends on all the goals (a repair
+    # must leave what the later goals need), and the model check on that
+    logs = "Log" in declared
+    plans.repairs = {m.robot: part_repairs(plans, m.robot, logs) for m in members}
+    for number, (statement, (_, _, plan)) in enumerate(zip(statements, plans.goals), 1):
+        repairable = frozenset(r.step for p in plans.repairs.values() for r in p.repairs
+                               if r.goal == number)
+        check = model_check(plan, number, statement, reporter, file, repairable)
+        if not check.holds:
+            return None
+        plans.checks.append(check)
     return plans
 
 
@@ -194,7 +205,13 @@ def expand_team(program, script, plans, statements) -> list:
         mine.name_in_source = script.name      # what the editor finds in the file
         mine.targets = [p for p in mine.targets if p.config == member.robot]
         mine.worlds = []
-        members = robot_members(plans, member.robot, logs="Log" in declared)
+        repairs = plans.repairs.get(member.robot)
+        members = robot_members(plans, member.robot, logs="Log" in declared, repairs=repairs)
+        tables = repairs.tables if repairs is not None else None
+        if tables is not None:
+            # the on-board replanning of its repairable steps, as a single robot's goals
+            members += onboard.members(tables)
+            mine.goal_hooks = onboard.GoalHooks(tables)
         body = f"script P targets (A, B) {{\n{members}}}\nmetamethodscollection {{\n}}\n"
         generated = parse(SourceFile(program.file, body)).scripts[0]
         for node in generated.globals + generated.methods:
