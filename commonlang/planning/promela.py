@@ -73,7 +73,7 @@ class _Writer:
         self.repairable = frozenset(repairable)     # step indices
         self.robots = [m.robot for m in plan.members]
         # the old protocol ignored a failed step: its model has none
-        self.max_failures = max_failures if protocol == "current" else 0
+        self.max_failures = 0 if protocol == "answer-once" else max_failures
         self.failing = [r for r in self.robots
                         if any(can_fail(plan, s) for s in part(plan, r))] \
             if self.max_failures else []

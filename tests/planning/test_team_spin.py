@@ -23,6 +23,7 @@ from commonlang.robots.lookup import resolve
 
 RELAY = ROOT / "examples" / "Relay.commonlang"
 CROSSING = ROOT / "tests" / "sim" / "fixtures" / "Crossing.commonlang"
+DETOUR = ROOT / "tests" / "sim" / "fixtures" / "Detour.commonlang"
 
 pytestmark = pytest.mark.skipif(not spin.available(), reason="needs spin and gcc "
                                 "(tests/install-toolchain.sh)")
@@ -100,6 +101,43 @@ def test_spin_finds_a_failure_the_mates_are_not_told_of(monkeypatch):
     assert any(line.endswith(" fails") for line in refutation.trace)
 
 
+def _repairable(plans):
+    return frozenset(r.step for p in plans.repairs.values() for r in p.repairs)
+
+
+def test_a_team_that_repairs_its_part_still_reaches_the_goal_or_reports():
+    """Detour: each robot's loaded GoTo may fail and be repaired or given up; in
+    every weakly fair run every robot is done, with the goal reached unless a robot
+    gave up (then its mates were told)."""
+    plans, reporter = team(DETOUR)
+    assert not reporter.errors
+    (_, _, plan), = plans.goals
+    repairable = _repairable(plans)
+    assert sorted(plan.steps[i].text for i in repairable) == [
+        "EV3_1: GoTo(kitchen, office)", "ShieldBot1: GoTo(hall, kitchen)"]
+    text = promela.model(plan, repairable=repairable).text
+    assert text.count("replans its own part") == 2
+    result = spin.check(text)
+    assert result.holds, result.refutation
+    # the repairs are more runs to check than giving up alone
+    assert result.states > spin.check(promela.model(plan).text).states
+
+
+def test_spin_refutes_a_robot_that_gives_up_without_telling_its_mates():
+    """The `untold` protocol: a robot that cannot repair its failed step stops
+    without the failure message; its mate waits for the hand-over for good."""
+    plans, _ = team(DETOUR)
+    (_, _, plan), = plans.goals
+    text = promela.model(plan, protocol="untold", repairable=_repairable(plans)).text
+    refutation = spin.check(text).refutation
+    assert refutation is not None
+    assert teamcheck._meaning(refutation) == ("the robots can stop for good before the goal "
+                                              "is reached (a deadlock)")
+    assert refutation.trace[-1] == spin.STOPPED
+    assert "ShieldBot1 GoTo(hall, kitchen) fails" in refutation.trace
+    assert not any("failed" in line for line in refutation.trace)
+
+
 def test_a_refuted_split_is_an_error_at_its_achieve_with_the_counterexample(monkeypatch):
     monkeypatch.setattr(teamcheck, "PROTOCOL", "answer-once")
     plans, reporter = team(CROSSING)
@@ -156,9 +194,11 @@ def _code_order(text):
     import re
 
     body = text[text.index("void colc_team_achieve_1()"):text.index("void colc_team_finish_1()")]
+    # (a step its robot can repair runs as its on-board goal: colc_achieve(n))
     found = re.findall(r"while \(!colc_team_got_1_(\d+)|colc_team_sent_1_(\d+) = 1;|"
-                       r"^\s+(?:if \(!)?(GoTo|PickUp|PutDown)\(", body, re.M)
-    return [f"wait {w}" if w else f"send {s}" if s else m for w, s, m in found]
+                       r"^\s+(?:if \(!)?(GoTo|PickUp|PutDown|colc_achieve)\(", body, re.M)
+    return [f"wait {w}" if w else f"send {s}" if s else "GoTo" if m == "colc_achieve" else m
+            for w, s, m in found]
 
 
 def _model_order(text, robot):
@@ -171,7 +211,7 @@ def _model_order(text, robot):
     return [f"wait {w}" if w else f"send {s}" if s else m for w, s, m in found]
 
 
-@pytest.mark.parametrize("path", [RELAY, CROSSING], ids=["relay", "crossing"])
+@pytest.mark.parametrize("path", [RELAY, CROSSING, DETOUR], ids=["relay", "crossing", "detour"])
 def test_the_model_does_what_each_robots_program_does(path):
     """The model SPIN checks and the CommonLang each robot runs wait, step and send
     in the same order (both are written from handover.part)."""
@@ -179,9 +219,10 @@ def test_the_model_does_what_each_robots_program_does(path):
 
     plans, _ = team(path)
     (_, _, plan), = plans.goals
-    text = promela.model(plan).text
+    text = promela.model(plan, repairable=_repairable(plans)).text
     for member in plans.members:
-        code = _code_order(robot_members(plans, member.robot))
+        code = _code_order(robot_members(plans, member.robot,
+                                         repairs=plans.repairs[member.robot]))
         assert code == _model_order(text, member.robot), member.robot
         assert any(x.startswith("send") for x in code) or \
             any(x.startswith("wait") for x in code)

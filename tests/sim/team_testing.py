@@ -13,6 +13,7 @@ from commonlang.sim.fleet import plan_fleet, run_fleet
 ROOT = Path(__file__).resolve().parents[2]
 RELAY = ROOT / "examples" / "Relay.commonlang"
 CROSSING = ROOT / "tests" / "sim" / "fixtures" / "Crossing.commonlang"
+DETOUR = ROOT / "tests" / "sim" / "fixtures" / "Detour.commonlang"
 
 
 def scenario(folder: Path, text: str) -> Path:

@@ -1,14 +1,15 @@
 """Teams in a simulated fleet, the real generated programs (the Shield-Bot's firmware
 in simavr behind its bridge, the EV3's program on python-ev3dev2) on the virtual
 broker: the Relay's hand-over, crossing hand-overs that deadlocked before issue 23,
-the Relay at 50 % message loss, and a failed step in a team."""
+the Relay at 50 % message loss, a failed step in a team that no robot can repair,
+and failed steps the failing robot repairs on board (each back end's runtime)."""
 
 from __future__ import annotations
 
 import random
 
 from colc_testing import run_colc
-from team_testing import CROSSING, RELAY, relay_completed, run_team, scenario
+from team_testing import CROSSING, DETOUR, RELAY, relay_completed, run_team, scenario
 
 
 def test_the_relay_hands_the_cup_on_through_the_broker(tmp_path):
@@ -113,3 +114,68 @@ def test_a_failed_step_in_a_team_is_reported_and_nothing_is_handed_over(tmp_path
     assert run.calls("EV3_1") == ["GoTo 2 1"]
     assert run.first("ShieldBot1", "team", "failure g1fail:ShieldBot1:EV3_1#1 acknowledged by") \
         is not None
+
+
+# Detour's objects but robots: hall 0, lobby 1, kitchen 2, study 3, office 4, cup 5
+DETOUR_ERRAND = {"ShieldBot1": ["PickUp 5 0", "GoTo 0 2", "PutDown 5 2"],
+                 "EV3_1": ["GoTo 4 2", "PickUp 5 2", "GoTo 2 4", "PutDown 5 4"]}
+
+
+def _repaired(run, robot, failed, detour, first_leg):
+    """The robot's GoTo `failed` bumped, it replanned round it on board (its
+    runtime's log) and drove `detour`; nobody was told of a failure."""
+    logs = [line for _, line in run.lines(robot, "meta") if line.startswith("Log ")]
+    assert f'Log "colc failed: {failed}"' in logs, logs
+    assert f'Log "colc replan 1: 2 step(s), next {first_leg}"' in logs, logs
+    assert run.first(robot, "meta", 'Log "colc failed') < \
+        run.first(robot, "meta", 'Log "colc replan 1')
+    assert not any("colc team:" in line for line in logs), logs
+    for who in ("ShieldBot1", "EV3_1"):
+        assert not any("failure" in line for _, line in run.lines(who, "team")), who
+
+
+def test_a_failed_step_the_shield_bot_can_repair_is_replanned_on_board(tmp_path):
+    """The Shield-Bot bumps on its way to the kitchen (its GoTo returns false, in
+    simavr): the C++ runtime learns the way is blocked, replans through the lobby
+    and goes on; it hands the cup over as planned and the EV3 never notices."""
+    path = scenario(tmp_path, 'description = "a bump"\nduration = "9s"\n'
+                              "[inputs.ShieldBot1]\n"
+                              'bumper = [[0, false], ["600ms", true], ["900ms", false]]\n')
+    (run,) = run_team(DETOUR, path)
+    assert run.calls("ShieldBot1") == ["PickUp 5 0", "GoTo 0 2", "GoTo 0 1", "GoTo 1 2",
+                                       "PutDown 5 2"]
+    assert run.calls("EV3_1") == DETOUR_ERRAND["EV3_1"]
+    _repaired(run, "ShieldBot1", "GoTo(hall, kitchen)", "GoTo 0 1", "GoTo(hall, lobby)")
+    # the hand-over after the repaired leg, and the EV3 took the cup only then
+    assert run.first("ShieldBot1", "meta", "GoTo 1 2") < \
+        run.first("ShieldBot1", "team", "handover g1handover1#1 sent on") < \
+        run.first("EV3_1", "meta", "PickUp 5 2")
+    assert run.first("ShieldBot1", "team", "handover g1handover1#1 acknowledged by") is not None
+
+
+def test_a_failed_step_the_ev3_can_repair_is_replanned_on_board(tmp_path):
+    """The EV3 bumps with the cup on its way to the office (python-ev3dev2's touch
+    sensor): the Python runtime replans through the study and puts the cup down."""
+    path = scenario(tmp_path, 'description = "a bump"\nduration = "9s"\n'
+                              "[inputs.EV3_1]\n"
+                              'touch = [[0, false], ["2000ms", true], ["2300ms", false]]\n')
+    (run,) = run_team(DETOUR, path)
+    assert run.calls("ShieldBot1") == DETOUR_ERRAND["ShieldBot1"]
+    assert run.calls("EV3_1") == ["GoTo 4 2", "PickUp 5 2", "GoTo 2 4", "GoTo 2 3", "GoTo 3 4",
+                                  "PutDown 5 4"]
+    _repaired(run, "EV3_1", "GoTo(kitchen, office)", "GoTo 2 3", "GoTo(kitchen, study)")
+
+
+def test_colc_sim_shows_the_repair_in_the_trace(tmp_path):
+    path = scenario(tmp_path, 'description = "a bump"\nduration = "6s"\n'
+                              "[inputs.ShieldBot1]\n"
+                              'bumper = [[0, false], ["600ms", true], ["900ms", false]]\n')
+    done = run_colc("sim", DETOUR, "--fleet", "--scenario", path, timeout=300)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    failed = next(i for i, line in enumerate(lines)
+                  if line.endswith('Log "colc failed: GoTo(hall, kitchen)"'))
+    replan = next(i for i, line in enumerate(lines)
+                  if line.endswith('Log "colc replan 1: 2 step(s), next GoTo(hall, lobby)"'))
+    assert failed < replan
+    assert " Detour_ShieldBot1/ShieldBot1 " in lines[replan]
