@@ -24,7 +24,11 @@ RELAY = ROOT / "examples" / "Relay.commonlang"
 
 
 def relay(text=None):
-    source = read_source(str(RELAY), "CommonLang file")
+    return _team(RELAY, text)
+
+
+def _team(path, text=None):
+    source = read_source(str(path), "CommonLang file")
     if text is not None:
         source = SourceFile(source.path, text)
     program = parse(source)
@@ -173,3 +177,46 @@ def test_a_team_plan_is_the_same_under_any_hash_seed():
     (out,) = outputs
     assert ';; hand-over 1: EV3_1 publishes "g1handover1#N"' in out
     assert ';; hand-over 2: ShieldBot1 publishes "g1handover2#N"' in out
+
+
+DETOUR = ROOT / "tests" / "sim" / "fixtures" / "Detour.commonlang"
+
+
+def test_a_robot_repairs_only_its_private_steps_with_its_private_actions():
+    """Detour: each robot may replan its loaded GoTo round a blocked way with its own
+    GoTos; no repair action touches a fact a mate's action can touch (placed(cup, ·)
+    is shared: PickUp and PutDown are never part of a repair). The Relay has no
+    second way: nothing to repair, and no runtime on either robot."""
+    from commonlang.planning.team import ground_team
+    from commonlang.planning.teamrepair import _facts, private_facts
+
+    plans, reporter = _team(DETOUR)
+    assert not reporter.errors
+    (_, _, plan), = plans.goals
+    found = {robot: [(plan.steps[r.step].action.text, r.detour) for r in p.repairs]
+             for robot, p in plans.repairs.items()}
+    assert found == {
+        "ShieldBot1": [("GoTo(hall, kitchen)", ("GoTo(hall, lobby)", "GoTo(lobby, kitchen)"))],
+        "EV3_1": [("GoTo(kitchen, office)", ("GoTo(kitchen, study)", "GoTo(study, office)"))]}
+    candidates = ground_team(plans.members, plans.objects)
+    for robot, repairs in plans.repairs.items():
+        private = private_facts(candidates, robot)
+        mates = set().union(*(_facts(c.action) for c in candidates if c.robot != robot))
+        assert private and not private & mates
+        assert ("placed", ("cup", "kitchen")) not in private
+        tables = repairs.tables
+        assert {tables.metamethods[a.metamethod][0] for a in tables.actions} == {"GoTo"}
+    # what the rest of the EV3's part needs after its GoTo: to be in the office with
+    # the cup (the goal's placed(cup, office) is PutDown's, which is shared)
+    (ev3,) = plans.repairs["EV3_1"].repairs
+    assert sorted(ev3.needs) == [("at", ("EV3_1", "office")), ("carrying", ("EV3_1", "cup"))]
+    relay, _ = _team(ROOT / "examples" / "Relay.commonlang")
+    assert all(not p.repairs and p.tables is None for p in relay.repairs.values())
+
+
+def test_colc_plan_names_the_repairs():
+    done = run_colc("plan", DETOUR)
+    assert done.returncode == 0, done.stderr
+    assert (";; ShieldBot1 replans its own part on board if GoTo(hall, kitchen) fails (a "
+            "repair from where the plan expects it: GoTo(hall, lobby), GoTo(lobby, kitchen)); "
+            "its mates are told only if it gives up") in done.stdout.splitlines()
