@@ -32,6 +32,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass, field
 
+from commonlang.frontend.syntax import GroundFact
 from commonlang.planning.domain import Grounded, State
 from commonlang.planning.goal_tables import GoalTables, goal_tables, search_limits
 from commonlang.planning.handover import can_fail, part
@@ -82,7 +83,8 @@ def _facts(action) -> State:
 
 def private_facts(candidates, robot) -> State:
     """The facts `robot`'s actions touch and no mate's action can."""
-    mine, theirs = set(), set()
+    mine: set[GroundFact] = set()
+    theirs: set[GroundFact] = set()
     for step in candidates:
         (mine if step.robot == robot else theirs).update(_facts(step.action))
     return frozenset(mine - theirs)
@@ -125,7 +127,7 @@ def detour(actions, start, wanted, depth) -> tuple | None:
     if wanted <= start:
         return ()
     seen = {start}
-    frontier = deque([(start, ())])
+    frontier: deque[tuple[State, tuple]] = deque([(start, ())])
     while frontier:
         state, path = frontier.popleft()
         if len(path) >= depth:

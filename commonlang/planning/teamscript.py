@@ -16,8 +16,8 @@ from commonlang.planning.goal_statements import goal_statements, place, replace_
 from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanningStopped, Unreachable
 from commonlang.planning.team import ROBOT, Member, TeamError, TeamPlan, own_facts, plan_team
 from commonlang.planning.teamcheck import ModelCheck, model_check
-from commonlang.planning.teamrepair import PartRepairs, part_repairs
 from commonlang.planning.teamprogram import PREFIX, robot_members
+from commonlang.planning.teamrepair import PartRepairs, part_repairs
 from commonlang.robots.model import FactDecl
 
 # what a generated program calls besides the actions, with the signatures the
