@@ -4,10 +4,14 @@ a reference from the same run.
 
     python bench/bench_teams.py [--seeds 20]
 
-- SPIN on the Relay and on crossing hand-overs (tests/sim/fixtures/Crossing): the
-  states the search stored and its wall time (spin -a, gcc, pan; no cache), beside
-  the old protocol's model of the same split, which SPIN refutes, and beside
-  planning the team without the check;
+- SPIN on the Relay, on crossing hand-overs (tests/sim/fixtures/Crossing) and on
+  Detour (tests/sim/fixtures/Detour, whose robots can repair a failed GoTo): the
+  states the search stored and its wall time (spin -a, gcc, pan; no cache) for the
+  model without failures, with one failed step, and (Detour) with its repairs,
+  beside the old protocol's and the untold protocol's models of the same split,
+  which SPIN refutes, and beside planning the team without the check;
+- Detour's Shield-Bot program on the Uno with its on-board repair and without
+  (the repairs left out, the failed GoTo a team failure at once);
 - the Relay at 50 % loss on every hop, one run per seed in one process: how many
   seeds complete the hand-over, the simulated time it took (median, worst), the
   copies sent, beside the same run with no loss;
@@ -34,7 +38,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests" / "sim"))
 
-from team_testing import CROSSING, RELAY, relay_completed, run_team, scenario  # noqa: E402
+from team_testing import CROSSING, DETOUR, RELAY, relay_completed, run_team, scenario  # noqa: E402
 
 from commonlang import targets  # noqa: E402
 from commonlang.diagnostics import Reporter  # noqa: E402
@@ -60,20 +64,28 @@ def team_plan(path):
 
 def model_checks():
     print("SPIN, no cache (states stored; wall time of spin -a, gcc -O0, pan -a -f)")
-    print(f"  {'team':10} {'protocol':12} {'verdict':9} {'states':>8} {'check':>7} "
+    print(f"  {'team':10} {'model':28} {'verdict':9} {'states':>8} {'check':>7} "
           f"{'planning alone':>15}")
-    for name, path in (("Relay", RELAY), ("Crossing", CROSSING)):
+    for name, path in (("Relay", RELAY), ("Crossing", CROSSING), ("Detour", DETOUR)):
         plans, plan = team_plan(path)
         started = time.perf_counter()
         plan_team(plans.members, plans.objects, plan.start, plan.goal, name=name)
         planning = time.perf_counter() - started
-        for protocol in promela.PROTOCOLS:
-            text = promela.model(plan, protocol=protocol).text
+        repairable = frozenset(r.step for p in plans.repairs.values() for r in p.repairs)
+        models = [("current, no failure", "current", 0, frozenset()),
+                  ("current, 1 failed step", "current", 1, frozenset())]
+        if repairable:
+            models.append(("current, 1 failure, repairs", "current", 1, repairable))
+        models += [(protocol, protocol, 1, repairable) for protocol in promela.PROTOCOLS
+                   if protocol != "current"]
+        for label, protocol, failures, repairs in models:
+            text = promela.model(plan, protocol=protocol, max_failures=failures,
+                                 repairable=repairs).text
             started = time.perf_counter()
             result = spin.check(text)
             wall = time.perf_counter() - started
             verdict = "holds" if result.holds else "refuted"
-            print(f"  {name:10} {protocol:12} {verdict:9} {result.states:>8} "
+            print(f"  {name:10} {label:28} {verdict:9} {result.states:>8} "
                   f"{wall:>6.2f}s {planning:>14.2f}s")
 
 
@@ -127,6 +139,34 @@ def firmware(reference: str):
           f"({old_ram} before) of 2048")
 
 
+# Detour's Shield-Bot built with the repairs left out: its program as it was
+# before a team robot could repair its part
+_WITHOUT_REPAIRS = (
+    "import sys\n"
+    "from commonlang.planning import teamrepair, teamscript\n"
+    "teamscript.part_repairs = lambda plans, robot, log: teamrepair.PartRepairs(robot)\n"
+    "from commonlang.cli.main import main\n"
+    "sys.exit(main(sys.argv[1:]))\n")
+
+
+def detour_firmware():
+    sizes = []
+    with tempfile.TemporaryDirectory() as folder:
+        for label, command in (("with", ["-m", "commonlang"]),
+                               ("without", ["-c", _WITHOUT_REPAIRS])):
+            done = subprocess.run([sys.executable, *command, "build", str(DETOUR), "-o",
+                                   str(Path(folder, label)), "--compile", "--target",
+                                   "ShieldBot1"], cwd=ROOT, capture_output=True, text=True)
+            found = _SIZE.search(done.stdout + done.stderr)
+            if found is None:
+                raise SystemExit(f"the Detour build {label} repairs failed:\n{done.stderr}")
+            sizes.append((int(found[1]), int(found[2])))
+    (flash, ram), (bare_flash, bare_ram) = sizes
+    print("\nDetour's Shield-Bot program on the Uno (avr-gcc), with its on-board repair")
+    print(f"  flash {flash} bytes ({bare_flash} without), RAM {ram} bytes ({bare_ram} "
+          "without) of 2048")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seeds", type=int, default=20)
@@ -136,6 +176,7 @@ def main():
     model_checks()
     if not args.no_firmware:
         firmware(args.reference)
+        detour_firmware()
     if args.seeds:
         relay_at_loss(list(range(args.seeds)))
 
