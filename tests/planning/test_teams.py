@@ -220,3 +220,18 @@ def test_colc_plan_names_the_repairs():
     assert (";; ShieldBot1 replans its own part on board if GoTo(hall, kitchen) fails (a "
             "repair from where the plan expects it: GoTo(hall, lobby), GoTo(lobby, kitchen)); "
             "its mates are told only if it gives up") in done.stdout.splitlines()
+
+
+def test_a_team_with_repairs_builds_the_same_bytes_under_any_hash_seed(tmp_path):
+    """The repairs' private facts and actions are sets: their tables come out in
+    one order whatever the hash seed."""
+    outputs = set()
+    for seed in ("1", "2", "3"):
+        out = tmp_path / seed
+        done = run_colc("build", DETOUR, "-o", out, env={"PYTHONHASHSEED": seed})
+        assert done.returncode == 0, done.stderr
+        files = sorted(p for p in out.rglob("*") if p.is_file())
+        assert any(p.suffix == ".ino" for p in files) and any(p.suffix == ".py" for p in files)
+        outputs.add(tuple((p.relative_to(out).as_posix(), p.read_bytes()) for p in files))
+    (built,) = outputs
+    assert any(b"colc_achieve" in text for _, text in built)
