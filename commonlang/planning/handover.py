@@ -21,6 +21,9 @@ The protocol, for one run of a goal (its *round*, counted by each robot):
   robot publishes `gGfail:ROBOT:MATE#R` to each team mate, reliably as a
   hand-over is (each mate acknowledges its own), and takes no further step of
   that goal; a mate that hears it stops before its next step and reports it.
+  A step the robot can repair on its own (teamrepair.py: a step on its private
+  facts, with a detour of private actions) is a team failure only when the
+  robot's on-board replanning gives it up; repaired, nothing is sent.
 """
 
 from __future__ import annotations
