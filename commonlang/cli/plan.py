@@ -122,7 +122,8 @@ def check_text(check) -> str:
         return f"hand-overs not model-checked: {check.why}"
     return (f"model-checked with SPIN: no deadlock, every robot done in every weakly fair "
             f"run with up to {MAX_LOSS} messages lost and {MAX_FAILURES} failed step, the "
-            f"goal reached where none failed ({check.states} states, {check.facts} facts)")
+            f"goal reached unless a robot gave up its part ({check.states} states, "
+            f"{check.facts} facts)")
 
 
 def script_text(plans, files, folder, name):
