@@ -166,6 +166,29 @@ def test_a_failed_step_the_ev3_can_repair_is_replanned_on_board(tmp_path):
     _repaired(run, "EV3_1", "GoTo(kitchen, office)", "GoTo 2 3", "GoTo(kitchen, study)")
 
 
+def test_a_repair_the_robot_gives_up_is_a_team_failure(tmp_path):
+    """The Shield-Bot's detour bumps too (the lobby's way): with both ways learnt
+    blocked its runtime finds no way to the kitchen and gives up; only then is it a
+    team failure, which the EV3 hears, and it stops before taking the cup."""
+    path = scenario(tmp_path, 'description = "two bumps"\nduration = "6s"\n'
+                              "[inputs.ShieldBot1]\n"
+                              'bumper = [[0, false], ["600ms", true], ["900ms", false], '
+                              '["1200ms", true], ["1500ms", false]]\n')
+    (run,) = run_team(DETOUR, path)
+    assert run.calls("ShieldBot1") == ["PickUp 5 0", "GoTo 0 2", "GoTo 0 1"]
+    given_up = run.first("ShieldBot1", "meta", 'Log "colc: goal 1 cannot be reached from here"')
+    told = run.first("ShieldBot1", "meta", 'Log "colc team: GoTo(hall, kitchen) failed; goal 1 '
+                                           'given up, telling EV3_1"')
+    assert run.first("ShieldBot1", "meta", 'Log "colc failed: GoTo(hall, lobby)"') < \
+        given_up < told
+    heard = run.first("EV3_1", "team", "failure g1fail:ShieldBot1:EV3_1#1 heard from "
+                                       "Detour_ShieldBot1/ShieldBot1: the team stops")
+    stopped = run.first("EV3_1", "meta", 'Log "colc team: ShieldBot1 failed a step; goal 1 '
+                                         'stopped"')
+    assert told < heard <= stopped
+    assert run.calls("EV3_1") == ["GoTo 4 2"]
+
+
 def test_colc_sim_shows_the_repair_in_the_trace(tmp_path):
     path = scenario(tmp_path, 'description = "a bump"\nduration = "6s"\n'
                               "[inputs.ShieldBot1]\n"
