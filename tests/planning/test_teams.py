@@ -119,8 +119,8 @@ def test_colc_plan_prints_the_team_plan_and_its_hand_over(tmp_path):
             "colc/relay/ev3_1 after PutDown(cup, kitchen), again until EV3_1 acknowledges "
             "it; EV3_1 waits for it before PickUp(cup, kitchen)") in out
     assert ";; model-checked with SPIN: no deadlock, every robot done in every weakly " \
-           "fair run with up to 2 messages lost and 1 failed step, the goal reached where " \
-           "none failed (" in out
+           "fair run with up to 2 messages lost and 1 failed step, the goal reached unless " \
+           "a robot gave up its part (" in out
     assert (tmp_path / "Relay-domain.pddl").is_file()
     assert (tmp_path / "Relay-goal1.pddl").is_file()
     # the model SPIN checked, for anyone to check again: spin -a Relay-goal1.pml
