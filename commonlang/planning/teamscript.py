@@ -219,6 +219,11 @@ def expand_team(program, script, plans, statements) -> list:
             node.generated = True
         mine.globals.extend(generated.globals)
         mine.methods.extend(generated.methods)
+        if tables is not None:
+            # a repair's every step first serves the team: the robot keeps answering
+            # and resending its hand-overs while it drives a detour
+            _method(mine, program.file, onboard.ACT, world).body.statements.insert(
+                0, _call(f"{PREFIX}serve", world))
         _method(mine, program.file, "setup", world).body.statements.insert(
             0, _call(f"{PREFIX}connect", world))
         # every loop() pass answers the hand-overs that arrive after this robot's

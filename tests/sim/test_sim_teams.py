@@ -151,6 +151,10 @@ def test_a_failed_step_the_shield_bot_can_repair_is_replanned_on_board(tmp_path)
         run.first("ShieldBot1", "team", "handover g1handover1#1 sent on") < \
         run.first("EV3_1", "meta", "PickUp 5 2")
     assert run.first("ShieldBot1", "team", "handover g1handover1#1 acknowledged by") is not None
+    # between the detour's legs the robot served the team (its service's first poll)
+    legs = [t for t, line in run.lines("ShieldBot1", "meta") if line in ("GoTo 0 1", "GoTo 1 2")]
+    assert any(legs[0] < t < legs[1] and line == 'ReceivedMessage "g1handover1#1ok"'
+               for t, line in run.lines("ShieldBot1", "meta"))
 
 
 def test_a_failed_step_the_ev3_can_repair_is_replanned_on_board(tmp_path):
