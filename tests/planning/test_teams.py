@@ -235,3 +235,21 @@ def test_a_team_with_repairs_builds_the_same_bytes_under_any_hash_seed(tmp_path)
         outputs.add(tuple((p.relative_to(out).as_posix(), p.read_bytes()) for p in files))
     (built,) = outputs
     assert any(b"colc_achieve" in text for _, text in built)
+
+
+def test_a_repair_leaves_what_the_later_goals_need():
+    """With a second goal that sends the Shield-Bot home, its repair of goal 1's
+    GoTo must leave it able to take goal 2's way back: the regression runs through
+    the later goals' parts too."""
+    text = DETOUR.read_text().replace(
+        "achieve placed(cup, office);",
+        "achieve placed(cup, office);\n            achieve at(ShieldBot1, hall);")
+    plans, reporter = _team(DETOUR, text)
+    assert not reporter.errors and len(plans.goals) == 2
+    (first,) = [r for r in plans.repairs["ShieldBot1"].repairs if r.goal == 1]
+    # PutDown(cup, kitchen) needs the first two; goal 2's GoTo the way back
+    assert sorted(first.needs) == [("at", ("ShieldBot1", "kitchen")),
+                                   ("carrying", ("ShieldBot1", "cup")),
+                                   ("path", ("ShieldBot1", "kitchen", "hall"))]
+    (_, _, second), = plans.goals[1:]
+    assert [s.text for s in second.steps] == ["ShieldBot1: GoTo(kitchen, hall)"]
