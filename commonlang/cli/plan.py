@@ -66,6 +66,7 @@ def run_plan(args, console) -> int:
 def team_text(plans, files, folder, name):
     """The lines `colc plan` prints for a team script; fills `files` with the PDDL."""
     from commonlang.planning import team
+    from commonlang.planning.goal_tables import flash_needed, ram_needed
     from commonlang.planning.teamrepair import describe as describe_repair
 
     domain = team.domain_text(plans.members, name=name)
@@ -109,6 +110,13 @@ def team_text(plans, files, folder, name):
                    f"acknowledges it; {h.receiver} waits for it before "
                    f"{plan.steps[h.before].action.text} "
                    f"(it depends on {', '.join(h.facts)})")
+    for member in plans.members:
+        repairs = plans.repairs.get(member.robot)
+        if repairs is not None and repairs.tables is not None:
+            flash, ram = flash_needed(repairs.tables)[0], ram_needed(repairs.tables)[0]
+            yield (f";; {member.robot}'s on-board repair: {len(repairs.tables.actions)} "
+                   f"private action(s), searched {repairs.tables.depth} steps deep; about "
+                   f"{flash} bytes of flash and {ram} of RAM on an AVR (an upper estimate)")
     yield ""
     yield (f";; colc build writes each robot its own program: script "
            f"{', '.join(name + '_' + m.robot for m in plans.members)}")

@@ -220,6 +220,9 @@ def test_colc_plan_names_the_repairs():
     assert (";; ShieldBot1 replans its own part on board if GoTo(hall, kitchen) fails (a "
             "repair from where the plan expects it: GoTo(hall, lobby), GoTo(lobby, kitchen)); "
             "its mates are told only if it gives up") in done.stdout.splitlines()
+    assert (";; ShieldBot1's on-board repair: 4 private action(s), searched 4 steps deep; "
+            "about 6925 bytes of flash and 257 of RAM on an AVR (an upper estimate)") \
+        in done.stdout.splitlines()
 
 
 def test_a_team_with_repairs_builds_the_same_bytes_under_any_hash_seed(tmp_path):
