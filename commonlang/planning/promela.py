@@ -156,8 +156,8 @@ class _Writer:
     def text(self):
         out = self.header()
         for robot in self.robots:
-            body = self.answer_once(robot) if self.protocol == "answer-once" else \
-            self.current(robot)
+            body = (self.answer_once(robot) if self.protocol == "answer-once"
+                    else self.current(robot))
             out += ["", f"active proctype {robot}() {{", *body, "}"]
         out += [""] + self.ltl()
         return "\n".join(out) + "\n"
@@ -215,8 +215,8 @@ class _Writer:
         if self.protocol != "untold":
             for mate in self.mates(robot):
                 give_up.append(f"told{self.robots.index(mate)} = 1;")
-                give_up += [line[12:] for line in self.send(
-                    robot, mate, self.fail_msg(robot, mate), f"{robot} failed", 12)]
+                give_up += self.send(robot, mate, self.fail_msg(robot, mate),
+                                     f"{robot} failed", 0)
         give_up.append("goto finish")
         if stage.step in self.repairable:
             out += ["        if",
