@@ -10,6 +10,11 @@
     writes the robot's monitoring and search in its own language
     (backends/cpp/goal_runtime.py, backends/python/goal_runtime.py)
 
+A team (team.py, teamscript.py) is planned once for all its robots and split into
+one program per robot (teamprogram.py, the protocol of handover.py, checked by SPIN
+through promela.py); a robot's steps it can repair on its own (teamrepair.py) become
+goals of the same on-board runtime, with tables of its private actions.
+
 The expansion runs in the front end before the checks, so the calls it adds and
 the small members through which the back end reaches the action metamethods are
 checked, lowered and traced like any user code, for every target.
