@@ -133,7 +133,8 @@ def _plan_team(program, script, statements, robots, reporter, seconds):
 
     if any((p.kind, p.config) not in robots for p in script.targets):
         return None     # reported by the robot checks
-    return plan_team_script(program, script, statements, robots, reporter, seconds)
+    return plan_team_script(program, script, statements, robots, reporter, seconds,
+                            board_memory=_board_memory)
 
 
 def _plan_script(program, script, statements, robots, reporter, seconds):

@@ -13,6 +13,7 @@ from commonlang.frontend import syntax as s
 from commonlang.planning import onboard
 from commonlang.planning.domain import Domain, fact_text
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals, stopped_error
+from commonlang.planning.goal_tables import flash_needed, ram_needed
 from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanningStopped, Unreachable
 from commonlang.planning.team import ROBOT, Member, TeamError, TeamPlan, own_facts, plan_team
 from commonlang.planning.teamcheck import ModelCheck, model_check
@@ -114,7 +115,10 @@ def _check_fact(fact, facts, own, objects, reporter, file):
 
 
 def plan_team_script(program, script, statements, robots, reporter,
-                     seconds=None) -> TeamPlans | None:
+                     seconds=None, board_memory=None) -> TeamPlans | None:
+    """The team's plans, checked; None when something was reported.
+    `board_memory(target, board)`: (flash, RAM) bytes of a board, or None when it
+    cannot tell (without it, a robot's repairs are not sized against its board)."""
     file = program.file
     members = team_members(script, program.metamethods, robots, reporter, file)
     if members is None:
@@ -174,6 +178,8 @@ def plan_team_script(program, script, statements, robots, reporter,
     # must leave what the later goals need), and the model check on that
     logs = "Log" in declared
     plans.repairs = {m.robot: part_repairs(plans, m.robot, logs) for m in members}
+    if board_memory is not None:
+        _fit_repairs(plans, script, robots, board_memory, reporter, file)
     for number, (statement, (_, _, plan)) in enumerate(zip(statements, plans.goals), 1):
         repairable = frozenset(r.step for p in plans.repairs.values() for r in p.repairs
                                if r.goal == number)
@@ -182,6 +188,33 @@ def plan_team_script(program, script, statements, robots, reporter,
             return None
         plans.checks.append(check)
     return plans
+
+
+def _fit_repairs(plans, script, robots, board_memory, reporter, file):
+    """A robot's on-board repair may take at most half of its board's flash and RAM,
+    as a single robot's goals (E0603); one that does not fit is left out with a
+    warning, and a failed step of that robot is a team failure at once."""
+    world = script.worlds[0]
+    for pair in script.targets:
+        repairs = plans.repairs.get(pair.config)
+        kind = robots[(pair.kind, pair.config)].kind
+        if repairs is None or repairs.tables is None or not kind.board:
+            continue
+        memory = board_memory(kind.target, kind.board)
+        if memory is None:
+            continue
+        for what, (needed, how), size in (("flash", flash_needed(repairs.tables), memory[0]),
+                                          ("RAM", ram_needed(repairs.tables), memory[1])):
+            if size and needed > size // 2:
+                reporter.warning(
+                    f"{pair.config}'s on-board repair would need about {needed} bytes of "
+                    f"{what}, more than half of the {size} bytes of board '{kind.board}': "
+                    "it is built without it", file, world.line, world.col, len("world"),
+                    notes=[how, f"a failed step of {pair.config} is then a team failure at "
+                           "once; fewer objects or ways make its tables smaller",
+                           "docs/language.md#team-repairs"], code="W0652")
+                plans.repairs[pair.config] = PartRepairs(pair.config)
+                break
 
 
 def expand_team(program, script, plans, statements) -> list:

@@ -27,7 +27,7 @@ def relay(text=None):
     return _team(RELAY, text)
 
 
-def _team(path, text=None):
+def _team(path, text=None, board_memory=None):
     source = read_source(str(path), "CommonLang file")
     if text is not None:
         source = SourceFile(source.path, text)
@@ -35,7 +35,8 @@ def _team(path, text=None):
     robots = resolve(program, search_path(source.path, ()), Reporter(), targets.available())
     script = program.scripts[0]
     reporter = Reporter()
-    plans = plan_team_script(program, script, goal_statements(script), robots, reporter)
+    plans = plan_team_script(program, script, goal_statements(script), robots, reporter,
+                             board_memory=board_memory)
     return plans, reporter
 
 
@@ -256,3 +257,32 @@ def test_a_repair_leaves_what_the_later_goals_need():
                                    ("path", ("ShieldBot1", "kitchen", "hall"))]
     (_, _, second), = plans.goals[1:]
     assert [s.text for s in second.steps] == ["ShieldBot1: GoTo(kitchen, hall)"]
+
+
+def test_a_repair_too_big_for_its_board_is_left_out_with_a_warning():
+    """On a board with 4,000 bytes of flash the Shield-Bot's repair tables and search
+    (about 6,925 bytes) would take more than half: it is built without them (its
+    failed GoTo a team failure at once); the EV3 has no board to size and keeps its."""
+    boards = []
+
+    def tiny(target, board):
+        boards.append((target, board))
+        return (4000, 2048)
+    plans, reporter = _team(DETOUR, board_memory=tiny)
+    assert not reporter.errors
+    (warning,) = reporter.warnings
+    assert warning.code == "W0652"
+    assert warning.message == ("ShieldBot1's on-board repair would need about 6925 bytes of "
+                               "flash, more than half of the 4000 bytes of board 'uno': it is "
+                               "built without it")
+    world = next(i for i, line in enumerate(DETOUR.read_text().splitlines(), 1)
+                 if line.strip() == "world {")
+    assert warning.line == world
+    assert boards == [("arduino", "uno")]
+    assert plans.repairs["ShieldBot1"].tables is None and not plans.repairs["ShieldBot1"].repairs
+    assert plans.repairs["EV3_1"].tables is not None
+    # and the real Uno has room for it
+    from commonlang.planning.expand import _board_memory
+
+    plans, reporter = _team(DETOUR, board_memory=_board_memory)
+    assert not reporter.warnings and plans.repairs["ShieldBot1"].tables is not None
