@@ -5,14 +5,20 @@ Shared by the planning of one robot (expand.py) and of a team (teamscript.py).""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
+
 from commonlang.frontend import syntax as s
 
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
 
-def goal_statements(script) -> list:
+
+def goal_statements(script: s.Script) -> list[s.Achieve | s.AchieveExpr | s.Observe]:
     """Every Achieve, AchieveExpr (achieve as a condition) and Observe of a script, in
     the order they stand in the file."""
     found = []
-    stack = [m.body for m in script.methods]
+    stack: list[object] = [m.body for m in script.methods]     # nodes and lists of them
     while stack:
         node = stack.pop()
         if isinstance(node, list):
@@ -25,10 +31,10 @@ def goal_statements(script) -> list:
     return sorted(found, key=lambda n: (n.line, n.col))
 
 
-def place(node, line, col):
+def place(node: s.Node, line: int, col: int) -> None:
     """Put a generated subtree at (line, col): where the script's world block is, the
     place a message about it can point at."""
-    stack = [node]
+    stack: list[object] = [node]       # nodes and lists of them
     while stack:
         item = stack.pop()
         if isinstance(item, list):
@@ -45,7 +51,7 @@ def place(node, line, col):
                 stack.append(value)
 
 
-def replace_goals(script, replacements):
+def replace_goals(script: s.Script, replacements: Mapping[s.Node, s.Node]) -> None:
     """Put each goal's replacement in its place; a goal statement without one
     (planning failed) is dropped, an `achieve` condition without one becomes
     `false`, its error already reported."""
@@ -83,7 +89,8 @@ def replace_goals(script, replacements):
         block(method.body)
 
 
-def stopped_error(reporter, file, statement, seconds, stopped):
+def stopped_error(reporter: Reporter, file: str, statement: s.Node, seconds: float,
+                  stopped: Exception) -> None:
     """The located error of a goal the planner gave no answer for: it hit
     --plan-timeout (engines.PlanTimeout), or failed (engines.EngineFailure)."""
     from commonlang.planning.engines import PlanTimeout

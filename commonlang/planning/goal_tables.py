@@ -13,10 +13,15 @@ is a search for the shortest way to any of them (on_board_search below).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from commonlang.frontend.syntax import GroundFact
 from commonlang.planning.domain import fact_text
+
+if TYPE_CHECKING:
+    from commonlang.planning.goal_requests import GoalRequests
 
 # how often one goal may fail before the robot gives it up
 FAILURE_LIMIT = 8
@@ -63,7 +68,7 @@ class GoalTables:
     log: bool                   # the robots have Log(string): the runtime reports
     # goals at run time (goal_requests.GoalRequests), or None: the programs keep one
     # more goal, planned whole on board from the robot's state
-    requests: object = None
+    requests: GoalRequests | None = None
 
     @property
     def arity(self) -> int:
@@ -78,7 +83,8 @@ class GoalTables:
         return max(1, (len(self.facts) + 7) // 8)
 
 
-def search_limits(actions, goals, requests=False) -> tuple:
+def search_limits(actions: Sequence[TableAction], goals: Sequence[TableGoal],
+                  requests: bool = False) -> tuple[int, int]:
     """(depth, nodes) of the on-board search, from the domain: a detour as long as
     the longest compile-time plan (at least four steps: round a blocked way on a
     grid), never more steps than there are actions; and as many nodes as every
@@ -124,7 +130,8 @@ def _plan_states(goals):
             yield state
 
 
-def regression(plan, goal, actions) -> tuple:
+def regression(plan: Sequence[int], goal: Iterable[int], actions: Sequence[TableAction]
+               ) -> tuple[tuple[int, ...], ...]:
     """need[j] for j = 0..len(plan): the facts that must hold before step j so that
     steps j.. reach the goal (STRIPS regression; sound because every precondition is
     positive and the plan was validated)."""
@@ -184,7 +191,7 @@ def goal_tables(grounded, initial, goals, objects, log, forget=None,
         log, requests)
 
 
-def fact_legend(facts, comment="//") -> list:
+def fact_legend(facts: Sequence[GroundFact], comment: str = "//") -> list[str]:
     """Comment lines naming each fact number, a few a line, for a back end's tables
     (`comment`: its line comment)."""
     lines, line = [f"{comment} the facts that change, by number:"], comment
@@ -208,13 +215,24 @@ def fact_legend(facts, comment="//") -> list:
 
 _CODE_FLASH = 3400
 _LOG_FLASH = 3400
+# goals at run time on the Uno (backends/cpp/goal_requests.py): the request reader,
+# the service, the link's hook and the Subscribe and answer they bring, from
+# avr-size of tests/fixtures/goals/TwoRequests.commonlang on ShieldBot1 against the
+# same script with one compile-time `achieve` instead (15172 - 11528 bytes, of
+# which 131 are its name tables), rounded up (tests/firmware/test_firmware_planning.py)
+_REQUEST_FLASH = 3600
+# the queues the Uno keeps (MQTT_QUEUE_LIMIT of its configurations): the requests',
+# and the link's message queue, which only a program that subscribes has; and the
+# service's small globals (the flags, the counts, the topic entry)
+_REQUEST_QUEUE = 4
+_REQUEST_GLOBALS = 32
 
 
 def _fact_width(tables) -> int:
     return 1 if len(tables.facts) < 256 else 2
 
 
-def flash_needed(tables) -> tuple:
+def flash_needed(tables: GoalTables) -> tuple[int, str]:
     """(bytes, how they add up) of flash the goal tables and the search take on an
     AVR (an upper estimate)."""
     width = _fact_width(tables)
@@ -228,14 +246,32 @@ def flash_needed(tables) -> tuple:
     if tables.log:
         names = sum(len(o) + 1 for o in tables.objects) + \
             sum(len(n) + 1 for n, _, _ in tables.metamethods) + _LOG_FLASH
-    total = lists + calls + goals + names + _CODE_FLASH
+    requests = _request_flash(tables)
+    total = lists + calls + goals + names + _CODE_FLASH + requests
     return total, (f"{len(tables.actions)} actions x their fact lists and calls: "
                    f"{lists + calls} B, {len(tables.goals)} goal(s) with plans and "
                    f"regressions: {goals} B, names and log text: {names} B, the search's "
-                   f"code: {_CODE_FLASH} B")
+                   f"code: {_CODE_FLASH} B" +
+                   (f", the goal request reader with its name tables: {requests} B"
+                    if requests else ""))
 
 
-def ram_needed(tables) -> tuple:
+def _request_flash(tables) -> int:
+    """Flash of the goal request reader and its tables (0 without `goals from`)."""
+    requests = tables.requests
+    if requests is None:
+        return 0
+    width = 1 if len(requests.facts) + len(requests.objects) * 2 < 256 else 2
+    arity = max((len(ts) for _, ts in requests.facts), default=0)
+    names = sum(len(n) + 1 for n, _ in requests.facts) + \
+        sum(len(n) + 1 for n, _ in requests.objects) + \
+        sum(len(t) + 1 for t in {t for _, t in requests.objects})
+    per_fact = sum(3 + len(ts) * width for _, ts in requests.facts)
+    rows = (len(requests.dynamic) + len(requests.holding_facts)) * (1 + arity) * width
+    return _REQUEST_FLASH + names + per_fact + len(requests.objects) * width + rows
+
+
+def ram_needed(tables: GoalTables) -> tuple[int, str]:
     """(bytes, how they add up) of RAM the robot's replanning takes on an AVR: the
     believed state, one state per search level, the search's and the detour's action
     numbers, the learnt facts with their expiry times."""
@@ -245,8 +281,15 @@ def ram_needed(tables) -> tuple:
     learnt = LEARNT_SLOTS * (2 + 2 + 4)
     # the executor's and the search's own frames, and the log line being built
     frames = 160
-    total = state * 2 + levels + numbers + learnt + frames
+    requests = 0
+    if tables.requests is not None:
+        # the two queues, the id, the need set and the answer being built
+        size = min(tables.requests.answer_limit, 64) + 1
+        requests = 2 * _REQUEST_QUEUE * size + min(tables.requests.id_limit, 64) + 1 + \
+            state + size + _REQUEST_GLOBALS
+    total = state * 2 + levels + numbers + learnt + frames + requests
     return total, (f"{len(tables.facts)} facts in {state} B, x2 for the state and a "
                    f"scratch copy, {tables.depth + 1} search levels x {state} B, "
                    f"{numbers} B of action numbers, {learnt} B of learnt facts, "
-                   f"{frames} B of stack")
+                   f"{frames} B of stack" +
+                   (f", {requests} B for goal requests" if requests else ""))

@@ -7,7 +7,9 @@ builds each of them like any script.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from commonlang.frontend import syntax as s
 from commonlang.planning import onboard
@@ -20,6 +22,10 @@ from commonlang.planning.teamcheck import ModelCheck, model_check
 from commonlang.planning.teamprogram import PREFIX, robot_members
 from commonlang.planning.teamrepair import PartRepairs, part_repairs
 from commonlang.robots.model import FactDecl
+
+if TYPE_CHECKING:
+    from commonlang.diagnostics import Reporter
+    from commonlang.robots.model import Robot
 
 # what a generated program calls besides the actions, with the signatures the
 # messaging robot files give them (examples/Messages.commonlang)
@@ -43,7 +49,7 @@ class TeamPlans:
     repairs: dict[str, PartRepairs] = field(default_factory=dict)
 
 
-def is_team(script) -> bool:
+def is_team(script: s.Script) -> bool:
     """A world block with `robot` objects naming robots the script targets (a
     `robot` object naming none of them is the error of an unknown object type, as
     in a script without a team)."""
@@ -56,7 +62,9 @@ def _error(reporter, file, node, col, length, message, notes=(), *, code):
     reporter.error(message, file, node.line, col, length, notes=list(notes), code=code)
 
 
-def team_members(script, collection, robots, reporter, file) -> list | None:
+def team_members(script: s.Script, collection: Iterable[s.MetamethodDecl],
+                 robots: Mapping[tuple[str, str], Robot], reporter: Reporter, file: str
+                 ) -> list[Member] | None:
     """One Member per target pair named by a `robot` object of the world block."""
     declared = {m.name for m in collection}
     names = [n for g in script.worlds[0].objects if g.type == ROBOT for n in g.names]
@@ -114,8 +122,12 @@ def _check_fact(fact, facts, own, objects, reporter, file):
     return (fact.name, tuple(fact.args))
 
 
-def plan_team_script(program, script, statements, robots, reporter,
-                     seconds=None, board_memory=None) -> TeamPlans | None:
+def plan_team_script(program: s.Program, script: s.Script,
+                     statements: Sequence[s.Achieve | s.AchieveExpr | s.Observe],
+                     robots: Mapping[tuple[str, str], Robot], reporter: Reporter,
+                     seconds: float | None = None,
+                     board_memory: Callable[[str, str], tuple[int, int] | None] | None = None
+                     ) -> TeamPlans | None:
     """The team's plans, checked; None when something was reported.
     `board_memory(target, board)`: (flash, RAM) bytes of a board, or None when it
     cannot tell (without it, a robot's repairs are not sized against its board)."""
