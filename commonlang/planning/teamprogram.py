@@ -36,6 +36,7 @@ from commonlang.planning.team import topic
 
 if TYPE_CHECKING:
     from commonlang.planning.team import TeamPlan
+    from commonlang.planning.teamrepair import PartRepairs, Team
 
 PREFIX = "colc_team_"
 
@@ -207,7 +208,8 @@ class RobotProgram:
         return out + [f"        {PREFIX}finish_{goal}();", "    }"]
 
 
-def robot_members(plans, robot, logs=False, repairs=None) -> str:
+def robot_members(plans: Team, robot: str, logs: bool = False,
+                  repairs: PartRepairs | None = None) -> str:
     """The generated members of one robot's script, as CommonLang text (`repairs`:
     its teamrepair.PartRepairs)."""
     return RobotProgram(plans, robot, logs, repairs).text()

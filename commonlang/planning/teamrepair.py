@@ -30,22 +30,27 @@ the team code observes (`colc_observe`) the private facts it changed.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 from commonlang.frontend.syntax import GroundFact
-from commonlang.planning.domain import Grounded, State
+from commonlang.planning.domain import GroundAction, Grounded, State
 from commonlang.planning.goal_tables import GoalTables, goal_tables, search_limits
 from commonlang.planning.handover import can_fail, part
 from commonlang.planning.onboard import GoalCode
-from commonlang.planning.team import ROBOT, ground_team
+from commonlang.planning.solve import Plan
+from commonlang.planning.team import ROBOT, Member, Step, TeamPlan, ground_team
 
 
-@dataclass(frozen=True)
-class _Plan:
-    """What goal_tables reads of a plan: its start and its steps."""
+class Team(Protocol):
+    """What a repair and a robot's program read of a team's plans
+    (teamscript.TeamPlans)."""
 
-    start: State
-    steps: tuple
+    script: str
+    members: list[Member]
+    objects: dict[str, str]
+    goals: list[tuple[int, str, TeamPlan]]
 
 
 @dataclass(frozen=True)
@@ -68,10 +73,10 @@ class PartRepairs:
     tables: GoalTables | None = None
     facts: dict = field(default_factory=dict)     # private fact -> its number on board
 
-    def of(self, goal, step) -> Repair | None:
+    def of(self, goal: int, step: int) -> Repair | None:
         return next((r for r in self.repairs if (r.goal, r.step) == (goal, step)), None)
 
-    def observed(self, action) -> list:
+    def observed(self, action: GroundAction) -> list[tuple[int, bool]]:
         """(fact number, holds) the team code tells the runtime after a plain step."""
         made = [(f, False) for f in action.delete - action.add] + [(f, True) for f in action.add]
         return sorted((self.facts[f], holds) for f, holds in made if f in self.facts)
@@ -81,7 +86,7 @@ def _facts(action) -> State:
     return action.pre | action.add | action.delete | action.fail_add | action.fail_delete
 
 
-def private_facts(candidates, robot) -> State:
+def private_facts(candidates: Sequence[Step], robot: str) -> State:
     """The facts `robot`'s actions touch and no mate's action can."""
     mine: set[GroundFact] = set()
     theirs: set[GroundFact] = set()
@@ -121,13 +126,14 @@ def _needs(plan, robot, private, terminal) -> list:
     return list(reversed(need))
 
 
-def detour(actions, start, wanted, depth) -> tuple | None:
+def detour(actions: Sequence[GroundAction], start: State, wanted: State,
+           depth: int) -> tuple[GroundAction, ...] | None:
     """The shortest sequence of `actions` (at most `depth`) from `start` to a state
     holding `wanted`; None when there is none."""
     if wanted <= start:
         return ()
     seen = {start}
-    frontier: deque[tuple[State, tuple]] = deque([(start, ())])
+    frontier: deque[tuple[State, tuple[GroundAction, ...]]] = deque([(start, ())])
     while frontier:
         state, path = frontier.popleft()
         if len(path) >= depth:
@@ -144,7 +150,7 @@ def detour(actions, start, wanted, depth) -> tuple | None:
     return None
 
 
-def part_repairs(plans, robot, log) -> PartRepairs:
+def part_repairs(plans: Team, robot: str, log: bool) -> PartRepairs:
     """What `robot` of a team (teamscript.TeamPlans) can repair of its part in each
     goal, with the tables of its on-board replanning (None when it can repair
     nothing)."""
@@ -183,7 +189,8 @@ def part_repairs(plans, robot, log) -> PartRepairs:
                             tuple(a.text for a in way))
             found.repairs.append(repair)
             codes.append(GoalCode(repair.number, wanted,
-                                  _Plan(states[stage.step] & private, (action,)), 0))
+                                  Plan([action], states[stage.step] & private,
+                                       action.apply(states[stage.step] & private)), 0))
     if not codes:
         return found
     touched = frozenset().union(*(_facts(a) for a in actions))
