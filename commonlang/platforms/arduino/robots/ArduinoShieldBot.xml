@@ -214,11 +214,24 @@
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
+#pragma weak __brkval
+    extern char *__brkval;                  // the heap's end so far (malloc's)
 
-    // Where the ring goes: below the stack's share, above the globals.
+    // Where the ring goes: below the stack's share, above the globals -- and in a
+    // program with a heap, above what the heap already holds and taking at most
+    // half of the room left, so that Strings still find the RAM they found before
+    // the ring (a goal's plan line is a String of ~100 bytes: a ring that took all
+    // the room made it empty).
     void serialRingPlace() {
         char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
-        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        char *low = &__heap_start;
+        if (&__malloc_heap_end && __brkval > low) {
+            low = __brkval;                 // a String made before the first line
+        }
+        uint16_t room = top > low ? top - low : 0;
+        if (&__malloc_heap_end) {
+            room /= 2;
+        }
         serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
         if (serialOutSize < 16) {
             serialOutSize = 0;
@@ -366,6 +379,33 @@
         size_t print(char c) {
             return write(c);
         }
+        // A String (every Log text of a traced build, which --compare times): when
+        // it fits and holds no line end, one look for room and a plain copy. A byte
+        // at a time with a look each (or through the Print below, a virtual call a
+        // byte) made a traced build's 20 start-up lines 1.4 ms late. Only programs
+        // that print a String have it.
+        size_t print(const String &text) {
+            uint16_t size = text.length();
+            if (!lost && serialLineLength + size > room) {
+                room = serialFree();
+            }
+            if (!serialOutSize || lost || serialLineLength + size > room ||
+                    memchr(text.c_str(), '\n', size)) {       // (then a byte at a time)
+                return print(text.c_str());
+            }
+            uint16_t at = serialOutTail + serialLineLength;     // (serialPut's place)
+            if (at >= serialOutSize) {
+                at -= serialOutSize;
+            }
+            for (const char *c = text.c_str(); *c; c++) {
+                serialOutRing[at] = *c;
+                if (++at == serialOutSize) {
+                    at = 0;
+                }
+            }
+            serialLineLength += size;
+            return size;
+        }
         size_t print(unsigned long n) {
             char digits[11];
             char *at = digits + sizeof digits - 1;
@@ -489,7 +529,10 @@
     // message is kept as the number of the literal it is (1, 2, ... in the order
     // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
     // ReceivedMessage takes but which keeps its place in the queue (so the oldest
-    // still goes first when it is full).
+    // still goes first when it is full). When each asks for a literal or for a
+    // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
+    // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
+    // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
 #ifdef COLC_TEXTS_Subscribe_topic
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
@@ -505,9 +548,10 @@
         colcTextCopy(slot, topic);
     }
 #endif
-    // And when every topic and payload is a literal, colc knows at compile time
-    // whether any has a character to escape or a filter a wildcard: without, the
-    // board neither escapes nor matches wildcards.
+    // And when every topic and payload is made of literals and ints, colc knows at
+    // compile time whether any has a character to escape (an int's digits and '-'
+    // have none), and when every filter is a literal, whether one has a wildcard:
+    // without, the board neither escapes nor matches wildcards.
     constexpr bool bridgeIsOneOf(char c, const char *of) {
         return *of && (c == *of || bridgeIsOneOf(c, of + 1));
     }
@@ -524,12 +568,17 @@
              : bridgeLongest(text + 1, size - 1, of, run + 1 + bridgeIsOneOf(*text, of), most);
     }
 
+#if defined(COLC_PIECES_Subscribe_topic) && defined(COLC_PIECES_Publish_topic) && \
+    defined(COLC_PIECES_Publish_message)
+    constexpr bool BRIDGE_ESCAPES =
+        bridgeHolds(COLC_PIECES_Subscribe_topic, sizeof COLC_PIECES_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_topic, sizeof COLC_PIECES_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_message, sizeof COLC_PIECES_Publish_message, "\\\n\r@");
+#else
+    const bool BRIDGE_ESCAPES = true;
+#endif
 #if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
     defined(COLC_LIST_Publish_message)
-    constexpr bool BRIDGE_ESCAPES =
-        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
     // whether a "sub TOPIC" or "pub TOPIC PAYLOAD" BODY can be longer than the
     // room bridgeBegin() looks for (a poll's is 22 bytes at the most)
     constexpr bool BRIDGE_LONG_LINES =
@@ -538,7 +587,6 @@
         1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
         MQTT_LINE_LIMIT - 14;
 #else
-    const bool BRIDGE_ESCAPES = true;
     const bool BRIDGE_LONG_LINES = true;
 #endif
 #ifdef COLC_LIST_Subscribe_topic
@@ -549,6 +597,11 @@
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    struct BridgeMessage {
+        uint8_t form;               // 0: none of them
+        int32_t number;
+    };
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -773,6 +826,90 @@
 
     inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
         return slot == kept;
+    }
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    // Each form is 'L' and its literal, or 'N' and the literals before and after
+    // its int, each ended by '\0'; a '\0' ends the list.
+    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+
+    // Whether an int written as the language prints one (no '+', no leading zero,
+    // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
+    // a form and its int give one text back, and two texts are the same exactly
+    // when they are read as the same form and int. (Read, then written again and
+    // compared: whatever is not an int's own writing differs.)
+    bool bridgeFormInt(const char *&at, int32_t &number) {
+        const char *end = at + (*at == '-');
+        uint32_t magnitude = 0;
+        while (*end >= '0' && *end <= '9') {
+            magnitude = magnitude * 10 + (*end++ - '0');
+        }
+        number = *at == '-' ? -magnitude : magnitude;
+        char digits[12];
+        ltoa(number, digits, 10);
+        uint8_t length = end - at;
+        if (strncmp(digits, at, length) != 0 || digits[length]) {
+            return false;       // (strncmp stops at the end of the digits)
+        }
+        at = end;
+        return true;
+    }
+
+    // The number of the first form a text has, 0 for none; its int in `number`
+    // (texts.py makes sure that no form's int is followed by a digit, so that
+    // each text of a form has one).
+    uint8_t bridgeForm(const char *text, int32_t &number) {
+        const char *form = bridgeForms;
+        for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
+            const char *at = text;
+            bool fits = true;
+            number = 0;
+            // the literal, or the literals before and after the int
+            for (bool before = kind == 'N';; before = false) {
+                for (char c; (c = pgm_read_byte(form++));) {
+                    if (fits && *at == c) {     // (c is no '\0': never past the text's end)
+                        at++;
+                    } else {
+                        fits = false;
+                    }
+                }
+                if (!before) {
+                    break;
+                }
+                fits = fits && bridgeFormInt(at, number);
+            }
+            if (fits && !*at) {
+                return code;
+            }
+        }
+        return 0;
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot.form = bridgeForm(payload, slot.number);
+    }
+
+    // What the text ReceivedMessage asks for is read as. (A reading gives its text
+    // back, so one longer than any queued message is none of theirs.)
+    inline BridgeMessage bridgeKept(const char *message) {
+        BridgeMessage read;
+        read.form = bridgeForm(message, read.number);
+        return read;
+    }
+
+    // (in flash: copied first, and one too long to copy is none of them)
+    template <typename Text>
+    BridgeMessage bridgeKept(Text message) {
+        char text[MQTT_PAYLOAD_LIMIT + 2];
+        uint8_t length = 0;
+        while (length <= MQTT_PAYLOAD_LIMIT && (text[length] = colcTextAt(message, length))) {
+            length++;
+        }
+        text[length] = '\0';
+        return bridgeKept((const char *)text);
+    }
+
+    inline bool bridgeIs(const BridgeMessage &slot, const BridgeMessage &kept) {
+        return kept.form && slot.form == kept.form && slot.number == kept.number;
     }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {

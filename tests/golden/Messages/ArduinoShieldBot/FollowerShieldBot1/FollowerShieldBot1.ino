@@ -78,6 +78,9 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_LIST_Publish_topic "fleet/coordinator\000"
 #define COLC_LIST_ReceivedMessage_message "go\000" "TurnRight\000"
 #define COLC_LIST_Subscribe_topic "fleet/follower\000"
+#define COLC_PIECES_Publish_message "done\000"
+#define COLC_PIECES_Publish_topic "fleet/coordinator\000"
+#define COLC_PIECES_Subscribe_topic "fleet/follower\000"
 #define COLC_TEXTS_ReceivedMessage_message 2
 #define COLC_TEXTS_Subscribe_topic 1
 
@@ -108,7 +111,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 112 "FollowerShieldBot1.ino"
+#line 115 "FollowerShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -127,7 +130,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 131 "FollowerShieldBot1.ino"
+#line 134 "FollowerShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -203,7 +206,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 207 "FollowerShieldBot1.ino"
+#line 210 "FollowerShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -216,7 +219,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 220 "FollowerShieldBot1.ino"
+#line 223 "FollowerShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -341,7 +344,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 345 "FollowerShieldBot1.ino"
+#line 348 "FollowerShieldBot1.ino"
 
 #line 447 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -368,7 +371,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 372 "FollowerShieldBot1.ino"
+#line 375 "FollowerShieldBot1.ino"
 
 #line 474 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -389,7 +392,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // message is kept as the number of the literal it is (1, 2, ... in the order
     // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
     // ReceivedMessage takes but which keeps its place in the queue (so the oldest
-    // still goes first when it is full).
+    // still goes first when it is full). When each asks for a literal or for a
+    // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
+    // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
+    // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
 #ifdef COLC_TEXTS_Subscribe_topic
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
@@ -405,9 +411,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         colcTextCopy(slot, topic);
     }
 #endif
-    // And when every topic and payload is a literal, colc knows at compile time
-    // whether any has a character to escape or a filter a wildcard: without, the
-    // board neither escapes nor matches wildcards.
+    // And when every topic and payload is made of literals and ints, colc knows at
+    // compile time whether any has a character to escape (an int's digits and '-'
+    // have none), and when every filter is a literal, whether one has a wildcard:
+    // without, the board neither escapes nor matches wildcards.
     constexpr bool bridgeIsOneOf(char c, const char *of) {
         return *of && (c == *of || bridgeIsOneOf(c, of + 1));
     }
@@ -424,12 +431,17 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
              : bridgeLongest(text + 1, size - 1, of, run + 1 + bridgeIsOneOf(*text, of), most);
     }
 
+#if defined(COLC_PIECES_Subscribe_topic) && defined(COLC_PIECES_Publish_topic) && \
+    defined(COLC_PIECES_Publish_message)
+    constexpr bool BRIDGE_ESCAPES =
+        bridgeHolds(COLC_PIECES_Subscribe_topic, sizeof COLC_PIECES_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_topic, sizeof COLC_PIECES_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_message, sizeof COLC_PIECES_Publish_message, "\\\n\r@");
+#else
+    const bool BRIDGE_ESCAPES = true;
+#endif
 #if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
     defined(COLC_LIST_Publish_message)
-    constexpr bool BRIDGE_ESCAPES =
-        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
     // whether a "sub TOPIC" or "pub TOPIC PAYLOAD" BODY can be longer than the
     // room bridgeBegin() looks for (a poll's is 22 bytes at the most)
     constexpr bool BRIDGE_LONG_LINES =
@@ -438,7 +450,6 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
         MQTT_LINE_LIMIT - 14;
 #else
-    const bool BRIDGE_ESCAPES = true;
     const bool BRIDGE_LONG_LINES = true;
 #endif
 #ifdef COLC_LIST_Subscribe_topic
@@ -449,6 +460,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    struct BridgeMessage {
+        uint8_t form;               // 0: none of them
+        int32_t number;
+    };
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -673,6 +689,90 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
     inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
         return slot == kept;
+    }
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    // Each form is 'L' and its literal, or 'N' and the literals before and after
+    // its int, each ended by '\0'; a '\0' ends the list.
+    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+
+    // Whether an int written as the language prints one (no '+', no leading zero,
+    // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
+    // a form and its int give one text back, and two texts are the same exactly
+    // when they are read as the same form and int. (Read, then written again and
+    // compared: whatever is not an int's own writing differs.)
+    bool bridgeFormInt(const char *&at, int32_t &number) {
+        const char *end = at + (*at == '-');
+        uint32_t magnitude = 0;
+        while (*end >= '0' && *end <= '9') {
+            magnitude = magnitude * 10 + (*end++ - '0');
+        }
+        number = *at == '-' ? -magnitude : magnitude;
+        char digits[12];
+        ltoa(number, digits, 10);
+        uint8_t length = end - at;
+        if (strncmp(digits, at, length) != 0 || digits[length]) {
+            return false;       // (strncmp stops at the end of the digits)
+        }
+        at = end;
+        return true;
+    }
+
+    // The number of the first form a text has, 0 for none; its int in `number`
+    // (texts.py makes sure that no form's int is followed by a digit, so that
+    // each text of a form has one).
+    uint8_t bridgeForm(const char *text, int32_t &number) {
+        const char *form = bridgeForms;
+        for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
+            const char *at = text;
+            bool fits = true;
+            number = 0;
+            // the literal, or the literals before and after the int
+            for (bool before = kind == 'N';; before = false) {
+                for (char c; (c = pgm_read_byte(form++));) {
+                    if (fits && *at == c) {     // (c is no '\0': never past the text's end)
+                        at++;
+                    } else {
+                        fits = false;
+                    }
+                }
+                if (!before) {
+                    break;
+                }
+                fits = fits && bridgeFormInt(at, number);
+            }
+            if (fits && !*at) {
+                return code;
+            }
+        }
+        return 0;
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot.form = bridgeForm(payload, slot.number);
+    }
+
+    // What the text ReceivedMessage asks for is read as. (A reading gives its text
+    // back, so one longer than any queued message is none of theirs.)
+    inline BridgeMessage bridgeKept(const char *message) {
+        BridgeMessage read;
+        read.form = bridgeForm(message, read.number);
+        return read;
+    }
+
+    // (in flash: copied first, and one too long to copy is none of them)
+    template <typename Text>
+    BridgeMessage bridgeKept(Text message) {
+        char text[MQTT_PAYLOAD_LIMIT + 2];
+        uint8_t length = 0;
+        while (length <= MQTT_PAYLOAD_LIMIT && (text[length] = colcTextAt(message, length))) {
+            length++;
+        }
+        text[length] = '\0';
+        return bridgeKept((const char *)text);
+    }
+
+    inline bool bridgeIs(const BridgeMessage &slot, const BridgeMessage &kept) {
+        return kept.form && slot.form == kept.form && slot.number == kept.number;
     }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
@@ -907,23 +1007,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 911 "FollowerShieldBot1.ino"
+#line 1011 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1141 "<colc-library>/ArduinoShieldBot.xml"
+#line 1238 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 921 "FollowerShieldBot1.ino"
+#line 1021 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1153 "<colc-library>/ArduinoShieldBot.xml"
+#line 1250 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -940,61 +1040,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 944 "FollowerShieldBot1.ino"
+#line 1044 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1177 "<colc-library>/ArduinoShieldBot.xml"
+#line 1274 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 953 "FollowerShieldBot1.ino"
+#line 1053 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1186 "<colc-library>/ArduinoShieldBot.xml"
+#line 1283 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 961 "FollowerShieldBot1.ino"
+#line 1061 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1087 "<colc-library>/ArduinoShieldBot.xml"
+#line 1184 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 968 "FollowerShieldBot1.ino"
+#line 1068 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1105 "<colc-library>/ArduinoShieldBot.xml"
+#line 1202 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 975 "FollowerShieldBot1.ino"
+#line 1075 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1118 "<colc-library>/ArduinoShieldBot.xml"
+#line 1215 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 982 "FollowerShieldBot1.ino"
+#line 1082 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1125 "<colc-library>/ArduinoShieldBot.xml"
+#line 1222 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 990 "FollowerShieldBot1.ino"
+#line 1090 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1133 "<colc-library>/ArduinoShieldBot.xml"
+#line 1230 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 998 "FollowerShieldBot1.ino"
+#line 1098 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1009,7 +1109,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1013 "FollowerShieldBot1.ino"
+#line 1113 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }
