@@ -223,11 +223,24 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
+#pragma weak __brkval
+    extern char *__brkval;                  // the heap's end so far (malloc's)
 
-    // Where the ring goes: below the stack's share, above the globals.
+    // Where the ring goes: below the stack's share, above the globals -- and in a
+    // program with a heap, above what the heap already holds and taking at most
+    // half of the room left, so that Strings still find the RAM they found before
+    // the ring (a goal's plan line is a String of ~100 bytes: a ring that took all
+    // the room made it empty).
     void serialRingPlace() {
         char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
-        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        char *low = &__heap_start;
+        if (&__malloc_heap_end && __brkval > low) {
+            low = __brkval;                 // a String made before the first line
+        }
+        uint16_t room = top > low ? top - low : 0;
+        if (&__malloc_heap_end) {
+            room /= 2;
+        }
         serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
         if (serialOutSize < 16) {
             serialOutSize = 0;
@@ -317,9 +330,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 321 "OriginalFormsShieldBot1.ino"
+#line 334 "OriginalFormsShieldBot1.ino"
 
-#line 314 "<colc-library>/ArduinoShieldBot.xml"
+#line 327 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
     // one after the other (no String is built, backends/cpp/printable.py) into the
     // line under way, which goes into the ring whole or not at all: when a byte
@@ -374,6 +387,33 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         size_t print(char c) {
             return write(c);
+        }
+        // A String (every Log text of a traced build, which --compare times): when
+        // it fits and holds no line end, one look for room and a plain copy. A byte
+        // at a time with a look each (or through the Print below, a virtual call a
+        // byte) made a traced build's 20 start-up lines 1.4 ms late. Only programs
+        // that print a String have it.
+        size_t print(const String &text) {
+            uint16_t size = text.length();
+            if (!lost && serialLineLength + size > room) {
+                room = serialFree();
+            }
+            if (!serialOutSize || lost || serialLineLength + size > room ||
+                    memchr(text.c_str(), '\n', size)) {       // (then a byte at a time)
+                return print(text.c_str());
+            }
+            uint16_t at = serialOutTail + serialLineLength;     // (serialPut's place)
+            if (at >= serialOutSize) {
+                at -= serialOutSize;
+            }
+            for (const char *c = text.c_str(); *c; c++) {
+                serialOutRing[at] = *c;
+                if (++at == serialOutSize) {
+                    at = 0;
+                }
+            }
+            serialLineLength += size;
+            return size;
         }
         size_t print(unsigned long n) {
             char digits[11];
@@ -450,9 +490,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 454 "OriginalFormsShieldBot1.ino"
+#line 494 "OriginalFormsShieldBot1.ino"
 
-#line 447 "<colc-library>/ArduinoShieldBot.xml"
+#line 487 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -477,16 +517,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 481 "OriginalFormsShieldBot1.ino"
+#line 521 "OriginalFormsShieldBot1.ino"
 
-#line 1110 "<colc-library>/ArduinoShieldBot.xml"
+#line 1150 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 488 "OriginalFormsShieldBot1.ino"
+#line 528 "OriginalFormsShieldBot1.ino"
 
-#line 1117 "<colc-library>/ArduinoShieldBot.xml"
+#line 1157 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -497,116 +537,116 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     delay(1);
     return seen;
 }
-#line 501 "OriginalFormsShieldBot1.ino"
+#line 541 "OriginalFormsShieldBot1.ino"
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 1131 "<colc-library>/ArduinoShieldBot.xml"
+#line 1171 "<colc-library>/ArduinoShieldBot.xml"
 
-#line 507 "OriginalFormsShieldBot1.ino"
+#line 547 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 1136 "<colc-library>/ArduinoShieldBot.xml"
+#line 1176 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
-#line 514 "OriginalFormsShieldBot1.ino"
+#line 554 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 1141 "<colc-library>/ArduinoShieldBot.xml"
+#line 1181 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
-#line 521 "OriginalFormsShieldBot1.ino"
+#line 561 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 1146 "<colc-library>/ArduinoShieldBot.xml"
+#line 1186 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
-#line 528 "OriginalFormsShieldBot1.ino"
+#line 568 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 1157 "<colc-library>/ArduinoShieldBot.xml"
+#line 1197 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 536 "OriginalFormsShieldBot1.ino"
+#line 576 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 1165 "<colc-library>/ArduinoShieldBot.xml"
+#line 1205 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
-#line 545 "OriginalFormsShieldBot1.ino"
+#line 585 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 1173 "<colc-library>/ArduinoShieldBot.xml"
+#line 1213 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
-#line 552 "OriginalFormsShieldBot1.ino"
+#line 592 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 1178 "<colc-library>/ArduinoShieldBot.xml"
+#line 1218 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
-#line 559 "OriginalFormsShieldBot1.ino"
+#line 599 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1184 "<colc-library>/ArduinoShieldBot.xml"
+#line 1224 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 566 "OriginalFormsShieldBot1.ino"
+#line 606 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1190 "<colc-library>/ArduinoShieldBot.xml"
+#line 1230 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
-#line 573 "OriginalFormsShieldBot1.ino"
+#line 613 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1196 "<colc-library>/ArduinoShieldBot.xml"
+#line 1236 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 580 "OriginalFormsShieldBot1.ino"
+#line 620 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1202 "<colc-library>/ArduinoShieldBot.xml"
+#line 1242 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 587 "OriginalFormsShieldBot1.ino"
+#line 627 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1208 "<colc-library>/ArduinoShieldBot.xml"
+#line 1248 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 594 "OriginalFormsShieldBot1.ino"
+#line 634 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1215 "<colc-library>/ArduinoShieldBot.xml"
+#line 1255 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 601 "OriginalFormsShieldBot1.ino"
+#line 641 "OriginalFormsShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1291 "<colc-library>/ArduinoShieldBot.xml"
+#line 1331 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 610 "OriginalFormsShieldBot1.ino"
+#line 650 "OriginalFormsShieldBot1.ino"
 }
 
 void setup() {
@@ -621,7 +661,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 625 "OriginalFormsShieldBot1.ino"
+#line 665 "OriginalFormsShieldBot1.ino"
 }
 
 void loop() {
