@@ -37,11 +37,12 @@ class ModelCheck:
     model: str = ""             # the Promela model (colc plan -o writes it)
 
 
-def model_check(plan: TeamPlan, goal: int, statement: s.Node, reporter: Reporter, file: str
-                ) -> ModelCheck:
+def model_check(plan: TeamPlan, goal: int, statement: s.Node, reporter: Reporter, file: str,
+                repairable: frozenset[int] = frozenset()) -> ModelCheck:
     """Check goal `goal`'s split; report a refutation (E0650) or a missing checker
-    (W0650) at `statement`."""
-    model = promela.model(plan, goal, PROTOCOL, MAX_LOSS, MAX_FAILURES)
+    (W0650) at `statement`. `repairable`: the steps their robot may replan on board
+    when they fail (teamrepair.py)."""
+    model = promela.model(plan, goal, PROTOCOL, MAX_LOSS, MAX_FAILURES, repairable)
     try:
         result = spin.check(model.text, cache_root() / "spin")
     except spin.SpinMissing as missing:
