@@ -7,17 +7,20 @@ builds each of them like any script.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from commonlang.frontend import syntax as s
+from commonlang.planning import onboard
 from commonlang.planning.domain import Domain, fact_text
 from commonlang.planning.goal_statements import goal_statements, place, replace_goals, stopped_error
+from commonlang.planning.goal_tables import flash_needed, ram_needed
 from commonlang.planning.solve import DEFAULT_TIMEOUT_S, PlanningStopped, Unreachable
 from commonlang.planning.team import ROBOT, Member, TeamError, TeamPlan, own_facts, plan_team
 from commonlang.planning.teamcheck import ModelCheck, model_check
 from commonlang.planning.teamprogram import PREFIX, robot_members
+from commonlang.planning.teamrepair import PartRepairs, part_repairs
 from commonlang.robots.model import FactDecl
 
 if TYPE_CHECKING:
@@ -42,6 +45,8 @@ class TeamPlans:
     objects: dict[str, str]         # name -> type
     goals: list[tuple[int, str, TeamPlan]] = field(default_factory=list)  # line, text, plan
     checks: list[ModelCheck] = field(default_factory=list)     # per goal
+    # robot -> the steps of its part it replans on board when they fail
+    repairs: dict[str, PartRepairs] = field(default_factory=dict)
 
 
 def is_team(script: s.Script) -> bool:
@@ -120,7 +125,12 @@ def _check_fact(fact, facts, own, objects, reporter, file):
 def plan_team_script(program: s.Program, script: s.Script,
                      statements: Sequence[s.Achieve | s.AchieveExpr | s.Observe],
                      robots: Mapping[tuple[str, str], Robot], reporter: Reporter,
-                     seconds: float | None = None) -> TeamPlans | None:
+                     seconds: float | None = None,
+                     board_memory: Callable[[str, str], tuple[int, int] | None] | None = None
+                     ) -> TeamPlans | None:
+    """The team's plans, checked; None when something was reported.
+    `board_memory(target, board)`: (flash, RAM) bytes of a board, or None when it
+    cannot tell (without it, a robot's repairs are not sized against its board)."""
     file = program.file
     members = team_members(script, program.metamethods, robots, reporter, file)
     if members is None:
@@ -173,14 +183,50 @@ def plan_team_script(program: s.Program, script: s.Script,
                    [f"planned from: {', '.join(fact_text(f) for f in sorted(state))}"],
                    code="E0602")
             return None
-        check = model_check(plan, len(plans.goals) + 1, statement, reporter, file)
-        if not check.holds:
-            return None
         plans.goals.append((statement.line, " && ".join(fact_text(f) for f in sorted(goal)),
                             plan))
-        plans.checks.append(check)
         state = plan.end
+    # what each robot can repair of its part depends on all the goals (a repair
+    # must leave what the later goals need), and the model check on that
+    logs = "Log" in declared
+    plans.repairs = {m.robot: part_repairs(plans, m.robot, logs) for m in members}
+    if board_memory is not None:
+        _fit_repairs(plans, script, robots, board_memory, reporter, file)
+    for number, (statement, (_, _, plan)) in enumerate(zip(statements, plans.goals), 1):
+        repairable = frozenset(r.step for p in plans.repairs.values() for r in p.repairs
+                               if r.goal == number)
+        check = model_check(plan, number, statement, reporter, file, repairable)
+        if not check.holds:
+            return None
+        plans.checks.append(check)
     return plans
+
+
+def _fit_repairs(plans, script, robots, board_memory, reporter, file):
+    """A robot's on-board repair may take at most half of its board's flash and RAM,
+    as a single robot's goals (E0603); one that does not fit is left out with a
+    warning, and a failed step of that robot is a team failure at once."""
+    world = script.worlds[0]
+    for pair in script.targets:
+        repairs = plans.repairs.get(pair.config)
+        kind = robots[(pair.kind, pair.config)].kind
+        if repairs is None or repairs.tables is None or not kind.board:
+            continue
+        memory = board_memory(kind.target, kind.board)
+        if memory is None:
+            continue
+        for what, (needed, how), size in (("flash", flash_needed(repairs.tables), memory[0]),
+                                          ("RAM", ram_needed(repairs.tables), memory[1])):
+            if size and needed > size // 2:
+                reporter.warning(
+                    f"{pair.config}'s on-board repair would need about {needed} bytes of "
+                    f"{what}, more than half of the {size} bytes of board '{kind.board}': "
+                    "it is built without it", file, world.line, world.col, len("world"),
+                    notes=[how, f"a failed step of {pair.config} is then a team failure at "
+                           "once; fewer objects or ways make its tables smaller",
+                           "docs/language.md#team-repairs"], code="W0652")
+                plans.repairs[pair.config] = PartRepairs(pair.config)
+                break
 
 
 def expand_team(program, script, plans, statements) -> list:
@@ -204,7 +250,13 @@ def expand_team(program, script, plans, statements) -> list:
         mine.name_in_source = script.name      # what the editor finds in the file
         mine.targets = [p for p in mine.targets if p.config == member.robot]
         mine.worlds = []
-        members = robot_members(plans, member.robot, logs="Log" in declared)
+        repairs = plans.repairs.get(member.robot)
+        members = robot_members(plans, member.robot, logs="Log" in declared, repairs=repairs)
+        tables = repairs.tables if repairs is not None else None
+        if tables is not None:
+            # the on-board replanning of its repairable steps, as a single robot's goals
+            members += onboard.members(tables)
+            mine.goal_hooks = onboard.GoalHooks(tables)
         body = f"script P targets (A, B) {{\n{members}}}\nmetamethodscollection {{\n}}\n"
         generated = parse(SourceFile(program.file, body)).scripts[0]
         for node in generated.globals + generated.methods:
@@ -212,6 +264,11 @@ def expand_team(program, script, plans, statements) -> list:
             node.generated = True
         mine.globals.extend(generated.globals)
         mine.methods.extend(generated.methods)
+        if tables is not None:
+            # a repair's every step first serves the team: the robot keeps answering
+            # and resending its hand-overs while it drives a detour
+            _method(mine, program.file, onboard.ACT, world).body.statements.insert(
+                0, _call(f"{PREFIX}serve", world))
         _method(mine, program.file, "setup", world).body.statements.insert(
             0, _call(f"{PREFIX}connect", world))
         # every loop() pass answers the hand-overs that arrive after this robot's

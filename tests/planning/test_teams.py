@@ -24,14 +24,19 @@ RELAY = ROOT / "examples" / "Relay.commonlang"
 
 
 def relay(text=None):
-    source = read_source(str(RELAY), "CommonLang file")
+    return _team(RELAY, text)
+
+
+def _team(path, text=None, board_memory=None):
+    source = read_source(str(path), "CommonLang file")
     if text is not None:
         source = SourceFile(source.path, text)
     program = parse(source)
     robots = resolve(program, search_path(source.path, ()), Reporter(), targets.available())
     script = program.scripts[0]
     reporter = Reporter()
-    plans = plan_team_script(program, script, goal_statements(script), robots, reporter)
+    plans = plan_team_script(program, script, goal_statements(script), robots, reporter,
+                             board_memory=board_memory)
     return plans, reporter
 
 
@@ -115,8 +120,8 @@ def test_colc_plan_prints_the_team_plan_and_its_hand_over(tmp_path):
             "colc/relay/ev3_1 after PutDown(cup, kitchen), again until EV3_1 acknowledges "
             "it; EV3_1 waits for it before PickUp(cup, kitchen)") in out
     assert ";; model-checked with SPIN: no deadlock, every robot done in every weakly " \
-           "fair run with up to 2 messages lost and 1 failed step, the goal reached where " \
-           "none failed (" in out
+           "fair run with up to 2 messages lost and 1 failed step, the goal reached unless " \
+           "a robot gave up its part (" in out
     assert (tmp_path / "Relay-domain.pddl").is_file()
     assert (tmp_path / "Relay-goal1.pddl").is_file()
     # the model SPIN checked, for anyone to check again: spin -a Relay-goal1.pml
@@ -176,3 +181,111 @@ def test_a_team_plan_is_the_same_under_any_hash_seed():
     (out,) = outputs
     assert ';; hand-over 1: EV3_1 publishes "g1handover1#N"' in out
     assert ';; hand-over 2: ShieldBot1 publishes "g1handover2#N"' in out
+
+
+DETOUR = ROOT / "tests" / "sim" / "fixtures" / "Detour.commonlang"
+
+
+def test_a_robot_repairs_only_its_private_steps_with_its_private_actions():
+    """Detour: each robot may replan its loaded GoTo round a blocked way with its own
+    GoTos; no repair action touches a fact a mate's action can touch (placed(cup, ·)
+    is shared: PickUp and PutDown are never part of a repair). The Relay has no
+    second way: nothing to repair, and no runtime on either robot."""
+    from commonlang.planning.team import ground_team
+    from commonlang.planning.teamrepair import _facts, private_facts
+
+    plans, reporter = _team(DETOUR)
+    assert not reporter.errors
+    (_, _, plan), = plans.goals
+    found = {robot: [(plan.steps[r.step].action.text, r.detour) for r in p.repairs]
+             for robot, p in plans.repairs.items()}
+    assert found == {
+        "ShieldBot1": [("GoTo(hall, kitchen)", ("GoTo(hall, lobby)", "GoTo(lobby, kitchen)"))],
+        "EV3_1": [("GoTo(kitchen, office)", ("GoTo(kitchen, study)", "GoTo(study, office)"))]}
+    candidates = ground_team(plans.members, plans.objects)
+    for robot, repairs in plans.repairs.items():
+        private = private_facts(candidates, robot)
+        mates = set().union(*(_facts(c.action) for c in candidates if c.robot != robot))
+        assert private and not private & mates
+        assert ("placed", ("cup", "kitchen")) not in private
+        tables = repairs.tables
+        assert {tables.metamethods[a.metamethod][0] for a in tables.actions} == {"GoTo"}
+    # what the rest of the EV3's part needs after its GoTo: to be in the office with
+    # the cup (the goal's placed(cup, office) is PutDown's, which is shared)
+    (ev3,) = plans.repairs["EV3_1"].repairs
+    assert sorted(ev3.needs) == [("at", ("EV3_1", "office")), ("carrying", ("EV3_1", "cup"))]
+    relay, _ = _team(ROOT / "examples" / "Relay.commonlang")
+    assert all(not p.repairs and p.tables is None for p in relay.repairs.values())
+
+
+def test_colc_plan_names_the_repairs():
+    done = run_colc("plan", DETOUR)
+    assert done.returncode == 0, done.stderr
+    assert (";; ShieldBot1 replans its own part on board if GoTo(hall, kitchen) fails (a "
+            "repair from where the plan expects it: GoTo(hall, lobby), GoTo(lobby, kitchen)); "
+            "its mates are told only if it gives up") in done.stdout.splitlines()
+    assert (";; ShieldBot1's on-board repair: 4 private action(s), searched 4 steps deep; "
+            "about 6925 bytes of flash and 257 of RAM on an AVR (an upper estimate)") \
+        in done.stdout.splitlines()
+
+
+def test_a_team_with_repairs_builds_the_same_bytes_under_any_hash_seed(tmp_path):
+    """The repairs' private facts and actions are sets: their tables come out in
+    one order whatever the hash seed."""
+    outputs = set()
+    for seed in ("1", "2", "3"):
+        out = tmp_path / seed
+        done = run_colc("build", DETOUR, "-o", out, env={"PYTHONHASHSEED": seed})
+        assert done.returncode == 0, done.stderr
+        files = sorted(p for p in out.rglob("*") if p.is_file())
+        assert any(p.suffix == ".ino" for p in files) and any(p.suffix == ".py" for p in files)
+        outputs.add(tuple((p.relative_to(out).as_posix(), p.read_bytes()) for p in files))
+    (built,) = outputs
+    assert any(b"colc_achieve" in text for _, text in built)
+
+
+def test_a_repair_leaves_what_the_later_goals_need():
+    """With a second goal that sends the Shield-Bot home, its repair of goal 1's
+    GoTo must leave it able to take goal 2's way back: the regression runs through
+    the later goals' parts too."""
+    text = DETOUR.read_text().replace(
+        "achieve placed(cup, office);",
+        "achieve placed(cup, office);\n            achieve at(ShieldBot1, hall);")
+    plans, reporter = _team(DETOUR, text)
+    assert not reporter.errors and len(plans.goals) == 2
+    (first,) = [r for r in plans.repairs["ShieldBot1"].repairs if r.goal == 1]
+    # PutDown(cup, kitchen) needs the first two; goal 2's GoTo the way back
+    assert sorted(first.needs) == [("at", ("ShieldBot1", "kitchen")),
+                                   ("carrying", ("ShieldBot1", "cup")),
+                                   ("path", ("ShieldBot1", "kitchen", "hall"))]
+    (_, _, second), = plans.goals[1:]
+    assert [s.text for s in second.steps] == ["ShieldBot1: GoTo(kitchen, hall)"]
+
+
+def test_a_repair_too_big_for_its_board_is_left_out_with_a_warning():
+    """On a board with 4,000 bytes of flash the Shield-Bot's repair tables and search
+    (about 6,925 bytes) would take more than half: it is built without them (its
+    failed GoTo a team failure at once); the EV3 has no board to size and keeps its."""
+    boards = []
+
+    def tiny(target, board):
+        boards.append((target, board))
+        return (4000, 2048)
+    plans, reporter = _team(DETOUR, board_memory=tiny)
+    assert not reporter.errors
+    (warning,) = reporter.warnings
+    assert warning.code == "W0652"
+    assert warning.message == ("ShieldBot1's on-board repair would need about 6925 bytes of "
+                               "flash, more than half of the 4000 bytes of board 'uno': it is "
+                               "built without it")
+    world = next(i for i, line in enumerate(DETOUR.read_text().splitlines(), 1)
+                 if line.strip() == "world {")
+    assert warning.line == world
+    assert boards == [("arduino", "uno")]
+    assert plans.repairs["ShieldBot1"].tables is None and not plans.repairs["ShieldBot1"].repairs
+    assert plans.repairs["EV3_1"].tables is not None
+    # and the real Uno has room for it
+    from commonlang.planning.expand import _board_memory
+
+    plans, reporter = _team(DETOUR, board_memory=_board_memory)
+    assert not reporter.warnings and plans.repairs["ShieldBot1"].tables is not None
