@@ -45,15 +45,17 @@ class _Uses:
             return False
         check, reset = block[at + 1], block[at + 2]
         if not (type(check) is ir.Declare and type(check.init) is ir.Binary and
-                check.init.op == ">=" and _is_var(check.init.left, name) and
-                _byte(check.init.right)):
+                check.init.op == ">=" and _is_var(check.init.left, name)):
+            return False
+        limit = _byte(check.init.right)
+        if limit is None:
             return False
         if not (type(reset) is ir.If and _is_var(reset.condition, check.name) and
                 not reset.otherwise and len(reset.then) == 1 and
                 type(reset.then[0]) is ir.Assign and reset.then[0].name == name and
-                reset.then[0].op == "=" and _byte(reset.then[0].value)):
+                reset.then[0].op == "=" and _byte(reset.then[0].value) is not None):
             return False
-        self.limits.setdefault(name, set()).add(check.init.right.value)
+        self.limits.setdefault(name, set()).add(limit)
         return True
 
     def set_to(self, name: str, value: object) -> None:
@@ -99,9 +101,11 @@ def _is_var(node: object, name: str) -> bool:
     return type(node) is ir.Var and node.name == name
 
 
-def _byte(node: object) -> bool:
-    """Whether `node` is an int constant 0..255."""
-    return type(node) is ir.Const and type(node.value) is int and 0 <= node.value <= 255
+def _byte(node: object) -> int | None:
+    """The value of `node` when it is an int constant 0..255, else None."""
+    if type(node) is ir.Const and type(node.value) is int and 0 <= node.value <= 255:
+        return node.value
+    return None
 
 
 def _plus_one(node: object, name: str) -> bool:
