@@ -674,6 +674,12 @@
     }
 
     void bridgePutNumber(uint16_t n) {
+#ifdef COLC_FORMS_ReceivedMessage_message
+        // (reading forms links avr-libc's ltoa already: its digits, no loop of our own)
+        char digits[12];
+        bridgePut(' ');
+        bridgePutText((const char *)ltoa(n, digits, 10));
+#else
         char digits[6];
         uint8_t at = sizeof digits - 1;
         digits[at] = '\0';
@@ -683,6 +689,7 @@
         } while (n);
         bridgePut(' ');
         bridgePutText(digits + at);
+#endif
     }
 
     template <typename Text>

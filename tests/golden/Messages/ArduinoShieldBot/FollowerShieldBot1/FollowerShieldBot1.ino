@@ -563,6 +563,12 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 
     void bridgePutNumber(uint16_t n) {
+#ifdef COLC_FORMS_ReceivedMessage_message
+        // (reading forms links avr-libc's ltoa already: its digits, no loop of our own)
+        char digits[12];
+        bridgePut(' ');
+        bridgePutText((const char *)ltoa(n, digits, 10));
+#else
         char digits[6];
         uint8_t at = sizeof digits - 1;
         digits[at] = '\0';
@@ -572,6 +578,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         } while (n);
         bridgePut(' ');
         bridgePutText(digits + at);
+#endif
     }
 
     template <typename Text>
@@ -1049,23 +1056,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1053 "FollowerShieldBot1.ino"
+#line 1060 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1294 "<colc-library>/ArduinoShieldBot.xml"
+#line 1301 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1063 "FollowerShieldBot1.ino"
+#line 1070 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1306 "<colc-library>/ArduinoShieldBot.xml"
+#line 1313 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1082,61 +1089,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1086 "FollowerShieldBot1.ino"
+#line 1093 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1330 "<colc-library>/ArduinoShieldBot.xml"
+#line 1337 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1095 "FollowerShieldBot1.ino"
+#line 1102 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1339 "<colc-library>/ArduinoShieldBot.xml"
+#line 1346 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1103 "FollowerShieldBot1.ino"
+#line 1110 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1240 "<colc-library>/ArduinoShieldBot.xml"
+#line 1247 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1110 "FollowerShieldBot1.ino"
+#line 1117 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1258 "<colc-library>/ArduinoShieldBot.xml"
+#line 1265 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1117 "FollowerShieldBot1.ino"
+#line 1124 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1271 "<colc-library>/ArduinoShieldBot.xml"
+#line 1278 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1124 "FollowerShieldBot1.ino"
+#line 1131 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1278 "<colc-library>/ArduinoShieldBot.xml"
+#line 1285 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1132 "FollowerShieldBot1.ino"
+#line 1139 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1286 "<colc-library>/ArduinoShieldBot.xml"
+#line 1293 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1140 "FollowerShieldBot1.ino"
+#line 1147 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1151,7 +1158,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1155 "FollowerShieldBot1.ino"
+#line 1162 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

@@ -818,6 +818,12 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 
     void bridgePutNumber(uint16_t n) {
+#ifdef COLC_FORMS_ReceivedMessage_message
+        // (reading forms links avr-libc's ltoa already: its digits, no loop of our own)
+        char digits[12];
+        bridgePut(' ');
+        bridgePutText((const char *)ltoa(n, digits, 10));
+#else
         char digits[6];
         uint8_t at = sizeof digits - 1;
         digits[at] = '\0';
@@ -827,6 +833,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         } while (n);
         bridgePut(' ');
         bridgePutText(digits + at);
+#endif
     }
 
     template <typename Text>
@@ -1304,18 +1311,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1308 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1315 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1166 "<colc-library>/ArduinoShieldBot.xml"
+#line 1173 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1315 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1322 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1366 "<colc-library>/ArduinoShieldBot.xml"
+#line 1373 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1329,59 +1336,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1333 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1340 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1395 "<colc-library>/ArduinoShieldBot.xml"
+#line 1402 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1343 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1350 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1414 "<colc-library>/ArduinoShieldBot.xml"
+#line 1421 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1352 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1359 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1264 "<colc-library>/ArduinoShieldBot.xml"
+#line 1271 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1359 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1366 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1347 "<colc-library>/ArduinoShieldBot.xml"
+#line 1354 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1368 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1375 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1294 "<colc-library>/ArduinoShieldBot.xml"
+#line 1301 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1379 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1386 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1306 "<colc-library>/ArduinoShieldBot.xml"
+#line 1313 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1398,31 +1405,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1402 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1409 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1330 "<colc-library>/ArduinoShieldBot.xml"
+#line 1337 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1411 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1418 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1339 "<colc-library>/ArduinoShieldBot.xml"
+#line 1346 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1419 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1426 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1271 "<colc-library>/ArduinoShieldBot.xml"
+#line 1278 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1426 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1433 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1446,7 +1453,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1450 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1457 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
