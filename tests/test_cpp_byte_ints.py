@@ -1,7 +1,7 @@
 """Script ints kept in a byte on the Shield-Bot (commonlang/backends/cpp/narrow.py):
-only a variable set to byte-sized constants alone and only compared, or a counter
-reset at a byte-sized limit (the team service's repeat count) that never passes
-255; any other use keeps its 32 bits (in arithmetic a byte would meet the AVR's
+only a variable set to byte-sized constants alone and only compared, a counter
+reset at a byte-sized limit (the team service's repeat count) or one counted once
+equal to a constant (a run-once flag), which never pass 255; any other use keeps its 32 bits (in arithmetic a byte would meet the AVR's
 16-bit int, and an int8_t prints as a character)."""
 
 from __future__ import annotations
@@ -21,8 +21,27 @@ SCRIPT = """script Bytes targets (ArduinoShieldBot, ShieldBot1) {
     int tick = 0;
     int wide = 0;
     int high = 0;
+    int once = 0;
+    int reset = 0;
+    int twice = 0;
+
+    void bump() {
+        reset = 7;
+    }
 
     void loop() {
+        if (once == 0) {
+            Delay(1);
+            once++;
+        }
+        if (reset == 0) {
+            bump();
+            reset++;
+        }
+        if (twice == 254) {
+            twice++;
+            twice++;
+        }
         tick = tick + 1;
         boolean again = tick >= 10;
         if (again) {
@@ -85,7 +104,10 @@ def sketch(tmp_path_factory):
     ("shadowed", "uint8_t"),
     # counted to 10 and reset: a byte; to 300, or reset to 255 (which counts on to
     # 256): 32 bits
-    ("tick", "uint8_t"), ("wide", "int32_t"), ("high", "int32_t")])
+    ("tick", "uint8_t"), ("wide", "int32_t"), ("high", "int32_t"),
+    # counted once equal to a constant: a byte; not when a method called in between
+    # may change it, nor when counted twice there
+    ("once", "uint8_t"), ("reset", "int32_t"), ("twice", "int32_t")])
 def test_only_a_compared_variable_of_byte_constants_is_a_byte(sketch, name, kind):
     (declared,) = [line for line in sketch.splitlines()
                    if line.endswith(f" {name} = 0;") and not line.startswith(" ")]

@@ -10,6 +10,10 @@ once by `boolean again = tick >= K; if (again) { tick = 0; }` (the team service'
 repeat count, teamprogram.py) never holds more than K, or one more than a constant
 it is set to; each such count costs 38 bytes of flash as int32_t.
 
+And a count made only once it is a byte constant: `if (errands == 0) { ...;
+errands++; }` (a script's run-once flag) holds at most that constant + 1, when
+nothing called between the check and the count changes it.
+
 Only a compared read is safe: in arithmetic a byte meets C++'s 16-bit int on an
 AVR (`state * 1000` would overflow where the script's 32-bit int does not), and an
 int8_t prints as a character.
@@ -32,6 +36,28 @@ class _Uses:
         self.other: set[str] = set()            # names used any other way
         # counters (the docstring): name -> the limits K each count is reset at
         self.limits: dict[str, set[int]] = {}
+        # counts made once equal (the docstring): name -> [(the constant it was
+        # checked equal to, the user methods called between check and count)]
+        self.guarded: dict[str, list[tuple[int, set[str]]]] = {}
+
+    def guarded_count(self, node: object) -> int | None:
+        """The index in node.then of a count that node (an If) makes only once its
+        variable equals a byte constant (the docstring), recorded; else None."""
+        if not (type(node) is ir.If and type(node.condition) is ir.Binary and
+                node.condition.op == "==" and type(node.condition.left) is ir.Var):
+            return None
+        name = node.condition.left.name
+        equal = _byte(node.condition.right)
+        if equal is None:
+            return None
+        counts = [at for at, st in enumerate(node.then) if _counts(st, name)]
+        if len(counts) != 1:
+            return None
+        before = node.then[:counts[0]]
+        if name in _written(before):
+            return None
+        self.guarded.setdefault(name, []).append((equal, _user_calls(before)))
+        return counts[0]
 
     def counted(self, block: list, at: int) -> bool:
         """Whether block[at] counts a variable that block[at + 1:at + 3] resets at a
@@ -74,6 +100,13 @@ class _Uses:
             return
         if not is_dataclass(node) or isinstance(node, type):
             return
+        count = self.guarded_count(node)
+        if count is not None:
+            assert type(node) is ir.If
+            self.walk(node.condition)
+            self.walk(node.then[:count] + node.then[count + 1:])
+            self.walk(node.otherwise or [])
+            return
         if isinstance(node, ir.Var):
             if not compared:
                 self.other.add(node.name)
@@ -95,6 +128,55 @@ class _Uses:
             value = getattr(node, f.name)
             if isinstance(value, list) or (is_dataclass(value) and not isinstance(value, type)):
                 self.walk(value)
+
+
+def _counts(st: object, name: str) -> bool:
+    """Whether `st` is `name++` or `name = name + 1`."""
+    return (type(st) is ir.Increment and st.name == name and st.delta == 1) or \
+        (type(st) is ir.Assign and st.name == name and st.op == "=" and
+         _plus_one(st.value, name))
+
+
+def _below(node: object, found: list) -> None:
+    """Every dataclass node below `node` (lists and fields) into `found`."""
+    if isinstance(node, list):
+        for item in node:
+            _below(item, found)
+    elif is_dataclass(node) and not isinstance(node, type):
+        found.append(node)
+        for f in fields(node):
+            _below(getattr(node, f.name), found)
+
+
+def _written(code: object) -> set[str]:
+    """The names `code` assigns or counts (its own statements, not its calls')."""
+    found: list = []
+    _below(code, found)
+    return {n.name for n in found if type(n) in (ir.Assign, ir.Increment)}
+
+
+def _user_calls(code: object) -> set[str]:
+    """The user methods `code` calls."""
+    found: list = []
+    _below(code, found)
+    return {n.name for n in found if type(n) is ir.Call and not n.meta}
+
+
+def _writes(functions: list[ir.Function]) -> dict[str, set[str]]:
+    """{user method: the names it or any method it calls assigns or counts}."""
+    direct = {f.name: _written(f.body) for f in functions}
+    calls = {f.name: _user_calls(f.body) for f in functions}
+    writes = {name: set(names) for name, names in direct.items()}
+    changed = True
+    while changed:
+        changed = False
+        for name in writes:
+            for callee in calls[name]:
+                more = writes.get(callee, set()) - writes[name]
+                if more:
+                    writes[name] |= more
+                    changed = True
+    return writes
 
 
 def _is_var(node: object, name: str) -> bool:
@@ -122,6 +204,7 @@ def byte_globals(program: ir.Program) -> dict[str, str]:
     uses = _Uses()
     for function in functions:
         uses.walk(function.body)
+    writes = _writes(functions)
     narrow = {}
     for declare in program.globals:
         uses.walk(declare.init)
@@ -133,7 +216,16 @@ def byte_globals(program: ir.Program) -> dict[str, str]:
         if name in uses.other or not values:
             continue
         limits = uses.limits.get(name)
-        if limits is not None:
+        guarded = uses.guarded.get(name)
+        if guarded is not None:
+            if limits is not None or any(name in writes.get(called, {name})
+                                         for _, between in guarded for called in between):
+                continue        # (a method called between check and count changes it)
+            # once equal to a constant, one more; set to constants otherwise
+            if all(0 <= v <= 255 for v in values) and \
+                    all(equal <= 254 for equal, _ in guarded):
+                narrow[name] = "uint8_t"
+        elif limits is not None:
             # a count reaches its limit, or one past a constant it is set to
             if all(0 <= v <= 254 for v in values) and max(limits) <= 255:
                 narrow[name] = "uint8_t"

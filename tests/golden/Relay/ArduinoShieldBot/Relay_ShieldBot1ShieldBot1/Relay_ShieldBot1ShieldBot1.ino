@@ -1433,7 +1433,7 @@ void Delay(int32_t time) {
 }
 
 // Script Relay_ShieldBot1
-int32_t errands = 0;
+uint8_t errands = 0;
 uint8_t colc_team_tick = 0;
 int32_t colc_team_round_1 = 0;
 bool colc_team_failed_1 = false;
