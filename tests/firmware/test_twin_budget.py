@@ -2,7 +2,7 @@
 1.05x the flash and the RAM of its hand-written twin in bench/handwritten/ (the
 pairs bench/bench_firmware.py compares; tests/sim/test_handwritten_twins*.py show
 that each pair behaves the same). Relay is held to it for RAM, and for flash to
-what it has reached (1.109x; docs/runtime.md).
+what it has reached (1.094x; docs/runtime.md).
 
 And what a program does not use is not in it: a program that talks but does not
 log has no dropped-output report (the bridge's lines are the protocol's), one that
@@ -20,7 +20,7 @@ from commonlang.platforms.arduino import compile_sketch
 
 BUDGET = 1.05
 # Relay's flash so far (issue 26 asks for BUDGET): it only goes down from here
-RELAY_FLASH_SO_FAR = 1.12
+RELAY_FLASH_SO_FAR = 1.10
 # example -> (its ShieldBot1 sketch, its twin)
 PAIRS = {"MyScript": ("MyScriptShieldBot1", "MyScriptByHand"),
          "BumpCounter": ("BumpCounterShieldBot1", "BumpCounterByHand"),

@@ -6,7 +6,8 @@ the compiler merges no two of them, not even under LTO. A team program passes th
 same topics and message prefixes at every hand-over (Relay's Shield-Bot part
 passed "colc/relay/ev3_1" six times: 85 bytes of copies), so a literal met at two
 places or more is declared once, as a named PROGMEM array before the sketch's
-functions, and each place names it.
+functions, and each place names it (a macro: on a core other than the AVR's, a
+host's stand-in among them, the name is the place's own F() as before).
 """
 
 from __future__ import annotations

@@ -69,7 +69,7 @@ class CppWriter(Writer):
         when it has one, otherwise its own `F`."""
         name = self.flash_names.get(text)
         if name is not None:
-            return f"colcFlash({name})"
+            return name
         return f"F({self.string_literal(text)})"
 
     def control_escape(self, code: int) -> str:

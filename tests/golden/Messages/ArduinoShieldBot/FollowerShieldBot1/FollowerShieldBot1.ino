@@ -85,13 +85,17 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_TEXTS_ReceivedMessage_message 2
 #define COLC_TEXTS_Subscribe_topic 1
 
-// Texts the script passes at several places, once in flash (backends/cpp/flash_pool.py)
-const char colcLiteral1[] PROGMEM = "fleet/coordinator";
-const char colcLiteral2[] PROGMEM = "done";
-
-inline const __FlashStringHelper *colcFlash(const char *literal) {
-    return (const __FlashStringHelper *)literal;
-}
+// Texts the script passes at several places, once in flash (backends/cpp/flash_pool.py);
+// another core (a host's stand-in, the ESP8266's) has each place's own F() as before
+#ifdef __AVR__
+const char colcLiteral1_[] PROGMEM = "fleet/coordinator";
+#define colcLiteral1 ((const __FlashStringHelper *)colcLiteral1_)
+const char colcLiteral2_[] PROGMEM = "done";
+#define colcLiteral2 ((const __FlashStringHelper *)colcLiteral2_)
+#else
+#define colcLiteral1 F("fleet/coordinator")
+#define colcLiteral2 F("done")
+#endif
 
 void StartConnection();
 template <typename ColcText0>
@@ -120,7 +124,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 124 "FollowerShieldBot1.ino"
+#line 128 "FollowerShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -139,7 +143,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 143 "FollowerShieldBot1.ino"
+#line 147 "FollowerShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -215,7 +219,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 219 "FollowerShieldBot1.ino"
+#line 223 "FollowerShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -228,7 +232,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 232 "FollowerShieldBot1.ino"
+#line 236 "FollowerShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -366,7 +370,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 370 "FollowerShieldBot1.ino"
+#line 374 "FollowerShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -393,7 +397,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 397 "FollowerShieldBot1.ino"
+#line 401 "FollowerShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -1056,7 +1060,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1060 "FollowerShieldBot1.ino"
+#line 1064 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
@@ -1066,7 +1070,7 @@ void StartConnection() {
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1070 "FollowerShieldBot1.ino"
+#line 1074 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
@@ -1089,7 +1093,7 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1093 "FollowerShieldBot1.ino"
+#line 1097 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
@@ -1098,7 +1102,7 @@ void Publish(ColcText0 topic, ColcText1 message) {
 #line 1337 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1102 "FollowerShieldBot1.ino"
+#line 1106 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
@@ -1106,28 +1110,28 @@ template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
 #line 1346 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1110 "FollowerShieldBot1.ino"
+#line 1114 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
 #line 1247 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1117 "FollowerShieldBot1.ino"
+#line 1121 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
 #line 1265 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1124 "FollowerShieldBot1.ino"
+#line 1128 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
 #line 1278 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1131 "FollowerShieldBot1.ino"
+#line 1135 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
@@ -1135,7 +1139,7 @@ void LightOn() {
 #line 1285 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1139 "FollowerShieldBot1.ino"
+#line 1143 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
@@ -1143,7 +1147,7 @@ void LightOff() {
 #line 1293 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1147 "FollowerShieldBot1.ino"
+#line 1151 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1158,7 +1162,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1162 "FollowerShieldBot1.ino"
+#line 1166 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }
@@ -1168,12 +1172,12 @@ void loop() {
     if (ReceivedMessage(F("go"))) {
         MoveForward(500);
         LightOn();
-        Publish(colcFlash(colcLiteral1), colcFlash(colcLiteral2));
+        Publish(colcLiteral1, colcLiteral2);
     }
     if (ReceivedMessage(F("TurnRight"))) {
         TurnRight(90);
         LightOff();
-        Publish(colcFlash(colcLiteral1), colcFlash(colcLiteral2));
+        Publish(colcLiteral1, colcLiteral2);
     }
     Delay(20);
 }

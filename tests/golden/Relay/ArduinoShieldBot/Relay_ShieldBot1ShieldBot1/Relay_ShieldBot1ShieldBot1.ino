@@ -173,16 +173,26 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_PIECES_Subscribe_topic "colc/relay/shieldbot1\000"
 #define COLC_TEXTS_Subscribe_topic 1
 
-// Texts the script passes at several places, once in flash (backends/cpp/flash_pool.py)
-const char colcLiteral1[] PROGMEM = "colc/relay/ev3_1";
-const char colcLiteral2[] PROGMEM = "g1handover1#";
-const char colcLiteral3[] PROGMEM = "g1fail:EV3_1:ShieldBot1#";
-const char colcLiteral4[] PROGMEM = "ok";
-const char colcLiteral5[] PROGMEM = "g1fail:ShieldBot1:EV3_1#";
-
-inline const __FlashStringHelper *colcFlash(const char *literal) {
-    return (const __FlashStringHelper *)literal;
-}
+// Texts the script passes at several places, once in flash (backends/cpp/flash_pool.py);
+// another core (a host's stand-in, the ESP8266's) has each place's own F() as before
+#ifdef __AVR__
+const char colcLiteral1_[] PROGMEM = "colc/relay/ev3_1";
+#define colcLiteral1 ((const __FlashStringHelper *)colcLiteral1_)
+const char colcLiteral2_[] PROGMEM = "g1handover1#";
+#define colcLiteral2 ((const __FlashStringHelper *)colcLiteral2_)
+const char colcLiteral3_[] PROGMEM = "g1fail:EV3_1:ShieldBot1#";
+#define colcLiteral3 ((const __FlashStringHelper *)colcLiteral3_)
+const char colcLiteral4_[] PROGMEM = "ok";
+#define colcLiteral4 ((const __FlashStringHelper *)colcLiteral4_)
+const char colcLiteral5_[] PROGMEM = "g1fail:ShieldBot1:EV3_1#";
+#define colcLiteral5 ((const __FlashStringHelper *)colcLiteral5_)
+#else
+#define colcLiteral1 F("colc/relay/ev3_1")
+#define colcLiteral2 F("g1handover1#")
+#define colcLiteral3 F("g1fail:EV3_1:ShieldBot1#")
+#define colcLiteral4 F("ok")
+#define colcLiteral5 F("g1fail:ShieldBot1:EV3_1#")
+#endif
 
 bool GoTo(int32_t origin, int32_t destination);
 void PickUp(int32_t item, int32_t room);
@@ -219,7 +229,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 223 "Relay_ShieldBot1ShieldBot1.ino"
+#line 233 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -238,7 +248,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 242 "Relay_ShieldBot1ShieldBot1.ino"
+#line 252 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -314,7 +324,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 318 "Relay_ShieldBot1ShieldBot1.ino"
+#line 328 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -327,7 +337,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 331 "Relay_ShieldBot1ShieldBot1.ino"
+#line 341 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -465,7 +475,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 469 "Relay_ShieldBot1ShieldBot1.ino"
+#line 479 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 327 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
@@ -621,7 +631,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 625 "Relay_ShieldBot1ShieldBot1.ino"
+#line 635 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -648,7 +658,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 652 "Relay_ShieldBot1ShieldBot1.ino"
+#line 662 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -1311,14 +1321,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1315 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1325 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 1173 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1322 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1332 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
@@ -1336,7 +1346,7 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1340 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1350 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
@@ -1346,7 +1356,7 @@ void PickUp(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1350 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1360 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
@@ -1355,14 +1365,14 @@ void PutDown(int32_t item, int32_t room) {
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1359 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1369 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
 #line 1271 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1366 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1376 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
@@ -1371,7 +1381,7 @@ void Log(const ColcText0 &text) {
 #line 1354 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1375 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1385 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
@@ -1382,7 +1392,7 @@ void StartConnection() {
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1386 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1396 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
@@ -1405,7 +1415,7 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1409 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1419 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
@@ -1414,7 +1424,7 @@ void Publish(ColcText0 topic, ColcText1 message) {
 #line 1337 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1418 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1428 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
@@ -1422,14 +1432,14 @@ template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
 #line 1346 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1426 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1436 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
 #line 1278 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1433 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1443 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1453,7 +1463,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1457 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1467 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
@@ -1482,21 +1492,21 @@ void colc_team_serve() {
         colc_team_sent_1_1 = 2;
     }
     if (colc_team_again && colc_team_sent_1_1 == 1) {
-        Publish(colcFlash(colcLiteral1), ColcText<23>(colcFlash(colcLiteral2), colc_team_round_1).c_str());
+        Publish(colcLiteral1, ColcText<23>(colcLiteral2, colc_team_round_1).c_str());
     }
     while (ReceivedMessage(colcForm(2, colc_team_round_1))) {
         colc_team_failed_1 = true;
         colc_team_failed_by_1 = 1;
-        Publish(colcFlash(colcLiteral1), ColcText<37>(colcFlash(colcLiteral3), colc_team_round_1, colcFlash(colcLiteral4)).c_str());
+        Publish(colcLiteral1, ColcText<37>(colcLiteral3, colc_team_round_1, colcLiteral4).c_str());
     }
     while (ReceivedMessage(colcForm(2, colc_team_round_1 - 1))) {
-        Publish(colcFlash(colcLiteral1), ColcText<37>(colcFlash(colcLiteral3), colc_team_round_1 - 1, colcFlash(colcLiteral4)).c_str());
+        Publish(colcLiteral1, ColcText<37>(colcLiteral3, colc_team_round_1 - 1, colcLiteral4).c_str());
     }
     while (ReceivedMessage(colcForm(3, colc_team_round_1))) {
         colc_team_told_1_EV3_1 = 2;
     }
     if (colc_team_again && colc_team_told_1_EV3_1 == 1) {
-        Publish(colcFlash(colcLiteral1), ColcText<35>(colcFlash(colcLiteral5), colc_team_round_1).c_str());
+        Publish(colcLiteral1, ColcText<35>(colcLiteral5, colc_team_round_1).c_str());
     }
 }
 
@@ -1528,7 +1538,7 @@ void colc_team_achieve_1() {
     }
     PutDown(3, 1);
     colc_team_sent_1_1 = 1;
-    Publish(colcFlash(colcLiteral1), ColcText<23>(colcFlash(colcLiteral2), colc_team_round_1).c_str());
+    Publish(colcLiteral1, ColcText<23>(colcLiteral2, colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
@@ -1542,7 +1552,7 @@ void colc_team_finish_1() {
 void colc_team_fail_1() {
     colc_team_failed_1 = true;
     colc_team_told_1_EV3_1 = 1;
-    Publish(colcFlash(colcLiteral1), ColcText<35>(colcFlash(colcLiteral5), colc_team_round_1).c_str());
+    Publish(colcLiteral1, ColcText<35>(colcLiteral5, colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
