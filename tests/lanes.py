@@ -1,8 +1,11 @@
 """The test suite's lanes: which tests need what, as pytest markers.
 
     slow       over a few seconds on a quiet machine (tests/slow_tests.txt, written
-               from a measured run by tools/slow_tests.py); `pytest -m "not slow"` is
-               the fast lane (README, "Tests and benchmarks")
+               from a measured run by tools/slow_tests.py), and the tests of a
+               module not measured yet that is in one of the lanes below (a new
+               module that drives a tool is kept out of the fast lane until it is
+               measured); `pytest -m "not slow"` is the fast lane (README, "Tests
+               and benchmarks")
     toolchain  drives a real external toolchain: avr-gcc, simavr, avrdude, the host
                C/C++ compiler, node/npm, qemu
     network    talks to a real server on loopback: mosquitto, sshd, a Dask scheduler
@@ -58,20 +61,60 @@ LANES = {
     ],
 }
 SLOW_LIST = HERE / "slow_tests.txt"
+# the lanes of a test that needs more than Python: unmeasured, it counts as slow
+TOOL_LANES = {"toolchain", "network", "realtime", "browser"}
 
 
 def lanes_of(path: Path) -> set[str]:
     """The lanes of the test module at `path`."""
-    relative = path.resolve().relative_to(HERE).as_posix()
+    relative = module_name(path)
     return {lane for lane, places in LANES.items()
             if any(relative == p or (p.endswith("/") and relative.startswith(p))
                    for p in places)}
 
 
-def slow_tests() -> set[str]:
-    """The node ids measured slow, without parameters ('file.py::test_name'): every
-    parametrisation of a slow test counts as slow."""
+def module_name(path: Path) -> str:
+    """The module's path relative to tests/, as slow_tests.txt names it."""
+    return path.resolve().relative_to(HERE).as_posix()
+
+
+def _sections() -> dict[str, set[str]]:
+    """slow_tests.txt's sections: {"slow": node ids, "measured": modules}."""
+    sections: dict[str, set[str]] = {"slow": set(), "measured": set()}
     if not SLOW_LIST.is_file():
-        return set()
-    return {line.strip() for line in SLOW_LIST.read_text(encoding="utf-8").splitlines()
-            if line.strip() and not line.startswith("#")}
+        return sections
+    current = sections["slow"]
+    for line in SLOW_LIST.read_text(encoding="utf-8").splitlines():
+        line = line.strip()
+        if not line or line.startswith("#"):
+            continue
+        if line.startswith("[") and line.endswith("]"):
+            current = sections.setdefault(line[1:-1], set())
+        else:
+            current.add(line)
+    return sections
+
+
+def slow_tests() -> tuple[set[str], set[str]]:
+    """(the node ids measured slow, without parameters: 'file.py::test_name', every
+    parametrisation of a slow test counts as slow; the modules that were measured)."""
+    sections = _sections()
+    return sections["slow"], sections["measured"]
+
+
+def is_slow(node: str, lanes: set[str], slow: set[str], measured: set[str]) -> bool:
+    """Whether the test with node id `node` (relative to tests/, no parameters) is in
+    the slow lane: measured so, or in a module not measured yet that needs a tool."""
+    if node in slow:
+        return True
+    return bool(measured) and node.split("::")[0] not in measured and bool(lanes & TOOL_LANES)
+
+
+def unmeasured_modules() -> list[str]:
+    """The test modules below tests/ that slow_tests.txt has not measured (none when
+    it lists no measured modules at all)."""
+    _, measured = slow_tests()
+    if not measured:
+        return []
+    return sorted(name for name in (module_name(p) for p in HERE.rglob("test_*.py"))
+                  if name not in measured and "fixtures/" not in name)
