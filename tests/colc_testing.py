@@ -34,6 +34,17 @@ class _ShippedRobots:
 SHIPPED_ROBOTS = _ShippedRobots()
 
 
+def run_cache(tmp_path_factory) -> Path:
+    """The XDG cache of this test run (tests/conftest.py's isolated_cache). The
+    processes of one `pytest -n` run share it: what colc caches (a built Arduino
+    core, the simavr harness, validated files, compiled templates) is written to a
+    temporary name and renamed, so a process sees a whole entry or none."""
+    base = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        base = base.parent          # the run's folder; each worker's is popen-gwN in it
+    return base / "xdg-cache"
+
+
 def colc_command():
     exe = shutil.which("colc")
     if exe is None:

@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import os
+import time
+
 import pytest
+from colc_testing import run_cache
 from hypothesis.internal.conjecture import providers
 
-from lanes import lanes_of, slow_tests
+from lanes import is_slow, lanes_of, slow_tests, unmeasured_modules
 from hypothesis.internal.constants_ast import Constants
 
 # Hypothesis (6.155) mixes the literal constants of the non-test modules loaded at the
@@ -21,18 +25,41 @@ providers._get_local_constants = lambda: _NO_LOCAL_CONSTANTS
 
 @pytest.fixture(autouse=True)
 def isolated_cache(tmp_path_factory, monkeypatch):
-    """Each test session validates robot files itself (no validation cache from outside)."""
-    cache = tmp_path_factory.getbasetemp() / "xdg-cache"
+    """Each test session validates robot files itself (no validation cache from
+    outside); the processes of one `pytest -n` run share their cache (run_cache)."""
+    cache = run_cache(tmp_path_factory)
     monkeypatch.setenv("XDG_CACHE_HOME", str(cache))
     monkeypatch.delenv("COLC_PATH", raising=False)
     monkeypatch.setenv("NO_COLOR", "1")
 
 
+def pytest_configure(config):
+    """When this run started, for the processes of a `pytest -n` run alike (they
+    inherit the environment): what an earlier run left may be cleared, not what
+    another process of this one wrote (tests/studio/conftest.py's screenshots)."""
+    if not hasattr(config, "workerinput"):
+        os.environ["COLC_TEST_RUN_STARTED"] = repr(time.time())
+
+
 def pytest_collection_modifyitems(config, items):
-    """Mark each test with its lanes (tests/lanes.py) and `slow` when measured so."""
-    slow = slow_tests()
+    """Mark each test with its lanes (tests/lanes.py) and `slow` when measured so, or
+    when its module is new and needs a tool (until tools/slow_tests.py measures it)."""
+    slow, measured = slow_tests()
     for item in items:
-        for lane in lanes_of(item.path):
+        lanes = lanes_of(item.path)
+        for lane in lanes:
             item.add_marker(lane)
-        if item.nodeid.split("[")[0].removeprefix("tests/") in slow:
+        if is_slow(item.nodeid.split("[")[0].removeprefix("tests/"), lanes, slow, measured):
             item.add_marker("slow")
+
+
+def pytest_terminal_summary(terminalreporter, config):
+    """Name the test modules tests/slow_tests.txt has no figures for: their lane is a
+    guess until a run measures them. (From the folder, not the collected items: with
+    pytest-xdist this process collects nothing.)"""
+    unmeasured = unmeasured_modules()
+    if unmeasured:
+        terminalreporter.write_line(
+            f"lanes: {len(unmeasured)} test module(s) not measured in tests/slow_tests.txt; "
+            "run them with --junitxml=new.xml, then python tools/slow_tests.py "
+            "run.xml new.xml: " + ", ".join(unmeasured))

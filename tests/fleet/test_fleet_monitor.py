@@ -6,11 +6,12 @@ from __future__ import annotations
 
 import signal
 import subprocess
+import threading
 import time
 
 import paho.mqtt.client as mqtt
 import pytest
-from colc_testing import ROOT, colc_command
+from colc_testing import ROOT, colc_command, run_cache
 
 from commonlang.platforms.arduino import compile_sketch
 from commonlang.driver import CompileOptions, build
@@ -18,12 +19,44 @@ from commonlang.driver import CompileOptions, build
 MESSAGES = ROOT / "examples" / "Messages.commonlang"
 
 
+class Output:
+    """A process's stdout and stderr, read line by line as the process writes them
+    (the monitor flushes each line), so that a test can wait for one."""
+
+    def __init__(self, process):
+        self.process = process
+        self.lines, self.errors = [], []
+        self.readers = [threading.Thread(target=self._read, args=(pipe, into), daemon=True)
+                        for pipe, into in ((process.stdout, self.lines),
+                                           (process.stderr, self.errors))]
+        for reader in self.readers:
+            reader.start()
+
+    @staticmethod
+    def _read(pipe, into):
+        for line in pipe:
+            into.append(line.rstrip("\n"))
+
+    def wait_until(self, condition, seconds=15.0):
+        deadline = time.monotonic() + seconds
+        while not condition() and time.monotonic() < deadline:
+            time.sleep(0.01)
+
+    def communicate(self, timeout):
+        """(stdout, stderr) once the process has ended, as Popen.communicate gives."""
+        self.process.wait(timeout)
+        for reader in self.readers:
+            reader.join(timeout)
+        return ("".join(f"{line}\n" for line in self.lines),
+                "".join(f"{line}\n" for line in self.errors))
+
+
 @pytest.fixture(scope="module")
 def follower_elf(tmp_path_factory):
     out = tmp_path_factory.mktemp("follower")
     result = build(MESSAGES, out, CompileOptions(only="ShieldBot1"))
     sketch = out / result.outputs[0].path
-    return compile_sketch(sketch.parent, cache_dir=out / "core").elf
+    return compile_sketch(sketch.parent, cache_dir=run_cache(tmp_path_factory) / "colc").elf
 
 
 def test_monitor_shows_consoles_and_traffic_and_bridges_the_uno(
@@ -54,6 +87,7 @@ console = "echo hello from the brick; sleep 1; echo still here"
     monitor = subprocess.Popen([colc_command(), "fleet", "monitor", str(fleet), "--seconds",
                                 "30"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
+    output = Output(monitor)
     answers = []
     client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
     client.on_message = lambda c, u, m: answers.append(m.payload)
@@ -65,9 +99,11 @@ console = "echo hello from the brick; sleep 1; echo still here"
         while b"done" not in answers and time.monotonic() < deadline:
             client.publish("fleet/follower", "go")      # until the Uno, bridged, answers
             time.sleep(1.0)
-        time.sleep(1.0)                     # for the monitor to show the answer too
+        # the monitor shows the answer, and the brick's console has ended
+        output.wait_until(lambda: {"mqtt  | fleet/coordinator done",
+                                   "brick | [ssh] ended (exit status 0)"} <= set(output.lines))
         monitor.send_signal(signal.SIGINT)  # Ctrl-C: it closes everything and ends
-        out, err = monitor.communicate(timeout=30)
+        out, err = output.communicate(timeout=30)
     finally:
         client.loop_stop()
         client.disconnect()
@@ -134,15 +170,18 @@ console = "true"
     monitor = subprocess.Popen([colc_command(), "fleet", "monitor", str(fleet), "--seconds",
                                 "4"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True, env=env)
+    output = Output(monitor)
     try:
-        time.sleep(2.0)
+        # logged in and watching (its subscription in place), or refused and said so
+        output.wait_until(lambda: broker.subscriptions("#") or any(
+            "[the broker refused the connection" in line for line in output.lines))
         client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
         client.username_pw_set("fleet", "right-one")
         client.connect("127.0.0.1", broker.port)
         client.publish("fleet/coordinator", "hello")
         client.loop(0.5)
         client.disconnect()
-        out, err = monitor.communicate(timeout=30)
+        out, err = output.communicate(timeout=30)
     finally:
         if monitor.poll() is None:
             monitor.kill()

@@ -20,7 +20,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from colc_testing import colc_command  # noqa: E402
+from colc_testing import colc_command, run_cache  # noqa: E402
 
 from commonlang.platforms.arduino import compile_sketch  # noqa: E402
 from commonlang.messaging.bridge import Bridge, BrokerAddress, escape, frame, unescape  # noqa: E402
@@ -35,7 +35,7 @@ def follower_elf(tmp_path_factory):
     out = tmp_path_factory.mktemp("follower")
     result = build(MESSAGES, out, CompileOptions(only="ShieldBot1"))
     sketch = out / result.outputs[0].path
-    firmware = compile_sketch(sketch.parent, cache_dir=out / "core")
+    firmware = compile_sketch(sketch.parent, cache_dir=run_cache(tmp_path_factory) / "colc")
     return firmware.elf
 
 

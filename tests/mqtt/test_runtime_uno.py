@@ -20,7 +20,7 @@ from test_arduino_bridge import Board
 
 from commonlang.driver import CompileOptions, build
 from commonlang.platforms.arduino import compile_sketch
-from colc_testing import colc_command
+from colc_testing import colc_command, run_cache
 
 PASS_US = 6_000_000       # LongDrive's MoveForward(6000)
 
@@ -35,7 +35,8 @@ def firmware(tmp_path_factory):
         if script not in cache:
             result = build(SCRIPT, out / script, CompileOptions(only=f"{script}/ShieldBot1"))
             sketch = out / script / result.outputs[0].path
-            cache[script] = compile_sketch(sketch.parent, cache_dir=out / "core").elf
+            cache[script] = compile_sketch(sketch.parent,
+                                           cache_dir=run_cache(tmp_path_factory) / "colc").elf
         return cache[script]
     return elf
 

@@ -22,6 +22,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
+from colc_testing import run_cache  # noqa: E402
 from test_arduino_bridge import start_bridge  # noqa: E402
 
 from commonlang.platforms.arduino import compile_sketch  # noqa: E402
@@ -36,7 +37,7 @@ def echo_elf(tmp_path_factory):
     out = tmp_path_factory.mktemp("echo")
     result = build(ECHO, out)
     sketch = out / result.outputs[0].path
-    return compile_sketch(sketch.parent, cache_dir=out / "core").elf
+    return compile_sketch(sketch.parent, cache_dir=run_cache(tmp_path_factory) / "colc").elf
 
 
 @dataclass

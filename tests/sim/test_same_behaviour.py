@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import pytest
-from colc_testing import ROOT, run_colc
+from colc_testing import ROOT, run_cache, run_colc
 
 from commonlang.sim import compare as sim_compare
 from commonlang.platform import trace as sim_trace
@@ -264,7 +264,7 @@ def results(tmp_path_factory):
     out = {name: Result(spec) for name, spec in SPECS.items()}
     with pytest.MonkeyPatch.context() as patch:
         # as conftest's isolated_cache does for each test: the session's own cache
-        patch.setenv("XDG_CACHE_HOME", str(tmp_path_factory.getbasetemp() / "xdg-cache"))
+        patch.setenv("XDG_CACHE_HOME", str(run_cache(tmp_path_factory)))
         patch.delenv("COLC_PATH", raising=False)
         patch.setenv("NO_COLOR", "1")
         names = sorted(SPECS, key=lambda n: (not SPECS[n].from_trace, n))

@@ -36,8 +36,10 @@ def pytest_runtest_makereport(item, call):
 def artifacts():
     folder = Path(os.environ.get("COLC_TEST_ARTIFACTS", ROOT / "test-artifacts")) / "studio"
     folder.mkdir(parents=True, exist_ok=True)
-    for old in folder.glob("failed-*.png"):      # a previous run's
-        old.unlink()
+    started = float(os.environ.get("COLC_TEST_RUN_STARTED") or "inf")
+    for old in folder.glob("failed-*.png"):      # a previous run's, not this run's
+        if old.stat().st_mtime < started:
+            old.unlink(missing_ok=True)
     return folder
 
 
