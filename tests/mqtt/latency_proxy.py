@@ -229,7 +229,11 @@ class BlackHole:
             filler.setblocking(False)
             filler.connect_ex(("127.0.0.1", self.port))
             self._fillers.append(filler)
-        time.sleep(0.05)          # the fillers' handshakes complete
+        # the first filler's handshake completing fills the accept queue (a backlog
+        # of 0 holds one connection); the others wait on SYNs the kernel drops
+        import select
+
+        select.select([], self._fillers, [], 2.0)
         return self
 
     def answers(self, seconds=0.5) -> bool:

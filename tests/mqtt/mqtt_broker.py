@@ -4,11 +4,17 @@
 persistence), waits until it answers, and can be stopped and started again on the
 same port (to test reconnection). With `users={"name": "password"}` it takes only
 those logins (a password file made with mosquitto_passwd) and refuses the rest.
+
+Its log (mosquitto.log beside the configuration) holds mosquitto's usual lines and
+one per subscription, which mosquitto writes once the subscription is in place:
+`wait_for_subscription(topic)` is how a test knows that a message it publishes now
+reaches a robot, rather than sleeping until it probably does.
 """
 
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -87,7 +93,10 @@ class Broker:
                 listener += f"cafile {self.client_ca}\nrequire_certificate true\n"
             if os.geteuid() == 0 and "user root" not in access:
                 access += "user root\n"     # the files are in pytest's private folders
-        self.conf.write_text(f"{listener}{access}persistence false\n")
+        # mosquitto's default kinds of line, and `subscribe`: "<client id> <qos> <topic>"
+        logging = "".join(f"log_type {kind}\n" for kind in
+                          ("error", "warning", "notice", "information", "subscribe"))
+        self.conf.write_text(f"{listener}{access}persistence false\n{logging}")
         self.process = subprocess.Popen([exe, "-c", str(self.conf)],
                                         stdout=open(self.log, "ab"), stderr=subprocess.STDOUT)
         deadline = time.monotonic() + timeout
@@ -100,6 +109,26 @@ class Broker:
             except OSError:
                 time.sleep(0.05)
         raise RuntimeError("mosquitto did not start listening")
+
+    def subscriptions(self, topic: str) -> list[str]:
+        """The client ids that subscribed to exactly `topic` so far, in order (one
+        entry per SUBSCRIBE, across restarts: the log is appended to)."""
+        try:
+            text = self.log.read_text(errors="replace")
+        except OSError:
+            return []
+        line = re.compile(r"^\d+: (\S+) \d+ " + re.escape(topic) + "$", re.MULTILINE)
+        return line.findall(text)
+
+    def wait_for_subscription(self, topic: str, count: int = 1, seconds: float = 10.0):
+        """Wait until `count` subscriptions to `topic` are in place (mosquitto logs
+        one after adding it, before its SUBACK); RuntimeError after `seconds`."""
+        deadline = time.monotonic() + seconds
+        while len(self.subscriptions(topic)) < count:
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"no subscription to {topic} within {seconds} s: "
+                                   f"{self.log.read_text(errors='replace')[-500:]}")
+            time.sleep(0.01)
 
     def stop(self):
         if self.process is not None and self.process.poll() is None:

@@ -93,7 +93,7 @@ def burst_then_fresh(robot, broker, folder, env=None, burst=10000):
     handle = start(robot, program, folder / "run", mqtt_env(broker.port), seconds=30)
     try:
         assert handle.wait_for(CONNECTED, seconds=8) is not None, handle.tail()
-        time.sleep(0.5)                  # its subscription reaches the broker
+        broker.wait_for_subscription("rt/in")     # from now on "fresh" reaches it
         for number in range(burst):
             listener.client.publish("rt/in", "m%d" % number)
         listener.client.publish("rt/in", "fresh")
@@ -149,7 +149,7 @@ def tls_connects_and_names_what_is_wrong(robot, folder, env=None):
             "COLC_MQTT_HOST": url, "COLC_MQTT_CA_FILE": str(authorities["trusted"])}, 20)
         try:
             assert handle.wait_for(CONNECTED, seconds=8) is not None, handle.tail()
-            time.sleep(0.5)               # its subscription reaches the broker
+            tls.wait_for_subscription("rt/in")    # from now on "fresh" reaches it
             listener.client.publish("rt/in", "fresh")
             assert listener.get(5)[2] == "fresh"
         finally:

@@ -172,8 +172,8 @@ def test_a_burst_of_1000_messages_is_kept_or_dropped_as_documented(
     robot = started(runtime, proxy.port, tmp_path, **options)
     limit = runtime.queue_limit
     connect(robot, fleet)
-    # 1000 published before the connection: the newest `limit`, in order
-    time.sleep(0.3)
+    # 1000 published before the connection: the newest `limit`, in order (h1000 last)
+    fleet.wait_for("probe/hello", lambda payload: payload == "h1000")
     assert fleet.received("probe/hello") == [f"h{n}" for n in range(1001 - limit, 1001)]
     # 1000 sent to it faster than it takes them: its queue keeps the newest
     for n in range(1, 1001):
