@@ -98,7 +98,7 @@ console = "echo hello from the brick; sleep 1; echo still here"
         deadline = time.monotonic() + 12
         while b"done" not in answers and time.monotonic() < deadline:
             client.publish("fleet/follower", "go")      # until the Uno, bridged, answers
-            time.sleep(1.0)
+            output.wait_until(lambda: b"done" in answers, seconds=1.0)
         # the monitor shows the answer, and the brick's console has ended
         output.wait_until(lambda: {"mqtt  | fleet/coordinator done",
                                    "brick | [ssh] ended (exit status 0)"} <= set(output.lines))

@@ -121,11 +121,14 @@ def run_on_the_bridge(image, folder, topics, talk, seconds=40):
 
 
 def until(client, answers, deadline, topic, message, count):
-    """Publish the message a second until `count` answers came (one sent before the
-    board subscribed is lost, as MQTT loses it)."""
+    """Publish the message until `count` answers came, again on each answer or after
+    a second without one (one sent before the board subscribed is lost, as MQTT
+    loses it)."""
     while len(answers) < count and time.monotonic() < deadline:
         client.publish(topic, message)
-        time.sleep(1.0)
+        before, again = len(answers), time.monotonic() + 1.0
+        while len(answers) == before and time.monotonic() < again:
+            time.sleep(0.01)
 
 
 def test_pong_answers_through_the_bridge_and_mosquitto(microbit_env, tmp_path):
