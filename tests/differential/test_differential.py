@@ -53,11 +53,9 @@ from programs import programs as program_strategy
 from reduction import reduce_program
 from reference_model import run_model
 
-# COLC_DIFFERENTIAL_PROGRAMS / _AVR_EVERY change the slice for a local run. The CI
-# slice is 60 programs (10 of them on simavr too): at some 3 s a program it was a
-# fifth of the whole suite's time with 150; bench/differential.py runs thousands
-CI_PROGRAMS = int(os.environ.get("COLC_DIFFERENTIAL_PROGRAMS") or 60)
-AVR_EVERY = int(os.environ.get("COLC_DIFFERENTIAL_AVR_EVERY") or 6)
+# COLC_DIFFERENTIAL_PROGRAMS / _AVR_EVERY change the slice for a local run
+CI_PROGRAMS = int(os.environ.get("COLC_DIFFERENTIAL_PROGRAMS") or 150)
+AVR_EVERY = int(os.environ.get("COLC_DIFFERENTIAL_AVR_EVERY") or 10)
 SHRINK_SECONDS = 60         # Hypothesis's shrinking, then the smallest so far is kept
 REDUCE_SECONDS = 60         # then statement deletion (reduction.py)
 
