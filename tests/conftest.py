@@ -53,6 +53,18 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker("slow")
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """A set-up of a second or more is kept in the junit file (--junitxml) as the
+    test's property `setup`: tools/slow_tests.py counts a module's first set-up (its
+    module fixtures) towards the module, which the fast lane pays while it keeps any
+    of the module's tests."""
+    outcome = yield
+    report = outcome.get_result()
+    if report.when == "setup" and report.duration >= 1.0:
+        item.user_properties.append(("setup", f"{report.duration:.2f}"))
+
+
 def pytest_terminal_summary(terminalreporter, config):
     """Name the test modules tests/slow_tests.txt has no figures for: their lane is a
     guess until a run measures them. (From the folder, not the collected items: with

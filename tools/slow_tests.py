@@ -48,24 +48,54 @@ def node_id(classname: str, name: str) -> str | None:
     return "::".join(["/".join(folders) + ".py", *parts[end:], name.split("[")[0]])
 
 
-def durations(junit: Path) -> dict[str, float]:
-    """{node id without parameters: seconds}, parametrisations added up."""
+def durations(junit: Path) -> tuple[dict[str, float], dict[str, float]]:
+    """({node id without parameters: seconds}, {module: seconds of its set-up}): the
+    parametrisations of a test added up; a module's set-up is the `setup` property
+    (tests/conftest.py) of its first test in the run, what its module fixtures
+    cost, taken off that test."""
     totals: dict[str, float] = collections.defaultdict(float)
+    setups: dict[str, float] = {}
+    seen: set[str] = set()
     for case in ET.parse(junit).getroot().iter("testcase"):
         test = node_id(case.get("classname", ""), case.get("name", ""))
-        if test is not None:
-            totals[test] += float(case.get("time", 0))
-    return dict(totals)
+        if test is None:
+            continue
+        seconds = float(case.get("time", 0))
+        module = module_of(test)
+        if module not in seen:
+            seen.add(module)
+            setup = next((float(p.get("value", 0)) for p in case.iter("property")
+                          if p.get("name") == "setup"), 0.0)
+            if setup:
+                setups[module] = min(setup, seconds)
+                seconds -= setups[module]
+        totals[test] += seconds
+    return dict(totals), setups
 
 
-def choose(times: dict[str, float], budget: float) -> list[str]:
-    """The slowest tests, as few as leave the rest within `budget` seconds."""
-    slow, rest = [], sum(times.values())
-    for name, seconds in sorted(times.items(), key=lambda kv: (-kv[1], kv[0])):
-        if rest <= budget:
+def fast_lane_seconds(times: dict[str, float], setups: dict[str, float], slow) -> float:
+    """What the tests not in `slow` take, with the set-ups of the modules they are in."""
+    kept = [test for test in times if test not in slow]
+    return (sum(times[test] for test in kept)
+            + sum(setups.get(module, 0.0) for module in {module_of(t) for t in kept}))
+
+
+def choose(times: dict[str, float], budget: float, setups=None) -> list[str]:
+    """The slowest tests, as few as leave the rest within `budget` seconds. A
+    module's set-up is one more thing to leave out: leaving it out is leaving out
+    every test of the module."""
+    setups = setups or {}
+    tests_of: dict[str, list[str]] = collections.defaultdict(list)
+    for test in times:
+        tests_of[module_of(test)].append(test)
+    units = [(seconds, test, [test]) for test, seconds in times.items()]
+    units += [(seconds, f"{module} (set-up)", tests_of[module])
+              for module, seconds in setups.items()]
+    slow: set[str] = set()
+    for _, _, tests in sorted(units, key=lambda unit: (-unit[0], unit[1])):
+        if fast_lane_seconds(times, setups, slow) <= budget:
             break
-        slow.append(name)
-        rest -= seconds
+        slow.update(tests)
     return sorted(slow)
 
 
@@ -86,15 +116,18 @@ def main(argv=None) -> int:
                         help="seconds the fast lane may take in the measured run")
     args = parser.parse_args(argv)
     times: dict[str, float] = {}
+    setups: dict[str, float] = {}
     for junit in args.junit:
-        run = durations(junit)
+        run, run_setups = durations(junit)
         # a later run measures its modules anew: its figures replace theirs whole
         remeasured = {module_of(test) for test in run}
         times = {test: s for test, s in times.items() if module_of(test) not in remeasured}
+        setups = {module: s for module, s in setups.items() if module not in remeasured}
         times.update(run)
-    slow = choose(times, args.budget)
-    total = sum(times.values())
-    fast = total - sum(times[name] for name in slow)
+        setups.update(run_setups)
+    slow = choose(times, args.budget, setups)
+    total = sum(times.values()) + sum(setups.values())
+    fast = fast_lane_seconds(times, setups, set(slow))
     modules = {module_of(test) for test in times}
     OUTPUT.write_text(render(slow, modules), encoding="utf-8")
     print(f"{len(times)} tests in {len(modules)} modules, {total:.0f} s in all; "
