@@ -8,6 +8,7 @@ from __future__ import annotations
 import sys
 
 import lanes
+import pytest
 from colc_testing import ROOT
 
 sys.path.insert(0, str(ROOT / "tools"))
@@ -34,23 +35,26 @@ def test_a_junit_file_gives_node_ids_with_their_class_and_without_parameters(tmp
     }, {})
 
 
-def test_a_modules_first_set_up_is_the_modules(tmp_path):
+def test_a_modules_first_long_set_up_is_the_modules(tmp_path):
     junit = tmp_path / "run.xml"
     junit.write_text(
-        '<testsuite><testcase classname="tests.test_same" name="test_a[1]" time="30.5">'
+        '<testsuite><testcase classname="tests.test_same" name="test_0" time="0.1"/>'
+        '<testcase classname="tests.test_same" name="test_a[1]" time="30.5">'
         '<properties><property name="setup" value="30.0"/></properties></testcase>'
         '<testcase classname="tests.test_same" name="test_a[2]" time="0.5"/>'
         '<testcase classname="tests.test_same" name="test_b" time="0.2"/>'
         '<testcase classname="tests.test_other" name="test_c" time="2.0"/></testsuite>')
     times, setups = slow_tests.durations(junit)
-    assert times == {"test_same.py::test_a": 1.0, "test_same.py::test_b": 0.2,
-                     "test_other.py::test_c": 2.0}
+    assert times == {"test_same.py::test_0": 0.1, "test_same.py::test_a": 1.0,
+                     "test_same.py::test_b": 0.2, "test_other.py::test_c": 2.0}
     assert setups == {"test_same.py": 30.0}
     # leaving out test_a alone would keep the 30 s set-up in the fast lane (for
     # test_b): the module goes whole
-    assert slow_tests.choose(times, 5.0, setups) == ["test_same.py::test_a",
+    assert slow_tests.choose(times, 5.0, setups) == ["test_same.py::test_0",
+                                                     "test_same.py::test_a",
                                                      "test_same.py::test_b"]
-    assert slow_tests.fast_lane_seconds(times, setups, {"test_same.py::test_a"}) == 32.2
+    assert slow_tests.fast_lane_seconds(times, setups, {"test_same.py::test_a"}) == \
+        pytest.approx(32.3)
 
 
 def test_the_slowest_are_chosen_until_the_rest_fits_the_budget():

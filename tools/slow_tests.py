@@ -50,25 +50,24 @@ def node_id(classname: str, name: str) -> str | None:
 
 def durations(junit: Path) -> tuple[dict[str, float], dict[str, float]]:
     """({node id without parameters: seconds}, {module: seconds of its set-up}): the
-    parametrisations of a test added up; a module's set-up is the `setup` property
-    (tests/conftest.py) of its first test in the run, what its module fixtures
+    parametrisations of a test added up; a module's set-up is the first `setup`
+    property (tests/conftest.py) of its tests in the run, what its module fixtures
     cost, taken off that test."""
     totals: dict[str, float] = collections.defaultdict(float)
     setups: dict[str, float] = {}
-    seen: set[str] = set()
     for case in ET.parse(junit).getroot().iter("testcase"):
         test = node_id(case.get("classname", ""), case.get("name", ""))
         if test is None:
             continue
         seconds = float(case.get("time", 0))
         module = module_of(test)
-        if module not in seen:
-            seen.add(module)
-            setup = next((float(p.get("value", 0)) for p in case.iter("property")
-                          if p.get("name") == "setup"), 0.0)
-            if setup:
-                setups[module] = min(setup, seconds)
-                seconds -= setups[module]
+        setup = next((float(p.get("value", 0)) for p in case.iter("property")
+                      if p.get("name") == "setup"), 0.0)
+        if setup and module not in setups:
+            # the module's first long set-up: its module fixtures (a later one is
+            # a function fixture's, the test's own)
+            setups[module] = min(setup, seconds)
+            seconds -= setups[module]
         totals[test] += seconds
     return dict(totals), setups
 

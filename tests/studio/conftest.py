@@ -91,9 +91,12 @@ def start_studio(studio_folder):
         studio.stop()
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def browser_context():
-    """One headless Chromium for the session, with a fresh profile."""
+    """One headless Chromium for a test module, with a fresh profile. Not for the
+    session: Playwright's sync API keeps its event loop running in this thread while
+    it is open, and a module the process runs next that runs a loop of its own (the
+    language server's tests, under pytest -n) would find one already running."""
     if not CHROMIUM.exists():
         pytest.fail("the browser tests need Debian's chromium (tests/install-toolchain.sh)")
     from playwright.sync_api import sync_playwright
