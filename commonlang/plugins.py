@@ -23,6 +23,10 @@ import re
 import sys
 from functools import cache, lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import importlib.metadata
 
 ROBOTS = "colc.robots"
 TARGETS = "colc.targets"
@@ -36,7 +40,7 @@ class PluginError(Exception):
     """A plug-in that is named but cannot be used; the message says which and why."""
 
 
-def distribution_of(entry_point) -> str:
+def distribution_of(entry_point: Registration | importlib.metadata.EntryPoint) -> str:
     """'colc 0.1.0': the distribution that registered an entry point, or ''."""
     if isinstance(entry_point, Registration):
         return entry_point.distribution
@@ -57,7 +61,7 @@ class Registration:
 
     __slots__ = ("distribution", "group", "name", "value")
 
-    def __init__(self, name, value, group, distribution="") -> None:
+    def __init__(self, name: str, value: str, group: str, distribution: str = "") -> None:
         self.name, self.value, self.group = name, value, group
         self.distribution = distribution
 
@@ -67,11 +71,11 @@ class Registration:
         return match.group("module") if match else self.value
 
     @property
-    def attr(self):
+    def attr(self) -> str | None:
         match = _VALUE.match(self.value)
         return match.group("attr") if match else None
 
-    def load(self):
+    def load(self) -> Any:   # what a plug-in registered: a module, class or object
         value = importlib.import_module(self.module)
         for part in (self.attr or "").split("."):
             if part:
@@ -82,7 +86,7 @@ class Registration:
         return f"Registration({self.name!r}, {self.value!r}, {self.group!r})"
 
 
-def package_folder(package: str):
+def package_folder(package: str) -> tuple[Path, None] | tuple[None, str]:
     """(folder, None) of an importable package, or (None, the reason there is none).
     Only find_spec: the package's parents are imported, its own code is not run."""
     try:
@@ -154,7 +158,7 @@ def installation_key() -> list:
     return key
 
 
-def _stamp(path):
+def _stamp(path: str) -> list[int] | None:
     try:
         found = os.stat(path)
     except OSError:
@@ -176,7 +180,7 @@ def _cache_file() -> Path:
 _KEPT = 4     # scans per file: `colc` and `python -m commonlang` see different sys.paths
 
 
-def _read_cache(path, key):
+def _read_cache(path: Path, key: object) -> dict[str, list[Registration]] | None:
     """The groups of the kept scan whose key is `key`, or None."""
     try:
         with open(path, encoding="utf-8") as handle:
@@ -191,7 +195,7 @@ def _read_cache(path, key):
     return None
 
 
-def _write_cache(path, key, found) -> None:
+def _write_cache(path: Path, key: object, found: dict[str, list[Registration]]) -> None:
     """This scan first, then the others kept, atomically (a temporary file renamed),
     or not at all (no writable cache)."""
     scans = [{"key": key, "groups": {group: [[ep.name, ep.value, ep.distribution]
@@ -222,7 +226,7 @@ def registered(group: str) -> list:
 
 
 @cache
-def named(group: str, name: str):
+def named(group: str, name: str) -> Any:   # the group says what it is; plug-ins vary
     """The object the entry point `name` of `group` names, loaded (a class is
     instantiated); PluginError when there is none, two, or it fails to load."""
     every = _every_entry_point()[group]

@@ -14,6 +14,8 @@ handover.py (the Promela model of promela.py is written from the same).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from commonlang.planning.handover import (
     ACK,
     RETRANSMIT_TICKS,
@@ -26,6 +28,9 @@ from commonlang.planning.handover import (
     sent,
 )
 from commonlang.planning.team import topic
+
+if TYPE_CHECKING:
+    from commonlang.planning.team import TeamPlan
 
 PREFIX = "colc_team_"
 
@@ -44,16 +49,16 @@ class RobotProgram:
         self.mates = [m.robot for m in plans.members if m.robot != robot]
 
     # --- names -------------------------------------------------------------
-    def round(self, goal, back=0):
+    def round(self, goal: int, back: int = 0) -> str:
         name = f"{PREFIX}round_{goal}"
         return f"({name} - 1)" if back else name
 
-    def message(self, name, goal, back=0, ack=False):
+    def message(self, name: str, goal: int, back: int = 0, ack: bool = False) -> str:
         """A protocol message of this round (or the one before) as an expression."""
         text = f"{_str(name + '#')} + {self.round(goal, back)}"
         return text + (f" + {_str(ACK)}" if ack else "")
 
-    def to(self, robot):
+    def to(self, robot: str) -> str:
         return _str(topic(self.plans.script, robot))
 
     # --- the text ----------------------------------------------------------
@@ -64,12 +69,14 @@ class RobotProgram:
                 self.fail(goal) + self.stop(goal)
         return "\n".join(lines) + "\n"
 
-    def variables(self):
+    def variables(self) -> list[str]:
         out = [f"    int {PREFIX}tick = 0;"]
         for goal, (_, _, plan) in enumerate(self.plans.goals, 1):
             out += [f"    int {PREFIX}round_{goal} = 0;",
                     f"    boolean {PREFIX}failed_{goal} = false;",
-                    f'    string {PREFIX}failed_by_{goal} = "";']
+                    # which mate failed (1, 2, ... in the order of self.mates): a
+                    # number, not its name, so that no robot needs a string variable
+                    f"    int {PREFIX}failed_by_{goal} = 0;"]
             out += [f"    boolean {PREFIX}got_{goal}_{h.number} = false;"
                     for h in received(plan, self.robot)]
             # 0: not sent yet, 1: sent and outstanding, 2: acknowledged
@@ -78,11 +85,11 @@ class RobotProgram:
             out += [f"    int {PREFIX}told_{goal}_{mate} = 0;" for mate in self.mates]
         return out
 
-    def connect(self):
+    def connect(self) -> list[str]:
         return [f"    void {PREFIX}connect() {{", "        StartConnection();",
                 f"        Subscribe({self.to(self.robot)});", "    }"]
 
-    def serve(self):
+    def serve(self) -> list[str]:
         out = [f"    void {PREFIX}serve() {{", "        StartConnection();",
                f"        {PREFIX}tick = {PREFIX}tick + 1;",
                f"        boolean {PREFIX}again = {PREFIX}tick >= {RETRANSMIT_TICKS};",
@@ -95,11 +102,11 @@ class RobotProgram:
             for h in sent(plan, self.robot):
                 out += self._outstanding(handover_name(goal, h), goal, h.receiver,
                                          f"{PREFIX}sent_{goal}_{h.number}")
-            for mate in self.mates:
+            for number, mate in enumerate(self.mates, 1):
                 out += self._acknowledge(
                     failure_name(goal, mate, self.robot), goal, mate,
                     f"{PREFIX}failed_{goal} = true;",
-                    f'{PREFIX}failed_by_{goal} = "{mate}";')
+                    f"{PREFIX}failed_by_{goal} = {number};")
                 out += self._outstanding(failure_name(goal, self.robot, mate), goal, mate,
                                          f"{PREFIX}told_{goal}_{mate}")
         return out + ["    }"]
@@ -123,7 +130,7 @@ class RobotProgram:
                 f"            Publish({self.to(receiver)}, {self.message(name, goal)});",
                 "        }"]
 
-    def achieve(self, goal, plan):
+    def achieve(self, goal: int, plan: TeamPlan) -> list[str]:
         failed = f"{PREFIX}failed_{goal}"
         out = [f"    void {PREFIX}achieve_{goal}() {{",
                f"        {self.round(goal)} = {self.round(goal)} + 1;",
@@ -144,9 +151,8 @@ class RobotProgram:
                     "            return;", "        }"]
             call = f"{action.metamethod}({', '.join(map(str, action.numbers))})"
             if can_fail(plan, stage):
-                out += [f"        if (!{call}) {{",
-                        f"            {PREFIX}fail_{goal}({_str(action.text)});",
-                        "            return;", "        }"]
+                out += [f"        if (!{call}) {{", *self.failed_step(goal, action.text),
+                        f"            {PREFIX}fail_{goal}();", "            return;", "        }"]
             else:
                 out.append(f"        {call};")
             for h in stage.sends:
@@ -155,7 +161,7 @@ class RobotProgram:
                         f"{self.message(handover_name(goal, h), goal)});"]
         return out + [f"        {PREFIX}finish_{goal}();", "    }"]
 
-    def finish(self, goal, plan):
+    def finish(self, goal: int, plan: TeamPlan) -> list[str]:
         outstanding = [f"{PREFIX}sent_{goal}_{h.number} == 1" for h in sent(plan, self.robot)]
         outstanding += [f"{PREFIX}told_{goal}_{mate} == 1" for mate in self.mates]
         out = [f"    void {PREFIX}finish_{goal}() {{"]
@@ -165,25 +171,30 @@ class RobotProgram:
                     "        }"]
         return out + ["    }"]
 
-    def fail(self, goal):
-        # (generated names only: a script's own variable may be called anything else)
-        out = [f"    void {PREFIX}fail_{goal}(string {PREFIX}step) {{",
-               f"        {PREFIX}failed_{goal} = true;"]
-        if self.logs:
-            told = ", ".join(self.mates) or "no one"
-            out.append(f'        Log("colc team: " + {PREFIX}step + " failed; goal {goal} '
-                       f'given up, telling {told}");')
+    def failed_step(self, goal: int, step: str) -> list[str]:
+        """What a robot says when its step fails (the literal where it fails: a
+        string parameter would be a String on the Shield-Bot)."""
+        if not self.logs:
+            return []
+        told = ", ".join(self.mates) or "no one"
+        said = f"colc team: {step} failed; goal {goal} given up, telling {told}"
+        return [f"            Log({_str(said)});"]
+
+    def fail(self, goal: int) -> list[str]:
+        out = [f"    void {PREFIX}fail_{goal}() {{", f"        {PREFIX}failed_{goal} = true;"]
         for mate in self.mates:
             out += [f"        {PREFIX}told_{goal}_{mate} = 1;",
                     f"        Publish({self.to(mate)}, "
                     f"{self.message(failure_name(goal, self.robot, mate), goal)});"]
         return out + [f"        {PREFIX}finish_{goal}();", "    }"]
 
-    def stop(self, goal):
+    def stop(self, goal: int) -> list[str]:
         out = [f"    void {PREFIX}stop_{goal}() {{"]
         if self.logs:
-            out.append(f'        Log("colc team: " + {PREFIX}failed_by_{goal} + " failed a '
-                       f'step; goal {goal} stopped");')
+            for number, mate in enumerate(self.mates, 1):
+                out += [f"        if ({PREFIX}failed_by_{goal} == {number}) {{",
+                        f'            Log("colc team: {mate} failed a step; goal {goal} stopped");',
+                        "        }"]
         return out + [f"        {PREFIX}finish_{goal}();", "    }"]
 
 

@@ -9,14 +9,24 @@ hash salt and no date make the same results give the same bytes.
 from __future__ import annotations
 
 import io
+from collections.abc import Sequence
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 from commonlang.sim.plot import require_matplotlib
 from commonlang.sweep.results import pass_rates
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from commonlang.sweep.parameters import Parameter
+    from commonlang.sweep.properties import Property
+    from commonlang.sweep.results import Row
+
 BINS = 10
 
 
-def _pyplot():
+def _pyplot() -> ModuleType:     # matplotlib.pyplot, on the Agg backend
     pyplot = require_matplotlib()
     import matplotlib
 
@@ -24,7 +34,7 @@ def _pyplot():
     return pyplot
 
 
-def _svg(pyplot, figure) -> str:
+def _svg(pyplot: ModuleType, figure: Figure) -> str:
     out = io.StringIO()
     figure.savefig(out, format="svg", bbox_inches="tight", metadata={"Date": None})
     pyplot.close(figure)
@@ -32,7 +42,8 @@ def _svg(pyplot, figure) -> str:
     return text[text.index("<svg"):]          # inline: no XML prolog or doctype
 
 
-def scripts_chart(table, properties, scripts) -> str:
+def scripts_chart(table: Sequence[Row], properties: Sequence[Property], scripts: Sequence[str]
+                  ) -> str:
     """Bars: each script's pass rate of each property."""
     pyplot = _pyplot()
     rates = pass_rates(table, properties, lambda row: row.spec.script)
@@ -52,7 +63,8 @@ def scripts_chart(table, properties, scripts) -> str:
     return _svg(pyplot, figure)
 
 
-def parameter_groups(parameter, table):
+def parameter_groups(parameter: Parameter, table: Sequence[Row]
+                     ) -> tuple[list[str], dict[int, str]]:
     """(x labels, {row -> label}): a parameter's values as the x axis."""
     values = [dict(row.spec.values)[parameter.key] for row in table]
     if parameter.kind in ("grid", "choice", "integers") or \
@@ -68,7 +80,8 @@ def parameter_groups(parameter, table):
     return labels, group
 
 
-def parameter_chart(parameter, table, properties) -> str:
+def parameter_chart(parameter: Parameter, table: Sequence[Row],
+                    properties: Sequence[Property]) -> str:
     """Lines: each property's pass rate at each value (or bin) of a parameter."""
     pyplot = _pyplot()
     labels, group = parameter_groups(parameter, table)

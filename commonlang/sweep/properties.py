@@ -30,6 +30,7 @@ and passes at the robot's last line (or the first past `within`).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from commonlang.platform.trace import string_literal
@@ -100,7 +101,7 @@ def robot_names(name: str) -> frozenset:
     return frozenset(names)
 
 
-def read_trace(text: str, kinds=None) -> list:
+def read_trace(text: str, kinds: Mapping[str, str] | None = None) -> list[TraceLine]:
     """[TraceLine] of a trace file: a fleet's (`# fleet: ...` then `t ROBOT source
     name detail`) or single runs' (`# LABEL: ...` before each run's `t source name
     detail` lines). A fleet's lines do not name a robot's kind: `kinds` {robot
@@ -128,7 +129,7 @@ def read_trace(text: str, kinds=None) -> list:
     return out
 
 
-def check(prop: Property, trace) -> Outcome:
+def check(prop: Property, trace: Sequence[TraceLine]) -> Outcome:
     """The outcome of `prop` on a run's [TraceLine]."""
     mine = [line for line in trace if prop.robot is None or prop.robot in line.robot]
     if not mine:
@@ -145,7 +146,7 @@ def check(prop: Property, trace) -> Outcome:
     return Outcome(prop.kind in FORBIDDING, last.t_ms, last.number, last.text)
 
 
-def _matcher(prop, lines):
+def _matcher(prop: Property, lines: Sequence[TraceLine]) -> Callable[[TraceLine], bool]:
     if prop.kind == "goal" and not prop.call:
         return lambda line: False           # a goal this script does not plan
     if prop.kind in ("called", "never_called", "goal"):
@@ -163,7 +164,7 @@ def _matcher(prop, lines):
         answer = string_literal(prop.what + ACK_SUFFIX) + " from "
         senders = set()
 
-        def acknowledged(line):
+        def acknowledged(line: TraceLine) -> bool:
             # the answer counts at a robot that sent the message before
             if line.source == "send" and line.detail == sent:
                 senders.add(line.robot)

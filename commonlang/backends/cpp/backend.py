@@ -7,10 +7,20 @@ itself, at the script's statements), and includes that stay whole.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from commonlang.backends.backend import Backend
+from commonlang.backends.cpp import goal_requests
+from commonlang.backends.cpp.narrow import byte_globals
 from commonlang.backends.cpp.printable import printable_parameters
-from commonlang.backends.cpp.texts import asked_sizes, text_parameters
+from commonlang.backends.cpp.texts import asked_sizes, made_texts, text_parameters
 from commonlang.backends.cpp.writer import CppWriter
+
+if TYPE_CHECKING:
+    from commonlang.backends.generate import GenerateOptions
+    from commonlang.middle import ir
+    from commonlang.robots.model import Import
+    from commonlang.targets import Target
 
 # a marker the template's native blocks end with; finish() turns each into a #line
 # naming the generated file again, once the final line numbers are known
@@ -44,14 +54,15 @@ class CppBackend(Backend):
     # string and character literals
     not_code = r'//[^\n]*|/\*.*?\*/|#[^\n]*|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\''
 
-    def used_import(self, imp, mentioned):
+    def used_import(self, imp: Import, mentioned: set[str]) -> Import | None:
         # an #include cannot be trimmed to some names: kept whole when one of the
         # names it declares for the kind is used, always when it lists none
         if imp.names and not set(imp.names) & mentioned:
             return None
         return imp
 
-    def writer(self, target, program, options):
+    def writer(self, target: Target, program: ir.Program, options: GenerateOptions
+               ) -> CppWriter:
         script_line = None
         if options.line_directives == "all":
             source = _c_path(options.source_path)
@@ -70,6 +81,7 @@ class CppBackend(Backend):
                            text_parameters(program.metamethods))
         if options.trace:
             writer.by_reference = printable
+        writer.narrow = byte_globals(program)
         return writer
 
     def template_names(self, program, writer, options):
@@ -87,10 +99,13 @@ class CppBackend(Backend):
         # the C text helpers, for metamethods that take C text and helpers that read it
         c_texts = bool(writer.texts) or any("colcText" in (h.code.text or "")
                                             for h in program.helpers)
-        return {"native_block": native_block,
-                "asked_sizes": asked_sizes(program, writer.string_literal), "c_texts": c_texts}
+        sizes = sorted(asked_sizes(program, writer.string_literal) +
+                       goal_requests.defines(program, writer.string_literal))
+        return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts,
+                "made_texts": not options.trace and made_texts(program, writer.texts)}
 
-    def finish(self, text, path, program, options):
+    def finish(self, text: str, path: str, program: ir.Program,
+               options: GenerateOptions) -> str:
         if options.line_directives not in ("native", "all"):
             return text
         # after a native body, point the compiler back at the generated file itself

@@ -13,9 +13,10 @@ from typing import TypeGuard
 
 from commonlang.backends.cpp import goal_runtime
 from commonlang.backends.cpp.printable import printing_body
+from commonlang.backends.cpp.texts import made_pieces, made_size
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
-from commonlang.robots.model import Constant, MetamethodImpl, Parameter
+from commonlang.robots.model import Constant, MetamethodImpl, NativeCode, Parameter
 
 _PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4, ">=": 4,
                "+": 5, "-": 5, "*": 6, "/": 6, "%": 6}
@@ -54,8 +55,10 @@ class CppWriter(Writer):
         self.by_reference = {}
         # the goal tables and search come with the first goal member written
         self.goal_runtime_written = False
+        # script ints kept in a byte (narrow.py): name -> C++ type
+        self.narrow: dict[str, str] = {}
 
-    def control_escape(self, code):
+    def control_escape(self, code: int) -> str:
         return f"\\{code:03o}"   # octal: never swallows the next character
 
     def int_literal(self, value: int) -> str:
@@ -67,7 +70,7 @@ class CppWriter(Writer):
 
     # ----- expressions ------------------------------------------------------------
 
-    def default_reported(self, e):
+    def default_reported(self, e: ir.Default) -> str:
         return f'(colcTraceDefault(F("{e.metamethod}")), {self.literal(e)})'
 
     def expr_Call(self, e: ir.Call) -> tuple[str, int]:
@@ -80,17 +83,34 @@ class CppWriter(Writer):
                 for i, a in enumerate(e.args)]
         return f"{e.name}({', '.join(args)})", _ATOM
 
-    def c_text(self, e) -> str:
+    def c_text(self, e: ir.Expression) -> str:
         """A string argument as C text (texts.py): a literal's characters in flash, a
         computed string's characters in RAM (its String lives until the call returns)."""
         if isinstance(e, ir.Const) and e.type == "string" and not isinstance(e, ir.Default):
             return f"F({self.string_literal(str(e.value))})"
         if isinstance(e, ir.Default):
             return 'F("")'
+        made = self.made_text(e)
+        if made is not None:
+            return made
         text, prec = self._expr(e)
         if prec < _ATOM:
             text = f"({text})"
         return f"{text}.c_str()"
+
+    def made_text(self, e: ir.Expression) -> str | None:
+        """A concatenation of literals and ints passed as C text, made in a buffer on
+        the caller's stack (ColcText, texts.made_pieces), or None for another text.
+        A traced build passes a String (the trace reads the text as the String it
+        has been)."""
+        pieces = None if self.trace else made_pieces(e)
+        if pieces is None:
+            return None
+        if len(pieces) == 1 and isinstance(pieces[0], str):
+            return f"F({self.string_literal(pieces[0])})"
+        made = ", ".join(f"F({self.string_literal(p)})" if isinstance(p, str) else self.expr(p)
+                         for p in pieces if p != "")
+        return f"ColcText<{made_size(pieces)}>({made}).c_str()"
 
     def printable_text(self, e: ir.Expression) -> str:
         """A string argument as its pieces, printed in turn: literals stay in flash,
@@ -152,7 +172,8 @@ class CppWriter(Writer):
     # ----- statements ------------------------------------------------------------
 
     def simple_Declare(self, st: ir.Declare) -> str:
-        return f"{self.type(st.type)} {st.name} = {self.expr(st.init)}"
+        kind = self.narrow.get(st.name) or self.type(st.type)
+        return f"{kind} {st.name} = {self.expr(st.init)}"
 
     def simple_Assign(self, st: ir.Assign) -> str:
         value = st.value
@@ -178,19 +199,19 @@ class CppWriter(Writer):
                 return [directive]
         return []
 
-    def skipped_reported(self, st):
+    def skipped_reported(self, st: ir.Omitted) -> str:
         return f'colcTraceSkipped(F("{st.metamethod}"))'
 
-    def if_header(self, condition):
+    def if_header(self, condition: str) -> str:
         return f"if ({condition}) {{"
 
-    def else_if_header(self, condition):
+    def else_if_header(self, condition: str) -> str:
         return f"}} else if ({condition}) {{"
 
-    def else_header(self):
+    def else_header(self) -> str:
         return "} else {"
 
-    def while_header(self, condition):
+    def while_header(self, condition: str) -> str:
         return f"while ({condition}) {{"
 
     def block_end(self) -> list[str]:
@@ -235,7 +256,7 @@ class CppWriter(Writer):
         types = ", ".join(f"typename ColcText{i}" for i in sorted(set(joined) | set(texts)))
         return f"template <{types}>\n{signature}"
 
-    def metamethod_body(self, impl):
+    def metamethod_body(self, impl: MetamethodImpl) -> NativeCode:
         """A metamethod's native body, its prints of printable parameters written as
         colcPrint()/colcPrintln() (printable.py)."""
         joined = self.printable.get(impl.name, ())

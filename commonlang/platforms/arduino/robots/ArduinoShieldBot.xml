@@ -187,7 +187,7 @@
 
   <helper name="serialRing"><![CDATA[
     // Serial output that never stalls the robot, interrupt-driven: Log and the
-    // bridge's lines are copied into this ring, and the UART's "data register
+    // bridge write their lines into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
     // 115200 baud) while the program goes on. So printing costs the program the
     // copying only. The ring takes no global RAM: it lies in the RAM the program
@@ -195,31 +195,43 @@
     // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
-    // set below the ring. A line goes out whole or not at all: the interrupt
-    // sends only whole lines, and a line that does not fit is dropped whole and
-    // its bytes counted; the first time the ring has room again one line says how
-    // many were lost (reported once: a log that floods the line would otherwise
-    // flood it with reports). colc's own UART code replaces the core's Serial,
-    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
-    // flash (docs/runtime.md).
+    // set below the ring. A line goes out whole or not at all: it is written past
+    // the end of the lines handed to the interrupt (whose end only moves at a
+    // newline, so no byte needs the interrupts held off) and handed over at its
+    // newline; a writer looks for room first (serialFree()), and one that finds
+    // none drops the line whole (Log's printer counts it, serialOut) or does not
+    // make it (the bridge). colc's own UART code replaces the core's Serial, whose two
+    // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
+    // (docs/runtime.md).
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
     uint16_t serialOutSize = 0;             // 0: no ring
     volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
-    uint16_t serialOutTail = 0;             // where the next byte goes
-    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
-    uint32_t serialDropped = 0;             // bytes of lines that did not fit
-    bool serialDropSaid = false;
+    volatile uint16_t serialOutTail = 0;    // the end of the whole lines: the interrupt stops there
+    uint16_t serialLineLength = 0;          // bytes of the line under way, past the tail
 
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
     extern char *__malloc_heap_end;         // weak: there only in a program with a heap
+#pragma weak __brkval
+    extern char *__brkval;                  // the heap's end so far (malloc's)
 
-    // Where the ring goes: below the stack's share, above the globals.
+    // Where the ring goes: below the stack's share, above the globals -- and in a
+    // program with a heap, above what the heap already holds and taking at most
+    // half of the room left, so that Strings still find the RAM they found before
+    // the ring (a goal's plan line is a String of ~100 bytes: a ring that took all
+    // the room made it empty).
     void serialRingPlace() {
         char *top = (char *)RAMEND + 1 - SERIAL_STACK_KEEP;
-        uint16_t room = top > &__heap_start ? top - &__heap_start : 0;
+        char *low = &__heap_start;
+        if (&__malloc_heap_end && __brkval > low) {
+            low = __brkval;                 // a String made before the first line
+        }
+        uint16_t room = top > low ? top - low : 0;
+        if (&__malloc_heap_end) {
+            room /= 2;
+        }
         serialOutSize = room < SERIAL_OUT_LIMIT ? room : SERIAL_OUT_LIMIT;
         if (serialOutSize < 16) {
             serialOutSize = 0;
@@ -244,72 +256,50 @@
             head = 0;
         }
         serialOutHead = head;
-        if (head == serialOutLines) {
+        if (head == serialOutTail) {
             UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
-    // Bytes in the ring, sent or not yet (the interrupt moves the head).
-    uint16_t serialHeld() {
+    // The bytes a line can take now: all but those not yet sent (the interrupt
+    // moves the head) and the one place that stays empty.
+    uint16_t serialFree() {
         cli();
         uint16_t head = serialOutHead;
         sei();
-        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
+        uint16_t tail = serialOutTail;
+        return (head > tail ? head - tail : head + serialOutSize - tail) - 1;
     }
 
-    bool serialRoom(uint16_t bytes) {
-        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
-    }
-
-    // The lines so far are handed to the interrupt (which, started on an empty
-    // ring, would send it all around).
-    void serialSend() {
+    // The line under way handed to the interrupt.
+    void serialLineEnd() {
+        uint16_t tail = serialOutTail + serialLineLength;
+        if (tail >= serialOutSize) {
+            tail -= serialOutSize;
+        }
+        serialLineLength = 0;
         cli();
-        serialOutLines = serialOutTail;
-        if (serialOutHead != serialOutTail) {
-            UCSR0B |= _BV(UDRIE0);
+        serialOutTail = tail;
+        if (tail != serialOutHead) {
+            UCSR0B |= _BV(UDRIE0);          // (started on an empty ring it would send it all around)
         }
         sei();
     }
 
-    // One byte in, when there is room (false when not); a newline sends its line.
-    // (Without a ring the byte goes out at once, waiting for the UART.)
-    bool serialAdd(char c) {
+    // One byte of the line under way, which the caller has made sure has room
+    // (serialFree()); its newline hands the line over. (Without a ring the byte
+    // goes out at once, waiting for the UART.)
+    void serialPut(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return true;
+            return;
         }
-        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
-        cli();
-        bool full = next == serialOutHead;
-        sei();
-        if (full) {
-            return false;
-        }
-        serialOutRing[serialOutTail] = c;
-        serialOutTail = next;
+        uint16_t at = serialOutTail + serialLineLength++;
+        serialOutRing[at >= serialOutSize ? at - serialOutSize : at] = c;
         if (c == '\n') {
-            serialSend();
-        }
-        return true;
-    }
-
-    // (the bridge checks its line's room first)
-    void serialPut(char c) {
-        serialAdd(c);
-    }
-
-    // The bytes of the line under way taken back (it did not fit; none was sent).
-    void serialTakeBack(uint16_t bytes) {
-        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
-                                               : serialOutTail + serialOutSize - bytes;
-    }
-
-    void serialPutText(const char *text) {
-        while (*text) {
-            serialPut(*text++);
+            serialLineEnd();
         }
     }
 
@@ -321,13 +311,11 @@
         }
     }
 
-    void serialDrain();             // (serialStart's helper has it)
-
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
         if (serialOutSize) {
-            serialSend();                   // a line cut short goes too
-            while (serialHeld()) {
+            serialLineEnd();                // a line cut short goes too
+            while (serialFree() != serialOutSize - 1) {
             }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
@@ -337,87 +325,165 @@
 
   <helper name="serialOut"><![CDATA[
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
-    // one after the other (no String is built, backends/cpp/printable.py), and a
-    // line goes into the ring whole or not at all: when a byte does not fit, the
-    // bytes of its line so far are taken back (the interrupt sends only whole
-    // lines, so they are all still there) and the rest of the line is skipped.
-    // A fault prints its report with it too (COLC_FAULT_OUT).
+    // one after the other (no String is built, backends/cpp/printable.py) into the
+    // line under way, which goes into the ring whole or not at all: when a byte
+    // does not fit, the line so far is taken back (none of it was handed over)
+    // and the rest of it only counted. The room is looked up again only when the
+    // room last seen is used up. A fault prints its report with it too
+    // (COLC_FAULT_OUT). Once after a loss, at the first wait point with room, one
+    // line says how many bytes were dropped until then (drain(), the service's
+    // step). (The bridge's lines are the protocol's: it checks their room itself
+    // and makes good those it could not send, docs/runtime.md.)
+    //
+    // It prints texts and numbers itself, as the core's Print does (decimal,
+    // CR LF after a line), without being a Print: a Print's virtual write(), its
+    // table and constructor cost about 150 bytes of flash in every program that
+    // logs. Any other piece (a String, a double) goes through a Print made for
+    // it (SerialPrinter), so only a program that prints one pays for that.
 #define COLC_FAULT_OUT serialOut
-    class SerialRing : public Print {
+    class SerialRing {
     public:
-        using Print::write;
         size_t write(uint8_t c) {
-            if (skipping) {
-                serialDropped++;
-                skipping = c != '\n';
-            } else if (serialAdd(c)) {
-                length = c == '\n' ? 0 : length + 1;
-            } else {
-                serialTakeBack(length);
-                serialDropped += length + 1;
-                length = 0;
-                skipping = c != '\n';
+            if (!lost) {
+                if (serialLineLength == room) {
+                    room = serialFree();        // (without a ring, 0xFFFF: no byte is lost)
+                }
+                lost = serialLineLength >= room;
+            }
+            if (!lost) {
+                serialPut(c);
+            } else if (serialLineLength++, c == '\n') {
+                dropped += serialLineLength;
+                serialLineLength = 0;
+                lost = false;
+            }
+            if (c == '\n') {
+                room = 0;               // (other lines may come before the next)
             }
             return 1;
         }
-        // A number's digits, a string: when they fit, one check for the room and
-        // one copy (printing costs the program the copying only).
-        size_t write(const uint8_t *bytes, size_t size) {
-            if (skipping || !serialOutSize || !serialRoom(size)) {
-                for (size_t i = 0; i < size; i++) {
-                    SerialRing::write(bytes[i]);
+        size_t print(const __FlashStringHelper *text) {
+            size_t printed = 0;
+            for (const char *at = (const char *)text; char c = pgm_read_byte(at); at++) {
+                printed += write(c);
+            }
+            return printed;
+        }
+        size_t print(const char *text) {
+            size_t printed = 0;
+            while (*text) {
+                printed += write(*text++);
+            }
+            return printed;
+        }
+        size_t print(char c) {
+            return write(c);
+        }
+        // A String (every Log text of a traced build, which --compare times): when
+        // it fits and holds no line end, one look for room and a plain copy. A byte
+        // at a time with a look each (or through the Print below, a virtual call a
+        // byte) made a traced build's 20 start-up lines 1.4 ms late. Only programs
+        // that print a String have it.
+        size_t print(const String &text) {
+            uint16_t size = text.length();
+            if (!lost && serialLineLength + size > room) {
+                room = serialFree();
+            }
+            if (!serialOutSize || lost || serialLineLength + size > room ||
+                    memchr(text.c_str(), '\n', size)) {       // (then a byte at a time)
+                return print(text.c_str());
+            }
+            uint16_t at = serialOutTail + serialLineLength;     // (serialPut's place)
+            if (at >= serialOutSize) {
+                at -= serialOutSize;
+            }
+            for (const char *c = text.c_str(); *c; c++) {
+                serialOutRing[at] = *c;
+                if (++at == serialOutSize) {
+                    at = 0;
                 }
-                return size;
             }
-            bool line = false;
-            for (size_t i = 0; i < size; i++) {
-                serialOutRing[serialOutTail] = bytes[i];
-                if (++serialOutTail == serialOutSize) {
-                    serialOutTail = 0;
-                }
-                line |= bytes[i] == '\n';
-                length = bytes[i] == '\n' ? 0 : length + 1;
-            }
-            if (line) {
-                serialSend();
-            }
+            serialLineLength += size;
             return size;
+        }
+        size_t print(unsigned long n) {
+            char digits[11];
+            char *at = digits + sizeof digits - 1;
+            *at = '\0';
+            do {
+                *--at = (char)('0' + n % 10);
+                n /= 10;
+            } while (n);
+            return print((const char *)at);     // (a char * would pick the template below)
+        }
+        size_t print(long n) {
+            if (n >= 0) {
+                return print((unsigned long)n);
+            }
+            write('-');
+            return 1 + print(0UL - (unsigned long)n);
+        }
+        size_t print(int n) {
+            return print((long)n);
+        }
+        size_t print(unsigned int n) {
+            return print((unsigned long)n);
+        }
+        size_t print(unsigned char n) {
+            return print((unsigned long)n);
+        }
+        template <typename Other>
+        size_t print(const Other &other);       // (below: through a Print)
+        size_t println() {
+            write('\r');
+            return 1 + write('\n');
+        }
+        template <typename Piece>
+        size_t println(const Piece &piece) {
+            size_t printed = print(piece);
+            return printed + println();
         }
         void flush() {
             serialFlush();
         }
+        void drain() {
+            if (dropped && !dropSaid && serialFree() >= 64) {
+                dropSaid = true;
+                print(F("colc: serial output too fast: dropped "));
+                print(dropped);
+                print(F(" bytes\r\n"));
+            }
+        }
     private:
-        uint16_t length = 0;        // bytes of the line under way
-        bool skipping = false;      // the rest of a line that did not fit
+        uint16_t room = 0;          // for the line under way, when last looked at
+        bool lost = false;          // the line under way did not fit: only counted
+        uint32_t dropped = 0;       // bytes of the lines that did not fit
+        bool dropSaid = false;
     };
     SerialRing serialOut;
+
+    // The core's Print for the pieces SerialRing does not print itself.
+    class SerialPrinter : public Print {
+    public:
+        using Print::write;
+        size_t write(uint8_t c) {
+            return serialOut.write(c);
+        }
+    };
+
+    template <typename Other>
+    size_t SerialRing::print(const Other &other) {
+        SerialPrinter printer;
+        return printer.print(other);
+    }
+
+#define COLC_SERIAL_DRAIN serialDrain
+    void serialDrain() {
+        serialOut.drain();
+    }
   ]]></helper>
 
   <helper name="serialStart"><![CDATA[
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then. (In a program that
-    // logs, through Log's printer: its number printing is there already.)
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-#ifdef COLC_FAULT_OUT
-            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
-            COLC_FAULT_OUT.print(serialDropped);
-            COLC_FAULT_OUT.print(F(" bytes\r\n"));
-#else
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-#endif
-        }
-    }
-
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -435,9 +501,11 @@
             UBRR0 = divisor;
             UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
             UCSR0B |= _BV(TXEN0);
+#ifdef COLC_SERIAL_DRAIN
             if (!colcServiceStep) {
-                colcServiceStep = serialDrain;
+                colcServiceStep = COLC_SERIAL_DRAIN;
             }
+#endif
         }
     }
   ]]></helper>
@@ -461,7 +529,10 @@
     // message is kept as the number of the literal it is (1, 2, ... in the order
     // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
     // ReceivedMessage takes but which keeps its place in the queue (so the oldest
-    // still goes first when it is full).
+    // still goes first when it is full). When each asks for a literal or for a
+    // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
+    // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
+    // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
 #ifdef COLC_TEXTS_Subscribe_topic
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
@@ -477,9 +548,10 @@
         colcTextCopy(slot, topic);
     }
 #endif
-    // And when every topic and payload is a literal, colc knows at compile time
-    // whether any has a character to escape or a filter a wildcard: without, the
-    // board neither escapes nor matches wildcards.
+    // And when every topic and payload is made of literals and ints, colc knows at
+    // compile time whether any has a character to escape (an int's digits and '-'
+    // have none), and when every filter is a literal, whether one has a wildcard:
+    // without, the board neither escapes nor matches wildcards.
     constexpr bool bridgeIsOneOf(char c, const char *of) {
         return *of && (c == *of || bridgeIsOneOf(c, of + 1));
     }
@@ -488,14 +560,34 @@
         return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
     }
 
-#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
-    defined(COLC_LIST_Publish_message)
+    // The bytes of the longest text of a list once escaped (each of `of` takes two).
+    constexpr unsigned bridgeLongest(const char *text, unsigned size, const char *of,
+                                     unsigned run = 0, unsigned most = 0) {
+        return !size ? most
+             : !*text ? bridgeLongest(text + 1, size - 1, of, 0, run > most ? run : most)
+             : bridgeLongest(text + 1, size - 1, of, run + 1 + bridgeIsOneOf(*text, of), most);
+    }
+
+#if defined(COLC_PIECES_Subscribe_topic) && defined(COLC_PIECES_Publish_topic) && \
+    defined(COLC_PIECES_Publish_message)
     constexpr bool BRIDGE_ESCAPES =
-        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+        bridgeHolds(COLC_PIECES_Subscribe_topic, sizeof COLC_PIECES_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_topic, sizeof COLC_PIECES_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_message, sizeof COLC_PIECES_Publish_message, "\\\n\r@");
 #else
     const bool BRIDGE_ESCAPES = true;
+#endif
+#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
+    defined(COLC_LIST_Publish_message)
+    // whether a "sub TOPIC" or "pub TOPIC PAYLOAD" BODY can be longer than the
+    // room bridgeBegin() looks for (a poll's is 22 bytes at the most)
+    constexpr bool BRIDGE_LONG_LINES =
+        3 + 1 + bridgeLongest(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic,
+                              sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
+        1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
+        MQTT_LINE_LIMIT - 14;
+#else
+    const bool BRIDGE_LONG_LINES = true;
 #endif
 #ifdef COLC_LIST_Subscribe_topic
     constexpr bool BRIDGE_WILDCARDS =
@@ -505,6 +597,11 @@
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    struct BridgeMessage {
+        uint8_t form;               // 0: none of them
+        int32_t number;
+    };
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -538,10 +635,20 @@
         return crc;
     }
 
+    bool bridgeLost;                // a line longer than its room (a long computed topic)
+
+    // A byte of BODY. bridgeBegin() made sure of room for the longest line the
+    // protocol makes; a longer one (a computed topic or payload can make it) takes
+    // more only while the ring has it, and is otherwise dropped whole by bridgeEnd().
     void bridgePut(char c) {
         bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
-        bridgeSent++;
-        serialPut(c);
+        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && BRIDGE_LONG_LINES && serialOutSize &&
+            serialFree() < serialLineLength + 1 + 9) {      // c and " *LLCCCC\n"
+            bridgeLost = true;
+        }
+        if (!bridgeLost) {
+            serialPut(c);
+        }
     }
 
     void bridgePutHex(uint16_t value, int8_t digits) {
@@ -594,18 +701,22 @@
     // MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
     // The protocol makes good a lost poll or sub line; a lost pub is lost.
     bool bridgeBegin(const __FlashStringHelper *verb) {
-        if (serialOutSize && !serialRoom(MQTT_LINE_LIMIT + 1)) {
-            serialDropped += MQTT_LINE_LIMIT + 1;
+        if (serialOutSize && serialFree() < MQTT_LINE_LIMIT + 1) {
             return false;
         }
         serialPutText(F("@mqtt "));
         bridgeCrc = 0xFFFF;
         bridgeSent = 0;
+        bridgeLost = false;
         bridgePutText(verb);
         return true;
     }
 
     void bridgeEnd() {
+        if (bridgeLost) {               // taken back: none of it was handed over
+            serialLineLength = 0;
+            return;
+        }
         serialPutText(F(" *"));
         bridgePutHex(bridgeSent, 2);
         bridgePutHex(bridgeCrc, 4);
@@ -716,6 +827,90 @@
     inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
         return slot == kept;
     }
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    // Each form is 'L' and its literal, or 'N' and the literals before and after
+    // its int, each ended by '\0'; a '\0' ends the list.
+    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+
+    // Whether an int written as the language prints one (no '+', no leading zero,
+    // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
+    // a form and its int give one text back, and two texts are the same exactly
+    // when they are read as the same form and int. (Read, then written again and
+    // compared: whatever is not an int's own writing differs.)
+    bool bridgeFormInt(const char *&at, int32_t &number) {
+        const char *end = at + (*at == '-');
+        uint32_t magnitude = 0;
+        while (*end >= '0' && *end <= '9') {
+            magnitude = magnitude * 10 + (*end++ - '0');
+        }
+        number = *at == '-' ? -magnitude : magnitude;
+        char digits[12];
+        ltoa(number, digits, 10);
+        uint8_t length = end - at;
+        if (strncmp(digits, at, length) != 0 || digits[length]) {
+            return false;       // (strncmp stops at the end of the digits)
+        }
+        at = end;
+        return true;
+    }
+
+    // The number of the first form a text has, 0 for none; its int in `number`
+    // (texts.py makes sure that no form's int is followed by a digit, so that
+    // each text of a form has one).
+    uint8_t bridgeForm(const char *text, int32_t &number) {
+        const char *form = bridgeForms;
+        for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
+            const char *at = text;
+            bool fits = true;
+            number = 0;
+            // the literal, or the literals before and after the int
+            for (bool before = kind == 'N';; before = false) {
+                for (char c; (c = pgm_read_byte(form++));) {
+                    if (fits && *at == c) {     // (c is no '\0': never past the text's end)
+                        at++;
+                    } else {
+                        fits = false;
+                    }
+                }
+                if (!before) {
+                    break;
+                }
+                fits = fits && bridgeFormInt(at, number);
+            }
+            if (fits && !*at) {
+                return code;
+            }
+        }
+        return 0;
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot.form = bridgeForm(payload, slot.number);
+    }
+
+    // What the text ReceivedMessage asks for is read as. (A reading gives its text
+    // back, so one longer than any queued message is none of theirs.)
+    inline BridgeMessage bridgeKept(const char *message) {
+        BridgeMessage read;
+        read.form = bridgeForm(message, read.number);
+        return read;
+    }
+
+    // (in flash: copied first, and one too long to copy is none of them)
+    template <typename Text>
+    BridgeMessage bridgeKept(Text message) {
+        char text[MQTT_PAYLOAD_LIMIT + 2];
+        uint8_t length = 0;
+        while (length <= MQTT_PAYLOAD_LIMIT && (text[length] = colcTextAt(message, length))) {
+            length++;
+        }
+        text[length] = '\0';
+        return bridgeKept((const char *)text);
+    }
+
+    inline bool bridgeIs(const BridgeMessage &slot, const BridgeMessage &kept) {
+        return kept.form && slot.form == kept.form && slot.number == kept.number;
+    }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
         strcpy(slot, payload);
@@ -730,6 +925,10 @@
     inline bool bridgeIs(const BridgeMessage &slot, Text message) {
         return colcTextEquals(message, slot);
     }
+#endif
+
+#ifdef COLC_GOAL_TOPIC
+    bool colcGoalOffered(const char *payload);      // the goal service's (backends/cpp/goal_requests.py)
 #endif
 
     void bridgeEnqueue(const char *payload) {
@@ -844,6 +1043,12 @@
             }
             *payload++ = '\0';
             if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
+#ifdef COLC_GOAL_TOPIC
+                // goals at run time: a request goes to the goal service's queue
+                if (colcTextEquals(F(COLC_GOAL_TOPIC), topic) && colcGoalOffered(payload)) {
+                    return;
+                }
+#endif
                 bridgeEnqueue(payload);
             }
         }
@@ -909,7 +1114,9 @@
     // loop() is not made longer by a poll now and then (which would shift every
     // pass after it: docs/language.md#time). A loop without waits still polls.
     void bridgeStep(bool inWait) {
-        serialDrain();
+#ifdef COLC_SERIAL_DRAIN
+        COLC_SERIAL_DRAIN();            // Log's lost lines said, in a program that logs
+#endif
         while (bridgeRead()) {
         }
         uint16_t now = millis();
@@ -931,7 +1138,6 @@
             bridgeMore = false;
             bridgePoll();
         }
-        serialDrain();
     }
 
     // The wait points' step (colcServiceStep).

@@ -83,6 +83,51 @@ void colcTextCopy(char *to, Text text) {
     }
 }
 
+// A computed text of literals and ints passed as C text is made in a buffer on
+// the caller's stack, for the call it is passed to, not in a String (which needs
+// the heap): ColcText<SIZE>(F("g1handover1#"), round).c_str(), SIZE counted by
+// colc (the literals' bytes, 11 for each int; backends/cpp/texts.py). An int's
+// digits are as the language prints an int. (One colcTextMake for each sequence
+// of piece types, shared by all the calls that pass one.)
+char *colcTextPut(char *end, const __FlashStringHelper *piece) {
+    strcpy_P(end, (const char *)piece);
+    return end + strlen(end);
+}
+
+char *colcTextPut(char *end, int32_t n) {
+    ltoa(n, end, 10);
+    return end + strlen(end);
+}
+
+inline void colcTextAdd(char *) {
+}
+
+template <typename Piece, typename... More>
+inline void colcTextAdd(char *end, Piece piece, More... more) {
+    colcTextAdd(colcTextPut(end, piece), more...);
+}
+
+template <typename... Pieces>
+__attribute__((noinline)) void colcTextMake(char *text, Pieces... pieces) {
+    colcTextAdd(text, pieces...);
+}
+
+template <uint8_t Size>
+class ColcText {
+public:
+    template <typename... Pieces>
+    ColcText(Pieces... pieces) {
+        colcTextMake(text, pieces...);
+    }
+
+    const char *c_str() const {
+        return text;
+    }
+
+private:
+    char text[Size + 1];
+};
+
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
 const int32_t RIGHT_SERVO_PIN = 12;
@@ -108,8 +153,12 @@ const int32_t SERVO_SPEED_US = 200;
 const int32_t TURN_MS_PER_DEGREE = 7;
 
 // What the script passes to its metamethods, for the robot's tables (backends/cpp/texts.py)
+#define COLC_FORMS_ReceivedMessage_message "N" "g1handover1#\000" "ok\000" "N" "g1fail:EV3_1:ShieldBot1#\000" "\000" "N" "g1fail:ShieldBot1:EV3_1#\000" "ok\000"
 #define COLC_LIST_Publish_topic "colc/relay/ev3_1\000"
 #define COLC_LIST_Subscribe_topic "colc/relay/shieldbot1\000"
+#define COLC_PIECES_Publish_message "g1handover1#\000" "g1fail:EV3_1:ShieldBot1#\000" "ok\000" "g1fail:ShieldBot1:EV3_1#\000"
+#define COLC_PIECES_Publish_topic "colc/relay/ev3_1\000"
+#define COLC_PIECES_Subscribe_topic "colc/relay/shieldbot1\000"
 #define COLC_TEXTS_Subscribe_topic 1
 
 bool GoTo(int32_t origin, int32_t destination);
@@ -130,7 +179,7 @@ void colc_team_connect();
 void colc_team_serve();
 void colc_team_achieve_1();
 void colc_team_finish_1();
-void colc_team_fail_1(String colc_team_step);
+void colc_team_fail_1();
 void colc_team_stop_1();
 
 #line 65 "<colc-library>/ArduinoShieldBot.xml"
@@ -147,7 +196,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 151 "Relay_ShieldBot1ShieldBot1.ino"
+#line 200 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -166,7 +215,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 170 "Relay_ShieldBot1ShieldBot1.ino"
+#line 219 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -242,7 +291,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 246 "Relay_ShieldBot1ShieldBot1.ino"
+#line 295 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -255,11 +304,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 259 "Relay_ShieldBot1ShieldBot1.ino"
+#line 308 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
-    // bridge's lines are copied into this ring, and the UART's "data register
+    // bridge write their lines into this ring, and the UART's "data register
     // empty" interrupt sends them from it a byte at a time (87 us a byte at
     // 115200 baud) while the program goes on. So printing costs the program the
     // copying only. The ring takes no global RAM: it lies in the RAM the program
@@ -267,22 +316,21 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // at most SERIAL_OUT_LIMIT bytes (a program whose globals leave less has a
     // smaller ring; one that leaves less than 16 bytes none, and its bytes go out
     // one by one, waiting). A program with a heap (Strings) has the heap's end
-    // set below the ring. A line goes out whole or not at all: the interrupt
-    // sends only whole lines, and a line that does not fit is dropped whole and
-    // its bytes counted; the first time the ring has room again one line says how
-    // many were lost (reported once: a log that floods the line would otherwise
-    // flood it with reports). colc's own UART code replaces the core's Serial,
-    // whose two 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of
-    // flash (docs/runtime.md).
+    // set below the ring. A line goes out whole or not at all: it is written past
+    // the end of the lines handed to the interrupt (whose end only moves at a
+    // newline, so no byte needs the interrupts held off) and handed over at its
+    // newline; a writer looks for room first (serialFree()), and one that finds
+    // none drops the line whole (Log's printer counts it, serialOut) or does not
+    // make it (the bridge). colc's own UART code replaces the core's Serial, whose two
+    // 64-byte buffers and class cost 157 bytes of RAM and about 1 KB of flash
+    // (docs/runtime.md).
 #define COLC_SERIAL_RING
     const uint16_t SERIAL_STACK_KEEP = 768;
     char *serialOutRing = 0;
     uint16_t serialOutSize = 0;             // 0: no ring
     volatile uint16_t serialOutHead = 0;    // the next byte the interrupt sends (its own)
-    uint16_t serialOutTail = 0;             // where the next byte goes
-    volatile uint16_t serialOutLines = 0;   // the end of the whole lines: the interrupt stops there
-    uint32_t serialDropped = 0;             // bytes of lines that did not fit
-    bool serialDropSaid = false;
+    volatile uint16_t serialOutTail = 0;    // the end of the whole lines: the interrupt stops there
+    uint16_t serialLineLength = 0;          // bytes of the line under way, past the tail
 
     extern char __heap_start;               // where the globals end
 #pragma weak __malloc_heap_end
@@ -316,72 +364,50 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             head = 0;
         }
         serialOutHead = head;
-        if (head == serialOutLines) {
+        if (head == serialOutTail) {
             UCSR0B &= ~_BV(UDRIE0);         // sent all there is
         }
     }
 
-    // Bytes in the ring, sent or not yet (the interrupt moves the head).
-    uint16_t serialHeld() {
+    // The bytes a line can take now: all but those not yet sent (the interrupt
+    // moves the head) and the one place that stays empty.
+    uint16_t serialFree() {
         cli();
         uint16_t head = serialOutHead;
         sei();
-        return serialOutTail >= head ? serialOutTail - head : serialOutTail + serialOutSize - head;
+        uint16_t tail = serialOutTail;
+        return (head > tail ? head - tail : head + serialOutSize - tail) - 1;
     }
 
-    bool serialRoom(uint16_t bytes) {
-        return serialOutSize - 1 - serialHeld() >= bytes;   // (one place stays empty)
-    }
-
-    // The lines so far are handed to the interrupt (which, started on an empty
-    // ring, would send it all around).
-    void serialSend() {
+    // The line under way handed to the interrupt.
+    void serialLineEnd() {
+        uint16_t tail = serialOutTail + serialLineLength;
+        if (tail >= serialOutSize) {
+            tail -= serialOutSize;
+        }
+        serialLineLength = 0;
         cli();
-        serialOutLines = serialOutTail;
-        if (serialOutHead != serialOutTail) {
-            UCSR0B |= _BV(UDRIE0);
+        serialOutTail = tail;
+        if (tail != serialOutHead) {
+            UCSR0B |= _BV(UDRIE0);          // (started on an empty ring it would send it all around)
         }
         sei();
     }
 
-    // One byte in, when there is room (false when not); a newline sends its line.
-    // (Without a ring the byte goes out at once, waiting for the UART.)
-    bool serialAdd(char c) {
+    // One byte of the line under way, which the caller has made sure has room
+    // (serialFree()); its newline hands the line over. (Without a ring the byte
+    // goes out at once, waiting for the UART.)
+    void serialPut(char c) {
         if (!serialOutSize) {
             while (!(UCSR0A & _BV(UDRE0))) {
             }
             UDR0 = c;
-            return true;
+            return;
         }
-        uint16_t next = serialOutTail + 1 == serialOutSize ? 0 : serialOutTail + 1;
-        cli();
-        bool full = next == serialOutHead;
-        sei();
-        if (full) {
-            return false;
-        }
-        serialOutRing[serialOutTail] = c;
-        serialOutTail = next;
+        uint16_t at = serialOutTail + serialLineLength++;
+        serialOutRing[at >= serialOutSize ? at - serialOutSize : at] = c;
         if (c == '\n') {
-            serialSend();
-        }
-        return true;
-    }
-
-    // (the bridge checks its line's room first)
-    void serialPut(char c) {
-        serialAdd(c);
-    }
-
-    // The bytes of the line under way taken back (it did not fit; none was sent).
-    void serialTakeBack(uint16_t bytes) {
-        serialOutTail = serialOutTail >= bytes ? serialOutTail - bytes
-                                               : serialOutTail + serialOutSize - bytes;
-    }
-
-    void serialPutText(const char *text) {
-        while (*text) {
-            serialPut(*text++);
+            serialLineEnd();
         }
     }
 
@@ -393,103 +419,152 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void serialDrain();             // (serialStart's helper has it)
-
     // Everything held, out now (before a fault halts the board).
     void serialFlush() {
         if (serialOutSize) {
-            serialSend();                   // a line cut short goes too
-            while (serialHeld()) {
+            serialLineEnd();                // a line cut short goes too
+            while (serialFree() != serialOutSize - 1) {
             }
         }
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 409 "Relay_ShieldBot1ShieldBot1.ino"
+#line 433 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 339 "<colc-library>/ArduinoShieldBot.xml"
+#line 314 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
-    // one after the other (no String is built, backends/cpp/printable.py), and a
-    // line goes into the ring whole or not at all: when a byte does not fit, the
-    // bytes of its line so far are taken back (the interrupt sends only whole
-    // lines, so they are all still there) and the rest of the line is skipped.
-    // A fault prints its report with it too (COLC_FAULT_OUT).
+    // one after the other (no String is built, backends/cpp/printable.py) into the
+    // line under way, which goes into the ring whole or not at all: when a byte
+    // does not fit, the line so far is taken back (none of it was handed over)
+    // and the rest of it only counted. The room is looked up again only when the
+    // room last seen is used up. A fault prints its report with it too
+    // (COLC_FAULT_OUT). Once after a loss, at the first wait point with room, one
+    // line says how many bytes were dropped until then (drain(), the service's
+    // step). (The bridge's lines are the protocol's: it checks their room itself
+    // and makes good those it could not send, docs/runtime.md.)
+    //
+    // It prints texts and numbers itself, as the core's Print does (decimal,
+    // CR LF after a line), without being a Print: a Print's virtual write(), its
+    // table and constructor cost about 150 bytes of flash in every program that
+    // logs. Any other piece (a String, a double) goes through a Print made for
+    // it (SerialPrinter), so only a program that prints one pays for that.
 #define COLC_FAULT_OUT serialOut
-    class SerialRing : public Print {
+    class SerialRing {
     public:
-        using Print::write;
         size_t write(uint8_t c) {
-            if (skipping) {
-                serialDropped++;
-                skipping = c != '\n';
-            } else if (serialAdd(c)) {
-                length = c == '\n' ? 0 : length + 1;
-            } else {
-                serialTakeBack(length);
-                serialDropped += length + 1;
-                length = 0;
-                skipping = c != '\n';
+            if (!lost) {
+                if (serialLineLength == room) {
+                    room = serialFree();        // (without a ring, 0xFFFF: no byte is lost)
+                }
+                lost = serialLineLength >= room;
+            }
+            if (!lost) {
+                serialPut(c);
+            } else if (serialLineLength++, c == '\n') {
+                dropped += serialLineLength;
+                serialLineLength = 0;
+                lost = false;
+            }
+            if (c == '\n') {
+                room = 0;               // (other lines may come before the next)
             }
             return 1;
         }
-        // A number's digits, a string: when they fit, one check for the room and
-        // one copy (printing costs the program the copying only).
-        size_t write(const uint8_t *bytes, size_t size) {
-            if (skipping || !serialOutSize || !serialRoom(size)) {
-                for (size_t i = 0; i < size; i++) {
-                    SerialRing::write(bytes[i]);
-                }
-                return size;
+        size_t print(const __FlashStringHelper *text) {
+            size_t printed = 0;
+            for (const char *at = (const char *)text; char c = pgm_read_byte(at); at++) {
+                printed += write(c);
             }
-            bool line = false;
-            for (size_t i = 0; i < size; i++) {
-                serialOutRing[serialOutTail] = bytes[i];
-                if (++serialOutTail == serialOutSize) {
-                    serialOutTail = 0;
-                }
-                line |= bytes[i] == '\n';
-                length = bytes[i] == '\n' ? 0 : length + 1;
+            return printed;
+        }
+        size_t print(const char *text) {
+            size_t printed = 0;
+            while (*text) {
+                printed += write(*text++);
             }
-            if (line) {
-                serialSend();
+            return printed;
+        }
+        size_t print(char c) {
+            return write(c);
+        }
+        size_t print(unsigned long n) {
+            char digits[11];
+            char *at = digits + sizeof digits - 1;
+            *at = '\0';
+            do {
+                *--at = (char)('0' + n % 10);
+                n /= 10;
+            } while (n);
+            return print((const char *)at);     // (a char * would pick the template below)
+        }
+        size_t print(long n) {
+            if (n >= 0) {
+                return print((unsigned long)n);
             }
-            return size;
+            write('-');
+            return 1 + print(0UL - (unsigned long)n);
+        }
+        size_t print(int n) {
+            return print((long)n);
+        }
+        size_t print(unsigned int n) {
+            return print((unsigned long)n);
+        }
+        size_t print(unsigned char n) {
+            return print((unsigned long)n);
+        }
+        template <typename Other>
+        size_t print(const Other &other);       // (below: through a Print)
+        size_t println() {
+            write('\r');
+            return 1 + write('\n');
+        }
+        template <typename Piece>
+        size_t println(const Piece &piece) {
+            size_t printed = print(piece);
+            return printed + println();
         }
         void flush() {
             serialFlush();
         }
+        void drain() {
+            if (dropped && !dropSaid && serialFree() >= 64) {
+                dropSaid = true;
+                print(F("colc: serial output too fast: dropped "));
+                print(dropped);
+                print(F(" bytes\r\n"));
+            }
+        }
     private:
-        uint16_t length = 0;        // bytes of the line under way
-        bool skipping = false;      // the rest of a line that did not fit
+        uint16_t room = 0;          // for the line under way, when last looked at
+        bool lost = false;          // the line under way did not fit: only counted
+        uint32_t dropped = 0;       // bytes of the lines that did not fit
+        bool dropSaid = false;
     };
     SerialRing serialOut;
-#line 467 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 397 "<colc-library>/ArduinoShieldBot.xml"
-    // The service's step: once after a loss, at the first wait point with room,
-    // one line says how many bytes were dropped until then. (In a program that
-    // logs, through Log's printer: its number printing is there already.)
-    void serialDrain() {
-        if (serialDropped && !serialDropSaid && serialRoom(64)) {
-            serialDropSaid = true;
-#ifdef COLC_FAULT_OUT
-            COLC_FAULT_OUT.print(F("colc: serial output too fast: dropped "));
-            COLC_FAULT_OUT.print(serialDropped);
-            COLC_FAULT_OUT.print(F(" bytes\r\n"));
-#else
-            char digits[11];
-            uint8_t at = sizeof digits - 1;
-            digits[at] = '\0';
-            for (uint32_t n = serialDropped; n; n /= 10) {
-                digits[--at] = '0' + n % 10;
-            }
-            serialPutText(F("colc: serial output too fast: dropped "));
-            serialPutText(digits + at);
-            serialPutText(F(" bytes\r\n"));
-#endif
+    // The core's Print for the pieces SerialRing does not print itself.
+    class SerialPrinter : public Print {
+    public:
+        using Print::write;
+        size_t write(uint8_t c) {
+            return serialOut.write(c);
         }
+    };
+
+    template <typename Other>
+    size_t SerialRing::print(const Other &other) {
+        SerialPrinter printer;
+        return printer.print(other);
     }
 
+#define COLC_SERIAL_DRAIN serialDrain
+    void serialDrain() {
+        serialOut.drain();
+    }
+#line 566 "Relay_ShieldBot1ShieldBot1.ino"
+
+#line 447 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
     // it: 8 data bits, no parity, 1 stop bit, at SERIAL_BAUD (the baud divisor as
     // the Arduino core's Serial.begin() computes it, double speed where it can).
@@ -507,14 +582,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             UBRR0 = divisor;
             UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
             UCSR0B |= _BV(TXEN0);
+#ifdef COLC_SERIAL_DRAIN
             if (!colcServiceStep) {
-                colcServiceStep = serialDrain;
+                colcServiceStep = COLC_SERIAL_DRAIN;
             }
+#endif
         }
     }
-#line 516 "Relay_ShieldBot1ShieldBot1.ino"
+#line 593 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 446 "<colc-library>/ArduinoShieldBot.xml"
+#line 474 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
     // MQTT broker (docs/mqtt.md describes the line protocol). The board asks for
     // one message at a time ("poll") and reads the answer at once, so no more than
@@ -533,7 +610,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // message is kept as the number of the literal it is (1, 2, ... in the order
     // of COLC_LIST_ReceivedMessage_message), and any other payload as 0, which no
     // ReceivedMessage takes but which keeps its place in the queue (so the oldest
-    // still goes first when it is full).
+    // still goes first when it is full). When each asks for a literal or for a
+    // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
+    // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
+    // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
 #ifdef COLC_TEXTS_Subscribe_topic
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
@@ -549,9 +629,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         colcTextCopy(slot, topic);
     }
 #endif
-    // And when every topic and payload is a literal, colc knows at compile time
-    // whether any has a character to escape or a filter a wildcard: without, the
-    // board neither escapes nor matches wildcards.
+    // And when every topic and payload is made of literals and ints, colc knows at
+    // compile time whether any has a character to escape (an int's digits and '-'
+    // have none), and when every filter is a literal, whether one has a wildcard:
+    // without, the board neither escapes nor matches wildcards.
     constexpr bool bridgeIsOneOf(char c, const char *of) {
         return *of && (c == *of || bridgeIsOneOf(c, of + 1));
     }
@@ -560,14 +641,34 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return size && (bridgeIsOneOf(*text, of) || bridgeHolds(text + 1, size - 1, of));
     }
 
-#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
-    defined(COLC_LIST_Publish_message)
+    // The bytes of the longest text of a list once escaped (each of `of` takes two).
+    constexpr unsigned bridgeLongest(const char *text, unsigned size, const char *of,
+                                     unsigned run = 0, unsigned most = 0) {
+        return !size ? most
+             : !*text ? bridgeLongest(text + 1, size - 1, of, 0, run > most ? run : most)
+             : bridgeLongest(text + 1, size - 1, of, run + 1 + bridgeIsOneOf(*text, of), most);
+    }
+
+#if defined(COLC_PIECES_Subscribe_topic) && defined(COLC_PIECES_Publish_topic) && \
+    defined(COLC_PIECES_Publish_message)
     constexpr bool BRIDGE_ESCAPES =
-        bridgeHolds(COLC_LIST_Subscribe_topic, sizeof COLC_LIST_Subscribe_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_topic, sizeof COLC_LIST_Publish_topic, "\\\n\r@ ") ||
-        bridgeHolds(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@");
+        bridgeHolds(COLC_PIECES_Subscribe_topic, sizeof COLC_PIECES_Subscribe_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_topic, sizeof COLC_PIECES_Publish_topic, "\\\n\r@ ") ||
+        bridgeHolds(COLC_PIECES_Publish_message, sizeof COLC_PIECES_Publish_message, "\\\n\r@");
 #else
     const bool BRIDGE_ESCAPES = true;
+#endif
+#if defined(COLC_LIST_Subscribe_topic) && defined(COLC_LIST_Publish_topic) && \
+    defined(COLC_LIST_Publish_message)
+    // whether a "sub TOPIC" or "pub TOPIC PAYLOAD" BODY can be longer than the
+    // room bridgeBegin() looks for (a poll's is 22 bytes at the most)
+    constexpr bool BRIDGE_LONG_LINES =
+        3 + 1 + bridgeLongest(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic,
+                              sizeof(COLC_LIST_Subscribe_topic COLC_LIST_Publish_topic), "\\\n\r@ ") +
+        1 + bridgeLongest(COLC_LIST_Publish_message, sizeof COLC_LIST_Publish_message, "\\\n\r@") >
+        MQTT_LINE_LIMIT - 14;
+#else
+    const bool BRIDGE_LONG_LINES = true;
 #endif
 #ifdef COLC_LIST_Subscribe_topic
     constexpr bool BRIDGE_WILDCARDS =
@@ -577,6 +678,11 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
 #ifdef COLC_LIST_ReceivedMessage_message
     typedef uint8_t BridgeMessage;
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    struct BridgeMessage {
+        uint8_t form;               // 0: none of them
+        int32_t number;
+    };
 #else
     typedef char BridgeMessage[MQTT_PAYLOAD_LIMIT + 1];
 #endif
@@ -610,10 +716,20 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         return crc;
     }
 
+    bool bridgeLost;                // a line longer than its room (a long computed topic)
+
+    // A byte of BODY. bridgeBegin() made sure of room for the longest line the
+    // protocol makes; a longer one (a computed topic or payload can make it) takes
+    // more only while the ring has it, and is otherwise dropped whole by bridgeEnd().
     void bridgePut(char c) {
         bridgeCrc = bridgeCrcAdd(bridgeCrc, c);
-        bridgeSent++;
-        serialPut(c);
+        if (++bridgeSent > MQTT_LINE_LIMIT - 14 && BRIDGE_LONG_LINES && serialOutSize &&
+            serialFree() < serialLineLength + 1 + 9) {      // c and " *LLCCCC\n"
+            bridgeLost = true;
+        }
+        if (!bridgeLost) {
+            serialPut(c);
+        }
     }
 
     void bridgePutHex(uint16_t value, int8_t digits) {
@@ -666,18 +782,22 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // MQTT_LINE_LIMIT + 1 bytes) or not at all: false when there is no room.
     // The protocol makes good a lost poll or sub line; a lost pub is lost.
     bool bridgeBegin(const __FlashStringHelper *verb) {
-        if (serialOutSize && !serialRoom(MQTT_LINE_LIMIT + 1)) {
-            serialDropped += MQTT_LINE_LIMIT + 1;
+        if (serialOutSize && serialFree() < MQTT_LINE_LIMIT + 1) {
             return false;
         }
         serialPutText(F("@mqtt "));
         bridgeCrc = 0xFFFF;
         bridgeSent = 0;
+        bridgeLost = false;
         bridgePutText(verb);
         return true;
     }
 
     void bridgeEnd() {
+        if (bridgeLost) {               // taken back: none of it was handed over
+            serialLineLength = 0;
+            return;
+        }
         serialPutText(F(" *"));
         bridgePutHex(bridgeSent, 2);
         bridgePutHex(bridgeCrc, 4);
@@ -788,6 +908,90 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     inline bool bridgeIs(BridgeMessage slot, uint8_t kept) {
         return slot == kept;
     }
+#elif defined(COLC_FORMS_ReceivedMessage_message)
+    // Each form is 'L' and its literal, or 'N' and the literals before and after
+    // its int, each ended by '\0'; a '\0' ends the list.
+    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+
+    // Whether an int written as the language prints one (no '+', no leading zero,
+    // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
+    // a form and its int give one text back, and two texts are the same exactly
+    // when they are read as the same form and int. (Read, then written again and
+    // compared: whatever is not an int's own writing differs.)
+    bool bridgeFormInt(const char *&at, int32_t &number) {
+        const char *end = at + (*at == '-');
+        uint32_t magnitude = 0;
+        while (*end >= '0' && *end <= '9') {
+            magnitude = magnitude * 10 + (*end++ - '0');
+        }
+        number = *at == '-' ? -magnitude : magnitude;
+        char digits[12];
+        ltoa(number, digits, 10);
+        uint8_t length = end - at;
+        if (strncmp(digits, at, length) != 0 || digits[length]) {
+            return false;       // (strncmp stops at the end of the digits)
+        }
+        at = end;
+        return true;
+    }
+
+    // The number of the first form a text has, 0 for none; its int in `number`
+    // (texts.py makes sure that no form's int is followed by a digit, so that
+    // each text of a form has one).
+    uint8_t bridgeForm(const char *text, int32_t &number) {
+        const char *form = bridgeForms;
+        for (uint8_t code = 1; char kind = pgm_read_byte(form++); code++) {
+            const char *at = text;
+            bool fits = true;
+            number = 0;
+            // the literal, or the literals before and after the int
+            for (bool before = kind == 'N';; before = false) {
+                for (char c; (c = pgm_read_byte(form++));) {
+                    if (fits && *at == c) {     // (c is no '\0': never past the text's end)
+                        at++;
+                    } else {
+                        fits = false;
+                    }
+                }
+                if (!before) {
+                    break;
+                }
+                fits = fits && bridgeFormInt(at, number);
+            }
+            if (fits && !*at) {
+                return code;
+            }
+        }
+        return 0;
+    }
+
+    inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
+        slot.form = bridgeForm(payload, slot.number);
+    }
+
+    // What the text ReceivedMessage asks for is read as. (A reading gives its text
+    // back, so one longer than any queued message is none of theirs.)
+    inline BridgeMessage bridgeKept(const char *message) {
+        BridgeMessage read;
+        read.form = bridgeForm(message, read.number);
+        return read;
+    }
+
+    // (in flash: copied first, and one too long to copy is none of them)
+    template <typename Text>
+    BridgeMessage bridgeKept(Text message) {
+        char text[MQTT_PAYLOAD_LIMIT + 2];
+        uint8_t length = 0;
+        while (length <= MQTT_PAYLOAD_LIMIT && (text[length] = colcTextAt(message, length))) {
+            length++;
+        }
+        text[length] = '\0';
+        return bridgeKept((const char *)text);
+    }
+
+    inline bool bridgeIs(const BridgeMessage &slot, const BridgeMessage &kept) {
+        return kept.form && slot.form == kept.form && slot.number == kept.number;
+    }
 #else
     inline void bridgeKeep(BridgeMessage &slot, const char *payload) {
         strcpy(slot, payload);
@@ -802,6 +1006,10 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     inline bool bridgeIs(const BridgeMessage &slot, Text message) {
         return colcTextEquals(message, slot);
     }
+#endif
+
+#ifdef COLC_GOAL_TOPIC
+    bool colcGoalOffered(const char *payload);      // the goal service's (backends/cpp/goal_requests.py)
 #endif
 
     void bridgeEnqueue(const char *payload) {
@@ -916,6 +1124,12 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             }
             *payload++ = '\0';
             if (bridgeUnescape(topic) && bridgeUnescape(payload) && bridgeWants(topic)) {
+#ifdef COLC_GOAL_TOPIC
+                // goals at run time: a request goes to the goal service's queue
+                if (colcTextEquals(F(COLC_GOAL_TOPIC), topic) && colcGoalOffered(payload)) {
+                    return;
+                }
+#endif
                 bridgeEnqueue(payload);
             }
         }
@@ -981,7 +1195,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // loop() is not made longer by a poll now and then (which would shift every
     // pass after it: docs/language.md#time). A loop without waits still polls.
     void bridgeStep(bool inWait) {
-        serialDrain();
+#ifdef COLC_SERIAL_DRAIN
+        COLC_SERIAL_DRAIN();            // Log's lost lines said, in a program that logs
+#endif
         while (bridgeRead()) {
         }
         uint16_t now = millis();
@@ -1003,25 +1219,24 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
             bridgeMore = false;
             bridgePoll();
         }
-        serialDrain();
     }
 
     // The wait points' step (colcServiceStep).
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1014 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1229 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 944 "<colc-library>/ArduinoShieldBot.xml"
+#line 1110 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1021 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1236 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1144 "<colc-library>/ArduinoShieldBot.xml"
+#line 1310 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1035,59 +1250,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1039 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1254 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1173 "<colc-library>/ArduinoShieldBot.xml"
+#line 1339 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1049 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1264 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1192 "<colc-library>/ArduinoShieldBot.xml"
+#line 1358 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1058 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1273 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1042 "<colc-library>/ArduinoShieldBot.xml"
+#line 1208 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1065 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1280 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1125 "<colc-library>/ArduinoShieldBot.xml"
+#line 1291 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1074 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1289 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1072 "<colc-library>/ArduinoShieldBot.xml"
+#line 1238 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1085 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1300 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1084 "<colc-library>/ArduinoShieldBot.xml"
+#line 1250 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1104,31 +1319,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1108 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1323 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1108 "<colc-library>/ArduinoShieldBot.xml"
+#line 1274 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1117 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1332 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1117 "<colc-library>/ArduinoShieldBot.xml"
+#line 1283 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1125 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1340 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1049 "<colc-library>/ArduinoShieldBot.xml"
+#line 1215 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1132 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1347 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1136,9 +1351,9 @@ int32_t errands = 0;
 int32_t colc_team_tick = 0;
 int32_t colc_team_round_1 = 0;
 bool colc_team_failed_1 = false;
-String colc_team_failed_by_1 = "";
-int32_t colc_team_sent_1_1 = 0;
-int32_t colc_team_told_1_EV3_1 = 0;
+uint8_t colc_team_failed_by_1 = 0;
+uint8_t colc_team_sent_1_1 = 0;
+uint8_t colc_team_told_1_EV3_1 = 0;
 
 void setup() {
 #line 42 "<colc-library>/ArduinoShieldBot.xml"
@@ -1152,7 +1367,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1156 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1371 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
@@ -1177,25 +1392,25 @@ void colc_team_serve() {
     if (colc_team_again) {
         colc_team_tick = 0;
     }
-    while (ReceivedMessage((String("g1handover1#") + colc_team_round_1 + "ok").c_str())) {
+    while (ReceivedMessage(ColcText<25>(F("g1handover1#"), colc_team_round_1, F("ok")).c_str())) {
         colc_team_sent_1_1 = 2;
     }
     if (colc_team_again && colc_team_sent_1_1 == 1) {
-        Publish(F("colc/relay/ev3_1"), (String("g1handover1#") + colc_team_round_1).c_str());
+        Publish(F("colc/relay/ev3_1"), ColcText<23>(F("g1handover1#"), colc_team_round_1).c_str());
     }
-    while (ReceivedMessage((String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1).c_str())) {
+    while (ReceivedMessage(ColcText<35>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1).c_str())) {
         colc_team_failed_1 = true;
-        colc_team_failed_by_1 = "EV3_1";
-        Publish(F("colc/relay/ev3_1"), (String("g1fail:EV3_1:ShieldBot1#") + colc_team_round_1 + "ok").c_str());
+        colc_team_failed_by_1 = 1;
+        Publish(F("colc/relay/ev3_1"), ColcText<37>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1, F("ok")).c_str());
     }
-    while (ReceivedMessage((String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1)).c_str())) {
-        Publish(F("colc/relay/ev3_1"), (String("g1fail:EV3_1:ShieldBot1#") + (colc_team_round_1 - 1) + "ok").c_str());
+    while (ReceivedMessage(ColcText<35>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1 - 1).c_str())) {
+        Publish(F("colc/relay/ev3_1"), ColcText<37>(F("g1fail:EV3_1:ShieldBot1#"), colc_team_round_1 - 1, F("ok")).c_str());
     }
-    while (ReceivedMessage((String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1 + "ok").c_str())) {
+    while (ReceivedMessage(ColcText<37>(F("g1fail:ShieldBot1:EV3_1#"), colc_team_round_1, F("ok")).c_str())) {
         colc_team_told_1_EV3_1 = 2;
     }
     if (colc_team_again && colc_team_told_1_EV3_1 == 1) {
-        Publish(F("colc/relay/ev3_1"), (String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1).c_str());
+        Publish(F("colc/relay/ev3_1"), ColcText<35>(F("g1fail:ShieldBot1:EV3_1#"), colc_team_round_1).c_str());
     }
 }
 
@@ -1216,7 +1431,8 @@ void colc_team_achieve_1() {
         return;
     }
     if (!GoTo(0, 1)) {
-        colc_team_fail_1("GoTo(hall, kitchen)");
+        Log(F("colc team: GoTo(hall, kitchen) failed; goal 1 given up, telling EV3_1"));
+        colc_team_fail_1();
         return;
     }
     colc_team_serve();
@@ -1226,7 +1442,7 @@ void colc_team_achieve_1() {
     }
     PutDown(3, 1);
     colc_team_sent_1_1 = 1;
-    Publish(F("colc/relay/ev3_1"), (String("g1handover1#") + colc_team_round_1).c_str());
+    Publish(F("colc/relay/ev3_1"), ColcText<23>(F("g1handover1#"), colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
@@ -1237,15 +1453,16 @@ void colc_team_finish_1() {
     }
 }
 
-void colc_team_fail_1(String colc_team_step) {
+void colc_team_fail_1() {
     colc_team_failed_1 = true;
-    Log(colcJoin(F("colc team: "), colcJoin(colc_team_step, F(" failed; goal 1 given up, telling EV3_1"))));
     colc_team_told_1_EV3_1 = 1;
-    Publish(F("colc/relay/ev3_1"), (String("g1fail:ShieldBot1:EV3_1#") + colc_team_round_1).c_str());
+    Publish(F("colc/relay/ev3_1"), ColcText<35>(F("g1fail:ShieldBot1:EV3_1#"), colc_team_round_1).c_str());
     colc_team_finish_1();
 }
 
 void colc_team_stop_1() {
-    Log(colcJoin(F("colc team: "), colcJoin(colc_team_failed_by_1, F(" failed a step; goal 1 stopped"))));
+    if (colc_team_failed_by_1 == 1) {
+        Log(F("colc team: EV3_1 failed a step; goal 1 stopped"));
+    }
     colc_team_finish_1();
 }
