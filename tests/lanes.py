@@ -32,7 +32,8 @@ LANES = {
         "sim/test_fleet_cli.py", "sim/test_fleet_world.py", "sim/test_sim_cli.py",
         "sim/test_sim_planning.py", "sim/test_sim_teams.py",
         "sim/test_handwritten_twins_bridge.py", "sim/test_bridge_texts.py",
-        "sim/test_robot_arithmetic.py",
+        "sim/test_robot_arithmetic.py", "sim/test_bridge_forms.py",
+        "planning/test_goal_reader_agreement.py",
         "raspberrypi/test_pi_fleet.py", "raspberrypi/test_pi_same_behaviour.py",
         "microbit/test_microbit_firmware.py", "microbit/test_microbit_messages.py",
         "microbit/test_microbit_sim.py",
@@ -47,14 +48,15 @@ LANES = {
         "install/", "test_cli_conventions.py",
     ],
     "network": [
-        "mqtt/", "fleet/", "raspberrypi/test_pi_mqtt.py", "sweep/",
+        "mqtt/", "fleet/", "raspberrypi/test_pi_mqtt.py", "raspberrypi/test_pi_goals.py",
+        "sweep/",
         "microbit/test_microbit_messages.py", "studio/test_server_process.py",
     ],
     "realtime": [
         "mqtt/test_arduino_bridge.py", "mqtt/test_esp_host.py", "mqtt/test_network_faults.py",
         "mqtt/test_serial_noise.py", "fleet/test_fleet_monitor.py",
         "fleet/test_sim_real_broker.py",
-        "microbit/test_microbit_messages.py",
+        "microbit/test_microbit_messages.py", "raspberrypi/test_pi_goals.py",
     ],
     "browser": [
         "studio/test_browser.py", "studio/test_classroom.py", "sweep/test_report.py",
@@ -63,6 +65,9 @@ LANES = {
 SLOW_LIST = HERE / "slow_tests.txt"
 # the lanes of a test that needs more than Python: unmeasured, it counts as slow
 TOOL_LANES = {"toolchain", "network", "realtime", "browser"}
+# slow whatever a run measured: mypy's time depends on its cache (.mypy_cache), and
+# a fresh clone's first run checks everything (half a minute; README)
+ALWAYS_SLOW = {"architecture/test_types.py::test_mypy_finds_no_error"}
 
 
 def lanes_of(path: Path) -> set[str]:
@@ -105,7 +110,7 @@ def slow_tests() -> tuple[set[str], set[str]]:
 def is_slow(node: str, lanes: set[str], slow: set[str], measured: set[str]) -> bool:
     """Whether the test with node id `node` (relative to tests/, no parameters) is in
     the slow lane: measured so, or in a module not measured yet that needs a tool."""
-    if node in slow:
+    if node in slow or node in ALWAYS_SLOW:
         return True
     return bool(measured) and node.split("::")[0] not in measured and bool(lanes & TOOL_LANES)
 

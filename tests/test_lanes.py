@@ -89,6 +89,9 @@ def test_an_unmeasured_module_is_slow_when_it_drives_a_tool():
     assert not lanes.is_slow("new.py::test_z", set(), slow, measured)        # pure Python
     # a list without [measured] (the old format) guesses for no module
     assert not lanes.is_slow("new.py::test_z", {"network"}, slow, set())
+    # mypy is slow whatever a run with a warm cache measured
+    assert lanes.is_slow("architecture/test_types.py::test_mypy_finds_no_error", set(),
+                         set(), {"architecture/test_types.py"})
 
 
 def test_the_slow_list_reads_the_old_format_as_slow_tests_only(tmp_path, monkeypatch):
