@@ -74,4 +74,4 @@ def pytest_terminal_summary(terminalreporter, config):
         terminalreporter.write_line(
             f"lanes: {len(unmeasured)} test module(s) not measured in tests/slow_tests.txt; "
             "run them with --junitxml=new.xml, then python tools/slow_tests.py "
-            "run.xml new.xml: " + ", ".join(unmeasured))
+            "--add 2 new.xml: " + ", ".join(unmeasured))

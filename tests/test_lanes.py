@@ -105,3 +105,21 @@ def test_the_lanes_of_a_module_come_from_its_path_or_its_folder():
     assert lanes.lanes_of(lanes.HERE / "mqtt" / "test_esp_host.py") >= {"toolchain", "network",
                                                                         "realtime"}
     assert lanes.lanes_of(lanes.HERE / "test_lanes.py") == set()
+
+
+def test_add_places_the_modules_of_a_run_and_keeps_the_rest(tmp_path, monkeypatch):
+    written = tmp_path / "slow_tests.txt"
+    written.write_text("[slow]\na.py::test_x\nb.py::test_y\n[measured]\na.py\nb.py\n")
+    new = tmp_path / "new.xml"
+    new.write_text('<testsuite><testcase classname="tests.b" name="test_y" time="0.1"/>'
+                   '<testcase classname="tests.test_n" name="test_slow[1]" time="1.5"/>'
+                   '<testcase classname="tests.test_n" name="test_slow[2]" time="1.5"/>'
+                   '<testcase classname="tests.test_n" name="test_quick" time="0.2"/>'
+                   '</testsuite>')
+    monkeypatch.setattr(slow_tests, "OUTPUT", written)
+    assert slow_tests.main(["--add", "2", str(new)]) == 0
+    monkeypatch.setattr(lanes, "SLOW_LIST", written)
+    # b.py is not a test_ module: its figures do not count; test_n's parametrisations
+    # add up to 3 s
+    assert lanes.slow_tests() == ({"a.py::test_x", "b.py::test_y", "test_n.py::test_slow"},
+                                  {"a.py", "b.py", "test_n.py"})

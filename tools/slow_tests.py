@@ -3,6 +3,7 @@
     pytest --junitxml=run.xml                 (the whole suite, on a quiet machine)
     python tools/slow_tests.py run.xml --budget 90
     pytest tests/new_module.py --junitxml=new.xml; python tools/slow_tests.py run.xml new.xml
+    pytest tests/new_module.py --junitxml=new.xml; python tools/slow_tests.py --add 2 new.xml
 
 A test counts by its node id without parameters, its parametrisations added up (a
 module's fixtures count towards the test that set them up). The slowest are listed
@@ -10,6 +11,9 @@ until the rest fits the budget in seconds; the figures are printed so that the
 lane's size can be checked against the run it came from. Several runs may be given:
 a later one's figure for a test replaces an earlier one's, so a run of only the
 modules that are new since the whole run places them without measuring all again.
+Without the whole run's file, --add SECONDS keeps the list and places the modules of
+the runs given alone: a test of SECONDS or more (or in a module whose set-up takes
+that long) is slow.
 
 The file also lists the modules that were measured. A module missing there is new:
 tests/conftest.py puts its tests in the slow lane when they need a real toolchain,
@@ -107,13 +111,49 @@ def render(slow: list[str], modules: set[str]) -> str:
             + "[measured]\n" + "".join(f"{name}\n" for name in sorted(modules)))
 
 
+def read(path: Path) -> tuple[set[str], set[str]]:
+    """(slow node ids, measured modules) of a list this tool wrote."""
+    sections: dict[str, set[str]] = {"slow": set(), "measured": set()}
+    current = sections["slow"]
+    for line in path.read_text(encoding="utf-8").splitlines():
+        line = line.strip()
+        if line.startswith("[") and line.endswith("]"):
+            current = sections.setdefault(line[1:-1], set())
+        elif line and not line.startswith("#"):
+            current.add(line)
+    return sections["slow"], sections["measured"]
+
+
+def add(junit: Path, over: float) -> str:
+    """Place the modules of one run (new or changed ones) into the list as it is: a
+    test of `over` seconds or more is slow, and a module whose set-up takes that
+    long is slow whole; the list's other modules keep their lanes."""
+    slow, measured = read(OUTPUT)
+    times, setups = durations(junit)
+    modules = {module_of(test) for test in times}
+    slow = {test for test in slow if module_of(test) not in modules}
+    slow |= {test for test, seconds in times.items()
+             if seconds >= over or setups.get(module_of(test), 0.0) >= over}
+    OUTPUT.write_text(render(sorted(slow), measured | modules), encoding="utf-8")
+    placed = sum(module_of(test) in modules for test in slow)
+    return (f"{len(times)} tests in {len(modules)} modules placed: {placed} slow; "
+            f"wrote {OUTPUT}")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("junit", type=Path, nargs="+",
                         help="junit files of runs, the whole suite's first")
     parser.add_argument("--budget", type=float, default=90.0,
                         help="seconds the fast lane may take in the measured run")
+    parser.add_argument("--add", type=float, metavar="SECONDS",
+                        help="keep the list and place only the modules of the run(s) "
+                             "given: their tests of SECONDS or more are slow")
     args = parser.parse_args(argv)
+    if args.add is not None:
+        for junit in args.junit:
+            print(add(junit, args.add))
+        return 0
     times: dict[str, float] = {}
     setups: dict[str, float] = {}
     for junit in args.junit:
