@@ -79,6 +79,8 @@ def team_text(plans: TeamPlans, files: dict[Path, str], folder: Path, name: str
               ) -> Iterator[str]:
     """The lines `colc plan` prints for a team script; fills `files` with the PDDL."""
     from commonlang.planning import team
+    from commonlang.planning.goal_tables import flash_needed, ram_needed
+    from commonlang.planning.teamrepair import describe as describe_repair
 
     domain = team.domain_text(plans.members, name=name)
     files[folder / f"{name}-domain.pddl"] = domain
@@ -106,6 +108,14 @@ def team_text(plans: TeamPlans, files: dict[Path, str], folder: Path, name: str
         for member in plans.members:
             mine = [plan.steps[i].action.text for i in plan.of(member.robot)]
             yield f";; {member.robot} runs: {', '.join(mine) or 'nothing'}"
+        for member in plans.members:
+            repairs = plans.repairs.get(member.robot)
+            for repair in (repairs.repairs if repairs else []):
+                if repair.goal == number:
+                    yield (f";; {member.robot} replans its own part on board if "
+                           f"{plan.steps[repair.step].action.text} fails (a repair from "
+                           f"where the plan expects it: {describe_repair(repair)}); its "
+                           "mates are told only if it gives up")
         for h in plan.handovers:
             yield (f";; hand-over {h.number}: {h.sender} publishes \"g{number}{h.message}#N\" "
                    f"(N: the goal's run) on {team.topic(name, h.receiver)} after "
@@ -113,6 +123,13 @@ def team_text(plans: TeamPlans, files: dict[Path, str], folder: Path, name: str
                    f"acknowledges it; {h.receiver} waits for it before "
                    f"{plan.steps[h.before].action.text} "
                    f"(it depends on {', '.join(h.facts)})")
+    for member in plans.members:
+        repairs = plans.repairs.get(member.robot)
+        if repairs is not None and repairs.tables is not None:
+            flash, ram = flash_needed(repairs.tables)[0], ram_needed(repairs.tables)[0]
+            yield (f";; {member.robot}'s on-board repair: {len(repairs.tables.actions)} "
+                   f"private action(s), searched {repairs.tables.depth} steps deep; about "
+                   f"{flash} bytes of flash and {ram} of RAM on an AVR (an upper estimate)")
     yield ""
     yield (f";; colc build writes each robot its own program: script "
            f"{', '.join(name + '_' + m.robot for m in plans.members)}")
@@ -126,7 +143,8 @@ def check_text(check: ModelCheck) -> str:
         return f"hand-overs not model-checked: {check.why}"
     return (f"model-checked with SPIN: no deadlock, every robot done in every weakly fair "
             f"run with up to {MAX_LOSS} messages lost and {MAX_FAILURES} failed step, the "
-            f"goal reached where none failed ({check.states} states, {check.facts} facts)")
+            f"goal reached unless a robot gave up its part ({check.states} states, "
+            f"{check.facts} facts)")
 
 
 def script_text(plans: ScriptPlans, files: dict[Path, str], folder: Path, name: str
