@@ -96,8 +96,9 @@ def test_every_program_of_the_tests_keeps_its_meaning_and_its_comments():
         assert [t.text for t in tokens(printed) if t.kind == "comment"] == \
             [t.text for t in tokens(text) if t.kind == "comment"], path
         assert program_text(blocks_of(printed)).text == printed, path
-    assert sorted(as_text) == ["AchieveCondition.commonlang", "Requests.commonlang",
-                               "Ring.commonlang"]
+    assert sorted(as_text) == ["AchieveCondition.commonlang", "PlanLines.commonlang",
+                               "Requests.commonlang", "Ring.commonlang",
+                               "TwoRequests.commonlang"]
 
 
 def test_achieve_as_a_condition_stays_text():
