@@ -176,6 +176,34 @@ def test_switching_files_asks_before_it_discards_changes(page, start_studio, art
     page.screenshot(path=str(artifacts / "switched-files.png"))
 
 
+def test_a_change_discarded_while_a_slow_file_loads_is_not_kept_as_a_draft(page, start_studio):
+    """Beyond the quick server: the next file takes longer to come than the draft's
+    delay after the last key (250 ms). The discarded change must not come back as a
+    draft of the file it was discarded from (a keep() still to come wrote it back)."""
+    import threading
+
+    studio = start_studio()
+    open_studio(page, studio)
+    loaded = threading.Event()
+
+    def slowly(route):
+        loaded.wait(1.0)                        # held for a second: the draft's delay passes
+        route.continue_()
+
+    page.route(re.compile(r".*api/file\?name=BumpCounter.*"), slowly)
+    type_after(page, EDIT_LINE, "TurnRight(60);")
+    page.once("dialog", lambda d: d.accept())
+    page.select_option("#file", "BumpCounter.commonlang")   # at once: its keep() still to come
+    page.wait_for_function("studio.name === 'BumpCounter.commonlang'")
+    settled(page)
+    page.unroute(re.compile(r".*api/file\?name=BumpCounter.*"))
+    page.select_option("#file", "MyScript.commonlang")
+    page.wait_for_function("studio.name === 'MyScript.commonlang'")
+    settled(page)
+    assert editor_text(page) == (studio.folder / "MyScript.commonlang").read_text()
+    assert not page.locator("#draft").is_visible()
+
+
 def test_new_makes_a_file_and_never_overwrites_one(page, start_studio, artifacts):
     studio = start_studio()
     open_studio(page, studio)

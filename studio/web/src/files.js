@@ -51,6 +51,14 @@ export class Files {
     if (this.name !== null && this.saved !== null) keepDraft(this.folder, this.name, this.hooks.text(), this.saved);
   }
 
+  // the changes discarded: their draft goes, and so does a keep() still to come,
+  // which would write it back while the next file loads (a slow server made the
+  // discarded change come back as a draft)
+  forget() {
+    clearTimeout(this.timer);
+    dropDraft(this.folder, this.name);
+  }
+
   mark() {
     const dirty = this.dirty();
     document.title = `${dirty ? '● ' : ''}${this.name || 'no file'} — CommonLang Studio`;
@@ -75,7 +83,7 @@ export class Files {
       const discard = window.confirm(`"${this.name}" has changes that are not saved.\n\n` +
         `OK: discard them and open "${name}".\nCancel: stay (and save them with Ctrl+S).`);
       if (!discard) { $('file').value = this.name; return false; }
-      dropDraft(this.folder, this.name);
+      this.forget();
     } else if (this.name !== null && name !== this.name) {
       this.keep();
     }
@@ -155,7 +163,7 @@ export class Files {
       status(`New file failed: ${error.message}`, 'failed');
       return false;
     }
-    if (this.dirty()) dropDraft(this.folder, this.name);
+    if (this.dirty()) this.forget();
     this.list();
     await this.open(name, { force: true });
     status(`created ${name}`, 'succeeded');
