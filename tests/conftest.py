@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import time
 
 import pytest
@@ -21,6 +22,14 @@ from hypothesis.internal.constants_ast import Constants
 # tests/test_seeded_draws.py fails if it moves.
 _NO_LOCAL_CONSTANTS = Constants()
 providers._get_local_constants = lambda: _NO_LOCAL_CONSTANTS
+
+# A test run started as a background job (`cmd &` in a script, nohup, some CI
+# runners) starts with Ctrl-C ignored, and an ignored signal stays ignored in every
+# program it starts: the robots that the tests stop with SIGINT, as a person stops
+# them on the robot, would run on until killed. Each test process takes Python's
+# own handler back, so its children start with the default, as from a terminal.
+if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(autouse=True)
