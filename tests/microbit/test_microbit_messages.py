@@ -12,10 +12,13 @@ the ping-pong is the messaging four in the smallest program."""
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
+import threading
 import time
+import tty
 
 import paho.mqtt.client as mqtt
 import pytest
@@ -82,24 +85,71 @@ metamethodscollection {
 """
 
 
-def run_on_the_bridge(image, folder, topics, talk, seconds=40):
+class HalvedLines:
+    """A serial line between the bridge and the board that hands each line the
+    bridge writes to the board over in two halves, `gap_s` apart, as a USB serial
+    adapter does whose latency timer ends a packet in the middle of a line (an
+    FTDI's is 16 ms): the board reads half a line first. The other way is passed
+    on as it comes. `path` is the end the bridge opens."""
+
+    def __init__(self, board_pty: str, gap_s: float) -> None:
+        self.master, self._slave = os.openpty()
+        self.path = os.ttyname(self._slave)
+        self.board = os.open(board_pty, os.O_RDWR | os.O_NOCTTY)
+        tty.setraw(self.board)
+        self.gap_s = gap_s
+        for pump in (self._to_board, self._to_bridge):
+            threading.Thread(target=pump, daemon=True).start()
+
+    def _to_board(self) -> None:
+        pending = b""
+        while True:
+            try:
+                pending += os.read(self.master, 512)
+            except OSError:
+                return
+            while b"\n" in pending:
+                line, pending = pending.split(b"\n", 1)
+                half = len(line) // 2
+                os.write(self.board, line[:half])
+                time.sleep(self.gap_s)
+                os.write(self.board, line[half:] + b"\n")
+
+    def _to_bridge(self) -> None:
+        while True:
+            try:
+                os.write(self.master, os.read(self.board, 512))
+            except OSError:
+                return
+
+    def close(self) -> None:
+        for fd in (self.master, self._slave, self.board):
+            os.close(fd)
+
+
+def run_on_the_bridge(image, folder, topics, talk, seconds=40, halved_s=None):
     """The .hex in QEMU (in real time, its UART on a pty) behind the real `colc
     bridge` and a real mosquitto; `talk(client, answers)` plays the rest of the
-    fleet with a paho client subscribed to `topics` until it returns. (answers,
-    the bridge's output)."""
+    fleet with a paho client subscribed to `topics` until it returns. With
+    `halved_s`, the lines to the board arrive in halves that far apart
+    (HalvedLines). (answers, the bridge's output)."""
     broker = Broker(folder).start()
     qemu = subprocess.Popen(["qemu-system-arm", "-M", "microbit", "-device",
                              f"loader,file={image}", "-nographic", "-serial", "pty",
                              "-monitor", "none"], stdin=subprocess.DEVNULL,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    bridge, output, answers = None, "", []
+    bridge, relay, output, answers = None, None, "", []
     try:
         said = qemu.stdout.readline()
         pty = re.search(r"(/dev/pts/\d+)", said)
         assert pty, said
-        bridge = subprocess.Popen([colc_command(), "bridge", "--port", pty.group(1),
+        port = pty.group(1)
+        if halved_s is not None:
+            relay = HalvedLines(port, halved_s)
+            port = relay.path
+        bridge = subprocess.Popen([colc_command(), "bridge", "--port", port,
                                    "--broker", f"mqtt://127.0.0.1:{broker.port}",
-                                   "--duration", str(seconds)],
+                                   "--duration", f"{seconds}s"],
                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         client = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
         client.on_message = lambda c, u, message: answers.append(message.payload.decode())
@@ -116,6 +166,8 @@ def run_on_the_bridge(image, folder, topics, talk, seconds=40):
             output = bridge.communicate(timeout=10)[0]
         qemu.kill()
         qemu.wait()
+        if relay is not None:
+            relay.close()
         broker.stop()
     return answers, output
 
@@ -144,6 +196,23 @@ def test_pong_answers_through_the_bridge_and_mosquitto(microbit_env, tmp_path):
     # counted on the board: each ping taken once, its answer published once
     assert answers[:2] == ["pong 1", "pong 2"], (answers, output)
     assert "Traceback" not in output
+
+
+def test_a_line_that_reaches_the_board_in_two_halves_is_read_whole(microbit_env, tmp_path):
+    # the board reads what its UART has: with every line to it cut in two, 20 ms
+    # apart (well inside its 50 ms wait for an answer), the first half alone is no
+    # line; a board that dropped it never heard "up" and never subscribed
+    (tmp_path / "Pong.commonlang").write_text(PONG)
+    image = tmp_path / "pong.hex"
+    done = run_colc("flash", tmp_path / "Pong.commonlang", "--target", "Maqueen1",
+                    "--drive", image, cwd=tmp_path, env=microbit_env)
+    assert done.returncode == 0, done.stderr
+    answers, output = run_on_the_bridge(
+        image, tmp_path, ["pong/answer"],
+        lambda client, answers, deadline: until(client, answers, deadline, "pong/ask",
+                                                "ping", 2), seconds=20, halved_s=0.02)
+    assert answers[:2] == ["pong 1", "pong 2"], (answers, output)
+    assert "did not take" not in output, output
 
 
 def test_the_messages_follower_obeys_through_the_bridge_and_mosquitto(microbit_env, tmp_path):

@@ -314,7 +314,10 @@
     # also the console: Log() lines pass the bridge by. Written as small as it
     # goes: all of it must fit the micro:bit's heap with the script. A payload's
     # escapes are undone but for a line break (\n stays as it came).
-    _topics, _queue, _state = [], [], [0, 0, 0]     # epoch (0: no broker), taken, polled
+    # _state: epoch (0: no broker), message taken, when polled, and what came of a
+    # line still on its way (readline gives what there is, newline or not: on a
+    # busy board half a line may be all there is yet)
+    _topics, _queue, _state = [], [], [0, 0, 0, b""]
 
 
     def _crc(data):
@@ -342,7 +345,11 @@
         _state[2] = ticks_ms()
         _send("poll %d %d %d" % (_state[0], _state[1], len(_topics)))
         while ticks_diff(ticks_ms(), _state[2]) < MQTT_ANSWER_MS:
-            line = (microbit.uart.readline() or b"").rstrip()
+            _state[3] += microbit.uart.readline() or b""
+            if _state[3][-1:] != b"\n":
+                sleep_ms(1)
+                continue
+            line, _state[3] = _state[3].rstrip(), b""
             body = line[line.rfind(b"@mqtt ") + 6:-8]
             if b"@mqtt " in line and line[-6:] == b"%02X%04X" % (len(body), _crc(body)):
                 words = str(body, "utf-8").split(" ", 1)  # no str.partition here
