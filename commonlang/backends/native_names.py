@@ -17,6 +17,11 @@ from functools import cache
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _TOKEN = re.compile(r"[A-Za-z_]\w*|\S")
+# words followed by a parenthesis that name nothing: `__attribute__((noinline)) void
+# servoPulses(...)` defines servoPulses, not `__attribute__` (which made any code that
+# mentions `__attribute__` pull in that helper)
+_NOT_DEFINED = frozenset({"__attribute__", "__declspec", "alignas", "decltype", "asm",
+                          "__asm__"})
 
 
 @cache
@@ -42,7 +47,8 @@ def defined_names_in(text: str, not_code: str) -> set:
     for token in _TOKEN.findall(code_only(text, not_code)):
         is_name = previous[:1].isalpha() or previous[:1] == "_"
         if token in "{(":
-            if depth == 0 and token == "(" and is_name and not initialiser:
+            if depth == 0 and token == "(" and is_name and not initialiser and \
+                    previous not in _NOT_DEFINED:
                 names.add(previous)          # a function
             depth += 1
         elif token in "})":

@@ -65,9 +65,10 @@ def test_bump_counter_links_no_heap_and_no_string(tmp_path):
 
 def test_relays_team_program_links_no_heap_and_no_string(tmp_path):
     """The Shield-Bot's part of a team sends and asks for computed hand-over texts
-    ("g1handover1#" + round): each it sends is made on the stack for its call
-    (ColcText), the queue keeps a received one as its form and round (the forms'
-    table), and each it asks for is passed as its form and round (ColcForm)."""
+    ("g1handover1#" + round): each it sends is passed as its pieces and written into
+    the bridge's line as they are (ColcMade, one send for all: no text is made), the
+    queue keeps a received one as its form and round (the forms' table), and each it
+    asks for is passed as its form and round (ColcForm)."""
     (example,) = [e for e in EXAMPLES if e.stem == "Relay"]
     built = run_colc("build", example, "--compile", "--target", "ShieldBot1", "-o", tmp_path,
                      timeout=300)
@@ -76,7 +77,8 @@ def test_relays_team_program_links_no_heap_and_no_string(tmp_path):
     symbols = _symbols(elf)
     assert " bridgeForms\n" in symbols
     assert "bridgeTakeForm(unsigned char, long)" in symbols
-    assert "colcTextMake<" in symbols
+    assert "bridgeSendMade<" in symbols
+    assert "colcTextMake<" not in symbols
     for absent in ("malloc", "realloc", "String::"):
         assert absent not in symbols, f"{absent} is linked"
 

@@ -7,8 +7,9 @@ comparison takes: an int written as the language writes it (no leading zero, no
 after it. This runs a board that asks for such texts in a simulated fleet (the
 firmware in simavr behind the real bridge logic, an EV3 publishing on a schedule)
 twice -- as `colc build` writes it (the texts it asks for passed as their forms,
-ColcForm, those it publishes made on the stack, ColcText) and traced, as `colc
-sim` builds it (its texts Strings) -- and checks which payloads it took.
+ColcForm, those it publishes as their pieces, ColcMade, written into the line as
+they are) and traced, as `colc sim` builds it (its texts Strings) -- and checks
+which payloads it took (by what it published).
 """
 
 from __future__ import annotations
@@ -104,10 +105,11 @@ def test_the_forms_are_what_the_board_keeps(fleet):
     assert '#define COLC_FORMS_ReceivedMessage_message "N" "a\\000" "ok\\000" "N" "a\\000" ' \
            '"\\000" "L" "done\\000" "N" "b\\000" "\\000" "N" "c\\000" "x\\000"' in built.text
     # what it asks for is passed as the form and its int, no text made and read back
-    # (texts.form_parameters); what it publishes is made on the stack
+    # (texts.form_parameters); what it publishes goes as its pieces (texts.made_parts)
     assert "ReceivedMessage(colcForm(1, five))" in built.text
     assert "ReceivedMessage(colcForm(3, 0))" in built.text
-    assert "ColcText<19>(" in built.text
+    assert 'Publish(colcLiteral1, colcMade(colcLiteral2, five, F("ok")))' in built.text
+    assert "ColcText<" not in built.text
     assert "String" not in built.text.split("// Script Board")[1]
 
 

@@ -14,7 +14,13 @@ from commonlang.backends.cpp import goal_requests
 from commonlang.backends.cpp.flash_pool import shared_literals
 from commonlang.backends.cpp.narrow import byte_globals
 from commonlang.backends.cpp.printable import printable_parameters
-from commonlang.backends.cpp.texts import asked_sizes, form_parameters, made_texts, text_parameters
+from commonlang.backends.cpp.texts import (
+    asked_sizes,
+    form_parameters,
+    made_parameters,
+    made_texts,
+    text_parameters,
+)
 from commonlang.backends.cpp.writer import CppWriter
 
 if TYPE_CHECKING:
@@ -85,6 +91,7 @@ class CppBackend(Backend):
         writer.narrow = byte_globals(program)
         if not options.trace:           # (a traced build passes Strings)
             writer.forms = form_parameters(program)
+            writer.as_pieces = made_parameters(program)
             shared = shared_literals(program, writer.texts, writer.printable, set(writer.forms))
             writer.flash_names = {text: f"colcLiteral{number}"
                                   for number, text in enumerate(shared, 1)}
@@ -111,7 +118,10 @@ class CppBackend(Backend):
                        for text, name in writer.flash_names.items()]
         return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts,
                 "flash_texts": flash_texts, "c_forms": bool(form_parameters(program)),
-                "made_texts": not options.trace and made_texts(program, writer.texts)}
+                "made_texts": not options.trace and made_texts(program, writer.texts,
+                                                               writer.as_pieces, writer.forms),
+                # (a ColcMade only where a call passes one: its COLC_MADE_ is defined)
+                "made_pieces": any(name.startswith("COLC_MADE_") for name, _ in sizes)}
 
     def finish(self, text: str, path: str, program: ir.Program,
                options: GenerateOptions) -> str:

@@ -32,7 +32,14 @@ when each is made of literals and ints only (an int as its longest writing) -- s
 that a helper can tell that no line it makes of them is too long for its buffer.
 
 A computed argument made of literals and ints only is made on the caller's stack
-(made_pieces): no String either.
+(made_pieces): no String either. And a helper that mentions
+`COLC_MADE_<Metamethod>_<param>` reads such an argument as its pieces itself: one
+made of a literal, an int and a literal (either literal may be missing) is passed
+as a ColcMade (sketch.ino.jinja) and not made at all -- the bridge writes a team
+message's pieces straight into its line (made_parameters), where making the text
+first cost Relay's Shield-Bot part about 120 bytes of flash (a buffer, a copy
+function for each sequence of piece types, a send for RAM text). The macro is
+defined (1) when a call passes one.
 """
 
 from __future__ import annotations
@@ -47,7 +54,7 @@ from commonlang.middle import ir
 if TYPE_CHECKING:
     from commonlang.robots.model import MetamethodImpl
 
-_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS|PIECES|MOST)_(\w+)")
+_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS|PIECES|MOST|MADE)_(\w+)")
 
 
 def text_parameters(metamethods: Iterable[MetamethodImpl]) -> dict[str, frozenset[int]]:
@@ -142,12 +149,45 @@ def _holes(arg: ir.Expression) -> list[ir.Expression]:
     return []
 
 
-def made_texts(program: ir.Program, texts: dict[str, frozenset[int]]) -> bool:
+def made_texts(program: ir.Program, texts: dict[str, frozenset[int]],
+               as_pieces: set[tuple[str, int]] = frozenset(),
+               as_forms: Iterable[tuple[str, int]] = ()) -> bool:
     """Whether a call passes a C text parameter (`texts`: text_parameters) a text
-    made on the caller's stack, so that the sketch needs ColcText."""
-    return any(made_pieces(arg) is not None
+    made on the caller's stack, so that the sketch needs ColcText; the parameters
+    `as_pieces` (made_parameters) take their three-piece texts as ColcMade, those
+    `as_forms` (form_parameters) every text as its form."""
+    as_forms = set(as_forms)
+    return any(made_pieces(arg) is not None and (call.name, index) not in as_forms and
+               not ((call.name, index) in as_pieces and made_parts(arg) is not None)
                for call in program_calls(program) if call.meta
                for index, arg in enumerate(call.args) if index in texts.get(call.name, ()))
+
+
+def made_parts(arg: ir.Expression) -> tuple[str, ir.Expression, str] | None:
+    """(literal before, int expression, literal after) of a text made of at most a
+    literal, one int and a literal (made_pieces; either literal may be ""), or None."""
+    pieces = made_pieces(arg)
+    if pieces is None:
+        return None
+    holes = [i for i, piece in enumerate(pieces) if not isinstance(piece, str)]
+    if len(holes) != 1 or holes[0] > 1 or len(pieces) - holes[0] > 2:
+        return None
+    at = holes[0]
+    before, hole = pieces[0] if at else "", pieces[at]
+    after = pieces[at + 1] if at + 1 < len(pieces) else ""
+    assert isinstance(before, str) and isinstance(after, str) and not isinstance(hole, str)
+    return before, hole, after
+
+
+def made_parameters(program: ir.Program) -> set[tuple[str, int]]:
+    """{(metamethod, parameter index)} of the string parameters whose COLC_MADE_ a
+    helper asks for: the C++ writer passes each of their arguments that made_parts
+    splits as a ColcMade of its pieces."""
+    asked = _asked(program)
+    return {(impl.name, index)
+            for impl in program.metamethods
+            for index, (kind, name) in enumerate(impl.params)
+            if kind == "string" and f"COLC_MADE_{impl.name}_{name}" in asked}
 
 
 def _form(arg: ir.Expression) -> tuple[str, ...] | None:
@@ -263,7 +303,8 @@ def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[
     for impl in program.metamethods:
         for index, (kind, name) in enumerate(impl.params):
             macros = {f"COLC_{what}_{impl.name}_{name}"
-                      for what in ("TEXTS", "LONGEST", "LIST", "FORMS", "PIECES", "MOST")}
+                      for what in ("TEXTS", "LONGEST", "LIST", "FORMS", "PIECES", "MOST",
+                                   "MADE")}
             if kind != "string" or not macros & asked:
                 continue
             passed = [c.args[index] for c in calls if c.meta and c.name == impl.name]
@@ -273,6 +314,9 @@ def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[
             pieces = f"COLC_PIECES_{impl.name}_{name}"
             if pieces in asked and (spelled := _literal_pieces(passed, spell)) is not None:
                 defined.append((pieces, spelled))
+            made = f"COLC_MADE_{impl.name}_{name}"
+            if made in asked and any(made_parts(arg) is not None for arg in passed):
+                defined.append((made, 1))
             most = f"COLC_MOST_{impl.name}_{name}"
             if most in asked and (longest := _most_bytes(passed)) is not None:
                 defined.append((most, longest))

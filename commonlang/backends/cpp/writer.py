@@ -13,7 +13,7 @@ from typing import TypeGuard
 
 from commonlang.backends.cpp import goal_runtime
 from commonlang.backends.cpp.printable import printing_body
-from commonlang.backends.cpp.texts import form_of, made_pieces, made_size
+from commonlang.backends.cpp.texts import form_of, made_parts, made_pieces, made_size
 from commonlang.backends.writer import INDENT, Writer
 from commonlang.middle import ir
 from commonlang.robots.model import Constant, MetamethodImpl, NativeCode, Parameter
@@ -63,6 +63,9 @@ class CppWriter(Writer):
         # (metamethod, parameter index) -> the forms its texts are passed as
         # (texts.form_parameters): set for a build that makes its texts
         self.forms: dict[tuple[str, int], list[tuple[str, ...]]] = {}
+        # (metamethod, parameter index) whose made texts go as their pieces, a
+        # ColcMade (texts.made_parameters): set for a build that makes its texts
+        self.as_pieces: set[tuple[str, int]] = set()
 
     def flash_text(self, text: str) -> str:
         """A literal text as a `const __FlashStringHelper *`: its shared flash array
@@ -94,17 +97,24 @@ class CppWriter(Writer):
             return super().expr_Call(e)
         args = [self.printable_text(a) if i in joined else
                 self.form_text(a, self.forms[(e.name, i)]) if (e.name, i) in self.forms else
-                self.c_text(a) if i in texts else self.expr(a)
+                self.c_text(a, (e.name, i) in self.as_pieces) if i in texts else self.expr(a)
                 for i, a in enumerate(e.args)]
         return f"{e.name}({', '.join(args)})", _ATOM
 
-    def c_text(self, e: ir.Expression) -> str:
+    def c_text(self, e: ir.Expression, as_pieces: bool = False) -> str:
         """A string argument as C text (texts.py): a literal's characters in flash, a
-        computed string's characters in RAM (its String lives until the call returns)."""
+        computed string's characters in RAM (its String lives until the call returns);
+        `as_pieces`: a text of a literal, an int and a literal as those pieces."""
         if isinstance(e, ir.Const) and e.type == "string" and not isinstance(e, ir.Default):
             return self.flash_text(str(e.value))
         if isinstance(e, ir.Default):
             return 'F("")'
+        parts = made_parts(e) if as_pieces and not self.trace else None
+        if parts is not None:
+            before, hole, after = parts
+            # (a missing literal is a null pointer: no empty text in flash)
+            return (f"colcMade({self.flash_text(before) if before else 0}, "
+                    f"{self.expr(hole)}, {self.flash_text(after) if after else 0})")
         made = self.made_text(e)
         if made is not None:
             return made

@@ -673,12 +673,21 @@
              : (c == ' ' && topic) ? 's' : 0;
     }
 
-    void bridgePutNumber(uint16_t n) {
-#ifdef COLC_FORMS_ReceivedMessage_message
-        // (reading forms links avr-libc's ltoa already: its digits, no loop of our own)
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+    // An int's digits, as the language writes it (one function for the polls'
+    // numbers and the messages' ints).
+    __attribute__((noinline)) void bridgePutInt(int32_t n) {
         char digits[12];
-        bridgePut(' ');
         bridgePutText((const char *)ltoa(n, digits, 10));
+    }
+#endif
+
+    void bridgePutNumber(uint16_t n) {
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+        // (reading forms or sending ints links avr-libc's ltoa already: its digits, no
+        // loop of our own)
+        bridgePut(' ');
+        bridgePutInt(n);
 #else
         char digits[6];
         uint8_t at = sizeof digits - 1;
@@ -744,6 +753,37 @@
         }
         bridgeEnd();
     }
+#ifdef COLC_MADE_Publish_message
+
+    // A message made of a literal, an int and a literal (a team's "g1handover1#" +
+    // round) is passed as those pieces (ColcMade, backends/cpp/texts.py) and written
+    // into the line as they are: no text is made for it. One send for all of them,
+    // its pieces in registers (a ColcMade passed whole would go on the stack).
+    template <typename Topic>
+    __attribute__((noinline)) void bridgeSendMade(const __FlashStringHelper *verb, Topic topic,
+                                                  const __FlashStringHelper *before, int32_t number,
+                                                  const __FlashStringHelper *after) {
+        if (!bridgeBegin(verb)) {
+            return;
+        }
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
+        bridgePut(' ');
+        if (before) {
+            bridgePutEscaped(before, false);
+        }
+        bridgePutInt(number);
+        if (after) {
+            bridgePutEscaped(after, false);
+        }
+        bridgeEnd();
+    }
+
+    template <typename Topic>
+    inline void bridgeSend(const __FlashStringHelper *verb, Topic topic, ColcMade payload) {
+        bridgeSendMade(verb, topic, payload.before, payload.number, payload.after);
+    }
+#endif
 
     // Undo the escapes in place; false for a malformed field.
     bool bridgeUnescape(char *text) {

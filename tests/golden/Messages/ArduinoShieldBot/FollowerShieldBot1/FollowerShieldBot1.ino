@@ -566,12 +566,21 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
              : (c == ' ' && topic) ? 's' : 0;
     }
 
-    void bridgePutNumber(uint16_t n) {
-#ifdef COLC_FORMS_ReceivedMessage_message
-        // (reading forms links avr-libc's ltoa already: its digits, no loop of our own)
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+    // An int's digits, as the language writes it (one function for the polls'
+    // numbers and the messages' ints).
+    __attribute__((noinline)) void bridgePutInt(int32_t n) {
         char digits[12];
-        bridgePut(' ');
         bridgePutText((const char *)ltoa(n, digits, 10));
+    }
+#endif
+
+    void bridgePutNumber(uint16_t n) {
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+        // (reading forms or sending ints links avr-libc's ltoa already: its digits, no
+        // loop of our own)
+        bridgePut(' ');
+        bridgePutInt(n);
 #else
         char digits[6];
         uint8_t at = sizeof digits - 1;
@@ -637,6 +646,37 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         bridgeEnd();
     }
+#ifdef COLC_MADE_Publish_message
+
+    // A message made of a literal, an int and a literal (a team's "g1handover1#" +
+    // round) is passed as those pieces (ColcMade, backends/cpp/texts.py) and written
+    // into the line as they are: no text is made for it. One send for all of them,
+    // its pieces in registers (a ColcMade passed whole would go on the stack).
+    template <typename Topic>
+    __attribute__((noinline)) void bridgeSendMade(const __FlashStringHelper *verb, Topic topic,
+                                                  const __FlashStringHelper *before, int32_t number,
+                                                  const __FlashStringHelper *after) {
+        if (!bridgeBegin(verb)) {
+            return;
+        }
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
+        bridgePut(' ');
+        if (before) {
+            bridgePutEscaped(before, false);
+        }
+        bridgePutInt(number);
+        if (after) {
+            bridgePutEscaped(after, false);
+        }
+        bridgeEnd();
+    }
+
+    template <typename Topic>
+    inline void bridgeSend(const __FlashStringHelper *verb, Topic topic, ColcMade payload) {
+        bridgeSendMade(verb, topic, payload.before, payload.number, payload.after);
+    }
+#endif
 
     // Undo the escapes in place; false for a malformed field.
     bool bridgeUnescape(char *text) {
@@ -1060,23 +1100,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1064 "FollowerShieldBot1.ino"
+#line 1104 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1301 "<colc-library>/ArduinoShieldBot.xml"
+#line 1341 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1074 "FollowerShieldBot1.ino"
+#line 1114 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1313 "<colc-library>/ArduinoShieldBot.xml"
+#line 1353 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1093,61 +1133,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1097 "FollowerShieldBot1.ino"
+#line 1137 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1337 "<colc-library>/ArduinoShieldBot.xml"
+#line 1377 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1106 "FollowerShieldBot1.ino"
+#line 1146 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1346 "<colc-library>/ArduinoShieldBot.xml"
+#line 1386 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1114 "FollowerShieldBot1.ino"
+#line 1154 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1247 "<colc-library>/ArduinoShieldBot.xml"
+#line 1287 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1121 "FollowerShieldBot1.ino"
+#line 1161 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1265 "<colc-library>/ArduinoShieldBot.xml"
+#line 1305 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1128 "FollowerShieldBot1.ino"
+#line 1168 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1278 "<colc-library>/ArduinoShieldBot.xml"
+#line 1318 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1135 "FollowerShieldBot1.ino"
+#line 1175 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1285 "<colc-library>/ArduinoShieldBot.xml"
+#line 1325 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1143 "FollowerShieldBot1.ino"
+#line 1183 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1293 "<colc-library>/ArduinoShieldBot.xml"
+#line 1333 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1151 "FollowerShieldBot1.ino"
+#line 1191 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1162,7 +1202,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1166 "FollowerShieldBot1.ino"
+#line 1206 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

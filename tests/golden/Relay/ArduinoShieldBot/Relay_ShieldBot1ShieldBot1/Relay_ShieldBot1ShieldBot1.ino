@@ -94,50 +94,20 @@ inline ColcForm colcForm(uint8_t form, int32_t number) {
     return ColcForm{form, number};
 }
 
-// A computed text of literals and ints passed as C text is made in a buffer on
-// the caller's stack, for the call it is passed to, not in a String (which needs
-// the heap): ColcText<SIZE>(F("g1handover1#"), round).c_str(), SIZE counted by
-// colc (the literals' bytes, 11 for each int; backends/cpp/texts.py). An int's
-// digits are as the language prints an int. (One colcTextMake for each sequence
-// of piece types, shared by all the calls that pass one.)
-char *colcTextPut(char *end, const __FlashStringHelper *piece) {
-    strcpy_P(end, (const char *)piece);
-    return end + strlen(end);
-}
-
-char *colcTextPut(char *end, int32_t n) {
-    ltoa(n, end, 10);
-    return end + strlen(end);
-}
-
-inline void colcTextAdd(char *) {
-}
-
-template <typename Piece, typename... More>
-inline void colcTextAdd(char *end, Piece piece, More... more) {
-    colcTextAdd(colcTextPut(end, piece), more...);
-}
-
-template <typename... Pieces>
-__attribute__((noinline)) void colcTextMake(char *text, Pieces... pieces) {
-    colcTextAdd(text, pieces...);
-}
-
-template <uint8_t Size>
-class ColcText {
-public:
-    template <typename... Pieces>
-    ColcText(Pieces... pieces) {
-        colcTextMake(text, pieces...);
-    }
-
-    const char *c_str() const {
-        return text;
-    }
-
-private:
-    char text[Size + 1];
+// A computed text of a literal, an int and a literal (either literal may be
+// missing: a null pointer) passed to a parameter whose helper reads the pieces
+// itself (COLC_MADE_, backends/cpp/texts.py): no text is made, the helper writes
+// the pieces where it would have written the text's characters.
+struct ColcMade {
+    const __FlashStringHelper *before;
+    int32_t number;
+    const __FlashStringHelper *after;
 };
+
+inline ColcMade colcMade(const __FlashStringHelper *before, int32_t number,
+                         const __FlashStringHelper *after) {
+    return ColcMade{before, number, after};
+}
 
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
@@ -167,6 +137,7 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_FORMS_ReceivedMessage_message "N" "g1handover1#\000" "ok\000" "N" "g1fail:EV3_1:ShieldBot1#\000" "\000" "N" "g1fail:ShieldBot1:EV3_1#\000" "ok\000"
 #define COLC_LIST_Publish_topic "colc/relay/ev3_1\000"
 #define COLC_LIST_Subscribe_topic "colc/relay/shieldbot1\000"
+#define COLC_MADE_Publish_message 1
 #define COLC_MOST_Publish_message 37
 #define COLC_PIECES_Publish_message "g1handover1#\000" "g1fail:EV3_1:ShieldBot1#\000" "ok\000" "g1fail:ShieldBot1:EV3_1#\000"
 #define COLC_PIECES_Publish_topic "colc/relay/ev3_1\000"
@@ -229,7 +200,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 233 "Relay_ShieldBot1ShieldBot1.ino"
+#line 204 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -248,7 +219,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 252 "Relay_ShieldBot1ShieldBot1.ino"
+#line 223 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -324,7 +295,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 328 "Relay_ShieldBot1ShieldBot1.ino"
+#line 299 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -337,7 +308,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 341 "Relay_ShieldBot1ShieldBot1.ino"
+#line 312 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -475,7 +446,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 479 "Relay_ShieldBot1ShieldBot1.ino"
+#line 450 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 327 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
@@ -631,7 +602,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 635 "Relay_ShieldBot1ShieldBot1.ino"
+#line 606 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -658,7 +629,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 662 "Relay_ShieldBot1ShieldBot1.ino"
+#line 633 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -827,12 +798,21 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
              : (c == ' ' && topic) ? 's' : 0;
     }
 
-    void bridgePutNumber(uint16_t n) {
-#ifdef COLC_FORMS_ReceivedMessage_message
-        // (reading forms links avr-libc's ltoa already: its digits, no loop of our own)
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+    // An int's digits, as the language writes it (one function for the polls'
+    // numbers and the messages' ints).
+    __attribute__((noinline)) void bridgePutInt(int32_t n) {
         char digits[12];
-        bridgePut(' ');
         bridgePutText((const char *)ltoa(n, digits, 10));
+    }
+#endif
+
+    void bridgePutNumber(uint16_t n) {
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+        // (reading forms or sending ints links avr-libc's ltoa already: its digits, no
+        // loop of our own)
+        bridgePut(' ');
+        bridgePutInt(n);
 #else
         char digits[6];
         uint8_t at = sizeof digits - 1;
@@ -898,6 +878,37 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         bridgeEnd();
     }
+#ifdef COLC_MADE_Publish_message
+
+    // A message made of a literal, an int and a literal (a team's "g1handover1#" +
+    // round) is passed as those pieces (ColcMade, backends/cpp/texts.py) and written
+    // into the line as they are: no text is made for it. One send for all of them,
+    // its pieces in registers (a ColcMade passed whole would go on the stack).
+    template <typename Topic>
+    __attribute__((noinline)) void bridgeSendMade(const __FlashStringHelper *verb, Topic topic,
+                                                  const __FlashStringHelper *before, int32_t number,
+                                                  const __FlashStringHelper *after) {
+        if (!bridgeBegin(verb)) {
+            return;
+        }
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
+        bridgePut(' ');
+        if (before) {
+            bridgePutEscaped(before, false);
+        }
+        bridgePutInt(number);
+        if (after) {
+            bridgePutEscaped(after, false);
+        }
+        bridgeEnd();
+    }
+
+    template <typename Topic>
+    inline void bridgeSend(const __FlashStringHelper *verb, Topic topic, ColcMade payload) {
+        bridgeSendMade(verb, topic, payload.before, payload.number, payload.after);
+    }
+#endif
 
     // Undo the escapes in place; false for a malformed field.
     bool bridgeUnescape(char *text) {
@@ -1321,18 +1332,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1325 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1336 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1173 "<colc-library>/ArduinoShieldBot.xml"
+#line 1213 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1332 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1343 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1373 "<colc-library>/ArduinoShieldBot.xml"
+#line 1413 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1346,59 +1357,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1350 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1361 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1402 "<colc-library>/ArduinoShieldBot.xml"
+#line 1442 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1360 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1371 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1421 "<colc-library>/ArduinoShieldBot.xml"
+#line 1461 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1369 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1380 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1271 "<colc-library>/ArduinoShieldBot.xml"
+#line 1311 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1376 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1387 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1354 "<colc-library>/ArduinoShieldBot.xml"
+#line 1394 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1385 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1396 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1301 "<colc-library>/ArduinoShieldBot.xml"
+#line 1341 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1396 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1407 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1313 "<colc-library>/ArduinoShieldBot.xml"
+#line 1353 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1415,31 +1426,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1419 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1430 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1337 "<colc-library>/ArduinoShieldBot.xml"
+#line 1377 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1428 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1439 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1346 "<colc-library>/ArduinoShieldBot.xml"
+#line 1386 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1436 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1447 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1278 "<colc-library>/ArduinoShieldBot.xml"
+#line 1318 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1443 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1454 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1463,7 +1474,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1467 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1478 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
@@ -1492,21 +1503,21 @@ void colc_team_serve() {
         colc_team_sent_1_1 = 2;
     }
     if (colc_team_again && colc_team_sent_1_1 == 1) {
-        Publish(colcLiteral1, ColcText<23>(colcLiteral2, colc_team_round_1).c_str());
+        Publish(colcLiteral1, colcMade(colcLiteral2, colc_team_round_1, 0));
     }
     while (ReceivedMessage(colcForm(2, colc_team_round_1))) {
         colc_team_failed_1 = true;
         colc_team_failed_by_1 = 1;
-        Publish(colcLiteral1, ColcText<37>(colcLiteral3, colc_team_round_1, colcLiteral4).c_str());
+        Publish(colcLiteral1, colcMade(colcLiteral3, colc_team_round_1, colcLiteral4));
     }
     while (ReceivedMessage(colcForm(2, colc_team_round_1 - 1))) {
-        Publish(colcLiteral1, ColcText<37>(colcLiteral3, colc_team_round_1 - 1, colcLiteral4).c_str());
+        Publish(colcLiteral1, colcMade(colcLiteral3, colc_team_round_1 - 1, colcLiteral4));
     }
     while (ReceivedMessage(colcForm(3, colc_team_round_1))) {
         colc_team_told_1_EV3_1 = 2;
     }
     if (colc_team_again && colc_team_told_1_EV3_1 == 1) {
-        Publish(colcLiteral1, ColcText<35>(colcLiteral5, colc_team_round_1).c_str());
+        Publish(colcLiteral1, colcMade(colcLiteral5, colc_team_round_1, 0));
     }
 }
 
@@ -1538,7 +1549,7 @@ void colc_team_achieve_1() {
     }
     PutDown(3, 1);
     colc_team_sent_1_1 = 1;
-    Publish(colcLiteral1, ColcText<23>(colcLiteral2, colc_team_round_1).c_str());
+    Publish(colcLiteral1, colcMade(colcLiteral2, colc_team_round_1, 0));
     colc_team_finish_1();
 }
 
@@ -1552,7 +1563,7 @@ void colc_team_finish_1() {
 void colc_team_fail_1() {
     colc_team_failed_1 = true;
     colc_team_told_1_EV3_1 = 1;
-    Publish(colcLiteral1, ColcText<35>(colcLiteral5, colc_team_round_1).c_str());
+    Publish(colcLiteral1, colcMade(colcLiteral5, colc_team_round_1, 0));
     colc_team_finish_1();
 }
 
