@@ -67,15 +67,16 @@ def test_relays_team_program_links_no_heap_and_no_string(tmp_path):
     """The Shield-Bot's part of a team sends and asks for computed hand-over texts
     ("g1handover1#" + round): each it sends is passed as its pieces and written into
     the bridge's line as they are (ColcMade, one send for all: no text is made), the
-    queue keeps a received one as its form and round (the forms' table), and each it
-    asks for is passed as its form and round (ColcForm)."""
+    queue keeps a received one as its form and round (the forms' table, which also
+    holds the prefixes it sends), and each it asks for is passed as its form and
+    round (ColcForm)."""
     (example,) = [e for e in EXAMPLES if e.stem == "Relay"]
     built = run_colc("build", example, "--compile", "--target", "ShieldBot1", "-o", tmp_path,
                      timeout=300)
     assert built.returncode == 0, built.stderr
     (elf,) = tmp_path.rglob("*.elf")
     symbols = _symbols(elf)
-    assert " bridgeForms\n" in symbols
+    assert " colcForms_ReceivedMessage_message\n" in symbols
     assert "bridgeTakeForm(unsigned char, long)" in symbols
     assert "bridgeSendMade<" in symbols
     assert "colcTextMake<" not in symbols

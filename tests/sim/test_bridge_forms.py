@@ -108,7 +108,10 @@ def test_the_forms_are_what_the_board_keeps(fleet):
     # (texts.form_parameters); what it publishes goes as its pieces (texts.made_parts)
     assert "ReceivedMessage(colcForm(1, five))" in built.text
     assert "ReceivedMessage(colcForm(3, 0))" in built.text
-    assert 'Publish(colcLiteral1, colcMade(colcLiteral2, five, F("ok")))' in built.text
+    assert "Publish(colcLiteral1, colcMade(colcLiteral2, five, colcLiteral3))" in built.text
+    # ("ok" is named where the forms' table has it: flash_pool.place_in_tables)
+    assert "#define colcLiteral3 ((const __FlashStringHelper *)" \
+           "(colcForms_ReceivedMessage_message + 3))" in built.text
     assert "ColcText<" not in built.text
     assert "String" not in built.text.split("// Script Board")[1]
 

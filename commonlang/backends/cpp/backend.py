@@ -11,12 +11,13 @@ from typing import TYPE_CHECKING
 
 from commonlang.backends.backend import Backend
 from commonlang.backends.cpp import goal_requests
-from commonlang.backends.cpp.flash_pool import shared_literals
+from commonlang.backends.cpp.flash_pool import place_in_tables, shared_literals
 from commonlang.backends.cpp.narrow import byte_globals
 from commonlang.backends.cpp.printable import printable_parameters
 from commonlang.backends.cpp.texts import (
     asked_sizes,
     form_parameters,
+    form_tables,
     made_parameters,
     made_texts,
     text_parameters,
@@ -92,7 +93,9 @@ class CppBackend(Backend):
         if not options.trace:           # (a traced build passes Strings)
             writer.forms = form_parameters(program)
             writer.as_pieces = made_parameters(program)
-            shared = shared_literals(program, writer.texts, writer.printable, set(writer.forms))
+            tables = [table for _, _, table in form_tables(program)]
+            shared = shared_literals(program, writer.texts, writer.printable, set(writer.forms),
+                                     tables)
             writer.flash_names = {text: f"colcLiteral{number}"
                                   for number, text in enumerate(shared, 1)}
         return writer
@@ -114,10 +117,14 @@ class CppBackend(Backend):
                                             for h in program.helpers)
         sizes = sorted(asked_sizes(program, writer.string_literal) +
                        goal_requests.defines(program, writer.string_literal))
-        flash_texts = [(name, writer.string_literal(text))
+        # (a table's array and its COLC_FORMS_ macro; a text a table holds is named in it)
+        # (a traced build passes Strings, but its helper reads the table all the same)
+        tables = form_tables(program)
+        flash_texts = [(name, writer.string_literal(text), place_in_tables(text, tables))
                        for text, name in writer.flash_names.items()]
         return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts,
                 "flash_texts": flash_texts, "c_forms": bool(form_parameters(program)),
+                "form_tables": [(array, macro) for array, macro, _ in tables],
                 "made_texts": not options.trace and made_texts(program, writer.texts,
                                                                writer.as_pieces, writer.forms),
                 # (a ColcMade only where a call passes one: its COLC_MADE_ is defined)

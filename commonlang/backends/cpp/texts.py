@@ -21,7 +21,9 @@ literal (`"g1handover1#" + round + "ok"`) and one at least is not a literal: eac
 distinct form as 'L' and its text, or 'N' and the texts before and after its int,
 each text ended by '\0' -- so that the Shield-Bot keeps a received message as the
 form it has and its int. A form whose int is followed by a digit is none (the
-int's end could not be told).
+int's end could not be told). The sketch keeps that table in flash once, as the
+array `colcForms_<Metamethod>_<param>`, which is where a helper reads it
+(form_tables).
 
 `COLC_PIECES_<Metamethod>_<param>` lists the literal pieces of the arguments (each
 ended by '\0') when each is made of literals and ints only -- what characters the
@@ -264,6 +266,21 @@ def form_parameters(program: ir.Program) -> dict[tuple[str, int], list[tuple[str
             if forms is not None:
                 found[(impl.name, index)] = forms
     return found
+
+
+def form_tables(program: ir.Program) -> list[tuple[str, str, str]]:
+    """[(array name, COLC_FORMS_ macro, the table's characters)] for each forms
+    table the program has (form_parameters), sorted by macro: the sketch keeps each
+    in flash once as that array (a helper reads it there), and a literal passed
+    elsewhere that the table holds, its '\0' included, is named in it (flash_pool.py)
+    -- a team's prefixes are in the table it receives and in the texts it sends."""
+    params = {impl.name: impl.params for impl in program.metamethods}
+    found = []
+    for (meta, index), forms in form_parameters(program).items():
+        name = params[meta][index][1]
+        text = "".join(form[0] + "".join(piece + "\0" for piece in form[1:]) for form in forms)
+        found.append((f"colcForms_{meta}_{name}", f"COLC_FORMS_{meta}_{name}", text))
+    return sorted(found, key=lambda table: table[1])
 
 
 def _literal_pieces(args: list[ir.Expression], spell: Callable[[str], str]) -> str | None:

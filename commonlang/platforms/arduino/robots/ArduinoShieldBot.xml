@@ -872,7 +872,8 @@
 #elif defined(COLC_FORMS_ReceivedMessage_message)
     // Each form is 'L' and its literal, or 'N' and the literals before and after
     // its int, each ended by '\0'; a '\0' ends the list.
-    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+    // (the sketch's copy in flash: a literal passed elsewhere is named in it, texts.py)
+    const char *const bridgeForms = colcForms_ReceivedMessage_message;
 
     // Whether an int written as the language prints one (no '+', no leading zero,
     // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So

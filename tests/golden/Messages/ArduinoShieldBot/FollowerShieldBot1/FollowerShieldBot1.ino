@@ -48,6 +48,39 @@ void colcTextCopy(char *to, Text text) {
         at++;
     }
 }
+#ifdef __AVR__
+
+// The same through avr-libc where it has them (strcmp_P, strlen_P: the bridge links
+// them already), so that each pair of text kinds is no loop of its own: Relay's
+// Shield-Bot part 40 bytes
+inline uint16_t colcTextLength(const __FlashStringHelper *text) {
+    return strlen_P((const char *)text);
+}
+
+inline uint16_t colcTextLength(const char *text) {
+    return strlen(text);
+}
+
+inline bool colcTextEquals(const __FlashStringHelper *a, const char *b) {
+    return strcmp_P(b, (const char *)a) == 0;
+}
+
+inline bool colcTextEquals(const char *a, const __FlashStringHelper *b) {
+    return strcmp_P(a, (const char *)b) == 0;
+}
+
+inline bool colcTextEquals(const char *a, const char *b) {
+    return strcmp(a, b) == 0;
+}
+
+inline void colcTextCopy(char *to, const __FlashStringHelper *text) {
+    strcpy_P(to, (const char *)text);
+}
+
+inline void colcTextCopy(char *to, const char *text) {
+    strcpy(to, text);
+}
+#endif
 
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
@@ -85,7 +118,8 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_TEXTS_ReceivedMessage_message 2
 #define COLC_TEXTS_Subscribe_topic 1
 
-// Texts the script passes at several places, once in flash (backends/cpp/flash_pool.py);
+// Texts the script passes at several places, once in flash, or in a forms table that
+// holds them (backends/cpp/flash_pool.py);
 // another core (a host's stand-in, the ESP8266's) has each place's own F() as before
 #ifdef __AVR__
 const char colcLiteral1_[] PROGMEM = "fleet/coordinator";
@@ -124,7 +158,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 128 "FollowerShieldBot1.ino"
+#line 162 "FollowerShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -143,7 +177,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 147 "FollowerShieldBot1.ino"
+#line 181 "FollowerShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -219,7 +253,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 223 "FollowerShieldBot1.ino"
+#line 257 "FollowerShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -232,7 +266,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 236 "FollowerShieldBot1.ino"
+#line 270 "FollowerShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -370,7 +404,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 374 "FollowerShieldBot1.ino"
+#line 408 "FollowerShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -397,7 +431,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 401 "FollowerShieldBot1.ino"
+#line 435 "FollowerShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -765,7 +799,8 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #elif defined(COLC_FORMS_ReceivedMessage_message)
     // Each form is 'L' and its literal, or 'N' and the literals before and after
     // its int, each ended by '\0'; a '\0' ends the list.
-    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+    // (the sketch's copy in flash: a literal passed elsewhere is named in it, texts.py)
+    const char *const bridgeForms = colcForms_ReceivedMessage_message;
 
     // Whether an int written as the language prints one (no '+', no leading zero,
     // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
@@ -1100,23 +1135,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1104 "FollowerShieldBot1.ino"
+#line 1139 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1341 "<colc-library>/ArduinoShieldBot.xml"
+#line 1342 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1114 "FollowerShieldBot1.ino"
+#line 1149 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1353 "<colc-library>/ArduinoShieldBot.xml"
+#line 1354 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1133,61 +1168,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1137 "FollowerShieldBot1.ino"
+#line 1172 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1377 "<colc-library>/ArduinoShieldBot.xml"
+#line 1378 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1146 "FollowerShieldBot1.ino"
+#line 1181 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1386 "<colc-library>/ArduinoShieldBot.xml"
+#line 1387 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1154 "FollowerShieldBot1.ino"
+#line 1189 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1287 "<colc-library>/ArduinoShieldBot.xml"
+#line 1288 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1161 "FollowerShieldBot1.ino"
+#line 1196 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1305 "<colc-library>/ArduinoShieldBot.xml"
+#line 1306 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1168 "FollowerShieldBot1.ino"
+#line 1203 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1318 "<colc-library>/ArduinoShieldBot.xml"
+#line 1319 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1175 "FollowerShieldBot1.ino"
+#line 1210 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1325 "<colc-library>/ArduinoShieldBot.xml"
+#line 1326 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1183 "FollowerShieldBot1.ino"
+#line 1218 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1333 "<colc-library>/ArduinoShieldBot.xml"
+#line 1334 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1191 "FollowerShieldBot1.ino"
+#line 1226 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1202,7 +1237,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1206 "FollowerShieldBot1.ino"
+#line 1241 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

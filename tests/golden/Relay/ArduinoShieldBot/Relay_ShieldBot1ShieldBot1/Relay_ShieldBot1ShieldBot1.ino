@@ -82,6 +82,39 @@ void colcTextCopy(char *to, Text text) {
         at++;
     }
 }
+#ifdef __AVR__
+
+// The same through avr-libc where it has them (strcmp_P, strlen_P: the bridge links
+// them already), so that each pair of text kinds is no loop of its own: Relay's
+// Shield-Bot part 40 bytes
+inline uint16_t colcTextLength(const __FlashStringHelper *text) {
+    return strlen_P((const char *)text);
+}
+
+inline uint16_t colcTextLength(const char *text) {
+    return strlen(text);
+}
+
+inline bool colcTextEquals(const __FlashStringHelper *a, const char *b) {
+    return strcmp_P(b, (const char *)a) == 0;
+}
+
+inline bool colcTextEquals(const char *a, const __FlashStringHelper *b) {
+    return strcmp_P(a, (const char *)b) == 0;
+}
+
+inline bool colcTextEquals(const char *a, const char *b) {
+    return strcmp(a, b) == 0;
+}
+
+inline void colcTextCopy(char *to, const __FlashStringHelper *text) {
+    strcpy_P(to, (const char *)text);
+}
+
+inline void colcTextCopy(char *to, const char *text) {
+    strcpy(to, text);
+}
+#endif
 
 // A text a robot keeps as its form: which of the forms the script passes it is,
 // and its int (backends/cpp/texts.py, COLC_FORMS_); form 0 is none of them.
@@ -144,19 +177,20 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_PIECES_Subscribe_topic "colc/relay/shieldbot1\000"
 #define COLC_TEXTS_Subscribe_topic 1
 
-// Texts the script passes at several places, once in flash (backends/cpp/flash_pool.py);
+// The forms' tables, in flash once: a helper reads its table here, and a literal
+// the script passes elsewhere that a table holds is named in it (backends/cpp/texts.py)
+const char colcForms_ReceivedMessage_message[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+
+// Texts the script passes at several places, once in flash, or in a forms table that
+// holds them (backends/cpp/flash_pool.py);
 // another core (a host's stand-in, the ESP8266's) has each place's own F() as before
 #ifdef __AVR__
 const char colcLiteral1_[] PROGMEM = "colc/relay/ev3_1";
 #define colcLiteral1 ((const __FlashStringHelper *)colcLiteral1_)
-const char colcLiteral2_[] PROGMEM = "g1handover1#";
-#define colcLiteral2 ((const __FlashStringHelper *)colcLiteral2_)
-const char colcLiteral3_[] PROGMEM = "g1fail:EV3_1:ShieldBot1#";
-#define colcLiteral3 ((const __FlashStringHelper *)colcLiteral3_)
-const char colcLiteral4_[] PROGMEM = "ok";
-#define colcLiteral4 ((const __FlashStringHelper *)colcLiteral4_)
-const char colcLiteral5_[] PROGMEM = "g1fail:ShieldBot1:EV3_1#";
-#define colcLiteral5 ((const __FlashStringHelper *)colcLiteral5_)
+#define colcLiteral2 ((const __FlashStringHelper *)(colcForms_ReceivedMessage_message + 1))
+#define colcLiteral3 ((const __FlashStringHelper *)(colcForms_ReceivedMessage_message + 18))
+#define colcLiteral4 ((const __FlashStringHelper *)(colcForms_ReceivedMessage_message + 14))
+#define colcLiteral5 ((const __FlashStringHelper *)(colcForms_ReceivedMessage_message + 45))
 #else
 #define colcLiteral1 F("colc/relay/ev3_1")
 #define colcLiteral2 F("g1handover1#")
@@ -200,7 +234,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 204 "Relay_ShieldBot1ShieldBot1.ino"
+#line 238 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -219,7 +253,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 223 "Relay_ShieldBot1ShieldBot1.ino"
+#line 257 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -295,7 +329,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 299 "Relay_ShieldBot1ShieldBot1.ino"
+#line 333 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -308,7 +342,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 312 "Relay_ShieldBot1ShieldBot1.ino"
+#line 346 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -446,7 +480,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 450 "Relay_ShieldBot1ShieldBot1.ino"
+#line 484 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 327 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
@@ -602,7 +636,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 606 "Relay_ShieldBot1ShieldBot1.ino"
+#line 640 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -629,7 +663,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 633 "Relay_ShieldBot1ShieldBot1.ino"
+#line 667 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -997,7 +1031,8 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #elif defined(COLC_FORMS_ReceivedMessage_message)
     // Each form is 'L' and its literal, or 'N' and the literals before and after
     // its int, each ended by '\0'; a '\0' ends the list.
-    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+    // (the sketch's copy in flash: a literal passed elsewhere is named in it, texts.py)
+    const char *const bridgeForms = colcForms_ReceivedMessage_message;
 
     // Whether an int written as the language prints one (no '+', no leading zero,
     // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
@@ -1332,18 +1367,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1336 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1371 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1213 "<colc-library>/ArduinoShieldBot.xml"
+#line 1214 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1343 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1378 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1413 "<colc-library>/ArduinoShieldBot.xml"
+#line 1414 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1357,59 +1392,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1361 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1396 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1442 "<colc-library>/ArduinoShieldBot.xml"
+#line 1443 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1371 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1406 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1461 "<colc-library>/ArduinoShieldBot.xml"
+#line 1462 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1380 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1415 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1311 "<colc-library>/ArduinoShieldBot.xml"
+#line 1312 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1387 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1422 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1394 "<colc-library>/ArduinoShieldBot.xml"
+#line 1395 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1396 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1431 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1341 "<colc-library>/ArduinoShieldBot.xml"
+#line 1342 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1407 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1442 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1353 "<colc-library>/ArduinoShieldBot.xml"
+#line 1354 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1426,31 +1461,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1430 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1465 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1377 "<colc-library>/ArduinoShieldBot.xml"
+#line 1378 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1439 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1474 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1386 "<colc-library>/ArduinoShieldBot.xml"
+#line 1387 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1447 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1482 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1318 "<colc-library>/ArduinoShieldBot.xml"
+#line 1319 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1454 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1489 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1474,7 +1509,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1478 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1513 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
