@@ -8,6 +8,7 @@ docs/language.md#types-in-expressions through this path on the host, the Uno in 
 
 from __future__ import annotations
 
+import re
 import subprocess
 
 from colc_testing import EXAMPLES, run_colc
@@ -125,3 +126,35 @@ def test_script_names_like_the_print_helpers_do_not_clash_with_them(tmp_path):
     text = sketch.read_text()
     assert "Log(colcJoin(F(\"n \"), colcJoin_(colcPrint_)));" in text
     assert "Log(colcJoin(F(\"m \"), colcPrintln_()));" in text
+
+
+def test_a_sent_text_that_starts_or_ends_with_its_int_goes_as_its_pieces(tmp_path):
+    """texts.made_parts: an int with no literal before it is passed an empty one
+    (F(""), which the send writes as nothing), one with none after it a null
+    pointer; the sketch compiles and makes no text (tests/sim/test_bridge_forms.py
+    runs the pieces in the fleet)."""
+    script = tmp_path / "Ends.commonlang"
+    script.write_text("script Ends targets (ArduinoShieldBot, ShieldBot1) {\n"
+                      "    int n = 7;\n"
+                      "    void loop() {\n"
+                      "        StartConnection();\n"
+                      "        Publish(\"t\", n + \"x\");\n"
+                      "        Publish(\"t\", \"y\" + n);\n"
+                      "        Delay(20);\n"
+                      "    }\n"
+                      "}\n\n"
+                      "metamethodscollection {\n"
+                      "    meta void StartConnection();\n"
+                      "    meta void Publish(string topic, string message);\n"
+                      "    meta void Delay(int time);\n"
+                      "}\n")
+    built = run_colc("build", script, "--compile", "-o", tmp_path / "out", timeout=300)
+    assert built.returncode == 0, built.stderr
+    (sketch,) = (tmp_path / "out").rglob("*.ino")
+    text = sketch.read_text(encoding="utf-8")
+    # (the script's n is renamed: `n` means something to the core)
+    assert re.search(r'colcMade\(F\(""\), n_*, F\("x"\)\)', text)
+    assert re.search(r'colcMade\(F\("y"\), n_*, 0\)', text)
+    assert "ColcText<" not in text
+    (elf,) = (tmp_path / "out").rglob("*.elf")
+    assert "bridgeSendMade<" in _symbols(elf)

@@ -1,8 +1,8 @@
 """Issue 26's budget, kept: the firmware colc generates for an example is at most
 1.05x the flash and the RAM of its hand-written twin in bench/handwritten/ (the
 pairs bench/bench_firmware.py compares; tests/sim/test_handwritten_twins*.py show
-that each pair behaves the same). Relay is held to it for RAM, and for flash to
-what it has reached (1.094x; docs/runtime.md).
+that each pair behaves the same), Relay's Shield-Bot part among them (1.048x its
+flash, docs/runtime.md).
 
 And what a program does not use is not in it: a program that talks but does not
 log has no dropped-output report (the bridge's lines are the protocol's), one that
@@ -19,13 +19,13 @@ from commonlang.driver import CompileOptions, build
 from commonlang.platforms.arduino import compile_sketch
 
 BUDGET = 1.05
-# Relay's flash so far (issue 26 asks for BUDGET): it only goes down from here
-RELAY_FLASH_SO_FAR = 1.10
 # example -> (its ShieldBot1 sketch, its twin)
 PAIRS = {"MyScript": ("MyScriptShieldBot1", "MyScriptByHand"),
          "BumpCounter": ("BumpCounterShieldBot1", "BumpCounterByHand"),
          "Patrol": ("PatrolShieldBot1", "PatrolByHand"),
-         "Messages": ("FollowerShieldBot1", "MessagesByHand")}
+         "Messages": ("FollowerShieldBot1", "MessagesByHand"),
+         # (its team program: the sends go as their pieces, the queue keeps forms)
+         "Relay": ("Relay_ShieldBot1ShieldBot1", "RelayByHand")}
 
 
 @pytest.fixture(scope="module")
@@ -47,18 +47,6 @@ def test_generated_firmware_is_within_the_budget_of_its_twin(example, generated,
     twin = compile_sketch(handwritten(PAIRS[example][1]), cache_dir=core_cache)
     assert gen.flash_used <= BUDGET * twin.flash_used, (gen.flash_used, twin.flash_used)
     assert gen.ram_used <= BUDGET * twin.ram_used, (gen.ram_used, twin.ram_used)
-
-
-def test_relays_ram_is_within_the_budget_and_its_flash_what_it_reached(tmp_path, handwritten,
-                                                                      core_cache):
-    # its hand-over texts are made on the stack and its queue keeps forms and rounds
-    build(ROOT / "examples" / "Relay.commonlang", tmp_path, CompileOptions(only="ShieldBot1"))
-    gen = compile_sketch(tmp_path / "ArduinoShieldBot" / "Relay_ShieldBot1ShieldBot1",
-                         cache_dir=core_cache)
-    twin = compile_sketch(handwritten("RelayByHand"), cache_dir=core_cache)
-    assert gen.ram_used <= BUDGET * twin.ram_used, (gen.ram_used, twin.ram_used)
-    assert gen.flash_used <= RELAY_FLASH_SO_FAR * twin.flash_used, (gen.flash_used,
-                                                                   twin.flash_used)
 
 
 def symbols(elf) -> str:

@@ -36,7 +36,7 @@ that a helper can tell that no line it makes of them is too long for its buffer.
 A computed argument made of literals and ints only is made on the caller's stack
 (made_pieces): no String either. And a helper that mentions
 `COLC_MADE_<Metamethod>_<param>` reads such an argument as its pieces itself: one
-made of a literal, an int and a literal (either literal may be missing) is passed
+made of a literal, an int and a literal (either literal may be "") is passed
 as a ColcMade (sketch.ino.jinja) and not made at all -- the bridge writes a team
 message's pieces straight into its line (made_parameters), where making the text
 first cost Relay's Shield-Bot part about 120 bytes of flash (a buffer, a copy

@@ -112,8 +112,8 @@ class CppWriter(Writer):
         parts = made_parts(e) if as_pieces and not self.trace else None
         if parts is not None:
             before, hole, after = parts
-            # (a missing literal is a null pointer: no empty text in flash)
-            return (f"colcMade({self.flash_text(before) if before else 0}, "
+            # (no text after the int is a null pointer; one before it is always given)
+            return (f"colcMade({self.flash_text(before)}, "
                     f"{self.expr(hole)}, {self.flash_text(after) if after else 0})")
         made = self.made_text(e)
         if made is not None:

@@ -529,7 +529,16 @@
     // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
     // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
     // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
+    // When every topic is a literal, colc knows whether one is longer than
+    // MQTT_TOPIC_LIMIT (Subscribe then needs no look at its length), and when they
+    // are all the same text, that a topic kept already is the one asked for.
+#ifdef COLC_LONGEST_Subscribe_topic
+    const bool BRIDGE_LONG_TOPICS = COLC_LONGEST_Subscribe_topic > MQTT_TOPIC_LIMIT;
+#else
+    const bool BRIDGE_LONG_TOPICS = true;
+#endif
 #ifdef COLC_TEXTS_Subscribe_topic
+    const bool BRIDGE_ONE_TOPIC = COLC_TEXTS_Subscribe_topic == 1;
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
     typedef const __FlashStringHelper *BridgeTopic;
@@ -537,6 +546,7 @@
         slot = topic;
     }
 #else
+    const bool BRIDGE_ONE_TOPIC = false;
     const uint8_t BRIDGE_TOPICS = MQTT_TOPICS;
     typedef char BridgeTopic[MQTT_TOPIC_LIMIT + 1];
     template <typename Text>
@@ -769,9 +779,7 @@
         bridgePut(' ');
         bridgePutEscaped(topic, true);
         bridgePut(' ');
-        if (before) {
-            bridgePutEscaped(before, false);
-        }
+        bridgePutEscaped(before, false);
         bridgePutInt(number);
         if (after) {
             bridgePutEscaped(after, false);
@@ -1352,11 +1360,11 @@
     <param name="topic" type="string" role="mqtt-filter" max-length="MQTT_TOPIC_LIMIT" pass="text"/>
     <body><![CDATA[
       serialStart();
-      if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
+      if (BRIDGE_LONG_TOPICS && colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
           return;
       }
       for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-          if (colcTextEquals(topic, bridgeTopics[i])) {
+          if (BRIDGE_ONE_TOPIC || colcTextEquals(topic, bridgeTopics[i])) {
               return;
           }
       }

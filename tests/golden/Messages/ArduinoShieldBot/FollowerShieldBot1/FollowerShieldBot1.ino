@@ -111,6 +111,7 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_LIST_Publish_topic "fleet/coordinator\000"
 #define COLC_LIST_ReceivedMessage_message "go\000" "TurnRight\000"
 #define COLC_LIST_Subscribe_topic "fleet/follower\000"
+#define COLC_LONGEST_Subscribe_topic 14
 #define COLC_MOST_Publish_message 4
 #define COLC_PIECES_Publish_message "done\000"
 #define COLC_PIECES_Publish_topic "fleet/coordinator\000"
@@ -158,7 +159,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 162 "FollowerShieldBot1.ino"
+#line 163 "FollowerShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -177,7 +178,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 181 "FollowerShieldBot1.ino"
+#line 182 "FollowerShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -253,7 +254,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 257 "FollowerShieldBot1.ino"
+#line 258 "FollowerShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -266,7 +267,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 270 "FollowerShieldBot1.ino"
+#line 271 "FollowerShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -404,7 +405,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 408 "FollowerShieldBot1.ino"
+#line 409 "FollowerShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -431,7 +432,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 435 "FollowerShieldBot1.ino"
+#line 436 "FollowerShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -456,7 +457,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
     // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
     // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
+    // When every topic is a literal, colc knows whether one is longer than
+    // MQTT_TOPIC_LIMIT (Subscribe then needs no look at its length), and when they
+    // are all the same text, that a topic kept already is the one asked for.
+#ifdef COLC_LONGEST_Subscribe_topic
+    const bool BRIDGE_LONG_TOPICS = COLC_LONGEST_Subscribe_topic > MQTT_TOPIC_LIMIT;
+#else
+    const bool BRIDGE_LONG_TOPICS = true;
+#endif
 #ifdef COLC_TEXTS_Subscribe_topic
+    const bool BRIDGE_ONE_TOPIC = COLC_TEXTS_Subscribe_topic == 1;
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
     typedef const __FlashStringHelper *BridgeTopic;
@@ -464,6 +474,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         slot = topic;
     }
 #else
+    const bool BRIDGE_ONE_TOPIC = false;
     const uint8_t BRIDGE_TOPICS = MQTT_TOPICS;
     typedef char BridgeTopic[MQTT_TOPIC_LIMIT + 1];
     template <typename Text>
@@ -696,9 +707,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bridgePut(' ');
         bridgePutEscaped(topic, true);
         bridgePut(' ');
-        if (before) {
-            bridgePutEscaped(before, false);
-        }
+        bridgePutEscaped(before, false);
         bridgePutInt(number);
         if (after) {
             bridgePutEscaped(after, false);
@@ -1135,29 +1144,29 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1139 "FollowerShieldBot1.ino"
+#line 1148 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1342 "<colc-library>/ArduinoShieldBot.xml"
+#line 1350 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1149 "FollowerShieldBot1.ino"
+#line 1158 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1354 "<colc-library>/ArduinoShieldBot.xml"
+#line 1362 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
+    if (BRIDGE_LONG_TOPICS && colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
     }
     for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-        if (colcTextEquals(topic, bridgeTopics[i])) {
+        if (BRIDGE_ONE_TOPIC || colcTextEquals(topic, bridgeTopics[i])) {
             return;
         }
     }
@@ -1168,61 +1177,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1172 "FollowerShieldBot1.ino"
+#line 1181 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1378 "<colc-library>/ArduinoShieldBot.xml"
+#line 1386 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1181 "FollowerShieldBot1.ino"
+#line 1190 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1387 "<colc-library>/ArduinoShieldBot.xml"
+#line 1395 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1189 "FollowerShieldBot1.ino"
+#line 1198 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1288 "<colc-library>/ArduinoShieldBot.xml"
+#line 1296 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1196 "FollowerShieldBot1.ino"
+#line 1205 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1306 "<colc-library>/ArduinoShieldBot.xml"
+#line 1314 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1203 "FollowerShieldBot1.ino"
+#line 1212 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1319 "<colc-library>/ArduinoShieldBot.xml"
+#line 1327 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1210 "FollowerShieldBot1.ino"
+#line 1219 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1326 "<colc-library>/ArduinoShieldBot.xml"
+#line 1334 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1218 "FollowerShieldBot1.ino"
+#line 1227 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1334 "<colc-library>/ArduinoShieldBot.xml"
+#line 1342 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1226 "FollowerShieldBot1.ino"
+#line 1235 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1237,7 +1246,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1241 "FollowerShieldBot1.ino"
+#line 1250 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

@@ -127,7 +127,7 @@ inline ColcForm colcForm(uint8_t form, int32_t number) {
     return ColcForm{form, number};
 }
 
-// A computed text of a literal, an int and a literal (either literal may be
+// A computed text of a literal, an int and a literal (the one after it may be
 // missing: a null pointer) passed to a parameter whose helper reads the pieces
 // itself (COLC_MADE_, backends/cpp/texts.py): no text is made, the helper writes
 // the pieces where it would have written the text's characters.
@@ -170,6 +170,7 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_FORMS_ReceivedMessage_message "N" "g1handover1#\000" "ok\000" "N" "g1fail:EV3_1:ShieldBot1#\000" "\000" "N" "g1fail:ShieldBot1:EV3_1#\000" "ok\000"
 #define COLC_LIST_Publish_topic "colc/relay/ev3_1\000"
 #define COLC_LIST_Subscribe_topic "colc/relay/shieldbot1\000"
+#define COLC_LONGEST_Subscribe_topic 21
 #define COLC_MADE_Publish_message 1
 #define COLC_MOST_Publish_message 37
 #define COLC_PIECES_Publish_message "g1handover1#\000" "g1fail:EV3_1:ShieldBot1#\000" "ok\000" "g1fail:ShieldBot1:EV3_1#\000"
@@ -234,7 +235,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 238 "Relay_ShieldBot1ShieldBot1.ino"
+#line 239 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -253,7 +254,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 257 "Relay_ShieldBot1ShieldBot1.ino"
+#line 258 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -329,7 +330,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 333 "Relay_ShieldBot1ShieldBot1.ino"
+#line 334 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -342,7 +343,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 346 "Relay_ShieldBot1ShieldBot1.ino"
+#line 347 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -480,7 +481,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 484 "Relay_ShieldBot1ShieldBot1.ino"
+#line 485 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 327 "<colc-library>/ArduinoShieldBot.xml"
     // Log's printer: `serialOut.println(text)` prints the pieces of a concatenation
@@ -636,7 +637,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void serialDrain() {
         serialOut.drain();
     }
-#line 640 "Relay_ShieldBot1ShieldBot1.ino"
+#line 641 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -663,7 +664,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 667 "Relay_ShieldBot1ShieldBot1.ino"
+#line 668 "Relay_ShieldBot1ShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -688,7 +689,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
     // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
     // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
+    // When every topic is a literal, colc knows whether one is longer than
+    // MQTT_TOPIC_LIMIT (Subscribe then needs no look at its length), and when they
+    // are all the same text, that a topic kept already is the one asked for.
+#ifdef COLC_LONGEST_Subscribe_topic
+    const bool BRIDGE_LONG_TOPICS = COLC_LONGEST_Subscribe_topic > MQTT_TOPIC_LIMIT;
+#else
+    const bool BRIDGE_LONG_TOPICS = true;
+#endif
 #ifdef COLC_TEXTS_Subscribe_topic
+    const bool BRIDGE_ONE_TOPIC = COLC_TEXTS_Subscribe_topic == 1;
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
     typedef const __FlashStringHelper *BridgeTopic;
@@ -696,6 +706,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         slot = topic;
     }
 #else
+    const bool BRIDGE_ONE_TOPIC = false;
     const uint8_t BRIDGE_TOPICS = MQTT_TOPICS;
     typedef char BridgeTopic[MQTT_TOPIC_LIMIT + 1];
     template <typename Text>
@@ -928,9 +939,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         bridgePut(' ');
         bridgePutEscaped(topic, true);
         bridgePut(' ');
-        if (before) {
-            bridgePutEscaped(before, false);
-        }
+        bridgePutEscaped(before, false);
         bridgePutInt(number);
         if (after) {
             bridgePutEscaped(after, false);
@@ -1367,18 +1376,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1371 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1380 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1214 "<colc-library>/ArduinoShieldBot.xml"
+#line 1222 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1378 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1387 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1414 "<colc-library>/ArduinoShieldBot.xml"
+#line 1422 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1392,65 +1401,65 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1396 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1405 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1443 "<colc-library>/ArduinoShieldBot.xml"
+#line 1451 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1406 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1415 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1462 "<colc-library>/ArduinoShieldBot.xml"
+#line 1470 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1415 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1424 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1312 "<colc-library>/ArduinoShieldBot.xml"
+#line 1320 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1422 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1431 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1395 "<colc-library>/ArduinoShieldBot.xml"
+#line 1403 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1431 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1440 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1342 "<colc-library>/ArduinoShieldBot.xml"
+#line 1350 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1442 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1451 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1354 "<colc-library>/ArduinoShieldBot.xml"
+#line 1362 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
+    if (BRIDGE_LONG_TOPICS && colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
     }
     for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-        if (colcTextEquals(topic, bridgeTopics[i])) {
+        if (BRIDGE_ONE_TOPIC || colcTextEquals(topic, bridgeTopics[i])) {
             return;
         }
     }
@@ -1461,31 +1470,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1465 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1474 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1378 "<colc-library>/ArduinoShieldBot.xml"
+#line 1386 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1474 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1483 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1387 "<colc-library>/ArduinoShieldBot.xml"
+#line 1395 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1482 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1491 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1319 "<colc-library>/ArduinoShieldBot.xml"
+#line 1327 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1489 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1498 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1509,7 +1518,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1513 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1522 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
