@@ -1,7 +1,7 @@
 """Issue 26's budget, kept: the firmware colc generates for an example is at most
 1.05x the flash and the RAM of its hand-written twin in bench/handwritten/ (the
 pairs bench/bench_firmware.py compares; tests/sim/test_handwritten_twins*.py show
-that each pair behaves the same), Relay's Shield-Bot part among them (1.048x its
+that each pair behaves the same), Relay's Shield-Bot part among them (1.042x its
 flash, docs/runtime.md).
 
 And what a program does not use is not in it: a program that talks but does not

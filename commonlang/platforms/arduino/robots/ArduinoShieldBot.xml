@@ -662,7 +662,9 @@
         }
     }
 
-    void bridgePutHex(uint16_t value, int8_t digits) {
+    // (not inlined: bridgeEnd's two calls, a loop of variable shifts each, cost 40
+    // bytes more than one function)
+    __attribute__((noinline)) void bridgePutHex(uint16_t value, int8_t digits) {
         for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
             uint8_t digit = (value >> shift) & 0xF;
             serialPut(digit < 10 ? '0' + digit : 'A' - 10 + digit);

@@ -510,7 +510,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 512 "BumpCounterShieldBot1.ino"
 
-#line 1222 "<colc-library>/ArduinoShieldBot.xml"
+#line 1224 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -519,63 +519,63 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 1243 "<colc-library>/ArduinoShieldBot.xml"
+#line 1245 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 525 "BumpCounterShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 1248 "<colc-library>/ArduinoShieldBot.xml"
+#line 1250 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 532 "BumpCounterShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1296 "<colc-library>/ArduinoShieldBot.xml"
+#line 1298 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 539 "BumpCounterShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1302 "<colc-library>/ArduinoShieldBot.xml"
+#line 1304 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 546 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1308 "<colc-library>/ArduinoShieldBot.xml"
+#line 1310 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 553 "BumpCounterShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1314 "<colc-library>/ArduinoShieldBot.xml"
+#line 1316 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 560 "BumpCounterShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1320 "<colc-library>/ArduinoShieldBot.xml"
+#line 1322 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 567 "BumpCounterShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1327 "<colc-library>/ArduinoShieldBot.xml"
+#line 1329 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 574 "BumpCounterShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1334 "<colc-library>/ArduinoShieldBot.xml"
+#line 1336 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
 #line 582 "BumpCounterShieldBot1.ino"
@@ -583,7 +583,7 @@ void LightOn() {
 
 // Switch the LED off.
 void LightOff() {
-#line 1342 "<colc-library>/ArduinoShieldBot.xml"
+#line 1344 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
 #line 590 "BumpCounterShieldBot1.ino"
@@ -592,7 +592,7 @@ void LightOff() {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1403 "<colc-library>/ArduinoShieldBot.xml"
+#line 1405 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 599 "BumpCounterShieldBot1.ino"

@@ -490,7 +490,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 492 "DeliveryShieldBot1.ino"
 
-#line 1222 "<colc-library>/ArduinoShieldBot.xml"
+#line 1224 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -499,7 +499,7 @@ bool pressed(uint8_t pin) {
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1422 "<colc-library>/ArduinoShieldBot.xml"
+#line 1424 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -518,7 +518,7 @@ bool GoTo(int32_t origin, int32_t destination) {
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1451 "<colc-library>/ArduinoShieldBot.xml"
+#line 1453 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
@@ -528,7 +528,7 @@ void PickUp(int32_t item, int32_t room) {
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1470 "<colc-library>/ArduinoShieldBot.xml"
+#line 1472 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
@@ -537,7 +537,7 @@ void PutDown(int32_t item, int32_t room) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1320 "<colc-library>/ArduinoShieldBot.xml"
+#line 1322 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 543 "DeliveryShieldBot1.ino"
 }
@@ -545,7 +545,7 @@ void Idle(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1403 "<colc-library>/ArduinoShieldBot.xml"
+#line 1405 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 552 "DeliveryShieldBot1.ino"

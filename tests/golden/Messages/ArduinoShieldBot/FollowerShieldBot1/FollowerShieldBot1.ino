@@ -590,7 +590,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void bridgePutHex(uint16_t value, int8_t digits) {
+    // (not inlined: bridgeEnd's two calls, a loop of variable shifts each, cost 40
+    // bytes more than one function)
+    __attribute__((noinline)) void bridgePutHex(uint16_t value, int8_t digits) {
         for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
             uint8_t digit = (value >> shift) & 0xF;
             serialPut(digit < 10 ? '0' + digit : 'A' - 10 + digit);
@@ -1144,23 +1146,23 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1148 "FollowerShieldBot1.ino"
+#line 1150 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1350 "<colc-library>/ArduinoShieldBot.xml"
+#line 1352 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1158 "FollowerShieldBot1.ino"
+#line 1160 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1362 "<colc-library>/ArduinoShieldBot.xml"
+#line 1364 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (BRIDGE_LONG_TOPICS && colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1177,61 +1179,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1181 "FollowerShieldBot1.ino"
+#line 1183 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1386 "<colc-library>/ArduinoShieldBot.xml"
+#line 1388 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1190 "FollowerShieldBot1.ino"
+#line 1192 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1395 "<colc-library>/ArduinoShieldBot.xml"
+#line 1397 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1198 "FollowerShieldBot1.ino"
+#line 1200 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1296 "<colc-library>/ArduinoShieldBot.xml"
+#line 1298 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1205 "FollowerShieldBot1.ino"
+#line 1207 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1314 "<colc-library>/ArduinoShieldBot.xml"
+#line 1316 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1212 "FollowerShieldBot1.ino"
+#line 1214 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1327 "<colc-library>/ArduinoShieldBot.xml"
+#line 1329 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1219 "FollowerShieldBot1.ino"
+#line 1221 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1334 "<colc-library>/ArduinoShieldBot.xml"
+#line 1336 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1227 "FollowerShieldBot1.ino"
+#line 1229 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1342 "<colc-library>/ArduinoShieldBot.xml"
+#line 1344 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1235 "FollowerShieldBot1.ino"
+#line 1237 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1246,7 +1248,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1250 "FollowerShieldBot1.ino"
+#line 1252 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }

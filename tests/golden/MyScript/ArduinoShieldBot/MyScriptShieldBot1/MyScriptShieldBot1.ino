@@ -129,7 +129,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 }
 #line 131 "MyScriptShieldBot1.ino"
 
-#line 1222 "<colc-library>/ArduinoShieldBot.xml"
+#line 1224 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
@@ -138,35 +138,35 @@ bool pressed(uint8_t pin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 1243 "<colc-library>/ArduinoShieldBot.xml"
+#line 1245 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 144 "MyScriptShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 1248 "<colc-library>/ArduinoShieldBot.xml"
+#line 1250 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 151 "MyScriptShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1296 "<colc-library>/ArduinoShieldBot.xml"
+#line 1298 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 158 "MyScriptShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1302 "<colc-library>/ArduinoShieldBot.xml"
+#line 1304 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 165 "MyScriptShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1308 "<colc-library>/ArduinoShieldBot.xml"
+#line 1310 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 172 "MyScriptShieldBot1.ino"
 }

@@ -508,14 +508,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1320 "<colc-library>/ArduinoShieldBot.xml"
+#line 1322 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 514 "EverythingShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1327 "<colc-library>/ArduinoShieldBot.xml"
+#line 1329 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 521 "EverythingShieldBot1.ino"
 }
@@ -523,7 +523,7 @@ void Delay(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1403 "<colc-library>/ArduinoShieldBot.xml"
+#line 1405 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 530 "EverythingShieldBot1.ino"

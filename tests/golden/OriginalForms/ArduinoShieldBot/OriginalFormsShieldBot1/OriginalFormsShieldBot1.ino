@@ -515,14 +515,14 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     }
 #line 517 "OriginalFormsShieldBot1.ino"
 
-#line 1222 "<colc-library>/ArduinoShieldBot.xml"
+#line 1224 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
 #line 524 "OriginalFormsShieldBot1.ino"
 
-#line 1229 "<colc-library>/ArduinoShieldBot.xml"
+#line 1231 "<colc-library>/ArduinoShieldBot.xml"
 // An IR detector sees an object when the 38 kHz light of its LED comes back.
 bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
     pinMode(ledPin, OUTPUT);
@@ -537,35 +537,35 @@ bool irDetect(uint8_t ledPin, uint8_t receiverPin) {
 
 // Nothing to do on this robot: the whiskers are read when Touching*() asks.
 void ReadSensors() {
-#line 1243 "<colc-library>/ArduinoShieldBot.xml"
+#line 1245 "<colc-library>/ArduinoShieldBot.xml"
 
 #line 543 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either whisker is pressed.
 bool Touching() {
-#line 1248 "<colc-library>/ArduinoShieldBot.xml"
+#line 1250 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) || pressed(RIGHT_WHISKER_PIN);
 #line 550 "OriginalFormsShieldBot1.ino"
 }
 
 // True when both whiskers are pressed.
 bool TouchingBoth() {
-#line 1253 "<colc-library>/ArduinoShieldBot.xml"
+#line 1255 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN) && pressed(RIGHT_WHISKER_PIN);
 #line 557 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the left whisker is pressed.
 bool TouchingLeft() {
-#line 1258 "<colc-library>/ArduinoShieldBot.xml"
+#line 1260 "<colc-library>/ArduinoShieldBot.xml"
     return pressed(LEFT_WHISKER_PIN);
 #line 564 "OriginalFormsShieldBot1.ino"
 }
 
 // True when either IR detector sees an object now.
 bool Seeing() {
-#line 1269 "<colc-library>/ArduinoShieldBot.xml"
+#line 1271 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN) ||
            irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 572 "OriginalFormsShieldBot1.ino"
@@ -573,7 +573,7 @@ bool Seeing() {
 
 // True when both IR detectors see an object now.
 bool SeeingBoth() {
-#line 1277 "<colc-library>/ArduinoShieldBot.xml"
+#line 1279 "<colc-library>/ArduinoShieldBot.xml"
     bool left = irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
     bool right = irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
     return left && right;
@@ -582,56 +582,56 @@ bool SeeingBoth() {
 
 // True when the left IR detector sees an object now.
 bool SeeingLeft() {
-#line 1285 "<colc-library>/ArduinoShieldBot.xml"
+#line 1287 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(LEFT_IR_LED_PIN, LEFT_IR_RECEIVER_PIN);
 #line 588 "OriginalFormsShieldBot1.ino"
 }
 
 // True when the right IR detector sees an object now.
 bool SeeingRight() {
-#line 1290 "<colc-library>/ArduinoShieldBot.xml"
+#line 1292 "<colc-library>/ArduinoShieldBot.xml"
     return irDetect(RIGHT_IR_LED_PIN, RIGHT_IR_RECEIVER_PIN);
 #line 595 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1296 "<colc-library>/ArduinoShieldBot.xml"
+#line 1298 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
 #line 602 "OriginalFormsShieldBot1.ino"
 }
 
 // Drive backward for time milliseconds.
 void MoveBackward(int32_t time) {
-#line 1302 "<colc-library>/ArduinoShieldBot.xml"
+#line 1304 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, time);
 #line 609 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot left (counter-clockwise) on the spot by about degrees degrees.
 void TurnLeft(int32_t degrees) {
-#line 1308 "<colc-library>/ArduinoShieldBot.xml"
+#line 1310 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US - SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 616 "OriginalFormsShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1314 "<colc-library>/ArduinoShieldBot.xml"
+#line 1316 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
 #line 623 "OriginalFormsShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1320 "<colc-library>/ArduinoShieldBot.xml"
+#line 1322 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 630 "OriginalFormsShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1327 "<colc-library>/ArduinoShieldBot.xml"
+#line 1329 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
 #line 637 "OriginalFormsShieldBot1.ino"
 }
@@ -639,7 +639,7 @@ void Delay(int32_t time) {
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1403 "<colc-library>/ArduinoShieldBot.xml"
+#line 1405 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
 #line 646 "OriginalFormsShieldBot1.ino"

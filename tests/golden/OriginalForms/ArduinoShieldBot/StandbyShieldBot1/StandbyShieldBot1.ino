@@ -128,7 +128,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1320 "<colc-library>/ArduinoShieldBot.xml"
+#line 1322 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
 #line 134 "StandbyShieldBot1.ino"
 }

@@ -822,7 +822,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void bridgePutHex(uint16_t value, int8_t digits) {
+    // (not inlined: bridgeEnd's two calls, a loop of variable shifts each, cost 40
+    // bytes more than one function)
+    __attribute__((noinline)) void bridgePutHex(uint16_t value, int8_t digits) {
         for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
             uint8_t digit = (value >> shift) & 0xF;
             serialPut(digit < 10 ? '0' + digit : 'A' - 10 + digit);
@@ -1376,18 +1378,18 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1380 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1382 "Relay_ShieldBot1ShieldBot1.ino"
 
-#line 1222 "<colc-library>/ArduinoShieldBot.xml"
+#line 1224 "<colc-library>/ArduinoShieldBot.xml"
 // A whisker closes its switch to ground when it touches something.
 bool pressed(uint8_t pin) {
     return digitalRead(pin) == LOW;
 }
-#line 1387 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1389 "Relay_ShieldBot1ShieldBot1.ino"
 
 // Drive from room origin to room destination (a leg of a second); false when a bump on the way blocked it.
 bool GoTo(int32_t origin, int32_t destination) {
-#line 1422 "<colc-library>/ArduinoShieldBot.xml"
+#line 1424 "<colc-library>/ArduinoShieldBot.xml"
     // a second forward in 20 ms slices (the servos' frame), watching the
     // whiskers: a bump means the way is blocked, so back off and report the
     // failure. The last 20 ms stop the wheels, so the leg lasts 1000 ms.
@@ -1401,59 +1403,59 @@ bool GoTo(int32_t origin, int32_t destination) {
     }
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 20);
     return true;
-#line 1405 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1407 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Pick item up from the floor of room.
 void PickUp(int32_t item, int32_t room) {
-#line 1451 "<colc-library>/ArduinoShieldBot.xml"
+#line 1453 "<colc-library>/ArduinoShieldBot.xml"
     // the LED is lit while the robot carries something
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1415 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1417 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Put the carried item down in room.
 void PutDown(int32_t item, int32_t room) {
-#line 1470 "<colc-library>/ArduinoShieldBot.xml"
+#line 1472 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
     driveFor(SERVO_STOP_US, SERVO_STOP_US, 200);
-#line 1424 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1426 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Stand still, wheels held at stop, for time milliseconds.
 void Idle(int32_t time) {
-#line 1320 "<colc-library>/ArduinoShieldBot.xml"
+#line 1322 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US, SERVO_STOP_US, time);
-#line 1431 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1433 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Send a line of text over the USB serial port (SERIAL_BAUD baud).
 template <typename ColcText0>
 void Log(const ColcText0 &text) {
-#line 1403 "<colc-library>/ArduinoShieldBot.xml"
+#line 1405 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     colcPrintln(serialOut, text);
-#line 1440 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1442 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1350 "<colc-library>/ArduinoShieldBot.xml"
+#line 1352 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1451 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1453 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1362 "<colc-library>/ArduinoShieldBot.xml"
+#line 1364 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     if (BRIDGE_LONG_TOPICS && colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
@@ -1470,31 +1472,31 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1474 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1476 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1386 "<colc-library>/ArduinoShieldBot.xml"
+#line 1388 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1483 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1485 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1395 "<colc-library>/ArduinoShieldBot.xml"
+#line 1397 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1491 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1493 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1327 "<colc-library>/ArduinoShieldBot.xml"
+#line 1329 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1498 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1500 "Relay_ShieldBot1ShieldBot1.ino"
 }
 
 // Script Relay_ShieldBot1
@@ -1518,7 +1520,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1522 "Relay_ShieldBot1ShieldBot1.ino"
+#line 1524 "Relay_ShieldBot1ShieldBot1.ino"
     colc_team_connect();
 }
 
