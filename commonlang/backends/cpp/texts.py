@@ -21,7 +21,9 @@ literal (`"g1handover1#" + round + "ok"`) and one at least is not a literal: eac
 distinct form as 'L' and its text, or 'N' and the texts before and after its int,
 each text ended by '\0' -- so that the Shield-Bot keeps a received message as the
 form it has and its int. A form whose int is followed by a digit is none (the
-int's end could not be told).
+int's end could not be told). The sketch keeps that table in flash once, as the
+array `colcForms_<Metamethod>_<param>`, which is where a helper reads it
+(form_tables).
 
 `COLC_PIECES_<Metamethod>_<param>` lists the literal pieces of the arguments (each
 ended by '\0') when each is made of literals and ints only -- what characters the
@@ -32,7 +34,14 @@ when each is made of literals and ints only (an int as its longest writing) -- s
 that a helper can tell that no line it makes of them is too long for its buffer.
 
 A computed argument made of literals and ints only is made on the caller's stack
-(made_pieces): no String either.
+(made_pieces): no String either. And a helper that mentions
+`COLC_MADE_<Metamethod>_<param>` reads such an argument as its pieces itself: one
+made of a literal, an int and a literal (either literal may be "") is passed
+as a ColcMade (sketch.ino.jinja) and not made at all -- the bridge writes a team
+message's pieces straight into its line (made_parameters), where making the text
+first cost Relay's Shield-Bot part about 120 bytes of flash (a buffer, a copy
+function for each sequence of piece types, a send for RAM text). The macro is
+defined (1) when a call passes one.
 """
 
 from __future__ import annotations
@@ -47,7 +56,7 @@ from commonlang.middle import ir
 if TYPE_CHECKING:
     from commonlang.robots.model import MetamethodImpl
 
-_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS|PIECES|MOST)_(\w+)")
+_ASKED = re.compile(r"\bCOLC_(TEXTS|LONGEST|LIST|FORMS|PIECES|MOST|MADE)_(\w+)")
 
 
 def text_parameters(metamethods: Iterable[MetamethodImpl]) -> dict[str, frozenset[int]]:
@@ -142,12 +151,45 @@ def _holes(arg: ir.Expression) -> list[ir.Expression]:
     return []
 
 
-def made_texts(program: ir.Program, texts: dict[str, frozenset[int]]) -> bool:
+def made_texts(program: ir.Program, texts: dict[str, frozenset[int]],
+               as_pieces: set[tuple[str, int]] = frozenset(),
+               as_forms: Iterable[tuple[str, int]] = ()) -> bool:
     """Whether a call passes a C text parameter (`texts`: text_parameters) a text
-    made on the caller's stack, so that the sketch needs ColcText."""
-    return any(made_pieces(arg) is not None
+    made on the caller's stack, so that the sketch needs ColcText; the parameters
+    `as_pieces` (made_parameters) take their three-piece texts as ColcMade, those
+    `as_forms` (form_parameters) every text as its form."""
+    as_forms = set(as_forms)
+    return any(made_pieces(arg) is not None and (call.name, index) not in as_forms and
+               not ((call.name, index) in as_pieces and made_parts(arg) is not None)
                for call in program_calls(program) if call.meta
                for index, arg in enumerate(call.args) if index in texts.get(call.name, ()))
+
+
+def made_parts(arg: ir.Expression) -> tuple[str, ir.Expression, str] | None:
+    """(literal before, int expression, literal after) of a text made of at most a
+    literal, one int and a literal (made_pieces; either literal may be ""), or None."""
+    pieces = made_pieces(arg)
+    if pieces is None:
+        return None
+    holes = [i for i, piece in enumerate(pieces) if not isinstance(piece, str)]
+    if len(holes) != 1 or holes[0] > 1 or len(pieces) - holes[0] > 2:
+        return None
+    at = holes[0]
+    before, hole = pieces[0] if at else "", pieces[at]
+    after = pieces[at + 1] if at + 1 < len(pieces) else ""
+    assert isinstance(before, str) and isinstance(after, str) and not isinstance(hole, str)
+    return before, hole, after
+
+
+def made_parameters(program: ir.Program) -> set[tuple[str, int]]:
+    """{(metamethod, parameter index)} of the string parameters whose COLC_MADE_ a
+    helper asks for: the C++ writer passes each of their arguments that made_parts
+    splits as a ColcMade of its pieces."""
+    asked = _asked(program)
+    return {(impl.name, index)
+            for impl in program.metamethods
+            for index, (kind, name) in enumerate(impl.params)
+            if kind == "string" and f"COLC_MADE_{impl.name}_{name}" in asked}
 
 
 def _form(arg: ir.Expression) -> tuple[str, ...] | None:
@@ -226,6 +268,21 @@ def form_parameters(program: ir.Program) -> dict[tuple[str, int], list[tuple[str
     return found
 
 
+def form_tables(program: ir.Program) -> list[tuple[str, str, str]]:
+    """[(array name, COLC_FORMS_ macro, the table's characters)] for each forms
+    table the program has (form_parameters), sorted by macro: the sketch keeps each
+    in flash once as that array (a helper reads it there), and a literal passed
+    elsewhere that the table holds, its '\0' included, is named in it (flash_pool.py)
+    -- a team's prefixes are in the table it receives and in the texts it sends."""
+    params = {impl.name: impl.params for impl in program.metamethods}
+    found = []
+    for (meta, index), forms in form_parameters(program).items():
+        name = params[meta][index][1]
+        text = "".join(form[0] + "".join(piece + "\0" for piece in form[1:]) for form in forms)
+        found.append((f"colcForms_{meta}_{name}", f"COLC_FORMS_{meta}_{name}", text))
+    return sorted(found, key=lambda table: table[1])
+
+
 def _literal_pieces(args: list[ir.Expression], spell: Callable[[str], str]) -> str | None:
     """The COLC_PIECES_ literal of a parameter's arguments, or None."""
     found: list[str] = []
@@ -263,7 +320,8 @@ def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[
     for impl in program.metamethods:
         for index, (kind, name) in enumerate(impl.params):
             macros = {f"COLC_{what}_{impl.name}_{name}"
-                      for what in ("TEXTS", "LONGEST", "LIST", "FORMS", "PIECES", "MOST")}
+                      for what in ("TEXTS", "LONGEST", "LIST", "FORMS", "PIECES", "MOST",
+                                   "MADE")}
             if kind != "string" or not macros & asked:
                 continue
             passed = [c.args[index] for c in calls if c.meta and c.name == impl.name]
@@ -273,6 +331,9 @@ def asked_sizes(program: ir.Program, spell: Callable[[str], str]) -> list[tuple[
             pieces = f"COLC_PIECES_{impl.name}_{name}"
             if pieces in asked and (spelled := _literal_pieces(passed, spell)) is not None:
                 defined.append((pieces, spelled))
+            made = f"COLC_MADE_{impl.name}_{name}"
+            if made in asked and any(made_parts(arg) is not None for arg in passed):
+                defined.append((made, 1))
             most = f"COLC_MOST_{impl.name}_{name}"
             if most in asked and (longest := _most_bytes(passed)) is not None:
                 defined.append((most, longest))

@@ -529,7 +529,16 @@
     // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
     // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
     // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
+    // When every topic is a literal, colc knows whether one is longer than
+    // MQTT_TOPIC_LIMIT (Subscribe then needs no look at its length), and when they
+    // are all the same text, that a topic kept already is the one asked for.
+#ifdef COLC_LONGEST_Subscribe_topic
+    const bool BRIDGE_LONG_TOPICS = COLC_LONGEST_Subscribe_topic > MQTT_TOPIC_LIMIT;
+#else
+    const bool BRIDGE_LONG_TOPICS = true;
+#endif
 #ifdef COLC_TEXTS_Subscribe_topic
+    const bool BRIDGE_ONE_TOPIC = COLC_TEXTS_Subscribe_topic == 1;
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
     typedef const __FlashStringHelper *BridgeTopic;
@@ -537,6 +546,7 @@
         slot = topic;
     }
 #else
+    const bool BRIDGE_ONE_TOPIC = false;
     const uint8_t BRIDGE_TOPICS = MQTT_TOPICS;
     typedef char BridgeTopic[MQTT_TOPIC_LIMIT + 1];
     template <typename Text>
@@ -652,7 +662,9 @@
         }
     }
 
-    void bridgePutHex(uint16_t value, int8_t digits) {
+    // (not inlined: bridgeEnd's two calls, a loop of variable shifts each, cost 40
+    // bytes more than one function)
+    __attribute__((noinline)) void bridgePutHex(uint16_t value, int8_t digits) {
         for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
             uint8_t digit = (value >> shift) & 0xF;
             serialPut(digit < 10 ? '0' + digit : 'A' - 10 + digit);
@@ -673,12 +685,21 @@
              : (c == ' ' && topic) ? 's' : 0;
     }
 
-    void bridgePutNumber(uint16_t n) {
-#ifdef COLC_FORMS_ReceivedMessage_message
-        // (reading forms links avr-libc's ltoa already: its digits, no loop of our own)
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+    // An int's digits, as the language writes it (one function for the polls'
+    // numbers and the messages' ints).
+    __attribute__((noinline)) void bridgePutInt(int32_t n) {
         char digits[12];
-        bridgePut(' ');
         bridgePutText((const char *)ltoa(n, digits, 10));
+    }
+#endif
+
+    void bridgePutNumber(uint16_t n) {
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+        // (reading forms or sending ints links avr-libc's ltoa already: its digits, no
+        // loop of our own)
+        bridgePut(' ');
+        bridgePutInt(n);
 #else
         char digits[6];
         uint8_t at = sizeof digits - 1;
@@ -744,6 +765,35 @@
         }
         bridgeEnd();
     }
+#ifdef COLC_MADE_Publish_message
+
+    // A message made of a literal, an int and a literal (a team's "g1handover1#" +
+    // round) is passed as those pieces (ColcMade, backends/cpp/texts.py) and written
+    // into the line as they are: no text is made for it. One send for all of them,
+    // its pieces in registers (a ColcMade passed whole would go on the stack).
+    template <typename Topic>
+    __attribute__((noinline)) void bridgeSendMade(const __FlashStringHelper *verb, Topic topic,
+                                                  const __FlashStringHelper *before, int32_t number,
+                                                  const __FlashStringHelper *after) {
+        if (!bridgeBegin(verb)) {
+            return;
+        }
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
+        bridgePut(' ');
+        bridgePutEscaped(before, false);
+        bridgePutInt(number);
+        if (after) {
+            bridgePutEscaped(after, false);
+        }
+        bridgeEnd();
+    }
+
+    template <typename Topic>
+    inline void bridgeSend(const __FlashStringHelper *verb, Topic topic, ColcMade payload) {
+        bridgeSendMade(verb, topic, payload.before, payload.number, payload.after);
+    }
+#endif
 
     // Undo the escapes in place; false for a malformed field.
     bool bridgeUnescape(char *text) {
@@ -832,7 +882,8 @@
 #elif defined(COLC_FORMS_ReceivedMessage_message)
     // Each form is 'L' and its literal, or 'N' and the literals before and after
     // its int, each ended by '\0'; a '\0' ends the list.
-    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+    // (the sketch's copy in flash: a literal passed elsewhere is named in it, texts.py)
+    const char *const bridgeForms = colcForms_ReceivedMessage_message;
 
     // Whether an int written as the language prints one (no '+', no leading zero,
     // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
@@ -1311,11 +1362,11 @@
     <param name="topic" type="string" role="mqtt-filter" max-length="MQTT_TOPIC_LIMIT" pass="text"/>
     <body><![CDATA[
       serialStart();
-      if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
+      if (BRIDGE_LONG_TOPICS && colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
           return;
       }
       for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-          if (colcTextEquals(topic, bridgeTopics[i])) {
+          if (BRIDGE_ONE_TOPIC || colcTextEquals(topic, bridgeTopics[i])) {
               return;
           }
       }

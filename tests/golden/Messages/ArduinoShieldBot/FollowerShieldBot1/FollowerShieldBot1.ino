@@ -48,6 +48,39 @@ void colcTextCopy(char *to, Text text) {
         at++;
     }
 }
+#ifdef __AVR__
+
+// The same through avr-libc where it has them (strcmp_P, strlen_P: the bridge links
+// them already), so that each pair of text kinds is no loop of its own: Relay's
+// Shield-Bot part 40 bytes
+inline uint16_t colcTextLength(const __FlashStringHelper *text) {
+    return strlen_P((const char *)text);
+}
+
+inline uint16_t colcTextLength(const char *text) {
+    return strlen(text);
+}
+
+inline bool colcTextEquals(const __FlashStringHelper *a, const char *b) {
+    return strcmp_P(b, (const char *)a) == 0;
+}
+
+inline bool colcTextEquals(const char *a, const __FlashStringHelper *b) {
+    return strcmp_P(a, (const char *)b) == 0;
+}
+
+inline bool colcTextEquals(const char *a, const char *b) {
+    return strcmp(a, b) == 0;
+}
+
+inline void colcTextCopy(char *to, const __FlashStringHelper *text) {
+    strcpy_P(to, (const char *)text);
+}
+
+inline void colcTextCopy(char *to, const char *text) {
+    strcpy(to, text);
+}
+#endif
 
 // Robot configuration ShieldBot1
 const int32_t LEFT_SERVO_PIN = 13;
@@ -78,6 +111,7 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_LIST_Publish_topic "fleet/coordinator\000"
 #define COLC_LIST_ReceivedMessage_message "go\000" "TurnRight\000"
 #define COLC_LIST_Subscribe_topic "fleet/follower\000"
+#define COLC_LONGEST_Subscribe_topic 14
 #define COLC_MOST_Publish_message 4
 #define COLC_PIECES_Publish_message "done\000"
 #define COLC_PIECES_Publish_topic "fleet/coordinator\000"
@@ -85,7 +119,8 @@ const int32_t TURN_MS_PER_DEGREE = 7;
 #define COLC_TEXTS_ReceivedMessage_message 2
 #define COLC_TEXTS_Subscribe_topic 1
 
-// Texts the script passes at several places, once in flash (backends/cpp/flash_pool.py);
+// Texts the script passes at several places, once in flash, or in a forms table that
+// holds them (backends/cpp/flash_pool.py);
 // another core (a host's stand-in, the ESP8266's) has each place's own F() as before
 #ifdef __AVR__
 const char colcLiteral1_[] PROGMEM = "fleet/coordinator";
@@ -124,7 +159,7 @@ inline void colcService() {
         colcServiceStep();
     }
 }
-#line 128 "FollowerShieldBot1.ino"
+#line 163 "FollowerShieldBot1.ino"
 
 #line 81 "<colc-library>/ArduinoShieldBot.xml"
 // Wait ms milliseconds from the call, serving meanwhile; counted down a
@@ -143,7 +178,7 @@ void waitFor(int32_t ms) {
         }
     }
 }
-#line 147 "FollowerShieldBot1.ino"
+#line 182 "FollowerShieldBot1.ino"
 
 #line 100 "<colc-library>/ArduinoShieldBot.xml"
 // Timer1 is the servo frame's clock, as it is the Servo library's: setup() makes
@@ -219,7 +254,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 }
-#line 223 "FollowerShieldBot1.ino"
+#line 258 "FollowerShieldBot1.ino"
 
 #line 176 "<colc-library>/ArduinoShieldBot.xml"
     // What the bridge sends, as it arrives: the UART's "receive complete"
@@ -232,7 +267,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     uint8_t bridgeInHead = 0;
     volatile uint8_t bridgeInCount = 0;
 #define COLC_SERIAL_RECEIVED(c) if (bridgeInCount < sizeof bridgeIn) { bridgeIn[(bridgeInHead + bridgeInCount) % sizeof bridgeIn] = (c); bridgeInCount++; }
-#line 236 "FollowerShieldBot1.ino"
+#line 271 "FollowerShieldBot1.ino"
 
 #line 189 "<colc-library>/ArduinoShieldBot.xml"
     // Serial output that never stalls the robot, interrupt-driven: Log and the
@@ -370,7 +405,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         while (!(UCSR0A & _BV(UDRE0))) {
         }
     }
-#line 374 "FollowerShieldBot1.ino"
+#line 409 "FollowerShieldBot1.ino"
 
 #line 483 "<colc-library>/ArduinoShieldBot.xml"
     // The serial line costs flash and RAM, so it starts only in programs that use
@@ -397,7 +432,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #endif
         }
     }
-#line 401 "FollowerShieldBot1.ino"
+#line 436 "FollowerShieldBot1.ino"
 
 #line 510 "<colc-library>/ArduinoShieldBot.xml"
     // Messaging through `colc bridge`, which relays between this serial line and an
@@ -422,7 +457,16 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     // literal, an int and a literal ("g1handover1#" + round + "ok": the forms of
     // COLC_FORMS_ReceivedMessage_message), a queued message is kept as the number
     // of the form it has and its int (5 bytes, not MQTT_PAYLOAD_LIMIT + 1).
+    // When every topic is a literal, colc knows whether one is longer than
+    // MQTT_TOPIC_LIMIT (Subscribe then needs no look at its length), and when they
+    // are all the same text, that a topic kept already is the one asked for.
+#ifdef COLC_LONGEST_Subscribe_topic
+    const bool BRIDGE_LONG_TOPICS = COLC_LONGEST_Subscribe_topic > MQTT_TOPIC_LIMIT;
+#else
+    const bool BRIDGE_LONG_TOPICS = true;
+#endif
 #ifdef COLC_TEXTS_Subscribe_topic
+    const bool BRIDGE_ONE_TOPIC = COLC_TEXTS_Subscribe_topic == 1;
     const uint8_t BRIDGE_TOPICS = COLC_TEXTS_Subscribe_topic < MQTT_TOPICS ? COLC_TEXTS_Subscribe_topic
                                                                            : MQTT_TOPICS;
     typedef const __FlashStringHelper *BridgeTopic;
@@ -430,6 +474,7 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         slot = topic;
     }
 #else
+    const bool BRIDGE_ONE_TOPIC = false;
     const uint8_t BRIDGE_TOPICS = MQTT_TOPICS;
     typedef char BridgeTopic[MQTT_TOPIC_LIMIT + 1];
     template <typename Text>
@@ -545,7 +590,9 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
     }
 
-    void bridgePutHex(uint16_t value, int8_t digits) {
+    // (not inlined: bridgeEnd's two calls, a loop of variable shifts each, cost 40
+    // bytes more than one function)
+    __attribute__((noinline)) void bridgePutHex(uint16_t value, int8_t digits) {
         for (int8_t shift = 4 * (digits - 1); shift >= 0; shift -= 4) {
             uint8_t digit = (value >> shift) & 0xF;
             serialPut(digit < 10 ? '0' + digit : 'A' - 10 + digit);
@@ -566,12 +613,21 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
              : (c == ' ' && topic) ? 's' : 0;
     }
 
-    void bridgePutNumber(uint16_t n) {
-#ifdef COLC_FORMS_ReceivedMessage_message
-        // (reading forms links avr-libc's ltoa already: its digits, no loop of our own)
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+    // An int's digits, as the language writes it (one function for the polls'
+    // numbers and the messages' ints).
+    __attribute__((noinline)) void bridgePutInt(int32_t n) {
         char digits[12];
-        bridgePut(' ');
         bridgePutText((const char *)ltoa(n, digits, 10));
+    }
+#endif
+
+    void bridgePutNumber(uint16_t n) {
+#if defined(COLC_FORMS_ReceivedMessage_message) || defined(COLC_MADE_Publish_message)
+        // (reading forms or sending ints links avr-libc's ltoa already: its digits, no
+        // loop of our own)
+        bridgePut(' ');
+        bridgePutInt(n);
 #else
         char digits[6];
         uint8_t at = sizeof digits - 1;
@@ -637,6 +693,35 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
         }
         bridgeEnd();
     }
+#ifdef COLC_MADE_Publish_message
+
+    // A message made of a literal, an int and a literal (a team's "g1handover1#" +
+    // round) is passed as those pieces (ColcMade, backends/cpp/texts.py) and written
+    // into the line as they are: no text is made for it. One send for all of them,
+    // its pieces in registers (a ColcMade passed whole would go on the stack).
+    template <typename Topic>
+    __attribute__((noinline)) void bridgeSendMade(const __FlashStringHelper *verb, Topic topic,
+                                                  const __FlashStringHelper *before, int32_t number,
+                                                  const __FlashStringHelper *after) {
+        if (!bridgeBegin(verb)) {
+            return;
+        }
+        bridgePut(' ');
+        bridgePutEscaped(topic, true);
+        bridgePut(' ');
+        bridgePutEscaped(before, false);
+        bridgePutInt(number);
+        if (after) {
+            bridgePutEscaped(after, false);
+        }
+        bridgeEnd();
+    }
+
+    template <typename Topic>
+    inline void bridgeSend(const __FlashStringHelper *verb, Topic topic, ColcMade payload) {
+        bridgeSendMade(verb, topic, payload.before, payload.number, payload.after);
+    }
+#endif
 
     // Undo the escapes in place; false for a malformed field.
     bool bridgeUnescape(char *text) {
@@ -725,7 +810,8 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
 #elif defined(COLC_FORMS_ReceivedMessage_message)
     // Each form is 'L' and its literal, or 'N' and the literals before and after
     // its int, each ended by '\0'; a '\0' ends the list.
-    const char bridgeForms[] PROGMEM = COLC_FORMS_ReceivedMessage_message;
+    // (the sketch's copy in flash: a literal passed elsewhere is named in it, texts.py)
+    const char *const bridgeForms = colcForms_ReceivedMessage_message;
 
     // Whether an int written as the language prints one (no '+', no leading zero,
     // no "-0", 32 bits) is at `at`: it is then in `number` and `at` after it. So
@@ -1060,29 +1146,29 @@ void driveFor(uint16_t leftUs, uint16_t rightUs, int32_t ms) {
     void bridgeService() {
         bridgeStep(true);
     }
-#line 1064 "FollowerShieldBot1.ino"
+#line 1150 "FollowerShieldBot1.ino"
 
 // Talk to colc bridge from now on: every wait point polls it for its state and the messages waiting (every MQTT_POLL_MS while a bridge answers, with a broker or without; about once a second while none answers); call it on every loop.
 void StartConnection() {
-#line 1301 "<colc-library>/ArduinoShieldBot.xml"
+#line 1352 "<colc-library>/ArduinoShieldBot.xml"
     // From now on every wait point serves the bridge too (docs/runtime.md).
     serialStart();
     UCSR0B |= _BV(RXEN0) | _BV(RXCIE0);      // the bridge's answers
     colcServiceStep = bridgeService;
     bridgeStep(false);
-#line 1074 "FollowerShieldBot1.ino"
+#line 1160 "FollowerShieldBot1.ino"
 }
 
 // Receive the messages published on topic (at most MQTT_TOPICS topics of MQTT_TOPIC_LIMIT characters).
 template <typename ColcText0>
 void Subscribe(ColcText0 topic) {
-#line 1313 "<colc-library>/ArduinoShieldBot.xml"
+#line 1364 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
-    if (colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
+    if (BRIDGE_LONG_TOPICS && colcTextLength(topic) > MQTT_TOPIC_LIMIT) {
         return;
     }
     for (uint8_t i = 0; i < bridgeTopicCount; i++) {
-        if (colcTextEquals(topic, bridgeTopics[i])) {
+        if (BRIDGE_ONE_TOPIC || colcTextEquals(topic, bridgeTopics[i])) {
             return;
         }
     }
@@ -1093,61 +1179,61 @@ void Subscribe(ColcText0 topic) {
     if (bridgeUp) {
         bridgeSend(F("sub"), topic, (const char *)0);
     }
-#line 1097 "FollowerShieldBot1.ino"
+#line 1183 "FollowerShieldBot1.ino"
 }
 
 // Publish message on topic through colc bridge (which keeps it while the broker is away).
 template <typename ColcText0, typename ColcText1>
 void Publish(ColcText0 topic, ColcText1 message) {
-#line 1337 "<colc-library>/ArduinoShieldBot.xml"
+#line 1388 "<colc-library>/ArduinoShieldBot.xml"
     serialStart();
     bridgeSend(F("pub"), topic, message);
-#line 1106 "FollowerShieldBot1.ino"
+#line 1192 "FollowerShieldBot1.ino"
 }
 
 // True when message has arrived on a subscribed topic; takes exactly one such message from the queue.
 template <typename ColcText0>
 bool ReceivedMessage(ColcText0 message) {
-#line 1346 "<colc-library>/ArduinoShieldBot.xml"
+#line 1397 "<colc-library>/ArduinoShieldBot.xml"
     return bridgeTake(message);
-#line 1114 "FollowerShieldBot1.ino"
+#line 1200 "FollowerShieldBot1.ino"
 }
 
 // Drive forward for time milliseconds.
 void MoveForward(int32_t time) {
-#line 1247 "<colc-library>/ArduinoShieldBot.xml"
+#line 1298 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US - SERVO_SPEED_US, time);
-#line 1121 "FollowerShieldBot1.ino"
+#line 1207 "FollowerShieldBot1.ino"
 }
 
 // Pivot right (clockwise) on the spot by about degrees degrees.
 void TurnRight(int32_t degrees) {
-#line 1265 "<colc-library>/ArduinoShieldBot.xml"
+#line 1316 "<colc-library>/ArduinoShieldBot.xml"
     driveFor(SERVO_STOP_US + SERVO_SPEED_US, SERVO_STOP_US + SERVO_SPEED_US, degrees * TURN_MS_PER_DEGREE);
-#line 1128 "FollowerShieldBot1.ino"
+#line 1214 "FollowerShieldBot1.ino"
 }
 
 // Wait time milliseconds without driving the servos.
 void Delay(int32_t time) {
-#line 1278 "<colc-library>/ArduinoShieldBot.xml"
+#line 1329 "<colc-library>/ArduinoShieldBot.xml"
     waitFor(time);
-#line 1135 "FollowerShieldBot1.ino"
+#line 1221 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED on.
 void LightOn() {
-#line 1285 "<colc-library>/ArduinoShieldBot.xml"
+#line 1336 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, HIGH);
-#line 1143 "FollowerShieldBot1.ino"
+#line 1229 "FollowerShieldBot1.ino"
 }
 
 // Switch the LED off.
 void LightOff() {
-#line 1293 "<colc-library>/ArduinoShieldBot.xml"
+#line 1344 "<colc-library>/ArduinoShieldBot.xml"
     pinMode(LED_PIN, OUTPUT);
     digitalWrite(LED_PIN, LOW);
-#line 1151 "FollowerShieldBot1.ino"
+#line 1237 "FollowerShieldBot1.ino"
 }
 
 void setup() {
@@ -1162,7 +1248,7 @@ void setup() {
     ICR1 = 20000 / (64 / (F_CPU / 1000000L)) - 1;
     TCCR1A = _BV(WGM11);
     TCCR1B = _BV(WGM13) | _BV(WGM12) | _BV(CS11) | _BV(CS10);
-#line 1166 "FollowerShieldBot1.ino"
+#line 1252 "FollowerShieldBot1.ino"
     StartConnection();
     Subscribe(F("fleet/follower"));
 }
