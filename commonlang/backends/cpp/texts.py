@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterable
+from collections.abc import Set as AbstractSet
 from dataclasses import fields, is_dataclass
 from typing import TYPE_CHECKING
 
@@ -152,7 +153,7 @@ def _holes(arg: ir.Expression) -> list[ir.Expression]:
 
 
 def made_texts(program: ir.Program, texts: dict[str, frozenset[int]],
-               as_pieces: set[tuple[str, int]] = frozenset(),
+               as_pieces: AbstractSet[tuple[str, int]] = frozenset(),
                as_forms: Iterable[tuple[str, int]] = ()) -> bool:
     """Whether a call passes a C text parameter (`texts`: text_parameters) a text
     made on the caller's stack, so that the sketch needs ColcText; the parameters
