@@ -77,15 +77,19 @@ class LoopbackCluster:
         self.workers[index].wait(timeout=30)
 
     def close(self):
-        for process in self.workers + [self.scheduler]:
-            if process.poll() is None:
-                os.killpg(process.pid, signal.SIGTERM)
-        for process in self.workers + [self.scheduler]:
-            try:
-                process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(process.pid, signal.SIGKILL)
-                process.wait(timeout=30)
+        # the workers first, then the scheduler: a worker told to stop while the
+        # scheduler goes away under it may hang on the broken connection (seen with
+        # distributed 2026.11: one worker of two, until the SIGKILL 30 s later)
+        for group in (self.workers, [self.scheduler]):
+            for process in group:
+                if process.poll() is None:
+                    os.killpg(process.pid, signal.SIGTERM)
+            for process in group:
+                try:
+                    process.wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    os.killpg(process.pid, signal.SIGKILL)
+                    process.wait(timeout=30)
 
 
 def wait_for(condition, timeout: float, what: str):
