@@ -66,24 +66,21 @@ def test_mutated_robot_files_get_a_located_error_or_compile(oracle, random):
 
 # ----- the suite can fail ------------------------------------------------------------
 
-def test_the_mutations_reach_errors_and_compiled_programs_on_every_compiler():
-    judge = Oracle(avr_every=10)
-
+def test_the_slices_reach_errors_and_compiled_programs_on_every_compiler(oracle):
     def reached(counts):
         return counts["rejected"] >= 50 and counts["compiled"] >= 15 and \
             counts["c++ checked"] >= 10 and counts["avr-gcc builds"] >= 1 and \
             counts["host g++"] >= 1
 
-    # seeded inputs until every compiler has had one, at most 1,000: how many it
-    # takes moves with the corpus (new error fixtures make a HostKind draw rarer)
-    try:
-        for seed in range(1000):
-            judge_input(Seeded(seed), judge, robots=seed % 2 == 1)
-            if seed >= 299 and reached(judge.counts):
-                break
-    finally:
-        judge.close()
-    counts = judge.counts
+    # what the two slices above judged (the module runs in one process, in order:
+    # these are the CI slices' own counts); run alone, seeded inputs are judged until
+    # every compiler has had one, at most 1,000 (how many it takes moves with the
+    # corpus: new error fixtures make a HostKind draw rarer)
+    for seed in range(1000):
+        if reached(oracle.counts):
+            break
+        judge_input(Seeded(seed), oracle, robots=seed % 2 == 1)
+    counts = oracle.counts
     assert counts["rejected"] >= 50 and counts["compiled"] >= 15, counts
     assert counts["c++ checked"] >= 10 and counts["avr-gcc builds"] >= 1, counts
     assert counts["host g++"] >= 1, counts

@@ -103,24 +103,24 @@ class HalvedLines:
 
     def _to_board(self) -> None:
         pending = b""
-        while True:
-            try:
+        try:                    # until close() takes the descriptors away
+            while True:
                 pending += os.read(self.master, 512)
-            except OSError:
-                return
-            while b"\n" in pending:
-                line, pending = pending.split(b"\n", 1)
-                half = len(line) // 2
-                os.write(self.board, line[:half])
-                time.sleep(self.gap_s)
-                os.write(self.board, line[half:] + b"\n")
+                while b"\n" in pending:
+                    line, pending = pending.split(b"\n", 1)
+                    half = len(line) // 2
+                    os.write(self.board, line[:half])
+                    time.sleep(self.gap_s)
+                    os.write(self.board, line[half:] + b"\n")
+        except OSError:
+            return
 
     def _to_bridge(self) -> None:
-        while True:
-            try:
+        try:
+            while True:
                 os.write(self.master, os.read(self.board, 512))
-            except OSError:
-                return
+        except OSError:
+            return
 
     def close(self) -> None:
         for fd in (self.master, self._slave, self.board):
