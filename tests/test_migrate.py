@@ -202,14 +202,17 @@ def test_fork_mqtt_script_on_the_ev3_talks_to_a_real_broker(tmp_path, capsys, mo
         for name, value in {"HOST": "127.0.0.1", "PORT": str(broker.port),
                             "USERNAME": "robot", "PASSWORD": "pw1"}.items():
             monkeypatch.setenv(f"COLC_MQTT_{name}", value)
-        heard, connected = [], threading.Event()
+        heard, subscribed = [], threading.Event()
         observer = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2)
         observer.username_pw_set("test", "pw2")
-        observer.on_connect = lambda c, u, f, rc, p: (c.subscribe("tilPc"), connected.set())
+        observer.on_connect = lambda c, u, f, rc, p: c.subscribe("tilPc")
+        # the broker's SUBACK, not the SUBSCRIBE sent: a "go" published before the
+        # subscription is in place is lost (QoS 0), as the CI check once saw
+        observer.on_subscribe = lambda c, u, mid, codes, p: subscribed.set()
         observer.on_message = lambda c, u, m: heard.append(m.payload.decode())
         observer.connect("127.0.0.1", broker.port)
         observer.loop_start()
-        assert connected.wait(5)
+        assert subscribed.wait(5)
         brick = FakeBrick(tmp_path / "sys-class")
         with brick.installed():
             program = load_program(tmp_path / "build/Ev3Mqtt/MqttEv3Mqtt1.py", "ev3_mqtt")
