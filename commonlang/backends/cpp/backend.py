@@ -90,12 +90,13 @@ class CppBackend(Backend):
         if options.trace:
             writer.by_reference = printable
         writer.narrow = byte_globals(program)
+        # (a traced build passes Strings, but its helper reads the forms' tables all the same)
+        writer.form_tables = form_tables(program)
         if not options.trace:           # (a traced build passes Strings)
             writer.forms = form_parameters(program)
             writer.as_pieces = made_parameters(program)
-            tables = [table for _, _, table in form_tables(program)]
             shared = shared_literals(program, writer.texts, writer.printable, set(writer.forms),
-                                     tables)
+                                     [table for _, _, table in writer.form_tables])
             writer.flash_names = {text: f"colcLiteral{number}"
                                   for number, text in enumerate(shared, 1)}
         return writer
@@ -118,12 +119,11 @@ class CppBackend(Backend):
         sizes = sorted(asked_sizes(program, writer.string_literal) +
                        goal_requests.defines(program, writer.string_literal))
         # (a table's array and its COLC_FORMS_ macro; a text a table holds is named in it)
-        # (a traced build passes Strings, but its helper reads the table all the same)
-        tables = form_tables(program)
+        tables = writer.form_tables
         flash_texts = [(name, writer.string_literal(text), place_in_tables(text, tables))
                        for text, name in writer.flash_names.items()]
         return {"native_block": native_block, "asked_sizes": sizes, "c_texts": c_texts,
-                "flash_texts": flash_texts, "c_forms": bool(form_parameters(program)),
+                "flash_texts": flash_texts, "c_forms": bool(tables),
                 "form_tables": [(array, macro) for array, macro, _ in tables],
                 "made_texts": not options.trace and made_texts(program, writer.texts,
                                                                writer.as_pieces, writer.forms),

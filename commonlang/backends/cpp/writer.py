@@ -66,6 +66,8 @@ class CppWriter(Writer):
         # (metamethod, parameter index) whose made texts go as their pieces, a
         # ColcMade (texts.made_parameters): set for a build that makes its texts
         self.as_pieces: set[tuple[str, int]] = set()
+        # (array, COLC_FORMS_ macro, characters) of each forms table (texts.form_tables)
+        self.form_tables: list[tuple[str, str, str]] = []
 
     def flash_text(self, text: str) -> str:
         """A literal text as a `const __FlashStringHelper *`: its shared flash array
